@@ -1,0 +1,346 @@
+//! WEC-Sim BEMIO `.h5` reader, for every layout in use: the current MATLAB writer, the 2015 MATLAB
+//! layout (1-D vectors, no ρ/g, `scaled` as text) and the Python-bemio layout (scalars of shape
+//! (), 0-based body numbers, text as variable-length strings).
+//!
+//! Normalization undone at load (`simulation_parameters/scaled` = 0 / "false", the BEMIO default):
+//!   A = ρ·Â,  A∞ = ρ·Â∞,  B(ω) = ρω·B̂(ω),  K_hs = ρg·K̂_hs,  X = ρg·X̂ (per metre of amplitude),
+//!   K_rad(t) = ρ·K̂(t),  K_e(t) = ρg·K̂_e(t).
+//! With `scaled` = 1 / "true" the values are taken as already dimensional.
+//! Row-major axis order (what this reader sees): `added_mass/all` (6, 6N, Nω),
+//! `excitation/re` (6, Nβ, Nω), `impulse_response_fun/K` (6, 6N, Nt), vectors (n, 1) or (n,).
+
+use super::h5util::{Num, H5};
+use super::irf::{estimate_added_mass_inf, ExcitationIrf, RadiationIrf};
+use super::{BemBody, BemData, BemError};
+use ndarray::{Array2, Array3};
+use num_complex::Complex64;
+use std::path::Path;
+
+/// Default water density when an old layout does not store it (kg/m³).
+pub const DEFAULT_RHO: f64 = 1000.0;
+/// Default gravitational acceleration when an old layout does not store it (m/s²).
+pub const DEFAULT_G: f64 = 9.81;
+
+/// Reads a BEMIO `.h5` file; see the module doc for layouts and normalization.
+pub fn read(path: &Path) -> Result<BemData, BemError> {
+    let h = H5::open(path)?;
+    let mut warnings = Vec::new();
+
+    // --- simulation parameters
+    let sp = "simulation_parameters";
+    let rho = if h.has(&format!("{sp}/rho")) {
+        h.scalar(&format!("{sp}/rho"))?
+    } else {
+        warnings.push(format!("{}: no {sp}/rho (old layout); assumed rho = {DEFAULT_RHO} kg/m^3", path.display()));
+        DEFAULT_RHO
+    };
+    let g = if h.has(&format!("{sp}/g")) {
+        h.scalar(&format!("{sp}/g"))?
+    } else {
+        warnings.push(format!("{}: no {sp}/g (old layout); assumed g = {DEFAULT_G} m/s^2", path.display()));
+        DEFAULT_G
+    };
+    let scaled = read_scaled(&h, &mut warnings)?;
+    let water_depth = read_depth(&h, &mut warnings)?;
+    let wname = format!("{sp}/w");
+    let omega = h.vector(&wname, None)?;
+    let nw = omega.len();
+    if nw < 2 {
+        return Err(BemError::invalid(path, &wname, format!("needs at least 2 frequencies, found {nw}")));
+    }
+    // WAMIT-derived files (the Python-bemio layout) may list the frequencies by increasing period,
+    // i.e. strictly decreasing ω: accepted and reversed once below. Any other order is an error.
+    let decreasing = omega.windows(2).all(|p| p[1] < p[0]);
+    if !decreasing {
+        if let Some(i) = omega.windows(2).position(|p| p[1] <= p[0]) {
+            return Err(BemError::NotIncreasing { file: path.into(), dataset: wname, index: i + 1, prev: omega[i], value: omega[i + 1] });
+        }
+    }
+    if let Some(i) = omega.iter().position(|w| *w <= 0.0) {
+        return Err(BemError::invalid(path, &wname, format!("frequency #{i} = {} must be > 0", omega[i])));
+    }
+    let dir_name = format!("{sp}/wave_dir");
+    let headings: Vec<f64> = h.vector(&dir_name, None)?.iter().map(|d| d.to_radians()).collect();
+    let nb = headings.len();
+    let code = if h.has("bem_data/code") {
+        h.string("bem_data/code", "text").unwrap_or_default()
+    } else if h.has(&format!("{sp}/bem_code")) {
+        h.string(&format!("{sp}/bem_code"), "text").unwrap_or_default()
+    } else {
+        String::new()
+    };
+
+    // --- bodies: body1, body2, ... consecutively
+    let mut n_bodies = 0;
+    while h.has(&format!("body{}", n_bodies + 1)) {
+        n_bodies += 1;
+    }
+    if n_bodies == 0 {
+        return Err(BemError::missing(path, "body1", "groups body1..bodyN"));
+    }
+    let n = 6 * n_bodies;
+    let (s_a, s_hs) = if scaled { (1.0, 1.0) } else { (rho, rho * g) };
+
+    let mut bodies = Vec::with_capacity(n_bodies);
+    let mut added_mass = Array3::<f64>::zeros((nw, n, n));
+    let mut radiation_damping = Array3::<f64>::zeros((nw, n, n));
+    let mut added_mass_inf = Array2::<f64>::zeros((n, n));
+    let mut have_inf = true;
+    let mut excitation = Array3::<Complex64>::zeros((n, nb, nw));
+    let mut rad_irf: Option<(Vec<f64>, Array3<f64>)> = None;
+    let mut rad_irf_complete = true;
+    let mut exc_irf: Option<(Vec<f64>, Array3<f64>)> = None;
+    let mut exc_irf_complete = true;
+
+    for b in 0..n_bodies {
+        let bp = format!("body{}", b + 1);
+        let hc = format!("{bp}/hydro_coeffs");
+        let pr = format!("{bp}/properties");
+        let r0 = 6 * b;
+
+        let name = if h.has(&format!("{pr}/name")) {
+            h.string(&format!("{pr}/name"), "text")?
+        } else {
+            format!("body{}", b + 1)
+        };
+        let cg = vec3(&h, &format!("{pr}/cg"))?;
+        let cb = if h.has(&format!("{pr}/cb")) { Some(vec3(&h, &format!("{pr}/cb"))?) } else { None };
+        let disp_vol = h.scalar(&format!("{pr}/disp_vol"))?;
+        let khs_name = format!("{hc}/linear_restoring_stiffness");
+        let k = h.finite(&khs_name, "(6, 6) float")?;
+        expect_shape(&h, &khs_name, &k, &[6, 6])?;
+        let k_hs = Array2::from_shape_vec((6, 6), k.data.iter().map(|v| v * s_hs).collect()).expect("6x6");
+
+        // A(ω), B(ω): (6, 6N, Nω)
+        let am_name = format!("{hc}/added_mass/all");
+        let am = h.finite(&am_name, &format!("(6, {n}, {nw}) float"))?;
+        expect_shape(&h, &am_name, &am, &[6, n, nw])?;
+        let rd_name = format!("{hc}/radiation_damping/all");
+        let rd = h.finite(&rd_name, &format!("(6, {n}, {nw}) float"))?;
+        expect_shape(&h, &rd_name, &rd, &[6, n, nw])?;
+        for i in 0..6 {
+            for j in 0..n {
+                for w in 0..nw {
+                    let idx = (i * n + j) * nw + w;
+                    added_mass[[w, r0 + i, j]] = s_a * am.data[idx];
+                    let sb = if scaled { 1.0 } else { rho * omega[w] };
+                    radiation_damping[[w, r0 + i, j]] = sb * rd.data[idx];
+                }
+            }
+        }
+        let inf_name = format!("{hc}/added_mass/inf_freq");
+        if h.has(&inf_name) {
+            let ai = h.finite(&inf_name, &format!("(6, {n}) float"))?;
+            expect_shape(&h, &inf_name, &ai, &[6, n])?;
+            for i in 0..6 {
+                for j in 0..n {
+                    added_mass_inf[[r0 + i, j]] = s_a * ai.data[i * n + j];
+                }
+            }
+        } else {
+            have_inf = false;
+        }
+
+        // X(ω, β): (6, Nβ, Nω); re/im, or mag/phase
+        let ex = format!("{hc}/excitation");
+        let (re, im) = if h.has(&format!("{ex}/re")) || !h.has(&format!("{ex}/mag")) {
+            let want = format!("(6, {nb}, {nw}) float");
+            let re = h.finite(&format!("{ex}/re"), &want)?;
+            expect_shape(&h, &format!("{ex}/re"), &re, &[6, nb, nw])?;
+            let im = h.finite(&format!("{ex}/im"), &want)?;
+            expect_shape(&h, &format!("{ex}/im"), &im, &[6, nb, nw])?;
+            (re.data, im.data)
+        } else {
+            let want = format!("(6, {nb}, {nw}) float");
+            let mag = h.finite(&format!("{ex}/mag"), &want)?;
+            expect_shape(&h, &format!("{ex}/mag"), &mag, &[6, nb, nw])?;
+            let ph = h.finite(&format!("{ex}/phase"), &want)?;
+            expect_shape(&h, &format!("{ex}/phase"), &ph, &[6, nb, nw])?;
+            warnings.push(format!("{}: {ex} has no re/im; built from mag/phase", path.display()));
+            (
+                mag.data.iter().zip(&ph.data).map(|(m, p)| m * p.cos()).collect(),
+                mag.data.iter().zip(&ph.data).map(|(m, p)| m * p.sin()).collect(),
+            )
+        };
+        for i in 0..6 {
+            for bb in 0..nb {
+                for w in 0..nw {
+                    let idx = (i * nb + bb) * nw + w;
+                    excitation[[r0 + i, bb, w]] = Complex64::new(re[idx], im[idx]) * s_hs;
+                }
+            }
+        }
+
+        // Radiation IRF (optional): K (6, 6N, Nt), t (Nt)
+        let kname = format!("{hc}/radiation_damping/impulse_response_fun/K");
+        if h.has(&kname) && rad_irf_complete {
+            let tname = format!("{hc}/radiation_damping/impulse_response_fun/t");
+            let t = h.vector(&tname, None)?;
+            let nt = t.len();
+            let kk = h.finite(&kname, &format!("(6, {n}, {nt}) float"))?;
+            expect_shape(&h, &kname, &kk, &[6, n, nt])?;
+            let entry = rad_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, n))));
+            if entry.0 != t {
+                return Err(BemError::invalid(path, &tname, "radiation IRF times differ between bodies"));
+            }
+            for i in 0..6 {
+                for j in 0..n {
+                    for m in 0..nt {
+                        entry.1[[m, r0 + i, j]] = s_a * kk.data[(i * n + j) * nt + m];
+                    }
+                }
+            }
+        } else {
+            rad_irf_complete = false;
+        }
+        // Excitation IRF (optional): f (6, Nβ, Nt), t (Nt)
+        let fname = format!("{hc}/excitation/impulse_response_fun/f");
+        if h.has(&fname) && exc_irf_complete {
+            let tname = format!("{hc}/excitation/impulse_response_fun/t");
+            let t = h.vector(&tname, None)?;
+            let nt = t.len();
+            let ff = h.finite(&fname, &format!("(6, {nb}, {nt}) float"))?;
+            expect_shape(&h, &fname, &ff, &[6, nb, nt])?;
+            let entry = exc_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, nb))));
+            if entry.0 != t {
+                return Err(BemError::invalid(path, &tname, "excitation IRF times differ between bodies"));
+            }
+            for i in 0..6 {
+                for bb in 0..nb {
+                    for m in 0..nt {
+                        entry.1[[m, r0 + i, bb]] = s_hs * ff.data[(i * nb + bb) * nt + m];
+                    }
+                }
+            }
+        } else {
+            exc_irf_complete = false;
+        }
+
+        bodies.push(BemBody { name, cg, cb, disp_vol, k_hs });
+    }
+
+    let (omega, added_mass, radiation_damping, excitation) = if decreasing {
+        warnings.push(format!("{}: {wname} is stored in decreasing order; reversed to increasing", path.display()));
+        let mut om = omega;
+        om.reverse();
+        let rev3 = |a: Array3<f64>| {
+            let mut b = a.clone();
+            for w in 0..nw {
+                b.index_axis_mut(ndarray::Axis(0), w).assign(&a.index_axis(ndarray::Axis(0), nw - 1 - w));
+            }
+            b
+        };
+        let mut ex = excitation.clone();
+        for w in 0..nw {
+            ex.index_axis_mut(ndarray::Axis(2), w).assign(&excitation.index_axis(ndarray::Axis(2), nw - 1 - w));
+        }
+        (om, rev3(added_mass), rev3(radiation_damping), ex)
+    } else {
+        (omega, added_mass, radiation_damping, excitation)
+    };
+    if !have_inf {
+        added_mass_inf = estimate_added_mass_inf(&omega, &added_mass, &radiation_damping);
+        warnings.push(format!(
+            "{}: no added_mass/inf_freq; A∞ estimated from A(ω), B(ω) by the Kramers–Kronig relation",
+            path.display()
+        ));
+    }
+    let radiation_irf = if rad_irf_complete { rad_irf.map(|(t, k)| RadiationIrf { t, k }) } else { None };
+    let excitation_irf = if exc_irf_complete { exc_irf.map(|(t, k)| ExcitationIrf { t, k }) } else { None };
+
+    let data = BemData {
+        source: path.to_path_buf(),
+        code,
+        rho,
+        g,
+        water_depth,
+        omega,
+        headings,
+        bodies,
+        added_mass,
+        added_mass_inf,
+        radiation_damping,
+        excitation,
+        radiation_irf,
+        excitation_irf,
+        warnings,
+    };
+    if let Some(irf) = &data.radiation_irf {
+        irf.validate(path, "body*/hydro_coeffs/radiation_damping/impulse_response_fun/t", n)?;
+    }
+    if let Some(irf) = &data.excitation_irf {
+        irf.validate(path, "body*/hydro_coeffs/excitation/impulse_response_fun/t", n, nb)?;
+    }
+    data.validate()?;
+    Ok(data)
+}
+
+fn vec3(h: &H5, name: &str) -> Result<[f64; 3], BemError> {
+    let v = h.vector(name, Some(3))?;
+    Ok([v[0], v[1], v[2]])
+}
+
+fn expect_shape(h: &H5, name: &str, n: &Num, want: &[usize]) -> Result<(), BemError> {
+    if n.shape != want {
+        // Accept the same data with length-1 axes added or dropped (e.g. a 1-heading excitation
+        // written as (6, Nω)).
+        let sq_want: Vec<usize> = want.iter().copied().filter(|&d| d != 1).collect();
+        if n.squeezed() == sq_want {
+            return Ok(());
+        }
+        return Err(h.shape_err(name, &format!("{want:?}"), &n.shape));
+    }
+    Ok(())
+}
+
+/// `simulation_parameters/scaled`: 0 / "false" (normalized, default) or 1 / "true".
+fn read_scaled(h: &H5, warnings: &mut Vec<String>) -> Result<bool, BemError> {
+    let name = "simulation_parameters/scaled";
+    if !h.has(name) {
+        warnings.push(format!("{}: no {name}; assumed normalized coefficients (scaled = 0)", h.path.display()));
+        return Ok(false);
+    }
+    if h.is_text(name) {
+        let s = h.string(name, "0/1 or \"false\"/\"true\"")?.to_ascii_lowercase();
+        return match s.as_str() {
+            "false" | "0" => Ok(false),
+            "true" | "1" => Ok(true),
+            _ => Err(BemError::invalid(&h.path, name, format!("is {s:?}, expected 0/1 or \"false\"/\"true\""))),
+        };
+    }
+    let v = h.scalar(name)?;
+    match v {
+        v if v == 0.0 => Ok(false),
+        v if v == 1.0 => Ok(true),
+        _ => Err(BemError::invalid(&h.path, name, format!("is {v}, expected 0 or 1"))),
+    }
+}
+
+/// `simulation_parameters/water_depth`: a number (inf = infinite) or the text "infinite"/"inf".
+fn read_depth(h: &H5, warnings: &mut Vec<String>) -> Result<Option<f64>, BemError> {
+    let name = "simulation_parameters/water_depth";
+    if !h.has(name) {
+        warnings.push(format!("{}: no {name}; assumed infinite depth", h.path.display()));
+        return Ok(None);
+    }
+    if h.is_text(name) {
+        let s = h.string(name, "a depth in m or \"infinite\"")?;
+        return match s.to_ascii_lowercase().as_str() {
+            "infinite" | "inf" | "infinity" => Ok(None),
+            other => other
+                .parse::<f64>()
+                .ok()
+                .filter(|d| *d > 0.0)
+                .map(Some)
+                .ok_or_else(|| BemError::invalid(&h.path, name, format!("is {s:?}, expected a depth in m or \"infinite\""))),
+        };
+    }
+    let v = h.scalar(name)?;
+    if v.is_infinite() && v > 0.0 {
+        Ok(None)
+    } else if v.is_finite() && v > 0.0 {
+        Ok(Some(v))
+    } else {
+        Err(BemError::invalid(&h.path, name, format!("is {v}, expected a positive depth in m or \"infinite\"")))
+    }
+}

@@ -1,0 +1,291 @@
+//! Impulse-response functions computed from frequency-domain coefficients, and A∞ by the
+//! Kramers–Kronig (Ogilvie) relation when a file has no infinite-frequency added mass.
+//!
+//! Quadrature (all three transforms): the coefficient (B(ω), Re X, Im X) is taken as piecewise
+//! linear between the file's frequencies and each interval is integrated **exactly** against the
+//! trigonometric kernel (a Filon-type rule), so the result has no aliasing at large t however
+//! coarse the frequency grid is. Truncation: the integrals run over the file's range
+//! [ω_first, ω_last] only — the coefficient is taken as zero outside it (what WEC-Sim's BEMIO does).
+//! Below ω_first the radiation damping of a floating body vanishes; above ω_last the neglected
+//! tail shows as a small ripple of period 2π/ω_last in K(t).
+
+use super::{BemData, BemError};
+use ndarray::{Array2, Array3};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Length and step of computed impulse responses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IrfOptions {
+    /// Radiation IRF duration T_irf (s); K(t) is sampled on 0 ≤ t ≤ T_irf. Default 20 s
+    /// (the sphere's kernel is below 0.1 % of K(0) after ≈ 10 s).
+    pub radiation_duration: f64,
+    /// Radiation IRF sampling step (s). Default 0.01 s.
+    pub radiation_dt: f64,
+    /// Excitation IRF half-length (s); K_e(t) is sampled on −T ≤ t ≤ T. Default 30 s.
+    pub excitation_half_duration: f64,
+    /// Excitation IRF sampling step (s). Default 0.05 s.
+    pub excitation_dt: f64,
+}
+
+impl Default for IrfOptions {
+    fn default() -> Self {
+        IrfOptions { radiation_duration: 20.0, radiation_dt: 0.01, excitation_half_duration: 30.0, excitation_dt: 0.05 }
+    }
+}
+
+impl IrfOptions {
+    /// Checks that durations and steps are finite, positive and give at least 2 samples.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("radiation_duration", self.radiation_duration),
+            ("radiation_dt", self.radiation_dt),
+            ("excitation_half_duration", self.excitation_half_duration),
+            ("excitation_dt", self.excitation_dt),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("irf.{name} must be finite and > 0, got {v}"));
+            }
+        }
+        if self.radiation_dt > self.radiation_duration || self.excitation_dt > self.excitation_half_duration {
+            return Err("irf step must not exceed the irf duration".into());
+        }
+        Ok(())
+    }
+}
+
+/// Radiation impulse response K(t), t ≥ 0 on a uniform grid starting at 0.
+#[derive(Clone, Debug)]
+pub struct RadiationIrf {
+    /// Sample times (s), uniform, t[0] = 0.
+    pub t: Vec<f64>,
+    /// K(t), shape (Nt, 6N, 6N): `[[n, force_dof, motion_dof]]` (N·s/m per (m/s)·s, i.e. N/(m·s)...).
+    pub k: Array3<f64>,
+}
+
+/// Excitation impulse response K_e(t) on a uniform grid symmetric about 0 (non-causal).
+#[derive(Clone, Debug)]
+pub struct ExcitationIrf {
+    /// Sample times (s), uniform, from −T to T.
+    pub t: Vec<f64>,
+    /// K_e(t), shape (Nt, 6N, Nβ): `[[n, force_dof, heading]]` (N/(m·s) per metre of elevation).
+    pub k: Array3<f64>,
+}
+
+/// ∫_a^b (fa + s(ω−a)) cos(ωt) dω and ∫_a^b (fa + s(ω−a)) sin(ωt) dω exactly, s = (fb−fa)/(b−a).
+///
+/// With F(ω) = fa + s(ω − a):
+///   ∫ F cos(ωt) dω = [F sin(ωt)/t + s cos(ωt)/t²]_a^b,
+///   ∫ F sin(ωt) dω = [−F cos(ωt)/t + s sin(ωt)/t²]_a^b.
+/// For t·(b−a) < 1e-3 the closed forms lose digits to cancellation; the two-point Gauss rule
+/// (error O((t(b−a))⁴)) is used there instead.
+#[inline]
+fn filon_interval(a: f64, b: f64, fa: f64, fb: f64, t: f64) -> (f64, f64) {
+    let h = b - a;
+    if (t * h).abs() < 1e-3 {
+        let m = 0.5 * (a + b);
+        let d = h / (2.0 * 3f64.sqrt());
+        let (w1, w2) = (m - d, m + d);
+        let f1 = fa + (fb - fa) * (w1 - a) / h;
+        let f2 = fa + (fb - fa) * (w2 - a) / h;
+        let c = 0.5 * h * (f1 * (w1 * t).cos() + f2 * (w2 * t).cos());
+        let s = 0.5 * h * (f1 * (w1 * t).sin() + f2 * (w2 * t).sin());
+        return (c, s);
+    }
+    let s = (fb - fa) / h;
+    let (sa, ca) = (a * t).sin_cos();
+    let (sb, cb) = (b * t).sin_cos();
+    let it = 1.0 / t;
+    let it2 = it * it;
+    let c = (fb * sb * it + s * cb * it2) - (fa * sa * it + s * ca * it2);
+    let si = (-fb * cb * it + s * sb * it2) - (-fa * ca * it + s * sa * it2);
+    (c, si)
+}
+
+/// ∫ f(ω) cos(ωt) dω and ∫ f(ω) sin(ωt) dω over the grid `w`, f piecewise linear.
+pub fn cos_sin_transform(w: &[f64], f: &[f64], t: f64) -> (f64, f64) {
+    let mut c = 0.0;
+    let mut s = 0.0;
+    for i in 0..w.len() - 1 {
+        let (ci, si) = filon_interval(w[i], w[i + 1], f[i], f[i + 1], t);
+        c += ci;
+        s += si;
+    }
+    (c, s)
+}
+
+fn uniform_grid(t0: f64, t1: f64, dt: f64) -> Vec<f64> {
+    let n = ((t1 - t0) / dt + 1e-9).floor() as usize + 1;
+    (0..n).map(|i| t0 + i as f64 * dt).collect()
+}
+
+impl RadiationIrf {
+    /// Radiation IRF (paper eq. 11):
+    ///   K_ij(t) = (2/π) ∫ B_ij(ω) cos(ωt) dω,
+    /// on t = 0, dt, …, T_irf (see the module doc for quadrature and truncation). Pairs whose
+    /// B_ij(ω) is identically zero give K_ij ≡ 0 without any work.
+    pub fn compute(data: &BemData, opts: &IrfOptions) -> Self {
+        let t = uniform_grid(0.0, opts.radiation_duration, opts.radiation_dt);
+        let n = data.n_dof();
+        let nw = data.omega.len();
+        let mut k = Array3::<f64>::zeros((t.len(), n, n));
+        let mut col = vec![0.0; nw];
+        for i in 0..n {
+            for j in 0..n {
+                for w in 0..nw {
+                    col[w] = data.radiation_damping[[w, i, j]];
+                }
+                if col.iter().all(|v| *v == 0.0) {
+                    continue;
+                }
+                for (m, &tm) in t.iter().enumerate() {
+                    k[[m, i, j]] = 2.0 / PI * cos_sin_transform(&data.omega, &col, tm).0;
+                }
+            }
+        }
+        RadiationIrf { t, k }
+    }
+
+    /// Checks the grid (uniform from 0, ≥ 2 samples) and the shape against `n_dof`.
+    pub fn validate(&self, file: &std::path::Path, dataset: &str, n_dof: usize) -> Result<(), BemError> {
+        check_uniform(file, dataset, &self.t, Some(0.0))?;
+        let s = self.k.shape();
+        if s != [self.t.len(), n_dof, n_dof] {
+            return Err(BemError::Shape {
+                file: file.into(),
+                dataset: dataset.into(),
+                expected: format!("[{}, {n_dof}, {n_dof}]", self.t.len()),
+                found: format!("{s:?}"),
+            });
+        }
+        Ok(())
+    }
+
+    /// Sample step (s).
+    pub fn dt(&self) -> f64 {
+        self.t[1] - self.t[0]
+    }
+}
+
+impl ExcitationIrf {
+    /// Excitation IRF (paper eq. 13), the inverse Fourier transform of X(ω) (e^{+iωt}):
+    ///   K_e(t) = (1/π) ∫₀^∞ Re{X(ω) e^{iωt}} dω = (1/π) ∫ (Re X cos ωt − Im X sin ωt) dω,
+    /// so that F(t) = ∫ K_e(τ) η(t − τ) dτ gives F = Re{X a e^{iωt}} for η = a cos ωt.
+    ///
+    /// Low-frequency end: unlike B(ω), X(ω) does not vanish as ω → 0 (heave: X → ρgA_wp), and
+    /// cutting the integral at ω_first would leave a slowly decaying ringing sin(ω_first t)/t in
+    /// K_e. The grid is therefore extended to ω = 0 with the real value X(0) := Re X(ω_first)
+    /// (X(0) is real for a real kernel), linear in between.
+    pub fn compute(data: &BemData, opts: &IrfOptions) -> Self {
+        let t = uniform_grid(-opts.excitation_half_duration, opts.excitation_half_duration, opts.excitation_dt);
+        let n = data.n_dof();
+        let nb = data.headings.len();
+        let nw = data.omega.len() + 1;
+        let omega: Vec<f64> = std::iter::once(0.0).chain(data.omega.iter().copied()).collect();
+        let mut k = Array3::<f64>::zeros((t.len(), n, nb));
+        let mut re = vec![0.0; nw];
+        let mut im = vec![0.0; nw];
+        for i in 0..n {
+            for b in 0..nb {
+                for w in 1..nw {
+                    let x: Complex64 = data.excitation[[i, b, w - 1]];
+                    re[w] = x.re;
+                    im[w] = x.im;
+                }
+                re[0] = re[1];
+                im[0] = 0.0;
+                if re.iter().chain(im.iter()).all(|v| *v == 0.0) {
+                    continue;
+                }
+                for (m, &tm) in t.iter().enumerate() {
+                    let c = cos_sin_transform(&omega, &re, tm).0;
+                    let s = cos_sin_transform(&omega, &im, tm).1;
+                    k[[m, i, b]] = (c - s) / PI;
+                }
+            }
+        }
+        ExcitationIrf { t, k }
+    }
+
+    /// Checks the grid (uniform, ≥ 2 samples) and the shape.
+    pub fn validate(&self, file: &std::path::Path, dataset: &str, n_dof: usize, n_headings: usize) -> Result<(), BemError> {
+        check_uniform(file, dataset, &self.t, None)?;
+        let s = self.k.shape();
+        if s != [self.t.len(), n_dof, n_headings] {
+            return Err(BemError::Shape {
+                file: file.into(),
+                dataset: dataset.into(),
+                expected: format!("[{}, {n_dof}, {n_headings}]", self.t.len()),
+                found: format!("{s:?}"),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn check_uniform(file: &std::path::Path, dataset: &str, t: &[f64], start: Option<f64>) -> Result<(), BemError> {
+    if t.len() < 2 {
+        return Err(BemError::invalid(file, dataset, format!("needs at least 2 time samples, found {}", t.len())));
+    }
+    if let Some(i) = t.windows(2).position(|p| !(p[1] > p[0])) {
+        return Err(BemError::NotIncreasing { file: file.into(), dataset: dataset.into(), index: i + 1, prev: t[i], value: t[i + 1] });
+    }
+    let dt = t[1] - t[0];
+    let span = t[t.len() - 1] - t[0];
+    if t.windows(2).any(|p| ((p[1] - p[0]) - dt).abs() > 1e-6 * span.max(1.0)) {
+        return Err(BemError::invalid(file, dataset, "time samples must be uniformly spaced"));
+    }
+    if let Some(s) = start {
+        if (t[0] - s).abs() > 1e-9 * span.max(1.0) {
+            return Err(BemError::invalid(file, dataset, format!("must start at t = {s}, starts at {}", t[0])));
+        }
+    }
+    Ok(())
+}
+
+/// A∞ from A(ω) and B(ω) by the Kramers–Kronig relation (Ogilvie 1964):
+///   A(ω) = A∞ + (2/π) PV∫₀^∞ B(ν) / (ν² − ω²) dν,
+/// so A∞ = A(ω) − (2/π) PV∫ B(ν)/(ν² − ω²) dν, evaluated with B piecewise linear over the file's
+/// range (exact logarithmic integrals per interval, see [`kk_interval`]) at the midpoints of the
+/// intervals in the middle half of the grid, and averaged there. The neglected tail above ω_last
+/// biases every estimate by ≈ (2/π)∫_{ω_last}^∞ B/ν² dν, small when B has decayed.
+pub fn estimate_added_mass_inf(omega: &[f64], added_mass: &Array3<f64>, radiation_damping: &Array3<f64>) -> Array2<f64> {
+    let nw = omega.len();
+    let n = added_mass.shape()[1];
+    let mut out = Array2::<f64>::zeros((n, n));
+    let lo = nw / 4;
+    let hi = (3 * nw / 4).max(lo + 1).min(nw - 1);
+    let mut b = vec![0.0; nw];
+    for i in 0..n {
+        for j in 0..n {
+            for w in 0..nw {
+                b[w] = radiation_damping[[w, i, j]];
+            }
+            let mut sum = 0.0;
+            let mut cnt = 0.0;
+            for m in lo..hi {
+                let wm = 0.5 * (omega[m] + omega[m + 1]);
+                let am = 0.5 * (added_mass[[m, i, j]] + added_mass[[m + 1, i, j]]);
+                let mut pv = 0.0;
+                for q in 0..nw - 1 {
+                    pv += kk_interval(omega[q], omega[q + 1], b[q], b[q + 1], wm);
+                }
+                sum += am - 2.0 / PI * pv;
+                cnt += 1.0;
+            }
+            out[[i, j]] = sum / cnt;
+        }
+    }
+    out
+}
+
+/// PV ∫_a^b (fa + s(ν − a)) / (ν² − ω²) dν, exact, with
+///   1/(ν² − ω²) = (1/2ω)[1/(ν − ω) − 1/(ν + ω)],  ∫ ν/(ν² − ω²) dν = ½ ln|ν² − ω²|,
+/// ω not a node.
+fn kk_interval(a: f64, b: f64, fa: f64, fb: f64, w: f64) -> f64 {
+    let s = (fb - fa) / (b - a);
+    let c0 = fa - s * a; // F(ν) = c0 + s ν
+    let l = |x: f64| ((x - w).abs() / (x + w)).ln() / (2.0 * w); // ∫ dν/(ν²−ω²)
+    let m = |x: f64| 0.5 * (x * x - w * w).abs().ln(); // ∫ ν dν/(ν²−ω²)
+    c0 * (l(b) - l(a)) + s * (m(b) - m(a))
+}
