@@ -1,0 +1,213 @@
+//! Wave excitation force (paper eqs. 12–18).
+//!
+//! Regular and irregular waves (components ω_c, a_c, φ_c, k_c of the [`WaveField`]):
+//!   F_i(t) = r(t) Σ_c Re{ X_i(ω_c, β) a_c e^{i(ω_c t + φ_c − k_c [(x−x0) cos β + (y−y0) sin β])} },
+//! X interpolated linearly (re, im) in ω — held at the end values outside the file's range — and
+//! in heading β (periodically when the file's headings cover the full circle). X is referenced to
+//! the body at its equilibrium (x0, y0) = cg, so the extra phase k·Δx uses the horizontal
+//! displacement of the body's reference point from there. r(t) is the ramp.
+//!
+//! Imported elevation η(t) at the origin (eq. 12):
+//!   F_i(t) = ∫_{−T}^{T} K_e,i(τ) η(t − τ) dτ,
+//! trapezoid rule on the excitation IRF's own grid, η linearly interpolated from the record (ramped,
+//! zero outside the record). This form takes the body at its equilibrium (the BEM phase reference):
+//! a horizontal displacement does not shift the phase (it is not a pure time shift for dispersive
+//! waves).
+
+use crate::bem::irf::{ExcitationIrf, IrfOptions};
+use crate::bem::{bracket, BemData};
+use crate::waves::WaveField;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Excitation set-up errors.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExcitationError {
+    #[error("{file}: wave direction {dir_deg:.3}° is outside the headings of the file ({headings}); add the heading to the BEM run or change waves.direction")]
+    HeadingOutOfRange { file: String, dir_deg: f64, headings: String },
+    #[error("{0}")]
+    Options(String),
+}
+
+/// Heading interpolation: index pairs and weights into the file's headings.
+#[derive(Clone, Copy, Debug)]
+struct HeadingWeights {
+    i0: usize,
+    i1: usize,
+    s: f64,
+}
+
+fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, ExcitationError> {
+    let h = &bem.headings;
+    let err = || ExcitationError::HeadingOutOfRange {
+        file: bem.source.display().to_string(),
+        dir_deg: beta.to_degrees(),
+        headings: h.iter().map(|x| format!("{:.3}°", x.to_degrees())).collect::<Vec<_>>().join(", "),
+    };
+    let norm = |a: f64| a.rem_euclid(2.0 * PI);
+    if h.len() == 1 {
+        let d = norm(beta - h[0]);
+        if d.min(2.0 * PI - d) < 1e-6 {
+            return Ok(HeadingWeights { i0: 0, i1: 0, s: 0.0 });
+        }
+        return Err(err());
+    }
+    // sort indices by heading
+    let mut idx: Vec<usize> = (0..h.len()).collect();
+    idx.sort_by(|a, b| h[*a].partial_cmp(&h[*b]).unwrap());
+    let hs: Vec<f64> = idx.iter().map(|&i| h[i]).collect();
+    let lo = hs[0];
+    let hi = hs[hs.len() - 1];
+    let step = (hi - lo) / (hs.len() - 1) as f64;
+    let full_circle = (hi - lo + step - 2.0 * PI).abs() < 1e-3;
+    // try beta shifted by multiples of 2π into [lo, hi]
+    for shift in [0.0, 2.0 * PI, -2.0 * PI] {
+        let b = beta + shift;
+        if b >= lo - 1e-9 && b <= hi + 1e-9 {
+            let (k, s) = bracket(&hs, b);
+            return Ok(HeadingWeights { i0: idx[k], i1: idx[k + 1], s });
+        }
+    }
+    if full_circle {
+        // between the last heading and the first + 2π
+        let b = lo + norm(beta - lo);
+        let s = (b - hi) / (lo + 2.0 * PI - hi);
+        return Ok(HeadingWeights { i0: idx[hs.len() - 1], i1: idx[0], s });
+    }
+    Err(err())
+}
+
+/// One wave component with X interpolated for every dof: X_i(ω_c, β)·a_c·e^{iφ_c}.
+#[derive(Clone, Debug)]
+struct Component {
+    omega: f64,
+    k: f64,
+    /// Per dof (6N), complex amplitude X_i a e^{iφ}.
+    xa: Vec<Complex64>,
+}
+
+#[derive(Clone, Debug)]
+enum Kind {
+    Still,
+    Components(Vec<Component>),
+    Convolution {
+        /// K_e(τ_m) for this heading, pre-weighted by the trapezoid weights: `[m * n + i]`.
+        kw: Vec<f64>,
+        tau: Vec<f64>,
+    },
+}
+
+/// Excitation force for N bodies in one wave field.
+#[derive(Clone, Debug)]
+pub struct Excitation {
+    n: usize,
+    kind: Kind,
+    cos_b: f64,
+    sin_b: f64,
+    /// Per body: equilibrium (x0, y0).
+    x0: Vec<[f64; 2]>,
+}
+
+impl Excitation {
+    /// Prepares the excitation of `bem`'s bodies in `waves`. For an imported elevation the
+    /// excitation IRF of the file is used, or computed with `irf` (default [`IrfOptions::default`])
+    /// when the file has none or when `irf` is given.
+    pub fn new(bem: &BemData, waves: &WaveField, irf: Option<&IrfOptions>) -> Result<Self, ExcitationError> {
+        let n = bem.n_dof();
+        let beta = waves.direction();
+        let x0 = bem.bodies.iter().map(|b| [b.cg[0], b.cg[1]]).collect();
+        let kind = if waves.is_still() {
+            Kind::Still
+        } else if waves.elevation_record().is_some() {
+            let hw = heading_weights(bem, beta)?;
+            let computed;
+            let e: &ExcitationIrf = match (irf, &bem.excitation_irf) {
+                (Some(o), _) => {
+                    o.validate().map_err(ExcitationError::Options)?;
+                    computed = ExcitationIrf::compute(bem, o);
+                    &computed
+                }
+                (None, Some(f)) => f,
+                (None, None) => {
+                    computed = ExcitationIrf::compute(bem, &IrfOptions::default());
+                    &computed
+                }
+            };
+            let m = e.t.len();
+            let dt = e.t[1] - e.t[0];
+            let mut kw = vec![0.0; m * n];
+            for s in 0..m {
+                let w = if s == 0 || s == m - 1 { 0.5 * dt } else { dt };
+                for i in 0..n {
+                    let k = (1.0 - hw.s) * e.k[[s, i, hw.i0]] + hw.s * e.k[[s, i, hw.i1]];
+                    kw[s * n + i] = w * k;
+                }
+            }
+            Kind::Convolution { kw, tau: e.t.clone() }
+        } else {
+            let hw = heading_weights(bem, beta)?;
+            let comps = waves
+                .components()
+                .iter()
+                .filter(|c| c.amplitude != 0.0)
+                .map(|c| {
+                    let (wi, ws) = bem.omega_bracket(c.omega);
+                    let rot = Complex64::from_polar(c.amplitude, c.phase);
+                    let xa = (0..n)
+                        .map(|i| {
+                            let x = |b: usize| (1.0 - ws) * bem.excitation[[i, b, wi]] + ws * bem.excitation[[i, b, wi + 1]];
+                            ((1.0 - hw.s) * x(hw.i0) + hw.s * x(hw.i1)) * rot
+                        })
+                        .collect();
+                    Component { omega: c.omega, k: c.k, xa }
+                })
+                .collect();
+            Kind::Components(comps)
+        };
+        Ok(Excitation { n, kind, cos_b: beta.cos(), sin_b: beta.sin(), x0 })
+    }
+
+    /// Excitation force at time t for bodies at positions `q` (6N; only x, y are used), written
+    /// into `out` (6N). `waves` must be the field this excitation was built with (its ramp and,
+    /// for imported elevation, its record are used).
+    pub fn force(&self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64]) {
+        out[..self.n].iter_mut().for_each(|f| *f = 0.0);
+        match &self.kind {
+            Kind::Still => {}
+            Kind::Components(comps) => {
+                let r = waves.ramp().factor(t);
+                if r == 0.0 {
+                    return;
+                }
+                let nb = self.n / 6;
+                for b in 0..nb {
+                    let dx = q[6 * b] - self.x0[b][0];
+                    let dy = q[6 * b + 1] - self.x0[b][1];
+                    let d = dx * self.cos_b + dy * self.sin_b;
+                    for c in comps {
+                        let (s, co) = (c.omega * t - c.k * d).sin_cos();
+                        let e = Complex64::new(co, s);
+                        for i in 6 * b..6 * b + 6 {
+                            out[i] += (c.xa[i] * e).re;
+                        }
+                    }
+                }
+                for f in out[..self.n].iter_mut() {
+                    *f *= r;
+                }
+            }
+            Kind::Convolution { kw, tau } => {
+                for (s, &ts) in tau.iter().enumerate() {
+                    let eta = waves.elevation(0.0, 0.0, t - ts);
+                    if eta == 0.0 {
+                        continue;
+                    }
+                    let row = &kw[s * self.n..(s + 1) * self.n];
+                    for (o, k) in out[..self.n].iter_mut().zip(row) {
+                        *o += k * eta;
+                    }
+                }
+            }
+        }
+    }
+}

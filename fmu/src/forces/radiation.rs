@@ -1,0 +1,353 @@
+//! Radiation memory force by convolution of the impulse response with the velocity history
+//! (paper eq. 10):
+//!
+//!   F_rad(t) = −∫₀^{T_irf} K(τ) q̇(t − τ) dτ.
+//!
+//! The −A∞ q̈ part of the radiation force is NOT here: A∞ goes into the solver's mass matrix.
+//!
+//! Discretization. K is sampled on τ_m = m·Δ, m = 0..M−1 (Δ = the IRF step, M·Δ ≈ T_irf) and the
+//! integral is the trapezoid rule on that grid:
+//!   F_i(t) = −Σ_m w_m Σ_j K_ij(τ_m) q̇_j(t − τ_m),  w_0 = w_{M−1} = Δ/2, else Δ.
+//! History. q̇ is known at the committed communication points t_c (any, variable, spacing); the
+//! velocity history is their piecewise-linear interpolant (plus the current, uncommitted input at
+//! t). It is kept as samples on the absolute grid g_j = j·Δ in a ring buffer of M entries — memory
+//! is bounded by the IRF length, never by the run length. q̇(t − τ_m) between two grid samples is
+//! linearly interpolated; when t is itself a multiple of Δ (fixed step = Δ) no interpolation
+//! happens and the sum is the plain discrete convolution. Before the first commit the body is
+//! at rest (q̇ = 0 for t < t_0).
+//! Sparsity. Dof pairs whose kernel is negligible — max_τ |K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|),
+//! a scale-free test — are skipped (a symmetric body decouples most pairs); the rest are stored
+//! pre-weighted and contiguous per pair.
+
+use crate::bem::irf::{IrfOptions, RadiationIrf};
+use crate::bem::BemData;
+
+/// Radiation model choices (defaults stated on each field).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RadiationOptions {
+    /// Recompute K(t) from B(ω) with these length/step settings. Default `None`: use the file's
+    /// IRF when it has one, else compute it with [`IrfOptions::default`].
+    pub irf: Option<IrfOptions>,
+}
+
+/// Errors of the radiation convolution.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RadiationError {
+    #[error("radiation force requested at t = {t} before the last committed time {committed}")]
+    TimeBeforeHistory { t: f64, committed: f64 },
+    #[error("radiation history needs a time that is finite and increasing; got t = {t} after {committed}")]
+    BadCommit { t: f64, committed: f64 },
+    #[error("{0}")]
+    Options(String),
+}
+
+/// A snapshot of the radiation history (the only time-dependent state of the hydrodynamics):
+/// what [`Radiation::history`] returns and [`Radiation::set_history`] restores, for FMU
+/// state save/restore and serialization. Fields are public so that a serializer can write them;
+/// `set_history` checks that they fit the convolution they are restored into.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RadiationHistory {
+    /// Number of dof 6N.
+    pub n: usize,
+    /// IRF length M (ring size).
+    pub m: usize,
+    /// IRF step Δ (s) — checked on restore so a history is never replayed on another grid.
+    pub dt: f64,
+    /// Ring buffer `hist[d * m + slot]`, n·m values.
+    pub hist: Vec<f64>,
+    /// Absolute grid index of the newest stored sample.
+    pub last_grid: Option<i64>,
+    /// Last committed time (−∞ before the first commit) and velocity (n values).
+    pub t_c: f64,
+    pub v_c: Vec<f64>,
+    pub committed_once: bool,
+}
+
+/// One active kernel K_ij, pre-multiplied by −w_m.
+#[derive(Clone, Debug)]
+struct Kernel {
+    i: usize,
+    j: usize,
+    /// −w_m K_ij(τ_m), m = 0..M−1.
+    k: Vec<f64>,
+}
+
+/// Radiation convolution state for N bodies.
+#[derive(Clone, Debug)]
+pub struct Radiation {
+    n: usize,
+    dt: f64,
+    m: usize,
+    kernels: Vec<Kernel>,
+    /// Which dof appear as a motion (column) in some active kernel.
+    used_dof: Vec<bool>,
+    /// Ring buffer of velocity samples on the grid, `hist[j * (ring) + slot]`: per dof contiguous.
+    hist: Vec<f64>,
+    /// Absolute grid index of the newest stored sample (None before the first commit).
+    last_grid: Option<i64>,
+    /// Last committed time and velocity.
+    t_c: f64,
+    v_c: Vec<f64>,
+    committed_once: bool,
+    /// Scratch: u[j·M + m] = q̇_j(t − τ_m).
+    scratch: Vec<f64>,
+}
+
+impl Radiation {
+    /// Builds the convolution from a BEM data set (see [`RadiationOptions`]).
+    pub fn new(bem: &BemData, opts: &RadiationOptions) -> Result<Self, RadiationError> {
+        let computed;
+        let irf: &RadiationIrf = match (&opts.irf, &bem.radiation_irf) {
+            (Some(o), _) => {
+                o.validate().map_err(RadiationError::Options)?;
+                computed = RadiationIrf::compute(bem, o);
+                &computed
+            }
+            (None, Some(f)) => f,
+            (None, None) => {
+                computed = RadiationIrf::compute(bem, &IrfOptions::default());
+                &computed
+            }
+        };
+        Ok(Self::from_irf(irf, bem.n_dof()))
+    }
+
+    /// Builds the convolution from an impulse response on a uniform grid starting at 0.
+    pub fn from_irf(irf: &RadiationIrf, n: usize) -> Self {
+        let m = irf.t.len();
+        let dt = irf.dt();
+        let peak = |i: usize, j: usize| (0..m).map(|s| irf.k[[s, i, j]].abs()).fold(0.0, f64::max);
+        let diag: Vec<f64> = (0..n).map(|i| peak(i, i)).collect();
+        let mut kernels = Vec::new();
+        let mut used_dof = vec![false; n];
+        for i in 0..n {
+            for j in 0..n {
+                let p = peak(i, j);
+                let scale = (diag[i] * diag[j]).sqrt();
+                if p == 0.0 || p <= 1e-12 * scale {
+                    continue;
+                }
+                let k = (0..m)
+                    .map(|s| {
+                        let w = if s == 0 || s == m - 1 { 0.5 * dt } else { dt };
+                        -w * irf.k[[s, i, j]]
+                    })
+                    .collect();
+                kernels.push(Kernel { i, j, k });
+                used_dof[j] = true;
+            }
+        }
+        Radiation {
+            n,
+            dt,
+            m,
+            kernels,
+            used_dof,
+            hist: vec![0.0; n * m],
+            last_grid: None,
+            t_c: f64::NEG_INFINITY,
+            v_c: vec![0.0; n],
+            committed_once: false,
+            scratch: vec![0.0; n * m],
+        }
+    }
+
+    /// IRF step Δ (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// Number of IRF samples M.
+    pub fn len(&self) -> usize {
+        self.m
+    }
+    /// True when there is no active kernel (the force is identically zero).
+    pub fn is_empty(&self) -> bool {
+        self.kernels.is_empty()
+    }
+    /// Number of active (non-negligible) dof pairs.
+    pub fn active_pairs(&self) -> usize {
+        self.kernels.len()
+    }
+    /// Last committed time (−∞ before the first commit).
+    pub fn committed_time(&self) -> f64 {
+        self.t_c
+    }
+
+    /// Grid index of time t: nearest integer when within 1e-9 of it, else floor.
+    fn grid_floor(&self, t: f64) -> i64 {
+        let x = t / self.dt;
+        let r = x.round();
+        if (x - r).abs() < 1e-9 * r.abs().max(1.0) {
+            r as i64
+        } else {
+            x.floor() as i64
+        }
+    }
+
+    fn slot(&self, j: i64) -> usize {
+        j.rem_euclid(self.m as i64) as usize
+    }
+
+    /// Velocity of dof `d` at grid index `j` (≤ grid index of t), using the current input `v`
+    /// at time t for grid points after the last commit.
+    #[inline]
+    fn grid_value(&self, j: i64, d: usize, t: f64, v: &[f64]) -> f64 {
+        match self.last_grid {
+            Some(lg) if j <= lg => {
+                if lg - j >= self.m as i64 {
+                    0.0 // older than the ring holds: beyond T_irf, never needed
+                } else {
+                    self.hist[d * self.m + self.slot(j)]
+                }
+            }
+            _ => {
+                let g = j as f64 * self.dt;
+                if !self.committed_once || g < self.t_c {
+                    // before any commit: rest
+                    if !self.committed_once && g >= t - 1e-12 {
+                        return v[d];
+                    }
+                    return 0.0;
+                }
+                // between the last commit and now: linear in time
+                let span = t - self.t_c;
+                if span <= 0.0 {
+                    v[d]
+                } else {
+                    let s = ((g - self.t_c) / span).clamp(0.0, 1.0);
+                    self.v_c[d] + s * (v[d] - self.v_c[d])
+                }
+            }
+        }
+    }
+
+    /// Paper eq. 10 at time t with the current velocities `v` (6N), written into `out` (6N).
+    /// A pure function of (committed history, t, v): calling it many times at one t (Newton
+    /// iterations) changes nothing.
+    pub fn force(&mut self, t: f64, v: &[f64], out: &mut [f64]) -> Result<(), RadiationError> {
+        out[..self.n].iter_mut().for_each(|f| *f = 0.0);
+        if self.kernels.is_empty() {
+            return Ok(());
+        }
+        if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
+            return Err(RadiationError::TimeBeforeHistory { t, committed: self.t_c });
+        }
+        let m = self.m;
+        let jt = self.grid_floor(t);
+        let frac = (t / self.dt - jt as f64).max(0.0);
+        let on_grid = frac < 1e-9;
+        let mut scratch = std::mem::take(&mut self.scratch);
+        for d in 0..self.n {
+            if !self.used_dof[d] {
+                continue;
+            }
+            let u = &mut scratch[d * m..(d + 1) * m];
+            u[0] = v[d];
+            if on_grid {
+                for (s, us) in u.iter_mut().enumerate().skip(1) {
+                    *us = self.grid_value(jt - s as i64, d, t, v);
+                }
+            } else {
+                // t − τ_s lies between grid points jt − s and jt − s + 1 (the latter ≤ t).
+                let mut upper = self.grid_value(jt, d, t, v);
+                for (s, us) in u.iter_mut().enumerate().skip(1) {
+                    let lower = self.grid_value(jt - s as i64, d, t, v);
+                    *us = lower + frac * (upper - lower);
+                    upper = lower;
+                }
+            }
+        }
+        for k in &self.kernels {
+            let u = &scratch[k.j * m..(k.j + 1) * m];
+            let acc: f64 = k.k.iter().zip(u).map(|(a, b)| a * b).sum();
+            out[k.i] += acc;
+        }
+        self.scratch = scratch;
+        Ok(())
+    }
+
+    /// Commits the velocity `v` at time t to the history (t ≥ the last committed time). Grid
+    /// samples between the previous commit and t are filled by linear interpolation.
+    pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), RadiationError> {
+        if !t.is_finite() || (self.committed_once && t < self.t_c) {
+            return Err(RadiationError::BadCommit { t, committed: self.t_c });
+        }
+        let jt = self.grid_floor(t);
+        let first = match self.last_grid {
+            Some(lg) => lg + 1,
+            None => jt, // first commit: the grid point at or before t gets v
+        };
+        // only the newest M grid points matter
+        let first = first.max(jt - self.m as i64 + 1);
+        for j in first..=jt {
+            let g = j as f64 * self.dt;
+            let slot = self.slot(j);
+            for d in 0..self.n {
+                let val = if !self.committed_once {
+                    v[d]
+                } else {
+                    let span = t - self.t_c;
+                    if span <= 0.0 {
+                        v[d]
+                    } else {
+                        let s = ((g - self.t_c) / span).clamp(0.0, 1.0);
+                        self.v_c[d] + s * (v[d] - self.v_c[d])
+                    }
+                };
+                self.hist[d * self.m + slot] = val;
+            }
+        }
+        if self.last_grid.is_none_or(|lg| jt > lg) {
+            self.last_grid = Some(jt);
+        }
+        self.t_c = t;
+        self.v_c.copy_from_slice(&v[..self.n]);
+        self.committed_once = true;
+        Ok(())
+    }
+
+    /// A copy of the history (see [`RadiationHistory`]).
+    pub fn history(&self) -> RadiationHistory {
+        RadiationHistory {
+            n: self.n,
+            m: self.m,
+            dt: self.dt,
+            hist: self.hist.clone(),
+            last_grid: self.last_grid,
+            t_c: self.t_c,
+            v_c: self.v_c.clone(),
+            committed_once: self.committed_once,
+        }
+    }
+
+    /// Restores a history taken with [`Radiation::history`] from a convolution of the same
+    /// shape (n, M, Δ); afterwards `force` and `commit` behave exactly as they did when the
+    /// snapshot was taken. Errors (history unchanged) when the shape differs or a value is not
+    /// finite.
+    pub fn set_history(&mut self, h: &RadiationHistory) -> Result<(), RadiationError> {
+        if h.n != self.n || h.m != self.m || h.dt.to_bits() != self.dt.to_bits() || h.hist.len() != self.n * self.m || h.v_c.len() != self.n {
+            return Err(RadiationError::Options(format!(
+                "radiation history of shape (n = {}, M = {}, dt = {}) does not fit this model (n = {}, M = {}, dt = {})",
+                h.n, h.m, h.dt, self.n, self.m, self.dt
+            )));
+        }
+        if !h.hist.iter().chain(&h.v_c).all(|x| x.is_finite()) || h.t_c.is_nan() || (h.committed_once && !h.t_c.is_finite()) {
+            return Err(RadiationError::Options("radiation history holds a non-finite value".into()));
+        }
+        self.hist.copy_from_slice(&h.hist);
+        self.last_grid = h.last_grid;
+        self.t_c = h.t_c;
+        self.v_c.copy_from_slice(&h.v_c);
+        self.committed_once = h.committed_once;
+        Ok(())
+    }
+
+    /// Forgets the history (body at rest, nothing committed).
+    pub fn reset(&mut self) {
+        self.hist.iter_mut().for_each(|h| *h = 0.0);
+        self.last_grid = None;
+        self.t_c = f64::NEG_INFINITY;
+        self.v_c.iter_mut().for_each(|h| *h = 0.0);
+        self.committed_once = false;
+    }
+}

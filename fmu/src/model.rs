@@ -1,0 +1,195 @@
+//! `HydroModel`: the sum of the hydrodynamic forces for N bodies (paper eq. 8),
+//!
+//!   F_h = F_hs + F_rad + F_exc,
+//!
+//! and the 6N×6N infinite-frequency added mass A∞ that the solver puts into its mass matrix
+//! (paper eq. 7: (M + A∞) q̈ + Φ_qᵀλ = Q + F_h). No FMI types in here.
+//!
+//! Call semantics (the FMU contract): [`HydroModel::evaluate`] is a pure function of (committed
+//! history, t, current inputs) — call it as often as needed at one time; [`HydroModel::commit`]
+//! appends the velocities at t to the radiation history.
+
+use crate::bem::irf::IrfOptions;
+use crate::bem::BemData;
+use crate::forces::{Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory, RadiationOptions};
+use crate::waves::WaveField;
+use ndarray::Array2;
+
+/// Model choices (defaults stated on each field).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HydroModelOptions {
+    /// Radiation IRF: recompute from B(ω) with these settings. Default `None` = the file's IRF,
+    /// or [`IrfOptions::default`] when the file has none.
+    pub radiation_irf: Option<IrfOptions>,
+    /// Excitation IRF for imported elevation: recompute from X(ω) with these settings. Default
+    /// `None` = the file's IRF, or [`IrfOptions::default`] when the file has none.
+    pub excitation_irf: Option<IrfOptions>,
+    /// Include −A∞ q̈ in the total force (for importers that cannot take an added-mass matrix;
+    /// explicit, so only stable for light added mass). Default `false`.
+    pub added_mass_in_force: bool,
+}
+
+/// Errors of model construction and evaluation.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error(transparent)]
+    Radiation(#[from] RadiationError),
+    #[error(transparent)]
+    Excitation(#[from] ExcitationError),
+    #[error("{what} has {got} values, expected 6 per body × {bodies} bodies = {want}")]
+    Length { what: &'static str, got: usize, want: usize, bodies: usize },
+    #[error("{what}[{index}] = {value} is not finite")]
+    NonFinite { what: &'static str, index: usize, value: f64 },
+    #[error("time t = {0} is not finite")]
+    Time(f64),
+}
+
+/// The force components of one evaluation, each 6N long (global dof order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HydroForces {
+    pub total: Vec<f64>,
+    pub hydrostatic: Vec<f64>,
+    pub radiation: Vec<f64>,
+    pub excitation: Vec<f64>,
+}
+
+impl HydroForces {
+    pub fn zeros(n_dof: usize) -> Self {
+        HydroForces { total: vec![0.0; n_dof], hydrostatic: vec![0.0; n_dof], radiation: vec![0.0; n_dof], excitation: vec![0.0; n_dof] }
+    }
+}
+
+/// Hydrodynamics of N bodies in one wave field.
+#[derive(Clone, Debug)]
+pub struct HydroModel {
+    bem: BemData,
+    waves: WaveField,
+    options: HydroModelOptions,
+    hydrostatics: Hydrostatics,
+    radiation: Radiation,
+    excitation: Excitation,
+}
+
+impl HydroModel {
+    /// Builds the model. `waves` must have been built with the file's depth and g
+    /// (see [`WaveField::new`]).
+    pub fn new(bem: BemData, waves: WaveField, options: HydroModelOptions) -> Result<Self, ModelError> {
+        let hydrostatics = Hydrostatics::new(&bem);
+        let radiation = Radiation::new(&bem, &RadiationOptions { irf: options.radiation_irf.clone() })?;
+        let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
+        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, excitation })
+    }
+
+    pub fn bem(&self) -> &BemData {
+        &self.bem
+    }
+    pub fn waves(&self) -> &WaveField {
+        &self.waves
+    }
+    pub fn options(&self) -> &HydroModelOptions {
+        &self.options
+    }
+    pub fn radiation(&self) -> &Radiation {
+        &self.radiation
+    }
+    pub fn n_bodies(&self) -> usize {
+        self.bem.n_bodies()
+    }
+    pub fn n_dof(&self) -> usize {
+        self.bem.n_dof()
+    }
+
+    /// Equilibrium position of body `b` (0-based): reference point `cg`, zero angles.
+    pub fn equilibrium(&self, b: usize) -> [f64; 6] {
+        self.hydrostatics.equilibrium(b)
+    }
+
+    /// Equilibrium positions of all bodies, 6N.
+    pub fn equilibrium_positions(&self) -> Vec<f64> {
+        (0..self.n_bodies()).flat_map(|b| self.equilibrium(b)).collect()
+    }
+
+    /// A∞ (6N×6N, kg, kg·m, kg·m²) with its full body-to-body blocks — for the mass matrix.
+    pub fn added_mass(&self) -> &Array2<f64> {
+        &self.bem.added_mass_inf
+    }
+
+    /// Wave elevation η(x, y, t) of the model's wave field (m), ramp included.
+    pub fn wave_elevation(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.waves.elevation(x, y, t)
+    }
+
+    fn check(&self, what: &'static str, v: &[f64]) -> Result<(), ModelError> {
+        let want = self.n_dof();
+        if v.len() != want {
+            return Err(ModelError::Length { what, got: v.len(), want, bodies: self.n_bodies() });
+        }
+        if let Some((index, value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(ModelError::NonFinite { what, index, value: *value });
+        }
+        Ok(())
+    }
+
+    /// All force components at time t for positions `q`, velocities `v` and (used only with
+    /// `added_mass_in_force`) accelerations `a`, each 6N long, world frame, about each body's
+    /// reference point. `total` = hydrostatic + radiation + excitation (− A∞ a when
+    /// `added_mass_in_force`). No side effect on the history.
+    pub fn evaluate(&mut self, t: f64, q: &[f64], v: &[f64], a: Option<&[f64]>, out: &mut HydroForces) -> Result<(), ModelError> {
+        if !t.is_finite() {
+            return Err(ModelError::Time(t));
+        }
+        self.check("position", q)?;
+        self.check("velocity", v)?;
+        if let Some(a) = a {
+            self.check("acceleration", a)?;
+        }
+        let n = self.n_dof();
+        for buf in [&mut out.total, &mut out.hydrostatic, &mut out.radiation, &mut out.excitation] {
+            buf.resize(n, 0.0);
+        }
+        self.hydrostatics.force(q, &mut out.hydrostatic);
+        self.radiation.force(t, v, &mut out.radiation)?;
+        self.excitation.force(&self.waves, t, q, &mut out.excitation);
+        for i in 0..n {
+            out.total[i] = out.hydrostatic[i] + out.radiation[i] + out.excitation[i];
+        }
+        if self.options.added_mass_in_force {
+            if let Some(a) = a {
+                let am = &self.bem.added_mass_inf;
+                for i in 0..n {
+                    let mut f = 0.0;
+                    for j in 0..n {
+                        f -= am[[i, j]] * a[j];
+                    }
+                    out.total[i] += f;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Appends the velocities `v` (6N) at time t to the radiation history.
+    pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), ModelError> {
+        self.check("velocity", v)?;
+        self.radiation.commit(t, v)?;
+        Ok(())
+    }
+
+    /// A snapshot of the model's only time-dependent state, the radiation history (for FMU
+    /// state save/restore).
+    pub fn history(&self) -> RadiationHistory {
+        self.radiation.history()
+    }
+
+    /// Restores a snapshot taken with [`HydroModel::history`] from a model built from the same
+    /// coefficients; errors (state unchanged) when it does not fit.
+    pub fn set_history(&mut self, h: &RadiationHistory) -> Result<(), ModelError> {
+        self.radiation.set_history(h)?;
+        Ok(())
+    }
+
+    /// Forgets the radiation history.
+    pub fn reset(&mut self) {
+        self.radiation.reset();
+    }
+}
