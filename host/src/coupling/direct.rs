@@ -1,0 +1,54 @@
+//! `coupling = "direct"`: the `hydrofmu` library called in-process.
+
+use super::{HydroCoupling, HydroOut};
+use hydrofmu::model::{HydroForces, HydroModel};
+use ndarray::Array2;
+
+pub struct DirectHydro {
+    model: HydroModel,
+    buf: HydroForces,
+}
+
+impl DirectHydro {
+    pub fn new(model: HydroModel) -> Self {
+        let n = model.n_dof();
+        DirectHydro { model, buf: HydroForces::zeros(n) }
+    }
+    pub fn model(&self) -> &HydroModel {
+        &self.model
+    }
+}
+
+impl HydroCoupling for DirectHydro {
+    fn n_bodies(&self) -> usize {
+        self.model.n_bodies()
+    }
+    fn added_mass(&self) -> &Array2<f64> {
+        self.model.added_mass()
+    }
+    fn equilibrium(&self, b: usize) -> [f64; 6] {
+        self.model.equilibrium(b)
+    }
+    fn forces(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut HydroOut) -> Result<(), String> {
+        self.model.evaluate(t, q, v, None, &mut self.buf).map_err(|e| e.to_string())?;
+        out.total.copy_from_slice(&self.buf.total);
+        out.hydrostatic.copy_from_slice(&self.buf.hydrostatic);
+        out.radiation.copy_from_slice(&self.buf.radiation);
+        out.excitation.copy_from_slice(&self.buf.excitation);
+        out.elevation = self.model.wave_elevation(0.0, 0.0, t);
+        Ok(())
+    }
+    fn commit(&mut self, t: f64, _q: &[f64], v: &[f64], _h: f64) -> Result<(), String> {
+        self.model.commit(t, v).map_err(|e| e.to_string())
+    }
+    fn stiffness(&self, b: usize) -> [[f64; 6]; 6] {
+        let k = &self.model.bem().bodies[b].k_hs;
+        let mut m = [[0.0; 6]; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                m[i][j] = k[[i, j]];
+            }
+        }
+        m
+    }
+}

@@ -1,0 +1,184 @@
+//! `coupling = "fmu"`: a packaged `.fmu` imported with the `fmi` crate and driven per the FMU
+//! contract (ARCHITECTURE.md): parameters (`wave.*`) set before initialization; per Newton
+//! iteration Set `body[i].position[k]`, `body[i].velocity[k]` and Get the force outputs at the
+//! FMU's current time; per step Set the converged inputs and `fmi2DoStep(t, h)`. `added_mass[r,c]`
+//! is read once after initialization.
+
+use super::{HydroCoupling, HydroOut};
+use crate::case::{SpectrumName, WaveKind, Waves};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
+use ndarray::Array2;
+use std::ffi::CString;
+use std::path::Path;
+
+pub struct FmuHydro {
+    // `inst` must drop before `_import` (which owns the unpacked folder): field order matters.
+    inst: InstanceCS,
+    _import: Fmi2Import,
+    n: usize,
+    added_mass: Array2<f64>,
+    equilibrium: Vec<[f64; 6]>,
+    stiffness: Vec<[[f64; 6]; 6]>,
+    vr_pos: Vec<u32>,
+    vr_vel: Vec<u32>,
+    vr_total: Vec<u32>,
+    vr_hs: Vec<u32>,
+    vr_rad: Vec<u32>,
+    vr_exc: Vec<u32>,
+    vr_eta: u32,
+    time: f64,
+}
+
+fn vr(import: &Fmi2Import, name: &str) -> Result<u32, String> {
+    import.model_description().model_variable_by_name(name).map(|v| v.value_reference).map_err(|_| format!("the FMU has no variable `{name}` (is it a HydroFMU .fmu?)"))
+}
+
+fn st<T>(r: Result<T, fmi::fmi2::Fmi2Error>, what: &str) -> Result<T, String> {
+    r.map_err(|e| format!("{what} failed: {e}"))
+}
+
+impl FmuHydro {
+    /// Imports `fmu`, sets the wave parameters of the case and initializes it at t = 0.
+    pub fn new(fmu: &Path, waves: &Waves, case: &Path) -> Result<Self, String> {
+        let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
+        let mut n = 0;
+        while import.model_description().model_variable_by_name(&format!("body[{}].position[1]", n + 1)).is_ok() {
+            n += 1;
+        }
+        if n == 0 {
+            return Err("the FMU has no `body[1].position[1]` input (is it a HydroFMU .fmu?)".into());
+        }
+        let names = |what: &str| -> Result<Vec<u32>, String> {
+            let mut v = Vec::with_capacity(6 * n);
+            for b in 1..=n {
+                for k in 1..=6 {
+                    v.push(vr(&import, &format!("body[{b}].{what}[{k}]"))?);
+                }
+            }
+            Ok(v)
+        };
+        let (vr_pos, vr_vel) = (names("position")?, names("velocity")?);
+        let (vr_total, vr_hs, vr_rad, vr_exc) = (names("force")?, names("force_hydrostatic")?, names("force_radiation")?, names("force_excitation")?);
+        let vr_eta = vr(&import, "wave.elevation")?;
+        let mut am_vr = Vec::with_capacity(36 * n * n);
+        for r in 1..=6 * n {
+            for c in 1..=6 * n {
+                am_vr.push(vr(&import, &format!("added_mass[{r},{c}]"))?);
+            }
+        }
+        let mut inst = import.instantiate_cs("hydro", false, false).map_err(|e| format!("fmi2Instantiate: {e}"))?;
+        // wave parameters
+        let set_r = |inst: &mut InstanceCS, name: &str, v: f64| -> Result<(), String> { st(inst.set_real(&[vr(&import, name)?], &[v]), &format!("fmi2SetReal({name})")).map(|_| ()) };
+        let set_i = |inst: &mut InstanceCS, name: &str, v: i32| -> Result<(), String> { st(inst.set_integer(&[vr(&import, name)?], &[v]), &format!("fmi2SetInteger({name})")).map(|_| ()) };
+        let kind = match waves.kind {
+            WaveKind::Still => 0,
+            WaveKind::Regular => 1,
+            WaveKind::Irregular => 2,
+            WaveKind::Elevation => 3,
+        };
+        set_i(&mut inst, "wave.type", kind)?;
+        set_r(&mut inst, "wave.direction", waves.direction.unwrap_or(0.0))?;
+        set_r(&mut inst, "wave.ramp", waves.ramp.unwrap_or(0.0))?;
+        if let Some(h) = waves.height {
+            set_r(&mut inst, "wave.height", h)?;
+        }
+        if let Some(p) = waves.period {
+            set_r(&mut inst, "wave.period", p)?;
+        }
+        if let Some(h) = waves.hs {
+            set_r(&mut inst, "wave.Hs", h)?;
+        }
+        if let Some(t) = waves.tp {
+            set_r(&mut inst, "wave.Tp", t)?;
+        }
+        if let Some(g) = waves.gamma {
+            set_r(&mut inst, "wave.gamma", g)?;
+        }
+        if let Some(s) = waves.spectrum {
+            set_i(&mut inst, "wave.spectrum", if s == SpectrumName::PM { 0 } else { 1 })?;
+        }
+        if let Some(s) = waves.seed {
+            set_i(&mut inst, "wave.seed", i32::try_from(s).map_err(|_| format!("wave.seed = {s} does not fit the FMU's Integer"))?)?;
+        }
+        if let Some(nf) = waves.n_frequencies {
+            set_i(&mut inst, "wave.n_frequencies", nf as i32)?;
+        }
+        if waves.omega_min.is_some() || waves.omega_max.is_some() {
+            return Err("[waves] omega_min/omega_max are not FMU parameters; remove them or use coupling = \"direct\"".into());
+        }
+        if let Some(f) = &waves.file {
+            let p = crate::run::expand_env(f)?;
+            let p = if p.is_absolute() { p } else { case.parent().unwrap_or(Path::new(".")).join(p) };
+            let name = "wave.elevation_file";
+            let c = CString::new(p.to_string_lossy().as_bytes()).map_err(|_| "bad elevation path".to_string())?;
+            st(inst.set_string(&[vr(&import, name)?], &[c]), &format!("fmi2SetString({name})"))?;
+        }
+        st(inst.setup_experiment(None, 0.0, None), "fmi2SetupExperiment")?;
+        st(inst.enter_initialization_mode(), "fmi2EnterInitializationMode")?;
+        st(inst.exit_initialization_mode(), "fmi2ExitInitializationMode")?;
+        let mut am = vec![0.0; am_vr.len()];
+        st(inst.get_real(&am_vr, &mut am), "fmi2GetReal(added_mass)")?;
+        let added_mass = Array2::from_shape_vec((6 * n, 6 * n), am).expect("square");
+        // equilibrium = the start values of the position inputs
+        let mut q0 = vec![0.0; 6 * n];
+        st(inst.get_real(&vr_pos, &mut q0), "fmi2GetReal(position)")?;
+        let equilibrium: Vec<[f64; 6]> = (0..n).map(|b| std::array::from_fn(|k| q0[6 * b + k])).collect();
+        // hydrostatic stiffness by unit differences of the (affine) hydrostatic force — exact
+        let mut f0 = vec![0.0; 6 * n];
+        let mut f1 = vec![0.0; 6 * n];
+        let mut stiffness = vec![[[0.0; 6]; 6]; n];
+        st(inst.get_real(&vr_hs, &mut f0), "fmi2GetReal(force_hydrostatic)")?;
+        for b in 0..n {
+            for k in 0..6 {
+                let mut q = q0.clone();
+                q[6 * b + k] += 1e-3;
+                st(inst.set_real(&vr_pos, &q), "fmi2SetReal(position)")?;
+                st(inst.get_real(&vr_hs, &mut f1), "fmi2GetReal(force_hydrostatic)")?;
+                for r in 0..6 {
+                    stiffness[b][r][k] = -(f1[6 * b + r] - f0[6 * b + r]) / 1e-3;
+                }
+            }
+        }
+        st(inst.set_real(&vr_pos, &q0), "fmi2SetReal(position)")?;
+        Ok(FmuHydro { inst, _import: import, n, added_mass, equilibrium, stiffness, vr_pos, vr_vel, vr_total, vr_hs, vr_rad, vr_exc, vr_eta, time: 0.0 })
+    }
+}
+
+impl HydroCoupling for FmuHydro {
+    fn n_bodies(&self) -> usize {
+        self.n
+    }
+    fn added_mass(&self) -> &Array2<f64> {
+        &self.added_mass
+    }
+    fn equilibrium(&self, b: usize) -> [f64; 6] {
+        self.equilibrium[b]
+    }
+    fn forces(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut HydroOut) -> Result<(), String> {
+        if (t - self.time).abs() > 1e-9 * t.abs().max(1.0) {
+            return Err(format!("FMU is at t = {}, forces asked at t = {t}", self.time));
+        }
+        st(self.inst.set_real(&self.vr_pos, q), "fmi2SetReal(position)")?;
+        st(self.inst.set_real(&self.vr_vel, v), "fmi2SetReal(velocity)")?;
+        st(self.inst.get_real(&self.vr_total, &mut out.total), "fmi2GetReal(force)")?;
+        st(self.inst.get_real(&self.vr_hs, &mut out.hydrostatic), "fmi2GetReal(force_hydrostatic)")?;
+        st(self.inst.get_real(&self.vr_rad, &mut out.radiation), "fmi2GetReal(force_radiation)")?;
+        st(self.inst.get_real(&self.vr_exc, &mut out.excitation), "fmi2GetReal(force_excitation)")?;
+        let mut eta = [0.0];
+        st(self.inst.get_real(&[self.vr_eta], &mut eta), "fmi2GetReal(wave.elevation)")?;
+        out.elevation = eta[0];
+        Ok(())
+    }
+    fn commit(&mut self, t: f64, q: &[f64], v: &[f64], h: f64) -> Result<(), String> {
+        st(self.inst.set_real(&self.vr_pos, q), "fmi2SetReal(position)")?;
+        st(self.inst.set_real(&self.vr_vel, v), "fmi2SetReal(velocity)")?;
+        st(self.inst.do_step(t, h, true), "fmi2DoStep")?;
+        self.time = t + h;
+        Ok(())
+    }
+    fn stiffness(&self, b: usize) -> [[f64; 6]; 6] {
+        self.stiffness[b]
+    }
+}

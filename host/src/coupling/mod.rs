@@ -1,0 +1,44 @@
+//! Hydrodynamic coupling: one trait, two implementations — [`direct::DirectHydro`] (the
+//! `hydrofmu` library in-process) and [`fmu::FmuHydro`] (a packaged `.fmu` driven through the
+//! FMI 2.0 CS contract). Both follow the FMU call semantics, so they give the same trajectories:
+//! `forces(t, …)` is a pure function of (committed history, t, inputs) and may be called many
+//! times per step (Newton iterations); `commit(t, q, v, h)` appends the inputs at t to the history
+//! and advances to t + h (for the FMU: Set inputs, fmi2DoStep(t, h)).
+
+pub mod direct;
+pub mod fmu;
+
+use ndarray::Array2;
+
+/// Hydro force components for all BEM bodies, 6N each (global dof order of the BEM file).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HydroOut {
+    pub total: Vec<f64>,
+    pub hydrostatic: Vec<f64>,
+    pub radiation: Vec<f64>,
+    pub excitation: Vec<f64>,
+    /// Wave elevation at the origin (m).
+    pub elevation: f64,
+}
+
+impl HydroOut {
+    pub fn zeros(n: usize) -> Self {
+        HydroOut { total: vec![0.0; n], hydrostatic: vec![0.0; n], radiation: vec![0.0; n], excitation: vec![0.0; n], elevation: 0.0 }
+    }
+}
+
+/// What the multibody solver needs from a hydrodynamics provider.
+pub trait HydroCoupling {
+    /// Number of BEM bodies N.
+    fn n_bodies(&self) -> usize;
+    /// A∞ (6N×6N) for the mass matrix.
+    fn added_mass(&self) -> &Array2<f64>;
+    /// Equilibrium position (cg, zero angles) of BEM body `b` (0-based).
+    fn equilibrium(&self, b: usize) -> [f64; 6];
+    /// Forces at time t for positions `q` and velocities `v` (6N each). Pure.
+    fn forces(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut HydroOut) -> Result<(), String>;
+    /// Commits the inputs at time t and advances to t + h.
+    fn commit(&mut self, t: f64, q: &[f64], v: &[f64], h: f64) -> Result<(), String>;
+    /// Linear hydrostatic stiffness blocks (6×6 per body) for the iteration matrix.
+    fn stiffness(&self, b: usize) -> [[f64; 6]; 6];
+}

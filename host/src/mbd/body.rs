@@ -1,0 +1,87 @@
+//! A rigid body: pose on R³ × SO(3) (position of the CG and a unit quaternion), world-frame
+//! velocities, mass and inertia. Positions and velocities are separate types; increments are
+//! applied on the manifold (see [`super::rotation::rotate_world`]).
+
+use super::rotation::{cardan_xyz, rotate_world};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Pose: CG position (world, m) and orientation relative to the equilibrium orientation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub r: Vector3<f64>,
+    pub q: UnitQuaternion<f64>,
+}
+
+impl Pose {
+    /// The pose after the world-frame increment (Δr, Δθ): r + Δr, exp([Δθ]×) R.
+    pub fn incremented(&self, d: &[f64]) -> Pose {
+        Pose { r: self.r + Vector3::new(d[0], d[1], d[2]), q: rotate_world(&self.q, &Vector3::new(d[3], d[4], d[5])) }
+    }
+
+    /// (x, y, z, roll, pitch, yaw): the CG position and Cardan XYZ angles.
+    pub fn coordinates(&self) -> [f64; 6] {
+        let a = cardan_xyz(&self.q);
+        [self.r.x, self.r.y, self.r.z, a[0], a[1], a[2]]
+    }
+
+    /// World position of a material point given by its offset `s` (world, at equilibrium) from
+    /// the CG.
+    pub fn point(&self, s: &Vector3<f64>) -> Vector3<f64> {
+        self.r + self.q * s
+    }
+}
+
+/// Twist: linear velocity of the CG and angular velocity, both in the world frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Twist {
+    pub v: Vector3<f64>,
+    pub w: Vector3<f64>,
+}
+
+impl Twist {
+    pub fn from_slice(x: &[f64]) -> Twist {
+        Twist { v: Vector3::new(x[0], x[1], x[2]), w: Vector3::new(x[3], x[4], x[5]) }
+    }
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.v.x, self.v.y, self.v.z, self.w.x, self.w.y, self.w.z]
+    }
+    /// Velocity of the material point at world offset `p` from the CG: v + ω × p.
+    pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.v + self.w.cross(p)
+    }
+}
+
+/// A rigid body of the system.
+#[derive(Clone, Debug)]
+pub struct RigidBody {
+    pub name: String,
+    pub mass: f64,
+    /// Inertia about the CG in body axes (= world axes at the equilibrium orientation).
+    pub inertia_body: Matrix3<f64>,
+    /// Equilibrium pose (CG, identity orientation).
+    pub equilibrium: Vector3<f64>,
+    pub pose: Pose,
+    pub twist: Twist,
+    /// Welded to the ground: owns no dof.
+    pub fixed: bool,
+    /// 0-based body index in the BEM file, if hydrodynamic.
+    pub bem_body: Option<usize>,
+    /// Extra linear damping C (6×6, world, about the CG): F = −C q̇.
+    pub linear_damping: Option<[[f64; 6]; 6]>,
+    /// Extra linear stiffness K (6×6): F = −K (q − q_eq).
+    pub linear_stiffness: Option<[[f64; 6]; 6]>,
+}
+
+impl RigidBody {
+    /// World-frame inertia J_w = R J_b Rᵀ.
+    pub fn inertia_world(&self) -> Matrix3<f64> {
+        let r = self.pose.q.to_rotation_matrix();
+        r.matrix() * self.inertia_body * r.matrix().transpose()
+    }
+
+    /// Displacement from equilibrium (x − x_eq, y − y_eq, z − z_eq, roll, pitch, yaw).
+    pub fn displacement(&self) -> [f64; 6] {
+        let c = self.pose.coordinates();
+        [c[0] - self.equilibrium.x, c[1] - self.equilibrium.y, c[2] - self.equilibrium.z, c[3], c[4], c[5]]
+    }
+}

@@ -1,0 +1,214 @@
+//! Kinematic joints as holonomic constraints Φ(q) = 0 between two bodies (or a body and the
+//! ground), with their Jacobians Φ_q with respect to the world-frame increments (δr, δθ) of each
+//! body. Built from three primitives, each exact at position level:
+//!
+//! - point coincidence  p2 − p1 = 0, p_k = r_k + R_k s_k:  ∂p_k = δr_k − [R_k s_k]× δθ_k;
+//! - perpendicular directions  u1 · w2 = 0 (u1 fixed in body 1, w2 in body 2):
+//!   ∂(u1·w2) = δθ1·(u1 × w2) + δθ2·(w2 × u1);
+//! - point on a plane  d · u1 = 0, d = p2 − p1:
+//!   ∂(d·u1) = u1·∂p2 − u1·∂p1 + δθ1·(u1 × d),  u·∂p_k = u·δr_k + δθ_k·((R_k s_k) × u).
+//!
+//! | type | rows | primitives |
+//! |---|---|---|
+//! | spherical | 3 | point |
+//! | revolute (axis a) | 5 | point + a1⊥b2 + a1⊥c2 |
+//! | prismatic (axis a) | 5 | a1⊥b2 + a1⊥c2 + b1⊥c2 (no relative rotation) + d·b1 + d·c1 |
+//! | fixed | 6 | point + a1⊥b2 + a1⊥c2 + b1⊥c2 |
+//! | planar (normal n) | 3 | d·n1 + n1⊥b2 + n1⊥c2 |
+//!
+//! (a, b, c) is an orthonormal frame completing the axis, attached to each body at equilibrium.
+
+use super::body::Pose;
+use super::rotation::complete_frame;
+use nalgebra::Vector3;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointType {
+    Fixed,
+    Revolute,
+    Prismatic,
+    Spherical,
+    Planar,
+}
+
+impl JointType {
+    /// Number of constraint equations.
+    pub fn rows(self) -> usize {
+        match self {
+            JointType::Fixed => 6,
+            JointType::Revolute | JointType::Prismatic => 5,
+            JointType::Spherical | JointType::Planar => 3,
+        }
+    }
+}
+
+/// One side of a joint: a body (index into the system's bodies) or the ground.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Side {
+    /// Body index, `None` = ground.
+    pub body: Option<usize>,
+    /// Joint point relative to the body's CG (world axes at equilibrium), or absolute for ground.
+    pub s: Vector3<f64>,
+}
+
+/// A joint between `a` (body 1) and `b` (body 2).
+#[derive(Clone, Debug)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointType,
+    pub a: Side,
+    pub b: Side,
+    /// Frame (axis, b, c) at equilibrium.
+    pub frame: [Vector3<f64>; 3],
+}
+
+/// A constraint row: value and Jacobians with respect to (δr, δθ) of side a and side b.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Row {
+    pub value: f64,
+    pub ja: [f64; 6],
+    pub jb: [f64; 6],
+}
+
+fn v6(a: Vector3<f64>, b: Vector3<f64>) -> [f64; 6] {
+    [a.x, a.y, a.z, b.x, b.y, b.z]
+}
+
+/// Current geometry of one side: point p, its lever R s, and the rotation R.
+struct Geo {
+    p: Vector3<f64>,
+    lever: Vector3<f64>,
+    rot: nalgebra::UnitQuaternion<f64>,
+}
+
+fn geo(side: &Side, poses: &[Pose]) -> Geo {
+    match side.body {
+        Some(i) => {
+            let pose = &poses[i];
+            let lever = pose.q * side.s;
+            Geo { p: pose.r + lever, lever, rot: pose.q }
+        }
+        None => Geo { p: side.s, lever: Vector3::zeros(), rot: nalgebra::UnitQuaternion::identity() },
+    }
+}
+
+impl Joint {
+    /// Builds a joint at equilibrium: `point` (world) and `axis` (world, any length) — the axis is
+    /// ignored by spherical joints and optional (default z) for fixed ones.
+    pub fn new(name: String, kind: JointType, a: Option<(usize, Vector3<f64>)>, b: Option<(usize, Vector3<f64>)>, point: Vector3<f64>, axis: Vector3<f64>) -> Joint {
+        let side = |s: Option<(usize, Vector3<f64>)>| match s {
+            Some((i, cg)) => Side { body: Some(i), s: point - cg },
+            None => Side { body: None, s: point },
+        };
+        let ax = if axis.norm() > 0.0 { axis.normalize() } else { Vector3::z() };
+        let (bb, cc) = complete_frame(&ax);
+        Joint { name, kind, a: side(a), b: side(b), frame: [ax, bb, cc] }
+    }
+
+    pub fn rows(&self) -> usize {
+        self.kind.rows()
+    }
+
+    /// Evaluates Φ and Φ_q for the current poses into `out` (length `rows()`).
+    pub fn evaluate(&self, poses: &[Pose], out: &mut [Row]) {
+        let ga = geo(&self.a, poses);
+        let gb = geo(&self.b, poses);
+        let fa: [Vector3<f64>; 3] = [ga.rot * self.frame[0], ga.rot * self.frame[1], ga.rot * self.frame[2]];
+        let fb: [Vector3<f64>; 3] = [gb.rot * self.frame[0], gb.rot * self.frame[1], gb.rot * self.frame[2]];
+        let mut k = 0;
+        let mut push = |r: Row| {
+            out[k] = r;
+            k += 1;
+        };
+        let point = |push: &mut dyn FnMut(Row)| {
+            let d = gb.p - ga.p;
+            for e in 0..3 {
+                let u = Vector3::ith(e, 1.0);
+                push(Row { value: d[e], ja: v6(-u, -ga.lever.cross(&u)), jb: v6(u, gb.lever.cross(&u)) });
+            }
+        };
+        let perp = |push: &mut dyn FnMut(Row), u1: Vector3<f64>, w2: Vector3<f64>| {
+            push(Row { value: u1.dot(&w2), ja: v6(Vector3::zeros(), u1.cross(&w2)), jb: v6(Vector3::zeros(), w2.cross(&u1)) });
+        };
+        let on_plane = |push: &mut dyn FnMut(Row), u1: Vector3<f64>| {
+            let d = gb.p - ga.p;
+            let ja_rot = -ga.lever.cross(&u1) + u1.cross(&d);
+            push(Row { value: d.dot(&u1), ja: v6(-u1, ja_rot), jb: v6(u1, gb.lever.cross(&u1)) });
+        };
+        match self.kind {
+            JointType::Spherical => point(&mut push),
+            JointType::Revolute => {
+                point(&mut push);
+                perp(&mut push, fa[0], fb[1]);
+                perp(&mut push, fa[0], fb[2]);
+            }
+            JointType::Prismatic => {
+                perp(&mut push, fa[0], fb[1]);
+                perp(&mut push, fa[0], fb[2]);
+                perp(&mut push, fa[1], fb[2]);
+                on_plane(&mut push, fa[1]);
+                on_plane(&mut push, fa[2]);
+            }
+            JointType::Fixed => {
+                point(&mut push);
+                perp(&mut push, fa[0], fb[1]);
+                perp(&mut push, fa[0], fb[2]);
+                perp(&mut push, fa[1], fb[2]);
+            }
+            JointType::Planar => {
+                on_plane(&mut push, fa[0]);
+                perp(&mut push, fa[0], fb[1]);
+                perp(&mut push, fa[0], fb[2]);
+            }
+        }
+        debug_assert_eq!(k, self.rows());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    /// The Jacobians agree with central differences of Φ for every joint type.
+    #[test]
+    fn test_joint_jacobians_match_finite_differences() {
+        let cg1 = Vector3::new(0.3, -0.2, 1.0);
+        let cg2 = Vector3::new(1.0, 0.5, -0.4);
+        let base = [
+            Pose { r: cg1 + Vector3::new(0.01, 0.02, -0.01), q: UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.02, 0.1)) },
+            Pose { r: cg2 + Vector3::new(-0.03, 0.01, 0.02), q: UnitQuaternion::from_scaled_axis(Vector3::new(-0.04, 0.03, 0.02)) },
+        ];
+        for kind in [JointType::Fixed, JointType::Revolute, JointType::Prismatic, JointType::Spherical, JointType::Planar] {
+            for ground in [false, true] {
+                let a = if ground { None } else { Some((0usize, cg1)) };
+                let j = Joint::new("j".into(), kind, a, Some((1, cg2)), Vector3::new(0.5, 0.0, 0.2), Vector3::new(0.2, 1.0, 0.3));
+                let mut rows = vec![Row::default(); j.rows()];
+                j.evaluate(&base, &mut rows);
+                let h = 1e-6;
+                for body in 0..2 {
+                    if ground && body == 0 {
+                        continue;
+                    }
+                    for d in 0..6 {
+                        let mut inc = [0.0; 6];
+                        inc[d] = h;
+                        let mut plus = base;
+                        plus[body] = base[body].incremented(&inc);
+                        inc[d] = -h;
+                        let mut minus = base;
+                        minus[body] = base[body].incremented(&inc);
+                        let (mut rp, mut rm) = (vec![Row::default(); j.rows()], vec![Row::default(); j.rows()]);
+                        j.evaluate(&plus, &mut rp);
+                        j.evaluate(&minus, &mut rm);
+                        for r in 0..j.rows() {
+                            let fd = (rp[r].value - rm[r].value) / (2.0 * h);
+                            let an = if body == 0 { rows[r].ja[d] } else { rows[r].jb[d] };
+                            assert!((fd - an).abs() < 1e-7, "{kind:?} ground={ground} body {body} dof {d} row {r}: fd {fd} vs {an}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,115 @@
+//! Power take-offs and springs between two bodies (or a body and the ground).
+//!
+//! Translational, along a unit axis e fixed in body 1 (world for the ground), acting between the
+//! points p1 (on body 1) and p2 (on body 2) that coincide or are given at equilibrium:
+//!   x = (p2 − p1)·e − x0,  ẋ = (ṗ2 − ṗ1)·e,  F = −k x − c ẋ  (+ tables F_x(x) + F_v(ẋ)),
+//! applied as +F e at p2 on body 2 and −F e at p1 on body 1. With the row j_k = (e, (R_k s_k) × e)
+//! (the same primitive as the joints), ẋ = j2·V2 − j1·V1 and the generalized forces are
+//! ±j_kᵀ F. Rotational, about e: θ = the rotation angle of R2 R1ᵀ about e,
+//! ω = (ω2 − ω1)·e, M = −k θ − c ω, ±M e on body 2/body 1.
+//! Power absorbed by the PTO (output `<pto>.power`): P = −F ẋ (or −M ω); for a pure damper
+//! P = c ẋ² ≥ 0.
+
+use super::body::{Pose, Twist};
+use nalgebra::{UnitQuaternion, Vector3};
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum PtoLaw {
+    /// F = −k x − c ẋ.
+    Linear { stiffness: f64, damping: f64 },
+    /// F = F_x(x) + F_v(ẋ) by linear interpolation in the tables (held at the ends).
+    Table { force: Vec<[f64; 2]>, velocity: Vec<[f64; 2]> },
+}
+
+#[derive(Clone, Debug)]
+pub struct Pto {
+    pub name: String,
+    pub rotational: bool,
+    pub law: PtoLaw,
+    /// (body index or None = ground, point offset from the CG (or absolute for ground)).
+    pub a: (Option<usize>, Vector3<f64>),
+    pub b: (Option<usize>, Vector3<f64>),
+    /// Axis at equilibrium (unit), attached to body 1.
+    pub axis: Vector3<f64>,
+    /// Stroke at equilibrium x0 (so x = 0 there).
+    pub x0: f64,
+}
+
+/// Kinematics and force of one PTO at one state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PtoState {
+    pub x: f64,
+    pub xdot: f64,
+    pub force: f64,
+    pub power: f64,
+    pub ja: [f64; 6],
+    pub jb: [f64; 6],
+}
+
+fn table(t: &[[f64; 2]], x: f64) -> f64 {
+    if t.is_empty() {
+        return 0.0;
+    }
+    if x <= t[0][0] {
+        return t[0][1];
+    }
+    let n = t.len();
+    if x >= t[n - 1][0] {
+        return t[n - 1][1];
+    }
+    let i = t.partition_point(|r| r[0] <= x) - 1;
+    let s = (x - t[i][0]) / (t[i + 1][0] - t[i][0]);
+    t[i][1] + s * (t[i + 1][1] - t[i][1])
+}
+
+impl Pto {
+    fn side(side: &(Option<usize>, Vector3<f64>), poses: &[Pose], twists: &[Twist]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, UnitQuaternion<f64>, Twist) {
+        match side.0 {
+            Some(i) => {
+                let lever = poses[i].q * side.1;
+                (poses[i].r + lever, lever, twists[i].point_velocity(&lever), poses[i].q, twists[i])
+            }
+            None => (side.1, Vector3::zeros(), Vector3::zeros(), UnitQuaternion::identity(), Twist::default()),
+        }
+    }
+
+    /// Stroke, rate, force (on body 2, along/about e), absorbed power and the rows j_a, j_b.
+    pub fn evaluate(&self, poses: &[Pose], twists: &[Twist]) -> PtoState {
+        let (pa, la, va, qa, ta) = Self::side(&self.a, poses, twists);
+        let (pb, lb, vb, qb, tb) = Self::side(&self.b, poses, twists);
+        let e = qa * self.axis;
+        let (x, xdot, ja, jb) = if self.rotational {
+            let rel = qb * qa.inverse();
+            let v = rel.quaternion().imag();
+            let theta = 2.0 * v.dot(&e).atan2(rel.quaternion().w);
+            let w = (tb.w - ta.w).dot(&e);
+            let z = Vector3::zeros();
+            (theta - self.x0, w, [z.x, z.y, z.z, e.x, e.y, e.z], [z.x, z.y, z.z, e.x, e.y, e.z])
+        } else {
+            let x = (pb - pa).dot(&e);
+            let xdot = (vb - va).dot(&e);
+            let ra = la.cross(&e);
+            let rb = lb.cross(&e);
+            (x - self.x0, xdot, [e.x, e.y, e.z, ra.x, ra.y, ra.z], [e.x, e.y, e.z, rb.x, rb.y, rb.z])
+        };
+        let force = match &self.law {
+            PtoLaw::Linear { stiffness, damping } => -stiffness * x - damping * xdot,
+            PtoLaw::Table { force, velocity } => table(force, x) + table(velocity, xdot),
+        };
+        PtoState { x, xdot, force, power: -force * xdot, ja, jb }
+    }
+
+    /// Linear stiffness and damping for the iteration matrix (tables: their local slopes).
+    pub fn tangent(&self, st: &PtoState) -> (f64, f64) {
+        match &self.law {
+            PtoLaw::Linear { stiffness, damping } => (*stiffness, *damping),
+            PtoLaw::Table { force, velocity } => {
+                let slope = |t: &[[f64; 2]], x: f64| {
+                    let h = 1e-6 * (1.0 + x.abs());
+                    -(table(t, x + h) - table(t, x - h)) / (2.0 * h)
+                };
+                (slope(force, st.x).max(0.0), slope(velocity, st.xdot).max(0.0))
+            }
+        }
+    }
+}

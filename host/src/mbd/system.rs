@@ -1,0 +1,522 @@
+//! The assembled multibody system and its time step.
+
+use super::body::{Pose, RigidBody, Twist};
+use super::integrator::GeneralizedAlpha;
+use super::item::DofItem;
+use super::joint::{Joint, Row};
+use super::linsolve::SparseSystem;
+use super::pto::{Pto, PtoState};
+use crate::coupling::{HydroCoupling, HydroOut};
+
+/// Newton statistics of one step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StepReport {
+    pub iterations: usize,
+    pub constraint_error: f64,
+}
+
+/// Bodies, joints, PTOs and the hydrodynamics, with the integrator state.
+pub struct System {
+    pub bodies: Vec<RigidBody>,
+    pub joints: Vec<Joint>,
+    pub ptos: Vec<Pto>,
+    pub gravity: f64,
+    pub hydro: Option<Box<dyn HydroCoupling>>,
+    /// For each BEM body (0-based), the system body that carries it.
+    pub body_of_bem: Vec<usize>,
+    pub scheme: GeneralizedAlpha,
+    /// Newton tolerance (position increments, m or rad; constraint violation).
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    // --- derived layout
+    offsets: Vec<Option<usize>>,
+    n: usize,
+    m: usize,
+    // --- integrator state
+    pub t: f64,
+    a: Vec<f64>,
+    abar: Vec<f64>,
+    lambda: Vec<f64>,
+    // --- scratch
+    poses_n: Vec<Pose>,
+    twists_n: Vec<Twist>,
+    rows: Vec<Row>,
+    q_bem: Vec<f64>,
+    v_bem: Vec<f64>,
+    pub hydro_out: HydroOut,
+    pub pto_states: Vec<PtoState>,
+    q_vec: Vec<f64>,
+    rhs: Vec<f64>,
+    local: Vec<f64>,
+    lin: SparseSystem,
+    initialized: bool,
+    poses: Vec<Pose>,
+    twists: Vec<Twist>,
+    a_n: Vec<f64>,
+    abar_n: Vec<f64>,
+    abar1: Vec<f64>,
+    x: Vec<f64>,
+}
+
+impl System {
+    /// Builds the system. `body_of_bem[b]` names the system body carrying BEM body b.
+    pub fn new(bodies: Vec<RigidBody>, joints: Vec<Joint>, ptos: Vec<Pto>, gravity: f64, hydro: Option<Box<dyn HydroCoupling>>, body_of_bem: Vec<usize>, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
+        let mut offsets = Vec::with_capacity(bodies.len());
+        let mut n = 0;
+        for b in &bodies {
+            if b.n_dof() > 0 {
+                offsets.push(Some(n));
+                n += b.n_dof();
+            } else {
+                offsets.push(None);
+            }
+        }
+        let m = joints.iter().map(|j| j.rows()).sum();
+        let nb = hydro.as_ref().map(|h| h.n_bodies()).unwrap_or(0);
+        let poses_n = bodies.iter().map(|b| b.pose).collect();
+        let twists_n = bodies.iter().map(|b| b.twist).collect();
+        System {
+            pto_states: vec![PtoState::default(); ptos.len()],
+            bodies,
+            joints,
+            ptos,
+            gravity,
+            hydro,
+            body_of_bem,
+            scheme: GeneralizedAlpha::new(rho_inf),
+            tolerance,
+            max_iterations,
+            offsets,
+            n,
+            m,
+            t: 0.0,
+            a: vec![0.0; n],
+            abar: vec![0.0; n],
+            lambda: vec![0.0; m],
+            poses_n,
+            twists_n,
+            rows: vec![Row::default(); m],
+            q_bem: vec![0.0; 6 * nb],
+            v_bem: vec![0.0; 6 * nb],
+            hydro_out: HydroOut::zeros(6 * nb),
+            q_vec: vec![0.0; n],
+            rhs: vec![0.0; n + m],
+            local: vec![0.0; 36],
+            lin: SparseSystem::default(),
+            initialized: false,
+            poses: Vec::new(),
+            twists: Vec::new(),
+            a_n: vec![0.0; n],
+            abar_n: vec![0.0; n],
+            abar1: vec![0.0; n],
+            x: vec![0.0; n + m],
+        }
+    }
+
+    /// Number of dof (6 per free body) and of constraint rows.
+    pub fn sizes(&self) -> (usize, usize) {
+        (self.n, self.m)
+    }
+
+    /// Offset of body `i`'s dof, None when fixed.
+    pub fn offset(&self, i: usize) -> Option<usize> {
+        self.offsets[i]
+    }
+
+    /// Lagrange multipliers of joint `j` → the reaction (force, moment about the CG) that the
+    /// joint exerts on its second body (or on its first when the second is the ground):
+    /// −Φ_qᵀλ restricted to that body.
+    pub fn joint_reaction(&self, j: usize) -> [f64; 6] {
+        let start: usize = self.joints[..j].iter().map(|x| x.rows()).sum();
+        let joint = &self.joints[j];
+        let on_b = joint.b.body.is_some();
+        let mut out = [0.0; 6];
+        for r in 0..joint.rows() {
+            let row = &self.rows[start + r];
+            let jac = if on_b { &row.jb } else { &row.ja };
+            for d in 0..6 {
+                out[d] -= jac[d] * self.lambda[start + r];
+            }
+        }
+        out
+    }
+
+    /// Largest constraint violation |Φ| at the current poses.
+    pub fn constraint_error(&mut self) -> f64 {
+        let poses: Vec<Pose> = self.bodies.iter().map(|b| b.pose).collect();
+        let mut k = 0;
+        let mut worst = 0.0f64;
+        for j in &self.joints {
+            let r = j.rows();
+            j.evaluate(&poses, &mut self.rows[k..k + r]);
+            worst = self.rows[k..k + r].iter().fold(worst, |w, x| w.max(x.value.abs()));
+            k += r;
+        }
+        worst
+    }
+
+    /// Total mechanical energy ½vᵀMv + m g z (without hydrodynamics), for tests.
+    pub fn mechanical_energy(&self) -> f64 {
+        self.bodies
+            .iter()
+            .filter(|b| !b.fixed)
+            .map(|b| {
+                let jw = b.inertia_world();
+                0.5 * b.mass * b.twist.v.norm_squared() + 0.5 * b.twist.w.dot(&(jw * b.twist.w)) + b.mass * self.gravity * b.pose.r.z
+            })
+            .sum()
+    }
+
+    /// Generalized forces Q at the bodies' current poses/twists and time t (into `self.q_vec`),
+    /// the constraint rows (into `self.rows`), and the hydro forces (into `self.hydro_out`).
+    fn evaluate(&mut self, t: f64) -> Result<(), String> {
+        let mut poses = std::mem::take(&mut self.poses);
+        let mut twists = std::mem::take(&mut self.twists);
+        poses.clear();
+        twists.clear();
+        poses.extend(self.bodies.iter().map(|b| b.pose));
+        twists.extend(self.bodies.iter().map(|b| b.twist));
+        self.q_vec.iter_mut().for_each(|x| *x = 0.0);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let Some(o) = self.offsets[i] else { continue };
+            b.own_forces(self.gravity, &mut self.q_vec[o..o + 6]);
+            // extra linear damping / stiffness: F = −C V − K (q − q_eq)
+            let disp = b.displacement();
+            let vel = b.twist.to_array();
+            for r in 0..6 {
+                let mut f = 0.0;
+                if let Some(c) = &b.linear_damping {
+                    f -= (0..6).map(|c2| c[r][c2] * vel[c2]).sum::<f64>();
+                }
+                if let Some(k) = &b.linear_stiffness {
+                    f -= (0..6).map(|c2| k[r][c2] * disp[c2]).sum::<f64>();
+                }
+                self.q_vec[o + r] += f;
+            }
+        }
+        // hydrodynamics: positions (x, y, z, Cardan angles) and world velocities of every BEM body
+        if let Some(h) = self.hydro.as_mut() {
+            for (bb, &sb) in self.body_of_bem.iter().enumerate() {
+                let c = self.bodies[sb].pose.coordinates();
+                let v = self.bodies[sb].twist.to_array();
+                self.q_bem[6 * bb..6 * bb + 6].copy_from_slice(&c);
+                self.v_bem[6 * bb..6 * bb + 6].copy_from_slice(&v);
+            }
+            h.forces(t, &self.q_bem, &self.v_bem, &mut self.hydro_out)?;
+            for (bb, &sb) in self.body_of_bem.iter().enumerate() {
+                if let Some(o) = self.offsets[sb] {
+                    for d in 0..6 {
+                        self.q_vec[o + d] += self.hydro_out.total[6 * bb + d];
+                    }
+                }
+            }
+        }
+        // PTOs: ±j_kᵀ F
+        for (p, pto) in self.ptos.iter().enumerate() {
+            let st = pto.evaluate(&poses, &twists);
+            if let Some(i) = pto.a.0 {
+                if let Some(o) = self.offsets[i] {
+                    for d in 0..6 {
+                        self.q_vec[o + d] -= st.ja[d] * st.force;
+                    }
+                }
+            }
+            if let Some(i) = pto.b.0 {
+                if let Some(o) = self.offsets[i] {
+                    for d in 0..6 {
+                        self.q_vec[o + d] += st.jb[d] * st.force;
+                    }
+                }
+            }
+            self.pto_states[p] = st;
+        }
+        let mut k = 0;
+        for j in &self.joints {
+            let r = j.rows();
+            j.evaluate(&poses, &mut self.rows[k..k + r]);
+            k += r;
+        }
+        self.poses = poses;
+        self.twists = twists;
+        Ok(())
+    }
+
+    /// Assembles [[M + cc·C + kk·K, Φ_qᵀ], [Φ_q, 0]] into the sparse system.
+    fn assemble(&mut self, cc: f64, kk: f64) {
+        let n = self.n;
+        self.lin.begin(n + self.m);
+        // masses
+        for (i, b) in self.bodies.iter().enumerate() {
+            let Some(o) = self.offsets[i] else { continue };
+            self.local.iter_mut().for_each(|x| *x = 0.0);
+            b.mass(&mut self.local);
+            for r in 0..6 {
+                for c in 0..6 {
+                    self.lin.add(o + r, o + c, self.local[r * 6 + c]);
+                }
+            }
+            if let Some(cm) = &b.linear_damping {
+                for r in 0..6 {
+                    for c in 0..6 {
+                        self.lin.add(o + r, o + c, cc * cm[r][c]);
+                    }
+                }
+            }
+            if let Some(km) = &b.linear_stiffness {
+                for r in 0..6 {
+                    for c in 0..6 {
+                        self.lin.add(o + r, o + c, kk * km[r][c]);
+                    }
+                }
+            }
+        }
+        // A∞ with its full body-to-body blocks, and the hydrostatic stiffness
+        if let Some(h) = self.hydro.as_ref() {
+            let am = h.added_mass();
+            for (bi, &si) in self.body_of_bem.iter().enumerate() {
+                let Some(oi) = self.offsets[si] else { continue };
+                for (bj, &sj) in self.body_of_bem.iter().enumerate() {
+                    let Some(oj) = self.offsets[sj] else { continue };
+                    for r in 0..6 {
+                        for c in 0..6 {
+                            self.lin.add(oi + r, oj + c, am[[6 * bi + r, 6 * bj + c]]);
+                        }
+                    }
+                }
+                let k = h.stiffness(bi);
+                for r in 0..6 {
+                    for c in 0..6 {
+                        self.lin.add(oi + r, oi + c, kk * k[r][c]);
+                    }
+                }
+            }
+        }
+        // PTO tangents: (kk·k + cc·c) jᵀ j over both sides
+        for (p, pto) in self.ptos.iter().enumerate() {
+            let st = &self.pto_states[p];
+            let (k, c) = pto.tangent(st);
+            let w = kk * k + cc * c;
+            if w == 0.0 {
+                continue;
+            }
+            let sides = [(pto.a.0, -1.0, st.ja), (pto.b.0, 1.0, st.jb)];
+            for (bi, si, ji) in sides {
+                let Some(oi) = bi.and_then(|i| self.offsets[i]) else { continue };
+                for (bj, sj, jj) in sides {
+                    let Some(oj) = bj.and_then(|i| self.offsets[i]) else { continue };
+                    for r in 0..6 {
+                        for c2 in 0..6 {
+                            self.lin.add(oi + r, oj + c2, w * si * sj * ji[r] * jj[c2]);
+                        }
+                    }
+                }
+            }
+        }
+        // constraints
+        let mut k = 0;
+        for j in &self.joints {
+            for r in 0..j.rows() {
+                let row = self.rows[k + r];
+                for (side, jac) in [(j.a.body, row.ja), (j.b.body, row.jb)] {
+                    let Some(o) = side.and_then(|i| self.offsets[i]) else { continue };
+                    for d in 0..6 {
+                        self.lin.add(n + k + r, o + d, jac[d]);
+                        self.lin.add(o + d, n + k + r, jac[d]);
+                    }
+                }
+            }
+            k += j.rows();
+        }
+    }
+
+    /// Residual M a + Φ_qᵀλ − Q into rhs[..n] (negated: rhs = Q − M a − Φ_qᵀλ), constraint rows
+    /// −Φ·scale into rhs[n..].
+    fn residual(&mut self, scale: f64) {
+        let n = self.n;
+        for i in 0..n {
+            self.rhs[i] = self.q_vec[i];
+        }
+        // − M a (body masses and A∞)
+        for (i, b) in self.bodies.iter().enumerate() {
+            let Some(o) = self.offsets[i] else { continue };
+            self.local.iter_mut().for_each(|x| *x = 0.0);
+            b.mass(&mut self.local);
+            for r in 0..6 {
+                let mut s = 0.0;
+                for c in 0..6 {
+                    s += self.local[r * 6 + c] * self.a[o + c];
+                }
+                self.rhs[o + r] -= s;
+            }
+        }
+        if let Some(h) = self.hydro.as_ref() {
+            let am = h.added_mass();
+            for (bi, &si) in self.body_of_bem.iter().enumerate() {
+                let Some(oi) = self.offsets[si] else { continue };
+                for (bj, &sj) in self.body_of_bem.iter().enumerate() {
+                    let Some(oj) = self.offsets[sj] else { continue };
+                    for r in 0..6 {
+                        let mut s = 0.0;
+                        for c in 0..6 {
+                            s += am[[6 * bi + r, 6 * bj + c]] * self.a[oj + c];
+                        }
+                        self.rhs[oi + r] -= s;
+                    }
+                }
+            }
+        }
+        let mut k = 0;
+        for j in &self.joints {
+            for r in 0..j.rows() {
+                let row = self.rows[k + r];
+                for (side, jac) in [(j.a.body, row.ja), (j.b.body, row.jb)] {
+                    let Some(o) = side.and_then(|i| self.offsets[i]) else { continue };
+                    for d in 0..6 {
+                        self.rhs[o + d] -= jac[d] * self.lambda[k + r];
+                    }
+                }
+                self.rhs[n + k + r] = -row.value * scale;
+            }
+            k += j.rows();
+        }
+    }
+
+    /// Consistent initial accelerations: solve [[M, Φ_qᵀ], [Φ_q, 0]] [a; λ] = [Q; 0] at t0
+    /// (exact for bodies starting at rest; the velocity-product term of Φ̈ is neglected otherwise).
+    pub fn initialize(&mut self, t0: f64) -> Result<(), String> {
+        self.t = t0;
+        self.evaluate(t0)?;
+        self.a.iter_mut().for_each(|x| *x = 0.0);
+        self.lambda.iter_mut().for_each(|x| *x = 0.0);
+        self.assemble(0.0, 0.0);
+        self.residual(0.0);
+        let mut x = std::mem::take(&mut self.x);
+        x.copy_from_slice(&self.rhs);
+        self.lin.solve(&mut x)?;
+        self.a.copy_from_slice(&x[..self.n]);
+        self.lambda.copy_from_slice(&x[self.n..]);
+        self.x = x;
+        self.abar.copy_from_slice(&self.a);
+        self.initialized = true;
+        Ok(())
+    }
+
+    /// Hydro inputs/outputs and PTO states at the current state (after a step, for outputs).
+    pub fn refresh_outputs(&mut self) -> Result<(), String> {
+        self.evaluate(self.t)
+    }
+
+    /// Commits the current state to the hydrodynamic history and advances it to t + h.
+    pub fn commit_hydro(&mut self, h: f64) -> Result<(), String> {
+        if let Some(hy) = self.hydro.as_mut() {
+            for (bb, &sb) in self.body_of_bem.iter().enumerate() {
+                let c = self.bodies[sb].pose.coordinates();
+                let v = self.bodies[sb].twist.to_array();
+                self.q_bem[6 * bb..6 * bb + 6].copy_from_slice(&c);
+                self.v_bem[6 * bb..6 * bb + 6].copy_from_slice(&v);
+            }
+            hy.commit(self.t, &self.q_bem, &self.v_bem, h)?;
+        }
+        Ok(())
+    }
+
+    /// One generalized-α step of size h (see [`super::integrator`]). The caller commits the
+    /// hydrodynamic history at t_n first ([`System::commit_hydro`]).
+    pub fn step(&mut self, h: f64) -> Result<StepReport, String> {
+        if !self.initialized {
+            self.initialize(self.t)?;
+        }
+        let s = self.scheme;
+        let ca = s.c_a();
+        let n = self.n;
+        let t1 = self.t + h;
+        for (i, b) in self.bodies.iter().enumerate() {
+            self.poses_n[i] = b.pose;
+            self.twists_n[i] = b.twist;
+        }
+        let mut a_n = std::mem::take(&mut self.a_n);
+        let mut abar_n = std::mem::take(&mut self.abar_n);
+        let mut abar1 = std::mem::take(&mut self.abar1);
+        let mut x = std::mem::take(&mut self.x);
+        a_n.copy_from_slice(&self.a);
+        abar_n.copy_from_slice(&self.abar);
+        let kk = h * h * s.beta * ca;
+        let cc = h * s.gamma * ca;
+        let mut report = StepReport::default();
+        let result = (|| -> Result<(), String> {
+        for it in 0..self.max_iterations.max(1) {
+            // state at the trial a_{n+1}
+            for i in 0..n {
+                abar1[i] = ((1.0 - s.alpha_f) * self.a[i] + s.alpha_f * a_n[i] - s.alpha_m * abar_n[i]) / (1.0 - s.alpha_m);
+            }
+            for (i, b) in self.bodies.iter_mut().enumerate() {
+                let Some(o) = self.offsets[i] else { continue };
+                let v0 = self.twists_n[i].to_array();
+                let mut v1 = [0.0; 6];
+                let mut dq = [0.0; 6];
+                for d in 0..6 {
+                    v1[d] = v0[d] + h * ((1.0 - s.gamma) * abar_n[o + d] + s.gamma * abar1[o + d]);
+                    dq[d] = h * v0[d] + h * h * ((0.5 - s.beta) * abar_n[o + d] + s.beta * abar1[o + d]);
+                }
+                b.pose = self.poses_n[i].incremented(&dq);
+                b.twist = Twist::from_slice(&v1);
+            }
+            self.evaluate(t1)?;
+            self.residual(1.0 / kk);
+            let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
+            self.assemble(cc, kk);
+            x.copy_from_slice(&self.rhs);
+            self.lin.solve(&mut x)?;
+            let mut da = 0.0f64;
+            for i in 0..n {
+                self.a[i] += x[i];
+                da = da.max(x[i].abs());
+            }
+            for r in 0..self.m {
+                self.lambda[r] += x[n + r];
+            }
+            report.iterations = it + 1;
+            report.constraint_error = phi;
+            // converged when the position change of this update and the constraint violation
+            // are below the tolerance
+            if da * kk <= self.tolerance && phi <= self.tolerance {
+                break;
+            }
+            if it + 1 == self.max_iterations {
+                return Err(format!("Newton did not converge at t = {t1}: position update {:.3e}, constraint violation {phi:.3e} after {} iterations (try a smaller dt)", da * kk, it + 1));
+            }
+        }
+        Ok(())
+        })();
+        if let Err(e) = result {
+            self.a_n = a_n;
+            self.abar_n = abar_n;
+            self.abar1 = abar1;
+            self.x = x;
+            return Err(e);
+        }
+        // final state from the converged a
+        for i in 0..n {
+            abar1[i] = ((1.0 - s.alpha_f) * self.a[i] + s.alpha_f * a_n[i] - s.alpha_m * abar_n[i]) / (1.0 - s.alpha_m);
+        }
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            let Some(o) = self.offsets[i] else { continue };
+            let v0 = self.twists_n[i].to_array();
+            let mut v1 = [0.0; 6];
+            let mut dq = [0.0; 6];
+            for d in 0..6 {
+                v1[d] = v0[d] + h * ((1.0 - s.gamma) * abar_n[o + d] + s.gamma * abar1[o + d]);
+                dq[d] = h * v0[d] + h * h * ((0.5 - s.beta) * abar_n[o + d] + s.beta * abar1[o + d]);
+            }
+            b.pose = self.poses_n[i].incremented(&dq);
+            b.twist = Twist::from_slice(&v1);
+        }
+        self.abar.copy_from_slice(&abar1);
+        self.t = t1;
+        self.a_n = a_n;
+        self.abar_n = abar_n;
+        self.abar1 = abar1;
+        self.x = x;
+        Ok(report)
+    }
+}

@@ -1,0 +1,472 @@
+//! Running a case: the case file is turned into a [`System`] (bodies, joints, PTOs, hydro
+//! coupling) and integrated over `[simulation] duration` with steps of `dt`; each step's state is
+//! streamed to a sink (the CSV/HDF5 writers, or memory for tests).
+//!
+//! Output columns (`<b>` = body name, `<j>` joint name, `<p>` PTO name), in this order:
+//! `time`; per body `<b>.x,<b>.y,<b>.z,<b>.rx,<b>.ry,<b>.rz` (CG position, Cardan XYZ angles, rad);
+//! per body `<b>.vx,<b>.vy,<b>.vz,<b>.wx,<b>.wy,<b>.wz` (world, m/s and rad/s);
+//! per hydro body `<b>.F_hs[k]`, `<b>.F_rad[k]`, `<b>.F_exc[k]`, k = 1..6 (N, N·m, about the CG);
+//! per PTO `<p>.power` (absorbed, W), `<p>.force` (on body 2, N or N·m), `<p>.stroke`, `<p>.rate`;
+//! per joint `<j>.Fx,<j>.Fy,<j>.Fz,<j>.Mx,<j>.My,<j>.Mz` (reaction on body 2, or on body 1 when
+//! body 2 is the ground; moment about that body's CG); `eta` (wave elevation at the origin, m).
+//! Hydro columns are those of the last Newton iterate of each step (converged to the tolerance).
+
+use crate::case::{Coupling, JointKind, LoadedCase, PtoKind, SpectrumName, WaveKind};
+use crate::coupling::direct::DirectHydro;
+use crate::coupling::HydroCoupling;
+use crate::mbd::rotation::from_cardan_xyz;
+use crate::mbd::{Joint, JointType, Pose, Pto, PtoLaw, RigidBody, System, Twist};
+use hydrofmu::bem::irf::IrfOptions;
+use hydrofmu::bem::BemData;
+use hydrofmu::model::{HydroModel, HydroModelOptions};
+use hydrofmu::waves::{Ramp, Spectrum, WaveField, WaveSpec};
+use nalgebra::{Matrix3, Vector3};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What a run produced.
+#[derive(Clone, Debug, Default)]
+pub struct RunSummary {
+    pub steps: usize,
+    pub newton_iterations: usize,
+    pub wall_seconds: f64,
+    pub csv: PathBuf,
+    pub h5: PathBuf,
+    pub png: Option<PathBuf>,
+    pub warnings: Vec<String>,
+}
+
+/// A recorded run in memory (tests).
+#[derive(Clone, Debug, Default)]
+pub struct Recording {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+    pub newton_iterations: usize,
+    pub warnings: Vec<String>,
+}
+
+impl Recording {
+    /// The column called `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// A case built into a system, with its column names.
+pub struct Built {
+    pub system: System,
+    pub columns: Vec<String>,
+    pub plot_columns: Vec<usize>,
+    pub warnings: Vec<String>,
+    pub duration: f64,
+    pub dt: f64,
+    hydro_bodies: Vec<(usize, usize)>,
+}
+
+fn err(case: &LoadedCase, msg: impl std::fmt::Display) -> String {
+    format!("{}: {msg}", case.path.display())
+}
+
+fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read the elevation file: {e}", path.display()))?;
+    let (mut t, mut eta) = (Vec::new(), Vec::new());
+    for (ln, line) in text.lines().enumerate() {
+        let vals: Vec<&str> = line.split(|c: char| c.is_whitespace() || c == ':' || c == ',').filter(|s| !s.is_empty()).collect();
+        if vals.is_empty() || vals[0].starts_with('#') {
+            continue;
+        }
+        let parsed: Result<Vec<f64>, _> = vals.iter().map(|s| s.parse::<f64>()).collect();
+        match parsed {
+            Ok(v) if v.len() == 2 => {
+                t.push(v[0]);
+                eta.push(v[1]);
+            }
+            _ if t.is_empty() => continue, // header lines before the data
+            _ => return Err(format!("{}: line {}: expected `t eta` (two numbers), got {line:?}", path.display(), ln + 1)),
+        }
+    }
+    Ok((t, eta))
+}
+
+/// Expands `${NAME}` environment references in a case-file path (e.g.
+/// `${HYDRO_REFERENCE_DIR}/timeseries/...`); an unset variable is an error naming it.
+pub fn expand_env(p: &Path) -> Result<PathBuf, String> {
+    let s = p.to_string_lossy();
+    let mut out = String::new();
+    let mut rest: &str = &s;
+    while let Some(i) = rest.find("${") {
+        out.push_str(&rest[..i]);
+        let tail = &rest[i + 2..];
+        let j = tail.find('}').ok_or_else(|| format!("unclosed `${{` in {s:?}"))?;
+        let name = &tail[..j];
+        let val = std::env::var(name).map_err(|_| format!("{s:?} uses the environment variable {name}, which is not set"))?;
+        out.push_str(&val);
+        rest = &tail[j + 1..];
+    }
+    out.push_str(rest);
+    Ok(PathBuf::from(out))
+}
+
+/// Builds the system of a loaded case. `out_dir` receives a packaged FMU for `coupling = "fmu"`
+/// when the case names none.
+pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
+    let c = &case.case;
+    let mut warnings = Vec::new();
+    // --- hydrodynamics
+    let mut bem: Option<BemData> = None;
+    let mut hydro: Option<Box<dyn HydroCoupling>> = None;
+    if let Some(h) = &c.hydro {
+        let path = case.resolve(&h.bem);
+        let data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+        warnings.extend(data.warnings.iter().cloned());
+        let w = &c.waves;
+        let dir = w.direction.unwrap_or(0.0).to_radians();
+        let spec = match w.kind {
+            WaveKind::Still => WaveSpec::Still,
+            WaveKind::Regular => WaveSpec::Regular { height: w.height.unwrap_or(0.0), period: w.period.unwrap_or(0.0), direction: dir },
+            WaveKind::Irregular => WaveSpec::Irregular {
+                spectrum: match w.spectrum.unwrap_or(SpectrumName::PM) {
+                    SpectrumName::PM => Spectrum::PiersonMoskowitz,
+                    SpectrumName::JONSWAP => Spectrum::Jonswap { gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA) },
+                },
+                hs: w.hs.unwrap_or(0.0),
+                tp: w.tp.unwrap_or(0.0),
+                direction: dir,
+                seed: w.seed.unwrap_or(1),
+                n_frequencies: w.n_frequencies.unwrap_or(hydrofmu::waves::DEFAULT_N_FREQUENCIES),
+                omega_min: w.omega_min.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MIN),
+                omega_max: w.omega_max.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MAX),
+            },
+            WaveKind::Elevation => {
+                let f = w.file.as_ref().ok_or_else(|| err(case, "[waves] type = \"elevation\" needs `file`"))?;
+                let (times, eta) = read_elevation_file(&case.resolve(&expand_env(f).map_err(|e| err(case, format!("[waves] file: {e}")))?))?;
+                WaveSpec::Elevation { times, eta, direction: dir }
+            }
+        };
+        let field = WaveField::new(spec, Ramp::new(w.ramp.unwrap_or(0.0)), data.water_depth, data.g).map_err(|e| err(case, format!("[waves]: {e}")))?;
+        let radiation_irf = match (h.irf_duration, h.irf_dt) {
+            (None, None) => None,
+            (d, s) => Some(IrfOptions {
+                radiation_duration: d.unwrap_or(IrfOptions::default().radiation_duration),
+                radiation_dt: s.unwrap_or(IrfOptions::default().radiation_dt),
+                ..IrfOptions::default()
+            }),
+        };
+        let opts = HydroModelOptions { radiation_irf, ..HydroModelOptions::default() };
+        hydro = Some(match h.coupling {
+            Coupling::Direct => {
+                let model = HydroModel::new(data.clone(), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
+                Box::new(DirectHydro::new(model))
+            }
+            Coupling::Fmu => {
+                let fmu = match &h.fmu {
+                    Some(p) => case.resolve(p),
+                    None => {
+                        std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+                        let p = out_dir.join(format!("{}.fmu", case.name));
+                        crate::package::package_fmu(&path, &p).map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
+                        p
+                    }
+                };
+                Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, &case.path).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
+            }
+        });
+        bem = Some(data);
+    }
+    let n_bem = bem.as_ref().map(|b| b.n_bodies()).unwrap_or(0);
+    let gravity = c.simulation.gravity.or(bem.as_ref().map(|b| b.g)).unwrap_or(9.81);
+
+    // --- bodies
+    let mut bodies = Vec::new();
+    let mut body_of_bem: Vec<Option<usize>> = vec![None; n_bem];
+    for (k, b) in c.bodies.iter().enumerate() {
+        let key = |f: &str| format!("[[bodies]] #{} ({}) `{f}`", k + 1, b.name);
+        let bem_idx = match b.bem_body {
+            Some(i) => {
+                let data = bem.as_ref().ok_or_else(|| err(case, format!("{} needs a [hydro] section", key("bem_body"))))?;
+                if i == 0 || i > n_bem {
+                    return Err(err(case, format!("{} = {i} is out of range: {} has {n_bem} bod{} (1-based)", key("bem_body"), data.source.display(), if n_bem == 1 { "y" } else { "ies" })));
+                }
+                if let Some(prev) = body_of_bem[i - 1] {
+                    return Err(err(case, format!("{} = {i} is already used by body {}", key("bem_body"), c.bodies[prev].name)));
+                }
+                body_of_bem[i - 1] = Some(k);
+                Some(i - 1)
+            }
+            None => None,
+        };
+        let cg = match (b.cg, bem_idx) {
+            (Some(cg), Some(i)) => {
+                let f = bem.as_ref().unwrap().bodies[i].cg;
+                if (0..3).any(|d| (cg[d] - f[d]).abs() > 1e-6) {
+                    return Err(err(case, format!("{} = {cg:?} differs from the BEM file's reference point {f:?} (the coefficients are about it)", key("cg"))));
+                }
+                Vector3::from(cg)
+            }
+            (Some(cg), None) => Vector3::from(cg),
+            (None, Some(i)) => Vector3::from(bem.as_ref().unwrap().bodies[i].cg),
+            (None, None) => return Err(err(case, format!("{} is required for a body without bem_body", key("cg")))),
+        };
+        let mass = b.mass.unwrap_or(0.0);
+        let inertia = match &b.inertia {
+            Some(crate::case::Inertia::Diagonal(d)) => Matrix3::from_diagonal(&Vector3::from(*d)),
+            Some(crate::case::Inertia::Full(m)) => Matrix3::from_fn(|r, cc| m[r][cc]),
+            None => Matrix3::zeros(),
+        };
+        if !b.fixed && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0)) {
+            return Err(err(case, format!("{} and `inertia` must be positive for a free body", key("mass"))));
+        }
+        let off = b.initial_offset.unwrap_or([0.0; 6]);
+        let pose = if b.fixed { Pose { r: cg, q: nalgebra::UnitQuaternion::identity() } } else { Pose { r: cg + Vector3::new(off[0], off[1], off[2]), q: from_cardan_xyz([off[3], off[4], off[5]]) } };
+        let twist = if b.fixed { Twist::default() } else { Twist::from_slice(&b.initial_velocity.unwrap_or([0.0; 6])) };
+        let mat6 = |m: &Option<crate::case::Matrix6>| {
+            m.as_ref().map(|m| match m {
+                crate::case::Matrix6::Diagonal(d) => {
+                    let mut o = [[0.0; 6]; 6];
+                    for i in 0..6 {
+                        o[i][i] = d[i];
+                    }
+                    o
+                }
+                crate::case::Matrix6::Full(f) => *f,
+            })
+        };
+        bodies.push(RigidBody {
+            name: b.name.clone(),
+            mass,
+            inertia_body: inertia,
+            equilibrium: cg,
+            pose,
+            twist,
+            fixed: b.fixed,
+            bem_body: bem_idx,
+            linear_damping: mat6(&b.linear_damping),
+            linear_stiffness: mat6(&b.linear_stiffness),
+        });
+    }
+    let mut bem_map = Vec::with_capacity(n_bem);
+    for (i, s) in body_of_bem.iter().enumerate() {
+        match s {
+            Some(k) => bem_map.push(*k),
+            None => {
+                return Err(err(
+                    case,
+                    format!(
+                        "the BEM file has {n_bem} bodies but none of [[bodies]] has bem_body = {}; add it (with fixed = true if it does not move)",
+                        i + 1
+                    ),
+                ))
+            }
+        }
+    }
+    let find = |name: &str, what: &str| -> Result<Option<usize>, String> {
+        if name == "ground" {
+            return Ok(None);
+        }
+        c.bodies.iter().position(|b| b.name == name).map(Some).ok_or_else(|| err(case, format!("{what} = {name:?} is not a body name (or \"ground\")")))
+    };
+
+    // --- joints
+    let mut joints = Vec::new();
+    for (k, j) in c.joints.iter().enumerate() {
+        let name = j.name.clone().unwrap_or(format!("joint{}", k + 1));
+        let a = find(&j.body1, &format!("[[joints]] #{} `body1`", k + 1))?;
+        let b = find(&j.body2, &format!("[[joints]] #{} `body2`", k + 1))?;
+        if a.is_none() && b.is_none() {
+            return Err(err(case, format!("[[joints]] #{} joins the ground to itself", k + 1)));
+        }
+        let point = j.point.map(Vector3::from).unwrap_or_else(|| bodies[b.or(a).unwrap()].equilibrium);
+        let kind = match j.kind {
+            JointKind::Fixed => JointType::Fixed,
+            JointKind::Revolute => JointType::Revolute,
+            JointKind::Prismatic => JointType::Prismatic,
+            JointKind::Spherical => JointType::Spherical,
+            JointKind::Planar => JointType::Planar,
+        };
+        let axis = match (j.axis, kind) {
+            (Some(ax), _) => Vector3::from(ax),
+            (None, JointType::Fixed | JointType::Spherical) => Vector3::z(),
+            (None, _) => return Err(err(case, format!("[[joints]] #{} ({name}) `axis` is required for a {:?} joint", k + 1, j.kind))),
+        };
+        if axis.norm() == 0.0 || !axis.iter().all(|x| x.is_finite()) {
+            return Err(err(case, format!("[[joints]] #{} ({name}) `axis` must be a non-zero vector", k + 1)));
+        }
+        joints.push(Joint::new(name, kind, a.map(|i| (i, bodies[i].equilibrium)), b.map(|i| (i, bodies[i].equilibrium)), point, axis));
+    }
+
+    // --- PTOs
+    let mut ptos = Vec::new();
+    for (k, p) in c.ptos.iter().enumerate() {
+        let name = p.name.clone().unwrap_or(format!("pto{}", k + 1));
+        let key = |f: &str| format!("[[ptos]] #{} ({name}) `{f}`", k + 1);
+        let a = find(&p.body1, &key("body1"))?;
+        let b = find(&p.body2, &key("body2"))?;
+        let (p1, p2) = match (p.point1, p.point2, p.point) {
+            (Some(p1), Some(p2), _) => (Vector3::from(p1), Vector3::from(p2)),
+            (_, _, Some(pt)) => (Vector3::from(pt), Vector3::from(pt)),
+            (None, None, None) => {
+                let r = bodies[b.or(a).unwrap()].equilibrium;
+                (r, r)
+            }
+            _ => return Err(err(case, format!("{} and `point2` go together (or give `point` + `axis`)", key("point1")))),
+        };
+        let axis = match p.axis {
+            Some(ax) => Vector3::from(ax),
+            None if (p2 - p1).norm() > 0.0 && p.kind != PtoKind::Rotational => p2 - p1,
+            None => return Err(err(case, format!("{} is required (the points coincide)", key("axis")))),
+        };
+        if axis.norm() == 0.0 {
+            return Err(err(case, format!("{} must be a non-zero vector", key("axis"))));
+        }
+        let e = axis.normalize();
+        let side = |s: Option<usize>, pt: Vector3<f64>| match s {
+            Some(i) => (Some(i), pt - bodies[i].equilibrium),
+            None => (None, pt),
+        };
+        let law = match p.kind {
+            PtoKind::Linear | PtoKind::Rotational => PtoLaw::Linear { stiffness: p.stiffness, damping: p.damping },
+            PtoKind::Table => PtoLaw::Table { force: p.force_table.clone().unwrap_or_default(), velocity: p.velocity_table.clone().unwrap_or_default() },
+        };
+        let rotational = p.kind == PtoKind::Rotational;
+        let x0 = if rotational { 0.0 } else { (p2 - p1).dot(&e) };
+        ptos.push(Pto { name, rotational, law, a: side(a, p1), b: side(b, p2), axis: e, x0 });
+    }
+
+    // --- columns
+    let mut columns = vec!["time".to_string()];
+    for b in &bodies {
+        for s in ["x", "y", "z", "rx", "ry", "rz"] {
+            columns.push(format!("{}.{s}", b.name));
+        }
+    }
+    for b in &bodies {
+        for s in ["vx", "vy", "vz", "wx", "wy", "wz"] {
+            columns.push(format!("{}.{s}", b.name));
+        }
+    }
+    let mut hydro_bodies = Vec::new();
+    for (bb, &sb) in bem_map.iter().enumerate() {
+        hydro_bodies.push((bb, sb));
+        for comp in ["F_hs", "F_rad", "F_exc"] {
+            for d in 1..=6 {
+                columns.push(format!("{}.{comp}[{d}]", bodies[sb].name));
+            }
+        }
+    }
+    for p in &ptos {
+        for s in ["power", "force", "stroke", "rate"] {
+            columns.push(format!("{}.{s}", p.name));
+        }
+    }
+    for j in &joints {
+        for s in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
+            columns.push(format!("{}.{s}", j.name));
+        }
+    }
+    columns.push("eta".into());
+    // main response for the plot: the first free body's dominant dof (largest initial offset,
+    // else heave)
+    let mut plot_columns = Vec::new();
+    if let Some((k, b)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed) {
+        let off = b.initial_offset.unwrap_or([0.0; 6]);
+        let dof = (0..6).max_by(|&i, &j| off[i].abs().partial_cmp(&off[j].abs()).unwrap()).filter(|&i| off[i] != 0.0).unwrap_or(2);
+        plot_columns.push(1 + 6 * k + dof);
+    }
+
+    let s = &c.simulation;
+    let system = System::new(bodies, joints, ptos, gravity, hydro, bem_map, s.rho_inf, s.tolerance, s.max_iterations);
+    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, hydro_bodies })
+}
+
+impl Built {
+    /// The output row of the current state.
+    pub fn row(&self, out: &mut Vec<f64>) {
+        let sys = &self.system;
+        out.clear();
+        out.push(sys.t);
+        for b in &sys.bodies {
+            out.extend_from_slice(&b.pose.coordinates());
+        }
+        for b in &sys.bodies {
+            out.extend_from_slice(&b.twist.to_array());
+        }
+        let h = &sys.hydro_out;
+        for &(bb, _) in &self.hydro_bodies {
+            out.extend_from_slice(&h.hydrostatic[6 * bb..6 * bb + 6]);
+            out.extend_from_slice(&h.radiation[6 * bb..6 * bb + 6]);
+            out.extend_from_slice(&h.excitation[6 * bb..6 * bb + 6]);
+        }
+        for st in &sys.pto_states {
+            out.extend_from_slice(&[st.power, st.force, st.x, st.xdot]);
+        }
+        for j in 0..sys.joints.len() {
+            out.extend_from_slice(&sys.joint_reaction(j));
+        }
+        out.push(h.elevation);
+    }
+
+    /// Integrates the whole case, calling `sink` with every `every`-th row (and the first).
+    pub fn integrate(&mut self, every: usize, mut sink: impl FnMut(&[f64], f64) -> Result<(), String>) -> Result<usize, String> {
+        let steps = (self.duration / self.dt).round().max(1.0) as usize;
+        let mut row = Vec::with_capacity(self.columns.len());
+        self.system.initialize(0.0)?;
+        self.row(&mut row);
+        sink(&row, 0.0)?;
+        let mut iters = 0;
+        for k in 0..steps {
+            self.system.commit_hydro(self.dt)?;
+            let rep = self.system.step(self.dt)?;
+            iters += rep.iterations;
+            if (k + 1) % every.max(1) == 0 || k + 1 == steps {
+                self.row(&mut row);
+                sink(&row, self.system.t)?;
+            }
+        }
+        Ok(iters)
+    }
+}
+
+/// Runs a case in memory (for tests and scripts); every row is kept.
+pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
+    let tmp = std::env::temp_dir().join(format!("hydrofmu-run-{}", std::process::id()));
+    let mut built = build(case, &tmp)?;
+    let mut rows = Vec::new();
+    let every = case.case.output.every;
+    let iters = built.integrate(every, |r, _| {
+        rows.push(r.to_vec());
+        Ok(())
+    })?;
+    Ok(Recording { columns: built.columns.clone(), rows, newton_iterations: iters, warnings: built.warnings.clone() })
+}
+
+/// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png`.
+pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSummary, String> {
+    let start = Instant::now();
+    let mut built = build(case, out_dir)?;
+    let plot_columns = if case.case.output.plot { built.plot_columns.clone() } else { Vec::new() };
+    let mut out = crate::output::Output::create(out_dir, &case.name, built.columns.clone(), &case.text, plot_columns)?;
+    let mut progress = crate::progress::Progress::new(built.duration, quiet);
+    let every = case.case.output.every;
+    let iters = built.integrate(every, |r, t| {
+        progress.update(t);
+        out.write_row(r)
+    })?;
+    progress.finish();
+    let summary = out.finish()?;
+    let steps = (built.duration / built.dt).round().max(1.0) as usize;
+    Ok(RunSummary {
+        steps,
+        newton_iterations: iters,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        csv: out_dir.join(format!("{}.csv", case.name)),
+        h5: out_dir.join(format!("{}.h5", case.name)),
+        png: summary_png(&summary, out_dir, &case.name),
+        warnings: built.warnings.clone(),
+    })
+}
+
+fn summary_png(_s: &crate::output::OutputSummary, out_dir: &Path, name: &str) -> Option<PathBuf> {
+    let p = out_dir.join(format!("{name}.png"));
+    p.exists().then_some(p)
+}

@@ -1,0 +1,127 @@
+//! The generalized-α integrator on the index-3 DAE (paper eq. 6) against analytic solutions:
+//! second-order convergence on an undamped oscillator, a pendulum on a revolute joint that keeps
+//! its constraint and its energy, and fixed bodies that stay fixed.
+
+use hydrofmu_host::mbd::{Joint, JointType, Pose, Pto, PtoLaw, RigidBody, System, Twist};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+fn body(name: &str, mass: f64, cg: Vector3<f64>) -> RigidBody {
+    RigidBody {
+        name: name.into(),
+        mass,
+        inertia_body: Matrix3::identity() * 0.1 * mass,
+        equilibrium: cg,
+        pose: Pose { r: cg, q: UnitQuaternion::identity() },
+        twist: Twist::default(),
+        fixed: false,
+        bem_body: None,
+        linear_damping: None,
+        linear_stiffness: None,
+    }
+}
+
+/// Mass–spring along z through a prismatic joint, z(t) = z0 cos(ωt); returns the error at t = 2.
+fn oscillator_error(dt: f64, rho_inf: f64) -> f64 {
+    let (m, k, z0) = (2.0, 50.0, 0.1);
+    let mut b = body("b", m, Vector3::zeros());
+    let mut kmat = [[0.0; 6]; 6];
+    kmat[2][2] = k;
+    b.linear_stiffness = Some(kmat);
+    b.pose.r.z = z0;
+    let j = Joint::new("slide".into(), JointType::Prismatic, None, Some((0, Vector3::zeros())), Vector3::zeros(), Vector3::z());
+    let mut sys = System::new(vec![b], vec![j], vec![], 0.0, None, vec![], rho_inf, 1e-13, 20);
+    sys.initialize(0.0).unwrap();
+    let steps = (2.0 / dt).round() as usize;
+    for _ in 0..steps {
+        sys.step(dt).unwrap();
+    }
+    let w = (k / m).sqrt();
+    (sys.bodies[0].pose.r.z - z0 * (w * sys.t).cos()).abs()
+}
+
+/// Observed order log2(e(h)/e(h/2)) ≈ 2 (second-order accuracy of generalized-α for any ρ∞);
+/// tolerance 1.8–2.2 over h = 0.02 … 0.005 at ω = 5 rad/s.
+#[test]
+fn test_integrator_second_order_convergence() {
+    for rho in [1.0, 0.9, 0.6] {
+        let e: Vec<f64> = [0.02, 0.01, 0.005].iter().map(|&h| oscillator_error(h, rho)).collect();
+        for w in e.windows(2) {
+            let order = (w[0] / w[1]).log2();
+            eprintln!("ρ∞ = {rho}: errors {e:?}, order {order:.3}");
+            assert!(order > 1.8 && order < 2.2, "ρ∞ = {rho}: order {order}");
+        }
+    }
+}
+
+/// Pendulum: point mass-like body (m = 1, small inertia) on a revolute joint about y through the
+/// origin, CG at (1, 0, 0), released horizontally. The joint holds to 1e-9 (index-3, positions
+/// exact to the Newton tolerance) and the energy: with ρ∞ = 1 (no numerical dissipation) it stays
+/// within 1e-4 of m g L; with ρ∞ = 0.8 it only decreases, by less than 2 % over 5 s at dt = 1e-3
+/// (the algorithmic damping of generalized-α grows like (ωh)³).
+#[test]
+fn test_integrator_pendulum_constraint_and_energy() {
+    for (rho, max_loss) in [(1.0, 1e-4), (0.8, 0.02)] {
+        let mut b = body("bob", 1.0, Vector3::new(1.0, 0.0, 0.0));
+        b.inertia_body = Matrix3::identity() * 1e-3;
+        let j = Joint::new("hinge".into(), JointType::Revolute, None, Some((0, b.equilibrium)), Vector3::zeros(), Vector3::y());
+        let mut sys = System::new(vec![b], vec![j], vec![], 9.81, None, vec![], rho, 1e-12, 30);
+        sys.initialize(0.0).unwrap();
+        let e0 = sys.mechanical_energy();
+        let mut worst_c = 0.0f64;
+        let mut prev = e0;
+        let mut max_rise = 0.0f64;
+        for _ in 0..5000 {
+            sys.step(1e-3).unwrap();
+            worst_c = worst_c.max(sys.constraint_error());
+            let e = sys.mechanical_energy();
+            max_rise = max_rise.max(e - prev);
+            prev = e;
+            // the bob stays at distance 1 from the hinge
+            assert!((sys.bodies[0].pose.r.norm() - 1.0).abs() < 1e-9);
+        }
+        let loss = (e0 - prev) / 9.81;
+        eprintln!("ρ∞ = {rho}: max |Φ| = {worst_c:.2e}, energy loss {loss:.2e} m g L, max rise per step {max_rise:.2e}");
+        assert!(worst_c < 1e-9);
+        assert!(loss.abs() < max_loss || (rho < 1.0 && loss >= 0.0 && loss < max_loss), "loss {loss}");
+        if rho < 1.0 {
+            assert!(loss > 0.0, "numerical dissipation removes energy");
+        }
+    }
+}
+
+/// A fixed body stays exactly where it is, and a body welded to the ground by a fixed joint
+/// stays there to the Newton tolerance, while a third body bounces on a PTO between them.
+#[test]
+fn test_integrator_fixed_bodies_stay_fixed() {
+    let mut base = body("base", 10.0, Vector3::new(0.0, 0.0, -5.0));
+    base.fixed = true;
+    let welded = body("welded", 3.0, Vector3::new(2.0, 0.0, -1.0));
+    let mut mover = body("mover", 1.0, Vector3::new(0.0, 0.0, 0.0));
+    mover.pose.r.z = 0.2;
+    let joints = vec![
+        Joint::new("weld".into(), JointType::Fixed, None, Some((1, welded.equilibrium)), welded.equilibrium, Vector3::z()),
+        Joint::new("slide".into(), JointType::Prismatic, Some((0, base.equilibrium)), Some((2, mover.equilibrium)), mover.equilibrium, Vector3::z()),
+    ];
+    let pto = Pto {
+        name: "spring".into(),
+        rotational: false,
+        law: PtoLaw::Linear { stiffness: 40.0, damping: 1.0 },
+        a: (Some(1), Vector3::new(-2.0, 0.0, 1.0)),
+        b: (Some(2), Vector3::zeros()),
+        axis: Vector3::z(),
+        x0: 0.0,
+    };
+    let mut sys = System::new(vec![base.clone(), welded.clone(), mover], joints, vec![pto], 9.81, None, vec![], 0.9, 1e-12, 20);
+    sys.initialize(0.0).unwrap();
+    for _ in 0..2000 {
+        sys.step(0.005).unwrap();
+        assert_eq!(sys.bodies[0].pose, base.pose);
+        assert!((sys.bodies[1].pose.r - welded.pose.r).norm() < 1e-9);
+        assert!(sys.bodies[1].pose.q.angle() < 1e-9);
+        // the prismatic joint on the fixed base keeps the mover on the z axis
+        assert!(sys.bodies[2].pose.r.x.abs() < 1e-9 && sys.bodies[2].pose.r.y.abs() < 1e-9);
+    }
+    // the spring-damper settles the mover at its static deflection −m g / k below the attachment
+    let z = sys.bodies[2].pose.r.z;
+    assert!((z - (-9.81 / 40.0)).abs() < 1e-2, "z = {z}");
+}
