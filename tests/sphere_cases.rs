@@ -12,10 +12,16 @@ use std::path::Path;
 const MASS: f64 = 261.8e3;
 const Z_EQ: f64 = -2.0;
 
+/// Loads `resources/cases/<name>` with its `bem` replaced by `bem` (a copy of the case file is
+/// written to a temporary folder, so the case is validated as a user's would be).
 fn case(name: &str, bem: &Path) -> LoadedCase {
-    let mut c = load(&project_root().join("resources/cases").join(name)).unwrap();
-    c.case.hydro.as_mut().unwrap().bem = bem.to_path_buf();
-    c
+    let text = std::fs::read_to_string(project_root().join("resources/cases").join(name)).unwrap();
+    let text = text.replace("bem = \"../bem/sphere.h5\"", &format!("bem = {:?}", bem.display().to_string()));
+    let dir = std::env::temp_dir().join(format!("hydrofmu-sphere-cases-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    load(&path).unwrap()
 }
 
 /// Linear interpolation of (t, y) at `x`.

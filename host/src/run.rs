@@ -89,24 +89,7 @@ fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
     Ok((t, eta))
 }
 
-/// Expands `${NAME}` environment references in a case-file path (e.g.
-/// `${HYDRO_REFERENCE_DIR}/timeseries/...`); an unset variable is an error naming it.
-pub fn expand_env(p: &Path) -> Result<PathBuf, String> {
-    let s = p.to_string_lossy();
-    let mut out = String::new();
-    let mut rest: &str = &s;
-    while let Some(i) = rest.find("${") {
-        out.push_str(&rest[..i]);
-        let tail = &rest[i + 2..];
-        let j = tail.find('}').ok_or_else(|| format!("unclosed `${{` in {s:?}"))?;
-        let name = &tail[..j];
-        let val = std::env::var(name).map_err(|_| format!("{s:?} uses the environment variable {name}, which is not set"))?;
-        out.push_str(&val);
-        rest = &tail[j + 1..];
-    }
-    out.push_str(rest);
-    Ok(PathBuf::from(out))
-}
+pub use crate::case::expand_env;
 
 /// Builds the system of a loaded case. `out_dir` receives a packaged FMU for `coupling = "fmu"`
 /// when the case names none.
@@ -117,7 +100,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     let mut bem: Option<BemData> = None;
     let mut hydro: Option<Box<dyn HydroCoupling>> = None;
     if let Some(h) = &c.hydro {
-        let path = case.resolve(&h.bem);
+        let path = case.resolve_file(&h.bem).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
         let data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
         warnings.extend(data.warnings.iter().cloned());
         let w = &c.waves;
@@ -140,7 +123,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             },
             WaveKind::Elevation => {
                 let f = w.file.as_ref().ok_or_else(|| err(case, "[waves] type = \"elevation\" needs `file`"))?;
-                let (times, eta) = read_elevation_file(&case.resolve(&expand_env(f).map_err(|e| err(case, format!("[waves] file: {e}")))?))?;
+                let (times, eta) = read_elevation_file(&case.resolve_file(f).map_err(|e| err(case, format!("[waves] file: {e}")))?)?;
                 WaveSpec::Elevation { times, eta, direction: dir }
             }
         };
@@ -161,7 +144,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
             Coupling::Fmu => {
                 let fmu = match &h.fmu {
-                    Some(p) => case.resolve(p),
+                    Some(p) => case.resolve_file(p).map_err(|e| err(case, format!("[hydro] fmu: {e}")))?,
                     None => {
                         std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
                         let p = out_dir.join(format!("{}.fmu", case.name));
@@ -461,12 +444,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         wall_seconds: start.elapsed().as_secs_f64(),
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
-        png: summary_png(&summary, out_dir, &case.name),
+        png: summary.png.clone(),
         warnings: built.warnings.clone(),
     })
-}
-
-fn summary_png(_s: &crate::output::OutputSummary, out_dir: &Path, name: &str) -> Option<PathBuf> {
-    let p = out_dir.join(format!("{name}.png"));
-    p.exists().then_some(p)
 }

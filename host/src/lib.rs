@@ -1,0 +1,22 @@
+//! # hydrofmu-host — the `hydrofmu` command
+//!
+//! Integrates the multibody system (the role Project Chrono plays for HydroChrono) around the
+//! `hydrofmu` hydrodynamics library or its packaged FMU, and runs case files standalone.
+//!
+//! - [`case`]: TOML case files — schema, defaults, loading and validation;
+//! - [`run`]: running a loaded case end to end;
+//! - [`mbd`]: the multibody core (bodies, joints, PTOs, the implicit integrator);
+//! - [`coupling`]: the hydro coupling trait (`direct` and `fmu`);
+//! - [`output`]: streaming CSV + HDF5 writers and the PNG plot of the main response;
+//! - [`plot`]: self-contained PNG line plots (no system fonts);
+//! - [`progress`]: the progress bar on stderr;
+//! - [`package`]: packaging a BEM file into an FMI 2.0 co-simulation `.fmu`.
+
+pub mod case;
+pub mod coupling;
+pub mod mbd;
+pub mod output;
+pub mod package;
+pub mod plot;
+pub mod progress;
+pub mod run;

@@ -1,0 +1,267 @@
+//! The `hydrofmu` command. `hydrofmu --help` lists the subcommands; every error is printed as
+//! `error: <message>` on stderr with exit code 1.
+
+use clap::{Parser, Subcommand};
+use hydrofmu::bem::irf::{IrfOptions, RadiationIrf};
+use hydrofmu::bem::BemData;
+use hydrofmu_host::{case, output, package, run};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Time-domain hydrodynamics for wave energy converters and floating wind: run case files,
+/// package BEM coefficients as an FMI 2.0 co-simulation FMU, inspect coefficient files.
+#[derive(Parser, Debug)]
+#[command(name = "hydrofmu", version, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a case file: writes DIR/NAME.csv, DIR/NAME.h5 and DIR/NAME.png (NAME = the case file stem).
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder, created if missing.
+        #[arg(long, short = 'o', default_value = "out")]
+        out: PathBuf,
+        /// No progress bar and no summary (errors are still printed).
+        #[arg(long, short = 'q')]
+        quiet: bool,
+    },
+    /// Check a case file (schema, values, referenced files) without running it.
+    Check {
+        /// The case file (TOML).
+        case: PathBuf,
+    },
+    /// Package a BEM coefficient file into an FMI 2.0 co-simulation FMU.
+    Fmu {
+        /// The coefficient file (BEMIO .h5 or Capytaine .nc).
+        bem_file: PathBuf,
+        /// The .fmu to write.
+        #[arg(long, short = 'o')]
+        output: PathBuf,
+    },
+    /// Inspect BEM coefficient files.
+    Bem {
+        #[command(subcommand)]
+        command: BemCommand,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum BemCommand {
+    /// Print a summary of a coefficient file.
+    ///
+    /// Code, ρ, g, depth; per body name, cg, displaced volume and K_hs33; frequency range and
+    /// count; headings (deg); the A∞ diagonal; whether the file has IRFs; all reader warnings.
+    Info {
+        /// The coefficient file (BEMIO .h5 or Capytaine .nc).
+        file: PathBuf,
+    },
+    /// Compute the radiation impulse response K(t) and write it as CSV.
+    ///
+    /// K(t) = (2/π) ∫ B(ω) cos(ωt) dω on t = 0, dt, ..., duration. Columns: `time`, then `K_i_j`
+    /// for every pair i, j (1-based global dof, 6·(body−1) + dof) whose K is not identically zero.
+    Irf {
+        /// The coefficient file (BEMIO .h5 or Capytaine .nc).
+        file: PathBuf,
+        /// IRF duration T_irf (s).
+        #[arg(long, default_value_t = IrfOptions::default().radiation_duration, allow_negative_numbers = true)]
+        duration: f64,
+        /// IRF time step (s).
+        #[arg(long, default_value_t = IrfOptions::default().radiation_dt, allow_negative_numbers = true)]
+        dt: f64,
+        /// The CSV file to write.
+        #[arg(long, short = 'o')]
+        output: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // --help and --version print to stdout and succeed; usage errors exit 1.
+            let code = if e.use_stderr() { 1 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    // A panic anywhere below is reported as one line, never as a Rust backtrace dump.
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        let at = info.location().map(|l| format!(" (at {}:{})", l.file(), l.line())).unwrap_or_default();
+        eprintln!("error: internal error: {msg}{at}");
+    }));
+    match std::panic::catch_unwind(|| dispatch(cli)) {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+        Err(_) => ExitCode::from(1),
+    }
+}
+
+fn dispatch(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Run { case, out, quiet } => cmd_run(&case, &out, quiet),
+        Command::Check { case } => cmd_check(&case),
+        Command::Fmu { bem_file, output } => {
+            package::package_fmu(&bem_file, &output)?;
+            println!("wrote {}", output.display());
+            Ok(())
+        }
+        Command::Bem { command: BemCommand::Info { file } } => cmd_bem_info(&file),
+        Command::Bem { command: BemCommand::Irf { file, duration, dt, output } } => cmd_bem_irf(&file, duration, dt, &output),
+    }
+}
+
+fn cmd_run(case_file: &Path, out: &Path, quiet: bool) -> Result<(), String> {
+    let loaded = case::load(case_file).map_err(|e| e.to_string())?;
+    let s = run::run_case(&loaded, out, quiet)?;
+    for w in &s.warnings {
+        eprintln!("warning: {w}");
+    }
+    if !quiet {
+        let mut files = vec![s.csv.display().to_string(), s.h5.display().to_string()];
+        if let Some(p) = &s.png {
+            files.push(p.display().to_string());
+        }
+        println!(
+            "{}: {} steps ({} Newton iterations, {:.2} per step) in {:.3} s wall time; wrote {}.",
+            loaded.name,
+            s.steps,
+            s.newton_iterations,
+            s.newton_iterations as f64 / s.steps.max(1) as f64,
+            s.wall_seconds,
+            files.join(", ")
+        );
+    }
+    Ok(())
+}
+
+fn cmd_check(case_file: &Path) -> Result<(), String> {
+    let l = case::load(case_file).map_err(|e| e.to_string())?;
+    let c = &l.case;
+    println!(
+        "{}: ok ({} bodies, {} joints, {} PTOs; {} s at dt = {} s, {} steps)",
+        case_file.display(),
+        c.bodies.len(),
+        c.joints.len(),
+        c.ptos.len(),
+        c.simulation.duration,
+        c.simulation.dt,
+        (c.simulation.duration / c.simulation.dt).round()
+    );
+    Ok(())
+}
+
+fn fmt_vec(v: &[f64]) -> String {
+    let s: Vec<String> = v.iter().map(|x| format!("{x:.6e}")).collect();
+    format!("[{}]", s.join(", "))
+}
+
+fn cmd_bem_info(file: &Path) -> Result<(), String> {
+    let d = BemData::read(file).map_err(|e| e.to_string())?;
+    let mut o = String::new();
+    use std::fmt::Write as _;
+    let _ = writeln!(o, "file:        {}", file.display());
+    let _ = writeln!(o, "code:        {}", if d.code.is_empty() { "(unknown)" } else { &d.code });
+    let _ = writeln!(o, "rho:         {} kg/m³", d.rho);
+    let _ = writeln!(o, "g:           {} m/s²", d.g);
+    let _ = writeln!(o, "water depth: {}", d.water_depth.map(|h| format!("{h} m")).unwrap_or_else(|| "infinite".into()));
+    let _ = writeln!(o, "bodies:      {}", d.n_bodies());
+    for (i, b) in d.bodies.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "  {} {:?}: cg = [{}, {}, {}] m, disp_vol = {} m³, K_hs33 = {:.6e} N/m",
+            i + 1,
+            b.name,
+            b.cg[0],
+            b.cg[1],
+            b.cg[2],
+            b.disp_vol,
+            b.k_hs[[2, 2]]
+        );
+    }
+    let (w0, w1) = (d.omega.first().copied().unwrap_or(f64::NAN), d.omega.last().copied().unwrap_or(f64::NAN));
+    let _ = writeln!(o, "frequencies: {} from {w0:.6} to {w1:.6} rad/s (periods {:.3} to {:.3} s)", d.omega.len(), 2.0 * std::f64::consts::PI / w1, 2.0 * std::f64::consts::PI / w0);
+    let hd: Vec<String> = d.headings.iter().map(|h| format!("{}", (h.to_degrees() * 1e9).round() / 1e9)).collect();
+    let _ = writeln!(o, "headings:    {} ({} deg)", d.headings.len(), hd.join(", "));
+    let _ = writeln!(o, "A∞ diagonal (kg, kg·m²):");
+    for (i, b) in d.bodies.iter().enumerate() {
+        let diag: Vec<f64> = (0..6).map(|k| d.added_mass_inf[[6 * i + k, 6 * i + k]]).collect();
+        let _ = writeln!(o, "  {} {:?}: {}", i + 1, b.name, fmt_vec(&diag));
+    }
+    match &d.radiation_irf {
+        Some(k) => {
+            let _ = writeln!(o, "radiation IRF:  in the file ({} samples, dt = {} s, T = {} s)", k.t.len(), k.dt(), k.t.last().unwrap_or(&0.0));
+        }
+        None => {
+            let _ = writeln!(o, "radiation IRF:  not in the file (computed from B(ω) when needed)");
+        }
+    }
+    match &d.excitation_irf {
+        Some(k) => {
+            let _ = writeln!(
+                o,
+                "excitation IRF: in the file ({} samples, t = {} .. {} s)",
+                k.t.len(),
+                k.t.first().unwrap_or(&0.0),
+                k.t.last().unwrap_or(&0.0)
+            );
+        }
+        None => {
+            let _ = writeln!(o, "excitation IRF: not in the file (computed from X(ω) when needed)");
+        }
+    }
+    if d.warnings.is_empty() {
+        let _ = writeln!(o, "warnings:    none");
+    } else {
+        let _ = writeln!(o, "warnings:    {}", d.warnings.len());
+        for w in &d.warnings {
+            let _ = writeln!(o, "  - {w}");
+        }
+    }
+    print!("{o}");
+    Ok(())
+}
+
+fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), String> {
+    let opts = IrfOptions { radiation_duration: duration, radiation_dt: dt, ..IrfOptions::default() };
+    opts.validate().map_err(|e| format!("--duration {duration} --dt {dt}: {e}"))?;
+    let d = BemData::read(file).map_err(|e| e.to_string())?;
+    let irf = RadiationIrf::compute(&d, &opts);
+    let n = d.n_dof();
+    let pairs: Vec<(usize, usize)> =
+        (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).filter(|&(i, j)| (0..irf.t.len()).any(|m| irf.k[[m, i, j]] != 0.0)).collect();
+    if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
+    }
+    let f = std::fs::File::create(out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    let e = |e: std::io::Error| format!("{}: {e}", out.display());
+    let mut header = vec!["time".to_string()];
+    header.extend(pairs.iter().map(|(i, j)| format!("K_{}_{}", i + 1, j + 1)));
+    writeln!(w, "{}", header.join(",")).map_err(e)?;
+    for (m, t) in irf.t.iter().enumerate() {
+        output::write_value(&mut w, *t).map_err(e)?;
+        for &(i, j) in &pairs {
+            w.write_all(b",").map_err(e)?;
+            output::write_value(&mut w, irf.k[[m, i, j]]).map_err(e)?;
+        }
+        w.write_all(b"\n").map_err(e)?;
+    }
+    w.flush().map_err(e)?;
+    println!("wrote {} ({} samples, {} non-zero pairs of {} dof)", out.display(), irf.t.len(), pairs.len(), n);
+    Ok(())
+}

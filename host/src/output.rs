@@ -1,0 +1,506 @@
+//! Streaming result writers: `DIR/<case>.csv`, `DIR/<case>.h5` and the plot `DIR/<case>.png`.
+//!
+//! Memory stays flat however long the run: CSV rows go through a buffered writer, HDF5 rows are
+//! appended to a chunked, resizable dataset in blocks of [`H5_BLOCK_ROWS`] rows, and the plot is
+//! drawn from a min/max-preserving decimated copy of the plotted columns of at most
+//! [`PLOT_MAX_POINTS`] points.
+//!
+//! File layout (the "Host contract" in ARCHITECTURE.md fixes the column names):
+//! - CSV: a header line with the column names separated by commas, then one line per row; values
+//!   are printed with the shortest representation that reads back to the same f64 (plain
+//!   decimals for 1e-3 ≤ |v| < 1e16, else `1.2345e-7`-style exponents).
+//! - HDF5: dataset `results` (f64, rows × columns, chunked [`H5_BLOCK_ROWS`] × columns,
+//!   unlimited rows), dataset `columns` (variable-length UTF-8 strings, the names; also stored as
+//!   the string attribute `columns` of `results`, comma-separated), scalar string dataset `case`
+//!   (the case file text) and scalar string attribute `case_name` on the root.
+
+use crate::plot;
+use hdf5::types::VarLenUnicode;
+use ndarray::ArrayView2;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+/// Rows per HDF5 append (and chunk height).
+pub const H5_BLOCK_ROWS: usize = 4096;
+/// Upper bound on the number of points per plotted line.
+pub const PLOT_MAX_POINTS: usize = 20_000;
+
+/// What [`Output::finish`] wrote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputSummary {
+    /// Number of data rows written.
+    pub rows: usize,
+    /// `DIR/<case>.csv`.
+    pub csv: PathBuf,
+    /// `DIR/<case>.h5`.
+    pub h5: PathBuf,
+    /// `DIR/<case>.png`, when plot columns were given.
+    pub png: Option<PathBuf>,
+}
+
+impl OutputSummary {
+    /// All files written, in the order csv, h5, png.
+    pub fn files(&self) -> Vec<&Path> {
+        let mut v = vec![self.csv.as_path(), self.h5.as_path()];
+        if let Some(p) = &self.png {
+            v.push(p);
+        }
+        v
+    }
+}
+
+/// Streaming writer of one run's results.
+pub struct Output {
+    columns: Vec<String>,
+    case_name: String,
+    csv_path: PathBuf,
+    h5_path: PathBuf,
+    png_path: PathBuf,
+    csv: BufWriter<File>,
+    _h5: hdf5::File,
+    results: hdf5::Dataset,
+    /// Rows not yet appended to `results`, row-major.
+    block: Vec<f64>,
+    /// Rows already in `results`.
+    h5_rows: usize,
+    rows: usize,
+    plot_columns: Vec<usize>,
+    decimator: Decimator,
+    finished: bool,
+}
+
+fn h5err<'a>(path: &'a Path, what: &str) -> impl Fn(hdf5::Error) -> String + 'a {
+    let what = what.to_string();
+    move |e| format!("{}: {what}: {e}", path.display())
+}
+
+fn vlu(s: &str) -> Result<VarLenUnicode, String> {
+    VarLenUnicode::from_str(s).map_err(|e| format!("cannot store text in HDF5 ({e})"))
+}
+
+impl Output {
+    /// Creates `dir` if missing and opens `dir/<case_name>.csv` and `.h5` (truncating them),
+    /// writing the CSV header, the HDF5 `columns` and `case` datasets. `plot_columns` are indices
+    /// into `columns` (never 0, the time) drawn in `dir/<case_name>.png` by [`Output::finish`];
+    /// empty = no plot. Column 0 is the time.
+    pub fn create(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>) -> Result<Output, String> {
+        if columns.is_empty() {
+            return Err("output: no columns".into());
+        }
+        for c in &columns {
+            if c.contains([',', '\n', '\r', '"']) {
+                return Err(format!("output: column name {c:?} contains a comma, quote or line break"));
+            }
+        }
+        for &k in &plot_columns {
+            if k == 0 || k >= columns.len() {
+                return Err(format!("output: plot column {k} is not a data column (1..{})", columns.len() - 1));
+            }
+        }
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the output folder: {e}", dir.display()))?;
+        let csv_path = dir.join(format!("{case_name}.csv"));
+        let h5_path = dir.join(format!("{case_name}.h5"));
+        let png_path = dir.join(format!("{case_name}.png"));
+
+        let f = File::create(&csv_path).map_err(|e| format!("{}: cannot create: {e}", csv_path.display()))?;
+        let mut csv = BufWriter::with_capacity(1 << 16, f);
+        writeln!(csv, "{}", columns.join(",")).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+
+        let h5 = hdf5::File::create(&h5_path).map_err(h5err(&h5_path, "cannot create"))?;
+        let n = columns.len();
+        let results = h5
+            .new_dataset::<f64>()
+            .chunk((H5_BLOCK_ROWS, n))
+            .shape((0.., n))
+            .create("results")
+            .map_err(h5err(&h5_path, "creating dataset `results`"))?;
+        let names: Vec<VarLenUnicode> = columns.iter().map(|c| vlu(c)).collect::<Result<_, _>>()?;
+        h5.new_dataset_builder()
+            .with_data(&names)
+            .create("columns")
+            .map_err(h5err(&h5_path, "writing dataset `columns`"))?;
+        let attr = results.new_attr::<VarLenUnicode>().shape(()).create("columns").map_err(h5err(&h5_path, "attribute `columns`"))?;
+        attr.write_scalar(&vlu(&columns.join(","))?).map_err(h5err(&h5_path, "attribute `columns`"))?;
+        let case = h5.new_dataset::<VarLenUnicode>().shape(()).create("case").map_err(h5err(&h5_path, "dataset `case`"))?;
+        case.write_scalar(&vlu(case_text)?).map_err(h5err(&h5_path, "dataset `case`"))?;
+        let attr = h5.new_attr::<VarLenUnicode>().shape(()).create("case_name").map_err(h5err(&h5_path, "attribute `case_name`"))?;
+        attr.write_scalar(&vlu(case_name)?).map_err(h5err(&h5_path, "attribute `case_name`"))?;
+
+        let decimator = Decimator::new(plot_columns.len(), PLOT_MAX_POINTS / 2);
+        Ok(Output {
+            columns,
+            case_name: case_name.to_string(),
+            csv_path,
+            h5_path,
+            png_path,
+            csv,
+            _h5: h5,
+            results,
+            block: Vec::with_capacity(H5_BLOCK_ROWS * n),
+            h5_rows: 0,
+            rows: 0,
+            plot_columns,
+            decimator,
+            finished: false,
+        })
+    }
+
+    /// The column names.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Appends one row (`row.len()` must equal the number of columns; `row[0]` is the time).
+    /// Allocation-free except when an HDF5 block is flushed.
+    pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
+        if row.len() != self.columns.len() {
+            return Err(format!("output: row has {} values for {} columns", row.len(), self.columns.len()));
+        }
+        let e = |e: std::io::Error| format!("{}: {e}", self.csv_path.display());
+        for (k, v) in row.iter().enumerate() {
+            if k > 0 {
+                self.csv.write_all(b",").map_err(e)?;
+            }
+            write_value(&mut self.csv, *v).map_err(e)?;
+        }
+        self.csv.write_all(b"\n").map_err(e)?;
+        self.block.extend_from_slice(row);
+        if self.block.len() >= H5_BLOCK_ROWS * self.columns.len() {
+            self.flush_h5()?;
+        }
+        if !self.plot_columns.is_empty() {
+            let cols = &self.plot_columns;
+            self.decimator.push(row[0], cols.iter().map(|&c| row[c]));
+        }
+        self.rows += 1;
+        Ok(())
+    }
+
+    fn flush_h5(&mut self) -> Result<(), String> {
+        let n = self.columns.len();
+        let k = self.block.len() / n;
+        if k == 0 {
+            return Ok(());
+        }
+        let (r0, r1) = (self.h5_rows, self.h5_rows + k);
+        self.results.resize((r1, n)).map_err(h5err(&self.h5_path, "resizing `results`"))?;
+        let view = ArrayView2::from_shape((k, n), &self.block).expect("block is k×n");
+        self.results.write_slice(view, (r0..r1, ..)).map_err(h5err(&self.h5_path, "writing `results`"))?;
+        self.h5_rows = r1;
+        self.block.clear();
+        Ok(())
+    }
+
+    /// Flushes the CSV and the HDF5 file and, with plot columns, writes the PNG of them against
+    /// time (title = the case name).
+    pub fn finish(mut self) -> Result<OutputSummary, String> {
+        self.finished = true;
+        self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display()))?;
+        self.flush_h5()?;
+        self._h5.flush().map_err(h5err(&self.h5_path, "flushing"))?;
+        let png = if self.plot_columns.is_empty() || self.rows == 0 {
+            None
+        } else {
+            let (t, vals) = self.decimator.points();
+            let series: Vec<(String, Vec<f64>)> =
+                self.plot_columns.iter().zip(vals).map(|(&c, v)| (self.columns[c].clone(), v)).collect();
+            plot::plot_png(&self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
+            Some(self.png_path.clone())
+        };
+        Ok(OutputSummary { rows: self.rows, csv: self.csv_path.clone(), h5: self.h5_path.clone(), png })
+    }
+}
+
+impl Drop for Output {
+    /// A run that fails midway still leaves every row written so far in both files.
+    fn drop(&mut self) {
+        if !self.finished {
+            let _ = self.csv.flush();
+            let _ = self.flush_h5();
+        }
+    }
+}
+
+/// Writes `v` as the shortest text that parses back to the same f64: plain decimals for
+/// 1e-3 ≤ |v| < 1e16 and 0, exponent notation otherwise ("NaN", "inf", "-inf" as Rust prints
+/// them, which numpy and pandas read).
+pub fn write_value<W: Write>(w: &mut W, v: f64) -> std::io::Result<()> {
+    let a = v.abs();
+    if v == 0.0 || (1e-3..1e16).contains(&a) || !v.is_finite() {
+        write!(w, "{v}")
+    } else {
+        write!(w, "{v:e}")
+    }
+}
+
+/// Streaming min/max-preserving decimation of several series sharing one time axis, in bounded
+/// memory: the stream is cut into buckets of `stride` rows; each bucket keeps its first and last
+/// time and, per series, its minimum and maximum and which came first. When `max_buckets` buckets
+/// are full, neighbours are merged pairwise and `stride` doubles. Each bucket gives two points
+/// (one if it holds a single row), so a line has at most 2·`max_buckets` points and every extreme
+/// of the full record is on it. Storage is allocated once, in [`Decimator::new`].
+#[derive(Clone, Debug)]
+pub struct Decimator {
+    n: usize,
+    max_buckets: usize,
+    stride: usize,
+    /// Closed buckets: (t_first, t_last, rows).
+    spans: Vec<(f64, f64, usize)>,
+    /// Closed buckets' per-series min, max and "min came first", `n` entries per bucket.
+    min: Vec<f64>,
+    max: Vec<f64>,
+    min_first: Vec<bool>,
+    /// The bucket being filled (rows = 0: none).
+    open_span: (f64, f64, usize),
+    open_min: Vec<f64>,
+    open_max: Vec<f64>,
+    open_min_first: Vec<bool>,
+}
+
+/// Merges bucket b (later) into bucket a for one series: returns (min, max, min_first).
+fn merge_one(a: (f64, f64, bool), b: (f64, f64, bool)) -> (f64, f64, bool) {
+    let min_from_b = b.0 < a.0 || a.0.is_nan();
+    let max_from_b = b.1 > a.1 || a.1.is_nan();
+    let min_first = match (min_from_b, max_from_b) {
+        (false, false) => a.2,
+        (true, true) => b.2,
+        (false, true) => true,
+        (true, false) => false,
+    };
+    (if min_from_b { b.0 } else { a.0 }, if max_from_b { b.1 } else { a.1 }, min_first)
+}
+
+impl Decimator {
+    /// For `n_series` series, keeping at most `max_buckets` buckets (at least 2).
+    pub fn new(n_series: usize, max_buckets: usize) -> Self {
+        let max_buckets = max_buckets.max(2);
+        let n = n_series;
+        Decimator {
+            n,
+            max_buckets,
+            stride: 1,
+            spans: Vec::with_capacity(max_buckets),
+            min: Vec::with_capacity(max_buckets * n),
+            max: Vec::with_capacity(max_buckets * n),
+            min_first: Vec::with_capacity(max_buckets * n),
+            open_span: (0.0, 0.0, 0),
+            open_min: vec![0.0; n],
+            open_max: vec![0.0; n],
+            open_min_first: vec![true; n],
+        }
+    }
+
+    /// Adds one row: time `t` and one value per series. Allocation-free.
+    pub fn push(&mut self, t: f64, vals: impl Iterator<Item = f64>) {
+        if self.open_span.2 == 0 {
+            self.open_span = (t, t, 1);
+            for (k, v) in vals.take(self.n).enumerate() {
+                self.open_min[k] = v;
+                self.open_max[k] = v;
+                self.open_min_first[k] = true;
+            }
+        } else {
+            self.open_span.1 = t;
+            self.open_span.2 += 1;
+            for (k, v) in vals.take(self.n).enumerate() {
+                let m = merge_one((self.open_min[k], self.open_max[k], self.open_min_first[k]), (v, v, true));
+                (self.open_min[k], self.open_max[k], self.open_min_first[k]) = m;
+            }
+        }
+        if self.open_span.2 >= self.stride {
+            self.spans.push(self.open_span);
+            self.min.extend_from_slice(&self.open_min);
+            self.max.extend_from_slice(&self.open_max);
+            self.min_first.extend_from_slice(&self.open_min_first);
+            self.open_span.2 = 0;
+            if self.spans.len() >= self.max_buckets {
+                self.halve();
+            }
+        }
+    }
+
+    /// Merges closed buckets pairwise, in place; doubles the stride.
+    fn halve(&mut self) {
+        let (nb, n) = (self.spans.len(), self.n);
+        let mut w = 0;
+        let mut r = 0;
+        while r < nb {
+            let mut span = self.spans[r];
+            for k in 0..n {
+                let mut m = (self.min[r * n + k], self.max[r * n + k], self.min_first[r * n + k]);
+                if r + 1 < nb {
+                    let b = (self.min[(r + 1) * n + k], self.max[(r + 1) * n + k], self.min_first[(r + 1) * n + k]);
+                    m = merge_one(m, b);
+                }
+                (self.min[w * n + k], self.max[w * n + k], self.min_first[w * n + k]) = m;
+            }
+            if r + 1 < nb {
+                let b = self.spans[r + 1];
+                span = (span.0, b.1, span.2 + b.2);
+            }
+            self.spans[w] = span;
+            w += 1;
+            r += 2;
+        }
+        self.spans.truncate(w);
+        self.min.truncate(w * n);
+        self.max.truncate(w * n);
+        self.min_first.truncate(w * n);
+        self.stride *= 2;
+    }
+
+    /// Rows per bucket now.
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+
+    /// The decimated line: times and, per series, values (same length).
+    pub fn points(&self) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let n = self.n;
+        let mut t = Vec::new();
+        let mut v: Vec<Vec<f64>> = vec![Vec::new(); n];
+        let closed = self.spans.iter().enumerate().map(|(b, s)| (*s, &self.min[b * n..(b + 1) * n], &self.max[b * n..(b + 1) * n], &self.min_first[b * n..(b + 1) * n]));
+        let open = (self.open_span.2 > 0).then(|| (self.open_span, &self.open_min[..], &self.open_max[..], &self.open_min_first[..]));
+        for (span, min, max, min_first) in closed.chain(open) {
+            if span.2 == 1 {
+                t.push(span.0);
+                for k in 0..n {
+                    v[k].push(min[k]);
+                }
+            } else {
+                t.push(span.0);
+                t.push(span.1);
+                for k in 0..n {
+                    let (a, b) = if min_first[k] { (min[k], max[k]) } else { (max[k], min[k]) };
+                    v[k].push(a);
+                    v[k].push(b);
+                }
+            }
+        }
+        (t, v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tmp(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("hydrofmu-output-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    }
+
+    #[test]
+    fn test_output_csv_and_h5_round_trip() {
+        let dir = tmp("roundtrip").join("nested"); // created on demand
+        let cols: Vec<String> = ["time", "b.x", "b.z"].iter().map(|s| s.to_string()).collect();
+        let mut out = Output::create(&dir, "case1", cols.clone(), "[simulation]\nduration = 1\n", vec![2]).unwrap();
+        for i in 0..10 {
+            let t = i as f64 * 0.1;
+            out.write_row(&[t, 1e-7 * i as f64, (t * 3.0).sin() * 1e20]).unwrap();
+        }
+        assert!(out.write_row(&[1.0, 2.0]).unwrap_err().contains("2 values for 3 columns"));
+        let s = out.finish().unwrap();
+        assert_eq!(s.rows, 10);
+        assert_eq!(s.png.as_deref(), Some(dir.join("case1.png").as_path()));
+        assert!(dir.join("case1.png").metadata().unwrap().len() > 1000);
+
+        let text = std::fs::read_to_string(&s.csv).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "time,b.x,b.z");
+        assert_eq!(lines.len(), 11);
+        for (i, line) in lines[1..].iter().enumerate() {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let t = i as f64 * 0.1;
+            assert_eq!(v, vec![t, 1e-7 * i as f64, (t * 3.0).sin() * 1e20], "row {i}: {line}");
+        }
+
+        let f = hdf5::File::open(&s.h5).unwrap();
+        let r = f.dataset("results").unwrap().read_2d::<f64>().unwrap();
+        assert_eq!(r.shape(), &[10, 3]);
+        assert_eq!(r[[7, 0]], 7.0 * 0.1);
+        assert_eq!(r[[7, 2]], (7.0 * 0.1f64 * 3.0).sin() * 1e20);
+        let names: Vec<VarLenUnicode> = f.dataset("columns").unwrap().read_raw().unwrap();
+        let names: Vec<String> = names.iter().map(|s| s.as_str().to_string()).collect();
+        assert_eq!(names, cols);
+        let case: VarLenUnicode = f.dataset("case").unwrap().read_scalar().unwrap();
+        assert_eq!(case.as_str(), "[simulation]\nduration = 1\n");
+        std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn test_output_h5_appends_across_blocks() {
+        let dir = tmp("blocks");
+        let cols: Vec<String> = ["time", "a"].iter().map(|s| s.to_string()).collect();
+        let mut out = Output::create(&dir, "c", cols, "", vec![]).unwrap();
+        let n = 2 * H5_BLOCK_ROWS + 17;
+        for i in 0..n {
+            out.write_row(&[i as f64, -(i as f64)]).unwrap();
+        }
+        let s = out.finish().unwrap();
+        assert!(s.png.is_none());
+        let r = hdf5::File::open(&s.h5).unwrap().dataset("results").unwrap().read_2d::<f64>().unwrap();
+        assert_eq!(r.shape(), &[n, 2]);
+        assert!((0..n).all(|i| r[[i, 0]] == i as f64 && r[[i, 1]] == -(i as f64)));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn test_output_rejects_bad_plot_column() {
+        let cols: Vec<String> = ["time", "a"].iter().map(|s| s.to_string()).collect();
+        let e = Output::create(&tmp("badplot"), "c", cols, "", vec![0]).err().unwrap();
+        assert!(e.contains("plot column 0"), "{e}");
+    }
+
+    #[test]
+    fn test_output_write_value_round_trips() {
+        for v in [0.0, -0.0, 1.0, -2.5, 1e-5, 9.99e-6, 1.2345678901234567e-300, 6.02e23, 1e16, 123456.789, f64::MAX, f64::MIN_POSITIVE] {
+            let mut s = Vec::new();
+            write_value(&mut s, v).unwrap();
+            let s = String::from_utf8(s).unwrap();
+            assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
+            assert!(s.len() <= 24, "{s} is too long");
+        }
+    }
+
+    #[test]
+    fn test_output_decimator_bounded_and_keeps_extremes() {
+        // 1e6 rows of a 1 Hz sine sampled at 1 kHz plus one spike: the decimated line has at most
+        // 2·max_buckets points and still shows the spike and the ±1 envelope.
+        let mut d = Decimator::new(1, 1000);
+        let n = 1_000_000;
+        for i in 0..n {
+            let t = i as f64 * 1e-3;
+            let v = if i == 543_210 { 7.0 } else { (2.0 * std::f64::consts::PI * t).sin() };
+            d.push(t, std::iter::once(v));
+        }
+        let (t, v) = d.points();
+        assert!(t.len() <= 2000 && t.len() == v[0].len(), "{}", t.len());
+        assert!(t.windows(2).all(|w| w[1] >= w[0]));
+        let max = v[0].iter().cloned().fold(f64::MIN, f64::max);
+        let min = v[0].iter().cloned().fold(f64::MAX, f64::min);
+        assert_eq!(max, 7.0);
+        assert!((min + 1.0).abs() < 1e-6);
+        assert_eq!(t[0], 0.0);
+        assert_eq!(*t.last().unwrap(), (n - 1) as f64 * 1e-3);
+    }
+
+    #[test]
+    fn test_output_decimator_short_record_is_exact() {
+        let mut d = Decimator::new(2, 100);
+        for i in 0..50 {
+            d.push(i as f64, [i as f64, -(i as f64)].into_iter());
+        }
+        let (t, v) = d.points();
+        assert_eq!(t, (0..50).map(|i| i as f64).collect::<Vec<_>>());
+        assert_eq!(v[1][49], -49.0);
+    }
+}
