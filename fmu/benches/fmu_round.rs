@@ -1,0 +1,110 @@
+//! Benchmark (not a test): the cost of one co-simulation round of a one-body FMU — fmi2SetReal of
+//! the 12 position/velocity inputs, fmi2GetReal of the 24 force outputs, fmi2DoStep — calling the
+//! exported `fmi2*` functions in-process through the Rust ABI (no dlopen, no Python).
+//!
+//! Run: `cargo bench -p hydrofmu --bench fmu_round` (release profile). Data: the reference sphere
+//! `$HYDRO_REFERENCE_DIR/bem/bemio/sphere_wamit.h5` (radiation IRF 1001 samples), else the
+//! project's `resources/bem/sphere.h5`. Prints µs per round for still water, a regular wave and
+//! an irregular sea of 1000 components, and for comparison the physics alone
+//! (`HydroModel::evaluate` + `commit`, no ABI).
+
+use hydrofmu::fmi2::exports::*;
+use hydrofmu::fmi2::types::*;
+use hydrofmu::BemData;
+use model_description::{content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable};
+use std::ffi::CString;
+use std::path::PathBuf;
+use std::time::Instant;
+
+extern "C" fn quiet_logger(_: fmi2ComponentEnvironment, _: fmi2String, _: Fmi2Status, _: fmi2String, msg: fmi2String) {
+    let m = unsafe { std::ffi::CStr::from_ptr(msg) };
+    eprintln!("FMU: {}", m.to_string_lossy());
+}
+
+fn bem_file() -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let refdir = std::env::var_os("HYDRO_REFERENCE_DIR").map(PathBuf::from).map(|p| if p.is_relative() { root.join(p) } else { p }).unwrap_or_else(|| root.join("../shared/reference"));
+    [refdir.join("bem/bemio/sphere_wamit.h5"), root.join("resources/bem/sphere.h5")].into_iter().find(|p| p.is_file())
+}
+
+fn main() {
+    let Some(bem) = bem_file() else {
+        eprintln!("fmu_round: no coefficient file (reference folder or resources/bem/sphere.h5); nothing to measure");
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("hydrofmu_bench_{}", std::process::id()));
+    let res = dir.join("resources");
+    std::fs::create_dir_all(&res).unwrap();
+    let name = bem.file_name().unwrap().to_str().unwrap().to_string();
+    std::fs::copy(&bem, res.join(&name)).unwrap();
+    let data = BemData::read(&bem).unwrap();
+    let info = ModelInfo { bem_file: name.clone(), bodies: data.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
+    let table = VariableTable::new(&info).unwrap();
+    let guid = CString::new(content_guid(&table, &std::fs::read(&bem).unwrap())).unwrap();
+    let uri = CString::new(format!("file://{}", res.display())).unwrap();
+    // SAFETY (bench only): a non-variadic logger called through the variadic pointer type; on
+    // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
+    let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<extern "C" fn(_, _, _, _, _), unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, Fmi2Status, fmi2String, fmi2String, ...)>(quiet_logger) });
+    let cb = fmi2CallbackFunctions { logger, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
+    let nb = table.n_bodies;
+    let vr = |id: VarId| id.value_reference(nb);
+    let inputs: Vec<u32> = [BodyGroup::Position, BodyGroup::Velocity].iter().flat_map(|&g| (0..6).map(move |k| VarId::Body { body: 0, group: g, dof: k })).map(vr).collect();
+    let outputs: Vec<u32> = [BodyGroup::Force, BodyGroup::ForceHydrostatic, BodyGroup::ForceRadiation, BodyGroup::ForceExcitation].iter().flat_map(|&g| (0..6).map(move |k| VarId::Body { body: 0, group: g, dof: k })).map(vr).collect();
+    println!("fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round, dt = 0.015 s", bem.display(), nb);
+    for (label, wave_type) in [("still water", 0), ("regular wave", 1), ("irregular, 1000 components", 2)] {
+        unsafe {
+            let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), uri.as_ptr(), &cb, 0, 0);
+            assert!(!c.is_null());
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+            let wt = [vr(VarId::Param(Param::WaveType))];
+            assert_eq!(fmi2SetInteger(c, wt.as_ptr(), 1, [wave_type].as_ptr()), Fmi2Status::OK);
+            assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+            let mut x = [0.0f64; 12];
+            let mut y = [0.0f64; 24];
+            let dt = 0.015;
+            let rounds = 20_000;
+            let mut t = 0.0;
+            let mut sink = 0.0;
+            let mut run = |n: usize, t: &mut f64| {
+                for k in 0..n {
+                    let s = (k as f64 * dt).sin();
+                    x[2] = -2.0 + 0.5 * s;
+                    x[8] = 0.5 * (k as f64 * dt).cos();
+                    assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 12, x.as_ptr()), Fmi2Status::OK);
+                    assert_eq!(fmi2GetReal(c, outputs.as_ptr(), 24, y.as_mut_ptr()), Fmi2Status::OK);
+                    sink += y[2];
+                    assert_eq!(fmi2DoStep(c, *t, dt, 1), Fmi2Status::OK);
+                    *t += dt;
+                }
+            };
+            run(2_000, &mut t); // warm-up, fills the IRF window
+            let t0 = Instant::now();
+            run(rounds, &mut t);
+            let us = t0.elapsed().as_secs_f64() * 1e6 / rounds as f64;
+            println!("  {label:<28} {us:8.2} µs/round   (checksum {sink:.3e})");
+            fmi2FreeInstance(c);
+        }
+    }
+    // The same physics without the ABI: HydroModel::evaluate + commit (still water).
+    let waves = hydrofmu::waves::WaveField::new(hydrofmu::waves::WaveSpec::Still, hydrofmu::waves::Ramp::none(), data.water_depth, data.g).unwrap();
+    let mut m = hydrofmu::HydroModel::new(data, waves, Default::default()).unwrap();
+    let (pairs, len) = (m.radiation().active_pairs(), m.radiation().len());
+    let n = m.n_dof();
+    let mut q = m.equilibrium_positions();
+    let mut v = vec![0.0; n];
+    let mut f = hydrofmu::model::HydroForces::zeros(n);
+    let dt = 0.015;
+    let rounds = 20_000;
+    let t0 = Instant::now();
+    for k in 0..rounds + 2000 {
+        let t = k as f64 * dt;
+        q[2] = -2.0 + 0.5 * t.sin();
+        v[2] = 0.5 * t.cos();
+        m.evaluate(t, &q, &v, None, &mut f).unwrap();
+        m.commit(t, &v).unwrap();
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / (rounds + 2000) as f64;
+    println!("  HydroModel evaluate+commit   {us:8.2} µs/round   (radiation: {pairs} active dof pairs × {len} IRF samples)");
+    let _ = std::fs::remove_dir_all(&dir);
+}

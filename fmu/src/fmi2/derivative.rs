@@ -1,0 +1,117 @@
+//! `fmi2GetDirectionalDerivative` for the force outputs with respect to the position and
+//! velocity inputs:
+//!
+//!   dv_unknown = J · dv_known,   J_ij = ∂F_i/∂u_j,
+//!   F ∈ {force, force_hydrostatic, force_radiation, force_excitation}, u ∈ {position, velocity}.
+//!
+//! How each column J_:j is obtained from the pure [`crate::model::HydroModel::evaluate`] at the
+//! current (history, t, q, v, a):
+//! - velocity inputs: the forces are affine in q̇ (the convolution is linear in the velocity
+//!   samples, the current input included), so J_:j = F(u + e_j) − F(u) with a unit step — exact
+//!   up to rounding;
+//! - position inputs: hydrostatics is affine (−K_hs) and radiation does not depend on q, so the
+//!   same unit step is exact for them; the excitation of regular/irregular waves depends on the
+//!   horizontal position x, y through the phase k·Δx — nonlinear — so for x and y the excitation
+//!   column is the central difference (F(q + δe_j) − F(q − δe_j)) / 2δ with δ = 1e-4 m
+//!   (truncation error ≈ (kδ)²/6 relative: < 4e-8 for k ≤ 15 rad/m, i.e. ω ≤ 12 rad/s in deep
+//!   water; rounding ≈ ε|F|/δ). Other position dofs do not enter the excitation.
+//!
+//! Accelerations (only in `force` with `added_mass_in_force`) are not offered as knowns.
+
+use super::instance::{Instance, Lifecycle};
+use crate::model::HydroForces;
+use model_description::{BodyGroup, VarId};
+
+/// Central-difference step for the horizontal-position dependence of the excitation (m).
+pub const POSITION_STEP: f64 = 1e-4;
+
+fn component(f: &HydroForces, g: BodyGroup) -> &[f64] {
+    match g {
+        BodyGroup::Force => &f.total,
+        BodyGroup::ForceHydrostatic => &f.hydrostatic,
+        BodyGroup::ForceRadiation => &f.radiation,
+        BodyGroup::ForceExcitation => &f.excitation,
+        _ => unreachable!("unknowns are force outputs"),
+    }
+}
+
+impl Instance {
+    /// Fills `dv_unknown[i] = Σ_j ∂F(unknown_i)/∂(known_j) · dv_known[j]`.
+    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> Result<(), String> {
+        const CALL: &str = "fmi2GetDirectionalDerivative";
+        self.require(CALL, &[Lifecycle::InitializationMode, Lifecycle::StepComplete, Lifecycle::Terminated])?;
+        let mut unk = Vec::with_capacity(unknowns.len());
+        for &vr in unknowns {
+            match self.var(vr).map_err(|e| format!("{CALL}: {e}"))? {
+                VarId::Body { body, group: g @ (BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation), dof } => unk.push((g, 6 * body + dof)),
+                id => return Err(format!("{CALL}: unknown {} (value reference {vr}) is not a force output; derivatives are provided for body[i].force*[k] only", id.name())),
+            }
+        }
+        let mut kn = Vec::with_capacity(knowns.len());
+        for &vr in knowns {
+            match self.var(vr).map_err(|e| format!("{CALL}: {e}"))? {
+                VarId::Body { body, group: g @ (BodyGroup::Position | BodyGroup::Velocity), dof } => kn.push((g, 6 * body + dof, dof)),
+                id => return Err(format!("{CALL}: known {} (value reference {vr}) is not a position or velocity input; derivatives are provided with respect to body[i].position[k] and body[i].velocity[k] only", id.name())),
+            }
+        }
+        if let Some((j, x)) = dv_known.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(format!("{CALL}: dvKnown[{j}] = {x} is not finite"));
+        }
+        self.ensure_model().map_err(|e| format!("{CALL}: {e}"))?;
+        let n = self.table.n_dof();
+        let t = self.time;
+        let (mut q, mut v) = (self.q.clone(), self.v.clone());
+        let a = self.a.clone();
+        let moving_waves = {
+            let m = &self.model.as_ref().expect("built").1;
+            !m.waves().is_still() && m.waves().elevation_record().is_none()
+        };
+        let model = &mut self.model.as_mut().expect("built").1;
+        let mut base = HydroForces::zeros(n);
+        let mut plus = HydroForces::zeros(n);
+        let mut minus = HydroForces::zeros(n);
+        let ev = |m: &mut crate::model::HydroModel, q: &[f64], v: &[f64], out: &mut HydroForces| m.evaluate(t, q, v, Some(&a), out).map_err(|e| format!("{CALL}: {e}"));
+        ev(model, &q, &v, &mut base)?;
+        dv_unknown.iter_mut().for_each(|x| *x = 0.0);
+        for (&(g, j, dof), &s) in kn.iter().zip(dv_known) {
+            if s == 0.0 {
+                continue;
+            }
+            // unit step: exact for everything that is affine in u_j
+            match g {
+                BodyGroup::Position => {
+                    q[j] += 1.0;
+                    ev(model, &q, &v, &mut plus)?;
+                    q[j] -= 1.0;
+                }
+                _ => {
+                    v[j] += 1.0;
+                    ev(model, &q, &v, &mut plus)?;
+                    v[j] -= 1.0;
+                }
+            }
+            let central = g == BodyGroup::Position && dof < 2 && moving_waves;
+            if central {
+                let x0 = q[j];
+                q[j] = x0 + POSITION_STEP;
+                ev(model, &q, &v, &mut minus)?;
+                let fp = minus.excitation.clone();
+                q[j] = x0 - POSITION_STEP;
+                ev(model, &q, &v, &mut minus)?;
+                q[j] = x0;
+                for (i, fpi) in fp.iter().enumerate() {
+                    let d_exc = (fpi - minus.excitation[i]) / (2.0 * POSITION_STEP);
+                    // replace the (nonlinear) excitation part of the unit-step column
+                    let unit_exc = plus.excitation[i] - base.excitation[i];
+                    plus.excitation[i] = base.excitation[i] + d_exc;
+                    plus.total[i] += d_exc - unit_exc;
+                }
+            }
+            for (o, &(ug, i)) in dv_unknown.iter_mut().zip(&unk) {
+                let col = component(&plus, ug)[i] - component(&base, ug)[i];
+                *o += col * s;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,509 @@
+//! One FMU instance: the lifecycle state machine, parameters, inputs, the hydrodynamic model and
+//! the lazily computed outputs. No FMI pointer handling here (that is [`super::exports`]); every
+//! method returns `Result<_, String>` whose error text names the variable, file or call.
+//!
+//! Lifecycle (FMI 2.0 co-simulation, §4.2.4):
+//!
+//! ```text
+//! Instantiated --EnterInitializationMode--> InitializationMode --ExitInitializationMode--> StepComplete
+//! StepComplete --DoStep--> StepComplete;  StepComplete --Terminate--> Terminated
+//! any --Reset--> Instantiated;  a failure that leaves the instance inconsistent --> Error
+//! ```
+//!
+//! A rejected call (wrong state, bad argument, unknown value reference, NaN input) returns
+//! fmi2Error and changes nothing — the instance stays usable, as in the Modelica Reference FMUs.
+//! Only failures inside the physics (a commit that the history refuses, a panic) move it to
+//! `Error`, from which only Reset, SetFMUstate, Get* and FreeInstance are accepted.
+//!
+//! Call semantics (ARCHITECTURE.md): outputs are a pure function of (committed history, time,
+//! current inputs); Set/Get any number of times at one communication point has no side effect.
+//! `DoStep(t, h)` commits the inputs last set at t to the radiation history and advances to t + h.
+
+use super::logger::Logger;
+use super::params::Params;
+use crate::bem::BemData;
+use crate::model::{HydroForces, HydroModel};
+use crate::waves::WaveField;
+use model_description::{BodyGroup, Causality, Param, VarId, VariableTable};
+use std::collections::HashSet;
+use std::ffi::CString;
+use std::path::PathBuf;
+
+/// First field of every instance: lets the C entry points reject a pointer that is not one.
+pub const INSTANCE_MAGIC: u64 = 0x4859_4452_4f46_4d55; // "HYDROFMU"
+
+/// Lifecycle states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lifecycle {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+}
+
+impl Lifecycle {
+    pub fn code(self) -> u8 {
+        match self {
+            Lifecycle::Instantiated => 0,
+            Lifecycle::InitializationMode => 1,
+            Lifecycle::StepComplete => 2,
+            Lifecycle::Terminated => 3,
+            Lifecycle::Error => 4,
+        }
+    }
+    pub fn from_code(c: u8) -> Option<Self> {
+        Some(match c {
+            0 => Lifecycle::Instantiated,
+            1 => Lifecycle::InitializationMode,
+            2 => Lifecycle::StepComplete,
+            3 => Lifecycle::Terminated,
+            4 => Lifecycle::Error,
+            _ => return None,
+        })
+    }
+}
+
+/// Tolerance of the communication-point check in DoStep: |t − time| ≤ 1e-9·max(1, |t|).
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// An FMU instance (a heap object owned by the importer through `fmi2Component`).
+pub struct Instance {
+    /// Always [`INSTANCE_MAGIC`] while alive.
+    pub magic: u64,
+    pub logger: Logger,
+    pub instance_name: String,
+    pub guid: String,
+    /// The `resources/` directory of the unpacked FMU.
+    pub resources: PathBuf,
+    /// The variable table (built from the packaged BEM file).
+    pub table: VariableTable,
+    /// The packaged coefficient file (name, data), read at instantiation.
+    pub default_bem: (String, BemData),
+    /// Coefficients of the file `bem_file` currently names, when it is not the packaged one.
+    pub other_bem: Option<(String, BemData)>,
+    pub params: Params,
+    pub lifecycle: Lifecycle,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub time: f64,
+    /// Inputs, 6N each: positions, velocities, accelerations.
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    /// The model and the parameters it was built from.
+    pub model: Option<(Params, HydroModel)>,
+    /// Output cache, valid when `outputs_valid`.
+    pub outputs: HydroForces,
+    pub elevation: f64,
+    pub outputs_valid: bool,
+    /// Strings returned by the last fmi2GetString (valid until the next call).
+    pub strings: Vec<CString>,
+    /// FMU states allocated for this instance (raw `Box<FmuState>` pointers).
+    pub states: HashSet<usize>,
+}
+
+impl Instance {
+    /// A new instance in state `Instantiated` with default parameters and start inputs.
+    pub fn new(logger: Logger, instance_name: String, guid: String, resources: PathBuf, table: VariableTable, bem_name: String, bem: BemData) -> Self {
+        let n = table.n_dof();
+        let mut inst = Instance {
+            magic: INSTANCE_MAGIC,
+            logger,
+            instance_name,
+            guid,
+            resources,
+            params: Params::defaults(&bem_name),
+            table,
+            default_bem: (bem_name, bem),
+            other_bem: None,
+            lifecycle: Lifecycle::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            model: None,
+            outputs: HydroForces::zeros(n),
+            elevation: 0.0,
+            outputs_valid: false,
+            strings: Vec::new(),
+            states: HashSet::new(),
+        };
+        inst.reset();
+        inst
+    }
+
+    pub fn n_bodies(&self) -> usize {
+        self.table.n_bodies
+    }
+
+    /// `fmi2Reset`: back to `Instantiated` with default parameters, start inputs, time 0, no
+    /// stop time and an empty history. Debug-logging settings and allocated FMU states are kept.
+    pub fn reset(&mut self) {
+        self.params = Params::defaults(&self.default_bem.0);
+        self.lifecycle = Lifecycle::Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.time = 0.0;
+        let nb = self.n_bodies();
+        for b in 0..nb {
+            let cg = self.default_bem.1.bodies[b].cg;
+            for (k, x) in self.q[6 * b..6 * b + 6].iter_mut().enumerate() {
+                *x = if k < 3 { cg[k] } else { 0.0 };
+            }
+        }
+        self.v.iter_mut().for_each(|x| *x = 0.0);
+        self.a.iter_mut().for_each(|x| *x = 0.0);
+        self.model = None;
+        self.other_bem = None;
+        self.outputs_valid = false;
+    }
+
+    /// Fails unless the lifecycle is one of `allowed`.
+    pub fn require(&self, call: &str, allowed: &[Lifecycle]) -> Result<(), String> {
+        if allowed.contains(&self.lifecycle) {
+            Ok(())
+        } else {
+            let names: Vec<String> = allowed.iter().map(|l| format!("{l:?}")).collect();
+            Err(format!("{call} is not allowed in state {:?} (allowed in: {})", self.lifecycle, names.join(", ")))
+        }
+    }
+
+    /// The variable of `vr`, or an error naming the value reference.
+    pub fn var(&self, vr: u32) -> Result<VarId, String> {
+        VarId::from_value_reference(vr, self.n_bodies()).ok_or_else(|| format!("unknown value reference {vr} (this FMU has {} bod{}; see modelDescription.xml)", self.n_bodies(), if self.n_bodies() == 1 { "y" } else { "ies" }))
+    }
+
+    fn describe(&self, vr: u32, id: VarId) -> String {
+        format!("{} (value reference {vr})", id.name())
+    }
+
+    /// The coefficients of the file `bem_file` names (reading it when it is not the packaged one).
+    fn bem_for_params(&mut self) -> Result<BemData, String> {
+        let name = self.params.bem_file.clone();
+        if name == self.default_bem.0 {
+            return Ok(self.default_bem.1.clone());
+        }
+        if let Some((n, d)) = &self.other_bem {
+            if *n == name {
+                return Ok(d.clone());
+            }
+        }
+        let path = super::params::resource_file(&self.resources, "bem_file", &name)?;
+        let d = BemData::read(&path).map_err(|e| format!("bem_file = {name:?}: cannot read {}: {e}", path.display()))?;
+        if d.n_bodies() != self.n_bodies() {
+            return Err(format!("bem_file = {name:?} has {} bodies, but this FMU was packaged for {} (its variables are fixed)", d.n_bodies(), self.n_bodies()));
+        }
+        self.other_bem = Some((name, d.clone()));
+        Ok(d)
+    }
+
+    /// Builds the model from the current parameters unless it was built from them already.
+    pub fn ensure_model(&mut self) -> Result<(), String> {
+        if matches!(&self.model, Some((p, _)) if *p == self.params) {
+            return Ok(());
+        }
+        let bem = self.bem_for_params()?;
+        let file = self.params.bem_file.clone();
+        let (spec, ramp) = self.params.wave_spec(&self.resources)?;
+        let waves = WaveField::new(spec, ramp, bem.water_depth, bem.g).map_err(|e| format!("wave parameters: {e}"))?;
+        let model = HydroModel::new(bem, waves, self.params.model_options()).map_err(|e| format!("building the hydrodynamic model from resources/{file}: {e}"))?;
+        self.model = Some((self.params.clone(), model));
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    /// The model (built if needed).
+    pub fn model_mut(&mut self) -> Result<&mut HydroModel, String> {
+        self.ensure_model()?;
+        Ok(&mut self.model.as_mut().expect("just built").1)
+    }
+
+    /// Computes the outputs for (history, time, inputs) when an input or the time changed.
+    pub fn ensure_outputs(&mut self) -> Result<(), String> {
+        if self.outputs_valid {
+            return Ok(());
+        }
+        self.ensure_model()?;
+        let (t, q, v, a) = (self.time, &self.q, &self.v, &self.a);
+        let model = &mut self.model.as_mut().expect("built").1;
+        model.evaluate(t, q, v, Some(a), &mut self.outputs).map_err(|e| format!("evaluating the forces at t = {t}: {e}"))?;
+        self.elevation = model.wave_elevation(0.0, 0.0, t);
+        self.outputs_valid = true;
+        Ok(())
+    }
+
+    // ---- lifecycle calls -------------------------------------------------------------------
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), String> {
+        self.require("fmi2SetupExperiment", &[Lifecycle::Instantiated])?;
+        let _ = tolerance; // fixed-step convolution: no tolerance to honour
+        if !start.is_finite() {
+            return Err(format!("fmi2SetupExperiment: startTime = {start} is not finite"));
+        }
+        if let Some(s) = stop {
+            if !(s.is_finite() && s >= start) {
+                return Err(format!("fmi2SetupExperiment: stopTime = {s} must be finite and >= startTime = {start}"));
+            }
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<(), String> {
+        self.require("fmi2EnterInitializationMode", &[Lifecycle::Instantiated])?;
+        self.lifecycle = Lifecycle::InitializationMode;
+        self.time = self.start_time;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    /// Builds the model from the parameters (errors name the parameter or file; the instance
+    /// then stays in initialization mode so the parameters can be corrected).
+    pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
+        self.require("fmi2ExitInitializationMode", &[Lifecycle::InitializationMode])?;
+        self.ensure_model()?;
+        self.lifecycle = Lifecycle::StepComplete;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Result<(), String> {
+        self.require("fmi2Terminate", &[Lifecycle::StepComplete])?;
+        self.lifecycle = Lifecycle::Terminated;
+        Ok(())
+    }
+
+    /// `fmi2DoStep(t, h)`: t must be the current time (within 1e-9·max(1, |t|)), h > 0, and
+    /// t + h not past the stop time (same tolerance) when one was set. Commits the current
+    /// velocities at t to the radiation history and advances to t + h.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        self.require("fmi2DoStep", &[Lifecycle::StepComplete])?;
+        if !t.is_finite() || !same_time(t, self.time) {
+            return Err(format!("fmi2DoStep: currentCommunicationPoint = {t} is not the FMU's current time {} (the previous step ended there)", self.time));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("fmi2DoStep: communicationStepSize = {h} must be finite and > 0"));
+        }
+        if let Some(stop) = self.stop_time {
+            let end = t + h;
+            if end > stop && !same_time(end, stop) {
+                return Err(format!("fmi2DoStep: t + h = {end} is past the stop time {stop} set by fmi2SetupExperiment"));
+            }
+        }
+        self.ensure_model()?;
+        let model = &mut self.model.as_mut().expect("built").1;
+        if let Err(e) = model.commit(t, &self.v) {
+            self.lifecycle = Lifecycle::Error;
+            return Err(format!("fmi2DoStep: committing the velocities at t = {t}: {e}"));
+        }
+        self.time = t + h;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    // ---- Set ------------------------------------------------------------------------------
+
+    /// Checks that `id` may be set now; returns it when it is a parameter.
+    fn settable(&self, call: &str, vr: u32, id: VarId) -> Result<Option<Param>, String> {
+        match id.causality() {
+            Causality::Output => Err(format!("{call}: {} is an output; outputs cannot be set", self.describe(vr, id))),
+            Causality::Parameter => {
+                if matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode) {
+                    let VarId::Param(p) = id else { unreachable!() };
+                    Ok(Some(p))
+                } else {
+                    Err(format!("{call}: {} is a fixed parameter; it can be set only before fmi2ExitInitializationMode (state {:?})", self.describe(vr, id), self.lifecycle))
+                }
+            }
+            Causality::Input => {
+                if matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode | Lifecycle::StepComplete) {
+                    Ok(None)
+                } else {
+                    Err(format!("{call}: {} cannot be set in state {:?}", self.describe(vr, id), self.lifecycle))
+                }
+            }
+        }
+    }
+
+    /// `fmi2SetReal`: all-or-nothing (every value is checked before any is stored).
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        const CALL: &str = "fmi2SetReal";
+        let mut staged = Vec::with_capacity(vrs.len());
+        let mut params: Option<Params> = None; // cloned only when a parameter is set
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            if id.scalar_type() != model_description::ScalarType::Real {
+                return Err(format!("{CALL}: {} is not a Real variable", self.describe(vr, id)));
+            }
+            if !x.is_finite() {
+                return Err(format!("{CALL}: {} = {x} is not finite", self.describe(vr, id)));
+            }
+            match self.settable(CALL, vr, id)? {
+                Some(p) => params.get_or_insert_with(|| self.params.clone()).set_real(p, x).map_err(|e| format!("{CALL}: {e}"))?,
+                None => staged.push((id, x)),
+            }
+        }
+        for (id, x) in staged {
+            if let VarId::Body { body, group, dof } = id {
+                let i = 6 * body + dof;
+                match group {
+                    BodyGroup::Position => self.q[i] = x,
+                    BodyGroup::Velocity => self.v[i] = x,
+                    BodyGroup::Acceleration => self.a[i] = x,
+                    _ => unreachable!("outputs rejected above"),
+                }
+            }
+        }
+        if let Some(p) = params {
+            self.params = p;
+        }
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+        const CALL: &str = "fmi2SetInteger";
+        let mut params = self.params.clone();
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            if id.scalar_type() != model_description::ScalarType::Integer {
+                return Err(format!("{CALL}: {} is not an Integer variable", self.describe(vr, id)));
+            }
+            let p = self.settable(CALL, vr, id)?.expect("Integers are parameters");
+            params.set_integer(p, x).map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        self.params = params;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
+        const CALL: &str = "fmi2SetBoolean";
+        let mut params = self.params.clone();
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            if id.scalar_type() != model_description::ScalarType::Boolean {
+                return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id)));
+            }
+            let p = self.settable(CALL, vr, id)?.expect("Booleans are parameters");
+            params.set_boolean(p, x).map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        self.params = params;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), String> {
+        const CALL: &str = "fmi2SetString";
+        let mut params = self.params.clone();
+        for (&vr, x) in vrs.iter().zip(values) {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            if id.scalar_type() != model_description::ScalarType::String {
+                return Err(format!("{CALL}: {} is not a String variable", self.describe(vr, id)));
+            }
+            let p = self.settable(CALL, vr, id)?.expect("Strings are parameters");
+            params.set_string(p, x).map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        self.params = params;
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    // ---- Get ------------------------------------------------------------------------------
+
+    fn require_get(&self, call: &str) -> Result<(), String> {
+        self.require(call, &[Lifecycle::InitializationMode, Lifecycle::StepComplete, Lifecycle::Terminated, Lifecycle::Error])
+    }
+
+    /// `fmi2GetReal`: outputs are computed (lazily) for the current time and inputs.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
+        const CALL: &str = "fmi2GetReal";
+        self.require_get(CALL)?;
+        let ids: Vec<VarId> = vrs.iter().map(|&vr| self.var(vr).map_err(|e| format!("{CALL}: {e}"))).collect::<Result<_, _>>()?;
+        for (&vr, id) in vrs.iter().zip(&ids) {
+            if id.scalar_type() != model_description::ScalarType::Real {
+                return Err(format!("{CALL}: {} is not a Real variable", self.describe(vr, *id)));
+            }
+        }
+        let needs_forces = ids.iter().any(|id| matches!(id, VarId::WaveElevation | VarId::Body { group: BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation, .. }));
+        if needs_forces {
+            self.ensure_outputs().map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        let n = self.table.n_dof();
+        for (o, id) in out.iter_mut().zip(&ids) {
+            *o = match *id {
+                VarId::Param(p) => self.params.get_real(p)?,
+                VarId::WaveElevation => self.elevation,
+                VarId::AddedMass { row, col } => {
+                    debug_assert!(row < n && col < n);
+                    self.current_bem().added_mass_inf[[row, col]]
+                }
+                VarId::Body { body, group, dof } => {
+                    let i = 6 * body + dof;
+                    match group {
+                        BodyGroup::Position => self.q[i],
+                        BodyGroup::Velocity => self.v[i],
+                        BodyGroup::Acceleration => self.a[i],
+                        BodyGroup::Force => self.outputs.total[i],
+                        BodyGroup::ForceHydrostatic => self.outputs.hydrostatic[i],
+                        BodyGroup::ForceRadiation => self.outputs.radiation[i],
+                        BodyGroup::ForceExcitation => self.outputs.excitation[i],
+                    }
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// The coefficients in use: the model's when built, else the packaged file's.
+    pub fn current_bem(&self) -> &BemData {
+        match &self.model {
+            Some((_, m)) => m.bem(),
+            None => &self.default_bem.1,
+        }
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
+        const CALL: &str = "fmi2GetInteger";
+        self.require_get(CALL)?;
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else { return Err(format!("{CALL}: {} is not an Integer variable", self.describe(vr, id))) };
+            *o = self.params.get_integer(p).map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        Ok(())
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), String> {
+        const CALL: &str = "fmi2GetBoolean";
+        self.require_get(CALL)?;
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else { return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id))) };
+            *o = self.params.get_boolean(p).map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2GetString`: the returned strings live in the instance until the next GetString.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<CString>, String> {
+        const CALL: &str = "fmi2GetString";
+        self.require_get(CALL)?;
+        let mut out = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else { return Err(format!("{CALL}: {} is not a String variable", self.describe(vr, id))) };
+            let s = self.params.get_string(p).map_err(|e| format!("{CALL}: {e}"))?;
+            out.push(CString::new(s.replace('\0', "?")).expect("NULs replaced"));
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,36 @@
+//! The FMI 2.0 co-simulation C ABI of HydroFMU: a thin adapter between an importer and
+//! [`crate::model::HydroModel`]. The variables are those of [`model_description`] (the same
+//! table the packager writes into modelDescription.xml).
+//!
+//! | file | concept |
+//! |---|---|
+//! | [`types`] | the C types of the FMI 2.0 headers |
+//! | [`logger`] | the importer's logger: pre-formatted, `%`-escaped messages, debug-logging filter |
+//! | [`uri`] | `fmuResourceLocation` (file URI) → directory |
+//! | [`params`] | parameter values, checks, conversion to `WaveSpec`/options, elevation files |
+//! | [`instance`] | one instance: lifecycle state machine, Set/Get, DoStep, lazy outputs |
+//! | [`state`] | FMU state snapshots (Get/Set/Free FMUstate) |
+//! | [`serialize`] | the serialized byte format of a state |
+//! | [`derivative`] | directional derivatives ∂force/∂position, ∂force/∂velocity |
+//! | [`exports`] | the 34 exported `fmi2*` functions (catch_unwind, NULL checks) |
+//!
+//! Semantics (ARCHITECTURE.md, "FMU contract"): outputs are a pure function of (committed
+//! history, time, current inputs) — Set/Get repeatedly at one communication point has no side
+//! effect; `fmi2DoStep(t, h)` commits the inputs last set at t to the radiation history and
+//! advances to t + h; variable step sizes are accepted. No global state: instances are
+//! independent heap objects, safe to use from different threads (one thread per instance at a
+//! time, as FMI requires).
+
+pub mod derivative;
+pub mod exports;
+pub mod instance;
+pub mod logger;
+pub mod params;
+pub mod serialize;
+pub mod state;
+pub mod types;
+pub mod uri;
+
+pub use instance::{Instance, Lifecycle};
+pub use state::FmuState;
+pub use types::{fmi2CallbackFunctions, Fmi2Status};

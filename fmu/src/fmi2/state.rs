@@ -1,0 +1,96 @@
+//! FMU state snapshots (`fmi2GetFMUstate` / `fmi2SetFMUstate`).
+//!
+//! A snapshot holds everything that makes the instance's future outputs what they are: the
+//! lifecycle state, time, start and stop time, parameters, inputs and the radiation history
+//! (the only time-dependent state of the physics). The model itself is not copied: it is a
+//! deterministic function of the parameters and the coefficient file, so restoring rebuilds it
+//! when the parameters differ and then puts the history back — restored runs are bit-identical.
+
+use super::instance::{Instance, Lifecycle};
+use super::params::Params;
+use crate::forces::RadiationHistory;
+
+/// First field of every state: lets the entry points reject a foreign pointer.
+pub const STATE_MAGIC: u64 = 0x5354_4154_4548_464d; // "STATEHFM"
+
+/// One snapshot (a heap object handed to the importer as `fmi2FMUstate`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FmuState {
+    pub magic: u64,
+    /// GUID of the FMU the state belongs to.
+    pub guid: String,
+    pub lifecycle: Lifecycle,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub time: f64,
+    pub params: Params,
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    /// Radiation history; `None` = nothing committed (before ExitInitializationMode).
+    pub history: Option<RadiationHistory>,
+}
+
+impl Instance {
+    /// A snapshot of the instance.
+    pub fn capture(&self) -> FmuState {
+        let history = match (&self.model, self.lifecycle) {
+            (Some((p, m)), Lifecycle::StepComplete | Lifecycle::Terminated | Lifecycle::Error) if *p == self.params => Some(m.history()),
+            _ => None,
+        };
+        FmuState {
+            magic: STATE_MAGIC,
+            guid: self.guid.clone(),
+            lifecycle: self.lifecycle,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            time: self.time,
+            params: self.params.clone(),
+            q: self.q.clone(),
+            v: self.v.clone(),
+            a: self.a.clone(),
+            history,
+        }
+    }
+
+    /// Puts a snapshot back. The model is rebuilt when the snapshot's parameters differ from
+    /// the ones it was built with. On error nothing but (possibly) the cached model changed.
+    pub fn restore(&mut self, s: &FmuState) -> Result<(), String> {
+        if s.guid != self.guid {
+            return Err(format!("the FMU state belongs to an FMU with GUID {}, this instance has GUID {}", s.guid, self.guid));
+        }
+        let n = self.table.n_dof();
+        if s.q.len() != n || s.v.len() != n || s.a.len() != n {
+            return Err(format!("the FMU state has {} inputs per kind, this FMU has {n}", s.q.len()));
+        }
+        let old = std::mem::replace(&mut self.params, s.params.clone());
+        let r = (|| -> Result<(), String> {
+            match &s.history {
+                Some(h) => {
+                    self.ensure_model()?;
+                    let m = &mut self.model.as_mut().expect("built").1;
+                    m.set_history(h).map_err(|e| format!("restoring the radiation history: {e}"))
+                }
+                None => {
+                    if let Some((_, m)) = &mut self.model {
+                        m.reset();
+                    }
+                    Ok(())
+                }
+            }
+        })();
+        if let Err(e) = r {
+            self.params = old;
+            return Err(e);
+        }
+        self.lifecycle = s.lifecycle;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.time = s.time;
+        self.q.copy_from_slice(&s.q);
+        self.v.copy_from_slice(&s.v);
+        self.a.copy_from_slice(&s.a);
+        self.outputs_valid = false;
+        Ok(())
+    }
+}

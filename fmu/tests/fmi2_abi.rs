@@ -1,0 +1,241 @@
+//! The FMI 2.0 C ABI driven in-process through the exported functions (no dlopen): the adapter
+//! is thin (its outputs equal `HydroModel::evaluate` bit for bit), states round-trip exactly, and
+//! bad calls return fmi2Error with a message naming the cause. The fmpy suite (fmpy_tests/)
+//! covers the packaged .fmu from Python; this file keeps the same guarantees under `cargo test`.
+//! Reference: `$HYDRO_REFERENCE_DIR/bem/bemio/sphere_wamit.h5` (skipped with one line when absent).
+#![cfg(all(target_os = "linux", target_arch = "x86_64"))]
+
+use hydrofmu::fmi2::exports::*;
+use hydrofmu::fmi2::types::*;
+use hydrofmu::model::{HydroForces, HydroModel};
+use hydrofmu::waves::{Ramp, WaveField, WaveSpec};
+use hydrofmu::BemData;
+use model_description::{content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable};
+use std::ffi::{CStr, CString};
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+fn reference(test: &str) -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::var_os("HYDRO_REFERENCE_DIR").map(PathBuf::from).map(|p| if p.is_relative() { root.join(p) } else { p }).unwrap_or_else(|| root.join("../shared/reference"));
+    let f = dir.join("bem/bemio/sphere_wamit.h5");
+    if f.is_file() {
+        Some(f)
+    } else {
+        eprintln!("{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped", dir.display());
+        None
+    }
+}
+
+/// Log messages of one instance: the logger's componentEnvironment points here.
+type Log = Mutex<Vec<(Fmi2Status, String)>>;
+
+extern "C" fn logger(env: fmi2ComponentEnvironment, _: fmi2String, status: Fmi2Status, _: fmi2String, msg: fmi2String) {
+    let log = unsafe { &*(env as *const Log) };
+    let m = unsafe { CStr::from_ptr(msg) }.to_string_lossy().replace("%%", "%");
+    log.lock().unwrap().push((status, m));
+}
+
+/// An unpacked FMU in a temp dir: resources/<file>, the GUID, the table.
+struct Fmu {
+    dir: PathBuf,
+    uri: CString,
+    guid: CString,
+    table: VariableTable,
+    bem: BemData,
+}
+
+impl Fmu {
+    fn new(test: &str, bem: &std::path::Path) -> Self {
+        let dir = std::env::temp_dir().join(format!("hydrofmu_abi_{test}_{}", std::process::id()));
+        let res = dir.join("resources");
+        std::fs::create_dir_all(&res).unwrap();
+        let name = bem.file_name().unwrap().to_str().unwrap();
+        std::fs::copy(bem, res.join(name)).unwrap();
+        let data = BemData::read(bem).unwrap();
+        let info = ModelInfo { bem_file: name.into(), bodies: data.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
+        let table = VariableTable::new(&info).unwrap();
+        let guid = CString::new(content_guid(&table, &std::fs::read(bem).unwrap())).unwrap();
+        // percent-encoded, as importers write it
+        let uri = CString::new(format!("file://{}", res.display().to_string().replace('_', "%5F"))).unwrap();
+        Fmu { dir, uri, guid, table, bem: data }
+    }
+
+    fn instantiate(&self, log: &Log) -> fmi2Component {
+        // SAFETY (test only): a non-variadic logger called through the variadic pointer type; on
+        // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
+        let lg: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<extern "C" fn(_, _, _, _, _), unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, Fmi2Status, fmi2String, fmi2String, ...)>(logger) });
+        let cb = fmi2CallbackFunctions { logger: lg, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: log as *const Log as *mut _ };
+        unsafe { fmi2Instantiate(c"abi".as_ptr(), FMI2_CO_SIMULATION, self.guid.as_ptr(), self.uri.as_ptr(), &cb, 0, 0) }
+    }
+
+    fn vr(&self, id: VarId) -> u32 {
+        id.value_reference(self.table.n_bodies)
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn body(group: BodyGroup, dof: usize) -> VarId {
+    VarId::Body { body: 0, group, dof }
+}
+
+fn last_error(log: &Log) -> String {
+    log.lock().unwrap().iter().rev().find(|(s, _)| *s >= Fmi2Status::Error).map(|(_, m)| m.clone()).unwrap_or_default()
+}
+
+/// The adapter adds nothing: forced heave + surge in a regular wave through Set/DoStep/Get gives
+/// exactly (bit for bit) what `HydroModel::evaluate` + `commit` give for the same sequence.
+#[test]
+fn test_fmi2_outputs_equal_the_model() {
+    let Some(f) = reference("test_fmi2_outputs_equal_the_model") else { return };
+    let fmu = Fmu::new("model", &f);
+    let log = Log::default();
+    let c = fmu.instantiate(&log);
+    assert!(!c.is_null(), "{}", last_error(&log));
+    let spec = WaveSpec::Regular { height: 1.5, period: 7.0, direction: 0.0 };
+    let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
+    let mut m = HydroModel::new(fmu.bem.clone(), waves, Default::default()).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+        let p = [fmu.vr(VarId::Param(Param::WaveType))];
+        assert_eq!(fmi2SetInteger(c, p.as_ptr(), 1, [1].as_ptr()), Fmi2Status::OK);
+        let p = [fmu.vr(VarId::Param(Param::WaveHeight)), fmu.vr(VarId::Param(Param::WavePeriod)), fmu.vr(VarId::Param(Param::WaveRamp))];
+        assert_eq!(fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()), Fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+    }
+    let ins: Vec<u32> = [(BodyGroup::Position, 0), (BodyGroup::Position, 2), (BodyGroup::Velocity, 0), (BodyGroup::Velocity, 2)].iter().map(|&(g, k)| fmu.vr(body(g, k))).collect();
+    let outs: Vec<u32> = [BodyGroup::Force, BodyGroup::ForceHydrostatic, BodyGroup::ForceRadiation, BodyGroup::ForceExcitation].iter().flat_map(|&g| (0..6).map(move |k| body(g, k))).map(|id| fmu.vr(id)).collect();
+    let mut q = m.equilibrium_positions();
+    let mut v = vec![0.0; 6];
+    let mut f_ref = HydroForces::zeros(6);
+    let mut y = vec![0.0; 24];
+    let mut t: f64 = 0.0;
+    for k in 0..600 {
+        let h = if k % 3 == 0 { 0.02 } else { 0.011 }; // variable steps
+        let (s, co) = (0.8 * t).sin_cos();
+        q[0] = 0.1 * s;
+        q[2] = -2.0 + 0.4 * s;
+        v[0] = 0.08 * co;
+        v[2] = 0.32 * co;
+        unsafe {
+            assert_eq!(fmi2SetReal(c, ins.as_ptr(), 4, [q[0], q[2], v[0], v[2]].as_ptr()), Fmi2Status::OK);
+            assert_eq!(fmi2GetReal(c, outs.as_ptr(), 24, y.as_mut_ptr()), Fmi2Status::OK);
+        }
+        m.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
+        let want: Vec<f64> = [&f_ref.total, &f_ref.hydrostatic, &f_ref.radiation, &f_ref.excitation].iter().flat_map(|x| x.iter().copied()).collect();
+        assert_eq!(y, want, "step {k}, t = {t}");
+        m.commit(t, &v).unwrap();
+        unsafe { assert_eq!(fmi2DoStep(c, t, h, 1), Fmi2Status::OK) };
+        t += h;
+    }
+    unsafe { fmi2FreeInstance(c) };
+}
+
+/// Get/Serialize → continue → DeSerialize/Set → continue: bit-identical outputs; garbage and
+/// foreign states are refused with a message.
+#[test]
+fn test_fmi2_state_round_trip() {
+    let Some(f) = reference("test_fmi2_state_round_trip") else { return };
+    let fmu = Fmu::new("state", &f);
+    let log = Log::default();
+    let c = fmu.instantiate(&log);
+    assert!(!c.is_null(), "{}", last_error(&log));
+    let vz = [fmu.vr(body(BodyGroup::Velocity, 2))];
+    let fz = [fmu.vr(body(BodyGroup::Force, 2))];
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 50.0), Fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+        let mut t = 0.0;
+        let run = |c: fmi2Component, t: &mut f64, n: usize| -> Vec<f64> {
+            let mut out = Vec::new();
+            for k in 0..n {
+                let v = (0.7 * (*t + k as f64 * 1e-3)).sin();
+                assert_eq!(fmi2SetReal(c, vz.as_ptr(), 1, &v), Fmi2Status::OK);
+                let mut y = 0.0;
+                assert_eq!(fmi2GetReal(c, fz.as_ptr(), 1, &mut y), Fmi2Status::OK);
+                out.push(y);
+                assert_eq!(fmi2DoStep(c, *t, 0.015, 1), Fmi2Status::OK);
+                *t += 0.015;
+            }
+            out
+        };
+        run(c, &mut t, 300);
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut st), Fmi2Status::OK);
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, st, &mut size), Fmi2Status::OK);
+        let mut buf = vec![0u8; size];
+        assert_eq!(fmi2SerializeFMUstate(c, st, buf.as_mut_ptr() as *mut fmi2Byte, size), Fmi2Status::OK);
+        assert_eq!(fmi2FreeFMUstate(c, &mut st), Fmi2Status::OK);
+        assert!(st.is_null());
+        let t1 = t;
+        let a = run(c, &mut t, 200);
+        let mut st2: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(c, buf.as_ptr() as *const fmi2Byte, size, &mut st2), Fmi2Status::OK);
+        assert_eq!(fmi2SetFMUstate(c, st2), Fmi2Status::OK);
+        t = t1;
+        let b = run(c, &mut t, 200);
+        assert_eq!(a, b);
+        let mut real = 0.0;
+        assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut real), Fmi2Status::OK);
+        assert_eq!(real, t);
+        // garbage
+        let junk = vec![0x5au8; 4096];
+        let mut st3: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(c, junk.as_ptr() as *const fmi2Byte, junk.len(), &mut st3), Fmi2Status::Error);
+        assert!(last_error(&log).contains("magic number"), "{}", last_error(&log));
+        assert!(st3.is_null());
+        // past the stop time (50 s)
+        assert_eq!(fmi2DoStep(c, t, 100.0, 1), Fmi2Status::Error);
+        assert!(last_error(&log).contains("past the stop time 50"), "{}", last_error(&log));
+        fmi2FreeInstance(c); // frees st2 too
+    }
+}
+
+/// Bad calls: status fmi2Error, a message naming the cause, and the instance still usable.
+#[test]
+fn test_fmi2_bad_calls_are_named() {
+    let Some(f) = reference("test_fmi2_bad_calls_are_named") else { return };
+    let fmu = Fmu::new("bad", &f);
+    let log = Log::default();
+    let c = fmu.instantiate(&log);
+    assert!(!c.is_null(), "{}", last_error(&log));
+    let vz = fmu.vr(body(BodyGroup::Velocity, 2));
+    let fz = fmu.vr(body(BodyGroup::Force, 2));
+    let check = |status: Fmi2Status, texts: &[&str]| {
+        assert_eq!(status, Fmi2Status::Error);
+        let m = last_error(&log);
+        for t in texts {
+            assert!(m.contains(t), "{t:?} not in {m:?}");
+        }
+    };
+    unsafe {
+        check(fmi2DoStep(c, 0.0, 0.1, 1), &["fmi2DoStep is not allowed in state Instantiated"]);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+        check(fmi2SetReal(c, &vz, 1, &f64::NAN), &["body[1].velocity[3]", "NaN is not finite"]);
+        check(fmi2SetReal(c, &fz, 1, &1.0), &["body[1].force[3]", "is an output"]);
+        check(fmi2GetReal(c, &77777, 1, &mut 0.0), &["unknown value reference 77777"]);
+        check(fmi2DoStep(c, 0.0, -1.0, 1), &["communicationStepSize = -1"]);
+        check(fmi2DoStep(c, 3.0, 0.1, 1), &["currentCommunicationPoint = 3"]);
+        check(fmi2CancelStep(c), &["nothing to cancel"]);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::OK);
+        assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
+        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
+        fmi2FreeInstance(c);
+    }
+    // wrong GUID → NULL with a message naming both GUIDs
+    let mut bad = Fmu::new("badguid", &f);
+    bad.guid = CString::new("{nope}").unwrap();
+    let log2 = Log::default();
+    assert!(bad.instantiate(&log2).is_null());
+    let m = last_error(&log2);
+    assert!(m.contains("GUID mismatch") && m.contains("{nope}"), "{m}");
+}

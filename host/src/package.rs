@@ -1,0 +1,125 @@
+//! Packaging a BEM coefficient file into an FMI 2.0 co-simulation `.fmu` (`hydrofmu fmu BEM -o OUT`).
+//!
+//! One FMU per coefficient file; the number of bodies N is taken from the file. The archive holds
+//!
+//! ```text
+//! modelDescription.xml                 from model_description (the same table the binary uses)
+//! binaries/linux64/hydrofmu.so         the `hydrofmu` cdylib (Cargo names it libhydrofmu.so)
+//! resources/<bem file name>            the coefficient file, byte for byte
+//! ```
+//!
+//! The GUID is the content hash of the variable table and the file bytes
+//! ([`model_description::content_guid`]); the binary recomputes it at `fmi2Instantiate`, so an
+//! archive whose parts do not belong together is refused there with a message.
+//!
+//! The binary is looked up next to the running executable: `$HYDROFMU_CDYLIB` when set, else
+//! `<exe dir>/libhydrofmu.so`, else `<exe dir>/../libhydrofmu.so` (for test and example
+//! executables in `target/<profile>/{deps,examples}/`). It must come from the same build as the
+//! packager (`cargo build -p hydrofmu -p hydrofmu-host`). It links HDF5 statically, so the FMU
+//! runs where no libhdf5 is installed (glibc ≥ 2.34 on the target machine).
+
+use hydrofmu::bem::BemData;
+use model_description::{BodyInfo, ModelDescription, ModelInfo, MODEL_IDENTIFIER};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// File name Cargo gives the cdylib on Linux.
+pub const CDYLIB_NAME: &str = "libhydrofmu.so";
+
+/// Environment variable that overrides where the cdylib is taken from.
+pub const CDYLIB_ENV: &str = "HYDROFMU_CDYLIB";
+
+/// Where the packaged binary goes inside the archive.
+pub fn binary_path_in_fmu() -> String {
+    format!("binaries/linux64/{MODEL_IDENTIFIER}.so")
+}
+
+/// Finds `libhydrofmu.so` (see the module docs for the search order).
+pub fn find_cdylib() -> Result<PathBuf, String> {
+    if let Some(p) = std::env::var_os(CDYLIB_ENV) {
+        let p = PathBuf::from(p);
+        return if p.is_file() { Ok(p) } else { Err(format!("{CDYLIB_ENV} = {} is not a file", p.display())) };
+    }
+    let exe = std::env::current_exe().map_err(|e| format!("cannot locate the running executable to find {CDYLIB_NAME}: {e}"))?;
+    let dir = exe.parent().ok_or_else(|| format!("the executable {} has no parent folder", exe.display()))?;
+    let mut tried = Vec::new();
+    for d in [Some(dir), dir.parent()].into_iter().flatten() {
+        let p = d.join(CDYLIB_NAME);
+        if p.is_file() {
+            return Ok(p);
+        }
+        tried.push(p.display().to_string());
+    }
+    Err(format!(
+        "the FMU binary {CDYLIB_NAME} was not found (looked at {}); build it with `cargo build -p hydrofmu` (same profile as this executable) or set {CDYLIB_ENV}",
+        tried.join(", ")
+    ))
+}
+
+/// The model description (table, GUID, XML) for a coefficient file, without writing anything.
+pub fn describe(bem_file: &Path) -> Result<(ModelDescription, Vec<u8>), String> {
+    let name = bem_file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| format!("{}: the coefficient file name must be valid UTF-8", bem_file.display()))?
+        .to_string();
+    let bytes = std::fs::read(bem_file).map_err(|e| format!("cannot read the BEM file {}: {e}", bem_file.display()))?;
+    let bem = BemData::read(bem_file).map_err(|e| format!("the BEM file {} cannot be packaged: {e}", bem_file.display()))?;
+    let info = ModelInfo { bem_file: name, bodies: bem.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
+    let md = ModelDescription::new(info, &bytes).map_err(|e| format!("{}: {e}", bem_file.display()))?;
+    Ok((md, bytes))
+}
+
+/// Writes the FMU for `bem_file` to `out` (parent folders are created; the archive is written
+/// to `out` + `.part` and renamed, so a failed run leaves no half-written `.fmu`).
+pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
+    let (md, bem_bytes) = describe(bem_file)?;
+    let lib = find_cdylib()?;
+    let so = std::fs::read(&lib).map_err(|e| format!("cannot read the FMU binary {}: {e}", lib.display()))?;
+    if !so.starts_with(b"\x7fELF") {
+        return Err(format!("{} is not an ELF shared library", lib.display()));
+    }
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| format!("cannot create the output folder {}: {e}", parent.display()))?;
+    }
+    let part = PathBuf::from(format!("{}.part", out.display()));
+    let r = write_zip(&part, &md.to_xml(), &so, &md.info.bem_file, &bem_bytes);
+    if let Err(e) = r {
+        let _ = std::fs::remove_file(&part);
+        return Err(format!("writing {}: {e}", out.display()));
+    }
+    std::fs::rename(&part, out).map_err(|e| format!("cannot move {} to {}: {e}", part.display(), out.display()))?;
+    Ok(())
+}
+
+fn write_zip(path: &Path, xml: &str, so: &[u8], bem_name: &str, bem: &[u8]) -> Result<(), String> {
+    use zip::write::SimpleFileOptions;
+    let f = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut z = zip::ZipWriter::new(std::io::BufWriter::new(f));
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let entries: [(&str, &[u8], u32); 3] = [
+        ("modelDescription.xml", xml.as_bytes(), 0o644),
+        (&binary_path_in_fmu(), so, 0o755),
+        (&format!("resources/{bem_name}"), bem, 0o644),
+    ];
+    for (name, data, mode) in entries {
+        z.start_file(name, opts.unix_permissions(mode)).map_err(|e| format!("{name}: {e}"))?;
+        z.write_all(data).map_err(|e| format!("{name}: {e}"))?;
+    }
+    let mut w = z.finish().map_err(|e| e.to_string())?;
+    w.flush().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Error messages name the missing file and the fix.
+    #[test]
+    fn test_package_errors_name_the_file() {
+        let e = package_fmu(Path::new("/nonexistent/x.h5"), Path::new("/tmp/x.fmu")).unwrap_err();
+        assert!(e.contains("/nonexistent/x.h5"), "{e}");
+        assert_eq!(binary_path_in_fmu(), "binaries/linux64/hydrofmu.so");
+    }
+}

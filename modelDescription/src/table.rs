@@ -1,0 +1,745 @@
+//! THE variable table of a HydroFMU for N bodies (ARCHITECTURE.md, "FMU contract").
+//!
+//! | name | type | causality / variability / initial | start |
+//! |---|---|---|---|
+//! | `body[i].position[k]`, k = 1..6 | Real | input / continuous / — | cg of body i, then 0, 0, 0 |
+//! | `body[i].velocity[k]` | Real | input / continuous / — | 0 |
+//! | `body[i].acceleration[k]` | Real | input / continuous / — | 0 |
+//! | `body[i].force[k]`, `…force_hydrostatic[k]`, `…force_radiation[k]`, `…force_excitation[k]` | Real | output / continuous / calculated | — |
+//! | `added_mass[r,c]`, r, c = 1..6N | Real | output / continuous / calculated, `dependencies=""` | — |
+//! | `wave.elevation` | Real | output / continuous / calculated, `dependencies=""` | — |
+//! | `wave.type`, `wave.spectrum`, `wave.seed`, `wave.n_frequencies` | Integer | parameter / fixed / exact | 0, 0, 1, 1000 |
+//! | `wave.height`, `wave.period`, `wave.Hs`, `wave.Tp`, `wave.gamma`, `wave.direction`, `wave.ramp` | Real | parameter / fixed / exact | 1 m, 8 s, 2 m, 12 s, 3.3, 0 deg, 0 s |
+//! | `added_mass_in_force` | Boolean | parameter / fixed / exact | false |
+//! | `bem_file` | String | parameter / fixed / exact | the packaged file name |
+//! | `wave.elevation_file` (extension) | String | parameter / fixed / exact | "" |
+//!
+//! `wave.elevation_file` is an extension of the contract: for `wave.type = 3` (imported
+//! elevation) it names a text file inside `resources/` with lines `t eta` or `t : eta`.
+//!
+//! Value references (unique over all types; the XML lists the variables in this order):
+//!
+//! ```text
+//! parameters            1 ..= 14              (Param order below; 15..99 reserved)
+//! wave.elevation        100                   (101..999 reserved for scalar outputs)
+//! body[i] quantity g, k 1000 + 100·(i−1) + 10·g + (k−1)   g = 0 position, 1 velocity,
+//!                       2 acceleration, 3 force, 4 force_hydrostatic, 5 force_radiation,
+//!                       6 force_excitation (7..9 reserved)
+//! added_mass[r,c]       100_000_000 + 6N·(r−1) + (c−1)
+//! ```
+//!
+//! Indices inside [`VarId`] are 0-based; names are 1-based.
+
+use crate::naming::is_structured_name;
+use crate::units::{added_mass_unit, dof_unit};
+use crate::{global_dof, DOF_PER_BODY};
+
+/// Largest supported number of bodies (keeps the value-reference blocks apart).
+pub const MAX_BODIES: usize = 1000;
+
+const PARAM_BASE: u32 = 1;
+const WAVE_ELEVATION_VR: u32 = 100;
+const BODY_BASE: u32 = 1000;
+const BODY_STRIDE: u32 = 100;
+const GROUP_STRIDE: u32 = 10;
+const ADDED_MASS_BASE: u32 = 100_000_000;
+
+/// FMI scalar types.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ScalarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl ScalarType {
+    /// The XML element name.
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            ScalarType::Real => "Real",
+            ScalarType::Integer => "Integer",
+            ScalarType::Boolean => "Boolean",
+            ScalarType::String => "String",
+        }
+    }
+}
+
+/// FMI 2.0 causality (the subset HydroFMU uses).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// FMI 2.0 variability (the subset HydroFMU uses).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    Fixed,
+    Continuous,
+}
+
+impl Variability {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI 2.0 `initial` (the subset HydroFMU uses; inputs carry none, as the standard requires).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+impl Initial {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// A start value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl Start {
+    /// The value as written in the XML `start` attribute (Reals in Rust's shortest round-trip
+    /// form, which is a valid xs:double).
+    pub fn to_xml(&self) -> String {
+        match self {
+            Start::Real(x) => format!("{x:?}"),
+            Start::Integer(i) => i.to_string(),
+            Start::Boolean(b) => b.to_string(),
+            Start::String(s) => s.clone(),
+        }
+    }
+}
+
+/// The parameters, in value-reference order (`wave.type` = 1, …, `wave.elevation_file` = 14).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Param {
+    /// `wave.type` (Integer): 0 still water, 1 regular, 2 irregular, 3 imported elevation. Default 0.
+    WaveType,
+    /// `wave.height` (Real, m): regular wave height H. Default 1 m.
+    WaveHeight,
+    /// `wave.period` (Real, s): regular wave period. Default 8 s.
+    WavePeriod,
+    /// `wave.Hs` (Real, m): significant wave height. Default 2 m.
+    WaveHs,
+    /// `wave.Tp` (Real, s): peak period. Default 12 s.
+    WaveTp,
+    /// `wave.spectrum` (Integer): 0 Pierson–Moskowitz, 1 JONSWAP. Default 0.
+    WaveSpectrum,
+    /// `wave.gamma` (Real): JONSWAP peak enhancement γ ≥ 1. Default 3.3.
+    WaveGamma,
+    /// `wave.seed` (Integer ≥ 0): random-phase seed. Default 1.
+    WaveSeed,
+    /// `wave.n_frequencies` (Integer ≥ 2): irregular-sea components. Default 1000.
+    WaveNFrequencies,
+    /// `wave.direction` (Real, deg): direction of travel, 0 = toward +x. Default 0.
+    WaveDirection,
+    /// `wave.ramp` (Real, s): cosine ramp duration. Default 0 (no ramp).
+    WaveRamp,
+    /// `added_mass_in_force` (Boolean): include −A∞ q̈ in `body[i].force`. Default false.
+    AddedMassInForce,
+    /// `bem_file` (String): coefficient file name inside `resources/`. Default: the packaged file.
+    BemFile,
+    /// `wave.elevation_file` (String, extension): elevation record inside `resources/` for
+    /// `wave.type = 3`, lines `t eta` or `t : eta`. Default "" (none).
+    WaveElevationFile,
+}
+
+impl Param {
+    pub const ALL: [Param; 14] = [
+        Param::WaveType,
+        Param::WaveHeight,
+        Param::WavePeriod,
+        Param::WaveHs,
+        Param::WaveTp,
+        Param::WaveSpectrum,
+        Param::WaveGamma,
+        Param::WaveSeed,
+        Param::WaveNFrequencies,
+        Param::WaveDirection,
+        Param::WaveRamp,
+        Param::AddedMassInForce,
+        Param::BemFile,
+        Param::WaveElevationFile,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::WaveType => "wave.type",
+            Param::WaveHeight => "wave.height",
+            Param::WavePeriod => "wave.period",
+            Param::WaveHs => "wave.Hs",
+            Param::WaveTp => "wave.Tp",
+            Param::WaveSpectrum => "wave.spectrum",
+            Param::WaveGamma => "wave.gamma",
+            Param::WaveSeed => "wave.seed",
+            Param::WaveNFrequencies => "wave.n_frequencies",
+            Param::WaveDirection => "wave.direction",
+            Param::WaveRamp => "wave.ramp",
+            Param::AddedMassInForce => "added_mass_in_force",
+            Param::BemFile => "bem_file",
+            Param::WaveElevationFile => "wave.elevation_file",
+        }
+    }
+
+    pub fn scalar_type(self) -> ScalarType {
+        match self {
+            Param::WaveType | Param::WaveSpectrum | Param::WaveSeed | Param::WaveNFrequencies => ScalarType::Integer,
+            Param::AddedMassInForce => ScalarType::Boolean,
+            Param::BemFile | Param::WaveElevationFile => ScalarType::String,
+            _ => ScalarType::Real,
+        }
+    }
+
+    /// Default (start) value; `bem_file` is the packaged file's name.
+    pub fn default_start(self, bem_file: &str) -> Start {
+        match self {
+            Param::WaveType => Start::Integer(0),
+            Param::WaveHeight => Start::Real(1.0),
+            Param::WavePeriod => Start::Real(8.0),
+            Param::WaveHs => Start::Real(2.0),
+            Param::WaveTp => Start::Real(12.0),
+            Param::WaveSpectrum => Start::Integer(0),
+            Param::WaveGamma => Start::Real(3.3),
+            Param::WaveSeed => Start::Integer(1),
+            Param::WaveNFrequencies => Start::Integer(1000),
+            Param::WaveDirection => Start::Real(0.0),
+            Param::WaveRamp => Start::Real(0.0),
+            Param::AddedMassInForce => Start::Boolean(false),
+            Param::BemFile => Start::String(bem_file.to_string()),
+            Param::WaveElevationFile => Start::String(String::new()),
+        }
+    }
+
+    pub fn unit(self) -> Option<&'static str> {
+        match self {
+            Param::WaveHeight | Param::WaveHs => Some("m"),
+            Param::WavePeriod | Param::WaveTp | Param::WaveRamp => Some("s"),
+            Param::WaveDirection => Some("deg"),
+            _ => None,
+        }
+    }
+
+    /// Inclusive range written as `min`/`max` (the binary checks it too; strict positivity of
+    /// heights and periods is checked by the binary only).
+    pub fn range(self) -> (Option<f64>, Option<f64>) {
+        match self {
+            Param::WaveType => (Some(0.0), Some(3.0)),
+            Param::WaveSpectrum => (Some(0.0), Some(1.0)),
+            Param::WaveSeed => (Some(0.0), None),
+            Param::WaveNFrequencies => (Some(2.0), None),
+            Param::WaveGamma => (Some(1.0), None),
+            Param::WaveHeight | Param::WavePeriod | Param::WaveHs | Param::WaveTp | Param::WaveRamp => (Some(0.0), None),
+            _ => (None, None),
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Param::WaveType => "wave kind: 0 still water, 1 regular, 2 irregular, 3 imported elevation (wave.elevation_file)",
+            Param::WaveHeight => "regular wave height H (crest to trough)",
+            Param::WavePeriod => "regular wave period",
+            Param::WaveHs => "irregular sea: significant wave height",
+            Param::WaveTp => "irregular sea: peak period",
+            Param::WaveSpectrum => "irregular sea spectrum: 0 Pierson-Moskowitz, 1 JONSWAP",
+            Param::WaveGamma => "JONSWAP peak-enhancement factor (>= 1)",
+            Param::WaveSeed => "irregular sea: seed of the random phases",
+            Param::WaveNFrequencies => "irregular sea: number of components, 0.001-1 Hz",
+            Param::WaveDirection => "direction of wave travel, 0 = toward +x, counter-clockwise from above",
+            Param::WaveRamp => "duration of the cosine start-up ramp of the waves (0 = none)",
+            Param::AddedMassInForce => "include -Ainf*acceleration in body[i].force (for importers without an added-mass matrix)",
+            Param::BemFile => "hydrodynamic coefficient file inside resources/",
+            Param::WaveElevationFile => "wave.type = 3: elevation record inside resources/, lines 't eta' or 't : eta' (HydroFMU extension)",
+        }
+    }
+
+    fn index(self) -> u32 {
+        Param::ALL.iter().position(|p| *p == self).unwrap() as u32
+    }
+}
+
+/// Per-body quantities, in value-reference order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BodyGroup {
+    Position,
+    Velocity,
+    Acceleration,
+    Force,
+    ForceHydrostatic,
+    ForceRadiation,
+    ForceExcitation,
+}
+
+impl BodyGroup {
+    pub const ALL: [BodyGroup; 7] = [
+        BodyGroup::Position,
+        BodyGroup::Velocity,
+        BodyGroup::Acceleration,
+        BodyGroup::Force,
+        BodyGroup::ForceHydrostatic,
+        BodyGroup::ForceRadiation,
+        BodyGroup::ForceExcitation,
+    ];
+
+    /// The member name after `body[i].`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BodyGroup::Position => "position",
+            BodyGroup::Velocity => "velocity",
+            BodyGroup::Acceleration => "acceleration",
+            BodyGroup::Force => "force",
+            BodyGroup::ForceHydrostatic => "force_hydrostatic",
+            BodyGroup::ForceRadiation => "force_radiation",
+            BodyGroup::ForceExcitation => "force_excitation",
+        }
+    }
+
+    pub fn is_input(self) -> bool {
+        matches!(self, BodyGroup::Position | BodyGroup::Velocity | BodyGroup::Acceleration)
+    }
+
+    /// Unit of dof k (0-based).
+    pub fn unit(self, k: usize) -> &'static str {
+        match self {
+            BodyGroup::Position => dof_unit(k, "m", "rad"),
+            BodyGroup::Velocity => dof_unit(k, "m/s", "rad/s"),
+            BodyGroup::Acceleration => dof_unit(k, "m/s2", "rad/s2"),
+            _ => dof_unit(k, "N", "N.m"),
+        }
+    }
+
+    fn index(self) -> u32 {
+        BodyGroup::ALL.iter().position(|g| *g == self).unwrap() as u32
+    }
+}
+
+/// The typed identity of a variable (0-based indices).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarId {
+    Param(Param),
+    WaveElevation,
+    Body { body: usize, group: BodyGroup, dof: usize },
+    AddedMass { row: usize, col: usize },
+}
+
+impl VarId {
+    /// Value reference of this variable in an FMU with `n_bodies` bodies (see the module docs).
+    pub fn value_reference(self, n_bodies: usize) -> u32 {
+        match self {
+            VarId::Param(p) => PARAM_BASE + p.index(),
+            VarId::WaveElevation => WAVE_ELEVATION_VR,
+            VarId::Body { body, group, dof } => BODY_BASE + BODY_STRIDE * body as u32 + GROUP_STRIDE * group.index() + dof as u32,
+            VarId::AddedMass { row, col } => ADDED_MASS_BASE + (DOF_PER_BODY * n_bodies * row + col) as u32,
+        }
+    }
+
+    /// The variable with value reference `vr`, if there is one for `n_bodies` bodies.
+    pub fn from_value_reference(vr: u32, n_bodies: usize) -> Option<VarId> {
+        let n = DOF_PER_BODY * n_bodies;
+        if (PARAM_BASE..PARAM_BASE + Param::ALL.len() as u32).contains(&vr) {
+            return Some(VarId::Param(Param::ALL[(vr - PARAM_BASE) as usize]));
+        }
+        if vr == WAVE_ELEVATION_VR {
+            return Some(VarId::WaveElevation);
+        }
+        if vr >= ADDED_MASS_BASE {
+            let i = (vr - ADDED_MASS_BASE) as usize;
+            return (i < n * n).then(|| VarId::AddedMass { row: i / n, col: i % n });
+        }
+        if vr >= BODY_BASE {
+            let x = vr - BODY_BASE;
+            let body = (x / BODY_STRIDE) as usize;
+            let group = ((x % BODY_STRIDE) / GROUP_STRIDE) as usize;
+            let dof = (x % GROUP_STRIDE) as usize;
+            if body < n_bodies && group < BodyGroup::ALL.len() && dof < DOF_PER_BODY {
+                return Some(VarId::Body { body, group: BodyGroup::ALL[group], dof });
+            }
+        }
+        None
+    }
+
+    /// The structured name (1-based indices).
+    pub fn name(self) -> String {
+        match self {
+            VarId::Param(p) => p.name().to_string(),
+            VarId::WaveElevation => "wave.elevation".to_string(),
+            VarId::Body { body, group, dof } => format!("body[{}].{}[{}]", body + 1, group.name(), dof + 1),
+            VarId::AddedMass { row, col } => format!("added_mass[{},{}]", row + 1, col + 1),
+        }
+    }
+
+    pub fn scalar_type(self) -> ScalarType {
+        match self {
+            VarId::Param(p) => p.scalar_type(),
+            _ => ScalarType::Real,
+        }
+    }
+
+    pub fn causality(self) -> Causality {
+        match self {
+            VarId::Param(_) => Causality::Parameter,
+            VarId::Body { group, .. } if group.is_input() => Causality::Input,
+            _ => Causality::Output,
+        }
+    }
+}
+
+/// One body as the table needs it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyInfo {
+    /// Name from the BEM file (descriptions only).
+    pub name: String,
+    /// Reference point = equilibrium position (m), the start value of `position[1..3]`.
+    pub cg: [f64; 3],
+}
+
+/// What the table is built from: the packaged BEM file's name and its bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelInfo {
+    /// File name (no directory) of the coefficient file inside `resources/`.
+    pub bem_file: String,
+    pub bodies: Vec<BodyInfo>,
+}
+
+/// One scalar variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub id: VarId,
+    pub name: String,
+    pub value_reference: u32,
+    pub scalar_type: ScalarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None` for inputs (the standard forbids `initial` there).
+    pub initial: Option<Initial>,
+    pub start: Option<Start>,
+    pub unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: String,
+}
+
+/// The variable table for N bodies, sorted by value reference (= the XML order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VariableTable {
+    pub n_bodies: usize,
+    pub variables: Vec<Variable>,
+}
+
+const POS_DESC: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+
+impl VariableTable {
+    /// Builds the table. Errors: no body, more than [`MAX_BODIES`], or a file name that is empty,
+    /// contains a path separator or is not valid in an XML attribute.
+    pub fn new(info: &ModelInfo) -> Result<Self, String> {
+        let nb = info.bodies.len();
+        if nb == 0 {
+            return Err(format!("BEM file {}: defines no body", info.bem_file));
+        }
+        if nb > MAX_BODIES {
+            return Err(format!("BEM file {}: {nb} bodies; an FMU supports at most {MAX_BODIES}", info.bem_file));
+        }
+        if info.bem_file.is_empty() || info.bem_file.contains(['/', '\\']) || info.bem_file.chars().any(|c| c.is_control()) {
+            return Err(format!("bem_file {:?} must be a plain file name (no directory, no control characters)", info.bem_file));
+        }
+        let mut vars = Vec::new();
+        for p in Param::ALL {
+            let (min, max) = p.range();
+            vars.push(Variable {
+                id: VarId::Param(p),
+                name: p.name().to_string(),
+                value_reference: VarId::Param(p).value_reference(nb),
+                scalar_type: p.scalar_type(),
+                causality: Causality::Parameter,
+                variability: Variability::Fixed,
+                initial: Some(Initial::Exact),
+                start: Some(p.default_start(&info.bem_file)),
+                unit: p.unit(),
+                min,
+                max,
+                description: p.description().to_string(),
+            });
+        }
+        vars.push(output(VarId::WaveElevation, nb, Some("m"), "wave elevation at the origin (ramp included)".into()));
+        for (b, body) in info.bodies.iter().enumerate() {
+            for group in BodyGroup::ALL {
+                for (k, what) in POS_DESC.iter().enumerate() {
+                    let id = VarId::Body { body: b, group, dof: k };
+                    let bn = format!("body {} ({})", b + 1, body.name);
+                    let (desc, start) = match group {
+                        BodyGroup::Position => (
+                            if k < 3 {
+                                format!("{bn}: {what} of the reference point, world frame (equilibrium = cg)")
+                            } else {
+                                format!("{bn}: {what} angle (Cardan XYZ) relative to the equilibrium orientation")
+                            },
+                            Some(Start::Real(if k < 3 { body.cg[k] } else { 0.0 })),
+                        ),
+                        BodyGroup::Velocity => (format!("{bn}: {} velocity, world frame", if k < 3 { "linear" } else { "angular" }), Some(Start::Real(0.0))),
+                        BodyGroup::Acceleration => (
+                            format!("{bn}: {} acceleration, world frame; used only when added_mass_in_force", if k < 3 { "linear" } else { "angular" }),
+                            Some(Start::Real(0.0)),
+                        ),
+                        BodyGroup::Force => (format!("{bn}: total hydrodynamic {} about the reference point, excluding -Ainf*acceleration unless added_mass_in_force", force_word(k)), None),
+                        BodyGroup::ForceHydrostatic => (format!("{bn}: hydrostatic {} (buoyancy - K_hs*(q - q0))", force_word(k)), None),
+                        BodyGroup::ForceRadiation => (format!("{bn}: radiation memory {} (convolution of K(t) with the velocity history)", force_word(k)), None),
+                        BodyGroup::ForceExcitation => (format!("{bn}: wave excitation {}", force_word(k)), None),
+                    };
+                    let unit = Some(group.unit(k));
+                    if group.is_input() {
+                        vars.push(Variable {
+                            id,
+                            name: id.name(),
+                            value_reference: id.value_reference(nb),
+                            scalar_type: ScalarType::Real,
+                            causality: Causality::Input,
+                            variability: Variability::Continuous,
+                            initial: None,
+                            start,
+                            unit,
+                            min: None,
+                            max: None,
+                            description: desc,
+                        });
+                    } else {
+                        vars.push(output(id, nb, unit, desc));
+                    }
+                }
+            }
+        }
+        let n = DOF_PER_BODY * nb;
+        for r in 0..n {
+            for c in 0..n {
+                let id = VarId::AddedMass { row: r, col: c };
+                vars.push(output(id, nb, Some(added_mass_unit(r, c)), format!("infinite-frequency added mass A_inf[{},{}] (global dof 6*(body-1)+dof)", r + 1, c + 1)));
+            }
+        }
+        vars.sort_by_key(|v| v.value_reference);
+        Ok(VariableTable { n_bodies: nb, variables: vars })
+    }
+
+    /// Number of dof, 6N.
+    pub fn n_dof(&self) -> usize {
+        DOF_PER_BODY * self.n_bodies
+    }
+
+    /// The variable with value reference `vr`.
+    pub fn by_value_reference(&self, vr: u32) -> Option<&Variable> {
+        self.variables.binary_search_by_key(&vr, |v| v.value_reference).ok().map(|i| &self.variables[i])
+    }
+
+    /// 1-based index of the variable in `ModelVariables` (the ModelStructure reference).
+    pub fn index_of(&self, id: VarId) -> Option<usize> {
+        let vr = id.value_reference(self.n_bodies);
+        self.variables.binary_search_by_key(&vr, |v| v.value_reference).ok().map(|i| i + 1)
+    }
+
+    /// The variable with a given name.
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The inputs an output depends on (direct feedthrough at one communication point):
+    /// - `force_hydrostatic` of body i: the six positions of body i (K_hs (q − q0));
+    /// - `force_radiation`: all velocities (K(0)·q̇(t) is the first term of the convolution and
+    ///   K has full body-to-body blocks);
+    /// - `force_excitation` of body i: x, y of body i (the phase k·Δx of a regular/irregular wave);
+    /// - `force`: the union, plus all accelerations (−A∞ q̈ when `added_mass_in_force`);
+    /// - `wave.elevation`, `added_mass`: nothing (`dependencies=""`).
+    pub fn dependencies(&self, id: VarId) -> Vec<VarId> {
+        let nb = self.n_bodies;
+        let all = |group: BodyGroup| (0..nb).flat_map(move |b| (0..DOF_PER_BODY).map(move |k| VarId::Body { body: b, group, dof: k }));
+        let mut deps: Vec<VarId> = match id {
+            VarId::Body { body, group, .. } => {
+                let own = |g: BodyGroup, ks: std::ops::Range<usize>| ks.map(move |k| VarId::Body { body, group: g, dof: k });
+                match group {
+                    BodyGroup::ForceHydrostatic => own(BodyGroup::Position, 0..6).collect(),
+                    BodyGroup::ForceRadiation => all(BodyGroup::Velocity).collect(),
+                    BodyGroup::ForceExcitation => own(BodyGroup::Position, 0..2).collect(),
+                    BodyGroup::Force => own(BodyGroup::Position, 0..6).chain(all(BodyGroup::Velocity)).chain(all(BodyGroup::Acceleration)).collect(),
+                    _ => Vec::new(),
+                }
+            }
+            _ => Vec::new(),
+        };
+        deps.sort_by_key(|d| d.value_reference(nb));
+        deps.dedup();
+        deps
+    }
+
+    /// Canonical text of the table (one line per variable: every attribute that reaches the
+    /// XML), the input of the content GUID.
+    pub fn canonical_text(&self) -> String {
+        let mut s = format!("hydrofmu-variable-table v1 n_bodies={}\n", self.n_bodies);
+        for v in &self.variables {
+            s.push_str(&format!(
+                "{}|{}|{}|{}|{}|{}|{}|{}|{:?}|{:?}\n",
+                v.value_reference,
+                v.name,
+                v.scalar_type.xml_name(),
+                v.causality.as_str(),
+                v.variability.as_str(),
+                v.initial.map(|i| i.as_str()).unwrap_or("-"),
+                v.start.as_ref().map(|s| s.to_xml()).unwrap_or_else(|| "-".into()),
+                v.unit.unwrap_or("-"),
+                v.min,
+                v.max,
+            ));
+        }
+        s
+    }
+
+    /// Self-consistency checks (used by the tests and by the packager before writing):
+    /// unique value references and names, structured names, ids that round-trip through
+    /// their value references, global dof convention.
+    pub fn check(&self) -> Result<(), String> {
+        let mut names = std::collections::HashSet::new();
+        for (i, v) in self.variables.iter().enumerate() {
+            if i > 0 && self.variables[i - 1].value_reference >= v.value_reference {
+                return Err(format!("value reference {} of {} is not increasing/unique", v.value_reference, v.name));
+            }
+            if !names.insert(v.name.as_str()) {
+                return Err(format!("duplicate name {}", v.name));
+            }
+            if !is_structured_name(&v.name) {
+                return Err(format!("{} is not a structured name", v.name));
+            }
+            if VarId::from_value_reference(v.value_reference, self.n_bodies) != Some(v.id) {
+                return Err(format!("value reference {} does not decode to {}", v.value_reference, v.name));
+            }
+            if let VarId::Body { body, dof, .. } = v.id {
+                debug_assert!(global_dof(body, dof) < self.n_dof());
+            }
+        }
+        Ok(())
+    }
+}
+
+fn force_word(k: usize) -> &'static str {
+    if k < 3 {
+        ["surge force", "sway force", "heave force"][k]
+    } else {
+        ["roll moment", "pitch moment", "yaw moment"][k - 3]
+    }
+}
+
+fn output(id: VarId, nb: usize, unit: Option<&'static str>, description: String) -> Variable {
+    Variable {
+        id,
+        name: id.name(),
+        value_reference: id.value_reference(nb),
+        scalar_type: ScalarType::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        initial: Some(Initial::Calculated),
+        start: None,
+        unit,
+        min: None,
+        max: None,
+        description,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn info(n: usize) -> ModelInfo {
+        ModelInfo {
+            bem_file: "sphere.h5".into(),
+            bodies: (0..n).map(|b| BodyInfo { name: format!("b{b}"), cg: [b as f64 * 10.0, 0.0, -2.0] }).collect(),
+        }
+    }
+
+    /// Counts for N = 1 and 2: 14 parameters, 1 wave output, 7·6 per body, (6N)² added mass.
+    #[test]
+    fn test_table_counts() {
+        for n in [1usize, 2] {
+            let t = VariableTable::new(&info(n)).unwrap();
+            let count = |c: Causality| t.variables.iter().filter(|v| v.causality == c).count();
+            assert_eq!(count(Causality::Parameter), 14);
+            assert_eq!(count(Causality::Input), 18 * n);
+            assert_eq!(count(Causality::Output), 1 + 24 * n + 36 * n * n);
+            assert_eq!(t.variables.len(), 14 + 1 + 42 * n + 36 * n * n);
+        }
+    }
+
+    /// Unique, increasing value references that decode back to their ids; structured names.
+    #[test]
+    fn test_table_unique_value_references_and_structured_names() {
+        for n in [1usize, 2, 3] {
+            let t = VariableTable::new(&info(n)).unwrap();
+            t.check().unwrap();
+            let mut vrs: Vec<_> = t.variables.iter().map(|v| v.value_reference).collect();
+            vrs.dedup();
+            assert_eq!(vrs.len(), t.variables.len());
+        }
+        // unknown references decode to nothing
+        for vr in [0u32, 15, 99, 101, 999, 1070, 1100, 1069 + 100, 100_000_000 + 36] {
+            assert_eq!(VarId::from_value_reference(vr, 1), None, "vr {vr}");
+        }
+    }
+
+    /// The contract names and start values of ARCHITECTURE.md.
+    #[test]
+    fn test_table_contract_names_and_starts() {
+        let t = VariableTable::new(&info(2)).unwrap();
+        let p = t.by_name("body[2].position[1]").unwrap();
+        assert_eq!(p.start, Some(Start::Real(10.0)));
+        assert_eq!(p.causality, Causality::Input);
+        assert_eq!(t.by_name("body[1].position[3]").unwrap().start, Some(Start::Real(-2.0)));
+        assert_eq!(t.by_name("body[1].position[5]").unwrap().unit, Some("rad"));
+        assert_eq!(t.by_name("body[2].force[4]").unwrap().unit, Some("N.m"));
+        assert_eq!(t.by_name("added_mass[12,12]").unwrap().unit, Some("kg.m2"));
+        assert_eq!(t.by_name("wave.type").unwrap().start, Some(Start::Integer(0)));
+        assert_eq!(t.by_name("bem_file").unwrap().start, Some(Start::String("sphere.h5".into())));
+        for name in [
+            "body[1].velocity[6]", "body[1].acceleration[1]", "body[2].force_hydrostatic[3]", "body[2].force_radiation[3]",
+            "body[2].force_excitation[3]", "wave.elevation", "wave.height", "wave.period", "wave.Hs", "wave.Tp", "wave.spectrum",
+            "wave.gamma", "wave.seed", "wave.n_frequencies", "wave.direction", "wave.ramp", "added_mass_in_force", "wave.elevation_file",
+        ] {
+            assert!(t.by_name(name).is_some(), "{name} missing");
+        }
+        assert!(VariableTable::new(&info(0)).is_err());
+        assert!(VariableTable::new(&ModelInfo { bem_file: "a/b.h5".into(), ..info(1) }).is_err());
+    }
+
+    /// ModelStructure dependencies: forces feed through from inputs, A∞ and η from nothing.
+    #[test]
+    fn test_table_dependencies() {
+        let t = VariableTable::new(&info(2)).unwrap();
+        let d = t.dependencies(VarId::Body { body: 1, group: BodyGroup::Force, dof: 2 });
+        assert_eq!(d.len(), 6 + 12 + 12);
+        assert!(d.iter().all(|x| x.causality() == Causality::Input));
+        assert_eq!(t.dependencies(VarId::AddedMass { row: 0, col: 0 }), vec![]);
+        assert_eq!(t.dependencies(VarId::WaveElevation), vec![]);
+        assert_eq!(t.dependencies(VarId::Body { body: 0, group: BodyGroup::ForceExcitation, dof: 0 }).len(), 2);
+        assert_eq!(t.dependencies(VarId::Body { body: 0, group: BodyGroup::ForceRadiation, dof: 0 }).len(), 12);
+    }
+}
