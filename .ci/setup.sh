@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs what HydroFMU needs on a fresh Debian 12 machine with Rust and Python 3.11, and nothing
+# when it is already there. Sourced by main.sh and test.sh.
+#   - cmake: builds the bundled static HDF5 (hdf5-sys `static`), so the FMU needs no libhdf5;
+#   - libclang-dev: bindgen in the `fmi` crate (the host's FMU import);
+#   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+need=()
+command -v cmake >/dev/null 2>&1 || need+=(cmake)
+dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
+command -v c++ >/dev/null 2>&1 || need+=(g++)
+if [ ${#need[@]} -gt 0 ]; then
+  echo "setup: installing ${need[*]} (Debian packages)"
+  sudo_=""
+  [ "$(id -u)" -ne 0 ] && sudo_="sudo"
+  $sudo_ apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -qq "${need[@]}" >/dev/null
+fi
+
+if [ "${HYDRO_SETUP_PYTHON:-1}" = 1 ] && [ -f "$root/fmpy_tests/requirements.txt" ]; then
+  venv="$root/fmpy_tests/.venv"
+  req="$root/fmpy_tests/requirements.txt"
+  stamp="$venv/.requirements.sha"
+  want="$(sha1sum "$req" | cut -d' ' -f1)"
+  if [ ! -x "$venv/bin/python" ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+    echo "setup: creating $venv (fmpy and the other importers, from PyPI)"
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q --upgrade pip
+    "$venv/bin/pip" install -q -r "$req"
+    echo "$want" > "$stamp"
+  fi
+fi
