@@ -209,15 +209,20 @@ impl Radiation {
                     }
                     return 0.0;
                 }
-                // between the last commit and now: linear in time
-                let span = t - self.t_c;
-                if span <= 0.0 {
-                    v[d]
-                } else {
-                    let s = ((g - self.t_c) / span).clamp(0.0, 1.0);
-                    self.v_c[d] + s * (v[d] - self.v_c[d])
-                }
+                self.since_commit(g, t, v[d], d)
             }
+        }
+    }
+
+    /// q̇_d at time g between the last commit (t_c, v_c) and now (t, v): linear in time.
+    #[inline]
+    fn since_commit(&self, g: f64, t: f64, v: f64, d: usize) -> f64 {
+        let span = t - self.t_c;
+        if span <= 0.0 {
+            v
+        } else {
+            let s = ((g - self.t_c) / span).clamp(0.0, 1.0);
+            self.v_c[d] + s * (v - self.v_c[d])
         }
     }
 
@@ -283,17 +288,7 @@ impl Radiation {
             let g = j as f64 * self.dt;
             let slot = self.slot(j);
             for d in 0..self.n {
-                let val = if !self.committed_once {
-                    v[d]
-                } else {
-                    let span = t - self.t_c;
-                    if span <= 0.0 {
-                        v[d]
-                    } else {
-                        let s = ((g - self.t_c) / span).clamp(0.0, 1.0);
-                        self.v_c[d] + s * (v[d] - self.v_c[d])
-                    }
-                };
+                let val = if !self.committed_once { v[d] } else { self.since_commit(g, t, v[d], d) };
                 self.hist[d * self.m + slot] = val;
             }
         }

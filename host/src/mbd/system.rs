@@ -426,9 +426,6 @@ impl System {
         if !self.initialized {
             self.initialize(self.t)?;
         }
-        let s = self.scheme;
-        let ca = s.c_a();
-        let n = self.n;
         let t1 = self.t + h;
         for (i, b) in self.bodies.iter().enumerate() {
             self.poses_n[i] = b.pose;
@@ -440,63 +437,30 @@ impl System {
         let mut x = std::mem::take(&mut self.x);
         a_n.copy_from_slice(&self.a);
         abar_n.copy_from_slice(&self.abar);
-        let kk = h * h * s.beta * ca;
-        let cc = h * s.gamma * ca;
         let mut report = StepReport::default();
-        let result = (|| -> Result<(), String> {
-        for it in 0..self.max_iterations.max(1) {
-            // state at the trial a_{n+1}
-            for i in 0..n {
-                abar1[i] = ((1.0 - s.alpha_f) * self.a[i] + s.alpha_f * a_n[i] - s.alpha_m * abar_n[i]) / (1.0 - s.alpha_m);
-            }
-            for (i, b) in self.bodies.iter_mut().enumerate() {
-                let Some(o) = self.offsets[i] else { continue };
-                let v0 = self.twists_n[i].to_array();
-                let mut v1 = [0.0; 6];
-                let mut dq = [0.0; 6];
-                for d in 0..6 {
-                    v1[d] = v0[d] + h * ((1.0 - s.gamma) * abar_n[o + d] + s.gamma * abar1[o + d]);
-                    dq[d] = h * v0[d] + h * h * ((0.5 - s.beta) * abar_n[o + d] + s.beta * abar1[o + d]);
-                }
-                b.pose = self.poses_n[i].incremented(&dq);
-                b.twist = Twist::from_slice(&v1);
-            }
-            self.evaluate(t1)?;
-            self.residual(1.0 / kk);
-            let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
-            self.assemble(cc, kk);
-            x.copy_from_slice(&self.rhs);
-            self.lin.solve(&mut x)?;
-            let mut da = 0.0f64;
-            for i in 0..n {
-                self.a[i] += x[i];
-                da = da.max(x[i].abs());
-            }
-            for r in 0..self.m {
-                self.lambda[r] += x[n + r];
-            }
-            report.iterations = it + 1;
-            report.constraint_error = phi;
-            // converged when the position change of this update and the constraint violation
-            // are below the tolerance
-            if da * kk <= self.tolerance && phi <= self.tolerance {
-                break;
-            }
-            if it + 1 == self.max_iterations {
-                return Err(format!("Newton did not converge at t = {t1}: position update {:.3e}, constraint violation {phi:.3e} after {} iterations (try a smaller dt)", da * kk, it + 1));
-            }
+        let result = self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report);
+        if result.is_ok() {
+            // the final state from the converged a_{n+1}
+            self.trial_state(h, &a_n, &abar_n, &mut abar1);
         }
-        Ok(())
-        })();
+        self.a_n = a_n;
+        self.abar_n = abar_n;
+        self.x = x;
         if let Err(e) = result {
-            self.a_n = a_n;
-            self.abar_n = abar_n;
             self.abar1 = abar1;
-            self.x = x;
             return Err(e);
         }
-        // final state from the converged a
-        for i in 0..n {
+        self.abar.copy_from_slice(&abar1);
+        self.abar1 = abar1;
+        self.t = t1;
+        Ok(report)
+    }
+
+    /// Bodies' poses and twists for the trial a_{n+1} (ā, v and Δq of the generalized-α update,
+    /// see [`super::integrator`]); writes ā_{n+1} into `abar1`.
+    fn trial_state(&mut self, h: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64]) {
+        let s = self.scheme;
+        for i in 0..self.n {
             abar1[i] = ((1.0 - s.alpha_f) * self.a[i] + s.alpha_f * a_n[i] - s.alpha_m * abar_n[i]) / (1.0 - s.alpha_m);
         }
         for (i, b) in self.bodies.iter_mut().enumerate() {
@@ -511,12 +475,44 @@ impl System {
             b.pose = self.poses_n[i].incremented(&dq);
             b.twist = Twist::from_slice(&v1);
         }
-        self.abar.copy_from_slice(&abar1);
-        self.t = t1;
-        self.a_n = a_n;
-        self.abar_n = abar_n;
-        self.abar1 = abar1;
-        self.x = x;
-        Ok(report)
+    }
+
+    /// Newton iterations on [a_{n+1}; λ] until the position update and |Φ| are below the
+    /// tolerance.
+    #[allow(clippy::too_many_arguments)]
+    fn newton(&mut self, h: f64, t1: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64], x: &mut [f64], report: &mut StepReport) -> Result<(), String> {
+        let s = self.scheme;
+        let ca = s.c_a();
+        let n = self.n;
+        let kk = h * h * s.beta * ca;
+        let cc = h * s.gamma * ca;
+        for it in 0..self.max_iterations.max(1) {
+            self.trial_state(h, a_n, abar_n, abar1);
+            self.evaluate(t1)?;
+            self.residual(1.0 / kk);
+            let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
+            self.assemble(cc, kk);
+            x.copy_from_slice(&self.rhs);
+            self.lin.solve(x)?;
+            let mut da = 0.0f64;
+            for i in 0..n {
+                self.a[i] += x[i];
+                da = da.max(x[i].abs());
+            }
+            for r in 0..self.m {
+                self.lambda[r] += x[n + r];
+            }
+            report.iterations = it + 1;
+            report.constraint_error = phi;
+            // converged when the position change of this update and the constraint violation
+            // are below the tolerance
+            if da * kk <= self.tolerance && phi <= self.tolerance {
+                return Ok(());
+            }
+            if it + 1 == self.max_iterations {
+                return Err(format!("Newton did not converge at t = {t1}: position update {:.3e}, constraint violation {phi:.3e} after {} iterations (try a smaller dt)", da * kk, it + 1));
+            }
+        }
+        Ok(())
     }
 }
