@@ -15,6 +15,11 @@
 //! linearly interpolated; when t is itself a multiple of Δ (fixed step = Δ) no interpolation
 //! happens and the sum is the plain discrete convolution. Before the first commit the body is
 //! at rest (q̇ = 0 for t < t_0).
+//! Fast path. When t is on the grid and every earlier grid sample is committed (fixed step = Δ,
+//! the common case), the sum splits into the current term w_0 K(0) q̇(t) and the committed
+//! past Σ_{m≥1}, which is the same for every evaluation at that t (Newton iterations, repeated
+//! FMU Get): the past is computed once per (t, history) as two contiguous dot products over the
+//! ring — stored newest-first, slot(j) = (−j) mod M — and cached.
 //! Sparsity. Dof pairs whose kernel is negligible — max_τ |K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|),
 //! a scale-free test — are skipped (a symmetric body decouples most pairs); the rest are stored
 //! pre-weighted and contiguous per pair.
@@ -91,6 +96,12 @@ pub struct Radiation {
     committed_once: bool,
     /// Scratch: u[j·M + m] = q̇_j(t − τ_m).
     scratch: Vec<f64>,
+    /// Fast path: the committed past per force dof, valid for `past_key` = (grid index,
+    /// history generation).
+    past: Vec<f64>,
+    past_key: Option<(i64, u64)>,
+    /// Bumped by every change of the history (commit, restore, reset).
+    generation: u64,
 }
 
 impl Radiation {
@@ -149,6 +160,9 @@ impl Radiation {
             v_c: vec![0.0; n],
             committed_once: false,
             scratch: vec![0.0; n * m],
+            past: vec![0.0; n],
+            past_key: None,
+            generation: 0,
         }
     }
 
@@ -184,8 +198,26 @@ impl Radiation {
         }
     }
 
+    /// Ring slot of grid index j, newest-first: slot(j) = (−j) mod M, so that q̇(t − sΔ) for
+    /// s = 1, 2, … walks the ring forward.
     fn slot(&self, j: i64) -> usize {
-        j.rem_euclid(self.m as i64) as usize
+        (-j).rem_euclid(self.m as i64) as usize
+    }
+
+    /// Σ_{s=1}^{M−1} k_s q̇_j(t − sΔ) for every active kernel, accumulated per force dof into
+    /// `self.past`, for t = jt·Δ with all earlier grid samples committed.
+    fn committed_past(&mut self, jt: i64) {
+        let m = self.m;
+        let c = (-jt).rem_euclid(m as i64) as usize;
+        let n1 = m - 1 - c;
+        self.past.iter_mut().for_each(|p| *p = 0.0);
+        for k in &self.kernels {
+            let h = &self.hist[k.j * m..(k.j + 1) * m];
+            let a: f64 = k.k[1..=n1].iter().zip(&h[c + 1..m]).map(|(x, y)| x * y).sum();
+            let b: f64 = k.k[n1 + 1..m].iter().zip(&h[..c]).map(|(x, y)| x * y).sum();
+            self.past[k.i] += a + b;
+        }
+        self.past_key = Some((jt, self.generation));
     }
 
     /// Velocity of dof `d` at grid index `j` (≤ grid index of t), using the current input `v`
@@ -241,6 +273,29 @@ impl Radiation {
         let jt = self.grid_floor(t);
         let frac = (t / self.dt - jt as f64).max(0.0);
         let on_grid = frac < 1e-9;
+        if on_grid && self.committed_once && self.last_grid.is_some_and(|lg| lg == jt - 1 || lg == jt) {
+            if self.past_key != Some((jt, self.generation)) {
+                self.committed_past(jt);
+            }
+            for k in &self.kernels {
+                out[k.i] += k.k[0] * v[k.j];
+            }
+            for (o, p) in out[..self.n].iter_mut().zip(&self.past) {
+                *o += p;
+            }
+            return Ok(());
+        }
+        self.force_general(t, v, out);
+        Ok(())
+    }
+
+    /// The general path of [`Radiation::force`]: q̇(t − τ_s) for every s from the history
+    /// (interpolated off the grid), then the weighted sums. `out` must be zeroed.
+    fn force_general(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
+        let m = self.m;
+        let jt = self.grid_floor(t);
+        let frac = (t / self.dt - jt as f64).max(0.0);
+        let on_grid = frac < 1e-9;
         let mut scratch = std::mem::take(&mut self.scratch);
         for d in 0..self.n {
             if !self.used_dof[d] {
@@ -268,7 +323,6 @@ impl Radiation {
             out[k.i] += acc;
         }
         self.scratch = scratch;
-        Ok(())
     }
 
     /// Commits the velocity `v` at time t to the history (t ≥ the last committed time). Grid
@@ -298,6 +352,7 @@ impl Radiation {
         self.t_c = t;
         self.v_c.copy_from_slice(&v[..self.n]);
         self.committed_once = true;
+        self.generation += 1;
         Ok(())
     }
 
@@ -334,6 +389,7 @@ impl Radiation {
         self.t_c = h.t_c;
         self.v_c.copy_from_slice(&h.v_c);
         self.committed_once = h.committed_once;
+        self.generation += 1;
         Ok(())
     }
 
@@ -344,5 +400,45 @@ impl Radiation {
         self.t_c = f64::NEG_INFINITY;
         self.v_c.iter_mut().for_each(|h| *h = 0.0);
         self.committed_once = false;
+        self.generation += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array3;
+
+    /// The cached fast path equals the general path to round-off on a random history with a
+    /// dense 2-dof kernel, at every step of a fixed-step run (including the ring wrap-around).
+    #[test]
+    fn test_radiation_fast_path_equals_general_path() {
+        let m = 37;
+        let dt = 0.1;
+        let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
+        let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| ((s as f64) * 0.3 + (i * 2 + j) as f64).sin() * (-(s as f64) * 0.05).exp());
+        let irf = RadiationIrf { t, k };
+        let mut rad = Radiation::from_irf(&irf, 2);
+        let mut state: u64 = 12345;
+        let mut rnd = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for step in 0..200 {
+            let tt = step as f64 * dt;
+            let v = [rnd(), rnd()];
+            let mut fast = [0.0; 2];
+            rad.force(tt, &v, &mut fast).unwrap();
+            let mut general = [0.0; 2];
+            rad.force_general(tt, &v, &mut general);
+            for i in 0..2 {
+                assert!((fast[i] - general[i]).abs() <= 1e-12 * (1.0 + general[i].abs()), "step {step}: {fast:?} vs {general:?}");
+            }
+            // a second evaluation (cached past) gives the same bits
+            let mut again = [0.0; 2];
+            rad.force(tt, &v, &mut again).unwrap();
+            assert_eq!(fast, again);
+            rad.commit(tt, &v).unwrap();
+        }
     }
 }
