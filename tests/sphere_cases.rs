@@ -19,7 +19,10 @@ fn case(name: &str, bem: &Path) -> LoadedCase {
     let text = text.replace("bem = \"../bem/sphere.h5\"", &format!("bem = {:?}", bem.display().to_string()));
     let dir = std::env::temp_dir().join(format!("hydrofmu-sphere-cases-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+    // one file per call: tests run in parallel threads of one process
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = dir.join(format!("{k}_{name}"));
     std::fs::write(&path, text).unwrap();
     load(&path).unwrap()
 }

@@ -102,6 +102,8 @@ pub struct Radiation {
     past_key: Option<(i64, u64)>,
     /// Bumped by every change of the history (commit, restore, reset).
     generation: u64,
+    /// Per dof: the newest grid index whose committed velocity is non-zero (None: never).
+    last_nonzero: Vec<Option<i64>>,
 }
 
 impl Radiation {
@@ -163,6 +165,7 @@ impl Radiation {
             past: vec![0.0; n],
             past_key: None,
             generation: 0,
+            last_nonzero: vec![None; n],
         }
     }
 
@@ -212,9 +215,13 @@ impl Radiation {
         let n1 = m - 1 - c;
         self.past.iter_mut().for_each(|p| *p = 0.0);
         for k in &self.kernels {
+            // a motion dof at rest over the whole IRF window contributes exactly nothing
+            if self.last_nonzero[k.j].is_none_or(|l| jt - l > m as i64) {
+                continue;
+            }
             let h = &self.hist[k.j * m..(k.j + 1) * m];
-            let a: f64 = k.k[1..=n1].iter().zip(&h[c + 1..m]).map(|(x, y)| x * y).sum();
-            let b: f64 = k.k[n1 + 1..m].iter().zip(&h[..c]).map(|(x, y)| x * y).sum();
+            let a = dot(&k.k[1..=n1], &h[c + 1..m]);
+            let b = dot(&k.k[n1 + 1..m], &h[..c]);
             self.past[k.i] += a + b;
         }
         self.past_key = Some((jt, self.generation));
@@ -269,7 +276,6 @@ impl Radiation {
         if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
             return Err(RadiationError::TimeBeforeHistory { t, committed: self.t_c });
         }
-        let m = self.m;
         let jt = self.grid_floor(t);
         let frac = (t / self.dt - jt as f64).max(0.0);
         let on_grid = frac < 1e-9;
@@ -319,8 +325,7 @@ impl Radiation {
         }
         for k in &self.kernels {
             let u = &scratch[k.j * m..(k.j + 1) * m];
-            let acc: f64 = k.k.iter().zip(u).map(|(a, b)| a * b).sum();
-            out[k.i] += acc;
+            out[k.i] += dot(&k.k, u);
         }
         self.scratch = scratch;
     }
@@ -343,6 +348,9 @@ impl Radiation {
             let slot = self.slot(j);
             for d in 0..self.n {
                 let val = if !self.committed_once { v[d] } else { self.since_commit(g, t, v[d], d) };
+                if val != 0.0 {
+                    self.last_nonzero[d] = Some(self.last_nonzero[d].map_or(j, |l| l.max(j)));
+                }
                 self.hist[d * self.m + slot] = val;
             }
         }
@@ -390,6 +398,11 @@ impl Radiation {
         self.v_c.copy_from_slice(&h.v_c);
         self.committed_once = h.committed_once;
         self.generation += 1;
+        // conservative after a restore: any dof with a non-zero sample counts as moving now
+        for d in 0..self.n {
+            let moving = self.hist[d * self.m..(d + 1) * self.m].iter().any(|x| *x != 0.0);
+            self.last_nonzero[d] = if moving { self.last_grid } else { None };
+        }
         Ok(())
     }
 
@@ -401,7 +414,27 @@ impl Radiation {
         self.v_c.iter_mut().for_each(|h| *h = 0.0);
         self.committed_once = false;
         self.generation += 1;
+        self.last_nonzero.iter_mut().for_each(|l| *l = None);
     }
+}
+
+/// Σ a_i b_i with four independent accumulators (lets the compiler vectorize the loop; the
+/// summation order differs from a plain left fold only at round-off level).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.chunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
+    }
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 #[cfg(test)]

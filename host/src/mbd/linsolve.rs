@@ -1,7 +1,8 @@
 //! The sparse linear solve of each Newton iteration: triplets are merged (duplicates summed) into
 //! a compressed-column matrix and factored with faer's sparse LU (partial pivoting, which the
 //! saddle-point matrix [[H, Φ_qᵀ], [Φ_q, 0]] needs). The symbolic factorization is kept and reused
-//! while the sparsity pattern does not change.
+//! while the sparsity pattern does not change, and the numeric one while the values are
+//! bit-identical too (a linear system with a fixed step: then nothing is refactored).
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
@@ -15,6 +16,8 @@ pub struct SparseSystem {
     merged: Vec<Triplet<usize, usize, f64>>,
     pattern: Vec<(usize, usize)>,
     symbolic: Option<SymbolicLu<usize>>,
+    values: Vec<f64>,
+    lu: Option<Lu<usize, f64>>,
 }
 
 impl SparseSystem {
@@ -23,6 +26,7 @@ impl SparseSystem {
         if n != self.n {
             self.symbolic = None;
             self.pattern.clear();
+            self.lu = None;
         }
         self.n = n;
         self.entries.clear();
@@ -48,15 +52,27 @@ impl SparseSystem {
             }
         }
         let same_pattern = self.pattern.len() == self.merged.len() && self.pattern.iter().zip(&self.merged).all(|(p, t)| p.0 == t.row && p.1 == t.col);
+        let same_values = same_pattern && self.values.len() == self.merged.len() && self.values.iter().zip(&self.merged).all(|(v, t)| v.to_bits() == t.val.to_bits());
+        if same_values {
+            if let Some(lu) = &self.lu {
+                let rhs = faer::MatMut::from_column_major_slice_mut(b, n, 1);
+                lu.solve_in_place(rhs);
+                return Ok(());
+            }
+        }
         let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &self.merged).map_err(|e| format!("assembling the system matrix: {e:?}"))?;
         if !same_pattern || self.symbolic.is_none() {
             self.symbolic = Some(SymbolicLu::try_new(mat.symbolic()).map_err(|e| format!("symbolic LU: {e:?}"))?);
             self.pattern = self.merged.iter().map(|t| (t.row, t.col)).collect();
         }
         let sym = self.symbolic.clone().expect("symbolic factorization");
+        self.lu = None;
         let lu = Lu::try_new_with_symbolic(sym, mat.as_ref()).map_err(|e| format!("the system matrix is singular (check joints and fixed bodies): {e:?}"))?;
         let rhs = faer::MatMut::from_column_major_slice_mut(b, n, 1);
         lu.solve_in_place(rhs);
+        self.values.clear();
+        self.values.extend(self.merged.iter().map(|t| t.val));
+        self.lu = Some(lu);
         if b.iter().any(|x| !x.is_finite()) {
             return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
         }
