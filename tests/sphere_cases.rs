@@ -170,3 +170,41 @@ fn test_sphere_fmu_and_direct_agree() {
     eprintln!("fmu vs direct: max |Δz| = {worst:.3e} m");
     assert!(worst <= 1e-9);
 }
+
+/// Imported elevation (paper eq. 12): the sphere driven by HydroChrono's eta_import_timeseries.txt
+/// (excitation = the record convolved with the file's excitation IRF) against linear superposition
+/// in the frequency domain: z − z_eq = Σ Re{RAO(ω_i) a_i e^{i(ω_i t + φ_i)}} over the record's
+/// FFT components. RMS-relative error of the heave displacement over 150–450 s (away from the
+/// record's ends, where the periodic FFT and the ±62.5 s non-causal kernel disagree) ≤ 5 %.
+#[test]
+fn test_sphere_imported_elevation_matches_superposition() {
+    let Some(bem) = reference_file("test_sphere_imported_elevation", "bem/bemio/sphere_wamit.h5") else { return };
+    let d = BemData::read(&bem).unwrap();
+    let mut cs = case("sphere_elevation.toml", &bem);
+    cs.case.simulation.duration = 450.0;
+    cs.case.simulation.dt = 0.015;
+    let rec = run_in_memory(&cs).unwrap();
+    let t = rec.column("time").unwrap();
+    let z = rec.column("sphere.z").unwrap();
+    let eta_file = hydrofmu_verification::reference_dir("test_sphere_imported_elevation").unwrap().join("timeseries/sphere/eta_import_timeseries.txt");
+    let table = read_table(&eta_file);
+    let (times, eta): (Vec<f64>, Vec<f64>) = table.iter().map(|r| (r[0], r[1])).unzip();
+    let field = hydrofmu::waves::WaveField::new(hydrofmu::waves::WaveSpec::Elevation { times, eta, direction: 0.0 }, hydrofmu::waves::Ramp::none(), d.water_depth, d.g).unwrap();
+    let comps: Vec<(f64, Complex64)> = field.components().iter().filter(|c| c.amplitude > 0.0 && c.omega > 0.0).map(|c| (c.omega, rao(&d, c.omega, 0.0) * Complex64::from_polar(c.amplitude, c.phase))).collect();
+    let (mut ours, mut pred) = (Vec::new(), Vec::new());
+    for (k, (&tk, &zk)) in t.iter().zip(&z).enumerate() {
+        if tk < 150.0 || k % 10 != 0 {
+            continue;
+        }
+        ours.push(zk - Z_EQ);
+        pred.push(comps.iter().map(|(w, c)| (c * Complex64::from_polar(1.0, w * tk)).re).sum::<f64>());
+    }
+    // the weight/buoyancy imbalance (746 N) offsets the mean by ≈ 1 mm; compare fluctuations
+    let mo = ours.iter().sum::<f64>() / ours.len() as f64;
+    let mp = pred.iter().sum::<f64>() / pred.len() as f64;
+    let o: Vec<f64> = ours.iter().map(|x| x - mo).collect();
+    let p: Vec<f64> = pred.iter().map(|x| x - mp).collect();
+    let e = rms_relative(&o, &p);
+    eprintln!("imported elevation: RMS-relative error vs frequency-domain superposition {:.2} % (std {:.4} m)", 100.0 * e, (p.iter().map(|x| x * x).sum::<f64>() / p.len() as f64).sqrt());
+    assert!(e <= 0.05, "{e}");
+}
