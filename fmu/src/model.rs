@@ -11,6 +11,7 @@
 
 use crate::bem::irf::IrfOptions;
 use crate::bem::BemData;
+use crate::forces::state_space::StateSpaceRadiation;
 use crate::forces::{Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory, RadiationOptions};
 use crate::waves::WaveField;
 use ndarray::Array2;
@@ -24,9 +25,22 @@ pub struct HydroModelOptions {
     /// Excitation IRF for imported elevation: recompute from X(ω) with these settings. Default
     /// `None` = the file's IRF, or [`IrfOptions::default`] when the file has none.
     pub excitation_irf: Option<IrfOptions>,
+    /// Radiation force by convolution (eq. 10, default) or by the fitted state-space
+    /// realization ([`crate::forces::state_space`]).
+    pub radiation_method: RadiationMethod,
     /// Include −A∞ q̈ in the total force (for importers that cannot take an added-mass matrix;
     /// explicit, so only stable for light added mass). Default `false`.
     pub added_mass_in_force: bool,
+}
+
+/// How the radiation memory force is computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RadiationMethod {
+    /// Direct convolution with the sampled K(t) (default).
+    #[default]
+    Convolution,
+    /// Fitted modal state-space realization, R² ≥ 0.995 per kernel.
+    StateSpace,
 }
 
 /// Errors of model construction and evaluation.
@@ -42,6 +56,8 @@ pub enum ModelError {
     NonFinite { what: &'static str, index: usize, value: f64 },
     #[error("time t = {0} is not finite")]
     Time(f64),
+    #[error("state-space radiation: {0}")]
+    StateSpace(String),
 }
 
 /// The force components of one evaluation, each 6N long (global dof order).
@@ -67,6 +83,8 @@ pub struct HydroModel {
     options: HydroModelOptions,
     hydrostatics: Hydrostatics,
     radiation: Radiation,
+    /// Present when `radiation_method` is `StateSpace`; then it replaces the convolution.
+    state_space: Option<StateSpaceRadiation>,
     excitation: Excitation,
 }
 
@@ -77,7 +95,25 @@ impl HydroModel {
         let hydrostatics = Hydrostatics::new(&bem);
         let radiation = Radiation::new(&bem, &RadiationOptions { irf: options.radiation_irf.clone() })?;
         let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
-        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, excitation })
+        let state_space = match options.radiation_method {
+            RadiationMethod::Convolution => None,
+            RadiationMethod::StateSpace => {
+                let computed;
+                let irf = match (&options.radiation_irf, &bem.radiation_irf) {
+                    (Some(o), _) => {
+                        computed = crate::bem::irf::RadiationIrf::compute(&bem, o);
+                        &computed
+                    }
+                    (None, Some(f)) => f,
+                    (None, None) => {
+                        computed = crate::bem::irf::RadiationIrf::compute(&bem, &IrfOptions::default());
+                        &computed
+                    }
+                };
+                Some(StateSpaceRadiation::new(irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?)
+            }
+        };
+        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation })
     }
 
     pub fn bem(&self) -> &BemData {
@@ -91,6 +127,10 @@ impl HydroModel {
     }
     pub fn radiation(&self) -> &Radiation {
         &self.radiation
+    }
+    /// The state-space realization, when `radiation_method` is `StateSpace`.
+    pub fn state_space(&self) -> Option<&StateSpaceRadiation> {
+        self.state_space.as_ref()
     }
     pub fn n_bodies(&self) -> usize {
         self.bem.n_bodies()
@@ -148,7 +188,10 @@ impl HydroModel {
             buf.resize(n, 0.0);
         }
         self.hydrostatics.force(q, &mut out.hydrostatic);
-        self.radiation.force(t, v, &mut out.radiation)?;
+        match &self.state_space {
+            Some(ss) => ss.force(t, v, &mut out.radiation).map_err(ModelError::StateSpace)?,
+            None => self.radiation.force(t, v, &mut out.radiation)?,
+        }
         self.excitation.force(&self.waves, t, q, &mut out.excitation);
         for i in 0..n {
             out.total[i] = out.hydrostatic[i] + out.radiation[i] + out.excitation[i];
@@ -171,7 +214,10 @@ impl HydroModel {
     /// Appends the velocities `v` (6N) at time t to the radiation history.
     pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), ModelError> {
         self.check("velocity", v)?;
-        self.radiation.commit(t, v)?;
+        match &mut self.state_space {
+            Some(ss) => ss.commit(t, v).map_err(ModelError::StateSpace)?,
+            None => self.radiation.commit(t, v)?,
+        }
         Ok(())
     }
 
@@ -191,5 +237,8 @@ impl HydroModel {
     /// Forgets the radiation history.
     pub fn reset(&mut self) {
         self.radiation.reset();
+        if let Some(ss) = &mut self.state_space {
+            ss.reset();
+        }
     }
 }

@@ -96,6 +96,18 @@ pub struct Hydro {
     pub irf_duration: Option<f64>,
     /// Radiation IRF step (s) to recompute K(t) from B(ω). Default: the file's IRF.
     pub irf_dt: Option<f64>,
+    /// Radiation force: "convolution" (eq. 10, default) or "state_space" (fitted modal
+    /// realization, R² ≥ 0.995 per kernel; `coupling = "direct"` only).
+    #[serde(default)]
+    pub radiation: RadiationChoice,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum RadiationChoice {
+    #[default]
+    Convolution,
+    StateSpace,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]

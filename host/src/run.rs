@@ -136,7 +136,16 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 ..IrfOptions::default()
             }),
         };
-        let opts = HydroModelOptions { radiation_irf, ..HydroModelOptions::default() };
+        let radiation_method = match h.radiation {
+            crate::case::RadiationChoice::Convolution => hydrofmu::model::RadiationMethod::Convolution,
+            crate::case::RadiationChoice::StateSpace => {
+                if h.coupling == Coupling::Fmu {
+                    return Err(err(case, "[hydro] radiation = \"state_space\" needs coupling = \"direct\" (the FMU convolves)"));
+                }
+                hydrofmu::model::RadiationMethod::StateSpace
+            }
+        };
+        let opts = HydroModelOptions { radiation_irf, radiation_method, ..HydroModelOptions::default() };
         hydro = Some(match h.coupling {
             Coupling::Direct => {
                 let model = HydroModel::new(data.clone(), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;

@@ -4,6 +4,7 @@
 pub mod excitation;
 pub mod hydrostatics;
 pub mod radiation;
+pub mod state_space;
 
 pub use excitation::{Excitation, ExcitationError};
 pub use hydrostatics::Hydrostatics;

@@ -1,0 +1,345 @@
+//! Radiation memory force by a state-space (modal) realization of the impulse response.
+//!
+//! Each non-negligible kernel K_ij(t) is fitted by a sum of damped exponentials (Prony's form,
+//! poles from the eigenvalues of an ERA / Hankel-SVD realization of the sampled kernel):
+//!
+//!   K_ij(t) ≈ Σ_k Re{c_k e^{p_k t}},   Re p_k < 0,
+//!
+//! so that the convolution of eq. 10 becomes, exactly for the fitted kernel,
+//!
+//!   F_i(t) = −Σ_j Σ_k Re{c_k x_k(t)},   ẋ_k = p_k x_k + q̇_j(t)
+//!
+//! — no truncation at T_irf, and O(order) work per step instead of O(M). Time discretization:
+//! with q̇ linear between the committed point (t_c, u0) and now (t, u1), h = t − t_c, the update is
+//! exact for any (variable) h:
+//!   x(t) = e^{ph} x(t_c) + u0 I0 + (u1 − u0)/h · I1,
+//!   I0 = (e^{ph} − 1)/p,  I1 = (e^{ph} − 1 − ph)/p²  (series for |ph| < 1e-4).
+//! Order selection: the smallest ERA order from 2 up to [`MAX_ORDER`] whose fit reaches
+//! R² ≥ [`R2_TARGET`] = 0.9999 on the sampled kernel (far stricter than WEC-Sim's default 0.95),
+//! or — for cross-coupling kernels too small for R² to be meaningful — an RMS residual below
+//! [`ABS_TOLERANCE`]·√(max|K_ii|·max|K_jj|); residues by linear least squares on all samples;
+//! unstable poles are discarded. The order reported counts real states (2 per complex pair).
+
+use crate::bem::irf::RadiationIrf;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// Fit quality required of every kernel: R² ≥ 0.9999 — or, for a cross-coupling kernel too
+/// small for R² to mean anything, an RMS residual below [`ABS_TOLERANCE`] of the geometric mean
+/// of the two diagonal kernels' peaks.
+pub const R2_TARGET: f64 = 0.9999;
+/// Absolute criterion for small kernels (see [`R2_TARGET`]).
+pub const ABS_TOLERANCE: f64 = 1e-3;
+/// Largest number of real states tried per kernel.
+pub const MAX_ORDER: usize = 24;
+/// Hankel matrix size used by ERA (samples are decimated to about 2 × this many).
+const HANKEL: usize = 80;
+
+/// The fit of one kernel K_ij.
+#[derive(Clone, Debug)]
+pub struct KernelFit {
+    pub i: usize,
+    pub j: usize,
+    /// Number of real states (2 per complex pole pair, 1 per real pole).
+    pub order: usize,
+    /// Coefficient of determination of the fit on the sampled kernel.
+    pub r2: f64,
+    /// Poles p_k (one per complex pair, Im p ≥ 0) and residues c_k.
+    pub poles: Vec<Complex64>,
+    pub residues: Vec<Complex64>,
+}
+
+impl KernelFit {
+    /// The fitted kernel at t.
+    pub fn eval(&self, t: f64) -> f64 {
+        self.poles.iter().zip(&self.residues).map(|(p, c)| (c * (p * t).exp()).re).sum()
+    }
+}
+
+/// Fits every non-negligible kernel of `irf` (same negligibility test as the convolution:
+/// max|K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|) is skipped). Errors name the kernel that cannot
+/// reach R² ≥ 0.995 within [`MAX_ORDER`] states.
+pub fn fit_all(irf: &RadiationIrf, n: usize) -> Result<Vec<KernelFit>, String> {
+    let m = irf.t.len();
+    let peak = |i: usize, j: usize| (0..m).map(|s| irf.k[[s, i, j]].abs()).fold(0.0, f64::max);
+    let diag: Vec<f64> = (0..n).map(|i| peak(i, i)).collect();
+    let mut fits = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            let p = peak(i, j);
+            if p == 0.0 || p <= 1e-12 * (diag[i] * diag[j]).sqrt() {
+                continue;
+            }
+            let y: Vec<f64> = (0..m).map(|s| irf.k[[s, i, j]]).collect();
+            let abs = ABS_TOLERANCE * (diag[i] * diag[j]).sqrt();
+            let fit = fit_kernel_with(&irf.t, &y, R2_TARGET, abs).map_err(|e| format!("radiation kernel K[{},{}]: {e}", i + 1, j + 1))?;
+            fits.push(KernelFit { i, j, ..fit });
+        }
+    }
+    Ok(fits)
+}
+
+/// Fits one sampled kernel y(t) (t uniform from 0) to R² ≥ [`R2_TARGET`].
+pub fn fit_kernel(t: &[f64], y: &[f64]) -> Result<KernelFit, String> {
+    fit_kernel_to(t, y, R2_TARGET)
+}
+
+/// Fits one sampled kernel with the smallest order that reaches R² ≥ `target`.
+pub fn fit_kernel_to(t: &[f64], y: &[f64], target: f64) -> Result<KernelFit, String> {
+    fit_kernel_with(t, y, target, 0.0)
+}
+
+/// Fits one sampled kernel with the smallest order that reaches R² ≥ `target` or an RMS
+/// residual ≤ `abs_rms`.
+pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Result<KernelFit, String> {
+    let m = t.len();
+    let dt = t[1] - t[0];
+    let stride = (m / (2 * HANKEL + 1)).max(1);
+    let ys: Vec<f64> = y.iter().step_by(stride).copied().collect();
+    let dts = dt * stride as f64;
+    let rows = (ys.len() - 1) / 2;
+    let h0 = DMatrix::from_fn(rows, rows, |r, c| ys[r + c]);
+    let h1 = DMatrix::from_fn(rows, rows, |r, c| ys[r + c + 1]);
+    let svd = h0.svd(true, true);
+    let u = svd.u.as_ref().ok_or("SVD failed")?;
+    let vt = svd.v_t.as_ref().ok_or("SVD failed")?;
+    let sv = &svd.singular_values;
+    let ss: f64 = y.iter().map(|v| v * v).sum::<f64>() - y.iter().sum::<f64>().powi(2) / m as f64;
+    // a kernel whose whole RMS is below the absolute tolerance is represented by zero states
+    // (reported with order 0, never silently dropped)
+    let rms_y = (y.iter().map(|v| v * v).sum::<f64>() / m as f64).sqrt();
+    if abs_rms > 0.0 && rms_y <= abs_rms {
+        return Ok(KernelFit { i: 0, j: 0, order: 0, r2: 0.0, poles: Vec::new(), residues: Vec::new() });
+    }
+    let mut best: Option<KernelFit> = None;
+    for r in 2..=MAX_ORDER.min(rows) {
+        if sv[r - 1] <= 1e-14 * sv[0] {
+            break;
+        }
+        // ERA: A_d = S^{-1/2} Uᵀ H1 V S^{-1/2}
+        let ur = u.columns(0, r);
+        let vr = vt.rows(0, r).transpose();
+        let sinv = DMatrix::from_diagonal(&DVector::from_iterator(r, (0..r).map(|k| 1.0 / sv[k].sqrt())));
+        let ad = &sinv * ur.transpose() * &h1 * vr * &sinv;
+        let eig = ad.complex_eigenvalues();
+        let mut poles: Vec<Complex64> = Vec::new();
+        for z in eig.iter() {
+            let z = Complex64::new(z.re, z.im);
+            if z.norm() < 1e-12 || z.im < -1e-12 {
+                continue; // keep one of each conjugate pair
+            }
+            let p = z.ln() / dts;
+            if p.re >= 0.0 || !p.re.is_finite() {
+                continue; // unstable or non-physical
+            }
+            let p = if p.im.abs() < 1e-12 { Complex64::new(p.re, 0.0) } else { p };
+            poles.push(p);
+        }
+        if poles.is_empty() {
+            continue;
+        }
+        let Some((residues, r2)) = residues_ls(t, y, &poles, ss) else { continue };
+        let rms = ((1.0 - r2).max(0.0) * ss / m as f64).sqrt();
+        let order = poles.iter().map(|p| if p.im == 0.0 { 1 } else { 2 }).sum();
+        let cand = KernelFit { i: 0, j: 0, order, r2, poles, residues };
+        let better = best.as_ref().is_none_or(|b| cand.r2 > b.r2);
+        if better {
+            best = Some(cand);
+        }
+        if best.as_ref().is_some_and(|b| b.r2 >= target) || (better && rms <= abs_rms) {
+            break;
+        }
+    }
+    let ok = |b: &KernelFit| b.r2 >= target || ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt() <= abs_rms;
+    match best {
+        Some(b) if ok(&b) => Ok(b),
+        Some(b) => Err(format!("best fit reaches R² = {:.4} < {target} with {} states; use radiation = \"convolution\"", b.r2, b.order)),
+        None => Err("no stable realization found; use radiation = \"convolution\"".into()),
+    }
+}
+
+/// Least-squares residues for fixed poles: basis e^{σt}cos(ωt), e^{σt}sin(ωt) per complex pole
+/// (c = a − i b), e^{σt} per real pole. Returns the residues and R².
+fn residues_ls(t: &[f64], y: &[f64], poles: &[Complex64], ss: f64) -> Option<(Vec<Complex64>, f64)> {
+    let ncol: usize = poles.iter().map(|p| if p.im == 0.0 { 1 } else { 2 }).sum();
+    let m = t.len();
+    let a = DMatrix::from_fn(m, ncol, |r, c| {
+        let mut col = 0;
+        for p in poles {
+            let e = (p * t[r]).exp();
+            if p.im == 0.0 {
+                if col == c {
+                    return e.re;
+                }
+                col += 1;
+            } else {
+                if col == c {
+                    return e.re;
+                }
+                if col + 1 == c {
+                    return e.im;
+                }
+                col += 2;
+            }
+        }
+        0.0
+    });
+    let b = DVector::from_column_slice(y);
+    let x = a.clone().svd(true, true).solve(&b, 1e-12).ok()?;
+    let res = &a * &x - &b;
+    let r2 = 1.0 - res.norm_squared() / ss.max(f64::MIN_POSITIVE);
+    let mut out = Vec::with_capacity(poles.len());
+    let mut col = 0;
+    for p in poles {
+        if p.im == 0.0 {
+            out.push(Complex64::new(x[col], 0.0));
+            col += 1;
+        } else {
+            out.push(Complex64::new(x[col], -x[col + 1]));
+            col += 2;
+        }
+    }
+    Some((out, r2))
+}
+
+/// exp(ph), I0 = ∫₀^h e^{p(h−s)} ds, I1 = ∫₀^h s e^{p(h−s)} ds.
+#[inline]
+fn step_integrals(p: Complex64, h: f64) -> (Complex64, Complex64, Complex64) {
+    let z = p * h;
+    let e = z.exp();
+    if z.norm() < 1e-4 {
+        let i0 = h * (1.0 + z / 2.0 + z * z / 6.0);
+        let i1 = h * h * (0.5 + z / 6.0 + z * z / 24.0);
+        (e, i0, i1)
+    } else {
+        ((e), (e - 1.0) / p, (e - 1.0 - z) / (p * p))
+    }
+}
+
+/// One mode: pole, residue, its force dof i, its motion dof j.
+#[derive(Clone, Debug)]
+struct Mode {
+    i: usize,
+    j: usize,
+    p: Complex64,
+    c: Complex64,
+}
+
+/// State-space radiation for N bodies (see the module doc).
+#[derive(Clone, Debug)]
+pub struct StateSpaceRadiation {
+    n: usize,
+    modes: Vec<Mode>,
+    /// Committed mode states x_k(t_c).
+    x: Vec<Complex64>,
+    t_c: f64,
+    v_c: Vec<f64>,
+    committed_once: bool,
+    fits: Vec<KernelFit>,
+}
+
+impl StateSpaceRadiation {
+    /// Fits every kernel of `irf` (errors name the kernel that cannot be fitted).
+    pub fn new(irf: &RadiationIrf, n: usize) -> Result<Self, String> {
+        let fits = fit_all(irf, n)?;
+        let modes: Vec<Mode> = fits.iter().flat_map(|f| f.poles.iter().zip(&f.residues).map(move |(p, c)| Mode { i: f.i, j: f.j, p: *p, c: *c })).collect();
+        Ok(StateSpaceRadiation { n, x: vec![Complex64::new(0.0, 0.0); modes.len()], modes, t_c: f64::NEG_INFINITY, v_c: vec![0.0; n], committed_once: false, fits })
+    }
+
+    /// The kernel fits (order, R² per kernel).
+    pub fn fits(&self) -> &[KernelFit] {
+        &self.fits
+    }
+
+    /// Total number of real states.
+    pub fn states(&self) -> usize {
+        self.fits.iter().map(|f| f.order).sum()
+    }
+
+    fn advance(&self, k: usize, t: f64, v: &[f64]) -> Complex64 {
+        let md = &self.modes[k];
+        if !self.committed_once {
+            return Complex64::new(0.0, 0.0);
+        }
+        let h = t - self.t_c;
+        if h <= 0.0 {
+            return self.x[k];
+        }
+        let (e, i0, i1) = step_integrals(md.p, h);
+        let u0 = self.v_c[md.j];
+        let u1 = v[md.j];
+        e * self.x[k] + i0 * u0 + i1 * ((u1 - u0) / h)
+    }
+
+    /// F_i = −Σ Re{c_k x_k(t)} with the current velocities `v` (pure; see the module doc).
+    pub fn force(&self, t: f64, v: &[f64], out: &mut [f64]) -> Result<(), String> {
+        if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
+            return Err(format!("radiation force requested at t = {t} before the last committed time {}", self.t_c));
+        }
+        out[..self.n].iter_mut().for_each(|f| *f = 0.0);
+        for (k, md) in self.modes.iter().enumerate() {
+            let x = self.advance(k, t, v);
+            out[md.i] -= (md.c * x).re;
+        }
+        Ok(())
+    }
+
+    /// Advances the mode states to t with the velocities `v` and commits them.
+    pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), String> {
+        if !t.is_finite() || (self.committed_once && t < self.t_c) {
+            return Err(format!("radiation history needs increasing finite times; got t = {t} after {}", self.t_c));
+        }
+        for k in 0..self.modes.len() {
+            self.x[k] = self.advance(k, t, v);
+        }
+        self.t_c = t;
+        self.v_c.copy_from_slice(&v[..self.n]);
+        self.committed_once = true;
+        Ok(())
+    }
+
+    /// Forgets the history.
+    pub fn reset(&mut self) {
+        self.x.iter_mut().for_each(|x| *x = Complex64::new(0.0, 0.0));
+        self.t_c = f64::NEG_INFINITY;
+        self.v_c.iter_mut().for_each(|x| *x = 0.0);
+        self.committed_once = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A kernel that is exactly a sum of two damped modes is recovered with R² ≈ 1.
+    #[test]
+    fn test_state_space_recovers_known_modes() {
+        let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.015).collect();
+        let y: Vec<f64> = t.iter().map(|t| 3.0 * (-0.4 * t).exp() * (1.3 * t).cos() + 1.5 * (-0.9 * t).exp() * (0.5 * t).sin()).collect();
+        let f = fit_kernel_to(&t, &y, 0.999999).unwrap();
+        assert!(f.r2 > 0.999999, "R² = {}", f.r2);
+        assert_eq!(f.order, 4, "two complex pairs");
+        for (tt, yy) in t.iter().zip(&y).step_by(50) {
+            assert!((f.eval(*tt) - yy).abs() < 1e-5, "t {tt}");
+        }
+    }
+
+    /// The exact step update: for ẋ = p x + u with u linear in time, one step of h equals many
+    /// small steps (to round-off), so the realization is independent of the step size.
+    #[test]
+    fn test_state_space_step_is_exact_for_linear_input() {
+        let p = Complex64::new(-0.3, 1.1);
+        let u = |t: f64| 0.2 + 0.7 * t;
+        let (e, i0, i1) = step_integrals(p, 2.0);
+        let big = e * Complex64::new(0.5, -0.2) + i0 * u(0.0) + i1 * ((u(2.0) - u(0.0)) / 2.0);
+        let mut x = Complex64::new(0.5, -0.2);
+        let n = 2000;
+        let h = 2.0 / n as f64;
+        for s in 0..n {
+            let (e, i0, i1) = step_integrals(p, h);
+            let t0 = s as f64 * h;
+            x = e * x + i0 * u(t0) + i1 * ((u(t0 + h) - u(t0)) / h);
+        }
+        assert!((big - x).norm() < 1e-10, "{big} vs {x}");
+    }
+}
