@@ -78,6 +78,19 @@ enum BemCommand {
         #[arg(long, short = 'o')]
         output: PathBuf,
     },
+    /// Convert a coefficient file to a BEMIO .h5 (current MATLAB-writer layout), with IRFs.
+    ///
+    /// Reads any supported input (BEMIO .h5, Capytaine .nc, WAMIT .out with its .1, .3/.2 and
+    /// .hst), computes the impulse responses the input lacks (default IRF options: radiation
+    /// 0..20 s at 0.01 s, excitation −30..30 s at 0.05 s) and writes normalized coefficients
+    /// (÷ρ, ÷ρω, ÷ρg, `scaled` = 0). Reader warnings are printed.
+    Convert {
+        /// The input coefficient file (.h5, .nc or WAMIT .out).
+        input: PathBuf,
+        /// The BEMIO .h5 to write (overwritten).
+        #[arg(long, short = 'o')]
+        output: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -122,6 +135,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
         }
         Command::Bem { command: BemCommand::Info { file } } => cmd_bem_info(&file),
         Command::Bem { command: BemCommand::Irf { file, duration, dt, output } } => cmd_bem_irf(&file, duration, dt, &output),
+        Command::Bem { command: BemCommand::Convert { input, output } } => cmd_bem_convert(&input, &output),
     }
 }
 
@@ -263,5 +277,29 @@ fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), St
     }
     w.flush().map_err(e)?;
     println!("wrote {} ({} samples, {} non-zero pairs of {} dof)", out.display(), irf.t.len(), pairs.len(), n);
+    Ok(())
+}
+
+fn cmd_bem_convert(input: &Path, out: &Path) -> Result<(), String> {
+    let mut d = BemData::read(input).map_err(|e| e.to_string())?;
+    let had = (d.radiation_irf.is_some(), d.excitation_irf.is_some());
+    d.ensure_irfs();
+    for w in &d.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
+    }
+    hydrofmu::bem::bemio_write::write(&d, out).map_err(|e| e.to_string())?;
+    let src = |h: bool| if h { "from the input" } else { "computed" };
+    println!(
+        "wrote {} ({} bodies, {} frequencies, {} headings; radiation IRF {}, excitation IRF {})",
+        out.display(),
+        d.n_bodies(),
+        d.omega.len(),
+        d.headings.len(),
+        src(had.0),
+        src(had.1)
+    );
     Ok(())
 }

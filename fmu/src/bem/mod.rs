@@ -10,10 +10,12 @@
 //! - headings in radians.
 
 pub mod bemio;
+pub mod bemio_write;
 pub mod capytaine;
 mod error;
 mod h5util;
 pub mod irf;
+pub mod wamit;
 
 pub use error::BemError;
 pub use irf::{ExcitationIrf, RadiationIrf};
@@ -77,12 +79,16 @@ pub struct BemData {
 
 impl BemData {
     /// Reads a coefficient file, choosing the reader from the file's first bytes and extension:
-    /// HDF5 BEMIO `.h5` ([`bemio::read`]) or Capytaine NetCDF `.nc` ([`capytaine::read`], NetCDF-3
-    /// classic/64-bit-offset or NetCDF-4/HDF5).
+    /// HDF5 BEMIO `.h5` ([`bemio::read`]), Capytaine NetCDF `.nc` ([`capytaine::read`], NetCDF-3
+    /// classic/64-bit-offset or NetCDF-4/HDF5) or a WAMIT run named by its `.out` file
+    /// ([`wamit::read`], with the sibling `.1`, `.3`/`.2`, `.hst`).
     pub fn read(path: impl AsRef<Path>) -> Result<Self, BemError> {
         let path = path.as_ref();
         let is_nc = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("nc"));
-        if is_nc {
+        let is_out = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("out"));
+        if is_out {
+            wamit::read(path)
+        } else if is_nc {
             capytaine::read(path)
         } else {
             bemio::read(path)
