@@ -91,6 +91,15 @@ enum BemCommand {
         #[arg(long, short = 'o')]
         output: PathBuf,
     },
+    /// Fit the state-space radiation model and report it: order and R² per kernel.
+    ///
+    /// Uses the file's radiation IRF (or the default computed one) and the criterion of
+    /// `[hydro] radiation = "state_space"`: R² ≥ 0.9999 per kernel, or an RMS residual below 1e-3
+    /// of the diagonal kernels' peaks for tiny cross terms (order 0 = represented by zero).
+    Fit {
+        /// The coefficient file (.h5, .nc or WAMIT .out).
+        file: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -136,7 +145,22 @@ fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Bem { command: BemCommand::Info { file } } => cmd_bem_info(&file),
         Command::Bem { command: BemCommand::Irf { file, duration, dt, output } } => cmd_bem_irf(&file, duration, dt, &output),
         Command::Bem { command: BemCommand::Convert { input, output } } => cmd_bem_convert(&input, &output),
+        Command::Bem { command: BemCommand::Fit { file } } => cmd_bem_fit(&file),
     }
+}
+
+fn cmd_bem_fit(file: &Path) -> Result<(), String> {
+    let mut d = BemData::read(file).map_err(|e| e.to_string())?;
+    d.ensure_irfs();
+    let irf = d.radiation_irf.as_ref().expect("ensured");
+    let fits = hydrofmu::forces::state_space::fit_all(irf, d.n_dof()).map_err(|e| format!("{}: {e}", file.display()))?;
+    println!("{}: state-space radiation, {} kernels fitted", file.display(), fits.len());
+    println!("{:>8} {:>6} {:>10}", "kernel", "order", "R²");
+    for f in &fits {
+        println!("{:>8} {:>6} {:>10.6}", format!("K[{},{}]", f.i + 1, f.j + 1), f.order, f.r2);
+    }
+    println!("total states: {}", fits.iter().map(|f| f.order).sum::<usize>());
+    Ok(())
 }
 
 fn cmd_run(case_file: &Path, out: &Path, quiet: bool) -> Result<(), String> {
