@@ -188,7 +188,7 @@ impl HydroModel {
             buf.resize(n, 0.0);
         }
         self.hydrostatics.force(q, &mut out.hydrostatic);
-        match &self.state_space {
+        match &mut self.state_space {
             Some(ss) => ss.force(t, v, &mut out.radiation).map_err(ModelError::StateSpace)?,
             None => self.radiation.force(t, v, &mut out.radiation)?,
         }

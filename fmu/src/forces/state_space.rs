@@ -236,6 +236,9 @@ pub struct StateSpaceRadiation {
     v_c: Vec<f64>,
     committed_once: bool,
     fits: Vec<KernelFit>,
+    /// (e^{ph}, I0, I1) per mode for the step `cached_h` (fixed steps reuse them).
+    coef: Vec<(Complex64, Complex64, Complex64)>,
+    cached_h: f64,
 }
 
 impl StateSpaceRadiation {
@@ -243,7 +246,8 @@ impl StateSpaceRadiation {
     pub fn new(irf: &RadiationIrf, n: usize) -> Result<Self, String> {
         let fits = fit_all(irf, n)?;
         let modes: Vec<Mode> = fits.iter().flat_map(|f| f.poles.iter().zip(&f.residues).map(move |(p, c)| Mode { i: f.i, j: f.j, p: *p, c: *c })).collect();
-        Ok(StateSpaceRadiation { n, x: vec![Complex64::new(0.0, 0.0); modes.len()], modes, t_c: f64::NEG_INFINITY, v_c: vec![0.0; n], committed_once: false, fits })
+        let nm = modes.len();
+        Ok(StateSpaceRadiation { n, x: vec![Complex64::new(0.0, 0.0); nm], modes, t_c: f64::NEG_INFINITY, v_c: vec![0.0; n], committed_once: false, fits, coef: vec![(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); nm], cached_h: f64::NAN })
     }
 
     /// The kernel fits (order, R² per kernel).
@@ -256,29 +260,43 @@ impl StateSpaceRadiation {
         self.fits.iter().map(|f| f.order).sum()
     }
 
-    fn advance(&self, k: usize, t: f64, v: &[f64]) -> Complex64 {
+    /// Step coefficients for h = t − t_c, recomputed only when h changes.
+    fn prepare(&mut self, h: f64) {
+        if h.to_bits() != self.cached_h.to_bits() {
+            for (c, md) in self.coef.iter_mut().zip(&self.modes) {
+                *c = step_integrals(md.p, h);
+            }
+            self.cached_h = h;
+        }
+    }
+
+    #[inline]
+    fn advance(&self, k: usize, h: f64, v: &[f64]) -> Complex64 {
         let md = &self.modes[k];
         if !self.committed_once {
             return Complex64::new(0.0, 0.0);
         }
-        let h = t - self.t_c;
         if h <= 0.0 {
             return self.x[k];
         }
-        let (e, i0, i1) = step_integrals(md.p, h);
+        let (e, i0, i1) = self.coef[k];
         let u0 = self.v_c[md.j];
         let u1 = v[md.j];
         e * self.x[k] + i0 * u0 + i1 * ((u1 - u0) / h)
     }
 
     /// F_i = −Σ Re{c_k x_k(t)} with the current velocities `v` (pure; see the module doc).
-    pub fn force(&self, t: f64, v: &[f64], out: &mut [f64]) -> Result<(), String> {
+    pub fn force(&mut self, t: f64, v: &[f64], out: &mut [f64]) -> Result<(), String> {
         if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
             return Err(format!("radiation force requested at t = {t} before the last committed time {}", self.t_c));
         }
         out[..self.n].iter_mut().for_each(|f| *f = 0.0);
+        let h = t - self.t_c;
+        if self.committed_once && h > 0.0 {
+            self.prepare(h);
+        }
         for (k, md) in self.modes.iter().enumerate() {
-            let x = self.advance(k, t, v);
+            let x = self.advance(k, h, v);
             out[md.i] -= (md.c * x).re;
         }
         Ok(())
@@ -289,8 +307,12 @@ impl StateSpaceRadiation {
         if !t.is_finite() || (self.committed_once && t < self.t_c) {
             return Err(format!("radiation history needs increasing finite times; got t = {t} after {}", self.t_c));
         }
+        let h = t - self.t_c;
+        if self.committed_once && h > 0.0 {
+            self.prepare(h);
+        }
         for k in 0..self.modes.len() {
-            self.x[k] = self.advance(k, t, v);
+            self.x[k] = self.advance(k, h, v);
         }
         self.t_c = t;
         self.v_c.copy_from_slice(&v[..self.n]);
