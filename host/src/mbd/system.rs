@@ -8,6 +8,13 @@ use super::linsolve::SparseSystem;
 use super::pto::{Pto, PtoState};
 use crate::coupling::{HydroCoupling, HydroOut};
 
+/// The (BEM body, dof offset) pairs of every two hydrodynamic bodies that own dof: the blocks
+/// of A∞ that enter the mass matrix (fixed bodies own none, so their rows and columns drop out).
+fn free_hydro_pairs<'a>(body_of_bem: &'a [usize], offsets: &'a [Option<usize>]) -> impl Iterator<Item = (usize, usize, usize, usize)> + 'a {
+    let free = move || body_of_bem.iter().enumerate().filter_map(move |(b, &s)| offsets[s].map(|o| (b, o)));
+    free().flat_map(move |(bi, oi)| free().map(move |(bj, oj)| (bi, oi, bj, oj)))
+}
+
 /// Newton statistics of one step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StepReport {
@@ -273,16 +280,15 @@ impl System {
         // A∞ with its full body-to-body blocks, and the hydrostatic stiffness
         if let Some(h) = self.hydro.as_ref() {
             let am = h.added_mass();
-            for (bi, &si) in self.body_of_bem.iter().enumerate() {
-                let Some(oi) = self.offsets[si] else { continue };
-                for (bj, &sj) in self.body_of_bem.iter().enumerate() {
-                    let Some(oj) = self.offsets[sj] else { continue };
-                    for r in 0..6 {
-                        for c in 0..6 {
-                            self.lin.add(oi + r, oj + c, am[[6 * bi + r, 6 * bj + c]]);
-                        }
+            for (bi, oi, bj, oj) in free_hydro_pairs(&self.body_of_bem, &self.offsets) {
+                for r in 0..6 {
+                    for c in 0..6 {
+                        self.lin.add(oi + r, oj + c, am[[6 * bi + r, 6 * bj + c]]);
                     }
                 }
+            }
+            for (bi, &si) in self.body_of_bem.iter().enumerate() {
+                let Some(oi) = self.offsets[si] else { continue };
                 let k = h.stiffness(bi);
                 for r in 0..6 {
                     for c in 0..6 {
@@ -351,17 +357,13 @@ impl System {
         }
         if let Some(h) = self.hydro.as_ref() {
             let am = h.added_mass();
-            for (bi, &si) in self.body_of_bem.iter().enumerate() {
-                let Some(oi) = self.offsets[si] else { continue };
-                for (bj, &sj) in self.body_of_bem.iter().enumerate() {
-                    let Some(oj) = self.offsets[sj] else { continue };
-                    for r in 0..6 {
-                        let mut s = 0.0;
-                        for c in 0..6 {
-                            s += am[[6 * bi + r, 6 * bj + c]] * self.a[oj + c];
-                        }
-                        self.rhs[oi + r] -= s;
+            for (bi, oi, bj, oj) in free_hydro_pairs(&self.body_of_bem, &self.offsets) {
+                for r in 0..6 {
+                    let mut s = 0.0;
+                    for c in 0..6 {
+                        s += am[[6 * bi + r, 6 * bj + c]] * self.a[oj + c];
                     }
+                    self.rhs[oi + r] -= s;
                 }
             }
         }
