@@ -12,6 +12,7 @@
 //! adapter [`fmi2`].
 
 pub mod bem;
+pub mod dot;
 pub mod fmi2;
 pub mod forces;
 pub mod model;

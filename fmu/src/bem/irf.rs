@@ -191,7 +191,7 @@ impl RadiationIrf {
             let (s0, sn) = ((w[0] * tm).sin(), (w[nw - 1] * tm).sin());
             let (it, it2) = (1.0 / tm, 1.0 / (tm * tm));
             for (i, j, f, d) in &pairs {
-                let dot = crate::forces::radiation::dot(d, &cos_w);
+                let dot = crate::dot::dot(d, &cos_w);
                 k[[m, *i, *j]] = 2.0 / PI * ((f[nw - 1] * sn - f[0] * s0) * it + dot * it2);
             }
         }

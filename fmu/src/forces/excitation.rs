@@ -207,7 +207,7 @@ impl Fast {
     }
 }
 
-use crate::forces::radiation::dot;
+use crate::dot::dot;
 
 #[derive(Clone, Debug)]
 enum Kind {

@@ -1,0 +1,127 @@
+//! The dot product Σ_k a_k b_k of the radiation convolution, the IRF cosine transform and the
+//! excitation fast path — the innermost loop of a run.
+//!
+//! Summation order (fixed, the same on every machine): sixteen partial sums
+//! s_l = Σ_{q} a_{16q+l} b_{16q+l}, l = 0..15, over the full blocks of 16; then
+//! ((s_l + s_{l+4}) + (s_{l+8} + s_{l+12})) for l = 0..3, then (r_0 + r_1) + (r_2 + r_3), then
+//! the tail (k ≥ 16·⌊n/16⌋) added in order. Sixteen independent sums keep the adder pipelines
+//! full (four 4-wide vectors), where one running sum would wait on each addition.
+//! On x86-64 CPUs with AVX2 (detected at run time) the same operations run on 4-wide vectors —
+//! every product and every sum is the same IEEE operation as in the portable loop (no fused
+//! multiply-add), so both paths give bit-identical results and a run is reproducible across
+//! machines.
+
+/// Σ a_k b_k over the common length of `a` and `b` (see the module docs for the order).
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if n >= 16 && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { dot_avx2(a, b) };
+        }
+    }
+    dot_portable(a, b)
+}
+
+/// The portable loop (the reference order of the module docs).
+pub fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0f64; 16];
+    let mut ca = a.chunks_exact(16);
+    let mut cb = b.chunks_exact(16);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        for l in 0..16 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let r: [f64; 4] = std::array::from_fn(|l| (s[l] + s[l + 4]) + (s[l + 8] + s[l + 12]));
+    let mut total = (r[0] + r[1]) + (r[2] + r[3]);
+    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
+        total += x * y;
+    }
+    total
+}
+
+/// The AVX2 loop: vector q holds the partial sums s_{4q..4q+3}.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dot_avx2(a: &[f64], b: &[f64]) -> f64 {
+    use std::arch::x86_64::*;
+    let n = a.len().min(b.len());
+    let blocks = n / 16;
+    let (pa, pb) = (a.as_ptr(), b.as_ptr());
+    let mut v = [_mm256_setzero_pd(); 4];
+    for q in 0..blocks {
+        for (w, acc) in v.iter_mut().enumerate() {
+            let o = 16 * q + 4 * w;
+            // SAFETY: o + 3 < 16·blocks ≤ n, both slices hold n values.
+            let x = unsafe { _mm256_loadu_pd(pa.add(o)) };
+            let y = unsafe { _mm256_loadu_pd(pb.add(o)) };
+            *acc = _mm256_add_pd(*acc, _mm256_mul_pd(x, y));
+        }
+    }
+    // lane l of (v0 + v1) + (v2 + v3) is (s_l + s_{l+4}) + (s_{l+8} + s_{l+12})
+    let r = _mm256_add_pd(_mm256_add_pd(v[0], v[1]), _mm256_add_pd(v[2], v[3]));
+    let mut lanes = [0.0f64; 4];
+    // SAFETY: `lanes` holds 4 f64.
+    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), r) };
+    let mut total = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+    for k in 16 * blocks..n {
+        total += a[k] * b[k];
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The dispatched (AVX2 where available) and the portable loop agree bit for bit on random
+    /// data of every length 0..200 (all tail lengths, both sides of the 16-block: the same order
+    /// of operations), and on integer data (summed exactly in any order) both give the exact
+    /// value, so no element is dropped or counted twice.
+    #[test]
+    fn test_dot_paths_bit_identical_and_exact_on_integers() {
+        let mut x = 0x9e3779b97f4a7c15u64;
+        let mut rnd = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in 0..200 {
+            let a: Vec<f64> = (0..n).map(|_| rnd() * 1e3).collect();
+            let b: Vec<f64> = (0..n).map(|_| rnd() * 1e-2).collect();
+            assert_eq!(dot(&a, &b).to_bits(), dot_portable(&a, &b).to_bits(), "n = {n}");
+            let ia: Vec<f64> = (0..n).map(|k| (k as f64) - 50.0).collect();
+            let ib: Vec<f64> = (0..n).map(|k| (3 * k % 7) as f64).collect();
+            let exact: i64 = (0..n as i64).map(|k| (k - 50) * (3 * k % 7)).sum();
+            assert_eq!(dot(&ia, &ib), exact as f64, "n = {n}");
+        }
+        // unequal lengths: the common prefix
+        assert_eq!(dot(&[1.0, 2.0, 3.0], &[4.0, 5.0]), 14.0);
+    }
+
+    /// Against a compensated (Neumaier) sum: relative error at round-off level for a long
+    /// convolution-like product (K(τ) decaying, q̇ oscillating).
+    #[test]
+    fn test_dot_accuracy() {
+        let n = 6001;
+        let a: Vec<f64> = (0..n).map(|k| (-(k as f64) * 1e-3).exp() * (k as f64 * 0.01).cos()).collect();
+        let b: Vec<f64> = (0..n).map(|k| (k as f64 * 0.0123).sin()).collect();
+        let (mut s, mut c) = (0.0f64, 0.0f64);
+        for (x, y) in a.iter().zip(&b) {
+            let p = x * y;
+            let t = s + p;
+            c += if s.abs() >= p.abs() { (s - t) + p } else { (p - t) + s };
+            s = t;
+        }
+        let exact = s + c;
+        let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum();
+        assert!((dot(&a, &b) - exact).abs() <= 1e-14 * scale, "{} vs {exact}", dot(&a, &b));
+    }
+}
