@@ -20,12 +20,19 @@
 //! past Σ_{m≥1}, which is the same for every evaluation at that t (Newton iterations, repeated
 //! FMU Get): the past is computed once per (t, history) as two contiguous dot products over the
 //! ring — stored newest-first, slot(j) = (−j) mod M — and cached.
-//! Sparsity. Dof pairs whose kernel is negligible — max_τ |K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|),
-//! a scale-free test — are skipped (a symmetric body decouples most pairs); the rest are stored
-//! pre-weighted and contiguous per pair.
+//! Sparsity. B(ω) is positive semi-definite, so |B_ij| ≤ √(B_ii B_jj) and, by Cauchy–Schwarz,
+//! |K_ij(t)| ≤ √(K_ii(0) K_jj(0)): a cross kernel is bounded by the diagonal ones. Skipped are
+//! (1) pairs whose kernel is negligible against that bound — max_τ |K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|),
+//! a scale-free test (a symmetric body decouples most pairs) — and (2) every pair in the row or
+//! column of a dead dof, one whose own kernel is ≤ [`DEAD_DOF`] = 1e-12 of the largest diagonal
+//! kernel of the same body and kind (translations, rotations): it radiates nothing, the bound
+//! makes its cross kernels zero, and what a file holds there is solver noise (the yaw row of an
+//! axisymmetric body: 1e-23 against 1e6 for roll in sphere.h5, with cross "kernels" of 1e-10).
+//! The rest are stored pre-weighted and contiguous per pair.
 
 use crate::bem::irf::{IrfOptions, RadiationIrf};
 use crate::bem::BemData;
+use crate::dot::dot;
 
 /// Radiation model choices (defaults stated on each field).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -78,6 +85,10 @@ pub struct RadiationHistory {
 /// dropped contribution is ≤ 1e-20·Σ_m |w_m K_ij(τ_m)| — below 1e-13 N for K ~ 1e6 N/(m·s) over
 /// 20 s — so the force is unchanged to far below round-off of the forces themselves.
 pub const REST_VELOCITY: f64 = 1e-20;
+
+/// A dof whose diagonal kernel peak is at most this fraction of the largest diagonal peak of
+/// its body's dofs of the same kind (translations 0–2, rotations 3–5) is dead (module docs).
+pub const DEAD_DOF: f64 = 1e-12;
 
 /// One active kernel K_ij, pre-multiplied by −w_m.
 #[derive(Clone, Debug)]
@@ -142,13 +153,21 @@ impl Radiation {
         let dt = irf.dt();
         let peak = |i: usize, j: usize| (0..m).map(|s| irf.k[[s, i, j]].abs()).fold(0.0, f64::max);
         let diag: Vec<f64> = (0..n).map(|i| peak(i, i)).collect();
+        // dead dofs: compared with the same body's translations (0–2) or rotations (3–5)
+        let dead: Vec<bool> = (0..n)
+            .map(|i| {
+                let kind = i - i % 3;
+                let largest = diag[kind..(kind + 3).min(n)].iter().fold(0.0f64, |a, &b| a.max(b));
+                diag[i] <= DEAD_DOF * largest
+            })
+            .collect();
         let mut kernels = Vec::new();
         let mut used_dof = vec![false; n];
         for i in 0..n {
             for j in 0..n {
                 let p = peak(i, j);
                 let scale = (diag[i] * diag[j]).sqrt();
-                if p == 0.0 || p <= 1e-12 * scale {
+                if p == 0.0 || p <= 1e-12 * scale || dead[i] || dead[j] {
                     continue;
                 }
                 let k = (0..m)
@@ -430,26 +449,6 @@ impl Radiation {
     }
 }
 
-/// Σ a_i b_i with four independent accumulators (lets the compiler vectorize the loop; the
-/// summation order differs from a plain left fold only at round-off level). Shared by the
-/// convolution, the IRF transform and the excitation fast path.
-#[inline]
-pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f64; 4];
-    let mut ca = a.chunks_exact(4);
-    let mut cb = b.chunks_exact(4);
-    for (x, y) in (&mut ca).zip(&mut cb) {
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
-    }
-    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -486,5 +485,32 @@ mod tests {
             assert_eq!(fast, again);
             rad.commit(tt, &v).unwrap();
         }
+    }
+
+    /// Sparsity (module docs): an axisymmetric-like 6-dof kernel set — surge/pitch and
+    /// sway/roll coupled, heave alone, yaw dead (1e-29 of roll) with noise cross kernels of
+    /// 1e-14 of heave, as in sphere.h5 — keeps exactly the 11 physical pairs; the dead dof's noise
+    /// is dropped, a weak but live coupling (1e-6 of the bound) is kept.
+    #[test]
+    fn test_radiation_skips_dead_dofs_and_negligible_pairs() {
+        let m = 50;
+        let t: Vec<f64> = (0..m).map(|i| i as f64 * 0.1).collect();
+        let shape = |s: usize| (-(s as f64) * 0.1).exp();
+        let peak: [f64; 6] = [2.8e5, 2.8e5, 9.7e4, 1.1e6, 1.1e6, 1e-23];
+        let k = Array3::from_shape_fn((m, 6, 6), |(s, i, j)| {
+            let v = match (i, j) {
+                _ if i == j => peak[i],
+                (0, 4) | (4, 0) | (1, 3) | (3, 1) => 5.5e5,
+                (2, 0) | (0, 2) => 1e-6 * (peak[2] * peak[0]).sqrt(),
+                (5, _) | (_, 5) => 1e-9,
+                _ => 0.0,
+            };
+            v * shape(s)
+        });
+        let rad = Radiation::from_irf(&RadiationIrf { t, k }, 6);
+        let mut pairs: Vec<(usize, usize)> = rad.kernels.iter().map(|k| (k.i, k.j)).collect();
+        pairs.sort();
+        assert_eq!(pairs, vec![(0, 0), (0, 2), (0, 4), (1, 1), (1, 3), (2, 0), (2, 2), (3, 1), (3, 3), (4, 0), (4, 4)]);
+        assert!(!rad.used_dof[5]);
     }
 }
