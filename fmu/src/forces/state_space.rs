@@ -14,6 +14,10 @@
 //! exact for any (variable) h:
 //!   x(t) = e^{ph} x(t_c) + u0 I0 + (u1 − u0)/h · I1,
 //!   I0 = (e^{ph} − 1)/p,  I1 = (e^{ph} − 1 − ph)/p²  (series for |ph| < 1e-4).
+//! Evaluation: x(t) is affine in the current velocity, so the force at a pending time is
+//!   F_i(t) = f0_i − Σ_k Re{c_k I1/h} u1_j,  f0_i = −Σ_k Re{c_k (e^{ph} x(t_c) + (I0 − I1/h) u0)},
+//! computed once per (committed state, h) and cached: the Newton iterations and repeated FMU Gets
+//! at one t then cost one term per coupled dof pair, not one per mode.
 //! Order selection: the smallest ERA order from 2 up to [`MAX_ORDER`] whose fit reaches
 //! R² ≥ [`R2_TARGET`] = 0.9999 on the sampled kernel (far stricter than WEC-Sim's default 0.95),
 //! or — for kernels too small for R² to be meaningful (cross couplings, the yaw of an
@@ -129,7 +133,7 @@ pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Resul
     let rows = (ys.len() - 1) / 2;
     let h0 = DMatrix::from_fn(rows, rows, |r, c| ys[r + c]);
     let h1 = DMatrix::from_fn(rows, rows, |r, c| ys[r + c + 1]);
-    let svd = h0.svd(true, true);
+    let svd = accurate_svd(h0);
     let u = svd.u.as_ref().ok_or("SVD failed")?;
     let vt = svd.v_t.as_ref().ok_or("SVD failed")?;
     let sv = &svd.singular_values;
@@ -187,6 +191,20 @@ pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Resul
     }
 }
 
+/// SVD converged to round-off. nalgebra's default stopping test (off-diagonal ≤ f64::EPSILON
+/// relative) can stop early: on the 83×83 rank-2 Hankel matrix of 3e^{−0.4t}cos(1.3t) sampled
+/// at 0.09 s, U Σ Vᵀ then misses H by 7 % (Frobenius), the ERA poles by 10 % and R² stays at
+/// 0.998 with the exact order. Iterating until the off-diagonal is 1e-20 relative (it converges
+/// quadratically, so this costs a few sweeps more) reconstructs H to 1e-15; should that ever not
+/// converge within the iteration cap, the default test is used.
+fn accurate_svd(m: DMatrix<f64>) -> nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn> {
+    let cap = 200 * m.nrows().max(m.ncols()).max(1);
+    match nalgebra::SVD::try_new(m.clone(), true, true, 1e-20, cap) {
+        Some(svd) => svd,
+        None => m.svd(true, true),
+    }
+}
+
 /// Least-squares residues for fixed poles: basis e^{σt}cos(ωt), e^{σt}sin(ωt) per complex pole
 /// (c = a − i b), e^{σt} per real pole. Returns the residues and R².
 fn residues_ls(t: &[f64], y: &[f64], poles: &[Complex64], ss: f64) -> Option<(Vec<Complex64>, f64)> {
@@ -214,7 +232,7 @@ fn residues_ls(t: &[f64], y: &[f64], poles: &[Complex64], ss: f64) -> Option<(Ve
         0.0
     });
     let b = DVector::from_column_slice(y);
-    let x = a.clone().svd(true, true).solve(&b, 1e-12).ok()?;
+    let x = accurate_svd(a.clone()).solve(&b, 1e-12).ok()?;
     let res = &a * &x - &b;
     let r2 = 1.0 - res.norm_squared() / ss.max(f64::MIN_POSITIVE);
     let mut out = Vec::with_capacity(poles.len());
@@ -268,6 +286,13 @@ pub struct StateSpaceRadiation {
     /// (e^{ph}, I0, I1) per mode for the step `cached_h` (fixed steps reuse them).
     coef: Vec<(Complex64, Complex64, Complex64)>,
     cached_h: f64,
+    /// Affine force of the pending step (module docs): f0, the gains g per (i, j) pair, valid
+    /// for `affine_key` = (h bits, generation).
+    f0: Vec<f64>,
+    gain: Vec<(usize, usize, f64)>,
+    affine_key: Option<(u64, u64)>,
+    /// Bumped by every change of the committed state (commit, restore, reset).
+    generation: u64,
 }
 
 impl StateSpaceRadiation {
@@ -276,7 +301,7 @@ impl StateSpaceRadiation {
         let fits = fit_all(irf, n)?;
         let modes: Vec<Mode> = fits.iter().flat_map(|f| f.poles.iter().zip(&f.residues).map(move |(p, c)| Mode { i: f.i, j: f.j, p: *p, c: *c })).collect();
         let nm = modes.len();
-        Ok(StateSpaceRadiation { n, x: vec![Complex64::new(0.0, 0.0); nm], modes, t_c: f64::NEG_INFINITY, v_c: vec![0.0; n], committed_once: false, fits, coef: vec![(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); nm], cached_h: f64::NAN })
+        Ok(StateSpaceRadiation { n, x: vec![Complex64::new(0.0, 0.0); nm], modes, t_c: f64::NEG_INFINITY, v_c: vec![0.0; n], committed_once: false, fits, coef: vec![(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); nm], cached_h: f64::NAN, f0: vec![0.0; n], gain: Vec::new(), affine_key: None, generation: 0 })
     }
 
     /// The kernel fits (order, R² per kernel).
@@ -319,16 +344,43 @@ impl StateSpaceRadiation {
         if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
             return Err(format!("radiation force requested at t = {t} before the last committed time {}", self.t_c));
         }
-        out[..self.n].iter_mut().for_each(|f| *f = 0.0);
         let h = t - self.t_c;
-        if self.committed_once && h > 0.0 {
-            self.prepare(h);
+        let key = (h.to_bits(), self.generation);
+        if self.affine_key != Some(key) {
+            self.affine(h);
+            self.affine_key = Some(key);
         }
-        for (k, md) in self.modes.iter().enumerate() {
-            let x = self.advance(k, h, v);
-            out[md.i] -= (md.c * x).re;
+        out[..self.n].copy_from_slice(&self.f0);
+        for &(i, j, g) in &self.gain {
+            out[i] += g * v[j];
         }
         Ok(())
+    }
+
+    /// f0 and the gains of the force at h = t − t_c (module docs).
+    fn affine(&mut self, h: f64) {
+        self.f0.iter_mut().for_each(|f| *f = 0.0);
+        self.gain.clear();
+        if !self.committed_once {
+            return; // at rest before the first commit: x = 0
+        }
+        if h <= 0.0 {
+            for (k, md) in self.modes.iter().enumerate() {
+                self.f0[md.i] -= (md.c * self.x[k]).re;
+            }
+            return;
+        }
+        self.prepare(h);
+        for (k, md) in self.modes.iter().enumerate() {
+            let (e, i0, i1) = self.coef[k];
+            let u0 = self.v_c[md.j];
+            self.f0[md.i] -= (md.c * (e * self.x[k] + (i0 - i1 / h) * u0)).re;
+            let g = -(md.c * i1).re / h;
+            match self.gain.last_mut() {
+                Some(last) if last.0 == md.i && last.1 == md.j => last.2 += g,
+                _ => self.gain.push((md.i, md.j, g)),
+            }
+        }
     }
 
     /// Advances the mode states to t with the velocities `v` and commits them.
@@ -346,6 +398,7 @@ impl StateSpaceRadiation {
         self.t_c = t;
         self.v_c.copy_from_slice(&v[..self.n]);
         self.committed_once = true;
+        self.generation += 1;
         Ok(())
     }
 
@@ -370,6 +423,7 @@ impl StateSpaceRadiation {
         self.t_c = t_c;
         self.v_c.copy_from_slice(v_c);
         self.committed_once = committed_once;
+        self.generation += 1;
         Ok(())
     }
 
@@ -379,6 +433,7 @@ impl StateSpaceRadiation {
         self.t_c = f64::NEG_INFINITY;
         self.v_c.iter_mut().for_each(|x| *x = 0.0);
         self.committed_once = false;
+        self.generation += 1;
     }
 }
 
@@ -416,5 +471,91 @@ mod tests {
             x = e * x + i0 * u(t0) + i1 * ((u(t0 + h) - u(t0)) / h);
         }
         assert!((big - x).norm() < 1e-10, "{big} vs {x}");
+    }
+
+    /// The cached affine force equals the mode-by-mode sum −Σ_k Re{c_k x_k(t)} with x_k advanced
+    /// to t (the definition), for random velocities at fixed and changing steps, before the first
+    /// commit (zero), at h = 0 and after a restore — and repeated calls at one t give the same bits.
+    #[test]
+    fn test_state_space_affine_force_equals_mode_sum() {
+        let dt = 0.015;
+        let t: Vec<f64> = (0..1001).map(|i| i as f64 * dt).collect();
+        let k = ndarray::Array3::from_shape_fn((t.len(), 2, 2), |(s, i, j)| {
+            let tt = s as f64 * dt;
+            let a = [[3.0, 0.8], [0.8, 2.0]][i][j];
+            a * (-0.4 * tt).exp() * (1.3 * tt).cos() + 0.3 * ((i + j) as f64) * (-0.9 * tt).exp()
+        });
+        let irf = RadiationIrf { t, k };
+        let mut ss = StateSpaceRadiation::new(&irf, 2).unwrap();
+        let mode_sum = |ss: &StateSpaceRadiation, tt: f64, v: &[f64]| {
+            let h = tt - ss.t_c;
+            let mut f = [0.0; 2];
+            for (k, md) in ss.modes.iter().enumerate() {
+                let x = if !ss.committed_once {
+                    Complex64::new(0.0, 0.0)
+                } else if h <= 0.0 {
+                    ss.x[k]
+                } else {
+                    let (e, i0, i1) = step_integrals(md.p, h);
+                    e * ss.x[k] + i0 * ss.v_c[md.j] + i1 * ((v[md.j] - ss.v_c[md.j]) / h)
+                };
+                f[md.i] -= (md.c * x).re;
+            }
+            f
+        };
+        let mut state: u64 = 99;
+        let mut rnd = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut out = [0.0; 2];
+        ss.force(0.0, &[1.0, -1.0], &mut out).unwrap();
+        assert_eq!(out, [0.0, 0.0], "at rest before the first commit");
+        let mut tt = 0.0;
+        let mut saved = None;
+        for step in 0..300 {
+            let h = if step % 7 == 3 { 0.013 } else { 0.01 };
+            for _ in 0..3 {
+                let v = [rnd(), rnd()];
+                ss.force(tt, &v, &mut out).unwrap();
+                let want = mode_sum(&ss, tt, &v);
+                for i in 0..2 {
+                    assert!((out[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "step {step}: {out:?} vs {want:?}");
+                }
+                let mut again = [0.0; 2];
+                ss.force(tt, &v, &mut again).unwrap();
+                assert_eq!(out, again);
+            }
+            let v = [rnd(), rnd()];
+            ss.commit(tt, &v).unwrap();
+            if step == 150 {
+                saved = Some(ss.snapshot());
+            }
+            tt += h;
+        }
+        // restore an earlier state: the cache must not survive it
+        let (x, t_c, v_c, once) = saved.unwrap();
+        ss.restore(&x, t_c, &v_c, once).unwrap();
+        for tq in [t_c, t_c + 0.01] {
+            let v = [0.3, -0.2];
+            ss.force(tq, &v, &mut out).unwrap();
+            let want = mode_sum(&ss, tq, &v);
+            for i in 0..2 {
+                assert!((out[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "after restore at {tq}: {out:?} vs {want:?}");
+            }
+        }
+    }
+
+    /// Regression (nalgebra's default SVD stopping test): a kernel that is exactly one damped
+    /// mode, sampled so that ERA decimates it (1001 samples, stride 6), is recovered with the
+    /// exact order 2, R² = 1 to 1e-12 and the pole to 1e-9 — the early-stopped SVD gave R² 0.998.
+    #[test]
+    fn test_state_space_exact_mode_through_decimation() {
+        let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.015).collect();
+        let y: Vec<f64> = t.iter().map(|t| 3.0 * (-0.4 * t).exp() * (1.3 * t).cos()).collect();
+        let f = fit_kernel_to(&t, &y, 0.999999).unwrap();
+        assert_eq!(f.order, 2);
+        assert!(f.r2 > 1.0 - 1e-12, "R² = {}", f.r2);
+        assert!((f.poles[0] - Complex64::new(-0.4, 1.3)).norm() < 1e-9, "{:?}", f.poles);
     }
 }
