@@ -70,6 +70,30 @@ impl SparseSystem {
         }
     }
 
+    /// Solves A x = b in place (b ← x) with the factors of the last [`SparseSystem::solve`],
+    /// whatever has been assembled since: the frozen-Jacobian Newton iteration. False (b
+    /// unchanged) when there are no factors to use.
+    pub fn solve_with_last_factors(&mut self, b: &mut [f64]) -> Result<bool, String> {
+        let n = self.n;
+        if n <= DENSE_MAX {
+            if !self.dense_valid || self.factors.len() != n * n {
+                return Ok(false);
+            }
+            self.substitute_dense(b)?;
+            return Ok(true);
+        }
+        match &self.lu {
+            Some(lu) => {
+                lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(b, n, 1));
+                if b.iter().any(|x| !x.is_finite()) {
+                    return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+                }
+                Ok(true)
+            }
+            None => Ok(false),
+        }
+    }
+
     /// Factors the matrix and solves A x = b in place (b ← x).
     pub fn solve(&mut self, b: &mut [f64]) -> Result<(), String> {
         let n = self.n;
@@ -167,24 +191,23 @@ impl SparseSystem {
             }
             self.dense_valid = true;
         }
-        // y = P b, then L y = y (unit lower), U x = y
+        self.substitute_dense(b)
+    }
+
+    /// y = P b, then L y = y (unit lower), U x = y with the current dense factors.
+    fn substitute_dense(&mut self, b: &mut [f64]) -> Result<(), String> {
+        let n = self.n;
         let a = &self.factors;
         self.y.clear();
         self.y.extend(self.piv.iter().map(|&p| b[p]));
         let y = &mut self.y;
         for i in 0..n {
-            let mut s = y[i];
-            for j in 0..i {
-                s -= a[i * n + j] * y[j];
-            }
-            y[i] = s;
+            let (done, rest) = y.split_at_mut(i);
+            rest[0] -= row_dot(&a[i * n..i * n + i], done);
         }
         for i in (0..n).rev() {
-            let mut s = y[i];
-            for j in i + 1..n {
-                s -= a[i * n + j] * y[j];
-            }
-            y[i] = s / a[i * n + i];
+            let (head, solved) = y.split_at_mut(i + 1);
+            head[i] = (head[i] - row_dot(&a[i * n + i + 1..(i + 1) * n], solved)) / a[i * n + i];
         }
         b[..n].copy_from_slice(&y[..n]);
         if b.iter().any(|x| !x.is_finite()) {
@@ -192,6 +215,27 @@ impl SparseSystem {
         }
         Ok(())
     }
+}
+
+/// Σ a_k b_k of one factor row with four running sums (the substitutions' inner loop; short
+/// rows, so no wider blocking).
+#[inline]
+fn row_dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0f64; 4];
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.chunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        for l in 0..4 {
+            s[l] += x[l] * y[l];
+        }
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
+        t += x * y;
+    }
+    t
 }
 
 #[cfg(test)]

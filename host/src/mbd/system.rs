@@ -494,7 +494,12 @@ impl System {
     }
 
     /// Newton iterations on [a_{n+1}; λ] until the position update and |Φ| are below the
-    /// tolerance.
+    /// tolerance. The iteration matrix is assembled and factored at the first iterate of the
+    /// step; the second iterate reuses those factors (simplified Newton: the residual is exact,
+    /// only the matrix is that of the first iterate, which differs by the pose change of one
+    /// Newton correction — the converged state is the same to the tolerance, and the second
+    /// iterate costs no assembly and no factorization); any further iterate, which only a
+    /// strongly nonlinear step needs, takes a fresh matrix again.
     #[allow(clippy::too_many_arguments)]
     fn newton(&mut self, h: f64, t1: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64], x: &mut [f64], report: &mut StepReport) -> Result<(), String> {
         let s = self.scheme;
@@ -507,9 +512,12 @@ impl System {
             self.evaluate(t1)?;
             self.residual(1.0 / kk);
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
-            self.assemble(cc, kk);
             x.copy_from_slice(&self.rhs);
-            self.lin.solve(x)?;
+            if it != 1 || !self.lin.solve_with_last_factors(x)? {
+                self.assemble(cc, kk);
+                x.copy_from_slice(&self.rhs);
+                self.lin.solve(x)?;
+            }
             let mut da = 0.0f64;
             for i in 0..n {
                 self.a[i] += x[i];
