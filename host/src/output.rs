@@ -8,11 +8,18 @@
 //! File layout (the "Host contract" in ARCHITECTURE.md fixes the column names):
 //! - CSV: a header line with the column names separated by commas, then one line per row; values
 //!   are printed with the shortest representation that reads back to the same f64 (plain
-//!   decimals for 1e-3 ≤ |v| < 1e16, else `1.2345e-7`-style exponents).
+//!   decimals for 1e-5 ≤ |v| < 1e16, else `1.2345e-7`-style exponents).
 //! - HDF5: dataset `results` (f64, rows × columns, chunked [`H5_BLOCK_ROWS`] × columns,
 //!   unlimited rows), dataset `columns` (variable-length UTF-8 strings, the names; also stored as
 //!   the string attribute `columns` of `results`, comma-separated), scalar string dataset `case`
 //!   (the case file text) and scalar string attribute `case_name` on the root.
+//!
+//! Re-running into the same folder: an existing `<case>.csv/.h5/.png` is first renamed to a
+//! hidden `.<file>.replaced-<pid>` and deleted by [`Output::remove_replaced`] (the writer thread
+//! calls it while the run integrates). Truncating it in place instead makes ext4 write back the
+//! whole new file when it is closed (its `auto_da_alloc` guard for files rewritten after a
+//! truncate): 1.2 s at the end of the 3-hour RM3 benchmark (2.1 GB of results); deleting the old
+//! file takes 0.3 s, off the critical path.
 
 use crate::plot;
 use hdf5::types::VarLenUnicode;
@@ -38,6 +45,8 @@ pub struct OutputSummary {
     pub h5: PathBuf,
     /// `DIR/<case>.png`, when plot columns were given.
     pub png: Option<PathBuf>,
+    /// Previous results that could not be deleted ([`Output::remove_replaced`]).
+    pub warnings: Vec<String>,
 }
 
 impl OutputSummary {
@@ -69,6 +78,10 @@ pub struct Output {
     plot_columns: Vec<usize>,
     decimator: Decimator,
     finished: bool,
+    /// Messages of [`Output::remove_replaced`], reported by [`Output::finish`].
+    leftovers: Vec<String>,
+    /// Hidden copies of the results this output replaces, to delete ([`Output::remove_replaced`]).
+    replaced: Vec<PathBuf>,
 }
 
 fn h5err<'a>(path: &'a Path, what: &str) -> impl Fn(hdf5::Error) -> String + 'a {
@@ -103,6 +116,14 @@ impl Output {
         let csv_path = dir.join(format!("{case_name}.csv"));
         let h5_path = dir.join(format!("{case_name}.h5"));
         let png_path = dir.join(format!("{case_name}.png"));
+        let mut replaced = Vec::new();
+        for p in [&csv_path, &h5_path, &png_path] {
+            if p.exists() {
+                let hidden = dir.join(format!(".{}.replaced-{}", p.file_name().unwrap_or_default().to_string_lossy(), std::process::id()));
+                std::fs::rename(p, &hidden).map_err(|e| format!("{}: cannot replace the previous result: {e}", p.display()))?;
+                replaced.push(hidden);
+            }
+        }
 
         let f = File::create(&csv_path).map_err(|e| format!("{}: cannot create: {e}", csv_path.display()))?;
         let mut csv = BufWriter::with_capacity(1 << 16, f);
@@ -144,7 +165,20 @@ impl Output {
             plot_columns,
             decimator,
             finished: false,
+            leftovers: Vec::new(),
+            replaced,
         })
+    }
+
+    /// Deletes the previous results this output replaces (module docs); a file that cannot be
+    /// deleted stays as the hidden `.<file>.replaced-<pid>` and is named in
+    /// [`OutputSummary::warnings`].
+    pub fn remove_replaced(&mut self) {
+        for p in std::mem::take(&mut self.replaced) {
+            if let Err(e) = std::fs::remove_file(&p) {
+                self.leftovers.push(format!("{}: could not delete the previous result: {e}", p.display()));
+            }
+        }
     }
 
     /// The number of columns.
@@ -207,6 +241,7 @@ impl Output {
     /// time (title = the case name).
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
+        self.remove_replaced();
         self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display()))?;
         self.flush_h5()?;
         self._h5.flush().map_err(h5err(&self.h5_path, "flushing"))?;
@@ -219,7 +254,7 @@ impl Output {
             plot::plot_png(&self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
             Some(self.png_path.clone())
         };
-        Ok(OutputSummary { rows: self.rows, csv: self.csv_path.clone(), h5: self.h5_path.clone(), png })
+        Ok(OutputSummary { rows: self.rows, csv: self.csv_path.clone(), h5: self.h5_path.clone(), png, warnings: std::mem::take(&mut self.leftovers) })
     }
 }
 
@@ -233,15 +268,15 @@ impl Drop for Output {
     }
 }
 
-/// Writes `v` as the shortest text that parses back to the same f64: plain decimals for
-/// 1e-3 ≤ |v| < 1e16 and 0, exponent notation otherwise ("NaN", "inf", "-inf" as Rust prints
-/// them, which numpy and pandas read).
+/// Writes `v` as the shortest text that parses back to the same f64 (Ryū: plain decimals for
+/// 1e-5 ≤ |v| < 1e16, exponent notation otherwise, e.g. `0.25`, `1.0`, `1e-7`, `6.02e23`;
+/// "NaN", "inf", "-inf" as Rust prints them, which numpy and pandas read).
 pub fn write_value<W: Write>(w: &mut W, v: f64) -> std::io::Result<()> {
-    let a = v.abs();
-    if v == 0.0 || (1e-3..1e16).contains(&a) || !v.is_finite() {
-        write!(w, "{v}")
+    if v.is_finite() {
+        let mut b = ryu::Buffer::new();
+        w.write_all(b.format_finite(v).as_bytes())
     } else {
-        write!(w, "{v:e}")
+        write!(w, "{v}")
     }
 }
 
@@ -467,7 +502,7 @@ mod tests {
 
     #[test]
     fn test_output_write_value_round_trips() {
-        for v in [0.0, -0.0, 1.0, -2.5, 1e-5, 9.99e-6, 1.2345678901234567e-300, 6.02e23, 1e16, 123456.789, f64::MAX, f64::MIN_POSITIVE] {
+        for v in [0.0, -0.0, 1.0, -2.5, 1e-5, 9.99e-6, 1e-7, 0.1 + 0.2, -1e300, 5e-324, 1.2345678901234567e-300, 6.02e23, 1e16, 123456.789, f64::MAX, f64::MIN_POSITIVE] {
             let mut s = Vec::new();
             write_value(&mut s, v).unwrap();
             let s = String::from_utf8(s).unwrap();
@@ -507,5 +542,37 @@ mod tests {
         let (t, v) = d.points();
         assert_eq!(t, (0..50).map(|i| i as f64).collect::<Vec<_>>());
         assert_eq!(v[1][49], -49.0);
+    }
+
+    /// Re-running into the same folder replaces the previous results (renamed aside, deleted by
+    /// the writer): the new files hold only the new rows, no hidden copy is left, and a run
+    /// whose writer thread deletes them ends the same way.
+    #[test]
+    fn test_output_replaces_previous_results() {
+        let dir = tmp("replace");
+        let cols: Vec<String> = ["time", "b.z"].iter().map(|s| s.to_string()).collect();
+        for (run, rows) in [(0, 50), (1, 3), (2, 7)] {
+            let out = Output::create(&dir, "c", cols.clone(), "", vec![1]).unwrap();
+            let s = if run == 2 {
+                let mut th = crate::output_thread::ThreadedOutput::spawn(out).unwrap();
+                for i in 0..rows {
+                    th.write_row(&[i as f64, -(i as f64)]).unwrap();
+                }
+                th.finish().unwrap()
+            } else {
+                let mut out = out;
+                for i in 0..rows {
+                    out.write_row(&[i as f64, run as f64]).unwrap();
+                }
+                out.finish().unwrap()
+            };
+            assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+            assert_eq!(std::fs::read_to_string(&s.csv).unwrap().lines().count(), rows + 1, "run {run}");
+            let h5 = hdf5::File::open(&s.h5).unwrap();
+            assert_eq!(h5.dataset("results").unwrap().shape(), vec![rows, 2], "run {run}");
+            let mut names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+            names.sort();
+            assert_eq!(names, ["c.csv", "c.h5", "c.png"], "run {run}: only the new results remain");
+        }
     }
 }

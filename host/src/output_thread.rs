@@ -33,6 +33,9 @@ impl ThreadedOutput {
         let handle = std::thread::Builder::new()
             .name("hydrofmu-output".into())
             .spawn(move || {
+                // the previous run's files, renamed aside by Output::create: deleted here, in
+                // parallel with the integration (failures leave a hidden file, never stop the run)
+                out.remove_replaced();
                 for batch in rx {
                     for row in batch.chunks_exact(n_cols) {
                         out.write_row(row)?;

@@ -509,6 +509,6 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
         png: summary.png.clone(),
-        warnings: built.warnings.clone(),
+        warnings: built.warnings.iter().chain(&summary.warnings).cloned().collect(),
     })
 }
