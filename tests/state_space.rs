@@ -1,13 +1,15 @@
 //! State-space radiation (fitted modal realization of K(t), R² ≥ 0.9999 per kernel) against the
-//! direct convolution (paper eq. 10) on a whole run: the IEA Task 10 sphere decay
-//! (../shared/reference/bem/bemio/sphere_wamit.h5). Tolerance 1 % RMS-relative on the heave displacement
-//! (issue #6): the fit's residual (R² ≥ 0.9999 ⇒ kernel RMS error ≤ 1 % of its spread).
+//! direct convolution (paper eq. 10) on whole runs: the IEA Task 10 sphere decay
+//! (../shared/reference/bem/bemio/sphere_wamit.h5) and the RM3 two-body regular wave
+//! (resources/cases/rm3_regular.toml on the WAMIT RM3 run and on the own rm3.h5). Tolerance 1 %
+//! RMS-relative on the displacements (issue #6): the fit's residual (R² ≥ 0.9999 ⇒ kernel RMS
+//! error ≤ 1 % of its spread).
 
 use hydrofmu::bem::BemData;
 use hydrofmu::forces::state_space::{StateSpaceRadiation, R2_TARGET};
 use hydrofmu_host::case::parse;
 use hydrofmu_host::run::run_in_memory;
-use hydrofmu_verification::{reference_file, rms_relative};
+use hydrofmu_verification::{load_edited_case, reference_file, resource, rms_relative};
 
 fn run(name: &str, text: &str) -> hydrofmu_host::run::Recording {
     let dir = std::env::temp_dir().join(format!("hydrofmu-ss-{}", std::process::id()));
@@ -41,4 +43,45 @@ fn test_state_space_sphere_decay() {
     let e = rms_relative(&b, &a);
     eprintln!("sphere decay: state space vs convolution RMS-relative {:.3} %", 100.0 * e);
     assert!(e <= 0.01);
+}
+
+/// RM3 in the regular wave of resources/cases/rm3_regular.toml (H 2.5 m, T 8 s, 100 s ramp, PTO
+/// 1.2e6 N·s/m, 400 s at dt 0.02): the float and spar heave displacements z − z(0) and the PTO
+/// power with state-space radiation agree with the convolution within 1 % RMS-relative over the
+/// whole run, for the WAMIT RM3 run and the own rm3.h5; every kernel the fit keeps reaches its
+/// criterion (printed: order and R² per kernel).
+#[test]
+fn test_state_space_rm3_regular_wave() {
+    let mut files = vec![("own rm3.h5", resource("bem/rm3.h5"))];
+    if let Some(p) = reference_file("test_state_space_rm3_regular_wave", "bem/wamit/rm3/rm3.out") {
+        files.insert(0, ("WAMIT rm3.out", p));
+    }
+    for (label, bem) in files {
+        let edit = |radiation: &'static str| {
+            let bem = bem.clone();
+            move |text: String| {
+                text.replace("bem = \"../bem/rm3.h5\"", &format!("bem = {:?}\nirf_dt = 0.02\nradiation = \"{radiation}\"", bem.display().to_string()))
+                    .replace("dt = 0.01\n", "dt = 0.02\n")
+            }
+        };
+        let conv = run_in_memory(&load_edited_case("rm3_regular.toml", edit("convolution"))).unwrap();
+        let stsp = run_in_memory(&load_edited_case("rm3_regular.toml", edit("state_space"))).unwrap();
+        assert_eq!(conv.rows.len(), stsp.rows.len());
+        // displacements from the start (the case starts at rest in equilibrium, waves ramped)
+        for (col, from_start) in [("float.z", true), ("spar.z", true), ("pto.power", false)] {
+            let (a, b) = (conv.column(col).unwrap(), stsp.column(col).unwrap());
+            let z0 = if from_start { a[0] } else { 0.0 };
+            let (a, b): (Vec<f64>, Vec<f64>) = a.iter().zip(&b).map(|(x, y)| (x - z0, y - z0)).unzip();
+            let e = rms_relative(&b, &a);
+            eprintln!("RM3 regular wave, {label}: {col} state space vs convolution RMS-relative {:.3} %", 100.0 * e);
+            assert!(e <= 0.01, "{label}: {col} differs by {:.3} %", 100.0 * e);
+        }
+        let d = BemData::read(&bem).unwrap();
+        let irf = hydrofmu::bem::irf::RadiationIrf::compute(&d, &hydrofmu::bem::irf::IrfOptions { radiation_dt: 0.02, ..Default::default() });
+        let ss = StateSpaceRadiation::new(&irf, d.n_dof()).unwrap();
+        for f in ss.fits().iter().filter(|f| f.order > 0) {
+            eprintln!("{label}: K[{},{}]: order {:2}, R² = {:.5}", f.i + 1, f.j + 1, f.order, f.r2);
+        }
+        assert!(ss.fits().iter().filter(|f| f.i == f.j && f.order > 0).all(|f| f.r2 >= R2_TARGET));
+    }
 }
