@@ -86,6 +86,14 @@ pub struct RadiationHistory {
 /// 20 s — so the force is unchanged to far below round-off of the forces themselves.
 pub const REST_VELOCITY: f64 = 1e-20;
 
+/// A committed velocity with |q̇_d| ≤ 1e-14 · max_k |q̇_k| (the largest of the same commit) also
+/// counts as rest: a joint holds its locked dofs only to round-off of the moving ones — in the
+/// RM3 (heave-only float and spar, heave ~1 m/s) the pitch rates carry 2–8e-18 rad/s, which kept
+/// every pitch kernel active. Dropped: ≤ 1e-14·max|q̇|·Σ_m |w_m K_ij(τ_m)| per force, and since
+/// |K_ij| ≤ √(K_ii(0) K_jj(0)) (module docs) that is ≤ 1e-14·√(K_jj/K_kk) of the force the
+/// fastest dof k drives — far below round-off for any body size (K_rot/K_trans ~ L²).
+pub const REST_RELATIVE: f64 = 1e-14;
+
 /// A dof whose diagonal kernel peak is at most this fraction of the largest diagonal peak of
 /// its body's dofs of the same kind (translations 0–2, rotations 3–5) is dead (module docs).
 pub const DEAD_DOF: f64 = 1e-12;
@@ -124,7 +132,8 @@ pub struct Radiation {
     past_key: Option<(i64, u64)>,
     /// Bumped by every change of the history (commit, restore, reset).
     generation: u64,
-    /// Per dof: the newest grid index whose committed velocity exceeds [`REST_VELOCITY`] (None: never).
+    /// Per dof: the newest grid index whose committed velocity is not at rest ([`REST_VELOCITY`],
+    /// [`REST_RELATIVE`]) (None: never).
     last_nonzero: Vec<Option<i64>>,
 }
 
@@ -373,12 +382,14 @@ impl Radiation {
         };
         // only the newest M grid points matter
         let first = first.max(jt - self.m as i64 + 1);
+        let fastest = v[..self.n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let rest = REST_VELOCITY.max(REST_RELATIVE * fastest);
         for j in first..=jt {
             let g = j as f64 * self.dt;
             let slot = self.slot(j);
             for d in 0..self.n {
                 let val = if !self.committed_once { v[d] } else { self.since_commit(g, t, v[d], d) };
-                if val.abs() > REST_VELOCITY {
+                if val.abs() > rest {
                     self.last_nonzero[d] = Some(self.last_nonzero[d].map_or(j, |l| l.max(j)));
                 }
                 self.hist[d * self.m + slot] = val;
@@ -512,5 +523,37 @@ mod tests {
         pairs.sort();
         assert_eq!(pairs, vec![(0, 0), (0, 2), (0, 4), (1, 1), (1, 3), (2, 0), (2, 2), (3, 1), (3, 3), (4, 0), (4, 4)]);
         assert!(!rad.used_dof[5]);
+    }
+
+    /// Round-off on a locked dof (|q̇| ≤ 1e-14 of the fastest, [`REST_RELATIVE`]) counts as rest:
+    /// the committed past is bit-identical to that of the same run with the locked dof exactly
+    /// at rest (its kernels skipped), and the force is within 1e-13 relative (round-off of the two
+    /// summation orders) of the unskipped general path.
+    #[test]
+    fn test_radiation_round_off_velocity_counts_as_rest() {
+        let m = 200;
+        let dt = 0.01;
+        let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
+        let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| [[1e5, 3e4], [3e4, 2e6]][i][j] * (-(s as f64) * 0.02).exp() * ((s as f64) * 0.05).cos());
+        let irf = RadiationIrf { t, k };
+        let (mut noisy, mut clean) = (Radiation::from_irf(&irf, 2), Radiation::from_irf(&irf, 2));
+        for step in 0..500 {
+            let tt = step as f64 * dt;
+            let heave = (0.7 * tt).cos();
+            let v_noisy = [heave, 5e-18 * ((step % 7) as f64 - 3.0)];
+            let v_clean = [heave, 0.0];
+            let (mut a, mut b, mut g) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+            noisy.force(tt, &v_noisy, &mut a).unwrap();
+            clean.force(tt, &v_clean, &mut b).unwrap();
+            noisy.force_general(tt, &v_noisy, &mut g);
+            for i in 0..2 {
+                assert!((a[i] - g[i]).abs() <= 1e-13 * (1.0 + g[i].abs()), "step {step}: {a:?} vs {g:?}");
+            }
+            // the committed past (all but the current sample) is exactly the clean one
+            assert_eq!(noisy.past, clean.past, "step {step}");
+            noisy.commit(tt, &v_noisy).unwrap();
+            clean.commit(tt, &v_clean).unwrap();
+        }
+        assert!(noisy.last_nonzero[1].is_none(), "the locked dof never counted as moving");
     }
 }
