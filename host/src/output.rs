@@ -29,8 +29,9 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-/// Rows per HDF5 append (and chunk height).
-pub const H5_BLOCK_ROWS: usize = 4096;
+/// Rows per HDF5 append (and chunk height): small enough that a short run's rows are mostly
+/// written while it integrates, not after its last step.
+pub const H5_BLOCK_ROWS: usize = 1024;
 /// Upper bound on the number of points per plotted line.
 pub const PLOT_MAX_POINTS: usize = 20_000;
 
@@ -242,18 +243,26 @@ impl Output {
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
         self.remove_replaced();
-        self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display()))?;
-        self.flush_h5()?;
-        self._h5.flush().map_err(h5err(&self.h5_path, "flushing"))?;
-        let png = if self.plot_columns.is_empty() || self.rows == 0 {
+        // the plot is drawn on its own thread while the CSV and HDF5 files are completed: both
+        // come after the last step, so in parallel they add the longer of the two to the run
+        let plot = if self.plot_columns.is_empty() || self.rows == 0 {
             None
         } else {
             let (t, vals) = self.decimator.points();
             let series: Vec<(String, Vec<f64>)> =
                 self.plot_columns.iter().zip(vals).map(|(&c, v)| (self.columns[c].clone(), v)).collect();
-            plot::plot_png(&self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
-            Some(self.png_path.clone())
+            let (path, title, x_label) = (self.png_path.clone(), self.case_name.clone(), format!("{} (s)", self.columns[0]));
+            Some(std::thread::spawn(move || plot::plot_png(&path, &title, &x_label, &t, &series)))
         };
+        let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
+        let png = match plot {
+            None => None,
+            Some(h) => {
+                h.join().map_err(|_| "internal error: the plot thread panicked".to_string())??;
+                Some(self.png_path.clone())
+            }
+        };
+        files?;
         Ok(OutputSummary { rows: self.rows, csv: self.csv_path.clone(), h5: self.h5_path.clone(), png, warnings: std::mem::take(&mut self.leftovers) })
     }
 }
