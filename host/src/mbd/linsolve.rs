@@ -30,6 +30,8 @@ pub struct SparseSystem {
     dense: Vec<f64>,
     factors: Vec<f64>,
     dense_copy: Vec<f64>,
+    /// Largest |entry| of `dense_copy` (the reuse test's scale).
+    dense_scale: f64,
     piv: Vec<usize>,
     dense_valid: bool,
     y: Vec<f64>,
@@ -142,19 +144,20 @@ impl SparseSystem {
     fn solve_dense(&mut self, b: &mut [f64]) -> Result<(), String> {
         let n = self.n;
         let reuse = self.dense_valid && self.dense_copy.len() == n * n && {
-            let scale = self.dense_copy.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            self.dense_copy.iter().zip(&self.dense).all(|(a, b)| (a - b).abs() <= REUSE_TOLERANCE * scale)
+            let tol = REUSE_TOLERANCE * self.dense_scale;
+            self.dense_copy.iter().zip(&self.dense).all(|(a, b)| (a - b).abs() <= tol)
         };
         if !reuse {
             self.dense_valid = false;
-            self.dense_copy.clear();
-            self.dense_copy.extend_from_slice(&self.dense);
             self.factors.clear();
             self.factors.extend_from_slice(&self.dense);
+            self.dense_copy.clear();
+            self.dense_copy.extend_from_slice(&self.dense);
+            let scale = self.dense_copy.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            self.dense_scale = scale;
             self.piv.clear();
             self.piv.extend(0..n);
             let a = &mut self.factors;
-            let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for k in 0..n {
                 let mut p = k;
                 let mut best = a[k * n + k].abs();
