@@ -86,13 +86,14 @@ pub struct RadiationHistory {
 /// 20 s — so the force is unchanged to far below round-off of the forces themselves.
 pub const REST_VELOCITY: f64 = 1e-20;
 
-/// A committed velocity with |q̇_d| ≤ 1e-14 · max_k |q̇_k| (the largest of the same commit) also
+/// A committed velocity with |q̇_d| ≤ 1e-10 · max_k |q̇_k| (the largest of the same commit) also
 /// counts as rest: a joint holds its locked dofs only to round-off of the moving ones — in the
-/// RM3 (heave-only float and spar, heave ~1 m/s) the pitch rates carry 2–8e-18 rad/s, which kept
-/// every pitch kernel active. Dropped: ≤ 1e-14·max|q̇|·Σ_m |w_m K_ij(τ_m)| per force, and since
-/// |K_ij| ≤ √(K_ii(0) K_jj(0)) (module docs) that is ≤ 1e-14·√(K_jj/K_kk) of the force the
-/// fastest dof k drives — far below round-off for any body size (K_rot/K_trans ~ L²).
-pub const REST_RELATIVE: f64 = 1e-14;
+/// 3-hour RM3 run (heave-only float and spar, heave 0.01–1 m/s) the pitch rates carry 1e-18 to
+/// 6e-15 rad/s (ratios up to ~1e-12 in calm spells), which kept every pitch kernel convolving.
+/// Dropped: ≤ 1e-10·max|q̇|·Σ_m |w_m K_ij(τ_m)| per force, and since |K_ij| ≤ √(K_ii(0) K_jj(0))
+/// (module docs) that is ≤ 1e-10·√(K_jj(0)/K_kk(0)) of the force the fastest dof k drives:
+/// below 1e-8 for a body up to 100 m long (rotational/translational kernels ~ L² ≤ 1e4).
+pub const REST_RELATIVE: f64 = 1e-10;
 
 /// A dof whose diagonal kernel peak is at most this fraction of the largest diagonal peak of
 /// its body's dofs of the same kind (translations 0–2, rotations 3–5) is dead (module docs).
@@ -525,7 +526,7 @@ mod tests {
         assert!(!rad.used_dof[5]);
     }
 
-    /// Round-off on a locked dof (|q̇| ≤ 1e-14 of the fastest, [`REST_RELATIVE`]) counts as rest:
+    /// Round-off on a locked dof (|q̇| ≤ 1e-10 of the fastest, [`REST_RELATIVE`]) counts as rest:
     /// the committed past is bit-identical to that of the same run with the locked dof exactly
     /// at rest (its kernels skipped), and the force is within 1e-13 relative (round-off of the two
     /// summation orders) of the unskipped general path.
