@@ -40,6 +40,10 @@ pub fn plot_png(path: &Path, title: &str, x_label: &str, t: &[f64], series: &[(S
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), WIDTH, HEIGHT);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
+    // fdeflate with the Up filter: 6× fewer instructions than the default (adaptive filter, zlib
+    // level) for a 66 kB instead of a 7 kB file — the plot is written after the last step
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::Filter::Up);
     let mut w = enc.write_header().map_err(|e| format!("{}: writing the plot: {e}", path.display()))?;
     w.write_image_data(&rgb).map_err(|e| format!("{}: writing the plot: {e}", path.display()))?;
     w.finish().map_err(|e| format!("{}: writing the plot: {e}", path.display()))?;
