@@ -157,40 +157,8 @@ impl SparseSystem {
             self.dense_scale = scale;
             self.piv.clear();
             self.piv.extend(0..n);
-            let a = &mut self.factors;
-            for k in 0..n {
-                let mut p = k;
-                let mut best = a[k * n + k].abs();
-                for i in k + 1..n {
-                    let v = a[i * n + k].abs();
-                    if v > best {
-                        best = v;
-                        p = i;
-                    }
-                }
-                if !(best > 1e-300 * scale.max(1.0)) {
-                    return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
-                }
-                if p != k {
-                    for j in 0..n {
-                        a.swap(k * n + j, p * n + j);
-                    }
-                    self.piv.swap(k, p);
-                }
-                let akk = a[k * n + k];
-                for i in k + 1..n {
-                    let l = a[i * n + k] / akk;
-                    if l == 0.0 {
-                        continue;
-                    }
-                    a[i * n + k] = l;
-                    let (top, bottom) = a.split_at_mut(i * n);
-                    let rk = &top[k * n + k + 1..k * n + n];
-                    let ri = &mut bottom[k + 1..n];
-                    for (x, y) in ri.iter_mut().zip(rk) {
-                        *x -= l * y;
-                    }
-                }
+            if !factor_dense(&mut self.factors, &mut self.piv, n, scale) {
+                return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
             }
             self.dense_valid = true;
         }
@@ -200,19 +168,10 @@ impl SparseSystem {
     /// y = P b, then L y = y (unit lower), U x = y with the current dense factors.
     fn substitute_dense(&mut self, b: &mut [f64]) -> Result<(), String> {
         let n = self.n;
-        let a = &self.factors;
         self.y.clear();
         self.y.extend(self.piv.iter().map(|&p| b[p]));
-        let y = &mut self.y;
-        for i in 0..n {
-            let (done, rest) = y.split_at_mut(i);
-            rest[0] -= row_dot(&a[i * n..i * n + i], done);
-        }
-        for i in (0..n).rev() {
-            let (head, solved) = y.split_at_mut(i + 1);
-            head[i] = (head[i] - row_dot(&a[i * n + i + 1..(i + 1) * n], solved)) / a[i * n + i];
-        }
-        b[..n].copy_from_slice(&y[..n]);
+        substitute(&self.factors, &mut self.y, n);
+        b[..n].copy_from_slice(&self.y[..n]);
         if b.iter().any(|x| !x.is_finite()) {
             return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
         }
@@ -220,9 +179,101 @@ impl SparseSystem {
     }
 }
 
+/// LU with partial pivoting of the row-major n×n `a` in place (module docs); `piv` starts as
+/// 0..n and ends as the row order. False when a pivot is ≤ 1e-300·max(scale, 1) (singular).
+/// On x86-64 CPUs with AVX2 (detected at run time) the same loops are compiled for 4-wide
+/// vectors: the same IEEE operations per element (no fused multiply-add), so the factors are
+/// bit-identical on every machine — only faster (the 22×22 RM3 system is factored every step).
+fn factor_dense(a: &mut [f64], piv: &mut [usize], n: usize, scale: f64) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { factor_dense_avx2(a, piv, n, scale) };
+        }
+    }
+    factor_dense_body(a, piv, n, scale)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn factor_dense_avx2(a: &mut [f64], piv: &mut [usize], n: usize, scale: f64) -> bool {
+    factor_dense_body(a, piv, n, scale)
+}
+
+#[inline(always)]
+fn factor_dense_body(a: &mut [f64], piv: &mut [usize], n: usize, scale: f64) -> bool {
+    for k in 0..n {
+        let mut p = k;
+        let mut best = a[k * n + k].abs();
+        for i in k + 1..n {
+            let v = a[i * n + k].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if !(best > 1e-300 * scale.max(1.0)) {
+            return false;
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            piv.swap(k, p);
+        }
+        let akk = a[k * n + k];
+        for i in k + 1..n {
+            let l = a[i * n + k] / akk;
+            if l == 0.0 {
+                continue;
+            }
+            a[i * n + k] = l;
+            let (top, bottom) = a.split_at_mut(i * n);
+            let rk = &top[k * n + k + 1..k * n + n];
+            let ri = &mut bottom[k + 1..n];
+            for (x, y) in ri.iter_mut().zip(rk) {
+                *x -= l * y;
+            }
+        }
+    }
+    true
+}
+
+/// Forward (unit lower L) and back (U) substitution of `y` in place with the packed factors `a`;
+/// AVX2 dispatch as in [`factor_dense`] (bit-identical results).
+fn substitute(a: &[f64], y: &mut [f64], n: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { substitute_avx2(a, y, n) };
+        }
+    }
+    substitute_body(a, y, n)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn substitute_avx2(a: &[f64], y: &mut [f64], n: usize) {
+    substitute_body(a, y, n)
+}
+
+#[inline(always)]
+fn substitute_body(a: &[f64], y: &mut [f64], n: usize) {
+    for i in 0..n {
+        let (done, rest) = y.split_at_mut(i);
+        rest[0] -= row_dot(&a[i * n..i * n + i], done);
+    }
+    for i in (0..n).rev() {
+        let (head, solved) = y.split_at_mut(i + 1);
+        head[i] = (head[i] - row_dot(&a[i * n + i + 1..(i + 1) * n], solved)) / a[i * n + i];
+    }
+}
+
 /// Σ a_k b_k of one factor row with four running sums (the substitutions' inner loop; short
 /// rows, so no wider blocking).
-#[inline]
+#[inline(always)]
 fn row_dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
@@ -331,5 +382,34 @@ mod tests {
         s.add(0, 0, 1.0);
         s.add(1, 0, 1.0);
         assert!(s.solve(&mut [1.0, 2.0]).is_err(), "singular");
+    }
+
+    /// The dispatched (AVX2 where available) and the portable LU and substitutions give the same
+    /// bits on random systems of 1..40 unknowns, and solve them (residual at round-off).
+    #[test]
+    fn test_linsolve_dense_paths_bit_identical() {
+        let mut state: u64 = 7;
+        let mut rnd = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in 1..40 {
+            let a0: Vec<f64> = (0..n * n).map(|k| rnd() + if k % (n + 1) == 0 { 0.1 } else { 0.0 }).collect();
+            let b0: Vec<f64> = (0..n).map(|_| rnd()).collect();
+            let (mut a1, mut a2) = (a0.clone(), a0.clone());
+            let (mut p1, mut p2): (Vec<usize>, Vec<usize>) = ((0..n).collect(), (0..n).collect());
+            assert!(factor_dense(&mut a1, &mut p1, n, 1.0));
+            assert!(factor_dense_body(&mut a2, &mut p2, n, 1.0));
+            assert_eq!(p1, p2);
+            assert!(a1.iter().zip(&a2).all(|(x, y)| x.to_bits() == y.to_bits()), "n = {n}: factors differ");
+            let mut y1: Vec<f64> = p1.iter().map(|&p| b0[p]).collect();
+            let mut y2 = y1.clone();
+            substitute(&a1, &mut y1, n);
+            substitute_body(&a2, &mut y2, n);
+            assert!(y1.iter().zip(&y2).all(|(x, y)| x.to_bits() == y.to_bits()), "n = {n}: solutions differ");
+            let worst = (0..n).map(|r| ((0..n).map(|c| a0[r * n + c] * y1[c]).sum::<f64>() - b0[r]).abs()).fold(0.0, f64::max);
+            let size = y1.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            assert!(worst <= 1e-10 * size, "n = {n}: residual {worst}");
+        }
     }
 }
