@@ -31,7 +31,10 @@ impl H5 {
         if !path.exists() {
             return Err(BemError::Open { file: path.to_path_buf(), reason: "no such file".into() });
         }
-        let file = hdf5::File::open(path).map_err(|e| BemError::Open {
+        // HDF5's core driver: the file is read into memory in one go at open (coefficient files
+        // are at most tens of MB) instead of ~100 small preads, one per dataset piece; read-only,
+        // so nothing is written back
+        let file = hdf5::File::with_options().with_fapl(|p| p.core_filebacked(false)).open(path).map_err(|e| BemError::Open {
             file: path.to_path_buf(),
             reason: format!("not a readable HDF5 file ({e})"),
         })?;
