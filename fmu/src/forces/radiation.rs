@@ -40,6 +40,11 @@ pub struct RadiationOptions {
     /// Recompute K(t) from B(ω) with these length/step settings. Default `None`: use the file's
     /// IRF when it has one, else compute it with [`IrfOptions::default`].
     pub irf: Option<IrfOptions>,
+    /// Relative rest threshold for skipping motion dofs ([`REST_RELATIVE`] is the value the host
+    /// uses). Default 0: only the absolute [`REST_VELOCITY`] — what the FMU keeps, because the
+    /// skip state is not part of a saved [`RadiationHistory`] and a restore must replay bit for
+    /// bit.
+    pub rest_relative: f64,
 }
 
 /// Errors of the radiation convolution.
@@ -86,10 +91,12 @@ pub struct RadiationHistory {
 /// 20 s — so the force is unchanged to far below round-off of the forces themselves.
 pub const REST_VELOCITY: f64 = 1e-20;
 
-/// A committed velocity with |q̇_d| ≤ 1e-10 · max_k |q̇_k| (the largest of the same commit) also
-/// counts as rest: a joint holds its locked dofs only to round-off of the moving ones — in the
-/// 3-hour RM3 run (heave-only float and spar, heave 0.01–1 m/s) the pitch rates carry 1e-18 to
-/// 6e-15 rad/s (ratios up to ~1e-12 in calm spells), which kept every pitch kernel convolving.
+/// The host's relative rest threshold ([`RadiationOptions::rest_relative`]; the FMU keeps 0): a
+/// committed velocity with |q̇_d| ≤ 1e-10 · max_k |q̇_k| (the largest committed over the last one
+/// to two IRF lengths, any dof) also counts as rest: a joint holds its locked dofs only to round-off of the moving ones — in the
+/// 3-hour RM3 run (heave-only float and spar, heave up to 1.4 m/s) the pitch rates carry 1e-18
+/// to 9e-14 rad/s, which kept every pitch kernel convolving; against one commit's fastest dof a
+/// calm instant (both heaves near zero) still let them through.
 /// Dropped: ≤ 1e-10·max|q̇|·Σ_m |w_m K_ij(τ_m)| per force, and since |K_ij| ≤ √(K_ii(0) K_jj(0))
 /// (module docs) that is ≤ 1e-10·√(K_jj(0)/K_kk(0)) of the force the fastest dof k drives:
 /// below 1e-8 for a body up to 100 m long (rotational/translational kernels ~ L² ≤ 1e4).
@@ -136,6 +143,13 @@ pub struct Radiation {
     /// Per dof: the newest grid index whose committed velocity is not at rest ([`REST_VELOCITY`],
     /// [`REST_RELATIVE`]) (None: never).
     last_nonzero: Vec<Option<i64>>,
+    /// Largest committed |q̇| (any dof) in the current block of M grid points and in the block
+    /// before it, and the current block's index: the "fastest dof" of [`REST_RELATIVE`] is taken
+    /// over at least the last IRF length, not one commit (a calm instant must not re-activate
+    /// the locked dofs' kernels for a whole IRF window).
+    peak_block: (i64, f64, f64),
+    /// [`RadiationOptions::rest_relative`].
+    rest_relative: f64,
 }
 
 impl Radiation {
@@ -154,7 +168,14 @@ impl Radiation {
                 &computed
             }
         };
-        Ok(Self::from_irf(irf, bem.n_dof()))
+        let mut r = Self::from_irf(irf, bem.n_dof());
+        r.rest_relative = opts.rest_relative;
+        Ok(r)
+    }
+
+    /// Sets the relative rest threshold ([`RadiationOptions::rest_relative`]).
+    pub fn set_rest_relative(&mut self, r: f64) {
+        self.rest_relative = r;
     }
 
     /// Builds the convolution from an impulse response on a uniform grid starting at 0.
@@ -206,6 +227,8 @@ impl Radiation {
             past_key: None,
             generation: 0,
             last_nonzero: vec![None; n],
+            peak_block: (i64::MIN, 0.0, 0.0),
+            rest_relative: 0.0,
         }
     }
 
@@ -232,12 +255,19 @@ impl Radiation {
 
     /// Grid index of time t: nearest integer when within 1e-9 of it, else floor.
     fn grid_floor(&self, t: f64) -> i64 {
+        self.grid_index(t).0
+    }
+
+    /// [`Radiation::grid_floor`] and whether t is on the grid (within the same relative 1e-9):
+    /// times accumulated as t += h drift from j·Δ by ~1e-9 grid units after 10⁵ steps, so an
+    /// absolute test sent long runs through the general (interpolating, unskipped) path.
+    fn grid_index(&self, t: f64) -> (i64, bool) {
         let x = t / self.dt;
         let r = x.round();
         if (x - r).abs() < 1e-9 * r.abs().max(1.0) {
-            r as i64
+            (r as i64, true)
         } else {
-            x.floor() as i64
+            (x.floor() as i64, false)
         }
     }
 
@@ -316,9 +346,7 @@ impl Radiation {
         if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
             return Err(RadiationError::TimeBeforeHistory { t, committed: self.t_c });
         }
-        let jt = self.grid_floor(t);
-        let frac = (t / self.dt - jt as f64).max(0.0);
-        let on_grid = frac < 1e-9;
+        let (jt, on_grid) = self.grid_index(t);
         if on_grid && self.committed_once && self.last_grid.is_some_and(|lg| lg == jt - 1 || lg == jt) {
             if self.past_key != Some((jt, self.generation)) {
                 self.committed_past(jt);
@@ -339,9 +367,8 @@ impl Radiation {
     /// (interpolated off the grid), then the weighted sums. `out` must be zeroed.
     fn force_general(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
         let m = self.m;
-        let jt = self.grid_floor(t);
-        let frac = (t / self.dt - jt as f64).max(0.0);
-        let on_grid = frac < 1e-9;
+        let (jt, on_grid) = self.grid_index(t);
+        let frac = if on_grid { 0.0 } else { (t / self.dt - jt as f64).max(0.0) };
         let mut scratch = std::mem::take(&mut self.scratch);
         for d in 0..self.n {
             if !self.used_dof[d] {
@@ -383,8 +410,16 @@ impl Radiation {
         };
         // only the newest M grid points matter
         let first = first.max(jt - self.m as i64 + 1);
-        let fastest = v[..self.n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        let rest = REST_VELOCITY.max(REST_RELATIVE * fastest);
+        let now = v[..self.n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let block = jt.div_euclid(self.m as i64);
+        let (b, cur, prev) = self.peak_block;
+        self.peak_block = match block - b {
+            0 => (b, cur.max(now), prev),
+            1 => (block, now, cur),
+            _ => (block, now, 0.0),
+        };
+        let fastest = self.peak_block.1.max(self.peak_block.2);
+        let rest = REST_VELOCITY.max(self.rest_relative * fastest);
         for j in first..=jt {
             let g = j as f64 * self.dt;
             let slot = self.slot(j);
@@ -458,6 +493,7 @@ impl Radiation {
         self.committed_once = false;
         self.generation += 1;
         self.last_nonzero.iter_mut().for_each(|l| *l = None);
+        self.peak_block = (i64::MIN, 0.0, 0.0);
     }
 }
 
@@ -538,6 +574,9 @@ mod tests {
         let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| [[1e5, 3e4], [3e4, 2e6]][i][j] * (-(s as f64) * 0.02).exp() * ((s as f64) * 0.05).cos());
         let irf = RadiationIrf { t, k };
         let (mut noisy, mut clean) = (Radiation::from_irf(&irf, 2), Radiation::from_irf(&irf, 2));
+        let mut fmu_like = Radiation::from_irf(&irf, 2); // rest_relative 0, the FMU's default
+        noisy.set_rest_relative(REST_RELATIVE);
+        clean.set_rest_relative(REST_RELATIVE);
         for step in 0..500 {
             let tt = step as f64 * dt;
             let heave = (0.7 * tt).cos();
@@ -554,7 +593,41 @@ mod tests {
             assert_eq!(noisy.past, clean.past, "step {step}");
             noisy.commit(tt, &v_noisy).unwrap();
             clean.commit(tt, &v_clean).unwrap();
+            fmu_like.commit(tt, &v_noisy).unwrap();
         }
         assert!(noisy.last_nonzero[1].is_none(), "the locked dof never counted as moving");
+        assert!(fmu_like.last_nonzero[1].is_some(), "without the relative threshold (the FMU) it does");
+    }
+
+    /// Times accumulated as t += dt (the host's and the FMU's clocks) stay on the fast path for a
+    /// long run: after 3·10⁵ steps t differs from j·Δ by far more than 1e-9 grid units absolute,
+    /// and the fast path must still be taken (the cached past is keyed at that step) and agree
+    /// with the general path.
+    #[test]
+    fn test_radiation_accumulated_time_stays_on_fast_path() {
+        let m = 40;
+        let dt = 0.01;
+        let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
+        let k = Array3::from_shape_fn((m, 1, 1), |(s, _, _)| (-(s as f64) * 0.1).exp());
+        let mut rad = Radiation::from_irf(&RadiationIrf { t, k }, 1);
+        let mut tt = 0.0f64;
+        let mut worst_drift = 0.0f64;
+        for step in 0..300_000u64 {
+            let v = [(0.37 * tt).sin()];
+            let mut f = [0.0];
+            rad.force(tt, &v, &mut f).unwrap();
+            if step > 1 {
+                assert_eq!(rad.past_key.map(|k| k.0), Some(step as i64), "step {step}: t = {tt} left the fast path");
+            }
+            if step % 50_000 == 7 {
+                let mut g = [0.0];
+                rad.force_general(tt, &v, &mut g);
+                assert!((f[0] - g[0]).abs() <= 1e-9 * (1.0 + g[0].abs()), "step {step}: {f:?} vs {g:?}");
+            }
+            worst_drift = worst_drift.max((tt / dt - step as f64).abs());
+            rad.commit(tt, &v).unwrap();
+            tt += dt;
+        }
+        assert!(worst_drift > 1e-9, "the test must reach a drift the old absolute test refused ({worst_drift:e})");
     }
 }
