@@ -35,8 +35,15 @@ pub struct HydroModelOptions {
     /// call instead of the fast path of [`crate::forces::excitation`]. The fast path's phasor
     /// recurrence and fixed-step table depend on the sequence of evaluation times, so after an
     /// FMU state restore they agree with an uninterrupted run only to ~1e-12 relative; the FMU
-    /// sets this so restored runs are bit-identical (the FMU contract). Default `false`.
+    /// sets this so restored runs are bit-identical (the FMU contract). With it, a table built by
+    /// [`HydroModel::prepare_excitation_table`] answers the times on its grid — also a pure
+    /// function of t. Default `false`.
     pub excitation_direct: bool,
+    /// Relative rest threshold of the convolution's motion-dof skipping
+    /// ([`crate::forces::radiation::RadiationOptions::rest_relative`]). Default 0 (off: the FMU,
+    /// whose restores must replay bit for bit); the host's direct coupling uses
+    /// [`crate::forces::radiation::REST_RELATIVE`].
+    pub radiation_rest_relative: f64,
 }
 
 /// How the radiation memory force is computed.
@@ -102,7 +109,7 @@ impl HydroModel {
     /// (see [`WaveField::new`]).
     pub fn new(bem: BemData, waves: WaveField, options: HydroModelOptions) -> Result<Self, ModelError> {
         let hydrostatics = Hydrostatics::new(&bem);
-        let radiation = Radiation::new(&bem, &RadiationOptions { irf: options.radiation_irf.clone() })?;
+        let radiation = Radiation::new(&bem, &RadiationOptions { irf: options.radiation_irf.clone(), rest_relative: options.radiation_rest_relative })?;
         let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
         let state_space = match options.radiation_method {
             RadiationMethod::Convolution => None,
@@ -207,7 +214,9 @@ impl HydroModel {
             None => self.radiation.force(t, v, &mut out.radiation)?,
         }
         if self.options.excitation_direct {
-            self.excitation.force_direct(&self.waves, t, q, &mut out.excitation);
+            // the direct sum, or the table of `prepare_excitation_table` on its grid: both pure
+            // functions of (t, q)
+            self.excitation.force_tabulated(&self.waves, t, q, &mut out.excitation);
             self.eta_cache = None;
         } else {
             self.excitation.force(&self.waves, t, q, &mut out.excitation);
@@ -229,6 +238,15 @@ impl HydroModel {
             }
         }
         Ok(())
+    }
+
+    /// With `excitation_direct` (the FMU): tabulates the irregular excitation on the step h,
+    /// used for the times after t on its grid (see [`Excitation::prepare_table`]); once per
+    /// model, later calls do nothing. Without `excitation_direct` the fast path builds its own.
+    pub fn prepare_excitation_table(&mut self, h: f64, t: f64) {
+        if self.options.excitation_direct {
+            self.excitation.prepare_table(h, t);
+        }
     }
 
     /// Appends the velocities `v` (6N) at time t to the radiation history.

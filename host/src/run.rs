@@ -174,6 +174,8 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         let opts = HydroModelOptions { radiation_irf, radiation_method, ..HydroModelOptions::default() };
         hydro = Some(match h.coupling {
             Coupling::Direct => {
+                // locked dofs' constraint round-off counts as rest (no state restore here)
+                let opts = HydroModelOptions { radiation_rest_relative: hydrofmu::forces::radiation::REST_RELATIVE, ..opts };
                 let model = HydroModel::new(data.clone(), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
                 Box::new(DirectHydro::new(model))
             }
