@@ -95,3 +95,62 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
         assert_eq!(ff[..6], fd[..6]);
     }
 }
+
+/// The FMU's path (`Excitation::force_tabulated` after `prepare_table(h, from)`): a pure function
+/// of (t, q) — the same bits whatever was evaluated before, in any order (what an FMU state
+/// restore needs) — equal to the direct sum within 1e-9 of each dof's peak on the table's grid
+/// after `from`, and bit-identical to the direct sum at and before `from`, off the grid and for a
+/// body moved horizontally.
+#[test]
+fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
+    for path in files() {
+        let bem = BemData::read(&path).unwrap();
+        let spec = WaveSpec::irregular(Spectrum::Jonswap { gamma: 3.3 }, 2.5, 8.0, 0.0, 3);
+        let waves = WaveField::new(spec, Ramp::new(20.0), bem.water_depth, bem.g).unwrap();
+        let mut tab = Excitation::new(&bem, &waves, None).unwrap();
+        let mut direct = tab.clone();
+        let n = bem.n_dof();
+        let at_rest: Vec<f64> = (0..bem.n_bodies()).flat_map(|b| {
+            let c = bem.bodies[b].cg;
+            [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
+        }).collect();
+        let moved: Vec<f64> = at_rest.iter().enumerate().map(|(i, x)| if i % 6 == 0 { x + 0.5 } else { *x }).collect();
+        let (h, from) = (0.05, 10.0);
+        tab.prepare_table(h, from);
+        assert!(tab.table_step().is_some_and(|s| (s - h).abs() <= 1e-12 * h), "{}: the default irregular grid is harmonic", path.display());
+        let eval = |e: &mut Excitation, t: f64, q: &[f64], tabulated: bool| {
+            let mut out = vec![0.0; n];
+            if tabulated {
+                e.force_tabulated(&waves, t, q, &mut out);
+            } else {
+                e.force_direct(&waves, t, q, &mut out);
+            }
+            out
+        };
+        let times: Vec<f64> = (0..4000).map(|k| k as f64 * h).collect();
+        let mut peak = vec![0.0f64; n];
+        let mut worst = vec![0.0f64; n];
+        let first: Vec<Vec<f64>> = times.iter().map(|&t| eval(&mut tab, t, &at_rest, true)).collect();
+        for (k, &t) in times.iter().enumerate() {
+            let d = eval(&mut direct, t, &at_rest, false);
+            if t <= from {
+                assert_eq!(first[k], d, "{}: t = {t} ≤ from takes the direct sum", path.display());
+            }
+            for i in 0..n {
+                peak[i] = peak[i].max(d[i].abs());
+                worst[i] = worst[i].max((first[k][i] - d[i]).abs());
+            }
+        }
+        for i in 0..n {
+            assert!(worst[i] <= 1e-9 * peak[i].max(1e-300), "{}: dof {i}: {:.3e} of the peak", path.display(), worst[i] / peak[i]);
+        }
+        eprintln!("{}: tabulated vs direct, worst {:.2e} of the peak", path.display(), (0..n).filter(|&i| peak[i] > 0.0).map(|i| worst[i] / peak[i]).fold(0.0, f64::max));
+        // pure: backwards, interleaved with off-grid and moved-body evaluations, same bits
+        for (k, &t) in times.iter().enumerate().rev().step_by(7) {
+            let off = t + 0.3 * h;
+            assert_eq!(eval(&mut tab, off, &at_rest, true), eval(&mut direct, off, &at_rest, false), "off the grid: the direct sum");
+            assert_eq!(eval(&mut tab, t, &moved, true), eval(&mut direct, t, &moved, false), "a moved body: the direct sum");
+            assert_eq!(eval(&mut tab, t, &at_rest, true), first[k], "t = {t}: the same bits in any order");
+        }
+    }
+}

@@ -300,6 +300,9 @@ impl Instance {
         }
         self.ensure_model()?;
         let model = &mut self.model.as_mut().expect("built").1;
+        // the first step's size tabulates an irregular sea's excitation (a pure function of t
+        // after this point, so state restores still replay bit for bit)
+        model.prepare_excitation_table(h, t);
         if let Err(e) = model.commit(t, &self.v) {
             self.lifecycle = Lifecycle::Error;
             return Err(format!("fmi2DoStep: committing the velocities at t = {t}: {e}"));

@@ -129,6 +129,10 @@ struct Fast {
     same_steps: usize,
     refused_h: f64,
     scratch: Vec<f64>,
+    /// [`Excitation::prepare_table`] has run (it builds a table at most once), and the time it
+    /// ran at: [`Excitation::force_tabulated`] uses the table only after it.
+    table_tried: bool,
+    table_from: f64,
 }
 
 impl Fast {
@@ -145,7 +149,7 @@ impl Fast {
         xi.extend(amp.iter().map(|a| a.im));
         let k_max = comps.iter().fold(0.0f64, |m, c| m.max(c.k.abs()));
         let scratch_len = rows.len() + 1;
-        Fast { phasors: Phasors::new(comps.iter().map(|c| c.omega).collect()), rows, xr, xi, k_max, t: f64::NAN, f: vec![0.0; n], eta: 0.0, table: None, last_h: f64::NAN, same_steps: 0, refused_h: f64::NAN, scratch: vec![0.0; scratch_len] }
+        Fast { phasors: Phasors::new(comps.iter().map(|c| c.omega).collect()), rows, xr, xi, k_max, t: f64::NAN, f: vec![0.0; n], eta: 0.0, table: None, last_h: f64::NAN, same_steps: 0, refused_h: f64::NAN, scratch: vec![0.0; scratch_len], table_tried: false, table_from: f64::INFINITY }
     }
 
     /// Counts equal steps and builds the table when due (module docs).
@@ -174,6 +178,23 @@ impl Fast {
             Some(tb) => self.table = Some(tb),
             None => self.refused_h = h,
         }
+    }
+
+    /// The table's rows at t into `f` and `eta` when t is on its grid (a pure function of t:
+    /// no phasor or step-watch state is read or changed); false otherwise.
+    fn lookup(&mut self, t: f64) -> bool {
+        let Some(tb) = &self.table else { return false };
+        if !tb.lookup(t, &mut self.scratch) {
+            return false;
+        }
+        let nr = self.rows.len();
+        for (r, &i) in self.rows.iter().enumerate() {
+            self.f[i] = self.scratch[r];
+        }
+        self.eta = self.scratch[nr];
+        // the phasor cache no longer holds t's values
+        self.t = f64::NAN;
+        true
     }
 
     /// Σ_c Re(x_c E_c) for every row, at t (cached per t).
@@ -304,6 +325,57 @@ impl Excitation {
         match &self.kind {
             Kind::Components(_, fast) => fast.table.as_ref().map(|t| t.step()),
             _ => None,
+        }
+    }
+
+    /// Tabulates one period of the irregular excitation on the step h now (at time `from`), when
+    /// the components lie on a harmonic grid whose period h divides ([`HarmonicTable`]); at most
+    /// once (later calls do nothing). For the FMU: [`Excitation::force_tabulated`] then answers
+    /// every time after `from` on that grid from the table. Times up to `from` keep the direct
+    /// sum, so an FMU state saved before the table existed replays exactly what it gave then.
+    pub fn prepare_table(&mut self, h: f64, from: f64) {
+        if let Kind::Components(_, fast) = &mut self.kind {
+            if fast.table_tried || fast.table.is_some() || fast.phasors.len() < 2 || !(h > 0.0) || !from.is_finite() {
+                return;
+            }
+            fast.table_tried = true;
+            fast.table_from = from;
+            fast.table = HarmonicTable::new(fast.phasors.omega(), &fast.xr, &fast.xi, fast.rows.len() + 1, h);
+        }
+    }
+
+    /// The excitation as a pure function of (t, q): from the table of
+    /// [`Excitation::prepare_table`] for a body held at its equilibrium x, y (as the fast path)
+    /// at a time on the table's grid, else the direct sum. No state depends on the sequence of
+    /// calls, so an FMU state restore replays bit for bit; the table equals the direct sum to
+    /// ~1e-11 of Σ|X a| ([`HarmonicTable`]).
+    pub fn force_tabulated(&mut self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64]) {
+        let on_table = match &mut self.kind {
+            Kind::Components(_, fast) => fast.table.is_some() && t > fast.table_from && waves.ramp().factor(t) != 0.0 && fast.lookup(t),
+            _ => false,
+        };
+        if !on_table {
+            return self.force_with(waves, t, q, out, false);
+        }
+        let Kind::Components(comps, fast) = &mut self.kind else { unreachable!() };
+        out[..self.n].iter_mut().for_each(|f| *f = 0.0);
+        let r = waves.ramp().factor(t);
+        for b in 0..self.n / 6 {
+            let d = (q[6 * b] - self.x0[b][0]) * self.cos_b + (q[6 * b + 1] - self.x0[b][1]) * self.sin_b;
+            if fast.k_max * d.abs() <= FAST_PHASE_TOLERANCE {
+                out[6 * b..6 * b + 6].copy_from_slice(&fast.f[6 * b..6 * b + 6]);
+                continue;
+            }
+            for c in comps.iter() {
+                let (s, co) = (c.omega * t - c.k * d).sin_cos();
+                let e = Complex64::new(co, s);
+                for i in 6 * b..6 * b + 6 {
+                    out[i] += (c.xa[i] * e).re;
+                }
+            }
+        }
+        for f in out[..self.n].iter_mut() {
+            *f *= r;
         }
     }
 
