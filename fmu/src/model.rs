@@ -217,7 +217,7 @@ impl HydroModel {
             // the direct sum, or the table of `prepare_excitation_table` on its grid: both pure
             // functions of (t, q)
             self.excitation.force_tabulated(&self.waves, t, q, &mut out.excitation);
-            self.eta_cache = None;
+            self.eta_cache = self.excitation.elevation_tabulated(&self.waves, t).map(|eta| (t, eta));
         } else {
             self.excitation.force(&self.waves, t, q, &mut out.excitation);
             self.eta_cache = self.excitation.elevation_at_origin(&self.waves, t).map(|eta| (t, eta));

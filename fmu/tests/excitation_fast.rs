@@ -98,8 +98,8 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
 
 /// The FMU's path (`Excitation::force_tabulated` after `prepare_table(h, from)`): a pure function
 /// of (t, q) — the same bits whatever was evaluated before, in any order (what an FMU state
-/// restore needs) — equal to the direct sum within 1e-9 of each dof's peak on the table's grid
-/// after `from`, and bit-identical to the direct sum at and before `from`, off the grid and for a
+/// restore needs) — equal to the direct sum within 1e-9 of each dof's peak (η within 1e-9 of
+/// Hs) on the table's grid after `from`, and bit-identical to the direct sum at and before `from`, off the grid and for a
 /// body moved horizontally.
 #[test]
 fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
@@ -115,9 +115,10 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
             [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
         }).collect();
         let moved: Vec<f64> = at_rest.iter().enumerate().map(|(i, x)| if i % 6 == 0 { x + 0.5 } else { *x }).collect();
-        let (h, from) = (0.05, 10.0);
+        // h = 0.015 s does not divide the 1000 s period: the table is built on h/3 = 0.005 s
+        let (h, from) = (0.015, 10.0);
         tab.prepare_table(h, from);
-        assert!(tab.table_step().is_some_and(|s| (s - h).abs() <= 1e-12 * h), "{}: the default irregular grid is harmonic", path.display());
+        assert!(tab.table_step().is_some_and(|s| (s - h / 3.0).abs() <= 1e-12 * h), "{}: the default irregular grid is harmonic: {:?}", path.display(), tab.table_step());
         let eval = |e: &mut Excitation, t: f64, q: &[f64], tabulated: bool| {
             let mut out = vec![0.0; n];
             if tabulated {
@@ -128,6 +129,7 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
             out
         };
         let times: Vec<f64> = (0..4000).map(|k| k as f64 * h).collect();
+        let from = times.iter().copied().filter(|&t| t <= from).fold(0.0, f64::max); // a grid time
         let mut peak = vec![0.0f64; n];
         let mut worst = vec![0.0f64; n];
         let first: Vec<Vec<f64>> = times.iter().map(|&t| eval(&mut tab, t, &at_rest, true)).collect();
@@ -135,6 +137,11 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
             let d = eval(&mut direct, t, &at_rest, false);
             if t <= from {
                 assert_eq!(first[k], d, "{}: t = {t} ≤ from takes the direct sum", path.display());
+                assert_eq!(tab.elevation_tabulated(&waves, t), None);
+            } else {
+                let eta = tab.elevation_tabulated(&waves, t).expect("on the grid after `from`");
+                let eta_d = waves.elevation(0.0, 0.0, t);
+                assert!((eta - eta_d).abs() <= 1e-9 * 2.5, "η at {t}: {eta} vs {eta_d}");
             }
             for i in 0..n {
                 peak[i] = peak[i].max(d[i].abs());

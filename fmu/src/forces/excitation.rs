@@ -105,6 +105,10 @@ struct Component {
     xa: Vec<Complex64>,
 }
 
+/// Largest table [`Excitation::prepare_table`] builds (values and derivatives of every row over
+/// one period): 64 MiB; a longer one (fine steps, many rows) leaves the FMU on the direct sum.
+pub const FMU_TABLE_BYTES: usize = 64 << 20;
+
 /// Largest phase offset k_max·|d| (rad) for which a body takes the fast path.
 pub const FAST_PHASE_TOLERANCE: f64 = 1e-12;
 
@@ -328,9 +332,10 @@ impl Excitation {
         }
     }
 
-    /// Tabulates one period of the irregular excitation on the step h now (at time `from`), when
-    /// the components lie on a harmonic grid whose period h divides ([`HarmonicTable`]); at most
-    /// once (later calls do nothing). For the FMU: [`Excitation::force_tabulated`] then answers
+    /// Tabulates one period of the irregular excitation on the step h (or h/k, k ≤ 16, so that
+    /// the step divides the period) now (at time `from`), when the components lie on a harmonic
+    /// grid ([`HarmonicTable`]) and the table fits in [`FMU_TABLE_BYTES`]; at most once (later
+    /// calls do nothing). For the FMU: [`Excitation::force_tabulated`] then answers
     /// every time after `from` on that grid from the table. Times up to `from` keep the direct
     /// sum, so an FMU state saved before the table existed replays exactly what it gave then.
     pub fn prepare_table(&mut self, h: f64, from: f64) {
@@ -340,7 +345,21 @@ impl Excitation {
             }
             fast.table_tried = true;
             fast.table_from = from;
-            fast.table = HarmonicTable::new(fast.phasors.omega(), &fast.xr, &fast.xi, fast.rows.len() + 1, h);
+            // the table step h/k for the smallest k = 1..16 that divides the period (h = 0.015 s
+            // and the default 1000 s period: k = 3), within FMU_TABLE_BYTES
+            let omega = fast.phasors.omega();
+            let period = 2.0 * PI / (omega[1] - omega[0]);
+            let rows = fast.rows.len() + 1;
+            for k in 1..=16u32 {
+                let step = h / k as f64;
+                if period / step * rows as f64 * 16.0 > FMU_TABLE_BYTES as f64 {
+                    break;
+                }
+                if let Some(tb) = HarmonicTable::new(omega, &fast.xr, &fast.xi, rows, step) {
+                    fast.table = Some(tb);
+                    break;
+                }
+            }
         }
     }
 
@@ -376,6 +395,22 @@ impl Excitation {
         }
         for f in out[..self.n].iter_mut() {
             *f *= r;
+        }
+    }
+
+    /// η(0, 0, t) (ramp included) from the table of [`Excitation::prepare_table`] when t is on
+    /// its grid after the time it was built; `None` otherwise (use [`WaveField::elevation`]).
+    /// A pure function of t, like [`Excitation::force_tabulated`].
+    pub fn elevation_tabulated(&mut self, waves: &WaveField, t: f64) -> Option<f64> {
+        match &mut self.kind {
+            Kind::Components(_, fast) => {
+                if fast.table.is_some() && t > fast.table_from && fast.lookup(t) {
+                    Some(waves.ramp().factor(t) * fast.eta)
+                } else {
+                    None
+                }
+            }
+            _ => None,
         }
     }
 
