@@ -476,7 +476,9 @@ impl Radiation {
         self.v_c.copy_from_slice(&h.v_c);
         self.committed_once = h.committed_once;
         self.generation += 1;
-        // conservative after a restore: any dof with a non-zero sample counts as moving now
+        // conservative after a restore: any dof with a non-zero sample counts as moving now, and
+        // the relative rest threshold restarts from the next commits
+        self.peak_block = (i64::MIN, 0.0, 0.0);
         for d in 0..self.n {
             let moving = self.hist[d * self.m..(d + 1) * self.m].iter().any(|x| x.abs() > REST_VELOCITY);
             self.last_nonzero[d] = if moving { self.last_grid } else { None };
