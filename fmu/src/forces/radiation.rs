@@ -413,10 +413,10 @@ impl Radiation {
         let now = v[..self.n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
         let block = jt.div_euclid(self.m as i64);
         let (b, cur, prev) = self.peak_block;
-        self.peak_block = match block - b {
-            0 => (b, cur.max(now), prev),
-            1 => (block, now, cur),
-            _ => (block, now, 0.0),
+        self.peak_block = match block.checked_sub(b) {
+            Some(0) => (b, cur.max(now), prev),
+            Some(1) => (block, now, cur),
+            _ => (block, now, 0.0), // first commit (b = i64::MIN), or a gap of blocks
         };
         let fastest = self.peak_block.1.max(self.peak_block.2);
         let rest = REST_VELOCITY.max(self.rest_relative * fastest);
