@@ -234,6 +234,17 @@ impl Fast {
 
 use crate::dot::dot;
 
+/// Which evaluation [`Excitation`]'s force takes for a body held at its equilibrium x, y.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    /// Phasor recurrence or fixed-step table (stateful: depends on the evaluation sequence).
+    Fast,
+    /// The direct sum.
+    Direct,
+    /// The table of [`Excitation::prepare_table`] at its grid times, else the direct sum (pure).
+    Tabulated,
+}
+
 #[derive(Clone, Debug)]
 enum Kind {
     Still,
@@ -321,7 +332,7 @@ impl Excitation {
     /// for imported elevation, its record are used). Regular and irregular waves take the fast
     /// path per body when its phase offset is negligible (module docs), else the direct sum.
     pub fn force(&mut self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64]) {
-        self.force_with(waves, t, q, out, true)
+        self.force_with(waves, t, q, out, Path::Fast)
     }
 
     /// The step of the fixed-step table in use (module docs), if one has been built.
@@ -369,33 +380,7 @@ impl Excitation {
     /// calls, so an FMU state restore replays bit for bit; the table equals the direct sum to
     /// ~1e-11 of Σ|X a| ([`HarmonicTable`]).
     pub fn force_tabulated(&mut self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64]) {
-        let on_table = match &mut self.kind {
-            Kind::Components(_, fast) => fast.table.is_some() && t > fast.table_from && waves.ramp().factor(t) != 0.0 && fast.lookup(t),
-            _ => false,
-        };
-        if !on_table {
-            return self.force_with(waves, t, q, out, false);
-        }
-        let Kind::Components(comps, fast) = &mut self.kind else { unreachable!() };
-        out[..self.n].iter_mut().for_each(|f| *f = 0.0);
-        let r = waves.ramp().factor(t);
-        for b in 0..self.n / 6 {
-            let d = (q[6 * b] - self.x0[b][0]) * self.cos_b + (q[6 * b + 1] - self.x0[b][1]) * self.sin_b;
-            if fast.k_max * d.abs() <= FAST_PHASE_TOLERANCE {
-                out[6 * b..6 * b + 6].copy_from_slice(&fast.f[6 * b..6 * b + 6]);
-                continue;
-            }
-            for c in comps.iter() {
-                let (s, co) = (c.omega * t - c.k * d).sin_cos();
-                let e = Complex64::new(co, s);
-                for i in 6 * b..6 * b + 6 {
-                    out[i] += (c.xa[i] * e).re;
-                }
-            }
-        }
-        for f in out[..self.n].iter_mut() {
-            *f *= r;
-        }
+        self.force_with(waves, t, q, out, Path::Tabulated)
     }
 
     /// η(0, 0, t) (ramp included) from the table of [`Excitation::prepare_table`] when t is on
@@ -416,7 +401,7 @@ impl Excitation {
 
     /// [`Excitation::force`] with the direct sum for every body (the reference of the fast path).
     pub fn force_direct(&mut self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64]) {
-        self.force_with(waves, t, q, out, false)
+        self.force_with(waves, t, q, out, Path::Direct)
     }
 
     /// η(0, 0, t) (ramp included) from the fast path's phasors, for regular and irregular
@@ -435,7 +420,7 @@ impl Excitation {
         }
     }
 
-    fn force_with(&mut self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64], allow_fast: bool) {
+    fn force_with(&mut self, waves: &WaveField, t: f64, q: &[f64], out: &mut [f64], path: Path) {
         out[..self.n].iter_mut().for_each(|f| *f = 0.0);
         match &mut self.kind {
             Kind::Still => {}
@@ -444,13 +429,18 @@ impl Excitation {
                 if r == 0.0 {
                     return;
                 }
+                // the tabulated path answers from the table only at its grid times after `from`
+                let on_table = path == Path::Tabulated && fast.table.is_some() && t > fast.table_from && fast.lookup(t);
                 let nb = self.n / 6;
                 for b in 0..nb {
                     let dx = q[6 * b] - self.x0[b][0];
                     let dy = q[6 * b + 1] - self.x0[b][1];
                     let d = dx * self.cos_b + dy * self.sin_b;
-                    if allow_fast && fast.k_max * d.abs() <= FAST_PHASE_TOLERANCE {
-                        fast.update(t);
+                    let held = fast.k_max * d.abs() <= FAST_PHASE_TOLERANCE;
+                    if held && (path == Path::Fast || on_table) {
+                        if path == Path::Fast {
+                            fast.update(t);
+                        }
                         out[6 * b..6 * b + 6].copy_from_slice(&fast.f[6 * b..6 * b + 6]);
                         continue;
                     }
