@@ -10,10 +10,12 @@
 //! - [`output`]: streaming CSV + HDF5 writers and the PNG plot of the main response;
 //! - [`plot`]: self-contained PNG line plots (no system fonts);
 //! - [`progress`]: the progress bar on stderr;
+//! - [`malloc_tuning`]: glibc allocator thresholds of the `hydrofmu` command;
 //! - [`package`]: packaging a BEM file into an FMI 2.0 co-simulation `.fmu`.
 
 pub mod case;
 pub mod coupling;
+pub mod malloc_tuning;
 pub mod mbd;
 pub mod output;
 pub mod output_thread;

@@ -103,6 +103,7 @@ enum BemCommand {
 }
 
 fn main() -> ExitCode {
+    hydrofmu_host::malloc_tuning::apply();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
