@@ -77,6 +77,8 @@ pub struct Output {
     h5_rows: usize,
     rows: usize,
     plot_columns: Vec<usize>,
+    /// The plot's canvas, allocated ahead of time by [`Output::prepare_plot`].
+    canvas: Option<Vec<u8>>,
     decimator: Decimator,
     finished: bool,
     /// Messages of [`Output::remove_replaced`], reported by [`Output::finish`].
@@ -135,6 +137,10 @@ impl Output {
         let results = h5
             .new_dataset::<f64>()
             .chunk((H5_BLOCK_ROWS, n))
+            // no chunk cache: every block is one whole chunk, written to the file when it is
+            // full (on the writer thread, during the run) instead of held back in the cache and
+            // written at close, after the last step
+            .chunk_cache(0, 0, 1.0)
             .shape((0.., n))
             .create("results")
             .map_err(h5err(&h5_path, "creating dataset `results`"))?;
@@ -164,11 +170,20 @@ impl Output {
             h5_rows: 0,
             rows: 0,
             plot_columns,
+            canvas: None,
             decimator,
             finished: false,
             leftovers: Vec::new(),
             replaced,
         })
+    }
+
+    /// Allocates (and so faults in) the plot's canvas now, when a plot is due, instead of after
+    /// the last row: the writer thread calls it while the run integrates.
+    pub fn prepare_plot(&mut self) {
+        if !self.plot_columns.is_empty() && self.canvas.is_none() {
+            self.canvas = Some(plot::new_canvas());
+        }
     }
 
     /// Deletes the previous results this output replaces (module docs); a file that cannot be
@@ -252,7 +267,8 @@ impl Output {
             let series: Vec<(String, Vec<f64>)> =
                 self.plot_columns.iter().zip(vals).map(|(&c, v)| (self.columns[c].clone(), v)).collect();
             let (path, title, x_label) = (self.png_path.clone(), self.case_name.clone(), format!("{} (s)", self.columns[0]));
-            Some(std::thread::spawn(move || plot::plot_png(&path, &title, &x_label, &t, &series)))
+            let canvas = self.canvas.take().unwrap_or_default();
+            Some(std::thread::spawn(move || plot::plot_png_on(canvas, &path, &title, &x_label, &t, &series)))
         };
         let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
         let png = match plot {

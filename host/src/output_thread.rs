@@ -9,13 +9,15 @@
 //! the writer's message (file named).
 
 use crate::output::{Output, OutputSummary};
+use std::path::Path;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 
-/// Rows per hand-over.
-pub const BATCH_ROWS: usize = 512;
-/// Batches the channel holds before the integrator waits.
-pub const QUEUE_BATCHES: usize = 4;
+/// Rows per hand-over. Small, so that the rows still to be written when the last step is done
+/// (at most one batch, as the writer keeps up) cost little after the run.
+pub const BATCH_ROWS: usize = 128;
+/// Batches the channel holds before the integrator waits (2048 rows in flight at most).
+pub const QUEUE_BATCHES: usize = 16;
 
 /// An [`Output`] driven from a writer thread.
 pub struct ThreadedOutput {
@@ -27,15 +29,31 @@ pub struct ThreadedOutput {
 
 impl ThreadedOutput {
     /// Moves `out` to a new writer thread.
-    pub fn spawn(mut out: Output) -> Result<Self, String> {
+    pub fn spawn(out: Output) -> Result<Self, String> {
         let n_cols = out.n_columns();
+        Self::start(n_cols, move || Ok(out))
+    }
+
+    /// Creates the output on a new writer thread ([`Output::create`] with these arguments), so
+    /// that opening the files runs in parallel with the first steps. An error of the creation
+    /// (a folder that cannot be made, a bad plot column) stops the run at the first batch or at
+    /// [`ThreadedOutput::finish`], with its message.
+    pub fn create(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>) -> Result<Self, String> {
+        let n_cols = columns.len();
+        let (dir, case_name, case_text) = (dir.to_path_buf(), case_name.to_string(), case_text.to_string());
+        Self::start(n_cols, move || Output::create(&dir, &case_name, columns, &case_text, plot_columns))
+    }
+
+    fn start(n_cols: usize, open: impl FnOnce() -> Result<Output, String> + Send + 'static) -> Result<Self, String> {
         let (tx, rx) = sync_channel::<Vec<f64>>(QUEUE_BATCHES);
         let handle = std::thread::Builder::new()
             .name("hydrofmu-output".into())
             .spawn(move || {
+                let mut out = open()?;
                 // the previous run's files, renamed aside by Output::create: deleted here, in
                 // parallel with the integration (failures leave a hidden file, never stop the run)
                 out.remove_replaced();
+                out.prepare_plot();
                 for batch in rx {
                     for row in batch.chunks_exact(n_cols) {
                         out.write_row(row)?;

@@ -493,8 +493,8 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
     let plot_columns = if case.case.output.plot { built.plot_columns.clone() } else { Vec::new() };
-    let out = crate::output::Output::create(out_dir, &case.name, built.columns.clone(), &case.text, plot_columns)?;
-    let mut out = crate::output_thread::ThreadedOutput::spawn(out)?;
+    // the files are opened on the writer thread while the first steps run
+    let mut out = crate::output_thread::ThreadedOutput::create(out_dir, &case.name, built.columns.clone(), &case.text, plot_columns)?;
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let iters = built.integrate(every, |r, t| {
