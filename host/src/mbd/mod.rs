@@ -5,6 +5,10 @@
 //!
 //!   (M + A∞) q̈ + Φ_qᵀ λ = Q + F_h,   Φ(q) = 0.
 //!
+//! Systems whose joints lock every rotation (bodies on prismatic joints: the heaving sphere,
+//! RM3) step in joint coordinates instead, a k × k solve with the multipliers recovered after
+//! convergence ([`reduced`]); the same equations, so the same results to round-off.
+//!
 //! The assembly runs over "items that own degrees of freedom" ([`item::DofItem`]); rigid bodies
 //! are the first kind, finite elements (beams, mooring lines) plug in the same way.
 
@@ -14,6 +18,7 @@ pub mod item;
 pub mod joint;
 pub mod linsolve;
 pub mod pto;
+pub mod reduced;
 pub mod rotation;
 pub mod system;
 

@@ -5,6 +5,7 @@ use super::integrator::GeneralizedAlpha;
 use super::item::DofItem;
 use super::joint::{Joint, Row};
 use super::linsolve::SparseSystem;
+use super::reduced::Reduced;
 use super::pto::{Pto, PtoState};
 use crate::coupling::{HydroCoupling, HydroOut};
 
@@ -35,6 +36,9 @@ pub struct System {
     /// Newton tolerance (position increments, m or rad; constraint violation).
     pub tolerance: f64,
     pub max_iterations: usize,
+    /// Step in joint coordinates when the joints lock every rotation ([`super::reduced`]);
+    /// default true. False forces the full saddle-point solve (tests compare the two).
+    pub joint_coordinates: bool,
     // --- derived layout
     offsets: Vec<Option<usize>>,
     n: usize,
@@ -63,6 +67,9 @@ pub struct System {
     abar_n: Vec<f64>,
     abar1: Vec<f64>,
     x: Vec<f64>,
+    /// The joint-coordinate form, built at initialization when it applies.
+    reduced: Option<Reduced>,
+    jac: Vec<f64>,
 }
 
 impl System {
@@ -93,6 +100,7 @@ impl System {
             scheme: GeneralizedAlpha::new(rho_inf),
             tolerance,
             max_iterations,
+            joint_coordinates: true,
             offsets,
             n,
             m,
@@ -117,6 +125,8 @@ impl System {
             abar_n: vec![0.0; n],
             abar1: vec![0.0; n],
             x: vec![0.0; n + m],
+            reduced: None,
+            jac: vec![0.0; n * m],
         }
     }
 
@@ -264,29 +274,38 @@ impl System {
 
     /// Assembles [[M + cc·C + kk·K, Φ_qᵀ], [Φ_q, 0]] into the sparse system.
     fn assemble(&mut self, cc: f64, kk: f64) {
+        let mut lin = std::mem::take(&mut self.lin);
+        lin.begin(self.n + self.m);
+        self.assemble_into(cc, kk, true, |r, c, v| lin.add(r, c, v));
+        self.lin = lin;
+    }
+
+    /// The entries (row, column, value) of the Newton matrix [[M + cc·C + kk·K, Φ_qᵀ], [Φ_q, 0]]
+    /// (duplicates to be summed), passed to `add`; the constraint rows and columns only when
+    /// `constraints` (the joint-coordinate step needs the n × n block alone).
+    fn assemble_into(&self, cc: f64, kk: f64, constraints: bool, mut add: impl FnMut(usize, usize, f64)) {
         let n = self.n;
-        self.lin.begin(n + self.m);
         // masses
         for (i, b) in self.bodies.iter().enumerate() {
             let Some(o) = self.offsets[i] else { continue };
-            self.local.iter_mut().for_each(|x| *x = 0.0);
-            b.mass(&mut self.local);
+            let mut local = [0.0; 36];
+            b.mass(&mut local);
             for r in 0..6 {
                 for c in 0..6 {
-                    self.lin.add(o + r, o + c, self.local[r * 6 + c]);
+                    add(o + r, o + c, local[r * 6 + c]);
                 }
             }
             if let Some(cm) = &b.linear_damping {
                 for r in 0..6 {
                     for c in 0..6 {
-                        self.lin.add(o + r, o + c, cc * cm[r][c]);
+                        add(o + r, o + c, cc * cm[r][c]);
                     }
                 }
             }
             if let Some(km) = &b.linear_stiffness {
                 for r in 0..6 {
                     for c in 0..6 {
-                        self.lin.add(o + r, o + c, kk * km[r][c]);
+                        add(o + r, o + c, kk * km[r][c]);
                     }
                 }
             }
@@ -297,7 +316,7 @@ impl System {
             for (bi, oi, bj, oj) in free_hydro_pairs(&self.body_of_bem, &self.offsets) {
                 for r in 0..6 {
                     for c in 0..6 {
-                        self.lin.add(oi + r, oj + c, am[[6 * bi + r, 6 * bj + c]]);
+                        add(oi + r, oj + c, am[[6 * bi + r, 6 * bj + c]]);
                     }
                 }
             }
@@ -306,7 +325,7 @@ impl System {
                 let k = h.stiffness(bi);
                 for r in 0..6 {
                     for c in 0..6 {
-                        self.lin.add(oi + r, oi + c, kk * k[r][c]);
+                        add(oi + r, oi + c, kk * k[r][c]);
                     }
                 }
             }
@@ -326,11 +345,14 @@ impl System {
                     let Some(oj) = bj.and_then(|i| self.offsets[i]) else { continue };
                     for r in 0..6 {
                         for c2 in 0..6 {
-                            self.lin.add(oi + r, oj + c2, w * si * sj * ji[r] * jj[c2]);
+                            add(oi + r, oj + c2, w * si * sj * ji[r] * jj[c2]);
                         }
                     }
                 }
             }
+        }
+        if !constraints {
+            return;
         }
         // constraints
         let mut k = 0;
@@ -340,8 +362,8 @@ impl System {
                 for (side, jac) in [(j.a.body, row.ja), (j.b.body, row.jb)] {
                     let Some(o) = side.and_then(|i| self.offsets[i]) else { continue };
                     for d in 0..6 {
-                        self.lin.add(n + k + r, o + d, jac[d]);
-                        self.lin.add(o + d, n + k + r, jac[d]);
+                        add(n + k + r, o + d, jac[d]);
+                        add(o + d, n + k + r, jac[d]);
                     }
                 }
             }
@@ -413,8 +435,41 @@ impl System {
         self.lambda.copy_from_slice(&x[self.n..]);
         self.x = x;
         self.abar.copy_from_slice(&self.a);
+        self.reduced = None;
+        if self.joint_coordinates {
+            self.fill_jacobian();
+            let mut rotational = vec![false; self.n];
+            for o in self.offsets.iter().flatten() {
+                rotational[o + 3..o + 6].iter_mut().for_each(|x| *x = true);
+            }
+            self.reduced = Reduced::new(&self.jac, self.m, self.n, &rotational);
+        }
         self.initialized = true;
         Ok(())
+    }
+
+    /// True when the steps run in joint coordinates ([`super::reduced`]).
+    pub fn uses_joint_coordinates(&self) -> bool {
+        self.reduced.is_some()
+    }
+
+    /// Φ_q (m × n, row-major) of the current constraint rows into `self.jac`.
+    fn fill_jacobian(&mut self) {
+        let n = self.n;
+        self.jac.iter_mut().for_each(|x| *x = 0.0);
+        let mut k = 0;
+        for j in &self.joints {
+            for r in 0..j.rows() {
+                let row = &self.rows[k + r];
+                for (side, jac) in [(j.a.body, &row.ja), (j.b.body, &row.jb)] {
+                    let Some(o) = side.and_then(|i| self.offsets[i]) else { continue };
+                    for d in 0..6 {
+                        self.jac[(k + r) * n + o + d] += jac[d];
+                    }
+                }
+            }
+            k += j.rows();
+        }
     }
 
     /// Hydro inputs/outputs and PTO states at the current state (after a step, for outputs).
@@ -454,7 +509,20 @@ impl System {
         a_n.copy_from_slice(&self.a);
         abar_n.copy_from_slice(&self.abar);
         let mut report = StepReport::default();
-        let result = self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report);
+        let mut result = Ok(false);
+        if self.reduced.is_some() {
+            result = self.newton_reduced(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report);
+            if let Ok(false) = result {
+                // not converged in joint coordinates (|Φ| drifted past the tolerance, or a
+                // strongly nonlinear step): this step takes the full solve from the start
+                self.a.copy_from_slice(&a_n);
+            }
+        }
+        let result = match result {
+            Ok(true) => Ok(()),
+            Ok(false) => self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report),
+            Err(e) => Err(e),
+        };
         if result.is_ok() {
             // the final state from the converged a_{n+1}
             self.trial_state(h, &a_n, &abar_n, &mut abar1);
@@ -491,6 +559,54 @@ impl System {
             b.pose = self.poses_n[i].incremented(&dq);
             b.twist = Twist::from_slice(&v1);
         }
+    }
+
+    /// Newton iterations in joint coordinates ([`super::reduced`]): the same iterates, matrix
+    /// reuse and convergence test as [`System::newton`], on S Δs̈ = Nᵀ r with a = N s̈; the
+    /// multipliers follow at convergence. Ok(false) when not converged in `max_iterations`.
+    #[allow(clippy::too_many_arguments)]
+    fn newton_reduced(&mut self, h: f64, t1: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64], x: &mut [f64], report: &mut StepReport) -> Result<bool, String> {
+        let Some(mut red) = self.reduced.take() else { return Ok(false) };
+        let s = self.scheme;
+        let ca = s.c_a();
+        let n = self.n;
+        let kk = h * h * s.beta * ca;
+        let cc = h * s.gamma * ca;
+        // the multipliers are not unknowns here: r = Q − M a exactly (they are recovered below)
+        self.lambda.iter_mut().for_each(|l| *l = 0.0);
+        let mut out = Ok(false);
+        for it in 0..self.max_iterations.max(1) {
+            self.trial_state(h, a_n, abar_n, abar1);
+            if let Err(e) = self.evaluate(t1) {
+                out = Err(e);
+                break;
+            }
+            self.residual(1.0 / kk);
+            let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
+            let fresh = it != 1;
+            if fresh {
+                red.begin();
+                self.assemble_into(cc, kk, false, |r, c, v| red.add(r, c, v));
+            }
+            if let Err(e) = red.solve(&self.rhs[..n], &mut x[..n], fresh) {
+                out = Err(e);
+                break;
+            }
+            let mut da = 0.0f64;
+            for i in 0..n {
+                self.a[i] += x[i];
+                da = da.max(x[i].abs());
+            }
+            report.iterations = it + 1;
+            report.constraint_error = phi;
+            if da * kk <= self.tolerance && phi <= self.tolerance {
+                self.fill_jacobian();
+                out = red.multipliers(&self.jac, &self.rhs[..n], &x[..n], &mut self.lambda).map(|_| true);
+                break;
+            }
+        }
+        self.reduced = Some(red);
+        out
     }
 
     /// Newton iterations on [a_{n+1}; λ] until the position update and |Φ| are below the

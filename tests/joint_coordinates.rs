@@ -1,0 +1,102 @@
+//! The joint-coordinate Newton step (host/src/mbd/reduced.rs) against the full saddle-point
+//! solve, on the project's own cases: the same generalized-α equations, so every output column
+//! — positions, velocities, hydro forces, PTO power and the joint reactions recovered from the
+//! multipliers — must agree to round-off. Bound: 1e-9 of each column's peak (round-off of two
+//! different linear solves, accumulated over the run; a wrong projection or a wrong multiplier
+//! formula shows up at 1e-3 or worse).
+
+use hydrofmu_host::case::LoadedCase;
+use hydrofmu_host::run::build;
+use hydrofmu_verification::load_edited_case;
+
+/// Columns and rows of a run, with the joint-coordinate path allowed or not; also whether it
+/// was used.
+fn run(case: &LoadedCase, joint_coordinates: bool) -> (Vec<String>, Vec<Vec<f64>>, bool) {
+    let dir = std::env::temp_dir().join(format!("hydrofmu-jc-{}", std::process::id()));
+    let mut built = build(case, &dir).unwrap();
+    built.system.joint_coordinates = joint_coordinates;
+    let mut rows = Vec::new();
+    built
+        .integrate(1, |r, _| {
+            rows.push(r.to_vec());
+            Ok(())
+        })
+        .unwrap();
+    let used = built.system.uses_joint_coordinates();
+    (built.columns.clone(), rows, used)
+}
+
+/// max over columns of max_t |a − b| / max_t |a| (columns that stay at round-off level, peak
+/// below `floor`, are compared absolutely against `floor`), with the worst column's name.
+fn worst_relative(columns: &[String], a: &[Vec<f64>], b: &[Vec<f64>], floor: f64) -> (f64, String) {
+    assert_eq!(a.len(), b.len());
+    let mut worst = (0.0f64, String::new());
+    for (j, name) in columns.iter().enumerate() {
+        let peak = a.iter().map(|r| r[j].abs()).fold(0.0, f64::max).max(floor);
+        let d = a.iter().zip(b).map(|(x, y)| (x[j] - y[j]).abs()).fold(0.0, f64::max) / peak;
+        if d > worst.0 {
+            worst = (d, name.clone());
+        }
+    }
+    worst
+}
+
+/// The sphere on its heave joint (1 coordinate, 5 multipliers): the joint-coordinate step is
+/// taken, and the run equals the full solve.
+#[test]
+fn test_joint_coordinates_sphere_decay_equals_full_solve() {
+    let case = load_edited_case("sphere_decay.toml", |t| t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))));
+    let (cols, fast, used) = run(&case, true);
+    let (_, full, used_full) = run(&case, false);
+    assert!(used && !used_full);
+    // the reaction moments and lateral forces stay at round-off (≈ 1e-11 N): floor 1 N
+    let (w, name) = worst_relative(&cols, &fast, &full, 1.0);
+    eprintln!("sphere decay, joint coordinates vs full solve: worst {w:.3e} of the peak ({name})");
+    assert!(w < 1e-9, "{name}: {w}");
+    // the decay really moved: heave from −1 m (CG) through the equilibrium at −2 m
+    let z = cols.iter().position(|c| c == "sphere.z").unwrap();
+    assert!(fast.iter().any(|r| r[z] < -2.5));
+}
+
+/// RM3 in regular waves with its PTO: the spar on a heave joint to the ground and the float on
+/// a heave joint to the spar (2 coordinates, 10 multipliers, a lever arm that changes every
+/// step): the same run as the full solve, PTO power and both joints' reactions included.
+#[test]
+fn test_joint_coordinates_rm3_regular_equals_full_solve() {
+    let case = load_edited_case("rm3_regular.toml", |t| {
+        t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))).replace("duration = ", "duration = 20.0\n#")
+    });
+    let (cols, fast, used) = run(&case, true);
+    let (_, full, _) = run(&case, false);
+    assert!(used);
+    // motion, hydro forces and PTO: round-off
+    let reaction = |c: &str| c.starts_with("spar_heave.") || c.starts_with("float_slide.");
+    let keep: Vec<usize> = (0..cols.len()).filter(|&j| !reaction(&cols[j])).collect();
+    let pick = |rows: &[Vec<f64>], idx: &[usize]| rows.iter().map(|r| idx.iter().map(|&j| r[j]).collect()).collect::<Vec<Vec<f64>>>();
+    let names: Vec<String> = keep.iter().map(|&j| cols[j].clone()).collect();
+    let (w, name) = worst_relative(&names, &pick(&fast, &keep), &pick(&full, &keep), 1.0);
+    eprintln!("RM3 regular wave, joint coordinates vs full solve: worst {w:.3e} of the peak ({name})");
+    assert!(w < 1e-9, "{name}: {w}");
+    // joint reactions: the full solve's multipliers carry the simplified-Newton error of its last
+    // iterate (the matrix of the first iterate, whose float-on-spar lever arm differs by one
+    // Newton correction), measured 4.4e-8 of the peak (spar_heave.My); here they come from the
+    // exact first block row of the converged step. Bound 1e-6 of the peak.
+    let react: Vec<usize> = (0..cols.len()).filter(|&j| reaction(&cols[j])).collect();
+    let names: Vec<String> = react.iter().map(|&j| cols[j].clone()).collect();
+    let (w, name) = worst_relative(&names, &pick(&fast, &react), &pick(&full, &react), 1.0);
+    eprintln!("RM3 regular wave, joint reactions: worst {w:.3e} of the peak ({name})");
+    assert!(w < 1e-6, "{name}: {w}");
+    let p = cols.iter().position(|c| c.ends_with(".power")).unwrap();
+    assert!(fast.iter().any(|r| r[p].abs() > 1e3), "the PTO absorbs power");
+}
+
+/// The OSWEC flap on its hinge rotates: Φ_q changes along the motion, so the full solve is kept.
+#[test]
+fn test_joint_coordinates_not_used_for_a_hinge() {
+    let case = load_edited_case("oswec_decay.toml", |t| {
+        t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))).replace("duration = ", "duration = 0.5\n#")
+    });
+    let (_, rows, used) = run(&case, true);
+    assert!(!used);
+    assert!(rows.len() > 10);
+}
