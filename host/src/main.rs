@@ -30,6 +30,9 @@ enum Command {
         /// No progress bar and no summary (errors are still printed).
         #[arg(long, short = 'q')]
         quiet: bool,
+        /// Print where the wall time went (set-up, time steps, completing the files) on stderr.
+        #[arg(long)]
+        timings: bool,
     },
     /// Check a case file (schema, values, referenced files) without running it.
     Check {
@@ -136,7 +139,7 @@ fn main() -> ExitCode {
 
 fn dispatch(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Run { case, out, quiet } => cmd_run(&case, &out, quiet),
+        Command::Run { case, out, quiet, timings } => cmd_run(&case, &out, quiet, timings),
         Command::Check { case } => cmd_check(&case),
         Command::Fmu { bem_file, output } => {
             package::package_fmu(&bem_file, &output)?;
@@ -166,9 +169,18 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn cmd_run(case_file: &Path, out: &Path, quiet: bool) -> Result<(), String> {
+fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(), String> {
     let loaded = case::load(case_file).map_err(|e| e.to_string())?;
     let s = run::run_case(&loaded, out, quiet)?;
+    if timings {
+        eprintln!(
+            "timings: set-up {:.2} ms, time steps {:.2} ms, completing the files {:.2} ms, total {:.2} ms",
+            1e3 * s.setup_seconds,
+            1e3 * s.integration_seconds,
+            1e3 * s.completion_seconds,
+            1e3 * s.wall_seconds
+        );
+    }
     for w in &s.warnings {
         eprintln!("warning: {w}");
     }

@@ -30,6 +30,11 @@ pub struct RunSummary {
     pub steps: usize,
     pub newton_iterations: usize,
     pub wall_seconds: f64,
+    /// Phases of `wall_seconds`: reading the case's files and building the system; the time
+    /// steps (the output thread writes alongside); completing the files after the last step.
+    pub setup_seconds: f64,
+    pub integration_seconds: f64,
+    pub completion_seconds: f64,
     pub csv: PathBuf,
     pub h5: PathBuf,
     pub png: Option<PathBuf>,
@@ -492,6 +497,7 @@ pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
 pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSummary, String> {
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
+    let setup = start.elapsed().as_secs_f64();
     let plot_columns = if case.case.output.plot { built.plot_columns.clone() } else { Vec::new() };
     // the files are opened on the writer thread while the first steps run
     let mut out = crate::output_thread::ThreadedOutput::create(out_dir, &case.name, built.columns.clone(), &case.text, plot_columns)?;
@@ -502,12 +508,17 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         out.write_row(r)
     })?;
     progress.finish();
+    let integrated = start.elapsed().as_secs_f64();
     let summary = out.finish()?;
+    let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
     Ok(RunSummary {
         steps,
         newton_iterations: iters,
-        wall_seconds: start.elapsed().as_secs_f64(),
+        wall_seconds: wall,
+        setup_seconds: setup,
+        integration_seconds: integrated - setup,
+        completion_seconds: wall - integrated,
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
         png: summary.png.clone(),
