@@ -125,6 +125,9 @@ impl H5 {
     /// length, ASCII or UTF-8, scalar or 1-element).
     pub fn string(&self, name: &str, expected: &str) -> Result<String, BemError> {
         let ds = self.dataset(name, expected)?;
+        if let Some(s) = fixed_string(&ds) {
+            return Ok(s);
+        }
         if let Ok(v) = ds.read_raw::<VarLenUnicode>() {
             if let Some(s) = v.first() {
                 return Ok(s.as_str().trim_end_matches('\0').trim().to_string());
@@ -168,5 +171,76 @@ impl H5 {
 
     pub fn shape_err(&self, name: &str, expected: &str, found: &[usize]) -> BemError {
         BemError::Shape { file: self.path.clone(), dataset: name.into(), expected: expected.into(), found: format!("{found:?}") }
+    }
+}
+
+/// The first element of a fixed-length string dataset (any padding, ASCII or UTF-8), read with
+/// the file's own string type as the memory type: HDF5 then converts nothing. (Any conversion —
+/// the `hdf5` crate's typed reads of fixed strings are ones — makes HDF5 allocate and zero a
+/// 1 MiB conversion buffer: 256 page faults for a 9-byte name.) None for any other dataset.
+fn fixed_string(ds: &hdf5::Dataset) -> Option<String> {
+    use hdf5_sys::{h5d, h5p, h5s, h5t};
+    hdf5::sync::sync(|| {
+        // SAFETY: plain HDF5 C calls on a valid dataset id under the crate's global lock; the
+        // buffer holds npoints elements of the type's size, and every id opened here is closed.
+        unsafe {
+            let tid = h5d::H5Dget_type(ds.id());
+            if tid < 0 {
+                return None;
+            }
+            let size = h5t::H5Tget_size(tid);
+            let fixed = h5t::H5Tget_class(tid) == h5t::H5T_class_t::H5T_STRING && h5t::H5Tis_variable_str(tid) == 0 && size > 0;
+            let sid = h5d::H5Dget_space(ds.id());
+            let n = if sid >= 0 { h5s::H5Sget_simple_extent_npoints(sid) } else { -1 };
+            if sid >= 0 {
+                h5s::H5Sclose(sid);
+            }
+            let out = if fixed && n >= 1 {
+                let mut buf = vec![0u8; size * n as usize];
+                let r = h5d::H5Dread(ds.id(), tid, h5s::H5S_ALL, h5s::H5S_ALL, h5p::H5P_DEFAULT, buf.as_mut_ptr().cast());
+                (r >= 0).then(|| {
+                    let first = &buf[..size];
+                    let end = first.iter().position(|&b| b == 0).unwrap_or(size);
+                    String::from_utf8_lossy(&first[..end]).trim().to_string()
+                })
+            } else {
+                None
+            };
+            h5t::H5Tclose(tid);
+            out
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hdf5::types::{FixedAscii, FixedUnicode, VarLenAscii, VarLenUnicode};
+
+    /// Every string type BEMIO writers use reads back as its text, fixed-length ones through the
+    /// conversion-free path (scalar and 1-element arrays, NUL padding); a number is not text.
+    #[test]
+    fn test_h5util_string_types() {
+        let path = std::env::temp_dir().join(format!("hydrofmu-h5util-strings-{}.h5", std::process::id()));
+        {
+            let f = hdf5::File::create(&path).unwrap();
+            f.new_dataset::<FixedAscii<16>>().shape(()).create("fa").unwrap().write_scalar(&FixedAscii::<16>::from_ascii(b"Capytaine").unwrap()).unwrap();
+            f.new_dataset::<FixedAscii<8>>().shape(1).create("fa1").unwrap().write_raw(&[FixedAscii::<8>::from_ascii(b"sphere").unwrap()]).unwrap();
+            f.new_dataset::<FixedUnicode<12>>().shape(()).create("fu").unwrap().write_scalar(&"infinite".parse::<FixedUnicode<12>>().unwrap()).unwrap();
+            f.new_dataset::<VarLenUnicode>().shape(()).create("vu").unwrap().write_scalar(&"WAMIT".parse::<VarLenUnicode>().unwrap()).unwrap();
+            f.new_dataset::<VarLenAscii>().shape(()).create("va").unwrap().write_scalar(&VarLenAscii::from_ascii(b"NEMOH").unwrap()).unwrap();
+            f.new_dataset::<f64>().shape(()).create("x").unwrap().write_scalar(&1.5).unwrap();
+        }
+        let h = H5::open(&path).unwrap();
+        for (name, text) in [("fa", "Capytaine"), ("fa1", "sphere"), ("fu", "infinite"), ("vu", "WAMIT"), ("va", "NEMOH")] {
+            assert_eq!(h.string(name, "text").unwrap(), text, "{name}");
+            assert!(h.is_text(name), "{name}");
+        }
+        assert!(fixed_string(&h.file.dataset("fa").unwrap()).is_some());
+        assert!(fixed_string(&h.file.dataset("vu").unwrap()).is_none(), "variable-length: the typed path");
+        assert!(fixed_string(&h.file.dataset("x").unwrap()).is_none());
+        assert!(h.string("x", "text").is_err());
+        drop(h);
+        let _ = std::fs::remove_file(&path);
     }
 }
