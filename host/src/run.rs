@@ -96,6 +96,27 @@ fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
 
 pub use crate::case::expand_env;
 
+/// A copy of `d` without its coefficient arrays (A(ω), B(ω), X(ω), the IRFs; A∞ is kept).
+fn without_coefficients(d: &BemData) -> BemData {
+    BemData {
+        source: d.source.clone(),
+        code: d.code.clone(),
+        rho: d.rho,
+        g: d.g,
+        water_depth: d.water_depth,
+        omega: Vec::new(),
+        headings: d.headings.clone(),
+        bodies: d.bodies.clone(),
+        added_mass: ndarray::Array3::zeros((0, 0, 0)),
+        added_mass_inf: d.added_mass_inf.clone(),
+        radiation_damping: ndarray::Array3::zeros((0, 0, 0)),
+        excitation: ndarray::Array3::zeros((0, 0, 0)),
+        radiation_irf: None,
+        excitation_irf: None,
+        warnings: Vec::new(),
+    }
+}
+
 /// Builds the system of a loaded case. `out_dir` receives a packaged FMU for `coupling = "fmu"`
 /// when the case names none.
 pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
@@ -153,12 +174,19 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         };
         {
             // the kernel the run convolves: warn when it is cut before it has decayed
-            let used = match &radiation_irf {
-                Some(o) => Some(hydrofmu::bem::irf::RadiationIrf::compute(&data, o)),
-                None if data.radiation_irf.is_some() => data.radiation_irf.clone(),
-                None => Some(hydrofmu::bem::irf::RadiationIrf::compute(&data, &IrfOptions::default())),
+            let computed;
+            let k = match (&radiation_irf, &data.radiation_irf) {
+                (Some(o), _) => {
+                    computed = hydrofmu::bem::irf::RadiationIrf::compute(&data, o);
+                    &computed
+                }
+                (None, Some(k)) => k,
+                (None, None) => {
+                    computed = hydrofmu::bem::irf::RadiationIrf::compute(&data, &IrfOptions::default());
+                    &computed
+                }
             };
-            if let Some(k) = used {
+            {
                 let bad = k.undecayed();
                 if let Some(&(i, r)) = bad.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
                     const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
@@ -177,11 +205,15 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
         }
         let opts = HydroModelOptions { radiation_irf, radiation_method, ..HydroModelOptions::default() };
+        // the direct coupling's model takes the coefficient arrays; the rest of the set-up reads
+        // only the file's description (bodies, ρ, g, name) from this copy without them
+        let header = without_coefficients(&data);
+        let mut data = Some(data);
         hydro = Some(match h.coupling {
             Coupling::Direct => {
                 // locked dofs' constraint round-off counts as rest (no state restore here)
                 let opts = HydroModelOptions { radiation_rest_relative: hydrofmu::forces::radiation::REST_RELATIVE, ..opts };
-                let model = HydroModel::new(data.clone(), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
+                let model = HydroModel::new(data.take().expect("coefficients"), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
                 Box::new(DirectHydro::new(model))
             }
             Coupling::Fmu => {
@@ -197,7 +229,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, &case.path, radiation_method == hydrofmu::model::RadiationMethod::StateSpace).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
             }
         });
-        bem = Some(data);
+        bem = Some(data.unwrap_or(header));
     }
     let n_bem = bem.as_ref().map(|b| b.n_bodies()).unwrap_or(0);
     let gravity = c.simulation.gravity.or(bem.as_ref().map(|b| b.g)).unwrap_or(9.81);
@@ -438,8 +470,8 @@ impl Built {
         let sys = &self.system;
         out.clear();
         out.push(sys.t);
-        for b in &sys.bodies {
-            out.extend_from_slice(&b.pose.coordinates());
+        for i in 0..sys.bodies.len() {
+            out.extend_from_slice(&sys.body_coordinates(i));
         }
         for b in &sys.bodies {
             out.extend_from_slice(&b.twist.to_array());

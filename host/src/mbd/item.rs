@@ -12,6 +12,15 @@ pub trait DofItem {
     fn mass(&self, out: &mut [f64]);
     /// Adds the item's own generalized forces (gravity, gyroscopic/internal) at the current state.
     fn own_forces(&self, gravity: f64, out: &mut [f64]);
+    /// out −= M a with the item's own mass matrix (the residual's inertia term).
+    fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
+        let n = self.n_dof();
+        let mut m = vec![0.0; n * n];
+        self.mass(&mut m);
+        for r in 0..n {
+            out[r] -= (0..n).map(|c| m[r * n + c] * a[c]).sum::<f64>();
+        }
+    }
 }
 
 impl DofItem for RigidBody {
@@ -33,6 +42,19 @@ impl DofItem for RigidBody {
             for c in 0..3 {
                 out[(3 + r) * 6 + 3 + c] += j[(r, c)];
             }
+        }
+    }
+
+    /// out −= (m a_t, J_w a_r): the same sums as the full 6 × 6 product without its zero blocks
+    /// (each row's terms in column order, so the result is bit-identical).
+    fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
+        // the full product's row r < 3 is m·a_r plus exact zeros
+        for d in 0..3 {
+            out[d] -= self.mass * a[d];
+        }
+        let j = self.inertia_world();
+        for r in 0..3 {
+            out[3 + r] -= j[(r, 0)] * a[3] + j[(r, 1)] * a[4] + j[(r, 2)] * a[5];
         }
     }
 

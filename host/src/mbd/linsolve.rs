@@ -184,7 +184,7 @@ impl SparseSystem {
 /// On x86-64 CPUs with AVX2 (detected at run time) the same loops are compiled for 4-wide
 /// vectors: the same IEEE operations per element (no fused multiply-add), so the factors are
 /// bit-identical on every machine — only faster (the 22×22 RM3 system is factored every step).
-fn factor_dense(a: &mut [f64], piv: &mut [usize], n: usize, scale: f64) -> bool {
+pub(crate) fn factor_dense(a: &mut [f64], piv: &mut [usize], n: usize, scale: f64) -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -242,7 +242,7 @@ fn factor_dense_body(a: &mut [f64], piv: &mut [usize], n: usize, scale: f64) -> 
 
 /// Forward (unit lower L) and back (U) substitution of `y` in place with the packed factors `a`;
 /// AVX2 dispatch as in [`factor_dense`] (bit-identical results).
-fn substitute(a: &[f64], y: &mut [f64], n: usize) {
+pub(crate) fn substitute(a: &[f64], y: &mut [f64], n: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {

@@ -25,7 +25,7 @@
 //! zero, so the orientations stay bit-for-bit constant); entries ≤ [`ROTATION_TOLERANCE`] of
 //! translations are cleared the same way (round-off of the eigen solver).
 
-use super::linsolve::SparseSystem;
+use super::linsolve::{factor_dense, substitute};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Eigenvalues of Φ_qᵀΦ_q at most this fraction of the largest span the null space.
@@ -44,10 +44,17 @@ pub struct Reduced {
     pub basis: Vec<f64>,
     /// H, n × n row-major (assembled by the caller, see [`Reduced::begin`]).
     pub h: Vec<f64>,
-    /// S = NᵀHN with its LU factors (reused as in the full solve).
-    lin: SparseSystem,
-    hn: Vec<f64>,
+    /// The nonzero entries (dof, value) of each column of N (one per coordinate for a body on
+    /// one heave joint), and the dof any column touches.
+    columns: Vec<Vec<(usize, f64)>>,
+    touched: Vec<usize>,
+    /// LU factors of S = NᵀHN (k × k), its pivots, and whether they are current.
+    factors: Vec<f64>,
+    piv: Vec<usize>,
+    factored: bool,
     rho: Vec<f64>,
+    y_k: Vec<f64>,
+    f: Vec<f64>,
     /// Φ_q Φ_qᵀ factor (m × m lower Cholesky), the Φ_q it belongs to (kept while Φ_q is
     /// bit-identical: the usual case, as nothing rotates), and scratch.
     chol: Vec<f64>,
@@ -83,15 +90,22 @@ impl Reduced {
                 basis[r * k + c] = if v.abs() <= ROTATION_TOLERANCE { 0.0 } else { v };
             }
         }
+        let columns: Vec<Vec<(usize, f64)>> = (0..k).map(|c| (0..n).filter(|&d| basis[d * k + c] != 0.0).map(|d| (d, basis[d * k + c])).collect()).collect();
+        let touched: Vec<usize> = (0..n).filter(|&d| (0..k).any(|c| basis[d * k + c] != 0.0)).collect();
         Some(Reduced {
             n,
             m,
             k,
             basis,
             h: vec![0.0; n * n],
-            lin: SparseSystem::default(),
-            hn: vec![0.0; n * k],
+            columns,
+            touched,
+            factors: vec![0.0; k * k],
+            piv: (0..k).collect(),
+            factored: false,
             rho: vec![0.0; k],
+            y_k: vec![0.0; k],
+            f: vec![0.0; n],
             chol: vec![0.0; m * m],
             chol_jac: Vec::new(),
             y: vec![0.0; m],
@@ -115,41 +129,53 @@ impl Reduced {
     /// `da` (length n). `fresh` = false reuses the last factors of S when it has any.
     pub fn solve(&mut self, r: &[f64], da: &mut [f64], fresh: bool) -> Result<(), String> {
         let (n, k) = (self.n, self.k);
-        for (i, rho) in self.rho.iter_mut().enumerate() {
-            *rho = (0..n).map(|d| self.basis[d * k + i] * r[d]).sum();
-        }
-        let reused = !fresh && self.lin.solve_with_last_factors(&mut self.rho)?;
-        if !reused {
-            // HN, then S = Nᵀ (HN)
-            for row in 0..n {
-                for c in 0..k {
-                    self.hn[row * k + c] = (0..n).map(|d| self.h[row * n + d] * self.basis[d * k + c]).sum();
-                }
-            }
-            self.lin.begin(k);
+        if fresh || !self.factored {
+            // S_ic = Σ N_di H_de N_ec over the nonzero entries of N
             for i in 0..k {
                 for c in 0..k {
-                    let s: f64 = (0..n).map(|d| self.basis[d * k + i] * self.hn[d * k + c]).sum();
-                    self.lin.add(i, c, s);
+                    let mut s = 0.0;
+                    for &(d, v) in &self.columns[i] {
+                        for &(e, w) in &self.columns[c] {
+                            s += v * self.h[d * n + e] * w;
+                        }
+                    }
+                    self.factors[i * k + c] = s;
                 }
             }
-            self.lin.solve(&mut self.rho)?;
+            let scale = self.factors.iter().fold(0.0f64, |w, x| w.max(x.abs()));
+            self.piv.iter_mut().enumerate().for_each(|(i, p)| *p = i);
+            self.factored = factor_dense(&mut self.factors, &mut self.piv, k, scale);
+            if !self.factored {
+                return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+            }
         }
-        for (d, x) in da.iter_mut().enumerate().take(n) {
-            *x = (0..k).map(|c| self.basis[d * k + c] * self.rho[c]).sum();
+        for i in 0..k {
+            self.rho[i] = self.columns[i].iter().map(|&(d, v)| v * r[d]).sum();
+        }
+        for i in 0..k {
+            self.y_k[i] = self.rho[self.piv[i]];
+        }
+        substitute(&self.factors, &mut self.y_k, k);
+        da[..n].iter_mut().for_each(|x| *x = 0.0);
+        for (c, col) in self.columns.iter().enumerate() {
+            for &(d, v) in col {
+                da[d] += v * self.y_k[c];
+            }
+        }
+        if da[..n].iter().any(|x| !x.is_finite()) {
+            return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
         }
         Ok(())
     }
 
     /// The multipliers of the converged step: (Φ_q Φ_qᵀ) λ = Φ_q f with f = r − H Δa (`r` the
-    /// residual before the last update `da`); `jac` is Φ_q (m × n) at the last iterate.
+    /// residual before the last update `da`, which is zero outside the dof N touches); `jac` is
+    /// Φ_q (m × n) at the last iterate.
     pub fn multipliers(&mut self, jac: &[f64], r: &[f64], da: &[f64], lambda: &mut [f64]) -> Result<(), String> {
         let (n, m) = (self.n, self.m);
-        // f into hn's first n entries (scratch of length ≥ n)
-        let mut f = std::mem::take(&mut self.hn);
-        f.resize(f.len().max(n), 0.0);
         for row in 0..n {
-            f[row] = r[row] - (0..n).map(|d| self.h[row * n + d] * da[d]).sum::<f64>();
+            let hd: f64 = self.touched.iter().map(|&d| self.h[row * n + d] * da[d]).sum();
+            self.f[row] = r[row] - hd;
         }
         if self.chol_jac.len() != jac.len() || self.chol_jac.iter().zip(jac).any(|(a, b)| a.to_bits() != b.to_bits()) {
             self.chol_jac.clear();
@@ -160,7 +186,6 @@ impl Reduced {
                     let s = g - (0..j).map(|p| self.chol[i * m + p] * self.chol[j * m + p]).sum::<f64>();
                     if i == j {
                         if !(s > 0.0) {
-                            self.hn = f;
                             return Err("the joint Jacobian lost full row rank (redundant joints)".into());
                         }
                         self.chol[i * m + i] = s.sqrt();
@@ -173,13 +198,12 @@ impl Reduced {
         }
         // L y = Φ_q f, Lᵀ λ = y
         for i in 0..m {
-            let b: f64 = (0..n).map(|d| jac[i * n + d] * f[d]).sum();
+            let b: f64 = jac[i * n..(i + 1) * n].iter().zip(&self.f).map(|(x, y)| x * y).sum();
             self.y[i] = (b - (0..i).map(|p| self.chol[i * m + p] * self.y[p]).sum::<f64>()) / self.chol[i * m + i];
         }
         for i in (0..m).rev() {
             lambda[i] = (self.y[i] - (i + 1..m).map(|p| self.chol[p * m + i] * lambda[p]).sum::<f64>()) / self.chol[i * m + i];
         }
-        self.hn = f;
         Ok(())
     }
 }
@@ -255,7 +279,7 @@ mod tests {
         let mut lambda = [0.0; 5];
         red.multipliers(&jac, &r, &da, &mut lambda).unwrap();
         // full system
-        let mut full = SparseSystem::default();
+        let mut full = super::super::linsolve::SparseSystem::default();
         full.begin(11);
         for rr in 0..6 {
             for c in 0..6 {

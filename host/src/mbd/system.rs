@@ -6,6 +6,8 @@ use super::item::DofItem;
 use super::joint::{Joint, Row};
 use super::linsolve::SparseSystem;
 use super::reduced::Reduced;
+use super::rotation::cardan_xyz;
+use std::cell::Cell;
 use super::pto::{Pto, PtoState};
 use crate::coupling::{HydroCoupling, HydroOut};
 
@@ -58,7 +60,6 @@ pub struct System {
     pub pto_states: Vec<PtoState>,
     q_vec: Vec<f64>,
     rhs: Vec<f64>,
-    local: Vec<f64>,
     lin: SparseSystem,
     initialized: bool,
     poses: Vec<Pose>,
@@ -69,6 +70,9 @@ pub struct System {
     x: Vec<f64>,
     /// The joint-coordinate form, built at initialization when it applies.
     reduced: Option<Reduced>,
+    /// Per body: the Cardan angles of its orientation and the quaternion (bits) they belong to
+    /// ([`System::body_coordinates`]).
+    angles: Vec<Cell<([u64; 4], [f64; 3])>>,
     jac: Vec<f64>,
 }
 
@@ -87,7 +91,8 @@ impl System {
         }
         let m = joints.iter().map(|j| j.rows()).sum();
         let nb = hydro.as_ref().map(|h| h.n_bodies()).unwrap_or(0);
-        let poses_n = bodies.iter().map(|b| b.pose).collect();
+        let poses_n: Vec<Pose> = bodies.iter().map(|b| b.pose).collect();
+        let poses_len = poses_n.len();
         let twists_n = bodies.iter().map(|b| b.twist).collect();
         System {
             pto_states: vec![PtoState::default(); ptos.len()],
@@ -116,7 +121,6 @@ impl System {
             hydro_out: HydroOut::zeros(6 * nb),
             q_vec: vec![0.0; n],
             rhs: vec![0.0; n + m],
-            local: vec![0.0; 36],
             lin: SparseSystem::default(),
             initialized: false,
             poses: Vec::new(),
@@ -127,7 +131,26 @@ impl System {
             x: vec![0.0; n + m],
             reduced: None,
             jac: vec![0.0; n * m],
+            angles: vec![Cell::new(([u64::MAX; 4], [0.0; 3])); poses_len],
         }
+    }
+
+    /// Body `i`'s (x, y, z, roll, pitch, yaw), as [`Pose::coordinates`] (bit-identical): the
+    /// angles (a rotation matrix, three atan2/asin) are recomputed only when the orientation
+    /// changed since the last call — never for a body that only translates.
+    pub fn body_coordinates(&self, i: usize) -> [f64; 6] {
+        let p = &self.bodies[i].pose;
+        let q = p.q.coords;
+        let key = [q.x.to_bits(), q.y.to_bits(), q.z.to_bits(), q.w.to_bits()];
+        let (k, a) = self.angles[i].get();
+        let a = if k == key {
+            a
+        } else {
+            let a = cardan_xyz(&p.q);
+            self.angles[i].set((key, a));
+            a
+        };
+        [p.r.x, p.r.y, p.r.z, a[0], a[1], a[2]]
     }
 
     /// Number of dof (6 per free body) and of constraint rows.
@@ -212,7 +235,10 @@ impl System {
             let Some(o) = self.offsets[i] else { continue };
             b.own_forces(self.gravity, &mut self.q_vec[o..o + 6]);
             // extra linear damping / stiffness: F = −C V − K (q − q_eq)
-            let disp = b.displacement();
+            if b.linear_damping.is_none() && b.linear_stiffness.is_none() {
+                continue;
+            }
+            let disp = if b.linear_stiffness.is_some() { b.displacement() } else { [0.0; 6] };
             let vel = b.twist.to_array();
             for r in 0..6 {
                 let mut f = 0.0;
@@ -226,13 +252,10 @@ impl System {
             }
         }
         // hydrodynamics: positions (x, y, z, Cardan angles) and world velocities of every BEM body
+        if self.hydro.is_some() {
+            self.fill_hydro_inputs();
+        }
         if let Some(h) = self.hydro.as_mut() {
-            for (bb, &sb) in self.body_of_bem.iter().enumerate() {
-                let c = self.bodies[sb].pose.coordinates();
-                let v = self.bodies[sb].twist.to_array();
-                self.q_bem[6 * bb..6 * bb + 6].copy_from_slice(&c);
-                self.v_bem[6 * bb..6 * bb + 6].copy_from_slice(&v);
-            }
             h.forces(t, &self.q_bem, &self.v_bem, &mut self.hydro_out)?;
             for (bb, &sb) in self.body_of_bem.iter().enumerate() {
                 if let Some(o) = self.offsets[sb] {
@@ -372,33 +395,25 @@ impl System {
     }
 
     /// Residual M a + Φ_qᵀλ − Q into rhs[..n] (negated: rhs = Q − M a − Φ_qᵀλ), constraint rows
-    /// −Φ·scale into rhs[n..].
-    fn residual(&mut self, scale: f64) {
+    /// −Φ·scale into rhs[n..]. `multipliers` = false leaves out Φ_qᵀλ (the joint-coordinate
+    /// step, where λ = 0 during the iterations).
+    fn residual(&mut self, scale: f64, multipliers: bool) {
         let n = self.n;
-        for i in 0..n {
-            self.rhs[i] = self.q_vec[i];
-        }
+        self.rhs[..n].copy_from_slice(&self.q_vec[..n]);
         // − M a (body masses and A∞)
         for (i, b) in self.bodies.iter().enumerate() {
             let Some(o) = self.offsets[i] else { continue };
-            self.local.iter_mut().for_each(|x| *x = 0.0);
-            b.mass(&mut self.local);
-            for r in 0..6 {
-                let mut s = 0.0;
-                for c in 0..6 {
-                    s += self.local[r * 6 + c] * self.a[o + c];
-                }
-                self.rhs[o + r] -= s;
-            }
+            b.subtract_mass_times(&self.a[o..o + 6], &mut self.rhs[o..o + 6]);
         }
         if let Some(h) = self.hydro.as_ref() {
             let am = h.added_mass();
+            let cols = am.ncols();
+            let am = am.as_slice().expect("A∞ in standard layout");
             for (bi, oi, bj, oj) in free_hydro_pairs(&self.body_of_bem, &self.offsets) {
+                let a = &self.a[oj..oj + 6];
                 for r in 0..6 {
-                    let mut s = 0.0;
-                    for c in 0..6 {
-                        s += am[[6 * bi + r, 6 * bj + c]] * self.a[oj + c];
-                    }
+                    let row = &am[(6 * bi + r) * cols + 6 * bj..][..6];
+                    let s: f64 = row.iter().zip(a).map(|(x, y)| x * y).sum();
                     self.rhs[oi + r] -= s;
                 }
             }
@@ -406,11 +421,13 @@ impl System {
         let mut k = 0;
         for j in &self.joints {
             for r in 0..j.rows() {
-                let row = self.rows[k + r];
-                for (side, jac) in [(j.a.body, row.ja), (j.b.body, row.jb)] {
-                    let Some(o) = side.and_then(|i| self.offsets[i]) else { continue };
-                    for d in 0..6 {
-                        self.rhs[o + d] -= jac[d] * self.lambda[k + r];
+                let row = &self.rows[k + r];
+                if multipliers {
+                    for (side, jac) in [(j.a.body, &row.ja), (j.b.body, &row.jb)] {
+                        let Some(o) = side.and_then(|i| self.offsets[i]) else { continue };
+                        for d in 0..6 {
+                            self.rhs[o + d] -= jac[d] * self.lambda[k + r];
+                        }
                     }
                 }
                 self.rhs[n + k + r] = -row.value * scale;
@@ -427,7 +444,7 @@ impl System {
         self.a.iter_mut().for_each(|x| *x = 0.0);
         self.lambda.iter_mut().for_each(|x| *x = 0.0);
         self.assemble(0.0, 0.0);
-        self.residual(0.0);
+        self.residual(0.0, true);
         let mut x = std::mem::take(&mut self.x);
         x.copy_from_slice(&self.rhs);
         self.lin.solve(&mut x)?;
@@ -477,15 +494,24 @@ impl System {
         self.evaluate(self.t)
     }
 
+    /// Positions (x, y, z, Cardan angles) and world velocities of every BEM body into
+    /// `q_bem`, `v_bem`.
+    fn fill_hydro_inputs(&mut self) {
+        for bb in 0..self.body_of_bem.len() {
+            let sb = self.body_of_bem[bb];
+            let c = self.body_coordinates(sb);
+            let v = self.bodies[sb].twist.to_array();
+            self.q_bem[6 * bb..6 * bb + 6].copy_from_slice(&c);
+            self.v_bem[6 * bb..6 * bb + 6].copy_from_slice(&v);
+        }
+    }
+
     /// Commits the current state to the hydrodynamic history and advances it to t + h.
     pub fn commit_hydro(&mut self, h: f64) -> Result<(), String> {
+        if self.hydro.is_some() {
+            self.fill_hydro_inputs();
+        }
         if let Some(hy) = self.hydro.as_mut() {
-            for (bb, &sb) in self.body_of_bem.iter().enumerate() {
-                let c = self.bodies[sb].pose.coordinates();
-                let v = self.bodies[sb].twist.to_array();
-                self.q_bem[6 * bb..6 * bb + 6].copy_from_slice(&c);
-                self.v_bem[6 * bb..6 * bb + 6].copy_from_slice(&v);
-            }
             hy.commit(self.t, &self.q_bem, &self.v_bem, h)?;
         }
         Ok(())
@@ -581,7 +607,7 @@ impl System {
                 out = Err(e);
                 break;
             }
-            self.residual(1.0 / kk);
+            self.residual(1.0 / kk, false);
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             let fresh = it != 1;
             if fresh {
@@ -626,7 +652,7 @@ impl System {
         for it in 0..self.max_iterations.max(1) {
             self.trial_state(h, a_n, abar_n, abar1);
             self.evaluate(t1)?;
-            self.residual(1.0 / kk);
+            self.residual(1.0 / kk, true);
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             x.copy_from_slice(&self.rhs);
             if it != 1 || !self.lin.solve_with_last_factors(x)? {
