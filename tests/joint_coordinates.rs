@@ -100,3 +100,33 @@ fn test_joint_coordinates_not_used_for_a_hinge() {
     assert!(!used);
     assert!(rows.len() > 10);
 }
+
+/// A pose pushed off the joint (1e-6 m sideways, far past the 1e-10 tolerance) is not left to
+/// drift: the joint-coordinate step sees |Φ| > tolerance and that step takes the full solve,
+/// which puts the body back on the joint; the next steps run in joint coordinates again.
+#[test]
+fn test_joint_coordinates_fall_back_when_off_the_joint() {
+    let case = load_edited_case("sphere_decay.toml", |t| t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))));
+    let dir = std::env::temp_dir().join(format!("hydrofmu-jc-{}", std::process::id()));
+    let mut built = build(&case, &dir).unwrap();
+    let dt = built.dt;
+    let sys = &mut built.system;
+    sys.initialize(0.0).unwrap();
+    for _ in 0..10 {
+        sys.commit_hydro(dt).unwrap();
+        sys.step(dt).unwrap();
+    }
+    assert!(sys.uses_joint_coordinates());
+    sys.bodies[0].pose.r.x += 1e-6;
+    assert!(sys.constraint_error() > 9e-7);
+    sys.commit_hydro(dt).unwrap();
+    let rep = sys.step(dt).unwrap();
+    let after = sys.constraint_error();
+    eprintln!("after the fallback step: |Φ| = {after:.3e} ({} iterations)", rep.iterations);
+    assert!(after <= 1e-10, "{after}");
+    for _ in 0..10 {
+        sys.commit_hydro(dt).unwrap();
+        sys.step(dt).unwrap();
+        assert!(sys.constraint_error() <= 1e-10);
+    }
+}

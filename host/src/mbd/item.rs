@@ -52,6 +52,9 @@ impl DofItem for RigidBody {
         for d in 0..3 {
             out[d] -= self.mass * a[d];
         }
+        if a[3] == 0.0 && a[4] == 0.0 && a[5] == 0.0 {
+            return; // J_w · 0
+        }
         let j = self.inertia_world();
         for r in 0..3 {
             out[3 + r] -= j[(r, 0)] * a[3] + j[(r, 1)] * a[4] + j[(r, 2)] * a[5];
@@ -63,6 +66,9 @@ impl DofItem for RigidBody {
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
         out[2] -= self.mass * gravity;
         let w = self.twist.w;
+        if w.x == 0.0 && w.y == 0.0 && w.z == 0.0 {
+            return; // no gyroscopic moment (ω × J ω = 0)
+        }
         let jw = self.inertia_world() * w;
         let gyro = -w.cross(&jw);
         for d in 0..3 {

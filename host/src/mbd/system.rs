@@ -224,6 +224,26 @@ impl System {
     /// Generalized forces Q at the bodies' current poses/twists and time t (into `self.q_vec`),
     /// the constraint rows (into `self.rows`), and the hydro forces (into `self.hydro_out`).
     fn evaluate(&mut self, t: f64) -> Result<(), String> {
+        self.evaluate_forces(t)?;
+        self.evaluate_joints();
+        Ok(())
+    }
+
+    /// The constraint rows Φ, Φ_q at the bodies' current poses (into `self.rows`).
+    fn evaluate_joints(&mut self) {
+        let poses = std::mem::take(&mut self.poses);
+        let mut k = 0;
+        for j in &self.joints {
+            let r = j.rows();
+            j.evaluate(&poses, &mut self.rows[k..k + r]);
+            k += r;
+        }
+        self.poses = poses;
+    }
+
+    /// [`System::evaluate`] without the constraint rows (refreshes `self.poses`, which
+    /// [`System::evaluate_joints`] reads).
+    fn evaluate_forces(&mut self, t: f64) -> Result<(), String> {
         let mut poses = std::mem::take(&mut self.poses);
         let mut twists = std::mem::take(&mut self.twists);
         poses.clear();
@@ -283,12 +303,6 @@ impl System {
                 }
             }
             self.pto_states[p] = st;
-        }
-        let mut k = 0;
-        for j in &self.joints {
-            let r = j.rows();
-            j.evaluate(&poses, &mut self.rows[k..k + r]);
-            k += r;
         }
         self.poses = poses;
         self.twists = twists;
@@ -603,12 +617,12 @@ impl System {
         let mut out = Ok(false);
         for it in 0..self.max_iterations.max(1) {
             self.trial_state(h, a_n, abar_n, abar1);
-            if let Err(e) = self.evaluate(t1) {
+            // the constraint rows only at convergence: nothing here depends on them (Φ_q N = 0)
+            if let Err(e) = self.evaluate_forces(t1) {
                 out = Err(e);
                 break;
             }
             self.residual(1.0 / kk, false);
-            let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             let fresh = it != 1;
             if fresh {
                 red.begin();
@@ -624,8 +638,15 @@ impl System {
                 da = da.max(x[i].abs());
             }
             report.iterations = it + 1;
-            report.constraint_error = phi;
-            if da * kk <= self.tolerance && phi <= self.tolerance {
+            if da * kk <= self.tolerance {
+                // Φ at this iterate's poses: round-off of the linear constraints; past the
+                // tolerance (drift), the step falls back to the full solve
+                self.evaluate_joints();
+                let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
+                report.constraint_error = phi;
+                if phi > self.tolerance {
+                    break;
+                }
                 self.fill_jacobian();
                 out = red.multipliers(&self.jac, &self.rhs[..n], &x[..n], &mut self.lambda).map(|_| true);
                 break;
