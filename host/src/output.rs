@@ -77,7 +77,7 @@ pub struct Output {
     h5_rows: usize,
     rows: usize,
     plot_columns: Vec<usize>,
-    /// The plot's canvas, allocated ahead of time by [`Output::prepare_plot`].
+    /// The plot's canvas, prepared ahead of time by [`Output::prepare_plot`].
     canvas: Option<Vec<u8>>,
     decimator: Decimator,
     finished: bool,
@@ -178,11 +178,13 @@ impl Output {
         })
     }
 
-    /// Allocates (and so faults in) the plot's canvas now, when a plot is due, instead of after
-    /// the last row: the writer thread calls it while the run integrates.
+    /// Prepares the plot now, when one is due, instead of after the last row: allocates its
+    /// canvas and draws a stand-in plot ([`plot::warm_up`]), so the real one after the run
+    /// finds the code and its buffers in memory (the writer thread calls this first, while the
+    /// first steps run).
     pub fn prepare_plot(&mut self) {
         if !self.plot_columns.is_empty() && self.canvas.is_none() {
-            self.canvas = Some(plot::new_canvas());
+            self.canvas = Some(plot::warm_up(plot::new_canvas()));
         }
     }
 
@@ -258,25 +260,18 @@ impl Output {
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
         self.remove_replaced();
-        // the plot is drawn on its own thread while the CSV and HDF5 files are completed: both
-        // come after the last step, so in parallel they add the longer of the two to the run
-        let plot = if self.plot_columns.is_empty() || self.rows == 0 {
+        let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
+        // the plot last, on this thread: warmed up by prepare_plot, it costs ≈ 1 ms here (a
+        // cold plot on a thread of its own, in parallel with the files, cost 2–3 ms)
+        let png = if self.plot_columns.is_empty() || self.rows == 0 {
             None
         } else {
             let (t, vals) = self.decimator.points();
             let series: Vec<(String, Vec<f64>)> =
                 self.plot_columns.iter().zip(vals).map(|(&c, v)| (self.columns[c].clone(), v)).collect();
-            let (path, title, x_label) = (self.png_path.clone(), self.case_name.clone(), format!("{} (s)", self.columns[0]));
             let canvas = self.canvas.take().unwrap_or_default();
-            Some(std::thread::spawn(move || plot::plot_png_on(canvas, &path, &title, &x_label, &t, &series)))
-        };
-        let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
-        let png = match plot {
-            None => None,
-            Some(h) => {
-                h.join().map_err(|_| "internal error: the plot thread panicked".to_string())??;
-                Some(self.png_path.clone())
-            }
+            plot::plot_png_on(canvas, &self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
+            Some(self.png_path.clone())
         };
         files?;
         Ok(OutputSummary { rows: self.rows, csv: self.csv_path.clone(), h5: self.h5_path.clone(), png, warnings: std::mem::take(&mut self.leftovers) })

@@ -44,17 +44,36 @@ pub fn plot_png(path: &Path, title: &str, x_label: &str, t: &[f64], series: &[(S
 pub fn plot_png_on(canvas: Vec<u8>, path: &Path, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<(), String> {
     let rgb = render_on(canvas, title, x_label, t, series)?;
     let file = std::fs::File::create(path).map_err(|e| format!("{}: cannot create the plot: {e}", path.display()))?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), WIDTH, HEIGHT);
+    encode_png(std::io::BufWriter::new(file), &rgb).map_err(|e| format!("{}: writing the plot: {e}", path.display()))
+}
+
+/// Encodes a WIDTH×HEIGHT RGB8 buffer as PNG into `w`.
+pub fn encode_png<W: std::io::Write>(w: W, rgb: &[u8]) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(w, WIDTH, HEIGHT);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     // fdeflate with the Up filter: 6× fewer instructions than the default (adaptive filter, zlib
     // level) for a 66 kB instead of a 7 kB file — the plot is written after the last step
     enc.set_compression(png::Compression::Fast);
     enc.set_filter(png::Filter::Up);
-    let mut w = enc.write_header().map_err(|e| format!("{}: writing the plot: {e}", path.display()))?;
-    w.write_image_data(&rgb).map_err(|e| format!("{}: writing the plot: {e}", path.display()))?;
-    w.finish().map_err(|e| format!("{}: writing the plot: {e}", path.display()))?;
-    Ok(())
+    let mut w = enc.write_header()?;
+    w.write_image_data(rgb)?;
+    w.finish()
+}
+
+/// Draws and encodes a stand-in plot (discarded) on `canvas` and returns the canvas: the code
+/// and the buffers of drawing and encoding are then in memory on this thread, and the real plot
+/// after the run costs a third of a cold one (≈ 1 ms instead of 3 ms here).
+pub fn warm_up(canvas: Vec<u8>) -> Vec<u8> {
+    let t: Vec<f64> = (0..64).map(|i| i as f64).collect();
+    let y: Vec<f64> = t.iter().map(|x| (0.2 * x).sin()).collect();
+    match render_on(canvas, "warm-up", "t (s)", &t, &[("y".to_string(), y)]) {
+        Ok(rgb) => {
+            let _ = encode_png(std::io::sink(), &rgb);
+            rgb
+        }
+        Err(_) => new_canvas(),
+    }
 }
 
 /// A white WIDTH×HEIGHT RGB8 canvas for [`plot_png_on`].
