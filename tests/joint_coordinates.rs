@@ -1,9 +1,10 @@
 //! The joint-coordinate Newton step (host/src/mbd/reduced.rs) against the full saddle-point
 //! solve, on the project's own cases: the same generalized-α equations, so every output column
 //! — positions, velocities, hydro forces, PTO power and the joint reactions recovered from the
-//! multipliers — must agree to round-off. Bound: 1e-9 of each column's peak (round-off of two
-//! different linear solves, accumulated over the run; a wrong projection or a wrong multiplier
-//! formula shows up at 1e-3 or worse).
+//! multipliers — must agree to the Newton tolerance (1e-10 m on positions; the two paths may
+//! stop after different numbers of iterates in a step, as each starts from the extrapolated
+//! acceleration). Bound: 1e-7 of the peak of each quantity (a wrong projection or a wrong
+//! multiplier formula shows up at 1e-3 or worse).
 
 use hydrofmu_host::case::LoadedCase;
 use hydrofmu_host::run::build;
@@ -26,14 +27,31 @@ fn run(case: &LoadedCase, joint_coordinates: bool) -> (Vec<String>, Vec<Vec<f64>
     (built.columns.clone(), rows, used)
 }
 
-/// max over columns of max_t |a − b| / max_t |a| (columns that stay at round-off level, peak
-/// below `floor`, are compared absolutely against `floor`), with the worst column's name.
+/// The quantity a column belongs to: `<b>.F_rad[k]` → `<b>.F_rad`, the pose and twist columns
+/// of a body → `<b>.pose` / `<b>.twist`, a joint's six reaction columns → `<j>.reaction`.
+fn quantity(name: &str) -> String {
+    let (obj, q) = name.split_once('.').unwrap_or(("", name));
+    let q = q.split('[').next().unwrap_or(q);
+    let kind = match q {
+        "x" | "y" | "z" | "rx" | "ry" | "rz" => "pose",
+        "vx" | "vy" | "vz" | "wx" | "wy" | "wz" => "twist",
+        "Fx" | "Fy" | "Fz" | "Mx" | "My" | "Mz" => "reaction",
+        other => other,
+    };
+    format!("{obj}.{kind}")
+}
+
+/// max over columns of max_t |a − b| / scale, scale = the largest |a| over all columns of the
+/// same quantity (a pitch moment that stays at round-off is measured against the body's heave
+/// force), at least `floor`; with the worst column's name.
 fn worst_relative(columns: &[String], a: &[Vec<f64>], b: &[Vec<f64>], floor: f64) -> (f64, String) {
     assert_eq!(a.len(), b.len());
+    let peak = |j: usize| a.iter().map(|r| r[j].abs()).fold(0.0, f64::max);
     let mut worst = (0.0f64, String::new());
     for (j, name) in columns.iter().enumerate() {
-        let peak = a.iter().map(|r| r[j].abs()).fold(0.0, f64::max).max(floor);
-        let d = a.iter().zip(b).map(|(x, y)| (x[j] - y[j]).abs()).fold(0.0, f64::max) / peak;
+        let q = quantity(name);
+        let scale = (0..columns.len()).filter(|&k| quantity(&columns[k]) == q).map(peak).fold(floor, f64::max);
+        let d = a.iter().zip(b).map(|(x, y)| (x[j] - y[j]).abs()).fold(0.0, f64::max) / scale;
         if d > worst.0 {
             worst = (d, name.clone());
         }
@@ -52,7 +70,7 @@ fn test_joint_coordinates_sphere_decay_equals_full_solve() {
     // the reaction moments and lateral forces stay at round-off (≈ 1e-11 N): floor 1 N
     let (w, name) = worst_relative(&cols, &fast, &full, 1.0);
     eprintln!("sphere decay, joint coordinates vs full solve: worst {w:.3e} of the peak ({name})");
-    assert!(w < 1e-9, "{name}: {w}");
+    assert!(w < 1e-7, "{name}: {w}");
     // the decay really moved: heave from −1 m (CG) through the equilibrium at −2 m
     let z = cols.iter().position(|c| c == "sphere.z").unwrap();
     assert!(fast.iter().any(|r| r[z] < -2.5));
@@ -76,11 +94,11 @@ fn test_joint_coordinates_rm3_regular_equals_full_solve() {
     let names: Vec<String> = keep.iter().map(|&j| cols[j].clone()).collect();
     let (w, name) = worst_relative(&names, &pick(&fast, &keep), &pick(&full, &keep), 1.0);
     eprintln!("RM3 regular wave, joint coordinates vs full solve: worst {w:.3e} of the peak ({name})");
-    assert!(w < 1e-9, "{name}: {w}");
-    // joint reactions: the full solve's multipliers carry the simplified-Newton error of its last
-    // iterate (the matrix of the first iterate, whose float-on-spar lever arm differs by one
-    // Newton correction), measured 4.4e-8 of the peak (spar_heave.My); here they come from the
-    // exact first block row of the converged step. Bound 1e-6 of the peak.
+    assert!(w < 1e-7, "{name}: {w}");
+    // joint reactions: the full solve's multipliers carry the error of its last Newton update
+    // (the lever arm of the float-on-spar joint moves with it): 4.4e-8 of the peak (spar_heave.My)
+    // with two iterates per step; here they come from the exact first block row of the
+    // converged step. Bound 1e-6 of the peak.
     let react: Vec<usize> = (0..cols.len()).filter(|&j| reaction(&cols[j])).collect();
     let names: Vec<String> = react.iter().map(|&j| cols[j].clone()).collect();
     let (w, name) = worst_relative(&names, &pick(&fast, &react), &pick(&full, &react), 1.0);

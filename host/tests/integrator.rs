@@ -125,3 +125,38 @@ fn test_integrator_fixed_bodies_stay_fixed() {
     let z = sys.bodies[2].pose.r.z;
     assert!((z - (-9.81 / 40.0)).abs() < 1e-2, "z = {z}");
 }
+
+/// The Newton iterations start from the quadratic extrapolation of the last three converged
+/// accelerations. Its error, ≈ h³ ω⁵ z0 = 1e-7 m/s² on this mass–spring motion (ω = 1 rad/s,
+/// z0 = 0.1 m, h = 0.01 s), moves the position by h²βc_a times that, 3e-12 m: below the
+/// tolerance 1e-10, so a step takes one iterate (≤ 1.05 on average; the first steps take two),
+/// and the motion equals the one converged to 1e-15 (two or more iterates every step) to 1e-9 m
+/// — the tolerance, not the predictor, sets the accuracy. (At ω = 5 rad/s the same error is
+/// 8e-9 m and steps take two iterates, as without a predictor.)
+#[test]
+fn test_integrator_predictor_saves_the_second_iterate() {
+    let run = |tol: f64| {
+        let (m, k, z0) = (2.0, 2.0, 0.1);
+        let mut b = body("b", m, Vector3::zeros());
+        let mut kmat = [[0.0; 6]; 6];
+        kmat[2][2] = k;
+        b.linear_stiffness = Some(kmat);
+        b.pose.r.z = z0;
+        let j = Joint::new("slide".into(), JointType::Prismatic, None, Some((0, Vector3::zeros())), Vector3::zeros(), Vector3::z());
+        let mut sys = System::new(vec![b], vec![j], vec![], 0.0, None, vec![], 0.9, tol, 20);
+        sys.initialize(0.0).unwrap();
+        let (mut iters, mut z) = (0, Vec::new());
+        for _ in 0..1000 {
+            iters += sys.step(0.01).unwrap().iterations;
+            z.push(sys.bodies[0].pose.r.z);
+        }
+        (iters as f64 / 1000.0, z)
+    };
+    let (per_step, z) = run(1e-10);
+    let (per_step_tight, z_tight) = run(1e-15);
+    let worst = z.iter().zip(&z_tight).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    eprintln!("iterations per step: {per_step:.3} (tolerance 1e-10), {per_step_tight:.3} (1e-15); max |Δz| = {worst:.2e} m");
+    assert!(per_step <= 1.05, "{per_step}");
+    assert!(per_step_tight >= 1.99, "{per_step_tight}");
+    assert!(worst < 1e-9, "{worst}");
+}

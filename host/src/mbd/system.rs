@@ -74,6 +74,11 @@ pub struct System {
     /// ([`System::body_coordinates`]).
     angles: Vec<Cell<([u64; 4], [f64; 3])>>,
     jac: Vec<f64>,
+    /// The converged accelerations of the two steps before the last, a_{n−1} and a_{n−2}, how
+    /// many of them are valid, and the step they were taken with ([`System::step`]'s predictor).
+    a_prev: [Vec<f64>; 2],
+    prev_count: usize,
+    prev_h: f64,
 }
 
 impl System {
@@ -132,6 +137,9 @@ impl System {
             reduced: None,
             jac: vec![0.0; n * m],
             angles: vec![Cell::new(([u64::MAX; 4], [0.0; 3])); poses_len],
+            a_prev: [vec![0.0; n], vec![0.0; n]],
+            prev_count: 0,
+            prev_h: 0.0,
         }
     }
 
@@ -466,6 +474,7 @@ impl System {
         self.lambda.copy_from_slice(&x[self.n..]);
         self.x = x;
         self.abar.copy_from_slice(&self.a);
+        self.prev_count = 0;
         self.reduced = None;
         if self.joint_coordinates {
             self.fill_jacobian();
@@ -548,6 +557,19 @@ impl System {
         let mut x = std::mem::take(&mut self.x);
         a_n.copy_from_slice(&self.a);
         abar_n.copy_from_slice(&self.abar);
+        if self.prev_h != h {
+            self.prev_count = 0;
+        }
+        if self.prev_count >= 2 {
+            // predictor: the quadratic through the last three converged accelerations,
+            // a_{n+1} ≈ 3a_n − 3a_{n−1} + a_{n−2} (error O(h³ a⁗)); on a smooth motion the first
+            // Newton update is then already below the tolerance and the step converges in one
+            // iterate instead of two (the starting value a_n is an O(h ȧ) guess)
+            let [p1, p2] = &self.a_prev;
+            for i in 0..self.n {
+                self.a[i] = 3.0 * a_n[i] - 3.0 * p1[i] + p2[i];
+            }
+        }
         let mut report = StepReport::default();
         let mut result = Ok(false);
         if self.reduced.is_some() {
@@ -577,6 +599,11 @@ impl System {
         self.abar.copy_from_slice(&abar1);
         self.abar1 = abar1;
         self.t = t1;
+        // a_n joins the predictor's history
+        self.a_prev.swap(0, 1);
+        self.a_prev[0].copy_from_slice(&self.a_n);
+        self.prev_count = (self.prev_count + 1).min(2);
+        self.prev_h = h;
         Ok(report)
     }
 
