@@ -178,13 +178,11 @@ impl Output {
         })
     }
 
-    /// Prepares the plot now, when one is due, instead of after the last row: allocates its
-    /// canvas and draws a stand-in plot ([`plot::warm_up`]), so the real one after the run
-    /// finds the code and its buffers in memory (the writer thread calls this first, while the
-    /// first steps run).
+    /// Allocates (and so faults in) the plot's canvas now, when a plot is due, instead of after
+    /// the last row (the writer thread calls this first).
     pub fn prepare_plot(&mut self) {
         if !self.plot_columns.is_empty() && self.canvas.is_none() {
-            self.canvas = Some(plot::warm_up(plot::new_canvas()));
+            self.canvas = Some(plot::new_canvas());
         }
     }
 
@@ -261,8 +259,8 @@ impl Output {
         self.finished = true;
         self.remove_replaced();
         let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
-        // the plot last, on this thread: warmed up by prepare_plot, it costs ≈ 1 ms here (a
-        // cold plot on a thread of its own, in parallel with the files, cost 2–3 ms)
+        // the plot last (`hydrofmu run` draws its plot itself, on the integrator's thread, while
+        // this completes the files: it creates this output without plot columns)
         let png = if self.plot_columns.is_empty() || self.rows == 0 {
             None
         } else {

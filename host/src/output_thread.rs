@@ -97,11 +97,41 @@ impl ThreadedOutput {
     }
 
     /// Writes the queued rows, closes the files (PNG included) and returns what was written.
-    pub fn finish(mut self) -> Result<OutputSummary, String> {
+    pub fn finish(self) -> Result<OutputSummary, String> {
+        self.close()?.join()
+    }
+
+    /// Hands the last rows over and lets the writer thread complete the files on its own: the
+    /// caller can work meanwhile and collects the result with [`Closing::join`].
+    pub fn close(mut self) -> Result<Closing, String> {
         if !self.batch.is_empty() {
             self.send()?;
         }
-        self.join()
+        self.tx = None;
+        Ok(Closing { handle: self.handle.take() })
+    }
+}
+
+/// A writer thread completing the files ([`ThreadedOutput::close`]).
+pub struct Closing {
+    handle: Option<JoinHandle<Result<OutputSummary, String>>>,
+}
+
+impl Closing {
+    /// Waits for the files and returns what was written.
+    pub fn join(mut self) -> Result<OutputSummary, String> {
+        match self.handle.take() {
+            Some(h) => h.join().map_err(|_| "internal error: the output thread panicked".to_string())?,
+            None => Err("output already finished".into()),
+        }
+    }
+}
+
+impl Drop for Closing {
+    fn drop(&mut self) {
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
     }
 }
 

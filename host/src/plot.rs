@@ -61,19 +61,12 @@ pub fn encode_png<W: std::io::Write>(w: W, rgb: &[u8]) -> Result<(), png::Encodi
     w.finish()
 }
 
-/// Draws and encodes a stand-in plot (discarded) on `canvas` and returns the canvas: the code
-/// and the buffers of drawing and encoding are then in memory on this thread, and the real plot
-/// after the run costs a third of a cold one (≈ 1 ms instead of 3 ms here).
-pub fn warm_up(canvas: Vec<u8>) -> Vec<u8> {
-    let t: Vec<f64> = (0..64).map(|i| i as f64).collect();
-    let y: Vec<f64> = t.iter().map(|x| (0.2 * x).sin()).collect();
-    match render_on(canvas, "warm-up", "t (s)", &t, &[("y".to_string(), y)]) {
-        Ok(rgb) => {
-            let _ = encode_png(std::io::sink(), &rgb);
-            rgb
-        }
-        Err(_) => new_canvas(),
-    }
+/// The PNG file's bytes of the plot [`plot_png`] would write (drawn into `canvas`).
+pub fn png_bytes(canvas: Vec<u8>, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
+    let rgb = render_on(canvas, title, x_label, t, series)?;
+    let mut bytes = Vec::with_capacity(1 << 17);
+    encode_png(&mut bytes, &rgb).map_err(|e| format!("encoding the plot: {e}"))?;
+    Ok(bytes)
 }
 
 /// A white WIDTH×HEIGHT RGB8 canvas for [`plot_png_on`].

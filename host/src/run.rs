@@ -531,17 +531,36 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let mut built = build(case, out_dir)?;
     let setup = start.elapsed().as_secs_f64();
     let plot_columns = if case.case.output.plot { built.plot_columns.clone() } else { Vec::new() };
-    // the files are opened on the writer thread while the first steps run
-    let mut out = crate::output_thread::ThreadedOutput::create(out_dir, &case.name, built.columns.clone(), &case.text, plot_columns)?;
+    // the files are opened on the writer thread while the first steps run; the plot is drawn
+    // here, on this thread, after the last step while the writer completes the files
+    let mut out = crate::output_thread::ThreadedOutput::create(out_dir, &case.name, built.columns.clone(), &case.text, Vec::new())?;
+    let mut decimator = crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let iters = built.integrate(every, |r, t| {
         progress.update(t);
+        if !plot_columns.is_empty() {
+            decimator.push(r[0], plot_columns.iter().map(|&c| r[c]));
+        }
         out.write_row(r)
     })?;
     progress.finish();
     let integrated = start.elapsed().as_secs_f64();
-    let summary = out.finish()?;
+    let closing = out.close()?;
+    let png_path = out_dir.join(format!("{}.png", case.name));
+    let png = if plot_columns.is_empty() {
+        None
+    } else {
+        let (t, vals) = decimator.points();
+        let series: Vec<(String, Vec<f64>)> = plot_columns.iter().zip(vals).map(|(&c, v)| (built.columns[c].clone(), v)).collect();
+        let bytes = crate::plot::png_bytes(Vec::new(), &case.name, &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", png_path.display()))?;
+        Some(bytes)
+    };
+    let summary = closing.join()?;
+    // written once the writer has replaced the previous results (it renames an old PNG aside)
+    if let Some(bytes) = &png {
+        std::fs::write(&png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", png_path.display()))?;
+    }
     let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
     Ok(RunSummary {
@@ -553,7 +572,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         completion_seconds: wall - integrated,
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
-        png: summary.png.clone(),
+        png: png.map(|_| png_path.clone()),
         warnings: built.warnings.iter().chain(&summary.warnings).cloned().collect(),
     })
 }
