@@ -173,9 +173,10 @@ impl Reduced {
     /// Φ_q (m × n) at the last iterate.
     pub fn multipliers(&mut self, jac: &[f64], r: &[f64], da: &[f64], lambda: &mut [f64]) -> Result<(), String> {
         let (n, m) = (self.n, self.m);
-        for row in 0..n {
-            let hd: f64 = self.touched.iter().map(|&d| self.h[row * n + d] * da[d]).sum();
-            self.f[row] = r[row] - hd;
+        for (row, f) in self.f.iter_mut().enumerate() {
+            let h = &self.h[row * n..(row + 1) * n];
+            let hd: f64 = self.touched.iter().map(|&d| h[d] * da[d]).sum();
+            *f = r[row] - hd;
         }
         if self.chol_jac.len() != jac.len() || self.chol_jac.iter().zip(jac).any(|(a, b)| a.to_bits() != b.to_bits()) {
             self.chol_jac.clear();
@@ -199,10 +200,13 @@ impl Reduced {
         // L y = Φ_q f, Lᵀ λ = y
         for i in 0..m {
             let b: f64 = jac[i * n..(i + 1) * n].iter().zip(&self.f).map(|(x, y)| x * y).sum();
-            self.y[i] = (b - (0..i).map(|p| self.chol[i * m + p] * self.y[p]).sum::<f64>()) / self.chol[i * m + i];
+            let l = &self.chol[i * m..i * m + i];
+            let s: f64 = l.iter().zip(&self.y[..i]).map(|(x, y)| x * y).sum();
+            self.y[i] = (b - s) / self.chol[i * m + i];
         }
         for i in (0..m).rev() {
-            lambda[i] = (self.y[i] - (i + 1..m).map(|p| self.chol[p * m + i] * lambda[p]).sum::<f64>()) / self.chol[i * m + i];
+            let s: f64 = (i + 1..m).map(|p| self.chol[p * m + i] * lambda[p]).sum();
+            lambda[i] = (self.y[i] - s) / self.chol[i * m + i];
         }
         Ok(())
     }

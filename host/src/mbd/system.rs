@@ -357,11 +357,14 @@ impl System {
         }
         // A∞ with its full body-to-body blocks, and the hydrostatic stiffness
         if let Some(h) = self.hydro.as_ref() {
-            let am = h.added_mass();
+            let am = h.added_mass().as_standard_layout();
+            let cols = am.ncols();
+            let am = am.as_slice().unwrap_or(&[]);
             for (bi, oi, bj, oj) in free_hydro_pairs(&self.body_of_bem, &self.offsets) {
                 for r in 0..6 {
-                    for c in 0..6 {
-                        add(oi + r, oj + c, am[[6 * bi + r, 6 * bj + c]]);
+                    let row = &am[(6 * bi + r) * cols + 6 * bj..][..6];
+                    for (c, &v) in row.iter().enumerate() {
+                        add(oi + r, oj + c, v);
                     }
                 }
             }
@@ -428,9 +431,9 @@ impl System {
             b.subtract_mass_times(&self.a[o..o + 6], &mut self.rhs[o..o + 6]);
         }
         if let Some(h) = self.hydro.as_ref() {
-            let am = h.added_mass();
+            let am = h.added_mass().as_standard_layout();
             let cols = am.ncols();
-            let am = am.as_slice().expect("A∞ in standard layout");
+            let am = am.as_slice().unwrap_or(&[]);
             for (bi, oi, bj, oj) in free_hydro_pairs(&self.body_of_bem, &self.offsets) {
                 let a = &self.a[oj..oj + 6];
                 for r in 0..6 {
