@@ -6,18 +6,21 @@
 //! span the null space of Φ_q and have no rotation components. Because no body ever rotates,
 //! the translation part of Φ_q — the only part N meets — is constant, Φ is linear in the
 //! translations, and Φ_q N = 0 holds for the whole run: positions stay on the constraints (to
-//! round-off, which the caller watches through |Φ|) without the multipliers. The Newton
+//! round-off, which the caller checks once per step, at convergence, falling back to the full
+//! solve past the tolerance) without the multipliers. The Newton
 //! equations of the generalized-α step (see [`super::integrator`]) projected onto N are
 //!
 //!   S Δs̈ = Nᵀ r,   S = Nᵀ H N,   H = M + A∞ + hγc_a C + h²βc_a K  (n × n),   r = Q − M a,
 //!
-//! with Δa = N Δs̈: a k × k system (1 × 1 for the sphere) instead of the (n + m)² saddle point.
+//! with Δa = N Δs̈: a k × k system (1 × 1 for the sphere) instead of the (n + m)² saddle point;
+//! its LU is kept for the second iterate of a step, as the full solve keeps its factors.
 //! The same a_{n+1} solves the full system, whose multipliers then follow from its first block
 //! row, Φ_qᵀ λ = r − H Δa (=: f, which lies in the range of Φ_qᵀ since Nᵀ f = 0):
 //!
 //!   (Φ_q Φ_qᵀ) λ = Φ_q f      (Cholesky; Φ_q has full row rank m),
 //!
-//! so the joint reactions are those of the full solve, to round-off.
+//! so the joint reactions are those of the full solve (which carry the error of its last Newton
+//! update: 2e-7 of the peak for RM3, `tests/joint_coordinates.rs`).
 //!
 //! Built from Φ_q at the initial state: N from the eigenvectors of Φ_qᵀΦ_q with eigenvalues
 //! ≤ [`NULL_TOLERANCE`] × the largest; accepted only when rank Φ_q = m (no redundant joints)
