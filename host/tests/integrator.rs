@@ -20,17 +20,23 @@ fn body(name: &str, mass: f64, cg: Vector3<f64>) -> RigidBody {
     }
 }
 
-/// Mass–spring along z through a prismatic joint, z(t) = z0 cos(ωt); returns the error at t = 2.
-fn oscillator_error(dt: f64, rho_inf: f64) -> f64 {
-    let (m, k, z0) = (2.0, 50.0, 0.1);
+/// A mass m on a spring k along z through a prismatic joint, released from z0 (initialized).
+fn oscillator(m: f64, k: f64, z0: f64, rho_inf: f64, tolerance: f64) -> System {
     let mut b = body("b", m, Vector3::zeros());
     let mut kmat = [[0.0; 6]; 6];
     kmat[2][2] = k;
     b.linear_stiffness = Some(kmat);
     b.pose.r.z = z0;
     let j = Joint::new("slide".into(), JointType::Prismatic, None, Some((0, Vector3::zeros())), Vector3::zeros(), Vector3::z());
-    let mut sys = System::new(vec![b], vec![j], vec![], 0.0, None, vec![], rho_inf, 1e-13, 20);
+    let mut sys = System::new(vec![b], vec![j], vec![], 0.0, None, vec![], rho_inf, tolerance, 20);
     sys.initialize(0.0).unwrap();
+    sys
+}
+
+/// Mass–spring along z through a prismatic joint, z(t) = z0 cos(ωt); returns the error at t = 2.
+fn oscillator_error(dt: f64, rho_inf: f64) -> f64 {
+    let (m, k, z0) = (2.0, 50.0, 0.1);
+    let mut sys = oscillator(m, k, z0, rho_inf, 1e-13);
     let steps = (2.0 / dt).round() as usize;
     for _ in 0..steps {
         sys.step(dt).unwrap();
@@ -136,15 +142,7 @@ fn test_integrator_fixed_bodies_stay_fixed() {
 #[test]
 fn test_integrator_predictor_saves_the_second_iterate() {
     let run = |tol: f64| {
-        let (m, k, z0) = (2.0, 2.0, 0.1);
-        let mut b = body("b", m, Vector3::zeros());
-        let mut kmat = [[0.0; 6]; 6];
-        kmat[2][2] = k;
-        b.linear_stiffness = Some(kmat);
-        b.pose.r.z = z0;
-        let j = Joint::new("slide".into(), JointType::Prismatic, None, Some((0, Vector3::zeros())), Vector3::zeros(), Vector3::z());
-        let mut sys = System::new(vec![b], vec![j], vec![], 0.0, None, vec![], 0.9, tol, 20);
-        sys.initialize(0.0).unwrap();
+        let mut sys = oscillator(2.0, 2.0, 0.1, 0.9, tol);
         let (mut iters, mut z) = (0, Vec::new());
         for _ in 0..1000 {
             iters += sys.step(0.01).unwrap().iterations;

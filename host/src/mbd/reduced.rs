@@ -219,19 +219,23 @@ impl Reduced {
 mod tests {
     use super::*;
 
+    /// The rotation dof of one body.
+    const ROT: [bool; 6] = [false, false, false, true, true, true];
+    /// Φ_q of a heave joint (5 × 6): rx, ry, rz locked (perpendicular directions), x and y on
+    /// planes (with a lever arm).
+    const HEAVE_JAC: [f64; 30] = [
+        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, //
+        0.0, 0.0, 0.0, 0.0, 1.0, 0.0, //
+        0.0, 0.0, 0.0, 0.0, 0.0, -1.0, //
+        1.0, 0.0, 0.0, 0.0, 0.3, -0.2, //
+        0.0, 1.0, 0.0, -0.3, 0.0, 0.5,
+    ];
+
     /// A body on a prismatic joint along z to the ground: the 5 rows lock x, y and the three
     /// rotations, so N = ±e_z exactly; a free rotation (a revolute about z) is refused.
     #[test]
     fn test_reduced_null_space_of_a_heave_joint() {
-        let rot = [false, false, false, true, true, true];
-        // rows: rx, ry, rz locked (perpendicular directions), x and y on planes (with a lever)
-        let jac = [
-            0.0, 0.0, 0.0, 1.0, 0.0, 0.0, //
-            0.0, 0.0, 0.0, 0.0, 1.0, 0.0, //
-            0.0, 0.0, 0.0, 0.0, 0.0, -1.0, //
-            1.0, 0.0, 0.0, 0.0, 0.3, -0.2, //
-            0.0, 1.0, 0.0, -0.3, 0.0, 0.5,
-        ];
+        let (rot, jac) = (ROT, HEAVE_JAC);
         let red = Reduced::new(&jac, 5, 6, &rot).expect("heave-only joint");
         assert_eq!(red.k, 1);
         let nz: Vec<usize> = (0..6).filter(|&d| red.basis[d] != 0.0).collect();
@@ -257,14 +261,7 @@ mod tests {
     /// [[H, Φ_qᵀ], [Φ_q, 0]] [Δa; λ] = [r; 0] (dense LU of linsolve) to 1e-12.
     #[test]
     fn test_reduced_solve_equals_saddle_point() {
-        let rot = [false, false, false, true, true, true];
-        let jac = [
-            0.0, 0.0, 0.0, 1.0, 0.0, 0.0, //
-            0.0, 0.0, 0.0, 0.0, 1.0, 0.0, //
-            0.0, 0.0, 0.0, 0.0, 0.0, -1.0, //
-            1.0, 0.0, 0.0, 0.0, 0.3, -0.2, //
-            0.0, 1.0, 0.0, -0.3, 0.0, 0.5,
-        ];
+        let (rot, jac) = (ROT, HEAVE_JAC);
         let mut red = Reduced::new(&jac, 5, 6, &rot).unwrap();
         // a symmetric positive definite H with couplings (mass + added mass + stiffness)
         let mut h = [[0.0; 6]; 6];
