@@ -12,7 +12,7 @@
 use crate::bem::irf::IrfOptions;
 use crate::bem::BemData;
 use crate::forces::state_space::StateSpaceRadiation;
-use crate::forces::{Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory, RadiationOptions};
+use crate::forces::{Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory};
 use crate::waves::WaveField;
 use ndarray::Array2;
 
@@ -102,6 +102,8 @@ pub struct HydroModel {
     excitation: Excitation,
     /// η(0, 0, t) at the time of the last evaluation (fast path), see [`HydroModel::wave_elevation`].
     eta_cache: Option<(f64, f64)>,
+    /// [`HydroModel::undecayed_kernels`].
+    undecayed: (Vec<(usize, f64)>, f64),
 }
 
 impl HydroModel {
@@ -109,27 +111,36 @@ impl HydroModel {
     /// (see [`WaveField::new`]).
     pub fn new(bem: BemData, waves: WaveField, options: HydroModelOptions) -> Result<Self, ModelError> {
         let hydrostatics = Hydrostatics::new(&bem);
-        let radiation = Radiation::new(&bem, &RadiationOptions { irf: options.radiation_irf.clone(), rest_relative: options.radiation_rest_relative })?;
+        // K(t) computed once (when the options ask for it or the file has none) for the
+        // convolution, the state-space fit and the undecayed-kernel check
+        let computed;
+        let irf: &crate::bem::irf::RadiationIrf = match (&options.radiation_irf, &bem.radiation_irf) {
+            (Some(o), _) => {
+                o.validate().map_err(crate::forces::radiation::RadiationError::Options)?;
+                computed = crate::bem::irf::RadiationIrf::compute(&bem, o);
+                &computed
+            }
+            (None, Some(f)) => f,
+            (None, None) => {
+                computed = crate::bem::irf::RadiationIrf::compute(&bem, &IrfOptions::default());
+                &computed
+            }
+        };
+        let mut radiation = Radiation::from_irf(irf, bem.n_dof());
+        radiation.set_rest_relative(options.radiation_rest_relative);
+        let undecayed = (irf.undecayed(), irf.t.last().copied().unwrap_or(0.0));
         let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
         let state_space = match options.radiation_method {
             RadiationMethod::Convolution => None,
-            RadiationMethod::StateSpace => {
-                let computed;
-                let irf = match (&options.radiation_irf, &bem.radiation_irf) {
-                    (Some(o), _) => {
-                        computed = crate::bem::irf::RadiationIrf::compute(&bem, o);
-                        &computed
-                    }
-                    (None, Some(f)) => f,
-                    (None, None) => {
-                        computed = crate::bem::irf::RadiationIrf::compute(&bem, &IrfOptions::default());
-                        &computed
-                    }
-                };
-                Some(StateSpaceRadiation::new(irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?)
-            }
+            RadiationMethod::StateSpace => Some(StateSpaceRadiation::new(irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?),
         };
-        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation, eta_cache: None })
+        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation, eta_cache: None, undecayed })
+    }
+
+    /// The diagonal kernels of the K(t) in use that have not decayed by its end
+    /// ([`crate::bem::irf::RadiationIrf::undecayed`]), and that end (s).
+    pub fn undecayed_kernels(&self) -> (&[(usize, f64)], f64) {
+        (&self.undecayed.0, self.undecayed.1)
     }
 
     pub fn bem(&self) -> &BemData {

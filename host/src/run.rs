@@ -96,6 +96,24 @@ fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
 
 pub use crate::case::expand_env;
 
+/// The warning for diagonal kernels `bad` (dof, fraction of the peak left over the last 10 %) of
+/// a K(t) cut at `t_end` before it has decayed ([`hydrofmu::bem::irf::RadiationIrf::undecayed`]).
+fn undecayed_warning(path: &Path, bad: &[(usize, f64)], t_end: f64) -> Option<String> {
+    const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+    let &(i, r) = bad.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+    Some(format!(
+        "{}: the radiation kernel K(t) has not decayed by t = {} s on {} diagonal dof(s) (worst: body {} {}, \
+         still {:.0} % of its peak over the last 10 %): the cut kernel can add energy and a free decay may grow; \
+         set [hydro] irf_duration longer",
+        path.display(),
+        t_end,
+        bad.len(),
+        i / 6 + 1,
+        DOF[i % 6],
+        100.0 * r
+    ))
+}
+
 /// A copy of `d` without its coefficient arrays (A(ω), B(ω), X(ω), the IRFs; A∞ is kept).
 fn without_coefficients(d: &BemData) -> BemData {
     BemData {
@@ -172,38 +190,6 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             crate::case::RadiationChoice::Convolution => hydrofmu::model::RadiationMethod::Convolution,
             crate::case::RadiationChoice::StateSpace => hydrofmu::model::RadiationMethod::StateSpace,
         };
-        {
-            // the kernel the run convolves: warn when it is cut before it has decayed
-            let computed;
-            let k = match (&radiation_irf, &data.radiation_irf) {
-                (Some(o), _) => {
-                    computed = hydrofmu::bem::irf::RadiationIrf::compute(&data, o);
-                    &computed
-                }
-                (None, Some(k)) => k,
-                (None, None) => {
-                    computed = hydrofmu::bem::irf::RadiationIrf::compute(&data, &IrfOptions::default());
-                    &computed
-                }
-            };
-            {
-                let bad = k.undecayed();
-                if let Some(&(i, r)) = bad.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
-                    const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
-                    warnings.push(format!(
-                        "{}: the radiation kernel K(t) has not decayed by t = {} s on {} diagonal dof(s) (worst: body {} {}, \
-                         still {:.0} % of its peak over the last 10 %): the cut kernel can add energy and a free decay may grow; \
-                         set [hydro] irf_duration longer",
-                        path.display(),
-                        k.t.last().copied().unwrap_or(0.0),
-                        bad.len(),
-                        i / 6 + 1,
-                        DOF[i % 6],
-                        100.0 * r
-                    ));
-                }
-            }
-        }
         let opts = HydroModelOptions { radiation_irf, radiation_method, ..HydroModelOptions::default() };
         // the direct coupling's model takes the coefficient arrays; the rest of the set-up reads
         // only the file's description (bodies, ρ, g, name) from this copy without them
@@ -214,9 +200,26 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 // locked dofs' constraint round-off counts as rest (no state restore here)
                 let opts = HydroModelOptions { radiation_rest_relative: hydrofmu::forces::radiation::REST_RELATIVE, ..opts };
                 let model = HydroModel::new(data.take().expect("coefficients"), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
+                let (bad, t_end) = model.undecayed_kernels();
+                warnings.extend(undecayed_warning(&path, bad, t_end));
                 Box::new(DirectHydro::new(model))
             }
             Coupling::Fmu => {
+                // the kernel the FMU convolves (it computes its own): the same check
+                let d = data.as_ref().expect("coefficients");
+                let computed;
+                let k = match (&opts.radiation_irf, &d.radiation_irf) {
+                    (Some(o), _) => {
+                        computed = hydrofmu::bem::irf::RadiationIrf::compute(d, o);
+                        &computed
+                    }
+                    (None, Some(k)) => k,
+                    (None, None) => {
+                        computed = hydrofmu::bem::irf::RadiationIrf::compute(d, &IrfOptions::default());
+                        &computed
+                    }
+                };
+                warnings.extend(undecayed_warning(&path, &k.undecayed(), k.t.last().copied().unwrap_or(0.0)));
                 let fmu = match &h.fmu {
                     Some(p) => case.resolve_file(p).map_err(|e| err(case, format!("[hydro] fmu: {e}")))?,
                     None => {
