@@ -113,26 +113,14 @@ impl HydroModel {
         let hydrostatics = Hydrostatics::new(&bem);
         // K(t) computed once (when the options ask for it or the file has none) for the
         // convolution, the state-space fit and the undecayed-kernel check
-        let computed;
-        let irf: &crate::bem::irf::RadiationIrf = match (&options.radiation_irf, &bem.radiation_irf) {
-            (Some(o), _) => {
-                o.validate().map_err(crate::forces::radiation::RadiationError::Options)?;
-                computed = crate::bem::irf::RadiationIrf::compute(&bem, o);
-                &computed
-            }
-            (None, Some(f)) => f,
-            (None, None) => {
-                computed = crate::bem::irf::RadiationIrf::compute(&bem, &IrfOptions::default());
-                &computed
-            }
-        };
-        let mut radiation = Radiation::from_irf(irf, bem.n_dof());
+        let irf = crate::bem::irf::RadiationIrf::resolve(&bem, options.radiation_irf.as_ref()).map_err(crate::forces::radiation::RadiationError::Options)?;
+        let mut radiation = Radiation::from_irf(&irf, bem.n_dof());
         radiation.set_rest_relative(options.radiation_rest_relative);
         let undecayed = (irf.undecayed(), irf.t.last().copied().unwrap_or(0.0));
         let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
         let state_space = match options.radiation_method {
             RadiationMethod::Convolution => None,
-            RadiationMethod::StateSpace => Some(StateSpaceRadiation::new(irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?),
+            RadiationMethod::StateSpace => Some(StateSpaceRadiation::new(&irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?),
         };
         Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation, eta_cache: None, undecayed })
     }

@@ -77,8 +77,6 @@ pub struct Output {
     h5_rows: usize,
     rows: usize,
     plot_columns: Vec<usize>,
-    /// The plot's canvas, prepared ahead of time by [`Output::prepare_plot`].
-    canvas: Option<Vec<u8>>,
     decimator: Decimator,
     finished: bool,
     /// Messages of [`Output::remove_replaced`], reported by [`Output::finish`].
@@ -170,20 +168,11 @@ impl Output {
             h5_rows: 0,
             rows: 0,
             plot_columns,
-            canvas: None,
             decimator,
             finished: false,
             leftovers: Vec::new(),
             replaced,
         })
-    }
-
-    /// Allocates (and so faults in) the plot's canvas now, when a plot is due, instead of after
-    /// the last row (the writer thread calls this first).
-    pub fn prepare_plot(&mut self) {
-        if !self.plot_columns.is_empty() && self.canvas.is_none() {
-            self.canvas = Some(plot::new_canvas());
-        }
     }
 
     /// Deletes the previous results this output replaces (module docs); a file that cannot be
@@ -267,8 +256,7 @@ impl Output {
             let (t, vals) = self.decimator.points();
             let series: Vec<(String, Vec<f64>)> =
                 self.plot_columns.iter().zip(vals).map(|(&c, v)| (self.columns[c].clone(), v)).collect();
-            let canvas = self.canvas.take().unwrap_or_default();
-            plot::plot_png_on(canvas, &self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
+            plot::plot_png(&self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
             Some(self.png_path.clone())
         };
         files?;

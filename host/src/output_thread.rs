@@ -53,7 +53,6 @@ impl ThreadedOutput {
                 // the previous run's files, renamed aside by Output::create: deleted here, in
                 // parallel with the integration (failures leave a hidden file, never stop the run)
                 out.remove_replaced();
-                out.prepare_plot();
                 for batch in rx {
                     for row in batch.chunks_exact(n_cols) {
                         out.write_row(row)?;

@@ -35,14 +35,7 @@ pub const COLOURS: [(u8, u8, u8); 10] = [
 /// with the title on top, `x_label` under the x axis and a legend of the names. Non-finite values
 /// break a line. Every series must have `t.len()` values; `t` must not be empty.
 pub fn plot_png(path: &Path, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<(), String> {
-    plot_png_on(Vec::new(), path, title, x_label, t, series)
-}
-
-/// [`plot_png`] drawing into `canvas` (any content, grown or reset to white as needed): a canvas
-/// allocated and touched ahead of time ([`new_canvas`]) saves the ≈ 370 page faults of a fresh
-/// 1.5 MB buffer after the run.
-pub fn plot_png_on(canvas: Vec<u8>, path: &Path, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<(), String> {
-    let rgb = render_on(canvas, title, x_label, t, series)?;
+    let rgb = render(title, x_label, t, series)?;
     let file = std::fs::File::create(path).map_err(|e| format!("{}: cannot create the plot: {e}", path.display()))?;
     encode_png(std::io::BufWriter::new(file), &rgb).map_err(|e| format!("{}: writing the plot: {e}", path.display()))
 }
@@ -61,26 +54,16 @@ pub fn encode_png<W: std::io::Write>(w: W, rgb: &[u8]) -> Result<(), png::Encodi
     w.finish()
 }
 
-/// The PNG file's bytes of the plot [`plot_png`] would write (drawn into `canvas`).
-pub fn png_bytes(canvas: Vec<u8>, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
-    let rgb = render_on(canvas, title, x_label, t, series)?;
+/// The PNG file's bytes of the plot [`plot_png`] would write.
+pub fn png_bytes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
+    let rgb = render(title, x_label, t, series)?;
     let mut bytes = Vec::with_capacity(1 << 17);
     encode_png(&mut bytes, &rgb).map_err(|e| format!("encoding the plot: {e}"))?;
     Ok(bytes)
 }
 
-/// A white WIDTH×HEIGHT RGB8 canvas for [`plot_png_on`].
-pub fn new_canvas() -> Vec<u8> {
-    vec![255u8; (WIDTH * HEIGHT * 3) as usize]
-}
-
 /// The plot as a WIDTH×HEIGHT RGB8 buffer (row-major, 3 bytes per pixel).
 pub fn render(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
-    render_on(Vec::new(), title, x_label, t, series)
-}
-
-/// [`render`] into `canvas`, which is first made a white WIDTH×HEIGHT buffer.
-pub fn render_on(mut canvas: Vec<u8>, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
     if t.is_empty() {
         return Err("plot: no data (empty time column)".into());
     }
@@ -99,9 +82,7 @@ pub fn render_on(mut canvas: Vec<u8>, title: &str, x_label: &str, t: &[f64], ser
     let xt = nice_ticks(x0, x1, 10);
     let yt = nice_ticks(y0, y1, 8);
 
-    canvas.clear();
-    canvas.resize((WIDTH * HEIGHT * 3) as usize, 255u8);
-    let mut buf = canvas;
+    let mut buf = vec![255u8; (WIDTH * HEIGHT * 3) as usize];
     let mut labels: Vec<(i32, i32, String, Align)> = Vec::new();
     {
         let root = BitMapBackend::with_buffer(&mut buf, (WIDTH, HEIGHT)).into_drawing_area();

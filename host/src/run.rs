@@ -207,18 +207,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             Coupling::Fmu => {
                 // the kernel the FMU convolves (it computes its own): the same check
                 let d = data.as_ref().expect("coefficients");
-                let computed;
-                let k = match (&opts.radiation_irf, &d.radiation_irf) {
-                    (Some(o), _) => {
-                        computed = hydrofmu::bem::irf::RadiationIrf::compute(d, o);
-                        &computed
-                    }
-                    (None, Some(k)) => k,
-                    (None, None) => {
-                        computed = hydrofmu::bem::irf::RadiationIrf::compute(d, &IrfOptions::default());
-                        &computed
-                    }
-                };
+                let k = hydrofmu::bem::irf::RadiationIrf::resolve(d, opts.radiation_irf.as_ref()).map_err(|e| err(case, format!("[hydro]: {e}")))?;
                 warnings.extend(undecayed_warning(&path, &k.undecayed(), k.t.last().copied().unwrap_or(0.0)));
                 let fmu = match &h.fmu {
                     Some(p) => case.resolve_file(p).map_err(|e| err(case, format!("[hydro] fmu: {e}")))?,
@@ -556,7 +545,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     } else {
         let (t, vals) = decimator.points();
         let series: Vec<(String, Vec<f64>)> = plot_columns.iter().zip(vals).map(|(&c, v)| (built.columns[c].clone(), v)).collect();
-        let bytes = crate::plot::png_bytes(Vec::new(), &case.name, &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", png_path.display()))?;
+        let bytes = crate::plot::png_bytes(&case.name, &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", png_path.display()))?;
         Some(bytes)
     };
     let summary = closing.join()?;

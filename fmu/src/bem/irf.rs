@@ -124,6 +124,20 @@ fn uniform_grid(t0: f64, t1: f64, dt: f64) -> Vec<f64> {
 pub const UNDECAYED_FRACTION: f64 = 0.05;
 
 impl RadiationIrf {
+    /// The kernel a run uses: computed with `opts` when given (validated first), else the
+    /// file's own, else computed with [`IrfOptions::default`]. Borrowed when it is the file's.
+    pub fn resolve<'a>(data: &'a BemData, opts: Option<&IrfOptions>) -> Result<std::borrow::Cow<'a, RadiationIrf>, String> {
+        use std::borrow::Cow;
+        Ok(match (opts, &data.radiation_irf) {
+            (Some(o), _) => {
+                o.validate()?;
+                Cow::Owned(RadiationIrf::compute(data, o))
+            }
+            (None, Some(k)) => Cow::Borrowed(k),
+            (None, None) => Cow::Owned(RadiationIrf::compute(data, &IrfOptions::default())),
+        })
+    }
+
     /// Diagonal kernels that have not decayed by the end of the record: (dof, r) with
     ///   r = max_{t ≥ 0.9 T} |K_ii(t)| / max_t |K_ii(t)| > [`UNDECAYED_FRACTION`].
     /// Cutting such a kernel removes a slowly ringing tail (lightly damped standing waves between

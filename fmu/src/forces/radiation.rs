@@ -155,20 +155,8 @@ pub struct Radiation {
 impl Radiation {
     /// Builds the convolution from a BEM data set (see [`RadiationOptions`]).
     pub fn new(bem: &BemData, opts: &RadiationOptions) -> Result<Self, RadiationError> {
-        let computed;
-        let irf: &RadiationIrf = match (&opts.irf, &bem.radiation_irf) {
-            (Some(o), _) => {
-                o.validate().map_err(RadiationError::Options)?;
-                computed = RadiationIrf::compute(bem, o);
-                &computed
-            }
-            (None, Some(f)) => f,
-            (None, None) => {
-                computed = RadiationIrf::compute(bem, &IrfOptions::default());
-                &computed
-            }
-        };
-        let mut r = Self::from_irf(irf, bem.n_dof());
+        let irf = RadiationIrf::resolve(bem, opts.irf.as_ref()).map_err(RadiationError::Options)?;
+        let mut r = Self::from_irf(&irf, bem.n_dof());
         r.rest_relative = opts.rest_relative;
         Ok(r)
     }

@@ -12,15 +12,9 @@ pub trait DofItem {
     fn mass(&self, out: &mut [f64]);
     /// Adds the item's own generalized forces (gravity, gyroscopic/internal) at the current state.
     fn own_forces(&self, gravity: f64, out: &mut [f64]);
-    /// out −= M a with the item's own mass matrix (the residual's inertia term).
-    fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
-        let n = self.n_dof();
-        let mut m = vec![0.0; n * n];
-        self.mass(&mut m);
-        for r in 0..n {
-            out[r] -= (0..n).map(|c| m[r * n + c] * a[c]).sum::<f64>();
-        }
-    }
+    /// out −= M a with the item's own mass matrix (the residual's inertia term; by blocks,
+    /// without forming M, in every step).
+    fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]);
 }
 
 impl DofItem for RigidBody {
