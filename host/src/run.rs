@@ -13,9 +13,10 @@
 
 use crate::case::{Coupling, JointKind, LoadedCase, PtoKind, SpectrumName, WaveKind};
 use crate::coupling::direct::DirectHydro;
+use crate::coupling::load::HydroLoad;
 use crate::coupling::HydroCoupling;
 use crate::mbd::rotation::from_cardan_xyz;
-use crate::mbd::{Joint, JointType, Pose, Pto, PtoLaw, RigidBody, System, Twist};
+use crate::mbd::{Joint, JointType, Load, Pose, Pto, PtoLaw, PtoLoad, RigidBody, System, Twist};
 use hydrofmu::bem::irf::IrfOptions;
 use hydrofmu::bem::BemData;
 use hydrofmu::model::{HydroModel, HydroModelOptions};
@@ -66,7 +67,6 @@ pub struct Built {
     pub warnings: Vec<String>,
     pub duration: f64,
     pub dt: f64,
-    hydro_bodies: Vec<(usize, usize)>,
 }
 
 fn err(case: &LoadedCase, msg: impl std::fmt::Display) -> String {
@@ -296,18 +296,15 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 crate::case::Matrix6::Full(f) => *f,
             })
         };
-        bodies.push(RigidBody {
-            name: b.name.clone(),
-            mass,
-            inertia_body: inertia,
-            equilibrium: cg,
-            pose,
-            twist,
-            fixed: b.fixed,
-            bem_body: bem_idx,
-            linear_damping: mat6(&b.linear_damping),
-            linear_stiffness: mat6(&b.linear_stiffness),
-        });
+        let mut body = RigidBody::new(b.name.clone(), mass, inertia, cg);
+        body.pose = pose;
+        body.pose_n = pose;
+        body.twist = twist;
+        body.fixed = b.fixed;
+        body.bem_body = bem_idx;
+        body.linear_damping = mat6(&b.linear_damping);
+        body.linear_stiffness = mat6(&b.linear_stiffness);
+        bodies.push(body);
     }
     let mut bem_map = Vec::with_capacity(n_bem);
     for (i, s) in body_of_bem.iter().enumerate() {
@@ -397,6 +394,17 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         ptos.push(Pto { name, rotational, law, a: side(a, p1), b: side(b, p2), axis: e, x0 });
     }
 
+    // --- loads: the hydrodynamics, then the PTOs (the bodies' linear springs are added first by
+    // System::new)
+    let mut loads: Vec<Box<dyn Load>> = Vec::new();
+    if let Some(h) = hydro {
+        let names = bem_map.iter().map(|&sb| bodies[sb].name.clone()).collect();
+        loads.push(Box::new(HydroLoad::new(h, bem_map.clone(), names)));
+    }
+    for p in ptos {
+        loads.push(Box::new(PtoLoad::new(p)));
+    }
+
     // --- columns
     let mut columns = vec!["time".to_string()];
     for b in &bodies {
@@ -409,19 +417,8 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             columns.push(format!("{}.{s}", b.name));
         }
     }
-    let mut hydro_bodies = Vec::new();
-    for (bb, &sb) in bem_map.iter().enumerate() {
-        hydro_bodies.push((bb, sb));
-        for comp in ["F_hs", "F_rad", "F_exc"] {
-            for d in 1..=6 {
-                columns.push(format!("{}.{comp}[{d}]", bodies[sb].name));
-            }
-        }
-    }
-    for p in &ptos {
-        for s in ["power", "force", "stroke", "rate"] {
-            columns.push(format!("{}.{s}", p.name));
-        }
+    for l in &loads {
+        l.columns(&mut columns);
     }
     for j in &joints {
         for s in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
@@ -439,7 +436,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     }
 
     let s = &c.simulation;
-    let mut system = System::new(bodies, joints, ptos, gravity, hydro, bem_map, s.rho_inf, s.tolerance, s.max_iterations);
+    let mut system = System::new(bodies, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
     // The initial poses must satisfy the joints: the integrator keeps Φ = 0 from the start and
     // would otherwise jerk the bodies onto the constraint in its first step.
     for (name, phi) in system.joint_violations() {
@@ -453,7 +450,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             ));
         }
     }
-    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, hydro_bodies })
+    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt })
 }
 
 impl Built {
@@ -468,19 +465,13 @@ impl Built {
         for b in &sys.bodies {
             out.extend_from_slice(&b.twist.to_array());
         }
-        let h = &sys.hydro_out;
-        for &(bb, _) in &self.hydro_bodies {
-            out.extend_from_slice(&h.hydrostatic[6 * bb..6 * bb + 6]);
-            out.extend_from_slice(&h.radiation[6 * bb..6 * bb + 6]);
-            out.extend_from_slice(&h.excitation[6 * bb..6 * bb + 6]);
-        }
-        for st in &sys.pto_states {
-            out.extend_from_slice(&[st.power, st.force, st.x, st.xdot]);
+        for l in &sys.loads {
+            l.write(out);
         }
         for j in 0..sys.joints.len() {
             out.extend_from_slice(&sys.joint_reaction(j));
         }
-        out.push(h.elevation);
+        out.push(sys.load::<HydroLoad>().map(|h| h.elevation()).unwrap_or(0.0));
     }
 
     /// Integrates the whole case, calling `sink` with every `every`-th row (and the first).

@@ -2,22 +2,11 @@
 //! second-order convergence on an undamped oscillator, a pendulum on a revolute joint that keeps
 //! its constraint and its energy, and fixed bodies that stay fixed.
 
-use hydrofmu_host::mbd::{Joint, JointType, Pose, Pto, PtoLaw, RigidBody, System, Twist};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use hydrofmu_host::mbd::{Joint, JointType, Load, Pto, PtoLaw, PtoLoad, RigidBody, System};
+use nalgebra::{Matrix3, Vector3};
 
 fn body(name: &str, mass: f64, cg: Vector3<f64>) -> RigidBody {
-    RigidBody {
-        name: name.into(),
-        mass,
-        inertia_body: Matrix3::identity() * 0.1 * mass,
-        equilibrium: cg,
-        pose: Pose { r: cg, q: UnitQuaternion::identity() },
-        twist: Twist::default(),
-        fixed: false,
-        bem_body: None,
-        linear_damping: None,
-        linear_stiffness: None,
-    }
+    RigidBody::new(name, mass, Matrix3::identity() * 0.1 * mass, cg)
 }
 
 /// A mass m on a spring k along z through a prismatic joint, released from z0 (initialized).
@@ -28,7 +17,7 @@ fn oscillator(m: f64, k: f64, z0: f64, rho_inf: f64, tolerance: f64) -> System {
     b.linear_stiffness = Some(kmat);
     b.pose.r.z = z0;
     let j = Joint::new("slide".into(), JointType::Prismatic, None, Some((0, Vector3::zeros())), Vector3::zeros(), Vector3::z());
-    let mut sys = System::new(vec![b], vec![j], vec![], 0.0, None, vec![], rho_inf, tolerance, 20);
+    let mut sys = System::new(vec![b], vec![j], vec![], 0.0, rho_inf, tolerance, 20);
     sys.initialize(0.0).unwrap();
     sys
 }
@@ -70,7 +59,7 @@ fn test_integrator_pendulum_constraint_and_energy() {
         let mut b = body("bob", 1.0, Vector3::new(1.0, 0.0, 0.0));
         b.inertia_body = Matrix3::identity() * 1e-3;
         let j = Joint::new("hinge".into(), JointType::Revolute, None, Some((0, b.equilibrium)), Vector3::zeros(), Vector3::y());
-        let mut sys = System::new(vec![b], vec![j], vec![], 9.81, None, vec![], rho, 1e-12, 30);
+        let mut sys = System::new(vec![b], vec![j], vec![], 9.81, rho, 1e-12, 30);
         sys.initialize(0.0).unwrap();
         let e0 = sys.mechanical_energy();
         let mut worst_c = 0.0f64;
@@ -117,7 +106,7 @@ fn test_integrator_fixed_bodies_stay_fixed() {
         axis: Vector3::z(),
         x0: 0.0,
     };
-    let mut sys = System::new(vec![base.clone(), welded.clone(), mover], joints, vec![pto], 9.81, None, vec![], 0.9, 1e-12, 20);
+    let mut sys = System::new(vec![base.clone(), welded.clone(), mover], joints, vec![Box::new(PtoLoad::new(pto)) as Box<dyn Load>], 9.81, 0.9, 1e-12, 20);
     sys.initialize(0.0).unwrap();
     for _ in 0..2000 {
         sys.step(0.005).unwrap();
@@ -157,4 +146,48 @@ fn test_integrator_predictor_saves_the_second_iterate() {
     assert!(per_step <= 1.05, "{per_step}");
     assert!(per_step_tight >= 1.99, "{per_step_tight}");
     assert!(worst < 1e-9, "{worst}");
+}
+
+/// A chain of N = 50 masses on prismatic joints along z, each joined to the next by a spring
+/// (the first to the ground): 300 dof and 250 constraint rows, solved on the sparse path with
+/// its structure fixed at set-up. Released from the shape of its first mode at rest, the chain
+/// oscillates in that mode, x_i(t) = sin((2j − 1) i π / (2N + 1)) cos ω₁t with
+/// ω₁ = 2 √(k/m) sin(π / (2(2N + 1))) (fixed–free spring–mass chain). Checked over one period
+/// with h = T/200 and ρ∞ = 1: the generalized-α phase error ≈ (ωh)²/12 gives 5e-4 of the
+/// amplitude; tolerance 2e-3.
+#[test]
+fn test_integrator_spring_chain_first_mode_on_the_sparse_path() {
+    let (n, m, k) = (50usize, 2.0f64, 800.0f64);
+    let shape = |i: usize| ((i + 1) as f64 * std::f64::consts::PI / (2 * n + 1) as f64).sin();
+    let w1 = 2.0 * (k / m).sqrt() * (std::f64::consts::PI / (2.0 * (2 * n + 1) as f64)).sin();
+    let amp = 0.01;
+    let mut bodies = Vec::new();
+    let mut joints = Vec::new();
+    let mut loads: Vec<Box<dyn Load>> = Vec::new();
+    for i in 0..n {
+        let cg = Vector3::new(i as f64, 0.0, 0.0);
+        let mut b = body(&format!("b{i}"), m, cg);
+        b.pose.r.z = amp * shape(i);
+        bodies.push(b);
+        joints.push(Joint::new(format!("slide{i}"), JointType::Prismatic, None, Some((i, cg)), cg, Vector3::z()));
+        let a = if i == 0 { (None, cg) } else { (Some(i - 1), Vector3::new(1.0, 0.0, 0.0)) };
+        let spring = Pto { name: format!("k{i}"), rotational: false, law: PtoLaw::Linear { stiffness: k, damping: 0.0 }, a, b: (Some(i), Vector3::zeros()), axis: Vector3::z(), x0: 0.0 };
+        loads.push(Box::new(PtoLoad::new(spring)));
+    }
+    let mut sys = System::new(bodies, joints, loads, 0.0, 1.0, 1e-12, 20);
+    assert_eq!(sys.sizes(), (300, 250));
+    sys.initialize(0.0).unwrap();
+    assert!(!sys.uses_joint_coordinates(), "a 550-unknown system takes the sparse path");
+    let period = 2.0 * std::f64::consts::PI / w1;
+    let h = period / 200.0;
+    let mut worst = 0.0f64;
+    for _ in 0..200 {
+        sys.step(h).unwrap();
+        for i in [0, n / 2, n - 1] {
+            let exact = amp * shape(i) * (w1 * sys.t).cos();
+            worst = worst.max((sys.bodies[i].pose.r.z - exact).abs() / amp);
+        }
+    }
+    eprintln!("spring chain: T = {period:.3} s, worst error {worst:.2e} of the amplitude");
+    assert!(worst < 2e-3, "{worst}");
 }

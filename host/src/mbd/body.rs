@@ -4,6 +4,7 @@
 
 use super::rotation::{cardan_xyz, rotate_world};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use std::cell::Cell;
 
 /// Pose: CG position (world, m) and orientation relative to the equilibrium orientation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,9 +71,52 @@ pub struct RigidBody {
     pub linear_damping: Option<[[f64; 6]; 6]>,
     /// Extra linear stiffness K (6×6): F = −K (q − q_eq).
     pub linear_stiffness: Option<[[f64; 6]; 6]>,
+    /// The pose at the start of the step being taken ([`super::owner::DofOwner::begin_step`]).
+    pub pose_n: Pose,
+    /// The Cardan angles of the orientation and the quaternion (bits) they belong to
+    /// ([`RigidBody::coordinates`]).
+    angle_cache: Cell<([u64; 4], [f64; 3])>,
 }
 
 impl RigidBody {
+    /// A free body at rest at its equilibrium `cg` (identity orientation), with no hydrodynamics
+    /// and no extra damping or stiffness; set the public fields to change that.
+    pub fn new(name: impl Into<String>, mass: f64, inertia_body: Matrix3<f64>, cg: Vector3<f64>) -> RigidBody {
+        let pose = Pose { r: cg, q: UnitQuaternion::identity() };
+        RigidBody {
+            name: name.into(),
+            mass,
+            inertia_body,
+            equilibrium: cg,
+            pose,
+            twist: Twist::default(),
+            fixed: false,
+            bem_body: None,
+            linear_damping: None,
+            linear_stiffness: None,
+            pose_n: pose,
+            angle_cache: Cell::new(([u64::MAX; 4], [0.0; 3])),
+        }
+    }
+
+    /// (x, y, z, roll, pitch, yaw), as [`Pose::coordinates`] (bit-identical): the angles (a
+    /// rotation matrix, three atan2/asin) are recomputed only when the orientation changed since
+    /// the last call — never for a body that only translates.
+    pub fn coordinates(&self) -> [f64; 6] {
+        let p = &self.pose;
+        let q = p.q.coords;
+        let key = [q.x.to_bits(), q.y.to_bits(), q.z.to_bits(), q.w.to_bits()];
+        let (k, a) = self.angle_cache.get();
+        let a = if k == key {
+            a
+        } else {
+            let a = cardan_xyz(&p.q);
+            self.angle_cache.set((key, a));
+            a
+        };
+        [p.r.x, p.r.y, p.r.z, a[0], a[1], a[2]]
+    }
+
     /// World-frame inertia J_w = R J_b Rᵀ.
     pub fn inertia_world(&self) -> Matrix3<f64> {
         let r = self.pose.q.to_rotation_matrix();

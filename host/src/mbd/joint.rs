@@ -18,9 +18,9 @@
 //!
 //! (a, b, c) is an orthonormal frame completing the axis, attached to each body at equilibrium.
 
-use super::body::Pose;
+use super::owner::View;
 use super::rotation::complete_frame;
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointType {
@@ -42,13 +42,62 @@ impl JointType {
     }
 }
 
-/// One side of a joint: a body (index into the system's bodies) or the ground.
+/// What one side of a joint (or a line end) is attached to.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Side {
-    /// Body index, `None` = ground.
-    pub body: Option<usize>,
-    /// Joint point relative to the body's CG (world axes at equilibrium), or absolute for ground.
-    pub s: Vector3<f64>,
+pub enum Attachment {
+    /// The fixed world frame at an absolute point (m).
+    Ground(Vector3<f64>),
+    /// A material point of a rigid body: body index and the point's offset from the CG (world
+    /// axes at equilibrium).
+    Body {
+        /// Body index into the system's bodies.
+        body: usize,
+        /// Offset of the point from the CG (m, world axes at equilibrium).
+        s: Vector3<f64>,
+    },
+}
+
+/// The global dof a side's Jacobian (δr, δθ) acts on: the first translation dof and the first
+/// rotation dof, `None` where the side has none (the ground, a fixed body).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SideDofs {
+    /// First of the three translation dof.
+    pub trans: Option<usize>,
+    /// First of the three rotation dof.
+    pub rot: Option<usize>,
+}
+
+impl SideDofs {
+    /// The global dof of Jacobian entry d (0..3 translation, 3..6 rotation), if any.
+    #[inline]
+    pub fn dof(&self, d: usize) -> Option<usize> {
+        if d < 3 {
+            self.trans.map(|o| o + d)
+        } else {
+            self.rot.map(|o| o + d - 3)
+        }
+    }
+}
+
+impl Attachment {
+    /// The body index, for a body attachment.
+    pub fn body(&self) -> Option<usize> {
+        match self {
+            Attachment::Body { body, .. } => Some(*body),
+            Attachment::Ground(_) => None,
+        }
+    }
+
+    /// The global dof of this side in the current layout.
+    pub fn dofs(&self, view: &View) -> SideDofs {
+        match self {
+            Attachment::Ground(_) => SideDofs::default(),
+            Attachment::Body { body, .. } => match view.layout.body(*body) {
+                Some(o) => SideDofs { trans: Some(o), rot: Some(o + 3) },
+                None => SideDofs::default(),
+            },
+        }
+    }
 }
 
 /// A joint between `a` (body 1) and `b` (body 2).
@@ -56,8 +105,8 @@ pub struct Side {
 pub struct Joint {
     pub name: String,
     pub kind: JointType,
-    pub a: Side,
-    pub b: Side,
+    pub a: Attachment,
+    pub b: Attachment,
     /// Frame (axis, b, c) at equilibrium.
     pub frame: [Vector3<f64>; 3],
 }
@@ -78,41 +127,48 @@ fn v6(a: Vector3<f64>, b: Vector3<f64>) -> [f64; 6] {
 struct Geo {
     p: Vector3<f64>,
     lever: Vector3<f64>,
-    rot: nalgebra::UnitQuaternion<f64>,
+    rot: UnitQuaternion<f64>,
 }
 
-fn geo(side: &Side, poses: &[Pose]) -> Geo {
-    match side.body {
-        Some(i) => {
-            let pose = &poses[i];
-            let lever = pose.q * side.s;
+fn geo(side: &Attachment, view: &View) -> Geo {
+    match side {
+        Attachment::Body { body, s } => {
+            let pose = &view.bodies[*body].pose;
+            let lever = pose.q * s;
             Geo { p: pose.r + lever, lever, rot: pose.q }
         }
-        None => Geo { p: side.s, lever: Vector3::zeros(), rot: nalgebra::UnitQuaternion::identity() },
+        Attachment::Ground(p) => Geo { p: *p, lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
     }
 }
 
 impl Joint {
     /// Builds a joint at equilibrium: `point` (world) and `axis` (world, any length) — the axis is
-    /// ignored by spherical joints and optional (default z) for fixed ones.
+    /// ignored by spherical joints and optional (default z) for fixed ones. A side is a body
+    /// (index, its CG at equilibrium) or the ground (`None`).
     pub fn new(name: String, kind: JointType, a: Option<(usize, Vector3<f64>)>, b: Option<(usize, Vector3<f64>)>, point: Vector3<f64>, axis: Vector3<f64>) -> Joint {
         let side = |s: Option<(usize, Vector3<f64>)>| match s {
-            Some((i, cg)) => Side { body: Some(i), s: point - cg },
-            None => Side { body: None, s: point },
+            Some((i, cg)) => Attachment::Body { body: i, s: point - cg },
+            None => Attachment::Ground(point),
         };
+        Joint::between(name, kind, side(a), side(b), axis)
+    }
+
+    /// A joint between two attachments whose points coincide at equilibrium, with `axis` (world,
+    /// any length; default z when zero).
+    pub fn between(name: String, kind: JointType, a: Attachment, b: Attachment, axis: Vector3<f64>) -> Joint {
         let ax = if axis.norm() > 0.0 { axis.normalize() } else { Vector3::z() };
         let (bb, cc) = complete_frame(&ax);
-        Joint { name, kind, a: side(a), b: side(b), frame: [ax, bb, cc] }
+        Joint { name, kind, a, b, frame: [ax, bb, cc] }
     }
 
     pub fn rows(&self) -> usize {
         self.kind.rows()
     }
 
-    /// Evaluates Φ and Φ_q for the current poses into `out` (length `rows()`).
-    pub fn evaluate(&self, poses: &[Pose], out: &mut [Row]) {
-        let ga = geo(&self.a, poses);
-        let gb = geo(&self.b, poses);
+    /// Evaluates Φ and Φ_q for the current state into `out` (length `rows()`).
+    pub fn evaluate(&self, view: &View, out: &mut [Row]) {
+        let ga = geo(&self.a, view);
+        let gb = geo(&self.b, view);
         let fa: [Vector3<f64>; 3] = [ga.rot * self.frame[0], ga.rot * self.frame[1], ga.rot * self.frame[2]];
         let fb: [Vector3<f64>; 3] = [gb.rot * self.frame[0], gb.rot * self.frame[1], gb.rot * self.frame[2]];
         let mut k = 0;
@@ -167,8 +223,26 @@ impl Joint {
 
 #[cfg(test)]
 mod tests {
+    use super::super::body::{Pose, RigidBody};
+    use super::super::owner::Layout;
     use super::*;
-    use nalgebra::UnitQuaternion;
+    use nalgebra::{Matrix3, UnitQuaternion};
+
+    /// Φ and Φ_q of `j` with the two bodies at `poses`.
+    fn rows_at(j: &Joint, poses: &[Pose; 2], cgs: [Vector3<f64>; 2]) -> Vec<Row> {
+        let bodies: Vec<RigidBody> = (0..2)
+            .map(|i| {
+                let mut b = RigidBody::new("b", 1.0, Matrix3::identity(), cgs[i]);
+                b.pose = poses[i];
+                b
+            })
+            .collect();
+        let layout = Layout::new(&bodies);
+        let view = View { bodies: &bodies, layout: &layout, gravity: 0.0 };
+        let mut rows = vec![Row::default(); j.rows()];
+        j.evaluate(&view, &mut rows);
+        rows
+    }
 
     /// The Jacobians agree with central differences of Φ for every joint type.
     #[test]
@@ -183,8 +257,7 @@ mod tests {
             for ground in [false, true] {
                 let a = if ground { None } else { Some((0usize, cg1)) };
                 let j = Joint::new("j".into(), kind, a, Some((1, cg2)), Vector3::new(0.5, 0.0, 0.2), Vector3::new(0.2, 1.0, 0.3));
-                let mut rows = vec![Row::default(); j.rows()];
-                j.evaluate(&base, &mut rows);
+                let rows = rows_at(&j, &base, [cg1, cg2]);
                 let h = 1e-6;
                 for body in 0..2 {
                     if ground && body == 0 {
@@ -198,9 +271,7 @@ mod tests {
                         inc[d] = -h;
                         let mut minus = base;
                         minus[body] = base[body].incremented(&inc);
-                        let (mut rp, mut rm) = (vec![Row::default(); j.rows()], vec![Row::default(); j.rows()]);
-                        j.evaluate(&plus, &mut rp);
-                        j.evaluate(&minus, &mut rm);
+                        let (rp, rm) = (rows_at(&j, &plus, [cg1, cg2]), rows_at(&j, &minus, [cg1, cg2]));
                         for r in 0..j.rows() {
                             let fd = (rp[r].value - rm[r].value) / (2.0 * h);
                             let an = if body == 0 { rows[r].ja[d] } else { rows[r].jb[d] };

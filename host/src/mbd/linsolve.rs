@@ -1,11 +1,15 @@
-//! The sparse linear solve of each Newton iteration: triplets are merged (duplicates summed) into
-//! a compressed-column matrix and factored with faer's sparse LU (partial pivoting, which the
-//! saddle-point matrix [[H, Φ_qᵀ], [Φ_q, 0]] needs). The symbolic factorization is kept and reused
-//! while the sparsity pattern does not change, and the numeric one while the values are
-//! bit-identical too (a linear system with a fixed step: then nothing is refactored).
+//! The linear solve of each Newton iteration.
+//!
+//! Large systems (n > [`DENSE_MAX`]) use faer's sparse LU (partial pivoting, which the
+//! saddle-point matrix [[H, Φ_qᵀ], [Φ_q, 0]] needs) on a **structural pattern fixed at set-up**
+//! ([`SparseSystem::set_pattern`]: every entry any contributor can ever write, zeros kept, plus
+//! the diagonal): the compressed-column structure and the symbolic factorization (fill-reducing
+//! column order, elimination tree) are computed once; each assembly writes the values in place
+//! and each solve is a numeric refactorization only. The factors are reused while the values
+//! are bit-identical (a linear system with a fixed step: then nothing is refactored).
 //!
 //! Small systems (n ≤ [`DENSE_MAX`] = 96 unknowns, e.g. a few bodies and their joints) skip the
-//! sparse machinery — sorting, merging, symbolic analysis cost far more than the factorization
+//! sparse machinery — symbolic analysis and indexing cost far more than the factorization
 //! there — and use a dense LU with partial pivoting, P A = L U, in reused buffers:
 //! for k = 0..n: pivot p = argmax_{i≥k} |a_ik|, swap rows k and p, l_ik = a_ik / a_kk,
 //! a_ij −= l_ik a_kj (i, j > k); then L y = P b, U x = y. Reuse: a matrix that differs from the
@@ -13,16 +17,18 @@
 //! pose-dependent joint Jacobians between Newton iterations) keeps the factors — Newton then
 //! converges to the same residual tolerance with a Jacobian exact to 1e-12.
 
+use super::error::SolverError;
+use super::owner::Sink;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 
 /// Largest system solved with the dense LU.
 pub const DENSE_MAX: usize = 96;
 /// Dense path: largest change (relative to the largest entry) for which the factors are kept.
 pub const REUSE_TOLERANCE: f64 = 1e-12;
 
-/// Triplet accumulator plus the cached symbolic factorization.
+/// The assembled matrix and its factors (dense or sparse, module docs).
 #[derive(Default)]
 pub struct SparseSystem {
     /// Dense path: the matrix being assembled (row-major), its LU factors, the pivots, and
@@ -36,27 +42,74 @@ pub struct SparseSystem {
     dense_valid: bool,
     y: Vec<f64>,
     n: usize,
-    entries: Vec<(usize, usize, f64)>,
-    merged: Vec<Triplet<usize, usize, f64>>,
-    pattern: Vec<(usize, usize)>,
-    symbolic: Option<SymbolicLu<usize>>,
+    /// Sparse path: the fixed compressed-column structure (sorted rows per column), the values
+    /// being assembled, the symbolic factorization, the values the current factors belong to.
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
     values: Vec<f64>,
+    symbolic: Option<SymbolicLu<usize>>,
+    factored_values: Vec<f64>,
     lu: Option<Lu<usize, f64>>,
+    /// The first entry written outside the pattern since [`SparseSystem::begin`] (a bug in a
+    /// contributor's pattern; the next solve reports it).
+    outside: Option<(usize, usize)>,
 }
 
 impl SparseSystem {
-    /// Starts a new n×n matrix (keeps the allocations and the symbolic factorization).
+    /// Fixes the structure of the n × n matrix: `entries` (duplicates allowed) and the whole
+    /// diagonal. For n > [`DENSE_MAX`] this builds the compressed columns and the symbolic
+    /// factorization once; the dense path needs no structure.
+    pub fn set_pattern(&mut self, n: usize, entries: &[(usize, usize)]) -> Result<(), SolverError> {
+        self.n = n;
+        self.lu = None;
+        self.symbolic = None;
+        self.dense_valid = false;
+        self.col_ptr.clear();
+        self.row_idx.clear();
+        if n <= DENSE_MAX {
+            return Ok(());
+        }
+        let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &(r, c) in entries {
+            if r >= n || c >= n {
+                return Err(SolverError::Input(format!("matrix pattern entry ({r}, {c}) outside the {n} × {n} system")));
+            }
+            cols[c].push(r);
+        }
+        for (c, rows) in cols.iter_mut().enumerate() {
+            rows.push(c);
+            rows.sort_unstable();
+            rows.dedup();
+        }
+        self.col_ptr.push(0);
+        for rows in &cols {
+            self.row_idx.extend_from_slice(rows);
+            self.col_ptr.push(self.row_idx.len());
+        }
+        self.values = vec![0.0; self.row_idx.len()];
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+        self.symbolic = Some(SymbolicLu::try_new(sym).map_err(|e| SolverError::Input(format!("symbolic LU of the system matrix: {e:?}")))?);
+        Ok(())
+    }
+
+    /// Starts a new assembly of the n × n matrix (keeps the structure, allocations and factors).
+    /// A size other than the pattern's is taken as a new dense system (n ≤ [`DENSE_MAX`]) or
+    /// needs [`SparseSystem::set_pattern`] first.
     pub fn begin(&mut self, n: usize) {
         if n != self.n {
-            self.symbolic = None;
-            self.pattern.clear();
+            self.n = n;
             self.lu = None;
+            self.symbolic = None;
+            self.col_ptr.clear();
+            self.row_idx.clear();
+            self.dense_valid = false;
         }
-        self.n = n;
-        self.entries.clear();
+        self.outside = None;
         if n <= DENSE_MAX {
             self.dense.clear();
             self.dense.resize(n * n, 0.0);
+        } else {
+            self.values.iter_mut().for_each(|v| *v = 0.0);
         }
     }
 
@@ -67,15 +120,27 @@ impl SparseSystem {
             if self.n <= DENSE_MAX {
                 self.dense[r * self.n + c] += v;
             } else {
-                self.entries.push((r, c, v));
+                self.add_sparse(r, c, v);
             }
         }
+    }
+
+    /// The sparse path of [`SparseSystem::add`]: a binary search among column c's rows.
+    fn add_sparse(&mut self, r: usize, c: usize, v: f64) {
+        if c + 1 < self.col_ptr.len() {
+            let (lo, hi) = (self.col_ptr[c], self.col_ptr[c + 1]);
+            if let Ok(k) = self.row_idx[lo..hi].binary_search(&r) {
+                self.values[lo + k] += v;
+                return;
+            }
+        }
+        self.outside.get_or_insert((r, c));
     }
 
     /// Solves A x = b in place (b ← x) with the factors of the last [`SparseSystem::solve`],
     /// whatever has been assembled since: the frozen-Jacobian Newton iteration. False (b
     /// unchanged) when there are no factors to use.
-    pub fn solve_with_last_factors(&mut self, b: &mut [f64]) -> Result<bool, String> {
+    pub fn solve_with_last_factors(&mut self, b: &mut [f64]) -> Result<bool, SolverError> {
         let n = self.n;
         if n <= DENSE_MAX {
             if !self.dense_valid || self.factors.len() != n * n {
@@ -88,7 +153,7 @@ impl SparseSystem {
             Some(lu) => {
                 lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(b, n, 1));
                 if b.iter().any(|x| !x.is_finite()) {
-                    return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+                    return Err(SolverError::singular());
                 }
                 Ok(true)
             }
@@ -97,51 +162,70 @@ impl SparseSystem {
     }
 
     /// Factors the matrix and solves A x = b in place (b ← x).
-    pub fn solve(&mut self, b: &mut [f64]) -> Result<(), String> {
+    pub fn solve(&mut self, b: &mut [f64]) -> Result<(), SolverError> {
         let n = self.n;
         if n <= DENSE_MAX {
             return self.solve_dense(b);
         }
-        self.entries.sort_unstable_by_key(|e| (e.1, e.0));
-        self.merged.clear();
-        for &(r, c, v) in &self.entries {
-            match self.merged.last_mut() {
-                Some(t) if t.row == r && t.col == c => t.val += v,
-                _ => self.merged.push(Triplet::new(r, c, v)),
-            }
+        if let Some((r, c)) = self.outside {
+            return Err(SolverError::Input(format!("matrix entry ({r}, {c}) written outside the structural pattern (a contributor's pattern is incomplete)")));
         }
-        let same_pattern = self.pattern.len() == self.merged.len() && self.pattern.iter().zip(&self.merged).all(|(p, t)| p.0 == t.row && p.1 == t.col);
-        let same_values = same_pattern && self.values.len() == self.merged.len() && self.values.iter().zip(&self.merged).all(|(v, t)| v.to_bits() == t.val.to_bits());
-        if same_values {
-            if let Some(lu) = &self.lu {
-                let rhs = faer::MatMut::from_column_major_slice_mut(b, n, 1);
-                lu.solve_in_place(rhs);
-                return Ok(());
-            }
+        let Some(sym) = self.symbolic.clone() else {
+            return Err(SolverError::Input(format!("the {n} × {n} system has no structural pattern (set_pattern)")));
+        };
+        let same_values = self.lu.is_some() && self.factored_values.len() == self.values.len() && self.factored_values.iter().zip(&self.values).all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same_values {
+            self.lu = None;
+            let symref = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+            let mat = SparseColMatRef::new(symref, &self.values);
+            let lu = Lu::try_new_with_symbolic(sym, mat).map_err(|_| SolverError::singular())?;
+            self.factored_values.clear();
+            self.factored_values.extend_from_slice(&self.values);
+            self.lu = Some(lu);
         }
-        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &self.merged).map_err(|e| format!("assembling the system matrix: {e:?}"))?;
-        if !same_pattern || self.symbolic.is_none() {
-            self.symbolic = Some(SymbolicLu::try_new(mat.symbolic()).map_err(|e| format!("symbolic LU: {e:?}"))?);
-            self.pattern = self.merged.iter().map(|t| (t.row, t.col)).collect();
-        }
-        let sym = self.symbolic.clone().expect("symbolic factorization");
-        self.lu = None;
-        let lu = Lu::try_new_with_symbolic(sym, mat.as_ref()).map_err(|e| format!("the system matrix is singular (check joints and fixed bodies): {e:?}"))?;
-        let rhs = faer::MatMut::from_column_major_slice_mut(b, n, 1);
-        lu.solve_in_place(rhs);
-        self.values.clear();
-        self.values.extend(self.merged.iter().map(|t| t.val));
-        self.lu = Some(lu);
+        let lu = self.lu.as_ref().expect("factors");
+        lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(b, n, 1));
         if b.iter().any(|x| !x.is_finite()) {
-            return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+            return Err(SolverError::singular());
         }
         Ok(())
     }
 }
 
+impl Sink for SparseSystem {
+    #[inline]
+    fn add(&mut self, r: usize, c: usize, v: f64) {
+        SparseSystem::add(self, r, c, v)
+    }
+
+    fn add_block(&mut self, r0: usize, c0: usize, rows: usize, cols: usize, b: &[f64], stride: usize, scale: f64) {
+        if self.n <= DENSE_MAX {
+            let n = self.n;
+            for i in 0..rows {
+                let dst = &mut self.dense[(r0 + i) * n + c0..][..cols];
+                for (d, &x) in dst.iter_mut().zip(&b[i * stride..i * stride + cols]) {
+                    let v = scale * x;
+                    if v != 0.0 {
+                        *d += v;
+                    }
+                }
+            }
+        } else {
+            for i in 0..rows {
+                for j in 0..cols {
+                    let v = scale * b[i * stride + j];
+                    if v != 0.0 {
+                        self.add_sparse(r0 + i, c0 + j, v);
+                    }
+                }
+            }
+        }
+    }
+}
+
 impl SparseSystem {
     /// The dense path (see the module docs).
-    fn solve_dense(&mut self, b: &mut [f64]) -> Result<(), String> {
+    fn solve_dense(&mut self, b: &mut [f64]) -> Result<(), SolverError> {
         let n = self.n;
         let reuse = self.dense_valid && self.dense_copy.len() == n * n && {
             let tol = REUSE_TOLERANCE * self.dense_scale;
@@ -158,7 +242,7 @@ impl SparseSystem {
             self.piv.clear();
             self.piv.extend(0..n);
             if !factor_dense(&mut self.factors, &mut self.piv, n, scale) {
-                return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+                return Err(SolverError::singular());
             }
             self.dense_valid = true;
         }
@@ -166,14 +250,14 @@ impl SparseSystem {
     }
 
     /// y = P b, then L y = y (unit lower), U x = y with the current dense factors.
-    fn substitute_dense(&mut self, b: &mut [f64]) -> Result<(), String> {
+    fn substitute_dense(&mut self, b: &mut [f64]) -> Result<(), SolverError> {
         let n = self.n;
         self.y.clear();
         self.y.extend(self.piv.iter().map(|&p| b[p]));
         substitute(&self.factors, &mut self.y, n);
         b[..n].copy_from_slice(&self.y[..n]);
         if b.iter().any(|x| !x.is_finite()) {
-            return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+            return Err(SolverError::singular());
         }
         Ok(())
     }
@@ -364,6 +448,9 @@ mod tests {
         // sparse reference: the same matrix padded beyond DENSE_MAX with an identity block
         let big = DENSE_MAX + 1;
         let mut sparse = SparseSystem::default();
+        let mut pattern: Vec<(usize, usize)> = ent.iter().map(|&(r, c, _)| (r, c)).collect();
+        pattern.extend((n..n + big).map(|k| (k, k)));
+        sparse.set_pattern(n + big, &pattern).unwrap();
         sparse.begin(n + big);
         for &(r, c, v) in &ent {
             sparse.add(r, c, v);
@@ -382,6 +469,41 @@ mod tests {
         s.add(0, 0, 1.0);
         s.add(1, 0, 1.0);
         assert!(s.solve(&mut [1.0, 2.0]).is_err(), "singular");
+    }
+
+    /// The sparse path keeps the structure given at set-up: entries that are zero in one
+    /// assembly stay in it (the factorization is numeric only, same solution as with the entry
+    /// absent), the diagonal is always there, and a write outside the structure is an error
+    /// naming the entry, not a silently wrong matrix.
+    #[test]
+    fn test_linsolve_fixed_pattern() {
+        let n = DENSE_MAX + 4;
+        let mut s = SparseSystem::default();
+        let pattern: Vec<(usize, usize)> = (0..n - 1).flat_map(|i| [(i, i + 1), (i + 1, i)]).collect();
+        s.set_pattern(n, &pattern).unwrap();
+        for round in 0..3 {
+            s.begin(n);
+            for i in 0..n {
+                s.add(i, i, 4.0 + i as f64);
+                if i + 1 < n && round != 1 {
+                    s.add(i, i + 1, -1.0);
+                    s.add(i + 1, i, -1.0);
+                }
+            }
+            let mut b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 3) as f64).collect();
+            let b0 = b.clone();
+            s.solve(&mut b).unwrap();
+            for i in 0..n {
+                let off = if round != 1 { (if i > 0 { -b[i - 1] } else { 0.0 }) + (if i + 1 < n { -b[i + 1] } else { 0.0 }) } else { 0.0 };
+                let r = (4.0 + i as f64) * b[i] + off - b0[i];
+                assert!(r.abs() < 1e-12, "round {round} row {i}: residual {r}");
+            }
+        }
+        s.begin(n);
+        s.add(0, 5, 1.0);
+        let e = s.solve(&mut vec![0.0; n]).unwrap_err();
+        assert!(e.to_string().contains("(0, 5) written outside the structural pattern"), "{e}");
+        assert!(SparseSystem::default().set_pattern(n, &[(n, 0)]).is_err());
     }
 
     /// The dispatched (AVX2 where available) and the portable LU and substitutions give the same

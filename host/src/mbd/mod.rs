@@ -9,21 +9,28 @@
 //! RM3) step in joint coordinates instead, a k × k solve with the multipliers recovered after
 //! convergence ([`reduced`]); the same equations, so the same results to round-off.
 //!
-//! The assembly runs over "items that own degrees of freedom" ([`item::DofItem`]); rigid bodies
-//! are the first kind, finite elements (beams, mooring lines) plug in the same way.
+//! The assembly runs over dof owners ([`owner::DofOwner`]: rigid bodies, finite-element
+//! meshes) and contributors — loads ([`load::Load`]: the hydrodynamics, PTOs, springs) and
+//! joints between attachments ([`joint::Attachment`]) — that write into one sink scaled by the
+//! integrator's factors ([`owner::Krm`]); the sparse structure is fixed at set-up.
 
 pub mod body;
+pub mod error;
 pub mod integrator;
-pub mod item;
 pub mod joint;
 pub mod linsolve;
+pub mod load;
+pub mod owner;
 pub mod pto;
 pub mod reduced;
 pub mod rotation;
+pub mod spring;
 pub mod system;
 
 pub use body::{Pose, RigidBody, Twist};
+pub use error::SolverError;
 pub use integrator::GeneralizedAlpha;
-pub use joint::{Joint, JointType};
-pub use pto::{Pto, PtoLaw};
+pub use joint::{Attachment, Joint, JointType};
+pub use load::Load;
+pub use pto::{Pto, PtoLaw, PtoLoad};
 pub use system::{StepReport, System};

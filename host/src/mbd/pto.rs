@@ -10,7 +10,10 @@
 //! Power absorbed by the PTO (output `<pto>.power`): P = −F ẋ (or −M ω); for a pure damper
 //! P = c ẋ² ≥ 0.
 
-use super::body::{Pose, Twist};
+use super::body::{RigidBody, Twist};
+use super::error::SolverError;
+use super::load::Load;
+use super::owner::{Krm, Pattern, Sink, View};
 use nalgebra::{UnitQuaternion, Vector3};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -63,20 +66,21 @@ fn table(t: &[[f64; 2]], x: f64) -> f64 {
 }
 
 impl Pto {
-    fn side(side: &(Option<usize>, Vector3<f64>), poses: &[Pose], twists: &[Twist]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, UnitQuaternion<f64>, Twist) {
+    fn side(side: &(Option<usize>, Vector3<f64>), bodies: &[RigidBody]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, UnitQuaternion<f64>, Twist) {
         match side.0 {
             Some(i) => {
-                let lever = poses[i].q * side.1;
-                (poses[i].r + lever, lever, twists[i].point_velocity(&lever), poses[i].q, twists[i])
+                let (pose, twist) = (&bodies[i].pose, &bodies[i].twist);
+                let lever = pose.q * side.1;
+                (pose.r + lever, lever, twist.point_velocity(&lever), pose.q, *twist)
             }
             None => (side.1, Vector3::zeros(), Vector3::zeros(), UnitQuaternion::identity(), Twist::default()),
         }
     }
 
     /// Stroke, rate, force (on body 2, along/about e), absorbed power and the rows j_a, j_b.
-    pub fn evaluate(&self, poses: &[Pose], twists: &[Twist]) -> PtoState {
-        let (pa, la, va, qa, ta) = Self::side(&self.a, poses, twists);
-        let (pb, lb, vb, qb, tb) = Self::side(&self.b, poses, twists);
+    pub fn evaluate(&self, bodies: &[RigidBody]) -> PtoState {
+        let (pa, la, va, qa, ta) = Self::side(&self.a, bodies);
+        let (pb, lb, vb, qb, tb) = Self::side(&self.b, bodies);
         let e = qa * self.axis;
         let (x, xdot, ja, jb) = if self.rotational {
             let rel = qb * qa.inverse();
@@ -111,5 +115,87 @@ impl Pto {
                 (slope(force, st.x).max(0.0), slope(velocity, st.xdot).max(0.0))
             }
         }
+    }
+}
+
+/// A PTO as a load of the system: the generalized forces ±j_kᵀ F on its two bodies and the
+/// tangent (k·k_pto + r·c_pto) jᵀ j; output columns `<p>.power`, `<p>.force`, `<p>.stroke`,
+/// `<p>.rate`.
+pub struct PtoLoad {
+    /// The PTO.
+    pub pto: Pto,
+    /// Its kinematics and force at the last evaluation.
+    pub state: PtoState,
+}
+
+impl PtoLoad {
+    /// The load of `pto` (state zero until evaluated).
+    pub fn new(pto: Pto) -> PtoLoad {
+        PtoLoad { pto, state: PtoState::default() }
+    }
+}
+
+impl Load for PtoLoad {
+    fn evaluate(&mut self, view: &View, _t: f64, q: &mut [f64]) -> Result<(), SolverError> {
+        let st = self.pto.evaluate(view.bodies);
+        if let Some(o) = self.pto.a.0.and_then(|i| view.layout.body(i)) {
+            for d in 0..6 {
+                q[o + d] -= st.ja[d] * st.force;
+            }
+        }
+        if let Some(o) = self.pto.b.0.and_then(|i| view.layout.body(i)) {
+            for d in 0..6 {
+                q[o + d] += st.jb[d] * st.force;
+            }
+        }
+        self.state = st;
+        Ok(())
+    }
+
+    fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
+        let st = &self.state;
+        let (k, c) = self.pto.tangent(st);
+        let w = f.k * k + f.r * c;
+        if w == 0.0 {
+            return;
+        }
+        let sides = [(self.pto.a.0, -1.0, st.ja), (self.pto.b.0, 1.0, st.jb)];
+        for (bi, si, ji) in sides {
+            let Some(oi) = bi.and_then(|i| view.layout.body(i)) else { continue };
+            for (bj, sj, jj) in sides {
+                let Some(oj) = bj.and_then(|i| view.layout.body(i)) else { continue };
+                let mut local = [0.0; 36];
+                for r in 0..6 {
+                    for c2 in 0..6 {
+                        local[r * 6 + c2] = w * si * sj * ji[r] * jj[c2];
+                    }
+                }
+                sink.add_block(oi, oj, 6, 6, &local, 6, 1.0);
+            }
+        }
+    }
+
+    fn pattern(&self, view: &View, out: &mut Pattern) {
+        let offsets: Vec<usize> = [self.pto.a.0, self.pto.b.0].iter().filter_map(|b| b.and_then(|i| view.layout.body(i))).collect();
+        for &oi in &offsets {
+            for &oj in &offsets {
+                out.block(oi..oi + 6, oj..oj + 6);
+            }
+        }
+    }
+
+    fn columns(&self, out: &mut Vec<String>) {
+        for s in ["power", "force", "stroke", "rate"] {
+            out.push(format!("{}.{s}", self.pto.name));
+        }
+    }
+
+    fn write(&self, out: &mut Vec<f64>) {
+        let st = &self.state;
+        out.extend_from_slice(&[st.power, st.force, st.x, st.xdot]);
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

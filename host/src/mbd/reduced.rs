@@ -28,7 +28,9 @@
 //! zero, so the orientations stay bit-for-bit constant); entries ≤ [`ROTATION_TOLERANCE`] of
 //! translations are cleared the same way (round-off of the eigen solver).
 
+use super::error::SolverError;
 use super::linsolve::{factor_dense, substitute};
+use super::owner::Sink;
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Eigenvalues of Φ_qᵀΦ_q at most this fraction of the largest span the null space.
@@ -130,7 +132,7 @@ impl Reduced {
 
     /// Forms S = NᵀHN from the assembled H and solves S Δs̈ = Nᵀ r, writing Δa = N Δs̈ into
     /// `da` (length n). `fresh` = false reuses the last factors of S when it has any.
-    pub fn solve(&mut self, r: &[f64], da: &mut [f64], fresh: bool) -> Result<(), String> {
+    pub fn solve(&mut self, r: &[f64], da: &mut [f64], fresh: bool) -> Result<(), SolverError> {
         let (n, k) = (self.n, self.k);
         if fresh || !self.factored {
             // S_ic = Σ N_di H_de N_ec over the nonzero entries of N
@@ -149,7 +151,7 @@ impl Reduced {
             self.piv.iter_mut().enumerate().for_each(|(i, p)| *p = i);
             self.factored = factor_dense(&mut self.factors, &mut self.piv, k, scale);
             if !self.factored {
-                return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+                return Err(SolverError::singular());
             }
         }
         for i in 0..k {
@@ -166,7 +168,7 @@ impl Reduced {
             }
         }
         if da[..n].iter().any(|x| !x.is_finite()) {
-            return Err("the system matrix is singular (a body without mass or inertia, or redundant joints)".into());
+            return Err(SolverError::singular());
         }
         Ok(())
     }
@@ -174,7 +176,7 @@ impl Reduced {
     /// The multipliers of the converged step: (Φ_q Φ_qᵀ) λ = Φ_q f with f = r − H Δa (`r` the
     /// residual before the last update `da`, which is zero outside the dof N touches); `jac` is
     /// Φ_q (m × n) at the last iterate.
-    pub fn multipliers(&mut self, jac: &[f64], r: &[f64], da: &[f64], lambda: &mut [f64]) -> Result<(), String> {
+    pub fn multipliers(&mut self, jac: &[f64], r: &[f64], da: &[f64], lambda: &mut [f64]) -> Result<(), SolverError> {
         let (n, m) = (self.n, self.m);
         for (row, f) in self.f.iter_mut().enumerate() {
             let h = &self.h[row * n..(row + 1) * n];
@@ -190,7 +192,7 @@ impl Reduced {
                     let s = g - (0..j).map(|p| self.chol[i * m + p] * self.chol[j * m + p]).sum::<f64>();
                     if i == j {
                         if !(s > 0.0) {
-                            return Err("the joint Jacobian lost full row rank (redundant joints)".into());
+                            return Err(SolverError::Singular { detail: "the joint Jacobian lost full row rank: redundant joints".into() });
                         }
                         self.chol[i * m + i] = s.sqrt();
                     } else {
@@ -212,6 +214,31 @@ impl Reduced {
             lambda[i] = (self.y[i] - s) / self.chol[i * m + i];
         }
         Ok(())
+    }
+}
+
+impl Sink for Reduced {
+    #[inline]
+    fn add(&mut self, r: usize, c: usize, v: f64) {
+        Reduced::add(self, r, c, v)
+    }
+
+    fn add_block(&mut self, r0: usize, c0: usize, rows: usize, cols: usize, b: &[f64], stride: usize, scale: f64) {
+        let n = self.n;
+        if r0 + rows > n || c0 + cols > n {
+            for i in 0..rows {
+                for j in 0..cols {
+                    self.add(r0 + i, c0 + j, scale * b[i * stride + j]);
+                }
+            }
+            return;
+        }
+        for i in 0..rows {
+            let dst = &mut self.h[(r0 + i) * n + c0..][..cols];
+            for (d, &x) in dst.iter_mut().zip(&b[i * stride..i * stride + cols]) {
+                *d += scale * x;
+            }
+        }
     }
 }
 
