@@ -22,12 +22,14 @@
 //!
 //! Equation numbers refer to Ogden et al., "HydroChrono", EWTEC 2023.
 //!
-//! Evaluation ([`WaveField::elevation`]) never allocates: it is called every time step.
+//! Evaluation ([`WaveField::elevation`], [`WaveField::kinematics`]: particle velocity and
+//! acceleration, [`kinematics`]) never allocates: it is called every time step.
 
 pub mod dispersion;
 pub mod harmonic_table;
 pub mod imported;
 pub mod irregular;
+pub mod kinematics;
 pub mod ramp;
 pub mod phasors;
 pub mod regular;
@@ -36,6 +38,7 @@ pub mod spectrum;
 
 pub use dispersion::wavenumber;
 pub use harmonic_table::HarmonicTable;
+pub use kinematics::{Kinematics, Stretching};
 pub use phasors::Phasors;
 pub use ramp::Ramp;
 pub use rng::Rng;
