@@ -7,6 +7,7 @@
 //! - [`run`]: running a loaded case end to end;
 //! - [`mbd`]: the multibody core (bodies, joints, PTOs, the implicit integrator);
 //! - [`coupling`]: the hydro coupling trait (`direct` and `fmu`);
+//! - [`fea`]: finite elements (ANCF cables for mooring lines) and their loads;
 //! - [`output`]: streaming CSV + HDF5 writers and the PNG plot of the main response;
 //! - [`plot`]: self-contained PNG line plots (no system fonts);
 //! - [`progress`]: the progress bar on stderr;
@@ -15,6 +16,7 @@
 
 pub mod case;
 pub mod coupling;
+pub mod fea;
 pub mod malloc_tuning;
 pub mod mbd;
 pub mod output;

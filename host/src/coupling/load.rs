@@ -60,10 +60,12 @@ impl Load for HydroLoad {
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         self.fill_inputs(view);
         self.coupling.forces(t, &self.q_bem, &self.v_bem, &mut self.out).map_err(SolverError::Load)?;
+        // a static solve takes the hydrostatics alone (still water, no radiation memory)
+        let f = if view.statics { &self.out.hydrostatic } else { &self.out.total };
         for (bb, &sb) in self.body_of_bem.iter().enumerate() {
             if let Some(o) = view.layout.body(sb) {
                 for d in 0..6 {
-                    q[o + d] += self.out.total[6 * bb + d];
+                    q[o + d] += f[6 * bb + d];
                 }
             }
         }

@@ -55,6 +55,14 @@ pub enum Attachment {
         /// Offset of the point from the CG (m, world axes at equilibrium).
         s: Vector3<f64>,
     },
+    /// A node of a cable (its position; a cable node has no orientation, so it only takes
+    /// spherical joints).
+    CableNode {
+        /// Cable index into the system's cables.
+        cable: usize,
+        /// Node index along the cable (0 = end A).
+        node: usize,
+    },
 }
 
 /// The global dof a side's Jacobian (δr, δθ) acts on: the first translation dof and the first
@@ -84,8 +92,13 @@ impl Attachment {
     pub fn body(&self) -> Option<usize> {
         match self {
             Attachment::Body { body, .. } => Some(*body),
-            Attachment::Ground(_) => None,
+            _ => None,
         }
+    }
+
+    /// True for an attachment with no orientation (a cable node).
+    pub fn is_point_only(&self) -> bool {
+        matches!(self, Attachment::CableNode { .. })
     }
 
     /// The global dof of this side in the current layout.
@@ -96,6 +109,7 @@ impl Attachment {
                 Some(o) => SideDofs { trans: Some(o), rot: Some(o + 3) },
                 None => SideDofs::default(),
             },
+            Attachment::CableNode { cable, node } => SideDofs { trans: Some(view.layout.cable(*cable) + 6 * node), rot: None },
         }
     }
 }
@@ -138,6 +152,7 @@ fn geo(side: &Attachment, view: &View) -> Geo {
             Geo { p: pose.r + lever, lever, rot: pose.q }
         }
         Attachment::Ground(p) => Geo { p: *p, lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
+        Attachment::CableNode { cable, node } => Geo { p: Vector3::from(view.cables[*cable].node_position(*node)), lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
     }
 }
 
@@ -237,8 +252,8 @@ mod tests {
                 b
             })
             .collect();
-        let layout = Layout::new(&bodies);
-        let view = View { bodies: &bodies, layout: &layout, gravity: 0.0 };
+        let layout = Layout::new(&bodies, &[]);
+        let view = View { bodies: &bodies, cables: &[], layout: &layout, gravity: 0.0, statics: false };
         let mut rows = vec![Row::default(); j.rows()];
         j.evaluate(&view, &mut rows);
         rows

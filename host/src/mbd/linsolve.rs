@@ -125,6 +125,53 @@ impl SparseSystem {
         }
     }
 
+    /// Replaces row r of the assembled matrix by the identity row (1 on the diagonal): the
+    /// unknown r is held (a static solve with bodies held in place).
+    pub fn set_identity_row(&mut self, r: usize) {
+        let n = self.n;
+        if n <= DENSE_MAX {
+            self.dense[r * n..(r + 1) * n].iter_mut().for_each(|x| *x = 0.0);
+            self.dense[r * n + r] = 1.0;
+        } else {
+            for c in 0..n {
+                let (lo, hi) = (self.col_ptr[c], self.col_ptr[c + 1]);
+                if let Ok(k) = self.row_idx[lo..hi].binary_search(&r) {
+                    self.values[lo + k] = if c == r { 1.0 } else { 0.0 };
+                }
+            }
+        }
+    }
+
+    /// Whether x solves the assembled system A x = b to working accuracy:
+    /// ‖A x − b‖∞ ≤ 1e-8 (‖A‖∞ ‖x‖∞ + ‖b‖∞). A numerically singular matrix (a free direction
+    /// without stiffness in a static solve) gives finite garbage from the LU; this tells.
+    pub fn solution_is_accurate(&self, x: &[f64], b: &[f64]) -> bool {
+        let n = self.n;
+        let mut ax = vec![0.0; n];
+        let mut anorm = 0.0f64;
+        if n <= DENSE_MAX {
+            for r in 0..n {
+                let row = &self.dense[r * n..(r + 1) * n];
+                ax[r] = row.iter().zip(x).map(|(a, b)| a * b).sum();
+                anorm = anorm.max(row.iter().map(|a| a.abs()).sum());
+            }
+        } else {
+            let mut rowsum = vec![0.0f64; n];
+            for c in 0..n {
+                for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                    let r = self.row_idx[k];
+                    ax[r] += self.values[k] * x[c];
+                    rowsum[r] += self.values[k].abs();
+                }
+            }
+            anorm = rowsum.iter().fold(0.0f64, |m, v| m.max(*v));
+        }
+        let xn = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let bn = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let res = ax.iter().zip(b).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        res.is_finite() && res <= 1e-8 * (anorm * xn + bn)
+    }
+
     /// The sparse path of [`SparseSystem::add`]: a binary search among column c's rows.
     fn add_sparse(&mut self, r: usize, c: usize, v: f64) {
         if c + 1 < self.col_ptr.len() {

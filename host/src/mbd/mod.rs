@@ -33,4 +33,4 @@ pub use integrator::GeneralizedAlpha;
 pub use joint::{Attachment, Joint, JointType};
 pub use load::Load;
 pub use pto::{Pto, PtoLaw, PtoLoad};
-pub use system::{StepReport, System};
+pub use system::{Linearization, StaticOptions, StaticReport, StepReport, System};

@@ -19,6 +19,7 @@
 //! set-up and only its values change.
 
 use super::body::{RigidBody, Twist};
+use crate::fea::Cable;
 
 /// The integrator's factors of the Newton matrix H = m·M + r·R + k·K (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -164,18 +165,21 @@ impl DofOwner for RigidBody {
     }
 }
 
-/// Where each owner's dof start in the global vectors.
+/// Where each owner's dof start in the global vectors: the rigid bodies first (6 each, none
+/// when fixed), then each cable's nodes (a contiguous, banded block per cable).
 #[derive(Clone, Debug, Default)]
 pub struct Layout {
     /// Per rigid body: its first dof, `None` when fixed.
     pub bodies: Vec<Option<usize>>,
+    /// Per cable: its first dof.
+    pub cables: Vec<usize>,
     /// Total number of dof n.
     pub n: usize,
 }
 
 impl Layout {
-    /// The layout of `bodies` in order (6 dof each, none when fixed).
-    pub fn new(bodies: &[RigidBody]) -> Layout {
+    /// The layout of `bodies`, then `cables`, in order.
+    pub fn new(bodies: &[RigidBody], cables: &[Cable]) -> Layout {
         let mut n = 0;
         let mut offsets = Vec::with_capacity(bodies.len());
         for b in bodies {
@@ -183,13 +187,24 @@ impl Layout {
             offsets.push(if k > 0 { Some(n) } else { None });
             n += k;
         }
-        Layout { bodies: offsets, n }
+        let mut cable_offsets = Vec::with_capacity(cables.len());
+        for c in cables {
+            cable_offsets.push(n);
+            n += c.n_dof();
+        }
+        Layout { bodies: offsets, cables: cable_offsets, n }
     }
 
     /// The first dof of body `i`, `None` when fixed.
     #[inline]
     pub fn body(&self, i: usize) -> Option<usize> {
         self.bodies[i]
+    }
+
+    /// The first dof of cable `i`.
+    #[inline]
+    pub fn cable(&self, i: usize) -> usize {
+        self.cables[i]
     }
 }
 
@@ -198,8 +213,12 @@ impl Layout {
 pub struct View<'a> {
     /// The rigid bodies.
     pub bodies: &'a [RigidBody],
+    /// The cables (mooring lines).
+    pub cables: &'a [Cable],
     /// The dof layout.
     pub layout: &'a Layout,
     /// Gravitational acceleration (m/s²).
     pub gravity: f64,
+    /// True in a static solve: loads leave out what depends on time (waves, wave excitation).
+    pub statics: bool,
 }

@@ -1,7 +1,7 @@
 //! The assembled multibody system and its time step.
 //!
-//! The unknowns are the dof of the owners ([`super::owner::DofOwner`]: rigid bodies) in the
-//! order of the [`Layout`], then the multipliers of the joints' constraint rows. One Newton
+//! The unknowns are the dof of the owners ([`super::owner::DofOwner`]: rigid bodies, then
+//! cables) in the order of the [`Layout`], then the multipliers of the joints' constraint rows. One Newton
 //! iteration of the generalized-α step ([`super::integrator`]) evaluates
 //!
 //!   r = Q − M a − Φ_qᵀ λ,   Q = Σ_owners Q_own + Σ_loads Q_load,   M a = Σ_owners M a + Σ_loads M_load a,
@@ -20,6 +20,11 @@ use super::load::Load;
 use super::owner::{DofOwner, Krm, Layout, Pattern, Sink, View};
 use super::reduced::Reduced;
 use super::spring::BodySpring;
+use crate::fea::Cable;
+
+#[path = "statics.rs"]
+pub mod statics;
+pub use statics::{StaticOptions, StaticReport};
 
 /// Newton statistics of one step.
 #[derive(Clone, Copy, Debug, Default)]
@@ -28,9 +33,39 @@ pub struct StepReport {
     pub constraint_error: f64,
 }
 
+/// The dense linearization of [`System::linearization`].
+#[derive(Clone, Debug)]
+pub struct Linearization {
+    /// Number of dof and of constraint rows.
+    pub n: usize,
+    pub m: usize,
+    /// K = −∂Q/∂q, R = −∂Q/∂v, M (n × n, row-major).
+    pub k: Vec<f64>,
+    pub r: Vec<f64>,
+    pub mass: Vec<f64>,
+    /// Φ_q (m × n, row-major).
+    pub jacobian: Vec<f64>,
+}
+
+/// A dense n × n sink (entries outside it ignored).
+struct DenseSink {
+    n: usize,
+    values: Vec<f64>,
+}
+
+impl Sink for DenseSink {
+    fn add(&mut self, r: usize, c: usize, v: f64) {
+        if r < self.n && c < self.n {
+            self.values[r * self.n + c] += v;
+        }
+    }
+}
+
 /// Bodies, joints and loads, with the integrator state.
 pub struct System {
     pub bodies: Vec<RigidBody>,
+    /// The cables (mooring lines), owners of their nodes' dof after the bodies'.
+    pub cables: Vec<Cable>,
     pub joints: Vec<Joint>,
     /// Every force that is not an owner's own: the bodies' linear springs (first, one per body
     /// that has one), then the loads given to [`System::new`] in their order.
@@ -43,6 +78,8 @@ pub struct System {
     /// Step in joint coordinates when the joints lock every rotation ([`super::reduced`]);
     /// default true. False forces the full saddle-point solve (tests compare the two).
     pub joint_coordinates: bool,
+    /// True while a static solve runs ([`View::statics`]).
+    statics: bool,
     // --- derived layout
     layout: Layout,
     m: usize,
@@ -82,7 +119,13 @@ impl System {
     /// Builds the system. A body with `linear_damping` or `linear_stiffness` gets a
     /// [`BodySpring`] load, placed before `loads` (the hydrodynamics, PTOs, …).
     pub fn new(bodies: Vec<RigidBody>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
-        let layout = Layout::new(&bodies);
+        System::with_cables(bodies, Vec::new(), joints, loads, gravity, rho_inf, tolerance, max_iterations)
+    }
+
+    /// [`System::new`] with cables (their dof after the bodies').
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_cables(bodies: Vec<RigidBody>, cables: Vec<Cable>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
+        let layout = Layout::new(&bodies, &cables);
         let n = layout.n;
         let mut all: Vec<Box<dyn Load>> = Vec::with_capacity(loads.len() + bodies.len());
         for (i, b) in bodies.iter().enumerate() {
@@ -94,6 +137,7 @@ impl System {
         let m = joints.iter().map(|j| j.rows()).sum();
         let mut sys = System {
             bodies,
+            cables,
             joints,
             loads: all,
             gravity,
@@ -101,6 +145,7 @@ impl System {
             tolerance,
             max_iterations,
             joint_coordinates: true,
+            statics: false,
             layout,
             m,
             joint_dofs: Vec::new(),
@@ -132,7 +177,7 @@ impl System {
     }
 
     fn view(&self) -> View<'_> {
-        View { bodies: &self.bodies, layout: &self.layout, gravity: self.gravity }
+        View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics }
     }
 
     fn compute_joint_dofs(&self) -> Vec<(SideDofs, SideDofs, usize)> {
@@ -220,7 +265,7 @@ impl System {
 
     /// The constraint rows Φ, Φ_q at the current state (into `self.rows`).
     fn evaluate_joints(&mut self) {
-        let view = View { bodies: &self.bodies, layout: &self.layout, gravity: self.gravity };
+        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
             j.evaluate(&view, &mut self.rows[k..k + j.rows()]);
         }
@@ -233,7 +278,11 @@ impl System {
             let Some(o) = self.layout.body(i) else { continue };
             b.own_forces(self.gravity, &mut self.q_vec[o..o + 6]);
         }
-        let view = View { bodies: &self.bodies, layout: &self.layout, gravity: self.gravity };
+        for (i, c) in self.cables.iter().enumerate() {
+            let o = self.layout.cable(i);
+            c.own_forces(self.gravity, &mut self.q_vec[o..o + c.n_dof()]);
+        }
+        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in self.loads.iter_mut() {
             l.evaluate(&view, t, &mut self.q_vec)?;
         }
@@ -244,6 +293,11 @@ impl System {
     /// given to the linear solver once.
     fn set_pattern(&mut self) -> Result<(), SolverError> {
         let n = self.layout.n;
+        for j in &self.joints {
+            if (j.a.is_point_only() || j.b.is_point_only()) && j.kind != super::joint::JointType::Spherical {
+                return Err(SolverError::Input(format!("joint {:?}: a cable node has no orientation and takes only a spherical joint (a pin), not {:?}", j.name, j.kind)));
+            }
+        }
         let mut p = Pattern::default();
         if n + self.m > DENSE_MAX {
             let view = self.view();
@@ -251,6 +305,9 @@ impl System {
                 if let Some(o) = self.layout.body(i) {
                     b.pattern(o, &mut p);
                 }
+            }
+            for (i, c) in self.cables.iter().enumerate() {
+                c.pattern(self.layout.cable(i), &mut p);
             }
             for l in &self.loads {
                 l.pattern(&view, &mut p);
@@ -292,6 +349,11 @@ impl System {
             b.add_mass(o, f.m, sink);
             b.add_own_tangent(o, f, sink);
         }
+        for (i, c) in self.cables.iter().enumerate() {
+            let o = self.layout.cable(i);
+            c.add_mass(o, f.m, sink);
+            c.add_own_tangent(o, f, sink);
+        }
         for l in &self.loads {
             l.tangent(&view, f, sink);
         }
@@ -323,7 +385,11 @@ impl System {
             let Some(o) = self.layout.body(i) else { continue };
             b.subtract_mass_times(&self.a[o..o + 6], &mut self.rhs[o..o + 6]);
         }
-        let view = View { bodies: &self.bodies, layout: &self.layout, gravity: self.gravity };
+        for (i, c) in self.cables.iter().enumerate() {
+            let (o, k) = (self.layout.cable(i), c.n_dof());
+            c.subtract_mass_times(&self.a[o..o + k], &mut self.rhs[o..o + k]);
+        }
+        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in &self.loads {
             l.subtract_inertia(&view, &self.a, &mut self.rhs[..n]);
         }
@@ -368,7 +434,7 @@ impl System {
         self.abar.copy_from_slice(&self.a);
         self.prev_count = 0;
         self.reduced = None;
-        if self.joint_coordinates && n + self.m <= DENSE_MAX {
+        if self.joint_coordinates && n + self.m <= DENSE_MAX && self.cables.is_empty() {
             // only where it is measured to win: small rigid systems (the sphere, RM3)
             self.fill_jacobian();
             let mut rotational = vec![false; n];
@@ -403,6 +469,26 @@ impl System {
         }
     }
 
+    /// The dense linearization at the current state: K = −∂Q/∂q, R = −∂Q/∂v and M (n × n each,
+    /// row-major) and Φ_q (m × n), for modal analysis (natural periods) and tests.
+    pub fn linearization(&mut self) -> Result<Linearization, SolverError> {
+        self.evaluate(self.t)?;
+        let n = self.layout.n;
+        let mut out = Linearization { n, m: self.m, k: vec![0.0; n * n], r: vec![0.0; n * n], mass: vec![0.0; n * n], jacobian: vec![0.0; self.m * n] };
+        for (f, dst) in [(Krm { k: 1.0, r: 0.0, m: 0.0 }, 0), (Krm { k: 0.0, r: 1.0, m: 0.0 }, 1), (Krm { k: 0.0, r: 0.0, m: 1.0 }, 2)] {
+            let mut sink = DenseSink { n, values: vec![0.0; n * n] };
+            self.assemble_into(f, false, &mut sink);
+            match dst {
+                0 => out.k = sink.values,
+                1 => out.r = sink.values,
+                _ => out.mass = sink.values,
+            }
+        }
+        self.fill_jacobian();
+        out.jacobian.copy_from_slice(&self.jac);
+        Ok(out)
+    }
+
     /// Loads' outputs at the current state (after a step, for outputs).
     pub fn refresh_outputs(&mut self) -> Result<(), SolverError> {
         self.evaluate(self.t)
@@ -411,7 +497,7 @@ impl System {
     /// Commits the current state to the loads' histories (the radiation memory) and advances
     /// them to t + h.
     pub fn commit_hydro(&mut self, h: f64) -> Result<(), SolverError> {
-        let view = View { bodies: &self.bodies, layout: &self.layout, gravity: self.gravity };
+        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in self.loads.iter_mut() {
             l.commit(&view, self.t, h)?;
         }
@@ -430,6 +516,11 @@ impl System {
             if let Some(o) = self.layout.body(i) {
                 b.velocity(&mut self.v_n[o..o + 6]);
             }
+        }
+        for (i, c) in self.cables.iter_mut().enumerate() {
+            c.begin_step();
+            let o = self.layout.cable(i);
+            c.velocity(&mut self.v_n[o..o + c.n_dof()]);
         }
         let mut a_n = std::mem::take(&mut self.a_n);
         let mut abar_n = std::mem::take(&mut self.abar_n);
@@ -502,6 +593,10 @@ impl System {
         for (i, b) in self.bodies.iter_mut().enumerate() {
             let Some(o) = self.layout.body(i) else { continue };
             b.set_trial(&self.dq[o..o + 6], &self.v1[o..o + 6]);
+        }
+        for (i, c) in self.cables.iter_mut().enumerate() {
+            let (o, k) = (self.layout.cable(i), c.n_dof());
+            c.set_trial(&self.dq[o..o + k], &self.v1[o..o + k]);
         }
     }
 

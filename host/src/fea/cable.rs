@@ -1,0 +1,234 @@
+//! A cable (a mooring line): a mesh of ANCF cable elements ([`super::ancf_cable`]) that owns
+//! its nodes. Node i has 6 dof, its position rᵢ and slope r′ᵢ (vector space R³ × R³, so the
+//! increment is plain addition), numbered node after node from end A (the anchor) to end B (the
+//! fairlead): element k couples the 12 consecutive dof 6k … 6k + 11, so the cable's matrix is
+//! banded (half-bandwidth 11).
+//!
+//! Its own forces are the elements' internal forces and the weight in air, −m g ẑ per unit
+//! length as consistent nodal loads ∫ m g Sᵢ dx = m g (L/2, L²/12, L/2, −L²/12), plus the weight
+//! of point masses (clump weights) at nodes; buoyancy, seabed contact and Morison loads act on it
+//! as loads ([`super::line_loads`]).
+
+use super::ancf_cable::{interpolate, internal_forces, mass_scalar, shape, shape_x, CableSection};
+use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
+
+/// An ANCF cable mesh (module docs).
+#[derive(Clone, Debug)]
+pub struct Cable {
+    /// Name (output column prefix).
+    pub name: String,
+    /// Section properties (uniform along the cable).
+    pub section: CableSection,
+    /// Unstretched length of each element (m).
+    pub lengths: Vec<f64>,
+    /// Node states (rᵢ, r′ᵢ), 6 per node.
+    pub q: Vec<f64>,
+    /// Node velocities (ṙᵢ, ṙ′ᵢ).
+    pub v: Vec<f64>,
+    /// Point masses (node, kg) — clump weights.
+    pub point_masses: Vec<(usize, f64)>,
+    q_n: Vec<f64>,
+}
+
+impl Cable {
+    /// A cable of `n_elements` equal elements over the unstretched length `length`, its nodes
+    /// placed by `place(s)` = (position, slope) at unstretched arc length s from end A, at rest.
+    pub fn new(name: impl Into<String>, section: CableSection, n_elements: usize, length: f64, place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
+        let l = length / n_elements as f64;
+        let mut q = Vec::with_capacity(6 * (n_elements + 1));
+        for i in 0..=n_elements {
+            let (r, t) = place(l * i as f64);
+            q.extend_from_slice(&r);
+            q.extend_from_slice(&t);
+        }
+        let n = q.len();
+        Cable { name: name.into(), section, lengths: vec![l; n_elements], q_n: q.clone(), q, v: vec![0.0; n], point_masses: Vec::new() }
+    }
+
+    /// Number of nodes.
+    pub fn n_nodes(&self) -> usize {
+        self.q.len() / 6
+    }
+
+    /// Number of elements.
+    pub fn n_elements(&self) -> usize {
+        self.lengths.len()
+    }
+
+    /// Total unstretched length (m).
+    pub fn length(&self) -> f64 {
+        self.lengths.iter().sum()
+    }
+
+    /// Position of node i (m).
+    pub fn node_position(&self, i: usize) -> [f64; 3] {
+        [self.q[6 * i], self.q[6 * i + 1], self.q[6 * i + 2]]
+    }
+
+    /// Element k's 12 dof (r_a, r′_a, r_b, r′_b) and their velocities.
+    pub fn element(&self, k: usize) -> (&[f64], &[f64]) {
+        (&self.q[6 * k..6 * k + 12], &self.v[6 * k..6 * k + 12])
+    }
+
+    /// Position, velocity and tangent r_x of element k at ξ ∈ [0, 1].
+    pub fn point(&self, k: usize, xi: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let l = self.lengths[k];
+        let (e, ed) = self.element(k);
+        let s = shape(xi, l);
+        (interpolate(&s, e), interpolate(&s, ed), interpolate(&shape_x(xi, l), e))
+    }
+
+    /// Axial force T (N) of element k at ξ.
+    pub fn tension(&self, k: usize, xi: f64) -> f64 {
+        super::ancf_cable::axial_force(&self.section, self.lengths[k], self.element(k).0, xi)
+    }
+
+    /// Kinetic energy ½ vᵀ M v (J), for tests.
+    pub fn kinetic_energy(&self) -> f64 {
+        let mut mv = vec![0.0; self.v.len()];
+        self.subtract_mass_times(&self.v, &mut mv);
+        -0.5 * mv.iter().zip(&self.v).map(|(a, b)| a * b).sum::<f64>()
+    }
+
+    /// Strain energy of the elements (J), by the same quadrature, for tests.
+    pub fn strain_energy(&self) -> f64 {
+        let sec = &self.section;
+        let mut u = 0.0;
+        for k in 0..self.n_elements() {
+            let l = self.lengths[k];
+            let e = self.element(k).0;
+            for &(xi, w) in &super::ancf_cable::GAUSS5 {
+                let rx = interpolate(&shape_x(xi, l), e);
+                let lambda = (rx[0] * rx[0] + rx[1] * rx[1] + rx[2] * rx[2]).sqrt();
+                let eps = match sec.strain {
+                    super::ancf_cable::StrainMeasure::Engineering => lambda - 1.0,
+                    super::ancf_cable::StrainMeasure::Green => 0.5 * (lambda * lambda - 1.0),
+                };
+                if eps > 0.0 || sec.carries_compression() {
+                    u += 0.5 * sec.ea * eps * eps * w * l;
+                }
+                let rxx = interpolate(&super::ancf_cable::shape_xx(xi, l), e);
+                u += 0.5 * sec.ei * (rxx[0] * rxx[0] + rxx[1] * rxx[1] + rxx[2] * rxx[2]) * w * l;
+            }
+        }
+        u
+    }
+
+    /// Potential energy of the weight in air, Σ ∫ m g z dx + point masses (J), for tests.
+    pub fn gravity_energy(&self, g: f64) -> f64 {
+        let m = self.section.mass_per_length;
+        let mut u = 0.0;
+        for k in 0..self.n_elements() {
+            let l = self.lengths[k];
+            for &(xi, w) in &super::ancf_cable::GAUSS5 {
+                u += m * g * interpolate(&shape(xi, l), self.element(k).0)[2] * w * l;
+            }
+        }
+        u + self.point_masses.iter().map(|&(i, pm)| pm * g * self.q[6 * i + 2]).sum::<f64>()
+    }
+}
+
+impl DofOwner for Cable {
+    fn n_dof(&self) -> usize {
+        self.q.len()
+    }
+
+    fn begin_step(&mut self) {
+        self.q_n.copy_from_slice(&self.q);
+    }
+
+    /// q = q_n + dq (a vector space), v = v.
+    fn set_trial(&mut self, dq: &[f64], v: &[f64]) {
+        for ((q, qn), d) in self.q.iter_mut().zip(&self.q_n).zip(dq) {
+            *q = qn + d;
+        }
+        self.v.copy_from_slice(v);
+    }
+
+    fn velocity(&self, out: &mut [f64]) {
+        out[..self.v.len()].copy_from_slice(&self.v);
+    }
+
+    fn add_mass(&self, o: usize, m: f64, sink: &mut dyn Sink) {
+        if m == 0.0 {
+            return;
+        }
+        let mut block = [0.0; 144];
+        for (k, &l) in self.lengths.iter().enumerate() {
+            let ms = mass_scalar(self.section.mass_per_length, l);
+            block.iter_mut().for_each(|x| *x = 0.0);
+            for i in 0..4 {
+                for j in 0..4 {
+                    for d in 0..3 {
+                        block[(3 * i + d) * 12 + 3 * j + d] = ms[i][j];
+                    }
+                }
+            }
+            sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &block, 12, m);
+        }
+        for &(i, pm) in &self.point_masses {
+            for d in 0..3 {
+                sink.add(o + 6 * i + d, o + 6 * i + d, m * pm);
+            }
+        }
+    }
+
+    fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
+        for (k, &l) in self.lengths.iter().enumerate() {
+            let ms = mass_scalar(self.section.mass_per_length, l);
+            let base = 6 * k;
+            for i in 0..4 {
+                for d in 0..3 {
+                    let mut s = 0.0;
+                    for j in 0..4 {
+                        s += ms[i][j] * a[base + 3 * j + d];
+                    }
+                    out[base + 3 * i + d] -= s;
+                }
+            }
+        }
+        for &(i, pm) in &self.point_masses {
+            for d in 0..3 {
+                out[6 * i + d] -= pm * a[6 * i + d];
+            }
+        }
+    }
+
+    fn own_forces(&self, gravity: f64, out: &mut [f64]) {
+        let m = self.section.mass_per_length;
+        for (k, &l) in self.lengths.iter().enumerate() {
+            let (e, ed) = self.element(k);
+            let base = 6 * k;
+            internal_forces(&self.section, l, e, ed, &mut out[base..base + 12], None);
+            // weight in air: −m g ∫ Sᵢ dx on the z entries
+            let wgt = m * gravity;
+            out[base + 2] -= wgt * l / 2.0;
+            out[base + 5] -= wgt * l * l / 12.0;
+            out[base + 8] -= wgt * l / 2.0;
+            out[base + 11] += wgt * l * l / 12.0;
+        }
+        for &(i, pm) in &self.point_masses {
+            out[6 * i + 2] -= pm * gravity;
+        }
+    }
+
+    fn add_own_tangent(&self, o: usize, f: Krm, sink: &mut dyn Sink) {
+        if f.k == 0.0 && f.r == 0.0 {
+            return;
+        }
+        let mut t = [0.0; 144];
+        let mut scratch = [0.0; 12];
+        for (k, &l) in self.lengths.iter().enumerate() {
+            let (e, ed) = self.element(k);
+            t.iter_mut().for_each(|x| *x = 0.0);
+            internal_forces(&self.section, l, e, ed, &mut scratch, Some((&mut t, f.k, f.r)));
+            sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &t, 12, 1.0);
+        }
+    }
+
+    fn pattern(&self, o: usize, out: &mut Pattern) {
+        for k in 0..self.n_elements() {
+            out.block(o + 6 * k..o + 6 * k + 12, o + 6 * k..o + 6 * k + 12);
+        }
+    }
+}

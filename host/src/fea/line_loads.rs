@@ -1,0 +1,186 @@
+//! The distributed loads on a cable as one load of the system: buoyancy ([`super::buoyancy`]),
+//! seabed contact with friction ([`super::seabed`]) and Morison drag, fluid inertia and added
+//! mass ([`super::morison`]), each a force per unit length f(x) at a point of the line, turned
+//! into consistent nodal forces and Jacobian blocks with the element's shape functions Sᵢ by the
+//! 5-point Gauss rule of the element:
+//!
+//! ```text
+//! Qᵢ = ∫₀ᴸ Sᵢ f dx,   K/R/Mᵢⱼ = ∫₀ᴸ Sᵢ Sⱼ (−∂f/∂r, −∂f/∂ṙ, −∂f/∂r̈) dx   (3 × 3 blocks).
+//! ```
+//!
+//! The water (η, particle kinematics) is the case's wave field; in a static solve it is still.
+
+use super::ancf_cable::{shape, GAUSS5};
+use super::morison::MorisonCoefficients;
+use super::seabed::Seabed;
+use super::water::Water;
+use crate::mbd::error::SolverError;
+use crate::mbd::load::Load;
+use crate::mbd::owner::{Krm, Pattern, Sink, View};
+use std::sync::Arc;
+
+/// What the tangent needs at one Gauss point (from the last evaluation).
+#[derive(Clone, Copy, Debug, Default)]
+struct PointJacobian {
+    /// −∂f/∂r, −∂f/∂ṙ, −∂f/∂r̈ (3 × 3 each).
+    k: [[f64; 3]; 3],
+    r: [[f64; 3]; 3],
+    m: [[f64; 3]; 3],
+}
+
+/// Buoyancy, seabed and Morison loads on cable `cable` (module docs).
+pub struct LineLoads {
+    /// The cable (index into the system's cables).
+    pub cable: usize,
+    /// The water.
+    pub water: Arc<Water>,
+    /// The seabed, `None` without one (infinite depth, or a line that never reaches it).
+    pub seabed: Option<Seabed>,
+    /// Morison coefficients of the line type.
+    pub morison: MorisonCoefficients,
+    points: Vec<PointJacobian>,
+}
+
+impl LineLoads {
+    /// The loads on cable `cable`.
+    pub fn new(cable: usize, water: Arc<Water>, seabed: Option<Seabed>, morison: MorisonCoefficients) -> LineLoads {
+        LineLoads { cable, water, seabed, morison, points: Vec::new() }
+    }
+}
+
+impl Load for LineLoads {
+    fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
+        let c = &view.cables[self.cable];
+        let o = view.layout.cable(self.cable);
+        let d = c.section.diameter;
+        let (rho, g) = (self.water.rho, view.gravity);
+        let has_morison = self.morison != MorisonCoefficients::default();
+        self.points.resize(c.n_elements() * GAUSS5.len(), PointJacobian::default());
+        for k in 0..c.n_elements() {
+            let l = c.lengths[k];
+            for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
+                let (r, v, rx) = c.point(k, xi);
+                let mut f = [0.0; 3];
+                let mut jac = PointJacobian::default();
+                let eta = self.water.elevation(r[0], r[1], t, view.statics);
+                f[2] += super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2]);
+                if let Some(sb) = &self.seabed {
+                    let ct = sb.contact(r[2], v, d);
+                    for a in 0..3 {
+                        f[a] += ct.force[a];
+                    }
+                    jac.k[2][2] += ct.k_zz;
+                    jac.r[2][2] += ct.r_zz;
+                    for a in 0..2 {
+                        for b in 0..2 {
+                            jac.r[a][b] += ct.r_h[a][b];
+                        }
+                    }
+                }
+                if has_morison && r[2] < eta {
+                    let lam = (rx[0] * rx[0] + rx[1] * rx[1] + rx[2] * rx[2]).sqrt();
+                    if lam > 0.0 {
+                        let tan = [rx[0] / lam, rx[1] / lam, rx[2] / lam];
+                        let kin = self.water.kinematics(r, t, view.statics);
+                        let mp = self.morison.point(rho, d, tan, v, kin.velocity, kin.acceleration);
+                        for a in 0..3 {
+                            f[a] += mp.force[a];
+                            for b in 0..3 {
+                                jac.r[a][b] += mp.damping[a][b];
+                                jac.m[a][b] += mp.added_mass[a][b];
+                            }
+                        }
+                    }
+                }
+                self.points[k * GAUSS5.len() + gi] = jac;
+                let s = shape(xi, l);
+                let wl = w * l;
+                for i in 0..4 {
+                    for a in 0..3 {
+                        q[o + 6 * k + 3 * i + a] += wl * s[i] * f[a];
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn subtract_inertia(&self, view: &View, acc: &[f64], rhs: &mut [f64]) {
+        let c = &view.cables[self.cable];
+        let o = view.layout.cable(self.cable);
+        for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
+            let l = c.lengths[k];
+            for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
+                let m = &self.points[k * GAUSS5.len() + gi].m;
+                if m.iter().flatten().all(|x| *x == 0.0) {
+                    continue;
+                }
+                let s = shape(xi, l);
+                let mut ap = [0.0; 3];
+                for j in 0..4 {
+                    for a in 0..3 {
+                        ap[a] += s[j] * acc[o + 6 * k + 3 * j + a];
+                    }
+                }
+                let wl = w * l;
+                for i in 0..4 {
+                    for a in 0..3 {
+                        let ma = m[a][0] * ap[0] + m[a][1] * ap[1] + m[a][2] * ap[2];
+                        rhs[o + 6 * k + 3 * i + a] -= wl * s[i] * ma;
+                    }
+                }
+            }
+        }
+    }
+
+    fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
+        let c = &view.cables[self.cable];
+        let o = view.layout.cable(self.cable);
+        let mut block = [0.0; 144];
+        for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
+            let l = c.lengths[k];
+            block.iter_mut().for_each(|x| *x = 0.0);
+            let mut any = false;
+            for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
+                let p = &self.points[k * GAUSS5.len() + gi];
+                let mut b3 = [[0.0; 3]; 3];
+                for a in 0..3 {
+                    for b in 0..3 {
+                        b3[a][b] = f.k * p.k[a][b] + f.r * p.r[a][b] + f.m * p.m[a][b];
+                    }
+                }
+                if b3.iter().flatten().all(|x| *x == 0.0) {
+                    continue;
+                }
+                any = true;
+                let s = shape(xi, l);
+                let wl = w * l;
+                for i in 0..4 {
+                    for j in 0..4 {
+                        let sij = wl * s[i] * s[j];
+                        for a in 0..3 {
+                            for b in 0..3 {
+                                block[(3 * i + a) * 12 + 3 * j + b] += sij * b3[a][b];
+                            }
+                        }
+                    }
+                }
+            }
+            if any {
+                sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &block, 12, 1.0);
+            }
+        }
+    }
+
+    fn pattern(&self, view: &View, out: &mut Pattern) {
+        let c = &view.cables[self.cable];
+        let o = view.layout.cable(self.cable);
+        for k in 0..c.n_elements() {
+            out.block(o + 6 * k..o + 6 * k + 12, o + 6 * k..o + 6 * k + 12);
+        }
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}

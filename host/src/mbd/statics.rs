@@ -1,0 +1,202 @@
+//! Static equilibrium of the system (the lines' catenary shapes, a moored body's offset) by
+//! Newton's method on the same assembly as the dynamics, with velocities and accelerations zero:
+//!
+//! ```text
+//! [[K, Φ_qᵀ], [Φ_q, 0]] [Δq; Δλ] = [Q(q) − Φ_qᵀ λ; −Φ(q)],   K = −∂Q/∂q,
+//! ```
+//!
+//! Q the owners' own forces and the loads in their static form (still water: no wave excitation,
+//! no radiation memory, no wave kinematics). The increments are applied on each owner's manifold
+//! (q ← q ⊕ α Δq) with a backtracking step α ∈ {1, ½, ¼, …} that keeps the force residual from
+//! growing (the contact of a line with the seabed and its slack parts make the problem
+//! non-smooth). Bodies can be held at their poses (the lines settle around them: the state
+//! before a decay test) or free. Converged when the update max |α Δq| and the constraint
+//! violation are below the tolerance.
+
+use super::super::error::SolverError;
+use super::super::owner::{DofOwner, Krm};
+use super::System;
+
+/// Settings of [`System::solve_static`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StaticOptions {
+    /// Tolerance on the position update (m, or rad; slopes are dimensionless) and on |Φ|.
+    /// Default 1e-8.
+    pub tolerance: f64,
+    /// Newton iteration limit. Default 200.
+    pub max_iterations: usize,
+    /// Hold the rigid bodies at their current poses (only the cables move). Default true.
+    pub hold_bodies: bool,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        StaticOptions { tolerance: 1e-8, max_iterations: 200, hold_bodies: true }
+    }
+}
+
+/// What a static solve did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StaticReport {
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// Largest force residual at the end (N or N·m).
+    pub residual: f64,
+}
+
+impl System {
+    /// The largest |residual| over the free (not held) dof: forces, not the constraint rows.
+    fn static_force_residual(&self, held: &[bool]) -> f64 {
+        let n = self.layout.n;
+        self.rhs[..n].iter().zip(held).filter(|(_, &h)| !h).fold(0.0f64, |m, (r, _)| m.max(r.abs()))
+    }
+
+    /// Evaluates the static residual at the current state into `self.rhs` (held dof zeroed).
+    fn static_residual(&mut self, held: &[bool]) -> Result<(), SolverError> {
+        self.evaluate(self.t)?;
+        self.residual(1.0, true);
+        for (r, &h) in self.rhs.iter_mut().zip(held) {
+            if h {
+                *r = 0.0;
+            }
+        }
+        Ok(())
+    }
+
+    /// q ← q_start ⊕ α dq for every owner (velocities zero).
+    fn static_move(&mut self, dq: &[f64], alpha: f64) {
+        let n = self.layout.n;
+        let scaled: Vec<f64> = dq[..n].iter().map(|x| alpha * x).collect();
+        let zeros = vec![0.0; n];
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            if let Some(o) = self.layout.body(i) {
+                b.set_trial(&scaled[o..o + 6], &zeros[o..o + 6]);
+            }
+        }
+        for (i, c) in self.cables.iter_mut().enumerate() {
+            let (o, k) = (self.layout.cable(i), c.n_dof());
+            c.set_trial(&scaled[o..o + k], &zeros[o..o + k]);
+        }
+    }
+
+    /// Solves for the static equilibrium from the current state (module docs). The state is
+    /// left at the equilibrium, at rest; the next step re-initializes the accelerations.
+    pub fn solve_static(&mut self, opts: &StaticOptions) -> Result<StaticReport, SolverError> {
+        if !self.pattern_ready {
+            self.set_pattern()?;
+        }
+        let n = self.layout.n;
+        let m = self.m;
+        let mut held = vec![false; n + m];
+        if opts.hold_bodies {
+            for o in self.layout.bodies.iter().flatten() {
+                held[*o..*o + 6].iter_mut().for_each(|h| *h = true);
+            }
+        }
+        self.statics = true;
+        self.initialized = false;
+        self.a.iter_mut().for_each(|x| *x = 0.0);
+        for b in self.bodies.iter_mut() {
+            b.twist = Default::default();
+        }
+        for c in self.cables.iter_mut() {
+            c.v.iter_mut().for_each(|x| *x = 0.0);
+        }
+        let result = self.static_newton(opts, &held);
+        self.statics = false;
+        // the loads' outputs at the equilibrium in their dynamic form
+        self.evaluate(self.t)?;
+        result
+    }
+
+    /// Newton iterations on K Δq = r (module docs), regularized when needed by the mass:
+    /// K + μ M, the implicit form of dynamic relaxation (a pseudo-time step 1/√μ). μ starts at
+    /// 0; a singular matrix (a line without tension: no transverse stiffness) or a step that
+    /// does not reduce the force residual (beyond its round-off, 1e-10 of the largest force)
+    /// raises it (to [`RELAXATION_START`], then ×10), a full step lowers it ÷100 (to 0 below
+    /// 1e-6 of the start). Converged only with μ = 0 and a Newton update below the tolerance.
+    fn static_newton(&mut self, opts: &StaticOptions, held: &[bool]) -> Result<StaticReport, SolverError> {
+        let n = self.layout.n;
+        let m = self.m;
+        let mut x = vec![0.0; n + m];
+        let mut report = StaticReport::default();
+        self.static_residual(held)?;
+        let mut res = self.static_force_residual(held);
+        // the round-off level of the force residual: changes below it are not progress or loss
+        let floor = 1e-10 * self.q_vec.iter().fold(res, |m, v| m.max(v.abs()));
+        let mut mu = 0.0f64;
+        for it in 0..opts.max_iterations.max(1) {
+            report.iterations = it + 1;
+            // K + μM and the constraint rows at the current state
+            let mut lin = std::mem::take(&mut self.lin);
+            lin.begin(n + m);
+            self.assemble_into(Krm { k: 1.0, r: 0.0, m: mu }, true, &mut lin);
+            for (r, &h) in held.iter().enumerate() {
+                if h {
+                    lin.set_identity_row(r);
+                }
+            }
+            x.copy_from_slice(&self.rhs);
+            let solved = lin.solve(&mut x).is_ok() && lin.solution_is_accurate(&x, &self.rhs);
+            self.lin = lin;
+            if !solved {
+                if mu >= RELAXATION_LIMIT {
+                    return Err(SolverError::Singular { detail: "static equilibrium: a free body or line part without stiffness (a body with no mooring in some direction, a slack line)".into() });
+                }
+                mu = if mu == 0.0 { RELAXATION_START } else { 10.0 * mu };
+                continue;
+            }
+            // backtracking: keep the force residual from growing
+            for b in self.bodies.iter_mut() {
+                b.begin_step();
+            }
+            for c in self.cables.iter_mut() {
+                c.begin_step();
+            }
+            let lambda0 = self.lambda.clone();
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..7 {
+                self.static_move(&x, alpha);
+                for r in 0..m {
+                    self.lambda[r] = lambda0[r] + alpha * x[n + r];
+                }
+                self.static_residual(held)?;
+                let new_res = self.static_force_residual(held);
+                if new_res <= res + floor {
+                    res = new_res;
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                // back to the start of the iteration, more relaxation
+                self.static_move(&x, 0.0);
+                self.lambda.copy_from_slice(&lambda0);
+                self.static_residual(held)?;
+                if mu >= RELAXATION_LIMIT {
+                    break;
+                }
+                mu = if mu == 0.0 { RELAXATION_START } else { 10.0 * mu };
+                continue;
+            }
+            let dq = x[..n].iter().fold(0.0f64, |w, v| w.max(v.abs()));
+            let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
+            report.residual = res;
+            if mu == 0.0 && dq <= opts.tolerance && phi <= opts.tolerance {
+                return Ok(report);
+            }
+            if alpha == 1.0 && mu > 0.0 {
+                mu = if mu <= 1e-6 * RELAXATION_START { 0.0 } else { mu / 100.0 };
+            }
+        }
+        Err(SolverError::NotConverged { t: self.t, update: f64::NAN, violation: self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs())), iterations: report.iterations })
+    }
+}
+
+/// First mass factor μ (1/s²) of the relaxation in [`System::solve_static`]: a pseudo-time
+/// step of 10 s, about the slowest periods of moored structures.
+pub const RELAXATION_START: f64 = 1e-2;
+/// Largest μ tried before the static solve gives up (pseudo-time step 1 ms).
+pub const RELAXATION_LIMIT: f64 = 1e6;
