@@ -1,6 +1,6 @@
 //! `HydroModel`: the sum of the hydrodynamic forces for N bodies (paper eq. 8),
 //!
-//!   F_h = F_hs + F_rad + F_exc,
+//!   F_h = F_hs + F_rad + F_exc (+ F_visc, quadratic drag and Morison members when given),
 //!
 //! and the 6N×6N infinite-frequency added mass A∞ that the solver puts into its mass matrix
 //! (paper eq. 7: (M + A∞) q̈ + Φ_qᵀλ = Q + F_h). No FMI types in here.
@@ -12,8 +12,9 @@
 use crate::bem::irf::IrfOptions;
 use crate::bem::BemData;
 use crate::forces::state_space::StateSpaceRadiation;
+use crate::forces::viscous::{Member, ViscousDrag};
 use crate::forces::{Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory};
-use crate::waves::WaveField;
+use crate::waves::{Stretching, WaveField};
 use ndarray::Array2;
 
 /// Model choices (defaults stated on each field).
@@ -44,6 +45,14 @@ pub struct HydroModelOptions {
     /// whose restores must replay bit for bit); the host's direct coupling uses
     /// [`crate::forces::radiation::REST_RELATIVE`].
     pub radiation_rest_relative: f64,
+    /// Per body, a quadratic drag matrix (HydroDyn's `AddBQuad`, [`crate::forces::viscous`]);
+    /// missing entries or `None` = none. Default none.
+    pub quadratic_drag: Vec<Option<[[f64; 6]; 6]>>,
+    /// Morison drag members on the bodies ([`crate::forces::viscous::Member`]). Default none.
+    pub members: Vec<Member>,
+    /// Water kinematics above the mean level for the viscous loads. Default none (zero above
+    /// z = 0).
+    pub stretching: Stretching,
 }
 
 /// How the radiation memory force is computed.
@@ -81,11 +90,13 @@ pub struct HydroForces {
     pub hydrostatic: Vec<f64>,
     pub radiation: Vec<f64>,
     pub excitation: Vec<f64>,
+    /// Quadratic drag and Morison members ([`crate::forces::viscous`]); zero without them.
+    pub viscous: Vec<f64>,
 }
 
 impl HydroForces {
     pub fn zeros(n_dof: usize) -> Self {
-        HydroForces { total: vec![0.0; n_dof], hydrostatic: vec![0.0; n_dof], radiation: vec![0.0; n_dof], excitation: vec![0.0; n_dof] }
+        HydroForces { total: vec![0.0; n_dof], hydrostatic: vec![0.0; n_dof], radiation: vec![0.0; n_dof], excitation: vec![0.0; n_dof], viscous: vec![0.0; n_dof] }
     }
 }
 
@@ -104,6 +115,8 @@ pub struct HydroModel {
     eta_cache: Option<(f64, f64)>,
     /// [`HydroModel::undecayed_kernels`].
     undecayed: (Vec<(usize, f64)>, f64),
+    /// Quadratic drag and members, `None` when the options give none.
+    viscous: Option<ViscousDrag>,
 }
 
 impl HydroModel {
@@ -122,7 +135,10 @@ impl HydroModel {
             RadiationMethod::Convolution => None,
             RadiationMethod::StateSpace => Some(StateSpaceRadiation::new(&irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?),
         };
-        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation, eta_cache: None, undecayed })
+        let refs: Vec<[f64; 3]> = bem.bodies.iter().map(|b| b.cg).collect();
+        let viscous = ViscousDrag::new(&refs, options.quadratic_drag.clone(), &options.members, bem.rho, options.stretching);
+        let viscous = if viscous.is_empty() { None } else { Some(viscous) };
+        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation, eta_cache: None, undecayed, viscous })
     }
 
     /// The diagonal kernels of the K(t) in use that have not decayed by its end
@@ -149,6 +165,15 @@ impl HydroModel {
     }
     pub fn n_bodies(&self) -> usize {
         self.bem.n_bodies()
+    }
+    /// True when the model has viscous loads (quadratic drag or members).
+    pub fn has_viscous(&self) -> bool {
+        self.viscous.is_some()
+    }
+    /// The viscous loads' damping Jacobian R = −∂F/∂V (6×6) of body `b` at the last
+    /// [`HydroModel::evaluate`]; zero without viscous loads.
+    pub fn viscous_damping(&self, b: usize) -> [[f64; 6]; 6] {
+        self.viscous.as_ref().map(|v| *v.damping(b)).unwrap_or([[0.0; 6]; 6])
     }
     pub fn n_dof(&self) -> usize {
         self.bem.n_dof()
@@ -204,7 +229,7 @@ impl HydroModel {
             self.check("acceleration", a)?;
         }
         let n = self.n_dof();
-        for buf in [&mut out.total, &mut out.hydrostatic, &mut out.radiation, &mut out.excitation] {
+        for buf in [&mut out.total, &mut out.hydrostatic, &mut out.radiation, &mut out.excitation, &mut out.viscous] {
             buf.resize(n, 0.0);
         }
         self.hydrostatics.force(q, &mut out.hydrostatic);
@@ -223,6 +248,12 @@ impl HydroModel {
         }
         for i in 0..n {
             out.total[i] = out.hydrostatic[i] + out.radiation[i] + out.excitation[i];
+        }
+        if let Some(vd) = &mut self.viscous {
+            vd.force(Some(&self.waves), t, q, v, &mut out.viscous);
+            for i in 0..n {
+                out.total[i] += out.viscous[i];
+            }
         }
         if self.options.added_mass_in_force {
             if let Some(a) = a {

@@ -5,6 +5,7 @@ pub mod excitation;
 pub mod hydrostatics;
 pub mod radiation;
 pub mod state_space;
+pub mod viscous;
 
 pub use excitation::{Excitation, ExcitationError};
 pub use hydrostatics::Hydrostatics;
