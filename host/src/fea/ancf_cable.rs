@@ -32,7 +32,9 @@
 //! R = −∂Q/∂ė = ∫ S_xᵀ c (∂ε/∂r_x)(∂ε/∂r_x)ᵀ S_x dx,
 //! ```
 //!
-//! (the damping force's dependence on the configuration is left out of K). The consistent mass
+//! with the damping force's dependence on the configuration in K too (−∂/∂e of c ε̇ ∂ε/∂r_x at
+//! the current rate: Newton's iterations stall in a 2-cycle without it where a line moves fast,
+//! at its touchdown). The consistent mass
 //! matrix ∫ m Sᵀ S dx = (mL/420)[156 22L 54 −13L; 22L 4L² 13L −3L²; 54 13L 156 −22L;
 //! −13L −3L² −22L 4L²] ⊗ I₃ is constant.
 
@@ -190,19 +192,37 @@ pub fn internal_forces(sec: &CableSection, l: f64, e: &[f64], edot: &[f64], q: &
         }
         if let Some((t, kf, rf)) = tangent.as_mut() {
             let wl = w * l;
-            let geo = *kf * f * wl; // k f
-            let mat = *kf * fp / lambda * wl; // k f′/λ
-            let damp = *rf * sec.damping * g * g * wl; // r c g²
+            // ∂/∂r_x of the force on r_x: the elastic (f I + f′/λ r_x r_xᵀ), the damping's rate
+            // c g² r_x ṙ_xᵀ·(r-part) and its configuration dependence ∂(c ε̇ g r_x)/∂r_x
+            let mut local = [[0.0; 3]; 3];
+            let c = sec.damping;
+            let rd = rx[0] * rdx[0] + rx[1] * rdx[1] + rx[2] * rdx[2];
+            for a in 0..3 {
+                for b in 0..3 {
+                    let mut kv = fp / lambda * rx[a] * rx[b];
+                    if a == b {
+                        kv += f;
+                    }
+                    if c != 0.0 {
+                        kv += match sec.strain {
+                            // F_d = c (r_x·ṙ_x) r_x
+                            StrainMeasure::Green => c * (rx[a] * rdx[b] + if a == b { rd } else { 0.0 }),
+                            // F_d = c (r_x·ṙ_x) r_x / λ²
+                            StrainMeasure::Engineering => {
+                                let l2 = lambda * lambda;
+                                c * (rx[a] * rdx[b] / l2 + if a == b { rd / l2 } else { 0.0 } - 2.0 * rd / (l2 * l2) * rx[a] * rx[b])
+                            }
+                        };
+                    }
+                    local[a][b] = *kf * kv + *rf * c * g * g * rx[a] * rx[b];
+                }
+            }
             for i in 0..4 {
                 for j in 0..4 {
-                    let sij = sx[i] * sx[j];
+                    let sij = sx[i] * sx[j] * wl;
                     for a in 0..3 {
                         for b in 0..3 {
-                            let mut v = (mat + damp) * rx[a] * rx[b];
-                            if a == b {
-                                v += geo;
-                            }
-                            t[(3 * i + a) * 12 + 3 * j + b] += sij * v;
+                            t[(3 * i + a) * 12 + 3 * j + b] += sij * local[a][b];
                         }
                     }
                 }
@@ -253,8 +273,8 @@ mod tests {
     }
 
     /// K = −∂Q/∂e and R = −∂Q/∂ė against central differences of the forces (step 1e-6):
-    /// agreement to 1e-6 of the largest entry, the differences' truncation error (the damping
-    /// force's configuration dependence is left out of K, so K is checked without damping).
+    /// agreement to 1e-6 of the largest entry, the differences' truncation error; both with the
+    /// internal damping (K carries its configuration dependence).
     #[test]
     fn test_fea_ancf_tangents_match_finite_differences() {
         for strain in [StrainMeasure::Engineering, StrainMeasure::Green] {
@@ -262,11 +282,7 @@ mod tests {
                 let (e, edot) = state();
                 let mut sec = section(strain, ei);
                 for (which, kf, rf) in [("K", 1.0, 0.0), ("R", 0.0, 1.0)] {
-                    if which == "K" {
-                        sec.damping = 0.0;
-                    } else {
-                        sec.damping = 3e4;
-                    }
+                    sec.damping = 3e4;
                     let mut t = vec![0.0; 144];
                     let mut q0 = [0.0; 12];
                     internal_forces(&sec, 2.0, &e, &edot, &mut q0, Some((&mut t, kf, rf)));

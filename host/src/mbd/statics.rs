@@ -14,7 +14,8 @@
 //! violation are below the tolerance.
 
 use super::super::error::SolverError;
-use super::super::owner::{DofOwner, Krm};
+use super::super::joint::{Attachment, JointType, Row};
+use super::super::owner::{DofOwner, Krm, View};
 use super::System;
 
 /// Settings of [`System::solve_static`].
@@ -79,12 +80,53 @@ impl System {
         }
     }
 
-    /// Solves for the static equilibrium from the current state (module docs). The state is
-    /// left at the equilibrium, at rest; the next step re-initializes the accelerations.
+    /// Moves each cable so that its pinned end nodes are where their pins are (after bodies were
+    /// moved): node i at arc length sᵢ shifts by (1 − sᵢ/L) Δ_A + (sᵢ/L) Δ_B, its slope by
+    /// (Δ_B − Δ_A)/L, Δ the gaps at the two ends. The shape then starts the static solve from a
+    /// state that satisfies the joints (the force residual measures its progress).
+    pub fn conform_cables_to_pins(&mut self) {
+        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: true };
+        let mut gaps: Vec<[[f64; 3]; 2]> = vec![[[0.0; 3]; 2]; self.cables.len()];
+        for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
+            if j.kind != JointType::Spherical {
+                continue;
+            }
+            let Attachment::CableNode { cable, node } = j.a else { continue };
+            let mut rows = [Row::default(); 3];
+            j.evaluate(&view, &mut rows);
+            let _ = k;
+            let last = self.cables[cable].n_nodes() - 1;
+            let end = if node == 0 { 0 } else if node == last { 1 } else { continue };
+            // Φ = p_b − p_a: the node must move by +Φ
+            gaps[cable][end] = [rows[0].value, rows[1].value, rows[2].value];
+        }
+        for (c, g) in self.cables.iter_mut().zip(&gaps) {
+            if g == &[[0.0; 3]; 2] {
+                continue;
+            }
+            let total = c.length();
+            let mut s = 0.0;
+            for i in 0..c.n_nodes() {
+                let f = s / total;
+                for d in 0..3 {
+                    c.q[6 * i + d] += (1.0 - f) * g[0][d] + f * g[1][d];
+                    c.q[6 * i + 3 + d] += (g[1][d] - g[0][d]) / total;
+                }
+                if i < c.n_elements() {
+                    s += c.lengths[i];
+                }
+            }
+        }
+    }
+
+    /// Solves for the static equilibrium from the current state (module docs), after
+    /// [`System::conform_cables_to_pins`]. The state is left at the equilibrium, at rest; the next
+    /// step re-initializes the accelerations.
     pub fn solve_static(&mut self, opts: &StaticOptions) -> Result<StaticReport, SolverError> {
         if !self.pattern_ready {
             self.set_pattern()?;
         }
+        self.conform_cables_to_pins();
         let n = self.layout.n;
         let m = self.m;
         let mut held = vec![false; n + m];

@@ -231,6 +231,20 @@ impl System {
         out
     }
 
+    /// The force (x, y, z, N) joint `j` exerts on its first side: −Φ_qᵀλ restricted to side a's
+    /// translation (for a line's end pin: the force holding the cable's end node).
+    pub fn joint_force_on_a(&self, j: usize) -> [f64; 3] {
+        let (_, _, start) = self.joint_dofs[j];
+        let mut out = [0.0; 3];
+        for r in 0..self.joints[j].rows() {
+            let row = &self.rows[start + r];
+            for d in 0..3 {
+                out[d] -= row.ja[d] * self.lambda[start + r];
+            }
+        }
+        out
+    }
+
     /// Largest constraint violation max |Φ| of each joint (name, value) at the current state.
     pub fn joint_violations(&mut self) -> Vec<(String, f64)> {
         self.evaluate_joints();
@@ -371,6 +385,33 @@ impl System {
                     }
                 }
             }
+            if j.kind == super::joint::JointType::Spherical && f.k != 0.0 {
+                self.add_pin_stiffness(j, k, f.k, sink);
+            }
+        }
+    }
+
+    /// The geometric stiffness of a pin (a spherical joint) on its body sides: the moment
+    /// ±l × λ of its reaction λ (the multipliers of its three point rows) turns with the lever
+    /// l = R s, so K = ±∂(l × λ)/∂θ = ±(l λᵀ − (l·λ) I) (+ for side b, − for side a, the signs of
+    /// their rows). It makes a moored body's rotation Newton-consistent (a fairlead's tension
+    /// times its lever is the mooring's yaw stiffness). The other joints' iteration matrices
+    /// leave their constraint curvature out (their rows are exact at position level, Newton
+    /// converges to the same state).
+    fn add_pin_stiffness(&self, j: &Joint, k: usize, kk: f64, sink: &mut dyn Sink) {
+        let lam = nalgebra::Vector3::new(self.lambda[k], self.lambda[k + 1], self.lambda[k + 2]);
+        for (att, sign) in [(&j.a, -1.0), (&j.b, 1.0)] {
+            let super::joint::Attachment::Body { body, s } = att else { continue };
+            let Some(o) = self.layout.body(*body) else { continue };
+            let l = self.bodies[*body].pose.q * s;
+            let ld = l.dot(&lam);
+            let mut block = [0.0; 9];
+            for r in 0..3 {
+                for c in 0..3 {
+                    block[r * 3 + c] = sign * (l[r] * lam[c] - if r == c { ld } else { 0.0 });
+                }
+            }
+            sink.add_block(o + 3, o + 3, 3, 3, &block, 3, kk);
         }
     }
 
