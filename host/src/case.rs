@@ -31,6 +31,11 @@
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+pub mod members;
+pub mod mooring;
+pub use members::MemberSpec;
+pub use mooring::{Depth, Environment, LineEnd, LineSpec, LineTypeSpec, SeabedSpec, StaticsSpec};
+
 /// A whole case file.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -44,6 +49,21 @@ pub struct Case {
     pub joints: Vec<JointSpec>,
     #[serde(default)]
     pub ptos: Vec<PtoSpec>,
+    /// `[environment]`: water depth, density, gravity ([`mooring`]).
+    pub environment: Option<Environment>,
+    /// `[seabed]` ([`mooring`]).
+    pub seabed: Option<SeabedSpec>,
+    /// `[[line_types]]` ([`mooring`]).
+    #[serde(default)]
+    pub line_types: Vec<LineTypeSpec>,
+    /// `[[lines]]`: mooring lines as ANCF cables ([`mooring`]).
+    #[serde(default)]
+    pub lines: Vec<LineSpec>,
+    /// `[statics]` ([`mooring`]).
+    pub statics: Option<StaticsSpec>,
+    /// `[[members]]`: Morison drag members on BEM bodies ([`members`]).
+    #[serde(default)]
+    pub members: Vec<MemberSpec>,
     #[serde(default)]
     pub output: OutputSpec,
 }
@@ -261,6 +281,12 @@ pub struct BodySpec {
     pub linear_damping: Option<Matrix6>,
     /// Extra linear stiffness matrix (6×6 or its diagonal), F = −K (q − q_eq) (mooring). Default 0.
     pub linear_stiffness: Option<Matrix6>,
+    /// Quadratic drag matrix (6×6 or its diagonal), F_i = −Σ_j B_ij |V_j| V_j on the velocity
+    /// relative to the water (HydroDyn's `AddBQuad`; a body with `bem_body` only). Default none.
+    pub quadratic_drag: Option<Matrix6>,
+    /// Displaced volume at equilibrium (m³) for the buoyancy ρgV, instead of the BEM file's
+    /// (HydroDyn's `PtfmVol0`, when the file's mesh volume is off). Default: the file's.
+    pub displaced_volume: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -344,11 +370,15 @@ pub struct OutputSpec {
     /// Write the PNG plot. Default true.
     #[serde(default = "default_true")]
     pub plot: bool,
+    /// Lines: write the node positions and element tensions to the HDF5 file every n-th
+    /// output row. Default 10.
+    #[serde(default = "default_fields_every")]
+    pub fields_every: usize,
 }
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec { every: 1, plot: true }
+        OutputSpec { every: 1, plot: true, fields_every: default_fields_every() }
     }
 }
 
@@ -357,6 +387,13 @@ fn default_every() -> usize {
 }
 fn default_true() -> bool {
     true
+}
+/// `true`, for serde defaults of other modules.
+pub fn default_true_pub() -> bool {
+    true
+}
+fn default_fields_every() -> usize {
+    10
 }
 
 /// A case-file error: names the file and the key (or the value) at fault.
@@ -1055,9 +1092,36 @@ impl LoadedCase {
             }
         }
 
+        // [environment], [seabed], [[line_types]], [[lines]], [statics]
+        let body_names: Vec<&str> = c.bodies.iter().map(|b| b.name.as_str()).collect();
+        let taken: Vec<String> = names.iter().map(|(n, _)| n.clone()).collect();
+        mooring::check(c, &body_names, &taken)?;
+        members::check(c)?;
+        for (i, b) in c.bodies.iter().enumerate() {
+            if let Some(v) = b.displaced_volume {
+                let sec = format!("[[bodies]] #{} \"{}\" displaced_volume", i + 1, b.name);
+                if b.bem_body.is_none() {
+                    return Err(format!("{sec}: needs `bem_body` (it replaces the BEM file's volume)"));
+                }
+                positive(&sec, v)?;
+            }
+            if let Some(q) = &b.quadratic_drag {
+                let sec = format!("[[bodies]] #{} \"{}\" quadratic_drag", i + 1, b.name);
+                if b.bem_body.is_none() {
+                    return Err(format!("{sec}: needs `bem_body` (a hydrodynamic load)"));
+                }
+                if !q.matrix().iter().flatten().all(|x| x.is_finite()) {
+                    return Err(format!("{sec}: entries must be finite"));
+                }
+            }
+        }
+
         // [output]
         if c.output.every == 0 {
             return Err("[output] every = 0: must be ≥ 1".into());
+        }
+        if c.output.fields_every == 0 {
+            return Err("[output] fields_every = 0: must be ≥ 1".into());
         }
         Ok(())
     }
@@ -1085,7 +1149,7 @@ mod tests {
         let s = &l.case.simulation;
         assert_eq!((s.rho_inf, s.tolerance, s.max_iterations, s.gravity), (0.9, 1e-10, 20, None));
         assert_eq!(l.case.waves.kind, WaveKind::Still);
-        assert_eq!(l.case.output, OutputSpec { every: 1, plot: true });
+        assert_eq!(l.case.output, OutputSpec { every: 1, plot: true, fields_every: 10 });
         assert_eq!(l.resolve(Path::new("x.h5")), Path::new("some/dir/x.h5"));
         assert_eq!(l.resolve(Path::new("/abs/x.h5")), Path::new("/abs/x.h5"));
     }
@@ -1096,7 +1160,7 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "cases/x.toml: unknown key `masss` in [[bodies]] #1 (expected one of name, bem_body, mass, inertia, cg, \
-             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness) (line 7, column 1)"
+             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness, quadratic_drag, displaced_volume) (line 7, column 1)"
         );
     }
 

@@ -34,6 +34,32 @@ use std::str::FromStr;
 pub const H5_BLOCK_ROWS: usize = 1024;
 /// Upper bound on the number of points per plotted line.
 pub const PLOT_MAX_POINTS: usize = 20_000;
+/// Rows per append (and chunk height) of the field datasets ([`Field`]).
+pub const FIELD_BLOCK_ROWS: usize = 64;
+
+/// A field written to the HDF5 file only: a dataset `path` of `width` values per sampled row
+/// (e.g. `lines/line1/node_positions`, 3 per node). The rows passed to [`Output::write_row`]
+/// carry the field values after the columns; every `every`-th row is stored, with its time in
+/// the dataset `<group>/time` of the first field's group.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Field {
+    /// Dataset path in the HDF5 file (groups created as needed).
+    pub path: String,
+    /// Values per row.
+    pub width: usize,
+}
+
+/// The field datasets of an [`Output`] and their pending rows.
+struct Fields {
+    specs: Vec<Field>,
+    datasets: Vec<hdf5::Dataset>,
+    time: hdf5::Dataset,
+    every: usize,
+    blocks: Vec<Vec<f64>>,
+    times: Vec<f64>,
+    rows: usize,
+    seen: usize,
+}
 
 /// What [`Output::finish`] wrote.
 #[derive(Clone, Debug, PartialEq)]
@@ -83,6 +109,8 @@ pub struct Output {
     leftovers: Vec<String>,
     /// Hidden copies of the results this output replaces, to delete ([`Output::remove_replaced`]).
     replaced: Vec<PathBuf>,
+    /// HDF5-only fields ([`Output::with_fields`]).
+    fields: Option<Fields>,
 }
 
 fn h5err<'a>(path: &'a Path, what: &str) -> impl Fn(hdf5::Error) -> String + 'a {
@@ -172,7 +200,58 @@ impl Output {
             finished: false,
             leftovers: Vec::new(),
             replaced,
+            fields: None,
         })
+    }
+
+    /// Adds HDF5-only fields ([`Field`]), stored every `every`-th row: rows then carry
+    /// Σ width values after the columns.
+    pub fn with_fields(mut self, fields: Vec<Field>, every: usize) -> Result<Output, String> {
+        if fields.is_empty() {
+            return Ok(self);
+        }
+        let group = fields[0].path.rsplit_once('/').map(|(g, _)| g.rsplit_once('/').map(|(gg, _)| gg).unwrap_or(g)).unwrap_or("");
+        let time_path = if group.is_empty() { "field_time".to_string() } else { format!("{group}/time") };
+        let mut datasets = Vec::with_capacity(fields.len());
+        for f in &fields {
+            let ds = self
+                ._h5
+                .new_dataset::<f64>()
+                .chunk((FIELD_BLOCK_ROWS, f.width.max(1)))
+                .shape((0.., f.width))
+                .create(f.path.as_str())
+                .map_err(h5err(&self.h5_path, &format!("creating dataset `{}`", f.path)))?;
+            datasets.push(ds);
+        }
+        let time = self._h5.new_dataset::<f64>().chunk(FIELD_BLOCK_ROWS).shape(0..).create(time_path.as_str()).map_err(h5err(&self.h5_path, &format!("creating dataset `{time_path}`")))?;
+        let blocks = fields.iter().map(|f| Vec::with_capacity(FIELD_BLOCK_ROWS * f.width)).collect();
+        self.fields = Some(Fields { specs: fields, datasets, time, every: every.max(1), blocks, times: Vec::new(), rows: 0, seen: 0 });
+        Ok(self)
+    }
+
+    /// Values per row: the columns and the fields.
+    pub fn row_width(&self) -> usize {
+        self.columns.len() + self.fields.as_ref().map(|f| f.specs.iter().map(|s| s.width).sum()).unwrap_or(0)
+    }
+
+    fn flush_fields(&mut self) -> Result<(), String> {
+        let Some(f) = self.fields.as_mut() else { return Ok(()) };
+        let k = f.times.len();
+        if k == 0 {
+            return Ok(());
+        }
+        let (r0, r1) = (f.rows, f.rows + k);
+        for ((spec, ds), block) in f.specs.iter().zip(&f.datasets).zip(f.blocks.iter_mut()) {
+            ds.resize((r1, spec.width)).map_err(h5err(&self.h5_path, &format!("resizing `{}`", spec.path)))?;
+            let view = ArrayView2::from_shape((k, spec.width), block).expect("block is k×width");
+            ds.write_slice(view, (r0..r1, ..)).map_err(h5err(&self.h5_path, &format!("writing `{}`", spec.path)))?;
+            block.clear();
+        }
+        f.time.resize(r1).map_err(h5err(&self.h5_path, "resizing the field times"))?;
+        f.time.write_slice(&f.times, r0..r1).map_err(h5err(&self.h5_path, "writing the field times"))?;
+        f.times.clear();
+        f.rows = r1;
+        Ok(())
     }
 
     /// Deletes the previous results this output replaces (module docs); a file that cannot be
@@ -204,8 +283,23 @@ impl Output {
     /// Appends one row (`row.len()` must equal the number of columns; `row[0]` is the time).
     /// Allocation-free except when an HDF5 block is flushed.
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
-        if row.len() != self.columns.len() {
-            return Err(format!("output: row has {} values for {} columns", row.len(), self.columns.len()));
+        if row.len() != self.row_width() {
+            return Err(format!("output: row has {} values for {} columns and fields", row.len(), self.row_width()));
+        }
+        let (row, extra) = row.split_at(self.columns.len());
+        if let Some(f) = self.fields.as_mut() {
+            if f.seen % f.every == 0 {
+                let mut at = 0;
+                for (spec, block) in f.specs.iter().zip(f.blocks.iter_mut()) {
+                    block.extend_from_slice(&extra[at..at + spec.width]);
+                    at += spec.width;
+                }
+                f.times.push(row[0]);
+            }
+            f.seen += 1;
+            if f.times.len() >= FIELD_BLOCK_ROWS {
+                self.flush_fields()?;
+            }
         }
         let e = |e: std::io::Error| format!("{}: {e}", self.csv_path.display());
         for (k, v) in row.iter().enumerate() {
@@ -247,7 +341,7 @@ impl Output {
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
         self.remove_replaced();
-        let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
+        let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self.flush_fields()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
         // the plot last (`hydrofmu run` draws its plot itself, on the integrator's thread, while
         // this completes the files: it creates this output without plot columns)
         let png = if self.plot_columns.is_empty() || self.rows == 0 {
@@ -270,6 +364,7 @@ impl Drop for Output {
         if !self.finished {
             let _ = self.csv.flush();
             let _ = self.flush_h5();
+            let _ = self.flush_fields();
         }
     }
 }

@@ -8,7 +8,7 @@
 //! [`Output::write_row`] would write them. A writer error stops the run at the next batch with
 //! the writer's message (file named).
 
-use crate::output::{Output, OutputSummary};
+use crate::output::{Field, Output, OutputSummary};
 use std::path::Path;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
@@ -39,9 +39,15 @@ impl ThreadedOutput {
     /// (a folder that cannot be made, a bad plot column) stops the run at the first batch or at
     /// [`ThreadedOutput::finish`], with its message.
     pub fn create(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>) -> Result<Self, String> {
-        let n_cols = columns.len();
+        Self::create_with_fields(dir, case_name, columns, case_text, plot_columns, Vec::new(), 1)
+    }
+
+    /// [`ThreadedOutput::create`] with HDF5-only fields ([`Output::with_fields`]): rows carry the
+    /// field values after the columns.
+    pub fn create_with_fields(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>, fields: Vec<Field>, every: usize) -> Result<Self, String> {
+        let n_cols = columns.len() + fields.iter().map(|f| f.width).sum::<usize>();
         let (dir, case_name, case_text) = (dir.to_path_buf(), case_name.to_string(), case_text.to_string());
-        Self::start(n_cols, move || Output::create(&dir, &case_name, columns, &case_text, plot_columns))
+        Self::start(n_cols, move || Output::create(&dir, &case_name, columns, &case_text, plot_columns)?.with_fields(fields, every))
     }
 
     fn start(n_cols: usize, open: impl FnOnce() -> Result<Output, String> + Send + 'static) -> Result<Self, String> {

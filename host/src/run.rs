@@ -25,6 +25,8 @@ use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+pub mod lines;
+
 /// What a run produced.
 #[derive(Clone, Debug, Default)]
 pub struct RunSummary {
@@ -67,6 +69,10 @@ pub struct Built {
     pub warnings: Vec<String>,
     pub duration: f64,
     pub dt: f64,
+    /// The case's own joints (reaction columns); the lines' end pins follow them.
+    n_user_joints: usize,
+    /// HDF5-only fields: per line its node positions and element tensions.
+    pub fields: Vec<crate::output::Field>,
 }
 
 fn err(case: &LoadedCase, msg: impl std::fmt::Display) -> String {
@@ -135,6 +141,92 @@ fn without_coefficients(d: &BemData) -> BemData {
     }
 }
 
+/// The coefficients for the case's water density (`[environment] rho`), bodies' displaced
+/// volumes (`displaced_volume`) and centres of gravity (a hydro body's `cg` below or above the
+/// file's reference point moves the coefficients there, [`BemData::move_reference_point`]). True
+/// when anything changed.
+fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, String> {
+    let c = &case.case;
+    let mut changed = false;
+    if let Some(rho) = c.environment.as_ref().and_then(|e| e.rho) {
+        if rho != data.rho {
+            let d = std::mem::replace(data, without_coefficients(data));
+            *data = d.with_density(rho).map_err(|e| err(case, format!("[environment] rho: {e}")))?;
+            changed = true;
+        }
+    }
+    for b in &c.bodies {
+        if let (Some(i), Some(v)) = (b.bem_body, b.displaced_volume) {
+            if i >= 1 && i <= data.n_bodies() && data.bodies[i - 1].disp_vol != v {
+                data.bodies[i - 1].disp_vol = v;
+                changed = true;
+            }
+        }
+    }
+    for (k, b) in c.bodies.iter().enumerate() {
+        let (Some(i), Some(cg)) = (b.bem_body, b.cg) else { continue };
+        if i == 0 || i > data.n_bodies() {
+            continue; // reported with the body
+        }
+        if data.bodies[i - 1].cg != cg {
+            data.move_reference_point(i - 1, cg).map_err(|e| err(case, format!("[[bodies]] #{} ({}) `cg` = {cg:?}: {e}", k + 1, b.name)))?;
+            changed = true;
+        }
+    }
+    Ok(changed)
+}
+
+/// The viscous loads of the case for the hydro model: per BEM body its `quadratic_drag`, and
+/// the `[[members]]` (on BEM body indices).
+fn viscous_options(case: &LoadedCase, data: &BemData) -> (Vec<Option<[[f64; 6]; 6]>>, Vec<hydrofmu::forces::viscous::Member>) {
+    let c = &case.case;
+    let mut quadratic = vec![None; data.n_bodies()];
+    for b in &c.bodies {
+        if let (Some(i), Some(q)) = (b.bem_body, &b.quadratic_drag) {
+            if i >= 1 && i <= data.n_bodies() {
+                quadratic[i - 1] = Some(q.matrix());
+            }
+        }
+    }
+    let members = c
+        .members
+        .iter()
+        .filter_map(|m| {
+            let bem = c.bodies.iter().find(|b| b.name == m.body)?.bem_body?;
+            Some(hydrofmu::forces::viscous::Member { body: bem - 1, ends: [m.end1, m.end2], diameter: m.diameter, cd: m.cd, axial_cd: m.axial_cd, strip_length: m.strip_length })
+        })
+        .collect();
+    (quadratic, members)
+}
+
+/// The wave description of `[waves]` (the elevation file read for `type = "elevation"`).
+fn wave_spec(case: &LoadedCase) -> Result<WaveSpec, String> {
+    let w = &case.case.waves;
+    let dir = w.direction.unwrap_or(0.0).to_radians();
+    Ok(match w.kind {
+        WaveKind::Still => WaveSpec::Still,
+        WaveKind::Regular => WaveSpec::Regular { height: w.height.unwrap_or(0.0), period: w.period.unwrap_or(0.0), direction: dir },
+        WaveKind::Irregular => WaveSpec::Irregular {
+            spectrum: match w.spectrum.unwrap_or(SpectrumName::PM) {
+                SpectrumName::PM => Spectrum::PiersonMoskowitz,
+                SpectrumName::JONSWAP => Spectrum::Jonswap { gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA) },
+            },
+            hs: w.hs.unwrap_or(0.0),
+            tp: w.tp.unwrap_or(0.0),
+            direction: dir,
+            seed: w.seed.unwrap_or(1),
+            n_frequencies: w.n_frequencies.unwrap_or(hydrofmu::waves::DEFAULT_N_FREQUENCIES),
+            omega_min: w.omega_min.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MIN),
+            omega_max: w.omega_max.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MAX),
+        },
+        WaveKind::Elevation => {
+            let f = w.file.as_ref().ok_or_else(|| err(case, "[waves] type = \"elevation\" needs `file`"))?;
+            let (times, eta) = read_elevation_file(&case.resolve_file(f).map_err(|e| err(case, format!("[waves] file: {e}")))?)?;
+            WaveSpec::Elevation { times, eta, direction: dir }
+        }
+    })
+}
+
 /// Builds the system of a loaded case. `out_dir` receives a packaged FMU for `coupling = "fmu"`
 /// when the case names none.
 pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
@@ -145,32 +237,14 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     let mut hydro: Option<Box<dyn HydroCoupling>> = None;
     if let Some(h) = &c.hydro {
         let path = case.resolve_file(&h.bem).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
-        let data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+        let mut data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+        let moved = adapt_coefficients(case, &mut data)?;
+        if moved && h.coupling == Coupling::Fmu {
+            return Err(err(case, "[hydro] coupling = \"fmu\" uses the file's coefficients as they are: [environment] rho and a body `cg` other than the file's reference point need coupling = \"direct\""));
+        }
         warnings.extend(data.warnings.iter().cloned());
         let w = &c.waves;
-        let dir = w.direction.unwrap_or(0.0).to_radians();
-        let spec = match w.kind {
-            WaveKind::Still => WaveSpec::Still,
-            WaveKind::Regular => WaveSpec::Regular { height: w.height.unwrap_or(0.0), period: w.period.unwrap_or(0.0), direction: dir },
-            WaveKind::Irregular => WaveSpec::Irregular {
-                spectrum: match w.spectrum.unwrap_or(SpectrumName::PM) {
-                    SpectrumName::PM => Spectrum::PiersonMoskowitz,
-                    SpectrumName::JONSWAP => Spectrum::Jonswap { gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA) },
-                },
-                hs: w.hs.unwrap_or(0.0),
-                tp: w.tp.unwrap_or(0.0),
-                direction: dir,
-                seed: w.seed.unwrap_or(1),
-                n_frequencies: w.n_frequencies.unwrap_or(hydrofmu::waves::DEFAULT_N_FREQUENCIES),
-                omega_min: w.omega_min.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MIN),
-                omega_max: w.omega_max.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MAX),
-            },
-            WaveKind::Elevation => {
-                let f = w.file.as_ref().ok_or_else(|| err(case, "[waves] type = \"elevation\" needs `file`"))?;
-                let (times, eta) = read_elevation_file(&case.resolve_file(f).map_err(|e| err(case, format!("[waves] file: {e}")))?)?;
-                WaveSpec::Elevation { times, eta, direction: dir }
-            }
-        };
+        let spec = wave_spec(case)?;
         let field = WaveField::new(spec, Ramp::new(w.ramp.unwrap_or(0.0)), data.water_depth, data.g).map_err(|e| err(case, format!("[waves]: {e}")))?;
         // K(t) on the run's own step when it has to be computed anyway (the file holds no IRF): the
         // convolution then runs on the kernel grid, without interpolating the history each step.
@@ -190,7 +264,16 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             crate::case::RadiationChoice::Convolution => hydrofmu::model::RadiationMethod::Convolution,
             crate::case::RadiationChoice::StateSpace => hydrofmu::model::RadiationMethod::StateSpace,
         };
-        let opts = HydroModelOptions { radiation_irf, radiation_method, ..HydroModelOptions::default() };
+        let (quadratic_drag, members) = viscous_options(case, &data);
+        if (!members.is_empty() || quadratic_drag.iter().any(|q| q.is_some())) && h.coupling == Coupling::Fmu {
+            return Err(err(case, "[[bodies]] quadratic_drag and [[members]] need [hydro] coupling = \"direct\" (the FMU's viscous loads are not yet parameterized)"));
+        }
+        let stretching = match c.environment.as_ref().and_then(|e| e.wave_stretching).unwrap_or_default() {
+            crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
+            crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
+            crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
+        };
+        let opts = HydroModelOptions { radiation_irf, radiation_method, quadratic_drag, members, stretching, ..HydroModelOptions::default() };
         // the direct coupling's model takes the coefficient arrays; the rest of the set-up reads
         // only the file's description (bodies, ρ, g, name) from this copy without them
         let header = without_coefficients(&data);
@@ -224,7 +307,8 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         bem = Some(data.unwrap_or(header));
     }
     let n_bem = bem.as_ref().map(|b| b.n_bodies()).unwrap_or(0);
-    let gravity = c.simulation.gravity.or(bem.as_ref().map(|b| b.g)).unwrap_or(9.81);
+    let env = c.environment.clone().unwrap_or_default();
+    let gravity = env.gravity.or(c.simulation.gravity).or(bem.as_ref().map(|b| b.g)).unwrap_or(9.81);
 
     // --- bodies
     let mut bodies = Vec::new();
@@ -405,6 +489,37 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         loads.push(Box::new(PtoLoad::new(p)));
     }
 
+    // --- mooring lines: cables, their end pins and loads (after the user's joints and loads)
+    let n_user_joints = joints.len();
+    let mut cables = Vec::new();
+    let mut line_names = Vec::new();
+    let mut placements = Vec::new();
+    if !c.lines.is_empty() {
+        let depth = match env.water_depth {
+            Some(crate::case::Depth::Value(d)) => Some(d),
+            Some(crate::case::Depth::Infinite) => None,
+            None => bem.as_ref().and_then(|b| b.water_depth),
+        };
+        let rho = env.rho.or(bem.as_ref().map(|b| b.rho)).unwrap_or(1025.0);
+        let field = match wave_spec(case)? {
+            WaveSpec::Still => None,
+            spec => Some(std::sync::Arc::new(WaveField::new(spec, Ramp::new(c.waves.ramp.unwrap_or(0.0)), depth, gravity).map_err(|e| err(case, format!("[waves]: {e}")))?)),
+        };
+        let stretching = match env.wave_stretching.unwrap_or_default() {
+            crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
+            crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
+            crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
+        };
+        let water = std::sync::Arc::new(crate::fea::Water { rho, depth, waves: field, stretching });
+        let line_env = lines::LineEnvironment { rho, gravity, depth, infinite_on_purpose: matches!(env.water_depth, Some(crate::case::Depth::Infinite)), water, seabed: c.seabed.clone().unwrap_or_default() };
+        let built_lines = lines::build_lines(case, &bodies, &line_env)?;
+        joints.extend(built_lines.joints);
+        loads.extend(built_lines.loads);
+        cables = built_lines.cables;
+        line_names = built_lines.names;
+        placements = built_lines.placements;
+    }
+
     // --- columns
     let mut columns = vec!["time".to_string()];
     for b in &bodies {
@@ -420,12 +535,25 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     for l in &loads {
         l.columns(&mut columns);
     }
-    for j in &joints {
+    for j in &joints[..n_user_joints] {
         for s in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
             columns.push(format!("{}.{s}", j.name));
         }
     }
+    for name in &line_names {
+        columns.push(format!("{name}.tension_a"));
+        columns.push(format!("{name}.tension_b"));
+    }
     columns.push("eta".into());
+    let fields: Vec<crate::output::Field> = cables
+        .iter()
+        .flat_map(|cb: &crate::fea::Cable| {
+            [
+                crate::output::Field { path: format!("lines/{}/node_positions", cb.name), width: 3 * cb.n_nodes() },
+                crate::output::Field { path: format!("lines/{}/element_tension", cb.name), width: cb.n_elements() },
+            ]
+        })
+        .collect();
     // main response for the plot: the first free body's dominant dof (largest initial offset,
     // else heave)
     let mut plot_columns = Vec::new();
@@ -436,7 +564,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     }
 
     let s = &c.simulation;
-    let mut system = System::new(bodies, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
+    let mut system = System::with_cables(bodies, cables, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
     // The initial poses must satisfy the joints: the integrator keeps Φ = 0 from the start and
     // would otherwise jerk the bodies onto the constraint in its first step.
     for (name, phi) in system.joint_violations() {
@@ -450,7 +578,42 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             ));
         }
     }
-    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt })
+    // the lines' static equilibrium with the bodies held at their initial poses
+    if !c.lines.is_empty() {
+        let st = c.statics.clone().unwrap_or_default();
+        if st.solve {
+            let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: true };
+            system.solve_static(&opts).map_err(|e| err(case, format!("[statics]: the lines' static equilibrium: {e}")))?;
+            if st.equilibrium_first {
+                equilibrium_then_offsets(case, &mut system, &st)?;
+                lines::reshape_lines(&mut system, &placements);
+                system.solve_static(&opts).map_err(|e| err(case, format!("[statics]: the lines' static equilibrium at the offsets: {e}")))?;
+            }
+        }
+    }
+    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, n_user_joints, fields })
+}
+
+/// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
+/// held solution at the initial poses); then each body's `initial_offset` applied from its
+/// equilibrium pose (the rotation about `initial_rotation_point` carried along with it).
+fn equilibrium_then_offsets(case: &LoadedCase, system: &mut System, st: &crate::case::StaticsSpec) -> Result<(), String> {
+    let starts: Vec<(Pose, Twist)> = system.bodies.iter().map(|b| (b.pose, b.twist)).collect();
+    let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: false };
+    system.solve_static(&opts).map_err(|e| err(case, format!("[statics] equilibrium_first: the moored equilibrium: {e}")))?;
+    for (k, spec) in case.case.bodies.iter().enumerate() {
+        let b = &mut system.bodies[k];
+        if b.fixed {
+            continue;
+        }
+        let eq = b.pose;
+        let off = spec.initial_offset.unwrap_or([0.0; 6]);
+        let q = from_cardan_xyz([off[3], off[4], off[5]]);
+        let p = spec.initial_rotation_point.map(Vector3::from).unwrap_or(b.equilibrium) + (eq.r - b.equilibrium);
+        b.pose = Pose { r: p + q * (eq.r - p) + Vector3::new(off[0], off[1], off[2]), q: q * eq.q };
+        b.twist = starts[k].1;
+    }
+    Ok(())
 }
 
 impl Built {
@@ -468,18 +631,46 @@ impl Built {
         for l in &sys.loads {
             l.write(out);
         }
-        for j in 0..sys.joints.len() {
+        for j in 0..self.n_user_joints {
             out.extend_from_slice(&sys.joint_reaction(j));
+        }
+        for k in 0..sys.cables.len() {
+            for end in 0..2 {
+                let f = sys.joint_force_on_a(self.n_user_joints + 2 * k + end);
+                out.push((f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt());
+            }
         }
         out.push(sys.load::<HydroLoad>().map(|h| h.elevation()).unwrap_or(0.0));
     }
 
+    /// Appends the field values of the current state ([`Built::fields`]): per line the node
+    /// positions (x, y, z per node) and each element's axial force at its middle.
+    pub fn field_values(&self, out: &mut Vec<f64>) {
+        for cb in &self.system.cables {
+            for i in 0..cb.n_nodes() {
+                out.extend_from_slice(&cb.node_position(i));
+            }
+            for e in 0..cb.n_elements() {
+                out.push(cb.tension(e, 0.5));
+            }
+        }
+    }
+
     /// Integrates the whole case, calling `sink` with every `every`-th row (and the first).
-    pub fn integrate(&mut self, every: usize, mut sink: impl FnMut(&[f64], f64) -> Result<(), String>) -> Result<usize, String> {
+    pub fn integrate(&mut self, every: usize, sink: impl FnMut(&[f64], f64) -> Result<(), String>) -> Result<usize, String> {
+        self.integrate_with(every, false, sink)
+    }
+
+    /// [`Built::integrate`]; with `fields`, each row carries the field values after the columns
+    /// ([`Built::field_values`]).
+    pub fn integrate_with(&mut self, every: usize, fields: bool, mut sink: impl FnMut(&[f64], f64) -> Result<(), String>) -> Result<usize, String> {
         let steps = (self.duration / self.dt).round().max(1.0) as usize;
         let mut row = Vec::with_capacity(self.columns.len());
         self.system.initialize(0.0)?;
         self.row(&mut row);
+        if fields {
+            self.field_values(&mut row);
+        }
         sink(&row, 0.0)?;
         let mut iters = 0;
         for k in 0..steps {
@@ -488,6 +679,9 @@ impl Built {
             iters += rep.iterations;
             if (k + 1) % every.max(1) == 0 || k + 1 == steps {
                 self.row(&mut row);
+                if fields {
+                    self.field_values(&mut row);
+                }
                 sink(&row, self.system.t)?;
             }
         }
@@ -516,11 +710,12 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let plot_columns = if case.case.output.plot { built.plot_columns.clone() } else { Vec::new() };
     // the files are opened on the writer thread while the first steps run; the plot is drawn
     // here, on this thread, after the last step while the writer completes the files
-    let mut out = crate::output_thread::ThreadedOutput::create(out_dir, &case.name, built.columns.clone(), &case.text, Vec::new())?;
+    let mut out = crate::output_thread::ThreadedOutput::create_with_fields(out_dir, &case.name, built.columns.clone(), &case.text, Vec::new(), built.fields.clone(), case.case.output.fields_every)?;
     let mut decimator = crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
-    let iters = built.integrate(every, |r, t| {
+    let with_fields = !built.fields.is_empty();
+    let iters = built.integrate_with(every, with_fields, |r, t| {
         progress.update(t);
         if !plot_columns.is_empty() {
             decimator.push(r[0], plot_columns.iter().map(|&c| r[c]));

@@ -40,10 +40,12 @@ fn test_run_errors_bem_body_out_of_range() {
     assert!(e.contains(&p.display().to_string()) && e.contains("bem_body") && e.contains('3') && e.contains("sphere_wamit.h5"), "{e}");
 }
 
+/// A `cg` beside the file's reference point (a horizontal move) is refused; a vertical one
+/// moves the coefficients (`BemData::move_reference_point`) and is not an error.
 #[test]
 fn test_run_errors_cg_differs_from_bem() {
-    let Some((e, p)) = build_err("cg", &format!("{SPHERE}cg = [0.0, 0.0, -1.5]\n")) else { return };
-    assert!(e.contains(&p.display().to_string()) && e.contains("`cg`") && e.contains("-1.5"), "{e}");
+    let Some((e, p)) = build_err("cg", &format!("{SPHERE}cg = [0.5, 0.0, -2.0]\n")) else { return };
+    assert!(e.contains(&p.display().to_string()) && e.contains("`cg`") && e.contains("0.5") && e.contains("vertically"), "{e}");
 }
 
 #[test]

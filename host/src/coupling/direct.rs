@@ -35,11 +35,18 @@ impl HydroCoupling for DirectHydro {
         out.hydrostatic.copy_from_slice(&self.buf.hydrostatic);
         out.radiation.copy_from_slice(&self.buf.radiation);
         out.excitation.copy_from_slice(&self.buf.excitation);
+        out.viscous.copy_from_slice(&self.buf.viscous);
         out.elevation = self.model.wave_elevation(0.0, 0.0, t);
         Ok(())
     }
     fn commit(&mut self, t: f64, _q: &[f64], v: &[f64], _h: f64) -> Result<(), String> {
         self.model.commit(t, v).map_err(|e| e.to_string())
+    }
+    fn has_viscous(&self) -> bool {
+        self.model.has_viscous()
+    }
+    fn viscous_damping(&self, b: usize) -> [[f64; 6]; 6] {
+        self.model.viscous_damping(b)
     }
     fn stiffness(&self, b: usize) -> [[f64; 6]; 6] {
         let k = &self.model.bem().bodies[b].k_hs;

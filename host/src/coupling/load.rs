@@ -2,10 +2,11 @@
 //! Cardan angles) and world velocities in, the force F_hs + F_rad + F_exc out; A∞ (6N × 6N, with
 //! its body-to-body blocks) is its mass block and the hydrostatic stiffness its K block:
 //!
-//!   M = A∞,   K = K_hs (per body),   R = 0  (the radiation memory is explicit).
+//!   M = A∞,   K = K_hs (per body),   R = R_visc  (the radiation memory is explicit).
 //!
-//! Output columns per hydro body `<b>.F_hs[k]`, `<b>.F_rad[k]`, `<b>.F_exc[k]` (k = 1..6), the
-//! components of the last evaluation; the wave elevation at the origin is [`HydroLoad::elevation`].
+//! With viscous loads (quadratic drag, Morison members) R = their linearized damping. Output
+//! columns per hydro body `<b>.F_hs[k]`, `<b>.F_rad[k]`, `<b>.F_exc[k]` (k = 1..6) and, with
+//! viscous loads, `<b>.F_visc[k]`, the components of the last evaluation; the wave elevation at the origin is [`HydroLoad::elevation`].
 
 use super::{HydroCoupling, HydroOut};
 use crate::mbd::error::SolverError;
@@ -100,6 +101,13 @@ impl Load for HydroLoad {
             let k = self.coupling.stiffness(bi);
             sink.add_block(oi, oi, 6, 6, k.as_flattened(), 6, f.k);
         }
+        if self.coupling.has_viscous() && f.r != 0.0 {
+            for (bi, &si) in self.body_of_bem.iter().enumerate() {
+                let Some(oi) = view.layout.body(si) else { continue };
+                let r = self.coupling.viscous_damping(bi);
+                sink.add_block(oi, oi, 6, 6, r.as_flattened(), 6, f.r);
+            }
+        }
     }
 
     fn pattern(&self, view: &View, out: &mut Pattern) {
@@ -114,9 +122,11 @@ impl Load for HydroLoad {
         self.coupling.commit(t, &self.q_bem, &self.v_bem, h).map_err(SolverError::Load)
     }
 
+    /// Per hydro body `F_hs`, `F_rad`, `F_exc` and, with viscous loads, `F_visc`.
     fn columns(&self, out: &mut Vec<String>) {
+        let comps: &[&str] = if self.coupling.has_viscous() { &["F_hs", "F_rad", "F_exc", "F_visc"] } else { &["F_hs", "F_rad", "F_exc"] };
         for name in &self.names {
-            for comp in ["F_hs", "F_rad", "F_exc"] {
+            for comp in comps {
                 for d in 1..=6 {
                     out.push(format!("{name}.{comp}[{d}]"));
                 }
@@ -126,10 +136,14 @@ impl Load for HydroLoad {
 
     fn write(&self, out: &mut Vec<f64>) {
         let h = &self.out;
+        let viscous = self.coupling.has_viscous();
         for bb in 0..self.body_of_bem.len() {
             out.extend_from_slice(&h.hydrostatic[6 * bb..6 * bb + 6]);
             out.extend_from_slice(&h.radiation[6 * bb..6 * bb + 6]);
             out.extend_from_slice(&h.excitation[6 * bb..6 * bb + 6]);
+            if viscous {
+                out.extend_from_slice(&h.viscous[6 * bb..6 * bb + 6]);
+            }
         }
     }
 

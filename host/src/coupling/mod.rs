@@ -18,13 +18,15 @@ pub struct HydroOut {
     pub hydrostatic: Vec<f64>,
     pub radiation: Vec<f64>,
     pub excitation: Vec<f64>,
+    /// Quadratic drag and Morison members (zero without them, and through the FMU).
+    pub viscous: Vec<f64>,
     /// Wave elevation at the origin (m).
     pub elevation: f64,
 }
 
 impl HydroOut {
     pub fn zeros(n: usize) -> Self {
-        HydroOut { total: vec![0.0; n], hydrostatic: vec![0.0; n], radiation: vec![0.0; n], excitation: vec![0.0; n], elevation: 0.0 }
+        HydroOut { total: vec![0.0; n], hydrostatic: vec![0.0; n], radiation: vec![0.0; n], excitation: vec![0.0; n], viscous: vec![0.0; n], elevation: 0.0 }
     }
 }
 
@@ -42,4 +44,13 @@ pub trait HydroCoupling {
     fn commit(&mut self, t: f64, q: &[f64], v: &[f64], h: f64) -> Result<(), String>;
     /// Linear hydrostatic stiffness blocks (6×6 per body) for the iteration matrix.
     fn stiffness(&self, b: usize) -> [[f64; 6]; 6];
+    /// True when the forces include viscous loads (their output columns are written).
+    fn has_viscous(&self) -> bool {
+        false
+    }
+    /// The viscous loads' damping R = −∂F/∂V (6×6) of BEM body `b` at the last
+    /// [`HydroCoupling::forces`], for the iteration matrix. Default zero.
+    fn viscous_damping(&self, _b: usize) -> [[f64; 6]; 6] {
+        [[0.0; 6]; 6]
+    }
 }
