@@ -5,6 +5,7 @@
 //!
 //! - [`case`]: TOML case files — schema, defaults, loading and validation;
 //! - [`run`]: running a loaded case end to end;
+//! - [`statics_report`]: `hydrofmu static`, the moored equilibrium and mooring stiffness;
 //! - [`mbd`]: the multibody core (bodies, joints, PTOs, the implicit integrator);
 //! - [`coupling`]: the hydro coupling trait (`direct` and `fmu`);
 //! - [`fea`]: finite elements (ANCF cables for mooring lines) and their loads;
@@ -25,3 +26,4 @@ pub mod package;
 pub mod plot;
 pub mod progress;
 pub mod run;
+pub mod statics_report;

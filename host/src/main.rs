@@ -39,6 +39,16 @@ enum Command {
         /// The case file (TOML).
         case: PathBuf,
     },
+    /// Static equilibrium of a moored case: the bodies free with the lines, from their reference
+    /// points. Prints each body's pose, each line's end tensions and the 6×6 mooring stiffness
+    /// at the equilibrium, and draws the line shapes (x–z) into DIR/NAME_static.png.
+    Static {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder for the picture, created if missing.
+        #[arg(long, short = 'o', default_value = "out")]
+        out: PathBuf,
+    },
     /// Package a BEM coefficient file into an FMI 2.0 co-simulation FMU.
     Fmu {
         /// The coefficient file (BEMIO .h5 or Capytaine .nc).
@@ -141,6 +151,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Run { case, out, quiet, timings } => cmd_run(&case, &out, quiet, timings),
         Command::Check { case } => cmd_check(&case),
+        Command::Static { case, out } => cmd_static(&case, &out),
         Command::Fmu { bem_file, output } => {
             package::package_fmu(&bem_file, &output)?;
             println!("wrote {}", output.display());
@@ -151,6 +162,29 @@ fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Bem { command: BemCommand::Convert { input, output } } => cmd_bem_convert(&input, &output),
         Command::Bem { command: BemCommand::Fit { file } } => cmd_bem_fit(&file),
     }
+}
+
+fn cmd_static(path: &Path, out: &Path) -> Result<(), String> {
+    let case = case::load(path).map_err(|e| e.to_string())?;
+    let s = hydrofmu_host::statics_report::static_case(&case, out)?;
+    println!("{}: static equilibrium in {} Newton iterations", path.display(), s.iterations);
+    println!("{:<16} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}   (CG: m; angles: deg)", "body", "x", "y", "z", "roll", "pitch", "yaw");
+    for (name, c, d) in &s.bodies {
+        println!("{name:<16} {:>10.4} {:>10.4} {:>10.4} {:>9.4} {:>9.4} {:>9.4}", c[0], c[1], c[2], c[3].to_degrees(), c[4].to_degrees(), c[5].to_degrees());
+        println!("{:<16} {:>10.4} {:>10.4} {:>10.4}   (displacement from the reference point)", "", d[0], d[1], d[2]);
+    }
+    println!("{:<16} {:>14} {:>14} {:>14} {:>14} {:>14}", "line", "tension A (N)", "tension B (N)", "pull Fx (N)", "pull Fy (N)", "pull Fz (N)");
+    for l in &s.lines {
+        println!("{:<16} {:>14.1} {:>14.1} {:>14.1} {:>14.1} {:>14.1}", l.name, l.tension_a, l.tension_b, l.fairlead_force[0], l.fairlead_force[1], l.fairlead_force[2]);
+    }
+    for (name, k) in &s.stiffness {
+        println!("mooring stiffness of {name} about its CG (N/m, N/rad; N·m/m, N·m/rad), rows F, columns q:");
+        for row in k {
+            println!("  {}", row.iter().map(|v| format!("{v:>12.4e}")).collect::<Vec<_>>().join(" "));
+        }
+    }
+    println!("wrote {}", s.png.display());
+    Ok(())
 }
 
 fn cmd_bem_fit(file: &Path) -> Result<(), String> {
