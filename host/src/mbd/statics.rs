@@ -137,6 +137,7 @@ impl System {
         }
         self.statics = true;
         self.initialized = false;
+        self.factored_h = 0.0;
         self.a.iter_mut().for_each(|x| *x = 0.0);
         for b in self.bodies.iter_mut() {
             b.twist = Default::default();

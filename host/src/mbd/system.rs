@@ -113,6 +113,8 @@ pub struct System {
     a_prev: [Vec<f64>; 2],
     prev_count: usize,
     prev_h: f64,
+    /// The step size the current Newton factors belong to (0 = none).
+    factored_h: f64,
 }
 
 impl System {
@@ -171,6 +173,7 @@ impl System {
             a_prev: [vec![0.0; n], vec![0.0; n]],
             prev_count: 0,
             prev_h: 0.0,
+            factored_h: 0.0,
         };
         sys.joint_dofs = sys.compute_joint_dofs();
         sys
@@ -464,6 +467,7 @@ impl System {
         self.residual(0.0, true);
         let mut x = std::mem::take(&mut self.x);
         x.copy_from_slice(&self.rhs);
+        self.factored_h = 0.0;
         let solved = self.lin.solve(&mut x);
         let n = self.layout.n;
         if solved.is_ok() {
@@ -710,16 +714,24 @@ impl System {
         let n = self.layout.n;
         let kk = h * h * s.beta * ca;
         let cc = h * s.gamma * ca;
+        let sparse = n + self.m > DENSE_MAX;
         for it in 0..self.max_iterations.max(1) {
             self.trial_state(h, a_n, abar_n, abar1);
             self.evaluate(t1)?;
             self.residual(1.0 / kk, true);
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             x.copy_from_slice(&self.rhs);
-            if it != 1 || !self.lin.solve_with_last_factors(x)? {
+            // small (dense) systems: fresh factors at the first iterate, reused at the second;
+            // large (sparse: lines, meshes) ones keep their factors across steps of the same
+            // size for the first two iterates (modified Newton: the residual is exact, the
+            // matrix that of an earlier state — the factorization, not the residual, is what a
+            // step of hundreds of element dof costs) and refactor from the third
+            let reuse = if sparse { it < 2 && self.factored_h == h } else { it == 1 };
+            if !reuse || !self.lin.solve_with_last_factors(x)? {
                 self.assemble(cc, kk);
                 x.copy_from_slice(&self.rhs);
                 self.lin.solve(x)?;
+                self.factored_h = h;
             }
             let mut da = 0.0f64;
             for i in 0..n {
