@@ -173,7 +173,7 @@ impl HydroModel {
     /// The viscous loads' damping Jacobian R = −∂F/∂V (6×6) of body `b` at the last
     /// [`HydroModel::evaluate`]; zero without viscous loads.
     pub fn viscous_damping(&self, b: usize) -> [[f64; 6]; 6] {
-        self.viscous.as_ref().map(|v| *v.damping(b)).unwrap_or([[0.0; 6]; 6])
+        self.viscous.as_ref().map(|v| v.damping(Some(&self.waves), b)).unwrap_or([[0.0; 6]; 6])
     }
     pub fn n_dof(&self) -> usize {
         self.bem.n_dof()

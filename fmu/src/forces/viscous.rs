@@ -59,15 +59,17 @@ struct DragPoint {
     axial: f64,
 }
 
-/// The viscous loads of all bodies (module docs), with their last damping Jacobian.
+/// The viscous loads of all bodies (module docs), with the state of their last evaluation (the
+/// damping Jacobian is formed from it only when asked: a step's iterations need the force, the
+/// matrix only when it is assembled).
 #[derive(Clone, Debug)]
 pub struct ViscousDrag {
     /// Per body: the quadratic drag matrix B (6×6), if any.
     quadratic: Vec<Option<[[f64; 6]; 6]>>,
     points: Vec<DragPoint>,
-    /// Per body: R (6×6) at the last evaluation.
-    damping: Vec<[[f64; 6]; 6]>,
     stretching: Stretching,
+    /// (t, q, v) of the last [`ViscousDrag::force`].
+    last: (f64, Vec<f64>, Vec<f64>),
 }
 
 #[inline]
@@ -129,7 +131,7 @@ impl ViscousDrag {
         }
         let mut quadratic = quadratic;
         quadratic.resize(n, None);
-        ViscousDrag { quadratic, points, damping: vec![[[0.0; 6]; 6]; n], stretching }
+        ViscousDrag { quadratic, points, stretching, last: (0.0, vec![0.0; 6 * n], vec![0.0; 6 * n]) }
     }
 
     /// True when no body has any viscous load.
@@ -137,19 +139,32 @@ impl ViscousDrag {
         self.points.is_empty() && self.quadratic.iter().all(|q| q.is_none())
     }
 
-    /// Per body, R = −∂F/∂V (6×6) at the last [`ViscousDrag::force`].
-    pub fn damping(&self, b: usize) -> &[[f64; 6]; 6] {
-        &self.damping[b]
+    /// Body `b`'s R = −∂F/∂V (6×6) at the state of the last [`ViscousDrag::force`] (`waves`
+    /// the same field).
+    pub fn damping(&self, waves: Option<&WaveField>, b: usize) -> [[f64; 6]; 6] {
+        let (t, q, v) = (&self.last.0, &self.last.1, &self.last.2);
+        let n = q.len();
+        let mut scratch = vec![0.0; n];
+        let mut jac = vec![[[0.0; 6]; 6]; n / 6];
+        self.evaluate(waves, *t, q, v, &mut scratch, Some(&mut jac));
+        jac[b]
     }
 
     /// The viscous force and moment on each body about its reference point (into `out`, 6N,
     /// overwritten) at time t, positions `q` (x, y, z, Cardan angles per body) and twists `v`
     /// (world frame); `waves` for the water kinematics (`None` or still water: none).
     pub fn force(&mut self, waves: Option<&WaveField>, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.last.0 = t;
+        self.last.1.clear();
+        self.last.1.extend_from_slice(q);
+        self.last.2.clear();
+        self.last.2.extend_from_slice(v);
+        self.evaluate(waves, t, q, v, out, None);
+    }
+
+    /// The force into `out` and, with `jac`, each body's damping Jacobian.
+    fn evaluate(&self, waves: Option<&WaveField>, t: f64, q: &[f64], v: &[f64], out: &mut [f64], mut jac: Option<&mut Vec<[[f64; 6]; 6]>>) {
         out.iter_mut().for_each(|x| *x = 0.0);
-        for d in self.damping.iter_mut() {
-            *d = [[0.0; 6]; 6];
-        }
         let still = waves.is_none_or(|w| w.is_still());
         for (b, qd) in self.quadratic.iter().enumerate() {
             let Some(bq) = qd else { continue };
@@ -164,7 +179,9 @@ impl ViscousDrag {
             for i in 0..6 {
                 for j in 0..6 {
                     out[6 * b + i] -= bq[i][j] * vr[j].abs() * vr[j];
-                    self.damping[b][i][j] += 2.0 * bq[i][j] * vr[j].abs();
+                    if let Some(jac) = jac.as_mut() {
+                        jac[b][i][j] += 2.0 * bq[i][j] * vr[j].abs();
+                    }
                 }
             }
         }
@@ -191,23 +208,30 @@ impl ViscousDrag {
             let a = rotate(rot, p.axis);
             let ua = dot(u, a);
             let (mut f, mut dmat) = ([0.0; 3], [[0.0; 3]; 3]);
+            let with_jac = jac.is_some();
             if p.normal > 0.0 {
                 let un = [u[0] - ua * a[0], u[1] - ua * a[1], u[2] - ua * a[2]];
                 let m = dot(un, un).sqrt();
                 for i in 0..3 {
                     f[i] += p.normal * m * un[i];
-                    for j in 0..3 {
-                        let pn = (i == j) as u8 as f64 - a[i] * a[j];
-                        let nn = if m > 0.0 { un[i] * un[j] / m } else { 0.0 };
-                        dmat[i][j] += p.normal * (m * pn + nn);
+                }
+                if with_jac {
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            let pn = (i == j) as u8 as f64 - a[i] * a[j];
+                            let nn = if m > 0.0 { un[i] * un[j] / m } else { 0.0 };
+                            dmat[i][j] += p.normal * (m * pn + nn);
+                        }
                     }
                 }
             }
             if p.axial > 0.0 {
                 for i in 0..3 {
                     f[i] += p.axial * ua.abs() * ua * a[i];
-                    for j in 0..3 {
-                        dmat[i][j] += 2.0 * p.axial * ua.abs() * a[i] * a[j];
+                    if with_jac {
+                        for j in 0..3 {
+                            dmat[i][j] += 2.0 * p.axial * ua.abs() * a[i] * a[j];
+                        }
                     }
                 }
             }
@@ -216,6 +240,7 @@ impl ViscousDrag {
                 out[6 * b + d] += f[d];
                 out[6 * b + 3 + d] += mom[d];
             }
+            let Some(jac) = jac.as_mut() else { continue };
             // R += Jᵀ D J, J = [I, −[l]×]: the point velocity v + ω × l = v − l × ω
             let skew = [[0.0, -lever[2], lever[1]], [lever[2], 0.0, -lever[0]], [-lever[1], lever[0], 0.0]];
             let mut j = [[0.0; 6]; 3];
@@ -233,7 +258,7 @@ impl ViscousDrag {
             }
             for r in 0..6 {
                 for c in 0..6 {
-                    self.damping[b][r][c] += (0..3).map(|k| j[k][r] * dj[k][c]).sum::<f64>();
+                    jac[b][r][c] += (0..3).map(|k| j[k][r] * dj[k][c]).sum::<f64>();
                 }
             }
         }
@@ -274,7 +299,7 @@ mod tests {
         let q = [0.1, -0.2, -0.9, 0.02, -0.03, 0.05];
         let v = [0.3, -0.2, 0.4, 0.05, -0.02, 0.03];
         vd.force(None, 0.0, &q, &v, &mut out);
-        let r = *vd.damping(0);
+        let r = vd.damping(None, 0);
         let scale = r.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
         let e = 1e-6;
         for c in 0..6 {

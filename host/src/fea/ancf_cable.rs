@@ -135,7 +135,7 @@ pub fn shape_xx(xi: f64, l: f64) -> [f64; 4] {
 }
 
 /// Σ_i s_i e_i (a 3-vector) of the element vector e (12) with the weights s (4).
-#[inline]
+#[inline(always)]
 pub fn interpolate(s: &[f64; 4], e: &[f64]) -> [f64; 3] {
     let mut r = [0.0; 3];
     for i in 0..4 {
@@ -172,6 +172,10 @@ pub fn bending_scalar(ei: f64, l: f64) -> [[f64; 4]; 4] {
 /// `e` and velocity `edot`, and — when `tangent` is given — k·K + r·R added into it (12 × 12,
 /// row-major). Returns nothing; see [`axial_force`] for the tension.
 pub fn internal_forces(sec: &CableSection, l: f64, e: &[f64], edot: &[f64], q: &mut [f64], mut tangent: Option<(&mut [f64], f64, f64)>) {
+    // fixed-size copies: the loops below unroll without bounds checks
+    let e: &[f64; 12] = e[..12].try_into().expect("12 element dof");
+    let edot: &[f64; 12] = edot[..12].try_into().expect("12 element dof");
+    let q: &mut [f64; 12] = (&mut q[..12]).try_into().expect("12 element forces");
     for &(xi, w) in &GAUSS5 {
         let sx = shape_x(xi, l);
         let rx = interpolate(&sx, e);

@@ -74,6 +74,8 @@ impl Cable {
     pub fn point(&self, k: usize, xi: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
         let l = self.lengths[k];
         let (e, ed) = self.element(k);
+        let e: &[f64; 12] = e.try_into().expect("12 element dof");
+        let ed: &[f64; 12] = ed.try_into().expect("12 element dof");
         let s = shape(xi, l);
         (interpolate(&s, e), interpolate(&s, ed), interpolate(&shape_x(xi, l), e))
     }

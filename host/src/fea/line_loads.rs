@@ -11,7 +11,7 @@
 //! The water (η, particle kinematics) is the case's wave field; in a static solve it is still.
 
 use super::ancf_cable::{shape, GAUSS5};
-use super::morison::MorisonCoefficients;
+use super::morison::{MorisonCoefficients, MorisonForce};
 use super::seabed::Seabed;
 use super::water::Water;
 use crate::mbd::error::SolverError;
@@ -19,13 +19,17 @@ use crate::mbd::load::Load;
 use crate::mbd::owner::{Krm, Pattern, Sink, View};
 use std::sync::Arc;
 
-/// What the tangent needs at one Gauss point (from the last evaluation).
+/// What the tangent and the inertia need at one Gauss point (from the last evaluation): the
+/// seabed's Jacobians and the Morison point (its Jacobians follow from it when the matrix is
+/// assembled; its added mass in every iteration).
 #[derive(Clone, Copy, Debug, Default)]
 struct PointJacobian {
-    /// −∂f/∂r, −∂f/∂ṙ, −∂f/∂r̈ (3 × 3 each).
-    k: [[f64; 3]; 3],
-    r: [[f64; 3]; 3],
-    m: [[f64; 3]; 3],
+    /// Seabed −∂f_z/∂z, −∂f_z/∂ż and the horizontal friction block.
+    k_zz: f64,
+    r_zz: f64,
+    r_h: [[f64; 2]; 2],
+    /// The submerged point's Morison evaluation, if any.
+    morison: Option<MorisonForce>,
 }
 
 /// Buoyancy, seabed and Morison loads on cable `cable` (module docs).
@@ -69,35 +73,29 @@ impl Load for LineLoads {
                     for a in 0..3 {
                         f[a] += ct.force[a];
                     }
-                    jac.k[2][2] += ct.k_zz;
-                    jac.r[2][2] += ct.r_zz;
-                    for a in 0..2 {
-                        for b in 0..2 {
-                            jac.r[a][b] += ct.r_h[a][b];
-                        }
-                    }
+                    jac.k_zz = ct.k_zz;
+                    jac.r_zz = ct.r_zz;
+                    jac.r_h = ct.r_h;
                 }
                 if has_morison && r[2] < eta {
                     let lam = (rx[0] * rx[0] + rx[1] * rx[1] + rx[2] * rx[2]).sqrt();
                     if lam > 0.0 {
                         let tan = [rx[0] / lam, rx[1] / lam, rx[2] / lam];
                         let kin = self.water.kinematics(r, t, view.statics);
-                        let mp = self.morison.point(rho, d, tan, v, kin.velocity, kin.acceleration);
+                        let mp = self.morison.force(rho, d, tan, v, kin.velocity, kin.acceleration);
                         for a in 0..3 {
                             f[a] += mp.force[a];
-                            for b in 0..3 {
-                                jac.r[a][b] += mp.damping[a][b];
-                                jac.m[a][b] += mp.added_mass[a][b];
-                            }
                         }
+                        jac.morison = Some(mp);
                     }
                 }
                 self.points[k * GAUSS5.len() + gi] = jac;
                 let s = shape(xi, l);
                 let wl = w * l;
+                let qe: &mut [f64; 12] = (&mut q[o + 6 * k..o + 6 * k + 12]).try_into().expect("element dof");
                 for i in 0..4 {
                     for a in 0..3 {
-                        q[o + 6 * k + 3 * i + a] += wl * s[i] * f[a];
+                        qe[3 * i + a] += wl * s[i] * f[a];
                     }
                 }
             }
@@ -108,26 +106,32 @@ impl Load for LineLoads {
     fn subtract_inertia(&self, view: &View, acc: &[f64], rhs: &mut [f64]) {
         let c = &view.cables[self.cable];
         let o = view.layout.cable(self.cable);
+        if self.morison.can == 0.0 && self.morison.cat == 0.0 {
+            return;
+        }
+        let (rho, d) = (self.water.rho, c.section.diameter);
         for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
             let l = c.lengths[k];
+            let base = o + 6 * k;
+            let ae: &[f64; 12] = acc[base..base + 12].try_into().expect("element dof");
+            let mut re = [0.0; 12];
+            let mut any = false;
             for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
-                let m = &self.points[k * GAUSS5.len() + gi].m;
-                if m.iter().flatten().all(|x| *x == 0.0) {
-                    continue;
-                }
+                let Some(mp) = &self.points[k * GAUSS5.len() + gi].morison else { continue };
+                any = true;
                 let s = shape(xi, l);
-                let mut ap = [0.0; 3];
-                for j in 0..4 {
-                    for a in 0..3 {
-                        ap[a] += s[j] * acc[o + 6 * k + 3 * j + a];
-                    }
-                }
+                let ap = super::ancf_cable::interpolate(&s, ae);
+                let ma = self.morison.added_mass_times(rho, d, mp.tangent, ap);
                 let wl = w * l;
                 for i in 0..4 {
                     for a in 0..3 {
-                        let ma = m[a][0] * ap[0] + m[a][1] * ap[1] + m[a][2] * ap[2];
-                        rhs[o + 6 * k + 3 * i + a] -= wl * s[i] * ma;
+                        re[3 * i + a] += wl * s[i] * ma[a];
                     }
+                }
+            }
+            if any {
+                for (r, v) in rhs[base..base + 12].iter_mut().zip(&re) {
+                    *r -= v;
                 }
             }
         }
@@ -144,9 +148,18 @@ impl Load for LineLoads {
             for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
                 let p = &self.points[k * GAUSS5.len() + gi];
                 let mut b3 = [[0.0; 3]; 3];
-                for a in 0..3 {
-                    for b in 0..3 {
-                        b3[a][b] = f.k * p.k[a][b] + f.r * p.r[a][b] + f.m * p.m[a][b];
+                b3[2][2] = f.k * p.k_zz + f.r * p.r_zz;
+                for a in 0..2 {
+                    for b in 0..2 {
+                        b3[a][b] += f.r * p.r_h[a][b];
+                    }
+                }
+                if let Some(mp) = &p.morison {
+                    let (rm, mm) = self.morison.jacobians(self.water.rho, c.section.diameter, mp);
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            b3[a][b] += f.r * rm[a][b] + f.m * mm[a][b];
+                        }
                     }
                 }
                 if b3.iter().flatten().all(|x| *x == 0.0) {

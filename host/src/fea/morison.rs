@@ -40,7 +40,76 @@ pub struct MorisonPoint {
     pub added_mass: [[f64; 3]; 3],
 }
 
+/// The force per unit length of [`MorisonCoefficients::point`] alone, without the Jacobians
+/// (the step's iterations need the force; the Jacobians only when the matrix is assembled), and
+/// the relative-velocity parts the Jacobians are made of.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MorisonForce {
+    /// Drag and fluid-inertia force per unit length (N/m).
+    pub force: [f64; 3],
+    /// Unit tangent, normal relative velocity u_n and |u_t|.
+    pub tangent: [f64; 3],
+    pub normal_velocity: [f64; 3],
+    pub axial_speed: f64,
+}
+
 impl MorisonCoefficients {
+    /// The force of [`MorisonCoefficients::point`] (the same arithmetic), and what
+    /// [`MorisonCoefficients::jacobians`] needs.
+    #[inline]
+    pub fn force(&self, rho: f64, d: f64, t: [f64; 3], v: [f64; 3], uw: [f64; 3], aw: [f64; 3]) -> MorisonForce {
+        let area = PI * d * d / 4.0;
+        let u = [uw[0] - v[0], uw[1] - v[1], uw[2] - v[2]];
+        let ut_s = u[0] * t[0] + u[1] * t[1] + u[2] * t[2];
+        let ut = [ut_s * t[0], ut_s * t[1], ut_s * t[2]];
+        let un = [u[0] - ut[0], u[1] - ut[1], u[2] - ut[2]];
+        let un_mag = (un[0] * un[0] + un[1] * un[1] + un[2] * un[2]).sqrt();
+        let ut_mag = ut_s.abs();
+        let cn = 0.5 * rho * d * self.cdn;
+        let ct = 0.5 * rho * PI * d * self.cdt;
+        let at_s = aw[0] * t[0] + aw[1] * t[1] + aw[2] * t[2];
+        let mut f = [0.0; 3];
+        for a in 0..3 {
+            let an = aw[a] - at_s * t[a];
+            f[a] = cn * un_mag * un[a] + ct * ut_mag * ut[a] + rho * area * ((1.0 + self.can) * an + (1.0 + self.cat) * at_s * t[a]);
+        }
+        MorisonForce { force: f, tangent: t, normal_velocity: un, axial_speed: ut_mag }
+    }
+
+    /// R = −∂f/∂ṙ and the added-mass block M (3 × 3 each) of a point evaluated by
+    /// [`MorisonCoefficients::force`].
+    pub fn jacobians(&self, rho: f64, d: f64, p: &MorisonForce) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+        let area = PI * d * d / 4.0;
+        let (t, un) = (p.tangent, p.normal_velocity);
+        let un_mag = (un[0] * un[0] + un[1] * un[1] + un[2] * un[2]).sqrt();
+        let cn = 0.5 * rho * d * self.cdn;
+        let ct = 0.5 * rho * PI * d * self.cdt;
+        let (mut r, mut m) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        for a in 0..3 {
+            for b in 0..3 {
+                let tt = t[a] * t[b];
+                let pn = (a == b) as u8 as f64 - tt;
+                let nn = if un_mag > 0.0 { un[a] * un[b] / un_mag } else { 0.0 };
+                r[a][b] = cn * (un_mag * pn + nn) + 2.0 * ct * p.axial_speed * tt;
+                m[a][b] = rho * area * (self.can * pn + self.cat * tt);
+            }
+        }
+        (r, m)
+    }
+
+    /// M a for the added-mass block of a point with unit tangent `t`:
+    /// ρA (C_an (a − (a·t) t) + C_at (a·t) t).
+    #[inline]
+    pub fn added_mass_times(&self, rho: f64, d: f64, t: [f64; 3], a: [f64; 3]) -> [f64; 3] {
+        let area = PI * d * d / 4.0;
+        let at = a[0] * t[0] + a[1] * t[1] + a[2] * t[2];
+        let mut out = [0.0; 3];
+        for k in 0..3 {
+            out[k] = rho * area * (self.can * (a[k] - at * t[k]) + self.cat * at * t[k]);
+        }
+        out
+    }
+
     /// The loads of the module docs at a point with unit tangent `t`, velocity `v`, in water of
     /// velocity `uw` and acceleration `aw`, for a line of diameter `d` in water of density `rho`.
     pub fn point(&self, rho: f64, d: f64, t: [f64; 3], v: [f64; 3], uw: [f64; 3], aw: [f64; 3]) -> MorisonPoint {
@@ -103,6 +172,18 @@ mod tests {
                 let fd = -(m.point(rho, d, t, vp, uw, [0.0; 3]).force[a] - m.point(rho, d, t, vm, uw, [0.0; 3]).force[a]) / (2.0 * e);
                 assert!((fd - p.damping[a][b]).abs() < 1e-6 * scale, "R[{a}][{b}]: {fd} vs {}", p.damping[a][b]);
             }
+        }
+        // the split evaluation gives the same force and Jacobians
+        let f = m.force(rho, d, t, v, uw, [0.1, 0.2, -0.3]);
+        let full = m.point(rho, d, t, v, uw, [0.1, 0.2, -0.3]);
+        let (r, ma) = m.jacobians(rho, d, &f);
+        assert_eq!(f.force, full.force);
+        assert_eq!((r, ma), (full.damping, full.added_mass));
+        let acc = [0.3, -0.1, 0.7];
+        let direct: Vec<f64> = (0..3).map(|k| (0..3).map(|j| ma[k][j] * acc[j]).sum()).collect();
+        let quick = m.added_mass_times(rho, d, t, acc);
+        for k in 0..3 {
+            assert!((direct[k] - quick[k]).abs() < 1e-12);
         }
     }
 }
