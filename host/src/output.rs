@@ -218,12 +218,16 @@ impl Output {
                 ._h5
                 .new_dataset::<f64>()
                 .chunk((FIELD_BLOCK_ROWS, f.width.max(1)))
+                // no chunk cache, as for `results`: each block is one whole chunk, written when
+                // full (with the default 1 MiB cache per dataset the peak memory of a moored run
+                // grew by the caches filling: 20.3 → 24.5 MB from 100 s to 4000 s of OC4)
+                .chunk_cache(0, 0, 1.0)
                 .shape((0.., f.width))
                 .create(f.path.as_str())
                 .map_err(h5err(&self.h5_path, &format!("creating dataset `{}`", f.path)))?;
             datasets.push(ds);
         }
-        let time = self._h5.new_dataset::<f64>().chunk(FIELD_BLOCK_ROWS).shape(0..).create(time_path.as_str()).map_err(h5err(&self.h5_path, &format!("creating dataset `{time_path}`")))?;
+        let time = self._h5.new_dataset::<f64>().chunk(FIELD_BLOCK_ROWS).chunk_cache(0, 0, 1.0).shape(0..).create(time_path.as_str()).map_err(h5err(&self.h5_path, &format!("creating dataset `{time_path}`")))?;
         let blocks = fields.iter().map(|f| Vec::with_capacity(FIELD_BLOCK_ROWS * f.width)).collect();
         self.fields = Some(Fields { specs: fields, datasets, time, every: every.max(1), blocks, times: Vec::new(), rows: 0, seen: 0 });
         Ok(self)
