@@ -287,6 +287,27 @@ pub struct BodySpec {
     /// Displaced volume at equilibrium (m³) for the buoyancy ρgV, instead of the BEM file's
     /// (HydroDyn's `PtfmVol0`, when the file's mesh volume is off). Default: the file's.
     pub displaced_volume: Option<f64>,
+    /// An imposed motion: the body owns no dof and moves as q(t) = offset + amplitude ·
+    /// sin(2π t/period + phase) from its equilibrium (a platform driving its fairleads, a forced
+    /// oscillation). Default none.
+    pub prescribed_motion: Option<PrescribedMotion>,
+}
+
+/// `[[bodies]] prescribed_motion`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PrescribedMotion {
+    /// Mean displacement [dx, dy, dz, rx, ry, rz] (m, rad). Default 0.
+    #[serde(default)]
+    pub offset: [f64; 6],
+    /// Amplitude per dof (m, rad). Default 0.
+    #[serde(default)]
+    pub amplitude: [f64; 6],
+    /// Period (s), required.
+    pub period: f64,
+    /// Phase (rad). Default 0.
+    #[serde(default)]
+    pub phase: f64,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -903,11 +924,11 @@ impl LoadedCase {
                         return Err(format!("{sec} mass = \"equilibrium\" needs `bem_body` (the mass is ρV of the BEM file's body)"));
                     }
                 }
-                None if !b.fixed => return Err(format!("{sec}: a free body (fixed = false) needs `mass` (kg)")),
+                None if !b.fixed && b.prescribed_motion.is_none() => return Err(format!("{sec}: a free body (fixed = false) needs `mass` (kg)")),
                 None => {}
             }
             match &b.inertia {
-                None if !b.fixed => return Err(format!("{sec}: a free body (fixed = false) needs `inertia` ([Ixx, Iyy, Izz] or 3×3, kg·m²)")),
+                None if !b.fixed && b.prescribed_motion.is_none() => return Err(format!("{sec}: a free body (fixed = false) needs `inertia` ([Ixx, Iyy, Izz] or 3×3, kg·m²)")),
                 None => {}
                 Some(Inertia::Diagonal(d)) => {
                     if !d.iter().all(|x| x.is_finite() && *x > 0.0) {
@@ -1098,6 +1119,16 @@ impl LoadedCase {
         mooring::check(c, &body_names, &taken)?;
         members::check(c)?;
         for (i, b) in c.bodies.iter().enumerate() {
+            if let Some(p) = &b.prescribed_motion {
+                let sec = format!("[[bodies]] #{} \"{}\" prescribed_motion", i + 1, b.name);
+                positive(&format!("{sec} period"), p.period)?;
+                if !(p.offset.iter().chain(&p.amplitude).all(|x| x.is_finite()) && p.phase.is_finite()) {
+                    return Err(format!("{sec}: offset, amplitude and phase must be finite"));
+                }
+                if b.fixed {
+                    return Err(format!("{sec}: a fixed body cannot move (remove `fixed` or the motion)"));
+                }
+            }
             if let Some(v) = b.displaced_volume {
                 let sec = format!("[[bodies]] #{} \"{}\" displaced_volume", i + 1, b.name);
                 if b.bem_body.is_none() {
@@ -1160,7 +1191,7 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "cases/x.toml: unknown key `masss` in [[bodies]] #1 (expected one of name, bem_body, mass, inertia, cg, \
-             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness, quadratic_drag, displaced_volume) (line 7, column 1)"
+             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness, quadratic_drag, displaced_volume, prescribed_motion) (line 7, column 1)"
         );
     }
 

@@ -214,6 +214,19 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
             1e3 * s.completion_seconds,
             1e3 * s.wall_seconds
         );
+        let p = &s.profile;
+        if p.iterations > 0 {
+            eprintln!(
+                "timings: in the steps, {} Newton iterations: loads, elements and residual {:.2} ms; matrix assembly {:.2} ms and \
+                 factorization {:.2} ms ({} factorizations); solves with kept factors {:.2} ms",
+                p.iterations,
+                1e3 * p.evaluate.as_secs_f64(),
+                1e3 * p.assemble.as_secs_f64(),
+                1e3 * p.factor.as_secs_f64(),
+                p.factorizations,
+                1e3 * p.reuse.as_secs_f64()
+            );
+        }
     }
     for w in &s.warnings {
         eprintln!("warning: {w}");

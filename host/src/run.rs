@@ -38,6 +38,8 @@ pub struct RunSummary {
     pub setup_seconds: f64,
     pub integration_seconds: f64,
     pub completion_seconds: f64,
+    /// The full solve's phases within the time steps ([`crate::mbd::system::Profile`]).
+    pub profile: crate::mbd::system::Profile,
     pub csv: PathBuf,
     pub h5: PathBuf,
     pub png: Option<PathBuf>,
@@ -355,7 +357,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             Some(crate::case::Inertia::Full(m)) => Matrix3::from_fn(|r, cc| m[r][cc]),
             None => Matrix3::zeros(),
         };
-        if !b.fixed && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0)) {
+        if !b.fixed && b.prescribed_motion.is_none() && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0)) {
             return Err(err(case, format!("{} and `inertia` must be positive for a free body", key("mass"))));
         }
         let off = b.initial_offset.unwrap_or([0.0; 6]);
@@ -388,6 +390,11 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         body.bem_body = bem_idx;
         body.linear_damping = mat6(&b.linear_damping);
         body.linear_stiffness = mat6(&b.linear_stiffness);
+        if let Some(p) = &b.prescribed_motion {
+            body.prescribed = Some(crate::mbd::Prescribed { offset: p.offset, amplitude: p.amplitude, period: p.period, phase: p.phase });
+            body.follow(0.0);
+            body.pose_n = body.pose;
+        }
         bodies.push(body);
     }
     let mut bem_map = Vec::with_capacity(n_bem);
@@ -748,6 +755,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         setup_seconds: setup,
         integration_seconds: integrated - setup,
         completion_seconds: wall - integrated,
+        profile: built.system.profile,
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
         png: png.map(|_| png_path.clone()),

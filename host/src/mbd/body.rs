@@ -52,6 +52,44 @@ impl Twist {
     }
 }
 
+/// A harmonic motion imposed on a body (e.g. a platform driving its fairleads): the
+/// displacement from equilibrium (x, y, z, Cardan angles)
+///
+///   q(t) = offset + amplitude · sin(2π t / period + phase),
+///
+/// and its time derivative as the twist (small angles: the angle rates are the angular
+/// velocity).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Prescribed {
+    /// Mean displacement (m, rad).
+    pub offset: [f64; 6],
+    /// Amplitude per dof (m, rad).
+    pub amplitude: [f64; 6],
+    /// Period (s), > 0.
+    pub period: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+impl Prescribed {
+    /// The pose (about equilibrium `cg`) and twist at time t.
+    pub fn at(&self, cg: &Vector3<f64>, t: f64) -> (Pose, Twist) {
+        let w = 2.0 * std::f64::consts::PI / self.period;
+        let (s, c) = (w * t + self.phase).sin_cos();
+        let q: Vec<f64> = (0..6).map(|d| self.offset[d] + self.amplitude[d] * s).collect();
+        let v: Vec<f64> = (0..6).map(|d| self.amplitude[d] * w * c).collect();
+        let rot = super::rotation::from_cardan_xyz([q[3], q[4], q[5]]);
+        (Pose { r: cg + Vector3::new(q[0], q[1], q[2]), q: rot }, Twist::from_slice(&v))
+    }
+
+    /// The second derivative q̈(t) = −amplitude · (2π/period)² · sin(2π t / period + phase).
+    pub fn acceleration(&self, t: f64) -> [f64; 6] {
+        let w = 2.0 * std::f64::consts::PI / self.period;
+        let s = (w * t + self.phase).sin();
+        std::array::from_fn(|d| -self.amplitude[d] * w * w * s)
+    }
+}
+
 /// A rigid body of the system.
 #[derive(Clone, Debug)]
 pub struct RigidBody {
@@ -71,6 +109,9 @@ pub struct RigidBody {
     pub linear_damping: Option<[[f64; 6]; 6]>,
     /// Extra linear stiffness K (6×6): F = −K (q − q_eq).
     pub linear_stiffness: Option<[[f64; 6]; 6]>,
+    /// A motion imposed on the body (it then owns no dof and moves as told), `None` = free or
+    /// fixed.
+    pub prescribed: Option<Prescribed>,
     /// The pose at the start of the step being taken ([`super::owner::DofOwner::begin_step`]).
     pub pose_n: Pose,
     /// The Cardan angles of the orientation and the quaternion (bits) they belong to
@@ -94,6 +135,7 @@ impl RigidBody {
             bem_body: None,
             linear_damping: None,
             linear_stiffness: None,
+            prescribed: None,
             pose_n: pose,
             angle_cache: Cell::new(([u64::MAX; 4], [0.0; 3])),
         }
@@ -115,6 +157,15 @@ impl RigidBody {
             a
         };
         [p.r.x, p.r.y, p.r.z, a[0], a[1], a[2]]
+    }
+
+    /// Moves a prescribed body to its pose at time t (nothing for the others).
+    pub fn follow(&mut self, t: f64) {
+        if let Some(p) = self.prescribed {
+            let (pose, twist) = p.at(&self.equilibrium, t);
+            self.pose = pose;
+            self.twist = twist;
+        }
     }
 
     /// World-frame inertia J_w = R J_b Rᵀ.

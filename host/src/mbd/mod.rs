@@ -27,7 +27,7 @@ pub mod rotation;
 pub mod spring;
 pub mod system;
 
-pub use body::{Pose, RigidBody, Twist};
+pub use body::{Pose, Prescribed, RigidBody, Twist};
 pub use error::SolverError;
 pub use integrator::GeneralizedAlpha;
 pub use joint::{Attachment, Joint, JointType};

@@ -92,8 +92,9 @@ pub trait DofOwner {
 }
 
 impl DofOwner for RigidBody {
+    /// 6, or 0 when fixed or prescribed.
     fn n_dof(&self) -> usize {
-        if self.fixed {
+        if self.fixed || self.prescribed.is_some() {
             0
         } else {
             6

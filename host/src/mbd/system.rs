@@ -14,7 +14,7 @@
 use super::body::RigidBody;
 use super::error::SolverError;
 use super::integrator::GeneralizedAlpha;
-use super::joint::{Joint, Row, SideDofs};
+use super::joint::{Attachment, Joint, Row, SideDofs};
 use super::linsolve::{SparseSystem, DENSE_MAX};
 use super::load::Load;
 use super::owner::{DofOwner, Krm, Layout, Pattern, Sink, View};
@@ -31,6 +31,29 @@ pub use statics::{StaticOptions, StaticReport};
 pub struct StepReport {
     pub iterations: usize,
     pub constraint_error: f64,
+}
+
+/// Modified Newton on large systems: the largest ratio of successive updates with kept factors
+/// before they are refreshed.
+pub const STALE_CONTRACTION: f64 = 0.25;
+/// Modified Newton on large systems: kept factors serve at most this many iterates of a step.
+pub const STALE_ITERATES: usize = 6;
+
+/// Where the full solve's time goes (`hydrofmu run --timings`): wall time per phase of the
+/// Newton iterations, summed over the run, and the number of fresh factorizations.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Profile {
+    /// Trial states, loads, element forces and constraint rows (`evaluate`), and the residual.
+    pub evaluate: std::time::Duration,
+    /// Writing the Newton matrix into the fixed pattern (`assemble`).
+    pub assemble: std::time::Duration,
+    /// Numeric factorizations with their solves.
+    pub factor: std::time::Duration,
+    /// Solves with kept factors (modified Newton).
+    pub reuse: std::time::Duration,
+    /// Newton iterations and fresh factorizations of the full solve.
+    pub iterations: usize,
+    pub factorizations: usize,
 }
 
 /// The dense linearization of [`System::linearization`].
@@ -115,6 +138,11 @@ pub struct System {
     prev_h: f64,
     /// The step size the current Newton factors belong to (0 = none).
     factored_h: f64,
+    /// Sparse systems: the Newton contraction estimate η = θ/(1 − θ) of the last step that
+    /// measured one ([`System::newton`]); ∞ = none yet.
+    eta: f64,
+    /// Where the full solve's time went so far (diagnostics).
+    pub profile: Profile,
 }
 
 impl System {
@@ -174,6 +202,8 @@ impl System {
             prev_count: 0,
             prev_h: 0.0,
             factored_h: 0.0,
+            profile: Profile::default(),
+            eta: f64::INFINITY,
         };
         sys.joint_dofs = sys.compute_joint_dofs();
         sys
@@ -457,18 +487,36 @@ impl System {
     /// (exact for bodies starting at rest; the velocity-product term of Φ̈ is neglected otherwise).
     pub fn initialize(&mut self, t0: f64) -> Result<(), SolverError> {
         self.t = t0;
+        for b in self.bodies.iter_mut() {
+            b.follow(t0);
+        }
         if !self.pattern_ready {
             self.set_pattern()?;
         }
         self.evaluate(t0)?;
         self.a.iter_mut().for_each(|x| *x = 0.0);
         self.lambda.iter_mut().for_each(|x| *x = 0.0);
-        self.assemble(0.0, 0.0);
-        self.residual(0.0, true);
         let mut x = std::mem::take(&mut self.x);
-        x.copy_from_slice(&self.rhs);
         self.factored_h = 0.0;
-        let solved = self.lin.solve(&mut x);
+        let moving = self.bodies.iter().any(|b| b.prescribed.is_some());
+        let solved = if moving {
+            // a prescribed body moving at t0: velocities consistent with its motion first, then
+            // the accelerations
+            self.project_velocities(&mut x)
+                .and_then(|_| self.evaluate(t0))
+                .and_then(|_| {
+                    self.assemble(0.0, 0.0);
+                    self.residual(0.0, true);
+                    self.add_prescribed_accelerations(t0);
+                    x.copy_from_slice(&self.rhs);
+                    self.lin.solve(&mut x)
+                })
+        } else {
+            self.assemble(0.0, 0.0);
+            self.residual(0.0, true);
+            x.copy_from_slice(&self.rhs);
+            self.lin.solve(&mut x)
+        };
         let n = self.layout.n;
         if solved.is_ok() {
             self.a.copy_from_slice(&x[..n]);
@@ -490,6 +538,96 @@ impl System {
         }
         self.initialized = true;
         Ok(())
+    }
+
+    /// The twist (v, ω) of the body a prescribed joint side moves with, if it is one.
+    fn prescribed_side(&self, side: &Attachment) -> Option<[f64; 6]> {
+        let b = &self.bodies[side.body()?];
+        b.prescribed.map(|_| b.twist.to_array())
+    }
+
+    /// Consistent initial velocities with prescribed bodies moving at t0 (a line's fairlead
+    /// moving with its platform while the line rests on its static shape): the velocity field
+    /// of the quasi-static motion, the change Δv that the tangent stiffness carries from the
+    /// driven joint sides,
+    ///
+    ///   [[K + ω_p² M, Φ_qᵀ], [Φ_q, 0]] [Δv; μ] = [0; −(Φ_q v + Φ_t)],
+    ///
+    /// with Φ_t = J_p · (v_p, ω_p) for each joint side on a prescribed body p, and ω_p = 2π /
+    /// the shortest prescribed period (the inertia at the driving frequency keeps a free body
+    /// without stiffness regular; as ω_p → 0 the line moves with its static shape). The
+    /// M-orthogonal projection (K left out) would instead start the driven node alone, an
+    /// impulsive strain rate that the line's internal damping answers with accelerations no
+    /// implicit step converges from. Factors that matrix; `x` is scratch of n + m.
+    fn project_velocities(&mut self, x: &mut [f64]) -> Result<(), SolverError> {
+        let n = self.layout.n;
+        let mut v = vec![0.0; n];
+        for (i, b) in self.bodies.iter().enumerate() {
+            if let Some(o) = self.layout.body(i) {
+                b.velocity(&mut v[o..o + 6]);
+            }
+        }
+        for (i, c) in self.cables.iter().enumerate() {
+            let o = self.layout.cable(i);
+            c.velocity(&mut v[o..o + c.n_dof()]);
+        }
+        x.iter_mut().for_each(|e| *e = 0.0);
+        for (j, &(da, db, k)) in self.joints.iter().zip(&self.joint_dofs) {
+            let (pa, pb) = (self.prescribed_side(&j.a), self.prescribed_side(&j.b));
+            for r in 0..j.rows() {
+                let row = &self.rows[k + r];
+                let mut rate = 0.0;
+                for (side, jac, p) in [(da, &row.ja, pa), (db, &row.jb, pb)] {
+                    for d in 0..6 {
+                        match (side.dof(d), p) {
+                            (Some(g), _) => rate += jac[d] * v[g],
+                            (None, Some(t)) => rate += jac[d] * t[d],
+                            _ => {}
+                        }
+                    }
+                }
+                x[n + k + r] = -rate;
+            }
+        }
+        let omega = self.bodies.iter().filter_map(|b| b.prescribed).map(|p| 2.0 * std::f64::consts::PI / p.period).fold(0.0, f64::max);
+        let mut lin = std::mem::take(&mut self.lin);
+        lin.begin(n + self.m);
+        self.assemble_into(Krm { k: 1.0, r: 0.0, m: omega * omega }, true, &mut lin);
+        self.lin = lin;
+        self.lin.solve(x)?;
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            if let Some(o) = self.layout.body(i) {
+                let w: Vec<f64> = (o..o + 6).map(|g| v[g] + x[g]).collect();
+                b.begin_step();
+                b.set_trial(&[0.0; 6], &w);
+            }
+        }
+        for (i, c) in self.cables.iter_mut().enumerate() {
+            let (o, k) = (self.layout.cable(i), c.n_dof());
+            let w: Vec<f64> = (o..o + k).map(|g| v[g] + x[g]).collect();
+            c.begin_step();
+            c.set_trial(&vec![0.0; k], &w);
+        }
+        Ok(())
+    }
+
+    /// The prescribed bodies' accelerations in the initial constraint rows:
+    /// Φ_q a = −J_p · (a_p, α_p) (the velocity-product terms of Φ̈ neglected, as for free bodies).
+    fn add_prescribed_accelerations(&mut self, t: f64) {
+        let n = self.layout.n;
+        for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
+            for (side, is_a) in [(&j.a, true), (&j.b, false)] {
+                let Some(bi) = side.body() else { continue };
+                let b = &self.bodies[bi];
+                let Some(p) = b.prescribed else { continue };
+                let acc = p.acceleration(t);
+                for r in 0..j.rows() {
+                    let row = &self.rows[k + r];
+                    let jac = if is_a { &row.ja } else { &row.jb };
+                    self.rhs[n + k + r] -= (0..6).map(|d| jac[d] * acc[d]).sum::<f64>();
+                }
+            }
+        }
     }
 
     /// True when the steps run in joint coordinates ([`super::reduced`]).
@@ -557,6 +695,8 @@ impl System {
         }
         let t1 = self.t + h;
         for (i, b) in self.bodies.iter_mut().enumerate() {
+            // a prescribed body is where its motion puts it at t_{n+1} for the whole step
+            b.follow(t1);
             b.begin_step();
             if let Some(o) = self.layout.body(i) {
                 b.velocity(&mut self.v_n[o..o + 6]);
@@ -701,12 +841,12 @@ impl System {
     }
 
     /// Newton iterations on [a_{n+1}; λ] until the position update and |Φ| are below the
-    /// tolerance. The iteration matrix is assembled and factored at the first iterate of the
-    /// step; the second iterate reuses those factors (simplified Newton: the residual is exact,
-    /// only the matrix is that of the first iterate, which differs by the pose change of one
-    /// Newton correction — the converged state is the same to the tolerance, and the second
-    /// iterate costs no assembly and no factorization); any further iterate, which only a
-    /// strongly nonlinear step needs, takes a fresh matrix again.
+    /// tolerance. Small (dense) systems assemble and factor the iteration matrix at the first
+    /// iterate of the step and reuse those factors at the second (simplified Newton: the
+    /// residual is exact, only the matrix is that of the first iterate — the converged state
+    /// is the same to the tolerance); any further iterate takes a fresh matrix again. Large
+    /// (sparse) ones keep factors across steps of the same size while the updates contract by
+    /// [`STALE_CONTRACTION`] or better, for at most [`STALE_ITERATES`] iterates of a step.
     #[allow(clippy::too_many_arguments)]
     fn newton(&mut self, h: f64, t1: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64], x: &mut [f64], report: &mut StepReport) -> Result<(), SolverError> {
         let s = self.scheme;
@@ -715,37 +855,71 @@ impl System {
         let kk = h * h * s.beta * ca;
         let cc = h * s.gamma * ca;
         let sparse = n + self.m > DENSE_MAX;
+        // the last update
+        let mut last_da = f64::INFINITY;
+        let mut slow = false;
         for it in 0..self.max_iterations.max(1) {
+            let clock = std::time::Instant::now();
             self.trial_state(h, a_n, abar_n, abar1);
             self.evaluate(t1)?;
             self.residual(1.0 / kk, true);
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             x.copy_from_slice(&self.rhs);
+            let evaluated = std::time::Instant::now();
+            self.profile.evaluate += evaluated - clock;
+            self.profile.iterations += 1;
             // small (dense) systems: fresh factors at the first iterate, reused at the second;
             // large (sparse: lines, meshes) ones keep their factors across steps of the same
-            // size for the first two iterates (modified Newton: the residual is exact, the
+            // size while the iterates contract fast (modified Newton: the residual is exact, the
             // matrix that of an earlier state — the factorization, not the residual, is what a
-            // step of hundreds of element dof costs) and refactor from the third
-            let reuse = if sparse { it < 2 && self.factored_h == h } else { it == 1 };
-            if !reuse || !self.lin.solve_with_last_factors(x)? {
+            // step of hundreds of element dof costs): fresh factors when an update is more
+            // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
+            let reuse = if sparse { self.factored_h == h && !slow && it < STALE_ITERATES } else { it == 1 };
+            let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
+            if refactored {
+                let start = std::time::Instant::now();
                 self.assemble(cc, kk);
+                let assembled = std::time::Instant::now();
                 x.copy_from_slice(&self.rhs);
                 self.lin.solve(x)?;
                 self.factored_h = h;
+                self.profile.assemble += assembled - start;
+                self.profile.factor += assembled.elapsed();
+                self.profile.factorizations += 1;
+            } else {
+                self.profile.reuse += evaluated.elapsed();
             }
             let mut da = 0.0f64;
             for i in 0..n {
                 self.a[i] += x[i];
                 da = da.max(x[i].abs());
             }
+            // a stale matrix (one iterate old or more) that no longer contracts well is
+            // refreshed for the next iterate
+            slow = !refactored && it > 0 && da > STALE_CONTRACTION * last_da;
+            if sparse {
+                if it > 0 {
+                    let theta = da / last_da;
+                    self.eta = if theta < 1.0 { theta / (1.0 - theta) } else { f64::INFINITY };
+                } else if self.eta.is_finite() {
+                    // the last step's estimate, made more cautious (Hairer & Wanner: η₀ =
+                    // max(η_old, ε)^0.8)
+                    self.eta = self.eta.max(f64::EPSILON).powf(0.8);
+                }
+            }
+            last_da = da;
             for r in 0..self.m {
                 self.lambda[r] += x[n + r];
             }
             report.iterations = it + 1;
             report.constraint_error = phi;
             // converged when the position change of this update and the constraint violation
-            // are below the tolerance
-            if da * kk <= self.tolerance && phi <= self.tolerance {
+            // are below the tolerance; a sparse system also when the remaining error the
+            // contraction rate θ predicts, η ‖Δq‖ with η = θ/(1 − θ) (the sum of the further
+            // updates of a linearly converging iteration; Hairer & Wanner, Solving ODEs II,
+            // IV.8), is — one update a step where the modified Newton contracts well
+            let error = da * kk;
+            if phi <= self.tolerance && (error <= self.tolerance || (sparse && self.eta * error <= self.tolerance)) {
                 return Ok(());
             }
             if it + 1 == self.max_iterations {
