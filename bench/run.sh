@@ -11,6 +11,9 @@
 # convolution, every step written to CSV + HDF5: 1.08 M rows); the memory check 3 h vs 10 min
 # (bench/rm3_irregular_10min_ss.toml, flat = within 10 %); then the per-step radiation benches
 # (cargo bench --bench radiation_step) and one FMU round (cargo bench --bench fmu_round).
+# Issue 12 rows: the 1000 s moored OC4 surge decay, the 600 s VolturnUS-S mooring driven by a
+# prescribed surge (bench/volturnus_mooring_prescribed.toml), memory 1000 s vs 100 s, and the
+# `--timings` breakdown of both.
 # Needs $HYDRO_REFERENCE_DIR (default ../shared/reference) for the RM3 WAMIT coefficients.
 # The release binary is copied to a private directory first, so a shared target dir cannot
 # swap it mid-measurement. Defaults: RUNS=5, LONG_RUNS=5, OUT=a fresh temporary directory.
@@ -89,6 +92,28 @@ r = l / s - 1
 print(f'| peak memory, 3 h vs 10 min (state space) | | | {l / 1024:.1f} MiB vs {s / 1024:.1f} MiB: {100 * r:+.1f} % ({\"flat\" if abs(r) <= 0.10 else \"NOT flat\"}, bound 10 %) |')"
 else
     echo "| 3 h RM3 | skipped: $HYDRO_REFERENCE_DIR/bem/wamit/rm3/rm3.out not found | | |"
+fi
+if [ -f "$HYDRO_REFERENCE_DIR/bem/bemio/deepcwind_oc4.h5" ]; then
+    # issue 12: the moored OC4 (3 × 50 ANCF elements with seabed and Morison, the platform with
+    # BEM and Morison members, one implicit solve; target ≤ 10 s) and the VolturnUS-S mooring
+    # driven by a prescribed surge (target ≤ 2 s)
+    measure "1000 s moored OC4 surge decay, dt 0.025, 3 × 50 cable elements (resources/cases/oc4_surge_decay.toml)" "$LONG_RUNS" resources/cases/oc4_surge_decay.toml
+    measure "600 s VolturnUS-S mooring, prescribed surge, dt 0.025, 3 × 50 elements (bench/volturnus_mooring_prescribed.toml)" "$LONG_RUNS" bench/volturnus_mooring_prescribed.toml
+    sed -e 's/^duration = 1000.0/duration = 100.0/' resources/cases/oc4_surge_decay.toml > "$WORK/oc4_surge_100s.toml"
+    long=$(rss_of resources/cases/oc4_surge_decay.toml)
+    short=$(rss_of "$WORK/oc4_surge_100s.toml")
+    python3 -c "
+l, s = $long, $short
+r = l / s - 1
+print(f'| peak memory, OC4 1000 s vs 100 s | | | {l / 1024:.1f} MiB vs {s / 1024:.1f} MiB: {100 * r:+.1f} % ({\"flat\" if abs(r) <= 0.10 else \"NOT flat\"}, bound 10 %) |')"
+    echo
+    echo "where the time goes (hydrofmu run --timings):"
+    for c in resources/cases/oc4_surge_decay.toml bench/volturnus_mooring_prescribed.toml; do
+        echo "    $c:"
+        "$WORK/hydrofmu" run "$c" --out "$OUT" --quiet --timings 2>&1 | grep '^timings' | sed 's/^/        /'
+    done
+else
+    echo "| moored OC4 / VolturnUS-S mooring | skipped: $HYDRO_REFERENCE_DIR/bem/bemio/deepcwind_oc4.h5 not found | | |"
 fi
 echo
 echo "radiation force per step (cargo bench -p hydrofmu --bench radiation_step):"
