@@ -31,6 +31,7 @@
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+pub mod beams;
 pub mod members;
 pub mod mooring;
 pub use members::MemberSpec;
@@ -64,6 +65,9 @@ pub struct Case {
     /// `[[members]]`: Morison drag members on BEM bodies ([`members`]).
     #[serde(default)]
     pub members: Vec<MemberSpec>,
+    /// `[[beams]]`: flexible beams, towers and blades ([`beams`]).
+    #[serde(default)]
+    pub beams: Vec<beams::BeamSpec>,
     #[serde(default)]
     pub output: OutputSpec,
 }
@@ -1118,6 +1122,9 @@ impl LoadedCase {
         let taken: Vec<String> = names.iter().map(|(n, _)| n.clone()).collect();
         mooring::check(c, &body_names, &taken)?;
         members::check(c)?;
+        let mut taken_by_all = taken.clone();
+        taken_by_all.extend(c.lines.iter().map(|l| l.name.clone()));
+        beams::check(c, &body_names, &taken_by_all)?;
         for (i, b) in c.bodies.iter().enumerate() {
             if let Some(p) = &b.prescribed_motion {
                 let sec = format!("[[bodies]] #{} \"{}\" prescribed_motion", i + 1, b.name);

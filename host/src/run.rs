@@ -25,6 +25,7 @@ use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+pub mod beams;
 pub mod lines;
 
 /// What a run produced.
@@ -75,6 +76,8 @@ pub struct Built {
     n_user_joints: usize,
     /// HDF5-only fields: per line its node positions and element tensions.
     pub fields: Vec<crate::output::Field>,
+    /// Per beam, the joint index of its base and top welds (after the lines' pins).
+    beam_welds: Vec<[Option<usize>; 2]>,
 }
 
 fn err(case: &LoadedCase, msg: impl std::fmt::Display) -> String {
@@ -551,6 +554,17 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         columns.push(format!("{name}.tension_a"));
         columns.push(format!("{name}.tension_b"));
     }
+    // beams: their meshes and end welds after the lines' joints
+    let (beams, beam_joints, welds) = beams::build_beams(case, &bodies, 0);
+    let beam_welds: Vec<[Option<usize>; 2]> = welds.iter().map(|w| w.map(|e| e.map(|i| joints.len() + i))).collect();
+    joints.extend(beam_joints);
+    for b in &beams {
+        for end in ["base", "top"] {
+            for s in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
+                columns.push(format!("{}.{end}_{s}", b.name));
+            }
+        }
+    }
     columns.push("eta".into());
     let fields: Vec<crate::output::Field> = cables
         .iter()
@@ -571,7 +585,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     }
 
     let s = &c.simulation;
-    let mut system = System::with_cables(bodies, cables, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
+    let mut system = System::with_meshes(bodies, cables, beams, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
     // The initial poses must satisfy the joints: the integrator keeps Φ = 0 from the start and
     // would otherwise jerk the bodies onto the constraint in its first step.
     for (name, phi) in system.joint_violations() {
@@ -586,7 +600,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         }
     }
     // the lines' static equilibrium with the bodies held at their initial poses
-    if !c.lines.is_empty() {
+    if !c.lines.is_empty() || !c.beams.is_empty() {
         let st = c.statics.clone().unwrap_or_default();
         if st.solve {
             let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: true };
@@ -598,7 +612,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
         }
     }
-    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, n_user_joints, fields })
+    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, n_user_joints, fields, beam_welds })
 }
 
 /// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
@@ -645,6 +659,24 @@ impl Built {
             for end in 0..2 {
                 let f = sys.joint_force_on_a(self.n_user_joints + 2 * k + end);
                 out.push((f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt());
+            }
+        }
+        for (b, welds) in sys.beams.iter().zip(&self.beam_welds) {
+            for (end, weld) in welds.iter().enumerate() {
+                let top = end == 1;
+                match weld {
+                    // welded: what the beam applies to its holder, the weld's reaction on the
+                    // end node reversed (with the node's own weight and inertia), in the end
+                    // element's frame
+                    Some(j) => {
+                        let w = sys.joint_wrench_on_a(*j);
+                        let e = b.element_frame(if top { b.elements.len() - 1 } else { 0 });
+                        let f = e.transpose() * -Vector3::new(w[0], w[1], w[2]);
+                        let m = e.transpose() * -Vector3::new(w[3], w[4], w[5]);
+                        out.extend_from_slice(&[f.x, f.y, f.z, m.x, m.y, m.z]);
+                    }
+                    None => out.extend_from_slice(&b.end_section_loads(top)),
+                }
             }
         }
         out.push(sys.load::<HydroLoad>().map(|h| h.elevation()).unwrap_or(0.0));

@@ -5,36 +5,8 @@
 use hydrofmu_host::fea::catenary::Catenary;
 use hydrofmu_host::fea::{Cable, CableSection, LineLoads, MorisonCoefficients, Seabed, StrainMeasure, Water};
 use hydrofmu_host::mbd::{Attachment, Joint, JointType, Load, StaticOptions, System};
-use nalgebra::{DMatrix, SymmetricEigen, Vector3};
+use nalgebra::Vector3;
 use std::sync::Arc;
-
-/// Natural frequencies (rad/s, ascending) of the linearized system with its constraints: the
-/// generalized eigenvalues of (NᵀKN, NᵀMN), N a basis of the null space of Φ_q.
-fn natural_frequencies(sys: &mut System) -> Vec<f64> {
-    let lin = sys.linearization().unwrap();
-    let (n, m) = (lin.n, lin.m);
-    let k = DMatrix::from_row_slice(n, n, &lin.k);
-    let k = (&k + k.transpose()) * 0.5;
-    let mass = DMatrix::from_row_slice(n, n, &lin.mass);
-    let basis = if m > 0 {
-        let j = DMatrix::from_row_slice(m, n, &lin.jacobian);
-        let eig = SymmetricEigen::new(j.transpose() * &j);
-        let top = eig.eigenvalues.iter().fold(0.0f64, |a, &b| a.max(b));
-        let cols: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] <= 1e-10 * top).collect();
-        DMatrix::from_fn(n, cols.len(), |r, c| eig.eigenvectors[(r, cols[c])])
-    } else {
-        DMatrix::identity(n, n)
-    };
-    let kr = basis.transpose() * &k * &basis;
-    let mr = basis.transpose() * &mass * &basis;
-    let l = mr.cholesky().expect("positive-definite mass").l();
-    let li = l.clone().try_inverse().unwrap();
-    let a = &li * kr * li.transpose();
-    let a = (&a + a.transpose()) * 0.5;
-    let mut w: Vec<f64> = SymmetricEigen::new(a).eigenvalues.iter().map(|&x| x.max(0.0).sqrt()).collect();
-    w.sort_by(|a, b| a.total_cmp(b));
-    w
-}
 
 fn section(m: f64, d: f64, ea: f64, ei: f64) -> CableSection {
     CableSection { mass_per_length: m, diameter: d, ea, ei, damping: 0.0, strain: StrainMeasure::Engineering }
@@ -61,7 +33,7 @@ fn test_fea_cable_taut_string_frequencies() {
     let cable = Cable::new("string", section(m, 0.1, ea, 0.0), 20, l, |x| ([x * s, 0.0, 0.0], [s, 0.0, 0.0]));
     let mut sys = pinned_line(cable, [0.0; 3], Some([l * s, 0.0, 0.0]), vec![], 0.0, 1.0);
     sys.initialize(0.0).unwrap();
-    let w = natural_frequencies(&mut sys);
+    let w = sys.natural_frequencies().unwrap();
     let c = (ea * eps / (m / s)).sqrt();
     for n in 1..=3 {
         let exact = n as f64 * std::f64::consts::PI * c / (l * s);
@@ -86,7 +58,7 @@ fn test_fea_cable_hanging_chain_frequencies() {
     eprintln!("hanging chain statics: {} iterations, residual {}", rep.iterations, rep.residual);
     let c = &sys.cables[0];
     eprintln!("bottom z {:?}, tensions {:?}", c.node_position(20), (0..20).map(|k| c.tension(k, 0.5)).collect::<Vec<_>>());
-    let w = natural_frequencies(&mut sys);
+    let w = sys.natural_frequencies().unwrap();
     for (n, j0) in [2.404_825_557_695_773, 5.520_078_110_286_311, 8.653_727_912_911_012].iter().enumerate() {
         let exact = j0 / 2.0 * (g / l).sqrt();
         for k in [2 * n, 2 * n + 1] {

@@ -1,24 +1,33 @@
 //! Finite elements in the same implicit solve as the rigid bodies and A∞: meshes are dof owners
 //! ([`crate::mbd::owner::DofOwner`]), their loads are loads ([`crate::mbd::load::Load`]), their
-//! ends are joint attachments ([`crate::mbd::joint::Attachment::CableNode`]).
+//! ends are joint attachments ([`crate::mbd::joint::Attachment::CableNode`],
+//! [`crate::mbd::joint::Attachment::BeamNode`]).
 //!
 //! - [`ancf_cable`]: the gradient-deficient ANCF cable element (position and slope per node);
 //! - [`cable`]: a cable mesh (a mooring line) owning its nodes;
+//! - [`corotational_beam`]: the corotational 3-D Euler–Bernoulli beam element (position and
+//!   rotation per node), with [`dual`] numbers for its exact deformation gradient;
+//! - [`beam`]: a beam mesh (a tower, a blade) owning its nodes;
 //! - [`catenary`]: the closed-form elastic catenary with a grounded part (initial shapes, checks);
 //! - [`line_loads`]: the distributed loads on a cable — [`buoyancy`], [`seabed`] contact with
 //!   friction, [`morison`] drag, fluid inertia and added mass — in the [`water`] of the case.
 
 pub mod ancf_cable;
+pub mod beam;
 pub mod buoyancy;
 pub mod cable;
 pub mod catenary;
+pub mod corotational_beam;
+pub mod dual;
 pub mod line_loads;
 pub mod morison;
 pub mod seabed;
 pub mod water;
 
 pub use ancf_cable::{CableSection, StrainMeasure};
+pub use beam::Beam;
 pub use cable::Cable;
+pub use corotational_beam::{BeamElement, BeamSection};
 pub use line_loads::LineLoads;
 pub use morison::MorisonCoefficients;
 pub use seabed::Seabed;

@@ -63,6 +63,14 @@ pub enum Attachment {
         /// Node index along the cable (0 = end A).
         node: usize,
     },
+    /// A node of a beam: its position and rotation (from the reference configuration), so it
+    /// takes every joint type — a fixed joint welds a body to it.
+    BeamNode {
+        /// Beam index into the system's beams.
+        beam: usize,
+        /// Node index along the beam (0 = the first).
+        node: usize,
+    },
 }
 
 /// The global dof a side's Jacobian (δr, δθ) acts on: the first translation dof and the first
@@ -110,6 +118,10 @@ impl Attachment {
                 None => SideDofs::default(),
             },
             Attachment::CableNode { cable, node } => SideDofs { trans: Some(view.layout.cable(*cable) + 6 * node), rot: None },
+            Attachment::BeamNode { beam, node } => {
+                let o = view.layout.beam(*beam) + 6 * node;
+                SideDofs { trans: Some(o), rot: Some(o + 3) }
+            }
         }
     }
 }
@@ -153,6 +165,10 @@ fn geo(side: &Attachment, view: &View) -> Geo {
         }
         Attachment::Ground(p) => Geo { p: *p, lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
         Attachment::CableNode { cable, node } => Geo { p: Vector3::from(view.cables[*cable].node_position(*node)), lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
+        Attachment::BeamNode { beam, node } => {
+            let b = &view.beams[*beam];
+            Geo { p: b.x[*node], lever: Vector3::zeros(), rot: b.rot[*node] }
+        }
     }
 }
 
@@ -252,8 +268,8 @@ mod tests {
                 b
             })
             .collect();
-        let layout = Layout::new(&bodies, &[]);
-        let view = View { bodies: &bodies, cables: &[], layout: &layout, gravity: 0.0, statics: false };
+        let layout = Layout::new(&bodies, &[], &[]);
+        let view = View { bodies: &bodies, cables: &[], beams: &[], layout: &layout, gravity: 0.0, statics: false };
         let mut rows = vec![Row::default(); j.rows()];
         j.evaluate(&view, &mut rows);
         rows

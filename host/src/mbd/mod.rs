@@ -19,6 +19,7 @@ pub mod error;
 pub mod integrator;
 pub mod joint;
 pub mod linsolve;
+pub mod modal;
 pub mod load;
 pub mod owner;
 pub mod pto;

@@ -19,7 +19,7 @@
 //! set-up and only its values change.
 
 use super::body::{RigidBody, Twist};
-use crate::fea::Cable;
+use crate::fea::{Beam, Cable};
 
 /// The integrator's factors of the Newton matrix H = m·M + r·R + k·K (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -167,20 +167,22 @@ impl DofOwner for RigidBody {
 }
 
 /// Where each owner's dof start in the global vectors: the rigid bodies first (6 each, none
-/// when fixed), then each cable's nodes (a contiguous, banded block per cable).
+/// when fixed), then each cable's nodes, then each beam's (a contiguous, banded block per mesh).
 #[derive(Clone, Debug, Default)]
 pub struct Layout {
     /// Per rigid body: its first dof, `None` when fixed.
     pub bodies: Vec<Option<usize>>,
     /// Per cable: its first dof.
     pub cables: Vec<usize>,
+    /// Per beam: its first dof.
+    pub beams: Vec<usize>,
     /// Total number of dof n.
     pub n: usize,
 }
 
 impl Layout {
-    /// The layout of `bodies`, then `cables`, in order.
-    pub fn new(bodies: &[RigidBody], cables: &[Cable]) -> Layout {
+    /// The layout of `bodies`, then `cables`, then `beams`, in order.
+    pub fn new(bodies: &[RigidBody], cables: &[Cable], beams: &[Beam]) -> Layout {
         let mut n = 0;
         let mut offsets = Vec::with_capacity(bodies.len());
         for b in bodies {
@@ -193,7 +195,12 @@ impl Layout {
             cable_offsets.push(n);
             n += c.n_dof();
         }
-        Layout { bodies: offsets, cables: cable_offsets, n }
+        let mut beam_offsets = Vec::with_capacity(beams.len());
+        for b in beams {
+            beam_offsets.push(n);
+            n += b.n_dof();
+        }
+        Layout { bodies: offsets, cables: cable_offsets, beams: beam_offsets, n }
     }
 
     /// The first dof of body `i`, `None` when fixed.
@@ -207,6 +214,12 @@ impl Layout {
     pub fn cable(&self, i: usize) -> usize {
         self.cables[i]
     }
+
+    /// The first dof of beam `i`.
+    #[inline]
+    pub fn beam(&self, i: usize) -> usize {
+        self.beams[i]
+    }
 }
 
 /// What a contributor reads: the owners' current state and where their dof are.
@@ -216,6 +229,8 @@ pub struct View<'a> {
     pub bodies: &'a [RigidBody],
     /// The cables (mooring lines).
     pub cables: &'a [Cable],
+    /// The beams (towers, blades).
+    pub beams: &'a [Beam],
     /// The dof layout.
     pub layout: &'a Layout,
     /// Gravitational acceleration (m/s²).

@@ -9,7 +9,10 @@
 //! no radiation memory, no wave kinematics). The increments are applied on each owner's manifold
 //! (q ← q ⊕ α Δq) with a backtracking step α ∈ {1, ½, ¼, …} that keeps the force residual from
 //! growing (the contact of a line with the seabed and its slack parts make the problem
-//! non-smooth). Bodies can be held at their poses (the lines settle around them: the state
+//! non-smooth) or passes Deuflhard's natural monotonicity test: the simplified correction
+//! Δ̄ = H⁻¹ r(q ⊕ α Δq) with the same factors contracts, max|Δ̄| ≤ (1 − α/2) max|Δq| — the
+//! affine-invariant test that accepts a beam's Newton steps, whose additive position update
+//! stretches the stiff axis (the force residual grows) while the deformation converges. Bodies can be held at their poses (the lines settle around them: the state
 //! before a decay test) or free. Converged when the update max |α Δq| and the constraint
 //! violation are below the tolerance.
 
@@ -26,7 +29,7 @@ pub struct StaticOptions {
     pub tolerance: f64,
     /// Newton iteration limit. Default 200.
     pub max_iterations: usize,
-    /// Hold the rigid bodies at their current poses (only the cables move). Default true.
+    /// Hold the rigid bodies at their current poses (only the meshes move). Default true.
     pub hold_bodies: bool,
 }
 
@@ -64,6 +67,19 @@ impl System {
         Ok(())
     }
 
+    /// Deuflhard's natural monotonicity test for the step α Δq just taken (module docs), with
+    /// the current factors and `self.rhs` the residual at the new state.
+    fn natural_monotonicity(&mut self, dq: &[f64], alpha: f64) -> Result<bool, SolverError> {
+        let n = self.layout.n;
+        let mut xb = self.rhs.clone();
+        if !self.lin.solve_with_last_factors(&mut xb)? {
+            return Ok(false);
+        }
+        let full = dq[..n].iter().fold(0.0f64, |w, v| w.max(v.abs()));
+        let simplified = xb[..n].iter().fold(0.0f64, |w, v| w.max(v.abs()));
+        Ok(simplified.is_finite() && simplified <= (1.0 - 0.5 * alpha) * full)
+    }
+
     /// q ← q_start ⊕ α dq for every owner (velocities zero).
     fn static_move(&mut self, dq: &[f64], alpha: f64) {
         let n = self.layout.n;
@@ -74,8 +90,8 @@ impl System {
                 b.set_trial(&scaled[o..o + 6], &zeros[o..o + 6]);
             }
         }
-        for (i, c) in self.cables.iter_mut().enumerate() {
-            let (o, k) = (self.layout.cable(i), c.n_dof());
+        for (o, c) in super::meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
+            let k = c.n_dof();
             c.set_trial(&scaled[o..o + k], &zeros[o..o + k]);
         }
     }
@@ -85,7 +101,7 @@ impl System {
     /// (Δ_B − Δ_A)/L, Δ the gaps at the two ends. The shape then starts the static solve from a
     /// state that satisfies the joints (the force residual measures its progress).
     pub fn conform_cables_to_pins(&mut self) {
-        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: true };
+        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: true };
         let mut gaps: Vec<[[f64; 3]; 2]> = vec![[[0.0; 3]; 2]; self.cables.len()];
         for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
             if j.kind != JointType::Spherical {
@@ -145,6 +161,9 @@ impl System {
         for c in self.cables.iter_mut() {
             c.v.iter_mut().for_each(|x| *x = 0.0);
         }
+        for b in self.beams.iter_mut() {
+            b.v.iter_mut().for_each(|x| *x = 0.0);
+        }
         let result = self.static_newton(opts, &held);
         self.statics = false;
         // the loads' outputs at the equilibrium in their dynamic form
@@ -193,7 +212,7 @@ impl System {
             for b in self.bodies.iter_mut() {
                 b.begin_step();
             }
-            for c in self.cables.iter_mut() {
+            for (_, c) in super::meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
                 c.begin_step();
             }
             let lambda0 = self.lambda.clone();
@@ -206,7 +225,7 @@ impl System {
                 }
                 self.static_residual(held)?;
                 let new_res = self.static_force_residual(held);
-                if new_res <= res + floor {
+                if new_res <= res + floor || self.natural_monotonicity(&x, alpha)? {
                     res = new_res;
                     accepted = true;
                     break;

@@ -20,7 +20,7 @@ use super::load::Load;
 use super::owner::{DofOwner, Krm, Layout, Pattern, Sink, View};
 use super::reduced::Reduced;
 use super::spring::BodySpring;
-use crate::fea::Cable;
+use crate::fea::{Beam, Cable};
 
 #[path = "statics.rs"]
 pub mod statics;
@@ -89,6 +89,8 @@ pub struct System {
     pub bodies: Vec<RigidBody>,
     /// The cables (mooring lines), owners of their nodes' dof after the bodies'.
     pub cables: Vec<Cable>,
+    /// The beams (towers, blades), owners of their nodes' dof after the cables'.
+    pub beams: Vec<Beam>,
     pub joints: Vec<Joint>,
     /// Every force that is not an owner's own: the bodies' linear springs (first, one per body
     /// that has one), then the loads given to [`System::new`] in their order.
@@ -155,7 +157,13 @@ impl System {
     /// [`System::new`] with cables (their dof after the bodies').
     #[allow(clippy::too_many_arguments)]
     pub fn with_cables(bodies: Vec<RigidBody>, cables: Vec<Cable>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
-        let layout = Layout::new(&bodies, &cables);
+        System::with_meshes(bodies, cables, Vec::new(), joints, loads, gravity, rho_inf, tolerance, max_iterations)
+    }
+
+    /// [`System::new`] with cables and beams (their dof after the bodies', cables first).
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_meshes(bodies: Vec<RigidBody>, cables: Vec<Cable>, beams: Vec<Beam>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
+        let layout = Layout::new(&bodies, &cables, &beams);
         let n = layout.n;
         let mut all: Vec<Box<dyn Load>> = Vec::with_capacity(loads.len() + bodies.len());
         for (i, b) in bodies.iter().enumerate() {
@@ -168,6 +176,7 @@ impl System {
         let mut sys = System {
             bodies,
             cables,
+            beams,
             joints,
             loads: all,
             gravity,
@@ -210,7 +219,7 @@ impl System {
     }
 
     fn view(&self) -> View<'_> {
-        View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics }
+        View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics }
     }
 
     fn compute_joint_dofs(&self) -> Vec<(SideDofs, SideDofs, usize)> {
@@ -278,6 +287,21 @@ impl System {
         out
     }
 
+    /// The force and moment (world, N and N·m, the moment about side a's point) joint `j`
+    /// exerts on its first side: −Φ_qᵀλ restricted to side a's translation and rotation (for a
+    /// beam's end weld: the reaction on the end node).
+    pub fn joint_wrench_on_a(&self, j: usize) -> [f64; 6] {
+        let (_, _, start) = self.joint_dofs[j];
+        let mut out = [0.0; 6];
+        for r in 0..self.joints[j].rows() {
+            let row = &self.rows[start + r];
+            for d in 0..6 {
+                out[d] -= row.ja[d] * self.lambda[start + r];
+            }
+        }
+        out
+    }
+
     /// Largest constraint violation max |Φ| of each joint (name, value) at the current state.
     pub fn joint_violations(&mut self) -> Vec<(String, f64)> {
         self.evaluate_joints();
@@ -312,7 +336,7 @@ impl System {
 
     /// The constraint rows Φ, Φ_q at the current state (into `self.rows`).
     fn evaluate_joints(&mut self) {
-        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
             j.evaluate(&view, &mut self.rows[k..k + j.rows()]);
         }
@@ -325,11 +349,10 @@ impl System {
             let Some(o) = self.layout.body(i) else { continue };
             b.own_forces(self.gravity, &mut self.q_vec[o..o + 6]);
         }
-        for (i, c) in self.cables.iter().enumerate() {
-            let o = self.layout.cable(i);
+        for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
             c.own_forces(self.gravity, &mut self.q_vec[o..o + c.n_dof()]);
         }
-        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in self.loads.iter_mut() {
             l.evaluate(&view, t, &mut self.q_vec)?;
         }
@@ -345,6 +368,16 @@ impl System {
                 return Err(SolverError::Input(format!("joint {:?}: a cable node has no orientation and takes only a spherical joint (a pin), not {:?}", j.name, j.kind)));
             }
         }
+        for j in &self.joints {
+            for side in [&j.a, &j.b] {
+                if let Attachment::BeamNode { beam, node } = side {
+                    match self.beams.get(*beam) {
+                        Some(b) if *node < b.n_nodes() => {}
+                        _ => return Err(SolverError::Input(format!("joint {:?}: beam {beam} node {node} does not exist", j.name))),
+                    }
+                }
+            }
+        }
         let mut p = Pattern::default();
         if n + self.m > DENSE_MAX {
             let view = self.view();
@@ -353,8 +386,8 @@ impl System {
                     b.pattern(o, &mut p);
                 }
             }
-            for (i, c) in self.cables.iter().enumerate() {
-                c.pattern(self.layout.cable(i), &mut p);
+            for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
+                c.pattern(o, &mut p);
             }
             for l in &self.loads {
                 l.pattern(&view, &mut p);
@@ -396,8 +429,7 @@ impl System {
             b.add_mass(o, f.m, sink);
             b.add_own_tangent(o, f, sink);
         }
-        for (i, c) in self.cables.iter().enumerate() {
-            let o = self.layout.cable(i);
+        for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
             c.add_mass(o, f.m, sink);
             c.add_own_tangent(o, f, sink);
         }
@@ -459,11 +491,11 @@ impl System {
             let Some(o) = self.layout.body(i) else { continue };
             b.subtract_mass_times(&self.a[o..o + 6], &mut self.rhs[o..o + 6]);
         }
-        for (i, c) in self.cables.iter().enumerate() {
-            let (o, k) = (self.layout.cable(i), c.n_dof());
+        for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
+            let k = c.n_dof();
             c.subtract_mass_times(&self.a[o..o + k], &mut self.rhs[o..o + k]);
         }
-        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in &self.loads {
             l.subtract_inertia(&view, &self.a, &mut self.rhs[..n]);
         }
@@ -527,7 +559,7 @@ impl System {
         self.abar.copy_from_slice(&self.a);
         self.prev_count = 0;
         self.reduced = None;
-        if self.joint_coordinates && n + self.m <= DENSE_MAX && self.cables.is_empty() {
+        if self.joint_coordinates && n + self.m <= DENSE_MAX && self.cables.is_empty() && self.beams.is_empty() {
             // only where it is measured to win: small rigid systems (the sphere, RM3)
             self.fill_jacobian();
             let mut rotational = vec![false; n];
@@ -567,8 +599,7 @@ impl System {
                 b.velocity(&mut v[o..o + 6]);
             }
         }
-        for (i, c) in self.cables.iter().enumerate() {
-            let o = self.layout.cable(i);
+        for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
             c.velocity(&mut v[o..o + c.n_dof()]);
         }
         x.iter_mut().for_each(|e| *e = 0.0);
@@ -602,8 +633,8 @@ impl System {
                 b.set_trial(&[0.0; 6], &w);
             }
         }
-        for (i, c) in self.cables.iter_mut().enumerate() {
-            let (o, k) = (self.layout.cable(i), c.n_dof());
+        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
+            let k = c.n_dof();
             let w: Vec<f64> = (o..o + k).map(|g| v[g] + x[g]).collect();
             c.begin_step();
             c.set_trial(&vec![0.0; k], &w);
@@ -680,7 +711,7 @@ impl System {
     /// Commits the current state to the loads' histories (the radiation memory) and advances
     /// them to t + h.
     pub fn commit_hydro(&mut self, h: f64) -> Result<(), SolverError> {
-        let view = View { bodies: &self.bodies, cables: &self.cables, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in self.loads.iter_mut() {
             l.commit(&view, self.t, h)?;
         }
@@ -702,9 +733,8 @@ impl System {
                 b.velocity(&mut self.v_n[o..o + 6]);
             }
         }
-        for (i, c) in self.cables.iter_mut().enumerate() {
+        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
             c.begin_step();
-            let o = self.layout.cable(i);
             c.velocity(&mut self.v_n[o..o + c.n_dof()]);
         }
         let mut a_n = std::mem::take(&mut self.a_n);
@@ -779,8 +809,8 @@ impl System {
             let Some(o) = self.layout.body(i) else { continue };
             b.set_trial(&self.dq[o..o + 6], &self.v1[o..o + 6]);
         }
-        for (i, c) in self.cables.iter_mut().enumerate() {
-            let (o, k) = (self.layout.cable(i), c.n_dof());
+        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
+            let k = c.n_dof();
             c.set_trial(&self.dq[o..o + k], &self.v1[o..o + k]);
         }
     }
@@ -928,4 +958,16 @@ impl System {
         }
         Ok(())
     }
+}
+
+/// The meshes (cables, then beams) as dof owners with their first dof.
+pub(crate) fn meshes<'a>(layout: &'a Layout, cables: &'a [Cable], beams: &'a [Beam]) -> impl Iterator<Item = (usize, &'a dyn DofOwner)> + 'a {
+    let c = cables.iter().enumerate().map(move |(i, c)| (layout.cable(i), c as &dyn DofOwner));
+    c.chain(beams.iter().enumerate().map(move |(i, b)| (layout.beam(i), b as &dyn DofOwner)))
+}
+
+/// [`meshes`], mutable.
+pub(crate) fn meshes_mut<'a>(layout: &'a Layout, cables: &'a mut [Cable], beams: &'a mut [Beam]) -> impl Iterator<Item = (usize, &'a mut dyn DofOwner)> + 'a {
+    let c = cables.iter_mut().enumerate().map(move |(i, c)| (layout.cable(i), c as &mut dyn DofOwner));
+    c.chain(beams.iter_mut().enumerate().map(move |(i, b)| (layout.beam(i), b as &mut dyn DofOwner)))
 }

@@ -60,7 +60,7 @@ fn side_position(att: &Attachment, bodies: &[RigidBody]) -> Option<Vector3<f64>>
     match att {
         Attachment::Ground(p) => Some(*p),
         Attachment::Body { body, s } => Some(bodies[*body].pose.point(s)),
-        Attachment::CableNode { .. } => None,
+        Attachment::CableNode { .. } | Attachment::BeamNode { .. } => None,
     }
 }
 
