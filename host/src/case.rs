@@ -218,30 +218,42 @@ pub enum Mass {
 
 impl<'de> Deserialize<'de> for Mass {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = Mass;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a number (kg) or \"equilibrium\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Mass, E> {
-                Ok(Mass::Value(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Mass, E> {
-                Ok(Mass::Value(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Mass, E> {
-                Ok(Mass::Value(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Mass, E> {
-                match v {
-                    "equilibrium" => Ok(Mass::Equilibrium),
-                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
-                }
+        number_or_word(d, "a number (kg) or \"equilibrium\"", "equilibrium", Mass::Value, Mass::Equilibrium)
+    }
+}
+
+/// A TOML value that is a number (→ `number(v)`) or the one string `word` (→ `named`), with
+/// `expecting` the message for anything else.
+pub(crate) fn number_or_word<'de, D: serde::Deserializer<'de>, T>(d: D, expecting: &'static str, word: &'static str, number: fn(f64) -> T, named: T) -> Result<T, D::Error> {
+    struct V<T> {
+        expecting: &'static str,
+        word: &'static str,
+        number: fn(f64) -> T,
+        named: T,
+    }
+    impl<T> serde::de::Visitor<'_> for V<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str(self.expecting)
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<T, E> {
+            Ok((self.number)(v))
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<T, E> {
+            Ok((self.number)(v as f64))
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<T, E> {
+            Ok((self.number)(v as f64))
+        }
+        fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<T, E> {
+            if v == self.word {
+                Ok(self.named)
+            } else {
+                Err(E::invalid_value(serde::de::Unexpected::Str(v), &self))
             }
         }
-        d.deserialize_any(V)
     }
+    d.deserialize_any(V { expecting, word, number, named })
 }
 
 /// A 6×6 matrix given as its diagonal (6 values) or in full (6 rows of 6).
@@ -711,7 +723,7 @@ fn all_finite(v: &[f64]) -> bool {
 }
 
 /// Checks one value; `what` is the section + key ("[simulation] dt").
-fn positive(what: &str, v: f64) -> Result<(), String> {
+pub(crate) fn positive(what: &str, v: f64) -> Result<(), String> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -719,7 +731,7 @@ fn positive(what: &str, v: f64) -> Result<(), String> {
     }
 }
 
-fn non_negative(what: &str, v: f64) -> Result<(), String> {
+pub(crate) fn non_negative(what: &str, v: f64) -> Result<(), String> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {

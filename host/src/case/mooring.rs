@@ -16,6 +16,7 @@
 //!   or a body name and its `point` finite. Checks that need the water depth (an anchor on the
 //!   seabed, no end below it, a line long enough for its ends) are made when the case is built.
 
+use super::{non_negative, positive};
 use serde::Deserialize;
 
 /// A water depth: metres or "infinite".
@@ -29,29 +30,7 @@ pub enum Depth {
 
 impl<'de> Deserialize<'de> for Depth {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = Depth;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a depth in metres or \"infinite\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Depth, E> {
-                Ok(Depth::Value(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Depth, E> {
-                Ok(Depth::Value(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Depth, E> {
-                Ok(Depth::Value(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Depth, E> {
-                match v {
-                    "infinite" => Ok(Depth::Infinite),
-                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
-                }
-            }
-        }
-        d.deserialize_any(V)
+        super::number_or_word(d, "a depth in metres or \"infinite\"", "infinite", Depth::Value, Depth::Infinite)
     }
 }
 
@@ -227,22 +206,6 @@ fn default_static_tolerance() -> f64 {
 }
 fn default_static_iterations() -> usize {
     200
-}
-
-fn positive(what: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{what} = {v}: must be a finite number > 0"))
-    }
-}
-
-fn non_negative(what: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{what} = {v}: must be a finite number ≥ 0"))
-    }
 }
 
 /// Validates the sections of this module (module docs); `bodies` are the body names, `taken`
