@@ -638,6 +638,12 @@ fn equilibrium_then_offsets(case: &LoadedCase, system: &mut System, st: &crate::
 }
 
 impl Built {
+    /// The number of the case's own joints; the lines' end pins follow them (two per line, end
+    /// A first), then the beams' welds.
+    pub fn n_user_joints(&self) -> usize {
+        self.n_user_joints
+    }
+
     /// The output row of the current state.
     pub fn row(&self, out: &mut Vec<f64>) {
         let sys = &self.system;

@@ -62,11 +62,12 @@ fn line_force_on(sys: &System, b: usize) -> [f64; 6] {
 struct Snapshot {
     poses: Vec<crate::mbd::Pose>,
     cables: Vec<Vec<f64>>,
+    beams: Vec<(Vec<nalgebra::Vector3<f64>>, Vec<nalgebra::UnitQuaternion<f64>>)>,
 }
 
 impl Snapshot {
     fn take(sys: &System) -> Snapshot {
-        Snapshot { poses: sys.bodies.iter().map(|b| b.pose).collect(), cables: sys.cables.iter().map(|c| c.q.clone()).collect() }
+        Snapshot { poses: sys.bodies.iter().map(|b| b.pose).collect(), cables: sys.cables.iter().map(|c| c.q.clone()).collect(), beams: sys.beams.iter().map(|b| (b.x.clone(), b.rot.clone())).collect() }
     }
     fn restore(&self, sys: &mut System) {
         for (b, p) in sys.bodies.iter_mut().zip(&self.poses) {
@@ -74,6 +75,10 @@ impl Snapshot {
         }
         for (c, q) in sys.cables.iter_mut().zip(&self.cables) {
             c.q.copy_from_slice(q);
+        }
+        for (b, (x, r)) in sys.beams.iter_mut().zip(&self.beams) {
+            b.x.copy_from_slice(x);
+            b.rot.copy_from_slice(r);
         }
     }
 }
@@ -85,6 +90,7 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
         return Err(format!("{}: the case has no [[lines]]: nothing to settle (hydrofmu static finds a moored equilibrium)", case.path.display()));
     }
     let mut built = crate::run::build(case, out_dir)?;
+    let n_user = built.n_user_joints();
     let sys = &mut built.system;
     let st = case.case.statics.clone().unwrap_or_default();
     // from the reference points, bodies free
@@ -106,7 +112,6 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
             (b.name.clone(), c, [c[0] - eq.x, c[1] - eq.y, c[2] - eq.z, c[3], c[4], c[5]])
         })
         .collect();
-    let n_user = sys.joints.len() - 2 * sys.cables.len();
     let lines = sys
         .cables
         .iter()

@@ -324,3 +324,69 @@ stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ
         assert!(e.starts_with("beam.toml") && e.contains(needle), "{needle:?} not in: {e}");
     }
 }
+
+/// `hydrofmu static` with a beam welded on a moored buoy: the beam's welds come after the
+/// lines' pins in the joint list, and the report still reads the pins — with a beam of
+/// negligible weight (1e-6 of the buoy's line tension scale) the line tensions and the buoy's
+/// equilibrium are those of the case without it (1e-6 relative).
+#[test]
+fn test_beam_static_report_with_lines() {
+    let text = |with_beam: bool| {
+        let mut t = r#"
+[simulation]
+duration = 1.0
+dt = 0.01
+
+[environment]
+water_depth = 50.0
+
+[[bodies]]
+name = "buoy"
+mass = 1e5
+inertia = [1e6, 1e6, 1e6]
+cg = [0.0, 0.0, 0.0]
+linear_stiffness = [1e6, 1e6, 1e6, 1e8, 1e8, 1e8]
+
+[[line_types]]
+name = "chain"
+diameter = 0.05
+mass_per_length = 50.0
+EA = 2e8
+
+[[lines]]
+name = "moor"
+type = "chain"
+length = 120.0
+n_elements = 10
+end_a = { body = "ground", point = [-100.0, 0.0, -50.0] }
+end_b = { body = "buoy", point = [0.0, 0.0, -5.0] }
+"#
+        .to_string();
+        if with_beam {
+            t.push_str(
+                r#"
+[[beams]]
+name = "mast"
+start = [0.0, 0.0, 0.0]
+end = [0.0, 0.0, 10.0]
+n_elements = 4
+base = { body = "buoy" }
+stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, GJ = 1e8, torsional_inertia = 1e-3 }]
+"#,
+            );
+        }
+        t
+    };
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("beam_static_report");
+    let report = |with_beam: bool| {
+        let c = hydrofmu_host::case::parse(&text(with_beam), std::path::Path::new("buoy.toml")).unwrap();
+        hydrofmu_host::statics_report::static_case(&c, &out).unwrap()
+    };
+    let (a, b) = (report(false), report(true));
+    let (la, lb) = (&a.lines[0], &b.lines[0]);
+    eprintln!("line tensions without / with the mast: A {:.3} / {:.3} N, B {:.3} / {:.3} N", la.tension_a, lb.tension_a, la.tension_b, lb.tension_b);
+    assert!((la.tension_a - lb.tension_a).abs() < 1e-6 * la.tension_a && (la.tension_b - lb.tension_b).abs() < 1e-6 * la.tension_b);
+    for k in 0..3 {
+        assert!((a.bodies[0].1[k] - b.bodies[0].1[k]).abs() < 1e-6, "{:?} vs {:?}", a.bodies[0].1, b.bodies[0].1);
+    }
+}
