@@ -44,6 +44,8 @@ pub struct RunSummary {
     pub csv: PathBuf,
     pub h5: PathBuf,
     pub png: Option<PathBuf>,
+    /// `<case>_lines.png`: the lines' end tensions, when the case has lines.
+    pub lines_png: Option<PathBuf>,
     pub warnings: Vec<String>,
 }
 
@@ -747,7 +749,8 @@ pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
     Ok(Recording { columns: built.columns.clone(), rows, newton_iterations: iters, warnings: built.warnings.clone() })
 }
 
-/// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png`.
+/// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png` (and `<case>_lines.png`, the
+/// line tensions, when it has lines).
 pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSummary, String> {
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
@@ -757,6 +760,9 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     // here, on this thread, after the last step while the writer completes the files
     let mut out = crate::output_thread::ThreadedOutput::create_with_fields(out_dir, &case.name, built.columns.clone(), &case.text, Vec::new(), built.fields.clone(), case.case.output.fields_every)?;
     let mut decimator = crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
+    // with lines, a second plot of their end tensions (kN): `<case>_lines.png`
+    let tension_columns: Vec<usize> = if case.case.output.plot { (0..built.columns.len()).filter(|&i| built.columns[i].ends_with(".tension_a") || built.columns[i].ends_with(".tension_b")).collect() } else { Vec::new() };
+    let mut tensions = crate::output::Decimator::new(tension_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let with_fields = !built.fields.is_empty();
@@ -764,6 +770,9 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         progress.update(t);
         if !plot_columns.is_empty() {
             decimator.push(r[0], plot_columns.iter().map(|&c| r[c]));
+        }
+        if !tension_columns.is_empty() {
+            tensions.push(r[0], tension_columns.iter().map(|&c| 1e-3 * r[c]));
         }
         out.write_row(r)
     })?;
@@ -779,10 +788,21 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         let bytes = crate::plot::png_bytes(&case.name, &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", png_path.display()))?;
         Some(bytes)
     };
+    let lines_png_path = out_dir.join(format!("{}_lines.png", case.name));
+    let lines_png = if tension_columns.is_empty() {
+        None
+    } else {
+        let (t, vals) = tensions.points();
+        let series: Vec<(String, Vec<f64>)> = tension_columns.iter().zip(vals).map(|(&c, v)| (format!("{} (kN)", built.columns[c]), v)).collect();
+        Some(crate::plot::png_bytes(&format!("{}: line tensions", case.name), &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", lines_png_path.display()))?)
+    };
     let summary = closing.join()?;
     // written once the writer has replaced the previous results (it renames an old PNG aside)
     if let Some(bytes) = &png {
         std::fs::write(&png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", png_path.display()))?;
+    }
+    if let Some(bytes) = &lines_png {
+        std::fs::write(&lines_png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", lines_png_path.display()))?;
     }
     let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
@@ -797,6 +817,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
         png: png.map(|_| png_path.clone()),
+        lines_png: lines_png.map(|_| lines_png_path.clone()),
         warnings: built.warnings.iter().chain(&summary.warnings).cloned().collect(),
     })
 }

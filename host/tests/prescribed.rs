@@ -91,3 +91,18 @@ fn test_prescribed_motion_errors() {
     let e = case::parse(&bad, Path::new("p.toml")).err().unwrap().to_string();
     assert!(e.contains("amplitud"), "{e}");
 }
+
+/// `hydrofmu run` on a case with lines also writes `<case>_lines.png`, the lines' end tensions
+/// (a PNG: its signature and size checked), next to the CSV, HDF5 and main plot.
+#[test]
+fn test_prescribed_run_writes_the_line_tension_plot() {
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("prescribed_run");
+    let _ = std::fs::remove_dir_all(&out);
+    let c = case::parse(&CASE.replace("duration = 300.0", "duration = 5.0"), Path::new("driven.toml")).unwrap();
+    let s = hydrofmu_host::run::run_case(&c, &out, true).unwrap();
+    let p = s.lines_png.expect("a line-tension plot");
+    assert_eq!(p, out.join("driven_lines.png"));
+    let bytes = std::fs::read(&p).unwrap();
+    assert!(bytes.starts_with(&[0x89, b'P', b'N', b'G']) && bytes.len() > 1000, "{} bytes", bytes.len());
+    assert!(s.csv.exists() && s.h5.exists());
+}
