@@ -11,6 +11,8 @@
 //! - the time integration of the free vibration: the period 2π/ω₁ within 0.5 %.
 //! (The rigid-motion, gradient and tangent checks of the element are its unit tests.)
 
+mod common;
+
 use hydrofmu_host::fea::{Beam, BeamSection};
 use hydrofmu_host::mbd::owner::{Krm, Pattern, Sink, View};
 use hydrofmu_host::mbd::{Attachment, Joint, JointType, Load, RigidBody, SolverError, StaticOptions, System};
@@ -332,36 +334,7 @@ stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ
 #[test]
 fn test_beam_static_report_with_lines() {
     let text = |with_beam: bool| {
-        let mut t = r#"
-[simulation]
-duration = 1.0
-dt = 0.01
-
-[environment]
-water_depth = 50.0
-
-[[bodies]]
-name = "buoy"
-mass = 1e5
-inertia = [1e6, 1e6, 1e6]
-cg = [0.0, 0.0, 0.0]
-linear_stiffness = [1e6, 1e6, 1e6, 1e8, 1e8, 1e8]
-
-[[line_types]]
-name = "chain"
-diameter = 0.05
-mass_per_length = 50.0
-EA = 2e8
-
-[[lines]]
-name = "moor"
-type = "chain"
-length = 120.0
-n_elements = 10
-end_a = { body = "ground", point = [-100.0, 0.0, -50.0] }
-end_b = { body = "buoy", point = [0.0, 0.0, -5.0] }
-"#
-        .to_string();
+        let mut t = common::BUOY_WITH_LINE.to_string();
         if with_beam {
             t.push_str(
                 r#"

@@ -3,6 +3,8 @@
 //! short for its ends, no seabed for an anchored line) from building it. No numerical tolerance:
 //! the checks are on the message text.
 
+mod common;
+
 use hydrofmu_host::case;
 use hydrofmu_host::run::build;
 use std::path::{Path, PathBuf};
@@ -17,38 +19,7 @@ fn dir(test: &str) -> PathBuf {
 /// A buoy (no hydrodynamics, held by a stiff spring) and one 120 m line to an anchor 100 m
 /// away on a 50 m deep seabed; `edit` changes the text.
 fn text(edit: impl Fn(String) -> String) -> String {
-    edit(
-        r#"
-[simulation]
-duration = 1.0
-dt = 0.01
-
-[environment]
-water_depth = 50.0
-
-[[bodies]]
-name = "buoy"
-mass = 1e5
-inertia = [1e6, 1e6, 1e6]
-cg = [0.0, 0.0, 0.0]
-linear_stiffness = [1e6, 1e6, 1e6, 1e8, 1e8, 1e8]
-
-[[line_types]]
-name = "chain"
-diameter = 0.05
-mass_per_length = 50.0
-EA = 2e8
-
-[[lines]]
-name = "moor"
-type = "chain"
-length = 120.0
-n_elements = 10
-end_a = { body = "ground", point = [-100.0, 0.0, -50.0] }
-end_b = { body = "buoy", point = [0.0, 0.0, -5.0] }
-"#
-        .to_string(),
-    )
+    edit(common::BUOY_WITH_LINE.to_string())
 }
 
 /// The error of loading (or, when it loads, of building) the edited case, checked to name the

@@ -113,29 +113,9 @@ impl MorisonCoefficients {
     /// The loads of the module docs at a point with unit tangent `t`, velocity `v`, in water of
     /// velocity `uw` and acceleration `aw`, for a line of diameter `d` in water of density `rho`.
     pub fn point(&self, rho: f64, d: f64, t: [f64; 3], v: [f64; 3], uw: [f64; 3], aw: [f64; 3]) -> MorisonPoint {
-        let area = PI * d * d / 4.0;
-        let u = [uw[0] - v[0], uw[1] - v[1], uw[2] - v[2]];
-        let ut_s = u[0] * t[0] + u[1] * t[1] + u[2] * t[2];
-        let ut = [ut_s * t[0], ut_s * t[1], ut_s * t[2]];
-        let un = [u[0] - ut[0], u[1] - ut[1], u[2] - ut[2]];
-        let un_mag = (un[0] * un[0] + un[1] * un[1] + un[2] * un[2]).sqrt();
-        let ut_mag = ut_s.abs();
-        let cn = 0.5 * rho * d * self.cdn;
-        let ct = 0.5 * rho * PI * d * self.cdt;
-        let at_s = aw[0] * t[0] + aw[1] * t[1] + aw[2] * t[2];
-        let mut p = MorisonPoint::default();
-        for a in 0..3 {
-            let an = aw[a] - at_s * t[a];
-            p.force[a] = cn * un_mag * un[a] + ct * ut_mag * ut[a] + rho * area * ((1.0 + self.can) * an + (1.0 + self.cat) * at_s * t[a]);
-            for b in 0..3 {
-                let tt = t[a] * t[b];
-                let pn = (a == b) as u8 as f64 - tt;
-                let nn = if un_mag > 0.0 { un[a] * un[b] / un_mag } else { 0.0 };
-                p.damping[a][b] = cn * (un_mag * pn + nn) + 2.0 * ct * ut_mag * tt;
-                p.added_mass[a][b] = rho * area * (self.can * pn + self.cat * tt);
-            }
-        }
-        p
+        let f = self.force(rho, d, t, v, uw, aw);
+        let (damping, added_mass) = self.jacobians(rho, d, &f);
+        MorisonPoint { force: f.force, damping, added_mass }
     }
 }
 
