@@ -134,11 +134,7 @@ impl DofOwner for Beam {
             let block = el.mass(&self.element_frame(k));
             sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &block, 12, m);
         }
-        for &(i, pm) in &self.point_masses {
-            for d in 0..3 {
-                sink.add(o + 6 * i + d, o + 6 * i + d, m * pm);
-            }
-        }
+        super::point_mass::add_mass(&self.point_masses, o, m, sink);
     }
 
     fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
@@ -150,11 +146,7 @@ impl DofOwner for Beam {
                 out[base + i] -= s;
             }
         }
-        for &(i, pm) in &self.point_masses {
-            for d in 0..3 {
-                out[6 * i + d] -= pm * a[6 * i + d];
-            }
-        }
+        super::point_mass::subtract_mass_times(&self.point_masses, a, out);
     }
 
     /// Elastic and damping forces and the weight of the elements and point masses (the moving
@@ -169,9 +161,7 @@ impl DofOwner for Beam {
                 el.weight(gravity, &e1, qe);
             }
         }
-        for &(i, pm) in &self.point_masses {
-            out[6 * i + 2] -= pm * gravity;
-        }
+        super::point_mass::add_weight(&self.point_masses, gravity, out);
     }
 
     /// k·K + r·R of the elastic and damping forces (the weight's moment terms, which turn with

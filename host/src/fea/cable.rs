@@ -168,11 +168,7 @@ impl DofOwner for Cable {
             }
             sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &block, 12, m);
         }
-        for &(i, pm) in &self.point_masses {
-            for d in 0..3 {
-                sink.add(o + 6 * i + d, o + 6 * i + d, m * pm);
-            }
-        }
+        super::point_mass::add_mass(&self.point_masses, o, m, sink);
     }
 
     fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
@@ -189,11 +185,7 @@ impl DofOwner for Cable {
                 }
             }
         }
-        for &(i, pm) in &self.point_masses {
-            for d in 0..3 {
-                out[6 * i + d] -= pm * a[6 * i + d];
-            }
-        }
+        super::point_mass::subtract_mass_times(&self.point_masses, a, out);
     }
 
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
@@ -209,9 +201,7 @@ impl DofOwner for Cable {
             out[base + 8] -= wgt * l / 2.0;
             out[base + 11] += wgt * l * l / 12.0;
         }
-        for &(i, pm) in &self.point_masses {
-            out[6 * i + 2] -= pm * gravity;
-        }
+        super::point_mass::add_weight(&self.point_masses, gravity, out);
     }
 
     fn add_own_tangent(&self, o: usize, f: Krm, sink: &mut dyn Sink) {

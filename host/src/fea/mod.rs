@@ -8,6 +8,7 @@
 //! - [`corotational_beam`]: the corotational 3-D Euler–Bernoulli beam element (position and
 //!   rotation per node), with [`dual`] numbers for its exact deformation gradient;
 //! - [`beam`]: a beam mesh (a tower, a blade) owning its nodes;
+//! - [`point_mass`]: point masses at either mesh's nodes (clump weights, lumped masses);
 //! - [`catenary`]: the closed-form elastic catenary with a grounded part (initial shapes, checks);
 //! - [`line_loads`]: the distributed loads on a cable — [`buoyancy`], [`seabed`] contact with
 //!   friction, [`morison`] drag, fluid inertia and added mass — in the [`water`] of the case.
@@ -21,6 +22,7 @@ pub mod corotational_beam;
 pub mod dual;
 pub mod line_loads;
 pub mod morison;
+pub mod point_mass;
 pub mod seabed;
 pub mod water;
 
