@@ -77,6 +77,18 @@ print(ru.ru_maxrss)
 EOF
 }
 
+# flat_memory LABEL LONG_CASE SHORT_CASE → one table row: the peak RSS of the long run against
+# the short one (flat = within 10 %)
+flat_memory() {
+    local long short
+    long=$(rss_of "$2")
+    short=$(rss_of "$3")
+    python3 -c "
+l, s = $long, $short
+r = l / s - 1
+print(f'| peak memory, $1 | | | {l / 1024:.1f} MiB vs {s / 1024:.1f} MiB: {100 * r:+.1f} % ({\"flat\" if abs(r) <= 0.10 else \"NOT flat\"}, bound 10 %) |')"
+}
+
 echo
 echo "| case (whole process: read coefficients, integrate, write CSV + HDF5) | wall time, median | CPU time (user + sys), median | peak memory |"
 echo "|---|---|---|---|"
@@ -84,12 +96,7 @@ measure "40 s sphere decay, dt 0.01 (resources/cases/sphere_decay.toml)" "$RUNS"
 if [ -f "$HYDRO_REFERENCE_DIR/bem/wamit/rm3/rm3.out" ]; then
     measure "3 h RM3 irregular, dt 0.01, state space (bench/rm3_irregular_3h_ss.toml)" "$LONG_RUNS" bench/rm3_irregular_3h_ss.toml
     measure "3 h RM3 irregular, dt 0.01, convolution (bench/rm3_irregular_3h.toml)" "$CONV_RUNS" bench/rm3_irregular_3h.toml
-    long=$(rss_of bench/rm3_irregular_3h_ss.toml)
-    short=$(rss_of bench/rm3_irregular_10min_ss.toml)
-    python3 -c "
-l, s = $long, $short
-r = l / s - 1
-print(f'| peak memory, 3 h vs 10 min (state space) | | | {l / 1024:.1f} MiB vs {s / 1024:.1f} MiB: {100 * r:+.1f} % ({\"flat\" if abs(r) <= 0.10 else \"NOT flat\"}, bound 10 %) |')"
+    flat_memory "3 h vs 10 min (state space)" bench/rm3_irregular_3h_ss.toml bench/rm3_irregular_10min_ss.toml
 else
     echo "| 3 h RM3 | skipped: $HYDRO_REFERENCE_DIR/bem/wamit/rm3/rm3.out not found | | |"
 fi
@@ -100,12 +107,7 @@ if [ -f "$HYDRO_REFERENCE_DIR/bem/bemio/deepcwind_oc4.h5" ]; then
     measure "1000 s moored OC4 surge decay, dt 0.025, 3 × 50 cable elements (resources/cases/oc4_surge_decay.toml)" "$LONG_RUNS" resources/cases/oc4_surge_decay.toml
     measure "600 s VolturnUS-S mooring, prescribed surge, dt 0.025, 3 × 50 elements (bench/volturnus_mooring_prescribed.toml)" "$LONG_RUNS" bench/volturnus_mooring_prescribed.toml
     sed -e 's/^duration = 1000.0/duration = 100.0/' resources/cases/oc4_surge_decay.toml > "$WORK/oc4_surge_100s.toml"
-    long=$(rss_of resources/cases/oc4_surge_decay.toml)
-    short=$(rss_of "$WORK/oc4_surge_100s.toml")
-    python3 -c "
-l, s = $long, $short
-r = l / s - 1
-print(f'| peak memory, OC4 1000 s vs 100 s | | | {l / 1024:.1f} MiB vs {s / 1024:.1f} MiB: {100 * r:+.1f} % ({\"flat\" if abs(r) <= 0.10 else \"NOT flat\"}, bound 10 %) |')"
+    flat_memory "OC4 1000 s vs 100 s" resources/cases/oc4_surge_decay.toml "$WORK/oc4_surge_100s.toml"
     echo
     echo "where the time goes (hydrofmu run --timings):"
     for c in resources/cases/oc4_surge_decay.toml bench/volturnus_mooring_prescribed.toml; do
