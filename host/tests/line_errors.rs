@@ -85,3 +85,15 @@ fn test_line_errors_unknown_type_and_key() {
     check("type", |t| t.replace("type = \"chain\"", "type = \"wire\""), &["[[lines]] #1 (moor): type = \"wire\" is not a line type (known: chain)"]);
     check("key", |t| t.replace("EA = 2e8", "EA = 2e8\nCd = 1.2"), &["unknown key `Cd` in [[line_types]] #1", "Cdn"]);
 }
+
+#[test]
+fn test_line_errors_clump_weights() {
+    let add = |entry: &'static str| move |t: String| t.replace("n_elements = 10\n", &format!("n_elements = 10\nclump_weights = [{entry}]\n"));
+    check("clump_out", add("{ at = 130.0, mass = 100.0 }"), &["[[lines]] #1 (moor) clump_weights #1: at = 130 m", "strictly between 0 m", "120 m"]);
+    check("clump_order", add("{ at = 60.0, mass = 100.0 }, { at = 30.0, mass = 1.0 }"), &["[[lines]] #1 (moor) clump_weights #2: at = 30 m", "increasing order"]);
+    check("clump_mass", add("{ at = 60.0, mass = -100.0 }"), &["[[lines]] #1 (moor) clump_weights #1 mass = -100", "≥ 0"]);
+    check("clump_volume", add("{ at = 60.0, volume = nan }"), &["[[lines]] #1 (moor) clump_weights #1 volume = NaN", "≥ 0"]);
+    check("clump_key", add("{ at = 60.0, weight = 100.0 }"), &["unknown key `weight` in [[lines]] #1", "at, mass, volume"]);
+    let many = |t: String| t.replace("n_elements = 10\n", "n_elements = 2\nclump_weights = [{ at = 30.0, mass = 1.0 }, { at = 60.0, mass = 1.0 }]\n");
+    check("clump_elements", many, &["[[lines]] #1 (moor) n_elements = 2", "2 clump weights", "at least 3 elements"]);
+}

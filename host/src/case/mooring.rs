@@ -13,7 +13,8 @@
 //!   added-mass coefficients finite ≥ 0;
 //! - `[[lines]]`: a unique name (also among bodies, joints and PTOs: it prefixes columns), a
 //!   `type` among the line types, length finite > 0, n_elements ≥ 1, each end's `body` "ground"
-//!   or a body name and its `point` finite. Checks that need the water depth (an anchor on the
+//!   or a body name and its `point` finite; `clump_weights` in increasing `at` strictly inside
+//!   the line, mass and volume finite ≥ 0, n_elements at least one per stretch. Checks that need the water depth (an anchor on the
 //!   seabed, no end below it, a line long enough for its ends) are made when the case is built.
 
 use super::{non_negative, positive};
@@ -172,6 +173,26 @@ pub struct LineSpec {
     pub end_a: LineEnd,
     /// End B: the fairlead.
     pub end_b: LineEnd,
+    /// Clump weights and buoys on the line (MoorDyn's points along a line). Default none.
+    #[serde(default)]
+    pub clump_weights: Vec<ClumpSpec>,
+}
+
+/// One `[[lines]] clump_weights` entry: a point mass and displaced volume at a node of the line
+/// (the mesh puts a node there), its weight m g down and its buoyancy ρ g V up while below the
+/// free surface. A buoy is a clump with ρV > m. No drag or added mass of its own (the line's
+/// Morison loads act on the line only).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ClumpSpec {
+    /// Unstretched arc length from end A (m), strictly between 0 and the line's length.
+    pub at: f64,
+    /// Mass in air (kg). Default 0.
+    #[serde(default)]
+    pub mass: f64,
+    /// Displaced volume (m³). Default 0.
+    #[serde(default)]
+    pub volume: f64,
 }
 
 /// `[statics]`: the static equilibrium solved before the dynamics when the case has lines.
@@ -279,6 +300,22 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             if !end.point.iter().all(|x| x.is_finite()) {
                 return Err(format!("{sec} {key}.point = {:?}: every component must be finite", end.point));
             }
+        }
+        let mut last_at = 0.0;
+        for (j, cw) in l.clump_weights.iter().enumerate() {
+            let key = format!("{sec} clump_weights #{}", j + 1);
+            if !(cw.at.is_finite() && cw.at > last_at && cw.at < l.length) {
+                return Err(format!(
+                    "{key}: at = {} m must lie strictly between {last_at} m (end A or the clump before) and the line's length {} m, in increasing order (a mass at an end belongs to the body or anchor there)",
+                    cw.at, l.length
+                ));
+            }
+            last_at = cw.at;
+            non_negative(&format!("{key} mass"), cw.mass)?;
+            non_negative(&format!("{key} volume"), cw.volume)?;
+        }
+        if l.n_elements < l.clump_weights.len() + 1 {
+            return Err(format!("{sec} n_elements = {}: a line with {} clump weights needs at least {} elements (one per stretch between them)", l.n_elements, l.clump_weights.len(), l.clump_weights.len() + 1));
         }
         if l.end_a.body == l.end_b.body && l.end_a.point == l.end_b.point {
             return Err(format!("{sec}: end_a and end_b are the same point of the same body"));

@@ -27,6 +27,8 @@ pub struct Cable {
     pub v: Vec<f64>,
     /// Point masses (node, kg) — clump weights.
     pub point_masses: Vec<(usize, f64)>,
+    /// Unstretched arc length of each node from end A (m).
+    pub arcs: Vec<f64>,
     q_n: Vec<f64>,
 }
 
@@ -35,14 +37,37 @@ impl Cable {
     /// placed by `place(s)` = (position, slope) at unstretched arc length s from end A, at rest.
     pub fn new(name: impl Into<String>, section: CableSection, n_elements: usize, length: f64, place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
         let l = length / n_elements as f64;
-        let mut q = Vec::with_capacity(6 * (n_elements + 1));
-        for i in 0..=n_elements {
-            let (r, t) = place(l * i as f64);
+        let arcs: Vec<f64> = (0..=n_elements).map(|i| l * i as f64).collect();
+        Cable::with_lengths(name, section, vec![l; n_elements], arcs, place)
+    }
+
+    /// A cable with its nodes at the unstretched arc lengths `arcs` from end A (increasing from
+    /// 0; at least two), placed by `place` as in [`Cable::new`] — elements of unequal lengths,
+    /// e.g. a node where a clump weight sits.
+    pub fn with_nodes(name: impl Into<String>, section: CableSection, arcs: &[f64], place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
+        let lengths = arcs.windows(2).map(|w| w[1] - w[0]).collect();
+        Cable::with_lengths(name, section, lengths, arcs.to_vec(), place)
+    }
+
+    fn with_lengths(name: impl Into<String>, section: CableSection, lengths: Vec<f64>, arcs: Vec<f64>, place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
+        let mut q = Vec::with_capacity(6 * arcs.len());
+        for &s in &arcs {
+            let (r, t) = place(s);
             q.extend_from_slice(&r);
             q.extend_from_slice(&t);
         }
         let n = q.len();
-        Cable { name: name.into(), section, lengths: vec![l; n_elements], q_n: q.clone(), q, v: vec![0.0; n], point_masses: Vec::new() }
+        Cable { name: name.into(), section, lengths, arcs, q_n: q.clone(), q, v: vec![0.0; n], point_masses: Vec::new() }
+    }
+
+    /// Re-places the nodes, at rest, by `place(s)` at their arc lengths.
+    pub fn place(&mut self, place: impl Fn(f64) -> ([f64; 3], [f64; 3])) {
+        for (i, &s) in self.arcs.iter().enumerate() {
+            let (r, t) = place(s);
+            self.q[6 * i..6 * i + 3].copy_from_slice(&r);
+            self.q[6 * i + 3..6 * i + 6].copy_from_slice(&t);
+        }
+        self.v.iter_mut().for_each(|v| *v = 0.0);
     }
 
     /// Number of nodes.

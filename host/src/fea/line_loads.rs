@@ -1,4 +1,5 @@
-//! The distributed loads on a cable as one load of the system: buoyancy ([`super::buoyancy`]),
+//! The distributed loads on a cable as one load of the system: buoyancy ([`super::buoyancy`];
+//! and ρ g V at the nodes of clump weights and buoys with a volume V, below the free surface),
 //! seabed contact with friction ([`super::seabed`]) and Morison drag, fluid inertia and added
 //! mass ([`super::morison`]), each a force per unit length f(x) at a point of the line, turned
 //! into consistent nodal forces and Jacobian blocks with the element's shape functions Sᵢ by the
@@ -42,13 +43,16 @@ pub struct LineLoads {
     pub seabed: Option<Seabed>,
     /// Morison coefficients of the line type.
     pub morison: MorisonCoefficients,
+    /// Displaced volumes at nodes (node, m³) — clump weights and buoys: ρ g V up at a node
+    /// below the free surface.
+    pub point_volumes: Vec<(usize, f64)>,
     points: Vec<PointJacobian>,
 }
 
 impl LineLoads {
     /// The loads on cable `cable`.
     pub fn new(cable: usize, water: Arc<Water>, seabed: Option<Seabed>, morison: MorisonCoefficients) -> LineLoads {
-        LineLoads { cable, water, seabed, morison, points: Vec::new() }
+        LineLoads { cable, water, seabed, morison, point_volumes: Vec::new(), points: Vec::new() }
     }
 }
 
@@ -98,6 +102,13 @@ impl Load for LineLoads {
                         qe[3 * i + a] += wl * s[i] * f[a];
                     }
                 }
+            }
+        }
+        for &(node, volume) in &self.point_volumes {
+            let r = c.node_position(node);
+            let eta = self.water.elevation(r[0], r[1], t, view.statics);
+            if r[2] < eta {
+                q[o + 6 * node + 2] += rho * g * volume;
             }
         }
         Ok(())

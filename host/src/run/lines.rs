@@ -79,12 +79,9 @@ pub fn reshape_lines(system: &mut crate::mbd::System, placements: &[Placement]) 
             }
         }
         let (Some(pa), Some(pb)) = (ends[0], ends[1]) else { continue };
-        let c = &system.cables[k];
-        let place = initial_shape(pa, pb, c.length(), pl.weight, c.section.ea, pl.on_seabed);
-        let fresh = Cable::new(c.name.clone(), c.section, n, c.length(), place);
         let c = &mut system.cables[k];
-        c.q.copy_from_slice(&fresh.q);
-        c.v.iter_mut().for_each(|v| *v = 0.0);
+        let place = initial_shape(pa, pb, c.arcs[n], pl.weight, c.section.ea, pl.on_seabed);
+        c.place(place);
     }
 }
 
@@ -198,16 +195,81 @@ pub fn build_lines(case: &LoadedCase, bodies: &[RigidBody], env: &LineEnvironmen
         let w = (t.mass_per_length - env.rho * std::f64::consts::PI * t.diameter * t.diameter / 4.0) * env.gravity;
         let on_seabed = env.depth.is_some_and(|h| l.end_a.body == GROUND && (pa.z + h).abs() <= 1e-6 * h.max(1.0));
         let place = initial_shape(pa, pb, l.length, w, t.ea, on_seabed);
-        let cable = Cable::new(l.name.clone(), section, n, l.length, place);
+        let mut cable = if l.clump_weights.is_empty() {
+            Cable::new(l.name.clone(), section, n, l.length, place)
+        } else {
+            let breaks: Vec<f64> = l.clump_weights.iter().map(|c| c.at).collect();
+            Cable::with_nodes(l.name.clone(), section, &node_arcs(l.length, &breaks, n), place)
+        };
+        // the clump nodes: node j of the mesh sits at each `at` (node_arcs puts one there)
+        let mut clump_volumes = Vec::new();
+        for cw in &l.clump_weights {
+            let node = cable.arcs.iter().position(|&s| s == cw.at).expect("a node at each clump");
+            if cw.mass > 0.0 {
+                cable.point_masses.push((node, cw.mass));
+            }
+            if cw.volume > 0.0 {
+                clump_volumes.push((node, cw.volume));
+            }
+        }
         let cable_index = out.cables.len();
         out.joints.push(Joint::between(format!("{}.end_a", l.name), JointType::Spherical, Attachment::CableNode { cable: cable_index, node: 0 }, att_a, Vector3::z()));
         out.joints.push(Joint::between(format!("{}.end_b", l.name), JointType::Spherical, Attachment::CableNode { cable: cable_index, node: n }, att_b, Vector3::z()));
         let seabed = env.depth.map(|h| Seabed { depth: h, stiffness: env.seabed.stiffness, damping: env.seabed.damping, friction: env.seabed.friction, friction_velocity: env.seabed.friction_velocity });
         let morison = MorisonCoefficients { cdn: t.cdn, cdt: t.cdt, can: t.can, cat: t.cat };
-        out.loads.push(Box::new(LineLoads::new(cable_index, env.water.clone(), seabed, morison)));
+        let mut loads = LineLoads::new(cable_index, env.water.clone(), seabed, morison);
+        loads.point_volumes = clump_volumes;
+        out.loads.push(Box::new(loads));
         out.cables.push(cable);
         out.names.push(l.name.clone());
         out.placements.push(Placement { weight: w, on_seabed });
     }
     Ok(out)
+}
+
+/// The nodes' arc lengths of a line of `length` with `n` elements and a node at each of
+/// `breaks` (increasing, inside the line): the stretches between breaks get elements in
+/// proportion to their lengths (at least one each; the stretch with the longest elements takes
+/// any one left over, the one with the shortest gives one back), equal within a stretch. A break
+/// is its node's arc length exactly.
+pub fn node_arcs(length: f64, breaks: &[f64], n: usize) -> Vec<f64> {
+    let mut ends = vec![0.0];
+    ends.extend_from_slice(breaks);
+    ends.push(length);
+    let spans: Vec<f64> = ends.windows(2).map(|w| w[1] - w[0]).collect();
+    let mut counts: Vec<usize> = spans.iter().map(|s| ((n as f64 * s / length).round() as usize).max(1)).collect();
+    let element = |c: &[usize], j: usize| spans[j] / c[j] as f64;
+    while counts.iter().sum::<usize>() < n {
+        let j = (0..spans.len()).max_by(|&a, &b| element(&counts, a).total_cmp(&element(&counts, b))).expect("a stretch");
+        counts[j] += 1;
+    }
+    while counts.iter().sum::<usize>() > n {
+        let j = (0..spans.len()).filter(|&j| counts[j] > 1).min_by(|&a, &b| element(&counts, a).total_cmp(&element(&counts, b))).expect("n ≥ stretches (validated)");
+        counts[j] -= 1;
+    }
+    let mut arcs = vec![0.0];
+    for (j, &c) in counts.iter().enumerate() {
+        for i in 1..c {
+            arcs.push(ends[j] + spans[j] * i as f64 / c as f64);
+        }
+        arcs.push(ends[j + 1]);
+    }
+    arcs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::node_arcs;
+
+    /// The nodes fall on the breaks, n elements in all, in proportion to the stretches.
+    #[test]
+    fn test_run_line_node_arcs() {
+        let a = node_arcs(100.0, &[30.0], 10);
+        assert_eq!(a.len(), 11);
+        assert!(a.contains(&30.0) && a[0] == 0.0 && a[10] == 100.0);
+        assert_eq!(a.iter().filter(|&&s| s < 30.0).count(), 3);
+        let b = node_arcs(100.0, &[0.5, 99.0], 5);
+        assert_eq!(b.len(), 6);
+        assert!(b.contains(&0.5) && b.contains(&99.0) && b.windows(2).all(|w| w[1] > w[0]));
+    }
 }
