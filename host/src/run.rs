@@ -506,13 +506,16 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     let mut cables = Vec::new();
     let mut line_names = Vec::new();
     let mut placements = Vec::new();
-    if !c.lines.is_empty() {
-        let depth = match env.water_depth {
-            Some(crate::case::Depth::Value(d)) => Some(d),
-            Some(crate::case::Depth::Infinite) => None,
-            None => bem.as_ref().and_then(|b| b.water_depth),
-        };
-        let rho = env.rho.or(bem.as_ref().map(|b| b.rho)).unwrap_or(1025.0);
+    // the water of the lines and of beams in it (its waves those of the hydrodynamics)
+    let in_water = !c.lines.is_empty() || c.beams.iter().any(|b| b.stations.iter().any(|st| st.diameter.is_some()));
+    let depth = match env.water_depth {
+        Some(crate::case::Depth::Value(d)) => Some(d),
+        Some(crate::case::Depth::Infinite) => None,
+        None => bem.as_ref().and_then(|b| b.water_depth),
+    };
+    let rho = env.rho.or(bem.as_ref().map(|b| b.rho)).unwrap_or(1025.0);
+    let mut water = None;
+    if in_water {
         let field = match wave_spec(case)? {
             WaveSpec::Still => None,
             spec => Some(std::sync::Arc::new(WaveField::new(spec, Ramp::new(c.waves.ramp.unwrap_or(0.0)), depth, gravity).map_err(|e| err(case, format!("[waves]: {e}")))?)),
@@ -522,7 +525,9 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
             crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
         };
-        let water = std::sync::Arc::new(crate::fea::Water { rho, depth, waves: field, stretching });
+        water = Some(std::sync::Arc::new(crate::fea::Water { rho, depth, waves: field, stretching }));
+    }
+    if let Some(water) = water.clone().filter(|_| !c.lines.is_empty()) {
         let line_env = lines::LineEnvironment { rho, gravity, depth, infinite_on_purpose: matches!(env.water_depth, Some(crate::case::Depth::Infinite)), water, seabed: c.seabed.clone().unwrap_or_default() };
         let built_lines = lines::build_lines(case, &bodies, &line_env)?;
         joints.extend(built_lines.joints);
@@ -558,6 +563,9 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     }
     // beams: their meshes and end welds after the lines' joints
     let (beams, beam_joints, welds) = beams::build_beams(case, &bodies, 0);
+    if let Some(water) = &water {
+        loads.extend(beams::beam_loads(case, &beams, water));
+    }
     let beam_welds: Vec<[Option<usize>; 2]> = welds.iter().map(|w| w.map(|e| e.map(|i| joints.len() + i))).collect();
     joints.extend(beam_joints);
     for b in &beams {

@@ -320,6 +320,9 @@ stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ
         (("name = \"tower\"", "name = \"b\""), "must be non-empty and unique"),
         (("n_elements = 4", "n_elements = 4\nup = [0.0, 0.0, 2.0]"), "not along the beam's axis"),
         (("n_elements = 4", "n_elements = 4\nlength = 3.0"), "unknown key `length`"),
+        (("n_elements = 4", "n_elements = 4\nCdn = 1.0"), "Cdn = 1: Morison coefficients need the stations' diameter"),
+        (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, diameter = 0.0 }]"), "stations[0] diameter = 0"),
+        (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, diameter = 2.0 }, { s = 1.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ = 1.0, torsional_inertia = 1.0 }]"), "diameter is given at 1 of 2 stations"),
     ] {
         let text = base.replace(edit.0, edit.1);
         let e = hydrofmu_host::case::parse(&text, std::path::Path::new("beam.toml")).err().expect("rejected").to_string();

@@ -89,7 +89,8 @@ PANEL_DEEP = 2.0     # m, panels below Z_FINE
 EDGE = 0.25          # m, first panel at the heave plates' and the main column's sharp edges
 Z_FINE = -4.0
 LID_DEPTH = 0.1      # m, lids at z = -LID_DEPTH (lowest allowed for 3 rad/s: about -1.0 m)
-HYDRO_REFINE = 4     # azimuthal refinement of the hydrostatics mesh
+H_HYDRO = 0.1        # m, azimuthal facet size of the hydrostatics mesh (the 12 m and 3.25 m radii)
+H_HYDRO_RADIAL = 0.5 # m, its radial step on the horizontal faces
 
 OMEGAS = np.round(np.concatenate([[0.04, 0.05], np.arange(3, 11) * 0.02, 0.2 + np.arange(1, 17) * 0.05,
                                   1.0 + np.arange(1, 21) * 0.1]), 10)
@@ -103,7 +104,7 @@ HERE = Path(__file__).resolve().parent
 
 # ---------------------------------------------------------------------------------------------
 # Mesh: surfaces of revolution about each column's own axis
-def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1):
+def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1, uniform=False):
     """Faces of the surface swept by the (r, z) polyline `rz` around the vertical axis through
     `centre` (x, y), for azimuths phi0 ... phi1 (rad). Each strip between consecutive profile points
     gets its own azimuthal count, ceil((phi1 - phi0) * r_max / h_az) (at least n_min), so strips of a
@@ -112,11 +113,13 @@ def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1):
 
     Normals: outward when the profile goes counterclockwise in the (r, z) half-plane (body on the
     left), i.e. normal = dP/dphi x dP/ds; a horizontal profile towards larger r has downward normals.
+    uniform: one azimuthal count for all strips (that of the largest radius): a watertight mesh.
     Returns (vertices (n, 3), faces [list of 3 or 4 indices])."""
     rz = np.asarray(rz, float)
     verts, faces = [], []
+    r_all = rz[:, 0].max()
     for (r0, z0), (r1, z1) in zip(rz[:-1], rz[1:]):
-        n = max(n_min, int(np.ceil((phi1 - phi0) * max(r0, r1) / h_az - 1e-9)))
+        n = max(n_min, int(np.ceil((phi1 - phi0) * (r_all if uniform else max(r0, r1)) / h_az - 1e-9)))
         phi = np.linspace(phi0, phi1, n + 1)
         base = len(verts)
         for r, z in ((r0, z0), (r1, z1)):
@@ -167,23 +170,32 @@ def sector_mesh(parts, name):
     return cpt.Mesh(vertices=np.concatenate(verts), faces=faces, name=name)
 
 
-def build_sector(h, h_deep, edge, lid_depth, az_scale=1.0):
+def build_sector(h, h_deep, edge, lid_depth):
     """Hull and lid of the sector 120 <= theta <= 180 deg, y >= 0: the half (local azimuth 0...pi) of
-    the column on the -x axis and the sixth (theta 120...180 deg) of the main column."""
+    the column on the -x axis and the sixth (theta 120...180 deg) of the main column. Azimuthal panel
+    size: PANEL on the upper column (r = 6 m, the waterline), PANEL_DEEP on the base (r = 12 m)."""
     xc = (-R_OFFSET, 0.0)
-    # azimuthal size: PANEL on the upper column (r = 6, the waterline), PANEL_DEEP on the base (r = 12)
     prof = offset_column_profile(h, h_deep, edge, lid_depth)
     k_split = int(np.nonzero(np.isclose(prof[:, 0], R_UPPER) & np.isclose(prof[:, 1], Z_UPPER))[0][0])
-    base_part, upper_part = prof[:k_split + 1], prof[k_split:]
-    hull = [revolution_faces(base_part, xc, 0.0, np.pi, h_deep / az_scale, n_min=2),
-            revolution_faces(upper_part, xc, 0.0, np.pi, h / az_scale, n_min=2),
-            revolution_faces(main_column_profile(h, h_deep, edge, lid_depth), (0.0, 0.0), 2 * np.pi / 3, np.pi,
-                             h / az_scale, n_min=1)]
+    hull = [revolution_faces(prof[:k_split + 1], xc, 0.0, np.pi, h_deep, n_min=2),
+            revolution_faces(prof[k_split:], xc, 0.0, np.pi, h, n_min=2),
+            revolution_faces(main_column_profile(h, h_deep, edge, lid_depth), (0.0, 0.0), 2 * np.pi / 3, np.pi, h)]
     lid_prof_off = bh.profile_points([((0.0, -lid_depth), (R_UPPER, -lid_depth), h, dict())])
     lid_prof_main = bh.profile_points([((0.0, -lid_depth), (R_MAIN, -lid_depth), h, dict())])
-    lid = [revolution_faces(lid_prof_off, xc, 0.0, np.pi, h / az_scale, n_min=2),
-           revolution_faces(lid_prof_main, (0.0, 0.0), 2 * np.pi / 3, np.pi, h / az_scale, n_min=1)]
+    lid = [revolution_faces(lid_prof_off, xc, 0.0, np.pi, h, n_min=2),
+           revolution_faces(lid_prof_main, (0.0, 0.0), 2 * np.pi / 3, np.pi, h)]
     return sector_mesh(hull, "oc4_hull_sector"), sector_mesh(lid, "oc4_lid_sector")
+
+
+def hydrostatics_sector(h_az):
+    """Watertight, finely faceted sector of the hull for the hydrostatics: one azimuthal count per
+    column (facets of h_az at r = 12 m and r = 3.25 m), radial steps of H_HYDRO_RADIAL on the
+    horizontal faces (the one-point quadrature of the x^2 moment errs by about A dr^2 / 24)."""
+    hr = H_HYDRO_RADIAL
+    hull = [revolution_faces(offset_column_profile(hr, hr, hr, 2.0), (-R_OFFSET, 0.0), 0.0, np.pi, h_az, uniform=True),
+            revolution_faces(main_column_profile(hr, hr, hr, 2.0), (0.0, 0.0), 2 * np.pi / 3, np.pi, h_az,
+                             uniform=True)]
+    return sector_mesh(hull, "oc4_hydrostatics_sector")
 
 
 def d3_symmetric(sector, name):
@@ -201,8 +213,9 @@ def inside(p):
     return res
 
 
-def check_normals(mesh, *, lid=False, delta=0.02):
-    """Every face normal points out of the body (hull) or downwards (lid)."""
+def check_normals(mesh, *, lid=False, delta=0.3):
+    """Every face normal points out of the body (hull) or downwards (lid); delta exceeds the sagitta
+    of the faceted walls (0.16 m at r = 12 m)."""
     c, n = mesh.faces_centers, mesh.faces_normals
     if lid:
         return bool(np.all(n[:, 2] < -0.999))
@@ -218,8 +231,7 @@ def build_bodies(h, h_deep, edge, lid_depth):
     body = cpt.FloatingBody(mesh=hull, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=(0.0, 0.0, 0.0)),
                             center_of_mass=(0.0, 0.0, 0.0), name="oc4")
     # Finely faceted plain hull for the hydrostatics
-    hs_s, _ = build_sector(h, h_deep, edge, lid_depth, az_scale=HYDRO_REFINE)
-    hs_mesh = d3_symmetric(hs_s, "oc4_hydrostatics").merged()
+    hs_mesh = d3_symmetric(hydrostatics_sector(H_HYDRO), "oc4_hydrostatics").merged()
     return body, hull_s, lid_s, hs_mesh
 
 

@@ -19,11 +19,16 @@
 //! ]
 //! ```
 //!
+//! In the water: a `diameter` at every station gives the beam buoyancy (below the free surface)
+//! and, with `Cdn`, `Cdt`, `Can`, `Cat` (beam keys, as `[[line_types]]`), Morison drag, fluid
+//! inertia and added mass ([`crate::fea::beam_loads`]).
+//!
 //! Defaults: `up` = world z, or world x when the axis is within 1° of vertical; `damping` 0;
 //! ends free. Validation: a unique name (not a body, joint, PTO or line name, not "ground");
 //! start ≠ end, finite; n_elements ≥ 1; `up` finite and not along the axis; damping finite ≥ 0;
 //! at least one station, s strictly increasing from 0 to 1 (a single station at any s is a
-//! uniform beam); every section property finite > 0; an end's body "ground" or a body name.
+//! uniform beam); every section property finite > 0; a diameter at all stations or none, finite
+//! > 0; Morison coefficients finite ≥ 0, only with a diameter; an end's body "ground" or a body name.
 //! Outputs: `<beam>.base_Fx … base_Mz`, `<beam>.top_Fx … top_Mz` — the force and moment the
 //! beam applies to what holds each end, in the end element's frame (x along the axis).
 
@@ -52,6 +57,17 @@ pub struct BeamSpec {
     pub base: Option<BeamEndSpec>,
     /// Weld of the last node. Default free.
     pub top: Option<BeamEndSpec>,
+    /// Morison coefficients of the part in the water (with the stations' `diameter`; as
+    /// `[[line_types]]`): normal and tangential drag, normal and tangential added mass.
+    /// Default 0.
+    #[serde(rename = "Cdn", default)]
+    pub cdn: f64,
+    #[serde(rename = "Cdt", default)]
+    pub cdt: f64,
+    #[serde(rename = "Can", default)]
+    pub can: f64,
+    #[serde(rename = "Cat", default)]
+    pub cat: f64,
 }
 
 /// One station of `[[beams]] stations`.
@@ -74,6 +90,10 @@ pub struct StationSpec {
     pub gj: f64,
     /// ρI_p: rotary inertia about the axis per unit length (kg·m).
     pub torsional_inertia: f64,
+    /// Hydrodynamic (volume-equivalent) diameter (m): given at every station, the beam takes
+    /// buoyancy and Morison loads below the free surface ([`crate::fea::beam_loads`]). Default
+    /// none (a beam in air).
+    pub diameter: Option<f64>,
 }
 
 /// `[[beams]] base` / `top`.
@@ -113,6 +133,7 @@ impl BeamSpec {
                     eiz: lerp(w[0].eiz, w[1].eiz),
                     gj: lerp(w[0].gj, w[1].gj),
                     torsional_inertia: lerp(w[0].torsional_inertia, w[1].torsional_inertia),
+                    diameter: w[0].diameter.zip(w[1].diameter).map(|(a, b)| lerp(a, b)),
                 };
             }
         }
@@ -166,6 +187,21 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
                 if !ok {
                     return Err(format!("{sec} stations[{i}] {key} = {v}: must be a finite number{}", if key == "s" { "" } else { " > 0" }));
                 }
+            }
+        }
+        let with_d = b.stations.iter().filter(|st| st.diameter.is_some()).count();
+        if with_d != 0 && with_d != b.stations.len() {
+            return Err(format!("{sec} stations: diameter is given at {with_d} of {} stations: give it at every station (a beam in the water) or at none", b.stations.len()));
+        }
+        for (i, st) in b.stations.iter().enumerate() {
+            if let Some(d) = st.diameter {
+                super::positive(&format!("{sec} stations[{i}] diameter"), d)?;
+            }
+        }
+        for (key, v) in [("Cdn", b.cdn), ("Cdt", b.cdt), ("Can", b.can), ("Cat", b.cat)] {
+            super::non_negative(&format!("{sec} {key}"), v)?;
+            if v != 0.0 && with_d == 0 {
+                return Err(format!("{sec} {key} = {v}: Morison coefficients need the stations' diameter (m)"));
             }
         }
         for (key, end) in [("base", &b.base), ("top", &b.top)] {

@@ -1,10 +1,12 @@
 //! `[[beams]]` into beam meshes ([`crate::fea::Beam`]) and the welds of their ends (fixed joints
-//! to the ground or a body), after the lines' joints in the system's joint list.
+//! to the ground or a body), after the lines' joints in the system's joint list, and the
+//! hydrodynamic loads of beams in the water.
 
 use crate::case::beams::BeamSpec;
 use crate::case::{LoadedCase, GROUND};
-use crate::fea::{Beam, BeamSection};
-use crate::mbd::{Attachment, Joint, JointType, RigidBody};
+use crate::fea::{Beam, BeamLoads, BeamSection, MorisonCoefficients, Water};
+use crate::mbd::{Attachment, Joint, JointType, Load, RigidBody};
+use std::sync::Arc;
 use nalgebra::Vector3;
 
 /// The beams of the case, their end welds (base before top, beam after beam) and per beam the
@@ -40,4 +42,19 @@ pub fn build_beams(case: &LoadedCase, bodies: &[RigidBody], first_beam: usize) -
 fn section(b: &BeamSpec, s: f64) -> BeamSection {
     let st = b.station_at(s);
     BeamSection { mass_per_length: st.mass_per_length, torsional_inertia: st.torsional_inertia, ea: st.ea, eiy: st.eiy, eiz: st.eiz, gj: st.gj, damping: b.damping }
+}
+
+/// The buoyancy and Morison loads of the beams with a diameter (`beams` built from the case's
+/// `[[beams]]`, in order), each element's diameter at its mid-point.
+pub fn beam_loads(case: &LoadedCase, beams: &[Beam], water: &Arc<Water>) -> Vec<Box<dyn Load>> {
+    let mut out: Vec<Box<dyn Load>> = Vec::new();
+    for (k, (b, beam)) in case.case.beams.iter().zip(beams).enumerate() {
+        let n = beam.elements.len();
+        let diameters: Option<Vec<f64>> = (0..n).map(|e| b.station_at((e as f64 + 0.5) / n as f64).diameter).collect();
+        if let Some(diameters) = diameters {
+            let morison = MorisonCoefficients { cdn: b.cdn, cdt: b.cdt, can: b.can, cat: b.cat };
+            out.push(Box::new(BeamLoads::new(k, water.clone(), diameters, morison)));
+        }
+    }
+    out
 }
