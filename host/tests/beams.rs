@@ -23,7 +23,7 @@ const L: f64 = 10.0;
 const N: usize = 20;
 
 fn section() -> BeamSection {
-    BeamSection { mass_per_length: 10.0, torsional_inertia: 0.2, ea: 1e9, eiy: 3e6, eiz: 2e6, gj: 1e6, damping: 0.0 }
+    BeamSection { mass_per_length: 10.0, torsional_inertia: 0.2, ea: 1e9, eiy: 3e6, eiz: 2e6, gj: 1e6, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2] }
 }
 
 /// A constant force and moment (world) on a beam node, times a shared scale (load stepping).
@@ -321,6 +321,7 @@ stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ
         (("n_elements = 4", "n_elements = 4\nup = [0.0, 0.0, 2.0]"), "not along the beam's axis"),
         (("n_elements = 4", "n_elements = 4\nlength = 3.0"), "unknown key `length`"),
         (("n_elements = 4", "n_elements = 4\nCdn = 1.0"), "Cdn = 1: Morison coefficients need the stations' diameter"),
+        (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, elastic_center = [nan, 0.0] }]"), "stations[0] elastic_center = [NaN, 0.0]: must be [y, z], finite"),
         (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, diameter = 0.0 }]"), "stations[0] diameter = 0"),
         (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, diameter = 2.0 }, { s = 1.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ = 1.0, torsional_inertia = 1.0 }]"), "diameter is given at 1 of 2 stations"),
     ] {
@@ -365,4 +366,55 @@ stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, G
     for k in 0..3 {
         assert!((a.bodies[0].1[k] - b.bodies[0].1[k]).abs() < 1e-6, "{:?} vs {:?}", a.bodies[0].1, b.bodies[0].1);
     }
+}
+
+/// An offset elastic centre (a blade section): a tension P at the tip of the reference axis
+/// acts off the elastic axis and bends the cantilever at a constant curvature, so the tip
+/// deflects by P y_e L²/(2 EI_z) in the local y direction (world z here) for an offset y_e, and
+/// by P z_e L²/(2 EI_y) in local z (world −y) for z_e, while the reference axis stretches by
+/// P L (1/EA + y_e²/EI_z) or P L (1/EA + z_e²/EI_y) (the energy ½ ∫ [EA ε_e² + EI κ²] with ε_e the elastic centre's
+/// strain): 0.1 % (measured 0.02 % at P = 10 N and 0.2 % at 100 N: the tension's geometric
+/// stiffening, PL²/EI = 5e-4 here).
+#[test]
+fn test_beam_elastic_center_offset_tension_bends() {
+    let p = 10.0;
+    for (off, which) in [([0.2, 0.0], "y_e"), ([0.0, 0.2], "z_e")] {
+        let sec = BeamSection { elastic_center: off, ..section() };
+        let beam = Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| sec);
+        let scale = Arc::new(Mutex::new(1.0));
+        let mut sys = cantilever(vec![Box::new(NodeLoad { node: N, load: [p, 0.0, 0.0, 0.0, 0.0, 0.0], scale })], vec![], vec![], beam);
+        sys.solve_static(&StaticOptions { tolerance: 1e-12, max_iterations: 50, hold_bodies: true }).unwrap();
+        let tip = sys.beams[0].x[N];
+        let (bend, expect, stretch_expect) = if which == "y_e" {
+            (tip.z, p * off[0] * L * L / (2.0 * sec.eiz), p * L * (1.0 / sec.ea + off[0] * off[0] / sec.eiz))
+        } else {
+            (-tip.y, p * off[1] * L * L / (2.0 * sec.eiy), p * L * (1.0 / sec.ea + off[1] * off[1] / sec.eiy))
+        };
+        let stretch = tip.x - L;
+        let (eb, es) = ((bend - expect).abs() / expect, (stretch - stretch_expect).abs() / stretch_expect);
+        eprintln!("elastic centre offset {which}: tip deflection {bend:.6e} m vs {expect:.6e} ({:.4} %), stretch {stretch:.6e} vs {stretch_expect:.6e} ({:.4} %)", 100.0 * eb, 100.0 * es);
+        assert!(eb < 1e-3 && es < 1e-3, "{eb} {es}");
+    }
+}
+
+/// An offset mass centre: the weight of a horizontal cantilever acts off its axis, a
+/// distributed torque t = m g z_m (mass centre at local z = world −y), and twists the tip by
+/// t L²/(2 GJ) (stiff in bending so that the twist's axis stays put; 0.5 %); the tip deflection
+/// is still w L⁴/(8 EI) (0.5 %).
+#[test]
+fn test_beam_mass_center_offset_weight_twists() {
+    let (zm, g) = (0.1, 9.81);
+    let sec = BeamSection { mass_center: [0.0, zm], eiy: 3e8, eiz: 2e8, ..section() };
+    let beam = Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| sec);
+    let joints = vec![Joint::between("base".into(), JointType::Fixed, Attachment::BeamNode { beam: 0, node: 0 }, Attachment::Ground(Vector3::zeros()), Vector3::x())];
+    let mut sys = System::with_meshes(vec![], vec![], vec![beam], joints, vec![], g, 0.9, 1e-10, 40);
+    sys.solve_static(&StaticOptions { tolerance: 1e-12, max_iterations: 50, hold_bodies: true }).unwrap();
+    let b = &sys.beams[0];
+    let twist = b.rot[N].scaled_axis().x;
+    let t = sec.mass_per_length * g * zm;
+    let expect = t * L * L / (2.0 * sec.gj);
+    let w = sec.mass_per_length * g * L.powi(4) / (8.0 * sec.eiz);
+    let (et, ew) = ((twist - expect).abs() / expect, (-b.x[N].z - w).abs() / w);
+    eprintln!("mass centre offset: tip twist {twist:.6e} rad vs t L²/2GJ {expect:.6e} ({:.4} %); deflection {:.6e} vs wL⁴/8EI {w:.6e} ({:.4} %)", 100.0 * et, -b.x[N].z, 100.0 * ew);
+    assert!(et < 5e-3 && ew < 5e-3, "{et} {ew}");
 }

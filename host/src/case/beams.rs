@@ -19,6 +19,10 @@
 //! ]
 //! ```
 //!
+//! Offsets (a blade's sections): `elastic_center = [y, z]` and `mass_center = [y, z]` at a
+//! station (m, local frame; default [0, 0]): EIy, EIz about the elastic centre, torsional_inertia
+//! about the mass centre ([`crate::fea::corotational_beam`]).
+//!
 //! In the water: a `diameter` at every station gives the beam buoyancy (below the free surface)
 //! and, with `Cdn`, `Cdt`, `Can`, `Cat` (beam keys, as `[[line_types]]`), Morison drag, fluid
 //! inertia and added mass ([`crate::fea::beam_loads`]).
@@ -94,6 +98,18 @@ pub struct StationSpec {
     /// buoyancy and Morison loads below the free surface ([`crate::fea::beam_loads`]). Default
     /// none (a beam in air).
     pub diameter: Option<f64>,
+    /// Offset [y, z] of the elastic (tension) centre from the beam's axis, in its local frame
+    /// (m); EIy, EIz are about it. Default [0, 0].
+    pub elastic_center: Option<[f64; 2]>,
+    /// Offset [y, z] of the mass centre from the beam's axis, in its local frame (m);
+    /// `torsional_inertia` is about it. Default [0, 0].
+    pub mass_center: Option<[f64; 2]>,
+}
+
+/// a + f (b − a) for offsets (absent = [0, 0]).
+fn lerp2(a: Option<[f64; 2]>, b: Option<[f64; 2]>, f: f64) -> [f64; 2] {
+    let (a, b) = (a.unwrap_or([0.0; 2]), b.unwrap_or([0.0; 2]));
+    [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
 }
 
 /// `[[beams]] base` / `top`.
@@ -134,6 +150,8 @@ impl BeamSpec {
                     gj: lerp(w[0].gj, w[1].gj),
                     torsional_inertia: lerp(w[0].torsional_inertia, w[1].torsional_inertia),
                     diameter: w[0].diameter.zip(w[1].diameter).map(|(a, b)| lerp(a, b)),
+                    elastic_center: Some(lerp2(w[0].elastic_center, w[1].elastic_center, f)),
+                    mass_center: Some(lerp2(w[0].mass_center, w[1].mass_center, f)),
                 };
             }
         }
@@ -196,6 +214,13 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         for (i, st) in b.stations.iter().enumerate() {
             if let Some(d) = st.diameter {
                 super::positive(&format!("{sec} stations[{i}] diameter"), d)?;
+            }
+            for (key, off) in [("elastic_center", st.elastic_center), ("mass_center", st.mass_center)] {
+                if let Some(o) = off {
+                    if !o.iter().all(|x| x.is_finite()) {
+                        return Err(format!("{sec} stations[{i}] {key} = {o:?}: must be [y, z], finite (m)"));
+                    }
+                }
             }
         }
         for (key, v) in [("Cdn", b.cdn), ("Cdt", b.cdt), ("Can", b.can), ("Cat", b.cat)] {

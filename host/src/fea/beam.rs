@@ -159,6 +159,9 @@ impl DofOwner for Beam {
             if gravity != 0.0 {
                 let e1 = (st.x[1] - st.x[0]).normalize();
                 el.weight(gravity, &e1, qe);
+                if el.section.mass_center != [0.0, 0.0] {
+                    el.weight_offset_moment(gravity, &self.element_frame(k), qe);
+                }
             }
         }
         super::point_mass::add_weight(&self.point_masses, gravity, out);

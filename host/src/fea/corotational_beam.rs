@@ -9,11 +9,30 @@
 //! deformations:    u = ℓ − ℓ₀,  θ̄ᵢ = log(Eᵀ Tᵢ)   (torsion θ̄ₓ, bending θ̄_y, θ̄_z in the element frame)
 //! local forces:    N = EA u/ℓ₀,  T = GJ (θ̄₂ₓ − θ̄₁ₓ)/ℓ₀,
 //!                  (M₁, M₂)_z = EI_z/ℓ₀ [[4, 2], [2, 4]] (θ̄₁_z, θ̄₂_z), the same in y with EI_y
+//!                  (a centred section; offsets below)
 //! generalized:     Q = −Bᵀ s,  s = K_l d,  d = (u, θ̄₁, θ̄₂),  B = ∂d/∂q (exact, by dual numbers)
 //! damping:         Q_d = −β Bᵀ K_l B q̇   (stiffness-proportional, β in s)
 //! tangent:         K = Bᵀ K_l B + Σⱼ sⱼ ∂²dⱼ/∂q²  (the geometric part by central differences of B),
 //!                  R = β Bᵀ K_l B
 //! ```
+//!
+//! **Offsets** (a blade's sections): the elastic (tension) centre at (y_e, z_e) and the mass
+//! centre at (y_m, z_m) from the reference axis, in the local frame. With the curvatures of the
+//! local Hermite deflection, κ_z = v″ and κ_y = −w″ (so that ∫ κ dx = θ̄₂ − θ̄₁), the strain of the
+//! elastic centre is ε₀ − y_e κ_z + z_e κ_y (ε₀ = u/ℓ₀ of the reference axis) and
+//!
+//! ```text
+//! U = ½ ∫ [EA (ε₀ − y_e κ_z + z_e κ_y)² + EI_y κ_y² + EI_z κ_z² + GJ κ_x²] dx
+//! ```
+//!
+//! (EI about the elastic centre, principal axes along the local ones; the shear centre is taken
+//! on the reference axis): K_l gains the couplings EA z_e, −EA y_e between u and the bending
+//! rotations, and the bending terms about the reference axis EI_y + EA z_e², EI_z + EA y_e², −EA
+//! y_e z_e. The mass centre makes the kinetic energy ½ ∫ [m |ẋ + ω × r_m|² + ρI_p ω_x²] dx (ρI_p
+//! about the mass centre): the consistent mass is then integrated from it with the element's
+//! interpolation (linear u and θ_x, Hermite v, w with θ_z = v′, θ_y = −w′; 5 Gauss points, exact
+//! for these polynomials), and the weight acting at the mass centre adds the distributed moment
+//! r_m × (−m g ẑ), lumped half to each node.
 //!
 //! A rigid motion leaves d = 0 (no strain). The mass is the consistent one of the linear
 //! element (Hermite bending, linear axial and torsion) turned into the current element frame,
@@ -39,6 +58,12 @@ pub struct BeamSection {
     pub gj: f64,
     /// Stiffness-proportional damping β (s): Q_d = −β K q̇ of the elastic forces. Default 0.
     pub damping: f64,
+    /// Offset (y, z) of the elastic (tension) centre from the reference axis in the local
+    /// frame (m); EI_y, EI_z are about it (module docs). Default 0.
+    pub elastic_center: [f64; 2],
+    /// Offset (y, z) of the mass centre from the reference axis in the local frame (m);
+    /// `torsional_inertia` is about it (module docs). Default 0.
+    pub mass_center: [f64; 2],
 }
 
 /// One element at reference: length ℓ₀, frame E₀ (columns e₁ along the axis, e₂, e₃) and
@@ -150,14 +175,33 @@ impl BeamElement {
         let sec = &self.section;
         let l = self.l0;
         let (ea, gj, eiy, eiz) = (sec.ea / l, sec.gj / l, sec.eiy / l, sec.eiz / l);
+        let [ye, ze] = sec.elastic_center;
+        if ye == 0.0 && ze == 0.0 {
+            return [
+                ea * d[0],
+                gj * (d[1] - d[4]),
+                eiy * (4.0 * d[2] + 2.0 * d[5]),
+                eiz * (4.0 * d[3] + 2.0 * d[6]),
+                gj * (d[4] - d[1]),
+                eiy * (2.0 * d[2] + 4.0 * d[5]),
+                eiz * (2.0 * d[3] + 4.0 * d[6]),
+            ];
+        }
+        // an offset elastic centre: the stretch of the reference axis couples with the
+        // bending rotations, and the bending stiffnesses about the reference axis gain EA y², EA
+        // z² and the product EA y z (module docs)
+        let (eiy_r, eiz_r, eyz) = (eiy + ea * ze * ze, eiz + ea * ye * ye, ea * ye * ze);
+        let stretch = d[0] + ze * (d[5] - d[2]) - ye * (d[6] - d[3]); // (EA/ℓ)⁻¹ N
+        let (by1, by2) = (4.0 * d[2] + 2.0 * d[5], 2.0 * d[2] + 4.0 * d[5]);
+        let (bz1, bz2) = (4.0 * d[3] + 2.0 * d[6], 2.0 * d[3] + 4.0 * d[6]);
         [
-            ea * d[0],
+            ea * stretch,
             gj * (d[1] - d[4]),
-            eiy * (4.0 * d[2] + 2.0 * d[5]),
-            eiz * (4.0 * d[3] + 2.0 * d[6]),
+            -ea * ze * d[0] + eiy_r * by1 - eyz * bz1,
+            ea * ye * d[0] + eiz_r * bz1 - eyz * by1,
             gj * (d[4] - d[1]),
-            eiy * (2.0 * d[2] + 4.0 * d[5]),
-            eiz * (2.0 * d[3] + 4.0 * d[6]),
+            ea * ze * d[0] + eiy_r * by2 - eyz * bz2,
+            -ea * ye * d[0] + eiz_r * bz2 - eyz * by2,
         ]
     }
 
@@ -245,6 +289,29 @@ impl BeamElement {
     /// axial and torsion linear (ρAℓ/6, ρI_pℓ/6 · [[2, 1], [1, 2]]), bending Hermite
     /// (ρAℓ/420 · [[156, 22ℓ, 54, −13ℓ], …] in v–θ_z, the coupling signs flipped in w–θ_y).
     pub fn mass(&self, e: &Matrix3<f64>) -> [f64; 144] {
+        let ml = if self.section.mass_center == [0.0, 0.0] { self.local_mass() } else { self.local_mass_with_offset() };
+        // M = G M_l Gᵀ, G = diag(E, E, E, E)
+        let mut tmp = [0.0; 144];
+        for i in 0..12 {
+            for j in 0..12 {
+                // (G M_l)_ij = Σ_k E_{i%3, k} M_l[(i/3)*3 + k, j]
+                let (bi, ri) = (i / 3, i % 3);
+                tmp[i * 12 + j] = (0..3).map(|k| e[(ri, k)] * ml[(bi * 3 + k) * 12 + j]).sum();
+            }
+        }
+        let mut m = [0.0; 144];
+        for i in 0..12 {
+            for j in 0..12 {
+                let (bj, rj) = (j / 3, j % 3);
+                m[i * 12 + j] = (0..3).map(|k| tmp[i * 12 + bj * 3 + k] * e[(rj, k)]).sum();
+            }
+        }
+        m
+    }
+
+    /// The local consistent mass of a centred section (local dof per node u v w θx θy θz), in
+    /// closed form (see [`BeamElement::mass`]).
+    fn local_mass(&self) -> [f64; 144] {
         let sec = &self.section;
         let l = self.l0;
         let a = sec.mass_per_length * l;
@@ -276,23 +343,85 @@ impl BeamElement {
                 set(iy[p], iy[q], sign * c * hz[p][q]);
             }
         }
-        // M = G M_l Gᵀ, G = diag(E, E, E, E)
-        let mut tmp = [0.0; 144];
-        for i in 0..12 {
-            for j in 0..12 {
-                // (G M_l)_ij = Σ_k E_{i%3, k} M_l[(i/3)*3 + k, j]
-                let (bi, ri) = (i / 3, i % 3);
-                tmp[i * 12 + j] = (0..3).map(|k| e[(ri, k)] * ml[(bi * 3 + k) * 12 + j]).sum();
+        ml
+    }
+
+    /// The local consistent mass with the mass centre at r_m = (0, y_m, z_m) (module docs):
+    /// M_l = ∫ Nᵀ M_s N dx over the section velocities V = (u̇, v̇, ẇ, θ̇x, θ̇y, θ̇z) = N q̇, with
+    /// M_s = [[m I, m S], [m Sᵀ, m SᵀS + diag(ρI_p, 0, 0)]] and S ω = ω × r_m, by 5-point Gauss.
+    fn local_mass_with_offset(&self) -> [f64; 144] {
+        let sec = &self.section;
+        let l = self.l0;
+        let (m, ip) = (sec.mass_per_length, sec.torsional_inertia);
+        let [ym, zm] = sec.mass_center;
+        let sm = [[0.0, zm, -ym], [-zm, 0.0, 0.0], [ym, 0.0, 0.0]];
+        let mut ms = [[0.0; 6]; 6];
+        for a in 0..3 {
+            ms[a][a] = m;
+            for b in 0..3 {
+                ms[a][3 + b] = m * sm[a][b];
+                ms[3 + b][a] = m * sm[a][b];
+                ms[3 + a][3 + b] = m * (0..3).map(|k| sm[k][a] * sm[k][b]).sum::<f64>();
             }
         }
-        let mut m = [0.0; 144];
-        for i in 0..12 {
-            for j in 0..12 {
-                let (bj, rj) = (j / 3, j % 3);
-                m[i * 12 + j] = (0..3).map(|k| tmp[i * 12 + bj * 3 + k] * e[(rj, k)]).sum();
+        ms[3][3] += ip;
+        let mut ml = [0.0; 144];
+        for &(xi, w) in &super::ancf_cable::GAUSS5 {
+            let (x2, x3) = (xi * xi, xi * xi * xi);
+            let h = [1.0 - 3.0 * x2 + 2.0 * x3, l * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, l * (x3 - x2)];
+            let hx = [(-6.0 * xi + 6.0 * x2) / l, 1.0 - 4.0 * xi + 3.0 * x2, (6.0 * xi - 6.0 * x2) / l, 3.0 * x2 - 2.0 * xi];
+            // N (6 × 12): rows u v w θx θy θz; columns node 1 (u v w θx θy θz), node 2
+            let mut n = [[0.0; 12]; 6];
+            for (node, lin) in [(0usize, 1.0 - xi), (1, xi)] {
+                n[0][6 * node] = lin;
+                n[3][6 * node + 3] = lin;
+            }
+            // v = H₁ v₁ + H₂ θz₁ + H₃ v₂ + H₄ θz₂, θz = v′; w = H₁ w₁ − H₂ θy₁ + H₃ w₂ − H₄ θy₂, θy = −w′
+            for (k, (vi, ti)) in [(1usize, 5usize), (7, 11)].into_iter().enumerate() {
+                n[1][vi] = h[2 * k];
+                n[1][ti] = h[2 * k + 1];
+                n[5][vi] = hx[2 * k];
+                n[5][ti] = hx[2 * k + 1];
+            }
+            for (k, (wi, ti)) in [(2usize, 4usize), (8, 10)].into_iter().enumerate() {
+                n[2][wi] = h[2 * k];
+                n[2][ti] = -h[2 * k + 1];
+                n[4][wi] = -hx[2 * k];
+                n[4][ti] = hx[2 * k + 1];
+            }
+            let wl = w * l;
+            for i in 0..12 {
+                for j in 0..12 {
+                    let mut v = 0.0;
+                    for a in 0..6 {
+                        if n[a][i] == 0.0 {
+                            continue;
+                        }
+                        for b in 0..6 {
+                            v += n[a][i] * ms[a][b] * n[b][j];
+                        }
+                    }
+                    ml[i * 12 + j] += wl * v;
+                }
             }
         }
-        m
+        ml
+    }
+
+    /// The moment of the weight acting at an offset mass centre, r_m × (−m g ẑ) per length with
+    /// r_m = y_m e₂ + z_m e₃ in the current element frame `e`, lumped ℓ₀/2 to each node's
+    /// rotation (module docs); nothing for a centred section.
+    pub fn weight_offset_moment(&self, gravity: f64, e: &Matrix3<f64>, out: &mut [f64; 12]) {
+        let [ym, zm] = self.section.mass_center;
+        if ym == 0.0 && zm == 0.0 {
+            return;
+        }
+        let r = e.column(1) * ym + e.column(2) * zm;
+        let m = r.cross(&Vector3::new(0.0, 0.0, -self.section.mass_per_length * gravity)) * (0.5 * self.l0);
+        for a in 0..3 {
+            out[3 + a] += m[a];
+            out[9 + a] += m[a];
+        }
     }
 
     /// The weight −ρA g ẑ as consistent nodal loads: q ℓ₀/2 at each node and the moments
@@ -319,7 +448,17 @@ mod tests {
     use super::*;
 
     fn section() -> BeamSection {
-        BeamSection { mass_per_length: 10.0, torsional_inertia: 0.2, ea: 1e7, eiy: 2e5, eiz: 3e5, gj: 1e5, damping: 0.0 }
+        BeamSection {
+            mass_per_length: 10.0,
+            torsional_inertia: 0.2,
+            ea: 1e7,
+            eiy: 2e5,
+            eiz: 3e5,
+            gj: 1e5,
+            damping: 0.0,
+            elastic_center: [0.0; 2],
+            mass_center: [0.0; 2],
+        }
     }
 
     fn state(el: &BeamElement, x1: Vector3<f64>, x2: Vector3<f64>, r1: Matrix3<f64>, r2: Matrix3<f64>) -> ElementState {
@@ -344,36 +483,47 @@ mod tests {
         st
     }
 
-    /// Q = −∂U/∂q: the forces against central differences of the strain energy.
+    /// A section with both offsets, for the checks below.
+    fn offset_section() -> BeamSection {
+        BeamSection { elastic_center: [0.05, -0.08], mass_center: [0.03, 0.02], ..section() }
+    }
+
+    /// Q = −∂U/∂q: the forces against central differences of the strain energy (centred and
+    /// offset sections).
     #[test]
     fn test_beam_forces_are_the_energy_gradient() {
-        let el = BeamElement::new(Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0), Vector3::z(), section());
-        let s = deformed(&el);
-        let mut q = [0.0; 12];
-        el.internal_forces(&s, &[0.0; 12], &mut q);
-        for c in 0..12 {
-            let h = 1e-6;
-            let g = (el.strain_energy(&perturbed(&s, c, h)) - el.strain_energy(&perturbed(&s, c, -h))) / (2.0 * h);
-            let scale = q.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-            assert!((q[c] + g).abs() < 1e-6 * scale, "dof {c}: {} vs {}", q[c], -g);
+        for sec in [section(), offset_section()] {
+            let el = BeamElement::new(Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0), Vector3::z(), sec);
+            let s = deformed(&el);
+            let mut q = [0.0; 12];
+            el.internal_forces(&s, &[0.0; 12], &mut q);
+            for c in 0..12 {
+                let h = 1e-6;
+                let g = (el.strain_energy(&perturbed(&s, c, h)) - el.strain_energy(&perturbed(&s, c, -h))) / (2.0 * h);
+                let scale = q.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                assert!((q[c] + g).abs() < 1e-6 * scale, "dof {c}: {} vs {}", q[c], -g);
+            }
         }
     }
 
-    /// K = −∂Q/∂q against central differences of the forces, at a deformed state.
+    /// K = −∂Q/∂q against central differences of the forces, at a deformed state (centred and
+    /// offset sections).
     #[test]
     fn test_beam_tangent_against_finite_differences() {
-        let el = BeamElement::new(Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0), Vector3::z(), section());
-        let s = deformed(&el);
-        let (k, _) = el.tangent(&s);
-        let scale = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        for c in 0..12 {
-            let h = 1e-5;
-            let (mut qp, mut qm) = ([0.0; 12], [0.0; 12]);
-            el.internal_forces(&perturbed(&s, c, h), &[0.0; 12], &mut qp);
-            el.internal_forces(&perturbed(&s, c, -h), &[0.0; 12], &mut qm);
-            for r in 0..12 {
-                let fd = -(qp[r] - qm[r]) / (2.0 * h);
-                assert!((k[r * 12 + c] - fd).abs() < 1e-6 * scale, "K[{r},{c}] {} vs {fd}", k[r * 12 + c]);
+        for sec in [section(), offset_section()] {
+            let el = BeamElement::new(Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0), Vector3::z(), sec);
+            let s = deformed(&el);
+            let (k, _) = el.tangent(&s);
+            let scale = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            for c in 0..12 {
+                let h = 1e-5;
+                let (mut qp, mut qm) = ([0.0; 12], [0.0; 12]);
+                el.internal_forces(&perturbed(&s, c, h), &[0.0; 12], &mut qp);
+                el.internal_forces(&perturbed(&s, c, -h), &[0.0; 12], &mut qm);
+                for r in 0..12 {
+                    let fd = -(qp[r] - qm[r]) / (2.0 * h);
+                    assert!((k[r * 12 + c] - fd).abs() < 1e-6 * scale, "K[{r},{c}] {} vs {fd}", k[r * 12 + c]);
+                }
             }
         }
     }
@@ -413,6 +563,49 @@ mod tests {
         for i in 0..12 {
             for j in 0..12 {
                 assert!((m[i * 12 + j] - m[j * 12 + i]).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// With the mass centre offset, a rigid motion (translation V and rotation Ω about the
+    /// element's mid-point, in world axes, the nodes' velocities V + Ω × (xᵢ − c) and spins Ω)
+    /// has the kinetic energy of the model, ½ ∫ m |V + Ω × (x − c) + Ω × r_m|² dx + ½ ρI_p ℓ
+    /// (Ω·e₁)² (every interpolation exact on a rigid motion), within 1e-6 (the midpoint rule of
+    /// the check); the centred section's closed form is the quadrature's with r_m = 0.
+    #[test]
+    fn test_beam_mass_with_offset_rigid_motion_energy() {
+        let (x1, x2) = (Vector3::new(0.3, -0.2, 0.1), Vector3::new(1.5, 0.8, 0.4));
+        let centred = BeamElement::new(x1, x2, Vector3::z(), section());
+        let offset = BeamElement::new(x1, x2, Vector3::z(), BeamSection { mass_center: [0.12, -0.07], ..section() });
+        let quadrature_centred = BeamElement::new(x1, x2, Vector3::z(), section()).local_mass_with_offset();
+        let closed = centred.local_mass();
+        for i in 0..144 {
+            assert!((quadrature_centred[i] - closed[i]).abs() < 1e-12 * 10.0, "entry {i}: {} vs {}", quadrature_centred[i], closed[i]);
+        }
+        let m = offset.mass(&offset.e0);
+        let e = offset.e0;
+        let rm = e.column(1) * 0.12 + e.column(2) * -0.07;
+        let c = (x1 + x2) * 0.5;
+        let (vv, om) = (Vector3::new(0.4, -1.1, 0.7), Vector3::new(0.9, 0.3, -0.5));
+        let mut qd = [0.0; 12];
+        for (i, x) in [x1, x2].iter().enumerate() {
+            let v = vv + om.cross(&(x - c));
+            qd[6 * i..6 * i + 3].copy_from_slice(v.as_slice());
+            qd[6 * i + 3..6 * i + 6].copy_from_slice(om.as_slice());
+        }
+        let ke: f64 = 0.5 * (0..12).map(|i| (0..12).map(|j| qd[i] * m[i * 12 + j] * qd[j]).sum::<f64>()).sum::<f64>();
+        // the model's energy by a fine midpoint rule (the integrand is quadratic in x)
+        let (sec, l) = (offset.section, offset.l0);
+        let n = 2000;
+        let mut exact = 0.5 * sec.torsional_inertia * l * om.dot(&e.column(0)).powi(2);
+        for k in 0..n {
+            let x = x1 + (x2 - x1) * ((k as f64 + 0.5) / n as f64);
+            exact += 0.5 * sec.mass_per_length * (vv + om.cross(&(x - c)) + om.cross(&rm)).norm_squared() * l / n as f64;
+        }
+        assert!((ke - exact).abs() < 1e-6 * exact, "{ke} vs {exact}");
+        for i in 0..12 {
+            for j in 0..12 {
+                assert!((m[i * 12 + j] - m[j * 12 + i]).abs() < 1e-12 * 10.0);
             }
         }
     }

@@ -41,7 +41,17 @@ pub fn build_beams(case: &LoadedCase, bodies: &[RigidBody], first_beam: usize) -
 /// The element section at s (the stations interpolated, module docs of [`crate::case::beams`]).
 fn section(b: &BeamSpec, s: f64) -> BeamSection {
     let st = b.station_at(s);
-    BeamSection { mass_per_length: st.mass_per_length, torsional_inertia: st.torsional_inertia, ea: st.ea, eiy: st.eiy, eiz: st.eiz, gj: st.gj, damping: b.damping }
+    BeamSection {
+        mass_per_length: st.mass_per_length,
+        torsional_inertia: st.torsional_inertia,
+        ea: st.ea,
+        eiy: st.eiy,
+        eiz: st.eiz,
+        gj: st.gj,
+        damping: b.damping,
+        elastic_center: st.elastic_center.unwrap_or([0.0; 2]),
+        mass_center: st.mass_center.unwrap_or([0.0; 2]),
+    }
 }
 
 /// The buoyancy and Morison loads of the beams with a diameter (`beams` built from the case's
