@@ -3,6 +3,7 @@
 //! Integrates the multibody system (the role Project Chrono plays for HydroChrono) around the
 //! `hydrofmu` hydrodynamics library or its packaged FMU, and runs case files standalone.
 //!
+//! - [`aero`]: rotor aerodynamics (blade-element momentum, airfoil polars, AeroDyn inputs);
 //! - [`case`]: TOML case files — schema, defaults, loading and validation;
 //! - [`run`]: running a loaded case end to end;
 //! - [`statics_report`]: `hydrofmu static`, the moored equilibrium and mooring stiffness;
@@ -15,6 +16,7 @@
 //! - [`malloc_tuning`]: glibc allocator thresholds of the `hydrofmu` command;
 //! - [`package`]: packaging a BEM file into an FMI 2.0 co-simulation `.fmu`.
 
+pub mod aero;
 pub mod case;
 pub mod coupling;
 pub mod fea;

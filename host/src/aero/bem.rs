@@ -1,0 +1,131 @@
+//! Blade-element momentum at one blade section, by Ning's residual (Ning 2014, "A simple
+//! solution method for the blade element momentum equations with guaranteed convergence"): the
+//! inflow angle φ is the root of
+//!
+//! ```text
+//! R(φ) = sin φ / (1 − a(φ)) − cos φ (1 − k′(φ)) / λ_r       (φ > 0: momentum and Buhl regions)
+//! R(φ) = sin φ (1 − k(φ)) − cos φ (1 − k′(φ)) / λ_r          (φ < 0: the propeller brake)
+//! ```
+//!
+//! with λ_r = V_y/V_x, the local speed ratio of the velocities normal to the rotor plane (V_x,
+//! positive downwind) and in it (V_y, the blade's speed into the air), and a, k, k′ of
+//! [`super::induction`] with C_l, C_d at α = φ − θ (θ = twist + pitch) and the loss factor of
+//! [`super::losses`]. A root lies in (0, π/2] for a turbine section; else in [−π/4, 0) or in
+//! [π/2, π) (Ning's brackets, searched in that order), found by Brent's method
+//! ([`super::root`]). The loads per unit span follow from the relative speed
+//! W² = (V_x (1 − a))² + (V_y (1 + a′))²: normal to the rotor plane N′ = ½ ρ W² c c_n, tangential
+//! (driving the rotor) T′ = ½ ρ W² c c_t.
+//!
+//! Options as AeroDyn's (defaults: all on, the IEA 15 MW deck's): `TipLoss`, `HubLoss`, `TanInd`
+//! (a′), `AIDrag` and `TIDrag` (C_d in k and k′). A section at or beyond the tip or the hub
+//! with that loss on (F = 0 there) carries no load; a section with V_x ≤ 0 or V_y ≤ 0 (flow from behind, or a blade
+//! moving backwards through it) takes no induction (a = a′ = 0, φ = atan2(V_x, V_y)).
+
+use super::induction::induction;
+use super::losses::prandtl;
+use super::polar::Polar;
+use super::root::brent;
+use std::f64::consts::PI;
+
+/// AeroDyn's BEM switches (module docs). Default: all true.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BemOptions {
+    pub tip_loss: bool,
+    pub hub_loss: bool,
+    pub tangential_induction: bool,
+    pub drag_in_axial_induction: bool,
+    pub drag_in_tangential_induction: bool,
+}
+
+impl Default for BemOptions {
+    fn default() -> Self {
+        BemOptions { tip_loss: true, hub_loss: true, tangential_induction: true, drag_in_axial_induction: true, drag_in_tangential_induction: true }
+    }
+}
+
+/// One section of a rotor of `blades` blades with tip and hub radii `r_tip`, `r_hub`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Section {
+    /// Radius along the blade from the rotor axis (m).
+    pub r: f64,
+    /// Chord (m).
+    pub chord: f64,
+    /// θ = twist + pitch (rad).
+    pub theta: f64,
+    pub blades: f64,
+    pub r_tip: f64,
+    pub r_hub: f64,
+}
+
+/// The converged state of a section and its loads per unit span.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SectionSolution {
+    /// Inflow angle φ and angle of attack α (rad).
+    pub phi: f64,
+    pub alpha: f64,
+    /// Axial and tangential induction.
+    pub a: f64,
+    pub ap: f64,
+    /// Loss factor F.
+    pub f: f64,
+    /// Airfoil coefficients at α.
+    pub cl: f64,
+    pub cd: f64,
+    pub cm: f64,
+    /// Relative speed W (m/s).
+    pub w: f64,
+    /// Normal (thrust) and tangential (torque) force per unit span (N/m).
+    pub np: f64,
+    pub tp: f64,
+}
+
+/// φ's root-finding tolerance (rad).
+pub const PHI_TOLERANCE: f64 = 1e-10;
+
+/// R(φ) of the module docs, with the induction it implies (None where F = 0).
+fn residual(phi: f64, sec: &Section, polar: &Polar, vx: f64, vy: f64, o: &BemOptions) -> (f64, Option<(f64, f64, f64)>) {
+    let sigma = sec.blades * sec.chord / (2.0 * PI * sec.r);
+    let c = polar.at(phi - sec.theta);
+    let (s, co) = phi.sin_cos();
+    let cn = c.cl * co + if o.drag_in_axial_induction { c.cd * s } else { 0.0 };
+    let ct = c.cl * s - if o.drag_in_tangential_induction { c.cd * co } else { 0.0 };
+    let f = prandtl(sec.blades, sec.r, sec.r_tip, sec.r_hub, phi, o.tip_loss, o.hub_loss);
+    if !(f > 0.0) {
+        return (f64::NAN, None);
+    }
+    let ind = induction(phi, sigma, cn, ct, f);
+    let kp = if o.tangential_induction { ind.kp } else { 0.0 };
+    let lambda = vy / vx;
+    let r = if phi > 0.0 { s / (1.0 - ind.a) - co * (1.0 - kp) / lambda } else { s * (1.0 - ind.k) - co * (1.0 - kp) / lambda };
+    (r, Some((ind.a, kp / (1.0 - kp), f)))
+}
+
+/// Solves the section in the inflow (V_x, V_y) (module docs); air density `rho`.
+pub fn solve_section(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o: &BemOptions) -> SectionSolution {
+    let loads = |phi: f64, a: f64, ap: f64, f: f64| {
+        let alpha = phi - sec.theta;
+        let c = polar.at(alpha);
+        let (s, co) = phi.sin_cos();
+        let (cn, ct) = (c.cl * co + c.cd * s, c.cl * s - c.cd * co);
+        let w2 = (vx * (1.0 - a)).powi(2) + (vy * (1.0 + ap)).powi(2);
+        let q = 0.5 * rho * w2 * sec.chord;
+        SectionSolution { phi, alpha, a, ap, f, cl: c.cl, cd: c.cd, cm: c.cm, w: w2.sqrt(), np: q * cn, tp: q * ct }
+    };
+    if (o.hub_loss && sec.r <= sec.r_hub) || (o.tip_loss && sec.r >= sec.r_tip) {
+        return SectionSolution { phi: vx.atan2(vy), alpha: vx.atan2(vy) - sec.theta, ..Default::default() };
+    }
+    if !(vx > 0.0 && vy > 0.0) {
+        return loads(vx.atan2(vy), 0.0, 0.0, 1.0);
+    }
+    let eps = 1e-6;
+    let f = |phi: f64| residual(phi, sec, polar, vx, vy, o).0;
+    for (lo, hi) in [(eps, PI / 2.0), (-PI / 4.0, -eps), (PI / 2.0, PI - eps)] {
+        if let Some(phi) = brent(f, lo, hi, PHI_TOLERANCE, 200) {
+            if let (_, Some((a, ap, fl))) = residual(phi, sec, polar, vx, vy, o) {
+                return loads(phi, a, ap, fl);
+            }
+        }
+    }
+    // no bracket (a degenerate polar): the section without induction
+    loads(vx.atan2(vy), 0.0, 0.0, 1.0)
+}

@@ -1,0 +1,23 @@
+//! Rotor aerodynamics: blade-element momentum on the sections of a rotor.
+//!
+//! - [`polar`]: an airfoil's C_l, C_d, C_m against the angle of attack;
+//! - [`aerodyn_files`]: readers of AeroDyn v15 airfoil, blade and main files;
+//! - [`losses`]: Prandtl's tip and hub losses;
+//! - [`induction`]: the axial and tangential induction at an inflow angle (momentum, Buhl's
+//!   high-induction correction, the propeller brake);
+//! - [`root`]: Brent's bracketed root finder;
+//! - [`bem`]: one section's BEM solution by Ning's guaranteed-convergence residual;
+//! - [`rotor`]: a rotor's steady performance (thrust, torque, power and their coefficients) in
+//!   sheared steady wind, with cone and shaft tilt.
+
+pub mod aerodyn_files;
+pub mod bem;
+pub mod induction;
+pub mod losses;
+pub mod polar;
+pub mod root;
+pub mod rotor;
+
+pub use bem::{BemOptions, Section, SectionSolution};
+pub use polar::Polar;
+pub use rotor::{BladeStation, Performance, Rotor, SteadyWind};
