@@ -3,7 +3,8 @@
 # when it is already there. Sourced by main.sh and test.sh.
 #   - cmake: builds the bundled static HDF5 (hdf5-sys `static`), so the FMU needs no libhdf5;
 #   - libclang-dev: bindgen in the `fmi` crate (the host's FMU import);
-#   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest.
+#   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest, and the
+#     rosco wheel (its controller library libdiscon.so, without its Python dependencies).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -30,5 +31,11 @@ if [ "${HYDRO_SETUP_PYTHON:-1}" = 1 ] && [ -f "$root/fmpy_tests/requirements.txt
     "$venv/bin/pip" install -q --upgrade pip
     "$venv/bin/pip" install -q -r "$req"
     echo "$want" > "$stamp"
+  fi
+  # ROSCO's controller library and example decks (the wheel only: its Python dependencies,
+  # WISDEM among them, are not needed to call libdiscon.so)
+  if ! compgen -G "$venv/lib/python3*/site-packages/rosco/lib/libdiscon.so" >/dev/null; then
+    echo "setup: installing the rosco 2.10.6 wheel (ROSCO's libdiscon.so) into $venv"
+    "$venv/bin/pip" install -q --no-deps rosco==2.10.6
   fi
 fi

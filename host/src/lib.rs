@@ -8,6 +8,7 @@
 //! - [`run`]: running a loaded case end to end;
 //! - [`statics_report`]: `hydrofmu static`, the moored equilibrium and mooring stiffness;
 //! - [`mbd`]: the multibody core (bodies, joints, PTOs, the implicit integrator);
+//! - [`control`]: a wind-turbine controller library (Bladed-style DISCON, e.g. ROSCO) in-process;
 //! - [`coupling`]: the hydro coupling trait (`direct` and `fmu`);
 //! - [`fea`]: finite elements (ANCF cables for mooring lines) and their loads;
 //! - [`output`]: streaming CSV + HDF5 writers and the PNG plot of the main response;
@@ -18,6 +19,7 @@
 
 pub mod aero;
 pub mod case;
+pub mod control;
 pub mod coupling;
 pub mod fea;
 pub mod malloc_tuning;
