@@ -13,6 +13,8 @@
 //!   point of the element the surface cuts is wholly in or out, up to a quarter of that 1 m
 //!   element's load; 0.002 % while the crest is above the mean level and no element is cut).
 
+mod common;
+
 use hydrofmu_host::fea::{Beam, BeamLoads, BeamSection, MorisonCoefficients, Water};
 use hydrofmu_host::mbd::{Attachment, Joint, JointType, Load, StaticOptions, System};
 use nalgebra::Vector3;
@@ -116,11 +118,7 @@ stations = [{ s = 0.0, mass_per_length = 500.0, EA = 1e12, EIy = 1e12, EIz = 1e1
 
 #[test]
 fn test_beam_in_water_morison_base_shear_in_waves() {
-    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("beams_in_water");
-    std::fs::create_dir_all(&d).unwrap();
-    let path = d.join("column.toml");
-    std::fs::write(&path, COLUMN_IN_WAVES).unwrap();
-    let case = hydrofmu_host::case::load(&path).unwrap();
+    let case = common::load_case_text("beams_in_water", "column", COLUMN_IN_WAVES);
     let rec = hydrofmu_host::run::run_in_memory(&case).unwrap();
     let (t, fx) = (rec.column("time").unwrap(), rec.column("column.base_Fy").unwrap());
     // Morison's force on the rigid column from the same wave field, integrated by the midpoint

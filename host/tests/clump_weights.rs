@@ -6,35 +6,15 @@
 //! tolerance 1e-10 m is a force error of EA/l · 1e-10 ≈ 1e-2 N per element here), and follows
 //! the staircase of those weights along the line (1 %, see the test).
 
-use hydrofmu_host::case;
+mod common;
+
 use hydrofmu_host::mbd::StaticOptions;
 use hydrofmu_host::run::build;
-use std::path::Path;
 
-const CASE: &str = r#"
-[simulation]
-duration = 1.0
-dt = 0.01
-
-[environment]
-water_depth = 50.0
-rho = 1025.0
-gravity = 9.81
-
-[[bodies]]
-name = "buoy"
-mass = 1e5
-inertia = [1e6, 1e6, 1e6]
-cg = [0.0, 0.0, 0.0]
-linear_stiffness = [1e6, 1e6, 1e6, 1e8, 1e8, 1e8]
-
-[[line_types]]
-name = "chain"
-diameter = 0.05
-mass_per_length = 50.0
-EA = 2e8
-
-[[lines]]
+/// The line of the shared buoy case replaced by a taut vertical chain between an anchor and a
+/// point fixed in the water, with a clump weight and a buoy on it.
+fn case_text() -> String {
+    let line = r#"[[lines]]
 name = "riser"
 type = "chain"
 length = 40.0
@@ -43,18 +23,19 @@ end_a = { body = "ground", point = [0.0, 0.0, -50.0] }
 end_b = { body = "ground", point = [0.0, 0.0, -9.9] }
 clump_weights = [{ at = 15.0, mass = 2000.0, volume = 0.5 }, { at = 31.0, mass = 500.0, volume = 5.0 }]
 "#;
+    let base = common::BUOY_WITH_LINE;
+    format!("{}{line}", &base[..base.find("[[lines]]").expect("a line")])
+}
 
 #[test]
 fn test_fea_clump_weights_on_a_vertical_chain() {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("clump_weights");
-    std::fs::create_dir_all(&d).unwrap();
-    let path = d.join("case.toml");
-    std::fs::write(&path, CASE).unwrap();
-    let c = case::load(&path).unwrap();
+    let c = common::load_case_text("clump_weights", "case", &case_text());
+    let d = c.path.parent().unwrap().to_path_buf();
     let mut built = build(&c, &d).unwrap();
     let n_user = built.n_user_joints();
     let sys = &mut built.system;
     sys.solve_static(&StaticOptions { tolerance: 1e-10, max_iterations: 100, hold_bodies: true }).unwrap();
+    // the shared case's defaults: ρ 1025 (no BEM file), g 9.81
     let (rho, g) = (1025.0, 9.81);
     let w = (50.0 - rho * std::f64::consts::PI * 0.05 * 0.05 / 4.0) * g;
     let clumps = [(15.0, 2000.0, 0.5), (31.0, 500.0, 5.0)];

@@ -32,3 +32,14 @@ n_elements = 10
 end_a = { body = "ground", point = [-100.0, 0.0, -50.0] }
 end_b = { body = "buoy", point = [0.0, 0.0, -5.0] }
 "#;
+
+/// `text` written as `<name>.toml` in a folder of the test target's temporary directory and
+/// loaded (paths in it resolve there).
+#[allow(dead_code)]
+pub fn load_case_text(folder: &str, name: &str, text: &str) -> hydrofmu_host::case::LoadedCase {
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
+    std::fs::create_dir_all(&d).unwrap();
+    let path = d.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    hydrofmu_host::case::load(&path).unwrap()
+}
