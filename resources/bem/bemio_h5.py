@@ -14,6 +14,7 @@ sets it too, in case it is imported first.
 """
 
 import os
+import sys
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -288,6 +289,35 @@ def spike_report(w, B, labels, threshold=0.02):
 
 # ---------------------------------------------------------------------------------------------
 # Write the BEMIO .h5 (multi-body)
+
+
+def concatenated(datasets, labels):
+    """A, B, X, X_fk, X_sc and w of Capytaine datasets solved over consecutive frequency ranges
+    (e.g. finite depth below a switch frequency, infinite above), joined along frequency."""
+    arrays = [dict(A=as_matrix(d.added_mass, labels), B=as_matrix(d.radiation_damping, labels),
+                   X=as_force(d.excitation_force, labels), X_fk=as_force(d.Froude_Krylov_force, labels),
+                   X_sc=as_force(d.diffraction_force, labels), w=d.omega.values) for d in datasets]
+    return {k: np.concatenate([a[k] for a in arrays], axis=-1) for k in arrays[0]}
+
+def check_and_report(w, B, labels, arrays):
+    """Stops on non-finite values in any of `arrays` (name -> array), then prints the diagonal
+    radiation damping's checks: negative values beyond 0.1 % of its peak, spikes (|B - mean of
+    neighbours| > 2 % of the peak) and how fast it decays (the slowest eight terms)."""
+    for name, arr in arrays.items():
+        if not np.all(np.isfinite(arr)):
+            sys.exit(f"non-finite values in {name}")
+    b_diag = np.einsum("iiw->iw", B)
+    peak = np.abs(b_diag).max(axis=1)
+    neg = [(labels[i], float(w[k]), float(b_diag[i, k])) for i, k in zip(*np.nonzero(b_diag < -1e-3 * peak[:, None]))]
+    print("Negative diagonal radiation damping (beyond 0.1 % of its peak): " + (", ".join(
+        f"{d} at {om:g} rad/s ({v:.3g})" for d, om, v in neg) if neg else "none"))
+    spikes = spike_report(w, B, labels)
+    print("Spikes in the diagonal damping (|B - mean of neighbours| > 2 % of peak): " + (", ".join(
+        f"{d} at {om:g} rad/s ({100 * r:.1f} %)" for d, om, r in spikes) if spikes else "none"))
+    print("Damping decay (last frequency where |B| > 1 % of its peak; |B(w_max)|/peak), slowest terms:")
+    for a, b, pk, w1, ratio in damping_decay_report(w, B, labels)[:8]:
+        print(f"  {a} / {b}: peak {pk:.3g}, > 1 % up to {w1:.2f} rad/s, B(w_max)/peak = {100 * ratio:.1f} %")
+
 def write_bemio(path, *, rho, g, water_depth, w, wave_dirs_deg, bodies, A, B, X, X_fk=None, X_sc=None,
                 A_inf=None, irf_rad_t, irf_exc_t, attrs, stiffness_note="about the body reference point "
                 "properties/cg, including the weight term"):

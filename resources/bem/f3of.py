@@ -320,10 +320,7 @@ def solve(bodies, omegas, method, omega_deep):
         parts.append(run(shallow, DEPTH))
     if len(deep):
         parts.append(run(deep, np.inf))
-    arrays = [dict(A=bh.as_matrix(d.added_mass, labels), B=bh.as_matrix(d.radiation_damping, labels),
-                   X=bh.as_force(d.excitation_force, labels), X_fk=bh.as_force(d.Froude_Krylov_force, labels),
-                   X_sc=bh.as_force(d.diffraction_force, labels), w=d.omega.values) for d in parts]
-    out = {k: np.concatenate([a[k] for a in arrays], axis=-1) for k in arrays[0]}
+    out = bh.concatenated(parts, labels)
     ds_inf = run([np.inf], np.inf, with_waves=False)
     out["A_inf"] = bh.as_matrix(ds_inf.added_mass, labels)[:, :, 0]
     # Check of the switch: omega_deep solved both ways
@@ -384,20 +381,7 @@ def main():
         print(f"Depth switch at omega = {args.omega_deep} rad/s: finite vs infinite depth, max |dA|/max|A| = "
               f"{100 * check[0]:.3f} %, max |dB|/max|B| = {100 * check[1]:.3f} %")
     w, A, B, A_inf, X, X_fk, X_sc = (out[k] for k in ("w", "A", "B", "A_inf", "X", "X_fk", "X_sc"))
-    for name, arr in (("A", A), ("B", B), ("X", X)) + ((("A_inf", A_inf),) if A_inf is not None else ()):
-        if not np.all(np.isfinite(arr)):
-            sys.exit(f"non-finite values in {name}")
-    b_diag = np.einsum("iiw->iw", B)
-    peak = np.abs(b_diag).max(axis=1)
-    neg = [(labels[i], float(w[k]), float(b_diag[i, k])) for i, k in zip(*np.nonzero(b_diag < -1e-3 * peak[:, None]))]
-    print("Negative diagonal radiation damping (beyond 0.1 % of its peak): " + (", ".join(
-        f"{d} at {om:g} rad/s ({v:.3g})" for d, om, v in neg) if neg else "none"))
-    spikes = bh.spike_report(w, B, labels)
-    print("Spikes in the diagonal damping (|B - mean of neighbours| > 2 % of peak): " + (", ".join(
-        f"{d} at {om:g} rad/s ({100 * r:.1f} %)" for d, om, r in spikes) if spikes else "none"))
-    print("Damping decay (last frequency where |B| > 1 % of its peak; |B(w_max)|/peak), slowest terms:")
-    for a, b, pk, w1, ratio in bh.damping_decay_report(w, B, labels)[:8]:
-        print(f"  {a} / {b}: peak {pk:.3g}, > 1 % up to {w1:.2f} rad/s, B(w_max)/peak = {100 * ratio:.1f} %")
+    bh.check_and_report(w, B, labels, dict((("A", A), ("B", B), ("X", X)) + ((("A_inf", A_inf),) if A_inf is not None else ())))
 
     attrs = {
         "description": "F3OF: base + fore flap (x = -12.5 m) + aft flap (x = +12.5 m), water depth 200 m, rho 1025. "

@@ -19,16 +19,21 @@ OC4", NREL/TP-5000-60601 (2014), Table 3-1 and Fig. 3-1. Only the columns, as in
 
 Mesh: only the immersed part (z <= 0), built here from meridian profiles of each column (structured
 quadrilateral strips around the column's own axis, triangles at the centres of the bottom disks; the
-azimuthal count of each strip follows its radius, so the strips need not be conforming). Panels of
-PANEL (1.0 m) above z = Z_FINE (-4 m), PANEL_DEEP (2.0 m) below, refined to EDGE (0.25 m) at the
-sharp edges of the heave plates and of the main column's bottom, and to LID_DEPTH (0.1 m) at the
-waterline. Lids against irregular frequencies (the columns' interior eigenfrequencies are at
-1.7-2.4 rad/s): disks at z = -LID_DEPTH in each column, normals down, their rims on the hull's vertex
-ring at that depth. Symmetry: the body is dihedral (D3: three-fold rotation about Oz, mirror y -> -y).
-The script meshes only the sector 120 deg <= theta <= 180 deg (y >= 0: half of the column on the -x
-axis, a sixth of the main column) and hands Capytaine
+azimuthal count of each strip follows its radius, so the strips need not be conforming). The
+vertices sit on area-preserving radii (r sqrt(dphi / sin dphi)), so that each faceted section has
+the circle's area. With inscribed polygons A33(0) converges from below (1.418e7 kg on this mesh,
+1.440e7 on the finest tried), with these radii from above (1.459e7 here, 1.453e7 on the finest).
+Panels of PANEL (1.0 m) above z = Z_FINE (-4 m), PANEL_DEEP (2.0 m) below, refined to EDGE (0.25 m)
+at the sharp edges of the heave plates and of the main column's bottom, and to LID_DEPTH (0.1 m) at
+the waterline: 4 488 hull panels. Lids against irregular frequencies (the columns' interior
+eigenfrequencies are at 1.7-2.4 rad/s): disks at z = -LID_DEPTH in each column, normals down, their
+rims on the hull's vertex ring at that depth, 474 panels. Symmetry: the body is dihedral (D3:
+three-fold rotation about Oz, mirror y -> -y). The script meshes only the sector 120 deg <= theta <=
+180 deg (y >= 0: half of the column on the -x axis, a sixth of the main column) and hands Capytaine
 RotationSymmetricMesh(ReflectionSymmetricMesh(sector, 'xOz'), n=3) for the hull and for the lid;
 the solver then builds 1/6 of the influence matrices and solves three blocks of 1/3 of the size.
+Mesh convergence (README.md): A11, A33, A55 within 0.7 % of a coarser mesh (1.5 / 3.0 / 0.4 m) and
+within 0.3 % of a finer one (1.0 / 1.4 / 0.15 m) at 0.05, 0.6 and 1.5 rad/s.
 
 BEM: direct method, the shared Green-function table (bemio_h5.green_function). The Green function of
 the 200 m depth below OMEGA_DEEP = 0.5 rad/s, the infinite-depth one from there up (kh >= 5.1; the run
@@ -36,16 +41,18 @@ checks the switch at 0.5 rad/s); omega = inf in infinite depth. Capytaine 3.0.0 
 finite-depth Green function below kh ~ 0.15 (0.03 rad/s at 200 m), so the file starts at 0.04 rad/s.
 The zero-frequency limit is solved as well, in infinite depth only (Capytaine has no finite-depth
 omega = 0), and printed, not written.
-Frequencies: 0.04, 0.05, 0.06 ... 0.20 (step 0.02), 0.25 ... 1.0 (step 0.05), 1.1 ... 3.0 (step 0.1)
-rad/s: 46 values, and omega = inf.
+Frequencies: 0.04, 0.05, 0.06 ... 0.20 (step 0.02), 0.25 ... 2.0 (step 0.05), 2.1 ... 3.0 (step 0.1)
+rad/s: 56 values, and omega = inf.
 
-Hydrostatics: Capytaine's, on a finely faceted copy of the same hull (4x the azimuthal count) without
-symmetry; about the waterline origin, with the centre of mass put at the origin so that no weight
+Hydrostatics: Capytaine's, on a finely faceted, watertight copy of the same hull (0.3 m facets around,
+0.5 m radial steps on the horizontal faces) without symmetry; about the waterline origin, with the centre of mass put at the origin so that no weight
 term enters (the WAMIT reference file's convention: buoyancy terms only, K44 = K55 = rho g (I_wp +
 V z_b)). Checked against the exact circular values.
 
-Run time: about 7 minutes on the 2-core machine (see README.md, "OC4"), plus about 4 minutes once to
-build the Green-function table if it is not cached.
+Run time: 413 s on the 2-core machine with another build running (see README.md, "OC4"), peak
+memory 0.9 GB, plus about 4 minutes once to build the Green-function table if it is not cached.
+Capytaine 3.0.0 keeps every frequency's dihedral matrices in a class-level cache (0.3-0.6 GB per
+frequency here): `patch_nested_block_circulant_cache` keeps them on the matrix instead.
 
 Usage:  .venv/bin/python resources/bem/oc4.py [--output PATH] [--panel H] [--panel-deep H] [--edge H]
             [--omegas "w1,..."] [--depth D|inf] [--mesh-only]
@@ -55,6 +62,7 @@ bem/bemio/deepcwind_oc4.h5 of $HYDRO_REFERENCE_DIR or ../shared/reference (skipp
 
 import argparse
 import os
+import resource
 import sys
 import time
 from pathlib import Path
@@ -89,11 +97,13 @@ PANEL_DEEP = 2.0     # m, panels below Z_FINE
 EDGE = 0.25          # m, first panel at the heave plates' and the main column's sharp edges
 Z_FINE = -4.0
 LID_DEPTH = 0.1      # m, lids at z = -LID_DEPTH (lowest allowed for 3 rad/s: about -1.0 m)
-H_HYDRO = 0.1        # m, azimuthal facet size of the hydrostatics mesh (the 12 m and 3.25 m radii)
+H_HYDRO = 0.3        # m, azimuthal facet size of the hydrostatics mesh (the 12 m and 3.25 m radii)
 H_HYDRO_RADIAL = 0.5 # m, its radial step on the horizontal faces
 
-OMEGAS = np.round(np.concatenate([[0.04, 0.05], np.arange(3, 11) * 0.02, 0.2 + np.arange(1, 17) * 0.05,
-                                  1.0 + np.arange(1, 21) * 0.1]), 10)
+# 0.04, 0.05, 0.06 ... 0.20 step 0.02; 0.25 ... 2.0 step 0.05 (the columns' interaction makes B11 and B55
+# vary by a factor 2 within 0.2 rad/s between 0.9 and 2 rad/s); 2.1 ... 3.0 step 0.1: 56 values
+OMEGAS = np.round(np.concatenate([[0.04, 0.05], np.arange(3, 11) * 0.02, 0.2 + np.arange(1, 37) * 0.05,
+                                  2.0 + np.arange(1, 11) * 0.1]), 10)
 OMEGA_DEEP = 0.5     # rad/s: kh = 5.1 at 200 m
 IRF_RAD_T = np.round(np.arange(0, 601) * 0.1, 10)     # 0 ... 60 s (HydroDyn's RdtnTMax of the OC4 deck)
 IRF_EXC_T = np.round(np.arange(-400, 401) * 0.1, 10)  # -40 ... 40 s
@@ -104,7 +114,7 @@ HERE = Path(__file__).resolve().parent
 
 # ---------------------------------------------------------------------------------------------
 # Mesh: surfaces of revolution about each column's own axis
-def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1, uniform=False):
+def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1, uniform=False, area_preserving=True):
     """Faces of the surface swept by the (r, z) polyline `rz` around the vertical axis through
     `centre` (x, y), for azimuths phi0 ... phi1 (rad). Each strip between consecutive profile points
     gets its own azimuthal count, ceil((phi1 - phi0) * r_max / h_az) (at least n_min), so strips of a
@@ -114,6 +124,9 @@ def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1, uniform=False):
     Normals: outward when the profile goes counterclockwise in the (r, z) half-plane (body on the
     left), i.e. normal = dP/dphi x dP/ds; a horizontal profile towards larger r has downward normals.
     uniform: one azimuthal count for all strips (that of the largest radius): a watertight mesh.
+    area_preserving: the vertices sit on the radius r sqrt(dphi / sin(dphi)), so that the polygon
+    (azimuthal step dphi) has the area of the circle of radius r (an inscribed polygon of 38 sides
+    has 0.45 % less area, and the heave plates' added mass, ~ r^3, 0.7 % less).
     Returns (vertices (n, 3), faces [list of 3 or 4 indices])."""
     rz = np.asarray(rz, float)
     verts, faces = [], []
@@ -121,8 +134,10 @@ def revolution_faces(rz, centre, phi0, phi1, h_az, *, n_min=1, uniform=False):
     for (r0, z0), (r1, z1) in zip(rz[:-1], rz[1:]):
         n = max(n_min, int(np.ceil((phi1 - phi0) * (r_all if uniform else max(r0, r1)) / h_az - 1e-9)))
         phi = np.linspace(phi0, phi1, n + 1)
+        dphi = (phi1 - phi0) / n
+        scale = np.sqrt(dphi / np.sin(dphi)) if area_preserving else 1.0
         base = len(verts)
-        for r, z in ((r0, z0), (r1, z1)):
+        for r, z in ((r0 * scale, z0), (r1 * scale, z1)):
             for p in phi:
                 verts.append((centre[0] + r * np.cos(p), centre[1] + r * np.sin(p), z))
         for i in range(n):
@@ -191,10 +206,13 @@ def hydrostatics_sector(h_az):
     """Watertight, finely faceted sector of the hull for the hydrostatics: one azimuthal count per
     column (facets of h_az at r = 12 m and r = 3.25 m), radial steps of H_HYDRO_RADIAL on the
     horizontal faces (the one-point quadrature of the x^2 moment errs by about A dr^2 / 24)."""
-    hr = H_HYDRO_RADIAL
-    hull = [revolution_faces(offset_column_profile(hr, hr, hr, 2.0), (-R_OFFSET, 0.0), 0.0, np.pi, h_az, uniform=True),
-            revolution_faces(main_column_profile(hr, hr, hr, 2.0), (0.0, 0.0), 2 * np.pi / 3, np.pi, h_az,
-                             uniform=True)]
+    hr, hv = H_HYDRO_RADIAL, 2.0      # radial step on the horizontal faces, vertical step on the walls
+    pp = bh.profile_points
+    offset = pp([((0.0, Z_BASE), (R_BASE, Z_BASE), hr, {}), ((R_BASE, Z_BASE), (R_BASE, Z_UPPER), hv, {}),
+                 ((R_BASE, Z_UPPER), (R_UPPER, Z_UPPER), hr, {}), ((R_UPPER, Z_UPPER), (R_UPPER, 0.0), hv, {})])
+    main = pp([((0.0, Z_MAIN), (R_MAIN, Z_MAIN), hr, {}), ((R_MAIN, Z_MAIN), (R_MAIN, 0.0), hv, {})])
+    hull = [revolution_faces(offset, (-R_OFFSET, 0.0), 0.0, np.pi, h_az, uniform=True),
+            revolution_faces(main, (0.0, 0.0), 2 * np.pi / 3, np.pi, h_az, uniform=True)]
     return sector_mesh(hull, "oc4_hydrostatics_sector")
 
 
@@ -262,6 +280,30 @@ def hydrostatics(mesh):
 
 
 # ---------------------------------------------------------------------------------------------
+def patch_nested_block_circulant_cache():
+    """Capytaine 3.0.0 caches NestedBlockCirculantMatrix.to_BlockCirculantMatrix with a class-level
+    functools.lru_cache (128 entries), which keeps every frequency's S and K matrices alive: with this
+    mesh 0.6 GB per frequency, and the first full run was killed by the kernel's out-of-memory killer
+    at 24 GB. The patch keeps the converted matrix on the instance instead (same result, freed with
+    the matrix). Applied only to Capytaine 3.0.0."""
+    from capytaine.tools import block_circulant_matrices as bcm
+    if cpt.__version__ != "3.0.0":
+        return False
+    inner = getattr(bcm.NestedBlockCirculantMatrix.to_BlockCirculantMatrix, "__wrapped__", None)
+    if inner is None:
+        return False
+
+    def to_block_circulant(self):
+        converted = self.__dict__.get("_converted")
+        if converted is None:
+            converted = inner(self)
+            self._converted = converted
+        return converted
+
+    bcm.NestedBlockCirculantMatrix.to_BlockCirculantMatrix = to_block_circulant
+    return True
+
+
 def solve(body, omegas, method, omega_deep, depth):
     """Finite depth below omega_deep, infinite-depth Green function from omega_deep up (kh >= 5 at
     200 m); omega = inf and omega = 0 in infinite depth. depth = np.inf: all in infinite depth."""
@@ -269,7 +311,7 @@ def solve(body, omegas, method, omega_deep, depth):
     assert isinstance(m, cpt.RotationSymmetricMesh) and isinstance(m.wedge, cpt.ReflectionSymmetricMesh), \
         "symmetry lost when joining hull and lid"
     solver = cpt.BEMSolver(method=method, green_function=bh.green_function())
-    labels = bh.dof_labels([body.name])
+    labels = list(bh.DOF_NAMES)          # one body: Capytaine's plain dof names
     progress = sys.stderr.isatty()
 
     def run(oms, d, with_waves=True):
@@ -286,10 +328,7 @@ def solve(body, omegas, method, omega_deep, depth):
         parts.append(run(shallow, depth))
     if len(deep):
         parts.append(run(deep, np.inf))
-    arrays = [dict(A=bh.as_matrix(d.added_mass, labels), B=bh.as_matrix(d.radiation_damping, labels),
-                   X=bh.as_force(d.excitation_force, labels), X_fk=bh.as_force(d.Froude_Krylov_force, labels),
-                   X_sc=bh.as_force(d.diffraction_force, labels), w=d.omega.values) for d in parts]
-    out = {k: np.concatenate([a[k] for a in arrays], axis=-1) for k in arrays[0]}
+    out = bh.concatenated(parts, labels)
     lim = run([0.0, np.inf], np.inf, with_waves=False)
     A_lim = bh.as_matrix(lim.added_mass, labels)
     out["A_zero"], out["A_inf"] = A_lim[:, :, 0], A_lim[:, :, 1]
@@ -340,7 +379,7 @@ def compare(w, A, B, X, A_inf, A_zero, props, ref):
           f"with rho = {RHO:g} kg/m^3; gap = this / reference - 1")
 
     def ref_at(key, i, j, om):
-        return float(np.interp(om, R["w"], R[key][i, j, :].real if key != "X" else R[key][i, j, :]))
+        return float(np.interp(om, R["w"], R[key][i, j, :]))
 
     terms = (("A11", "A", 0, 0), ("A33", "A", 2, 2), ("A55", "A", 4, 4), ("A15", "A", 0, 4),
              ("B11", "B", 0, 0), ("B33", "B", 2, 2), ("B55", "B", 4, 4))
@@ -403,15 +442,17 @@ def main():
 
     t0 = time.perf_counter()
     cpt.set_logging("WARNING")
-    print(f"Capytaine {cpt.__version__}; method {args.method}; water depth {depth} m; rho {RHO}; g {G}")
+    patched = patch_nested_block_circulant_cache()
+    print(f"Capytaine {cpt.__version__}; method {args.method}; water depth {depth} m; rho {RHO}; g {G}; "
+          f"per-matrix cache of the dihedral matrices: {'on' if patched else 'off'}")
     omegas = OMEGAS if args.omegas is None else np.array(sorted(float(x) for x in args.omegas.split(",")))
 
     body, hull_s, lid_s, hs_mesh = build_bodies(args.panel, args.panel_deep, args.edge, LID_DEPTH)
     print(f"Mesh: hull {body.mesh.nb_faces} panels ({hull_s.nb_faces} per sixth), lid {body.lid_mesh.nb_faces} "
           f"({lid_s.nb_faces} per sixth) at z = {-LID_DEPTH:g} m; panels {args.panel:g} m above z = {Z_FINE:g} m, "
           f"{args.panel_deep:g} m below, {args.edge:g} m at the edges; normals checked")
-    low = hs_mesh.lowest_lid_position(omegas.max(), g=G)
-    print(f"lowest allowed lid position for omega_max = {omegas.max():g} rad/s: {low:.3f} m")
+    low = body.mesh.merged().lowest_lid_position(OMEGAS.max(), g=G)
+    print(f"lowest allowed lid position for omega_max = {OMEGAS.max():g} rad/s: {low:.3f} m")
     K, V, cb, awp = hydrostatics(hs_mesh)
     Ve, zbe, awpe, iwpe = exact_hydrostatics()
     k33e, k55e = RHO * G * awpe, RHO * G * (iwpe + Ve * zbe)
@@ -435,20 +476,7 @@ def main():
         print(f"Depth switch at omega = {args.omega_deep} rad/s: finite vs infinite depth, max |dA|/max|A| = "
               f"{100 * check[0]:.3f} %, max |dB|/max|B| = {100 * check[1]:.3f} %")
     w, A, B, A_inf, A_zero, X, X_fk, X_sc = (out[k] for k in ("w", "A", "B", "A_inf", "A_zero", "X", "X_fk", "X_sc"))
-    for name, arr in (("A", A), ("B", B), ("X", X), ("A_inf", A_inf), ("A_zero", A_zero)):
-        if not np.all(np.isfinite(arr)):
-            sys.exit(f"non-finite values in {name}")
-    b_diag = np.einsum("iiw->iw", B)
-    peak = np.abs(b_diag).max(axis=1)
-    neg = [(labels[i], float(w[k]), float(b_diag[i, k])) for i, k in zip(*np.nonzero(b_diag < -1e-3 * peak[:, None]))]
-    print("Negative diagonal radiation damping (beyond 0.1 % of its peak): " + (", ".join(
-        f"{d} at {om:g} rad/s ({v:.3g})" for d, om, v in neg) if neg else "none"))
-    spikes = bh.spike_report(w, B, labels)
-    print("Spikes in the diagonal damping (|B - mean of neighbours| > 2 % of peak): " + (", ".join(
-        f"{d} at {om:g} rad/s ({100 * r:.1f} %)" for d, om, r in spikes) if spikes else "none"))
-    print("Damping decay (last frequency where |B| > 1 % of its peak; |B(w_max)|/peak), slowest terms:")
-    for a, b, pk, w1, ratio in bh.damping_decay_report(w, B, labels)[:8]:
-        print(f"  {a} / {b}: peak {pk:.3g}, > 1 % up to {w1:.2f} rad/s, B(w_max)/peak = {100 * ratio:.1f} %")
+    bh.check_and_report(w, B, labels, dict((("A", A), ("B", B), ("X", X), ("A_inf", A_inf), ("A_zero", A_zero))))
 
     attrs = {
         "description": "OC4 DeepCwind semi-submersible, columns only (NREL/TP-5000-60601 Table 3-1), water depth "
@@ -472,8 +500,9 @@ def main():
                    irf_rad_t=IRF_RAD_T, irf_exc_t=IRF_EXC_T, attrs=attrs,
                    stiffness_note="about the body reference point properties/cg (the waterline origin), buoyancy "
                                   "terms only: no weight term (rho g (I_wp + V z_b) in roll and pitch)")
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"Wrote {args.output} ({args.output.stat().st_size / 1024:.0f} KiB); total run time "
-          f"{time.perf_counter() - t0:.1f} s")
+          f"{time.perf_counter() - t0:.1f} s; peak memory {peak:.0f} MiB")
 
     ref = bh.reference_dir()
     if ref is not None:

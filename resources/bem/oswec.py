@@ -309,20 +309,7 @@ def main():
     X = bh.as_force(ds.excitation_force, labels)
     X_fk = bh.as_force(ds.Froude_Krylov_force, labels)
     X_sc = bh.as_force(ds.diffraction_force, labels)
-    for name, arr in (("A", A), ("B", B), ("X", X)) + ((("A_inf", A_inf),) if A_inf is not None else ()):
-        if not np.all(np.isfinite(arr)):
-            sys.exit(f"non-finite values in {name}")
-    b_diag = np.einsum("iiw->iw", B)
-    peak = np.abs(b_diag).max(axis=1)
-    neg = [(labels[i], float(w[k]), float(b_diag[i, k])) for i, k in zip(*np.nonzero(b_diag < -1e-3 * peak[:, None]))]
-    print("Negative diagonal radiation damping (beyond 0.1 % of its peak): " + (", ".join(
-        f"{d} at {om:g} rad/s ({v:.3g})" for d, om, v in neg) if neg else "none"))
-    spikes = bh.spike_report(w, B, labels)
-    print("Spikes in the diagonal damping (|B - mean of neighbours| > 2 % of peak): " + (", ".join(
-        f"{d} at {om:g} rad/s ({100 * r:.1f} %)" for d, om, r in spikes) if spikes else "none"))
-    print("Damping decay (last frequency where |B| > 1 % of its peak; |B(w_max)|/peak), slowest terms:")
-    for a, b, pk, w1, ratio in bh.damping_decay_report(w, B, labels)[:8]:
-        print(f"  {a} / {b}: peak {pk:.3g}, > 1 % up to {w1:.2f} rad/s, B(w_max)/peak = {100 * ratio:.1f} %")
+    bh.check_and_report(w, B, labels, dict((("A", A), ("B", B), ("X", X)) + ((("A_inf", A_inf),) if A_inf is not None else ())))
 
     attrs = {
         "description": "OSWEC: flap (18 x 1.8 m, rounded bottom) on a fixed base, water depth 10.9 m, rho 1000. "
