@@ -11,10 +11,13 @@
 //!   reproduce; 2 %, the amplitude dependence of a catenary mooring over a 3 m decay);
 //! - the NREL decays of ../shared/reference/timeseries/deepcwind (NREL_LC_42 surge,
 //!   NREL_LC_46 pitch; FAST): the pitch period within 3 % (measured 0.1 %). The surge period is
-//!   5 % longer than NREL's: this coefficient file's low-frequency surge added mass is 8.6e6 kg
-//!   (its A∞ 6.6e6 kg; its displaced volume 13 496 m³ against the 13 917 m³ of the OC4
-//!   definition — a different mesh from the one NREL's run used); with A∞ in its place the
-//!   theory gives NREL's 108 s. The peaks' decay, set by the viscous drag, is printed: the
+//!   5 % longer than NREL's: the coefficient file's surge added mass at the surge frequency is
+//!   8.6e6 kg (its A∞ 6.4e6 kg), and that is right for the OC4 geometry — the project's own
+//!   Capytaine run (resources/bem/oc4.h5, tests/oc4_coefficients.rs) gives 8.50e6 kg with the
+//!   same rise above A∞, and this case run on it has a period of 114.0 s (113.95 s here). With
+//!   A∞ in its place the theory gives NREL's 108 s: NREL's run had less surge added mass at low
+//!   frequency, for a reason its inputs in the reference folder do not show (its radiation
+//!   memory settings). The peaks' decay, set by the viscous drag, is printed: the
 //!   HydroDyn OC4 Morison members give the surge less and the pitch more damping than NREL's
 //!   run had (its drag model is not in the reference folder).
 //!
