@@ -258,11 +258,33 @@ impl Sink for SparseSystem {
                 }
             }
         } else {
-            for i in 0..rows {
-                for j in 0..cols {
+            // column by column: one binary search for the block's first row, then its rows are
+            // the consecutive slots after it (each slot still takes its one addition of this
+            // call, so the sums are those of entry-by-entry adds); a row missing from the
+            // pattern falls back to the search (and is reported)
+            for j in 0..cols {
+                let c = c0 + j;
+                if c + 1 >= self.col_ptr.len() {
+                    for i in 0..rows {
+                        let v = scale * b[i * stride + j];
+                        if v != 0.0 {
+                            self.add_sparse(r0 + i, c, v);
+                        }
+                    }
+                    continue;
+                }
+                let (lo, hi) = (self.col_ptr[c], self.col_ptr[c + 1]);
+                let start = lo + self.row_idx[lo..hi].partition_point(|&r| r < r0);
+                for i in 0..rows {
                     let v = scale * b[i * stride + j];
-                    if v != 0.0 {
-                        self.add_sparse(r0 + i, c0 + j, v);
+                    if v == 0.0 {
+                        continue;
+                    }
+                    let k = start + i;
+                    if k < hi && self.row_idx[k] == r0 + i {
+                        self.values[k] += v;
+                    } else {
+                        self.add_sparse(r0 + i, c, v);
                     }
                 }
             }
