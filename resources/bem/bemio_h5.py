@@ -299,6 +299,19 @@ def concatenated(datasets, labels):
                    X_sc=as_force(d.diffraction_force, labels), w=d.omega.values) for d in datasets]
     return {k: np.concatenate([a[k] for a in arrays], axis=-1) for k in arrays[0]}
 
+
+def depth_switch_check(run, out, labels, omega_deep, depth, deep):
+    """The relative change of A and B at `omega_deep` solved in finite depth (`run([w], depth)`)
+    against the infinite-depth value in `out`, where the solve switches Green functions; None
+    when there is no switch (max |dA| / max |A|, max |dB| / max |B|)."""
+    if not (np.isfinite(depth) and np.any(np.isclose(deep, omega_deep))):
+        return None
+    a = run([omega_deep], depth)
+    A1, B1 = as_matrix(a.added_mass, labels)[:, :, 0], as_matrix(a.radiation_damping, labels)[:, :, 0]
+    k = int(np.argmin(np.abs(out["w"] - omega_deep)))
+    A2, B2 = out["A"][:, :, k], out["B"][:, :, k]
+    return (float(np.max(np.abs(A1 - A2)) / np.max(np.abs(A1))), float(np.max(np.abs(B1 - B2)) / np.max(np.abs(B1))))
+
 def check_and_report(w, B, labels, arrays):
     """Stops on non-finite values in any of `arrays` (name -> array), then prints the diagonal
     radiation damping's checks: negative values beyond 0.1 % of its peak, spikes (|B - mean of

@@ -323,14 +323,8 @@ def solve(bodies, omegas, method, omega_deep):
     out = bh.concatenated(parts, labels)
     ds_inf = run([np.inf], np.inf, with_waves=False)
     out["A_inf"] = bh.as_matrix(ds_inf.added_mass, labels)[:, :, 0]
-    # Check of the switch: omega_deep solved both ways
-    check = None
-    if len(shallow) and np.any(np.isclose(deep, omega_deep)):
-        a = run([omega_deep], DEPTH)
-        A1, B1 = bh.as_matrix(a.added_mass, labels)[:, :, 0], bh.as_matrix(a.radiation_damping, labels)[:, :, 0]
-        k = int(np.argmin(np.abs(out["w"] - omega_deep)))
-        A2, B2 = out["A"][:, :, k], out["B"][:, :, k]
-        check = (float(np.max(np.abs(A1 - A2)) / np.max(np.abs(A1))), float(np.max(np.abs(B1 - B2)) / np.max(np.abs(B1))))
+    # the switch of Green functions checked: omega_deep solved both ways
+    check = bh.depth_switch_check(run, out, labels, omega_deep, DEPTH, deep) if len(shallow) else None
     return labels, out, check
 
 

@@ -332,13 +332,8 @@ def solve(body, omegas, method, omega_deep, depth):
     lim = run([0.0, np.inf], np.inf, with_waves=False)
     A_lim = bh.as_matrix(lim.added_mass, labels)
     out["A_zero"], out["A_inf"] = A_lim[:, :, 0], A_lim[:, :, 1]
-    check = None
-    if len(shallow) and np.any(np.isclose(deep, omega_deep)):
-        a = run([omega_deep], depth)
-        A1, B1 = bh.as_matrix(a.added_mass, labels)[:, :, 0], bh.as_matrix(a.radiation_damping, labels)[:, :, 0]
-        k = int(np.argmin(np.abs(out["w"] - omega_deep)))
-        A2, B2 = out["A"][:, :, k], out["B"][:, :, k]
-        check = (float(np.max(np.abs(A1 - A2)) / np.max(np.abs(A1))), float(np.max(np.abs(B1 - B2)) / np.max(np.abs(B1))))
+    # the switch of Green functions checked: omega_deep solved both ways
+    check = bh.depth_switch_check(run, out, labels, omega_deep, depth, deep) if len(shallow) else None
     return labels, out, check
 
 
