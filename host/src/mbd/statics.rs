@@ -150,11 +150,21 @@ impl System {
             for o in self.layout.bodies.iter().flatten() {
                 held[*o..*o + 6].iter_mut().for_each(|h| *h = true);
             }
+            // a joint between held bodies (or a held body and the ground: a turbine's shaft)
+            // has nothing left to constrain: its rows are held too
+            for (j, (a, b, first)) in self.joints.iter().zip(&self.joint_dofs) {
+                let side_held = |s: &super::SideDofs| [s.trans, s.rot].iter().all(|o| o.map_or(true, |o| held[o]));
+                if side_held(a) && side_held(b) {
+                    held[n + first..n + first + j.rows()].iter_mut().for_each(|h| *h = true);
+                }
+            }
         }
         self.statics = true;
         self.initialized = false;
         self.factored_h = 0.0;
         self.a.iter_mut().for_each(|x| *x = 0.0);
+        // held bodies keep their initial velocities (a spinning rotor) for the dynamics after
+        let twists: Vec<super::super::body::Twist> = self.bodies.iter().map(|b| b.twist).collect();
         for b in self.bodies.iter_mut() {
             b.twist = Default::default();
         }
@@ -166,6 +176,11 @@ impl System {
         }
         let result = self.static_newton(opts, &held);
         self.statics = false;
+        if opts.hold_bodies {
+            for (b, t) in self.bodies.iter_mut().zip(twists) {
+                b.twist = t;
+            }
+        }
         // the loads' outputs at the equilibrium in their dynamic form
         self.evaluate(self.t)?;
         result

@@ -884,7 +884,9 @@ impl System {
         let n = self.layout.n;
         let kk = h * h * s.beta * ca;
         let cc = h * s.gamma * ca;
-        let sparse = n + self.m > DENSE_MAX;
+        // modified Newton across steps (below) for large systems and for any system with finite
+        // elements: their tangents, not the factorization, cost the most in a small mesh
+        let sparse = n + self.m > DENSE_MAX || !self.cables.is_empty() || !self.beams.is_empty();
         // the last update
         let mut last_da = f64::INFINITY;
         let mut slow = false;
