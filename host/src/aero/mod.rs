@@ -8,16 +8,24 @@
 //! - [`root`]: Brent's bracketed root finder;
 //! - [`bem`]: one section's BEM solution by Ning's guaranteed-convergence residual;
 //! - [`rotor`]: a rotor's steady performance (thrust, torque, power and their coefficients) in
-//!   sheared steady wind, with cone and shaft tilt.
+//!   sheared steady wind, with cone and shaft tilt;
+//! - [`blade_file`]: the project's own blade and airfoil files (CSV);
+//! - [`wind`]: the free wind of a run (steady or steps, power-law shear);
+//! - [`rotor_load`]: the loads of a rigid rotor at its current pose and velocity.
 
 pub mod aerodyn_files;
 pub mod bem;
+pub mod blade_file;
 pub mod induction;
 pub mod losses;
 pub mod polar;
 pub mod root;
 pub mod rotor;
+pub mod rotor_load;
+pub mod wind;
 
 pub use bem::{BemOptions, Section, SectionSolution};
 pub use polar::Polar;
 pub use rotor::{BladeStation, Performance, Rotor, SteadyWind};
+pub use rotor_load::{RigidRotorAero, RotorLoads};
+pub use wind::{Wind, WindHistory};

@@ -108,14 +108,14 @@ impl Rotor {
     }
 
     /// The coned blade axis s and its out-of-plane direction x_c (module docs).
-    fn blade_axes(&self, n: &Vector3<f64>, er: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn blade_axes(&self, n: &Vector3<f64>, er: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         let (sc, cc) = self.cone.sin_cos();
         (er * cc - n * sc, n * cc + er * sc)
     }
 
     /// Node k's position p, element normal x_l and x_l·n (module docs); the prebend's slope κ′
     /// by differences between the neighbouring nodes.
-    fn node_geometry(&self, k: usize, s_axis: &Vector3<f64>, xc: &Vector3<f64>, n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
+    pub(crate) fn node_geometry(&self, k: usize, s_axis: &Vector3<f64>, xc: &Vector3<f64>, n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
         let st = &self.stations;
         let r = self.r_hub + st[k].span;
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(st.len() - 1));

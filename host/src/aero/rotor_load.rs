@@ -1,0 +1,153 @@
+//! Blade-element momentum loads on a rotor that moves as one rigid body (rigid blades on the
+//! hub), at its current pose and velocity, in a wind that varies in space and time:
+//!
+//! - geometry at reference (blade 1 at azimuth ψ₀, blade b at ψ₀ + 2π(b−1)/B, ψ = 0 up): the
+//!   shaft axis n (downwind, tilted by τ, the upwind end up), the radial direction
+//!   e_r(ψ) = cos ψ u + sin ψ (n × u) of the blade (u the upward normal to n), its direction of
+//!   motion e_t = n × e_r (the rotor turns about +n: clockwise seen from upwind), and each node's
+//!   position, element normal x_l and cone and prebend as in [`super::rotor`];
+//! - at a pose (r, R) and twist (v, ω) of the body: node k of blade b is at p = r + R s_k, moves
+//!   with v + ω × R s_k, and its section sees V_rel = V_wind(p, t) − v_k, the inflow
+//!   V_x = V_rel·R x_l normal to its element plane and V_y = −V_rel·R e_t in it (the speed of
+//!   the blade into the air) — so the rotor sees its own rotation and any motion of the tower or
+//!   platform under it;
+//! - each section's BEM solution ([`super::bem`], pitch β added to the twist) gives the loads per
+//!   unit span f_k = N′ R x_l + T′ R e_t; they are summed over the nodes by the trapezoidal rule
+//!   (weights w_k), as in [`super::rotor`], into the force F = Σ w_k f_k and the moment
+//!   M = Σ w_k (R s_k) × f_k about the body's reference point (its CG);
+//! - rotor thrust T = F·Rn, aerodynamic torque Q = Σ w_k (p_k − apex) × f_k · Rn, power Q Ω; the
+//!   aerodynamic moment at each blade root (about the root point, aerodynamic part only), out of
+//!   the rotor plane (about −R e_t: flapwise, positive when the thrust bends the blade downwind)
+//!   and in it (about Rn: edgewise, positive when the lift drives the rotor).
+//!
+//! Not included: the sections' pitching moment (C_m; it loads the pitch bearing, not the rigid
+//! rotor), a skewed-wake correction (AeroDyn's SkewMod), dynamic inflow and unsteady airfoil
+//! aerodynamics, tower shadow.
+
+use super::bem::{solve_section, Section};
+use super::rotor::Rotor;
+use super::wind::Wind;
+use nalgebra::{UnitQuaternion, Vector3};
+use std::f64::consts::PI;
+
+/// One node at reference: its offset from the body's CG (world), element normal x_l, direction
+/// of motion e_t and trapezoidal weight (m).
+#[derive(Clone, Copy, Debug)]
+struct NodeRef {
+    s: Vector3<f64>,
+    xl: Vector3<f64>,
+    et: Vector3<f64>,
+    weight: f64,
+}
+
+/// The loads of [`RigidRotorAero::loads`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RotorLoads {
+    /// Force (N) and moment about the CG (N·m), world frame.
+    pub force: Vector3<f64>,
+    pub moment: Vector3<f64>,
+    pub thrust: f64,
+    pub torque: f64,
+    /// Per blade: the aerodynamic root moments out of plane (flapwise) and in plane (edgewise).
+    pub root_out_of_plane: Vec<f64>,
+    pub root_in_plane: Vec<f64>,
+}
+
+/// A rigid rotor's aerodynamics (module docs).
+#[derive(Clone, Debug)]
+pub struct RigidRotorAero {
+    pub rotor: Rotor,
+    /// Shaft axis and apex offset from the CG at reference.
+    n0: Vector3<f64>,
+    apex: Vector3<f64>,
+    /// Per blade: its root's offset from the CG and its nodes.
+    roots: Vec<Vector3<f64>>,
+    nodes: Vec<Vec<NodeRef>>,
+}
+
+impl RigidRotorAero {
+    /// The rotor `rotor` (its `tilt` and `cone` used) with its apex at `apex` and the body's CG at
+    /// `cg` (world, at reference), blade 1 at azimuth `azimuth` (rad, 0 = up).
+    pub fn new(rotor: Rotor, apex: Vector3<f64>, cg: Vector3<f64>, azimuth: f64) -> RigidRotorAero {
+        let (st, ct) = rotor.tilt.sin_cos();
+        let n = Vector3::new(ct, 0.0, -st);
+        let up = Vector3::new(st, 0.0, ct);
+        let side = n.cross(&up);
+        let stations = &rotor.stations;
+        let weights: Vec<f64> = (0..stations.len())
+            .map(|k| {
+                let lo = if k > 0 { stations[k].span - stations[k - 1].span } else { 0.0 };
+                let hi = if k + 1 < stations.len() { stations[k + 1].span - stations[k].span } else { 0.0 };
+                0.5 * (lo + hi)
+            })
+            .collect();
+        let mut roots = Vec::new();
+        let mut nodes = Vec::new();
+        for b in 0..rotor.blades {
+            let psi = azimuth + 2.0 * PI * b as f64 / rotor.blades as f64;
+            let er = up * psi.cos() + side * psi.sin();
+            let et = n.cross(&er);
+            let (s_axis, xc) = rotor.blade_axes(&n, &er);
+            roots.push(apex + s_axis * rotor.r_hub - cg);
+            nodes.push(
+                (0..stations.len())
+                    .map(|k| {
+                        let (p, xl, _) = rotor.node_geometry(k, &s_axis, &xc, &n);
+                        NodeRef { s: apex + p - cg, xl, et, weight: weights[k] }
+                    })
+                    .collect(),
+            );
+        }
+        RigidRotorAero { rotor, n0: n, apex: apex - cg, roots, nodes }
+    }
+
+    /// The shaft axis at orientation q.
+    pub fn axis(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        q * self.n0
+    }
+
+    /// The apex at pose (r, q).
+    pub fn apex(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        r + q * self.apex
+    }
+
+    /// Blade 1's radial direction at orientation q (for the azimuth), its cone removed.
+    pub fn blade1_radial(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        let e = q * (self.roots[0] - self.apex);
+        let n = self.axis(q);
+        (e - n * e.dot(&n)).normalize()
+    }
+
+    /// The loads (module docs) at pose (r, q), velocity (v, ω), time t, collective pitch (rad),
+    /// air density rho.
+    #[allow(clippy::too_many_arguments)]
+    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, wind: &Wind, t: f64, pitch: f64, rho: f64) -> RotorLoads {
+        let ro = &self.rotor;
+        let n = self.axis(q);
+        let apex = q * self.apex;
+        let mut out = RotorLoads::default();
+        for (b, blade) in self.nodes.iter().enumerate() {
+            let root = q * self.roots[b];
+            let (mut m_root, mut f_blade) = (Vector3::zeros(), Vector3::zeros());
+            for (k, nd) in blade.iter().enumerate() {
+                let st = &ro.stations[k];
+                let s = q * nd.s;
+                let (xl, et) = (q * nd.xl, q * nd.et);
+                let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
+                let sec = Section { r: ro.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: ro.blades as f64, r_tip: ro.r_tip, r_hub: ro.r_hub };
+                let sol = solve_section(&sec, &ro.polars[st.airfoil], vrel.dot(&xl), -vrel.dot(&et), rho, &ro.options);
+                let f = (xl * sol.np + et * sol.tp) * nd.weight;
+                f_blade += f;
+                out.moment += s.cross(&f);
+                out.torque += (s - apex).cross(&f).dot(&n);
+                m_root += (s - root).cross(&f);
+            }
+            out.force += f_blade;
+            let et_root = q * blade[0].et;
+            out.root_out_of_plane.push(-m_root.dot(&et_root));
+            out.root_in_plane.push(m_root.dot(&n));
+        }
+        out.thrust = out.force.dot(&n);
+        out
+    }
+}
