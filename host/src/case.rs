@@ -34,6 +34,7 @@ use std::path::{Path, PathBuf};
 pub mod beams;
 pub mod members;
 pub mod mooring;
+pub mod turbine;
 pub use members::MemberSpec;
 pub use mooring::{Depth, Environment, LineEnd, LineSpec, LineTypeSpec, SeabedSpec, StaticsSpec};
 
@@ -68,6 +69,12 @@ pub struct Case {
     /// `[[beams]]`: flexible beams, towers and blades ([`beams`]).
     #[serde(default)]
     pub beams: Vec<beams::BeamSpec>,
+    /// `[wind]`: the free wind of a turbine's rotor ([`turbine`]).
+    pub wind: Option<turbine::WindSpec>,
+    /// `[rotor]`: a rotor on a rigid body, with its aerodynamics and generator ([`turbine`]).
+    pub rotor: Option<turbine::RotorSpec>,
+    /// `[controller]`: a DISCON library driving the rotor's pitch and torque ([`turbine`]).
+    pub controller: Option<turbine::ControllerSpec>,
     #[serde(default)]
     pub output: OutputSpec,
 }
@@ -1137,6 +1144,15 @@ impl LoadedCase {
         let mut taken_by_all = taken.clone();
         taken_by_all.extend(c.lines.iter().map(|l| l.name.clone()));
         beams::check(c, &body_names, &taken_by_all)?;
+        turbine::check(c)?;
+        if let Some(r) = &c.rotor {
+            self.check_file("[rotor] blade", &r.blade)?;
+        }
+        if let Some(ct) = &c.controller {
+            let hint = " (the README's set-up installs ROSCO's libdiscon.so into fmpy_tests/.venv)";
+            self.check_file("[controller] library", &ct.library).map_err(|e| format!("{e}{hint}"))?;
+            self.check_file("[controller] input", &ct.input).map_err(|e| format!("{e}{hint}"))?;
+        }
         for (i, b) in c.bodies.iter().enumerate() {
             if let Some(p) = &b.prescribed_motion {
                 let sec = format!("[[bodies]] #{} \"{}\" prescribed_motion", i + 1, b.name);

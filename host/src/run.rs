@@ -27,6 +27,7 @@ use std::time::Instant;
 
 pub mod beams;
 pub mod lines;
+pub mod turbine;
 
 /// What a run produced.
 #[derive(Clone, Debug, Default)]
@@ -490,8 +491,11 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         ptos.push(Pto { name, rotational, law, a: side(a, p1), b: side(b, p2), axis: e, x0 });
     }
 
-    // --- loads: the hydrodynamics, then the PTOs (the bodies' linear springs are added first by
-    // System::new)
+    // --- a turbine's rotor: its shaft joint after the user's, its load after the PTOs
+    let turbine = turbine::build_turbine(case, &mut bodies, &mut joints, out_dir)?;
+
+    // --- loads: the hydrodynamics, then the PTOs, then the turbine (the bodies' linear springs
+    // are added first by System::new)
     let mut loads: Vec<Box<dyn Load>> = Vec::new();
     if let Some(h) = hydro {
         let names = bem_map.iter().map(|&sb| bodies[sb].name.clone()).collect();
@@ -499,6 +503,9 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     }
     for p in ptos {
         loads.push(Box::new(PtoLoad::new(p)));
+    }
+    if let Some(t) = turbine {
+        loads.push(Box::new(t));
     }
 
     // --- mooring lines: cables, their end pins and loads (after the user's joints and loads)
@@ -585,10 +592,13 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             ]
         })
         .collect();
-    // main response for the plot: the first free body's dominant dof (largest initial offset,
-    // else heave)
+    // main response for the plot: a turbine's rotor speed, else the first free body's dominant
+    // dof (largest initial offset, else heave)
     let mut plot_columns = Vec::new();
-    if let Some((k, b)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed) {
+    if c.rotor.is_some() {
+        // a turbine: its rotor speed
+        plot_columns.extend(columns.iter().position(|n| n == "rotor.rpm"));
+    } else if let Some((k, b)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed) {
         let off = b.initial_offset.unwrap_or([0.0; 6]);
         let dof = (0..6).max_by(|&i, &j| off[i].abs().partial_cmp(&off[j].abs()).unwrap()).filter(|&i| off[i] != 0.0).unwrap_or(2);
         plot_columns.push(1 + 6 * k + dof);
@@ -746,15 +756,24 @@ impl Built {
 
 /// Runs a case in memory (for tests and scripts); every row is kept.
 pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
-    let tmp = std::env::temp_dir().join(format!("hydrofmu-run-{}", std::process::id()));
-    let mut built = build(case, &tmp)?;
-    let mut rows = Vec::new();
-    let every = case.case.output.every;
-    let iters = built.integrate(every, |r, _| {
-        rows.push(r.to_vec());
-        Ok(())
-    })?;
-    Ok(Recording { columns: built.columns.clone(), rows, newton_iterations: iters, warnings: built.warnings.clone() })
+    // one folder per call: runs in parallel threads keep their files (an FMU, a controller's
+    // input copy) apart
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = std::env::temp_dir().join(format!("hydrofmu-run-{}-{n}", std::process::id()));
+    let result = (|| {
+        let mut built = build(case, &tmp)?;
+        let mut rows = Vec::new();
+        let every = case.case.output.every;
+        let iters = built.integrate(every, |r, _| {
+            rows.push(r.to_vec());
+            Ok(())
+        })?;
+        Ok(Recording { columns: built.columns.clone(), rows, newton_iterations: iters, warnings: built.warnings.clone() })
+    })();
+    // the FMU, the controller's files: gone with the run (`built` dropped above)
+    let _ = std::fs::remove_dir_all(&tmp);
+    result
 }
 
 /// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png` (and `<case>_lines.png`, the
