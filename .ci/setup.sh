@@ -38,4 +38,9 @@ if [ "${HYDRO_SETUP_PYTHON:-1}" = 1 ] && [ -f "$root/fmpy_tests/requirements.txt
     echo "setup: installing the rosco 2.10.6 wheel (ROSCO's libdiscon.so) into $venv"
     "$venv/bin/pip" install -q --no-deps rosco==2.10.6
   fi
+  # a fixed path to the venv's site-packages for the turbine cases' [controller] keys
+  # (resources/cases/iea15_*.toml: fmpy_tests/.venv/site/rosco/lib/libdiscon.so)
+  if [ ! -e "$venv/site" ]; then
+    ln -s "$(cd "$venv" && ls -d lib/python3*/site-packages | head -n 1)" "$venv/site"
+  fi
 fi
