@@ -1,6 +1,7 @@
 //! Every case file shipped in resources/cases/ loads and builds (schema, values, the BEM file it
 //! names, bodies against that file, joints satisfied at t = 0) — what `hydrofmu check` does.
-//! Cases that read the reference folder through ${HYDRO_REFERENCE_DIR} are skipped without it.
+//! Cases that read the reference folder through ${HYDRO_REFERENCE_DIR} are skipped without it,
+//! the turbine cases without the set-up's ROSCO.
 
 use hydrofmu_host::case::load;
 use hydrofmu_host::run::build;
@@ -16,6 +17,11 @@ fn test_all_cases_build() {
     for p in names {
         let text = std::fs::read_to_string(&p).unwrap();
         if text.contains("${HYDRO_REFERENCE_DIR}") && !have_ref {
+            continue;
+        }
+        // the turbine cases' controller comes with the README's set-up (the rosco wheel)
+        if text.contains("fmpy_tests/.venv/site/") && !project_root().join("fmpy_tests/.venv/site/rosco/lib/libdiscon.so").is_file() {
+            eprintln!("{}: ROSCO's libdiscon.so is not installed (the README's set-up): skipped", p.display());
             continue;
         }
         let c = load(&p).unwrap_or_else(|e| panic!("{e}"));
