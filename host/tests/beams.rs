@@ -23,7 +23,7 @@ const L: f64 = 10.0;
 const N: usize = 20;
 
 fn section() -> BeamSection {
-    BeamSection { mass_per_length: 10.0, torsional_inertia: 0.2, ea: 1e9, eiy: 3e6, eiz: 2e6, gj: 1e6, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2] }
+    BeamSection { mass_per_length: 10.0, torsional_inertia: 0.2, ea: 1e9, eiy: 3e6, eiz: 2e6, gj: 1e6, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2], eiyz: 0.0 }
 }
 
 /// A constant force and moment (world) on a beam node, times a shared scale (load stepping).
@@ -81,6 +81,30 @@ fn test_beam_cantilever_tip_load() {
     let (ew, et) = ((-tip.z - w).abs() / w, (rot.y - th).abs() / th);
     eprintln!("cantilever tip load: deflection {:.6e} m vs PL³/3EI {w:.6e} ({:.4} %), rotation {:.6e} vs PL²/2EI {th:.6e} ({:.4} %)", -tip.z, 100.0 * ew, rot.y, 100.0 * et);
     assert!(ew < 5e-3 && et < 5e-3, "{ew} {et}");
+}
+
+/// Principal axes turned by α from the local ones (a blade's structural twist): with the
+/// principal stiffnesses F (deflection along η = cos α ŷ + sin α ẑ) and G (along ζ), the section
+/// takes EI_z = F cos²α + G sin²α, EI_y = F sin²α + G cos²α, EI_yz = (F − G) sin α cos α, and a
+/// tip load P along −ŷ deflects the tip along both local axes as the principal compliances say:
+/// −ŷ by PL³/3 (cos²α/F + sin²α/G) and ẑ by PL³/3 sin α cos α (1/G − 1/F) (0.5 %; measured
+/// 0.000 %: the Hermite element is exact for a tip load).
+#[test]
+fn test_beam_principal_axes_turned_couple_the_bending_planes() {
+    let (f, g, a, p) = (2e6, 5e6, 30f64.to_radians(), 100.0);
+    let (sa, ca) = a.sin_cos();
+    let sec = BeamSection { eiz: f * ca * ca + g * sa * sa, eiy: f * sa * sa + g * ca * ca, eiyz: (f - g) * sa * ca, ..section() };
+    let scale = Arc::new(Mutex::new(1.0));
+    let beam = Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| sec);
+    // local y = world z, local z = x × y = −world y
+    let mut sys = cantilever(vec![Box::new(NodeLoad { node: N, load: [0.0, 0.0, -p, 0.0, 0.0, 0.0], scale })], vec![], vec![], beam);
+    sys.solve_static(&StaticOptions { tolerance: 1e-10, max_iterations: 200, hold_bodies: true }).unwrap();
+    let tip = sys.beams[0].x[N];
+    let c = p * L.powi(3) / 3.0;
+    let (along_y, along_z) = (-c * (ca * ca / f + sa * sa / g), c * sa * ca * (1.0 / g - 1.0 / f));
+    let (ey, ez) = ((tip.z - along_y) / along_y, (-tip.y - along_z) / along_z);
+    eprintln!("turned principal axes: local y {:.6e} vs {along_y:.6e} ({:+.3} %), local z {:.6e} vs {along_z:.6e} ({:+.3} %)", tip.z, 100.0 * ey, -tip.y, 100.0 * ez);
+    assert!(ey.abs() < 5e-3 && ez.abs() < 5e-3);
 }
 
 #[test]

@@ -31,7 +31,7 @@ fn welded(beam: Beam, base: Vector3<f64>, axis: Vector3<f64>, loads: Vec<Box<dyn
 
 #[test]
 fn test_beam_in_water_buoyancy_of_a_column() {
-    let sec = BeamSection { mass_per_length: 2000.0, torsional_inertia: 100.0, ea: 1e11, eiy: 1e11, eiz: 1e11, gj: 1e11, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2] };
+    let sec = BeamSection { mass_per_length: 2000.0, torsional_inertia: 100.0, ea: 1e11, eiy: 1e11, eiz: 1e11, gj: 1e11, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2], eiyz: 0.0 };
     let (n, d, depth, height) = (20, 2.0, 30.0, 10.0);
     let (a, b) = (Vector3::new(0.0, 0.0, -depth), Vector3::new(0.0, 0.0, height));
     let beam = Beam::straight("column", a, b, Vector3::x(), n, |_| sec);
@@ -51,7 +51,7 @@ fn test_beam_in_water_buoyancy_of_a_column() {
 
 #[test]
 fn test_beam_in_water_added_mass_frequencies() {
-    let sec = BeamSection { mass_per_length: 100.0, torsional_inertia: 2.0, ea: 1e10, eiy: 3e7, eiz: 2e7, gj: 1e7, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2] };
+    let sec = BeamSection { mass_per_length: 100.0, torsional_inertia: 2.0, ea: 1e10, eiy: 3e7, eiz: 2e7, gj: 1e7, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2], eiyz: 0.0 };
     let (n, l, d, can) = (20, 10.0, 0.5, 1.0);
     let a = Vector3::new(0.0, 0.0, -20.0);
     let beam = Beam::straight("arm", a, a + Vector3::new(l, 0.0, 0.0), Vector3::z(), n, |_| sec);

@@ -21,7 +21,8 @@
 //!
 //! Offsets (a blade's sections): `elastic_center = [y, z]` and `mass_center = [y, z]` at a
 //! station (m, local frame; default [0, 0]): EIy, EIz about the elastic centre, torsional_inertia
-//! about the mass centre ([`crate::fea::corotational_beam`]).
+//! about the mass centre ([`crate::fea::corotational_beam`]); `EIyz` (N·m², default 0) the
+//! product of the bending stiffness when the principal axes are turned from the local ones.
 //!
 //! In the water: a `diameter` at every station gives the beam buoyancy (below the free surface)
 //! and, with `Cdn`, `Cdt`, `Can`, `Cat` (beam keys, as `[[line_types]]`), Morison drag, fluid
@@ -104,6 +105,10 @@ pub struct StationSpec {
     /// Offset [y, z] of the mass centre from the beam's axis, in its local frame (m);
     /// `torsional_inertia` is about it. Default [0, 0].
     pub mass_center: Option<[f64; 2]>,
+    /// Product ∫E y z dA of the bending stiffness about the elastic centre (N·m², principal
+    /// axes turned from the local ones). Default 0.
+    #[serde(rename = "EIyz")]
+    pub eiyz: Option<f64>,
 }
 
 /// a + f (b − a) for offsets (absent = [0, 0]).
@@ -152,6 +157,7 @@ impl BeamSpec {
                     diameter: w[0].diameter.zip(w[1].diameter).map(|(a, b)| lerp(a, b)),
                     elastic_center: Some(lerp2(w[0].elastic_center, w[1].elastic_center, f)),
                     mass_center: Some(lerp2(w[0].mass_center, w[1].mass_center, f)),
+                    eiyz: Some(lerp(w[0].eiyz.unwrap_or(0.0), w[1].eiyz.unwrap_or(0.0))),
                 };
             }
         }
@@ -212,6 +218,11 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             return Err(format!("{sec} stations: diameter is given at {with_d} of {} stations: give it at every station (a beam in the water) or at none", b.stations.len()));
         }
         for (i, st) in b.stations.iter().enumerate() {
+            if let Some(p) = st.eiyz {
+                if !(p.is_finite() && p * p < st.eiy * st.eiz) {
+                    return Err(format!("{sec} stations[{i}] EIyz = {p}: must be finite with EIyz² < EIy·EIz (a positive definite bending stiffness)"));
+                }
+            }
             if let Some(d) = st.diameter {
                 super::positive(&format!("{sec} stations[{i}] diameter"), d)?;
             }

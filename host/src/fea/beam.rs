@@ -46,6 +46,32 @@ impl Beam {
         Beam { name: name.into(), elements, v: vec![0.0; 6 * (n + 1)], point_masses: Vec::new(), x_n: x.clone(), rot_n: rot.clone(), x, rot }
     }
 
+    /// A beam through the nodes `points` (a curved beam: element k a straight element from
+    /// points[k] to points[k + 1]), each element's local y axis the part of `up` normal to it,
+    /// its section `section(s)` at its mid-point (s ∈ [0, 1] the fraction of the node count),
+    /// at rest and unstrained.
+    pub fn through(name: impl Into<String>, points: Vec<Vector3<f64>>, up: Vector3<f64>, section: impl Fn(f64) -> BeamSection) -> Beam {
+        let n = points.len() - 1;
+        let elements = (0..n).map(|k| BeamElement::new(points[k], points[k + 1], up, section((k as f64 + 0.5) / n as f64))).collect();
+        let rot = vec![UnitQuaternion::identity(); n + 1];
+        Beam { name: name.into(), elements, v: vec![0.0; 6 * (n + 1)], point_masses: Vec::new(), x_n: points.clone(), rot_n: rot.clone(), x: points, rot }
+    }
+
+    /// Element k's K and R (12 × 12 each, [`BeamElement::tangent`]) at the current state.
+    pub fn element_tangent(&self, k: usize) -> ([f64; 144], [f64; 144]) {
+        self.elements[k].tangent(&self.element_state(k))
+    }
+
+    /// Adds k·K + r·R of element k (its tangent `t` from [`Beam::element_tangent`]), the beam's
+    /// first dof at `o`.
+    pub fn add_element_tangent(&self, o: usize, k: usize, f: Krm, t: &([f64; 144], [f64; 144]), sink: &mut dyn Sink) {
+        let mut b = [0.0; 144];
+        for i in 0..144 {
+            b[i] = f.k * t.0[i] + f.r * t.1[i];
+        }
+        sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &b, 12, 1.0);
+    }
+
     /// Number of nodes.
     pub fn n_nodes(&self) -> usize {
         self.x.len()
@@ -173,13 +199,8 @@ impl DofOwner for Beam {
         if f.k == 0.0 && f.r == 0.0 {
             return;
         }
-        let mut t = [0.0; 144];
-        for (k, el) in self.elements.iter().enumerate() {
-            let (kk, rr) = el.tangent(&self.element_state(k));
-            for i in 0..144 {
-                t[i] = f.k * kk[i] + f.r * rr[i];
-            }
-            sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &t, 12, 1.0);
+        for k in 0..self.elements.len() {
+            self.add_element_tangent(o, k, f, &self.element_tangent(k), sink);
         }
     }
 

@@ -12,7 +12,7 @@
 //!                  (a centred section; offsets below)
 //! generalized:     Q = −Bᵀ s,  s = K_l d,  d = (u, θ̄₁, θ̄₂),  B = ∂d/∂q (exact, by dual numbers)
 //! damping:         Q_d = −β Bᵀ K_l B q̇   (stiffness-proportional, β in s)
-//! tangent:         K = Bᵀ K_l B + Σⱼ sⱼ ∂²dⱼ/∂q²  (the geometric part by central differences of B),
+//! tangent:         K = Bᵀ K_l B + Σⱼ sⱼ ∂²dⱼ/∂q²  (the geometric part by forward differences of B),
 //!                  R = β Bᵀ K_l B
 //! ```
 //!
@@ -28,7 +28,9 @@
 //! (EI about the elastic centre, principal axes along the local ones; the shear centre is taken
 //! on the reference axis): K_l gains the couplings EA z_e, −EA y_e between u and the bending
 //! rotations, and the bending terms about the reference axis EI_y + EA z_e², EI_z + EA y_e², −EA
-//! y_e z_e. The mass centre makes the kinetic energy ½ ∫ [m |ẋ + ω × r_m|² + ρI_p ω_x²] dx (ρI_p
+//! y_e z_e. Principal axes turned from the local ones (a blade's structural twist) add the
+//! product EI_yz = ∫E y z dA to that last term: U gains −EI_yz κ_y κ_z (with EI_y = ∫E z² dA,
+//! EI_z = ∫E y² dA about the elastic centre). The mass centre makes the kinetic energy ½ ∫ [m |ẋ + ω × r_m|² + ρI_p ω_x²] dx (ρI_p
 //! about the mass centre): the consistent mass is then integrated from it with the element's
 //! interpolation (linear u and θ_x, Hermite v, w with θ_z = v′, θ_y = −w′; 5 Gauss points, exact
 //! for these polynomials), and the weight acting at the mass centre adds the distributed moment
@@ -64,6 +66,10 @@ pub struct BeamSection {
     /// Offset (y, z) of the mass centre from the reference axis in the local frame (m);
     /// `torsional_inertia` is about it (module docs). Default 0.
     pub mass_center: [f64; 2],
+    /// Product of the bending stiffness ∫E y z dA about the elastic centre in the local axes
+    /// (N·m²): nonzero when the section's principal axes are turned from the local ones (a
+    /// blade's structural twist; module docs). Default 0.
+    pub eiyz: f64,
 }
 
 /// One element at reference: length ℓ₀, frame E₀ (columns e₁ along the axis, e₂, e₃) and
@@ -176,7 +182,7 @@ impl BeamElement {
         let l = self.l0;
         let (ea, gj, eiy, eiz) = (sec.ea / l, sec.gj / l, sec.eiy / l, sec.eiz / l);
         let [ye, ze] = sec.elastic_center;
-        if ye == 0.0 && ze == 0.0 {
+        if ye == 0.0 && ze == 0.0 && sec.eiyz == 0.0 {
             return [
                 ea * d[0],
                 gj * (d[1] - d[4]),
@@ -190,7 +196,7 @@ impl BeamElement {
         // an offset elastic centre: the stretch of the reference axis couples with the
         // bending rotations, and the bending stiffnesses about the reference axis gain EA y², EA
         // z² and the product EA y z (module docs)
-        let (eiy_r, eiz_r, eyz) = (eiy + ea * ze * ze, eiz + ea * ye * ye, ea * ye * ze);
+        let (eiy_r, eiz_r, eyz) = (eiy + ea * ze * ze, eiz + ea * ye * ye, ea * ye * ze + sec.eiyz / l);
         let stretch = d[0] + ze * (d[5] - d[2]) - ye * (d[6] - d[3]); // (EA/ℓ)⁻¹ N
         let (by1, by2) = (4.0 * d[2] + 2.0 * d[5], 2.0 * d[2] + 4.0 * d[5]);
         let (bz1, bz2) = (4.0 * d[3] + 2.0 * d[6], 2.0 * d[3] + 4.0 * d[6]);
@@ -235,7 +241,8 @@ impl BeamElement {
 
     /// K = −∂Q/∂q of the elastic forces and R = −∂Q/∂q̇ of the damping (12 × 12 each,
     /// row-major) at state `s` (module docs: the material part exact, the geometric part by
-    /// central differences of B with steps of 1e-6 ℓ₀ and 1e-6 rad).
+    /// forward differences of B with steps of 1e-6 ℓ₀ and 1e-6 rad: half the cost of central
+    /// ones, an O(h) error far below what Newton's contraction notices).
     pub fn tangent(&self, s: &ElementState) -> ([f64; 144], [f64; 144]) {
         let (d, _) = self.deformations(s);
         let dv: [f64; 7] = std::array::from_fn(|k| d[k].v);
@@ -252,34 +259,22 @@ impl BeamElement {
                 r[row * 12 + c] = self.section.damping * v;
             }
         }
-        // geometric: Σⱼ sⱼ ∂Bⱼ/∂q_c by central differences
+        // geometric: Σⱼ sⱼ ∂Bⱼ/∂q_c by forward differences of B from this state's
         for c in 0..12 {
             let h = if c % 6 < 3 { 1e-6 * self.l0 } else { 1e-6 };
-            let mut bp = [[0.0; 12]; 7];
-            for (sign, dst) in [(1.0, 0usize), (-1.0, 1)] {
-                let mut st = *s;
-                let node = c / 6;
-                let a = c % 6;
-                if a < 3 {
-                    st.x[node][a] += sign * h;
-                } else {
-                    let mut axis = Vector3::zeros();
-                    axis[a - 3] = sign * h;
-                    st.t[node] = Rotation3::new(axis).into_inner() * st.t[node];
-                }
-                let (dd, _) = self.deformations(&st);
-                for j in 0..7 {
-                    for row in 0..12 {
-                        if dst == 0 {
-                            bp[j][row] = dd[j].d[row];
-                        } else {
-                            bp[j][row] = (bp[j][row] - dd[j].d[row]) / (2.0 * h);
-                        }
-                    }
-                }
+            let mut st = *s;
+            let node = c / 6;
+            let a = c % 6;
+            if a < 3 {
+                st.x[node][a] += h;
+            } else {
+                let mut axis = Vector3::zeros();
+                axis[a - 3] = h;
+                st.t[node] = Rotation3::new(axis).into_inner() * st.t[node];
             }
+            let (dd, _) = self.deformations(&st);
             for row in 0..12 {
-                k[row * 12 + c] += (0..7).map(|j| sf[j] * bp[j][row]).sum::<f64>();
+                k[row * 12 + c] += (0..7).map(|j| sf[j] * (dd[j].d[row] - d[j].d[row]) / h).sum::<f64>();
             }
         }
         (k, r)
@@ -458,6 +453,7 @@ mod tests {
             damping: 0.0,
             elastic_center: [0.0; 2],
             mass_center: [0.0; 2],
+            eiyz: 0.0,
         }
     }
 

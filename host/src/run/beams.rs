@@ -51,6 +51,7 @@ fn section(b: &BeamSpec, s: f64) -> BeamSection {
         damping: b.damping,
         elastic_center: st.elastic_center.unwrap_or([0.0; 2]),
         mass_center: st.mass_center.unwrap_or([0.0; 2]),
+        eiyz: st.eiyz.unwrap_or(0.0),
     }
 }
 
