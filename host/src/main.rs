@@ -218,13 +218,16 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
         if p.iterations > 0 {
             eprintln!(
                 "timings: in the steps, {} Newton iterations: loads, elements and residual {:.2} ms; matrix assembly {:.2} ms and \
-                 factorization {:.2} ms ({} factorizations); solves with kept factors {:.2} ms",
+                 factorization {:.2} ms ({} factorizations); solves with kept factors {:.2} ms; the loads' once-a-step work (radiation \
+                 history, a controller's call, a rotor's aerodynamics) {:.2} ms{}",
                 p.iterations,
                 1e3 * p.evaluate.as_secs_f64(),
                 1e3 * p.assemble.as_secs_f64(),
                 1e3 * p.factor.as_secs_f64(),
                 p.factorizations,
-                1e3 * p.reuse.as_secs_f64()
+                1e3 * p.reuse.as_secs_f64(),
+                1e3 * p.commit.as_secs_f64(),
+                if p.retries > 0 { format!("; {} steps retried with fresh factors", p.retries) } else { String::new() }
             );
         }
     }

@@ -54,6 +54,10 @@ pub struct Profile {
     /// Newton iterations and fresh factorizations of the full solve.
     pub iterations: usize,
     pub factorizations: usize,
+    /// Steps taken again with fresh factors at every iterate after modified Newton failed.
+    pub retries: usize,
+    /// The loads' commits (once a step: radiation history, a controller, a rotor's loads).
+    pub commit: std::time::Duration,
 }
 
 /// The dense linearization of [`System::linearization`].
@@ -132,6 +136,8 @@ pub struct System {
     v1: Vec<f64>,
     /// The joint-coordinate form, built at initialization when it applies.
     reduced: Option<Reduced>,
+    /// Fresh factors at every Newton iterate (the retry of a step whose modified Newton failed).
+    fresh_only: bool,
     jac: Vec<f64>,
     /// The converged accelerations of the two steps before the last, a_{n−1} and a_{n−2}, how
     /// many of them are valid, and the step they were taken with ([`System::step`]'s predictor).
@@ -206,6 +212,7 @@ impl System {
             dq: vec![0.0; n],
             v1: vec![0.0; n],
             reduced: None,
+            fresh_only: false,
             jac: vec![0.0; n * m],
             a_prev: [vec![0.0; n], vec![0.0; n]],
             prev_count: 0,
@@ -429,9 +436,20 @@ impl System {
             b.add_mass(o, f.m, sink);
             b.add_own_tangent(o, f, sink);
         }
-        for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
+        // the beams' element tangents (the costliest part: exact material part, geometric part
+        // by differences) computed on every core when there are many; written in the same order
+        let parallel = (f.k != 0.0 || f.r != 0.0) && self.beams.iter().map(|b| b.elements.len()).sum::<usize>() >= PARALLEL_ELEMENTS;
+        let tangents = if parallel { Some(beam_tangents(&self.beams)) } else { None };
+        for (i, (o, c)) in meshes(&self.layout, &self.cables, &self.beams).enumerate() {
             c.add_mass(o, f.m, sink);
-            c.add_own_tangent(o, f, sink);
+            match (&tangents, i.checked_sub(self.cables.len())) {
+                (Some(t), Some(b)) => {
+                    for (k, tk) in t[b].iter().enumerate() {
+                        self.beams[b].add_element_tangent(o, k, f, tk, sink);
+                    }
+                }
+                _ => c.add_own_tangent(o, f, sink),
+            }
         }
         for l in &self.loads {
             l.tangent(&view, f, sink);
@@ -711,10 +729,12 @@ impl System {
     /// Commits the current state to the loads' histories (the radiation memory) and advances
     /// them to t + h.
     pub fn commit_hydro(&mut self, h: f64) -> Result<(), SolverError> {
+        let clock = std::time::Instant::now();
         let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
         for l in self.loads.iter_mut() {
             l.commit(&view, self.t, h)?;
         }
+        self.profile.commit += clock.elapsed();
         Ok(())
     }
 
@@ -766,9 +786,24 @@ impl System {
                 self.a.copy_from_slice(&a_n);
             }
         }
+        let lambda_n = if self.layout.n + self.m > DENSE_MAX || !self.cables.is_empty() || !self.beams.is_empty() { Some(self.lambda.clone()) } else { None };
+        let a_start = lambda_n.as_ref().map(|_| self.a.clone());
         let result = match result {
             Ok(true) => Ok(()),
-            Ok(false) => self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report),
+            Ok(false) => match self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report) {
+                // modified Newton (kept factors) failed: the step again from its start with fresh
+                // factors at every iterate (a fast-turning rotor of beams at a large step)
+                Err(_) if lambda_n.is_some() => {
+                    self.a.copy_from_slice(a_start.as_ref().expect("saved"));
+                    self.lambda.copy_from_slice(lambda_n.as_ref().expect("saved"));
+                    self.fresh_only = true;
+                    self.profile.retries += 1;
+                    let r = self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report);
+                    self.fresh_only = false;
+                    r
+                }
+                r => r,
+            },
             Err(e) => Err(e),
         };
         if result.is_ok() {
@@ -906,7 +941,7 @@ impl System {
             // matrix that of an earlier state — the factorization, not the residual, is what a
             // step of hundreds of element dof costs): fresh factors when an update is more
             // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
-            let reuse = if sparse { self.factored_h == h && !slow && it < STALE_ITERATES } else { it == 1 };
+            let reuse = if self.fresh_only { false } else if sparse { self.factored_h == h && !slow && it < STALE_ITERATES } else { it == 1 };
             let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
             if refactored {
                 let start = std::time::Instant::now();
@@ -963,6 +998,29 @@ impl System {
 }
 
 /// The meshes (cables, then beams) as dof owners with their first dof.
+/// Beam elements in the system from which their tangents are computed on every core.
+pub const PARALLEL_ELEMENTS: usize = 16;
+
+/// Every beam's element tangents ([`Beam::element_tangent`]), the elements shared out over the
+/// available cores (scoped threads); the same values as one by one.
+fn beam_tangents(beams: &[Beam]) -> Vec<Vec<([f64; 144], [f64; 144])>> {
+    let jobs: Vec<(usize, usize)> = beams.iter().enumerate().flat_map(|(b, beam)| (0..beam.elements.len()).map(move |k| (b, k))).collect();
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).clamp(1, 8);
+    let mut flat = vec![([0.0; 144], [0.0; 144]); jobs.len()];
+    let chunk = jobs.len().div_ceil(threads);
+    std::thread::scope(|s| {
+        for (out, js) in flat.chunks_mut(chunk).zip(jobs.chunks(chunk)) {
+            s.spawn(move || {
+                for (o, &(b, k)) in out.iter_mut().zip(js) {
+                    *o = beams[b].element_tangent(k);
+                }
+            });
+        }
+    });
+    let mut it = flat.into_iter();
+    beams.iter().map(|b| it.by_ref().take(b.elements.len()).collect()).collect()
+}
+
 pub(crate) fn meshes<'a>(layout: &'a Layout, cables: &'a [Cable], beams: &'a [Beam]) -> impl Iterator<Item = (usize, &'a dyn DofOwner)> + 'a {
     let c = cables.iter().enumerate().map(move |(i, c)| (layout.cable(i), c as &dyn DofOwner));
     c.chain(beams.iter().enumerate().map(move |(i, b)| (layout.beam(i), b as &dyn DofOwner)))
