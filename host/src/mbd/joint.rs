@@ -16,7 +16,9 @@
 //! | fixed | 6 | point + a1⊥b2 + a1⊥c2 + b1⊥c2 |
 //! | planar (normal n) | 3 | d·n1 + n1⊥b2 + n1⊥c2 |
 //!
-//! (a, b, c) is an orthonormal frame completing the axis, attached to each body at equilibrium.
+//! (a, b, c) is an orthonormal frame completing the axis, attached to each body at equilibrium;
+//! a driven joint ([`Joint::drive`], a blade's pitch bearing) attaches side b's frame turned back
+//! by the drive angle about a, so its rows hold with side b turned by that angle.
 
 use super::owner::View;
 use super::rotation::complete_frame;
@@ -135,6 +137,25 @@ pub struct Joint {
     pub b: Attachment,
     /// Frame (axis, b, c) at equilibrium.
     pub frame: [Vector3<f64>; 3],
+    /// A driven joint: side b turned by this angle about the axis relative to side a (rad,
+    /// right-handed; set from outside, e.g. a blade's pitch), so its constraints hold at
+    /// R_b = R_a Rot(axis, angle) instead of R_b = R_a. Default none (0).
+    pub drive: Option<std::sync::Arc<Drive>>,
+}
+
+/// The angle of a driven joint ([`Joint::drive`]), shared with what sets it.
+#[derive(Debug, Default)]
+pub struct Drive(std::sync::atomic::AtomicU64);
+
+impl Drive {
+    /// The angle (rad).
+    pub fn get(&self) -> f64 {
+        f64::from_bits(self.0.load(std::sync::atomic::Ordering::Relaxed))
+    }
+    /// Sets the angle (rad).
+    pub fn set(&self, angle: f64) {
+        self.0.store(angle.to_bits(), std::sync::atomic::Ordering::Relaxed)
+    }
 }
 
 /// A constraint row: value and Jacobians with respect to (δr, δθ) of side a and side b.
@@ -189,7 +210,7 @@ impl Joint {
     pub fn between(name: String, kind: JointType, a: Attachment, b: Attachment, axis: Vector3<f64>) -> Joint {
         let ax = if axis.norm() > 0.0 { axis.normalize() } else { Vector3::z() };
         let (bb, cc) = complete_frame(&ax);
-        Joint { name, kind, a, b, frame: [ax, bb, cc] }
+        Joint { name, kind, a, b, frame: [ax, bb, cc], drive: None }
     }
 
     pub fn rows(&self) -> usize {
@@ -201,7 +222,12 @@ impl Joint {
         let ga = geo(&self.a, view);
         let gb = geo(&self.b, view);
         let fa: [Vector3<f64>; 3] = [ga.rot * self.frame[0], ga.rot * self.frame[1], ga.rot * self.frame[2]];
-        let fb: [Vector3<f64>; 3] = [gb.rot * self.frame[0], gb.rot * self.frame[1], gb.rot * self.frame[2]];
+        // a driven joint: side b's frame turned back by the angle, fb = R_b Rot(axis, −angle) f
+        let rb = match &self.drive {
+            Some(d) if d.get() != 0.0 => gb.rot * UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(self.frame[0]), -d.get()),
+            _ => gb.rot,
+        };
+        let fb: [Vector3<f64>; 3] = [rb * self.frame[0], rb * self.frame[1], rb * self.frame[2]];
         let mut k = 0;
         let mut push = |r: Row| {
             out[k] = r;
@@ -273,6 +299,43 @@ mod tests {
         let mut rows = vec![Row::default(); j.rows()];
         j.evaluate(&view, &mut rows);
         rows
+    }
+
+    /// A driven fixed joint holds (Φ = 0) with side b turned by the drive angle about the axis,
+    /// and not without the turn; its Jacobian matches central differences.
+    #[test]
+    fn test_joint_drive_turns_side_b() {
+        let (cg1, cg2) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 0.2, 0.0));
+        let point = Vector3::new(0.5, 0.1, 0.0);
+        let axis = Vector3::new(1.0, 0.2, 0.0).normalize();
+        let mut j = Joint::new("pitch".into(), JointType::Fixed, Some((0, cg1)), Some((1, cg2)), point, axis);
+        let d = std::sync::Arc::new(Drive::default());
+        d.set(0.4);
+        j.drive = Some(d);
+        let q1 = UnitQuaternion::from_scaled_axis(Vector3::new(0.1, -0.3, 0.2));
+        let turn = UnitQuaternion::from_scaled_axis(axis * 0.4);
+        // side b turned by 0.4 about the axis (through the point) relative to side a
+        let q2 = q1 * turn;
+        let p_world = cg1 + q1 * (point - cg1);
+        let r2 = p_world - q2 * (point - cg2);
+        let poses = [Pose { r: cg1, q: q1 }, Pose { r: r2, q: q2 }];
+        let rows = rows_at(&j, &poses, [cg1, cg2]);
+        assert!(rows.iter().all(|r| r.value.abs() < 1e-12), "{:?}", rows.iter().map(|r| r.value).collect::<Vec<_>>());
+        let unturned = [poses[0], Pose { r: p_world - q1 * (point - cg2), q: q1 }];
+        assert!(rows_at(&j, &unturned, [cg1, cg2]).iter().any(|r| r.value.abs() > 0.1));
+        let h = 1e-6;
+        for d in 0..6 {
+            let mut inc = [0.0; 6];
+            inc[d] = h;
+            let plus = [poses[0], poses[1].incremented(&inc)];
+            inc[d] = -h;
+            let minus = [poses[0], poses[1].incremented(&inc)];
+            let (rp, rm) = (rows_at(&j, &plus, [cg1, cg2]), rows_at(&j, &minus, [cg1, cg2]));
+            for r in 0..6 {
+                let fd = (rp[r].value - rm[r].value) / (2.0 * h);
+                assert!((fd - rows[r].jb[d]).abs() < 1e-7, "dof {d} row {r}: {fd} vs {}", rows[r].jb[d]);
+            }
+        }
     }
 
     /// The Jacobians agree with central differences of Φ for every joint type.

@@ -31,7 +31,7 @@ pub mod system;
 pub use body::{Pose, Prescribed, RigidBody, Twist};
 pub use error::SolverError;
 pub use integrator::GeneralizedAlpha;
-pub use joint::{Attachment, Joint, JointType};
+pub use joint::{Attachment, Drive, Joint, JointType};
 pub use load::Load;
 pub use pto::{Pto, PtoLaw, PtoLoad};
 pub use system::{Linearization, StaticOptions, StaticReport, StepReport, System};
