@@ -12,11 +12,13 @@
 //! - [`catenary`]: the closed-form elastic catenary with a grounded part (initial shapes, checks);
 //! - [`line_loads`]: the distributed loads on a cable — [`buoyancy`], [`seabed`] contact with
 //!   friction, [`morison`] drag, fluid inertia and added mass — in the [`water`] of the case;
-//! - [`beam_loads`]: buoyancy and Morison loads on a beam in the water.
+//! - [`beam_loads`]: buoyancy and Morison loads on a beam in the water;
+//! - [`blade_structure`]: a blade's distributed structure and its beam sections.
 
 pub mod ancf_cable;
 pub mod beam;
 pub mod beam_loads;
+pub mod blade_structure;
 pub mod buoyancy;
 pub mod cable;
 pub mod catenary;
@@ -31,6 +33,7 @@ pub mod water;
 pub use ancf_cable::{CableSection, StrainMeasure};
 pub use beam::Beam;
 pub use beam_loads::BeamLoads;
+pub use blade_structure::BladeStructure;
 pub use cable::Cable;
 pub use corotational_beam::{BeamElement, BeamSection};
 pub use line_loads::LineLoads;
