@@ -100,17 +100,46 @@ fn residual(phi: f64, sec: &Section, polar: &Polar, vx: f64, vy: f64, o: &BemOpt
     (r, Some((ind.a, kp / (1.0 - kp), f)))
 }
 
+/// Half-width of the bracket around a previous solution's φ that [`solve_section_near`] tries
+/// first (rad).
+pub const NEAR_BRACKET: f64 = 0.03;
+
+/// [`solve_section`] started near `guess`, the section's φ at the last time step: Brent's
+/// method on [guess − δ, guess + δ] (δ = [`NEAR_BRACKET`], within (0, π/2)) when R changes sign
+/// there — a few residual evaluations instead of a dozen on a slowly changing inflow — else the
+/// full search. The root found is within the tolerance of the full search's (the same root
+/// while R has one root in (0, π/2), the turbine case).
+pub fn solve_section_near(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o: &BemOptions, guess: f64) -> SectionSolution {
+    let eps = 1e-6;
+    let usable = vx > 0.0 && vy > 0.0 && guess > eps && guess < PI / 2.0 && !((o.hub_loss && sec.r <= sec.r_hub) || (o.tip_loss && sec.r >= sec.r_tip));
+    if usable {
+        let (lo, hi) = ((guess - NEAR_BRACKET).max(eps), (guess + NEAR_BRACKET).min(PI / 2.0));
+        let f = |phi: f64| residual(phi, sec, polar, vx, vy, o).0;
+        // brent refuses a bracket without a sign change (None): then the full search
+        if let Some(phi) = brent(f, lo, hi, PHI_TOLERANCE, 200) {
+            if let (_, Some((a, ap, fl))) = residual(phi, sec, polar, vx, vy, o) {
+                return section_loads(sec, polar, vx, vy, rho, phi, a, ap, fl);
+            }
+        }
+    }
+    solve_section(sec, polar, vx, vy, rho, o)
+}
+
+/// The section's state and loads at the inflow angle φ with inductions a, a′ and loss F.
+#[allow(clippy::too_many_arguments)]
+fn section_loads(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, phi: f64, a: f64, ap: f64, f: f64) -> SectionSolution {
+    let alpha = phi - sec.theta;
+    let c = polar.at(alpha);
+    let (s, co) = phi.sin_cos();
+    let (cn, ct) = (c.cl * co + c.cd * s, c.cl * s - c.cd * co);
+    let w2 = (vx * (1.0 - a)).powi(2) + (vy * (1.0 + ap)).powi(2);
+    let q = 0.5 * rho * w2 * sec.chord;
+    SectionSolution { phi, alpha, a, ap, f, cl: c.cl, cd: c.cd, cm: c.cm, w: w2.sqrt(), np: q * cn, tp: q * ct }
+}
+
 /// Solves the section in the inflow (V_x, V_y) (module docs); air density `rho`.
 pub fn solve_section(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o: &BemOptions) -> SectionSolution {
-    let loads = |phi: f64, a: f64, ap: f64, f: f64| {
-        let alpha = phi - sec.theta;
-        let c = polar.at(alpha);
-        let (s, co) = phi.sin_cos();
-        let (cn, ct) = (c.cl * co + c.cd * s, c.cl * s - c.cd * co);
-        let w2 = (vx * (1.0 - a)).powi(2) + (vy * (1.0 + ap)).powi(2);
-        let q = 0.5 * rho * w2 * sec.chord;
-        SectionSolution { phi, alpha, a, ap, f, cl: c.cl, cd: c.cd, cm: c.cm, w: w2.sqrt(), np: q * cn, tp: q * ct }
-    };
+    let loads = |phi: f64, a: f64, ap: f64, f: f64| section_loads(sec, polar, vx, vy, rho, phi, a, ap, f);
     if (o.hub_loss && sec.r <= sec.r_hub) || (o.tip_loss && sec.r >= sec.r_tip) {
         return SectionSolution { phi: vx.atan2(vy), alpha: vx.atan2(vy) - sec.theta, ..Default::default() };
     }
@@ -128,4 +157,29 @@ pub fn solve_section(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o
     }
     // no bracket (a degenerate polar): the section without induction
     loads(vx.atan2(vy), 0.0, 0.0, 1.0)
+}
+
+/// ∂(N′, T′)/∂(V_x, V_y) of a solved section with its induced velocities frozen (the frozen-wake
+/// linearization: u_x = V_x − a V_x⁰ and u_y = V_y + a′ V_y⁰ move with the inflow, a and a′ held),
+/// by central differences of the section loads N′ = ½ρW²c c_n, T′ = ½ρW²c c_t at
+/// φ = atan2(u_x, u_y): the aerodynamic damping of a section that moves through the air. Zero
+/// for a section without load (beyond the tip or the hub).
+pub fn frozen_wake_jacobian(sec: &Section, polar: &Polar, sol: &SectionSolution, vx: f64, vy: f64, rho: f64) -> [[f64; 2]; 2] {
+    if sol.np == 0.0 && sol.tp == 0.0 {
+        return [[0.0; 2]; 2];
+    }
+    let (ux, uy) = (vx * (1.0 - sol.a), vy * (1.0 + sol.ap));
+    let load = |ux: f64, uy: f64| {
+        let phi = ux.atan2(uy);
+        let c = polar.at(phi - sec.theta);
+        let (s, co) = phi.sin_cos();
+        let q = 0.5 * rho * (ux * ux + uy * uy) * sec.chord;
+        (q * (c.cl * co + c.cd * s), q * (c.cl * s - c.cd * co))
+    };
+    let h = 1e-4 * (ux * ux + uy * uy).sqrt().max(1.0);
+    let (nx1, tx1) = load(ux + h, uy);
+    let (nx0, tx0) = load(ux - h, uy);
+    let (ny1, ty1) = load(ux, uy + h);
+    let (ny0, ty0) = load(ux, uy - h);
+    [[(nx1 - nx0) / (2.0 * h), (ny1 - ny0) / (2.0 * h)], [(tx1 - tx0) / (2.0 * h), (ty1 - ty0) / (2.0 * h)]]
 }

@@ -11,11 +11,13 @@
 //!   sheared steady wind, with cone and shaft tilt;
 //! - [`blade_file`]: the project's own blade and airfoil files (CSV);
 //! - [`wind`]: the free wind of a run (steady or steps, power-law shear);
-//! - [`rotor_load`]: the loads of a rigid rotor at its current pose and velocity.
+//! - [`rotor_load`]: the loads of a rigid rotor at its current pose and velocity;
+//! - [`blade_load`]: the loads of flexible blades (beams) on the nodes.
 
 pub mod aerodyn_files;
 pub mod bem;
 pub mod blade_file;
+pub mod blade_load;
 pub mod induction;
 pub mod losses;
 pub mod polar;
@@ -27,5 +29,6 @@ pub mod wind;
 pub use bem::{BemOptions, Section, SectionSolution};
 pub use polar::Polar;
 pub use rotor::{BladeStation, Performance, Rotor, SteadyWind};
+pub use blade_load::{FlexibleRotorAero, StationDamping};
 pub use rotor_load::{RigidRotorAero, RotorLoads};
 pub use wind::{Wind, WindHistory};

@@ -24,7 +24,7 @@
 //! rotor), a skewed-wake correction (AeroDyn's SkewMod), dynamic inflow and unsteady airfoil
 //! aerodynamics, tower shadow.
 
-use super::bem::{solve_section, Section};
+use super::bem::{solve_section, solve_section_near, Section};
 use super::rotor::Rotor;
 use super::wind::Wind;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -121,11 +121,19 @@ impl RigidRotorAero {
     /// The loads (module docs) at pose (r, q), velocity (v, ω), time t, collective pitch (rad),
     /// air density rho.
     #[allow(clippy::too_many_arguments)]
-    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, wind: &Wind, t: f64, pitch: f64, rho: f64) -> RotorLoads {
+    ///
+    /// `phis` keeps each section's inflow angle (blade after blade) from one call to the next:
+    /// a section starts its root search near it ([`super::bem::solve_section_near`]); empty,
+    /// it is filled by a full search.
+    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, wind: &Wind, t: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>) -> RotorLoads {
         let ro = &self.rotor;
         let n = self.axis(q);
         let apex = q * self.apex;
         let mut out = RotorLoads::default();
+        let fresh = phis.len() != self.nodes.len() * ro.stations.len();
+        if fresh {
+            phis.clear();
+        }
         for (b, blade) in self.nodes.iter().enumerate() {
             let root = q * self.roots[b];
             let (mut m_root, mut f_blade) = (Vector3::zeros(), Vector3::zeros());
@@ -135,7 +143,17 @@ impl RigidRotorAero {
                 let (xl, et) = (q * nd.xl, q * nd.et);
                 let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
                 let sec = Section { r: ro.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: ro.blades as f64, r_tip: ro.r_tip, r_hub: ro.r_hub };
-                let sol = solve_section(&sec, &ro.polars[st.airfoil], vrel.dot(&xl), -vrel.dot(&et), rho, &ro.options);
+                let (vx, vy) = (vrel.dot(&xl), -vrel.dot(&et));
+                let sol = if fresh {
+                    let s = solve_section(&sec, &ro.polars[st.airfoil], vx, vy, rho, &ro.options);
+                    phis.push(s.phi);
+                    s
+                } else {
+                    let i = b * ro.stations.len() + k;
+                    let s = solve_section_near(&sec, &ro.polars[st.airfoil], vx, vy, rho, &ro.options, phis[i]);
+                    phis[i] = s.phi;
+                    s
+                };
                 let f = (xl * sol.np + et * sol.tp) * nd.weight;
                 f_blade += f;
                 out.moment += s.cross(&f);
