@@ -1147,6 +1147,9 @@ impl LoadedCase {
         turbine::check(c)?;
         if let Some(r) = &c.rotor {
             self.check_file("[rotor] blade", &r.blade)?;
+            if let Some(f) = &r.structure {
+                self.check_file("[rotor] structure", f)?;
+            }
         }
         if let Some(ct) = &c.controller {
             let hint = " (the README's set-up installs ROSCO's libdiscon.so into fmpy_tests/.venv)";

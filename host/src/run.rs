@@ -418,6 +418,8 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
         }
     }
+    // the turbine first: rigid blades change the rotor body's mass and CG
+    let mut turbine_parts = turbine::build_turbine(case, &mut bodies, c.beams.len(), out_dir)?;
     let find = |name: &str, what: &str| -> Result<Option<usize>, String> {
         if name == "ground" {
             return Ok(None);
@@ -491,8 +493,9 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         ptos.push(Pto { name, rotational, law, a: side(a, p1), b: side(b, p2), axis: e, x0 });
     }
 
-    // --- a turbine's rotor: its shaft joint after the user's, its load after the PTOs
-    let turbine = turbine::build_turbine(case, &mut bodies, &mut joints, out_dir)?;
+    // --- a turbine's rotor: its shaft joint after the user's, its load after the PTOs, its
+    // flexible blades after the case's beams
+    joints.extend(turbine_parts.as_mut().map(|t| t.shaft.clone()));
 
     // --- loads: the hydrodynamics, then the PTOs, then the turbine (the bodies' linear springs
     // are added first by System::new)
@@ -504,8 +507,14 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     for p in ptos {
         loads.push(Box::new(PtoLoad::new(p)));
     }
-    if let Some(t) = turbine {
-        loads.push(Box::new(t));
+    let mut blades = Vec::new();
+    let mut pitch_bearings = Vec::new();
+    let mut turbine_hub = None;
+    if let Some(t) = turbine_parts {
+        loads.push(Box::new(t.load));
+        blades = t.blades;
+        pitch_bearings = t.pitch_bearings;
+        turbine_hub = Some(t.hub);
     }
 
     // --- mooring lines: cables, their end pins and loads (after the user's joints and loads)
@@ -569,9 +578,15 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         columns.push(format!("{name}.tension_b"));
     }
     // beams: their meshes and end welds after the lines' joints
-    let (beams, beam_joints, welds) = beams::build_beams(case, &bodies, 0);
+    let (mut beams, mut beam_joints, mut welds) = beams::build_beams(case, &bodies, 0);
     if let Some(water) = &water {
         loads.extend(beams::beam_loads(case, &beams, water));
+    }
+    let blade_range = beams.len()..beams.len() + blades.len();
+    for (blade, bearing) in blades.into_iter().zip(pitch_bearings) {
+        welds.push([Some(beam_joints.len()), None]);
+        beam_joints.push(bearing);
+        beams.push(blade);
     }
     let beam_welds: Vec<[Option<usize>; 2]> = welds.iter().map(|w| w.map(|e| e.map(|i| joints.len() + i))).collect();
     joints.extend(beam_joints);
@@ -631,6 +646,9 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 system.solve_static(&opts).map_err(|e| err(case, format!("[statics]: the lines' static equilibrium at the offsets: {e}")))?;
             }
         }
+    }
+    if let Some(hub) = turbine_hub {
+        turbine::spin_blades(&mut system, hub, blade_range);
     }
     Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, n_user_joints, fields, beam_welds })
 }

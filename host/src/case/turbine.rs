@@ -31,6 +31,13 @@
 //! hub_loss = true
 //! tangential_induction = true
 //! drag_in_induction = true    # both AIDrag and TIDrag
+//! structure = "blade_structure.csv"  # the blades' structure ([`crate::fea::blade_structure`]);
+//!                             # default none: the rotor body holds the blades' mass
+//! rigid = true                # rigid blades (the structure's mass added to the rotor body),
+//!                             # or flexible ones: beams `blade<k>` welded to the hub by pitch
+//!                             # bearings `<body>.pitch<k>` that turn them by the pitch; default true
+//! blade_elements = 10         # beam elements per flexible blade; default 10
+//! blade_damping = 0.0         # their stiffness-proportional β (s); default 0
 //!
 //! [controller]                # a Bladed-style DISCON library, called once per step
 //! library = "libdiscon.so"    # `${NAME}` expands an environment variable
@@ -134,6 +141,23 @@ pub struct RotorSpec {
     pub tangential_induction: bool,
     #[serde(default = "yes")]
     pub drag_in_induction: bool,
+    /// The blades' structure ([`crate::fea::blade_structure`]): their mass in a rigid rotor, or
+    /// their beams. Default none (the rotor body's mass is the whole rotor's).
+    pub structure: Option<PathBuf>,
+    /// Rigid blades (their structure's mass lumped into the rotor body) or flexible ones (beams
+    /// welded to the hub through pitch bearings). Default true.
+    #[serde(default = "yes")]
+    pub rigid: bool,
+    /// Beam elements per flexible blade. Default 10.
+    #[serde(default = "ten")]
+    pub blade_elements: usize,
+    /// Stiffness-proportional damping β of the flexible blades (s). Default 0.
+    #[serde(default)]
+    pub blade_damping: f64,
+}
+
+fn ten() -> usize {
+    10
 }
 
 /// `[controller]`.
@@ -224,6 +248,13 @@ pub fn check(case: &super::Case) -> Result<(), String> {
     if !(r.generator_efficiency > 0.0 && r.generator_efficiency <= 100.0) {
         return Err(format!("[rotor] generator_efficiency = {}: must be in (0, 100] (%)", r.generator_efficiency));
     }
+    if !r.rigid && r.structure.is_none() {
+        return Err("[rotor] rigid = false needs `structure` (the blades' beam properties)".into());
+    }
+    if r.blade_elements == 0 {
+        return Err("[rotor] blade_elements = 0: must be ≥ 1".into());
+    }
+    super::non_negative("[rotor] blade_damping", r.blade_damping)?;
     if r.fixed_speed && case.controller.is_some() {
         return Err("[rotor] fixed_speed = true holds the speed itself: remove it or the [controller]".into());
     }

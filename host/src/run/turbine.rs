@@ -8,29 +8,80 @@
 //! rotor and generator speeds, pitch, torque, power and hub-height wind; its pitch and torque
 //! demands apply as they come (ideal actuators: the `DISCON.IN` of the IEA 15 MW sets PA_Mode = 0,
 //! and ROSCO limits the pitch rate itself); then the aerodynamic loads are computed at that state
-//! with the new pitch, and held over the step. The generator torque is evaluated at every Newton
-//! iterate (with its damping in the iteration matrix when the speed is held).
+//! with the new pitch, and held over the step — for flexible blades with their velocity part
+//! implicit (f = f_n + D (v − v_n), [`crate::aero::blade_load`]) and the pitch bearings turned to
+//! the new pitch. The generator torque is evaluated at every Newton iterate (with its damping
+//! in the iteration matrix when the speed is held).
 //!
 //! Output columns: `rotor.speed` (rad/s), `rotor.rpm`, `rotor.azimuth` (deg, blade 1, 0 up),
 //! `rotor.thrust` (N), `rotor.torque` (aerodynamic, N·m), `rotor.power` (aerodynamic, W),
 //! `generator.speed` (rad/s, HSS), `generator.torque` (N·m, HSS), `generator.power` (electrical,
 //! W), `blade.pitch` (rad), `wind.speed` (free wind at the apex, m/s), `blade<k>.root_Moop` and
-//! `blade<k>.root_Mip` (aerodynamic root moments out of and in the rotor plane, N·m).
+//! `blade<k>.root_Mip` (aerodynamic root moments out of and in the rotor plane, N·m); flexible
+//! blades add `blade<k>.tip_oop`, `blade<k>.tip_ip` (the tip's deflection from the undeformed
+//! blade on the moving hub, along the shaft axis and along the blade's direction of motion, m)
+//! and, as beams, `blade<k>.base_Fx … base_Mz` (the root section loads, x along the blade).
 
 use crate::aero::blade_file::read_blade;
-use crate::aero::{BemOptions, RigidRotorAero, Rotor, RotorLoads, Wind, WindHistory};
+use crate::aero::{BemOptions, FlexibleRotorAero, RigidRotorAero, Rotor, RotorLoads, StationDamping, Wind, WindHistory};
 use crate::case::turbine::WindKind;
 use crate::case::{LoadedCase, GROUND};
 use crate::control::generator::HOLD_GAIN;
 use crate::control::{Discon, Generator, GeneratorLaw, Measurements};
 use crate::mbd::owner::{Krm, Pattern, Sink, View};
-use crate::mbd::{Joint, JointType, Load, RigidBody, SolverError};
-use nalgebra::Vector3;
+use crate::fea::{Beam, BladeStructure};
+use crate::mbd::{Attachment, Drive, Joint, JointType, Load, RigidBody, SolverError, System};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use std::sync::Arc;
 use std::path::Path;
+
+/// Rigid or flexible blades' aerodynamics.
+enum Aero {
+    Rigid(RigidRotorAero),
+    Flexible(FlexibleRotorAero),
+}
+
+impl Aero {
+    fn rotor(&self) -> &Rotor {
+        match self {
+            Aero::Rigid(a) => &a.rotor,
+            Aero::Flexible(a) => &a.rotor,
+        }
+    }
+    fn axis(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        match self {
+            Aero::Rigid(a) => a.axis(q),
+            Aero::Flexible(a) => a.axis(q),
+        }
+    }
+    fn apex(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        match self {
+            Aero::Rigid(a) => a.apex(r, q),
+            Aero::Flexible(a) => a.apex(r, q),
+        }
+    }
+    fn blade1_radial(&self, q: &UnitQuaternion<f64>) -> Vector3<f64> {
+        match self {
+            Aero::Rigid(a) => a.blade1_radial(q),
+            Aero::Flexible(a) => a.blade1_radial(q),
+        }
+    }
+}
 
 /// The rotor, its drivetrain and controller as one load (module docs).
 pub struct TurbineLoad {
-    aero: RigidRotorAero,
+    aero: Aero,
+    /// Flexible blades: the pitch the beams were built at, the pitch bearings' drives and the
+    /// held nodal loads (per blade, 6 per node).
+    pitch_ref: f64,
+    drives: Vec<Arc<Drive>>,
+    nodal: Vec<Vec<f64>>,
+    /// The stations' aerodynamic damping and the node velocities they were linearized at.
+    damping: Vec<Vec<StationDamping>>,
+    v_held: Vec<Vec<f64>>,
+    /// The sections' inflow angles of the last solution (warm starts of the BEM root search).
+    phis: Vec<Vec<f64>>,
+    phis_rigid: Vec<f64>,
     wind: Wind,
     rho: f64,
     rotor: usize,
@@ -38,13 +89,18 @@ pub struct TurbineLoad {
     generator: Generator,
     controller: Option<Discon>,
     pitch: f64,
-    /// The aerodynamic loads held over the step (None before the first evaluation).
+    /// The aerodynamic loads held over the step (None before the first evaluation), and
+    /// whether a step has committed them.
     held: Option<RotorLoads>,
+    committed: bool,
     /// Shaft axis and the upward normal to it at reference (for the azimuth).
     n0: Vector3<f64>,
     up0: Vector3<f64>,
     // outputs at the last evaluation
     omega: f64,
+    /// Flexible blades' tip deflections (out of plane along the shaft axis, in plane along the
+    /// blade's direction of motion), per blade.
+    tips: Vec<f64>,
     axis: Vector3<f64>,
     azimuth: f64,
     last: Measurements,
@@ -58,9 +114,20 @@ impl TurbineLoad {
         ((r.twist.w - wn).dot(&n), n)
     }
 
-    fn aero_loads(&self, bodies: &[RigidBody], t: f64) -> RotorLoads {
-        let r = &bodies[self.rotor];
-        self.aero.loads(&r.pose.r, &r.pose.q, &r.twist.v, &r.twist.w, &self.wind, t, self.pitch, self.rho)
+    /// The aerodynamic loads at the current state, held over the step (with the flexible
+    /// blades' damping and the node velocities it is linearized at).
+    fn hold(&mut self, view: &View, t: f64) {
+        let r = &view.bodies[self.rotor];
+        let l = match &self.aero {
+            Aero::Rigid(a) => a.loads(&r.pose.r, &r.pose.q, &r.twist.v, &r.twist.w, &self.wind, t, self.pitch, self.rho, &mut self.phis_rigid),
+            Aero::Flexible(a) => {
+                for (v, blade) in self.v_held.iter_mut().zip(&a.blades) {
+                    v.copy_from_slice(&view.beams[blade.beam].v);
+                }
+                a.loads(&r.pose.r, &r.pose.q, view.beams, &self.wind, t, self.pitch, self.pitch_ref, self.rho, &mut self.nodal, &mut self.damping, &mut self.phis)
+            }
+        };
+        self.held = Some(l);
     }
 
     fn hub_wind(&self, bodies: &[RigidBody], t: f64) -> f64 {
@@ -76,7 +143,7 @@ impl TurbineLoad {
             time: t,
             dt,
             pitch: [self.pitch; 3],
-            blades: self.aero.rotor.blades,
+            blades: self.aero.rotor().blades,
             rotor_speed: omega,
             generator_speed: g.ratio * omega,
             generator_torque: g.generator_torque(omega),
@@ -103,17 +170,43 @@ impl Load for TurbineLoad {
             // a static solve holds the bodies: no rotor loads (and none kept for the run)
             return Ok(());
         }
-        if self.held.is_none() {
-            self.held = Some(self.aero_loads(view.bodies, t));
+        if !self.committed {
+            // before the first step (a static solve's last evaluation, the initial
+            // accelerations): the loads of the current state
+            self.hold(view, t);
             self.last.wind_speed = self.hub_wind(view.bodies, t);
         }
         let (omega, n) = self.state(view.bodies);
         let tau = self.generator.shaft_torque(omega);
         if let Some(o) = view.layout.body(self.rotor) {
             let l = self.held.as_ref().expect("held loads");
+            let rigid = matches!(self.aero, Aero::Rigid(_));
             for d in 0..3 {
-                q[o + d] += l.force[d];
-                q[o + 3 + d] += l.moment[d] - tau * n[d];
+                if rigid {
+                    q[o + d] += l.force[d];
+                    q[o + 3 + d] += l.moment[d];
+                }
+                q[o + 3 + d] -= tau * n[d];
+            }
+        }
+        if let Aero::Flexible(a) = &self.aero {
+            for (b, blade) in a.blades.iter().enumerate() {
+                let o = view.layout.beam(blade.beam);
+                for (k, v) in self.nodal[b].iter().enumerate() {
+                    q[o + k] += v;
+                }
+                // f = f_n + D (v − v_n) at each station
+                let (v, v0) = (&view.beams[blade.beam].v, &self.v_held[b]);
+                for sd in &self.damping[b] {
+                    let (e, xi) = (sd.element, sd.xi);
+                    let dv = Vector3::from_fn(|c, _| (1.0 - xi) * (v[6 * e + c] - v0[6 * e + c]) + xi * (v[6 * e + 6 + c] - v0[6 * e + 6 + c]));
+                    let df = sd.d * dv;
+                    for (node, share) in [(e, 1.0 - xi), (e + 1, xi)] {
+                        for c in 0..3 {
+                            q[o + 6 * node + c] += share * df[c];
+                        }
+                    }
+                }
             }
         }
         if let Some(o) = self.nacelle.and_then(|i| view.layout.body(i)) {
@@ -123,6 +216,19 @@ impl Load for TurbineLoad {
         }
         self.omega = omega;
         self.axis = n;
+        if let Aero::Flexible(a) = &self.aero {
+            // tip deflections from where the undeformed blade would be on the moving hub
+            let hub = &view.bodies[self.rotor];
+            self.tips.clear();
+            for blade in &a.blades {
+                let x = view.beams[blade.beam].x.last().copied().unwrap_or_default();
+                let rigid = hub.pose.r + hub.pose.q * (blade.nodes.last().copied().unwrap_or_default() - hub.equilibrium);
+                let et = hub.pose.q * n.cross(&(blade.axis - self.n0 * blade.axis.dot(&self.n0)).normalize());
+                let d = x - rigid;
+                self.tips.push(d.dot(&n));
+                self.tips.push(d.dot(&et));
+            }
+        }
         let r = &view.bodies[self.rotor];
         let e = self.aero.blade1_radial(&r.pose.q);
         let e = self.nacelle.map(|i| view.bodies[i].pose.q.inverse() * e).unwrap_or(e);
@@ -130,8 +236,25 @@ impl Load for TurbineLoad {
         Ok(())
     }
 
-    /// R = D n nᵀ (rotor, rotor), −D n nᵀ (rotor, nacelle), … of a held speed.
+    /// R = D n nᵀ (rotor, rotor), −D n nᵀ (rotor, nacelle), … of a held speed; R = −D s_i s_j
+    /// of the flexible blades' stations (their aerodynamic damping, shared by the nodes).
     fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
+        if let Aero::Flexible(a) = &self.aero {
+            if f.r != 0.0 {
+                for (b, blade) in a.blades.iter().enumerate() {
+                    let o = view.layout.beam(blade.beam);
+                    for sd in &self.damping[b] {
+                        let block: Vec<f64> = (0..9).map(|k| -sd.d[(k / 3, k % 3)]).collect();
+                        let shares = [(sd.element, 1.0 - sd.xi), (sd.element + 1, sd.xi)];
+                        for (ni, si) in shares {
+                            for (nj, sj) in shares {
+                                sink.add_block(o + 6 * ni, o + 6 * nj, 3, 3, &block, 3, f.r * si * sj);
+                            }
+                        }
+                    }
+                }
+            }
+        }
         let d = self.generator.damping() * f.r;
         if d == 0.0 {
             return;
@@ -150,6 +273,15 @@ impl Load for TurbineLoad {
     }
 
     fn pattern(&self, view: &View, out: &mut Pattern) {
+        if let Aero::Flexible(a) = &self.aero {
+            for blade in &a.blades {
+                let o = view.layout.beam(blade.beam);
+                let nodes = view.beams[blade.beam].n_nodes();
+                for e in 0..nodes - 1 {
+                    out.block(o + 6 * e..o + 6 * e + 9, o + 6 * e..o + 6 * e + 9);
+                }
+            }
+        }
         if self.generator.damping() == 0.0 {
             return;
         }
@@ -169,8 +301,13 @@ impl Load for TurbineLoad {
             self.pitch = d.pitch;
             self.generator.law = GeneratorLaw::Torque(d.generator_torque);
         }
+        for d in &self.drives {
+            // the pitch bearing turns the blade toward feather: −Δβ about its root-to-tip axis
+            d.set(-(self.pitch - self.pitch_ref));
+        }
         self.last = m;
-        self.held = Some(self.aero_loads(view.bodies, t));
+        self.hold(view, t);
+        self.committed = true;
         Ok(())
     }
 
@@ -178,9 +315,15 @@ impl Load for TurbineLoad {
         for s in ["rotor.speed", "rotor.rpm", "rotor.azimuth", "rotor.thrust", "rotor.torque", "rotor.power", "generator.speed", "generator.torque", "generator.power", "blade.pitch", "wind.speed"] {
             out.push(s.to_string());
         }
-        for b in 1..=self.aero.rotor.blades {
+        for b in 1..=self.aero.rotor().blades {
             out.push(format!("blade{b}.root_Moop"));
             out.push(format!("blade{b}.root_Mip"));
+        }
+        if matches!(self.aero, Aero::Flexible(_)) {
+            for b in 1..=self.aero.rotor().blades {
+                out.push(format!("blade{b}.tip_oop"));
+                out.push(format!("blade{b}.tip_ip"));
+            }
         }
     }
 
@@ -189,10 +332,11 @@ impl Load for TurbineLoad {
         let g = &self.generator;
         let w = self.omega;
         out.extend_from_slice(&[w, w * 30.0 / std::f64::consts::PI, self.azimuth, l.thrust, l.torque, l.torque * w, g.ratio * w, g.generator_torque(w), g.electrical_power(w), self.pitch, self.last.wind_speed]);
-        for b in 0..self.aero.rotor.blades {
+        for b in 0..self.aero.rotor().blades {
             out.push(l.root_out_of_plane.get(b).copied().unwrap_or(0.0));
             out.push(l.root_in_plane.get(b).copied().unwrap_or(0.0));
         }
+        out.extend_from_slice(&self.tips);
     }
 
     fn as_any(&self) -> &dyn std::any::Any {
@@ -200,10 +344,75 @@ impl Load for TurbineLoad {
     }
 }
 
-/// The case's turbine, if it has a `[rotor]`: adds the shaft joint to `joints`, the generator
-/// inertia and initial spin to the rotor body, and returns the load. `out_dir` receives the
-/// controller's own files (`<case>.RO*`).
-pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], joints: &mut Vec<Joint>, out_dir: &Path) -> Result<Option<TurbineLoad>, String> {
+/// What [`build_turbine`] adds to the system.
+pub struct Turbine {
+    pub load: TurbineLoad,
+    /// The low-speed shaft (after the case's joints).
+    pub shaft: Joint,
+    /// Flexible blades (after the case's beams) and their pitch bearings (with the beams' welds).
+    pub blades: Vec<Beam>,
+    pub pitch_bearings: Vec<Joint>,
+    /// The rotor body's index.
+    pub hub: usize,
+}
+
+/// Adds the blades' structural mass to the rotor body `b` (rigid blades; module docs of
+/// [`crate::case::turbine`]): each blade a line mass along its coned axis from the hub radius
+/// to the tip, with its rotary inertia about that axis.
+fn lump_blades(b: &mut RigidBody, structure: &BladeStructure, rotor: &Rotor, apex: Vector3<f64>, azimuth: f64) {
+    let (st, ct) = rotor.tilt.sin_cos();
+    let n = Vector3::new(ct, 0.0, -st);
+    let up = Vector3::new(st, 0.0, ct);
+    let side = n.cross(&up);
+    let (m_b, s1, s2) = structure.mass_moments(rotor.r_hub);
+    let (j_axis, _, _) = {
+        let polar = BladeStructure { stations: structure.stations.iter().map(|s| crate::fea::blade_structure::StructureStation { mass_per_length: s.torsional_inertia, ..*s }).collect() };
+        polar.mass_moments(rotor.r_hub)
+    };
+    let mut parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = vec![(b.mass, b.equilibrium, b.inertia_body)];
+    for k in 0..rotor.blades {
+        let psi = azimuth + 2.0 * std::f64::consts::PI * k as f64 / rotor.blades as f64;
+        let er = up * psi.cos() + side * psi.sin();
+        let (s_axis, _) = rotor.blade_axes(&n, &er);
+        let cg = apex + s_axis * (s1 / m_b);
+        // about the apex S2 (I − s sᵀ), about the blade's CG by the parallel-axis theorem
+        let e = cg - apex;
+        let about_apex = (Matrix3::identity() - s_axis * s_axis.transpose()) * s2 + s_axis * s_axis.transpose() * j_axis;
+        let own = about_apex - (Matrix3::identity() * e.norm_squared() - e * e.transpose()) * m_b;
+        parts.push((m_b, cg, own));
+    }
+    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    let cg = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
+    let inertia = parts.iter().map(|(m, c, j)| {
+        let f = c - cg;
+        j + (Matrix3::identity() * f.norm_squared() - f * f.transpose()) * *m
+    }).sum::<Matrix3<f64>>();
+    let shift = b.pose.q * (cg - b.equilibrium);
+    b.mass = mass;
+    b.inertia_body = inertia;
+    b.equilibrium = cg;
+    b.pose.r += shift;
+    b.pose_n = b.pose;
+}
+
+/// After a static solve (which leaves the meshes at rest): every flexible blade node moves with
+/// the hub's rigid motion, v = v_hub + ω × (x − r_hub), spin ω.
+pub fn spin_blades(system: &mut System, hub: usize, blades: std::ops::Range<usize>) {
+    let (r, tw) = (system.bodies[hub].pose.r, system.bodies[hub].twist);
+    for beam in &mut system.beams[blades] {
+        for i in 0..beam.n_nodes() {
+            let v = tw.v + tw.w.cross(&(beam.x[i] - r));
+            beam.v[6 * i..6 * i + 3].copy_from_slice(v.as_slice());
+            beam.v[6 * i + 3..6 * i + 6].copy_from_slice(tw.w.as_slice());
+        }
+    }
+}
+
+/// The case's turbine, if it has a `[rotor]`: the blades' mass (rigid) or beams (flexible, the
+/// system's beams `first_beam…`), the generator inertia and initial spin of the rotor body, the
+/// shaft and pitch-bearing joints and the load. `out_dir` receives the controller's own files
+/// (`<case>.RO*`, the input copy).
+pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: usize, out_dir: &Path) -> Result<Option<Turbine>, String> {
     let c = &case.case;
     let Some(r) = &c.rotor else { return Ok(None) };
     let w = c.wind.as_ref().expect("validated: [rotor] has [wind]");
@@ -218,7 +427,43 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], joints: &mut V
     let (st, ct) = rotor.tilt.sin_cos();
     let n = Vector3::new(ct, 0.0, -st);
     let up = Vector3::new(st, 0.0, ct);
-    let aero = RigidRotorAero::new(rotor, apex, bodies[k].equilibrium, r.azimuth.to_radians());
+    let structure = match &r.structure {
+        Some(f) => {
+            let path = case.resolve_file(f).map_err(|m| e(format!("[rotor] structure: {m}")))?;
+            Some(BladeStructure::read(&path, r.tip_radius - r.hub_radius).map_err(|m| e(format!("[rotor] structure: {m}")))?)
+        }
+        None => None,
+    };
+    let azimuth = r.azimuth.to_radians();
+    let pitch_ref = r.pitch.to_radians();
+    let mut blades = Vec::new();
+    let mut pitch_bearings = Vec::new();
+    let mut drives = Vec::new();
+    let aero = match (&structure, r.rigid) {
+        (Some(s), true) => {
+            lump_blades(&mut bodies[k], s, &rotor, apex, azimuth);
+            Aero::Rigid(RigidRotorAero::new(rotor, apex, bodies[k].equilibrium, azimuth))
+        }
+        (None, _) => Aero::Rigid(RigidRotorAero::new(rotor, apex, bodies[k].equilibrium, azimuth)),
+        (Some(s), false) => {
+            let a = FlexibleRotorAero::new(rotor, k, apex, bodies[k].equilibrium, azimuth, first_beam, r.blade_elements);
+            let length = r.tip_radius - r.hub_radius;
+            for (i, bl) in a.blades.iter().enumerate() {
+                // each element's section averaged over its span (f its mid-point fraction)
+                let half = 0.5 * length / r.blade_elements as f64;
+                blades.push(Beam::through(format!("blade{}", i + 1), bl.nodes.clone(), n, |f| s.element_section(f * length - half, f * length + half, pitch_ref, r.blade_damping)));
+                let drive = Arc::new(Drive::default());
+                let mut j = Joint::between(format!("{}.pitch{}", r.body, i + 1), JointType::Fixed, Attachment::Body { body: k, s: bl.root - bodies[k].equilibrium }, Attachment::BeamNode { beam: first_beam + i, node: 0 }, bl.axis);
+                j.drive = Some(drive.clone());
+                drives.push(drive);
+                pitch_bearings.push(j);
+            }
+            Aero::Flexible(a)
+        }
+    };
+    let nodal: Vec<Vec<f64>> = blades.iter().map(|b| vec![0.0; 6 * b.n_nodes()]).collect();
+    let v_held = nodal.clone();
+    let damping = vec![Vec::new(); blades.len()];
     // the generator's inertia on the low-speed shaft, the initial spin about +n through the apex
     let b = &mut bodies[k];
     b.inertia_body += n * n.transpose() * (r.generator_inertia * r.gearbox_ratio * r.gearbox_ratio);
@@ -226,7 +471,7 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], joints: &mut V
     b.twist.w += n * omega;
     b.twist.v += (n * omega).cross(&(b.pose.r - apex));
     let j_axis = (n.transpose() * b.inertia_body * n)[0];
-    joints.push(Joint::new(format!("{}.shaft", r.body), JointType::Revolute, nacelle.map(|i| (i, bodies[i].equilibrium)), Some((k, bodies[k].equilibrium)), apex, n));
+    let shaft = Joint::new(format!("{}.shaft", r.body), JointType::Revolute, nacelle.map(|i| (i, bodies[i].equilibrium)), Some((k, bodies[k].equilibrium)), apex, n);
     let law = if r.fixed_speed { GeneratorLaw::Hold { speed: omega, gain: HOLD_GAIN * j_axis } } else { GeneratorLaw::Torque(r.generator_torque) };
     let generator = Generator { law, ratio: r.gearbox_ratio, efficiency: r.generator_efficiency / 100.0 };
     let controller = match &c.controller {
@@ -249,8 +494,15 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], joints: &mut V
         WindKind::Steps => WindHistory::Steps(w.times.clone().expect("validated"), w.speeds.clone().expect("validated")),
     };
     let wind = Wind { history, reference_height: w.reference_height.unwrap_or(apex.z), shear: w.shear_exponent };
-    Ok(Some(TurbineLoad {
+    let load = TurbineLoad {
         aero,
+        pitch_ref,
+        drives,
+        nodal,
+        phis: vec![Vec::new(); damping.len()],
+        damping,
+        v_held,
+        phis_rigid: Vec::new(),
         wind,
         rho: w.air_density,
         rotor: k,
@@ -259,11 +511,14 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], joints: &mut V
         controller,
         pitch: r.pitch.to_radians(),
         held: None,
+        committed: false,
+        tips: Vec::new(),
         n0: n,
         up0: up,
         omega,
         axis: n,
         azimuth: r.azimuth,
         last: Measurements::default(),
-    }))
+    };
+    Ok(Some(Turbine { load, shaft, blades, pitch_bearings, hub: k }))
 }
