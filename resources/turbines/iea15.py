@@ -18,8 +18,10 @@ and the report's tables of $HYDRO_REFERENCE_DIR/fowt/iea15_volturnus give them:
     the report's "Nacelle Mass Properties" sheet, row "nacelle"), the rotor apex from OverHang,
     Twr2Shft and ShftTilt, HubMass at the apex (HubCM = 0), HubIner, GenIner (direct drive,
     GBRatio = 1), GenEff;
-  * rigid blades: the mass, first and second moments of the ElastoDyn blade file's BMassDen on the
-    straight blade coned by PreCone (ElastoDyn's rigid-blade geometry), three blades at 120°.
+  * the blades' structure `iea15/blade_structure.csv` (ElastoDyn blade file: BMassDen, FlpStff,
+    EdgStff, StrcTwst; BeamDyn's EA, GJ, polar inertia): rigid blades (the host lumps their mass
+    into the hub) in the steady cases, flexible ones (beams on pitch bearings) in the
+    `_flexible` ones.
 
 Run: HYDRO_REFERENCE_DIR=../shared/reference python resources/turbines/iea15.py (needs openpyxl for
 the report's sheets; numpy is not needed).
@@ -93,6 +95,47 @@ def write_aero():
                 f.write(",".join(f"{x:.10g}" for x in a) + "\n")
 
 
+def beamdyn_stations():
+    """(eta, K 6×6, M 6×6) of the BeamDyn blade file's stations."""
+    path = RWT / "IEA-15-240-RWT_BeamDyn_blade.dat"
+    lines = open(path).read().splitlines()
+    n = int(next(l for l in lines if "station_total" in l).split()[0])
+    i = next(k for k, l in enumerate(lines) if "DISTRIBUTED PROPERTIES" in l)
+    words = " ".join(lines[i + 1:]).split()
+    out = []
+    for k in range(n):
+        w = [float(x) for x in words[k * 73:(k + 1) * 73]]
+        out.append((w[0], [w[1 + 6 * r:7 + 6 * r] for r in range(6)], [w[37 + 6 * r:43 + 6 * r] for r in range(6)]))
+    return out
+
+
+def write_structure():
+    """The blade's structural stations: ElastoDyn's BMassDen, FlpStff, EdgStff, StrcTwst at its
+    BlFract stations, with BeamDyn's EA (K33), GJ (K66) and polar mass moment (M66) interpolated
+    there (ElastoDyn has no axial or torsion dof)."""
+    ed = SEMI / "IEA-15-240-RWT-UMaineSemi_ElastoDyn.dat"
+    length = keyed(ed, "TipRad") - keyed(ed, "HubRad")
+    bl = RWT / "IEA-15-240-RWT_ElastoDyn_blade.dat"
+    rows = rows_after(bl, "DISTRIBUTED", int(keyed(bl, "NBlInpSt")), 2)
+    bd = beamdyn_stations()
+
+    def at(eta, get):
+        for a, b in zip(bd, bd[1:]):
+            if a[0] <= eta <= b[0]:
+                f = (eta - a[0]) / (b[0] - a[0])
+                return get(a) + f * (get(b) - get(a))
+        return get(bd[-1])
+
+    with open(HERE / "iea15/blade_structure.csv", "w") as f:
+        f.write("# IEA 15 MW blade, structure: IEA-15-240-RWT_ElastoDyn_blade.dat (BlFract x (TipRad - HubRad), BMassDen, FlpStff, EdgStff, StrcTwst),\n")
+        f.write("# EA, GJ, torsional inertia from IEA-15-240-RWT_BeamDyn_blade.dat (K33, K66, M66) interpolated at those stations\n")
+        f.write("span_m,mass_per_length,EA,EI_flap,EI_edge,GJ,torsional_inertia,structural_twist_deg\n")
+        for r in rows:
+            eta = r[0]
+            ea, gj, rj = at(eta, lambda s: s[1][2][2]), at(eta, lambda s: s[1][5][5]), at(eta, lambda s: s[2][5][5])
+            f.write(",".join(f"{x:.10g}" for x in (eta * length, r[3], ea, r[4], r[5], gj, rj, r[2])) + "\n")
+
+
 def sheet(name):
     import openpyxl
 
@@ -115,27 +158,7 @@ def tower_stations():
     return out
 
 
-def rigid_rotor():
-    ed = SEMI / "IEA-15-240-RWT-UMaineSemi_ElastoDyn.dat"
-    tip, hub_r = keyed(ed, "TipRad"), keyed(ed, "HubRad")
-    cone = -keyed(ed, "PreCone(1)")  # ElastoDyn: negative = upwind; here positive = upwind
-    bl = RWT / "IEA-15-240-RWT_ElastoDyn_blade.dat"
-    nb = int(keyed(bl, "NBlInpSt"))
-    rows = rows_after(bl, "DISTRIBUTED", nb, 2)
-    # trapezoidal moments of BMassDen over the span s = BlFract (TipRad − HubRad); r = HubRad + s
-    L = tip - hub_r
-    m = s1 = s2 = 0.0
-    for a, b in zip(rows, rows[1:]):
-        ds = (b[0] - a[0]) * L
-        for w, r in ((a[3], hub_r + a[0] * L), (b[3], hub_r + b[0] * L)):
-            m += 0.5 * ds * w
-            s1 += 0.5 * ds * w * r
-            s2 += 0.5 * ds * w * r * r
-    c, s = math.cos(math.radians(cone)), math.sin(math.radians(cone))
-    return dict(blade_mass=m, first=s1, second=s2, cone=cone, tip=tip, hub_r=hub_r, cos=c, sin=s)
-
-
-def case_text(name, title, wind, duration, speed_rpm, pitch_deg):
+def case_text(name, title, wind, duration, speed_rpm, pitch_deg, rigid=True):
     ed = SEMI / "IEA-15-240-RWT-UMaineSemi_ElastoDyn.dat"
     g = 9.80665
     tower_top, tower_base = keyed(ed, "TowerHt"), keyed(ed, "TowerBsHt")
@@ -156,18 +179,11 @@ def case_text(name, title, wind, duration, speed_rpm, pitch_deg):
     st, ct = math.sin(math.radians(tilt)), math.cos(math.radians(tilt))
     n = (ct, 0.0, -st)
     apex = (overhang * ct, 0.0, tower_top + twr2shft - overhang * st)
-    r = rigid_rotor()
-    m_b = r["blade_mass"]
-    m_r = hub_mass + 3 * m_b
-    # blade CM upwind of the apex along the shaft by r sinc (cone); in-plane radius r cosc
-    x_up = 3 * r["first"] * r["sin"] / m_r
-    cg_r = tuple(apex[k] - n[k] * x_up for k in range(3))
-    j_axis = hub_iner + 3 * r["second"] * r["cos"] ** 2
-    # transverse: each blade's ∫μ ρ² (ρ in-plane radius) averaged over the azimuth (½ for 3
-    # blades) plus ∫μ x² along the shaft about the rotor CM; the hub's from the report's sheet
+    # the rotor body: the hub (HubMass at the apex, HubCM = 0; HubIner about the shaft, the
+    # transverse inertia of the report's "Hub_System" row); the blades come from their structure
     hub_t = next(rr for rr in sheet("Nacelle Mass Properties") if rr[0] == "Hub_System")[6]
-    j_t = hub_t + 1.5 * r["second"] * r["cos"] ** 2 + 3 * r["second"] * r["sin"] ** 2 - m_r * x_up ** 2 + hub_mass * x_up ** 2
-    inertia = [[j_t * (1.0 if a == b else 0.0) + (j_axis - j_t) * n[a] * n[b] for b in range(3)] for a in range(3)]
+    inertia = [[hub_t * (1.0 if a == b else 0.0) + (hub_iner - hub_t) * n[a] * n[b] for b in range(3)] for a in range(3)]
+    cone = -keyed(ed, "PreCone(1)")
     tw = tower_stations()
     height = tower_top - tower_base
     fmt = lambda v: "[" + ", ".join(f"{x:.8g}" for x in v) + "]"
@@ -180,13 +196,15 @@ def case_text(name, title, wind, duration, speed_rpm, pitch_deg):
 # Generated by resources/turbines/iea15.py from the IEA 15 MW reference turbine's public numbers
 # (the OpenFAST deck of IEA-15-240-RWT-UMaineSemi and the report's tables; see that script):
 # tower from the ElastoDyn tower file, nacelle, hub and generator from the ElastoDyn and ServoDyn
-# files, rigid blades of the ElastoDyn blade file's mass, aerodynamics of the AeroDyn blade file and
-# polars (resources/turbines/iea15/), ROSCO with the rosco wheel's DISCON.IN of the UMaine semi.
+# files, the blades' structure (ElastoDyn and BeamDyn blade files), aerodynamics of the AeroDyn
+# blade file and polars (resources/turbines/iea15/), ROSCO with the rosco wheel's DISCON.IN of the
+# UMaine semi.
 # Fixed base: the tower base welded to the ground at {tower_base:g} m.
 
 [simulation]
 duration = {duration}
 dt = 0.025
+tolerance = 1e-7          # Newton (m, rad): 0.1 µm on a 150 m tower and 117 m blades
 
 [environment]
 gravity = {g}
@@ -200,9 +218,9 @@ cg = {fmt([cm_n[0], cm_n[1], tower_top + cm_n[2]])}
 inertia = {mat(i_n)}
 
 [[bodies]]
-name = "rotor"            # HubMass at the apex + 3 rigid blades (ElastoDyn blade file), coned {r['cone']:g}°
-mass = {m_r:.8g}
-cg = {fmt(cg_r)}
+name = "rotor"            # the hub: HubMass at the apex, HubIner; the blades from [rotor] structure
+mass = {hub_mass:.8g}
+cg = {fmt(apex)}
 inertia = {mat(inertia)}
 
 [[beams]]
@@ -223,11 +241,15 @@ body = "rotor"
 nacelle = "nacelle"
 apex = {fmt(apex)}        # OverHang {overhang:g} m along the shaft, Twr2Shft {twr2shft:g} m above the tower top
 shaft_tilt = {tilt:g}         # degrees, the upwind end up
-precone = {r['cone']:g}            # degrees, tips upwind
+precone = {cone:g}            # degrees, tips upwind
 blades = 3
-hub_radius = {r['hub_r']:g}
-tip_radius = {r['tip']:g}
+hub_radius = {keyed(ed, "HubRad"):g}
+tip_radius = {keyed(ed, "TipRad"):g}
 blade = "../turbines/iea15/blade_aero.csv"
+structure = "../turbines/iea15/blade_structure.csv"
+rigid = {"true" if rigid else "false"}             # flexible blades: rigid = false (beams, pitch bearings)
+blade_elements = 10
+blade_damping = {BLADE_BETA:.6g}     # β = 2ζ/ω, ζ = 0.48 % (BldFlDmp1) at the first flapwise frequency
 speed = {speed_rpm:.6g}           # initial rotor speed (rpm)
 pitch = {pitch_deg:.6g}           # initial collective pitch (degrees)
 generator_inertia = {gen_iner:g}   # GenIner (kg m², HSS)
@@ -259,6 +281,11 @@ def performance(u):
 # (tests/iea15_turbine.rs, test_iea15_turbine_tower_frequencies).
 TOWER_F1 = 0.354
 ZETA = 0.01
+# Blade damping: β = 2ζ/ω₁ with ζ = 0.48 % (BldFlDmp1) at the first flapwise frequency of the
+# blade of 10 elements as a cantilever, BLADE_F1 Hz (tests/iea15_turbine.rs,
+# test_iea15_turbine_blade_frequencies).
+BLADE_F1 = 0.529
+BLADE_BETA = 2 * 0.0048 / (2 * math.pi * BLADE_F1)
 
 
 # The report's environment (WT_Ontology yaml, `environment: shear_exp`), with which its "Rotor
@@ -276,6 +303,7 @@ shear_exponent = {shear:g}"""
 
 if __name__ == "__main__":
     write_aero()
+    write_structure()
     beta = 2 * ZETA / (2 * math.pi * TOWER_F1)
     cases = HERE.parent / "cases"
     for u in (8.0, 10.59, 12.0, 18.0):
@@ -283,6 +311,10 @@ if __name__ == "__main__":
         name = f"iea15_fixed_steady_{u:g}"
         text = case_text(name, f"IEA 15 MW, fixed base, steady uniform wind {u:g} m/s, ROSCO", steady_wind(u), 300.0, rpm, pitch)
         (cases / f"{name}.toml").write_text(text.replace("DAMPING", f"{beta:.6g}"))
+    rpm, pitch = performance(12.0)
+    name = "iea15_fixed_flexible_12"
+    text = case_text(name, "IEA 15 MW, fixed base, flexible blades (beams on pitch bearings), steady uniform wind 12 m/s, ROSCO", steady_wind(12.0), 300.0, rpm, pitch, rigid=False)
+    (cases / f"{name}.toml").write_text(text.replace("DAMPING", f"{beta:.6g}"))
     rpm, pitch = performance(8.0)
     wind = """[wind]
 type = "steps"
