@@ -278,3 +278,116 @@ fn test_iea15_turbine_rotor_in_the_host_matches_the_steady_rotor() {
     assert!((speed - rpm).abs() < 1e-3 * rpm, "held speed {speed} rpm");
     assert!(et.abs() < 0.003 && ep.abs() < 0.003);
 }
+
+/// The ElastoDyn blade file's first flapwise or edgewise mode shape's Rayleigh quotient (Hz) for
+/// a cantilevered blade of length `length`: ω² = ∫EI φ''² ds / ∫μ φ² ds, φ(x) = Σ c_i x^i
+/// (BldFl1Sh(2..6) with FlpStff, or BldEdgSh(2..6) with EdgStff).
+fn rayleigh_blade(text: &str, length: f64, edge: bool) -> f64 {
+    let n = elastodyn_value(text, "NBlInpSt") as usize;
+    let lines: Vec<&str> = text.lines().collect();
+    let start = lines.iter().position(|l| l.contains("DISTRIBUTED BLADE PROPERTIES")).unwrap() + 3;
+    let rows: Vec<Vec<f64>> = lines[start..start + n].iter().map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect()).collect();
+    let key = if edge { "BldEdgSh" } else { "BldFl1Sh" };
+    let c: Vec<f64> = (2..=6).map(|i| elastodyn_value(text, &format!("{key}({i})"))).collect();
+    let col = if edge { 5 } else { 4 };
+    let at = |x: f64, col: usize| {
+        let k = rows.windows(2).position(|w| x >= w[0][0] && x <= w[1][0]).unwrap();
+        let f = (x - rows[k][0]) / (rows[k + 1][0] - rows[k][0]);
+        rows[k][col] + f * (rows[k + 1][col] - rows[k][col])
+    };
+    let phi = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * x.powi(i as i32 + 2)).sum::<f64>();
+    let d2 = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * ((i + 2) * (i + 1)) as f64 * x.powi(i as i32)).sum::<f64>() / (length * length);
+    let (mut k, mut m) = (0.0, 0.0);
+    let steps = 4000;
+    for j in 0..steps {
+        let x = (j as f64 + 0.5) / steps as f64;
+        k += at(x, col) * d2(x).powi(2) * length / steps as f64;
+        m += at(x, 3) * phi(x).powi(2) * length / steps as f64;
+    }
+    (k / m).sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+/// The first `count` natural frequencies (Hz) of one blade of resources/turbines/iea15/
+/// blade_structure.csv as a cantilever of `elements` beam elements (each element's section
+/// averaged over its span, as the turbine builds them; no gravity, not turning), its structural
+/// twist kept or set to zero.
+fn blade_frequencies(elements: usize, twist: bool, count: usize) -> Vec<f64> {
+    use hydrofmu_host::fea::{Beam, BladeStructure};
+    use hydrofmu_host::mbd::{Attachment, Joint, JointType, System};
+    use nalgebra::Vector3;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut s = BladeStructure::read(&root.join("resources/turbines/iea15/blade_structure.csv"), 117.0).unwrap();
+    if !twist {
+        s.stations.iter_mut().for_each(|st| st.twist = 0.0);
+    }
+    let half = 0.5 * 117.0 / elements as f64;
+    let beam = Beam::straight("blade", Vector3::zeros(), Vector3::new(117.0, 0.0, 0.0), Vector3::z(), elements, |f| s.element_section(f * 117.0 - half, f * 117.0 + half, 0.0, 0.0));
+    let weld = Joint::between("root".into(), JointType::Fixed, Attachment::BeamNode { beam: 0, node: 0 }, Attachment::Ground(Vector3::zeros()), Vector3::x());
+    let mut sys = System::with_meshes(vec![], vec![], vec![beam], vec![weld], vec![], 0.0, 0.9, 1e-10, 20);
+    sys.natural_frequencies().unwrap().iter().take(count).map(|w| w / (2.0 * std::f64::consts::PI)).collect()
+}
+
+/// Structure: the blades' beams against the ElastoDyn blade file's own first flapwise and
+/// edgewise mode shapes. Untwisted (the shapes' uncoupled idealization) and converged (40
+/// elements), the first flapwise and edgewise frequencies must lie below the Rayleigh quotients
+/// of those shapes (upper bounds) and within 3 % of them — measured 0.5377 Hz vs 0.5429 Hz
+/// (−0.96 %), 0.7285 Hz vs 0.7414 Hz (−1.74 %); the cases' 10 elements within 2 % of the
+/// converged values (0.5289, 0.7182 Hz). With the structural twist the modes couple: within 3 %
+/// of the untwisted ones (0.5294, 0.7169 Hz at 10 elements). The report's published blade
+/// frequencies are not in the reference folder; these shapes are the deck's.
+#[test]
+fn test_iea15_turbine_blade_frequencies() {
+    let Some(r) = hydrofmu_verification::reference_dir("test_iea15_turbine_blade_frequencies") else { return };
+    let text = std::fs::read_to_string(r.join("fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT/IEA-15-240-RWT_ElastoDyn_blade.dat")).unwrap();
+    let (flap_ref, edge_ref) = (rayleigh_blade(&text, 117.0, false), rayleigh_blade(&text, 117.0, true));
+    let plain = blade_frequencies(10, false, 4);
+    let converged = blade_frequencies(40, false, 4);
+    let twisted = blade_frequencies(10, true, 4);
+    eprintln!("blade, untwisted, 10 elements: {plain:.4?} Hz; 40 elements: {converged:.4?} Hz; twisted, 10 elements: {twisted:.4?} Hz");
+    eprintln!("Rayleigh quotients of the ElastoDyn shapes: flapwise {flap_ref:.4} Hz, edgewise {edge_ref:.4} Hz");
+    let (flap, edge) = (converged[0], converged[1]);
+    for (ours, reference, what) in [(flap, flap_ref, "flapwise"), (edge, edge_ref, "edgewise")] {
+        let e = (ours - reference) / reference;
+        eprintln!("{what}, 40 elements: {ours:.4} Hz vs {reference:.4} Hz ({:+.2} %)", 100.0 * e);
+        assert!(e <= 0.0 && e > -0.03, "{what}: {ours} Hz vs the Rayleigh bound {reference} Hz");
+    }
+    for k in 0..2 {
+        assert!((twisted[k] - plain[k]).abs() < 0.03 * plain[k], "{twisted:?} vs {plain:?}");
+        // the cases' 10 elements: each element's mass uniform over 11.7 m, the root's heavy
+        // sections spread outboard, lowers the frequencies by 1.6 % (flap), 1.4 % (edge)
+        assert!((plain[k] - converged[k]).abs() < 0.02 * converged[k], "10 elements {plain:?} vs 40 {converged:?}");
+    }
+}
+
+/// Flexible blades (resources/cases/iea15_fixed_flexible_12.toml: 10 beam elements per blade on
+/// pitch bearings, structural twist, the aerodynamic stations on the moving beams) at 12 m/s with
+/// ROSCO: the rotor holds 7.56 rpm and 15 MW (0.5 %, the averages of the last 30 s of 150 s), the
+/// aerodynamic power and the thrust are the report's within 3 % (measured +0.1 %, −1.2 %), the
+/// mean out-of-plane tip deflection is downwind, 11.0 m. The blades bend the precone and prebend
+/// (upwind, 4° and 4 m) away: the rotor sweeps more area than the rigid one, so ROSCO pitches
+/// more to hold 15 MW (6.86° vs the rigid rotor's 6.24° and the table's 6.13°): the pitch is
+/// printed, not held to the rigid table.
+#[test]
+fn test_iea15_turbine_flexible_blades_at_12() {
+    if !rosco_installed("test_iea15_turbine_flexible_blades_at_12") {
+        return;
+    }
+    let c = edited("iea15_fixed_flexible_12.toml", |t| set(t, "duration", "150.0"));
+    let r = run_in_memory(&c).unwrap();
+    let from = 120.0;
+    let (rpm, power, thrust, pitch) = (mean(&r, "rotor.rpm", from), mean(&r, "rotor.power", from), mean(&r, "rotor.thrust", from), mean(&r, "blade.pitch", from).to_degrees());
+    let (electrical, tip) = (mean(&r, "generator.power", from), (1..=3).map(|b| mean(&r, &format!("blade{b}.tip_oop"), from)).sum::<f64>() / 3.0);
+    let (_, _, _, p_ref, t_ref) = ROTOR_PERFORMANCE[3];
+    eprintln!(
+        "flexible blades, 12 m/s: {rpm:.4} rpm, {:.4} MW electrical, aero power {:.3} MW ({:+.2} %), thrust {:.4} MN ({:+.2} %), pitch {pitch:.3}°, tip deflection {tip:.3} m out of plane",
+        electrical / 1e6,
+        power / 1e6,
+        100.0 * (power / 1e6 - p_ref) / p_ref,
+        thrust / 1e6,
+        100.0 * (thrust / 1e6 - t_ref) / t_ref
+    );
+    assert!((rpm - 7.56).abs() < 0.005 * 7.56 && (electrical - 15e6).abs() < 0.005 * 15e6);
+    assert!((power / 1e6 - p_ref).abs() < 0.03 * p_ref && (thrust / 1e6 - t_ref).abs() < 0.03 * t_ref);
+    assert!(tip > 5.0 && tip < 20.0, "tip deflection {tip} m");
+    assert!(pitch > 6.0 && pitch < 8.0, "pitch {pitch}°");
+}
