@@ -13,7 +13,8 @@
 # (cargo bench --bench radiation_step) and one FMU round (cargo bench --bench fmu_round).
 # Issue 12 rows: the 1000 s moored OC4 surge decay, the 600 s VolturnUS-S mooring driven by a
 # prescribed surge (bench/volturnus_mooring_prescribed.toml), memory 1000 s vs 100 s, and the
-# `--timings` breakdown of both.
+# `--timings` breakdown of both. Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
+# 12 m/s with ROSCO, rigid and flexible blades, and their `--timings`.
 # Needs $HYDRO_REFERENCE_DIR (default ../shared/reference) for the RM3 WAMIT coefficients.
 # The release binary is copied to a private directory first, so a shared target dir cannot
 # swap it mid-measurement. Defaults: RUNS=5, LONG_RUNS=5, OUT=a fresh temporary directory.
@@ -116,6 +117,26 @@ if [ -f "$HYDRO_REFERENCE_DIR/bem/bemio/deepcwind_oc4.h5" ]; then
     done
 else
     echo "| moored OC4 / VolturnUS-S mooring | skipped: $HYDRO_REFERENCE_DIR/bem/bemio/deepcwind_oc4.h5 not found | | |"
+fi
+# issue 13: the IEA 15 MW turbine on a fixed base, 600 s at 12 m/s, dt 0.025, ROSCO every step,
+# BEM on the 50 stations of each blade; flexible tower (10 elements) and blades (3 × 10 elements
+# on pitch bearings, target ≤ 30 s) or rigid blades (target ≤ 6 s). The cases' relative paths
+# are made absolute for the copies in $WORK.
+if compgen -G "fmpy_tests/.venv/site/rosco/lib/libdiscon.so" >/dev/null; then
+    for kind in steady flexible; do
+        sed -e 's/^duration = 300.0/duration = 600.0/' -e "s|\"../../fmpy_tests/|\"$ROOT/fmpy_tests/|" -e "s|\"../turbines/|\"$ROOT/resources/turbines/|" \
+            "resources/cases/iea15_fixed_${kind}_12.toml" > "$WORK/iea15_600s_$kind.toml"
+    done
+    measure "600 s IEA 15 MW, fixed base, 12 m/s, rigid blades, ROSCO (resources/cases/iea15_fixed_steady_12.toml, 600 s)" "$LONG_RUNS" "$WORK/iea15_600s_steady.toml"
+    measure "600 s IEA 15 MW, fixed base, 12 m/s, flexible tower and blades, ROSCO (resources/cases/iea15_fixed_flexible_12.toml, 600 s)" "$LONG_RUNS" "$WORK/iea15_600s_flexible.toml"
+    echo
+    echo "where the time goes (hydrofmu run --timings):"
+    for kind in steady flexible; do
+        echo "    iea15_fixed_${kind}_12, 600 s:"
+        "$WORK/hydrofmu" run "$WORK/iea15_600s_$kind.toml" --out "$OUT" --quiet --timings 2>&1 | grep '^timings' | sed 's/^/        /'
+    done
+else
+    echo "| IEA 15 MW turbine | skipped: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (bash .ci/setup.sh installs it) | | |"
 fi
 echo
 echo "radiation force per step (cargo bench -p hydrofmu --bench radiation_step):"
