@@ -91,28 +91,31 @@ fn elastodyn_value(text: &str, key: &str) -> f64 {
     }).unwrap_or_else(|| panic!("no {key}"))
 }
 
-/// The first fore-aft frequency (Hz) of the ElastoDyn tower file's mode shape by the Rayleigh
-/// quotient ω² = ∫EI φ''² dz / (∫μ φ² dz + m_top φ(1)²), φ(x) = Σ c_i x^i (x = height fraction,
-/// TwFAM1Sh(2..6)), the file's stations interpolated linearly.
-fn rayleigh_tower(text: &str, height: f64, m_top: f64) -> f64 {
-    let n: usize = elastodyn_value(text, "NTwInpSt") as usize;
+/// The Rayleigh quotient (Hz) of an ElastoDyn mode shape φ(x) = Σ c_i x^i (x the span or height
+/// fraction, coefficients c_2 … c_6 under the keys `{key}(2)` … `{key}(6)`) for a cantilever of
+/// length `length` with the file's distributed properties (the `n_key` rows after the
+/// `section` line and its two header lines; mass in column `mass`, stiffness in `stiffness`)
+/// and a point mass `m_top` at its end: ω² = ∫EI φ''² / (∫μ φ² + m_top φ(1)²), linear between rows.
+#[allow(clippy::too_many_arguments)]
+fn rayleigh(text: &str, n_key: &str, section: &str, key: &str, mass: usize, stiffness: usize, length: f64, m_top: f64) -> f64 {
+    let n = elastodyn_value(text, n_key) as usize;
     let lines: Vec<&str> = text.lines().collect();
-    let start = lines.iter().position(|l| l.contains("DISTRIBUTED TOWER PROPERTIES")).unwrap() + 3;
+    let start = lines.iter().position(|l| l.contains(section)).unwrap() + 3;
     let rows: Vec<Vec<f64>> = lines[start..start + n].iter().map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect()).collect();
-    let c: Vec<f64> = (2..=6).map(|i| elastodyn_value(text, &format!("TwFAM1Sh({i})"))).collect();
+    let c: Vec<f64> = (2..=6).map(|i| elastodyn_value(text, &format!("{key}({i})"))).collect();
     let at = |x: f64, col: usize| {
         let k = rows.windows(2).position(|w| x >= w[0][0] && x <= w[1][0]).unwrap();
         let f = (x - rows[k][0]) / (rows[k + 1][0] - rows[k][0]);
         rows[k][col] + f * (rows[k + 1][col] - rows[k][col])
     };
     let phi = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * x.powi(i as i32 + 2)).sum::<f64>();
-    let d2 = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * ((i + 2) * (i + 1)) as f64 * x.powi(i as i32)).sum::<f64>() / (height * height);
+    let d2 = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * ((i + 2) * (i + 1)) as f64 * x.powi(i as i32)).sum::<f64>() / (length * length);
     let (mut k, mut m) = (0.0, 0.0);
     let steps = 4000;
     for j in 0..steps {
         let x = (j as f64 + 0.5) / steps as f64;
-        k += at(x, 2) * d2(x).powi(2) * height / steps as f64;
-        m += at(x, 1) * phi(x).powi(2) * height / steps as f64;
+        k += at(x, stiffness) * d2(x).powi(2) * length / steps as f64;
+        m += at(x, mass) * phi(x).powi(2) * length / steps as f64;
     }
     (k / (m + m_top * phi(1.0).powi(2))).sqrt() / (2.0 * std::f64::consts::PI)
 }
@@ -132,7 +135,8 @@ fn test_iea15_turbine_tower_frequencies() {
     let Some(r) = hydrofmu_verification::reference_dir("test_iea15_turbine_tower_frequencies") else { return };
     let tower = std::fs::read_to_string(r.join("fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_ElastoDyn_tower.dat")).unwrap();
     let m_top = 947_765.0;
-    let reference = rayleigh_tower(&tower, 144.386 - 15.0, m_top);
+    // the tower file's first fore-aft shape TwFAM1Sh with TMassDen (column 1), TwFAStif (2)
+    let reference = rayleigh(&tower, "NTwInpSt", "DISTRIBUTED TOWER PROPERTIES", "TwFAM1Sh", 1, 2, 144.386 - 15.0, m_top);
     let c = edited("iea15_fixed_steady_12.toml", |t| {
         let t = without_section(without_section(without_section(t, "[controller]"), "[rotor]"), "[wind]");
         // the nacelle body becomes the point mass; the rotor body goes
@@ -279,34 +283,6 @@ fn test_iea15_turbine_rotor_in_the_host_matches_the_steady_rotor() {
     assert!(et.abs() < 0.003 && ep.abs() < 0.003);
 }
 
-/// The ElastoDyn blade file's first flapwise or edgewise mode shape's Rayleigh quotient (Hz) for
-/// a cantilevered blade of length `length`: ω² = ∫EI φ''² ds / ∫μ φ² ds, φ(x) = Σ c_i x^i
-/// (BldFl1Sh(2..6) with FlpStff, or BldEdgSh(2..6) with EdgStff).
-fn rayleigh_blade(text: &str, length: f64, edge: bool) -> f64 {
-    let n = elastodyn_value(text, "NBlInpSt") as usize;
-    let lines: Vec<&str> = text.lines().collect();
-    let start = lines.iter().position(|l| l.contains("DISTRIBUTED BLADE PROPERTIES")).unwrap() + 3;
-    let rows: Vec<Vec<f64>> = lines[start..start + n].iter().map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect()).collect();
-    let key = if edge { "BldEdgSh" } else { "BldFl1Sh" };
-    let c: Vec<f64> = (2..=6).map(|i| elastodyn_value(text, &format!("{key}({i})"))).collect();
-    let col = if edge { 5 } else { 4 };
-    let at = |x: f64, col: usize| {
-        let k = rows.windows(2).position(|w| x >= w[0][0] && x <= w[1][0]).unwrap();
-        let f = (x - rows[k][0]) / (rows[k + 1][0] - rows[k][0]);
-        rows[k][col] + f * (rows[k + 1][col] - rows[k][col])
-    };
-    let phi = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * x.powi(i as i32 + 2)).sum::<f64>();
-    let d2 = |x: f64| c.iter().enumerate().map(|(i, ci)| ci * ((i + 2) * (i + 1)) as f64 * x.powi(i as i32)).sum::<f64>() / (length * length);
-    let (mut k, mut m) = (0.0, 0.0);
-    let steps = 4000;
-    for j in 0..steps {
-        let x = (j as f64 + 0.5) / steps as f64;
-        k += at(x, col) * d2(x).powi(2) * length / steps as f64;
-        m += at(x, 3) * phi(x).powi(2) * length / steps as f64;
-    }
-    (k / m).sqrt() / (2.0 * std::f64::consts::PI)
-}
-
 /// The first `count` natural frequencies (Hz) of one blade of resources/turbines/iea15/
 /// blade_structure.csv as a cantilever of `elements` beam elements (each element's section
 /// averaged over its span, as the turbine builds them; no gravity, not turning), its structural
@@ -339,7 +315,9 @@ fn blade_frequencies(elements: usize, twist: bool, count: usize) -> Vec<f64> {
 fn test_iea15_turbine_blade_frequencies() {
     let Some(r) = hydrofmu_verification::reference_dir("test_iea15_turbine_blade_frequencies") else { return };
     let text = std::fs::read_to_string(r.join("fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT/IEA-15-240-RWT_ElastoDyn_blade.dat")).unwrap();
-    let (flap_ref, edge_ref) = (rayleigh_blade(&text, 117.0, false), rayleigh_blade(&text, 117.0, true));
+    // the blade file's BldFl1Sh with FlpStff (column 4), BldEdgSh with EdgStff (5), BMassDen (3)
+    let blade = |key: &str, stiffness: usize| rayleigh(&text, "NBlInpSt", "DISTRIBUTED BLADE PROPERTIES", key, 3, stiffness, 117.0, 0.0);
+    let (flap_ref, edge_ref) = (blade("BldFl1Sh", 4), blade("BldEdgSh", 5));
     let plain = blade_frequencies(10, false, 4);
     let converged = blade_frequencies(40, false, 4);
     let twisted = blade_frequencies(10, true, 4);

@@ -29,13 +29,12 @@
 //! The sections' twist under load (elastic torsion) does not change their angle of attack, and
 //! the pitching moment (C_m) is left out, as in [`super::rotor_load`].
 
-use super::bem::{frozen_wake_jacobian, solve_section, solve_section_near, Section};
+use super::bem::frozen_wake_jacobian;
 use super::rotor::Rotor;
 use super::rotor_load::RotorLoads;
 use super::wind::Wind;
 use crate::fea::Beam;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
-use std::f64::consts::PI;
 
 #[derive(Clone, Copy, Debug)]
 struct StationRef {
@@ -87,25 +86,14 @@ impl FlexibleRotorAero {
     /// (CG `cg`, world at reference), blade 1 at azimuth `azimuth` (rad, 0 = up), blade b the
     /// beam `first_beam + b` of `n_elements` equal elements from the root to the tip.
     pub fn new(rotor: Rotor, hub: usize, apex: Vector3<f64>, cg: Vector3<f64>, azimuth: f64, first_beam: usize, n_elements: usize) -> FlexibleRotorAero {
-        let (st, ct) = rotor.tilt.sin_cos();
-        let n = Vector3::new(ct, 0.0, -st);
-        let up = Vector3::new(st, 0.0, ct);
-        let side = n.cross(&up);
+        let n = rotor.turning_frame(azimuth, 0).0;
         let stations = &rotor.stations;
         let length = rotor.r_tip - rotor.r_hub;
         let le = length / n_elements as f64;
-        let weights: Vec<f64> = (0..stations.len())
-            .map(|k| {
-                let lo = if k > 0 { stations[k].span - stations[k - 1].span } else { 0.0 };
-                let hi = if k + 1 < stations.len() { stations[k + 1].span - stations[k].span } else { 0.0 };
-                0.5 * (lo + hi)
-            })
-            .collect();
+        let weights = rotor.station_weights();
         let blades = (0..rotor.blades)
             .map(|b| {
-                let psi = azimuth + 2.0 * PI * b as f64 / rotor.blades as f64;
-                let er = up * psi.cos() + side * psi.sin();
-                let et = n.cross(&er);
+                let (_, er, et) = rotor.turning_frame(azimuth, b);
                 let (s_axis, xc) = rotor.blade_axes(&n, &er);
                 // the prebend at a span, linear between the stations
                 let curve = |l: f64| {
@@ -190,8 +178,7 @@ impl FlexibleRotorAero {
     /// One blade's loads (module docs) into `nodal` and `damping`, and its totals.
     #[allow(clippy::too_many_arguments)]
     fn blade_loads(&self, blade: &BladeRef, r: &Vector3<f64>, q: &UnitQuaternion<f64>, n: &Vector3<f64>, apex: &Vector3<f64>, beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [f64], damping: &mut Vec<StationDamping>, phis: &mut Vec<f64>) -> BladeTotals {
-        let fresh = phis.len() != blade.stations.len();
-        if fresh {
+        if phis.len() != blade.stations.len() {
             phis.clear();
         }
         let ro = &self.rotor;
@@ -215,17 +202,8 @@ impl FlexibleRotorAero {
             let (xl, et) = (frame * sr.xl, frame * sr.et);
             let p = x + d;
             let vrel = wind.at(t, &p) - (v + w.cross(&d));
-            let sec = Section { r: ro.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: ro.blades as f64, r_tip: ro.r_tip, r_hub: ro.r_hub };
             let (vx, vy) = (vrel.dot(&xl), -vrel.dot(&et));
-            let sol = if fresh {
-                let s = solve_section(&sec, &ro.polars[st.airfoil], vx, vy, rho, &ro.options);
-                phis.push(s.phi);
-                s
-            } else {
-                let s = solve_section_near(&sec, &ro.polars[st.airfoil], vx, vy, rho, &ro.options, phis[k]);
-                phis[k] = s.phi;
-                s
-            };
+            let (sec, sol) = ro.solve_station(k, vx, vy, pitch, rho, phis, k);
             let f = (xl * sol.np + et * sol.tp) * sr.weight;
             // ∂V_x/∂v = −x_lᵀ, ∂V_y/∂v = e_tᵀ
             let j = frozen_wake_jacobian(&sec, &ro.polars[st.airfoil], &sol, vx, vy, rho);

@@ -21,7 +21,7 @@
 //! has none either), tower shadow and drag,
 //! in-plane sweep (BlSwpAC), dynamic inflow and unsteady airfoil aerodynamics.
 
-use super::bem::{solve_section, BemOptions, Section, SectionSolution};
+use super::bem::{solve_section, solve_section_near, BemOptions, Section, SectionSolution};
 use super::polar::Polar;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -105,6 +105,54 @@ impl Rotor {
                 solve_section(&sec, &self.polars[st.airfoil], vrel.dot(&xl), -vrel.dot(&et), rho, &self.options)
             })
             .collect()
+    }
+
+    /// Station k's section at collective pitch `pitch` (rad) and its BEM solution in the inflow
+    /// (V_x, V_y), air density rho. `phis` remembers the stations' inflow angles from one time
+    /// step to the next: with an entry at `slot` the root search starts near it
+    /// ([`super::bem::solve_section_near`]) and updates it, else a full search appends one.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_station(&self, k: usize, vx: f64, vy: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>, slot: usize) -> (Section, SectionSolution) {
+        let st = &self.stations[k];
+        let sec = Section { r: self.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: self.blades as f64, r_tip: self.r_tip, r_hub: self.r_hub };
+        let polar = &self.polars[st.airfoil];
+        let sol = if slot < phis.len() {
+            let s = solve_section_near(&sec, polar, vx, vy, rho, &self.options, phis[slot]);
+            phis[slot] = s.phi;
+            s
+        } else {
+            let s = solve_section(&sec, polar, vx, vy, rho, &self.options);
+            phis.push(s.phi);
+            s
+        };
+        (sec, sol)
+    }
+
+    /// The stations' trapezoidal weights (m): half the spans to their neighbours, so that
+    /// Σ w_k f_k is the trapezoidal rule over the blade (the rule of [`Rotor::performance`]).
+    pub(crate) fn station_weights(&self) -> Vec<f64> {
+        let st = &self.stations;
+        (0..st.len())
+            .map(|k| {
+                let lo = if k > 0 { st[k].span - st[k - 1].span } else { 0.0 };
+                let hi = if k + 1 < st.len() { st[k + 1].span - st[k].span } else { 0.0 };
+                0.5 * (lo + hi)
+            })
+            .collect()
+    }
+
+    /// The geometry of a rotor turning about +n (clockwise seen from upwind; the rotor loads of
+    /// a run, [`super::rotor_load`] and [`super::blade_load`]): the shaft axis n, the blade's
+    /// radial direction e_r = cos ψ u + sin ψ (n × u) (u the upward normal to n, ψ = 0 up) and
+    /// its direction of motion e_t = n × e_r, for blade b of blade 1 at azimuth ψ₁
+    /// (ψ = ψ₁ + 2π b / B).
+    pub(crate) fn turning_frame(&self, azimuth: f64, b: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let (st, ct) = self.tilt.sin_cos();
+        let n = Vector3::new(ct, 0.0, -st);
+        let up = Vector3::new(st, 0.0, ct);
+        let psi = azimuth + 2.0 * PI * b as f64 / self.blades as f64;
+        let er = up * psi.cos() + n.cross(&up) * psi.sin();
+        (n, er, n.cross(&er))
     }
 
     /// The coned blade axis s and its out-of-plane direction x_c (module docs).

@@ -24,11 +24,9 @@
 //! rotor), a skewed-wake correction (AeroDyn's SkewMod), dynamic inflow and unsteady airfoil
 //! aerodynamics, tower shadow.
 
-use super::bem::{solve_section, solve_section_near, Section};
 use super::rotor::Rotor;
 use super::wind::Wind;
 use nalgebra::{UnitQuaternion, Vector3};
-use std::f64::consts::PI;
 
 /// One node at reference: its offset from the body's CG (world), element normal x_l, direction
 /// of motion e_t and trapezoidal weight (m).
@@ -69,24 +67,13 @@ impl RigidRotorAero {
     /// The rotor `rotor` (its `tilt` and `cone` used) with its apex at `apex` and the body's CG at
     /// `cg` (world, at reference), blade 1 at azimuth `azimuth` (rad, 0 = up).
     pub fn new(rotor: Rotor, apex: Vector3<f64>, cg: Vector3<f64>, azimuth: f64) -> RigidRotorAero {
-        let (st, ct) = rotor.tilt.sin_cos();
-        let n = Vector3::new(ct, 0.0, -st);
-        let up = Vector3::new(st, 0.0, ct);
-        let side = n.cross(&up);
         let stations = &rotor.stations;
-        let weights: Vec<f64> = (0..stations.len())
-            .map(|k| {
-                let lo = if k > 0 { stations[k].span - stations[k - 1].span } else { 0.0 };
-                let hi = if k + 1 < stations.len() { stations[k + 1].span - stations[k].span } else { 0.0 };
-                0.5 * (lo + hi)
-            })
-            .collect();
+        let weights = rotor.station_weights();
         let mut roots = Vec::new();
         let mut nodes = Vec::new();
+        let n = rotor.turning_frame(azimuth, 0).0;
         for b in 0..rotor.blades {
-            let psi = azimuth + 2.0 * PI * b as f64 / rotor.blades as f64;
-            let er = up * psi.cos() + side * psi.sin();
-            let et = n.cross(&er);
+            let (_, er, et) = rotor.turning_frame(azimuth, b);
             let (s_axis, xc) = rotor.blade_axes(&n, &er);
             roots.push(apex + s_axis * rotor.r_hub - cg);
             nodes.push(
@@ -130,30 +117,17 @@ impl RigidRotorAero {
         let n = self.axis(q);
         let apex = q * self.apex;
         let mut out = RotorLoads::default();
-        let fresh = phis.len() != self.nodes.len() * ro.stations.len();
-        if fresh {
+        if phis.len() != self.nodes.len() * ro.stations.len() {
             phis.clear();
         }
         for (b, blade) in self.nodes.iter().enumerate() {
             let root = q * self.roots[b];
             let (mut m_root, mut f_blade) = (Vector3::zeros(), Vector3::zeros());
             for (k, nd) in blade.iter().enumerate() {
-                let st = &ro.stations[k];
                 let s = q * nd.s;
                 let (xl, et) = (q * nd.xl, q * nd.et);
                 let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
-                let sec = Section { r: ro.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: ro.blades as f64, r_tip: ro.r_tip, r_hub: ro.r_hub };
-                let (vx, vy) = (vrel.dot(&xl), -vrel.dot(&et));
-                let sol = if fresh {
-                    let s = solve_section(&sec, &ro.polars[st.airfoil], vx, vy, rho, &ro.options);
-                    phis.push(s.phi);
-                    s
-                } else {
-                    let i = b * ro.stations.len() + k;
-                    let s = solve_section_near(&sec, &ro.polars[st.airfoil], vx, vy, rho, &ro.options, phis[i]);
-                    phis[i] = s.phi;
-                    s
-                };
+                let (_, sol) = ro.solve_station(k, vrel.dot(&xl), -vrel.dot(&et), pitch, rho, phis, b * ro.stations.len() + k);
                 let f = (xl * sol.np + et * sol.tp) * nd.weight;
                 f_blade += f;
                 out.moment += s.cross(&f);

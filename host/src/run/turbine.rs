@@ -360,10 +360,6 @@ pub struct Turbine {
 /// [`crate::case::turbine`]): each blade a line mass along its coned axis from the hub radius
 /// to the tip, with its rotary inertia about that axis.
 fn lump_blades(b: &mut RigidBody, structure: &BladeStructure, rotor: &Rotor, apex: Vector3<f64>, azimuth: f64) {
-    let (st, ct) = rotor.tilt.sin_cos();
-    let n = Vector3::new(ct, 0.0, -st);
-    let up = Vector3::new(st, 0.0, ct);
-    let side = n.cross(&up);
     let (m_b, s1, s2) = structure.mass_moments(rotor.r_hub);
     let (j_axis, _, _) = {
         let polar = BladeStructure { stations: structure.stations.iter().map(|s| crate::fea::blade_structure::StructureStation { mass_per_length: s.torsional_inertia, ..*s }).collect() };
@@ -371,8 +367,7 @@ fn lump_blades(b: &mut RigidBody, structure: &BladeStructure, rotor: &Rotor, ape
     };
     let mut parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = vec![(b.mass, b.equilibrium, b.inertia_body)];
     for k in 0..rotor.blades {
-        let psi = azimuth + 2.0 * std::f64::consts::PI * k as f64 / rotor.blades as f64;
-        let er = up * psi.cos() + side * psi.sin();
+        let (n, er, _) = rotor.turning_frame(azimuth, k);
         let (s_axis, _) = rotor.blade_axes(&n, &er);
         let cg = apex + s_axis * (s1 / m_b);
         // about the apex S2 (I − s sᵀ), about the blade's CG by the parallel-axis theorem
