@@ -176,7 +176,8 @@ const ROTOR_PERFORMANCE: [(f64, f64, f64, f64, f64); 7] = [
 /// Steady states with ROSCO closing the loop, against the report's table (issue 13: rotor speed,
 /// pitch, aerodynamic power and thrust within 3 %). The comparison models what WISDEM computed:
 /// steady wind with the report's shear exponent 0.12 (its environment), rigid blades, no tower
-/// influence; the same rotor geometry (cone 4°, tilt 6°, prebend). ROSCO runs as the wheel's
+/// influence, no skewed-wake correction (CCBlade has none; the cases have AeroDyn's on); the same
+/// rotor geometry (cone 4°, tilt 6°, prebend). ROSCO runs as the wheel's
 /// DISCON.IN sets it, but for its thrust limit ("peak shaving", PS_Mode) at 10.59 m/s: the
 /// table's thrust peaks at rated (2.45 MN) with no limit, ROSCO's caps it near 80 % there (with
 /// it on: thrust −17 %, power −5.5 %); its minimum-pitch schedule at low wind is what the table
@@ -205,7 +206,8 @@ fn test_iea15_turbine_steady_states_against_the_report() {
                         if u == 10.59 {
                             t = set(t, "overrides", "{ LoggingLevel = 0, PS_Mode = 0 }");
                         }
-                        t
+                        // WISDEM's CCBlade has no skewed-wake correction
+                        t.replace("\nblade_elements = ", "\nskewed_wake = false\nblade_elements = ")
                     });
                     let r = run_in_memory(&c).unwrap();
                     let from = 170.0;
@@ -266,7 +268,8 @@ fn test_iea15_turbine_rotor_in_the_host_matches_the_steady_rotor() {
         let k = t.match_indices("\nspeed = ").nth(1).unwrap().0;
         let end = k + 1 + t[k + 1..].find('\n').unwrap();
         let mut t = t;
-        t.replace_range(k + 1..end, &format!("speed = {rpm}\nfixed_speed = true"));
+        // the steady rotor has no skewed-wake correction (CCBlade's model): off here too
+        t.replace_range(k + 1..end, &format!("speed = {rpm}\nfixed_speed = true\nskewed_wake = false"));
         t
     });
     let r = run_in_memory(&c).unwrap();

@@ -33,7 +33,7 @@ fn betz_rotor(lambda: f64, r_tip: f64, r_hub: f64, n: usize) -> Rotor {
             BladeStation { span, curve: 0.0, chord: 2.0 * PI * r * sigma / 3.0, twist: phi - alpha, airfoil: 0 }
         })
         .collect();
-    let options = BemOptions { tip_loss: false, hub_loss: false, tangential_induction: false, drag_in_axial_induction: true, drag_in_tangential_induction: true };
+    let options = BemOptions { tip_loss: false, hub_loss: false, tangential_induction: false, drag_in_axial_induction: true, drag_in_tangential_induction: true, skewed_wake: false };
     Rotor { blades: 3, r_hub, r_tip, cone: 0.0, tilt: 0.0, stations, polars: vec![polar], options }
 }
 

@@ -17,7 +17,8 @@
 //! (driving the rotor) T′ = ½ ρ W² c c_t.
 //!
 //! Options as AeroDyn's (defaults: all on, the IEA 15 MW deck's): `TipLoss`, `HubLoss`, `TanInd`
-//! (a′), `AIDrag` and `TIDrag` (C_d in k and k′). A section at or beyond the tip or the hub
+//! (a′), `AIDrag` and `TIDrag` (C_d in k and k′), `SkewMod = 2` (Pitt & Peters, applied by the
+//! rotor loads of a run, [`super::skew`]). A section at or beyond the tip or the hub
 //! with that loss on (F = 0 there) carries no load; a section with V_x ≤ 0 or V_y ≤ 0 (flow from behind, or a blade
 //! moving backwards through it) takes no induction (a = a′ = 0, φ = atan2(V_x, V_y)).
 
@@ -35,12 +36,22 @@ pub struct BemOptions {
     pub tangential_induction: bool,
     pub drag_in_axial_induction: bool,
     pub drag_in_tangential_induction: bool,
+    /// Pitt & Peters' skewed-wake correction in a run's rotor loads ([`super::skew`]; the steady
+    /// [`super::rotor::Rotor::performance`], CCBlade's model, leaves it out).
+    pub skewed_wake: bool,
 }
 
 impl Default for BemOptions {
     fn default() -> Self {
-        BemOptions { tip_loss: true, hub_loss: true, tangential_induction: true, drag_in_axial_induction: true, drag_in_tangential_induction: true }
+        BemOptions { tip_loss: true, hub_loss: true, tangential_induction: true, drag_in_axial_induction: true, drag_in_tangential_induction: true, skewed_wake: true }
     }
+}
+
+/// The section's loads with its axial induction replaced by `a` (a′ and F kept): the inflow
+/// angle φ = atan2(V_x (1 − a), V_y (1 + a′)) and the loads at it (a skewed-wake correction).
+pub fn with_axial_induction(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, sol: &SectionSolution, a: f64) -> SectionSolution {
+    let phi = (vx * (1.0 - a)).atan2(vy * (1.0 + sol.ap));
+    section_loads(sec, polar, vx, vy, rho, phi, a, sol.ap, sol.f)
 }
 
 /// One section of a rotor of `blades` blades with tip and hub radii `r_tip`, `r_hub`.

@@ -26,12 +26,14 @@
 //! station's frozen-wake damping D = ∂f/∂v ([`StationDamping`]) makes the velocity part
 //! implicit, f = f_n + D (v − v_n) over the step, D in the iteration matrix.
 //!
-//! The sections' twist under load (elastic torsion) does not change their angle of attack, and
-//! the pitching moment (C_m) is left out, as in [`super::rotor_load`].
+//! The sections' induction takes the skewed-wake correction as in [`super::rotor_load`]; their
+//! twist under load (elastic torsion) does not change their angle of attack, and the pitching
+//! moment (C_m) is left out.
 
 use super::bem::frozen_wake_jacobian;
 use super::rotor::Rotor;
 use super::rotor_load::RotorLoads;
+use super::skew::Skew;
 use super::wind::Wind;
 use crate::fea::Beam;
 use nalgebra::{Matrix3, Unit, UnitQuaternion, Vector3};
@@ -144,9 +146,12 @@ impl FlexibleRotorAero {
     #[allow(clippy::too_many_arguments)]
     /// `phis` keeps each blade's sections' inflow angles between calls (as in
     /// [`super::rotor_load::RigidRotorAero::loads`]).
-    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [Vec<f64>], damping: &mut [Vec<StationDamping>], phis: &mut [Vec<f64>]) -> RotorLoads {
+    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, hub_velocity: (&Vector3<f64>, &Vector3<f64>), beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [Vec<f64>], damping: &mut [Vec<StationDamping>], phis: &mut [Vec<f64>]) -> RotorLoads {
         let n = self.axis(q);
         let apex = self.apex(r, q);
+        // the inflow's skew at the hub (the wind there relative to the moving apex)
+        let (v, w) = hub_velocity;
+        let skew = Skew::of(&(wind.at(t, &apex) - (v + w.cross(&(apex - r)))), &n);
         // the blades on the available cores (scoped threads; each writes only its own loads)
         let mut parts: Vec<BladeTotals> = vec![BladeTotals::default(); self.blades.len()];
         let jobs = self.blades.iter().zip(nodal.iter_mut()).zip(damping.iter_mut()).zip(parts.iter_mut()).zip(phis.iter_mut());
@@ -154,7 +159,7 @@ impl FlexibleRotorAero {
             let mut jobs = jobs.peekable();
             let mut first = true;
             while let Some(((((blade, nodal), damping), part), phis)) = jobs.next() {
-                let mut work = move || *part = self.blade_loads(blade, r, q, &n, &apex, beams, wind, t, pitch, pitch_ref, rho, nodal, damping, phis);
+                let mut work = move || *part = self.blade_loads(blade, r, q, &n, &apex, skew.as_ref(), beams, wind, t, pitch, pitch_ref, rho, nodal, damping, phis);
                 if first && jobs.peek().is_some() {
                     s.spawn(work);
                     first = false;
@@ -177,7 +182,7 @@ impl FlexibleRotorAero {
 
     /// One blade's loads (module docs) into `nodal` and `damping`, and its totals.
     #[allow(clippy::too_many_arguments)]
-    fn blade_loads(&self, blade: &BladeRef, r: &Vector3<f64>, q: &UnitQuaternion<f64>, n: &Vector3<f64>, apex: &Vector3<f64>, beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [f64], damping: &mut Vec<StationDamping>, phis: &mut Vec<f64>) -> BladeTotals {
+    fn blade_loads(&self, blade: &BladeRef, r: &Vector3<f64>, q: &UnitQuaternion<f64>, n: &Vector3<f64>, apex: &Vector3<f64>, skew: Option<&Skew>, beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [f64], damping: &mut Vec<StationDamping>, phis: &mut Vec<f64>) -> BladeTotals {
         if phis.len() != blade.stations.len() {
             phis.clear();
         }
@@ -189,6 +194,8 @@ impl FlexibleRotorAero {
         let root = beam.x[0];
         let mut m_root = Vector3::zeros();
         let mut out = BladeTotals::default();
+        // the blade's radial direction (its root's, on the turning hub) for the skew correction
+        let er = (q * blade.et_root).cross(n);
         for (k, sr) in blade.stations.iter().enumerate() {
             let st = &ro.stations[k];
             let (e, xi) = (sr.element, sr.xi);
@@ -203,7 +210,7 @@ impl FlexibleRotorAero {
             let p = x + d;
             let vrel = wind.at(t, &p) - (v + w.cross(&d));
             let (vx, vy) = (vrel.dot(&xl), -vrel.dot(&et));
-            let (sec, sol) = ro.solve_station(k, vx, vy, pitch, rho, phis, k);
+            let (sec, sol) = ro.solve_station(k, vx, vy, pitch, rho, phis, k, skew.map(|s| (s, &er)));
             let f = (xl * sol.np + et * sol.tp) * sr.weight;
             // ∂V_x/∂v = −x_lᵀ, ∂V_y/∂v = e_tᵀ
             let j = frozen_wake_jacobian(&sec, &ro.polars[st.airfoil], &sol, vx, vy, rho);

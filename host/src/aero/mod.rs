@@ -7,6 +7,7 @@
 //!   high-induction correction, the propeller brake);
 //! - [`root`]: Brent's bracketed root finder;
 //! - [`bem`]: one section's BEM solution by Ning's guaranteed-convergence residual;
+//! - [`skew`]: Pitt & Peters' skewed-wake correction;
 //! - [`rotor`]: a rotor's steady performance (thrust, torque, power and their coefficients) in
 //!   sheared steady wind, with cone and shaft tilt;
 //! - [`blade_file`]: the project's own blade and airfoil files (CSV);
@@ -24,6 +25,7 @@ pub mod polar;
 pub mod root;
 pub mod rotor;
 pub mod rotor_load;
+pub mod skew;
 pub mod wind;
 
 pub use bem::{BemOptions, Section, SectionSolution};

@@ -21,7 +21,8 @@
 //! has none either), tower shadow and drag,
 //! in-plane sweep (BlSwpAC), dynamic inflow and unsteady airfoil aerodynamics.
 
-use super::bem::{solve_section, solve_section_near, BemOptions, Section, SectionSolution};
+use super::bem::{solve_section, solve_section_near, with_axial_induction, BemOptions, Section, SectionSolution};
+use super::skew::Skew;
 use super::polar::Polar;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -108,11 +109,13 @@ impl Rotor {
     }
 
     /// Station k's section at collective pitch `pitch` (rad) and its BEM solution in the inflow
-    /// (V_x, V_y), air density rho. `phis` remembers the stations' inflow angles from one time
-    /// step to the next: with an entry at `slot` the root search starts near it
-    /// ([`super::bem::solve_section_near`]) and updates it, else a full search appends one.
+    /// (V_x, V_y), air density rho, corrected for the rotor's `skew` on the blade of radial
+    /// direction `er` when given and the option is on ([`super::skew`]). `phis` remembers the
+    /// stations' inflow angles (uncorrected) from one time step to the next: with an entry at
+    /// `slot` the root search starts near it ([`super::bem::solve_section_near`]) and updates it,
+    /// else a full search appends one.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn solve_station(&self, k: usize, vx: f64, vy: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>, slot: usize) -> (Section, SectionSolution) {
+    pub(crate) fn solve_station(&self, k: usize, vx: f64, vy: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>, slot: usize, skew: Option<(&Skew, &Vector3<f64>)>) -> (Section, SectionSolution) {
         let st = &self.stations[k];
         let sec = Section { r: self.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: self.blades as f64, r_tip: self.r_tip, r_hub: self.r_hub };
         let polar = &self.polars[st.airfoil];
@@ -125,7 +128,13 @@ impl Rotor {
             phis.push(s.phi);
             s
         };
-        (sec, sol)
+        match skew {
+            Some((sk, er)) if self.options.skewed_wake && sol.np != 0.0 => {
+                let a = sk.corrected(sol.a, sec.r / self.r_tip, er);
+                (sec, with_axial_induction(&sec, polar, vx, vy, rho, &sol, a))
+            }
+            _ => (sec, sol),
+        }
     }
 
     /// The stations' trapezoidal weights (m): half the spans to their neighbours, so that

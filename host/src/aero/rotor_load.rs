@@ -20,11 +20,13 @@
 //!   the rotor plane (about −R e_t: flapwise, positive when the thrust bends the blade downwind)
 //!   and in it (about Rn: edgewise, positive when the lift drives the rotor).
 //!
-//! Not included: the sections' pitching moment (C_m; it loads the pitch bearing, not the rigid
-//! rotor), a skewed-wake correction (AeroDyn's SkewMod), dynamic inflow and unsteady airfoil
+//! With the option on, each section's induction takes Pitt & Peters' skewed-wake correction for
+//! the inflow's skew at the hub ([`super::skew`]). Not included: the sections' pitching moment
+//! (C_m; it loads the pitch bearing, not the rigid rotor), dynamic inflow and unsteady airfoil
 //! aerodynamics, tower shadow.
 
 use super::rotor::Rotor;
+use super::skew::Skew;
 use super::wind::Wind;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -117,6 +119,9 @@ impl RigidRotorAero {
         let n = self.axis(q);
         let apex = q * self.apex;
         let mut out = RotorLoads::default();
+        // the inflow's skew at the hub (the wind there relative to the moving apex)
+        let apex_w = r + apex;
+        let skew = Skew::of(&(wind.at(t, &apex_w) - (v + w.cross(&apex))), &n);
         if phis.len() != self.nodes.len() * ro.stations.len() {
             phis.clear();
         }
@@ -127,7 +132,8 @@ impl RigidRotorAero {
                 let s = q * nd.s;
                 let (xl, et) = (q * nd.xl, q * nd.et);
                 let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
-                let (_, sol) = ro.solve_station(k, vrel.dot(&xl), -vrel.dot(&et), pitch, rho, phis, b * ro.stations.len() + k);
+                let er = et.cross(&n);
+                let (_, sol) = ro.solve_station(k, vrel.dot(&xl), -vrel.dot(&et), pitch, rho, phis, b * ro.stations.len() + k, skew.as_ref().map(|s| (s, &er)));
                 let f = (xl * sol.np + et * sol.tp) * nd.weight;
                 f_blade += f;
                 out.moment += s.cross(&f);

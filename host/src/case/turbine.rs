@@ -31,6 +31,7 @@
 //! hub_loss = true
 //! tangential_induction = true
 //! drag_in_induction = true    # both AIDrag and TIDrag
+//! skewed_wake = true          # Pitt & Peters' correction (SkewMod = 2); default true
 //! structure = "blade_structure.csv"  # the blades' structure ([`crate::fea::blade_structure`]);
 //!                             # default none: the rotor body holds the blades' mass
 //! rigid = true                # rigid blades (the structure's mass added to the rotor body),
@@ -141,6 +142,9 @@ pub struct RotorSpec {
     pub tangential_induction: bool,
     #[serde(default = "yes")]
     pub drag_in_induction: bool,
+    /// Pitt & Peters' skewed-wake correction (AeroDyn's SkewMod = 2). Default true.
+    #[serde(default = "yes")]
+    pub skewed_wake: bool,
     /// The blades' structure ([`crate::fea::blade_structure`]): their mass in a rigid rotor, or
     /// their beams. Default none (the rotor body's mass is the whole rotor's).
     pub structure: Option<PathBuf>,

@@ -124,7 +124,7 @@ impl TurbineLoad {
                 for (v, blade) in self.v_held.iter_mut().zip(&a.blades) {
                     v.copy_from_slice(&view.beams[blade.beam].v);
                 }
-                a.loads(&r.pose.r, &r.pose.q, view.beams, &self.wind, t, self.pitch, self.pitch_ref, self.rho, &mut self.nodal, &mut self.damping, &mut self.phis)
+                a.loads(&r.pose.r, &r.pose.q, (&r.twist.v, &r.twist.w), view.beams, &self.wind, t, self.pitch, self.pitch_ref, self.rho, &mut self.nodal, &mut self.damping, &mut self.phis)
             }
         };
         self.held = Some(l);
@@ -414,7 +414,7 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
     let e = |m: String| format!("{}: {m}", case.path.display());
     let blade = case.resolve_file(&r.blade).map_err(|m| e(format!("[rotor] blade: {m}")))?;
     let (stations, polars) = read_blade(&blade, r.tip_radius - r.hub_radius).map_err(|m| e(format!("[rotor] blade: {m}")))?;
-    let options = BemOptions { tip_loss: r.tip_loss, hub_loss: r.hub_loss, tangential_induction: r.tangential_induction, drag_in_axial_induction: r.drag_in_induction, drag_in_tangential_induction: r.drag_in_induction };
+    let options = BemOptions { tip_loss: r.tip_loss, hub_loss: r.hub_loss, tangential_induction: r.tangential_induction, drag_in_axial_induction: r.drag_in_induction, drag_in_tangential_induction: r.drag_in_induction, skewed_wake: r.skewed_wake };
     let rotor = Rotor { blades: r.blades, r_hub: r.hub_radius, r_tip: r.tip_radius, cone: r.precone.to_radians(), tilt: r.shaft_tilt.to_radians(), stations, polars, options };
     let k = bodies.iter().position(|b| b.name == r.body).expect("validated rotor body");
     let nacelle = if r.nacelle == GROUND { None } else { Some(bodies.iter().position(|b| b.name == r.nacelle).expect("validated nacelle")) };
