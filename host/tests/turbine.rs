@@ -178,6 +178,9 @@ fn test_turbine_error_missing_files_and_keys() {
     check_error(&d, &TURBINE.replace("[wind]\ntype = \"steady\"\nspeed = 8.0\n", ""), &case, &["[rotor] needs a [wind]"]);
     check_error(&d, &TURBINE.replace("hub_radius = 1.0", "hub_radius = 1.0\nhub_radius_typo = 2.0"), &case, &["hub_radius_typo"]);
     check_error(&d, &TURBINE.replace("tip_radius = 21.0", "tip_radius = 0.5"), &case, &["[rotor] tip_radius = 0.5"]);
+    // sizes refused before anything is allocated from them
+    check_error(&d, &TURBINE.replace("tip_radius = 21.0", "tip_radius = 21.0\nblades = 1000000000"), &case, &["[rotor] blades = 1000000000", "1 to 20"]);
+    check_error(&d, &TURBINE.replace("tip_radius = 21.0", "tip_radius = 21.0\nrigid = false\nstructure = \"blade.csv\"\nblade_elements = 1000000000"), &case, &["[rotor] blade_elements = 1000000000", "1 to 1000"]);
     check_error(&d, &format!("{TURBINE}\n[controller]\nlibrary = \"nowhere/libdiscon.so\"\ninput = \"DISCON.IN\"\n"), &case, &["[controller] library", "nowhere/libdiscon.so", "file not found", "set-up"]);
 }
 

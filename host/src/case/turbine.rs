@@ -51,7 +51,7 @@
 //! the nacelle about the shaft axis through the apex; the generator inertia × ratio² to the rotor
 //! body's inertia about that axis; the rotor's initial angular velocity (about +shaft axis:
 //! clockwise seen from upwind). Validation: the bodies exist and differ, the rotor body is free,
-//! radii 0 < hub < tip, angles within ±90°, blades ≥ 1, efficiency in (0, 100], ratio > 0,
+//! radii 0 < hub < tip, angles within ±90°, blades 1–20, blade_elements 1–1000, efficiency in (0, 100], ratio > 0,
 //! inertia ≥ 0, the files exist; `[rotor]` needs `[wind]` and `[controller]` needs `[rotor]`.
 
 use serde::Deserialize;
@@ -176,6 +176,11 @@ pub struct ControllerSpec {
     pub overrides: std::collections::BTreeMap<String, crate::control::discon_input::Value>,
 }
 
+/// The most blades a rotor may have, and beam elements a flexible blade (bounds checked before
+/// anything is built from them).
+pub const MAX_BLADES: usize = 20;
+pub const MAX_BLADE_ELEMENTS: usize = 1000;
+
 /// Validates `[wind]`, `[rotor]`, `[controller]` (module docs) but for the files (checked by the
 /// caller, relative to the case file).
 pub fn check(case: &super::Case) -> Result<(), String> {
@@ -235,8 +240,8 @@ pub fn check(case: &super::Case) -> Result<(), String> {
             return Err(format!("[rotor] {k} = {v}: must be finite and within ±90° (azimuth ±360°)"));
         }
     }
-    if r.blades == 0 {
-        return Err("[rotor] blades = 0: must be ≥ 1".into());
+    if !(1..=MAX_BLADES).contains(&r.blades) {
+        return Err(format!("[rotor] blades = {}: must be 1 to {MAX_BLADES}", r.blades));
     }
     super::positive("[rotor] hub_radius", r.hub_radius)?;
     if !(r.tip_radius.is_finite() && r.tip_radius > r.hub_radius) {
@@ -255,8 +260,8 @@ pub fn check(case: &super::Case) -> Result<(), String> {
     if !r.rigid && r.structure.is_none() {
         return Err("[rotor] rigid = false needs `structure` (the blades' beam properties)".into());
     }
-    if r.blade_elements == 0 {
-        return Err("[rotor] blade_elements = 0: must be ≥ 1".into());
+    if !(1..=MAX_BLADE_ELEMENTS).contains(&r.blade_elements) {
+        return Err(format!("[rotor] blade_elements = {}: must be 1 to {MAX_BLADE_ELEMENTS}", r.blade_elements));
     }
     super::non_negative("[rotor] blade_damping", r.blade_damping)?;
     if r.fixed_speed && case.controller.is_some() {
