@@ -648,7 +648,12 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         }
     }
     if let Some(hub) = turbine_hub {
-        turbine::spin_blades(&mut system, hub, blade_range);
+        turbine::spin_blades(&mut system, hub, blade_range.clone());
+        // flexible blades: kept factors turn with the rotor (a rigid rotor's axisymmetric mass
+        // needs nothing)
+        if !blade_range.is_empty() {
+            system.set_turning_group(hub, blade_range.collect());
+        }
     }
     Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, n_user_joints, fields, beam_welds })
 }

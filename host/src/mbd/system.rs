@@ -138,6 +138,8 @@ pub struct System {
     reduced: Option<Reduced>,
     /// Fresh factors at every Newton iterate (the retry of a step whose modified Newton failed).
     fresh_only: bool,
+    /// A turning group for modified Newton ([`System::set_turning_group`]).
+    turning: Option<Turning>,
     jac: Vec<f64>,
     /// The converged accelerations of the two steps before the last, a_{n−1} and a_{n−2}, how
     /// many of them are valid, and the step they were taken with ([`System::step`]'s predictor).
@@ -213,6 +215,7 @@ impl System {
             v1: vec![0.0; n],
             reduced: None,
             fresh_only: false,
+            turning: None,
             jac: vec![0.0; n * m],
             a_prev: [vec![0.0; n], vec![0.0; n]],
             prev_count: 0,
@@ -942,7 +945,17 @@ impl System {
             // step of hundreds of element dof costs): fresh factors when an update is more
             // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
             let reuse = if self.fresh_only { false } else if sparse { self.factored_h == h && !slow && it < STALE_ITERATES } else { it == 1 };
+            // a turning group (a rotor) has turned by ΔR since the factorization: its blocks of the
+            // kept matrix are those of now turned back, H_now ≈ T H_kept Tᵀ (T = ΔR on each of its
+            // 3-vectors), so x = T H_kept⁻¹ Tᵀ r
+            let turn = if reuse { self.turning_since_factorization() } else { None };
+            if let Some(dr) = &turn {
+                self.turn_blocks(x, &dr.inverse());
+            }
             let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
+            if let (Some(dr), false) = (&turn, refactored) {
+                self.turn_blocks(x, dr);
+            }
             if refactored {
                 let start = std::time::Instant::now();
                 self.assemble(cc, kk);
@@ -950,6 +963,9 @@ impl System {
                 x.copy_from_slice(&self.rhs);
                 self.lin.solve(x)?;
                 self.factored_h = h;
+                if let Some(t) = &mut self.turning {
+                    t.at_factorization = self.bodies[t.body].pose.q;
+                }
                 self.profile.assemble += assembled - start;
                 self.profile.factor += assembled.elapsed();
                 self.profile.factorizations += 1;
@@ -998,6 +1014,53 @@ impl System {
 }
 
 /// The meshes (cables, then beams) as dof owners with their first dof.
+/// A body and the beams that turn with it (a rotor's hub and blades), and the body's orientation
+/// when the kept factors were made ([`System::set_turning_group`]).
+#[derive(Clone, Debug)]
+struct Turning {
+    body: usize,
+    beams: Vec<usize>,
+    at_factorization: nalgebra::UnitQuaternion<f64>,
+}
+
+impl System {
+    /// Declares a body and beams that turn together (a rotor: hub and blades): modified Newton
+    /// then turns their blocks of the kept factors with them (the Newton matrix of a rigidly
+    /// turned part is the kept one turned, T H Tᵀ), so kept factors survive a turning rotor.
+    pub fn set_turning_group(&mut self, body: usize, beams: Vec<usize>) {
+        self.turning = Some(Turning { body, beams, at_factorization: self.bodies[body].pose.q });
+    }
+
+    /// ΔR = R_now R_factorizationᵀ of the turning group, when it has turned (by more than 1e-9
+    /// rad).
+    fn turning_since_factorization(&self) -> Option<nalgebra::UnitQuaternion<f64>> {
+        let t = self.turning.as_ref()?;
+        let dr = self.bodies[t.body].pose.q * t.at_factorization.inverse();
+        (dr.angle() > 1e-9).then_some(dr)
+    }
+
+    /// x ← T x: the turning group's 3-vector blocks of x (the body's and the beams' nodes'
+    /// translations and rotations) turned by `r`.
+    fn turn_blocks(&self, x: &mut [f64], r: &nalgebra::UnitQuaternion<f64>) {
+        let Some(t) = &self.turning else { return };
+        let m = r.to_rotation_matrix();
+        let mut turn = |o: usize| {
+            let v = m * nalgebra::Vector3::new(x[o], x[o + 1], x[o + 2]);
+            x[o..o + 3].copy_from_slice(v.as_slice());
+        };
+        if let Some(o) = self.layout.body(t.body) {
+            turn(o);
+            turn(o + 3);
+        }
+        for &b in &t.beams {
+            let o = self.layout.beam(b);
+            for k in 0..2 * self.beams[b].n_nodes() {
+                turn(o + 3 * k);
+            }
+        }
+    }
+}
+
 /// Beam elements in the system from which their tangents are computed on every core.
 pub const PARALLEL_ELEMENTS: usize = 16;
 
