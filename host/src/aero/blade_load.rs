@@ -32,7 +32,7 @@
 
 use super::bem::frozen_wake_jacobian;
 use super::rotor::Rotor;
-use super::rotor_load::RotorLoads;
+use super::rotor_load::{BladeTotals, RotorLoads};
 use super::skew::Skew;
 use super::wind::Wind;
 use crate::fea::Beam;
@@ -168,16 +168,7 @@ impl FlexibleRotorAero {
                 }
             }
         });
-        let mut out = RotorLoads::default();
-        for p in parts {
-            out.force += p.force;
-            out.moment += p.moment;
-            out.torque += p.torque;
-            out.root_out_of_plane.push(p.root_out_of_plane);
-            out.root_in_plane.push(p.root_in_plane);
-        }
-        out.thrust = out.force.dot(&n);
-        out
+        RotorLoads::sum(&parts, &n)
     }
 
     /// One blade's loads (module docs) into `nodal` and `damping`, and its totals.
@@ -234,14 +225,4 @@ impl FlexibleRotorAero {
         out.root_in_plane = m_root.dot(n);
         out
     }
-}
-
-/// One blade's share of the rotor totals.
-#[derive(Clone, Copy, Debug, Default)]
-struct BladeTotals {
-    force: Vector3<f64>,
-    moment: Vector3<f64>,
-    torque: f64,
-    root_out_of_plane: f64,
-    root_in_plane: f64,
 }

@@ -108,44 +108,86 @@ impl RigidRotorAero {
     }
 
     /// The loads (module docs) at pose (r, q), velocity (v, ω), time t, collective pitch (rad),
-    /// air density rho.
-    #[allow(clippy::too_many_arguments)]
+    /// air density rho, the blades on the available cores (scoped threads).
     ///
-    /// `phis` keeps each section's inflow angle (blade after blade) from one call to the next:
-    /// a section starts its root search near it ([`super::bem::solve_section_near`]); empty,
-    /// it is filled by a full search.
-    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, wind: &Wind, t: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>) -> RotorLoads {
-        let ro = &self.rotor;
+    /// `phis` keeps each blade's sections' inflow angles from one call to the next: a section
+    /// starts its root search near its angle ([`super::bem::solve_section_near`]); an empty
+    /// list is filled by a full search.
+    #[allow(clippy::too_many_arguments)]
+    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, wind: &Wind, t: f64, pitch: f64, rho: f64, phis: &mut [Vec<f64>]) -> RotorLoads {
         let n = self.axis(q);
         let apex = q * self.apex;
-        let mut out = RotorLoads::default();
         // the inflow's skew at the hub (the wind there relative to the moving apex)
-        let apex_w = r + apex;
-        let skew = Skew::of(&(wind.at(t, &apex_w) - (v + w.cross(&apex))), &n);
-        if phis.len() != self.nodes.len() * ro.stations.len() {
+        let skew = Skew::of(&(wind.at(t, &(r + apex)) - (v + w.cross(&apex))), &n);
+        let mut parts = vec![BladeTotals::default(); self.nodes.len()];
+        std::thread::scope(|sc| {
+            let mut jobs = self.nodes.iter().zip(&self.roots).zip(parts.iter_mut()).zip(phis.iter_mut()).peekable();
+            let mut first = true;
+            while let Some((((blade, root), part), phis)) = jobs.next() {
+                let mut work = move || *part = self.blade_loads(blade, root, r, q, v, w, &n, &apex, skew.as_ref(), wind, t, pitch, rho, phis);
+                if first && jobs.peek().is_some() {
+                    sc.spawn(work);
+                    first = false;
+                } else {
+                    work();
+                }
+            }
+        });
+        RotorLoads::sum(&parts, &n)
+    }
+
+    /// One blade's share of the loads (module docs).
+    #[allow(clippy::too_many_arguments)]
+    fn blade_loads(&self, blade: &[NodeRef], root: &Vector3<f64>, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, n: &Vector3<f64>, apex: &Vector3<f64>, skew: Option<&Skew>, wind: &Wind, t: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>) -> BladeTotals {
+        let ro = &self.rotor;
+        if phis.len() != blade.len() {
             phis.clear();
         }
-        for (b, blade) in self.nodes.iter().enumerate() {
-            let root = q * self.roots[b];
-            let (mut m_root, mut f_blade) = (Vector3::zeros(), Vector3::zeros());
-            for (k, nd) in blade.iter().enumerate() {
-                let s = q * nd.s;
-                let (xl, et) = (q * nd.xl, q * nd.et);
-                let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
-                let er = et.cross(&n);
-                let (_, sol) = ro.solve_station(k, vrel.dot(&xl), -vrel.dot(&et), pitch, rho, phis, b * ro.stations.len() + k, skew.as_ref().map(|s| (s, &er)));
-                let f = (xl * sol.np + et * sol.tp) * nd.weight;
-                f_blade += f;
-                out.moment += s.cross(&f);
-                out.torque += (s - apex).cross(&f).dot(&n);
-                m_root += (s - root).cross(&f);
-            }
-            out.force += f_blade;
-            let et_root = q * blade[0].et;
-            out.root_out_of_plane.push(-m_root.dot(&et_root));
-            out.root_in_plane.push(m_root.dot(&n));
+        let root = q * root;
+        let mut out = BladeTotals::default();
+        let mut m_root = Vector3::zeros();
+        for (k, nd) in blade.iter().enumerate() {
+            let s = q * nd.s;
+            let (xl, et) = (q * nd.xl, q * nd.et);
+            let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
+            let er = et.cross(n);
+            let (_, sol) = ro.solve_station(k, vrel.dot(&xl), -vrel.dot(&et), pitch, rho, phis, k, skew.map(|s| (s, &er)));
+            let f = (xl * sol.np + et * sol.tp) * nd.weight;
+            out.force += f;
+            out.moment += s.cross(&f);
+            out.torque += (s - apex).cross(&f).dot(n);
+            m_root += (s - root).cross(&f);
         }
-        out.thrust = out.force.dot(&n);
+        let et_root = q * blade[0].et;
+        out.root_out_of_plane = -m_root.dot(&et_root);
+        out.root_in_plane = m_root.dot(n);
+        out
+    }
+}
+
+/// One blade's share of a rotor's loads (force and moment, torque about the shaft, the
+/// aerodynamic root moments).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct BladeTotals {
+    pub force: Vector3<f64>,
+    pub moment: Vector3<f64>,
+    pub torque: f64,
+    pub root_out_of_plane: f64,
+    pub root_in_plane: f64,
+}
+
+impl RotorLoads {
+    /// The rotor's loads from its blades' shares, thrust along the shaft axis `n`.
+    pub(crate) fn sum(parts: &[BladeTotals], n: &Vector3<f64>) -> RotorLoads {
+        let mut out = RotorLoads::default();
+        for p in parts {
+            out.force += p.force;
+            out.moment += p.moment;
+            out.torque += p.torque;
+            out.root_out_of_plane.push(p.root_out_of_plane);
+            out.root_in_plane.push(p.root_in_plane);
+        }
+        out.thrust = out.force.dot(n);
         out
     }
 }

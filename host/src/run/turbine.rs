@@ -81,7 +81,6 @@ pub struct TurbineLoad {
     v_held: Vec<Vec<f64>>,
     /// The sections' inflow angles of the last solution (warm starts of the BEM root search).
     phis: Vec<Vec<f64>>,
-    phis_rigid: Vec<f64>,
     wind: Wind,
     rho: f64,
     rotor: usize,
@@ -119,7 +118,7 @@ impl TurbineLoad {
     fn hold(&mut self, view: &View, t: f64) {
         let r = &view.bodies[self.rotor];
         let l = match &self.aero {
-            Aero::Rigid(a) => a.loads(&r.pose.r, &r.pose.q, &r.twist.v, &r.twist.w, &self.wind, t, self.pitch, self.rho, &mut self.phis_rigid),
+            Aero::Rigid(a) => a.loads(&r.pose.r, &r.pose.q, &r.twist.v, &r.twist.w, &self.wind, t, self.pitch, self.rho, &mut self.phis),
             Aero::Flexible(a) => {
                 for (v, blade) in self.v_held.iter_mut().zip(&a.blades) {
                     v.copy_from_slice(&view.beams[blade.beam].v);
@@ -459,6 +458,7 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
     let nodal: Vec<Vec<f64>> = blades.iter().map(|b| vec![0.0; 6 * b.n_nodes()]).collect();
     let v_held = nodal.clone();
     let damping = vec![Vec::new(); blades.len()];
+    let blade_count = r.blades;
     // the generator's inertia on the low-speed shaft, the initial spin about +n through the apex
     let b = &mut bodies[k];
     b.inertia_body += n * n.transpose() * (r.generator_inertia * r.gearbox_ratio * r.gearbox_ratio);
@@ -494,10 +494,9 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
         pitch_ref,
         drives,
         nodal,
-        phis: vec![Vec::new(); damping.len()],
+        phis: vec![Vec::new(); blade_count],
         damping,
         v_held,
-        phis_rigid: Vec::new(),
         wind,
         rho: w.air_density,
         rotor: k,
