@@ -120,7 +120,7 @@ else
 fi
 # issue 13: the IEA 15 MW turbine on a fixed base, 600 s at 12 m/s, dt 0.025, ROSCO every step,
 # BEM on the 50 stations of each blade; flexible tower (10 elements) and blades (3 × 10 elements
-# on pitch bearings, target ≤ 30 s) or rigid blades (target ≤ 6 s). The cases' relative paths
+# on pitch bearings, target ≤ 30 s; measured 14.2–14.6 s) or rigid blades (target ≤ 6 s; 5.5 s). The cases' relative paths
 # are made absolute for the copies in $WORK.
 if compgen -G "fmpy_tests/.venv/site/rosco/lib/libdiscon.so" >/dev/null; then
     for kind in steady flexible; do
