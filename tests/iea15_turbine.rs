@@ -312,8 +312,11 @@ fn blade_frequencies(elements: usize, twist: bool, count: usize) -> Vec<f64> {
 /// of those shapes (upper bounds) and within 3 % of them — measured 0.5377 Hz vs 0.5429 Hz
 /// (−0.96 %), 0.7285 Hz vs 0.7414 Hz (−1.74 %); the cases' 10 elements within 2 % of the
 /// converged values (0.5289, 0.7182 Hz). With the structural twist the modes couple: within 3 %
-/// of the untwisted ones (0.5294, 0.7169 Hz at 10 elements). The report's published blade
-/// frequencies are not in the reference folder; these shapes are the deck's.
+/// of the untwisted ones (0.5294, 0.7169 Hz at 10 elements). Printed beside them, not held: the
+/// report's isolated-blade values (Gaertner et al. 2020, Table 2.1, BeamDyn's full sections with
+/// their mass and elastic-centre offsets): first flapwise 0.555 Hz, first edgewise 0.642 Hz —
+/// ours, from ElastoDyn's offset-free properties, −3.1 % and +13.5 % (the deck's own edgewise
+/// shape gives 0.741 Hz for them too); the report's values are not in the reference folder.
 #[test]
 fn test_iea15_turbine_blade_frequencies() {
     let Some(r) = hydrofmu_verification::reference_dir("test_iea15_turbine_blade_frequencies") else { return };
@@ -327,6 +330,7 @@ fn test_iea15_turbine_blade_frequencies() {
     eprintln!("blade, untwisted, 10 elements: {plain:.4?} Hz; 40 elements: {converged:.4?} Hz; twisted, 10 elements: {twisted:.4?} Hz");
     eprintln!("Rayleigh quotients of the ElastoDyn shapes: flapwise {flap_ref:.4} Hz, edgewise {edge_ref:.4} Hz");
     let (flap, edge) = (converged[0], converged[1]);
+    eprintln!("the report's isolated blade (Table 2.1): flapwise 0.555 Hz ({:+.1} %), edgewise 0.642 Hz ({:+.1} %)", 100.0 * (flap - 0.555) / 0.555, 100.0 * (edge - 0.642) / 0.642);
     for (ours, reference, what) in [(flap, flap_ref, "flapwise"), (edge, edge_ref, "edgewise")] {
         let e = (ours - reference) / reference;
         eprintln!("{what}, 40 elements: {ours:.4} Hz vs {reference:.4} Hz ({:+.2} %)", 100.0 * e);
