@@ -15,8 +15,9 @@ use super::polar::Polar;
 use super::rotor::BladeStation;
 use std::path::{Path, PathBuf};
 
-/// The data rows of a CSV file after its header (which must be `header`): (line, fields).
-fn rows(path: &Path, header: &str) -> Result<Vec<(usize, Vec<String>)>, String> {
+/// The data rows of a CSV file after its header (which must be `header`): (line, fields); `#`
+/// lines and blank ones skipped. Errors name the file and the line.
+pub(crate) fn rows(path: &Path, header: &str) -> Result<Vec<(usize, Vec<String>)>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     match lines.next() {

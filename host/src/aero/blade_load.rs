@@ -155,19 +155,10 @@ impl FlexibleRotorAero {
         // the blades on the available cores (scoped threads; each writes only its own loads)
         let mut parts: Vec<BladeTotals> = vec![BladeTotals::default(); self.blades.len()];
         let jobs = self.blades.iter().zip(nodal.iter_mut()).zip(damping.iter_mut()).zip(parts.iter_mut()).zip(phis.iter_mut());
-        std::thread::scope(|s| {
-            let mut jobs = jobs.peekable();
-            let mut first = true;
-            while let Some(((((blade, nodal), damping), part), phis)) = jobs.next() {
-                let mut work = move || *part = self.blade_loads(blade, r, q, &n, &apex, skew.as_ref(), beams, wind, t, pitch, pitch_ref, rho, nodal, damping, phis);
-                if first && jobs.peek().is_some() {
-                    s.spawn(work);
-                    first = false;
-                } else {
-                    work();
-                }
-            }
-        });
+        super::on_two_threads(jobs.map(|((((blade, nodal), damping), part), phis)| {
+            let skew = skew.as_ref();
+            move || *part = self.blade_loads(blade, r, q, &n, &apex, skew, beams, wind, t, pitch, pitch_ref, rho, nodal, damping, phis)
+        }));
         RotorLoads::sum(&parts, &n)
     }
 

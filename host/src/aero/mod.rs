@@ -34,3 +34,19 @@ pub use rotor::{BladeStation, Performance, Rotor, SteadyWind};
 pub use blade_load::{FlexibleRotorAero, StationDamping};
 pub use rotor_load::{RigidRotorAero, RotorLoads};
 pub use wind::{Wind, WindHistory};
+
+/// Runs `jobs` (a rotor's blades) on two cores: the first on a scoped thread of its own, the
+/// others on the calling thread; one job alone runs here.
+pub(crate) fn on_two_threads<F: FnOnce() + Send>(jobs: impl Iterator<Item = F>) {
+    std::thread::scope(|s| {
+        let mut jobs = jobs.peekable();
+        if let Some(first) = jobs.next() {
+            if jobs.peek().is_some() {
+                s.spawn(first);
+            } else {
+                first();
+            }
+        }
+        jobs.for_each(|j| j());
+    });
+}

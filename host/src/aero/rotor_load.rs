@@ -120,19 +120,11 @@ impl RigidRotorAero {
         // the inflow's skew at the hub (the wind there relative to the moving apex)
         let skew = Skew::of(&(wind.at(t, &(r + apex)) - (v + w.cross(&apex))), &n);
         let mut parts = vec![BladeTotals::default(); self.nodes.len()];
-        std::thread::scope(|sc| {
-            let mut jobs = self.nodes.iter().zip(&self.roots).zip(parts.iter_mut()).zip(phis.iter_mut()).peekable();
-            let mut first = true;
-            while let Some((((blade, root), part), phis)) = jobs.next() {
-                let mut work = move || *part = self.blade_loads(blade, root, r, q, v, w, &n, &apex, skew.as_ref(), wind, t, pitch, rho, phis);
-                if first && jobs.peek().is_some() {
-                    sc.spawn(work);
-                    first = false;
-                } else {
-                    work();
-                }
-            }
-        });
+        let jobs = self.nodes.iter().zip(&self.roots).zip(parts.iter_mut()).zip(phis.iter_mut());
+        super::on_two_threads(jobs.map(|(((blade, root), part), phis)| {
+            let skew = skew.as_ref();
+            move || *part = self.blade_loads(blade, root, r, q, v, w, &n, &apex, skew, wind, t, pitch, rho, phis)
+        }));
         RotorLoads::sum(&parts, &n)
     }
 

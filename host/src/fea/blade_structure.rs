@@ -44,17 +44,9 @@ impl BladeStructure {
     /// 0, strictly increasing, within the blade; every property finite and > 0 (the twist
     /// finite). Errors name the file and the line.
     pub fn read(path: &Path, length: f64) -> Result<BladeStructure, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        match lines.next() {
-            Some((_, h)) if h.replace(' ', "") == HEADER => {}
-            Some((l, h)) => return Err(format!("{}:{l}: header {h:?}: expected {HEADER:?}", path.display())),
-            None => return Err(format!("{}: empty file: expected the header {HEADER:?} and rows", path.display())),
-        }
         let names: Vec<&str> = HEADER.split(',').collect();
         let mut stations: Vec<StructureStation> = Vec::new();
-        for (l, t) in lines {
-            let f: Vec<&str> = t.split(',').map(|s| s.trim()).collect();
+        for (l, f) in crate::aero::blade_file::rows(path, HEADER)? {
             if f.len() != names.len() {
                 return Err(format!("{}:{l}: {} fields: expected {}", path.display(), f.len(), names.join(", ")));
             }
