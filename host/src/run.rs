@@ -621,6 +621,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
 
     let s = &c.simulation;
     let mut system = System::with_meshes(bodies, cables, beams, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
+    carry_initial_offsets(case, &mut system);
     // The initial poses must satisfy the joints: the integrator keeps Φ = 0 from the start and
     // would otherwise jerk the bodies onto the constraint in its first step.
     for (name, phi) in system.joint_violations() {
@@ -660,24 +661,142 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
 
 /// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
 /// held solution at the initial poses); then each body's `initial_offset` applied from its
-/// equilibrium pose (the rotation about `initial_rotation_point` carried along with it).
+/// equilibrium pose (the rotation about `initial_rotation_point` carried along with it). What
+/// is joined to an offset body — bodies without an offset of their own and beams, through
+/// joints and welds, transitively (a turbine on a platform) — moves rigidly with it, so that
+/// the joints hold at the start.
 fn equilibrium_then_offsets(case: &LoadedCase, system: &mut System, st: &crate::case::StaticsSpec) -> Result<(), String> {
     let starts: Vec<(Pose, Twist)> = system.bodies.iter().map(|b| (b.pose, b.twist)).collect();
     let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: false };
     system.solve_static(&opts).map_err(|e| err(case, format!("[statics] equilibrium_first: the moored equilibrium: {e}")))?;
-    for (k, spec) in case.case.bodies.iter().enumerate() {
+    let moves = offset_moves(case, system);
+    let (body_moves, beam_moves) = carried_moves(system, &moves);
+    for (k, m) in body_moves.iter().enumerate() {
         let b = &mut system.bodies[k];
-        if b.fixed {
-            continue;
+        if let (Some(m), false) = (m, b.fixed) {
+            b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
+            b.twist = starts[k].1;
         }
-        let eq = b.pose;
-        let off = spec.initial_offset.unwrap_or([0.0; 6]);
-        let q = from_cardan_xyz([off[3], off[4], off[5]]);
-        let p = spec.initial_rotation_point.map(Vector3::from).unwrap_or(b.equilibrium) + (eq.r - b.equilibrium);
-        b.pose = Pose { r: p + q * (eq.r - p) + Vector3::new(off[0], off[1], off[2]), q: q * eq.q };
-        b.twist = starts[k].1;
+    }
+    for (beam, m) in system.beams.iter_mut().zip(&beam_moves) {
+        if let Some(m) = m {
+            beam.place_rigidly(|x| m.point(x), m.q);
+        }
     }
     Ok(())
+}
+
+/// The bodies' `initial_offset`s as moves from their current poses (the rotation about
+/// `initial_rotation_point`, moved with the body from its reference); None for no offset.
+fn offset_moves(case: &LoadedCase, system: &System) -> Vec<Option<RigidMove>> {
+    case.case
+        .bodies
+        .iter()
+        .zip(&system.bodies)
+        .map(|(spec, b)| {
+            let off = spec.initial_offset.filter(|o| o.iter().any(|&v| v != 0.0))?;
+            if b.fixed {
+                return None;
+            }
+            let q = from_cardan_xyz([off[3], off[4], off[5]]);
+            let p = spec.initial_rotation_point.map(Vector3::from).unwrap_or(b.equilibrium) + (b.pose.r - b.equilibrium);
+            Some(RigidMove { q, pivot: p, shift: Vector3::new(off[0], off[1], off[2]) })
+        })
+        .collect()
+}
+
+/// At the build, with the offset bodies already placed: what is joined to an offset body and
+/// has no offset of its own (bodies, beams) moves rigidly with it ([`carried_moves`]).
+fn carry_initial_offsets(case: &LoadedCase, system: &mut System) {
+    let reference: Vec<Pose> = system.bodies.iter().map(|b| Pose { r: b.equilibrium, q: nalgebra::UnitQuaternion::identity() }).collect();
+    let placed: Vec<Pose> = system.bodies.iter().map(|b| b.pose).collect();
+    for (b, p) in system.bodies.iter_mut().zip(&reference) {
+        b.pose = *p;
+    }
+    let moves = offset_moves(case, system);
+    for (b, p) in system.bodies.iter_mut().zip(&placed) {
+        b.pose = *p;
+    }
+    if moves.iter().all(Option::is_none) {
+        return;
+    }
+    let (body_moves, beam_moves) = carried_moves(system, &moves);
+    for (k, m) in body_moves.iter().enumerate() {
+        let b = &mut system.bodies[k];
+        if let (Some(m), None, false) = (m, moves[k], b.fixed) {
+            b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
+        }
+    }
+    for (beam, m) in system.beams.iter_mut().zip(&beam_moves) {
+        if let Some(m) = m {
+            beam.place_rigidly(|x| m.point(x), m.q);
+        }
+    }
+}
+
+/// A rigid displacement: x ↦ pivot + q (x − pivot) + shift.
+#[derive(Clone, Copy, Debug)]
+struct RigidMove {
+    q: nalgebra::UnitQuaternion<f64>,
+    pivot: Vector3<f64>,
+    shift: Vector3<f64>,
+}
+
+impl RigidMove {
+    fn point(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        self.pivot + self.q * (x - self.pivot) + self.shift
+    }
+}
+
+/// Each body's and beam's move: its own, else that of the one moved body it is joined to
+/// (through joints between bodies and beam nodes, transitively; the ground and the lines do not
+/// join). A group with two moved bodies carries nothing else: its joints must allow the offsets.
+fn carried_moves(system: &System, moves: &[Option<RigidMove>]) -> (Vec<Option<RigidMove>>, Vec<Option<RigidMove>>) {
+    use crate::mbd::Attachment;
+    let nb = system.bodies.len();
+    let n = nb + system.beams.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let item = |a: &Attachment| match a {
+        Attachment::Body { body, .. } if !system.bodies[*body].fixed => Some(*body),
+        Attachment::BeamNode { beam, .. } => Some(nb + *beam),
+        _ => None,
+    };
+    for j in &system.joints {
+        if let (Some(a), Some(b)) = (item(&j.a), item(&j.b)) {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            parent[ra] = rb;
+        }
+    }
+    // per group: the one moved body's move, or None (no moved body, or several)
+    let mut group: Vec<Option<Option<RigidMove>>> = vec![None; n];
+    for (k, m) in moves.iter().enumerate() {
+        if let Some(m) = m {
+            let r = root(&mut parent, k);
+            group[r] = match group[r] {
+                None => Some(Some(*m)),
+                Some(_) => Some(None),
+            };
+        }
+    }
+    let carried: Vec<Option<RigidMove>> = (0..n)
+        .map(|i| {
+            if i < nb {
+                if let Some(m) = moves[i] {
+                    return Some(m);
+                }
+            }
+            let r = root(&mut parent, i);
+            group[r].flatten()
+        })
+        .collect();
+    (carried[..nb].to_vec(), carried[nb..].to_vec())
 }
 
 impl Built {

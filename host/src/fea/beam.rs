@@ -57,6 +57,15 @@ impl Beam {
         Beam { name: name.into(), elements, v: vec![0.0; 6 * (n + 1)], point_masses: Vec::new(), x_n: points.clone(), rot_n: rot.clone(), x: points, rot }
     }
 
+    /// Moves the whole beam rigidly: each node to `point(x)`, its rotation turned by `q` (the
+    /// rotation of that move), for the current and the step-start states; velocities kept.
+    pub fn place_rigidly(&mut self, point: impl Fn(&Vector3<f64>) -> Vector3<f64>, q: UnitQuaternion<f64>) {
+        for (x, r) in self.x.iter_mut().zip(self.rot.iter_mut()).chain(self.x_n.iter_mut().zip(self.rot_n.iter_mut())) {
+            *x = point(x);
+            *r = q * *r;
+        }
+    }
+
     /// Element k's K and R (12 × 12 each, [`BeamElement::tangent`]) at the current state.
     pub fn element_tangent(&self, k: usize) -> ([f64; 144], [f64; 144]) {
         self.elements[k].tangent(&self.element_state(k))
