@@ -128,6 +128,7 @@ fn closed_loop(lib: &Path, s: &Settings, table: &CqTable, rotor: &Rotor, u: f64,
             electrical_power: torque * omega * s.efficiency,
             wind_speed: u,
             nacelle_angular_acceleration: 0.0,
+            tower_top_acceleration: [0.0; 2],
         };
         let d = c.step(&m).unwrap();
         pitch = d.pitch;

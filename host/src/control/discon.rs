@@ -11,8 +11,9 @@
 //! generator speed, 21 rotor speed (rad/s), 23 measured generator torque (N·m), 27 hub-height
 //! wind speed (m/s), 49 the message buffer's length, 50 the input file name's (with its NUL),
 //! 51 the output name buffer's (Bladed's records; ROSCO reads the name with 50), 61 number of
-//! blades, 83 nacelle angular acceleration (rad/s²), 1001… the extended interface's platform
-//! motions (zero here); out — 45 collective pitch demand (rad), 47 generator torque demand
+//! blades, 53/54 tower-top fore-aft and side-side acceleration (m/s²), 83 nacelle angular
+//! (pitch) acceleration (rad/s²), 1001… the extended interface's platform motions (zero here:
+//! the IEA 15 MW `DISCON.IN`s do not read them, Ext_Interface off); out — 45 collective pitch demand (rad), 47 generator torque demand
 //! (N·m). 10 (pitch as angles) and 28 (no individual pitch) are 0. `aviFAIL` < 0 is an error
 //! with its message in `avcMSG`.
 //!
@@ -47,6 +48,8 @@ pub mod swap {
     pub const MESSAGE_LENGTH: usize = 49;
     pub const INFILE_LENGTH: usize = 50;
     pub const OUTNAME_LENGTH: usize = 51;
+    pub const TOWER_TOP_FA_ACCELERATION: usize = 53;
+    pub const TOWER_TOP_SS_ACCELERATION: usize = 54;
     pub const BLADES: usize = 61;
     pub const NACELLE_ANGULAR_ACCELERATION: usize = 83;
 }
@@ -70,7 +73,12 @@ pub struct Measurements {
     pub shaft_power: f64,
     pub electrical_power: f64,
     pub wind_speed: f64,
+    /// The nacelle's angular acceleration about its lateral (y) axis, nose down positive
+    /// (rad/s², ROSCO's NacIMU_FA_RAcc: Fl_Mode = 2).
     pub nacelle_angular_acceleration: f64,
+    /// The tower top's fore-aft (x, downwind) and side-side (y) accelerations in the nacelle's
+    /// axes (m/s², ROSCO's FA_Acc_TT and SS_Acc_TT: Fl_Mode = 1, tower dampers).
+    pub tower_top_acceleration: [f64; 2],
 }
 
 /// What it commands.
@@ -168,6 +176,8 @@ impl Discon {
         self.set(WIND_SPEED, m.wind_speed);
         self.set(BLADES, m.blades as f64);
         self.set(NACELLE_ANGULAR_ACCELERATION, m.nacelle_angular_acceleration);
+        self.set(TOWER_TOP_FA_ACCELERATION, m.tower_top_acceleration[0]);
+        self.set(TOWER_TOP_SS_ACCELERATION, m.tower_top_acceleration[1]);
         self.set(10, 0.0);
         self.set(28, 0.0);
         self.set(INFILE_LENGTH, (self.infile.as_bytes().len() + 1) as f64);

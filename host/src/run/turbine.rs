@@ -35,6 +35,10 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::sync::Arc;
 use std::path::Path;
 
+/// The torsional stiffness (N·m/rad) of the spring that holds the shaft at its azimuth in a
+/// static solve ([`TurbineLoad::evaluate`]): a blade's sag torque of 10⁵ N·m turns it 10⁻⁴ rad.
+const STATIC_SHAFT_STIFFNESS: f64 = 1e9;
+
 /// Rigid or flexible blades' aerodynamics.
 enum Aero {
     Rigid(RigidRotorAero),
@@ -103,6 +107,9 @@ pub struct TurbineLoad {
     axis: Vector3<f64>,
     azimuth: f64,
     last: Measurements,
+    /// The nacelle's angular and linear velocity in its own axes at the last commit, and its
+    /// time (the accelerations the controller reads are their backward differences).
+    nacelle_rates: Option<(f64, Vector3<f64>, Vector3<f64>)>,
 }
 
 impl TurbineLoad {
@@ -150,6 +157,7 @@ impl TurbineLoad {
             electrical_power: g.electrical_power(omega),
             wind_speed: self.hub_wind(bodies, t),
             nacelle_angular_acceleration: 0.0,
+            tower_top_acceleration: [0.0; 2],
         }
     }
 }
@@ -166,7 +174,20 @@ impl Drop for TurbineLoad {
 impl Load for TurbineLoad {
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         if view.statics {
-            // a static solve holds the bodies: no rotor loads (and none kept for the run)
+            // a static solve: no rotor loads (and none kept for the run); the shaft held at its
+            // azimuth by a torsional spring, τ = −k_s φ n, φ the rotor's turn about the shaft
+            // relative to the nacelle (a parking brake: the flexible blades' sag leaves a
+            // small torque)
+            let qn = self.nacelle.map(|i| view.bodies[i].pose.q).unwrap_or_else(UnitQuaternion::identity);
+            let rel = qn.inverse() * view.bodies[self.rotor].pose.q;
+            let tau = -STATIC_SHAFT_STIFFNESS * rel.scaled_axis().dot(&self.n0) * (qn * self.n0);
+            for (body, sign) in [(Some(self.rotor), 1.0), (self.nacelle, -1.0)] {
+                if let Some(o) = body.and_then(|i| view.layout.body(i)) {
+                    for d in 0..3 {
+                        q[o + 3 + d] += sign * tau[d];
+                    }
+                }
+            }
             return Ok(());
         }
         if !self.committed {
@@ -235,7 +256,8 @@ impl Load for TurbineLoad {
         Ok(())
     }
 
-    /// R = D n nᵀ (rotor, rotor), −D n nᵀ (rotor, nacelle), … of a held speed; R = −D s_i s_j
+    /// R = D n nᵀ (rotor, rotor), −D n nᵀ (rotor, nacelle), … of a held speed (in a static
+    /// solve K = k_s n nᵀ likewise, [`STATIC_SHAFT_STIFFNESS`]); R = −D s_i s_j
     /// of the flexible blades' stations (their aerodynamic damping, shared by the nodes).
     fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
         if let Aero::Flexible(a) = &self.aero {
@@ -254,11 +276,13 @@ impl Load for TurbineLoad {
                 }
             }
         }
-        let d = self.generator.damping() * f.r;
+        // a static solve: the shaft's parking spring ([`TurbineLoad::evaluate`])
+        let k = if view.statics { STATIC_SHAFT_STIFFNESS * f.k } else { 0.0 };
+        let d = self.generator.damping() * f.r + k;
         if d == 0.0 {
             return;
         }
-        let n = self.axis;
+        let n = if view.statics { self.nacelle.map(|i| view.bodies[i].pose.q * self.n0).unwrap_or(self.n0) } else { self.axis };
         let nn = n * n.transpose() * d;
         let local: Vec<f64> = (0..9).map(|k| nn[(k / 3, k % 3)]).collect();
         let sides = [(Some(self.rotor), 1.0), (self.nacelle, -1.0)];
@@ -281,9 +305,6 @@ impl Load for TurbineLoad {
                 }
             }
         }
-        if self.generator.damping() == 0.0 {
-            return;
-        }
         let offsets: Vec<usize> = [Some(self.rotor), self.nacelle].iter().filter_map(|b| b.and_then(|i| view.layout.body(i))).collect();
         for &oi in &offsets {
             for &oj in &offsets {
@@ -294,7 +315,17 @@ impl Load for TurbineLoad {
 
     /// The controller's call and the aerodynamic loads at t_n (module docs).
     fn commit(&mut self, view: &View, t: f64, h: f64) -> Result<(), SolverError> {
-        let m = self.measurements(view.bodies, t, h);
+        let mut m = self.measurements(view.bodies, t, h);
+        if let Some(b) = self.nacelle.map(|i| &view.bodies[i]) {
+            // a_k ≈ (v_k − v_{k−1}) / (t_k − t_{k−1}) in the nacelle's axes: what an IMU on it reads
+            // (its CG; gravity left out), one step behind the state
+            let (w, v) = (b.pose.q.inverse() * b.twist.w, b.pose.q.inverse() * b.twist.v);
+            if let Some((t0, w0, v0)) = self.nacelle_rates.filter(|(t0, _, _)| t > *t0) {
+                m.nacelle_angular_acceleration = (w.y - w0.y) / (t - t0);
+                m.tower_top_acceleration = [(v.x - v0.x) / (t - t0), (v.y - v0.y) / (t - t0)];
+            }
+            self.nacelle_rates = Some((t, w, v));
+        }
         if let Some(c) = self.controller.as_mut() {
             let d = c.step(&m).map_err(SolverError::Load)?;
             self.pitch = d.pitch;
@@ -513,6 +544,7 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
         axis: n,
         azimuth: r.azimuth,
         last: Measurements::default(),
+        nacelle_rates: None,
     };
     Ok(Some(Turbine { load, shaft, blades, pitch_bearings, hub: k }))
 }
