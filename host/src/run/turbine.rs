@@ -497,7 +497,15 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
     b.twist.w += n * omega;
     b.twist.v += (n * omega).cross(&(b.pose.r - apex));
     let j_axis = (n.transpose() * b.inertia_body * n)[0];
-    let shaft = Joint::new(format!("{}.shaft", r.body), JointType::Revolute, nacelle.map(|i| (i, bodies[i].equilibrium)), Some((k, bodies[k].equilibrium)), apex, n);
+    // the shaft's rows: the axis on one side, its two normals on the other. With rigid blades
+    // the axis goes on the rotor and the normals on the nacelle, so that no row turns with the
+    // spin and kept factors stay exact (with its normals on the rotor, factors kept over 10
+    // steps of a rotor turning 0.02 rad a step contract the updates by only ~0.2 an iterate).
+    // Flexible blades keep the normals on the rotor: their turning group turns the kept factors'
+    // rotor blocks, which then matches those rows' rotor columns.
+    let (nac, hub) = (nacelle.map(|i| (i, bodies[i].equilibrium)), Some((k, bodies[k].equilibrium)));
+    let (side_a, side_b) = if blades.is_empty() { (hub, nac) } else { (nac, hub) };
+    let shaft = Joint::new(format!("{}.shaft", r.body), JointType::Revolute, side_a, side_b, apex, n);
     let law = if r.fixed_speed { GeneratorLaw::Hold { speed: omega, gain: HOLD_GAIN * j_axis } } else { GeneratorLaw::Torque(r.generator_torque) };
     let generator = Generator { law, ratio: r.gearbox_ratio, efficiency: r.generator_efficiency / 100.0 };
     let controller = match &c.controller {
