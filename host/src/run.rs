@@ -543,7 +543,12 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         };
         water = Some(std::sync::Arc::new(crate::fea::Water { rho, depth, waves: field, stretching }));
     }
-    if let Some(water) = water.clone().filter(|_| !c.lines.is_empty()) {
+    // `[environment] lines_in_waves = false`: the lines in still water (MoorDyn's WaterKin = 0)
+    let line_water = match water.clone() {
+        Some(w) if env.lines_in_waves == Some(false) => Some(std::sync::Arc::new(crate::fea::Water { waves: None, ..(*w).clone() })),
+        w => w,
+    };
+    if let Some(water) = line_water.filter(|_| !c.lines.is_empty()) {
         let line_env = lines::LineEnvironment { rho, gravity, depth, infinite_on_purpose: matches!(env.water_depth, Some(crate::case::Depth::Infinite)), water, seabed: c.seabed.clone().unwrap_or_default() };
         let built_lines = lines::build_lines(case, &bodies, &line_env)?;
         joints.extend(built_lines.joints);
@@ -611,8 +616,12 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     // dof (largest initial offset, else heave)
     let mut plot_columns = Vec::new();
     if c.rotor.is_some() {
-        // a turbine: its rotor speed
+        // a turbine: its rotor speed, and a floating one its platform's surge and heave (the
+        // lines' tensions have their own plot)
         plot_columns.extend(columns.iter().position(|n| n == "rotor.rpm"));
+        if let Some((k, _)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed && b.bem_body.is_some()) {
+            plot_columns.extend([1 + 6 * k, 1 + 6 * k + 2]);
+        }
     } else if let Some((k, b)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed) {
         let off = b.initial_offset.unwrap_or([0.0; 6]);
         let dof = (0..6).max_by(|&i, &j| off[i].abs().partial_cmp(&off[j].abs()).unwrap()).filter(|&i| off[i] != 0.0).unwrap_or(2);

@@ -62,6 +62,10 @@ pub struct Environment {
     pub gravity: Option<f64>,
     /// Wave kinematics above the mean level for line loads. Default "none".
     pub wave_stretching: Option<StretchingName>,
+    /// Whether the lines see the waves (their particle kinematics in the Morison loads, the
+    /// surface elevation in their buoyancy). Default true; false is MoorDyn's `WaterKin = 0`
+    /// (its default: lines in still water, as the IEA 15 MW semi's deck runs them).
+    pub lines_in_waves: Option<bool>,
 }
 
 /// `[seabed]` (defaults: MoorDyn's values in the OC4 and VolturnUS-S decks, no friction).
