@@ -459,3 +459,87 @@ def clean(M, rel=1e-9):
 def gap(a, b):
     """Relative gap a/b - 1 in % (nan if b == 0)."""
     return 100.0 * (a / b - 1.0) if b != 0 else float("nan")
+
+
+def d3_symmetric(sector, name):
+    """RotationSymmetricMesh(ReflectionSymmetricMesh(sector, 'xOz'), n=3): the dihedral mesh (the
+    semi-submersibles of oc4.py and volturnus.py)."""
+    return cpt.RotationSymmetricMesh(cpt.ReflectionSymmetricMesh(sector, plane="xOz"), n=3, name=name)
+
+
+def patch_nested_block_circulant_cache():
+    """Capytaine 3.0.0 caches NestedBlockCirculantMatrix.to_BlockCirculantMatrix with a class-level
+    functools.lru_cache (128 entries), which keeps every frequency's S and K matrices alive: with the
+    OC4 mesh 0.6 GB per frequency, and the first full run was killed by the kernel's out-of-memory
+    killer at 24 GB. The patch keeps the converted matrix on the instance instead (same result,
+    freed with the matrix). Applied only to Capytaine 3.0.0."""
+    from capytaine.tools import block_circulant_matrices as bcm
+    if cpt.__version__ != "3.0.0":
+        return False
+    inner = getattr(bcm.NestedBlockCirculantMatrix.to_BlockCirculantMatrix, "__wrapped__", None)
+    if inner is None:
+        return False
+
+    def to_block_circulant(self):
+        converted = self.__dict__.get("_converted")
+        if converted is None:
+            converted = inner(self)
+            self._converted = converted
+        return converted
+
+    bcm.NestedBlockCirculantMatrix.to_BlockCirculantMatrix = to_block_circulant
+    return True
+
+
+def solve_dihedral(body, omegas, method, omega_deep, depth, *, rho, g, wave_directions_deg, with_limits=True):
+    """One D3-symmetric body (oc4.py, volturnus.py): finite depth below omega_deep, the
+    infinite-depth Green function from omega_deep up (kh >= 5 at 200 m); omega = inf and omega = 0
+    in infinite depth (with_limits; else NaN). depth = np.inf: all in infinite depth. Returns the
+    dof labels, the dataset with A_zero and A_inf, and the depth switch's check."""
+    import xarray as xr
+    m = body.mesh_including_lid
+    assert isinstance(m, cpt.RotationSymmetricMesh) and isinstance(m.wedge, cpt.ReflectionSymmetricMesh), \
+        "symmetry lost when joining hull and lid"
+    solver = cpt.BEMSolver(method=method, green_function=green_function())
+    labels = list(DOF_NAMES)          # one body: Capytaine's plain dof names
+    progress = sys.stderr.isatty()
+
+    def run(oms, d, with_waves=True):
+        coords = {"omega": oms, "radiating_dof": labels, "water_depth": [d], "rho": [rho], "g": [g]}
+        if with_waves:
+            coords["wave_direction"] = np.radians(wave_directions_deg)
+        return solver.fill_dataset(xr.Dataset(coords=coords), body, progress_bar=progress, hydrostatics=False)
+
+    if np.isinf(depth):
+        omega_deep = 0.0
+    parts = []
+    shallow, deep = omegas[omegas < omega_deep], omegas[omegas >= omega_deep]
+    if len(shallow):
+        parts.append(run(shallow, depth))
+    if len(deep):
+        parts.append(run(deep, np.inf))
+    out = concatenated(parts, labels)
+    if with_limits:
+        lim = run([0.0, np.inf], np.inf, with_waves=False)
+        A_lim = as_matrix(lim.added_mass, labels)
+        out["A_zero"], out["A_inf"] = A_lim[:, :, 0], A_lim[:, :, 1]
+    else:
+        out["A_zero"] = out["A_inf"] = np.full((6, 6), np.nan)
+    # the switch of Green functions checked: omega_deep solved both ways
+    check = depth_switch_check(run, out, labels, omega_deep, depth, deep) if len(shallow) else None
+    return labels, out, check
+
+
+def closed_hydrostatics(mesh, *, rho, g, name):
+    """Capytaine's hydrostatics of a closed mesh about the origin with the centre of mass put at
+    the origin (no weight term, the WAMIT files' convention): K_hs (6x6), V, the centre of
+    buoyancy and the waterplane area (oc4.py, volturnus.py)."""
+    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=(0.0, 0.0, 0.0)),
+                            center_of_mass=(0.0, 0.0, 0.0), name=name)
+    body.mass = rho * body.volume
+    hs = body.compute_hydrostatics(rho=rho, g=g)
+    K = clean(hs["hydrostatic_stiffness"].sel(influenced_dof=DOF_NAMES, radiating_dof=DOF_NAMES).values)
+    V = float(hs["disp_volume"])
+    cb = np.asarray(hs["center_of_buoyancy"], dtype=float)
+    cb[np.abs(cb) < 1e-9] = 0.0
+    return K, V, cb, float(hs["waterplane_area"])

@@ -217,8 +217,7 @@ def hydrostatics_sector(h_az):
 
 
 def d3_symmetric(sector, name):
-    """RotationSymmetricMesh(ReflectionSymmetricMesh(sector, 'xOz'), n=3): the dihedral mesh."""
-    return cpt.RotationSymmetricMesh(cpt.ReflectionSymmetricMesh(sector, plane="xOz"), n=3, name=name)
+    return bh.d3_symmetric(sector, name)
 
 
 def inside(p):
@@ -268,73 +267,16 @@ def exact_hydrostatics():
 
 def hydrostatics(mesh):
     """K_hs about the origin with the centre of mass at the origin (no weight term), V, cb."""
-    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=(0.0, 0.0, 0.0)),
-                            center_of_mass=(0.0, 0.0, 0.0), name="oc4_closed")
-    body.mass = RHO * body.volume
-    hs = body.compute_hydrostatics(rho=RHO, g=G)
-    K = bh.clean(hs["hydrostatic_stiffness"].sel(influenced_dof=bh.DOF_NAMES, radiating_dof=bh.DOF_NAMES).values)
-    V = float(hs["disp_volume"])
-    cb = np.asarray(hs["center_of_buoyancy"], dtype=float)
-    cb[np.abs(cb) < 1e-9] = 0.0
-    return K, V, cb, float(hs["waterplane_area"])
+    return bh.closed_hydrostatics(mesh, rho=RHO, g=G, name="oc4_closed")
 
 
 # ---------------------------------------------------------------------------------------------
-def patch_nested_block_circulant_cache():
-    """Capytaine 3.0.0 caches NestedBlockCirculantMatrix.to_BlockCirculantMatrix with a class-level
-    functools.lru_cache (128 entries), which keeps every frequency's S and K matrices alive: with this
-    mesh 0.6 GB per frequency, and the first full run was killed by the kernel's out-of-memory killer
-    at 24 GB. The patch keeps the converted matrix on the instance instead (same result, freed with
-    the matrix). Applied only to Capytaine 3.0.0."""
-    from capytaine.tools import block_circulant_matrices as bcm
-    if cpt.__version__ != "3.0.0":
-        return False
-    inner = getattr(bcm.NestedBlockCirculantMatrix.to_BlockCirculantMatrix, "__wrapped__", None)
-    if inner is None:
-        return False
-
-    def to_block_circulant(self):
-        converted = self.__dict__.get("_converted")
-        if converted is None:
-            converted = inner(self)
-            self._converted = converted
-        return converted
-
-    bcm.NestedBlockCirculantMatrix.to_BlockCirculantMatrix = to_block_circulant
-    return True
+patch_nested_block_circulant_cache = bh.patch_nested_block_circulant_cache
 
 
 def solve(body, omegas, method, omega_deep, depth):
-    """Finite depth below omega_deep, infinite-depth Green function from omega_deep up (kh >= 5 at
-    200 m); omega = inf and omega = 0 in infinite depth. depth = np.inf: all in infinite depth."""
-    m = body.mesh_including_lid
-    assert isinstance(m, cpt.RotationSymmetricMesh) and isinstance(m.wedge, cpt.ReflectionSymmetricMesh), \
-        "symmetry lost when joining hull and lid"
-    solver = cpt.BEMSolver(method=method, green_function=bh.green_function())
-    labels = list(bh.DOF_NAMES)          # one body: Capytaine's plain dof names
-    progress = sys.stderr.isatty()
-
-    def run(oms, d, with_waves=True):
-        coords = {"omega": oms, "radiating_dof": labels, "water_depth": [d], "rho": [RHO], "g": [G]}
-        if with_waves:
-            coords["wave_direction"] = np.radians(WAVE_DIRECTIONS_DEG)
-        return solver.fill_dataset(xr.Dataset(coords=coords), body, progress_bar=progress, hydrostatics=False)
-
-    if np.isinf(depth):
-        omega_deep = 0.0
-    parts = []
-    shallow, deep = omegas[omegas < omega_deep], omegas[omegas >= omega_deep]
-    if len(shallow):
-        parts.append(run(shallow, depth))
-    if len(deep):
-        parts.append(run(deep, np.inf))
-    out = bh.concatenated(parts, labels)
-    lim = run([0.0, np.inf], np.inf, with_waves=False)
-    A_lim = bh.as_matrix(lim.added_mass, labels)
-    out["A_zero"], out["A_inf"] = A_lim[:, :, 0], A_lim[:, :, 1]
-    # the switch of Green functions checked: omega_deep solved both ways
-    check = bh.depth_switch_check(run, out, labels, omega_deep, depth, deep) if len(shallow) else None
-    return labels, out, check
+    """bemio_h5.solve_dihedral with this case's rho, g and headings."""
+    return bh.solve_dihedral(body, omegas, method, omega_deep, depth, rho=RHO, g=G, wave_directions_deg=WAVE_DIRECTIONS_DEG)
 
 
 # ---------------------------------------------------------------------------------------------
