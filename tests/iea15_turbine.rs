@@ -4,46 +4,9 @@
 //! shaft's revolute joint, rigid blades, BEM aerodynamics on the 50 AeroDyn stations of each
 //! blade, ROSCO (the rosco 2.10.6 wheel's library and DISCON.IN) in the loop.
 
-use hydrofmu_host::case::{parse, LoadedCase};
 use hydrofmu_host::run::{build, run_in_memory, Recording};
-use std::path::{Path, PathBuf};
-
-fn case_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/cases").join(name)
-}
-
-/// ROSCO's library in the project's venv, or None with a one-line note.
-fn rosco_installed(test: &str) -> bool {
-    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmpy_tests/.venv/site/rosco/lib/libdiscon.so");
-    if !lib.is_file() {
-        eprintln!("{test}: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (the README's set-up installs it): skipped");
-    }
-    lib.is_file()
-}
-
-/// The case `name` with `edit` applied to its text, loaded from its own folder (its relative
-/// paths resolve as the file's).
-fn edited(name: &str, edit: impl Fn(String) -> String) -> LoadedCase {
-    let path = case_path(name);
-    let text = edit(std::fs::read_to_string(&path).unwrap());
-    parse(&text, &path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// `key = value` lines of the text replaced (the first line that starts with `key =`).
-fn set(text: String, key: &str, value: &str) -> String {
-    let mut done = false;
-    text.lines()
-        .map(|l| {
-            if !done && l.starts_with(&format!("{key} =")) {
-                done = true;
-                format!("{key} = {value}")
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
+use hydrofmu_verification::{edited_case as edited, rosco_installed, set_key as set};
+use std::path::Path;
 
 fn mean(r: &Recording, col: &str, from: f64) -> f64 {
     let t = r.column("time").unwrap();

@@ -134,3 +134,37 @@ pub fn load_edited_case(name: &str, edit: impl Fn(String) -> String) -> hydrofmu
     std::fs::write(&path, edit(text)).unwrap();
     hydrofmu_host::case::load(&path).unwrap()
 }
+
+/// `resources/cases/<name>` with `edit` applied to its text, parsed as if it were at its own
+/// path (its relative paths — coefficient files, a controller library — resolve as the file's).
+pub fn edited_case(name: &str, edit: impl Fn(String) -> String) -> hydrofmu_host::case::LoadedCase {
+    let path = project_root().join("resources/cases").join(name);
+    let text = edit(std::fs::read_to_string(&path).unwrap());
+    hydrofmu_host::case::parse(&text, &path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The text with its first line `key = …` replaced by `key = value`.
+pub fn set_key(text: String, key: &str, value: &str) -> String {
+    let mut done = false;
+    text.lines()
+        .map(|l| {
+            if !done && l.starts_with(&format!("{key} =")) {
+                done = true;
+                format!("{key} = {value}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Whether ROSCO's controller library is in the project's venv (the README's set-up installs
+/// the `rosco` wheel there); without it a one-line note that `test` is skipped.
+pub fn rosco_installed(test: &str) -> bool {
+    let lib = project_root().join("fmpy_tests/.venv/site/rosco/lib/libdiscon.so");
+    if !lib.is_file() {
+        eprintln!("{test}: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (the README's set-up installs it): skipped");
+    }
+    lib.is_file()
+}
