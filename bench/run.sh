@@ -14,7 +14,8 @@
 # Issue 12 rows: the 1000 s moored OC4 surge decay, the 600 s VolturnUS-S mooring driven by a
 # prescribed surge (bench/volturnus_mooring_prescribed.toml), memory 1000 s vs 100 s, and the
 # `--timings` breakdown of both. Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
-# 12 m/s with ROSCO, rigid and flexible blades, and their `--timings`.
+# 12 m/s with ROSCO, rigid and flexible blades, and their `--timings`. Issue 14 rows: 1000 s of
+# the turbine on the VolturnUS-S (the Table V case), flexible and rigid blades, and `--timings`.
 # Needs $HYDRO_REFERENCE_DIR (default ../shared/reference) for the RM3 WAMIT coefficients.
 # The release binary is copied to a private directory first, so a shared target dir cannot
 # swap it mid-measurement. Defaults: RUNS=5, LONG_RUNS=5, OUT=a fresh temporary directory.
@@ -120,7 +121,7 @@ else
 fi
 # issue 13: the IEA 15 MW turbine on a fixed base, 600 s at 12 m/s, dt 0.025, ROSCO every step,
 # BEM on the 50 stations of each blade; flexible tower (10 elements) and blades (3 × 10 elements
-# on pitch bearings, target ≤ 30 s; measured 14.2–14.6 s) or rigid blades (target ≤ 6 s; 5.5 s). The cases' relative paths
+# on pitch bearings, target ≤ 30 s; measured 13.3 s) or rigid blades (target ≤ 6 s; 4.7 s). The cases' relative paths
 # are made absolute for the copies in $WORK.
 if compgen -G "fmpy_tests/.venv/site/rosco/lib/libdiscon.so" >/dev/null; then
     for kind in steady flexible; do
@@ -134,6 +135,22 @@ if compgen -G "fmpy_tests/.venv/site/rosco/lib/libdiscon.so" >/dev/null; then
     for kind in steady flexible; do
         echo "    iea15_fixed_${kind}_12, 600 s:"
         "$WORK/hydrofmu" run "$WORK/iea15_600s_$kind.toml" --out "$OUT" --quiet --timings 2>&1 | grep '^timings' | sed 's/^/        /'
+    done
+    # issue 14: the IEA 15 MW on the VolturnUS-S, the Table V case, 1000 s at dt 0.025: flexible
+    # tower and blades (target ≤ 100 s; measured 41.2 s) and rigid blades (target ≤ 20 s; 15.6 s),
+    # 3 × 50 ANCF line elements, BEM on the 50 stations of each blade, ROSCO every step
+    for kind in flexible rigid; do
+        sed -e 's/^duration = 3000.0/duration = 1000.0/' -e "s|\"../../fmpy_tests/|\"$ROOT/fmpy_tests/|" -e "s|\"../turbines/|\"$ROOT/resources/turbines/|" \
+            -e "s|\"../bem/|\"$ROOT/resources/bem/|" resources/cases/volturnus_iea15_regular.toml > "$WORK/volturnus_1000s_$kind.toml"
+    done
+    sed -i 's/^rigid = false /rigid = true /' "$WORK/volturnus_1000s_rigid.toml"
+    measure "1000 s IEA 15 MW on the VolturnUS-S, regular waves, 12 m/s, flexible tower and blades, 3 × 50 line elements, ROSCO (resources/cases/volturnus_iea15_regular.toml, 1000 s)" "$LONG_RUNS" "$WORK/volturnus_1000s_flexible.toml"
+    measure "the same, rigid blades" "$LONG_RUNS" "$WORK/volturnus_1000s_rigid.toml"
+    echo
+    echo "where the time goes (hydrofmu run --timings):"
+    for kind in flexible rigid; do
+        echo "    volturnus_iea15_regular, $kind blades, 1000 s:"
+        "$WORK/hydrofmu" run "$WORK/volturnus_1000s_$kind.toml" --out "$OUT" --quiet --timings 2>&1 | grep '^timings' | sed 's/^/        /'
     done
 else
     echo "| IEA 15 MW turbine | skipped: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (bash .ci/setup.sh installs it) | | |"
