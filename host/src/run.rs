@@ -670,28 +670,22 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
 
 /// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
 /// held solution at the initial poses); then each body's `initial_offset` applied from its
-/// equilibrium pose (the rotation about `initial_rotation_point` carried along with it). What
-/// is joined to an offset body — bodies without an offset of their own and beams, through
-/// joints and welds, transitively (a turbine on a platform) — moves rigidly with it, so that
-/// the joints hold at the start.
+/// equilibrium pose (the rotation about `initial_rotation_point` carried along with it); what
+/// the offsets would tear off moves rigidly with them ([`carry_joined`]: a turbine on a
+/// platform), so that the joints hold at the start.
 fn equilibrium_then_offsets(case: &LoadedCase, system: &mut System, st: &crate::case::StaticsSpec) -> Result<(), String> {
     let starts: Vec<(Pose, Twist)> = system.bodies.iter().map(|b| (b.pose, b.twist)).collect();
     let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: false };
     system.solve_static(&opts).map_err(|e| err(case, format!("[statics] equilibrium_first: the moored equilibrium: {e}")))?;
     let moves = offset_moves(case, system);
-    let (body_moves, beam_moves) = carried_moves(system, &moves);
-    for (k, m) in body_moves.iter().enumerate() {
+    for (k, m) in moves.iter().enumerate() {
         let b = &mut system.bodies[k];
-        if let (Some(m), false) = (m, b.fixed) {
-            b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
-            b.twist = starts[k].1;
-        }
-    }
-    for (beam, m) in system.beams.iter_mut().zip(&beam_moves) {
         if let Some(m) = m {
-            beam.place_rigidly(|x| m.point(x), m.q);
+            b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
         }
+        b.twist = starts[k].1;
     }
+    carry_joined(system, &moves);
     Ok(())
 }
 
@@ -714,8 +708,8 @@ fn offset_moves(case: &LoadedCase, system: &System) -> Vec<Option<RigidMove>> {
         .collect()
 }
 
-/// At the build, with the offset bodies already placed: what is joined to an offset body and
-/// has no offset of its own (bodies, beams) moves rigidly with it ([`carried_moves`]).
+/// At the build, with the offset bodies already placed: what their offsets would tear off moves
+/// rigidly with them ([`carry_joined`]).
 fn carry_initial_offsets(case: &LoadedCase, system: &mut System) {
     let reference: Vec<Pose> = system.bodies.iter().map(|b| Pose { r: b.equilibrium, q: nalgebra::UnitQuaternion::identity() }).collect();
     let placed: Vec<Pose> = system.bodies.iter().map(|b| b.pose).collect();
@@ -726,21 +720,7 @@ fn carry_initial_offsets(case: &LoadedCase, system: &mut System) {
     for (b, p) in system.bodies.iter_mut().zip(&placed) {
         b.pose = *p;
     }
-    if moves.iter().all(Option::is_none) {
-        return;
-    }
-    let (body_moves, beam_moves) = carried_moves(system, &moves);
-    for (k, m) in body_moves.iter().enumerate() {
-        let b = &mut system.bodies[k];
-        if let (Some(m), None, false) = (m, moves[k], b.fixed) {
-            b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
-        }
-    }
-    for (beam, m) in system.beams.iter_mut().zip(&beam_moves) {
-        if let Some(m) = m {
-            beam.place_rigidly(|x| m.point(x), m.q);
-        }
-    }
+    carry_joined(system, &moves);
 }
 
 /// A rigid displacement: x ↦ pivot + q (x − pivot) + shift.
@@ -757,55 +737,56 @@ impl RigidMove {
     }
 }
 
-/// Each body's and beam's move: its own, else that of the one moved body it is joined to
-/// (through joints between bodies and beam nodes, transitively; the ground and the lines do not
-/// join). A group with two moved bodies carries nothing else: its joints must allow the offsets.
-fn carried_moves(system: &System, moves: &[Option<RigidMove>]) -> (Vec<Option<RigidMove>>, Vec<Option<RigidMove>>) {
+/// Carries along, rigidly, what the offsets would tear off: while a joint between a moved item
+/// (a body with its own `moves` entry, or one carried) and an unmoved free body or beam is
+/// violated (by more than 1e-9), the unmoved side gets the moved side's move (a turbine's tower
+/// welded to an offset platform, its nacelle, its rotor on the shaft). A joint the offset does
+/// not violate carries nothing (a float moved along its prismatic joint with a spar).
+fn carry_joined(system: &mut System, moves: &[Option<RigidMove>]) {
     use crate::mbd::Attachment;
+    if moves.iter().all(Option::is_none) {
+        return;
+    }
     let nb = system.bodies.len();
-    let n = nb + system.beams.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
-    let item = |a: &Attachment| match a {
-        Attachment::Body { body, .. } if !system.bodies[*body].fixed => Some(*body),
-        Attachment::BeamNode { beam, .. } => Some(nb + *beam),
-        _ => None,
-    };
-    for j in &system.joints {
-        if let (Some(a), Some(b)) = (item(&j.a), item(&j.b)) {
-            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-            parent[ra] = rb;
-        }
-    }
-    // per group: the one moved body's move, or None (no moved body, or several)
-    let mut group: Vec<Option<Option<RigidMove>>> = vec![None; n];
-    for (k, m) in moves.iter().enumerate() {
-        if let Some(m) = m {
-            let r = root(&mut parent, k);
-            group[r] = match group[r] {
-                None => Some(Some(*m)),
-                Some(_) => Some(None),
-            };
-        }
-    }
-    let carried: Vec<Option<RigidMove>> = (0..n)
-        .map(|i| {
-            if i < nb {
-                if let Some(m) = moves[i] {
-                    return Some(m);
+    // per item (bodies, then beams): its move, if moved
+    let mut moved: Vec<Option<RigidMove>> = moves.to_vec();
+    moved.resize(nb + system.beams.len(), None);
+    loop {
+        let violations = system.joint_violations();
+        let item = |a: &Attachment, bodies: &[RigidBody]| match a {
+            Attachment::Body { body, .. } if !bodies[*body].fixed && bodies[*body].prescribed.is_none() => Some(*body),
+            Attachment::BeamNode { beam, .. } => Some(nb + *beam),
+            _ => None,
+        };
+        let mut carry = Vec::new();
+        for (j, (_, phi)) in system.joints.iter().zip(&violations) {
+            if *phi <= 1e-9 {
+                continue;
+            }
+            if let (Some(a), Some(b)) = (item(&j.a, &system.bodies), item(&j.b, &system.bodies)) {
+                match (moved[a], moved[b]) {
+                    (Some(m), None) => carry.push((b, m)),
+                    (None, Some(m)) => carry.push((a, m)),
+                    _ => {}
                 }
             }
-            let r = root(&mut parent, i);
-            group[r].flatten()
-        })
-        .collect();
-    (carried[..nb].to_vec(), carried[nb..].to_vec())
+        }
+        if carry.is_empty() {
+            return;
+        }
+        for (i, m) in carry {
+            if moved[i].is_some() {
+                continue;
+            }
+            moved[i] = Some(m);
+            if i < nb {
+                let b = &mut system.bodies[i];
+                b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
+            } else {
+                system.beams[i - nb].place_rigidly(|x| m.point(x), m.q);
+            }
+        }
+    }
 }
 
 impl Built {
