@@ -47,6 +47,9 @@ pub struct Kinematics {
     pub acceleration: [f64; 3],
 }
 
+/// k z below which a component's depth factors (≤ 2 e^{kz}) are taken as zero.
+const DECAYED: f64 = -30.0;
+
 /// (C, S) of the module docs at depth z (≤ 0 or stretched) for wavenumber k: finite depth h
 /// written with decaying exponentials so that large kh does not overflow,
 /// C = e^{kz} (1 + e^{−2k(z+h)}) / (1 − e^{−2kh}),  S = e^{kz} (1 − e^{−2k(z+h)}) / (1 − e^{−2kh}).
@@ -113,6 +116,12 @@ impl WaveField {
         let s = x * cb + y * sb;
         let (mut uh, mut w, mut ah, mut aw) = (0.0, 0.0, 0.0, 0.0);
         for c in self.components() {
+            // a component decayed below e^{−30} ≈ 1e−13 at this depth (C, S ≤ 2 e^{kz}) adds
+            // nothing: skipped, with its exponentials and sin_cos (the deep nodes of a mooring
+            // line in an irregular sea skip most of theirs)
+            if c.k * zeval < DECAYED {
+                continue;
+            }
             let (cz, sz) = depth_factors(c.k, zeval, depth);
             let th = c.omega * t - c.k * s + c.phase;
             let (sin, cos) = th.sin_cos();

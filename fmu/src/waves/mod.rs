@@ -246,6 +246,9 @@ pub struct WaveField {
     cos_dir: f64,
     sin_dir: f64,
     components: Vec<WaveComponent>,
+    /// An upper bound of |η| anywhere and at any time: Σ |a_i| (and the imported record's
+    /// largest |η|), [`WaveField::elevation_bound`].
+    eta_bound: f64,
 }
 
 impl WaveField {
@@ -318,6 +321,11 @@ impl WaveField {
                 (d, imported::fft_components(times, eta, depth, g))
             }
         };
+        // |η| ≤ r Σ |a_i| with the ramp r ≤ 1; an imported record at the origin is interpolated
+        let mut eta_bound: f64 = components.iter().map(|c| c.amplitude.abs()).sum();
+        if let WaveSpec::Elevation { eta, .. } = &spec {
+            eta_bound = eta.iter().fold(eta_bound, |m, v| m.max(v.abs()));
+        }
         Ok(WaveField {
             spec,
             ramp,
@@ -327,7 +335,14 @@ impl WaveField {
             cos_dir: direction.cos(),
             sin_dir: direction.sin(),
             components,
+            eta_bound,
         })
+    }
+
+    /// An upper bound of |η| (m) over all points and times: a point deeper than it is under
+    /// water whatever the wave (its elevation need not be computed).
+    pub fn elevation_bound(&self) -> f64 {
+        self.eta_bound
     }
 
     /// The linear components (empty for still water). For the imported kind these are the FFT
@@ -613,6 +628,20 @@ mod tests {
                 .starts_with("wave.gamma must be finite and >= 1"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn test_waves_elevation_bound_holds() {
+        // |η| ≤ Σ|a_i| (the bound a mooring line uses to skip η at its deep points), and it is
+        // reached by the regular wave's crest: H/2; an irregular sea's η over 2000 samples stays
+        // under it; still water has the bound 0.
+        let reg = WaveField::new(WaveSpec::Regular { height: 2.0, period: 7.0, direction: 0.3 }, Ramp::none(), Some(50.0), G).unwrap();
+        assert_eq!(reg.elevation_bound(), 1.0);
+        let irr = WaveField::new(WaveSpec::irregular(Spectrum::Jonswap { gamma: 3.3 }, 2.0, 9.0, 0.0, 7), Ramp::none(), Some(200.0), G).unwrap();
+        let b = irr.elevation_bound();
+        let worst = (0..2000).map(|i| irr.elevation(0.37 * i as f64, -1.1, 1.7 * i as f64).abs()).fold(0.0, f64::max);
+        assert!(worst > 0.0 && worst <= b, "{worst} vs {b}");
+        assert_eq!(WaveField::new(WaveSpec::Still, Ramp::none(), None, G).unwrap().elevation_bound(), 0.0);
     }
 
     #[test]

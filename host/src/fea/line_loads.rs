@@ -70,7 +70,9 @@ impl Load for LineLoads {
                 let (r, v, rx) = c.point(k, xi);
                 let mut f = [0.0; 3];
                 let mut jac = PointJacobian::default();
-                let eta = self.water.elevation(r[0], r[1], t, view.statics);
+                // η only where the point can be above the surface (0 stands for it below: only
+                // the sign of η − z is used)
+                let eta = if self.water.surely_submerged(r[2], view.statics) { 0.0 } else { self.water.elevation(r[0], r[1], t, view.statics) };
                 f[2] += super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2]);
                 if let Some(sb) = &self.seabed {
                     let ct = sb.contact(r[2], v, d);

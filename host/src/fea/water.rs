@@ -33,6 +33,16 @@ impl Water {
         }
     }
 
+    /// True when a point at height `z` is under the surface whatever the wave (below the wave
+    /// field's bound of |η|; in still water or a static solve: below 0).
+    #[inline]
+    pub fn surely_submerged(&self, z: f64, statics: bool) -> bool {
+        match (&self.waves, statics) {
+            (Some(w), false) => z < -w.elevation_bound(),
+            _ => z < 0.0,
+        }
+    }
+
     /// Water velocity and acceleration at a point (zero in still water or a static solve).
     #[inline]
     pub fn kinematics(&self, p: [f64; 3], t: f64, statics: bool) -> Kinematics {
