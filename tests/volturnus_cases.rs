@@ -115,6 +115,15 @@ fn test_volturnus_decays_against_the_report() {
 /// those of the platform's reference point at the waterline (OpenFAST's PtfmSurge, PtfmHeave),
 /// angles Cardan; tensions at the fairleads.
 ///
+/// What the reference runs had, modelled here (the reference README's run of the deck): dt
+/// 0.025 s; first-order potential flow only (no QTF drift); radiation memory by convolution over
+/// HydroDyn's RdtnTMax = 60 s; HydroDyn's AddBQuad as the only viscous load (the deck has no
+/// Morison members); MoorDyn's lines, 50 segments, BA/−ζ = −1, kbot/cbot, in still water
+/// (WaterKin 0); ElastoDyn's platform, tower and RNA masses; ROSCO with the semi's DISCON.IN.
+/// Ours differ in kind: our Capytaine coefficients for WAMIT's, corotational beams for
+/// ElastoDyn's modes, ANCF cables for MoorDyn's lumped masses, BEM on the rigid-or-flexible
+/// blades' sections without AeroDyn's tower shadow, dynamic inflow or unsteady aerodynamics.
+///
 /// Run: the case starts near its operating point (its initial offset from the moored
 /// equilibrium) and is cut here to 1000 s, the statistics over the last 600 s (80 wave
 /// periods) instead of the paper's 300 periods — with the case's full 3000 s, every mean and
