@@ -203,3 +203,43 @@ def test_physics_imported_elevation_record(fmu, bem, unpacked):
         err = np.abs(fx[:, dof] - want).max() / np.abs(want).max()
         print(f"{bem.name} dof {dof + 1}: max error vs X(ω) {100 * err:.2f} % of the amplitude (K_e window ±{tau[-1]:g} s)")
         assert err < (0.02 if decayed else 0.05)
+
+
+def test_physics_viscous_drag_parameters(fmu, bem):
+    """The viscous loads set as FMU parameters (HydroFMU extension): a quadratic drag matrix
+    about a point 14.4 m above the reference point (HydroDyn's AddBQuad about a waterline point)
+    and a submerged vertical Morison member, in still water at a surge velocity U:
+    F_visc,1 = −B11 U² − ½ρ Cd D L U², the pitch moment about the reference point
+    −B51 U² + 14.4 (−B11 U²) + (z_c − z_ref)(−½ρ Cd D L U²) with z_c the member's centre;
+    force includes force_viscous; ∂F_visc,1/∂U = −2 B11 U − ρ Cd D L U from
+    fmi2GetDirectionalDerivative (the drag is not affine in U: a unit step would give
+    −B11 (2U + 1) − ...). Tolerance 1e-9 relative (strips of 0.5 m sum the member exactly)."""
+    c = Bemio(bem)
+    B11, B51, B15, B55 = 9.23e5, -8.92e6, -8.92e6, 1.68e10
+    D, Cd, (z1, z2) = 2.0, 0.9, (c.cg[2] - 6.0, c.cg[2] - 1.0)
+    params = {
+        "body[1].quadratic_drag[1,1]": B11, "body[1].quadratic_drag[5,1]": B51,
+        "body[1].quadratic_drag[1,5]": B15, "body[1].quadratic_drag[5,5]": B55,
+        "body[1].quadratic_drag_point[3]": c.cg[2] + 14.4,
+        "viscous.members": f"1 {c.cg[0]} {c.cg[1]} {z1} {c.cg[0]} {c.cg[1]} {z2} {D} {Cd} 0 0 0.5",
+        "body[1].quadratic_drag_relative": False,  # still water: the same either way
+    }
+    if z2 >= 0:
+        pytest.skip("the member would reach the surface for this body's reference point")
+    s = Slave(fmu).init(params=params)
+    U = 0.7
+    s.set({VEL[0]: U})
+    fv = s.get(body_names("force_viscous"))
+    parts = s.get(F + FHS + FRAD + FEXC).reshape(4, 6)
+    member = -0.5 * c.rho * Cd * D * (z2 - z1) * U * U
+    fx = -B11 * U * U + member
+    my = -B51 * U * U + 14.4 * (-B11 * U * U) + (0.5 * (z1 + z2) - c.cg[2]) * member
+    assert fv[0] == pytest.approx(fx, rel=1e-9)
+    assert fv[4] == pytest.approx(my, rel=1e-9)
+    assert abs(fv[1]) + abs(fv[2]) + abs(fv[3]) + abs(fv[5]) < 1e-9 * abs(fx)
+    assert parts[0] == pytest.approx(parts[1] + parts[2] + parts[3] + fv, rel=1e-12, abs=1e-6)
+    d = s.fmu.getDirectionalDerivative([s.vr[body_names("force_viscous")[0]]], [s.vr[VEL[0]]], [1.0])[0]
+    assert d == pytest.approx(-2 * B11 * U - c.rho * Cd * D * (z2 - z1) * U, rel=1e-9)
+    assert s.get(["body[1].quadratic_drag[5,1]"])[0] == B51
+    assert s.fmu.getBoolean([s.vr["body[1].quadratic_drag_relative"]]) == [False]
+    s.free()

@@ -45,9 +45,9 @@ pub struct HydroModelOptions {
     /// whose restores must replay bit for bit); the host's direct coupling uses
     /// [`crate::forces::radiation::REST_RELATIVE`].
     pub radiation_rest_relative: f64,
-    /// Per body, a quadratic drag matrix (HydroDyn's `AddBQuad`, [`crate::forces::viscous`]);
-    /// missing entries or `None` = none. Default none.
-    pub quadratic_drag: Vec<Option<[[f64; 6]; 6]>>,
+    /// Per body, a quadratic drag matrix and its point (HydroDyn's `AddBQuad`,
+    /// [`crate::forces::viscous`]); missing entries or `None` = none. Default none.
+    pub quadratic_drag: Vec<Option<crate::forces::viscous::QuadraticDrag>>,
     /// Morison drag members on the bodies ([`crate::forces::viscous::Member`]). Default none.
     pub members: Vec<Member>,
     /// Water kinematics above the mean level for the viscous loads. Default none (zero above

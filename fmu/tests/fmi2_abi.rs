@@ -239,3 +239,116 @@ fn test_fmi2_bad_calls_are_named() {
     let m = last_error(&log2);
     assert!(m.contains("GUID mismatch") && m.contains("{nope}"), "{m}");
 }
+
+/// The viscous parameters (`body[1].quadratic_drag[r,c]` about `body[1].quadratic_drag_point`,
+/// `viscous.members`, `viscous.stretching`) give exactly the model's viscous loads in `force_viscous` (and in
+/// `force`), and `fmi2GetDirectionalDerivative` of `force_viscous` matches central differences
+/// of the model: the drag is not affine, so a unit step would be wrong by O(1). Bad member text
+/// is refused naming the record.
+#[test]
+fn test_fmi2_viscous_loads_and_their_derivative() {
+    use hydrofmu::forces::viscous::{Member, QuadraticDrag};
+    let Some(f) = reference("test_fmi2_viscous_loads_and_their_derivative") else { return };
+    let fmu = Fmu::new("viscous", &f);
+    let log = Log::default();
+    let c = fmu.instantiate(&log);
+    assert!(!c.is_null(), "{}", last_error(&log));
+    // diagonal drag with a surge–pitch coupling, and a vertical member through the sphere
+    // with a heave plate at its lower end
+    let entries = [(0, 0, 9.2e4), (2, 2, 2.3e5), (4, 4, 3.0e6), (0, 4, -1.5e4), (4, 0, -1.5e4)];
+    let members = "1  0 0 -6  0 0 1  1.5 0.9 4.8 0 0.5";
+    let cg = fmu.bem.bodies[0].cg;
+    let mut b = [[0.0; 6]; 6];
+    for &(r, k, x) in &entries {
+        b[r][k] = x;
+    }
+    let opts = hydrofmu::HydroModelOptions {
+        excitation_direct: true,
+        quadratic_drag: vec![Some(QuadraticDrag { matrix: b, point: Some([0.0, 0.0, 0.5]), relative: true })],
+        members: vec![Member { body: 0, ends: [[0.0, 0.0, -6.0], [0.0, 0.0, 1.0]], diameter: 1.5, cd: 0.9, axial_cd: [4.8, 0.0], strip_length: 0.5 }],
+        stretching: hydrofmu::waves::Stretching::Vertical,
+        ..Default::default()
+    };
+    let spec = WaveSpec::Regular { height: 1.5, period: 7.0, direction: 0.0 };
+    let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
+    let mut m = HydroModel::new(fmu.bem.clone(), waves, opts).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+        let p = [fmu.vr(VarId::Param(Param::WaveType)), fmu.vr(VarId::Param(Param::ViscousStretching))];
+        assert_eq!(fmi2SetInteger(c, p.as_ptr(), 2, [1, 1].as_ptr()), Fmi2Status::OK);
+        let p = [fmu.vr(VarId::Param(Param::WaveHeight)), fmu.vr(VarId::Param(Param::WavePeriod)), fmu.vr(VarId::Param(Param::WaveRamp))];
+        assert_eq!(fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()), Fmi2Status::OK);
+        let p: Vec<u32> = entries.iter().map(|&(r, k, _)| fmu.vr(VarId::QuadraticDrag { body: 0, row: r, col: k })).collect();
+        let x: Vec<f64> = entries.iter().map(|e| e.2).collect();
+        assert_eq!(fmi2SetReal(c, p.as_ptr(), p.len(), x.as_ptr()), Fmi2Status::OK);
+        // about a point 0.5 m above the origin (x, y stay the reference point's start values)
+        let p = [fmu.vr(VarId::QuadraticDragPoint { body: 0, dof: 2 })];
+        assert_eq!(fmi2SetReal(c, p.as_ptr(), 1, [0.5].as_ptr()), Fmi2Status::OK);
+        let p = [fmu.vr(VarId::Param(Param::ViscousMembers))];
+        let bad = CString::new("1 0 0 -6 0 0 1 1.5 0.9; 1 0 0").unwrap();
+        assert_eq!(fmi2SetString(c, p.as_ptr(), 1, [bad.as_ptr()].as_ptr()), Fmi2Status::Error);
+        let e = last_error(&log);
+        assert!(e.contains("viscous.members record 2") && e.contains("3 numbers"), "{e}");
+        let good = CString::new(members).unwrap();
+        assert_eq!(fmi2SetString(c, p.as_ptr(), 1, [good.as_ptr()].as_ptr()), Fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+    }
+    let pos: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Position, k))).collect();
+    let vel: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Velocity, k))).collect();
+    let visc: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::ForceViscous, k))).collect();
+    let tot: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Force, k))).collect();
+    let (mut q, mut v) = (m.equilibrium_positions(), vec![0.0; 6]);
+    let mut f_ref = HydroForces::zeros(6);
+    let (mut y, mut yt) = (vec![0.0; 6], vec![0.0; 6]);
+    let (h, mut t) = (0.02, 0.0_f64);
+    let mut checked = 0;
+    for k in 0..400 {
+        let (s, co) = (0.9 * t).sin_cos();
+        q[0] = cg[0] + 0.3 * s;
+        q[2] = cg[2] + 0.5 * s;
+        q[4] = 0.05 * s;
+        v[0] = 0.27 * co;
+        v[2] = 0.45 * co;
+        v[4] = 0.045 * co;
+        unsafe {
+            assert_eq!(fmi2SetReal(c, pos.as_ptr(), 6, q.as_ptr()), Fmi2Status::OK);
+            assert_eq!(fmi2SetReal(c, vel.as_ptr(), 6, v.as_ptr()), Fmi2Status::OK);
+            assert_eq!(fmi2GetReal(c, visc.as_ptr(), 6, y.as_mut_ptr()), Fmi2Status::OK);
+            assert_eq!(fmi2GetReal(c, tot.as_ptr(), 6, yt.as_mut_ptr()), Fmi2Status::OK);
+        }
+        m.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
+        assert_eq!(y, f_ref.viscous, "step {k}, t = {t}");
+        assert_eq!(yt, f_ref.total, "step {k}, t = {t}");
+        if k % 50 == 25 {
+            assert!(f_ref.viscous.iter().any(|x| x.abs() > 1e3), "the drag is exercised: {:?}", f_ref.viscous);
+            // ∂F_visc/∂u_j by central differences of the model (δ small against the motion)
+            for (knowns, is_pos) in [(&vel, false), (&pos, true)] {
+                for j in 0..6 {
+                    let mut d = vec![0.0; 6];
+                    unsafe { assert_eq!(fmi2GetDirectionalDerivative(c, visc.as_ptr(), 6, [knowns[j]].as_ptr(), 1, [1.0].as_ptr(), d.as_mut_ptr()), Fmi2Status::OK, "{}", last_error(&log)) };
+                    let delta = 1e-5;
+                    let (mut fp, mut fm) = (HydroForces::zeros(6), HydroForces::zeros(6));
+                    let (mut qq, mut vv) = (q.clone(), v.clone());
+                    let u = if is_pos { &mut qq } else { &mut vv };
+                    u[j] += delta;
+                    m.evaluate(t, &qq, &vv, None, &mut fp).unwrap();
+                    let u = if is_pos { &mut qq } else { &mut vv };
+                    u[j] -= 2.0 * delta;
+                    m.evaluate(t, &qq, &vv, None, &mut fm).unwrap();
+                    let scale = 1e-6 * (0..6).map(|i| ((fp.viscous[i] - fm.viscous[i]) / (2.0 * delta)).abs()).fold(1.0, f64::max);
+                    for i in 0..6 {
+                        let fd = (fp.viscous[i] - fm.viscous[i]) / (2.0 * delta);
+                        assert!((d[i] - fd).abs() <= scale.max(1e-6 * fd.abs()), "t = {t}: d F_visc[{i}] / d {}[{j}] = {} vs central difference {fd}", if is_pos { "position" } else { "velocity" }, d[i]);
+                    }
+                }
+            }
+            checked += 1;
+        }
+        m.commit(t, &v).unwrap();
+        unsafe { assert_eq!(fmi2DoStep(c, t, h, 1), Fmi2Status::OK) };
+        t += h;
+    }
+    assert_eq!(checked, 8);
+    unsafe { fmi2FreeInstance(c) };
+}

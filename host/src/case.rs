@@ -305,8 +305,14 @@ pub struct BodySpec {
     /// Extra linear stiffness matrix (6×6 or its diagonal), F = −K (q − q_eq) (mooring). Default 0.
     pub linear_stiffness: Option<Matrix6>,
     /// Quadratic drag matrix (6×6 or its diagonal), F_i = −Σ_j B_ij |V_j| V_j on the velocity
-    /// relative to the water (HydroDyn's `AddBQuad`; a body with `bem_body` only). Default none.
+    /// relative to the water (HydroDyn's `AddBQuad`; a body with `bem_body` only), about the
+    /// coefficient file's reference point of the body (as HydroDyn's, about the WAMIT reference
+    /// point: it stays there when `cg` moves the coefficients). Default none.
     pub quadratic_drag: Option<Matrix6>,
+    /// Whether `quadratic_drag` acts on the velocity relative to the water (true) or on the
+    /// body's own velocity (false: what HydroDyn's `AddBQuad` and WEC-Sim's `quadDrag` do).
+    /// Default true.
+    pub quadratic_drag_relative: Option<bool>,
     /// Displaced volume at equilibrium (m³) for the buoyancy ρgV, instead of the BEM file's
     /// (HydroDyn's `PtfmVol0`, when the file's mesh volume is off). Default: the file's.
     pub displaced_volume: Option<f64>,
@@ -1174,6 +1180,9 @@ impl LoadedCase {
                 }
                 positive(&sec, v)?;
             }
+            if b.quadratic_drag_relative.is_some() && b.quadratic_drag.is_none() {
+                return Err(format!("[[bodies]] #{} \"{}\" quadratic_drag_relative: needs `quadratic_drag`", i + 1, b.name));
+            }
             if let Some(q) = &b.quadratic_drag {
                 let sec = format!("[[bodies]] #{} \"{}\" quadratic_drag", i + 1, b.name);
                 if b.bem_body.is_none() {
@@ -1229,7 +1238,7 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "cases/x.toml: unknown key `masss` in [[bodies]] #1 (expected one of name, bem_body, mass, inertia, cg, \
-             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness, quadratic_drag, displaced_volume, prescribed_motion) (line 7, column 1)"
+             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness, quadratic_drag, quadratic_drag_relative, displaced_volume, prescribed_motion) (line 7, column 1)"
         );
     }
 

@@ -184,15 +184,18 @@ fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, Str
     Ok(changed)
 }
 
-/// The viscous loads of the case for the hydro model: per BEM body its `quadratic_drag`, and
+/// The viscous loads of the case for the hydro model: per BEM body its `quadratic_drag` about
+/// the coefficient file's own reference point `file_refs` (HydroDyn's `AddBQuad` is about the
+/// WAMIT reference point; it stays there when the coefficients move to the body's `cg`), and
 /// the `[[members]]` (on BEM body indices).
-fn viscous_options(case: &LoadedCase, data: &BemData) -> (Vec<Option<[[f64; 6]; 6]>>, Vec<hydrofmu::forces::viscous::Member>) {
+fn viscous_options(case: &LoadedCase, data: &BemData, file_refs: &[[f64; 3]]) -> (Vec<Option<hydrofmu::forces::viscous::QuadraticDrag>>, Vec<hydrofmu::forces::viscous::Member>) {
     let c = &case.case;
     let mut quadratic = vec![None; data.n_bodies()];
     for b in &c.bodies {
         if let (Some(i), Some(q)) = (b.bem_body, &b.quadratic_drag) {
             if i >= 1 && i <= data.n_bodies() {
-                quadratic[i - 1] = Some(q.matrix());
+                let relative = b.quadratic_drag_relative.unwrap_or(true);
+                quadratic[i - 1] = Some(hydrofmu::forces::viscous::QuadraticDrag { matrix: q.matrix(), point: Some(file_refs[i - 1]), relative });
             }
         }
     }
@@ -246,9 +249,10 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     if let Some(h) = &c.hydro {
         let path = case.resolve_file(&h.bem).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
         let mut data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+        let file_refs: Vec<[f64; 3]> = data.bodies.iter().map(|b| b.cg).collect();
         let moved = adapt_coefficients(case, &mut data)?;
-        if moved && h.coupling == Coupling::Fmu {
-            return Err(err(case, "[hydro] coupling = \"fmu\" uses the file's coefficients as they are: [environment] rho and a body `cg` other than the file's reference point need coupling = \"direct\""));
+        if moved && h.coupling == Coupling::Fmu && h.fmu.is_some() {
+            return Err(err(case, "[hydro] fmu: a named FMU uses its file's coefficients as they are, but [environment] rho or a body `cg` other than the file's reference point changes them: leave out `fmu` (the host then packages one from the adapted coefficients) or use coupling = \"direct\""));
         }
         warnings.extend(data.warnings.iter().cloned());
         let w = &c.waves;
@@ -272,10 +276,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             crate::case::RadiationChoice::Convolution => hydrofmu::model::RadiationMethod::Convolution,
             crate::case::RadiationChoice::StateSpace => hydrofmu::model::RadiationMethod::StateSpace,
         };
-        let (quadratic_drag, members) = viscous_options(case, &data);
-        if (!members.is_empty() || quadratic_drag.iter().any(|q| q.is_some())) && h.coupling == Coupling::Fmu {
-            return Err(err(case, "[[bodies]] quadratic_drag and [[members]] need [hydro] coupling = \"direct\" (the FMU's viscous loads are not yet parameterized)"));
-        }
+        let (quadratic_drag, members) = viscous_options(case, &data, &file_refs);
         let stretching = match c.environment.as_ref().and_then(|e| e.wave_stretching).unwrap_or_default() {
             crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
             crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
@@ -301,15 +302,33 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 let k = hydrofmu::bem::irf::RadiationIrf::resolve(d, opts.radiation_irf.as_ref()).map_err(|e| err(case, format!("[hydro]: {e}")))?;
                 warnings.extend(undecayed_warning(&path, &k.undecayed(), k.t.last().copied().unwrap_or(0.0)));
                 let fmu = match &h.fmu {
-                    Some(p) => case.resolve_file(p).map_err(|e| err(case, format!("[hydro] fmu: {e}")))?,
+                    Some(p) => {
+                        if opts.radiation_irf.is_some() {
+                            return Err(err(case, "[hydro] fmu: a named FMU computes its own K(t): `irf_duration` and `irf_dt` need the host to package the FMU (leave out `fmu`) or coupling = \"direct\""));
+                        }
+                        case.resolve_file(p).map_err(|e| err(case, format!("[hydro] fmu: {e}")))?
+                    }
                     None => {
                         std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
                         let p = out_dir.join(format!("{}.fmu", case.name));
-                        crate::package::package_fmu(&path, &p).map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
+                        // coefficients the case changed (ρ, reference point at `cg`) or a K(t) of
+                        // its own (`irf_duration`, `irf_dt`): the FMU gets exactly what the direct
+                        // coupling would use, written as BEMIO next to it
+                        let source = if moved || opts.radiation_irf.is_some() {
+                            let mut adapted = d.clone();
+                            adapted.radiation_irf = Some(k.into_owned());
+                            let h5 = out_dir.join(format!("{}_coefficients.h5", case.name));
+                            hydrofmu::bem::bemio_write::write(&adapted, &h5).map_err(|e| err(case, format!("[hydro] writing the adapted coefficients for the FMU: {e}")))?;
+                            h5
+                        } else {
+                            path.clone()
+                        };
+                        crate::package::package_fmu(&source, &p).map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
                         p
                     }
                 };
-                Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, &case.path, radiation_method == hydrofmu::model::RadiationMethod::StateSpace).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
+                let viscous = crate::coupling::fmu::FmuViscous { quadratic_drag: opts.quadratic_drag.clone(), members: opts.members.clone(), stretching: opts.stretching };
+                Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, &case.path, radiation_method == hydrofmu::model::RadiationMethod::StateSpace, &viscous).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
             }
         });
         bem = Some(data.unwrap_or(header));

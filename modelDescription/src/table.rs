@@ -14,6 +14,12 @@
 //! | `bem_file` | String | parameter / fixed / exact | the packaged file name |
 //! | `wave.elevation_file` (extension) | String | parameter / fixed / exact | "" |
 //! | `radiation.method` (extension) | Integer | parameter / fixed / exact | 0 |
+//! | `body[i].force_viscous[k]` (extension) | Real | output / continuous / calculated | — |
+//! | `viscous.members` (extension) | String | parameter / fixed / exact | "" |
+//! | `viscous.stretching` (extension) | Integer | parameter / fixed / exact | 0 |
+//! | `body[i].quadratic_drag[r,c]`, r, c = 1..6 (extension) | Real | parameter / fixed / exact | 0 |
+//! | `body[i].quadratic_drag_point[k]`, k = 1..3 (extension) | Real | parameter / fixed / exact | cg of body i |
+//! | `body[i].quadratic_drag_relative` (extension) | Boolean | parameter / fixed / exact | true |
 //!
 //! `wave.elevation_file` is an extension of the contract: for `wave.type = 3` (imported
 //! elevation) it names a text file inside `resources/` with lines `t eta` or `t : eta`.
@@ -21,21 +27,35 @@
 //! state-space realization. It is an Integer enumeration (this crate writes no FMI
 //! `<TypeDefinitions>`), with min/max 0/1 in the XML; other values are refused with fmi2Error.
 //!
+//! The viscous loads (`hydrofmu::forces::viscous`, the floating-wind issue) are extensions as
+//! well: `body[i].quadratic_drag[r,c]` is the 6×6 quadratic drag matrix B of body i (HydroDyn's
+//! `AddBQuad`, F_r = −Σ_c B_rc |V_c| V_c on the velocity relative to the water) about the point
+//! `body[i].quadratic_drag_point[k]` (world, at equilibrium; default the reference point), on the
+//! twist relative to the water unless `body[i].quadratic_drag_relative` is false (then on the
+//! body's own twist, as HydroDyn's `AddBQuad` and WEC-Sim's `quadDrag`), `viscous.members`
+//! the Morison members as text (records `body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]`
+//! separated by `;` or new lines), `viscous.stretching` the water kinematics above the mean
+//! level (0 none, 1 vertical, 2 Wheeler), and `body[i].force_viscous[k]` their force, which
+//! `body[i].force` includes.
+//!
 //! Value references (unique over all types; the XML lists the variables in this order):
 //!
 //! ```text
-//! parameters            1 ..= 15              (Param order below; 16..99 reserved)
+//! parameters            1 ..= 17              (Param order below; 18..99 reserved)
 //! wave.elevation        100                   (101..999 reserved for scalar outputs)
 //! body[i] quantity g, k 1000 + 100·(i−1) + 10·g + (k−1)   g = 0 position, 1 velocity,
 //!                       2 acceleration, 3 force, 4 force_hydrostatic, 5 force_radiation,
-//!                       6 force_excitation (7..9 reserved)
+//!                       6 force_excitation, 7 force_viscous (8..9 reserved)
 //! added_mass[r,c]       100_000_000 + 6N·(r−1) + (c−1)
+//! body[i].quadratic_drag[r,c]  200_000_000 + 36·(i−1) + 6·(r−1) + (c−1)
+//! body[i].quadratic_drag_point[k]  300_000_000 + 3·(i−1) + (k−1)
+//! body[i].quadratic_drag_relative  400_000_000 + (i−1)
 //! ```
 //!
 //! Indices inside [`VarId`] are 0-based; names are 1-based.
 
 use crate::naming::is_structured_name;
-use crate::units::{added_mass_unit, dof_unit};
+use crate::units::{added_mass_unit, dof_unit, quadratic_drag_unit};
 use crate::{global_dof, DOF_PER_BODY};
 
 /// Largest supported number of bodies (keeps the value-reference blocks apart).
@@ -47,6 +67,10 @@ const BODY_BASE: u32 = 1000;
 const BODY_STRIDE: u32 = 100;
 const GROUP_STRIDE: u32 = 10;
 const ADDED_MASS_BASE: u32 = 100_000_000;
+/// Above the largest added-mass reference (100_000_000 + (6·MAX_BODIES)² = 136_000_000).
+const QUADRATIC_DRAG_BASE: u32 = 200_000_000;
+const QUADRATIC_DRAG_POINT_BASE: u32 = 300_000_000;
+const QUADRATIC_DRAG_RELATIVE_BASE: u32 = 400_000_000;
 
 /// FMI scalar types.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -142,7 +166,8 @@ impl Start {
 }
 
 /// The parameters, in value-reference order (`wave.type` = 1, …, `wave.elevation_file` = 14,
-/// `radiation.method` = 15). New parameters are appended: value references never move.
+/// `radiation.method` = 15, `viscous.members` = 16, `viscous.stretching` = 17). New parameters
+/// are appended: value references never move.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Param {
     /// `wave.type` (Integer): 0 still water, 1 regular, 2 irregular, 3 imported elevation. Default 0.
@@ -177,10 +202,18 @@ pub enum Param {
     /// `radiation.method` (Integer, extension): 0 convolution (eq. 10), 1 state space (fitted
     /// modal realization of K(t)). Default 0.
     RadiationMethod,
+    /// `viscous.members` (String, extension): Morison drag members, records
+    /// `body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]` (1-based body, ends in m at
+    /// equilibrium, diameter m, transverse and end axial drag coefficients, strip length m;
+    /// defaults 0, 0, 1 m) separated by `;` or new lines. Default "" (none).
+    ViscousMembers,
+    /// `viscous.stretching` (Integer, extension): water kinematics above the mean level for the
+    /// viscous loads: 0 none (zero above z = 0), 1 vertical, 2 Wheeler. Default 0.
+    ViscousStretching,
 }
 
 impl Param {
-    pub const ALL: [Param; 15] = [
+    pub const ALL: [Param; 17] = [
         Param::WaveType,
         Param::WaveHeight,
         Param::WavePeriod,
@@ -196,6 +229,8 @@ impl Param {
         Param::BemFile,
         Param::WaveElevationFile,
         Param::RadiationMethod,
+        Param::ViscousMembers,
+        Param::ViscousStretching,
     ];
 
     pub fn name(self) -> &'static str {
@@ -215,14 +250,16 @@ impl Param {
             Param::BemFile => "bem_file",
             Param::WaveElevationFile => "wave.elevation_file",
             Param::RadiationMethod => "radiation.method",
+            Param::ViscousMembers => "viscous.members",
+            Param::ViscousStretching => "viscous.stretching",
         }
     }
 
     pub fn scalar_type(self) -> ScalarType {
         match self {
-            Param::WaveType | Param::WaveSpectrum | Param::WaveSeed | Param::WaveNFrequencies | Param::RadiationMethod => ScalarType::Integer,
+            Param::WaveType | Param::WaveSpectrum | Param::WaveSeed | Param::WaveNFrequencies | Param::RadiationMethod | Param::ViscousStretching => ScalarType::Integer,
             Param::AddedMassInForce => ScalarType::Boolean,
-            Param::BemFile | Param::WaveElevationFile => ScalarType::String,
+            Param::BemFile | Param::WaveElevationFile | Param::ViscousMembers => ScalarType::String,
             _ => ScalarType::Real,
         }
     }
@@ -245,6 +282,8 @@ impl Param {
             Param::BemFile => Start::String(bem_file.to_string()),
             Param::WaveElevationFile => Start::String(String::new()),
             Param::RadiationMethod => Start::Integer(0),
+            Param::ViscousMembers => Start::String(String::new()),
+            Param::ViscousStretching => Start::Integer(0),
         }
     }
 
@@ -263,6 +302,7 @@ impl Param {
         match self {
             Param::WaveType => (Some(0.0), Some(3.0)),
             Param::WaveSpectrum | Param::RadiationMethod => (Some(0.0), Some(1.0)),
+            Param::ViscousStretching => (Some(0.0), Some(2.0)),
             Param::WaveSeed => (Some(0.0), None),
             Param::WaveNFrequencies => (Some(2.0), None),
             Param::WaveGamma => (Some(1.0), None),
@@ -288,6 +328,8 @@ impl Param {
             Param::BemFile => "hydrodynamic coefficient file inside resources/",
             Param::WaveElevationFile => "wave.type = 3: elevation record inside resources/, lines 't eta' or 't : eta' (HydroFMU extension)",
             Param::RadiationMethod => "radiation memory force: 0 convolution of K(t) with the velocity history (default), 1 fitted state-space realization of K(t) (HydroFMU extension)",
+            Param::ViscousMembers => "Morison drag members: records 'body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]' separated by ';' or new lines (1-based body; ends in m, world, at equilibrium; strip length default 1 m) (HydroFMU extension)",
+            Param::ViscousStretching => "water kinematics above the mean level for the viscous loads: 0 none, 1 vertical, 2 Wheeler (HydroFMU extension)",
         }
     }
 
@@ -306,10 +348,12 @@ pub enum BodyGroup {
     ForceHydrostatic,
     ForceRadiation,
     ForceExcitation,
+    /// Quadratic drag and Morison members (extension); included in `force`.
+    ForceViscous,
 }
 
 impl BodyGroup {
-    pub const ALL: [BodyGroup; 7] = [
+    pub const ALL: [BodyGroup; 8] = [
         BodyGroup::Position,
         BodyGroup::Velocity,
         BodyGroup::Acceleration,
@@ -317,6 +361,7 @@ impl BodyGroup {
         BodyGroup::ForceHydrostatic,
         BodyGroup::ForceRadiation,
         BodyGroup::ForceExcitation,
+        BodyGroup::ForceViscous,
     ];
 
     /// The member name after `body[i].`.
@@ -329,6 +374,7 @@ impl BodyGroup {
             BodyGroup::ForceHydrostatic => "force_hydrostatic",
             BodyGroup::ForceRadiation => "force_radiation",
             BodyGroup::ForceExcitation => "force_excitation",
+            BodyGroup::ForceViscous => "force_viscous",
         }
     }
 
@@ -358,6 +404,12 @@ pub enum VarId {
     WaveElevation,
     Body { body: usize, group: BodyGroup, dof: usize },
     AddedMass { row: usize, col: usize },
+    /// `body[i].quadratic_drag[r,c]` (a Real parameter; indices 0-based).
+    QuadraticDrag { body: usize, row: usize, col: usize },
+    /// `body[i].quadratic_drag_point[k]` (a Real parameter; indices 0-based).
+    QuadraticDragPoint { body: usize, dof: usize },
+    /// `body[i].quadratic_drag_relative` (a Boolean parameter; index 0-based).
+    QuadraticDragRelative { body: usize },
 }
 
 impl VarId {
@@ -368,6 +420,9 @@ impl VarId {
             VarId::WaveElevation => WAVE_ELEVATION_VR,
             VarId::Body { body, group, dof } => BODY_BASE + BODY_STRIDE * body as u32 + GROUP_STRIDE * group.index() + dof as u32,
             VarId::AddedMass { row, col } => ADDED_MASS_BASE + (DOF_PER_BODY * n_bodies * row + col) as u32,
+            VarId::QuadraticDrag { body, row, col } => QUADRATIC_DRAG_BASE + (36 * body + 6 * row + col) as u32,
+            VarId::QuadraticDragPoint { body, dof } => QUADRATIC_DRAG_POINT_BASE + (3 * body + dof) as u32,
+            VarId::QuadraticDragRelative { body } => QUADRATIC_DRAG_RELATIVE_BASE + body as u32,
         }
     }
 
@@ -379,6 +434,18 @@ impl VarId {
         }
         if vr == WAVE_ELEVATION_VR {
             return Some(VarId::WaveElevation);
+        }
+        if vr >= QUADRATIC_DRAG_RELATIVE_BASE {
+            let i = (vr - QUADRATIC_DRAG_RELATIVE_BASE) as usize;
+            return (i < n_bodies).then_some(VarId::QuadraticDragRelative { body: i });
+        }
+        if vr >= QUADRATIC_DRAG_POINT_BASE {
+            let i = (vr - QUADRATIC_DRAG_POINT_BASE) as usize;
+            return (i < 3 * n_bodies).then(|| VarId::QuadraticDragPoint { body: i / 3, dof: i % 3 });
+        }
+        if vr >= QUADRATIC_DRAG_BASE {
+            let i = (vr - QUADRATIC_DRAG_BASE) as usize;
+            return (i < 36 * n_bodies).then(|| VarId::QuadraticDrag { body: i / 36, row: (i % 36) / 6, col: i % 6 });
         }
         if vr >= ADDED_MASS_BASE {
             let i = (vr - ADDED_MASS_BASE) as usize;
@@ -403,19 +470,23 @@ impl VarId {
             VarId::WaveElevation => "wave.elevation".to_string(),
             VarId::Body { body, group, dof } => format!("body[{}].{}[{}]", body + 1, group.name(), dof + 1),
             VarId::AddedMass { row, col } => format!("added_mass[{},{}]", row + 1, col + 1),
+            VarId::QuadraticDrag { body, row, col } => format!("body[{}].quadratic_drag[{},{}]", body + 1, row + 1, col + 1),
+            VarId::QuadraticDragPoint { body, dof } => format!("body[{}].quadratic_drag_point[{}]", body + 1, dof + 1),
+            VarId::QuadraticDragRelative { body } => format!("body[{}].quadratic_drag_relative", body + 1),
         }
     }
 
     pub fn scalar_type(self) -> ScalarType {
         match self {
             VarId::Param(p) => p.scalar_type(),
+            VarId::QuadraticDragRelative { .. } => ScalarType::Boolean,
             _ => ScalarType::Real,
         }
     }
 
     pub fn causality(self) -> Causality {
         match self {
-            VarId::Param(_) => Causality::Parameter,
+            VarId::Param(_) | VarId::QuadraticDrag { .. } | VarId::QuadraticDragPoint { .. } | VarId::QuadraticDragRelative { .. } => Causality::Parameter,
             VarId::Body { group, .. } if group.is_input() => Causality::Input,
             _ => Causality::Output,
         }
@@ -522,6 +593,7 @@ impl VariableTable {
                         BodyGroup::ForceHydrostatic => (format!("{bn}: hydrostatic {} (buoyancy - K_hs*(q - q0))", force_word(k)), None),
                         BodyGroup::ForceRadiation => (format!("{bn}: radiation memory {} (convolution of K(t) with the velocity history)", force_word(k)), None),
                         BodyGroup::ForceExcitation => (format!("{bn}: wave excitation {}", force_word(k)), None),
+                        BodyGroup::ForceViscous => (format!("{bn}: viscous {} (quadratic drag and Morison members on the velocity relative to the water; in force)", force_word(k)), None),
                     };
                     let unit = Some(group.unit(k));
                     if group.is_input() {
@@ -544,6 +616,70 @@ impl VariableTable {
                     }
                 }
             }
+        }
+        for (b, body) in info.bodies.iter().enumerate() {
+            for r in 0..6 {
+                for c in 0..6 {
+                    let id = VarId::QuadraticDrag { body: b, row: r, col: c };
+                    vars.push(Variable {
+                        id,
+                        name: id.name(),
+                        value_reference: id.value_reference(nb),
+                        scalar_type: ScalarType::Real,
+                        causality: Causality::Parameter,
+                        variability: Variability::Fixed,
+                        initial: Some(Initial::Exact),
+                        start: Some(Start::Real(0.0)),
+                        unit: Some(quadratic_drag_unit(r, c)),
+                        min: None,
+                        max: None,
+                        description: format!(
+                            "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
+                            b + 1,
+                            body.name,
+                            r + 1,
+                            c + 1,
+                            force_word(r)
+                        ),
+                    });
+                }
+            }
+            for (k, what) in POS_DESC.iter().take(3).enumerate() {
+                let id = VarId::QuadraticDragPoint { body: b, dof: k };
+                vars.push(Variable {
+                    id,
+                    name: id.name(),
+                    value_reference: id.value_reference(nb),
+                    scalar_type: ScalarType::Real,
+                    causality: Causality::Parameter,
+                    variability: Variability::Fixed,
+                    initial: Some(Initial::Exact),
+                    start: Some(Start::Real(body.cg[k])),
+                    unit: Some("m"),
+                    min: None,
+                    max: None,
+                    description: format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name),
+                });
+            }
+            let id = VarId::QuadraticDragRelative { body: b };
+            vars.push(Variable {
+                id,
+                name: id.name(),
+                value_reference: id.value_reference(nb),
+                scalar_type: ScalarType::Boolean,
+                causality: Causality::Parameter,
+                variability: Variability::Fixed,
+                initial: Some(Initial::Exact),
+                start: Some(Start::Boolean(true)),
+                unit: None,
+                min: None,
+                max: None,
+                description: format!(
+                    "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
+                    b + 1,
+                    body.name
+                ),
+            });
         }
         let n = DOF_PER_BODY * nb;
         for r in 0..n {
@@ -594,6 +730,7 @@ impl VariableTable {
                     BodyGroup::ForceHydrostatic => own(BodyGroup::Position, 0..6).collect(),
                     BodyGroup::ForceRadiation => all(BodyGroup::Velocity).collect(),
                     BodyGroup::ForceExcitation => own(BodyGroup::Position, 0..2).collect(),
+                    BodyGroup::ForceViscous => own(BodyGroup::Position, 0..6).chain(own(BodyGroup::Velocity, 0..6)).collect(),
                     BodyGroup::Force => own(BodyGroup::Position, 0..6).chain(all(BodyGroup::Velocity)).chain(all(BodyGroup::Acceleration)).collect(),
                     _ => Vec::new(),
                 }
@@ -689,16 +826,17 @@ mod tests {
         }
     }
 
-    /// Counts for N = 1 and 2: 15 parameters, 1 wave output, 7·6 per body, (6N)² added mass.
+    /// Counts for N = 1 and 2: 17 parameters and 36 + 3 + 1 drag entries per body, 1 wave output, 8·6
+    /// per body, (6N)² added mass.
     #[test]
     fn test_table_counts() {
         for n in [1usize, 2] {
             let t = VariableTable::new(&info(n)).unwrap();
             let count = |c: Causality| t.variables.iter().filter(|v| v.causality == c).count();
-            assert_eq!(count(Causality::Parameter), 15);
+            assert_eq!(count(Causality::Parameter), 17 + 40 * n);
             assert_eq!(count(Causality::Input), 18 * n);
-            assert_eq!(count(Causality::Output), 1 + 24 * n + 36 * n * n);
-            assert_eq!(t.variables.len(), 15 + 1 + 42 * n + 36 * n * n);
+            assert_eq!(count(Causality::Output), 1 + 30 * n + 36 * n * n);
+            assert_eq!(t.variables.len(), 17 + 40 * n + 1 + 48 * n + 36 * n * n);
         }
     }
 
@@ -713,7 +851,7 @@ mod tests {
             assert_eq!(vrs.len(), t.variables.len());
         }
         // unknown references decode to nothing
-        for vr in [0u32, 16, 99, 101, 999, 1070, 1100, 1069 + 100, 100_000_000 + 36] {
+        for vr in [0u32, 18, 99, 101, 999, 1080, 1100, 1079 + 100, 100_000_000 + 36, 200_000_036, 300_000_003, 400_000_001] {
             assert_eq!(VarId::from_value_reference(vr, 1), None, "vr {vr}");
         }
     }
@@ -737,9 +875,18 @@ mod tests {
             "body[1].velocity[6]", "body[1].acceleration[1]", "body[2].force_hydrostatic[3]", "body[2].force_radiation[3]",
             "body[2].force_excitation[3]", "wave.elevation", "wave.height", "wave.period", "wave.Hs", "wave.Tp", "wave.spectrum",
             "wave.gamma", "wave.seed", "wave.n_frequencies", "wave.direction", "wave.ramp", "added_mass_in_force", "wave.elevation_file", "radiation.method",
+            "body[2].force_viscous[6]", "viscous.members", "viscous.stretching",
         ] {
             assert!(t.by_name(name).is_some(), "{name} missing");
         }
+        let q = t.by_name("body[2].quadratic_drag[5,1]").unwrap();
+        assert_eq!((q.value_reference, q.causality, q.start.clone(), q.unit), (200_000_000 + 36 + 24, Causality::Parameter, Some(Start::Real(0.0)), Some("N.m.s2/m2")));
+        assert_eq!(t.by_name("body[1].quadratic_drag[4,4]").unwrap().unit, Some("N.m.s2/rad2"));
+        assert_eq!(t.by_name("viscous.stretching").unwrap().max, Some(2.0));
+        let p = t.by_name("body[2].quadratic_drag_point[1]").unwrap();
+        assert_eq!((p.value_reference, p.start.clone()), (300_000_003, Some(Start::Real(10.0))));
+        let r = t.by_name("body[2].quadratic_drag_relative").unwrap();
+        assert_eq!((r.value_reference, r.scalar_type, r.start.clone()), (400_000_001, ScalarType::Boolean, Some(Start::Boolean(true))));
         assert!(VariableTable::new(&info(0)).is_err());
         assert!(VariableTable::new(&ModelInfo { bem_file: "a/b.h5".into(), ..info(1) }).is_err());
     }
@@ -755,5 +902,9 @@ mod tests {
         assert_eq!(t.dependencies(VarId::WaveElevation), vec![]);
         assert_eq!(t.dependencies(VarId::Body { body: 0, group: BodyGroup::ForceExcitation, dof: 0 }).len(), 2);
         assert_eq!(t.dependencies(VarId::Body { body: 0, group: BodyGroup::ForceRadiation, dof: 0 }).len(), 12);
+        // the drag of body 1: its own position (water kinematics at its points) and velocity
+        let d = t.dependencies(VarId::Body { body: 1, group: BodyGroup::ForceViscous, dof: 0 });
+        assert_eq!(d.len(), 12);
+        assert!(d.iter().all(|x| matches!(x, VarId::Body { body: 1, .. })));
     }
 }

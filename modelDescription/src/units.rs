@@ -32,6 +32,10 @@ pub const UNITS: &[UnitDef] = &[
     u("kg.m", 1, 1, 0, 0),
     u("kg.m2", 1, 2, 0, 0),
     u("s", 0, 0, 1, 0),
+    u("N.s2/m2", 1, -1, 0, 0),
+    u("N.s2/rad2", 1, 1, 0, -2),
+    u("N.m.s2/m2", 1, 0, 0, 0),
+    u("N.m.s2/rad2", 1, 2, 0, -2),
     UnitDef { name: "deg", kg: 0, m: 0, s: 0, rad: 1, factor: std::f64::consts::PI / 180.0 },
 ];
 
@@ -57,6 +61,17 @@ pub fn added_mass_unit(r: usize, c: usize) -> &'static str {
         0 => "kg",
         1 => "kg.m",
         _ => "kg.m2",
+    }
+}
+
+/// Unit of the quadratic drag entry B[r, c] (0-based, within a body): force or moment (row)
+/// per squared linear or angular velocity (column).
+pub fn quadratic_drag_unit(r: usize, c: usize) -> &'static str {
+    match (r >= 3, c >= 3) {
+        (false, false) => "N.s2/m2",
+        (false, true) => "N.s2/rad2",
+        (true, false) => "N.m.s2/m2",
+        (true, true) => "N.m.s2/rad2",
     }
 }
 

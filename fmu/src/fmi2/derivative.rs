@@ -2,7 +2,8 @@
 //! velocity inputs:
 //!
 //!   dv_unknown = J · dv_known,   J_ij = ∂F_i/∂u_j,
-//!   F ∈ {force, force_hydrostatic, force_radiation, force_excitation}, u ∈ {position, velocity}.
+//!   F ∈ {force, force_hydrostatic, force_radiation, force_excitation, force_viscous},
+//!   u ∈ {position, velocity}.
 //!
 //! How each column J_:j is obtained from the pure [`crate::model::HydroModel::evaluate`] at the
 //! current (history, t, q, v, a):
@@ -14,7 +15,11 @@
 //!   horizontal position x, y through the phase k·Δx — nonlinear — so for x and y the excitation
 //!   column is the central difference (F(q + δe_j) − F(q − δe_j)) / 2δ with δ = 1e-4 m
 //!   (truncation error ≈ (kδ)²/6 relative: < 4e-8 for k ≤ 15 rad/m, i.e. ω ≤ 12 rad/s in deep
-//!   water; rounding ≈ ε|F|/δ). Other position dofs do not enter the excitation.
+//!   water; rounding ≈ ε|F|/δ). Other position dofs do not enter the excitation;
+//! - the viscous loads (quadratic drag, Morison members) are not affine: their velocity column is
+//!   the analytic −R of [`crate::forces::viscous`] (R = −∂F/∂V of the body, at the current
+//!   state), their position column the same central difference (the water kinematics at the
+//!   body's points and the members' submergence and lever arms depend on all six).
 //!
 //! Accelerations (only in `force` with `added_mass_in_force`) are not offered as knowns.
 
@@ -31,6 +36,7 @@ fn component(f: &HydroForces, g: BodyGroup) -> &[f64] {
         BodyGroup::ForceHydrostatic => &f.hydrostatic,
         BodyGroup::ForceRadiation => &f.radiation,
         BodyGroup::ForceExcitation => &f.excitation,
+        BodyGroup::ForceViscous => &f.viscous,
         _ => unreachable!("unknowns are force outputs"),
     }
 }
@@ -43,7 +49,7 @@ impl Instance {
         let mut unk = Vec::with_capacity(unknowns.len());
         for &vr in unknowns {
             match self.var(vr).map_err(|e| format!("{CALL}: {e}"))? {
-                VarId::Body { body, group: g @ (BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation), dof } => unk.push((g, 6 * body + dof)),
+                VarId::Body { body, group: g @ (BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation | BodyGroup::ForceViscous), dof } => unk.push((g, 6 * body + dof)),
                 id => return Err(format!("{CALL}: unknown {} (value reference {vr}) is not a force output; derivatives are provided for body[i].force*[k] only", id.name())),
             }
         }
@@ -72,6 +78,9 @@ impl Instance {
         let mut minus = HydroForces::zeros(n);
         let ev = |m: &mut crate::model::HydroModel, q: &[f64], v: &[f64], out: &mut HydroForces| m.evaluate(t, q, v, Some(&a), out).map_err(|e| format!("{CALL}: {e}"));
         ev(model, &q, &v, &mut base)?;
+        // R = −∂F_visc/∂V per body at the base state (before other evaluations move it)
+        let viscous = model.has_viscous();
+        let damping: Vec<[[f64; 6]; 6]> = if viscous { (0..n / 6).map(|b| model.viscous_damping(b)).collect() } else { Vec::new() };
         dv_unknown.iter_mut().for_each(|x| *x = 0.0);
         for (&(g, j, dof), &s) in kn.iter().zip(dv_known) {
             if s == 0.0 {
@@ -90,21 +99,38 @@ impl Instance {
                     v[j] -= 1.0;
                 }
             }
-            let central = g == BodyGroup::Position && dof < 2 && moving_waves;
-            if central {
+            let central_exc = g == BodyGroup::Position && dof < 2 && moving_waves;
+            if central_exc || (g == BodyGroup::Position && viscous) {
                 let x0 = q[j];
                 q[j] = x0 + POSITION_STEP;
                 ev(model, &q, &v, &mut minus)?;
-                let fp = minus.excitation.clone();
+                let (fp_exc, fp_visc) = (minus.excitation.clone(), minus.viscous.clone());
                 q[j] = x0 - POSITION_STEP;
                 ev(model, &q, &v, &mut minus)?;
                 q[j] = x0;
-                for (i, fpi) in fp.iter().enumerate() {
-                    let d_exc = (fpi - minus.excitation[i]) / (2.0 * POSITION_STEP);
-                    // replace the (nonlinear) excitation part of the unit-step column
-                    let unit_exc = plus.excitation[i] - base.excitation[i];
-                    plus.excitation[i] = base.excitation[i] + d_exc;
-                    plus.total[i] += d_exc - unit_exc;
+                for i in 0..n {
+                    // replace the (nonlinear) parts of the unit-step column
+                    if central_exc {
+                        let d_exc = (fp_exc[i] - minus.excitation[i]) / (2.0 * POSITION_STEP);
+                        let unit_exc = plus.excitation[i] - base.excitation[i];
+                        plus.excitation[i] = base.excitation[i] + d_exc;
+                        plus.total[i] += d_exc - unit_exc;
+                    }
+                    if viscous {
+                        let d_visc = (fp_visc[i] - minus.viscous[i]) / (2.0 * POSITION_STEP);
+                        let unit_visc = plus.viscous[i] - base.viscous[i];
+                        plus.viscous[i] = base.viscous[i] + d_visc;
+                        plus.total[i] += d_visc - unit_visc;
+                    }
+                }
+            }
+            if g == BodyGroup::Velocity && viscous {
+                let b = j / 6;
+                for i in 0..n {
+                    let d_visc = if i / 6 == b { -damping[b][i % 6][dof] } else { 0.0 };
+                    let unit_visc = plus.viscous[i] - base.viscous[i];
+                    plus.viscous[i] = base.viscous[i] + d_visc;
+                    plus.total[i] += d_visc - unit_visc;
                 }
             }
             for (o, &(ug, i)) in dv_unknown.iter_mut().zip(&unk) {

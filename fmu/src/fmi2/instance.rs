@@ -24,7 +24,7 @@ use super::params::Params;
 use crate::bem::BemData;
 use crate::model::{HydroForces, HydroModel};
 use crate::waves::WaveField;
-use model_description::{BodyGroup, Causality, Param, VarId, VariableTable};
+use model_description::{BodyGroup, Causality, VarId, VariableTable};
 use std::collections::HashSet;
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -211,7 +211,9 @@ impl Instance {
         let file = self.params.bem_file.clone();
         let (spec, ramp) = self.params.wave_spec(&self.resources)?;
         let waves = WaveField::new(spec, ramp, bem.water_depth, bem.g).map_err(|e| format!("wave parameters: {e}"))?;
-        let model = HydroModel::new(bem, waves, self.params.model_options()).map_err(|e| format!("building the hydrodynamic model from resources/{file}: {e}"))?;
+        let refs: Vec<[f64; 3]> = bem.bodies.iter().map(|b| b.cg).collect();
+        let options = self.params.model_options(&refs)?;
+        let model = HydroModel::new(bem, waves, options).map_err(|e| format!("building the hydrodynamic model from resources/{file}: {e}"))?;
         self.model = Some((self.params.clone(), model));
         self.outputs_valid = false;
         Ok(())
@@ -314,21 +316,20 @@ impl Instance {
 
     // ---- Set ------------------------------------------------------------------------------
 
-    /// Checks that `id` may be set now; returns it when it is a parameter.
-    fn settable(&self, call: &str, vr: u32, id: VarId) -> Result<Option<Param>, String> {
+    /// Checks that `id` may be set now; returns true when it is a parameter.
+    fn settable(&self, call: &str, vr: u32, id: VarId) -> Result<bool, String> {
         match id.causality() {
             Causality::Output => Err(format!("{call}: {} is an output; outputs cannot be set", self.describe(vr, id))),
             Causality::Parameter => {
                 if matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode) {
-                    let VarId::Param(p) = id else { unreachable!() };
-                    Ok(Some(p))
+                    Ok(true)
                 } else {
                     Err(format!("{call}: {} is a fixed parameter; it can be set only before fmi2ExitInitializationMode (state {:?})", self.describe(vr, id), self.lifecycle))
                 }
             }
             Causality::Input => {
                 if matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode | Lifecycle::StepComplete) {
-                    Ok(None)
+                    Ok(false)
                 } else {
                     Err(format!("{call}: {} cannot be set in state {:?}", self.describe(vr, id), self.lifecycle))
                 }
@@ -349,10 +350,18 @@ impl Instance {
             if !x.is_finite() {
                 return Err(format!("{CALL}: {} = {x} is not finite", self.describe(vr, id)));
             }
-            match self.settable(CALL, vr, id)? {
-                Some(p) => params.get_or_insert_with(|| self.params.clone()).set_real(p, x).map_err(|e| format!("{CALL}: {e}"))?,
-                None => staged.push((id, x)),
+            if !self.settable(CALL, vr, id)? {
+                staged.push((id, x));
+                continue;
             }
+            let params = params.get_or_insert_with(|| self.params.clone());
+            match id {
+                VarId::Param(p) => params.set_real(p, x),
+                VarId::QuadraticDrag { body, row, col } => params.set_quadratic_drag(body, row, col, x),
+                VarId::QuadraticDragPoint { body, dof } => params.set_quadratic_drag_point(body, dof, x),
+                _ => unreachable!("Real parameters are Params or drag entries"),
+            }
+            .map_err(|e| format!("{CALL}: {e}"))?;
         }
         for (id, x) in staged {
             if let VarId::Body { body, group, dof } = id {
@@ -380,7 +389,8 @@ impl Instance {
             if id.scalar_type() != model_description::ScalarType::Integer {
                 return Err(format!("{CALL}: {} is not an Integer variable", self.describe(vr, id)));
             }
-            let p = self.settable(CALL, vr, id)?.expect("Integers are parameters");
+            self.settable(CALL, vr, id)?;
+            let VarId::Param(p) = id else { unreachable!("Integers are parameters") };
             params.set_integer(p, x).map_err(|e| format!("{CALL}: {e}"))?;
         }
         self.params = params;
@@ -396,8 +406,12 @@ impl Instance {
             if id.scalar_type() != model_description::ScalarType::Boolean {
                 return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id)));
             }
-            let p = self.settable(CALL, vr, id)?.expect("Booleans are parameters");
-            params.set_boolean(p, x).map_err(|e| format!("{CALL}: {e}"))?;
+            self.settable(CALL, vr, id)?;
+            match id {
+                VarId::Param(p) => params.set_boolean(p, x).map_err(|e| format!("{CALL}: {e}"))?,
+                VarId::QuadraticDragRelative { body } => params.set_quadratic_drag_relative(body, x),
+                _ => unreachable!("Boolean parameters are listed above"),
+            }
         }
         self.params = params;
         self.outputs_valid = false;
@@ -412,7 +426,8 @@ impl Instance {
             if id.scalar_type() != model_description::ScalarType::String {
                 return Err(format!("{CALL}: {} is not a String variable", self.describe(vr, id)));
             }
-            let p = self.settable(CALL, vr, id)?.expect("Strings are parameters");
+            self.settable(CALL, vr, id)?;
+            let VarId::Param(p) = id else { unreachable!("Strings are parameters") };
             params.set_string(p, x).map_err(|e| format!("{CALL}: {e}"))?;
         }
         self.params = params;
@@ -436,7 +451,7 @@ impl Instance {
                 return Err(format!("{CALL}: {} is not a Real variable", self.describe(vr, *id)));
             }
         }
-        let needs_forces = ids.iter().any(|id| matches!(id, VarId::WaveElevation | VarId::Body { group: BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation, .. }));
+        let needs_forces = ids.iter().any(|id| matches!(id, VarId::WaveElevation | VarId::Body { group: BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation | BodyGroup::ForceViscous, .. }));
         if needs_forces {
             self.ensure_outputs().map_err(|e| format!("{CALL}: {e}"))?;
         }
@@ -444,6 +459,9 @@ impl Instance {
         for (o, id) in out.iter_mut().zip(&ids) {
             *o = match *id {
                 VarId::Param(p) => self.params.get_real(p)?,
+                VarId::QuadraticDrag { body, row, col } => self.params.quadratic_drag(body, row, col),
+                VarId::QuadraticDragPoint { body, dof } => self.params.quadratic_drag_point(body, dof, self.default_bem.1.bodies[body].cg[dof]),
+                VarId::QuadraticDragRelative { .. } => unreachable!("Booleans are refused above"),
                 VarId::WaveElevation => self.elevation,
                 VarId::AddedMass { row, col } => {
                     debug_assert!(row < n && col < n);
@@ -459,6 +477,7 @@ impl Instance {
                         BodyGroup::ForceHydrostatic => self.outputs.hydrostatic[i],
                         BodyGroup::ForceRadiation => self.outputs.radiation[i],
                         BodyGroup::ForceExcitation => self.outputs.excitation[i],
+                        BodyGroup::ForceViscous => self.outputs.viscous[i],
                     }
                 }
             };
@@ -490,8 +509,11 @@ impl Instance {
         self.require_get(CALL)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
-            let VarId::Param(p) = id else { return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id))) };
-            *o = self.params.get_boolean(p).map_err(|e| format!("{CALL}: {e}"))?;
+            *o = match id {
+                VarId::Param(p) => self.params.get_boolean(p).map_err(|e| format!("{CALL}: {e}"))?,
+                VarId::QuadraticDragRelative { body } => self.params.quadratic_drag_relative(body),
+                _ => return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id))),
+            };
         }
         Ok(())
     }

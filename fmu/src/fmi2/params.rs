@@ -8,9 +8,11 @@
 //! Files named by `bem_file` and `wave.elevation_file` must be plain names of files inside
 //! `resources/`: nothing outside that folder is read.
 
+use crate::forces::viscous::{Member, QuadraticDrag};
 use crate::model::{HydroModelOptions, RadiationMethod};
-use crate::waves::{Ramp, Spectrum, WaveSpec, DEFAULT_OMEGA_MAX, DEFAULT_OMEGA_MIN};
+use crate::waves::{Ramp, Spectrum, Stretching, WaveSpec, DEFAULT_OMEGA_MAX, DEFAULT_OMEGA_MIN};
 use model_description::{Param, ScalarType, Start};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Values of all parameters.
@@ -32,6 +34,17 @@ pub struct Params {
     pub elevation_file: String,
     /// `radiation.method`: 0 convolution, 1 state space.
     pub radiation_method: i32,
+    /// `viscous.members` as set (checked by [`parse_members`] when set).
+    pub members: String,
+    /// `viscous.stretching`: 0 none, 1 vertical, 2 Wheeler.
+    pub stretching: i32,
+    /// `body[i].quadratic_drag[r,c]` (0-based (body, r, c)): the nonzero entries only, so that
+    /// equal matrices compare equal however they were set. Default none.
+    pub quadratic_drag: BTreeMap<(usize, usize, usize), f64>,
+    /// `body[i].quadratic_drag_point[k]` (0-based (body, k)) as set; unset = the reference point.
+    pub quadratic_drag_point: BTreeMap<(usize, usize), f64>,
+    /// The bodies whose `body[i].quadratic_drag_relative` is false (0-based). Default none.
+    pub quadratic_drag_absolute: std::collections::BTreeSet<usize>,
 }
 
 fn type_error(p: Param, setter: &str) -> String {
@@ -66,6 +79,11 @@ impl Params {
             bem_file: String::new(),
             elevation_file: String::new(),
             radiation_method: 0,
+            members: String::new(),
+            stretching: 0,
+            quadratic_drag: BTreeMap::new(),
+            quadratic_drag_point: BTreeMap::new(),
+            quadratic_drag_absolute: Default::default(),
         };
         for q in Param::ALL {
             let r = match q.default_start(bem_file) {
@@ -153,6 +171,12 @@ impl Params {
                 }
                 self.radiation_method = i
             }
+            Param::ViscousStretching => {
+                if !(0..=2).contains(&i) {
+                    return Err(format!("viscous.stretching = {i} must be 0 (none), 1 (vertical) or 2 (Wheeler)"));
+                }
+                self.stretching = i
+            }
             _ => unreachable!("Integer parameters are listed above"),
         }
         Ok(())
@@ -169,6 +193,11 @@ impl Params {
     pub fn set_string(&mut self, p: Param, s: &str) -> Result<(), String> {
         if p.scalar_type() != ScalarType::String {
             return Err(type_error(p, "fmi2SetString"));
+        }
+        if p == Param::ViscousMembers {
+            parse_members(s)?;
+            self.members = s.to_string();
+            return Ok(());
         }
         if !s.is_empty() {
             check_file_name(p.name(), s)?;
@@ -203,6 +232,7 @@ impl Params {
             Param::WaveSeed => self.seed,
             Param::WaveNFrequencies => self.n_frequencies,
             Param::RadiationMethod => self.radiation_method,
+            Param::ViscousStretching => self.stretching,
             _ => return Err(type_error(p, "fmi2GetInteger")),
         })
     }
@@ -218,15 +248,81 @@ impl Params {
         match p {
             Param::BemFile => Ok(&self.bem_file),
             Param::WaveElevationFile => Ok(&self.elevation_file),
+            Param::ViscousMembers => Ok(&self.members),
             _ => Err(type_error(p, "fmi2GetString")),
         }
     }
 
-    /// Model options from the parameters.
-    pub fn model_options(&self) -> HydroModelOptions {
+    /// Sets `body[body+1].quadratic_drag[row+1,col+1]` (finite; any sign: off-diagonal
+    /// couplings may be negative). A zero removes the entry.
+    pub fn set_quadratic_drag(&mut self, body: usize, row: usize, col: usize, x: f64) -> Result<(), String> {
+        if !x.is_finite() {
+            return Err(format!("body[{}].quadratic_drag[{},{}] = {x} is not finite", body + 1, row + 1, col + 1));
+        }
+        if x == 0.0 {
+            self.quadratic_drag.remove(&(body, row, col));
+        } else {
+            self.quadratic_drag.insert((body, row, col), x);
+        }
+        Ok(())
+    }
+
+    /// Sets `body[body+1].quadratic_drag_point[k+1]` (finite, m).
+    pub fn set_quadratic_drag_point(&mut self, body: usize, k: usize, x: f64) -> Result<(), String> {
+        if !x.is_finite() {
+            return Err(format!("body[{}].quadratic_drag_point[{}] = {x} is not finite", body + 1, k + 1));
+        }
+        self.quadratic_drag_point.insert((body, k), x);
+        Ok(())
+    }
+
+    /// Sets `body[body+1].quadratic_drag_relative`.
+    pub fn set_quadratic_drag_relative(&mut self, body: usize, relative: bool) {
+        if relative {
+            self.quadratic_drag_absolute.remove(&body);
+        } else {
+            self.quadratic_drag_absolute.insert(body);
+        }
+    }
+
+    /// `body[body+1].quadratic_drag_relative`.
+    pub fn quadratic_drag_relative(&self, body: usize) -> bool {
+        !self.quadratic_drag_absolute.contains(&body)
+    }
+
+    /// `body[body+1].quadratic_drag_point[k+1]`, or `reference` (the body's reference point
+    /// coordinate) when unset.
+    pub fn quadratic_drag_point(&self, body: usize, k: usize, reference: f64) -> f64 {
+        self.quadratic_drag_point.get(&(body, k)).copied().unwrap_or(reference)
+    }
+
+    /// `body[body+1].quadratic_drag[row+1,col+1]` (0 when unset).
+    pub fn quadratic_drag(&self, body: usize, row: usize, col: usize) -> f64 {
+        self.quadratic_drag.get(&(body, row, col)).copied().unwrap_or(0.0)
+    }
+
+    /// Model options from the parameters, for an FMU whose bodies have the reference points
+    /// `refs`. Errors: a member on a body this FMU does not have.
+    pub fn model_options(&self, refs: &[[f64; 3]]) -> Result<HydroModelOptions, String> {
+        let n_bodies = refs.len();
         let radiation_method = if self.radiation_method == 1 { RadiationMethod::StateSpace } else { RadiationMethod::Convolution };
+        let mut quadratic_drag: Vec<Option<QuadraticDrag>> = vec![None; n_bodies];
+        for (&(b, r, c), &x) in &self.quadratic_drag {
+            let point = (0..3).any(|k| self.quadratic_drag_point.contains_key(&(b, k))).then(|| std::array::from_fn(|k| self.quadratic_drag_point(b, k, refs[b][k])));
+            let relative = self.quadratic_drag_relative(b);
+            quadratic_drag[b].get_or_insert(QuadraticDrag { matrix: [[0.0; 6]; 6], point, relative }).matrix[r][c] = x;
+        }
+        let members = parse_members(&self.members)?;
+        if let Some((k, m)) = members.iter().enumerate().find(|(_, m)| m.body >= n_bodies) {
+            return Err(format!("viscous.members record {}: body {} is out of range: this FMU has {n_bodies} bod{} (1-based)", k + 1, m.body + 1, if n_bodies == 1 { "y" } else { "ies" }));
+        }
+        let stretching = match self.stretching {
+            1 => Stretching::Vertical,
+            2 => Stretching::Wheeler,
+            _ => Stretching::None,
+        };
         // excitation by the direct sum: FMU state restores must replay bit-identically
-        HydroModelOptions { added_mass_in_force: self.added_mass_in_force, radiation_method, excitation_direct: true, ..Default::default() }
+        Ok(HydroModelOptions { added_mass_in_force: self.added_mass_in_force, radiation_method, excitation_direct: true, quadratic_drag, members, stretching, ..Default::default() })
     }
 
     /// The wave description and ramp. `wave.type = 3` reads `resources/<wave.elevation_file>`.
@@ -257,6 +353,55 @@ impl Params {
         };
         Ok((spec, Ramp::new(self.ramp)))
     }
+}
+
+/// Parses `viscous.members`: records separated by `;` or new lines, each
+/// `body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]` (whitespace or `,` between the numbers;
+/// blank records and `#` comments skipped). `body` is 1-based; D > 0, Cd ≥ 0, AxCd ≥ 0 (default
+/// 0), strip length > 0 (default 1 m, HydroDyn's `MDivSize`); the ends must differ.
+pub fn parse_members(text: &str) -> Result<Vec<Member>, String> {
+    const FORM: &str = "expected 'body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]'";
+    let mut out = Vec::new();
+    for (k, rec) in text.split([';', '\n']).map(|r| r.split('#').next().unwrap_or("").trim()).filter(|r| !r.is_empty()).enumerate() {
+        let at = || format!("viscous.members record {} ({rec:?})", k + 1);
+        let nums: Vec<f64> = rec
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|f| !f.is_empty())
+            .map(|f| f.parse::<f64>().map_err(|_| format!("{}: {f:?} is not a number; {FORM}", at())))
+            .collect::<Result<_, _>>()?;
+        if !(9..=12).contains(&nums.len()) || nums.len() == 10 {
+            return Err(format!("{}: {} numbers; {FORM}", at(), nums.len()));
+        }
+        if let Some(x) = nums.iter().find(|x| !x.is_finite()) {
+            return Err(format!("{}: {x} is not finite", at()));
+        }
+        let body = nums[0];
+        if body < 1.0 || body.fract() != 0.0 || body > 1e6 {
+            return Err(format!("{}: body = {body} must be a 1-based body index", at()));
+        }
+        let ends = [[nums[1], nums[2], nums[3]], [nums[4], nums[5], nums[6]]];
+        if ends[0] == ends[1] {
+            return Err(format!("{}: the two ends coincide", at()));
+        }
+        let (diameter, cd) = (nums[7], nums[8]);
+        let axial_cd = if nums.len() >= 11 { [nums[9], nums[10]] } else { [0.0; 2] };
+        let strip_length = if nums.len() == 12 { nums[11] } else { 1.0 };
+        if diameter <= 0.0 || cd < 0.0 || axial_cd[0] < 0.0 || axial_cd[1] < 0.0 || strip_length <= 0.0 {
+            return Err(format!("{}: needs D > 0, Cd >= 0, AxCd >= 0 and strip > 0", at()));
+        }
+        out.push(Member { body: body as usize - 1, ends, diameter, cd, axial_cd, strip_length });
+    }
+    Ok(out)
+}
+
+/// The `viscous.members` text of `members` ([`parse_members`] reads it back exactly: Rust's
+/// shortest round-trip form of each number).
+pub fn format_members(members: &[Member]) -> String {
+    let rec = |m: &Member| {
+        let [a, b] = m.ends;
+        format!("{} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}", m.body + 1, a[0], a[1], a[2], b[0], b[1], b[2], m.diameter, m.cd, m.axial_cd[0], m.axial_cd[1], m.strip_length)
+    };
+    members.iter().map(rec).collect::<Vec<_>>().join("; ")
 }
 
 /// `name` must be a plain file name: no directory part, not `.`/`..`, no control characters.
@@ -332,6 +477,54 @@ mod tests {
         assert_eq!(p, Params::defaults("s.h5"));
         p.set_real(Param::WaveDirection, 30.0).unwrap();
         assert_eq!(p.get_real(Param::WaveDirection).unwrap(), 30.0);
+    }
+
+    /// Members parse with their defaults; every malformed record is refused naming the record
+    /// and the expected form; drag entries are canonical (a zero removes one).
+    #[test]
+    fn test_params_viscous() {
+        let m = parse_members("1 0 0 -5  0 0 -20  10 0.8 ; # none\n2, 0,0,0, 1,0,0, 2, 1, 4.8, 0, 0.5").unwrap();
+        assert_eq!(m.len(), 2);
+        assert_eq!((m[0].body, m[0].axial_cd, m[0].strip_length), (0, [0.0; 2], 1.0));
+        assert_eq!((m[1].body, m[1].ends[1], m[1].axial_cd, m[1].strip_length), (1, [1.0, 0.0, 0.0], [4.8, 0.0], 0.5));
+        for (bad, what) in [
+            ("1 0 0 0 0 0 1 2", "8 numbers"),
+            ("1 0 0 0 0 0 1 2 1 3", "10 numbers"),
+            ("0 0 0 0 0 0 1 2 1", "1-based"),
+            ("1 0 0 0 0 0 0 2 1", "coincide"),
+            ("1 0 0 0 0 0 1 -2 1", "D > 0"),
+            ("1 0 0 0 0 0 1 x 1", "\"x\" is not a number"),
+            ("1 0 0 0 0 0 1 2 nan", "not finite"),
+        ] {
+            let e = parse_members(&format!("1 0 0 0 0 0 1 2 1; {bad}")).unwrap_err();
+            assert!(e.contains("viscous.members record 2") && e.contains(what), "{bad}: {e}");
+        }
+        assert_eq!(parse_members(&format_members(&m)).unwrap(), m, "round trip");
+        let mut p = Params::defaults("s.h5");
+        let e = p.set_string(Param::ViscousMembers, "1 2").unwrap_err();
+        assert!(e.contains("expected 'body x1"), "{e}");
+        assert_eq!(p.members, "");
+        assert!(p.set_integer(Param::ViscousStretching, 3).unwrap_err().contains("viscous.stretching = 3"));
+        p.set_quadratic_drag(0, 0, 0, 9.2e5).unwrap();
+        assert_ne!(p, Params::defaults("s.h5"));
+        p.set_quadratic_drag(0, 0, 0, 0.0).unwrap();
+        assert_eq!(p, Params::defaults("s.h5"));
+        p.set_quadratic_drag(1, 2, 2, 2.3e6).unwrap();
+        p.set_string(Param::ViscousMembers, "1 0 0 -5 0 0 -20 10 0.8").unwrap();
+        let refs = [[0.0, 0.0, -2.0], [10.0, 0.0, -14.4]];
+        let o = p.model_options(&refs).unwrap();
+        assert_eq!(o.quadratic_drag[0], None);
+        assert_eq!(o.quadratic_drag[1].unwrap().matrix[2][2], 2.3e6);
+        assert_eq!(o.quadratic_drag[1].unwrap().point, None);
+        assert!(o.quadratic_drag[1].unwrap().relative);
+        p.set_quadratic_drag_relative(1, false);
+        assert!(!p.model_options(&refs).unwrap().quadratic_drag[1].unwrap().relative);
+        p.set_quadratic_drag_point(1, 2, 0.0).unwrap();
+        assert_eq!(p.model_options(&refs).unwrap().quadratic_drag[1].unwrap().point, Some([10.0, 0.0, 0.0]));
+        assert_eq!(o.members.len(), 1);
+        p.set_string(Param::ViscousMembers, "3 0 0 -5 0 0 -20 10 0.8").unwrap();
+        let e = p.model_options(&refs).unwrap_err();
+        assert!(e.contains("body 3 is out of range: this FMU has 2 bodies"), "{e}");
     }
 
     /// Both record formats of the reference data (`t eta`, `t : eta`), headers, and a bad line.

@@ -3,13 +3,17 @@
 //! ```text
 //! offset  size  field
 //! 0       8     magic "HFMUSTAT"
-//! 8       4     format version (u32) = 2
+//! 8       4     format version (u32) = 3
 //! 12      8     total size in bytes, this header and the checksum included (u64)
 //! 20      4+g   GUID: length (u32) and UTF-8 bytes
 //! …             lifecycle (u8), time, start time (f64), stop time (u8 flag + f64),
 //!               parameters (wave.type i32, height, period, Hs, Tp f64, spectrum i32, gamma f64,
 //!               seed i32, n_frequencies i32, direction, ramp f64, added_mass_in_force u8,
-//!               bem_file and wave.elevation_file as u32 length + UTF-8, radiation.method i32),
+//!               bem_file and wave.elevation_file as u32 length + UTF-8, radiation.method i32,
+//!               viscous.stretching i32, viscous.members (u32 length + UTF-8), the nonzero
+//!               quadratic drag entries (u32 count; each body u32, row u8, col u8, value f64),
+//!               the quadratic drag point coordinates set (u32 count; body u32, k u8, f64),
+//!               the bodies whose drag ignores the water (u32 count; body u32 each)),
 //!               positions, velocities, accelerations (u32 count + f64 each),
 //!               radiation history (u8 flag; then n, M (u64), Δ (f64), n·M f64 ring,
 //!               newest grid index (u8 flag + i64), last commit time (f64), its n velocities,
@@ -27,8 +31,9 @@ use super::state::{FmuState, STATE_MAGIC};
 use crate::forces::RadiationHistory;
 
 pub const MAGIC: &[u8; 8] = b"HFMUSTAT";
-/// 2: adds `radiation.method` and the state-space mode states (version 1 is refused).
-pub const VERSION: u32 = 2;
+/// 2: adds `radiation.method` and the state-space mode states; 3: the viscous parameters
+/// (older versions are refused; their FMUs have another GUID anyway).
+pub const VERSION: u32 = 3;
 const HEADER: usize = 8 + 4 + 8;
 
 fn fnv64(b: &[u8]) -> u64 {
@@ -101,6 +106,25 @@ pub fn to_bytes(s: &FmuState) -> Vec<u8> {
     w.str(&p.bem_file);
     w.str(&p.elevation_file);
     w.i32(p.radiation_method);
+    w.i32(p.stretching);
+    w.str(&p.members);
+    w.u32(p.quadratic_drag.len() as u32);
+    for (&(b, r, c), &x) in &p.quadratic_drag {
+        w.u32(b as u32);
+        w.u8(r as u8);
+        w.u8(c as u8);
+        w.f64(x);
+    }
+    w.u32(p.quadratic_drag_point.len() as u32);
+    for (&(b, k), &x) in &p.quadratic_drag_point {
+        w.u32(b as u32);
+        w.u8(k as u8);
+        w.f64(x);
+    }
+    w.u32(p.quadratic_drag_absolute.len() as u32);
+    for &b in &p.quadratic_drag_absolute {
+        w.u32(b as u32);
+    }
     w.f64s(&s.q);
     w.f64s(&s.v);
     w.f64s(&s.a);
@@ -264,6 +288,45 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     p.set_string(P::WaveElevationFile, &ef)?;
     let rm = r.i32(name(P::RadiationMethod))?;
     p.set_integer(P::RadiationMethod, rm)?;
+    let st = r.i32(name(P::ViscousStretching))?;
+    p.set_integer(P::ViscousStretching, st)?;
+    let members = r.str(name(P::ViscousMembers))?;
+    p.set_string(P::ViscousMembers, &members)?;
+    let n_drag = r.u32("quadratic drag entry count")? as usize;
+    if n_drag > 36 * (n_dof / 6) {
+        return Err(format!("serialized FMU state: {n_drag} quadratic drag entries, this FMU has at most {}", 36 * (n_dof / 6)));
+    }
+    for _ in 0..n_drag {
+        let (b, row, col) = (r.u32("quadratic drag body")? as usize, r.u8("quadratic drag row")? as usize, r.u8("quadratic drag column")? as usize);
+        if b >= n_dof / 6 || row >= 6 || col >= 6 {
+            return Err(format!("serialized FMU state: quadratic drag entry body {} [{},{}] is out of range for {} bodies", b + 1, row + 1, col + 1, n_dof / 6));
+        }
+        let x = r.finite("quadratic drag value")?;
+        p.set_quadratic_drag(b, row, col, x)?;
+    }
+    let n_point = r.u32("quadratic drag point count")? as usize;
+    if n_point > 3 * (n_dof / 6) {
+        return Err(format!("serialized FMU state: {n_point} quadratic drag point coordinates, this FMU has at most {}", 3 * (n_dof / 6)));
+    }
+    for _ in 0..n_point {
+        let (b, k) = (r.u32("quadratic drag point body")? as usize, r.u8("quadratic drag point coordinate")? as usize);
+        if b >= n_dof / 6 || k >= 3 {
+            return Err(format!("serialized FMU state: quadratic drag point body {} [{}] is out of range for {} bodies", b + 1, k + 1, n_dof / 6));
+        }
+        let x = r.finite("quadratic drag point value")?;
+        p.set_quadratic_drag_point(b, k, x)?;
+    }
+    let n_abs = r.u32("quadratic drag relative-flag count")? as usize;
+    if n_abs > n_dof / 6 {
+        return Err(format!("serialized FMU state: {n_abs} quadratic drag relative flags, this FMU has {} bodies", n_dof / 6));
+    }
+    for _ in 0..n_abs {
+        let b = r.u32("quadratic drag relative-flag body")? as usize;
+        if b >= n_dof / 6 {
+            return Err(format!("serialized FMU state: quadratic drag relative flag of body {} is out of range for {} bodies", b + 1, n_dof / 6));
+        }
+        p.set_quadratic_drag_relative(b, false);
+    }
     let q = r.f64s("positions", n_dof)?;
     let v = r.f64s("velocities", n_dof)?;
     let a = r.f64s("accelerations", n_dof)?;
@@ -331,6 +394,14 @@ mod tests {
         none.history = None;
         none.stop_time = None;
         assert_eq!(from_bytes(&to_bytes(&none), "{g}", 6).unwrap(), none);
+        // the viscous parameters travel with the state
+        let mut drag = s.clone();
+        drag.params.set_quadratic_drag(0, 4, 4, 2.5e9).unwrap();
+        drag.params.set_quadratic_drag_point(0, 2, 0.0).unwrap();
+        drag.params.set_quadratic_drag_relative(0, false);
+        drag.params.set_string(model_description::Param::ViscousMembers, "1 0 0 -5 0 0 -20 10 0.8").unwrap();
+        drag.params.set_integer(model_description::Param::ViscousStretching, 2).unwrap();
+        assert_eq!(from_bytes(&to_bytes(&drag), "{g}", 6).unwrap(), drag);
 
         let err = |b: &[u8], guid: &str| from_bytes(b, guid, 6).unwrap_err();
         assert!(err(&b[..10], "{g}").contains("too short"));

@@ -9,6 +9,16 @@
 //! F_i = −Σ_j B_ij |V_rel,j| V_rel,j,      R_ij = −∂F_i/∂V_j = 2 B_ij |V_rel,j|.
 //! ```
 //!
+//! The matrix may be given about another point p of the body ([`QuadraticDrag::point`],
+//! HydroDyn's platform reference point when the body's reference point is its centre of mass):
+//! with the lever l = R (p − r) turning with the body, V_rel is the twist at p, (v + ω × l −
+//! u_w(p), ω), the force F_p acts there, and about the reference point F = F_p, M = M_p + l × F_p;
+//! so R = Tᵀ R_p T with T = [[I, −[l]×], [0, I]] (the twist at p is T V).
+//!
+//! With [`QuadraticDrag::relative`] false the matrix acts on the body's own twist at p, without
+//! the water's velocity: HydroDyn's `AddBQuad` does that (`qdot` of the WAMIT mesh in
+//! `HydroDyn_CalcOutput`), and so does WEC-Sim's `quadDrag`.
+//!
 //! **Members** (HydroDyn's Morison members with `PropPot = TRUE`: the potential flow gives their
 //! inertia, the members their drag): a cylinder of diameter D from p₁ to p₂ (fixed in the body),
 //! cut into strips of length ≤ `strip_length`; on each submerged strip centre p (below the
@@ -46,6 +56,19 @@ pub struct Member {
     pub strip_length: f64,
 }
 
+/// A quadratic drag matrix (module docs) and the point it is about.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuadraticDrag {
+    /// B (6×6): force and moment about `point` per squared relative twist component.
+    pub matrix: [[f64; 6]; 6],
+    /// The point (m, world, at equilibrium) the matrix is about. Default `None` = the body's
+    /// reference point.
+    pub point: Option<[f64; 3]>,
+    /// On the twist relative to the water (true, the default) or on the body's own twist
+    /// (false: HydroDyn's `AddBQuad`, WEC-Sim's `quadDrag`).
+    pub relative: bool,
+}
+
 /// One drag point of a member, in the body's frame at equilibrium.
 #[derive(Clone, Copy, Debug)]
 struct DragPoint {
@@ -64,8 +87,10 @@ struct DragPoint {
 /// matrix only when it is assembled).
 #[derive(Clone, Debug)]
 pub struct ViscousDrag {
-    /// Per body: the quadratic drag matrix B (6×6), if any.
-    quadratic: Vec<Option<[[f64; 6]; 6]>>,
+    /// Per body: the quadratic drag matrix B (6×6), if any, the offset of its point from the
+    /// reference point at equilibrium (`None`: at the reference point), and whether it acts on
+    /// the velocity relative to the water.
+    quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>>,
     points: Vec<DragPoint>,
     stretching: Stretching,
     /// (t, q, v) of the last [`ViscousDrag::force`].
@@ -103,8 +128,13 @@ impl ViscousDrag {
     /// The drag of `n_bodies` bodies with reference points `refs` (equilibrium, world), quadratic
     /// drag matrices `quadratic` (per body, `None` = none) and `members`, in water of density
     /// `rho`; `stretching` for the kinematics of points above the mean level.
-    pub fn new(refs: &[[f64; 3]], quadratic: Vec<Option<[[f64; 6]; 6]>>, members: &[Member], rho: f64, stretching: Stretching) -> ViscousDrag {
+    pub fn new(refs: &[[f64; 3]], quadratic: Vec<Option<QuadraticDrag>>, members: &[Member], rho: f64, stretching: Stretching) -> ViscousDrag {
         let n = refs.len();
+        let mut quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>> = quadratic
+            .iter()
+            .zip(refs)
+            .map(|(q, r)| q.map(|q| (q.matrix, q.point.map(|p| [p[0] - r[0], p[1] - r[1], p[2] - r[2]]).filter(|o| *o != [0.0; 3]), q.relative)))
+            .collect();
         let mut points = Vec::new();
         for m in members {
             let r = refs[m.body];
@@ -129,7 +159,6 @@ impl ViscousDrag {
                 }
             }
         }
-        let mut quadratic = quadratic;
         quadratic.resize(n, None);
         ViscousDrag { quadratic, points, stretching, last: (0.0, vec![0.0; 6 * n], vec![0.0; 6 * n]) }
     }
@@ -167,7 +196,13 @@ impl ViscousDrag {
         out.iter_mut().for_each(|x| *x = 0.0);
         let still = waves.is_none_or(|w| w.is_still());
         for (b, qd) in self.quadratic.iter().enumerate() {
-            let Some(bq) = qd else { continue };
+            let Some((bq, offset, relative)) = qd else { continue };
+            let waves = if *relative { waves } else { None };
+            let still = still || !*relative;
+            if let Some(o) = offset {
+                self.quadratic_at_point(b, bq, *o, waves, t, q, v, out, jac.as_deref_mut());
+                continue;
+            }
             let mut vr = [0.0; 6];
             vr.copy_from_slice(&v[6 * b..6 * b + 6]);
             if !still {
@@ -265,6 +300,59 @@ impl ViscousDrag {
     }
 }
 
+impl ViscousDrag {
+    /// Body `b`'s quadratic drag `bq` about the point at `offset` from its reference point
+    /// (module docs), added to `out` and, with `jac`, to its damping Jacobian.
+    #[allow(clippy::too_many_arguments)]
+    fn quadratic_at_point(&self, b: usize, bq: &[[f64; 6]; 6], offset: [f64; 3], waves: Option<&WaveField>, t: f64, q: &[f64], v: &[f64], out: &mut [f64], jac: Option<&mut Vec<[[f64; 6]; 6]>>) {
+        let rot = rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]);
+        let l = rotate(&rot, offset);
+        let w = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
+        let wxl = cross(w, l);
+        let mut vr = [v[6 * b] + wxl[0], v[6 * b + 1] + wxl[1], v[6 * b + 2] + wxl[2], w[0], w[1], w[2]];
+        if let Some(wf) = waves.filter(|w| !w.is_still()) {
+            let k = wf.kinematics(q[6 * b] + l[0], q[6 * b + 1] + l[1], q[6 * b + 2] + l[2], t, self.stretching);
+            for d in 0..3 {
+                vr[d] -= k.velocity[d];
+            }
+        }
+        let mut fp = [0.0; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                fp[i] -= bq[i][j] * vr[j].abs() * vr[j];
+            }
+        }
+        let m = cross(l, [fp[0], fp[1], fp[2]]);
+        for d in 0..3 {
+            out[6 * b + d] += fp[d];
+            out[6 * b + 3 + d] += fp[3 + d] + m[d];
+        }
+        let Some(jac) = jac else { return };
+        // R = Tᵀ R_p T, T = [[I, −[l]×], [0, I]]
+        let mut tm = [[0.0; 6]; 6];
+        for i in 0..6 {
+            tm[i][i] = 1.0;
+        }
+        let skew = [[0.0, -l[2], l[1]], [l[2], 0.0, -l[0]], [-l[1], l[0], 0.0]];
+        for r in 0..3 {
+            for c in 0..3 {
+                tm[r][3 + c] = -skew[r][c];
+            }
+        }
+        let mut rt = [[0.0; 6]; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                rt[i][j] = (0..6).map(|k| 2.0 * bq[i][k] * vr[k].abs() * tm[k][j]).sum();
+            }
+        }
+        for i in 0..6 {
+            for j in 0..6 {
+                jac[b][i][j] += (0..6).map(|k| tm[k][i] * rt[k][j]).sum::<f64>();
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -295,9 +383,94 @@ mod tests {
         b[4][0] = -3e4;
         b[5][5] = 2e6;
         let m = Member { body: 0, ends: [[1.0, 0.5, -10.0], [0.3, 0.0, 2.0]], diameter: 2.0, cd: 0.8, axial_cd: [5.0, 3.0], strip_length: 0.5 };
-        let mut vd = ViscousDrag::new(&[[0.0, 0.0, -1.0]], vec![Some(b)], &[m], rho, Stretching::None);
+        let mut vd = ViscousDrag::new(&[[0.0, 0.0, -1.0]], vec![Some(QuadraticDrag { matrix: b, point: None, relative: true })], &[m], rho, Stretching::None);
         let q = [0.1, -0.2, -0.9, 0.02, -0.03, 0.05];
         let v = [0.3, -0.2, 0.4, 0.05, -0.02, 0.03];
+        vd.force(None, 0.0, &q, &v, &mut out);
+        let r = vd.damping(None, 0);
+        let scale = r.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+        let e = 1e-6;
+        for c in 0..6 {
+            let (mut vp, mut vm) = (v, v);
+            vp[c] += e;
+            vm[c] -= e;
+            let (mut fp, mut fm) = ([0.0; 6], [0.0; 6]);
+            vd.force(None, 0.0, &q, &vp, &mut fp);
+            vd.force(None, 0.0, &q, &vm, &mut fm);
+            for rr in 0..6 {
+                let fd = -(fp[rr] - fm[rr]) / (2.0 * e);
+                assert!((fd - r[rr][c]).abs() < 1e-6 * scale, "R[{rr}][{c}] {fd} vs {}", r[rr][c]);
+            }
+        }
+    }
+
+    /// In a regular wave, the drag relative to the water resists the orbital velocity at its
+    /// point (a body at rest feels −B|−u_w|(−u_w)); with `relative = false` (HydroDyn's
+    /// `AddBQuad`) a body at rest feels none, and a moving one exactly −B|v|v.
+    #[test]
+    fn test_forces_viscous_quadratic_relative_or_not() {
+        use crate::waves::{Ramp, WaveSpec};
+        let waves = WaveField::new(WaveSpec::Regular { height: 2.0, period: 7.5, direction: 0.0 }, Ramp::new(0.0), None, 9.81).unwrap();
+        let mut b = [[0.0; 6]; 6];
+        b[0][0] = 9.23e5;
+        b[2][2] = 2.3e6;
+        let q = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let t = 1.3;
+        let k = waves.kinematics(0.0, 0.0, 0.0, t, Stretching::None).velocity;
+        assert!(k[0].abs() > 0.1 && k[2].abs() > 0.1, "{k:?}");
+        for relative in [true, false] {
+            let mut vd = ViscousDrag::new(&[[0.0; 3]], vec![Some(QuadraticDrag { matrix: b, point: None, relative })], &[], 1025.0, Stretching::None);
+            let mut out = [0.0; 6];
+            vd.force(Some(&waves), t, &q, &[0.0; 6], &mut out);
+            let want = if relative { [b[0][0] * k[0].abs() * k[0], b[2][2] * k[2].abs() * k[2]] } else { [0.0; 2] };
+            assert_eq!([out[0], out[2]], want, "relative {relative}");
+            vd.force(Some(&waves), t, &q, &[0.4, 0.0, -0.2, 0.0, 0.0, 0.0], &mut out);
+            if !relative {
+                assert_eq!([out[0], out[2]], [-b[0][0] * 0.16, b[2][2] * 0.04]);
+            }
+        }
+    }
+
+    /// A quadratic drag matrix about a point 14.4 m above the reference point (HydroDyn's
+    /// waterline reference of a semi whose coefficients were moved to its CG): in pure surge at
+    /// U the force is −B₁₁U² and the pitch moment about the reference point −B₅₁U² plus the arm
+    /// (l × F)_y = 14.4 F_x; pitching at Ω about the reference point moves the point at 14.4 Ω in
+    /// surge, resisted there; the point at the reference point gives the plain matrix bit for
+    /// bit; the Jacobian matches central differences at a general state.
+    #[test]
+    fn test_forces_viscous_quadratic_about_a_point() {
+        let mut b = [[0.0; 6]; 6];
+        b[0][0] = 9.23e5;
+        b[0][4] = -8.92e6;
+        b[4][0] = -8.92e6;
+        b[4][4] = 1.68e10;
+        b[2][2] = 2.3e6;
+        let (cg, wrp) = ([0.0, 0.0, -14.4], [0.0, 0.0, 0.0]);
+        let mut vd = ViscousDrag::new(&[cg], vec![Some(QuadraticDrag { matrix: b, point: Some(wrp), relative: true })], &[], 1025.0, Stretching::None);
+        let mut out = [0.0; 6];
+        let q = [0.0, 0.0, -14.4, 0.0, 0.0, 0.0];
+        let u = 0.8;
+        vd.force(None, 0.0, &q, &[u, 0.0, 0.0, 0.0, 0.0, 0.0], &mut out);
+        let fx = -b[0][0] * u * u;
+        assert!((out[0] - fx).abs() < 1e-12 * fx.abs(), "{out:?}");
+        let my = -b[4][0] * u * u + 14.4 * fx;
+        assert!((out[4] - my).abs() < 1e-12 * my.abs(), "{out:?}");
+        let om = 0.01;
+        vd.force(None, 0.0, &q, &[0.0, 0.0, 0.0, 0.0, om, 0.0], &mut out);
+        let vp = 14.4 * om; // ω ŷ × 14.4 ẑ = 14.4 ω x̂
+        let fx = -b[0][0] * vp * vp - b[0][4] * om * om;
+        assert!((out[0] - fx).abs() < 1e-12 * fx.abs(), "{out:?}");
+        let my = -b[4][0] * vp * vp - b[4][4] * om * om + 14.4 * fx;
+        assert!((out[4] - my).abs() < 1e-9 * my.abs(), "{out:?}");
+        // the point at the reference point: the plain path, bit for bit
+        let v = [0.3, -0.2, 0.4, 0.05, -0.02, 0.03];
+        let q = [0.1, -0.2, -14.3, 0.02, -0.03, 0.05];
+        let mut plain = ViscousDrag::new(&[cg], vec![Some(QuadraticDrag { matrix: b, point: None, relative: true })], &[], 1025.0, Stretching::None);
+        let mut same = ViscousDrag::new(&[cg], vec![Some(QuadraticDrag { matrix: b, point: Some(cg), relative: true })], &[], 1025.0, Stretching::None);
+        let (mut f1, mut f2) = ([0.0; 6], [0.0; 6]);
+        plain.force(None, 0.0, &q, &v, &mut f1);
+        same.force(None, 0.0, &q, &v, &mut f2);
+        assert_eq!(f1, f2);
         vd.force(None, 0.0, &q, &v, &mut out);
         let r = vd.damping(None, 0);
         let scale = r.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));

@@ -3,6 +3,11 @@
 //! iteration Set `body[i].position[k]`, `body[i].velocity[k]` and Get the force outputs at the
 //! FMU's current time; per step Set the converged inputs and `fmi2DoStep(t, h)`. `added_mass[r,c]`
 //! is read once after initialization.
+//!
+//! Viscous loads ([`FmuViscous`]) are FMU parameters too (`body[i].quadratic_drag[r,c]`,
+//! `viscous.members`, `viscous.stretching`); their force is read from `body[i].force_viscous[k]`
+//! and their damping R = −∂F/∂V for the iteration matrix from `fmi2GetDirectionalDerivative`
+//! (square 6×6 calls per body, one column each).
 
 use super::{HydroCoupling, HydroOut};
 use crate::case::{SpectrumName, WaveKind, Waves};
@@ -12,6 +17,23 @@ use fmi::traits::FmiImport;
 use ndarray::Array2;
 use std::ffi::CString;
 use std::path::Path;
+
+/// The viscous loads a case gives the FMU (the same as the direct coupling's model options).
+#[derive(Clone, Debug, Default)]
+pub struct FmuViscous {
+    /// Per BEM body, its quadratic drag matrix and point.
+    pub quadratic_drag: Vec<Option<hydrofmu::forces::viscous::QuadraticDrag>>,
+    /// Morison members (BEM body indices, 0-based).
+    pub members: Vec<hydrofmu::forces::viscous::Member>,
+    /// Water kinematics above the mean level.
+    pub stretching: hydrofmu::waves::Stretching,
+}
+
+impl FmuViscous {
+    fn is_empty(&self) -> bool {
+        self.members.is_empty() && self.quadratic_drag.iter().all(|q| q.is_none())
+    }
+}
 
 pub struct FmuHydro {
     // `inst` must drop before `_import` (which owns the unpacked folder): field order matters.
@@ -27,6 +49,8 @@ pub struct FmuHydro {
     vr_hs: Vec<u32>,
     vr_rad: Vec<u32>,
     vr_exc: Vec<u32>,
+    /// `body[i].force_viscous[k]` when the case has viscous loads (else empty).
+    vr_visc: Vec<u32>,
     vr_eta: u32,
     time: f64,
 }
@@ -41,8 +65,8 @@ fn st<T>(r: Result<T, fmi::fmi2::Fmi2Error>, what: &str) -> Result<T, String> {
 
 impl FmuHydro {
     /// Imports `fmu`, sets the wave parameters of the case (and `radiation.method = 1` when
-    /// `state_space`) and initializes it at t = 0.
-    pub fn new(fmu: &Path, waves: &Waves, case: &Path, state_space: bool) -> Result<Self, String> {
+    /// `state_space`) and its viscous loads, and initializes it at t = 0.
+    pub fn new(fmu: &Path, waves: &Waves, case: &Path, state_space: bool, viscous: &FmuViscous) -> Result<Self, String> {
         let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
         let mut n = 0;
         while import.model_description().model_variable_by_name(&format!("body[{}].position[1]", n + 1)).is_ok() {
@@ -119,6 +143,45 @@ impl FmuHydro {
             let c = CString::new(p.to_string_lossy().as_bytes()).map_err(|_| "bad elevation path".to_string())?;
             st(inst.set_string(&[vr(&import, name)?], &[c]), &format!("fmi2SetString({name})"))?;
         }
+        let mut vr_visc = Vec::new();
+        if !viscous.is_empty() {
+            if viscous.quadratic_drag.len() > n || viscous.members.iter().any(|m| m.body >= n) {
+                return Err(format!("the viscous loads name more bodies than the FMU's {n}"));
+            }
+            for (b, q) in viscous.quadratic_drag.iter().enumerate() {
+                let Some(q) = q else { continue };
+                if !q.relative {
+                    let name = format!("body[{}].quadratic_drag_relative", b + 1);
+                    st(inst.set_boolean(&[vr(&import, &name)?], &[0]), &format!("fmi2SetBoolean({name})"))?;
+                }
+                if let Some(p) = q.point {
+                    for (k, &x) in p.iter().enumerate() {
+                        set_r(&mut inst, &format!("body[{}].quadratic_drag_point[{}]", b + 1, k + 1), x)?;
+                    }
+                }
+                for (r, row) in q.matrix.iter().enumerate() {
+                    for (c, &x) in row.iter().enumerate() {
+                        if x != 0.0 {
+                            set_r(&mut inst, &format!("body[{}].quadratic_drag[{},{}]", b + 1, r + 1, c + 1), x)?;
+                        }
+                    }
+                }
+            }
+            if !viscous.members.is_empty() {
+                let name = "viscous.members";
+                let text = CString::new(hydrofmu::fmi2::params::format_members(&viscous.members)).expect("numbers only");
+                st(inst.set_string(&[vr(&import, name)?], &[text]), &format!("fmi2SetString({name})"))?;
+            }
+            let stretching = match viscous.stretching {
+                hydrofmu::waves::Stretching::None => 0,
+                hydrofmu::waves::Stretching::Vertical => 1,
+                hydrofmu::waves::Stretching::Wheeler => 2,
+            };
+            if stretching != 0 {
+                set_i(&mut inst, "viscous.stretching", stretching)?;
+            }
+            vr_visc = names("force_viscous")?;
+        }
         st(inst.setup_experiment(None, 0.0, None), "fmi2SetupExperiment")?;
         st(inst.enter_initialization_mode(), "fmi2EnterInitializationMode")?;
         st(inst.exit_initialization_mode(), "fmi2ExitInitializationMode")?;
@@ -146,7 +209,7 @@ impl FmuHydro {
             }
         }
         st(inst.set_real(&vr_pos, &q0), "fmi2SetReal(position)")?;
-        Ok(FmuHydro { inst, _import: import, n, added_mass, equilibrium, stiffness, vr_pos, vr_vel, vr_total, vr_hs, vr_rad, vr_exc, vr_eta, time: 0.0 })
+        Ok(FmuHydro { inst, _import: import, n, added_mass, equilibrium, stiffness, vr_pos, vr_vel, vr_total, vr_hs, vr_rad, vr_exc, vr_visc, vr_eta, time: 0.0 })
     }
 }
 
@@ -170,6 +233,9 @@ impl HydroCoupling for FmuHydro {
         st(self.inst.get_real(&self.vr_hs, &mut out.hydrostatic), "fmi2GetReal(force_hydrostatic)")?;
         st(self.inst.get_real(&self.vr_rad, &mut out.radiation), "fmi2GetReal(force_radiation)")?;
         st(self.inst.get_real(&self.vr_exc, &mut out.excitation), "fmi2GetReal(force_excitation)")?;
+        if !self.vr_visc.is_empty() {
+            st(self.inst.get_real(&self.vr_visc, &mut out.viscous), "fmi2GetReal(force_viscous)")?;
+        }
         let mut eta = [0.0];
         st(self.inst.get_real(&[self.vr_eta], &mut eta), "fmi2GetReal(wave.elevation)")?;
         out.elevation = eta[0];
@@ -184,5 +250,30 @@ impl HydroCoupling for FmuHydro {
     }
     fn stiffness(&self, b: usize) -> [[f64; 6]; 6] {
         self.stiffness[b]
+    }
+    fn has_viscous(&self) -> bool {
+        !self.vr_visc.is_empty()
+    }
+    /// R = −∂F_visc/∂V of body `b` at the inputs last set, column by column from
+    /// `fmi2GetDirectionalDerivative` (zero when the FMU refuses: the matrix is only the Newton
+    /// iteration's, so a worse one costs iterations, not accuracy).
+    fn viscous_damping(&self, b: usize) -> [[f64; 6]; 6] {
+        let mut r = [[0.0; 6]; 6];
+        if self.vr_visc.is_empty() {
+            return r;
+        }
+        let (unknowns, knowns) = (&self.vr_visc[6 * b..6 * b + 6], &self.vr_vel[6 * b..6 * b + 6]);
+        let mut col = [0.0; 6];
+        for k in 0..6 {
+            let mut dv = [0.0; 6];
+            dv[k] = 1.0;
+            if self.inst.get_directional_derivative(unknowns, knowns, &dv, &mut col).is_err() {
+                return [[0.0; 6]; 6];
+            }
+            for i in 0..6 {
+                r[i][k] = -col[i];
+            }
+        }
+        r
     }
 }
