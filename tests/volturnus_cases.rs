@@ -118,7 +118,9 @@ fn test_volturnus_decays_against_the_report() {
 /// What the reference runs had, modelled here (the reference README's run of the deck): dt
 /// 0.025 s; first-order potential flow only (no QTF drift); radiation memory by convolution over
 /// HydroDyn's RdtnTMax = 60 s; HydroDyn's AddBQuad as the only viscous load (the deck has no
-/// Morison members); MoorDyn's lines, 50 segments, BA/−ζ = −1, kbot/cbot, in still water
+/// Morison members), as HydroDyn applies it: about the waterline reference point, on the
+/// platform's own velocity (not relative to the water: `quadratic_drag_relative = false`);
+/// MoorDyn's lines, 50 segments, BA/−ζ = −1, kbot/cbot, in still water
 /// (WaterKin 0); ElastoDyn's platform, tower and RNA masses; ROSCO with the semi's DISCON.IN.
 /// Ours differ in kind: our Capytaine coefficients for WAMIT's, corotational beams for
 /// ElastoDyn's modes, ANCF cables for MoorDyn's lumped masses, BEM on the rigid-or-flexible
@@ -130,11 +132,14 @@ fn test_volturnus_decays_against_the_report() {
 /// amplitude over 750–3000 s and over 2500–3000 s agree to 0.1 % (rigid blades, WAMIT
 /// coefficients: surge 16.668/16.670 m at the CG, pitch 3.5606/3.5607°).
 ///
-/// Measured (our coefficients, flexible blades): surge 17.497 m / 0.2387 m, heave −0.485 m /
-/// 0.1009 m, pitch 3.430° / 0.1526°, T1 3.741 / 0.0592 MN, T2 2.062 / 0.0325 MN, T3 2.058 /
-/// 0.0325 MN; 7.560 rpm, 15.00 MW, thrust 1.697 MN. Every entry inside its range except the
-/// mean pitch, 3.43° against 2.981° (OpenFAST) and 3.073° (HydroChrono): the widened range ends
-/// at 3.380° (with the deck's WAMIT coefficients 3.477°, their C55 1.6 % lower).
+/// Measured (our coefficients, flexible blades): surge 17.490 m / 0.2356 m, heave −0.485 m /
+/// 0.0987 m, pitch 3.431° / 0.1506°, T1 3.741 / 0.0599 MN, T2 2.062 / 0.0321 MN, T3 2.058 /
+/// 0.0322 MN; 7.560 rpm. Every entry inside its range except the mean pitch, 3.43° against
+/// 2.981° (OpenFAST) and 3.073° (HydroChrono): the widened range ends at 3.380° (with the deck's
+/// WAMIT coefficients 3.477°, their C55 1.6 % lower). The drag as HydroDyn applies it matters
+/// for the amplitudes: the same matrix on the velocity relative to the water at the waterline
+/// gives heave 0.122 m and T2, T3 0.037 MN, outside their ranges (the orbital velocity there,
+/// 0.8 m/s, drives the platform through the drag).
 ///
 /// The miss, taken apart (rigid blades, WAMIT coefficients, 400 s runs): it is not the
 /// hydrostatics, the masses or the lines — the parked equilibrium
@@ -258,4 +263,62 @@ fn test_volturnus_static_pitch_of_the_overhang() {
     );
     assert!((ours - theta).abs() < 0.02 * theta.abs(), "{ours} vs {theta}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The regular-wave case with `[hydro] coupling = "fmu"` against the direct coupling: the host
+/// packages an FMU of the coefficients as the direct coupling uses them (moved to the CG, K(t) on
+/// the run's step, written as BEMIO beside it), sets the quadratic drag as FMU parameters about
+/// the waterline point, and reads `body[1].force_viscous` and the drag's damping through
+/// `fmi2GetDirectionalDerivative`. 90 s (the 60 s wave ramp and two periods of full waves),
+/// rigid blades (the coupling sees only the platform), Newton to 1e-12 so the two Newton paths
+/// (their iteration matrices differ in rounding) end on the same answer:
+/// - with the rotor at a held speed and pitch (no controller): the translations within 1e-9 of
+///   their largest range (surge), the rotations of theirs (pitch); measured 3e-11 and 6e-11,
+///   2e-11 and 1e-12 with flexible blades over 100 s;
+/// - with ROSCO: within 1e-6 (measured 4e-9; 2e-8 with flexible blades). ROSCO's `avrSWAP` is single
+///   precision: a difference of 1e-12 in the signals it reads now and then rounds to another
+///   f32 (a step of 6e-8 relative), and the controller's answer moves by that step.
+#[test]
+fn test_volturnus_fmu_coupling_equals_direct() {
+    let test = "test_volturnus_fmu_coupling_equals_direct";
+    let base = |t: String| set(set(set(t, "duration", "90.0"), "tolerance", "1e-12"), "rigid", "true");
+    let held = |t: String| {
+        let (i, j) = (t.find("[controller]").unwrap(), t.find("[output]").unwrap());
+        let t = format!("{}{}", &t[..i], &t[j..]);
+        t.replacen("\npitch = ", "\nfixed_speed = true\npitch = ", 1)
+    };
+    let fmu = |t: String| t.replacen("[hydro]\n", "[hydro]\ncoupling = \"fmu\"\n", 1);
+    let platform = |r: &Recording| -> Vec<Vec<f64>> { ["x", "y", "z", "rx", "ry", "rz"].iter().map(|k| r.column(&format!("platform.{k}")).unwrap()).collect() };
+    // the largest difference of the translations (rotations) over the largest range of the
+    // translations (rotations): the amplitude of the motion, surge and pitch here
+    let worst = |a: &Recording, b: &Recording| {
+        let (pa, pb) = (platform(a), platform(b));
+        let mut w: f64 = 0.0;
+        for (what, group) in [("translations", 0..3), ("rotations", 3..6)] {
+            let (mut d, mut range): (f64, f64) = (0.0, 0.0);
+            for k in group {
+                let x = &pa[k];
+                assert_eq!(x.len(), pb[k].len());
+                range = range.max(x.iter().cloned().fold(f64::MIN, f64::max) - x.iter().cloned().fold(f64::MAX, f64::min));
+                d = d.max(x.iter().zip(&pb[k]).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max));
+            }
+            eprintln!("  {what}: difference {d:.3e}, range {range:.3e}");
+            w = w.max(d / range);
+        }
+        w
+    };
+    let direct = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| held(base(t)))).unwrap();
+    let via_fmu = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| fmu(held(base(t))))).unwrap();
+    assert!(via_fmu.columns.iter().any(|c| c.starts_with("platform.F_visc")), "the FMU's viscous force is recorded: {:?}", via_fmu.columns);
+    let w = worst(&direct, &via_fmu);
+    eprintln!("held rotor: largest platform difference / range {w:.3e}");
+    assert!(w <= 1e-9, "FMU vs direct coupling, held rotor: {w:e} of the range");
+    if !rosco_installed(test) {
+        return;
+    }
+    let direct = run_in_memory(&edited("volturnus_iea15_regular.toml", base)).unwrap();
+    let via_fmu = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| fmu(base(t)))).unwrap();
+    let w = worst(&direct, &via_fmu);
+    eprintln!("ROSCO: largest platform difference / range {w:.3e}");
+    assert!(w <= 1e-6, "FMU vs direct coupling with ROSCO: {w:e} of the range");
 }

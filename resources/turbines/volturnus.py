@@ -5,7 +5,8 @@ from the numbers of the public OpenFAST deck in $HYDRO_REFERENCE_DIR/fowt/iea15_
 - the platform (ElastoDyn): PtfmMass, PtfmCMzt, PtfmRIner / PtfmPIner / PtfmYIner about its CM;
   HydroDyn's PtfmVol0 as the displaced volume (its excess buoyancy over the mass is carried by
   the lines), AddBQuad as the quadratic drag matrix (about the platform reference point, the
-  waterline origin, HydroDyn's units); the coefficients `../bem/volturnus.h5` (our Capytaine run,
+  waterline origin, HydroDyn's units; on the platform's own velocity, as HydroDyn applies it,
+  not relative to the water); the coefficients `../bem/volturnus.h5` (our Capytaine run,
   resources/bem/volturnus.py), K(t) over HydroDyn's RdtnTMax = 60 s on the run's step;
 - the mooring (MoorDyn): three chains of 850 m, diameter 0.333 m, 685 kg/m, EA 3.27e9 N, Cd 2.0,
   Ca 0.82, CdAx 0.4, CaAx 0.27, BA/-zeta = -1 (critical damping of a segment's axial mode on
@@ -122,6 +123,7 @@ displaced_volume = {vol:.10g}   # HydroDyn PtfmVol0
 quadratic_drag = [
   {rows},
 ]
+quadratic_drag_relative = false   # HydroDyn: -AddBQuad |qdot| qdot on the platform's own velocity
 
 [[line_types]]
 name = "chain"            # MoorDyn line type "main"
