@@ -87,8 +87,8 @@ def test_validate_two_body_fmu(package):
     assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
     names = {v.name for v in md.modelVariables}
-    # 17 parameters, wave.elevation, per body 39 drag parameters and 8 groups of 6, the 12×12 A∞
-    assert len(md.modelVariables) == 17 + 1 + 2 * (39 + 48) + 144
+    # 17 parameters, wave.elevation, per body 40 drag parameters and 8 groups of 6, the 12×12 A∞
+    assert len(md.modelVariables) == 17 + 1 + 2 * (40 + 48) + 144
     assert "body[2].force_radiation[6]" in names and "added_mass[12,12]" in names and "body[3].position[1]" not in names
     with h5py.File(bem, "r") as f:
         # the 2015 layout stores no rho; the reader then assumes 1000 kg/m³ (and warns)
