@@ -138,6 +138,22 @@ fn test_sphere_irregular_heave_statistics() {
     });
     eprintln!("irregular: std(heave) {std:.4} m, spectral {pred:.4} m ({:+.2} %), HydroChrono (600 s, other phases) {hc:?}", 100.0 * (std / pred - 1.0));
     assert!((std - pred).abs() <= 0.05 * pred);
+    // the spectra of `<case>_spectra.png` (Welch, 8 half-overlapping Hann segments of 204.8 s):
+    // η's gives Hs = 4 √(∫S df) within 5 % of the sea state's 2 m (1000 s of one seed), and the
+    // heave's equals |RAO|² S_η over the wave band 0.05–0.15 Hz within 5 % (bin by bin the
+    // transfer function, summed: the same record on both sides, so only leakage differs)
+    let eta: Vec<f64> = t.iter().zip(rec.column("eta").unwrap()).filter(|(t, _)| **t > 150.0 && **t <= 1150.0).map(|(_, e)| e).collect();
+    let len = hydrofmu_host::spectra::segment_length(zs.len(), 4096);
+    let (f, pe) = hydrofmu_host::spectra::welch_psd(&eta, 0.02, len).unwrap();
+    let (_, pz) = hydrofmu_host::spectra::welch_psd(&zs, 0.02, len).unwrap();
+    let df = f[1] - f[0];
+    let hs = 4.0 * (pe.iter().sum::<f64>() * df).sqrt();
+    let band: Vec<usize> = (0..f.len()).filter(|&k| f[k] >= 0.05 && f[k] <= 0.15).collect();
+    let heave: f64 = band.iter().map(|&k| pz[k]).sum();
+    let transfer: f64 = band.iter().map(|&k| rao(&d, 2.0 * std::f64::consts::PI * f[k], 0.0).norm_sqr() * pe[k]).sum();
+    eprintln!("spectra: Hs from the η PSD {hs:.4} m; heave PSD / |RAO|² S_η over 0.05–0.15 Hz {:.4}", heave / transfer);
+    assert!((hs - 2.0).abs() <= 0.05 * 2.0, "Hs {hs}");
+    assert!((heave / transfer - 1.0).abs() <= 0.05, "heave {heave} vs |RAO|² S {transfer}");
 }
 
 /// `coupling = "fmu"` (the packaged .fmu through the fmi crate) and `coupling = "direct"` give the

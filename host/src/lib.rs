@@ -30,4 +30,5 @@ pub mod package;
 pub mod plot;
 pub mod progress;
 pub mod run;
+pub mod spectra;
 pub mod statics_report;

@@ -242,6 +242,9 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
         if let Some(p) = &s.lines_png {
             files.push(p.display().to_string());
         }
+        if let Some(p) = &s.spectra_png {
+            files.push(p.display().to_string());
+        }
         println!(
             "{}: {} steps ({} Newton iterations, {:.2} per step) in {:.3} s wall time; wrote {}.",
             loaded.name,

@@ -62,8 +62,29 @@ pub fn png_bytes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f
     Ok(bytes)
 }
 
+/// The PNG bytes of a plot with a logarithmic y axis (ticks at decades, labelled `1e-3`): the
+/// values are drawn as log10 v; non-positive values and those more than [`LOG_DECADES`] decades
+/// under the largest are drawn at that floor.
+pub fn png_bytes_log_y(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
+    let top = series.iter().flat_map(|(_, v)| v.iter()).filter(|v| v.is_finite() && **v > 0.0).fold(f64::NEG_INFINITY, |m, v| m.max(v.log10()));
+    let floor = if top.is_finite() { top - LOG_DECADES } else { 0.0 };
+    let logs: Vec<(String, Vec<f64>)> = series.iter().map(|(n, v)| (n.clone(), v.iter().map(|&x| if x.is_finite() && x > 0.0 { x.log10().max(floor) } else if x.is_nan() { f64::NAN } else { floor }).collect())).collect();
+    let rgb = render_axes(title, x_label, t, &logs, true)?;
+    let mut bytes = Vec::with_capacity(1 << 17);
+    encode_png(&mut bytes, &rgb).map_err(|e| format!("encoding the plot: {e}"))?;
+    Ok(bytes)
+}
+
+/// Decades shown under the largest value by [`png_bytes_log_y`].
+pub const LOG_DECADES: f64 = 7.0;
+
 /// The plot as a WIDTH×HEIGHT RGB8 buffer (row-major, 3 bytes per pixel).
 pub fn render(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
+    render_axes(title, x_label, t, series, false)
+}
+
+/// [`render`], with `y_log`: the values are log10 of the quantity, ticked at whole decades.
+fn render_axes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)], y_log: bool) -> Result<Vec<u8>, String> {
     if t.is_empty() {
         return Err("plot: no data (empty time column)".into());
     }
@@ -80,7 +101,16 @@ pub fn render(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>
     let sx = |x: f64| px0 as f64 + (x - x0) / (x1 - x0) * (px1 - px0) as f64;
     let sy = |y: f64| py1 as f64 - (y - y0) / (y1 - y0) * (py1 - py0) as f64;
     let xt = nice_ticks(x0, x1, 10);
-    let yt = nice_ticks(y0, y1, 8);
+    let yt = if y_log {
+        let t = nice_ticks(y0, y1, 8);
+        if t.step >= 1.0 {
+            t
+        } else {
+            Ticks { step: 1.0, values: (y0.ceil() as i64..=y1.floor() as i64).map(|k| k as f64).collect() }
+        }
+    } else {
+        nice_ticks(y0, y1, 8)
+    };
 
     let mut buf = vec![255u8; (WIDTH * HEIGHT * 3) as usize];
     let mut labels: Vec<(i32, i32, String, Align)> = Vec::new();
@@ -99,7 +129,8 @@ pub fn render(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>
             let p = sy(y).round() as i32;
             root.draw(&PathElement::new(vec![(px0, p), (px1, p)], grid)).map_err(e)?;
             root.draw(&PathElement::new(vec![(px0 - 6, p), (px0, p)], ink)).map_err(e)?;
-            labels.push((px0 - 10, p - 7, format_tick(y, yt.step), Align::Right));
+            let label = if y_log { format!("1e{}", y.round() as i64) } else { format_tick(y, yt.step) };
+            labels.push((px0 - 10, p - 7, label, Align::Right));
         }
         for (k, (_, v)) in series.iter().enumerate() {
             let (r, g, b) = COLOURS[k % COLOURS.len()];
@@ -393,6 +424,19 @@ mod tests {
         assert_eq!(format_tick(0.0015, 0.0005), "0.0015");
         assert_eq!(format_tick(2.5e6, 5e5), "2.5e6");
         assert_eq!(format_tick(3e-6, 1e-6), "3e-6");
+    }
+
+    /// A log-y plot of values over twelve decades (a zero and a negative among them) is drawn:
+    /// the lowest points sit on the floor LOG_DECADES under the largest, and the same values
+    /// drawn on the linear axis differ (the small ones are visible only on the log axis).
+    #[test]
+    fn test_plot_log_y_floor() {
+        let t: Vec<f64> = (0..13).map(|k| k as f64).collect();
+        let v: Vec<f64> = (0..13).map(|k| if k == 3 { 0.0 } else if k == 4 { -1.0 } else { 10f64.powi(-(k as i32)) }).collect();
+        let log = png_bytes_log_y("log", "x", &t, &[("v".into(), v.clone())]).unwrap();
+        assert_eq!(&log[..8], b"\x89PNG\r\n\x1a\n");
+        assert_ne!(log, png_bytes("log", "x", &t, &[("v".into(), v)]).unwrap());
+        assert!(png_bytes_log_y("empty", "x", &t, &[("v".into(), vec![0.0; 13])]).is_ok());
     }
 
     #[test]

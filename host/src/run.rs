@@ -47,6 +47,8 @@ pub struct RunSummary {
     pub png: Option<PathBuf>,
     /// `<case>_lines.png`: the lines' end tensions, when the case has lines.
     pub lines_png: Option<PathBuf>,
+    /// `<case>_spectra.png`: the response spectra of an irregular sea ([`crate::spectra`]).
+    pub spectra_png: Option<PathBuf>,
     pub warnings: Vec<String>,
 }
 
@@ -905,6 +907,51 @@ impl Built {
     }
 }
 
+/// What `<case>_spectra.png` is drawn from ([`crate::spectra`]).
+struct SpectraColumns {
+    /// (column index, scale) of η and the first hydro body's x, z, ry (ry in degrees).
+    columns: Vec<(usize, f64)>,
+    names: Vec<String>,
+    /// The rows' spacing (s): dt × `[output] every`.
+    dt: f64,
+    density: hydrofmu::waves::SpectrumDensity,
+    options: crate::spectra::SpectraOptions,
+}
+
+/// For an irregular sea with plots on: the columns of the spectra plot, and the start of the
+/// record it uses: max(ramp, 10 % of the duration).
+fn spectra_columns(case: &LoadedCase, columns: &[String]) -> Option<SpectraColumns> {
+    let c = &case.case;
+    let w = &c.waves;
+    if !c.output.plot || w.kind != WaveKind::Irregular {
+        return None;
+    }
+    let spectrum = match w.spectrum.unwrap_or(SpectrumName::PM) {
+        SpectrumName::PM => Spectrum::PiersonMoskowitz,
+        SpectrumName::JONSWAP => Spectrum::Jonswap { gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA) },
+    };
+    let density = hydrofmu::waves::SpectrumDensity::new(spectrum, w.hs.unwrap_or(0.0), w.tp.unwrap_or(0.0)).ok()?;
+    let mut picked = Vec::new();
+    let mut names = Vec::new();
+    let mut add = |name: &str, label: String, scale: f64| {
+        if let Some(i) = columns.iter().position(|c| c == name) {
+            picked.push((i, scale));
+            names.push(label);
+        }
+    };
+    add("eta", "eta (m)".into(), 1.0);
+    if let Some(b) = c.bodies.iter().find(|b| b.bem_body.is_some()) {
+        add(&format!("{}.x", b.name), format!("{}.x (m)", b.name), 1.0);
+        add(&format!("{}.z", b.name), format!("{}.z (m)", b.name), 1.0);
+        add(&format!("{}.ry", b.name), format!("{}.ry (deg)", b.name), 180.0 / std::f64::consts::PI);
+    }
+    if picked.is_empty() {
+        return None;
+    }
+    let skip = w.ramp.unwrap_or(0.0).max(0.1 * c.simulation.duration);
+    Some(SpectraColumns { columns: picked, names, dt: c.simulation.dt * c.output.every as f64, density, options: crate::spectra::SpectraOptions { skip, ..Default::default() } })
+}
+
 /// Runs a case in memory (for tests and scripts); every row is kept.
 pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
     // one folder per call: runs in parallel threads keep their files (an FMU, a controller's
@@ -941,6 +988,10 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     // with lines, a second plot of their end tensions (kN): `<case>_lines.png`
     let tension_columns: Vec<usize> = if case.case.output.plot { (0..built.columns.len()).filter(|&i| built.columns[i].ends_with(".tension_a") || built.columns[i].ends_with(".tension_b")).collect() } else { Vec::new() };
     let mut tensions = crate::output::Decimator::new(tension_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
+    // an irregular sea: every row of η and the first hydro body's surge, heave and pitch for
+    // `<case>_spectra.png`
+    let spectra = spectra_columns(case, &built.columns);
+    let mut spectra_rows: Vec<Vec<f64>> = vec![Vec::new(); spectra.as_ref().map_or(0, |s| s.columns.len())];
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let with_fields = !built.fields.is_empty();
@@ -951,6 +1002,13 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         }
         if !tension_columns.is_empty() {
             tensions.push(r[0], tension_columns.iter().map(|&c| 1e-3 * r[c]));
+        }
+        if let Some(s) = &spectra {
+            if r[0] >= s.options.skip {
+                for (v, &(c, scale)) in spectra_rows.iter_mut().zip(&s.columns) {
+                    v.push(scale * r[c]);
+                }
+            }
         }
         out.write_row(r)
     })?;
@@ -974,6 +1032,15 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         let series: Vec<(String, Vec<f64>)> = tension_columns.iter().zip(vals).map(|(&c, v)| (format!("{} (kN)", built.columns[c]), v)).collect();
         Some(crate::plot::png_bytes(&format!("{}: line tensions", case.name), &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", lines_png_path.display()))?)
     };
+    let spectra_png_path = out_dir.join(format!("{}_spectra.png", case.name));
+    let spectra_png = match &spectra {
+        Some(s) if spectra_rows.first().is_some_and(|v| v.len() >= 512) => {
+            let series: Vec<(String, Vec<f64>)> = s.names.iter().cloned().zip(spectra_rows).collect();
+            let target = |f: f64| 2.0 * std::f64::consts::PI * s.density.density(2.0 * std::f64::consts::PI * f);
+            Some(crate::spectra::spectra_png(&format!("{}: spectra after {:.0} s", case.name, s.options.skip), s.dt, &series, Some(&target), &s.options).map_err(|e| format!("{}: {e}", spectra_png_path.display()))?)
+        }
+        _ => None,
+    };
     let summary = closing.join()?;
     // written once the writer has replaced the previous results (it renames an old PNG aside)
     if let Some(bytes) = &png {
@@ -981,6 +1048,9 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     }
     if let Some(bytes) = &lines_png {
         std::fs::write(&lines_png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", lines_png_path.display()))?;
+    }
+    if let Some(bytes) = &spectra_png {
+        std::fs::write(&spectra_png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", spectra_png_path.display()))?;
     }
     let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
@@ -996,6 +1066,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         h5: out_dir.join(format!("{}.h5", case.name)),
         png: png.map(|_| png_path.clone()),
         lines_png: lines_png.map(|_| lines_png_path.clone()),
+        spectra_png: spectra_png.map(|_| spectra_png_path.clone()),
         warnings: built.warnings.iter().chain(&summary.warnings).cloned().collect(),
     })
 }

@@ -38,3 +38,28 @@ fn test_run_writes_csv_h5_and_png() {
     assert!(!out.join("no_plot.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An irregular sea also gets `<case>_spectra.png` (η with its target spectrum, the body's
+/// surge, heave and pitch); still water (a decay) does not.
+#[test]
+fn test_run_writes_the_spectra_of_an_irregular_sea() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::temp_dir().join(format!("hydrofmu-run-spectra-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root.join("resources/cases/sphere_irregular.toml"))
+        .unwrap()
+        .replace("../bem/", &format!("{}/resources/bem/", root.display()))
+        .replace("duration = 600.0", "duration = 200.0")
+        .replace("dt = 0.01", "dt = 0.05");
+    let p = dir.join("irr.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = dir.join("out");
+    let s = run_case(&load(&p).unwrap(), &out, true).unwrap();
+    assert_eq!(s.spectra_png.as_deref(), Some(out.join("irr_spectra.png").as_path()));
+    let png = std::fs::read(out.join("irr_spectra.png")).expect("the spectra plot");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(png.len() > 1000);
+    let s = run_case(&load(&case(&dir, "decay", "")).unwrap(), &out, true).unwrap();
+    assert!(s.spectra_png.is_none() && !out.join("decay_spectra.png").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
