@@ -171,6 +171,30 @@ fn test_sphere_fmu_and_direct_agree() {
     assert!(worst <= 1e-9);
 }
 
+/// `coupling = "fmu"` with imported-elevation waves (it used to fail: the host passed the record's
+/// path, the FMU reads only names inside its resources/): the host packages the record with the
+/// coefficients, and the heave equals the direct coupling's to 1e-9 m over 100 s (both convolve
+/// the same record with the same excitation IRF).
+#[test]
+fn test_sphere_fmu_imported_elevation_equals_direct() {
+    let Some(bem) = reference_file("test_sphere_fmu_imported_elevation_equals_direct", "bem/bemio/sphere_wamit.h5") else { return };
+    let run = |coupling: Coupling| {
+        let mut cs = case("sphere_elevation.toml", &bem);
+        cs.case.simulation.duration = 100.0;
+        cs.case.simulation.dt = 0.015;
+        cs.case.hydro.as_mut().unwrap().coupling = coupling;
+        run_in_memory(&cs).unwrap_or_else(|e| panic!("{coupling:?}: {e}"))
+    };
+    let (a, b) = (run(Coupling::Direct), run(Coupling::Fmu));
+    let (za, zb) = (a.column("sphere.z").unwrap(), b.column("sphere.z").unwrap());
+    assert_eq!(za.len(), zb.len());
+    let swing = za.iter().fold(0.0f64, |m, z| m.max((z - Z_EQ).abs()));
+    let worst = za.iter().zip(&zb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    eprintln!("imported elevation, fmu vs direct: max |Δz| = {worst:.3e} m (heave up to {swing:.3} m)");
+    assert!(swing > 0.05, "the record moves the sphere");
+    assert!(worst <= 1e-9);
+}
+
 /// Imported elevation (paper eq. 12): the sphere driven by HydroChrono's eta_import_timeseries.txt
 /// (excitation = the record convolved with the file's excitation IRF) against linear superposition
 /// in the frequency domain: z − z_eq = Σ Re{RAO(ω_i) a_i e^{i(ω_i t + φ_i)}} over the record's

@@ -73,7 +73,18 @@ pub fn describe(bem_file: &Path) -> Result<(ModelDescription, Vec<u8>), String> 
 /// Writes the FMU for `bem_file` to `out` (parent folders are created; the archive is written
 /// to `out` + `.part` and renamed, so a failed run leaves no half-written `.fmu`).
 pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
+    package_fmu_with(bem_file, out, &[])
+}
+
+/// [`package_fmu`] with further files in `resources/` (name, bytes): e.g. an elevation record
+/// that `wave.elevation_file` names. A name must be plain (no directory) and not the BEM file's.
+pub fn package_fmu_with(bem_file: &Path, out: &Path, extra: &[(String, Vec<u8>)]) -> Result<(), String> {
     let (md, bem_bytes) = describe(bem_file)?;
+    for (name, _) in extra {
+        if name.is_empty() || name.contains(['/', '\\']) || *name == md.info.bem_file {
+            return Err(format!("resources/{name}: must be a plain file name other than the coefficient file's"));
+        }
+    }
     let lib = find_cdylib()?;
     let so = std::fs::read(&lib).map_err(|e| format!("cannot read the FMU binary {}: {e}", lib.display()))?;
     if !so.starts_with(b"\x7fELF") {
@@ -83,7 +94,7 @@ pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
         std::fs::create_dir_all(parent).map_err(|e| format!("cannot create the output folder {}: {e}", parent.display()))?;
     }
     let part = PathBuf::from(format!("{}.part", out.display()));
-    let r = write_zip(&part, &md.to_xml(), &so, &md.info.bem_file, &bem_bytes);
+    let r = write_zip(&part, &md.to_xml(), &so, &md.info.bem_file, &bem_bytes, extra);
     if let Err(e) = r {
         let _ = std::fs::remove_file(&part);
         return Err(format!("writing {}: {e}", out.display()));
@@ -92,7 +103,7 @@ pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn write_zip(path: &Path, xml: &str, so: &[u8], bem_name: &str, bem: &[u8]) -> Result<(), String> {
+fn write_zip(path: &Path, xml: &str, so: &[u8], bem_name: &str, bem: &[u8], extra: &[(String, Vec<u8>)]) -> Result<(), String> {
     use zip::write::SimpleFileOptions;
     let f = std::fs::File::create(path).map_err(|e| e.to_string())?;
     let mut z = zip::ZipWriter::new(std::io::BufWriter::new(f));
@@ -102,8 +113,9 @@ fn write_zip(path: &Path, xml: &str, so: &[u8], bem_name: &str, bem: &[u8]) -> R
         (&binary_path_in_fmu(), so, 0o755),
         (&format!("resources/{bem_name}"), bem, 0o644),
     ];
-    for (name, data, mode) in entries {
-        z.start_file(name, opts.unix_permissions(mode)).map_err(|e| format!("{name}: {e}"))?;
+    let extra = extra.iter().map(|(n, d)| (format!("resources/{n}"), d.as_slice(), 0o644));
+    for (name, data, mode) in entries.iter().map(|(n, d, m)| (n.to_string(), *d, *m)).chain(extra) {
+        z.start_file(name.as_str(), opts.unix_permissions(mode)).map_err(|e| format!("{name}: {e}"))?;
         z.write_all(data).map_err(|e| format!("{name}: {e}"))?;
     }
     let mut w = z.finish().map_err(|e| e.to_string())?;

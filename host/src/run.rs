@@ -303,8 +303,20 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 let d = data.as_ref().expect("coefficients");
                 let k = hydrofmu::bem::irf::RadiationIrf::resolve(d, opts.radiation_irf.as_ref()).map_err(|e| err(case, format!("[hydro]: {e}")))?;
                 warnings.extend(undecayed_warning(&path, &k.undecayed(), k.t.last().copied().unwrap_or(0.0)));
+                // an imported elevation travels inside the FMU (it reads only its resources/)
+                let elevation = match (&c.waves.kind, &c.waves.file) {
+                    (WaveKind::Elevation, Some(f)) => {
+                        let p = case.resolve_file(f).map_err(|e| err(case, format!("[waves] file: {e}")))?;
+                        let bytes = std::fs::read(&p).map_err(|e| err(case, format!("[waves] file {}: {e}", p.display())))?;
+                        Some(("elevation_record.txt".to_string(), bytes))
+                    }
+                    _ => None,
+                };
                 let fmu = match &h.fmu {
                     Some(p) => {
+                        if elevation.is_some() {
+                            return Err(err(case, "[hydro] fmu: a named FMU reads `wave.elevation_file` from its own resources/, which hold no record of this case: leave out `fmu` (the host then packages the record with the coefficients) or use coupling = \"direct\""));
+                        }
                         if opts.radiation_irf.is_some() {
                             return Err(err(case, "[hydro] fmu: a named FMU computes its own K(t): `irf_duration` and `irf_dt` need the host to package the FMU (leave out `fmu`) or coupling = \"direct\""));
                         }
@@ -325,12 +337,13 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                         } else {
                             path.clone()
                         };
-                        crate::package::package_fmu(&source, &p).map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
+                        crate::package::package_fmu_with(&source, &p, elevation.as_slice()).map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
                         p
                     }
                 };
                 let viscous = crate::coupling::fmu::FmuViscous { quadratic_drag: opts.quadratic_drag.clone(), members: opts.members.clone(), stretching: opts.stretching };
-                Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, &case.path, radiation_method == hydrofmu::model::RadiationMethod::StateSpace, &viscous).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
+                let resource = elevation.as_ref().map(|(n, _)| n.as_str());
+                Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, resource, radiation_method == hydrofmu::model::RadiationMethod::StateSpace, &viscous).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
             }
         });
         bem = Some(data.unwrap_or(header));

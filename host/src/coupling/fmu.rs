@@ -65,8 +65,9 @@ fn st<T>(r: Result<T, fmi::fmi2::Fmi2Error>, what: &str) -> Result<T, String> {
 
 impl FmuHydro {
     /// Imports `fmu`, sets the wave parameters of the case (and `radiation.method = 1` when
-    /// `state_space`) and its viscous loads, and initializes it at t = 0.
-    pub fn new(fmu: &Path, waves: &Waves, case: &Path, state_space: bool, viscous: &FmuViscous) -> Result<Self, String> {
+    /// `state_space`) and its viscous loads, and initializes it at t = 0. An imported elevation
+    /// is `elevation_resource`, the name of the record inside the FMU's `resources/`.
+    pub fn new(fmu: &Path, waves: &Waves, elevation_resource: Option<&str>, state_space: bool, viscous: &FmuViscous) -> Result<Self, String> {
         let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
         let mut n = 0;
         while import.model_description().model_variable_by_name(&format!("body[{}].position[1]", n + 1)).is_ok() {
@@ -136,12 +137,11 @@ impl FmuHydro {
         if waves.omega_min.is_some() || waves.omega_max.is_some() {
             return Err("[waves] omega_min/omega_max are not FMU parameters; remove them or use coupling = \"direct\"".into());
         }
-        if let Some(f) = &waves.file {
-            let p = crate::run::expand_env(f)?;
-            let p = if p.is_absolute() { p } else { case.parent().unwrap_or(Path::new(".")).join(p) };
+        if waves.kind == WaveKind::Elevation {
+            let res = elevation_resource.ok_or("[waves] type = \"elevation\": the FMU reads its record from its resources/ folder, and none was packaged with it")?;
             let name = "wave.elevation_file";
-            let c = CString::new(p.to_string_lossy().as_bytes()).map_err(|_| "bad elevation path".to_string())?;
-            st(inst.set_string(&[vr(&import, name)?], &[c]), &format!("fmi2SetString({name})"))?;
+            let c = CString::new(res).map_err(|_| format!("elevation resource name {res:?} holds a NUL"))?;
+            st(inst.set_string(&[vr(&import, name)?], &[c]), &format!("fmi2SetString({name} = {res:?})"))?;
         }
         let mut vr_visc = Vec::new();
         if !viscous.is_empty() {
