@@ -84,12 +84,24 @@ fn body(group: BodyGroup, dof: usize) -> VarId {
     VarId::Body { body: 0, group, dof }
 }
 
+/// The coefficients as an FMU whose first fmi2DoStep has size `h` uses them: K(t) resampled onto h.
+fn on_first_step(bem: &BemData, h: f64) -> BemData {
+    let mut b = bem.clone();
+    let k = b.radiation_irf.as_ref().expect("the reference sphere file holds K(t)");
+    assert!(!k.on_step(h), "the test needs another step than the file's");
+    b.radiation_irf = Some(k.resampled(h));
+    b
+}
+
 fn last_error(log: &Log) -> String {
     log.lock().unwrap().iter().rev().find(|(s, _)| *s >= Fmi2Status::Error).map(|(_, m)| m.clone()).unwrap_or_default()
 }
 
 /// The adapter adds nothing: forced heave + surge in a regular wave through Set/DoStep/Get gives
-/// exactly (bit for bit) what `HydroModel::evaluate` + `commit` give for the same sequence.
+/// exactly (bit for bit) what `HydroModel::evaluate` + `commit` give for the same sequence — with
+/// the file's K(t) (Δ = 0.015 s) resampled onto the first step, 0.02 s, as the FMU does (the
+/// outputs before that first step are on the file's grid); the later steps of 0.011 s take the
+/// interpolating path.
 #[test]
 fn test_fmi2_outputs_equal_the_model() {
     let Some(f) = reference("test_fmi2_outputs_equal_the_model") else { return };
@@ -99,7 +111,9 @@ fn test_fmi2_outputs_equal_the_model() {
     assert!(!c.is_null(), "{}", last_error(&log));
     let spec = WaveSpec::Regular { height: 1.5, period: 7.0, direction: 0.0 };
     let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
-    let mut m = HydroModel::new(fmu.bem.clone(), waves, Default::default()).unwrap();
+    // before the first fmi2DoStep the FMU cannot know h: it evaluates on the file's grid
+    let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), Default::default()).unwrap();
+    let mut m = HydroModel::new(on_first_step(&fmu.bem, 0.02), waves, Default::default()).unwrap();
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
@@ -127,7 +141,7 @@ fn test_fmi2_outputs_equal_the_model() {
             assert_eq!(fmi2SetReal(c, ins.as_ptr(), 4, [q[0], q[2], v[0], v[2]].as_ptr()), Fmi2Status::OK);
             assert_eq!(fmi2GetReal(c, outs.as_ptr(), 24, y.as_mut_ptr()), Fmi2Status::OK);
         }
-        m.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
+        if k == 0 { &mut m0 } else { &mut m }.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
         let want: Vec<f64> = [&f_ref.total, &f_ref.hydrostatic, &f_ref.radiation, &f_ref.excitation].iter().flat_map(|x| x.iter().copied()).collect();
         assert_eq!(y, want, "step {k}, t = {t}");
         m.commit(t, &v).unwrap();
@@ -161,8 +175,9 @@ fn test_fmi2_state_round_trip() {
                 let mut y = 0.0;
                 assert_eq!(fmi2GetReal(c, fz.as_ptr(), 1, &mut y), Fmi2Status::OK);
                 out.push(y);
-                assert_eq!(fmi2DoStep(c, *t, 0.015, 1), Fmi2Status::OK);
-                *t += 0.015;
+                // 0.02 s, not the file's 0.015: the kernel is resampled at the first step
+                assert_eq!(fmi2DoStep(c, *t, 0.02, 1), Fmi2Status::OK);
+                *t += 0.02;
             }
             out
         };
@@ -183,6 +198,21 @@ fn test_fmi2_state_round_trip() {
         t = t1;
         let b = run(c, &mut t, 200);
         assert_eq!(a, b);
+        let t_end = t;
+        // into a fresh instance that never stepped: it resamples onto the history's grid
+        let log2 = Log::default();
+        let c2 = fmu.instantiate(&log2);
+        assert_eq!(fmi2SetupExperiment(c2, 0, 0.0, 0.0, 1, 50.0), Fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c2), Fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c2), Fmi2Status::OK);
+        let mut st4: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2DeSerializeFMUstate(c2, buf.as_ptr() as *const fmi2Byte, size, &mut st4), Fmi2Status::OK);
+        assert_eq!(fmi2SetFMUstate(c2, st4), Fmi2Status::OK, "{}", last_error(&log2));
+        t = t1;
+        let b2 = run(c2, &mut t, 200);
+        assert_eq!(a, b2);
+        fmi2FreeInstance(c2);
+        t = t_end;
         let mut real = 0.0;
         assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut real), Fmi2Status::OK);
         assert_eq!(real, t);
@@ -271,7 +301,8 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
     };
     let spec = WaveSpec::Regular { height: 1.5, period: 7.0, direction: 0.0 };
     let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
-    let mut m = HydroModel::new(fmu.bem.clone(), waves, opts).unwrap();
+    let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), opts.clone()).unwrap();
+    let mut m = HydroModel::new(on_first_step(&fmu.bem, 0.02), waves, opts).unwrap();
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
@@ -317,7 +348,7 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
             assert_eq!(fmi2GetReal(c, visc.as_ptr(), 6, y.as_mut_ptr()), Fmi2Status::OK);
             assert_eq!(fmi2GetReal(c, tot.as_ptr(), 6, yt.as_mut_ptr()), Fmi2Status::OK);
         }
-        m.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
+        if k == 0 { &mut m0 } else { &mut m }.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
         assert_eq!(y, f_ref.viscous, "step {k}, t = {t}");
         assert_eq!(yt, f_ref.total, "step {k}, t = {t}");
         if k % 50 == 25 {

@@ -257,6 +257,14 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             return Err(err(case, "[hydro] fmu: a named FMU uses its file's coefficients as they are, but [environment] rho or a body `cg` other than the file's reference point changes them: leave out `fmu` (the host then packages one from the adapted coefficients) or use coupling = \"direct\""));
         }
         warnings.extend(data.warnings.iter().cloned());
+        // the file's K(t) on another step than the run's: resampled once onto the run's step, so
+        // the convolution runs on its own grid (the fast path) instead of interpolating the
+        // history at every evaluation (20× slower; [`RadiationIrf::resampled`] for the accuracy)
+        let resampled = h.irf_dt.is_none() && h.irf_duration.is_none() && data.radiation_irf.as_ref().is_some_and(|k| !k.on_step(c.simulation.dt));
+        if resampled {
+            let k = data.radiation_irf.as_ref().expect("checked").resampled(c.simulation.dt);
+            data.radiation_irf = Some(k);
+        }
         let w = &c.waves;
         let spec = wave_spec(case)?;
         let field = WaveField::new(spec, Ramp::new(w.ramp.unwrap_or(0.0)), data.water_depth, data.g).map_err(|e| err(case, format!("[waves]: {e}")))?;
@@ -326,9 +334,10 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                         std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
                         let p = out_dir.join(format!("{}.fmu", case.name));
                         // coefficients the case changed (ρ, reference point at `cg`) or a K(t) of
-                        // its own (`irf_duration`, `irf_dt`): the FMU gets exactly what the direct
+                        // its own (`irf_duration`, `irf_dt`, or resampled onto the run's step):
+                        // the FMU gets exactly what the direct
                         // coupling would use, written as BEMIO next to it
-                        let source = if moved || opts.radiation_irf.is_some() {
+                        let source = if moved || resampled || opts.radiation_irf.is_some() {
                             let mut adapted = d.clone();
                             adapted.radiation_irf = Some(k.into_owned());
                             let h5 = out_dir.join(format!("{}_coefficients.h5", case.name));

@@ -231,6 +231,70 @@ impl RadiationIrf {
     pub fn dt(&self) -> f64 {
         self.t[1] - self.t[0]
     }
+
+    /// Whether the kernel is sampled on the step `h` (to a relative 1e-9, the convolution's own
+    /// on-grid test).
+    pub fn on_step(&self, h: f64) -> bool {
+        (self.dt() - h).abs() <= 1e-9 * h.abs()
+    }
+
+    /// The kernel on the grid τ_m = m·h, m = 0 … ⌊T/h⌋ (T the last sample time: the same
+    /// length), so that a run on the fixed step h convolves on its own grid (the fast path,
+    /// [`crate::forces::radiation`]) instead of interpolating the history at every evaluation.
+    ///
+    /// Cubic Lagrange interpolation through the four samples around τ = (n + s)Δ:
+    ///
+    /// ```text
+    /// K(τ) = −s(s−1)(s−2)/6 K_{n−1} + (s+1)(s−1)(s−2)/2 K_n − (s+1)s(s−2)/2 K_{n+1}
+    ///        + (s+1)s(s−1)/6 K_{n+2},
+    /// ```
+    ///
+    /// with K even about 0 (K_{−1} = K_1: K(t) = (2/π)∫B cos ωt dω) and extended linearly past
+    /// the last sample. Exact on the samples and for cubics; the error is ≤ Δ⁴ max|K⁗|/24
+    /// (1.1e-7 of the peak for e^{−t²/4} cos 3t at Δ = 0.015 s, the unit test).
+    pub fn resampled(&self, h: f64) -> RadiationIrf {
+        let nt = self.t.len();
+        let dt = self.dt();
+        let t_end = self.t[nt - 1];
+        let m = (t_end / h + 1e-9).floor() as usize + 1;
+        let sh = self.k.shape();
+        let (n, nj) = (sh[1], sh[2]);
+        let mut k = Array3::<f64>::zeros((m, n, nj));
+        let sample = |idx: isize, i: usize, j: usize| -> f64 {
+            if idx < 0 {
+                self.k[[(-idx) as usize, i, j]] // even about 0
+            } else if idx as usize >= nt {
+                let last = nt - 1; // linear past the end
+                let extra = (idx as usize - last) as f64;
+                self.k[[last, i, j]] + extra * (self.k[[last, i, j]] - self.k[[last - 1, i, j]])
+            } else {
+                self.k[[idx as usize, i, j]]
+            }
+        };
+        for mm in 0..m {
+            let x = mm as f64 * h / dt;
+            // on a sample (to round-off of m·h/Δ): take it as it is
+            let (base, s) = {
+                let r = x.round();
+                if (x - r).abs() < 1e-9 {
+                    (r as isize, 0.0)
+                } else {
+                    (x.floor() as isize, x - x.floor())
+                }
+            };
+            for i in 0..n {
+                for j in 0..nj {
+                    if s == 0.0 {
+                        k[[mm, i, j]] = sample(base, i, j);
+                        continue;
+                    }
+                    let (p0, p1, p2, p3) = (sample(base - 1, i, j), sample(base, i, j), sample(base + 1, i, j), sample(base + 2, i, j));
+                    k[[mm, i, j]] = -s * (s - 1.0) * (s - 2.0) / 6.0 * p0 + (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0 * p1 - (s + 1.0) * s * (s - 2.0) / 2.0 * p2 + (s + 1.0) * s * (s - 1.0) / 6.0 * p3;
+                }
+            }
+        }
+        RadiationIrf { t: (0..m).map(|mm| mm as f64 * h).collect(), k }
+    }
 }
 
 impl ExcitationIrf {
@@ -354,4 +418,37 @@ fn kk_interval(a: f64, b: f64, fa: f64, fb: f64, w: f64) -> f64 {
     let l = |x: f64| ((x - w).abs() / (x + w)).ln() / (2.0 * w); // ∫ dν/(ν²−ω²)
     let m = |x: f64| 0.5 * (x * x - w * w).abs().ln(); // ∫ ν dν/(ν²−ω²)
     c0 * (l(b) - l(a)) + s * (m(b) - m(a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Resampling an even, smooth kernel K(t) = e^{−t²/4} cos 3t sampled at Δ = 0.015 s onto
+    /// h = 0.01 and 0.025 s: within 1e-6 of its peak of the exact values (the bound Δ⁴ max|K⁗|/24
+    /// is 1.7e-7); onto h = 2Δ it keeps the samples exactly; the length stays.
+    #[test]
+    fn test_irf_resampled_cubic() {
+        let f = |t: f64| (-t * t / 4.0).exp() * (3.0 * t).cos();
+        let dt = 0.015;
+        let nt = 1334; // to 19.995 s
+        let t: Vec<f64> = (0..nt).map(|n| n as f64 * dt).collect();
+        let mut k = Array3::zeros((nt, 1, 1));
+        for (n, &tn) in t.iter().enumerate() {
+            k[[n, 0, 0]] = f(tn);
+        }
+        let irf = RadiationIrf { t, k };
+        for h in [0.01, 0.025] {
+            let r = irf.resampled(h);
+            assert!(r.on_step(h) && !irf.on_step(h));
+            assert_eq!(r.t.len(), (19.995 / h + 1e-9).floor() as usize + 1);
+            let worst = r.t.iter().enumerate().map(|(m, &tm)| (r.k[[m, 0, 0]] - f(tm)).abs()).fold(0.0, f64::max);
+            eprintln!("h = {h}: largest error {worst:.2e}");
+            assert!(worst < 1e-6, "h = {h}: {worst}");
+        }
+        let r = irf.resampled(2.0 * dt);
+        for m in 0..r.t.len() {
+            assert_eq!(r.k[[m, 0, 0]], irf.k[[2 * m, 0, 0]]);
+        }
+    }
 }

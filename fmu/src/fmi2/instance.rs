@@ -95,6 +95,9 @@ pub struct Instance {
     pub a: Vec<f64>,
     /// The model and the parameters it was built from.
     pub model: Option<(Params, HydroModel)>,
+    /// The step the radiation kernel is resampled onto (the first fmi2DoStep's h, or a restored
+    /// history's grid), `None` = the coefficient file's own grid ([`Instance::ensure_model`]).
+    pub radiation_step: Option<f64>,
     /// Output cache, valid when `outputs_valid`.
     pub outputs: HydroForces,
     pub elevation: f64,
@@ -127,6 +130,7 @@ impl Instance {
             v: vec![0.0; n],
             a: vec![0.0; n],
             model: None,
+            radiation_step: None,
             outputs: HydroForces::zeros(n),
             elevation: 0.0,
             outputs_valid: false,
@@ -145,6 +149,7 @@ impl Instance {
     /// stop time and an empty history. Debug-logging settings and allocated FMU states are kept.
     pub fn reset(&mut self) {
         self.params = Params::defaults(&self.default_bem.0);
+        self.radiation_step = None;
         self.lifecycle = Lifecycle::Instantiated;
         self.start_time = 0.0;
         self.stop_time = None;
@@ -202,17 +207,29 @@ impl Instance {
         Ok(d)
     }
 
-    /// Builds the model from the current parameters unless it was built from them already.
+    /// Builds the model from the current parameters unless it was built from them (and on the
+    /// radiation step) already. With [`Instance::radiation_step`] h the convolution's kernel is
+    /// the file's K(t) resampled onto h ([`crate::bem::irf::RadiationIrf::resampled`]), or
+    /// computed on h when the file has none, so that a fixed communication step h convolves on
+    /// its own grid (the fast path) instead of interpolating the history at every evaluation.
     pub fn ensure_model(&mut self) -> Result<(), String> {
-        if matches!(&self.model, Some((p, _)) if *p == self.params) {
+        let on_step = |m: &HydroModel| self.radiation_step.is_none_or(|h| (m.radiation().dt() - h).abs() <= 1e-9 * h);
+        if matches!(&self.model, Some((p, m)) if *p == self.params && on_step(m)) {
             return Ok(());
         }
-        let bem = self.bem_for_params()?;
+        let mut bem = self.bem_for_params()?;
         let file = self.params.bem_file.clone();
         let (spec, ramp) = self.params.wave_spec(&self.resources)?;
         let waves = WaveField::new(spec, ramp, bem.water_depth, bem.g).map_err(|e| format!("wave parameters: {e}"))?;
         let refs: Vec<[f64; 3]> = bem.bodies.iter().map(|b| b.cg).collect();
-        let options = self.params.model_options(&refs)?;
+        let mut options = self.params.model_options(&refs)?;
+        if let Some(h) = self.radiation_step {
+            match &bem.radiation_irf {
+                Some(k) if !k.on_step(h) => bem.radiation_irf = Some(k.resampled(h)),
+                Some(_) => {}
+                None => options.radiation_irf = Some(crate::bem::irf::IrfOptions { radiation_dt: h, ..Default::default() }),
+            }
+        }
         let model = HydroModel::new(bem, waves, options).map_err(|e| format!("building the hydrodynamic model from resources/{file}: {e}"))?;
         self.model = Some((self.params.clone(), model));
         self.outputs_valid = false;
@@ -301,6 +318,14 @@ impl Instance {
             }
         }
         self.ensure_model()?;
+        // the first step's size is the radiation kernel's grid (resampled when the file's is
+        // another): a fixed step then convolves on its own grid; a later, other step takes the
+        // interpolating path (still exact to the history's linear interpolant)
+        let first = self.model.as_ref().is_some_and(|(_, m)| m.radiation().committed_time() == f64::NEG_INFINITY);
+        if first && self.params.radiation_method == 0 && self.model.as_ref().is_some_and(|(_, m)| (m.radiation().dt() - h).abs() > 1e-9 * h && !m.radiation().is_empty()) {
+            self.radiation_step = Some(h);
+            self.ensure_model()?;
+        }
         let model = &mut self.model.as_mut().expect("built").1;
         // the first step's size tabulates an irregular sea's excitation (a pure function of t
         // after this point, so state restores still replay bit for bit)

@@ -67,7 +67,14 @@ impl Instance {
         let r = (|| -> Result<(), String> {
             match &s.history {
                 Some(h) => {
+                    // a history on another grid than the model's: the kernel resampled onto it
+                    // (the instance it was taken from stepped with that h first)
                     self.ensure_model()?;
+                    let dt = self.model.as_ref().expect("built").1.radiation().dt();
+                    if h.state_space.is_empty() && h.dt.to_bits() != dt.to_bits() {
+                        self.radiation_step = Some(h.dt);
+                        self.ensure_model()?;
+                    }
                     let m = &mut self.model.as_mut().expect("built").1;
                     m.set_history(h).map_err(|e| format!("restoring the radiation history: {e}"))
                 }
