@@ -51,14 +51,20 @@ fn main() {
     let vr = |id: VarId| id.value_reference(nb);
     let inputs: Vec<u32> = [BodyGroup::Position, BodyGroup::Velocity].iter().flat_map(|&g| (0..6).map(move |k| VarId::Body { body: 0, group: g, dof: k })).map(vr).collect();
     let outputs: Vec<u32> = [BodyGroup::Force, BodyGroup::ForceHydrostatic, BodyGroup::ForceRadiation, BodyGroup::ForceExcitation].iter().flat_map(|&g| (0..6).map(move |k| VarId::Body { body: 0, group: g, dof: k })).map(vr).collect();
-    println!("fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round, dt = 0.015 s", bem.display(), nb);
-    for (label, wave_type, method) in [
-        ("still water, convolution", 0, 0),
-        ("still water, state space", 0, 1),
-        ("regular wave, convolution", 1, 0),
-        ("regular wave, state space", 1, 1),
-        ("irregular 1000, convolution", 2, 0),
-        ("irregular 1000, state space", 2, 1),
+    println!("fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round", bem.display(), nb);
+    // then the convolution on other communication steps than the file's K(t) grid (0.015 s for
+    // the reference sphere): the FMU resamples K onto its first step, so each costs the samples
+    // of its own grid (T/h), without the interpolating path's 20x (issue 16)
+    for (label, wave_type, method, dt) in [
+        ("still water, convolution", 0, 0, 0.015),
+        ("still water, state space", 0, 1, 0.015),
+        ("regular wave, convolution", 1, 0, 0.015),
+        ("regular wave, state space", 1, 1, 0.015),
+        ("irregular 1000, convolution", 2, 0, 0.015),
+        ("irregular 1000, state space", 2, 1, 0.015),
+        ("still, convolution, h 0.01", 0, 0, 0.01),
+        ("still, convolution, h 0.025", 0, 0, 0.025),
+        ("still, convolution, h 0.1", 0, 0, 0.1),
     ] {
         unsafe {
             let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), uri.as_ptr(), &cb, 0, 0);
@@ -72,7 +78,6 @@ fn main() {
             assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
             let mut x = [0.0f64; 12];
             let mut y = [0.0f64; 24];
-            let dt = 0.015;
             let rounds = 20_000;
             let mut t = 0.0;
             let mut sink = 0.0;
@@ -92,7 +97,7 @@ fn main() {
             let t0 = Instant::now();
             run(rounds, &mut t);
             let us = t0.elapsed().as_secs_f64() * 1e6 / rounds as f64;
-            println!("  {label:<28} {us:8.2} µs/round   (checksum {sink:.3e})");
+            println!("  {label:<28} {us:8.2} µs/round   (dt {dt} s; checksum {sink:.3e})");
             fmi2FreeInstance(c);
         }
     }

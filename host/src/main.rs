@@ -103,6 +103,15 @@ enum BemCommand {
         /// The BEMIO .h5 to write (overwritten).
         #[arg(long, short = 'o')]
         output: PathBuf,
+        /// Recompute the radiation IRF on this step (s), replacing the input's.
+        #[arg(long)]
+        irf_dt: Option<f64>,
+        /// Recompute the radiation IRF over this duration (s), replacing the input's.
+        #[arg(long)]
+        irf_duration: Option<f64>,
+        /// Write no radiation IRF (a run then computes K(t) on its own step).
+        #[arg(long, conflicts_with_all = ["irf_dt", "irf_duration"])]
+        no_irf: bool,
     },
     /// Fit the state-space radiation model and report it: order and R² per kernel.
     ///
@@ -159,7 +168,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
         }
         Command::Bem { command: BemCommand::Info { file } } => cmd_bem_info(&file),
         Command::Bem { command: BemCommand::Irf { file, duration, dt, output } } => cmd_bem_irf(&file, duration, dt, &output),
-        Command::Bem { command: BemCommand::Convert { input, output } } => cmd_bem_convert(&input, &output),
+        Command::Bem { command: BemCommand::Convert { input, output, irf_dt, irf_duration, no_irf } } => cmd_bem_convert(&input, &output, irf_dt, irf_duration, no_irf),
         Command::Bem { command: BemCommand::Fit { file } } => cmd_bem_fit(&file),
     }
 }
@@ -380,10 +389,24 @@ fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), St
     Ok(())
 }
 
-fn cmd_bem_convert(input: &Path, out: &Path) -> Result<(), String> {
+fn cmd_bem_convert(input: &Path, out: &Path, irf_dt: Option<f64>, irf_duration: Option<f64>, no_irf: bool) -> Result<(), String> {
     let mut d = BemData::read(input).map_err(|e| e.to_string())?;
-    let had = (d.radiation_irf.is_some(), d.excitation_irf.is_some());
+    if irf_dt.is_some() || irf_duration.is_some() {
+        let def = IrfOptions::default();
+        let opts = IrfOptions {
+            radiation_dt: irf_dt.unwrap_or(def.radiation_dt),
+            radiation_duration: irf_duration.or(d.radiation_irf.as_ref().and_then(|k| k.t.last().copied())).unwrap_or(def.radiation_duration),
+            ..def
+        };
+        opts.validate().map_err(|e| format!("--irf-dt/--irf-duration: {e}"))?;
+        d.radiation_irf = None;
+        d.radiation_irf = Some(RadiationIrf::compute(&d, &opts));
+    }
+    let had = (d.radiation_irf.is_some() && irf_dt.is_none() && irf_duration.is_none(), d.excitation_irf.is_some());
     d.ensure_irfs();
+    if no_irf {
+        d.radiation_irf = None;
+    }
     for w in &d.warnings {
         eprintln!("warning: {w}");
     }
@@ -398,7 +421,7 @@ fn cmd_bem_convert(input: &Path, out: &Path) -> Result<(), String> {
         d.n_bodies(),
         d.omega.len(),
         d.headings.len(),
-        src(had.0),
+        if no_irf { "left out".to_string() } else { format!("{} ({} samples at {} s)", src(had.0), d.radiation_irf.as_ref().map_or(0, |k| k.t.len()), d.radiation_irf.as_ref().map_or(0.0, |k| k.dt())) },
         src(had.1)
     );
     Ok(())
