@@ -13,7 +13,7 @@
 # (cargo bench --bench radiation_step) and one FMU round (cargo bench --bench fmu_round).
 # Issue 12 rows: the 1000 s moored OC4 surge decay, the 600 s VolturnUS-S mooring driven by a
 # prescribed surge (bench/volturnus_mooring_prescribed.toml), memory 1000 s vs 100 s, and the
-# `--timings` breakdown of both. Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
+# `--timings` breakdown of both. Issue 16: the step-size table (bench/irf_steps.py). Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
 # 12 m/s with ROSCO, rigid and flexible blades, and their `--timings`. Issue 14 rows: 1000 s of
 # the turbine on the VolturnUS-S (the Table V case), flexible and rigid blades, and `--timings`.
 # Needs $HYDRO_REFERENCE_DIR (default ../shared/reference) for the RM3 WAMIT coefficients.
@@ -154,6 +154,14 @@ if compgen -G "fmpy_tests/.venv/site/rosco/lib/libdiscon.so" >/dev/null; then
     done
 else
     echo "| IEA 15 MW turbine | skipped: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (bash .ci/setup.sh installs it) | | |"
+fi
+# issue 16: no step-size cliff — the sphere decay with K(t) on 0.01/0.015/0.05 s or none, on
+# the steps 0.005–0.1 s (bench/irf_steps.py: integrator time per cell, ratio to the matched cell,
+# heave difference from it)
+if [ -f "$HYDRO_REFERENCE_DIR/bem/bemio/sphere_wamit.h5" ]; then
+    echo
+    echo "40 s sphere decay, time of the steps (hydrofmu run --timings) by the file's K(t) step and the run's step:"
+    python3 bench/irf_steps.py "$WORK/hydrofmu" "$WORK/irf_steps" "$RUNS"
 fi
 echo
 echo "radiation force per step (cargo bench -p hydrofmu --bench radiation_step):"

@@ -134,6 +134,8 @@ pub struct Radiation {
     committed_once: bool,
     /// Scratch: u[j·M + m] = q̇_j(t − τ_m).
     scratch: Vec<f64>,
+    /// Scratch of the general path: the motion dofs at rest over the window.
+    at_rest: Vec<bool>,
     /// Fast path: the committed past per force dof, valid for `past_key` = (grid index,
     /// history generation).
     past: Vec<f64>,
@@ -211,6 +213,7 @@ impl Radiation {
             v_c: vec![0.0; n],
             committed_once: false,
             scratch: vec![0.0; n * m],
+            at_rest: vec![false; n],
             past: vec![0.0; n],
             past_key: None,
             generation: 0,
@@ -353,36 +356,69 @@ impl Radiation {
 
     /// The general path of [`Radiation::force`]: q̇(t − τ_s) for every s from the history
     /// (interpolated off the grid), then the weighted sums. `out` must be zeroed.
+    ///
+    /// The grid values g_s = q̇(grid point jt − s) come from the ring as two contiguous runs
+    /// (committed points), from the last commit's interpolant for the few points after it, and
+    /// are 0 beyond the ring; off the grid u_s = g_s + frac (g_{s−1} − g_s). A motion dof at rest
+    /// over the whole window — committed samples, the last commit and the current input, as the
+    /// fast path's test — contributes nothing and is skipped.
     fn force_general(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
         let m = self.m;
         let (jt, on_grid) = self.grid_index(t);
         let frac = if on_grid { 0.0 } else { (t / self.dt - jt as f64).max(0.0) };
         let mut scratch = std::mem::take(&mut self.scratch);
+        let mut skip = std::mem::take(&mut self.at_rest);
+        skip.iter_mut().for_each(|x| *x = false);
         for d in 0..self.n {
             if !self.used_dof[d] {
                 continue;
             }
+            let window_rest = self.last_nonzero[d].is_none_or(|l| jt - l > m as i64 + 1);
+            if window_rest && v[d].abs() <= REST_VELOCITY && self.v_c[d].abs() <= REST_VELOCITY {
+                skip[d] = true;
+                continue;
+            }
             let u = &mut scratch[d * m..(d + 1) * m];
-            u[0] = v[d];
-            if on_grid {
-                for (s, us) in u.iter_mut().enumerate().skip(1) {
-                    *us = self.grid_value(jt - s as i64, d, t, v);
+            // g_s for s = 0..m−1 into u: live points (after the last commit) one by one, the
+            // committed ones from the ring, nothing older than the ring
+            let lg = self.last_grid;
+            let live = match lg {
+                Some(lg) => (jt - lg).clamp(0, m as i64) as usize,
+                None => m,
+            };
+            for (s, us) in u.iter_mut().enumerate().take(live) {
+                *us = self.grid_value(jt - s as i64, d, t, v);
+            }
+            if let Some(lg) = lg {
+                // committed s ∈ [live, last]: grid index jt − s ≥ lg − m + 1
+                let last = ((jt - lg) + m as i64 - 1).min(m as i64 - 1);
+                let h = &self.hist[d * m..(d + 1) * m];
+                let mut s = live;
+                while (s as i64) <= last {
+                    let slot = self.slot(jt - s as i64);
+                    let n = (m - slot).min(last as usize + 1 - s);
+                    u[s..s + n].copy_from_slice(&h[slot..slot + n]);
+                    s += n;
                 }
-            } else {
-                // t − τ_s lies between grid points jt − s and jt − s + 1 (the latter ≤ t).
-                let mut upper = self.grid_value(jt, d, t, v);
-                for (s, us) in u.iter_mut().enumerate().skip(1) {
-                    let lower = self.grid_value(jt - s as i64, d, t, v);
-                    *us = lower + frac * (upper - lower);
-                    upper = lower;
+                let from = (last + 1).max(live as i64) as usize;
+                u[from.min(m)..].iter_mut().for_each(|x| *x = 0.0);
+            }
+            if !on_grid {
+                for s in (1..m).rev() {
+                    u[s] += frac * (u[s - 1] - u[s]);
                 }
             }
+            u[0] = v[d];
         }
         for k in &self.kernels {
+            if skip[k.j] {
+                continue;
+            }
             let u = &scratch[k.j * m..(k.j + 1) * m];
             out[k.i] += dot(&k.k, u);
         }
         self.scratch = scratch;
+        self.at_rest = skip;
     }
 
     /// Commits the velocity `v` at time t to the history (t ≥ the last committed time). Grid
@@ -522,6 +558,76 @@ mod tests {
             rad.force(tt, &v, &mut again).unwrap();
             assert_eq!(fast, again);
             rad.commit(tt, &v).unwrap();
+        }
+    }
+
+    /// The general path (variable steps, off-grid times) against a direct evaluation of its
+    /// definition (module docs): grid samples of the piecewise-linear committed history (the first
+    /// commit at its own grid point), the interpolant from the last commit to (t, v) after it,
+    /// q̇(t − τ_s) linear between grid samples, zero before the history; the trapezoid sum. Random
+    /// steps of 0.3–2.3 Δ over several ring lengths, a third dof at rest: to round-off.
+    #[test]
+    fn test_radiation_general_path_matches_a_direct_sum() {
+        let m = 23;
+        let dt = 0.1;
+        let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
+        let k = Array3::from_shape_fn((m, 3, 3), |(s, i, j)| ((s as f64) * 0.4 + (i * 3 + j) as f64).cos() * (-(s as f64) * 0.08).exp());
+        let irf = RadiationIrf { t, k: k.clone() };
+        let mut rad = Radiation::from_irf(&irf, 3);
+        let mut state: u64 = 987;
+        let mut rnd = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut commits: Vec<(f64, [f64; 3])> = Vec::new();
+        let mut tt = 0.0137;
+        for step in 0..150 {
+            let v = [rnd() - 0.5, rnd() - 0.5, 0.0];
+            // the definition, evaluated directly
+            let hist_at = |g: f64, now: f64, vnow: &[f64; 3], d: usize| -> f64 {
+                let Some(&(t_last, v_last)) = commits.last() else { return if g >= now - 1e-12 { vnow[d] } else { 0.0 } };
+                if g > t_last {
+                    let s = ((g - t_last) / (now - t_last)).clamp(0.0, 1.0);
+                    return v_last[d] + s * (vnow[d] - v_last[d]);
+                }
+                let first = commits[0];
+                let j0 = (first.0 / dt).floor();
+                if g < j0 * dt - 1e-12 {
+                    return 0.0;
+                }
+                if g < first.0 {
+                    return first.1[d];
+                }
+                let w = commits.windows(2).find(|w| g >= w[0].0 && g <= w[1].0).expect("inside the history");
+                let s = (g - w[0].0) / (w[1].0 - w[0].0);
+                w[0].1[d] + s * (w[1].1[d] - w[0].1[d])
+            };
+            let jt = (tt / dt + 1e-9).floor();
+            let frac = tt / dt - jt;
+            let mut want = [0.0; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    for s_ in 0..m {
+                        let w = if s_ == 0 || s_ == m - 1 { 0.5 * dt } else { dt };
+                        let u = if s_ == 0 {
+                            v[j]
+                        } else {
+                            let lower = hist_at((jt - s_ as f64) * dt, tt, &v, j);
+                            let upper = hist_at((jt - s_ as f64 + 1.0) * dt, tt, &v, j);
+                            lower + frac * (upper - lower)
+                        };
+                        want[i] -= w * k[[s_, i, j]] * u;
+                    }
+                }
+            }
+            let mut got = [0.0; 3];
+            rad.force(tt, &v, &mut got).unwrap();
+            for i in 0..3 {
+                assert!((got[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "step {step}, t = {tt}: {got:?} vs {want:?}");
+            }
+            rad.commit(tt, &v).unwrap();
+            commits.push((tt, v));
+            tt += dt * (0.3 + 2.0 * rnd());
         }
     }
 
