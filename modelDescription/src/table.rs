@@ -620,66 +620,27 @@ impl VariableTable {
         for (b, body) in info.bodies.iter().enumerate() {
             for r in 0..6 {
                 for c in 0..6 {
-                    let id = VarId::QuadraticDrag { body: b, row: r, col: c };
-                    vars.push(Variable {
-                        id,
-                        name: id.name(),
-                        value_reference: id.value_reference(nb),
-                        scalar_type: ScalarType::Real,
-                        causality: Causality::Parameter,
-                        variability: Variability::Fixed,
-                        initial: Some(Initial::Exact),
-                        start: Some(Start::Real(0.0)),
-                        unit: Some(quadratic_drag_unit(r, c)),
-                        min: None,
-                        max: None,
-                        description: format!(
-                            "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
-                            b + 1,
-                            body.name,
-                            r + 1,
-                            c + 1,
-                            force_word(r)
-                        ),
-                    });
+                    let desc = format!(
+                        "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
+                        b + 1,
+                        body.name,
+                        r + 1,
+                        c + 1,
+                        force_word(r)
+                    );
+                    vars.push(parameter(VarId::QuadraticDrag { body: b, row: r, col: c }, nb, Start::Real(0.0), Some(quadratic_drag_unit(r, c)), desc));
                 }
             }
             for (k, what) in POS_DESC.iter().take(3).enumerate() {
-                let id = VarId::QuadraticDragPoint { body: b, dof: k };
-                vars.push(Variable {
-                    id,
-                    name: id.name(),
-                    value_reference: id.value_reference(nb),
-                    scalar_type: ScalarType::Real,
-                    causality: Causality::Parameter,
-                    variability: Variability::Fixed,
-                    initial: Some(Initial::Exact),
-                    start: Some(Start::Real(body.cg[k])),
-                    unit: Some("m"),
-                    min: None,
-                    max: None,
-                    description: format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name),
-                });
+                let desc = format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name);
+                vars.push(parameter(VarId::QuadraticDragPoint { body: b, dof: k }, nb, Start::Real(body.cg[k]), Some("m"), desc));
             }
-            let id = VarId::QuadraticDragRelative { body: b };
-            vars.push(Variable {
-                id,
-                name: id.name(),
-                value_reference: id.value_reference(nb),
-                scalar_type: ScalarType::Boolean,
-                causality: Causality::Parameter,
-                variability: Variability::Fixed,
-                initial: Some(Initial::Exact),
-                start: Some(Start::Boolean(true)),
-                unit: None,
-                min: None,
-                max: None,
-                description: format!(
-                    "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
-                    b + 1,
-                    body.name
-                ),
-            });
+            let desc = format!(
+                "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
+                b + 1,
+                body.name
+            );
+            vars.push(parameter(VarId::QuadraticDragRelative { body: b }, nb, Start::Boolean(true), None, desc));
         }
         let n = DOF_PER_BODY * nb;
         for r in 0..n {
@@ -795,6 +756,24 @@ fn force_word(k: usize) -> &'static str {
         ["surge force", "sway force", "heave force"][k]
     } else {
         ["roll moment", "pitch moment", "yaw moment"][k - 3]
+    }
+}
+
+/// A per-body parameter (fixed, exact) of the viscous extension.
+fn parameter(id: VarId, nb: usize, start: Start, unit: Option<&'static str>, description: String) -> Variable {
+    Variable {
+        id,
+        name: id.name(),
+        value_reference: id.value_reference(nb),
+        scalar_type: id.scalar_type(),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        start: Some(start),
+        unit,
+        min: None,
+        max: None,
+        description,
     }
 }
 

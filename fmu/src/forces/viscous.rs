@@ -357,6 +357,28 @@ impl ViscousDrag {
 mod tests {
     use super::*;
 
+    /// R of the last `force` at (q, v) against central differences of the force in v (the
+    /// state of that evaluation is what `damping` reads, so it is evaluated there first).
+    fn assert_damping_is_the_derivative(vd: &mut ViscousDrag, q: &[f64; 6], v: &[f64; 6]) {
+        let mut out = [0.0; 6];
+        vd.force(None, 0.0, q, v, &mut out);
+        let r = vd.damping(None, 0);
+        let scale = r.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
+        let e = 1e-6;
+        for c in 0..6 {
+            let (mut vp, mut vm) = (*v, *v);
+            vp[c] += e;
+            vm[c] -= e;
+            let (mut fp, mut fm) = ([0.0; 6], [0.0; 6]);
+            vd.force(None, 0.0, q, &vp, &mut fp);
+            vd.force(None, 0.0, q, &vm, &mut fm);
+            for rr in 0..6 {
+                let fd = -(fp[rr] - fm[rr]) / (2.0 * e);
+                assert!((fd - r[rr][c]).abs() < 1e-6 * scale, "R[{rr}][{c}] {fd} vs {}", r[rr][c]);
+            }
+        }
+    }
+
     /// A vertical cylinder (D 2 m, 10 m submerged of 12 m) moving in surge at U: the drag is
     /// ½ρC_d D L_sub U² against the motion, its pitch moment about a point at the top is that
     /// force times the arm to the strips' centre; an axial plate at the bottom resists heave with
@@ -387,21 +409,7 @@ mod tests {
         let q = [0.1, -0.2, -0.9, 0.02, -0.03, 0.05];
         let v = [0.3, -0.2, 0.4, 0.05, -0.02, 0.03];
         vd.force(None, 0.0, &q, &v, &mut out);
-        let r = vd.damping(None, 0);
-        let scale = r.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
-        let e = 1e-6;
-        for c in 0..6 {
-            let (mut vp, mut vm) = (v, v);
-            vp[c] += e;
-            vm[c] -= e;
-            let (mut fp, mut fm) = ([0.0; 6], [0.0; 6]);
-            vd.force(None, 0.0, &q, &vp, &mut fp);
-            vd.force(None, 0.0, &q, &vm, &mut fm);
-            for rr in 0..6 {
-                let fd = -(fp[rr] - fm[rr]) / (2.0 * e);
-                assert!((fd - r[rr][c]).abs() < 1e-6 * scale, "R[{rr}][{c}] {fd} vs {}", r[rr][c]);
-            }
-        }
+        assert_damping_is_the_derivative(&mut vd, &q, &v);
     }
 
     /// In a regular wave, the drag relative to the water resists the orbital velocity at its
@@ -472,20 +480,6 @@ mod tests {
         same.force(None, 0.0, &q, &v, &mut f2);
         assert_eq!(f1, f2);
         vd.force(None, 0.0, &q, &v, &mut out);
-        let r = vd.damping(None, 0);
-        let scale = r.iter().flatten().fold(0.0f64, |s, x| s.max(x.abs()));
-        let e = 1e-6;
-        for c in 0..6 {
-            let (mut vp, mut vm) = (v, v);
-            vp[c] += e;
-            vm[c] -= e;
-            let (mut fp, mut fm) = ([0.0; 6], [0.0; 6]);
-            vd.force(None, 0.0, &q, &vp, &mut fp);
-            vd.force(None, 0.0, &q, &vm, &mut fm);
-            for rr in 0..6 {
-                let fd = -(fp[rr] - fm[rr]) / (2.0 * e);
-                assert!((fd - r[rr][c]).abs() < 1e-6 * scale, "R[{rr}][{c}] {fd} vs {}", r[rr][c]);
-            }
-        }
+        assert_damping_is_the_derivative(&mut vd, &q, &v);
     }
 }
