@@ -79,6 +79,15 @@ pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
 /// [`package_fmu`] with further files in `resources/` (name, bytes): e.g. an elevation record
 /// that `wave.elevation_file` names. A name must be plain (no directory) and not the BEM file's.
 pub fn package_fmu_with(bem_file: &Path, out: &Path, extra: &[(String, Vec<u8>)]) -> Result<(), String> {
+    // the output must not be the input (the zip would replace the coefficients) nor a folder
+    if out.is_dir() {
+        return Err(format!("-o {}: is a folder; give the .fmu file to write (e.g. {}/{}.fmu)", out.display(), out.display(), bem_file.file_stem().and_then(|s| s.to_str()).unwrap_or("model")));
+    }
+    if let (Ok(a), Ok(b)) = (std::fs::canonicalize(bem_file), std::fs::canonicalize(out)) {
+        if a == b {
+            return Err(format!("-o {}: is the coefficient file itself; the FMU would overwrite it (name another file, e.g. with the .fmu extension)", out.display()));
+        }
+    }
     let (md, bem_bytes) = describe(bem_file)?;
     for (name, _) in extra {
         if name.is_empty() || name.contains(['/', '\\']) || *name == md.info.bem_file {
@@ -99,7 +108,10 @@ pub fn package_fmu_with(bem_file: &Path, out: &Path, extra: &[(String, Vec<u8>)]
         let _ = std::fs::remove_file(&part);
         return Err(format!("writing {}: {e}", out.display()));
     }
-    std::fs::rename(&part, out).map_err(|e| format!("cannot move {} to {}: {e}", part.display(), out.display()))?;
+    if let Err(e) = std::fs::File::open(&part).and_then(|f| f.sync_all()).and_then(|_| std::fs::rename(&part, out)) {
+        let _ = std::fs::remove_file(&part);
+        return Err(format!("cannot move {} to {}: {e}", part.display(), out.display()));
+    }
     Ok(())
 }
 
@@ -133,5 +145,28 @@ mod tests {
         let e = package_fmu(Path::new("/nonexistent/x.h5"), Path::new("/tmp/x.fmu")).unwrap_err();
         assert!(e.contains("/nonexistent/x.h5"), "{e}");
         assert_eq!(binary_path_in_fmu(), "binaries/linux64/hydrofmu.so");
+    }
+
+    /// `-o` the coefficient file itself, or a folder: refused before anything is written, the
+    /// input untouched and no `.part` left behind (issue 17: it used to replace the coefficients
+    /// with the zip, and leave `DIR.part`).
+    #[test]
+    fn test_package_refuses_its_input_and_a_folder() {
+        let dir = std::env::temp_dir().join(format!("hydrofmu-package-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bem = dir.join("sphere.h5");
+        std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5"), &bem).unwrap();
+        let before = std::fs::read(&bem).unwrap();
+        let e = package_fmu(&bem, &bem).unwrap_err();
+        assert!(e.contains("is the coefficient file itself"), "{e}");
+        let e = package_fmu(&bem, &dir.join(".").join("sphere.h5")).unwrap_err();
+        assert!(e.contains("is the coefficient file itself"), "{e}");
+        assert_eq!(std::fs::read(&bem).unwrap(), before, "the coefficients are untouched");
+        let e = package_fmu(&bem, &dir).unwrap_err();
+        assert!(e.contains("is a folder") && e.contains("sphere.fmu"), "{e}");
+        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).filter(|n| n.to_string_lossy().ends_with(".part")).collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+        assert!(!dir.with_extension("part").exists());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
