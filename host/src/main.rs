@@ -399,7 +399,6 @@ fn cmd_bem_convert(input: &Path, out: &Path, irf_dt: Option<f64>, irf_duration: 
             ..def
         };
         opts.validate().map_err(|e| format!("--irf-dt/--irf-duration: {e}"))?;
-        d.radiation_irf = None;
         d.radiation_irf = Some(RadiationIrf::compute(&d, &opts));
     }
     let had = (d.radiation_irf.is_some() && irf_dt.is_none() && irf_duration.is_none(), d.excitation_irf.is_some());

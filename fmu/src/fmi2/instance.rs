@@ -321,8 +321,12 @@ impl Instance {
         // the first step's size is the radiation kernel's grid (resampled when the file's is
         // another): a fixed step then convolves on its own grid; a later, other step takes the
         // interpolating path (still exact to the history's linear interpolant)
-        let first = self.model.as_ref().is_some_and(|(_, m)| m.radiation().committed_time() == f64::NEG_INFINITY);
-        if first && self.params.radiation_method == 0 && self.model.as_ref().is_some_and(|(_, m)| (m.radiation().dt() - h).abs() > 1e-9 * h && !m.radiation().is_empty()) {
+        let regrid = self.params.radiation_method == 0
+            && self.model.as_ref().is_some_and(|(_, m)| {
+                let r = m.radiation();
+                r.committed_time() == f64::NEG_INFINITY && !r.is_empty() && (r.dt() - h).abs() > 1e-9 * h
+            });
+        if regrid {
             self.radiation_step = Some(h);
             self.ensure_model()?;
         }
