@@ -10,9 +10,17 @@ use hydrofmu_verification::{project_root, reference_dir};
 #[test]
 fn test_all_cases_build() {
     let dir = project_root().join("resources/cases");
-    let mut names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
     names.sort();
-    assert!(names.len() >= 30, "the sphere, OSWEC, RM3 and F3OF cases: found {}", names.len());
+    assert!(
+        names.len() >= 30,
+        "the sphere, OSWEC, RM3 and F3OF cases: found {}",
+        names.len()
+    );
     let have_ref = reference_dir("test_all_cases_build").is_some();
     for p in names {
         let text = std::fs::read_to_string(&p).unwrap();
@@ -20,8 +28,15 @@ fn test_all_cases_build() {
             continue;
         }
         // the turbine cases' controller comes with the README's set-up (the rosco wheel)
-        if text.contains("fmpy_tests/.venv/site/") && !project_root().join("fmpy_tests/.venv/site/rosco/lib/libdiscon.so").is_file() {
-            eprintln!("{}: ROSCO's libdiscon.so is not installed (the README's set-up): skipped", p.display());
+        if text.contains("fmpy_tests/.venv/site/")
+            && !project_root()
+                .join("fmpy_tests/.venv/site/rosco/lib/libdiscon.so")
+                .is_file()
+        {
+            eprintln!(
+                "{}: ROSCO's libdiscon.so is not installed (the README's set-up): skipped",
+                p.display()
+            );
             continue;
         }
         let c = load(&p).unwrap_or_else(|e| panic!("{e}"));

@@ -31,8 +31,14 @@ fn err_of(p: &Path) -> (BemError, String) {
 }
 
 fn assert_names(msg: &str, file: &Path, dataset: &str) {
-    assert!(msg.contains(&file.display().to_string()), "message does not name the file: {msg}");
-    assert!(msg.contains(dataset), "message does not name `{dataset}`: {msg}");
+    assert!(
+        msg.contains(&file.display().to_string()),
+        "message does not name the file: {msg}"
+    );
+    assert!(
+        msg.contains(dataset),
+        "message does not name `{dataset}`: {msg}"
+    );
 }
 
 #[test]
@@ -54,8 +60,15 @@ fn test_bem_errors_not_hdf5() {
 
 #[test]
 fn test_bem_errors_missing_dataset() {
-    let Some(src) = source("test_bem_errors_missing_dataset") else { return };
-    for ds in [format!("{BODY}/added_mass/all"), format!("{BODY}/linear_restoring_stiffness"), "simulation_parameters/w".to_string(), "body1/properties/cg".to_string()] {
+    let Some(src) = source("test_bem_errors_missing_dataset") else {
+        return;
+    };
+    for ds in [
+        format!("{BODY}/added_mass/all"),
+        format!("{BODY}/linear_restoring_stiffness"),
+        "simulation_parameters/w".to_string(),
+        "body1/properties/cg".to_string(),
+    ] {
         let p = copy_of(&src, "missing.h5");
         {
             let f = hdf5::File::open_rw(&p).unwrap();
@@ -69,25 +82,42 @@ fn test_bem_errors_missing_dataset() {
 
 #[test]
 fn test_bem_errors_wrong_shape() {
-    let Some(src) = source("test_bem_errors_wrong_shape") else { return };
+    let Some(src) = source("test_bem_errors_wrong_shape") else {
+        return;
+    };
     let ds = format!("{BODY}/radiation_damping/all");
     let p = copy_of(&src, "shape.h5");
     {
         let f = hdf5::File::open_rw(&p).unwrap();
         f.unlink(&ds).unwrap();
         let data = ndarray::Array3::<f64>::zeros((6, 5, 240));
-        f.new_dataset_builder().with_data(&data).create(ds.as_str()).unwrap();
+        f.new_dataset_builder()
+            .with_data(&data)
+            .create(ds.as_str())
+            .unwrap();
     }
     let (e, m) = err_of(&p);
     assert!(matches!(e, BemError::Shape { .. }), "{m}");
     assert_names(&m, &p, &ds);
-    assert!(m.contains("[6, 6, 240]") && m.contains("[6, 5, 240]"), "expected and found shapes: {m}");
+    assert!(
+        m.contains("[6, 6, 240]") && m.contains("[6, 5, 240]"),
+        "expected and found shapes: {m}"
+    );
 }
 
 #[test]
 fn test_bem_errors_nan_and_inf() {
-    let Some(src) = source("test_bem_errors_nan_and_inf") else { return };
-    for (ds, bad) in [(format!("{BODY}/added_mass/all"), f64::NAN), (format!("{BODY}/excitation/re"), f64::INFINITY), (format!("{BODY}/radiation_damping/impulse_response_fun/K"), f64::NAN)] {
+    let Some(src) = source("test_bem_errors_nan_and_inf") else {
+        return;
+    };
+    for (ds, bad) in [
+        (format!("{BODY}/added_mass/all"), f64::NAN),
+        (format!("{BODY}/excitation/re"), f64::INFINITY),
+        (
+            format!("{BODY}/radiation_damping/impulse_response_fun/K"),
+            f64::NAN,
+        ),
+    ] {
         let p = copy_of(&src, "nan.h5");
         {
             let f = hdf5::File::open_rw(&p).unwrap();
@@ -104,7 +134,9 @@ fn test_bem_errors_nan_and_inf() {
 
 #[test]
 fn test_bem_errors_frequencies_not_increasing() {
-    let Some(src) = source("test_bem_errors_frequencies_not_increasing") else { return };
+    let Some(src) = source("test_bem_errors_frequencies_not_increasing") else {
+        return;
+    };
     let ds = "simulation_parameters/w";
     let p = copy_of(&src, "order.h5");
     {
@@ -115,20 +147,29 @@ fn test_bem_errors_frequencies_not_increasing() {
         d.write(&v).unwrap();
     }
     let (e, m) = err_of(&p);
-    assert!(matches!(e, BemError::NotIncreasing { index: 11, .. }), "{m}");
+    assert!(
+        matches!(e, BemError::NotIncreasing { index: 11, .. }),
+        "{m}"
+    );
     assert_names(&m, &p, ds);
 }
 
 #[test]
 fn test_bem_errors_depth_text() {
-    let Some(src) = source("test_bem_errors_depth_text") else { return };
+    let Some(src) = source("test_bem_errors_depth_text") else {
+        return;
+    };
     let ds = "simulation_parameters/water_depth";
     let p = copy_of(&src, "depth.h5");
     {
         let f = hdf5::File::open_rw(&p).unwrap();
         f.unlink(ds).unwrap();
         let s: hdf5::types::VarLenUnicode = "deep-ish".parse().unwrap();
-        f.new_dataset::<hdf5::types::VarLenUnicode>().create(ds).unwrap().write_scalar(&s).unwrap();
+        f.new_dataset::<hdf5::types::VarLenUnicode>()
+            .create(ds)
+            .unwrap()
+            .write_scalar(&s)
+            .unwrap();
     }
     let (e, m) = err_of(&p);
     assert!(matches!(e, BemError::Invalid { .. }), "{m}");

@@ -27,7 +27,13 @@ use std::path::{Path, PathBuf};
 /// and its example decks), or None with a one-line note.
 fn rosco_site() -> Option<PathBuf> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let site = std::fs::read_dir(root.join("fmpy_tests/.venv/lib")).ok().and_then(|d| d.filter_map(|e| e.ok()).map(|e| e.path().join("site-packages")).find(|p| p.join("rosco/lib/libdiscon.so").is_file()));
+    let site = std::fs::read_dir(root.join("fmpy_tests/.venv/lib"))
+        .ok()
+        .and_then(|d| {
+            d.filter_map(|e| e.ok())
+                .map(|e| e.path().join("site-packages"))
+                .find(|p| p.join("rosco/lib/libdiscon.so").is_file())
+        });
     if site.is_none() {
         eprintln!("ROSCO's libdiscon.so not found in fmpy_tests/.venv (the README's set-up installs the rosco wheel): skipped");
     }
@@ -43,17 +49,44 @@ fn discon_in(site: &Path) -> PathBuf {
 /// A number of the DISCON.IN ("value ! key - description").
 fn discon_value(path: &Path, key: &str) -> f64 {
     let text = std::fs::read_to_string(path).unwrap();
-    text.lines().find_map(|l| {
-        let (v, rest) = l.split_once('!')?;
-        (rest.split_whitespace().next()? == key).then(|| v.trim().parse().unwrap())
-    }).unwrap_or_else(|| panic!("{key} not in {}", path.display()))
+    text.lines()
+        .find_map(|l| {
+            let (v, rest) = l.split_once('!')?;
+            (rest.split_whitespace().next()? == key).then(|| v.trim().parse().unwrap())
+        })
+        .unwrap_or_else(|| panic!("{key} not in {}", path.display()))
 }
 
 fn rotor(deck: &Path) -> Rotor {
-    let main = read_main(&deck.join("IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_AeroDyn15.dat")).unwrap();
-    let polars = main.airfoil_files.iter().map(|p| read_airfoil(p).unwrap()).collect();
-    let stations = read_blade(&main.blade_files[0]).unwrap().iter().map(|n| BladeStation { span: n.span, curve: n.curve, chord: n.chord, twist: n.twist, airfoil: n.airfoil }).collect();
-    Rotor { blades: 3, r_hub: 3.97, r_tip: 120.97, cone: 4f64.to_radians(), tilt: 6f64.to_radians(), stations, polars, options: BemOptions::default() }
+    let main =
+        read_main(&deck.join("IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_AeroDyn15.dat"))
+            .unwrap();
+    let polars = main
+        .airfoil_files
+        .iter()
+        .map(|p| read_airfoil(p).unwrap())
+        .collect();
+    let stations = read_blade(&main.blade_files[0])
+        .unwrap()
+        .iter()
+        .map(|n| BladeStation {
+            span: n.span,
+            curve: n.curve,
+            chord: n.chord,
+            twist: n.twist,
+            airfoil: n.airfoil,
+        })
+        .collect();
+    Rotor {
+        blades: 3,
+        r_hub: 3.97,
+        r_tip: 120.97,
+        cone: 4f64.to_radians(),
+        tilt: 6f64.to_radians(),
+        stations,
+        polars,
+        options: BemOptions::default(),
+    }
 }
 
 /// C_Q(TSR, pitch) of the rotor on a grid, bilinear between points.
@@ -66,9 +99,27 @@ struct CqTable {
 impl CqTable {
     fn new(rotor: &Rotor, rho: f64) -> CqTable {
         let tsr: Vec<f64> = (0..=48).map(|i| 2.0 + 0.25 * i as f64).collect();
-        let pitch: Vec<f64> = (0..=64).map(|j| (-2.0 + 0.5 * j as f64).to_radians()).collect();
-        let wind = SteadyWind { speed: 10.0, hub_height: 150.0, shear: 0.0 };
-        let cq = tsr.iter().map(|&t| pitch.iter().map(|&b| rotor.performance(&wind, t * 10.0 / rotor.r_tip, b, rho, 1).cq).collect()).collect();
+        let pitch: Vec<f64> = (0..=64)
+            .map(|j| (-2.0 + 0.5 * j as f64).to_radians())
+            .collect();
+        let wind = SteadyWind {
+            speed: 10.0,
+            hub_height: 150.0,
+            shear: 0.0,
+        };
+        let cq = tsr
+            .iter()
+            .map(|&t| {
+                pitch
+                    .iter()
+                    .map(|&b| {
+                        rotor
+                            .performance(&wind, t * 10.0 / rotor.r_tip, b, rho, 1)
+                            .cq
+                    })
+                    .collect()
+            })
+            .collect();
         CqTable { tsr, pitch, cq }
     }
 
@@ -80,7 +131,8 @@ impl CqTable {
         let (i, fi) = locate(&self.tsr, tsr);
         let (j, fj) = locate(&self.pitch, pitch);
         let c = &self.cq;
-        (1.0 - fi) * ((1.0 - fj) * c[i][j] + fj * c[i][j + 1]) + fi * ((1.0 - fj) * c[i + 1][j] + fj * c[i + 1][j + 1])
+        (1.0 - fi) * ((1.0 - fj) * c[i][j] + fj * c[i][j + 1])
+            + fi * ((1.0 - fj) * c[i + 1][j] + fj * c[i + 1][j + 1])
     }
 }
 
@@ -98,19 +150,36 @@ struct Settings {
 impl Settings {
     fn read(input: PathBuf) -> Settings {
         let v = |k: &str| discon_value(&input, k);
-        Settings { inertia: v("WE_Jtot"), efficiency: v("VS_GenEff") / 100.0, rated_speed: v("VS_RefSpd"), rated_power: v("VS_RtPwr"), tsr: v("VS_TSRopt"), k: v("VS_Rgn2K"), input }
+        Settings {
+            inertia: v("WE_Jtot"),
+            efficiency: v("VS_GenEff") / 100.0,
+            rated_speed: v("VS_RefSpd"),
+            rated_power: v("VS_RtPwr"),
+            tsr: v("VS_TSRopt"),
+            k: v("VS_Rgn2K"),
+            input,
+        }
     }
 }
 
 /// The closed loop for `duration` s at wind speed `u`; returns (time, Ω, generator torque,
 /// electrical power, pitch) per step.
-fn closed_loop(lib: &Path, s: &Settings, table: &CqTable, rotor: &Rotor, u: f64, duration: f64, tag: &str) -> Vec<[f64; 5]> {
+fn closed_loop(
+    lib: &Path,
+    s: &Settings,
+    table: &CqTable,
+    rotor: &Rotor,
+    u: f64,
+    duration: f64,
+    tag: &str,
+) -> Vec<[f64; 5]> {
     let (rho, dt) = (1.225, 0.025);
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("iea15_control_{tag}.RO"));
     let mut c = Discon::load(lib, &s.input, &out).unwrap();
     let rr = rotor.r_tip * rotor.cone.cos();
     let area = std::f64::consts::PI * rr * rr;
-    let (mut omega, mut pitch, mut torque) = ((s.tsr * u / rotor.r_tip).min(s.rated_speed), 0.0f64, 0.0f64);
+    let (mut omega, mut pitch, mut torque) =
+        ((s.tsr * u / rotor.r_tip).min(s.rated_speed), 0.0f64, 0.0f64);
     let mut rec = Vec::new();
     let n = (duration / dt) as usize;
     for k in 0..=n {
@@ -136,7 +205,13 @@ fn closed_loop(lib: &Path, s: &Settings, table: &CqTable, rotor: &Rotor, u: f64,
         rec.push([t, omega, torque, torque * omega * s.efficiency, pitch]);
         omega += dt * (q_aero - torque) / s.inertia;
     }
-    c.finish(&Measurements { time: duration, dt, blades: 3, ..Default::default() }).unwrap();
+    c.finish(&Measurements {
+        time: duration,
+        dt,
+        blades: 3,
+        ..Default::default()
+    })
+    .unwrap();
     rec
 }
 
@@ -147,7 +222,9 @@ fn mean(rec: &[[f64; 5]], from: f64, k: usize) -> f64 {
 
 #[test]
 fn test_iea15_rosco_closed_loop_above_and_below_rated() {
-    let Some(r) = reference_dir("test_iea15_rosco_closed_loop_above_and_below_rated") else { return };
+    let Some(r) = reference_dir("test_iea15_rosco_closed_loop_above_and_below_rated") else {
+        return;
+    };
     let Some(site) = rosco_site() else { return };
     let lib = site.join("rosco/lib/libdiscon.so");
     let s = Settings::read(discon_in(&site));
@@ -155,9 +232,17 @@ fn test_iea15_rosco_closed_loop_above_and_below_rated() {
     let table = CqTable::new(&rotor, 1.225);
     // above rated
     let rec = closed_loop(&lib, &s, &table, &rotor, 12.0, 400.0, "12");
-    let (w, p, b) = (mean(&rec, 340.0, 1), mean(&rec, 340.0, 3), mean(&rec, 340.0, 4));
+    let (w, p, b) = (
+        mean(&rec, 340.0, 1),
+        mean(&rec, 340.0, 3),
+        mean(&rec, 340.0, 4),
+    );
     eprintln!("12 m/s: rotor speed {:.4} rpm (VS_RefSpd {:.4}), electrical power {:.4} MW (VS_RtPwr {}), pitch {:.3}°", w * 30.0 / std::f64::consts::PI, s.rated_speed * 30.0 / std::f64::consts::PI, p / 1e6, s.rated_power / 1e6, b.to_degrees());
-    assert!((w - s.rated_speed).abs() < 5e-3 * s.rated_speed && (p - s.rated_power).abs() < 5e-3 * s.rated_power, "{w} rad/s, {p} W");
+    assert!(
+        (w - s.rated_speed).abs() < 5e-3 * s.rated_speed
+            && (p - s.rated_power).abs() < 5e-3 * s.rated_power,
+        "{w} rad/s, {p} W"
+    );
     assert!(b > 0.0, "above rated the blades pitch: {b}");
     // below rated
     let u = 8.0;
@@ -176,17 +261,34 @@ fn test_iea15_rosco_errors() {
     let lib = site.join("rosco/lib/libdiscon.so");
     let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
     let input = discon_in(&site);
-    let e = Discon::load(&tmp.join("no_such_libdiscon.so"), &input, &tmp.join("x.RO")).err().unwrap();
-    assert!(e.contains("no_such_libdiscon.so") && e.contains("does not exist"), "{e}");
+    let e = Discon::load(&tmp.join("no_such_libdiscon.so"), &input, &tmp.join("x.RO"))
+        .err()
+        .unwrap();
+    assert!(
+        e.contains("no_such_libdiscon.so") && e.contains("does not exist"),
+        "{e}"
+    );
     let not_a_lib = tmp.join("not_a_library.so");
     std::fs::write(&not_a_lib, "text").unwrap();
-    let e = Discon::load(&not_a_lib, &input, &tmp.join("x.RO")).err().unwrap();
-    assert!(e.contains("not_a_library.so") && e.contains("cannot load"), "{e}");
+    let e = Discon::load(&not_a_lib, &input, &tmp.join("x.RO"))
+        .err()
+        .unwrap();
+    assert!(
+        e.contains("not_a_library.so") && e.contains("cannot load"),
+        "{e}"
+    );
     // an input file the controller rejects: aviFAIL < 0 with its message
     let bad = tmp.join("bad_DISCON.IN");
     std::fs::write(&bad, "! not a ROSCO input\n").unwrap();
     let mut c = Discon::load(&lib, &bad, &tmp.join("bad.RO")).unwrap();
-    let e = c.step(&Measurements { dt: 0.025, blades: 3, ..Default::default() }).err().unwrap();
+    let e = c
+        .step(&Measurements {
+            dt: 0.025,
+            blades: 3,
+            ..Default::default()
+        })
+        .err()
+        .unwrap();
     eprintln!("{e}");
     assert!(e.contains("aviFAIL") && e.contains("bad_DISCON.IN"), "{e}");
 }

@@ -38,42 +38,99 @@ fn read_table(path: &Path) -> Table {
             blocks.push(Vec::new());
             continue;
         }
-        let row: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+        let row: Vec<f64> = line
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
         if !row.is_empty() {
             blocks.last_mut().unwrap().push(row);
         }
     }
     let b: Vec<Vec<Vec<f64>>> = blocks.into_iter().filter(|b| !b.is_empty()).collect();
-    Table { pitch: b[0][0].clone(), tsr: b[1][0].clone(), cp: b[3].clone(), ct: b[4].clone(), cq: b[5].clone() }
+    Table {
+        pitch: b[0][0].clone(),
+        tsr: b[1][0].clone(),
+        cp: b[3].clone(),
+        ct: b[4].clone(),
+        cq: b[5].clone(),
+    }
 }
 
 fn rotor(deck: &Path) -> Rotor {
-    let main = read_main(&deck.join("IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_AeroDyn15.dat")).unwrap();
-    let polars = main.airfoil_files.iter().map(|p| read_airfoil(p).unwrap()).collect();
+    let main =
+        read_main(&deck.join("IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_AeroDyn15.dat"))
+            .unwrap();
+    let polars = main
+        .airfoil_files
+        .iter()
+        .map(|p| read_airfoil(p).unwrap())
+        .collect();
     let nodes = read_blade(&main.blade_files[0]).unwrap();
-    let stations = nodes.iter().map(|n| BladeStation { span: n.span, curve: if std::env::var("NOCURVE").is_ok() { 0.0 } else { n.curve }, chord: n.chord, twist: n.twist, airfoil: n.airfoil }).collect();
-    Rotor { blades: 3, r_hub: 3.97, r_tip: 120.97, cone: 4f64.to_radians(), tilt: 6f64.to_radians(), stations, polars, options: BemOptions::default() }
+    let stations = nodes
+        .iter()
+        .map(|n| BladeStation {
+            span: n.span,
+            curve: if std::env::var("NOCURVE").is_ok() {
+                0.0
+            } else {
+                n.curve
+            },
+            chord: n.chord,
+            twist: n.twist,
+            airfoil: n.airfoil,
+        })
+        .collect();
+    Rotor {
+        blades: 3,
+        r_hub: 3.97,
+        r_tip: 120.97,
+        cone: 4f64.to_radians(),
+        tilt: 6f64.to_radians(),
+        stations,
+        polars,
+        options: BemOptions::default(),
+    }
 }
 
 #[test]
 fn test_iea15_rotor_against_the_cp_ct_cq_table() {
-    let Some(r) = reference_dir("test_iea15_rotor_against_the_cp_ct_cq_table") else { return };
+    let Some(r) = reference_dir("test_iea15_rotor_against_the_cp_ct_cq_table") else {
+        return;
+    };
     let deck = r.join("fowt/iea15_volturnus/OpenFAST");
     let table = read_table(&deck.join("IEA-15-240-RWT/Cp_Ct_Cq.IEA15MW.txt"));
     let rotor = rotor(&deck);
     let (u, rho) = (10.74, 1.225);
-    let wind = SteadyWind { speed: u, hub_height: 150.0, shear: 0.0 };
+    let wind = SteadyWind {
+        speed: u,
+        hub_height: 150.0,
+        shear: 0.0,
+    };
     // the table's normalization: CCBlade's rotorR = R_tip cos(cone) (its precurveTip left at
     // 0), the area π rotorR², C_Q on rotorR; TSR on R_tip
     let rr = rotor.r_tip * rotor.cone.cos();
     let q = 0.5 * rho * u * u * std::f64::consts::PI * rr * rr;
-    let (mut worst_cp, mut worst_ct, mut at_cp, mut at_ct) = (0.0f64, 0.0f64, (0.0, 0.0), (0.0, 0.0));
+    let (mut worst_cp, mut worst_ct, mut at_cp, mut at_ct) =
+        (0.0f64, 0.0f64, (0.0, 0.0), (0.0, 0.0));
     let mut checked = 0;
-    for (i, &tsr) in table.tsr.iter().enumerate().filter(|(_, t)| (6.0..=10.0).contains(*t)) {
-        for (j, &pitch) in table.pitch.iter().enumerate().filter(|(_, p)| (0.0..=8.0).contains(*p)) {
+    for (i, &tsr) in table
+        .tsr
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| (6.0..=10.0).contains(*t))
+    {
+        for (j, &pitch) in table
+            .pitch
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| (0.0..=8.0).contains(*p))
+        {
             let perf = rotor.performance(&wind, tsr * u / rotor.r_tip, pitch.to_radians(), rho, 4);
             let (cp, ct) = (perf.power / (q * u), perf.thrust / q);
-            let (ecp, ect) = ((cp - table.cp[i][j]) / table.cp[i][j], (ct - table.ct[i][j]) / table.ct[i][j]);
+            let (ecp, ect) = (
+                (cp - table.cp[i][j]) / table.cp[i][j],
+                (ct - table.ct[i][j]) / table.ct[i][j],
+            );
             if pitch == 0.0 || pitch == 8.0 {
                 eprintln!("TSR {tsr:4.1}, pitch {pitch:4.1}°: Cp {cp:.4} vs {:.4} ({:+.2} %), Ct {ct:.4} vs {:.4} ({:+.2} %), Cq {:.5} vs {:.5}", table.cp[i][j], 100.0 * ecp, table.ct[i][j], 100.0 * ect, perf.torque / (q * rr), table.cq[i][j]);
             }
@@ -96,5 +153,8 @@ fn test_iea15_rotor_against_the_cp_ct_cq_table() {
         at_ct.1
     );
     assert_eq!(checked, 81);
-    assert!(worst_cp < 0.03 && worst_ct < 0.03, "Cp {worst_cp}, Ct {worst_ct}");
+    assert!(
+        worst_cp < 0.03 && worst_ct < 0.03,
+        "Cp {worst_cp}, Ct {worst_ct}"
+    );
 }

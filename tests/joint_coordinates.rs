@@ -50,8 +50,16 @@ fn worst_relative(columns: &[String], a: &[Vec<f64>], b: &[Vec<f64>], floor: f64
     let mut worst = (0.0f64, String::new());
     for (j, name) in columns.iter().enumerate() {
         let q = quantity(name);
-        let scale = (0..columns.len()).filter(|&k| quantity(&columns[k]) == q).map(peak).fold(floor, f64::max);
-        let d = a.iter().zip(b).map(|(x, y)| (x[j] - y[j]).abs()).fold(0.0, f64::max) / scale;
+        let scale = (0..columns.len())
+            .filter(|&k| quantity(&columns[k]) == q)
+            .map(peak)
+            .fold(floor, f64::max);
+        let d = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x[j] - y[j]).abs())
+            .fold(0.0, f64::max)
+            / scale;
         if d > worst.0 {
             worst = (d, name.clone());
         }
@@ -63,7 +71,12 @@ fn worst_relative(columns: &[String], a: &[Vec<f64>], b: &[Vec<f64>], floor: f64
 /// taken, and the run equals the full solve.
 #[test]
 fn test_joint_coordinates_sphere_decay_equals_full_solve() {
-    let case = load_edited_case("sphere_decay.toml", |t| t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))));
+    let case = load_edited_case("sphere_decay.toml", |t| {
+        t.replace(
+            "../bem/",
+            &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR")),
+        )
+    });
     let (cols, fast, used) = run(&case, true);
     let (_, full, used_full) = run(&case, false);
     assert!(used && !used_full);
@@ -82,7 +95,11 @@ fn test_joint_coordinates_sphere_decay_equals_full_solve() {
 #[test]
 fn test_joint_coordinates_rm3_regular_equals_full_solve() {
     let case = load_edited_case("rm3_regular.toml", |t| {
-        t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))).replace("duration = ", "duration = 20.0\n#")
+        t.replace(
+            "../bem/",
+            &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR")),
+        )
+        .replace("duration = ", "duration = 20.0\n#")
     });
     let (cols, fast, used) = run(&case, true);
     let (_, full, _) = run(&case, false);
@@ -90,10 +107,16 @@ fn test_joint_coordinates_rm3_regular_equals_full_solve() {
     // motion, hydro forces and PTO: round-off
     let reaction = |c: &str| c.starts_with("spar_heave.") || c.starts_with("float_slide.");
     let keep: Vec<usize> = (0..cols.len()).filter(|&j| !reaction(&cols[j])).collect();
-    let pick = |rows: &[Vec<f64>], idx: &[usize]| rows.iter().map(|r| idx.iter().map(|&j| r[j]).collect()).collect::<Vec<Vec<f64>>>();
+    let pick = |rows: &[Vec<f64>], idx: &[usize]| {
+        rows.iter()
+            .map(|r| idx.iter().map(|&j| r[j]).collect())
+            .collect::<Vec<Vec<f64>>>()
+    };
     let names: Vec<String> = keep.iter().map(|&j| cols[j].clone()).collect();
     let (w, name) = worst_relative(&names, &pick(&fast, &keep), &pick(&full, &keep), 1.0);
-    eprintln!("RM3 regular wave, joint coordinates vs full solve: worst {w:.3e} of the peak ({name})");
+    eprintln!(
+        "RM3 regular wave, joint coordinates vs full solve: worst {w:.3e} of the peak ({name})"
+    );
     assert!(w < 1e-7, "{name}: {w}");
     // joint reactions: the full solve's multipliers carry the error of its last Newton update
     // (the lever arm of the float-on-spar joint moves with it): 4.4e-8 of the peak (spar_heave.My)
@@ -105,14 +128,21 @@ fn test_joint_coordinates_rm3_regular_equals_full_solve() {
     eprintln!("RM3 regular wave, joint reactions: worst {w:.3e} of the peak ({name})");
     assert!(w < 1e-6, "{name}: {w}");
     let p = cols.iter().position(|c| c.ends_with(".power")).unwrap();
-    assert!(fast.iter().any(|r| r[p].abs() > 1e3), "the PTO absorbs power");
+    assert!(
+        fast.iter().any(|r| r[p].abs() > 1e3),
+        "the PTO absorbs power"
+    );
 }
 
 /// The OSWEC flap on its hinge rotates: Φ_q changes along the motion, so the full solve is kept.
 #[test]
 fn test_joint_coordinates_not_used_for_a_hinge() {
     let case = load_edited_case("oswec_decay.toml", |t| {
-        t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))).replace("duration = ", "duration = 0.5\n#")
+        t.replace(
+            "../bem/",
+            &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR")),
+        )
+        .replace("duration = ", "duration = 0.5\n#")
     });
     let (_, rows, used) = run(&case, true);
     assert!(!used);
@@ -124,7 +154,12 @@ fn test_joint_coordinates_not_used_for_a_hinge() {
 /// which puts the body back on the joint; the next steps run in joint coordinates again.
 #[test]
 fn test_joint_coordinates_fall_back_when_off_the_joint() {
-    let case = load_edited_case("sphere_decay.toml", |t| t.replace("../bem/", &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR"))));
+    let case = load_edited_case("sphere_decay.toml", |t| {
+        t.replace(
+            "../bem/",
+            &format!("{}/resources/bem/", env!("CARGO_MANIFEST_DIR")),
+        )
+    });
     let dir = std::env::temp_dir().join(format!("hydrofmu-jc-{}", std::process::id()));
     let mut built = build(&case, &dir).unwrap();
     let dt = built.dt;
@@ -140,7 +175,10 @@ fn test_joint_coordinates_fall_back_when_off_the_joint() {
     sys.commit_hydro(dt).unwrap();
     let rep = sys.step(dt).unwrap();
     let after = sys.constraint_error();
-    eprintln!("after the fallback step: |Φ| = {after:.3e} ({} iterations)", rep.iterations);
+    eprintln!(
+        "after the fallback step: |Φ| = {after:.3e} ({} iterations)",
+        rep.iterations
+    );
     assert!(after <= 1e-10, "{after}");
     for _ in 0..10 {
         sys.commit_hydro(dt).unwrap();

@@ -17,15 +17,27 @@ fn model(test: &str, opts: HydroModelOptions) -> Option<HydroModel> {
 /// z_g = −2: the file's matrix includes the weight moment arm (ARCHITECTURE.md), within 1 %.
 #[test]
 fn test_model_hydrostatics_static_offset() {
-    let Some(mut m) = model("test_model_hydrostatics_static_offset", HydroModelOptions::default()) else { return };
+    let Some(mut m) = model(
+        "test_model_hydrostatics_static_offset",
+        HydroModelOptions::default(),
+    ) else {
+        return;
+    };
     let d = m.bem().clone();
     let (rho, g, v) = (d.rho, d.g, d.bodies[0].disp_vol);
     let k = d.bodies[0].k_hs.clone();
     let mut f = HydroForces::zeros(6);
     let mut q = m.equilibrium_positions();
     m.evaluate(0.0, &q, &[0.0; 6], None, &mut f).unwrap();
-    assert!((f.hydrostatic[2] - rho * g * v).abs() < 1e-6, "buoyancy at rest");
-    assert!(f.hydrostatic.iter().enumerate().all(|(i, x)| i == 2 || x.abs() < 1e-9));
+    assert!(
+        (f.hydrostatic[2] - rho * g * v).abs() < 1e-6,
+        "buoyancy at rest"
+    );
+    assert!(f
+        .hydrostatic
+        .iter()
+        .enumerate()
+        .all(|(i, x)| i == 2 || x.abs() < 1e-9));
     q[2] += 0.3;
     q[4] += 0.05;
     m.evaluate(0.0, &q, &[0.0; 6], None, &mut f).unwrap();
@@ -33,14 +45,23 @@ fn test_model_hydrostatics_static_offset() {
     assert!((f.hydrostatic[4] - (-k[[4, 4]] * 0.05 - k[[4, 2]] * 0.3)).abs() < 1e-6);
     let iwp = std::f64::consts::PI * 5f64.powi(4) / 4.0;
     let k55 = rho * g * (iwp + v * (-1.874766 - -2.0));
-    assert!((k[[4, 4]] - k55).abs() < 0.01 * k55, "K55 {} vs {k55}", k[[4, 4]]);
+    assert!(
+        (k[[4, 4]] - k55).abs() < 0.01 * k55,
+        "K55 {} vs {k55}",
+        k[[4, 4]]
+    );
 }
 
 /// A∞ is exposed as a 6N×6N matrix and never applied as a force — unless `added_mass_in_force`,
 /// where total = F_h − A∞ q̈ exactly.
 #[test]
 fn test_model_added_mass_not_a_force() {
-    let Some(mut m) = model("test_model_added_mass_not_a_force", HydroModelOptions::default()) else { return };
+    let Some(mut m) = model(
+        "test_model_added_mass_not_a_force",
+        HydroModelOptions::default(),
+    ) else {
+        return;
+    };
     assert_eq!(m.added_mass().shape(), &[6, 6]);
     assert!((m.added_mass()[[2, 2]] - 130_877.0).abs() < 131.0);
     let q = m.equilibrium_positions();
@@ -50,7 +71,15 @@ fn test_model_added_mass_not_a_force() {
     m.evaluate(0.0, &q, &v, Some(&a), &mut f1).unwrap();
     m.evaluate(0.0, &q, &v, None, &mut f2).unwrap();
     assert_eq!(f1, f2, "acceleration ignored without added_mass_in_force");
-    let Some(mut mi) = model("test_model_added_mass_not_a_force", HydroModelOptions { added_mass_in_force: true, ..Default::default() }) else { return };
+    let Some(mut mi) = model(
+        "test_model_added_mass_not_a_force",
+        HydroModelOptions {
+            added_mass_in_force: true,
+            ..Default::default()
+        },
+    ) else {
+        return;
+    };
     let mut f3 = HydroForces::zeros(6);
     mi.evaluate(0.0, &q, &v, Some(&a), &mut f3).unwrap();
     for i in 0..6 {
@@ -62,9 +91,21 @@ fn test_model_added_mass_not_a_force() {
 /// Total = hydrostatic + radiation + excitation, and evaluation has no side effect.
 #[test]
 fn test_model_sum_and_purity() {
-    let Some(d) = reference_file("test_model_sum_and_purity", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(d) = reference_file("test_model_sum_and_purity", "bem/bemio/sphere_wamit.h5") else {
+        return;
+    };
     let d = BemData::read(d).unwrap();
-    let w = WaveField::new(WaveSpec::Regular { height: 1.0, period: 7.0, direction: 0.0 }, Ramp::none(), d.water_depth, d.g).unwrap();
+    let w = WaveField::new(
+        WaveSpec::Regular {
+            height: 1.0,
+            period: 7.0,
+            direction: 0.0,
+        },
+        Ramp::none(),
+        d.water_depth,
+        d.g,
+    )
+    .unwrap();
     let mut m = HydroModel::new(d, w, HydroModelOptions::default()).unwrap();
     let mut q = m.equilibrium_positions();
     let mut f = HydroForces::zeros(6);
@@ -81,7 +122,10 @@ fn test_model_sum_and_purity() {
         };
         assert_eq!(f, again);
         for i in 0..6 {
-            assert_eq!(f.total[i], f.hydrostatic[i] + f.radiation[i] + f.excitation[i]);
+            assert_eq!(
+                f.total[i],
+                f.hydrostatic[i] + f.radiation[i] + f.excitation[i]
+            );
         }
         if s == 299 {
             first = Some(f.radiation[2]);
@@ -90,25 +134,43 @@ fn test_model_sum_and_purity() {
     }
     assert!(first.unwrap().abs() > 0.0, "radiation acts after motion");
     m.reset();
-    m.evaluate(0.0, &m.equilibrium_positions(), &[0.0; 6], None, &mut f).unwrap();
+    m.evaluate(0.0, &m.equilibrium_positions(), &[0.0; 6], None, &mut f)
+        .unwrap();
     assert_eq!(f.radiation, vec![0.0; 6], "reset forgets the history");
 }
 
 /// Bad inputs are errors naming the quantity: wrong length, NaN, time before the history.
 #[test]
 fn test_model_rejects_bad_input() {
-    let Some(mut m) = model("test_model_rejects_bad_input", HydroModelOptions::default()) else { return };
+    let Some(mut m) = model("test_model_rejects_bad_input", HydroModelOptions::default()) else {
+        return;
+    };
     let mut f = HydroForces::zeros(6);
     let q = m.equilibrium_positions();
-    let e = m.evaluate(0.0, &q[..5], &[0.0; 6], None, &mut f).unwrap_err().to_string();
-    assert!(e.contains("position") && e.contains('5') && e.contains('6'), "{e}");
+    let e = m
+        .evaluate(0.0, &q[..5], &[0.0; 6], None, &mut f)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("position") && e.contains('5') && e.contains('6'),
+        "{e}"
+    );
     let mut v = [0.0; 6];
     v[3] = f64::NAN;
-    let e = m.evaluate(0.0, &q, &v, None, &mut f).unwrap_err().to_string();
+    let e = m
+        .evaluate(0.0, &q, &v, None, &mut f)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("velocity[3]") && e.contains("NaN"), "{e}");
-    let e = m.evaluate(f64::INFINITY, &q, &[0.0; 6], None, &mut f).unwrap_err().to_string();
+    let e = m
+        .evaluate(f64::INFINITY, &q, &[0.0; 6], None, &mut f)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("inf"), "{e}");
     m.commit(2.0, &[0.0; 6]).unwrap();
-    let e = m.evaluate(1.0, &q, &[0.0; 6], None, &mut f).unwrap_err().to_string();
+    let e = m
+        .evaluate(1.0, &q, &[0.0; 6], None, &mut f)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("before"), "{e}");
 }

@@ -8,12 +8,14 @@
 //! project's own resources/bem/oswec.h5 (Capytaine 3.0.0, resources/bem/oswec.py). The test
 //! tolerances say what that difference costs.
 
+use hydrofmu::bem::irf::{IrfOptions, RadiationIrf};
 use hydrofmu::bem::BemData;
 use hydrofmu_host::case::LoadedCase;
 use hydrofmu_host::run::run_in_memory;
-use hydrofmu::bem::irf::{IrfOptions, RadiationIrf};
 use hydrofmu_verification::frequency_domain::{response, response_of_kernel, rigid_mass};
-use hydrofmu_verification::{interp, load_edited_case, fit_harmonic, read_table, reference_file, resource, rms_relative};
+use hydrofmu_verification::{
+    fit_harmonic, interp, load_edited_case, read_table, reference_file, resource, rms_relative,
+};
 use std::path::{Path, PathBuf};
 
 const MASS: f64 = 127_000.0; // kg, flap (../shared/reference/README.md, oswec/)
@@ -24,7 +26,11 @@ const Z_HINGE: f64 = -8.9;
 /// Loads `resources/cases/<name>` with `bem` replaced and `dt` (and the IRF step) set.
 fn case(name: &str, bem: &Path, dt: f64) -> LoadedCase {
     load_edited_case(name, |text| {
-        text.replace("bem = \"../bem/oswec.h5\"", &format!("bem = {:?}\nirf_dt = {dt}", bem.display().to_string())).replace("dt = 0.01\n", &format!("dt = {dt}\n"))
+        text.replace(
+            "bem = \"../bem/oswec.h5\"",
+            &format!("bem = {:?}\nirf_dt = {dt}", bem.display().to_string()),
+        )
+        .replace("dt = 0.01\n", &format!("dt = {dt}\n"))
     })
 }
 
@@ -35,17 +41,27 @@ fn bem_files(test: &str) -> Vec<(&'static str, PathBuf)> {
         v.push(("reference Capytaine 2.3.1", p));
     }
     let own = resource("bem/oswec.h5");
-    assert!(own.exists(), "{} is committed with the project", own.display());
+    assert!(
+        own.exists(),
+        "{} is committed with the project",
+        own.display()
+    );
     v.push(("own oswec.h5", own));
     v
 }
 
 fn zero_crossings(t: &[f64], y: &[f64]) -> Vec<f64> {
-    (1..y.len()).filter(|&i| y[i - 1] > 0.0 && y[i] <= 0.0).map(|i| t[i - 1] - y[i - 1] * (t[i] - t[i - 1]) / (y[i] - y[i - 1])).collect()
+    (1..y.len())
+        .filter(|&i| y[i - 1] > 0.0 && y[i] <= 0.0)
+        .map(|i| t[i - 1] - y[i - 1] * (t[i] - t[i - 1]) / (y[i] - y[i - 1]))
+        .collect()
 }
 
 fn positive_peaks(y: &[f64]) -> Vec<f64> {
-    (1..y.len() - 1).filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1] && y[i] > 0.0).map(|i| y[i]).collect()
+    (1..y.len() - 1)
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1] && y[i] > 0.0)
+        .map(|i| y[i])
+        .collect()
 }
 
 /// Flap rotation about the hinge as one generalized coordinate θ: the flap's CG moves by
@@ -85,7 +101,10 @@ fn natural_frequency(d: &BemData) -> f64 {
         z
     };
     let (mut lo, mut hi) = (0.2, 0.5);
-    assert!(re_z(lo) > 0.0 && re_z(hi) < 0.0, "natural frequency of the flap outside 0.2–0.5 rad/s");
+    assert!(
+        re_z(lo) > 0.0 && re_z(hi) < 0.0,
+        "natural frequency of the flap outside 0.2–0.5 rad/s"
+    );
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
         if re_z(mid) > 0.0 {
@@ -114,8 +133,12 @@ fn natural_frequency(d: &BemData) -> f64 {
 #[test]
 fn test_oswec_decay_matches_wecsim_and_hydrochrono() {
     let t = "test_oswec_decay_matches_wecsim_and_hydrochrono";
-    let Some(ws) = reference_file(t, "timeseries/oswec/wecsim_oswec_decay.txt") else { return };
-    let Some(hc) = reference_file(t, "timeseries/oswec/hc_ref_oswec_decay.txt") else { return };
+    let Some(ws) = reference_file(t, "timeseries/oswec/wecsim_oswec_decay.txt") else {
+        return;
+    };
+    let Some(hc) = reference_file(t, "timeseries/oswec/hc_ref_oswec_decay.txt") else {
+        return;
+    };
     let ws = read_table(&ws);
     let hc = read_table(&hc);
     let (wt, wy): (Vec<f64>, Vec<f64>) = ws.iter().map(|r| (r[0], r[1])).unzip();
@@ -146,18 +169,37 @@ fn test_oswec_decay_matches_wecsim_and_hydrochrono() {
         let tl = cycles(&time, &ry, 14, 20);
         let rp = peak_ratio(&ry);
         let window = |reft: &[f64], refy: &[f64], until: f64| {
-            let (a, b): (Vec<f64>, Vec<f64>) = reft.iter().zip(refy).filter(|(x, _)| **x <= until).map(|(x, y)| (interp(&time, &ry, *x), *y)).unzip();
+            let (a, b): (Vec<f64>, Vec<f64>) = reft
+                .iter()
+                .zip(refy)
+                .filter(|(x, _)| **x <= until)
+                .map(|(x, y)| (interp(&time, &ry, *x), *y))
+                .unzip();
             rms_relative(&a, &b)
         };
-        let (e40w, e40h, e400w, e400h) = (window(&wt, &wy, 40.0), window(&ht, &hy, 40.0), window(&wt, &wy, 400.0), window(&ht, &hy, 400.0));
+        let (e40w, e40h, e400w, e400h) = (
+            window(&wt, &wy, 40.0),
+            window(&ht, &hy, 40.0),
+            window(&wt, &wy, 400.0),
+            window(&ht, &hy, 400.0),
+        );
         eprintln!(
             "OSWEC decay, {label}: period {tp:.3} s, {tl:.3} s in cycles 14-20 (frequency domain {tn:.3} s), peak ratio {rp:.4}; RMS-relative vs WEC-Sim \
              {:.2} % (40 s) {:.1} % (400 s), vs HydroChrono {:.2} % (40 s) {:.1} % (400 s)",
             100.0 * e40w, 100.0 * e400w, 100.0 * e40h, 100.0 * e400h
         );
-        assert!((tl / tn - 1.0).abs() < 0.003, "{label}: small-amplitude decay period {tl} vs frequency-domain {tn}");
-        assert!((tp / tw - 1.0).abs() < 0.01 && (tp / th - 1.0).abs() < 0.01, "{label}: period {tp} vs WEC-Sim {tw}, HydroChrono {th}");
-        assert!((rp / rw - 1.0).abs() < 0.03, "{label}: peak ratio {rp} vs WEC-Sim {rw}");
+        assert!(
+            (tl / tn - 1.0).abs() < 0.003,
+            "{label}: small-amplitude decay period {tl} vs frequency-domain {tn}"
+        );
+        assert!(
+            (tp / tw - 1.0).abs() < 0.01 && (tp / th - 1.0).abs() < 0.01,
+            "{label}: period {tp} vs WEC-Sim {tw}, HydroChrono {th}"
+        );
+        assert!(
+            (rp / rw - 1.0).abs() < 0.03,
+            "{label}: peak ratio {rp} vs WEC-Sim {rw}"
+        );
         assert!(e40w <= 0.04 && e40h <= 0.04, "{label}: {e40w} {e40h}");
     }
 }
@@ -176,7 +218,12 @@ fn regular_amplitude(bem: &Path, i: usize, dt: f64, scale: f64) -> (f64, f64, f6
     let time = rec.column("time").unwrap();
     let ry = rec.column("flap.ry").unwrap();
     let from = time.last().unwrap() - 10.0 * 2.0 * std::f64::consts::PI / omega;
-    let (tt, yy): (Vec<f64>, Vec<f64>) = time.iter().zip(&ry).filter(|(x, _)| **x >= from).map(|(x, y)| (*x, *y)).unzip();
+    let (tt, yy): (Vec<f64>, Vec<f64>) = time
+        .iter()
+        .zip(&ry)
+        .filter(|(x, _)| **x >= from)
+        .map(|(x, y)| (*x, *y))
+        .unzip();
     (omega, a, fit_harmonic(&tt, &yy, omega).0)
 }
 
@@ -186,10 +233,13 @@ fn all_waves(bem: &Path, dt: f64, scale: f64) -> Vec<(usize, f64, f64, f64)> {
         let hs: Vec<_> = (0..2)
             .map(|part| {
                 s.spawn(move || {
-                    (1..=16usize).filter(|i| i % 2 == part).map(|i| {
-                        let (w, a, amp) = regular_amplitude(bem, i, dt, scale);
-                        (i, w, a, amp)
-                    }).collect::<Vec<_>>()
+                    (1..=16usize)
+                        .filter(|i| i % 2 == part)
+                        .map(|i| {
+                            let (w, a, amp) = regular_amplitude(bem, i, dt, scale);
+                            (i, w, a, amp)
+                        })
+                        .collect::<Vec<_>>()
                 })
             })
             .collect();
@@ -223,8 +273,19 @@ fn test_oswec_regular_waves_match_frequency_domain() {
         let (g, kq) = hinge_model(&d);
         let m = masses(&d);
         // the kernel the runs convolve: irf_dt = 0.05, the file's IRF length or 20 s
-        let duration = d.radiation_irf.as_ref().map(|k| *k.t.last().unwrap()).unwrap_or(IrfOptions::default().radiation_duration);
-        let irf = RadiationIrf::compute(&d, &IrfOptions { radiation_dt: 0.05, radiation_duration: duration, ..IrfOptions::default() });
+        let duration = d
+            .radiation_irf
+            .as_ref()
+            .map(|k| *k.t.last().unwrap())
+            .unwrap_or(IrfOptions::default().radiation_duration);
+        let irf = RadiationIrf::compute(
+            &d,
+            &IrfOptions {
+                radiation_dt: 0.05,
+                radiation_duration: duration,
+                ..IrfOptions::default()
+            },
+        );
         eprintln!("OSWEC regular waves (a = 1e-4 m), {label}:\n  wave  ω (rad/s)  |θ|/a ours (rad/m)  FD of the model   error   FD of the file's A, B   error");
         let (mut worst_k, mut worst_f): (f64, f64) = (0.0, 0.0);
         for (i, omega, a, amp) in all_waves(&bem, 0.05, 0.01) {
@@ -234,11 +295,23 @@ fn test_oswec_regular_waves_match_frequency_domain() {
             worst_k = worst_k.max(ek.abs());
             worst_f = worst_f.max(ef.abs());
             eprintln!("  {i:>4}  {omega:.4}     {:>10.5}        {fk:>10.5}    {:+6.2} %     {ff:>10.5}          {:+6.2} %", amp / a, 100.0 * ek, 100.0 * ef);
-            assert!(ek.abs() <= 0.02, "{label} wave {i}: |θ|/a {} vs the model's frequency domain {fk}", amp / a);
+            assert!(
+                ek.abs() <= 0.02,
+                "{label} wave {i}: |θ|/a {} vs the model's frequency domain {fk}",
+                amp / a
+            );
             let bound = if ff < 4.0 { 0.02 } else { 0.05 };
-            assert!(ef.abs() <= bound, "{label} wave {i}: |θ|/a {} vs the file's frequency domain {ff}", amp / a);
+            assert!(
+                ef.abs() <= bound,
+                "{label} wave {i}: |θ|/a {} vs the file's frequency domain {ff}",
+                amp / a
+            );
         }
-        eprintln!("  worst |error|: {:.2} % (model), {:.2} % (file)", 100.0 * worst_k, 100.0 * worst_f);
+        eprintln!(
+            "  worst |error|: {:.2} % (model), {:.2} % (file)",
+            100.0 * worst_k,
+            100.0 * worst_f
+        );
     }
 }
 
@@ -251,7 +324,9 @@ fn test_oswec_regular_waves_match_frequency_domain() {
 #[test]
 fn test_oswec_regular_waves_vs_hydrochrono() {
     let t = "test_oswec_regular_waves_vs_hydrochrono";
-    let Some(dir) = reference_file(t, "timeseries/oswec") else { return };
+    let Some(dir) = reference_file(t, "timeseries/oswec") else {
+        return;
+    };
     let (label, bem) = bem_files(t).pop().unwrap();
     let d = BemData::read(&bem).unwrap();
     let (g, kq) = hinge_model(&d);
@@ -261,10 +336,20 @@ fn test_oswec_regular_waves_vs_hydrochrono() {
         let rows = read_table(&dir.join(format!("hc_ref_oswec_reg_waves_{i}.txt")));
         let rows: Vec<&Vec<f64>> = rows.iter().filter(|r| r.len() >= 2).collect();
         let from = rows.last().unwrap()[0] - 10.0 * 2.0 * std::f64::consts::PI / omega;
-        let (tt, yy): (Vec<f64>, Vec<f64>) = rows.iter().filter(|r| r[0] >= from).map(|r| (r[0], r[1])).unzip();
+        let (tt, yy): (Vec<f64>, Vec<f64>) = rows
+            .iter()
+            .filter(|r| r[0] >= from)
+            .map(|r| (r[0], r[1]))
+            .unzip();
         let hc = fit_harmonic(&tt, &yy, omega).0;
         let fd = a * response(&d, omega, 0, &m, &g, &kq, &[vec![0.0]])[0].norm();
-        eprintln!("  {i:>4}  {omega:.4}     {amp:.5}        {fd:.5}       {hc:.5}      {:.3}", amp / hc);
-        assert!((amp / hc - 1.0).abs() < 0.25, "{label} wave {i}: ours {amp} vs HydroChrono {hc}");
+        eprintln!(
+            "  {i:>4}  {omega:.4}     {amp:.5}        {fd:.5}       {hc:.5}      {:.3}",
+            amp / hc
+        );
+        assert!(
+            (amp / hc - 1.0).abs() < 0.25,
+            "{label} wave {i}: ours {amp} vs HydroChrono {hc}"
+        );
     }
 }

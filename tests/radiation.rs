@@ -20,7 +20,8 @@ fn forced_heave(d: &BemData, omega: f64, mut next_dt: impl FnMut() -> f64) -> (f
     let t_end = t_fit0 + 4.0 * period;
     let (mut ts, mut fs, mut ex) = (vec![], vec![], vec![]);
     let (i, s) = d.omega_bracket(omega);
-    let am = (1.0 - s) * d.added_mass[[i, 2, 2]] + s * d.added_mass[[i + 1, 2, 2]] - d.added_mass_inf[[2, 2]];
+    let am = (1.0 - s) * d.added_mass[[i, 2, 2]] + s * d.added_mass[[i + 1, 2, 2]]
+        - d.added_mass_inf[[2, 2]];
     let b = (1.0 - s) * d.radiation_damping[[i, 2, 2]] + s * d.radiation_damping[[i + 1, 2, 2]];
     let mut v = vec![0.0; n];
     let mut f = vec![0.0; n];
@@ -46,7 +47,8 @@ fn forced_heave(d: &BemData, omega: f64, mut next_dt: impl FnMut() -> f64) -> (f
     }
     let (amp, ph) = fit_harmonic(&ts, &fs, omega);
     let (amp_ref, ph_ref) = fit_harmonic(&ts, &ex, omega);
-    let dph = (ph - ph_ref + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+    let dph = (ph - ph_ref + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+        - std::f64::consts::PI;
     ((amp - amp_ref).abs() / amp_ref, dph.abs())
 }
 
@@ -57,11 +59,19 @@ const OMEGAS: [f64; 7] = [0.3, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0];
 /// B(ω) on the 240-frequency grid.
 #[test]
 fn test_radiation_forced_heave_fixed_dt() {
-    let Some(f) = reference_file("test_radiation_forced_heave_fixed_dt", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(f) = reference_file(
+        "test_radiation_forced_heave_fixed_dt",
+        "bem/bemio/sphere_wamit.h5",
+    ) else {
+        return;
+    };
     let d = BemData::read(&f).unwrap();
     for &w in &OMEGAS {
         let (ea, ep) = forced_heave(&d, w, || 0.01);
-        eprintln!("dt 0.01: ω = {w}: amplitude error {:.3} %, phase error {ep:.4} rad", 100.0 * ea);
+        eprintln!(
+            "dt 0.01: ω = {w}: amplitude error {:.3} %, phase error {ep:.4} rad",
+            100.0 * ea
+        );
         assert!(ea < 0.02, "ω = {w}: amplitude error {ea}");
         assert!(ep < 0.03, "ω = {w}: phase error {ep}");
     }
@@ -70,7 +80,12 @@ fn test_radiation_forced_heave_fixed_dt() {
 /// Same with a variable step between 0.004 and 0.02 s (interpolated history).
 #[test]
 fn test_radiation_forced_heave_variable_dt() {
-    let Some(f) = reference_file("test_radiation_forced_heave_variable_dt", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(f) = reference_file(
+        "test_radiation_forced_heave_variable_dt",
+        "bem/bemio/sphere_wamit.h5",
+    ) else {
+        return;
+    };
     let d = BemData::read(&f).unwrap();
     for &w in &OMEGAS {
         let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -80,7 +95,10 @@ fn test_radiation_forced_heave_variable_dt() {
             state ^= state << 17;
             0.004 + 0.016 * ((state >> 11) as f64 / (1u64 << 53) as f64)
         });
-        eprintln!("variable dt: ω = {w}: amplitude error {:.3} %, phase error {ep:.4} rad", 100.0 * ea);
+        eprintln!(
+            "variable dt: ω = {w}: amplitude error {:.3} %, phase error {ep:.4} rad",
+            100.0 * ea
+        );
         assert!(ea < 0.02, "ω = {w}: amplitude error {ea}");
         assert!(ep < 0.03, "ω = {w}: phase error {ep}");
     }
@@ -91,12 +109,21 @@ fn test_radiation_forced_heave_variable_dt() {
 /// exact for a piecewise-linear input).
 #[test]
 fn test_radiation_history_is_bounded_and_step_independent() {
-    let Some(f) = reference_file("test_radiation_history_is_bounded_and_step_independent", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(f) = reference_file(
+        "test_radiation_history_is_bounded_and_step_independent",
+        "bem/bemio/sphere_wamit.h5",
+    ) else {
+        return;
+    };
     let d = BemData::read(&f).unwrap();
     let rad = Radiation::new(&d, &RadiationOptions::default()).unwrap();
     assert_eq!(rad.len(), 1001, "the ring holds exactly the IRF length");
     // symmetric sphere: surge-pitch and sway-roll couple, heave and yaw do not
-    assert!(rad.active_pairs() < 36, "negligible pairs skipped: {}", rad.active_pairs());
+    assert!(
+        rad.active_pairs() < 36,
+        "negligible pairs skipped: {}",
+        rad.active_pairs()
+    );
     let (e1, _) = forced_heave(&d, 1.0, || 0.015);
     let (e2, _) = forced_heave(&d, 1.0, || 0.03);
     eprintln!("Δ = 0.015: {e1:.5}; 2Δ: {e2:.5}");
@@ -106,7 +133,12 @@ fn test_radiation_history_is_bounded_and_step_independent() {
 /// Evaluation before the last committed time is an error, not a silent wrong answer.
 #[test]
 fn test_radiation_rejects_time_travel() {
-    let Some(f) = reference_file("test_radiation_rejects_time_travel", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(f) = reference_file(
+        "test_radiation_rejects_time_travel",
+        "bem/bemio/sphere_wamit.h5",
+    ) else {
+        return;
+    };
     let d = BemData::read(&f).unwrap();
     let mut rad = Radiation::new(&d, &RadiationOptions::default()).unwrap();
     let v = vec![0.1; 6];

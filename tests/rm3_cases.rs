@@ -11,7 +11,9 @@ use hydrofmu::bem::BemData;
 use hydrofmu_host::case::LoadedCase;
 use hydrofmu_host::run::run_in_memory;
 use hydrofmu_verification::frequency_domain::{body_motion, response, rigid_mass};
-use hydrofmu_verification::{interp, load_edited_case, fit_harmonic, read_table, reference_file, resource, rms_relative};
+use hydrofmu_verification::{
+    fit_harmonic, interp, load_edited_case, read_table, reference_file, resource, rms_relative,
+};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -25,7 +27,11 @@ const PTO_DAMPING: f64 = 1.2e6;
 
 fn case(name: &str, bem: &Path, dt: f64) -> LoadedCase {
     load_edited_case(name, |text| {
-        text.replace("bem = \"../bem/rm3.h5\"", &format!("bem = {:?}\nirf_dt = {dt}", bem.display().to_string())).replace("dt = 0.01\n", &format!("dt = {dt}\n"))
+        text.replace(
+            "bem = \"../bem/rm3.h5\"",
+            &format!("bem = {:?}\nirf_dt = {dt}", bem.display().to_string()),
+        )
+        .replace("dt = 0.01\n", &format!("dt = {dt}\n"))
     })
 }
 
@@ -35,7 +41,11 @@ fn bem_files(test: &str) -> Vec<(&'static str, PathBuf)> {
         v.push(("WAMIT rm3.out", p));
     }
     let own = resource("bem/rm3.h5");
-    assert!(own.exists(), "{} is committed with the project", own.display());
+    assert!(
+        own.exists(),
+        "{} is committed with the project",
+        own.display()
+    );
     v.push(("own rm3.h5", own));
     v
 }
@@ -54,8 +64,12 @@ fn bem_files(test: &str) -> Vec<(&'static str, PathBuf)> {
 #[test]
 fn test_rm3_decay_matches_wecsim_and_hydrochrono() {
     let t = "test_rm3_decay_matches_wecsim_and_hydrochrono";
-    let Some(hc) = reference_file(t, "timeseries/rm3/hc_ref_rm3_decay.txt") else { return };
-    let Some(ws) = reference_file(t, "timeseries/rm3/wecsim_rm3_decay.txt") else { return };
+    let Some(hc) = reference_file(t, "timeseries/rm3/hc_ref_rm3_decay.txt") else {
+        return;
+    };
+    let Some(ws) = reference_file(t, "timeseries/rm3/wecsim_rm3_decay.txt") else {
+        return;
+    };
     let (hc, ws) = (read_table(&hc), read_table(&ws));
     for (label, bem) in bem_files(t) {
         let mut c = case("rm3_decay.toml", &bem, 0.01);
@@ -73,7 +87,11 @@ fn test_rm3_decay_matches_wecsim_and_hydrochrono() {
         let sz = rec.column("spar.z").unwrap();
         assert!((fz[0] - (Z_FLOAT + 0.1)).abs() < 1e-12);
         let err = |rows: &[Vec<f64>], col: usize, ours: &[f64], eq: f64| {
-            let (a, b): (Vec<f64>, Vec<f64>) = rows.iter().filter(|r| r[0] <= 300.0).map(|r| (interp(&time, ours, r[0]) - eq, r[col] - eq)).unzip();
+            let (a, b): (Vec<f64>, Vec<f64>) = rows
+                .iter()
+                .filter(|r| r[0] <= 300.0)
+                .map(|r| (interp(&time, ours, r[0]) - eq, r[col] - eq))
+                .unzip();
             rms_relative(&a, &b)
         };
         let (hf, hs) = (err(&hc, 1, &fz, Z_FLOAT), err(&hc, 2, &sz, Z_SPAR));
@@ -83,10 +101,19 @@ fn test_rm3_decay_matches_wecsim_and_hydrochrono() {
             100.0 * hf, 100.0 * hs, 100.0 * wf, 100.0 * wsp
         );
         if label.starts_with("WAMIT") {
-            assert!(hf <= 0.02 && hs <= 0.03, "{label} vs HydroChrono: float {hf}, spar {hs}");
-            assert!(wf <= 0.03 && wsp <= 0.08, "{label} vs WEC-Sim: float {wf}, spar {wsp}");
+            assert!(
+                hf <= 0.02 && hs <= 0.03,
+                "{label} vs HydroChrono: float {hf}, spar {hs}"
+            );
+            assert!(
+                wf <= 0.03 && wsp <= 0.08,
+                "{label} vs WEC-Sim: float {wf}, spar {wsp}"
+            );
         } else {
-            assert!(hf <= 0.02 && hs <= 0.10, "{label} vs HydroChrono: float {hf}, spar {hs}");
+            assert!(
+                hf <= 0.02 && hs <= 0.10,
+                "{label} vs HydroChrono: float {hf}, spar {hs}"
+            );
         }
     }
 }
@@ -95,7 +122,14 @@ fn test_rm3_decay_matches_wecsim_and_hydrochrono() {
 /// spar slides along z on the ground, the float along z on the spar: float heave = z_s + s,
 /// spar heave = z_s, every other dof 0. Generalized PTO damping c on s. (No geometric stiffness:
 /// nothing rotates.)
-fn rm3_model(d: &BemData) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<[[f64; 6]; 6]>) {
+fn rm3_model(
+    d: &BemData,
+) -> (
+    Vec<Vec<f64>>,
+    Vec<Vec<f64>>,
+    Vec<Vec<f64>>,
+    Vec<[[f64; 6]; 6]>,
+) {
     let mut g = vec![vec![0.0; 2]; 12];
     g[8][0] = 1.0;
     g[2][0] = 1.0;
@@ -105,7 +139,12 @@ fn rm3_model(d: &BemData) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<[
     c[1][1] = PTO_DAMPING;
     // the cases' masses are "equilibrium" = ρV
     let m = |b: usize| d.rho * d.bodies[b].disp_vol;
-    (g, k, c, vec![rigid_mass(m(0), I_FLOAT), rigid_mass(m(1), I_SPAR)])
+    (
+        g,
+        k,
+        c,
+        vec![rigid_mass(m(0), I_FLOAT), rigid_mass(m(1), I_SPAR)],
+    )
 }
 
 /// RM3 in the regular wave of resources/cases/rm3_regular.toml (H 2.5 m, T 8 s, 100 s ramp, PTO
@@ -144,8 +183,14 @@ fn test_rm3_regular_wave_matches_two_body_frequency_domain() {
             100.0 * (af / ff - 1.0), 100.0 * (asp / fs - 1.0), pm.abs() / 1e3, pth / 1e3, 100.0 * (pm.abs() / pth - 1.0)
         );
         assert!((af / ff - 1.0).abs() <= 0.02, "{label}: float {af} vs {ff}");
-        assert!((asp / fs - 1.0).abs() <= 0.02, "{label}: spar {asp} vs {fs}");
-        assert!((pm.abs() / pth - 1.0).abs() <= 0.02, "{label}: power {pm} vs {pth}");
+        assert!(
+            (asp / fs - 1.0).abs() <= 0.02,
+            "{label}: spar {asp} vs {fs}"
+        );
+        assert!(
+            (pm.abs() / pth - 1.0).abs() <= 0.02,
+            "{label}: power {pm} vs {pth}"
+        );
     }
 }
 
@@ -157,7 +202,9 @@ fn test_rm3_regular_wave_matches_two_body_frequency_domain() {
 #[test]
 fn test_rm3_excitation_uses_each_bodys_own_phase() {
     let t = "test_rm3_excitation_uses_each_bodys_own_phase";
-    let Some(bem) = reference_file(t, "bem/wamit/rm3/rm3.out") else { return };
+    let Some(bem) = reference_file(t, "bem/wamit/rm3/rm3.out") else {
+        return;
+    };
     let mut c = case("rm3_regular.toml", &bem, 0.02);
     c.case.simulation.duration = 140.0;
     let omega = 2.0 * PI / c.case.waves.period.unwrap();
@@ -169,13 +216,26 @@ fn test_rm3_excitation_uses_each_bodys_own_phase() {
     let mut phases = Vec::new();
     for (b, name) in [(0usize, "float"), (1, "spar")] {
         let f = rec.column(&format!("{name}.F_exc[3]")).unwrap();
-        let (tt, ff): (Vec<f64>, Vec<f64>) = time.iter().zip(&f).filter(|(t, _)| **t >= 100.0).map(|(t, f)| (*t, *f)).unzip();
+        let (tt, ff): (Vec<f64>, Vec<f64>) = time
+            .iter()
+            .zip(&f)
+            .filter(|(t, _)| **t >= 100.0)
+            .map(|(t, f)| (*t, *f))
+            .unzip();
         let (amp, ph) = fit_harmonic(&tt, &ff, omega);
         let xb = x[6 * b + 2];
         let dph = (ph - xb.arg() + PI).rem_euclid(2.0 * PI) - PI;
         eprintln!("{name}: heave excitation {amp:.4e} N, phase {ph:.4} rad; BEM |X|a {:.4e} N, phase {:.4} rad", xb.norm() * a, xb.arg());
-        assert!((amp / (xb.norm() * a) - 1.0).abs() < 0.005, "{name}: amplitude {amp} vs {}", xb.norm() * a);
-        assert!(dph.abs() < 0.01, "{name}: phase {ph} vs its own BEM phase {}", xb.arg());
+        assert!(
+            (amp / (xb.norm() * a) - 1.0).abs() < 0.005,
+            "{name}: amplitude {amp} vs {}",
+            xb.norm() * a
+        );
+        assert!(
+            dph.abs() < 0.01,
+            "{name}: phase {ph} vs its own BEM phase {}",
+            xb.arg()
+        );
         phases.push(xb.arg());
     }
     let sep = ((phases[1] - phases[0] + PI).rem_euclid(2.0 * PI) - PI).abs();
@@ -192,12 +252,16 @@ fn test_rm3_excitation_uses_each_bodys_own_phase() {
 #[test]
 fn test_rm3_irregular_statistics_match_frequency_domain() {
     let t = "test_rm3_irregular_statistics_match_frequency_domain";
-    let Some(bem) = reference_file(t, "bem/wamit/rm3/rm3.out") else { return };
+    let Some(bem) = reference_file(t, "bem/wamit/rm3/rm3.out") else {
+        return;
+    };
     let mut c = case("rm3_irregular.toml", &bem, 0.02);
     c.case.simulation.duration = 1150.0;
     let rec = run_in_memory(&c).unwrap();
     let time = rec.column("time").unwrap();
-    let sel: Vec<usize> = (0..time.len()).filter(|&i| time[i] > 150.0 && time[i] <= 1150.0).collect();
+    let sel: Vec<usize> = (0..time.len())
+        .filter(|&i| time[i] > 150.0 && time[i] <= 1150.0)
+        .collect();
     let std = |col: &str| {
         let y = rec.column(col).unwrap();
         let m = sel.iter().map(|&i| y[i]).sum::<f64>() / sel.len() as f64;
@@ -208,8 +272,18 @@ fn test_rm3_irregular_statistics_match_frequency_domain() {
     let d = BemData::read(&bem).unwrap();
     let (g, k, cq, m) = rm3_model(&d);
     let w = &c.case.waves;
-    let spec = hydrofmu::waves::WaveSpec::irregular(hydrofmu::waves::Spectrum::Jonswap { gamma: w.gamma.unwrap() }, w.hs.unwrap(), w.tp.unwrap(), 0.0, w.seed.unwrap());
-    let field = hydrofmu::waves::WaveField::new(spec, hydrofmu::waves::Ramp::none(), d.water_depth, d.g).unwrap();
+    let spec = hydrofmu::waves::WaveSpec::irregular(
+        hydrofmu::waves::Spectrum::Jonswap {
+            gamma: w.gamma.unwrap(),
+        },
+        w.hs.unwrap(),
+        w.tp.unwrap(),
+        0.0,
+        w.seed.unwrap(),
+    );
+    let field =
+        hydrofmu::waves::WaveField::new(spec, hydrofmu::waves::Ramp::none(), d.water_depth, d.g)
+            .unwrap();
     let (mut vf, mut vs, mut pw) = (0.0, 0.0, 0.0);
     for comp in field.components() {
         let q = response(&d, comp.omega, 0, &m, &g, &k, &cq);

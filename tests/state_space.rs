@@ -19,16 +19,24 @@ fn run(name: &str, text: &str) -> hydrofmu_host::run::Recording {
     run_in_memory(&parse(text, &path).unwrap()).unwrap()
 }
 
-
 /// Every diagonal sphere kernel is fitted to R² ≥ 0.9999 (the list is printed), and the
 /// 40 s decay with state-space radiation agrees with the convolution within 1 %.
 #[test]
 fn test_state_space_sphere_decay() {
-    let Some(bem) = reference_file("test_state_space_sphere_decay", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(bem) = reference_file("test_state_space_sphere_decay", "bem/bemio/sphere_wamit.h5")
+    else {
+        return;
+    };
     let d = BemData::read(&bem).unwrap();
     let ss = StateSpaceRadiation::new(d.radiation_irf.as_ref().unwrap(), 6).unwrap();
     for f in ss.fits() {
-        eprintln!("K[{},{}]: order {:2}, R² = {:.5}", f.i + 1, f.j + 1, f.order, f.r2);
+        eprintln!(
+            "K[{},{}]: order {:2}, R² = {:.5}",
+            f.i + 1,
+            f.j + 1,
+            f.order,
+            f.r2
+        );
         assert!(f.r2 >= R2_TARGET || f.order == 0 || f.i != f.j);
     }
     assert!(ss.fits().iter().any(|f| f.i == 2 && f.j == 2));
@@ -37,11 +45,20 @@ fn test_state_space_sphere_decay() {
         bem.display().to_string()
     );
     let conv = run("sphere_conv", &base.replace("RADIATION", ""));
-    let stsp = run("sphere_ss", &base.replace("RADIATION", "radiation = \"state_space\""));
-    let (a, b) = (conv.column("sphere.z").unwrap(), stsp.column("sphere.z").unwrap());
+    let stsp = run(
+        "sphere_ss",
+        &base.replace("RADIATION", "radiation = \"state_space\""),
+    );
+    let (a, b) = (
+        conv.column("sphere.z").unwrap(),
+        stsp.column("sphere.z").unwrap(),
+    );
     let (a, b): (Vec<f64>, Vec<f64>) = a.iter().zip(&b).map(|(x, y)| (x + 2.0, y + 2.0)).unzip();
     let e = rms_relative(&b, &a);
-    eprintln!("sphere decay: state space vs convolution RMS-relative {:.3} %", 100.0 * e);
+    eprintln!(
+        "sphere decay: state space vs convolution RMS-relative {:.3} %",
+        100.0 * e
+    );
     assert!(e <= 0.01);
 }
 
@@ -60,28 +77,56 @@ fn test_state_space_rm3_regular_wave() {
         let edit = |radiation: &'static str| {
             let bem = bem.clone();
             move |text: String| {
-                text.replace("bem = \"../bem/rm3.h5\"", &format!("bem = {:?}\nirf_dt = 0.02\nradiation = \"{radiation}\"", bem.display().to_string()))
-                    .replace("dt = 0.01\n", "dt = 0.02\n")
+                text.replace(
+                    "bem = \"../bem/rm3.h5\"",
+                    &format!(
+                        "bem = {:?}\nirf_dt = 0.02\nradiation = \"{radiation}\"",
+                        bem.display().to_string()
+                    ),
+                )
+                .replace("dt = 0.01\n", "dt = 0.02\n")
             }
         };
-        let conv = run_in_memory(&load_edited_case("rm3_regular.toml", edit("convolution"))).unwrap();
-        let stsp = run_in_memory(&load_edited_case("rm3_regular.toml", edit("state_space"))).unwrap();
+        let conv =
+            run_in_memory(&load_edited_case("rm3_regular.toml", edit("convolution"))).unwrap();
+        let stsp =
+            run_in_memory(&load_edited_case("rm3_regular.toml", edit("state_space"))).unwrap();
         assert_eq!(conv.rows.len(), stsp.rows.len());
         // displacements from the start (the case starts at rest in equilibrium, waves ramped)
         for (col, from_start) in [("float.z", true), ("spar.z", true), ("pto.power", false)] {
             let (a, b) = (conv.column(col).unwrap(), stsp.column(col).unwrap());
             let z0 = if from_start { a[0] } else { 0.0 };
-            let (a, b): (Vec<f64>, Vec<f64>) = a.iter().zip(&b).map(|(x, y)| (x - z0, y - z0)).unzip();
+            let (a, b): (Vec<f64>, Vec<f64>) =
+                a.iter().zip(&b).map(|(x, y)| (x - z0, y - z0)).unzip();
             let e = rms_relative(&b, &a);
-            eprintln!("RM3 regular wave, {label}: {col} state space vs convolution RMS-relative {:.3} %", 100.0 * e);
+            eprintln!(
+                "RM3 regular wave, {label}: {col} state space vs convolution RMS-relative {:.3} %",
+                100.0 * e
+            );
             assert!(e <= 0.01, "{label}: {col} differs by {:.3} %", 100.0 * e);
         }
         let d = BemData::read(&bem).unwrap();
-        let irf = hydrofmu::bem::irf::RadiationIrf::compute(&d, &hydrofmu::bem::irf::IrfOptions { radiation_dt: 0.02, ..Default::default() });
+        let irf = hydrofmu::bem::irf::RadiationIrf::compute(
+            &d,
+            &hydrofmu::bem::irf::IrfOptions {
+                radiation_dt: 0.02,
+                ..Default::default()
+            },
+        );
         let ss = StateSpaceRadiation::new(&irf, d.n_dof()).unwrap();
         for f in ss.fits().iter().filter(|f| f.order > 0) {
-            eprintln!("{label}: K[{},{}]: order {:2}, R² = {:.5}", f.i + 1, f.j + 1, f.order, f.r2);
+            eprintln!(
+                "{label}: K[{},{}]: order {:2}, R² = {:.5}",
+                f.i + 1,
+                f.j + 1,
+                f.order,
+                f.r2
+            );
         }
-        assert!(ss.fits().iter().filter(|f| f.i == f.j && f.order > 0).all(|f| f.r2 >= R2_TARGET));
+        assert!(ss
+            .fits()
+            .iter()
+            .filter(|f| f.i == f.j && f.order > 0)
+            .all(|f| f.r2 >= R2_TARGET));
     }
 }

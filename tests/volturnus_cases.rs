@@ -19,11 +19,18 @@ const CG_DEPTH: f64 = 14.4;
 /// The platform reference point's (x, z) and the pitch (rad) of each row: p = r_cg + R (0, 0, 14.4).
 fn reference_point(r: &Recording) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let col = |n: &str| r.column(n).unwrap_or_else(|| panic!("no column {n}"));
-    let (x, z, rx, ry, rz) = (col("platform.x"), col("platform.z"), col("platform.rx"), col("platform.ry"), col("platform.rz"));
+    let (x, z, rx, ry, rz) = (
+        col("platform.x"),
+        col("platform.z"),
+        col("platform.rx"),
+        col("platform.ry"),
+        col("platform.rz"),
+    );
     let mut out = (Vec::new(), Vec::new(), ry.clone());
     for i in 0..x.len() {
         let q = hydrofmu_host::mbd::rotation::from_cardan_xyz([rx[i], ry[i], rz[i]]);
-        let p = nalgebra::Vector3::new(x[i], 0.0, z[i]) + q * nalgebra::Vector3::new(0.0, 0.0, CG_DEPTH);
+        let p = nalgebra::Vector3::new(x[i], 0.0, z[i])
+            + q * nalgebra::Vector3::new(0.0, 0.0, CG_DEPTH);
         out.0.push(p.x);
         out.1.push(p.z);
     }
@@ -66,13 +73,22 @@ fn test_volturnus_decays_against_the_report() {
         run_in_memory(&c).unwrap_or_else(|e| panic!("{name}: {e}"))
     };
     let heave = run("volturnus_iea15_decay_heave.toml", 200.0, &|t| t);
-    let (t, z) = (heave.column("time").unwrap(), heave.column("platform.z").unwrap());
+    let (t, z) = (
+        heave.column("time").unwrap(),
+        heave.column("platform.z").unwrap(),
+    );
     let f_heave = 1.0 / period(&t, &z, z[0] - 2.0);
     let surge = run("volturnus_iea15_decay_surge.toml", 600.0, &|t| t);
-    let (t, x) = (surge.column("time").unwrap(), surge.column("platform.x").unwrap());
+    let (t, x) = (
+        surge.column("time").unwrap(),
+        surge.column("platform.x").unwrap(),
+    );
     let f_surge = 1.0 / period(&t, &x, x[0] - 10.0);
     let pitch = run("volturnus_iea15_decay_pitch.toml", 300.0, &|t| t);
-    let (t, ry) = (pitch.column("time").unwrap(), pitch.column("platform.ry").unwrap());
+    let (t, ry) = (
+        pitch.column("time").unwrap(),
+        pitch.column("platform.ry").unwrap(),
+    );
     let f_pitch = 1.0 / period(&t, &ry, ry[0] - 4f64.to_radians());
     // the report's lighter tower: every tower station's mass per length × 1263 / 1466.7
     let lighter = |text: String| {
@@ -87,7 +103,12 @@ fn test_volturnus_decays_against_the_report() {
                         let rest = &l[i + 18..];
                         let end = rest.find(',').unwrap();
                         let v: f64 = rest[..end].parse().unwrap();
-                        format!("{}mass_per_length = {}{}", &l[..i], v * 1263.0 / 1466.7, &rest[end..])
+                        format!(
+                            "{}mass_per_length = {}{}",
+                            &l[..i],
+                            v * 1263.0 / 1466.7,
+                            &rest[end..]
+                        )
                     }
                     _ => l.to_string(),
                 }
@@ -96,16 +117,34 @@ fn test_volturnus_decays_against_the_report() {
             .join("\n")
     };
     let light = run("volturnus_iea15_decay_pitch.toml", 300.0, &lighter);
-    let (t, ry) = (light.column("time").unwrap(), light.column("platform.ry").unwrap());
+    let (t, ry) = (
+        light.column("time").unwrap(),
+        light.column("platform.ry").unwrap(),
+    );
     let f_pitch_light = 1.0 / period(&t, &ry, ry[0] - 4f64.to_radians());
-    for (what, f, report) in [("heave", f_heave, 0.049), ("surge", f_surge, 0.007), ("pitch", f_pitch, 0.036), ("pitch, the report's 1263 t tower", f_pitch_light, 0.036)] {
-        eprintln!("{what}: {f:.5} Hz ({:.2} s) vs the report's {report} Hz ({:+.1} %)", 1.0 / f, 100.0 * (f - report) / report);
+    for (what, f, report) in [
+        ("heave", f_heave, 0.049),
+        ("surge", f_surge, 0.007),
+        ("pitch", f_pitch, 0.036),
+        ("pitch, the report's 1263 t tower", f_pitch_light, 0.036),
+    ] {
+        eprintln!(
+            "{what}: {f:.5} Hz ({:.2} s) vs the report's {report} Hz ({:+.1} %)",
+            1.0 / f,
+            100.0 * (f - report) / report
+        );
     }
     assert!(within_report(f_heave, 0.049), "heave {f_heave} Hz");
     assert!(within_report(f_surge, 0.007), "surge {f_surge} Hz");
-    assert!(within_report(f_pitch_light, 0.036), "pitch with the report's tower {f_pitch_light} Hz");
+    assert!(
+        within_report(f_pitch_light, 0.036),
+        "pitch with the report's tower {f_pitch_light} Hz"
+    );
     // the deck's heavier tower: the miss the module docs explain, and its direction
-    assert!(f_pitch < f_pitch_light && !within_report(f_pitch, 0.036), "pitch {f_pitch} Hz with the deck's tower, {f_pitch_light} Hz with the report's");
+    assert!(
+        f_pitch < f_pitch_light && !within_report(f_pitch, 0.036),
+        "pitch {f_pitch} Hz with the deck's tower, {f_pitch_light} Hz with the report's"
+    );
 }
 
 /// Table V of the HydroChrono paper (values in the reference README: SEAHOWL–HydroChrono and
@@ -158,7 +197,9 @@ fn test_volturnus_table_v() {
     if !rosco_installed(test) {
         return;
     }
-    let c = edited("volturnus_iea15_regular.toml", |t| set(t, "duration", "1000.0"));
+    let c = edited("volturnus_iea15_regular.toml", |t| {
+        set(t, "duration", "1000.0")
+    });
     let r = run_in_memory(&c).unwrap();
     let t = r.column("time").unwrap();
     let from = t.iter().position(|&v| v >= 400.0).unwrap();
@@ -170,15 +211,41 @@ fn test_volturnus_table_v() {
     };
     let (x, z, ry) = reference_point(&r);
     let deg = 180.0 / std::f64::consts::PI;
-    let tension = |k: usize| r.column(&format!("line{k}.tension_b")).unwrap().iter().map(|v| v * 1e-6).collect::<Vec<f64>>();
+    let tension = |k: usize| {
+        r.column(&format!("line{k}.tension_b"))
+            .unwrap()
+            .iter()
+            .map(|v| v * 1e-6)
+            .collect::<Vec<f64>>()
+    };
     // (quantity, ours, HydroChrono, OpenFAST)
     let rows: Vec<(&str, (f64, f64), (f64, f64), (f64, f64))> = vec![
         ("surge (m)", stats(&x), (17.806, 0.231), (17.946, 0.233)),
         ("heave (m)", stats(&z), (-0.443, 0.098), (-0.465, 0.098)),
-        ("pitch (deg)", stats(&ry.iter().map(|v| v * deg).collect::<Vec<f64>>()), (3.073, 0.142), (2.981, 0.147)),
-        ("T1 (MN)", stats(&tension(1)), (3.852, 0.068), (3.775, 0.058)),
-        ("T2 (MN)", stats(&tension(2)), (2.050, 0.032), (2.061, 0.030)),
-        ("T3 (MN)", stats(&tension(3)), (2.040, 0.031), (2.051, 0.031)),
+        (
+            "pitch (deg)",
+            stats(&ry.iter().map(|v| v * deg).collect::<Vec<f64>>()),
+            (3.073, 0.142),
+            (2.981, 0.147),
+        ),
+        (
+            "T1 (MN)",
+            stats(&tension(1)),
+            (3.852, 0.068),
+            (3.775, 0.058),
+        ),
+        (
+            "T2 (MN)",
+            stats(&tension(2)),
+            (2.050, 0.032),
+            (2.061, 0.030),
+        ),
+        (
+            "T3 (MN)",
+            stats(&tension(3)),
+            (2.040, 0.031),
+            (2.051, 0.031),
+        ),
     ];
     let inside = |v: f64, a: f64, b: f64| {
         let w = 0.1 * a.abs().max(b.abs());
@@ -189,18 +256,39 @@ fn test_volturnus_table_v() {
         for (k, name) in [(0, "mean"), (1, "amplitude")] {
             let pick = |p: &(f64, f64)| if k == 0 { p.0 } else { p.1 };
             let ok = inside(pick(ours), pick(hc), pick(of));
-            eprintln!("{what} {name}: {:.4} (HydroChrono {}, OpenFAST {}){}", pick(ours), pick(hc), pick(of), if ok { "" } else { "  ← outside the widened range" });
+            eprintln!(
+                "{what} {name}: {:.4} (HydroChrono {}, OpenFAST {}){}",
+                pick(ours),
+                pick(hc),
+                pick(of),
+                if ok {
+                    ""
+                } else {
+                    "  ← outside the widened range"
+                }
+            );
             if !ok {
                 misses.push(format!("{what} {name}"));
             }
         }
     }
-    for col in ["rotor.rpm", "generator.power", "rotor.thrust", "blade.pitch"] {
+    for col in [
+        "rotor.rpm",
+        "generator.power",
+        "rotor.thrust",
+        "blade.pitch",
+    ] {
         eprintln!("{col}: mean {:.4}", stats(&r.column(col).unwrap()).0);
     }
     let pitch_mean = rows[2].1 .0;
-    assert!(misses.iter().all(|m| m == "pitch (deg) mean"), "outside Table V's widened ranges: {misses:?}");
-    assert!((pitch_mean - 2.981).abs() < 0.2 * 2.981, "mean pitch {pitch_mean}°");
+    assert!(
+        misses.iter().all(|m| m == "pitch (deg) mean"),
+        "outside Table V's widened ranges: {misses:?}"
+    );
+    assert!(
+        (pitch_mean - 2.981).abs() < 0.2 * 2.981,
+        "mean pitch {pitch_mean}°"
+    );
 }
 
 /// The parked platform's static pitch against the files' linear statics: the rotor–nacelle
@@ -215,13 +303,23 @@ fn test_volturnus_table_v() {
 /// coefficients −1.526° vs −1.535°).
 #[test]
 fn test_volturnus_static_pitch_of_the_overhang() {
-    let c = edited("volturnus_iea15_decay_pitch.toml", |t| set(set(t, "duration", "0.025"), "initial_offset", "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"));
-    let dir = std::env::temp_dir().join(format!("hydrofmu-volturnus-static-{}", std::process::id()));
+    let c = edited("volturnus_iea15_decay_pitch.toml", |t| {
+        set(
+            set(t, "duration", "0.025"),
+            "initial_offset",
+            "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]",
+        )
+    });
+    let dir =
+        std::env::temp_dir().join(format!("hydrofmu-volturnus-static-{}", std::process::id()));
     let built = build(&c, &dir).unwrap();
     let sys = &built.system;
     let g = 9.81;
     let bem_path = c.resolve_file(&c.case.hydro.as_ref().unwrap().bem).unwrap();
-    let bem = BemData::read(&bem_path).unwrap().with_density(1025.0).unwrap();
+    let bem = BemData::read(&bem_path)
+        .unwrap()
+        .with_density(1025.0)
+        .unwrap();
     let c55 = bem.bodies[0].k_hs[(4, 4)];
     // the masses where they are in the platform's frame, carried back to its reference pose
     // (x_ref = R_pᵀ (x − r_p) + c_p): the bodies' CGs and the tower elements' mid-points, with
@@ -261,7 +359,10 @@ fn test_volturnus_static_pitch_of_the_overhang() {
         g * m_x,
         -g * m_z
     );
-    assert!((ours - theta).abs() < 0.02 * theta.abs(), "{ours} vs {theta}");
+    assert!(
+        (ours - theta).abs() < 0.02 * theta.abs(),
+        "{ours} vs {theta}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -281,14 +382,25 @@ fn test_volturnus_static_pitch_of_the_overhang() {
 #[test]
 fn test_volturnus_fmu_coupling_equals_direct() {
     let test = "test_volturnus_fmu_coupling_equals_direct";
-    let base = |t: String| set(set(set(t, "duration", "90.0"), "tolerance", "1e-12"), "rigid", "true");
+    let base = |t: String| {
+        set(
+            set(set(t, "duration", "90.0"), "tolerance", "1e-12"),
+            "rigid",
+            "true",
+        )
+    };
     let held = |t: String| {
         let (i, j) = (t.find("[controller]").unwrap(), t.find("[output]").unwrap());
         let t = format!("{}{}", &t[..i], &t[j..]);
         t.replacen("\npitch = ", "\nfixed_speed = true\npitch = ", 1)
     };
     let fmu = |t: String| t.replacen("[hydro]\n", "[hydro]\ncoupling = \"fmu\"\n", 1);
-    let platform = |r: &Recording| -> Vec<Vec<f64>> { ["x", "y", "z", "rx", "ry", "rz"].iter().map(|k| r.column(&format!("platform.{k}")).unwrap()).collect() };
+    let platform = |r: &Recording| -> Vec<Vec<f64>> {
+        ["x", "y", "z", "rx", "ry", "rz"]
+            .iter()
+            .map(|k| r.column(&format!("platform.{k}")).unwrap())
+            .collect()
+    };
     // the largest difference of the translations (rotations) over the largest range of the
     // translations (rotations): the amplitude of the motion, surge and pitch here
     let worst = |a: &Recording, b: &Recording| {
@@ -299,8 +411,16 @@ fn test_volturnus_fmu_coupling_equals_direct() {
             for k in group {
                 let x = &pa[k];
                 assert_eq!(x.len(), pb[k].len());
-                range = range.max(x.iter().cloned().fold(f64::MIN, f64::max) - x.iter().cloned().fold(f64::MAX, f64::min));
-                d = d.max(x.iter().zip(&pb[k]).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max));
+                range = range.max(
+                    x.iter().cloned().fold(f64::MIN, f64::max)
+                        - x.iter().cloned().fold(f64::MAX, f64::min),
+                );
+                d = d.max(
+                    x.iter()
+                        .zip(&pb[k])
+                        .map(|(p, q)| (p - q).abs())
+                        .fold(0.0, f64::max),
+                );
             }
             eprintln!("  {what}: difference {d:.3e}, range {range:.3e}");
             w = w.max(d / range);
@@ -308,11 +428,24 @@ fn test_volturnus_fmu_coupling_equals_direct() {
         w
     };
     let direct = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| held(base(t)))).unwrap();
-    let via_fmu = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| fmu(held(base(t))))).unwrap();
-    assert!(via_fmu.columns.iter().any(|c| c.starts_with("platform.F_visc")), "the FMU's viscous force is recorded: {:?}", via_fmu.columns);
+    let via_fmu = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| {
+        fmu(held(base(t)))
+    }))
+    .unwrap();
+    assert!(
+        via_fmu
+            .columns
+            .iter()
+            .any(|c| c.starts_with("platform.F_visc")),
+        "the FMU's viscous force is recorded: {:?}",
+        via_fmu.columns
+    );
     let w = worst(&direct, &via_fmu);
     eprintln!("held rotor: largest platform difference / range {w:.3e}");
-    assert!(w <= 1e-9, "FMU vs direct coupling, held rotor: {w:e} of the range");
+    assert!(
+        w <= 1e-9,
+        "FMU vs direct coupling, held rotor: {w:e} of the range"
+    );
     if !rosco_installed(test) {
         return;
     }
@@ -320,5 +453,8 @@ fn test_volturnus_fmu_coupling_equals_direct() {
     let via_fmu = run_in_memory(&edited("volturnus_iea15_regular.toml", |t| fmu(base(t)))).unwrap();
     let w = worst(&direct, &via_fmu);
     eprintln!("ROSCO: largest platform difference / range {w:.3e}");
-    assert!(w <= 1e-6, "FMU vs direct coupling with ROSCO: {w:e} of the range");
+    assert!(
+        w <= 1e-6,
+        "FMU vs direct coupling with ROSCO: {w:e} of the range"
+    );
 }

@@ -12,20 +12,36 @@
 use hydrofmu::fmi2::exports::*;
 use hydrofmu::fmi2::types::*;
 use hydrofmu::BemData;
-use model_description::{content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable};
+use model_description::{
+    content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable,
+};
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::time::Instant;
 
-extern "C" fn quiet_logger(_: fmi2ComponentEnvironment, _: fmi2String, _: Fmi2Status, _: fmi2String, msg: fmi2String) {
+extern "C" fn quiet_logger(
+    _: fmi2ComponentEnvironment,
+    _: fmi2String,
+    _: Fmi2Status,
+    _: fmi2String,
+    msg: fmi2String,
+) {
     let m = unsafe { std::ffi::CStr::from_ptr(msg) };
     eprintln!("FMU: {}", m.to_string_lossy());
 }
 
 fn bem_file() -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let refdir = std::env::var_os("HYDRO_REFERENCE_DIR").map(PathBuf::from).map(|p| if p.is_relative() { root.join(p) } else { p }).unwrap_or_else(|| root.join("../shared/reference"));
-    [refdir.join("bem/bemio/sphere_wamit.h5"), root.join("resources/bem/sphere.h5")].into_iter().find(|p| p.is_file())
+    let refdir = std::env::var_os("HYDRO_REFERENCE_DIR")
+        .map(PathBuf::from)
+        .map(|p| if p.is_relative() { root.join(p) } else { p })
+        .unwrap_or_else(|| root.join("../shared/reference"));
+    [
+        refdir.join("bem/bemio/sphere_wamit.h5"),
+        root.join("resources/bem/sphere.h5"),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
 }
 
 fn main() {
@@ -39,19 +55,76 @@ fn main() {
     let name = bem.file_name().unwrap().to_str().unwrap().to_string();
     std::fs::copy(&bem, res.join(&name)).unwrap();
     let data = BemData::read(&bem).unwrap();
-    let info = ModelInfo { bem_file: name.clone(), bodies: data.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
+    let info = ModelInfo {
+        bem_file: name.clone(),
+        bodies: data
+            .bodies
+            .iter()
+            .map(|b| BodyInfo {
+                name: b.name.clone(),
+                cg: b.cg,
+            })
+            .collect(),
+    };
     let table = VariableTable::new(&info).unwrap();
     let guid = CString::new(content_guid(&table, &std::fs::read(&bem).unwrap())).unwrap();
     let uri = CString::new(format!("file://{}", res.display())).unwrap();
     // SAFETY (bench only): a non-variadic logger called through the variadic pointer type; on
     // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
-    let logger: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<extern "C" fn(_, _, _, _, _), unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, Fmi2Status, fmi2String, fmi2String, ...)>(quiet_logger) });
-    let cb = fmi2CallbackFunctions { logger, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
+    let logger: fmi2CallbackLogger = Some(unsafe {
+        std::mem::transmute::<
+            extern "C" fn(_, _, _, _, _),
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                Fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(quiet_logger)
+    });
+    let cb = fmi2CallbackFunctions {
+        logger,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
     let nb = table.n_bodies;
     let vr = |id: VarId| id.value_reference(nb);
-    let inputs: Vec<u32> = [BodyGroup::Position, BodyGroup::Velocity].iter().flat_map(|&g| (0..6).map(move |k| VarId::Body { body: 0, group: g, dof: k })).map(vr).collect();
-    let outputs: Vec<u32> = [BodyGroup::Force, BodyGroup::ForceHydrostatic, BodyGroup::ForceRadiation, BodyGroup::ForceExcitation].iter().flat_map(|&g| (0..6).map(move |k| VarId::Body { body: 0, group: g, dof: k })).map(vr).collect();
-    println!("fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round", bem.display(), nb);
+    let inputs: Vec<u32> = [BodyGroup::Position, BodyGroup::Velocity]
+        .iter()
+        .flat_map(|&g| {
+            (0..6).map(move |k| VarId::Body {
+                body: 0,
+                group: g,
+                dof: k,
+            })
+        })
+        .map(vr)
+        .collect();
+    let outputs: Vec<u32> = [
+        BodyGroup::Force,
+        BodyGroup::ForceHydrostatic,
+        BodyGroup::ForceRadiation,
+        BodyGroup::ForceExcitation,
+    ]
+    .iter()
+    .flat_map(|&g| {
+        (0..6).map(move |k| VarId::Body {
+            body: 0,
+            group: g,
+            dof: k,
+        })
+    })
+    .map(vr)
+    .collect();
+    println!(
+        "fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round",
+        bem.display(),
+        nb
+    );
     // then the convolution on other communication steps than the file's K(t) grid (0.015 s for
     // the reference sphere): the FMU resamples K onto its first step, so each costs the samples
     // of its own grid (T/h), without the interpolating path's 20x (issue 16)
@@ -67,14 +140,28 @@ fn main() {
         ("still, convolution, h 0.1", 0, 0, 0.1),
     ] {
         unsafe {
-            let c = fmi2Instantiate(c"bench".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), uri.as_ptr(), &cb, 0, 0);
+            let c = fmi2Instantiate(
+                c"bench".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &cb,
+                0,
+                0,
+            );
             assert!(!c.is_null());
             assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
             assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
             let wt = [vr(VarId::Param(Param::WaveType))];
-            assert_eq!(fmi2SetInteger(c, wt.as_ptr(), 1, [wave_type].as_ptr()), Fmi2Status::OK);
+            assert_eq!(
+                fmi2SetInteger(c, wt.as_ptr(), 1, [wave_type].as_ptr()),
+                Fmi2Status::OK
+            );
             let rm = [vr(VarId::Param(Param::RadiationMethod))];
-            assert_eq!(fmi2SetInteger(c, rm.as_ptr(), 1, [method].as_ptr()), Fmi2Status::OK);
+            assert_eq!(
+                fmi2SetInteger(c, rm.as_ptr(), 1, [method].as_ptr()),
+                Fmi2Status::OK
+            );
             assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
             let mut x = [0.0f64; 12];
             let mut y = [0.0f64; 24];
@@ -86,8 +173,14 @@ fn main() {
                     let s = (k as f64 * dt).sin();
                     x[2] = -2.0 + 0.5 * s;
                     x[8] = 0.5 * (k as f64 * dt).cos();
-                    assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 12, x.as_ptr()), Fmi2Status::OK);
-                    assert_eq!(fmi2GetReal(c, outputs.as_ptr(), 24, y.as_mut_ptr()), Fmi2Status::OK);
+                    assert_eq!(
+                        fmi2SetReal(c, inputs.as_ptr(), 12, x.as_ptr()),
+                        Fmi2Status::OK
+                    );
+                    assert_eq!(
+                        fmi2GetReal(c, outputs.as_ptr(), 24, y.as_mut_ptr()),
+                        Fmi2Status::OK
+                    );
                     sink += y[2];
                     assert_eq!(fmi2DoStep(c, *t, dt, 1), Fmi2Status::OK);
                     *t += dt;
@@ -102,7 +195,13 @@ fn main() {
         }
     }
     // The same physics without the ABI: HydroModel::evaluate + commit (still water).
-    let waves = hydrofmu::waves::WaveField::new(hydrofmu::waves::WaveSpec::Still, hydrofmu::waves::Ramp::none(), data.water_depth, data.g).unwrap();
+    let waves = hydrofmu::waves::WaveField::new(
+        hydrofmu::waves::WaveSpec::Still,
+        hydrofmu::waves::Ramp::none(),
+        data.water_depth,
+        data.g,
+    )
+    .unwrap();
     let mut m = hydrofmu::HydroModel::new(data, waves, Default::default()).unwrap();
     let (pairs, len) = (m.radiation().active_pairs(), m.radiation().len());
     let n = m.n_dof();

@@ -16,8 +16,17 @@ use std::time::Instant;
 
 fn replicate(irf: &RadiationIrf, nb: usize) -> RadiationIrf {
     let m = irf.t.len();
-    let k = Array3::from_shape_fn((m, 6 * nb, 6 * nb), |(s, i, j)| if i / 6 == j / 6 { irf.k[[s, i % 6, j % 6]] } else { 0.0 });
-    RadiationIrf { t: irf.t.clone(), k }
+    let k = Array3::from_shape_fn((m, 6 * nb, 6 * nb), |(s, i, j)| {
+        if i / 6 == j / 6 {
+            irf.k[[s, i % 6, j % 6]]
+        } else {
+            0.0
+        }
+    });
+    RadiationIrf {
+        t: irf.t.clone(),
+        k,
+    }
 }
 
 fn main() {
@@ -26,7 +35,10 @@ fn main() {
     let base = d.radiation_irf.clone().expect("file has an IRF");
     let dt = base.dt();
     let steps = 20_000;
-    println!("{:>7} {:>14} {:>14} {:>10}", "bodies", "convolution", "state space", "SS states");
+    println!(
+        "{:>7} {:>14} {:>14} {:>10}",
+        "bodies", "convolution", "state space", "SS states"
+    );
     for nb in 1..=3 {
         let irf = replicate(&base, nb);
         let n = 6 * nb;
@@ -36,7 +48,9 @@ fn main() {
         let mut f = vec![0.0; n];
         let mut state = 1u64;
         let mut rnd = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let mut sink = 0.0;
@@ -58,7 +72,12 @@ fn main() {
             ss.commit(t, &v).unwrap();
         }
         let s_us = t0.elapsed().as_secs_f64() * 1e6 / steps as f64;
-        println!("{nb:>7} {:>11.2} µs {:>11.2} µs {:>10}", c_us, s_us, ss.states());
+        println!(
+            "{nb:>7} {:>11.2} µs {:>11.2} µs {:>10}",
+            c_us,
+            s_us,
+            ss.states()
+        );
         std::hint::black_box(sink);
     }
 }

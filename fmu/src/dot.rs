@@ -96,7 +96,11 @@ mod tests {
         for n in 0..200 {
             let a: Vec<f64> = (0..n).map(|_| rnd() * 1e3).collect();
             let b: Vec<f64> = (0..n).map(|_| rnd() * 1e-2).collect();
-            assert_eq!(dot(&a, &b).to_bits(), dot_portable(&a, &b).to_bits(), "n = {n}");
+            assert_eq!(
+                dot(&a, &b).to_bits(),
+                dot_portable(&a, &b).to_bits(),
+                "n = {n}"
+            );
             let ia: Vec<f64> = (0..n).map(|k| (k as f64) - 50.0).collect();
             let ib: Vec<f64> = (0..n).map(|k| (3 * k % 7) as f64).collect();
             let exact: i64 = (0..n as i64).map(|k| (k - 50) * (3 * k % 7)).sum();
@@ -111,17 +115,27 @@ mod tests {
     #[test]
     fn test_dot_accuracy() {
         let n = 6001;
-        let a: Vec<f64> = (0..n).map(|k| (-(k as f64) * 1e-3).exp() * (k as f64 * 0.01).cos()).collect();
+        let a: Vec<f64> = (0..n)
+            .map(|k| (-(k as f64) * 1e-3).exp() * (k as f64 * 0.01).cos())
+            .collect();
         let b: Vec<f64> = (0..n).map(|k| (k as f64 * 0.0123).sin()).collect();
         let (mut s, mut c) = (0.0f64, 0.0f64);
         for (x, y) in a.iter().zip(&b) {
             let p = x * y;
             let t = s + p;
-            c += if s.abs() >= p.abs() { (s - t) + p } else { (p - t) + s };
+            c += if s.abs() >= p.abs() {
+                (s - t) + p
+            } else {
+                (p - t) + s
+            };
             s = t;
         }
         let exact = s + c;
         let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum();
-        assert!((dot(&a, &b) - exact).abs() <= 1e-14 * scale, "{} vs {exact}", dot(&a, &b));
+        assert!(
+            (dot(&a, &b) - exact).abs() <= 1e-14 * scale,
+            "{} vs {exact}",
+            dot(&a, &b)
+        );
     }
 }

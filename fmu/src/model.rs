@@ -13,7 +13,9 @@ use crate::bem::irf::IrfOptions;
 use crate::bem::BemData;
 use crate::forces::state_space::StateSpaceRadiation;
 use crate::forces::viscous::{Member, ViscousDrag};
-use crate::forces::{Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory};
+use crate::forces::{
+    Excitation, ExcitationError, Hydrostatics, Radiation, RadiationError, RadiationHistory,
+};
 use crate::waves::{Stretching, WaveField};
 use ndarray::Array2;
 
@@ -74,9 +76,18 @@ pub enum ModelError {
     #[error(transparent)]
     Excitation(#[from] ExcitationError),
     #[error("{what} has {got} values, expected 6 per body × {bodies} bodies = {want}")]
-    Length { what: &'static str, got: usize, want: usize, bodies: usize },
+    Length {
+        what: &'static str,
+        got: usize,
+        want: usize,
+        bodies: usize,
+    },
     #[error("{what}[{index}] = {value} is not finite")]
-    NonFinite { what: &'static str, index: usize, value: f64 },
+    NonFinite {
+        what: &'static str,
+        index: usize,
+        value: f64,
+    },
     #[error("time t = {0} is not finite")]
     Time(f64),
     #[error("state-space radiation: {0}")]
@@ -96,7 +107,13 @@ pub struct HydroForces {
 
 impl HydroForces {
     pub fn zeros(n_dof: usize) -> Self {
-        HydroForces { total: vec![0.0; n_dof], hydrostatic: vec![0.0; n_dof], radiation: vec![0.0; n_dof], excitation: vec![0.0; n_dof], viscous: vec![0.0; n_dof] }
+        HydroForces {
+            total: vec![0.0; n_dof],
+            hydrostatic: vec![0.0; n_dof],
+            radiation: vec![0.0; n_dof],
+            excitation: vec![0.0; n_dof],
+            viscous: vec![0.0; n_dof],
+        }
     }
 }
 
@@ -122,23 +139,53 @@ pub struct HydroModel {
 impl HydroModel {
     /// Builds the model. `waves` must have been built with the file's depth and g
     /// (see [`WaveField::new`]).
-    pub fn new(bem: BemData, waves: WaveField, options: HydroModelOptions) -> Result<Self, ModelError> {
+    pub fn new(
+        bem: BemData,
+        waves: WaveField,
+        options: HydroModelOptions,
+    ) -> Result<Self, ModelError> {
         let hydrostatics = Hydrostatics::new(&bem);
         // K(t) computed once (when the options ask for it or the file has none) for the
         // convolution, the state-space fit and the undecayed-kernel check
-        let irf = crate::bem::irf::RadiationIrf::resolve(&bem, options.radiation_irf.as_ref()).map_err(crate::forces::radiation::RadiationError::Options)?;
+        let irf = crate::bem::irf::RadiationIrf::resolve(&bem, options.radiation_irf.as_ref())
+            .map_err(crate::forces::radiation::RadiationError::Options)?;
         let mut radiation = Radiation::from_irf(&irf, bem.n_dof());
         radiation.set_rest_relative(options.radiation_rest_relative);
         let undecayed = (irf.undecayed(), irf.t.last().copied().unwrap_or(0.0));
         let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
         let state_space = match options.radiation_method {
             RadiationMethod::Convolution => None,
-            RadiationMethod::StateSpace => Some(StateSpaceRadiation::new(&irf, bem.n_dof()).map_err(|e| ModelError::StateSpace(format!("{}: {e}", bem.source.display())))?),
+            RadiationMethod::StateSpace => {
+                Some(StateSpaceRadiation::new(&irf, bem.n_dof()).map_err(|e| {
+                    ModelError::StateSpace(format!("{}: {e}", bem.source.display()))
+                })?)
+            }
         };
         let refs: Vec<[f64; 3]> = bem.bodies.iter().map(|b| b.cg).collect();
-        let viscous = ViscousDrag::new(&refs, options.quadratic_drag.clone(), &options.members, bem.rho, options.stretching);
-        let viscous = if viscous.is_empty() { None } else { Some(viscous) };
-        Ok(HydroModel { bem, waves, options, hydrostatics, radiation, state_space, excitation, eta_cache: None, undecayed, viscous })
+        let viscous = ViscousDrag::new(
+            &refs,
+            options.quadratic_drag.clone(),
+            &options.members,
+            bem.rho,
+            options.stretching,
+        );
+        let viscous = if viscous.is_empty() {
+            None
+        } else {
+            Some(viscous)
+        };
+        Ok(HydroModel {
+            bem,
+            waves,
+            options,
+            hydrostatics,
+            radiation,
+            state_space,
+            excitation,
+            eta_cache: None,
+            undecayed,
+            viscous,
+        })
     }
 
     /// The diagonal kernels of the K(t) in use that have not decayed by its end
@@ -173,7 +220,10 @@ impl HydroModel {
     /// The viscous loads' damping Jacobian R = −∂F/∂V (6×6) of body `b` at the last
     /// [`HydroModel::evaluate`]; zero without viscous loads.
     pub fn viscous_damping(&self, b: usize) -> [[f64; 6]; 6] {
-        self.viscous.as_ref().map(|v| v.damping(Some(&self.waves), b)).unwrap_or([[0.0; 6]; 6])
+        self.viscous
+            .as_ref()
+            .map(|v| v.damping(Some(&self.waves), b))
+            .unwrap_or([[0.0; 6]; 6])
     }
     pub fn n_dof(&self) -> usize {
         self.bem.n_dof()
@@ -186,7 +236,9 @@ impl HydroModel {
 
     /// Equilibrium positions of all bodies, 6N.
     pub fn equilibrium_positions(&self) -> Vec<f64> {
-        (0..self.n_bodies()).flat_map(|b| self.equilibrium(b)).collect()
+        (0..self.n_bodies())
+            .flat_map(|b| self.equilibrium(b))
+            .collect()
     }
 
     /// A∞ (6N×6N, kg, kg·m, kg·m²) with its full body-to-body blocks — for the mass matrix.
@@ -207,10 +259,19 @@ impl HydroModel {
     fn check(&self, what: &'static str, v: &[f64]) -> Result<(), ModelError> {
         let want = self.n_dof();
         if v.len() != want {
-            return Err(ModelError::Length { what, got: v.len(), want, bodies: self.n_bodies() });
+            return Err(ModelError::Length {
+                what,
+                got: v.len(),
+                want,
+                bodies: self.n_bodies(),
+            });
         }
         if let Some((index, value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(ModelError::NonFinite { what, index, value: *value });
+            return Err(ModelError::NonFinite {
+                what,
+                index,
+                value: *value,
+            });
         }
         Ok(())
     }
@@ -219,7 +280,14 @@ impl HydroModel {
     /// `added_mass_in_force`) accelerations `a`, each 6N long, world frame, about each body's
     /// reference point. `total` = hydrostatic + radiation + excitation (− A∞ a when
     /// `added_mass_in_force`). No side effect on the history.
-    pub fn evaluate(&mut self, t: f64, q: &[f64], v: &[f64], a: Option<&[f64]>, out: &mut HydroForces) -> Result<(), ModelError> {
+    pub fn evaluate(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        a: Option<&[f64]>,
+        out: &mut HydroForces,
+    ) -> Result<(), ModelError> {
         if !t.is_finite() {
             return Err(ModelError::Time(t));
         }
@@ -229,22 +297,38 @@ impl HydroModel {
             self.check("acceleration", a)?;
         }
         let n = self.n_dof();
-        for buf in [&mut out.total, &mut out.hydrostatic, &mut out.radiation, &mut out.excitation, &mut out.viscous] {
+        for buf in [
+            &mut out.total,
+            &mut out.hydrostatic,
+            &mut out.radiation,
+            &mut out.excitation,
+            &mut out.viscous,
+        ] {
             buf.resize(n, 0.0);
         }
         self.hydrostatics.force(q, &mut out.hydrostatic);
         match &mut self.state_space {
-            Some(ss) => ss.force(t, v, &mut out.radiation).map_err(ModelError::StateSpace)?,
+            Some(ss) => ss
+                .force(t, v, &mut out.radiation)
+                .map_err(ModelError::StateSpace)?,
             None => self.radiation.force(t, v, &mut out.radiation)?,
         }
         if self.options.excitation_direct {
             // the direct sum, or the table of `prepare_excitation_table` on its grid: both pure
             // functions of (t, q)
-            self.excitation.force_tabulated(&self.waves, t, q, &mut out.excitation);
-            self.eta_cache = self.excitation.elevation_tabulated(&self.waves, t).map(|eta| (t, eta));
+            self.excitation
+                .force_tabulated(&self.waves, t, q, &mut out.excitation);
+            self.eta_cache = self
+                .excitation
+                .elevation_tabulated(&self.waves, t)
+                .map(|eta| (t, eta));
         } else {
-            self.excitation.force(&self.waves, t, q, &mut out.excitation);
-            self.eta_cache = self.excitation.elevation_at_origin(&self.waves, t).map(|eta| (t, eta));
+            self.excitation
+                .force(&self.waves, t, q, &mut out.excitation);
+            self.eta_cache = self
+                .excitation
+                .elevation_at_origin(&self.waves, t)
+                .map(|eta| (t, eta));
         }
         for i in 0..n {
             out.total[i] = out.hydrostatic[i] + out.radiation[i] + out.excitation[i];
@@ -308,7 +392,8 @@ impl HydroModel {
                 if h.state_space.is_empty() && !ss.fits().is_empty() {
                     return Err(ModelError::StateSpace("the saved radiation history is a convolution ring; this model uses radiation.method = state_space".into()));
                 }
-                ss.restore(&h.state_space, h.t_c, &h.v_c, h.committed_once).map_err(ModelError::StateSpace)?;
+                ss.restore(&h.state_space, h.t_c, &h.v_c, h.committed_once)
+                    .map_err(ModelError::StateSpace)?;
             }
             None => {
                 if !h.state_space.is_empty() {

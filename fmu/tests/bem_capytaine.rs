@@ -24,14 +24,21 @@ fn reference_dir(test: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped", dir.display());
+        eprintln!(
+            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
+            dir.display()
+        );
         None
     }
 }
 
 fn capy_file(test: &str, case: &str) -> Option<PathBuf> {
     let p = reference_dir(test)?.join(format!("bem/capytaine/{case}/{case}_hydrodynamics.nc"));
-    assert!(p.is_file(), "{test}: reference folder present but {} is missing", p.display());
+    assert!(
+        p.is_file(),
+        "{test}: reference folder present but {} is missing",
+        p.display()
+    );
     Some(p)
 }
 
@@ -62,7 +69,9 @@ fn scratch(test: &str) -> Scratch {
 }
 
 fn nearest(omega: &[f64], w: f64) -> usize {
-    (0..omega.len()).min_by(|&a, &b| (omega[a] - w).abs().total_cmp(&(omega[b] - w).abs())).unwrap()
+    (0..omega.len())
+        .min_by(|&a, &b| (omega[a] - w).abs().total_cmp(&(omega[b] - w).abs()))
+        .unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -81,7 +90,9 @@ fn rel(a: f64, b: f64) -> f64 {
 /// Hydrostatics.dat next to the file (XG z = −2, XF z = −1.8736, V = 261.364 m³).
 #[test]
 fn test_bem_capytaine_sphere() {
-    let Some(f) = capy_file("test_bem_capytaine_sphere", "sphere") else { return };
+    let Some(f) = capy_file("test_bem_capytaine_sphere", "sphere") else {
+        return;
+    };
     let d = capytaine::read(&f).unwrap();
     assert_eq!(d.code, "Capytaine");
     assert_eq!(d.n_bodies(), 1);
@@ -90,24 +101,45 @@ fn test_bem_capytaine_sphere() {
     // those frequencies are dropped, with a warning.
     assert_eq!(d.omega.len(), 417);
     assert!((d.omega[0] - 0.08).abs() < 1e-12 && (d.omega[416] - 8.4).abs() < 1e-12);
-    assert!(d.warnings.iter().any(|w| w.contains("dropped 3 frequencies")), "{:?}", d.warnings);
+    assert!(
+        d.warnings
+            .iter()
+            .any(|w| w.contains("dropped 3 frequencies")),
+        "{:?}",
+        d.warnings
+    );
     assert_eq!(d.headings, vec![0.0]);
     assert_eq!((d.rho, d.g), (1000.0, 9.81));
     assert_eq!(d.water_depth, Some(50.0));
     let b = &d.bodies[0];
-    assert!(rel(b.k_hs[[2, 2]], 7.70e5) < 0.01, "K33 = {}", b.k_hs[[2, 2]]);
+    assert!(
+        rel(b.k_hs[[2, 2]], 7.70e5) < 0.01,
+        "K33 = {}",
+        b.k_hs[[2, 2]]
+    );
     assert_eq!(b.cg, [0.0, 0.0, -2.0]);
     assert_eq!(b.cb, Some([0.0, 0.0, -1.8736]));
     assert!((b.disp_vol - 261.364).abs() < 1e-3, "V = {}", b.disp_vol);
     let i = nearest(&d.omega, 1.0);
     let (a33, b33) = (d.added_mass[[i, 2, 2]], d.radiation_damping[[i, 2, 2]]);
-    eprintln!("sphere: A33(1) = {a33:.1} kg, B33(1) = {b33:.1} N s/m, A∞33 = {:.1} kg", d.added_mass_inf[[2, 2]]);
+    eprintln!(
+        "sphere: A33(1) = {a33:.1} kg, B33(1) = {b33:.1} N s/m, A∞33 = {:.1} kg",
+        d.added_mass_inf[[2, 2]]
+    );
     assert!(rel(a33, 1.53e5) < 0.03, "A33(1) = {a33}");
     assert!(rel(b33, 8.9e4) < 0.03, "B33(1) = {b33}");
     // No ω = ∞ in the file: A∞ comes from Ogilvie's relation, and the reader says so. WAMIT's
     // A∞33 for this sphere is 130 877 kg (reference README); 3 % covers mesh and the truncated tail.
-    assert!(d.warnings.iter().any(|w| w.contains("Ogilvie")), "{:?}", d.warnings);
-    assert!(rel(d.added_mass_inf[[2, 2]], 130_877.0) < 0.03, "A∞33 = {}", d.added_mass_inf[[2, 2]]);
+    assert!(
+        d.warnings.iter().any(|w| w.contains("Ogilvie")),
+        "{:?}",
+        d.warnings
+    );
+    assert!(
+        rel(d.added_mass_inf[[2, 2]], 130_877.0) < 0.03,
+        "A∞33 = {}",
+        d.added_mass_inf[[2, 2]]
+    );
     // Surge–pitch coupling about the CG below the waterline: A15 = A51 (symmetry of the radiation
     // matrices survives the transpose to [force, motion]).
     assert!(rel(d.added_mass[[i, 0, 4]], d.added_mass[[i, 4, 0]]) < 1e-6);
@@ -119,7 +151,9 @@ fn test_bem_capytaine_sphere() {
 /// (float (0, 0, −0.72), spar (0, 0, −21.29)).
 #[test]
 fn test_bem_capytaine_rm3() {
-    let Some(f) = capy_file("test_bem_capytaine_rm3", "rm3") else { return };
+    let Some(f) = capy_file("test_bem_capytaine_rm3", "rm3") else {
+        return;
+    };
     let d = capytaine::read(&f).unwrap();
     let names: Vec<&str> = d.bodies.iter().map(|b| b.name.as_str()).collect();
     assert_eq!(names, ["rm3_float", "rm3_spar"]);
@@ -137,18 +171,26 @@ fn test_bem_capytaine_rm3() {
     let i = nearest(&d.omega, 1.0);
     let (c, ct) = (d.added_mass[[i, 2, 8]], d.added_mass[[i, 8, 2]]);
     eprintln!("rm3: warnings {:#?}", d.warnings);
-    eprintln!("rm3: A(float heave, spar heave)(1) = {c:.1} kg, transpose {ct:.1}; B = {:.1}", d.radiation_damping[[i, 2, 8]]);
+    eprintln!(
+        "rm3: A(float heave, spar heave)(1) = {c:.1} kg, transpose {ct:.1}; B = {:.1}",
+        d.radiation_damping[[i, 2, 8]]
+    );
     // Both coupling terms are there. They are not equal in this file (9.69e3 vs −3.78e4 kg at
     // ω = 1; WAMIT rm3.1 has A39 ≈ A93 ≈ −3.07e4 kg): the asymmetry is the file's, not the
     // reader's (the transpose itself is checked in test_bem_capytaine_omega_inf_and_zero).
-    assert!(c.abs() > 1e3 && ct.abs() > 1e3, "coupling A[2, 8] = {c}, A[8, 2] = {ct}");
+    assert!(
+        c.abs() > 1e3 && ct.abs() > 1e3,
+        "coupling A[2, 8] = {c}, A[8, 2] = {ct}"
+    );
     assert!(d.added_mass_inf[[2, 8]].abs() > 1e3);
 }
 
 /// OSWEC flap + base, depth 10.9 m, 500 ω, 10 headings 0…90°.
 #[test]
 fn test_bem_capytaine_oswec() {
-    let Some(f) = capy_file("test_bem_capytaine_oswec", "oswec") else { return };
+    let Some(f) = capy_file("test_bem_capytaine_oswec", "oswec") else {
+        return;
+    };
     let d = capytaine::read(&f).unwrap();
     let names: Vec<&str> = d.bodies.iter().map(|b| b.name.as_str()).collect();
     assert_eq!(names, ["oswec_flap", "oswec_base_shift"]);
@@ -173,21 +215,53 @@ fn test_bem_capytaine_oswec() {
 /// kh ≈ 5).
 #[test]
 fn test_bem_capytaine_excitation_conjugated() {
-    let Some(refdir) = reference_dir("test_bem_capytaine_excitation_conjugated") else { return };
+    let Some(refdir) = reference_dir("test_bem_capytaine_excitation_conjugated") else {
+        return;
+    };
     let d = capytaine::read(&refdir.join("bem/capytaine/sphere/sphere_hydrodynamics.nc")).unwrap();
     let h5 = hdf5::File::open(refdir.join("bem/bemio/sphere_wamit.h5")).unwrap();
-    let w: Vec<f64> = h5.dataset("simulation_parameters/w").unwrap().read_raw().unwrap();
-    let rho: Vec<f64> = h5.dataset("simulation_parameters/rho").unwrap().read_raw().unwrap();
-    let g: Vec<f64> = h5.dataset("simulation_parameters/g").unwrap().read_raw().unwrap();
-    let re = h5.dataset("body1/hydro_coeffs/excitation/re").unwrap().read_dyn::<f64>().unwrap();
-    let im = h5.dataset("body1/hydro_coeffs/excitation/im").unwrap().read_dyn::<f64>().unwrap();
+    let w: Vec<f64> = h5
+        .dataset("simulation_parameters/w")
+        .unwrap()
+        .read_raw()
+        .unwrap();
+    let rho: Vec<f64> = h5
+        .dataset("simulation_parameters/rho")
+        .unwrap()
+        .read_raw()
+        .unwrap();
+    let g: Vec<f64> = h5
+        .dataset("simulation_parameters/g")
+        .unwrap()
+        .read_raw()
+        .unwrap();
+    let re = h5
+        .dataset("body1/hydro_coeffs/excitation/re")
+        .unwrap()
+        .read_dyn::<f64>()
+        .unwrap();
+    let im = h5
+        .dataset("body1/hydro_coeffs/excitation/im")
+        .unwrap()
+        .read_dyn::<f64>()
+        .unwrap();
     for target in [0.5, 1.0, 1.5] {
         let iw = nearest(&w, target);
         let xw = num_complex::Complex64::new(re[[2, 0, iw]], im[[2, 0, iw]]) * rho[0] * g[0];
         let xc = d.excitation[[2, 0, nearest(&d.omega, target)]];
         eprintln!("ω = {target}: WAMIT {xw:.1}, Capytaine (conjugated) {xc:.1}");
-        assert!(rel(xc.norm(), xw.norm()) < 0.02, "ω = {target}: |X| {} vs {}", xc.norm(), xw.norm());
-        assert!((xc.arg() - xw.arg()).abs().to_degrees() < 1.0, "ω = {target}: phase {} vs {}", xc.arg(), xw.arg());
+        assert!(
+            rel(xc.norm(), xw.norm()) < 0.02,
+            "ω = {target}: |X| {} vs {}",
+            xc.norm(),
+            xw.norm()
+        );
+        assert!(
+            (xc.arg() - xw.arg()).abs().to_degrees() < 1.0,
+            "ω = {target}: phase {} vs {}",
+            xc.arg(),
+            xw.arg()
+        );
         assert!(xc.im > 0.0 && xw.im > 0.0);
     }
 }
@@ -207,11 +281,16 @@ struct NcVar {
 fn rewrite(src: &Path, dst: &Path, edit: impl FnOnce(&mut Vec<NcVar>, &mut Vec<(String, usize)>)) {
     let mut r = netcdf3::FileReader::open(src).unwrap();
     let ds = r.data_set();
-    let mut dims: Vec<(String, usize)> = ds.get_dims().iter().map(|d| (d.name(), d.size())).collect();
+    let mut dims: Vec<(String, usize)> =
+        ds.get_dims().iter().map(|d| (d.name(), d.size())).collect();
     let mut vars: Vec<NcVar> = ds
         .get_vars()
         .iter()
-        .map(|v| NcVar { name: v.name().to_string(), dims: v.dim_names(), data: netcdf3::DataVector::I8(vec![]) })
+        .map(|v| NcVar {
+            name: v.name().to_string(),
+            dims: v.dim_names(),
+            data: netcdf3::DataVector::I8(vec![]),
+        })
         .collect();
     for v in vars.iter_mut() {
         v.data = r.read_var(&v.name).unwrap();
@@ -253,7 +332,10 @@ fn f64s(v: &mut NcVar) -> &mut Vec<f64> {
 }
 
 /// Writes an edited copy of the sphere file and reads it back.
-fn corrupted(test: &str, edit: impl FnOnce(&mut Vec<NcVar>, &mut Vec<(String, usize)>)) -> Option<(PathBuf, Result<BemData, BemError>)> {
+fn corrupted(
+    test: &str,
+    edit: impl FnOnce(&mut Vec<NcVar>, &mut Vec<(String, usize)>),
+) -> Option<(PathBuf, Result<BemData, BemError>)> {
     let src = capy_file(test, "sphere")?;
     let dir = scratch(test);
     let dst = dir.join("sphere_edited.nc");
@@ -264,8 +346,14 @@ fn corrupted(test: &str, edit: impl FnOnce(&mut Vec<NcVar>, &mut Vec<(String, us
 
 fn assert_names(err: &BemError, variable: &str, file: &Path) {
     let msg = err.to_string();
-    assert!(msg.contains(variable), "message does not name `{variable}`: {msg}");
-    assert!(msg.contains(&file.display().to_string()), "message does not name the file: {msg}");
+    assert!(
+        msg.contains(variable),
+        "message does not name `{variable}`: {msg}"
+    );
+    assert!(
+        msg.contains(&file.display().to_string()),
+        "message does not name the file: {msg}"
+    );
 }
 
 /// An unedited copy (without the sidecar files next to it) reads the same numbers, and the reader
@@ -273,8 +361,12 @@ fn assert_names(err: &BemError, variable: &str, file: &Path) {
 #[test]
 fn test_bem_capytaine_roundtrip_without_sidecar() {
     let t = "test_bem_capytaine_roundtrip_without_sidecar";
-    let Some(orig) = capy_file(t, "sphere") else { return };
-    let Some((copy, r)) = corrupted(t, |_, _| {}) else { return };
+    let Some(orig) = capy_file(t, "sphere") else {
+        return;
+    };
+    let Some((copy, r)) = corrupted(t, |_, _| {}) else {
+        return;
+    };
     let (a, b) = (capytaine::read(&orig).unwrap(), r.unwrap());
     assert_eq!(a.added_mass, b.added_mass);
     assert_eq!(a.radiation_damping, b.radiation_damping);
@@ -293,7 +385,11 @@ fn test_bem_capytaine_roundtrip_without_sidecar() {
 
 #[test]
 fn test_bem_capytaine_missing_variable() {
-    let Some((f, r)) = corrupted("test_bem_capytaine_missing_variable", |vars, _| vars.retain(|v| v.name != "radiation_damping")) else { return };
+    let Some((f, r)) = corrupted("test_bem_capytaine_missing_variable", |vars, _| {
+        vars.retain(|v| v.name != "radiation_damping")
+    }) else {
+        return;
+    };
     let e = r.unwrap_err();
     assert!(matches!(e, BemError::Missing { .. }), "{e}");
     assert_names(&e, "radiation_damping", &f);
@@ -350,7 +446,11 @@ fn test_bem_capytaine_extra_axis() {
 
 #[test]
 fn test_bem_capytaine_nan() {
-    let Some((f, r)) = corrupted("test_bem_capytaine_nan", |vars, _| f64s(var(vars, "added_mass"))[6 * 6 * 100 + 14] = f64::NAN) else { return };
+    let Some((f, r)) = corrupted("test_bem_capytaine_nan", |vars, _| {
+        f64s(var(vars, "added_mass"))[6 * 6 * 100 + 14] = f64::NAN
+    }) else {
+        return;
+    };
     let e = r.unwrap_err();
     assert!(matches!(e, BemError::NonFinite { .. }), "{e}");
     assert_names(&e, "added_mass", &f);
@@ -358,7 +458,11 @@ fn test_bem_capytaine_nan() {
 
 #[test]
 fn test_bem_capytaine_nan_excitation() {
-    let Some((f, r)) = corrupted("test_bem_capytaine_nan_excitation", |vars, _| f64s(var(vars, "excitation_force"))[420 * 6 + 100 * 6 + 2] = f64::NAN) else { return };
+    let Some((f, r)) = corrupted("test_bem_capytaine_nan_excitation", |vars, _| {
+        f64s(var(vars, "excitation_force"))[420 * 6 + 100 * 6 + 2] = f64::NAN
+    }) else {
+        return;
+    };
     let e = r.unwrap_err();
     assert!(matches!(e, BemError::NonFinite { .. }), "{e}");
     assert_names(&e, "excitation_force", &f);
@@ -366,7 +470,11 @@ fn test_bem_capytaine_nan_excitation() {
 
 #[test]
 fn test_bem_capytaine_nan_omega() {
-    let Some((f, r)) = corrupted("test_bem_capytaine_nan_omega", |vars, _| f64s(var(vars, "omega"))[7] = f64::NAN) else { return };
+    let Some((f, r)) = corrupted("test_bem_capytaine_nan_omega", |vars, _| {
+        f64s(var(vars, "omega"))[7] = f64::NAN
+    }) else {
+        return;
+    };
     let e = r.unwrap_err();
     assert!(matches!(e, BemError::NonFinite { .. }), "{e}");
     assert_names(&e, "omega", &f);
@@ -375,9 +483,16 @@ fn test_bem_capytaine_nan_omega() {
 /// Two frequencies swapped.
 #[test]
 fn test_bem_capytaine_omega_not_increasing() {
-    let Some((f, r)) = corrupted("test_bem_capytaine_omega_not_increasing", |vars, _| f64s(var(vars, "omega")).swap(10, 11)) else { return };
+    let Some((f, r)) = corrupted("test_bem_capytaine_omega_not_increasing", |vars, _| {
+        f64s(var(vars, "omega")).swap(10, 11)
+    }) else {
+        return;
+    };
     let e = r.unwrap_err();
-    assert!(matches!(e, BemError::NotIncreasing { index: 11, .. }), "{e}");
+    assert!(
+        matches!(e, BemError::NotIncreasing { index: 11, .. }),
+        "{e}"
+    );
     assert_names(&e, "omega", &f);
 }
 
@@ -395,7 +510,11 @@ fn test_bem_capytaine_omega_inf_and_zero() {
             a[(nw - 1) * 36 + k] = k as f64;
         }
         // Capytaine leaves the diffraction results at ω = ∞ and 0 undefined.
-        for name in ["excitation_force", "diffraction_force", "Froude_Krylov_force"] {
+        for name in [
+            "excitation_force",
+            "diffraction_force",
+            "Froude_Krylov_force",
+        ] {
             let x = f64s(var(vars, name));
             for c in 0..2 {
                 for i in 0..6 {
@@ -448,11 +567,17 @@ fn test_bem_capytaine_unopenable() {
     let junk = dir.join("junk.nc");
     std::fs::write(&junk, b"this is not NetCDF").unwrap();
     let e = capytaine::read(&junk).unwrap_err();
-    assert!(matches!(e, BemError::Open { .. }) && e.to_string().contains("junk.nc"), "{e}");
+    assert!(
+        matches!(e, BemError::Open { .. }) && e.to_string().contains("junk.nc"),
+        "{e}"
+    );
     let trunc = dir.join("truncated.nc");
     std::fs::write(&trunc, b"CDF\x02\x00\x00").unwrap();
     let e = capytaine::read(&trunc).unwrap_err();
-    assert!(matches!(e, BemError::Open { .. }) && e.to_string().contains("truncated.nc"), "{e}");
+    assert!(
+        matches!(e, BemError::Open { .. }) && e.to_string().contains("truncated.nc"),
+        "{e}"
+    );
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -462,7 +587,9 @@ fn test_bem_capytaine_unopenable() {
 /// The venv Python (`$HYDRO_PYTHON`, default `<workspace>/.venv/bin/python`) if it can import
 /// xarray and h5netcdf.
 fn python_with_h5netcdf() -> Option<PathBuf> {
-    let py = std::env::var_os("HYDRO_PYTHON").map(PathBuf::from).unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
+    let py = std::env::var_os("HYDRO_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
     let ok = std::process::Command::new(&py)
         .args(["-c", "import xarray, h5netcdf"])
         .stderr(std::process::Stdio::null())
@@ -480,7 +607,9 @@ fn python_with_h5netcdf() -> Option<PathBuf> {
 #[test]
 fn test_bem_capytaine_netcdf4() {
     let t = "test_bem_capytaine_netcdf4";
-    let Some(refdir) = reference_dir(t) else { return };
+    let Some(refdir) = reference_dir(t) else {
+        return;
+    };
     let Some(py) = python_with_h5netcdf() else {
         eprintln!("{t}: no Python with xarray + h5netcdf (set HYDRO_PYTHON); skipped");
         return;
@@ -509,11 +638,23 @@ fn test_bem_capytaine_netcdf4() {
             vlen = vlen.display().to_string(),
             dimlist = dimlist.display().to_string()
         );
-        let out = std::process::Command::new(&py).args(["-c", &script]).output().unwrap();
-        assert!(out.status.success(), "{t}: python failed: {}", String::from_utf8_lossy(&out.stderr));
+        let out = std::process::Command::new(&py)
+            .args(["-c", &script])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{t}: python failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let a = capytaine::read(&src).unwrap();
         for f in [&chars, &vlen, &dimlist] {
-            assert_eq!(&std::fs::read(f).unwrap()[..4], b"\x89HDF", "{} is not HDF5", f.display());
+            assert_eq!(
+                &std::fs::read(f).unwrap()[..4],
+                b"\x89HDF",
+                "{} is not HDF5",
+                f.display()
+            );
             let b = capytaine::read(f).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(a.omega, b.omega);
             assert_eq!(a.headings, b.headings);
@@ -523,7 +664,12 @@ fn test_bem_capytaine_netcdf4() {
             assert_eq!(a.radiation_damping, b.radiation_damping);
             assert_eq!(a.added_mass_inf, b.added_mass_inf);
             assert_eq!(a.excitation, b.excitation);
-            let names = |d: &BemData| d.bodies.iter().map(|x| (x.name.clone(), x.k_hs.clone())).collect::<Vec<_>>();
+            let names = |d: &BemData| {
+                d.bodies
+                    .iter()
+                    .map(|x| (x.name.clone(), x.k_hs.clone()))
+                    .collect::<Vec<_>>()
+            };
             assert_eq!(names(&a), names(&b));
         }
     }
@@ -570,7 +716,9 @@ with open(f"{out_dir}/expected.txt", "w") as f:
 #[test]
 fn test_bem_capytaine_v3_files() {
     let t = "test_bem_capytaine_v3_files";
-    let py = std::env::var_os("HYDRO_PYTHON").map(PathBuf::from).unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
+    let py = std::env::var_os("HYDRO_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
     let has = std::process::Command::new(&py)
         .args(["-c", "import capytaine, xarray, h5netcdf, scipy"])
         .stderr(std::process::Stdio::null())
@@ -578,23 +726,43 @@ fn test_bem_capytaine_v3_files() {
         .map(|s| s.success())
         .unwrap_or(false);
     if !has {
-        eprintln!("{t}: no Python with capytaine + xarray + h5netcdf + scipy (set HYDRO_PYTHON); skipped");
+        eprintln!(
+            "{t}: no Python with capytaine + xarray + h5netcdf + scipy (set HYDRO_PYTHON); skipped"
+        );
         return;
     }
     let dir = scratch(t);
-    let out = std::process::Command::new(&py).args(["-c", CAPYTAINE3_SCRIPT]).arg(&*dir).output().unwrap();
-    assert!(out.status.success(), "{t}: capytaine script failed: {}", String::from_utf8_lossy(&out.stderr));
-    let expected: std::collections::HashMap<String, Vec<f64>> = std::fs::read_to_string(dir.join("expected.txt"))
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let mut it = l.split_whitespace();
-            (it.next().unwrap().to_string(), it.map(|x| x.parse().unwrap()).collect())
-        })
-        .collect();
-    assert!(expected["labels_ok"].iter().all(|v| *v == 1.0), "dof labels not in the standard order");
+    let out = std::process::Command::new(&py)
+        .args(["-c", CAPYTAINE3_SCRIPT])
+        .arg(&*dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{t}: capytaine script failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let expected: std::collections::HashMap<String, Vec<f64>> =
+        std::fs::read_to_string(dir.join("expected.txt"))
+            .unwrap()
+            .lines()
+            .map(|l| {
+                let mut it = l.split_whitespace();
+                (
+                    it.next().unwrap().to_string(),
+                    it.map(|x| x.parse().unwrap()).collect(),
+                )
+            })
+            .collect();
+    assert!(
+        expected["labels_ok"].iter().all(|v| *v == 1.0),
+        "dof labels not in the standard order"
+    );
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
-    for (f, magic) in [("two_spheres_nc4.nc", &b"\x89HDF"[..]), ("two_spheres_nc3.nc", &b"CDF\x02"[..])] {
+    for (f, magic) in [
+        ("two_spheres_nc4.nc", &b"\x89HDF"[..]),
+        ("two_spheres_nc3.nc", &b"CDF\x02"[..]),
+    ] {
         let f = dir.join(f);
         assert_eq!(&std::fs::read(&f).unwrap()[..4], magic);
         let d = capytaine::read(&f).unwrap_or_else(|e| panic!("{e}"));
@@ -604,31 +772,69 @@ fn test_bem_capytaine_v3_files() {
         assert_eq!(d.omega, vec![0.5, 1.0, 2.0]);
         assert_eq!(d.headings.len(), 2);
         assert_eq!(d.water_depth, None);
-        assert!(!d.warnings.iter().any(|w| w.contains("Ogilvie")), "{:?}", d.warnings);
+        assert!(
+            !d.warnings.iter().any(|w| w.contains("Ogilvie")),
+            "{:?}",
+            d.warnings
+        );
         for i in 0..12 {
             for j in 0..12 {
-                assert!(close(d.added_mass_inf[[i, j]], expected["A_inf"][12 * i + j]), "A∞[{i}, {j}] in {}", f.display());
-                assert!(close(d.added_mass[[1, i, j]], expected["A_1"][12 * i + j]), "A(1)[{i}, {j}] in {}", f.display());
-                assert!(close(d.radiation_damping[[1, i, j]], expected["B_1"][12 * i + j]), "B(1)[{i}, {j}]");
+                assert!(
+                    close(d.added_mass_inf[[i, j]], expected["A_inf"][12 * i + j]),
+                    "A∞[{i}, {j}] in {}",
+                    f.display()
+                );
+                assert!(
+                    close(d.added_mass[[1, i, j]], expected["A_1"][12 * i + j]),
+                    "A(1)[{i}, {j}] in {}",
+                    f.display()
+                );
+                assert!(
+                    close(d.radiation_damping[[1, i, j]], expected["B_1"][12 * i + j]),
+                    "B(1)[{i}, {j}]"
+                );
             }
         }
         for h in 0..2 {
             for i in 0..12 {
                 let x = d.excitation[[i, h, 1]];
-                assert!(close(x.re, expected["X_1_re"][12 * h + i]) && close(x.im, -expected["X_1_im"][12 * h + i]), "X(1)[{i}, {h}] in {}", f.display());
+                assert!(
+                    close(x.re, expected["X_1_re"][12 * h + i])
+                        && close(x.im, -expected["X_1_im"][12 * h + i]),
+                    "X(1)[{i}, {h}] in {}",
+                    f.display()
+                );
             }
         }
         for (b, body) in d.bodies.iter().enumerate() {
-            assert_eq!(body.cg.to_vec(), expected["rotation_center"][3 * b..3 * b + 3].to_vec());
-            assert_eq!(body.cb.unwrap().to_vec(), expected["center_of_buoyancy"][3 * b..3 * b + 3].to_vec());
-            assert!(close(body.disp_vol, expected["disp_mass"][b] / expected["rho"][0]));
+            assert_eq!(
+                body.cg.to_vec(),
+                expected["rotation_center"][3 * b..3 * b + 3].to_vec()
+            );
+            assert_eq!(
+                body.cb.unwrap().to_vec(),
+                expected["center_of_buoyancy"][3 * b..3 * b + 3].to_vec()
+            );
+            assert!(close(
+                body.disp_vol,
+                expected["disp_mass"][b] / expected["rho"][0]
+            ));
             for i in 0..6 {
                 for j in 0..6 {
-                    assert_eq!(body.k_hs[[i, j]], expected["K"][12 * (6 * b + i) + 6 * b + j]);
+                    assert_eq!(
+                        body.k_hs[[i, j]],
+                        expected["K"][12 * (6 * b + i) + 6 * b + j]
+                    );
                 }
             }
         }
         // The rotation centre (z = −0.2) is not the centre of mass (z = −0.3): said so.
-        assert!(d.warnings.iter().any(|w| w.contains("rotation_center") && w.contains("centre of gravity")), "{:?}", d.warnings);
+        assert!(
+            d.warnings
+                .iter()
+                .any(|w| w.contains("rotation_center") && w.contains("centre of gravity")),
+            "{:?}",
+            d.warnings
+        );
     }
 }

@@ -25,14 +25,21 @@ fn reference_dir(test: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped", dir.display());
+        eprintln!(
+            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
+            dir.display()
+        );
         None
     }
 }
 
 fn ref_file(test: &str, rel: &str) -> Option<PathBuf> {
     let p = reference_dir(test)?.join(rel);
-    assert!(p.is_file(), "{test}: reference folder present but {} is missing", p.display());
+    assert!(
+        p.is_file(),
+        "{test}: reference folder present but {} is missing",
+        p.display()
+    );
     Some(p)
 }
 
@@ -78,7 +85,9 @@ fn interp(x: &[f64], f: &[f64], xq: f64) -> f64 {
 /// discretisation of the waterline (the file gives 2.801e6).
 #[test]
 fn test_bem_wamit_rm3_reads() {
-    let Some(out) = ref_file("test_bem_wamit_rm3_reads", "bem/wamit/rm3/rm3.out") else { return };
+    let Some(out) = ref_file("test_bem_wamit_rm3_reads", "bem/wamit/rm3/rm3.out") else {
+        return;
+    };
     let d = BemData::read(&out).unwrap();
     assert_eq!(d.code, "WAMIT");
     assert_eq!(d.n_bodies(), 2);
@@ -89,14 +98,22 @@ fn test_bem_wamit_rm3_reads() {
     assert_eq!(d.headings, vec![0.0]);
     // README: ω from 0.02 rad/s in steps of 0.02 (the .1 holds 260 finite periods plus PER = −1, 0).
     assert_eq!(d.omega.len(), 260);
-    assert!((d.omega[0] - 0.02).abs() < 1e-5 && (d.omega[1] - 0.04).abs() < 1e-5, "{:?}", &d.omega[..2]);
+    assert!(
+        (d.omega[0] - 0.02).abs() < 1e-5 && (d.omega[1] - 0.04).abs() < 1e-5,
+        "{:?}",
+        &d.omega[..2]
+    );
     assert!(d.omega.windows(2).all(|p| p[1] > p[0]));
     // Body reference points = XBODY/YBODY/ZBODY (README: float CG z = −0.72, spar −21.29).
     assert_eq!(d.bodies[0].cg, [0.0, 0.0, -0.72]);
     assert_eq!(d.bodies[1].cg, [0.0, 0.0, -21.29]);
     assert!((d.bodies[0].disp_vol - 725.83).abs() < 0.01);
     // A∞ present, positive heave diagonal for both bodies.
-    assert!(d.added_mass_inf[[2, 2]] > 1e5 && d.added_mass_inf[[8, 8]] > 1e6, "{:?}", d.added_mass_inf.diag());
+    assert!(
+        d.added_mass_inf[[2, 2]] > 1e5 && d.added_mass_inf[[8, 8]] > 1e6,
+        "{:?}",
+        d.added_mass_inf.diag()
+    );
     // K33 of the float.
     let k33 = d.bodies[0].k_hs[[2, 2]];
     let want = d.rho * d.g * PI * (10.0f64.powi(2) - 3.0f64.powi(2));
@@ -105,7 +122,10 @@ fn test_bem_wamit_rm3_reads() {
     // Float–spar coupling block of A(ω) is non-zero.
     let w = d.omega.iter().position(|&w| w >= 1.0).unwrap();
     let c = d.added_mass[[w, 2, 8]];
-    eprintln!("RM3 A(ω = {:.2})[float heave, spar heave] = {c:.6e} kg", d.omega[w]);
+    eprintln!(
+        "RM3 A(ω = {:.2})[float heave, spar heave] = {c:.6e} kg",
+        d.omega[w]
+    );
     assert!(c.abs() > 1e4, "coupling A39 = {c}");
     assert!(d.radiation_damping[[w, 2, 8]].abs() > 1e2);
     // Symmetry A_ij = A_ji (reciprocity) for every pair that involves a heave dof (3 or 9) — the dof
@@ -117,7 +137,11 @@ fn test_bem_wamit_rm3_reads() {
     // T = 314.16 s its `.1` gives Ā(1,5) = 1311.9 but Ā(5,1) = 899.2, Ā(1,11) = 25.7 but
     // Ā(11,1) = −879.6; those entries are only checked to be read as stored.
     let nlo = d.omega.iter().position(|&w| w > 2.0).unwrap();
-    let amax = |i: usize, j: usize| (0..nlo).map(|w| d.added_mass[[w, i, j]].abs()).fold(0.0, f64::max);
+    let amax = |i: usize, j: usize| {
+        (0..nlo)
+            .map(|w| d.added_mass[[w, i, j]].abs())
+            .fold(0.0, f64::max)
+    };
     let mut worst = (0.0f64, 0, 0, 0.0);
     for i in 0..12 {
         for j in 0..12 {
@@ -139,10 +163,17 @@ fn test_bem_wamit_rm3_reads() {
     eprintln!("RM3 worst heave-pair asymmetry on ω ≤ 2 rad/s: {:.3e} (of the pair's scale) at A({},{}), ω = {:.2}", worst.0, worst.1, worst.2, worst.3);
     assert!(worst.1 > 0 && worst.0 < 0.02, "asymmetry {worst:?}");
     let w0 = 0; // ω = 0.02 rad/s = T 314.16 s
-    assert!((d.added_mass[[w0, 0, 4]] - 1.311918e6).abs() < 1.0 && (d.added_mass[[w0, 4, 0]] - 8.992274e5).abs() < 1.0);
+    assert!(
+        (d.added_mass[[w0, 0, 4]] - 1.311918e6).abs() < 1.0
+            && (d.added_mass[[w0, 4, 0]] - 8.992274e5).abs() < 1.0
+    );
     // Radiation damping of the float in heave is positive where it matters.
     assert!(d.radiation_damping[[w, 2, 2]] > 0.0);
-    assert!(d.warnings.iter().any(|m| m.contains("cannot be told")), "{:?}", d.warnings);
+    assert!(
+        d.warnings.iter().any(|m| m.contains("cannot be told")),
+        "{:?}",
+        d.warnings
+    );
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -160,25 +191,47 @@ fn test_bem_wamit_rm3_reads() {
 /// and the e^{+iωt} phase convention (a sign error in Im X3 would show as a 100 % error).
 #[test]
 fn test_bem_wamit_sphere_vs_bemio() {
-    let Some(out) = ref_file("test_bem_wamit_sphere_vs_bemio", "bem/wamit/sphere/sphere.out") else { return };
-    let Some(h5) = ref_file("test_bem_wamit_sphere_vs_bemio", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(out) = ref_file(
+        "test_bem_wamit_sphere_vs_bemio",
+        "bem/wamit/sphere/sphere.out",
+    ) else {
+        return;
+    };
+    let Some(h5) = ref_file(
+        "test_bem_wamit_sphere_vs_bemio",
+        "bem/bemio/sphere_wamit.h5",
+    ) else {
+        return;
+    };
     let d = wamit::read(&out).unwrap();
     let r = BemData::read(&h5).unwrap();
     assert_eq!(d.omega.len(), 420);
     assert_eq!(d.water_depth, Some(50.0));
     assert_eq!(d.bodies[0].cg, [0.0, 0.0, -2.0]);
     let cb = d.bodies[0].cb.unwrap();
-    assert!((cb[2] - r.bodies[0].cb.unwrap()[2]).abs() < 0.01, "cb {cb:?}");
+    assert!(
+        (cb[2] - r.bodies[0].cb.unwrap()[2]).abs() < 0.01,
+        "cb {cb:?}"
+    );
     let k = (d.bodies[0].k_hs[[2, 2]] - r.bodies[0].k_hs[[2, 2]]).abs() / r.bodies[0].k_hs[[2, 2]];
-    let ainf = (d.added_mass_inf[[2, 2]] - r.added_mass_inf[[2, 2]]).abs() / r.added_mass_inf[[2, 2]];
+    let ainf =
+        (d.added_mass_inf[[2, 2]] - r.added_mass_inf[[2, 2]]).abs() / r.added_mass_inf[[2, 2]];
     eprintln!("sphere K33 rel diff {k:.3e}, A∞33 rel diff {ainf:.3e}");
     assert!(k < 0.005 && ainf < 0.005);
-    let ra33: Vec<f64> = (0..r.omega.len()).map(|w| r.added_mass[[w, 2, 2]]).collect();
-    let rb33: Vec<f64> = (0..r.omega.len()).map(|w| r.radiation_damping[[w, 2, 2]]).collect();
-    let rxr: Vec<f64> = (0..r.omega.len()).map(|w| r.excitation[[2, 0, w]].re).collect();
-    let rxi: Vec<f64> = (0..r.omega.len()).map(|w| r.excitation[[2, 0, w]].im).collect();
+    let ra33: Vec<f64> = (0..r.omega.len())
+        .map(|w| r.added_mass[[w, 2, 2]])
+        .collect();
+    let rb33: Vec<f64> = (0..r.omega.len())
+        .map(|w| r.radiation_damping[[w, 2, 2]])
+        .collect();
+    let rxr: Vec<f64> = (0..r.omega.len())
+        .map(|w| r.excitation[[2, 0, w]].re)
+        .collect();
+    let rxi: Vec<f64> = (0..r.omega.len())
+        .map(|w| r.excitation[[2, 0, w]].im)
+        .collect();
     let (mut ea, mut eb, mut ex, mut n) = (0.0f64, 0.0f64, 0.0f64, 0);
-        for (w, &om) in d.omega.iter().enumerate() {
+    for (w, &om) in d.omega.iter().enumerate() {
         if !(1.0..=5.0).contains(&om) {
             continue;
         }
@@ -190,17 +243,35 @@ fn test_bem_wamit_sphere_vs_bemio() {
         // B33 and X3 decay towards high ω: relative to their peak over the band.
         let bpk = rb33.iter().cloned().fold(0.0, f64::max);
         eb = eb.max((d.radiation_damping[[w, 2, 2]] - b).abs() / bpk);
-        let xpk = r.excitation.index_axis(ndarray::Axis(0), 2).iter().map(|c| c.norm()).fold(0.0, f64::max);
+        let xpk = r
+            .excitation
+            .index_axis(ndarray::Axis(0), 2)
+            .iter()
+            .map(|c| c.norm())
+            .fold(0.0, f64::max);
         ex = ex.max((d.excitation[[2, 0, w]] - x).norm() / xpk);
     }
     eprintln!("sphere .out vs sphere_wamit.h5 over {n} ω in [1, 5] rad/s: A33 {ea:.3e}, B33 {eb:.3e} (of peak), X3 {ex:.3e} (of peak)");
     assert!(n > 100);
     // The phase check is meaningful only if Im X3 is not negligible in the band.
-    let xpk = rxr.iter().zip(&rxi).map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
-    let im_max = (0..d.omega.len()).filter(|&w| (1.0..=5.0).contains(&d.omega[w])).map(|w| d.excitation[[2, 0, w]].im.abs()).fold(0.0, f64::max);
-    eprintln!("sphere max |Im X3| on [1, 5] rad/s = {:.3} of the peak |X3|", im_max / xpk);
+    let xpk = rxr
+        .iter()
+        .zip(&rxi)
+        .map(|(a, b)| a.hypot(*b))
+        .fold(0.0, f64::max);
+    let im_max = (0..d.omega.len())
+        .filter(|&w| (1.0..=5.0).contains(&d.omega[w]))
+        .map(|w| d.excitation[[2, 0, w]].im.abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "sphere max |Im X3| on [1, 5] rad/s = {:.3} of the peak |X3|",
+        im_max / xpk
+    );
     assert!(im_max > 0.05 * xpk);
-    assert!(ea < 0.005 && eb < 0.01 && ex < 0.01, "A33 {ea}, B33 {eb}, X3 {ex}");
+    assert!(
+        ea < 0.005 && eb < 0.01 && ex < 0.01,
+        "A33 {ea}, B33 {eb}, X3 {ex}"
+    );
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -217,13 +288,18 @@ fn copy_run(src_out: &Path, dir: &Path) -> PathBuf {
 /// A missing `.1` is named in the error; a malformed line of `.1` names the file and the line.
 #[test]
 fn test_bem_wamit_errors() {
-    let Some(src) = ref_file("test_bem_wamit_errors", "bem/wamit/sphere/sphere.out") else { return };
+    let Some(src) = ref_file("test_bem_wamit_errors", "bem/wamit/sphere/sphere.out") else {
+        return;
+    };
     let s = scratch("test_bem_wamit_errors");
     let out = copy_run(&src, &s);
     std::fs::remove_file(s.join("run.1")).unwrap();
     let e = wamit::read(&out).unwrap_err();
     let msg = e.to_string();
-    assert!(matches!(e, BemError::Open { .. }) && msg.contains("run.1"), "{msg}");
+    assert!(
+        matches!(e, BemError::Open { .. }) && msg.contains("run.1"),
+        "{msg}"
+    );
 
     let out = copy_run(&src, &s);
     let text = std::fs::read_to_string(s.join("run.1")).unwrap();
@@ -236,13 +312,23 @@ fn test_bem_wamit_errors() {
     let out = copy_run(&src, &s);
     let text = std::fs::read_to_string(s.join("run.3")).unwrap();
     let mut lines: Vec<String> = text.lines().map(String::from).collect();
-    lines[4] = lines[4].split_whitespace().take(6).chain(["NaN"]).collect::<Vec<_>>().join(" ");
+    lines[4] = lines[4]
+        .split_whitespace()
+        .take(6)
+        .chain(["NaN"])
+        .collect::<Vec<_>>()
+        .join(" ");
     std::fs::write(s.join("run.3"), lines.join("\n")).unwrap();
     let msg = wamit::read(&out).unwrap_err().to_string();
-    assert!(msg.contains("run.3") && msg.contains("line 5") && msg.contains("NaN"), "{msg}");
+    assert!(
+        msg.contains("run.3") && msg.contains("line 5") && msg.contains("NaN"),
+        "{msg}"
+    );
 
     let out = copy_run(&src, &s);
-    let text = std::fs::read_to_string(s.join("run.out")).unwrap().replace("Length scale:", "Length:");
+    let text = std::fs::read_to_string(s.join("run.out"))
+        .unwrap()
+        .replace("Length scale:", "Length:");
     std::fs::write(s.join("run.out"), text).unwrap();
     let msg = wamit::read(&out).unwrap_err().to_string();
     assert!(msg.contains("run.out") && msg.contains("ULEN"), "{msg}");
@@ -267,9 +353,15 @@ fn test_bem_wamit_errors() {
 
 fn close3(name: &str, a: &Array3<f64>, b: &Array3<f64>, tol: f64) {
     assert_eq!(a.shape(), b.shape(), "{name}");
-    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    let scale = a
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     for (x, y) in a.iter().zip(b.iter()) {
-        assert!((x - y).abs() <= tol * x.abs().max(1e-300) || (x - y).abs() <= 1e-15 * scale, "{name}: {x} vs {y}");
+        assert!(
+            (x - y).abs() <= tol * x.abs().max(1e-300) || (x - y).abs() <= 1e-15 * scale,
+            "{name}: {x} vs {y}"
+        );
     }
 }
 
@@ -283,17 +375,37 @@ fn assert_same(a: &BemData, b: &BemData) {
     assert_eq!(a.water_depth, b.water_depth);
     assert_eq!(a.code, b.code);
     assert!(a.omega.iter().zip(&b.omega).all(|(x, y)| c(*x, *y)) && a.omega.len() == b.omega.len());
-    assert!(a.headings.iter().zip(&b.headings).all(|(x, y)| (x - y).abs() < 1e-14) && a.headings.len() == b.headings.len());
+    assert!(
+        a.headings
+            .iter()
+            .zip(&b.headings)
+            .all(|(x, y)| (x - y).abs() < 1e-14)
+            && a.headings.len() == b.headings.len()
+    );
     for (p, q) in a.bodies.iter().zip(&b.bodies) {
         assert_eq!(p.name, q.name);
         assert_eq!(p.cg, q.cg);
         assert_eq!(p.cb, q.cb);
         assert!(c(p.disp_vol, q.disp_vol));
-        assert!(p.k_hs.iter().zip(q.k_hs.iter()).all(|(x, y)| c(*x, *y)), "k_hs");
+        assert!(
+            p.k_hs.iter().zip(q.k_hs.iter()).all(|(x, y)| c(*x, *y)),
+            "k_hs"
+        );
     }
     close3("added_mass", &a.added_mass, &b.added_mass, tol);
-    close3("radiation_damping", &a.radiation_damping, &b.radiation_damping, tol);
-    assert!(a.added_mass_inf.iter().zip(b.added_mass_inf.iter()).all(|(x, y)| c(*x, *y)), "A∞");
+    close3(
+        "radiation_damping",
+        &a.radiation_damping,
+        &b.radiation_damping,
+        tol,
+    );
+    assert!(
+        a.added_mass_inf
+            .iter()
+            .zip(b.added_mass_inf.iter())
+            .all(|(x, y)| c(*x, *y)),
+        "A∞"
+    );
     let re = |d: &BemData| d.excitation.mapv(|z| z.re);
     let im = |d: &BemData| d.excitation.mapv(|z| z.im);
     close3("excitation.re", &re(a), &re(b), tol);
@@ -319,7 +431,12 @@ fn assert_same(a: &BemData, b: &BemData) {
 /// sphere_wamit.h5 → bemio_write → bemio::read: identical within 1e-12 (IRFs from the file).
 #[test]
 fn test_bem_wamit_bemio_round_trip_h5() {
-    let Some(h5) = ref_file("test_bem_wamit_bemio_round_trip_h5", "bem/bemio/sphere_wamit.h5") else { return };
+    let Some(h5) = ref_file(
+        "test_bem_wamit_bemio_round_trip_h5",
+        "bem/bemio/sphere_wamit.h5",
+    ) else {
+        return;
+    };
     let s = scratch("test_bem_wamit_bemio_round_trip_h5");
     let a = BemData::read(&h5).unwrap();
     assert!(a.radiation_irf.is_some() && a.excitation_irf.is_some());
@@ -334,7 +451,12 @@ fn test_bem_wamit_bemio_round_trip_h5() {
 /// does), and the two-body RM3 without IRFs (the multi-body block layout).
 #[test]
 fn test_bem_wamit_convert_round_trip() {
-    let Some(out) = ref_file("test_bem_wamit_convert_round_trip", "bem/wamit/sphere/sphere.out") else { return };
+    let Some(out) = ref_file(
+        "test_bem_wamit_convert_round_trip",
+        "bem/wamit/sphere/sphere.out",
+    ) else {
+        return;
+    };
     let s = scratch("test_bem_wamit_convert_round_trip");
     let mut a = BemData::read(&out).unwrap();
     a.ensure_irfs();

@@ -35,10 +35,12 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
         let mut fast = Excitation::new(&bem, &waves, None).unwrap();
         let mut direct = fast.clone();
         let n = bem.n_dof();
-        let q: Vec<f64> = (0..bem.n_bodies()).flat_map(|b| {
-            let c = bem.bodies[b].cg;
-            [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
-        }).collect();
+        let q: Vec<f64> = (0..bem.n_bodies())
+            .flat_map(|b| {
+                let c = bem.bodies[b].cg;
+                [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
+            })
+            .collect();
         let (mut ff, mut fd) = (vec![0.0; n], vec![0.0; n]);
         let mut peak = vec![0.0f64; n + 1];
         let mut worst = vec![0.0f64; n + 1];
@@ -65,7 +67,11 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
                     tables.push(h);
                 }
             }
-            let dt = if (5400.0..7200.0).contains(&t) { 0.02 } else { 0.01 };
+            let dt = if (5400.0..7200.0).contains(&t) {
+                0.02
+            } else {
+                0.01
+            };
             if dt != last_dt {
                 since_change = 0;
                 last_dt = dt;
@@ -79,13 +85,28 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
             if peak[i] > 0.0 {
                 let rel = worst[i] / peak[i];
                 rel_max = rel_max.max(rel);
-                assert!(rel <= 1e-9, "{}: dof {} (n = η): fast − direct = {:e}, peak {:e}, relative {rel:e}", path.display(), i + 1, worst[i], peak[i]);
+                assert!(
+                    rel <= 1e-9,
+                    "{}: dof {} (n = η): fast − direct = {:e}, peak {:e}, relative {rel:e}",
+                    path.display(),
+                    i + 1,
+                    worst[i],
+                    peak[i]
+                );
             }
         }
-        eprintln!("{}: {k} steps, {compared} compared, worst |fast − direct| / peak = {rel_max:e}", path.display());
+        eprintln!(
+            "{}: {k} steps, {compared} compared, worst |fast − direct| / peak = {rel_max:e}",
+            path.display()
+        );
         assert!(peak[2] > 1e4, "the heave excitation must be seen");
         eprintln!("  tables built for steps {tables:?}");
-        assert!(tables.len() == 3 && (tables[0] - 0.01).abs() < 1e-12 && (tables[1] - 0.02).abs() < 1e-12, "tables {tables:?}");
+        assert!(
+            tables.len() == 3
+                && (tables[0] - 0.01).abs() < 1e-12
+                && (tables[1] - 0.02).abs() < 1e-12,
+            "tables {tables:?}"
+        );
 
         // a body displaced horizontally: the direct path, bit for bit
         let mut qm = q.clone();
@@ -110,15 +131,27 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
         let mut tab = Excitation::new(&bem, &waves, None).unwrap();
         let mut direct = tab.clone();
         let n = bem.n_dof();
-        let at_rest: Vec<f64> = (0..bem.n_bodies()).flat_map(|b| {
-            let c = bem.bodies[b].cg;
-            [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
-        }).collect();
-        let moved: Vec<f64> = at_rest.iter().enumerate().map(|(i, x)| if i % 6 == 0 { x + 0.5 } else { *x }).collect();
+        let at_rest: Vec<f64> = (0..bem.n_bodies())
+            .flat_map(|b| {
+                let c = bem.bodies[b].cg;
+                [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
+            })
+            .collect();
+        let moved: Vec<f64> = at_rest
+            .iter()
+            .enumerate()
+            .map(|(i, x)| if i % 6 == 0 { x + 0.5 } else { *x })
+            .collect();
         // h = 0.015 s does not divide the 1000 s period: the table is built on h/3 = 0.005 s
         let (h, from) = (0.015, 10.0);
         tab.prepare_table(h, from);
-        assert!(tab.table_step().is_some_and(|s| (s - h / 3.0).abs() <= 1e-12 * h), "{}: the default irregular grid is harmonic: {:?}", path.display(), tab.table_step());
+        assert!(
+            tab.table_step()
+                .is_some_and(|s| (s - h / 3.0).abs() <= 1e-12 * h),
+            "{}: the default irregular grid is harmonic: {:?}",
+            path.display(),
+            tab.table_step()
+        );
         let eval = |e: &mut Excitation, t: f64, q: &[f64], tabulated: bool| {
             let mut out = vec![0.0; n];
             if tabulated {
@@ -129,19 +162,36 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
             out
         };
         let times: Vec<f64> = (0..4000).map(|k| k as f64 * h).collect();
-        let from = times.iter().copied().filter(|&t| t <= from).fold(0.0, f64::max); // a grid time
+        let from = times
+            .iter()
+            .copied()
+            .filter(|&t| t <= from)
+            .fold(0.0, f64::max); // a grid time
         let mut peak = vec![0.0f64; n];
         let mut worst = vec![0.0f64; n];
-        let first: Vec<Vec<f64>> = times.iter().map(|&t| eval(&mut tab, t, &at_rest, true)).collect();
+        let first: Vec<Vec<f64>> = times
+            .iter()
+            .map(|&t| eval(&mut tab, t, &at_rest, true))
+            .collect();
         for (k, &t) in times.iter().enumerate() {
             let d = eval(&mut direct, t, &at_rest, false);
             if t <= from {
-                assert_eq!(first[k], d, "{}: t = {t} ≤ from takes the direct sum", path.display());
+                assert_eq!(
+                    first[k],
+                    d,
+                    "{}: t = {t} ≤ from takes the direct sum",
+                    path.display()
+                );
                 assert_eq!(tab.elevation_tabulated(&waves, t), None);
             } else {
-                let eta = tab.elevation_tabulated(&waves, t).expect("on the grid after `from`");
+                let eta = tab
+                    .elevation_tabulated(&waves, t)
+                    .expect("on the grid after `from`");
                 let eta_d = waves.elevation(0.0, 0.0, t);
-                assert!((eta - eta_d).abs() <= 1e-9 * 2.5, "η at {t}: {eta} vs {eta_d}");
+                assert!(
+                    (eta - eta_d).abs() <= 1e-9 * 2.5,
+                    "η at {t}: {eta} vs {eta_d}"
+                );
             }
             for i in 0..n {
                 peak[i] = peak[i].max(d[i].abs());
@@ -149,15 +199,39 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
             }
         }
         for i in 0..n {
-            assert!(worst[i] <= 1e-9 * peak[i].max(1e-300), "{}: dof {i}: {:.3e} of the peak", path.display(), worst[i] / peak[i]);
+            assert!(
+                worst[i] <= 1e-9 * peak[i].max(1e-300),
+                "{}: dof {i}: {:.3e} of the peak",
+                path.display(),
+                worst[i] / peak[i]
+            );
         }
-        eprintln!("{}: tabulated vs direct, worst {:.2e} of the peak", path.display(), (0..n).filter(|&i| peak[i] > 0.0).map(|i| worst[i] / peak[i]).fold(0.0, f64::max));
+        eprintln!(
+            "{}: tabulated vs direct, worst {:.2e} of the peak",
+            path.display(),
+            (0..n)
+                .filter(|&i| peak[i] > 0.0)
+                .map(|i| worst[i] / peak[i])
+                .fold(0.0, f64::max)
+        );
         // pure: backwards, interleaved with off-grid and moved-body evaluations, same bits
         for (k, &t) in times.iter().enumerate().rev().step_by(7) {
             let off = t + 0.3 * h;
-            assert_eq!(eval(&mut tab, off, &at_rest, true), eval(&mut direct, off, &at_rest, false), "off the grid: the direct sum");
-            assert_eq!(eval(&mut tab, t, &moved, true), eval(&mut direct, t, &moved, false), "a moved body: the direct sum");
-            assert_eq!(eval(&mut tab, t, &at_rest, true), first[k], "t = {t}: the same bits in any order");
+            assert_eq!(
+                eval(&mut tab, off, &at_rest, true),
+                eval(&mut direct, off, &at_rest, false),
+                "off the grid: the direct sum"
+            );
+            assert_eq!(
+                eval(&mut tab, t, &moved, true),
+                eval(&mut direct, t, &moved, false),
+                "a moved body: the direct sum"
+            );
+            assert_eq!(
+                eval(&mut tab, t, &at_rest, true),
+                first[k],
+                "t = {t}: the same bits in any order"
+            );
         }
     }
 }

@@ -10,19 +10,27 @@ use hydrofmu::fmi2::types::*;
 use hydrofmu::model::{HydroForces, HydroModel};
 use hydrofmu::waves::{Ramp, WaveField, WaveSpec};
 use hydrofmu::BemData;
-use model_description::{content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable};
+use model_description::{
+    content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable,
+};
 use std::ffi::{CStr, CString};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
 fn reference(test: &str) -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::var_os("HYDRO_REFERENCE_DIR").map(PathBuf::from).map(|p| if p.is_relative() { root.join(p) } else { p }).unwrap_or_else(|| root.join("../shared/reference"));
+    let dir = std::env::var_os("HYDRO_REFERENCE_DIR")
+        .map(PathBuf::from)
+        .map(|p| if p.is_relative() { root.join(p) } else { p })
+        .unwrap_or_else(|| root.join("../shared/reference"));
     let f = dir.join("bem/bemio/sphere_wamit.h5");
     if f.is_file() {
         Some(f)
     } else {
-        eprintln!("{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped", dir.display());
+        eprintln!(
+            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
+            dir.display()
+        );
         None
     }
 }
@@ -30,9 +38,17 @@ fn reference(test: &str) -> Option<PathBuf> {
 /// Log messages of one instance: the logger's componentEnvironment points here.
 type Log = Mutex<Vec<(Fmi2Status, String)>>;
 
-extern "C" fn logger(env: fmi2ComponentEnvironment, _: fmi2String, status: Fmi2Status, _: fmi2String, msg: fmi2String) {
+extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _: fmi2String,
+    status: Fmi2Status,
+    _: fmi2String,
+    msg: fmi2String,
+) {
     let log = unsafe { &*(env as *const Log) };
-    let m = unsafe { CStr::from_ptr(msg) }.to_string_lossy().replace("%%", "%");
+    let m = unsafe { CStr::from_ptr(msg) }
+        .to_string_lossy()
+        .replace("%%", "%");
     log.lock().unwrap().push((status, m));
 }
 
@@ -53,20 +69,68 @@ impl Fmu {
         let name = bem.file_name().unwrap().to_str().unwrap();
         std::fs::copy(bem, res.join(name)).unwrap();
         let data = BemData::read(bem).unwrap();
-        let info = ModelInfo { bem_file: name.into(), bodies: data.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
+        let info = ModelInfo {
+            bem_file: name.into(),
+            bodies: data
+                .bodies
+                .iter()
+                .map(|b| BodyInfo {
+                    name: b.name.clone(),
+                    cg: b.cg,
+                })
+                .collect(),
+        };
         let table = VariableTable::new(&info).unwrap();
         let guid = CString::new(content_guid(&table, &std::fs::read(bem).unwrap())).unwrap();
         // percent-encoded, as importers write it
-        let uri = CString::new(format!("file://{}", res.display().to_string().replace('_', "%5F"))).unwrap();
-        Fmu { dir, uri, guid, table, bem: data }
+        let uri = CString::new(format!(
+            "file://{}",
+            res.display().to_string().replace('_', "%5F")
+        ))
+        .unwrap();
+        Fmu {
+            dir,
+            uri,
+            guid,
+            table,
+            bem: data,
+        }
     }
 
     fn instantiate(&self, log: &Log) -> fmi2Component {
         // SAFETY (test only): a non-variadic logger called through the variadic pointer type; on
         // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
-        let lg: fmi2CallbackLogger = Some(unsafe { std::mem::transmute::<extern "C" fn(_, _, _, _, _), unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, Fmi2Status, fmi2String, fmi2String, ...)>(logger) });
-        let cb = fmi2CallbackFunctions { logger: lg, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: log as *const Log as *mut _ };
-        unsafe { fmi2Instantiate(c"abi".as_ptr(), FMI2_CO_SIMULATION, self.guid.as_ptr(), self.uri.as_ptr(), &cb, 0, 0) }
+        let lg: fmi2CallbackLogger = Some(unsafe {
+            std::mem::transmute::<
+                extern "C" fn(_, _, _, _, _),
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    Fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    ...
+                ),
+            >(logger)
+        });
+        let cb = fmi2CallbackFunctions {
+            logger: lg,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: log as *const Log as *mut _,
+        };
+        unsafe {
+            fmi2Instantiate(
+                c"abi".as_ptr(),
+                FMI2_CO_SIMULATION,
+                self.guid.as_ptr(),
+                self.uri.as_ptr(),
+                &cb,
+                0,
+                0,
+            )
+        }
     }
 
     fn vr(&self, id: VarId) -> u32 {
@@ -81,20 +145,33 @@ impl Drop for Fmu {
 }
 
 fn body(group: BodyGroup, dof: usize) -> VarId {
-    VarId::Body { body: 0, group, dof }
+    VarId::Body {
+        body: 0,
+        group,
+        dof,
+    }
 }
 
 /// The coefficients as an FMU whose first fmi2DoStep has size `h` uses them: K(t) resampled onto h.
 fn on_first_step(bem: &BemData, h: f64) -> BemData {
     let mut b = bem.clone();
-    let k = b.radiation_irf.as_ref().expect("the reference sphere file holds K(t)");
+    let k = b
+        .radiation_irf
+        .as_ref()
+        .expect("the reference sphere file holds K(t)");
     assert!(!k.on_step(h), "the test needs another step than the file's");
     b.radiation_irf = Some(k.resampled(h));
     b
 }
 
 fn last_error(log: &Log) -> String {
-    log.lock().unwrap().iter().rev().find(|(s, _)| *s >= Fmi2Status::Error).map(|(_, m)| m.clone()).unwrap_or_default()
+    log.lock()
+        .unwrap()
+        .iter()
+        .rev()
+        .find(|(s, _)| *s >= Fmi2Status::Error)
+        .map(|(_, m)| m.clone())
+        .unwrap_or_default()
 }
 
 /// The adapter adds nothing: forced heave + surge in a regular wave through Set/DoStep/Get gives
@@ -104,12 +181,18 @@ fn last_error(log: &Log) -> String {
 /// interpolating path.
 #[test]
 fn test_fmi2_outputs_equal_the_model() {
-    let Some(f) = reference("test_fmi2_outputs_equal_the_model") else { return };
+    let Some(f) = reference("test_fmi2_outputs_equal_the_model") else {
+        return;
+    };
     let fmu = Fmu::new("model", &f);
     let log = Log::default();
     let c = fmu.instantiate(&log);
     assert!(!c.is_null(), "{}", last_error(&log));
-    let spec = WaveSpec::Regular { height: 1.5, period: 7.0, direction: 0.0 };
+    let spec = WaveSpec::Regular {
+        height: 1.5,
+        period: 7.0,
+        direction: 0.0,
+    };
     let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
     // before the first fmi2DoStep the FMU cannot know h: it evaluates on the file's grid
     let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), Default::default()).unwrap();
@@ -118,13 +201,40 @@ fn test_fmi2_outputs_equal_the_model() {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
         let p = [fmu.vr(VarId::Param(Param::WaveType))];
-        assert_eq!(fmi2SetInteger(c, p.as_ptr(), 1, [1].as_ptr()), Fmi2Status::OK);
-        let p = [fmu.vr(VarId::Param(Param::WaveHeight)), fmu.vr(VarId::Param(Param::WavePeriod)), fmu.vr(VarId::Param(Param::WaveRamp))];
-        assert_eq!(fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()), Fmi2Status::OK);
+        assert_eq!(
+            fmi2SetInteger(c, p.as_ptr(), 1, [1].as_ptr()),
+            Fmi2Status::OK
+        );
+        let p = [
+            fmu.vr(VarId::Param(Param::WaveHeight)),
+            fmu.vr(VarId::Param(Param::WavePeriod)),
+            fmu.vr(VarId::Param(Param::WaveRamp)),
+        ];
+        assert_eq!(
+            fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()),
+            Fmi2Status::OK
+        );
         assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
     }
-    let ins: Vec<u32> = [(BodyGroup::Position, 0), (BodyGroup::Position, 2), (BodyGroup::Velocity, 0), (BodyGroup::Velocity, 2)].iter().map(|&(g, k)| fmu.vr(body(g, k))).collect();
-    let outs: Vec<u32> = [BodyGroup::Force, BodyGroup::ForceHydrostatic, BodyGroup::ForceRadiation, BodyGroup::ForceExcitation].iter().flat_map(|&g| (0..6).map(move |k| body(g, k))).map(|id| fmu.vr(id)).collect();
+    let ins: Vec<u32> = [
+        (BodyGroup::Position, 0),
+        (BodyGroup::Position, 2),
+        (BodyGroup::Velocity, 0),
+        (BodyGroup::Velocity, 2),
+    ]
+    .iter()
+    .map(|&(g, k)| fmu.vr(body(g, k)))
+    .collect();
+    let outs: Vec<u32> = [
+        BodyGroup::Force,
+        BodyGroup::ForceHydrostatic,
+        BodyGroup::ForceRadiation,
+        BodyGroup::ForceExcitation,
+    ]
+    .iter()
+    .flat_map(|&g| (0..6).map(move |k| body(g, k)))
+    .map(|id| fmu.vr(id))
+    .collect();
     let mut q = m.equilibrium_positions();
     let mut v = vec![0.0; 6];
     let mut f_ref = HydroForces::zeros(6);
@@ -138,11 +248,27 @@ fn test_fmi2_outputs_equal_the_model() {
         v[0] = 0.08 * co;
         v[2] = 0.32 * co;
         unsafe {
-            assert_eq!(fmi2SetReal(c, ins.as_ptr(), 4, [q[0], q[2], v[0], v[2]].as_ptr()), Fmi2Status::OK);
-            assert_eq!(fmi2GetReal(c, outs.as_ptr(), 24, y.as_mut_ptr()), Fmi2Status::OK);
+            assert_eq!(
+                fmi2SetReal(c, ins.as_ptr(), 4, [q[0], q[2], v[0], v[2]].as_ptr()),
+                Fmi2Status::OK
+            );
+            assert_eq!(
+                fmi2GetReal(c, outs.as_ptr(), 24, y.as_mut_ptr()),
+                Fmi2Status::OK
+            );
         }
-        if k == 0 { &mut m0 } else { &mut m }.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
-        let want: Vec<f64> = [&f_ref.total, &f_ref.hydrostatic, &f_ref.radiation, &f_ref.excitation].iter().flat_map(|x| x.iter().copied()).collect();
+        if k == 0 { &mut m0 } else { &mut m }
+            .evaluate(t, &q, &v, None, &mut f_ref)
+            .unwrap();
+        let want: Vec<f64> = [
+            &f_ref.total,
+            &f_ref.hydrostatic,
+            &f_ref.radiation,
+            &f_ref.excitation,
+        ]
+        .iter()
+        .flat_map(|x| x.iter().copied())
+        .collect();
         assert_eq!(y, want, "step {k}, t = {t}");
         m.commit(t, &v).unwrap();
         unsafe { assert_eq!(fmi2DoStep(c, t, h, 1), Fmi2Status::OK) };
@@ -155,7 +281,9 @@ fn test_fmi2_outputs_equal_the_model() {
 /// foreign states are refused with a message.
 #[test]
 fn test_fmi2_state_round_trip() {
-    let Some(f) = reference("test_fmi2_state_round_trip") else { return };
+    let Some(f) = reference("test_fmi2_state_round_trip") else {
+        return;
+    };
     let fmu = Fmu::new("state", &f);
     let log = Log::default();
     let c = fmu.instantiate(&log);
@@ -187,13 +315,19 @@ fn test_fmi2_state_round_trip() {
         let mut size = 0usize;
         assert_eq!(fmi2SerializedFMUstateSize(c, st, &mut size), Fmi2Status::OK);
         let mut buf = vec![0u8; size];
-        assert_eq!(fmi2SerializeFMUstate(c, st, buf.as_mut_ptr() as *mut fmi2Byte, size), Fmi2Status::OK);
+        assert_eq!(
+            fmi2SerializeFMUstate(c, st, buf.as_mut_ptr() as *mut fmi2Byte, size),
+            Fmi2Status::OK
+        );
         assert_eq!(fmi2FreeFMUstate(c, &mut st), Fmi2Status::OK);
         assert!(st.is_null());
         let t1 = t;
         let a = run(c, &mut t, 200);
         let mut st2: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(c, buf.as_ptr() as *const fmi2Byte, size, &mut st2), Fmi2Status::OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, buf.as_ptr() as *const fmi2Byte, size, &mut st2),
+            Fmi2Status::OK
+        );
         assert_eq!(fmi2SetFMUstate(c, st2), Fmi2Status::OK);
         t = t1;
         let b = run(c, &mut t, 200);
@@ -202,29 +336,54 @@ fn test_fmi2_state_round_trip() {
         // into a fresh instance that never stepped: it resamples onto the history's grid
         let log2 = Log::default();
         let c2 = fmu.instantiate(&log2);
-        assert_eq!(fmi2SetupExperiment(c2, 0, 0.0, 0.0, 1, 50.0), Fmi2Status::OK);
+        assert_eq!(
+            fmi2SetupExperiment(c2, 0, 0.0, 0.0, 1, 50.0),
+            Fmi2Status::OK
+        );
         assert_eq!(fmi2EnterInitializationMode(c2), Fmi2Status::OK);
         assert_eq!(fmi2ExitInitializationMode(c2), Fmi2Status::OK);
         let mut st4: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(c2, buf.as_ptr() as *const fmi2Byte, size, &mut st4), Fmi2Status::OK);
-        assert_eq!(fmi2SetFMUstate(c2, st4), Fmi2Status::OK, "{}", last_error(&log2));
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c2, buf.as_ptr() as *const fmi2Byte, size, &mut st4),
+            Fmi2Status::OK
+        );
+        assert_eq!(
+            fmi2SetFMUstate(c2, st4),
+            Fmi2Status::OK,
+            "{}",
+            last_error(&log2)
+        );
         t = t1;
         let b2 = run(c2, &mut t, 200);
         assert_eq!(a, b2);
         fmi2FreeInstance(c2);
         t = t_end;
         let mut real = 0.0;
-        assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut real), Fmi2Status::OK);
+        assert_eq!(
+            fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut real),
+            Fmi2Status::OK
+        );
         assert_eq!(real, t);
         // garbage
         let junk = vec![0x5au8; 4096];
         let mut st3: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(c, junk.as_ptr() as *const fmi2Byte, junk.len(), &mut st3), Fmi2Status::Error);
-        assert!(last_error(&log).contains("magic number"), "{}", last_error(&log));
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, junk.as_ptr() as *const fmi2Byte, junk.len(), &mut st3),
+            Fmi2Status::Error
+        );
+        assert!(
+            last_error(&log).contains("magic number"),
+            "{}",
+            last_error(&log)
+        );
         assert!(st3.is_null());
         // past the stop time (50 s)
         assert_eq!(fmi2DoStep(c, t, 100.0, 1), Fmi2Status::Error);
-        assert!(last_error(&log).contains("past the stop time 50"), "{}", last_error(&log));
+        assert!(
+            last_error(&log).contains("past the stop time 50"),
+            "{}",
+            last_error(&log)
+        );
         fmi2FreeInstance(c); // frees st2 too
     }
 }
@@ -232,7 +391,9 @@ fn test_fmi2_state_round_trip() {
 /// Bad calls: status fmi2Error, a message naming the cause, and the instance still usable.
 #[test]
 fn test_fmi2_bad_calls_are_named() {
-    let Some(f) = reference("test_fmi2_bad_calls_are_named") else { return };
+    let Some(f) = reference("test_fmi2_bad_calls_are_named") else {
+        return;
+    };
     let fmu = Fmu::new("bad", &f);
     let log = Log::default();
     let c = fmu.instantiate(&log);
@@ -247,18 +408,36 @@ fn test_fmi2_bad_calls_are_named() {
         }
     };
     unsafe {
-        check(fmi2DoStep(c, 0.0, 0.1, 1), &["fmi2DoStep is not allowed in state Instantiated"]);
+        check(
+            fmi2DoStep(c, 0.0, 0.1, 1),
+            &["fmi2DoStep is not allowed in state Instantiated"],
+        );
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
         assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
-        check(fmi2SetReal(c, &vz, 1, &f64::NAN), &["body[1].velocity[3]", "NaN is not finite"]);
-        check(fmi2SetReal(c, &fz, 1, &1.0), &["body[1].force[3]", "is an output"]);
-        check(fmi2GetReal(c, &77777, 1, &mut 0.0), &["unknown value reference 77777"]);
+        check(
+            fmi2SetReal(c, &vz, 1, &f64::NAN),
+            &["body[1].velocity[3]", "NaN is not finite"],
+        );
+        check(
+            fmi2SetReal(c, &fz, 1, &1.0),
+            &["body[1].force[3]", "is an output"],
+        );
+        check(
+            fmi2GetReal(c, &77777, 1, &mut 0.0),
+            &["unknown value reference 77777"],
+        );
         check(fmi2DoStep(c, 0.0, -1.0, 1), &["communicationStepSize = -1"]);
-        check(fmi2DoStep(c, 3.0, 0.1, 1), &["currentCommunicationPoint = 3"]);
+        check(
+            fmi2DoStep(c, 3.0, 0.1, 1),
+            &["currentCommunicationPoint = 3"],
+        );
         check(fmi2CancelStep(c), &["nothing to cancel"]);
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::OK);
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
-        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(), "default");
+        assert_eq!(
+            CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),
+            "default"
+        );
         fmi2FreeInstance(c);
     }
     // wrong GUID → NULL with a message naming both GUIDs
@@ -278,14 +457,22 @@ fn test_fmi2_bad_calls_are_named() {
 #[test]
 fn test_fmi2_viscous_loads_and_their_derivative() {
     use hydrofmu::forces::viscous::{Member, QuadraticDrag};
-    let Some(f) = reference("test_fmi2_viscous_loads_and_their_derivative") else { return };
+    let Some(f) = reference("test_fmi2_viscous_loads_and_their_derivative") else {
+        return;
+    };
     let fmu = Fmu::new("viscous", &f);
     let log = Log::default();
     let c = fmu.instantiate(&log);
     assert!(!c.is_null(), "{}", last_error(&log));
     // diagonal drag with a surge–pitch coupling, and a vertical member through the sphere
     // with a heave plate at its lower end
-    let entries = [(0, 0, 9.2e4), (2, 2, 2.3e5), (4, 4, 3.0e6), (0, 4, -1.5e4), (4, 0, -1.5e4)];
+    let entries = [
+        (0, 0, 9.2e4),
+        (2, 2, 2.3e5),
+        (4, 4, 3.0e6),
+        (0, 4, -1.5e4),
+        (4, 0, -1.5e4),
+    ];
     let members = "1  0 0 -6  0 0 1  1.5 0.9 4.8 0 0.5";
     let cg = fmu.bem.bodies[0].cg;
     let mut b = [[0.0; 6]; 6];
@@ -294,40 +481,98 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
     }
     let opts = hydrofmu::HydroModelOptions {
         excitation_direct: true,
-        quadratic_drag: vec![Some(QuadraticDrag { matrix: b, point: Some([0.0, 0.0, 0.5]), relative: true })],
-        members: vec![Member { body: 0, ends: [[0.0, 0.0, -6.0], [0.0, 0.0, 1.0]], diameter: 1.5, cd: 0.9, axial_cd: [4.8, 0.0], strip_length: 0.5 }],
+        quadratic_drag: vec![Some(QuadraticDrag {
+            matrix: b,
+            point: Some([0.0, 0.0, 0.5]),
+            relative: true,
+        })],
+        members: vec![Member {
+            body: 0,
+            ends: [[0.0, 0.0, -6.0], [0.0, 0.0, 1.0]],
+            diameter: 1.5,
+            cd: 0.9,
+            axial_cd: [4.8, 0.0],
+            strip_length: 0.5,
+        }],
         stretching: hydrofmu::waves::Stretching::Vertical,
         ..Default::default()
     };
-    let spec = WaveSpec::Regular { height: 1.5, period: 7.0, direction: 0.0 };
+    let spec = WaveSpec::Regular {
+        height: 1.5,
+        period: 7.0,
+        direction: 0.0,
+    };
     let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
     let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), opts.clone()).unwrap();
     let mut m = HydroModel::new(on_first_step(&fmu.bem, 0.02), waves, opts).unwrap();
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
-        let p = [fmu.vr(VarId::Param(Param::WaveType)), fmu.vr(VarId::Param(Param::ViscousStretching))];
-        assert_eq!(fmi2SetInteger(c, p.as_ptr(), 2, [1, 1].as_ptr()), Fmi2Status::OK);
-        let p = [fmu.vr(VarId::Param(Param::WaveHeight)), fmu.vr(VarId::Param(Param::WavePeriod)), fmu.vr(VarId::Param(Param::WaveRamp))];
-        assert_eq!(fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()), Fmi2Status::OK);
-        let p: Vec<u32> = entries.iter().map(|&(r, k, _)| fmu.vr(VarId::QuadraticDrag { body: 0, row: r, col: k })).collect();
+        let p = [
+            fmu.vr(VarId::Param(Param::WaveType)),
+            fmu.vr(VarId::Param(Param::ViscousStretching)),
+        ];
+        assert_eq!(
+            fmi2SetInteger(c, p.as_ptr(), 2, [1, 1].as_ptr()),
+            Fmi2Status::OK
+        );
+        let p = [
+            fmu.vr(VarId::Param(Param::WaveHeight)),
+            fmu.vr(VarId::Param(Param::WavePeriod)),
+            fmu.vr(VarId::Param(Param::WaveRamp)),
+        ];
+        assert_eq!(
+            fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()),
+            Fmi2Status::OK
+        );
+        let p: Vec<u32> = entries
+            .iter()
+            .map(|&(r, k, _)| {
+                fmu.vr(VarId::QuadraticDrag {
+                    body: 0,
+                    row: r,
+                    col: k,
+                })
+            })
+            .collect();
         let x: Vec<f64> = entries.iter().map(|e| e.2).collect();
-        assert_eq!(fmi2SetReal(c, p.as_ptr(), p.len(), x.as_ptr()), Fmi2Status::OK);
+        assert_eq!(
+            fmi2SetReal(c, p.as_ptr(), p.len(), x.as_ptr()),
+            Fmi2Status::OK
+        );
         // about a point 0.5 m above the origin (x, y stay the reference point's start values)
         let p = [fmu.vr(VarId::QuadraticDragPoint { body: 0, dof: 2 })];
-        assert_eq!(fmi2SetReal(c, p.as_ptr(), 1, [0.5].as_ptr()), Fmi2Status::OK);
+        assert_eq!(
+            fmi2SetReal(c, p.as_ptr(), 1, [0.5].as_ptr()),
+            Fmi2Status::OK
+        );
         let p = [fmu.vr(VarId::Param(Param::ViscousMembers))];
         let bad = CString::new("1 0 0 -6 0 0 1 1.5 0.9; 1 0 0").unwrap();
-        assert_eq!(fmi2SetString(c, p.as_ptr(), 1, [bad.as_ptr()].as_ptr()), Fmi2Status::Error);
+        assert_eq!(
+            fmi2SetString(c, p.as_ptr(), 1, [bad.as_ptr()].as_ptr()),
+            Fmi2Status::Error
+        );
         let e = last_error(&log);
-        assert!(e.contains("viscous.members record 2") && e.contains("3 numbers"), "{e}");
+        assert!(
+            e.contains("viscous.members record 2") && e.contains("3 numbers"),
+            "{e}"
+        );
         let good = CString::new(members).unwrap();
-        assert_eq!(fmi2SetString(c, p.as_ptr(), 1, [good.as_ptr()].as_ptr()), Fmi2Status::OK);
+        assert_eq!(
+            fmi2SetString(c, p.as_ptr(), 1, [good.as_ptr()].as_ptr()),
+            Fmi2Status::OK
+        );
         assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
     }
-    let pos: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Position, k))).collect();
-    let vel: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Velocity, k))).collect();
-    let visc: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::ForceViscous, k))).collect();
+    let pos: Vec<u32> = (0..6)
+        .map(|k| fmu.vr(body(BodyGroup::Position, k)))
+        .collect();
+    let vel: Vec<u32> = (0..6)
+        .map(|k| fmu.vr(body(BodyGroup::Velocity, k)))
+        .collect();
+    let visc: Vec<u32> = (0..6)
+        .map(|k| fmu.vr(body(BodyGroup::ForceViscous, k)))
+        .collect();
     let tot: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Force, k))).collect();
     let (mut q, mut v) = (m.equilibrium_positions(), vec![0.0; 6]);
     let mut f_ref = HydroForces::zeros(6);
@@ -345,19 +590,46 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
         unsafe {
             assert_eq!(fmi2SetReal(c, pos.as_ptr(), 6, q.as_ptr()), Fmi2Status::OK);
             assert_eq!(fmi2SetReal(c, vel.as_ptr(), 6, v.as_ptr()), Fmi2Status::OK);
-            assert_eq!(fmi2GetReal(c, visc.as_ptr(), 6, y.as_mut_ptr()), Fmi2Status::OK);
-            assert_eq!(fmi2GetReal(c, tot.as_ptr(), 6, yt.as_mut_ptr()), Fmi2Status::OK);
+            assert_eq!(
+                fmi2GetReal(c, visc.as_ptr(), 6, y.as_mut_ptr()),
+                Fmi2Status::OK
+            );
+            assert_eq!(
+                fmi2GetReal(c, tot.as_ptr(), 6, yt.as_mut_ptr()),
+                Fmi2Status::OK
+            );
         }
-        if k == 0 { &mut m0 } else { &mut m }.evaluate(t, &q, &v, None, &mut f_ref).unwrap();
+        if k == 0 { &mut m0 } else { &mut m }
+            .evaluate(t, &q, &v, None, &mut f_ref)
+            .unwrap();
         assert_eq!(y, f_ref.viscous, "step {k}, t = {t}");
         assert_eq!(yt, f_ref.total, "step {k}, t = {t}");
         if k % 50 == 25 {
-            assert!(f_ref.viscous.iter().any(|x| x.abs() > 1e3), "the drag is exercised: {:?}", f_ref.viscous);
+            assert!(
+                f_ref.viscous.iter().any(|x| x.abs() > 1e3),
+                "the drag is exercised: {:?}",
+                f_ref.viscous
+            );
             // ∂F_visc/∂u_j by central differences of the model (δ small against the motion)
             for (knowns, is_pos) in [(&vel, false), (&pos, true)] {
                 for j in 0..6 {
                     let mut d = vec![0.0; 6];
-                    unsafe { assert_eq!(fmi2GetDirectionalDerivative(c, visc.as_ptr(), 6, [knowns[j]].as_ptr(), 1, [1.0].as_ptr(), d.as_mut_ptr()), Fmi2Status::OK, "{}", last_error(&log)) };
+                    unsafe {
+                        assert_eq!(
+                            fmi2GetDirectionalDerivative(
+                                c,
+                                visc.as_ptr(),
+                                6,
+                                [knowns[j]].as_ptr(),
+                                1,
+                                [1.0].as_ptr(),
+                                d.as_mut_ptr()
+                            ),
+                            Fmi2Status::OK,
+                            "{}",
+                            last_error(&log)
+                        )
+                    };
                     let delta = 1e-5;
                     let (mut fp, mut fm) = (HydroForces::zeros(6), HydroForces::zeros(6));
                     let (mut qq, mut vv) = (q.clone(), v.clone());
@@ -367,10 +639,18 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
                     let u = if is_pos { &mut qq } else { &mut vv };
                     u[j] -= 2.0 * delta;
                     m.evaluate(t, &qq, &vv, None, &mut fm).unwrap();
-                    let scale = 1e-6 * (0..6).map(|i| ((fp.viscous[i] - fm.viscous[i]) / (2.0 * delta)).abs()).fold(1.0, f64::max);
+                    let scale = 1e-6
+                        * (0..6)
+                            .map(|i| ((fp.viscous[i] - fm.viscous[i]) / (2.0 * delta)).abs())
+                            .fold(1.0, f64::max);
                     for i in 0..6 {
                         let fd = (fp.viscous[i] - fm.viscous[i]) / (2.0 * delta);
-                        assert!((d[i] - fd).abs() <= scale.max(1e-6 * fd.abs()), "t = {t}: d F_visc[{i}] / d {}[{j}] = {} vs central difference {fd}", if is_pos { "position" } else { "velocity" }, d[i]);
+                        assert!(
+                            (d[i] - fd).abs() <= scale.max(1e-6 * fd.abs()),
+                            "t = {t}: d F_visc[{i}] / d {}[{j}] = {} vs central difference {fd}",
+                            if is_pos { "position" } else { "velocity" },
+                            d[i]
+                        );
                     }
                 }
             }

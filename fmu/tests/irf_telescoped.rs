@@ -11,7 +11,8 @@ use std::path::PathBuf;
 
 #[test]
 fn test_irf_telescoped_equals_per_interval_rule() {
-    let mut files = vec![PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5")];
+    let mut files =
+        vec![PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5")];
     match std::env::var_os("HYDRO_REFERENCE_DIR") {
         Some(d) => files.push(PathBuf::from(d).join("bem/wamit/rm3/rm3.out")),
         None => eprintln!("HYDRO_REFERENCE_DIR not set: RM3 case skipped"),
@@ -24,14 +25,27 @@ fn test_irf_telescoped_equals_per_interval_rule() {
         let mut worst: f64 = 0.0;
         for i in 0..n {
             for j in 0..n {
-                let f: Vec<f64> = (0..bem.omega.len()).map(|q| bem.radiation_damping[[q, i, j]]).collect();
+                let f: Vec<f64> = (0..bem.omega.len())
+                    .map(|q| bem.radiation_damping[[q, i, j]])
+                    .collect();
                 for (m, &t) in irf.t.iter().enumerate().step_by(7) {
-                    let want = if f.iter().all(|v| *v == 0.0) { 0.0 } else { 2.0 / PI * cos_sin_transform(&bem.omega, &f, t).0 };
+                    let want = if f.iter().all(|v| *v == 0.0) {
+                        0.0
+                    } else {
+                        2.0 / PI * cos_sin_transform(&bem.omega, &f, t).0
+                    };
                     worst = worst.max((irf.k[[m, i, j]] - want).abs());
                 }
             }
         }
-        eprintln!("{}: max |telescoped − per-interval| = {worst:e} (max |K| = {scale:e})", path.display());
-        assert!(scale > 0.0 && worst <= 1e-10 * scale, "{}: {worst:e} vs {scale:e}", path.display());
+        eprintln!(
+            "{}: max |telescoped − per-interval| = {worst:e} (max |K| = {scale:e})",
+            path.display()
+        );
+        assert!(
+            scale > 0.0 && worst <= 1e-10 * scale,
+            "{}: {worst:e} vs {scale:e}",
+            path.display()
+        );
     }
 }

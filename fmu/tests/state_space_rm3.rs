@@ -21,10 +21,24 @@ use std::path::PathBuf;
 
 fn forced(bem: &BemData, method: RadiationMethod) -> Vec<Vec<f64>> {
     let waves = WaveField::new(WaveSpec::Still, Ramp::none(), bem.water_depth, bem.g).unwrap();
-    let mut m = HydroModel::new(bem.clone(), waves, HydroModelOptions { radiation_method: method, ..Default::default() }).unwrap();
+    let mut m = HydroModel::new(
+        bem.clone(),
+        waves,
+        HydroModelOptions {
+            radiation_method: method,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     if let Some(ss) = m.state_space() {
         for f in ss.fits() {
-            eprintln!("  K[{},{}]: order {:2}, R² = {:.6}", f.i + 1, f.j + 1, f.order, f.r2);
+            eprintln!(
+                "  K[{},{}]: order {:2}, R² = {:.6}",
+                f.i + 1,
+                f.j + 1,
+                f.order,
+                f.r2
+            );
         }
         eprintln!("  {} kernels, {} states", ss.fits().len(), ss.states());
     }
@@ -33,7 +47,14 @@ fn forced(bem: &BemData, method: RadiationMethod) -> Vec<Vec<f64>> {
     let mut out = HydroForces::zeros(n);
     let dt = 0.01;
     // (dof, amplitude, ω): float surge/heave/pitch, spar surge/heave/pitch
-    let motion = [(0, 0.3, 0.7), (2, 0.5, 0.9), (4, 0.02, 1.3), (6, 0.2, 0.5), (8, 0.3, 1.1), (10, 0.01, 0.8)];
+    let motion = [
+        (0, 0.3, 0.7),
+        (2, 0.5, 0.9),
+        (4, 0.02, 1.3),
+        (6, 0.2, 0.5),
+        (8, 0.3, 1.1),
+        (10, 0.01, 0.8),
+    ];
     let mut rec = vec![Vec::new(); n];
     for k in 0..6000 {
         let t = k as f64 * dt;
@@ -57,7 +78,10 @@ fn test_state_space_rm3_forced_oscillation_matches_convolution() {
         eprintln!("HYDRO_REFERENCE_DIR not set: test_state_space_rm3_forced_oscillation_matches_convolution skipped");
         return;
     };
-    for (rel, tol) in [("bem/wamit/rm3/rm3.out", 0.01), ("bem/capytaine/rm3/rm3_hydrodynamics.nc", 0.02)] {
+    for (rel, tol) in [
+        ("bem/wamit/rm3/rm3.out", 0.01),
+        ("bem/capytaine/rm3/rm3_hydrodynamics.nc", 0.02),
+    ] {
         let path = dir.join(rel);
         eprintln!("{}:", path.display());
         let mut bem = BemData::read(&path).unwrap();
@@ -65,7 +89,12 @@ fn test_state_space_rm3_forced_oscillation_matches_convolution() {
         let conv = forced(&bem, RadiationMethod::Convolution);
         let ss = forced(&bem, RadiationMethod::StateSpace);
         let rms = |x: &[f64]| (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
-        let kind_max = |kind: usize| (0..12).filter(|i| (i % 6) / 3 == kind).map(|i| rms(&conv[i])).fold(0.0, f64::max);
+        let kind_max = |kind: usize| {
+            (0..12)
+                .filter(|i| (i % 6) / 3 == kind)
+                .map(|i| rms(&conv[i]))
+                .fold(0.0, f64::max)
+        };
         let mut checked = 0;
         for i in 0..12 {
             let r = rms(&conv[i]);
@@ -74,10 +103,24 @@ fn test_state_space_rm3_forced_oscillation_matches_convolution() {
             }
             let diff: Vec<f64> = ss[i].iter().zip(&conv[i]).map(|(a, b)| a - b).collect();
             let e = rms(&diff) / r;
-            eprintln!("  dof {:2}: F_rad RMS {r:.4e}, state space vs convolution RMS-relative {:.3} %", i + 1, 100.0 * e);
-            assert!(e <= tol, "{}: dof {}: {:.3} % > {} %", path.display(), i + 1, 100.0 * e, 100.0 * tol);
+            eprintln!(
+                "  dof {:2}: F_rad RMS {r:.4e}, state space vs convolution RMS-relative {:.3} %",
+                i + 1,
+                100.0 * e
+            );
+            assert!(
+                e <= tol,
+                "{}: dof {}: {:.3} % > {} %",
+                path.display(),
+                i + 1,
+                100.0 * e,
+                100.0 * tol
+            );
             checked += 1;
         }
-        assert!(checked >= 6, "surge, heave and pitch of both bodies must be checked");
+        assert!(
+            checked >= 6,
+            "surge, heave and pitch of both bodies must be checked"
+        );
     }
 }

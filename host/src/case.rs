@@ -225,13 +225,25 @@ pub enum Mass {
 
 impl<'de> Deserialize<'de> for Mass {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        number_or_word(d, "a number (kg) or \"equilibrium\"", "equilibrium", Mass::Value, Mass::Equilibrium)
+        number_or_word(
+            d,
+            "a number (kg) or \"equilibrium\"",
+            "equilibrium",
+            Mass::Value,
+            Mass::Equilibrium,
+        )
     }
 }
 
 /// A TOML value that is a number (→ `number(v)`) or the one string `word` (→ `named`), with
 /// `expecting` the message for anything else.
-pub(crate) fn number_or_word<'de, D: serde::Deserializer<'de>, T>(d: D, expecting: &'static str, word: &'static str, number: fn(f64) -> T, named: T) -> Result<T, D::Error> {
+pub(crate) fn number_or_word<'de, D: serde::Deserializer<'de>, T>(
+    d: D,
+    expecting: &'static str,
+    word: &'static str,
+    number: fn(f64) -> T,
+    named: T,
+) -> Result<T, D::Error> {
     struct V<T> {
         expecting: &'static str,
         word: &'static str,
@@ -260,7 +272,12 @@ pub(crate) fn number_or_word<'de, D: serde::Deserializer<'de>, T>(d: D, expectin
             }
         }
     }
-    d.deserialize_any(V { expecting, word, number, named })
+    d.deserialize_any(V {
+        expecting,
+        word,
+        number,
+        named,
+    })
 }
 
 /// A 6×6 matrix given as its diagonal (6 values) or in full (6 rows of 6).
@@ -428,7 +445,11 @@ pub struct OutputSpec {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec { every: 1, plot: true, fields_every: default_fields_every() }
+        OutputSpec {
+            every: 1,
+            plot: true,
+            fields_every: default_fields_every(),
+        }
     }
 }
 
@@ -526,12 +547,20 @@ impl Case {
 
     /// Joint names in file order: `name`, default `joint<k>` (k 1-based).
     pub fn joint_names(&self) -> Vec<String> {
-        self.joints.iter().enumerate().map(|(k, j)| j.name.clone().unwrap_or_else(|| format!("joint{}", k + 1))).collect()
+        self.joints
+            .iter()
+            .enumerate()
+            .map(|(k, j)| j.name.clone().unwrap_or_else(|| format!("joint{}", k + 1)))
+            .collect()
     }
 
     /// PTO names in file order: `name`, default `pto<k>` (k 1-based).
     pub fn pto_names(&self) -> Vec<String> {
-        self.ptos.iter().enumerate().map(|(k, p)| p.name.clone().unwrap_or_else(|| format!("pto{}", k + 1))).collect()
+        self.ptos
+            .iter()
+            .enumerate()
+            .map(|(k, p)| p.name.clone().unwrap_or_else(|| format!("pto{}", k + 1)))
+            .collect()
     }
 }
 
@@ -545,9 +574,12 @@ pub fn expand_env(p: &Path) -> Result<PathBuf, String> {
     while let Some(i) = rest.find("${") {
         out.push_str(&rest[..i]);
         let tail = &rest[i + 2..];
-        let j = tail.find('}').ok_or_else(|| "unclosed `${` in the path".to_string())?;
+        let j = tail
+            .find('}')
+            .ok_or_else(|| "unclosed `${` in the path".to_string())?;
         let name = &tail[..j];
-        let val = std::env::var(name).map_err(|_| format!("uses the environment variable {name}, which is not set"))?;
+        let val = std::env::var(name)
+            .map_err(|_| format!("uses the environment variable {name}, which is not set"))?;
         out.push_str(&val);
         rest = &tail[j + 1..];
     }
@@ -567,7 +599,10 @@ impl LoadedCase {
 impl CaseError {
     /// An error about `file` with `message` (which names the key or the value).
     pub fn new(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
-        CaseError { file: file.into(), message: message.into() }
+        CaseError {
+            file: file.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -578,17 +613,28 @@ impl CaseError {
 /// Reads, parses and validates a case file. Every error names the file and the key or value at
 /// fault (TOML syntax errors and unknown keys also give line and column).
 pub fn load(path: &Path) -> Result<LoadedCase, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError::new(path, format!("cannot read the case file: {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CaseError::new(path, format!("cannot read the case file: {e}")))?;
     parse(&text, path)
 }
 
 /// Parses and validates case `text` as if read from `path` (the case name is its file stem and
 /// relative paths inside resolve against its folder; files it names must exist).
 pub fn parse(text: &str, path: &Path) -> Result<LoadedCase, CaseError> {
-    let de = toml::Deserializer::parse(text).map_err(|e| CaseError::new(path, syntax_message(text, &e)))?;
-    let case: Case = serde_path_to_error::deserialize(de).map_err(|e| CaseError::new(path, schema_message(text, &e)))?;
-    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "case".into());
-    let loaded = LoadedCase { case, path: path.to_path_buf(), text: text.to_string(), name };
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| CaseError::new(path, syntax_message(text, &e)))?;
+    let case: Case = serde_path_to_error::deserialize(de)
+        .map_err(|e| CaseError::new(path, schema_message(text, &e)))?;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "case".into());
+    let loaded = LoadedCase {
+        case,
+        path: path.to_path_buf(),
+        text: text.to_string(),
+        name,
+    };
     loaded.validate()?;
     Ok(loaded)
 }
@@ -598,7 +644,12 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map(|l| l.chars().count()).unwrap_or(0) + 1;
+    let col = before
+        .rsplit('\n')
+        .next()
+        .map(|l| l.chars().count())
+        .unwrap_or(0)
+        + 1;
     (line, col)
 }
 
@@ -681,8 +732,13 @@ fn schema_message(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) -
         // "unknown field `x`, expected one of `a`, `b`" | "..., expected `a`" | "..., there are no fields"
         let (name, tail) = rest.split_once('`').unwrap_or((rest, ""));
         // The unknown key itself is the last path segment; the section is what holds it.
-        let ends_with_name = matches!(segs.last(), Some(serde_path_to_error::Segment::Map { key }) if key == name);
-        let n = if ends_with_name { segs.len() - 1 } else { segs.len() };
+        let ends_with_name =
+            matches!(segs.last(), Some(serde_path_to_error::Segment::Map { key }) if key == name);
+        let n = if ends_with_name {
+            segs.len() - 1
+        } else {
+            segs.len()
+        };
         let (section, _) = split_path(&segs[..n]);
         let expected = expected_clause(tail);
         if section == "at the top level" {
@@ -722,7 +778,6 @@ fn schema_message(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) -
     format!("{key_text}: {msg}{loc}")
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // Semantic validation.
 // ---------------------------------------------------------------------------------------------
@@ -756,7 +811,10 @@ fn finite3(what: &str, v: &[f64; 3]) -> Result<(), String> {
     if all_finite(v) {
         Ok(())
     } else {
-        Err(format!("{what} = {}: every component must be finite", fmt3(v)))
+        Err(format!(
+            "{what} = {}: every component must be finite",
+            fmt3(v)
+        ))
     }
 }
 
@@ -775,7 +833,12 @@ fn increasing_table(what: &str, rows: &[[f64; 2]]) -> Result<(), String> {
     }
     for (i, r) in rows.iter().enumerate() {
         if !all_finite(r) {
-            return Err(format!("{what} row {} = [{}, {}]: values must be finite", i + 1, r[0], r[1]));
+            return Err(format!(
+                "{what} row {} = [{}, {}]: values must be finite",
+                i + 1,
+                r[0],
+                r[1]
+            ));
         }
         if i > 0 && r[0] <= rows[i - 1][0] {
             return Err(format!(
@@ -797,7 +860,9 @@ impl LoadedCase {
     }
 
     fn check_file(&self, what: &str, p: &Path) -> Result<(), String> {
-        let full = self.resolve_file(p).map_err(|e| format!("{what} = \"{}\": {e}", p.display()))?;
+        let full = self
+            .resolve_file(p)
+            .map_err(|e| format!("{what} = \"{}\": {e}", p.display()))?;
         if full.is_file() {
             Ok(())
         } else {
@@ -817,10 +882,16 @@ impl LoadedCase {
         positive("[simulation] duration", s.duration)?;
         positive("[simulation] dt", s.dt)?;
         if s.dt > s.duration {
-            return Err(format!("[simulation] dt = {} is larger than duration = {}", s.dt, s.duration));
+            return Err(format!(
+                "[simulation] dt = {} is larger than duration = {}",
+                s.dt, s.duration
+            ));
         }
         if !(s.rho_inf >= 0.0 && s.rho_inf <= 1.0) {
-            return Err(format!("[simulation] rho_inf = {}: must be in [0, 1]", s.rho_inf));
+            return Err(format!(
+                "[simulation] rho_inf = {}: must be in [0, 1]",
+                s.rho_inf
+            ));
         }
         positive("[simulation] tolerance", s.tolerance)?;
         if s.max_iterations == 0 {
@@ -831,7 +902,8 @@ impl LoadedCase {
         }
 
         // [hydro]
-        let hydro_bodies: Vec<&BodySpec> = c.bodies.iter().filter(|b| b.bem_body.is_some()).collect();
+        let hydro_bodies: Vec<&BodySpec> =
+            c.bodies.iter().filter(|b| b.bem_body.is_some()).collect();
         match &c.hydro {
             None => {
                 if let Some(b) = hydro_bodies.first() {
@@ -855,7 +927,9 @@ impl LoadedCase {
                 }
                 if let (Some(d), Some(dt)) = (h.irf_duration, h.irf_dt) {
                     if dt > d {
-                        return Err(format!("[hydro] irf_dt = {dt} is larger than irf_duration = {d}"));
+                        return Err(format!(
+                            "[hydro] irf_dt = {dt} is larger than irf_duration = {d}"
+                        ));
                     }
                 }
             }
@@ -881,7 +955,12 @@ impl LoadedCase {
                 need("Tp", w.tp)?;
             }
             WaveKind::Elevation => match &w.file {
-                None => return Err("[waves] type = \"elevation\" needs `file` (the elevation time series)".into()),
+                None => {
+                    return Err(
+                        "[waves] type = \"elevation\" needs `file` (the elevation time series)"
+                            .into(),
+                    )
+                }
                 Some(f) => self.check_file("[waves] file", f)?,
             },
         }
@@ -905,9 +984,14 @@ impl LoadedCase {
         if let Some(v) = w.omega_max {
             positive("[waves] omega_max", v)?;
         }
-        let (lo, hi) = (w.omega_min.unwrap_or(2.0 * std::f64::consts::PI * 0.001), w.omega_max.unwrap_or(2.0 * std::f64::consts::PI));
+        let (lo, hi) = (
+            w.omega_min.unwrap_or(2.0 * std::f64::consts::PI * 0.001),
+            w.omega_max.unwrap_or(2.0 * std::f64::consts::PI),
+        );
         if lo >= hi {
-            return Err(format!("[waves] omega_min = {lo} must be smaller than omega_max = {hi}"));
+            return Err(format!(
+                "[waves] omega_min = {lo} must be smaller than omega_max = {hi}"
+            ));
         }
 
         // [[bodies]]
@@ -918,7 +1002,9 @@ impl LoadedCase {
         let mut names: Vec<(String, String)> = Vec::new();
         let mut claim = |name: &str, owner: String| -> Result<(), String> {
             if let Some((_, first)) = names.iter().find(|(n, _)| n == name) {
-                return Err(format!("{owner}: name = \"{name}\" is already used by {first} (names must be unique)"));
+                return Err(format!(
+                    "{owner}: name = \"{name}\" is already used by {first} (names must be unique)"
+                ));
             }
             names.push((name.to_string(), owner));
             Ok(())
@@ -930,7 +1016,10 @@ impl LoadedCase {
                 return Err(format!("{sec}: name = \"{}\" must not be empty", b.name));
             }
             if b.name.eq_ignore_ascii_case(GROUND) {
-                return Err(format!("{sec}: name = \"{}\" is reserved for the fixed world frame", b.name));
+                return Err(format!(
+                    "{sec}: name = \"{}\" is reserved for the fixed world frame",
+                    b.name
+                ));
             }
             if b.name.contains([',', '"', '\n', '\r']) {
                 return Err(format!("{sec}: name = {:?} must not contain commas, quotes or line breaks (it names CSV columns)", b.name));
@@ -939,7 +1028,9 @@ impl LoadedCase {
             claim(&b.name, sec.clone())?;
             if let Some(k) = b.bem_body {
                 if k == 0 {
-                    return Err(format!("{sec}: bem_body = 0: body indices in the BEM file are 1-based (≥ 1)"));
+                    return Err(format!(
+                        "{sec}: bem_body = 0: body indices in the BEM file are 1-based (≥ 1)"
+                    ));
                 }
                 if let Some((_, other)) = bem_used.iter().find(|(j, _)| *j == k) {
                     return Err(format!("{sec}: bem_body = {k} is already used by {other}"));
@@ -953,7 +1044,11 @@ impl LoadedCase {
                         return Err(format!("{sec} mass = \"equilibrium\" needs `bem_body` (the mass is ρV of the BEM file's body)"));
                     }
                 }
-                None if !b.fixed && b.prescribed_motion.is_none() => return Err(format!("{sec}: a free body (fixed = false) needs `mass` (kg)")),
+                None if !b.fixed && b.prescribed_motion.is_none() => {
+                    return Err(format!(
+                        "{sec}: a free body (fixed = false) needs `mass` (kg)"
+                    ))
+                }
                 None => {}
             }
             match &b.inertia {
@@ -990,13 +1085,17 @@ impl LoadedCase {
             match &b.cg {
                 Some(cg) => finite3(&format!("{sec} cg"), cg)?,
                 None if b.bem_body.is_none() => {
-                    return Err(format!("{sec}: a body without bem_body needs `cg` ([x, y, z], m; the reference point)"))
+                    return Err(format!(
+                    "{sec}: a body without bem_body needs `cg` ([x, y, z], m; the reference point)"
+                ))
                 }
                 None => {}
             }
             if let Some(v) = &b.initial_offset {
                 if !all_finite(v) {
-                    return Err(format!("{sec} initial_offset = {v:?}: every component must be finite"));
+                    return Err(format!(
+                        "{sec} initial_offset = {v:?}: every component must be finite"
+                    ));
                 }
             }
             if let Some(v) = &b.initial_rotation_point {
@@ -1004,18 +1103,27 @@ impl LoadedCase {
             }
             if let Some(v) = &b.initial_velocity {
                 if !all_finite(v) {
-                    return Err(format!("{sec} initial_velocity = {v:?}: every component must be finite"));
+                    return Err(format!(
+                        "{sec} initial_velocity = {v:?}: every component must be finite"
+                    ));
                 }
                 if b.fixed && v.iter().any(|x| *x != 0.0) {
-                    return Err(format!("{sec} initial_velocity = {v:?}: a fixed body cannot move"));
+                    return Err(format!(
+                        "{sec} initial_velocity = {v:?}: a fixed body cannot move"
+                    ));
                 }
             }
-            for (key, m) in [("linear_damping", &b.linear_damping), ("linear_stiffness", &b.linear_stiffness)] {
+            for (key, m) in [
+                ("linear_damping", &b.linear_damping),
+                ("linear_stiffness", &b.linear_stiffness),
+            ] {
                 match m {
                     None => {}
                     Some(Matrix6::Diagonal(d)) => {
                         if !d.iter().all(|x| x.is_finite() && *x >= 0.0) {
-                            return Err(format!("{sec} {key} = {d:?}: the diagonal must be finite and ≥ 0"));
+                            return Err(format!(
+                                "{sec} {key} = {d:?}: the diagonal must be finite and ≥ 0"
+                            ));
                         }
                     }
                     Some(Matrix6::Full(rows)) => {
@@ -1033,7 +1141,10 @@ impl LoadedCase {
                 Ok(())
             } else {
                 let known: Vec<&str> = c.bodies.iter().map(|b| b.name.as_str()).collect();
-                Err(format!("{sec}: {key} = \"{name}\" is not a body (known: {}, or \"ground\")", known.join(", ")))
+                Err(format!(
+                    "{sec}: {key} = \"{name}\" is not a body (known: {}, or \"ground\")",
+                    known.join(", ")
+                ))
             }
         };
         let pair = |sec: &str, b1: &str, b2: &str| -> Result<(), String> {
@@ -1079,7 +1190,11 @@ impl LoadedCase {
             }
             claim(&name, format!("{sec} \"{name}\""))?;
             pair(&sec, &p.body1, &p.body2)?;
-            for (key, v) in [("point1", &p.point1), ("point2", &p.point2), ("point", &p.point)] {
+            for (key, v) in [
+                ("point1", &p.point1),
+                ("point2", &p.point2),
+                ("point", &p.point),
+            ] {
                 if let Some(v) = v {
                     finite3(&format!("{sec} {key}"), v)?;
                 }
@@ -1093,7 +1208,9 @@ impl LoadedCase {
                     let two_points = p.point1.is_some() || p.point2.is_some();
                     let point_axis = p.point.is_some() || p.axis.is_some();
                     if two_points && point_axis {
-                        return Err(format!("{sec}: give either point1 + point2 or point + axis, not both"));
+                        return Err(format!(
+                            "{sec}: give either point1 + point2 or point + axis, not both"
+                        ));
                     }
                     if two_points {
                         match (&p.point1, &p.point2) {
@@ -1105,23 +1222,35 @@ impl LoadedCase {
                                     ));
                                 }
                             }
-                            (None, _) => return Err(format!("{sec}: point2 is given but point1 is missing")),
-                            (_, None) => return Err(format!("{sec}: point1 is given but point2 is missing")),
+                            (None, _) => {
+                                return Err(format!("{sec}: point2 is given but point1 is missing"))
+                            }
+                            (_, None) => {
+                                return Err(format!("{sec}: point1 is given but point2 is missing"))
+                            }
                         }
                     } else {
                         match (&p.point, &p.axis) {
                             (Some(_), Some(_)) => {}
                             (None, None) => {
-                                return Err(format!("{sec}: type = \"{kind}\" needs point1 + point2, or point + axis"))
+                                return Err(format!(
+                                "{sec}: type = \"{kind}\" needs point1 + point2, or point + axis"
+                            ))
                             }
-                            (None, _) => return Err(format!("{sec}: axis is given but point is missing")),
-                            (_, None) => return Err(format!("{sec}: point is given but axis is missing")),
+                            (None, _) => {
+                                return Err(format!("{sec}: axis is given but point is missing"))
+                            }
+                            (_, None) => {
+                                return Err(format!("{sec}: point is given but axis is missing"))
+                            }
                         }
                     }
                 }
                 PtoKind::Rotational => {
                     if p.axis.is_none() {
-                        return Err(format!("{sec}: type = \"rotational\" needs `axis` ([x, y, z])"));
+                        return Err(format!(
+                            "{sec}: type = \"rotational\" needs `axis` ([x, y, z])"
+                        ));
                     }
                 }
             }
@@ -1129,10 +1258,14 @@ impl LoadedCase {
             non_negative(&format!("{sec} damping"), p.damping)?;
             if p.kind == PtoKind::Table {
                 if p.force_table.is_none() && p.velocity_table.is_none() {
-                    return Err(format!("{sec}: type = \"table\" needs force_table and/or velocity_table"));
+                    return Err(format!(
+                        "{sec}: type = \"table\" needs force_table and/or velocity_table"
+                    ));
                 }
             } else if p.force_table.is_some() || p.velocity_table.is_some() {
-                return Err(format!("{sec}: force_table / velocity_table need type = \"table\" (type = \"{kind}\")"));
+                return Err(format!(
+                    "{sec}: force_table / velocity_table need type = \"table\" (type = \"{kind}\")"
+                ));
             }
             if let Some(t) = &p.force_table {
                 increasing_table(&format!("{sec} force_table"), t)?;
@@ -1159,29 +1292,41 @@ impl LoadedCase {
         }
         if let Some(ct) = &c.controller {
             let hint = " (the README's set-up installs ROSCO's libdiscon.so into fmpy_tests/.venv)";
-            self.check_file("[controller] library", &ct.library).map_err(|e| format!("{e}{hint}"))?;
-            self.check_file("[controller] input", &ct.input).map_err(|e| format!("{e}{hint}"))?;
+            self.check_file("[controller] library", &ct.library)
+                .map_err(|e| format!("{e}{hint}"))?;
+            self.check_file("[controller] input", &ct.input)
+                .map_err(|e| format!("{e}{hint}"))?;
         }
         for (i, b) in c.bodies.iter().enumerate() {
             if let Some(p) = &b.prescribed_motion {
                 let sec = format!("[[bodies]] #{} \"{}\" prescribed_motion", i + 1, b.name);
                 positive(&format!("{sec} period"), p.period)?;
-                if !(p.offset.iter().chain(&p.amplitude).all(|x| x.is_finite()) && p.phase.is_finite()) {
+                if !(p.offset.iter().chain(&p.amplitude).all(|x| x.is_finite())
+                    && p.phase.is_finite())
+                {
                     return Err(format!("{sec}: offset, amplitude and phase must be finite"));
                 }
                 if b.fixed {
-                    return Err(format!("{sec}: a fixed body cannot move (remove `fixed` or the motion)"));
+                    return Err(format!(
+                        "{sec}: a fixed body cannot move (remove `fixed` or the motion)"
+                    ));
                 }
             }
             if let Some(v) = b.displaced_volume {
                 let sec = format!("[[bodies]] #{} \"{}\" displaced_volume", i + 1, b.name);
                 if b.bem_body.is_none() {
-                    return Err(format!("{sec}: needs `bem_body` (it replaces the BEM file's volume)"));
+                    return Err(format!(
+                        "{sec}: needs `bem_body` (it replaces the BEM file's volume)"
+                    ));
                 }
                 positive(&sec, v)?;
             }
             if b.quadratic_drag_relative.is_some() && b.quadratic_drag.is_none() {
-                return Err(format!("[[bodies]] #{} \"{}\" quadratic_drag_relative: needs `quadratic_drag`", i + 1, b.name));
+                return Err(format!(
+                    "[[bodies]] #{} \"{}\" quadratic_drag_relative: needs `quadratic_drag`",
+                    i + 1,
+                    b.name
+                ));
             }
             if let Some(q) = &b.quadratic_drag {
                 let sec = format!("[[bodies]] #{} \"{}\" quadratic_drag", i + 1, b.name);
@@ -1225,16 +1370,30 @@ mod tests {
         let l = parse(BASE, Path::new("some/dir/decay_1m.toml")).unwrap();
         assert_eq!(l.name, "decay_1m");
         let s = &l.case.simulation;
-        assert_eq!((s.rho_inf, s.tolerance, s.max_iterations, s.gravity), (0.9, 1e-10, 20, None));
+        assert_eq!(
+            (s.rho_inf, s.tolerance, s.max_iterations, s.gravity),
+            (0.9, 1e-10, 20, None)
+        );
         assert_eq!(l.case.waves.kind, WaveKind::Still);
-        assert_eq!(l.case.output, OutputSpec { every: 1, plot: true, fields_every: 10 });
+        assert_eq!(
+            l.case.output,
+            OutputSpec {
+                every: 1,
+                plot: true,
+                fields_every: 10
+            }
+        );
         assert_eq!(l.resolve(Path::new("x.h5")), Path::new("some/dir/x.h5"));
         assert_eq!(l.resolve(Path::new("/abs/x.h5")), Path::new("/abs/x.h5"));
     }
 
     #[test]
     fn test_case_unknown_key_message_form() {
-        let e = parse(&BASE.replace("mass = 2.0", "masss = 2.0"), Path::new("cases/x.toml")).unwrap_err();
+        let e = parse(
+            &BASE.replace("mass = 2.0", "masss = 2.0"),
+            Path::new("cases/x.toml"),
+        )
+        .unwrap_err();
         assert_eq!(
             e.to_string(),
             "cases/x.toml: unknown key `masss` in [[bodies]] #1 (expected one of name, bem_body, mass, inertia, cg, \
@@ -1245,13 +1404,20 @@ mod tests {
     #[test]
     fn test_case_nested_key_path() {
         // A type error inside an array names the element.
-        let e = parse(&BASE.replace("cg = [0.0, 0.0, 0.0]", "cg = [0.0, \"x\", 0.0]"), Path::new("c.toml")).unwrap_err();
+        let e = parse(
+            &BASE.replace("cg = [0.0, 0.0, 0.0]", "cg = [0.0, \"x\", 0.0]"),
+            Path::new("c.toml"),
+        )
+        .unwrap_err();
         assert!(e.message.contains("key `cg[1]` in [[bodies]] #1"), "{e}");
     }
 
     #[test]
     fn test_case_matrix_helpers() {
-        assert_eq!(Inertia::Diagonal([1.0, 2.0, 3.0]).matrix(), [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]]);
+        assert_eq!(
+            Inertia::Diagonal([1.0, 2.0, 3.0]).matrix(),
+            [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]]
+        );
         let m = Matrix6::Diagonal([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).matrix();
         assert_eq!((m[3][3], m[3][4], m[5][5]), (4.0, 0.0, 6.0));
     }

@@ -143,7 +143,10 @@ fn main() -> ExitCode {
             .map(|s| s.to_string())
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".into());
-        let at = info.location().map(|l| format!(" (at {}:{})", l.file(), l.line())).unwrap_or_default();
+        let at = info
+            .location()
+            .map(|l| format!(" (at {}:{})", l.file(), l.line()))
+            .unwrap_or_default();
         eprintln!("error: internal error: {msg}{at}");
     }));
     match std::panic::catch_unwind(|| dispatch(cli)) {
@@ -158,7 +161,12 @@ fn main() -> ExitCode {
 
 fn dispatch(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Run { case, out, quiet, timings } => cmd_run(&case, &out, quiet, timings),
+        Command::Run {
+            case,
+            out,
+            quiet,
+            timings,
+        } => cmd_run(&case, &out, quiet, timings),
         Command::Check { case } => cmd_check(&case),
         Command::Static { case, out } => cmd_static(&case, &out),
         Command::Fmu { bem_file, output } => {
@@ -166,30 +174,86 @@ fn dispatch(cli: Cli) -> Result<(), String> {
             println!("wrote {}", output.display());
             Ok(())
         }
-        Command::Bem { command: BemCommand::Info { file } } => cmd_bem_info(&file),
-        Command::Bem { command: BemCommand::Irf { file, duration, dt, output } } => cmd_bem_irf(&file, duration, dt, &output),
-        Command::Bem { command: BemCommand::Convert { input, output, irf_dt, irf_duration, no_irf } } => cmd_bem_convert(&input, &output, irf_dt, irf_duration, no_irf),
-        Command::Bem { command: BemCommand::Fit { file } } => cmd_bem_fit(&file),
+        Command::Bem {
+            command: BemCommand::Info { file },
+        } => cmd_bem_info(&file),
+        Command::Bem {
+            command:
+                BemCommand::Irf {
+                    file,
+                    duration,
+                    dt,
+                    output,
+                },
+        } => cmd_bem_irf(&file, duration, dt, &output),
+        Command::Bem {
+            command:
+                BemCommand::Convert {
+                    input,
+                    output,
+                    irf_dt,
+                    irf_duration,
+                    no_irf,
+                },
+        } => cmd_bem_convert(&input, &output, irf_dt, irf_duration, no_irf),
+        Command::Bem {
+            command: BemCommand::Fit { file },
+        } => cmd_bem_fit(&file),
     }
 }
 
 fn cmd_static(path: &Path, out: &Path) -> Result<(), String> {
     let case = case::load(path).map_err(|e| e.to_string())?;
     let s = hydrofmu_host::statics_report::static_case(&case, out)?;
-    println!("{}: static equilibrium in {} Newton iterations", path.display(), s.iterations);
-    println!("{:<16} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}   (CG: m; angles: deg)", "body", "x", "y", "z", "roll", "pitch", "yaw");
+    println!(
+        "{}: static equilibrium in {} Newton iterations",
+        path.display(),
+        s.iterations
+    );
+    println!(
+        "{:<16} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}   (CG: m; angles: deg)",
+        "body", "x", "y", "z", "roll", "pitch", "yaw"
+    );
     for (name, c, d) in &s.bodies {
-        println!("{name:<16} {:>10.4} {:>10.4} {:>10.4} {:>9.4} {:>9.4} {:>9.4}", c[0], c[1], c[2], c[3].to_degrees(), c[4].to_degrees(), c[5].to_degrees());
-        println!("{:<16} {:>10.4} {:>10.4} {:>10.4}   (displacement from the reference point)", "", d[0], d[1], d[2]);
+        println!(
+            "{name:<16} {:>10.4} {:>10.4} {:>10.4} {:>9.4} {:>9.4} {:>9.4}",
+            c[0],
+            c[1],
+            c[2],
+            c[3].to_degrees(),
+            c[4].to_degrees(),
+            c[5].to_degrees()
+        );
+        println!(
+            "{:<16} {:>10.4} {:>10.4} {:>10.4}   (displacement from the reference point)",
+            "", d[0], d[1], d[2]
+        );
     }
-    println!("{:<16} {:>14} {:>14} {:>14} {:>14} {:>14}", "line", "tension A (N)", "tension B (N)", "pull Fx (N)", "pull Fy (N)", "pull Fz (N)");
+    println!(
+        "{:<16} {:>14} {:>14} {:>14} {:>14} {:>14}",
+        "line", "tension A (N)", "tension B (N)", "pull Fx (N)", "pull Fy (N)", "pull Fz (N)"
+    );
     for l in &s.lines {
-        println!("{:<16} {:>14.1} {:>14.1} {:>14.1} {:>14.1} {:>14.1}", l.name, l.tension_a, l.tension_b, l.fairlead_force[0], l.fairlead_force[1], l.fairlead_force[2]);
+        println!(
+            "{:<16} {:>14.1} {:>14.1} {:>14.1} {:>14.1} {:>14.1}",
+            l.name,
+            l.tension_a,
+            l.tension_b,
+            l.fairlead_force[0],
+            l.fairlead_force[1],
+            l.fairlead_force[2]
+        );
     }
     for (name, k) in &s.stiffness {
         println!("mooring stiffness of {name} about its CG (N/m, N/rad; N·m/m, N·m/rad), rows F, columns q:");
         for row in k {
-            println!("  {}", row.iter().map(|v| format!("{v:>12.4e}")).collect::<Vec<_>>().join(" "));
+            println!(
+                "  {}",
+                row.iter()
+                    .map(|v| format!("{v:>12.4e}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
         }
     }
     println!("wrote {}", s.png.display());
@@ -200,15 +264,33 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
     let mut d = BemData::read(file).map_err(|e| e.to_string())?;
     d.ensure_irfs();
     let irf = d.radiation_irf.as_ref().expect("ensured");
-    let fits = hydrofmu::forces::state_space::fit_all(irf, d.n_dof()).map_err(|e| format!("{}: {e}", file.display()))?;
-    println!("{}: state-space radiation, {} kernels fitted", file.display(), fits.len());
+    let fits = hydrofmu::forces::state_space::fit_all(irf, d.n_dof())
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    println!(
+        "{}: state-space radiation, {} kernels fitted",
+        file.display(),
+        fits.len()
+    );
     println!("accepted at R² ≥ {} (\"R²\"), or at an RMS residual ≤ {} of the dof kind's kernel scale (\"abs\"; order 0 = the kernel is below that bound)", hydrofmu::forces::state_space::R2_TARGET, hydrofmu::forces::state_space::ABS_TOLERANCE);
     println!("{:>8} {:>6} {:>4} {:>10}", "kernel", "order", "by", "R²");
     for f in &fits {
-        let by = if f.r2 >= hydrofmu::forces::state_space::R2_TARGET { "R²" } else { "abs" };
-        println!("{:>8} {:>6} {:>4} {:>10.6}", format!("K[{},{}]", f.i + 1, f.j + 1), f.order, by, f.r2);
+        let by = if f.r2 >= hydrofmu::forces::state_space::R2_TARGET {
+            "R²"
+        } else {
+            "abs"
+        };
+        println!(
+            "{:>8} {:>6} {:>4} {:>10.6}",
+            format!("K[{},{}]", f.i + 1, f.j + 1),
+            f.order,
+            by,
+            f.r2
+        );
     }
-    println!("total states: {}", fits.iter().map(|f| f.order).sum::<usize>());
+    println!(
+        "total states: {}",
+        fits.iter().map(|f| f.order).sum::<usize>()
+    );
     Ok(())
 }
 
@@ -298,10 +380,24 @@ fn cmd_bem_info(file: &Path) -> Result<(), String> {
     let mut o = String::new();
     use std::fmt::Write as _;
     let _ = writeln!(o, "file:        {}", file.display());
-    let _ = writeln!(o, "code:        {}", if d.code.is_empty() { "(unknown)" } else { &d.code });
+    let _ = writeln!(
+        o,
+        "code:        {}",
+        if d.code.is_empty() {
+            "(unknown)"
+        } else {
+            &d.code
+        }
+    );
     let _ = writeln!(o, "rho:         {} kg/m³", d.rho);
     let _ = writeln!(o, "g:           {} m/s²", d.g);
-    let _ = writeln!(o, "water depth: {}", d.water_depth.map(|h| format!("{h} m")).unwrap_or_else(|| "infinite".into()));
+    let _ = writeln!(
+        o,
+        "water depth: {}",
+        d.water_depth
+            .map(|h| format!("{h} m"))
+            .unwrap_or_else(|| "infinite".into())
+    );
     let _ = writeln!(o, "bodies:      {}", d.n_bodies());
     for (i, b) in d.bodies.iter().enumerate() {
         let _ = writeln!(
@@ -316,21 +412,50 @@ fn cmd_bem_info(file: &Path) -> Result<(), String> {
             b.k_hs[[2, 2]]
         );
     }
-    let (w0, w1) = (d.omega.first().copied().unwrap_or(f64::NAN), d.omega.last().copied().unwrap_or(f64::NAN));
-    let _ = writeln!(o, "frequencies: {} from {w0:.6} to {w1:.6} rad/s (periods {:.3} to {:.3} s)", d.omega.len(), 2.0 * std::f64::consts::PI / w1, 2.0 * std::f64::consts::PI / w0);
-    let hd: Vec<String> = d.headings.iter().map(|h| format!("{}", (h.to_degrees() * 1e9).round() / 1e9)).collect();
-    let _ = writeln!(o, "headings:    {} ({} deg)", d.headings.len(), hd.join(", "));
+    let (w0, w1) = (
+        d.omega.first().copied().unwrap_or(f64::NAN),
+        d.omega.last().copied().unwrap_or(f64::NAN),
+    );
+    let _ = writeln!(
+        o,
+        "frequencies: {} from {w0:.6} to {w1:.6} rad/s (periods {:.3} to {:.3} s)",
+        d.omega.len(),
+        2.0 * std::f64::consts::PI / w1,
+        2.0 * std::f64::consts::PI / w0
+    );
+    let hd: Vec<String> = d
+        .headings
+        .iter()
+        .map(|h| format!("{}", (h.to_degrees() * 1e9).round() / 1e9))
+        .collect();
+    let _ = writeln!(
+        o,
+        "headings:    {} ({} deg)",
+        d.headings.len(),
+        hd.join(", ")
+    );
     let _ = writeln!(o, "A∞ diagonal (kg, kg·m²):");
     for (i, b) in d.bodies.iter().enumerate() {
-        let diag: Vec<f64> = (0..6).map(|k| d.added_mass_inf[[6 * i + k, 6 * i + k]]).collect();
+        let diag: Vec<f64> = (0..6)
+            .map(|k| d.added_mass_inf[[6 * i + k, 6 * i + k]])
+            .collect();
         let _ = writeln!(o, "  {} {:?}: {}", i + 1, b.name, fmt_vec(&diag));
     }
     match &d.radiation_irf {
         Some(k) => {
-            let _ = writeln!(o, "radiation IRF:  in the file ({} samples, dt = {} s, T = {} s)", k.t.len(), k.dt(), k.t.last().unwrap_or(&0.0));
+            let _ = writeln!(
+                o,
+                "radiation IRF:  in the file ({} samples, dt = {} s, T = {} s)",
+                k.t.len(),
+                k.dt(),
+                k.t.last().unwrap_or(&0.0)
+            );
         }
         None => {
-            let _ = writeln!(o, "radiation IRF:  not in the file (computed from B(ω) when needed)");
+            let _ = writeln!(
+                o,
+                "radiation IRF:  not in the file (computed from B(ω) when needed)"
+            );
         }
     }
     match &d.excitation_irf {
@@ -344,7 +469,10 @@ fn cmd_bem_info(file: &Path) -> Result<(), String> {
             );
         }
         None => {
-            let _ = writeln!(o, "excitation IRF: not in the file (computed from X(ω) when needed)");
+            let _ = writeln!(
+                o,
+                "excitation IRF: not in the file (computed from X(ω) when needed)"
+            );
         }
     }
     if d.warnings.is_empty() {
@@ -360,17 +488,26 @@ fn cmd_bem_info(file: &Path) -> Result<(), String> {
 }
 
 fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), String> {
-    let opts = IrfOptions { radiation_duration: duration, radiation_dt: dt, ..IrfOptions::default() };
-    opts.validate().map_err(|e| format!("--duration {duration} --dt {dt}: {e}"))?;
+    let opts = IrfOptions {
+        radiation_duration: duration,
+        radiation_dt: dt,
+        ..IrfOptions::default()
+    };
+    opts.validate()
+        .map_err(|e| format!("--duration {duration} --dt {dt}: {e}"))?;
     let d = BemData::read(file).map_err(|e| e.to_string())?;
     let irf = RadiationIrf::compute(&d, &opts);
     let n = d.n_dof();
-    let pairs: Vec<(usize, usize)> =
-        (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).filter(|&(i, j)| (0..irf.t.len()).any(|m| irf.k[[m, i, j]] != 0.0)).collect();
+    let pairs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .filter(|&(i, j)| (0..irf.t.len()).any(|m| irf.k[[m, i, j]] != 0.0))
+        .collect();
     if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
     }
-    let f = std::fs::File::create(out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+    let f =
+        std::fs::File::create(out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
     let mut w = std::io::BufWriter::new(f);
     let e = |e: std::io::Error| format!("{}: {e}", out.display());
     let mut header = vec!["time".to_string()];
@@ -385,23 +522,41 @@ fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), St
         w.write_all(b"\n").map_err(e)?;
     }
     w.flush().map_err(e)?;
-    println!("wrote {} ({} samples, {} non-zero pairs of {} dof)", out.display(), irf.t.len(), pairs.len(), n);
+    println!(
+        "wrote {} ({} samples, {} non-zero pairs of {} dof)",
+        out.display(),
+        irf.t.len(),
+        pairs.len(),
+        n
+    );
     Ok(())
 }
 
-fn cmd_bem_convert(input: &Path, out: &Path, irf_dt: Option<f64>, irf_duration: Option<f64>, no_irf: bool) -> Result<(), String> {
+fn cmd_bem_convert(
+    input: &Path,
+    out: &Path,
+    irf_dt: Option<f64>,
+    irf_duration: Option<f64>,
+    no_irf: bool,
+) -> Result<(), String> {
     let mut d = BemData::read(input).map_err(|e| e.to_string())?;
     if irf_dt.is_some() || irf_duration.is_some() {
         let def = IrfOptions::default();
         let opts = IrfOptions {
             radiation_dt: irf_dt.unwrap_or(def.radiation_dt),
-            radiation_duration: irf_duration.or(d.radiation_irf.as_ref().and_then(|k| k.t.last().copied())).unwrap_or(def.radiation_duration),
+            radiation_duration: irf_duration
+                .or(d.radiation_irf.as_ref().and_then(|k| k.t.last().copied()))
+                .unwrap_or(def.radiation_duration),
             ..def
         };
-        opts.validate().map_err(|e| format!("--irf-dt/--irf-duration: {e}"))?;
+        opts.validate()
+            .map_err(|e| format!("--irf-dt/--irf-duration: {e}"))?;
         d.radiation_irf = Some(RadiationIrf::compute(&d, &opts));
     }
-    let had = (d.radiation_irf.is_some() && irf_dt.is_none() && irf_duration.is_none(), d.excitation_irf.is_some());
+    let had = (
+        d.radiation_irf.is_some() && irf_dt.is_none() && irf_duration.is_none(),
+        d.excitation_irf.is_some(),
+    );
     d.ensure_irfs();
     if no_irf {
         d.radiation_irf = None;
@@ -410,7 +565,8 @@ fn cmd_bem_convert(input: &Path, out: &Path, irf_dt: Option<f64>, irf_duration: 
         eprintln!("warning: {w}");
     }
     if let Some(dir) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
     }
     hydrofmu::bem::bemio_write::write(&d, out).map_err(|e| e.to_string())?;
     let src = |h: bool| if h { "from the input" } else { "computed" };
@@ -420,7 +576,16 @@ fn cmd_bem_convert(input: &Path, out: &Path, irf_dt: Option<f64>, irf_duration: 
         d.n_bodies(),
         d.omega.len(),
         d.headings.len(),
-        if no_irf { "left out".to_string() } else { format!("{} ({} samples at {} s)", src(had.0), d.radiation_irf.as_ref().map_or(0, |k| k.t.len()), d.radiation_irf.as_ref().map_or(0.0, |k| k.dt())) },
+        if no_irf {
+            "left out".to_string()
+        } else {
+            format!(
+                "{} ({} samples at {} s)",
+                src(had.0),
+                d.radiation_irf.as_ref().map_or(0, |k| k.t.len()),
+                d.radiation_irf.as_ref().map_or(0.0, |k| k.dt())
+            )
+        },
         src(had.1)
     );
     Ok(())

@@ -127,36 +127,56 @@ impl Output {
     /// writing the CSV header, the HDF5 `columns` and `case` datasets. `plot_columns` are indices
     /// into `columns` (never 0, the time) drawn in `dir/<case_name>.png` by [`Output::finish`];
     /// empty = no plot. Column 0 is the time.
-    pub fn create(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>) -> Result<Output, String> {
+    pub fn create(
+        dir: &Path,
+        case_name: &str,
+        columns: Vec<String>,
+        case_text: &str,
+        plot_columns: Vec<usize>,
+    ) -> Result<Output, String> {
         if columns.is_empty() {
             return Err("output: no columns".into());
         }
         for c in &columns {
             if c.contains([',', '\n', '\r', '"']) {
-                return Err(format!("output: column name {c:?} contains a comma, quote or line break"));
+                return Err(format!(
+                    "output: column name {c:?} contains a comma, quote or line break"
+                ));
             }
         }
         for &k in &plot_columns {
             if k == 0 || k >= columns.len() {
-                return Err(format!("output: plot column {k} is not a data column (1..{})", columns.len() - 1));
+                return Err(format!(
+                    "output: plot column {k} is not a data column (1..{})",
+                    columns.len() - 1
+                ));
             }
         }
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create the output folder: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create the output folder: {e}", dir.display()))?;
         let csv_path = dir.join(format!("{case_name}.csv"));
         let h5_path = dir.join(format!("{case_name}.h5"));
         let png_path = dir.join(format!("{case_name}.png"));
         let mut replaced = Vec::new();
         for p in [&csv_path, &h5_path, &png_path] {
             if p.exists() {
-                let hidden = dir.join(format!(".{}.replaced-{}", p.file_name().unwrap_or_default().to_string_lossy(), std::process::id()));
-                std::fs::rename(p, &hidden).map_err(|e| format!("{}: cannot replace the previous result: {e}", p.display()))?;
+                let hidden = dir.join(format!(
+                    ".{}.replaced-{}",
+                    p.file_name().unwrap_or_default().to_string_lossy(),
+                    std::process::id()
+                ));
+                std::fs::rename(p, &hidden).map_err(|e| {
+                    format!("{}: cannot replace the previous result: {e}", p.display())
+                })?;
                 replaced.push(hidden);
             }
         }
 
-        let f = File::create(&csv_path).map_err(|e| format!("{}: cannot create: {e}", csv_path.display()))?;
+        let f = File::create(&csv_path)
+            .map_err(|e| format!("{}: cannot create: {e}", csv_path.display()))?;
         let mut csv = BufWriter::with_capacity(1 << 16, f);
-        writeln!(csv, "{}", columns.join(",")).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+        writeln!(csv, "{}", columns.join(","))
+            .map_err(|e| format!("{}: {e}", csv_path.display()))?;
 
         let h5 = hdf5::File::create(&h5_path).map_err(h5err(&h5_path, "cannot create"))?;
         let n = columns.len();
@@ -175,12 +195,27 @@ impl Output {
             .with_data(&names)
             .create("columns")
             .map_err(h5err(&h5_path, "writing dataset `columns`"))?;
-        let attr = results.new_attr::<VarLenUnicode>().shape(()).create("columns").map_err(h5err(&h5_path, "attribute `columns`"))?;
-        attr.write_scalar(&vlu(&columns.join(","))?).map_err(h5err(&h5_path, "attribute `columns`"))?;
-        let case = h5.new_dataset::<VarLenUnicode>().shape(()).create("case").map_err(h5err(&h5_path, "dataset `case`"))?;
-        case.write_scalar(&vlu(case_text)?).map_err(h5err(&h5_path, "dataset `case`"))?;
-        let attr = h5.new_attr::<VarLenUnicode>().shape(()).create("case_name").map_err(h5err(&h5_path, "attribute `case_name`"))?;
-        attr.write_scalar(&vlu(case_name)?).map_err(h5err(&h5_path, "attribute `case_name`"))?;
+        let attr = results
+            .new_attr::<VarLenUnicode>()
+            .shape(())
+            .create("columns")
+            .map_err(h5err(&h5_path, "attribute `columns`"))?;
+        attr.write_scalar(&vlu(&columns.join(","))?)
+            .map_err(h5err(&h5_path, "attribute `columns`"))?;
+        let case = h5
+            .new_dataset::<VarLenUnicode>()
+            .shape(())
+            .create("case")
+            .map_err(h5err(&h5_path, "dataset `case`"))?;
+        case.write_scalar(&vlu(case_text)?)
+            .map_err(h5err(&h5_path, "dataset `case`"))?;
+        let attr = h5
+            .new_attr::<VarLenUnicode>()
+            .shape(())
+            .create("case_name")
+            .map_err(h5err(&h5_path, "attribute `case_name`"))?;
+        attr.write_scalar(&vlu(case_name)?)
+            .map_err(h5err(&h5_path, "attribute `case_name`"))?;
 
         let decimator = Decimator::new(plot_columns.len(), PLOT_MAX_POINTS / 2);
         Ok(Output {
@@ -210,8 +245,16 @@ impl Output {
         if fields.is_empty() {
             return Ok(self);
         }
-        let group = fields[0].path.rsplit_once('/').map(|(g, _)| g.rsplit_once('/').map(|(gg, _)| gg).unwrap_or(g)).unwrap_or("");
-        let time_path = if group.is_empty() { "field_time".to_string() } else { format!("{group}/time") };
+        let group = fields[0]
+            .path
+            .rsplit_once('/')
+            .map(|(g, _)| g.rsplit_once('/').map(|(gg, _)| gg).unwrap_or(g))
+            .unwrap_or("");
+        let time_path = if group.is_empty() {
+            "field_time".to_string()
+        } else {
+            format!("{group}/time")
+        };
         let mut datasets = Vec::with_capacity(fields.len());
         for f in &fields {
             let ds = self
@@ -224,35 +267,73 @@ impl Output {
                 .chunk_cache(0, 0, 1.0)
                 .shape((0.., f.width))
                 .create(f.path.as_str())
-                .map_err(h5err(&self.h5_path, &format!("creating dataset `{}`", f.path)))?;
+                .map_err(h5err(
+                    &self.h5_path,
+                    &format!("creating dataset `{}`", f.path),
+                ))?;
             datasets.push(ds);
         }
-        let time = self._h5.new_dataset::<f64>().chunk(FIELD_BLOCK_ROWS).chunk_cache(0, 0, 1.0).shape(0..).create(time_path.as_str()).map_err(h5err(&self.h5_path, &format!("creating dataset `{time_path}`")))?;
-        let blocks = fields.iter().map(|f| Vec::with_capacity(FIELD_BLOCK_ROWS * f.width)).collect();
-        self.fields = Some(Fields { specs: fields, datasets, time, every: every.max(1), blocks, times: Vec::new(), rows: 0, seen: 0 });
+        let time = self
+            ._h5
+            .new_dataset::<f64>()
+            .chunk(FIELD_BLOCK_ROWS)
+            .chunk_cache(0, 0, 1.0)
+            .shape(0..)
+            .create(time_path.as_str())
+            .map_err(h5err(
+                &self.h5_path,
+                &format!("creating dataset `{time_path}`"),
+            ))?;
+        let blocks = fields
+            .iter()
+            .map(|f| Vec::with_capacity(FIELD_BLOCK_ROWS * f.width))
+            .collect();
+        self.fields = Some(Fields {
+            specs: fields,
+            datasets,
+            time,
+            every: every.max(1),
+            blocks,
+            times: Vec::new(),
+            rows: 0,
+            seen: 0,
+        });
         Ok(self)
     }
 
     /// Values per row: the columns and the fields.
     pub fn row_width(&self) -> usize {
-        self.columns.len() + self.fields.as_ref().map(|f| f.specs.iter().map(|s| s.width).sum()).unwrap_or(0)
+        self.columns.len()
+            + self
+                .fields
+                .as_ref()
+                .map(|f| f.specs.iter().map(|s| s.width).sum())
+                .unwrap_or(0)
     }
 
     fn flush_fields(&mut self) -> Result<(), String> {
-        let Some(f) = self.fields.as_mut() else { return Ok(()) };
+        let Some(f) = self.fields.as_mut() else {
+            return Ok(());
+        };
         let k = f.times.len();
         if k == 0 {
             return Ok(());
         }
         let (r0, r1) = (f.rows, f.rows + k);
         for ((spec, ds), block) in f.specs.iter().zip(&f.datasets).zip(f.blocks.iter_mut()) {
-            ds.resize((r1, spec.width)).map_err(h5err(&self.h5_path, &format!("resizing `{}`", spec.path)))?;
+            ds.resize((r1, spec.width))
+                .map_err(h5err(&self.h5_path, &format!("resizing `{}`", spec.path)))?;
             let view = ArrayView2::from_shape((k, spec.width), block).expect("block is k×width");
-            ds.write_slice(view, (r0..r1, ..)).map_err(h5err(&self.h5_path, &format!("writing `{}`", spec.path)))?;
+            ds.write_slice(view, (r0..r1, ..))
+                .map_err(h5err(&self.h5_path, &format!("writing `{}`", spec.path)))?;
             block.clear();
         }
-        f.time.resize(r1).map_err(h5err(&self.h5_path, "resizing the field times"))?;
-        f.time.write_slice(&f.times, r0..r1).map_err(h5err(&self.h5_path, "writing the field times"))?;
+        f.time
+            .resize(r1)
+            .map_err(h5err(&self.h5_path, "resizing the field times"))?;
+        f.time
+            .write_slice(&f.times, r0..r1)
+            .map_err(h5err(&self.h5_path, "writing the field times"))?;
         f.times.clear();
         f.rows = r1;
         Ok(())
@@ -264,7 +345,10 @@ impl Output {
     pub fn remove_replaced(&mut self) {
         for p in std::mem::take(&mut self.replaced) {
             if let Err(e) = std::fs::remove_file(&p) {
-                self.leftovers.push(format!("{}: could not delete the previous result: {e}", p.display()));
+                self.leftovers.push(format!(
+                    "{}: could not delete the previous result: {e}",
+                    p.display()
+                ));
             }
         }
     }
@@ -288,7 +372,11 @@ impl Output {
     /// Allocation-free except when an HDF5 block is flushed.
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
         if row.len() != self.row_width() {
-            return Err(format!("output: row has {} values for {} columns and fields", row.len(), self.row_width()));
+            return Err(format!(
+                "output: row has {} values for {} columns and fields",
+                row.len(),
+                self.row_width()
+            ));
         }
         let (row, extra) = row.split_at(self.columns.len());
         if let Some(f) = self.fields.as_mut() {
@@ -332,9 +420,13 @@ impl Output {
             return Ok(());
         }
         let (r0, r1) = (self.h5_rows, self.h5_rows + k);
-        self.results.resize((r1, n)).map_err(h5err(&self.h5_path, "resizing `results`"))?;
+        self.results
+            .resize((r1, n))
+            .map_err(h5err(&self.h5_path, "resizing `results`"))?;
         let view = ArrayView2::from_shape((k, n), &self.block).expect("block is k×n");
-        self.results.write_slice(view, (r0..r1, ..)).map_err(h5err(&self.h5_path, "writing `results`"))?;
+        self.results
+            .write_slice(view, (r0..r1, ..))
+            .map_err(h5err(&self.h5_path, "writing `results`"))?;
         self.h5_rows = r1;
         self.block.clear();
         Ok(())
@@ -345,20 +437,42 @@ impl Output {
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
         self.remove_replaced();
-        let files = self.csv.flush().map_err(|e| format!("{}: {e}", self.csv_path.display())).and_then(|_| self.flush_h5()).and_then(|_| self.flush_fields()).and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
+        let files = self
+            .csv
+            .flush()
+            .map_err(|e| format!("{}: {e}", self.csv_path.display()))
+            .and_then(|_| self.flush_h5())
+            .and_then(|_| self.flush_fields())
+            .and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
         // the plot last (`hydrofmu run` draws its plot itself, on the integrator's thread, while
         // this completes the files: it creates this output without plot columns)
         let png = if self.plot_columns.is_empty() || self.rows == 0 {
             None
         } else {
             let (t, vals) = self.decimator.points();
-            let series: Vec<(String, Vec<f64>)> =
-                self.plot_columns.iter().zip(vals).map(|(&c, v)| (self.columns[c].clone(), v)).collect();
-            plot::plot_png(&self.png_path, &self.case_name, &format!("{} (s)", self.columns[0]), &t, &series)?;
+            let series: Vec<(String, Vec<f64>)> = self
+                .plot_columns
+                .iter()
+                .zip(vals)
+                .map(|(&c, v)| (self.columns[c].clone(), v))
+                .collect();
+            plot::plot_png(
+                &self.png_path,
+                &self.case_name,
+                &format!("{} (s)", self.columns[0]),
+                &t,
+                &series,
+            )?;
             Some(self.png_path.clone())
         };
         files?;
-        Ok(OutputSummary { rows: self.rows, csv: self.csv_path.clone(), h5: self.h5_path.clone(), png, warnings: std::mem::take(&mut self.leftovers) })
+        Ok(OutputSummary {
+            rows: self.rows,
+            csv: self.csv_path.clone(),
+            h5: self.h5_path.clone(),
+            png,
+            warnings: std::mem::take(&mut self.leftovers),
+        })
     }
 }
 
@@ -419,7 +533,11 @@ fn merge_one(a: (f64, f64, bool), b: (f64, f64, bool)) -> (f64, f64, bool) {
         (false, true) => true,
         (true, false) => false,
     };
-    (if min_from_b { b.0 } else { a.0 }, if max_from_b { b.1 } else { a.1 }, min_first)
+    (
+        if min_from_b { b.0 } else { a.0 },
+        if max_from_b { b.1 } else { a.1 },
+        min_first,
+    )
 }
 
 impl Decimator {
@@ -455,7 +573,10 @@ impl Decimator {
             self.open_span.1 = t;
             self.open_span.2 += 1;
             for (k, v) in vals.take(self.n).enumerate() {
-                let m = merge_one((self.open_min[k], self.open_max[k], self.open_min_first[k]), (v, v, true));
+                let m = merge_one(
+                    (self.open_min[k], self.open_max[k], self.open_min_first[k]),
+                    (v, v, true),
+                );
                 (self.open_min[k], self.open_max[k], self.open_min_first[k]) = m;
             }
         }
@@ -479,12 +600,24 @@ impl Decimator {
         while r < nb {
             let mut span = self.spans[r];
             for k in 0..n {
-                let mut m = (self.min[r * n + k], self.max[r * n + k], self.min_first[r * n + k]);
+                let mut m = (
+                    self.min[r * n + k],
+                    self.max[r * n + k],
+                    self.min_first[r * n + k],
+                );
                 if r + 1 < nb {
-                    let b = (self.min[(r + 1) * n + k], self.max[(r + 1) * n + k], self.min_first[(r + 1) * n + k]);
+                    let b = (
+                        self.min[(r + 1) * n + k],
+                        self.max[(r + 1) * n + k],
+                        self.min_first[(r + 1) * n + k],
+                    );
                     m = merge_one(m, b);
                 }
-                (self.min[w * n + k], self.max[w * n + k], self.min_first[w * n + k]) = m;
+                (
+                    self.min[w * n + k],
+                    self.max[w * n + k],
+                    self.min_first[w * n + k],
+                ) = m;
             }
             if r + 1 < nb {
                 let b = self.spans[r + 1];
@@ -511,8 +644,22 @@ impl Decimator {
         let n = self.n;
         let mut t = Vec::new();
         let mut v: Vec<Vec<f64>> = vec![Vec::new(); n];
-        let closed = self.spans.iter().enumerate().map(|(b, s)| (*s, &self.min[b * n..(b + 1) * n], &self.max[b * n..(b + 1) * n], &self.min_first[b * n..(b + 1) * n]));
-        let open = (self.open_span.2 > 0).then(|| (self.open_span, &self.open_min[..], &self.open_max[..], &self.open_min_first[..]));
+        let closed = self.spans.iter().enumerate().map(|(b, s)| {
+            (
+                *s,
+                &self.min[b * n..(b + 1) * n],
+                &self.max[b * n..(b + 1) * n],
+                &self.min_first[b * n..(b + 1) * n],
+            )
+        });
+        let open = (self.open_span.2 > 0).then(|| {
+            (
+                self.open_span,
+                &self.open_min[..],
+                &self.open_max[..],
+                &self.open_min_first[..],
+            )
+        });
         for (span, min, max, min_first) in closed.chain(open) {
             if span.2 == 1 {
                 t.push(span.0);
@@ -523,7 +670,11 @@ impl Decimator {
                 t.push(span.0);
                 t.push(span.1);
                 for k in 0..n {
-                    let (a, b) = if min_first[k] { (min[k], max[k]) } else { (max[k], min[k]) };
+                    let (a, b) = if min_first[k] {
+                        (min[k], max[k])
+                    } else {
+                        (max[k], min[k])
+                    };
                     v[k].push(a);
                     v[k].push(b);
                 }
@@ -546,13 +697,27 @@ mod tests {
     #[test]
     fn test_output_csv_and_h5_round_trip() {
         let dir = tmp("roundtrip").join("nested"); // created on demand
-        let cols: Vec<String> = ["time", "b.x", "b.z"].iter().map(|s| s.to_string()).collect();
-        let mut out = Output::create(&dir, "case1", cols.clone(), "[simulation]\nduration = 1\n", vec![2]).unwrap();
+        let cols: Vec<String> = ["time", "b.x", "b.z"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let mut out = Output::create(
+            &dir,
+            "case1",
+            cols.clone(),
+            "[simulation]\nduration = 1\n",
+            vec![2],
+        )
+        .unwrap();
         for i in 0..10 {
             let t = i as f64 * 0.1;
-            out.write_row(&[t, 1e-7 * i as f64, (t * 3.0).sin() * 1e20]).unwrap();
+            out.write_row(&[t, 1e-7 * i as f64, (t * 3.0).sin() * 1e20])
+                .unwrap();
         }
-        assert!(out.write_row(&[1.0, 2.0]).unwrap_err().contains("2 values for 3 columns"));
+        assert!(out
+            .write_row(&[1.0, 2.0])
+            .unwrap_err()
+            .contains("2 values for 3 columns"));
         let s = out.finish().unwrap();
         assert_eq!(s.rows, 10);
         assert_eq!(s.png.as_deref(), Some(dir.join("case1.png").as_path()));
@@ -565,7 +730,11 @@ mod tests {
         for (i, line) in lines[1..].iter().enumerate() {
             let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
             let t = i as f64 * 0.1;
-            assert_eq!(v, vec![t, 1e-7 * i as f64, (t * 3.0).sin() * 1e20], "row {i}: {line}");
+            assert_eq!(
+                v,
+                vec![t, 1e-7 * i as f64, (t * 3.0).sin() * 1e20],
+                "row {i}: {line}"
+            );
         }
 
         let f = hdf5::File::open(&s.h5).unwrap();
@@ -592,7 +761,12 @@ mod tests {
         }
         let s = out.finish().unwrap();
         assert!(s.png.is_none());
-        let r = hdf5::File::open(&s.h5).unwrap().dataset("results").unwrap().read_2d::<f64>().unwrap();
+        let r = hdf5::File::open(&s.h5)
+            .unwrap()
+            .dataset("results")
+            .unwrap()
+            .read_2d::<f64>()
+            .unwrap();
         assert_eq!(r.shape(), &[n, 2]);
         assert!((0..n).all(|i| r[[i, 0]] == i as f64 && r[[i, 1]] == -(i as f64)));
         std::fs::remove_dir_all(&dir).unwrap();
@@ -601,13 +775,32 @@ mod tests {
     #[test]
     fn test_output_rejects_bad_plot_column() {
         let cols: Vec<String> = ["time", "a"].iter().map(|s| s.to_string()).collect();
-        let e = Output::create(&tmp("badplot"), "c", cols, "", vec![0]).err().unwrap();
+        let e = Output::create(&tmp("badplot"), "c", cols, "", vec![0])
+            .err()
+            .unwrap();
         assert!(e.contains("plot column 0"), "{e}");
     }
 
     #[test]
     fn test_output_write_value_round_trips() {
-        for v in [0.0, -0.0, 1.0, -2.5, 1e-5, 9.99e-6, 1e-7, 0.1 + 0.2, -1e300, 5e-324, 1.2345678901234567e-300, 6.02e23, 1e16, 123456.789, f64::MAX, f64::MIN_POSITIVE] {
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            1e-5,
+            9.99e-6,
+            1e-7,
+            0.1 + 0.2,
+            -1e300,
+            5e-324,
+            1.2345678901234567e-300,
+            6.02e23,
+            1e16,
+            123456.789,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ] {
             let mut s = Vec::new();
             write_value(&mut s, v).unwrap();
             let s = String::from_utf8(s).unwrap();
@@ -624,7 +817,11 @@ mod tests {
         let n = 1_000_000;
         for i in 0..n {
             let t = i as f64 * 1e-3;
-            let v = if i == 543_210 { 7.0 } else { (2.0 * std::f64::consts::PI * t).sin() };
+            let v = if i == 543_210 {
+                7.0
+            } else {
+                (2.0 * std::f64::consts::PI * t).sin()
+            };
             d.push(t, std::iter::once(v));
         }
         let (t, v) = d.points();
@@ -672,12 +869,27 @@ mod tests {
                 out.finish().unwrap()
             };
             assert!(s.warnings.is_empty(), "{:?}", s.warnings);
-            assert_eq!(std::fs::read_to_string(&s.csv).unwrap().lines().count(), rows + 1, "run {run}");
+            assert_eq!(
+                std::fs::read_to_string(&s.csv).unwrap().lines().count(),
+                rows + 1,
+                "run {run}"
+            );
             let h5 = hdf5::File::open(&s.h5).unwrap();
-            assert_eq!(h5.dataset("results").unwrap().shape(), vec![rows, 2], "run {run}");
-            let mut names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+            assert_eq!(
+                h5.dataset("results").unwrap().shape(),
+                vec![rows, 2],
+                "run {run}"
+            );
+            let mut names: Vec<String> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
             names.sort();
-            assert_eq!(names, ["c.csv", "c.h5", "c.png"], "run {run}: only the new results remain");
+            assert_eq!(
+                names,
+                ["c.csv", "c.h5", "c.png"],
+                "run {run}: only the new results remain"
+            );
         }
     }
 }

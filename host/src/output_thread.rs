@@ -38,19 +38,51 @@ impl ThreadedOutput {
     /// that opening the files runs in parallel with the first steps. An error of the creation
     /// (a folder that cannot be made, a bad plot column) stops the run at the first batch or at
     /// [`ThreadedOutput::finish`], with its message.
-    pub fn create(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>) -> Result<Self, String> {
-        Self::create_with_fields(dir, case_name, columns, case_text, plot_columns, Vec::new(), 1)
+    pub fn create(
+        dir: &Path,
+        case_name: &str,
+        columns: Vec<String>,
+        case_text: &str,
+        plot_columns: Vec<usize>,
+    ) -> Result<Self, String> {
+        Self::create_with_fields(
+            dir,
+            case_name,
+            columns,
+            case_text,
+            plot_columns,
+            Vec::new(),
+            1,
+        )
     }
 
     /// [`ThreadedOutput::create`] with HDF5-only fields ([`Output::with_fields`]): rows carry the
     /// field values after the columns.
-    pub fn create_with_fields(dir: &Path, case_name: &str, columns: Vec<String>, case_text: &str, plot_columns: Vec<usize>, fields: Vec<Field>, every: usize) -> Result<Self, String> {
+    pub fn create_with_fields(
+        dir: &Path,
+        case_name: &str,
+        columns: Vec<String>,
+        case_text: &str,
+        plot_columns: Vec<usize>,
+        fields: Vec<Field>,
+        every: usize,
+    ) -> Result<Self, String> {
         let n_cols = columns.len() + fields.iter().map(|f| f.width).sum::<usize>();
-        let (dir, case_name, case_text) = (dir.to_path_buf(), case_name.to_string(), case_text.to_string());
-        Self::start(n_cols, move || Output::create(&dir, &case_name, columns, &case_text, plot_columns)?.with_fields(fields, every))
+        let (dir, case_name, case_text) = (
+            dir.to_path_buf(),
+            case_name.to_string(),
+            case_text.to_string(),
+        );
+        Self::start(n_cols, move || {
+            Output::create(&dir, &case_name, columns, &case_text, plot_columns)?
+                .with_fields(fields, every)
+        })
     }
 
-    fn start(n_cols: usize, open: impl FnOnce() -> Result<Output, String> + Send + 'static) -> Result<Self, String> {
+    fn start(
+        n_cols: usize,
+        open: impl FnOnce() -> Result<Output, String> + Send + 'static,
+    ) -> Result<Self, String> {
         let (tx, rx) = sync_channel::<Vec<f64>>(QUEUE_BATCHES);
         let handle = std::thread::Builder::new()
             .name("hydrofmu-output".into())
@@ -67,13 +99,22 @@ impl ThreadedOutput {
                 out.finish()
             })
             .map_err(|e| format!("cannot start the output thread: {e}"))?;
-        Ok(ThreadedOutput { n_cols, batch: Vec::with_capacity(BATCH_ROWS * n_cols), tx: Some(tx), handle: Some(handle) })
+        Ok(ThreadedOutput {
+            n_cols,
+            batch: Vec::with_capacity(BATCH_ROWS * n_cols),
+            tx: Some(tx),
+            handle: Some(handle),
+        })
     }
 
     /// Queues one row (same checks as [`Output::write_row`]).
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
         if row.len() != self.n_cols {
-            return Err(format!("output: row has {} values for {} columns", row.len(), self.n_cols));
+            return Err(format!(
+                "output: row has {} values for {} columns",
+                row.len(),
+                self.n_cols
+            ));
         }
         self.batch.extend_from_slice(row);
         if self.batch.len() >= BATCH_ROWS * self.n_cols {
@@ -83,20 +124,28 @@ impl ThreadedOutput {
     }
 
     fn send(&mut self) -> Result<(), String> {
-        let full = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH_ROWS * self.n_cols));
+        let full = std::mem::replace(
+            &mut self.batch,
+            Vec::with_capacity(BATCH_ROWS * self.n_cols),
+        );
         let ok = self.tx.as_ref().is_some_and(|tx| tx.send(full).is_ok());
         if ok {
             Ok(())
         } else {
             // the writer stopped: its result holds the reason
-            Err(self.join().err().unwrap_or_else(|| "output thread stopped".into()))
+            Err(self
+                .join()
+                .err()
+                .unwrap_or_else(|| "output thread stopped".into()))
         }
     }
 
     fn join(&mut self) -> Result<OutputSummary, String> {
         self.tx = None;
         match self.handle.take() {
-            Some(h) => h.join().map_err(|_| "internal error: the output thread panicked".to_string())?,
+            Some(h) => h
+                .join()
+                .map_err(|_| "internal error: the output thread panicked".to_string())?,
             None => Err("output already finished".into()),
         }
     }
@@ -113,7 +162,9 @@ impl ThreadedOutput {
             self.send()?;
         }
         self.tx = None;
-        Ok(Closing { handle: self.handle.take() })
+        Ok(Closing {
+            handle: self.handle.take(),
+        })
     }
 }
 
@@ -126,7 +177,9 @@ impl Closing {
     /// Waits for the files and returns what was written.
     pub fn join(mut self) -> Result<OutputSummary, String> {
         match self.handle.take() {
-            Some(h) => h.join().map_err(|_| "internal error: the output thread panicked".to_string())?,
+            Some(h) => h
+                .join()
+                .map_err(|_| "internal error: the output thread panicked".to_string())?,
             None => Err("output already finished".into()),
         }
     }

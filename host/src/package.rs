@@ -38,10 +38,17 @@ pub fn binary_path_in_fmu() -> String {
 pub fn find_cdylib() -> Result<PathBuf, String> {
     if let Some(p) = std::env::var_os(CDYLIB_ENV) {
         let p = PathBuf::from(p);
-        return if p.is_file() { Ok(p) } else { Err(format!("{CDYLIB_ENV} = {} is not a file", p.display())) };
+        return if p.is_file() {
+            Ok(p)
+        } else {
+            Err(format!("{CDYLIB_ENV} = {} is not a file", p.display()))
+        };
     }
-    let exe = std::env::current_exe().map_err(|e| format!("cannot locate the running executable to find {CDYLIB_NAME}: {e}"))?;
-    let dir = exe.parent().ok_or_else(|| format!("the executable {} has no parent folder", exe.display()))?;
+    let exe = std::env::current_exe()
+        .map_err(|e| format!("cannot locate the running executable to find {CDYLIB_NAME}: {e}"))?;
+    let dir = exe
+        .parent()
+        .ok_or_else(|| format!("the executable {} has no parent folder", exe.display()))?;
     let mut tried = Vec::new();
     for d in [Some(dir), dir.parent()].into_iter().flatten() {
         let p = d.join(CDYLIB_NAME);
@@ -61,12 +68,34 @@ pub fn describe(bem_file: &Path) -> Result<(ModelDescription, Vec<u8>), String> 
     let name = bem_file
         .file_name()
         .and_then(|n| n.to_str())
-        .ok_or_else(|| format!("{}: the coefficient file name must be valid UTF-8", bem_file.display()))?
+        .ok_or_else(|| {
+            format!(
+                "{}: the coefficient file name must be valid UTF-8",
+                bem_file.display()
+            )
+        })?
         .to_string();
-    let bytes = std::fs::read(bem_file).map_err(|e| format!("cannot read the BEM file {}: {e}", bem_file.display()))?;
-    let bem = BemData::read(bem_file).map_err(|e| format!("the BEM file {} cannot be packaged: {e}", bem_file.display()))?;
-    let info = ModelInfo { bem_file: name, bodies: bem.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
-    let md = ModelDescription::new(info, &bytes).map_err(|e| format!("{}: {e}", bem_file.display()))?;
+    let bytes = std::fs::read(bem_file)
+        .map_err(|e| format!("cannot read the BEM file {}: {e}", bem_file.display()))?;
+    let bem = BemData::read(bem_file).map_err(|e| {
+        format!(
+            "the BEM file {} cannot be packaged: {e}",
+            bem_file.display()
+        )
+    })?;
+    let info = ModelInfo {
+        bem_file: name,
+        bodies: bem
+            .bodies
+            .iter()
+            .map(|b| BodyInfo {
+                name: b.name.clone(),
+                cg: b.cg,
+            })
+            .collect(),
+    };
+    let md =
+        ModelDescription::new(info, &bytes).map_err(|e| format!("{}: {e}", bem_file.display()))?;
     Ok((md, bytes))
 }
 
@@ -78,10 +107,22 @@ pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
 
 /// [`package_fmu`] with further files in `resources/` (name, bytes): e.g. an elevation record
 /// that `wave.elevation_file` names. A name must be plain (no directory) and not the BEM file's.
-pub fn package_fmu_with(bem_file: &Path, out: &Path, extra: &[(String, Vec<u8>)]) -> Result<(), String> {
+pub fn package_fmu_with(
+    bem_file: &Path,
+    out: &Path,
+    extra: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     // the output must not be the input (the zip would replace the coefficients) nor a folder
     if out.is_dir() {
-        return Err(format!("-o {}: is a folder; give the .fmu file to write (e.g. {}/{}.fmu)", out.display(), out.display(), bem_file.file_stem().and_then(|s| s.to_str()).unwrap_or("model")));
+        return Err(format!(
+            "-o {}: is a folder; give the .fmu file to write (e.g. {}/{}.fmu)",
+            out.display(),
+            out.display(),
+            bem_file
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("model")
+        ));
     }
     if let (Ok(a), Ok(b)) = (std::fs::canonicalize(bem_file), std::fs::canonicalize(out)) {
         if a == b {
@@ -91,31 +132,56 @@ pub fn package_fmu_with(bem_file: &Path, out: &Path, extra: &[(String, Vec<u8>)]
     let (md, bem_bytes) = describe(bem_file)?;
     for (name, _) in extra {
         if name.is_empty() || name.contains(['/', '\\']) || *name == md.info.bem_file {
-            return Err(format!("resources/{name}: must be a plain file name other than the coefficient file's"));
+            return Err(format!(
+                "resources/{name}: must be a plain file name other than the coefficient file's"
+            ));
         }
     }
     let lib = find_cdylib()?;
-    let so = std::fs::read(&lib).map_err(|e| format!("cannot read the FMU binary {}: {e}", lib.display()))?;
+    let so = std::fs::read(&lib)
+        .map_err(|e| format!("cannot read the FMU binary {}: {e}", lib.display()))?;
     if !so.starts_with(b"\x7fELF") {
         return Err(format!("{} is not an ELF shared library", lib.display()));
     }
     if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| format!("cannot create the output folder {}: {e}", parent.display()))?;
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("cannot create the output folder {}: {e}", parent.display()))?;
     }
     let part = PathBuf::from(format!("{}.part", out.display()));
-    let r = write_zip(&part, &md.to_xml(), &so, &md.info.bem_file, &bem_bytes, extra);
+    let r = write_zip(
+        &part,
+        &md.to_xml(),
+        &so,
+        &md.info.bem_file,
+        &bem_bytes,
+        extra,
+    );
     if let Err(e) = r {
         let _ = std::fs::remove_file(&part);
         return Err(format!("writing {}: {e}", out.display()));
     }
-    if let Err(e) = std::fs::File::open(&part).and_then(|f| f.sync_all()).and_then(|_| std::fs::rename(&part, out)) {
+    if let Err(e) = std::fs::File::open(&part)
+        .and_then(|f| f.sync_all())
+        .and_then(|_| std::fs::rename(&part, out))
+    {
         let _ = std::fs::remove_file(&part);
-        return Err(format!("cannot move {} to {}: {e}", part.display(), out.display()));
+        return Err(format!(
+            "cannot move {} to {}: {e}",
+            part.display(),
+            out.display()
+        ));
     }
     Ok(())
 }
 
-fn write_zip(path: &Path, xml: &str, so: &[u8], bem_name: &str, bem: &[u8], extra: &[(String, Vec<u8>)]) -> Result<(), String> {
+fn write_zip(
+    path: &Path,
+    xml: &str,
+    so: &[u8],
+    bem_name: &str,
+    bem: &[u8],
+    extra: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     use zip::write::SimpleFileOptions;
     let f = std::fs::File::create(path).map_err(|e| e.to_string())?;
     let mut z = zip::ZipWriter::new(std::io::BufWriter::new(f));
@@ -125,9 +191,16 @@ fn write_zip(path: &Path, xml: &str, so: &[u8], bem_name: &str, bem: &[u8], extr
         (&binary_path_in_fmu(), so, 0o755),
         (&format!("resources/{bem_name}"), bem, 0o644),
     ];
-    let extra = extra.iter().map(|(n, d)| (format!("resources/{n}"), d.as_slice(), 0o644));
-    for (name, data, mode) in entries.iter().map(|(n, d, m)| (n.to_string(), *d, *m)).chain(extra) {
-        z.start_file(name.as_str(), opts.unix_permissions(mode)).map_err(|e| format!("{name}: {e}"))?;
+    let extra = extra
+        .iter()
+        .map(|(n, d)| (format!("resources/{n}"), d.as_slice(), 0o644));
+    for (name, data, mode) in entries
+        .iter()
+        .map(|(n, d, m)| (n.to_string(), *d, *m))
+        .chain(extra)
+    {
+        z.start_file(name.as_str(), opts.unix_permissions(mode))
+            .map_err(|e| format!("{name}: {e}"))?;
         z.write_all(data).map_err(|e| format!("{name}: {e}"))?;
     }
     let mut w = z.finish().map_err(|e| e.to_string())?;
@@ -155,16 +228,28 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("hydrofmu-package-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let bem = dir.join("sphere.h5");
-        std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5"), &bem).unwrap();
+        std::fs::copy(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5"),
+            &bem,
+        )
+        .unwrap();
         let before = std::fs::read(&bem).unwrap();
         let e = package_fmu(&bem, &bem).unwrap_err();
         assert!(e.contains("is the coefficient file itself"), "{e}");
         let e = package_fmu(&bem, &dir.join(".").join("sphere.h5")).unwrap_err();
         assert!(e.contains("is the coefficient file itself"), "{e}");
-        assert_eq!(std::fs::read(&bem).unwrap(), before, "the coefficients are untouched");
+        assert_eq!(
+            std::fs::read(&bem).unwrap(),
+            before,
+            "the coefficients are untouched"
+        );
         let e = package_fmu(&bem, &dir).unwrap_err();
         assert!(e.contains("is a folder") && e.contains("sphere.fmu"), "{e}");
-        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).filter(|n| n.to_string_lossy().ends_with(".part")).collect();
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .filter(|n| n.to_string_lossy().ends_with(".part"))
+            .collect();
         assert!(leftovers.is_empty(), "{leftovers:?}");
         assert!(!dir.with_extension("part").exists());
         let _ = std::fs::remove_dir_all(&dir);

@@ -34,10 +34,18 @@ pub const COLOURS: [(u8, u8, u8); 10] = [
 /// Writes a WIDTH×HEIGHT PNG at `path`: one line per `(name, values)` in `series` against `t`,
 /// with the title on top, `x_label` under the x axis and a legend of the names. Non-finite values
 /// break a line. Every series must have `t.len()` values; `t` must not be empty.
-pub fn plot_png(path: &Path, title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<(), String> {
+pub fn plot_png(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<(), String> {
     let rgb = render(title, x_label, t, series)?;
-    let file = std::fs::File::create(path).map_err(|e| format!("{}: cannot create the plot: {e}", path.display()))?;
-    encode_png(std::io::BufWriter::new(file), &rgb).map_err(|e| format!("{}: writing the plot: {e}", path.display()))
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("{}: cannot create the plot: {e}", path.display()))?;
+    encode_png(std::io::BufWriter::new(file), &rgb)
+        .map_err(|e| format!("{}: writing the plot: {e}", path.display()))
 }
 
 /// Encodes a WIDTH×HEIGHT RGB8 buffer as PNG into `w`.
@@ -55,7 +63,12 @@ pub fn encode_png<W: std::io::Write>(w: W, rgb: &[u8]) -> Result<(), png::Encodi
 }
 
 /// The PNG file's bytes of the plot [`plot_png`] would write.
-pub fn png_bytes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
+pub fn png_bytes(
+    title: &str,
+    x_label: &str,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<Vec<u8>, String> {
     let rgb = render(title, x_label, t, series)?;
     let mut bytes = Vec::with_capacity(1 << 17);
     encode_png(&mut bytes, &rgb).map_err(|e| format!("encoding the plot: {e}"))?;
@@ -65,10 +78,41 @@ pub fn png_bytes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f
 /// The PNG bytes of a plot with a logarithmic y axis (ticks at decades, labelled `1e-3`): the
 /// values are drawn as log10 v; non-positive values and those more than [`LOG_DECADES`] decades
 /// under the largest are drawn at that floor.
-pub fn png_bytes_log_y(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
-    let top = series.iter().flat_map(|(_, v)| v.iter()).filter(|v| v.is_finite() && **v > 0.0).fold(f64::NEG_INFINITY, |m, v| m.max(v.log10()));
-    let floor = if top.is_finite() { top - LOG_DECADES } else { 0.0 };
-    let logs: Vec<(String, Vec<f64>)> = series.iter().map(|(n, v)| (n.clone(), v.iter().map(|&x| if x.is_finite() && x > 0.0 { x.log10().max(floor) } else if x.is_nan() { f64::NAN } else { floor }).collect())).collect();
+pub fn png_bytes_log_y(
+    title: &str,
+    x_label: &str,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<Vec<u8>, String> {
+    let top = series
+        .iter()
+        .flat_map(|(_, v)| v.iter())
+        .filter(|v| v.is_finite() && **v > 0.0)
+        .fold(f64::NEG_INFINITY, |m, v| m.max(v.log10()));
+    let floor = if top.is_finite() {
+        top - LOG_DECADES
+    } else {
+        0.0
+    };
+    let logs: Vec<(String, Vec<f64>)> = series
+        .iter()
+        .map(|(n, v)| {
+            (
+                n.clone(),
+                v.iter()
+                    .map(|&x| {
+                        if x.is_finite() && x > 0.0 {
+                            x.log10().max(floor)
+                        } else if x.is_nan() {
+                            f64::NAN
+                        } else {
+                            floor
+                        }
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
     let rgb = render_axes(title, x_label, t, &logs, true)?;
     let mut bytes = Vec::with_capacity(1 << 17);
     encode_png(&mut bytes, &rgb).map_err(|e| format!("encoding the plot: {e}"))?;
@@ -79,18 +123,33 @@ pub fn png_bytes_log_y(title: &str, x_label: &str, t: &[f64], series: &[(String,
 pub const LOG_DECADES: f64 = 7.0;
 
 /// The plot as a WIDTH×HEIGHT RGB8 buffer (row-major, 3 bytes per pixel).
-pub fn render(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)]) -> Result<Vec<u8>, String> {
+pub fn render(
+    title: &str,
+    x_label: &str,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<Vec<u8>, String> {
     render_axes(title, x_label, t, series, false)
 }
 
 /// [`render`], with `y_log`: the values are log10 of the quantity, ticked at whole decades.
-fn render_axes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64>)], y_log: bool) -> Result<Vec<u8>, String> {
+fn render_axes(
+    title: &str,
+    x_label: &str,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+    y_log: bool,
+) -> Result<Vec<u8>, String> {
     if t.is_empty() {
         return Err("plot: no data (empty time column)".into());
     }
     for (name, v) in series {
         if v.len() != t.len() {
-            return Err(format!("plot: series `{name}` has {} values for {} times", v.len(), t.len()));
+            return Err(format!(
+                "plot: series `{name}` has {} values for {} times",
+                v.len(),
+                t.len()
+            ));
         }
     }
     let (x0, x1) = padded_range(t.iter().copied(), 0.0);
@@ -106,7 +165,12 @@ fn render_axes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64
         if t.step >= 1.0 {
             t
         } else {
-            Ticks { step: 1.0, values: (y0.ceil() as i64..=y1.floor() as i64).map(|k| k as f64).collect() }
+            Ticks {
+                step: 1.0,
+                values: (y0.ceil() as i64..=y1.floor() as i64)
+                    .map(|k| k as f64)
+                    .collect(),
+            }
         }
     } else {
         nice_ticks(y0, y1, 8)
@@ -121,15 +185,23 @@ fn render_axes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64
         let ink = RGBColor(40, 40, 40);
         for &x in &xt.values {
             let p = sx(x).round() as i32;
-            root.draw(&PathElement::new(vec![(p, py0), (p, py1)], grid)).map_err(e)?;
-            root.draw(&PathElement::new(vec![(p, py1), (p, py1 + 6)], ink)).map_err(e)?;
+            root.draw(&PathElement::new(vec![(p, py0), (p, py1)], grid))
+                .map_err(e)?;
+            root.draw(&PathElement::new(vec![(p, py1), (p, py1 + 6)], ink))
+                .map_err(e)?;
             labels.push((p, py1 + 10, format_tick(x, xt.step), Align::Centre));
         }
         for &y in &yt.values {
             let p = sy(y).round() as i32;
-            root.draw(&PathElement::new(vec![(px0, p), (px1, p)], grid)).map_err(e)?;
-            root.draw(&PathElement::new(vec![(px0 - 6, p), (px0, p)], ink)).map_err(e)?;
-            let label = if y_log { format!("1e{}", y.round() as i64) } else { format_tick(y, yt.step) };
+            root.draw(&PathElement::new(vec![(px0, p), (px1, p)], grid))
+                .map_err(e)?;
+            root.draw(&PathElement::new(vec![(px0 - 6, p), (px0, p)], ink))
+                .map_err(e)?;
+            let label = if y_log {
+                format!("1e{}", y.round() as i64)
+            } else {
+                format_tick(y, yt.step)
+            };
             labels.push((px0 - 10, p - 7, label, Align::Right));
         }
         for (k, (_, v)) in series.iter().enumerate() {
@@ -143,36 +215,53 @@ fn render_axes(title: &str, x_label: &str, t: &[f64], series: &[(String, Vec<f64
                         seg.push(p);
                     }
                 } else if !seg.is_empty() {
-                    root.draw(&PathElement::new(std::mem::take(&mut seg), style)).map_err(e)?;
+                    root.draw(&PathElement::new(std::mem::take(&mut seg), style))
+                        .map_err(e)?;
                 }
             }
             if seg.len() == 1 {
-                root.draw(&Circle::new(seg[0], 2, style.filled())).map_err(e)?;
+                root.draw(&Circle::new(seg[0], 2, style.filled()))
+                    .map_err(e)?;
             } else if !seg.is_empty() {
                 root.draw(&PathElement::new(seg, style)).map_err(e)?;
             }
         }
-        root.draw(&Rectangle::new([(px0, py0), (px1, py1)], ink)).map_err(e)?;
+        root.draw(&Rectangle::new([(px0, py0), (px1, py1)], ink))
+            .map_err(e)?;
         // Legend, top right inside the frame.
         if !series.is_empty() {
             let row = 9 * SCALE + 4;
             let name_w = series.iter().map(|(n, _)| text_width(n)).max().unwrap_or(0);
             let (lw, lh) = (name_w + 44, row * series.len() as i32 + 8);
             let (lx, ly) = (px1 - lw - 8, py0 + 8);
-            root.draw(&Rectangle::new([(lx, ly), (lx + lw, ly + lh)], WHITE.filled())).map_err(e)?;
-            root.draw(&Rectangle::new([(lx, ly), (lx + lw, ly + lh)], RGBColor(160, 160, 160))).map_err(e)?;
+            root.draw(&Rectangle::new(
+                [(lx, ly), (lx + lw, ly + lh)],
+                WHITE.filled(),
+            ))
+            .map_err(e)?;
+            root.draw(&Rectangle::new(
+                [(lx, ly), (lx + lw, ly + lh)],
+                RGBColor(160, 160, 160),
+            ))
+            .map_err(e)?;
             for (k, (name, _)) in series.iter().enumerate() {
                 let (r, g, b) = COLOURS[k % COLOURS.len()];
                 let yk = ly + 4 + row * k as i32 + row / 2;
                 let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(3);
-                root.draw(&PathElement::new(vec![(lx + 8, yk), (lx + 32, yk)], style)).map_err(e)?;
+                root.draw(&PathElement::new(vec![(lx + 8, yk), (lx + 32, yk)], style))
+                    .map_err(e)?;
                 labels.push((lx + 38, yk - 7, name.clone(), Align::Left));
             }
         }
         root.present().map_err(e)?;
     }
     labels.push((w / 2, 12, title.to_string(), Align::Centre));
-    labels.push(((px0 + px1) / 2, py1 + 34, x_label.to_string(), Align::Centre));
+    labels.push((
+        (px0 + px1) / 2,
+        py1 + 34,
+        x_label.to_string(),
+        Align::Centre,
+    ));
     for (x, y, s, a) in &labels {
         let x = match a {
             Align::Left => *x,
@@ -221,7 +310,11 @@ pub struct Ticks {
 pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     let raw = (hi - lo) / target.max(1) as f64;
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     let values = (first..=last).map(|k| k as f64 * step).collect();
@@ -305,101 +398,291 @@ fn draw_text(buf: &mut [u8], x: i32, y: i32, s: &str, rgb: (u8, u8, u8)) {
 
 /// 5×7 glyphs (+ 2 descender rows) for ASCII 0x20..=0x7E, one byte per row, bit 4 = leftmost column.
 const GLYPHS: [[u8; 9]; 95] = [
-    [0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000], // ' '
-    [0b00100, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000, 0b00100, 0b00000, 0b00000], // '!'
-    [0b01010, 0b01010, 0b01010, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000], // '"'
-    [0b01010, 0b01010, 0b11111, 0b01010, 0b11111, 0b01010, 0b01010, 0b00000, 0b00000], // '#'
-    [0b00100, 0b01111, 0b10100, 0b01110, 0b00101, 0b11110, 0b00100, 0b00000, 0b00000], // '$'
-    [0b11000, 0b11001, 0b00010, 0b00100, 0b01000, 0b10011, 0b00011, 0b00000, 0b00000], // '%'
-    [0b01100, 0b10010, 0b10100, 0b01000, 0b10101, 0b10010, 0b01101, 0b00000, 0b00000], // '&'
-    [0b01100, 0b00100, 0b01000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000], // '\''
-    [0b00010, 0b00100, 0b01000, 0b01000, 0b01000, 0b00100, 0b00010, 0b00000, 0b00000], // '('
-    [0b01000, 0b00100, 0b00010, 0b00010, 0b00010, 0b00100, 0b01000, 0b00000, 0b00000], // ')'
-    [0b00000, 0b00100, 0b10101, 0b01110, 0b10101, 0b00100, 0b00000, 0b00000, 0b00000], // '*'
-    [0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000, 0b00000, 0b00000], // '+'
-    [0b00000, 0b00000, 0b00000, 0b00000, 0b01100, 0b00100, 0b01000, 0b00000, 0b00000], // ','
-    [0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000], // '-'
-    [0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b01100, 0b01100, 0b00000, 0b00000], // '.'
-    [0b00000, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b00000, 0b00000, 0b00000], // '/'
-    [0b01110, 0b10001, 0b10011, 0b10101, 0b11001, 0b10001, 0b01110, 0b00000, 0b00000], // '0'
-    [0b00100, 0b01100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000], // '1'
-    [0b01110, 0b10001, 0b00001, 0b00010, 0b00100, 0b01000, 0b11111, 0b00000, 0b00000], // '2'
-    [0b11111, 0b00010, 0b00100, 0b00010, 0b00001, 0b10001, 0b01110, 0b00000, 0b00000], // '3'
-    [0b00010, 0b00110, 0b01010, 0b10010, 0b11111, 0b00010, 0b00010, 0b00000, 0b00000], // '4'
-    [0b11111, 0b10000, 0b11110, 0b00001, 0b00001, 0b10001, 0b01110, 0b00000, 0b00000], // '5'
-    [0b00110, 0b01000, 0b10000, 0b11110, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000], // '6'
-    [0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b01000, 0b01000, 0b00000, 0b00000], // '7'
-    [0b01110, 0b10001, 0b10001, 0b01110, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000], // '8'
-    [0b01110, 0b10001, 0b10001, 0b01111, 0b00001, 0b00010, 0b01100, 0b00000, 0b00000], // '9'
-    [0b00000, 0b01100, 0b01100, 0b00000, 0b01100, 0b01100, 0b00000, 0b00000, 0b00000], // ':'
-    [0b00000, 0b01100, 0b01100, 0b00000, 0b01100, 0b00100, 0b01000, 0b00000, 0b00000], // ';'
-    [0b00010, 0b00100, 0b01000, 0b10000, 0b01000, 0b00100, 0b00010, 0b00000, 0b00000], // '<'
-    [0b00000, 0b00000, 0b11111, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000, 0b00000], // '='
-    [0b01000, 0b00100, 0b00010, 0b00001, 0b00010, 0b00100, 0b01000, 0b00000, 0b00000], // '>'
-    [0b01110, 0b10001, 0b00001, 0b00010, 0b00100, 0b00000, 0b00100, 0b00000, 0b00000], // '?'
-    [0b01110, 0b10001, 0b00001, 0b01101, 0b10101, 0b10101, 0b01110, 0b00000, 0b00000], // '@'
-    [0b01110, 0b10001, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b00000, 0b00000], // 'A'
-    [0b11110, 0b10001, 0b10001, 0b11110, 0b10001, 0b10001, 0b11110, 0b00000, 0b00000], // 'B'
-    [0b01110, 0b10001, 0b10000, 0b10000, 0b10000, 0b10001, 0b01110, 0b00000, 0b00000], // 'C'
-    [0b11100, 0b10010, 0b10001, 0b10001, 0b10001, 0b10010, 0b11100, 0b00000, 0b00000], // 'D'
-    [0b11111, 0b10000, 0b10000, 0b11110, 0b10000, 0b10000, 0b11111, 0b00000, 0b00000], // 'E'
-    [0b11111, 0b10000, 0b10000, 0b11110, 0b10000, 0b10000, 0b10000, 0b00000, 0b00000], // 'F'
-    [0b01110, 0b10001, 0b10000, 0b10111, 0b10001, 0b10001, 0b01111, 0b00000, 0b00000], // 'G'
-    [0b10001, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000], // 'H'
-    [0b01110, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000], // 'I'
-    [0b00111, 0b00010, 0b00010, 0b00010, 0b00010, 0b10010, 0b01100, 0b00000, 0b00000], // 'J'
-    [0b10001, 0b10010, 0b10100, 0b11000, 0b10100, 0b10010, 0b10001, 0b00000, 0b00000], // 'K'
-    [0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b11111, 0b00000, 0b00000], // 'L'
-    [0b10001, 0b11011, 0b10101, 0b10101, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000], // 'M'
-    [0b10001, 0b10001, 0b11001, 0b10101, 0b10011, 0b10001, 0b10001, 0b00000, 0b00000], // 'N'
-    [0b01110, 0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000], // 'O'
-    [0b11110, 0b10001, 0b10001, 0b11110, 0b10000, 0b10000, 0b10000, 0b00000, 0b00000], // 'P'
-    [0b01110, 0b10001, 0b10001, 0b10001, 0b10101, 0b10010, 0b01101, 0b00000, 0b00000], // 'Q'
-    [0b11110, 0b10001, 0b10001, 0b11110, 0b10100, 0b10010, 0b10001, 0b00000, 0b00000], // 'R'
-    [0b01111, 0b10000, 0b10000, 0b01110, 0b00001, 0b00001, 0b11110, 0b00000, 0b00000], // 'S'
-    [0b11111, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000], // 'T'
-    [0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000], // 'U'
-    [0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00000, 0b00000], // 'V'
-    [0b10001, 0b10001, 0b10001, 0b10101, 0b10101, 0b10101, 0b01010, 0b00000, 0b00000], // 'W'
-    [0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001, 0b00000, 0b00000], // 'X'
-    [0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000], // 'Y'
-    [0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111, 0b00000, 0b00000], // 'Z'
-    [0b01110, 0b01000, 0b01000, 0b01000, 0b01000, 0b01000, 0b01110, 0b00000, 0b00000], // '['
-    [0b00000, 0b10000, 0b01000, 0b00100, 0b00010, 0b00001, 0b00000, 0b00000, 0b00000], // '\\'
-    [0b01110, 0b00010, 0b00010, 0b00010, 0b00010, 0b00010, 0b01110, 0b00000, 0b00000], // ']'
-    [0b00100, 0b01010, 0b10001, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000], // '^'
-    [0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000], // '_'
-    [0b01000, 0b00100, 0b00010, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000], // '`'
-    [0b00000, 0b00000, 0b01110, 0b00001, 0b01111, 0b10001, 0b01111, 0b00000, 0b00000], // 'a'
-    [0b10000, 0b10000, 0b10110, 0b11001, 0b10001, 0b10001, 0b11110, 0b00000, 0b00000], // 'b'
-    [0b00000, 0b00000, 0b01110, 0b10000, 0b10000, 0b10001, 0b01110, 0b00000, 0b00000], // 'c'
-    [0b00001, 0b00001, 0b01101, 0b10011, 0b10001, 0b10001, 0b01111, 0b00000, 0b00000], // 'd'
-    [0b00000, 0b00000, 0b01110, 0b10001, 0b11111, 0b10000, 0b01110, 0b00000, 0b00000], // 'e'
-    [0b00110, 0b01001, 0b01000, 0b11100, 0b01000, 0b01000, 0b01000, 0b00000, 0b00000], // 'f'
-    [0b00000, 0b00000, 0b01111, 0b10001, 0b10001, 0b10001, 0b01111, 0b00001, 0b01110], // 'g'
-    [0b10000, 0b10000, 0b10110, 0b11001, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000], // 'h'
-    [0b00100, 0b00000, 0b01100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000], // 'i'
-    [0b00010, 0b00000, 0b00110, 0b00010, 0b00010, 0b00010, 0b00010, 0b10010, 0b01100], // 'j'
-    [0b10000, 0b10000, 0b10010, 0b10100, 0b11000, 0b10100, 0b10010, 0b00000, 0b00000], // 'k'
-    [0b01100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000], // 'l'
-    [0b00000, 0b00000, 0b11010, 0b10101, 0b10101, 0b10001, 0b10001, 0b00000, 0b00000], // 'm'
-    [0b00000, 0b00000, 0b10110, 0b11001, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000], // 'n'
-    [0b00000, 0b00000, 0b01110, 0b10001, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000], // 'o'
-    [0b00000, 0b00000, 0b11110, 0b10001, 0b10001, 0b10001, 0b11110, 0b10000, 0b10000], // 'p'
-    [0b00000, 0b00000, 0b01111, 0b10001, 0b10001, 0b10001, 0b01111, 0b00001, 0b00001], // 'q'
-    [0b00000, 0b00000, 0b10110, 0b11001, 0b10000, 0b10000, 0b10000, 0b00000, 0b00000], // 'r'
-    [0b00000, 0b00000, 0b01110, 0b10000, 0b01110, 0b00001, 0b11110, 0b00000, 0b00000], // 's'
-    [0b01000, 0b01000, 0b11100, 0b01000, 0b01000, 0b01001, 0b00110, 0b00000, 0b00000], // 't'
-    [0b00000, 0b00000, 0b10001, 0b10001, 0b10001, 0b10011, 0b01101, 0b00000, 0b00000], // 'u'
-    [0b00000, 0b00000, 0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00000, 0b00000], // 'v'
-    [0b00000, 0b00000, 0b10001, 0b10001, 0b10101, 0b10101, 0b01010, 0b00000, 0b00000], // 'w'
-    [0b00000, 0b00000, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b00000, 0b00000], // 'x'
-    [0b00000, 0b00000, 0b10001, 0b10001, 0b10001, 0b10001, 0b01111, 0b00001, 0b01110], // 'y'
-    [0b00000, 0b00000, 0b11111, 0b00010, 0b00100, 0b01000, 0b11111, 0b00000, 0b00000], // 'z'
-    [0b00010, 0b00100, 0b00100, 0b01000, 0b00100, 0b00100, 0b00010, 0b00000, 0b00000], // '{'
-    [0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000], // '|'
-    [0b01000, 0b00100, 0b00100, 0b00010, 0b00100, 0b00100, 0b01000, 0b00000, 0b00000], // '}'
-    [0b00000, 0b00000, 0b01000, 0b10101, 0b00010, 0b00000, 0b00000, 0b00000, 0b00000], // '~'
+    [
+        0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // ' '
+    [
+        0b00100, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000, 0b00100, 0b00000, 0b00000,
+    ], // '!'
+    [
+        0b01010, 0b01010, 0b01010, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '"'
+    [
+        0b01010, 0b01010, 0b11111, 0b01010, 0b11111, 0b01010, 0b01010, 0b00000, 0b00000,
+    ], // '#'
+    [
+        0b00100, 0b01111, 0b10100, 0b01110, 0b00101, 0b11110, 0b00100, 0b00000, 0b00000,
+    ], // '$'
+    [
+        0b11000, 0b11001, 0b00010, 0b00100, 0b01000, 0b10011, 0b00011, 0b00000, 0b00000,
+    ], // '%'
+    [
+        0b01100, 0b10010, 0b10100, 0b01000, 0b10101, 0b10010, 0b01101, 0b00000, 0b00000,
+    ], // '&'
+    [
+        0b01100, 0b00100, 0b01000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '\''
+    [
+        0b00010, 0b00100, 0b01000, 0b01000, 0b01000, 0b00100, 0b00010, 0b00000, 0b00000,
+    ], // '('
+    [
+        0b01000, 0b00100, 0b00010, 0b00010, 0b00010, 0b00100, 0b01000, 0b00000, 0b00000,
+    ], // ')'
+    [
+        0b00000, 0b00100, 0b10101, 0b01110, 0b10101, 0b00100, 0b00000, 0b00000, 0b00000,
+    ], // '*'
+    [
+        0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000, 0b00000, 0b00000,
+    ], // '+'
+    [
+        0b00000, 0b00000, 0b00000, 0b00000, 0b01100, 0b00100, 0b01000, 0b00000, 0b00000,
+    ], // ','
+    [
+        0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '-'
+    [
+        0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b01100, 0b01100, 0b00000, 0b00000,
+    ], // '.'
+    [
+        0b00000, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b00000, 0b00000, 0b00000,
+    ], // '/'
+    [
+        0b01110, 0b10001, 0b10011, 0b10101, 0b11001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // '0'
+    [
+        0b00100, 0b01100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000,
+    ], // '1'
+    [
+        0b01110, 0b10001, 0b00001, 0b00010, 0b00100, 0b01000, 0b11111, 0b00000, 0b00000,
+    ], // '2'
+    [
+        0b11111, 0b00010, 0b00100, 0b00010, 0b00001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // '3'
+    [
+        0b00010, 0b00110, 0b01010, 0b10010, 0b11111, 0b00010, 0b00010, 0b00000, 0b00000,
+    ], // '4'
+    [
+        0b11111, 0b10000, 0b11110, 0b00001, 0b00001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // '5'
+    [
+        0b00110, 0b01000, 0b10000, 0b11110, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // '6'
+    [
+        0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b01000, 0b01000, 0b00000, 0b00000,
+    ], // '7'
+    [
+        0b01110, 0b10001, 0b10001, 0b01110, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // '8'
+    [
+        0b01110, 0b10001, 0b10001, 0b01111, 0b00001, 0b00010, 0b01100, 0b00000, 0b00000,
+    ], // '9'
+    [
+        0b00000, 0b01100, 0b01100, 0b00000, 0b01100, 0b01100, 0b00000, 0b00000, 0b00000,
+    ], // ':'
+    [
+        0b00000, 0b01100, 0b01100, 0b00000, 0b01100, 0b00100, 0b01000, 0b00000, 0b00000,
+    ], // ';'
+    [
+        0b00010, 0b00100, 0b01000, 0b10000, 0b01000, 0b00100, 0b00010, 0b00000, 0b00000,
+    ], // '<'
+    [
+        0b00000, 0b00000, 0b11111, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '='
+    [
+        0b01000, 0b00100, 0b00010, 0b00001, 0b00010, 0b00100, 0b01000, 0b00000, 0b00000,
+    ], // '>'
+    [
+        0b01110, 0b10001, 0b00001, 0b00010, 0b00100, 0b00000, 0b00100, 0b00000, 0b00000,
+    ], // '?'
+    [
+        0b01110, 0b10001, 0b00001, 0b01101, 0b10101, 0b10101, 0b01110, 0b00000, 0b00000,
+    ], // '@'
+    [
+        0b01110, 0b10001, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'A'
+    [
+        0b11110, 0b10001, 0b10001, 0b11110, 0b10001, 0b10001, 0b11110, 0b00000, 0b00000,
+    ], // 'B'
+    [
+        0b01110, 0b10001, 0b10000, 0b10000, 0b10000, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // 'C'
+    [
+        0b11100, 0b10010, 0b10001, 0b10001, 0b10001, 0b10010, 0b11100, 0b00000, 0b00000,
+    ], // 'D'
+    [
+        0b11111, 0b10000, 0b10000, 0b11110, 0b10000, 0b10000, 0b11111, 0b00000, 0b00000,
+    ], // 'E'
+    [
+        0b11111, 0b10000, 0b10000, 0b11110, 0b10000, 0b10000, 0b10000, 0b00000, 0b00000,
+    ], // 'F'
+    [
+        0b01110, 0b10001, 0b10000, 0b10111, 0b10001, 0b10001, 0b01111, 0b00000, 0b00000,
+    ], // 'G'
+    [
+        0b10001, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'H'
+    [
+        0b01110, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000,
+    ], // 'I'
+    [
+        0b00111, 0b00010, 0b00010, 0b00010, 0b00010, 0b10010, 0b01100, 0b00000, 0b00000,
+    ], // 'J'
+    [
+        0b10001, 0b10010, 0b10100, 0b11000, 0b10100, 0b10010, 0b10001, 0b00000, 0b00000,
+    ], // 'K'
+    [
+        0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b11111, 0b00000, 0b00000,
+    ], // 'L'
+    [
+        0b10001, 0b11011, 0b10101, 0b10101, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'M'
+    [
+        0b10001, 0b10001, 0b11001, 0b10101, 0b10011, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'N'
+    [
+        0b01110, 0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // 'O'
+    [
+        0b11110, 0b10001, 0b10001, 0b11110, 0b10000, 0b10000, 0b10000, 0b00000, 0b00000,
+    ], // 'P'
+    [
+        0b01110, 0b10001, 0b10001, 0b10001, 0b10101, 0b10010, 0b01101, 0b00000, 0b00000,
+    ], // 'Q'
+    [
+        0b11110, 0b10001, 0b10001, 0b11110, 0b10100, 0b10010, 0b10001, 0b00000, 0b00000,
+    ], // 'R'
+    [
+        0b01111, 0b10000, 0b10000, 0b01110, 0b00001, 0b00001, 0b11110, 0b00000, 0b00000,
+    ], // 'S'
+    [
+        0b11111, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000,
+    ], // 'T'
+    [
+        0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // 'U'
+    [
+        0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00000, 0b00000,
+    ], // 'V'
+    [
+        0b10001, 0b10001, 0b10001, 0b10101, 0b10101, 0b10101, 0b01010, 0b00000, 0b00000,
+    ], // 'W'
+    [
+        0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'X'
+    [
+        0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000,
+    ], // 'Y'
+    [
+        0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111, 0b00000, 0b00000,
+    ], // 'Z'
+    [
+        0b01110, 0b01000, 0b01000, 0b01000, 0b01000, 0b01000, 0b01110, 0b00000, 0b00000,
+    ], // '['
+    [
+        0b00000, 0b10000, 0b01000, 0b00100, 0b00010, 0b00001, 0b00000, 0b00000, 0b00000,
+    ], // '\\'
+    [
+        0b01110, 0b00010, 0b00010, 0b00010, 0b00010, 0b00010, 0b01110, 0b00000, 0b00000,
+    ], // ']'
+    [
+        0b00100, 0b01010, 0b10001, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '^'
+    [
+        0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000,
+    ], // '_'
+    [
+        0b01000, 0b00100, 0b00010, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '`'
+    [
+        0b00000, 0b00000, 0b01110, 0b00001, 0b01111, 0b10001, 0b01111, 0b00000, 0b00000,
+    ], // 'a'
+    [
+        0b10000, 0b10000, 0b10110, 0b11001, 0b10001, 0b10001, 0b11110, 0b00000, 0b00000,
+    ], // 'b'
+    [
+        0b00000, 0b00000, 0b01110, 0b10000, 0b10000, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // 'c'
+    [
+        0b00001, 0b00001, 0b01101, 0b10011, 0b10001, 0b10001, 0b01111, 0b00000, 0b00000,
+    ], // 'd'
+    [
+        0b00000, 0b00000, 0b01110, 0b10001, 0b11111, 0b10000, 0b01110, 0b00000, 0b00000,
+    ], // 'e'
+    [
+        0b00110, 0b01001, 0b01000, 0b11100, 0b01000, 0b01000, 0b01000, 0b00000, 0b00000,
+    ], // 'f'
+    [
+        0b00000, 0b00000, 0b01111, 0b10001, 0b10001, 0b10001, 0b01111, 0b00001, 0b01110,
+    ], // 'g'
+    [
+        0b10000, 0b10000, 0b10110, 0b11001, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'h'
+    [
+        0b00100, 0b00000, 0b01100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000,
+    ], // 'i'
+    [
+        0b00010, 0b00000, 0b00110, 0b00010, 0b00010, 0b00010, 0b00010, 0b10010, 0b01100,
+    ], // 'j'
+    [
+        0b10000, 0b10000, 0b10010, 0b10100, 0b11000, 0b10100, 0b10010, 0b00000, 0b00000,
+    ], // 'k'
+    [
+        0b01100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110, 0b00000, 0b00000,
+    ], // 'l'
+    [
+        0b00000, 0b00000, 0b11010, 0b10101, 0b10101, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'm'
+    [
+        0b00000, 0b00000, 0b10110, 0b11001, 0b10001, 0b10001, 0b10001, 0b00000, 0b00000,
+    ], // 'n'
+    [
+        0b00000, 0b00000, 0b01110, 0b10001, 0b10001, 0b10001, 0b01110, 0b00000, 0b00000,
+    ], // 'o'
+    [
+        0b00000, 0b00000, 0b11110, 0b10001, 0b10001, 0b10001, 0b11110, 0b10000, 0b10000,
+    ], // 'p'
+    [
+        0b00000, 0b00000, 0b01111, 0b10001, 0b10001, 0b10001, 0b01111, 0b00001, 0b00001,
+    ], // 'q'
+    [
+        0b00000, 0b00000, 0b10110, 0b11001, 0b10000, 0b10000, 0b10000, 0b00000, 0b00000,
+    ], // 'r'
+    [
+        0b00000, 0b00000, 0b01110, 0b10000, 0b01110, 0b00001, 0b11110, 0b00000, 0b00000,
+    ], // 's'
+    [
+        0b01000, 0b01000, 0b11100, 0b01000, 0b01000, 0b01001, 0b00110, 0b00000, 0b00000,
+    ], // 't'
+    [
+        0b00000, 0b00000, 0b10001, 0b10001, 0b10001, 0b10011, 0b01101, 0b00000, 0b00000,
+    ], // 'u'
+    [
+        0b00000, 0b00000, 0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00000, 0b00000,
+    ], // 'v'
+    [
+        0b00000, 0b00000, 0b10001, 0b10001, 0b10101, 0b10101, 0b01010, 0b00000, 0b00000,
+    ], // 'w'
+    [
+        0b00000, 0b00000, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b00000, 0b00000,
+    ], // 'x'
+    [
+        0b00000, 0b00000, 0b10001, 0b10001, 0b10001, 0b10001, 0b01111, 0b00001, 0b01110,
+    ], // 'y'
+    [
+        0b00000, 0b00000, 0b11111, 0b00010, 0b00100, 0b01000, 0b11111, 0b00000, 0b00000,
+    ], // 'z'
+    [
+        0b00010, 0b00100, 0b00100, 0b01000, 0b00100, 0b00100, 0b00010, 0b00000, 0b00000,
+    ], // '{'
+    [
+        0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00000, 0b00000,
+    ], // '|'
+    [
+        0b01000, 0b00100, 0b00100, 0b00010, 0b00100, 0b00100, 0b01000, 0b00000, 0b00000,
+    ], // '}'
+    [
+        0b00000, 0b00000, 0b01000, 0b10101, 0b00010, 0b00000, 0b00000, 0b00000, 0b00000,
+    ], // '~'
 ];
 
 #[cfg(test)]
@@ -432,7 +715,17 @@ mod tests {
     #[test]
     fn test_plot_log_y_floor() {
         let t: Vec<f64> = (0..13).map(|k| k as f64).collect();
-        let v: Vec<f64> = (0..13).map(|k| if k == 3 { 0.0 } else if k == 4 { -1.0 } else { 10f64.powi(-(k as i32)) }).collect();
+        let v: Vec<f64> = (0..13)
+            .map(|k| {
+                if k == 3 {
+                    0.0
+                } else if k == 4 {
+                    -1.0
+                } else {
+                    10f64.powi(-(k as i32))
+                }
+            })
+            .collect();
         let log = png_bytes_log_y("log", "x", &t, &[("v".into(), v.clone())]).unwrap();
         assert_eq!(&log[..8], b"\x89PNG\r\n\x1a\n");
         assert_ne!(log, png_bytes("log", "x", &t, &[("v".into(), v)]).unwrap());
@@ -443,7 +736,11 @@ mod tests {
     fn test_plot_font_covers_ascii() {
         // Every printable ASCII glyph except space has ink; '?' stands in for the rest.
         for c in 0x21u8..=0x7E {
-            assert!(glyph(c as char).iter().any(|r| *r != 0), "glyph {:?} is blank", c as char);
+            assert!(
+                glyph(c as char).iter().any(|r| *r != 0),
+                "glyph {:?} is blank",
+                c as char
+            );
         }
         assert_eq!(glyph('é'), glyph('?'));
         assert_eq!(text_width("ab"), 11 * SCALE);
@@ -455,16 +752,25 @@ mod tests {
         let z: Vec<f64> = t.iter().map(|t| (-0.1 * t).exp() * t.cos()).collect();
         let buf = render("decay", "time (s)", &t, &[("sphere.z".into(), z)]).unwrap();
         let (r, g, b) = COLOURS[0];
-        let n = buf.chunks(3).filter(|p| p[0] == r && p[1] == g && p[2] == b).count();
+        let n = buf
+            .chunks(3)
+            .filter(|p| p[0] == r && p[1] == g && p[2] == b)
+            .count();
         assert!(n > 1000, "only {n} pixels of the series colour");
         // The title's ink is at the top centre.
-        let dark = (0..30).flat_map(|y| (400..600).map(move |x| (x, y))).filter(|(x, y)| buf[3 * (y * WIDTH as usize + x)] == 20).count();
+        let dark = (0..30)
+            .flat_map(|y| (400..600).map(move |x| (x, y)))
+            .filter(|(x, y)| buf[3 * (y * WIDTH as usize + x)] == 20)
+            .count();
         assert!(dark > 20, "no title ink: {dark}");
     }
 
     #[test]
     fn test_plot_rejects_length_mismatch() {
         let e = render("x", "t", &[0.0, 1.0], &[("a".into(), vec![1.0])]).unwrap_err();
-        assert!(e.contains("`a`") && e.contains("1 values for 2 times"), "{e}");
+        assert!(
+            e.contains("`a`") && e.contains("1 values for 2 times"),
+            "{e}"
+        );
     }
 }

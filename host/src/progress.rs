@@ -39,13 +39,18 @@ impl Progress {
     /// A bar for a run of `total_time` seconds of simulated time. Nothing is ever drawn when
     /// `quiet` is true, when stderr is not a terminal, or when `total_time` is not > 0.
     pub fn new(total_time: f64, quiet: bool) -> Self {
-        let enabled = !quiet && std::io::stderr().is_terminal() && total_time.is_finite() && total_time > 0.0;
+        let enabled =
+            !quiet && std::io::stderr().is_terminal() && total_time.is_finite() && total_time > 0.0;
         Self::with_enabled(total_time, enabled)
     }
 
     /// As [`Progress::new`] with drawing forced on or off (tests, `--progress` style flags).
     pub fn with_enabled(total_time: f64, enabled: bool) -> Self {
-        let step = if total_time.is_finite() && total_time > 0.0 { total_time / CHECKPOINTS } else { f64::INFINITY };
+        let step = if total_time.is_finite() && total_time > 0.0 {
+            total_time / CHECKPOINTS
+        } else {
+            f64::INFINITY
+        };
         Progress {
             total: total_time,
             next_t: if enabled { 0.0 } else { f64::INFINITY },
@@ -79,7 +84,10 @@ impl Progress {
         // The end of the run is always a checkpoint, so `finish` shows the final time.
         self.next_t = (t + self.step).min(self.total * (1.0 - 1e-9));
         let now = Instant::now();
-        if self.last_draw.is_some_and(|d| now.duration_since(d) < MIN_REDRAW) {
+        if self
+            .last_draw
+            .is_some_and(|d| now.duration_since(d) < MIN_REDRAW)
+        {
             return;
         }
         self.last_draw = Some(now);
@@ -116,12 +124,24 @@ impl Drop for Progress {
 
 /// "[#########.....................]  30.0 %  t = 12.00 / 40.00 s  elapsed 0:03  left 0:07".
 pub fn render_line(t: f64, total: f64, elapsed: Duration) -> String {
-    let frac = if total > 0.0 { (t / total).clamp(0.0, 1.0) } else { 1.0 };
+    let frac = if total > 0.0 {
+        (t / total).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
     let filled = ((frac * WIDTH as f64).round() as usize).min(WIDTH);
     let bar: String = "#".repeat(filled) + &".".repeat(WIDTH - filled);
     let secs = elapsed.as_secs_f64();
-    let left = if frac > 0.0 && frac < 0.9995 { Some(secs * (1.0 - frac) / frac) } else { None };
-    let mut s = format!("[{bar}] {:5.1} %  t = {t:.2} / {total:.2} s  elapsed {}", 100.0 * frac, clock(secs));
+    let left = if frac > 0.0 && frac < 0.9995 {
+        Some(secs * (1.0 - frac) / frac)
+    } else {
+        None
+    };
+    let mut s = format!(
+        "[{bar}] {:5.1} %  t = {t:.2} / {total:.2} s  elapsed {}",
+        100.0 * frac,
+        clock(secs)
+    );
     if let Some(l) = left {
         s.push_str(&format!("  left {}", clock(l)));
     }
@@ -182,6 +202,9 @@ mod tests {
         assert!(l.contains("elapsed 0:03"), "{l}");
         assert!(l.contains("left 0:07"), "{l}");
         let l = render_line(40.0, 40.0, Duration::from_secs(3725));
-        assert!(l.contains("100.0 %") && l.contains("elapsed 1:02:05") && !l.contains("left"), "{l}");
+        assert!(
+            l.contains("100.0 %") && l.contains("elapsed 1:02:05") && !l.contains("left"),
+            "{l}"
+        );
     }
 }

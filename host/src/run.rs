@@ -90,10 +90,14 @@ fn err(case: &LoadedCase, msg: impl std::fmt::Display) -> String {
 }
 
 fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read the elevation file: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read the elevation file: {e}", path.display()))?;
     let (mut t, mut eta) = (Vec::new(), Vec::new());
     for (ln, line) in text.lines().enumerate() {
-        let vals: Vec<&str> = line.split(|c: char| c.is_whitespace() || c == ':' || c == ',').filter(|s| !s.is_empty()).collect();
+        let vals: Vec<&str> = line
+            .split(|c: char| c.is_whitespace() || c == ':' || c == ',')
+            .filter(|s| !s.is_empty())
+            .collect();
         if vals.is_empty() || vals[0].starts_with('#') {
             continue;
         }
@@ -104,7 +108,13 @@ fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
                 eta.push(v[1]);
             }
             _ if t.is_empty() => continue, // header lines before the data
-            _ => return Err(format!("{}: line {}: expected `t eta` (two numbers), got {line:?}", path.display(), ln + 1)),
+            _ => {
+                return Err(format!(
+                    "{}: line {}: expected `t eta` (two numbers), got {line:?}",
+                    path.display(),
+                    ln + 1
+                ))
+            }
         }
     }
     Ok((t, eta))
@@ -161,7 +171,9 @@ fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, Str
     if let Some(rho) = c.environment.as_ref().and_then(|e| e.rho) {
         if rho != data.rho {
             let d = std::mem::replace(data, without_coefficients(data));
-            *data = d.with_density(rho).map_err(|e| err(case, format!("[environment] rho: {e}")))?;
+            *data = d
+                .with_density(rho)
+                .map_err(|e| err(case, format!("[environment] rho: {e}")))?;
             changed = true;
         }
     }
@@ -174,12 +186,19 @@ fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, Str
         }
     }
     for (k, b) in c.bodies.iter().enumerate() {
-        let (Some(i), Some(cg)) = (b.bem_body, b.cg) else { continue };
+        let (Some(i), Some(cg)) = (b.bem_body, b.cg) else {
+            continue;
+        };
         if i == 0 || i > data.n_bodies() {
             continue; // reported with the body
         }
         if data.bodies[i - 1].cg != cg {
-            data.move_reference_point(i - 1, cg).map_err(|e| err(case, format!("[[bodies]] #{} ({}) `cg` = {cg:?}: {e}", k + 1, b.name)))?;
+            data.move_reference_point(i - 1, cg).map_err(|e| {
+                err(
+                    case,
+                    format!("[[bodies]] #{} ({}) `cg` = {cg:?}: {e}", k + 1, b.name),
+                )
+            })?;
             changed = true;
         }
     }
@@ -190,14 +209,25 @@ fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, Str
 /// the coefficient file's own reference point `file_refs` (HydroDyn's `AddBQuad` is about the
 /// WAMIT reference point; it stays there when the coefficients move to the body's `cg`), and
 /// the `[[members]]` (on BEM body indices).
-fn viscous_options(case: &LoadedCase, data: &BemData, file_refs: &[[f64; 3]]) -> (Vec<Option<hydrofmu::forces::viscous::QuadraticDrag>>, Vec<hydrofmu::forces::viscous::Member>) {
+fn viscous_options(
+    case: &LoadedCase,
+    data: &BemData,
+    file_refs: &[[f64; 3]],
+) -> (
+    Vec<Option<hydrofmu::forces::viscous::QuadraticDrag>>,
+    Vec<hydrofmu::forces::viscous::Member>,
+) {
     let c = &case.case;
     let mut quadratic = vec![None; data.n_bodies()];
     for b in &c.bodies {
         if let (Some(i), Some(q)) = (b.bem_body, &b.quadratic_drag) {
             if i >= 1 && i <= data.n_bodies() {
                 let relative = b.quadratic_drag_relative.unwrap_or(true);
-                quadratic[i - 1] = Some(hydrofmu::forces::viscous::QuadraticDrag { matrix: q.matrix(), point: Some(file_refs[i - 1]), relative });
+                quadratic[i - 1] = Some(hydrofmu::forces::viscous::QuadraticDrag {
+                    matrix: q.matrix(),
+                    point: Some(file_refs[i - 1]),
+                    relative,
+                });
             }
         }
     }
@@ -206,7 +236,14 @@ fn viscous_options(case: &LoadedCase, data: &BemData, file_refs: &[[f64; 3]]) ->
         .iter()
         .filter_map(|m| {
             let bem = c.bodies.iter().find(|b| b.name == m.body)?.bem_body?;
-            Some(hydrofmu::forces::viscous::Member { body: bem - 1, ends: [m.end1, m.end2], diameter: m.diameter, cd: m.cd, axial_cd: m.axial_cd, strip_length: m.strip_length })
+            Some(hydrofmu::forces::viscous::Member {
+                body: bem - 1,
+                ends: [m.end1, m.end2],
+                diameter: m.diameter,
+                cd: m.cd,
+                axial_cd: m.axial_cd,
+                strip_length: m.strip_length,
+            })
         })
         .collect();
     (quadratic, members)
@@ -218,24 +255,43 @@ fn wave_spec(case: &LoadedCase) -> Result<WaveSpec, String> {
     let dir = w.direction.unwrap_or(0.0).to_radians();
     Ok(match w.kind {
         WaveKind::Still => WaveSpec::Still,
-        WaveKind::Regular => WaveSpec::Regular { height: w.height.unwrap_or(0.0), period: w.period.unwrap_or(0.0), direction: dir },
+        WaveKind::Regular => WaveSpec::Regular {
+            height: w.height.unwrap_or(0.0),
+            period: w.period.unwrap_or(0.0),
+            direction: dir,
+        },
         WaveKind::Irregular => WaveSpec::Irregular {
             spectrum: match w.spectrum.unwrap_or(SpectrumName::PM) {
                 SpectrumName::PM => Spectrum::PiersonMoskowitz,
-                SpectrumName::JONSWAP => Spectrum::Jonswap { gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA) },
+                SpectrumName::JONSWAP => Spectrum::Jonswap {
+                    gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA),
+                },
             },
             hs: w.hs.unwrap_or(0.0),
             tp: w.tp.unwrap_or(0.0),
             direction: dir,
             seed: w.seed.unwrap_or(1),
-            n_frequencies: w.n_frequencies.unwrap_or(hydrofmu::waves::DEFAULT_N_FREQUENCIES),
+            n_frequencies: w
+                .n_frequencies
+                .unwrap_or(hydrofmu::waves::DEFAULT_N_FREQUENCIES),
             omega_min: w.omega_min.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MIN),
             omega_max: w.omega_max.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MAX),
         },
         WaveKind::Elevation => {
-            let f = w.file.as_ref().ok_or_else(|| err(case, "[waves] type = \"elevation\" needs `file`"))?;
-            let (times, eta) = read_elevation_file(&case.resolve_file(f).map_err(|e| err(case, format!("[waves] file: {e}")))?)?;
-            WaveSpec::Elevation { times, eta, direction: dir }
+            let f = w
+                .file
+                .as_ref()
+                .ok_or_else(|| err(case, "[waves] type = \"elevation\" needs `file`"))?;
+            let (times, eta) = read_elevation_file(
+                &case
+                    .resolve_file(f)
+                    .map_err(|e| err(case, format!("[waves] file: {e}")))?,
+            )?;
+            WaveSpec::Elevation {
+                times,
+                eta,
+                direction: dir,
+            }
         }
     })
 }
@@ -249,7 +305,9 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     let mut bem: Option<BemData> = None;
     let mut hydro: Option<Box<dyn HydroCoupling>> = None;
     if let Some(h) = &c.hydro {
-        let path = case.resolve_file(&h.bem).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+        let path = case
+            .resolve_file(&h.bem)
+            .map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
         let mut data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
         let file_refs: Vec<[f64; 3]> = data.bodies.iter().map(|b| b.cg).collect();
         let moved = adapt_coefficients(case, &mut data)?;
@@ -260,39 +318,77 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         // the file's K(t) on another step than the run's: resampled once onto the run's step, so
         // the convolution runs on its own grid (the fast path) instead of interpolating the
         // history at every evaluation (20× slower; [`RadiationIrf::resampled`] for the accuracy)
-        let resampled = h.irf_dt.is_none() && h.irf_duration.is_none() && data.radiation_irf.as_ref().is_some_and(|k| !k.on_step(c.simulation.dt));
+        let resampled = h.irf_dt.is_none()
+            && h.irf_duration.is_none()
+            && data
+                .radiation_irf
+                .as_ref()
+                .is_some_and(|k| !k.on_step(c.simulation.dt));
         if resampled {
-            let k = data.radiation_irf.as_ref().expect("checked").resampled(c.simulation.dt);
+            let k = data
+                .radiation_irf
+                .as_ref()
+                .expect("checked")
+                .resampled(c.simulation.dt);
             data.radiation_irf = Some(k);
         }
         let w = &c.waves;
         let spec = wave_spec(case)?;
-        let field = WaveField::new(spec, Ramp::new(w.ramp.unwrap_or(0.0)), data.water_depth, data.g).map_err(|e| err(case, format!("[waves]: {e}")))?;
+        let field = WaveField::new(
+            spec,
+            Ramp::new(w.ramp.unwrap_or(0.0)),
+            data.water_depth,
+            data.g,
+        )
+        .map_err(|e| err(case, format!("[waves]: {e}")))?;
         // K(t) on the run's own step when it has to be computed anyway (the file holds no IRF): the
         // convolution then runs on the kernel grid, without interpolating the history each step.
-        let irf_dt = h.irf_dt.or(if data.radiation_irf.is_none() { Some(c.simulation.dt) } else { None });
+        let irf_dt = h.irf_dt.or(if data.radiation_irf.is_none() {
+            Some(c.simulation.dt)
+        } else {
+            None
+        });
         let radiation_irf = match (h.irf_duration, irf_dt) {
             (None, None) => None,
             (d, s) => Some(IrfOptions {
                 // recomputed on another step: keep the file's IRF length when it has one
                 radiation_duration: d
-                    .or(data.radiation_irf.as_ref().and_then(|k| k.t.last().copied()))
+                    .or(data
+                        .radiation_irf
+                        .as_ref()
+                        .and_then(|k| k.t.last().copied()))
                     .unwrap_or(IrfOptions::default().radiation_duration),
                 radiation_dt: s.unwrap_or(IrfOptions::default().radiation_dt),
                 ..IrfOptions::default()
             }),
         };
         let radiation_method = match h.radiation {
-            crate::case::RadiationChoice::Convolution => hydrofmu::model::RadiationMethod::Convolution,
-            crate::case::RadiationChoice::StateSpace => hydrofmu::model::RadiationMethod::StateSpace,
+            crate::case::RadiationChoice::Convolution => {
+                hydrofmu::model::RadiationMethod::Convolution
+            }
+            crate::case::RadiationChoice::StateSpace => {
+                hydrofmu::model::RadiationMethod::StateSpace
+            }
         };
         let (quadratic_drag, members) = viscous_options(case, &data, &file_refs);
-        let stretching = match c.environment.as_ref().and_then(|e| e.wave_stretching).unwrap_or_default() {
+        let stretching = match c
+            .environment
+            .as_ref()
+            .and_then(|e| e.wave_stretching)
+            .unwrap_or_default()
+        {
             crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
             crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
             crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
         };
-        let opts = HydroModelOptions { radiation_irf, radiation_method, quadratic_drag, members, stretching, ..HydroModelOptions::default() };
+        let opts = HydroModelOptions {
+            radiation_irf,
+            radiation_method,
+            quadratic_drag,
+            members,
+            stretching,
+            ..HydroModelOptions::default()
+        };
         // the direct coupling's model takes the coefficient arrays; the rest of the set-up reads
         // only the file's description (bodies, ρ, g, name) from this copy without them
         let header = without_coefficients(&data);
@@ -300,8 +396,12 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         hydro = Some(match h.coupling {
             Coupling::Direct => {
                 // locked dofs' constraint round-off counts as rest (no state restore here)
-                let opts = HydroModelOptions { radiation_rest_relative: hydrofmu::forces::radiation::REST_RELATIVE, ..opts };
-                let model = HydroModel::new(data.take().expect("coefficients"), field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
+                let opts = HydroModelOptions {
+                    radiation_rest_relative: hydrofmu::forces::radiation::REST_RELATIVE,
+                    ..opts
+                };
+                let model = HydroModel::new(data.take().expect("coefficients"), field, opts)
+                    .map_err(|e| err(case, format!("[hydro]: {e}")))?;
                 let (bad, t_end) = model.undecayed_kernels();
                 warnings.extend(undecayed_warning(&path, bad, t_end));
                 Box::new(DirectHydro::new(model))
@@ -309,13 +409,21 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             Coupling::Fmu => {
                 // the kernel the FMU convolves (it computes its own): the same check
                 let d = data.as_ref().expect("coefficients");
-                let k = hydrofmu::bem::irf::RadiationIrf::resolve(d, opts.radiation_irf.as_ref()).map_err(|e| err(case, format!("[hydro]: {e}")))?;
-                warnings.extend(undecayed_warning(&path, &k.undecayed(), k.t.last().copied().unwrap_or(0.0)));
+                let k = hydrofmu::bem::irf::RadiationIrf::resolve(d, opts.radiation_irf.as_ref())
+                    .map_err(|e| err(case, format!("[hydro]: {e}")))?;
+                warnings.extend(undecayed_warning(
+                    &path,
+                    &k.undecayed(),
+                    k.t.last().copied().unwrap_or(0.0),
+                ));
                 // an imported elevation travels inside the FMU (it reads only its resources/)
                 let elevation = match (&c.waves.kind, &c.waves.file) {
                     (WaveKind::Elevation, Some(f)) => {
-                        let p = case.resolve_file(f).map_err(|e| err(case, format!("[waves] file: {e}")))?;
-                        let bytes = std::fs::read(&p).map_err(|e| err(case, format!("[waves] file {}: {e}", p.display())))?;
+                        let p = case
+                            .resolve_file(f)
+                            .map_err(|e| err(case, format!("[waves] file: {e}")))?;
+                        let bytes = std::fs::read(&p)
+                            .map_err(|e| err(case, format!("[waves] file {}: {e}", p.display())))?;
                         Some(("elevation_record.txt".to_string(), bytes))
                     }
                     _ => None,
@@ -328,10 +436,12 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                         if opts.radiation_irf.is_some() {
                             return Err(err(case, "[hydro] fmu: a named FMU computes its own K(t): `irf_duration` and `irf_dt` need the host to package the FMU (leave out `fmu`) or coupling = \"direct\""));
                         }
-                        case.resolve_file(p).map_err(|e| err(case, format!("[hydro] fmu: {e}")))?
+                        case.resolve_file(p)
+                            .map_err(|e| err(case, format!("[hydro] fmu: {e}")))?
                     }
                     None => {
-                        std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+                        std::fs::create_dir_all(out_dir)
+                            .map_err(|e| format!("{}: {e}", out_dir.display()))?;
                         let p = out_dir.join(format!("{}.fmu", case.name));
                         // coefficients the case changed (ρ, reference point at `cg`) or a K(t) of
                         // its own (`irf_duration`, `irf_dt`, or resampled onto the run's step):
@@ -341,25 +451,50 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                             let mut adapted = d.clone();
                             adapted.radiation_irf = Some(k.into_owned());
                             let h5 = out_dir.join(format!("{}_coefficients.h5", case.name));
-                            hydrofmu::bem::bemio_write::write(&adapted, &h5).map_err(|e| err(case, format!("[hydro] writing the adapted coefficients for the FMU: {e}")))?;
+                            hydrofmu::bem::bemio_write::write(&adapted, &h5).map_err(|e| {
+                                err(
+                                    case,
+                                    format!(
+                                        "[hydro] writing the adapted coefficients for the FMU: {e}"
+                                    ),
+                                )
+                            })?;
                             h5
                         } else {
                             path.clone()
                         };
-                        crate::package::package_fmu_with(&source, &p, elevation.as_slice()).map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
+                        crate::package::package_fmu_with(&source, &p, elevation.as_slice())
+                            .map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
                         p
                     }
                 };
-                let viscous = crate::coupling::fmu::FmuViscous { quadratic_drag: opts.quadratic_drag.clone(), members: opts.members.clone(), stretching: opts.stretching };
+                let viscous = crate::coupling::fmu::FmuViscous {
+                    quadratic_drag: opts.quadratic_drag.clone(),
+                    members: opts.members.clone(),
+                    stretching: opts.stretching,
+                };
                 let resource = elevation.as_ref().map(|(n, _)| n.as_str());
-                Box::new(crate::coupling::fmu::FmuHydro::new(&fmu, &c.waves, resource, radiation_method == hydrofmu::model::RadiationMethod::StateSpace, &viscous).map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?)
+                Box::new(
+                    crate::coupling::fmu::FmuHydro::new(
+                        &fmu,
+                        &c.waves,
+                        resource,
+                        radiation_method == hydrofmu::model::RadiationMethod::StateSpace,
+                        &viscous,
+                    )
+                    .map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?,
+                )
             }
         });
         bem = Some(data.unwrap_or(header));
     }
     let n_bem = bem.as_ref().map(|b| b.n_bodies()).unwrap_or(0);
     let env = c.environment.clone().unwrap_or_default();
-    let gravity = env.gravity.or(c.simulation.gravity).or(bem.as_ref().map(|b| b.g)).unwrap_or(9.81);
+    let gravity = env
+        .gravity
+        .or(c.simulation.gravity)
+        .or(bem.as_ref().map(|b| b.g))
+        .unwrap_or(9.81);
 
     // --- bodies
     let mut bodies = Vec::new();
@@ -368,12 +503,29 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         let key = |f: &str| format!("[[bodies]] #{} ({}) `{f}`", k + 1, b.name);
         let bem_idx = match b.bem_body {
             Some(i) => {
-                let data = bem.as_ref().ok_or_else(|| err(case, format!("{} needs a [hydro] section", key("bem_body"))))?;
+                let data = bem.as_ref().ok_or_else(|| {
+                    err(case, format!("{} needs a [hydro] section", key("bem_body")))
+                })?;
                 if i == 0 || i > n_bem {
-                    return Err(err(case, format!("{} = {i} is out of range: {} has {n_bem} bod{} (1-based)", key("bem_body"), data.source.display(), if n_bem == 1 { "y" } else { "ies" })));
+                    return Err(err(
+                        case,
+                        format!(
+                            "{} = {i} is out of range: {} has {n_bem} bod{} (1-based)",
+                            key("bem_body"),
+                            data.source.display(),
+                            if n_bem == 1 { "y" } else { "ies" }
+                        ),
+                    ));
                 }
                 if let Some(prev) = body_of_bem[i - 1] {
-                    return Err(err(case, format!("{} = {i} is already used by body {}", key("bem_body"), c.bodies[prev].name)));
+                    return Err(err(
+                        case,
+                        format!(
+                            "{} = {i} is already used by body {}",
+                            key("bem_body"),
+                            c.bodies[prev].name
+                        ),
+                    ));
                 }
                 body_of_bem[i - 1] = Some(k);
                 Some(i - 1)
@@ -390,14 +542,24 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
             (Some(cg), None) => Vector3::from(cg),
             (None, Some(i)) => Vector3::from(bem.as_ref().unwrap().bodies[i].cg),
-            (None, None) => return Err(err(case, format!("{} is required for a body without bem_body", key("cg")))),
+            (None, None) => {
+                return Err(err(
+                    case,
+                    format!("{} is required for a body without bem_body", key("cg")),
+                ))
+            }
         };
         let mass = match &b.mass {
             Some(crate::case::Mass::Value(m)) => *m,
             // "equilibrium": ρV (validated: the body has bem_body)
             Some(crate::case::Mass::Equilibrium) => match (bem_idx, bem.as_ref()) {
                 (Some(i), Some(d)) => d.rho * d.bodies[i].disp_vol,
-                _ => return Err(err(case, format!("{} = \"equilibrium\" needs `bem_body`", key("mass")))),
+                _ => {
+                    return Err(err(
+                        case,
+                        format!("{} = \"equilibrium\" needs `bem_body`", key("mass")),
+                    ))
+                }
             },
             None => 0.0,
         };
@@ -406,19 +568,38 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             Some(crate::case::Inertia::Full(m)) => Matrix3::from_fn(|r, cc| m[r][cc]),
             None => Matrix3::zeros(),
         };
-        if !b.fixed && b.prescribed_motion.is_none() && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0)) {
-            return Err(err(case, format!("{} and `inertia` must be positive for a free body", key("mass"))));
+        if !b.fixed
+            && b.prescribed_motion.is_none()
+            && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0))
+        {
+            return Err(err(
+                case,
+                format!(
+                    "{} and `inertia` must be positive for a free body",
+                    key("mass")
+                ),
+            ));
         }
         let off = b.initial_offset.unwrap_or([0.0; 6]);
         // r0 = p + R (cg − p) + [dx, dy, dz], p = initial_rotation_point (default the CG)
         let pose = if b.fixed {
-            Pose { r: cg, q: nalgebra::UnitQuaternion::identity() }
+            Pose {
+                r: cg,
+                q: nalgebra::UnitQuaternion::identity(),
+            }
         } else {
             let q = from_cardan_xyz([off[3], off[4], off[5]]);
             let p = b.initial_rotation_point.map(Vector3::from).unwrap_or(cg);
-            Pose { r: p + q * (cg - p) + Vector3::new(off[0], off[1], off[2]), q }
+            Pose {
+                r: p + q * (cg - p) + Vector3::new(off[0], off[1], off[2]),
+                q,
+            }
         };
-        let twist = if b.fixed { Twist::default() } else { Twist::from_slice(&b.initial_velocity.unwrap_or([0.0; 6])) };
+        let twist = if b.fixed {
+            Twist::default()
+        } else {
+            Twist::from_slice(&b.initial_velocity.unwrap_or([0.0; 6]))
+        };
         let mat6 = |m: &Option<crate::case::Matrix6>| {
             m.as_ref().map(|m| match m {
                 crate::case::Matrix6::Diagonal(d) => {
@@ -440,7 +621,12 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         body.linear_damping = mat6(&b.linear_damping);
         body.linear_stiffness = mat6(&b.linear_stiffness);
         if let Some(p) = &b.prescribed_motion {
-            body.prescribed = Some(crate::mbd::Prescribed { offset: p.offset, amplitude: p.amplitude, period: p.period, phase: p.phase });
+            body.prescribed = Some(crate::mbd::Prescribed {
+                offset: p.offset,
+                amplitude: p.amplitude,
+                period: p.period,
+                phase: p.phase,
+            });
             body.follow(0.0);
             body.pose_n = body.pose;
         }
@@ -467,7 +653,16 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         if name == "ground" {
             return Ok(None);
         }
-        c.bodies.iter().position(|b| b.name == name).map(Some).ok_or_else(|| err(case, format!("{what} = {name:?} is not a body name (or \"ground\")")))
+        c.bodies
+            .iter()
+            .position(|b| b.name == name)
+            .map(Some)
+            .ok_or_else(|| {
+                err(
+                    case,
+                    format!("{what} = {name:?} is not a body name (or \"ground\")"),
+                )
+            })
     };
 
     // --- joints
@@ -477,9 +672,15 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         let a = find(&j.body1, &format!("[[joints]] #{} `body1`", k + 1))?;
         let b = find(&j.body2, &format!("[[joints]] #{} `body2`", k + 1))?;
         if a.is_none() && b.is_none() {
-            return Err(err(case, format!("[[joints]] #{} joins the ground to itself", k + 1)));
+            return Err(err(
+                case,
+                format!("[[joints]] #{} joins the ground to itself", k + 1),
+            ));
         }
-        let point = j.point.map(Vector3::from).unwrap_or_else(|| bodies[b.or(a).unwrap()].equilibrium);
+        let point = j
+            .point
+            .map(Vector3::from)
+            .unwrap_or_else(|| bodies[b.or(a).unwrap()].equilibrium);
         let kind = match j.kind {
             JointKind::Fixed => JointType::Fixed,
             JointKind::Revolute => JointType::Revolute,
@@ -490,12 +691,34 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         let axis = match (j.axis, kind) {
             (Some(ax), _) => Vector3::from(ax),
             (None, JointType::Fixed | JointType::Spherical) => Vector3::z(),
-            (None, _) => return Err(err(case, format!("[[joints]] #{} ({name}) `axis` is required for a {:?} joint", k + 1, j.kind))),
+            (None, _) => {
+                return Err(err(
+                    case,
+                    format!(
+                        "[[joints]] #{} ({name}) `axis` is required for a {:?} joint",
+                        k + 1,
+                        j.kind
+                    ),
+                ))
+            }
         };
         if axis.norm() == 0.0 || !axis.iter().all(|x| x.is_finite()) {
-            return Err(err(case, format!("[[joints]] #{} ({name}) `axis` must be a non-zero vector", k + 1)));
+            return Err(err(
+                case,
+                format!(
+                    "[[joints]] #{} ({name}) `axis` must be a non-zero vector",
+                    k + 1
+                ),
+            ));
         }
-        joints.push(Joint::new(name, kind, a.map(|i| (i, bodies[i].equilibrium)), b.map(|i| (i, bodies[i].equilibrium)), point, axis));
+        joints.push(Joint::new(
+            name,
+            kind,
+            a.map(|i| (i, bodies[i].equilibrium)),
+            b.map(|i| (i, bodies[i].equilibrium)),
+            point,
+            axis,
+        ));
     }
 
     // --- PTOs
@@ -512,15 +735,31 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 let r = bodies[b.or(a).unwrap()].equilibrium;
                 (r, r)
             }
-            _ => return Err(err(case, format!("{} and `point2` go together (or give `point` + `axis`)", key("point1")))),
+            _ => {
+                return Err(err(
+                    case,
+                    format!(
+                        "{} and `point2` go together (or give `point` + `axis`)",
+                        key("point1")
+                    ),
+                ))
+            }
         };
         let axis = match p.axis {
             Some(ax) => Vector3::from(ax),
             None if (p2 - p1).norm() > 0.0 && p.kind != PtoKind::Rotational => p2 - p1,
-            None => return Err(err(case, format!("{} is required (the points coincide)", key("axis")))),
+            None => {
+                return Err(err(
+                    case,
+                    format!("{} is required (the points coincide)", key("axis")),
+                ))
+            }
         };
         if axis.norm() == 0.0 {
-            return Err(err(case, format!("{} must be a non-zero vector", key("axis"))));
+            return Err(err(
+                case,
+                format!("{} must be a non-zero vector", key("axis")),
+            ));
         }
         let e = axis.normalize();
         let side = |s: Option<usize>, pt: Vector3<f64>| match s {
@@ -528,12 +767,26 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             None => (None, pt),
         };
         let law = match p.kind {
-            PtoKind::Linear | PtoKind::Rotational => PtoLaw::Linear { stiffness: p.stiffness, damping: p.damping },
-            PtoKind::Table => PtoLaw::Table { force: p.force_table.clone().unwrap_or_default(), velocity: p.velocity_table.clone().unwrap_or_default() },
+            PtoKind::Linear | PtoKind::Rotational => PtoLaw::Linear {
+                stiffness: p.stiffness,
+                damping: p.damping,
+            },
+            PtoKind::Table => PtoLaw::Table {
+                force: p.force_table.clone().unwrap_or_default(),
+                velocity: p.velocity_table.clone().unwrap_or_default(),
+            },
         };
         let rotational = p.kind == PtoKind::Rotational;
         let x0 = if rotational { 0.0 } else { (p2 - p1).dot(&e) };
-        ptos.push(Pto { name, rotational, law, a: side(a, p1), b: side(b, p2), axis: e, x0 });
+        ptos.push(Pto {
+            name,
+            rotational,
+            law,
+            a: side(a, p1),
+            b: side(b, p2),
+            axis: e,
+            x0,
+        });
     }
 
     // --- a turbine's rotor: its shaft joint after the user's, its load after the PTOs, its
@@ -566,7 +819,10 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     let mut line_names = Vec::new();
     let mut placements = Vec::new();
     // the water of the lines and of beams in it (its waves those of the hydrodynamics)
-    let in_water = !c.lines.is_empty() || c.beams.iter().any(|b| b.stations.iter().any(|st| st.diameter.is_some()));
+    let in_water = !c.lines.is_empty()
+        || c.beams
+            .iter()
+            .any(|b| b.stations.iter().any(|st| st.diameter.is_some()));
     let depth = match env.water_depth {
         Some(crate::case::Depth::Value(d)) => Some(d),
         Some(crate::case::Depth::Infinite) => None,
@@ -577,22 +833,42 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     if in_water {
         let field = match wave_spec(case)? {
             WaveSpec::Still => None,
-            spec => Some(std::sync::Arc::new(WaveField::new(spec, Ramp::new(c.waves.ramp.unwrap_or(0.0)), depth, gravity).map_err(|e| err(case, format!("[waves]: {e}")))?)),
+            spec => Some(std::sync::Arc::new(
+                WaveField::new(spec, Ramp::new(c.waves.ramp.unwrap_or(0.0)), depth, gravity)
+                    .map_err(|e| err(case, format!("[waves]: {e}")))?,
+            )),
         };
         let stretching = match env.wave_stretching.unwrap_or_default() {
             crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
             crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
             crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
         };
-        water = Some(std::sync::Arc::new(crate::fea::Water { rho, depth, waves: field, stretching }));
+        water = Some(std::sync::Arc::new(crate::fea::Water {
+            rho,
+            depth,
+            waves: field,
+            stretching,
+        }));
     }
     // `[environment] lines_in_waves = false`: the lines in still water (MoorDyn's WaterKin = 0)
     let line_water = match water.clone() {
-        Some(w) if env.lines_in_waves == Some(false) => Some(std::sync::Arc::new(crate::fea::Water { waves: None, ..(*w).clone() })),
+        Some(w) if env.lines_in_waves == Some(false) => {
+            Some(std::sync::Arc::new(crate::fea::Water {
+                waves: None,
+                ..(*w).clone()
+            }))
+        }
         w => w,
     };
     if let Some(water) = line_water.filter(|_| !c.lines.is_empty()) {
-        let line_env = lines::LineEnvironment { rho, gravity, depth, infinite_on_purpose: matches!(env.water_depth, Some(crate::case::Depth::Infinite)), water, seabed: c.seabed.clone().unwrap_or_default() };
+        let line_env = lines::LineEnvironment {
+            rho,
+            gravity,
+            depth,
+            infinite_on_purpose: matches!(env.water_depth, Some(crate::case::Depth::Infinite)),
+            water,
+            seabed: c.seabed.clone().unwrap_or_default(),
+        };
         let built_lines = lines::build_lines(case, &bodies, &line_env)?;
         joints.extend(built_lines.joints);
         loads.extend(built_lines.loads);
@@ -636,7 +912,10 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         beam_joints.push(bearing);
         beams.push(blade);
     }
-    let beam_welds: Vec<[Option<usize>; 2]> = welds.iter().map(|w| w.map(|e| e.map(|i| joints.len() + i))).collect();
+    let beam_welds: Vec<[Option<usize>; 2]> = welds
+        .iter()
+        .map(|w| w.map(|e| e.map(|i| joints.len() + i)))
+        .collect();
     joints.extend(beam_joints);
     for b in &beams {
         for end in ["base", "top"] {
@@ -650,8 +929,14 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         .iter()
         .flat_map(|cb: &crate::fea::Cable| {
             [
-                crate::output::Field { path: format!("lines/{}/node_positions", cb.name), width: 3 * cb.n_nodes() },
-                crate::output::Field { path: format!("lines/{}/element_tension", cb.name), width: cb.n_elements() },
+                crate::output::Field {
+                    path: format!("lines/{}/node_positions", cb.name),
+                    width: 3 * cb.n_nodes(),
+                },
+                crate::output::Field {
+                    path: format!("lines/{}/element_tension", cb.name),
+                    width: cb.n_elements(),
+                },
             ]
         })
         .collect();
@@ -662,17 +947,35 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         // a turbine: its rotor speed, and a floating one its platform's surge and heave (the
         // lines' tensions have their own plot)
         plot_columns.extend(columns.iter().position(|n| n == "rotor.rpm"));
-        if let Some((k, _)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed && b.bem_body.is_some()) {
+        if let Some((k, _)) = c
+            .bodies
+            .iter()
+            .enumerate()
+            .find(|(_, b)| !b.fixed && b.bem_body.is_some())
+        {
             plot_columns.extend([1 + 6 * k, 1 + 6 * k + 2]);
         }
     } else if let Some((k, b)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed) {
         let off = b.initial_offset.unwrap_or([0.0; 6]);
-        let dof = (0..6).max_by(|&i, &j| off[i].abs().partial_cmp(&off[j].abs()).unwrap()).filter(|&i| off[i] != 0.0).unwrap_or(2);
+        let dof = (0..6)
+            .max_by(|&i, &j| off[i].abs().partial_cmp(&off[j].abs()).unwrap())
+            .filter(|&i| off[i] != 0.0)
+            .unwrap_or(2);
         plot_columns.push(1 + 6 * k + dof);
     }
 
     let s = &c.simulation;
-    let mut system = System::with_meshes(bodies, cables, beams, joints, loads, gravity, s.rho_inf, s.tolerance, s.max_iterations);
+    let mut system = System::with_meshes(
+        bodies,
+        cables,
+        beams,
+        joints,
+        loads,
+        gravity,
+        s.rho_inf,
+        s.tolerance,
+        s.max_iterations,
+    );
     carry_initial_offsets(case, &mut system);
     // The initial poses must satisfy the joints: the integrator keeps Φ = 0 from the start and
     // would otherwise jerk the bodies onto the constraint in its first step.
@@ -691,12 +994,26 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     if !c.lines.is_empty() || !c.beams.is_empty() {
         let st = c.statics.clone().unwrap_or_default();
         if st.solve {
-            let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: true };
-            system.solve_static(&opts).map_err(|e| err(case, format!("[statics]: the lines' static equilibrium: {e}")))?;
+            let opts = crate::mbd::StaticOptions {
+                tolerance: st.tolerance,
+                max_iterations: st.max_iterations,
+                hold_bodies: true,
+            };
+            system.solve_static(&opts).map_err(|e| {
+                err(
+                    case,
+                    format!("[statics]: the lines' static equilibrium: {e}"),
+                )
+            })?;
             if st.equilibrium_first {
                 equilibrium_then_offsets(case, &mut system, &st)?;
                 lines::reshape_lines(&mut system, &placements);
-                system.solve_static(&opts).map_err(|e| err(case, format!("[statics]: the lines' static equilibrium at the offsets: {e}")))?;
+                system.solve_static(&opts).map_err(|e| {
+                    err(
+                        case,
+                        format!("[statics]: the lines' static equilibrium at the offsets: {e}"),
+                    )
+                })?;
             }
         }
     }
@@ -708,7 +1025,17 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             system.set_turning_group(hub, blade_range.collect());
         }
     }
-    Ok(Built { system, columns, plot_columns, warnings, duration: s.duration, dt: s.dt, n_user_joints, fields, beam_welds })
+    Ok(Built {
+        system,
+        columns,
+        plot_columns,
+        warnings,
+        duration: s.duration,
+        dt: s.dt,
+        n_user_joints,
+        fields,
+        beam_welds,
+    })
 }
 
 /// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
@@ -716,15 +1043,31 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
 /// equilibrium pose (the rotation about `initial_rotation_point` carried along with it); what
 /// the offsets would tear off moves rigidly with them ([`carry_joined`]: a turbine on a
 /// platform), so that the joints hold at the start.
-fn equilibrium_then_offsets(case: &LoadedCase, system: &mut System, st: &crate::case::StaticsSpec) -> Result<(), String> {
+fn equilibrium_then_offsets(
+    case: &LoadedCase,
+    system: &mut System,
+    st: &crate::case::StaticsSpec,
+) -> Result<(), String> {
     let starts: Vec<(Pose, Twist)> = system.bodies.iter().map(|b| (b.pose, b.twist)).collect();
-    let opts = crate::mbd::StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: false };
-    system.solve_static(&opts).map_err(|e| err(case, format!("[statics] equilibrium_first: the moored equilibrium: {e}")))?;
+    let opts = crate::mbd::StaticOptions {
+        tolerance: st.tolerance,
+        max_iterations: st.max_iterations,
+        hold_bodies: false,
+    };
+    system.solve_static(&opts).map_err(|e| {
+        err(
+            case,
+            format!("[statics] equilibrium_first: the moored equilibrium: {e}"),
+        )
+    })?;
     let moves = offset_moves(case, system);
     for (k, m) in moves.iter().enumerate() {
         let b = &mut system.bodies[k];
         if let Some(m) = m {
-            b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
+            b.pose = Pose {
+                r: m.point(&b.pose.r),
+                q: m.q * b.pose.q,
+            };
         }
         b.twist = starts[k].1;
     }
@@ -740,13 +1083,23 @@ fn offset_moves(case: &LoadedCase, system: &System) -> Vec<Option<RigidMove>> {
         .iter()
         .zip(&system.bodies)
         .map(|(spec, b)| {
-            let off = spec.initial_offset.filter(|o| o.iter().any(|&v| v != 0.0))?;
+            let off = spec
+                .initial_offset
+                .filter(|o| o.iter().any(|&v| v != 0.0))?;
             if b.fixed {
                 return None;
             }
             let q = from_cardan_xyz([off[3], off[4], off[5]]);
-            let p = spec.initial_rotation_point.map(Vector3::from).unwrap_or(b.equilibrium) + (b.pose.r - b.equilibrium);
-            Some(RigidMove { q, pivot: p, shift: Vector3::new(off[0], off[1], off[2]) })
+            let p = spec
+                .initial_rotation_point
+                .map(Vector3::from)
+                .unwrap_or(b.equilibrium)
+                + (b.pose.r - b.equilibrium);
+            Some(RigidMove {
+                q,
+                pivot: p,
+                shift: Vector3::new(off[0], off[1], off[2]),
+            })
         })
         .collect()
 }
@@ -754,7 +1107,14 @@ fn offset_moves(case: &LoadedCase, system: &System) -> Vec<Option<RigidMove>> {
 /// At the build, with the offset bodies already placed: what their offsets would tear off moves
 /// rigidly with them ([`carry_joined`]).
 fn carry_initial_offsets(case: &LoadedCase, system: &mut System) {
-    let reference: Vec<Pose> = system.bodies.iter().map(|b| Pose { r: b.equilibrium, q: nalgebra::UnitQuaternion::identity() }).collect();
+    let reference: Vec<Pose> = system
+        .bodies
+        .iter()
+        .map(|b| Pose {
+            r: b.equilibrium,
+            q: nalgebra::UnitQuaternion::identity(),
+        })
+        .collect();
     let placed: Vec<Pose> = system.bodies.iter().map(|b| b.pose).collect();
     for (b, p) in system.bodies.iter_mut().zip(&reference) {
         b.pose = *p;
@@ -797,7 +1157,11 @@ fn carry_joined(system: &mut System, moves: &[Option<RigidMove>]) {
     loop {
         let violations = system.joint_violations();
         let item = |a: &Attachment, bodies: &[RigidBody]| match a {
-            Attachment::Body { body, .. } if !bodies[*body].fixed && bodies[*body].prescribed.is_none() => Some(*body),
+            Attachment::Body { body, .. }
+                if !bodies[*body].fixed && bodies[*body].prescribed.is_none() =>
+            {
+                Some(*body)
+            }
             Attachment::BeamNode { beam, .. } => Some(nb + *beam),
             _ => None,
         };
@@ -824,7 +1188,10 @@ fn carry_joined(system: &mut System, moves: &[Option<RigidMove>]) {
             moved[i] = Some(m);
             if i < nb {
                 let b = &mut system.bodies[i];
-                b.pose = Pose { r: m.point(&b.pose.r), q: m.q * b.pose.q };
+                b.pose = Pose {
+                    r: m.point(&b.pose.r),
+                    q: m.q * b.pose.q,
+                };
             } else {
                 system.beams[i - nb].place_rigidly(|x| m.point(x), m.q);
             }
@@ -880,7 +1247,11 @@ impl Built {
                 }
             }
         }
-        out.push(sys.load::<HydroLoad>().map(|h| h.elevation()).unwrap_or(0.0));
+        out.push(
+            sys.load::<HydroLoad>()
+                .map(|h| h.elevation())
+                .unwrap_or(0.0),
+        );
     }
 
     /// Appends the field values of the current state ([`Built::fields`]): per line the node
@@ -897,13 +1268,22 @@ impl Built {
     }
 
     /// Integrates the whole case, calling `sink` with every `every`-th row (and the first).
-    pub fn integrate(&mut self, every: usize, sink: impl FnMut(&[f64], f64) -> Result<(), String>) -> Result<usize, String> {
+    pub fn integrate(
+        &mut self,
+        every: usize,
+        sink: impl FnMut(&[f64], f64) -> Result<(), String>,
+    ) -> Result<usize, String> {
         self.integrate_with(every, false, sink)
     }
 
     /// [`Built::integrate`]; with `fields`, each row carries the field values after the columns
     /// ([`Built::field_values`]).
-    pub fn integrate_with(&mut self, every: usize, fields: bool, mut sink: impl FnMut(&[f64], f64) -> Result<(), String>) -> Result<usize, String> {
+    pub fn integrate_with(
+        &mut self,
+        every: usize,
+        fields: bool,
+        mut sink: impl FnMut(&[f64], f64) -> Result<(), String>,
+    ) -> Result<usize, String> {
         let steps = (self.duration / self.dt).round().max(1.0) as usize;
         let mut row = Vec::with_capacity(self.columns.len());
         self.system.initialize(0.0)?;
@@ -950,9 +1330,13 @@ fn spectra_columns(case: &LoadedCase, columns: &[String]) -> Option<SpectraColum
     }
     let spectrum = match w.spectrum.unwrap_or(SpectrumName::PM) {
         SpectrumName::PM => Spectrum::PiersonMoskowitz,
-        SpectrumName::JONSWAP => Spectrum::Jonswap { gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA) },
+        SpectrumName::JONSWAP => Spectrum::Jonswap {
+            gamma: w.gamma.unwrap_or(hydrofmu::waves::DEFAULT_JONSWAP_GAMMA),
+        },
     };
-    let density = hydrofmu::waves::SpectrumDensity::new(spectrum, w.hs.unwrap_or(0.0), w.tp.unwrap_or(0.0)).ok()?;
+    let density =
+        hydrofmu::waves::SpectrumDensity::new(spectrum, w.hs.unwrap_or(0.0), w.tp.unwrap_or(0.0))
+            .ok()?;
     let mut picked = Vec::new();
     let mut names = Vec::new();
     let mut add = |name: &str, label: String, scale: f64| {
@@ -965,13 +1349,26 @@ fn spectra_columns(case: &LoadedCase, columns: &[String]) -> Option<SpectraColum
     if let Some(b) = c.bodies.iter().find(|b| b.bem_body.is_some()) {
         add(&format!("{}.x", b.name), format!("{}.x (m)", b.name), 1.0);
         add(&format!("{}.z", b.name), format!("{}.z (m)", b.name), 1.0);
-        add(&format!("{}.ry", b.name), format!("{}.ry (deg)", b.name), 180.0 / std::f64::consts::PI);
+        add(
+            &format!("{}.ry", b.name),
+            format!("{}.ry (deg)", b.name),
+            180.0 / std::f64::consts::PI,
+        );
     }
     if picked.is_empty() {
         return None;
     }
     let skip = w.ramp.unwrap_or(0.0).max(0.1 * c.simulation.duration);
-    Some(SpectraColumns { columns: picked, names, dt: c.simulation.dt * c.output.every as f64, density, options: crate::spectra::SpectraOptions { skip, ..Default::default() } })
+    Some(SpectraColumns {
+        columns: picked,
+        names,
+        dt: c.simulation.dt * c.output.every as f64,
+        density,
+        options: crate::spectra::SpectraOptions {
+            skip,
+            ..Default::default()
+        },
+    })
 }
 
 /// Runs a case in memory (for tests and scripts); every row is kept.
@@ -989,7 +1386,12 @@ pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
             rows.push(r.to_vec());
             Ok(())
         })?;
-        Ok(Recording { columns: built.columns.clone(), rows, newton_iterations: iters, warnings: built.warnings.clone() })
+        Ok(Recording {
+            columns: built.columns.clone(),
+            rows,
+            newton_iterations: iters,
+            warnings: built.warnings.clone(),
+        })
     })();
     // the FMU, the controller's files: gone with the run (`built` dropped above)
     let _ = std::fs::remove_dir_all(&tmp);
@@ -1002,18 +1404,41 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
     let setup = start.elapsed().as_secs_f64();
-    let plot_columns = if case.case.output.plot { built.plot_columns.clone() } else { Vec::new() };
+    let plot_columns = if case.case.output.plot {
+        built.plot_columns.clone()
+    } else {
+        Vec::new()
+    };
     // the files are opened on the writer thread while the first steps run; the plot is drawn
     // here, on this thread, after the last step while the writer completes the files
-    let mut out = crate::output_thread::ThreadedOutput::create_with_fields(out_dir, &case.name, built.columns.clone(), &case.text, Vec::new(), built.fields.clone(), case.case.output.fields_every)?;
-    let mut decimator = crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
+    let mut out = crate::output_thread::ThreadedOutput::create_with_fields(
+        out_dir,
+        &case.name,
+        built.columns.clone(),
+        &case.text,
+        Vec::new(),
+        built.fields.clone(),
+        case.case.output.fields_every,
+    )?;
+    let mut decimator =
+        crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
     // with lines, a second plot of their end tensions (kN): `<case>_lines.png`
-    let tension_columns: Vec<usize> = if case.case.output.plot { (0..built.columns.len()).filter(|&i| built.columns[i].ends_with(".tension_a") || built.columns[i].ends_with(".tension_b")).collect() } else { Vec::new() };
-    let mut tensions = crate::output::Decimator::new(tension_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
+    let tension_columns: Vec<usize> = if case.case.output.plot {
+        (0..built.columns.len())
+            .filter(|&i| {
+                built.columns[i].ends_with(".tension_a") || built.columns[i].ends_with(".tension_b")
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut tensions =
+        crate::output::Decimator::new(tension_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
     // an irregular sea: every row of η and the first hydro body's surge, heave and pitch for
     // `<case>_spectra.png`
     let spectra = spectra_columns(case, &built.columns);
-    let mut spectra_rows: Vec<Vec<f64>> = vec![Vec::new(); spectra.as_ref().map_or(0, |s| s.columns.len())];
+    let mut spectra_rows: Vec<Vec<f64>> =
+        vec![Vec::new(); spectra.as_ref().map_or(0, |s| s.columns.len())];
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let with_fields = !built.fields.is_empty();
@@ -1042,8 +1467,18 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         None
     } else {
         let (t, vals) = decimator.points();
-        let series: Vec<(String, Vec<f64>)> = plot_columns.iter().zip(vals).map(|(&c, v)| (built.columns[c].clone(), v)).collect();
-        let bytes = crate::plot::png_bytes(&case.name, &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", png_path.display()))?;
+        let series: Vec<(String, Vec<f64>)> = plot_columns
+            .iter()
+            .zip(vals)
+            .map(|(&c, v)| (built.columns[c].clone(), v))
+            .collect();
+        let bytes = crate::plot::png_bytes(
+            &case.name,
+            &format!("{} (s)", built.columns[0]),
+            &t,
+            &series,
+        )
+        .map_err(|e| format!("{}: {e}", png_path.display()))?;
         Some(bytes)
     };
     let lines_png_path = out_dir.join(format!("{}_lines.png", case.name));
@@ -1051,28 +1486,55 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         None
     } else {
         let (t, vals) = tensions.points();
-        let series: Vec<(String, Vec<f64>)> = tension_columns.iter().zip(vals).map(|(&c, v)| (format!("{} (kN)", built.columns[c]), v)).collect();
-        Some(crate::plot::png_bytes(&format!("{}: line tensions", case.name), &format!("{} (s)", built.columns[0]), &t, &series).map_err(|e| format!("{}: {e}", lines_png_path.display()))?)
+        let series: Vec<(String, Vec<f64>)> = tension_columns
+            .iter()
+            .zip(vals)
+            .map(|(&c, v)| (format!("{} (kN)", built.columns[c]), v))
+            .collect();
+        Some(
+            crate::plot::png_bytes(
+                &format!("{}: line tensions", case.name),
+                &format!("{} (s)", built.columns[0]),
+                &t,
+                &series,
+            )
+            .map_err(|e| format!("{}: {e}", lines_png_path.display()))?,
+        )
     };
     let spectra_png_path = out_dir.join(format!("{}_spectra.png", case.name));
     let spectra_png = match &spectra {
         Some(s) if spectra_rows.first().is_some_and(|v| v.len() >= 512) => {
-            let series: Vec<(String, Vec<f64>)> = s.names.iter().cloned().zip(spectra_rows).collect();
-            let target = |f: f64| 2.0 * std::f64::consts::PI * s.density.density(2.0 * std::f64::consts::PI * f);
-            Some(crate::spectra::spectra_png(&format!("{}: spectra after {:.0} s", case.name, s.options.skip), s.dt, &series, Some(&target), &s.options).map_err(|e| format!("{}: {e}", spectra_png_path.display()))?)
+            let series: Vec<(String, Vec<f64>)> =
+                s.names.iter().cloned().zip(spectra_rows).collect();
+            let target = |f: f64| {
+                2.0 * std::f64::consts::PI * s.density.density(2.0 * std::f64::consts::PI * f)
+            };
+            Some(
+                crate::spectra::spectra_png(
+                    &format!("{}: spectra after {:.0} s", case.name, s.options.skip),
+                    s.dt,
+                    &series,
+                    Some(&target),
+                    &s.options,
+                )
+                .map_err(|e| format!("{}: {e}", spectra_png_path.display()))?,
+            )
         }
         _ => None,
     };
     let summary = closing.join()?;
     // written once the writer has replaced the previous results (it renames an old PNG aside)
     if let Some(bytes) = &png {
-        std::fs::write(&png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", png_path.display()))?;
+        std::fs::write(&png_path, bytes)
+            .map_err(|e| format!("{}: cannot write the plot: {e}", png_path.display()))?;
     }
     if let Some(bytes) = &lines_png {
-        std::fs::write(&lines_png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", lines_png_path.display()))?;
+        std::fs::write(&lines_png_path, bytes)
+            .map_err(|e| format!("{}: cannot write the plot: {e}", lines_png_path.display()))?;
     }
     if let Some(bytes) = &spectra_png {
-        std::fs::write(&spectra_png_path, bytes).map_err(|e| format!("{}: cannot write the plot: {e}", spectra_png_path.display()))?;
+        std::fs::write(&spectra_png_path, bytes)
+            .map_err(|e| format!("{}: cannot write the plot: {e}", spectra_png_path.display()))?;
     }
     let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
@@ -1089,6 +1551,11 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         png: png.map(|_| png_path.clone()),
         lines_png: lines_png.map(|_| lines_png_path.clone()),
         spectra_png: spectra_png.map(|_| spectra_png_path.clone()),
-        warnings: built.warnings.iter().chain(&summary.warnings).cloned().collect(),
+        warnings: built
+            .warnings
+            .iter()
+            .chain(&summary.warnings)
+            .cloned()
+            .collect(),
     })
 }

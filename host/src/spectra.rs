@@ -35,7 +35,11 @@ pub struct SpectraOptions {
 
 impl Default for SpectraOptions {
     fn default() -> Self {
-        SpectraOptions { skip: 0.0, max_segment: 4096, f_max: 0.3 }
+        SpectraOptions {
+            skip: 0.0,
+            max_segment: 4096,
+            f_max: 0.3,
+        }
     }
 }
 
@@ -43,9 +47,14 @@ impl Default for SpectraOptions {
 /// (frequencies in Hz, density in units²/Hz). Errors: fewer than `len` samples, `len` < 8.
 pub fn welch_psd(y: &[f64], dt: f64, len: usize) -> Result<(Vec<f64>, Vec<f64>), String> {
     if len < 8 || y.len() < len {
-        return Err(format!("spectrum: {} samples are too few for segments of {len}", y.len()));
+        return Err(format!(
+            "spectrum: {} samples are too few for segments of {len}",
+            y.len()
+        ));
     }
-    let w: Vec<f64> = (0..len).map(|n| 0.5 * (1.0 - (2.0 * PI * n as f64 / len as f64).cos())).collect();
+    let w: Vec<f64> = (0..len)
+        .map(|n| 0.5 * (1.0 - (2.0 * PI * n as f64 / len as f64).cos()))
+        .collect();
     let w2: f64 = w.iter().map(|x| x * x).sum();
     let half = len / 2;
     let mut psd = vec![0.0; half + 1];
@@ -84,7 +93,13 @@ pub fn segment_length(n: usize, max_segment: usize) -> usize {
 
 /// The spectra plot's bytes: each `(name, samples)` series (sampled at `dt`, the first
 /// `opts.skip` seconds already removed) as a PSD, and the `target` density S_η(f) if given.
-pub fn spectra_png(title: &str, dt: f64, series: &[(String, Vec<f64>)], target: Option<&dyn Fn(f64) -> f64>, opts: &SpectraOptions) -> Result<Vec<u8>, String> {
+pub fn spectra_png(
+    title: &str,
+    dt: f64,
+    series: &[(String, Vec<f64>)],
+    target: Option<&dyn Fn(f64) -> f64>,
+    opts: &SpectraOptions,
+) -> Result<Vec<u8>, String> {
     let n = series.iter().map(|(_, v)| v.len()).min().unwrap_or(0);
     let len = segment_length(n, opts.max_segment);
     let mut freqs = Vec::new();
@@ -96,9 +111,17 @@ pub fn spectra_png(title: &str, dt: f64, series: &[(String, Vec<f64>)], target: 
         curves.push((format!("{name} PSD"), p[..keep].to_vec()));
     }
     if let Some(s) = target {
-        curves.push(("target S(f)".to_string(), freqs.iter().map(|&f| s(f)).collect()));
+        curves.push((
+            "target S(f)".to_string(),
+            freqs.iter().map(|&f| s(f)).collect(),
+        ));
     }
-    crate::plot::png_bytes_log_y(title, "frequency (Hz); density (unit^2/Hz, log scale)", &freqs, &curves)
+    crate::plot::png_bytes_log_y(
+        title,
+        "frequency (Hz); density (unit^2/Hz, log scale)",
+        &freqs,
+        &curves,
+    )
 }
 
 #[cfg(test)]
@@ -112,18 +135,30 @@ mod tests {
         let dt = 0.1;
         let len = 1024;
         let f0 = 50.0 / (len as f64 * dt);
-        let y: Vec<f64> = (0..8 * len).map(|n| 1.5 * (2.0 * PI * f0 * n as f64 * dt).sin() + 0.3).collect();
+        let y: Vec<f64> = (0..8 * len)
+            .map(|n| 1.5 * (2.0 * PI * f0 * n as f64 * dt).sin() + 0.3)
+            .collect();
         let (f, p) = welch_psd(&y, dt, len).unwrap();
         let df = f[1] - f[0];
         let var: f64 = p.iter().sum::<f64>() * df;
-        assert!((var - 1.5 * 1.5 / 2.0).abs() < 1e-3 * 1.125, "variance {var}");
-        let k = p.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap().0;
+        assert!(
+            (var - 1.5 * 1.5 / 2.0).abs() < 1e-3 * 1.125,
+            "variance {var}"
+        );
+        let k = p
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0;
         assert!((f[k] - f0).abs() < 1e-12, "peak at {} vs {f0}", f[k]);
         // white noise (a fixed-seed LCG, uniform on ±½: σ² = 1/12)
         let mut s: u64 = 12345;
         let y: Vec<f64> = (0..64 * len)
             .map(|_| {
-                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
             })
             .collect();

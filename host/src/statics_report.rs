@@ -62,12 +62,23 @@ fn line_force_on(sys: &System, b: usize) -> [f64; 6] {
 struct Snapshot {
     poses: Vec<crate::mbd::Pose>,
     cables: Vec<Vec<f64>>,
-    beams: Vec<(Vec<nalgebra::Vector3<f64>>, Vec<nalgebra::UnitQuaternion<f64>>)>,
+    beams: Vec<(
+        Vec<nalgebra::Vector3<f64>>,
+        Vec<nalgebra::UnitQuaternion<f64>>,
+    )>,
 }
 
 impl Snapshot {
     fn take(sys: &System) -> Snapshot {
-        Snapshot { poses: sys.bodies.iter().map(|b| b.pose).collect(), cables: sys.cables.iter().map(|c| c.q.clone()).collect(), beams: sys.beams.iter().map(|b| (b.x.clone(), b.rot.clone())).collect() }
+        Snapshot {
+            poses: sys.bodies.iter().map(|b| b.pose).collect(),
+            cables: sys.cables.iter().map(|c| c.q.clone()).collect(),
+            beams: sys
+                .beams
+                .iter()
+                .map(|b| (b.x.clone(), b.rot.clone()))
+                .collect(),
+        }
     }
     fn restore(&self, sys: &mut System) {
         for (b, p) in sys.bodies.iter_mut().zip(&self.poses) {
@@ -95,11 +106,21 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
     let st = case.case.statics.clone().unwrap_or_default();
     // from the reference points, bodies free
     for b in sys.bodies.iter_mut() {
-        b.pose = crate::mbd::Pose { r: b.equilibrium, q: nalgebra::UnitQuaternion::identity() };
+        b.pose = crate::mbd::Pose {
+            r: b.equilibrium,
+            q: nalgebra::UnitQuaternion::identity(),
+        };
         b.twist = Default::default();
     }
-    let held = StaticOptions { tolerance: st.tolerance, max_iterations: st.max_iterations, hold_bodies: true };
-    let free = StaticOptions { hold_bodies: false, ..held };
+    let held = StaticOptions {
+        tolerance: st.tolerance,
+        max_iterations: st.max_iterations,
+        hold_bodies: true,
+    };
+    let free = StaticOptions {
+        hold_bodies: false,
+        ..held
+    };
     let err = |e: crate::mbd::SolverError| format!("{}: [statics]: {e}", case.path.display());
     sys.solve_static(&held).map_err(err)?;
     let report = sys.solve_static(&free).map_err(err)?;
@@ -109,7 +130,11 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
         .map(|b| {
             let c = b.coordinates();
             let eq = b.equilibrium;
-            (b.name.clone(), c, [c[0] - eq.x, c[1] - eq.y, c[2] - eq.z, c[3], c[4], c[5]])
+            (
+                b.name.clone(),
+                c,
+                [c[0] - eq.x, c[1] - eq.y, c[2] - eq.z, c[3], c[4], c[5]],
+            )
         })
         .collect();
     let lines = sys
@@ -121,17 +146,33 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
             let fb = sys.joint_force_on_a(n_user + 2 * k + 1);
             let norm = |f: [f64; 3]| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
             // the pin holds the node with fb; the line pulls its attachment with the opposite
-            LineEnds { name: c.name.clone(), tension_a: norm(fa), tension_b: norm(fb), fairlead_force: [-fb[0], -fb[1], -fb[2]] }
+            LineEnds {
+                name: c.name.clone(),
+                tension_a: norm(fa),
+                tension_b: norm(fb),
+                fairlead_force: [-fb[0], -fb[1], -fb[2]],
+            }
         })
         .collect();
     // mooring stiffness of each body a line ends on
-    let moored: Vec<usize> = (0..sys.bodies.len()).filter(|&b| sys.joints.iter().any(|j| j.a.is_point_only() && j.b.body() == Some(b)) && !sys.bodies[b].fixed).collect();
+    let moored: Vec<usize> = (0..sys.bodies.len())
+        .filter(|&b| {
+            sys.joints
+                .iter()
+                .any(|j| j.a.is_point_only() && j.b.body() == Some(b))
+                && !sys.bodies[b].fixed
+        })
+        .collect();
     let snap = Snapshot::take(sys);
     let mut stiffness = Vec::new();
     for &b in &moored {
         let mut k = [[0.0; 6]; 6];
         for d in 0..6 {
-            let step = if d < 3 { STIFFNESS_STEP } else { STIFFNESS_STEP / 10.0 };
+            let step = if d < 3 {
+                STIFFNESS_STEP
+            } else {
+                STIFFNESS_STEP / 10.0
+            };
             let mut f = [[0.0; 6]; 2];
             for (s, sign) in [(0, 1.0), (1, -1.0)] {
                 snap.restore(sys);
@@ -175,9 +216,26 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
     for (_, v) in series.iter_mut() {
         v.resize(n, f64::NAN);
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| format!("{}: cannot create the output folder: {e}", out_dir.display()))?;
+    std::fs::create_dir_all(out_dir).map_err(|e| {
+        format!(
+            "{}: cannot create the output folder: {e}",
+            out_dir.display()
+        )
+    })?;
     let png = out_dir.join(format!("{}_static.png", case.name));
     // the x axis sorted within each line already; lines are drawn as separate segments
-    crate::plot::plot_png(&png, &format!("{}: static line shapes", case.name), "x (m)", &xs, &series)?;
-    Ok(StaticSummary { bodies, lines, stiffness, iterations: report.iterations, png })
+    crate::plot::plot_png(
+        &png,
+        &format!("{}: static line shapes", case.name),
+        "x (m)",
+        &xs,
+        &series,
+    )?;
+    Ok(StaticSummary {
+        bodies,
+        lines,
+        stiffness,
+        iterations: report.iterations,
+        png,
+    })
 }

@@ -30,23 +30,54 @@ fn betz_rotor(lambda: f64, r_tip: f64, r_hub: f64, n: usize) -> Rotor {
             let r = r_hub + span;
             let phi = ((2.0 / 3.0) / (lambda * r / r_tip)).atan();
             let sigma = 2.0 * phi.sin().powi(2) / (cl * phi.cos());
-            BladeStation { span, curve: 0.0, chord: 2.0 * PI * r * sigma / 3.0, twist: phi - alpha, airfoil: 0 }
+            BladeStation {
+                span,
+                curve: 0.0,
+                chord: 2.0 * PI * r * sigma / 3.0,
+                twist: phi - alpha,
+                airfoil: 0,
+            }
         })
         .collect();
-    let options = BemOptions { tip_loss: false, hub_loss: false, tangential_induction: false, drag_in_axial_induction: true, drag_in_tangential_induction: true, skewed_wake: false };
-    Rotor { blades: 3, r_hub, r_tip, cone: 0.0, tilt: 0.0, stations, polars: vec![polar], options }
+    let options = BemOptions {
+        tip_loss: false,
+        hub_loss: false,
+        tangential_induction: false,
+        drag_in_axial_induction: true,
+        drag_in_tangential_induction: true,
+        skewed_wake: false,
+    };
+    Rotor {
+        blades: 3,
+        r_hub,
+        r_tip,
+        cone: 0.0,
+        tilt: 0.0,
+        stations,
+        polars: vec![polar],
+        options,
+    }
 }
 
 #[test]
 fn test_aero_ideal_rotor_reaches_betz() {
     let (lambda, r_tip, r_hub, u) = (8.0, 60.0, 0.6, 10.0);
     let rotor = betz_rotor(lambda, r_tip, r_hub, 60);
-    let wind = SteadyWind { speed: u, hub_height: 100.0, shear: 0.0 };
+    let wind = SteadyWind {
+        speed: u,
+        hub_height: 100.0,
+        shear: 0.0,
+    };
     let omega = lambda * u / r_tip;
     // every annulus at a = 1/3
     let sol = rotor.blade_solution(&wind, omega, 0.0, 0.0, 1.225);
     for s in &sol[1..sol.len() - 1] {
-        assert!((s.a - 1.0 / 3.0).abs() < 1e-8 && s.ap == 0.0, "a {} a′ {}", s.a, s.ap);
+        assert!(
+            (s.a - 1.0 / 3.0).abs() < 1e-8 && s.ap == 0.0,
+            "a {} a′ {}",
+            s.a,
+            s.ap
+        );
     }
     let p = rotor.performance(&wind, omega, 0.0, 1.225, 1);
     let f = 1.0 - (r_hub / r_tip).powi(2);
@@ -60,16 +91,27 @@ fn test_aero_loads_invariant_to_azimuth_steps() {
     let mut rotor = betz_rotor(7.0, 60.0, 2.0, 30);
     rotor.options = BemOptions::default();
     rotor.cone = 3f64.to_radians();
-    let wind = SteadyWind { speed: 9.0, hub_height: 100.0, shear: 0.0 };
+    let wind = SteadyWind {
+        speed: 9.0,
+        hub_height: 100.0,
+        shear: 0.0,
+    };
     let omega = 7.0 * 9.0 / 60.0;
     let one = rotor.performance(&wind, omega, 0.02, 1.225, 1);
     for n in [3, 8, 17] {
         let p = rotor.performance(&wind, omega, 0.02, 1.225, n);
-        assert!((p.power - one.power).abs() < 1e-12 * one.power && (p.thrust - one.thrust).abs() < 1e-12 * one.thrust, "{n} azimuths: {p:?} vs {one:?}");
+        assert!(
+            (p.power - one.power).abs() < 1e-12 * one.power
+                && (p.thrust - one.thrust).abs() < 1e-12 * one.thrust,
+            "{n} azimuths: {p:?} vs {one:?}"
+        );
     }
     // with shear they differ (the check can fail)
     let sheared = SteadyWind { shear: 0.2, ..wind };
-    let (a, b) = (rotor.performance(&sheared, omega, 0.02, 1.225, 1), rotor.performance(&sheared, omega, 0.02, 1.225, 8));
+    let (a, b) = (
+        rotor.performance(&sheared, omega, 0.02, 1.225, 1),
+        rotor.performance(&sheared, omega, 0.02, 1.225, 8),
+    );
     assert!((a.power - b.power).abs() > 1e-6 * b.power);
 }
 
@@ -80,16 +122,37 @@ fn test_aero_file_errors_name_the_file_and_line() {
     let polar = d.join("polar.dat");
     std::fs::write(&polar, "! airfoil\n3   NumAlf  - rows\n! Alpha Cl Cd Cm\n-10 -0.8 0.02 0.0\n5 0.6 0.01 0.0\n0 0.1 0.01 0.0\n").unwrap();
     let e = read_airfoil(&polar).unwrap_err();
-    assert!(e.contains("polar.dat") && e.contains("increase strictly") && e.contains("line 2"), "{e}");
-    std::fs::write(&polar, "3   NumAlf\n-10 -0.8 0.02 0.0\n5 x 0.01 0.0\n8 0.9 0.01 0.0\n").unwrap();
+    assert!(
+        e.contains("polar.dat") && e.contains("increase strictly") && e.contains("line 2"),
+        "{e}"
+    );
+    std::fs::write(
+        &polar,
+        "3   NumAlf\n-10 -0.8 0.02 0.0\n5 x 0.01 0.0\n8 0.9 0.01 0.0\n",
+    )
+    .unwrap();
     let e = read_airfoil(&polar).unwrap_err();
-    assert!(e.contains("polar.dat:3") && e.contains("4 finite numbers"), "{e}");
+    assert!(
+        e.contains("polar.dat:3") && e.contains("4 finite numbers"),
+        "{e}"
+    );
     std::fs::write(&polar, "nothing here\n").unwrap();
-    assert!(read_airfoil(&polar).unwrap_err().contains("no `NumAlf` line"));
+    assert!(read_airfoil(&polar)
+        .unwrap_err()
+        .contains("no `NumAlf` line"));
     let blade = d.join("blade.dat");
-    std::fs::write(&blade, "2  NumBlNds\nBlSpn ...\n(m) ...\n0 0 0 0 10 4 1\n50 0 0 0 2 0 1\n").unwrap();
+    std::fs::write(
+        &blade,
+        "2  NumBlNds\nBlSpn ...\n(m) ...\n0 0 0 0 10 4 1\n50 0 0 0 2 0 1\n",
+    )
+    .unwrap();
     let e = read_blade(&blade).unwrap_err();
-    assert!(e.contains("blade.dat:5") && e.contains("BlChord = 0"), "{e}");
+    assert!(
+        e.contains("blade.dat:5") && e.contains("BlChord = 0"),
+        "{e}"
+    );
     std::fs::write(&blade, "2  NumBlNds\nBlSpn ...\n(m) ...\n0 0 0 0 10 4 1\n").unwrap();
-    assert!(read_blade(&blade).unwrap_err().contains("2 nodes announced"));
+    assert!(read_blade(&blade)
+        .unwrap_err()
+        .contains("2 nodes announced"));
 }

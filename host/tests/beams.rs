@@ -15,7 +15,9 @@ mod common;
 
 use hydrofmu_host::fea::{Beam, BeamSection};
 use hydrofmu_host::mbd::owner::{Krm, Pattern, Sink, View};
-use hydrofmu_host::mbd::{Attachment, Joint, JointType, Load, RigidBody, SolverError, StaticOptions, System};
+use hydrofmu_host::mbd::{
+    Attachment, Joint, JointType, Load, RigidBody, SolverError, StaticOptions, System,
+};
 use nalgebra::{Matrix3, Vector3};
 use std::sync::{Arc, Mutex};
 
@@ -23,7 +25,18 @@ const L: f64 = 10.0;
 const N: usize = 20;
 
 fn section() -> BeamSection {
-    BeamSection { mass_per_length: 10.0, torsional_inertia: 0.2, ea: 1e9, eiy: 3e6, eiz: 2e6, gj: 1e6, damping: 0.0, elastic_center: [0.0; 2], mass_center: [0.0; 2], eiyz: 0.0 }
+    BeamSection {
+        mass_per_length: 10.0,
+        torsional_inertia: 0.2,
+        ea: 1e9,
+        eiy: 3e6,
+        eiz: 2e6,
+        gj: 1e6,
+        damping: 0.0,
+        elastic_center: [0.0; 2],
+        mass_center: [0.0; 2],
+        eiyz: 0.0,
+    }
 }
 
 /// A constant force and moment (world) on a beam node, times a shared scale (load stepping).
@@ -51,23 +64,68 @@ impl Load for NodeLoad {
 
 /// The beam along x from the origin (local y = world z, so EI_z bends it in the x–z plane),
 /// welded to the ground at node 0, with `loads` and `bodies` (and their `joints`).
-fn cantilever(loads: Vec<Box<dyn Load>>, bodies: Vec<RigidBody>, mut joints: Vec<Joint>, beam: Beam) -> System {
-    joints.insert(0, Joint::between("base".into(), JointType::Fixed, Attachment::BeamNode { beam: 0, node: 0 }, Attachment::Ground(Vector3::zeros()), Vector3::x()));
-    System::with_meshes(bodies, vec![], vec![beam], joints, loads, 0.0, 0.9, 1e-10, 40)
+fn cantilever(
+    loads: Vec<Box<dyn Load>>,
+    bodies: Vec<RigidBody>,
+    mut joints: Vec<Joint>,
+    beam: Beam,
+) -> System {
+    joints.insert(
+        0,
+        Joint::between(
+            "base".into(),
+            JointType::Fixed,
+            Attachment::BeamNode { beam: 0, node: 0 },
+            Attachment::Ground(Vector3::zeros()),
+            Vector3::x(),
+        ),
+    );
+    System::with_meshes(
+        bodies,
+        vec![],
+        vec![beam],
+        joints,
+        loads,
+        0.0,
+        0.9,
+        1e-10,
+        40,
+    )
 }
 
 fn straight() -> Beam {
-    Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| section())
+    Beam::straight(
+        "beam",
+        Vector3::zeros(),
+        Vector3::new(L, 0.0, 0.0),
+        Vector3::z(),
+        N,
+        |_| section(),
+    )
 }
 
 /// The static tip position and rotation under `load` at the tip, applied in `steps` equal
 /// increments.
 fn static_tip(load: [f64; 6], steps: usize) -> (Vector3<f64>, Vector3<f64>) {
     let scale = Arc::new(Mutex::new(0.0));
-    let mut sys = cantilever(vec![Box::new(NodeLoad { node: N, load, scale: scale.clone() })], vec![], vec![], straight());
+    let mut sys = cantilever(
+        vec![Box::new(NodeLoad {
+            node: N,
+            load,
+            scale: scale.clone(),
+        })],
+        vec![],
+        vec![],
+        straight(),
+    );
     for k in 1..=steps {
         *scale.lock().unwrap() = k as f64 / steps as f64;
-        sys.solve_static(&StaticOptions { tolerance: 1e-10, max_iterations: 200, hold_bodies: true }).unwrap();
+        sys.solve_static(&StaticOptions {
+            tolerance: 1e-10,
+            max_iterations: 200,
+            hold_bodies: true,
+        })
+        .unwrap();
     }
     let b = &sys.beams[0];
     (b.x[N], b.rot[N].scaled_axis())
@@ -93,15 +151,44 @@ fn test_beam_cantilever_tip_load() {
 fn test_beam_principal_axes_turned_couple_the_bending_planes() {
     let (f, g, a, p) = (2e6, 5e6, 30f64.to_radians(), 100.0);
     let (sa, ca) = a.sin_cos();
-    let sec = BeamSection { eiz: f * ca * ca + g * sa * sa, eiy: f * sa * sa + g * ca * ca, eiyz: (f - g) * sa * ca, ..section() };
+    let sec = BeamSection {
+        eiz: f * ca * ca + g * sa * sa,
+        eiy: f * sa * sa + g * ca * ca,
+        eiyz: (f - g) * sa * ca,
+        ..section()
+    };
     let scale = Arc::new(Mutex::new(1.0));
-    let beam = Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| sec);
+    let beam = Beam::straight(
+        "beam",
+        Vector3::zeros(),
+        Vector3::new(L, 0.0, 0.0),
+        Vector3::z(),
+        N,
+        |_| sec,
+    );
     // local y = world z, local z = x × y = −world y
-    let mut sys = cantilever(vec![Box::new(NodeLoad { node: N, load: [0.0, 0.0, -p, 0.0, 0.0, 0.0], scale })], vec![], vec![], beam);
-    sys.solve_static(&StaticOptions { tolerance: 1e-10, max_iterations: 200, hold_bodies: true }).unwrap();
+    let mut sys = cantilever(
+        vec![Box::new(NodeLoad {
+            node: N,
+            load: [0.0, 0.0, -p, 0.0, 0.0, 0.0],
+            scale,
+        })],
+        vec![],
+        vec![],
+        beam,
+    );
+    sys.solve_static(&StaticOptions {
+        tolerance: 1e-10,
+        max_iterations: 200,
+        hold_bodies: true,
+    })
+    .unwrap();
     let tip = sys.beams[0].x[N];
     let c = p * L.powi(3) / 3.0;
-    let (along_y, along_z) = (-c * (ca * ca / f + sa * sa / g), c * sa * ca * (1.0 / g - 1.0 / f));
+    let (along_y, along_z) = (
+        -c * (ca * ca / f + sa * sa / g),
+        c * sa * ca * (1.0 / g - 1.0 / f),
+    );
     let (ey, ez) = ((tip.z - along_y) / along_y, (-tip.y - along_z) / along_z);
     eprintln!("turned principal axes: local y {:.6e} vs {along_y:.6e} ({:+.3} %), local z {:.6e} vs {along_z:.6e} ({:+.3} %)", tip.z, 100.0 * ey, -tip.y, 100.0 * ez);
     assert!(ey.abs() < 5e-3 && ez.abs() < 5e-3);
@@ -116,7 +203,10 @@ fn test_beam_large_deflection_tip_moment_half_circle() {
     let r = ei / m;
     let exact = Vector3::new(r * (L / r).sin(), 0.0, r * (1.0 - (L / r).cos()));
     let e = (tip - exact).norm() / L;
-    eprintln!("tip moment πEI/L: tip {tip:?} vs the half circle {exact:?} ({:.4} % of L)", 100.0 * e);
+    eprintln!(
+        "tip moment πEI/L: tip {tip:?} vs the half circle {exact:?} ({:.4} % of L)",
+        100.0 * e
+    );
     assert!(e < 5e-3, "{e}");
 }
 
@@ -134,7 +224,9 @@ fn elastica_tip(p: f64, ei: f64) -> (f64, f64) {
             let k2 = f(std::array::from_fn(|i| y[i] + 0.5 * h * k1[i]));
             let k3 = f(std::array::from_fn(|i| y[i] + 0.5 * h * k2[i]));
             let k4 = f(std::array::from_fn(|i| y[i] + h * k3[i]));
-            y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            y = std::array::from_fn(|i| {
+                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
         }
         y
     };
@@ -158,7 +250,12 @@ fn test_beam_large_deflection_tip_force_elastica() {
     let (tip, _) = static_tip([0.0, 0.0, -p, 0.0, 0.0, 0.0], 8);
     let (x, z) = elastica_tip(p, ei);
     let e = ((tip.x - x).powi(2) + (tip.z - z).powi(2)).sqrt() / L;
-    eprintln!("tip force PL²/EI = 2: tip ({:.4}, {:.4}) m vs elastica ({x:.4}, {z:.4}) m ({:.4} % of L)", tip.x, tip.z, 100.0 * e);
+    eprintln!(
+        "tip force PL²/EI = 2: tip ({:.4}, {:.4}) m vs elastica ({x:.4}, {z:.4}) m ({:.4} % of L)",
+        tip.x,
+        tip.z,
+        100.0 * e
+    );
     assert!(e < 5e-3, "{e}");
 }
 
@@ -166,8 +263,14 @@ fn test_beam_large_deflection_tip_force_elastica() {
 fn match_frequencies(w: &[f64], expected: &[(&str, f64)], tol: f64) -> f64 {
     let mut worst = 0.0f64;
     for (name, we) in expected {
-        let best = w.iter().map(|x| (x - we).abs() / we).fold(f64::INFINITY, f64::min);
-        eprintln!("  {name}: {we:.4} rad/s, nearest computed within {:.4} %", 100.0 * best);
+        let best = w
+            .iter()
+            .map(|x| (x - we).abs() / we)
+            .fold(f64::INFINITY, f64::min);
+        eprintln!(
+            "  {name}: {we:.4} rad/s, nearest computed within {:.4} %",
+            100.0 * best
+        );
         assert!(best < tol, "{name}: {best}");
         worst = worst.max(best);
     }
@@ -189,7 +292,10 @@ fn test_beam_cantilever_frequencies() {
             ("bending 2 (EI_z)", bend(s.eiz, 4.694_091_133_0)),
             ("bending 1 (EI_y)", bend(s.eiy, 1.875_104_068_7)),
             ("bending 2 (EI_y)", bend(s.eiy, 4.694_091_133_0)),
-            ("torsion 1", std::f64::consts::FRAC_PI_2 * (s.gj / s.torsional_inertia).sqrt() / L),
+            (
+                "torsion 1",
+                std::f64::consts::FRAC_PI_2 * (s.gj / s.torsional_inertia).sqrt() / L,
+            ),
         ],
         5e-3,
     );
@@ -220,11 +326,29 @@ fn test_beam_tip_mass_point_and_welded_body() {
     // as a point mass at the tip node
     let mut beam = straight();
     beam.point_masses.push((N, mt));
-    let w_point = cantilever(vec![], vec![], vec![], beam).natural_frequencies().unwrap();
+    let w_point = cantilever(vec![], vec![], vec![], beam)
+        .natural_frequencies()
+        .unwrap();
     // as a rigid body (negligible rotary inertia) welded to the tip node
-    let body = RigidBody::new("nacelle", mt, Matrix3::identity() * 1e-4, Vector3::new(L, 0.0, 0.0));
-    let weld = Joint::between("weld".into(), JointType::Fixed, Attachment::BeamNode { beam: 0, node: N }, Attachment::Body { body: 0, s: Vector3::zeros() }, Vector3::x());
-    let w_body = cantilever(vec![], vec![body], vec![weld], straight()).natural_frequencies().unwrap();
+    let body = RigidBody::new(
+        "nacelle",
+        mt,
+        Matrix3::identity() * 1e-4,
+        Vector3::new(L, 0.0, 0.0),
+    );
+    let weld = Joint::between(
+        "weld".into(),
+        JointType::Fixed,
+        Attachment::BeamNode { beam: 0, node: N },
+        Attachment::Body {
+            body: 0,
+            s: Vector3::zeros(),
+        },
+        Vector3::x(),
+    );
+    let w_body = cantilever(vec![], vec![body], vec![weld], straight())
+        .natural_frequencies()
+        .unwrap();
     eprintln!("tip mass μ = 0.5: β = {beta:.6}, ω₁ = {exact:.5} rad/s");
     eprintln!(" point mass:");
     match_frequencies(&w_point, &[("bending 1 (EI_z)", exact)], 5e-3);
@@ -239,8 +363,22 @@ fn test_beam_free_vibration_period() {
     let period = 2.0 * std::f64::consts::PI / w1;
     // the static shape under a small tip load, then released
     let scale = Arc::new(Mutex::new(1.0));
-    let mut sys = cantilever(vec![Box::new(NodeLoad { node: N, load: [0.0, 0.0, -100.0, 0.0, 0.0, 0.0], scale: scale.clone() })], vec![], vec![], straight());
-    sys.solve_static(&StaticOptions { tolerance: 1e-12, max_iterations: 50, hold_bodies: true }).unwrap();
+    let mut sys = cantilever(
+        vec![Box::new(NodeLoad {
+            node: N,
+            load: [0.0, 0.0, -100.0, 0.0, 0.0, 0.0],
+            scale: scale.clone(),
+        })],
+        vec![],
+        vec![],
+        straight(),
+    );
+    sys.solve_static(&StaticOptions {
+        tolerance: 1e-12,
+        max_iterations: 50,
+        hold_bodies: true,
+    })
+    .unwrap();
     *scale.lock().unwrap() = 0.0;
     let h = period / 100.0;
     sys.initialize(0.0).unwrap();
@@ -251,10 +389,17 @@ fn test_beam_free_vibration_period() {
         z.push(sys.beams[0].x[N].z);
     }
     // upward zero crossings of the tip's z
-    let c: Vec<f64> = (1..z.len()).filter(|&i| z[i - 1] < 0.0 && z[i] >= 0.0).map(|i| t[i - 1] - z[i - 1] * (t[i] - t[i - 1]) / (z[i] - z[i - 1])).collect();
+    let c: Vec<f64> = (1..z.len())
+        .filter(|&i| z[i - 1] < 0.0 && z[i] >= 0.0)
+        .map(|i| t[i - 1] - z[i - 1] * (t[i] - t[i - 1]) / (z[i] - z[i - 1]))
+        .collect();
     let measured = (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64;
     let e = (measured - period).abs() / period;
-    eprintln!("free vibration: period {measured:.5} s vs 2π/ω₁ {period:.5} s ({:.4} %), {} crossings", 100.0 * e, c.len());
+    eprintln!(
+        "free vibration: period {measured:.5} s vs 2π/ω₁ {period:.5} s ({:.4} %), {} crossings",
+        100.0 * e,
+        c.len()
+    );
     assert!(c.len() >= 3 && e < 5e-3, "{e}");
 }
 
@@ -299,7 +444,10 @@ stations = [
     let rec = hydrofmu_host::run::run_in_memory(&c).unwrap();
     let col = |n: &str| rec.column(n).unwrap_or_else(|| panic!("no column {n}"))[0];
     let w = (0.5 * (300.0 + 100.0) * 50.0 + 1000.0) * 9.81;
-    let (fx, my) = (col("tower.base_Fx"), col("tower.base_My").abs().max(col("tower.base_Mz").abs()));
+    let (fx, my) = (
+        col("tower.base_Fx"),
+        col("tower.base_My").abs().max(col("tower.base_Mz").abs()),
+    );
     let m_expected = 1000.0 * 9.81 * 2.0;
     eprintln!("tower base: axial {fx:.3} N vs −W {:.3} N; bending {my:.3} N·m vs m g d {m_expected:.3} N·m", -w);
     assert!((fx + w).abs() < 1e-6 * w, "{fx} vs {}", -w);
@@ -309,7 +457,10 @@ stations = [
     let (delta, w_tower) = (xn - 2.0, 0.5 * (300.0 + 100.0) * 50.0 * 9.81);
     let (lo, hi) = (1000.0 * 9.81 * xn, 1000.0 * 9.81 * xn + w_tower * delta);
     eprintln!("  top deflection δ {delta:.4e} m: base moment within [{lo:.3}, {hi:.3}] N·m");
-    assert!(delta > 0.0 && my >= lo - 1e-9 * lo && my <= hi + 1e-9 * hi, "{my} not in [{lo}, {hi}]");
+    assert!(
+        delta > 0.0 && my >= lo - 1e-9 * lo && my <= hi + 1e-9 * hi,
+        "{my} not in [{lo}, {hi}]"
+    );
     for k in ["top_Fx", "top_Fy", "top_Fz", "top_Mx", "top_My", "top_Mz"] {
         assert!(rec.column(&format!("tower.{k}")).is_some());
     }
@@ -380,15 +531,27 @@ stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, G
     };
     let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("beam_static_report");
     let report = |with_beam: bool| {
-        let c = hydrofmu_host::case::parse(&text(with_beam), std::path::Path::new("buoy.toml")).unwrap();
+        let c = hydrofmu_host::case::parse(&text(with_beam), std::path::Path::new("buoy.toml"))
+            .unwrap();
         hydrofmu_host::statics_report::static_case(&c, &out).unwrap()
     };
     let (a, b) = (report(false), report(true));
     let (la, lb) = (&a.lines[0], &b.lines[0]);
-    eprintln!("line tensions without / with the mast: A {:.3} / {:.3} N, B {:.3} / {:.3} N", la.tension_a, lb.tension_a, la.tension_b, lb.tension_b);
-    assert!((la.tension_a - lb.tension_a).abs() < 1e-6 * la.tension_a && (la.tension_b - lb.tension_b).abs() < 1e-6 * la.tension_b);
+    eprintln!(
+        "line tensions without / with the mast: A {:.3} / {:.3} N, B {:.3} / {:.3} N",
+        la.tension_a, lb.tension_a, la.tension_b, lb.tension_b
+    );
+    assert!(
+        (la.tension_a - lb.tension_a).abs() < 1e-6 * la.tension_a
+            && (la.tension_b - lb.tension_b).abs() < 1e-6 * la.tension_b
+    );
     for k in 0..3 {
-        assert!((a.bodies[0].1[k] - b.bodies[0].1[k]).abs() < 1e-6, "{:?} vs {:?}", a.bodies[0].1, b.bodies[0].1);
+        assert!(
+            (a.bodies[0].1[k] - b.bodies[0].1[k]).abs() < 1e-6,
+            "{:?} vs {:?}",
+            a.bodies[0].1,
+            b.bodies[0].1
+        );
     }
 }
 
@@ -403,19 +566,54 @@ stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, G
 fn test_beam_elastic_center_offset_tension_bends() {
     let p = 10.0;
     for (off, which) in [([0.2, 0.0], "y_e"), ([0.0, 0.2], "z_e")] {
-        let sec = BeamSection { elastic_center: off, ..section() };
-        let beam = Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| sec);
+        let sec = BeamSection {
+            elastic_center: off,
+            ..section()
+        };
+        let beam = Beam::straight(
+            "beam",
+            Vector3::zeros(),
+            Vector3::new(L, 0.0, 0.0),
+            Vector3::z(),
+            N,
+            |_| sec,
+        );
         let scale = Arc::new(Mutex::new(1.0));
-        let mut sys = cantilever(vec![Box::new(NodeLoad { node: N, load: [p, 0.0, 0.0, 0.0, 0.0, 0.0], scale })], vec![], vec![], beam);
-        sys.solve_static(&StaticOptions { tolerance: 1e-12, max_iterations: 50, hold_bodies: true }).unwrap();
+        let mut sys = cantilever(
+            vec![Box::new(NodeLoad {
+                node: N,
+                load: [p, 0.0, 0.0, 0.0, 0.0, 0.0],
+                scale,
+            })],
+            vec![],
+            vec![],
+            beam,
+        );
+        sys.solve_static(&StaticOptions {
+            tolerance: 1e-12,
+            max_iterations: 50,
+            hold_bodies: true,
+        })
+        .unwrap();
         let tip = sys.beams[0].x[N];
         let (bend, expect, stretch_expect) = if which == "y_e" {
-            (tip.z, p * off[0] * L * L / (2.0 * sec.eiz), p * L * (1.0 / sec.ea + off[0] * off[0] / sec.eiz))
+            (
+                tip.z,
+                p * off[0] * L * L / (2.0 * sec.eiz),
+                p * L * (1.0 / sec.ea + off[0] * off[0] / sec.eiz),
+            )
         } else {
-            (-tip.y, p * off[1] * L * L / (2.0 * sec.eiy), p * L * (1.0 / sec.ea + off[1] * off[1] / sec.eiy))
+            (
+                -tip.y,
+                p * off[1] * L * L / (2.0 * sec.eiy),
+                p * L * (1.0 / sec.ea + off[1] * off[1] / sec.eiy),
+            )
         };
         let stretch = tip.x - L;
-        let (eb, es) = ((bend - expect).abs() / expect, (stretch - stretch_expect).abs() / stretch_expect);
+        let (eb, es) = (
+            (bend - expect).abs() / expect,
+            (stretch - stretch_expect).abs() / stretch_expect,
+        );
         eprintln!("elastic centre offset {which}: tip deflection {bend:.6e} m vs {expect:.6e} ({:.4} %), stretch {stretch:.6e} vs {stretch_expect:.6e} ({:.4} %)", 100.0 * eb, 100.0 * es);
         assert!(eb < 1e-3 && es < 1e-3, "{eb} {es}");
     }
@@ -428,11 +626,44 @@ fn test_beam_elastic_center_offset_tension_bends() {
 #[test]
 fn test_beam_mass_center_offset_weight_twists() {
     let (zm, g) = (0.1, 9.81);
-    let sec = BeamSection { mass_center: [0.0, zm], eiy: 3e8, eiz: 2e8, ..section() };
-    let beam = Beam::straight("beam", Vector3::zeros(), Vector3::new(L, 0.0, 0.0), Vector3::z(), N, |_| sec);
-    let joints = vec![Joint::between("base".into(), JointType::Fixed, Attachment::BeamNode { beam: 0, node: 0 }, Attachment::Ground(Vector3::zeros()), Vector3::x())];
-    let mut sys = System::with_meshes(vec![], vec![], vec![beam], joints, vec![], g, 0.9, 1e-10, 40);
-    sys.solve_static(&StaticOptions { tolerance: 1e-12, max_iterations: 50, hold_bodies: true }).unwrap();
+    let sec = BeamSection {
+        mass_center: [0.0, zm],
+        eiy: 3e8,
+        eiz: 2e8,
+        ..section()
+    };
+    let beam = Beam::straight(
+        "beam",
+        Vector3::zeros(),
+        Vector3::new(L, 0.0, 0.0),
+        Vector3::z(),
+        N,
+        |_| sec,
+    );
+    let joints = vec![Joint::between(
+        "base".into(),
+        JointType::Fixed,
+        Attachment::BeamNode { beam: 0, node: 0 },
+        Attachment::Ground(Vector3::zeros()),
+        Vector3::x(),
+    )];
+    let mut sys = System::with_meshes(
+        vec![],
+        vec![],
+        vec![beam],
+        joints,
+        vec![],
+        g,
+        0.9,
+        1e-10,
+        40,
+    );
+    sys.solve_static(&StaticOptions {
+        tolerance: 1e-12,
+        max_iterations: 50,
+        hold_bodies: true,
+    })
+    .unwrap();
     let b = &sys.beams[0];
     let twist = b.rot[N].scaled_axis().x;
     let t = sec.mass_per_length * g * zm;

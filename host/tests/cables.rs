@@ -3,23 +3,63 @@
 //! swinging cable pendulum.
 
 use hydrofmu_host::fea::catenary::Catenary;
-use hydrofmu_host::fea::{Cable, CableSection, LineLoads, MorisonCoefficients, Seabed, StrainMeasure, Water};
+use hydrofmu_host::fea::{
+    Cable, CableSection, LineLoads, MorisonCoefficients, Seabed, StrainMeasure, Water,
+};
 use hydrofmu_host::mbd::{Attachment, Joint, JointType, Load, StaticOptions, System};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
 fn section(m: f64, d: f64, ea: f64, ei: f64) -> CableSection {
-    CableSection { mass_per_length: m, diameter: d, ea, ei, damping: 0.0, strain: StrainMeasure::Engineering }
+    CableSection {
+        mass_per_length: m,
+        diameter: d,
+        ea,
+        ei,
+        damping: 0.0,
+        strain: StrainMeasure::Engineering,
+    }
 }
 
 /// A single cable pinned to the ground at node 0 (`a`) and, when `b` is given, at its last node.
-fn pinned_line(cable: Cable, a: [f64; 3], b: Option<[f64; 3]>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64) -> System {
+fn pinned_line(
+    cable: Cable,
+    a: [f64; 3],
+    b: Option<[f64; 3]>,
+    loads: Vec<Box<dyn Load>>,
+    gravity: f64,
+    rho_inf: f64,
+) -> System {
     let last = cable.n_nodes() - 1;
-    let mut joints = vec![Joint::between("end_a".into(), JointType::Spherical, Attachment::CableNode { cable: 0, node: 0 }, Attachment::Ground(Vector3::from(a)), Vector3::z())];
+    let mut joints = vec![Joint::between(
+        "end_a".into(),
+        JointType::Spherical,
+        Attachment::CableNode { cable: 0, node: 0 },
+        Attachment::Ground(Vector3::from(a)),
+        Vector3::z(),
+    )];
     if let Some(b) = b {
-        joints.push(Joint::between("end_b".into(), JointType::Spherical, Attachment::CableNode { cable: 0, node: last }, Attachment::Ground(Vector3::from(b)), Vector3::z()));
+        joints.push(Joint::between(
+            "end_b".into(),
+            JointType::Spherical,
+            Attachment::CableNode {
+                cable: 0,
+                node: last,
+            },
+            Attachment::Ground(Vector3::from(b)),
+            Vector3::z(),
+        ));
     }
-    System::with_cables(vec![], vec![cable], joints, loads, gravity, rho_inf, 1e-10, 30)
+    System::with_cables(
+        vec![],
+        vec![cable],
+        joints,
+        loads,
+        gravity,
+        rho_inf,
+        1e-10,
+        30,
+    )
 }
 
 /// A horizontal cable pinned at both ends under tension T = EA ε (no gravity): its transverse
@@ -30,7 +70,9 @@ fn pinned_line(cable: Cable, a: [f64; 3], b: Option<[f64; 3]>, loads: Vec<Box<dy
 fn test_fea_cable_taut_string_frequencies() {
     let (l, m, ea, eps) = (100.0, 10.0, 1e8, 1e-3);
     let s = 1.0 + eps;
-    let cable = Cable::new("string", section(m, 0.1, ea, 0.0), 20, l, |x| ([x * s, 0.0, 0.0], [s, 0.0, 0.0]));
+    let cable = Cable::new("string", section(m, 0.1, ea, 0.0), 20, l, |x| {
+        ([x * s, 0.0, 0.0], [s, 0.0, 0.0])
+    });
     let mut sys = pinned_line(cable, [0.0; 3], Some([l * s, 0.0, 0.0]), vec![], 0.0, 1.0);
     sys.initialize(0.0).unwrap();
     let w = sys.natural_frequencies().unwrap();
@@ -39,7 +81,11 @@ fn test_fea_cable_taut_string_frequencies() {
         let exact = n as f64 * std::f64::consts::PI * c / (l * s);
         for k in [2 * (n - 1), 2 * (n - 1) + 1] {
             let e = (w[k] - exact).abs() / exact;
-            eprintln!("taut string mode {n}: {:.5} rad/s vs {exact:.5} ({:.3} %)", w[k], 100.0 * e);
+            eprintln!(
+                "taut string mode {n}: {:.5} rad/s vs {exact:.5} ({:.3} %)",
+                w[k],
+                100.0 * e
+            );
             assert!(e < 0.01, "mode {n}: {} vs {exact}", w[k]);
         }
     }
@@ -52,18 +98,39 @@ fn test_fea_cable_taut_string_frequencies() {
 #[test]
 fn test_fea_cable_hanging_chain_frequencies() {
     let (l, m, g) = (10.0, 5.0, 9.81);
-    let cable = Cable::new("chain", section(m, 0.05, 1e10, 0.0), 20, l, |x| ([0.0, 0.0, -x], [0.0, 0.0, -1.0]));
+    let cable = Cable::new("chain", section(m, 0.05, 1e10, 0.0), 20, l, |x| {
+        ([0.0, 0.0, -x], [0.0, 0.0, -1.0])
+    });
     let mut sys = pinned_line(cable, [0.0; 3], None, vec![], g, 1.0);
     let rep = sys.solve_static(&StaticOptions::default()).unwrap();
-    eprintln!("hanging chain statics: {} iterations, residual {}", rep.iterations, rep.residual);
+    eprintln!(
+        "hanging chain statics: {} iterations, residual {}",
+        rep.iterations, rep.residual
+    );
     let c = &sys.cables[0];
-    eprintln!("bottom z {:?}, tensions {:?}", c.node_position(20), (0..20).map(|k| c.tension(k, 0.5)).collect::<Vec<_>>());
+    eprintln!(
+        "bottom z {:?}, tensions {:?}",
+        c.node_position(20),
+        (0..20).map(|k| c.tension(k, 0.5)).collect::<Vec<_>>()
+    );
     let w = sys.natural_frequencies().unwrap();
-    for (n, j0) in [2.404_825_557_695_773, 5.520_078_110_286_311, 8.653_727_912_911_012].iter().enumerate() {
+    for (n, j0) in [
+        2.404_825_557_695_773,
+        5.520_078_110_286_311,
+        8.653_727_912_911_012,
+    ]
+    .iter()
+    .enumerate()
+    {
         let exact = j0 / 2.0 * (g / l).sqrt();
         for k in [2 * n, 2 * n + 1] {
             let e = (w[k] - exact).abs() / exact;
-            eprintln!("hanging chain mode {}: {:.5} rad/s vs {exact:.5} ({:.3} %)", n + 1, w[k], 100.0 * e);
+            eprintln!(
+                "hanging chain mode {}: {:.5} rad/s vs {exact:.5} ({:.3} %)",
+                n + 1,
+                w[k],
+                100.0 * e
+            );
             assert!(e < 0.01, "mode {}: {} vs {exact}", n + 1, w[k]);
         }
     }
@@ -75,7 +142,9 @@ fn test_fea_cable_hanging_chain_frequencies() {
 #[test]
 fn test_fea_cable_pendulum_energy() {
     let (l, m, g) = (5.0, 2.0, 9.81);
-    let cable = Cable::new("pendulum", section(m, 0.02, 2e6, 20.0), 10, l, |x| ([x, 0.0, 0.0], [1.0, 0.0, 0.0]));
+    let cable = Cable::new("pendulum", section(m, 0.02, 2e6, 20.0), 10, l, |x| {
+        ([x, 0.0, 0.0], [1.0, 0.0, 0.0])
+    });
     let mut sys = pinned_line(cable, [0.0; 3], None, vec![], g, 1.0);
     sys.initialize(0.0).unwrap();
     let energy = |s: &System| {
@@ -92,7 +161,10 @@ fn test_fea_cable_pendulum_energy() {
         lowest = lowest.min(sys.cables[0].node_position(10)[2]);
         assert!(sys.constraint_error() < 1e-9);
     }
-    eprintln!("cable pendulum: energy drift {:.3e} of m g L²/2, lowest tip z {lowest:.3} m", worst);
+    eprintln!(
+        "cable pendulum: energy drift {:.3e} of m g L²/2, lowest tip z {lowest:.3} m",
+        worst
+    );
     assert!(lowest < -0.8 * l, "the pendulum swung down ({lowest})");
     assert!(worst < 5e-3, "{worst}");
 }
@@ -125,9 +197,27 @@ fn test_fea_cable_elastic_catenary_with_seabed() {
                 ([h, 0.0, -depth + v], [dh, 0.0, dv])
             });
             let water = Arc::new(Water::still(rho, Some(depth)));
-            let seabed = Seabed { depth, stiffness: 3e6, damping: 3e5, friction: 0.0, friction_velocity: 0.01 };
-            let loads: Vec<Box<dyn Load>> = vec![Box::new(LineLoads::new(0, water, Some(seabed), MorisonCoefficients::default()))];
-            let mut sys = pinned_line(cable, [0.0, 0.0, -depth], Some([x, 0.0, -14.0]), loads, g, 0.9);
+            let seabed = Seabed {
+                depth,
+                stiffness: 3e6,
+                damping: 3e5,
+                friction: 0.0,
+                friction_velocity: 0.01,
+            };
+            let loads: Vec<Box<dyn Load>> = vec![Box::new(LineLoads::new(
+                0,
+                water,
+                Some(seabed),
+                MorisonCoefficients::default(),
+            ))];
+            let mut sys = pinned_line(
+                cable,
+                [0.0, 0.0, -depth],
+                Some([x, 0.0, -14.0]),
+                loads,
+                g,
+                0.9,
+            );
             let rep = sys.solve_static(&StaticOptions::default()).unwrap();
             // the pin's force on the fairlead node holds the line: (H, ·, V) here
             let f = sys.joint_reaction(1);
@@ -151,21 +241,44 @@ fn test_fea_cable_elastic_catenary_with_seabed() {
             let grounded = (support + anchor) / w;
             let td = grounded * (1.0 + h / ea);
             // a taut line (no grounded part) pulls the anchor up with V − wL instead
-            let e3 = if exact.grounded > 0.0 { (td - exact.touchdown()).abs() / exact.touchdown() } else { (-anchor - (exact.v - w * l)).abs() / exact.v };
-            let e = [(h - exact.h).abs() / exact.h, (v - exact.v).abs() / exact.v, e3];
+            let e3 = if exact.grounded > 0.0 {
+                (td - exact.touchdown()).abs() / exact.touchdown()
+            } else {
+                (-anchor - (exact.v - w * l)).abs() / exact.v
+            };
+            let e = [
+                (h - exact.h).abs() / exact.h,
+                (v - exact.v).abs() / exact.v,
+                e3,
+            ];
             eprintln!(
                 "catenary X = {x} m, {n} elements ({} iterations): H {h:.1} vs {:.1} N ({:.3} %), V {v:.1} vs {:.1} N ({:.3} %), touchdown {td:.2} vs {:.2} m ({:.3} %), lift-off at {lift:.2} m",
                 rep.iterations, exact.h, 100.0 * e[0], exact.v, 100.0 * e[1], exact.touchdown(), 100.0 * e[2]
             );
-            assert!((lift - exact.touchdown()).abs() <= l / n as f64 * (1.0 + h / ea), "X = {x}, {n} elements: lift-off {lift} vs touchdown {}", exact.touchdown());
+            assert!(
+                (lift - exact.touchdown()).abs() <= l / n as f64 * (1.0 + h / ea),
+                "X = {x}, {n} elements: lift-off {lift} vs touchdown {}",
+                exact.touchdown()
+            );
             if exact.grounded == 0.0 {
-                eprintln!("  taut: anchor uplift {:.1} vs V − wL = {:.1} N", -anchor, exact.v - w * l);
+                eprintln!(
+                    "  taut: anchor uplift {:.1} vs V − wL = {:.1} N",
+                    -anchor,
+                    exact.v - w * l
+                );
             }
             errors.push(e);
         }
         for k in 0..3 {
-            assert!(errors[2][k] < 5e-3, "X = {x}: 50-element error {:?}", errors[2]);
-            assert!(errors[2][k] <= errors[0][k] + 1e-6, "X = {x}: no convergence {errors:?}");
+            assert!(
+                errors[2][k] < 5e-3,
+                "X = {x}: 50-element error {:?}",
+                errors[2]
+            );
+            assert!(
+                errors[2][k] <= errors[0][k] + 1e-6,
+                "X = {x}: no convergence {errors:?}"
+            );
         }
     }
 }

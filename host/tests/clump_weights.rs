@@ -34,7 +34,12 @@ fn test_fea_clump_weights_on_a_vertical_chain() {
     let mut built = build(&c, &d).unwrap();
     let n_user = built.n_user_joints();
     let sys = &mut built.system;
-    sys.solve_static(&StaticOptions { tolerance: 1e-10, max_iterations: 100, hold_bodies: true }).unwrap();
+    sys.solve_static(&StaticOptions {
+        tolerance: 1e-10,
+        max_iterations: 100,
+        hold_bodies: true,
+    })
+    .unwrap();
     // the shared case's defaults: ρ 1025 (no BEM file), g 9.81
     let (rho, g) = (1025.0, 9.81);
     let w = (50.0 - rho * std::f64::consts::PI * 0.05 * 0.05 / 4.0) * g;
@@ -44,9 +49,16 @@ fn test_fea_clump_weights_on_a_vertical_chain() {
     // a node at each clump, 10 elements in all, and the line straight
     assert_eq!(cable.n_elements(), 10);
     for &(at, _, _) in &clumps {
-        let node = cable.arcs.iter().position(|&s| s == at).unwrap_or_else(|| panic!("no node at {at} m: {:?}", cable.arcs));
+        let node = cable
+            .arcs
+            .iter()
+            .position(|&s| s == at)
+            .unwrap_or_else(|| panic!("no node at {at} m: {:?}", cable.arcs));
         let p = cable.node_position(node);
-        assert!(p[0].abs() < 1e-9 && p[1].abs() < 1e-9, "the line left the vertical: {p:?}");
+        assert!(
+            p[0].abs() < 1e-9 && p[1].abs() < 1e-9,
+            "the line left the vertical: {p:?}"
+        );
     }
     // the tension along the line, at each element's mid-point, against the exact staircase
     // T(s) = T_A + w s + Σ_{clumps below s} net: a gradient-deficient ANCF line shares the slope
@@ -56,17 +68,37 @@ fn test_fea_clump_weights_on_a_vertical_chain() {
     let ta = sys.joint_force_on_a(n_user)[2].abs();
     for k in 0..cable.n_elements() {
         let s_mid = (cable.arcs[k] + cable.arcs[k + 1]) / 2.0;
-        let exact = ta + w * s_mid + clumps.iter().zip(&net).filter(|(c, _)| c.0 < s_mid).map(|(_, n)| n).sum::<f64>();
+        let exact = ta
+            + w * s_mid
+            + clumps
+                .iter()
+                .zip(&net)
+                .filter(|(c, _)| c.0 < s_mid)
+                .map(|(_, n)| n)
+                .sum::<f64>();
         let t = cable.tension(k, 0.5);
-        eprintln!("element {k} (s {s_mid:.2} m): T {t:.1} N, staircase {exact:.1} N ({:+.3} %)", 100.0 * (t - exact) / exact);
-        assert!((t - exact).abs() < 1e-2 * exact, "element {k}: {t} vs {exact}");
+        eprintln!(
+            "element {k} (s {s_mid:.2} m): T {t:.1} N, staircase {exact:.1} N ({:+.3} %)",
+            100.0 * (t - exact) / exact
+        );
+        assert!(
+            (t - exact).abs() < 1e-2 * exact,
+            "element {k}: {t} vs {exact}"
+        );
     }
     // end forces: the pins' vertical reactions (the pin at B holds the line up, at A down)
     let fa = sys.joint_force_on_a(n_user);
     let fb = sys.joint_force_on_a(n_user + 1);
     let rise = fb[2].abs() - fa[2].abs();
     let expected = w * 40.0 + net.iter().sum::<f64>();
-    eprintln!("end tensions A {:.2} N, B {:.2} N: rise {rise:.3} N vs w L + Σ net {expected:.3} N", fa[2].abs(), fb[2].abs());
-    assert!((rise - expected).abs() < 1e-6 * w * 40.0, "rise {rise} vs {expected}");
+    eprintln!(
+        "end tensions A {:.2} N, B {:.2} N: rise {rise:.3} N vs w L + Σ net {expected:.3} N",
+        fa[2].abs(),
+        fb[2].abs()
+    );
+    assert!(
+        (rise - expected).abs() < 1e-6 * w * 40.0,
+        "rise {rise} vs {expected}"
+    );
     assert!(fa[0].abs() < 1e-6 && fb[1].abs() < 1e-6);
 }

@@ -16,7 +16,14 @@ fn oscillator(m: f64, k: f64, z0: f64, rho_inf: f64, tolerance: f64) -> System {
     kmat[2][2] = k;
     b.linear_stiffness = Some(kmat);
     b.pose.r.z = z0;
-    let j = Joint::new("slide".into(), JointType::Prismatic, None, Some((0, Vector3::zeros())), Vector3::zeros(), Vector3::z());
+    let j = Joint::new(
+        "slide".into(),
+        JointType::Prismatic,
+        None,
+        Some((0, Vector3::zeros())),
+        Vector3::zeros(),
+        Vector3::z(),
+    );
     let mut sys = System::new(vec![b], vec![j], vec![], 0.0, rho_inf, tolerance, 20);
     sys.initialize(0.0).unwrap();
     sys
@@ -39,7 +46,10 @@ fn oscillator_error(dt: f64, rho_inf: f64) -> f64 {
 #[test]
 fn test_integrator_second_order_convergence() {
     for rho in [1.0, 0.9, 0.6] {
-        let e: Vec<f64> = [0.02, 0.01, 0.005].iter().map(|&h| oscillator_error(h, rho)).collect();
+        let e: Vec<f64> = [0.02, 0.01, 0.005]
+            .iter()
+            .map(|&h| oscillator_error(h, rho))
+            .collect();
         for w in e.windows(2) {
             let order = (w[0] / w[1]).log2();
             eprintln!("ρ∞ = {rho}: errors {e:?}, order {order:.3}");
@@ -58,7 +68,14 @@ fn test_integrator_pendulum_constraint_and_energy() {
     for (rho, max_loss) in [(1.0, 1e-4), (0.8, 0.02)] {
         let mut b = body("bob", 1.0, Vector3::new(1.0, 0.0, 0.0));
         b.inertia_body = Matrix3::identity() * 1e-3;
-        let j = Joint::new("hinge".into(), JointType::Revolute, None, Some((0, b.equilibrium)), Vector3::zeros(), Vector3::y());
+        let j = Joint::new(
+            "hinge".into(),
+            JointType::Revolute,
+            None,
+            Some((0, b.equilibrium)),
+            Vector3::zeros(),
+            Vector3::y(),
+        );
         let mut sys = System::new(vec![b], vec![j], vec![], 9.81, rho, 1e-12, 30);
         sys.initialize(0.0).unwrap();
         let e0 = sys.mechanical_energy();
@@ -77,7 +94,10 @@ fn test_integrator_pendulum_constraint_and_energy() {
         let loss = (e0 - prev) / 9.81;
         eprintln!("ρ∞ = {rho}: max |Φ| = {worst_c:.2e}, energy loss {loss:.2e} m g L, max rise per step {max_rise:.2e}");
         assert!(worst_c < 1e-9);
-        assert!(loss.abs() < max_loss || (rho < 1.0 && loss >= 0.0 && loss < max_loss), "loss {loss}");
+        assert!(
+            loss.abs() < max_loss || (rho < 1.0 && loss >= 0.0 && loss < max_loss),
+            "loss {loss}"
+        );
         if rho < 1.0 {
             assert!(loss > 0.0, "numerical dissipation removes energy");
         }
@@ -94,19 +114,44 @@ fn test_integrator_fixed_bodies_stay_fixed() {
     let mut mover = body("mover", 1.0, Vector3::new(0.0, 0.0, 0.0));
     mover.pose.r.z = 0.2;
     let joints = vec![
-        Joint::new("weld".into(), JointType::Fixed, None, Some((1, welded.equilibrium)), welded.equilibrium, Vector3::z()),
-        Joint::new("slide".into(), JointType::Prismatic, Some((0, base.equilibrium)), Some((2, mover.equilibrium)), mover.equilibrium, Vector3::z()),
+        Joint::new(
+            "weld".into(),
+            JointType::Fixed,
+            None,
+            Some((1, welded.equilibrium)),
+            welded.equilibrium,
+            Vector3::z(),
+        ),
+        Joint::new(
+            "slide".into(),
+            JointType::Prismatic,
+            Some((0, base.equilibrium)),
+            Some((2, mover.equilibrium)),
+            mover.equilibrium,
+            Vector3::z(),
+        ),
     ];
     let pto = Pto {
         name: "spring".into(),
         rotational: false,
-        law: PtoLaw::Linear { stiffness: 40.0, damping: 1.0 },
+        law: PtoLaw::Linear {
+            stiffness: 40.0,
+            damping: 1.0,
+        },
         a: (Some(1), Vector3::new(-2.0, 0.0, 1.0)),
         b: (Some(2), Vector3::zeros()),
         axis: Vector3::z(),
         x0: 0.0,
     };
-    let mut sys = System::new(vec![base.clone(), welded.clone(), mover], joints, vec![Box::new(PtoLoad::new(pto)) as Box<dyn Load>], 9.81, 0.9, 1e-12, 20);
+    let mut sys = System::new(
+        vec![base.clone(), welded.clone(), mover],
+        joints,
+        vec![Box::new(PtoLoad::new(pto)) as Box<dyn Load>],
+        9.81,
+        0.9,
+        1e-12,
+        20,
+    );
     sys.initialize(0.0).unwrap();
     for _ in 0..2000 {
         sys.step(0.005).unwrap();
@@ -141,7 +186,11 @@ fn test_integrator_predictor_saves_the_second_iterate() {
     };
     let (per_step, z) = run(1e-10);
     let (per_step_tight, z_tight) = run(1e-15);
-    let worst = z.iter().zip(&z_tight).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let worst = z
+        .iter()
+        .zip(&z_tight)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     eprintln!("iterations per step: {per_step:.3} (tolerance 1e-10), {per_step_tight:.3} (1e-15); max |Δz| = {worst:.2e} m");
     assert!(per_step <= 1.05, "{per_step}");
     assert!(per_step_tight >= 1.99, "{per_step_tight}");
@@ -169,15 +218,40 @@ fn test_integrator_spring_chain_first_mode_on_the_sparse_path() {
         let mut b = body(&format!("b{i}"), m, cg);
         b.pose.r.z = amp * shape(i);
         bodies.push(b);
-        joints.push(Joint::new(format!("slide{i}"), JointType::Prismatic, None, Some((i, cg)), cg, Vector3::z()));
-        let a = if i == 0 { (None, cg) } else { (Some(i - 1), Vector3::new(1.0, 0.0, 0.0)) };
-        let spring = Pto { name: format!("k{i}"), rotational: false, law: PtoLaw::Linear { stiffness: k, damping: 0.0 }, a, b: (Some(i), Vector3::zeros()), axis: Vector3::z(), x0: 0.0 };
+        joints.push(Joint::new(
+            format!("slide{i}"),
+            JointType::Prismatic,
+            None,
+            Some((i, cg)),
+            cg,
+            Vector3::z(),
+        ));
+        let a = if i == 0 {
+            (None, cg)
+        } else {
+            (Some(i - 1), Vector3::new(1.0, 0.0, 0.0))
+        };
+        let spring = Pto {
+            name: format!("k{i}"),
+            rotational: false,
+            law: PtoLaw::Linear {
+                stiffness: k,
+                damping: 0.0,
+            },
+            a,
+            b: (Some(i), Vector3::zeros()),
+            axis: Vector3::z(),
+            x0: 0.0,
+        };
         loads.push(Box::new(PtoLoad::new(spring)));
     }
     let mut sys = System::new(bodies, joints, loads, 0.0, 1.0, 1e-12, 20);
     assert_eq!(sys.sizes(), (300, 250));
     sys.initialize(0.0).unwrap();
-    assert!(!sys.uses_joint_coordinates(), "a 550-unknown system takes the sparse path");
+    assert!(
+        !sys.uses_joint_coordinates(),
+        "a 550-unknown system takes the sparse path"
+    );
     let period = 2.0 * std::f64::consts::PI / w1;
     let h = period / 200.0;
     let mut worst = 0.0f64;

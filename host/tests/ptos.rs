@@ -41,7 +41,11 @@ fn test_ptos_table_equals_linear() {
         &format!("{SLIDER}[[ptos]]\nname = \"p\"\ntype = \"table\"\nbody1 = \"ground\"\nbody2 = \"b\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\nforce_table = [[-10.0, 500.0], [10.0, -500.0]]\nvelocity_table = [[-100.0, 300.0], [100.0, -300.0]]\n"),
     );
     let (a, b) = (lin.column("b.z").unwrap(), tab.column("b.z").unwrap());
-    let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-9, "{worst}");
     // damped oscillator: |z| ≤ z0 e^{−c t/2m}/√(1 − ζ²) (ζ = 0.15, factor 1.011); over the last
     // 2 s (more than one period 2π/ω_d = 1.27 s) the largest |z| lies between half and all of
@@ -50,9 +54,16 @@ fn test_ptos_table_equals_linear() {
     let w0 = a.len() - 400;
     let env = 0.2 * (-3.0 / 4.0 * t[w0]).exp() * 1.012;
     let tail = a[w0..].iter().fold(0.0f64, |m, z| m.max(z.abs()));
-    assert!(tail <= env && tail > 0.5 * env, "decay envelope {tail} vs {env}");
+    assert!(
+        tail <= env && tail > 0.5 * env,
+        "decay envelope {tail} vs {env}"
+    );
     // absorbed power = −F ẋ = k x ẋ + c ẋ²
-    let (p, x, v) = (lin.column("p.power").unwrap(), lin.column("p.stroke").unwrap(), lin.column("p.rate").unwrap());
+    let (p, x, v) = (
+        lin.column("p.power").unwrap(),
+        lin.column("p.stroke").unwrap(),
+        lin.column("p.rate").unwrap(),
+    );
     for i in 0..p.len() {
         let want = 50.0 * x[i] * v[i] + 3.0 * v[i] * v[i];
         assert!((p[i] - want).abs() < 1e-9 * (1.0 + want.abs()));
@@ -92,9 +103,17 @@ stiffness = 16.0
     let r = run("rotational", text);
     let t = r.column("time").unwrap();
     let th = r.column("flap.ry").unwrap();
-    let worst = t.iter().zip(&th).map(|(t, y)| (y - 0.1 * (2.0 * t).cos()).abs()).fold(0.0, f64::max);
+    let worst = t
+        .iter()
+        .zip(&th)
+        .map(|(t, y)| (y - 0.1 * (2.0 * t).cos()).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-3 * 0.1 * 10.0, "max error {worst}");
     // the hinge carries the weight: its vertical reaction on the flap is +m g
     let fz = r.column("hinge.Fz").unwrap();
-    assert!((fz[fz.len() / 2] - 10.0 * 9.81).abs() < 1e-3 * 98.1, "Fz = {}", fz[fz.len() / 2]);
+    assert!(
+        (fz[fz.len() / 2] - 10.0 * 9.81).abs() < 1e-3 * 98.1,
+        "Fz = {}",
+        fz[fz.len() / 2]
+    );
 }

@@ -31,9 +31,21 @@ fn test_run_writes_csv_h5_and_png() {
     let rows = std::fs::read_to_string(&s.csv).unwrap().lines().count();
     assert_eq!(rows, 202, "header + 201 rows");
     assert!(s.h5.exists());
-    assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().starts_with('.')), "no hidden leftovers");
+    assert!(
+        std::fs::read_dir(&out).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with('.')),
+        "no hidden leftovers"
+    );
 
-    let s = run_case(&load(&case(&dir, "no_plot", "[output]\nplot = false\n")).unwrap(), &out, true).unwrap();
+    let s = run_case(
+        &load(&case(&dir, "no_plot", "[output]\nplot = false\n")).unwrap(),
+        &out,
+        true,
+    )
+    .unwrap();
     assert!(s.png.is_none());
     assert!(!out.join("no_plot.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
@@ -55,7 +67,10 @@ fn test_run_writes_the_spectra_of_an_irregular_sea() {
     std::fs::write(&p, text).unwrap();
     let out = dir.join("out");
     let s = run_case(&load(&p).unwrap(), &out, true).unwrap();
-    assert_eq!(s.spectra_png.as_deref(), Some(out.join("irr_spectra.png").as_path()));
+    assert_eq!(
+        s.spectra_png.as_deref(),
+        Some(out.join("irr_spectra.png").as_path())
+    );
     let png = std::fs::read(out.join("irr_spectra.png")).expect("the spectra plot");
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(png.len() > 1000);

@@ -50,7 +50,14 @@ pub fn content_guid(table: &VariableTable, bem_bytes: &[u8]) -> String {
     h.update(bem_bytes);
     let x = h.finish();
     let hex = format!("{x:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
 }
 
 #[cfg(test)]
@@ -66,13 +73,28 @@ mod tests {
         let mut h = Fnv128::new();
         h.update(b"a");
         assert_eq!(h.finish(), 0xd228cb696f1a8caf78912b704e4a8964);
-        let info = ModelInfo { bem_file: "s.h5".into(), bodies: vec![BodyInfo { name: "s".into(), cg: [0.0, 0.0, -2.0] }] };
+        let info = ModelInfo {
+            bem_file: "s.h5".into(),
+            bodies: vec![BodyInfo {
+                name: "s".into(),
+                cg: [0.0, 0.0, -2.0],
+            }],
+        };
         let t = VariableTable::new(&info).unwrap();
         let g = content_guid(&t, b"abc");
         assert_eq!(g.len(), 38);
         assert_eq!(g, content_guid(&t, b"abc"));
         assert_ne!(g, content_guid(&t, b"abd"));
-        let info2 = ModelInfo { bodies: vec![BodyInfo { name: "s".into(), cg: [0.0, 0.0, -2.5] }], ..info };
-        assert_ne!(g, content_guid(&VariableTable::new(&info2).unwrap(), b"abc"));
+        let info2 = ModelInfo {
+            bodies: vec![BodyInfo {
+                name: "s".into(),
+                cg: [0.0, 0.0, -2.5],
+            }],
+            ..info
+        };
+        assert_ne!(
+            g,
+            content_guid(&VariableTable::new(&info2).unwrap(), b"abc")
+        );
     }
 }

@@ -20,8 +20,8 @@ pub mod xml;
 
 pub use guid::{content_guid, Fnv128};
 pub use table::{
-    BodyGroup, BodyInfo, Causality, Initial, ModelInfo, Param, ScalarType, Start, VarId, Variability, Variable,
-    VariableTable, MAX_BODIES,
+    BodyGroup, BodyInfo, Causality, Initial, ModelInfo, Param, ScalarType, Start, VarId,
+    Variability, Variable, VariableTable, MAX_BODIES,
 };
 pub use xml::{model_description_xml, ModelDescription, MODEL_IDENTIFIER};
 

@@ -71,10 +71,34 @@ mod tests {
     /// Examples from the FMI 2.0 standard's grammar (§2.2.9) and their near misses.
     #[test]
     fn test_naming_structured_grammar() {
-        for ok in ["a", "body[1].position[3]", "added_mass[12,7]", "wave.Hs", "bem_file", "_x1.y_2[3,4,5]", "der(x)", "der(a.b[2],2)"] {
+        for ok in [
+            "a",
+            "body[1].position[3]",
+            "added_mass[12,7]",
+            "wave.Hs",
+            "bem_file",
+            "_x1.y_2[3,4,5]",
+            "der(x)",
+            "der(a.b[2],2)",
+        ] {
             assert!(is_structured_name(ok), "{ok} should be legal");
         }
-        for bad in ["", "1a", "a.", ".a", "a[]", "a[1", "a[1,]", "a[x]", "a..b", "a b", "a[1]b", "der(x,)", "a-b", "body[1].force[k]"] {
+        for bad in [
+            "",
+            "1a",
+            "a.",
+            ".a",
+            "a[]",
+            "a[1",
+            "a[1,]",
+            "a[x]",
+            "a..b",
+            "a b",
+            "a[1]b",
+            "der(x,)",
+            "a-b",
+            "body[1].force[k]",
+        ] {
             assert!(!is_structured_name(bad), "{bad} should be illegal");
         }
     }

@@ -257,7 +257,12 @@ impl Param {
 
     pub fn scalar_type(self) -> ScalarType {
         match self {
-            Param::WaveType | Param::WaveSpectrum | Param::WaveSeed | Param::WaveNFrequencies | Param::RadiationMethod | Param::ViscousStretching => ScalarType::Integer,
+            Param::WaveType
+            | Param::WaveSpectrum
+            | Param::WaveSeed
+            | Param::WaveNFrequencies
+            | Param::RadiationMethod
+            | Param::ViscousStretching => ScalarType::Integer,
             Param::AddedMassInForce => ScalarType::Boolean,
             Param::BemFile | Param::WaveElevationFile | Param::ViscousMembers => ScalarType::String,
             _ => ScalarType::Real,
@@ -306,7 +311,11 @@ impl Param {
             Param::WaveSeed => (Some(0.0), None),
             Param::WaveNFrequencies => (Some(2.0), None),
             Param::WaveGamma => (Some(1.0), None),
-            Param::WaveHeight | Param::WavePeriod | Param::WaveHs | Param::WaveTp | Param::WaveRamp => (Some(0.0), None),
+            Param::WaveHeight
+            | Param::WavePeriod
+            | Param::WaveHs
+            | Param::WaveTp
+            | Param::WaveRamp => (Some(0.0), None),
             _ => (None, None),
         }
     }
@@ -379,7 +388,10 @@ impl BodyGroup {
     }
 
     pub fn is_input(self) -> bool {
-        matches!(self, BodyGroup::Position | BodyGroup::Velocity | BodyGroup::Acceleration)
+        matches!(
+            self,
+            BodyGroup::Position | BodyGroup::Velocity | BodyGroup::Acceleration
+        )
     }
 
     /// Unit of dof k (0-based).
@@ -402,14 +414,30 @@ impl BodyGroup {
 pub enum VarId {
     Param(Param),
     WaveElevation,
-    Body { body: usize, group: BodyGroup, dof: usize },
-    AddedMass { row: usize, col: usize },
+    Body {
+        body: usize,
+        group: BodyGroup,
+        dof: usize,
+    },
+    AddedMass {
+        row: usize,
+        col: usize,
+    },
     /// `body[i].quadratic_drag[r,c]` (a Real parameter; indices 0-based).
-    QuadraticDrag { body: usize, row: usize, col: usize },
+    QuadraticDrag {
+        body: usize,
+        row: usize,
+        col: usize,
+    },
     /// `body[i].quadratic_drag_point[k]` (a Real parameter; indices 0-based).
-    QuadraticDragPoint { body: usize, dof: usize },
+    QuadraticDragPoint {
+        body: usize,
+        dof: usize,
+    },
     /// `body[i].quadratic_drag_relative` (a Boolean parameter; index 0-based).
-    QuadraticDragRelative { body: usize },
+    QuadraticDragRelative {
+        body: usize,
+    },
 }
 
 impl VarId {
@@ -418,10 +446,18 @@ impl VarId {
         match self {
             VarId::Param(p) => PARAM_BASE + p.index(),
             VarId::WaveElevation => WAVE_ELEVATION_VR,
-            VarId::Body { body, group, dof } => BODY_BASE + BODY_STRIDE * body as u32 + GROUP_STRIDE * group.index() + dof as u32,
-            VarId::AddedMass { row, col } => ADDED_MASS_BASE + (DOF_PER_BODY * n_bodies * row + col) as u32,
-            VarId::QuadraticDrag { body, row, col } => QUADRATIC_DRAG_BASE + (36 * body + 6 * row + col) as u32,
-            VarId::QuadraticDragPoint { body, dof } => QUADRATIC_DRAG_POINT_BASE + (3 * body + dof) as u32,
+            VarId::Body { body, group, dof } => {
+                BODY_BASE + BODY_STRIDE * body as u32 + GROUP_STRIDE * group.index() + dof as u32
+            }
+            VarId::AddedMass { row, col } => {
+                ADDED_MASS_BASE + (DOF_PER_BODY * n_bodies * row + col) as u32
+            }
+            VarId::QuadraticDrag { body, row, col } => {
+                QUADRATIC_DRAG_BASE + (36 * body + 6 * row + col) as u32
+            }
+            VarId::QuadraticDragPoint { body, dof } => {
+                QUADRATIC_DRAG_POINT_BASE + (3 * body + dof) as u32
+            }
             VarId::QuadraticDragRelative { body } => QUADRATIC_DRAG_RELATIVE_BASE + body as u32,
         }
     }
@@ -441,15 +477,25 @@ impl VarId {
         }
         if vr >= QUADRATIC_DRAG_POINT_BASE {
             let i = (vr - QUADRATIC_DRAG_POINT_BASE) as usize;
-            return (i < 3 * n_bodies).then(|| VarId::QuadraticDragPoint { body: i / 3, dof: i % 3 });
+            return (i < 3 * n_bodies).then(|| VarId::QuadraticDragPoint {
+                body: i / 3,
+                dof: i % 3,
+            });
         }
         if vr >= QUADRATIC_DRAG_BASE {
             let i = (vr - QUADRATIC_DRAG_BASE) as usize;
-            return (i < 36 * n_bodies).then(|| VarId::QuadraticDrag { body: i / 36, row: (i % 36) / 6, col: i % 6 });
+            return (i < 36 * n_bodies).then(|| VarId::QuadraticDrag {
+                body: i / 36,
+                row: (i % 36) / 6,
+                col: i % 6,
+            });
         }
         if vr >= ADDED_MASS_BASE {
             let i = (vr - ADDED_MASS_BASE) as usize;
-            return (i < n * n).then(|| VarId::AddedMass { row: i / n, col: i % n });
+            return (i < n * n).then(|| VarId::AddedMass {
+                row: i / n,
+                col: i % n,
+            });
         }
         if vr >= BODY_BASE {
             let x = vr - BODY_BASE;
@@ -457,7 +503,11 @@ impl VarId {
             let group = ((x % BODY_STRIDE) / GROUP_STRIDE) as usize;
             let dof = (x % GROUP_STRIDE) as usize;
             if body < n_bodies && group < BodyGroup::ALL.len() && dof < DOF_PER_BODY {
-                return Some(VarId::Body { body, group: BodyGroup::ALL[group], dof });
+                return Some(VarId::Body {
+                    body,
+                    group: BodyGroup::ALL[group],
+                    dof,
+                });
             }
         }
         None
@@ -468,11 +518,19 @@ impl VarId {
         match self {
             VarId::Param(p) => p.name().to_string(),
             VarId::WaveElevation => "wave.elevation".to_string(),
-            VarId::Body { body, group, dof } => format!("body[{}].{}[{}]", body + 1, group.name(), dof + 1),
+            VarId::Body { body, group, dof } => {
+                format!("body[{}].{}[{}]", body + 1, group.name(), dof + 1)
+            }
             VarId::AddedMass { row, col } => format!("added_mass[{},{}]", row + 1, col + 1),
-            VarId::QuadraticDrag { body, row, col } => format!("body[{}].quadratic_drag[{},{}]", body + 1, row + 1, col + 1),
-            VarId::QuadraticDragPoint { body, dof } => format!("body[{}].quadratic_drag_point[{}]", body + 1, dof + 1),
-            VarId::QuadraticDragRelative { body } => format!("body[{}].quadratic_drag_relative", body + 1),
+            VarId::QuadraticDrag { body, row, col } => {
+                format!("body[{}].quadratic_drag[{},{}]", body + 1, row + 1, col + 1)
+            }
+            VarId::QuadraticDragPoint { body, dof } => {
+                format!("body[{}].quadratic_drag_point[{}]", body + 1, dof + 1)
+            }
+            VarId::QuadraticDragRelative { body } => {
+                format!("body[{}].quadratic_drag_relative", body + 1)
+            }
         }
     }
 
@@ -486,7 +544,10 @@ impl VarId {
 
     pub fn causality(self) -> Causality {
         match self {
-            VarId::Param(_) | VarId::QuadraticDrag { .. } | VarId::QuadraticDragPoint { .. } | VarId::QuadraticDragRelative { .. } => Causality::Parameter,
+            VarId::Param(_)
+            | VarId::QuadraticDrag { .. }
+            | VarId::QuadraticDragPoint { .. }
+            | VarId::QuadraticDragRelative { .. } => Causality::Parameter,
             VarId::Body { group, .. } if group.is_input() => Causality::Input,
             _ => Causality::Output,
         }
@@ -546,10 +607,19 @@ impl VariableTable {
             return Err(format!("BEM file {}: defines no body", info.bem_file));
         }
         if nb > MAX_BODIES {
-            return Err(format!("BEM file {}: {nb} bodies; an FMU supports at most {MAX_BODIES}", info.bem_file));
+            return Err(format!(
+                "BEM file {}: {nb} bodies; an FMU supports at most {MAX_BODIES}",
+                info.bem_file
+            ));
         }
-        if info.bem_file.is_empty() || info.bem_file.contains(['/', '\\']) || info.bem_file.chars().any(|c| c.is_control()) {
-            return Err(format!("bem_file {:?} must be a plain file name (no directory, no control characters)", info.bem_file));
+        if info.bem_file.is_empty()
+            || info.bem_file.contains(['/', '\\'])
+            || info.bem_file.chars().any(|c| c.is_control())
+        {
+            return Err(format!(
+                "bem_file {:?} must be a plain file name (no directory, no control characters)",
+                info.bem_file
+            ));
         }
         let mut vars = Vec::new();
         for p in Param::ALL {
@@ -569,11 +639,20 @@ impl VariableTable {
                 description: p.description().to_string(),
             });
         }
-        vars.push(output(VarId::WaveElevation, nb, Some("m"), "wave elevation at the origin (ramp included)".into()));
+        vars.push(output(
+            VarId::WaveElevation,
+            nb,
+            Some("m"),
+            "wave elevation at the origin (ramp included)".into(),
+        ));
         for (b, body) in info.bodies.iter().enumerate() {
             for group in BodyGroup::ALL {
                 for (k, what) in POS_DESC.iter().enumerate() {
-                    let id = VarId::Body { body: b, group, dof: k };
+                    let id = VarId::Body {
+                        body: b,
+                        group,
+                        dof: k,
+                    };
                     let bn = format!("body {} ({})", b + 1, body.name);
                     let (desc, start) = match group {
                         BodyGroup::Position => (
@@ -628,29 +707,63 @@ impl VariableTable {
                         c + 1,
                         force_word(r)
                     );
-                    vars.push(parameter(VarId::QuadraticDrag { body: b, row: r, col: c }, nb, Start::Real(0.0), Some(quadratic_drag_unit(r, c)), desc));
+                    vars.push(parameter(
+                        VarId::QuadraticDrag {
+                            body: b,
+                            row: r,
+                            col: c,
+                        },
+                        nb,
+                        Start::Real(0.0),
+                        Some(quadratic_drag_unit(r, c)),
+                        desc,
+                    ));
                 }
             }
             for (k, what) in POS_DESC.iter().take(3).enumerate() {
                 let desc = format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name);
-                vars.push(parameter(VarId::QuadraticDragPoint { body: b, dof: k }, nb, Start::Real(body.cg[k]), Some("m"), desc));
+                vars.push(parameter(
+                    VarId::QuadraticDragPoint { body: b, dof: k },
+                    nb,
+                    Start::Real(body.cg[k]),
+                    Some("m"),
+                    desc,
+                ));
             }
             let desc = format!(
                 "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
                 b + 1,
                 body.name
             );
-            vars.push(parameter(VarId::QuadraticDragRelative { body: b }, nb, Start::Boolean(true), None, desc));
+            vars.push(parameter(
+                VarId::QuadraticDragRelative { body: b },
+                nb,
+                Start::Boolean(true),
+                None,
+                desc,
+            ));
         }
         let n = DOF_PER_BODY * nb;
         for r in 0..n {
             for c in 0..n {
                 let id = VarId::AddedMass { row: r, col: c };
-                vars.push(output(id, nb, Some(added_mass_unit(r, c)), format!("infinite-frequency added mass A_inf[{},{}] (global dof 6*(body-1)+dof)", r + 1, c + 1)));
+                vars.push(output(
+                    id,
+                    nb,
+                    Some(added_mass_unit(r, c)),
+                    format!(
+                        "infinite-frequency added mass A_inf[{},{}] (global dof 6*(body-1)+dof)",
+                        r + 1,
+                        c + 1
+                    ),
+                ));
             }
         }
         vars.sort_by_key(|v| v.value_reference);
-        Ok(VariableTable { n_bodies: nb, variables: vars })
+        Ok(VariableTable {
+            n_bodies: nb,
+            variables: vars,
+        })
     }
 
     /// Number of dof, 6N.
@@ -660,13 +773,19 @@ impl VariableTable {
 
     /// The variable with value reference `vr`.
     pub fn by_value_reference(&self, vr: u32) -> Option<&Variable> {
-        self.variables.binary_search_by_key(&vr, |v| v.value_reference).ok().map(|i| &self.variables[i])
+        self.variables
+            .binary_search_by_key(&vr, |v| v.value_reference)
+            .ok()
+            .map(|i| &self.variables[i])
     }
 
     /// 1-based index of the variable in `ModelVariables` (the ModelStructure reference).
     pub fn index_of(&self, id: VarId) -> Option<usize> {
         let vr = id.value_reference(self.n_bodies);
-        self.variables.binary_search_by_key(&vr, |v| v.value_reference).ok().map(|i| i + 1)
+        self.variables
+            .binary_search_by_key(&vr, |v| v.value_reference)
+            .ok()
+            .map(|i| i + 1)
     }
 
     /// The variable with a given name.
@@ -683,16 +802,35 @@ impl VariableTable {
     /// - `wave.elevation`, `added_mass`: nothing (`dependencies=""`).
     pub fn dependencies(&self, id: VarId) -> Vec<VarId> {
         let nb = self.n_bodies;
-        let all = |group: BodyGroup| (0..nb).flat_map(move |b| (0..DOF_PER_BODY).map(move |k| VarId::Body { body: b, group, dof: k }));
+        let all = |group: BodyGroup| {
+            (0..nb).flat_map(move |b| {
+                (0..DOF_PER_BODY).map(move |k| VarId::Body {
+                    body: b,
+                    group,
+                    dof: k,
+                })
+            })
+        };
         let mut deps: Vec<VarId> = match id {
             VarId::Body { body, group, .. } => {
-                let own = |g: BodyGroup, ks: std::ops::Range<usize>| ks.map(move |k| VarId::Body { body, group: g, dof: k });
+                let own = |g: BodyGroup, ks: std::ops::Range<usize>| {
+                    ks.map(move |k| VarId::Body {
+                        body,
+                        group: g,
+                        dof: k,
+                    })
+                };
                 match group {
                     BodyGroup::ForceHydrostatic => own(BodyGroup::Position, 0..6).collect(),
                     BodyGroup::ForceRadiation => all(BodyGroup::Velocity).collect(),
                     BodyGroup::ForceExcitation => own(BodyGroup::Position, 0..2).collect(),
-                    BodyGroup::ForceViscous => own(BodyGroup::Position, 0..6).chain(own(BodyGroup::Velocity, 0..6)).collect(),
-                    BodyGroup::Force => own(BodyGroup::Position, 0..6).chain(all(BodyGroup::Velocity)).chain(all(BodyGroup::Acceleration)).collect(),
+                    BodyGroup::ForceViscous => own(BodyGroup::Position, 0..6)
+                        .chain(own(BodyGroup::Velocity, 0..6))
+                        .collect(),
+                    BodyGroup::Force => own(BodyGroup::Position, 0..6)
+                        .chain(all(BodyGroup::Velocity))
+                        .chain(all(BodyGroup::Acceleration))
+                        .collect(),
                     _ => Vec::new(),
                 }
             }
@@ -716,7 +854,10 @@ impl VariableTable {
                 v.causality.as_str(),
                 v.variability.as_str(),
                 v.initial.map(|i| i.as_str()).unwrap_or("-"),
-                v.start.as_ref().map(|s| s.to_xml()).unwrap_or_else(|| "-".into()),
+                v.start
+                    .as_ref()
+                    .map(|s| s.to_xml())
+                    .unwrap_or_else(|| "-".into()),
                 v.unit.unwrap_or("-"),
                 v.min,
                 v.max,
@@ -732,7 +873,10 @@ impl VariableTable {
         let mut names = std::collections::HashSet::new();
         for (i, v) in self.variables.iter().enumerate() {
             if i > 0 && self.variables[i - 1].value_reference >= v.value_reference {
-                return Err(format!("value reference {} of {} is not increasing/unique", v.value_reference, v.name));
+                return Err(format!(
+                    "value reference {} of {} is not increasing/unique",
+                    v.value_reference, v.name
+                ));
             }
             if !names.insert(v.name.as_str()) {
                 return Err(format!("duplicate name {}", v.name));
@@ -741,7 +885,10 @@ impl VariableTable {
                 return Err(format!("{} is not a structured name", v.name));
             }
             if VarId::from_value_reference(v.value_reference, self.n_bodies) != Some(v.id) {
-                return Err(format!("value reference {} does not decode to {}", v.value_reference, v.name));
+                return Err(format!(
+                    "value reference {} does not decode to {}",
+                    v.value_reference, v.name
+                ));
             }
             if let VarId::Body { body, dof, .. } = v.id {
                 debug_assert!(global_dof(body, dof) < self.n_dof());
@@ -760,7 +907,13 @@ fn force_word(k: usize) -> &'static str {
 }
 
 /// A per-body parameter (fixed, exact) of the viscous extension.
-fn parameter(id: VarId, nb: usize, start: Start, unit: Option<&'static str>, description: String) -> Variable {
+fn parameter(
+    id: VarId,
+    nb: usize,
+    start: Start,
+    unit: Option<&'static str>,
+    description: String,
+) -> Variable {
     Variable {
         id,
         name: id.name(),
@@ -801,7 +954,12 @@ mod tests {
     pub(crate) fn info(n: usize) -> ModelInfo {
         ModelInfo {
             bem_file: "sphere.h5".into(),
-            bodies: (0..n).map(|b| BodyInfo { name: format!("b{b}"), cg: [b as f64 * 10.0, 0.0, -2.0] }).collect(),
+            bodies: (0..n)
+                .map(|b| BodyInfo {
+                    name: format!("b{b}"),
+                    cg: [b as f64 * 10.0, 0.0, -2.0],
+                })
+                .collect(),
         }
     }
 
@@ -830,7 +988,20 @@ mod tests {
             assert_eq!(vrs.len(), t.variables.len());
         }
         // unknown references decode to nothing
-        for vr in [0u32, 18, 99, 101, 999, 1080, 1100, 1079 + 100, 100_000_000 + 36, 200_000_036, 300_000_003, 400_000_001] {
+        for vr in [
+            0u32,
+            18,
+            99,
+            101,
+            999,
+            1080,
+            1100,
+            1079 + 100,
+            100_000_000 + 36,
+            200_000_036,
+            300_000_003,
+            400_000_001,
+        ] {
             assert_eq!(VarId::from_value_reference(vr, 1), None, "vr {vr}");
         }
     }
@@ -842,47 +1013,122 @@ mod tests {
         let p = t.by_name("body[2].position[1]").unwrap();
         assert_eq!(p.start, Some(Start::Real(10.0)));
         assert_eq!(p.causality, Causality::Input);
-        assert_eq!(t.by_name("body[1].position[3]").unwrap().start, Some(Start::Real(-2.0)));
+        assert_eq!(
+            t.by_name("body[1].position[3]").unwrap().start,
+            Some(Start::Real(-2.0))
+        );
         assert_eq!(t.by_name("body[1].position[5]").unwrap().unit, Some("rad"));
         assert_eq!(t.by_name("body[2].force[4]").unwrap().unit, Some("N.m"));
         assert_eq!(t.by_name("added_mass[12,12]").unwrap().unit, Some("kg.m2"));
-        assert_eq!(t.by_name("wave.type").unwrap().start, Some(Start::Integer(0)));
+        assert_eq!(
+            t.by_name("wave.type").unwrap().start,
+            Some(Start::Integer(0))
+        );
         let rm = t.by_name("radiation.method").unwrap();
-        assert_eq!((rm.value_reference, rm.start.clone(), rm.min, rm.max), (15, Some(Start::Integer(0)), Some(0.0), Some(1.0)));
-        assert_eq!(t.by_name("bem_file").unwrap().start, Some(Start::String("sphere.h5".into())));
+        assert_eq!(
+            (rm.value_reference, rm.start.clone(), rm.min, rm.max),
+            (15, Some(Start::Integer(0)), Some(0.0), Some(1.0))
+        );
+        assert_eq!(
+            t.by_name("bem_file").unwrap().start,
+            Some(Start::String("sphere.h5".into()))
+        );
         for name in [
-            "body[1].velocity[6]", "body[1].acceleration[1]", "body[2].force_hydrostatic[3]", "body[2].force_radiation[3]",
-            "body[2].force_excitation[3]", "wave.elevation", "wave.height", "wave.period", "wave.Hs", "wave.Tp", "wave.spectrum",
-            "wave.gamma", "wave.seed", "wave.n_frequencies", "wave.direction", "wave.ramp", "added_mass_in_force", "wave.elevation_file", "radiation.method",
-            "body[2].force_viscous[6]", "viscous.members", "viscous.stretching",
+            "body[1].velocity[6]",
+            "body[1].acceleration[1]",
+            "body[2].force_hydrostatic[3]",
+            "body[2].force_radiation[3]",
+            "body[2].force_excitation[3]",
+            "wave.elevation",
+            "wave.height",
+            "wave.period",
+            "wave.Hs",
+            "wave.Tp",
+            "wave.spectrum",
+            "wave.gamma",
+            "wave.seed",
+            "wave.n_frequencies",
+            "wave.direction",
+            "wave.ramp",
+            "added_mass_in_force",
+            "wave.elevation_file",
+            "radiation.method",
+            "body[2].force_viscous[6]",
+            "viscous.members",
+            "viscous.stretching",
         ] {
             assert!(t.by_name(name).is_some(), "{name} missing");
         }
         let q = t.by_name("body[2].quadratic_drag[5,1]").unwrap();
-        assert_eq!((q.value_reference, q.causality, q.start.clone(), q.unit), (200_000_000 + 36 + 24, Causality::Parameter, Some(Start::Real(0.0)), Some("N.m.s2/m2")));
-        assert_eq!(t.by_name("body[1].quadratic_drag[4,4]").unwrap().unit, Some("N.m.s2/rad2"));
+        assert_eq!(
+            (q.value_reference, q.causality, q.start.clone(), q.unit),
+            (
+                200_000_000 + 36 + 24,
+                Causality::Parameter,
+                Some(Start::Real(0.0)),
+                Some("N.m.s2/m2")
+            )
+        );
+        assert_eq!(
+            t.by_name("body[1].quadratic_drag[4,4]").unwrap().unit,
+            Some("N.m.s2/rad2")
+        );
         assert_eq!(t.by_name("viscous.stretching").unwrap().max, Some(2.0));
         let p = t.by_name("body[2].quadratic_drag_point[1]").unwrap();
-        assert_eq!((p.value_reference, p.start.clone()), (300_000_003, Some(Start::Real(10.0))));
+        assert_eq!(
+            (p.value_reference, p.start.clone()),
+            (300_000_003, Some(Start::Real(10.0)))
+        );
         let r = t.by_name("body[2].quadratic_drag_relative").unwrap();
-        assert_eq!((r.value_reference, r.scalar_type, r.start.clone()), (400_000_001, ScalarType::Boolean, Some(Start::Boolean(true))));
+        assert_eq!(
+            (r.value_reference, r.scalar_type, r.start.clone()),
+            (400_000_001, ScalarType::Boolean, Some(Start::Boolean(true)))
+        );
         assert!(VariableTable::new(&info(0)).is_err());
-        assert!(VariableTable::new(&ModelInfo { bem_file: "a/b.h5".into(), ..info(1) }).is_err());
+        assert!(VariableTable::new(&ModelInfo {
+            bem_file: "a/b.h5".into(),
+            ..info(1)
+        })
+        .is_err());
     }
 
     /// ModelStructure dependencies: forces feed through from inputs, A∞ and η from nothing.
     #[test]
     fn test_table_dependencies() {
         let t = VariableTable::new(&info(2)).unwrap();
-        let d = t.dependencies(VarId::Body { body: 1, group: BodyGroup::Force, dof: 2 });
+        let d = t.dependencies(VarId::Body {
+            body: 1,
+            group: BodyGroup::Force,
+            dof: 2,
+        });
         assert_eq!(d.len(), 6 + 12 + 12);
         assert!(d.iter().all(|x| x.causality() == Causality::Input));
         assert_eq!(t.dependencies(VarId::AddedMass { row: 0, col: 0 }), vec![]);
         assert_eq!(t.dependencies(VarId::WaveElevation), vec![]);
-        assert_eq!(t.dependencies(VarId::Body { body: 0, group: BodyGroup::ForceExcitation, dof: 0 }).len(), 2);
-        assert_eq!(t.dependencies(VarId::Body { body: 0, group: BodyGroup::ForceRadiation, dof: 0 }).len(), 12);
+        assert_eq!(
+            t.dependencies(VarId::Body {
+                body: 0,
+                group: BodyGroup::ForceExcitation,
+                dof: 0
+            })
+            .len(),
+            2
+        );
+        assert_eq!(
+            t.dependencies(VarId::Body {
+                body: 0,
+                group: BodyGroup::ForceRadiation,
+                dof: 0
+            })
+            .len(),
+            12
+        );
         // the drag of body 1: its own position (water kinematics at its points) and velocity
-        let d = t.dependencies(VarId::Body { body: 1, group: BodyGroup::ForceViscous, dof: 0 });
+        let d = t.dependencies(VarId::Body {
+            body: 1,
+            group: BodyGroup::ForceViscous,
+            dof: 0,
+        });
         assert_eq!(d.len(), 12);
         assert!(d.iter().all(|x| matches!(x, VarId::Body { body: 1, .. })));
     }

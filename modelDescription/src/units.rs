@@ -14,7 +14,14 @@ pub struct UnitDef {
 }
 
 const fn u(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> UnitDef {
-    UnitDef { name, kg, m, s, rad, factor: 1.0 }
+    UnitDef {
+        name,
+        kg,
+        m,
+        s,
+        rad,
+        factor: 1.0,
+    }
 }
 
 /// All units, in the order they are written. `rad` is an FMI base unit of its own (so angles and
@@ -36,7 +43,14 @@ pub const UNITS: &[UnitDef] = &[
     u("N.s2/rad2", 1, 1, 0, -2),
     u("N.m.s2/m2", 1, 0, 0, 0),
     u("N.m.s2/rad2", 1, 2, 0, -2),
-    UnitDef { name: "deg", kg: 0, m: 0, s: 0, rad: 1, factor: std::f64::consts::PI / 180.0 },
+    UnitDef {
+        name: "deg",
+        kg: 0,
+        m: 0,
+        s: 0,
+        rad: 1,
+        factor: std::f64::consts::PI / 180.0,
+    },
 ];
 
 /// The unit definition called `name`.

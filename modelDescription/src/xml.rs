@@ -21,7 +21,10 @@ pub const MODEL_IDENTIFIER: &str = "hydrofmu";
 
 /// The log categories the binary understands (`fmi2SetDebugLogging`).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusError", "errors (always reported, whatever the debug-logging setting)"),
+    (
+        "logStatusError",
+        "errors (always reported, whatever the debug-logging setting)",
+    ),
     ("logStatusWarning", "warnings"),
     ("logCalls", "every fmi2 call with its arguments"),
     ("logAll", "everything"),
@@ -60,17 +63,23 @@ impl Xml {
         for a in attrs {
             e.push_attribute(*a);
         }
-        self.w.write_event(Event::Start(e)).expect("writing to a Vec cannot fail");
+        self.w
+            .write_event(Event::Start(e))
+            .expect("writing to a Vec cannot fail");
     }
     fn empty(&mut self, name: &str, attrs: &[(&str, &str)]) {
         let mut e = BytesStart::new(name);
         for a in attrs {
             e.push_attribute(*a);
         }
-        self.w.write_event(Event::Empty(e)).expect("writing to a Vec cannot fail");
+        self.w
+            .write_event(Event::Empty(e))
+            .expect("writing to a Vec cannot fail");
     }
     fn end(&mut self, name: &str) {
-        self.w.write_event(Event::End(BytesEnd::new(name))).expect("writing to a Vec cannot fail");
+        self.w
+            .write_event(Event::End(BytesEnd::new(name)))
+            .expect("writing to a Vec cannot fail");
     }
 }
 
@@ -80,9 +89,16 @@ fn fmt_f64(x: f64) -> String {
 
 /// Writes the XML for `table` (built from `info`) with GUID `guid`.
 pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str) -> String {
-    let mut x = Xml { w: Writer::new_with_indent(Vec::new(), b' ', 2) };
-    x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None))).unwrap();
-    let stem = info.bem_file.rsplit_once('.').map(|(s, _)| s).unwrap_or(&info.bem_file);
+    let mut x = Xml {
+        w: Writer::new_with_indent(Vec::new(), b' ', 2),
+    };
+    x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .unwrap();
+    let stem = info
+        .bem_file
+        .rsplit_once('.')
+        .map(|(s, _)| s)
+        .unwrap_or(&info.bem_file);
     let model_name = format!("hydrofmu_{stem}");
     let description = format!(
         "HydroFMU: linear potential-flow hydrodynamics of {} bod{} from {} (hydrostatics, radiation convolution, wave excitation, added mass)",
@@ -145,12 +161,21 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
     }
     x.end("LogCategories");
 
-    x.empty("DefaultExperiment", &[("startTime", "0.0"), ("stepSize", "0.01")]);
+    x.empty(
+        "DefaultExperiment",
+        &[("startTime", "0.0"), ("stepSize", "0.01")],
+    );
 
     x.start("ModelVariables", &[]);
     for v in &table.variables {
         let vr = v.value_reference.to_string();
-        let mut attrs: Vec<(&str, &str)> = vec![("name", &v.name), ("valueReference", &vr), ("description", &v.description), ("causality", v.causality.as_str()), ("variability", v.variability.as_str())];
+        let mut attrs: Vec<(&str, &str)> = vec![
+            ("name", &v.name),
+            ("valueReference", &vr),
+            ("description", &v.description),
+            ("causality", v.causality.as_str()),
+            ("variability", v.variability.as_str()),
+        ];
         if let Some(i) = v.initial {
             attrs.push(("initial", i.as_str()));
         }
@@ -183,7 +208,11 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
             if v.causality != Causality::Output {
                 continue;
             }
-            let deps: Vec<String> = table.dependencies(v.id).into_iter().map(|d| table.index_of(d).expect("dependency in table").to_string()).collect();
+            let deps: Vec<String> = table
+                .dependencies(v.id)
+                .into_iter()
+                .map(|d| table.index_of(d).expect("dependency in table").to_string())
+                .collect();
             let index = (i + 1).to_string();
             let deps = deps.join(" ");
             x.empty("Unknown", &[("index", &index), ("dependencies", &deps)]);
@@ -219,7 +248,15 @@ mod tests {
     use quick_xml::Reader;
 
     fn info(n: usize) -> ModelInfo {
-        ModelInfo { bem_file: "two & <bodies>.h5".into(), bodies: (0..n).map(|b| BodyInfo { name: format!("b\"{b}"), cg: [0.0, 5.0 * b as f64, -2.0] }).collect() }
+        ModelInfo {
+            bem_file: "two & <bodies>.h5".into(),
+            bodies: (0..n)
+                .map(|b| BodyInfo {
+                    name: format!("b\"{b}"),
+                    cg: [0.0, 5.0 * b as f64, -2.0],
+                })
+                .collect(),
+        }
     }
 
     /// Well-formed XML; top-level element order per the FMI 2.0 XSD; one ScalarVariable per
@@ -235,7 +272,8 @@ mod tests {
             let mut stack: Vec<String> = Vec::new();
             let mut top = Vec::new();
             let mut vars = Vec::new();
-            let mut unknowns: std::collections::HashMap<String, Vec<(usize, String)>> = Default::default();
+            let mut unknowns: std::collections::HashMap<String, Vec<(usize, String)>> =
+                Default::default();
             let mut attrs_of_root = Vec::new();
             loop {
                 let ev = r.read_event().expect("well-formed XML");
@@ -254,7 +292,12 @@ mod tests {
                     .attributes()
                     .map(|a| {
                         let a = a.unwrap();
-                        (a.key.as_ref().to_string(), a.normalized_value(quick_xml::XmlVersion::Implicit1_0).unwrap().to_string())
+                        (
+                            a.key.as_ref().to_string(),
+                            a.normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                                .unwrap()
+                                .to_string(),
+                        )
                     })
                     .collect();
                 let get = |k: &str| attrs.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
@@ -265,26 +308,59 @@ mod tests {
                     top.push(name.clone());
                 }
                 if name == "ScalarVariable" {
-                    vars.push((get("name").unwrap(), get("valueReference").unwrap().parse::<u32>().unwrap()));
+                    vars.push((
+                        get("name").unwrap(),
+                        get("valueReference").unwrap().parse::<u32>().unwrap(),
+                    ));
                 }
                 if name == "Unknown" {
                     let sec = stack.last().unwrap().clone();
-                    unknowns.entry(sec).or_default().push((get("index").unwrap().parse().unwrap(), get("dependencies").unwrap()));
+                    unknowns.entry(sec).or_default().push((
+                        get("index").unwrap().parse().unwrap(),
+                        get("dependencies").unwrap(),
+                    ));
                 }
                 if !empty {
                     stack.push(name);
                 }
             }
             assert!(stack.is_empty());
-            assert_eq!(top, ["CoSimulation", "UnitDefinitions", "LogCategories", "DefaultExperiment", "ModelVariables", "ModelStructure"]);
-            let root = |k: &str| attrs_of_root.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone()).unwrap();
+            assert_eq!(
+                top,
+                [
+                    "CoSimulation",
+                    "UnitDefinitions",
+                    "LogCategories",
+                    "DefaultExperiment",
+                    "ModelVariables",
+                    "ModelStructure"
+                ]
+            );
+            let root = |k: &str| {
+                attrs_of_root
+                    .iter()
+                    .find(|(a, _)| a == k)
+                    .map(|(_, v)| v.clone())
+                    .unwrap()
+            };
             assert_eq!(root("fmiVersion"), "2.0");
             assert_eq!(root("variableNamingConvention"), "structured");
             assert_eq!(root("guid"), md.guid);
-            assert!(root("description").contains("two & <bodies>.h5"), "escaping round-trips");
+            assert!(
+                root("description").contains("two & <bodies>.h5"),
+                "escaping round-trips"
+            );
             assert_eq!(vars.len(), md.table.variables.len());
-            assert!(vars.windows(2).all(|w| w[0].1 < w[1].1), "value-reference order");
-            let n_out = md.table.variables.iter().filter(|v| v.causality == Causality::Output).count();
+            assert!(
+                vars.windows(2).all(|w| w[0].1 < w[1].1),
+                "value-reference order"
+            );
+            let n_out = md
+                .table
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .count();
             for sec in ["Outputs", "InitialUnknowns"] {
                 let u = &unknowns[sec];
                 assert_eq!(u.len(), n_out);
@@ -297,13 +373,27 @@ mod tests {
                         assert!(!deps.is_empty(), "{}", v.name);
                         for d in deps.split(' ') {
                             let dv = &md.table.variables[d.parse::<usize>().unwrap() - 1];
-                            assert_eq!(dv.causality, Causality::Input, "{} depends on {}", v.name, dv.name);
+                            assert_eq!(
+                                dv.causality,
+                                Causality::Input,
+                                "{} depends on {}",
+                                v.name,
+                                dv.name
+                            );
                         }
                     }
                 }
             }
             assert!(xml.contains(r#"dependencies="""#));
-            for flag in ["canHandleVariableCommunicationStepSize=\"true\"", "canGetAndSetFMUstate=\"true\"", "canSerializeFMUstate=\"true\"", "providesDirectionalDerivative=\"true\"", "canNotUseMemoryManagementFunctions=\"true\"", "needsExecutionTool=\"false\"", "canBeInstantiatedOnlyOncePerProcess=\"false\""] {
+            for flag in [
+                "canHandleVariableCommunicationStepSize=\"true\"",
+                "canGetAndSetFMUstate=\"true\"",
+                "canSerializeFMUstate=\"true\"",
+                "providesDirectionalDerivative=\"true\"",
+                "canNotUseMemoryManagementFunctions=\"true\"",
+                "needsExecutionTool=\"false\"",
+                "canBeInstantiatedOnlyOncePerProcess=\"false\"",
+            ] {
                 assert!(xml.contains(flag), "{flag}");
             }
         }

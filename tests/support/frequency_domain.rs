@@ -28,13 +28,36 @@ pub fn rigid_mass(m: f64, inertia: [f64; 3]) -> [[f64; 6]; 6] {
 
 /// A(ω), B(ω) (6N × 6N) and X(ω, heading k) (6N), linearly interpolated in ω as the
 /// time-domain excitation does.
-pub fn coefficients(d: &BemData, omega: f64, heading: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Complex64>) {
+pub fn coefficients(
+    d: &BemData,
+    omega: f64,
+    heading: usize,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Complex64>) {
     let (i, s) = d.omega_bracket(omega);
     let n = d.added_mass.shape()[1];
     let lin = |a: f64, b: f64| (1.0 - s) * a + s * b;
-    let a = (0..n).map(|r| (0..n).map(|c| lin(d.added_mass[[i, r, c]], d.added_mass[[i + 1, r, c]])).collect()).collect();
-    let b = (0..n).map(|r| (0..n).map(|c| lin(d.radiation_damping[[i, r, c]], d.radiation_damping[[i + 1, r, c]])).collect()).collect();
-    let x = (0..n).map(|r| d.excitation[[r, heading, i]] * (1.0 - s) + d.excitation[[r, heading, i + 1]] * s).collect();
+    let a = (0..n)
+        .map(|r| {
+            (0..n)
+                .map(|c| lin(d.added_mass[[i, r, c]], d.added_mass[[i + 1, r, c]]))
+                .collect()
+        })
+        .collect();
+    let b = (0..n)
+        .map(|r| {
+            (0..n)
+                .map(|c| {
+                    lin(
+                        d.radiation_damping[[i, r, c]],
+                        d.radiation_damping[[i + 1, r, c]],
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    let x = (0..n)
+        .map(|r| d.excitation[[r, heading, i]] * (1.0 - s) + d.excitation[[r, heading, i + 1]] * s)
+        .collect();
     (a, b, x)
 }
 
@@ -57,7 +80,11 @@ pub fn hydrostatic_stiffness(d: &BemData) -> Vec<Vec<f64>> {
 ///   A_K(ω) = A∞ − (1/ω) ∫₀^T K(t) sin ωt dt,  B_K(ω) = ∫₀^T K(t) cos ωt dt
 /// (trapezoid over the kernel's samples, as the convolution sums them). They differ from the
 /// BEM file's A(ω), B(ω) by the truncations of B at the last frequency and of K at T.
-pub fn radiation_of_kernel(d: &BemData, irf: &RadiationIrf, omega: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+pub fn radiation_of_kernel(
+    d: &BemData,
+    irf: &RadiationIrf,
+    omega: f64,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let n = irf.k.shape()[1];
     let nt = irf.t.len();
     let mut a = vec![vec![0.0; n]; n];
@@ -66,7 +93,12 @@ pub fn radiation_of_kernel(d: &BemData, irf: &RadiationIrf, omega: f64) -> (Vec<
         for c in 0..n {
             let (mut sa, mut sb) = (0.0, 0.0);
             for m in 0..nt {
-                let w = if m == 0 || m == nt - 1 { 0.5 } else { 1.0 } * if m + 1 < nt { irf.t[m + 1] - irf.t[m] } else { irf.t[m] - irf.t[m - 1] };
+                let w = if m == 0 || m == nt - 1 { 0.5 } else { 1.0 }
+                    * if m + 1 < nt {
+                        irf.t[m + 1] - irf.t[m]
+                    } else {
+                        irf.t[m] - irf.t[m - 1]
+                    };
                 let k = irf.k[[m, r, c]];
                 sa += w * k * (omega * irf.t[m]).sin();
                 sb += w * k * (omega * irf.t[m]).cos();
@@ -81,7 +113,15 @@ pub fn radiation_of_kernel(d: &BemData, irf: &RadiationIrf, omega: f64) -> (Vec<
 /// Generalized-coordinate amplitudes q̂ per metre of wave amplitude (see the module doc).
 /// `mass`: one 6×6 per BEM body (zeros for a fixed body, whose columns in G are zero anyway);
 /// `g`: 6N rows × m; `k_q`, `c_q`: m × m.
-pub fn response(d: &BemData, omega: f64, heading: usize, mass: &[[[f64; 6]; 6]], g: &[Vec<f64>], k_q: &[Vec<f64>], c_q: &[Vec<f64>]) -> Vec<Complex64> {
+pub fn response(
+    d: &BemData,
+    omega: f64,
+    heading: usize,
+    mass: &[[[f64; 6]; 6]],
+    g: &[Vec<f64>],
+    k_q: &[Vec<f64>],
+    c_q: &[Vec<f64>],
+) -> Vec<Complex64> {
     let (a, b, x) = coefficients(d, omega, heading);
     solve(d, omega, &a, &b, &x, mass, g, k_q, c_q)
 }
@@ -89,14 +129,33 @@ pub fn response(d: &BemData, omega: f64, heading: usize, mass: &[[[f64; 6]; 6]],
 /// [`response`] with the radiation of the time-domain kernel ([`radiation_of_kernel`]) in place
 /// of the file's A(ω), B(ω): the steady state the time-domain model itself has.
 #[allow(clippy::too_many_arguments)]
-pub fn response_of_kernel(d: &BemData, irf: &RadiationIrf, omega: f64, heading: usize, mass: &[[[f64; 6]; 6]], g: &[Vec<f64>], k_q: &[Vec<f64>], c_q: &[Vec<f64>]) -> Vec<Complex64> {
+pub fn response_of_kernel(
+    d: &BemData,
+    irf: &RadiationIrf,
+    omega: f64,
+    heading: usize,
+    mass: &[[[f64; 6]; 6]],
+    g: &[Vec<f64>],
+    k_q: &[Vec<f64>],
+    c_q: &[Vec<f64>],
+) -> Vec<Complex64> {
     let (_, _, x) = coefficients(d, omega, heading);
     let (a, b) = radiation_of_kernel(d, irf, omega);
     solve(d, omega, &a, &b, &x, mass, g, k_q, c_q)
 }
 
 #[allow(clippy::too_many_arguments)]
-fn solve(d: &BemData, omega: f64, a: &[Vec<f64>], b: &[Vec<f64>], x: &[Complex64], mass: &[[[f64; 6]; 6]], g: &[Vec<f64>], k_q: &[Vec<f64>], c_q: &[Vec<f64>]) -> Vec<Complex64> {
+fn solve(
+    d: &BemData,
+    omega: f64,
+    a: &[Vec<f64>],
+    b: &[Vec<f64>],
+    x: &[Complex64],
+    mass: &[[[f64; 6]; 6]],
+    g: &[Vec<f64>],
+    k_q: &[Vec<f64>],
+    c_q: &[Vec<f64>],
+) -> Vec<Complex64> {
     let k = hydrostatic_stiffness(d);
     let n = a.len();
     let m = g[0].len();
@@ -104,7 +163,11 @@ fn solve(d: &BemData, omega: f64, a: &[Vec<f64>], b: &[Vec<f64>], x: &[Complex64
     let mut z = vec![vec![Complex64::new(0.0, 0.0); n]; n];
     for r in 0..n {
         for c in 0..n {
-            let mm = if r / 6 == c / 6 { mass[r / 6][r % 6][c % 6] } else { 0.0 };
+            let mm = if r / 6 == c / 6 {
+                mass[r / 6][r % 6][c % 6]
+            } else {
+                0.0
+            };
             z[r][c] = Complex64::new(k[r][c] - omega * omega * (mm + a[r][c]), omega * b[r][c]);
         }
     }
@@ -133,14 +196,18 @@ fn solve(d: &BemData, omega: f64, a: &[Vec<f64>], b: &[Vec<f64>], x: &[Complex64
 
 /// Body motions x̂ = G q̂.
 pub fn body_motion(g: &[Vec<f64>], q: &[Complex64]) -> Vec<Complex64> {
-    g.iter().map(|row| row.iter().zip(q).map(|(gi, qi)| *gi * *qi).sum()).collect()
+    g.iter()
+        .map(|row| row.iter().zip(q).map(|(gi, qi)| *gi * *qi).sum())
+        .collect()
 }
 
 /// Dense complex solve by Gaussian elimination with partial pivoting (small systems).
 pub fn solve_complex(mut a: Vec<Vec<Complex64>>, mut b: Vec<Complex64>) -> Vec<Complex64> {
     let n = b.len();
     for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].norm().partial_cmp(&a[j][c].norm()).unwrap()).unwrap();
+        let p = (c..n)
+            .max_by(|&i, &j| a[i][c].norm().partial_cmp(&a[j][c].norm()).unwrap())
+            .unwrap();
         a.swap(c, p);
         b.swap(c, p);
         assert!(a[c][c].norm() > 0.0, "singular frequency-domain system");

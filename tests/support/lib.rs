@@ -28,7 +28,10 @@ pub fn reference_dir(test: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped", dir.display());
+        eprintln!(
+            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
+            dir.display()
+        );
         None
     }
 }
@@ -36,7 +39,11 @@ pub fn reference_dir(test: &str) -> Option<PathBuf> {
 /// A file under the reference folder, or `None` (skip) when the folder is absent.
 pub fn reference_file(test: &str, rel: &str) -> Option<PathBuf> {
     let p = reference_dir(test)?.join(rel);
-    assert!(p.exists(), "{test}: reference folder present but {} is missing", p.display());
+    assert!(
+        p.exists(),
+        "{test}: reference folder present but {} is missing",
+        p.display()
+    );
     Some(p)
 }
 
@@ -51,8 +58,11 @@ pub fn read_table(path: &Path) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     text.lines()
         .filter_map(|l| {
-            let vals: Result<Vec<f64>, _> =
-                l.split(|c: char| c.is_whitespace() || c == ',' || c == ':' || c == ';').filter(|s| !s.is_empty()).map(str::parse::<f64>).collect();
+            let vals: Result<Vec<f64>, _> = l
+                .split(|c: char| c.is_whitespace() || c == ',' || c == ':' || c == ';')
+                .filter(|s| !s.is_empty())
+                .map(str::parse::<f64>)
+                .collect();
             match vals {
                 Ok(v) if !v.is_empty() => Some(v),
                 _ => None,
@@ -92,7 +102,9 @@ pub fn fit_harmonic(t: &[f64], y: &[f64], omega: f64) -> (f64, f64) {
 
 fn solve3(mut m: [[f64; 3]; 3], mut r: [f64; 3]) -> [f64; 3] {
     for c in 0..3 {
-        let p = (c..3).max_by(|&a, &b| m[a][c].abs().partial_cmp(&m[b][c].abs()).unwrap()).unwrap();
+        let p = (c..3)
+            .max_by(|&a, &b| m[a][c].abs().partial_cmp(&m[b][c].abs()).unwrap())
+            .unwrap();
         m.swap(c, p);
         r.swap(c, p);
         for rr in c + 1..3 {
@@ -124,7 +136,10 @@ pub fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
 /// Loads `resources/cases/<name>` after `edit` has changed its text (e.g. another `bem`): the
 /// edited copy is written to a temporary file of its own (tests run in parallel threads) and
 /// loaded as a user's case would be.
-pub fn load_edited_case(name: &str, edit: impl Fn(String) -> String) -> hydrofmu_host::case::LoadedCase {
+pub fn load_edited_case(
+    name: &str,
+    edit: impl Fn(String) -> String,
+) -> hydrofmu_host::case::LoadedCase {
     use std::sync::atomic::{AtomicUsize, Ordering};
     static N: AtomicUsize = AtomicUsize::new(0);
     let text = std::fs::read_to_string(project_root().join("resources/cases").join(name)).unwrap();

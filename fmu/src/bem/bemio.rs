@@ -31,13 +31,19 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
     let rho = if h.has(&format!("{sp}/rho")) {
         h.scalar(&format!("{sp}/rho"))?
     } else {
-        warnings.push(format!("{}: no {sp}/rho (old layout); assumed rho = {DEFAULT_RHO} kg/m^3", path.display()));
+        warnings.push(format!(
+            "{}: no {sp}/rho (old layout); assumed rho = {DEFAULT_RHO} kg/m^3",
+            path.display()
+        ));
         DEFAULT_RHO
     };
     let g = if h.has(&format!("{sp}/g")) {
         h.scalar(&format!("{sp}/g"))?
     } else {
-        warnings.push(format!("{}: no {sp}/g (old layout); assumed g = {DEFAULT_G} m/s^2", path.display()));
+        warnings.push(format!(
+            "{}: no {sp}/g (old layout); assumed g = {DEFAULT_G} m/s^2",
+            path.display()
+        ));
         DEFAULT_G
     };
     let scaled = match read_scaled(&h)? {
@@ -49,26 +55,45 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
     let omega = h.vector(&wname, None)?;
     let nw = omega.len();
     if nw < 2 {
-        return Err(BemError::invalid(path, &wname, format!("needs at least 2 frequencies, found {nw}")));
+        return Err(BemError::invalid(
+            path,
+            &wname,
+            format!("needs at least 2 frequencies, found {nw}"),
+        ));
     }
     // WAMIT-derived files (the Python-bemio layout) may list the frequencies by increasing period,
     // i.e. strictly decreasing ω: accepted and reversed once below. Any other order is an error.
     let decreasing = omega.windows(2).all(|p| p[1] < p[0]);
     if !decreasing {
         if let Some(i) = omega.windows(2).position(|p| p[1] <= p[0]) {
-            return Err(BemError::NotIncreasing { file: path.into(), dataset: wname, index: i + 1, prev: omega[i], value: omega[i + 1] });
+            return Err(BemError::NotIncreasing {
+                file: path.into(),
+                dataset: wname,
+                index: i + 1,
+                prev: omega[i],
+                value: omega[i + 1],
+            });
         }
     }
     if let Some(i) = omega.iter().position(|w| *w <= 0.0) {
-        return Err(BemError::invalid(path, &wname, format!("frequency #{i} = {} must be > 0", omega[i])));
+        return Err(BemError::invalid(
+            path,
+            &wname,
+            format!("frequency #{i} = {} must be > 0", omega[i]),
+        ));
     }
     let dir_name = format!("{sp}/wave_dir");
-    let headings: Vec<f64> = h.vector(&dir_name, None)?.iter().map(|d| d.to_radians()).collect();
+    let headings: Vec<f64> = h
+        .vector(&dir_name, None)?
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
     let nb = headings.len();
     let code = if h.has("bem_data/code") {
         h.string("bem_data/code", "text").unwrap_or_default()
     } else if h.has(&format!("{sp}/bem_code")) {
-        h.string(&format!("{sp}/bem_code"), "text").unwrap_or_default()
+        h.string(&format!("{sp}/bem_code"), "text")
+            .unwrap_or_default()
     } else {
         String::new()
     };
@@ -107,12 +132,17 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
             format!("body{}", b + 1)
         };
         let cg = vec3(&h, &format!("{pr}/cg"))?;
-        let cb = if h.has(&format!("{pr}/cb")) { Some(vec3(&h, &format!("{pr}/cb"))?) } else { None };
+        let cb = if h.has(&format!("{pr}/cb")) {
+            Some(vec3(&h, &format!("{pr}/cb"))?)
+        } else {
+            None
+        };
         let disp_vol = h.scalar(&format!("{pr}/disp_vol"))?;
         let khs_name = format!("{hc}/linear_restoring_stiffness");
         let k = h.finite(&khs_name, "(6, 6) float")?;
         expect_shape(&h, &khs_name, &k, &[6, 6])?;
-        let k_hs = Array2::from_shape_vec((6, 6), k.data.iter().map(|v| v * s_hs).collect()).expect("6x6");
+        let k_hs =
+            Array2::from_shape_vec((6, 6), k.data.iter().map(|v| v * s_hs).collect()).expect("6x6");
 
         // A(ω), B(ω): (6, 6N, Nω)
         let am_name = format!("{hc}/added_mass/all");
@@ -159,10 +189,21 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
             expect_shape(&h, &format!("{ex}/mag"), &mag, &[6, nb, nw])?;
             let ph = h.finite(&format!("{ex}/phase"), &want)?;
             expect_shape(&h, &format!("{ex}/phase"), &ph, &[6, nb, nw])?;
-            warnings.push(format!("{}: {ex} has no re/im; built from mag/phase", path.display()));
+            warnings.push(format!(
+                "{}: {ex} has no re/im; built from mag/phase",
+                path.display()
+            ));
             (
-                mag.data.iter().zip(&ph.data).map(|(m, p)| m * p.cos()).collect(),
-                mag.data.iter().zip(&ph.data).map(|(m, p)| m * p.sin()).collect(),
+                mag.data
+                    .iter()
+                    .zip(&ph.data)
+                    .map(|(m, p)| m * p.cos())
+                    .collect(),
+                mag.data
+                    .iter()
+                    .zip(&ph.data)
+                    .map(|(m, p)| m * p.sin())
+                    .collect(),
             )
         };
         for i in 0..6 {
@@ -184,7 +225,11 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
             expect_shape(&h, &kname, &kk, &[6, n, nt])?;
             let entry = rad_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, n))));
             if entry.0 != t {
-                return Err(BemError::invalid(path, &tname, "radiation IRF times differ between bodies"));
+                return Err(BemError::invalid(
+                    path,
+                    &tname,
+                    "radiation IRF times differ between bodies",
+                ));
             }
             for i in 0..6 {
                 for j in 0..n {
@@ -206,7 +251,11 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
             expect_shape(&h, &fname, &ff, &[6, nb, nt])?;
             let entry = exc_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, nb))));
             if entry.0 != t {
-                return Err(BemError::invalid(path, &tname, "excitation IRF times differ between bodies"));
+                return Err(BemError::invalid(
+                    path,
+                    &tname,
+                    "excitation IRF times differ between bodies",
+                ));
             }
             for i in 0..6 {
                 for bb in 0..nb {
@@ -219,23 +268,34 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
             exc_irf_complete = false;
         }
 
-        bodies.push(BemBody { name, cg, cb, disp_vol, k_hs });
+        bodies.push(BemBody {
+            name,
+            cg,
+            cb,
+            disp_vol,
+            k_hs,
+        });
     }
 
     let (omega, added_mass, radiation_damping, excitation) = if decreasing {
-        warnings.push(format!("{}: {wname} is stored in decreasing order; reversed to increasing", path.display()));
+        warnings.push(format!(
+            "{}: {wname} is stored in decreasing order; reversed to increasing",
+            path.display()
+        ));
         let mut om = omega;
         om.reverse();
         let rev3 = |a: Array3<f64>| {
             let mut b = a.clone();
             for w in 0..nw {
-                b.index_axis_mut(ndarray::Axis(0), w).assign(&a.index_axis(ndarray::Axis(0), nw - 1 - w));
+                b.index_axis_mut(ndarray::Axis(0), w)
+                    .assign(&a.index_axis(ndarray::Axis(0), nw - 1 - w));
             }
             b
         };
         let mut ex = excitation.clone();
         for w in 0..nw {
-            ex.index_axis_mut(ndarray::Axis(2), w).assign(&excitation.index_axis(ndarray::Axis(2), nw - 1 - w));
+            ex.index_axis_mut(ndarray::Axis(2), w)
+                .assign(&excitation.index_axis(ndarray::Axis(2), nw - 1 - w));
         }
         (om, rev3(added_mass), rev3(radiation_damping), ex)
     } else {
@@ -248,8 +308,16 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
             path.display()
         ));
     }
-    let radiation_irf = if rad_irf_complete { rad_irf.map(|(t, k)| RadiationIrf { t, k }) } else { None };
-    let excitation_irf = if exc_irf_complete { exc_irf.map(|(t, k)| ExcitationIrf { t, k }) } else { None };
+    let radiation_irf = if rad_irf_complete {
+        rad_irf.map(|(t, k)| RadiationIrf { t, k })
+    } else {
+        None
+    };
+    let excitation_irf = if exc_irf_complete {
+        exc_irf.map(|(t, k)| ExcitationIrf { t, k })
+    } else {
+        None
+    };
 
     let data = BemData {
         source: path.to_path_buf(),
@@ -269,10 +337,19 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
         warnings,
     };
     if let Some(irf) = &data.radiation_irf {
-        irf.validate(path, "body*/hydro_coeffs/radiation_damping/impulse_response_fun/t", n)?;
+        irf.validate(
+            path,
+            "body*/hydro_coeffs/radiation_damping/impulse_response_fun/t",
+            n,
+        )?;
     }
     if let Some(irf) = &data.excitation_irf {
-        irf.validate(path, "body*/hydro_coeffs/excitation/impulse_response_fun/t", n, nb)?;
+        irf.validate(
+            path,
+            "body*/hydro_coeffs/excitation/impulse_response_fun/t",
+            n,
+            nb,
+        )?;
     }
     data.validate()?;
     Ok(data)
@@ -303,18 +380,28 @@ fn read_scaled(h: &H5) -> Result<Option<bool>, BemError> {
         return Ok(None);
     }
     if h.is_text(name) {
-        let s = h.string(name, "0/1 or \"false\"/\"true\"")?.to_ascii_lowercase();
+        let s = h
+            .string(name, "0/1 or \"false\"/\"true\"")?
+            .to_ascii_lowercase();
         return match s.as_str() {
             "false" | "0" => Ok(Some(false)),
             "true" | "1" => Ok(Some(true)),
-            _ => Err(BemError::invalid(&h.path, name, format!("is {s:?}, expected 0/1 or \"false\"/\"true\""))),
+            _ => Err(BemError::invalid(
+                &h.path,
+                name,
+                format!("is {s:?}, expected 0/1 or \"false\"/\"true\""),
+            )),
         };
     }
     let v = h.scalar(name)?;
     match v {
         v if v == 0.0 => Ok(Some(false)),
         v if v == 1.0 => Ok(Some(true)),
-        _ => Err(BemError::invalid(&h.path, name, format!("is {v}, expected 0 or 1"))),
+        _ => Err(BemError::invalid(
+            &h.path,
+            name,
+            format!("is {v}, expected 0 or 1"),
+        )),
     }
 }
 
@@ -337,9 +424,13 @@ fn guess_scaled(h: &H5, warnings: &mut Vec<String>) -> Result<bool, BemError> {
         [6, nc, nw] if *nw > 0 => (*nc, *nw),
         s => return Err(h.shape_err(name, "(6, 6N, Nw)", s)),
     };
-    let a = (0..3).map(|i| am.data[(i * nc + i) * nw + nw - 1].abs()).fold(0.0f64, f64::max);
+    let a = (0..3)
+        .map(|i| am.data[(i * nc + i) * nw + nw - 1].abs())
+        .fold(0.0f64, f64::max);
     if !(vol > 0.0) || a == 0.0 {
-        warnings.push(format!("{file}: no simulation_parameters/scaled; assumed normalized coefficients (scaled = 0)"));
+        warnings.push(format!(
+            "{file}: no simulation_parameters/scaled; assumed normalized coefficients (scaled = 0)"
+        ));
         return Ok(false);
     }
     let r = a / vol;
@@ -357,7 +448,10 @@ fn guess_scaled(h: &H5, warnings: &mut Vec<String>) -> Result<bool, BemError> {
 fn read_depth(h: &H5, warnings: &mut Vec<String>) -> Result<Option<f64>, BemError> {
     let name = "simulation_parameters/water_depth";
     if !h.has(name) {
-        warnings.push(format!("{}: no {name}; assumed infinite depth", h.path.display()));
+        warnings.push(format!(
+            "{}: no {name}; assumed infinite depth",
+            h.path.display()
+        ));
         return Ok(None);
     }
     if h.is_text(name) {
@@ -369,7 +463,13 @@ fn read_depth(h: &H5, warnings: &mut Vec<String>) -> Result<Option<f64>, BemErro
                 .ok()
                 .filter(|d| *d > 0.0)
                 .map(Some)
-                .ok_or_else(|| BemError::invalid(&h.path, name, format!("is {s:?}, expected a depth in m or \"infinite\""))),
+                .ok_or_else(|| {
+                    BemError::invalid(
+                        &h.path,
+                        name,
+                        format!("is {s:?}, expected a depth in m or \"infinite\""),
+                    )
+                }),
         };
     }
     let v = h.scalar(name)?;
@@ -378,6 +478,10 @@ fn read_depth(h: &H5, warnings: &mut Vec<String>) -> Result<Option<f64>, BemErro
     } else if v.is_finite() && v > 0.0 {
         Ok(Some(v))
     } else {
-        Err(BemError::invalid(&h.path, name, format!("is {v}, expected a positive depth in m or \"infinite\"")))
+        Err(BemError::invalid(
+            &h.path,
+            name,
+            format!("is {v}, expected a positive depth in m or \"infinite\""),
+        ))
     }
 }

@@ -23,7 +23,11 @@ struct W<'a> {
 
 impl W<'_> {
     fn err(&self, name: &str, e: impl ToString) -> BemError {
-        BemError::Read { file: self.path.to_path_buf(), dataset: name.into(), reason: format!("cannot write: {}", e.to_string()) }
+        BemError::Read {
+            file: self.path.to_path_buf(),
+            dataset: name.into(),
+            reason: format!("cannot write: {}", e.to_string()),
+        }
     }
 
     /// Creates every missing group on the way to `name`'s parent.
@@ -36,7 +40,9 @@ impl W<'_> {
             }
             cur.push_str(p);
             if !self.file.link_exists(&cur) {
-                self.file.create_group(&cur).map_err(|e| self.err(&cur, e))?;
+                self.file
+                    .create_group(&cur)
+                    .map_err(|e| self.err(&cur, e))?;
             }
         }
         Ok(())
@@ -45,7 +51,12 @@ impl W<'_> {
     fn num(&self, name: &str, shape: &[usize], data: &[f64]) -> Result<(), BemError> {
         debug_assert_eq!(shape.iter().product::<usize>(), data.len());
         self.parent(name)?;
-        let ds = self.file.new_dataset::<f64>().shape(shape.to_vec()).create(name).map_err(|e| self.err(name, e))?;
+        let ds = self
+            .file
+            .new_dataset::<f64>()
+            .shape(shape.to_vec())
+            .create(name)
+            .map_err(|e| self.err(name, e))?;
         ds.write_raw(data).map_err(|e| self.err(name, e))?;
         Ok(())
     }
@@ -61,7 +72,12 @@ impl W<'_> {
     fn text(&self, name: &str, s: &str) -> Result<(), BemError> {
         self.parent(name)?;
         let v = VarLenUnicode::from_str(s).map_err(|e| self.err(name, e))?;
-        let ds = self.file.new_dataset::<VarLenUnicode>().shape(()).create(name).map_err(|e| self.err(name, e))?;
+        let ds = self
+            .file
+            .new_dataset::<VarLenUnicode>()
+            .shape(())
+            .create(name)
+            .map_err(|e| self.err(name, e))?;
         ds.write_scalar(&v).map_err(|e| self.err(name, e))?;
         Ok(())
     }
@@ -70,8 +86,10 @@ impl W<'_> {
 /// Writes `data` to `path` (overwritten) in the BEMIO layout of the module doc. The IRFs are written
 /// when present (call [`BemData::ensure_irfs`] first to always have them).
 pub fn write(data: &BemData, path: &Path) -> Result<(), BemError> {
-    let file = hdf5::File::create(path)
-        .map_err(|e| BemError::Open { file: path.to_path_buf(), reason: format!("cannot create HDF5 file ({e})") })?;
+    let file = hdf5::File::create(path).map_err(|e| BemError::Open {
+        file: path.to_path_buf(),
+        reason: format!("cannot create HDF5 file ({e})"),
+    })?;
     let w = W { file, path };
     let (rho, g) = (data.rho, data.g);
     let rg = rho * g;
@@ -121,7 +139,10 @@ pub fn write(data: &BemData, path: &Path) -> Result<(), BemError> {
         }
         w.num(&format!("{hc}/added_mass/all"), &[6, n, nw], &am)?;
         w.num(&format!("{hc}/radiation_damping/all"), &[6, n, nw], &rd)?;
-        let ai: Vec<f64> = (0..6).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| data.added_mass_inf[[r0 + i, j]] / rho).collect();
+        let ai: Vec<f64> = (0..6)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| data.added_mass_inf[[r0 + i, j]] / rho)
+            .collect();
         w.num(&format!("{hc}/added_mass/inf_freq"), &[6, n], &ai)?;
 
         let mut re = Vec::with_capacity(6 * nb * nw);
@@ -153,8 +174,15 @@ pub fn write(data: &BemData, path: &Path) -> Result<(), BemError> {
                     }
                 }
             }
-            w.num(&format!("{hc}/radiation_damping/impulse_response_fun/K"), &[6, n, nt], &k)?;
-            w.vector(&format!("{hc}/radiation_damping/impulse_response_fun/t"), &irf.t)?;
+            w.num(
+                &format!("{hc}/radiation_damping/impulse_response_fun/K"),
+                &[6, n, nt],
+                &k,
+            )?;
+            w.vector(
+                &format!("{hc}/radiation_damping/impulse_response_fun/t"),
+                &irf.t,
+            )?;
         }
         if let Some(irf) = &data.excitation_irf {
             let nt = irf.t.len();

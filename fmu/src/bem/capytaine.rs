@@ -65,7 +65,8 @@ const DOF_NAMES: [&str; 6] = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"];
 const FREQ_DIMS: [&str; 5] = ["omega", "freq", "period", "wavenumber", "wavelength"];
 
 const EXPECT_RADIATION: &str = "(omega, radiating_dof, influenced_dof) float64, axes in any order";
-const EXPECT_EXCITATION: &str = "(complex, omega, wave_direction, influenced_dof) float64, axes in any order";
+const EXPECT_EXCITATION: &str =
+    "(complex, omega, wave_direction, influenced_dof) float64, axes in any order";
 
 /// Reads a Capytaine hydrodynamics NetCDF file (NetCDF-3 or NetCDF-4) into dimensional
 /// [`BemData`], with the hydrostatics sidecar files next to it when present (see the module doc).
@@ -100,10 +101,14 @@ trait NcSource {
 
 /// Opens `path` with the back end its first bytes call for.
 fn open(path: &Path) -> Result<Box<dyn NcSource>, BemError> {
-    let open_err = |reason: String| BemError::Open { file: path.to_path_buf(), reason };
+    let open_err = |reason: String| BemError::Open {
+        file: path.to_path_buf(),
+        reason,
+    };
     let mut f = std::fs::File::open(path).map_err(|e| open_err(e.to_string()))?;
     let mut magic = [0u8; 4];
-    f.read_exact(&mut magic).map_err(|e| open_err(format!("cannot read the file signature ({e})")))?;
+    f.read_exact(&mut magic)
+        .map_err(|e| open_err(format!("cannot read the file signature ({e})")))?;
     drop(f);
     match &magic {
         b"CDF\x01" | b"CDF\x02" => Ok(Box::new(Nc3::open(path)?)),
@@ -121,22 +126,44 @@ fn open(path: &Path) -> Result<Box<dyn NcSource>, BemError> {
 }
 
 /// Splits a flat char array (last dimension = string length) into trimmed strings.
-fn chars_to_strings(file: &Path, name: &str, mut dims: Vec<String>, shape: &[usize], bytes: &[u8]) -> Result<Text, BemError> {
+fn chars_to_strings(
+    file: &Path,
+    name: &str,
+    mut dims: Vec<String>,
+    shape: &[usize],
+    bytes: &[u8],
+) -> Result<Text, BemError> {
     let width = shape.last().copied().unwrap_or(bytes.len().max(1));
     if dims.is_empty() {
         // A scalar char: one string of one character.
-        return Ok(Text { dims, values: vec![clean_text(bytes)] });
+        return Ok(Text {
+            dims,
+            values: vec![clean_text(bytes)],
+        });
     }
     if width == 0 {
         let n: usize = shape[..shape.len() - 1].iter().product();
         dims.pop();
-        return Ok(Text { dims, values: vec![String::new(); n] });
+        return Ok(Text {
+            dims,
+            values: vec![String::new(); n],
+        });
     }
     if !bytes.len().is_multiple_of(width) {
-        return Err(BemError::read(file, name, format!("{} characters do not split into strings of {width}", bytes.len())));
+        return Err(BemError::read(
+            file,
+            name,
+            format!(
+                "{} characters do not split into strings of {width}",
+                bytes.len()
+            ),
+        ));
     }
     dims.pop();
-    Ok(Text { dims, values: bytes.chunks(width).map(clean_text).collect() })
+    Ok(Text {
+        dims,
+        values: bytes.chunks(width).map(clean_text).collect(),
+    })
 }
 
 fn clean_text(bytes: &[u8]) -> String {
@@ -171,7 +198,10 @@ impl Nc3 {
             file: path.to_path_buf(),
             reason: format!("not a readable NetCDF-3 file ({e})"),
         })?;
-        Ok(Nc3 { path: path.to_path_buf(), reader })
+        Ok(Nc3 {
+            path: path.to_path_buf(),
+            reader,
+        })
     }
 
     /// Dimension names, shape and `_FillValue` of a variable, `None` when absent.
@@ -180,7 +210,9 @@ impl Nc3 {
         let dims = var.dim_names();
         let shape = var.get_dims().iter().map(|d| d.size()).collect();
         let fill = var.get_attr("_FillValue").and_then(|a| {
-            a.get_f64().and_then(|v| v.first().copied()).or_else(|| a.get_f32().and_then(|v| v.first().map(|x| *x as f64)))
+            a.get_f64()
+                .and_then(|v| v.first().copied())
+                .or_else(|| a.get_f32().and_then(|v| v.first().map(|x| *x as f64)))
         });
         Some((dims, shape, fill))
     }
@@ -189,8 +221,13 @@ impl Nc3 {
 impl NcSource for Nc3 {
     fn numeric(&mut self, name: &str) -> Result<Option<Var>, BemError> {
         use netcdf3::DataVector as D;
-        let Some((dims, shape, fill)) = self.layout(name) else { return Ok(None) };
-        let raw = self.reader.read_var(name).map_err(|e| BemError::read(&self.path, name, e))?;
+        let Some((dims, shape, fill)) = self.layout(name) else {
+            return Ok(None);
+        };
+        let raw = self
+            .reader
+            .read_var(name)
+            .map_err(|e| BemError::read(&self.path, name, e))?;
         let mut data: Vec<f64> = match raw {
             D::F64(v) => v,
             D::F32(v) => v.into_iter().map(f64::from).collect(),
@@ -198,24 +235,42 @@ impl NcSource for Nc3 {
             D::I16(v) => v.into_iter().map(f64::from).collect(),
             D::I8(v) => v.into_iter().map(f64::from).collect(),
             D::U8(v) => {
-                return Err(BemError::invalid(&self.path, name, format!("holds the text {:?}, expected numbers", clean_text(&v))));
+                return Err(BemError::invalid(
+                    &self.path,
+                    name,
+                    format!("holds the text {:?}, expected numbers", clean_text(&v)),
+                ));
             }
         };
         apply_fill(&mut data, fill);
-        let data = ArrayD::from_shape_vec(IxDyn(&shape), data)
-            .map_err(|e| BemError::read(&self.path, name, format!("data do not fill the shape {shape:?} ({e})")))?;
+        let data = ArrayD::from_shape_vec(IxDyn(&shape), data).map_err(|e| {
+            BemError::read(
+                &self.path,
+                name,
+                format!("data do not fill the shape {shape:?} ({e})"),
+            )
+        })?;
         Ok(Some(Var { dims, data }))
     }
 
     fn text(&mut self, name: &str) -> Result<Option<Text>, BemError> {
         use netcdf3::DataVector as D;
-        let Some((dims, shape, _)) = self.layout(name) else { return Ok(None) };
-        let raw = self.reader.read_var(name).map_err(|e| BemError::read(&self.path, name, e))?;
+        let Some((dims, shape, _)) = self.layout(name) else {
+            return Ok(None);
+        };
+        let raw = self
+            .reader
+            .read_var(name)
+            .map_err(|e| BemError::read(&self.path, name, e))?;
         let bytes: Vec<u8> = match raw {
             D::U8(v) => v,
             D::I8(v) => v.into_iter().map(|b| b as u8).collect(),
             other => {
-                return Err(BemError::invalid(&self.path, name, format!("holds numbers ({:?}), expected text", other.data_type())));
+                return Err(BemError::invalid(
+                    &self.path,
+                    name,
+                    format!("holds numbers ({:?}), expected text", other.data_type()),
+                ));
             }
         };
         chars_to_strings(&self.path, name, dims, &shape, &bytes).map(Some)
@@ -242,7 +297,9 @@ impl Nc4 {
         })?;
         let mut dim_ids = HashMap::new();
         for name in file.member_names().unwrap_or_default() {
-            let Ok(ds) = file.dataset(&name) else { continue };
+            let Ok(ds) = file.dataset(&name) else {
+                continue;
+            };
             if !is_dimension_scale(&ds) {
                 continue;
             }
@@ -250,14 +307,21 @@ impl Nc4 {
                 dim_ids.insert(id as i64, dim_name(&name));
             }
         }
-        Ok(Nc4 { path: path.to_path_buf(), file, dim_ids })
+        Ok(Nc4 {
+            path: path.to_path_buf(),
+            file,
+            dim_ids,
+        })
     }
 
     fn dataset(&self, name: &str) -> Result<Option<hdf5::Dataset>, BemError> {
         if name.is_empty() || name.contains('/') || !self.file.link_exists(name) {
             return Ok(None);
         }
-        self.file.dataset(name).map(Some).map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
+        self.file
+            .dataset(name)
+            .map(Some)
+            .map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
     }
 
     /// Dimension names of a dataset: `DIMENSION_LIST` (HDF5 dimension scales, what netCDF-C and
@@ -272,7 +336,9 @@ impl Nc4 {
         let found = if let Some(d) = dimension_list(ds) {
             Some(d)
         } else if let Some(ids) = attr_f64s(ds, "_Netcdf4Coordinates") {
-            ids.iter().map(|id| self.dim_ids.get(&(*id as i64)).cloned()).collect::<Option<Vec<_>>>()
+            ids.iter()
+                .map(|id| self.dim_ids.get(&(*id as i64)).cloned())
+                .collect::<Option<Vec<_>>>()
         } else if rank == 1 && is_dimension_scale(ds) {
             Some(vec![dim_name(name)])
         } else {
@@ -292,11 +358,15 @@ impl Nc4 {
 
 fn dim_name(hdf5_name: &str) -> String {
     let base = hdf5_name.rsplit('/').next().unwrap_or(hdf5_name);
-    base.strip_prefix(NON_COORD_PREFIX).unwrap_or(base).to_string()
+    base.strip_prefix(NON_COORD_PREFIX)
+        .unwrap_or(base)
+        .to_string()
 }
 
 fn has_attr(ds: &hdf5::Dataset, attr: &str) -> bool {
-    ds.attr_names().map(|n| n.iter().any(|a| a == attr)).unwrap_or(false)
+    ds.attr_names()
+        .map(|n| n.iter().any(|a| a == attr))
+        .unwrap_or(false)
 }
 
 /// A numeric attribute as f64 values, `None` when absent or not numeric.
@@ -306,9 +376,9 @@ fn attr_f64s(ds: &hdf5::Dataset, attr: &str) -> Option<Vec<f64>> {
     }
     let a = ds.attr(attr).ok()?;
     match a.dtype().and_then(|t| t.to_descriptor()).ok()? {
-        hdf5::types::TypeDescriptor::Float(_) | hdf5::types::TypeDescriptor::Integer(_) | hdf5::types::TypeDescriptor::Unsigned(_) => {
-            a.read_raw::<f64>().ok()
-        }
+        hdf5::types::TypeDescriptor::Float(_)
+        | hdf5::types::TypeDescriptor::Integer(_)
+        | hdf5::types::TypeDescriptor::Unsigned(_) => a.read_raw::<f64>().ok(),
         _ => None,
     }
 }
@@ -317,8 +387,12 @@ fn is_dimension_scale(ds: &hdf5::Dataset) -> bool {
     if !has_attr(ds, "CLASS") {
         return false;
     }
-    let Ok(a) = ds.attr("CLASS") else { return false };
-    let text = read_text_container(&a).map(|(v, _)| v.join("")).unwrap_or_default();
+    let Ok(a) = ds.attr("CLASS") else {
+        return false;
+    };
+    let text = read_text_container(&a)
+        .map(|(v, _)| v.join(""))
+        .unwrap_or_default();
     text.trim_end_matches('\0').trim() == "DIMENSION_SCALE"
 }
 
@@ -339,7 +413,13 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
         let space = h5a::H5Aget_space(attr);
         let n = h5s::H5Sget_simple_extent_npoints(space).max(0) as usize;
         let vlen = h5t::H5Tvlen_create(*h5t::H5T_STD_REF_OBJ);
-        let mut buf = vec![h5t::hvl_t { len: 0, p: std::ptr::null_mut() }; n];
+        let mut buf = vec![
+            h5t::hvl_t {
+                len: 0,
+                p: std::ptr::null_mut()
+            };
+            n
+        ];
         let mut names = Some(Vec::with_capacity(n));
         if space < 0 || vlen < 0 || h5a::H5Aread(attr, vlen, buf.as_mut_ptr().cast()) < 0 {
             names = None;
@@ -351,13 +431,25 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
                 }
                 let r: h5r::hobj_ref_t = *(hv.p as *const h5r::hobj_ref_t);
                 let rp = (&r as *const h5r::hobj_ref_t).cast();
-                let len = h5r::H5Rget_name(ds.id(), h5r::H5R_type_t::H5R_OBJECT, rp, std::ptr::null_mut(), 0);
+                let len = h5r::H5Rget_name(
+                    ds.id(),
+                    h5r::H5R_type_t::H5R_OBJECT,
+                    rp,
+                    std::ptr::null_mut(),
+                    0,
+                );
                 if len <= 0 {
                     names = None;
                     break;
                 }
                 let mut s = vec![0u8; len as usize + 1];
-                h5r::H5Rget_name(ds.id(), h5r::H5R_type_t::H5R_OBJECT, rp, s.as_mut_ptr().cast(), s.len());
+                h5r::H5Rget_name(
+                    ds.id(),
+                    h5r::H5R_type_t::H5R_OBJECT,
+                    rp,
+                    s.as_mut_ptr().cast(),
+                    s.len(),
+                );
                 if let Some(v) = names.as_mut() {
                     v.push(dim_name(&clean_text(&s)));
                 }
@@ -381,21 +473,44 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
 /// axis). Returns the raw strings (one per element) and whether they are single characters.
 fn read_text_container(c: &hdf5::Container) -> Result<(Vec<String>, bool), String> {
     use hdf5::types::{TypeDescriptor as T, VarLenAscii, VarLenUnicode};
-    let desc = c.dtype().and_then(|t| t.to_descriptor()).map_err(|e| e.to_string())?;
+    let desc = c
+        .dtype()
+        .and_then(|t| t.to_descriptor())
+        .map_err(|e| e.to_string())?;
     match desc {
-        T::VarLenUnicode => Ok((c.read_raw::<VarLenUnicode>().map_err(|e| e.to_string())?.iter().map(|s| s.as_str().to_string()).collect(), false)),
-        T::VarLenAscii => Ok((c.read_raw::<VarLenAscii>().map_err(|e| e.to_string())?.iter().map(|s| s.as_str().to_string()).collect(), false)),
+        T::VarLenUnicode => Ok((
+            c.read_raw::<VarLenUnicode>()
+                .map_err(|e| e.to_string())?
+                .iter()
+                .map(|s| s.as_str().to_string())
+                .collect(),
+            false,
+        )),
+        T::VarLenAscii => Ok((
+            c.read_raw::<VarLenAscii>()
+                .map_err(|e| e.to_string())?
+                .iter()
+                .map(|s| s.as_str().to_string())
+                .collect(),
+            false,
+        )),
         T::FixedAscii(w) | T::FixedUnicode(w) => {
             let bytes = read_fixed_bytes(c, w)?;
             if w == 1 {
-                Ok((bytes.iter().map(|b| (*b as char).to_string()).collect(), true))
+                Ok((
+                    bytes.iter().map(|b| (*b as char).to_string()).collect(),
+                    true,
+                ))
             } else {
                 Ok((bytes.chunks(w).map(clean_text).collect(), false))
             }
         }
         T::Integer(hdf5::types::IntSize::U1) | T::Unsigned(hdf5::types::IntSize::U1) => {
             let bytes = c.read_raw::<u8>().map_err(|e| e.to_string())?;
-            Ok((bytes.iter().map(|b| (*b as char).to_string()).collect(), true))
+            Ok((
+                bytes.iter().map(|b| (*b as char).to_string()).collect(),
+                true,
+            ))
         }
         other => Err(format!("holds {other}, expected text")),
     }
@@ -408,14 +523,25 @@ fn read_fixed_bytes(c: &hdf5::Container, width: usize) -> Result<Vec<u8>, String
     let mut buf = vec![0u8; n * width];
     let status = hdf5::sync::sync(|| unsafe {
         let is_attr = h5i::H5Iget_type(c.id()) == h5i::H5I_type_t::H5I_ATTR;
-        let ftype = if is_attr { h5a::H5Aget_type(c.id()) } else { h5d::H5Dget_type(c.id()) };
+        let ftype = if is_attr {
+            h5a::H5Aget_type(c.id())
+        } else {
+            h5d::H5Dget_type(c.id())
+        };
         if ftype < 0 {
             return -1;
         }
         let st = if is_attr {
             h5a::H5Aread(c.id(), ftype, buf.as_mut_ptr().cast())
         } else {
-            h5d::H5Dread(c.id(), ftype, h5s::H5S_ALL, h5s::H5S_ALL, h5p::H5P_DEFAULT, buf.as_mut_ptr().cast())
+            h5d::H5Dread(
+                c.id(),
+                ftype,
+                h5s::H5S_ALL,
+                h5s::H5S_ALL,
+                h5p::H5P_DEFAULT,
+                buf.as_mut_ptr().cast(),
+            )
         };
         h5t::H5Tclose(ftype);
         st
@@ -429,27 +555,50 @@ fn read_fixed_bytes(c: &hdf5::Container, width: usize) -> Result<Vec<u8>, String
 impl NcSource for Nc4 {
     fn numeric(&mut self, name: &str) -> Result<Option<Var>, BemError> {
         use hdf5::types::TypeDescriptor as T;
-        let Some(ds) = self.dataset(name)? else { return Ok(None) };
+        let Some(ds) = self.dataset(name)? else {
+            return Ok(None);
+        };
         let dims = self.dims(name, &ds)?;
-        let desc = ds.dtype().and_then(|t| t.to_descriptor()).map_err(|e| BemError::read(&self.path, name, e))?;
+        let desc = ds
+            .dtype()
+            .and_then(|t| t.to_descriptor())
+            .map_err(|e| BemError::read(&self.path, name, e))?;
         if !matches!(desc, T::Float(_) | T::Integer(_) | T::Unsigned(_)) {
-            return Err(BemError::invalid(&self.path, name, format!("holds {desc}, expected numbers")));
+            return Err(BemError::invalid(
+                &self.path,
+                name,
+                format!("holds {desc}, expected numbers"),
+            ));
         }
-        let mut data = ds.read_dyn::<f64>().map_err(|e| BemError::read(&self.path, name, e))?;
-        apply_fill(data.as_slice_mut().unwrap_or(&mut []), attr_f64s(&ds, "_FillValue").and_then(|v| v.first().copied()));
+        let mut data = ds
+            .read_dyn::<f64>()
+            .map_err(|e| BemError::read(&self.path, name, e))?;
+        apply_fill(
+            data.as_slice_mut().unwrap_or(&mut []),
+            attr_f64s(&ds, "_FillValue").and_then(|v| v.first().copied()),
+        );
         Ok(Some(Var { dims, data }))
     }
 
     fn text(&mut self, name: &str) -> Result<Option<Text>, BemError> {
-        let Some(ds) = self.dataset(name)? else { return Ok(None) };
+        let Some(ds) = self.dataset(name)? else {
+            return Ok(None);
+        };
         let dims = self.dims(name, &ds)?;
         let shape = ds.shape();
-        let (values, chars) = read_text_container(&ds).map_err(|e| BemError::invalid(&self.path, name, e))?;
+        let (values, chars) =
+            read_text_container(&ds).map_err(|e| BemError::invalid(&self.path, name, e))?;
         if chars {
-            let bytes: Vec<u8> = values.iter().map(|s| s.bytes().next().unwrap_or(0)).collect();
+            let bytes: Vec<u8> = values
+                .iter()
+                .map(|s| s.bytes().next().unwrap_or(0))
+                .collect();
             return chars_to_strings(&self.path, name, dims, &shape, &bytes).map(Some);
         }
-        Ok(Some(Text { dims, values: values.iter().map(|s| clean_text(s.as_bytes())).collect() }))
+        Ok(Some(Text {
+            dims,
+            values: values.iter().map(|s| clean_text(s.as_bytes())).collect(),
+        }))
     }
 }
 
@@ -458,16 +607,32 @@ impl NcSource for Nc4 {
 // ------------------------------------------------------------------------------------------------
 
 fn describe_dims(v: &Var) -> String {
-    let parts: Vec<String> = v.dims.iter().zip(v.data.shape()).map(|(d, n)| format!("{d}: {n}")).collect();
+    let parts: Vec<String> = v
+        .dims
+        .iter()
+        .zip(v.data.shape())
+        .map(|(d, n)| format!("{d}: {n}"))
+        .collect();
     format!("({})", parts.join(", "))
 }
 
 /// Brings `var` to the axis order `want` by dimension name. Extra axes of length 1 (Capytaine
 /// keeps e.g. `g`, `rho`, `water_depth` as dimensions when they were swept) are dropped; any other
 /// difference is a [`BemError::Shape`].
-fn arrange(file: &Path, name: &str, var: Var, want: &[&str], expected: &str) -> Result<ArrayD<f64>, BemError> {
+fn arrange(
+    file: &Path,
+    name: &str,
+    var: Var,
+    want: &[&str],
+    expected: &str,
+) -> Result<ArrayD<f64>, BemError> {
     let found = describe_dims(&var);
-    let shape_err = || BemError::Shape { file: file.to_path_buf(), dataset: name.into(), expected: expected.into(), found: found.clone() };
+    let shape_err = || BemError::Shape {
+        file: file.to_path_buf(),
+        dataset: name.into(),
+        expected: expected.into(),
+        found: found.clone(),
+    };
     let Var { mut dims, mut data } = var;
     for k in (0..dims.len()).rev() {
         if !want.contains(&dims[k].as_str()) {
@@ -481,27 +646,54 @@ fn arrange(file: &Path, name: &str, var: Var, want: &[&str], expected: &str) -> 
     if dims.len() != want.len() {
         return Err(shape_err());
     }
-    let perm = want.iter().map(|w| dims.iter().position(|d| d == w)).collect::<Option<Vec<_>>>().ok_or_else(shape_err)?;
+    let perm = want
+        .iter()
+        .map(|w| dims.iter().position(|d| d == w))
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(shape_err)?;
     Ok(data.permuted_axes(IxDyn(&perm)))
 }
 
 /// Checks the lengths of an arranged array against the sizes the rest of the file implies.
-fn check_len(file: &Path, name: &str, a: &ArrayD<f64>, want: &[usize], expected: &str) -> Result<(), BemError> {
+fn check_len(
+    file: &Path,
+    name: &str,
+    a: &ArrayD<f64>,
+    want: &[usize],
+    expected: &str,
+) -> Result<(), BemError> {
     if a.shape() != want {
-        return Err(BemError::Shape { file: file.to_path_buf(), dataset: name.into(), expected: format!("{expected} with sizes {want:?}"), found: format!("{:?}", a.shape()) });
+        return Err(BemError::Shape {
+            file: file.to_path_buf(),
+            dataset: name.into(),
+            expected: format!("{expected} with sizes {want:?}"),
+            found: format!("{:?}", a.shape()),
+        });
     }
     Ok(())
 }
 
-fn require_numeric(file: &Path, src: &mut dyn NcSource, name: &str, expected: &str) -> Result<Var, BemError> {
-    src.numeric(name)?.ok_or_else(|| BemError::missing(file, name, expected))
+fn require_numeric(
+    file: &Path,
+    src: &mut dyn NcSource,
+    name: &str,
+    expected: &str,
+) -> Result<Var, BemError> {
+    src.numeric(name)?
+        .ok_or_else(|| BemError::missing(file, name, expected))
 }
 
 /// A scalar variable (size-1 axes allowed), `None` when absent.
 fn scalar(file: &Path, src: &mut dyn NcSource, name: &str) -> Result<Option<f64>, BemError> {
     match src.numeric(name)? {
         None => Ok(None),
-        Some(v) => Ok(Some(arrange(file, name, v, &[], "a scalar")?.iter().next().copied().unwrap_or(f64::NAN))),
+        Some(v) => Ok(Some(
+            arrange(file, name, v, &[], "a scalar")?
+                .iter()
+                .next()
+                .copied()
+                .unwrap_or(f64::NAN),
+        )),
     }
 }
 
@@ -532,27 +724,52 @@ fn frequency_dim(file: &Path, name: &str, v: &Var) -> Result<String, BemError> {
 /// where the problems were not solved, e.g. the lowest frequencies in finite depth), and the rest must be
 /// strictly increasing (strictly decreasing is taken reversed when the grid was defined by period or
 /// wavelength).
-fn frequency_grid(file: &Path, src: &mut dyn NcSource, dim: &str, n_file: usize, unsolved: impl Fn(usize) -> bool) -> Result<FreqGrid, BemError> {
+fn frequency_grid(
+    file: &Path,
+    src: &mut dyn NcSource,
+    dim: &str,
+    n_file: usize,
+    unsolved: impl Fn(usize) -> bool,
+) -> Result<FreqGrid, BemError> {
     let expected = format!("({dim}) float64, angular frequency in rad/s");
     let ov = require_numeric(file, src, "omega", &expected)?;
-    let w: Vec<f64> = arrange(file, "omega", ov, &[dim], &expected)?.iter().copied().collect();
+    let w: Vec<f64> = arrange(file, "omega", ov, &[dim], &expected)?
+        .iter()
+        .copied()
+        .collect();
     if w.len() != n_file {
-        return Err(BemError::Shape { file: file.to_path_buf(), dataset: "omega".into(), expected: format!("({dim}: {n_file}) like added_mass"), found: format!("({dim}: {})", w.len()) });
+        return Err(BemError::Shape {
+            file: file.to_path_buf(),
+            dataset: "omega".into(),
+            expected: format!("({dim}: {n_file}) like added_mass"),
+            found: format!("({dim}: {})", w.len()),
+        });
     }
     let mut finite = Vec::with_capacity(n_file);
     let mut inf = None;
     let mut zero = Vec::new();
     for (i, &x) in w.iter().enumerate() {
         if x.is_nan() {
-            return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "omega".into() });
+            return Err(BemError::NonFinite {
+                file: file.to_path_buf(),
+                dataset: "omega".into(),
+            });
         } else if x == f64::INFINITY {
             if inf.replace(i).is_some() {
-                return Err(BemError::invalid(file, "omega", "contains ω = ∞ more than once"));
+                return Err(BemError::invalid(
+                    file,
+                    "omega",
+                    "contains ω = ∞ more than once",
+                ));
             }
         } else if x == 0.0 {
             zero.push(i);
         } else if x < 0.0 || !x.is_finite() {
-            return Err(BemError::invalid(file, "omega", format!("element {i} = {x}: frequencies must be ≥ 0 (or +∞)")));
+            return Err(BemError::invalid(
+                file,
+                "omega",
+                format!("element {i} = {x}: frequencies must be ≥ 0 (or +∞)"),
+            ));
         } else {
             finite.push(i);
         }
@@ -563,11 +780,23 @@ fn frequency_grid(file: &Path, src: &mut dyn NcSource, dim: &str, n_file: usize,
         finite.reverse();
     }
     if let Some(k) = finite.windows(2).position(|p| w[p[1]] <= w[p[0]]) {
-        return Err(BemError::NotIncreasing { file: file.to_path_buf(), dataset: "omega".into(), index: finite[k + 1], prev: w[finite[k]], value: w[finite[k + 1]] });
+        return Err(BemError::NotIncreasing {
+            file: file.to_path_buf(),
+            dataset: "omega".into(),
+            index: finite[k + 1],
+            prev: w[finite[k]],
+            value: w[finite[k + 1]],
+        });
     }
     let (dead, index): (Vec<usize>, Vec<usize>) = finite.into_iter().partition(|&i| unsolved(i));
     let omega = index.iter().map(|&i| w[i]).collect();
-    Ok(FreqGrid { omega, index, inf, zero, unsolved: dead.iter().map(|&i| w[i]).collect() })
+    Ok(FreqGrid {
+        omega,
+        index,
+        inf,
+        zero,
+        unsolved: dead.iter().map(|&i| w[i]).collect(),
+    })
 }
 
 /// The bodies and, for each file dof index, its global dof index 6·body + dof.
@@ -586,7 +815,13 @@ fn split_label<'a>(label: &'a str, default_body: &'a str) -> (&'a str, &'a str) 
 
 /// Maps labels (`Heave` or `body__Heave`) to global dof indices, bodies in order of appearance
 /// (`order` fixes it when given), checking that every body has exactly the six rigid-body dofs.
-fn map_labels(file: &Path, name: &str, labels: &[String], default_body: &str, order: Option<&[String]>) -> Result<(Vec<String>, Vec<usize>), BemError> {
+fn map_labels(
+    file: &Path,
+    name: &str,
+    labels: &[String],
+    default_body: &str,
+    order: Option<&[String]>,
+) -> Result<(Vec<String>, Vec<usize>), BemError> {
     let mut bodies: Vec<String> = order.map(|o| o.to_vec()).unwrap_or_default();
     let mut seen: Vec<[Option<usize>; 6]> = vec![[None; 6]; bodies.len()];
     let mut map = Vec::with_capacity(labels.len());
@@ -611,18 +846,33 @@ fn map_labels(file: &Path, name: &str, labels: &[String], default_body: &str, or
             ));
         };
         if let Some(j) = seen[bi][di] {
-            return Err(BemError::invalid(file, name, format!("labels {:?} and {l:?} are the same dof of body {b:?}", labels[j])));
+            return Err(BemError::invalid(
+                file,
+                name,
+                format!(
+                    "labels {:?} and {l:?} are the same dof of body {b:?}",
+                    labels[j]
+                ),
+            ));
         }
         seen[bi][di] = Some(i);
         map.push(6 * bi + di);
     }
     for (bi, s) in seen.iter().enumerate() {
         if s.iter().any(|x| x.is_none()) {
-            let missing: Vec<&str> = DOF_NAMES.iter().zip(s).filter(|(_, x)| x.is_none()).map(|(n, _)| *n).collect();
+            let missing: Vec<&str> = DOF_NAMES
+                .iter()
+                .zip(s)
+                .filter(|(_, x)| x.is_none())
+                .map(|(n, _)| *n)
+                .collect();
             return Err(BemError::invalid(
                 file,
                 name,
-                format!("body {:?} lacks the dofs {missing:?}: each body needs exactly {DOF_NAMES:?}", bodies[bi]),
+                format!(
+                    "body {:?} lacks the dofs {missing:?}: each body needs exactly {DOF_NAMES:?}",
+                    bodies[bi]
+                ),
             ));
         }
     }
@@ -630,9 +880,20 @@ fn map_labels(file: &Path, name: &str, labels: &[String], default_body: &str, or
 }
 
 fn labels(file: &Path, src: &mut dyn NcSource, name: &str) -> Result<Vec<String>, BemError> {
-    let t = src.text(name)?.ok_or_else(|| BemError::missing(file, name, format!("({name}) strings such as \"Heave\" or \"body__Heave\"")))?;
+    let t = src.text(name)?.ok_or_else(|| {
+        BemError::missing(
+            file,
+            name,
+            format!("({name}) strings such as \"Heave\" or \"body__Heave\""),
+        )
+    })?;
     if t.dims.len() != 1 || t.dims[0] != name {
-        return Err(BemError::Shape { file: file.to_path_buf(), dataset: name.into(), expected: format!("({name}) strings"), found: format!("{:?}", t.dims) });
+        return Err(BemError::Shape {
+            file: file.to_path_buf(),
+            dataset: name.into(),
+            expected: format!("({name}) strings"),
+            found: format!("{:?}", t.dims),
+        });
     }
     Ok(t.values)
 }
@@ -641,12 +902,18 @@ fn dofs(file: &Path, src: &mut dyn NcSource) -> Result<Dofs, BemError> {
     let rad = labels(file, src, "radiating_dof")?;
     let inf = labels(file, src, "influenced_dof")?;
     let body_name = match src.text("body_name")? {
-        Some(t) if t.values.len() == 1 && !t.values[0].is_empty() && !t.values[0].contains('+') => t.values[0].clone(),
+        Some(t) if t.values.len() == 1 && !t.values[0].is_empty() && !t.values[0].contains('+') => {
+            t.values[0].clone()
+        }
         _ => "body1".to_string(),
     };
     let (bodies, radiating) = map_labels(file, "radiating_dof", &rad, &body_name, None)?;
     let (_, influenced) = map_labels(file, "influenced_dof", &inf, &body_name, Some(&bodies))?;
-    Ok(Dofs { bodies, radiating, influenced })
+    Ok(Dofs {
+        bodies,
+        radiating,
+        influenced,
+    })
 }
 
 /// Values of Capytaine's Nemoh-style `Hydrostatics*.dat`.
@@ -676,33 +943,64 @@ fn parse_hydrostatics(file: &Path, text: &str) -> Result<Hydrostatics, BemError>
                     xf.push(f);
                     xg.push(g);
                 }
-                _ => return Err(bad(format!("line {}: cannot read {line:?} as `XF = <number> - XG = <number>`", n + 1))),
+                _ => {
+                    return Err(bad(format!(
+                        "line {}: cannot read {line:?} as `XF = <number> - XG = <number>`",
+                        n + 1
+                    )))
+                }
             }
         } else if line.contains("Displacement") {
-            disp = Some(after(line, "Displacement").ok_or_else(|| bad(format!("line {}: cannot read {line:?} as `Displacement = <number>`", n + 1)))?);
+            disp = Some(after(line, "Displacement").ok_or_else(|| {
+                bad(format!(
+                    "line {}: cannot read {line:?} as `Displacement = <number>`",
+                    n + 1
+                ))
+            })?);
         }
     }
     if xf.len() != 3 {
-        return Err(bad(format!("expected 3 `XF = .. - XG = ..` lines (x, y, z), found {}", xf.len())));
+        return Err(bad(format!(
+            "expected 3 `XF = .. - XG = ..` lines (x, y, z), found {}",
+            xf.len()
+        )));
     }
     let displacement = disp.ok_or_else(|| bad("no `Displacement = ..` line".into()))?;
     if !(xf.iter().chain(&xg).all(|v| v.is_finite()) && displacement.is_finite()) {
-        return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "Hydrostatics".into() });
+        return Err(BemError::NonFinite {
+            file: file.to_path_buf(),
+            dataset: "Hydrostatics".into(),
+        });
     }
-    Ok(Hydrostatics { cb: [xf[0], xf[1], xf[2]], cg: [xg[0], xg[1], xg[2]], displacement })
+    Ok(Hydrostatics {
+        cb: [xf[0], xf[1], xf[2]],
+        cg: [xg[0], xg[1], xg[2]],
+        displacement,
+    })
 }
 
 /// Parses a Nemoh `KH*.dat` (6 rows of 6 numbers).
 fn parse_kh(file: &Path, text: &str) -> Result<Array2<f64>, BemError> {
     let vals: Vec<f64> = text
         .split_whitespace()
-        .map(|t| t.parse::<f64>().map_err(|_| BemError::invalid(file, "KH", format!("{t:?} is not a number"))))
+        .map(|t| {
+            t.parse::<f64>()
+                .map_err(|_| BemError::invalid(file, "KH", format!("{t:?} is not a number")))
+        })
         .collect::<Result<_, _>>()?;
     if vals.len() != 36 {
-        return Err(BemError::Shape { file: file.to_path_buf(), dataset: "KH".into(), expected: "6 × 6 numbers".into(), found: format!("{} numbers", vals.len()) });
+        return Err(BemError::Shape {
+            file: file.to_path_buf(),
+            dataset: "KH".into(),
+            expected: "6 × 6 numbers".into(),
+            found: format!("{} numbers", vals.len()),
+        });
     }
     if !vals.iter().all(|v| v.is_finite()) {
-        return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "KH".into() });
+        return Err(BemError::NonFinite {
+            file: file.to_path_buf(),
+            dataset: "KH".into(),
+        });
     }
     Ok(Array2::from_shape_vec((6, 6), vals).expect("36 values"))
 }
@@ -717,11 +1015,18 @@ fn sidecar_names(stem: &str, i: usize, n: usize) -> Vec<String> {
 }
 
 /// Finds and reads the first existing sidecar; `Ok(None)` with the names looked for when none is there.
-fn read_sidecar<T>(dir: &Path, names: &[String], parse: impl Fn(&Path, &str) -> Result<T, BemError>) -> Result<Result<(PathBuf, T), Vec<PathBuf>>, BemError> {
+fn read_sidecar<T>(
+    dir: &Path,
+    names: &[String],
+    parse: impl Fn(&Path, &str) -> Result<T, BemError>,
+) -> Result<Result<(PathBuf, T), Vec<PathBuf>>, BemError> {
     let candidates: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
     for p in &candidates {
         if p.is_file() {
-            let text = std::fs::read_to_string(p).map_err(|e| BemError::Open { file: p.clone(), reason: e.to_string() })?;
+            let text = std::fs::read_to_string(p).map_err(|e| BemError::Open {
+                file: p.clone(),
+                reason: e.to_string(),
+            })?;
             return Ok(Ok((p.clone(), parse(p, &text)?)));
         }
     }
@@ -729,7 +1034,10 @@ fn read_sidecar<T>(dir: &Path, names: &[String], parse: impl Fn(&Path, &str) -> 
 }
 
 fn show_paths(p: &[PathBuf]) -> String {
-    p.iter().map(|x| x.display().to_string()).collect::<Vec<_>>().join(" or ")
+    p.iter()
+        .map(|x| x.display().to_string())
+        .collect::<Vec<_>>()
+        .join(" or ")
 }
 
 /// Fills a (6N × 6N) global matrix from a file-indexed (influenced, radiating) matrix.
@@ -745,11 +1053,17 @@ fn to_global(a: &ndarray::ArrayViewD<f64>, d: &Dofs, n: usize) -> Array2<f64> {
 
 /// The order of x, y, z along `space_coordinate` (labels when the file has them).
 fn xyz_order(file: &Path, src: &mut dyn NcSource) -> Result<[usize; 3], BemError> {
-    let Some(t) = src.text("space_coordinate")? else { return Ok([0, 1, 2]) };
+    let Some(t) = src.text("space_coordinate")? else {
+        return Ok([0, 1, 2]);
+    };
     let p = |s: &str| t.values.iter().position(|v| v.eq_ignore_ascii_case(s));
     match (p("x"), p("y"), p("z")) {
         (Some(x), Some(y), Some(z)) if t.values.len() == 3 => Ok([x, y, z]),
-        _ => Err(BemError::invalid(file, "space_coordinate", format!("labels {:?}, expected [\"x\", \"y\", \"z\"]", t.values))),
+        _ => Err(BemError::invalid(
+            file,
+            "space_coordinate",
+            format!("labels {:?}, expected [\"x\", \"y\", \"z\"]", t.values),
+        )),
     }
 }
 
@@ -765,12 +1079,28 @@ struct PerBody<'a> {
 }
 
 impl PerBody<'_> {
-    fn rows(&self, src: &mut dyn NcSource, name: &str, points: bool) -> Result<Vec<Option<Vec<f64>>>, BemError> {
+    fn rows(
+        &self,
+        src: &mut dyn NcSource,
+        name: &str,
+        points: bool,
+    ) -> Result<Vec<Option<Vec<f64>>>, BemError> {
         let nb = self.bodies.len();
-        let Some(v) = src.numeric(name)? else { return Ok(vec![None; nb]) };
-        let expected = if points { "(body, space_coordinate) float64" } else { "(body) float64" };
+        let Some(v) = src.numeric(name)? else {
+            return Ok(vec![None; nb]);
+        };
+        let expected = if points {
+            "(body, space_coordinate) float64"
+        } else {
+            "(body) float64"
+        };
         let found = describe_dims(&v);
-        let shape_err = || BemError::Shape { file: self.file.to_path_buf(), dataset: name.into(), expected: format!("{expected} for {nb} bodies"), found: found.clone() };
+        let shape_err = || BemError::Shape {
+            file: self.file.to_path_buf(),
+            dataset: name.into(),
+            expected: format!("{expected} for {nb} bodies"),
+            found: found.clone(),
+        };
         let has_body = v.dims.iter().any(|x| x == "body");
         let want: &[&str] = match (has_body, points) {
             (true, true) => &["body", "space_coordinate"],
@@ -799,18 +1129,38 @@ impl PerBody<'_> {
                 _ if rows == nb => Some(b),
                 _ => return Err(shape_err()),
             };
-            out.push(r.map(|r| a.index_axis(Axis(0), r).iter().copied().collect::<Vec<f64>>()).filter(|v| v.iter().all(|x| x.is_finite())));
+            out.push(
+                r.map(|r| {
+                    a.index_axis(Axis(0), r)
+                        .iter()
+                        .copied()
+                        .collect::<Vec<f64>>()
+                })
+                .filter(|v| v.iter().all(|x| x.is_finite())),
+            );
         }
         Ok(out)
     }
 
-    fn points(&self, src: &mut dyn NcSource, name: &str) -> Result<Vec<Option<[f64; 3]>>, BemError> {
+    fn points(
+        &self,
+        src: &mut dyn NcSource,
+        name: &str,
+    ) -> Result<Vec<Option<[f64; 3]>>, BemError> {
         let [x, y, z] = self.xyz;
-        Ok(self.rows(src, name, true)?.into_iter().map(|r| r.map(|v| [v[x], v[y], v[z]])).collect())
+        Ok(self
+            .rows(src, name, true)?
+            .into_iter()
+            .map(|r| r.map(|v| [v[x], v[y], v[z]]))
+            .collect())
     }
 
     fn scalars(&self, src: &mut dyn NcSource, name: &str) -> Result<Vec<Option<f64>>, BemError> {
-        Ok(self.rows(src, name, false)?.into_iter().map(|r| r.map(|v| v[0])).collect())
+        Ok(self
+            .rows(src, name, false)?
+            .into_iter()
+            .map(|r| r.map(|v| v[0]))
+            .collect())
     }
 }
 
@@ -828,50 +1178,108 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
     let (n_rad, n_inf) = (d.radiating.len(), d.influenced.len());
     let n_file = am_var.data.shape()[am_var.dims.iter().position(|x| x == fdim).unwrap_or(0)];
     let radiation = |name: &str, var: Var| -> Result<ArrayD<f64>, BemError> {
-        let a = arrange(file, name, var, &[fdim, "influenced_dof", "radiating_dof"], EXPECT_RADIATION)?;
+        let a = arrange(
+            file,
+            name,
+            var,
+            &[fdim, "influenced_dof", "radiating_dof"],
+            EXPECT_RADIATION,
+        )?;
         check_len(file, name, &a, &[n_file, n_inf, n_rad], EXPECT_RADIATION)?;
         Ok(a)
     };
     let am = radiation("added_mass", am_var)?;
-    let rd = radiation("radiation_damping", require_numeric(file, src, "radiation_damping", EXPECT_RADIATION)?)?;
+    let rd = radiation(
+        "radiation_damping",
+        require_numeric(file, src, "radiation_damping", EXPECT_RADIATION)?,
+    )?;
 
     let exc_var = match src.numeric("excitation_force")? {
         Some(v) => v,
-        None => match (src.numeric("diffraction_force")?, src.numeric("Froude_Krylov_force")?) {
+        None => match (
+            src.numeric("diffraction_force")?,
+            src.numeric("Froude_Krylov_force")?,
+        ) {
             (Some(df), Some(fk)) if df.dims == fk.dims && df.data.shape() == fk.data.shape() => {
-                warnings.push(format!("{}: no `excitation_force`; used diffraction_force + Froude_Krylov_force", file.display()));
-                Var { dims: df.dims, data: df.data + fk.data }
+                warnings.push(format!(
+                    "{}: no `excitation_force`; used diffraction_force + Froude_Krylov_force",
+                    file.display()
+                ));
+                Var {
+                    dims: df.dims,
+                    data: df.data + fk.data,
+                }
             }
-            _ => return Err(BemError::missing(file, "excitation_force", EXPECT_EXCITATION)),
+            _ => {
+                return Err(BemError::missing(
+                    file,
+                    "excitation_force",
+                    EXPECT_EXCITATION,
+                ))
+            }
         },
     };
     let hv = require_numeric(file, src, "wave_direction", "(wave_direction) float64, rad")?;
-    let headings: Vec<f64> = arrange(file, "wave_direction", hv, &["wave_direction"], "(wave_direction) float64, rad")?.iter().copied().collect();
+    let headings: Vec<f64> = arrange(
+        file,
+        "wave_direction",
+        hv,
+        &["wave_direction"],
+        "(wave_direction) float64, rad",
+    )?
+    .iter()
+    .copied()
+    .collect();
     if !headings.iter().all(|v| v.is_finite()) {
-        return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "wave_direction".into() });
+        return Err(BemError::NonFinite {
+            file: file.to_path_buf(),
+            dataset: "wave_direction".into(),
+        });
     }
     let (re, im) = match src.text("complex")? {
         Some(t) => {
             let p = |s: &str| t.values.iter().position(|v| v.eq_ignore_ascii_case(s));
             match (p("re"), p("im")) {
                 (Some(r), Some(i)) if t.values.len() == 2 => (r, i),
-                _ => return Err(BemError::invalid(file, "complex", format!("labels {:?}, expected [\"re\", \"im\"]", t.values))),
+                _ => {
+                    return Err(BemError::invalid(
+                        file,
+                        "complex",
+                        format!("labels {:?}, expected [\"re\", \"im\"]", t.values),
+                    ))
+                }
             }
         }
         None => (0, 1),
     };
-    let ex = arrange(file, "excitation_force", exc_var, &["complex", fdim, "wave_direction", "influenced_dof"], EXPECT_EXCITATION)?;
-    check_len(file, "excitation_force", &ex, &[2, n_file, headings.len(), n_inf], EXPECT_EXCITATION)?;
+    let ex = arrange(
+        file,
+        "excitation_force",
+        exc_var,
+        &["complex", fdim, "wave_direction", "influenced_dof"],
+        EXPECT_EXCITATION,
+    )?;
+    check_len(
+        file,
+        "excitation_force",
+        &ex,
+        &[2, n_file, headings.len(), n_inf],
+        EXPECT_EXCITATION,
+    )?;
 
     // -- the frequency grid; a frequency whose radiation results are all NaN was not solved (the
     //    Capytaine 2.3.1 reference files have such rows at their lowest frequencies in finite
     //    depth, with the diffraction part NaN too) and is dropped with the excitation there
     let all_nan = |a: ndarray::ArrayViewD<f64>| a.iter().all(|v| v.is_nan());
-    let unsolved = |i: usize| all_nan(am.index_axis(Axis(0), i)) && all_nan(rd.index_axis(Axis(0), i));
+    let unsolved =
+        |i: usize| all_nan(am.index_axis(Axis(0), i)) && all_nan(rd.index_axis(Axis(0), i));
     let grid = frequency_grid(file, src, fdim, n_file, unsolved)?;
     let nw = grid.omega.len();
     if !grid.zero.is_empty() {
-        warnings.push(format!("{}: dropped the ω = 0 entry of `omega` (not used by the time-domain model)", file.display()));
+        warnings.push(format!(
+            "{}: dropped the ω = 0 entry of `omega` (not used by the time-domain model)",
+            file.display()
+        ));
     }
     if !grid.unsolved.is_empty() {
         warnings.push(format!(
@@ -888,7 +1296,10 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
         for (k, &fi) in grid.index.iter().enumerate() {
             let m = to_global(&a.index_axis(Axis(0), fi), &d, n);
             if !m.iter().all(|v| v.is_finite()) {
-                return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: name.into() });
+                return Err(BemError::NonFinite {
+                    file: file.to_path_buf(),
+                    dataset: name.into(),
+                });
             }
             out.index_axis_mut(Axis(0), k).assign(&m);
         }
@@ -898,18 +1309,27 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
     let radiation_damping = on_grid("radiation_damping", &rd)?;
     let inf_solved = grid.inf.filter(|&fi| !all_nan(am.index_axis(Axis(0), fi)));
     if grid.inf.is_some() && inf_solved.is_none() {
-        warnings.push(format!("{}: the ω = ∞ entry of added_mass is all NaN (not solved); ignored", file.display()));
+        warnings.push(format!(
+            "{}: the ω = ∞ entry of added_mass is all NaN (not solved); ignored",
+            file.display()
+        ));
     }
     let added_mass_inf = match inf_solved {
         Some(fi) => {
             let a = to_global(&am.index_axis(Axis(0), fi), &d, n);
             if !a.iter().all(|v| v.is_finite()) {
-                return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "added_mass (at omega = inf)".into() });
+                return Err(BemError::NonFinite {
+                    file: file.to_path_buf(),
+                    dataset: "added_mass (at omega = inf)".into(),
+                });
             }
             a
         }
         None => {
-            warnings.push(format!("{}: A∞ estimated from A(ω), B(ω) by Ogilvie's relation (no ω = ∞ in file)", file.display()));
+            warnings.push(format!(
+                "{}: A∞ estimated from A(ω), B(ω) by Ogilvie's relation (no ω = ∞ in file)",
+                file.display()
+            ));
             irf::estimate_added_mass_inf(&grid.omega, &added_mass, &radiation_damping)
         }
     };
@@ -921,7 +1341,10 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
             for (i, &gi) in d.influenced.iter().enumerate() {
                 let (x, y) = (ex[[re, fi, h, i]], ex[[im, fi, h, i]]);
                 if !(x.is_finite() && y.is_finite()) {
-                    return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "excitation_force".into() });
+                    return Err(BemError::NonFinite {
+                        file: file.to_path_buf(),
+                        dataset: "excitation_force".into(),
+                    });
                 }
                 excitation[[gi, h, k]] = Complex64::new(x, -y);
             }
@@ -939,16 +1362,28 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
     let rho = match scalar(file, src, "rho")? {
         Some(v) => v,
         None => {
-            warnings.push(format!("{}: no `rho`; assumed ρ = 1000 kg/m³", file.display()));
+            warnings.push(format!(
+                "{}: no `rho`; assumed ρ = 1000 kg/m³",
+                file.display()
+            ));
             1000.0
         }
     };
     let water_depth = match scalar(file, src, "water_depth")? {
         Some(h) if h == f64::INFINITY => None,
         Some(h) if h.is_finite() && h > 0.0 => Some(h),
-        Some(h) => return Err(BemError::invalid(file, "water_depth", format!("{h} is not a positive depth or +inf"))),
+        Some(h) => {
+            return Err(BemError::invalid(
+                file,
+                "water_depth",
+                format!("{h} is not a positive depth or +inf"),
+            ))
+        }
         None => {
-            warnings.push(format!("{}: no `water_depth`; assumed infinite depth", file.display()));
+            warnings.push(format!(
+                "{}: no `water_depth`; assumed infinite depth",
+                file.display()
+            ));
             None
         }
     };
@@ -962,11 +1397,20 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
     let k_nc = match src.numeric("hydrostatic_stiffness")? {
         Some(v) => {
             let expected = "(influenced_dof, radiating_dof) float64";
-            let a = arrange(file, "hydrostatic_stiffness", v, &["influenced_dof", "radiating_dof"], expected)?;
+            let a = arrange(
+                file,
+                "hydrostatic_stiffness",
+                v,
+                &["influenced_dof", "radiating_dof"],
+                expected,
+            )?;
             check_len(file, "hydrostatic_stiffness", &a, &[n_inf, n_rad], expected)?;
             let k = to_global(&a.view(), &d, n);
             if !k.iter().all(|v| v.is_finite()) {
-                return Err(BemError::NonFinite { file: file.to_path_buf(), dataset: "hydrostatic_stiffness".into() });
+                return Err(BemError::NonFinite {
+                    file: file.to_path_buf(),
+                    dataset: "hydrostatic_stiffness".into(),
+                });
             }
             Some(k)
         }
@@ -974,7 +1418,10 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
     };
     if let Some(k) = &k_nc {
         let scale = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let off = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).filter(|(i, j)| i / 6 != j / 6).fold(0.0f64, |m, (i, j)| m.max(k[[i, j]].abs()));
+        let off = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .filter(|(i, j)| i / 6 != j / 6)
+            .fold(0.0f64, |m, (i, j)| m.max(k[[i, j]].abs()));
         if off > 1e-9 * scale {
             warnings.push(format!("{}: hydrostatic_stiffness has body-to-body terms (max |K| = {off:.3e}); only the diagonal 6×6 blocks are used", file.display()));
         }
@@ -987,20 +1434,35 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
         _ => None,
     };
     let xyz = xyz_order(file, src)?;
-    let ctx = PerBody { file, bodies: &d.bodies, labels: &body_labels, xyz };
+    let ctx = PerBody {
+        file,
+        bodies: &d.bodies,
+        labels: &body_labels,
+        xyz,
+    };
     let rotation_center = ctx.points(src, "rotation_center")?;
     let center_of_mass = ctx.points(src, "center_of_mass")?;
     let center_of_buoyancy = ctx.points(src, "center_of_buoyancy")?;
     let disp_mass = ctx.scalars(src, "disp_mass")?;
     let mut bodies = Vec::with_capacity(nb);
     for (b, name) in d.bodies.iter().enumerate() {
-        let hs = read_sidecar(&dir, &sidecar_names("Hydrostatics", b, nb), parse_hydrostatics)?;
+        let hs = read_sidecar(
+            &dir,
+            &sidecar_names("Hydrostatics", b, nb),
+            parse_hydrostatics,
+        )?;
         let kh = read_sidecar(&dir, &sidecar_names("KH", b, nb), parse_kh)?;
-        let block = |k: &Array2<f64>| k.slice(ndarray::s![6 * b..6 * b + 6, 6 * b..6 * b + 6]).to_owned();
+        let block = |k: &Array2<f64>| {
+            k.slice(ndarray::s![6 * b..6 * b + 6, 6 * b..6 * b + 6])
+                .to_owned()
+        };
         let k_hs = match (&k_nc, &kh) {
             (Some(k), Ok((kp, kf))) => {
                 let kb = block(k);
-                let scale = kb.iter().chain(kf.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
+                let scale = kb
+                    .iter()
+                    .chain(kf.iter())
+                    .fold(0.0f64, |m, v| m.max(v.abs()));
                 let diff = (&kb - kf).iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 if diff > 1e-3 * scale {
                     warnings.push(format!(
@@ -1013,19 +1475,29 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
             }
             (Some(k), Err(_)) => block(k),
             (None, Ok((kp, kf))) => {
-                warnings.push(format!("{}: no `hydrostatic_stiffness`; body {name:?} uses {}", file.display(), kp.display()));
+                warnings.push(format!(
+                    "{}: no `hydrostatic_stiffness`; body {name:?} uses {}",
+                    file.display(),
+                    kp.display()
+                ));
                 kf.clone()
             }
             (None, Err(looked)) => {
                 return Err(BemError::missing(
                     file,
                     "hydrostatic_stiffness",
-                    format!("(influenced_dof, radiating_dof) float64, or a sidecar {}", show_paths(looked)),
+                    format!(
+                        "(influenced_dof, radiating_dof) float64, or a sidecar {}",
+                        show_paths(looked)
+                    ),
                 ));
             }
         };
         if k_hs.iter().all(|v| *v == 0.0) {
-            warnings.push(format!("{}: body {name:?}: hydrostatic stiffness is all zeros (no restoring force)", file.display()));
+            warnings.push(format!(
+                "{}: body {name:?}: hydrostatic stiffness is all zeros (no restoring force)",
+                file.display()
+            ));
         }
 
         let (hs_path, hs, looked) = match hs {
@@ -1045,11 +1517,21 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
             }
         }
         let cb = center_of_buoyancy[b].or(hs.as_ref().map(|h| h.cb));
-        let volume = disp_mass[b].map(|m| m / rho).or(hs.as_ref().map(|h| h.displacement));
+        let volume = disp_mass[b]
+            .map(|m| m / rho)
+            .or(hs.as_ref().map(|h| h.displacement));
         if reference.is_none() || volume.is_none() {
             let mass = src.numeric("inertia_matrix")?.and_then(|v| {
-                let a = arrange(file, "inertia_matrix", v, &["influenced_dof", "radiating_dof"], "").ok()?;
-                (a.shape() == [n_inf, n_rad]).then(|| to_global(&a.view(), &d, n)[[6 * b + 2, 6 * b + 2]])
+                let a = arrange(
+                    file,
+                    "inertia_matrix",
+                    v,
+                    &["influenced_dof", "radiating_dof"],
+                    "",
+                )
+                .ok()?;
+                (a.shape() == [n_inf, n_rad])
+                    .then(|| to_global(&a.view(), &d, n)[[6 * b + 2, 6 * b + 2]])
             });
             let hint = match mass {
                 Some(m) if volume.is_none() && m.is_finite() && m > 0.0 => {
@@ -1083,7 +1565,13 @@ fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
             ));
         }
         let (cg, disp_vol) = (reference.unwrap_or([0.0; 3]), volume.unwrap_or(0.0));
-        bodies.push(BemBody { name: name.clone(), cg, cb, disp_vol, k_hs });
+        bodies.push(BemBody {
+            name: name.clone(),
+            cg,
+            cb,
+            disp_vol,
+            k_hs,
+        });
     }
 
     let data = BemData {
@@ -1121,22 +1609,33 @@ mod tests {
         let t = "XF =  0.0000 - XG =  0.0000\nXF =  0.0000 - XG =  0.0000\nXF =-10.1500 - XG =-10.9000\nDisplacement = 4.870800E+01";
         let h = parse_hydrostatics(Path::new("H.dat"), t).unwrap();
         assert_eq!((h.cb[2], h.cg[2], h.displacement), (-10.15, -10.9, 48.708));
-        let e = parse_hydrostatics(Path::new("H.dat"), "XF = 1 - XG = 2").unwrap_err().to_string();
+        let e = parse_hydrostatics(Path::new("H.dat"), "XF = 1 - XG = 2")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("H.dat") && e.contains("3"), "{e}");
     }
 
     #[test]
     fn test_capytaine_labels() {
-        let l: Vec<String> = ["b__Heave", "a__Surge", "a__Sway", "a__Heave", "a__Roll", "a__Pitch", "a__Yaw", "b__Surge", "b__Sway", "b__Roll", "b__Pitch", "b__Yaw"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        let (bodies, map) = map_labels(Path::new("x.nc"), "radiating_dof", &l, "body1", None).unwrap();
+        let l: Vec<String> = [
+            "b__Heave", "a__Surge", "a__Sway", "a__Heave", "a__Roll", "a__Pitch", "a__Yaw",
+            "b__Surge", "b__Sway", "b__Roll", "b__Pitch", "b__Yaw",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let (bodies, map) =
+            map_labels(Path::new("x.nc"), "radiating_dof", &l, "body1", None).unwrap();
         assert_eq!(bodies, ["b", "a"]);
         assert_eq!(map[0], 2);
         assert_eq!(map[1], 6);
-        let bad: Vec<String> = ["Surge", "Sway", "Heave", "Roll", "Pitch"].iter().map(|s| s.to_string()).collect();
-        let e = map_labels(Path::new("x.nc"), "radiating_dof", &bad, "body1", None).unwrap_err().to_string();
+        let bad: Vec<String> = ["Surge", "Sway", "Heave", "Roll", "Pitch"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let e = map_labels(Path::new("x.nc"), "radiating_dof", &bad, "body1", None)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("Yaw") && e.contains("radiating_dof"), "{e}");
     }
 }

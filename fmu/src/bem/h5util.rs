@@ -29,16 +29,25 @@ impl Num {
 impl H5 {
     pub fn open(path: &Path) -> Result<Self, BemError> {
         if !path.exists() {
-            return Err(BemError::Open { file: path.to_path_buf(), reason: "no such file".into() });
+            return Err(BemError::Open {
+                file: path.to_path_buf(),
+                reason: "no such file".into(),
+            });
         }
         // HDF5's core driver: the file is read into memory in one go at open (coefficient files
         // are at most tens of MB) instead of ~100 small preads, one per dataset piece; read-only,
         // so nothing is written back
-        let file = hdf5::File::with_options().with_fapl(|p| p.core_filebacked(false)).open(path).map_err(|e| BemError::Open {
-            file: path.to_path_buf(),
-            reason: format!("not a readable HDF5 file ({e})"),
-        })?;
-        Ok(H5 { file, path: path.to_path_buf() })
+        let file = hdf5::File::with_options()
+            .with_fapl(|p| p.core_filebacked(false))
+            .open(path)
+            .map_err(|e| BemError::Open {
+                file: path.to_path_buf(),
+                reason: format!("not a readable HDF5 file ({e})"),
+            })?;
+        Ok(H5 {
+            file,
+            path: path.to_path_buf(),
+        })
     }
 
     pub fn has(&self, name: &str) -> bool {
@@ -60,7 +69,9 @@ impl H5 {
         if !self.has(name) {
             return Err(BemError::missing(&self.path, name, expected));
         }
-        self.file.dataset(name).map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
+        self.file
+            .dataset(name)
+            .map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
     }
 
     /// Reads a numeric dataset (any integer or float type is converted to f64).
@@ -82,9 +93,15 @@ impl H5 {
             .unwrap_or(false);
         if is_str {
             let text = self.string(name, expected).unwrap_or_default();
-            return Err(BemError::invalid(&self.path, name, format!("holds the text {text:?}, expected {expected}")));
+            return Err(BemError::invalid(
+                &self.path,
+                name,
+                format!("holds the text {text:?}, expected {expected}"),
+            ));
         }
-        let data = ds.read_raw::<f64>().map_err(|e| BemError::read(&self.path, name, e))?;
+        let data = ds
+            .read_raw::<f64>()
+            .map_err(|e| BemError::read(&self.path, name, e))?;
         Ok(Num { shape, data })
     }
 
@@ -92,7 +109,10 @@ impl H5 {
     pub fn finite(&self, name: &str, expected: &str) -> Result<Num, BemError> {
         let n = self.num(name, expected)?;
         if n.data.iter().any(|v| !v.is_finite()) {
-            return Err(BemError::NonFinite { file: self.path.clone(), dataset: name.into() });
+            return Err(BemError::NonFinite {
+                file: self.path.clone(),
+                dataset: name.into(),
+            });
         }
         Ok(n)
     }
@@ -148,7 +168,11 @@ impl H5 {
                 return Ok(s.as_str().trim_end_matches('\0').trim().to_string());
             }
         }
-        Err(BemError::invalid(&self.path, name, format!("cannot be read as text, expected {expected}")))
+        Err(BemError::invalid(
+            &self.path,
+            name,
+            format!("cannot be read as text, expected {expected}"),
+        ))
     }
 
     /// True when the dataset holds text.
@@ -170,7 +194,12 @@ impl H5 {
     }
 
     pub fn shape_err(&self, name: &str, expected: &str, found: &[usize]) -> BemError {
-        BemError::Shape { file: self.path.clone(), dataset: name.into(), expected: expected.into(), found: format!("{found:?}") }
+        BemError::Shape {
+            file: self.path.clone(),
+            dataset: name.into(),
+            expected: expected.into(),
+            found: format!("{found:?}"),
+        }
     }
 }
 
@@ -189,15 +218,28 @@ fn fixed_string(ds: &hdf5::Dataset) -> Option<String> {
                 return None;
             }
             let size = h5t::H5Tget_size(tid);
-            let fixed = h5t::H5Tget_class(tid) == h5t::H5T_class_t::H5T_STRING && h5t::H5Tis_variable_str(tid) == 0 && size > 0;
+            let fixed = h5t::H5Tget_class(tid) == h5t::H5T_class_t::H5T_STRING
+                && h5t::H5Tis_variable_str(tid) == 0
+                && size > 0;
             let sid = h5d::H5Dget_space(ds.id());
-            let n = if sid >= 0 { h5s::H5Sget_simple_extent_npoints(sid) } else { -1 };
+            let n = if sid >= 0 {
+                h5s::H5Sget_simple_extent_npoints(sid)
+            } else {
+                -1
+            };
             if sid >= 0 {
                 h5s::H5Sclose(sid);
             }
             let out = if fixed && n >= 1 {
                 let mut buf = vec![0u8; size * n as usize];
-                let r = h5d::H5Dread(ds.id(), tid, h5s::H5S_ALL, h5s::H5S_ALL, h5p::H5P_DEFAULT, buf.as_mut_ptr().cast());
+                let r = h5d::H5Dread(
+                    ds.id(),
+                    tid,
+                    h5s::H5S_ALL,
+                    h5s::H5S_ALL,
+                    h5p::H5P_DEFAULT,
+                    buf.as_mut_ptr().cast(),
+                );
                 (r >= 0).then(|| {
                     let first = &buf[..size];
                     let end = first.iter().position(|&b| b == 0).unwrap_or(size);
@@ -221,23 +263,63 @@ mod tests {
     /// conversion-free path (scalar and 1-element arrays, NUL padding); a number is not text.
     #[test]
     fn test_h5util_string_types() {
-        let path = std::env::temp_dir().join(format!("hydrofmu-h5util-strings-{}.h5", std::process::id()));
+        let path =
+            std::env::temp_dir().join(format!("hydrofmu-h5util-strings-{}.h5", std::process::id()));
         {
             let f = hdf5::File::create(&path).unwrap();
-            f.new_dataset::<FixedAscii<16>>().shape(()).create("fa").unwrap().write_scalar(&FixedAscii::<16>::from_ascii(b"Capytaine").unwrap()).unwrap();
-            f.new_dataset::<FixedAscii<8>>().shape(1).create("fa1").unwrap().write_raw(&[FixedAscii::<8>::from_ascii(b"sphere").unwrap()]).unwrap();
-            f.new_dataset::<FixedUnicode<12>>().shape(()).create("fu").unwrap().write_scalar(&"infinite".parse::<FixedUnicode<12>>().unwrap()).unwrap();
-            f.new_dataset::<VarLenUnicode>().shape(()).create("vu").unwrap().write_scalar(&"WAMIT".parse::<VarLenUnicode>().unwrap()).unwrap();
-            f.new_dataset::<VarLenAscii>().shape(()).create("va").unwrap().write_scalar(&VarLenAscii::from_ascii(b"NEMOH").unwrap()).unwrap();
-            f.new_dataset::<f64>().shape(()).create("x").unwrap().write_scalar(&1.5).unwrap();
+            f.new_dataset::<FixedAscii<16>>()
+                .shape(())
+                .create("fa")
+                .unwrap()
+                .write_scalar(&FixedAscii::<16>::from_ascii(b"Capytaine").unwrap())
+                .unwrap();
+            f.new_dataset::<FixedAscii<8>>()
+                .shape(1)
+                .create("fa1")
+                .unwrap()
+                .write_raw(&[FixedAscii::<8>::from_ascii(b"sphere").unwrap()])
+                .unwrap();
+            f.new_dataset::<FixedUnicode<12>>()
+                .shape(())
+                .create("fu")
+                .unwrap()
+                .write_scalar(&"infinite".parse::<FixedUnicode<12>>().unwrap())
+                .unwrap();
+            f.new_dataset::<VarLenUnicode>()
+                .shape(())
+                .create("vu")
+                .unwrap()
+                .write_scalar(&"WAMIT".parse::<VarLenUnicode>().unwrap())
+                .unwrap();
+            f.new_dataset::<VarLenAscii>()
+                .shape(())
+                .create("va")
+                .unwrap()
+                .write_scalar(&VarLenAscii::from_ascii(b"NEMOH").unwrap())
+                .unwrap();
+            f.new_dataset::<f64>()
+                .shape(())
+                .create("x")
+                .unwrap()
+                .write_scalar(&1.5)
+                .unwrap();
         }
         let h = H5::open(&path).unwrap();
-        for (name, text) in [("fa", "Capytaine"), ("fa1", "sphere"), ("fu", "infinite"), ("vu", "WAMIT"), ("va", "NEMOH")] {
+        for (name, text) in [
+            ("fa", "Capytaine"),
+            ("fa1", "sphere"),
+            ("fu", "infinite"),
+            ("vu", "WAMIT"),
+            ("va", "NEMOH"),
+        ] {
             assert_eq!(h.string(name, "text").unwrap(), text, "{name}");
             assert!(h.is_text(name), "{name}");
         }
         assert!(fixed_string(&h.file.dataset("fa").unwrap()).is_some());
-        assert!(fixed_string(&h.file.dataset("vu").unwrap()).is_none(), "variable-length: the typed path");
+        assert!(
+            fixed_string(&h.file.dataset("vu").unwrap()).is_none(),
+            "variable-length: the typed path"
+        );
         assert!(fixed_string(&h.file.dataset("x").unwrap()).is_none());
         assert!(h.string("x", "text").is_err());
         drop(h);

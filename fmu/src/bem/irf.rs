@@ -30,7 +30,12 @@ pub struct IrfOptions {
 
 impl Default for IrfOptions {
     fn default() -> Self {
-        IrfOptions { radiation_duration: 20.0, radiation_dt: 0.01, excitation_half_duration: 30.0, excitation_dt: 0.05 }
+        IrfOptions {
+            radiation_duration: 20.0,
+            radiation_dt: 0.01,
+            excitation_half_duration: 30.0,
+            excitation_dt: 0.05,
+        }
     }
 }
 
@@ -47,7 +52,9 @@ impl IrfOptions {
                 return Err(format!("irf.{name} must be finite and > 0, got {v}"));
             }
         }
-        if self.radiation_dt > self.radiation_duration || self.excitation_dt > self.excitation_half_duration {
+        if self.radiation_dt > self.radiation_duration
+            || self.excitation_dt > self.excitation_half_duration
+        {
             return Err("irf step must not exceed the irf duration".into());
         }
         Ok(())
@@ -126,7 +133,10 @@ pub const UNDECAYED_FRACTION: f64 = 0.05;
 impl RadiationIrf {
     /// The kernel a run uses: computed with `opts` when given (validated first), else the
     /// file's own, else computed with [`IrfOptions::default`]. Borrowed when it is the file's.
-    pub fn resolve<'a>(data: &'a BemData, opts: Option<&IrfOptions>) -> Result<std::borrow::Cow<'a, RadiationIrf>, String> {
+    pub fn resolve<'a>(
+        data: &'a BemData,
+        opts: Option<&IrfOptions>,
+    ) -> Result<std::borrow::Cow<'a, RadiationIrf>, String> {
         use std::borrow::Cow;
         Ok(match (opts, &data.radiation_irf) {
             (Some(o), _) => {
@@ -152,8 +162,12 @@ impl RadiationIrf {
         let n = self.k.shape()[1];
         (0..n)
             .filter_map(|i| {
-                let peak = (0..nt).map(|m| self.k[[m, i, i]].abs()).fold(0.0f64, f64::max);
-                let tail = (from..nt).map(|m| self.k[[m, i, i]].abs()).fold(0.0f64, f64::max);
+                let peak = (0..nt)
+                    .map(|m| self.k[[m, i, i]].abs())
+                    .fold(0.0f64, f64::max);
+                let tail = (from..nt)
+                    .map(|m| self.k[[m, i, i]].abs())
+                    .fold(0.0f64, f64::max);
                 (peak > 0.0 && tail > UNDECAYED_FRACTION * peak).then_some((i, tail / peak))
             })
             .collect()
@@ -185,12 +199,29 @@ impl RadiationIrf {
                 if f.iter().all(|v| *v == 0.0) {
                     continue;
                 }
-                let slope = |q: usize| if q < nw - 1 { (f[q + 1] - f[q]) / (w[q + 1] - w[q]) } else { 0.0 };
-                let d: Vec<f64> = (0..nw).map(|q| if q == 0 { -slope(0) } else { slope(q - 1) - slope(q) }).collect();
+                let slope = |q: usize| {
+                    if q < nw - 1 {
+                        (f[q + 1] - f[q]) / (w[q + 1] - w[q])
+                    } else {
+                        0.0
+                    }
+                };
+                let d: Vec<f64> = (0..nw)
+                    .map(|q| {
+                        if q == 0 {
+                            -slope(0)
+                        } else {
+                            slope(q - 1) - slope(q)
+                        }
+                    })
+                    .collect();
                 pairs.push((i, j, f, d));
             }
         }
-        let h_min = w.windows(2).map(|p| p[1] - p[0]).fold(f64::INFINITY, f64::min);
+        let h_min = w
+            .windows(2)
+            .map(|p| p[1] - p[0])
+            .fold(f64::INFINITY, f64::min);
         let mut cos_w = vec![0.0; nw];
         for (m, &tm) in t.iter().enumerate() {
             if nw < 2 || !(tm * h_min >= 1e-3) {
@@ -213,7 +244,12 @@ impl RadiationIrf {
     }
 
     /// Checks the grid (uniform from 0, ≥ 2 samples) and the shape against `n_dof`.
-    pub fn validate(&self, file: &std::path::Path, dataset: &str, n_dof: usize) -> Result<(), BemError> {
+    pub fn validate(
+        &self,
+        file: &std::path::Path,
+        dataset: &str,
+        n_dof: usize,
+    ) -> Result<(), BemError> {
         check_uniform(file, dataset, &self.t, Some(0.0))?;
         let s = self.k.shape();
         if s != [self.t.len(), n_dof, n_dof] {
@@ -288,12 +324,23 @@ impl RadiationIrf {
                         k[[mm, i, j]] = sample(base, i, j);
                         continue;
                     }
-                    let (p0, p1, p2, p3) = (sample(base - 1, i, j), sample(base, i, j), sample(base + 1, i, j), sample(base + 2, i, j));
-                    k[[mm, i, j]] = -s * (s - 1.0) * (s - 2.0) / 6.0 * p0 + (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0 * p1 - (s + 1.0) * s * (s - 2.0) / 2.0 * p2 + (s + 1.0) * s * (s - 1.0) / 6.0 * p3;
+                    let (p0, p1, p2, p3) = (
+                        sample(base - 1, i, j),
+                        sample(base, i, j),
+                        sample(base + 1, i, j),
+                        sample(base + 2, i, j),
+                    );
+                    k[[mm, i, j]] = -s * (s - 1.0) * (s - 2.0) / 6.0 * p0
+                        + (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0 * p1
+                        - (s + 1.0) * s * (s - 2.0) / 2.0 * p2
+                        + (s + 1.0) * s * (s - 1.0) / 6.0 * p3;
                 }
             }
         }
-        RadiationIrf { t: (0..m).map(|mm| mm as f64 * h).collect(), k }
+        RadiationIrf {
+            t: (0..m).map(|mm| mm as f64 * h).collect(),
+            k,
+        }
     }
 }
 
@@ -307,11 +354,17 @@ impl ExcitationIrf {
     /// K_e. The grid is therefore extended to ω = 0 with the real value X(0) := Re X(ω_first)
     /// (X(0) is real for a real kernel), linear in between.
     pub fn compute(data: &BemData, opts: &IrfOptions) -> Self {
-        let t = uniform_grid(-opts.excitation_half_duration, opts.excitation_half_duration, opts.excitation_dt);
+        let t = uniform_grid(
+            -opts.excitation_half_duration,
+            opts.excitation_half_duration,
+            opts.excitation_dt,
+        );
         let n = data.n_dof();
         let nb = data.headings.len();
         let nw = data.omega.len() + 1;
-        let omega: Vec<f64> = std::iter::once(0.0).chain(data.omega.iter().copied()).collect();
+        let omega: Vec<f64> = std::iter::once(0.0)
+            .chain(data.omega.iter().copied())
+            .collect();
         let mut k = Array3::<f64>::zeros((t.len(), n, nb));
         let mut re = vec![0.0; nw];
         let mut im = vec![0.0; nw];
@@ -338,7 +391,13 @@ impl ExcitationIrf {
     }
 
     /// Checks the grid (uniform, ≥ 2 samples) and the shape.
-    pub fn validate(&self, file: &std::path::Path, dataset: &str, n_dof: usize, n_headings: usize) -> Result<(), BemError> {
+    pub fn validate(
+        &self,
+        file: &std::path::Path,
+        dataset: &str,
+        n_dof: usize,
+        n_headings: usize,
+    ) -> Result<(), BemError> {
         check_uniform(file, dataset, &self.t, None)?;
         let s = self.k.shape();
         if s != [self.t.len(), n_dof, n_headings] {
@@ -353,21 +412,46 @@ impl ExcitationIrf {
     }
 }
 
-fn check_uniform(file: &std::path::Path, dataset: &str, t: &[f64], start: Option<f64>) -> Result<(), BemError> {
+fn check_uniform(
+    file: &std::path::Path,
+    dataset: &str,
+    t: &[f64],
+    start: Option<f64>,
+) -> Result<(), BemError> {
     if t.len() < 2 {
-        return Err(BemError::invalid(file, dataset, format!("needs at least 2 time samples, found {}", t.len())));
+        return Err(BemError::invalid(
+            file,
+            dataset,
+            format!("needs at least 2 time samples, found {}", t.len()),
+        ));
     }
     if let Some(i) = t.windows(2).position(|p| !(p[1] > p[0])) {
-        return Err(BemError::NotIncreasing { file: file.into(), dataset: dataset.into(), index: i + 1, prev: t[i], value: t[i + 1] });
+        return Err(BemError::NotIncreasing {
+            file: file.into(),
+            dataset: dataset.into(),
+            index: i + 1,
+            prev: t[i],
+            value: t[i + 1],
+        });
     }
     let dt = t[1] - t[0];
     let span = t[t.len() - 1] - t[0];
-    if t.windows(2).any(|p| ((p[1] - p[0]) - dt).abs() > 1e-6 * span.max(1.0)) {
-        return Err(BemError::invalid(file, dataset, "time samples must be uniformly spaced"));
+    if t.windows(2)
+        .any(|p| ((p[1] - p[0]) - dt).abs() > 1e-6 * span.max(1.0))
+    {
+        return Err(BemError::invalid(
+            file,
+            dataset,
+            "time samples must be uniformly spaced",
+        ));
     }
     if let Some(s) = start {
         if (t[0] - s).abs() > 1e-9 * span.max(1.0) {
-            return Err(BemError::invalid(file, dataset, format!("must start at t = {s}, starts at {}", t[0])));
+            return Err(BemError::invalid(
+                file,
+                dataset,
+                format!("must start at t = {s}, starts at {}", t[0]),
+            ));
         }
     }
     Ok(())
@@ -379,7 +463,11 @@ fn check_uniform(file: &std::path::Path, dataset: &str, t: &[f64], start: Option
 /// range (exact logarithmic integrals per interval, see [`kk_interval`]) at the midpoints of the
 /// intervals in the middle half of the grid, and averaged there. The neglected tail above ω_last
 /// biases every estimate by ≈ (2/π)∫_{ω_last}^∞ B/ν² dν, small when B has decayed.
-pub fn estimate_added_mass_inf(omega: &[f64], added_mass: &Array3<f64>, radiation_damping: &Array3<f64>) -> Array2<f64> {
+pub fn estimate_added_mass_inf(
+    omega: &[f64],
+    added_mass: &Array3<f64>,
+    radiation_damping: &Array3<f64>,
+) -> Array2<f64> {
     let nw = omega.len();
     let n = added_mass.shape()[1];
     let mut out = Array2::<f64>::zeros((n, n));
@@ -442,7 +530,11 @@ mod tests {
             let r = irf.resampled(h);
             assert!(r.on_step(h) && !irf.on_step(h));
             assert_eq!(r.t.len(), (19.995 / h + 1e-9).floor() as usize + 1);
-            let worst = r.t.iter().enumerate().map(|(m, &tm)| (r.k[[m, 0, 0]] - f(tm)).abs()).fold(0.0, f64::max);
+            let worst =
+                r.t.iter()
+                    .enumerate()
+                    .map(|(m, &tm)| (r.k[[m, 0, 0]] - f(tm)).abs())
+                    .fold(0.0, f64::max);
             eprintln!("h = {h}: largest error {worst:.2e}");
             assert!(worst < 1e-6, "h = {h}: {worst}");
         }

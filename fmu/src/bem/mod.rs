@@ -85,8 +85,12 @@ impl BemData {
     /// ([`wamit::read`], with the sibling `.1`, `.3`/`.2`, `.hst`).
     pub fn read(path: impl AsRef<Path>) -> Result<Self, BemError> {
         let path = path.as_ref();
-        let is_nc = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("nc"));
-        let is_out = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("out"));
+        let is_nc = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("nc"));
+        let is_out = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("out"));
         if is_out {
             wamit::read(path)
         } else if is_nc {
@@ -129,11 +133,19 @@ impl BemData {
             return Err(BemError::invalid(f, "bodies", "the file defines no body"));
         }
         if nw < 2 {
-            return Err(BemError::invalid(f, "omega", format!("need at least 2 frequencies, found {nw}")));
+            return Err(BemError::invalid(
+                f,
+                "omega",
+                format!("need at least 2 frequencies, found {nw}"),
+            ));
         }
         for (i, w) in self.omega.iter().enumerate() {
             if !w.is_finite() || *w <= 0.0 {
-                return Err(BemError::invalid(f, "omega", format!("frequency #{i} = {w} is not a finite positive number")));
+                return Err(BemError::invalid(
+                    f,
+                    "omega",
+                    format!("frequency #{i} = {w} is not a finite positive number"),
+                ));
             }
         }
         if let Some(i) = self.omega.windows(2).position(|p| p[1] <= p[0]) {
@@ -147,33 +159,73 @@ impl BemData {
         }
         let check_shape = |name: &str, got: &[usize], want: &[usize]| -> Result<(), BemError> {
             if got != want {
-                Err(BemError::Shape { file: f.clone(), dataset: name.into(), expected: format!("{want:?}"), found: format!("{got:?}") })
+                Err(BemError::Shape {
+                    file: f.clone(),
+                    dataset: name.into(),
+                    expected: format!("{want:?}"),
+                    found: format!("{got:?}"),
+                })
             } else {
                 Ok(())
             }
         };
         check_shape("added_mass", self.added_mass.shape(), &[nw, n, n])?;
-        check_shape("radiation_damping", self.radiation_damping.shape(), &[nw, n, n])?;
+        check_shape(
+            "radiation_damping",
+            self.radiation_damping.shape(),
+            &[nw, n, n],
+        )?;
         check_shape("added_mass_inf", self.added_mass_inf.shape(), &[n, n])?;
         check_shape("excitation", self.excitation.shape(), &[n, nb, nw])?;
         for (name, ok) in [
             ("added_mass", self.added_mass.iter().all(|v| v.is_finite())),
-            ("radiation_damping", self.radiation_damping.iter().all(|v| v.is_finite())),
-            ("added_mass_inf", self.added_mass_inf.iter().all(|v| v.is_finite())),
-            ("excitation", self.excitation.iter().all(|v| v.re.is_finite() && v.im.is_finite())),
+            (
+                "radiation_damping",
+                self.radiation_damping.iter().all(|v| v.is_finite()),
+            ),
+            (
+                "added_mass_inf",
+                self.added_mass_inf.iter().all(|v| v.is_finite()),
+            ),
+            (
+                "excitation",
+                self.excitation
+                    .iter()
+                    .all(|v| v.re.is_finite() && v.im.is_finite()),
+            ),
         ] {
             if !ok {
-                return Err(BemError::NonFinite { file: f.clone(), dataset: name.into() });
+                return Err(BemError::NonFinite {
+                    file: f.clone(),
+                    dataset: name.into(),
+                });
             }
         }
         for (i, b) in self.bodies.iter().enumerate() {
-            check_shape(&format!("body{}/linear_restoring_stiffness", i + 1), b.k_hs.shape(), &[6, 6])?;
-            if !b.k_hs.iter().all(|v| v.is_finite()) || !b.cg.iter().all(|v| v.is_finite()) || !b.disp_vol.is_finite() {
-                return Err(BemError::NonFinite { file: f.clone(), dataset: format!("body{} properties or stiffness", i + 1) });
+            check_shape(
+                &format!("body{}/linear_restoring_stiffness", i + 1),
+                b.k_hs.shape(),
+                &[6, 6],
+            )?;
+            if !b.k_hs.iter().all(|v| v.is_finite())
+                || !b.cg.iter().all(|v| v.is_finite())
+                || !b.disp_vol.is_finite()
+            {
+                return Err(BemError::NonFinite {
+                    file: f.clone(),
+                    dataset: format!("body{} properties or stiffness", i + 1),
+                });
             }
         }
         if !(self.rho.is_finite() && self.rho > 0.0 && self.g.is_finite() && self.g > 0.0) {
-            return Err(BemError::invalid(f, "rho/g", format!("rho = {}, g = {} must be finite and positive", self.rho, self.g)));
+            return Err(BemError::invalid(
+                f,
+                "rho/g",
+                format!(
+                    "rho = {}, g = {} must be finite and positive",
+                    self.rho, self.g
+                ),
+            ));
         }
         Ok(())
     }

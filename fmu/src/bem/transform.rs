@@ -27,7 +27,11 @@ impl BemData {
     /// The coefficients for water of density `rho` (module docs). `rho` finite and > 0.
     pub fn with_density(mut self, rho: f64) -> Result<BemData, BemError> {
         if !(rho.is_finite() && rho > 0.0) {
-            return Err(BemError::invalid(&self.source, "rho", format!("the water density must be finite and > 0, got {rho}")));
+            return Err(BemError::invalid(
+                &self.source,
+                "rho",
+                format!("the water density must be finite and > 0, got {rho}"),
+            ));
         }
         let s = rho / self.rho;
         if s == 1.0 {
@@ -165,7 +169,11 @@ mod tests {
         for w in 0..2 {
             for i in 0..n {
                 for j in 0..n {
-                    a[[w, i, j]] = if i == j { 10.0 + i as f64 + w as f64 } else { 0.1 * (i + 2 * j) as f64 };
+                    a[[w, i, j]] = if i == j {
+                        10.0 + i as f64 + w as f64
+                    } else {
+                        0.1 * (i + 2 * j) as f64
+                    };
                 }
             }
         }
@@ -173,7 +181,9 @@ mod tests {
         k[[2, 2]] = 5.0;
         k[[3, 3]] = -2.0;
         k[[4, 4]] = -2.0;
-        let x = Array3::from_shape_fn((6, 1, 2), |(d, _, w)| Complex64::new(1.0 + d as f64, 0.5 * w as f64 - 0.2 * d as f64));
+        let x = Array3::from_shape_fn((6, 1, 2), |(d, _, w)| {
+            Complex64::new(1.0 + d as f64, 0.5 * w as f64 - 0.2 * d as f64)
+        });
         BemData {
             source: "t.h5".into(),
             code: "test".into(),
@@ -182,7 +192,13 @@ mod tests {
             water_depth: None,
             omega: vec![0.5, 1.0],
             headings: vec![0.0],
-            bodies: vec![BemBody { name: "b".into(), cg: [0.0, 0.0, 0.0], cb: Some([0.0, 0.0, -3.0]), disp_vol: 2.0, k_hs: k }],
+            bodies: vec![BemBody {
+                name: "b".into(),
+                cg: [0.0, 0.0, 0.0],
+                cb: Some([0.0, 0.0, -3.0]),
+                disp_vol: 2.0,
+                k_hs: k,
+            }],
             added_mass: a.clone(),
             added_mass_inf: a.index_axis(Axis(0), 1).to_owned(),
             radiation_damping: a * 0.3,
@@ -200,7 +216,10 @@ mod tests {
     #[test]
     fn test_bem_transform_density_and_reference_point() {
         let d = data().with_density(1025.0).unwrap();
-        assert!((d.added_mass[[0, 2, 2]] - 12.0 * 1.025).abs() < 1e-12 && (d.bodies[0].k_hs[[2, 2]] - 5.0 * 1.025).abs() < 1e-12);
+        assert!(
+            (d.added_mass[[0, 2, 2]] - 12.0 * 1.025).abs() < 1e-12
+                && (d.bodies[0].k_hs[[2, 2]] - 5.0 * 1.025).abs() < 1e-12
+        );
         let mut m = data();
         let zg = -4.0;
         m.move_reference_point(0, [0.0, 0.0, zg]).unwrap();

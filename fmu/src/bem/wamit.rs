@@ -71,7 +71,11 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
 
     // --- .1: added mass and damping
     let f1 = sibling(out_file, "1", "added mass and radiation damping (.1)")?;
-    let rows1 = parse_numeric(&f1, &[4, 5], "`PER I J Abar` (PER <= 0) or `PER I J Abar Bbar`")?;
+    let rows1 = parse_numeric(
+        &f1,
+        &[4, 5],
+        "`PER I J Abar` (PER <= 0) or `PER I J Abar Bbar`",
+    )?;
     let mut per_set: BTreeMap<u64, f64> = BTreeMap::new();
     for (_, v) in &rows1 {
         if v[0] > 0.0 {
@@ -83,7 +87,11 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     periods.sort_by(|a, b| b.partial_cmp(a).unwrap());
     let omega: Vec<f64> = periods.iter().map(|t| 2.0 * PI / t).collect();
     let nw = omega.len();
-    let widx: BTreeMap<u64, usize> = periods.iter().enumerate().map(|(i, t)| (t.to_bits(), i)).collect();
+    let widx: BTreeMap<u64, usize> = periods
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.to_bits(), i))
+        .collect();
 
     let scale_k = |i: usize, j: usize| -> i32 { ((i % 6 >= 3) as i32) + ((j % 6 >= 3) as i32) };
     let mut added_mass = Array3::<f64>::zeros((nw, n, n));
@@ -91,7 +99,10 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     let mut added_mass_inf = Array2::<f64>::zeros((n, n));
     let mut have_inf = false;
     for (line, v) in &rows1 {
-        let (i, j) = (dof_index(&f1, *line, v[1], n, "I")?, dof_index(&f1, *line, v[2], n, "J")?);
+        let (i, j) = (
+            dof_index(&f1, *line, v[1], n, "I")?,
+            dof_index(&f1, *line, v[2], n, "J")?,
+        );
         let s = rho * l.powi(3 + scale_k(i, j));
         let per = v[0];
         if per == 0.0 {
@@ -101,7 +112,11 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
             // ω = 0 limit: BemData has no slot for it.
         } else {
             if v.len() < 5 {
-                return Err(BemError::invalid(&f1, format!("line {line}"), "a finite period needs 5 columns `PER I J Abar Bbar`"));
+                return Err(BemError::invalid(
+                    &f1,
+                    format!("line {line}"),
+                    "a finite period needs 5 columns `PER I J Abar Bbar`",
+                ));
             }
             let w = widx[&per.to_bits()];
             added_mass[[w, i, j]] = s * v[3];
@@ -109,7 +124,11 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
         }
     }
     if nw < 2 {
-        return Err(BemError::invalid(&f1, "PER", format!("needs at least 2 finite periods, found {nw}")));
+        return Err(BemError::invalid(
+            &f1,
+            "PER",
+            format!("needs at least 2 finite periods, found {nw}"),
+        ));
     }
     if !have_inf {
         added_mass_inf = estimate_added_mass_inf(&omega, &added_mass, &radiation_damping);
@@ -124,7 +143,10 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
         Ok(p) => p,
         Err(e3) => match sibling(out_file, "2", "excitation (.2)") {
             Ok(p) => {
-                warnings.push(format!("{}: no .3 file; excitation from the Haskind relations (.2)", p.display()));
+                warnings.push(format!(
+                    "{}: no .3 file; excitation from the Haskind relations (.2)",
+                    p.display()
+                ));
                 p
             }
             Err(_) => return Err(e3),
@@ -139,7 +161,11 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     }
     let nb = headings_deg.len();
     if nb == 0 {
-        return Err(BemError::invalid(&f3, "BETA", "the file has no excitation rows"));
+        return Err(BemError::invalid(
+            &f3,
+            "BETA",
+            "the file has no excitation rows",
+        ));
     }
     let mut excitation = Array3::<Complex64>::zeros((n, nb, nw));
     for (line, v) in &rows3 {
@@ -147,10 +173,21 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
             continue; // ω = 0 / ∞ limits are not in BemData.
         }
         let w = *widx.get(&v[0].to_bits()).ok_or_else(|| {
-            BemError::invalid(&f3, format!("line {line}"), format!("period {} is not one of the periods of {}", v[0], f1.display()))
+            BemError::invalid(
+                &f3,
+                format!("line {line}"),
+                format!(
+                    "period {} is not one of the periods of {}",
+                    v[0],
+                    f1.display()
+                ),
+            )
         })?;
         let i = dof_index(&f3, *line, v[2], n, "I")?;
-        let b = headings_deg.iter().position(|h| *h == v[1]).expect("collected above");
+        let b = headings_deg
+            .iter()
+            .position(|h| *h == v[1])
+            .expect("collected above");
         let s = rho * g * l.powi(2 + scale_k(i, 0));
         excitation[[i, b, w]] = Complex64::new(v[5], v[6]) * s;
     }
@@ -161,7 +198,10 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     let rowsh = parse_numeric(&fh, &[3], "`I J Cbar`")?;
     let mut c = Array2::<f64>::zeros((n, n));
     for (line, v) in &rowsh {
-        let (i, j) = (dof_index(&fh, *line, v[0], n, "I")?, dof_index(&fh, *line, v[1], n, "J")?);
+        let (i, j) = (
+            dof_index(&fh, *line, v[0], n, "I")?,
+            dof_index(&fh, *line, v[1], n, "J")?,
+        );
         c[[i, j]] = rho * g * l.powi(2 + scale_k(i, j)) * v[2];
     }
     let mut bodies = Vec::with_capacity(nbody);
@@ -208,7 +248,13 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
             b + 1,
             info.cog[b].map(|p| format!("z_g = {} m relative to the origin", p[2])).unwrap_or_else(|| "not printed".into())
         ));
-        bodies.push(BemBody { name: info.names[b].clone(), cg: o, cb, disp_vol: (vol[0] + vol[1] + vol[2]) / 3.0, k_hs });
+        bodies.push(BemBody {
+            name: info.names[b].clone(),
+            cg: o,
+            cb,
+            disp_vol: (vol[0] + vol[1] + vol[2]) / 3.0,
+            k_hs,
+        });
     }
 
     let data = BemData {
@@ -238,19 +284,34 @@ fn sibling(out_file: &Path, ext: &str, what: &str) -> Result<PathBuf, BemError> 
     if p.is_file() {
         Ok(p)
     } else {
-        Err(BemError::Open { file: p, reason: format!("no such file (the WAMIT {what} file next to {})", out_file.display()) })
+        Err(BemError::Open {
+            file: p,
+            reason: format!(
+                "no such file (the WAMIT {what} file next to {})",
+                out_file.display()
+            ),
+        })
     }
 }
 
 fn parse_f64(tok: &str) -> Option<f64> {
-    tok.parse::<f64>().ok().or_else(|| tok.replace(['D', 'd'], "E").parse::<f64>().ok())
+    tok.parse::<f64>()
+        .ok()
+        .or_else(|| tok.replace(['D', 'd'], "E").parse::<f64>().ok())
 }
 
 /// Numeric rows of a WAMIT file: (1-based line number, values). A first line that does not start
 /// with a number is a header and skipped; every other non-blank line must have one of `ncols`
 /// columns of finite numbers.
-fn parse_numeric(path: &Path, ncols: &[usize], form: &str) -> Result<Vec<(usize, Vec<f64>)>, BemError> {
-    let text = std::fs::read_to_string(path).map_err(|e| BemError::Open { file: path.into(), reason: e.to_string() })?;
+fn parse_numeric(
+    path: &Path,
+    ncols: &[usize],
+    form: &str,
+) -> Result<Vec<(usize, Vec<f64>)>, BemError> {
+    let text = std::fs::read_to_string(path).map_err(|e| BemError::Open {
+        file: path.into(),
+        reason: e.to_string(),
+    })?;
     let mut rows = Vec::new();
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
@@ -265,23 +326,39 @@ fn parse_numeric(path: &Path, ncols: &[usize], form: &str) -> Result<Vec<(usize,
         let vals = match vals {
             Some(v) if ncols.contains(&v.len()) => v,
             _ => {
-                return Err(BemError::invalid(path, format!("line {line}"), format!("expected {form}, found {:?}", raw.trim())));
+                return Err(BemError::invalid(
+                    path,
+                    format!("line {line}"),
+                    format!("expected {form}, found {:?}", raw.trim()),
+                ));
             }
         };
         if vals.iter().any(|v| !v.is_finite()) {
-            return Err(BemError::invalid(path, format!("line {line}"), format!("NaN or infinite value in {:?}", raw.trim())));
+            return Err(BemError::invalid(
+                path,
+                format!("line {line}"),
+                format!("NaN or infinite value in {:?}", raw.trim()),
+            ));
         }
         rows.push((line, vals));
     }
     if rows.is_empty() {
-        return Err(BemError::invalid(path, "rows", format!("no numeric rows ({form})")));
+        return Err(BemError::invalid(
+            path,
+            "rows",
+            format!("no numeric rows ({form})"),
+        ));
     }
     Ok(rows)
 }
 
 fn dof_index(path: &Path, line: usize, v: f64, n: usize, what: &str) -> Result<usize, BemError> {
     if v.fract() != 0.0 || v < 1.0 || v > n as f64 {
-        return Err(BemError::invalid(path, format!("line {line}"), format!("{what} = {v} is not a dof index 1..{n} (6 per body)")));
+        return Err(BemError::invalid(
+            path,
+            format!("line {line}"),
+            format!("{what} = {v} is not a dof index 1..{n} (6 per body)"),
+        ));
     }
     Ok(v as usize - 1)
 }
@@ -299,9 +376,15 @@ fn numbers_after(line: &str, key: &str) -> Vec<f64> {
 /// Reads the run parameters from a WAMIT `.out` file (first occurrence of each key).
 pub fn read_out(path: &Path) -> Result<OutInfo, BemError> {
     if !path.is_file() {
-        return Err(BemError::Open { file: path.into(), reason: "no such file".into() });
+        return Err(BemError::Open {
+            file: path.into(),
+            reason: "no such file".into(),
+        });
     }
-    let text = std::fs::read_to_string(path).map_err(|e| BemError::Open { file: path.into(), reason: e.to_string() })?;
+    let text = std::fs::read_to_string(path).map_err(|e| BemError::Open {
+        file: path.into(),
+        reason: e.to_string(),
+    })?;
     let mut ulen = None;
     let mut g = None;
     let mut depth: Option<Option<f64>> = None;
@@ -317,14 +400,17 @@ pub fn read_out(path: &Path) -> Result<OutInfo, BemError> {
         cb: vec![],
         cog: vec![],
     };
-    let bad = |line: usize, what: &str| BemError::invalid(path, format!("line {line}"), format!("cannot read {what}"));
+    let bad = |line: usize, what: &str| {
+        BemError::invalid(path, format!("line {line}"), format!("cannot read {what}"))
+    };
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
         if raw.contains("Wave period") {
             break; // body parameters come before the per-period results
         }
         if let Some(p) = raw.find(".gdf") {
-            if raw.contains("Input from Geometric Data File") || raw.trim_start().starts_with("N=") {
+            if raw.contains("Input from Geometric Data File") || raw.trim_start().starts_with("N=")
+            {
                 let stem = raw[..p].split_whitespace().last().unwrap_or("").to_string();
                 if !stem.is_empty() && !stem.ends_with(':') {
                     gdf_names.push(stem);
@@ -332,17 +418,29 @@ pub fn read_out(path: &Path) -> Result<OutInfo, BemError> {
             }
         }
         if raw.contains("Length scale:") && ulen.is_none() {
-            ulen = Some(*numbers_after(raw, "Length scale:").first().ok_or_else(|| bad(line, "the length scale ULEN"))?);
+            ulen = Some(
+                *numbers_after(raw, "Length scale:")
+                    .first()
+                    .ok_or_else(|| bad(line, "the length scale ULEN"))?,
+            );
         }
         if raw.contains("Gravity:") && g.is_none() {
-            g = Some(*numbers_after(raw, "Gravity:").first().ok_or_else(|| bad(line, "the gravity g"))?);
+            g = Some(
+                *numbers_after(raw, "Gravity:")
+                    .first()
+                    .ok_or_else(|| bad(line, "the gravity g"))?,
+            );
         }
         if raw.contains("Water depth:") && depth.is_none() {
             let rest = raw[raw.find("Water depth:").unwrap() + 12..].trim();
             depth = Some(if rest.to_ascii_lowercase().starts_with("infinite") {
                 None
             } else {
-                Some(*numbers_after(raw, "Water depth:").first().ok_or_else(|| bad(line, "the water depth"))?)
+                Some(
+                    *numbers_after(raw, "Water depth:")
+                        .first()
+                        .ok_or_else(|| bad(line, "the water depth"))?,
+                )
             });
         }
         if raw.contains("XBODY") {
@@ -377,21 +475,49 @@ pub fn read_out(path: &Path) -> Result<OutInfo, BemError> {
             }
         }
     }
-    info.ulen = ulen.ok_or_else(|| BemError::missing(path, "Length scale (ULEN)", "a line `Length scale: <ULEN>`"))?;
+    info.ulen = ulen.ok_or_else(|| {
+        BemError::missing(path, "Length scale (ULEN)", "a line `Length scale: <ULEN>`")
+    })?;
     info.g = g.ok_or_else(|| BemError::missing(path, "Gravity", "a line `Gravity: <g>`"))?;
-    info.water_depth = depth.ok_or_else(|| BemError::missing(path, "Water depth", "a line `Water depth: <depth or infinite>`"))?;
+    info.water_depth = depth.ok_or_else(|| {
+        BemError::missing(
+            path,
+            "Water depth",
+            "a line `Water depth: <depth or infinite>`",
+        )
+    })?;
     if !(info.ulen.is_finite() && info.ulen > 0.0) {
-        return Err(BemError::invalid(path, "Length scale (ULEN)", format!("is {}, must be > 0", info.ulen)));
+        return Err(BemError::invalid(
+            path,
+            "Length scale (ULEN)",
+            format!("is {}, must be > 0", info.ulen),
+        ));
     }
     if info.origin.is_empty() {
-        return Err(BemError::missing(path, "XBODY", "a body-parameters line `XBODY = .. YBODY = .. ZBODY = ..` per body"));
+        return Err(BemError::missing(
+            path,
+            "XBODY",
+            "a body-parameters line `XBODY = .. YBODY = .. ZBODY = ..` per body",
+        ));
     }
     for (b, v) in info.volumes.iter().enumerate() {
         if !v.iter().all(|x| x.is_finite()) {
-            return Err(BemError::missing(path, format!("body {} Volumes (VOLX,VOLY,VOLZ)", b + 1), "three volumes in m^3"));
+            return Err(BemError::missing(
+                path,
+                format!("body {} Volumes (VOLX,VOLY,VOLZ)", b + 1),
+                "three volumes in m^3",
+            ));
         }
     }
     let nb = info.origin.len();
-    info.names = (0..nb).map(|b| if gdf_names.len() == nb { gdf_names[b].clone() } else { format!("body{}", b + 1) }).collect();
+    info.names = (0..nb)
+        .map(|b| {
+            if gdf_names.len() == nb {
+                gdf_names[b].clone()
+            } else {
+                format!("body{}", b + 1)
+            }
+        })
+        .collect();
     Ok(info)
 }

@@ -43,9 +43,22 @@ fn component(f: &HydroForces, g: BodyGroup) -> &[f64] {
 
 impl Instance {
     /// Fills `dv_unknown[i] = Σ_j ∂F(unknown_i)/∂(known_j) · dv_known[j]`.
-    pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> Result<(), String> {
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
         const CALL: &str = "fmi2GetDirectionalDerivative";
-        self.require(CALL, &[Lifecycle::InitializationMode, Lifecycle::StepComplete, Lifecycle::Terminated])?;
+        self.require(
+            CALL,
+            &[
+                Lifecycle::InitializationMode,
+                Lifecycle::StepComplete,
+                Lifecycle::Terminated,
+            ],
+        )?;
         let mut unk = Vec::with_capacity(unknowns.len());
         for &vr in unknowns {
             match self.var(vr).map_err(|e| format!("{CALL}: {e}"))? {
@@ -76,11 +89,18 @@ impl Instance {
         let mut base = HydroForces::zeros(n);
         let mut plus = HydroForces::zeros(n);
         let mut minus = HydroForces::zeros(n);
-        let ev = |m: &mut crate::model::HydroModel, q: &[f64], v: &[f64], out: &mut HydroForces| m.evaluate(t, q, v, Some(&a), out).map_err(|e| format!("{CALL}: {e}"));
+        let ev = |m: &mut crate::model::HydroModel, q: &[f64], v: &[f64], out: &mut HydroForces| {
+            m.evaluate(t, q, v, Some(&a), out)
+                .map_err(|e| format!("{CALL}: {e}"))
+        };
         ev(model, &q, &v, &mut base)?;
         // R = −∂F_visc/∂V per body at the base state (before other evaluations move it)
         let viscous = model.has_viscous();
-        let damping: Vec<[[f64; 6]; 6]> = if viscous { (0..n / 6).map(|b| model.viscous_damping(b)).collect() } else { Vec::new() };
+        let damping: Vec<[[f64; 6]; 6]> = if viscous {
+            (0..n / 6).map(|b| model.viscous_damping(b)).collect()
+        } else {
+            Vec::new()
+        };
         dv_unknown.iter_mut().for_each(|x| *x = 0.0);
         for (&(g, j, dof), &s) in kn.iter().zip(dv_known) {
             if s == 0.0 {
@@ -127,7 +147,11 @@ impl Instance {
             if g == BodyGroup::Velocity && viscous {
                 let b = j / 6;
                 for i in 0..n {
-                    let d_visc = if i / 6 == b { -damping[b][i % 6][dof] } else { 0.0 };
+                    let d_visc = if i / 6 == b {
+                        -damping[b][i % 6][dof]
+                    } else {
+                        0.0
+                    };
                     let unit_visc = plus.viscous[i] - base.viscous[i];
                     plus.viscous[i] = base.viscous[i] + d_visc;
                     plus.total[i] += d_visc - unit_visc;

@@ -73,7 +73,11 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
 
 /// Runs `f` on the instance behind `c`: NULL/foreign pointers → fmi2Error; `Err(msg)` →
 /// fmi2Error with `call: msg` logged; a panic → fmi2Error, instance state `Error`, logged.
-fn with_instance(c: fmi2Component, call: &'static str, f: impl FnOnce(&mut Instance) -> Result<Fmi2Status, String>) -> Fmi2Status {
+fn with_instance(
+    c: fmi2Component,
+    call: &'static str,
+    f: impl FnOnce(&mut Instance) -> Result<Fmi2Status, String>,
+) -> Fmi2Status {
     if c.is_null() {
         return Fmi2Status::Error; // nothing to log through
     }
@@ -88,7 +92,11 @@ fn with_instance(c: fmi2Component, call: &'static str, f: impl FnOnce(&mut Insta
     match r {
         Ok(Ok(s)) => s,
         Ok(Err(msg)) => {
-            let m = if msg.starts_with(call) { msg } else { format!("{call}: {msg}") };
+            let m = if msg.starts_with(call) {
+                msg
+            } else {
+                format!("{call}: {msg}")
+            };
             let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&m)));
             Fmi2Status::Error
         }
@@ -118,24 +126,44 @@ pub extern "C" fn fmi2GetVersion() -> fmi2String {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> Fmi2Status {
     with_instance(c, "fmi2SetDebugLogging", |inst| {
         let cats = slice(categories, nCategories, "categories")?;
         let mut names = Vec::with_capacity(cats.len());
         for (i, &p) in cats.iter().enumerate() {
             names.push(cstr(p).ok_or_else(|| format!("categories[{i}] is NULL"))?);
         }
-        ok(inst.logger.set_debug_logging(loggingOn != fmi2False, &names))
+        ok(inst
+            .logger
+            .set_debug_logging(loggingOn != fmi2False, &names))
     })
 }
 
 /// Finds the packaged coefficient file among `resources/*.{h5,hdf5,nc}`: the one whose content
 /// GUID equals the importer's; with a single candidate, that one (the GUID check then names it).
-fn instantiate_model(resources: &Path, guid: &str) -> Result<(VariableTable, String, BemData, String), String> {
-    let entries = std::fs::read_dir(resources).map_err(|e| format!("cannot list the resources folder {}: {e}", resources.display()))?;
+fn instantiate_model(
+    resources: &Path,
+    guid: &str,
+) -> Result<(VariableTable, String, BemData, String), String> {
+    let entries = std::fs::read_dir(resources).map_err(|e| {
+        format!(
+            "cannot list the resources folder {}: {e}",
+            resources.display()
+        )
+    })?;
     let mut candidates: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && p.extension().and_then(|x| x.to_str()).is_some_and(|x| BEM_EXTENSIONS.iter().any(|e| x.eq_ignore_ascii_case(e))))
+        .filter(|p| {
+            p.is_file()
+                && p.extension()
+                    .and_then(|x| x.to_str())
+                    .is_some_and(|x| BEM_EXTENSIONS.iter().any(|e| x.eq_ignore_ascii_case(e)))
+        })
         .collect();
     candidates.sort();
     if candidates.is_empty() {
@@ -144,7 +172,11 @@ fn instantiate_model(resources: &Path, guid: &str) -> Result<(VariableTable, Str
     let mut computed = Vec::new();
     let mut last_err = None;
     for path in &candidates {
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("")
+            .to_string();
         let bytes = match std::fs::read(path) {
             Ok(b) => b,
             Err(e) => {
@@ -155,11 +187,24 @@ fn instantiate_model(resources: &Path, guid: &str) -> Result<(VariableTable, Str
         let bem = match BemData::read(path) {
             Ok(b) => b,
             Err(e) => {
-                last_err = Some(format!("the BEM file {} is unreadable or corrupt: {e}", path.display()));
+                last_err = Some(format!(
+                    "the BEM file {} is unreadable or corrupt: {e}",
+                    path.display()
+                ));
                 continue;
             }
         };
-        let info = ModelInfo { bem_file: name.clone(), bodies: bem.bodies.iter().map(|b| BodyInfo { name: b.name.clone(), cg: b.cg }).collect() };
+        let info = ModelInfo {
+            bem_file: name.clone(),
+            bodies: bem
+                .bodies
+                .iter()
+                .map(|b| BodyInfo {
+                    name: b.name.clone(),
+                    cg: b.cg,
+                })
+                .collect(),
+        };
         let table = match VariableTable::new(&info) {
             Ok(t) => t,
             Err(e) => {
@@ -208,36 +253,62 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return std::ptr::null_mut();
         }
         let name = cstr(instanceName);
-        let logger = Logger::new(cb.logger, cb.componentEnvironment, name.as_deref().unwrap_or("?"), loggingOn != fmi2False);
+        let logger = Logger::new(
+            cb.logger,
+            cb.componentEnvironment,
+            name.as_deref().unwrap_or("?"),
+            loggingOn != fmi2False,
+        );
         let fail = |m: String| -> fmi2Component {
             logger.error(&format!("fmi2Instantiate: {m}"));
             std::ptr::null_mut()
         };
-        let Some(name) = name.filter(|n| !n.is_empty()) else { return fail("instanceName is NULL or empty".into()) };
+        let Some(name) = name.filter(|n| !n.is_empty()) else {
+            return fail("instanceName is NULL or empty".into());
+        };
         if fmuType != FMI2_CO_SIMULATION {
             return fail(format!("fmuType = {fmuType}: this FMU implements co-simulation only (fmi2CoSimulation = {FMI2_CO_SIMULATION})"));
         }
-        let Some(guid) = cstr(fmuGUID) else { return fail("fmuGUID is NULL".into()) };
-        let Some(loc) = cstr(fmuResourceLocation) else { return fail("fmuResourceLocation is NULL; the FMU needs its resources/ folder (the BEM file)".into()) };
+        let Some(guid) = cstr(fmuGUID) else {
+            return fail("fmuGUID is NULL".into());
+        };
+        let Some(loc) = cstr(fmuResourceLocation) else {
+            return fail(
+                "fmuResourceLocation is NULL; the FMU needs its resources/ folder (the BEM file)"
+                    .into(),
+            );
+        };
         let resources = match super::uri::resource_dir(&loc) {
             Ok(p) => p,
             Err(e) => return fail(e),
         };
         if !resources.is_dir() {
-            return fail(format!("the resources folder {} (fmuResourceLocation {loc:?}) does not exist", resources.display()));
+            return fail(format!(
+                "the resources folder {} (fmuResourceLocation {loc:?}) does not exist",
+                resources.display()
+            ));
         }
         let (table, bem_name, bem, g) = match instantiate_model(&resources, &guid) {
             Ok(x) => x,
             Err(e) => return fail(e),
         };
-        logger.call(|| format!("fmi2Instantiate: {name}: {} bod{} from resources/{bem_name}, GUID {g}", table.n_bodies, if table.n_bodies == 1 { "y" } else { "ies" }));
+        logger.call(|| {
+            format!(
+                "fmi2Instantiate: {name}: {} bod{} from resources/{bem_name}, GUID {g}",
+                table.n_bodies,
+                if table.n_bodies == 1 { "y" } else { "ies" }
+            )
+        });
         let inst = Instance::new(logger, name, g, resources, table, bem_name, bem);
         Box::into_raw(Box::new(inst)) as fmi2Component
     }));
     match r {
         Ok(c) => c,
         Err(p) => {
-            eprintln!("hydrofmu: fmi2Instantiate: internal error (Rust panic: {}); no instance created", panic_text(p));
+            eprintln!(
+                "hydrofmu: fmi2Instantiate: internal error (Rust panic: {}); no instance created",
+                panic_text(p)
+            );
             std::ptr::null_mut()
         }
     }
@@ -264,10 +335,21 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> Fmi2Status {
     with_instance(c, "fmi2SetupExperiment", |inst| {
         inst.logger.call(|| format!("fmi2SetupExperiment(toleranceDefined={toleranceDefined}, tolerance={tolerance}, startTime={startTime}, stopTimeDefined={stopTimeDefined}, stopTime={stopTime})"));
-        ok(inst.setup_experiment((toleranceDefined != fmi2False).then_some(tolerance), startTime, (stopTimeDefined != fmi2False).then_some(stopTime)))
+        ok(inst.setup_experiment(
+            (toleranceDefined != fmi2False).then_some(tolerance),
+            startTime,
+            (stopTimeDefined != fmi2False).then_some(stopTime),
+        ))
     })
 }
 
@@ -307,7 +389,12 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> Fmi2Status {
 // ---- get / set ----------------------------------------------------------------------------
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetReal", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
@@ -316,7 +403,12 @@ pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetInteger", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
@@ -325,7 +417,12 @@ pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetBoolean", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
@@ -339,7 +436,12 @@ pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetString", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let out = slice_mut(value, nvr, "value")?;
@@ -352,7 +454,12 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> Fmi2Status {
     with_instance(c, "fmi2SetReal", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
@@ -361,7 +468,12 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> Fmi2Status {
     with_instance(c, "fmi2SetInteger", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
@@ -370,22 +482,40 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> Fmi2Status {
     with_instance(c, "fmi2SetBoolean", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
-        let vals: Vec<bool> = slice(value, nvr, "value")?.iter().map(|&b| b != fmi2False).collect();
+        let vals: Vec<bool> = slice(value, nvr, "value")?
+            .iter()
+            .map(|&b| b != fmi2False)
+            .collect();
         ok(inst.set_boolean(vrs, &vals))
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> Fmi2Status {
     with_instance(c, "fmi2SetString", |inst| {
         let vrs = slice(vr, nvr, "vr")?;
         let ptrs = slice(value, nvr, "value")?;
         let mut vals = Vec::with_capacity(nvr);
         for (i, &p) in ptrs.iter().enumerate() {
-            vals.push(cstr(p).ok_or_else(|| format!("fmi2SetString: value[{i}] (value reference {}) is NULL", vrs[i]))?);
+            vals.push(cstr(p).ok_or_else(|| {
+                format!(
+                    "fmi2SetString: value[{i}] (value reference {}) is NULL",
+                    vrs[i]
+                )
+            })?);
         }
         ok(inst.set_string(vrs, &vals))
     })
@@ -394,12 +524,18 @@ pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueRef
 // ---- FMU state ----------------------------------------------------------------------------
 
 /// The state behind `s`, if this instance allocated it.
-unsafe fn own_state<'a>(inst: &Instance, s: fmi2FMUstate, call: &str) -> Result<&'a mut FmuState, String> {
+unsafe fn own_state<'a>(
+    inst: &Instance,
+    s: fmi2FMUstate,
+    call: &str,
+) -> Result<&'a mut FmuState, String> {
     if s.is_null() {
         return Err(format!("{call}: FMUstate is NULL"));
     }
     if !inst.states.contains(&(s as usize)) {
-        return Err(format!("{call}: FMUstate {s:p} was not allocated by this instance (or was freed)"));
+        return Err(format!(
+            "{call}: FMUstate {s:p} was not allocated by this instance (or was freed)"
+        ));
     }
     let st = &mut *(s as *mut FmuState);
     if st.magic != STATE_MAGIC {
@@ -422,14 +558,18 @@ unsafe fn store_state(inst: &mut Instance, slot: *mut fmi2FMUstate, state: FmuSt
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetFMUstate", |inst| {
         if FMUstate.is_null() {
             return Err("FMUstate (the pointer to the state slot) is NULL".into());
         }
         let s = inst.capture();
         store_state(inst, FMUstate, s);
-        inst.logger.call(|| format!("fmi2GetFMUstate -> {:p} at t = {}", *FMUstate, inst.time));
+        inst.logger
+            .call(|| format!("fmi2GetFMUstate -> {:p} at t = {}", *FMUstate, inst.time));
         Ok(Fmi2Status::OK)
     })
 }
@@ -439,13 +579,17 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     with_instance(c, "fmi2SetFMUstate", |inst| {
         let s = own_state(inst, FMUstate, "fmi2SetFMUstate")?.clone();
         inst.restore(&s)?;
-        inst.logger.call(|| format!("fmi2SetFMUstate({FMUstate:p}) -> t = {}", inst.time));
+        inst.logger
+            .call(|| format!("fmi2SetFMUstate({FMUstate:p}) -> t = {}", inst.time));
         Ok(Fmi2Status::OK)
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> Fmi2Status {
     with_instance(c, "fmi2FreeFMUstate", |inst| {
         if FMUstate.is_null() || (*FMUstate).is_null() {
             return Ok(Fmi2Status::OK); // nothing to free
@@ -462,7 +606,11 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> Fmi2Status {
     with_instance(c, "fmi2SerializedFMUstateSize", |inst| {
         if size.is_null() {
             return Err("size is NULL".into());
@@ -474,12 +622,20 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: 
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     with_instance(c, "fmi2SerializeFMUstate", |inst| {
         let s = own_state(inst, FMUstate, "fmi2SerializeFMUstate")?;
         let bytes = serialize::to_bytes(s);
         if size < bytes.len() {
-            return Err(format!("size = {size} is smaller than the {} bytes fmi2SerializedFMUstateSize reports", bytes.len()));
+            return Err(format!(
+                "size = {size} is smaller than the {} bytes fmi2SerializedFMUstateSize reports",
+                bytes.len()
+            ));
         }
         let out = slice_mut(serializedState as *mut u8, bytes.len(), "serializedState")?;
         out.copy_from_slice(&bytes);
@@ -488,7 +644,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2F
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> Fmi2Status {
     with_instance(c, "fmi2DeSerializeFMUstate", |inst| {
         if FMUstate.is_null() {
             return Err("FMUstate (the pointer to the state slot) is NULL".into());
@@ -524,33 +685,65 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 // ---- co-simulation ------------------------------------------------------------------------
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> Fmi2Status {
     let _ = (vr, nvr, order, value);
-    with_instance(c, "fmi2SetRealInputDerivatives", |_| Err("not supported: canInterpolateInputs=\"false\" (inputs are held constant over a step)".into()))
+    with_instance(c, "fmi2SetRealInputDerivatives", |_| {
+        Err(
+            "not supported: canInterpolateInputs=\"false\" (inputs are held constant over a step)"
+                .into(),
+        )
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> Fmi2Status {
     let _ = (vr, nvr, order, value);
-    with_instance(c, "fmi2GetRealOutputDerivatives", |_| Err("not supported: maxOutputDerivativeOrder=\"0\"".into()))
+    with_instance(c, "fmi2GetRealOutputDerivatives", |_| {
+        Err("not supported: maxOutputDerivativeOrder=\"0\"".into())
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> Fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
     with_instance(c, "fmi2DoStep", |inst| {
-        inst.logger.call(|| format!("fmi2DoStep(t = {currentCommunicationPoint}, h = {communicationStepSize})"));
+        inst.logger.call(|| {
+            format!("fmi2DoStep(t = {currentCommunicationPoint}, h = {communicationStepSize})")
+        });
         ok(inst.do_step(currentCommunicationPoint, communicationStepSize))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> Fmi2Status {
-    with_instance(c, "fmi2CancelStep", |_| Err("nothing to cancel: fmi2DoStep is synchronous (canRunAsynchronuously=\"false\")".into()))
+    with_instance(c, "fmi2CancelStep", |_| {
+        Err("nothing to cancel: fmi2DoStep is synchronous (canRunAsynchronuously=\"false\")".into())
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: c_int, value: *mut c_int) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut c_int,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetStatus", |_inst| {
         if value.is_null() {
             return Err("value is NULL".into());
@@ -560,14 +753,20 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: c_int, value: *mut c
                 *value = Fmi2Status::OK as c_int; // every DoStep completes synchronously
                 Ok(Fmi2Status::OK)
             }
-            FMI2_PENDING_STATUS | FMI2_LAST_SUCCESSFUL_TIME | FMI2_TERMINATED => Err(format!("status kind {s} is not an fmi2Status kind (use the typed fmi2Get*Status)")),
+            FMI2_PENDING_STATUS | FMI2_LAST_SUCCESSFUL_TIME | FMI2_TERMINATED => Err(format!(
+                "status kind {s} is not an fmi2Status kind (use the typed fmi2Get*Status)"
+            )),
             _ => Err(format!("unknown fmi2StatusKind {s}")),
         }
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: c_int, value: *mut fmi2Real) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Real,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetRealStatus", |inst| {
         if value.is_null() {
             return Err("value is NULL".into());
@@ -577,20 +776,34 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: c_int, value: *m
                 *value = inst.time;
                 Ok(Fmi2Status::OK)
             }
-            FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS | FMI2_TERMINATED => Err(format!("status kind {s} has no Real value (only fmi2LastSuccessfulTime = 2)")),
+            FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS | FMI2_TERMINATED => Err(format!(
+                "status kind {s} has no Real value (only fmi2LastSuccessfulTime = 2)"
+            )),
             _ => Err(format!("unknown fmi2StatusKind {s}")),
         }
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: c_int, value: *mut fmi2Integer) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Integer,
+) -> Fmi2Status {
     let _ = value;
-    with_instance(c, "fmi2GetIntegerStatus", |_| Err(format!("status kind {s}: FMI 2.0 defines no Integer status")))
+    with_instance(c, "fmi2GetIntegerStatus", |_| {
+        Err(format!(
+            "status kind {s}: FMI 2.0 defines no Integer status"
+        ))
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: c_int, value: *mut fmi2Boolean) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2Boolean,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetBooleanStatus", |_| {
         if value.is_null() {
             return Err("value is NULL".into());
@@ -600,14 +813,20 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: c_int, value:
                 *value = fmi2False; // the FMU never asks to end the simulation
                 Ok(Fmi2Status::OK)
             }
-            FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS | FMI2_LAST_SUCCESSFUL_TIME => Err(format!("status kind {s} has no Boolean value (only fmi2Terminated = 3)")),
+            FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS | FMI2_LAST_SUCCESSFUL_TIME => Err(format!(
+                "status kind {s} has no Boolean value (only fmi2Terminated = 3)"
+            )),
             _ => Err(format!("unknown fmi2StatusKind {s}")),
         }
     })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: c_int, value: *mut fmi2String) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: c_int,
+    value: *mut fmi2String,
+) -> Fmi2Status {
     with_instance(c, "fmi2GetStringStatus", |_| {
         if value.is_null() {
             return Err("value is NULL".into());
@@ -617,7 +836,9 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: c_int, value: 
                 *value = c"no asynchronous step is pending".as_ptr();
                 Ok(Fmi2Status::OK)
             }
-            FMI2_DO_STEP_STATUS | FMI2_LAST_SUCCESSFUL_TIME | FMI2_TERMINATED => Err(format!("status kind {s} has no String value (only fmi2PendingStatus = 1)")),
+            FMI2_DO_STEP_STATUS | FMI2_LAST_SUCCESSFUL_TIME | FMI2_TERMINATED => Err(format!(
+                "status kind {s} has no String value (only fmi2PendingStatus = 1)"
+            )),
             _ => Err(format!("unknown fmi2StatusKind {s}")),
         }
     })

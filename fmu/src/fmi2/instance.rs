@@ -110,7 +110,15 @@ pub struct Instance {
 
 impl Instance {
     /// A new instance in state `Instantiated` with default parameters and start inputs.
-    pub fn new(logger: Logger, instance_name: String, guid: String, resources: PathBuf, table: VariableTable, bem_name: String, bem: BemData) -> Self {
+    pub fn new(
+        logger: Logger,
+        instance_name: String,
+        guid: String,
+        resources: PathBuf,
+        table: VariableTable,
+        bem_name: String,
+        bem: BemData,
+    ) -> Self {
         let n = table.n_dof();
         let mut inst = Instance {
             magic: INSTANCE_MAGIC,
@@ -174,13 +182,23 @@ impl Instance {
             Ok(())
         } else {
             let names: Vec<String> = allowed.iter().map(|l| format!("{l:?}")).collect();
-            Err(format!("{call} is not allowed in state {:?} (allowed in: {})", self.lifecycle, names.join(", ")))
+            Err(format!(
+                "{call} is not allowed in state {:?} (allowed in: {})",
+                self.lifecycle,
+                names.join(", ")
+            ))
         }
     }
 
     /// The variable of `vr`, or an error naming the value reference.
     pub fn var(&self, vr: u32) -> Result<VarId, String> {
-        VarId::from_value_reference(vr, self.n_bodies()).ok_or_else(|| format!("unknown value reference {vr} (this FMU has {} bod{}; see modelDescription.xml)", self.n_bodies(), if self.n_bodies() == 1 { "y" } else { "ies" }))
+        VarId::from_value_reference(vr, self.n_bodies()).ok_or_else(|| {
+            format!(
+                "unknown value reference {vr} (this FMU has {} bod{}; see modelDescription.xml)",
+                self.n_bodies(),
+                if self.n_bodies() == 1 { "y" } else { "ies" }
+            )
+        })
     }
 
     fn describe(&self, vr: u32, id: VarId) -> String {
@@ -199,7 +217,8 @@ impl Instance {
             }
         }
         let path = super::params::resource_file(&self.resources, "bem_file", &name)?;
-        let d = BemData::read(&path).map_err(|e| format!("bem_file = {name:?}: cannot read {}: {e}", path.display()))?;
+        let d = BemData::read(&path)
+            .map_err(|e| format!("bem_file = {name:?}: cannot read {}: {e}", path.display()))?;
         if d.n_bodies() != self.n_bodies() {
             return Err(format!("bem_file = {name:?} has {} bodies, but this FMU was packaged for {} (its variables are fixed)", d.n_bodies(), self.n_bodies()));
         }
@@ -213,24 +232,34 @@ impl Instance {
     /// computed on h when the file has none, so that a fixed communication step h convolves on
     /// its own grid (the fast path) instead of interpolating the history at every evaluation.
     pub fn ensure_model(&mut self) -> Result<(), String> {
-        let on_step = |m: &HydroModel| self.radiation_step.is_none_or(|h| (m.radiation().dt() - h).abs() <= 1e-9 * h);
+        let on_step = |m: &HydroModel| {
+            self.radiation_step
+                .is_none_or(|h| (m.radiation().dt() - h).abs() <= 1e-9 * h)
+        };
         if matches!(&self.model, Some((p, m)) if *p == self.params && on_step(m)) {
             return Ok(());
         }
         let mut bem = self.bem_for_params()?;
         let file = self.params.bem_file.clone();
         let (spec, ramp) = self.params.wave_spec(&self.resources)?;
-        let waves = WaveField::new(spec, ramp, bem.water_depth, bem.g).map_err(|e| format!("wave parameters: {e}"))?;
+        let waves = WaveField::new(spec, ramp, bem.water_depth, bem.g)
+            .map_err(|e| format!("wave parameters: {e}"))?;
         let refs: Vec<[f64; 3]> = bem.bodies.iter().map(|b| b.cg).collect();
         let mut options = self.params.model_options(&refs)?;
         if let Some(h) = self.radiation_step {
             match &bem.radiation_irf {
                 Some(k) if !k.on_step(h) => bem.radiation_irf = Some(k.resampled(h)),
                 Some(_) => {}
-                None => options.radiation_irf = Some(crate::bem::irf::IrfOptions { radiation_dt: h, ..Default::default() }),
+                None => {
+                    options.radiation_irf = Some(crate::bem::irf::IrfOptions {
+                        radiation_dt: h,
+                        ..Default::default()
+                    })
+                }
             }
         }
-        let model = HydroModel::new(bem, waves, options).map_err(|e| format!("building the hydrodynamic model from resources/{file}: {e}"))?;
+        let model = HydroModel::new(bem, waves, options)
+            .map_err(|e| format!("building the hydrodynamic model from resources/{file}: {e}"))?;
         self.model = Some((self.params.clone(), model));
         self.outputs_valid = false;
         Ok(())
@@ -250,7 +279,9 @@ impl Instance {
         self.ensure_model()?;
         let (t, q, v, a) = (self.time, &self.q, &self.v, &self.a);
         let model = &mut self.model.as_mut().expect("built").1;
-        model.evaluate(t, q, v, Some(a), &mut self.outputs).map_err(|e| format!("evaluating the forces at t = {t}: {e}"))?;
+        model
+            .evaluate(t, q, v, Some(a), &mut self.outputs)
+            .map_err(|e| format!("evaluating the forces at t = {t}: {e}"))?;
         self.elevation = model.wave_elevation(0.0, 0.0, t);
         self.outputs_valid = true;
         Ok(())
@@ -258,15 +289,24 @@ impl Instance {
 
     // ---- lifecycle calls -------------------------------------------------------------------
 
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<(), String> {
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), String> {
         self.require("fmi2SetupExperiment", &[Lifecycle::Instantiated])?;
         let _ = tolerance; // fixed-step convolution: no tolerance to honour
         if !start.is_finite() {
-            return Err(format!("fmi2SetupExperiment: startTime = {start} is not finite"));
+            return Err(format!(
+                "fmi2SetupExperiment: startTime = {start} is not finite"
+            ));
         }
         if let Some(s) = stop {
             if !(s.is_finite() && s >= start) {
-                return Err(format!("fmi2SetupExperiment: stopTime = {s} must be finite and >= startTime = {start}"));
+                return Err(format!(
+                    "fmi2SetupExperiment: stopTime = {s} must be finite and >= startTime = {start}"
+                ));
             }
         }
         self.start_time = start;
@@ -287,7 +327,10 @@ impl Instance {
     /// Builds the model from the parameters (errors name the parameter or file; the instance
     /// then stays in initialization mode so the parameters can be corrected).
     pub fn exit_initialization_mode(&mut self) -> Result<(), String> {
-        self.require("fmi2ExitInitializationMode", &[Lifecycle::InitializationMode])?;
+        self.require(
+            "fmi2ExitInitializationMode",
+            &[Lifecycle::InitializationMode],
+        )?;
         self.ensure_model()?;
         self.lifecycle = Lifecycle::StepComplete;
         self.outputs_valid = false;
@@ -309,7 +352,9 @@ impl Instance {
             return Err(format!("fmi2DoStep: currentCommunicationPoint = {t} is not the FMU's current time {} (the previous step ended there)", self.time));
         }
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!("fmi2DoStep: communicationStepSize = {h} must be finite and > 0"));
+            return Err(format!(
+                "fmi2DoStep: communicationStepSize = {h} must be finite and > 0"
+            ));
         }
         if let Some(stop) = self.stop_time {
             let end = t + h;
@@ -324,7 +369,9 @@ impl Instance {
         let regrid = self.params.radiation_method == 0
             && self.model.as_ref().is_some_and(|(_, m)| {
                 let r = m.radiation();
-                r.committed_time() == f64::NEG_INFINITY && !r.is_empty() && (r.dt() - h).abs() > 1e-9 * h
+                r.committed_time() == f64::NEG_INFINITY
+                    && !r.is_empty()
+                    && (r.dt() - h).abs() > 1e-9 * h
             });
         if regrid {
             self.radiation_step = Some(h);
@@ -336,7 +383,9 @@ impl Instance {
         model.prepare_excitation_table(h, t);
         if let Err(e) = model.commit(t, &self.v) {
             self.lifecycle = Lifecycle::Error;
-            return Err(format!("fmi2DoStep: committing the velocities at t = {t}: {e}"));
+            return Err(format!(
+                "fmi2DoStep: committing the velocities at t = {t}: {e}"
+            ));
         }
         self.time = t + h;
         self.outputs_valid = false;
@@ -348,19 +397,34 @@ impl Instance {
     /// Checks that `id` may be set now; returns true when it is a parameter.
     fn settable(&self, call: &str, vr: u32, id: VarId) -> Result<bool, String> {
         match id.causality() {
-            Causality::Output => Err(format!("{call}: {} is an output; outputs cannot be set", self.describe(vr, id))),
+            Causality::Output => Err(format!(
+                "{call}: {} is an output; outputs cannot be set",
+                self.describe(vr, id)
+            )),
             Causality::Parameter => {
-                if matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode) {
+                if matches!(
+                    self.lifecycle,
+                    Lifecycle::Instantiated | Lifecycle::InitializationMode
+                ) {
                     Ok(true)
                 } else {
                     Err(format!("{call}: {} is a fixed parameter; it can be set only before fmi2ExitInitializationMode (state {:?})", self.describe(vr, id), self.lifecycle))
                 }
             }
             Causality::Input => {
-                if matches!(self.lifecycle, Lifecycle::Instantiated | Lifecycle::InitializationMode | Lifecycle::StepComplete) {
+                if matches!(
+                    self.lifecycle,
+                    Lifecycle::Instantiated
+                        | Lifecycle::InitializationMode
+                        | Lifecycle::StepComplete
+                ) {
                     Ok(false)
                 } else {
-                    Err(format!("{call}: {} cannot be set in state {:?}", self.describe(vr, id), self.lifecycle))
+                    Err(format!(
+                        "{call}: {} cannot be set in state {:?}",
+                        self.describe(vr, id),
+                        self.lifecycle
+                    ))
                 }
             }
         }
@@ -374,10 +438,16 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
             if id.scalar_type() != model_description::ScalarType::Real {
-                return Err(format!("{CALL}: {} is not a Real variable", self.describe(vr, id)));
+                return Err(format!(
+                    "{CALL}: {} is not a Real variable",
+                    self.describe(vr, id)
+                ));
             }
             if !x.is_finite() {
-                return Err(format!("{CALL}: {} = {x} is not finite", self.describe(vr, id)));
+                return Err(format!(
+                    "{CALL}: {} = {x} is not finite",
+                    self.describe(vr, id)
+                ));
             }
             if !self.settable(CALL, vr, id)? {
                 staged.push((id, x));
@@ -386,8 +456,12 @@ impl Instance {
             let params = params.get_or_insert_with(|| self.params.clone());
             match id {
                 VarId::Param(p) => params.set_real(p, x),
-                VarId::QuadraticDrag { body, row, col } => params.set_quadratic_drag(body, row, col, x),
-                VarId::QuadraticDragPoint { body, dof } => params.set_quadratic_drag_point(body, dof, x),
+                VarId::QuadraticDrag { body, row, col } => {
+                    params.set_quadratic_drag(body, row, col, x)
+                }
+                VarId::QuadraticDragPoint { body, dof } => {
+                    params.set_quadratic_drag_point(body, dof, x)
+                }
                 _ => unreachable!("Real parameters are Params or drag entries"),
             }
             .map_err(|e| format!("{CALL}: {e}"))?;
@@ -416,11 +490,18 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
             if id.scalar_type() != model_description::ScalarType::Integer {
-                return Err(format!("{CALL}: {} is not an Integer variable", self.describe(vr, id)));
+                return Err(format!(
+                    "{CALL}: {} is not an Integer variable",
+                    self.describe(vr, id)
+                ));
             }
             self.settable(CALL, vr, id)?;
-            let VarId::Param(p) = id else { unreachable!("Integers are parameters") };
-            params.set_integer(p, x).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else {
+                unreachable!("Integers are parameters")
+            };
+            params
+                .set_integer(p, x)
+                .map_err(|e| format!("{CALL}: {e}"))?;
         }
         self.params = params;
         self.outputs_valid = false;
@@ -433,12 +514,19 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
             if id.scalar_type() != model_description::ScalarType::Boolean {
-                return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id)));
+                return Err(format!(
+                    "{CALL}: {} is not a Boolean variable",
+                    self.describe(vr, id)
+                ));
             }
             self.settable(CALL, vr, id)?;
             match id {
-                VarId::Param(p) => params.set_boolean(p, x).map_err(|e| format!("{CALL}: {e}"))?,
-                VarId::QuadraticDragRelative { body } => params.set_quadratic_drag_relative(body, x),
+                VarId::Param(p) => params
+                    .set_boolean(p, x)
+                    .map_err(|e| format!("{CALL}: {e}"))?,
+                VarId::QuadraticDragRelative { body } => {
+                    params.set_quadratic_drag_relative(body, x)
+                }
                 _ => unreachable!("Boolean parameters are listed above"),
             }
         }
@@ -453,11 +541,18 @@ impl Instance {
         for (&vr, x) in vrs.iter().zip(values) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
             if id.scalar_type() != model_description::ScalarType::String {
-                return Err(format!("{CALL}: {} is not a String variable", self.describe(vr, id)));
+                return Err(format!(
+                    "{CALL}: {} is not a String variable",
+                    self.describe(vr, id)
+                ));
             }
             self.settable(CALL, vr, id)?;
-            let VarId::Param(p) = id else { unreachable!("Strings are parameters") };
-            params.set_string(p, x).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else {
+                unreachable!("Strings are parameters")
+            };
+            params
+                .set_string(p, x)
+                .map_err(|e| format!("{CALL}: {e}"))?;
         }
         self.params = params;
         self.outputs_valid = false;
@@ -467,20 +562,47 @@ impl Instance {
     // ---- Get ------------------------------------------------------------------------------
 
     fn require_get(&self, call: &str) -> Result<(), String> {
-        self.require(call, &[Lifecycle::InitializationMode, Lifecycle::StepComplete, Lifecycle::Terminated, Lifecycle::Error])
+        self.require(
+            call,
+            &[
+                Lifecycle::InitializationMode,
+                Lifecycle::StepComplete,
+                Lifecycle::Terminated,
+                Lifecycle::Error,
+            ],
+        )
     }
 
     /// `fmi2GetReal`: outputs are computed (lazily) for the current time and inputs.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
         const CALL: &str = "fmi2GetReal";
         self.require_get(CALL)?;
-        let ids: Vec<VarId> = vrs.iter().map(|&vr| self.var(vr).map_err(|e| format!("{CALL}: {e}"))).collect::<Result<_, _>>()?;
+        let ids: Vec<VarId> = vrs
+            .iter()
+            .map(|&vr| self.var(vr).map_err(|e| format!("{CALL}: {e}")))
+            .collect::<Result<_, _>>()?;
         for (&vr, id) in vrs.iter().zip(&ids) {
             if id.scalar_type() != model_description::ScalarType::Real {
-                return Err(format!("{CALL}: {} is not a Real variable", self.describe(vr, *id)));
+                return Err(format!(
+                    "{CALL}: {} is not a Real variable",
+                    self.describe(vr, *id)
+                ));
             }
         }
-        let needs_forces = ids.iter().any(|id| matches!(id, VarId::WaveElevation | VarId::Body { group: BodyGroup::Force | BodyGroup::ForceHydrostatic | BodyGroup::ForceRadiation | BodyGroup::ForceExcitation | BodyGroup::ForceViscous, .. }));
+        let needs_forces = ids.iter().any(|id| {
+            matches!(
+                id,
+                VarId::WaveElevation
+                    | VarId::Body {
+                        group: BodyGroup::Force
+                            | BodyGroup::ForceHydrostatic
+                            | BodyGroup::ForceRadiation
+                            | BodyGroup::ForceExcitation
+                            | BodyGroup::ForceViscous,
+                        ..
+                    }
+            )
+        });
         if needs_forces {
             self.ensure_outputs().map_err(|e| format!("{CALL}: {e}"))?;
         }
@@ -488,8 +610,14 @@ impl Instance {
         for (o, id) in out.iter_mut().zip(&ids) {
             *o = match *id {
                 VarId::Param(p) => self.params.get_real(p)?,
-                VarId::QuadraticDrag { body, row, col } => self.params.quadratic_drag(body, row, col),
-                VarId::QuadraticDragPoint { body, dof } => self.params.quadratic_drag_point(body, dof, self.default_bem.1.bodies[body].cg[dof]),
+                VarId::QuadraticDrag { body, row, col } => {
+                    self.params.quadratic_drag(body, row, col)
+                }
+                VarId::QuadraticDragPoint { body, dof } => self.params.quadratic_drag_point(
+                    body,
+                    dof,
+                    self.default_bem.1.bodies[body].cg[dof],
+                ),
                 VarId::QuadraticDragRelative { .. } => unreachable!("Booleans are refused above"),
                 VarId::WaveElevation => self.elevation,
                 VarId::AddedMass { row, col } => {
@@ -527,8 +655,16 @@ impl Instance {
         self.require_get(CALL)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
-            let VarId::Param(p) = id else { return Err(format!("{CALL}: {} is not an Integer variable", self.describe(vr, id))) };
-            *o = self.params.get_integer(p).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else {
+                return Err(format!(
+                    "{CALL}: {} is not an Integer variable",
+                    self.describe(vr, id)
+                ));
+            };
+            *o = self
+                .params
+                .get_integer(p)
+                .map_err(|e| format!("{CALL}: {e}"))?;
         }
         Ok(())
     }
@@ -539,9 +675,17 @@ impl Instance {
         for (o, &vr) in out.iter_mut().zip(vrs) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
             *o = match id {
-                VarId::Param(p) => self.params.get_boolean(p).map_err(|e| format!("{CALL}: {e}"))?,
+                VarId::Param(p) => self
+                    .params
+                    .get_boolean(p)
+                    .map_err(|e| format!("{CALL}: {e}"))?,
                 VarId::QuadraticDragRelative { body } => self.params.quadratic_drag_relative(body),
-                _ => return Err(format!("{CALL}: {} is not a Boolean variable", self.describe(vr, id))),
+                _ => {
+                    return Err(format!(
+                        "{CALL}: {} is not a Boolean variable",
+                        self.describe(vr, id)
+                    ))
+                }
             };
         }
         Ok(())
@@ -554,8 +698,16 @@ impl Instance {
         let mut out = Vec::with_capacity(vrs.len());
         for &vr in vrs {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
-            let VarId::Param(p) = id else { return Err(format!("{CALL}: {} is not a String variable", self.describe(vr, id))) };
-            let s = self.params.get_string(p).map_err(|e| format!("{CALL}: {e}"))?;
+            let VarId::Param(p) = id else {
+                return Err(format!(
+                    "{CALL}: {} is not a String variable",
+                    self.describe(vr, id)
+                ));
+            };
+            let s = self
+                .params
+                .get_string(p)
+                .map_err(|e| format!("{CALL}: {e}"))?;
             out.push(CString::new(s.replace('\0', "?")).expect("NULs replaced"));
         }
         Ok(out)

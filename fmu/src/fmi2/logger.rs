@@ -34,8 +34,19 @@ pub fn escape(s: &str) -> CString {
 }
 
 impl Logger {
-    pub fn new(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
-        Logger { callback, env, instance_name: escape(instance_name), logging_on, enabled: vec![true; LOG_CATEGORIES.len()] }
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        Logger {
+            callback,
+            env,
+            instance_name: escape(instance_name),
+            logging_on,
+            enabled: vec![true; LOG_CATEGORIES.len()],
+        }
     }
 
     /// `fmi2SetDebugLogging`: `categories` empty = all categories. Unknown names are an error
@@ -47,7 +58,10 @@ impl Logger {
                 Some(i) => enabled[i] = true,
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(format!("fmi2SetDebugLogging: unknown log category {c:?} (known: {})", known.join(", ")));
+                    return Err(format!(
+                        "fmi2SetDebugLogging: unknown log category {c:?} (known: {})",
+                        known.join(", ")
+                    ));
                 }
             }
         }
@@ -65,7 +79,11 @@ impl Logger {
         if status >= Fmi2Status::Error {
             return true;
         }
-        self.logging_on && LOG_CATEGORIES.iter().position(|(n, _)| *n == category).is_some_and(|i| self.enabled[i])
+        self.logging_on
+            && LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| *n == category)
+                .is_some_and(|i| self.enabled[i])
     }
 
     /// Passes `message` on when [`Logger::wants`] says so.
@@ -84,7 +102,15 @@ impl Logger {
         // SAFETY: the importer gave us this callback for exactly this use; all strings are
         // NUL-terminated and live across the call; no variadic argument is passed and the
         // message contains no unescaped conversion specifier.
-        unsafe { cb(self.env, self.instance_name.as_ptr(), status, cat.as_ptr(), msg.as_ptr()) };
+        unsafe {
+            cb(
+                self.env,
+                self.instance_name.as_ptr(),
+                status,
+                cat.as_ptr(),
+                msg.as_ptr(),
+            )
+        };
     }
 
     pub fn error(&self, message: &str) {
@@ -120,12 +146,15 @@ mod tests {
         let mut l = Logger::new(None, std::ptr::null_mut(), "x", false);
         assert!(l.wants(Fmi2Status::Error, CAT_ERROR));
         assert!(!l.wants(Fmi2Status::OK, CAT_CALLS));
-        l.set_debug_logging(true, &[CAT_WARNING.to_string()]).unwrap();
+        l.set_debug_logging(true, &[CAT_WARNING.to_string()])
+            .unwrap();
         assert!(l.wants(Fmi2Status::Warning, CAT_WARNING));
         assert!(!l.wants(Fmi2Status::OK, CAT_CALLS));
         l.set_debug_logging(true, &[]).unwrap();
         assert!(l.wants(Fmi2Status::OK, CAT_CALLS));
-        let e = l.set_debug_logging(true, &["nope".to_string()]).unwrap_err();
+        let e = l
+            .set_debug_logging(true, &["nope".to_string()])
+            .unwrap_err();
         assert!(e.contains("\"nope\""), "{e}");
     }
 }

@@ -48,7 +48,11 @@ pub struct Params {
 }
 
 fn type_error(p: Param, setter: &str) -> String {
-    format!("{} is {} parameter; {setter} cannot access it", p.name(), article(p.scalar_type()))
+    format!(
+        "{} is {} parameter; {setter} cannot access it",
+        p.name(),
+        article(p.scalar_type())
+    )
 }
 
 fn article(t: ScalarType) -> &'static str {
@@ -110,7 +114,11 @@ impl Params {
             if x > 0.0 {
                 Ok(x)
             } else {
-                Err(format!("{} = {x} must be > 0 ({})", p.name(), p.unit().unwrap_or("")))
+                Err(format!(
+                    "{} = {x} must be > 0 ({})",
+                    p.name(),
+                    p.unit().unwrap_or("")
+                ))
             }
         };
         match p {
@@ -149,7 +157,9 @@ impl Params {
             }
             Param::WaveSpectrum => {
                 if !(0..=1).contains(&i) {
-                    return Err(format!("wave.spectrum = {i} must be 0 (Pierson-Moskowitz) or 1 (JONSWAP)"));
+                    return Err(format!(
+                        "wave.spectrum = {i} must be 0 (Pierson-Moskowitz) or 1 (JONSWAP)"
+                    ));
                 }
                 self.spectrum = i
             }
@@ -167,13 +177,17 @@ impl Params {
             }
             Param::RadiationMethod => {
                 if !(0..=1).contains(&i) {
-                    return Err(format!("radiation.method = {i} must be 0 (convolution) or 1 (state_space)"));
+                    return Err(format!(
+                        "radiation.method = {i} must be 0 (convolution) or 1 (state_space)"
+                    ));
                 }
                 self.radiation_method = i
             }
             Param::ViscousStretching => {
                 if !(0..=2).contains(&i) {
-                    return Err(format!("viscous.stretching = {i} must be 0 (none), 1 (vertical) or 2 (Wheeler)"));
+                    return Err(format!(
+                        "viscous.stretching = {i} must be 0 (none), 1 (vertical) or 2 (Wheeler)"
+                    ));
                 }
                 self.stretching = i
             }
@@ -255,9 +269,20 @@ impl Params {
 
     /// Sets `body[body+1].quadratic_drag[row+1,col+1]` (finite; any sign: off-diagonal
     /// couplings may be negative). A zero removes the entry.
-    pub fn set_quadratic_drag(&mut self, body: usize, row: usize, col: usize, x: f64) -> Result<(), String> {
+    pub fn set_quadratic_drag(
+        &mut self,
+        body: usize,
+        row: usize,
+        col: usize,
+        x: f64,
+    ) -> Result<(), String> {
         if !x.is_finite() {
-            return Err(format!("body[{}].quadratic_drag[{},{}] = {x} is not finite", body + 1, row + 1, col + 1));
+            return Err(format!(
+                "body[{}].quadratic_drag[{},{}] = {x} is not finite",
+                body + 1,
+                row + 1,
+                col + 1
+            ));
         }
         if x == 0.0 {
             self.quadratic_drag.remove(&(body, row, col));
@@ -268,9 +293,18 @@ impl Params {
     }
 
     /// Sets `body[body+1].quadratic_drag_point[k+1]` (finite, m).
-    pub fn set_quadratic_drag_point(&mut self, body: usize, k: usize, x: f64) -> Result<(), String> {
+    pub fn set_quadratic_drag_point(
+        &mut self,
+        body: usize,
+        k: usize,
+        x: f64,
+    ) -> Result<(), String> {
         if !x.is_finite() {
-            return Err(format!("body[{}].quadratic_drag_point[{}] = {x} is not finite", body + 1, k + 1));
+            return Err(format!(
+                "body[{}].quadratic_drag_point[{}] = {x} is not finite",
+                body + 1,
+                k + 1
+            ));
         }
         self.quadratic_drag_point.insert((body, k), x);
         Ok(())
@@ -293,24 +327,42 @@ impl Params {
     /// `body[body+1].quadratic_drag_point[k+1]`, or `reference` (the body's reference point
     /// coordinate) when unset.
     pub fn quadratic_drag_point(&self, body: usize, k: usize, reference: f64) -> f64 {
-        self.quadratic_drag_point.get(&(body, k)).copied().unwrap_or(reference)
+        self.quadratic_drag_point
+            .get(&(body, k))
+            .copied()
+            .unwrap_or(reference)
     }
 
     /// `body[body+1].quadratic_drag[row+1,col+1]` (0 when unset).
     pub fn quadratic_drag(&self, body: usize, row: usize, col: usize) -> f64 {
-        self.quadratic_drag.get(&(body, row, col)).copied().unwrap_or(0.0)
+        self.quadratic_drag
+            .get(&(body, row, col))
+            .copied()
+            .unwrap_or(0.0)
     }
 
     /// Model options from the parameters, for an FMU whose bodies have the reference points
     /// `refs`. Errors: a member on a body this FMU does not have.
     pub fn model_options(&self, refs: &[[f64; 3]]) -> Result<HydroModelOptions, String> {
         let n_bodies = refs.len();
-        let radiation_method = if self.radiation_method == 1 { RadiationMethod::StateSpace } else { RadiationMethod::Convolution };
+        let radiation_method = if self.radiation_method == 1 {
+            RadiationMethod::StateSpace
+        } else {
+            RadiationMethod::Convolution
+        };
         let mut quadratic_drag: Vec<Option<QuadraticDrag>> = vec![None; n_bodies];
         for (&(b, r, c), &x) in &self.quadratic_drag {
-            let point = (0..3).any(|k| self.quadratic_drag_point.contains_key(&(b, k))).then(|| std::array::from_fn(|k| self.quadratic_drag_point(b, k, refs[b][k])));
+            let point = (0..3)
+                .any(|k| self.quadratic_drag_point.contains_key(&(b, k)))
+                .then(|| std::array::from_fn(|k| self.quadratic_drag_point(b, k, refs[b][k])));
             let relative = self.quadratic_drag_relative(b);
-            quadratic_drag[b].get_or_insert(QuadraticDrag { matrix: [[0.0; 6]; 6], point, relative }).matrix[r][c] = x;
+            quadratic_drag[b]
+                .get_or_insert(QuadraticDrag {
+                    matrix: [[0.0; 6]; 6],
+                    point,
+                    relative,
+                })
+                .matrix[r][c] = x;
         }
         let members = parse_members(&self.members)?;
         if let Some((k, m)) = members.iter().enumerate().find(|(_, m)| m.body >= n_bodies) {
@@ -322,7 +374,15 @@ impl Params {
             _ => Stretching::None,
         };
         // excitation by the direct sum: FMU state restores must replay bit-identically
-        Ok(HydroModelOptions { added_mass_in_force: self.added_mass_in_force, radiation_method, excitation_direct: true, quadratic_drag, members, stretching, ..Default::default() })
+        Ok(HydroModelOptions {
+            added_mass_in_force: self.added_mass_in_force,
+            radiation_method,
+            excitation_direct: true,
+            quadratic_drag,
+            members,
+            stretching,
+            ..Default::default()
+        })
     }
 
     /// The wave description and ramp. `wave.type = 3` reads `resources/<wave.elevation_file>`.
@@ -330,9 +390,17 @@ impl Params {
         let direction = self.direction_deg.to_radians();
         let spec = match self.wave_type {
             0 => WaveSpec::Still,
-            1 => WaveSpec::Regular { height: self.height, period: self.period, direction },
+            1 => WaveSpec::Regular {
+                height: self.height,
+                period: self.period,
+                direction,
+            },
             2 => WaveSpec::Irregular {
-                spectrum: if self.spectrum == 1 { Spectrum::Jonswap { gamma: self.gamma } } else { Spectrum::PiersonMoskowitz },
+                spectrum: if self.spectrum == 1 {
+                    Spectrum::Jonswap { gamma: self.gamma }
+                } else {
+                    Spectrum::PiersonMoskowitz
+                },
                 hs: self.hs,
                 tp: self.tp,
                 direction,
@@ -347,7 +415,11 @@ impl Params {
                 }
                 let path = resource_file(resources, "wave.elevation_file", &self.elevation_file)?;
                 let (times, eta) = read_elevation(&path)?;
-                WaveSpec::Elevation { times, eta, direction }
+                WaveSpec::Elevation {
+                    times,
+                    eta,
+                    direction,
+                }
             }
             t => return Err(format!("wave.type = {t} must be 0..3")),
         };
@@ -362,12 +434,20 @@ impl Params {
 pub fn parse_members(text: &str) -> Result<Vec<Member>, String> {
     const FORM: &str = "expected 'body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]'";
     let mut out = Vec::new();
-    for (k, rec) in text.split([';', '\n']).map(|r| r.split('#').next().unwrap_or("").trim()).filter(|r| !r.is_empty()).enumerate() {
+    for (k, rec) in text
+        .split([';', '\n'])
+        .map(|r| r.split('#').next().unwrap_or("").trim())
+        .filter(|r| !r.is_empty())
+        .enumerate()
+    {
         let at = || format!("viscous.members record {} ({rec:?})", k + 1);
         let nums: Vec<f64> = rec
             .split(|c: char| c.is_whitespace() || c == ',')
             .filter(|f| !f.is_empty())
-            .map(|f| f.parse::<f64>().map_err(|_| format!("{}: {f:?} is not a number; {FORM}", at())))
+            .map(|f| {
+                f.parse::<f64>()
+                    .map_err(|_| format!("{}: {f:?} is not a number; {FORM}", at()))
+            })
             .collect::<Result<_, _>>()?;
         if !(9..=12).contains(&nums.len()) || nums.len() == 10 {
             return Err(format!("{}: {} numbers; {FORM}", at(), nums.len()));
@@ -377,19 +457,41 @@ pub fn parse_members(text: &str) -> Result<Vec<Member>, String> {
         }
         let body = nums[0];
         if body < 1.0 || body.fract() != 0.0 || body > 1e6 {
-            return Err(format!("{}: body = {body} must be a 1-based body index", at()));
+            return Err(format!(
+                "{}: body = {body} must be a 1-based body index",
+                at()
+            ));
         }
         let ends = [[nums[1], nums[2], nums[3]], [nums[4], nums[5], nums[6]]];
         if ends[0] == ends[1] {
             return Err(format!("{}: the two ends coincide", at()));
         }
         let (diameter, cd) = (nums[7], nums[8]);
-        let axial_cd = if nums.len() >= 11 { [nums[9], nums[10]] } else { [0.0; 2] };
+        let axial_cd = if nums.len() >= 11 {
+            [nums[9], nums[10]]
+        } else {
+            [0.0; 2]
+        };
         let strip_length = if nums.len() == 12 { nums[11] } else { 1.0 };
-        if diameter <= 0.0 || cd < 0.0 || axial_cd[0] < 0.0 || axial_cd[1] < 0.0 || strip_length <= 0.0 {
-            return Err(format!("{}: needs D > 0, Cd >= 0, AxCd >= 0 and strip > 0", at()));
+        if diameter <= 0.0
+            || cd < 0.0
+            || axial_cd[0] < 0.0
+            || axial_cd[1] < 0.0
+            || strip_length <= 0.0
+        {
+            return Err(format!(
+                "{}: needs D > 0, Cd >= 0, AxCd >= 0 and strip > 0",
+                at()
+            ));
         }
-        out.push(Member { body: body as usize - 1, ends, diameter, cd, axial_cd, strip_length });
+        out.push(Member {
+            body: body as usize - 1,
+            ends,
+            diameter,
+            cd,
+            axial_cd,
+            strip_length,
+        });
     }
     Ok(out)
 }
@@ -399,14 +501,33 @@ pub fn parse_members(text: &str) -> Result<Vec<Member>, String> {
 pub fn format_members(members: &[Member]) -> String {
     let rec = |m: &Member| {
         let [a, b] = m.ends;
-        format!("{} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}", m.body + 1, a[0], a[1], a[2], b[0], b[1], b[2], m.diameter, m.cd, m.axial_cd[0], m.axial_cd[1], m.strip_length)
+        format!(
+            "{} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+            m.body + 1,
+            a[0],
+            a[1],
+            a[2],
+            b[0],
+            b[1],
+            b[2],
+            m.diameter,
+            m.cd,
+            m.axial_cd[0],
+            m.axial_cd[1],
+            m.strip_length
+        )
     };
     members.iter().map(rec).collect::<Vec<_>>().join("; ")
 }
 
 /// `name` must be a plain file name: no directory part, not `.`/`..`, no control characters.
 pub fn check_file_name(param: &str, name: &str) -> Result<(), String> {
-    if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) || name.chars().any(|c| c.is_control()) {
+    if name.is_empty()
+        || name == "."
+        || name == ".."
+        || name.contains(['/', '\\'])
+        || name.chars().any(|c| c.is_control())
+    {
         return Err(format!("{param} = {name:?} must be the plain name of a file inside resources/ (no directory part)"));
     }
     Ok(())
@@ -417,7 +538,10 @@ pub fn resource_file(resources: &Path, param: &str, name: &str) -> Result<PathBu
     check_file_name(param, name)?;
     let p = resources.join(name);
     if !p.is_file() {
-        return Err(format!("{param} = {name:?}: file {} not found", p.display()));
+        return Err(format!(
+            "{param} = {name:?}: file {} not found",
+            p.display()
+        ));
     }
     Ok(p)
 }
@@ -427,14 +551,18 @@ pub fn resource_file(resources: &Path, param: &str, name: &str) -> Result<PathBu
 /// lines and lines starting with `#` or `%` are skipped anywhere; any other line that is not
 /// exactly two numbers is an error naming the file and line.
 pub fn read_elevation(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("wave.elevation_file {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("wave.elevation_file {}: {e}", path.display()))?;
     let (mut t, mut eta) = (Vec::new(), Vec::new());
     for (ln, line) in text.lines().enumerate() {
         let l = line.trim();
         if l.is_empty() || l.starts_with('#') || l.starts_with('%') {
             continue;
         }
-        let fields: Vec<&str> = l.split(|c: char| c.is_whitespace() || c == ':' || c == ',' || c == ';').filter(|s| !s.is_empty()).collect();
+        let fields: Vec<&str> = l
+            .split(|c: char| c.is_whitespace() || c == ':' || c == ',' || c == ';')
+            .filter(|s| !s.is_empty())
+            .collect();
         let nums: Option<Vec<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
         match nums {
             Some(v) if v.len() == 2 => {
@@ -442,11 +570,21 @@ pub fn read_elevation(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
                 eta.push(v[1]);
             }
             _ if t.is_empty() => continue, // header
-            _ => return Err(format!("wave.elevation_file {} line {}: expected 't eta' or 't : eta', got {line:?}", path.display(), ln + 1)),
+            _ => {
+                return Err(format!(
+                    "wave.elevation_file {} line {}: expected 't eta' or 't : eta', got {line:?}",
+                    path.display(),
+                    ln + 1
+                ))
+            }
         }
     }
     if t.len() < 2 {
-        return Err(format!("wave.elevation_file {}: needs at least 2 samples, found {}", path.display(), t.len()));
+        return Err(format!(
+            "wave.elevation_file {}: needs at least 2 samples, found {}",
+            path.display(),
+            t.len()
+        ));
     }
     Ok((t, eta))
 }
@@ -483,10 +621,18 @@ mod tests {
     /// and the expected form; drag entries are canonical (a zero removes one).
     #[test]
     fn test_params_viscous() {
-        let m = parse_members("1 0 0 -5  0 0 -20  10 0.8 ; # none\n2, 0,0,0, 1,0,0, 2, 1, 4.8, 0, 0.5").unwrap();
+        let m =
+            parse_members("1 0 0 -5  0 0 -20  10 0.8 ; # none\n2, 0,0,0, 1,0,0, 2, 1, 4.8, 0, 0.5")
+                .unwrap();
         assert_eq!(m.len(), 2);
-        assert_eq!((m[0].body, m[0].axial_cd, m[0].strip_length), (0, [0.0; 2], 1.0));
-        assert_eq!((m[1].body, m[1].ends[1], m[1].axial_cd, m[1].strip_length), (1, [1.0, 0.0, 0.0], [4.8, 0.0], 0.5));
+        assert_eq!(
+            (m[0].body, m[0].axial_cd, m[0].strip_length),
+            (0, [0.0; 2], 1.0)
+        );
+        assert_eq!(
+            (m[1].body, m[1].ends[1], m[1].axial_cd, m[1].strip_length),
+            (1, [1.0, 0.0, 0.0], [4.8, 0.0], 0.5)
+        );
         for (bad, what) in [
             ("1 0 0 0 0 0 1 2", "8 numbers"),
             ("1 0 0 0 0 0 1 2 1 3", "10 numbers"),
@@ -497,20 +643,27 @@ mod tests {
             ("1 0 0 0 0 0 1 2 nan", "not finite"),
         ] {
             let e = parse_members(&format!("1 0 0 0 0 0 1 2 1; {bad}")).unwrap_err();
-            assert!(e.contains("viscous.members record 2") && e.contains(what), "{bad}: {e}");
+            assert!(
+                e.contains("viscous.members record 2") && e.contains(what),
+                "{bad}: {e}"
+            );
         }
         assert_eq!(parse_members(&format_members(&m)).unwrap(), m, "round trip");
         let mut p = Params::defaults("s.h5");
         let e = p.set_string(Param::ViscousMembers, "1 2").unwrap_err();
         assert!(e.contains("expected 'body x1"), "{e}");
         assert_eq!(p.members, "");
-        assert!(p.set_integer(Param::ViscousStretching, 3).unwrap_err().contains("viscous.stretching = 3"));
+        assert!(p
+            .set_integer(Param::ViscousStretching, 3)
+            .unwrap_err()
+            .contains("viscous.stretching = 3"));
         p.set_quadratic_drag(0, 0, 0, 9.2e5).unwrap();
         assert_ne!(p, Params::defaults("s.h5"));
         p.set_quadratic_drag(0, 0, 0, 0.0).unwrap();
         assert_eq!(p, Params::defaults("s.h5"));
         p.set_quadratic_drag(1, 2, 2, 2.3e6).unwrap();
-        p.set_string(Param::ViscousMembers, "1 0 0 -5 0 0 -20 10 0.8").unwrap();
+        p.set_string(Param::ViscousMembers, "1 0 0 -5 0 0 -20 10 0.8")
+            .unwrap();
         let refs = [[0.0, 0.0, -2.0], [10.0, 0.0, -14.4]];
         let o = p.model_options(&refs).unwrap();
         assert_eq!(o.quadratic_drag[0], None);
@@ -518,13 +671,26 @@ mod tests {
         assert_eq!(o.quadratic_drag[1].unwrap().point, None);
         assert!(o.quadratic_drag[1].unwrap().relative);
         p.set_quadratic_drag_relative(1, false);
-        assert!(!p.model_options(&refs).unwrap().quadratic_drag[1].unwrap().relative);
+        assert!(
+            !p.model_options(&refs).unwrap().quadratic_drag[1]
+                .unwrap()
+                .relative
+        );
         p.set_quadratic_drag_point(1, 2, 0.0).unwrap();
-        assert_eq!(p.model_options(&refs).unwrap().quadratic_drag[1].unwrap().point, Some([10.0, 0.0, 0.0]));
+        assert_eq!(
+            p.model_options(&refs).unwrap().quadratic_drag[1]
+                .unwrap()
+                .point,
+            Some([10.0, 0.0, 0.0])
+        );
         assert_eq!(o.members.len(), 1);
-        p.set_string(Param::ViscousMembers, "3 0 0 -5 0 0 -20 10 0.8").unwrap();
+        p.set_string(Param::ViscousMembers, "3 0 0 -5 0 0 -20 10 0.8")
+            .unwrap();
         let e = p.model_options(&refs).unwrap_err();
-        assert!(e.contains("body 3 is out of range: this FMU has 2 bodies"), "{e}");
+        assert!(
+            e.contains("body 3 is out of range: this FMU has 2 bodies"),
+            "{e}"
+        );
     }
 
     /// Both record formats of the reference data (`t eta`, `t : eta`), headers, and a bad line.

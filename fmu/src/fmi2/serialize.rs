@@ -80,7 +80,9 @@ impl W {
 
 /// The serialized bytes of `s`.
 pub fn to_bytes(s: &FmuState) -> Vec<u8> {
-    let mut w = W(Vec::with_capacity(256 + s.history.as_ref().map_or(0, |h| 8 * h.hist.len())));
+    let mut w = W(Vec::with_capacity(
+        256 + s.history.as_ref().map_or(0, |h| 8 * h.hist.len()),
+    ));
     w.0.extend_from_slice(MAGIC);
     w.u32(VERSION);
     w.u64(0); // total size, patched below
@@ -166,7 +168,11 @@ struct R<'a> {
 impl<'a> R<'a> {
     fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
         if self.b.len() - self.pos < n {
-            return Err(format!("serialized FMU state is truncated: {what} needs {n} bytes at offset {}, {} left", self.pos, self.b.len() - self.pos));
+            return Err(format!(
+                "serialized FMU state is truncated: {what} needs {n} bytes at offset {}, {} left",
+                self.pos,
+                self.b.len() - self.pos
+            ));
         }
         let s = &self.b[self.pos..self.pos + n];
         self.pos += n;
@@ -179,7 +185,9 @@ impl<'a> R<'a> {
         match self.u8(what)? {
             0 => Ok(false),
             1 => Ok(true),
-            x => Err(format!("serialized FMU state: {what} flag is {x}, expected 0 or 1")),
+            x => Err(format!(
+                "serialized FMU state: {what} flag is {x}, expected 0 or 1"
+            )),
         }
     }
     fn u32(&mut self, what: &str) -> Result<u32, String> {
@@ -208,12 +216,15 @@ impl<'a> R<'a> {
     fn str(&mut self, what: &str) -> Result<String, String> {
         let n = self.u32(what)? as usize;
         let b = self.take(n, what)?;
-        String::from_utf8(b.to_vec()).map_err(|_| format!("serialized FMU state: {what} is not UTF-8"))
+        String::from_utf8(b.to_vec())
+            .map_err(|_| format!("serialized FMU state: {what} is not UTF-8"))
     }
     fn f64s(&mut self, what: &str, want: usize) -> Result<Vec<f64>, String> {
         let n = self.u32(what)? as usize;
         if n != want {
-            return Err(format!("serialized FMU state: {what} has {n} values, this FMU has {want}"));
+            return Err(format!(
+                "serialized FMU state: {what} has {n} values, this FMU has {want}"
+            ));
         }
         (0..n).map(|_| self.finite(what)).collect()
     }
@@ -225,7 +236,11 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
         return Err(format!("serialized FMU state of {} bytes is too short to be one (a HydroFMU state starts with a {HEADER}-byte header)", b.len()));
     }
     if &b[..8] != MAGIC {
-        return Err(format!("not a HydroFMU FMU state: magic number {:02x?} is not {:?}", &b[..8], std::str::from_utf8(MAGIC).unwrap()));
+        return Err(format!(
+            "not a HydroFMU FMU state: magic number {:02x?} is not {:?}",
+            &b[..8],
+            std::str::from_utf8(MAGIC).unwrap()
+        ));
     }
     let version = u32::from_le_bytes(b[8..12].try_into().unwrap());
     if version != VERSION {
@@ -233,27 +248,38 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     }
     let total = u64::from_le_bytes(b[12..20].try_into().unwrap());
     if total != b.len() as u64 {
-        return Err(format!("serialized FMU state says it is {total} bytes long, but {} bytes were given", b.len()));
+        return Err(format!(
+            "serialized FMU state says it is {total} bytes long, but {} bytes were given",
+            b.len()
+        ));
     }
     let body = &b[..b.len() - 8];
     let stored = u64::from_le_bytes(b[b.len() - 8..].try_into().unwrap());
     if fnv64(body) != stored {
         return Err("serialized FMU state is corrupt: checksum mismatch".into());
     }
-    let mut r = R { b: body, pos: HEADER };
+    let mut r = R {
+        b: body,
+        pos: HEADER,
+    };
     let g = r.str("GUID")?;
     if g != guid {
-        return Err(format!("serialized FMU state belongs to an FMU with GUID {g}, this FMU has GUID {guid}"));
+        return Err(format!(
+            "serialized FMU state belongs to an FMU with GUID {g}, this FMU has GUID {guid}"
+        ));
     }
     let lc = r.u8("lifecycle")?;
-    let lifecycle = Lifecycle::from_code(lc).ok_or_else(|| format!("serialized FMU state: lifecycle code {lc} is unknown"))?;
+    let lifecycle = Lifecycle::from_code(lc)
+        .ok_or_else(|| format!("serialized FMU state: lifecycle code {lc} is unknown"))?;
     let time = r.finite("time")?;
     let start_time = r.finite("start time")?;
     let has_stop = r.flag("stop time")?;
     let stop = r.f64("stop time")?;
     let stop_time = if has_stop {
         if !stop.is_finite() {
-            return Err(format!("serialized FMU state: stop time = {stop} is not finite"));
+            return Err(format!(
+                "serialized FMU state: stop time = {stop} is not finite"
+            ));
         }
         Some(stop)
     } else {
@@ -294,10 +320,17 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     p.set_string(P::ViscousMembers, &members)?;
     let n_drag = r.u32("quadratic drag entry count")? as usize;
     if n_drag > 36 * (n_dof / 6) {
-        return Err(format!("serialized FMU state: {n_drag} quadratic drag entries, this FMU has at most {}", 36 * (n_dof / 6)));
+        return Err(format!(
+            "serialized FMU state: {n_drag} quadratic drag entries, this FMU has at most {}",
+            36 * (n_dof / 6)
+        ));
     }
     for _ in 0..n_drag {
-        let (b, row, col) = (r.u32("quadratic drag body")? as usize, r.u8("quadratic drag row")? as usize, r.u8("quadratic drag column")? as usize);
+        let (b, row, col) = (
+            r.u32("quadratic drag body")? as usize,
+            r.u8("quadratic drag row")? as usize,
+            r.u8("quadratic drag column")? as usize,
+        );
         if b >= n_dof / 6 || row >= 6 || col >= 6 {
             return Err(format!("serialized FMU state: quadratic drag entry body {} [{},{}] is out of range for {} bodies", b + 1, row + 1, col + 1, n_dof / 6));
         }
@@ -309,7 +342,10 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
         return Err(format!("serialized FMU state: {n_point} quadratic drag point coordinates, this FMU has at most {}", 3 * (n_dof / 6)));
     }
     for _ in 0..n_point {
-        let (b, k) = (r.u32("quadratic drag point body")? as usize, r.u8("quadratic drag point coordinate")? as usize);
+        let (b, k) = (
+            r.u32("quadratic drag point body")? as usize,
+            r.u8("quadratic drag point coordinate")? as usize,
+        );
         if b >= n_dof / 6 || k >= 3 {
             return Err(format!("serialized FMU state: quadratic drag point body {} [{}] is out of range for {} bodies", b + 1, k + 1, n_dof / 6));
         }
@@ -318,7 +354,10 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     }
     let n_abs = r.u32("quadratic drag relative-flag count")? as usize;
     if n_abs > n_dof / 6 {
-        return Err(format!("serialized FMU state: {n_abs} quadratic drag relative flags, this FMU has {} bodies", n_dof / 6));
+        return Err(format!(
+            "serialized FMU state: {n_abs} quadratic drag relative flags, this FMU has {} bodies",
+            n_dof / 6
+        ));
     }
     for _ in 0..n_abs {
         let b = r.u32("quadratic drag relative-flag body")? as usize;
@@ -334,34 +373,72 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
         let n = r.u64("history dof count")? as usize;
         let m = r.u64("history length")? as usize;
         if n != n_dof {
-            return Err(format!("serialized FMU state: radiation history has {n} dof, this FMU has {n_dof}"));
+            return Err(format!(
+                "serialized FMU state: radiation history has {n} dof, this FMU has {n_dof}"
+            ));
         }
-        if m == 0 || m.checked_mul(n).is_none_or(|nm| nm.saturating_mul(8) > body.len()) {
+        if m == 0
+            || m.checked_mul(n)
+                .is_none_or(|nm| nm.saturating_mul(8) > body.len())
+        {
             return Err(format!("serialized FMU state: radiation history length {m} is impossible for a state of {} bytes", b.len()));
         }
         let dt = r.finite("history step")?;
-        let hist = (0..n * m).map(|_| r.finite("history sample")).collect::<Result<Vec<_>, _>>()?;
+        let hist = (0..n * m)
+            .map(|_| r.finite("history sample"))
+            .collect::<Result<Vec<_>, _>>()?;
         let has_lg = r.flag("history grid index")?;
         let lg = r.i64("history grid index")?;
         let t_c = r.f64("last commit time")?;
-        let v_c = (0..n).map(|_| r.finite("last committed velocity")).collect::<Result<Vec<_>, _>>()?;
+        let v_c = (0..n)
+            .map(|_| r.finite("last committed velocity"))
+            .collect::<Result<Vec<_>, _>>()?;
         let committed_once = r.flag("committed")?;
         let ns = r.u64("state-space mode count")? as usize;
         if ns.saturating_mul(8) > body.len() {
             return Err(format!("serialized FMU state: {ns} state-space values are impossible for a state of {} bytes", b.len()));
         }
-        let state_space = (0..ns).map(|_| r.finite("state-space mode state")).collect::<Result<Vec<_>, _>>()?;
+        let state_space = (0..ns)
+            .map(|_| r.finite("state-space mode state"))
+            .collect::<Result<Vec<_>, _>>()?;
         if t_c.is_nan() || (committed_once && !t_c.is_finite()) {
-            return Err(format!("serialized FMU state: last commit time {t_c} is invalid"));
+            return Err(format!(
+                "serialized FMU state: last commit time {t_c} is invalid"
+            ));
         }
-        Some(RadiationHistory { n, m, dt, hist, last_grid: has_lg.then_some(lg), t_c, v_c, committed_once, state_space })
+        Some(RadiationHistory {
+            n,
+            m,
+            dt,
+            hist,
+            last_grid: has_lg.then_some(lg),
+            t_c,
+            v_c,
+            committed_once,
+            state_space,
+        })
     } else {
         None
     };
     if r.pos != body.len() {
-        return Err(format!("serialized FMU state has {} unexpected trailing bytes", body.len() - r.pos));
+        return Err(format!(
+            "serialized FMU state has {} unexpected trailing bytes",
+            body.len() - r.pos
+        ));
     }
-    Ok(FmuState { magic: STATE_MAGIC, guid: g, lifecycle, start_time, stop_time, time, params: p, q, v, a, history })
+    Ok(FmuState {
+        magic: STATE_MAGIC,
+        guid: g,
+        lifecycle,
+        start_time,
+        stop_time,
+        time,
+        params: p,
+        q,
+        v,
+        a,
+        history,
+    })
 }
 
 #[cfg(test)]
@@ -380,7 +457,17 @@ mod tests {
             q: vec![0.5; 6],
             v: vec![-0.1; 6],
             a: vec![0.0; 6],
-            history: Some(RadiationHistory { n: 6, m: 3, dt: 0.015, hist: (0..18).map(|i| i as f64).collect(), last_grid: Some(83), t_c: 1.25, v_c: vec![0.3; 6], committed_once: true, state_space: vec![0.5, -0.25] }),
+            history: Some(RadiationHistory {
+                n: 6,
+                m: 3,
+                dt: 0.015,
+                hist: (0..18).map(|i| i as f64).collect(),
+                last_grid: Some(83),
+                t_c: 1.25,
+                v_c: vec![0.3; 6],
+                committed_once: true,
+                state_space: vec![0.5, -0.25],
+            }),
         }
     }
 
@@ -399,8 +486,15 @@ mod tests {
         drag.params.set_quadratic_drag(0, 4, 4, 2.5e9).unwrap();
         drag.params.set_quadratic_drag_point(0, 2, 0.0).unwrap();
         drag.params.set_quadratic_drag_relative(0, false);
-        drag.params.set_string(model_description::Param::ViscousMembers, "1 0 0 -5 0 0 -20 10 0.8").unwrap();
-        drag.params.set_integer(model_description::Param::ViscousStretching, 2).unwrap();
+        drag.params
+            .set_string(
+                model_description::Param::ViscousMembers,
+                "1 0 0 -5 0 0 -20 10 0.8",
+            )
+            .unwrap();
+        drag.params
+            .set_integer(model_description::Param::ViscousStretching, 2)
+            .unwrap();
         assert_eq!(from_bytes(&to_bytes(&drag), "{g}", 6).unwrap(), drag);
 
         let err = |b: &[u8], guid: &str| from_bytes(b, guid, 6).unwrap_err();
@@ -417,8 +511,12 @@ mod tests {
         m[k] ^= 1;
         assert!(err(&m, "{g}").contains("checksum"));
         assert!(err(&b, "{other}").contains("GUID"));
-        assert!(from_bytes(&b, "{g}", 12).unwrap_err().contains("positions has 6 values, this FMU has 12"));
-        let garbage: Vec<u8> = (0..1000u32).map(|i| (i.wrapping_mul(2654435761) >> 13) as u8).collect();
+        assert!(from_bytes(&b, "{g}", 12)
+            .unwrap_err()
+            .contains("positions has 6 values, this FMU has 12"));
+        let garbage: Vec<u8> = (0..1000u32)
+            .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
+            .collect();
         assert!(err(&garbage, "{g}").contains("magic"));
     }
 }

@@ -35,7 +35,11 @@ impl Instance {
     /// A snapshot of the instance.
     pub fn capture(&self) -> FmuState {
         let history = match (&self.model, self.lifecycle) {
-            (Some((p, m)), Lifecycle::StepComplete | Lifecycle::Terminated | Lifecycle::Error) if *p == self.params => Some(m.history()),
+            (Some((p, m)), Lifecycle::StepComplete | Lifecycle::Terminated | Lifecycle::Error)
+                if *p == self.params =>
+            {
+                Some(m.history())
+            }
             _ => None,
         };
         FmuState {
@@ -57,11 +61,17 @@ impl Instance {
     /// the ones it was built with. On error nothing but (possibly) the cached model changed.
     pub fn restore(&mut self, s: &FmuState) -> Result<(), String> {
         if s.guid != self.guid {
-            return Err(format!("the FMU state belongs to an FMU with GUID {}, this instance has GUID {}", s.guid, self.guid));
+            return Err(format!(
+                "the FMU state belongs to an FMU with GUID {}, this instance has GUID {}",
+                s.guid, self.guid
+            ));
         }
         let n = self.table.n_dof();
         if s.q.len() != n || s.v.len() != n || s.a.len() != n {
-            return Err(format!("the FMU state has {} inputs per kind, this FMU has {n}", s.q.len()));
+            return Err(format!(
+                "the FMU state has {} inputs per kind, this FMU has {n}",
+                s.q.len()
+            ));
         }
         let old = std::mem::replace(&mut self.params, s.params.clone());
         let r = (|| -> Result<(), String> {
@@ -76,7 +86,8 @@ impl Instance {
                         self.ensure_model()?;
                     }
                     let m = &mut self.model.as_mut().expect("built").1;
-                    m.set_history(h).map_err(|e| format!("restoring the radiation history: {e}"))
+                    m.set_history(h)
+                        .map_err(|e| format!("restoring the radiation history: {e}"))
                 }
                 None => {
                     if let Some((_, m)) = &mut self.model {

@@ -58,11 +58,20 @@ pub const FMI2_TERMINATED: c_int = 3;
 /// `fmi2CallbackLogger`: printf-style and variadic; HydroFMU passes a pre-formatted,
 /// `%`-escaped message and no variadic arguments.
 pub type fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(env: fmi2ComponentEnvironment, instance_name: fmi2String, status: Fmi2Status, category: fmi2String, message: fmi2String, ...),
+    unsafe extern "C" fn(
+        env: fmi2ComponentEnvironment,
+        instance_name: fmi2String,
+        status: Fmi2Status,
+        category: fmi2String,
+        message: fmi2String,
+        ...
+    ),
 >;
-pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(n: usize, size: usize) -> *mut c_void>;
+pub type fmi2CallbackAllocateMemory =
+    Option<unsafe extern "C" fn(n: usize, size: usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>;
-pub type fmi2StepFinished = Option<unsafe extern "C" fn(env: fmi2ComponentEnvironment, status: Fmi2Status)>;
+pub type fmi2StepFinished =
+    Option<unsafe extern "C" fn(env: fmi2ComponentEnvironment, status: Fmi2Status)>;
 
 /// `fmi2CallbackFunctions` (passed by pointer to `fmi2Instantiate`; the FMU copies the fields).
 #[repr(C)]

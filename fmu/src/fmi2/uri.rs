@@ -21,7 +21,9 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
     };
     let (scheme, rest) = (&uri[..colon], &uri[colon + 1..]);
     if !scheme.eq_ignore_ascii_case("file") {
-        return bad(&format!("scheme {scheme:?} is not supported; only file URIs are"));
+        return bad(&format!(
+            "scheme {scheme:?} is not supported; only file URIs are"
+        ));
     }
     let rest = rest.split(['?', '#']).next().unwrap_or("");
     let path = if let Some(after) = rest.strip_prefix("//") {
@@ -31,7 +33,9 @@ pub fn resource_dir(uri: &str) -> Result<PathBuf, String> {
             None => (after, ""),
         };
         if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-            return bad(&format!("host {host:?} is not this machine (use file:///path or file://localhost/path)"));
+            return bad(&format!(
+                "host {host:?} is not this machine (use file:///path or file://localhost/path)"
+            ));
         }
         path
     } else {
@@ -51,7 +55,10 @@ fn percent_decode(s: &str) -> Result<Vec<u8>, String> {
     while i < b.len() {
         if b[i] == b'%' {
             let hex = |c: u8| (c as char).to_digit(16);
-            match (b.get(i + 1).and_then(|c| hex(*c)), b.get(i + 2).and_then(|c| hex(*c))) {
+            match (
+                b.get(i + 1).and_then(|c| hex(*c)),
+                b.get(i + 2).and_then(|c| hex(*c)),
+            ) {
                 (Some(h), Some(l)) => {
                     out.push((h * 16 + l) as u8);
                     i += 3;
@@ -97,7 +104,15 @@ mod tests {
         assert_eq!(p("file:///tmp/a%20b/%C3%A9t%c3%A9%25"), "/tmp/a b/été%");
         assert_eq!(p("file:///tmp/x?query#frag"), "/tmp/x");
         assert_eq!(p("/plain/path"), "/plain/path");
-        for bad in ["http://x/y", "file://server/share", "file:relative/p", "relative", "file:///a%2", "file:///a%zz", "file:///a%00b"] {
+        for bad in [
+            "http://x/y",
+            "file://server/share",
+            "file:relative/p",
+            "relative",
+            "file:///a%2",
+            "file:///a%zz",
+            "file:///a%00b",
+        ] {
             let e = resource_dir(bad).unwrap_err();
             assert!(e.contains(bad), "{e}");
         }

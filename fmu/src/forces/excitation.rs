@@ -43,7 +43,11 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExcitationError {
     #[error("{file}: wave direction {dir_deg:.3}° is outside the headings of the file ({headings}); add the heading to the BEM run or change waves.direction")]
-    HeadingOutOfRange { file: String, dir_deg: f64, headings: String },
+    HeadingOutOfRange {
+        file: String,
+        dir_deg: f64,
+        headings: String,
+    },
     #[error("{0}")]
     Options(String),
 }
@@ -61,13 +65,21 @@ fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, Excitatio
     let err = || ExcitationError::HeadingOutOfRange {
         file: bem.source.display().to_string(),
         dir_deg: beta.to_degrees(),
-        headings: h.iter().map(|x| format!("{:.3}°", x.to_degrees())).collect::<Vec<_>>().join(", "),
+        headings: h
+            .iter()
+            .map(|x| format!("{:.3}°", x.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(", "),
     };
     let norm = |a: f64| a.rem_euclid(2.0 * PI);
     if h.len() == 1 {
         let d = norm(beta - h[0]);
         if d.min(2.0 * PI - d) < 1e-6 {
-            return Ok(HeadingWeights { i0: 0, i1: 0, s: 0.0 });
+            return Ok(HeadingWeights {
+                i0: 0,
+                i1: 0,
+                s: 0.0,
+            });
         }
         return Err(err());
     }
@@ -84,14 +96,22 @@ fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, Excitatio
         let b = beta + shift;
         if b >= lo - 1e-9 && b <= hi + 1e-9 {
             let (k, s) = bracket(&hs, b);
-            return Ok(HeadingWeights { i0: idx[k], i1: idx[k + 1], s });
+            return Ok(HeadingWeights {
+                i0: idx[k],
+                i1: idx[k + 1],
+                s,
+            });
         }
     }
     if full_circle {
         // between the last heading and the first + 2π
         let b = lo + norm(beta - lo);
         let s = (b - hi) / (lo + 2.0 * PI - hi);
-        return Ok(HeadingWeights { i0: idx[hs.len() - 1], i1: idx[0], s });
+        return Ok(HeadingWeights {
+            i0: idx[hs.len() - 1],
+            i1: idx[0],
+            s,
+        });
     }
     Err(err())
 }
@@ -142,7 +162,9 @@ struct Fast {
 impl Fast {
     fn new(comps: &[Component], amp: &[Complex64], n: usize) -> Self {
         let nc = comps.len();
-        let rows: Vec<usize> = (0..n).filter(|&i| comps.iter().any(|c| c.xa[i] != Complex64::new(0.0, 0.0))).collect();
+        let rows: Vec<usize> = (0..n)
+            .filter(|&i| comps.iter().any(|c| c.xa[i] != Complex64::new(0.0, 0.0)))
+            .collect();
         let mut xr = Vec::with_capacity((rows.len() + 1) * nc);
         let mut xi = Vec::with_capacity((rows.len() + 1) * nc);
         for &i in &rows {
@@ -153,7 +175,23 @@ impl Fast {
         xi.extend(amp.iter().map(|a| a.im));
         let k_max = comps.iter().fold(0.0f64, |m, c| m.max(c.k.abs()));
         let scratch_len = rows.len() + 1;
-        Fast { phasors: Phasors::new(comps.iter().map(|c| c.omega).collect()), rows, xr, xi, k_max, t: f64::NAN, f: vec![0.0; n], eta: 0.0, table: None, last_h: f64::NAN, same_steps: 0, refused_h: f64::NAN, scratch: vec![0.0; scratch_len], table_tried: false, table_from: f64::INFINITY }
+        Fast {
+            phasors: Phasors::new(comps.iter().map(|c| c.omega).collect()),
+            rows,
+            xr,
+            xi,
+            k_max,
+            t: f64::NAN,
+            f: vec![0.0; n],
+            eta: 0.0,
+            table: None,
+            last_h: f64::NAN,
+            same_steps: 0,
+            refused_h: f64::NAN,
+            scratch: vec![0.0; scratch_len],
+            table_tried: false,
+            table_from: f64::INFINITY,
+        }
     }
 
     /// Counts equal steps and builds the table when due (module docs).
@@ -170,7 +208,13 @@ impl Fast {
             self.last_h = h;
         }
         let nc = self.phasors.len();
-        if nc < 2 || self.table.as_ref().is_some_and(|tb| (tb.step() - h).abs() <= 1e-9 * h) || (self.refused_h - h).abs() <= 1e-9 * h {
+        if nc < 2
+            || self
+                .table
+                .as_ref()
+                .is_some_and(|tb| (tb.step() - h).abs() <= 1e-9 * h)
+            || (self.refused_h - h).abs() <= 1e-9 * h
+        {
             return;
         }
         let dw = self.phasors.omega()[1] - self.phasors.omega()[0];
@@ -178,7 +222,13 @@ impl Fast {
         if (self.same_steps as f64) < (period_steps / 10.0).max(1000.0) {
             return;
         }
-        match HarmonicTable::new(self.phasors.omega(), &self.xr, &self.xi, self.rows.len() + 1, h) {
+        match HarmonicTable::new(
+            self.phasors.omega(),
+            &self.xr,
+            &self.xi,
+            self.rows.len() + 1,
+            h,
+        ) {
             Some(tb) => self.table = Some(tb),
             None => self.refused_h = h,
         }
@@ -221,7 +271,8 @@ impl Fast {
         let nc = self.phasors.len();
         let (er, ei) = self.phasors.at(t);
         for r in 0..=self.rows.len() {
-            let v = dot(&self.xr[r * nc..(r + 1) * nc], er) - dot(&self.xi[r * nc..(r + 1) * nc], ei);
+            let v =
+                dot(&self.xr[r * nc..(r + 1) * nc], er) - dot(&self.xi[r * nc..(r + 1) * nc], ei);
             if r < self.rows.len() {
                 self.f[self.rows[r]] = v;
             } else {
@@ -271,7 +322,11 @@ impl Excitation {
     /// Prepares the excitation of `bem`'s bodies in `waves`. For an imported elevation the
     /// excitation IRF of the file is used, or computed with `irf` (default [`IrfOptions::default`])
     /// when the file has none or when `irf` is given.
-    pub fn new(bem: &BemData, waves: &WaveField, irf: Option<&IrfOptions>) -> Result<Self, ExcitationError> {
+    pub fn new(
+        bem: &BemData,
+        waves: &WaveField,
+        irf: Option<&IrfOptions>,
+    ) -> Result<Self, ExcitationError> {
         let n = bem.n_dof();
         let beta = waves.direction();
         let x0 = bem.bodies.iter().map(|b| [b.cg[0], b.cg[1]]).collect();
@@ -302,11 +357,21 @@ impl Excitation {
                     kw[s * n + i] = w * k;
                 }
             }
-            Kind::Convolution { kw, tau: e.t.clone() }
+            Kind::Convolution {
+                kw,
+                tau: e.t.clone(),
+            }
         } else {
             let hw = heading_weights(bem, beta)?;
-            let kept: Vec<_> = waves.components().iter().filter(|c| c.amplitude != 0.0).collect();
-            let amp: Vec<Complex64> = kept.iter().map(|c| Complex64::from_polar(c.amplitude, c.phase)).collect();
+            let kept: Vec<_> = waves
+                .components()
+                .iter()
+                .filter(|c| c.amplitude != 0.0)
+                .collect();
+            let amp: Vec<Complex64> = kept
+                .iter()
+                .map(|c| Complex64::from_polar(c.amplitude, c.phase))
+                .collect();
             let comps: Vec<Component> = kept
                 .iter()
                 .map(|c| {
@@ -314,17 +379,30 @@ impl Excitation {
                     let rot = Complex64::from_polar(c.amplitude, c.phase);
                     let xa = (0..n)
                         .map(|i| {
-                            let x = |b: usize| (1.0 - ws) * bem.excitation[[i, b, wi]] + ws * bem.excitation[[i, b, wi + 1]];
+                            let x = |b: usize| {
+                                (1.0 - ws) * bem.excitation[[i, b, wi]]
+                                    + ws * bem.excitation[[i, b, wi + 1]]
+                            };
                             ((1.0 - hw.s) * x(hw.i0) + hw.s * x(hw.i1)) * rot
                         })
                         .collect();
-                    Component { omega: c.omega, k: c.k, xa }
+                    Component {
+                        omega: c.omega,
+                        k: c.k,
+                        xa,
+                    }
                 })
                 .collect();
             let fast = Box::new(Fast::new(&comps, &amp, n));
             Kind::Components(comps, fast)
         };
-        Ok(Excitation { n, kind, cos_b: beta.cos(), sin_b: beta.sin(), x0 })
+        Ok(Excitation {
+            n,
+            kind,
+            cos_b: beta.cos(),
+            sin_b: beta.sin(),
+            x0,
+        })
     }
 
     /// Excitation force at time t for bodies at positions `q` (6N; only x, y are used), written
@@ -351,7 +429,12 @@ impl Excitation {
     /// sum, so an FMU state saved before the table existed replays exactly what it gave then.
     pub fn prepare_table(&mut self, h: f64, from: f64) {
         if let Kind::Components(_, fast) = &mut self.kind {
-            if fast.table_tried || fast.table.is_some() || fast.phasors.len() < 2 || !(h > 0.0) || !from.is_finite() {
+            if fast.table_tried
+                || fast.table.is_some()
+                || fast.phasors.len() < 2
+                || !(h > 0.0)
+                || !from.is_finite()
+            {
                 return;
             }
             fast.table_tried = true;
@@ -430,7 +513,10 @@ impl Excitation {
                     return;
                 }
                 // the tabulated path answers from the table only at its grid times after `from`
-                let on_table = path == Path::Tabulated && fast.table.is_some() && t > fast.table_from && fast.lookup(t);
+                let on_table = path == Path::Tabulated
+                    && fast.table.is_some()
+                    && t > fast.table_from
+                    && fast.lookup(t);
                 let nb = self.n / 6;
                 for b in 0..nb {
                     let dx = q[6 * b] - self.x0[b][0];

@@ -17,9 +17,17 @@ pub struct Hydrostatics {
 impl Hydrostatics {
     pub fn new(bem: &BemData) -> Self {
         Hydrostatics {
-            q0: bem.bodies.iter().map(|b| [b.cg[0], b.cg[1], b.cg[2], 0.0, 0.0, 0.0]).collect(),
+            q0: bem
+                .bodies
+                .iter()
+                .map(|b| [b.cg[0], b.cg[1], b.cg[2], 0.0, 0.0, 0.0])
+                .collect(),
             k_hs: bem.bodies.iter().map(|b| b.k_hs.clone()).collect(),
-            buoyancy: bem.bodies.iter().map(|b| bem.rho * bem.g * b.disp_vol).collect(),
+            buoyancy: bem
+                .bodies
+                .iter()
+                .map(|b| bem.rho * bem.g * b.disp_vol)
+                .collect(),
         }
     }
 

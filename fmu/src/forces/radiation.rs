@@ -178,7 +178,9 @@ impl Radiation {
         let dead: Vec<bool> = (0..n)
             .map(|i| {
                 let kind = i - i % 3;
-                let largest = diag[kind..(kind + 3).min(n)].iter().fold(0.0f64, |a, &b| a.max(b));
+                let largest = diag[kind..(kind + 3).min(n)]
+                    .iter()
+                    .fold(0.0f64, |a, &b| a.max(b));
                 diag[i] <= DEAD_DOF * largest
             })
             .collect();
@@ -335,10 +337,16 @@ impl Radiation {
             return Ok(());
         }
         if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
-            return Err(RadiationError::TimeBeforeHistory { t, committed: self.t_c });
+            return Err(RadiationError::TimeBeforeHistory {
+                t,
+                committed: self.t_c,
+            });
         }
         let (jt, on_grid) = self.grid_index(t);
-        if on_grid && self.committed_once && self.last_grid.is_some_and(|lg| lg == jt - 1 || lg == jt) {
+        if on_grid
+            && self.committed_once
+            && self.last_grid.is_some_and(|lg| lg == jt - 1 || lg == jt)
+        {
             if self.past_key != Some((jt, self.generation)) {
                 self.committed_past(jt);
             }
@@ -365,7 +373,11 @@ impl Radiation {
     fn force_general(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
         let m = self.m;
         let (jt, on_grid) = self.grid_index(t);
-        let frac = if on_grid { 0.0 } else { (t / self.dt - jt as f64).max(0.0) };
+        let frac = if on_grid {
+            0.0
+        } else {
+            (t / self.dt - jt as f64).max(0.0)
+        };
         let mut scratch = std::mem::take(&mut self.scratch);
         let mut skip = std::mem::take(&mut self.at_rest);
         skip.iter_mut().for_each(|x| *x = false);
@@ -425,7 +437,10 @@ impl Radiation {
     /// samples between the previous commit and t are filled by linear interpolation.
     pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), RadiationError> {
         if !t.is_finite() || (self.committed_once && t < self.t_c) {
-            return Err(RadiationError::BadCommit { t, committed: self.t_c });
+            return Err(RadiationError::BadCommit {
+                t,
+                committed: self.t_c,
+            });
         }
         let jt = self.grid_floor(t);
         let first = match self.last_grid {
@@ -448,7 +463,11 @@ impl Radiation {
             let g = j as f64 * self.dt;
             let slot = self.slot(j);
             for d in 0..self.n {
-                let val = if !self.committed_once { v[d] } else { self.since_commit(g, t, v[d], d) };
+                let val = if !self.committed_once {
+                    v[d]
+                } else {
+                    self.since_commit(g, t, v[d], d)
+                };
                 if val.abs() > rest {
                     self.last_nonzero[d] = Some(self.last_nonzero[d].map_or(j, |l| l.max(j)));
                 }
@@ -485,14 +504,24 @@ impl Radiation {
     /// snapshot was taken. Errors (history unchanged) when the shape differs or a value is not
     /// finite.
     pub fn set_history(&mut self, h: &RadiationHistory) -> Result<(), RadiationError> {
-        if h.n != self.n || h.m != self.m || h.dt.to_bits() != self.dt.to_bits() || h.hist.len() != self.n * self.m || h.v_c.len() != self.n {
+        if h.n != self.n
+            || h.m != self.m
+            || h.dt.to_bits() != self.dt.to_bits()
+            || h.hist.len() != self.n * self.m
+            || h.v_c.len() != self.n
+        {
             return Err(RadiationError::Options(format!(
                 "radiation history of shape (n = {}, M = {}, dt = {}) does not fit this model (n = {}, M = {}, dt = {})",
                 h.n, h.m, h.dt, self.n, self.m, self.dt
             )));
         }
-        if !h.hist.iter().chain(&h.v_c).all(|x| x.is_finite()) || h.t_c.is_nan() || (h.committed_once && !h.t_c.is_finite()) {
-            return Err(RadiationError::Options("radiation history holds a non-finite value".into()));
+        if !h.hist.iter().chain(&h.v_c).all(|x| x.is_finite())
+            || h.t_c.is_nan()
+            || (h.committed_once && !h.t_c.is_finite())
+        {
+            return Err(RadiationError::Options(
+                "radiation history holds a non-finite value".into(),
+            ));
         }
         self.hist.copy_from_slice(&h.hist);
         self.last_grid = h.last_grid;
@@ -504,7 +533,9 @@ impl Radiation {
         // the relative rest threshold restarts from the next commits
         self.peak_block = (i64::MIN, 0.0, 0.0);
         for d in 0..self.n {
-            let moving = self.hist[d * self.m..(d + 1) * self.m].iter().any(|x| x.abs() > REST_VELOCITY);
+            let moving = self.hist[d * self.m..(d + 1) * self.m]
+                .iter()
+                .any(|x| x.abs() > REST_VELOCITY);
             self.last_nonzero[d] = if moving { self.last_grid } else { None };
         }
         Ok(())
@@ -535,12 +566,16 @@ mod tests {
         let m = 37;
         let dt = 0.1;
         let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
-        let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| ((s as f64) * 0.3 + (i * 2 + j) as f64).sin() * (-(s as f64) * 0.05).exp());
+        let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| {
+            ((s as f64) * 0.3 + (i * 2 + j) as f64).sin() * (-(s as f64) * 0.05).exp()
+        });
         let irf = RadiationIrf { t, k };
         let mut rad = Radiation::from_irf(&irf, 2);
         let mut state: u64 = 12345;
         let mut rnd = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         for step in 0..200 {
@@ -551,7 +586,10 @@ mod tests {
             let mut general = [0.0; 2];
             rad.force_general(tt, &v, &mut general);
             for i in 0..2 {
-                assert!((fast[i] - general[i]).abs() <= 1e-12 * (1.0 + general[i].abs()), "step {step}: {fast:?} vs {general:?}");
+                assert!(
+                    (fast[i] - general[i]).abs() <= 1e-12 * (1.0 + general[i].abs()),
+                    "step {step}: {fast:?} vs {general:?}"
+                );
             }
             // a second evaluation (cached past) gives the same bits
             let mut again = [0.0; 2];
@@ -571,12 +609,16 @@ mod tests {
         let m = 23;
         let dt = 0.1;
         let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
-        let k = Array3::from_shape_fn((m, 3, 3), |(s, i, j)| ((s as f64) * 0.4 + (i * 3 + j) as f64).cos() * (-(s as f64) * 0.08).exp());
+        let k = Array3::from_shape_fn((m, 3, 3), |(s, i, j)| {
+            ((s as f64) * 0.4 + (i * 3 + j) as f64).cos() * (-(s as f64) * 0.08).exp()
+        });
         let irf = RadiationIrf { t, k: k.clone() };
         let mut rad = Radiation::from_irf(&irf, 3);
         let mut state: u64 = 987;
         let mut rnd = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut commits: Vec<(f64, [f64; 3])> = Vec::new();
@@ -585,7 +627,9 @@ mod tests {
             let v = [rnd() - 0.5, rnd() - 0.5, 0.0];
             // the definition, evaluated directly
             let hist_at = |g: f64, now: f64, vnow: &[f64; 3], d: usize| -> f64 {
-                let Some(&(t_last, v_last)) = commits.last() else { return if g >= now - 1e-12 { vnow[d] } else { 0.0 } };
+                let Some(&(t_last, v_last)) = commits.last() else {
+                    return if g >= now - 1e-12 { vnow[d] } else { 0.0 };
+                };
                 if g > t_last {
                     let s = ((g - t_last) / (now - t_last)).clamp(0.0, 1.0);
                     return v_last[d] + s * (vnow[d] - v_last[d]);
@@ -598,7 +642,10 @@ mod tests {
                 if g < first.0 {
                     return first.1[d];
                 }
-                let w = commits.windows(2).find(|w| g >= w[0].0 && g <= w[1].0).expect("inside the history");
+                let w = commits
+                    .windows(2)
+                    .find(|w| g >= w[0].0 && g <= w[1].0)
+                    .expect("inside the history");
                 let s = (g - w[0].0) / (w[1].0 - w[0].0);
                 w[0].1[d] + s * (w[1].1[d] - w[0].1[d])
             };
@@ -623,7 +670,10 @@ mod tests {
             let mut got = [0.0; 3];
             rad.force(tt, &v, &mut got).unwrap();
             for i in 0..3 {
-                assert!((got[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "step {step}, t = {tt}: {got:?} vs {want:?}");
+                assert!(
+                    (got[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()),
+                    "step {step}, t = {tt}: {got:?} vs {want:?}"
+                );
             }
             rad.commit(tt, &v).unwrap();
             commits.push((tt, v));
@@ -654,7 +704,22 @@ mod tests {
         let rad = Radiation::from_irf(&RadiationIrf { t, k }, 6);
         let mut pairs: Vec<(usize, usize)> = rad.kernels.iter().map(|k| (k.i, k.j)).collect();
         pairs.sort();
-        assert_eq!(pairs, vec![(0, 0), (0, 2), (0, 4), (1, 1), (1, 3), (2, 0), (2, 2), (3, 1), (3, 3), (4, 0), (4, 4)]);
+        assert_eq!(
+            pairs,
+            vec![
+                (0, 0),
+                (0, 2),
+                (0, 4),
+                (1, 1),
+                (1, 3),
+                (2, 0),
+                (2, 2),
+                (3, 1),
+                (3, 3),
+                (4, 0),
+                (4, 4)
+            ]
+        );
         assert!(!rad.used_dof[5]);
     }
 
@@ -667,7 +732,9 @@ mod tests {
         let m = 200;
         let dt = 0.01;
         let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
-        let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| [[1e5, 3e4], [3e4, 2e6]][i][j] * (-(s as f64) * 0.02).exp() * ((s as f64) * 0.05).cos());
+        let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| {
+            [[1e5, 3e4], [3e4, 2e6]][i][j] * (-(s as f64) * 0.02).exp() * ((s as f64) * 0.05).cos()
+        });
         let irf = RadiationIrf { t, k };
         let (mut noisy, mut clean) = (Radiation::from_irf(&irf, 2), Radiation::from_irf(&irf, 2));
         let mut fmu_like = Radiation::from_irf(&irf, 2); // rest_relative 0, the FMU's default
@@ -683,7 +750,10 @@ mod tests {
             clean.force(tt, &v_clean, &mut b).unwrap();
             noisy.force_general(tt, &v_noisy, &mut g);
             for i in 0..2 {
-                assert!((a[i] - g[i]).abs() <= 1e-13 * (1.0 + g[i].abs()), "step {step}: {a:?} vs {g:?}");
+                assert!(
+                    (a[i] - g[i]).abs() <= 1e-13 * (1.0 + g[i].abs()),
+                    "step {step}: {a:?} vs {g:?}"
+                );
             }
             // the committed past (all but the current sample) is exactly the clean one
             assert_eq!(noisy.past, clean.past, "step {step}");
@@ -691,8 +761,14 @@ mod tests {
             clean.commit(tt, &v_clean).unwrap();
             fmu_like.commit(tt, &v_noisy).unwrap();
         }
-        assert!(noisy.last_nonzero[1].is_none(), "the locked dof never counted as moving");
-        assert!(fmu_like.last_nonzero[1].is_some(), "without the relative threshold (the FMU) it does");
+        assert!(
+            noisy.last_nonzero[1].is_none(),
+            "the locked dof never counted as moving"
+        );
+        assert!(
+            fmu_like.last_nonzero[1].is_some(),
+            "without the relative threshold (the FMU) it does"
+        );
     }
 
     /// Times accumulated as t += dt (the host's and the FMU's clocks) stay on the fast path for a
@@ -713,17 +789,27 @@ mod tests {
             let mut f = [0.0];
             rad.force(tt, &v, &mut f).unwrap();
             if step > 1 {
-                assert_eq!(rad.past_key.map(|k| k.0), Some(step as i64), "step {step}: t = {tt} left the fast path");
+                assert_eq!(
+                    rad.past_key.map(|k| k.0),
+                    Some(step as i64),
+                    "step {step}: t = {tt} left the fast path"
+                );
             }
             if step % 50_000 == 7 {
                 let mut g = [0.0];
                 rad.force_general(tt, &v, &mut g);
-                assert!((f[0] - g[0]).abs() <= 1e-9 * (1.0 + g[0].abs()), "step {step}: {f:?} vs {g:?}");
+                assert!(
+                    (f[0] - g[0]).abs() <= 1e-9 * (1.0 + g[0].abs()),
+                    "step {step}: {f:?} vs {g:?}"
+                );
             }
             worst_drift = worst_drift.max((tt / dt - step as f64).abs());
             rad.commit(tt, &v).unwrap();
             tt += dt;
         }
-        assert!(worst_drift > 1e-9, "the test must reach a drift the old absolute test refused ({worst_drift:e})");
+        assert!(
+            worst_drift > 1e-9,
+            "the test must reach a drift the old absolute test refused ({worst_drift:e})"
+        );
     }
 }

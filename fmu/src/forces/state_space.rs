@@ -58,7 +58,11 @@ pub struct KernelFit {
 impl KernelFit {
     /// The fitted kernel at t.
     pub fn eval(&self, t: f64) -> f64 {
-        self.poles.iter().zip(&self.residues).map(|(p, c)| (c * (p * t).exp()).re).sum()
+        self.poles
+            .iter()
+            .zip(&self.residues)
+            .map(|(p, c)| (c * (p * t).exp()).re)
+            .sum()
     }
 }
 
@@ -77,7 +81,9 @@ fn kind_scales(diag: &[f64]) -> Vec<f64> {
     for (i, d) in diag.iter().enumerate() {
         s[kind(i)] = s[kind(i)].max(*d);
     }
-    (0..diag.len()).map(|i| diag[i].max(SCALE_FLOOR * s[kind(i)])).collect()
+    (0..diag.len())
+        .map(|i| diag[i].max(SCALE_FLOOR * s[kind(i)]))
+        .collect()
 }
 
 /// Fits every non-negligible kernel of `irf` (same negligibility test as the convolution:
@@ -124,7 +130,12 @@ pub fn fit_kernel_to(t: &[f64], y: &[f64], target: f64) -> Result<KernelFit, Str
 
 /// Fits one sampled kernel with the smallest order that reaches R² ≥ `target` or an RMS
 /// residual ≤ `abs_rms`.
-pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Result<KernelFit, String> {
+pub fn fit_kernel_with(
+    t: &[f64],
+    y: &[f64],
+    target: f64,
+    abs_rms: f64,
+) -> Result<KernelFit, String> {
     let m = t.len();
     let dt = t[1] - t[0];
     let stride = (m / (2 * HANKEL + 1)).max(1);
@@ -142,7 +153,14 @@ pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Resul
     // (reported with order 0, never silently dropped)
     let rms_y = (y.iter().map(|v| v * v).sum::<f64>() / m as f64).sqrt();
     if abs_rms > 0.0 && rms_y <= abs_rms {
-        return Ok(KernelFit { i: 0, j: 0, order: 0, r2: 0.0, poles: Vec::new(), residues: Vec::new() });
+        return Ok(KernelFit {
+            i: 0,
+            j: 0,
+            order: 0,
+            r2: 0.0,
+            poles: Vec::new(),
+            residues: Vec::new(),
+        });
     }
     let mut best: Option<KernelFit> = None;
     for r in 2..=MAX_ORDER.min(rows) {
@@ -152,7 +170,10 @@ pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Resul
         // ERA: A_d = S^{-1/2} Uᵀ H1 V S^{-1/2}
         let ur = u.columns(0, r);
         let vr = vt.rows(0, r).transpose();
-        let sinv = DMatrix::from_diagonal(&DVector::from_iterator(r, (0..r).map(|k| 1.0 / sv[k].sqrt())));
+        let sinv = DMatrix::from_diagonal(&DVector::from_iterator(
+            r,
+            (0..r).map(|k| 1.0 / sv[k].sqrt()),
+        ));
         let ad = &sinv * ur.transpose() * &h1 * vr * &sinv;
         let eig = ad.complex_eigenvalues();
         let mut poles: Vec<Complex64> = Vec::new();
@@ -165,16 +186,29 @@ pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Resul
             if p.re >= 0.0 || !p.re.is_finite() {
                 continue; // unstable or non-physical
             }
-            let p = if p.im.abs() < 1e-12 { Complex64::new(p.re, 0.0) } else { p };
+            let p = if p.im.abs() < 1e-12 {
+                Complex64::new(p.re, 0.0)
+            } else {
+                p
+            };
             poles.push(p);
         }
         if poles.is_empty() {
             continue;
         }
-        let Some((residues, r2)) = residues_ls(t, y, &poles, ss) else { continue };
+        let Some((residues, r2)) = residues_ls(t, y, &poles, ss) else {
+            continue;
+        };
         let rms = ((1.0 - r2).max(0.0) * ss / m as f64).sqrt();
         let order = poles.iter().map(|p| if p.im == 0.0 { 1 } else { 2 }).sum();
-        let cand = KernelFit { i: 0, j: 0, order, r2, poles, residues };
+        let cand = KernelFit {
+            i: 0,
+            j: 0,
+            order,
+            r2,
+            poles,
+            residues,
+        };
         let better = best.as_ref().is_none_or(|b| cand.r2 > b.r2);
         if better {
             best = Some(cand);
@@ -183,7 +217,8 @@ pub fn fit_kernel_with(t: &[f64], y: &[f64], target: f64, abs_rms: f64) -> Resul
             break;
         }
     }
-    let ok = |b: &KernelFit| b.r2 >= target || ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt() <= abs_rms;
+    let ok =
+        |b: &KernelFit| b.r2 >= target || ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt() <= abs_rms;
     match best {
         Some(b) if ok(&b) => Ok(b),
         Some(b) => Err(format!("best fit reaches R² = {:.4} < {target} with {} states (RMS residual {:.3e} > {abs_rms:.3e})", b.r2, b.order, ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt())),
@@ -207,7 +242,12 @@ fn accurate_svd(m: DMatrix<f64>) -> nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::
 
 /// Least-squares residues for fixed poles: basis e^{σt}cos(ωt), e^{σt}sin(ωt) per complex pole
 /// (c = a − i b), e^{σt} per real pole. Returns the residues and R².
-fn residues_ls(t: &[f64], y: &[f64], poles: &[Complex64], ss: f64) -> Option<(Vec<Complex64>, f64)> {
+fn residues_ls(
+    t: &[f64],
+    y: &[f64],
+    poles: &[Complex64],
+    ss: f64,
+) -> Option<(Vec<Complex64>, f64)> {
     let ncol: usize = poles.iter().map(|p| if p.im == 0.0 { 1 } else { 2 }).sum();
     let m = t.len();
     let a = DMatrix::from_fn(m, ncol, |r, c| {
@@ -299,9 +339,40 @@ impl StateSpaceRadiation {
     /// Fits every kernel of `irf` (errors name the kernel that cannot be fitted).
     pub fn new(irf: &RadiationIrf, n: usize) -> Result<Self, String> {
         let fits = fit_all(irf, n)?;
-        let modes: Vec<Mode> = fits.iter().flat_map(|f| f.poles.iter().zip(&f.residues).map(move |(p, c)| Mode { i: f.i, j: f.j, p: *p, c: *c })).collect();
+        let modes: Vec<Mode> = fits
+            .iter()
+            .flat_map(|f| {
+                f.poles.iter().zip(&f.residues).map(move |(p, c)| Mode {
+                    i: f.i,
+                    j: f.j,
+                    p: *p,
+                    c: *c,
+                })
+            })
+            .collect();
         let nm = modes.len();
-        Ok(StateSpaceRadiation { n, x: vec![Complex64::new(0.0, 0.0); nm], modes, t_c: f64::NEG_INFINITY, v_c: vec![0.0; n], committed_once: false, fits, coef: vec![(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); nm], cached_h: f64::NAN, f0: vec![0.0; n], gain: Vec::new(), affine_key: None, generation: 0 })
+        Ok(StateSpaceRadiation {
+            n,
+            x: vec![Complex64::new(0.0, 0.0); nm],
+            modes,
+            t_c: f64::NEG_INFINITY,
+            v_c: vec![0.0; n],
+            committed_once: false,
+            fits,
+            coef: vec![
+                (
+                    Complex64::new(0.0, 0.0),
+                    Complex64::new(0.0, 0.0),
+                    Complex64::new(0.0, 0.0)
+                );
+                nm
+            ],
+            cached_h: f64::NAN,
+            f0: vec![0.0; n],
+            gain: Vec::new(),
+            affine_key: None,
+            generation: 0,
+        })
     }
 
     /// The kernel fits (order, R² per kernel).
@@ -342,7 +413,10 @@ impl StateSpaceRadiation {
     /// F_i = −Σ Re{c_k x_k(t)} with the current velocities `v` (pure; see the module doc).
     pub fn force(&mut self, t: f64, v: &[f64], out: &mut [f64]) -> Result<(), String> {
         if self.committed_once && t < self.t_c - 1e-12 * self.t_c.abs().max(1.0) {
-            return Err(format!("radiation force requested at t = {t} before the last committed time {}", self.t_c));
+            return Err(format!(
+                "radiation force requested at t = {t} before the last committed time {}",
+                self.t_c
+            ));
         }
         let h = t - self.t_c;
         let key = (h.to_bits(), self.generation);
@@ -386,7 +460,10 @@ impl StateSpaceRadiation {
     /// Advances the mode states to t with the velocities `v` and commits them.
     pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), String> {
         if !t.is_finite() || (self.committed_once && t < self.t_c) {
-            return Err(format!("radiation history needs increasing finite times; got t = {t} after {}", self.t_c));
+            return Err(format!(
+                "radiation history needs increasing finite times; got t = {t} after {}",
+                self.t_c
+            ));
         }
         let h = t - self.t_c;
         if self.committed_once && h > 0.0 {
@@ -405,16 +482,30 @@ impl StateSpaceRadiation {
     /// The committed state (for FMU state save/restore): mode states as (re, im) pairs, last
     /// commit time, its velocities, committed-once flag.
     pub fn snapshot(&self) -> (Vec<f64>, f64, Vec<f64>, bool) {
-        (self.x.iter().flat_map(|x| [x.re, x.im]).collect(), self.t_c, self.v_c.clone(), self.committed_once)
+        (
+            self.x.iter().flat_map(|x| [x.re, x.im]).collect(),
+            self.t_c,
+            self.v_c.clone(),
+            self.committed_once,
+        )
     }
 
     /// Restores a [`StateSpaceRadiation::snapshot`] of a realization fitted to the same kernels;
     /// errors (state unchanged) when the number of modes or dof differs or a value is not finite.
-    pub fn restore(&mut self, x: &[f64], t_c: f64, v_c: &[f64], committed_once: bool) -> Result<(), String> {
+    pub fn restore(
+        &mut self,
+        x: &[f64],
+        t_c: f64,
+        v_c: &[f64],
+        committed_once: bool,
+    ) -> Result<(), String> {
         if x.len() != 2 * self.x.len() || v_c.len() != self.n {
             return Err(format!("state-space radiation state has {} mode values and {} velocities; this model has {} modes (2 values each) and {} dof", x.len(), v_c.len(), self.x.len(), self.n));
         }
-        if !x.iter().chain(v_c).all(|v| v.is_finite()) || t_c.is_nan() || (committed_once && !t_c.is_finite()) {
+        if !x.iter().chain(v_c).all(|v| v.is_finite())
+            || t_c.is_nan()
+            || (committed_once && !t_c.is_finite())
+        {
             return Err("state-space radiation state holds a non-finite value".into());
         }
         for (k, xk) in self.x.iter_mut().enumerate() {
@@ -429,7 +520,9 @@ impl StateSpaceRadiation {
 
     /// Forgets the history.
     pub fn reset(&mut self) {
-        self.x.iter_mut().for_each(|x| *x = Complex64::new(0.0, 0.0));
+        self.x
+            .iter_mut()
+            .for_each(|x| *x = Complex64::new(0.0, 0.0));
         self.t_c = f64::NEG_INFINITY;
         self.v_c.iter_mut().for_each(|x| *x = 0.0);
         self.committed_once = false;
@@ -445,7 +538,12 @@ mod tests {
     #[test]
     fn test_state_space_recovers_known_modes() {
         let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.015).collect();
-        let y: Vec<f64> = t.iter().map(|t| 3.0 * (-0.4 * t).exp() * (1.3 * t).cos() + 1.5 * (-0.9 * t).exp() * (0.5 * t).sin()).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| {
+                3.0 * (-0.4 * t).exp() * (1.3 * t).cos() + 1.5 * (-0.9 * t).exp() * (0.5 * t).sin()
+            })
+            .collect();
         let f = fit_kernel_to(&t, &y, 0.999999).unwrap();
         assert!(f.r2 > 0.999999, "R² = {}", f.r2);
         assert_eq!(f.order, 4, "two complex pairs");
@@ -505,7 +603,9 @@ mod tests {
         };
         let mut state: u64 = 99;
         let mut rnd = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let mut out = [0.0; 2];
@@ -520,7 +620,10 @@ mod tests {
                 ss.force(tt, &v, &mut out).unwrap();
                 let want = mode_sum(&ss, tt, &v);
                 for i in 0..2 {
-                    assert!((out[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "step {step}: {out:?} vs {want:?}");
+                    assert!(
+                        (out[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()),
+                        "step {step}: {out:?} vs {want:?}"
+                    );
                 }
                 let mut again = [0.0; 2];
                 ss.force(tt, &v, &mut again).unwrap();
@@ -541,7 +644,10 @@ mod tests {
             ss.force(tq, &v, &mut out).unwrap();
             let want = mode_sum(&ss, tq, &v);
             for i in 0..2 {
-                assert!((out[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "after restore at {tq}: {out:?} vs {want:?}");
+                assert!(
+                    (out[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()),
+                    "after restore at {tq}: {out:?} vs {want:?}"
+                );
             }
         }
     }
@@ -552,10 +658,17 @@ mod tests {
     #[test]
     fn test_state_space_exact_mode_through_decimation() {
         let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.015).collect();
-        let y: Vec<f64> = t.iter().map(|t| 3.0 * (-0.4 * t).exp() * (1.3 * t).cos()).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| 3.0 * (-0.4 * t).exp() * (1.3 * t).cos())
+            .collect();
         let f = fit_kernel_to(&t, &y, 0.999999).unwrap();
         assert_eq!(f.order, 2);
         assert!(f.r2 > 1.0 - 1e-12, "R² = {}", f.r2);
-        assert!((f.poles[0] - Complex64::new(-0.4, 1.3)).norm() < 1e-9, "{:?}", f.poles);
+        assert!(
+            (f.poles[0] - Complex64::new(-0.4, 1.3)).norm() < 1e-9,
+            "{:?}",
+            f.poles
+        );
     }
 }

@@ -99,7 +99,11 @@ pub struct ViscousDrag {
 
 #[inline]
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 #[inline]
@@ -128,12 +132,28 @@ impl ViscousDrag {
     /// The drag of `n_bodies` bodies with reference points `refs` (equilibrium, world), quadratic
     /// drag matrices `quadratic` (per body, `None` = none) and `members`, in water of density
     /// `rho`; `stretching` for the kinematics of points above the mean level.
-    pub fn new(refs: &[[f64; 3]], quadratic: Vec<Option<QuadraticDrag>>, members: &[Member], rho: f64, stretching: Stretching) -> ViscousDrag {
+    pub fn new(
+        refs: &[[f64; 3]],
+        quadratic: Vec<Option<QuadraticDrag>>,
+        members: &[Member],
+        rho: f64,
+        stretching: Stretching,
+    ) -> ViscousDrag {
         let n = refs.len();
         let mut quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>> = quadratic
             .iter()
             .zip(refs)
-            .map(|(q, r)| q.map(|q| (q.matrix, q.point.map(|p| [p[0] - r[0], p[1] - r[1], p[2] - r[2]]).filter(|o| *o != [0.0; 3]), q.relative)))
+            .map(|(q, r)| {
+                q.map(|q| {
+                    (
+                        q.matrix,
+                        q.point
+                            .map(|p| [p[0] - r[0], p[1] - r[1], p[2] - r[2]])
+                            .filter(|o| *o != [0.0; 3]),
+                        q.relative,
+                    )
+                })
+            })
             .collect();
         let mut points = Vec::new();
         for m in members {
@@ -149,18 +169,39 @@ impl ViscousDrag {
             let dl = len / strips as f64;
             for k in 0..strips {
                 let s = (k as f64 + 0.5) * dl;
-                let p = [p1[0] + axis[0] * s, p1[1] + axis[1] * s, p1[2] + axis[2] * s];
-                points.push(DragPoint { body: m.body, offset: [p[0] - r[0], p[1] - r[1], p[2] - r[2]], axis, normal: 0.5 * rho * m.cd * m.diameter * dl, axial: 0.0 });
+                let p = [
+                    p1[0] + axis[0] * s,
+                    p1[1] + axis[1] * s,
+                    p1[2] + axis[2] * s,
+                ];
+                points.push(DragPoint {
+                    body: m.body,
+                    offset: [p[0] - r[0], p[1] - r[1], p[2] - r[2]],
+                    axis,
+                    normal: 0.5 * rho * m.cd * m.diameter * dl,
+                    axial: 0.0,
+                });
             }
             let area = std::f64::consts::PI * m.diameter * m.diameter / 4.0;
             for (e, p) in [(0, p1), (1, p2)] {
                 if m.axial_cd[e] > 0.0 {
-                    points.push(DragPoint { body: m.body, offset: [p[0] - r[0], p[1] - r[1], p[2] - r[2]], axis, normal: 0.0, axial: 0.5 * rho * m.axial_cd[e] * area });
+                    points.push(DragPoint {
+                        body: m.body,
+                        offset: [p[0] - r[0], p[1] - r[1], p[2] - r[2]],
+                        axis,
+                        normal: 0.0,
+                        axial: 0.5 * rho * m.axial_cd[e] * area,
+                    });
                 }
             }
         }
         quadratic.resize(n, None);
-        ViscousDrag { quadratic, points, stretching, last: (0.0, vec![0.0; 6 * n], vec![0.0; 6 * n]) }
+        ViscousDrag {
+            quadratic,
+            points,
+            stretching,
+            last: (0.0, vec![0.0; 6 * n], vec![0.0; 6 * n]),
+        }
     }
 
     /// True when no body has any viscous load.
@@ -182,7 +223,14 @@ impl ViscousDrag {
     /// The viscous force and moment on each body about its reference point (into `out`, 6N,
     /// overwritten) at time t, positions `q` (x, y, z, Cardan angles per body) and twists `v`
     /// (world frame); `waves` for the water kinematics (`None` or still water: none).
-    pub fn force(&mut self, waves: Option<&WaveField>, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+    pub fn force(
+        &mut self,
+        waves: Option<&WaveField>,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+    ) {
         self.last.0 = t;
         self.last.1.clear();
         self.last.1.extend_from_slice(q);
@@ -192,11 +240,21 @@ impl ViscousDrag {
     }
 
     /// The force into `out` and, with `jac`, each body's damping Jacobian.
-    fn evaluate(&self, waves: Option<&WaveField>, t: f64, q: &[f64], v: &[f64], out: &mut [f64], mut jac: Option<&mut Vec<[[f64; 6]; 6]>>) {
+    fn evaluate(
+        &self,
+        waves: Option<&WaveField>,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+        mut jac: Option<&mut Vec<[[f64; 6]; 6]>>,
+    ) {
         out.iter_mut().for_each(|x| *x = 0.0);
         let still = waves.is_none_or(|w| w.is_still());
         for (b, qd) in self.quadratic.iter().enumerate() {
-            let Some((bq, offset, relative)) = qd else { continue };
+            let Some((bq, offset, relative)) = qd else {
+                continue;
+            };
             let waves = if *relative { waves } else { None };
             let still = still || !*relative;
             if let Some(o) = offset {
@@ -206,7 +264,13 @@ impl ViscousDrag {
             let mut vr = [0.0; 6];
             vr.copy_from_slice(&v[6 * b..6 * b + 6]);
             if !still {
-                let k = waves.expect("waves").kinematics(q[6 * b], q[6 * b + 1], q[6 * b + 2], t, self.stretching);
+                let k = waves.expect("waves").kinematics(
+                    q[6 * b],
+                    q[6 * b + 1],
+                    q[6 * b + 2],
+                    t,
+                    self.stretching,
+                );
                 for d in 0..3 {
                     vr[d] -= k.velocity[d];
                 }
@@ -223,23 +287,43 @@ impl ViscousDrag {
         if self.points.is_empty() {
             return;
         }
-        let rots: Vec<[[f64; 3]; 3]> = (0..q.len() / 6).map(|b| rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5])).collect();
+        let rots: Vec<[[f64; 3]; 3]> = (0..q.len() / 6)
+            .map(|b| rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]))
+            .collect();
         for p in &self.points {
             let b = p.body;
             let rot = &rots[b];
             let lever = rotate(rot, p.offset);
-            let pos = [q[6 * b] + lever[0], q[6 * b + 1] + lever[1], q[6 * b + 2] + lever[2]];
-            let (mut uw, eta) = ([0.0; 3], if still { 0.0 } else { waves.expect("waves").elevation(pos[0], pos[1], t) });
+            let pos = [
+                q[6 * b] + lever[0],
+                q[6 * b + 1] + lever[1],
+                q[6 * b + 2] + lever[2],
+            ];
+            let (mut uw, eta) = (
+                [0.0; 3],
+                if still {
+                    0.0
+                } else {
+                    waves.expect("waves").elevation(pos[0], pos[1], t)
+                },
+            );
             if pos[2] > eta {
                 continue; // above the water
             }
             if !still {
-                uw = waves.expect("waves").kinematics(pos[0], pos[1], pos[2], t, self.stretching).velocity;
+                uw = waves
+                    .expect("waves")
+                    .kinematics(pos[0], pos[1], pos[2], t, self.stretching)
+                    .velocity;
             }
             let vb = [v[6 * b], v[6 * b + 1], v[6 * b + 2]];
             let wb = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
             let wxl = cross(wb, lever);
-            let u = [uw[0] - vb[0] - wxl[0], uw[1] - vb[1] - wxl[1], uw[2] - vb[2] - wxl[2]];
+            let u = [
+                uw[0] - vb[0] - wxl[0],
+                uw[1] - vb[1] - wxl[1],
+                uw[2] - vb[2] - wxl[2],
+            ];
             let a = rotate(rot, p.axis);
             let ua = dot(u, a);
             let (mut f, mut dmat) = ([0.0; 3], [[0.0; 3]; 3]);
@@ -277,7 +361,11 @@ impl ViscousDrag {
             }
             let Some(jac) = jac.as_mut() else { continue };
             // R += Jᵀ D J, J = [I, −[l]×]: the point velocity v + ω × l = v − l × ω
-            let skew = [[0.0, -lever[2], lever[1]], [lever[2], 0.0, -lever[0]], [-lever[1], lever[0], 0.0]];
+            let skew = [
+                [0.0, -lever[2], lever[1]],
+                [lever[2], 0.0, -lever[0]],
+                [-lever[1], lever[0], 0.0],
+            ];
             let mut j = [[0.0; 6]; 3];
             for r in 0..3 {
                 j[r][r] = 1.0;
@@ -304,14 +392,38 @@ impl ViscousDrag {
     /// Body `b`'s quadratic drag `bq` about the point at `offset` from its reference point
     /// (module docs), added to `out` and, with `jac`, to its damping Jacobian.
     #[allow(clippy::too_many_arguments)]
-    fn quadratic_at_point(&self, b: usize, bq: &[[f64; 6]; 6], offset: [f64; 3], waves: Option<&WaveField>, t: f64, q: &[f64], v: &[f64], out: &mut [f64], jac: Option<&mut Vec<[[f64; 6]; 6]>>) {
+    fn quadratic_at_point(
+        &self,
+        b: usize,
+        bq: &[[f64; 6]; 6],
+        offset: [f64; 3],
+        waves: Option<&WaveField>,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+        jac: Option<&mut Vec<[[f64; 6]; 6]>>,
+    ) {
         let rot = rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]);
         let l = rotate(&rot, offset);
         let w = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
         let wxl = cross(w, l);
-        let mut vr = [v[6 * b] + wxl[0], v[6 * b + 1] + wxl[1], v[6 * b + 2] + wxl[2], w[0], w[1], w[2]];
+        let mut vr = [
+            v[6 * b] + wxl[0],
+            v[6 * b + 1] + wxl[1],
+            v[6 * b + 2] + wxl[2],
+            w[0],
+            w[1],
+            w[2],
+        ];
         if let Some(wf) = waves.filter(|w| !w.is_still()) {
-            let k = wf.kinematics(q[6 * b] + l[0], q[6 * b + 1] + l[1], q[6 * b + 2] + l[2], t, self.stretching);
+            let k = wf.kinematics(
+                q[6 * b] + l[0],
+                q[6 * b + 1] + l[1],
+                q[6 * b + 2] + l[2],
+                t,
+                self.stretching,
+            );
             for d in 0..3 {
                 vr[d] -= k.velocity[d];
             }
@@ -342,7 +454,9 @@ impl ViscousDrag {
         let mut rt = [[0.0; 6]; 6];
         for i in 0..6 {
             for j in 0..6 {
-                rt[i][j] = (0..6).map(|k| 2.0 * bq[i][k] * vr[k].abs() * tm[k][j]).sum();
+                rt[i][j] = (0..6)
+                    .map(|k| 2.0 * bq[i][k] * vr[k].abs() * tm[k][j])
+                    .sum();
             }
         }
         for i in 0..6 {
@@ -374,7 +488,11 @@ mod tests {
             vd.force(None, 0.0, q, &vm, &mut fm);
             for rr in 0..6 {
                 let fd = -(fp[rr] - fm[rr]) / (2.0 * e);
-                assert!((fd - r[rr][c]).abs() < 1e-6 * scale, "R[{rr}][{c}] {fd} vs {}", r[rr][c]);
+                assert!(
+                    (fd - r[rr][c]).abs() < 1e-6 * scale,
+                    "R[{rr}][{c}] {fd} vs {}",
+                    r[rr][c]
+                );
             }
         }
     }
@@ -386,7 +504,14 @@ mod tests {
     #[test]
     fn test_forces_viscous_members_and_quadratic() {
         let rho = 1025.0;
-        let m = Member { body: 0, ends: [[0.0, 0.0, -10.0], [0.0, 0.0, 2.0]], diameter: 2.0, cd: 0.8, axial_cd: [5.0, 0.0], strip_length: 0.5 };
+        let m = Member {
+            body: 0,
+            ends: [[0.0, 0.0, -10.0], [0.0, 0.0, 2.0]],
+            diameter: 2.0,
+            cd: 0.8,
+            axial_cd: [5.0, 0.0],
+            strip_length: 0.5,
+        };
         let mut vd = ViscousDrag::new(&[[0.0, 0.0, 0.0]], vec![None], &[m], rho, Stretching::None);
         let q = [0.0; 6];
         let mut out = [0.0; 6];
@@ -404,8 +529,25 @@ mod tests {
         b[0][0] = 1e5;
         b[4][0] = -3e4;
         b[5][5] = 2e6;
-        let m = Member { body: 0, ends: [[1.0, 0.5, -10.0], [0.3, 0.0, 2.0]], diameter: 2.0, cd: 0.8, axial_cd: [5.0, 3.0], strip_length: 0.5 };
-        let mut vd = ViscousDrag::new(&[[0.0, 0.0, -1.0]], vec![Some(QuadraticDrag { matrix: b, point: None, relative: true })], &[m], rho, Stretching::None);
+        let m = Member {
+            body: 0,
+            ends: [[1.0, 0.5, -10.0], [0.3, 0.0, 2.0]],
+            diameter: 2.0,
+            cd: 0.8,
+            axial_cd: [5.0, 3.0],
+            strip_length: 0.5,
+        };
+        let mut vd = ViscousDrag::new(
+            &[[0.0, 0.0, -1.0]],
+            vec![Some(QuadraticDrag {
+                matrix: b,
+                point: None,
+                relative: true,
+            })],
+            &[m],
+            rho,
+            Stretching::None,
+        );
         let q = [0.1, -0.2, -0.9, 0.02, -0.03, 0.05];
         let v = [0.3, -0.2, 0.4, 0.05, -0.02, 0.03];
         vd.force(None, 0.0, &q, &v, &mut out);
@@ -418,21 +560,53 @@ mod tests {
     #[test]
     fn test_forces_viscous_quadratic_relative_or_not() {
         use crate::waves::{Ramp, WaveSpec};
-        let waves = WaveField::new(WaveSpec::Regular { height: 2.0, period: 7.5, direction: 0.0 }, Ramp::new(0.0), None, 9.81).unwrap();
+        let waves = WaveField::new(
+            WaveSpec::Regular {
+                height: 2.0,
+                period: 7.5,
+                direction: 0.0,
+            },
+            Ramp::new(0.0),
+            None,
+            9.81,
+        )
+        .unwrap();
         let mut b = [[0.0; 6]; 6];
         b[0][0] = 9.23e5;
         b[2][2] = 2.3e6;
         let q = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let t = 1.3;
-        let k = waves.kinematics(0.0, 0.0, 0.0, t, Stretching::None).velocity;
+        let k = waves
+            .kinematics(0.0, 0.0, 0.0, t, Stretching::None)
+            .velocity;
         assert!(k[0].abs() > 0.1 && k[2].abs() > 0.1, "{k:?}");
         for relative in [true, false] {
-            let mut vd = ViscousDrag::new(&[[0.0; 3]], vec![Some(QuadraticDrag { matrix: b, point: None, relative })], &[], 1025.0, Stretching::None);
+            let mut vd = ViscousDrag::new(
+                &[[0.0; 3]],
+                vec![Some(QuadraticDrag {
+                    matrix: b,
+                    point: None,
+                    relative,
+                })],
+                &[],
+                1025.0,
+                Stretching::None,
+            );
             let mut out = [0.0; 6];
             vd.force(Some(&waves), t, &q, &[0.0; 6], &mut out);
-            let want = if relative { [b[0][0] * k[0].abs() * k[0], b[2][2] * k[2].abs() * k[2]] } else { [0.0; 2] };
+            let want = if relative {
+                [b[0][0] * k[0].abs() * k[0], b[2][2] * k[2].abs() * k[2]]
+            } else {
+                [0.0; 2]
+            };
             assert_eq!([out[0], out[2]], want, "relative {relative}");
-            vd.force(Some(&waves), t, &q, &[0.4, 0.0, -0.2, 0.0, 0.0, 0.0], &mut out);
+            vd.force(
+                Some(&waves),
+                t,
+                &q,
+                &[0.4, 0.0, -0.2, 0.0, 0.0, 0.0],
+                &mut out,
+            );
             if !relative {
                 assert_eq!([out[0], out[2]], [-b[0][0] * 0.16, b[2][2] * 0.04]);
             }
@@ -454,7 +628,17 @@ mod tests {
         b[4][4] = 1.68e10;
         b[2][2] = 2.3e6;
         let (cg, wrp) = ([0.0, 0.0, -14.4], [0.0, 0.0, 0.0]);
-        let mut vd = ViscousDrag::new(&[cg], vec![Some(QuadraticDrag { matrix: b, point: Some(wrp), relative: true })], &[], 1025.0, Stretching::None);
+        let mut vd = ViscousDrag::new(
+            &[cg],
+            vec![Some(QuadraticDrag {
+                matrix: b,
+                point: Some(wrp),
+                relative: true,
+            })],
+            &[],
+            1025.0,
+            Stretching::None,
+        );
         let mut out = [0.0; 6];
         let q = [0.0, 0.0, -14.4, 0.0, 0.0, 0.0];
         let u = 0.8;
@@ -473,8 +657,28 @@ mod tests {
         // the point at the reference point: the plain path, bit for bit
         let v = [0.3, -0.2, 0.4, 0.05, -0.02, 0.03];
         let q = [0.1, -0.2, -14.3, 0.02, -0.03, 0.05];
-        let mut plain = ViscousDrag::new(&[cg], vec![Some(QuadraticDrag { matrix: b, point: None, relative: true })], &[], 1025.0, Stretching::None);
-        let mut same = ViscousDrag::new(&[cg], vec![Some(QuadraticDrag { matrix: b, point: Some(cg), relative: true })], &[], 1025.0, Stretching::None);
+        let mut plain = ViscousDrag::new(
+            &[cg],
+            vec![Some(QuadraticDrag {
+                matrix: b,
+                point: None,
+                relative: true,
+            })],
+            &[],
+            1025.0,
+            Stretching::None,
+        );
+        let mut same = ViscousDrag::new(
+            &[cg],
+            vec![Some(QuadraticDrag {
+                matrix: b,
+                point: Some(cg),
+                relative: true,
+            })],
+            &[],
+            1025.0,
+            Stretching::None,
+        );
         let (mut f1, mut f2) = ([0.0; 6], [0.0; 6]);
         plain.force(None, 0.0, &q, &v, &mut f1);
         same.force(None, 0.0, &q, &v, &mut f2);

@@ -75,7 +75,11 @@ impl HarmonicTable {
                 z.iter_mut().for_each(|v| *v = Complex64::new(0.0, 0.0));
                 for c in 0..nc {
                     let x = Complex64::new(xr[r * nc + c], xi[r * nc + c]);
-                    z[m[c] % len] += if deriv == 0 { x } else { Complex64::new(0.0, omega[c]) * x };
+                    z[m[c] % len] += if deriv == 0 {
+                        x
+                    } else {
+                        Complex64::new(0.0, omega[c]) * x
+                    };
                 }
                 fft.process(&mut z);
                 for n in 0..len {
@@ -84,7 +88,13 @@ impl HarmonicTable {
             }
         }
         let omega_max = omega.iter().fold(0.0f64, |a, w| a.max(w.abs()));
-        Some(HarmonicTable { h: period / len as f64, len, rows, omega_max, y })
+        Some(HarmonicTable {
+            h: period / len as f64,
+            len,
+            rows,
+            omega_max,
+            y,
+        })
     }
 
     /// The step the table was built for.
@@ -121,8 +131,12 @@ mod tests {
         let dw = 2.0 * std::f64::consts::PI * 0.001;
         let omega: Vec<f64> = (1..=300).map(|k| k as f64 * dw).collect();
         let nc = omega.len();
-        let xr: Vec<f64> = (0..2 * nc).map(|i| ((i * 37 % 101) as f64 - 50.0) / 50.0).collect();
-        let xi: Vec<f64> = (0..2 * nc).map(|i| ((i * 53 % 97) as f64 - 48.0) / 48.0).collect();
+        let xr: Vec<f64> = (0..2 * nc)
+            .map(|i| ((i * 37 % 101) as f64 - 50.0) / 50.0)
+            .collect();
+        let xi: Vec<f64> = (0..2 * nc)
+            .map(|i| ((i * 53 % 97) as f64 - 48.0) / 48.0)
+            .collect();
         let t = HarmonicTable::new(&omega, &xr, &xi, 2, 0.01).unwrap();
         let norm: f64 = xr.iter().zip(&xi).map(|(a, b)| a.hypot(*b)).sum();
         let mut tt = 0.0f64;
@@ -131,7 +145,12 @@ mod tests {
             if k % 9973 == 0 {
                 assert!(t.lookup(tt, &mut y), "grid time {tt}");
                 for r in 0..2 {
-                    let d: f64 = (0..nc).map(|c| xr[r * nc + c] * (omega[c] * tt).cos() - xi[r * nc + c] * (omega[c] * tt).sin()).sum();
+                    let d: f64 = (0..nc)
+                        .map(|c| {
+                            xr[r * nc + c] * (omega[c] * tt).cos()
+                                - xi[r * nc + c] * (omega[c] * tt).sin()
+                        })
+                        .sum();
                     assert!((y[r] - d).abs() <= 1e-11 * norm, "t {tt}: {} vs {d}", y[r]);
                 }
             }
@@ -140,7 +159,13 @@ mod tests {
         assert!(!t.lookup(0.005, &mut y), "off-grid");
         let mut bad = omega.clone();
         bad[5] += 1e-4;
-        assert!(HarmonicTable::new(&bad, &xr, &xi, 2, 0.01).is_none(), "not harmonic");
-        assert!(HarmonicTable::new(&omega, &xr, &xi, 2, 0.0123456).is_none(), "step does not divide the period");
+        assert!(
+            HarmonicTable::new(&bad, &xr, &xi, 2, 0.01).is_none(),
+            "not harmonic"
+        );
+        assert!(
+            HarmonicTable::new(&omega, &xr, &xi, 2, 0.0123456).is_none(),
+            "step does not divide the period"
+        );
     }
 }

@@ -147,7 +147,17 @@ mod tests {
     const G: f64 = 9.81;
 
     fn regular(depth: Option<f64>, dir: f64) -> WaveField {
-        WaveField::new(WaveSpec::Regular { height: 2.0, period: 8.0, direction: dir }, Ramp::none(), depth, G).unwrap()
+        WaveField::new(
+            WaveSpec::Regular {
+                height: 2.0,
+                period: 8.0,
+                direction: dir,
+            },
+            Ramp::none(),
+            depth,
+            G,
+        )
+        .unwrap()
     }
 
     /// Under the crest at t = 0 (θ = 0) of a regular wave, u_h = a ω coth(kh) at z = 0 and
@@ -160,15 +170,30 @@ mod tests {
         let c = f.components()[0];
         let (a, w, k) = (c.amplitude, c.omega, c.k);
         let top = f.kinematics(0.0, 0.0, 0.0, 0.0, Stretching::None);
-        assert!((top.velocity[0] - a * w / (k * h).tanh()).abs() < 1e-12, "{top:?}");
+        assert!(
+            (top.velocity[0] - a * w / (k * h).tanh()).abs() < 1e-12,
+            "{top:?}"
+        );
         assert!(top.velocity[2].abs() < 1e-12 && top.velocity[1] == 0.0);
         let bed = f.kinematics(0.0, 0.0, -h, 0.0, Stretching::None);
-        assert!((bed.velocity[0] - a * w / (k * h).sinh()).abs() < 1e-12, "{bed:?}");
+        assert!(
+            (bed.velocity[0] - a * w / (k * h).sinh()).abs() < 1e-12,
+            "{bed:?}"
+        );
         assert!(bed.velocity[2].abs() < 1e-15, "w = 0 on the bed: {bed:?}");
         let q = f.kinematics(0.0, 0.0, 0.0, 2.0, Stretching::None); // T/4: θ = π/2
-        assert!(q.velocity[0].abs() < 1e-12 && (q.velocity[2] + a * w).abs() < 1e-12, "{q:?}");
-        assert!((q.acceleration[0] + a * w * w / (k * h).tanh()).abs() < 1e-12, "{q:?}");
-        assert_eq!(f.kinematics(0.0, 0.0, -h - 1.0, 0.0, Stretching::None), Kinematics::default());
+        assert!(
+            q.velocity[0].abs() < 1e-12 && (q.velocity[2] + a * w).abs() < 1e-12,
+            "{q:?}"
+        );
+        assert!(
+            (q.acceleration[0] + a * w * w / (k * h).tanh()).abs() < 1e-12,
+            "{q:?}"
+        );
+        assert_eq!(
+            f.kinematics(0.0, 0.0, -h - 1.0, 0.0, Stretching::None),
+            Kinematics::default()
+        );
     }
 
     /// The fields satisfy continuity ∂u/∂x + ∂v/∂y + ∂w/∂z = 0, the surface condition
@@ -178,26 +203,62 @@ mod tests {
     #[test]
     fn test_waves_kinematics_satisfy_continuity_and_surface_condition() {
         for depth in [Some(50.0), None] {
-            let spec = WaveSpec::Irregular { spectrum: Spectrum::Jonswap { gamma: 3.3 }, hs: 3.0, tp: 9.0, direction: PI / 6.0, seed: 7, n_frequencies: 40, omega_min: 0.3, omega_max: 2.0 };
+            let spec = WaveSpec::Irregular {
+                spectrum: Spectrum::Jonswap { gamma: 3.3 },
+                hs: 3.0,
+                tp: 9.0,
+                direction: PI / 6.0,
+                seed: 7,
+                n_frequencies: 40,
+                omega_min: 0.3,
+                omega_max: 2.0,
+            };
             let f = WaveField::new(spec, Ramp::none(), depth, G).unwrap();
             let st = Stretching::None;
             let e = 1e-4;
-            for &(x, y, z, t) in &[(3.0, -2.0, -5.0, 11.0), (-20.0, 7.0, -0.5, 40.3), (0.0, 0.0, -30.0, 3.3)] {
+            for &(x, y, z, t) in &[
+                (3.0, -2.0, -5.0, 11.0),
+                (-20.0, 7.0, -0.5, 40.3),
+                (0.0, 0.0, -30.0, 3.3),
+            ] {
                 let k0 = f.kinematics(x, y, z, t, st);
-                let ux = (f.kinematics(x + e, y, z, t, st).velocity[0] - f.kinematics(x - e, y, z, t, st).velocity[0]) / (2.0 * e);
-                let vy = (f.kinematics(x, y + e, z, t, st).velocity[1] - f.kinematics(x, y - e, z, t, st).velocity[1]) / (2.0 * e);
-                let wz = (f.kinematics(x, y, z + e, t, st).velocity[2] - f.kinematics(x, y, z - e, t, st).velocity[2]) / (2.0 * e);
-                let scale = k0.velocity.iter().chain(&k0.acceleration).fold(1e-3f64, |m, v| m.max(v.abs()));
-                assert!((ux + vy + wz).abs() < 1e-6 * scale, "{depth:?}: divergence {}", ux + vy + wz);
+                let ux = (f.kinematics(x + e, y, z, t, st).velocity[0]
+                    - f.kinematics(x - e, y, z, t, st).velocity[0])
+                    / (2.0 * e);
+                let vy = (f.kinematics(x, y + e, z, t, st).velocity[1]
+                    - f.kinematics(x, y - e, z, t, st).velocity[1])
+                    / (2.0 * e);
+                let wz = (f.kinematics(x, y, z + e, t, st).velocity[2]
+                    - f.kinematics(x, y, z - e, t, st).velocity[2])
+                    / (2.0 * e);
+                let scale = k0
+                    .velocity
+                    .iter()
+                    .chain(&k0.acceleration)
+                    .fold(1e-3f64, |m, v| m.max(v.abs()));
+                assert!(
+                    (ux + vy + wz).abs() < 1e-6 * scale,
+                    "{depth:?}: divergence {}",
+                    ux + vy + wz
+                );
                 for d in 0..3 {
-                    let dt = (f.kinematics(x, y, z, t + e, st).velocity[d] - f.kinematics(x, y, z, t - e, st).velocity[d]) / (2.0 * e);
-                    assert!((dt - k0.acceleration[d]).abs() < 1e-6 * scale, "{depth:?}: ∂u{d}/∂t {dt} vs {}", k0.acceleration[d]);
+                    let dt = (f.kinematics(x, y, z, t + e, st).velocity[d]
+                        - f.kinematics(x, y, z, t - e, st).velocity[d])
+                        / (2.0 * e);
+                    assert!(
+                        (dt - k0.acceleration[d]).abs() < 1e-6 * scale,
+                        "{depth:?}: ∂u{d}/∂t {dt} vs {}",
+                        k0.acceleration[d]
+                    );
                 }
             }
             for &(x, y, t) in &[(3.0, -2.0, 11.0), (-20.0, 7.0, 40.3)] {
                 let w0 = f.kinematics(x, y, 0.0, t, st).velocity[2];
                 let deta = (f.elevation(x, y, t + e) - f.elevation(x, y, t - e)) / (2.0 * e);
-                assert!((w0 - deta).abs() < 1e-6, "{depth:?}: w(0) {w0} vs dη/dt {deta}");
+                assert!(
+                    (w0 - deta).abs() < 1e-6,
+                    "{depth:?}: w(0) {w0} vs dη/dt {deta}"
+                );
             }
         }
     }
@@ -208,9 +269,16 @@ mod tests {
     fn test_waves_kinematics_deep_water_limit() {
         let (fin, inf) = (regular(Some(2000.0), 0.3), regular(None, 0.3));
         for &(z, t) in &[(0.0, 1.0), (-10.0, 2.5), (-60.0, 7.0)] {
-            let (a, b) = (fin.kinematics(4.0, 1.0, z, t, Stretching::None), inf.kinematics(4.0, 1.0, z, t, Stretching::None));
+            let (a, b) = (
+                fin.kinematics(4.0, 1.0, z, t, Stretching::None),
+                inf.kinematics(4.0, 1.0, z, t, Stretching::None),
+            );
             for d in 0..3 {
-                assert!((a.velocity[d] - b.velocity[d]).abs() < 1e-12 && (a.acceleration[d] - b.acceleration[d]).abs() < 1e-12, "{a:?} {b:?}");
+                assert!(
+                    (a.velocity[d] - b.velocity[d]).abs() < 1e-12
+                        && (a.acceleration[d] - b.acceleration[d]).abs() < 1e-12,
+                    "{a:?} {b:?}"
+                );
             }
         }
     }
@@ -225,7 +293,10 @@ mod tests {
         let eta = f.elevation(0.0, 0.0, t);
         assert!((eta - 1.0).abs() < 1e-12);
         let at0 = f.kinematics(0.0, 0.0, 0.0, t, Stretching::None);
-        assert_eq!(f.kinematics(0.0, 0.0, 0.5, t, Stretching::None), Kinematics::default());
+        assert_eq!(
+            f.kinematics(0.0, 0.0, 0.5, t, Stretching::None),
+            Kinematics::default()
+        );
         assert_eq!(f.kinematics(0.0, 0.0, 0.5, t, Stretching::Vertical), at0);
         let wh = f.kinematics(0.0, 0.0, eta, t, Stretching::Wheeler);
         for d in 0..3 {
@@ -234,10 +305,16 @@ mod tests {
         let bed = f.kinematics(0.0, 0.0, -h, t, Stretching::Wheeler);
         assert_eq!(bed, f.kinematics(0.0, 0.0, -h, t, Stretching::None));
         for st in [Stretching::None, Stretching::Vertical, Stretching::Wheeler] {
-            assert_eq!(f.kinematics(0.0, 0.0, eta + 0.01, t, st), Kinematics::default());
+            assert_eq!(
+                f.kinematics(0.0, 0.0, eta + 0.01, t, st),
+                Kinematics::default()
+            );
         }
         // still water: nothing anywhere
         let still = WaveField::new(WaveSpec::Still, Ramp::none(), Some(h), G).unwrap();
-        assert_eq!(still.kinematics(1.0, 2.0, -3.0, 4.0, Stretching::Wheeler), Kinematics::default());
+        assert_eq!(
+            still.kinematics(1.0, 2.0, -3.0, 4.0, Stretching::Wheeler),
+            Kinematics::default()
+        );
     }
 }

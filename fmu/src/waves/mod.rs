@@ -30,8 +30,8 @@ pub mod harmonic_table;
 pub mod imported;
 pub mod irregular;
 pub mod kinematics;
-pub mod ramp;
 pub mod phasors;
+pub mod ramp;
 pub mod regular;
 pub mod rng;
 pub mod spectrum;
@@ -635,13 +635,36 @@ mod tests {
         // |η| ≤ Σ|a_i| (the bound a mooring line uses to skip η at its deep points), and it is
         // reached by the regular wave's crest: H/2; an irregular sea's η over 2000 samples stays
         // under it; still water has the bound 0.
-        let reg = WaveField::new(WaveSpec::Regular { height: 2.0, period: 7.0, direction: 0.3 }, Ramp::none(), Some(50.0), G).unwrap();
+        let reg = WaveField::new(
+            WaveSpec::Regular {
+                height: 2.0,
+                period: 7.0,
+                direction: 0.3,
+            },
+            Ramp::none(),
+            Some(50.0),
+            G,
+        )
+        .unwrap();
         assert_eq!(reg.elevation_bound(), 1.0);
-        let irr = WaveField::new(WaveSpec::irregular(Spectrum::Jonswap { gamma: 3.3 }, 2.0, 9.0, 0.0, 7), Ramp::none(), Some(200.0), G).unwrap();
+        let irr = WaveField::new(
+            WaveSpec::irregular(Spectrum::Jonswap { gamma: 3.3 }, 2.0, 9.0, 0.0, 7),
+            Ramp::none(),
+            Some(200.0),
+            G,
+        )
+        .unwrap();
         let b = irr.elevation_bound();
-        let worst = (0..2000).map(|i| irr.elevation(0.37 * i as f64, -1.1, 1.7 * i as f64).abs()).fold(0.0, f64::max);
+        let worst = (0..2000)
+            .map(|i| irr.elevation(0.37 * i as f64, -1.1, 1.7 * i as f64).abs())
+            .fold(0.0, f64::max);
         assert!(worst > 0.0 && worst <= b, "{worst} vs {b}");
-        assert_eq!(WaveField::new(WaveSpec::Still, Ramp::none(), None, G).unwrap().elevation_bound(), 0.0);
+        assert_eq!(
+            WaveField::new(WaveSpec::Still, Ramp::none(), None, G)
+                .unwrap()
+                .elevation_bound(),
+            0.0
+        );
     }
 
     #[test]

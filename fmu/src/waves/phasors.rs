@@ -42,7 +42,18 @@ impl Phasors {
     pub fn new(omega: Vec<f64>) -> Self {
         let n = omega.len();
         let omega_max = omega.iter().fold(0.0f64, |m, w| m.max(w.abs()));
-        Phasors { omega, omega_max, re: vec![1.0; n], im: vec![0.0; n], t: f64::NAN, valid: false, rot_re: vec![1.0; n], rot_im: vec![0.0; n], h0: f64::NAN, since_sync: 0 }
+        Phasors {
+            omega,
+            omega_max,
+            re: vec![1.0; n],
+            im: vec![0.0; n],
+            t: f64::NAN,
+            valid: false,
+            rot_re: vec![1.0; n],
+            rot_im: vec![0.0; n],
+            h0: f64::NAN,
+            since_sync: 0,
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -80,7 +91,12 @@ impl Phasors {
                 let delta = h - self.h0;
                 if !(self.omega_max * delta.abs() <= MAX_CORRECTION) {
                     // new step: rotations for h (also when h0 is still NaN)
-                    for ((w, rr), ri) in self.omega.iter().zip(&mut self.rot_re).zip(&mut self.rot_im) {
+                    for ((w, rr), ri) in self
+                        .omega
+                        .iter()
+                        .zip(&mut self.rot_re)
+                        .zip(&mut self.rot_im)
+                    {
                         let (s, c) = (w * h).sin_cos();
                         *rr = c;
                         *ri = s;

@@ -40,7 +40,10 @@ fn read(path: &Path) -> Result<String, String> {
 
 /// The data lines (not blank, not a `!` comment) with their 1-based line numbers.
 fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('!'))
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('!'))
 }
 
 /// The value of the line whose second word is `key` (an OpenFAST "value key - description"
@@ -53,22 +56,53 @@ fn keyed<'a>(text: &'a str, key: &str) -> Option<(usize, &'a str)> {
     })
 }
 
-fn numbers(path: &Path, line: usize, text: &str, at_least: usize, what: &str) -> Result<Vec<f64>, String> {
-    let v: Result<Vec<f64>, _> = text.split_whitespace().take(at_least).map(|w| w.parse::<f64>()).collect();
+fn numbers(
+    path: &Path,
+    line: usize,
+    text: &str,
+    at_least: usize,
+    what: &str,
+) -> Result<Vec<f64>, String> {
+    let v: Result<Vec<f64>, _> = text
+        .split_whitespace()
+        .take(at_least)
+        .map(|w| w.parse::<f64>())
+        .collect();
     match v {
         Ok(v) if v.len() == at_least && v.iter().all(|x| x.is_finite()) => Ok(v),
-        _ => Err(format!("{}:{line}: expected {at_least} finite numbers ({what}), found {:?}", path.display(), text.trim())),
+        _ => Err(format!(
+            "{}:{line}: expected {at_least} finite numbers ({what}), found {:?}",
+            path.display(),
+            text.trim()
+        )),
     }
 }
 
 /// The first polar of an AeroDyn airfoil file (columns α (deg), C_l, C_d, C_m).
 pub fn read_airfoil(path: &Path) -> Result<Polar, String> {
     let text = read(path)?;
-    let (line, v) = keyed(&text, "NumAlf").ok_or_else(|| format!("{}: no `NumAlf` line (the number of rows of the polar table)", path.display()))?;
-    let n: usize = v.parse().map_err(|_| format!("{}:{line}: NumAlf = {v:?} is not a row count", path.display()))?;
-    let rows: Vec<(usize, &str)> = data_lines(&text).filter(|(l, _)| *l > line).take(n).collect();
+    let (line, v) = keyed(&text, "NumAlf").ok_or_else(|| {
+        format!(
+            "{}: no `NumAlf` line (the number of rows of the polar table)",
+            path.display()
+        )
+    })?;
+    let n: usize = v.parse().map_err(|_| {
+        format!(
+            "{}:{line}: NumAlf = {v:?} is not a row count",
+            path.display()
+        )
+    })?;
+    let rows: Vec<(usize, &str)> = data_lines(&text)
+        .filter(|(l, _)| *l > line)
+        .take(n)
+        .collect();
     if rows.len() < n {
-        return Err(format!("{}: NumAlf = {n} rows announced at line {line}, {} found", path.display(), rows.len()));
+        return Err(format!(
+            "{}: NumAlf = {n} rows announced at line {line}, {} found",
+            path.display(),
+            rows.len()
+        ));
     }
     let (mut a, mut cl, mut cd, mut cm) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (l, t) in rows {
@@ -78,35 +112,87 @@ pub fn read_airfoil(path: &Path) -> Result<Polar, String> {
         cd.push(v[2]);
         cm.push(v[3]);
     }
-    Polar::new(a, cl, cd, cm).map_err(|e| format!("{}: the polar table after line {line}: {e}", path.display()))
+    Polar::new(a, cl, cd, cm)
+        .map_err(|e| format!("{}: the polar table after line {line}: {e}", path.display()))
 }
 
 /// The nodes of an AeroDyn blade file (span increasing from 0).
 pub fn read_blade(path: &Path) -> Result<Vec<BladeNode>, String> {
     let text = read(path)?;
-    let (line, v) = keyed(&text, "NumBlNds").ok_or_else(|| format!("{}: no `NumBlNds` line (the number of blade nodes)", path.display()))?;
-    let n: usize = v.parse().map_err(|_| format!("{}:{line}: NumBlNds = {v:?} is not a node count", path.display()))?;
+    let (line, v) = keyed(&text, "NumBlNds").ok_or_else(|| {
+        format!(
+            "{}: no `NumBlNds` line (the number of blade nodes)",
+            path.display()
+        )
+    })?;
+    let n: usize = v.parse().map_err(|_| {
+        format!(
+            "{}:{line}: NumBlNds = {v:?} is not a node count",
+            path.display()
+        )
+    })?;
     // two header lines (names, units) follow, then the rows
-    let rows: Vec<(usize, &str)> = text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(l, t)| *l > line + 2 && !t.trim().is_empty()).take(n).collect();
+    let rows: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(l, t)| *l > line + 2 && !t.trim().is_empty())
+        .take(n)
+        .collect();
     if rows.len() < n {
-        return Err(format!("{}: NumBlNds = {n} nodes announced at line {line}, {} found", path.display(), rows.len()));
+        return Err(format!(
+            "{}: NumBlNds = {n} nodes announced at line {line}, {} found",
+            path.display(),
+            rows.len()
+        ));
     }
     let mut nodes = Vec::with_capacity(n);
     for (l, t) in rows {
-        let v = numbers(path, l, t, 7, "BlSpn, BlCrvAC, BlSwpAC, BlCrvAng, BlTwist (deg), BlChord, BlAFID")?;
+        let v = numbers(
+            path,
+            l,
+            t,
+            7,
+            "BlSpn, BlCrvAC, BlSwpAC, BlCrvAng, BlTwist (deg), BlChord, BlAFID",
+        )?;
         if v[6] < 1.0 || v[6].fract() != 0.0 {
-            return Err(format!("{}:{l}: BlAFID = {} must be an airfoil number ≥ 1", path.display(), v[6]));
+            return Err(format!(
+                "{}:{l}: BlAFID = {} must be an airfoil number ≥ 1",
+                path.display(),
+                v[6]
+            ));
         }
         if !(v[5] > 0.0) {
-            return Err(format!("{}:{l}: BlChord = {} must be > 0", path.display(), v[5]));
+            return Err(format!(
+                "{}:{l}: BlChord = {} must be > 0",
+                path.display(),
+                v[5]
+            ));
         }
-        nodes.push(BladeNode { span: v[0], curve: v[1], twist: v[4].to_radians(), chord: v[5], airfoil: v[6] as usize - 1 });
+        nodes.push(BladeNode {
+            span: v[0],
+            curve: v[1],
+            twist: v[4].to_radians(),
+            chord: v[5],
+            airfoil: v[6] as usize - 1,
+        });
     }
     if nodes[0].span != 0.0 {
-        return Err(format!("{}: the first node's BlSpn = {} must be 0 (the blade root)", path.display(), nodes[0].span));
+        return Err(format!(
+            "{}: the first node's BlSpn = {} must be 0 (the blade root)",
+            path.display(),
+            nodes[0].span
+        ));
     }
     if let Some(i) = nodes.windows(2).position(|w| !(w[1].span > w[0].span)) {
-        return Err(format!("{}: BlSpn must increase strictly: node {} ({} m) after node {} ({} m)", path.display(), i + 2, nodes[i + 1].span, i + 1, nodes[i].span));
+        return Err(format!(
+            "{}: BlSpn must increase strictly: node {} ({} m) after node {} ({} m)",
+            path.display(),
+            i + 2,
+            nodes[i + 1].span,
+            i + 1,
+            nodes[i].span
+        ));
     }
     Ok(nodes)
 }
@@ -119,28 +205,64 @@ fn unquote(s: &str) -> &str {
 pub fn read_main(path: &Path) -> Result<AeroDynDeck, String> {
     let text = read(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    let (line, v) = keyed(&text, "NumAFfiles").ok_or_else(|| format!("{}: no `NumAFfiles` line", path.display()))?;
-    let n: usize = v.parse().map_err(|_| format!("{}:{line}: NumAFfiles = {v:?} is not a file count", path.display()))?;
-    let names: Vec<(usize, &str)> = text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(l, _)| *l > line).take(n).collect();
+    let (line, v) = keyed(&text, "NumAFfiles")
+        .ok_or_else(|| format!("{}: no `NumAFfiles` line", path.display()))?;
+    let n: usize = v.parse().map_err(|_| {
+        format!(
+            "{}:{line}: NumAFfiles = {v:?} is not a file count",
+            path.display()
+        )
+    })?;
+    let names: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(l, _)| *l > line)
+        .take(n)
+        .collect();
     let mut airfoil_files = Vec::with_capacity(n);
     for (l, t) in names {
-        let name = t.split_whitespace().next().map(unquote).filter(|s| !s.is_empty()).ok_or_else(|| format!("{}:{l}: expected an airfoil file name (AFNames, {n} lines)", path.display()))?;
+        let name = t
+            .split_whitespace()
+            .next()
+            .map(unquote)
+            .filter(|s| !s.is_empty())
+            .ok_or_else(|| {
+                format!(
+                    "{}:{l}: expected an airfoil file name (AFNames, {n} lines)",
+                    path.display()
+                )
+            })?;
         airfoil_files.push(dir.join(name));
     }
     let mut blade_files = Vec::new();
     for i in 1.. {
-        let Some((_, v)) = keyed(&text, &format!("ADBlFile({i})")) else { break };
+        let Some((_, v)) = keyed(&text, &format!("ADBlFile({i})")) else {
+            break;
+        };
         blade_files.push(dir.join(unquote(v)));
     }
     if blade_files.is_empty() {
-        return Err(format!("{}: no `ADBlFile(1)` line (the blade file)", path.display()));
+        return Err(format!(
+            "{}: no `ADBlFile(1)` line (the blade file)",
+            path.display()
+        ));
     }
     let air_density = match keyed(&text, "AirDens") {
         Some((l, v)) => match unquote(v).to_ascii_lowercase().as_str() {
             "default" => None,
-            s => Some(s.parse::<f64>().ok().filter(|x| *x > 0.0).ok_or_else(|| format!("{}:{l}: AirDens = {v} must be a density > 0 or \"default\"", path.display()))?),
+            s => Some(s.parse::<f64>().ok().filter(|x| *x > 0.0).ok_or_else(|| {
+                format!(
+                    "{}:{l}: AirDens = {v} must be a density > 0 or \"default\"",
+                    path.display()
+                )
+            })?),
         },
         None => None,
     };
-    Ok(AeroDynDeck { airfoil_files, blade_files, air_density })
+    Ok(AeroDynDeck {
+        airfoil_files,
+        blade_files,
+        air_density,
+    })
 }

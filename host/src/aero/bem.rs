@@ -43,13 +43,28 @@ pub struct BemOptions {
 
 impl Default for BemOptions {
     fn default() -> Self {
-        BemOptions { tip_loss: true, hub_loss: true, tangential_induction: true, drag_in_axial_induction: true, drag_in_tangential_induction: true, skewed_wake: true }
+        BemOptions {
+            tip_loss: true,
+            hub_loss: true,
+            tangential_induction: true,
+            drag_in_axial_induction: true,
+            drag_in_tangential_induction: true,
+            skewed_wake: true,
+        }
     }
 }
 
 /// The section's loads with its axial induction replaced by `a` (a′ and F kept): the inflow
 /// angle φ = atan2(V_x (1 − a), V_y (1 + a′)) and the loads at it (a skewed-wake correction).
-pub fn with_axial_induction(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, sol: &SectionSolution, a: f64) -> SectionSolution {
+pub fn with_axial_induction(
+    sec: &Section,
+    polar: &Polar,
+    vx: f64,
+    vy: f64,
+    rho: f64,
+    sol: &SectionSolution,
+    a: f64,
+) -> SectionSolution {
     let phi = (vx * (1.0 - a)).atan2(vy * (1.0 + sol.ap));
     section_loads(sec, polar, vx, vy, rho, phi, a, sol.ap, sol.f)
 }
@@ -94,20 +109,43 @@ pub struct SectionSolution {
 pub const PHI_TOLERANCE: f64 = 1e-10;
 
 /// R(φ) of the module docs, with the induction it implies (None where F = 0).
-fn residual(phi: f64, sec: &Section, polar: &Polar, vx: f64, vy: f64, o: &BemOptions) -> (f64, Option<(f64, f64, f64)>) {
+fn residual(
+    phi: f64,
+    sec: &Section,
+    polar: &Polar,
+    vx: f64,
+    vy: f64,
+    o: &BemOptions,
+) -> (f64, Option<(f64, f64, f64)>) {
     let sigma = sec.blades * sec.chord / (2.0 * PI * sec.r);
     let c = polar.at(phi - sec.theta);
     let (s, co) = phi.sin_cos();
-    let cn = c.cl * co + if o.drag_in_axial_induction { c.cd * s } else { 0.0 };
-    let ct = c.cl * s - if o.drag_in_tangential_induction { c.cd * co } else { 0.0 };
-    let f = prandtl(sec.blades, sec.r, sec.r_tip, sec.r_hub, phi, o.tip_loss, o.hub_loss);
+    let cn = c.cl * co
+        + if o.drag_in_axial_induction {
+            c.cd * s
+        } else {
+            0.0
+        };
+    let ct = c.cl * s
+        - if o.drag_in_tangential_induction {
+            c.cd * co
+        } else {
+            0.0
+        };
+    let f = prandtl(
+        sec.blades, sec.r, sec.r_tip, sec.r_hub, phi, o.tip_loss, o.hub_loss,
+    );
     if !(f > 0.0) {
         return (f64::NAN, None);
     }
     let ind = induction(phi, sigma, cn, ct, f);
     let kp = if o.tangential_induction { ind.kp } else { 0.0 };
     let lambda = vy / vx;
-    let r = if phi > 0.0 { s / (1.0 - ind.a) - co * (1.0 - kp) / lambda } else { s * (1.0 - ind.k) - co * (1.0 - kp) / lambda };
+    let r = if phi > 0.0 {
+        s / (1.0 - ind.a) - co * (1.0 - kp) / lambda
+    } else {
+        s * (1.0 - ind.k) - co * (1.0 - kp) / lambda
+    };
     (r, Some((ind.a, kp / (1.0 - kp), f)))
 }
 
@@ -120,11 +158,26 @@ pub const NEAR_BRACKET: f64 = 0.03;
 /// there — a few residual evaluations instead of a dozen on a slowly changing inflow — else the
 /// full search. The root found is within the tolerance of the full search's (the same root
 /// while R has one root in (0, π/2), the turbine case).
-pub fn solve_section_near(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o: &BemOptions, guess: f64) -> SectionSolution {
+pub fn solve_section_near(
+    sec: &Section,
+    polar: &Polar,
+    vx: f64,
+    vy: f64,
+    rho: f64,
+    o: &BemOptions,
+    guess: f64,
+) -> SectionSolution {
     let eps = 1e-6;
-    let usable = vx > 0.0 && vy > 0.0 && guess > eps && guess < PI / 2.0 && !((o.hub_loss && sec.r <= sec.r_hub) || (o.tip_loss && sec.r >= sec.r_tip));
+    let usable = vx > 0.0
+        && vy > 0.0
+        && guess > eps
+        && guess < PI / 2.0
+        && !((o.hub_loss && sec.r <= sec.r_hub) || (o.tip_loss && sec.r >= sec.r_tip));
     if usable {
-        let (lo, hi) = ((guess - NEAR_BRACKET).max(eps), (guess + NEAR_BRACKET).min(PI / 2.0));
+        let (lo, hi) = (
+            (guess - NEAR_BRACKET).max(eps),
+            (guess + NEAR_BRACKET).min(PI / 2.0),
+        );
         let f = |phi: f64| residual(phi, sec, polar, vx, vy, o).0;
         // brent refuses a bracket without a sign change (None): then the full search
         if let Some(phi) = brent(f, lo, hi, PHI_TOLERANCE, 200) {
@@ -138,21 +191,55 @@ pub fn solve_section_near(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f
 
 /// The section's state and loads at the inflow angle φ with inductions a, a′ and loss F.
 #[allow(clippy::too_many_arguments)]
-fn section_loads(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, phi: f64, a: f64, ap: f64, f: f64) -> SectionSolution {
+fn section_loads(
+    sec: &Section,
+    polar: &Polar,
+    vx: f64,
+    vy: f64,
+    rho: f64,
+    phi: f64,
+    a: f64,
+    ap: f64,
+    f: f64,
+) -> SectionSolution {
     let alpha = phi - sec.theta;
     let c = polar.at(alpha);
     let (s, co) = phi.sin_cos();
     let (cn, ct) = (c.cl * co + c.cd * s, c.cl * s - c.cd * co);
     let w2 = (vx * (1.0 - a)).powi(2) + (vy * (1.0 + ap)).powi(2);
     let q = 0.5 * rho * w2 * sec.chord;
-    SectionSolution { phi, alpha, a, ap, f, cl: c.cl, cd: c.cd, cm: c.cm, w: w2.sqrt(), np: q * cn, tp: q * ct }
+    SectionSolution {
+        phi,
+        alpha,
+        a,
+        ap,
+        f,
+        cl: c.cl,
+        cd: c.cd,
+        cm: c.cm,
+        w: w2.sqrt(),
+        np: q * cn,
+        tp: q * ct,
+    }
 }
 
 /// Solves the section in the inflow (V_x, V_y) (module docs); air density `rho`.
-pub fn solve_section(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o: &BemOptions) -> SectionSolution {
-    let loads = |phi: f64, a: f64, ap: f64, f: f64| section_loads(sec, polar, vx, vy, rho, phi, a, ap, f);
+pub fn solve_section(
+    sec: &Section,
+    polar: &Polar,
+    vx: f64,
+    vy: f64,
+    rho: f64,
+    o: &BemOptions,
+) -> SectionSolution {
+    let loads =
+        |phi: f64, a: f64, ap: f64, f: f64| section_loads(sec, polar, vx, vy, rho, phi, a, ap, f);
     if (o.hub_loss && sec.r <= sec.r_hub) || (o.tip_loss && sec.r >= sec.r_tip) {
-        return SectionSolution { phi: vx.atan2(vy), alpha: vx.atan2(vy) - sec.theta, ..Default::default() };
+        return SectionSolution {
+            phi: vx.atan2(vy),
+            alpha: vx.atan2(vy) - sec.theta,
+            ..Default::default()
+        };
     }
     if !(vx > 0.0 && vy > 0.0) {
         return loads(vx.atan2(vy), 0.0, 0.0, 1.0);
@@ -175,7 +262,14 @@ pub fn solve_section(sec: &Section, polar: &Polar, vx: f64, vy: f64, rho: f64, o
 /// by central differences of the section loads N′ = ½ρW²c c_n, T′ = ½ρW²c c_t at
 /// φ = atan2(u_x, u_y): the aerodynamic damping of a section that moves through the air. Zero
 /// for a section without load (beyond the tip or the hub).
-pub fn frozen_wake_jacobian(sec: &Section, polar: &Polar, sol: &SectionSolution, vx: f64, vy: f64, rho: f64) -> [[f64; 2]; 2] {
+pub fn frozen_wake_jacobian(
+    sec: &Section,
+    polar: &Polar,
+    sol: &SectionSolution,
+    vx: f64,
+    vy: f64,
+    rho: f64,
+) -> [[f64; 2]; 2] {
     if sol.np == 0.0 && sol.tp == 0.0 {
         return [[0.0; 2]; 2];
     }
@@ -192,5 +286,8 @@ pub fn frozen_wake_jacobian(sec: &Section, polar: &Polar, sol: &SectionSolution,
     let (nx0, tx0) = load(ux - h, uy);
     let (ny1, ty1) = load(ux, uy + h);
     let (ny0, ty0) = load(ux, uy - h);
-    [[(nx1 - nx0) / (2.0 * h), (ny1 - ny0) / (2.0 * h)], [(tx1 - tx0) / (2.0 * h), (ty1 - ty0) / (2.0 * h)]]
+    [
+        [(nx1 - nx0) / (2.0 * h), (ny1 - ny0) / (2.0 * h)],
+        [(tx1 - tx0) / (2.0 * h), (ty1 - ty0) / (2.0 * h)],
+    ]
 }

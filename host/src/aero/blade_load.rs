@@ -87,7 +87,15 @@ impl FlexibleRotorAero {
     /// The rotor `rotor` (its `tilt`, `cone` used) with its apex at `apex` on the hub body `hub`
     /// (CG `cg`, world at reference), blade 1 at azimuth `azimuth` (rad, 0 = up), blade b the
     /// beam `first_beam + b` of `n_elements` equal elements from the root to the tip.
-    pub fn new(rotor: Rotor, hub: usize, apex: Vector3<f64>, cg: Vector3<f64>, azimuth: f64, first_beam: usize, n_elements: usize) -> FlexibleRotorAero {
+    pub fn new(
+        rotor: Rotor,
+        hub: usize,
+        apex: Vector3<f64>,
+        cg: Vector3<f64>,
+        azimuth: f64,
+        first_beam: usize,
+        n_elements: usize,
+    ) -> FlexibleRotorAero {
         let n = rotor.turning_frame(azimuth, 0).0;
         let stations = &rotor.stations;
         let length = rotor.r_tip - rotor.r_hub;
@@ -99,12 +107,17 @@ impl FlexibleRotorAero {
                 let (s_axis, xc) = rotor.blade_axes(&n, &er);
                 // the prebend at a span, linear between the stations
                 let curve = |l: f64| {
-                    let k = stations.partition_point(|s| s.span <= l).clamp(1, stations.len() - 1);
+                    let k = stations
+                        .partition_point(|s| s.span <= l)
+                        .clamp(1, stations.len() - 1);
                     let (a, c) = (&stations[k - 1], &stations[k]);
-                    a.curve + (c.curve - a.curve) * ((l - a.span) / (c.span - a.span)).clamp(0.0, 1.0)
+                    a.curve
+                        + (c.curve - a.curve) * ((l - a.span) / (c.span - a.span)).clamp(0.0, 1.0)
                 };
                 // the root node on the pitch axis: the prebend relative to the root's
-                let node_curve: Vec<f64> = (0..=n_elements).map(|i| curve(i as f64 * le) - curve(0.0)).collect();
+                let node_curve: Vec<f64> = (0..=n_elements)
+                    .map(|i| curve(i as f64 * le) - curve(0.0))
+                    .collect();
                 let refs = (0..stations.len())
                     .map(|k| {
                         let (_, xl, _) = rotor.node_geometry(k, &s_axis, &xc, &n);
@@ -112,14 +125,37 @@ impl FlexibleRotorAero {
                         let xi = stations[k].span / le - e as f64;
                         // the aerodynamic centre's offset from the curved beam's chord
                         let on_beam = node_curve[e] * (1.0 - xi) + node_curve[e + 1] * xi;
-                        StationRef { element: e, xi, offset: xc * (stations[k].curve - curve(0.0) - on_beam), xl, et, weight: weights[k] }
+                        StationRef {
+                            element: e,
+                            xi,
+                            offset: xc * (stations[k].curve - curve(0.0) - on_beam),
+                            xl,
+                            et,
+                            weight: weights[k],
+                        }
                     })
                     .collect();
-                let nodes = (0..=n_elements).map(|i| apex + s_axis * (rotor.r_hub + i as f64 * le) + xc * node_curve[i]).collect();
-                BladeRef { beam: first_beam + b, axis: s_axis, root: apex + s_axis * rotor.r_hub, tip: apex + s_axis * rotor.r_tip, nodes, et_root: et, stations: refs }
+                let nodes = (0..=n_elements)
+                    .map(|i| apex + s_axis * (rotor.r_hub + i as f64 * le) + xc * node_curve[i])
+                    .collect();
+                BladeRef {
+                    beam: first_beam + b,
+                    axis: s_axis,
+                    root: apex + s_axis * rotor.r_hub,
+                    tip: apex + s_axis * rotor.r_tip,
+                    nodes,
+                    et_root: et,
+                    stations: refs,
+                }
             })
             .collect();
-        FlexibleRotorAero { rotor, hub, n0: n, apex: apex - cg, blades }
+        FlexibleRotorAero {
+            rotor,
+            hub,
+            n0: n,
+            apex: apex - cg,
+            blades,
+        }
     }
 
     /// The shaft axis at the hub's orientation q.
@@ -146,7 +182,21 @@ impl FlexibleRotorAero {
     #[allow(clippy::too_many_arguments)]
     /// `phis` keeps each blade's sections' inflow angles between calls (as in
     /// [`super::rotor_load::RigidRotorAero::loads`]).
-    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, hub_velocity: (&Vector3<f64>, &Vector3<f64>), beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [Vec<f64>], damping: &mut [Vec<StationDamping>], phis: &mut [Vec<f64>]) -> RotorLoads {
+    pub fn loads(
+        &self,
+        r: &Vector3<f64>,
+        q: &UnitQuaternion<f64>,
+        hub_velocity: (&Vector3<f64>, &Vector3<f64>),
+        beams: &[Beam],
+        wind: &Wind,
+        t: f64,
+        pitch: f64,
+        pitch_ref: f64,
+        rho: f64,
+        nodal: &mut [Vec<f64>],
+        damping: &mut [Vec<StationDamping>],
+        phis: &mut [Vec<f64>],
+    ) -> RotorLoads {
         let n = self.axis(q);
         let apex = self.apex(r, q);
         // the inflow's skew at the hub (the wind there relative to the moving apex)
@@ -154,17 +204,45 @@ impl FlexibleRotorAero {
         let skew = Skew::of(&(wind.at(t, &apex) - (v + w.cross(&(apex - r)))), &n);
         // the blades on the available cores (scoped threads; each writes only its own loads)
         let mut parts: Vec<BladeTotals> = vec![BladeTotals::default(); self.blades.len()];
-        let jobs = self.blades.iter().zip(nodal.iter_mut()).zip(damping.iter_mut()).zip(parts.iter_mut()).zip(phis.iter_mut());
+        let jobs = self
+            .blades
+            .iter()
+            .zip(nodal.iter_mut())
+            .zip(damping.iter_mut())
+            .zip(parts.iter_mut())
+            .zip(phis.iter_mut());
         super::on_two_threads(jobs.map(|((((blade, nodal), damping), part), phis)| {
             let skew = skew.as_ref();
-            move || *part = self.blade_loads(blade, r, q, &n, &apex, skew, beams, wind, t, pitch, pitch_ref, rho, nodal, damping, phis)
+            move || {
+                *part = self.blade_loads(
+                    blade, r, q, &n, &apex, skew, beams, wind, t, pitch, pitch_ref, rho, nodal,
+                    damping, phis,
+                )
+            }
         }));
         RotorLoads::sum(&parts, &n)
     }
 
     /// One blade's loads (module docs) into `nodal` and `damping`, and its totals.
     #[allow(clippy::too_many_arguments)]
-    fn blade_loads(&self, blade: &BladeRef, r: &Vector3<f64>, q: &UnitQuaternion<f64>, n: &Vector3<f64>, apex: &Vector3<f64>, skew: Option<&Skew>, beams: &[Beam], wind: &Wind, t: f64, pitch: f64, pitch_ref: f64, rho: f64, nodal: &mut [f64], damping: &mut Vec<StationDamping>, phis: &mut Vec<f64>) -> BladeTotals {
+    fn blade_loads(
+        &self,
+        blade: &BladeRef,
+        r: &Vector3<f64>,
+        q: &UnitQuaternion<f64>,
+        n: &Vector3<f64>,
+        apex: &Vector3<f64>,
+        skew: Option<&Skew>,
+        beams: &[Beam],
+        wind: &Wind,
+        t: f64,
+        pitch: f64,
+        pitch_ref: f64,
+        rho: f64,
+        nodal: &mut [f64],
+        damping: &mut Vec<StationDamping>,
+        phis: &mut Vec<f64>,
+    ) -> BladeTotals {
         if phis.len() != blade.stations.len() {
             phis.clear();
         }
@@ -172,7 +250,8 @@ impl FlexibleRotorAero {
         let beam = &beams[blade.beam];
         nodal.iter_mut().for_each(|x| *x = 0.0);
         damping.clear();
-        let unpitch = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(blade.axis), pitch - pitch_ref);
+        let unpitch =
+            UnitQuaternion::from_axis_angle(&Unit::new_unchecked(blade.axis), pitch - pitch_ref);
         let root = beam.x[0];
         let mut m_root = Vector3::zeros();
         let mut out = BladeTotals::default();
@@ -183,7 +262,13 @@ impl FlexibleRotorAero {
             let (e, xi) = (sr.element, sr.xi);
             let x = beam.x[e] * (1.0 - xi) + beam.x[e + 1] * xi;
             let rot = beam.rot[e].nlerp(&beam.rot[e + 1], xi);
-            let vel = |i: usize, d: usize| Vector3::new(beam.v[6 * i + d], beam.v[6 * i + d + 1], beam.v[6 * i + d + 2]);
+            let vel = |i: usize, d: usize| {
+                Vector3::new(
+                    beam.v[6 * i + d],
+                    beam.v[6 * i + d + 1],
+                    beam.v[6 * i + d + 2],
+                )
+            };
             let v = vel(e, 0) * (1.0 - xi) + vel(e + 1, 0) * xi;
             let w = vel(e, 3) * (1.0 - xi) + vel(e + 1, 3) * xi;
             let d = rot * sr.offset;
@@ -192,13 +277,18 @@ impl FlexibleRotorAero {
             let p = x + d;
             let vrel = wind.at(t, &p) - (v + w.cross(&d));
             let (vx, vy) = (vrel.dot(&xl), -vrel.dot(&et));
-            let (sec, sol) = ro.solve_station(k, vx, vy, pitch, rho, phis, k, skew.map(|s| (s, &er)));
+            let (sec, sol) =
+                ro.solve_station(k, vx, vy, pitch, rho, phis, k, skew.map(|s| (s, &er)));
             let f = (xl * sol.np + et * sol.tp) * sr.weight;
             // ∂V_x/∂v = −x_lᵀ, ∂V_y/∂v = e_tᵀ
             let j = frozen_wake_jacobian(&sec, &ro.polars[st.airfoil], &sol, vx, vy, rho);
             let dn = -xl * j[0][0] + et * j[0][1];
             let dt = -xl * j[1][0] + et * j[1][1];
-            damping.push(StationDamping { element: e, xi, d: (xl * dn.transpose() + et * dt.transpose()) * sr.weight });
+            damping.push(StationDamping {
+                element: e,
+                xi,
+                d: (xl * dn.transpose() + et * dt.transpose()) * sr.weight,
+            });
             let m = d.cross(&f);
             for (node, share) in [(e, 1.0 - xi), (e + 1, xi)] {
                 for c in 0..3 {

@@ -47,7 +47,12 @@ pub fn induction(phi: f64, sigma: f64, cn: f64, ct: f64, f: f64) -> Induction {
     } else {
         0.0
     };
-    Induction { a, ap: kp / (1.0 - kp), k, kp }
+    Induction {
+        a,
+        ap: kp / (1.0 - kp),
+        k,
+        kp,
+    }
 }
 
 #[cfg(test)]
@@ -64,7 +69,11 @@ mod tests {
             let ind = induction(phi, sigma, cn, 0.1, f);
             let ct_blade = sigma * cn * (1.0 - ind.a).powi(2) / phi.sin().powi(2);
             if ind.k <= 2.0 / 3.0 {
-                assert!((ct_blade - 4.0 * ind.a * (1.0 - ind.a) * f).abs() < 1e-12, "σ {sigma}: {ct_blade} vs {}", 4.0 * ind.a * (1.0 - ind.a) * f);
+                assert!(
+                    (ct_blade - 4.0 * ind.a * (1.0 - ind.a) * f).abs() < 1e-12,
+                    "σ {sigma}: {ct_blade} vs {}",
+                    4.0 * ind.a * (1.0 - ind.a) * f
+                );
             }
         }
         // Buhl: C_T(a) = 8/9 + (4F − 40/9) a + (50/9 − 4F) a² with C_T = 4Fk(1 − a)²
@@ -75,12 +84,18 @@ mod tests {
             let a = ind.a;
             let ct = 4.0 * f * k * (1.0 - a).powi(2);
             let buhl = 8.0 / 9.0 + (4.0 * f - 40.0 / 9.0) * a + (50.0 / 9.0 - 4.0 * f) * a * a;
-            assert!((ct - buhl).abs() < 1e-12 && a > 0.4, "k {k}: a {a}, {ct} vs {buhl}");
+            assert!(
+                (ct - buhl).abs() < 1e-12 && a > 0.4,
+                "k {k}: a {a}, {ct} vs {buhl}"
+            );
             let _ = c;
         }
         // continuity at k = 2/3
         let lo = induction(phi, (2.0 / 3.0 - 1e-9) * 4.0 * f * s * s, 1.0, 0.0, f).a;
         let hi = induction(phi, (2.0 / 3.0 + 1e-9) * 4.0 * f * s * s, 1.0, 0.0, f).a;
-        assert!((lo - 0.4).abs() < 1e-8 && (hi - lo).abs() < 1e-6, "{lo} {hi}");
+        assert!(
+            (lo - 0.4).abs() < 1e-8 && (hi - lo).abs() < 1e-6,
+            "{lo} {hi}"
+        );
     }
 }

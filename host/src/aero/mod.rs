@@ -29,9 +29,9 @@ pub mod skew;
 pub mod wind;
 
 pub use bem::{BemOptions, Section, SectionSolution};
+pub use blade_load::{FlexibleRotorAero, StationDamping};
 pub use polar::Polar;
 pub use rotor::{BladeStation, Performance, Rotor, SteadyWind};
-pub use blade_load::{FlexibleRotorAero, StationDamping};
 pub use rotor_load::{RigidRotorAero, RotorLoads};
 pub use wind::{Wind, WindHistory};
 

@@ -5,7 +5,13 @@
 
 /// A root of `f` in [a, b] (f(a) and f(b) of opposite signs or zero) to the absolute tolerance
 /// `tol` in x; `None` without a sign change.
-pub fn brent(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64, max_iter: usize) -> Option<f64> {
+pub fn brent(
+    f: impl Fn(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    tol: f64,
+    max_iter: usize,
+) -> Option<f64> {
     let (mut fa, mut fb) = (f(a), f(b));
     if fa == 0.0 {
         return Some(a);

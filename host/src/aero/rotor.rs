@@ -21,9 +21,11 @@
 //! has none either), tower shadow and drag,
 //! in-plane sweep (BlSwpAC), dynamic inflow and unsteady airfoil aerodynamics.
 
-use super::bem::{solve_section, solve_section_near, with_axial_induction, BemOptions, Section, SectionSolution};
-use super::skew::Skew;
+use super::bem::{
+    solve_section, solve_section_near, with_axial_induction, BemOptions, Section, SectionSolution,
+};
 use super::polar::Polar;
+use super::skew::Skew;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -64,7 +66,13 @@ pub struct SteadyWind {
 impl SteadyWind {
     /// The wind velocity at height z (m; the power law, 0 at and below the ground).
     pub fn at(&self, z: f64) -> Vector3<f64> {
-        let u = if self.shear == 0.0 { self.speed } else if z > 0.0 { self.speed * (z / self.hub_height).powf(self.shear) } else { 0.0 };
+        let u = if self.shear == 0.0 {
+            self.speed
+        } else if z > 0.0 {
+            self.speed * (z / self.hub_height).powf(self.shear)
+        } else {
+            0.0
+        };
         Vector3::new(u, 0.0, 0.0)
     }
 }
@@ -93,7 +101,14 @@ impl Rotor {
 
     /// The BEM solution at every node of the blade at azimuth ψ, for rotor speed Ω (rad/s) and
     /// pitch (rad), with air density ρ.
-    pub fn blade_solution(&self, wind: &SteadyWind, omega: f64, pitch: f64, psi: f64, rho: f64) -> Vec<SectionSolution> {
+    pub fn blade_solution(
+        &self,
+        wind: &SteadyWind,
+        omega: f64,
+        pitch: f64,
+        psi: f64,
+        rho: f64,
+    ) -> Vec<SectionSolution> {
         let (n, er, et) = self.frame(psi);
         let (s_axis, xc) = self.blade_axes(&n, &er);
         (0..self.stations.len())
@@ -102,8 +117,22 @@ impl Rotor {
                 let (p, xl, _) = self.node_geometry(k, &s_axis, &xc, &n);
                 let dist = p.dot(&er);
                 let vrel = wind.at(wind.hub_height + p.z) - et * (omega * dist);
-                let sec = Section { r: self.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: self.blades as f64, r_tip: self.r_tip, r_hub: self.r_hub };
-                solve_section(&sec, &self.polars[st.airfoil], vrel.dot(&xl), -vrel.dot(&et), rho, &self.options)
+                let sec = Section {
+                    r: self.r_hub + st.span,
+                    chord: st.chord,
+                    theta: st.twist + pitch,
+                    blades: self.blades as f64,
+                    r_tip: self.r_tip,
+                    r_hub: self.r_hub,
+                };
+                solve_section(
+                    &sec,
+                    &self.polars[st.airfoil],
+                    vrel.dot(&xl),
+                    -vrel.dot(&et),
+                    rho,
+                    &self.options,
+                )
             })
             .collect()
     }
@@ -115,9 +144,26 @@ impl Rotor {
     /// `slot` the root search starts near it ([`super::bem::solve_section_near`]) and updates it,
     /// else a full search appends one.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn solve_station(&self, k: usize, vx: f64, vy: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>, slot: usize, skew: Option<(&Skew, &Vector3<f64>)>) -> (Section, SectionSolution) {
+    pub(crate) fn solve_station(
+        &self,
+        k: usize,
+        vx: f64,
+        vy: f64,
+        pitch: f64,
+        rho: f64,
+        phis: &mut Vec<f64>,
+        slot: usize,
+        skew: Option<(&Skew, &Vector3<f64>)>,
+    ) -> (Section, SectionSolution) {
         let st = &self.stations[k];
-        let sec = Section { r: self.r_hub + st.span, chord: st.chord, theta: st.twist + pitch, blades: self.blades as f64, r_tip: self.r_tip, r_hub: self.r_hub };
+        let sec = Section {
+            r: self.r_hub + st.span,
+            chord: st.chord,
+            theta: st.twist + pitch,
+            blades: self.blades as f64,
+            r_tip: self.r_tip,
+            r_hub: self.r_hub,
+        };
         let polar = &self.polars[st.airfoil];
         let sol = if slot < phis.len() {
             let s = solve_section_near(&sec, polar, vx, vy, rho, &self.options, phis[slot]);
@@ -143,8 +189,16 @@ impl Rotor {
         let st = &self.stations;
         (0..st.len())
             .map(|k| {
-                let lo = if k > 0 { st[k].span - st[k - 1].span } else { 0.0 };
-                let hi = if k + 1 < st.len() { st[k + 1].span - st[k].span } else { 0.0 };
+                let lo = if k > 0 {
+                    st[k].span - st[k - 1].span
+                } else {
+                    0.0
+                };
+                let hi = if k + 1 < st.len() {
+                    st[k + 1].span - st[k].span
+                } else {
+                    0.0
+                };
                 0.5 * (lo + hi)
             })
             .collect()
@@ -155,7 +209,11 @@ impl Rotor {
     /// radial direction e_r = cos ψ u + sin ψ (n × u) (u the upward normal to n, ψ = 0 up) and
     /// its direction of motion e_t = n × e_r, for blade b of blade 1 at azimuth ψ₁
     /// (ψ = ψ₁ + 2π b / B).
-    pub(crate) fn turning_frame(&self, azimuth: f64, b: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn turning_frame(
+        &self,
+        azimuth: f64,
+        b: usize,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let (st, ct) = self.tilt.sin_cos();
         let n = Vector3::new(ct, 0.0, -st);
         let up = Vector3::new(st, 0.0, ct);
@@ -165,18 +223,32 @@ impl Rotor {
     }
 
     /// The coned blade axis s and its out-of-plane direction x_c (module docs).
-    pub(crate) fn blade_axes(&self, n: &Vector3<f64>, er: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn blade_axes(
+        &self,
+        n: &Vector3<f64>,
+        er: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let (sc, cc) = self.cone.sin_cos();
         (er * cc - n * sc, n * cc + er * sc)
     }
 
     /// Node k's position p, element normal x_l and x_l·n (module docs); the prebend's slope κ′
     /// by differences between the neighbouring nodes.
-    pub(crate) fn node_geometry(&self, k: usize, s_axis: &Vector3<f64>, xc: &Vector3<f64>, n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
+    pub(crate) fn node_geometry(
+        &self,
+        k: usize,
+        s_axis: &Vector3<f64>,
+        xc: &Vector3<f64>,
+        n: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>, f64) {
         let st = &self.stations;
         let r = self.r_hub + st[k].span;
         let (lo, hi) = (k.saturating_sub(1), (k + 1).min(st.len() - 1));
-        let slope = if hi > lo { (st[hi].curve - st[lo].curve) / (st[hi].span - st[lo].span) } else { 0.0 };
+        let slope = if hi > lo {
+            (st[hi].curve - st[lo].curve) / (st[hi].span - st[lo].span)
+        } else {
+            0.0
+        };
         let p = s_axis * r + xc * st[k].curve;
         let xl = (xc - s_axis * slope).normalize();
         let xn = xl.dot(n);
@@ -184,12 +256,21 @@ impl Rotor {
     }
 
     /// The steady performance (module docs) averaged over `azimuths` rotor positions.
-    pub fn performance(&self, wind: &SteadyWind, omega: f64, pitch: f64, rho: f64, azimuths: usize) -> Performance {
+    pub fn performance(
+        &self,
+        wind: &SteadyWind,
+        omega: f64,
+        pitch: f64,
+        rho: f64,
+        azimuths: usize,
+    ) -> Performance {
         let (mut thrust, mut torque) = (0.0, 0.0);
         let n_az = azimuths.max(1);
         for j in 0..n_az {
             for b in 0..self.blades {
-                let psi = 2.0 * PI * (j as f64 / (n_az * self.blades) as f64 + b as f64 / self.blades as f64);
+                let psi = 2.0
+                    * PI
+                    * (j as f64 / (n_az * self.blades) as f64 + b as f64 / self.blades as f64);
                 let sol = self.blade_solution(wind, omega, pitch, psi, rho);
                 let (n, er, _) = self.frame(psi);
                 let (s_axis, xc) = self.blade_axes(&n, &er);
@@ -213,6 +294,13 @@ impl Rotor {
         let rr = self.r_tip * cc + self.stations.last().map_or(0.0, |s| s.curve) * sc;
         let q = 0.5 * rho * wind.speed * wind.speed * PI * rr * rr;
         let power = torque * omega;
-        Performance { thrust, torque, power, cp: power / (q * wind.speed), ct: thrust / q, cq: torque / (q * rr) }
+        Performance {
+            thrust,
+            torque,
+            power,
+            cp: power / (q * wind.speed),
+            ct: thrust / q,
+            cq: torque / (q * rr),
+        }
     }
 }

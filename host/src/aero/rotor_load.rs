@@ -82,12 +82,23 @@ impl RigidRotorAero {
                 (0..stations.len())
                     .map(|k| {
                         let (p, xl, _) = rotor.node_geometry(k, &s_axis, &xc, &n);
-                        NodeRef { s: apex + p - cg, xl, et, weight: weights[k] }
+                        NodeRef {
+                            s: apex + p - cg,
+                            xl,
+                            et,
+                            weight: weights[k],
+                        }
                     })
                     .collect(),
             );
         }
-        RigidRotorAero { rotor, n0: n, apex: apex - cg, roots, nodes }
+        RigidRotorAero {
+            rotor,
+            n0: n,
+            apex: apex - cg,
+            roots,
+            nodes,
+        }
     }
 
     /// The shaft axis at orientation q.
@@ -114,23 +125,59 @@ impl RigidRotorAero {
     /// starts its root search near its angle ([`super::bem::solve_section_near`]); an empty
     /// list is filled by a full search.
     #[allow(clippy::too_many_arguments)]
-    pub fn loads(&self, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, wind: &Wind, t: f64, pitch: f64, rho: f64, phis: &mut [Vec<f64>]) -> RotorLoads {
+    pub fn loads(
+        &self,
+        r: &Vector3<f64>,
+        q: &UnitQuaternion<f64>,
+        v: &Vector3<f64>,
+        w: &Vector3<f64>,
+        wind: &Wind,
+        t: f64,
+        pitch: f64,
+        rho: f64,
+        phis: &mut [Vec<f64>],
+    ) -> RotorLoads {
         let n = self.axis(q);
         let apex = q * self.apex;
         // the inflow's skew at the hub (the wind there relative to the moving apex)
         let skew = Skew::of(&(wind.at(t, &(r + apex)) - (v + w.cross(&apex))), &n);
         let mut parts = vec![BladeTotals::default(); self.nodes.len()];
-        let jobs = self.nodes.iter().zip(&self.roots).zip(parts.iter_mut()).zip(phis.iter_mut());
+        let jobs = self
+            .nodes
+            .iter()
+            .zip(&self.roots)
+            .zip(parts.iter_mut())
+            .zip(phis.iter_mut());
         super::on_two_threads(jobs.map(|(((blade, root), part), phis)| {
             let skew = skew.as_ref();
-            move || *part = self.blade_loads(blade, root, r, q, v, w, &n, &apex, skew, wind, t, pitch, rho, phis)
+            move || {
+                *part = self.blade_loads(
+                    blade, root, r, q, v, w, &n, &apex, skew, wind, t, pitch, rho, phis,
+                )
+            }
         }));
         RotorLoads::sum(&parts, &n)
     }
 
     /// One blade's share of the loads (module docs).
     #[allow(clippy::too_many_arguments)]
-    fn blade_loads(&self, blade: &[NodeRef], root: &Vector3<f64>, r: &Vector3<f64>, q: &UnitQuaternion<f64>, v: &Vector3<f64>, w: &Vector3<f64>, n: &Vector3<f64>, apex: &Vector3<f64>, skew: Option<&Skew>, wind: &Wind, t: f64, pitch: f64, rho: f64, phis: &mut Vec<f64>) -> BladeTotals {
+    fn blade_loads(
+        &self,
+        blade: &[NodeRef],
+        root: &Vector3<f64>,
+        r: &Vector3<f64>,
+        q: &UnitQuaternion<f64>,
+        v: &Vector3<f64>,
+        w: &Vector3<f64>,
+        n: &Vector3<f64>,
+        apex: &Vector3<f64>,
+        skew: Option<&Skew>,
+        wind: &Wind,
+        t: f64,
+        pitch: f64,
+        rho: f64,
+        phis: &mut Vec<f64>,
+    ) -> BladeTotals {
         let ro = &self.rotor;
         if phis.len() != blade.len() {
             phis.clear();
@@ -143,7 +190,16 @@ impl RigidRotorAero {
             let (xl, et) = (q * nd.xl, q * nd.et);
             let vrel = wind.at(t, &(r + s)) - (v + w.cross(&s));
             let er = et.cross(n);
-            let (_, sol) = ro.solve_station(k, vrel.dot(&xl), -vrel.dot(&et), pitch, rho, phis, k, skew.map(|s| (s, &er)));
+            let (_, sol) = ro.solve_station(
+                k,
+                vrel.dot(&xl),
+                -vrel.dot(&et),
+                pitch,
+                rho,
+                phis,
+                k,
+                skew.map(|s| (s, &er)),
+            );
             let f = (xl * sol.np + et * sol.tp) * nd.weight;
             out.force += f;
             out.moment += s.cross(&f);

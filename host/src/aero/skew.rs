@@ -32,7 +32,10 @@ impl Skew {
         let in_plane = wind - n * axial;
         let s = in_plane.norm();
         let gamma = s.atan2(axial);
-        (axial > 0.0 && gamma > 1e-6).then(|| Skew { gamma, toward: in_plane / s })
+        (axial > 0.0 && gamma > 1e-6).then(|| Skew {
+            gamma,
+            toward: in_plane / s,
+        })
     }
 
     /// a_s of the module docs for the axial induction `a` of a section at radius ratio r/R on

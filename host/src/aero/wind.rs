@@ -42,7 +42,13 @@ impl Wind {
     /// The wind velocity at the world point p at time t (module docs).
     pub fn at(&self, t: f64, p: &Vector3<f64>) -> Vector3<f64> {
         let u = self.reference_speed(t);
-        let u = if self.shear == 0.0 { u } else if p.z > 0.0 { u * (p.z / self.reference_height).powf(self.shear) } else { 0.0 };
+        let u = if self.shear == 0.0 {
+            u
+        } else if p.z > 0.0 {
+            u * (p.z / self.reference_height).powf(self.shear)
+        } else {
+            0.0
+        };
         Vector3::new(u, 0.0, 0.0)
     }
 }

@@ -131,7 +131,11 @@ impl BeamSpec {
         let d: Vec<f64> = (0..3).map(|k| self.end[k] - self.start[k]).collect();
         let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let a = [d[0] / n, d[1] / n, d[2] / n];
-        let up = self.up.unwrap_or(if a[2].abs() > 1f64.to_radians().cos() { [1.0, 0.0, 0.0] } else { [0.0, 0.0, 1.0] });
+        let up = self.up.unwrap_or(if a[2].abs() > 1f64.to_radians().cos() {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0]
+        });
         (a, up)
     }
 
@@ -161,7 +165,10 @@ impl BeamSpec {
                 };
             }
         }
-        StationSpec { s, ..st[st.len() - 1] }
+        StationSpec {
+            s,
+            ..st[st.len() - 1]
+        }
     }
 }
 
@@ -171,30 +178,48 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
     let mut names: Vec<&str> = Vec::new();
     for (k, b) in case.beams.iter().enumerate() {
         let sec = format!("[[beams]] #{} ({})", k + 1, b.name);
-        if b.name.is_empty() || names.contains(&b.name.as_str()) || taken.iter().any(|t| t == &b.name) || b.name == super::GROUND {
+        if b.name.is_empty()
+            || names.contains(&b.name.as_str())
+            || taken.iter().any(|t| t == &b.name)
+            || b.name == super::GROUND
+        {
             return Err(format!("{sec}: name = \"{}\" must be non-empty and unique among bodies, joints, PTOs, lines and beams (and not \"ground\")", b.name));
         }
         names.push(&b.name);
         for (key, p) in [("start", &b.start), ("end", &b.end)] {
             if !p.iter().all(|x| x.is_finite()) {
-                return Err(format!("{sec} {key} = {p:?}: every component must be finite"));
+                return Err(format!(
+                    "{sec} {key} = {p:?}: every component must be finite"
+                ));
             }
         }
         if b.start == b.end {
-            return Err(format!("{sec}: start = end = {:?}: a beam needs a length", b.start));
+            return Err(format!(
+                "{sec}: start = end = {:?}: a beam needs a length",
+                b.start
+            ));
         }
         if b.n_elements == 0 {
             return Err(format!("{sec} n_elements = 0: must be ≥ 1"));
         }
         if !(b.damping.is_finite() && b.damping >= 0.0) {
-            return Err(format!("{sec} damping = {}: must be a finite number ≥ 0 (β, s)", b.damping));
+            return Err(format!(
+                "{sec} damping = {}: must be a finite number ≥ 0 (β, s)",
+                b.damping
+            ));
         }
         let (a, up) = b.axis_and_up();
         let un = (up[0] * up[0] + up[1] * up[1] + up[2] * up[2]).sqrt();
-        let cross = [a[1] * up[2] - a[2] * up[1], a[2] * up[0] - a[0] * up[2], a[0] * up[1] - a[1] * up[0]];
+        let cross = [
+            a[1] * up[2] - a[2] * up[1],
+            a[2] * up[0] - a[0] * up[2],
+            a[0] * up[1] - a[1] * up[0],
+        ];
         let cn = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
         if !up.iter().all(|x| x.is_finite()) || !(un > 0.0) || cn < 1e-6 * un {
-            return Err(format!("{sec} up = {up:?}: must be finite and not along the beam's axis {a:?}"));
+            return Err(format!(
+                "{sec} up = {up:?}: must be finite and not along the beam's axis {a:?}"
+            ));
         }
         if b.stations.is_empty() {
             return Err(format!("{sec} stations: give at least one station {{ s, mass_per_length, EA, EIy, EIz, GJ, torsional_inertia }}"));
@@ -202,14 +227,31 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         if b.stations.len() > 1 {
             let s: Vec<f64> = b.stations.iter().map(|x| x.s).collect();
             if s[0] != 0.0 || s[s.len() - 1] != 1.0 || s.windows(2).any(|w| !(w[1] > w[0])) {
-                return Err(format!("{sec} stations: s = {s:?} must increase strictly from 0 (start) to 1 (end)"));
+                return Err(format!(
+                    "{sec} stations: s = {s:?} must increase strictly from 0 (start) to 1 (end)"
+                ));
             }
         }
         for (i, st) in b.stations.iter().enumerate() {
-            for (key, v) in [("s", st.s), ("mass_per_length", st.mass_per_length), ("EA", st.ea), ("EIy", st.eiy), ("EIz", st.eiz), ("GJ", st.gj), ("torsional_inertia", st.torsional_inertia)] {
-                let ok = if key == "s" { v.is_finite() } else { v.is_finite() && v > 0.0 };
+            for (key, v) in [
+                ("s", st.s),
+                ("mass_per_length", st.mass_per_length),
+                ("EA", st.ea),
+                ("EIy", st.eiy),
+                ("EIz", st.eiz),
+                ("GJ", st.gj),
+                ("torsional_inertia", st.torsional_inertia),
+            ] {
+                let ok = if key == "s" {
+                    v.is_finite()
+                } else {
+                    v.is_finite() && v > 0.0
+                };
                 if !ok {
-                    return Err(format!("{sec} stations[{i}] {key} = {v}: must be a finite number{}", if key == "s" { "" } else { " > 0" }));
+                    return Err(format!(
+                        "{sec} stations[{i}] {key} = {v}: must be a finite number{}",
+                        if key == "s" { "" } else { " > 0" }
+                    ));
                 }
             }
         }
@@ -226,24 +268,40 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             if let Some(d) = st.diameter {
                 super::positive(&format!("{sec} stations[{i}] diameter"), d)?;
             }
-            for (key, off) in [("elastic_center", st.elastic_center), ("mass_center", st.mass_center)] {
+            for (key, off) in [
+                ("elastic_center", st.elastic_center),
+                ("mass_center", st.mass_center),
+            ] {
                 if let Some(o) = off {
                     if !o.iter().all(|x| x.is_finite()) {
-                        return Err(format!("{sec} stations[{i}] {key} = {o:?}: must be [y, z], finite (m)"));
+                        return Err(format!(
+                            "{sec} stations[{i}] {key} = {o:?}: must be [y, z], finite (m)"
+                        ));
                     }
                 }
             }
         }
-        for (key, v) in [("Cdn", b.cdn), ("Cdt", b.cdt), ("Can", b.can), ("Cat", b.cat)] {
+        for (key, v) in [
+            ("Cdn", b.cdn),
+            ("Cdt", b.cdt),
+            ("Can", b.can),
+            ("Cat", b.cat),
+        ] {
             super::non_negative(&format!("{sec} {key}"), v)?;
             if v != 0.0 && with_d == 0 {
-                return Err(format!("{sec} {key} = {v}: Morison coefficients need the stations' diameter (m)"));
+                return Err(format!(
+                    "{sec} {key} = {v}: Morison coefficients need the stations' diameter (m)"
+                ));
             }
         }
         for (key, end) in [("base", &b.base), ("top", &b.top)] {
             if let Some(e) = end {
                 if e.body != super::GROUND && !bodies.contains(&e.body.as_str()) {
-                    return Err(format!("{sec} {key}.body = \"{}\" is neither \"ground\" nor a body (known: {})", e.body, bodies.join(", ")));
+                    return Err(format!(
+                        "{sec} {key}.body = \"{}\" is neither \"ground\" nor a body (known: {})",
+                        e.body,
+                        bodies.join(", ")
+                    ));
                 }
             }
         }

@@ -48,20 +48,36 @@ pub fn check(case: &super::Case) -> Result<(), String> {
         }
         for (key, p) in [("end1", &m.end1), ("end2", &m.end2)] {
             if !p.iter().all(|x| x.is_finite()) {
-                return Err(format!("{sec} {key} = {p:?}: every component must be finite"));
+                return Err(format!(
+                    "{sec} {key} = {p:?}: every component must be finite"
+                ));
             }
         }
         if m.end1 == m.end2 {
-            return Err(format!("{sec}: end1 = end2 = {:?}: a member needs a length", m.end1));
+            return Err(format!(
+                "{sec}: end1 = end2 = {:?}: a member needs a length",
+                m.end1
+            ));
         }
         if !(m.diameter.is_finite() && m.diameter > 0.0) {
-            return Err(format!("{sec} diameter = {}: must be a finite number > 0", m.diameter));
+            return Err(format!(
+                "{sec} diameter = {}: must be a finite number > 0",
+                m.diameter
+            ));
         }
-        if !(m.cd.is_finite() && m.cd >= 0.0) || !m.axial_cd.iter().all(|x| x.is_finite() && *x >= 0.0) {
-            return Err(format!("{sec} Cd = {}, axial_Cd = {:?}: must be finite numbers ≥ 0", m.cd, m.axial_cd));
+        if !(m.cd.is_finite() && m.cd >= 0.0)
+            || !m.axial_cd.iter().all(|x| x.is_finite() && *x >= 0.0)
+        {
+            return Err(format!(
+                "{sec} Cd = {}, axial_Cd = {:?}: must be finite numbers ≥ 0",
+                m.cd, m.axial_cd
+            ));
         }
         if !(m.strip_length.is_finite() && m.strip_length > 0.0) {
-            return Err(format!("{sec} strip_length = {}: must be a finite number > 0", m.strip_length));
+            return Err(format!(
+                "{sec} strip_length = {}: must be a finite number > 0",
+                m.strip_length
+            ));
         }
     }
     Ok(())

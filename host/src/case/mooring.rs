@@ -31,7 +31,13 @@ pub enum Depth {
 
 impl<'de> Deserialize<'de> for Depth {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        super::number_or_word(d, "a depth in metres or \"infinite\"", "infinite", Depth::Value, Depth::Infinite)
+        super::number_or_word(
+            d,
+            "a depth in metres or \"infinite\"",
+            "infinite",
+            Depth::Value,
+            Depth::Infinite,
+        )
     }
 }
 
@@ -88,7 +94,12 @@ pub struct SeabedSpec {
 
 impl Default for SeabedSpec {
     fn default() -> Self {
-        SeabedSpec { stiffness: default_seabed_stiffness(), damping: default_seabed_damping(), friction: 0.0, friction_velocity: default_friction_velocity() }
+        SeabedSpec {
+            stiffness: default_seabed_stiffness(),
+            damping: default_seabed_damping(),
+            friction: 0.0,
+            friction_velocity: default_friction_velocity(),
+        }
     }
 }
 
@@ -222,7 +233,12 @@ pub struct StaticsSpec {
 
 impl Default for StaticsSpec {
     fn default() -> Self {
-        StaticsSpec { solve: true, tolerance: default_static_tolerance(), max_iterations: default_static_iterations(), equilibrium_first: false }
+        StaticsSpec {
+            solve: true,
+            tolerance: default_static_tolerance(),
+            max_iterations: default_static_iterations(),
+            equilibrium_first: false,
+        }
     }
 }
 
@@ -265,7 +281,10 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             return Err(format!("[[line_types]] #{}: name must not be empty", k + 1));
         }
         if type_names.contains(&t.name.as_str()) {
-            return Err(format!("{sec}: name = \"{}\" is already used by another line type", t.name));
+            return Err(format!(
+                "{sec}: name = \"{}\" is already used by another line type",
+                t.name
+            ));
         }
         type_names.push(&t.name);
         positive(&format!("{sec} diameter"), t.diameter)?;
@@ -273,9 +292,17 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         positive(&format!("{sec} EA"), t.ea)?;
         non_negative(&format!("{sec} EI"), t.ei)?;
         if !t.damping.is_finite() {
-            return Err(format!("{sec} damping = {}: must be finite (N·s, or < 0 for −ζ)", t.damping));
+            return Err(format!(
+                "{sec} damping = {}: must be finite (N·s, or < 0 for −ζ)",
+                t.damping
+            ));
         }
-        for (key, v) in [("Cdn", t.cdn), ("Cdt", t.cdt), ("Can", t.can), ("Cat", t.cat)] {
+        for (key, v) in [
+            ("Cdn", t.cdn),
+            ("Cdt", t.cdt),
+            ("Can", t.can),
+            ("Cat", t.cat),
+        ] {
             non_negative(&format!("{sec} {key}"), v)?;
         }
     }
@@ -285,13 +312,23 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         if l.name.trim().is_empty() || l.name.contains([',', '"', '\n', '\r']) {
             return Err(format!("[[lines]] #{}: name = {:?} must be non-empty without commas, quotes or line breaks", k + 1, l.name));
         }
-        if line_names.contains(&l.name.as_str()) || taken.iter().any(|t| t == &l.name) || l.name == super::GROUND {
+        if line_names.contains(&l.name.as_str())
+            || taken.iter().any(|t| t == &l.name)
+            || l.name == super::GROUND
+        {
             return Err(format!("{sec}: name = \"{}\" is already used (names of bodies, joints, PTOs and lines must be unique)", l.name));
         }
         line_names.push(&l.name);
         if !type_names.contains(&l.line_type.as_str()) {
-            let known = if type_names.is_empty() { "none: add a [[line_types]] table".to_string() } else { type_names.join(", ") };
-            return Err(format!("{sec}: type = \"{}\" is not a line type (known: {known})", l.line_type));
+            let known = if type_names.is_empty() {
+                "none: add a [[line_types]] table".to_string()
+            } else {
+                type_names.join(", ")
+            };
+            return Err(format!(
+                "{sec}: type = \"{}\" is not a line type (known: {known})",
+                l.line_type
+            ));
         }
         positive(&format!("{sec} length"), l.length)?;
         if l.n_elements == 0 {
@@ -299,10 +336,17 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         }
         for (key, end) in [("end_a", &l.end_a), ("end_b", &l.end_b)] {
             if end.body != super::GROUND && !bodies.contains(&end.body.as_str()) {
-                return Err(format!("{sec} {key}.body = \"{}\" is not a body (known: {}, or \"ground\")", end.body, bodies.join(", ")));
+                return Err(format!(
+                    "{sec} {key}.body = \"{}\" is not a body (known: {}, or \"ground\")",
+                    end.body,
+                    bodies.join(", ")
+                ));
             }
             if !end.point.iter().all(|x| x.is_finite()) {
-                return Err(format!("{sec} {key}.point = {:?}: every component must be finite", end.point));
+                return Err(format!(
+                    "{sec} {key}.point = {:?}: every component must be finite",
+                    end.point
+                ));
             }
         }
         let mut last_at = 0.0;
@@ -322,7 +366,9 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             return Err(format!("{sec} n_elements = {}: a line with {} clump weights needs at least {} elements (one per stretch between them)", l.n_elements, l.clump_weights.len(), l.clump_weights.len() + 1));
         }
         if l.end_a.body == l.end_b.body && l.end_a.point == l.end_b.point {
-            return Err(format!("{sec}: end_a and end_b are the same point of the same body"));
+            return Err(format!(
+                "{sec}: end_a and end_b are the same point of the same body"
+            ));
         }
     }
     if let Some(s) = &case.statics {

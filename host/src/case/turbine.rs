@@ -188,25 +188,42 @@ pub fn check(case: &super::Case) -> Result<(), String> {
         let pos = |k: &str, v: f64| super::positive(&format!("[wind] {k}"), v);
         match w.kind {
             WindKind::Steady => {
-                let u = w.speed.ok_or("[wind] type = \"steady\" needs `speed` (m/s)")?;
+                let u = w
+                    .speed
+                    .ok_or("[wind] type = \"steady\" needs `speed` (m/s)")?;
                 super::non_negative("[wind] speed", u)?;
                 if w.times.is_some() || w.speeds.is_some() {
                     return Err("[wind] times / speeds go with type = \"steps\"".into());
                 }
             }
             WindKind::Steps => {
-                let (t, s) = (w.times.as_ref().ok_or("[wind] type = \"steps\" needs `times` (s)")?, w.speeds.as_ref().ok_or("[wind] type = \"steps\" needs `speeds` (m/s)")?);
+                let (t, s) = (
+                    w.times
+                        .as_ref()
+                        .ok_or("[wind] type = \"steps\" needs `times` (s)")?,
+                    w.speeds
+                        .as_ref()
+                        .ok_or("[wind] type = \"steps\" needs `speeds` (m/s)")?,
+                );
                 if t.is_empty() || t.len() != s.len() {
-                    return Err(format!("[wind] times ({}) and speeds ({}) must be non-empty and of one length", t.len(), s.len()));
+                    return Err(format!(
+                        "[wind] times ({}) and speeds ({}) must be non-empty and of one length",
+                        t.len(),
+                        s.len()
+                    ));
                 }
                 if !t.iter().all(|x| x.is_finite()) || t.windows(2).any(|p| !(p[1] > p[0])) {
-                    return Err(format!("[wind] times = {t:?} must be finite and increase strictly"));
+                    return Err(format!(
+                        "[wind] times = {t:?} must be finite and increase strictly"
+                    ));
                 }
                 for &u in s {
                     super::non_negative("[wind] speeds", u)?;
                 }
                 if w.speed.is_some() {
-                    return Err("[wind] speed goes with type = \"steady\" (steps use `speeds`)".into());
+                    return Err(
+                        "[wind] speed goes with type = \"steady\" (steps use `speeds`)".into(),
+                    );
                 }
             }
         }
@@ -214,7 +231,10 @@ pub fn check(case: &super::Case) -> Result<(), String> {
             pos("reference_height", z)?;
         }
         if !w.shear_exponent.is_finite() {
-            return Err(format!("[wind] shear_exponent = {}: must be finite", w.shear_exponent));
+            return Err(format!(
+                "[wind] shear_exponent = {}: must be finite",
+                w.shear_exponent
+            ));
         }
         pos("air_density", w.air_density)?;
     }
@@ -225,29 +245,57 @@ pub fn check(case: &super::Case) -> Result<(), String> {
     if case.wind.is_none() {
         return Err("[rotor] needs a [wind] section (type = \"steady\", speed = …)".into());
     }
-    let body = case.bodies.iter().find(|b| b.name == r.body).ok_or_else(|| format!("[rotor] body = {:?} is not a body", r.body))?;
+    let body = case
+        .bodies
+        .iter()
+        .find(|b| b.name == r.body)
+        .ok_or_else(|| format!("[rotor] body = {:?} is not a body", r.body))?;
     if body.fixed || body.prescribed_motion.is_some() {
-        return Err(format!("[rotor] body = {:?}: the rotor body must be free (not fixed or prescribed)", r.body));
+        return Err(format!(
+            "[rotor] body = {:?}: the rotor body must be free (not fixed or prescribed)",
+            r.body
+        ));
     }
-    if r.nacelle == r.body || (r.nacelle != super::GROUND && !case.bodies.iter().any(|b| b.name == r.nacelle)) {
-        return Err(format!("[rotor] nacelle = {:?} must be another body or \"ground\"", r.nacelle));
+    if r.nacelle == r.body
+        || (r.nacelle != super::GROUND && !case.bodies.iter().any(|b| b.name == r.nacelle))
+    {
+        return Err(format!(
+            "[rotor] nacelle = {:?} must be another body or \"ground\"",
+            r.nacelle
+        ));
     }
     if !r.apex.iter().all(|x| x.is_finite()) {
         return Err(format!("[rotor] apex = {:?}: must be finite (m)", r.apex));
     }
-    for (k, v) in [("shaft_tilt", r.shaft_tilt), ("precone", r.precone), ("azimuth", r.azimuth / 4.0)] {
+    for (k, v) in [
+        ("shaft_tilt", r.shaft_tilt),
+        ("precone", r.precone),
+        ("azimuth", r.azimuth / 4.0),
+    ] {
         if !(v.is_finite() && v.abs() < 90.0) {
-            return Err(format!("[rotor] {k} = {v}: must be finite and within ±90° (azimuth ±360°)"));
+            return Err(format!(
+                "[rotor] {k} = {v}: must be finite and within ±90° (azimuth ±360°)"
+            ));
         }
     }
     if !(1..=MAX_BLADES).contains(&r.blades) {
-        return Err(format!("[rotor] blades = {}: must be 1 to {MAX_BLADES}", r.blades));
+        return Err(format!(
+            "[rotor] blades = {}: must be 1 to {MAX_BLADES}",
+            r.blades
+        ));
     }
     super::positive("[rotor] hub_radius", r.hub_radius)?;
     if !(r.tip_radius.is_finite() && r.tip_radius > r.hub_radius) {
-        return Err(format!("[rotor] tip_radius = {}: must be above hub_radius = {} (m)", r.tip_radius, r.hub_radius));
+        return Err(format!(
+            "[rotor] tip_radius = {}: must be above hub_radius = {} (m)",
+            r.tip_radius, r.hub_radius
+        ));
     }
-    for (k, v) in [("speed", r.speed), ("pitch", r.pitch), ("generator_torque", r.generator_torque)] {
+    for (k, v) in [
+        ("speed", r.speed),
+        ("pitch", r.pitch),
+        ("generator_torque", r.generator_torque),
+    ] {
         if !v.is_finite() {
             return Err(format!("[rotor] {k} = {v}: must be finite"));
         }
@@ -255,17 +303,26 @@ pub fn check(case: &super::Case) -> Result<(), String> {
     super::non_negative("[rotor] generator_inertia", r.generator_inertia)?;
     super::positive("[rotor] gearbox_ratio", r.gearbox_ratio)?;
     if !(r.generator_efficiency > 0.0 && r.generator_efficiency <= 100.0) {
-        return Err(format!("[rotor] generator_efficiency = {}: must be in (0, 100] (%)", r.generator_efficiency));
+        return Err(format!(
+            "[rotor] generator_efficiency = {}: must be in (0, 100] (%)",
+            r.generator_efficiency
+        ));
     }
     if !r.rigid && r.structure.is_none() {
         return Err("[rotor] rigid = false needs `structure` (the blades' beam properties)".into());
     }
     if !(1..=MAX_BLADE_ELEMENTS).contains(&r.blade_elements) {
-        return Err(format!("[rotor] blade_elements = {}: must be 1 to {MAX_BLADE_ELEMENTS}", r.blade_elements));
+        return Err(format!(
+            "[rotor] blade_elements = {}: must be 1 to {MAX_BLADE_ELEMENTS}",
+            r.blade_elements
+        ));
     }
     super::non_negative("[rotor] blade_damping", r.blade_damping)?;
     if r.fixed_speed && case.controller.is_some() {
-        return Err("[rotor] fixed_speed = true holds the speed itself: remove it or the [controller]".into());
+        return Err(
+            "[rotor] fixed_speed = true holds the speed itself: remove it or the [controller]"
+                .into(),
+        );
     }
     Ok(())
 }

@@ -27,7 +27,8 @@ use std::ffi::{c_char, c_float, c_int, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-type DisconFn = unsafe extern "C" fn(*mut c_float, *mut c_int, *const c_char, *mut c_char, *mut c_char);
+type DisconFn =
+    unsafe extern "C" fn(*mut c_float, *mut c_int, *const c_char, *mut c_char, *mut c_char);
 
 /// Entries of the swap array (1-based; [`Discon`] stores them 0-based).
 pub mod swap {
@@ -117,38 +118,86 @@ impl Discon {
     /// `out/case.RO`: ROSCO writes `out/case.RO.dbg`). Errors name the file.
     pub fn load(library: &Path, input: &Path, out_name: &Path) -> Result<Discon, String> {
         if !library.is_file() {
-            return Err(format!("{}: the controller library does not exist", library.display()));
+            return Err(format!(
+                "{}: the controller library does not exist",
+                library.display()
+            ));
         }
         if !input.is_file() {
-            return Err(format!("{}: the controller input file does not exist", input.display()));
+            return Err(format!(
+                "{}: the controller input file does not exist",
+                input.display()
+            ));
         }
-        let canonical = library.canonicalize().map_err(|e| format!("{}: {e}", library.display()))?;
+        let canonical = library
+            .canonicalize()
+            .map_err(|e| format!("{}: {e}", library.display()))?;
         {
-            let mut originals = ORIGINALS.lock().map_err(|_| "the controller registry is poisoned".to_string())?;
+            let mut originals = ORIGINALS
+                .lock()
+                .map_err(|_| "the controller registry is poisoned".to_string())?;
             if !originals.iter().any(|(p, _)| p == &canonical) {
                 // SAFETY: loading runs the library's initializers; a controller library is
                 // trusted code the case names, as an FMU is.
-                let lib = unsafe { libloading::Library::new(&canonical) }.map_err(|e| format!("{}: cannot load the controller library: {e}", library.display()))?;
+                let lib = unsafe { libloading::Library::new(&canonical) }.map_err(|e| {
+                    format!(
+                        "{}: cannot load the controller library: {e}",
+                        library.display()
+                    )
+                })?;
                 originals.push((canonical.clone(), lib));
             }
         }
         let n = COPIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let name = canonical.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "discon.so".into());
+        let name = canonical
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "discon.so".into());
         let copy = std::env::temp_dir().join(format!("hydrofmu-{}-{n}-{name}", std::process::id()));
-        std::fs::copy(&canonical, &copy).map_err(|e| format!("{}: cannot copy the controller library to {}: {e}", library.display(), copy.display()))?;
+        std::fs::copy(&canonical, &copy).map_err(|e| {
+            format!(
+                "{}: cannot copy the controller library to {}: {e}",
+                library.display(),
+                copy.display()
+            )
+        })?;
         // SAFETY: as above, for the private copy.
         let lib = unsafe { libloading::Library::new(&copy) };
         let _ = std::fs::remove_file(&copy);
-        let lib = lib.map_err(|e| format!("{}: cannot load the controller library (copy {}): {e}", library.display(), copy.display()))?;
+        let lib = lib.map_err(|e| {
+            format!(
+                "{}: cannot load the controller library (copy {}): {e}",
+                library.display(),
+                copy.display()
+            )
+        })?;
         // SAFETY: `DISCON` has the Bladed signature (module docs); a library without it is refused.
-        let func: DisconFn = unsafe { *lib.get::<DisconFn>(b"DISCON\0").map_err(|e| format!("{}: no DISCON function: {e}", library.display()))? };
-        let infile = CString::new(input.display().to_string()).map_err(|_| format!("{}: the path has a NUL byte", input.display()))?;
+        let func: DisconFn = unsafe {
+            *lib.get::<DisconFn>(b"DISCON\0")
+                .map_err(|e| format!("{}: no DISCON function: {e}", library.display()))?
+        };
+        let infile = CString::new(input.display().to_string())
+            .map_err(|_| format!("{}: the path has a NUL byte", input.display()))?;
         let mut outname = out_name.display().to_string().into_bytes();
         if outname.len() >= TEXT_LENGTH {
-            return Err(format!("{}: the output name is longer than {} bytes", out_name.display(), TEXT_LENGTH - 1));
+            return Err(format!(
+                "{}: the output name is longer than {} bytes",
+                out_name.display(),
+                TEXT_LENGTH - 1
+            ));
         }
         outname.resize(TEXT_LENGTH, 0);
-        Ok(Discon { func, _lib: lib, swap: vec![0.0; SWAP_LENGTH], infile, outname, message: vec![0; TEXT_LENGTH], library: library.to_path_buf(), calls: 0, finished: false })
+        Ok(Discon {
+            func,
+            _lib: lib,
+            swap: vec![0.0; SWAP_LENGTH],
+            infile,
+            outname,
+            message: vec![0; TEXT_LENGTH],
+            library: library.to_path_buf(),
+            calls: 0,
+            finished: false,
+        })
     }
 
     fn set(&mut self, i: usize, v: f64) {
@@ -187,16 +236,44 @@ impl Discon {
         self.message.iter_mut().for_each(|b| *b = 0);
         let _one_at_a_time = CALLS.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: the buffers have the lengths announced in entries 49–51 and SWAP_LENGTH entries.
-        unsafe { (self.func)(self.swap.as_mut_ptr(), &mut fail, self.infile.as_ptr(), self.outname.as_mut_ptr() as *mut c_char, self.message.as_mut_ptr() as *mut c_char) };
+        unsafe {
+            (self.func)(
+                self.swap.as_mut_ptr(),
+                &mut fail,
+                self.infile.as_ptr(),
+                self.outname.as_mut_ptr() as *mut c_char,
+                self.message.as_mut_ptr() as *mut c_char,
+            )
+        };
         self.calls += 1;
         if fail < 0 {
-            let end = self.message.iter().position(|&b| b == 0).unwrap_or(self.message.len());
-            let msg = String::from_utf8_lossy(&self.message[..end]).trim().to_string();
-            return Err(format!("{}: the controller failed (aviFAIL = {fail}) at t = {} s with input {}: {msg}", self.library.display(), m.time, self.infile.to_string_lossy()));
+            let end = self
+                .message
+                .iter()
+                .position(|&b| b == 0)
+                .unwrap_or(self.message.len());
+            let msg = String::from_utf8_lossy(&self.message[..end])
+                .trim()
+                .to_string();
+            return Err(format!(
+                "{}: the controller failed (aviFAIL = {fail}) at t = {} s with input {}: {msg}",
+                self.library.display(),
+                m.time,
+                self.infile.to_string_lossy()
+            ));
         }
-        let d = Demands { pitch: self.get(PITCH_DEMAND), generator_torque: self.get(TORQUE_DEMAND) };
+        let d = Demands {
+            pitch: self.get(PITCH_DEMAND),
+            generator_torque: self.get(TORQUE_DEMAND),
+        };
         if !(d.pitch.is_finite() && d.generator_torque.is_finite()) {
-            return Err(format!("{}: the controller returned a pitch of {} rad and a torque of {} N·m at t = {} s", self.library.display(), d.pitch, d.generator_torque, m.time));
+            return Err(format!(
+                "{}: the controller returned a pitch of {} rad and a torque of {} N·m at t = {} s",
+                self.library.display(),
+                d.pitch,
+                d.generator_torque,
+                m.time
+            ));
         }
         Ok(d)
     }

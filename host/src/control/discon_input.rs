@@ -21,7 +21,11 @@ impl Value {
     fn render(&self) -> String {
         match self {
             Value::Number(v) => format!("{v}"),
-            Value::List(v) => v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(" "),
+            Value::List(v) => v
+                .iter()
+                .map(|x| format!("{x}"))
+                .collect::<Vec<_>>()
+                .join(" "),
             Value::Text(s) => format!("\"{s}\""),
         }
     }
@@ -35,7 +39,11 @@ fn key_of(line: &str) -> Option<&str> {
 
 /// Writes `input` with `overrides` applied (module docs) to `out`; every override key must be
 /// one of the file's keys. Returns `out`.
-pub fn write_with_overrides(input: &Path, overrides: &[(String, Value)], out: &Path) -> Result<PathBuf, String> {
+pub fn write_with_overrides(
+    input: &Path,
+    overrides: &[(String, Value)],
+    out: &Path,
+) -> Result<PathBuf, String> {
     let text = std::fs::read_to_string(input).map_err(|e| format!("{}: {e}", input.display()))?;
     let dir = input.parent().unwrap_or(Path::new("."));
     let mut used = vec![false; overrides.len()];
@@ -55,7 +63,10 @@ pub fn write_with_overrides(input: &Path, overrides: &[(String, Value)], out: &P
         if let Some(name) = value.strip_prefix('"').and_then(|v| v.strip_suffix('"')) {
             let p = Path::new(name);
             if p.is_relative() && dir.join(p).is_file() {
-                let abs = dir.join(p).canonicalize().map_err(|e| format!("{}: {key} = {name:?}: {e}", input.display()))?;
+                let abs = dir
+                    .join(p)
+                    .canonicalize()
+                    .map_err(|e| format!("{}: {key} = {name:?}: {e}", input.display()))?;
                 lines.push(format!("\"{}\" {comment}", abs.display()));
                 continue;
             }
@@ -77,21 +88,42 @@ mod tests {
 
     #[test]
     fn test_discon_input_overrides_and_absolute_paths() {
-        let dir = std::env::temp_dir().join(format!("hydrofmu-discon-input-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("hydrofmu-discon-input-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("sub")).unwrap();
         std::fs::write(dir.join("perf.txt"), "x").unwrap();
         let input = dir.join("sub/in.IN");
         std::fs::write(&input, "! header\n2   ! LoggingLevel - debug\n\"../perf.txt\"   ! PerfFileName - table\n\"unused\" ! OL_Filename - none\n1 2 3  ! Gains - list\n").unwrap();
         let out = dir.join("out.IN");
-        write_with_overrides(&input, &[("LoggingLevel".into(), Value::Number(0.0)), ("Gains".into(), Value::List(vec![4.0, 5.0]))], &out).unwrap();
+        write_with_overrides(
+            &input,
+            &[
+                ("LoggingLevel".into(), Value::Number(0.0)),
+                ("Gains".into(), Value::List(vec![4.0, 5.0])),
+            ],
+            &out,
+        )
+        .unwrap();
         let s = std::fs::read_to_string(&out).unwrap();
         let lines: Vec<&str> = s.lines().collect();
         assert_eq!(lines[0], "! header");
-        assert!(lines[1].starts_with("0 ") && lines[1].contains("! LoggingLevel"), "{}", lines[1]);
-        assert!(lines[2].starts_with(&format!("\"{}", dir.canonicalize().unwrap().join("perf.txt").display())), "{}", lines[2]);
+        assert!(
+            lines[1].starts_with("0 ") && lines[1].contains("! LoggingLevel"),
+            "{}",
+            lines[1]
+        );
+        assert!(
+            lines[2].starts_with(&format!(
+                "\"{}",
+                dir.canonicalize().unwrap().join("perf.txt").display()
+            )),
+            "{}",
+            lines[2]
+        );
         assert!(lines[3].starts_with("\"unused\""));
         assert!(lines[4].starts_with("4 5 "));
-        let e = write_with_overrides(&input, &[("NoSuchKey".into(), Value::Number(1.0))], &out).unwrap_err();
+        let e = write_with_overrides(&input, &[("NoSuchKey".into(), Value::Number(1.0))], &out)
+            .unwrap_err();
         assert!(e.contains("NoSuchKey") && e.contains("in.IN"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }

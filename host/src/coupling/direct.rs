@@ -12,7 +12,10 @@ pub struct DirectHydro {
 impl DirectHydro {
     pub fn new(model: HydroModel) -> Self {
         let n = model.n_dof();
-        DirectHydro { model, buf: HydroForces::zeros(n) }
+        DirectHydro {
+            model,
+            buf: HydroForces::zeros(n),
+        }
     }
     pub fn model(&self) -> &HydroModel {
         &self.model
@@ -30,7 +33,9 @@ impl HydroCoupling for DirectHydro {
         self.model.equilibrium(b)
     }
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut HydroOut) -> Result<(), String> {
-        self.model.evaluate(t, q, v, None, &mut self.buf).map_err(|e| e.to_string())?;
+        self.model
+            .evaluate(t, q, v, None, &mut self.buf)
+            .map_err(|e| e.to_string())?;
         out.total.copy_from_slice(&self.buf.total);
         out.hydrostatic.copy_from_slice(&self.buf.hydrostatic);
         out.radiation.copy_from_slice(&self.buf.radiation);

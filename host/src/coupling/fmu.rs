@@ -56,7 +56,11 @@ pub struct FmuHydro {
 }
 
 fn vr(import: &Fmi2Import, name: &str) -> Result<u32, String> {
-    import.model_description().model_variable_by_name(name).map(|v| v.value_reference).map_err(|_| format!("the FMU has no variable `{name}` (is it a HydroFMU .fmu?)"))
+    import
+        .model_description()
+        .model_variable_by_name(name)
+        .map(|v| v.value_reference)
+        .map_err(|_| format!("the FMU has no variable `{name}` (is it a HydroFMU .fmu?)"))
 }
 
 fn st<T>(r: Result<T, fmi::fmi2::Fmi2Error>, what: &str) -> Result<T, String> {
@@ -67,14 +71,27 @@ impl FmuHydro {
     /// Imports `fmu`, sets the wave parameters of the case (and `radiation.method = 1` when
     /// `state_space`) and its viscous loads, and initializes it at t = 0. An imported elevation
     /// is `elevation_resource`, the name of the record inside the FMU's `resources/`.
-    pub fn new(fmu: &Path, waves: &Waves, elevation_resource: Option<&str>, state_space: bool, viscous: &FmuViscous) -> Result<Self, String> {
-        let import: Fmi2Import = fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
+    pub fn new(
+        fmu: &Path,
+        waves: &Waves,
+        elevation_resource: Option<&str>,
+        state_space: bool,
+        viscous: &FmuViscous,
+    ) -> Result<Self, String> {
+        let import: Fmi2Import =
+            fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
         let mut n = 0;
-        while import.model_description().model_variable_by_name(&format!("body[{}].position[1]", n + 1)).is_ok() {
+        while import
+            .model_description()
+            .model_variable_by_name(&format!("body[{}].position[1]", n + 1))
+            .is_ok()
+        {
             n += 1;
         }
         if n == 0 {
-            return Err("the FMU has no `body[1].position[1]` input (is it a HydroFMU .fmu?)".into());
+            return Err(
+                "the FMU has no `body[1].position[1]` input (is it a HydroFMU .fmu?)".into(),
+            );
         }
         let names = |what: &str| -> Result<Vec<u32>, String> {
             let mut v = Vec::with_capacity(6 * n);
@@ -86,7 +103,12 @@ impl FmuHydro {
             Ok(v)
         };
         let (vr_pos, vr_vel) = (names("position")?, names("velocity")?);
-        let (vr_total, vr_hs, vr_rad, vr_exc) = (names("force")?, names("force_hydrostatic")?, names("force_radiation")?, names("force_excitation")?);
+        let (vr_total, vr_hs, vr_rad, vr_exc) = (
+            names("force")?,
+            names("force_hydrostatic")?,
+            names("force_radiation")?,
+            names("force_excitation")?,
+        );
         let vr_eta = vr(&import, "wave.elevation")?;
         let mut am_vr = Vec::with_capacity(36 * n * n);
         for r in 1..=6 * n {
@@ -94,10 +116,24 @@ impl FmuHydro {
                 am_vr.push(vr(&import, &format!("added_mass[{r},{c}]"))?);
             }
         }
-        let mut inst = import.instantiate_cs("hydro", false, false).map_err(|e| format!("fmi2Instantiate: {e}"))?;
+        let mut inst = import
+            .instantiate_cs("hydro", false, false)
+            .map_err(|e| format!("fmi2Instantiate: {e}"))?;
         // wave parameters
-        let set_r = |inst: &mut InstanceCS, name: &str, v: f64| -> Result<(), String> { st(inst.set_real(&[vr(&import, name)?], &[v]), &format!("fmi2SetReal({name})")).map(|_| ()) };
-        let set_i = |inst: &mut InstanceCS, name: &str, v: i32| -> Result<(), String> { st(inst.set_integer(&[vr(&import, name)?], &[v]), &format!("fmi2SetInteger({name})")).map(|_| ()) };
+        let set_r = |inst: &mut InstanceCS, name: &str, v: f64| -> Result<(), String> {
+            st(
+                inst.set_real(&[vr(&import, name)?], &[v]),
+                &format!("fmi2SetReal({name})"),
+            )
+            .map(|_| ())
+        };
+        let set_i = |inst: &mut InstanceCS, name: &str, v: i32| -> Result<(), String> {
+            st(
+                inst.set_integer(&[vr(&import, name)?], &[v]),
+                &format!("fmi2SetInteger({name})"),
+            )
+            .map(|_| ())
+        };
         let kind = match waves.kind {
             WaveKind::Still => 0,
             WaveKind::Regular => 1,
@@ -126,10 +162,19 @@ impl FmuHydro {
             set_r(&mut inst, "wave.gamma", g)?;
         }
         if let Some(s) = waves.spectrum {
-            set_i(&mut inst, "wave.spectrum", if s == SpectrumName::PM { 0 } else { 1 })?;
+            set_i(
+                &mut inst,
+                "wave.spectrum",
+                if s == SpectrumName::PM { 0 } else { 1 },
+            )?;
         }
         if let Some(s) = waves.seed {
-            set_i(&mut inst, "wave.seed", i32::try_from(s).map_err(|_| format!("wave.seed = {s} does not fit the FMU's Integer"))?)?;
+            set_i(
+                &mut inst,
+                "wave.seed",
+                i32::try_from(s)
+                    .map_err(|_| format!("wave.seed = {s} does not fit the FMU's Integer"))?,
+            )?;
         }
         if let Some(nf) = waves.n_frequencies {
             set_i(&mut inst, "wave.n_frequencies", nf as i32)?;
@@ -140,37 +185,58 @@ impl FmuHydro {
         if waves.kind == WaveKind::Elevation {
             let res = elevation_resource.ok_or("[waves] type = \"elevation\": the FMU reads its record from its resources/ folder, and none was packaged with it")?;
             let name = "wave.elevation_file";
-            let c = CString::new(res).map_err(|_| format!("elevation resource name {res:?} holds a NUL"))?;
-            st(inst.set_string(&[vr(&import, name)?], &[c]), &format!("fmi2SetString({name} = {res:?})"))?;
+            let c = CString::new(res)
+                .map_err(|_| format!("elevation resource name {res:?} holds a NUL"))?;
+            st(
+                inst.set_string(&[vr(&import, name)?], &[c]),
+                &format!("fmi2SetString({name} = {res:?})"),
+            )?;
         }
         let mut vr_visc = Vec::new();
         if !viscous.is_empty() {
             if viscous.quadratic_drag.len() > n || viscous.members.iter().any(|m| m.body >= n) {
-                return Err(format!("the viscous loads name more bodies than the FMU's {n}"));
+                return Err(format!(
+                    "the viscous loads name more bodies than the FMU's {n}"
+                ));
             }
             for (b, q) in viscous.quadratic_drag.iter().enumerate() {
                 let Some(q) = q else { continue };
                 if !q.relative {
                     let name = format!("body[{}].quadratic_drag_relative", b + 1);
-                    st(inst.set_boolean(&[vr(&import, &name)?], &[0]), &format!("fmi2SetBoolean({name})"))?;
+                    st(
+                        inst.set_boolean(&[vr(&import, &name)?], &[0]),
+                        &format!("fmi2SetBoolean({name})"),
+                    )?;
                 }
                 if let Some(p) = q.point {
                     for (k, &x) in p.iter().enumerate() {
-                        set_r(&mut inst, &format!("body[{}].quadratic_drag_point[{}]", b + 1, k + 1), x)?;
+                        set_r(
+                            &mut inst,
+                            &format!("body[{}].quadratic_drag_point[{}]", b + 1, k + 1),
+                            x,
+                        )?;
                     }
                 }
                 for (r, row) in q.matrix.iter().enumerate() {
                     for (c, &x) in row.iter().enumerate() {
                         if x != 0.0 {
-                            set_r(&mut inst, &format!("body[{}].quadratic_drag[{},{}]", b + 1, r + 1, c + 1), x)?;
+                            set_r(
+                                &mut inst,
+                                &format!("body[{}].quadratic_drag[{},{}]", b + 1, r + 1, c + 1),
+                                x,
+                            )?;
                         }
                     }
                 }
             }
             if !viscous.members.is_empty() {
                 let name = "viscous.members";
-                let text = CString::new(hydrofmu::fmi2::params::format_members(&viscous.members)).expect("numbers only");
-                st(inst.set_string(&[vr(&import, name)?], &[text]), &format!("fmi2SetString({name})"))?;
+                let text = CString::new(hydrofmu::fmi2::params::format_members(&viscous.members))
+                    .expect("numbers only");
+                st(
+                    inst.set_string(&[vr(&import, name)?], &[text]),
+                    &format!("fmi2SetString({name})"),
+                )?;
             }
             let stretching = match viscous.stretching {
                 hydrofmu::waves::Stretching::None => 0,
@@ -182,34 +248,67 @@ impl FmuHydro {
             }
             vr_visc = names("force_viscous")?;
         }
-        st(inst.setup_experiment(None, 0.0, None), "fmi2SetupExperiment")?;
-        st(inst.enter_initialization_mode(), "fmi2EnterInitializationMode")?;
-        st(inst.exit_initialization_mode(), "fmi2ExitInitializationMode")?;
+        st(
+            inst.setup_experiment(None, 0.0, None),
+            "fmi2SetupExperiment",
+        )?;
+        st(
+            inst.enter_initialization_mode(),
+            "fmi2EnterInitializationMode",
+        )?;
+        st(
+            inst.exit_initialization_mode(),
+            "fmi2ExitInitializationMode",
+        )?;
         let mut am = vec![0.0; am_vr.len()];
         st(inst.get_real(&am_vr, &mut am), "fmi2GetReal(added_mass)")?;
         let added_mass = Array2::from_shape_vec((6 * n, 6 * n), am).expect("square");
         // equilibrium = the start values of the position inputs
         let mut q0 = vec![0.0; 6 * n];
         st(inst.get_real(&vr_pos, &mut q0), "fmi2GetReal(position)")?;
-        let equilibrium: Vec<[f64; 6]> = (0..n).map(|b| std::array::from_fn(|k| q0[6 * b + k])).collect();
+        let equilibrium: Vec<[f64; 6]> = (0..n)
+            .map(|b| std::array::from_fn(|k| q0[6 * b + k]))
+            .collect();
         // hydrostatic stiffness by unit differences of the (affine) hydrostatic force — exact
         let mut f0 = vec![0.0; 6 * n];
         let mut f1 = vec![0.0; 6 * n];
         let mut stiffness = vec![[[0.0; 6]; 6]; n];
-        st(inst.get_real(&vr_hs, &mut f0), "fmi2GetReal(force_hydrostatic)")?;
+        st(
+            inst.get_real(&vr_hs, &mut f0),
+            "fmi2GetReal(force_hydrostatic)",
+        )?;
         for b in 0..n {
             for k in 0..6 {
                 let mut q = q0.clone();
                 q[6 * b + k] += 1e-3;
                 st(inst.set_real(&vr_pos, &q), "fmi2SetReal(position)")?;
-                st(inst.get_real(&vr_hs, &mut f1), "fmi2GetReal(force_hydrostatic)")?;
+                st(
+                    inst.get_real(&vr_hs, &mut f1),
+                    "fmi2GetReal(force_hydrostatic)",
+                )?;
                 for r in 0..6 {
                     stiffness[b][r][k] = -(f1[6 * b + r] - f0[6 * b + r]) / 1e-3;
                 }
             }
         }
         st(inst.set_real(&vr_pos, &q0), "fmi2SetReal(position)")?;
-        Ok(FmuHydro { inst, _import: import, n, added_mass, equilibrium, stiffness, vr_pos, vr_vel, vr_total, vr_hs, vr_rad, vr_exc, vr_visc, vr_eta, time: 0.0 })
+        Ok(FmuHydro {
+            inst,
+            _import: import,
+            n,
+            added_mass,
+            equilibrium,
+            stiffness,
+            vr_pos,
+            vr_vel,
+            vr_total,
+            vr_hs,
+            vr_rad,
+            vr_exc,
+            vr_visc,
+            vr_eta,
+            time: 0.0,
+        })
     }
 }
 
@@ -225,19 +324,40 @@ impl HydroCoupling for FmuHydro {
     }
     fn forces(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut HydroOut) -> Result<(), String> {
         if (t - self.time).abs() > 1e-9 * t.abs().max(1.0) {
-            return Err(format!("FMU is at t = {}, forces asked at t = {t}", self.time));
+            return Err(format!(
+                "FMU is at t = {}, forces asked at t = {t}",
+                self.time
+            ));
         }
         st(self.inst.set_real(&self.vr_pos, q), "fmi2SetReal(position)")?;
         st(self.inst.set_real(&self.vr_vel, v), "fmi2SetReal(velocity)")?;
-        st(self.inst.get_real(&self.vr_total, &mut out.total), "fmi2GetReal(force)")?;
-        st(self.inst.get_real(&self.vr_hs, &mut out.hydrostatic), "fmi2GetReal(force_hydrostatic)")?;
-        st(self.inst.get_real(&self.vr_rad, &mut out.radiation), "fmi2GetReal(force_radiation)")?;
-        st(self.inst.get_real(&self.vr_exc, &mut out.excitation), "fmi2GetReal(force_excitation)")?;
+        st(
+            self.inst.get_real(&self.vr_total, &mut out.total),
+            "fmi2GetReal(force)",
+        )?;
+        st(
+            self.inst.get_real(&self.vr_hs, &mut out.hydrostatic),
+            "fmi2GetReal(force_hydrostatic)",
+        )?;
+        st(
+            self.inst.get_real(&self.vr_rad, &mut out.radiation),
+            "fmi2GetReal(force_radiation)",
+        )?;
+        st(
+            self.inst.get_real(&self.vr_exc, &mut out.excitation),
+            "fmi2GetReal(force_excitation)",
+        )?;
         if !self.vr_visc.is_empty() {
-            st(self.inst.get_real(&self.vr_visc, &mut out.viscous), "fmi2GetReal(force_viscous)")?;
+            st(
+                self.inst.get_real(&self.vr_visc, &mut out.viscous),
+                "fmi2GetReal(force_viscous)",
+            )?;
         }
         let mut eta = [0.0];
-        st(self.inst.get_real(&[self.vr_eta], &mut eta), "fmi2GetReal(wave.elevation)")?;
+        st(
+            self.inst.get_real(&[self.vr_eta], &mut eta),
+            "fmi2GetReal(wave.elevation)",
+        )?;
         out.elevation = eta[0];
         Ok(())
     }
@@ -262,12 +382,19 @@ impl HydroCoupling for FmuHydro {
         if self.vr_visc.is_empty() {
             return r;
         }
-        let (unknowns, knowns) = (&self.vr_visc[6 * b..6 * b + 6], &self.vr_vel[6 * b..6 * b + 6]);
+        let (unknowns, knowns) = (
+            &self.vr_visc[6 * b..6 * b + 6],
+            &self.vr_vel[6 * b..6 * b + 6],
+        );
         let mut col = [0.0; 6];
         for k in 0..6 {
             let mut dv = [0.0; 6];
             dv[k] = 1.0;
-            if self.inst.get_directional_derivative(unknowns, knowns, &dv, &mut col).is_err() {
+            if self
+                .inst
+                .get_directional_derivative(unknowns, knowns, &dv, &mut col)
+                .is_err()
+            {
                 return [[0.0; 6]; 6];
             }
             for i in 0..6 {

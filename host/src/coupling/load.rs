@@ -29,16 +29,35 @@ pub struct HydroLoad {
 
 /// The (BEM body, dof offset) pairs of every two hydrodynamic bodies that own dof: the blocks
 /// of A∞ that enter the mass matrix (fixed bodies own none, so their rows and columns drop out).
-fn free_hydro_pairs<'a>(body_of_bem: &'a [usize], view: &'a View<'a>) -> impl Iterator<Item = (usize, usize, usize, usize)> + 'a {
-    let free = move || body_of_bem.iter().enumerate().filter_map(move |(b, &s)| view.layout.body(s).map(|o| (b, o)));
+fn free_hydro_pairs<'a>(
+    body_of_bem: &'a [usize],
+    view: &'a View<'a>,
+) -> impl Iterator<Item = (usize, usize, usize, usize)> + 'a {
+    let free = move || {
+        body_of_bem
+            .iter()
+            .enumerate()
+            .filter_map(move |(b, &s)| view.layout.body(s).map(|o| (b, o)))
+    };
     free().flat_map(move |(bi, oi)| free().map(move |(bj, oj)| (bi, oi, bj, oj)))
 }
 
 impl HydroLoad {
     /// The coupling acting on the bodies `body_of_bem[b]`, named `names[b]` in the outputs.
-    pub fn new(coupling: Box<dyn HydroCoupling>, body_of_bem: Vec<usize>, names: Vec<String>) -> HydroLoad {
+    pub fn new(
+        coupling: Box<dyn HydroCoupling>,
+        body_of_bem: Vec<usize>,
+        names: Vec<String>,
+    ) -> HydroLoad {
         let nb = coupling.n_bodies();
-        HydroLoad { coupling, body_of_bem, out: HydroOut::zeros(6 * nb), q_bem: vec![0.0; 6 * nb], v_bem: vec![0.0; 6 * nb], names }
+        HydroLoad {
+            coupling,
+            body_of_bem,
+            out: HydroOut::zeros(6 * nb),
+            q_bem: vec![0.0; 6 * nb],
+            v_bem: vec![0.0; 6 * nb],
+            names,
+        }
     }
 
     /// Wave elevation at the origin at the last evaluation (m).
@@ -60,9 +79,15 @@ impl HydroLoad {
 impl Load for HydroLoad {
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         self.fill_inputs(view);
-        self.coupling.forces(t, &self.q_bem, &self.v_bem, &mut self.out).map_err(SolverError::Load)?;
+        self.coupling
+            .forces(t, &self.q_bem, &self.v_bem, &mut self.out)
+            .map_err(SolverError::Load)?;
         // a static solve takes the hydrostatics alone (still water, no radiation memory)
-        let f = if view.statics { &self.out.hydrostatic } else { &self.out.total };
+        let f = if view.statics {
+            &self.out.hydrostatic
+        } else {
+            &self.out.total
+        };
         for (bb, &sb) in self.body_of_bem.iter().enumerate() {
             if let Some(o) = view.layout.body(sb) {
                 for d in 0..6 {
@@ -97,13 +122,17 @@ impl Load for HydroLoad {
             sink.add_block(oi, oj, 6, 6, &am[6 * bi * cols + 6 * bj..], cols, f.m);
         }
         for (bi, &si) in self.body_of_bem.iter().enumerate() {
-            let Some(oi) = view.layout.body(si) else { continue };
+            let Some(oi) = view.layout.body(si) else {
+                continue;
+            };
             let k = self.coupling.stiffness(bi);
             sink.add_block(oi, oi, 6, 6, k.as_flattened(), 6, f.k);
         }
         if self.coupling.has_viscous() && f.r != 0.0 {
             for (bi, &si) in self.body_of_bem.iter().enumerate() {
-                let Some(oi) = view.layout.body(si) else { continue };
+                let Some(oi) = view.layout.body(si) else {
+                    continue;
+                };
                 let r = self.coupling.viscous_damping(bi);
                 sink.add_block(oi, oi, 6, 6, r.as_flattened(), 6, f.r);
             }
@@ -119,12 +148,18 @@ impl Load for HydroLoad {
     /// Commits the bodies' state at t to the radiation history and advances it to t + h.
     fn commit(&mut self, view: &View, t: f64, h: f64) -> Result<(), SolverError> {
         self.fill_inputs(view);
-        self.coupling.commit(t, &self.q_bem, &self.v_bem, h).map_err(SolverError::Load)
+        self.coupling
+            .commit(t, &self.q_bem, &self.v_bem, h)
+            .map_err(SolverError::Load)
     }
 
     /// Per hydro body `F_hs`, `F_rad`, `F_exc` and, with viscous loads, `F_visc`.
     fn columns(&self, out: &mut Vec<String>) {
-        let comps: &[&str] = if self.coupling.has_viscous() { &["F_hs", "F_rad", "F_exc", "F_visc"] } else { &["F_hs", "F_rad", "F_exc"] };
+        let comps: &[&str] = if self.coupling.has_viscous() {
+            &["F_hs", "F_rad", "F_exc", "F_visc"]
+        } else {
+            &["F_hs", "F_rad", "F_exc"]
+        };
         for name in &self.names {
             for comp in comps {
                 for d in 1..=6 {

@@ -26,7 +26,14 @@ pub struct HydroOut {
 
 impl HydroOut {
     pub fn zeros(n: usize) -> Self {
-        HydroOut { total: vec![0.0; n], hydrostatic: vec![0.0; n], radiation: vec![0.0; n], excitation: vec![0.0; n], viscous: vec![0.0; n], elevation: 0.0 }
+        HydroOut {
+            total: vec![0.0; n],
+            hydrostatic: vec![0.0; n],
+            radiation: vec![0.0; n],
+            excitation: vec![0.0; n],
+            viscous: vec![0.0; n],
+            elevation: 0.0,
+        }
     }
 }
 

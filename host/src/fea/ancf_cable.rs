@@ -78,10 +78,19 @@ impl CableSection {
     #[inline]
     fn axial_law(&self, lambda: f64) -> (f64, f64) {
         if lambda < 1.0 && !self.carries_compression() {
-            return (0.0, if lambda > 1.0 - SLACK_BAND { self.ea } else { 0.0 });
+            return (
+                0.0,
+                if lambda > 1.0 - SLACK_BAND {
+                    self.ea
+                } else {
+                    0.0
+                },
+            );
         }
         match self.strain {
-            StrainMeasure::Engineering => (self.ea * (1.0 - 1.0 / lambda), self.ea / (lambda * lambda)),
+            StrainMeasure::Engineering => {
+                (self.ea * (1.0 - 1.0 / lambda), self.ea / (lambda * lambda))
+            }
             StrainMeasure::Green => (0.5 * self.ea * (lambda * lambda - 1.0), self.ea * lambda),
         }
     }
@@ -118,20 +127,35 @@ pub const GAUSS5: [(f64, f64); 5] = [
 #[inline]
 pub fn shape(xi: f64, l: f64) -> [f64; 4] {
     let (x2, x3) = (xi * xi, xi * xi * xi);
-    [1.0 - 3.0 * x2 + 2.0 * x3, l * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, l * (x3 - x2)]
+    [
+        1.0 - 3.0 * x2 + 2.0 * x3,
+        l * (xi - 2.0 * x2 + x3),
+        3.0 * x2 - 2.0 * x3,
+        l * (x3 - x2),
+    ]
 }
 
 /// ∂S/∂x (x = ξ l).
 #[inline]
 pub fn shape_x(xi: f64, l: f64) -> [f64; 4] {
     let x2 = xi * xi;
-    [(-6.0 * xi + 6.0 * x2) / l, 1.0 - 4.0 * xi + 3.0 * x2, (6.0 * xi - 6.0 * x2) / l, 3.0 * x2 - 2.0 * xi]
+    [
+        (-6.0 * xi + 6.0 * x2) / l,
+        1.0 - 4.0 * xi + 3.0 * x2,
+        (6.0 * xi - 6.0 * x2) / l,
+        3.0 * x2 - 2.0 * xi,
+    ]
 }
 
 /// ∂²S/∂x².
 #[inline]
 pub fn shape_xx(xi: f64, l: f64) -> [f64; 4] {
-    [(-6.0 + 12.0 * xi) / (l * l), (-4.0 + 6.0 * xi) / l, (6.0 - 12.0 * xi) / (l * l), (6.0 * xi - 2.0) / l]
+    [
+        (-6.0 + 12.0 * xi) / (l * l),
+        (-4.0 + 6.0 * xi) / l,
+        (6.0 - 12.0 * xi) / (l * l),
+        (6.0 * xi - 2.0) / l,
+    ]
 }
 
 /// Σ_i s_i e_i (a 3-vector) of the element vector e (12) with the weights s (4).
@@ -151,9 +175,19 @@ pub fn mass_scalar(m: f64, l: f64) -> [[f64; 4]; 4] {
     let c = m * l / 420.0;
     [
         [156.0 * c, 22.0 * l * c, 54.0 * c, -13.0 * l * c],
-        [22.0 * l * c, 4.0 * l * l * c, 13.0 * l * c, -3.0 * l * l * c],
+        [
+            22.0 * l * c,
+            4.0 * l * l * c,
+            13.0 * l * c,
+            -3.0 * l * l * c,
+        ],
         [54.0 * c, 13.0 * l * c, 156.0 * c, -22.0 * l * c],
-        [-13.0 * l * c, -3.0 * l * l * c, -22.0 * l * c, 4.0 * l * l * c],
+        [
+            -13.0 * l * c,
+            -3.0 * l * l * c,
+            -22.0 * l * c,
+            4.0 * l * l * c,
+        ],
     ]
 }
 
@@ -171,7 +205,14 @@ pub fn bending_scalar(ei: f64, l: f64) -> [[f64; 4]; 4] {
 /// The internal generalized forces of one element (added into `q`, 12) at the configuration
 /// `e` and velocity `edot`, and — when `tangent` is given — k·K + r·R added into it (12 × 12,
 /// row-major). Returns nothing; see [`axial_force`] for the tension.
-pub fn internal_forces(sec: &CableSection, l: f64, e: &[f64], edot: &[f64], q: &mut [f64], mut tangent: Option<(&mut [f64], f64, f64)>) {
+pub fn internal_forces(
+    sec: &CableSection,
+    l: f64,
+    e: &[f64],
+    edot: &[f64],
+    q: &mut [f64],
+    mut tangent: Option<(&mut [f64], f64, f64)>,
+) {
     // fixed-size copies: the loops below unroll without bounds checks
     let e: &[f64; 12] = e[..12].try_into().expect("12 element dof");
     let edot: &[f64; 12] = edot[..12].try_into().expect("12 element dof");
@@ -187,7 +228,7 @@ pub fn internal_forces(sec: &CableSection, l: f64, e: &[f64], edot: &[f64], q: &
         let (f, fp) = sec.axial_law(lambda);
         let g = sec.strain_gradient(lambda); // ∂ε/∂r_x = g r_x
         let rate = g * (rx[0] * rdx[0] + rx[1] * rdx[1] + rx[2] * rdx[2]); // ε̇
-        // force on r_x: (f + c ε̇ g) r_x, integrated against S_x
+                                                                           // force on r_x: (f + c ε̇ g) r_x, integrated against S_x
         let coef = (f + sec.damping * rate * g) * w * l;
         for i in 0..4 {
             for d in 0..3 {
@@ -210,11 +251,14 @@ pub fn internal_forces(sec: &CableSection, l: f64, e: &[f64], edot: &[f64], q: &
                     if c != 0.0 {
                         kv += match sec.strain {
                             // F_d = c (r_x·ṙ_x) r_x
-                            StrainMeasure::Green => c * (rx[a] * rdx[b] + if a == b { rd } else { 0.0 }),
+                            StrainMeasure::Green => {
+                                c * (rx[a] * rdx[b] + if a == b { rd } else { 0.0 })
+                            }
                             // F_d = c (r_x·ṙ_x) r_x / λ²
                             StrainMeasure::Engineering => {
                                 let l2 = lambda * lambda;
-                                c * (rx[a] * rdx[b] / l2 + if a == b { rd / l2 } else { 0.0 } - 2.0 * rd / (l2 * l2) * rx[a] * rx[b])
+                                c * (rx[a] * rdx[b] / l2 + if a == b { rd / l2 } else { 0.0 }
+                                    - 2.0 * rd / (l2 * l2) * rx[a] * rx[b])
                             }
                         };
                     }
@@ -266,13 +310,24 @@ mod tests {
     use super::*;
 
     fn section(strain: StrainMeasure, ei: f64) -> CableSection {
-        CableSection { mass_per_length: 100.0, diameter: 0.1, ea: 1e7, ei, damping: 3e4, strain }
+        CableSection {
+            mass_per_length: 100.0,
+            diameter: 0.1,
+            ea: 1e7,
+            ei,
+            damping: 3e4,
+            strain,
+        }
     }
 
     /// A bent, stretched, moving element (both strain measures, with and without bending).
     fn state() -> ([f64; 12], [f64; 12]) {
-        let e = [0.0, 0.0, 0.0, 0.98, 0.1, 0.05, 2.1, 0.3, -0.2, 1.01, -0.05, -0.12];
-        let edot = [0.1, -0.2, 0.05, 0.01, 0.02, -0.03, -0.1, 0.3, 0.2, 0.0, 0.01, 0.02];
+        let e = [
+            0.0, 0.0, 0.0, 0.98, 0.1, 0.05, 2.1, 0.3, -0.2, 1.01, -0.05, -0.12,
+        ];
+        let edot = [
+            0.1, -0.2, 0.05, 0.01, 0.02, -0.03, -0.1, 0.3, 0.2, 0.0, 0.01, 0.02,
+        ];
         (e, edot)
     }
 
@@ -307,7 +362,10 @@ mod tests {
                         for i in 0..12 {
                             let fd = -(qp[i] - qm[i]) / (2.0 * h);
                             let an = t[i * 12 + j];
-                            assert!((fd - an).abs() <= 1e-6 * scale, "{strain:?} EI {ei} {which}[{i}][{j}]: fd {fd} vs {an}");
+                            assert!(
+                                (fd - an).abs() <= 1e-6 * scale,
+                                "{strain:?} EI {ei} {which}[{i}][{j}]: fd {fd} vs {an}"
+                            );
                         }
                     }
                 }
@@ -336,9 +394,18 @@ mod tests {
             let mut q = [0.0; 12];
             internal_forces(&sec, l, &e, &[0.0; 12], &mut q, None);
             for d in 0..3 {
-                assert!((q[d] - sec.ea * eps * dir[d]).abs() < 1e-8 * sec.ea * eps, "{q:?}");
-                assert!((q[6 + d] + sec.ea * eps * dir[d]).abs() < 1e-8 * sec.ea * eps, "{q:?}");
-                assert!(q[3 + d].abs() < 1e-8 * sec.ea * eps && q[9 + d].abs() < 1e-8 * sec.ea * eps, "no end moments: {q:?}");
+                assert!(
+                    (q[d] - sec.ea * eps * dir[d]).abs() < 1e-8 * sec.ea * eps,
+                    "{q:?}"
+                );
+                assert!(
+                    (q[6 + d] + sec.ea * eps * dir[d]).abs() < 1e-8 * sec.ea * eps,
+                    "{q:?}"
+                );
+                assert!(
+                    q[3 + d].abs() < 1e-8 * sec.ea * eps && q[9 + d].abs() < 1e-8 * sec.ea * eps,
+                    "no end moments: {q:?}"
+                );
             }
         }
         // slack chain: no compression
@@ -358,8 +425,15 @@ mod tests {
         let ms = mass_scalar(m, l);
         for i in 0..4 {
             for j in 0..4 {
-                let quad: f64 = GAUSS5.iter().map(|&(xi, w)| w * l * m * shape(xi, l)[i] * shape(xi, l)[j]).sum();
-                assert!((quad - ms[i][j]).abs() < 1e-12 * m * l * l * l, "{i}{j}: {quad} vs {}", ms[i][j]);
+                let quad: f64 = GAUSS5
+                    .iter()
+                    .map(|&(xi, w)| w * l * m * shape(xi, l)[i] * shape(xi, l)[j])
+                    .sum();
+                assert!(
+                    (quad - ms[i][j]).abs() < 1e-12 * m * l * l * l,
+                    "{i}{j}: {quad} vs {}",
+                    ms[i][j]
+                );
             }
         }
         // a rigid translation (a, 0, a, 0) has kinetic mass m L

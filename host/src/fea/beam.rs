@@ -38,29 +38,81 @@ impl Beam {
     /// A straight beam from `a` to `b` of `n_elements` equal elements, its local y axis the part
     /// of `up` normal to the axis, with the section of each element given at the element's
     /// mid-point by `section(s)` (s ∈ [0, 1] from `a`), at rest and unstrained.
-    pub fn straight(name: impl Into<String>, a: Vector3<f64>, b: Vector3<f64>, up: Vector3<f64>, n_elements: usize, section: impl Fn(f64) -> BeamSection) -> Beam {
+    pub fn straight(
+        name: impl Into<String>,
+        a: Vector3<f64>,
+        b: Vector3<f64>,
+        up: Vector3<f64>,
+        n_elements: usize,
+        section: impl Fn(f64) -> BeamSection,
+    ) -> Beam {
         let n = n_elements.max(1);
-        let x: Vec<Vector3<f64>> = (0..=n).map(|i| a + (b - a) * (i as f64 / n as f64)).collect();
-        let elements = (0..n).map(|k| BeamElement::new(x[k], x[k + 1], up, section((k as f64 + 0.5) / n as f64))).collect();
+        let x: Vec<Vector3<f64>> = (0..=n)
+            .map(|i| a + (b - a) * (i as f64 / n as f64))
+            .collect();
+        let elements = (0..n)
+            .map(|k| BeamElement::new(x[k], x[k + 1], up, section((k as f64 + 0.5) / n as f64)))
+            .collect();
         let rot = vec![UnitQuaternion::identity(); n + 1];
-        Beam { name: name.into(), elements, v: vec![0.0; 6 * (n + 1)], point_masses: Vec::new(), x_n: x.clone(), rot_n: rot.clone(), x, rot }
+        Beam {
+            name: name.into(),
+            elements,
+            v: vec![0.0; 6 * (n + 1)],
+            point_masses: Vec::new(),
+            x_n: x.clone(),
+            rot_n: rot.clone(),
+            x,
+            rot,
+        }
     }
 
     /// A beam through the nodes `points` (a curved beam: element k a straight element from
     /// points[k] to points[k + 1]), each element's local y axis the part of `up` normal to it,
     /// its section `section(s)` at its mid-point (s ∈ [0, 1] the fraction of the node count),
     /// at rest and unstrained.
-    pub fn through(name: impl Into<String>, points: Vec<Vector3<f64>>, up: Vector3<f64>, section: impl Fn(f64) -> BeamSection) -> Beam {
+    pub fn through(
+        name: impl Into<String>,
+        points: Vec<Vector3<f64>>,
+        up: Vector3<f64>,
+        section: impl Fn(f64) -> BeamSection,
+    ) -> Beam {
         let n = points.len() - 1;
-        let elements = (0..n).map(|k| BeamElement::new(points[k], points[k + 1], up, section((k as f64 + 0.5) / n as f64))).collect();
+        let elements = (0..n)
+            .map(|k| {
+                BeamElement::new(
+                    points[k],
+                    points[k + 1],
+                    up,
+                    section((k as f64 + 0.5) / n as f64),
+                )
+            })
+            .collect();
         let rot = vec![UnitQuaternion::identity(); n + 1];
-        Beam { name: name.into(), elements, v: vec![0.0; 6 * (n + 1)], point_masses: Vec::new(), x_n: points.clone(), rot_n: rot.clone(), x: points, rot }
+        Beam {
+            name: name.into(),
+            elements,
+            v: vec![0.0; 6 * (n + 1)],
+            point_masses: Vec::new(),
+            x_n: points.clone(),
+            rot_n: rot.clone(),
+            x: points,
+            rot,
+        }
     }
 
     /// Moves the whole beam rigidly: each node to `point(x)`, its rotation turned by `q` (the
     /// rotation of that move), for the current and the step-start states; velocities kept.
-    pub fn place_rigidly(&mut self, point: impl Fn(&Vector3<f64>) -> Vector3<f64>, q: UnitQuaternion<f64>) {
-        for (x, r) in self.x.iter_mut().zip(self.rot.iter_mut()).chain(self.x_n.iter_mut().zip(self.rot_n.iter_mut())) {
+    pub fn place_rigidly(
+        &mut self,
+        point: impl Fn(&Vector3<f64>) -> Vector3<f64>,
+        q: UnitQuaternion<f64>,
+    ) {
+        for (x, r) in self
+            .x
+            .iter_mut()
+            .zip(self.rot.iter_mut())
+            .chain(self.x_n.iter_mut().zip(self.rot_n.iter_mut()))
+        {
             *x = point(x);
             *r = q * *r;
         }
@@ -73,7 +125,14 @@ impl Beam {
 
     /// Adds k·K + r·R of element k (its tangent `t` from [`Beam::element_tangent`]), the beam's
     /// first dof at `o`.
-    pub fn add_element_tangent(&self, o: usize, k: usize, f: Krm, t: &([f64; 144], [f64; 144]), sink: &mut dyn Sink) {
+    pub fn add_element_tangent(
+        &self,
+        o: usize,
+        k: usize,
+        f: Krm,
+        t: &([f64; 144], [f64; 144]),
+        sink: &mut dyn Sink,
+    ) {
         let mut b = [0.0; 144];
         for i in 0..144 {
             b[i] = f.k * t.0[i] + f.r * t.1[i];
@@ -89,7 +148,13 @@ impl Beam {
     /// Element k's current state.
     pub fn element_state(&self, k: usize) -> ElementState {
         let e0 = self.elements[k].e0;
-        ElementState { x: [self.x[k], self.x[k + 1]], t: [self.rot[k].to_rotation_matrix().into_inner() * e0, self.rot[k + 1].to_rotation_matrix().into_inner() * e0] }
+        ElementState {
+            x: [self.x[k], self.x[k + 1]],
+            t: [
+                self.rot[k].to_rotation_matrix().into_inner() * e0,
+                self.rot[k + 1].to_rotation_matrix().into_inner() * e0,
+            ],
+        }
     }
 
     /// Element k's current frame E (columns e₁ along the chord, e₂, e₃), without derivatives.
@@ -112,7 +177,11 @@ impl Beam {
     /// and bending moments at its nodes).
     pub fn element_end_load(&self, k: usize, end: usize) -> ([f64; 6], [f64; 7]) {
         let mut q = [0.0; 12];
-        let s = self.elements[k].internal_forces(&self.element_state(k), &self.element_velocity(k), &mut q);
+        let s = self.elements[k].internal_forces(
+            &self.element_state(k),
+            &self.element_velocity(k),
+            &mut q,
+        );
         (std::array::from_fn(|i| q[6 * end + i]), s)
     }
 
@@ -121,7 +190,11 @@ impl Beam {
     /// body, the tower-top mass), in the end element's frame (x along the axis, y and z its
     /// local axes) — OpenFAST's tower-base and tower-top loads (N, N·m).
     pub fn end_section_loads(&self, top: bool) -> [f64; 6] {
-        let (k, end) = if top { (self.elements.len() - 1, 1) } else { (0, 0) };
+        let (k, end) = if top {
+            (self.elements.len() - 1, 1)
+        } else {
+            (0, 0)
+        };
         let (f, _) = self.element_end_load(k, end);
         let e = self.element_frame(k);
         let fl = e.transpose() * Vector3::new(f[0], f[1], f[2]);
@@ -131,7 +204,9 @@ impl Beam {
 
     /// Strain energy of the elements (J), for tests.
     pub fn strain_energy(&self) -> f64 {
-        (0..self.elements.len()).map(|k| self.elements[k].strain_energy(&self.element_state(k))).sum()
+        (0..self.elements.len())
+            .map(|k| self.elements[k].strain_energy(&self.element_state(k)))
+            .sum()
     }
 }
 
@@ -150,7 +225,11 @@ impl DofOwner for Beam {
         for i in 0..self.x.len() {
             let d = &dq[6 * i..6 * i + 6];
             self.x[i] = self.x_n[i] + Vector3::new(d[0], d[1], d[2]);
-            self.rot[i] = if d[3] == 0.0 && d[4] == 0.0 && d[5] == 0.0 { self.rot_n[i] } else { rotate_world(&self.rot_n[i], &Vector3::new(d[3], d[4], d[5])) };
+            self.rot[i] = if d[3] == 0.0 && d[4] == 0.0 && d[5] == 0.0 {
+                self.rot_n[i]
+            } else {
+                rotate_world(&self.rot_n[i], &Vector3::new(d[3], d[4], d[5]))
+            };
         }
         let n = self.v.len();
         self.v.copy_from_slice(&v[..n]);
@@ -189,7 +268,9 @@ impl DofOwner for Beam {
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
         for (k, el) in self.elements.iter().enumerate() {
             let st = self.element_state(k);
-            let qe: &mut [f64; 12] = (&mut out[6 * k..6 * k + 12]).try_into().expect("element dof");
+            let qe: &mut [f64; 12] = (&mut out[6 * k..6 * k + 12])
+                .try_into()
+                .expect("element dof");
             el.internal_forces(&st, &self.element_velocity(k), qe);
             if gravity != 0.0 {
                 let e1 = (st.x[1] - st.x[0]).normalize();

@@ -41,8 +41,19 @@ pub struct BeamLoads {
 
 impl BeamLoads {
     /// The loads on beam `beam` with element diameters `diameters`.
-    pub fn new(beam: usize, water: Arc<Water>, diameters: Vec<f64>, morison: MorisonCoefficients) -> BeamLoads {
-        BeamLoads { beam, water, diameters, morison, points: Vec::new() }
+    pub fn new(
+        beam: usize,
+        water: Arc<Water>,
+        diameters: Vec<f64>,
+        morison: MorisonCoefficients,
+    ) -> BeamLoads {
+        BeamLoads {
+            beam,
+            water,
+            diameters,
+            morison,
+            points: Vec::new(),
+        }
     }
 }
 
@@ -55,7 +66,11 @@ fn chord(view: &View, beam: usize, k: usize) -> ([[f64; 3]; 2], [[f64; 3]; 2]) {
 }
 
 fn lerp(a: &[f64; 3], b: &[f64; 3], xi: f64) -> [f64; 3] {
-    [a[0] + xi * (b[0] - a[0]), a[1] + xi * (b[1] - a[1]), a[2] + xi * (b[2] - a[2])]
+    [
+        a[0] + xi * (b[0] - a[0]),
+        a[1] + xi * (b[1] - a[1]),
+        a[2] + xi * (b[2] - a[2]),
+    ]
 }
 
 impl Load for BeamLoads {
@@ -79,10 +94,21 @@ impl Load for BeamLoads {
                 if r[2] >= eta {
                     continue;
                 }
-                let mut f = [0.0, 0.0, super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2])];
+                let mut f = [
+                    0.0,
+                    0.0,
+                    super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2]),
+                ];
                 if self.morison != MorisonCoefficients::default() {
                     let kin = self.water.kinematics(r, t, view.statics);
-                    let mp = self.morison.force(rho, d, tan, lerp(&v[0], &v[1], xi), kin.velocity, kin.acceleration);
+                    let mp = self.morison.force(
+                        rho,
+                        d,
+                        tan,
+                        lerp(&v[0], &v[1], xi),
+                        kin.velocity,
+                        kin.acceleration,
+                    );
                     for a in 0..3 {
                         f[a] += mp.force[a];
                     }
@@ -111,8 +137,15 @@ impl Load for BeamLoads {
             let a1 = [acc[base], acc[base + 1], acc[base + 2]];
             let a2 = [acc[base + 6], acc[base + 7], acc[base + 8]];
             for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
-                let Some(mp) = &self.points[k * GAUSS5.len() + gi] else { continue };
-                let ma = self.morison.added_mass_times(self.water.rho, d, mp.tangent, lerp(&a1, &a2, xi));
+                let Some(mp) = &self.points[k * GAUSS5.len() + gi] else {
+                    continue;
+                };
+                let ma = self.morison.added_mass_times(
+                    self.water.rho,
+                    d,
+                    mp.tangent,
+                    lerp(&a1, &a2, xi),
+                );
                 for (node, nv) in [(0, 1.0 - xi), (1, xi)] {
                     for a in 0..3 {
                         rhs[base + 6 * node + a] -= w * l * nv * ma[a];
@@ -130,7 +163,9 @@ impl Load for BeamLoads {
             let mut block = [0.0; 144];
             let mut any = false;
             for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
-                let Some(mp) = &self.points[k * GAUSS5.len() + gi] else { continue };
+                let Some(mp) = &self.points[k * GAUSS5.len() + gi] else {
+                    continue;
+                };
                 any = true;
                 let (rm, mm) = self.morison.jacobians(self.water.rho, d, mp);
                 let nv = [1.0 - xi, xi];
@@ -139,7 +174,8 @@ impl Load for BeamLoads {
                         let nij = w * l * nv[i] * nv[j];
                         for a in 0..3 {
                             for c in 0..3 {
-                                block[(6 * i + a) * 12 + 6 * j + c] += nij * (f.r * rm[a][c] + f.m * mm[a][c]);
+                                block[(6 * i + a) * 12 + 6 * j + c] +=
+                                    nij * (f.r * rm[a][c] + f.m * mm[a][c]);
                             }
                         }
                     }

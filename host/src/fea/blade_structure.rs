@@ -37,7 +37,8 @@ pub struct BladeStructure {
     pub stations: Vec<StructureStation>,
 }
 
-const HEADER: &str = "span_m,mass_per_length,EA,EI_flap,EI_edge,GJ,torsional_inertia,structural_twist_deg";
+const HEADER: &str =
+    "span_m,mass_per_length,EA,EI_flap,EI_edge,GJ,torsional_inertia,structural_twist_deg";
 
 impl BladeStructure {
     /// Reads the file (module docs), checked against the blade length `length` (m): spans from
@@ -48,27 +49,74 @@ impl BladeStructure {
         let mut stations: Vec<StructureStation> = Vec::new();
         for (l, f) in crate::aero::blade_file::rows(path, HEADER)? {
             if f.len() != names.len() {
-                return Err(format!("{}:{l}: {} fields: expected {}", path.display(), f.len(), names.join(", ")));
+                return Err(format!(
+                    "{}:{l}: {} fields: expected {}",
+                    path.display(),
+                    f.len(),
+                    names.join(", ")
+                ));
             }
             let mut v = [0.0; 8];
             for k in 0..8 {
-                v[k] = f[k].parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("{}:{l}: {} = {:?} is not a finite number", path.display(), names[k], f[k]))?;
+                v[k] = f[k]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        format!(
+                            "{}:{l}: {} = {:?} is not a finite number",
+                            path.display(),
+                            names[k],
+                            f[k]
+                        )
+                    })?;
                 if (1..7).contains(&k) && !(v[k] > 0.0) {
-                    return Err(format!("{}:{l}: {} = {} must be > 0", path.display(), names[k], v[k]));
+                    return Err(format!(
+                        "{}:{l}: {} = {} must be > 0",
+                        path.display(),
+                        names[k],
+                        v[k]
+                    ));
                 }
             }
             if !(0.0..=length * (1.0 + 1e-9)).contains(&v[0]) {
                 return Err(format!("{}:{l}: span_m = {} is outside the blade (0 to tip radius − hub radius = {length} m)", path.display(), v[0]));
             }
             match stations.last() {
-                Some(p) if !(v[0] > p.span) => return Err(format!("{}:{l}: span_m = {} must be above the previous station's {}", path.display(), v[0], p.span)),
-                None if v[0] != 0.0 => return Err(format!("{}:{l}: the first station's span_m = {} must be 0 (the blade root)", path.display(), v[0])),
+                Some(p) if !(v[0] > p.span) => {
+                    return Err(format!(
+                        "{}:{l}: span_m = {} must be above the previous station's {}",
+                        path.display(),
+                        v[0],
+                        p.span
+                    ))
+                }
+                None if v[0] != 0.0 => {
+                    return Err(format!(
+                        "{}:{l}: the first station's span_m = {} must be 0 (the blade root)",
+                        path.display(),
+                        v[0]
+                    ))
+                }
                 _ => {}
             }
-            stations.push(StructureStation { span: v[0], mass_per_length: v[1], ea: v[2], ei_flap: v[3], ei_edge: v[4], gj: v[5], torsional_inertia: v[6], twist: v[7].to_radians() });
+            stations.push(StructureStation {
+                span: v[0],
+                mass_per_length: v[1],
+                ea: v[2],
+                ei_flap: v[3],
+                ei_edge: v[4],
+                gj: v[5],
+                torsional_inertia: v[6],
+                twist: v[7].to_radians(),
+            });
         }
         if stations.len() < 2 {
-            return Err(format!("{}: {} station(s): a blade needs at least two", path.display(), stations.len()));
+            return Err(format!(
+                "{}: {} station(s): a blade needs at least two",
+                path.display(),
+                stations.len()
+            ));
         }
         Ok(BladeStructure { stations })
     }
@@ -100,13 +148,36 @@ impl BladeStructure {
         let n = 16;
         let mut acc = [0.0; 7];
         for i in 0..=n {
-            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             let st = self.at(s0 + (s1 - s0) * i as f64 / n as f64);
-            for (a, v) in acc.iter_mut().zip([st.mass_per_length, st.ea, st.ei_flap, st.ei_edge, st.gj, st.torsional_inertia, st.twist]) {
+            for (a, v) in acc.iter_mut().zip([
+                st.mass_per_length,
+                st.ea,
+                st.ei_flap,
+                st.ei_edge,
+                st.gj,
+                st.torsional_inertia,
+                st.twist,
+            ]) {
                 *a += w * v / (3.0 * n as f64);
             }
         }
-        StructureStation { span: 0.5 * (s0 + s1), mass_per_length: acc[0], ea: acc[1], ei_flap: acc[2], ei_edge: acc[3], gj: acc[4], torsional_inertia: acc[5], twist: acc[6] }
+        StructureStation {
+            span: 0.5 * (s0 + s1),
+            mass_per_length: acc[0],
+            ea: acc[1],
+            ei_flap: acc[2],
+            ei_edge: acc[3],
+            gj: acc[4],
+            torsional_inertia: acc[5],
+            twist: acc[6],
+        }
     }
 
     /// The beam section of the element over the spans [s0, s1] (m; [`BladeStructure::average`])

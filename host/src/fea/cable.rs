@@ -9,7 +9,7 @@
 //! of point masses (clump weights) at nodes; buoyancy, seabed contact and Morison loads act on it
 //! as loads ([`super::line_loads`]).
 
-use super::ancf_cable::{interpolate, internal_forces, mass_scalar, shape, shape_x, CableSection};
+use super::ancf_cable::{internal_forces, interpolate, mass_scalar, shape, shape_x, CableSection};
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
 
 /// An ANCF cable mesh (module docs).
@@ -35,7 +35,13 @@ pub struct Cable {
 impl Cable {
     /// A cable of `n_elements` equal elements over the unstretched length `length`, its nodes
     /// placed by `place(s)` = (position, slope) at unstretched arc length s from end A, at rest.
-    pub fn new(name: impl Into<String>, section: CableSection, n_elements: usize, length: f64, place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
+    pub fn new(
+        name: impl Into<String>,
+        section: CableSection,
+        n_elements: usize,
+        length: f64,
+        place: impl Fn(f64) -> ([f64; 3], [f64; 3]),
+    ) -> Cable {
         let l = length / n_elements as f64;
         let arcs: Vec<f64> = (0..=n_elements).map(|i| l * i as f64).collect();
         Cable::with_lengths(name, section, vec![l; n_elements], arcs, place)
@@ -44,12 +50,23 @@ impl Cable {
     /// A cable with its nodes at the unstretched arc lengths `arcs` from end A (increasing from
     /// 0; at least two), placed by `place` as in [`Cable::new`] — elements of unequal lengths,
     /// e.g. a node where a clump weight sits.
-    pub fn with_nodes(name: impl Into<String>, section: CableSection, arcs: &[f64], place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
+    pub fn with_nodes(
+        name: impl Into<String>,
+        section: CableSection,
+        arcs: &[f64],
+        place: impl Fn(f64) -> ([f64; 3], [f64; 3]),
+    ) -> Cable {
         let lengths = arcs.windows(2).map(|w| w[1] - w[0]).collect();
         Cable::with_lengths(name, section, lengths, arcs.to_vec(), place)
     }
 
-    fn with_lengths(name: impl Into<String>, section: CableSection, lengths: Vec<f64>, arcs: Vec<f64>, place: impl Fn(f64) -> ([f64; 3], [f64; 3])) -> Cable {
+    fn with_lengths(
+        name: impl Into<String>,
+        section: CableSection,
+        lengths: Vec<f64>,
+        arcs: Vec<f64>,
+        place: impl Fn(f64) -> ([f64; 3], [f64; 3]),
+    ) -> Cable {
         let mut q = Vec::with_capacity(6 * arcs.len());
         for &s in &arcs {
             let (r, t) = place(s);
@@ -57,7 +74,16 @@ impl Cable {
             q.extend_from_slice(&t);
         }
         let n = q.len();
-        Cable { name: name.into(), section, lengths, arcs, q_n: q.clone(), q, v: vec![0.0; n], point_masses: Vec::new() }
+        Cable {
+            name: name.into(),
+            section,
+            lengths,
+            arcs,
+            q_n: q.clone(),
+            q,
+            v: vec![0.0; n],
+            point_masses: Vec::new(),
+        }
     }
 
     /// Re-places the nodes, at rest, by `place(s)` at their arc lengths.
@@ -102,7 +128,11 @@ impl Cable {
         let e: &[f64; 12] = e.try_into().expect("12 element dof");
         let ed: &[f64; 12] = ed.try_into().expect("12 element dof");
         let s = shape(xi, l);
-        (interpolate(&s, e), interpolate(&s, ed), interpolate(&shape_x(xi, l), e))
+        (
+            interpolate(&s, e),
+            interpolate(&s, ed),
+            interpolate(&shape_x(xi, l), e),
+        )
     }
 
     /// Axial force T (N) of element k at ξ.
@@ -151,7 +181,11 @@ impl Cable {
                 u += m * g * interpolate(&shape(xi, l), self.element(k).0)[2] * w * l;
             }
         }
-        u + self.point_masses.iter().map(|&(i, pm)| pm * g * self.q[6 * i + 2]).sum::<f64>()
+        u + self
+            .point_masses
+            .iter()
+            .map(|&(i, pm)| pm * g * self.q[6 * i + 2])
+            .sum::<f64>()
     }
 }
 
@@ -238,7 +272,14 @@ impl DofOwner for Cable {
         for (k, &l) in self.lengths.iter().enumerate() {
             let (e, ed) = self.element(k);
             t.iter_mut().for_each(|x| *x = 0.0);
-            internal_forces(&self.section, l, e, ed, &mut scratch, Some((&mut t, f.k, f.r)));
+            internal_forces(
+                &self.section,
+                l,
+                e,
+                ed,
+                &mut scratch,
+                Some((&mut t, f.k, f.r)),
+            );
             sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &t, 12, 1.0);
         }
     }

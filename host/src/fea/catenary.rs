@@ -50,7 +50,8 @@ impl Catenary {
         } else {
             let va = v - w * l;
             let x = h / w * ((v / h).asinh() - (va / h).asinh()) + h * l / ea;
-            let z = h / w * ((1.0 + (v / h).powi(2)).sqrt() - (1.0 + (va / h).powi(2)).sqrt()) + (v * l - w * l * l / 2.0) / ea;
+            let z = h / w * ((1.0 + (v / h).powi(2)).sqrt() - (1.0 + (va / h).powi(2)).sqrt())
+                + (v * l - w * l * l / 2.0) / ea;
             (x, z, 0.0)
         }
     }
@@ -59,13 +60,24 @@ impl Catenary {
     /// the anchor, the unstretched length, the submerged weight per length w > 0 and EA;
     /// `seabed`: the anchor lies on the seabed, so the line may rest on it. Errors name what is
     /// impossible (a line too short to reach even stretched, no convergence).
-    pub fn solve(x: f64, z: f64, length: f64, w: f64, ea: f64, seabed: bool) -> Result<Catenary, String> {
+    pub fn solve(
+        x: f64,
+        z: f64,
+        length: f64,
+        w: f64,
+        ea: f64,
+        seabed: bool,
+    ) -> Result<Catenary, String> {
         if !(x > 0.0 && length > 0.0 && w > 0.0 && ea > 0.0) || !z.is_finite() {
             return Err(format!("catenary: needs a horizontal span > 0 (got {x}), a length > 0 ({length}), a submerged weight > 0 ({w} N/m) and EA > 0 ({ea} N)"));
         }
         let chord = (x * x + z * z).sqrt();
         // Peyrot & Goulois starting values
-        let l0 = if length * length > chord * chord { (3.0 * ((length * length - z * z) / (x * x) - 1.0)).sqrt() } else { 0.2 };
+        let l0 = if length * length > chord * chord {
+            (3.0 * ((length * length - z * z) / (x * x) - 1.0)).sqrt()
+        } else {
+            0.2
+        };
         let l0 = if l0.is_finite() && l0 > 1e-3 { l0 } else { 0.2 };
         let mut h = (w * x / (2.0 * l0)).abs().max(1e-6 * w * length);
         let mut v = w / 2.0 * (z / l0.tanh() + length);
@@ -75,13 +87,28 @@ impl Catenary {
             let (rx, rz) = (fx - x, fz - z);
             if rx.abs().max(rz.abs()) < 1e-12 * scale {
                 let (_, _, lb) = Catenary::ends(h, v, length, w, ea, seabed);
-                return Ok(Catenary { h, v, grounded: lb, length, weight: w, ea });
+                return Ok(Catenary {
+                    h,
+                    v,
+                    grounded: lb,
+                    length,
+                    weight: w,
+                    ea,
+                });
             }
             // numerical Jacobian (the kink at V = wL is handled by the damped update)
-            let (dh, dv) = (1e-7 * h.max(1.0), 1e-7 * v.abs().max(w * length * 1e-3).max(1.0));
+            let (dh, dv) = (
+                1e-7 * h.max(1.0),
+                1e-7 * v.abs().max(w * length * 1e-3).max(1.0),
+            );
             let (xh, zh, _) = Catenary::ends(h + dh, v, length, w, ea, seabed);
             let (xv, zv, _) = Catenary::ends(h, v + dv, length, w, ea, seabed);
-            let (a, b, c, d) = ((xh - fx) / dh, (xv - fx) / dv, (zh - fz) / dh, (zv - fz) / dv);
+            let (a, b, c, d) = (
+                (xh - fx) / dh,
+                (xv - fx) / dv,
+                (zh - fz) / dh,
+                (zv - fz) / dv,
+            );
             let det = a * d - b * c;
             if det == 0.0 || !det.is_finite() {
                 break;
@@ -129,7 +156,8 @@ impl Catenary {
             let vs = va + w * s;
             let t = (h * h + vs * vs).sqrt();
             let x = h / w * ((vs / h).asinh() - (va / h).asinh()) + h * s / ea;
-            let z = h / w * ((1.0 + (vs / h).powi(2)).sqrt() - (1.0 + (va / h).powi(2)).sqrt()) + (va * s + w * s * s / 2.0) / ea;
+            let z = h / w * ((1.0 + (vs / h).powi(2)).sqrt() - (1.0 + (va / h).powi(2)).sqrt())
+                + (va * s + w * s * s / 2.0) / ea;
             ([x, z], [h / t + h / ea, vs / t + vs / ea])
         }
     }
@@ -145,16 +173,26 @@ mod tests {
     #[test]
     fn test_fea_catenary_consistent_shape() {
         let (w, ea) = (1066.0, 7.536e8);
-        for &(x, z, l, seabed) in &[(796.7, 186.0, 835.35, true), (700.0, 186.0, 835.35, true), (600.0, 300.0, 700.0, false)] {
+        for &(x, z, l, seabed) in &[
+            (796.7, 186.0, 835.35, true),
+            (700.0, 186.0, 835.35, true),
+            (600.0, 300.0, 700.0, false),
+        ] {
             let c = Catenary::solve(x, z, l, w, ea, seabed).unwrap();
             let ([xe, ze], _) = c.shape(l);
-            assert!((xe - x).abs() < 1e-8 * x && (ze - z).abs() < 1e-8 * x, "{c:?}: end ({xe}, {ze}) vs ({x}, {z})");
+            assert!(
+                (xe - x).abs() < 1e-8 * x && (ze - z).abs() < 1e-8 * x,
+                "{c:?}: end ({xe}, {ze}) vs ({x}, {z})"
+            );
             for s in [0.1 * l, 0.5 * l, 0.93 * l] {
                 let e = 1e-4;
                 let (p, d) = (c.shape(s + e).0, c.shape(s - e).0);
                 let slope = c.shape(s).1;
                 for k in 0..2 {
-                    assert!(((p[k] - d[k]) / (2.0 * e) - slope[k]).abs() < 1e-6, "slope at {s}");
+                    assert!(
+                        ((p[k] - d[k]) / (2.0 * e) - slope[k]).abs() < 1e-6,
+                        "slope at {s}"
+                    );
                 }
             }
             assert!((c.v - w * (l - c.grounded)).abs() < 1e-6 * c.v || c.grounded == 0.0);
@@ -165,7 +203,14 @@ mod tests {
         let ([x, z], _) = c.shape(150.0);
         assert!(c.grounded > 0.0);
         let xs = x - c.grounded;
-        assert!((z - a * ((xs / a).cosh() - 1.0)).abs() < 1e-6, "{z} vs {}", a * ((xs / a).cosh() - 1.0));
-        assert!(Catenary::solve(100.0, 60.0, 100.0, 10.0, 1e15, true).is_err(), "an inextensible line shorter than the chord");
+        assert!(
+            (z - a * ((xs / a).cosh() - 1.0)).abs() < 1e-6,
+            "{z} vs {}",
+            a * ((xs / a).cosh() - 1.0)
+        );
+        assert!(
+            Catenary::solve(100.0, 60.0, 100.0, 10.0, 1e15, true).is_err(),
+            "an inextensible line shorter than the chord"
+        );
     }
 }

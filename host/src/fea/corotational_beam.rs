@@ -92,7 +92,11 @@ pub struct ElementState {
 }
 
 fn dvec(v: &Vector3<f64>, first: usize) -> V3<12> {
-    [D::variable(v.x, first), D::variable(v.y, first + 1), D::variable(v.z, first + 2)]
+    [
+        D::variable(v.x, first),
+        D::variable(v.y, first + 1),
+        D::variable(v.z, first + 2),
+    ]
 }
 
 /// T + [δφ]× T with δφ the dual directions `first`..`first`+3 (the first-order rotation).
@@ -120,7 +124,11 @@ fn dframe(t: &Matrix3<f64>, first: usize) -> [[D; 3]; 3] {
 /// log of a rotation matrix as its axis-angle vector θ: w = ½ (R − Rᵀ)^∨, c = ½ (tr R − 1),
 /// θ = atan2(|w|, c) w/|w| (the series 1 + |w|²/6 + 3|w|⁴/40 of θ/|w| below |w|² = 1e-8).
 fn log_rotation(r: &[[D; 3]; 3]) -> V3<12> {
-    let w = [(r[2][1] - r[1][2]) * 0.5, (r[0][2] - r[2][0]) * 0.5, (r[1][0] - r[0][1]) * 0.5];
+    let w = [
+        (r[2][1] - r[1][2]) * 0.5,
+        (r[0][2] - r[2][0]) * 0.5,
+        (r[1][0] - r[0][1]) * 0.5,
+    ];
     let c = (r[0][0] + r[1][1] + r[2][2] + (-1.0)) * 0.5;
     let s2 = dot(&w, &w);
     let f = if s2.v < 1e-8 && c.v > 0.0 {
@@ -136,13 +144,22 @@ fn log_rotation(r: &[[D; 3]; 3]) -> V3<12> {
 impl BeamElement {
     /// The element at reference between `x1` and `x2` with `up` a vector not along the axis
     /// fixing the local y axis (e₂ = the part of `up` normal to e₁).
-    pub fn new(x1: Vector3<f64>, x2: Vector3<f64>, up: Vector3<f64>, section: BeamSection) -> BeamElement {
+    pub fn new(
+        x1: Vector3<f64>,
+        x2: Vector3<f64>,
+        up: Vector3<f64>,
+        section: BeamSection,
+    ) -> BeamElement {
         let d = x2 - x1;
         let l0 = d.norm();
         let e1 = d / l0;
         let e3 = e1.cross(&up).normalize();
         let e2 = e3.cross(&e1);
-        BeamElement { l0, e0: Matrix3::from_columns(&[e1, e2, e3]), section }
+        BeamElement {
+            l0,
+            e0: Matrix3::from_columns(&[e1, e2, e3]),
+            section,
+        }
     }
 
     /// The deformations d = (u, θ̄₁, θ̄₂) with their gradient B = ∂d/∂q (7 duals over the 12
@@ -155,7 +172,11 @@ impl BeamElement {
         let dx = [x2[0] - x1[0], x2[1] - x1[1], x2[2] - x1[2]];
         let l = dot(&dx, &dx).sqrt();
         let e1 = [dx[0] / l, dx[1] / l, dx[2] / l];
-        let p = [(t1[0][1] + t2[0][1]) * 0.5, (t1[1][1] + t2[1][1]) * 0.5, (t1[2][1] + t2[2][1]) * 0.5];
+        let p = [
+            (t1[0][1] + t2[0][1]) * 0.5,
+            (t1[1][1] + t2[1][1]) * 0.5,
+            (t1[2][1] + t2[2][1]) * 0.5,
+        ];
         let e3 = normalized(&cross(&e1, &p));
         let e2 = cross(&e3, &e1);
         let e = [e1, e2, e3]; // e[k] = column k of E
@@ -196,7 +217,11 @@ impl BeamElement {
         // an offset elastic centre: the stretch of the reference axis couples with the
         // bending rotations, and the bending stiffnesses about the reference axis gain EA y², EA
         // z² and the product EA y z (module docs)
-        let (eiy_r, eiz_r, eyz) = (eiy + ea * ze * ze, eiz + ea * ye * ye, ea * ye * ze + sec.eiyz / l);
+        let (eiy_r, eiz_r, eyz) = (
+            eiy + ea * ze * ze,
+            eiz + ea * ye * ye,
+            ea * ye * ze + sec.eiyz / l,
+        );
         let stretch = d[0] + ze * (d[5] - d[2]) - ye * (d[6] - d[3]); // (EA/ℓ)⁻¹ N
         let (by1, by2) = (4.0 * d[2] + 2.0 * d[5], 2.0 * d[2] + 4.0 * d[5]);
         let (bz1, bz2) = (4.0 * d[3] + 2.0 * d[6], 2.0 * d[3] + 4.0 * d[6]);
@@ -274,7 +299,9 @@ impl BeamElement {
             }
             let (dd, _) = self.deformations(&st);
             for row in 0..12 {
-                k[row * 12 + c] += (0..7).map(|j| sf[j] * (dd[j].d[row] - d[j].d[row]) / h).sum::<f64>();
+                k[row * 12 + c] += (0..7)
+                    .map(|j| sf[j] * (dd[j].d[row] - d[j].d[row]) / h)
+                    .sum::<f64>();
             }
         }
         (k, r)
@@ -284,7 +311,11 @@ impl BeamElement {
     /// axial and torsion linear (ρAℓ/6, ρI_pℓ/6 · [[2, 1], [1, 2]]), bending Hermite
     /// (ρAℓ/420 · [[156, 22ℓ, 54, −13ℓ], …] in v–θ_z, the coupling signs flipped in w–θ_y).
     pub fn mass(&self, e: &Matrix3<f64>) -> [f64; 144] {
-        let ml = if self.section.mass_center == [0.0, 0.0] { self.local_mass() } else { self.local_mass_with_offset() };
+        let ml = if self.section.mass_center == [0.0, 0.0] {
+            self.local_mass()
+        } else {
+            self.local_mass_with_offset()
+        };
         // M = G M_l Gᵀ, G = diag(E, E, E, E)
         let mut tmp = [0.0; 144];
         for i in 0..12 {
@@ -327,7 +358,12 @@ impl BeamElement {
         set(3, 9, rx / 6.0);
         let c = a / 420.0;
         // v–θz: (1, 5, 7, 11)
-        let hz = [[156.0, 22.0 * l, 54.0, -13.0 * l], [22.0 * l, 4.0 * l * l, 13.0 * l, -3.0 * l * l], [54.0, 13.0 * l, 156.0, -22.0 * l], [-13.0 * l, -3.0 * l * l, -22.0 * l, 4.0 * l * l]];
+        let hz = [
+            [156.0, 22.0 * l, 54.0, -13.0 * l],
+            [22.0 * l, 4.0 * l * l, 13.0 * l, -3.0 * l * l],
+            [54.0, 13.0 * l, 156.0, -22.0 * l],
+            [-13.0 * l, -3.0 * l * l, -22.0 * l, 4.0 * l * l],
+        ];
         let iz = [1, 5, 7, 11];
         // w–θy: (2, 4, 8, 10), the coupling terms with the opposite sign
         let iy = [2, 4, 8, 10];
@@ -363,8 +399,18 @@ impl BeamElement {
         let mut ml = [0.0; 144];
         for &(xi, w) in &super::ancf_cable::GAUSS5 {
             let (x2, x3) = (xi * xi, xi * xi * xi);
-            let h = [1.0 - 3.0 * x2 + 2.0 * x3, l * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, l * (x3 - x2)];
-            let hx = [(-6.0 * xi + 6.0 * x2) / l, 1.0 - 4.0 * xi + 3.0 * x2, (6.0 * xi - 6.0 * x2) / l, 3.0 * x2 - 2.0 * xi];
+            let h = [
+                1.0 - 3.0 * x2 + 2.0 * x3,
+                l * (xi - 2.0 * x2 + x3),
+                3.0 * x2 - 2.0 * x3,
+                l * (x3 - x2),
+            ];
+            let hx = [
+                (-6.0 * xi + 6.0 * x2) / l,
+                1.0 - 4.0 * xi + 3.0 * x2,
+                (6.0 * xi - 6.0 * x2) / l,
+                3.0 * x2 - 2.0 * xi,
+            ];
             // N (6 × 12): rows u v w θx θy θz; columns node 1 (u v w θx θy θz), node 2
             let mut n = [[0.0; 12]; 6];
             for (node, lin) in [(0usize, 1.0 - xi), (1, xi)] {
@@ -412,7 +458,11 @@ impl BeamElement {
             return;
         }
         let r = e.column(1) * ym + e.column(2) * zm;
-        let m = r.cross(&Vector3::new(0.0, 0.0, -self.section.mass_per_length * gravity)) * (0.5 * self.l0);
+        let m = r.cross(&Vector3::new(
+            0.0,
+            0.0,
+            -self.section.mass_per_length * gravity,
+        )) * (0.5 * self.l0);
         for a in 0..3 {
             out[3 + a] += m[a];
             out[9 + a] += m[a];
@@ -457,13 +507,28 @@ mod tests {
         }
     }
 
-    fn state(el: &BeamElement, x1: Vector3<f64>, x2: Vector3<f64>, r1: Matrix3<f64>, r2: Matrix3<f64>) -> ElementState {
-        ElementState { x: [x1, x2], t: [r1 * el.e0, r2 * el.e0] }
+    fn state(
+        el: &BeamElement,
+        x1: Vector3<f64>,
+        x2: Vector3<f64>,
+        r1: Matrix3<f64>,
+        r2: Matrix3<f64>,
+    ) -> ElementState {
+        ElementState {
+            x: [x1, x2],
+            t: [r1 * el.e0, r2 * el.e0],
+        }
     }
 
     /// A deformed state: displaced nodes and finite nodal rotations.
     fn deformed(el: &BeamElement) -> ElementState {
-        state(el, Vector3::new(0.01, -0.02, 0.03), Vector3::new(2.05, 0.3, -0.2), Rotation3::new(Vector3::new(0.1, -0.2, 0.15)).into_inner(), Rotation3::new(Vector3::new(-0.05, 0.25, 0.3)).into_inner())
+        state(
+            el,
+            Vector3::new(0.01, -0.02, 0.03),
+            Vector3::new(2.05, 0.3, -0.2),
+            Rotation3::new(Vector3::new(0.1, -0.2, 0.15)).into_inner(),
+            Rotation3::new(Vector3::new(-0.05, 0.25, 0.3)).into_inner(),
+        )
     }
 
     fn perturbed(s: &ElementState, c: usize, h: f64) -> ElementState {
@@ -481,7 +546,11 @@ mod tests {
 
     /// A section with both offsets, for the checks below.
     fn offset_section() -> BeamSection {
-        BeamSection { elastic_center: [0.05, -0.08], mass_center: [0.03, 0.02], ..section() }
+        BeamSection {
+            elastic_center: [0.05, -0.08],
+            mass_center: [0.03, 0.02],
+            ..section()
+        }
     }
 
     /// Q = −∂U/∂q: the forces against central differences of the strain energy (centred and
@@ -489,15 +558,27 @@ mod tests {
     #[test]
     fn test_beam_forces_are_the_energy_gradient() {
         for sec in [section(), offset_section()] {
-            let el = BeamElement::new(Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0), Vector3::z(), sec);
+            let el = BeamElement::new(
+                Vector3::zeros(),
+                Vector3::new(2.0, 0.0, 0.0),
+                Vector3::z(),
+                sec,
+            );
             let s = deformed(&el);
             let mut q = [0.0; 12];
             el.internal_forces(&s, &[0.0; 12], &mut q);
             for c in 0..12 {
                 let h = 1e-6;
-                let g = (el.strain_energy(&perturbed(&s, c, h)) - el.strain_energy(&perturbed(&s, c, -h))) / (2.0 * h);
+                let g = (el.strain_energy(&perturbed(&s, c, h))
+                    - el.strain_energy(&perturbed(&s, c, -h)))
+                    / (2.0 * h);
                 let scale = q.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-                assert!((q[c] + g).abs() < 1e-6 * scale, "dof {c}: {} vs {}", q[c], -g);
+                assert!(
+                    (q[c] + g).abs() < 1e-6 * scale,
+                    "dof {c}: {} vs {}",
+                    q[c],
+                    -g
+                );
             }
         }
     }
@@ -507,7 +588,12 @@ mod tests {
     #[test]
     fn test_beam_tangent_against_finite_differences() {
         for sec in [section(), offset_section()] {
-            let el = BeamElement::new(Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0), Vector3::z(), sec);
+            let el = BeamElement::new(
+                Vector3::zeros(),
+                Vector3::new(2.0, 0.0, 0.0),
+                Vector3::z(),
+                sec,
+            );
             let s = deformed(&el);
             let (k, _) = el.tangent(&s);
             let scale = k.iter().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -518,7 +604,11 @@ mod tests {
                 el.internal_forces(&perturbed(&s, c, -h), &[0.0; 12], &mut qm);
                 for r in 0..12 {
                     let fd = -(qp[r] - qm[r]) / (2.0 * h);
-                    assert!((k[r * 12 + c] - fd).abs() < 1e-6 * scale, "K[{r},{c}] {} vs {fd}", k[r * 12 + c]);
+                    assert!(
+                        (k[r * 12 + c] - fd).abs() < 1e-6 * scale,
+                        "K[{r},{c}] {} vs {fd}",
+                        k[r * 12 + c]
+                    );
                 }
             }
         }
@@ -528,7 +618,12 @@ mod tests {
     /// the element unstrained: d = 0 and Q = 0 to round-off.
     #[test]
     fn test_beam_rigid_motion_gives_no_strain() {
-        let el = BeamElement::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(1.5, 3.0, 5.0), Vector3::x(), section());
+        let el = BeamElement::new(
+            Vector3::new(1.0, 2.0, 3.0),
+            Vector3::new(1.5, 3.0, 5.0),
+            Vector3::x(),
+            section(),
+        );
         let rot = Rotation3::new(Vector3::new(0.3, -0.7, 0.9).normalize() * 1.2).into_inner();
         let t = Vector3::new(-4.0, 0.5, 2.0);
         let x1 = rot * Vector3::new(1.0, 2.0, 3.0) + t;
@@ -547,13 +642,20 @@ mod tests {
     /// direction and is symmetric.
     #[test]
     fn test_beam_mass_translation_and_symmetry() {
-        let el = BeamElement::new(Vector3::zeros(), Vector3::new(1.0, 1.0, 0.5), Vector3::z(), section());
+        let el = BeamElement::new(
+            Vector3::zeros(),
+            Vector3::new(1.0, 1.0, 0.5),
+            Vector3::z(),
+            section(),
+        );
         let m = el.mass(&el.e0);
         for a in 0..3 {
             let mut v = [0.0; 12];
             v[a] = 1.0;
             v[6 + a] = 1.0;
-            let ke: f64 = (0..12).map(|i| (0..12).map(|j| v[i] * m[i * 12 + j] * v[j]).sum::<f64>()).sum();
+            let ke: f64 = (0..12)
+                .map(|i| (0..12).map(|j| v[i] * m[i * 12 + j] * v[j]).sum::<f64>())
+                .sum();
             assert!((ke - 10.0 * el.l0).abs() < 1e-10, "{ke}");
         }
         for i in 0..12 {
@@ -572,11 +674,25 @@ mod tests {
     fn test_beam_mass_with_offset_rigid_motion_energy() {
         let (x1, x2) = (Vector3::new(0.3, -0.2, 0.1), Vector3::new(1.5, 0.8, 0.4));
         let centred = BeamElement::new(x1, x2, Vector3::z(), section());
-        let offset = BeamElement::new(x1, x2, Vector3::z(), BeamSection { mass_center: [0.12, -0.07], ..section() });
-        let quadrature_centred = BeamElement::new(x1, x2, Vector3::z(), section()).local_mass_with_offset();
+        let offset = BeamElement::new(
+            x1,
+            x2,
+            Vector3::z(),
+            BeamSection {
+                mass_center: [0.12, -0.07],
+                ..section()
+            },
+        );
+        let quadrature_centred =
+            BeamElement::new(x1, x2, Vector3::z(), section()).local_mass_with_offset();
         let closed = centred.local_mass();
         for i in 0..144 {
-            assert!((quadrature_centred[i] - closed[i]).abs() < 1e-12 * 10.0, "entry {i}: {} vs {}", quadrature_centred[i], closed[i]);
+            assert!(
+                (quadrature_centred[i] - closed[i]).abs() < 1e-12 * 10.0,
+                "entry {i}: {} vs {}",
+                quadrature_centred[i],
+                closed[i]
+            );
         }
         let m = offset.mass(&offset.e0);
         let e = offset.e0;
@@ -589,14 +705,21 @@ mod tests {
             qd[6 * i..6 * i + 3].copy_from_slice(v.as_slice());
             qd[6 * i + 3..6 * i + 6].copy_from_slice(om.as_slice());
         }
-        let ke: f64 = 0.5 * (0..12).map(|i| (0..12).map(|j| qd[i] * m[i * 12 + j] * qd[j]).sum::<f64>()).sum::<f64>();
+        let ke: f64 = 0.5
+            * (0..12)
+                .map(|i| (0..12).map(|j| qd[i] * m[i * 12 + j] * qd[j]).sum::<f64>())
+                .sum::<f64>();
         // the model's energy by a fine midpoint rule (the integrand is quadratic in x)
         let (sec, l) = (offset.section, offset.l0);
         let n = 2000;
         let mut exact = 0.5 * sec.torsional_inertia * l * om.dot(&e.column(0)).powi(2);
         for k in 0..n {
             let x = x1 + (x2 - x1) * ((k as f64 + 0.5) / n as f64);
-            exact += 0.5 * sec.mass_per_length * (vv + om.cross(&(x - c)) + om.cross(&rm)).norm_squared() * l / n as f64;
+            exact += 0.5
+                * sec.mass_per_length
+                * (vv + om.cross(&(x - c)) + om.cross(&rm)).norm_squared()
+                * l
+                / n as f64;
         }
         assert!((ke - exact).abs() < 1e-6 * exact, "{ke} vs {exact}");
         for i in 0..12 {

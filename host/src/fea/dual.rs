@@ -144,7 +144,11 @@ pub fn dot<const N: usize>(a: &V3<N>, b: &V3<N>) -> Dual<N> {
 
 #[inline]
 pub fn cross<const N: usize>(a: &V3<N>, b: &V3<N>) -> V3<N> {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// a / |a|.
@@ -167,7 +171,15 @@ mod tests {
         let r = f(Dual::variable(x, 0), Dual::variable(y, 1));
         let h = 1e-6;
         assert!((r.v - g(x, y)).abs() < 1e-15);
-        assert!((r.d[0] - (g(x + h, y) - g(x - h, y)) / (2.0 * h)).abs() < 1e-9, "{:?}", r.d);
-        assert!((r.d[1] - (g(x, y + h) - g(x, y - h)) / (2.0 * h)).abs() < 1e-9, "{:?}", r.d);
+        assert!(
+            (r.d[0] - (g(x + h, y) - g(x - h, y)) / (2.0 * h)).abs() < 1e-9,
+            "{:?}",
+            r.d
+        );
+        assert!(
+            (r.d[1] - (g(x, y + h) - g(x, y - h)) / (2.0 * h)).abs() < 1e-9,
+            "{:?}",
+            r.d
+        );
     }
 }

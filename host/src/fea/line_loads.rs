@@ -51,8 +51,20 @@ pub struct LineLoads {
 
 impl LineLoads {
     /// The loads on cable `cable`.
-    pub fn new(cable: usize, water: Arc<Water>, seabed: Option<Seabed>, morison: MorisonCoefficients) -> LineLoads {
-        LineLoads { cable, water, seabed, morison, point_volumes: Vec::new(), points: Vec::new() }
+    pub fn new(
+        cable: usize,
+        water: Arc<Water>,
+        seabed: Option<Seabed>,
+        morison: MorisonCoefficients,
+    ) -> LineLoads {
+        LineLoads {
+            cable,
+            water,
+            seabed,
+            morison,
+            point_volumes: Vec::new(),
+            points: Vec::new(),
+        }
     }
 }
 
@@ -63,7 +75,8 @@ impl Load for LineLoads {
         let d = c.section.diameter;
         let (rho, g) = (self.water.rho, view.gravity);
         let has_morison = self.morison != MorisonCoefficients::default();
-        self.points.resize(c.n_elements() * GAUSS5.len(), PointJacobian::default());
+        self.points
+            .resize(c.n_elements() * GAUSS5.len(), PointJacobian::default());
         for k in 0..c.n_elements() {
             let l = c.lengths[k];
             for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
@@ -72,7 +85,11 @@ impl Load for LineLoads {
                 let mut jac = PointJacobian::default();
                 // η only where the point can be above the surface (0 stands for it below: only
                 // the sign of η − z is used)
-                let eta = if self.water.surely_submerged(r[2], view.statics) { 0.0 } else { self.water.elevation(r[0], r[1], t, view.statics) };
+                let eta = if self.water.surely_submerged(r[2], view.statics) {
+                    0.0
+                } else {
+                    self.water.elevation(r[0], r[1], t, view.statics)
+                };
                 f[2] += super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2]);
                 if let Some(sb) = &self.seabed {
                     let ct = sb.contact(r[2], v, d);
@@ -88,7 +105,9 @@ impl Load for LineLoads {
                     if lam > 0.0 {
                         let tan = [rx[0] / lam, rx[1] / lam, rx[2] / lam];
                         let kin = self.water.kinematics(r, t, view.statics);
-                        let mp = self.morison.force(rho, d, tan, v, kin.velocity, kin.acceleration);
+                        let mp = self
+                            .morison
+                            .force(rho, d, tan, v, kin.velocity, kin.acceleration);
                         for a in 0..3 {
                             f[a] += mp.force[a];
                         }
@@ -98,7 +117,9 @@ impl Load for LineLoads {
                 self.points[k * GAUSS5.len() + gi] = jac;
                 let s = shape(xi, l);
                 let wl = w * l;
-                let qe: &mut [f64; 12] = (&mut q[o + 6 * k..o + 6 * k + 12]).try_into().expect("element dof");
+                let qe: &mut [f64; 12] = (&mut q[o + 6 * k..o + 6 * k + 12])
+                    .try_into()
+                    .expect("element dof");
                 for i in 0..4 {
                     for a in 0..3 {
                         qe[3 * i + a] += wl * s[i] * f[a];
@@ -130,7 +151,9 @@ impl Load for LineLoads {
             let mut re = [0.0; 12];
             let mut any = false;
             for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
-                let Some(mp) = &self.points[k * GAUSS5.len() + gi].morison else { continue };
+                let Some(mp) = &self.points[k * GAUSS5.len() + gi].morison else {
+                    continue;
+                };
                 any = true;
                 let s = shape(xi, l);
                 let ap = super::ancf_cable::interpolate(&s, ae);
@@ -168,7 +191,9 @@ impl Load for LineLoads {
                     }
                 }
                 if let Some(mp) = &p.morison {
-                    let (rm, mm) = self.morison.jacobians(self.water.rho, c.section.diameter, mp);
+                    let (rm, mm) = self
+                        .morison
+                        .jacobians(self.water.rho, c.section.diameter, mp);
                     for a in 0..3 {
                         for b in 0..3 {
                             b3[a][b] += f.r * rm[a][b] + f.m * mm[a][b];

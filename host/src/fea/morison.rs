@@ -57,7 +57,15 @@ impl MorisonCoefficients {
     /// The force of [`MorisonCoefficients::point`] (the same arithmetic), and what
     /// [`MorisonCoefficients::jacobians`] needs.
     #[inline]
-    pub fn force(&self, rho: f64, d: f64, t: [f64; 3], v: [f64; 3], uw: [f64; 3], aw: [f64; 3]) -> MorisonForce {
+    pub fn force(
+        &self,
+        rho: f64,
+        d: f64,
+        t: [f64; 3],
+        v: [f64; 3],
+        uw: [f64; 3],
+        aw: [f64; 3],
+    ) -> MorisonForce {
         let area = PI * d * d / 4.0;
         let u = [uw[0] - v[0], uw[1] - v[1], uw[2] - v[2]];
         let ut_s = u[0] * t[0] + u[1] * t[1] + u[2] * t[2];
@@ -71,9 +79,16 @@ impl MorisonCoefficients {
         let mut f = [0.0; 3];
         for a in 0..3 {
             let an = aw[a] - at_s * t[a];
-            f[a] = cn * un_mag * un[a] + ct * ut_mag * ut[a] + rho * area * ((1.0 + self.can) * an + (1.0 + self.cat) * at_s * t[a]);
+            f[a] = cn * un_mag * un[a]
+                + ct * ut_mag * ut[a]
+                + rho * area * ((1.0 + self.can) * an + (1.0 + self.cat) * at_s * t[a]);
         }
-        MorisonForce { force: f, tangent: t, normal_velocity: un, axial_speed: ut_mag }
+        MorisonForce {
+            force: f,
+            tangent: t,
+            normal_velocity: un,
+            axial_speed: ut_mag,
+        }
     }
 
     /// R = −∂f/∂ṙ and the added-mass block M (3 × 3 each) of a point evaluated by
@@ -89,7 +104,11 @@ impl MorisonCoefficients {
             for b in 0..3 {
                 let tt = t[a] * t[b];
                 let pn = (a == b) as u8 as f64 - tt;
-                let nn = if un_mag > 0.0 { un[a] * un[b] / un_mag } else { 0.0 };
+                let nn = if un_mag > 0.0 {
+                    un[a] * un[b] / un_mag
+                } else {
+                    0.0
+                };
                 r[a][b] = cn * (un_mag * pn + nn) + 2.0 * ct * p.axial_speed * tt;
                 m[a][b] = rho * area * (self.can * pn + self.cat * tt);
             }
@@ -112,10 +131,22 @@ impl MorisonCoefficients {
 
     /// The loads of the module docs at a point with unit tangent `t`, velocity `v`, in water of
     /// velocity `uw` and acceleration `aw`, for a line of diameter `d` in water of density `rho`.
-    pub fn point(&self, rho: f64, d: f64, t: [f64; 3], v: [f64; 3], uw: [f64; 3], aw: [f64; 3]) -> MorisonPoint {
+    pub fn point(
+        &self,
+        rho: f64,
+        d: f64,
+        t: [f64; 3],
+        v: [f64; 3],
+        uw: [f64; 3],
+        aw: [f64; 3],
+    ) -> MorisonPoint {
         let f = self.force(rho, d, t, v, uw, aw);
         let (damping, added_mass) = self.jacobians(rho, d, &f);
-        MorisonPoint { force: f.force, damping, added_mass }
+        MorisonPoint {
+            force: f.force,
+            damping,
+            added_mass,
+        }
     }
 }
 
@@ -129,7 +160,12 @@ mod tests {
     /// largest entry: the differences' round-off and truncation).
     #[test]
     fn test_fea_morison_point_loads() {
-        let m = MorisonCoefficients { cdn: 2.0, cdt: 0.4, can: 0.8, cat: 0.25 };
+        let m = MorisonCoefficients {
+            cdn: 2.0,
+            cdt: 0.4,
+            can: 0.8,
+            cat: 0.25,
+        };
         let (rho, d) = (1025.0, 0.1);
         let t = [1.0, 0.0, 0.0];
         let p = m.point(rho, d, t, [0.0; 3], [0.0, 0.0, 1.5], [0.0; 3]);
@@ -138,19 +174,32 @@ mod tests {
         assert!((p.force[0] - 0.5 * rho * PI * d * 0.4 * 1.5 * 1.5).abs() < 1e-9);
         let p = m.point(rho, d, t, [0.0; 3], [0.0; 3], [0.0, 2.0, 0.0]);
         assert!((p.force[1] - rho * PI * d * d / 4.0 * 1.8 * 2.0).abs() < 1e-9);
-        assert!((p.added_mass[1][1] - rho * PI * d * d / 4.0 * 0.8).abs() < 1e-12 && (p.added_mass[0][0] - rho * PI * d * d / 4.0 * 0.25).abs() < 1e-12);
+        assert!(
+            (p.added_mass[1][1] - rho * PI * d * d / 4.0 * 0.8).abs() < 1e-12
+                && (p.added_mass[0][0] - rho * PI * d * d / 4.0 * 0.25).abs() < 1e-12
+        );
         let t = [0.6, 0.0, 0.8];
         let (v, uw) = ([0.1, -0.3, 0.2], [0.5, 0.2, -0.1]);
         let p = m.point(rho, d, t, v, uw, [0.0; 3]);
         let e = 1e-6;
-        let scale = p.damping.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = p
+            .damping
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
         for b in 0..3 {
             let (mut vp, mut vm) = (v, v);
             vp[b] += e;
             vm[b] -= e;
             for a in 0..3 {
-                let fd = -(m.point(rho, d, t, vp, uw, [0.0; 3]).force[a] - m.point(rho, d, t, vm, uw, [0.0; 3]).force[a]) / (2.0 * e);
-                assert!((fd - p.damping[a][b]).abs() < 1e-6 * scale, "R[{a}][{b}]: {fd} vs {}", p.damping[a][b]);
+                let fd = -(m.point(rho, d, t, vp, uw, [0.0; 3]).force[a]
+                    - m.point(rho, d, t, vm, uw, [0.0; 3]).force[a])
+                    / (2.0 * e);
+                assert!(
+                    (fd - p.damping[a][b]).abs() < 1e-6 * scale,
+                    "R[{a}][{b}]: {fd} vs {}",
+                    p.damping[a][b]
+                );
             }
         }
         // the split evaluation gives the same force and Jacobians
@@ -160,7 +209,9 @@ mod tests {
         assert_eq!(f.force, full.force);
         assert_eq!((r, ma), (full.damping, full.added_mass));
         let acc = [0.3, -0.1, 0.7];
-        let direct: Vec<f64> = (0..3).map(|k| (0..3).map(|j| ma[k][j] * acc[j]).sum()).collect();
+        let direct: Vec<f64> = (0..3)
+            .map(|k| (0..3).map(|j| ma[k][j] * acc[j]).sum())
+            .collect();
         let quick = m.added_mass_times(rho, d, t, acc);
         for k in 0..3 {
             assert!((direct[k] - quick[k]).abs() < 1e-12);

@@ -63,7 +63,11 @@ impl Seabed {
             return Contact::default();
         }
         let d0 = CONTACT_SMOOTHING;
-        let (p, dp, ddp) = if pen < d0 { (pen * pen / (2.0 * d0), pen / d0, 1.0 / d0) } else { (pen - 0.5 * d0, 1.0, 0.0) };
+        let (p, dp, ddp) = if pen < d0 {
+            (pen * pen / (2.0 * d0), pen / d0, 1.0 / d0)
+        } else {
+            (pen - 0.5 * d0, 1.0, 0.0)
+        };
         // the damping enters with the spring's smoothing factor p′(δ), so that the force is
         // continuous where a moving point reaches the seabed
         let raw = (self.stiffness * p - self.damping * v[2] * dp) * d;
@@ -73,9 +77,18 @@ impl Seabed {
         // no adhesion, smoothly: f_n = g(raw) with g(x) = x²/(2ε) below ε = k δ₀ d / 2, x − ε/2
         // above (the damping of a point lifting off fades out instead of switching off)
         let eps = 0.5 * self.stiffness * d0 * d;
-        let (fn_raw, dg) = if raw < eps { (raw * raw / (2.0 * eps), raw / eps) } else { (raw - 0.5 * eps, 1.0) };
+        let (fn_raw, dg) = if raw < eps {
+            (raw * raw / (2.0 * eps), raw / eps)
+        } else {
+            (raw - 0.5 * eps, 1.0)
+        };
         let k_zz = dg * (self.stiffness * dp - self.damping * v[2] * ddp) * d;
-        let mut c = Contact { force: [0.0, 0.0, fn_raw], k_zz, r_zz: dg * self.damping * dp * d, r_h: [[0.0; 2]; 2] };
+        let mut c = Contact {
+            force: [0.0, 0.0, fn_raw],
+            k_zz,
+            r_zz: dg * self.damping * dp * d,
+            r_h: [[0.0; 2]; 2],
+        };
         if self.friction > 0.0 {
             let vs2 = self.friction_velocity * self.friction_velocity;
             let v2 = v[0] * v[0] + v[1] * v[1];
@@ -103,12 +116,20 @@ mod tests {
     /// fast and is viscous (μ f_n / v_s) when slow; the Jacobians match central differences.
     #[test]
     fn test_fea_seabed_contact_and_friction() {
-        let s = Seabed { depth: 200.0, stiffness: 3e6, damping: 3e5, friction: 0.5, friction_velocity: 0.01 };
+        let s = Seabed {
+            depth: 200.0,
+            stiffness: 3e6,
+            damping: 3e5,
+            friction: 0.5,
+            friction_velocity: 0.01,
+        };
         let d = 0.1;
         assert_eq!(s.contact(-199.0, [1.0, 0.0, 0.0], d), Contact::default());
         let c = s.contact(-200.01, [0.0, 0.0, 0.0], d);
         let eps = 0.5 * 3e6 * CONTACT_SMOOTHING * d;
-        assert!((c.force[2] - (3e6 * (0.01 - CONTACT_SMOOTHING / 2.0) * d - eps / 2.0)).abs() < 1e-6);
+        assert!(
+            (c.force[2] - (3e6 * (0.01 - CONTACT_SMOOTHING / 2.0) * d - eps / 2.0)).abs() < 1e-6
+        );
         // continuous at the surface even for a point moving down fast
         assert!(s.contact(-200.0 - 1e-12, [0.0, 0.0, -1.0], d).force[2] < 1e-3);
         let fast = s.contact(-200.01, [10.0, 0.0, 0.0], d);
@@ -120,13 +141,22 @@ mod tests {
             let v = [0.004, -0.003, vz];
             let c = s.contact(z, v, d);
             let e = 1e-8;
-            let kz = -(s.contact(z + e, v, d).force[2] - s.contact(z - e, v, d).force[2]) / (2.0 * e);
-            assert!((kz - c.k_zz).abs() < 1e-5 * c.k_zz.max(1.0), "z {z}: k {kz} vs {}", c.k_zz);
+            let kz =
+                -(s.contact(z + e, v, d).force[2] - s.contact(z - e, v, d).force[2]) / (2.0 * e);
+            assert!(
+                (kz - c.k_zz).abs() < 1e-5 * c.k_zz.max(1.0),
+                "z {z}: k {kz} vs {}",
+                c.k_zz
+            );
             let (mut vp, mut vm) = (v, v);
             vp[2] += e;
             vm[2] -= e;
             let rz = -(s.contact(z, vp, d).force[2] - s.contact(z, vm, d).force[2]) / (2.0 * e);
-            assert!((rz - c.r_zz).abs() < 1e-5 * c.r_zz.max(1.0), "z {z}: r {rz} vs {}", c.r_zz);
+            assert!(
+                (rz - c.r_zz).abs() < 1e-5 * c.r_zz.max(1.0),
+                "z {z}: r {rz} vs {}",
+                c.r_zz
+            );
         }
         let (z, v) = (-200.02, [0.004, -0.003, 0.001]);
         let c = s.contact(z, v, d);
@@ -137,7 +167,11 @@ mod tests {
                 vp[b] += e;
                 vm[b] -= e;
                 let fd = -(s.contact(z, vp, d).force[a] - s.contact(z, vm, d).force[a]) / (2.0 * e);
-                assert!((fd - c.r_h[a][b]).abs() < 1e-5 * c.r_h[0][0], "r_h[{a}][{b}] {fd} vs {}", c.r_h[a][b]);
+                assert!(
+                    (fd - c.r_h[a][b]).abs() < 1e-5 * c.r_h[0][0],
+                    "r_h[{a}][{b}] {fd} vs {}",
+                    c.r_h[a][b]
+                );
             }
         }
     }

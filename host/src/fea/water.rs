@@ -21,7 +21,12 @@ pub struct Water {
 impl Water {
     /// Still water of density `rho` and depth `depth`.
     pub fn still(rho: f64, depth: Option<f64>) -> Water {
-        Water { rho, depth, waves: None, stretching: Stretching::None }
+        Water {
+            rho,
+            depth,
+            waves: None,
+            stretching: Stretching::None,
+        }
     }
 
     /// Free-surface elevation η at (x, y) and t (m); 0 in still water or in a static solve.

@@ -16,7 +16,10 @@ pub struct Pose {
 impl Pose {
     /// The pose after the world-frame increment (Δr, Δθ): r + Δr, exp([Δθ]×) R.
     pub fn incremented(&self, d: &[f64]) -> Pose {
-        Pose { r: self.r + Vector3::new(d[0], d[1], d[2]), q: rotate_world(&self.q, &Vector3::new(d[3], d[4], d[5])) }
+        Pose {
+            r: self.r + Vector3::new(d[0], d[1], d[2]),
+            q: rotate_world(&self.q, &Vector3::new(d[3], d[4], d[5])),
+        }
     }
 
     /// (x, y, z, roll, pitch, yaw): the CG position and Cardan XYZ angles.
@@ -41,7 +44,10 @@ pub struct Twist {
 
 impl Twist {
     pub fn from_slice(x: &[f64]) -> Twist {
-        Twist { v: Vector3::new(x[0], x[1], x[2]), w: Vector3::new(x[3], x[4], x[5]) }
+        Twist {
+            v: Vector3::new(x[0], x[1], x[2]),
+            w: Vector3::new(x[3], x[4], x[5]),
+        }
     }
     pub fn to_array(&self) -> [f64; 6] {
         [self.v.x, self.v.y, self.v.z, self.w.x, self.w.y, self.w.z]
@@ -76,10 +82,18 @@ impl Prescribed {
     pub fn at(&self, cg: &Vector3<f64>, t: f64) -> (Pose, Twist) {
         let w = 2.0 * std::f64::consts::PI / self.period;
         let (s, c) = (w * t + self.phase).sin_cos();
-        let q: Vec<f64> = (0..6).map(|d| self.offset[d] + self.amplitude[d] * s).collect();
+        let q: Vec<f64> = (0..6)
+            .map(|d| self.offset[d] + self.amplitude[d] * s)
+            .collect();
         let v: Vec<f64> = (0..6).map(|d| self.amplitude[d] * w * c).collect();
         let rot = super::rotation::from_cardan_xyz([q[3], q[4], q[5]]);
-        (Pose { r: cg + Vector3::new(q[0], q[1], q[2]), q: rot }, Twist::from_slice(&v))
+        (
+            Pose {
+                r: cg + Vector3::new(q[0], q[1], q[2]),
+                q: rot,
+            },
+            Twist::from_slice(&v),
+        )
     }
 
     /// The second derivative q̈(t) = −amplitude · (2π/period)² · sin(2π t / period + phase).
@@ -122,8 +136,16 @@ pub struct RigidBody {
 impl RigidBody {
     /// A free body at rest at its equilibrium `cg` (identity orientation), with no hydrodynamics
     /// and no extra damping or stiffness; set the public fields to change that.
-    pub fn new(name: impl Into<String>, mass: f64, inertia_body: Matrix3<f64>, cg: Vector3<f64>) -> RigidBody {
-        let pose = Pose { r: cg, q: UnitQuaternion::identity() };
+    pub fn new(
+        name: impl Into<String>,
+        mass: f64,
+        inertia_body: Matrix3<f64>,
+        cg: Vector3<f64>,
+    ) -> RigidBody {
+        let pose = Pose {
+            r: cg,
+            q: UnitQuaternion::identity(),
+        };
         RigidBody {
             name: name.into(),
             mass,
@@ -177,6 +199,13 @@ impl RigidBody {
     /// Displacement from equilibrium (x − x_eq, y − y_eq, z − z_eq, roll, pitch, yaw).
     pub fn displacement(&self) -> [f64; 6] {
         let c = self.pose.coordinates();
-        [c[0] - self.equilibrium.x, c[1] - self.equilibrium.y, c[2] - self.equilibrium.z, c[3], c[4], c[5]]
+        [
+            c[0] - self.equilibrium.x,
+            c[1] - self.equilibrium.y,
+            c[2] - self.equilibrium.z,
+            c[3],
+            c[4],
+            c[5],
+        ]
     }
 }

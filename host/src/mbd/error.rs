@@ -32,7 +32,9 @@ pub enum SolverError {
 impl SolverError {
     /// The usual singular-matrix error of the Newton step.
     pub fn singular() -> SolverError {
-        SolverError::Singular { detail: "a body without mass or inertia, or redundant joints".into() }
+        SolverError::Singular {
+            detail: "a body without mass or inertia, or redundant joints".into(),
+        }
     }
 }
 

@@ -30,7 +30,12 @@ impl GeneralizedAlpha {
         let alpha_f = r / (r + 1.0);
         let gamma = 0.5 + alpha_f - alpha_m;
         let beta = 0.25 * (gamma + 0.5).powi(2);
-        GeneralizedAlpha { alpha_m, alpha_f, gamma, beta }
+        GeneralizedAlpha {
+            alpha_m,
+            alpha_f,
+            gamma,
+            beta,
+        }
     }
 
     /// c_a = ∂ā_{n+1}/∂a_{n+1} = (1 − α_f)/(1 − α_m).

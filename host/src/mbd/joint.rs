@@ -116,13 +116,22 @@ impl Attachment {
         match self {
             Attachment::Ground(_) => SideDofs::default(),
             Attachment::Body { body, .. } => match view.layout.body(*body) {
-                Some(o) => SideDofs { trans: Some(o), rot: Some(o + 3) },
+                Some(o) => SideDofs {
+                    trans: Some(o),
+                    rot: Some(o + 3),
+                },
                 None => SideDofs::default(),
             },
-            Attachment::CableNode { cable, node } => SideDofs { trans: Some(view.layout.cable(*cable) + 6 * node), rot: None },
+            Attachment::CableNode { cable, node } => SideDofs {
+                trans: Some(view.layout.cable(*cable) + 6 * node),
+                rot: None,
+            },
             Attachment::BeamNode { beam, node } => {
                 let o = view.layout.beam(*beam) + 6 * node;
-                SideDofs { trans: Some(o), rot: Some(o + 3) }
+                SideDofs {
+                    trans: Some(o),
+                    rot: Some(o + 3),
+                }
             }
         }
     }
@@ -154,7 +163,8 @@ impl Drive {
     }
     /// Sets the angle (rad).
     pub fn set(&self, angle: f64) {
-        self.0.store(angle.to_bits(), std::sync::atomic::Ordering::Relaxed)
+        self.0
+            .store(angle.to_bits(), std::sync::atomic::Ordering::Relaxed)
     }
 }
 
@@ -182,13 +192,29 @@ fn geo(side: &Attachment, view: &View) -> Geo {
         Attachment::Body { body, s } => {
             let pose = &view.bodies[*body].pose;
             let lever = pose.q * s;
-            Geo { p: pose.r + lever, lever, rot: pose.q }
+            Geo {
+                p: pose.r + lever,
+                lever,
+                rot: pose.q,
+            }
         }
-        Attachment::Ground(p) => Geo { p: *p, lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
-        Attachment::CableNode { cable, node } => Geo { p: Vector3::from(view.cables[*cable].node_position(*node)), lever: Vector3::zeros(), rot: UnitQuaternion::identity() },
+        Attachment::Ground(p) => Geo {
+            p: *p,
+            lever: Vector3::zeros(),
+            rot: UnitQuaternion::identity(),
+        },
+        Attachment::CableNode { cable, node } => Geo {
+            p: Vector3::from(view.cables[*cable].node_position(*node)),
+            lever: Vector3::zeros(),
+            rot: UnitQuaternion::identity(),
+        },
         Attachment::BeamNode { beam, node } => {
             let b = &view.beams[*beam];
-            Geo { p: b.x[*node], lever: Vector3::zeros(), rot: b.rot[*node] }
+            Geo {
+                p: b.x[*node],
+                lever: Vector3::zeros(),
+                rot: b.rot[*node],
+            }
         }
     }
 }
@@ -197,9 +223,19 @@ impl Joint {
     /// Builds a joint at equilibrium: `point` (world) and `axis` (world, any length) — the axis is
     /// ignored by spherical joints and optional (default z) for fixed ones. A side is a body
     /// (index, its CG at equilibrium) or the ground (`None`).
-    pub fn new(name: String, kind: JointType, a: Option<(usize, Vector3<f64>)>, b: Option<(usize, Vector3<f64>)>, point: Vector3<f64>, axis: Vector3<f64>) -> Joint {
+    pub fn new(
+        name: String,
+        kind: JointType,
+        a: Option<(usize, Vector3<f64>)>,
+        b: Option<(usize, Vector3<f64>)>,
+        point: Vector3<f64>,
+        axis: Vector3<f64>,
+    ) -> Joint {
         let side = |s: Option<(usize, Vector3<f64>)>| match s {
-            Some((i, cg)) => Attachment::Body { body: i, s: point - cg },
+            Some((i, cg)) => Attachment::Body {
+                body: i,
+                s: point - cg,
+            },
             None => Attachment::Ground(point),
         };
         Joint::between(name, kind, side(a), side(b), axis)
@@ -207,10 +243,27 @@ impl Joint {
 
     /// A joint between two attachments whose points coincide at equilibrium, with `axis` (world,
     /// any length; default z when zero).
-    pub fn between(name: String, kind: JointType, a: Attachment, b: Attachment, axis: Vector3<f64>) -> Joint {
-        let ax = if axis.norm() > 0.0 { axis.normalize() } else { Vector3::z() };
+    pub fn between(
+        name: String,
+        kind: JointType,
+        a: Attachment,
+        b: Attachment,
+        axis: Vector3<f64>,
+    ) -> Joint {
+        let ax = if axis.norm() > 0.0 {
+            axis.normalize()
+        } else {
+            Vector3::z()
+        };
         let (bb, cc) = complete_frame(&ax);
-        Joint { name, kind, a, b, frame: [ax, bb, cc], drive: None }
+        Joint {
+            name,
+            kind,
+            a,
+            b,
+            frame: [ax, bb, cc],
+            drive: None,
+        }
     }
 
     pub fn rows(&self) -> usize {
@@ -221,10 +274,20 @@ impl Joint {
     pub fn evaluate(&self, view: &View, out: &mut [Row]) {
         let ga = geo(&self.a, view);
         let gb = geo(&self.b, view);
-        let fa: [Vector3<f64>; 3] = [ga.rot * self.frame[0], ga.rot * self.frame[1], ga.rot * self.frame[2]];
+        let fa: [Vector3<f64>; 3] = [
+            ga.rot * self.frame[0],
+            ga.rot * self.frame[1],
+            ga.rot * self.frame[2],
+        ];
         // a driven joint: side b's frame turned back by the angle, fb = R_b Rot(axis, −angle) f
         let rb = match &self.drive {
-            Some(d) if d.get() != 0.0 => gb.rot * UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_unchecked(self.frame[0]), -d.get()),
+            Some(d) if d.get() != 0.0 => {
+                gb.rot
+                    * UnitQuaternion::from_axis_angle(
+                        &nalgebra::Unit::new_unchecked(self.frame[0]),
+                        -d.get(),
+                    )
+            }
             _ => gb.rot,
         };
         let fb: [Vector3<f64>; 3] = [rb * self.frame[0], rb * self.frame[1], rb * self.frame[2]];
@@ -237,16 +300,28 @@ impl Joint {
             let d = gb.p - ga.p;
             for e in 0..3 {
                 let u = Vector3::ith(e, 1.0);
-                push(Row { value: d[e], ja: v6(-u, -ga.lever.cross(&u)), jb: v6(u, gb.lever.cross(&u)) });
+                push(Row {
+                    value: d[e],
+                    ja: v6(-u, -ga.lever.cross(&u)),
+                    jb: v6(u, gb.lever.cross(&u)),
+                });
             }
         };
         let perp = |push: &mut dyn FnMut(Row), u1: Vector3<f64>, w2: Vector3<f64>| {
-            push(Row { value: u1.dot(&w2), ja: v6(Vector3::zeros(), u1.cross(&w2)), jb: v6(Vector3::zeros(), w2.cross(&u1)) });
+            push(Row {
+                value: u1.dot(&w2),
+                ja: v6(Vector3::zeros(), u1.cross(&w2)),
+                jb: v6(Vector3::zeros(), w2.cross(&u1)),
+            });
         };
         let on_plane = |push: &mut dyn FnMut(Row), u1: Vector3<f64>| {
             let d = gb.p - ga.p;
             let ja_rot = -ga.lever.cross(&u1) + u1.cross(&d);
-            push(Row { value: d.dot(&u1), ja: v6(-u1, ja_rot), jb: v6(u1, gb.lever.cross(&u1)) });
+            push(Row {
+                value: d.dot(&u1),
+                ja: v6(-u1, ja_rot),
+                jb: v6(u1, gb.lever.cross(&u1)),
+            });
         };
         match self.kind {
             JointType::Spherical => point(&mut push),
@@ -295,7 +370,14 @@ mod tests {
             })
             .collect();
         let layout = Layout::new(&bodies, &[], &[]);
-        let view = View { bodies: &bodies, cables: &[], beams: &[], layout: &layout, gravity: 0.0, statics: false };
+        let view = View {
+            bodies: &bodies,
+            cables: &[],
+            beams: &[],
+            layout: &layout,
+            gravity: 0.0,
+            statics: false,
+        };
         let mut rows = vec![Row::default(); j.rows()];
         j.evaluate(&view, &mut rows);
         rows
@@ -308,7 +390,14 @@ mod tests {
         let (cg1, cg2) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 0.2, 0.0));
         let point = Vector3::new(0.5, 0.1, 0.0);
         let axis = Vector3::new(1.0, 0.2, 0.0).normalize();
-        let mut j = Joint::new("pitch".into(), JointType::Fixed, Some((0, cg1)), Some((1, cg2)), point, axis);
+        let mut j = Joint::new(
+            "pitch".into(),
+            JointType::Fixed,
+            Some((0, cg1)),
+            Some((1, cg2)),
+            point,
+            axis,
+        );
         let d = std::sync::Arc::new(Drive::default());
         d.set(0.4);
         j.drive = Some(d);
@@ -320,9 +409,21 @@ mod tests {
         let r2 = p_world - q2 * (point - cg2);
         let poses = [Pose { r: cg1, q: q1 }, Pose { r: r2, q: q2 }];
         let rows = rows_at(&j, &poses, [cg1, cg2]);
-        assert!(rows.iter().all(|r| r.value.abs() < 1e-12), "{:?}", rows.iter().map(|r| r.value).collect::<Vec<_>>());
-        let unturned = [poses[0], Pose { r: p_world - q1 * (point - cg2), q: q1 }];
-        assert!(rows_at(&j, &unturned, [cg1, cg2]).iter().any(|r| r.value.abs() > 0.1));
+        assert!(
+            rows.iter().all(|r| r.value.abs() < 1e-12),
+            "{:?}",
+            rows.iter().map(|r| r.value).collect::<Vec<_>>()
+        );
+        let unturned = [
+            poses[0],
+            Pose {
+                r: p_world - q1 * (point - cg2),
+                q: q1,
+            },
+        ];
+        assert!(rows_at(&j, &unturned, [cg1, cg2])
+            .iter()
+            .any(|r| r.value.abs() > 0.1));
         let h = 1e-6;
         for d in 0..6 {
             let mut inc = [0.0; 6];
@@ -330,10 +431,17 @@ mod tests {
             let plus = [poses[0], poses[1].incremented(&inc)];
             inc[d] = -h;
             let minus = [poses[0], poses[1].incremented(&inc)];
-            let (rp, rm) = (rows_at(&j, &plus, [cg1, cg2]), rows_at(&j, &minus, [cg1, cg2]));
+            let (rp, rm) = (
+                rows_at(&j, &plus, [cg1, cg2]),
+                rows_at(&j, &minus, [cg1, cg2]),
+            );
             for r in 0..6 {
                 let fd = (rp[r].value - rm[r].value) / (2.0 * h);
-                assert!((fd - rows[r].jb[d]).abs() < 1e-7, "dof {d} row {r}: {fd} vs {}", rows[r].jb[d]);
+                assert!(
+                    (fd - rows[r].jb[d]).abs() < 1e-7,
+                    "dof {d} row {r}: {fd} vs {}",
+                    rows[r].jb[d]
+                );
             }
         }
     }
@@ -344,13 +452,32 @@ mod tests {
         let cg1 = Vector3::new(0.3, -0.2, 1.0);
         let cg2 = Vector3::new(1.0, 0.5, -0.4);
         let base = [
-            Pose { r: cg1 + Vector3::new(0.01, 0.02, -0.01), q: UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.02, 0.1)) },
-            Pose { r: cg2 + Vector3::new(-0.03, 0.01, 0.02), q: UnitQuaternion::from_scaled_axis(Vector3::new(-0.04, 0.03, 0.02)) },
+            Pose {
+                r: cg1 + Vector3::new(0.01, 0.02, -0.01),
+                q: UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.02, 0.1)),
+            },
+            Pose {
+                r: cg2 + Vector3::new(-0.03, 0.01, 0.02),
+                q: UnitQuaternion::from_scaled_axis(Vector3::new(-0.04, 0.03, 0.02)),
+            },
         ];
-        for kind in [JointType::Fixed, JointType::Revolute, JointType::Prismatic, JointType::Spherical, JointType::Planar] {
+        for kind in [
+            JointType::Fixed,
+            JointType::Revolute,
+            JointType::Prismatic,
+            JointType::Spherical,
+            JointType::Planar,
+        ] {
             for ground in [false, true] {
                 let a = if ground { None } else { Some((0usize, cg1)) };
-                let j = Joint::new("j".into(), kind, a, Some((1, cg2)), Vector3::new(0.5, 0.0, 0.2), Vector3::new(0.2, 1.0, 0.3));
+                let j = Joint::new(
+                    "j".into(),
+                    kind,
+                    a,
+                    Some((1, cg2)),
+                    Vector3::new(0.5, 0.0, 0.2),
+                    Vector3::new(0.2, 1.0, 0.3),
+                );
                 let rows = rows_at(&j, &base, [cg1, cg2]);
                 let h = 1e-6;
                 for body in 0..2 {
@@ -365,10 +492,17 @@ mod tests {
                         inc[d] = -h;
                         let mut minus = base;
                         minus[body] = base[body].incremented(&inc);
-                        let (rp, rm) = (rows_at(&j, &plus, [cg1, cg2]), rows_at(&j, &minus, [cg1, cg2]));
+                        let (rp, rm) = (
+                            rows_at(&j, &plus, [cg1, cg2]),
+                            rows_at(&j, &minus, [cg1, cg2]),
+                        );
                         for r in 0..j.rows() {
                             let fd = (rp[r].value - rm[r].value) / (2.0 * h);
-                            let an = if body == 0 { rows[r].ja[d] } else { rows[r].jb[d] };
+                            let an = if body == 0 {
+                                rows[r].ja[d]
+                            } else {
+                                rows[r].jb[d]
+                            };
                             assert!((fd - an).abs() < 1e-7, "{kind:?} ground={ground} body {body} dof {d} row {r}: fd {fd} vs {an}");
                         }
                     }

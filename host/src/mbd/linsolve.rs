@@ -72,7 +72,9 @@ impl SparseSystem {
         let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
         for &(r, c) in entries {
             if r >= n || c >= n {
-                return Err(SolverError::Input(format!("matrix pattern entry ({r}, {c}) outside the {n} × {n} system")));
+                return Err(SolverError::Input(format!(
+                    "matrix pattern entry ({r}, {c}) outside the {n} × {n} system"
+                )));
             }
             cols[c].push(r);
         }
@@ -88,7 +90,10 @@ impl SparseSystem {
         }
         self.values = vec![0.0; self.row_idx.len()];
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        self.symbolic = Some(SymbolicLu::try_new(sym).map_err(|e| SolverError::Input(format!("symbolic LU of the system matrix: {e:?}")))?);
+        self.symbolic =
+            Some(SymbolicLu::try_new(sym).map_err(|e| {
+                SolverError::Input(format!("symbolic LU of the system matrix: {e:?}"))
+            })?);
         Ok(())
     }
 
@@ -130,7 +135,9 @@ impl SparseSystem {
     pub fn set_identity_row(&mut self, r: usize) {
         let n = self.n;
         if n <= DENSE_MAX {
-            self.dense[r * n..(r + 1) * n].iter_mut().for_each(|x| *x = 0.0);
+            self.dense[r * n..(r + 1) * n]
+                .iter_mut()
+                .for_each(|x| *x = 0.0);
             self.dense[r * n + r] = 1.0;
         } else {
             for c in 0..n {
@@ -168,7 +175,10 @@ impl SparseSystem {
         }
         let xn = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let bn = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let res = ax.iter().zip(b).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let res = ax
+            .iter()
+            .zip(b)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         res.is_finite() && res <= 1e-8 * (anorm * xn + bn)
     }
 
@@ -218,12 +228,21 @@ impl SparseSystem {
             return Err(SolverError::Input(format!("matrix entry ({r}, {c}) written outside the structural pattern (a contributor's pattern is incomplete)")));
         }
         let Some(sym) = self.symbolic.clone() else {
-            return Err(SolverError::Input(format!("the {n} × {n} system has no structural pattern (set_pattern)")));
+            return Err(SolverError::Input(format!(
+                "the {n} × {n} system has no structural pattern (set_pattern)"
+            )));
         };
-        let same_values = self.lu.is_some() && self.factored_values.len() == self.values.len() && self.factored_values.iter().zip(&self.values).all(|(a, b)| a.to_bits() == b.to_bits());
+        let same_values = self.lu.is_some()
+            && self.factored_values.len() == self.values.len()
+            && self
+                .factored_values
+                .iter()
+                .zip(&self.values)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
         if !same_values {
             self.lu = None;
-            let symref = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+            let symref =
+                SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
             let mat = SparseColMatRef::new(symref, &self.values);
             let lu = Lu::try_new_with_symbolic(sym, mat).map_err(|_| SolverError::singular())?;
             self.factored_values.clear();
@@ -245,7 +264,16 @@ impl Sink for SparseSystem {
         SparseSystem::add(self, r, c, v)
     }
 
-    fn add_block(&mut self, r0: usize, c0: usize, rows: usize, cols: usize, b: &[f64], stride: usize, scale: f64) {
+    fn add_block(
+        &mut self,
+        r0: usize,
+        c0: usize,
+        rows: usize,
+        cols: usize,
+        b: &[f64],
+        stride: usize,
+        scale: f64,
+    ) {
         if self.n <= DENSE_MAX {
             let n = self.n;
             for i in 0..rows {
@@ -298,7 +326,10 @@ impl SparseSystem {
         let n = self.n;
         let reuse = self.dense_valid && self.dense_copy.len() == n * n && {
             let tol = REUSE_TOLERANCE * self.dense_scale;
-            self.dense_copy.iter().zip(&self.dense).all(|(a, b)| (a - b).abs() <= tol)
+            self.dense_copy
+                .iter()
+                .zip(&self.dense)
+                .all(|(a, b)| (a - b).abs() <= tol)
         };
         if !reuse {
             self.dense_valid = false;
@@ -480,7 +511,9 @@ mod tests {
         let n = nh + m;
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         let mut ent = Vec::new();
@@ -527,11 +560,20 @@ mod tests {
         for k in n..n + big {
             sparse.add(k, k, 1.0);
         }
-        let mut xb: Vec<f64> = b0.iter().copied().chain(std::iter::repeat(0.0).take(big)).collect();
+        let mut xb: Vec<f64> = b0
+            .iter()
+            .copied()
+            .chain(std::iter::repeat(0.0).take(big))
+            .collect();
         sparse.solve(&mut xb).unwrap();
         let scale = xb.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for i in 0..n {
-            assert!((xs[0][i] - xb[i]).abs() <= 1e-12 * scale, "x[{i}]: dense {} sparse {}", xs[0][i], xb[i]);
+            assert!(
+                (xs[0][i] - xb[i]).abs() <= 1e-12 * scale,
+                "x[{i}]: dense {} sparse {}",
+                xs[0][i],
+                xb[i]
+            );
         }
         let mut s = SparseSystem::default();
         s.begin(2);
@@ -548,7 +590,8 @@ mod tests {
     fn test_linsolve_fixed_pattern() {
         let n = DENSE_MAX + 4;
         let mut s = SparseSystem::default();
-        let pattern: Vec<(usize, usize)> = (0..n - 1).flat_map(|i| [(i, i + 1), (i + 1, i)]).collect();
+        let pattern: Vec<(usize, usize)> =
+            (0..n - 1).flat_map(|i| [(i, i + 1), (i + 1, i)]).collect();
         s.set_pattern(n, &pattern).unwrap();
         for round in 0..3 {
             s.begin(n);
@@ -563,7 +606,12 @@ mod tests {
             let b0 = b.clone();
             s.solve(&mut b).unwrap();
             for i in 0..n {
-                let off = if round != 1 { (if i > 0 { -b[i - 1] } else { 0.0 }) + (if i + 1 < n { -b[i + 1] } else { 0.0 }) } else { 0.0 };
+                let off = if round != 1 {
+                    (if i > 0 { -b[i - 1] } else { 0.0 })
+                        + (if i + 1 < n { -b[i + 1] } else { 0.0 })
+                } else {
+                    0.0
+                };
                 let r = (4.0 + i as f64) * b[i] + off - b0[i];
                 assert!(r.abs() < 1e-12, "round {round} row {i}: residual {r}");
             }
@@ -571,7 +619,11 @@ mod tests {
         s.begin(n);
         s.add(0, 5, 1.0);
         let e = s.solve(&mut vec![0.0; n]).unwrap_err();
-        assert!(e.to_string().contains("(0, 5) written outside the structural pattern"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("(0, 5) written outside the structural pattern"),
+            "{e}"
+        );
         assert!(SparseSystem::default().set_pattern(n, &[(n, 0)]).is_err());
     }
 
@@ -581,24 +633,36 @@ mod tests {
     fn test_linsolve_dense_paths_bit_identical() {
         let mut state: u64 = 7;
         let mut rnd = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         for n in 1..40 {
-            let a0: Vec<f64> = (0..n * n).map(|k| rnd() + if k % (n + 1) == 0 { 0.1 } else { 0.0 }).collect();
+            let a0: Vec<f64> = (0..n * n)
+                .map(|k| rnd() + if k % (n + 1) == 0 { 0.1 } else { 0.0 })
+                .collect();
             let b0: Vec<f64> = (0..n).map(|_| rnd()).collect();
             let (mut a1, mut a2) = (a0.clone(), a0.clone());
             let (mut p1, mut p2): (Vec<usize>, Vec<usize>) = ((0..n).collect(), (0..n).collect());
             assert!(factor_dense(&mut a1, &mut p1, n, 1.0));
             assert!(factor_dense_body(&mut a2, &mut p2, n, 1.0));
             assert_eq!(p1, p2);
-            assert!(a1.iter().zip(&a2).all(|(x, y)| x.to_bits() == y.to_bits()), "n = {n}: factors differ");
+            assert!(
+                a1.iter().zip(&a2).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "n = {n}: factors differ"
+            );
             let mut y1: Vec<f64> = p1.iter().map(|&p| b0[p]).collect();
             let mut y2 = y1.clone();
             substitute(&a1, &mut y1, n);
             substitute_body(&a2, &mut y2, n);
-            assert!(y1.iter().zip(&y2).all(|(x, y)| x.to_bits() == y.to_bits()), "n = {n}: solutions differ");
-            let worst = (0..n).map(|r| ((0..n).map(|c| a0[r * n + c] * y1[c]).sum::<f64>() - b0[r]).abs()).fold(0.0, f64::max);
+            assert!(
+                y1.iter().zip(&y2).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "n = {n}: solutions differ"
+            );
+            let worst = (0..n)
+                .map(|r| ((0..n).map(|c| a0[r * n + c] * y1[c]).sum::<f64>() - b0[r]).abs())
+                .fold(0.0, f64::max);
             let size = y1.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             assert!(worst <= 1e-10 * size, "n = {n}: residual {worst}");
         }

@@ -27,7 +27,13 @@ impl System {
             // exactly structured Φ_qᵀΦ_q of a welded body)
             let j = DMatrix::from_row_slice(m, n, &lin.jacobian);
             let jtj = j.transpose() * &j;
-            let evd = faer::Mat::<f64>::from_fn(n, n, |r, c| jtj[(r, c)]).self_adjoint_eigen(faer::Side::Lower).map_err(|e| SolverError::Input(format!("natural frequencies: the constraint null space: {e:?}")))?;
+            let evd = faer::Mat::<f64>::from_fn(n, n, |r, c| jtj[(r, c)])
+                .self_adjoint_eigen(faer::Side::Lower)
+                .map_err(|e| {
+                    SolverError::Input(format!(
+                        "natural frequencies: the constraint null space: {e:?}"
+                    ))
+                })?;
             let (u, s) = (evd.U(), evd.S().column_vector());
             let top = (0..n).map(|i| s[i]).fold(0.0f64, f64::max);
             let cols: Vec<usize> = (0..n).filter(|&i| s[i] <= 1e-10 * top).collect();
@@ -38,12 +44,24 @@ impl System {
         let kr = basis.transpose() * &k * &basis;
         let mr = basis.transpose() * &mass * &basis;
         let mr = (&mr + mr.transpose()) * 0.5;
-        let l = mr.cholesky().ok_or_else(|| SolverError::Input("natural frequencies: the constrained mass matrix is not positive definite".into()))?.l();
-        let li = l.try_inverse().ok_or_else(|| SolverError::Input("natural frequencies: singular mass factor".into()))?;
+        let l = mr
+            .cholesky()
+            .ok_or_else(|| {
+                SolverError::Input(
+                    "natural frequencies: the constrained mass matrix is not positive definite"
+                        .into(),
+                )
+            })?
+            .l();
+        let li = l.try_inverse().ok_or_else(|| {
+            SolverError::Input("natural frequencies: singular mass factor".into())
+        })?;
         let a = &li * kr * li.transpose();
         let r = a.nrows();
         let a = faer::Mat::<f64>::from_fn(r, r, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-        let ev = a.self_adjoint_eigenvalues(faer::Side::Lower).map_err(|e| SolverError::Input(format!("natural frequencies: the eigenvalues: {e:?}")))?;
+        let ev = a.self_adjoint_eigenvalues(faer::Side::Lower).map_err(|e| {
+            SolverError::Input(format!("natural frequencies: the eigenvalues: {e:?}"))
+        })?;
         let mut w: Vec<f64> = ev.iter().map(|&x| x.max(0.0).sqrt()).collect();
         w.sort_by(|a, b| a.total_cmp(b));
         Ok(w)

@@ -39,7 +39,16 @@ pub trait Sink {
     /// Adds scale·B at (r0, c0) for the dense block B (`rows` × `cols`, row-major with row
     /// stride `stride`), each entry as `scale * b` (one call per block instead of per entry).
     #[allow(clippy::too_many_arguments)]
-    fn add_block(&mut self, r0: usize, c0: usize, rows: usize, cols: usize, b: &[f64], stride: usize, scale: f64) {
+    fn add_block(
+        &mut self,
+        r0: usize,
+        c0: usize,
+        rows: usize,
+        cols: usize,
+        b: &[f64],
+        stride: usize,
+        scale: f64,
+    ) {
         for i in 0..rows {
             for j in 0..cols {
                 self.add(r0 + i, c0 + j, scale * b[i * stride + j]);
@@ -58,7 +67,11 @@ pub struct Pattern {
 
 impl Pattern {
     /// Every entry of the dense block rows × cols.
-    pub fn block(&mut self, rows: impl Iterator<Item = usize> + Clone, cols: impl Iterator<Item = usize> + Clone) {
+    pub fn block(
+        &mut self,
+        rows: impl Iterator<Item = usize> + Clone,
+        cols: impl Iterator<Item = usize> + Clone,
+    ) {
         for r in rows {
             for c in cols.clone() {
                 self.entries.push((r, c));
@@ -200,7 +213,12 @@ impl Layout {
             beam_offsets.push(n);
             n += b.n_dof();
         }
-        Layout { bodies: offsets, cables: cable_offsets, beams: beam_offsets, n }
+        Layout {
+            bodies: offsets,
+            cables: cable_offsets,
+            beams: beam_offsets,
+            n,
+        }
     }
 
     /// The first dof of body `i`, `None` when fixed.

@@ -21,7 +21,10 @@ pub enum PtoLaw {
     /// F = −k x − c ẋ.
     Linear { stiffness: f64, damping: f64 },
     /// F = F_x(x) + F_v(ẋ) by linear interpolation in the tables (held at the ends).
-    Table { force: Vec<[f64; 2]>, velocity: Vec<[f64; 2]> },
+    Table {
+        force: Vec<[f64; 2]>,
+        velocity: Vec<[f64; 2]>,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -66,14 +69,35 @@ fn table(t: &[[f64; 2]], x: f64) -> f64 {
 }
 
 impl Pto {
-    fn side(side: &(Option<usize>, Vector3<f64>), bodies: &[RigidBody]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, UnitQuaternion<f64>, Twist) {
+    fn side(
+        side: &(Option<usize>, Vector3<f64>),
+        bodies: &[RigidBody],
+    ) -> (
+        Vector3<f64>,
+        Vector3<f64>,
+        Vector3<f64>,
+        UnitQuaternion<f64>,
+        Twist,
+    ) {
         match side.0 {
             Some(i) => {
                 let (pose, twist) = (&bodies[i].pose, &bodies[i].twist);
                 let lever = pose.q * side.1;
-                (pose.r + lever, lever, twist.point_velocity(&lever), pose.q, *twist)
+                (
+                    pose.r + lever,
+                    lever,
+                    twist.point_velocity(&lever),
+                    pose.q,
+                    *twist,
+                )
             }
-            None => (side.1, Vector3::zeros(), Vector3::zeros(), UnitQuaternion::identity(), Twist::default()),
+            None => (
+                side.1,
+                Vector3::zeros(),
+                Vector3::zeros(),
+                UnitQuaternion::identity(),
+                Twist::default(),
+            ),
         }
     }
 
@@ -88,19 +112,36 @@ impl Pto {
             let theta = 2.0 * v.dot(&e).atan2(rel.quaternion().w);
             let w = (tb.w - ta.w).dot(&e);
             let z = Vector3::zeros();
-            (theta - self.x0, w, [z.x, z.y, z.z, e.x, e.y, e.z], [z.x, z.y, z.z, e.x, e.y, e.z])
+            (
+                theta - self.x0,
+                w,
+                [z.x, z.y, z.z, e.x, e.y, e.z],
+                [z.x, z.y, z.z, e.x, e.y, e.z],
+            )
         } else {
             let x = (pb - pa).dot(&e);
             let xdot = (vb - va).dot(&e);
             let ra = la.cross(&e);
             let rb = lb.cross(&e);
-            (x - self.x0, xdot, [e.x, e.y, e.z, ra.x, ra.y, ra.z], [e.x, e.y, e.z, rb.x, rb.y, rb.z])
+            (
+                x - self.x0,
+                xdot,
+                [e.x, e.y, e.z, ra.x, ra.y, ra.z],
+                [e.x, e.y, e.z, rb.x, rb.y, rb.z],
+            )
         };
         let force = match &self.law {
             PtoLaw::Linear { stiffness, damping } => -stiffness * x - damping * xdot,
             PtoLaw::Table { force, velocity } => table(force, x) + table(velocity, xdot),
         };
-        PtoState { x, xdot, force, power: -force * xdot, ja, jb }
+        PtoState {
+            x,
+            xdot,
+            force,
+            power: -force * xdot,
+            ja,
+            jb,
+        }
     }
 
     /// Linear stiffness and damping for the iteration matrix (tables: their local slopes).
@@ -112,7 +153,10 @@ impl Pto {
                     let h = 1e-6 * (1.0 + x.abs());
                     -(table(t, x + h) - table(t, x - h)) / (2.0 * h)
                 };
-                (slope(force, st.x).max(0.0), slope(velocity, st.xdot).max(0.0))
+                (
+                    slope(force, st.x).max(0.0),
+                    slope(velocity, st.xdot).max(0.0),
+                )
             }
         }
     }
@@ -131,7 +175,10 @@ pub struct PtoLoad {
 impl PtoLoad {
     /// The load of `pto` (state zero until evaluated).
     pub fn new(pto: Pto) -> PtoLoad {
-        PtoLoad { pto, state: PtoState::default() }
+        PtoLoad {
+            pto,
+            state: PtoState::default(),
+        }
     }
 }
 
@@ -161,9 +208,13 @@ impl Load for PtoLoad {
         }
         let sides = [(self.pto.a.0, -1.0, st.ja), (self.pto.b.0, 1.0, st.jb)];
         for (bi, si, ji) in sides {
-            let Some(oi) = bi.and_then(|i| view.layout.body(i)) else { continue };
+            let Some(oi) = bi.and_then(|i| view.layout.body(i)) else {
+                continue;
+            };
             for (bj, sj, jj) in sides {
-                let Some(oj) = bj.and_then(|i| view.layout.body(i)) else { continue };
+                let Some(oj) = bj.and_then(|i| view.layout.body(i)) else {
+                    continue;
+                };
                 let mut local = [0.0; 36];
                 for r in 0..6 {
                     for c2 in 0..6 {
@@ -176,7 +227,10 @@ impl Load for PtoLoad {
     }
 
     fn pattern(&self, view: &View, out: &mut Pattern) {
-        let offsets: Vec<usize> = [self.pto.a.0, self.pto.b.0].iter().filter_map(|b| b.and_then(|i| view.layout.body(i))).collect();
+        let offsets: Vec<usize> = [self.pto.a.0, self.pto.b.0]
+            .iter()
+            .filter_map(|b| b.and_then(|i| view.layout.body(i)))
+            .collect();
         for &oi in &offsets {
             for &oj in &offsets {
                 out.block(oi..oi + 6, oj..oj + 6);

@@ -71,7 +71,12 @@ impl Reduced {
     /// The joint-coordinate form of the constraints with Jacobian `jac` (m × n row-major) when
     /// they lock every rotation; `rotational[i]` marks the rotation dof. None otherwise.
     pub fn new(jac: &[f64], m: usize, n: usize, rotational: &[bool]) -> Option<Reduced> {
-        if m == 0 || m >= n || jac.len() != m * n || rotational.len() != n || jac.iter().any(|x| !x.is_finite()) {
+        if m == 0
+            || m >= n
+            || jac.len() != m * n
+            || rotational.len() != n
+            || jac.iter().any(|x| !x.is_finite())
+        {
             return None;
         }
         let j = DMatrix::from_row_slice(m, n, jac);
@@ -80,7 +85,9 @@ impl Reduced {
         if top <= 0.0 {
             return None;
         }
-        let null: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i].abs() <= NULL_TOLERANCE * top).collect();
+        let null: Vec<usize> = (0..n)
+            .filter(|&i| eig.eigenvalues[i].abs() <= NULL_TOLERANCE * top)
+            .collect();
         if null.len() != n - m {
             return None; // redundant joints (rank < m): the full solve reports them
         }
@@ -92,11 +99,24 @@ impl Reduced {
                 if rotational[r] && v.abs() > ROTATION_TOLERANCE {
                     return None; // a body can rotate: Φ_q changes along the motion
                 }
-                basis[r * k + c] = if v.abs() <= ROTATION_TOLERANCE { 0.0 } else { v };
+                basis[r * k + c] = if v.abs() <= ROTATION_TOLERANCE {
+                    0.0
+                } else {
+                    v
+                };
             }
         }
-        let columns: Vec<Vec<(usize, f64)>> = (0..k).map(|c| (0..n).filter(|&d| basis[d * k + c] != 0.0).map(|d| (d, basis[d * k + c])).collect()).collect();
-        let touched: Vec<usize> = (0..n).filter(|&d| (0..k).any(|c| basis[d * k + c] != 0.0)).collect();
+        let columns: Vec<Vec<(usize, f64)>> = (0..k)
+            .map(|c| {
+                (0..n)
+                    .filter(|&d| basis[d * k + c] != 0.0)
+                    .map(|d| (d, basis[d * k + c]))
+                    .collect()
+            })
+            .collect();
+        let touched: Vec<usize> = (0..n)
+            .filter(|&d| (0..k).any(|c| basis[d * k + c] != 0.0))
+            .collect();
         Some(Reduced {
             n,
             m,
@@ -176,23 +196,41 @@ impl Reduced {
     /// The multipliers of the converged step: (Φ_q Φ_qᵀ) λ = Φ_q f with f = r − H Δa (`r` the
     /// residual before the last update `da`, which is zero outside the dof N touches); `jac` is
     /// Φ_q (m × n) at the last iterate.
-    pub fn multipliers(&mut self, jac: &[f64], r: &[f64], da: &[f64], lambda: &mut [f64]) -> Result<(), SolverError> {
+    pub fn multipliers(
+        &mut self,
+        jac: &[f64],
+        r: &[f64],
+        da: &[f64],
+        lambda: &mut [f64],
+    ) -> Result<(), SolverError> {
         let (n, m) = (self.n, self.m);
         for (row, f) in self.f.iter_mut().enumerate() {
             let h = &self.h[row * n..(row + 1) * n];
             let hd: f64 = self.touched.iter().map(|&d| h[d] * da[d]).sum();
             *f = r[row] - hd;
         }
-        if self.chol_jac.len() != jac.len() || self.chol_jac.iter().zip(jac).any(|(a, b)| a.to_bits() != b.to_bits()) {
+        if self.chol_jac.len() != jac.len()
+            || self
+                .chol_jac
+                .iter()
+                .zip(jac)
+                .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
             self.chol_jac.clear();
             // lower Cholesky of Φ_q Φ_qᵀ: L Lᵀ = G
             for i in 0..m {
                 for j in 0..=i {
                     let g: f64 = (0..n).map(|d| jac[i * n + d] * jac[j * n + d]).sum();
-                    let s = g - (0..j).map(|p| self.chol[i * m + p] * self.chol[j * m + p]).sum::<f64>();
+                    let s = g
+                        - (0..j)
+                            .map(|p| self.chol[i * m + p] * self.chol[j * m + p])
+                            .sum::<f64>();
                     if i == j {
                         if !(s > 0.0) {
-                            return Err(SolverError::Singular { detail: "the joint Jacobian lost full row rank: redundant joints".into() });
+                            return Err(SolverError::Singular {
+                                detail: "the joint Jacobian lost full row rank: redundant joints"
+                                    .into(),
+                            });
                         }
                         self.chol[i * m + i] = s.sqrt();
                     } else {
@@ -204,7 +242,11 @@ impl Reduced {
         }
         // L y = Φ_q f, Lᵀ λ = y
         for i in 0..m {
-            let b: f64 = jac[i * n..(i + 1) * n].iter().zip(&self.f).map(|(x, y)| x * y).sum();
+            let b: f64 = jac[i * n..(i + 1) * n]
+                .iter()
+                .zip(&self.f)
+                .map(|(x, y)| x * y)
+                .sum();
             let l = &self.chol[i * m..i * m + i];
             let s: f64 = l.iter().zip(&self.y[..i]).map(|(x, y)| x * y).sum();
             self.y[i] = (b - s) / self.chol[i * m + i];
@@ -223,7 +265,16 @@ impl Sink for Reduced {
         Reduced::add(self, r, c, v)
     }
 
-    fn add_block(&mut self, r0: usize, c0: usize, rows: usize, cols: usize, b: &[f64], stride: usize, scale: f64) {
+    fn add_block(
+        &mut self,
+        r0: usize,
+        c0: usize,
+        rows: usize,
+        cols: usize,
+        b: &[f64],
+        stride: usize,
+        scale: f64,
+    ) {
         let n = self.n;
         if r0 + rows > n || c0 + cols > n {
             for i in 0..rows {
@@ -277,7 +328,9 @@ mod tests {
         j4.extend_from_slice(&jac[24..]);
         let red = Reduced::new(&j4, 4, 6, &rot).expect("x and z slides");
         assert_eq!(red.k, 2);
-        assert!((0..12).filter(|i| [3, 4, 5].contains(&(i / 2))).all(|i| red.basis[i] == 0.0));
+        assert!((0..12)
+            .filter(|i| [3, 4, 5].contains(&(i / 2)))
+            .all(|i| red.basis[i] == 0.0));
         // a redundant row (rank 5 with m = 6) is refused too
         let mut j6 = jac.to_vec();
         j6.extend_from_slice(&jac[..6]);
@@ -294,7 +347,11 @@ mod tests {
         let mut h = [[0.0; 6]; 6];
         for (r, row) in h.iter_mut().enumerate() {
             for (c, x) in row.iter_mut().enumerate() {
-                *x = if r == c { 10.0 + r as f64 } else { 0.5 / (1.0 + (r + c) as f64) };
+                *x = if r == c {
+                    10.0 + r as f64
+                } else {
+                    0.5 / (1.0 + (r + c) as f64)
+                };
             }
         }
         red.begin();
@@ -326,10 +383,20 @@ mod tests {
         let mut x = [r[0], r[1], r[2], r[3], r[4], r[5], 0.0, 0.0, 0.0, 0.0, 0.0];
         full.solve(&mut x).unwrap();
         for d in 0..6 {
-            assert!((da[d] - x[d]).abs() < 1e-12, "Δa[{d}] {} vs {}", da[d], x[d]);
+            assert!(
+                (da[d] - x[d]).abs() < 1e-12,
+                "Δa[{d}] {} vs {}",
+                da[d],
+                x[d]
+            );
         }
         for k in 0..5 {
-            assert!((lambda[k] - x[6 + k]).abs() < 1e-12, "λ[{k}] {} vs {}", lambda[k], x[6 + k]);
+            assert!(
+                (lambda[k] - x[6 + k]).abs() < 1e-12,
+                "λ[{k}] {} vs {}",
+                lambda[k],
+                x[6 + k]
+            );
         }
         // a second solve with the kept factors gives the same update
         let mut da2 = [0.0; 6];

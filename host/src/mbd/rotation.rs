@@ -42,7 +42,11 @@ pub fn from_cardan_xyz(a: [f64; 3]) -> UnitQuaternion<f64> {
 
 /// Two unit vectors that complete `a` (unit) to a right-handed orthonormal frame (a, b, c).
 pub fn complete_frame(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let trial = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let trial = if a.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     let b = a.cross(&trial).normalize();
     let c = a.cross(&b);
     (b, c)
@@ -75,7 +79,11 @@ mod tests {
 
     #[test]
     fn test_rotation_frame_is_orthonormal() {
-        for a in [Vector3::x(), Vector3::z(), Vector3::new(1.0, 2.0, 3.0).normalize()] {
+        for a in [
+            Vector3::x(),
+            Vector3::z(),
+            Vector3::new(1.0, 2.0, 3.0).normalize(),
+        ] {
             let (b, c) = complete_frame(&a);
             assert!(a.dot(&b).abs() < 1e-14 && a.dot(&c).abs() < 1e-14 && b.dot(&c).abs() < 1e-14);
             assert!((a.cross(&b) - c).norm() < 1e-14);

@@ -23,9 +23,15 @@ pub struct BodySpring {
 
 impl Load for BodySpring {
     fn evaluate(&mut self, view: &View, _t: f64, q: &mut [f64]) -> Result<(), SolverError> {
-        let Some(o) = view.layout.body(self.body) else { return Ok(()) };
+        let Some(o) = view.layout.body(self.body) else {
+            return Ok(());
+        };
         let b = &view.bodies[self.body];
-        let disp = if self.stiffness.is_some() { b.displacement() } else { [0.0; 6] };
+        let disp = if self.stiffness.is_some() {
+            b.displacement()
+        } else {
+            [0.0; 6]
+        };
         let vel = b.twist.to_array();
         for r in 0..6 {
             let mut f = 0.0;
@@ -41,7 +47,9 @@ impl Load for BodySpring {
     }
 
     fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
-        let Some(o) = view.layout.body(self.body) else { return };
+        let Some(o) = view.layout.body(self.body) else {
+            return;
+        };
         if let Some(cm) = &self.damping {
             sink.add_block(o, o, 6, 6, cm.as_flattened(), 6, f.r);
         }

@@ -35,7 +35,11 @@ pub struct StaticOptions {
 
 impl Default for StaticOptions {
     fn default() -> Self {
-        StaticOptions { tolerance: 1e-8, max_iterations: 200, hold_bodies: true }
+        StaticOptions {
+            tolerance: 1e-8,
+            max_iterations: 200,
+            hold_bodies: true,
+        }
     }
 }
 
@@ -52,7 +56,11 @@ impl System {
     /// The largest |residual| over the free (not held) dof: forces, not the constraint rows.
     fn static_force_residual(&self, held: &[bool]) -> f64 {
         let n = self.layout.n;
-        self.rhs[..n].iter().zip(held).filter(|(_, &h)| !h).fold(0.0f64, |m, (r, _)| m.max(r.abs()))
+        self.rhs[..n]
+            .iter()
+            .zip(held)
+            .filter(|(_, &h)| !h)
+            .fold(0.0f64, |m, (r, _)| m.max(r.abs()))
     }
 
     /// Evaluates the static residual at the current state into `self.rhs` (held dof zeroed).
@@ -101,18 +109,33 @@ impl System {
     /// (Δ_B − Δ_A)/L, Δ the gaps at the two ends. The shape then starts the static solve from a
     /// state that satisfies the joints (the force residual measures its progress).
     pub fn conform_cables_to_pins(&mut self) {
-        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: true };
+        let view = View {
+            bodies: &self.bodies,
+            cables: &self.cables,
+            beams: &self.beams,
+            layout: &self.layout,
+            gravity: self.gravity,
+            statics: true,
+        };
         let mut gaps: Vec<[[f64; 3]; 2]> = vec![[[0.0; 3]; 2]; self.cables.len()];
         for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
             if j.kind != JointType::Spherical {
                 continue;
             }
-            let Attachment::CableNode { cable, node } = j.a else { continue };
+            let Attachment::CableNode { cable, node } = j.a else {
+                continue;
+            };
             let mut rows = [Row::default(); 3];
             j.evaluate(&view, &mut rows);
             let _ = k;
             let last = self.cables[cable].n_nodes() - 1;
-            let end = if node == 0 { 0 } else if node == last { 1 } else { continue };
+            let end = if node == 0 {
+                0
+            } else if node == last {
+                1
+            } else {
+                continue;
+            };
             // Φ = p_b − p_a: the node must move by +Φ
             gaps[cable][end] = [rows[0].value, rows[1].value, rows[2].value];
         }
@@ -153,9 +176,13 @@ impl System {
             // a joint between held bodies (or a held body and the ground: a turbine's shaft)
             // has nothing left to constrain: its rows are held too
             for (j, (a, b, first)) in self.joints.iter().zip(&self.joint_dofs) {
-                let side_held = |s: &super::SideDofs| [s.trans, s.rot].iter().all(|o| o.map_or(true, |o| held[o]));
+                let side_held = |s: &super::SideDofs| {
+                    [s.trans, s.rot].iter().all(|o| o.map_or(true, |o| held[o]))
+                };
                 if side_held(a) && side_held(b) {
-                    held[n + first..n + first + j.rows()].iter_mut().for_each(|h| *h = true);
+                    held[n + first..n + first + j.rows()]
+                        .iter_mut()
+                        .for_each(|h| *h = true);
                 }
             }
         }
@@ -192,7 +219,11 @@ impl System {
     /// does not reduce the force residual (beyond its round-off, 1e-10 of the largest force)
     /// raises it (to [`RELAXATION_START`], then ×10), a full step lowers it ÷100 (to 0 below
     /// 1e-6 of the start). Converged only with μ = 0 and a Newton update below the tolerance.
-    fn static_newton(&mut self, opts: &StaticOptions, held: &[bool]) -> Result<StaticReport, SolverError> {
+    fn static_newton(
+        &mut self,
+        opts: &StaticOptions,
+        held: &[bool],
+    ) -> Result<StaticReport, SolverError> {
         let n = self.layout.n;
         let m = self.m;
         let mut x = vec![0.0; n + m];
@@ -207,7 +238,15 @@ impl System {
             // K + μM and the constraint rows at the current state
             let mut lin = std::mem::take(&mut self.lin);
             lin.begin(n + m);
-            self.assemble_into(Krm { k: 1.0, r: 0.0, m: mu }, true, &mut lin);
+            self.assemble_into(
+                Krm {
+                    k: 1.0,
+                    r: 0.0,
+                    m: mu,
+                },
+                true,
+                &mut lin,
+            );
             for (r, &h) in held.iter().enumerate() {
                 if h {
                     lin.set_identity_row(r);
@@ -220,7 +259,11 @@ impl System {
                 if mu >= RELAXATION_LIMIT {
                     return Err(SolverError::Singular { detail: "static equilibrium: a free body or line part without stiffness (a body with no mooring in some direction, a slack line)".into() });
                 }
-                mu = if mu == 0.0 { RELAXATION_START } else { 10.0 * mu };
+                mu = if mu == 0.0 {
+                    RELAXATION_START
+                } else {
+                    10.0 * mu
+                };
                 continue;
             }
             // backtracking: keep the force residual from growing
@@ -255,7 +298,11 @@ impl System {
                 if mu >= RELAXATION_LIMIT {
                     break;
                 }
-                mu = if mu == 0.0 { RELAXATION_START } else { 10.0 * mu };
+                mu = if mu == 0.0 {
+                    RELAXATION_START
+                } else {
+                    10.0 * mu
+                };
                 continue;
             }
             let dq = x[..n].iter().fold(0.0f64, |w, v| w.max(v.abs()));
@@ -265,10 +312,19 @@ impl System {
                 return Ok(report);
             }
             if alpha == 1.0 && mu > 0.0 {
-                mu = if mu <= 1e-6 * RELAXATION_START { 0.0 } else { mu / 100.0 };
+                mu = if mu <= 1e-6 * RELAXATION_START {
+                    0.0
+                } else {
+                    mu / 100.0
+                };
             }
         }
-        Err(SolverError::NotConverged { t: self.t, update: f64::NAN, violation: self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs())), iterations: report.iterations })
+        Err(SolverError::NotConverged {
+            t: self.t,
+            update: f64::NAN,
+            violation: self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs())),
+            iterations: report.iterations,
+        })
     }
 }
 

@@ -158,25 +158,75 @@ pub struct System {
 impl System {
     /// Builds the system. A body with `linear_damping` or `linear_stiffness` gets a
     /// [`BodySpring`] load, placed before `loads` (the hydrodynamics, PTOs, …).
-    pub fn new(bodies: Vec<RigidBody>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
-        System::with_cables(bodies, Vec::new(), joints, loads, gravity, rho_inf, tolerance, max_iterations)
+    pub fn new(
+        bodies: Vec<RigidBody>,
+        joints: Vec<Joint>,
+        loads: Vec<Box<dyn Load>>,
+        gravity: f64,
+        rho_inf: f64,
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> System {
+        System::with_cables(
+            bodies,
+            Vec::new(),
+            joints,
+            loads,
+            gravity,
+            rho_inf,
+            tolerance,
+            max_iterations,
+        )
     }
 
     /// [`System::new`] with cables (their dof after the bodies').
     #[allow(clippy::too_many_arguments)]
-    pub fn with_cables(bodies: Vec<RigidBody>, cables: Vec<Cable>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
-        System::with_meshes(bodies, cables, Vec::new(), joints, loads, gravity, rho_inf, tolerance, max_iterations)
+    pub fn with_cables(
+        bodies: Vec<RigidBody>,
+        cables: Vec<Cable>,
+        joints: Vec<Joint>,
+        loads: Vec<Box<dyn Load>>,
+        gravity: f64,
+        rho_inf: f64,
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> System {
+        System::with_meshes(
+            bodies,
+            cables,
+            Vec::new(),
+            joints,
+            loads,
+            gravity,
+            rho_inf,
+            tolerance,
+            max_iterations,
+        )
     }
 
     /// [`System::new`] with cables and beams (their dof after the bodies', cables first).
     #[allow(clippy::too_many_arguments)]
-    pub fn with_meshes(bodies: Vec<RigidBody>, cables: Vec<Cable>, beams: Vec<Beam>, joints: Vec<Joint>, loads: Vec<Box<dyn Load>>, gravity: f64, rho_inf: f64, tolerance: f64, max_iterations: usize) -> System {
+    pub fn with_meshes(
+        bodies: Vec<RigidBody>,
+        cables: Vec<Cable>,
+        beams: Vec<Beam>,
+        joints: Vec<Joint>,
+        loads: Vec<Box<dyn Load>>,
+        gravity: f64,
+        rho_inf: f64,
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> System {
         let layout = Layout::new(&bodies, &cables, &beams);
         let n = layout.n;
         let mut all: Vec<Box<dyn Load>> = Vec::with_capacity(loads.len() + bodies.len());
         for (i, b) in bodies.iter().enumerate() {
             if b.linear_damping.is_some() || b.linear_stiffness.is_some() {
-                all.push(Box::new(BodySpring { body: i, damping: b.linear_damping, stiffness: b.linear_stiffness }));
+                all.push(Box::new(BodySpring {
+                    body: i,
+                    damping: b.linear_damping,
+                    stiffness: b.linear_stiffness,
+                }));
             }
         }
         all.extend(loads);
@@ -229,7 +279,14 @@ impl System {
     }
 
     fn view(&self) -> View<'_> {
-        View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics }
+        View {
+            bodies: &self.bodies,
+            cables: &self.cables,
+            beams: &self.beams,
+            layout: &self.layout,
+            gravity: self.gravity,
+            statics: self.statics,
+        }
     }
 
     fn compute_joint_dofs(&self) -> Vec<(SideDofs, SideDofs, usize)> {
@@ -262,7 +319,9 @@ impl System {
 
     /// The first load of type `T` (e.g. the hydrodynamics), if any.
     pub fn load<T: 'static>(&self) -> Option<&T> {
-        self.loads.iter().find_map(|l| l.as_any().downcast_ref::<T>())
+        self.loads
+            .iter()
+            .find_map(|l| l.as_any().downcast_ref::<T>())
     }
 
     /// Lagrange multipliers of joint `j` → the reaction (force, moment about the CG) that the
@@ -315,7 +374,18 @@ impl System {
     /// Largest constraint violation max |Φ| of each joint (name, value) at the current state.
     pub fn joint_violations(&mut self) -> Vec<(String, f64)> {
         self.evaluate_joints();
-        self.joints.iter().zip(&self.joint_dofs).map(|(j, &(_, _, k))| (j.name.clone(), self.rows[k..k + j.rows()].iter().fold(0.0f64, |w, x| w.max(x.value.abs())))).collect()
+        self.joints
+            .iter()
+            .zip(&self.joint_dofs)
+            .map(|(j, &(_, _, k))| {
+                (
+                    j.name.clone(),
+                    self.rows[k..k + j.rows()]
+                        .iter()
+                        .fold(0.0f64, |w, x| w.max(x.value.abs())),
+                )
+            })
+            .collect()
     }
 
     /// Largest constraint violation |Φ| at the current state.
@@ -331,7 +401,9 @@ impl System {
             .filter(|b| !b.fixed)
             .map(|b| {
                 let jw = b.inertia_world();
-                0.5 * b.mass * b.twist.v.norm_squared() + 0.5 * b.twist.w.dot(&(jw * b.twist.w)) + b.mass * self.gravity * b.pose.r.z
+                0.5 * b.mass * b.twist.v.norm_squared()
+                    + 0.5 * b.twist.w.dot(&(jw * b.twist.w))
+                    + b.mass * self.gravity * b.pose.r.z
             })
             .sum()
     }
@@ -346,7 +418,14 @@ impl System {
 
     /// The constraint rows Φ, Φ_q at the current state (into `self.rows`).
     fn evaluate_joints(&mut self) {
-        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View {
+            bodies: &self.bodies,
+            cables: &self.cables,
+            beams: &self.beams,
+            layout: &self.layout,
+            gravity: self.gravity,
+            statics: self.statics,
+        };
         for (j, &(_, _, k)) in self.joints.iter().zip(&self.joint_dofs) {
             j.evaluate(&view, &mut self.rows[k..k + j.rows()]);
         }
@@ -356,13 +435,22 @@ impl System {
     fn evaluate_forces(&mut self, t: f64) -> Result<(), SolverError> {
         self.q_vec.iter_mut().for_each(|x| *x = 0.0);
         for (i, b) in self.bodies.iter().enumerate() {
-            let Some(o) = self.layout.body(i) else { continue };
+            let Some(o) = self.layout.body(i) else {
+                continue;
+            };
             b.own_forces(self.gravity, &mut self.q_vec[o..o + 6]);
         }
         for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
             c.own_forces(self.gravity, &mut self.q_vec[o..o + c.n_dof()]);
         }
-        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View {
+            bodies: &self.bodies,
+            cables: &self.cables,
+            beams: &self.beams,
+            layout: &self.layout,
+            gravity: self.gravity,
+            statics: self.statics,
+        };
         for l in self.loads.iter_mut() {
             l.evaluate(&view, t, &mut self.q_vec)?;
         }
@@ -374,7 +462,9 @@ impl System {
     fn set_pattern(&mut self) -> Result<(), SolverError> {
         let n = self.layout.n;
         for j in &self.joints {
-            if (j.a.is_point_only() || j.b.is_point_only()) && j.kind != super::joint::JointType::Spherical {
+            if (j.a.is_point_only() || j.b.is_point_only())
+                && j.kind != super::joint::JointType::Spherical
+            {
                 return Err(SolverError::Input(format!("joint {:?}: a cable node has no orientation and takes only a spherical joint (a pin), not {:?}", j.name, j.kind)));
             }
         }
@@ -383,7 +473,12 @@ impl System {
                 if let Attachment::BeamNode { beam, node } = side {
                     match self.beams.get(*beam) {
                         Some(b) if *node < b.n_nodes() => {}
-                        _ => return Err(SolverError::Input(format!("joint {:?}: beam {beam} node {node} does not exist", j.name))),
+                        _ => {
+                            return Err(SolverError::Input(format!(
+                                "joint {:?}: beam {beam} node {node} does not exist",
+                                j.name
+                            )))
+                        }
                     }
                 }
             }
@@ -424,7 +519,15 @@ impl System {
     fn assemble(&mut self, cc: f64, kk: f64) {
         let mut lin = std::mem::take(&mut self.lin);
         lin.begin(self.layout.n + self.m);
-        self.assemble_into(Krm { k: kk, r: cc, m: 1.0 }, true, &mut lin);
+        self.assemble_into(
+            Krm {
+                k: kk,
+                r: cc,
+                m: 1.0,
+            },
+            true,
+            &mut lin,
+        );
         self.lin = lin;
     }
 
@@ -435,14 +538,21 @@ impl System {
         let n = self.layout.n;
         let view = self.view();
         for (i, b) in self.bodies.iter().enumerate() {
-            let Some(o) = self.layout.body(i) else { continue };
+            let Some(o) = self.layout.body(i) else {
+                continue;
+            };
             b.add_mass(o, f.m, sink);
             b.add_own_tangent(o, f, sink);
         }
         // the beams' element tangents (the costliest part: exact material part, geometric part
         // by differences) computed on every core when there are many; written in the same order
-        let parallel = (f.k != 0.0 || f.r != 0.0) && self.beams.iter().map(|b| b.elements.len()).sum::<usize>() >= PARALLEL_ELEMENTS;
-        let tangents = if parallel { Some(beam_tangents(&self.beams)) } else { None };
+        let parallel = (f.k != 0.0 || f.r != 0.0)
+            && self.beams.iter().map(|b| b.elements.len()).sum::<usize>() >= PARALLEL_ELEMENTS;
+        let tangents = if parallel {
+            Some(beam_tangents(&self.beams))
+        } else {
+            None
+        };
         for (i, (o, c)) in meshes(&self.layout, &self.cables, &self.beams).enumerate() {
             c.add_mass(o, f.m, sink);
             match (&tangents, i.checked_sub(self.cables.len())) {
@@ -487,8 +597,12 @@ impl System {
     fn add_pin_stiffness(&self, j: &Joint, k: usize, kk: f64, sink: &mut dyn Sink) {
         let lam = nalgebra::Vector3::new(self.lambda[k], self.lambda[k + 1], self.lambda[k + 2]);
         for (att, sign) in [(&j.a, -1.0), (&j.b, 1.0)] {
-            let super::joint::Attachment::Body { body, s } = att else { continue };
-            let Some(o) = self.layout.body(*body) else { continue };
+            let super::joint::Attachment::Body { body, s } = att else {
+                continue;
+            };
+            let Some(o) = self.layout.body(*body) else {
+                continue;
+            };
             let l = self.bodies[*body].pose.q * s;
             let ld = l.dot(&lam);
             let mut block = [0.0; 9];
@@ -509,14 +623,23 @@ impl System {
         self.rhs[..n].copy_from_slice(&self.q_vec[..n]);
         // − M a (owners' masses, then the loads' mass blocks: A∞)
         for (i, b) in self.bodies.iter().enumerate() {
-            let Some(o) = self.layout.body(i) else { continue };
+            let Some(o) = self.layout.body(i) else {
+                continue;
+            };
             b.subtract_mass_times(&self.a[o..o + 6], &mut self.rhs[o..o + 6]);
         }
         for (o, c) in meshes(&self.layout, &self.cables, &self.beams) {
             let k = c.n_dof();
             c.subtract_mass_times(&self.a[o..o + k], &mut self.rhs[o..o + k]);
         }
-        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View {
+            bodies: &self.bodies,
+            cables: &self.cables,
+            beams: &self.beams,
+            layout: &self.layout,
+            gravity: self.gravity,
+            statics: self.statics,
+        };
         for l in &self.loads {
             l.subtract_inertia(&view, &self.a, &mut self.rhs[..n]);
         }
@@ -580,7 +703,11 @@ impl System {
         self.abar.copy_from_slice(&self.a);
         self.prev_count = 0;
         self.reduced = None;
-        if self.joint_coordinates && n + self.m <= DENSE_MAX && self.cables.is_empty() && self.beams.is_empty() {
+        if self.joint_coordinates
+            && n + self.m <= DENSE_MAX
+            && self.cables.is_empty()
+            && self.beams.is_empty()
+        {
             // only where it is measured to win: small rigid systems (the sphere, RM3)
             self.fill_jacobian();
             let mut rotational = vec![false; n];
@@ -641,10 +768,23 @@ impl System {
                 x[n + k + r] = -rate;
             }
         }
-        let omega = self.bodies.iter().filter_map(|b| b.prescribed).map(|p| 2.0 * std::f64::consts::PI / p.period).fold(0.0, f64::max);
+        let omega = self
+            .bodies
+            .iter()
+            .filter_map(|b| b.prescribed)
+            .map(|p| 2.0 * std::f64::consts::PI / p.period)
+            .fold(0.0, f64::max);
         let mut lin = std::mem::take(&mut self.lin);
         lin.begin(n + self.m);
-        self.assemble_into(Krm { k: 1.0, r: 0.0, m: omega * omega }, true, &mut lin);
+        self.assemble_into(
+            Krm {
+                k: 1.0,
+                r: 0.0,
+                m: omega * omega,
+            },
+            true,
+            &mut lin,
+        );
         self.lin = lin;
         self.lin.solve(x)?;
         for (i, b) in self.bodies.iter_mut().enumerate() {
@@ -709,9 +849,44 @@ impl System {
     pub fn linearization(&mut self) -> Result<Linearization, SolverError> {
         self.evaluate(self.t)?;
         let n = self.layout.n;
-        let mut out = Linearization { n, m: self.m, k: vec![0.0; n * n], r: vec![0.0; n * n], mass: vec![0.0; n * n], jacobian: vec![0.0; self.m * n] };
-        for (f, dst) in [(Krm { k: 1.0, r: 0.0, m: 0.0 }, 0), (Krm { k: 0.0, r: 1.0, m: 0.0 }, 1), (Krm { k: 0.0, r: 0.0, m: 1.0 }, 2)] {
-            let mut sink = DenseSink { n, values: vec![0.0; n * n] };
+        let mut out = Linearization {
+            n,
+            m: self.m,
+            k: vec![0.0; n * n],
+            r: vec![0.0; n * n],
+            mass: vec![0.0; n * n],
+            jacobian: vec![0.0; self.m * n],
+        };
+        for (f, dst) in [
+            (
+                Krm {
+                    k: 1.0,
+                    r: 0.0,
+                    m: 0.0,
+                },
+                0,
+            ),
+            (
+                Krm {
+                    k: 0.0,
+                    r: 1.0,
+                    m: 0.0,
+                },
+                1,
+            ),
+            (
+                Krm {
+                    k: 0.0,
+                    r: 0.0,
+                    m: 1.0,
+                },
+                2,
+            ),
+        ] {
+            let mut sink = DenseSink {
+                n,
+                values: vec![0.0; n * n],
+            };
             self.assemble_into(f, false, &mut sink);
             match dst {
                 0 => out.k = sink.values,
@@ -733,7 +908,14 @@ impl System {
     /// them to t + h.
     pub fn commit_hydro(&mut self, h: f64) -> Result<(), SolverError> {
         let clock = std::time::Instant::now();
-        let view = View { bodies: &self.bodies, cables: &self.cables, beams: &self.beams, layout: &self.layout, gravity: self.gravity, statics: self.statics };
+        let view = View {
+            bodies: &self.bodies,
+            cables: &self.cables,
+            beams: &self.beams,
+            layout: &self.layout,
+            gravity: self.gravity,
+            statics: self.statics,
+        };
         for l in self.loads.iter_mut() {
             l.commit(&view, self.t, h)?;
         }
@@ -789,7 +971,14 @@ impl System {
                 self.a.copy_from_slice(&a_n);
             }
         }
-        let lambda_n = if self.layout.n + self.m > DENSE_MAX || !self.cables.is_empty() || !self.beams.is_empty() { Some(self.lambda.clone()) } else { None };
+        let lambda_n = if self.layout.n + self.m > DENSE_MAX
+            || !self.cables.is_empty()
+            || !self.beams.is_empty()
+        {
+            Some(self.lambda.clone())
+        } else {
+            None
+        };
         let a_start = lambda_n.as_ref().map(|_| self.a.clone());
         let result = match result {
             Ok(true) => Ok(()),
@@ -798,7 +987,8 @@ impl System {
                 // factors at every iterate (a fast-turning rotor of beams at a large step)
                 Err(_) if lambda_n.is_some() => {
                     self.a.copy_from_slice(a_start.as_ref().expect("saved"));
-                    self.lambda.copy_from_slice(lambda_n.as_ref().expect("saved"));
+                    self.lambda
+                        .copy_from_slice(lambda_n.as_ref().expect("saved"));
                     self.fresh_only = true;
                     self.profile.retries += 1;
                     let r = self.newton(h, t1, &a_n, &abar_n, &mut abar1, &mut x, &mut report);
@@ -836,7 +1026,8 @@ impl System {
     fn trial_state(&mut self, h: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64]) {
         let s = self.scheme;
         for i in 0..self.layout.n {
-            abar1[i] = ((1.0 - s.alpha_f) * self.a[i] + s.alpha_f * a_n[i] - s.alpha_m * abar_n[i]) / (1.0 - s.alpha_m);
+            abar1[i] = ((1.0 - s.alpha_f) * self.a[i] + s.alpha_f * a_n[i] - s.alpha_m * abar_n[i])
+                / (1.0 - s.alpha_m);
         }
         for i in 0..self.layout.n {
             let v0 = self.v_n[i];
@@ -844,7 +1035,9 @@ impl System {
             self.dq[i] = h * v0 + h * h * ((0.5 - s.beta) * abar_n[i] + s.beta * abar1[i]);
         }
         for (i, b) in self.bodies.iter_mut().enumerate() {
-            let Some(o) = self.layout.body(i) else { continue };
+            let Some(o) = self.layout.body(i) else {
+                continue;
+            };
             b.set_trial(&self.dq[o..o + 6], &self.v1[o..o + 6]);
         }
         for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
@@ -857,8 +1050,19 @@ impl System {
     /// reuse and convergence test as [`System::newton`], on S Δs̈ = Nᵀ r with a = N s̈; the
     /// multipliers follow at convergence. Ok(false) when not converged in `max_iterations`.
     #[allow(clippy::too_many_arguments)]
-    fn newton_reduced(&mut self, h: f64, t1: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64], x: &mut [f64], report: &mut StepReport) -> Result<bool, SolverError> {
-        let Some(mut red) = self.reduced.take() else { return Ok(false) };
+    fn newton_reduced(
+        &mut self,
+        h: f64,
+        t1: f64,
+        a_n: &[f64],
+        abar_n: &[f64],
+        abar1: &mut [f64],
+        x: &mut [f64],
+        report: &mut StepReport,
+    ) -> Result<bool, SolverError> {
+        let Some(mut red) = self.reduced.take() else {
+            return Ok(false);
+        };
         let s = self.scheme;
         let ca = s.c_a();
         let n = self.layout.n;
@@ -878,7 +1082,15 @@ impl System {
             let fresh = it != 1;
             if fresh {
                 red.begin();
-                self.assemble_into(Krm { k: kk, r: cc, m: 1.0 }, false, &mut red);
+                self.assemble_into(
+                    Krm {
+                        k: kk,
+                        r: cc,
+                        m: 1.0,
+                    },
+                    false,
+                    &mut red,
+                );
             }
             if let Err(e) = red.solve(&self.rhs[..n], &mut x[..n], fresh) {
                 out = Err(e);
@@ -900,7 +1112,9 @@ impl System {
                     break;
                 }
                 self.fill_jacobian();
-                out = red.multipliers(&self.jac, &self.rhs[..n], &x[..n], &mut self.lambda).map(|_| true);
+                out = red
+                    .multipliers(&self.jac, &self.rhs[..n], &x[..n], &mut self.lambda)
+                    .map(|_| true);
                 break;
             }
         }
@@ -916,7 +1130,16 @@ impl System {
     /// (sparse) ones keep factors across steps of the same size while the updates contract by
     /// [`STALE_CONTRACTION`] or better, for at most [`STALE_ITERATES`] iterates of a step.
     #[allow(clippy::too_many_arguments)]
-    fn newton(&mut self, h: f64, t1: f64, a_n: &[f64], abar_n: &[f64], abar1: &mut [f64], x: &mut [f64], report: &mut StepReport) -> Result<(), SolverError> {
+    fn newton(
+        &mut self,
+        h: f64,
+        t1: f64,
+        a_n: &[f64],
+        abar_n: &[f64],
+        abar1: &mut [f64],
+        x: &mut [f64],
+        report: &mut StepReport,
+    ) -> Result<(), SolverError> {
         let s = self.scheme;
         let ca = s.c_a();
         let n = self.layout.n;
@@ -944,11 +1167,21 @@ impl System {
             // matrix that of an earlier state — the factorization, not the residual, is what a
             // step of hundreds of element dof costs): fresh factors when an update is more
             // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
-            let reuse = if self.fresh_only { false } else if sparse { self.factored_h == h && !slow && it < STALE_ITERATES } else { it == 1 };
+            let reuse = if self.fresh_only {
+                false
+            } else if sparse {
+                self.factored_h == h && !slow && it < STALE_ITERATES
+            } else {
+                it == 1
+            };
             // a turning group (a rotor) has turned by ΔR since the factorization: its blocks of the
             // kept matrix are those of now turned back, H_now ≈ T H_kept Tᵀ (T = ΔR on each of its
             // 3-vectors), so x = T H_kept⁻¹ Tᵀ r
-            let turn = if reuse { self.turning_since_factorization() } else { None };
+            let turn = if reuse {
+                self.turning_since_factorization()
+            } else {
+                None
+            };
             if let Some(dr) = &turn {
                 self.turn_blocks(x, &dr.inverse());
             }
@@ -983,7 +1216,11 @@ impl System {
             if sparse {
                 if it > 0 {
                     let theta = da / last_da;
-                    self.eta = if theta < 1.0 { theta / (1.0 - theta) } else { f64::INFINITY };
+                    self.eta = if theta < 1.0 {
+                        theta / (1.0 - theta)
+                    } else {
+                        f64::INFINITY
+                    };
                 } else if self.eta.is_finite() {
                     // the last step's estimate, made more cautious (Hairer & Wanner: η₀ =
                     // max(η_old, ε)^0.8)
@@ -1002,11 +1239,18 @@ impl System {
             // updates of a linearly converging iteration; Hairer & Wanner, Solving ODEs II,
             // IV.8), is — one update a step where the modified Newton contracts well
             let error = da * kk;
-            if phi <= self.tolerance && (error <= self.tolerance || (sparse && self.eta * error <= self.tolerance)) {
+            if phi <= self.tolerance
+                && (error <= self.tolerance || (sparse && self.eta * error <= self.tolerance))
+            {
                 return Ok(());
             }
             if it + 1 == self.max_iterations {
-                return Err(SolverError::NotConverged { t: t1, update: da * kk, violation: phi, iterations: it + 1 });
+                return Err(SolverError::NotConverged {
+                    t: t1,
+                    update: da * kk,
+                    violation: phi,
+                    iterations: it + 1,
+                });
             }
         }
         Ok(())
@@ -1028,7 +1272,11 @@ impl System {
     /// then turns their blocks of the kept factors with them (the Newton matrix of a rigidly
     /// turned part is the kept one turned, T H Tᵀ), so kept factors survive a turning rotor.
     pub fn set_turning_group(&mut self, body: usize, beams: Vec<usize>) {
-        self.turning = Some(Turning { body, beams, at_factorization: self.bodies[body].pose.q });
+        self.turning = Some(Turning {
+            body,
+            beams,
+            at_factorization: self.bodies[body].pose.q,
+        });
     }
 
     /// ΔR = R_now R_factorizationᵀ of the turning group, when it has turned (by more than 1e-9
@@ -1067,8 +1315,15 @@ pub const PARALLEL_ELEMENTS: usize = 16;
 /// Every beam's element tangents ([`Beam::element_tangent`]), the elements shared out over the
 /// available cores (scoped threads); the same values as one by one.
 fn beam_tangents(beams: &[Beam]) -> Vec<Vec<([f64; 144], [f64; 144])>> {
-    let jobs: Vec<(usize, usize)> = beams.iter().enumerate().flat_map(|(b, beam)| (0..beam.elements.len()).map(move |k| (b, k))).collect();
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).clamp(1, 8);
+    let jobs: Vec<(usize, usize)> = beams
+        .iter()
+        .enumerate()
+        .flat_map(|(b, beam)| (0..beam.elements.len()).map(move |k| (b, k)))
+        .collect();
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .clamp(1, 8);
     let mut flat = vec![([0.0; 144], [0.0; 144]); jobs.len()];
     let chunk = jobs.len().div_ceil(threads);
     std::thread::scope(|s| {
@@ -1081,16 +1336,43 @@ fn beam_tangents(beams: &[Beam]) -> Vec<Vec<([f64; 144], [f64; 144])>> {
         }
     });
     let mut it = flat.into_iter();
-    beams.iter().map(|b| it.by_ref().take(b.elements.len()).collect()).collect()
+    beams
+        .iter()
+        .map(|b| it.by_ref().take(b.elements.len()).collect())
+        .collect()
 }
 
-pub(crate) fn meshes<'a>(layout: &'a Layout, cables: &'a [Cable], beams: &'a [Beam]) -> impl Iterator<Item = (usize, &'a dyn DofOwner)> + 'a {
-    let c = cables.iter().enumerate().map(move |(i, c)| (layout.cable(i), c as &dyn DofOwner));
-    c.chain(beams.iter().enumerate().map(move |(i, b)| (layout.beam(i), b as &dyn DofOwner)))
+pub(crate) fn meshes<'a>(
+    layout: &'a Layout,
+    cables: &'a [Cable],
+    beams: &'a [Beam],
+) -> impl Iterator<Item = (usize, &'a dyn DofOwner)> + 'a {
+    let c = cables
+        .iter()
+        .enumerate()
+        .map(move |(i, c)| (layout.cable(i), c as &dyn DofOwner));
+    c.chain(
+        beams
+            .iter()
+            .enumerate()
+            .map(move |(i, b)| (layout.beam(i), b as &dyn DofOwner)),
+    )
 }
 
 /// [`meshes`], mutable.
-pub(crate) fn meshes_mut<'a>(layout: &'a Layout, cables: &'a mut [Cable], beams: &'a mut [Beam]) -> impl Iterator<Item = (usize, &'a mut dyn DofOwner)> + 'a {
-    let c = cables.iter_mut().enumerate().map(move |(i, c)| (layout.cable(i), c as &mut dyn DofOwner));
-    c.chain(beams.iter_mut().enumerate().map(move |(i, b)| (layout.beam(i), b as &mut dyn DofOwner)))
+pub(crate) fn meshes_mut<'a>(
+    layout: &'a Layout,
+    cables: &'a mut [Cable],
+    beams: &'a mut [Beam],
+) -> impl Iterator<Item = (usize, &'a mut dyn DofOwner)> + 'a {
+    let c = cables
+        .iter_mut()
+        .enumerate()
+        .map(move |(i, c)| (layout.cable(i), c as &mut dyn DofOwner));
+    c.chain(
+        beams
+            .iter_mut()
+            .enumerate()
+            .map(move |(i, b)| (layout.beam(i), b as &mut dyn DofOwner)),
+    )
 }

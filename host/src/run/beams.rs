@@ -6,31 +6,61 @@ use crate::case::beams::BeamSpec;
 use crate::case::{LoadedCase, GROUND};
 use crate::fea::{Beam, BeamLoads, BeamSection, MorisonCoefficients, Water};
 use crate::mbd::{Attachment, Joint, JointType, Load, RigidBody};
-use std::sync::Arc;
 use nalgebra::Vector3;
+use std::sync::Arc;
 
 /// The beams of the case, their end welds (base before top, beam after beam) and per beam the
 /// index of each end's weld in that list.
-pub fn build_beams(case: &LoadedCase, bodies: &[RigidBody], first_beam: usize) -> (Vec<Beam>, Vec<Joint>, Vec<[Option<usize>; 2]>) {
+pub fn build_beams(
+    case: &LoadedCase,
+    bodies: &[RigidBody],
+    first_beam: usize,
+) -> (Vec<Beam>, Vec<Joint>, Vec<[Option<usize>; 2]>) {
     let mut beams = Vec::new();
     let mut joints = Vec::new();
     let mut welds = Vec::new();
     for (k, b) in case.case.beams.iter().enumerate() {
         let (axis, up) = b.axis_and_up();
         let (start, end) = (Vector3::from(b.start), Vector3::from(b.end));
-        let beam = Beam::straight(b.name.clone(), start, end, Vector3::from(up), b.n_elements, |s| section(b, s));
+        let beam = Beam::straight(
+            b.name.clone(),
+            start,
+            end,
+            Vector3::from(up),
+            b.n_elements,
+            |s| section(b, s),
+        );
         let last = beam.n_nodes() - 1;
         let mut ends = [None, None];
-        for (end_index, (key, spec, node, p)) in [("base", &b.base, 0, start), ("top", &b.top, last, end)].into_iter().enumerate() {
+        for (end_index, (key, spec, node, p)) in
+            [("base", &b.base, 0, start), ("top", &b.top, last, end)]
+                .into_iter()
+                .enumerate()
+        {
             let Some(e) = spec else { continue };
             ends[end_index] = Some(joints.len());
             let other = if e.body == GROUND {
                 Attachment::Ground(p)
             } else {
-                let i = bodies.iter().position(|x| x.name == e.body).expect("validated body name");
-                Attachment::Body { body: i, s: p - bodies[i].equilibrium }
+                let i = bodies
+                    .iter()
+                    .position(|x| x.name == e.body)
+                    .expect("validated body name");
+                Attachment::Body {
+                    body: i,
+                    s: p - bodies[i].equilibrium,
+                }
             };
-            joints.push(Joint::between(format!("{}.{key}", b.name), JointType::Fixed, Attachment::BeamNode { beam: first_beam + k, node }, other, Vector3::from(axis)));
+            joints.push(Joint::between(
+                format!("{}.{key}", b.name),
+                JointType::Fixed,
+                Attachment::BeamNode {
+                    beam: first_beam + k,
+                    node,
+                },
+                other,
+                Vector3::from(axis),
+            ));
         }
         beams.push(beam);
         welds.push(ends);
@@ -61,10 +91,22 @@ pub fn beam_loads(case: &LoadedCase, beams: &[Beam], water: &Arc<Water>) -> Vec<
     let mut out: Vec<Box<dyn Load>> = Vec::new();
     for (k, (b, beam)) in case.case.beams.iter().zip(beams).enumerate() {
         let n = beam.elements.len();
-        let diameters: Option<Vec<f64>> = (0..n).map(|e| b.station_at((e as f64 + 0.5) / n as f64).diameter).collect();
+        let diameters: Option<Vec<f64>> = (0..n)
+            .map(|e| b.station_at((e as f64 + 0.5) / n as f64).diameter)
+            .collect();
         if let Some(diameters) = diameters {
-            let morison = MorisonCoefficients { cdn: b.cdn, cdt: b.cdt, can: b.can, cat: b.cat };
-            out.push(Box::new(BeamLoads::new(k, water.clone(), diameters, morison)));
+            let morison = MorisonCoefficients {
+                cdn: b.cdn,
+                cdt: b.cdt,
+                can: b.can,
+                cat: b.cat,
+            };
+            out.push(Box::new(BeamLoads::new(
+                k,
+                water.clone(),
+                diameters,
+                morison,
+            )));
         }
     }
     out

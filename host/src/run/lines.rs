@@ -9,7 +9,9 @@
 
 use crate::case::{LineEnd, LoadedCase, GROUND};
 use crate::fea::catenary::Catenary;
-use crate::fea::{Cable, CableSection, LineLoads, MorisonCoefficients, Seabed, StrainMeasure, Water};
+use crate::fea::{
+    Cable, CableSection, LineLoads, MorisonCoefficients, Seabed, StrainMeasure, Water,
+};
 use crate::mbd::{Attachment, Joint, JointType, Load, RigidBody};
 use nalgebra::Vector3;
 use std::sync::Arc;
@@ -78,7 +80,9 @@ pub fn reshape_lines(system: &mut crate::mbd::System, placements: &[Placement]) 
                 }
             }
         }
-        let (Some(pa), Some(pb)) = (ends[0], ends[1]) else { continue };
+        let (Some(pa), Some(pb)) = (ends[0], ends[1]) else {
+            continue;
+        };
         let c = &mut system.cables[k];
         let place = initial_shape(pa, pb, c.arcs[n], pl.weight, c.section.ea, pl.on_seabed);
         c.place(place);
@@ -99,20 +103,34 @@ fn end_attachment(end: &LineEnd, bodies: &[RigidBody]) -> (Attachment, Vector3<f
     if end.body == GROUND {
         return (Attachment::Ground(p), p);
     }
-    let i = bodies.iter().position(|b| b.name == end.body).expect("validated body name");
+    let i = bodies
+        .iter()
+        .position(|b| b.name == end.body)
+        .expect("validated body name");
     let s = p - bodies[i].equilibrium;
     (Attachment::Body { body: i, s }, bodies[i].pose.point(&s))
 }
 
 /// The initial node placement: (position, slope) at unstretched arc length s from end A.
-fn initial_shape(pa: Vector3<f64>, pb: Vector3<f64>, length: f64, w: f64, ea: f64, on_seabed: bool) -> Box<dyn Fn(f64) -> ([f64; 3], [f64; 3])> {
+fn initial_shape(
+    pa: Vector3<f64>,
+    pb: Vector3<f64>,
+    length: f64,
+    w: f64,
+    ea: f64,
+    on_seabed: bool,
+) -> Box<dyn Fn(f64) -> ([f64; 3], [f64; 3])> {
     let d = pb - pa;
     let horizontal = Vector3::new(d.x, d.y, 0.0);
     let x = horizontal.norm();
     if x > 1e-6 && w > 0.0 {
         let eh = horizontal / x;
         // the catenary from the lower end (the anchor when end A is lower)
-        let (low, sign, z) = if d.z >= 0.0 { (pa, 1.0, d.z) } else { (pb, -1.0, -d.z) };
+        let (low, sign, z) = if d.z >= 0.0 {
+            (pa, 1.0, d.z)
+        } else {
+            (pb, -1.0, -d.z)
+        };
         let seabed = on_seabed && d.z >= 0.0;
         if let Ok(c) = Catenary::solve(x, z, length, w, ea, seabed) {
             let eh = eh * sign;
@@ -135,19 +153,38 @@ fn initial_shape(pa: Vector3<f64>, pb: Vector3<f64>, length: f64, w: f64, ea: f6
 /// Builds the cables, pins and loads of the case's `[[lines]]` (module docs). Errors name the
 /// line, the key and the case file: an anchor not on the seabed, an end below it, lines with an
 /// anchor in infinite water, a line too short for its ends.
-pub fn build_lines(case: &LoadedCase, bodies: &[RigidBody], env: &LineEnvironment) -> Result<BuiltLines, String> {
+pub fn build_lines(
+    case: &LoadedCase,
+    bodies: &[RigidBody],
+    env: &LineEnvironment,
+) -> Result<BuiltLines, String> {
     let c = &case.case;
     let mut out = BuiltLines::default();
     for (k, l) in c.lines.iter().enumerate() {
         let sec = format!("[[lines]] #{} ({})", k + 1, l.name);
-        let t = c.line_types.iter().find(|t| t.name == l.line_type).expect("validated line type");
+        let t = c
+            .line_types
+            .iter()
+            .find(|t| t.name == l.line_type)
+            .expect("validated line type");
         let n = l.n_elements;
-        let damping = if t.damping < 0.0 { -t.damping * (l.length / n as f64) * (t.ea * t.mass_per_length).sqrt() } else { t.damping };
+        let damping = if t.damping < 0.0 {
+            -t.damping * (l.length / n as f64) * (t.ea * t.mass_per_length).sqrt()
+        } else {
+            t.damping
+        };
         let strain = match t.strain {
             crate::case::mooring::StrainName::Engineering => StrainMeasure::Engineering,
             crate::case::mooring::StrainName::Green => StrainMeasure::Green,
         };
-        let section = CableSection { mass_per_length: t.mass_per_length, diameter: t.diameter, ea: t.ea, ei: t.ei, damping, strain };
+        let section = CableSection {
+            mass_per_length: t.mass_per_length,
+            diameter: t.diameter,
+            ea: t.ea,
+            ei: t.ei,
+            damping,
+            strain,
+        };
         let (att_a, pa) = end_attachment(&l.end_a, bodies);
         let (att_b, pb) = end_attachment(&l.end_b, bodies);
         let grounded = [(&l.end_a, "end_a", pa), (&l.end_b, "end_b", pb)];
@@ -192,19 +229,32 @@ pub fn build_lines(case: &LoadedCase, bodies: &[RigidBody], env: &LineEnvironmen
                 ),
             ));
         }
-        let w = (t.mass_per_length - env.rho * std::f64::consts::PI * t.diameter * t.diameter / 4.0) * env.gravity;
-        let on_seabed = env.depth.is_some_and(|h| l.end_a.body == GROUND && (pa.z + h).abs() <= 1e-6 * h.max(1.0));
+        let w = (t.mass_per_length
+            - env.rho * std::f64::consts::PI * t.diameter * t.diameter / 4.0)
+            * env.gravity;
+        let on_seabed = env
+            .depth
+            .is_some_and(|h| l.end_a.body == GROUND && (pa.z + h).abs() <= 1e-6 * h.max(1.0));
         let place = initial_shape(pa, pb, l.length, w, t.ea, on_seabed);
         let mut cable = if l.clump_weights.is_empty() {
             Cable::new(l.name.clone(), section, n, l.length, place)
         } else {
             let breaks: Vec<f64> = l.clump_weights.iter().map(|c| c.at).collect();
-            Cable::with_nodes(l.name.clone(), section, &node_arcs(l.length, &breaks, n), place)
+            Cable::with_nodes(
+                l.name.clone(),
+                section,
+                &node_arcs(l.length, &breaks, n),
+                place,
+            )
         };
         // the clump nodes: node j of the mesh sits at each `at` (node_arcs puts one there)
         let mut clump_volumes = Vec::new();
         for cw in &l.clump_weights {
-            let node = cable.arcs.iter().position(|&s| s == cw.at).expect("a node at each clump");
+            let node = cable
+                .arcs
+                .iter()
+                .position(|&s| s == cw.at)
+                .expect("a node at each clump");
             if cw.mass > 0.0 {
                 cable.point_masses.push((node, cw.mass));
             }
@@ -213,16 +263,48 @@ pub fn build_lines(case: &LoadedCase, bodies: &[RigidBody], env: &LineEnvironmen
             }
         }
         let cable_index = out.cables.len();
-        out.joints.push(Joint::between(format!("{}.end_a", l.name), JointType::Spherical, Attachment::CableNode { cable: cable_index, node: 0 }, att_a, Vector3::z()));
-        out.joints.push(Joint::between(format!("{}.end_b", l.name), JointType::Spherical, Attachment::CableNode { cable: cable_index, node: n }, att_b, Vector3::z()));
-        let seabed = env.depth.map(|h| Seabed { depth: h, stiffness: env.seabed.stiffness, damping: env.seabed.damping, friction: env.seabed.friction, friction_velocity: env.seabed.friction_velocity });
-        let morison = MorisonCoefficients { cdn: t.cdn, cdt: t.cdt, can: t.can, cat: t.cat };
+        out.joints.push(Joint::between(
+            format!("{}.end_a", l.name),
+            JointType::Spherical,
+            Attachment::CableNode {
+                cable: cable_index,
+                node: 0,
+            },
+            att_a,
+            Vector3::z(),
+        ));
+        out.joints.push(Joint::between(
+            format!("{}.end_b", l.name),
+            JointType::Spherical,
+            Attachment::CableNode {
+                cable: cable_index,
+                node: n,
+            },
+            att_b,
+            Vector3::z(),
+        ));
+        let seabed = env.depth.map(|h| Seabed {
+            depth: h,
+            stiffness: env.seabed.stiffness,
+            damping: env.seabed.damping,
+            friction: env.seabed.friction,
+            friction_velocity: env.seabed.friction_velocity,
+        });
+        let morison = MorisonCoefficients {
+            cdn: t.cdn,
+            cdt: t.cdt,
+            can: t.can,
+            cat: t.cat,
+        };
         let mut loads = LineLoads::new(cable_index, env.water.clone(), seabed, morison);
         loads.point_volumes = clump_volumes;
         out.loads.push(Box::new(loads));
         out.cables.push(cable);
         out.names.push(l.name.clone());
-        out.placements.push(Placement { weight: w, on_seabed });
+        out.placements.push(Placement {
+            weight: w,
+            on_seabed,
+        });
     }
     Ok(out)
 }
@@ -237,14 +319,22 @@ pub fn node_arcs(length: f64, breaks: &[f64], n: usize) -> Vec<f64> {
     ends.extend_from_slice(breaks);
     ends.push(length);
     let spans: Vec<f64> = ends.windows(2).map(|w| w[1] - w[0]).collect();
-    let mut counts: Vec<usize> = spans.iter().map(|s| ((n as f64 * s / length).round() as usize).max(1)).collect();
+    let mut counts: Vec<usize> = spans
+        .iter()
+        .map(|s| ((n as f64 * s / length).round() as usize).max(1))
+        .collect();
     let element = |c: &[usize], j: usize| spans[j] / c[j] as f64;
     while counts.iter().sum::<usize>() < n {
-        let j = (0..spans.len()).max_by(|&a, &b| element(&counts, a).total_cmp(&element(&counts, b))).expect("a stretch");
+        let j = (0..spans.len())
+            .max_by(|&a, &b| element(&counts, a).total_cmp(&element(&counts, b)))
+            .expect("a stretch");
         counts[j] += 1;
     }
     while counts.iter().sum::<usize>() > n {
-        let j = (0..spans.len()).filter(|&j| counts[j] > 1).min_by(|&a, &b| element(&counts, a).total_cmp(&element(&counts, b))).expect("n ≥ stretches (validated)");
+        let j = (0..spans.len())
+            .filter(|&j| counts[j] > 1)
+            .min_by(|&a, &b| element(&counts, a).total_cmp(&element(&counts, b)))
+            .expect("n ≥ stretches (validated)");
         counts[j] -= 1;
     }
     let mut arcs = vec![0.0];

@@ -23,17 +23,20 @@
 //! and, as beams, `blade<k>.base_Fx … base_Mz` (the root section loads, x along the blade).
 
 use crate::aero::blade_file::read_blade;
-use crate::aero::{BemOptions, FlexibleRotorAero, RigidRotorAero, Rotor, RotorLoads, StationDamping, Wind, WindHistory};
+use crate::aero::{
+    BemOptions, FlexibleRotorAero, RigidRotorAero, Rotor, RotorLoads, StationDamping, Wind,
+    WindHistory,
+};
 use crate::case::turbine::WindKind;
 use crate::case::{LoadedCase, GROUND};
 use crate::control::generator::HOLD_GAIN;
 use crate::control::{Discon, Generator, GeneratorLaw, Measurements};
-use crate::mbd::owner::{Krm, Pattern, Sink, View};
 use crate::fea::{Beam, BladeStructure};
+use crate::mbd::owner::{Krm, Pattern, Sink, View};
 use crate::mbd::{Attachment, Drive, Joint, JointType, Load, RigidBody, SolverError, System};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-use std::sync::Arc;
 use std::path::Path;
+use std::sync::Arc;
 
 /// The torsional stiffness (N·m/rad) of the spring that holds the shaft at its azimuth in a
 /// static solve ([`TurbineLoad::evaluate`]): a blade's sag torque of 10⁵ N·m turns it 10⁻⁴ rad.
@@ -125,12 +128,35 @@ impl TurbineLoad {
     fn hold(&mut self, view: &View, t: f64) {
         let r = &view.bodies[self.rotor];
         let l = match &self.aero {
-            Aero::Rigid(a) => a.loads(&r.pose.r, &r.pose.q, &r.twist.v, &r.twist.w, &self.wind, t, self.pitch, self.rho, &mut self.phis),
+            Aero::Rigid(a) => a.loads(
+                &r.pose.r,
+                &r.pose.q,
+                &r.twist.v,
+                &r.twist.w,
+                &self.wind,
+                t,
+                self.pitch,
+                self.rho,
+                &mut self.phis,
+            ),
             Aero::Flexible(a) => {
                 for (v, blade) in self.v_held.iter_mut().zip(&a.blades) {
                     v.copy_from_slice(&view.beams[blade.beam].v);
                 }
-                a.loads(&r.pose.r, &r.pose.q, (&r.twist.v, &r.twist.w), view.beams, &self.wind, t, self.pitch, self.pitch_ref, self.rho, &mut self.nodal, &mut self.damping, &mut self.phis)
+                a.loads(
+                    &r.pose.r,
+                    &r.pose.q,
+                    (&r.twist.v, &r.twist.w),
+                    view.beams,
+                    &self.wind,
+                    t,
+                    self.pitch,
+                    self.pitch_ref,
+                    self.rho,
+                    &mut self.nodal,
+                    &mut self.damping,
+                    &mut self.phis,
+                )
             }
         };
         self.held = Some(l);
@@ -178,7 +204,10 @@ impl Load for TurbineLoad {
             // azimuth by a torsional spring, τ = −k_s φ n, φ the rotor's turn about the shaft
             // relative to the nacelle (a parking brake: the flexible blades' sag leaves a
             // small torque)
-            let qn = self.nacelle.map(|i| view.bodies[i].pose.q).unwrap_or_else(UnitQuaternion::identity);
+            let qn = self
+                .nacelle
+                .map(|i| view.bodies[i].pose.q)
+                .unwrap_or_else(UnitQuaternion::identity);
             let rel = qn.inverse() * view.bodies[self.rotor].pose.q;
             let tau = -STATIC_SHAFT_STIFFNESS * rel.scaled_axis().dot(&self.n0) * (qn * self.n0);
             for (body, sign) in [(Some(self.rotor), 1.0), (self.nacelle, -1.0)] {
@@ -219,7 +248,10 @@ impl Load for TurbineLoad {
                 let (v, v0) = (&view.beams[blade.beam].v, &self.v_held[b]);
                 for sd in &self.damping[b] {
                     let (e, xi) = (sd.element, sd.xi);
-                    let dv = Vector3::from_fn(|c, _| (1.0 - xi) * (v[6 * e + c] - v0[6 * e + c]) + xi * (v[6 * e + 6 + c] - v0[6 * e + 6 + c]));
+                    let dv = Vector3::from_fn(|c, _| {
+                        (1.0 - xi) * (v[6 * e + c] - v0[6 * e + c])
+                            + xi * (v[6 * e + 6 + c] - v0[6 * e + 6 + c])
+                    });
                     let df = sd.d * dv;
                     for (node, share) in [(e, 1.0 - xi), (e + 1, xi)] {
                         for c in 0..3 {
@@ -242,8 +274,11 @@ impl Load for TurbineLoad {
             self.tips.clear();
             for blade in &a.blades {
                 let x = view.beams[blade.beam].x.last().copied().unwrap_or_default();
-                let rigid = hub.pose.r + hub.pose.q * (blade.nodes.last().copied().unwrap_or_default() - hub.equilibrium);
-                let et = hub.pose.q * n.cross(&(blade.axis - self.n0 * blade.axis.dot(&self.n0)).normalize());
+                let rigid = hub.pose.r
+                    + hub.pose.q
+                        * (blade.nodes.last().copied().unwrap_or_default() - hub.equilibrium);
+                let et = hub.pose.q
+                    * n.cross(&(blade.axis - self.n0 * blade.axis.dot(&self.n0)).normalize());
                 let d = x - rigid;
                 self.tips.push(d.dot(&n));
                 self.tips.push(d.dot(&et));
@@ -251,8 +286,15 @@ impl Load for TurbineLoad {
         }
         let r = &view.bodies[self.rotor];
         let e = self.aero.blade1_radial(&r.pose.q);
-        let e = self.nacelle.map(|i| view.bodies[i].pose.q.inverse() * e).unwrap_or(e);
-        self.azimuth = e.dot(&self.n0.cross(&self.up0)).atan2(e.dot(&self.up0)).to_degrees().rem_euclid(360.0);
+        let e = self
+            .nacelle
+            .map(|i| view.bodies[i].pose.q.inverse() * e)
+            .unwrap_or(e);
+        self.azimuth = e
+            .dot(&self.n0.cross(&self.up0))
+            .atan2(e.dot(&self.up0))
+            .to_degrees()
+            .rem_euclid(360.0);
         Ok(())
     }
 
@@ -269,7 +311,15 @@ impl Load for TurbineLoad {
                         let shares = [(sd.element, 1.0 - sd.xi), (sd.element + 1, sd.xi)];
                         for (ni, si) in shares {
                             for (nj, sj) in shares {
-                                sink.add_block(o + 6 * ni, o + 6 * nj, 3, 3, &block, 3, f.r * si * sj);
+                                sink.add_block(
+                                    o + 6 * ni,
+                                    o + 6 * nj,
+                                    3,
+                                    3,
+                                    &block,
+                                    3,
+                                    f.r * si * sj,
+                                );
                             }
                         }
                     }
@@ -277,19 +327,33 @@ impl Load for TurbineLoad {
             }
         }
         // a static solve: the shaft's parking spring ([`TurbineLoad::evaluate`])
-        let k = if view.statics { STATIC_SHAFT_STIFFNESS * f.k } else { 0.0 };
+        let k = if view.statics {
+            STATIC_SHAFT_STIFFNESS * f.k
+        } else {
+            0.0
+        };
         let d = self.generator.damping() * f.r + k;
         if d == 0.0 {
             return;
         }
-        let n = if view.statics { self.nacelle.map(|i| view.bodies[i].pose.q * self.n0).unwrap_or(self.n0) } else { self.axis };
+        let n = if view.statics {
+            self.nacelle
+                .map(|i| view.bodies[i].pose.q * self.n0)
+                .unwrap_or(self.n0)
+        } else {
+            self.axis
+        };
         let nn = n * n.transpose() * d;
         let local: Vec<f64> = (0..9).map(|k| nn[(k / 3, k % 3)]).collect();
         let sides = [(Some(self.rotor), 1.0), (self.nacelle, -1.0)];
         for (bi, si) in sides {
-            let Some(oi) = bi.and_then(|i| view.layout.body(i)) else { continue };
+            let Some(oi) = bi.and_then(|i| view.layout.body(i)) else {
+                continue;
+            };
             for (bj, sj) in sides {
-                let Some(oj) = bj.and_then(|i| view.layout.body(i)) else { continue };
+                let Some(oj) = bj.and_then(|i| view.layout.body(i)) else {
+                    continue;
+                };
                 sink.add_block(oi + 3, oj + 3, 3, 3, &local, 3, si * sj);
             }
         }
@@ -305,7 +369,10 @@ impl Load for TurbineLoad {
                 }
             }
         }
-        let offsets: Vec<usize> = [Some(self.rotor), self.nacelle].iter().filter_map(|b| b.and_then(|i| view.layout.body(i))).collect();
+        let offsets: Vec<usize> = [Some(self.rotor), self.nacelle]
+            .iter()
+            .filter_map(|b| b.and_then(|i| view.layout.body(i)))
+            .collect();
         for &oi in &offsets {
             for &oj in &offsets {
                 out.block(oi + 3..oi + 6, oj + 3..oj + 6);
@@ -319,7 +386,10 @@ impl Load for TurbineLoad {
         if let Some(b) = self.nacelle.map(|i| &view.bodies[i]) {
             // a_k ≈ (v_k − v_{k−1}) / (t_k − t_{k−1}) in the nacelle's axes: what an IMU on it reads
             // (its CG; gravity left out), one step behind the state
-            let (w, v) = (b.pose.q.inverse() * b.twist.w, b.pose.q.inverse() * b.twist.v);
+            let (w, v) = (
+                b.pose.q.inverse() * b.twist.w,
+                b.pose.q.inverse() * b.twist.v,
+            );
             if let Some((t0, w0, v0)) = self.nacelle_rates.filter(|(t0, _, _)| t > *t0) {
                 m.nacelle_angular_acceleration = (w.y - w0.y) / (t - t0);
                 m.tower_top_acceleration = [(v.x - v0.x) / (t - t0), (v.y - v0.y) / (t - t0)];
@@ -342,7 +412,19 @@ impl Load for TurbineLoad {
     }
 
     fn columns(&self, out: &mut Vec<String>) {
-        for s in ["rotor.speed", "rotor.rpm", "rotor.azimuth", "rotor.thrust", "rotor.torque", "rotor.power", "generator.speed", "generator.torque", "generator.power", "blade.pitch", "wind.speed"] {
+        for s in [
+            "rotor.speed",
+            "rotor.rpm",
+            "rotor.azimuth",
+            "rotor.thrust",
+            "rotor.torque",
+            "rotor.power",
+            "generator.speed",
+            "generator.torque",
+            "generator.power",
+            "blade.pitch",
+            "wind.speed",
+        ] {
             out.push(s.to_string());
         }
         for b in 1..=self.aero.rotor().blades {
@@ -361,7 +443,19 @@ impl Load for TurbineLoad {
         let l = self.held.clone().unwrap_or_default();
         let g = &self.generator;
         let w = self.omega;
-        out.extend_from_slice(&[w, w * 30.0 / std::f64::consts::PI, self.azimuth, l.thrust, l.torque, l.torque * w, g.ratio * w, g.generator_torque(w), g.electrical_power(w), self.pitch, self.last.wind_speed]);
+        out.extend_from_slice(&[
+            w,
+            w * 30.0 / std::f64::consts::PI,
+            self.azimuth,
+            l.thrust,
+            l.torque,
+            l.torque * w,
+            g.ratio * w,
+            g.generator_torque(w),
+            g.electrical_power(w),
+            self.pitch,
+            self.last.wind_speed,
+        ]);
         for b in 0..self.aero.rotor().blades {
             out.push(l.root_out_of_plane.get(b).copied().unwrap_or(0.0));
             out.push(l.root_in_plane.get(b).copied().unwrap_or(0.0));
@@ -389,29 +483,49 @@ pub struct Turbine {
 /// Adds the blades' structural mass to the rotor body `b` (rigid blades; module docs of
 /// [`crate::case::turbine`]): each blade a line mass along its coned axis from the hub radius
 /// to the tip, with its rotary inertia about that axis.
-fn lump_blades(b: &mut RigidBody, structure: &BladeStructure, rotor: &Rotor, apex: Vector3<f64>, azimuth: f64) {
+fn lump_blades(
+    b: &mut RigidBody,
+    structure: &BladeStructure,
+    rotor: &Rotor,
+    apex: Vector3<f64>,
+    azimuth: f64,
+) {
     let (m_b, s1, s2) = structure.mass_moments(rotor.r_hub);
     let (j_axis, _, _) = {
-        let polar = BladeStructure { stations: structure.stations.iter().map(|s| crate::fea::blade_structure::StructureStation { mass_per_length: s.torsional_inertia, ..*s }).collect() };
+        let polar = BladeStructure {
+            stations: structure
+                .stations
+                .iter()
+                .map(|s| crate::fea::blade_structure::StructureStation {
+                    mass_per_length: s.torsional_inertia,
+                    ..*s
+                })
+                .collect(),
+        };
         polar.mass_moments(rotor.r_hub)
     };
-    let mut parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = vec![(b.mass, b.equilibrium, b.inertia_body)];
+    let mut parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> =
+        vec![(b.mass, b.equilibrium, b.inertia_body)];
     for k in 0..rotor.blades {
         let (n, er, _) = rotor.turning_frame(azimuth, k);
         let (s_axis, _) = rotor.blade_axes(&n, &er);
         let cg = apex + s_axis * (s1 / m_b);
         // about the apex S2 (I − s sᵀ), about the blade's CG by the parallel-axis theorem
         let e = cg - apex;
-        let about_apex = (Matrix3::identity() - s_axis * s_axis.transpose()) * s2 + s_axis * s_axis.transpose() * j_axis;
+        let about_apex = (Matrix3::identity() - s_axis * s_axis.transpose()) * s2
+            + s_axis * s_axis.transpose() * j_axis;
         let own = about_apex - (Matrix3::identity() * e.norm_squared() - e * e.transpose()) * m_b;
         parts.push((m_b, cg, own));
     }
     let mass: f64 = parts.iter().map(|p| p.0).sum();
     let cg = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
-    let inertia = parts.iter().map(|(m, c, j)| {
-        let f = c - cg;
-        j + (Matrix3::identity() * f.norm_squared() - f * f.transpose()) * *m
-    }).sum::<Matrix3<f64>>();
+    let inertia = parts
+        .iter()
+        .map(|(m, c, j)| {
+            let f = c - cg;
+            j + (Matrix3::identity() * f.norm_squared() - f * f.transpose()) * *m
+        })
+        .sum::<Matrix3<f64>>();
     let shift = b.pose.q * (cg - b.equilibrium);
     b.mass = mass;
     b.inertia_body = inertia;
@@ -437,25 +551,66 @@ pub fn spin_blades(system: &mut System, hub: usize, blades: std::ops::Range<usiz
 /// system's beams `first_beam…`), the generator inertia and initial spin of the rotor body, the
 /// shaft and pitch-bearing joints and the load. `out_dir` receives the controller's own files
 /// (`<case>.RO*`, the input copy).
-pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: usize, out_dir: &Path) -> Result<Option<Turbine>, String> {
+pub fn build_turbine(
+    case: &LoadedCase,
+    bodies: &mut [RigidBody],
+    first_beam: usize,
+    out_dir: &Path,
+) -> Result<Option<Turbine>, String> {
     let c = &case.case;
     let Some(r) = &c.rotor else { return Ok(None) };
     let w = c.wind.as_ref().expect("validated: [rotor] has [wind]");
     let e = |m: String| format!("{}: {m}", case.path.display());
-    let blade = case.resolve_file(&r.blade).map_err(|m| e(format!("[rotor] blade: {m}")))?;
-    let (stations, polars) = read_blade(&blade, r.tip_radius - r.hub_radius).map_err(|m| e(format!("[rotor] blade: {m}")))?;
-    let options = BemOptions { tip_loss: r.tip_loss, hub_loss: r.hub_loss, tangential_induction: r.tangential_induction, drag_in_axial_induction: r.drag_in_induction, drag_in_tangential_induction: r.drag_in_induction, skewed_wake: r.skewed_wake };
-    let rotor = Rotor { blades: r.blades, r_hub: r.hub_radius, r_tip: r.tip_radius, cone: r.precone.to_radians(), tilt: r.shaft_tilt.to_radians(), stations, polars, options };
-    let k = bodies.iter().position(|b| b.name == r.body).expect("validated rotor body");
-    let nacelle = if r.nacelle == GROUND { None } else { Some(bodies.iter().position(|b| b.name == r.nacelle).expect("validated nacelle")) };
+    let blade = case
+        .resolve_file(&r.blade)
+        .map_err(|m| e(format!("[rotor] blade: {m}")))?;
+    let (stations, polars) = read_blade(&blade, r.tip_radius - r.hub_radius)
+        .map_err(|m| e(format!("[rotor] blade: {m}")))?;
+    let options = BemOptions {
+        tip_loss: r.tip_loss,
+        hub_loss: r.hub_loss,
+        tangential_induction: r.tangential_induction,
+        drag_in_axial_induction: r.drag_in_induction,
+        drag_in_tangential_induction: r.drag_in_induction,
+        skewed_wake: r.skewed_wake,
+    };
+    let rotor = Rotor {
+        blades: r.blades,
+        r_hub: r.hub_radius,
+        r_tip: r.tip_radius,
+        cone: r.precone.to_radians(),
+        tilt: r.shaft_tilt.to_radians(),
+        stations,
+        polars,
+        options,
+    };
+    let k = bodies
+        .iter()
+        .position(|b| b.name == r.body)
+        .expect("validated rotor body");
+    let nacelle = if r.nacelle == GROUND {
+        None
+    } else {
+        Some(
+            bodies
+                .iter()
+                .position(|b| b.name == r.nacelle)
+                .expect("validated nacelle"),
+        )
+    };
     let apex = Vector3::from(r.apex);
     let (st, ct) = rotor.tilt.sin_cos();
     let n = Vector3::new(ct, 0.0, -st);
     let up = Vector3::new(st, 0.0, ct);
     let structure = match &r.structure {
         Some(f) => {
-            let path = case.resolve_file(f).map_err(|m| e(format!("[rotor] structure: {m}")))?;
-            Some(BladeStructure::read(&path, r.tip_radius - r.hub_radius).map_err(|m| e(format!("[rotor] structure: {m}")))?)
+            let path = case
+                .resolve_file(f)
+                .map_err(|m| e(format!("[rotor] structure: {m}")))?;
+            Some(
+                BladeStructure::read(&path, r.tip_radius - r.hub_radius)
+                    .map_err(|m| e(format!("[rotor] structure: {m}")))?,
+            )
         }
         None => None,
     };
@@ -467,18 +622,60 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
     let aero = match (&structure, r.rigid) {
         (Some(s), true) => {
             lump_blades(&mut bodies[k], s, &rotor, apex, azimuth);
-            Aero::Rigid(RigidRotorAero::new(rotor, apex, bodies[k].equilibrium, azimuth))
+            Aero::Rigid(RigidRotorAero::new(
+                rotor,
+                apex,
+                bodies[k].equilibrium,
+                azimuth,
+            ))
         }
-        (None, _) => Aero::Rigid(RigidRotorAero::new(rotor, apex, bodies[k].equilibrium, azimuth)),
+        (None, _) => Aero::Rigid(RigidRotorAero::new(
+            rotor,
+            apex,
+            bodies[k].equilibrium,
+            azimuth,
+        )),
         (Some(s), false) => {
-            let a = FlexibleRotorAero::new(rotor, k, apex, bodies[k].equilibrium, azimuth, first_beam, r.blade_elements);
+            let a = FlexibleRotorAero::new(
+                rotor,
+                k,
+                apex,
+                bodies[k].equilibrium,
+                azimuth,
+                first_beam,
+                r.blade_elements,
+            );
             let length = r.tip_radius - r.hub_radius;
             for (i, bl) in a.blades.iter().enumerate() {
                 // each element's section averaged over its span (f its mid-point fraction)
                 let half = 0.5 * length / r.blade_elements as f64;
-                blades.push(Beam::through(format!("blade{}", i + 1), bl.nodes.clone(), n, |f| s.element_section(f * length - half, f * length + half, pitch_ref, r.blade_damping)));
+                blades.push(Beam::through(
+                    format!("blade{}", i + 1),
+                    bl.nodes.clone(),
+                    n,
+                    |f| {
+                        s.element_section(
+                            f * length - half,
+                            f * length + half,
+                            pitch_ref,
+                            r.blade_damping,
+                        )
+                    },
+                ));
                 let drive = Arc::new(Drive::default());
-                let mut j = Joint::between(format!("{}.pitch{}", r.body, i + 1), JointType::Fixed, Attachment::Body { body: k, s: bl.root - bodies[k].equilibrium }, Attachment::BeamNode { beam: first_beam + i, node: 0 }, bl.axis);
+                let mut j = Joint::between(
+                    format!("{}.pitch{}", r.body, i + 1),
+                    JointType::Fixed,
+                    Attachment::Body {
+                        body: k,
+                        s: bl.root - bodies[k].equilibrium,
+                    },
+                    Attachment::BeamNode {
+                        beam: first_beam + i,
+                        node: 0,
+                    },
+                    bl.axis,
+                );
                 j.drive = Some(drive.clone());
                 drives.push(drive);
                 pitch_bearings.push(j);
@@ -503,31 +700,79 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
     // steps of a rotor turning 0.02 rad a step contract the updates by only ~0.2 an iterate).
     // Flexible blades keep the normals on the rotor: their turning group turns the kept factors'
     // rotor blocks, which then matches those rows' rotor columns.
-    let (nac, hub) = (nacelle.map(|i| (i, bodies[i].equilibrium)), Some((k, bodies[k].equilibrium)));
-    let (side_a, side_b) = if blades.is_empty() { (hub, nac) } else { (nac, hub) };
-    let shaft = Joint::new(format!("{}.shaft", r.body), JointType::Revolute, side_a, side_b, apex, n);
-    let law = if r.fixed_speed { GeneratorLaw::Hold { speed: omega, gain: HOLD_GAIN * j_axis } } else { GeneratorLaw::Torque(r.generator_torque) };
-    let generator = Generator { law, ratio: r.gearbox_ratio, efficiency: r.generator_efficiency / 100.0 };
+    let (nac, hub) = (
+        nacelle.map(|i| (i, bodies[i].equilibrium)),
+        Some((k, bodies[k].equilibrium)),
+    );
+    let (side_a, side_b) = if blades.is_empty() {
+        (hub, nac)
+    } else {
+        (nac, hub)
+    };
+    let shaft = Joint::new(
+        format!("{}.shaft", r.body),
+        JointType::Revolute,
+        side_a,
+        side_b,
+        apex,
+        n,
+    );
+    let law = if r.fixed_speed {
+        GeneratorLaw::Hold {
+            speed: omega,
+            gain: HOLD_GAIN * j_axis,
+        }
+    } else {
+        GeneratorLaw::Torque(r.generator_torque)
+    };
+    let generator = Generator {
+        law,
+        ratio: r.gearbox_ratio,
+        efficiency: r.generator_efficiency / 100.0,
+    };
     let controller = match &c.controller {
         Some(ct) => {
-            let lib = case.resolve_file(&ct.library).map_err(|m| e(format!("[controller] library: {m}")))?;
-            let input = case.resolve_file(&ct.input).map_err(|m| e(format!("[controller] input: {m}")))?;
+            let lib = case
+                .resolve_file(&ct.library)
+                .map_err(|m| e(format!("[controller] library: {m}")))?;
+            let input = case
+                .resolve_file(&ct.input)
+                .map_err(|m| e(format!("[controller] input: {m}")))?;
             std::fs::create_dir_all(out_dir).map_err(|m| format!("{}: {m}", out_dir.display()))?;
             let input = if ct.overrides.is_empty() {
                 input
             } else {
-                let o: Vec<(String, crate::control::discon_input::Value)> = ct.overrides.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
-                crate::control::discon_input::write_with_overrides(&input, &o, &out_dir.join(format!("{}.DISCON.IN", case.name))).map_err(|m| e(m))?
+                let o: Vec<(String, crate::control::discon_input::Value)> = ct
+                    .overrides
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect();
+                crate::control::discon_input::write_with_overrides(
+                    &input,
+                    &o,
+                    &out_dir.join(format!("{}.DISCON.IN", case.name)),
+                )
+                .map_err(|m| e(m))?
             };
-            Some(Discon::load(&lib, &input, &out_dir.join(format!("{}.RO", case.name))).map_err(|m| e(format!("[controller]: {m}")))?)
+            Some(
+                Discon::load(&lib, &input, &out_dir.join(format!("{}.RO", case.name)))
+                    .map_err(|m| e(format!("[controller]: {m}")))?,
+            )
         }
         None => None,
     };
     let history = match w.kind {
         WindKind::Steady => WindHistory::Steady(w.speed.expect("validated")),
-        WindKind::Steps => WindHistory::Steps(w.times.clone().expect("validated"), w.speeds.clone().expect("validated")),
+        WindKind::Steps => WindHistory::Steps(
+            w.times.clone().expect("validated"),
+            w.speeds.clone().expect("validated"),
+        ),
     };
-    let wind = Wind { history, reference_height: w.reference_height.unwrap_or(apex.z), shear: w.shear_exponent };
+    let wind = Wind {
+        history,
+        reference_height: w.reference_height.unwrap_or(apex.z),
+        shear: w.shear_exponent,
+    };
     let load = TurbineLoad {
         aero,
         pitch_ref,
@@ -554,5 +799,11 @@ pub fn build_turbine(case: &LoadedCase, bodies: &mut [RigidBody], first_beam: us
         last: Measurements::default(),
         nacelle_rates: None,
     };
-    Ok(Some(Turbine { load, shaft, blades, pitch_bearings, hub: k }))
+    Ok(Some(Turbine {
+        load,
+        shaft,
+        blades,
+        pitch_bearings,
+        hub: k,
+    }))
 }
