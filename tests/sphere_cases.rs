@@ -86,6 +86,8 @@ fn rao(d: &BemData, omega: f64, c: f64) -> Complex64 {
 }
 
 /// IEA Task 10 regular-wave table (../shared/reference/README.md): amplitude, ω, PTO damping.
+// The ω column is the table's published digits (2π/T rounded to 10 places), not π/k.
+#[allow(clippy::approx_constant)]
 const WAVES: [(f64, f64, f64); 10] = [
     (0.177, 2.094395102, 398736.034),
     (0.314, 1.570796327, 118149.758),
