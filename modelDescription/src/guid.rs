@@ -24,10 +24,13 @@ impl Fnv128 {
     const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
     const PRIME: u128 = 0x0000000001000000000000000000013B;
 
+    /// A fresh hash state: the FNV-1a 128 offset basis (the hash of no bytes).
     pub fn new() -> Self {
         Fnv128(Self::OFFSET)
     }
 
+    /// Feeds `bytes` (for each byte: xor into the state, then multiply by the FNV prime
+    /// mod 2¹²⁸). Updates concatenate: `update(a); update(b)` = `update(a ‖ b)`.
     pub fn update(&mut self, bytes: &[u8]) {
         let mut h = self.0;
         for &b in bytes {
@@ -37,6 +40,7 @@ impl Fnv128 {
         self.0 = h;
     }
 
+    /// The 128-bit hash of all bytes fed so far (the state is left unchanged).
     pub fn finish(&self) -> u128 {
         self.0
     }

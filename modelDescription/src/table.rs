@@ -2,24 +2,39 @@
 //!
 //! | name | type | causality / variability / initial | start |
 //! |---|---|---|---|
-//! | `body[i].position[k]`, k = 1..6 | Real | input / continuous / — | cg of body i, then 0, 0, 0 |
+//! | `body[i].position[k]`, k = 1..6 | Real | input / continuous / — | cg of body i; 0, 0, 0 |
 //! | `body[i].velocity[k]` | Real | input / continuous / — | 0 |
 //! | `body[i].acceleration[k]` | Real | input / continuous / — | 0 |
-//! | `body[i].force[k]`, `…force_hydrostatic[k]`, `…force_radiation[k]`, `…force_excitation[k]` | Real | output / continuous / calculated | — |
-//! | `added_mass[r,c]`, r, c = 1..6N | Real | output / continuous / calculated, `dependencies=""` | — |
-//! | `wave.elevation` | Real | output / continuous / calculated, `dependencies=""` | — |
-//! | `wave.type`, `wave.spectrum`, `wave.seed`, `wave.n_frequencies` | Integer | parameter / fixed / exact | 0, 0, 1, 1000 |
-//! | `wave.height`, `wave.period`, `wave.Hs`, `wave.Tp`, `wave.gamma`, `wave.direction`, `wave.ramp` | Real | parameter / fixed / exact | 1 m, 8 s, 2 m, 12 s, 3.3, 0 deg, 0 s |
+//! | `body[i].force[k]` | Real | output / continuous / calculated | — |
+//! | `body[i].force_hydrostatic[k]` | Real | output / continuous / calculated | — |
+//! | `body[i].force_radiation[k]` | Real | output / continuous / calculated | — |
+//! | `body[i].force_excitation[k]` | Real | output / continuous / calculated | — |
+//! | `added_mass[r,c]`, r, c = 1..6N | Real | output / continuous / calculated (1) | — |
+//! | `wave.elevation` | Real | output / continuous / calculated (1) | — |
+//! | `wave.type` | Integer | parameter / fixed / exact | 0 |
+//! | `wave.spectrum` | Integer | parameter / fixed / exact | 0 |
+//! | `wave.seed` | Integer | parameter / fixed / exact | 1 |
+//! | `wave.n_frequencies` | Integer | parameter / fixed / exact | 1000 |
+//! | `wave.height` | Real | parameter / fixed / exact | 1 m |
+//! | `wave.period` | Real | parameter / fixed / exact | 8 s |
+//! | `wave.Hs` | Real | parameter / fixed / exact | 2 m |
+//! | `wave.Tp` | Real | parameter / fixed / exact | 12 s |
+//! | `wave.gamma` | Real | parameter / fixed / exact | 3.3 |
+//! | `wave.direction` | Real | parameter / fixed / exact | 0 deg |
+//! | `wave.ramp` | Real | parameter / fixed / exact | 0 s |
 //! | `added_mass_in_force` | Boolean | parameter / fixed / exact | false |
 //! | `bem_file` | String | parameter / fixed / exact | the packaged file name |
-//! | `wave.elevation_file` (extension) | String | parameter / fixed / exact | "" |
-//! | `radiation.method` (extension) | Integer | parameter / fixed / exact | 0 |
-//! | `body[i].force_viscous[k]` (extension) | Real | output / continuous / calculated | — |
-//! | `viscous.members` (extension) | String | parameter / fixed / exact | "" |
-//! | `viscous.stretching` (extension) | Integer | parameter / fixed / exact | 0 |
-//! | `body[i].quadratic_drag[r,c]`, r, c = 1..6 (extension) | Real | parameter / fixed / exact | 0 |
-//! | `body[i].quadratic_drag_point[k]`, k = 1..3 (extension) | Real | parameter / fixed / exact | cg of body i |
-//! | `body[i].quadratic_drag_relative` (extension) | Boolean | parameter / fixed / exact | true |
+//! | `wave.elevation_file` (2) | String | parameter / fixed / exact | "" |
+//! | `radiation.method` (2) | Integer | parameter / fixed / exact | 0 |
+//! | `body[i].force_viscous[k]` (2) | Real | output / continuous / calculated | — |
+//! | `viscous.members` (2) | String | parameter / fixed / exact | "" |
+//! | `viscous.stretching` (2) | Integer | parameter / fixed / exact | 0 |
+//! | `body[i].quadratic_drag[r,c]`, r, c = 1..6 (2) | Real | parameter / fixed / exact | 0 |
+//! | `body[i].quadratic_drag_point[k]`, k = 1..3 (2) | Real | parameter / fixed / exact | cg_i |
+//! | `body[i].quadratic_drag_relative` (2) | Boolean | parameter / fixed / exact | true |
+//!
+//! (1) with `dependencies=""` in the ModelStructure. (2) extension of the contract. cg_i: the
+//! reference point of body i ([`BodyInfo::cg`]).
 //!
 //! `wave.elevation_file` is an extension of the contract: for `wave.type = 3` (imported
 //! elevation) it names a text file inside `resources/` with lines `t eta` or `t : eta`.
@@ -72,12 +87,19 @@ const QUADRATIC_DRAG_BASE: u32 = 200_000_000;
 const QUADRATIC_DRAG_POINT_BASE: u32 = 300_000_000;
 const QUADRATIC_DRAG_RELATIVE_BASE: u32 = 400_000_000;
 
-/// FMI scalar types.
+/// FMI scalar types: the element inside a `ScalarVariable` and the `fmi2Get*`/`fmi2Set*`
+/// family that reaches the variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ScalarType {
+    /// `<Real>` (`fmi2Real` = f64): kinematics, forces, added mass, Real parameters, drag.
     Real,
+    /// `<Integer>` (`fmi2Integer` = i32): the enumerations and counts among the parameters
+    /// (`wave.type`, `wave.spectrum`, `wave.seed`, `wave.n_frequencies`, `radiation.method`,
+    /// `viscous.stretching`).
     Integer,
+    /// `<Boolean>` (`fmi2Boolean`): `added_mass_in_force`, `body[i].quadratic_drag_relative`.
     Boolean,
+    /// `<String>` (`fmi2String`): `bem_file`, `wave.elevation_file`, `viscous.members`.
     String,
 }
 
@@ -96,12 +118,19 @@ impl ScalarType {
 /// FMI 2.0 causality (the subset HydroFMU uses).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Causality {
+    /// `causality="parameter"`: set by the importer before initialization (always with
+    /// variability `fixed`, initial `exact`): [`Param`] and the per-body quadratic drag entries.
     Parameter,
+    /// `causality="input"`: `body[i].position|velocity|acceleration[k]`, set at every
+    /// communication point (variability `continuous`, no `initial`).
     Input,
+    /// `causality="output"`: forces, `wave.elevation` and `added_mass[r,c]`, computed by the FMU
+    /// (variability `continuous`, initial `calculated`).
     Output,
 }
 
 impl Causality {
+    /// The value of the XML `causality` attribute (`"parameter"`, `"input"`, `"output"`).
     pub fn as_str(self) -> &'static str {
         match self {
             Causality::Parameter => "parameter",
@@ -114,11 +143,14 @@ impl Causality {
 /// FMI 2.0 variability (the subset HydroFMU uses).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Variability {
+    /// `variability="fixed"`: constant after initialization; every parameter.
     Fixed,
+    /// `variability="continuous"`: may change at any communication point; every input and output.
     Continuous,
 }
 
 impl Variability {
+    /// The value of the XML `variability` attribute (`"fixed"`, `"continuous"`).
     pub fn as_str(self) -> &'static str {
         match self {
             Variability::Fixed => "fixed",
@@ -130,11 +162,14 @@ impl Variability {
 /// FMI 2.0 `initial` (the subset HydroFMU uses; inputs carry none, as the standard requires).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Initial {
+    /// `initial="exact"`: the `start` value is the initial value; every parameter.
     Exact,
+    /// `initial="calculated"`: computed by the FMU, no `start`; every output.
     Calculated,
 }
 
 impl Initial {
+    /// The value of the XML `initial` attribute (`"exact"`, `"calculated"`).
     pub fn as_str(self) -> &'static str {
         match self {
             Initial::Exact => "exact",
@@ -143,12 +178,20 @@ impl Initial {
     }
 }
 
-/// A start value.
+/// A start value (the `start` attribute of the type element), of the variable's
+/// [`ScalarType`]. Outputs have none; the defaults are [`Param::default_start`], 0 for the
+/// kinematic inputs except the position of the reference point (the cg), 0 for the quadratic
+/// drag matrix, the cg for its point, true for `quadratic_drag_relative`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Start {
+    /// Start of a Real variable, in the variable's unit (written in Rust's shortest round-trip
+    /// form).
     Real(f64),
+    /// Start of an Integer variable.
     Integer(i32),
+    /// Start of a Boolean variable (written `true`/`false`).
     Boolean(bool),
+    /// Start of a String variable (written as is, XML-escaped by the writer).
     String(String),
 }
 
@@ -170,7 +213,8 @@ impl Start {
 /// are appended: value references never move.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Param {
-    /// `wave.type` (Integer): 0 still water, 1 regular, 2 irregular, 3 imported elevation. Default 0.
+    /// `wave.type` (Integer): 0 still water, 1 regular, 2 irregular, 3 imported elevation.
+    /// Default 0.
     WaveType,
     /// `wave.height` (Real, m): regular wave height H. Default 1 m.
     WaveHeight,
@@ -213,6 +257,7 @@ pub enum Param {
 }
 
 impl Param {
+    /// Every parameter in value-reference order: `ALL[i]` has value reference `1 + i`.
     pub const ALL: [Param; 17] = [
         Param::WaveType,
         Param::WaveHeight,
@@ -233,6 +278,7 @@ impl Param {
         Param::ViscousStretching,
     ];
 
+    /// The variable name (as in the XML and in the case files of the host), e.g. `wave.Hs`.
     pub fn name(self) -> &'static str {
         match self {
             Param::WaveType => "wave.type",
@@ -255,6 +301,8 @@ impl Param {
         }
     }
 
+    /// The FMI type: Integer for the enumerations, seed and component count, Boolean for
+    /// `added_mass_in_force`, String for the file names and `viscous.members`, Real otherwise.
     pub fn scalar_type(self) -> ScalarType {
         match self {
             Param::WaveType
@@ -292,6 +340,8 @@ impl Param {
         }
     }
 
+    /// The `unit` attribute: m for the wave heights, s for the periods and the ramp, deg for the
+    /// direction, none for the dimensionless, Integer, Boolean and String parameters.
     pub fn unit(self) -> Option<&'static str> {
         match self {
             Param::WaveHeight | Param::WaveHs => Some("m"),
@@ -320,9 +370,13 @@ impl Param {
         }
     }
 
+    /// The `description` attribute of the parameter in the XML.
     pub fn description(self) -> &'static str {
         match self {
-            Param::WaveType => "wave kind: 0 still water, 1 regular, 2 irregular, 3 imported elevation (wave.elevation_file)",
+            Param::WaveType => {
+                "wave kind: 0 still water, 1 regular, 2 irregular, 3 imported elevation \
+                 (wave.elevation_file)"
+            }
             Param::WaveHeight => "regular wave height H (crest to trough)",
             Param::WavePeriod => "regular wave period",
             Param::WaveHs => "irregular sea: significant wave height",
@@ -331,14 +385,32 @@ impl Param {
             Param::WaveGamma => "JONSWAP peak-enhancement factor (>= 1)",
             Param::WaveSeed => "irregular sea: seed of the random phases",
             Param::WaveNFrequencies => "irregular sea: number of components, 0.001-1 Hz",
-            Param::WaveDirection => "direction of wave travel, 0 = toward +x, counter-clockwise from above",
+            Param::WaveDirection => {
+                "direction of wave travel, 0 = toward +x, counter-clockwise from above"
+            }
             Param::WaveRamp => "duration of the cosine start-up ramp of the waves (0 = none)",
-            Param::AddedMassInForce => "include -Ainf*acceleration in body[i].force (for importers without an added-mass matrix)",
+            Param::AddedMassInForce => {
+                "include -Ainf*acceleration in body[i].force (for importers without an \
+                 added-mass matrix)"
+            }
             Param::BemFile => "hydrodynamic coefficient file inside resources/",
-            Param::WaveElevationFile => "wave.type = 3: elevation record inside resources/, lines 't eta' or 't : eta' (HydroFMU extension)",
-            Param::RadiationMethod => "radiation memory force: 0 convolution of K(t) with the velocity history (default), 1 fitted state-space realization of K(t) (HydroFMU extension)",
-            Param::ViscousMembers => "Morison drag members: records 'body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 [strip]]' separated by ';' or new lines (1-based body; ends in m, world, at equilibrium; strip length default 1 m) (HydroFMU extension)",
-            Param::ViscousStretching => "water kinematics above the mean level for the viscous loads: 0 none, 1 vertical, 2 Wheeler (HydroFMU extension)",
+            Param::WaveElevationFile => {
+                "wave.type = 3: elevation record inside resources/, lines 't eta' or 't : eta' \
+                 (HydroFMU extension)"
+            }
+            Param::RadiationMethod => {
+                "radiation memory force: 0 convolution of K(t) with the velocity history \
+                 (default), 1 fitted state-space realization of K(t) (HydroFMU extension)"
+            }
+            Param::ViscousMembers => {
+                "Morison drag members: records 'body x1 y1 z1 x2 y2 z2 D Cd [AxCd1 AxCd2 \
+                 [strip]]' separated by ';' or new lines (1-based body; ends in m, world, at \
+                 equilibrium; strip length default 1 m) (HydroFMU extension)"
+            }
+            Param::ViscousStretching => {
+                "water kinematics above the mean level for the viscous loads: 0 none, \
+                 1 vertical, 2 Wheeler (HydroFMU extension)"
+            }
         }
     }
 
@@ -347,21 +419,37 @@ impl Param {
     }
 }
 
-/// Per-body quantities, in value-reference order.
+/// Per-body quantities, in value-reference order: group g of body i (0-based) holds the six
+/// Real variables `body[i+1].<name>[1..6]` at value references `1000 + 100·i + 10·g + k`,
+/// k = 0..5 (surge, sway, heave, roll, pitch, yaw; world frame, about the reference point).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BodyGroup {
+    /// g = 0, `position` (input, m / rad): the reference point in the world frame
+    /// (start = cg) and the Cardan XYZ angles relative to the equilibrium orientation (start 0).
     Position,
+    /// g = 1, `velocity` (input, m/s / rad/s): linear and angular velocity, world frame.
+    /// Start 0.
     Velocity,
+    /// g = 2, `acceleration` (input, m/s2 / rad/s2): used only when `added_mass_in_force`.
+    /// Start 0.
     Acceleration,
+    /// g = 3, `force` (output, N / N.m): the total hydrodynamic load (the sum of the groups
+    /// below, −A∞ q̈ only when `added_mass_in_force`).
     Force,
+    /// g = 4, `force_hydrostatic` (output, N / N.m): buoyancy − K_hs (q − q0).
     ForceHydrostatic,
+    /// g = 5, `force_radiation` (output, N / N.m): the radiation memory load (convolution of
+    /// K(t) with the velocity history, or its state-space fit).
     ForceRadiation,
+    /// g = 6, `force_excitation` (output, N / N.m): the wave excitation load.
     ForceExcitation,
-    /// Quadratic drag and Morison members (extension); included in `force`.
+    /// g = 7, `force_viscous` (output, N / N.m): quadratic drag and Morison members
+    /// (extension); included in `force`.
     ForceViscous,
 }
 
 impl BodyGroup {
+    /// Every group in value-reference order: `ALL[g]` is group g (offset `10·g`).
     pub const ALL: [BodyGroup; 8] = [
         BodyGroup::Position,
         BodyGroup::Velocity,
@@ -387,6 +475,8 @@ impl BodyGroup {
         }
     }
 
+    /// Whether the group is an FMI input (position, velocity, acceleration); the other groups
+    /// are outputs.
     pub fn is_input(self) -> bool {
         matches!(
             self,
@@ -412,30 +502,53 @@ impl BodyGroup {
 /// The typed identity of a variable (0-based indices).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum VarId {
+    /// A global parameter (value references 1..=17, see [`Param`]).
     Param(Param),
+    /// `wave.elevation` (Real output, m, value reference 100): the wave elevation at the origin,
+    /// ramp included; `dependencies=""`.
     WaveElevation,
+    /// `body[i].<group>[k]` (Real input or output by [`BodyGroup::is_input`]; value reference
+    /// `1000 + 100·body + 10·g + dof`).
     Body {
+        /// 0-based body index, 0..N.
         body: usize,
+        /// The quantity (position, velocity, …, force_viscous).
         group: BodyGroup,
+        /// 0-based dof, 0..6 (surge, sway, heave, roll, pitch, yaw).
         dof: usize,
     },
+    /// `added_mass[r,c]` (Real output, kg / kg.m / kg.m2; value reference
+    /// `100_000_000 + 6N·row + col`): the infinite-frequency added mass A∞ of the global dof;
+    /// `dependencies=""`.
     AddedMass {
+        /// 0-based global dof of the force row, `6·body + dof`, 0..6N.
         row: usize,
+        /// 0-based global dof of the acceleration column, 0..6N.
         col: usize,
     },
     /// `body[i].quadratic_drag[r,c]` (a Real parameter; indices 0-based).
+    /// Value reference `200_000_000 + 36·body + 6·row + col`, unit by
+    /// [`quadratic_drag_unit`], start 0.
     QuadraticDrag {
+        /// 0-based body index, 0..N.
         body: usize,
+        /// 0-based dof of the load, 0..6.
         row: usize,
+        /// 0-based dof of the velocity, 0..6.
         col: usize,
     },
     /// `body[i].quadratic_drag_point[k]` (a Real parameter; indices 0-based).
+    /// Value reference `300_000_000 + 3·body + dof`, m, world frame at equilibrium, start the cg.
     QuadraticDragPoint {
+        /// 0-based body index, 0..N.
         body: usize,
+        /// 0-based coordinate, 0..3 (x, y, z).
         dof: usize,
     },
     /// `body[i].quadratic_drag_relative` (a Boolean parameter; index 0-based).
+    /// Value reference `400_000_000 + body`, start true.
     QuadraticDragRelative {
+        /// 0-based body index, 0..N.
         body: usize,
     },
 }
@@ -477,14 +590,14 @@ impl VarId {
         }
         if vr >= QUADRATIC_DRAG_POINT_BASE {
             let i = (vr - QUADRATIC_DRAG_POINT_BASE) as usize;
-            return (i < 3 * n_bodies).then(|| VarId::QuadraticDragPoint {
+            return (i < 3 * n_bodies).then_some(VarId::QuadraticDragPoint {
                 body: i / 3,
                 dof: i % 3,
             });
         }
         if vr >= QUADRATIC_DRAG_BASE {
             let i = (vr - QUADRATIC_DRAG_BASE) as usize;
-            return (i < 36 * n_bodies).then(|| VarId::QuadraticDrag {
+            return (i < 36 * n_bodies).then_some(VarId::QuadraticDrag {
                 body: i / 36,
                 row: (i % 36) / 6,
                 col: i % 6,
@@ -534,6 +647,7 @@ impl VarId {
         }
     }
 
+    /// The FMI type: the parameter's own, Boolean for `quadratic_drag_relative`, Real otherwise.
     pub fn scalar_type(self) -> ScalarType {
         match self {
             VarId::Param(p) => p.scalar_type(),
@@ -542,6 +656,8 @@ impl VarId {
         }
     }
 
+    /// The causality: parameter for [`Param`] and the quadratic drag entries, input for the
+    /// position, velocity and acceleration groups, output otherwise.
     pub fn causality(self) -> Causality {
         match self {
             VarId::Param(_)
@@ -568,31 +684,49 @@ pub struct BodyInfo {
 pub struct ModelInfo {
     /// File name (no directory) of the coefficient file inside `resources/`.
     pub bem_file: String,
+    /// The bodies in file order; body i (0-based) is `body[i+1]` in the names. 1..=[`MAX_BODIES`].
     pub bodies: Vec<BodyInfo>,
 }
 
-/// One scalar variable.
+/// One scalar variable: one `ScalarVariable` element of `ModelVariables`, with its attributes
+/// and those of its type element.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Variable {
+    /// The typed identity the other fields are derived from.
     pub id: VarId,
+    /// The structured name ([`VarId::name`], 1-based indices), attribute `name`.
     pub name: String,
+    /// The value reference ([`VarId::value_reference`] for the table's N), attribute
+    /// `valueReference`; unique over all types.
     pub value_reference: u32,
+    /// The type element (`Real`, `Integer`, `Boolean`, `String`).
     pub scalar_type: ScalarType,
+    /// Attribute `causality`.
     pub causality: Causality,
+    /// Attribute `variability`: fixed for parameters, continuous for inputs and outputs.
     pub variability: Variability,
     /// `None` for inputs (the standard forbids `initial` there).
     pub initial: Option<Initial>,
+    /// Attribute `start` of the type element: parameters and inputs; `None` for outputs.
     pub start: Option<Start>,
+    /// Attribute `unit` of the type element, one of [`UNITS`](crate::units::UNITS); `None` for
+    /// dimensionless and non-Real variables.
     pub unit: Option<&'static str>,
+    /// Attribute `min` (inclusive; [`Param::range`]), written as an integer for Integer types.
     pub min: Option<f64>,
+    /// Attribute `max` (inclusive; [`Param::range`]), written as an integer for Integer types.
     pub max: Option<f64>,
+    /// Attribute `description` (body names from the BEM file included).
     pub description: String,
 }
 
 /// The variable table for N bodies, sorted by value reference (= the XML order).
 #[derive(Clone, Debug, PartialEq)]
 pub struct VariableTable {
+    /// Number of bodies N, 1..=[`MAX_BODIES`]; the value references of `added_mass` depend on it.
     pub n_bodies: usize,
+    /// Every variable, sorted by increasing value reference (1 + the position is the
+    /// `ModelVariables` index of [`VariableTable::index_of`]).
     pub variables: Vec<Variable>,
 }
 
@@ -797,7 +931,8 @@ impl VariableTable {
     /// - `force_hydrostatic` of body i: the six positions of body i (K_hs (q − q0));
     /// - `force_radiation`: all velocities (K(0)·q̇(t) is the first term of the convolution and
     ///   K has full body-to-body blocks);
-    /// - `force_excitation` of body i: x, y of body i (the phase k·Δx of a regular/irregular wave);
+    /// - `force_excitation` of body i: x, y of body i (the phase k·Δx of a regular/irregular
+    ///   wave);
     /// - `force`: the union, plus all accelerations (−A∞ q̈ when `added_mass_in_force`);
     /// - `wave.elevation`, `added_mass`: nothing (`dependencies=""`).
     pub fn dependencies(&self, id: VarId) -> Vec<VarId> {
@@ -963,8 +1098,8 @@ mod tests {
         }
     }
 
-    /// Counts for N = 1 and 2: 17 parameters and 36 + 3 + 1 drag entries per body, 1 wave output, 8·6
-    /// per body, (6N)² added mass.
+    /// Counts for N = 1 and 2: 17 parameters and 36 + 3 + 1 drag entries per body, 1 wave output,
+    /// 8·6 per body, (6N)² added mass.
     #[test]
     fn test_table_counts() {
         for n in [1usize, 2] {

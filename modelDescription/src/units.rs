@@ -5,11 +5,19 @@
 /// kg, m, s and rad, and the factor to SI (1 except for `deg`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UnitDef {
+    /// The unit name, written in the `unit` attribute of a variable and as `<Unit name>`
+    /// (FMI's ASCII spelling: `N.m`, `m/s2`, `kg.m2`).
     pub name: &'static str,
+    /// Exponent of kg (`BaseUnit kg`; omitted from the XML when 0).
     pub kg: i32,
+    /// Exponent of m (`BaseUnit m`; omitted when 0).
     pub m: i32,
+    /// Exponent of s (`BaseUnit s`; omitted when 0).
     pub s: i32,
+    /// Exponent of rad (`BaseUnit rad`; omitted when 0).
     pub rad: i32,
+    /// `BaseUnit factor`: value in SI = factor · value (offset always 0). 1 (omitted from the
+    /// XML) except π/180 for `deg`.
     pub factor: f64,
 }
 

@@ -33,8 +33,12 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 /// The FMU's description: table, GUID and the data the XML needs.
 #[derive(Clone, Debug)]
 pub struct ModelDescription {
+    /// The BEM file name and bodies the table was built from (model name and description).
     pub info: ModelInfo,
+    /// The variable table for `info` (already [`VariableTable::check`]ed).
     pub table: VariableTable,
+    /// The content GUID ([`content_guid`] of the table and the BEM file bytes), in the form
+    /// `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`; attribute `guid` of the root.
     pub guid: String,
 }
 
