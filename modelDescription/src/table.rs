@@ -736,43 +736,10 @@ impl VariableTable {
     /// Builds the table. Errors: no body, more than [`MAX_BODIES`], or a file name that is empty,
     /// contains a path separator or is not valid in an XML attribute.
     pub fn new(info: &ModelInfo) -> Result<Self, String> {
+        check_model_info(info)?;
         let nb = info.bodies.len();
-        if nb == 0 {
-            return Err(format!("BEM file {}: defines no body", info.bem_file));
-        }
-        if nb > MAX_BODIES {
-            return Err(format!(
-                "BEM file {}: {nb} bodies; an FMU supports at most {MAX_BODIES}",
-                info.bem_file
-            ));
-        }
-        if info.bem_file.is_empty()
-            || info.bem_file.contains(['/', '\\'])
-            || info.bem_file.chars().any(|c| c.is_control())
-        {
-            return Err(format!(
-                "bem_file {:?} must be a plain file name (no directory, no control characters)",
-                info.bem_file
-            ));
-        }
         let mut vars = Vec::new();
-        for p in Param::ALL {
-            let (min, max) = p.range();
-            vars.push(Variable {
-                id: VarId::Param(p),
-                name: p.name().to_string(),
-                value_reference: VarId::Param(p).value_reference(nb),
-                scalar_type: p.scalar_type(),
-                causality: Causality::Parameter,
-                variability: Variability::Fixed,
-                initial: Some(Initial::Exact),
-                start: Some(p.default_start(&info.bem_file)),
-                unit: p.unit(),
-                min,
-                max,
-                description: p.description().to_string(),
-            });
-        }
+        push_parameters(&mut vars, nb, &info.bem_file);
         vars.push(output(
             VarId::WaveElevation,
             nb,
@@ -780,119 +747,12 @@ impl VariableTable {
             "wave elevation at the origin (ramp included)".into(),
         ));
         for (b, body) in info.bodies.iter().enumerate() {
-            for group in BodyGroup::ALL {
-                for (k, what) in POS_DESC.iter().enumerate() {
-                    let id = VarId::Body {
-                        body: b,
-                        group,
-                        dof: k,
-                    };
-                    let bn = format!("body {} ({})", b + 1, body.name);
-                    let (desc, start) = match group {
-                        BodyGroup::Position => (
-                            if k < 3 {
-                                format!("{bn}: {what} of the reference point, world frame (equilibrium = cg)")
-                            } else {
-                                format!("{bn}: {what} angle (Cardan XYZ) relative to the equilibrium orientation")
-                            },
-                            Some(Start::Real(if k < 3 { body.cg[k] } else { 0.0 })),
-                        ),
-                        BodyGroup::Velocity => (format!("{bn}: {} velocity, world frame", if k < 3 { "linear" } else { "angular" }), Some(Start::Real(0.0))),
-                        BodyGroup::Acceleration => (
-                            format!("{bn}: {} acceleration, world frame; used only when added_mass_in_force", if k < 3 { "linear" } else { "angular" }),
-                            Some(Start::Real(0.0)),
-                        ),
-                        BodyGroup::Force => (format!("{bn}: total hydrodynamic {} about the reference point, excluding -Ainf*acceleration unless added_mass_in_force", force_word(k)), None),
-                        BodyGroup::ForceHydrostatic => (format!("{bn}: hydrostatic {} (buoyancy - K_hs*(q - q0))", force_word(k)), None),
-                        BodyGroup::ForceRadiation => (format!("{bn}: radiation memory {} (convolution of K(t) with the velocity history)", force_word(k)), None),
-                        BodyGroup::ForceExcitation => (format!("{bn}: wave excitation {}", force_word(k)), None),
-                        BodyGroup::ForceViscous => (format!("{bn}: viscous {} (quadratic drag and Morison members on the velocity relative to the water; in force)", force_word(k)), None),
-                    };
-                    let unit = Some(group.unit(k));
-                    if group.is_input() {
-                        vars.push(Variable {
-                            id,
-                            name: id.name(),
-                            value_reference: id.value_reference(nb),
-                            scalar_type: ScalarType::Real,
-                            causality: Causality::Input,
-                            variability: Variability::Continuous,
-                            initial: None,
-                            start,
-                            unit,
-                            min: None,
-                            max: None,
-                            description: desc,
-                        });
-                    } else {
-                        vars.push(output(id, nb, unit, desc));
-                    }
-                }
-            }
+            push_body_variables(&mut vars, nb, b, body);
         }
         for (b, body) in info.bodies.iter().enumerate() {
-            for r in 0..6 {
-                for c in 0..6 {
-                    let desc = format!(
-                        "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
-                        b + 1,
-                        body.name,
-                        r + 1,
-                        c + 1,
-                        force_word(r)
-                    );
-                    vars.push(parameter(
-                        VarId::QuadraticDrag {
-                            body: b,
-                            row: r,
-                            col: c,
-                        },
-                        nb,
-                        Start::Real(0.0),
-                        Some(quadratic_drag_unit(r, c)),
-                        desc,
-                    ));
-                }
-            }
-            for (k, what) in POS_DESC.iter().take(3).enumerate() {
-                let desc = format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name);
-                vars.push(parameter(
-                    VarId::QuadraticDragPoint { body: b, dof: k },
-                    nb,
-                    Start::Real(body.cg[k]),
-                    Some("m"),
-                    desc,
-                ));
-            }
-            let desc = format!(
-                "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
-                b + 1,
-                body.name
-            );
-            vars.push(parameter(
-                VarId::QuadraticDragRelative { body: b },
-                nb,
-                Start::Boolean(true),
-                None,
-                desc,
-            ));
+            push_drag_parameters(&mut vars, nb, b, body);
         }
-        let n = DOF_PER_BODY * nb;
-        for r in 0..n {
-            for c in 0..n {
-                let id = VarId::AddedMass { row: r, col: c };
-                vars.push(output(
-                    id,
-                    nb,
-                    Some(added_mass_unit(r, c)),
-                    format!(
-                        "infinite-frequency added mass A_inf[{},{}] (global dof 6*(body-1)+dof)",
-                        r + 1,
-                        c + 1
-                    ),
-                ));
-            }
-        }
+        push_added_mass(&mut vars, nb);
         vars.sort_by_key(|v| v.value_reference);
         Ok(VariableTable {
             n_bodies: nb,
@@ -1030,6 +890,188 @@ impl VariableTable {
             }
         }
         Ok(())
+    }
+}
+
+/// The errors of [`VariableTable::new`]: no body, more than [`MAX_BODIES`], or a BEM file name
+/// that is empty, contains a path separator or a control character.
+fn check_model_info(info: &ModelInfo) -> Result<(), String> {
+    let nb = info.bodies.len();
+    if nb == 0 {
+        return Err(format!("BEM file {}: defines no body", info.bem_file));
+    }
+    if nb > MAX_BODIES {
+        return Err(format!(
+            "BEM file {}: {nb} bodies; an FMU supports at most {MAX_BODIES}",
+            info.bem_file
+        ));
+    }
+    if info.bem_file.is_empty()
+        || info.bem_file.contains(['/', '\\'])
+        || info.bem_file.chars().any(|c| c.is_control())
+    {
+        return Err(format!(
+            "bem_file {:?} must be a plain file name (no directory, no control characters)",
+            info.bem_file
+        ));
+    }
+    Ok(())
+}
+
+/// The global parameters ([`Param::ALL`], value references 1..=17; fixed, exact).
+fn push_parameters(vars: &mut Vec<Variable>, nb: usize, bem_file: &str) {
+    for p in Param::ALL {
+        let (min, max) = p.range();
+        vars.push(Variable {
+            id: VarId::Param(p),
+            name: p.name().to_string(),
+            value_reference: VarId::Param(p).value_reference(nb),
+            scalar_type: p.scalar_type(),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            start: Some(p.default_start(bem_file)),
+            unit: p.unit(),
+            min,
+            max,
+            description: p.description().to_string(),
+        });
+    }
+}
+
+/// The 8 × 6 kinematic inputs and force outputs of body `b` (0-based), group by group.
+fn push_body_variables(vars: &mut Vec<Variable>, nb: usize, b: usize, body: &BodyInfo) {
+    for group in BodyGroup::ALL {
+        for (k, what) in POS_DESC.iter().enumerate() {
+            let id = VarId::Body {
+                body: b,
+                group,
+                dof: k,
+            };
+            let bn = format!("body {} ({})", b + 1, body.name);
+            let (desc, start) = body_desc_start(group, k, what, &bn, body);
+            let unit = Some(group.unit(k));
+            if group.is_input() {
+                vars.push(Variable {
+                    id,
+                    name: id.name(),
+                    value_reference: id.value_reference(nb),
+                    scalar_type: ScalarType::Real,
+                    causality: Causality::Input,
+                    variability: Variability::Continuous,
+                    initial: None,
+                    start,
+                    unit,
+                    min: None,
+                    max: None,
+                    description: desc,
+                });
+            } else {
+                vars.push(output(id, nb, unit, desc));
+            }
+        }
+    }
+}
+
+/// Description and start value of dof `k` (0-based; `what` its name in [`POS_DESC`]) of `group`
+/// for the body named `bn` in the descriptions: starts for the inputs (the cg for the position of
+/// the reference point, 0 otherwise), none for the outputs.
+fn body_desc_start(
+    group: BodyGroup,
+    k: usize,
+    what: &str,
+    bn: &str,
+    body: &BodyInfo,
+) -> (String, Option<Start>) {
+    match group {
+        BodyGroup::Position => (
+            if k < 3 {
+                format!("{bn}: {what} of the reference point, world frame (equilibrium = cg)")
+            } else {
+                format!("{bn}: {what} angle (Cardan XYZ) relative to the equilibrium orientation")
+            },
+            Some(Start::Real(if k < 3 { body.cg[k] } else { 0.0 })),
+        ),
+        BodyGroup::Velocity => (format!("{bn}: {} velocity, world frame", if k < 3 { "linear" } else { "angular" }), Some(Start::Real(0.0))),
+        BodyGroup::Acceleration => (
+            format!("{bn}: {} acceleration, world frame; used only when added_mass_in_force", if k < 3 { "linear" } else { "angular" }),
+            Some(Start::Real(0.0)),
+        ),
+        BodyGroup::Force => (format!("{bn}: total hydrodynamic {} about the reference point, excluding -Ainf*acceleration unless added_mass_in_force", force_word(k)), None),
+        BodyGroup::ForceHydrostatic => (format!("{bn}: hydrostatic {} (buoyancy - K_hs*(q - q0))", force_word(k)), None),
+        BodyGroup::ForceRadiation => (format!("{bn}: radiation memory {} (convolution of K(t) with the velocity history)", force_word(k)), None),
+        BodyGroup::ForceExcitation => (format!("{bn}: wave excitation {}", force_word(k)), None),
+        BodyGroup::ForceViscous => (format!("{bn}: viscous {} (quadratic drag and Morison members on the velocity relative to the water; in force)", force_word(k)), None),
+    }
+}
+
+/// The viscous-extension parameters of body `b` (0-based): the 6 × 6 quadratic drag matrix, the
+/// point it is about and the relative-velocity switch.
+fn push_drag_parameters(vars: &mut Vec<Variable>, nb: usize, b: usize, body: &BodyInfo) {
+    for r in 0..6 {
+        for c in 0..6 {
+            let desc = format!(
+                "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
+                b + 1,
+                body.name,
+                r + 1,
+                c + 1,
+                force_word(r)
+            );
+            vars.push(parameter(
+                VarId::QuadraticDrag {
+                    body: b,
+                    row: r,
+                    col: c,
+                },
+                nb,
+                Start::Real(0.0),
+                Some(quadratic_drag_unit(r, c)),
+                desc,
+            ));
+        }
+    }
+    for (k, what) in POS_DESC.iter().take(3).enumerate() {
+        let desc = format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name);
+        vars.push(parameter(
+            VarId::QuadraticDragPoint { body: b, dof: k },
+            nb,
+            Start::Real(body.cg[k]),
+            Some("m"),
+            desc,
+        ));
+    }
+    let desc = format!(
+        "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
+        b + 1,
+        body.name
+    );
+    vars.push(parameter(
+        VarId::QuadraticDragRelative { body: b },
+        nb,
+        Start::Boolean(true),
+        None,
+        desc,
+    ));
+}
+
+/// The (6N)² infinite-frequency added-mass outputs `added_mass[r,c]`, row by row.
+fn push_added_mass(vars: &mut Vec<Variable>, nb: usize) {
+    let n = DOF_PER_BODY * nb;
+    for r in 0..n {
+        for c in 0..n {
+            let id = VarId::AddedMass { row: r, col: c };
+            vars.push(output(
+                id,
+                nb,
+                Some(added_mass_unit(r, c)),
+                format!(
+                    "infinite-frequency added mass A_inf[{},{}] (global dof 6*(body-1)+dof)",
+                    r + 1,
+                    c + 1
+                ),
+            ));
+        }
     }
 }
 
@@ -1194,6 +1236,18 @@ mod tests {
         ] {
             assert!(t.by_name(name).is_some(), "{name} missing");
         }
+        assert!(VariableTable::new(&info(0)).is_err());
+        assert!(VariableTable::new(&ModelInfo {
+            bem_file: "a/b.h5".into(),
+            ..info(1)
+        })
+        .is_err());
+    }
+
+    /// The viscous extension per body: drag matrix, its point and the relative-velocity switch.
+    #[test]
+    fn test_table_quadratic_drag_names_and_starts() {
+        let t = VariableTable::new(&info(2)).unwrap();
         let q = t.by_name("body[2].quadratic_drag[5,1]").unwrap();
         assert_eq!(
             (q.value_reference, q.causality, q.start.clone(), q.unit),
@@ -1219,12 +1273,6 @@ mod tests {
             (r.value_reference, r.scalar_type, r.start.clone()),
             (400_000_001, ScalarType::Boolean, Some(Start::Boolean(true)))
         );
-        assert!(VariableTable::new(&info(0)).is_err());
-        assert!(VariableTable::new(&ModelInfo {
-            bem_file: "a/b.h5".into(),
-            ..info(1)
-        })
-        .is_err());
     }
 
     /// ModelStructure dependencies: forces feed through from inputs, A∞ and η from nothing.

@@ -98,6 +98,26 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
     };
     x.w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .unwrap();
+    write_root_start(&mut x, table, info, guid);
+    write_co_simulation(&mut x);
+    write_unit_definitions(&mut x);
+    write_log_categories(&mut x);
+    x.empty(
+        "DefaultExperiment",
+        &[("startTime", "0.0"), ("stepSize", "0.01")],
+    );
+
+    write_model_variables(&mut x, table);
+    write_model_structure(&mut x, table);
+    x.end("fmiModelDescription");
+    let mut s = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
+    s.push('\n');
+    s
+}
+
+/// The `fmiModelDescription` start tag: model name `hydrofmu_<BEM file stem>`, GUID,
+/// description, version and generation tool (this crate's version), structured naming.
+fn write_root_start(x: &mut Xml, table: &VariableTable, info: &ModelInfo, guid: &str) {
     let stem = info
         .bem_file
         .rsplit_once('.')
@@ -124,6 +144,10 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
             ("numberOfEventIndicators", "0"),
         ],
     );
+}
+
+/// The `CoSimulation` element: the capability flags of the binary.
+fn write_co_simulation(x: &mut Xml) {
     x.empty(
         "CoSimulation",
         &[
@@ -140,7 +164,10 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
             ("providesDirectionalDerivative", "true"),
         ],
     );
+}
 
+/// `UnitDefinitions`: one `Unit` with its `BaseUnit` exponents per entry of [`UNITS`].
+fn write_unit_definitions(x: &mut Xml) {
     x.start("UnitDefinitions", &[]);
     for u in UNITS {
         x.start("Unit", &[("name", u.name)]);
@@ -158,18 +185,19 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
         x.end("Unit");
     }
     x.end("UnitDefinitions");
+}
 
+/// `LogCategories`: [`LOG_CATEGORIES`].
+fn write_log_categories(x: &mut Xml) {
     x.start("LogCategories", &[]);
     for (name, desc) in LOG_CATEGORIES {
         x.empty("Category", &[("name", name), ("description", desc)]);
     }
     x.end("LogCategories");
+}
 
-    x.empty(
-        "DefaultExperiment",
-        &[("startTime", "0.0"), ("stepSize", "0.01")],
-    );
-
+/// `ModelVariables`: one `ScalarVariable` per table entry, in value-reference order.
+fn write_model_variables(x: &mut Xml, table: &VariableTable) {
     x.start("ModelVariables", &[]);
     for v in &table.variables {
         let vr = v.value_reference.to_string();
@@ -204,7 +232,11 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
         x.end("ScalarVariable");
     }
     x.end("ModelVariables");
+}
 
+/// `ModelStructure`: every output under `Outputs` and `InitialUnknowns`, with the 1-based
+/// indices of the inputs it depends on.
+fn write_model_structure(x: &mut Xml, table: &VariableTable) {
     x.start("ModelStructure", &[]);
     for section in ["Outputs", "InitialUnknowns"] {
         x.start(section, &[]);
@@ -224,10 +256,6 @@ pub fn model_description_xml(table: &VariableTable, info: &ModelInfo, guid: &str
         x.end(section);
     }
     x.end("ModelStructure");
-    x.end("fmiModelDescription");
-    let mut s = String::from_utf8(x.w.into_inner()).expect("quick-xml writes UTF-8");
-    s.push('\n');
-    s
 }
 
 fn fmt_f64_typed(t: crate::table::ScalarType) -> impl Fn(f64) -> String {
@@ -263,6 +291,124 @@ mod tests {
         }
     }
 
+    /// What [`test_xml_structure_and_order`] reads from the XML.
+    struct Parsed {
+        /// Open elements left at the end (empty for well-formed XML).
+        stack: Vec<String>,
+        /// The children of the root element, in order.
+        top: Vec<String>,
+        /// `(name, valueReference)` of every ScalarVariable, in order.
+        vars: Vec<(String, u32)>,
+        /// `(index, dependencies)` of every Unknown, by section (Outputs, InitialUnknowns).
+        unknowns: Unknowns,
+        /// The attributes of the root element.
+        attrs_of_root: Vec<(String, String)>,
+    }
+
+    type Unknowns = std::collections::HashMap<String, Vec<(usize, String)>>;
+
+    /// Reads `xml` event by event (panics if it is not well formed).
+    fn parse(xml: &str) -> Parsed {
+        let mut r = Reader::from_str(xml);
+        r.config_mut().check_end_names = true;
+        let mut stack: Vec<String> = Vec::new();
+        let mut top = Vec::new();
+        let mut vars = Vec::new();
+        let mut unknowns: std::collections::HashMap<String, Vec<(usize, String)>> =
+            Default::default();
+        let mut attrs_of_root = Vec::new();
+        loop {
+            let ev = r.read_event().expect("well-formed XML");
+            let (e, empty) = match &ev {
+                Event::Start(e) => (e.clone(), false),
+                Event::Empty(e) => (e.clone(), true),
+                Event::End(_) => {
+                    stack.pop();
+                    continue;
+                }
+                Event::Eof => break,
+                _ => continue,
+            };
+            let name = e.name().as_ref().to_string();
+            let attrs: Vec<(String, String)> = e
+                .attributes()
+                .map(|a| {
+                    let a = a.unwrap();
+                    (
+                        a.key.as_ref().to_string(),
+                        a.normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                            .unwrap()
+                            .to_string(),
+                    )
+                })
+                .collect();
+            let get = |k: &str| attrs.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
+            if stack.is_empty() {
+                attrs_of_root = attrs.clone();
+            }
+            if stack.len() == 1 {
+                top.push(name.clone());
+            }
+            if name == "ScalarVariable" {
+                vars.push((
+                    get("name").unwrap(),
+                    get("valueReference").unwrap().parse::<u32>().unwrap(),
+                ));
+            }
+            if name == "Unknown" {
+                let sec = stack.last().unwrap().clone();
+                unknowns.entry(sec).or_default().push((
+                    get("index").unwrap().parse().unwrap(),
+                    get("dependencies").unwrap(),
+                ));
+            }
+            if !empty {
+                stack.push(name);
+            }
+        }
+        Parsed {
+            stack,
+            top,
+            vars,
+            unknowns,
+            attrs_of_root,
+        }
+    }
+
+    /// Every output is in both sections, with `dependencies=""` for added mass and the wave
+    /// elevation and only inputs in the others' dependencies.
+    fn check_unknowns(md: &ModelDescription, unknowns: &Unknowns) {
+        let n_out = md
+            .table
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        for sec in ["Outputs", "InitialUnknowns"] {
+            let u = &unknowns[sec];
+            assert_eq!(u.len(), n_out);
+            for (idx, deps) in u {
+                let v = &md.table.variables[idx - 1];
+                assert_eq!(v.causality, Causality::Output);
+                if v.name.starts_with("added_mass") || v.name == "wave.elevation" {
+                    assert_eq!(deps, "", "{}", v.name);
+                } else {
+                    assert!(!deps.is_empty(), "{}", v.name);
+                    for d in deps.split(' ') {
+                        let dv = &md.table.variables[d.parse::<usize>().unwrap() - 1];
+                        assert_eq!(
+                            dv.causality,
+                            Causality::Input,
+                            "{} depends on {}",
+                            v.name,
+                            dv.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+
     /// Well-formed XML; top-level element order per the FMI 2.0 XSD; one ScalarVariable per
     /// table entry in value-reference order; every output in Outputs and InitialUnknowns;
     /// `dependencies=""` for added mass; special characters escaped.
@@ -271,63 +417,13 @@ mod tests {
         for n in [1usize, 2] {
             let md = ModelDescription::new(info(n), b"bytes").unwrap();
             let xml = md.to_xml();
-            let mut r = Reader::from_str(&xml);
-            r.config_mut().check_end_names = true;
-            let mut stack: Vec<String> = Vec::new();
-            let mut top = Vec::new();
-            let mut vars = Vec::new();
-            let mut unknowns: std::collections::HashMap<String, Vec<(usize, String)>> =
-                Default::default();
-            let mut attrs_of_root = Vec::new();
-            loop {
-                let ev = r.read_event().expect("well-formed XML");
-                let (e, empty) = match &ev {
-                    Event::Start(e) => (e.clone(), false),
-                    Event::Empty(e) => (e.clone(), true),
-                    Event::End(_) => {
-                        stack.pop();
-                        continue;
-                    }
-                    Event::Eof => break,
-                    _ => continue,
-                };
-                let name = e.name().as_ref().to_string();
-                let attrs: Vec<(String, String)> = e
-                    .attributes()
-                    .map(|a| {
-                        let a = a.unwrap();
-                        (
-                            a.key.as_ref().to_string(),
-                            a.normalized_value(quick_xml::XmlVersion::Implicit1_0)
-                                .unwrap()
-                                .to_string(),
-                        )
-                    })
-                    .collect();
-                let get = |k: &str| attrs.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
-                if stack.is_empty() {
-                    attrs_of_root = attrs.clone();
-                }
-                if stack.len() == 1 {
-                    top.push(name.clone());
-                }
-                if name == "ScalarVariable" {
-                    vars.push((
-                        get("name").unwrap(),
-                        get("valueReference").unwrap().parse::<u32>().unwrap(),
-                    ));
-                }
-                if name == "Unknown" {
-                    let sec = stack.last().unwrap().clone();
-                    unknowns.entry(sec).or_default().push((
-                        get("index").unwrap().parse().unwrap(),
-                        get("dependencies").unwrap(),
-                    ));
-                }
-                if !empty {
-                    stack.push(name);
-                }
-            }
+            let Parsed {
+                stack,
+                top,
+                vars,
+                unknowns,
+                attrs_of_root,
+            } = parse(&xml);
             assert!(stack.is_empty());
             assert_eq!(
                 top,
@@ -359,35 +455,7 @@ mod tests {
                 vars.windows(2).all(|w| w[0].1 < w[1].1),
                 "value-reference order"
             );
-            let n_out = md
-                .table
-                .variables
-                .iter()
-                .filter(|v| v.causality == Causality::Output)
-                .count();
-            for sec in ["Outputs", "InitialUnknowns"] {
-                let u = &unknowns[sec];
-                assert_eq!(u.len(), n_out);
-                for (idx, deps) in u {
-                    let v = &md.table.variables[idx - 1];
-                    assert_eq!(v.causality, Causality::Output);
-                    if v.name.starts_with("added_mass") || v.name == "wave.elevation" {
-                        assert_eq!(deps, "", "{}", v.name);
-                    } else {
-                        assert!(!deps.is_empty(), "{}", v.name);
-                        for d in deps.split(' ') {
-                            let dv = &md.table.variables[d.parse::<usize>().unwrap() - 1];
-                            assert_eq!(
-                                dv.causality,
-                                Causality::Input,
-                                "{} depends on {}",
-                                v.name,
-                                dv.name
-                            );
-                        }
-                    }
-                }
-            }
+            check_unknowns(&md, &unknowns);
             assert!(xml.contains(r#"dependencies="""#));
             for flag in [
                 "canHandleVariableCommunicationStepSize=\"true\"",
