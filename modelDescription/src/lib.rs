@@ -10,7 +10,8 @@
 //!   element order of the FMI 2.0 XSD.
 //! - [`naming`]: the `structured` variable-name grammar (a checker, for tests and tools).
 //!
-//! The contract is ARCHITECTURE.md, "FMU contract": names are an interface — extend, never rename.
+//! The contract is ARCHITECTURE.md, "FMU contract": names are an interface — extend, never
+//! rename.
 
 pub mod guid;
 pub mod naming;

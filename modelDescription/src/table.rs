@@ -992,16 +992,51 @@ fn body_desc_start(
             },
             Some(Start::Real(if k < 3 { body.cg[k] } else { 0.0 })),
         ),
-        BodyGroup::Velocity => (format!("{bn}: {} velocity, world frame", if k < 3 { "linear" } else { "angular" }), Some(Start::Real(0.0))),
-        BodyGroup::Acceleration => (
-            format!("{bn}: {} acceleration, world frame; used only when added_mass_in_force", if k < 3 { "linear" } else { "angular" }),
+        BodyGroup::Velocity => (
+            format!(
+                "{bn}: {} velocity, world frame",
+                if k < 3 { "linear" } else { "angular" }
+            ),
             Some(Start::Real(0.0)),
         ),
-        BodyGroup::Force => (format!("{bn}: total hydrodynamic {} about the reference point, excluding -Ainf*acceleration unless added_mass_in_force", force_word(k)), None),
-        BodyGroup::ForceHydrostatic => (format!("{bn}: hydrostatic {} (buoyancy - K_hs*(q - q0))", force_word(k)), None),
-        BodyGroup::ForceRadiation => (format!("{bn}: radiation memory {} (convolution of K(t) with the velocity history)", force_word(k)), None),
+        BodyGroup::Acceleration => (
+            format!(
+                "{bn}: {} acceleration, world frame; used only when added_mass_in_force",
+                if k < 3 { "linear" } else { "angular" }
+            ),
+            Some(Start::Real(0.0)),
+        ),
+        BodyGroup::Force => (
+            format!(
+                "{bn}: total hydrodynamic {} about the reference point, excluding \
+                 -Ainf*acceleration unless added_mass_in_force",
+                force_word(k)
+            ),
+            None,
+        ),
+        BodyGroup::ForceHydrostatic => (
+            format!(
+                "{bn}: hydrostatic {} (buoyancy - K_hs*(q - q0))",
+                force_word(k)
+            ),
+            None,
+        ),
+        BodyGroup::ForceRadiation => (
+            format!(
+                "{bn}: radiation memory {} (convolution of K(t) with the velocity history)",
+                force_word(k)
+            ),
+            None,
+        ),
         BodyGroup::ForceExcitation => (format!("{bn}: wave excitation {}", force_word(k)), None),
-        BodyGroup::ForceViscous => (format!("{bn}: viscous {} (quadratic drag and Morison members on the velocity relative to the water; in force)", force_word(k)), None),
+        BodyGroup::ForceViscous => (
+            format!(
+                "{bn}: viscous {} (quadratic drag and Morison members on the velocity relative \
+                 to the water; in force)",
+                force_word(k)
+            ),
+            None,
+        ),
     }
 }
 
@@ -1011,7 +1046,8 @@ fn push_drag_parameters(vars: &mut Vec<Variable>, nb: usize, b: usize, body: &Bo
     for r in 0..6 {
         for c in 0..6 {
             let desc = format!(
-                "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
+                "body {} ({}): quadratic drag B[{},{}], {} = -sum_c B[r,c]*|V_c|*V_c on the \
+                 velocity relative to the water (HydroDyn AddBQuad; HydroFMU extension)",
                 b + 1,
                 body.name,
                 r + 1,
@@ -1032,7 +1068,12 @@ fn push_drag_parameters(vars: &mut Vec<Variable>, nb: usize, b: usize, body: &Bo
         }
     }
     for (k, what) in POS_DESC.iter().take(3).enumerate() {
-        let desc = format!("body {} ({}): {what} of the point the quadratic drag matrix is about, world frame at equilibrium (default the reference point; HydroFMU extension)", b + 1, body.name);
+        let desc = format!(
+            "body {} ({}): {what} of the point the quadratic drag matrix is about, world frame \
+             at equilibrium (default the reference point; HydroFMU extension)",
+            b + 1,
+            body.name
+        );
         vars.push(parameter(
             VarId::QuadraticDragPoint { body: b, dof: k },
             nb,
@@ -1042,7 +1083,8 @@ fn push_drag_parameters(vars: &mut Vec<Variable>, nb: usize, b: usize, body: &Bo
         ));
     }
     let desc = format!(
-        "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
+        "body {} ({}): quadratic drag on the velocity relative to the water (true) or on the \
+         body's own velocity (false: HydroDyn AddBQuad, WEC-Sim quadDrag) (HydroFMU extension)",
         b + 1,
         body.name
     );

@@ -125,7 +125,8 @@ fn write_root_start(x: &mut Xml, table: &VariableTable, info: &ModelInfo, guid: 
         .unwrap_or(&info.bem_file);
     let model_name = format!("hydrofmu_{stem}");
     let description = format!(
-        "HydroFMU: linear potential-flow hydrodynamics of {} bod{} from {} (hydrostatics, radiation convolution, wave excitation, added mass)",
+        "HydroFMU: linear potential-flow hydrodynamics of {} bod{} from {} (hydrostatics, \
+         radiation convolution, wave excitation, added mass)",
         table.n_bodies,
         if table.n_bodies == 1 { "y" } else { "ies" },
         info.bem_file
