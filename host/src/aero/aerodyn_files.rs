@@ -28,7 +28,9 @@ pub struct BladeNode {
 /// (paths resolved against its folder), and its air density when a number is given.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AeroDynDeck {
+    /// The airfoil files of `AFNames` (`NumAFfiles` of them), in order: BlAFID i is the i-th.
     pub airfoil_files: Vec<PathBuf>,
+    /// The blade files `ADBlFile(1)`, `ADBlFile(2)`, … (at least one).
     pub blade_files: Vec<PathBuf>,
     /// AirDens (kg/m³), `None` for "default".
     pub air_density: Option<f64>,

@@ -3,8 +3,8 @@
 //! inflow angle φ is the root of
 //!
 //! ```text
-//! R(φ) = sin φ / (1 − a(φ)) − cos φ (1 − k′(φ)) / λ_r       (φ > 0: momentum and Buhl regions)
-//! R(φ) = sin φ (1 − k(φ)) − cos φ (1 − k′(φ)) / λ_r          (φ < 0: the propeller brake)
+//! R(φ) = sin φ / (1 − a(φ)) − cos φ (1 − k′(φ)) / λ_r   (φ > 0: momentum and Buhl)
+//! R(φ) = sin φ (1 − k(φ)) − cos φ (1 − k′(φ)) / λ_r      (φ < 0: propeller brake)
 //! ```
 //!
 //! with λ_r = V_y/V_x, the local speed ratio of the velocities normal to the rotor plane (V_x,
@@ -13,14 +13,15 @@
 //! [`super::losses`]. A root lies in (0, π/2] for a turbine section; else in [−π/4, 0) or in
 //! [π/2, π) (Ning's brackets, searched in that order), found by Brent's method
 //! ([`super::root`]). The loads per unit span follow from the relative speed
-//! W² = (V_x (1 − a))² + (V_y (1 + a′))²: normal to the rotor plane N′ = ½ ρ W² c c_n, tangential
-//! (driving the rotor) T′ = ½ ρ W² c c_t.
+//! W² = (V_x (1 − a))² + (V_y (1 + a′))²: normal to the rotor plane N′ = ½ ρ W² c c_n,
+//! tangential (driving the rotor) T′ = ½ ρ W² c c_t.
 //!
-//! Options as AeroDyn's (defaults: all on, the IEA 15 MW deck's): `TipLoss`, `HubLoss`, `TanInd`
-//! (a′), `AIDrag` and `TIDrag` (C_d in k and k′), `SkewMod = 2` (Pitt & Peters, applied by the
-//! rotor loads of a run, [`super::skew`]). A section at or beyond the tip or the hub
-//! with that loss on (F = 0 there) carries no load; a section with V_x ≤ 0 or V_y ≤ 0 (flow from behind, or a blade
-//! moving backwards through it) takes no induction (a = a′ = 0, φ = atan2(V_x, V_y)).
+//! Options as AeroDyn's (defaults: all on, the IEA 15 MW deck's): `TipLoss`, `HubLoss`,
+//! `TanInd` (a′), `AIDrag` and `TIDrag` (C_d in k and k′), `SkewMod = 2` (Pitt & Peters,
+//! applied by the rotor loads of a run, [`super::skew`]). A section at or beyond the tip or the
+//! hub with that loss on (F = 0 there) carries no load; a section with V_x ≤ 0 or V_y ≤ 0 (flow
+//! from behind, or a blade moving backwards through it) takes no induction (a = a′ = 0,
+//! φ = atan2(V_x, V_y)).
 
 use super::induction::induction;
 use super::losses::prandtl;
@@ -31,10 +32,17 @@ use std::f64::consts::PI;
 /// AeroDyn's BEM switches (module docs). Default: all true.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BemOptions {
+    /// Prandtl's tip loss F_tip ([`super::losses`]; AeroDyn's `TipLoss`, default true).
     pub tip_loss: bool,
+    /// Prandtl's hub loss F_hub ([`super::losses`]; AeroDyn's `HubLoss`, default true).
     pub hub_loss: bool,
+    /// The tangential induction a′ (AeroDyn's `TanInd`, default true; false: a′ = 0).
     pub tangential_induction: bool,
+    /// C_d in the axial induction's c_n = C_l cos φ + C_d sin φ (AeroDyn's `AIDrag`, default
+    /// true; the loads always include it).
     pub drag_in_axial_induction: bool,
+    /// C_d in the tangential induction's c_t = C_l sin φ − C_d cos φ (AeroDyn's `TIDrag`,
+    /// default true; the loads always include it).
     pub drag_in_tangential_induction: bool,
     /// Pitt & Peters' skewed-wake correction in a run's rotor loads ([`super::skew`]; the steady
     /// [`super::rotor::Rotor::performance`], CCBlade's model, leaves it out).
@@ -76,32 +84,41 @@ pub struct Section {
     pub r: f64,
     /// Chord (m).
     pub chord: f64,
-    /// θ = twist + pitch (rad).
+    /// θ = twist + pitch (rad, positive toward feather: a larger θ lowers α = φ − θ).
     pub theta: f64,
+    /// The rotor's number of blades B (a count, as f64 for the solidity and the losses).
     pub blades: f64,
+    /// The rotor's tip radius R from the rotor axis (m), for the tip loss.
     pub r_tip: f64,
+    /// The rotor's hub radius R_hub from the rotor axis (m), for the hub loss.
     pub r_hub: f64,
 }
 
 /// The converged state of a section and its loads per unit span.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SectionSolution {
-    /// Inflow angle φ and angle of attack α (rad).
+    /// Inflow angle φ (rad): the angle of the relative flow W out of the rotor plane.
     pub phi: f64,
+    /// Angle of attack α = φ − θ (rad).
     pub alpha: f64,
-    /// Axial and tangential induction.
+    /// Axial induction a (the relative slowing of V_x at the rotor).
     pub a: f64,
+    /// Tangential induction a′ (0 with `tangential_induction` off).
     pub ap: f64,
-    /// Loss factor F.
+    /// Loss factor F = F_tip F_hub (1 without losses; 0 at a section without load).
     pub f: f64,
-    /// Airfoil coefficients at α.
+    /// Lift coefficient C_l at α (the airfoil's polar).
     pub cl: f64,
+    /// Drag coefficient C_d at α.
     pub cd: f64,
+    /// Pitching-moment coefficient C_m at α (about the quarter chord).
     pub cm: f64,
     /// Relative speed W (m/s).
     pub w: f64,
-    /// Normal (thrust) and tangential (torque) force per unit span (N/m).
+    /// Normal (thrust) force per unit span N′ (N/m, along V_x: normal to the element's plane,
+    /// downwind positive).
     pub np: f64,
+    /// Tangential (torque) force per unit span T′ (N/m, positive driving the rotor).
     pub tp: f64,
 }
 
@@ -154,9 +171,9 @@ fn residual(
 pub const NEAR_BRACKET: f64 = 0.03;
 
 /// [`solve_section`] started near `guess`, the section's φ at the last time step: Brent's
-/// method on [guess − δ, guess + δ] (δ = [`NEAR_BRACKET`], within (0, π/2)) when R changes sign
-/// there — a few residual evaluations instead of a dozen on a slowly changing inflow — else the
-/// full search. The root found is within the tolerance of the full search's (the same root
+/// method on [guess − δ, guess + δ] (δ = [`NEAR_BRACKET`], within (0, π/2)) when R changes
+/// sign there — a few residual evaluations instead of a dozen on a slowly changing inflow —
+/// else the full search. The root found is within the tolerance of the full search's (the same root
 /// while R has one root in (0, π/2), the turbine case).
 pub fn solve_section_near(
     sec: &Section,
@@ -257,11 +274,11 @@ pub fn solve_section(
     loads(vx.atan2(vy), 0.0, 0.0, 1.0)
 }
 
-/// ∂(N′, T′)/∂(V_x, V_y) of a solved section with its induced velocities frozen (the frozen-wake
-/// linearization: u_x = V_x − a V_x⁰ and u_y = V_y + a′ V_y⁰ move with the inflow, a and a′ held),
-/// by central differences of the section loads N′ = ½ρW²c c_n, T′ = ½ρW²c c_t at
-/// φ = atan2(u_x, u_y): the aerodynamic damping of a section that moves through the air. Zero
-/// for a section without load (beyond the tip or the hub).
+/// ∂(N′, T′)/∂(V_x, V_y) of a solved section with its induced velocities frozen (the
+/// frozen-wake linearization: u_x = V_x − a V_x⁰ and u_y = V_y + a′ V_y⁰ move with the
+/// inflow, a and a′ held), by central differences of the section loads N′ = ½ρW²c c_n,
+/// T′ = ½ρW²c c_t at φ = atan2(u_x, u_y): the aerodynamic damping of a section that moves
+/// through the air. Zero for a section without load (beyond the tip or the hub).
 pub fn frozen_wake_jacobian(
     sec: &Section,
     polar: &Polar,

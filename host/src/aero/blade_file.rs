@@ -98,7 +98,11 @@ pub fn read_blade(path: &Path, length: f64) -> Result<(Vec<BladeStation>, Vec<Po
             ));
         }
         if !(0.0..=length * (1.0 + 1e-9)).contains(&span) {
-            return Err(format!("{}:{l}: span_m = {span} is outside the blade (0 to tip radius − hub radius = {length} m)", path.display()));
+            return Err(format!(
+                "{}:{l}: span_m = {span} is outside the blade \
+                 (0 to tip radius − hub radius = {length} m)",
+                path.display()
+            ));
         }
         if let Some(prev) = stations.last().map(|s: &BladeStation| s.span) {
             if !(span > prev) {

@@ -4,12 +4,12 @@
 //! blade file placed on it, so the sections see the blades' own deflection and vibration, the
 //! hub's rotation and any motion of the tower or platform:
 //!
-//! - station k at span ℓ_k lies in element e at ξ (ℓ_k = (e + ξ) ℓ_e): its point on the axis is
-//!   x = (1 − ξ) x_e + ξ x_{e+1}, its rotation R the normalized blend of the two nodes'
+//! - station k at span ℓ_k lies in element e at ξ (ℓ_k = (e + ξ) ℓ_e): its point on the
+//!   axis is x = (1 − ξ) x_e + ξ x_{e+1}, its rotation R the normalized blend of the two nodes'
 //!   quaternions, its velocity and spin the blend of theirs;
 //! - the aerodynamic centre sits off the element's chord by the prebend the chord does not
-//!   follow, d = R ((κ_k − κ̄) x_c) (x_c the reference out-of-plane direction, κ̄ the chord's
-//!   prebend at ξ), and moves with v + ω × d;
+//!   follow, d = R ((κ_k − κ̄) x_c) (x_c the reference out-of-plane direction, κ̄ the
+//!   chord's prebend at ξ), and moves with v + ω × d;
 //! - the section's flow directions are those of the reference, x_l and e_t ([`super::rotor`]),
 //!   turned by the section's rotation without its pitch: R Rot(a, Δβ) (a the blade's reference
 //!   pitch axis, Δβ the pitch beyond the reference at which the blade was built — the pitch
@@ -51,35 +51,48 @@ struct StationRef {
 /// One blade at reference: its beam's index in the system, its pitch axis, its stations.
 #[derive(Clone, Debug)]
 pub struct BladeRef {
+    /// The blade's beam: an index into the system's beams.
     pub beam: usize,
+    /// The blade's pitch axis s at reference (unit, world; coned, root to tip).
     pub axis: Vector3<f64>,
     /// Root and tip at reference (world), and the beam's nodes: on the pitch axis plus the
     /// prebend κ x_c interpolated at the node's span (a curved beam along the blade's axis).
     pub root: Vector3<f64>,
+    /// The tip on the pitch axis at reference (world, m): apex + R s.
     pub tip: Vector3<f64>,
+    /// The beam's nodes at reference (world, m), root to tip, prebend included.
     pub nodes: Vec<Vector3<f64>>,
     et_root: Vector3<f64>,
     stations: Vec<StationRef>,
 }
 
 /// A station's aerodynamic damping D = ∂f/∂v (3 × 3, world; the frozen-wake linearization
-/// of [`super::bem::frozen_wake_jacobian`], times its trapezoidal weight) on the element `element`
-/// at ξ: its force changes by D ((1 − ξ) δv_e + ξ δv_{e+1}), shared by the nodes as the force.
+/// of [`super::bem::frozen_wake_jacobian`], times its trapezoidal weight) on the element
+/// `element` at ξ: its force changes by D ((1 − ξ) δv_e + ξ δv_{e+1}), shared by the nodes
+/// as the force.
 #[derive(Clone, Copy, Debug)]
 pub struct StationDamping {
+    /// The beam element e the station lies in (0-based from the root; nodes e and e + 1).
     pub element: usize,
+    /// The station's position ξ in the element, 0 at node e to 1 at node e + 1.
     pub xi: f64,
+    /// D = ∂f/∂v (N·s/m, world frame): the weighted station force's change per unit change
+    /// of the section's velocity.
     pub d: Matrix3<f64>,
 }
 
 /// Flexible blades' aerodynamics (module docs).
 #[derive(Clone, Debug)]
 pub struct FlexibleRotorAero {
+    /// The rotor's geometry, airfoils and BEM options.
     pub rotor: Rotor,
-    /// The hub body's index, its shaft axis and apex offset from its CG at reference.
+    /// The hub body's index in the system.
     pub hub: usize,
+    /// The shaft axis n at reference (unit, world).
     n0: Vector3<f64>,
+    /// The apex's offset from the hub's CG at reference (world, m).
     apex: Vector3<f64>,
+    /// The blades at reference, blade 1 first.
     pub blades: Vec<BladeRef>,
 }
 
@@ -179,9 +192,10 @@ impl FlexibleRotorAero {
     /// time t, collective pitch `pitch` (rad), the blades built at `pitch_ref`, air density
     /// rho: the rotor totals and, per blade, the force and moment on each node (6 per node) and
     /// the stations' aerodynamic damping.
-    #[allow(clippy::too_many_arguments)]
+    ///
     /// `phis` keeps each blade's sections' inflow angles between calls (as in
     /// [`super::rotor_load::RigidRotorAero::loads`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn loads(
         &self,
         r: &Vector3<f64>,

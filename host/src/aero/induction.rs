@@ -11,16 +11,21 @@
 //! a′ = k′/(1 − k′).
 //! ```
 //!
-//! Buhl's relation (2005), continuous with the momentum one at a = 0.4, C_T = 8/9 + (4F − 40/9)a +
-//! (50/9 − 4F)a², solved for a: with g₁ = 2Fk − (10/9 − F), g₂ = 2Fk − F(4/3 − F),
-//! g₃ = 2Fk − (25/9 − 2F), a = (g₁ − √g₂)/g₃ (a = 1 − 1/(2√g₂) where g₃ = 0).
+//! Buhl's relation (2005), continuous with the momentum one at a = 0.4,
+//! C_T = 8/9 + (4F − 40/9)a + (50/9 − 4F)a², solved for a: with g₁ = 2Fk − (10/9 − F),
+//! g₂ = 2Fk − F(4/3 − F), g₃ = 2Fk − (25/9 − 2F), a = (g₁ − √g₂)/g₃
+//! (a = 1 − 1/(2√g₂) where g₃ = 0).
 
 /// The induction at one inflow angle: a, a′ and the k, k′ of the module docs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Induction {
+    /// Axial induction a (momentum, Buhl or propeller-brake branch of the module docs).
     pub a: f64,
+    /// Tangential induction a′ = k′/(1 − k′).
     pub ap: f64,
+    /// k = σ′ c_n / (4 F sin²φ).
     pub k: f64,
+    /// k′ = σ′ c_t / (4 F sin φ cos φ).
     pub kp: f64,
 }
 
@@ -59,8 +64,9 @@ pub fn induction(phi: f64, sigma: f64, cn: f64, ct: f64, f: f64) -> Induction {
 mod tests {
     use super::*;
 
-    /// Below the switch the momentum relation C_T = 4a(1 − a)F holds with C_T = σ′c_n (1 − a)²/
-    /// sin²φ (the element's thrust); above it Buhl's C_T(a); the two meet at k = 2/3 (a = 0.4).
+    /// Below the switch the momentum relation C_T = 4a(1 − a)F holds with
+    /// C_T = σ′c_n (1 − a)²/sin²φ (the element's thrust); above it Buhl's C_T(a); the two
+    /// meet at k = 2/3 (a = 0.4).
     #[test]
     fn test_aero_induction_momentum_and_buhl() {
         let (phi, f) = (0.3f64, 0.9);

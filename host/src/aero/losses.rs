@@ -2,7 +2,8 @@
 //! annulus is reduced for a rotor of B blades (Glauert's form, as AeroDyn's and CCBlade's):
 //!
 //! ```text
-//! F_tip = (2/π) acos(exp(−B (R − r) / (2 r |sin φ|))),   F_hub = (2/π) acos(exp(−B (r − R_hub) / (2 R_hub |sin φ|)))
+//! F_tip = (2/π) acos(exp(−B (R − r) / (2 r |sin φ|))),
+//! F_hub = (2/π) acos(exp(−B (r − R_hub) / (2 R_hub |sin φ|)))
 //! ```
 //!
 //! with r the section's radius, R the tip radius, R_hub the hub radius and φ the inflow angle.

@@ -10,15 +10,21 @@ pub struct Polar {
     pub alpha: Vec<f64>,
     /// Lift, drag and pitching-moment (about the quarter chord) coefficients.
     pub cl: Vec<f64>,
+    /// Drag coefficients C_d, one per angle.
     pub cd: Vec<f64>,
+    /// Pitching-moment coefficients C_m about the quarter chord (nose up positive), one per
+    /// angle.
     pub cm: Vec<f64>,
 }
 
 /// (C_l, C_d, C_m) at one angle of attack.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
+    /// Lift coefficient C_l (normal to the relative flow).
     pub cl: f64,
+    /// Drag coefficient C_d (along the relative flow).
     pub cd: f64,
+    /// Pitching-moment coefficient C_m about the quarter chord.
     pub cm: f64,
 }
 
@@ -62,8 +68,9 @@ impl Polar {
         Ok(Polar { alpha, cl, cd, cm })
     }
 
-    /// The coefficients at α (rad), linear between rows; α is first wrapped by multiples of 2π
-    /// into [α₀, α₀ + 2π) of the table's first angle α₀, and held at the last row beyond it.
+    /// The coefficients at α (rad), linear between rows; α is first wrapped by multiples
+    /// of 2π into [α₀, α₀ + 2π) of the table's first angle α₀, and held at the last row
+    /// beyond it.
     pub fn at(&self, alpha: f64) -> Coefficients {
         let a0 = self.alpha[0];
         let two_pi = 2.0 * std::f64::consts::PI;

@@ -10,16 +10,17 @@
 //!   the blade) with the prebend κ(r) (positive downwind) sits at p = r s + κ x_c from the rotor
 //!   apex, at ρ = p·e_r from the axis, and moves with Ω ρ e_t;
 //! - its element plane is normal to the local blade axis s + κ′ x_c: the inflow normal to it
-//!   (along x_l ∝ x_c − κ′ s) and in it, V_x = (V_w − Ω × p)·x_l, V_y = −(V_w − Ω × p)·e_t;
+//!   (along x_l ∝ x_c − κ′ s) and in it, V_x = (V_w − Ω × p)·x_l,
+//!   V_y = −(V_w − Ω × p)·e_t;
 //! - thrust and torque per unit span dT = N′ (x_l·n), dQ = T′ ρ, integrated over r by the
 //!   trapezoidal rule on the nodes (no load at the hub and tip nodes, F = 0 there), summed
 //!   over the blades and averaged over `azimuths` rotor positions;
 //! - coefficients on the swept area A = π R_s², R_s = R cos c + κ_tip sin c:
 //!   C_P = Q Ω/(½ρA U³), C_T = T/(½ρA U²), C_Q = Q/(½ρA U² R_s), U the hub-height speed.
 //!
-//! Not modelled here (AeroDyn options left out): a skewed-wake correction (its `SkewMod`; CCBlade
-//! has none either), tower shadow and drag,
-//! in-plane sweep (BlSwpAC), dynamic inflow and unsteady airfoil aerodynamics.
+//! Not modelled here (AeroDyn options left out): a skewed-wake correction (its `SkewMod`;
+//! CCBlade has none either), tower shadow and drag, in-plane sweep (BlSwpAC), dynamic inflow
+//! and unsteady airfoil aerodynamics.
 
 use super::bem::{
     solve_section, solve_section_near, with_axial_induction, BemOptions, Section, SectionSolution,
@@ -33,33 +34,48 @@ use std::f64::consts::PI;
 /// chord (m), twist (rad), airfoil (index into the rotor's polars).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BladeStation {
+    /// Span ℓ from the blade root along the coned blade axis (m; 0 at the root, r = R_hub + ℓ).
     pub span: f64,
+    /// Out-of-plane offset κ of the aerodynamic centre along x_c (prebend, m, positive
+    /// downwind; AeroDyn's BlCrvAC).
     pub curve: f64,
+    /// Chord c (m, > 0).
     pub chord: f64,
+    /// Aerodynamic twist (rad, positive toward feather; θ = twist + pitch).
     pub twist: f64,
+    /// The station's airfoil: an index into [`Rotor::polars`] (0-based).
     pub airfoil: usize,
 }
 
 /// The rotor (module docs).
 #[derive(Clone, Debug)]
 pub struct Rotor {
+    /// Number of blades B, equally spaced in azimuth.
     pub blades: usize,
-    /// Hub and tip radii along the blade axis (m).
+    /// Hub radius R_hub along the blade axis from the apex (m): where the blade root sits.
     pub r_hub: f64,
+    /// Tip radius R along the blade axis from the apex (m; the blade's length is R − R_hub).
     pub r_tip: f64,
-    /// Cone angle c (rad, tips upwind) and shaft tilt τ (rad).
+    /// Cone angle c (rad, tips upwind).
     pub cone: f64,
+    /// Shaft tilt τ (rad, positive with the rotor plane's top leaning downwind).
     pub tilt: f64,
+    /// The aerodynamic stations of one blade, root to tip (span increasing from 0).
     pub stations: Vec<BladeStation>,
+    /// The airfoils' polars, indexed by [`BladeStation::airfoil`].
     pub polars: Vec<Polar>,
+    /// The BEM switches (AeroDyn's, [`BemOptions`]).
     pub options: BemOptions,
 }
 
 /// The steady wind: hub-height speed (m/s) along +x, hub height (m) and shear exponent α.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SteadyWind {
+    /// Hub-height wind speed U_hub (m/s), along +x (downwind).
     pub speed: f64,
+    /// Hub height z_hub (m) above the ground or the mean sea level, the shear's reference.
     pub hub_height: f64,
+    /// Power-law shear exponent α (dimensionless; 0 for uniform wind).
     pub shear: f64,
 }
 
@@ -80,11 +96,17 @@ impl SteadyWind {
 /// Rotor thrust (N), torque (N·m), power (W) and their coefficients.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Performance {
+    /// Rotor thrust T along the shaft axis n (N, downwind positive).
     pub thrust: f64,
+    /// Aerodynamic torque Q about the shaft axis (N·m, positive driving the rotor).
     pub torque: f64,
+    /// Aerodynamic power P = Q Ω (W).
     pub power: f64,
+    /// Power coefficient C_P = P / (½ρA U³) (module docs).
     pub cp: f64,
+    /// Thrust coefficient C_T = T / (½ρA U²).
     pub ct: f64,
+    /// Torque coefficient C_Q = Q / (½ρA U² R_s).
     pub cq: f64,
 }
 

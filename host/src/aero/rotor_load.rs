@@ -1,8 +1,8 @@
 //! Blade-element momentum loads on a rotor that moves as one rigid body (rigid blades on the
 //! hub), at its current pose and velocity, in a wind that varies in space and time:
 //!
-//! - geometry at reference (blade 1 at azimuth ψ₀, blade b at ψ₀ + 2π(b−1)/B, ψ = 0 up): the
-//!   shaft axis n (downwind, tilted by τ, the upwind end up), the radial direction
+//! - geometry at reference (blade 1 at azimuth ψ₀, blade b at ψ₀ + 2π(b−1)/B, ψ = 0 up):
+//!   the shaft axis n (downwind, tilted by τ, the upwind end up), the radial direction
 //!   e_r(ψ) = cos ψ u + sin ψ (n × u) of the blade (u the upward normal to n), its direction of
 //!   motion e_t = n × e_r (the rotor turns about +n: clockwise seen from upwind), and each node's
 //!   position, element normal x_l and cone and prebend as in [`super::rotor`];
@@ -11,14 +11,14 @@
 //!   V_x = V_rel·R x_l normal to its element plane and V_y = −V_rel·R e_t in it (the speed of
 //!   the blade into the air) — so the rotor sees its own rotation and any motion of the tower or
 //!   platform under it;
-//! - each section's BEM solution ([`super::bem`], pitch β added to the twist) gives the loads per
-//!   unit span f_k = N′ R x_l + T′ R e_t; they are summed over the nodes by the trapezoidal rule
-//!   (weights w_k), as in [`super::rotor`], into the force F = Σ w_k f_k and the moment
-//!   M = Σ w_k (R s_k) × f_k about the body's reference point (its CG);
-//! - rotor thrust T = F·Rn, aerodynamic torque Q = Σ w_k (p_k − apex) × f_k · Rn, power Q Ω; the
-//!   aerodynamic moment at each blade root (about the root point, aerodynamic part only), out of
-//!   the rotor plane (about −R e_t: flapwise, positive when the thrust bends the blade downwind)
-//!   and in it (about Rn: edgewise, positive when the lift drives the rotor).
+//! - each section's BEM solution ([`super::bem`], pitch β added to the twist) gives the loads
+//!   per unit span f_k = N′ R x_l + T′ R e_t; they are summed over the nodes by the
+//!   trapezoidal rule (weights w_k), as in [`super::rotor`], into the force F = Σ w_k f_k and
+//!   the moment M = Σ w_k (R s_k) × f_k about the body's reference point (its CG);
+//! - rotor thrust T = F·Rn, aerodynamic torque Q = Σ w_k (p_k − apex) × f_k · Rn, power Q Ω;
+//!   the aerodynamic moment at each blade root (about the root point, aerodynamic part only),
+//!   out of the rotor plane (about −R e_t: flapwise, positive when the thrust bends the blade
+//!   downwind) and in it (about Rn: edgewise, positive when the lift drives the rotor).
 //!
 //! With the option on, each section's induction takes Pitt & Peters' skewed-wake correction for
 //! the inflow's skew at the hub ([`super::skew`]). Not included: the sections' pitching moment
@@ -40,22 +40,31 @@ struct NodeRef {
     weight: f64,
 }
 
-/// The loads of [`RigidRotorAero::loads`].
+/// The loads of [`RigidRotorAero::loads`] (and of
+/// [`super::blade_load::FlexibleRotorAero::loads`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RotorLoads {
-    /// Force (N) and moment about the CG (N·m), world frame.
+    /// The aerodynamic force F on the rotor (N, world frame).
     pub force: Vector3<f64>,
+    /// The moment about the (hub) body's CG, its pose's point r (N·m, world frame).
     pub moment: Vector3<f64>,
+    /// Rotor thrust T = F·n along the current shaft axis (N, downwind positive).
     pub thrust: f64,
+    /// Aerodynamic torque Q about the shaft axis through the apex (N·m, positive driving the
+    /// rotor about +n).
     pub torque: f64,
-    /// Per blade: the aerodynamic root moments out of plane (flapwise) and in plane (edgewise).
+    /// Per blade, blade 1 first: the aerodynamic out-of-plane (flapwise) root moment about −e_t
+    /// (N·m, positive when the thrust bends the blade downwind).
     pub root_out_of_plane: Vec<f64>,
+    /// Per blade, blade 1 first: the aerodynamic in-plane (edgewise) root moment about n (N·m,
+    /// positive when the lift drives the rotor).
     pub root_in_plane: Vec<f64>,
 }
 
 /// A rigid rotor's aerodynamics (module docs).
 #[derive(Clone, Debug)]
 pub struct RigidRotorAero {
+    /// The rotor's geometry, airfoils and BEM options.
     pub rotor: Rotor,
     /// Shaft axis and apex offset from the CG at reference.
     n0: Vector3<f64>,

@@ -4,10 +4,11 @@
 //!
 //!   a_s = a [1 + K (r/R) tan(χ/2) cos ψ′],   χ = (0.6 a + 1) γ,   K = 15π/32,
 //!
-//! with ψ′ the blade's azimuth from the in-plane direction of the wind at the hub (cos ψ′ =
-//! e_r · ŵ, ŵ the unit in-plane part of the wind relative to the hub) and r/R the section's radius
-//! over the tip radius. The section's loads then follow from a_s (a′ kept). Averaged over the
-//! azimuth the correction cancels to first order; it moves load between the sides of the rotor.
+//! with ψ′ the blade's azimuth from the in-plane direction of the wind at the hub
+//! (cos ψ′ = e_r · ŵ, ŵ the unit in-plane part of the wind relative to the hub) and r/R the
+//! section's radius over the tip radius. The section's loads then follow from a_s (a′ kept).
+//! Averaged over the azimuth the correction cancels to first order; it moves load between the
+//! sides of the rotor.
 
 use nalgebra::Vector3;
 use std::f64::consts::PI;

@@ -4,15 +4,16 @@
 //!   U(z, t) = U_ref(t) (z / z_ref)^α   (z > 0, height above the mean sea level or the ground;
 //!   0 at and below it),
 //!
-//! with U_ref(t) = `speeds[k]` for times[k] ≤ t < times[k+1] (`[wind] type = "steps"`; before
-//! times[0] the first speed). No turbulence, no tower shadow (AeroDyn's TwrPotent, TwrShadow are
-//! not modelled).
+//! with U_ref(t) = `speeds[k]` for `times[k]` ≤ t < `times[k+1]` (`[wind] type = "steps"`;
+//! before `times[0]` the first speed). No turbulence, no tower shadow (AeroDyn's TwrPotent,
+//! TwrShadow are not modelled).
 
 use nalgebra::Vector3;
 
 /// The hub-height speed against time.
 #[derive(Clone, Debug, PartialEq)]
 pub enum WindHistory {
+    /// A constant speed U_ref (m/s; `[wind] type = "steady"`).
     Steady(f64),
     /// (times, speeds), times increasing.
     Steps(Vec<f64>, Vec<f64>),
@@ -21,9 +22,12 @@ pub enum WindHistory {
 /// The wind field (module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wind {
+    /// The speed U_ref(t) at the reference height against time.
     pub history: WindHistory,
     /// z_ref (m) and α.
     pub reference_height: f64,
+    /// The power-law shear exponent α (dimensionless; 0: uniform in height, also below the
+    /// surface).
     pub shear: f64,
 }
 

@@ -2,20 +2,21 @@
 //! turbine codes call once per time step (ROSCO's `libdiscon.so`, DTU's, …):
 //!
 //! ```c
-//! void DISCON(float *avrSWAP, int *aviFAIL, const char *accINFILE, char *avcOUTNAME, char *avcMSG);
+//! void DISCON(float *avrSWAP, int *aviFAIL, const char *accINFILE, char *avcOUTNAME,
+//!             char *avcMSG);
 //! ```
 //!
 //! `avrSWAP` is a 1-based array of f32 exchanged both ways (the entries used here, from the
-//! Bladed manual and ROSCO's `ReadAvrSWAP`): in — 1 status (0 first call, 1 running, −1 last), 2
-//! time (s), 3 step (s), 4/33/34 blade pitch (rad), 14 shaft power, 15 electrical power (W), 20
-//! generator speed, 21 rotor speed (rad/s), 23 measured generator torque (N·m), 27 hub-height
+//! Bladed manual and ROSCO's `ReadAvrSWAP`): in — 1 status (0 first call, 1 running, −1 last),
+//! 2 time (s), 3 step (s), 4/33/34 blade pitch (rad), 14 shaft power, 15 electrical power (W),
+//! 20 generator speed, 21 rotor speed (rad/s), 23 measured generator torque (N·m), 27 hub-height
 //! wind speed (m/s), 49 the message buffer's length, 50 the input file name's (with its NUL),
 //! 51 the output name buffer's (Bladed's records; ROSCO reads the name with 50), 61 number of
 //! blades, 53/54 tower-top fore-aft and side-side acceleration (m/s²), 83 nacelle angular
 //! (pitch) acceleration (rad/s²), 1001… the extended interface's platform motions (zero here:
-//! the IEA 15 MW `DISCON.IN`s do not read them, Ext_Interface off); out — 45 collective pitch demand (rad), 47 generator torque demand
-//! (N·m). 10 (pitch as angles) and 28 (no individual pitch) are 0. `aviFAIL` < 0 is an error
-//! with its message in `avcMSG`.
+//! the IEA 15 MW `DISCON.IN`s do not read them, Ext_Interface off); out — 45 collective pitch
+//! demand (rad), 47 generator torque demand (N·m). 10 (pitch as angles) and 28 (no individual
+//! pitch) are 0. `aviFAIL` < 0 is an error with its message in `avcMSG`.
 //!
 //! A library keeps one controller state per loaded file, so each [`Discon`] loads its own copy
 //! (a file in the temporary folder, removed once loaded); the original is loaded once for the
@@ -27,80 +28,129 @@ use std::ffi::{c_char, c_float, c_int, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+/// The library's `DISCON` entry point (module docs), called through the C ABI.
 type DisconFn =
     unsafe extern "C" fn(*mut c_float, *mut c_int, *const c_char, *mut c_char, *mut c_char);
 
-/// Entries of the swap array (1-based; [`Discon`] stores them 0-based).
+/// Entries of the swap array `avrSWAP` (1-based, as the Bladed manual numbers its records;
+/// [`Discon`] stores them 0-based). "In" entries are written by the simulation before each
+/// call, "out" entries read after it; every entry is an f32.
 pub mod swap {
+    /// avrSWAP(1), in: the call's status — 0 the first call (the controller reads its input
+    /// file), 1 a running step, −1 the last call (it closes its files).
     pub const STATUS: usize = 1;
+    /// avrSWAP(2), in: the current simulation time (s).
     pub const TIME: usize = 2;
+    /// avrSWAP(3), in: the communication interval, the time step between calls (s).
     pub const DT: usize = 3;
+    /// avrSWAP(4), in: blade 1's measured pitch angle (rad, positive toward feather).
     pub const PITCH_1: usize = 4;
+    /// avrSWAP(14), in: the measured shaft power, low-speed-shaft torque × rotor speed (W).
     pub const SHAFT_POWER: usize = 14;
+    /// avrSWAP(15), in: the measured electrical power output (W).
     pub const ELECTRICAL_POWER: usize = 15;
+    /// avrSWAP(20), in: the measured generator (high-speed-shaft) speed (rad/s).
     pub const GENERATOR_SPEED: usize = 20;
+    /// avrSWAP(21), in: the measured rotor (low-speed-shaft) speed (rad/s).
     pub const ROTOR_SPEED: usize = 21;
+    /// avrSWAP(23), in: the measured generator torque on the high-speed shaft (N·m).
     pub const GENERATOR_TORQUE: usize = 23;
+    /// avrSWAP(27), in: the hub-height wind speed (m/s; ROSCO's `HorWindV`).
     pub const WIND_SPEED: usize = 27;
+    /// avrSWAP(33), in: blade 2's measured pitch angle (rad).
     pub const PITCH_2: usize = 33;
+    /// avrSWAP(34), in: blade 3's measured pitch angle (rad).
     pub const PITCH_3: usize = 34;
+    /// avrSWAP(45), out: the demanded collective pitch angle (rad).
     pub const PITCH_DEMAND: usize = 45;
+    /// avrSWAP(47), out: the demanded generator torque on the high-speed shaft (N·m).
     pub const TORQUE_DEMAND: usize = 47;
+    /// avrSWAP(49), in: the length of the `avcMSG` buffer (characters, with its NUL).
     pub const MESSAGE_LENGTH: usize = 49;
+    /// avrSWAP(50), in: the length of the `accINFILE` string (characters, with its NUL; ROSCO
+    /// reads the input file name with this length).
     pub const INFILE_LENGTH: usize = 50;
+    /// avrSWAP(51), in: the length of the `avcOUTNAME` buffer (characters, with its NUL).
     pub const OUTNAME_LENGTH: usize = 51;
+    /// avrSWAP(53), in: the tower top's fore-aft acceleration (m/s², ROSCO's `FA_Acc_TT`).
     pub const TOWER_TOP_FA_ACCELERATION: usize = 53;
+    /// avrSWAP(54), in: the tower top's side-side acceleration (m/s², ROSCO's `SS_Acc_TT`).
     pub const TOWER_TOP_SS_ACCELERATION: usize = 54;
+    /// avrSWAP(61), in: the number of blades (a count, as an f32).
     pub const BLADES: usize = 61;
+    /// avrSWAP(83), in: the nacelle's angular (pitch, nodding) acceleration (rad/s², ROSCO's
+    /// `NacIMU_FA_RAcc`).
     pub const NACELLE_ANGULAR_ACCELERATION: usize = 83;
 }
 
-/// Length of the swap array (ROSCO reads up to the extended interface's ~1020 entries).
+/// Length of the swap array (entries; ROSCO reads up to the extended interface's ~1020).
 pub const SWAP_LENGTH: usize = 3000;
-/// Length of the message and output-name buffers (with the NUL).
+/// Length of the message and output-name buffers (bytes, with the NUL; avrSWAP(49), (51)).
 pub const TEXT_LENGTH: usize = 1024;
 
-/// What the controller reads each step.
+/// What the controller reads each step: the measured state written into `avrSWAP` before the
+/// call (each field names its entry, [`swap`]). Angles and speeds are SI (rad, rad/s), the
+/// default all zeros.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measurements {
+    /// Simulation time (s), avrSWAP(2).
     pub time: f64,
+    /// Time step between calls (s), avrSWAP(3).
     pub dt: f64,
-    /// Blade pitch (rad), per blade.
+    /// Blade pitch (rad, positive toward feather), per blade: avrSWAP(4), (33), (34).
     pub pitch: [f64; 3],
+    /// Number of blades, avrSWAP(61).
     pub blades: usize,
+    /// Rotor (low-speed-shaft) speed Ω (rad/s), avrSWAP(21).
     pub rotor_speed: f64,
+    /// Generator (high-speed-shaft) speed N Ω (rad/s), avrSWAP(20).
     pub generator_speed: f64,
+    /// Generator torque on the high-speed shaft (N·m), avrSWAP(23).
     pub generator_torque: f64,
+    /// Shaft power, low-speed-shaft torque × Ω (W), avrSWAP(14).
     pub shaft_power: f64,
+    /// Electrical power (W), avrSWAP(15).
     pub electrical_power: f64,
+    /// Hub-height wind speed (m/s), avrSWAP(27).
     pub wind_speed: f64,
     /// The nacelle's angular acceleration about its lateral (y) axis, nose down positive
-    /// (rad/s², ROSCO's NacIMU_FA_RAcc: Fl_Mode = 2).
+    /// (rad/s², ROSCO's NacIMU_FA_RAcc: Fl_Mode = 2), avrSWAP(83).
     pub nacelle_angular_acceleration: f64,
     /// The tower top's fore-aft (x, downwind) and side-side (y) accelerations in the nacelle's
-    /// axes (m/s², ROSCO's FA_Acc_TT and SS_Acc_TT: Fl_Mode = 1, tower dampers).
+    /// axes (m/s², ROSCO's FA_Acc_TT and SS_Acc_TT: Fl_Mode = 1, tower dampers), avrSWAP(53)
+    /// and avrSWAP(54).
     pub tower_top_acceleration: [f64; 2],
 }
 
-/// What it commands.
+/// What it commands: the demands read from `avrSWAP` after the call.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Demands {
-    /// Collective pitch (rad).
+    /// Collective pitch (rad), avrSWAP(45).
     pub pitch: f64,
-    /// Generator torque (N·m).
+    /// Generator torque on the high-speed shaft (N·m), avrSWAP(47).
     pub generator_torque: f64,
 }
 
 /// A loaded controller (module docs).
 pub struct Discon {
+    /// `DISCON` of the private copy `_lib`: valid while `_lib` is loaded, i.e. for the whole
+    /// life of this value (the library is unloaded only when the `Discon` is dropped).
     func: DisconFn,
+    /// The private copy of the library, kept loaded for `func`.
     _lib: libloading::Library,
+    /// `avrSWAP`, [`SWAP_LENGTH`] entries (entry i of the module docs at index i − 1).
     swap: Vec<f32>,
+    /// `accINFILE`: the input file's path, NUL-terminated.
     infile: CString,
+    /// `avcOUTNAME`: the output name, NUL-padded to [`TEXT_LENGTH`] bytes (at least one NUL).
     outname: Vec<u8>,
+    /// `avcMSG`: [`TEXT_LENGTH`] bytes, zeroed before each call.
     message: Vec<u8>,
+    /// The library's path as the case gave it (for the error messages).
     library: PathBuf,
+    /// Calls made so far (the first has status 0).
     calls: usize,
+    /// Whether the last call (status −1) was made.
     finished: bool,
 }
 
@@ -110,6 +160,7 @@ static ORIGINALS: Mutex<Vec<(PathBuf, libloading::Library)>> = Mutex::new(Vec::n
 /// One call at a time in the process: the copies share their language runtime (ROSCO's Fortran
 /// I/O units), which is not safe for concurrent use.
 static CALLS: Mutex<()> = Mutex::new(());
+/// The number of copies made in the process, which names the next one.
 static COPIES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
 impl Discon {
@@ -171,7 +222,8 @@ impl Discon {
                 copy.display()
             )
         })?;
-        // SAFETY: `DISCON` has the Bladed signature (module docs); a library without it is refused.
+        // SAFETY: `DISCON` has the Bladed signature (module docs); a library without it is
+        // refused.
         let func: DisconFn = unsafe {
             *lib.get::<DisconFn>(b"DISCON\0")
                 .map_err(|e| format!("{}: no DISCON function: {e}", library.display()))?
@@ -200,10 +252,12 @@ impl Discon {
         })
     }
 
+    /// Writes avrSWAP(i) (1-based, [`swap`]) as f32.
     fn set(&mut self, i: usize, v: f64) {
         self.swap[i - 1] = v as f32;
     }
 
+    /// Reads avrSWAP(i) (1-based, [`swap`]).
     fn get(&self, i: usize) -> f64 {
         self.swap[i - 1] as f64
     }
@@ -227,6 +281,8 @@ impl Discon {
         self.set(NACELLE_ANGULAR_ACCELERATION, m.nacelle_angular_acceleration);
         self.set(TOWER_TOP_FA_ACCELERATION, m.tower_top_acceleration[0]);
         self.set(TOWER_TOP_SS_ACCELERATION, m.tower_top_acceleration[1]);
+        // avrSWAP(10) = 0: pitch demanded as angles (not rates); avrSWAP(28) = 0: collective
+        // pitch (no individual pitch control)
         self.set(10, 0.0);
         self.set(28, 0.0);
         self.set(INFILE_LENGTH, (self.infile.as_bytes().len() + 1) as f64);
@@ -235,7 +291,8 @@ impl Discon {
         let mut fail: c_int = 0;
         self.message.iter_mut().for_each(|b| *b = 0);
         let _one_at_a_time = CALLS.lock().unwrap_or_else(|p| p.into_inner());
-        // SAFETY: the buffers have the lengths announced in entries 49–51 and SWAP_LENGTH entries.
+        // SAFETY: the buffers have the lengths announced in entries 49–51 and SWAP_LENGTH
+        // entries.
         unsafe {
             (self.func)(
                 self.swap.as_mut_ptr(),
@@ -256,7 +313,8 @@ impl Discon {
                 .trim()
                 .to_string();
             return Err(format!(
-                "{}: the controller failed (aviFAIL = {fail}) at t = {} s with input {}: {msg}",
+                "{}: the controller failed (aviFAIL = {fail}) at t = {} s \
+                 with input {}: {msg}",
                 self.library.display(),
                 m.time,
                 self.infile.to_string_lossy()

@@ -12,8 +12,11 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, PartialEq, serde::Deserialize)]
 #[serde(untagged)]
 pub enum Value {
+    /// One number (`LoggingLevel = 0`), written with Rust's shortest round-trip form.
     Number(f64),
+    /// Several numbers on one line (`PC_GS_KP = [-1.0, -0.9]`), written space-separated.
     List(Vec<f64>),
+    /// A string (`PerfFileName = "Cp_Ct_Cq.txt"`), written in double quotes as given.
     Text(String),
 }
 
@@ -74,7 +77,12 @@ pub fn write_with_overrides(
         lines.push(line.to_string());
     }
     if let Some(i) = used.iter().position(|u| !u) {
-        return Err(format!("[controller] overrides: {} is not a key of {} (keys are the words after `!` on its value lines)", overrides[i].0, input.display()));
+        return Err(format!(
+            "[controller] overrides: {} is not a key of {} \
+             (keys are the words after `!` on its value lines)",
+            overrides[i].0,
+            input.display()
+        ));
     }
     let mut s = lines.join("\n");
     s.push('\n');
@@ -93,7 +101,12 @@ mod tests {
         std::fs::create_dir_all(dir.join("sub")).unwrap();
         std::fs::write(dir.join("perf.txt"), "x").unwrap();
         let input = dir.join("sub/in.IN");
-        std::fs::write(&input, "! header\n2   ! LoggingLevel - debug\n\"../perf.txt\"   ! PerfFileName - table\n\"unused\" ! OL_Filename - none\n1 2 3  ! Gains - list\n").unwrap();
+        std::fs::write(
+            &input,
+            "! header\n2   ! LoggingLevel - debug\n\"../perf.txt\"   ! PerfFileName - table\n\
+             \"unused\" ! OL_Filename - none\n1 2 3  ! Gains - list\n",
+        )
+        .unwrap();
         let out = dir.join("out.IN");
         write_with_overrides(
             &input,

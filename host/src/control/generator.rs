@@ -2,13 +2,13 @@
 //! the rotor body and the nacelle, about the shaft axis n:
 //!
 //!   τ = N τ_g   (the high-speed-shaft torque τ_g of the controller's demand, or a constant),
-//!   τ = D (Ω − Ω₀)   (a speed held at Ω₀: a stiff regulator, D = [`HOLD_GAIN`] J, J the rotor's
-//!                     inertia about n, so its time constant is 1/HOLD_GAIN s),
+//!   τ = D (Ω − Ω₀)   (a speed held at Ω₀: a stiff regulator, D = [`HOLD_GAIN`] J, J the
+//!                     rotor's inertia about n, so its time constant is 1/HOLD_GAIN s),
 //!
-//! with Ω = (ω_rotor − ω_nacelle)·n the rotor speed and N the gearbox ratio. It acts as −τ n on
-//! the rotor and +τ n on the nacelle; the generator speed is N Ω, the mechanical power τ Ω and
-//! the electrical power η τ Ω (η the generator efficiency). The generator's inertia J_g, seen on
-//! the low-speed shaft as N² J_g, is part of the rotor body's.
+//! with Ω = (ω_rotor − ω_nacelle)·n the rotor speed and N the gearbox ratio. It acts as
+//! −τ n on the rotor and +τ n on the nacelle; the generator speed is N Ω, the mechanical power
+//! τ Ω and the electrical power η τ Ω (η the generator efficiency). The generator's inertia
+//! J_g, seen on the low-speed shaft as N² J_g, is part of the rotor body's.
 
 /// D/J of the held speed (1/s): the regulator's time constant is 1 ms, far below any step, and
 /// the steady speed error is Q_aero/D (1e-4 rad/s for the IEA 15 MW at rated).
@@ -19,16 +19,23 @@ pub const HOLD_GAIN: f64 = 1000.0;
 pub enum GeneratorLaw {
     /// τ_g on the high-speed shaft (N·m): a constant, or the controller's last demand.
     Torque(f64),
-    /// Ω₀ (rad/s) and D (N·m·s).
-    Hold { speed: f64, gain: f64 },
+    /// The speed held by a stiff regulator, τ = D (Ω − Ω₀) (a case's fixed rotor speed).
+    Hold {
+        /// Ω₀, the held rotor speed (rad/s).
+        speed: f64,
+        /// D, the regulator's gain (N·m·s; [`HOLD_GAIN`] times the rotor's inertia).
+        gain: f64,
+    },
 }
 
 /// The drivetrain (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Generator {
+    /// How the torque is set: the controller's (or a constant) demand, or a held speed.
     pub law: GeneratorLaw,
-    /// Gearbox ratio N and efficiency η (0–1].
+    /// Gearbox ratio N (generator speed over rotor speed; 1 for a direct drive, > 0).
     pub ratio: f64,
+    /// Generator efficiency η, a fraction in (0, 1] (the case's percentage / 100).
     pub efficiency: f64,
 }
 
