@@ -29,6 +29,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 /// The library's `DISCON` entry point (module docs), called through the C ABI.
+///
+/// # Safety
+///
+/// A call must pass `avrSWAP` with at least as many f32 entries as the controller reads
+/// ([`SWAP_LENGTH`]), a writable `aviFAIL`, `accINFILE` NUL-terminated with its length (NUL
+/// included) in entry 50, and `avcOUTNAME` and `avcMSG` writable for the lengths announced in
+/// entries 51 and 49; the library the pointer came from must still be loaded. The copies of a
+/// library share its language runtime, so calls must not overlap (the `CALLS` lock).
 type DisconFn =
     unsafe extern "C" fn(*mut c_float, *mut c_int, *const c_char, *mut c_char, *mut c_char);
 
@@ -189,7 +197,8 @@ impl Discon {
                 .map_err(|_| "the controller registry is poisoned".to_string())?;
             if !originals.iter().any(|(p, _)| p == &canonical) {
                 // SAFETY: loading runs the library's initializers; a controller library is
-                // trusted code the case names, as an FMU is.
+                // trusted code the case names, as an FMU is. The handle is kept in ORIGINALS for
+                // the rest of the process, so the original is never unloaded under a copy.
                 let lib = unsafe { libloading::Library::new(&canonical) }.map_err(|e| {
                     format!(
                         "{}: cannot load the controller library: {e}",
@@ -212,7 +221,9 @@ impl Discon {
                 copy.display()
             )
         })?;
-        // SAFETY: as above, for the private copy.
+        // SAFETY: as above, for the private copy; its handle is moved into the returned
+        // `Discon` (`_lib`), which keeps it loaded as long as `func` can be called. Removing
+        // the file once loaded leaves the mapping in place.
         let lib = unsafe { libloading::Library::new(&copy) };
         let _ = std::fs::remove_file(&copy);
         let lib = lib.map_err(|e| {
@@ -222,8 +233,9 @@ impl Discon {
                 copy.display()
             )
         })?;
-        // SAFETY: `DISCON` has the Bladed signature (module docs); a library without it is
-        // refused.
+        // SAFETY: `DISCON` has the Bladed signature (module docs; a library without the symbol is
+        // refused), the symbol name is NUL-terminated, and the copied fn pointer is stored next
+        // to `lib` in the `Discon`, so it is never called after the library is unloaded.
         let func: DisconFn = unsafe {
             *lib.get::<DisconFn>(b"DISCON\0")
                 .map_err(|e| format!("{}: no DISCON function: {e}", library.display()))?
@@ -291,8 +303,12 @@ impl Discon {
         let mut fail: c_int = 0;
         self.message.iter_mut().for_each(|b| *b = 0);
         let _one_at_a_time = CALLS.lock().unwrap_or_else(|p| p.into_inner());
-        // SAFETY: the buffers have the lengths announced in entries 49–51 and SWAP_LENGTH
-        // entries.
+        // SAFETY: `func` comes from `self._lib`, still loaded (it lives as long as `self`).
+        // `swap` has SWAP_LENGTH f32 entries, more than the controller reads (ROSCO: ~1020);
+        // `infile` is a CString (NUL-terminated, its length with the NUL in entry 50);
+        // `outname` and `message` are TEXT_LENGTH bytes, the lengths in entries 51 and 49,
+        // `outname` NUL-terminated (shorter than TEXT_LENGTH, checked in `load`); `fail` is a
+        // live c_int; CALLS is held, so no other call runs in the shared runtime.
         unsafe {
             (self.func)(
                 self.swap.as_mut_ptr(),
