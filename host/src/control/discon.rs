@@ -191,48 +191,8 @@ impl Discon {
         let canonical = library
             .canonicalize()
             .map_err(|e| format!("{}: {e}", library.display()))?;
-        {
-            let mut originals = ORIGINALS
-                .lock()
-                .map_err(|_| "the controller registry is poisoned".to_string())?;
-            if !originals.iter().any(|(p, _)| p == &canonical) {
-                // SAFETY: loading runs the library's initializers; a controller library is
-                // trusted code the case names, as an FMU is. The handle is kept in ORIGINALS for
-                // the rest of the process, so the original is never unloaded under a copy.
-                let lib = unsafe { libloading::Library::new(&canonical) }.map_err(|e| {
-                    format!(
-                        "{}: cannot load the controller library: {e}",
-                        library.display()
-                    )
-                })?;
-                originals.push((canonical.clone(), lib));
-            }
-        }
-        let n = COPIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let name = canonical
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "discon.so".into());
-        let copy = std::env::temp_dir().join(format!("hydrofmu-{}-{n}-{name}", std::process::id()));
-        std::fs::copy(&canonical, &copy).map_err(|e| {
-            format!(
-                "{}: cannot copy the controller library to {}: {e}",
-                library.display(),
-                copy.display()
-            )
-        })?;
-        // SAFETY: as above, for the private copy; its handle is moved into the returned
-        // `Discon` (`_lib`), which keeps it loaded as long as `func` can be called. Removing
-        // the file once loaded leaves the mapping in place.
-        let lib = unsafe { libloading::Library::new(&copy) };
-        let _ = std::fs::remove_file(&copy);
-        let lib = lib.map_err(|e| {
-            format!(
-                "{}: cannot load the controller library (copy {}): {e}",
-                library.display(),
-                copy.display()
-            )
-        })?;
+        load_original(library, &canonical)?;
+        let lib = load_copy(library, &canonical)?;
         // SAFETY: `DISCON` has the Bladed signature (module docs; a library without the symbol is
         // refused), the symbol name is NUL-terminated, and the copied fn pointer is stored next
         // to `lib` in the `Discon`, so it is never called after the library is unloaded.
@@ -367,4 +327,55 @@ impl Discon {
         self.finished = true;
         self.call(-1.0, m).map(|_| ())
     }
+}
+
+/// Loads the original `canonical` (of `library`, as the case names it) once for the process,
+/// which puts its dependencies in place for the copies (module docs).
+fn load_original(library: &Path, canonical: &Path) -> Result<(), String> {
+    let mut originals = ORIGINALS
+        .lock()
+        .map_err(|_| "the controller registry is poisoned".to_string())?;
+    if !originals.iter().any(|(p, _)| p == canonical) {
+        // SAFETY: loading runs the library's initializers; a controller library is
+        // trusted code the case names, as an FMU is. The handle is kept in ORIGINALS for
+        // the rest of the process, so the original is never unloaded under a copy.
+        let lib = unsafe { libloading::Library::new(canonical) }.map_err(|e| {
+            format!(
+                "{}: cannot load the controller library: {e}",
+                library.display()
+            )
+        })?;
+        originals.push((canonical.to_path_buf(), lib));
+    }
+    Ok(())
+}
+
+/// Loads a private copy of `canonical` (of `library`, as the case names it): a file in the
+/// temporary folder, removed once loaded (module docs).
+fn load_copy(library: &Path, canonical: &Path) -> Result<libloading::Library, String> {
+    let n = COPIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = canonical
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "discon.so".into());
+    let copy = std::env::temp_dir().join(format!("hydrofmu-{}-{n}-{name}", std::process::id()));
+    std::fs::copy(canonical, &copy).map_err(|e| {
+        format!(
+            "{}: cannot copy the controller library to {}: {e}",
+            library.display(),
+            copy.display()
+        )
+    })?;
+    // SAFETY: as in `load_original`, for the private copy; `Discon::load` moves its handle
+    // into the returned `Discon` (`_lib`), which keeps it loaded as long as `func` can be
+    // called. Removing the file once loaded leaves the mapping in place.
+    let lib = unsafe { libloading::Library::new(&copy) };
+    let _ = std::fs::remove_file(&copy);
+    lib.map_err(|e| {
+        format!(
+            "{}: cannot load the controller library (copy {}): {e}",
+            library.display(),
+            copy.display()
+        )
+    })
 }
