@@ -48,6 +48,12 @@ pub enum ExcitationError {
         dir_deg: f64,
         headings: String,
     },
+    #[error("{file}: wave heading #{index} = {value} rad is not a finite number")]
+    NonFiniteHeading {
+        file: String,
+        index: usize,
+        value: f64,
+    },
     #[error("{0}")]
     Options(String),
 }
@@ -71,6 +77,14 @@ fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, Excitatio
             .collect::<Vec<_>>()
             .join(", "),
     };
+    // the readers refuse non-finite headings; BemData built in code may still carry one
+    if let Some(index) = h.iter().position(|x| !x.is_finite()) {
+        return Err(ExcitationError::NonFiniteHeading {
+            file: bem.source.display().to_string(),
+            index,
+            value: h[index],
+        });
+    }
     let norm = |a: f64| a.rem_euclid(2.0 * PI);
     if h.len() == 1 {
         let d = norm(beta - h[0]);
@@ -83,9 +97,9 @@ fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, Excitatio
         }
         return Err(err());
     }
-    // sort indices by heading
+    // sort indices by heading (a total order: it cannot panic, whatever the values)
     let mut idx: Vec<usize> = (0..h.len()).collect();
-    idx.sort_by(|a, b| h[*a].partial_cmp(&h[*b]).unwrap());
+    idx.sort_by(|a, b| h[*a].total_cmp(&h[*b]));
     let hs: Vec<f64> = idx.iter().map(|&i| h[i]).collect();
     let lo = hs[0];
     let hi = hs[hs.len() - 1];
@@ -555,5 +569,71 @@ impl Excitation {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bem::BemBody;
+    use ndarray::{Array2, Array3};
+
+    fn bem_with_headings(headings: Vec<f64>) -> BemData {
+        let nb = headings.len();
+        BemData {
+            source: "h.h5".into(),
+            code: "test".into(),
+            rho: 1000.0,
+            g: 9.81,
+            water_depth: None,
+            omega: vec![0.5, 1.0],
+            headings,
+            bodies: vec![BemBody {
+                name: "b".into(),
+                cg: [0.0, 0.0, 0.0],
+                cb: None,
+                disp_vol: 1.0,
+                k_hs: Array2::zeros((6, 6)),
+            }],
+            added_mass: Array3::zeros((2, 6, 6)),
+            added_mass_inf: Array2::zeros((6, 6)),
+            radiation_damping: Array3::zeros((2, 6, 6)),
+            excitation: Array3::zeros((6, nb, 2)),
+            radiation_irf: None,
+            excitation_irf: None,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// A NaN heading (possible in a BemData built in code; the readers refuse it) is refused
+    /// with an error naming the heading, never a panic in the heading sort.
+    #[test]
+    fn test_excitation_nan_heading_is_an_error() {
+        for headings in [
+            vec![0.0, f64::NAN, PI / 2.0],
+            vec![f64::NAN],
+            vec![f64::NAN, f64::NAN],
+            vec![0.0, f64::INFINITY],
+        ] {
+            let bem = bem_with_headings(headings.clone());
+            let got = std::panic::catch_unwind(|| heading_weights(&bem, 0.3));
+            let err = got
+                .expect("no panic")
+                .expect_err("non-finite heading refused");
+            let index = headings.iter().position(|x| !x.is_finite()).unwrap();
+            match &err {
+                ExcitationError::NonFiniteHeading { file, index: i, .. } => {
+                    assert_eq!((file.as_str(), *i), ("h.h5", index));
+                }
+                e => panic!("unexpected error {e}"),
+            }
+            assert!(err
+                .to_string()
+                .contains(&format!("wave heading #{index} = ")));
+        }
+        // finite headings still interpolate: 0.3 rad between 0 and π/2
+        let hw = heading_weights(&bem_with_headings(vec![PI / 2.0, 0.0]), 0.3).unwrap();
+        assert_eq!((hw.i0, hw.i1), (1, 0));
+        assert!((hw.s - 0.3 / (PI / 2.0)).abs() < 1e-15);
     }
 }
