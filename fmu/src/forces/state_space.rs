@@ -167,32 +167,7 @@ pub fn fit_kernel_with(
         if sv[r - 1] <= 1e-14 * sv[0] {
             break;
         }
-        // ERA: A_d = S^{-1/2} Uᵀ H1 V S^{-1/2}
-        let ur = u.columns(0, r);
-        let vr = vt.rows(0, r).transpose();
-        let sinv = DMatrix::from_diagonal(&DVector::from_iterator(
-            r,
-            (0..r).map(|k| 1.0 / sv[k].sqrt()),
-        ));
-        let ad = &sinv * ur.transpose() * &h1 * vr * &sinv;
-        let eig = ad.complex_eigenvalues();
-        let mut poles: Vec<Complex64> = Vec::new();
-        for z in eig.iter() {
-            let z = Complex64::new(z.re, z.im);
-            if z.norm() < 1e-12 || z.im < -1e-12 {
-                continue; // keep one of each conjugate pair
-            }
-            let p = z.ln() / dts;
-            if p.re >= 0.0 || !p.re.is_finite() {
-                continue; // unstable or non-physical
-            }
-            let p = if p.im.abs() < 1e-12 {
-                Complex64::new(p.re, 0.0)
-            } else {
-                p
-            };
-            poles.push(p);
-        }
+        let poles = era_poles(u, vt, sv, &h1, r, dts);
         if poles.is_empty() {
             continue;
         }
@@ -224,6 +199,46 @@ pub fn fit_kernel_with(
         Some(b) => Err(format!("best fit reaches R² = {:.4} < {target} with {} states (RMS residual {:.3e} > {abs_rms:.3e})", b.r2, b.order, ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt())),
         None => Err("no stable realization found".into()),
     }
+}
+
+/// The stable poles p_k (rad/s; one per complex pair, Im p ≥ 0) of the order-`r` ERA realization
+/// from the SVD (`u`, `vt`, `sv`) of the Hankel matrix H0 and the shifted Hankel matrix `h1` of
+/// the kernel sampled every `dts` s: the eigenvalues z of A_d, p = ln z / dts.
+fn era_poles(
+    u: &DMatrix<f64>,
+    vt: &DMatrix<f64>,
+    sv: &DVector<f64>,
+    h1: &DMatrix<f64>,
+    r: usize,
+    dts: f64,
+) -> Vec<Complex64> {
+    // ERA: A_d = S^{-1/2} Uᵀ H1 V S^{-1/2}
+    let ur = u.columns(0, r);
+    let vr = vt.rows(0, r).transpose();
+    let sinv = DMatrix::from_diagonal(&DVector::from_iterator(
+        r,
+        (0..r).map(|k| 1.0 / sv[k].sqrt()),
+    ));
+    let ad = &sinv * ur.transpose() * h1 * vr * &sinv;
+    let eig = ad.complex_eigenvalues();
+    let mut poles: Vec<Complex64> = Vec::new();
+    for z in eig.iter() {
+        let z = Complex64::new(z.re, z.im);
+        if z.norm() < 1e-12 || z.im < -1e-12 {
+            continue; // keep one of each conjugate pair
+        }
+        let p = z.ln() / dts;
+        if p.re >= 0.0 || !p.re.is_finite() {
+            continue; // unstable or non-physical
+        }
+        let p = if p.im.abs() < 1e-12 {
+            Complex64::new(p.re, 0.0)
+        } else {
+            p
+        };
+        poles.push(p);
+    }
+    poles
 }
 
 /// SVD converged to round-off. nalgebra's default stopping test (off-diagonal ≤ f64::EPSILON

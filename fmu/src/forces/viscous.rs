@@ -82,6 +82,11 @@ struct DragPoint {
     axial: f64,
 }
 
+/// One body's quadratic drag as [`ViscousDrag`] keeps it: B (6×6), the offset (m, world, at
+/// equilibrium) of its point from the reference point (`None`: at the reference point), and
+/// whether it acts on the twist relative to the water.
+type BodyQuadratic = ([[f64; 6]; 6], Option<[f64; 3]>, bool);
+
 /// The viscous loads of all bodies (module docs), with the state of their last evaluation (the
 /// damping Jacobian is formed from it only when asked: a step's iterations need the force, the
 /// matrix only when it is assembled).
@@ -90,7 +95,7 @@ pub struct ViscousDrag {
     /// Per body: the quadratic drag matrix B (6×6), if any, the offset of its point from the
     /// reference point at equilibrium (`None`: at the reference point), and whether it acts on
     /// the velocity relative to the water.
-    quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>>,
+    quadratic: Vec<Option<BodyQuadratic>>,
     points: Vec<DragPoint>,
     stretching: Stretching,
     /// (t, q, v) of the last [`ViscousDrag::force`].
@@ -140,7 +145,7 @@ impl ViscousDrag {
         stretching: Stretching,
     ) -> ViscousDrag {
         let n = refs.len();
-        let mut quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>> = quadratic
+        let mut quadratic: Vec<Option<BodyQuadratic>> = quadratic
             .iter()
             .zip(refs)
             .map(|(q, r)| {
@@ -251,6 +256,40 @@ impl ViscousDrag {
     ) {
         out.iter_mut().for_each(|x| *x = 0.0);
         let still = waves.is_none_or(|w| w.is_still());
+        let e = Eval {
+            waves,
+            still,
+            t,
+            q,
+            v,
+        };
+        self.quadratic_loads(&e, out, jac.as_deref_mut());
+        if self.points.is_empty() {
+            return;
+        }
+        let rots: Vec<[[f64; 3]; 3]> = (0..q.len() / 6)
+            .map(|b| rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]))
+            .collect();
+        for p in &self.points {
+            self.point_load(&e, p, &rots[p.body], out, jac.as_deref_mut());
+        }
+    }
+
+    /// Every body's quadratic drag (module docs) added to `out` and, with `jac`, to its damping
+    /// Jacobian.
+    fn quadratic_loads(
+        &self,
+        e: &Eval<'_>,
+        out: &mut [f64],
+        mut jac: Option<&mut Vec<[[f64; 6]; 6]>>,
+    ) {
+        let Eval {
+            waves,
+            still,
+            t,
+            q,
+            v,
+        } = *e;
         for (b, qd) in self.quadratic.iter().enumerate() {
             let Some((bq, offset, relative)) = qd else {
                 continue;
@@ -284,106 +323,144 @@ impl ViscousDrag {
                 }
             }
         }
-        if self.points.is_empty() {
-            return;
+    }
+
+    /// The drag on one member point `p` of body `p.body` (rotation `rot`; module docs), added to
+    /// `out` and, with `jac`, to the body's damping Jacobian. Nothing above the surface η.
+    fn point_load(
+        &self,
+        e: &Eval<'_>,
+        p: &DragPoint,
+        rot: &[[f64; 3]; 3],
+        out: &mut [f64],
+        jac: Option<&mut Vec<[[f64; 6]; 6]>>,
+    ) {
+        let Eval {
+            waves,
+            still,
+            t,
+            q,
+            v,
+        } = *e;
+        let b = p.body;
+        let lever = rotate(rot, p.offset);
+        let pos = [
+            q[6 * b] + lever[0],
+            q[6 * b + 1] + lever[1],
+            q[6 * b + 2] + lever[2],
+        ];
+        let (mut uw, eta) = (
+            [0.0; 3],
+            if still {
+                0.0
+            } else {
+                waves.expect("waves").elevation(pos[0], pos[1], t)
+            },
+        );
+        if pos[2] > eta {
+            return; // above the water
         }
-        let rots: Vec<[[f64; 3]; 3]> = (0..q.len() / 6)
-            .map(|b| rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]))
-            .collect();
-        for p in &self.points {
-            let b = p.body;
-            let rot = &rots[b];
-            let lever = rotate(rot, p.offset);
-            let pos = [
-                q[6 * b] + lever[0],
-                q[6 * b + 1] + lever[1],
-                q[6 * b + 2] + lever[2],
-            ];
-            let (mut uw, eta) = (
-                [0.0; 3],
-                if still {
-                    0.0
-                } else {
-                    waves.expect("waves").elevation(pos[0], pos[1], t)
-                },
-            );
-            if pos[2] > eta {
-                continue; // above the water
-            }
-            if !still {
-                uw = waves
-                    .expect("waves")
-                    .kinematics(pos[0], pos[1], pos[2], t, self.stretching)
-                    .velocity;
-            }
-            let vb = [v[6 * b], v[6 * b + 1], v[6 * b + 2]];
-            let wb = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
-            let wxl = cross(wb, lever);
-            let u = [
-                uw[0] - vb[0] - wxl[0],
-                uw[1] - vb[1] - wxl[1],
-                uw[2] - vb[2] - wxl[2],
-            ];
-            let a = rotate(rot, p.axis);
-            let ua = dot(u, a);
-            let (mut f, mut dmat) = ([0.0; 3], [[0.0; 3]; 3]);
-            let with_jac = jac.is_some();
-            if p.normal > 0.0 {
-                let un = [u[0] - ua * a[0], u[1] - ua * a[1], u[2] - ua * a[2]];
-                let m = dot(un, un).sqrt();
-                for i in 0..3 {
-                    f[i] += p.normal * m * un[i];
-                }
-                if with_jac {
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            let pn = (i == j) as u8 as f64 - a[i] * a[j];
-                            let nn = if m > 0.0 { un[i] * un[j] / m } else { 0.0 };
-                            dmat[i][j] += p.normal * (m * pn + nn);
-                        }
-                    }
-                }
-            }
-            if p.axial > 0.0 {
-                for i in 0..3 {
-                    f[i] += p.axial * ua.abs() * ua * a[i];
-                    if with_jac {
-                        for j in 0..3 {
-                            dmat[i][j] += 2.0 * p.axial * ua.abs() * a[i] * a[j];
-                        }
-                    }
+        if !still {
+            uw = waves
+                .expect("waves")
+                .kinematics(pos[0], pos[1], pos[2], t, self.stretching)
+                .velocity;
+        }
+        let vb = [v[6 * b], v[6 * b + 1], v[6 * b + 2]];
+        let wb = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
+        let wxl = cross(wb, lever);
+        let u = [
+            uw[0] - vb[0] - wxl[0],
+            uw[1] - vb[1] - wxl[1],
+            uw[2] - vb[2] - wxl[2],
+        ];
+        let a = rotate(rot, p.axis);
+        let (f, dmat) = point_drag(p, u, a, jac.is_some());
+        let mom = cross(lever, f);
+        for d in 0..3 {
+            out[6 * b + d] += f[d];
+            out[6 * b + 3 + d] += mom[d];
+        }
+        let Some(jac) = jac else { return };
+        add_point_jacobian(&mut jac[b], lever, &dmat);
+    }
+}
+
+/// What one evaluation of [`ViscousDrag`] reads: the wave field (`None`: no water motion),
+/// whether the water is still, the time t (s), positions `q` and twists `v` (6N, world frame).
+#[derive(Clone, Copy)]
+struct Eval<'a> {
+    waves: Option<&'a WaveField>,
+    still: bool,
+    t: f64,
+    q: &'a [f64],
+    v: &'a [f64],
+}
+
+/// The drag force f (N) of point `p` on the relative water velocity `u` (m/s) with the member's
+/// unit axis `a` (world), and, when `with_jac`, its 3×3 damping D = −∂f/∂(point velocity).
+fn point_drag(
+    p: &DragPoint,
+    u: [f64; 3],
+    a: [f64; 3],
+    with_jac: bool,
+) -> ([f64; 3], [[f64; 3]; 3]) {
+    let ua = dot(u, a);
+    let (mut f, mut dmat) = ([0.0; 3], [[0.0; 3]; 3]);
+    if p.normal > 0.0 {
+        let un = [u[0] - ua * a[0], u[1] - ua * a[1], u[2] - ua * a[2]];
+        let m = dot(un, un).sqrt();
+        for i in 0..3 {
+            f[i] += p.normal * m * un[i];
+        }
+        if with_jac {
+            for i in 0..3 {
+                for j in 0..3 {
+                    let pn = (i == j) as u8 as f64 - a[i] * a[j];
+                    let nn = if m > 0.0 { un[i] * un[j] / m } else { 0.0 };
+                    dmat[i][j] += p.normal * (m * pn + nn);
                 }
             }
-            let mom = cross(lever, f);
-            for d in 0..3 {
-                out[6 * b + d] += f[d];
-                out[6 * b + 3 + d] += mom[d];
-            }
-            let Some(jac) = jac.as_mut() else { continue };
-            // R += Jᵀ D J, J = [I, −[l]×]: the point velocity v + ω × l = v − l × ω
-            let skew = [
-                [0.0, -lever[2], lever[1]],
-                [lever[2], 0.0, -lever[0]],
-                [-lever[1], lever[0], 0.0],
-            ];
-            let mut j = [[0.0; 6]; 3];
-            for r in 0..3 {
-                j[r][r] = 1.0;
-                for c in 0..3 {
-                    j[r][3 + c] = -skew[r][c];
+        }
+    }
+    if p.axial > 0.0 {
+        for i in 0..3 {
+            f[i] += p.axial * ua.abs() * ua * a[i];
+            if with_jac {
+                for j in 0..3 {
+                    dmat[i][j] += 2.0 * p.axial * ua.abs() * a[i] * a[j];
                 }
             }
-            let mut dj = [[0.0; 6]; 3];
-            for r in 0..3 {
-                for c in 0..6 {
-                    dj[r][c] = (0..3).map(|k| dmat[r][k] * j[k][c]).sum();
-                }
-            }
-            for r in 0..6 {
-                for c in 0..6 {
-                    jac[b][r][c] += (0..3).map(|k| j[k][r] * dj[k][c]).sum::<f64>();
-                }
-            }
+        }
+    }
+    (f, dmat)
+}
+
+/// Adds a point's damping `dmat` (3×3, on the point velocity) at lever `lever` (m, world) to its
+/// body's 6×6 Jacobian `jac`: R += Jᵀ D J.
+fn add_point_jacobian(jac: &mut [[f64; 6]; 6], lever: [f64; 3], dmat: &[[f64; 3]; 3]) {
+    // R += Jᵀ D J, J = [I, −[l]×]: the point velocity v + ω × l = v − l × ω
+    let skew = [
+        [0.0, -lever[2], lever[1]],
+        [lever[2], 0.0, -lever[0]],
+        [-lever[1], lever[0], 0.0],
+    ];
+    let mut j = [[0.0; 6]; 3];
+    for r in 0..3 {
+        j[r][r] = 1.0;
+        for c in 0..3 {
+            j[r][3 + c] = -skew[r][c];
+        }
+    }
+    let mut dj = [[0.0; 6]; 3];
+    for r in 0..3 {
+        for c in 0..6 {
+            dj[r][c] = (0..3).map(|k| dmat[r][k] * j[k][c]).sum();
+        }
+    }
+    for r in 0..6 {
+        for c in 0..6 {
+            jac[r][c] += (0..3).map(|k| j[k][r] * dj[k][c]).sum::<f64>();
         }
     }
 }

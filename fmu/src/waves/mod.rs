@@ -446,7 +446,8 @@ mod tests {
 
     #[test]
     fn test_waves_error_messages_name_the_parameter() {
-        // Each WaveError path, with its message: the parameter name and the expected form.
+        // Each WaveError path, with its message: the parameter name and the expected form (the
+        // field's own parameters and regular waves here; irregular and imported: the next two).
         let reg = |h: f64, p: f64, d: f64| WaveSpec::Regular {
             height: h,
             period: p,
@@ -487,7 +488,11 @@ mod tests {
             G,
         ));
         assert_eq!(m, "wave.direction must be finite (radians), got inf");
+    }
 
+    /// The irregular-sea WaveError paths, with their messages.
+    #[test]
+    fn test_waves_error_messages_irregular() {
         let irr = |spectrum: Spectrum, hs: f64, tp: f64, n: usize, wmin: f64, wmax: f64| {
             WaveSpec::Irregular {
                 spectrum,
@@ -561,6 +566,18 @@ mod tests {
         ));
         assert_eq!(m, "wave.omega_max must be finite and > 0 (rad/s), got inf");
 
+        // SpectrumDensity validates on its own as well.
+        let e = SpectrumDensity::new(Spectrum::Jonswap { gamma: f64::NAN }, 2.0, 8.0).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("wave.gamma must be finite and >= 1"),
+            "{e}"
+        );
+    }
+
+    /// The imported-elevation WaveError paths, with their messages.
+    #[test]
+    fn test_waves_error_messages_elevation() {
         let el = |times: Vec<f64>, eta: Vec<f64>| WaveSpec::Elevation {
             times,
             eta,
@@ -620,14 +637,6 @@ mod tests {
         };
         let m = err_msg(WaveField::new(bad_dir, Ramp::none(), None, G));
         assert_eq!(m, "wave.direction must be finite (radians), got NaN");
-
-        // SpectrumDensity validates on its own as well.
-        let e = SpectrumDensity::new(Spectrum::Jonswap { gamma: f64::NAN }, 2.0, 8.0).unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("wave.gamma must be finite and >= 1"),
-            "{e}"
-        );
     }
 
     #[test]
