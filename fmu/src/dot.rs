@@ -4,8 +4,8 @@
 //! Summation order (fixed, the same on every machine): sixteen partial sums
 //! s_l = Σ_{q} a_{16q+l} b_{16q+l}, l = 0..15, over the full blocks of 16; then
 //! ((s_l + s_{l+4}) + (s_{l+8} + s_{l+12})) for l = 0..3, then (r_0 + r_1) + (r_2 + r_3), then
-//! the tail (k ≥ 16·⌊n/16⌋) added in order. Sixteen independent sums keep the adder pipelines
-//! full (four 4-wide vectors), where one running sum would wait on each addition.
+//! the tail (k ≥ 16·⌊n/16⌋) added in order. Sixteen independent sums keep the adder
+//! pipelines full (four 4-wide vectors), where one running sum would wait on each addition.
 //! On x86-64 CPUs with AVX2 (detected at run time) the same operations run on 4-wide vectors —
 //! every product and every sum is the same IEEE operation as in the portable loop (no fused
 //! multiply-add), so both paths give bit-identical results and a run is reproducible across
@@ -19,7 +19,8 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     #[cfg(target_arch = "x86_64")]
     {
         if n >= 16 && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
+            // SAFETY: dot_avx2's only requirement is AVX2 support, checked just above at run
+            // time; `a` and `b` are slices of the same length n.
             return unsafe { dot_avx2(a, b) };
         }
     }
@@ -47,6 +48,11 @@ pub fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The AVX2 loop: vector q holds the partial sums s_{4q..4q+3}.
+///
+/// # Safety
+///
+/// The CPU must support AVX2 (`is_x86_feature_detected!("avx2")`). Any slices are fine: only the
+/// first min(a.len(), b.len()) values are read.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn dot_avx2(a: &[f64], b: &[f64]) -> f64 {
@@ -58,8 +64,10 @@ unsafe fn dot_avx2(a: &[f64], b: &[f64]) -> f64 {
     for q in 0..blocks {
         for (w, acc) in v.iter_mut().enumerate() {
             let o = 16 * q + 4 * w;
-            // SAFETY: o + 3 < 16·blocks ≤ n, both slices hold n values.
+            // SAFETY: o + 3 ≤ 16·blocks − 1 < n ≤ a.len(), so the 4 values a[o..o + 4] are
+            // in bounds; loadu has no alignment requirement.
             let x = unsafe { _mm256_loadu_pd(pa.add(o)) };
+            // SAFETY: as for `x`: o + 3 < n ≤ b.len().
             let y = unsafe { _mm256_loadu_pd(pb.add(o)) };
             *acc = _mm256_add_pd(*acc, _mm256_mul_pd(x, y));
         }
@@ -67,7 +75,7 @@ unsafe fn dot_avx2(a: &[f64], b: &[f64]) -> f64 {
     // lane l of (v0 + v1) + (v2 + v3) is (s_l + s_{l+4}) + (s_{l+8} + s_{l+12})
     let r = _mm256_add_pd(_mm256_add_pd(v[0], v[1]), _mm256_add_pd(v[2], v[3]));
     let mut lanes = [0.0f64; 4];
-    // SAFETY: `lanes` holds 4 f64.
+    // SAFETY: `lanes` holds 4 f64, the 32 bytes storeu writes (no alignment requirement).
     unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), r) };
     let mut total = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
     for k in 16 * blocks..n {

@@ -1,10 +1,11 @@
 //! Wave excitation force (paper eqs. 12–18).
 //!
 //! Regular and irregular waves (components ω_c, a_c, φ_c, k_c of the [`WaveField`]):
-//!   F_i(t) = r(t) Σ_c Re{ X_i(ω_c, β) a_c e^{i(ω_c t + φ_c − k_c [(x−x0) cos β + (y−y0) sin β])} },
-//! X interpolated linearly (re, im) in ω — held at the end values outside the file's range — and
-//! in heading β (periodically when the file's headings cover the full circle). X is referenced to
-//! the body at its equilibrium (x0, y0) = cg, so the extra phase k·Δx uses the horizontal
+//!   F_i(t) = r(t) Σ_c Re{ X_i(ω_c, β) a_c e^{i(ω_c t + φ_c − k_c [(x−x0) cos β +
+//!   (y−y0) sin β])} },
+//! X interpolated linearly (re, im) in ω — held at the end values outside the file's range —
+//! and in heading β (periodically when the file's headings cover the full circle). X is referenced
+//! to the body at its equilibrium (x0, y0) = cg, so the extra phase k·Δx uses the horizontal
 //! displacement of the body's reference point from there. r(t) is the ramp.
 //!
 //! Fast path (same sum, no per-component sin/cos per evaluation): with the unit phasors
@@ -13,25 +14,27 @@
 //!   F_i(t) = r(t) Σ_c [Re(X_i a_c e^{iφ_c}) Re E_c − Im(X_i a_c e^{iφ_c}) Im E_c],
 //! a dot product over the components of the dof rows whose X is not zero, computed once per
 //! distinct t and cached (Newton iterations at one t reuse it). It is used for a body whose phase
-//! offset is negligible, k_max·|d| ≤ 1e-12 rad with d = (x−x0) cos β + (y−y0) sin β — a body held
-//! at its equilibrium x, y (heave-only joints, or exactly at rest), where the dropped factor
-//! e^{−ik_c d} changes the force by at most 1e-12 of Σ_c |X a|. A body that moves horizontally
-//! gets the direct sum above (one sin/cos per component and evaluation). Variable steps are
-//! handled by the recurrence too (new rotations when the step changes). The wave elevation at
-//! the origin η(0, 0, t) comes from the same phasors ([`Excitation::elevation_at_origin`]).
+//! offset is negligible, k_max·|d| ≤ 1e-12 rad with d = (x−x0) cos β + (y−y0) sin β — a
+//! body held at its equilibrium x, y (heave-only joints, or exactly at rest), where the dropped
+//! factor e^{−ik_c d} changes the force by at most 1e-12 of Σ_c |X a|. A body that moves
+//! horizontally gets the direct sum above (one sin/cos per component and evaluation). Variable
+//! steps are handled by the recurrence too (new rotations when the step changes). The wave
+//! elevation at the origin η(0, 0, t) comes from the same phasors
+//! ([`Excitation::elevation_at_origin`]).
 //!
 //! Fixed steps on a harmonic frequency grid (the default irregular grid): once the same step h
 //! has been seen for max(1000, N/10) consecutive times, N = 2π/(Δω h) the period in steps, one
 //! period of all rows is tabulated by inverse FFT ([`HarmonicTable`], 2·N·(rows+1) values and
-//! derivatives — 22 MB for RM3 at dt 0.01, independent of the run's length) and grid times are looked up; any other
-//! time still takes the recurrence. The wait keeps short runs from paying for the table.
+//! derivatives — 22 MB for RM3 at dt 0.01, independent of the run's length) and grid times are
+//! looked up; any other time still takes the recurrence. The wait keeps short runs from paying for
+//! the table.
 //!
 //! Imported elevation η(t) at the origin (eq. 12):
 //!   F_i(t) = ∫_{−T}^{T} K_e,i(τ) η(t − τ) dτ,
-//! trapezoid rule on the excitation IRF's own grid, η linearly interpolated from the record (ramped,
-//! zero outside the record). This form takes the body at its equilibrium (the BEM phase reference):
-//! a horizontal displacement does not shift the phase (it is not a pure time shift for dispersive
-//! waves).
+//! trapezoid rule on the excitation IRF's own grid, η linearly interpolated from the record
+//! (ramped, zero outside the record). This form takes the body at its equilibrium (the BEM phase
+//! reference): a horizontal displacement does not shift the phase (it is not a pure time shift for
+//! dispersive waves).
 
 use crate::bem::irf::{ExcitationIrf, IrfOptions};
 use crate::bem::{bracket, BemData};
@@ -42,18 +45,33 @@ use std::f64::consts::PI;
 /// Excitation set-up errors.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExcitationError {
-    #[error("{file}: wave direction {dir_deg:.3}° is outside the headings of the file ({headings}); add the heading to the BEM run or change waves.direction")]
+    /// The wave direction β lies outside the headings of the BEM file, and the headings do not
+    /// cover the full circle (which would allow periodic interpolation).
+    #[error(
+        "{file}: wave direction {dir_deg:.3}° is outside the headings of the file ({headings}); \
+         add the heading to the BEM run or change waves.direction"
+    )]
     HeadingOutOfRange {
+        /// The BEM file ([`BemData::source`]).
         file: String,
+        /// The wave direction β (degrees, as the message prints it; `waves.direction` is in rad).
         dir_deg: f64,
+        /// The file's headings in degrees, `"0.000°, 45.000°"`.
         headings: String,
     },
+    /// A heading of the BEM data is NaN or infinite (the file readers refuse such a heading;
+    /// a [`BemData`] built in code may still carry one).
     #[error("{file}: wave heading #{index} = {value} rad is not a finite number")]
     NonFiniteHeading {
+        /// The BEM file ([`BemData::source`]).
         file: String,
+        /// Zero-based index into [`BemData::headings`].
         index: usize,
+        /// The heading's value (rad).
         value: f64,
     },
+    /// The excitation IRF options given for an imported elevation are invalid (the message of
+    /// [`IrfOptions::validate`]).
     #[error("{0}")]
     Options(String),
 }

@@ -15,6 +15,9 @@ pub struct Hydrostatics {
 }
 
 impl Hydrostatics {
+    /// The restoring of `bem`'s bodies: per body the equilibrium q0 = (cg, 0, 0, 0) (m, rad),
+    /// K_hs (6×6) as the file stores it (`linear_restoring_stiffness`, about cg) and the
+    /// buoyancy ρ g V (N) from the file's ρ, g and displaced volume.
     pub fn new(bem: &BemData) -> Self {
         Hydrostatics {
             q0: bem

@@ -3,31 +3,33 @@
 //!
 //!   F_rad(t) = −∫₀^{T_irf} K(τ) q̇(t − τ) dτ.
 //!
-//! The −A∞ q̈ part of the radiation force is NOT here: A∞ goes into the solver's mass matrix.
+//! The −A∞ q̈ part of the radiation force is NOT here: A∞ goes into the solver's mass
+//! matrix.
 //!
-//! Discretization. K is sampled on τ_m = m·Δ, m = 0..M−1 (Δ = the IRF step, M·Δ ≈ T_irf) and the
-//! integral is the trapezoid rule on that grid:
+//! Discretization. K is sampled on τ_m = m·Δ, m = 0..M−1 (Δ = the IRF step, M·Δ ≈ T_irf)
+//! and the integral is the trapezoid rule on that grid:
 //!   F_i(t) = −Σ_m w_m Σ_j K_ij(τ_m) q̇_j(t − τ_m),  w_0 = w_{M−1} = Δ/2, else Δ.
 //! History. q̇ is known at the committed communication points t_c (any, variable, spacing); the
 //! velocity history is their piecewise-linear interpolant (plus the current, uncommitted input at
-//! t). It is kept as samples on the absolute grid g_j = j·Δ in a ring buffer of M entries — memory
-//! is bounded by the IRF length, never by the run length. q̇(t − τ_m) between two grid samples is
-//! linearly interpolated; when t is itself a multiple of Δ (fixed step = Δ) no interpolation
-//! happens and the sum is the plain discrete convolution. Before the first commit the body is
-//! at rest (q̇ = 0 for t < t_0).
+//! t). It is kept as samples on the absolute grid g_j = j·Δ in a ring buffer of M entries —
+//! memory is bounded by the IRF length, never by the run length. q̇(t − τ_m) between two grid
+//! samples is linearly interpolated; when t is itself a multiple of Δ (fixed step = Δ) no
+//! interpolation happens and the sum is the plain discrete convolution. Before the first commit the
+//! body is at rest (q̇ = 0 for t < t_0).
 //! Fast path. When t is on the grid and every earlier grid sample is committed (fixed step = Δ,
 //! the common case), the sum splits into the current term w_0 K(0) q̇(t) and the committed
 //! past Σ_{m≥1}, which is the same for every evaluation at that t (Newton iterations, repeated
 //! FMU Get): the past is computed once per (t, history) as two contiguous dot products over the
 //! ring — stored newest-first, slot(j) = (−j) mod M — and cached.
-//! Sparsity. B(ω) is positive semi-definite, so |B_ij| ≤ √(B_ii B_jj) and, by Cauchy–Schwarz,
-//! |K_ij(t)| ≤ √(K_ii(0) K_jj(0)): a cross kernel is bounded by the diagonal ones. Skipped are
-//! (1) pairs whose kernel is negligible against that bound — max_τ |K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|),
-//! a scale-free test (a symmetric body decouples most pairs) — and (2) every pair in the row or
-//! column of a dead dof, one whose own kernel is ≤ [`DEAD_DOF`] = 1e-12 of the largest diagonal
-//! kernel of the same body and kind (translations, rotations): it radiates nothing, the bound
-//! makes its cross kernels zero, and what a file holds there is solver noise (the yaw row of an
-//! axisymmetric body: 1e-23 against 1e6 for roll in sphere.h5, with cross "kernels" of 1e-10).
+//! Sparsity. B(ω) is positive semi-definite, so |B_ij| ≤ √(B_ii B_jj) and, by
+//! Cauchy–Schwarz, |K_ij(t)| ≤ √(K_ii(0) K_jj(0)): a cross kernel is bounded by the diagonal
+//! ones. Skipped are (1) pairs whose kernel is negligible against that bound — max_τ |K_ij| ≤
+//! 1e-12·√(max|K_ii|·max|K_jj|), a scale-free test (a symmetric body decouples most pairs) —
+//! and (2) every pair in the row or column of a dead dof, one whose own kernel is ≤
+//! [`DEAD_DOF`] = 1e-12 of the largest diagonal kernel of the same body and kind (translations,
+//! rotations): it radiates nothing, the bound makes its cross kernels zero, and what a file holds
+//! there is solver noise (the yaw row of an axisymmetric body: 1e-23 against 1e6 for roll in
+//! sphere.h5, with cross "kernels" of 1e-10).
 //! The rest are stored pre-weighted and contiguous per pair.
 
 use crate::bem::irf::{IrfOptions, RadiationIrf};
@@ -50,10 +52,28 @@ pub struct RadiationOptions {
 /// Errors of the radiation convolution.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RadiationError {
+    /// The force was asked for at a time before the last committed one (the history cannot be
+    /// evaluated backwards; restore a saved [`RadiationHistory`] instead).
     #[error("radiation force requested at t = {t} before the last committed time {committed}")]
-    TimeBeforeHistory { t: f64, committed: f64 },
-    #[error("radiation history needs a time that is finite and increasing; got t = {t} after {committed}")]
-    BadCommit { t: f64, committed: f64 },
+    TimeBeforeHistory {
+        /// The requested time (s).
+        t: f64,
+        /// The last committed time t_c (s).
+        committed: f64,
+    },
+    /// A commit at a time that is not finite or earlier than the last committed one.
+    #[error(
+        "radiation history needs a time that is finite and increasing; \
+         got t = {t} after {committed}"
+    )]
+    BadCommit {
+        /// The time of the refused commit (s).
+        t: f64,
+        /// The last committed time t_c (s).
+        committed: f64,
+    },
+    /// Invalid radiation options or a history that does not fit the model (the message says
+    /// which).
     #[error("{0}")]
     Options(String),
 }
@@ -74,9 +94,11 @@ pub struct RadiationHistory {
     pub hist: Vec<f64>,
     /// Absolute grid index of the newest stored sample.
     pub last_grid: Option<i64>,
-    /// Last committed time (−∞ before the first commit) and velocity (n values).
+    /// Last committed time t_c (s; −∞ before the first commit).
     pub t_c: f64,
+    /// Velocity committed at `t_c` (n values, m/s and rad/s, world frame).
     pub v_c: Vec<f64>,
+    /// Whether any commit has happened (before it the bodies count as at rest, q̇ = 0).
     pub committed_once: bool,
     /// Mode states x_k of the state-space realization, (re, im) per mode, when the model uses
     /// `radiation.method = state_space` (then `t_c`, `v_c`, `committed_once` are the
@@ -87,19 +109,19 @@ pub struct RadiationHistory {
 /// A committed velocity with |q̇| ≤ 1e-20 (m/s or rad/s) counts as rest for skipping a motion
 /// dof's kernels in the committed past: constrained dofs of a jointed body carry round-off
 /// velocities (~1e-32 in the sphere decay) that would otherwise keep every kernel active. The
-/// dropped contribution is ≤ 1e-20·Σ_m |w_m K_ij(τ_m)| — below 1e-13 N for K ~ 1e6 N/(m·s) over
-/// 20 s — so the force is unchanged to far below round-off of the forces themselves.
+/// dropped contribution is ≤ 1e-20·Σ_m |w_m K_ij(τ_m)| — below 1e-13 N for K ~ 1e6 N/(m·s)
+/// over 20 s — so the force is unchanged to far below round-off of the forces themselves.
 pub const REST_VELOCITY: f64 = 1e-20;
 
 /// The host's relative rest threshold ([`RadiationOptions::rest_relative`]; the FMU keeps 0): a
-/// committed velocity with |q̇_d| ≤ 1e-10 · max_k |q̇_k| (the largest committed over the last one
-/// to two IRF lengths, any dof) also counts as rest: a joint holds its locked dofs only to round-off of the moving ones — in the
-/// 3-hour RM3 run (heave-only float and spar, heave up to 1.4 m/s) the pitch rates carry 1e-18
-/// to 9e-14 rad/s, which kept every pitch kernel convolving; against one commit's fastest dof a
-/// calm instant (both heaves near zero) still let them through.
-/// Dropped: ≤ 1e-10·max|q̇|·Σ_m |w_m K_ij(τ_m)| per force, and since |K_ij| ≤ √(K_ii(0) K_jj(0))
-/// (module docs) that is ≤ 1e-10·√(K_jj(0)/K_kk(0)) of the force the fastest dof k drives:
-/// below 1e-8 for a body up to 100 m long (rotational/translational kernels ~ L² ≤ 1e4).
+/// committed velocity with |q̇_d| ≤ 1e-10 · max_k |q̇_k| (the largest committed over the last
+/// one to two IRF lengths, any dof) also counts as rest: a joint holds its locked dofs only to
+/// round-off of the moving ones — in the 3-hour RM3 run (heave-only float and spar, heave up to
+/// 1.4 m/s) the pitch rates carry 1e-18 to 9e-14 rad/s, which kept every pitch kernel convolving;
+/// against one commit's fastest dof a calm instant (both heaves near zero) still let them through.
+/// Dropped: ≤ 1e-10·max|q̇|·Σ_m |w_m K_ij(τ_m)| per force, and since |K_ij| ≤ √(K_ii(0)
+/// K_jj(0)) (module docs) that is ≤ 1e-10·√(K_jj(0)/K_kk(0)) of the force the fastest dof k
+/// drives: below 1e-8 for a body up to 100 m long (rotational/translational kernels ~ L² ≤ 1e4).
 pub const REST_RELATIVE: f64 = 1e-10;
 
 /// A dof whose diagonal kernel peak is at most this fraction of the largest diagonal peak of
@@ -270,8 +292,8 @@ impl Radiation {
         (-j).rem_euclid(self.m as i64) as usize
     }
 
-    /// Σ_{s=1}^{M−1} k_s q̇_j(t − sΔ) for every active kernel, accumulated per force dof into
-    /// `self.past`, for t = jt·Δ with all earlier grid samples committed.
+    /// Σ_{s=1}^{M−1} k_s q̇_j(t − sΔ) for every active kernel, accumulated per force dof
+    /// into `self.past`, for t = jt·Δ with all earlier grid samples committed.
     fn committed_past(&mut self, jt: i64) {
         let m = self.m;
         let c = (-jt).rem_euclid(m as i64) as usize;
@@ -367,9 +389,9 @@ impl Radiation {
     ///
     /// The grid values g_s = q̇(grid point jt − s) come from the ring as two contiguous runs
     /// (committed points), from the last commit's interpolant for the few points after it, and
-    /// are 0 beyond the ring; off the grid u_s = g_s + frac (g_{s−1} − g_s). A motion dof at rest
-    /// over the whole window — committed samples, the last commit and the current input, as the
-    /// fast path's test — contributes nothing and is skipped.
+    /// are 0 beyond the ring; off the grid u_s = g_s + frac (g_{s−1} − g_s). A motion dof at
+    /// rest over the whole window — committed samples, the last commit and the current input, as
+    /// the fast path's test — contributes nothing and is skipped.
     fn force_general(&mut self, t: f64, v: &[f64], out: &mut [f64]) {
         let m = self.m;
         let (jt, on_grid) = self.grid_index(t);
@@ -511,7 +533,8 @@ impl Radiation {
             || h.v_c.len() != self.n
         {
             return Err(RadiationError::Options(format!(
-                "radiation history of shape (n = {}, M = {}, dt = {}) does not fit this model (n = {}, M = {}, dt = {})",
+                "radiation history of shape (n = {}, M = {}, dt = {}) \
+                 does not fit this model (n = {}, M = {}, dt = {})",
                 h.n, h.m, h.dt, self.n, self.m, self.dt
             )));
         }
@@ -602,8 +625,8 @@ mod tests {
     /// The general path (variable steps, off-grid times) against a direct evaluation of its
     /// definition (module docs): grid samples of the piecewise-linear committed history (the first
     /// commit at its own grid point), the interpolant from the last commit to (t, v) after it,
-    /// q̇(t − τ_s) linear between grid samples, zero before the history; the trapezoid sum. Random
-    /// steps of 0.3–2.3 Δ over several ring lengths, a third dof at rest: to round-off.
+    /// q̇(t − τ_s) linear between grid samples, zero before the history; the trapezoid sum.
+    /// Random steps of 0.3–2.3 Δ over several ring lengths, a third dof at rest: to round-off.
     #[test]
     fn test_radiation_general_path_matches_a_direct_sum() {
         let m = 23;
@@ -683,8 +706,8 @@ mod tests {
 
     /// Sparsity (module docs): an axisymmetric-like 6-dof kernel set — surge/pitch and
     /// sway/roll coupled, heave alone, yaw dead (1e-29 of roll) with noise cross kernels of
-    /// 1e-14 of heave, as in sphere.h5 — keeps exactly the 11 physical pairs; the dead dof's noise
-    /// is dropped, a weak but live coupling (1e-6 of the bound) is kept.
+    /// 1e-14 of heave, as in sphere.h5 — keeps exactly the 11 physical pairs; the dead dof's
+    /// noise is dropped, a weak but live coupling (1e-6 of the bound) is kept.
     #[test]
     fn test_radiation_skips_dead_dofs_and_negligible_pairs() {
         let m = 50;
@@ -723,10 +746,10 @@ mod tests {
         assert!(!rad.used_dof[5]);
     }
 
-    /// Round-off on a locked dof (|q̇| ≤ 1e-10 of the fastest, [`REST_RELATIVE`]) counts as rest:
-    /// the committed past is bit-identical to that of the same run with the locked dof exactly
-    /// at rest (its kernels skipped), and the force is within 1e-13 relative (round-off of the two
-    /// summation orders) of the unskipped general path.
+    /// Round-off on a locked dof (|q̇| ≤ 1e-10 of the fastest, [`REST_RELATIVE`]) counts as
+    /// rest: the committed past is bit-identical to that of the same run with the locked dof
+    /// exactly at rest (its kernels skipped), and the force is within 1e-13 relative (round-off of
+    /// the two summation orders) of the unskipped general path.
     #[test]
     fn test_radiation_round_off_velocity_counts_as_rest() {
         let m = 200;
@@ -772,9 +795,9 @@ mod tests {
     }
 
     /// Times accumulated as t += dt (the host's and the FMU's clocks) stay on the fast path for a
-    /// long run: after 3·10⁵ steps t differs from j·Δ by far more than 1e-9 grid units absolute,
-    /// and the fast path must still be taken (the cached past is keyed at that step) and agree
-    /// with the general path.
+    /// long run: after 3·10⁵ steps t differs from j·Δ by far more than 1e-9 grid units
+    /// absolute, and the fast path must still be taken (the cached past is keyed at that step) and
+    /// agree with the general path.
     #[test]
     fn test_radiation_accumulated_time_stays_on_fast_path() {
         let m = 40;

@@ -10,12 +10,13 @@
 //!   F_i(t) = −Σ_j Σ_k Re{c_k x_k(t)},   ẋ_k = p_k x_k + q̇_j(t)
 //!
 //! — no truncation at T_irf, and O(order) work per step instead of O(M). Time discretization:
-//! with q̇ linear between the committed point (t_c, u0) and now (t, u1), h = t − t_c, the update is
-//! exact for any (variable) h:
+//! with q̇ linear between the committed point (t_c, u0) and now (t, u1), h = t − t_c, the update
+//! is exact for any (variable) h:
 //!   x(t) = e^{ph} x(t_c) + u0 I0 + (u1 − u0)/h · I1,
 //!   I0 = (e^{ph} − 1)/p,  I1 = (e^{ph} − 1 − ph)/p²  (series for |ph| < 1e-4).
 //! Evaluation: x(t) is affine in the current velocity, so the force at a pending time is
-//!   F_i(t) = f0_i − Σ_k Re{c_k I1/h} u1_j,  f0_i = −Σ_k Re{c_k (e^{ph} x(t_c) + (I0 − I1/h) u0)},
+//!   F_i(t) = f0_i − Σ_k Re{c_k I1/h} u1_j,
+//!   f0_i = −Σ_k Re{c_k (e^{ph} x(t_c) + (I0 − I1/h) u0)},
 //! computed once per (committed state, h) and cached: the Newton iterations and repeated FMU Gets
 //! at one t then cost one term per coupled dof pair, not one per mode.
 //! Order selection: the smallest ERA order from 2 up to [`MAX_ORDER`] whose fit reaches
@@ -44,14 +45,18 @@ const HANKEL: usize = 80;
 /// The fit of one kernel K_ij.
 #[derive(Clone, Debug)]
 pub struct KernelFit {
+    /// Force dof i of K_ij (0-based over the 6N dof; 0 from the single-kernel fits).
     pub i: usize,
+    /// Motion dof j of K_ij (0-based over the 6N dof; 0 from the single-kernel fits).
     pub j: usize,
     /// Number of real states (2 per complex pole pair, 1 per real pole).
     pub order: usize,
     /// Coefficient of determination of the fit on the sampled kernel.
     pub r2: f64,
-    /// Poles p_k (one per complex pair, Im p ≥ 0) and residues c_k.
+    /// Poles p_k (1/s; one per complex pair, Im p ≥ 0, Re p < 0).
     pub poles: Vec<Complex64>,
+    /// Residues c_k, one per pole, in the unit of K_ij (force or moment per displacement: N/m,
+    /// N/rad, N or N·m/rad), so that K_ij(t) ≈ Σ_k Re{c_k e^{p_k t}} ([`KernelFit::eval`]).
     pub residues: Vec<Complex64>,
 }
 
@@ -67,7 +72,7 @@ impl KernelFit {
 }
 
 /// Share of the per-kind kernel scale below which a dof's own diagonal kernel is not used as
-/// its scale (see [`kind_scales`]).
+/// its scale (see `kind_scales`).
 pub const SCALE_FLOOR: f64 = 1e-2;
 
 /// Scale S_i of dof i for the absolute criterion: its own diagonal kernel's peak max|K_ii|, but
@@ -89,8 +94,8 @@ fn kind_scales(diag: &[f64]) -> Vec<f64> {
 /// Fits every non-negligible kernel of `irf` (same negligibility test as the convolution:
 /// max|K_ij| ≤ 1e-12·√(max|K_ii|·max|K_jj|) is skipped). A kernel is accepted at R² ≥
 /// [`R2_TARGET`], or when its RMS residual is ≤ [`ABS_TOLERANCE`]·√(S_i S_j) with S the
-/// per-kind scale of [`kind_scales`]. Errors list every kernel that reaches neither within
-/// [`MAX_ORDER`] states.
+/// per-kind scale of `kind_scales` (module docs). Errors list every kernel that reaches neither
+/// within [`MAX_ORDER`] states.
 pub fn fit_all(irf: &RadiationIrf, n: usize) -> Result<Vec<KernelFit>, String> {
     let m = irf.t.len();
     let peak = |i: usize, j: usize| (0..m).map(|s| irf.k[[s, i, j]].abs()).fold(0.0, f64::max);
@@ -113,7 +118,12 @@ pub fn fit_all(irf: &RadiationIrf, n: usize) -> Result<Vec<KernelFit>, String> {
         }
     }
     if !errors.is_empty() {
-        return Err(format!("radiation kernels that cannot be fitted ({} of them): {}; use radiation = \"convolution\"", errors.len(), errors.join("; ")));
+        return Err(format!(
+            "radiation kernels that cannot be fitted ({} of them): {}; \
+             use radiation = \"convolution\"",
+            errors.len(),
+            errors.join("; ")
+        ));
     }
     Ok(fits)
 }
@@ -196,7 +206,13 @@ pub fn fit_kernel_with(
         |b: &KernelFit| b.r2 >= target || ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt() <= abs_rms;
     match best {
         Some(b) if ok(&b) => Ok(b),
-        Some(b) => Err(format!("best fit reaches R² = {:.4} < {target} with {} states (RMS residual {:.3e} > {abs_rms:.3e})", b.r2, b.order, ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt())),
+        Some(b) => Err(format!(
+            "best fit reaches R² = {:.4} < {target} with {} states \
+             (RMS residual {:.3e} > {abs_rms:.3e})",
+            b.r2,
+            b.order,
+            ((1.0 - b.r2).max(0.0) * ss / m as f64).sqrt()
+        )),
         None => Err("no stable realization found".into()),
     }
 }
@@ -515,7 +531,14 @@ impl StateSpaceRadiation {
         committed_once: bool,
     ) -> Result<(), String> {
         if x.len() != 2 * self.x.len() || v_c.len() != self.n {
-            return Err(format!("state-space radiation state has {} mode values and {} velocities; this model has {} modes (2 values each) and {} dof", x.len(), v_c.len(), self.x.len(), self.n));
+            return Err(format!(
+                "state-space radiation state has {} mode values and {} velocities; \
+                 this model has {} modes (2 values each) and {} dof",
+                x.len(),
+                v_c.len(),
+                self.x.len(),
+                self.n
+            ));
         }
         if !x.iter().chain(v_c).all(|v| v.is_finite())
             || t_c.is_nan()
@@ -588,7 +611,8 @@ mod tests {
 
     /// The cached affine force equals the mode-by-mode sum −Σ_k Re{c_k x_k(t)} with x_k advanced
     /// to t (the definition), for random velocities at fixed and changing steps, before the first
-    /// commit (zero), at h = 0 and after a restore — and repeated calls at one t give the same bits.
+    /// commit (zero), at h = 0 and after a restore — and repeated calls at one t give the same
+    /// bits.
     #[test]
     fn test_state_space_affine_force_equals_mode_sum() {
         let dt = 0.015;
@@ -669,7 +693,8 @@ mod tests {
 
     /// Regression (nalgebra's default SVD stopping test): a kernel that is exactly one damped
     /// mode, sampled so that ERA decimates it (1001 samples, stride 6), is recovered with the
-    /// exact order 2, R² = 1 to 1e-12 and the pole to 1e-9 — the early-stopped SVD gave R² 0.998.
+    /// exact order 2, R² = 1 to 1e-12 and the pole to 1e-9 — the early-stopped SVD gave
+    /// R² 0.998.
     #[test]
     fn test_state_space_exact_mode_through_decimation() {
         let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.015).collect();

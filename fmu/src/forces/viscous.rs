@@ -12,29 +12,31 @@
 //! The matrix may be given about another point p of the body ([`QuadraticDrag::point`],
 //! HydroDyn's platform reference point when the body's reference point is its centre of mass):
 //! with the lever l = R (p − r) turning with the body, V_rel is the twist at p, (v + ω × l −
-//! u_w(p), ω), the force F_p acts there, and about the reference point F = F_p, M = M_p + l × F_p;
-//! so R = Tᵀ R_p T with T = [[I, −[l]×], [0, I]] (the twist at p is T V).
+//! u_w(p), ω), the force F_p acts there, and about the reference point F = F_p,
+//! M = M_p + l × F_p; so R = Tᵀ R_p T with T = [[I, −\[l\]×], [0, I]] (the twist at p is
+//! T V).
 //!
 //! With [`QuadraticDrag::relative`] false the matrix acts on the body's own twist at p, without
 //! the water's velocity: HydroDyn's `AddBQuad` does that (`qdot` of the WAMIT mesh in
 //! `HydroDyn_CalcOutput`), and so does WEC-Sim's `quadDrag`.
 //!
 //! **Members** (HydroDyn's Morison members with `PropPot = TRUE`: the potential flow gives their
-//! inertia, the members their drag): a cylinder of diameter D from p₁ to p₂ (fixed in the body),
-//! cut into strips of length ≤ `strip_length`; on each submerged strip centre p (below the
-//! instantaneous surface η), with unit axis a, the relative velocity u = u_w(p) − (v + ω × (p −
-//! r)) and its part normal to the axis u_n = u − (u·a) a,
+//! inertia, the members their drag): a cylinder of diameter D from p₁ to p₂ (fixed in the
+//! body), cut into strips of length ≤ `strip_length`; on each submerged strip centre p (below the
+//! instantaneous surface η), with unit axis a, the relative velocity u = u_w(p) − (v + ω × (p
+//! − r)) and its part normal to the axis u_n = u − (u·a) a,
 //!
 //! ```text
 //! f = ½ ρ C_d D |u_n| u_n Δl      (per strip),
 //! ```
 //!
 //! and at each end with an axial drag coefficient (a heave plate, HydroDyn's joint `AxCd`), on
-//! the end's area A = π D²/4 and the axial relative velocity u_a = (u·a) a, f = ½ ρ C_a,x A |u_a|
-//! u_a. Each f acts at its point: F += f, M += (p − r) × f about the reference point r. Its
-//! damping Jacobian per point, mapped to the body's twist by J = [I, −[p − r]×] (the point's
-//! velocity J V): R += Jᵀ D J with D = ½ ρ C_d D Δl |u_n| (P_n + ûₙûₙᵀ) (P_n = I − a aᵀ) for a
-//! strip and ρ C_a,x A |u_a| a aᵀ for an end.
+//! the end's area A = π D²/4 and the axial relative velocity u_a = (u·a) a,
+//! f = ½ ρ C_a,x A |u_a| u_a. Each f acts at its point: F += f, M += (p − r) × f about the
+//! reference point r. Its damping Jacobian per point, mapped to the body's twist by
+//! J = [I, −[p − r]×] (the point's velocity J V): R += Jᵀ D J with
+//! D = ½ ρ C_d D Δl |u_n| (P_n + ûₙûₙᵀ) (P_n = I − a aᵀ) for a strip and
+//! ρ C_a,x A |u_a| a aᵀ for an end.
 
 use crate::waves::{Stretching, WaveField};
 
@@ -596,7 +598,8 @@ mod tests {
         vd.force(None, 0.0, &q, &[u, 0.0, 0.0, 0.0, 0.0, 0.0], &mut out);
         let fx = -0.5 * rho * 0.8 * 2.0 * 10.0 * u * u;
         assert!((out[0] - fx).abs() < 1e-9 * fx.abs(), "{out:?}");
-        // the strips' centre is 5 m below the reference point: M_y = (−5 ẑ × F x̂)_y = −5 F_x
+        // the strips' centre is 5 m below the reference point:
+        // M_y = (−5 ẑ × F x̂)_y = −5 F_x
         assert!((out[4] - (-5.0 * fx)).abs() < 1e-9 * fx.abs(), "{out:?}");
         vd.force(None, 0.0, &q, &[0.0, 0.0, 0.7, 0.0, 0.0, 0.0], &mut out);
         let fz = -0.5 * rho * 5.0 * std::f64::consts::PI * 0.7 * 0.7;
@@ -692,10 +695,10 @@ mod tests {
 
     /// A quadratic drag matrix about a point 14.4 m above the reference point (HydroDyn's
     /// waterline reference of a semi whose coefficients were moved to its CG): in pure surge at
-    /// U the force is −B₁₁U² and the pitch moment about the reference point −B₅₁U² plus the arm
-    /// (l × F)_y = 14.4 F_x; pitching at Ω about the reference point moves the point at 14.4 Ω in
-    /// surge, resisted there; the point at the reference point gives the plain matrix bit for
-    /// bit; the Jacobian matches central differences at a general state.
+    /// U the force is −B₁₁U² and the pitch moment about the reference point −B₅₁U²
+    /// plus the arm (l × F)_y = 14.4 F_x; pitching at Ω about the reference point moves the point
+    /// at 14.4 Ω in surge, resisted there; the point at the reference point gives the plain matrix
+    /// bit for bit; the Jacobian matches central differences at a general state.
     #[test]
     fn test_forces_viscous_quadratic_about_a_point() {
         let mut b = [[0.0; 6]; 6];

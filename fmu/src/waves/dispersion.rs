@@ -11,8 +11,10 @@
 /// - ω = 0: k = 0. k is even in ω (only ω² enters).
 /// - Finite depth: in y = k h the equation is F(y) = y tanh y − α = 0 with α = ω² h / g.
 ///   Start from Guo's explicit approximation (Guo 2002, max error 0.75 %)
-///   y₀ = α (1 − exp(−x^{5/2}))^{−2/5}, x = ω √(h/g) = √α (→ √α in shallow water, → α in deep),
-///   then Newton y ← y − F/F′ with F′(y) = tanh y + y (1 − tanh² y) until |Δy| ≤ 4 ε y.
+///   y₀ = α (1 − exp(−x^{5/2}))^{−2/5}, x = ω √(h/g) = √α
+///   (→ √α in shallow water, → α in deep),
+///   then Newton y ← y − F/F′ with F′(y) = tanh y + y (1 − tanh² y)
+///   until |Δy| ≤ 4 ε y.
 ///   F is increasing for y > 0 so the root is unique; from y₀ Newton converges in ≤ 4 steps for
 ///   all α. For α > 20, tanh(α) rounds to 1 and y = α (deep water) exactly.
 ///
@@ -56,8 +58,9 @@ mod tests {
 
     #[test]
     fn test_waves_dispersion_deep_limit() {
-        // Deep water: k = ω²/g exactly for None, and for kh ≫ 1 the finite-depth root tends to it
-        // (tanh(kh) − 1 ≈ −2e^{−2kh}, so at kh ≈ 10 the relative difference is < 1e-8).
+        // Deep water: k = ω²/g exactly for None, and for kh ≫ 1 the finite-depth root tends to
+        // it (tanh(kh) − 1 ≈ −2e^{−2kh}, so at kh ≈ 10 the relative difference is
+        // < 1e-8).
         for &w in &[0.2, 0.5, 1.0, 2.0, 6.0] {
             assert_eq!(wavenumber(w, None, G), w * w / G);
             assert_eq!(wavenumber(w, Some(f64::INFINITY), G), w * w / G);
@@ -76,8 +79,8 @@ mod tests {
 
     #[test]
     fn test_waves_dispersion_shallow_limit() {
-        // Shallow water (kh ≪ 1): phase speed c = ω/k → √(g h); tanh(kh) ≈ kh − (kh)³/3 gives
-        // c/√(gh) ≈ 1 − (kh)²/6, so at kh ≈ 1e-3 the ratio is within 1e-6 of 1.
+        // Shallow water (kh ≪ 1): phase speed c = ω/k → √(g h); tanh(kh) ≈ kh − (kh)³/3
+        // gives c/√(gh) ≈ 1 − (kh)²/6, so at kh ≈ 1e-3 the ratio is within 1e-6 of 1.
         for &h in &[0.5, 5.0, 50.0] {
             let c0 = (G * h).sqrt();
             let k_target: f64 = 1e-3 / h;

@@ -1,7 +1,8 @@
 //! One period of a sum of harmonics, tabulated by an inverse FFT, for a fixed step.
 //!
 //! When every component frequency is an integer multiple of Δω, ω_c = m_c Δω (the default
-//! irregular grid ω_c = 2π·0.001·(c+1): harmonics 1…1000 of Δω = 2π·0.001 rad/s), the sums
+//! irregular grid ω_c = 2π·0.001·(c+1): harmonics 1…1000 of Δω = 2π·0.001 rad/s),
+//! the sums
 //!
 //!   y_r(t) = Re Σ_c x_rc e^{iω_c t}
 //!
@@ -12,11 +13,11 @@
 //!
 //! which is one unnormalized inverse DFT of length N per row (rustfft; rounding ~ε log N Σ|x|).
 //! The table holds y_r(t_n) and y_r'(t_n) = Re Σ_c iω_c x_rc e^{iω_c t_n} (a second inverse DFT)
-//! for n = 0…N−1 (2·N·rows values, independent of the run's length). A time t near a grid time,
-//! δ = t − t_n, is answered by the first-order expansion y_r(t_n) + δ y_r'(t_n), whose error is
-//! ≤ (ω_max δ)²/2 · Σ_c |x_rc|; [`HarmonicTable::lookup`] accepts |ω_max δ| ≤ 3e-6 (error
-//! ≤ 4.5e-12 Σ|x|) — times accumulated as t += h drift from n h by far less than that
-//! (~1e-7 s after 10⁶ steps) — and refuses other times.
+//! for n = 0…N−1 (2·N·rows values, independent of the run's length). A time t near a grid
+//! time, δ = t − t_n, is answered by the first-order expansion y_r(t_n) + δ y_r'(t_n), whose
+//! error is ≤ (ω_max δ)²/2 · Σ_c |x_rc|; [`HarmonicTable::lookup`] accepts |ω_max δ| ≤
+//! 3e-6 (error ≤ 4.5e-12 Σ|x|) — times accumulated as t += h drift from n h by far less than
+//! that (~1e-7 s after 10⁶ steps) — and refuses other times.
 
 use num_complex::Complex64;
 use rustfft::FftPlanner;

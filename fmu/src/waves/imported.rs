@@ -46,7 +46,8 @@ pub fn validate(times: &[f64], eta: &[f64]) -> Result<(), WaveError> {
 /// Linear interpolation of the record at t (no allocation, O(log n) by bisection):
 ///
 /// ```text
-/// η(t) = (1 − w) η_j + w η_{j+1},   w = (t − t_j)/(t_{j+1} − t_j),   t_j ≤ t ≤ t_{j+1}
+/// η(t) = (1 − w) η_j + w η_{j+1},   w = (t − t_j)/(t_{j+1} − t_j),
+///                                   t_j ≤ t ≤ t_{j+1}
 /// ```
 ///
 /// so η(t_j) = η_j exactly (w = 0 or 1). Outside [t_first, t_last] the elevation is 0 (a record
@@ -99,10 +100,10 @@ pub fn uniform_samples(times: &[f64], eta: &[f64]) -> (f64, f64, Vec<f64>) {
 /// a_0 = |X_0|/N,   a_m = 2|X_m|/N (0 < m < N/2),   a_{N/2} = |X_{N/2}|/N (N even)
 /// ```
 ///
-/// returned as components (ω_m, a_m, φ_m = arg X_m − ω_m t₀, k_m from the dispersion relation),
-/// so Σ a cos(ω t − k s + φ) reproduces the uniform samples at s = 0 (to rounding) and carries
-/// each frequency at its own speed elsewhere. The record is treated as one period of length
-/// N Δt. The m = 0 term is the record's mean (k = 0: the same everywhere).
+/// returned as components (ω_m, a_m, φ_m = arg X_m − ω_m t₀, k_m from the dispersion
+/// relation), so Σ a cos(ω t − k s + φ) reproduces the uniform samples at s = 0 (to rounding)
+/// and carries each frequency at its own speed elsewhere. The record is treated as one period of
+/// length N Δt. The m = 0 term is the record's mean (k = 0: the same everywhere).
 pub fn fft_components(
     times: &[f64],
     eta: &[f64],

@@ -10,7 +10,8 @@ use std::f64::consts::PI;
 /// Δω  = (ω_max − ω_min) / (n − 1)
 /// ω_i = ω_min + i Δω,            i = 0 … n−1   (both ends included)
 /// a_i = √(2 S(ω_i) Δω)           (eq. 18; Σ a_i²/2 ≈ ∫S dω = Hs²/16)
-/// φ_i = 2π U_i,                  U_i = Rng::new(seed).uniform(), drawn in component order i = 0, 1, …
+/// φ_i = 2π U_i,                  U_i = Rng::new(seed).uniform(),
+///                                drawn in component order i = 0, 1, …
 /// k_i from ω_i² = g k_i tanh(k_i h)
 /// ```
 ///
@@ -79,10 +80,10 @@ mod tests {
 
     const G: f64 = 9.81;
 
-    /// Variance of η(0, 0, t) sampled every 0.1 s over one repeat period 2π/Δω (= 1000 s for the
-    /// defaults: 10 000 samples). The default ω_i = 2π·0.001·(i+1) are harmonics 1…1000 of that
-    /// period and 0.1 s is well under the Nyquist limit (1 Hz max), so the sampled variance equals
-    /// Σ a_i²/2 up to rounding.
+    /// Variance of η(0, 0, t) sampled every 0.1 s over one repeat period 2π/Δω (= 1000 s for
+    /// the defaults: 10 000 samples). The default ω_i = 2π·0.001·(i+1) are harmonics 1…1000
+    /// of that period and 0.1 s is well under the Nyquist limit (1 Hz max), so the sampled variance
+    /// equals Σ a_i²/2 up to rounding.
     fn sampled_variance(f: &WaveField) -> f64 {
         let c = f.components();
         let dw = c[1].omega - c[0].omega;
@@ -101,8 +102,8 @@ mod tests {
     #[test]
     fn test_waves_irregular_variance_pm() {
         // PM, Hs = 2 m, Tp = 12 s (HydroChrono's Task 10 irregular case: 1000 frequencies
-        // 0.001–1 Hz): var(η) = Hs²/16 = 0.25 m² within 3 % (the brief's tolerance; the error is
-        // the Riemann sum of S over the grid, ~1e-4 here).
+        // 0.001–1 Hz): var(η) = Hs²/16 = 0.25 m² within 3 % (the brief's tolerance; the error
+        // is the Riemann sum of S over the grid, ~1e-4 here).
         let f = WaveField::new(
             WaveSpec::irregular(Spectrum::PiersonMoskowitz, 2.0, 12.0, 0.0, 1),
             Ramp::none(),
@@ -149,8 +150,8 @@ mod tests {
 
     #[test]
     fn test_waves_irregular_grid_and_phases() {
-        // Frequency grid ω_i = ω_min + iΔω with both ends, a_i = √(2 S(ω_i) Δω), phases in [0, 2π)
-        // drawn from Rng::new(seed) in order.
+        // Frequency grid ω_i = ω_min + iΔω with both ends, a_i = √(2 S(ω_i) Δω), phases in
+        // [0, 2π) drawn from Rng::new(seed) in order.
         let seed = 99;
         let f = WaveField::new(
             WaveSpec::irregular(Spectrum::PiersonMoskowitz, 2.0, 12.0, 0.0, seed),
@@ -177,8 +178,8 @@ mod tests {
 
     #[test]
     fn test_waves_irregular_seed_reproducible() {
-        // Same seed → identical series (bit-for-bit); different seed → a different series with the
-        // same spectrum (same amplitudes).
+        // Same seed → identical series (bit-for-bit); different seed → a different series with
+        // the same spectrum (same amplitudes).
         let build = |seed| {
             WaveField::new(
                 WaveSpec::irregular(Spectrum::Jonswap { gamma: 3.3 }, 2.5, 8.0, 0.0, seed),

@@ -1,8 +1,8 @@
 //! Water particle kinematics of the linear (Airy) wave field: velocity and acceleration at a
 //! point and time, for Morison loads on mooring lines and platform members.
 //!
-//! For each component (a, ω, k, φ) of the field, with θ = ω t − k s + φ, s = x cos β + y sin β,
-//! η_i = a cos θ and water depth h (finite):
+//! For each component (a, ω, k, φ) of the field, with θ = ω t − k s + φ, s = x cos β + y
+//! sin β, η_i = a cos θ and water depth h (finite):
 //!
 //! ```text
 //! u_h = a ω C(z) cos θ          (along the direction of travel (cos β, sin β))
@@ -12,17 +12,17 @@
 //! ```
 //!
 //! and C = S = e^{kz} in infinite depth; k from ω² = g k tanh kh (the field's components). These
-//! satisfy continuity (∂u_h/∂s + ∂w/∂z = 0), the linear kinematic surface condition w = ∂η/∂t at
-//! z = 0, and w = 0 on the bed. The sum over components is multiplied by the field's ramp r(t)
-//! (as the elevation and the excitation; the ramp's own time derivative is left out of ∂/∂t,
-//! which is exact once t ≥ T_r). The accelerations are the local ones ∂u/∂t (linear theory: the
-//! convective part is second order).
+//! satisfy continuity (∂u_h/∂s + ∂w/∂z = 0), the linear kinematic surface condition
+//! w = ∂η/∂t at z = 0, and w = 0 on the bed. The sum over components is multiplied by the
+//! field's ramp r(t) (as the elevation and the excitation; the ramp's own time derivative is left
+//! out of ∂/∂t, which is exact once t ≥ T_r). The accelerations are the local ones ∂u/∂t
+//! (linear theory: the convective part is second order).
 //!
 //! Above the mean level the linear expressions are extrapolations; [`Stretching`] says what is
 //! used there: nothing (HydroDyn's default `WaveStMod = 0`: zero above z = 0), the z = 0 value
 //! (vertical stretching, `WaveStMod = 1`), or Wheeler's stretching (`WaveStMod = 3`), which
-//! evaluates the expressions at z′ = (z − η) h / (h + η) (z′ = z − η in infinite depth) for
-//! z ≤ η. Points above the instantaneous surface η see no water in the three.
+//! evaluates the expressions at z′ = (z − η) h / (h + η) (z′ = z − η in infinite depth)
+//! for z ≤ η. Points above the instantaneous surface η see no water in the three.
 
 use super::{WaveField, WaveSpec};
 
@@ -34,7 +34,8 @@ pub enum Stretching {
     None,
     /// The z = 0 value from z = 0 up to η (HydroDyn `WaveStMod = 1`).
     Vertical,
-    /// Wheeler: the expressions at z′ = (z − η) h/(h + η) for z ≤ η (HydroDyn `WaveStMod = 3`).
+    /// Wheeler: the expressions at z′ = (z − η) h/(h + η) for z ≤ η
+    /// (HydroDyn `WaveStMod = 3`).
     Wheeler,
 }
 
@@ -52,7 +53,8 @@ const DECAYED: f64 = -30.0;
 
 /// (C, S) of the module docs at depth z (≤ 0 or stretched) for wavenumber k: finite depth h
 /// written with decaying exponentials so that large kh does not overflow,
-/// C = e^{kz} (1 + e^{−2k(z+h)}) / (1 − e^{−2kh}),  S = e^{kz} (1 − e^{−2k(z+h)}) / (1 − e^{−2kh}).
+/// C = e^{kz} (1 + e^{−2k(z+h)}) / (1 − e^{−2kh}),
+/// S = e^{kz} (1 − e^{−2k(z+h)}) / (1 − e^{−2kh}).
 #[inline]
 fn depth_factors(k: f64, z: f64, depth: Option<f64>) -> (f64, f64) {
     let e = (k * z).exp();
@@ -65,8 +67,8 @@ fn depth_factors(k: f64, z: f64, depth: Option<f64>) -> (f64, f64) {
             if d <= 0.0 {
                 return (0.0, 0.0);
             }
-            // e^{kz}(1 ± e^{−2k(z+h)}) with e^{kz} e^{−2k(z+h)} = e^{−kz−2kh}; for z ≈ −h both
-            // terms are O(e^{−kh}), so use the product form throughout
+            // e^{kz}(1 ± e^{−2k(z+h)}) with e^{kz} e^{−2k(z+h)} = e^{−kz−2kh}; for
+            // z ≈ −h both terms are O(e^{−kh}), so use the product form throughout
             (e * (1.0 + b) / d, e * (1.0 - b) / d)
         }
     }
@@ -116,9 +118,9 @@ impl WaveField {
         let s = x * cb + y * sb;
         let (mut uh, mut w, mut ah, mut aw) = (0.0, 0.0, 0.0, 0.0);
         for c in self.components() {
-            // a component decayed below e^{−30} ≈ 1e−13 at this depth (C, S ≤ 2 e^{kz}) adds
-            // nothing: skipped, with its exponentials and sin_cos (the deep nodes of a mooring
-            // line in an irregular sea skip most of theirs)
+            // a component decayed below e^{−30} ≈ 1e−13 at this depth (C, S ≤ 2 e^{kz})
+            // adds nothing: skipped, with its exponentials and sin_cos (the deep nodes of a
+            // mooring line in an irregular sea skip most of theirs)
             if c.k * zeval < DECAYED {
                 continue;
             }
@@ -161,8 +163,9 @@ mod tests {
     }
 
     /// Under the crest at t = 0 (θ = 0) of a regular wave, u_h = a ω coth(kh) at z = 0 and
-    /// a ω / sinh(kh) at the bed, w = 0; a quarter period later u_h = 0 and w = −a ω (the surface
-    /// falls), ∂u_h/∂t = −a ω² coth kh. Closed forms of Airy theory; tolerance round-off.
+    /// a ω / sinh(kh) at the bed, w = 0; a quarter period later u_h = 0 and w = −a ω (the
+    /// surface falls), ∂u_h/∂t = −a ω² coth kh. Closed forms of Airy theory; tolerance
+    /// round-off.
     #[test]
     fn test_waves_kinematics_regular_closed_forms() {
         let h = 30.0;
@@ -197,8 +200,8 @@ mod tests {
     }
 
     /// The fields satisfy continuity ∂u/∂x + ∂v/∂y + ∂w/∂z = 0, the surface condition
-    /// w(z = 0) = ∂η/∂t, and a = ∂u/∂t, checked by central differences on a JONSWAP sea (40
-    /// components) at depth 50 m and infinite depth, travelling at 30°. Tolerance: the
+    /// w(z = 0) = ∂η/∂t, and a = ∂u/∂t, checked by central differences on a JONSWAP sea
+    /// (40 components) at depth 50 m and infinite depth, travelling at 30°. Tolerance: the
     /// differences' truncation error, 1e-6 of the velocity scale.
     #[test]
     fn test_waves_kinematics_satisfy_continuity_and_surface_condition() {

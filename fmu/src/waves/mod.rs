@@ -17,8 +17,11 @@
 //! |---|---|---|
 //! | [`WaveSpec::Still`] | — | none; η ≡ 0 |
 //! | [`WaveSpec::Regular`] | [`regular`] | one, a = H/2, φ = 0 (crest at the origin at t = 0) |
-//! | [`WaveSpec::Irregular`] | [`irregular`] | n equally spaced ω, a_i = √(2 S(ω_i) Δω), seeded random phases ([`spectrum`], [`rng`]) |
-//! | [`WaveSpec::Elevation`] | [`imported`] | real FFT of the record; the record itself is used on the crest line through the origin |
+//! | [`WaveSpec::Irregular`] | [`irregular`] | n equally spaced ω, a_i = √(2 S(ω_i) Δω) (1) |
+//! | [`WaveSpec::Elevation`] | [`imported`] | real FFT of the record (2) |
+//!
+//! (1) with seeded random phases ([`spectrum`], [`rng`]). (2) The record itself is used on the
+//! crest line through the origin.
 //!
 //! Equation numbers refer to Ogden et al., "HydroChrono", EWTEC 2023.
 //!
@@ -55,7 +58,8 @@ pub const DEFAULT_OMEGA_MAX: f64 = 2.0 * PI * 1.0;
 /// Default number of irregular-wave components: 1000 (HydroChrono's Task 10 reference). With the
 /// default range this gives Δω = 2π · 0.001 rad/s, i.e. a repeat period of 1000 s.
 pub const DEFAULT_N_FREQUENCIES: usize = 1000;
-/// Default JONSWAP peak-enhancement factor γ = 3.3 (the North Sea value of Hasselmann et al. 1973).
+/// Default JONSWAP peak-enhancement factor γ = 3.3 (the North Sea value of Hasselmann et al.
+/// 1973).
 pub const DEFAULT_JONSWAP_GAMMA: f64 = 3.3;
 
 /// Why a wave description was rejected. Every message names the parameter (with the FMU / case
@@ -74,7 +78,8 @@ pub enum WaveError {
     },
     /// The irregular-sea frequency range is empty or reversed.
     #[error(
-        "wave.omega_min must be < wave.omega_max (rad/s), got omega_min = {omega_min} and omega_max = {omega_max}"
+        "wave.omega_min must be < wave.omega_max (rad/s), \
+         got omega_min = {omega_min} and omega_max = {omega_max}"
     )]
     FrequencyRange {
         /// Lowest frequency given (rad/s).
@@ -89,7 +94,8 @@ pub enum WaveError {
     TooFewFrequencies(usize),
     /// An imported elevation record has different numbers of times and η values.
     #[error(
-        "imported wave elevation: times and eta must have the same length, got {times} times and {eta} eta values"
+        "imported wave elevation: times and eta must have the same length, \
+         got {times} times and {eta} eta values"
     )]
     RecordLengthMismatch {
         /// Number of time samples.
@@ -112,15 +118,16 @@ pub enum WaveError {
     },
     /// Imported elevation times are not strictly increasing.
     #[error(
-        "imported wave elevation: times must be strictly increasing, got times[{index}] = {next} after times[{prev_index}] = {prev}",
+        "imported wave elevation: times must be strictly increasing, \
+         got times[{index}] = {next} after times[{prev_index}] = {prev}",
         prev_index = .index - 1
     )]
     RecordNotIncreasing {
         /// Zero-based index of the sample that is not later than its predecessor.
         index: usize,
-        /// times[index − 1].
+        /// `times[index − 1]` (s).
         prev: f64,
-        /// times[index].
+        /// `times[index]` (s).
         next: f64,
     },
 }
@@ -182,7 +189,8 @@ pub enum WaveSpec {
         n_frequencies: usize,
         /// Lowest component frequency, rad/s, ≥ 0 (default [`DEFAULT_OMEGA_MIN`] = 2π·0.001).
         omega_min: f64,
-        /// Highest component frequency, rad/s, > omega_min (default [`DEFAULT_OMEGA_MAX`] = 2π·1).
+        /// Highest component frequency, rad/s, > omega_min
+        /// (default [`DEFAULT_OMEGA_MAX`] = 2π·1).
         omega_max: f64,
     },
     /// Imported elevation record η(t) at the origin (paper eqs. 12–13 use it directly).
@@ -321,7 +329,8 @@ impl WaveField {
                 (d, imported::fft_components(times, eta, depth, g))
             }
         };
-        // |η| ≤ r Σ |a_i| with the ramp r ≤ 1; an imported record at the origin is interpolated
+        // |η| ≤ r Σ |a_i| with the ramp r ≤ 1; an imported record at the origin is
+        // interpolated
         let mut eta_bound: f64 = components.iter().map(|c| c.amplitude.abs()).sum();
         if let WaveSpec::Elevation { eta, .. } = &spec {
             eta_bound = eta.iter().fold(eta_bound, |m, v| m.max(v.abs()));
@@ -384,7 +393,8 @@ impl WaveField {
     /// Free-surface elevation η(x, y, t), m, ramp included. No allocation.
     ///
     /// - Still: 0.
-    /// - Regular, irregular: r(t) Σ_i a_i cos(ω_i t − k_i s + φ_i), s = x cos β + y sin β, for all t.
+    /// - Regular, irregular: r(t) Σ_i a_i cos(ω_i t − k_i s + φ_i), s = x cos β + y sin β,
+    ///   for all t.
     /// - Elevation (imported): 0 outside [t_first, t_last] (at every point). Inside, on the crest
     ///   line through the origin (s = 0 exactly, which includes x = y = 0) it is r(t) times the
     ///   record linearly interpolated, so the record is reproduced exactly at its sample times;
@@ -527,7 +537,11 @@ mod tests {
             None,
             G,
         ));
-        assert_eq!(m, "wave.gamma must be finite and >= 1 (JONSWAP peak enhancement; 1 = Pierson-Moskowitz), got 0.5");
+        assert_eq!(
+            m,
+            "wave.gamma must be finite and >= 1 \
+             (JONSWAP peak enhancement; 1 = Pierson-Moskowitz), got 0.5"
+        );
         let m = err_msg(WaveField::new(
             irr(pm, 2.0, 8.0, 1, 0.1, 2.0),
             Ramp::none(),
@@ -565,8 +579,11 @@ mod tests {
             G,
         ));
         assert_eq!(m, "wave.omega_max must be finite and > 0 (rad/s), got inf");
+    }
 
-        // SpectrumDensity validates on its own as well.
+    /// SpectrumDensity validates on its own as well.
+    #[test]
+    fn test_waves_error_messages_spectrum_density() {
         let e = SpectrumDensity::new(Spectrum::Jonswap { gamma: f64::NAN }, 2.0, 8.0).unwrap_err();
         assert!(
             e.to_string()
@@ -591,7 +608,8 @@ mod tests {
         ));
         assert_eq!(
             m,
-            "imported wave elevation: times and eta must have the same length, got 2 times and 1 eta values"
+            "imported wave elevation: times and eta must have the same length, \
+             got 2 times and 1 eta values"
         );
         let m = err_msg(WaveField::new(
             el(vec![0.0], vec![0.0]),
@@ -628,7 +646,8 @@ mod tests {
         ));
         assert_eq!(
             m,
-            "imported wave elevation: times must be strictly increasing, got times[2] = 1 after times[1] = 1"
+            "imported wave elevation: times must be strictly increasing, \
+             got times[2] = 1 after times[1] = 1"
         );
         let bad_dir = WaveSpec::Elevation {
             times: vec![0.0, 1.0],

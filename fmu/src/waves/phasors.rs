@@ -8,9 +8,9 @@
 //! where h_0 is the step the rotations R_c were computed for (one sin/cos per component, again
 //! only when the step changes by more than `|ω_max δ| > 1e-6`). For the small residual δ (a
 //! clock that is t0 + n·h in floating point has steps that differ from h in the last bits) the
-//! factor e^{iω_c δ} is its Taylor series 1 + iωδ − (ωδ)²/2, whose error (ωδ)³/6 ≤ 2e-19.
-//! Floating-point differences of nearby times are exact (Sterbenz), so the steps telescope and
-//! the recurrence tracks t itself; each complex product adds ~1e-16 relative rounding, so the
+//! factor e^{iω_c δ} is its Taylor series 1 + iωδ − (ωδ)²/2, whose error (ωδ)³/6 ≤
+//! 2e-19. Floating-point differences of nearby times are exact (Sterbenz), so the steps telescope
+//! and the recurrence tracks t itself; each complex product adds ~1e-16 relative rounding, so the
 //! phasors are re-synchronized exactly (E_c = e^{iω_c t}, one sin/cos each) every
 //! [`RESYNC_EVERY`] = 1000 steps, bounding the drift to ~1e-13. A call at the same t returns the
 //! cached phasors; a call at an earlier time, or the first call, re-synchronizes.
@@ -39,6 +39,8 @@ pub struct Phasors {
 }
 
 impl Phasors {
+    /// Phasors of the frequencies `omega` (rad/s, any sign and order), not yet synchronized: the
+    /// first [`Phasors::at`] computes E_c(t) exactly.
     pub fn new(omega: Vec<f64>) -> Self {
         let n = omega.len();
         let omega_max = omega.iter().fold(0.0f64, |m, w| m.max(w.abs()));
@@ -56,6 +58,7 @@ impl Phasors {
         }
     }
 
+    /// Number of components (frequencies).
     pub fn len(&self) -> usize {
         self.omega.len()
     }
@@ -65,6 +68,7 @@ impl Phasors {
         &self.omega
     }
 
+    /// True when there are no components.
     pub fn is_empty(&self) -> bool {
         self.omega.is_empty()
     }
@@ -145,8 +149,8 @@ mod tests {
     /// time accumulated as t += dt, so the steps differ in their last bits), through a step-size
     /// change (0.01 → 0.0125 s at 5000 s) and a jump back in time. Bound: the recurrence drifts
     /// ≤ ~1e-13 between re-synchronizations; the reference itself rounds its argument ω·t to
-    /// half an ulp — 7e-12 at ω·t ≈ 7e4 rad — and so did the last re-synchronization, so two
-    /// correct values may differ by ~1.5e-11. A recurrence without the δ correction or without
+    /// half an ulp — 7e-12 at ω·t ≈ 7e4 rad — and so did the last re-synchronization, so
+    /// two correct values may differ by ~1.5e-11. A recurrence without the δ correction or without
     /// re-synchronization fails this (the error grows like ω·t·ε·√steps and beyond).
     #[test]
     fn test_waves_phasors_match_sin_cos_over_three_hours() {
@@ -163,7 +167,7 @@ mod tests {
         };
         let mut k = 0usize;
         while t < 10800.0 {
-            if k % 7 == 0 || k < 3000 {
+            if k.is_multiple_of(7) || k < 3000 {
                 check(&mut p, t);
             } else {
                 p.at(t);

@@ -6,7 +6,8 @@ use std::f64::consts::PI;
 /// The single component of a regular wave of height H (m) and period T (s):
 ///
 /// ```text
-/// η(x, y, t) = r(t) · (H/2) cos(ω t − k (x cos β + y sin β)),   ω = 2π/T,   ω² = g k tanh(k h)
+/// η(x, y, t) = r(t) · (H/2) cos(ω t − k (x cos β + y sin β)),
+/// ω = 2π/T,   ω² = g k tanh(k h)
 /// ```
 ///
 /// a = H/2, φ = 0: a crest passes the origin at t = 0. Validates `wave.height` and
@@ -37,9 +38,9 @@ mod tests {
 
     #[test]
     fn test_waves_regular_quarter_wavelength_lags_quarter_period() {
-        // Airy wave travelling toward +x: η(λ/4, t) = η(0, t − T/4) (the crest reaches x = λ/4 a
-        // quarter period later), λ = 2π/k from the dispersion relation. Depth 10.9 m (OSWEC) and
-        // infinite. Tolerance: rounding of a cos of arguments up to ~100 rad.
+        // Airy wave travelling toward +x: η(λ/4, t) = η(0, t − T/4) (the crest reaches
+        // x = λ/4 a quarter period later), λ = 2π/k from the dispersion relation. Depth 10.9 m
+        // (OSWEC) and infinite. Tolerance: rounding of a cos of arguments up to ~100 rad.
         let (h_wave, period) = (1.5, 9.0);
         for depth in [Some(10.9), None] {
             let f = WaveField::new(

@@ -68,8 +68,8 @@ impl Rng {
         result
     }
 
-    /// Uniform deviate in [0, 1): the top 53 bits of [`Rng::next_u64`] times 2⁻⁵³ (exact in f64,
-    /// every value a multiple of 2⁻⁵³, 1 never returned).
+    /// Uniform deviate in [0, 1): the top 53 bits of [`Rng::next_u64`] times 2⁻⁵³ (exact in
+    /// f64, every value a multiple of 2⁻⁵³, 1 never returned).
     #[inline]
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)

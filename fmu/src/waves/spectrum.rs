@@ -1,4 +1,5 @@
-//! Wave spectra: Pierson–Moskowitz (Bretschneider form in Hs, Tp) and JONSWAP (paper eqs. 15–17).
+//! Wave spectra: Pierson–Moskowitz (Bretschneider form in Hs, Tp) and JONSWAP (paper eqs.
+//! 15–17).
 //!
 //! All densities are one-sided, S(ω) in m²·s/rad, with ∫₀^∞ S dω = m₀ = Hs²/16.
 
@@ -10,7 +11,8 @@ pub const JONSWAP_SIGMA_LOW: f64 = 0.07;
 /// JONSWAP spectral width above the peak, σ_b = 0.09 (ω > ωp).
 pub const JONSWAP_SIGMA_HIGH: f64 = 0.09;
 
-/// Spectral shape of an irregular sea (case file `spectrum`, FMU `wave.spectrum` 0 = PM, 1 = JONSWAP).
+/// Spectral shape of an irregular sea (case file `spectrum`,
+/// FMU `wave.spectrum` 0 = PM, 1 = JONSWAP).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Spectrum {
     /// Pierson–Moskowitz / Bretschneider in (Hs, Tp), eqs. 15–16.
@@ -23,10 +25,12 @@ pub enum Spectrum {
     },
 }
 
-/// Pierson–Moskowitz (Bretschneider form in Hs and Tp; paper eqs. 15–16), one-sided, m²·s/rad:
+/// Pierson–Moskowitz (Bretschneider form in Hs and Tp; paper eqs. 15–16), one-sided,
+/// m²·s/rad:
 ///
 /// ```text
-/// S_PM(ω) = (5/16) Hs² ωp⁴ ω⁻⁵ exp(−(5/4) (ωp/ω)⁴),   ωp = 2π/Tp,   S_PM(ω ≤ 0) = 0
+/// S_PM(ω) = (5/16) Hs² ωp⁴ ω⁻⁵ exp(−(5/4) (ωp/ω)⁴),   ωp = 2π/Tp,
+/// S_PM(ω ≤ 0) = 0
 /// ```
 ///
 /// Its peak is at ω = ωp and ∫₀^∞ S_PM dω = Hs²/16 exactly (substitute u = (ωp/ω)⁴).
@@ -45,8 +49,8 @@ pub fn pierson_moskowitz(omega: f64, hs: f64, tp: f64) -> f64 {
     (5.0 / 16.0) * hs * hs * wp.powi(4) * omega.powi(-5) * e
 }
 
-/// JONSWAP peak enhancement γ^r, r = exp(−(ω − ωp)² / (2 σ² ωp²)), σ = 0.07 for ω ≤ ωp and
-/// 0.09 above.
+/// JONSWAP peak enhancement γ^r, r = exp(−(ω − ωp)² / (2 σ² ωp²)),
+/// σ = 0.07 for ω ≤ ωp and 0.09 above.
 #[inline]
 fn peak_enhancement(omega: f64, wp: f64, gamma: f64) -> f64 {
     let sigma = if omega <= wp {
@@ -100,10 +104,10 @@ const NORMALISATION_PANELS: usize = 200;
 /// ```
 ///
 /// (substitute x = ω/ωp, then w = exp(−(5/4) x⁻⁴): S_PM dω = (Hs²/16) dw, so the PM part
-/// integrates to Hs²/16 exactly and the integrand γ^r is bounded in [1, γ]; C depends on γ only,
-/// not on Hs or Tp). Quadrature: composite 8-point Gauss–Legendre with 200 panels on each of
-/// [0, e^{−5/4}] and [e^{−5/4}, 1], split at the peak w = e^{−5/4} (x = 1) where σ switches (the
-/// integrand's second derivative jumps there). Converged to ~1e-15 (see the tests).
+/// integrates to Hs²/16 exactly and the integrand γ^r is bounded in [1, γ]; C depends on γ
+/// only, not on Hs or Tp). Quadrature: composite 8-point Gauss–Legendre with 200 panels on each
+/// of [0, e^{−5/4}] and [e^{−5/4}, 1], split at the peak w = e^{−5/4} (x = 1) where σ
+/// switches (the integrand's second derivative jumps there). Converged to ~1e-15 (see the tests).
 /// γ = 1 returns exactly 1.0 (C·S_PM·1^r ≡ S_PM bit-for-bit).
 /// Cost ≈ 3200 evaluations of exp/ln/powf: compute it once ([`SpectrumDensity`]).
 pub fn jonswap_normalisation(gamma: f64) -> f64 {
@@ -141,8 +145,9 @@ impl Spectrum {
     /// (s); 0 for ω ≤ 0.
     ///
     /// - PM: [`pierson_moskowitz`] (eqs. 15–16).
-    /// - JONSWAP (eq. 17): S_J(ω) = C(γ) · S_PM(ω) · γ^r, r = exp(−(ω − ωp)²/(2σ²ωp²)),
-    ///   σ = 0.07 for ω ≤ ωp, 0.09 above, C(γ) from [`jonswap_normalisation`] (∫S_J = Hs²/16).
+    /// - JONSWAP (eq. 17): S_J(ω) = C(γ) · S_PM(ω) · γ^r,
+    ///   r = exp(−(ω − ωp)²/(2σ²ωp²)), σ = 0.07 for ω ≤ ωp, 0.09 above,
+    ///   C(γ) from [`jonswap_normalisation`] (∫S_J = Hs²/16).
     ///   γ = 1 returns S_PM itself.
     ///
     /// Parameters are not validated here (see [`SpectrumDensity::new`]). For JONSWAP this
@@ -240,7 +245,8 @@ mod tests {
     use super::*;
 
     /// ∫₀^∞ S dω by an independent rule: composite Simpson in ω on (0, 40 ωp] with 400 000
-    /// intervals, plus the analytic ω⁻⁵ tail beyond (S ≈ C (5/16)Hs²ωp⁴ω⁻⁵ there, γ^r = 1).
+    /// intervals, plus the analytic ω⁻⁵ tail beyond (S ≈ C (5/16)Hs²ωp⁴ω⁻⁵ there,
+    /// γ^r = 1).
     fn integral(s: impl Fn(f64) -> f64, hs: f64, wp: f64, c: f64) -> f64 {
         let b = 40.0 * wp;
         let n = 400_000;
@@ -255,8 +261,9 @@ mod tests {
 
     #[test]
     fn test_waves_spectrum_integral_is_hs2_over_16() {
-        // m₀ = ∫S dω = Hs²/16 (definition of Hs = 4√m₀): within 0.5 % (the brief's tolerance;
-        // the rule above actually gets ~1e-9) for PM and JONSWAP over several sea states.
+        // m₀ = ∫S dω = Hs²/16 (definition of Hs = 4√m₀): within 0.5 % (the brief's
+        // tolerance; the rule above actually gets ~1e-9) for PM and JONSWAP over several sea
+        // states.
         for &(hs, tp) in &[(2.0, 12.0), (2.5, 8.0), (1.0, 4.0)] {
             let wp = 2.0 * PI / tp;
             let m0 = hs * hs / 16.0;
@@ -283,7 +290,8 @@ mod tests {
     #[test]
     fn test_waves_spectrum_normalisation_converged() {
         // C(γ) with 200 panels equals 800 panels to 1e-13 (the quadrature is converged), and is
-        // close to Goda's fit C ≈ 1 − 0.287 ln γ (DNV-RP-C205 eq. 3.5.5.4; ~1 % fit) for γ = 3.3.
+        // close to Goda's fit C ≈ 1 − 0.287 ln γ (DNV-RP-C205 eq. 3.5.5.4; ~1 % fit) for
+        // γ = 3.3.
         for &g in &[1.5, 3.3, 7.0, 20.0] {
             let c1 = jonswap_normalisation_with(g, 200);
             let c2 = jonswap_normalisation_with(g, 800);
