@@ -1,10 +1,11 @@
 //! Wave excitation force (paper eqs. 12–18).
 //!
 //! Regular and irregular waves (components ω_c, a_c, φ_c, k_c of the [`WaveField`]):
-//!   F_i(t) = r(t) Σ_c Re{ X_i(ω_c, β) a_c e^{i(ω_c t + φ_c − k_c [(x−x0) cos β + (y−y0) sin β])} },
-//! X interpolated linearly (re, im) in ω — held at the end values outside the file's range — and
-//! in heading β (periodically when the file's headings cover the full circle). X is referenced to
-//! the body at its equilibrium (x0, y0) = cg, so the extra phase k·Δx uses the horizontal
+//!   F_i(t) = r(t) Σ_c Re{ X_i(ω_c, β) a_c e^{i(ω_c t + φ_c − k_c [(x−x0) cos β +
+//!   (y−y0) sin β])} },
+//! X interpolated linearly (re, im) in ω — held at the end values outside the file's range —
+//! and in heading β (periodically when the file's headings cover the full circle). X is referenced
+//! to the body at its equilibrium (x0, y0) = cg, so the extra phase k·Δx uses the horizontal
 //! displacement of the body's reference point from there. r(t) is the ramp.
 //!
 //! Fast path (same sum, no per-component sin/cos per evaluation): with the unit phasors
@@ -13,25 +14,27 @@
 //!   F_i(t) = r(t) Σ_c [Re(X_i a_c e^{iφ_c}) Re E_c − Im(X_i a_c e^{iφ_c}) Im E_c],
 //! a dot product over the components of the dof rows whose X is not zero, computed once per
 //! distinct t and cached (Newton iterations at one t reuse it). It is used for a body whose phase
-//! offset is negligible, k_max·|d| ≤ 1e-12 rad with d = (x−x0) cos β + (y−y0) sin β — a body held
-//! at its equilibrium x, y (heave-only joints, or exactly at rest), where the dropped factor
-//! e^{−ik_c d} changes the force by at most 1e-12 of Σ_c |X a|. A body that moves horizontally
-//! gets the direct sum above (one sin/cos per component and evaluation). Variable steps are
-//! handled by the recurrence too (new rotations when the step changes). The wave elevation at
-//! the origin η(0, 0, t) comes from the same phasors ([`Excitation::elevation_at_origin`]).
+//! offset is negligible, k_max·|d| ≤ 1e-12 rad with d = (x−x0) cos β + (y−y0) sin β — a
+//! body held at its equilibrium x, y (heave-only joints, or exactly at rest), where the dropped
+//! factor e^{−ik_c d} changes the force by at most 1e-12 of Σ_c |X a|. A body that moves
+//! horizontally gets the direct sum above (one sin/cos per component and evaluation). Variable
+//! steps are handled by the recurrence too (new rotations when the step changes). The wave
+//! elevation at the origin η(0, 0, t) comes from the same phasors
+//! ([`Excitation::elevation_at_origin`]).
 //!
 //! Fixed steps on a harmonic frequency grid (the default irregular grid): once the same step h
 //! has been seen for max(1000, N/10) consecutive times, N = 2π/(Δω h) the period in steps, one
 //! period of all rows is tabulated by inverse FFT ([`HarmonicTable`], 2·N·(rows+1) values and
-//! derivatives — 22 MB for RM3 at dt 0.01, independent of the run's length) and grid times are looked up; any other
-//! time still takes the recurrence. The wait keeps short runs from paying for the table.
+//! derivatives — 22 MB for RM3 at dt 0.01, independent of the run's length) and grid times are
+//! looked up; any other time still takes the recurrence. The wait keeps short runs from paying for
+//! the table.
 //!
 //! Imported elevation η(t) at the origin (eq. 12):
 //!   F_i(t) = ∫_{−T}^{T} K_e,i(τ) η(t − τ) dτ,
-//! trapezoid rule on the excitation IRF's own grid, η linearly interpolated from the record (ramped,
-//! zero outside the record). This form takes the body at its equilibrium (the BEM phase reference):
-//! a horizontal displacement does not shift the phase (it is not a pure time shift for dispersive
-//! waves).
+//! trapezoid rule on the excitation IRF's own grid, η linearly interpolated from the record
+//! (ramped, zero outside the record). This form takes the body at its equilibrium (the BEM phase
+//! reference): a horizontal displacement does not shift the phase (it is not a pure time shift for
+//! dispersive waves).
 
 use crate::bem::irf::{ExcitationIrf, IrfOptions};
 use crate::bem::{bracket, BemData};
@@ -42,12 +45,33 @@ use std::f64::consts::PI;
 /// Excitation set-up errors.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExcitationError {
-    #[error("{file}: wave direction {dir_deg:.3}° is outside the headings of the file ({headings}); add the heading to the BEM run or change waves.direction")]
+    /// The wave direction β lies outside the headings of the BEM file, and the headings do not
+    /// cover the full circle (which would allow periodic interpolation).
+    #[error(
+        "{file}: wave direction {dir_deg:.3}° is outside the headings of the file ({headings}); \
+         add the heading to the BEM run or change waves.direction"
+    )]
     HeadingOutOfRange {
+        /// The BEM file ([`BemData::source`]).
         file: String,
+        /// The wave direction β (degrees, as the message prints it; `waves.direction` is in rad).
         dir_deg: f64,
+        /// The file's headings in degrees, `"0.000°, 45.000°"`.
         headings: String,
     },
+    /// A heading of the BEM data is NaN or infinite (the file readers refuse such a heading;
+    /// a [`BemData`] built in code may still carry one).
+    #[error("{file}: wave heading #{index} = {value} rad is not a finite number")]
+    NonFiniteHeading {
+        /// The BEM file ([`BemData::source`]).
+        file: String,
+        /// Zero-based index into [`BemData::headings`].
+        index: usize,
+        /// The heading's value (rad).
+        value: f64,
+    },
+    /// The excitation IRF options given for an imported elevation are invalid (the message of
+    /// [`IrfOptions::validate`]).
     #[error("{0}")]
     Options(String),
 }
@@ -71,6 +95,14 @@ fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, Excitatio
             .collect::<Vec<_>>()
             .join(", "),
     };
+    // the readers refuse non-finite headings; BemData built in code may still carry one
+    if let Some(index) = h.iter().position(|x| !x.is_finite()) {
+        return Err(ExcitationError::NonFiniteHeading {
+            file: bem.source.display().to_string(),
+            index,
+            value: h[index],
+        });
+    }
     let norm = |a: f64| a.rem_euclid(2.0 * PI);
     if h.len() == 1 {
         let d = norm(beta - h[0]);
@@ -83,9 +115,9 @@ fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, Excitatio
         }
         return Err(err());
     }
-    // sort indices by heading
+    // sort indices by heading (a total order: it cannot panic, whatever the values)
     let mut idx: Vec<usize> = (0..h.len()).collect();
-    idx.sort_by(|a, b| h[*a].partial_cmp(&h[*b]).unwrap());
+    idx.sort_by(|a, b| h[*a].total_cmp(&h[*b]));
     let hs: Vec<f64> = idx.iter().map(|&i| h[i]).collect();
     let lo = hs[0];
     let hi = hs[hs.len() - 1];
@@ -555,5 +587,71 @@ impl Excitation {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bem::BemBody;
+    use ndarray::{Array2, Array3};
+
+    fn bem_with_headings(headings: Vec<f64>) -> BemData {
+        let nb = headings.len();
+        BemData {
+            source: "h.h5".into(),
+            code: "test".into(),
+            rho: 1000.0,
+            g: 9.81,
+            water_depth: None,
+            omega: vec![0.5, 1.0],
+            headings,
+            bodies: vec![BemBody {
+                name: "b".into(),
+                cg: [0.0, 0.0, 0.0],
+                cb: None,
+                disp_vol: 1.0,
+                k_hs: Array2::zeros((6, 6)),
+            }],
+            added_mass: Array3::zeros((2, 6, 6)),
+            added_mass_inf: Array2::zeros((6, 6)),
+            radiation_damping: Array3::zeros((2, 6, 6)),
+            excitation: Array3::zeros((6, nb, 2)),
+            radiation_irf: None,
+            excitation_irf: None,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// A NaN heading (possible in a BemData built in code; the readers refuse it) is refused
+    /// with an error naming the heading, never a panic in the heading sort.
+    #[test]
+    fn test_excitation_nan_heading_is_an_error() {
+        for headings in [
+            vec![0.0, f64::NAN, PI / 2.0],
+            vec![f64::NAN],
+            vec![f64::NAN, f64::NAN],
+            vec![0.0, f64::INFINITY],
+        ] {
+            let bem = bem_with_headings(headings.clone());
+            let got = std::panic::catch_unwind(|| heading_weights(&bem, 0.3));
+            let err = got
+                .expect("no panic")
+                .expect_err("non-finite heading refused");
+            let index = headings.iter().position(|x| !x.is_finite()).unwrap();
+            match &err {
+                ExcitationError::NonFiniteHeading { file, index: i, .. } => {
+                    assert_eq!((file.as_str(), *i), ("h.h5", index));
+                }
+                e => panic!("unexpected error {e}"),
+            }
+            assert!(err
+                .to_string()
+                .contains(&format!("wave heading #{index} = ")));
+        }
+        // finite headings still interpolate: 0.3 rad between 0 and π/2
+        let hw = heading_weights(&bem_with_headings(vec![PI / 2.0, 0.0]), 0.3).unwrap();
+        assert_eq!((hw.i0, hw.i1), (1, 0));
+        assert!((hw.s - 0.3 / (PI / 2.0)).abs() < 1e-15);
     }
 }

@@ -12,29 +12,31 @@
 //! The matrix may be given about another point p of the body ([`QuadraticDrag::point`],
 //! HydroDyn's platform reference point when the body's reference point is its centre of mass):
 //! with the lever l = R (p − r) turning with the body, V_rel is the twist at p, (v + ω × l −
-//! u_w(p), ω), the force F_p acts there, and about the reference point F = F_p, M = M_p + l × F_p;
-//! so R = Tᵀ R_p T with T = [[I, −[l]×], [0, I]] (the twist at p is T V).
+//! u_w(p), ω), the force F_p acts there, and about the reference point F = F_p,
+//! M = M_p + l × F_p; so R = Tᵀ R_p T with T = [[I, −\[l\]×], [0, I]] (the twist at p is
+//! T V).
 //!
 //! With [`QuadraticDrag::relative`] false the matrix acts on the body's own twist at p, without
 //! the water's velocity: HydroDyn's `AddBQuad` does that (`qdot` of the WAMIT mesh in
 //! `HydroDyn_CalcOutput`), and so does WEC-Sim's `quadDrag`.
 //!
 //! **Members** (HydroDyn's Morison members with `PropPot = TRUE`: the potential flow gives their
-//! inertia, the members their drag): a cylinder of diameter D from p₁ to p₂ (fixed in the body),
-//! cut into strips of length ≤ `strip_length`; on each submerged strip centre p (below the
-//! instantaneous surface η), with unit axis a, the relative velocity u = u_w(p) − (v + ω × (p −
-//! r)) and its part normal to the axis u_n = u − (u·a) a,
+//! inertia, the members their drag): a cylinder of diameter D from p₁ to p₂ (fixed in the
+//! body), cut into strips of length ≤ `strip_length`; on each submerged strip centre p (below the
+//! instantaneous surface η), with unit axis a, the relative velocity u = u_w(p) − (v + ω × (p
+//! − r)) and its part normal to the axis u_n = u − (u·a) a,
 //!
 //! ```text
 //! f = ½ ρ C_d D |u_n| u_n Δl      (per strip),
 //! ```
 //!
 //! and at each end with an axial drag coefficient (a heave plate, HydroDyn's joint `AxCd`), on
-//! the end's area A = π D²/4 and the axial relative velocity u_a = (u·a) a, f = ½ ρ C_a,x A |u_a|
-//! u_a. Each f acts at its point: F += f, M += (p − r) × f about the reference point r. Its
-//! damping Jacobian per point, mapped to the body's twist by J = [I, −[p − r]×] (the point's
-//! velocity J V): R += Jᵀ D J with D = ½ ρ C_d D Δl |u_n| (P_n + ûₙûₙᵀ) (P_n = I − a aᵀ) for a
-//! strip and ρ C_a,x A |u_a| a aᵀ for an end.
+//! the end's area A = π D²/4 and the axial relative velocity u_a = (u·a) a,
+//! f = ½ ρ C_a,x A |u_a| u_a. Each f acts at its point: F += f, M += (p − r) × f about the
+//! reference point r. Its damping Jacobian per point, mapped to the body's twist by
+//! J = [I, −[p − r]×] (the point's velocity J V): R += Jᵀ D J with
+//! D = ½ ρ C_d D Δl |u_n| (P_n + ûₙûₙᵀ) (P_n = I − a aᵀ) for a strip and
+//! ρ C_a,x A |u_a| a aᵀ for an end.
 
 use crate::waves::{Stretching, WaveField};
 
@@ -82,6 +84,11 @@ struct DragPoint {
     axial: f64,
 }
 
+/// One body's quadratic drag as [`ViscousDrag`] keeps it: B (6×6), the offset (m, world, at
+/// equilibrium) of its point from the reference point (`None`: at the reference point), and
+/// whether it acts on the twist relative to the water.
+type BodyQuadratic = ([[f64; 6]; 6], Option<[f64; 3]>, bool);
+
 /// The viscous loads of all bodies (module docs), with the state of their last evaluation (the
 /// damping Jacobian is formed from it only when asked: a step's iterations need the force, the
 /// matrix only when it is assembled).
@@ -90,7 +97,7 @@ pub struct ViscousDrag {
     /// Per body: the quadratic drag matrix B (6×6), if any, the offset of its point from the
     /// reference point at equilibrium (`None`: at the reference point), and whether it acts on
     /// the velocity relative to the water.
-    quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>>,
+    quadratic: Vec<Option<BodyQuadratic>>,
     points: Vec<DragPoint>,
     stretching: Stretching,
     /// (t, q, v) of the last [`ViscousDrag::force`].
@@ -140,7 +147,7 @@ impl ViscousDrag {
         stretching: Stretching,
     ) -> ViscousDrag {
         let n = refs.len();
-        let mut quadratic: Vec<Option<([[f64; 6]; 6], Option<[f64; 3]>, bool)>> = quadratic
+        let mut quadratic: Vec<Option<BodyQuadratic>> = quadratic
             .iter()
             .zip(refs)
             .map(|(q, r)| {
@@ -251,6 +258,40 @@ impl ViscousDrag {
     ) {
         out.iter_mut().for_each(|x| *x = 0.0);
         let still = waves.is_none_or(|w| w.is_still());
+        let e = Eval {
+            waves,
+            still,
+            t,
+            q,
+            v,
+        };
+        self.quadratic_loads(&e, out, jac.as_deref_mut());
+        if self.points.is_empty() {
+            return;
+        }
+        let rots: Vec<[[f64; 3]; 3]> = (0..q.len() / 6)
+            .map(|b| rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]))
+            .collect();
+        for p in &self.points {
+            self.point_load(&e, p, &rots[p.body], out, jac.as_deref_mut());
+        }
+    }
+
+    /// Every body's quadratic drag (module docs) added to `out` and, with `jac`, to its damping
+    /// Jacobian.
+    fn quadratic_loads(
+        &self,
+        e: &Eval<'_>,
+        out: &mut [f64],
+        mut jac: Option<&mut Vec<[[f64; 6]; 6]>>,
+    ) {
+        let Eval {
+            waves,
+            still,
+            t,
+            q,
+            v,
+        } = *e;
         for (b, qd) in self.quadratic.iter().enumerate() {
             let Some((bq, offset, relative)) = qd else {
                 continue;
@@ -284,106 +325,144 @@ impl ViscousDrag {
                 }
             }
         }
-        if self.points.is_empty() {
-            return;
+    }
+
+    /// The drag on one member point `p` of body `p.body` (rotation `rot`; module docs), added to
+    /// `out` and, with `jac`, to the body's damping Jacobian. Nothing above the surface η.
+    fn point_load(
+        &self,
+        e: &Eval<'_>,
+        p: &DragPoint,
+        rot: &[[f64; 3]; 3],
+        out: &mut [f64],
+        jac: Option<&mut Vec<[[f64; 6]; 6]>>,
+    ) {
+        let Eval {
+            waves,
+            still,
+            t,
+            q,
+            v,
+        } = *e;
+        let b = p.body;
+        let lever = rotate(rot, p.offset);
+        let pos = [
+            q[6 * b] + lever[0],
+            q[6 * b + 1] + lever[1],
+            q[6 * b + 2] + lever[2],
+        ];
+        let (mut uw, eta) = (
+            [0.0; 3],
+            if still {
+                0.0
+            } else {
+                waves.expect("waves").elevation(pos[0], pos[1], t)
+            },
+        );
+        if pos[2] > eta {
+            return; // above the water
         }
-        let rots: Vec<[[f64; 3]; 3]> = (0..q.len() / 6)
-            .map(|b| rotation(q[6 * b + 3], q[6 * b + 4], q[6 * b + 5]))
-            .collect();
-        for p in &self.points {
-            let b = p.body;
-            let rot = &rots[b];
-            let lever = rotate(rot, p.offset);
-            let pos = [
-                q[6 * b] + lever[0],
-                q[6 * b + 1] + lever[1],
-                q[6 * b + 2] + lever[2],
-            ];
-            let (mut uw, eta) = (
-                [0.0; 3],
-                if still {
-                    0.0
-                } else {
-                    waves.expect("waves").elevation(pos[0], pos[1], t)
-                },
-            );
-            if pos[2] > eta {
-                continue; // above the water
-            }
-            if !still {
-                uw = waves
-                    .expect("waves")
-                    .kinematics(pos[0], pos[1], pos[2], t, self.stretching)
-                    .velocity;
-            }
-            let vb = [v[6 * b], v[6 * b + 1], v[6 * b + 2]];
-            let wb = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
-            let wxl = cross(wb, lever);
-            let u = [
-                uw[0] - vb[0] - wxl[0],
-                uw[1] - vb[1] - wxl[1],
-                uw[2] - vb[2] - wxl[2],
-            ];
-            let a = rotate(rot, p.axis);
-            let ua = dot(u, a);
-            let (mut f, mut dmat) = ([0.0; 3], [[0.0; 3]; 3]);
-            let with_jac = jac.is_some();
-            if p.normal > 0.0 {
-                let un = [u[0] - ua * a[0], u[1] - ua * a[1], u[2] - ua * a[2]];
-                let m = dot(un, un).sqrt();
-                for i in 0..3 {
-                    f[i] += p.normal * m * un[i];
-                }
-                if with_jac {
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            let pn = (i == j) as u8 as f64 - a[i] * a[j];
-                            let nn = if m > 0.0 { un[i] * un[j] / m } else { 0.0 };
-                            dmat[i][j] += p.normal * (m * pn + nn);
-                        }
-                    }
-                }
-            }
-            if p.axial > 0.0 {
-                for i in 0..3 {
-                    f[i] += p.axial * ua.abs() * ua * a[i];
-                    if with_jac {
-                        for j in 0..3 {
-                            dmat[i][j] += 2.0 * p.axial * ua.abs() * a[i] * a[j];
-                        }
-                    }
+        if !still {
+            uw = waves
+                .expect("waves")
+                .kinematics(pos[0], pos[1], pos[2], t, self.stretching)
+                .velocity;
+        }
+        let vb = [v[6 * b], v[6 * b + 1], v[6 * b + 2]];
+        let wb = [v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]];
+        let wxl = cross(wb, lever);
+        let u = [
+            uw[0] - vb[0] - wxl[0],
+            uw[1] - vb[1] - wxl[1],
+            uw[2] - vb[2] - wxl[2],
+        ];
+        let a = rotate(rot, p.axis);
+        let (f, dmat) = point_drag(p, u, a, jac.is_some());
+        let mom = cross(lever, f);
+        for d in 0..3 {
+            out[6 * b + d] += f[d];
+            out[6 * b + 3 + d] += mom[d];
+        }
+        let Some(jac) = jac else { return };
+        add_point_jacobian(&mut jac[b], lever, &dmat);
+    }
+}
+
+/// What one evaluation of [`ViscousDrag`] reads: the wave field (`None`: no water motion),
+/// whether the water is still, the time t (s), positions `q` and twists `v` (6N, world frame).
+#[derive(Clone, Copy)]
+struct Eval<'a> {
+    waves: Option<&'a WaveField>,
+    still: bool,
+    t: f64,
+    q: &'a [f64],
+    v: &'a [f64],
+}
+
+/// The drag force f (N) of point `p` on the relative water velocity `u` (m/s) with the member's
+/// unit axis `a` (world), and, when `with_jac`, its 3×3 damping D = −∂f/∂(point velocity).
+fn point_drag(
+    p: &DragPoint,
+    u: [f64; 3],
+    a: [f64; 3],
+    with_jac: bool,
+) -> ([f64; 3], [[f64; 3]; 3]) {
+    let ua = dot(u, a);
+    let (mut f, mut dmat) = ([0.0; 3], [[0.0; 3]; 3]);
+    if p.normal > 0.0 {
+        let un = [u[0] - ua * a[0], u[1] - ua * a[1], u[2] - ua * a[2]];
+        let m = dot(un, un).sqrt();
+        for i in 0..3 {
+            f[i] += p.normal * m * un[i];
+        }
+        if with_jac {
+            for i in 0..3 {
+                for j in 0..3 {
+                    let pn = (i == j) as u8 as f64 - a[i] * a[j];
+                    let nn = if m > 0.0 { un[i] * un[j] / m } else { 0.0 };
+                    dmat[i][j] += p.normal * (m * pn + nn);
                 }
             }
-            let mom = cross(lever, f);
-            for d in 0..3 {
-                out[6 * b + d] += f[d];
-                out[6 * b + 3 + d] += mom[d];
-            }
-            let Some(jac) = jac.as_mut() else { continue };
-            // R += Jᵀ D J, J = [I, −[l]×]: the point velocity v + ω × l = v − l × ω
-            let skew = [
-                [0.0, -lever[2], lever[1]],
-                [lever[2], 0.0, -lever[0]],
-                [-lever[1], lever[0], 0.0],
-            ];
-            let mut j = [[0.0; 6]; 3];
-            for r in 0..3 {
-                j[r][r] = 1.0;
-                for c in 0..3 {
-                    j[r][3 + c] = -skew[r][c];
+        }
+    }
+    if p.axial > 0.0 {
+        for i in 0..3 {
+            f[i] += p.axial * ua.abs() * ua * a[i];
+            if with_jac {
+                for j in 0..3 {
+                    dmat[i][j] += 2.0 * p.axial * ua.abs() * a[i] * a[j];
                 }
             }
-            let mut dj = [[0.0; 6]; 3];
-            for r in 0..3 {
-                for c in 0..6 {
-                    dj[r][c] = (0..3).map(|k| dmat[r][k] * j[k][c]).sum();
-                }
-            }
-            for r in 0..6 {
-                for c in 0..6 {
-                    jac[b][r][c] += (0..3).map(|k| j[k][r] * dj[k][c]).sum::<f64>();
-                }
-            }
+        }
+    }
+    (f, dmat)
+}
+
+/// Adds a point's damping `dmat` (3×3, on the point velocity) at lever `lever` (m, world) to its
+/// body's 6×6 Jacobian `jac`: R += Jᵀ D J.
+fn add_point_jacobian(jac: &mut [[f64; 6]; 6], lever: [f64; 3], dmat: &[[f64; 3]; 3]) {
+    // R += Jᵀ D J, J = [I, −[l]×]: the point velocity v + ω × l = v − l × ω
+    let skew = [
+        [0.0, -lever[2], lever[1]],
+        [lever[2], 0.0, -lever[0]],
+        [-lever[1], lever[0], 0.0],
+    ];
+    let mut j = [[0.0; 6]; 3];
+    for r in 0..3 {
+        j[r][r] = 1.0;
+        for c in 0..3 {
+            j[r][3 + c] = -skew[r][c];
+        }
+    }
+    let mut dj = [[0.0; 6]; 3];
+    for r in 0..3 {
+        for c in 0..6 {
+            dj[r][c] = (0..3).map(|k| dmat[r][k] * j[k][c]).sum();
+        }
+    }
+    for r in 0..6 {
+        for c in 0..6 {
+            jac[r][c] += (0..3).map(|k| j[k][r] * dj[k][c]).sum::<f64>();
         }
     }
 }
@@ -519,7 +598,8 @@ mod tests {
         vd.force(None, 0.0, &q, &[u, 0.0, 0.0, 0.0, 0.0, 0.0], &mut out);
         let fx = -0.5 * rho * 0.8 * 2.0 * 10.0 * u * u;
         assert!((out[0] - fx).abs() < 1e-9 * fx.abs(), "{out:?}");
-        // the strips' centre is 5 m below the reference point: M_y = (−5 ẑ × F x̂)_y = −5 F_x
+        // the strips' centre is 5 m below the reference point:
+        // M_y = (−5 ẑ × F x̂)_y = −5 F_x
         assert!((out[4] - (-5.0 * fx)).abs() < 1e-9 * fx.abs(), "{out:?}");
         vd.force(None, 0.0, &q, &[0.0, 0.0, 0.7, 0.0, 0.0, 0.0], &mut out);
         let fz = -0.5 * rho * 5.0 * std::f64::consts::PI * 0.7 * 0.7;
@@ -615,10 +695,10 @@ mod tests {
 
     /// A quadratic drag matrix about a point 14.4 m above the reference point (HydroDyn's
     /// waterline reference of a semi whose coefficients were moved to its CG): in pure surge at
-    /// U the force is −B₁₁U² and the pitch moment about the reference point −B₅₁U² plus the arm
-    /// (l × F)_y = 14.4 F_x; pitching at Ω about the reference point moves the point at 14.4 Ω in
-    /// surge, resisted there; the point at the reference point gives the plain matrix bit for
-    /// bit; the Jacobian matches central differences at a general state.
+    /// U the force is −B₁₁U² and the pitch moment about the reference point −B₅₁U²
+    /// plus the arm (l × F)_y = 14.4 F_x; pitching at Ω about the reference point moves the point
+    /// at 14.4 Ω in surge, resisted there; the point at the reference point gives the plain matrix
+    /// bit for bit; the Jacobian matches central differences at a general state.
     #[test]
     fn test_forces_viscous_quadratic_about_a_point() {
         let mut b = [[0.0; 6]; 6];
