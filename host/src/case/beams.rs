@@ -32,8 +32,9 @@
 //! ends free. Validation: a unique name (not a body, joint, PTO or line name, not "ground");
 //! start ≠ end, finite; n_elements ≥ 1; `up` finite and not along the axis; damping finite ≥ 0;
 //! at least one station, s strictly increasing from 0 to 1 (a single station at any s is a
-//! uniform beam); every section property finite > 0; a diameter at all stations or none, finite
-//! > 0; Morison coefficients finite ≥ 0, only with a diameter; an end's body "ground" or a body name.
+//! uniform beam); every section property finite > 0; a diameter at all stations or none,
+//! finite and positive; Morison coefficients finite ≥ 0, only with a diameter; an end's body
+//! "ground" or a body name.
 //! Outputs: `<beam>.base_Fx … base_Mz`, `<beam>.top_Fx … top_Mz` — the force and moment the
 //! beam applies to what holds each end, in the end element's frame (x along the axis).
 
@@ -186,123 +187,148 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             return Err(format!("{sec}: name = \"{}\" must be non-empty and unique among bodies, joints, PTOs, lines and beams (and not \"ground\")", b.name));
         }
         names.push(&b.name);
-        for (key, p) in [("start", &b.start), ("end", &b.end)] {
-            if !p.iter().all(|x| x.is_finite()) {
-                return Err(format!(
-                    "{sec} {key} = {p:?}: every component must be finite"
-                ));
-            }
-        }
-        if b.start == b.end {
+        check_shape(&sec, b)?;
+        let with_d = check_stations(&sec, b)?;
+        check_morison_and_ends(&sec, b, with_d, bodies)?;
+    }
+    Ok(())
+}
+
+/// A beam's ends, element count, damping and `up`: finite, a length, ≥ 1 element, β ≥ 0, `up`
+/// not along the axis.
+fn check_shape(sec: &str, b: &BeamSpec) -> Result<(), String> {
+    for (key, p) in [("start", &b.start), ("end", &b.end)] {
+        if !p.iter().all(|x| x.is_finite()) {
             return Err(format!(
-                "{sec}: start = end = {:?}: a beam needs a length",
-                b.start
+                "{sec} {key} = {p:?}: every component must be finite"
             ));
         }
-        if b.n_elements == 0 {
-            return Err(format!("{sec} n_elements = 0: must be ≥ 1"));
-        }
-        if !(b.damping.is_finite() && b.damping >= 0.0) {
+    }
+    if b.start == b.end {
+        return Err(format!(
+            "{sec}: start = end = {:?}: a beam needs a length",
+            b.start
+        ));
+    }
+    if b.n_elements == 0 {
+        return Err(format!("{sec} n_elements = 0: must be ≥ 1"));
+    }
+    if !(b.damping.is_finite() && b.damping >= 0.0) {
+        return Err(format!(
+            "{sec} damping = {}: must be a finite number ≥ 0 (β, s)",
+            b.damping
+        ));
+    }
+    let (a, up) = b.axis_and_up();
+    let un = (up[0] * up[0] + up[1] * up[1] + up[2] * up[2]).sqrt();
+    let cross = [
+        a[1] * up[2] - a[2] * up[1],
+        a[2] * up[0] - a[0] * up[2],
+        a[0] * up[1] - a[1] * up[0],
+    ];
+    let cn = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
+    if !up.iter().all(|x| x.is_finite()) || !(un > 0.0) || cn < 1e-6 * un {
+        return Err(format!(
+            "{sec} up = {up:?}: must be finite and not along the beam's axis {a:?}"
+        ));
+    }
+    Ok(())
+}
+
+/// A beam's stations: at least one, s from 0 to 1, positive properties, a diameter at all or
+/// none; returns how many have a diameter.
+fn check_stations(sec: &str, b: &BeamSpec) -> Result<usize, String> {
+    if b.stations.is_empty() {
+        return Err(format!("{sec} stations: give at least one station {{ s, mass_per_length, EA, EIy, EIz, GJ, torsional_inertia }}"));
+    }
+    if b.stations.len() > 1 {
+        let s: Vec<f64> = b.stations.iter().map(|x| x.s).collect();
+        if s[0] != 0.0 || s[s.len() - 1] != 1.0 || s.windows(2).any(|w| !(w[1] > w[0])) {
             return Err(format!(
-                "{sec} damping = {}: must be a finite number ≥ 0 (β, s)",
-                b.damping
+                "{sec} stations: s = {s:?} must increase strictly from 0 (start) to 1 (end)"
             ));
         }
-        let (a, up) = b.axis_and_up();
-        let un = (up[0] * up[0] + up[1] * up[1] + up[2] * up[2]).sqrt();
-        let cross = [
-            a[1] * up[2] - a[2] * up[1],
-            a[2] * up[0] - a[0] * up[2],
-            a[0] * up[1] - a[1] * up[0],
-        ];
-        let cn = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
-        if !up.iter().all(|x| x.is_finite()) || !(un > 0.0) || cn < 1e-6 * un {
-            return Err(format!(
-                "{sec} up = {up:?}: must be finite and not along the beam's axis {a:?}"
-            ));
-        }
-        if b.stations.is_empty() {
-            return Err(format!("{sec} stations: give at least one station {{ s, mass_per_length, EA, EIy, EIz, GJ, torsional_inertia }}"));
-        }
-        if b.stations.len() > 1 {
-            let s: Vec<f64> = b.stations.iter().map(|x| x.s).collect();
-            if s[0] != 0.0 || s[s.len() - 1] != 1.0 || s.windows(2).any(|w| !(w[1] > w[0])) {
-                return Err(format!(
-                    "{sec} stations: s = {s:?} must increase strictly from 0 (start) to 1 (end)"
-                ));
-            }
-        }
-        for (i, st) in b.stations.iter().enumerate() {
-            for (key, v) in [
-                ("s", st.s),
-                ("mass_per_length", st.mass_per_length),
-                ("EA", st.ea),
-                ("EIy", st.eiy),
-                ("EIz", st.eiz),
-                ("GJ", st.gj),
-                ("torsional_inertia", st.torsional_inertia),
-            ] {
-                let ok = if key == "s" {
-                    v.is_finite()
-                } else {
-                    v.is_finite() && v > 0.0
-                };
-                if !ok {
-                    return Err(format!(
-                        "{sec} stations[{i}] {key} = {v}: must be a finite number{}",
-                        if key == "s" { "" } else { " > 0" }
-                    ));
-                }
-            }
-        }
-        let with_d = b.stations.iter().filter(|st| st.diameter.is_some()).count();
-        if with_d != 0 && with_d != b.stations.len() {
-            return Err(format!("{sec} stations: diameter is given at {with_d} of {} stations: give it at every station (a beam in the water) or at none", b.stations.len()));
-        }
-        for (i, st) in b.stations.iter().enumerate() {
-            if let Some(p) = st.eiyz {
-                if !(p.is_finite() && p * p < st.eiy * st.eiz) {
-                    return Err(format!("{sec} stations[{i}] EIyz = {p}: must be finite with EIyz² < EIy·EIz (a positive definite bending stiffness)"));
-                }
-            }
-            if let Some(d) = st.diameter {
-                super::positive(&format!("{sec} stations[{i}] diameter"), d)?;
-            }
-            for (key, off) in [
-                ("elastic_center", st.elastic_center),
-                ("mass_center", st.mass_center),
-            ] {
-                if let Some(o) = off {
-                    if !o.iter().all(|x| x.is_finite()) {
-                        return Err(format!(
-                            "{sec} stations[{i}] {key} = {o:?}: must be [y, z], finite (m)"
-                        ));
-                    }
-                }
-            }
-        }
+    }
+    for (i, st) in b.stations.iter().enumerate() {
         for (key, v) in [
-            ("Cdn", b.cdn),
-            ("Cdt", b.cdt),
-            ("Can", b.can),
-            ("Cat", b.cat),
+            ("s", st.s),
+            ("mass_per_length", st.mass_per_length),
+            ("EA", st.ea),
+            ("EIy", st.eiy),
+            ("EIz", st.eiz),
+            ("GJ", st.gj),
+            ("torsional_inertia", st.torsional_inertia),
         ] {
-            super::non_negative(&format!("{sec} {key}"), v)?;
-            if v != 0.0 && with_d == 0 {
+            let ok = if key == "s" {
+                v.is_finite()
+            } else {
+                v.is_finite() && v > 0.0
+            };
+            if !ok {
                 return Err(format!(
-                    "{sec} {key} = {v}: Morison coefficients need the stations' diameter (m)"
+                    "{sec} stations[{i}] {key} = {v}: must be a finite number{}",
+                    if key == "s" { "" } else { " > 0" }
                 ));
             }
         }
-        for (key, end) in [("base", &b.base), ("top", &b.top)] {
-            if let Some(e) = end {
-                if e.body != super::GROUND && !bodies.contains(&e.body.as_str()) {
+    }
+    let with_d = b.stations.iter().filter(|st| st.diameter.is_some()).count();
+    if with_d != 0 && with_d != b.stations.len() {
+        return Err(format!("{sec} stations: diameter is given at {with_d} of {} stations: give it at every station (a beam in the water) or at none", b.stations.len()));
+    }
+    for (i, st) in b.stations.iter().enumerate() {
+        if let Some(p) = st.eiyz {
+            if !(p.is_finite() && p * p < st.eiy * st.eiz) {
+                return Err(format!("{sec} stations[{i}] EIyz = {p}: must be finite with EIyz² < EIy·EIz (a positive definite bending stiffness)"));
+            }
+        }
+        if let Some(d) = st.diameter {
+            super::positive(&format!("{sec} stations[{i}] diameter"), d)?;
+        }
+        for (key, off) in [
+            ("elastic_center", st.elastic_center),
+            ("mass_center", st.mass_center),
+        ] {
+            if let Some(o) = off {
+                if !o.iter().all(|x| x.is_finite()) {
                     return Err(format!(
-                        "{sec} {key}.body = \"{}\" is neither \"ground\" nor a body (known: {})",
-                        e.body,
-                        bodies.join(", ")
+                        "{sec} stations[{i}] {key} = {o:?}: must be [y, z], finite (m)"
                     ));
                 }
+            }
+        }
+    }
+    Ok(with_d)
+}
+
+/// A beam's Morison coefficients (≥ 0, only with a diameter) and its end bodies.
+fn check_morison_and_ends(
+    sec: &str,
+    b: &BeamSpec,
+    with_d: usize,
+    bodies: &[&str],
+) -> Result<(), String> {
+    for (key, v) in [
+        ("Cdn", b.cdn),
+        ("Cdt", b.cdt),
+        ("Can", b.can),
+        ("Cat", b.cat),
+    ] {
+        super::non_negative(&format!("{sec} {key}"), v)?;
+        if v != 0.0 && with_d == 0 {
+            return Err(format!(
+                "{sec} {key} = {v}: Morison coefficients need the stations' diameter (m)"
+            ));
+        }
+    }
+    for (key, end) in [("base", &b.base), ("top", &b.top)] {
+        if let Some(e) = end {
+            if e.body != super::GROUND && !bodies.contains(&e.body.as_str()) {
+                return Err(format!(
+                    "{sec} {key}.body = \"{}\" is neither \"ground\" nor a body (known: {})",
+                    e.body,
+                    bodies.join(", ")
+                ));
             }
         }
     }

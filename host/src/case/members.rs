@@ -65,8 +65,9 @@ pub fn check(case: &super::Case) -> Result<(), String> {
                 m.diameter
             ));
         }
-        if !(m.cd.is_finite() && m.cd >= 0.0)
-            || !m.axial_cd.iter().all(|x| x.is_finite() && *x >= 0.0)
+        if !(m.cd.is_finite()
+            && m.cd >= 0.0
+            && m.axial_cd.iter().all(|x| x.is_finite() && *x >= 0.0))
         {
             return Err(format!(
                 "{sec} Cd = {}, axial_Cd = {:?}: must be finite numbers ≥ 0",

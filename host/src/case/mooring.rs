@@ -252,6 +252,21 @@ fn default_static_iterations() -> usize {
 /// Validates the sections of this module (module docs); `bodies` are the body names, `taken`
 /// the names already used by bodies, joints and PTOs.
 pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<(), String> {
+    check_environment(case)?;
+    let type_names = check_line_types(case)?;
+    check_lines(case, bodies, taken, &type_names)?;
+    if let Some(s) = &case.statics {
+        positive("[statics] tolerance", s.tolerance)?;
+        if s.max_iterations == 0 {
+            return Err("[statics] max_iterations = 0: must be ≥ 1".into());
+        }
+    }
+    Ok(())
+}
+
+/// `[environment]` and `[seabed]`: positive depth, density, friction velocity; gravity,
+/// stiffness, damping, friction ≥ 0; one gravity.
+fn check_environment(case: &super::Case) -> Result<(), String> {
     if let Some(e) = &case.environment {
         if let Some(Depth::Value(d)) = e.water_depth {
             positive("[environment] water_depth", d)?;
@@ -274,6 +289,12 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         non_negative("[seabed] friction", s.friction)?;
         positive("[seabed] friction_velocity", s.friction_velocity)?;
     }
+    Ok(())
+}
+
+/// `[[line_types]]`: unique non-empty names, positive diameter, mass, EA, finite damping;
+/// returns the names.
+fn check_line_types(case: &super::Case) -> Result<Vec<&str>, String> {
     let mut type_names: Vec<&str> = Vec::new();
     for (k, t) in case.line_types.iter().enumerate() {
         let sec = format!("[[line_types]] #{} ({})", k + 1, t.name);
@@ -306,6 +327,16 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             non_negative(&format!("{sec} {key}"), v)?;
         }
     }
+    Ok(type_names)
+}
+
+/// `[[lines]]`: names unique among all columns, a known type, length > 0, ≥ 1 element.
+fn check_lines(
+    case: &super::Case,
+    bodies: &[&str],
+    taken: &[String],
+    type_names: &[&str],
+) -> Result<(), String> {
     let mut line_names: Vec<&str> = Vec::new();
     for (k, l) in case.lines.iter().enumerate() {
         let sec = format!("[[lines]] #{} ({})", k + 1, l.name);
@@ -334,48 +365,49 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
         if l.n_elements == 0 {
             return Err(format!("{sec} n_elements = 0: must be ≥ 1"));
         }
-        for (key, end) in [("end_a", &l.end_a), ("end_b", &l.end_b)] {
-            if end.body != super::GROUND && !bodies.contains(&end.body.as_str()) {
-                return Err(format!(
-                    "{sec} {key}.body = \"{}\" is not a body (known: {}, or \"ground\")",
-                    end.body,
-                    bodies.join(", ")
-                ));
-            }
-            if !end.point.iter().all(|x| x.is_finite()) {
-                return Err(format!(
-                    "{sec} {key}.point = {:?}: every component must be finite",
-                    end.point
-                ));
-            }
-        }
-        let mut last_at = 0.0;
-        for (j, cw) in l.clump_weights.iter().enumerate() {
-            let key = format!("{sec} clump_weights #{}", j + 1);
-            if !(cw.at.is_finite() && cw.at > last_at && cw.at < l.length) {
-                return Err(format!(
-                    "{key}: at = {} m must lie strictly between {last_at} m (end A or the clump before) and the line's length {} m, in increasing order (a mass at an end belongs to the body or anchor there)",
-                    cw.at, l.length
-                ));
-            }
-            last_at = cw.at;
-            non_negative(&format!("{key} mass"), cw.mass)?;
-            non_negative(&format!("{key} volume"), cw.volume)?;
-        }
-        if l.n_elements < l.clump_weights.len() + 1 {
-            return Err(format!("{sec} n_elements = {}: a line with {} clump weights needs at least {} elements (one per stretch between them)", l.n_elements, l.clump_weights.len(), l.clump_weights.len() + 1));
-        }
-        if l.end_a.body == l.end_b.body && l.end_a.point == l.end_b.point {
+        check_line_ends(&sec, l, bodies)?;
+    }
+    Ok(())
+}
+
+/// A line's ends (known bodies, finite points, not the same point) and clump weights (ordered
+/// along the line, masses and volumes ≥ 0, enough elements).
+fn check_line_ends(sec: &str, l: &LineSpec, bodies: &[&str]) -> Result<(), String> {
+    for (key, end) in [("end_a", &l.end_a), ("end_b", &l.end_b)] {
+        if end.body != super::GROUND && !bodies.contains(&end.body.as_str()) {
             return Err(format!(
-                "{sec}: end_a and end_b are the same point of the same body"
+                "{sec} {key}.body = \"{}\" is not a body (known: {}, or \"ground\")",
+                end.body,
+                bodies.join(", ")
+            ));
+        }
+        if !end.point.iter().all(|x| x.is_finite()) {
+            return Err(format!(
+                "{sec} {key}.point = {:?}: every component must be finite",
+                end.point
             ));
         }
     }
-    if let Some(s) = &case.statics {
-        positive("[statics] tolerance", s.tolerance)?;
-        if s.max_iterations == 0 {
-            return Err("[statics] max_iterations = 0: must be ≥ 1".into());
+    let mut last_at = 0.0;
+    for (j, cw) in l.clump_weights.iter().enumerate() {
+        let key = format!("{sec} clump_weights #{}", j + 1);
+        if !(cw.at.is_finite() && cw.at > last_at && cw.at < l.length) {
+            return Err(format!(
+                "{key}: at = {} m must lie strictly between {last_at} m (end A or the clump before) and the line's length {} m, in increasing order (a mass at an end belongs to the body or anchor there)",
+                cw.at, l.length
+            ));
         }
+        last_at = cw.at;
+        non_negative(&format!("{key} mass"), cw.mass)?;
+        non_negative(&format!("{key} volume"), cw.volume)?;
+    }
+    if l.n_elements < l.clump_weights.len() + 1 {
+        return Err(format!("{sec} n_elements = {}: a line with {} clump weights needs at least {} elements (one per stretch between them)", l.n_elements, l.clump_weights.len(), l.clump_weights.len() + 1));
+    }
+    if l.end_a.body == l.end_b.body && l.end_a.point == l.end_b.point {
+        return Err(format!(
+            "{sec}: end_a and end_b are the same point of the same body"
+        ));
     }
     Ok(())
 }

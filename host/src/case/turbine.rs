@@ -185,58 +185,7 @@ pub const MAX_BLADE_ELEMENTS: usize = 1000;
 /// caller, relative to the case file).
 pub fn check(case: &super::Case) -> Result<(), String> {
     if let Some(w) = &case.wind {
-        let pos = |k: &str, v: f64| super::positive(&format!("[wind] {k}"), v);
-        match w.kind {
-            WindKind::Steady => {
-                let u = w
-                    .speed
-                    .ok_or("[wind] type = \"steady\" needs `speed` (m/s)")?;
-                super::non_negative("[wind] speed", u)?;
-                if w.times.is_some() || w.speeds.is_some() {
-                    return Err("[wind] times / speeds go with type = \"steps\"".into());
-                }
-            }
-            WindKind::Steps => {
-                let (t, s) = (
-                    w.times
-                        .as_ref()
-                        .ok_or("[wind] type = \"steps\" needs `times` (s)")?,
-                    w.speeds
-                        .as_ref()
-                        .ok_or("[wind] type = \"steps\" needs `speeds` (m/s)")?,
-                );
-                if t.is_empty() || t.len() != s.len() {
-                    return Err(format!(
-                        "[wind] times ({}) and speeds ({}) must be non-empty and of one length",
-                        t.len(),
-                        s.len()
-                    ));
-                }
-                if !t.iter().all(|x| x.is_finite()) || t.windows(2).any(|p| !(p[1] > p[0])) {
-                    return Err(format!(
-                        "[wind] times = {t:?} must be finite and increase strictly"
-                    ));
-                }
-                for &u in s {
-                    super::non_negative("[wind] speeds", u)?;
-                }
-                if w.speed.is_some() {
-                    return Err(
-                        "[wind] speed goes with type = \"steady\" (steps use `speeds`)".into(),
-                    );
-                }
-            }
-        }
-        if let Some(z) = w.reference_height {
-            pos("reference_height", z)?;
-        }
-        if !w.shear_exponent.is_finite() {
-            return Err(format!(
-                "[wind] shear_exponent = {}: must be finite",
-                w.shear_exponent
-            ));
-        }
-        pos("air_density", w.air_density)?;
+        check_wind(w)?;
     }
     if case.controller.is_some() && case.rotor.is_none() {
         return Err("[controller] needs a [rotor]".into());
@@ -264,6 +213,67 @@ pub fn check(case: &super::Case) -> Result<(), String> {
             r.nacelle
         ));
     }
+    check_rotor_geometry(r)?;
+    check_rotor_settings(case, r)
+}
+
+/// Validates `[wind]` (module docs).
+fn check_wind(w: &WindSpec) -> Result<(), String> {
+    let pos = |k: &str, v: f64| super::positive(&format!("[wind] {k}"), v);
+    match w.kind {
+        WindKind::Steady => {
+            let u = w
+                .speed
+                .ok_or("[wind] type = \"steady\" needs `speed` (m/s)")?;
+            super::non_negative("[wind] speed", u)?;
+            if w.times.is_some() || w.speeds.is_some() {
+                return Err("[wind] times / speeds go with type = \"steps\"".into());
+            }
+        }
+        WindKind::Steps => {
+            let (t, s) = (
+                w.times
+                    .as_ref()
+                    .ok_or("[wind] type = \"steps\" needs `times` (s)")?,
+                w.speeds
+                    .as_ref()
+                    .ok_or("[wind] type = \"steps\" needs `speeds` (m/s)")?,
+            );
+            if t.is_empty() || t.len() != s.len() {
+                return Err(format!(
+                    "[wind] times ({}) and speeds ({}) must be non-empty and of one length",
+                    t.len(),
+                    s.len()
+                ));
+            }
+            if !t.iter().all(|x| x.is_finite()) || t.windows(2).any(|p| !(p[1] > p[0])) {
+                return Err(format!(
+                    "[wind] times = {t:?} must be finite and increase strictly"
+                ));
+            }
+            for &u in s {
+                super::non_negative("[wind] speeds", u)?;
+            }
+            if w.speed.is_some() {
+                return Err("[wind] speed goes with type = \"steady\" (steps use `speeds`)".into());
+            }
+        }
+    }
+    if let Some(z) = w.reference_height {
+        pos("reference_height", z)?;
+    }
+    if !w.shear_exponent.is_finite() {
+        return Err(format!(
+            "[wind] shear_exponent = {}: must be finite",
+            w.shear_exponent
+        ));
+    }
+    pos("air_density", w.air_density)?;
+    Ok(())
+}
+
+/// `[rotor]` apex, angles, blade count, radii: finite, within their ranges.
+fn check_rotor_geometry(r: &RotorSpec) -> Result<(), String> {
     if !r.apex.iter().all(|x| x.is_finite()) {
         return Err(format!("[rotor] apex = {:?}: must be finite (m)", r.apex));
     }
@@ -291,6 +301,11 @@ pub fn check(case: &super::Case) -> Result<(), String> {
             r.tip_radius, r.hub_radius
         ));
     }
+    Ok(())
+}
+
+/// `[rotor]` initial state, generator, blade structure and speed control.
+fn check_rotor_settings(case: &super::Case, r: &RotorSpec) -> Result<(), String> {
     for (k, v) in [
         ("speed", r.speed),
         ("pitch", r.pitch),
@@ -323,6 +338,26 @@ pub fn check(case: &super::Case) -> Result<(), String> {
             "[rotor] fixed_speed = true holds the speed itself: remove it or the [controller]"
                 .into(),
         );
+    }
+    Ok(())
+}
+
+/// Checks the turbine's file keys exist: `[rotor] blade`, `structure`; `[controller] library`,
+/// `input`.
+pub(super) fn check_files(case: &super::LoadedCase) -> Result<(), String> {
+    let c = &case.case;
+    if let Some(r) = &c.rotor {
+        case.check_file("[rotor] blade", &r.blade)?;
+        if let Some(f) = &r.structure {
+            case.check_file("[rotor] structure", f)?;
+        }
+    }
+    if let Some(ct) = &c.controller {
+        let hint = " (the README's set-up installs ROSCO's libdiscon.so into fmpy_tests/.venv)";
+        case.check_file("[controller] library", &ct.library)
+            .map_err(|e| format!("{e}{hint}"))?;
+        case.check_file("[controller] input", &ct.input)
+            .map_err(|e| format!("{e}{hint}"))?;
     }
     Ok(())
 }
