@@ -60,13 +60,19 @@ pub use waves::{SpectrumName, WaveKind, Waves};
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
+    /// `[simulation]`: duration, step and solver settings; required.
     pub simulation: Simulation,
+    /// `[hydro]`: the BEM coefficients and the coupling; required when a body has `bem_body`.
     pub hydro: Option<Hydro>,
+    /// `[waves]`: the sea state. Default still water.
     #[serde(default)]
     pub waves: Waves,
+    /// `[[bodies]]`: the rigid bodies; at least one.
     pub bodies: Vec<BodySpec>,
+    /// `[[joints]]`: joints between bodies or to the ground. Default none.
     #[serde(default)]
     pub joints: Vec<JointSpec>,
+    /// `[[ptos]]`: power take-offs. Default none.
     #[serde(default)]
     pub ptos: Vec<PtoSpec>,
     /// `[environment]`: water depth, density, gravity ([`mooring`]).
@@ -93,6 +99,7 @@ pub struct Case {
     pub rotor: Option<turbine::RotorSpec>,
     /// `[controller]`: a DISCON library driving the rotor's pitch and torque ([`turbine`]).
     pub controller: Option<turbine::ControllerSpec>,
+    /// `[output]`: what is written and how often. Default every step, with plots.
     #[serde(default)]
     pub output: OutputSpec,
 }
@@ -100,7 +107,9 @@ pub struct Case {
 /// A case-file error: names the file and the key (or the value) at fault.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseError {
+    /// The case file (as given to [`load`] or [`parse`]).
     pub file: PathBuf,
+    /// What is wrong, naming the section and key or value.
     pub message: String,
 }
 
@@ -115,8 +124,11 @@ impl std::error::Error for CaseError {}
 /// A parsed case with the file it came from (paths inside are relative to its folder).
 #[derive(Clone, Debug)]
 pub struct LoadedCase {
+    /// The parsed, validated case.
     pub case: Case,
+    /// The case file's path; relative paths inside resolve against its folder.
     pub path: PathBuf,
+    /// The file's text (copied into the outputs).
     pub text: String,
     /// Case name = the file stem (output file names).
     pub name: String,
@@ -294,7 +306,8 @@ mod tests {
     use super::messages::line_col;
     use super::*;
 
-    const BASE: &str = "[simulation]\nduration = 1.0\ndt = 0.1\n\n[[bodies]]\nname = \"a\"\nmass = 2.0\ninertia = [1.0, 2.0, 3.0]\ncg = [0.0, 0.0, 0.0]\n";
+    const BASE: &str = "[simulation]\nduration = 1.0\ndt = 0.1\n\n[[bodies]]\nname = \"a\"\nmass \
+     = 2.0\ninertia = [1.0, 2.0, 3.0]\ncg = [0.0, 0.0, 0.0]\n";
 
     #[test]
     fn test_case_line_col() {
@@ -336,8 +349,11 @@ mod tests {
         .unwrap_err();
         assert_eq!(
             e.to_string(),
-            "cases/x.toml: unknown key `masss` in [[bodies]] #1 (expected one of name, bem_body, mass, inertia, cg, \
-             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, linear_stiffness, quadratic_drag, quadratic_drag_relative, displaced_volume, prescribed_motion) (line 7, column 1)"
+            "cases/x.toml: unknown key `masss` in [[bodies]] #1 (expected one of name, bem_body, \
+             mass, inertia, cg, \
+             initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, \
+              linear_stiffness, quadratic_drag, quadratic_drag_relative, displaced_volume, \
+               prescribed_motion) (line 7, column 1)"
         );
     }
 
@@ -365,7 +381,10 @@ mod tests {
     #[test]
     fn test_case_names_and_indices() {
         let text = format!(
-            "{BASE}\n[[joints]]\ntype = \"fixed\"\nbody1 = \"ground\"\nbody2 = \"a\"\n\n[[joints]]\nname = \"weld\"\ntype = \"fixed\"\nbody1 = \"a\"\nbody2 = \"ground\"\n\n[[ptos]]\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"a\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\n"
+            "{BASE}\n[[joints]]\ntype = \"fixed\"\nbody1 = \"ground\"\nbody2 = \
+             \"a\"\n\n[[joints]]\nname = \"weld\"\ntype = \"fixed\"\nbody1 = \"a\"\nbody2 = \
+              \"ground\"\n\n[[ptos]]\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"a\"\npoint \
+               = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\n"
         );
         let l = parse(&text, Path::new("c.toml")).unwrap();
         assert_eq!(l.case.joint_names(), vec!["joint1", "weld"]);

@@ -11,53 +11,68 @@
 //! body 2 is the ground; moment about that body's CG); `eta` (wave elevation at the origin, m).
 //! Hydro columns are those of the last Newton iterate of each step (converged to the tolerance).
 
-use crate::case::{Coupling, JointKind, LoadedCase, PtoKind, SpectrumName, WaveKind};
-use crate::coupling::direct::DirectHydro;
+use crate::case::{LoadedCase, SpectrumName, WaveKind};
 use crate::coupling::load::HydroLoad;
 use crate::coupling::HydroCoupling;
 use crate::mbd::rotation::from_cardan_xyz;
-use crate::mbd::{Joint, JointType, Load, Pose, Pto, PtoLaw, PtoLoad, RigidBody, System, Twist};
-use hydrofmu::bem::irf::IrfOptions;
-use hydrofmu::bem::BemData;
-use hydrofmu::model::{HydroModel, HydroModelOptions};
-use hydrofmu::waves::{Ramp, Spectrum, WaveField, WaveSpec};
-use nalgebra::{Matrix3, Vector3};
+use crate::mbd::{Joint, Load, Pose, Pto, PtoLoad, RigidBody, System, Twist};
+use hydrofmu::waves::{Spectrum, WaveSpec};
+use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 pub mod beams;
+mod bodies;
+mod columns;
+mod hydro;
+mod joints;
 pub mod lines;
+mod ptos;
 pub mod turbine;
+mod water;
 
 /// What a run produced.
 #[derive(Clone, Debug, Default)]
 pub struct RunSummary {
+    /// Time steps taken.
     pub steps: usize,
+    /// Newton iterations over all steps.
     pub newton_iterations: usize,
+    /// Wall-clock time of the whole run (s).
     pub wall_seconds: f64,
     /// Phases of `wall_seconds`: reading the case's files and building the system; the time
     /// steps (the output thread writes alongside); completing the files after the last step.
     pub setup_seconds: f64,
+    /// Wall-clock time of the time steps (s).
     pub integration_seconds: f64,
+    /// Wall-clock time completing the files after the last step (s).
     pub completion_seconds: f64,
     /// The full solve's phases within the time steps ([`crate::mbd::system::Profile`]).
     pub profile: crate::mbd::system::Profile,
+    /// `<case>.csv`: the output columns, one row per written step.
     pub csv: PathBuf,
+    /// `<case>.h5`: the same columns and the lines' fields.
     pub h5: PathBuf,
+    /// `<case>.png`: the plot of the main response, unless `[output] plot = false`.
     pub png: Option<PathBuf>,
     /// `<case>_lines.png`: the lines' end tensions, when the case has lines.
     pub lines_png: Option<PathBuf>,
     /// `<case>_spectra.png`: the response spectra of an irregular sea ([`crate::spectra`]).
     pub spectra_png: Option<PathBuf>,
+    /// Warnings of the set-up and the run (also printed).
     pub warnings: Vec<String>,
 }
 
 /// A recorded run in memory (tests).
 #[derive(Clone, Debug, Default)]
 pub struct Recording {
+    /// The column names (module docs).
     pub columns: Vec<String>,
+    /// One row per step (with `time` first).
     pub rows: Vec<Vec<f64>>,
+    /// Newton iterations over all steps.
     pub newton_iterations: usize,
+    /// Warnings of the set-up and the run.
     pub warnings: Vec<String>,
 }
 
@@ -71,11 +86,17 @@ impl Recording {
 
 /// A case built into a system, with its column names.
 pub struct Built {
+    /// The multibody system, at its initial state.
     pub system: System,
+    /// The output column names (module docs).
     pub columns: Vec<String>,
+    /// Indices into `columns` of the plotted responses.
     pub plot_columns: Vec<usize>,
+    /// Warnings of the set-up.
     pub warnings: Vec<String>,
+    /// `[simulation] duration` (s).
     pub duration: f64,
+    /// `[simulation] dt` (s).
     pub dt: f64,
     /// The case's own joints (reaction columns); the lines' end pins follow them.
     n_user_joints: usize,
@@ -121,133 +142,6 @@ fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
 }
 
 pub use crate::case::expand_env;
-
-/// The warning for diagonal kernels `bad` (dof, fraction of the peak left over the last 10 %) of
-/// a K(t) cut at `t_end` before it has decayed ([`hydrofmu::bem::irf::RadiationIrf::undecayed`]).
-fn undecayed_warning(path: &Path, bad: &[(usize, f64)], t_end: f64) -> Option<String> {
-    const DOF: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
-    let &(i, r) = bad.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
-    Some(format!(
-        "{}: the radiation kernel K(t) has not decayed by t = {} s on {} diagonal dof(s) (worst: body {} {}, \
-         still {:.0} % of its peak over the last 10 %): the cut kernel can add energy and a free decay may grow; \
-         set [hydro] irf_duration longer",
-        path.display(),
-        t_end,
-        bad.len(),
-        i / 6 + 1,
-        DOF[i % 6],
-        100.0 * r
-    ))
-}
-
-/// A copy of `d` without its coefficient arrays (A(ω), B(ω), X(ω), the IRFs; A∞ is kept).
-fn without_coefficients(d: &BemData) -> BemData {
-    BemData {
-        source: d.source.clone(),
-        code: d.code.clone(),
-        rho: d.rho,
-        g: d.g,
-        water_depth: d.water_depth,
-        omega: Vec::new(),
-        headings: d.headings.clone(),
-        bodies: d.bodies.clone(),
-        added_mass: ndarray::Array3::zeros((0, 0, 0)),
-        added_mass_inf: d.added_mass_inf.clone(),
-        radiation_damping: ndarray::Array3::zeros((0, 0, 0)),
-        excitation: ndarray::Array3::zeros((0, 0, 0)),
-        radiation_irf: None,
-        excitation_irf: None,
-        warnings: Vec::new(),
-    }
-}
-
-/// The coefficients for the case's water density (`[environment] rho`), bodies' displaced
-/// volumes (`displaced_volume`) and centres of gravity (a hydro body's `cg` below or above the
-/// file's reference point moves the coefficients there, [`BemData::move_reference_point`]). True
-/// when anything changed.
-fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, String> {
-    let c = &case.case;
-    let mut changed = false;
-    if let Some(rho) = c.environment.as_ref().and_then(|e| e.rho) {
-        if rho != data.rho {
-            let d = std::mem::replace(data, without_coefficients(data));
-            *data = d
-                .with_density(rho)
-                .map_err(|e| err(case, format!("[environment] rho: {e}")))?;
-            changed = true;
-        }
-    }
-    for b in &c.bodies {
-        if let (Some(i), Some(v)) = (b.bem_body, b.displaced_volume) {
-            if i >= 1 && i <= data.n_bodies() && data.bodies[i - 1].disp_vol != v {
-                data.bodies[i - 1].disp_vol = v;
-                changed = true;
-            }
-        }
-    }
-    for (k, b) in c.bodies.iter().enumerate() {
-        let (Some(i), Some(cg)) = (b.bem_body, b.cg) else {
-            continue;
-        };
-        if i == 0 || i > data.n_bodies() {
-            continue; // reported with the body
-        }
-        if data.bodies[i - 1].cg != cg {
-            data.move_reference_point(i - 1, cg).map_err(|e| {
-                err(
-                    case,
-                    format!("[[bodies]] #{} ({}) `cg` = {cg:?}: {e}", k + 1, b.name),
-                )
-            })?;
-            changed = true;
-        }
-    }
-    Ok(changed)
-}
-
-/// The viscous loads of the case for the hydro model: per BEM body its `quadratic_drag` about
-/// the coefficient file's own reference point `file_refs` (HydroDyn's `AddBQuad` is about the
-/// WAMIT reference point; it stays there when the coefficients move to the body's `cg`), and
-/// the `[[members]]` (on BEM body indices).
-fn viscous_options(
-    case: &LoadedCase,
-    data: &BemData,
-    file_refs: &[[f64; 3]],
-) -> (
-    Vec<Option<hydrofmu::forces::viscous::QuadraticDrag>>,
-    Vec<hydrofmu::forces::viscous::Member>,
-) {
-    let c = &case.case;
-    let mut quadratic = vec![None; data.n_bodies()];
-    for b in &c.bodies {
-        if let (Some(i), Some(q)) = (b.bem_body, &b.quadratic_drag) {
-            if i >= 1 && i <= data.n_bodies() {
-                let relative = b.quadratic_drag_relative.unwrap_or(true);
-                quadratic[i - 1] = Some(hydrofmu::forces::viscous::QuadraticDrag {
-                    matrix: q.matrix(),
-                    point: Some(file_refs[i - 1]),
-                    relative,
-                });
-            }
-        }
-    }
-    let members = c
-        .members
-        .iter()
-        .filter_map(|m| {
-            let bem = c.bodies.iter().find(|b| b.name == m.body)?.bem_body?;
-            Some(hydrofmu::forces::viscous::Member {
-                body: bem - 1,
-                ends: [m.end1, m.end2],
-                diameter: m.diameter,
-                cd: m.cd,
-                axial_cd: m.axial_cd,
-                strip_length: m.strip_length,
-            })
-        })
-        .collect();
-    (quadratic, members)
-}
 
 /// The wave description of `[waves]` (the elevation file read for `type = "elevation"`).
 fn wave_spec(case: &LoadedCase) -> Result<WaveSpec, String> {
@@ -295,200 +189,13 @@ fn wave_spec(case: &LoadedCase) -> Result<WaveSpec, String> {
         }
     })
 }
-
 /// Builds the system of a loaded case. `out_dir` receives a packaged FMU for `coupling = "fmu"`
 /// when the case names none.
 pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     let c = &case.case;
     let mut warnings = Vec::new();
     // --- hydrodynamics
-    let mut bem: Option<BemData> = None;
-    let mut hydro: Option<Box<dyn HydroCoupling>> = None;
-    if let Some(h) = &c.hydro {
-        let path = case
-            .resolve_file(&h.bem)
-            .map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
-        let mut data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
-        let file_refs: Vec<[f64; 3]> = data.bodies.iter().map(|b| b.cg).collect();
-        let moved = adapt_coefficients(case, &mut data)?;
-        if moved && h.coupling == Coupling::Fmu && h.fmu.is_some() {
-            return Err(err(case, "[hydro] fmu: a named FMU uses its file's coefficients as they are, but [environment] rho or a body `cg` other than the file's reference point changes them: leave out `fmu` (the host then packages one from the adapted coefficients) or use coupling = \"direct\""));
-        }
-        warnings.extend(data.warnings.iter().cloned());
-        // the file's K(t) on another step than the run's: resampled once onto the run's step, so
-        // the convolution runs on its own grid (the fast path) instead of interpolating the
-        // history at every evaluation (20× slower; [`RadiationIrf::resampled`] for the accuracy)
-        let resampled = h.irf_dt.is_none()
-            && h.irf_duration.is_none()
-            && data
-                .radiation_irf
-                .as_ref()
-                .is_some_and(|k| !k.on_step(c.simulation.dt));
-        if resampled {
-            let k = data
-                .radiation_irf
-                .as_ref()
-                .expect("checked")
-                .resampled(c.simulation.dt);
-            data.radiation_irf = Some(k);
-        }
-        let w = &c.waves;
-        let spec = wave_spec(case)?;
-        let field = WaveField::new(
-            spec,
-            Ramp::new(w.ramp.unwrap_or(0.0)),
-            data.water_depth,
-            data.g,
-        )
-        .map_err(|e| err(case, format!("[waves]: {e}")))?;
-        // K(t) on the run's own step when it has to be computed anyway (the file holds no IRF): the
-        // convolution then runs on the kernel grid, without interpolating the history each step.
-        let irf_dt = h.irf_dt.or(if data.radiation_irf.is_none() {
-            Some(c.simulation.dt)
-        } else {
-            None
-        });
-        let radiation_irf = match (h.irf_duration, irf_dt) {
-            (None, None) => None,
-            (d, s) => Some(IrfOptions {
-                // recomputed on another step: keep the file's IRF length when it has one
-                radiation_duration: d
-                    .or(data
-                        .radiation_irf
-                        .as_ref()
-                        .and_then(|k| k.t.last().copied()))
-                    .unwrap_or(IrfOptions::default().radiation_duration),
-                radiation_dt: s.unwrap_or(IrfOptions::default().radiation_dt),
-                ..IrfOptions::default()
-            }),
-        };
-        let radiation_method = match h.radiation {
-            crate::case::RadiationChoice::Convolution => {
-                hydrofmu::model::RadiationMethod::Convolution
-            }
-            crate::case::RadiationChoice::StateSpace => {
-                hydrofmu::model::RadiationMethod::StateSpace
-            }
-        };
-        let (quadratic_drag, members) = viscous_options(case, &data, &file_refs);
-        let stretching = match c
-            .environment
-            .as_ref()
-            .and_then(|e| e.wave_stretching)
-            .unwrap_or_default()
-        {
-            crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
-            crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
-            crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
-        };
-        let opts = HydroModelOptions {
-            radiation_irf,
-            radiation_method,
-            quadratic_drag,
-            members,
-            stretching,
-            ..HydroModelOptions::default()
-        };
-        // the direct coupling's model takes the coefficient arrays; the rest of the set-up reads
-        // only the file's description (bodies, ρ, g, name) from this copy without them
-        let header = without_coefficients(&data);
-        let mut data = Some(data);
-        hydro = Some(match h.coupling {
-            Coupling::Direct => {
-                // locked dofs' constraint round-off counts as rest (no state restore here)
-                let opts = HydroModelOptions {
-                    radiation_rest_relative: hydrofmu::forces::radiation::REST_RELATIVE,
-                    ..opts
-                };
-                let model = HydroModel::new(data.take().expect("coefficients"), field, opts)
-                    .map_err(|e| err(case, format!("[hydro]: {e}")))?;
-                let (bad, t_end) = model.undecayed_kernels();
-                warnings.extend(undecayed_warning(&path, bad, t_end));
-                Box::new(DirectHydro::new(model))
-            }
-            Coupling::Fmu => {
-                // the kernel the FMU convolves (it computes its own): the same check
-                let d = data.as_ref().expect("coefficients");
-                let k = hydrofmu::bem::irf::RadiationIrf::resolve(d, opts.radiation_irf.as_ref())
-                    .map_err(|e| err(case, format!("[hydro]: {e}")))?;
-                warnings.extend(undecayed_warning(
-                    &path,
-                    &k.undecayed(),
-                    k.t.last().copied().unwrap_or(0.0),
-                ));
-                // an imported elevation travels inside the FMU (it reads only its resources/)
-                let elevation = match (&c.waves.kind, &c.waves.file) {
-                    (WaveKind::Elevation, Some(f)) => {
-                        let p = case
-                            .resolve_file(f)
-                            .map_err(|e| err(case, format!("[waves] file: {e}")))?;
-                        let bytes = std::fs::read(&p)
-                            .map_err(|e| err(case, format!("[waves] file {}: {e}", p.display())))?;
-                        Some(("elevation_record.txt".to_string(), bytes))
-                    }
-                    _ => None,
-                };
-                let fmu = match &h.fmu {
-                    Some(p) => {
-                        if elevation.is_some() {
-                            return Err(err(case, "[hydro] fmu: a named FMU reads `wave.elevation_file` from its own resources/, which hold no record of this case: leave out `fmu` (the host then packages the record with the coefficients) or use coupling = \"direct\""));
-                        }
-                        if opts.radiation_irf.is_some() {
-                            return Err(err(case, "[hydro] fmu: a named FMU computes its own K(t): `irf_duration` and `irf_dt` need the host to package the FMU (leave out `fmu`) or coupling = \"direct\""));
-                        }
-                        case.resolve_file(p)
-                            .map_err(|e| err(case, format!("[hydro] fmu: {e}")))?
-                    }
-                    None => {
-                        std::fs::create_dir_all(out_dir)
-                            .map_err(|e| format!("{}: {e}", out_dir.display()))?;
-                        let p = out_dir.join(format!("{}.fmu", case.name));
-                        // coefficients the case changed (ρ, reference point at `cg`) or a K(t) of
-                        // its own (`irf_duration`, `irf_dt`, or resampled onto the run's step):
-                        // the FMU gets exactly what the direct
-                        // coupling would use, written as BEMIO next to it
-                        let source = if moved || resampled || opts.radiation_irf.is_some() {
-                            let mut adapted = d.clone();
-                            adapted.radiation_irf = Some(k.into_owned());
-                            let h5 = out_dir.join(format!("{}_coefficients.h5", case.name));
-                            hydrofmu::bem::bemio_write::write(&adapted, &h5).map_err(|e| {
-                                err(
-                                    case,
-                                    format!(
-                                        "[hydro] writing the adapted coefficients for the FMU: {e}"
-                                    ),
-                                )
-                            })?;
-                            h5
-                        } else {
-                            path.clone()
-                        };
-                        crate::package::package_fmu_with(&source, &p, elevation.as_slice())
-                            .map_err(|e| err(case, format!("[hydro] packaging the FMU: {e}")))?;
-                        p
-                    }
-                };
-                let viscous = crate::coupling::fmu::FmuViscous {
-                    quadratic_drag: opts.quadratic_drag.clone(),
-                    members: opts.members.clone(),
-                    stretching: opts.stretching,
-                };
-                let resource = elevation.as_ref().map(|(n, _)| n.as_str());
-                Box::new(
-                    crate::coupling::fmu::FmuHydro::new(
-                        &fmu,
-                        &c.waves,
-                        resource,
-                        radiation_method == hydrofmu::model::RadiationMethod::StateSpace,
-                        &viscous,
-                    )
-                    .map_err(|e| err(case, format!("[hydro] fmu {}: {e}", fmu.display())))?,
-                )
-            }
-        });
-        bem = Some(data.unwrap_or(header));
-    }
-    let n_bem = bem.as_ref().map(|b| b.n_bodies()).unwrap_or(0);
+    let (bem, hydro) = hydro::build_hydro(case, out_dir, &mut warnings)?;
     let env = c.environment.clone().unwrap_or_default();
     let gravity = env
         .gravity
@@ -497,308 +204,99 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         .unwrap_or(9.81);
 
     // --- bodies
-    let mut bodies = Vec::new();
-    let mut body_of_bem: Vec<Option<usize>> = vec![None; n_bem];
-    for (k, b) in c.bodies.iter().enumerate() {
-        let key = |f: &str| format!("[[bodies]] #{} ({}) `{f}`", k + 1, b.name);
-        let bem_idx = match b.bem_body {
-            Some(i) => {
-                let data = bem.as_ref().ok_or_else(|| {
-                    err(case, format!("{} needs a [hydro] section", key("bem_body")))
-                })?;
-                if i == 0 || i > n_bem {
-                    return Err(err(
-                        case,
-                        format!(
-                            "{} = {i} is out of range: {} has {n_bem} bod{} (1-based)",
-                            key("bem_body"),
-                            data.source.display(),
-                            if n_bem == 1 { "y" } else { "ies" }
-                        ),
-                    ));
-                }
-                if let Some(prev) = body_of_bem[i - 1] {
-                    return Err(err(
-                        case,
-                        format!(
-                            "{} = {i} is already used by body {}",
-                            key("bem_body"),
-                            c.bodies[prev].name
-                        ),
-                    ));
-                }
-                body_of_bem[i - 1] = Some(k);
-                Some(i - 1)
-            }
-            None => None,
-        };
-        let cg = match (b.cg, bem_idx) {
-            (Some(cg), Some(i)) => {
-                let f = bem.as_ref().unwrap().bodies[i].cg;
-                if (0..3).any(|d| (cg[d] - f[d]).abs() > 1e-6) {
-                    return Err(err(case, format!("{} = {cg:?} differs from the BEM file's reference point {f:?} (the coefficients are about it)", key("cg"))));
-                }
-                Vector3::from(cg)
-            }
-            (Some(cg), None) => Vector3::from(cg),
-            (None, Some(i)) => Vector3::from(bem.as_ref().unwrap().bodies[i].cg),
-            (None, None) => {
-                return Err(err(
-                    case,
-                    format!("{} is required for a body without bem_body", key("cg")),
-                ))
-            }
-        };
-        let mass = match &b.mass {
-            Some(crate::case::Mass::Value(m)) => *m,
-            // "equilibrium": ρV (validated: the body has bem_body)
-            Some(crate::case::Mass::Equilibrium) => match (bem_idx, bem.as_ref()) {
-                (Some(i), Some(d)) => d.rho * d.bodies[i].disp_vol,
-                _ => {
-                    return Err(err(
-                        case,
-                        format!("{} = \"equilibrium\" needs `bem_body`", key("mass")),
-                    ))
-                }
-            },
-            None => 0.0,
-        };
-        let inertia = match &b.inertia {
-            Some(crate::case::Inertia::Diagonal(d)) => Matrix3::from_diagonal(&Vector3::from(*d)),
-            Some(crate::case::Inertia::Full(m)) => Matrix3::from_fn(|r, cc| m[r][cc]),
-            None => Matrix3::zeros(),
-        };
-        if !b.fixed
-            && b.prescribed_motion.is_none()
-            && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0))
-        {
-            return Err(err(
-                case,
-                format!(
-                    "{} and `inertia` must be positive for a free body",
-                    key("mass")
-                ),
-            ));
-        }
-        let off = b.initial_offset.unwrap_or([0.0; 6]);
-        // r0 = p + R (cg − p) + [dx, dy, dz], p = initial_rotation_point (default the CG)
-        let pose = if b.fixed {
-            Pose {
-                r: cg,
-                q: nalgebra::UnitQuaternion::identity(),
-            }
-        } else {
-            let q = from_cardan_xyz([off[3], off[4], off[5]]);
-            let p = b.initial_rotation_point.map(Vector3::from).unwrap_or(cg);
-            Pose {
-                r: p + q * (cg - p) + Vector3::new(off[0], off[1], off[2]),
-                q,
-            }
-        };
-        let twist = if b.fixed {
-            Twist::default()
-        } else {
-            Twist::from_slice(&b.initial_velocity.unwrap_or([0.0; 6]))
-        };
-        let mat6 = |m: &Option<crate::case::Matrix6>| {
-            m.as_ref().map(|m| match m {
-                crate::case::Matrix6::Diagonal(d) => {
-                    let mut o = [[0.0; 6]; 6];
-                    for i in 0..6 {
-                        o[i][i] = d[i];
-                    }
-                    o
-                }
-                crate::case::Matrix6::Full(f) => *f,
-            })
-        };
-        let mut body = RigidBody::new(b.name.clone(), mass, inertia, cg);
-        body.pose = pose;
-        body.pose_n = pose;
-        body.twist = twist;
-        body.fixed = b.fixed;
-        body.bem_body = bem_idx;
-        body.linear_damping = mat6(&b.linear_damping);
-        body.linear_stiffness = mat6(&b.linear_stiffness);
-        if let Some(p) = &b.prescribed_motion {
-            body.prescribed = Some(crate::mbd::Prescribed {
-                offset: p.offset,
-                amplitude: p.amplitude,
-                period: p.period,
-                phase: p.phase,
-            });
-            body.follow(0.0);
-            body.pose_n = body.pose;
-        }
-        bodies.push(body);
-    }
-    let mut bem_map = Vec::with_capacity(n_bem);
-    for (i, s) in body_of_bem.iter().enumerate() {
-        match s {
-            Some(k) => bem_map.push(*k),
-            None => {
-                return Err(err(
-                    case,
-                    format!(
-                        "the BEM file has {n_bem} bodies but none of [[bodies]] has bem_body = {}; add it (with fixed = true if it does not move)",
-                        i + 1
-                    ),
-                ))
-            }
-        }
-    }
+    let (mut bodies, bem_map) = bodies::build_bodies(case, bem.as_ref())?;
     // the turbine first: rigid blades change the rotor body's mass and CG
     let mut turbine_parts = turbine::build_turbine(case, &mut bodies, c.beams.len(), out_dir)?;
-    let find = |name: &str, what: &str| -> Result<Option<usize>, String> {
-        if name == "ground" {
-            return Ok(None);
-        }
-        c.bodies
-            .iter()
-            .position(|b| b.name == name)
-            .map(Some)
-            .ok_or_else(|| {
-                err(
-                    case,
-                    format!("{what} = {name:?} is not a body name (or \"ground\")"),
-                )
-            })
-    };
 
     // --- joints
-    let mut joints = Vec::new();
-    for (k, j) in c.joints.iter().enumerate() {
-        let name = j.name.clone().unwrap_or(format!("joint{}", k + 1));
-        let a = find(&j.body1, &format!("[[joints]] #{} `body1`", k + 1))?;
-        let b = find(&j.body2, &format!("[[joints]] #{} `body2`", k + 1))?;
-        if a.is_none() && b.is_none() {
-            return Err(err(
-                case,
-                format!("[[joints]] #{} joins the ground to itself", k + 1),
-            ));
-        }
-        let point = j
-            .point
-            .map(Vector3::from)
-            .unwrap_or_else(|| bodies[b.or(a).unwrap()].equilibrium);
-        let kind = match j.kind {
-            JointKind::Fixed => JointType::Fixed,
-            JointKind::Revolute => JointType::Revolute,
-            JointKind::Prismatic => JointType::Prismatic,
-            JointKind::Spherical => JointType::Spherical,
-            JointKind::Planar => JointType::Planar,
-        };
-        let axis = match (j.axis, kind) {
-            (Some(ax), _) => Vector3::from(ax),
-            (None, JointType::Fixed | JointType::Spherical) => Vector3::z(),
-            (None, _) => {
-                return Err(err(
-                    case,
-                    format!(
-                        "[[joints]] #{} ({name}) `axis` is required for a {:?} joint",
-                        k + 1,
-                        j.kind
-                    ),
-                ))
-            }
-        };
-        if axis.norm() == 0.0 || !axis.iter().all(|x| x.is_finite()) {
-            return Err(err(
-                case,
-                format!(
-                    "[[joints]] #{} ({name}) `axis` must be a non-zero vector",
-                    k + 1
-                ),
-            ));
-        }
-        joints.push(Joint::new(
-            name,
-            kind,
-            a.map(|i| (i, bodies[i].equilibrium)),
-            b.map(|i| (i, bodies[i].equilibrium)),
-            point,
-            axis,
-        ));
-    }
+    let mut joints = joints::build_joints(case, &bodies)?;
 
     // --- PTOs
-    let mut ptos = Vec::new();
-    for (k, p) in c.ptos.iter().enumerate() {
-        let name = p.name.clone().unwrap_or(format!("pto{}", k + 1));
-        let key = |f: &str| format!("[[ptos]] #{} ({name}) `{f}`", k + 1);
-        let a = find(&p.body1, &key("body1"))?;
-        let b = find(&p.body2, &key("body2"))?;
-        let (p1, p2) = match (p.point1, p.point2, p.point) {
-            (Some(p1), Some(p2), _) => (Vector3::from(p1), Vector3::from(p2)),
-            (_, _, Some(pt)) => (Vector3::from(pt), Vector3::from(pt)),
-            (None, None, None) => {
-                let r = bodies[b.or(a).unwrap()].equilibrium;
-                (r, r)
-            }
-            _ => {
-                return Err(err(
-                    case,
-                    format!(
-                        "{} and `point2` go together (or give `point` + `axis`)",
-                        key("point1")
-                    ),
-                ))
-            }
-        };
-        let axis = match p.axis {
-            Some(ax) => Vector3::from(ax),
-            None if (p2 - p1).norm() > 0.0 && p.kind != PtoKind::Rotational => p2 - p1,
-            None => {
-                return Err(err(
-                    case,
-                    format!("{} is required (the points coincide)", key("axis")),
-                ))
-            }
-        };
-        if axis.norm() == 0.0 {
-            return Err(err(
-                case,
-                format!("{} must be a non-zero vector", key("axis")),
-            ));
-        }
-        let e = axis.normalize();
-        let side = |s: Option<usize>, pt: Vector3<f64>| match s {
-            Some(i) => (Some(i), pt - bodies[i].equilibrium),
-            None => (None, pt),
-        };
-        let law = match p.kind {
-            PtoKind::Linear | PtoKind::Rotational => PtoLaw::Linear {
-                stiffness: p.stiffness,
-                damping: p.damping,
-            },
-            PtoKind::Table => PtoLaw::Table {
-                force: p.force_table.clone().unwrap_or_default(),
-                velocity: p.velocity_table.clone().unwrap_or_default(),
-            },
-        };
-        let rotational = p.kind == PtoKind::Rotational;
-        let x0 = if rotational { 0.0 } else { (p2 - p1).dot(&e) };
-        ptos.push(Pto {
-            name,
-            rotational,
-            law,
-            a: side(a, p1),
-            b: side(b, p2),
-            axis: e,
-            x0,
-        });
-    }
+    let ptos = ptos::build_ptos(case, &bodies)?;
 
     // --- a turbine's rotor: its shaft joint after the user's, its load after the PTOs, its
     // flexible blades after the case's beams
     joints.extend(turbine_parts.as_mut().map(|t| t.shaft.clone()));
 
-    // --- loads: the hydrodynamics, then the PTOs, then the turbine (the bodies' linear springs
-    // are added first by System::new)
+    let (loads, blades, pitch_bearings, turbine_hub) =
+        assemble_loads(hydro, &bem_map, &bodies, ptos, turbine_parts);
+    let mut loads = loads;
+
+    // --- mooring lines: cables, their end pins and loads (after the user's joints and loads)
+    let n_user_joints = joints.len();
+    let (water, depth, rho) = water::build_water(case, &env, bem.as_ref(), gravity)?;
+    let built_lines = water::build_lines_in(case, &env, &bodies, &water, (depth, rho, gravity))?;
+    joints.extend(built_lines.joints);
+    loads.extend(built_lines.loads);
+    let cables = built_lines.cables;
+    let line_names = built_lines.names;
+    let placements = built_lines.placements;
+
+    // --- columns
+    let mut columns =
+        columns::state_columns(&bodies, &loads, &joints[..n_user_joints], &line_names);
+    let parts = (&mut joints, &mut loads, &mut columns);
+    let (beams, beam_welds, blade_range) =
+        attach_beams(case, &bodies, &water, (blades, pitch_bearings), parts);
+    columns.push("eta".into());
+    let fields = columns::line_fields(&cables);
+    let plot_columns = columns::plot_columns(case, &columns);
+
+    let s = &c.simulation;
+    let mut system = System::with_meshes(
+        bodies,
+        cables,
+        beams,
+        joints,
+        loads,
+        gravity,
+        s.rho_inf,
+        s.tolerance,
+        s.max_iterations,
+    );
+    carry_initial_offsets(case, &mut system);
+    settle(case, &mut system, &placements)?;
+    if let Some(hub) = turbine_hub {
+        turbine::spin_blades(&mut system, hub, blade_range.clone());
+        // flexible blades: kept factors turn with the rotor (a rigid rotor's axisymmetric mass
+        // needs nothing)
+        if !blade_range.is_empty() {
+            system.set_turning_group(hub, blade_range.collect());
+        }
+    }
+    Ok(Built {
+        system,
+        columns,
+        plot_columns,
+        warnings,
+        duration: s.duration,
+        dt: s.dt,
+        n_user_joints,
+        fields,
+        beam_welds,
+    })
+}
+
+/// The loads: the hydrodynamics, then the PTOs, then the turbine (the bodies' linear springs
+/// are added first by System::new); and the turbine's flexible blades, pitch bearings and hub.
+#[allow(clippy::type_complexity)]
+// reason: one tuple of what the turbine hands on, taken apart at once by the caller
+fn assemble_loads(
+    hydro: Option<Box<dyn HydroCoupling>>,
+    bem_map: &[usize],
+    bodies: &[RigidBody],
+    ptos: Vec<Pto>,
+    turbine_parts: Option<turbine::Turbine>,
+) -> (
+    Vec<Box<dyn Load>>,
+    Vec<crate::fea::Beam>,
+    Vec<Joint>,
+    Option<usize>,
+) {
     let mut loads: Vec<Box<dyn Load>> = Vec::new();
     if let Some(h) = hydro {
         let names = bem_map.iter().map(|&sb| bodies[sb].name.clone()).collect();
-        loads.push(Box::new(HydroLoad::new(h, bem_map.clone(), names)));
+        loads.push(Box::new(HydroLoad::new(h, bem_map.to_vec(), names)));
     }
     for p in ptos {
         loads.push(Box::new(PtoLoad::new(p)));
@@ -812,98 +310,25 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
         pitch_bearings = t.pitch_bearings;
         turbine_hub = Some(t.hub);
     }
+    (loads, blades, pitch_bearings, turbine_hub)
+}
 
-    // --- mooring lines: cables, their end pins and loads (after the user's joints and loads)
-    let n_user_joints = joints.len();
-    let mut cables = Vec::new();
-    let mut line_names = Vec::new();
-    let mut placements = Vec::new();
-    // the water of the lines and of beams in it (its waves those of the hydrodynamics)
-    let in_water = !c.lines.is_empty()
-        || c.beams
-            .iter()
-            .any(|b| b.stations.iter().any(|st| st.diameter.is_some()));
-    let depth = match env.water_depth {
-        Some(crate::case::Depth::Value(d)) => Some(d),
-        Some(crate::case::Depth::Infinite) => None,
-        None => bem.as_ref().and_then(|b| b.water_depth),
-    };
-    let rho = env.rho.or(bem.as_ref().map(|b| b.rho)).unwrap_or(1025.0);
-    let mut water = None;
-    if in_water {
-        let field = match wave_spec(case)? {
-            WaveSpec::Still => None,
-            spec => Some(std::sync::Arc::new(
-                WaveField::new(spec, Ramp::new(c.waves.ramp.unwrap_or(0.0)), depth, gravity)
-                    .map_err(|e| err(case, format!("[waves]: {e}")))?,
-            )),
-        };
-        let stretching = match env.wave_stretching.unwrap_or_default() {
-            crate::case::mooring::StretchingName::None => hydrofmu::waves::Stretching::None,
-            crate::case::mooring::StretchingName::Vertical => hydrofmu::waves::Stretching::Vertical,
-            crate::case::mooring::StretchingName::Wheeler => hydrofmu::waves::Stretching::Wheeler,
-        };
-        water = Some(std::sync::Arc::new(crate::fea::Water {
-            rho,
-            depth,
-            waves: field,
-            stretching,
-        }));
-    }
-    // `[environment] lines_in_waves = false`: the lines in still water (MoorDyn's WaterKin = 0)
-    let line_water = match water.clone() {
-        Some(w) if env.lines_in_waves == Some(false) => {
-            Some(std::sync::Arc::new(crate::fea::Water {
-                waves: None,
-                ..(*w).clone()
-            }))
-        }
-        w => w,
-    };
-    if let Some(water) = line_water.filter(|_| !c.lines.is_empty()) {
-        let line_env = lines::LineEnvironment {
-            rho,
-            gravity,
-            depth,
-            infinite_on_purpose: matches!(env.water_depth, Some(crate::case::Depth::Infinite)),
-            water,
-            seabed: c.seabed.clone().unwrap_or_default(),
-        };
-        let built_lines = lines::build_lines(case, &bodies, &line_env)?;
-        joints.extend(built_lines.joints);
-        loads.extend(built_lines.loads);
-        cables = built_lines.cables;
-        line_names = built_lines.names;
-        placements = built_lines.placements;
-    }
-
-    // --- columns
-    let mut columns = vec!["time".to_string()];
-    for b in &bodies {
-        for s in ["x", "y", "z", "rx", "ry", "rz"] {
-            columns.push(format!("{}.{s}", b.name));
-        }
-    }
-    for b in &bodies {
-        for s in ["vx", "vy", "vz", "wx", "wy", "wz"] {
-            columns.push(format!("{}.{s}", b.name));
-        }
-    }
-    for l in &loads {
-        l.columns(&mut columns);
-    }
-    for j in &joints[..n_user_joints] {
-        for s in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
-            columns.push(format!("{}.{s}", j.name));
-        }
-    }
-    for name in &line_names {
-        columns.push(format!("{name}.tension_a"));
-        columns.push(format!("{name}.tension_b"));
-    }
-    // beams: their meshes and end welds after the lines' joints
-    let (mut beams, mut beam_joints, mut welds) = beams::build_beams(case, &bodies, 0);
-    if let Some(water) = &water {
+/// Beams: their meshes and end welds after the lines' joints, their loads in the water, the
+/// turbine's flexible blades (`blades`: beams and pitch bearings) after them, and their end
+/// columns. Returns the beams, per beam its weld joints, and the blades' range among the beams.
+fn attach_beams(
+    case: &LoadedCase,
+    bodies: &[RigidBody],
+    water: &Option<std::sync::Arc<crate::fea::Water>>,
+    (blades, pitch_bearings): (Vec<crate::fea::Beam>, Vec<Joint>),
+    (joints, loads, columns): (&mut Vec<Joint>, &mut Vec<Box<dyn Load>>, &mut Vec<String>),
+) -> (
+    Vec<crate::fea::Beam>,
+    Vec<[Option<usize>; 2]>,
+    std::ops::Range<usize>,
+) {
+    let (mut beams, mut beam_joints, mut welds) = beams::build_beams(case, bodies, 0);
+    if let Some(water) = water {
         loads.extend(beams::beam_loads(case, &beams, water));
     }
     let blade_range = beams.len()..beams.len() + blades.len();
@@ -924,59 +349,16 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
         }
     }
-    columns.push("eta".into());
-    let fields: Vec<crate::output::Field> = cables
-        .iter()
-        .flat_map(|cb: &crate::fea::Cable| {
-            [
-                crate::output::Field {
-                    path: format!("lines/{}/node_positions", cb.name),
-                    width: 3 * cb.n_nodes(),
-                },
-                crate::output::Field {
-                    path: format!("lines/{}/element_tension", cb.name),
-                    width: cb.n_elements(),
-                },
-            ]
-        })
-        .collect();
-    // main response for the plot: a turbine's rotor speed, else the first free body's dominant
-    // dof (largest initial offset, else heave)
-    let mut plot_columns = Vec::new();
-    if c.rotor.is_some() {
-        // a turbine: its rotor speed, and a floating one its platform's surge and heave (the
-        // lines' tensions have their own plot)
-        plot_columns.extend(columns.iter().position(|n| n == "rotor.rpm"));
-        if let Some((k, _)) = c
-            .bodies
-            .iter()
-            .enumerate()
-            .find(|(_, b)| !b.fixed && b.bem_body.is_some())
-        {
-            plot_columns.extend([1 + 6 * k, 1 + 6 * k + 2]);
-        }
-    } else if let Some((k, b)) = c.bodies.iter().enumerate().find(|(_, b)| !b.fixed) {
-        let off = b.initial_offset.unwrap_or([0.0; 6]);
-        let dof = (0..6)
-            .max_by(|&i, &j| off[i].abs().partial_cmp(&off[j].abs()).unwrap())
-            .filter(|&i| off[i] != 0.0)
-            .unwrap_or(2);
-        plot_columns.push(1 + 6 * k + dof);
-    }
+    (beams, beam_welds, blade_range)
+}
 
-    let s = &c.simulation;
-    let mut system = System::with_meshes(
-        bodies,
-        cables,
-        beams,
-        joints,
-        loads,
-        gravity,
-        s.rho_inf,
-        s.tolerance,
-        s.max_iterations,
-    );
-    carry_initial_offsets(case, &mut system);
+/// The initial poses must satisfy the joints; then the lines' static equilibrium (`[statics]`).
+fn settle(
+    case: &LoadedCase,
+    system: &mut System,
+    placements: &[lines::Placement],
+) -> Result<(), String> {
+    let c = &case.case;
     // The initial poses must satisfy the joints: the integrator keeps Φ = 0 from the start and
     // would otherwise jerk the bodies onto the constraint in its first step.
     for (name, phi) in system.joint_violations() {
@@ -984,8 +366,10 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             return Err(err(
                 case,
                 format!(
-                    "the initial offsets violate joint {name:?} by {phi:.3e} (m or rad): give each body an offset its joints \
-                     allow (a rotation about a hinge needs `initial_rotation_point` = the hinge point)"
+                    "the initial offsets violate joint {name:?} by {phi:.3e} (m or rad): give \
+                     each body an offset its joints \
+                     allow (a rotation about a hinge needs `initial_rotation_point` = the hinge \
+                      point)"
                 ),
             ));
         }
@@ -1006,8 +390,8 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
                 )
             })?;
             if st.equilibrium_first {
-                equilibrium_then_offsets(case, &mut system, &st)?;
-                lines::reshape_lines(&mut system, &placements);
+                equilibrium_then_offsets(case, system, &st)?;
+                lines::reshape_lines(system, placements);
                 system.solve_static(&opts).map_err(|e| {
                     err(
                         case,
@@ -1017,25 +401,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
             }
         }
     }
-    if let Some(hub) = turbine_hub {
-        turbine::spin_blades(&mut system, hub, blade_range.clone());
-        // flexible blades: kept factors turn with the rotor (a rigid rotor's axisymmetric mass
-        // needs nothing)
-        if !blade_range.is_empty() {
-            system.set_turning_group(hub, blade_range.collect());
-        }
-    }
-    Ok(Built {
-        system,
-        columns,
-        plot_columns,
-        warnings,
-        duration: s.duration,
-        dt: s.dt,
-        n_user_joints,
-        fields,
-        beam_welds,
-    })
+    Ok(())
 }
 
 /// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
@@ -1463,65 +829,17 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let integrated = start.elapsed().as_secs_f64();
     let closing = out.close()?;
     let png_path = out_dir.join(format!("{}.png", case.name));
-    let png = if plot_columns.is_empty() {
-        None
-    } else {
-        let (t, vals) = decimator.points();
-        let series: Vec<(String, Vec<f64>)> = plot_columns
-            .iter()
-            .zip(vals)
-            .map(|(&c, v)| (built.columns[c].clone(), v))
-            .collect();
-        let bytes = crate::plot::png_bytes(
-            &case.name,
-            &format!("{} (s)", built.columns[0]),
-            &t,
-            &series,
-        )
-        .map_err(|e| format!("{}: {e}", png_path.display()))?;
-        Some(bytes)
-    };
+    let png = main_plot(case, &built.columns, &plot_columns, &decimator, &png_path)?;
     let lines_png_path = out_dir.join(format!("{}_lines.png", case.name));
-    let lines_png = if tension_columns.is_empty() {
-        None
-    } else {
-        let (t, vals) = tensions.points();
-        let series: Vec<(String, Vec<f64>)> = tension_columns
-            .iter()
-            .zip(vals)
-            .map(|(&c, v)| (format!("{} (kN)", built.columns[c]), v))
-            .collect();
-        Some(
-            crate::plot::png_bytes(
-                &format!("{}: line tensions", case.name),
-                &format!("{} (s)", built.columns[0]),
-                &t,
-                &series,
-            )
-            .map_err(|e| format!("{}: {e}", lines_png_path.display()))?,
-        )
-    };
+    let lines_png = lines_plot(
+        case,
+        &built.columns,
+        &tension_columns,
+        &tensions,
+        &lines_png_path,
+    )?;
     let spectra_png_path = out_dir.join(format!("{}_spectra.png", case.name));
-    let spectra_png = match &spectra {
-        Some(s) if spectra_rows.first().is_some_and(|v| v.len() >= 512) => {
-            let series: Vec<(String, Vec<f64>)> =
-                s.names.iter().cloned().zip(spectra_rows).collect();
-            let target = |f: f64| {
-                2.0 * std::f64::consts::PI * s.density.density(2.0 * std::f64::consts::PI * f)
-            };
-            Some(
-                crate::spectra::spectra_png(
-                    &format!("{}: spectra after {:.0} s", case.name, s.options.skip),
-                    s.dt,
-                    &series,
-                    Some(&target),
-                    &s.options,
-                )
-                .map_err(|e| format!("{}: {e}", spectra_png_path.display()))?,
-            )
-        }
-        _ => None,
-    };
+    let spectra_png = spectra_plot(case, spectra.as_ref(), spectra_rows, &spectra_png_path)?;
     let summary = closing.join()?;
     // written once the writer has replaced the previous results (it renames an old PNG aside)
     if let Some(bytes) = &png {
@@ -1557,5 +875,87 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
             .chain(&summary.warnings)
             .cloned()
             .collect(),
+    })
+}
+
+/// The PNG of the main response (`<case>.png`), none without plot columns.
+fn main_plot(
+    case: &LoadedCase,
+    columns: &[String],
+    plot_columns: &[usize],
+    decimator: &crate::output::Decimator,
+    png_path: &Path,
+) -> Result<Option<Vec<u8>>, String> {
+    Ok(if plot_columns.is_empty() {
+        None
+    } else {
+        let (t, vals) = decimator.points();
+        let series: Vec<(String, Vec<f64>)> = plot_columns
+            .iter()
+            .zip(vals)
+            .map(|(&c, v)| (columns[c].clone(), v))
+            .collect();
+        let bytes = crate::plot::png_bytes(&case.name, &format!("{} (s)", columns[0]), &t, &series)
+            .map_err(|e| format!("{}: {e}", png_path.display()))?;
+        Some(bytes)
+    })
+}
+
+/// The PNG of the lines' end tensions (`<case>_lines.png`, kN), none without lines.
+fn lines_plot(
+    case: &LoadedCase,
+    columns: &[String],
+    tension_columns: &[usize],
+    tensions: &crate::output::Decimator,
+    lines_png_path: &Path,
+) -> Result<Option<Vec<u8>>, String> {
+    Ok(if tension_columns.is_empty() {
+        None
+    } else {
+        let (t, vals) = tensions.points();
+        let series: Vec<(String, Vec<f64>)> = tension_columns
+            .iter()
+            .zip(vals)
+            .map(|(&c, v)| (format!("{} (kN)", columns[c]), v))
+            .collect();
+        Some(
+            crate::plot::png_bytes(
+                &format!("{}: line tensions", case.name),
+                &format!("{} (s)", columns[0]),
+                &t,
+                &series,
+            )
+            .map_err(|e| format!("{}: {e}", lines_png_path.display()))?,
+        )
+    })
+}
+
+/// The PNG of the response spectra of an irregular sea (`<case>_spectra.png`), none without
+/// enough rows (512).
+fn spectra_plot(
+    case: &LoadedCase,
+    spectra: Option<&SpectraColumns>,
+    spectra_rows: Vec<Vec<f64>>,
+    spectra_png_path: &Path,
+) -> Result<Option<Vec<u8>>, String> {
+    Ok(match spectra {
+        Some(s) if spectra_rows.first().is_some_and(|v| v.len() >= 512) => {
+            let series: Vec<(String, Vec<f64>)> =
+                s.names.iter().cloned().zip(spectra_rows).collect();
+            let target = |f: f64| {
+                2.0 * std::f64::consts::PI * s.density.density(2.0 * std::f64::consts::PI * f)
+            };
+            Some(
+                crate::spectra::spectra_png(
+                    &format!("{}: spectra after {:.0} s", case.name, s.options.skip),
+                    s.dt,
+                    &series,
+                    Some(&target),
+                    &s.options,
+                )
+                .map_err(|e| format!("{}: {e}", spectra_png_path.display()))?,
+            )
+        }
+        _ => None,
     })
 }

@@ -14,8 +14,10 @@
 //! base = { body = "platform" }      # weld the base node to a body or "ground"; default free
 //! top = { body = "nacelle" }        # weld the top node; default free
 //! stations = [                      # s from 0 (start) to 1 (end), increasing
-//!   { s = 0.0, mass_per_length = 5590.0, EA = 1.1e11, EIy = 8.0e11, EIz = 8.0e11, GJ = 6.2e11, torsional_inertia = 2.6e4 },
-//!   { s = 1.0, mass_per_length = 2530.0, EA = 5.0e10, EIy = 1.6e11, EIz = 1.6e11, GJ = 1.3e11, torsional_inertia = 5.3e3 },
+//!   { s = 0.0, mass_per_length = 5590.0, EA = 1.1e11, EIy = 8.0e11, EIz = 8.0e11,
+//!     GJ = 6.2e11, torsional_inertia = 2.6e4 },
+//!   { s = 1.0, mass_per_length = 2530.0, EA = 5.0e10, EIy = 1.6e11, EIz = 1.6e11,
+//!     GJ = 1.3e11, torsional_inertia = 5.3e3 },
 //! ]
 //! ```
 //!
@@ -30,7 +32,8 @@
 //!
 //! Defaults: `up` = world z, or world x when the axis is within 1° of vertical; `damping` 0;
 //! ends free. Validation: a unique name (not a body, joint, PTO or line name, not "ground");
-//! start ≠ end, finite; n_elements ≥ 1; `up` finite and not along the axis; damping finite ≥ 0;
+//! start ≠ end, finite; n_elements ≥ 1; `up` finite and not along the axis; damping finite
+//! ≥ 0;
 //! at least one station, s strictly increasing from 0 to 1 (a single station at any s is a
 //! uniform beam); every section property finite > 0; a diameter at all stations or none,
 //! finite and positive; Morison coefficients finite ≥ 0, only with a diameter; an end's body
@@ -44,6 +47,7 @@ use serde::Deserialize;
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct BeamSpec {
+    /// `name`: the beam's name (output column prefix); required, unique among all names.
     pub name: String,
     /// The first node at reference (m, world).
     pub start: [f64; 3],
@@ -68,10 +72,13 @@ pub struct BeamSpec {
     /// Default 0.
     #[serde(rename = "Cdn", default)]
     pub cdn: f64,
+    /// `Cdt`: tangential drag coefficient (≥ 0). Default 0.
     #[serde(rename = "Cdt", default)]
     pub cdt: f64,
+    /// `Can`: normal added-mass coefficient (≥ 0). Default 0.
     #[serde(rename = "Can", default)]
     pub can: f64,
+    /// `Cat`: tangential added-mass coefficient (≥ 0). Default 0.
     #[serde(rename = "Cat", default)]
     pub cat: f64,
 }
@@ -84,6 +91,7 @@ pub struct StationSpec {
     pub s: f64,
     /// ρA (kg/m).
     pub mass_per_length: f64,
+    /// `EA`: axial stiffness (N, > 0); required.
     #[serde(rename = "EA")]
     pub ea: f64,
     /// Bending stiffness about the local y axis (bending in the axis–z plane) (N·m²).
@@ -92,6 +100,7 @@ pub struct StationSpec {
     /// Bending stiffness about the local z axis (bending in the axis–y plane) (N·m²).
     #[serde(rename = "EIz")]
     pub eiz: f64,
+    /// `GJ`: torsional stiffness (N·m², > 0); required.
     #[serde(rename = "GJ")]
     pub gj: f64,
     /// ρI_p: rotary inertia about the axis per unit length (kg·m).
@@ -184,7 +193,11 @@ pub fn check(case: &super::Case, bodies: &[&str], taken: &[String]) -> Result<()
             || taken.iter().any(|t| t == &b.name)
             || b.name == super::GROUND
         {
-            return Err(format!("{sec}: name = \"{}\" must be non-empty and unique among bodies, joints, PTOs, lines and beams (and not \"ground\")", b.name));
+            return Err(format!(
+                "{sec}: name = \"{}\" must be non-empty and unique among bodies, \
+             joints, PTOs, lines and beams (and not \"ground\")",
+                b.name
+            ));
         }
         names.push(&b.name);
         check_shape(&sec, b)?;
@@ -239,7 +252,10 @@ fn check_shape(sec: &str, b: &BeamSpec) -> Result<(), String> {
 /// none; returns how many have a diameter.
 fn check_stations(sec: &str, b: &BeamSpec) -> Result<usize, String> {
     if b.stations.is_empty() {
-        return Err(format!("{sec} stations: give at least one station {{ s, mass_per_length, EA, EIy, EIz, GJ, torsional_inertia }}"));
+        return Err(format!(
+            "{sec} stations: give at least one station \
+         {{ s, mass_per_length, EA, EIy, EIz, GJ, torsional_inertia }}"
+        ));
     }
     if b.stations.len() > 1 {
         let s: Vec<f64> = b.stations.iter().map(|x| x.s).collect();
@@ -274,12 +290,19 @@ fn check_stations(sec: &str, b: &BeamSpec) -> Result<usize, String> {
     }
     let with_d = b.stations.iter().filter(|st| st.diameter.is_some()).count();
     if with_d != 0 && with_d != b.stations.len() {
-        return Err(format!("{sec} stations: diameter is given at {with_d} of {} stations: give it at every station (a beam in the water) or at none", b.stations.len()));
+        return Err(format!(
+            "{sec} stations: diameter is given at {with_d} of {} stations: give it \
+         at every station (a beam in the water) or at none",
+            b.stations.len()
+        ));
     }
     for (i, st) in b.stations.iter().enumerate() {
         if let Some(p) = st.eiyz {
             if !(p.is_finite() && p * p < st.eiy * st.eiz) {
-                return Err(format!("{sec} stations[{i}] EIyz = {p}: must be finite with EIyz² < EIy·EIz (a positive definite bending stiffness)"));
+                return Err(format!(
+                    "{sec} stations[{i}] EIyz = {p}: must be finite with EIyz² < \
+                 EIy·EIz (a positive definite bending stiffness)"
+                ));
             }
         }
         if let Some(d) = st.diameter {

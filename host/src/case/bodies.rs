@@ -11,7 +11,9 @@ use super::{Case, GROUND};
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(untagged)]
 pub enum Inertia {
+    /// [Ixx, Iyy, Izz] (kg·m²).
     Diagonal([f64; 3]),
+    /// A full symmetric positive-definite 3×3 (kg·m²).
     Full([[f64; 3]; 3]),
 }
 
@@ -20,7 +22,9 @@ pub enum Inertia {
 /// error (only for a body with `bem_body`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Mass {
+    /// A mass in kg (> 0).
     Value(f64),
+    /// "equilibrium": ρV of the BEM body's displaced volume.
     Equilibrium,
 }
 
@@ -43,7 +47,9 @@ impl<'de> Deserialize<'de> for Mass {
 // `Matrix6::Full(m)` its users match on.
 #[allow(clippy::large_enum_variant)]
 pub enum Matrix6 {
+    /// The 6 diagonal entries.
     Diagonal([f64; 6]),
+    /// 6 rows of 6 entries.
     Full([[f64; 6]; 6]),
 }
 
@@ -67,7 +73,8 @@ pub struct BodySpec {
     /// rotation (Cardan XYZ angles) turns the body about `initial_rotation_point`, then the
     /// translation is added.
     pub initial_offset: Option<[f64; 6]>,
-    /// Point (world, m, in the equilibrium configuration) the initial rotation turns the body about,
+    /// Point (world, m, in the equilibrium configuration) the initial rotation turns the body
+    /// about,
     /// e.g. a hinge: r0 = p + R (cg − p) + [dx, dy, dz]. Default: the CG (the rotation leaves the
     /// CG in place).
     pub initial_rotation_point: Option<[f64; 3]>,
@@ -76,9 +83,11 @@ pub struct BodySpec {
     /// Welded to the ground (no dof). Default false.
     #[serde(default)]
     pub fixed: bool,
-    /// Extra linear damping matrix (6×6 or its diagonal), F = −C q̇ (viscous, mooring). Default 0.
+    /// Extra linear damping matrix (6×6 or its diagonal), F = −C q̇ (viscous, mooring).
+    /// Default 0.
     pub linear_damping: Option<Matrix6>,
-    /// Extra linear stiffness matrix (6×6 or its diagonal), F = −K (q − q_eq) (mooring). Default 0.
+    /// Extra linear stiffness matrix (6×6 or its diagonal), F = −K (q − q_eq) (mooring).
+    /// Default 0.
     pub linear_stiffness: Option<Matrix6>,
     /// Quadratic drag matrix (6×6 or its diagonal), F_i = −Σ_j B_ij |V_j| V_j on the velocity
     /// relative to the water (HydroDyn's `AddBQuad`; a body with `bem_body` only), about the

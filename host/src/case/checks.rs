@@ -113,7 +113,8 @@ pub(super) fn increasing_table(what: &str, rows: &[[f64; 2]]) -> Result<(), Stri
         }
         if i > 0 && r[0] <= rows[i - 1][0] {
             return Err(format!(
-                "{what} row {} has x = {} after x = {}: the first column must be strictly increasing",
+                "{what} row {} has x = {} after x = {}: the first column must be strictly \
+                 increasing",
                 i + 1,
                 r[0],
                 rows[i - 1][0]

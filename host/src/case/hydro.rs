@@ -31,19 +31,25 @@ pub struct Hydro {
     pub radiation: RadiationChoice,
 }
 
+/// `[hydro] radiation`: how the radiation memory force is computed.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum RadiationChoice {
+    /// "convolution": the convolution of K(t) with the velocity history (eq. 10). Default.
     #[default]
     Convolution,
+    /// "state_space": a fitted modal state-space realization of K(t).
     StateSpace,
 }
 
+/// `[hydro] coupling`: where the hydrodynamic loads are computed.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Coupling {
+    /// "direct": the in-process library. Default.
     #[default]
     Direct,
+    /// "fmu": an imported FMU (packaged from `bem` unless `fmu` names one).
     Fmu,
 }
 
@@ -56,7 +62,8 @@ pub(super) fn check(case: &LoadedCase) -> Result<(), String> {
         None => {
             if let Some(b) = hydro_bodies.first() {
                 return Err(format!(
-                    "[[bodies]] \"{}\" has bem_body = {} but the case has no [hydro] table (add [hydro] bem = \"file.h5\")",
+                    "[[bodies]] \"{}\" has bem_body = {} but the case has no [hydro] table (add \
+                     [hydro] bem = \"file.h5\")",
                     b.name,
                     b.bem_body.unwrap()
                 ));

@@ -5,13 +5,19 @@ use serde::Deserialize;
 use super::checks::{axis3, body_pair, finite3, Names};
 use super::Case;
 
+/// `[[joints]] type`: which relative motions the joint allows.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum JointKind {
+    /// "fixed": no relative motion (a weld).
     Fixed,
+    /// "revolute": rotation about `axis` only.
     Revolute,
+    /// "prismatic": translation along `axis` only.
     Prismatic,
+    /// "spherical": rotation about the point only (a ball joint).
     Spherical,
+    /// "planar": motion in the plane normal to `axis` (translations in it, rotation about it).
     Planar,
 }
 
@@ -21,6 +27,7 @@ pub enum JointKind {
 pub struct JointSpec {
     /// Name for the reaction-force columns. Default `joint<k>` (1-based).
     pub name: Option<String>,
+    /// `type`: "fixed", "revolute", "prismatic", "spherical" or "planar"; required.
     #[serde(rename = "type")]
     pub kind: JointKind,
     /// Body name or "ground".

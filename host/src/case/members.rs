@@ -15,6 +15,7 @@ pub struct MemberSpec {
     pub body: String,
     /// End points (world, m, with the body at equilibrium).
     pub end1: [f64; 3],
+    /// `end2`: the second end point (world, m, with the body at equilibrium); required.
     pub end2: [f64; 3],
     /// Diameter (m).
     pub diameter: f64,
@@ -41,9 +42,20 @@ pub fn check(case: &super::Case) -> Result<(), String> {
         match case.bodies.iter().find(|b| b.name == m.body) {
             None => {
                 let known: Vec<&str> = case.bodies.iter().map(|b| b.name.as_str()).collect();
-                return Err(format!("{sec}: body = \"{}\" is not a body (known: {})", m.body, known.join(", ")));
+                return Err(format!(
+                    "{sec}: body = \"{}\" is not a body (known: \
+                 {})",
+                    m.body,
+                    known.join(", ")
+                ));
             }
-            Some(b) if b.bem_body.is_none() => return Err(format!("{sec}: body = \"{}\" has no bem_body: members are hydrodynamic loads of a BEM body", m.body)),
+            Some(b) if b.bem_body.is_none() => {
+                return Err(format!(
+                    "{sec}: body = \"{}\" has no \
+             bem_body: members are hydrodynamic loads of a BEM body",
+                    m.body
+                ))
+            }
             _ => {}
         }
         for (key, p) in [("end1", &m.end1), ("end2", &m.end2)] {

@@ -95,7 +95,8 @@ pub(super) fn schema_message(
     let (section, key) = split_path(&segs);
     let loc = at(text, inner.span());
     if let Some(rest) = msg.strip_prefix("unknown field `") {
-        // "unknown field `x`, expected one of `a`, `b`" | "..., expected `a`" | "..., there are no fields"
+        // "unknown field `x`, expected one of `a`, `b`" | "..., expected `a`" | "..., there are no
+        // fields"
         let (name, tail) = rest.split_once('`').unwrap_or((rest, ""));
         // The unknown key itself is the last path segment; the section is what holds it.
         let ends_with_name =
@@ -136,10 +137,16 @@ pub(super) fn schema_message(
         return format!("unknown value \"{value}\" for {key_text}{expected}{loc}");
     }
     if msg.contains("untagged enum Inertia") {
-        return format!("{key_text}: expected [Ixx, Iyy, Izz] or a 3×3 matrix [[..], [..], [..]] of numbers{loc}");
+        return format!(
+            "{key_text}: expected [Ixx, Iyy, Izz] or a 3×3 matrix [[..], [..], [..]] \
+         of numbers{loc}"
+        );
     }
     if msg.contains("untagged enum Matrix6") {
-        return format!("{key_text}: expected 6 numbers (the diagonal) or a 6×6 matrix (6 rows of 6 numbers){loc}");
+        return format!(
+            "{key_text}: expected 6 numbers (the diagonal) or a 6×6 matrix (6 rows of \
+         6 numbers){loc}"
+        );
     }
     format!("{key_text}: {msg}{loc}")
 }

@@ -14,7 +14,8 @@
 //! - `[[lines]]`: a unique name (also among bodies, joints and PTOs: it prefixes columns), a
 //!   `type` among the line types, length finite > 0, n_elements ≥ 1, each end's `body` "ground"
 //!   or a body name and its `point` finite; `clump_weights` in increasing `at` strictly inside
-//!   the line, mass and volume finite ≥ 0, n_elements at least one per stretch. Checks that need the water depth (an anchor on the
+//!   the line, mass and volume finite ≥ 0, n_elements at least one per stretch. Checks that need
+//! the water depth (an anchor on the
 //!   seabed, no end below it, a line long enough for its ends) are made when the case is built.
 
 use super::{non_negative, positive};
@@ -278,7 +279,10 @@ fn check_environment(case: &super::Case) -> Result<(), String> {
             non_negative("[environment] gravity", g)?;
             if let Some(gs) = case.simulation.gravity {
                 if gs != g {
-                    return Err(format!("[environment] gravity = {g} differs from [simulation] gravity = {gs}: give one"));
+                    return Err(format!(
+                        "[environment] gravity = {g} differs from [simulation] \
+                     gravity = {gs}: give one"
+                    ));
                 }
             }
         }
@@ -341,13 +345,22 @@ fn check_lines(
     for (k, l) in case.lines.iter().enumerate() {
         let sec = format!("[[lines]] #{} ({})", k + 1, l.name);
         if l.name.trim().is_empty() || l.name.contains([',', '"', '\n', '\r']) {
-            return Err(format!("[[lines]] #{}: name = {:?} must be non-empty without commas, quotes or line breaks", k + 1, l.name));
+            return Err(format!(
+                "[[lines]] #{}: name = {:?} must be non-empty without commas, \
+             quotes or line breaks",
+                k + 1,
+                l.name
+            ));
         }
         if line_names.contains(&l.name.as_str())
             || taken.iter().any(|t| t == &l.name)
             || l.name == super::GROUND
         {
-            return Err(format!("{sec}: name = \"{}\" is already used (names of bodies, joints, PTOs and lines must be unique)", l.name));
+            return Err(format!(
+                "{sec}: name = \"{}\" is already used (names of bodies, joints, \
+             PTOs and lines must be unique)",
+                l.name
+            ));
         }
         line_names.push(&l.name);
         if !type_names.contains(&l.line_type.as_str()) {
@@ -393,7 +406,9 @@ fn check_line_ends(sec: &str, l: &LineSpec, bodies: &[&str]) -> Result<(), Strin
         let key = format!("{sec} clump_weights #{}", j + 1);
         if !(cw.at.is_finite() && cw.at > last_at && cw.at < l.length) {
             return Err(format!(
-                "{key}: at = {} m must lie strictly between {last_at} m (end A or the clump before) and the line's length {} m, in increasing order (a mass at an end belongs to the body or anchor there)",
+                "{key}: at = {} m must lie strictly between {last_at} m (end A or the clump \
+                 before) and the line's length {} m, in increasing order (a mass at an end \
+                  belongs to the body or anchor there)",
                 cw.at, l.length
             ));
         }
@@ -402,7 +417,13 @@ fn check_line_ends(sec: &str, l: &LineSpec, bodies: &[&str]) -> Result<(), Strin
         non_negative(&format!("{key} volume"), cw.volume)?;
     }
     if l.n_elements < l.clump_weights.len() + 1 {
-        return Err(format!("{sec} n_elements = {}: a line with {} clump weights needs at least {} elements (one per stretch between them)", l.n_elements, l.clump_weights.len(), l.clump_weights.len() + 1));
+        return Err(format!(
+            "{sec} n_elements = {}: a line with {} clump weights needs at least {} \
+         elements (one per stretch between them)",
+            l.n_elements,
+            l.clump_weights.len(),
+            l.clump_weights.len() + 1
+        ));
     }
     if l.end_a.body == l.end_b.body && l.end_a.point == l.end_b.point {
         return Err(format!(

@@ -5,6 +5,7 @@ use serde::Deserialize;
 use super::checks::{axis3, body_pair, finite3, fmt3, increasing_table, non_negative, Names};
 use super::Case;
 
+/// `[[ptos]] type`: the PTO's force law.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum PtoKind {
@@ -22,6 +23,7 @@ pub enum PtoKind {
 pub struct PtoSpec {
     /// Name for the power/force columns. Default `pto<k>` (1-based).
     pub name: Option<String>,
+    /// `type`: "linear", "rotational" or "table"; required.
     #[serde(rename = "type")]
     pub kind: PtoKind,
     /// Body name or "ground".

@@ -27,12 +27,15 @@ pub struct Simulation {
     pub gravity: Option<f64>,
 }
 
+/// Default of `[simulation] rho_inf`: 0.9.
 pub fn default_rho_inf() -> f64 {
     0.9
 }
+/// Default of `[simulation] tolerance`: 1e-10.
 pub fn default_tolerance() -> f64 {
     1e-10
 }
+/// Default of `[simulation] max_iterations`: 20.
 pub fn default_max_iterations() -> usize {
     20
 }

@@ -36,7 +36,8 @@
 //!                             # default none: the rotor body holds the blades' mass
 //! rigid = true                # rigid blades (the structure's mass added to the rotor body),
 //!                             # or flexible ones: beams `blade<k>` welded to the hub by pitch
-//!                             # bearings `<body>.pitch<k>` that turn them by the pitch; default true
+//!                             # bearings `<body>.pitch<k>` that turn them by the
+//!                             # pitch; default true
 //! blade_elements = 10         # beam elements per flexible blade; default 10
 //! blade_damping = 0.0         # their stiffness-proportional β (s); default 0
 //!
@@ -51,7 +52,9 @@
 //! the nacelle about the shaft axis through the apex; the generator inertia × ratio² to the rotor
 //! body's inertia about that axis; the rotor's initial angular velocity (about +shaft axis:
 //! clockwise seen from upwind). Validation: the bodies exist and differ, the rotor body is free,
-//! radii 0 < hub < tip, angles within ±90°, blades 1–20, blade_elements 1–1000, efficiency in (0, 100], ratio > 0,
+//! radii 0 < hub < tip, angles within ±90°, blades 1–20, blade_elements 1–1000, efficiency
+//! in (0,
+//! 100], ratio > 0,
 //! inertia ≥ 0, the files exist; `[rotor]` needs `[wind]` and `[controller]` needs `[rotor]`.
 
 use serde::Deserialize;
@@ -61,7 +64,9 @@ use std::path::PathBuf;
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum WindKind {
+    /// A constant speed (`speed`).
     Steady,
+    /// Piecewise-constant speeds: `speeds[k]` from `times[k]` on.
     Steps,
 }
 
@@ -69,12 +74,14 @@ pub enum WindKind {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct WindSpec {
+    /// `type`: "steady" or "steps"; required.
     #[serde(rename = "type")]
     pub kind: WindKind,
     /// Hub-height speed of a steady wind (m/s).
     pub speed: Option<f64>,
     /// Steps: the times (s, increasing) from which `speeds` hold.
     pub times: Option<Vec<f64>>,
+    /// Steps: the hub-height speeds (m/s, ≥ 0), one per `times` entry.
     pub speeds: Option<Vec<f64>>,
     /// Default: the rotor apex height.
     pub reference_height: Option<f64>,
@@ -106,40 +113,62 @@ fn yes() -> bool {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RotorSpec {
+    /// `body`: the rigid body of hub and blades (and the generator's rotor); required.
     pub body: String,
+    /// `nacelle`: the body carrying the shaft bearing, or "ground"; required.
     pub nacelle: String,
+    /// `apex`: the rotor apex (m, world at reference); required.
     pub apex: [f64; 3],
+    /// `shaft_tilt`: shaft tilt (degrees, the upwind end up). Default 0.
     #[serde(default)]
     pub shaft_tilt: f64,
+    /// `precone`: blade precone (degrees, tips upwind). Default 0.
     #[serde(default)]
     pub precone: f64,
+    /// `blades`: number of blades, 1–20. Default 3.
     #[serde(default = "default_blades")]
     pub blades: usize,
+    /// `hub_radius`: hub radius (m, > 0); required.
     pub hub_radius: f64,
+    /// `tip_radius`: tip radius (m, > hub_radius); required.
     pub tip_radius: f64,
+    /// `blade`: the aerodynamic stations and airfoils ([`crate::aero::blade_file`]),
+    /// relative to the case file; required.
     pub blade: PathBuf,
+    /// `azimuth`: blade 1's initial azimuth (degrees, 0 = up). Default 0.
     #[serde(default)]
     pub azimuth: f64,
+    /// `speed`: initial rotor speed (rpm). Default 0.
     #[serde(default)]
     pub speed: f64,
+    /// `pitch`: initial collective pitch (degrees). Default 0.
     #[serde(default)]
     pub pitch: f64,
+    /// `generator_inertia`: about the high-speed shaft (kg·m², ≥ 0). Default 0.
     #[serde(default)]
     pub generator_inertia: f64,
+    /// `gearbox_ratio`: high-speed / low-speed shaft speed (> 0). Default 1.
     #[serde(default = "one")]
     pub gearbox_ratio: f64,
+    /// `generator_efficiency`: electrical / mechanical power (%, in (0, 100]). Default 100.
     #[serde(default = "hundred")]
     pub generator_efficiency: f64,
+    /// `generator_torque`: constant HSS torque without a `[controller]` (N·m). Default 0.
     #[serde(default)]
     pub generator_torque: f64,
+    /// `fixed_speed`: hold the rotor at `speed` (a stiff speed regulator). Default false.
     #[serde(default)]
     pub fixed_speed: bool,
+    /// `tip_loss`: Prandtl tip loss (AeroDyn's TipLoss). Default true.
     #[serde(default = "yes")]
     pub tip_loss: bool,
+    /// `hub_loss`: Prandtl hub loss (AeroDyn's HubLoss). Default true.
     #[serde(default = "yes")]
     pub hub_loss: bool,
+    /// `tangential_induction`: AeroDyn's TanInd. Default true.
     #[serde(default = "yes")]
     pub tangential_induction: bool,
+    /// `drag_in_induction`: drag in the induction (AeroDyn's AIDrag and TIDrag). Default true.
     #[serde(default = "yes")]
     pub drag_in_induction: bool,
     /// Pitt & Peters' skewed-wake correction (AeroDyn's SkewMod = 2). Default true.
@@ -168,7 +197,10 @@ fn ten() -> usize {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
+    /// `library`: the DISCON shared library (`${NAME}` expanded, relative to the case file);
+    /// required.
     pub library: PathBuf,
+    /// `input`: the controller's input file (DISCON.IN), relative to the case file; required.
     pub input: PathBuf,
     /// Values of the input file replaced in a copy written to the output folder
     /// ([`crate::control::discon_input`]). Default none (the file is passed as it is).
@@ -179,6 +211,7 @@ pub struct ControllerSpec {
 /// The most blades a rotor may have, and beam elements a flexible blade (bounds checked before
 /// anything is built from them).
 pub const MAX_BLADES: usize = 20;
+/// The most beam elements of a flexible blade.
 pub const MAX_BLADE_ELEMENTS: usize = 1000;
 
 /// Validates `[wind]`, `[rotor]`, `[controller]` (module docs) but for the files (checked by the

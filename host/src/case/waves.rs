@@ -10,6 +10,7 @@ use super::LoadedCase;
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Waves {
+    /// `type`: "still", "regular", "irregular" or "elevation". Default "still".
     #[serde(rename = "type", default)]
     pub kind: WaveKind,
     /// Regular: wave height H (m).
@@ -42,20 +43,28 @@ pub struct Waves {
     pub omega_max: Option<f64>,
 }
 
+/// `[waves] type`.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum WaveKind {
+    /// "still": no waves. Default.
     #[default]
     Still,
+    /// "regular": Airy waves of `height` and `period`.
     Regular,
+    /// "irregular": a spectrum of `Hs`, `Tp` in `n_frequencies` components.
     Irregular,
+    /// "elevation": a measured elevation record (`file`).
     Elevation,
 }
 
+/// `[waves] spectrum`.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 pub enum SpectrumName {
+    /// "PM" (also "pm", "PiersonMoskowitz"): Pierson–Moskowitz. Default.
     #[serde(alias = "pm", alias = "PiersonMoskowitz")]
     PM,
+    /// "JONSWAP" (also "jonswap", "Jonswap"), with peak enhancement `gamma`.
     #[serde(alias = "jonswap", alias = "Jonswap")]
     JONSWAP,
 }

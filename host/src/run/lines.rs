@@ -7,7 +7,7 @@
 //! static solve then finds the finite-element equilibrium), or a straight line where no catenary
 //! exists (a buoyant line, a vertical one).
 
-use crate::case::{LineEnd, LoadedCase, GROUND};
+use crate::case::{LineEnd, LineSpec, LineTypeSpec, LoadedCase, GROUND};
 use crate::fea::catenary::Catenary;
 use crate::fea::{
     Cable, CableSection, LineLoads, MorisonCoefficients, Seabed, StrainMeasure, Water,
@@ -21,6 +21,7 @@ use std::sync::Arc;
 pub struct LineEnvironment {
     /// Density (kg/m³), gravity (m/s²).
     pub rho: f64,
+    /// Gravitational acceleration (m/s²).
     pub gravity: f64,
     /// Water depth (m), `None` = infinite.
     pub depth: Option<f64>,
@@ -29,6 +30,7 @@ pub struct LineEnvironment {
     pub infinite_on_purpose: bool,
     /// The water (with the case's wave field) and the seabed parameters.
     pub water: Arc<Water>,
+    /// `[seabed]`: contact stiffness, damping and friction (defaults when absent).
     pub seabed: crate::case::SeabedSpec,
 }
 
@@ -168,67 +170,10 @@ pub fn build_lines(
             .find(|t| t.name == l.line_type)
             .expect("validated line type");
         let n = l.n_elements;
-        let damping = if t.damping < 0.0 {
-            -t.damping * (l.length / n as f64) * (t.ea * t.mass_per_length).sqrt()
-        } else {
-            t.damping
-        };
-        let strain = match t.strain {
-            crate::case::mooring::StrainName::Engineering => StrainMeasure::Engineering,
-            crate::case::mooring::StrainName::Green => StrainMeasure::Green,
-        };
-        let section = CableSection {
-            mass_per_length: t.mass_per_length,
-            diameter: t.diameter,
-            ea: t.ea,
-            ei: t.ei,
-            damping,
-            strain,
-        };
+        let section = cable_section(l, t);
         let (att_a, pa) = end_attachment(&l.end_a, bodies);
         let (att_b, pb) = end_attachment(&l.end_b, bodies);
-        let grounded = [(&l.end_a, "end_a", pa), (&l.end_b, "end_b", pb)];
-        match env.depth {
-            Some(h) => {
-                let tol = 1e-6 * h.max(1.0);
-                for (end, key, p) in grounded {
-                    if end.body == GROUND && p.z < -h - tol {
-                        return Err(err(case, format!("{sec} {key}.point = {:?} is below the seabed at z = {} m ([environment] water_depth = {h})", end.point, -h)));
-                    }
-                }
-                if l.end_a.body == GROUND && (pa.z + h).abs() > tol {
-                    return Err(err(
-                        case,
-                        format!(
-                            "{sec} end_a.point = {:?}: end A is the anchor and, with body = \"ground\", must lie on the seabed at z = {} m (it is {:.3} m above it); a line end fixed in the water column is end_b",
-                            l.end_a.point,
-                            -h,
-                            pa.z + h
-                        ),
-                    ));
-                }
-            }
-            None => {
-                if !env.infinite_on_purpose && (l.end_a.body == GROUND || l.end_b.body == GROUND) {
-                    return Err(err(
-                        case,
-                        format!("{sec}: the line is anchored but the water depth is infinite (the BEM file's): give [environment] water_depth (m) for the seabed, or water_depth = \"infinite\" for a line without one"),
-                    ));
-                }
-            }
-        }
-        let span = (pb - pa).norm();
-        if span > l.length * (1.0 + MAX_INITIAL_STRAIN) {
-            return Err(err(
-                case,
-                format!(
-                    "{sec} length = {} m is shorter than the {span:.3} m between its ends (strain {:.1} % needed, more than {} %): lengthen the line or move its ends",
-                    l.length,
-                    100.0 * (span / l.length - 1.0),
-                    100.0 * MAX_INITIAL_STRAIN
-                ),
-            ));
-        }
+        check_ends(case, &sec, l, (pa, pb), env)?;
         let w = (t.mass_per_length
             - env.rho * std::f64::consts::PI * t.diameter * t.diameter / 4.0)
             * env.gravity;
@@ -236,32 +181,7 @@ pub fn build_lines(
             .depth
             .is_some_and(|h| l.end_a.body == GROUND && (pa.z + h).abs() <= 1e-6 * h.max(1.0));
         let place = initial_shape(pa, pb, l.length, w, t.ea, on_seabed);
-        let mut cable = if l.clump_weights.is_empty() {
-            Cable::new(l.name.clone(), section, n, l.length, place)
-        } else {
-            let breaks: Vec<f64> = l.clump_weights.iter().map(|c| c.at).collect();
-            Cable::with_nodes(
-                l.name.clone(),
-                section,
-                &node_arcs(l.length, &breaks, n),
-                place,
-            )
-        };
-        // the clump nodes: node j of the mesh sits at each `at` (node_arcs puts one there)
-        let mut clump_volumes = Vec::new();
-        for cw in &l.clump_weights {
-            let node = cable
-                .arcs
-                .iter()
-                .position(|&s| s == cw.at)
-                .expect("a node at each clump");
-            if cw.mass > 0.0 {
-                cable.point_masses.push((node, cw.mass));
-            }
-            if cw.volume > 0.0 {
-                clump_volumes.push((node, cw.volume));
-            }
-        }
+        let (cable, clump_volumes) = clump_cable(l, section, n, place);
         let cable_index = out.cables.len();
         out.joints.push(Joint::between(
             format!("{}.end_a", l.name),
@@ -345,6 +265,135 @@ pub fn node_arcs(length: f64, breaks: &[f64], n: usize) -> Vec<f64> {
         arcs.push(ends[j + 1]);
     }
     arcs
+}
+
+/// The cable section of line `l` of type `t` (a negative damping is −ζ of the element's
+/// critical damping).
+fn cable_section(l: &LineSpec, t: &LineTypeSpec) -> CableSection {
+    let n = l.n_elements;
+    let damping = if t.damping < 0.0 {
+        -t.damping * (l.length / n as f64) * (t.ea * t.mass_per_length).sqrt()
+    } else {
+        t.damping
+    };
+    let strain = match t.strain {
+        crate::case::mooring::StrainName::Engineering => StrainMeasure::Engineering,
+        crate::case::mooring::StrainName::Green => StrainMeasure::Green,
+    };
+    let section = CableSection {
+        mass_per_length: t.mass_per_length,
+        diameter: t.diameter,
+        ea: t.ea,
+        ei: t.ei,
+        damping,
+        strain,
+    };
+    section
+}
+
+/// The ends `pa`, `pb` of line `l` against the seabed (an anchor on it, no end below it, a
+/// finite depth for an anchored line) and its length (no more than the largest initial strain).
+fn check_ends(
+    case: &LoadedCase,
+    sec: &str,
+    l: &LineSpec,
+    (pa, pb): (Vector3<f64>, Vector3<f64>),
+    env: &LineEnvironment,
+) -> Result<(), String> {
+    let grounded = [(&l.end_a, "end_a", pa), (&l.end_b, "end_b", pb)];
+    match env.depth {
+        Some(h) => {
+            let tol = 1e-6 * h.max(1.0);
+            for (end, key, p) in grounded {
+                if end.body == GROUND && p.z < -h - tol {
+                    return Err(err(
+                        case,
+                        format!(
+                            "{sec} {key}.point = {:?} is below the \
+                     seabed at z = {} m ([environment] water_depth = {h})",
+                            end.point, -h
+                        ),
+                    ));
+                }
+            }
+            if l.end_a.body == GROUND && (pa.z + h).abs() > tol {
+                return Err(err(
+                    case,
+                    format!(
+                        "{sec} end_a.point = {:?}: end A is the anchor and, with body = \
+                         \"ground\", must lie on the seabed at z = {} m (it is {:.3} m above \
+                          it); a line end fixed in the water column is end_b",
+                        l.end_a.point,
+                        -h,
+                        pa.z + h
+                    ),
+                ));
+            }
+        }
+        None => {
+            if !env.infinite_on_purpose && (l.end_a.body == GROUND || l.end_b.body == GROUND) {
+                return Err(err(
+                    case,
+                    format!(
+                        "{sec}: the line is anchored but the water depth is infinite (the \
+                     BEM file's): give [environment] water_depth (m) for the seabed, or \
+                      water_depth = \"infinite\" for a line without one"
+                    ),
+                ));
+            }
+        }
+    }
+    let span = (pb - pa).norm();
+    if span > l.length * (1.0 + MAX_INITIAL_STRAIN) {
+        return Err(err(
+            case,
+            format!(
+                "{sec} length = {} m is shorter than the {span:.3} m between its ends (strain \
+                 {:.1} % needed, more than {} %): lengthen the line or move its ends",
+                l.length,
+                100.0 * (span / l.length - 1.0),
+                100.0 * MAX_INITIAL_STRAIN
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The cable of line `l` on the initial shape `place`, with a node at each clump weight (their
+/// masses on the nodes), and the clumps' (node, volume).
+fn clump_cable(
+    l: &LineSpec,
+    section: CableSection,
+    n: usize,
+    place: Box<dyn Fn(f64) -> ([f64; 3], [f64; 3])>,
+) -> (Cable, Vec<(usize, f64)>) {
+    let mut cable = if l.clump_weights.is_empty() {
+        Cable::new(l.name.clone(), section, n, l.length, place)
+    } else {
+        let breaks: Vec<f64> = l.clump_weights.iter().map(|c| c.at).collect();
+        Cable::with_nodes(
+            l.name.clone(),
+            section,
+            &node_arcs(l.length, &breaks, n),
+            place,
+        )
+    };
+    // the clump nodes: node j of the mesh sits at each `at` (node_arcs puts one there)
+    let mut clump_volumes = Vec::new();
+    for cw in &l.clump_weights {
+        let node = cable
+            .arcs
+            .iter()
+            .position(|&s| s == cw.at)
+            .expect("a node at each clump");
+        if cw.mass > 0.0 {
+            cable.point_masses.push((node, cw.mass));
+        }
+        if cw.volume > 0.0 {
+            clump_volumes.push((node, cw.volume));
+        }
+    }
+    (cable, clump_volumes)
 }
 
 #[cfg(test)]

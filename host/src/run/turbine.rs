@@ -39,12 +39,15 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The torsional stiffness (N·m/rad) of the spring that holds the shaft at its azimuth in a
-/// static solve ([`TurbineLoad::evaluate`]): a blade's sag torque of 10⁵ N·m turns it 10⁻⁴ rad.
+/// static solve ([`TurbineLoad::evaluate`]): a blade's sag torque of 10⁵ N·m turns it 10⁻⁴
+/// rad.
 const STATIC_SHAFT_STIFFNESS: f64 = 1e9;
 
 /// Rigid or flexible blades' aerodynamics.
 enum Aero {
+    /// Rigid blades: one aerodynamic model turning with the rotor body.
     Rigid(RigidRotorAero),
+    /// Flexible blades: the aerodynamics on the blades' beam nodes.
     Flexible(FlexibleRotorAero),
 }
 
@@ -384,7 +387,9 @@ impl Load for TurbineLoad {
     fn commit(&mut self, view: &View, t: f64, h: f64) -> Result<(), SolverError> {
         let mut m = self.measurements(view.bodies, t, h);
         if let Some(b) = self.nacelle.map(|i| &view.bodies[i]) {
-            // a_k ≈ (v_k − v_{k−1}) / (t_k − t_{k−1}) in the nacelle's axes: what an IMU on it reads
+            // a_k ≈ (v_k − v_{k−1}) / (t_k − t_{k−1}) in the nacelle's axes: what an
+            // IMU on it
+            // reads
             // (its CG; gravity left out), one step behind the state
             let (w, v) = (
                 b.pose.q.inverse() * b.twist.w,
@@ -470,11 +475,13 @@ impl Load for TurbineLoad {
 
 /// What [`build_turbine`] adds to the system.
 pub struct Turbine {
+    /// The rotor's aerodynamic, generator and controller load (after the PTOs).
     pub load: TurbineLoad,
     /// The low-speed shaft (after the case's joints).
     pub shaft: Joint,
     /// Flexible blades (after the case's beams) and their pitch bearings (with the beams' welds).
     pub blades: Vec<Beam>,
+    /// One pitch bearing per flexible blade, welding it to the hub.
     pub pitch_bearings: Vec<Joint>,
     /// The rotor body's index.
     pub hub: usize,
