@@ -14,9 +14,9 @@
 //! - `[[lines]]`: a unique name (also among bodies, joints and PTOs: it prefixes columns), a
 //!   `type` among the line types, length finite > 0, n_elements ≥ 1, each end's `body` "ground"
 //!   or a body name and its `point` finite; `clump_weights` in increasing `at` strictly inside
-//!   the line, mass and volume finite ≥ 0, n_elements at least one per stretch. Checks that need
-//! the water depth (an anchor on the
-//!   seabed, no end below it, a line long enough for its ends) are made when the case is built.
+//!   the line, mass and volume finite ≥ 0, n_elements at least one per stretch. Checks that
+//!   need the water depth (an anchor on the seabed, no end below it, a line long enough for its
+//!   ends) are made when the case is built.
 
 use super::{non_negative, positive};
 use serde::Deserialize;
