@@ -142,6 +142,9 @@ fn viscous_options(
     (quadratic, members)
 }
 
+/// The coefficients of `[hydro] bem` and the hydrodynamic coupling ([`build_hydro`]).
+type HydroParts = (Option<BemData>, Option<Box<dyn HydroCoupling>>);
+
 /// The coefficients of `[hydro] bem` (adapted, [`adapt_coefficients`]; without the arrays when
 /// the direct coupling holds them) and the hydrodynamic coupling; both `None` without
 /// `[hydro]`. `out_dir` receives a packaged FMU for `coupling = "fmu"` when the case names none.
@@ -149,7 +152,7 @@ pub(super) fn build_hydro(
     case: &LoadedCase,
     out_dir: &Path,
     warnings: &mut Vec<String>,
-) -> Result<(Option<BemData>, Option<Box<dyn HydroCoupling>>), String> {
+) -> Result<HydroParts, String> {
     let c = &case.case;
     let Some(h) = &c.hydro else {
         return Ok((None, None));

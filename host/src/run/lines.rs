@@ -34,6 +34,9 @@ pub struct LineEnvironment {
     pub seabed: crate::case::SeabedSpec,
 }
 
+/// A line's initial shape: arc length → (node position, unit tangent).
+type Placer = Box<dyn Fn(f64) -> ([f64; 3], [f64; 3])>;
+
 /// What re-placing a line needs ([`reshape_lines`]): its submerged weight per length and
 /// whether its anchor rests on the seabed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,7 +124,7 @@ fn initial_shape(
     w: f64,
     ea: f64,
     on_seabed: bool,
-) -> Box<dyn Fn(f64) -> ([f64; 3], [f64; 3])> {
+) -> Placer {
     let d = pb - pa;
     let horizontal = Vector3::new(d.x, d.y, 0.0);
     let x = horizontal.norm();
@@ -280,15 +283,14 @@ fn cable_section(l: &LineSpec, t: &LineTypeSpec) -> CableSection {
         crate::case::mooring::StrainName::Engineering => StrainMeasure::Engineering,
         crate::case::mooring::StrainName::Green => StrainMeasure::Green,
     };
-    let section = CableSection {
+    CableSection {
         mass_per_length: t.mass_per_length,
         diameter: t.diameter,
         ea: t.ea,
         ei: t.ei,
         damping,
         strain,
-    };
-    section
+    }
 }
 
 /// The ends `pa`, `pb` of line `l` against the seabed (an anchor on it, no end below it, a
@@ -365,7 +367,7 @@ fn clump_cable(
     l: &LineSpec,
     section: CableSection,
     n: usize,
-    place: Box<dyn Fn(f64) -> ([f64; 3], [f64; 3])>,
+    place: Placer,
 ) -> (Cable, Vec<(usize, f64)>) {
     let mut cable = if l.clump_weights.is_empty() {
         Cable::new(l.name.clone(), section, n, l.length, place)

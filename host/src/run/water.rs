@@ -9,6 +9,9 @@ use hydrofmu::bem::BemData;
 use hydrofmu::waves::{Ramp, WaveField, WaveSpec};
 use std::sync::Arc;
 
+/// The water, its depth (m) and density (kg/m³) ([`build_water`]).
+type WaterParts = (Option<Arc<Water>>, Option<f64>, f64);
+
 /// The water of the lines and of beams in it (`None` when neither is in the water), its depth
 /// (m, `None` = infinite; `[environment] water_depth`, else the BEM file's) and density
 /// (kg/m³; `[environment] rho`, else the BEM file's, else 1025).
@@ -17,7 +20,7 @@ pub(super) fn build_water(
     env: &Environment,
     bem: Option<&BemData>,
     gravity: f64,
-) -> Result<(Option<Arc<Water>>, Option<f64>, f64), String> {
+) -> Result<WaterParts, String> {
     let c = &case.case;
     // the water of the lines and of beams in it (its waves those of the hydrodynamics)
     let in_water = !c.lines.is_empty()
