@@ -26,7 +26,8 @@ pub const TRIM_THRESHOLD: usize = 128 << 20;
 /// Applies the settings above; call first in `main`. A no-op other than on glibc.
 pub fn apply() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    // SAFETY: mallopt only sets allocator parameters; called before any other thread exists.
+    // SAFETY: mallopt takes two integers and only sets allocator parameters (no pointers, no
+    // memory touched); `apply` is called first in `main`, before any other thread exists.
     unsafe {
         libc::mallopt(libc::M_MMAP_THRESHOLD, MMAP_THRESHOLD as libc::c_int);
         libc::mallopt(libc::M_TRIM_THRESHOLD, TRIM_THRESHOLD as libc::c_int);

@@ -302,7 +302,9 @@ fn padded_range(vals: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
 /// Tick positions inside [lo, hi] on a 1-2-5 × 10^k step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ticks {
+    /// The tick spacing (1, 2 or 5 × 10^k, in the axis' units), > 0.
     pub step: f64,
+    /// The tick positions, increasing multiples of `step` inside [lo, hi].
     pub values: Vec<f64>,
 }
 
@@ -722,7 +724,7 @@ mod tests {
                 } else if k == 4 {
                     -1.0
                 } else {
-                    10f64.powi(-(k as i32))
+                    10f64.powi(-k)
                 }
             })
             .collect();

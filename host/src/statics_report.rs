@@ -21,8 +21,9 @@ pub const STIFFNESS_STEP: f64 = 0.01;
 pub struct LineEnds {
     /// Line name.
     pub name: String,
-    /// Tension at end A (the anchor) and end B (the fairlead) (N).
+    /// Tension at end A (the anchor) (N).
     pub tension_a: f64,
+    /// Tension at end B (the fairlead) (N).
     pub tension_b: f64,
     /// The line's force on its end-B attachment (N, world x, y, z): its pull on the fairlead.
     pub fairlead_force: [f64; 3],
@@ -58,14 +59,17 @@ fn line_force_on(sys: &System, b: usize) -> [f64; 6] {
     f
 }
 
+/// One beam's node positions and rotations, as saved by [`Snapshot`].
+type BeamNodes = (
+    Vec<nalgebra::Vector3<f64>>,
+    Vec<nalgebra::UnitQuaternion<f64>>,
+);
+
 /// Saves and restores the owners' static state around a perturbation.
 struct Snapshot {
     poses: Vec<crate::mbd::Pose>,
     cables: Vec<Vec<f64>>,
-    beams: Vec<(
-        Vec<nalgebra::Vector3<f64>>,
-        Vec<nalgebra::UnitQuaternion<f64>>,
-    )>,
+    beams: Vec<BeamNodes>,
 }
 
 impl Snapshot {

@@ -4,12 +4,15 @@ use super::{HydroCoupling, HydroOut};
 use hydrofmu::model::{HydroForces, HydroModel};
 use ndarray::Array2;
 
+/// The hydrodynamics of a [`HydroModel`] evaluated in-process (`coupling = "direct"`), with a
+/// reusable force buffer.
 pub struct DirectHydro {
     model: HydroModel,
     buf: HydroForces,
 }
 
 impl DirectHydro {
+    /// Wraps `model` (its history starts as the model's).
     pub fn new(model: HydroModel) -> Self {
         let n = model.n_dof();
         DirectHydro {
@@ -17,6 +20,7 @@ impl DirectHydro {
             buf: HydroForces::zeros(n),
         }
     }
+    /// The wrapped model (e.g. for its wave elevation and BEM data).
     pub fn model(&self) -> &HydroModel {
         &self.model
     }

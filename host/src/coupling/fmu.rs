@@ -35,6 +35,9 @@ impl FmuViscous {
     }
 }
 
+/// The hydrodynamics of a packaged `.fmu` (`coupling = "fmu"`): an FMI 2.0 co-simulation
+/// instance with the case's waves and viscous loads as parameters (module docs), the added mass
+/// and the hydrostatic stiffness (by unit differences) found once after initialization.
 pub struct FmuHydro {
     // `inst` must drop before `_import` (which owns the unpacked folder): field order matters.
     inst: InstanceCS,

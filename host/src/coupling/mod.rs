@@ -11,12 +11,20 @@ pub mod load;
 
 use ndarray::Array2;
 
-/// Hydro force components for all BEM bodies, 6N each (global dof order of the BEM file).
+/// Hydro force components for all BEM bodies, 6N each (global dof order of the BEM file):
+/// per body (F_x, F_y, F_z, M_x, M_y, M_z) in N and N·m, world frame, about the body's
+/// reference point, positive in the direction of the dof.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct HydroOut {
+    /// The sum hydrostatic + radiation + excitation (+ viscous) the bodies receive.
     pub total: Vec<f64>,
+    /// Hydrostatic restoring force and moment (buoyancy against weight, linear or nonlinear as
+    /// the model is set up).
     pub hydrostatic: Vec<f64>,
+    /// Radiation force: the memory convolution of the impulse response (or its state-space
+    /// form), without the A∞ term (which is in the mass matrix).
     pub radiation: Vec<f64>,
+    /// Wave excitation force (Froude–Krylov + diffraction).
     pub excitation: Vec<f64>,
     /// Quadratic drag and Morison members (zero without them, and through the FMU).
     pub viscous: Vec<f64>,
@@ -25,6 +33,7 @@ pub struct HydroOut {
 }
 
 impl HydroOut {
+    /// All components zero, each of length `n` (= 6N) and elevation 0.
     pub fn zeros(n: usize) -> Self {
         HydroOut {
             total: vec![0.0; n],

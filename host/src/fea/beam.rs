@@ -1,7 +1,7 @@
 //! A beam (a tower, a blade): a mesh of corotational beam elements
 //! ([`super::corotational_beam`]) that owns its nodes. Node i has 6 dof, its position xᵢ and
 //! its rotation Rᵢ from the reference configuration (R³ × SO(3): the increment is x ← xₙ + δx,
-//! R ← exp([δφ]×) Rₙ with δφ a world spin, as for a rigid body), numbered node after node from
+//! R ← exp(\[δφ\]×) Rₙ with δφ a world spin, as for a rigid body), numbered node after node from
 //! the first (the base): element k couples the 12 consecutive dof 6k … 6k + 11, so the beam's
 //! matrix is banded (half-bandwidth 11).
 //!
@@ -67,7 +67,7 @@ impl Beam {
     }
 
     /// A beam through the nodes `points` (a curved beam: element k a straight element from
-    /// points[k] to points[k + 1]), each element's local y axis the part of `up` normal to it,
+    /// points\[k\] to points\[k + 1\]), each element's local y axis the part of `up` normal to it,
     /// its section `section(s)` at its mid-point (s ∈ [0, 1] the fraction of the node count),
     /// at rest and unstrained.
     pub fn through(
@@ -220,7 +220,7 @@ impl DofOwner for Beam {
         self.rot_n.copy_from_slice(&self.rot);
     }
 
-    /// x = xₙ + δx, R = exp([δφ]×) Rₙ per node; v = v.
+    /// x = xₙ + δx, R = exp(\[δφ\]×) Rₙ per node; v = v.
     fn set_trial(&mut self, dq: &[f64], v: &[f64]) {
         for i in 0..self.x.len() {
             let d = &dq[6 * i..6 * i + 6];

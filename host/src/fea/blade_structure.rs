@@ -21,19 +21,29 @@ use std::path::Path;
 /// One station (module docs); angles in radians.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StructureStation {
+    /// Span from the root along the pitch axis (m), column `span_m`.
     pub span: f64,
+    /// ρA (kg/m), column `mass_per_length`.
     pub mass_per_length: f64,
+    /// EA (N), column `EA`.
     pub ea: f64,
+    /// Principal bending stiffness against flapwise deflection (N·m²), column `EI_flap`.
     pub ei_flap: f64,
+    /// Principal bending stiffness against edgewise deflection (N·m²), column `EI_edge`.
     pub ei_edge: f64,
+    /// Torsional stiffness GJ (N·m²), column `GJ`.
     pub gj: f64,
+    /// ρI_p (kg·m), column `torsional_inertia`.
     pub torsional_inertia: f64,
+    /// Structural twist θ_s of the principal axes (rad, toward feather; the file gives degrees
+    /// in `structural_twist_deg`).
     pub twist: f64,
 }
 
 /// A blade's structure (module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BladeStructure {
+    /// The stations, by strictly increasing span from 0 (the file's rows in order).
     pub stations: Vec<StructureStation>,
 }
 

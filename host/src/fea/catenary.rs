@@ -32,9 +32,11 @@ pub struct Catenary {
     pub v: f64,
     /// Unstretched length resting on the seabed L_B (m); 0 when suspended.
     pub grounded: f64,
-    /// Unstretched length L (m), submerged weight w (N/m), EA (N).
+    /// Unstretched length L (m).
     pub length: f64,
+    /// Submerged weight per unstretched length w (N/m), > 0.
     pub weight: f64,
+    /// Axial stiffness EA (N), > 0.
     pub ea: f64,
 }
 
@@ -68,8 +70,11 @@ impl Catenary {
         ea: f64,
         seabed: bool,
     ) -> Result<Catenary, String> {
-        if !(x > 0.0 && length > 0.0 && w > 0.0 && ea > 0.0) || !z.is_finite() {
-            return Err(format!("catenary: needs a horizontal span > 0 (got {x}), a length > 0 ({length}), a submerged weight > 0 ({w} N/m) and EA > 0 ({ea} N)"));
+        if !(x > 0.0 && length > 0.0 && w > 0.0 && ea > 0.0 && z.is_finite()) {
+            return Err(format!(
+                "catenary: needs a horizontal span > 0 (got {x}), a length > 0 ({length}), a \
+                 submerged weight > 0 ({w} N/m) and EA > 0 ({ea} N)"
+            ));
         }
         let chord = (x * x + z * z).sqrt();
         // Peyrot & Goulois starting values

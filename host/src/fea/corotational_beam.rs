@@ -1,6 +1,6 @@
 //! The corotational 3-D Euler–Bernoulli beam element (Crisfield 1990; Battini & Pacoste 2002):
 //! two nodes, each with a position xᵢ and a rotation Rᵢ (6 dof: δx and a world spin δφ, R ←
-//! exp([δφ]×) R), for towers and blades. The large motion is carried by an element frame that
+//! exp(\[δφ\]×) R), for towers and blades. The large motion is carried by an element frame that
 //! follows the nodes; in it the element is the small-strain linear beam.
 //!
 //! ```text
@@ -53,8 +53,11 @@ pub struct BeamSection {
     pub torsional_inertia: f64,
     /// Axial stiffness EA (N).
     pub ea: f64,
-    /// Bending stiffness about the element's local y and z axes EI_y, EI_z (N·m²).
+    /// Bending stiffness about the element's local y axis EI_y (N·m²), resisting deflection
+    /// along z.
     pub eiy: f64,
+    /// Bending stiffness about the element's local z axis EI_z (N·m²), resisting deflection
+    /// along y.
     pub eiz: f64,
     /// Torsional stiffness GJ (N·m²).
     pub gj: f64,
@@ -76,8 +79,12 @@ pub struct BeamSection {
 /// section.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BeamElement {
+    /// Reference length ℓ₀ (m), > 0.
     pub l0: f64,
+    /// Reference frame E₀ (columns e₁ along the axis from node 1 to node 2, e₂, e₃; world
+    /// axes).
     pub e0: Matrix3<f64>,
+    /// Section properties.
     pub section: BeamSection,
 }
 
@@ -87,7 +94,9 @@ pub type D = Dual<12>;
 /// The node states of one element: positions and material frames Tᵢ = Rᵢ E₀.
 #[derive(Clone, Copy, Debug)]
 pub struct ElementState {
+    /// Positions of node 1 and node 2 (m, world frame).
     pub x: [Vector3<f64>; 2],
+    /// Material frames Tᵢ = Rᵢ E₀ of node 1 and node 2 (columns in world axes).
     pub t: [Matrix3<f64>; 2],
 }
 
@@ -99,7 +108,7 @@ fn dvec(v: &Vector3<f64>, first: usize) -> V3<12> {
     ]
 }
 
-/// T + [δφ]× T with δφ the dual directions `first`..`first`+3 (the first-order rotation).
+/// T + \[δφ\]× T with δφ the dual directions `first`..`first`+3 (the first-order rotation).
 fn dframe(t: &Matrix3<f64>, first: usize) -> [[D; 3]; 3] {
     let mut out = [[D::constant(0.0); 3]; 3];
     for r in 0..3 {

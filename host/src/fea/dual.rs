@@ -137,11 +137,14 @@ impl<const N: usize> Add<f64> for Dual<N> {
 /// A 3-vector of duals.
 pub type V3<const N: usize> = [Dual<N>; 3];
 
+/// The dot product a·b of two dual 3-vectors (value and derivatives by the product rule).
 #[inline]
 pub fn dot<const N: usize>(a: &V3<N>, b: &V3<N>) -> Dual<N> {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// The cross product a × b of two dual 3-vectors (right-handed; derivatives by the product
+/// rule).
 #[inline]
 pub fn cross<const N: usize>(a: &V3<N>, b: &V3<N>) -> V3<N> {
     [

@@ -47,9 +47,11 @@ pub struct MorisonPoint {
 pub struct MorisonForce {
     /// Drag and fluid-inertia force per unit length (N/m).
     pub force: [f64; 3],
-    /// Unit tangent, normal relative velocity u_n and |u_t|.
+    /// Unit tangent t (world frame).
     pub tangent: [f64; 3],
+    /// Normal relative velocity u_n = P_n (u_w − ṙ) (m/s, world frame).
     pub normal_velocity: [f64; 3],
+    /// |u_t|, the tangential relative speed (m/s, ≥ 0).
     pub axial_speed: f64,
 }
 

@@ -9,12 +9,15 @@ use std::cell::Cell;
 /// Pose: CG position (world, m) and orientation relative to the equilibrium orientation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
+    /// CG position (m, world frame: z up, origin at the still-water level).
     pub r: Vector3<f64>,
+    /// Orientation: the rotation from the equilibrium orientation (body axes = world axes there)
+    /// to the current one, as a unit quaternion.
     pub q: UnitQuaternion<f64>,
 }
 
 impl Pose {
-    /// The pose after the world-frame increment (Δr, Δθ): r + Δr, exp([Δθ]×) R.
+    /// The pose after the world-frame increment (Δr, Δθ): r + Δr, exp(\[Δθ\]×) R.
     pub fn incremented(&self, d: &[f64]) -> Pose {
         Pose {
             r: self.r + Vector3::new(d[0], d[1], d[2]),
@@ -38,17 +41,22 @@ impl Pose {
 /// Twist: linear velocity of the CG and angular velocity, both in the world frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Twist {
+    /// Linear velocity of the CG (m/s, world frame).
     pub v: Vector3<f64>,
+    /// Angular velocity ω (rad/s, world frame).
     pub w: Vector3<f64>,
 }
 
 impl Twist {
+    /// The twist from (v_x, v_y, v_z, ω_x, ω_y, ω_z) in the first six entries of `x` (m/s,
+    /// rad/s, world frame); panics if `x` is shorter than 6.
     pub fn from_slice(x: &[f64]) -> Twist {
         Twist {
             v: Vector3::new(x[0], x[1], x[2]),
             w: Vector3::new(x[3], x[4], x[5]),
         }
     }
+    /// (v_x, v_y, v_z, ω_x, ω_y, ω_z) (m/s, rad/s, world frame), the order of a body's dof.
     pub fn to_array(&self) -> [f64; 6] {
         [self.v.x, self.v.y, self.v.z, self.w.x, self.w.y, self.w.z]
     }
@@ -107,13 +115,17 @@ impl Prescribed {
 /// A rigid body of the system.
 #[derive(Clone, Debug)]
 pub struct RigidBody {
+    /// Body name from the case file (`[[body]]` `name`), used in output column names.
     pub name: String,
+    /// Mass (kg), > 0.
     pub mass: f64,
     /// Inertia about the CG in body axes (= world axes at the equilibrium orientation).
     pub inertia_body: Matrix3<f64>,
     /// Equilibrium pose (CG, identity orientation).
     pub equilibrium: Vector3<f64>,
+    /// Current pose (the state being integrated).
     pub pose: Pose,
+    /// Current velocities (m/s, rad/s, world frame).
     pub twist: Twist,
     /// Welded to the ground: owns no dof.
     pub fixed: bool,

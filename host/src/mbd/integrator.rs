@@ -16,9 +16,13 @@
 /// Integrator coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GeneralizedAlpha {
+    /// α_m = (2ρ∞ − 1)/(ρ∞ + 1), the weight of ā_n in the acceleration average; in [−1, ½].
     pub alpha_m: f64,
+    /// α_f = ρ∞/(ρ∞ + 1), the weight of a_n in the force average; in [0, ½].
     pub alpha_f: f64,
+    /// γ = ½ + α_f − α_m, the velocity-update weight (Newmark γ).
     pub gamma: f64,
+    /// β = ¼(γ + ½)², the position-update weight (Newmark β).
     pub beta: f64,
 }
 

@@ -24,12 +24,20 @@ use super::owner::View;
 use super::rotation::complete_frame;
 use nalgebra::{UnitQuaternion, Vector3};
 
+/// The kind of a joint (case file `[[joints]]` `type`); the rows of each are in the module docs'
+/// table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointType {
+    /// `"fixed"`: no relative motion (6 rows).
     Fixed,
+    /// `"revolute"`: rotation about the axis only (5 rows).
     Revolute,
+    /// `"prismatic"`: translation along the axis only (5 rows).
     Prismatic,
+    /// `"spherical"`: the two points coincide, rotation free (3 rows).
     Spherical,
+    /// `"planar"`: the point of side b stays in the plane of normal n through side a, rotation
+    /// only about n (3 rows).
     Planar,
 }
 
@@ -140,9 +148,14 @@ impl Attachment {
 /// A joint between `a` (body 1) and `b` (body 2).
 #[derive(Clone, Debug)]
 pub struct Joint {
+    /// Joint name (case file `[[joints]] name`, default `joint<k>`, or generated for a turbine's
+    /// shaft), used in messages and the reaction output columns.
     pub name: String,
+    /// The joint type (which constraint rows).
     pub kind: JointType,
+    /// Side a (body 1): the frame's reference side.
     pub a: Attachment,
+    /// Side b (body 2).
     pub b: Attachment,
     /// Frame (axis, b, c) at equilibrium.
     pub frame: [Vector3<f64>; 3],
@@ -171,8 +184,11 @@ impl Drive {
 /// A constraint row: value and Jacobians with respect to (δr, δθ) of side a and side b.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Row {
+    /// Φ: the constraint violation (m for point rows, dimensionless for direction rows).
     pub value: f64,
+    /// ∂Φ/∂(δr, δθ) of side a (world frame).
     pub ja: [f64; 6],
+    /// ∂Φ/∂(δr, δθ) of side b (world frame).
     pub jb: [f64; 6],
 }
 
@@ -266,6 +282,7 @@ impl Joint {
         }
     }
 
+    /// Number of constraint equations ([`JointType::rows`]).
     pub fn rows(&self) -> usize {
         self.kind.rows()
     }

@@ -372,7 +372,8 @@ pub(crate) fn factor_dense(a: &mut [f64], piv: &mut [usize], n: usize, scale: f6
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
+            // SAFETY: `factor_dense_avx2`'s only precondition is AVX2 support (its body is
+            // safe, bounds-checked code), and the CPU has it (checked just above).
             return unsafe { factor_dense_avx2(a, piv, n, scale) };
         }
     }
@@ -430,7 +431,8 @@ pub(crate) fn substitute(a: &[f64], y: &mut [f64], n: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
+            // SAFETY: `substitute_avx2`'s only precondition is AVX2 support (its body is
+            // safe, bounds-checked code), and the CPU has it (checked just above).
             return unsafe { substitute_avx2(a, y, n) };
         }
     }
@@ -563,7 +565,7 @@ mod tests {
         let mut xb: Vec<f64> = b0
             .iter()
             .copied()
-            .chain(std::iter::repeat(0.0).take(big))
+            .chain(std::iter::repeat_n(0.0, big))
             .collect();
         sparse.solve(&mut xb).unwrap();
         let scale = xb.iter().fold(0.0f64, |m, x| m.max(x.abs()));

@@ -118,7 +118,7 @@ impl DofOwner for RigidBody {
         self.pose_n = self.pose;
     }
 
-    /// q = (r_n + Δr, exp([Δθ]×) R_n), v = (v, ω).
+    /// q = (r_n + Δr, exp(\[Δθ\]×) R_n), v = (v, ω).
     fn set_trial(&mut self, dq: &[f64], v: &[f64]) {
         self.pose = self.pose_n.incremented(dq);
         self.twist = Twist::from_slice(v);

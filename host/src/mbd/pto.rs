@@ -16,24 +16,42 @@ use super::load::Load;
 use super::owner::{Krm, Pattern, Sink, View};
 use nalgebra::{UnitQuaternion, Vector3};
 
+/// The force law of a PTO (case file `[[ptos]]`: `type = "linear"`/`"rotational"` → `Linear`,
+/// `type = "table"` → `Table`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum PtoLaw {
     /// F = −k x − c ẋ.
-    Linear { stiffness: f64, damping: f64 },
+    Linear {
+        /// k (N/m; N·m/rad for a rotational PTO), key `stiffness`, default 0.
+        stiffness: f64,
+        /// c (N·s/m; N·m·s/rad for a rotational PTO), key `damping`, default 0.
+        damping: f64,
+    },
     /// F = F_x(x) + F_v(ẋ) by linear interpolation in the tables (held at the ends).
     Table {
+        /// F_x: rows [x (m), F (N)] with increasing x, key `force_table`; empty = 0.
         force: Vec<[f64; 2]>,
+        /// F_v: rows [ẋ (m/s), F (N)] with increasing ẋ, key `velocity_table`; empty = 0.
         velocity: Vec<[f64; 2]>,
     },
 }
 
+/// A power take-off (or spring/damper) between two bodies or a body and the ground, built from
+/// a case file's `[[ptos]]` entry (module docs for the kinematics and sign conventions).
 #[derive(Clone, Debug)]
 pub struct Pto {
+    /// Name (`name`, default `pto<k>`); output columns `<name>.power`, `.force`, `.stroke`,
+    /// `.rate`.
     pub name: String,
+    /// True for a rotational PTO (angle θ about the axis, moment M) instead of a translational
+    /// one (stroke x along the axis, force F).
     pub rotational: bool,
+    /// The force law.
     pub law: PtoLaw,
-    /// (body index or None = ground, point offset from the CG (or absolute for ground)).
+    /// Side 1: (body index or None = ground, point offset from the CG (or absolute for ground)).
+    /// Points in m, world axes at equilibrium.
     pub a: (Option<usize>, Vector3<f64>),
+    /// Side 2, as `a`: the force +F e acts here.
     pub b: (Option<usize>, Vector3<f64>),
     /// Axis at equilibrium (unit), attached to body 1.
     pub axis: Vector3<f64>,
@@ -44,11 +62,17 @@ pub struct Pto {
 /// Kinematics and force of one PTO at one state.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PtoState {
+    /// Stroke x = (p2 − p1)·e − x0 (m), or angle θ (rad) for a rotational PTO.
     pub x: f64,
+    /// Rate ẋ (m/s), or ω (rad/s).
     pub xdot: f64,
+    /// Force F on body 2 along e (N), or moment M about e (N·m); −F on body 1.
     pub force: f64,
+    /// Absorbed power P = −F ẋ (W); ≥ 0 for a pure damper.
     pub power: f64,
+    /// Row j_1 of side a: ẋ contribution with respect to (v, ω) of body 1 (world frame).
     pub ja: [f64; 6],
+    /// Row j_2 of side b, as `ja` for body 2; ẋ = j2·V2 − j1·V1.
     pub jb: [f64; 6],
 }
 

@@ -40,8 +40,9 @@ pub const ROTATION_TOLERANCE: f64 = 1e-12;
 
 /// Null-space basis, the projected system and its scratch.
 pub struct Reduced {
-    /// Unknowns n (6 per free body) and constraint rows m.
+    /// Unknowns n (6 per free body).
     pub n: usize,
+    /// Constraint rows m.
     pub m: usize,
     /// Joint coordinates k = n − m.
     pub k: usize,

@@ -3,12 +3,12 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-/// Skew matrix [w]× with [w]× x = w × x.
+/// Skew matrix \[w\]× with \[w\]× x = w × x.
 pub fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
 }
 
-/// R ← exp([Δθ]×) R: a world-frame rotation increment Δθ (rad) applied on the manifold. A zero
+/// R ← exp(\[Δθ\]×) R: a world-frame rotation increment Δθ (rad) applied on the manifold. A zero
 /// increment returns R itself (exp(0) = I exactly, so the product would too).
 pub fn rotate_world(q: &UnitQuaternion<f64>, dtheta: &Vector3<f64>) -> UnitQuaternion<f64> {
     if dtheta.x == 0.0 && dtheta.y == 0.0 && dtheta.z == 0.0 {

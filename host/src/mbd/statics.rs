@@ -177,7 +177,7 @@ impl System {
             // has nothing left to constrain: its rows are held too
             for (j, (a, b, first)) in self.joints.iter().zip(&self.joint_dofs) {
                 let side_held = |s: &super::SideDofs| {
-                    [s.trans, s.rot].iter().all(|o| o.map_or(true, |o| held[o]))
+                    [s.trans, s.rot].iter().all(|o| o.is_none_or(|o| held[o]))
                 };
                 if side_held(a) && side_held(b) {
                     held[n + first..n + first + j.rows()]

@@ -29,7 +29,9 @@ pub use statics::{StaticOptions, StaticReport};
 /// Newton statistics of one step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StepReport {
+    /// Newton iterations taken (≥ 1 when the step converged).
     pub iterations: usize,
+    /// Largest constraint violation |Φ| at the end of the step (m or rad, as the rows).
     pub constraint_error: f64,
 }
 
@@ -51,8 +53,9 @@ pub struct Profile {
     pub factor: std::time::Duration,
     /// Solves with kept factors (modified Newton).
     pub reuse: std::time::Duration,
-    /// Newton iterations and fresh factorizations of the full solve.
+    /// Newton iterations of the full solve.
     pub iterations: usize,
+    /// Fresh numeric factorizations of the full solve.
     pub factorizations: usize,
     /// Steps taken again with fresh factors at every iterate after modified Newton failed.
     pub retries: usize,
@@ -63,12 +66,15 @@ pub struct Profile {
 /// The dense linearization of [`System::linearization`].
 #[derive(Clone, Debug)]
 pub struct Linearization {
-    /// Number of dof and of constraint rows.
+    /// Number of dof.
     pub n: usize,
+    /// Number of constraint rows.
     pub m: usize,
-    /// K = −∂Q/∂q, R = −∂Q/∂v, M (n × n, row-major).
+    /// K = −∂Q/∂q (n × n, row-major; N/m, N/rad, N·m/rad as the dof).
     pub k: Vec<f64>,
+    /// R = −∂Q/∂v (n × n, row-major; damping units as the dof).
     pub r: Vec<f64>,
+    /// M, the mass matrix (n × n, row-major; kg, kg·m, kg·m²).
     pub mass: Vec<f64>,
     /// Φ_q (m × n, row-major).
     pub jacobian: Vec<f64>,
@@ -90,19 +96,26 @@ impl Sink for DenseSink {
 
 /// Bodies, joints and loads, with the integrator state.
 pub struct System {
+    /// The rigid bodies, owners of the first dof (6 per free body, in this order).
     pub bodies: Vec<RigidBody>,
     /// The cables (mooring lines), owners of their nodes' dof after the bodies'.
     pub cables: Vec<Cable>,
     /// The beams (towers, blades), owners of their nodes' dof after the cables'.
     pub beams: Vec<Beam>,
+    /// The kinematic joints, whose constraint rows follow in this order.
     pub joints: Vec<Joint>,
     /// Every force that is not an owner's own: the bodies' linear springs (first, one per body
     /// that has one), then the loads given to [`System::new`] in their order.
     pub loads: Vec<Box<dyn Load>>,
+    /// Gravitational acceleration g (m/s², ≥ 0, acting along −z); case file key `gravity`,
+    /// default the BEM file's g, else 9.81.
     pub gravity: f64,
+    /// The time integrator's coefficients (from ρ∞).
     pub scheme: GeneralizedAlpha,
     /// Newton tolerance (position increments, m or rad; constraint violation).
     pub tolerance: f64,
+    /// Newton iterations allowed per step before the step fails (case file key
+    /// `max_iterations`, default 20, ≥ 1).
     pub max_iterations: usize,
     /// Step in joint coordinates when the joints lock every rotation ([`super::reduced`]);
     /// default true. False forces the full saddle-point solve (tests compare the two).
@@ -115,6 +128,7 @@ pub struct System {
     /// Per joint: the dof of its two sides and its first row.
     joint_dofs: Vec<(SideDofs, SideDofs, usize)>,
     // --- integrator state
+    /// Current time (s).
     pub t: f64,
     a: Vec<f64>,
     abar: Vec<f64>,
