@@ -378,6 +378,14 @@ fn fmt_vec(v: &[f64]) -> String {
 fn cmd_bem_info(file: &Path) -> Result<(), String> {
     let d = BemData::read(file).map_err(|e| e.to_string())?;
     let mut o = String::new();
+    bem_info_header(&mut o, file, &d);
+    bem_info_tables(&mut o, &d);
+    print!("{o}");
+    Ok(())
+}
+
+/// `bem info`'s first part: the file, code, ρ, g, depth, bodies, frequencies and headings.
+fn bem_info_header(o: &mut String, file: &Path, d: &BemData) {
     use std::fmt::Write as _;
     let _ = writeln!(o, "file:        {}", file.display());
     let _ = writeln!(
@@ -434,6 +442,12 @@ fn cmd_bem_info(file: &Path) -> Result<(), String> {
         d.headings.len(),
         hd.join(", ")
     );
+}
+
+/// `bem info`'s second part: the A∞ diagonals, the impulse responses in the file and the
+/// warnings.
+fn bem_info_tables(o: &mut String, d: &BemData) {
+    use std::fmt::Write as _;
     let _ = writeln!(o, "A∞ diagonal (kg, kg·m²):");
     for (i, b) in d.bodies.iter().enumerate() {
         let diag: Vec<f64> = (0..6)
@@ -483,8 +497,6 @@ fn cmd_bem_info(file: &Path) -> Result<(), String> {
             let _ = writeln!(o, "  - {w}");
         }
     }
-    print!("{o}");
-    Ok(())
 }
 
 fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), String> {

@@ -122,6 +122,99 @@ fn vlu(s: &str) -> Result<VarLenUnicode, String> {
     VarLenUnicode::from_str(s).map_err(|e| format!("cannot store text in HDF5 ({e})"))
 }
 
+/// Rejects an empty column list, column names the CSV cannot hold and plot columns that are not
+/// data columns (as [`Output::create`] documents).
+fn check_columns(columns: &[String], plot_columns: &[usize]) -> Result<(), String> {
+    if columns.is_empty() {
+        return Err("output: no columns".into());
+    }
+    for c in columns {
+        if c.contains([',', '\n', '\r', '"']) {
+            return Err(format!(
+                "output: column name {c:?} contains a comma, quote or line break"
+            ));
+        }
+    }
+    for &k in plot_columns {
+        if k == 0 || k >= columns.len() {
+            return Err(format!(
+                "output: plot column {k} is not a data column (1..{})",
+                columns.len() - 1
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Renames the existing files among `paths` (results of an earlier run) to hidden
+/// `.<name>.replaced-<pid>` copies in `dir`, deleted once this run's results are complete;
+/// returns those copies.
+fn hide_previous(dir: &Path, paths: [&PathBuf; 3]) -> Result<Vec<PathBuf>, String> {
+    let mut replaced = Vec::new();
+    for p in paths {
+        if p.exists() {
+            let hidden = dir.join(format!(
+                ".{}.replaced-{}",
+                p.file_name().unwrap_or_default().to_string_lossy(),
+                std::process::id()
+            ));
+            std::fs::rename(p, &hidden)
+                .map_err(|e| format!("{}: cannot replace the previous result: {e}", p.display()))?;
+            replaced.push(hidden);
+        }
+    }
+    Ok(replaced)
+}
+
+/// Creates the HDF5 file: the empty, chunked `results` dataset (n columns) with its `columns`
+/// attribute, and the `columns`, `case` datasets and the `case_name` attribute.
+fn create_h5(
+    h5_path: &Path,
+    columns: &[String],
+    case_text: &str,
+    case_name: &str,
+) -> Result<(hdf5::File, hdf5::Dataset), String> {
+    let h5 = hdf5::File::create(h5_path).map_err(h5err(h5_path, "cannot create"))?;
+    let n = columns.len();
+    let results = h5
+        .new_dataset::<f64>()
+        .chunk((H5_BLOCK_ROWS, n))
+        // no chunk cache: every block is one whole chunk, written to the file when it is
+        // full (on the writer thread, during the run) instead of held back in the cache and
+        // written at close, after the last step
+        .chunk_cache(0, 0, 1.0)
+        .shape((0.., n))
+        .create("results")
+        .map_err(h5err(h5_path, "creating dataset `results`"))?;
+    let names: Vec<VarLenUnicode> = columns.iter().map(|c| vlu(c)).collect::<Result<_, _>>()?;
+    h5.new_dataset_builder()
+        .with_data(&names)
+        .create("columns")
+        .map_err(h5err(h5_path, "writing dataset `columns`"))?;
+    let attr = results
+        .new_attr::<VarLenUnicode>()
+        .shape(())
+        .create("columns")
+        .map_err(h5err(h5_path, "attribute `columns`"))?;
+    attr.write_scalar(&vlu(&columns.join(","))?)
+        .map_err(h5err(h5_path, "attribute `columns`"))?;
+    let case = h5
+        .new_dataset::<VarLenUnicode>()
+        .shape(())
+        .create("case")
+        .map_err(h5err(h5_path, "dataset `case`"))?;
+    case.write_scalar(&vlu(case_text)?)
+        .map_err(h5err(h5_path, "dataset `case`"))?;
+    let attr = h5
+        .new_attr::<VarLenUnicode>()
+        .shape(())
+        .create("case_name")
+        .map_err(h5err(h5_path, "attribute `case_name`"))?;
+    attr.write_scalar(&vlu(case_name)?)
+        .map_err(h5err(h5_path, "attribute `case_name`"))?;
+    Ok((h5, results))
+}
+
 impl Output {
     /// Creates `dir` if missing and opens `dir/<case_name>.csv` and `.h5` (truncating them),
     /// writing the CSV header, the HDF5 `columns` and `case` datasets. `plot_columns` are indices
@@ -134,43 +227,13 @@ impl Output {
         case_text: &str,
         plot_columns: Vec<usize>,
     ) -> Result<Output, String> {
-        if columns.is_empty() {
-            return Err("output: no columns".into());
-        }
-        for c in &columns {
-            if c.contains([',', '\n', '\r', '"']) {
-                return Err(format!(
-                    "output: column name {c:?} contains a comma, quote or line break"
-                ));
-            }
-        }
-        for &k in &plot_columns {
-            if k == 0 || k >= columns.len() {
-                return Err(format!(
-                    "output: plot column {k} is not a data column (1..{})",
-                    columns.len() - 1
-                ));
-            }
-        }
+        check_columns(&columns, &plot_columns)?;
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the output folder: {e}", dir.display()))?;
         let csv_path = dir.join(format!("{case_name}.csv"));
         let h5_path = dir.join(format!("{case_name}.h5"));
         let png_path = dir.join(format!("{case_name}.png"));
-        let mut replaced = Vec::new();
-        for p in [&csv_path, &h5_path, &png_path] {
-            if p.exists() {
-                let hidden = dir.join(format!(
-                    ".{}.replaced-{}",
-                    p.file_name().unwrap_or_default().to_string_lossy(),
-                    std::process::id()
-                ));
-                std::fs::rename(p, &hidden).map_err(|e| {
-                    format!("{}: cannot replace the previous result: {e}", p.display())
-                })?;
-                replaced.push(hidden);
-            }
-        }
+        let replaced = hide_previous(dir, [&csv_path, &h5_path, &png_path])?;
 
         let f = File::create(&csv_path)
             .map_err(|e| format!("{}: cannot create: {e}", csv_path.display()))?;
@@ -178,44 +241,8 @@ impl Output {
         writeln!(csv, "{}", columns.join(","))
             .map_err(|e| format!("{}: {e}", csv_path.display()))?;
 
-        let h5 = hdf5::File::create(&h5_path).map_err(h5err(&h5_path, "cannot create"))?;
         let n = columns.len();
-        let results = h5
-            .new_dataset::<f64>()
-            .chunk((H5_BLOCK_ROWS, n))
-            // no chunk cache: every block is one whole chunk, written to the file when it is
-            // full (on the writer thread, during the run) instead of held back in the cache and
-            // written at close, after the last step
-            .chunk_cache(0, 0, 1.0)
-            .shape((0.., n))
-            .create("results")
-            .map_err(h5err(&h5_path, "creating dataset `results`"))?;
-        let names: Vec<VarLenUnicode> = columns.iter().map(|c| vlu(c)).collect::<Result<_, _>>()?;
-        h5.new_dataset_builder()
-            .with_data(&names)
-            .create("columns")
-            .map_err(h5err(&h5_path, "writing dataset `columns`"))?;
-        let attr = results
-            .new_attr::<VarLenUnicode>()
-            .shape(())
-            .create("columns")
-            .map_err(h5err(&h5_path, "attribute `columns`"))?;
-        attr.write_scalar(&vlu(&columns.join(","))?)
-            .map_err(h5err(&h5_path, "attribute `columns`"))?;
-        let case = h5
-            .new_dataset::<VarLenUnicode>()
-            .shape(())
-            .create("case")
-            .map_err(h5err(&h5_path, "dataset `case`"))?;
-        case.write_scalar(&vlu(case_text)?)
-            .map_err(h5err(&h5_path, "dataset `case`"))?;
-        let attr = h5
-            .new_attr::<VarLenUnicode>()
-            .shape(())
-            .create("case_name")
-            .map_err(h5err(&h5_path, "attribute `case_name`"))?;
-        attr.write_scalar(&vlu(case_name)?)
-            .map_err(h5err(&h5_path, "attribute `case_name`"))?;
+        let (h5, results) = create_h5(&h5_path, &columns, case_text, case_name)?;
 
         let decimator = Decimator::new(plot_columns.len(), PLOT_MAX_POINTS / 2);
         Ok(Output {

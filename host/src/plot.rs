@@ -132,6 +132,58 @@ pub fn render(
     render_axes(title, x_label, t, series, false)
 }
 
+/// A text label to draw after the plot: anchor (x, y) in pixels, text, alignment about x.
+type Label = (i32, i32, String, Align);
+
+/// The drawing area over the plot buffer.
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// The plot frame in pixels (x px0..px1, y py0 (top)..py1 (bottom)) and the data ranges it
+/// spans ([x0, x1], [y0, y1]).
+struct Frame {
+    px0: i32,
+    px1: i32,
+    py0: i32,
+    py1: i32,
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+}
+
+impl Frame {
+    /// The pixel column of data x.
+    fn sx(&self, x: f64) -> f64 {
+        let (px0, px1, x0, x1) = (self.px0, self.px1, self.x0, self.x1);
+        px0 as f64 + (x - x0) / (x1 - x0) * (px1 - px0) as f64
+    }
+
+    /// The pixel row of data y.
+    fn sy(&self, y: f64) -> f64 {
+        let (py0, py1, y0, y1) = (self.py0, self.py1, self.y0, self.y1);
+        py1 as f64 - (y - y0) / (y1 - y0) * (py1 - py0) as f64
+    }
+}
+
+/// The y ticks: a nice step in [y0, y1], or with `y_log` (the values are log10) whole decades.
+fn y_ticks(y0: f64, y1: f64, y_log: bool) -> Ticks {
+    if y_log {
+        let t = nice_ticks(y0, y1, 8);
+        if t.step >= 1.0 {
+            t
+        } else {
+            Ticks {
+                step: 1.0,
+                values: (y0.ceil() as i64..=y1.floor() as i64)
+                    .map(|k| k as f64)
+                    .collect(),
+            }
+        }
+    } else {
+        nice_ticks(y0, y1, 8)
+    }
+}
+
 /// [`render`], with `y_log`: the values are log10 of the quantity, ticked at whole decades.
 fn render_axes(
     title: &str,
@@ -156,102 +208,34 @@ fn render_axes(
     let (y0, y1) = padded_range(series.iter().flat_map(|(_, v)| v.iter().copied()), 0.05);
     let (ml, mr, mt, mb) = MARGIN;
     let (w, h) = (WIDTH as i32, HEIGHT as i32);
-    let (px0, px1, py0, py1) = (ml, w - mr, mt, h - mb); // frame: x px0..px1, y py0 (top)..py1 (bottom)
-    let sx = |x: f64| px0 as f64 + (x - x0) / (x1 - x0) * (px1 - px0) as f64;
-    let sy = |y: f64| py1 as f64 - (y - y0) / (y1 - y0) * (py1 - py0) as f64;
-    let xt = nice_ticks(x0, x1, 10);
-    let yt = if y_log {
-        let t = nice_ticks(y0, y1, 8);
-        if t.step >= 1.0 {
-            t
-        } else {
-            Ticks {
-                step: 1.0,
-                values: (y0.ceil() as i64..=y1.floor() as i64)
-                    .map(|k| k as f64)
-                    .collect(),
-            }
-        }
-    } else {
-        nice_ticks(y0, y1, 8)
+    // frame: x px0..px1, y py0 (top)..py1 (bottom)
+    let (px0, px1, py0, py1) = (ml, w - mr, mt, h - mb);
+    let frame = Frame {
+        px0,
+        px1,
+        py0,
+        py1,
+        x0,
+        x1,
+        y0,
+        y1,
     };
+    let xt = nice_ticks(x0, x1, 10);
+    let yt = y_ticks(y0, y1, y_log);
 
     let mut buf = vec![255u8; (WIDTH * HEIGHT * 3) as usize];
-    let mut labels: Vec<(i32, i32, String, Align)> = Vec::new();
+    let mut labels: Vec<Label> = Vec::new();
     {
         let root = BitMapBackend::with_buffer(&mut buf, (WIDTH, HEIGHT)).into_drawing_area();
         let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
-        let grid = RGBColor(225, 225, 225);
         let ink = RGBColor(40, 40, 40);
-        for &x in &xt.values {
-            let p = sx(x).round() as i32;
-            root.draw(&PathElement::new(vec![(p, py0), (p, py1)], grid))
-                .map_err(e)?;
-            root.draw(&PathElement::new(vec![(p, py1), (p, py1 + 6)], ink))
-                .map_err(e)?;
-            labels.push((p, py1 + 10, format_tick(x, xt.step), Align::Centre));
-        }
-        for &y in &yt.values {
-            let p = sy(y).round() as i32;
-            root.draw(&PathElement::new(vec![(px0, p), (px1, p)], grid))
-                .map_err(e)?;
-            root.draw(&PathElement::new(vec![(px0 - 6, p), (px0, p)], ink))
-                .map_err(e)?;
-            let label = if y_log {
-                format!("1e{}", y.round() as i64)
-            } else {
-                format_tick(y, yt.step)
-            };
-            labels.push((px0 - 10, p - 7, label, Align::Right));
-        }
-        for (k, (_, v)) in series.iter().enumerate() {
-            let (r, g, b) = COLOURS[k % COLOURS.len()];
-            let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(2);
-            let mut seg: Vec<(i32, i32)> = Vec::new();
-            for (ti, vi) in t.iter().zip(v) {
-                if ti.is_finite() && vi.is_finite() {
-                    let p = (sx(*ti).round() as i32, sy(*vi).round() as i32);
-                    if seg.last() != Some(&p) {
-                        seg.push(p);
-                    }
-                } else if !seg.is_empty() {
-                    root.draw(&PathElement::new(std::mem::take(&mut seg), style))
-                        .map_err(e)?;
-                }
-            }
-            if seg.len() == 1 {
-                root.draw(&Circle::new(seg[0], 2, style.filled()))
-                    .map_err(e)?;
-            } else if !seg.is_empty() {
-                root.draw(&PathElement::new(seg, style)).map_err(e)?;
-            }
-        }
+        draw_grid(&root, &frame, &xt, &yt, y_log, &mut labels)?;
+        draw_series(&root, &frame, t, series)?;
         root.draw(&Rectangle::new([(px0, py0), (px1, py1)], ink))
             .map_err(e)?;
         // Legend, top right inside the frame.
         if !series.is_empty() {
-            let row = 9 * SCALE + 4;
-            let name_w = series.iter().map(|(n, _)| text_width(n)).max().unwrap_or(0);
-            let (lw, lh) = (name_w + 44, row * series.len() as i32 + 8);
-            let (lx, ly) = (px1 - lw - 8, py0 + 8);
-            root.draw(&Rectangle::new(
-                [(lx, ly), (lx + lw, ly + lh)],
-                WHITE.filled(),
-            ))
-            .map_err(e)?;
-            root.draw(&Rectangle::new(
-                [(lx, ly), (lx + lw, ly + lh)],
-                RGBColor(160, 160, 160),
-            ))
-            .map_err(e)?;
-            for (k, (name, _)) in series.iter().enumerate() {
-                let (r, g, b) = COLOURS[k % COLOURS.len()];
-                let yk = ly + 4 + row * k as i32 + row / 2;
-                let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(3);
-                root.draw(&PathElement::new(vec![(lx + 8, yk), (lx + 32, yk)], style))
-                    .map_err(e)?;
-                labels.push((lx + 38, yk - 7, name.clone(), Align::Left));
-            }
+            draw_legend(&root, &frame, series, &mut labels)?;
         }
         root.present().map_err(e)?;
     }
@@ -271,6 +255,112 @@ fn render_axes(
         draw_text(&mut buf, x, *y, s, (20, 20, 20));
     }
     Ok(buf)
+}
+
+/// The grid lines and ticks at `xt` and `yt`, their labels added to `labels` (y as powers of
+/// ten with `y_log`).
+fn draw_grid(
+    root: &Area<'_>,
+    frame: &Frame,
+    xt: &Ticks,
+    yt: &Ticks,
+    y_log: bool,
+    labels: &mut Vec<Label>,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
+    let (px0, px1, py0, py1) = (frame.px0, frame.px1, frame.py0, frame.py1);
+    let grid = RGBColor(225, 225, 225);
+    let ink = RGBColor(40, 40, 40);
+    for &x in &xt.values {
+        let p = frame.sx(x).round() as i32;
+        root.draw(&PathElement::new(vec![(p, py0), (p, py1)], grid))
+            .map_err(e)?;
+        root.draw(&PathElement::new(vec![(p, py1), (p, py1 + 6)], ink))
+            .map_err(e)?;
+        labels.push((p, py1 + 10, format_tick(x, xt.step), Align::Centre));
+    }
+    for &y in &yt.values {
+        let p = frame.sy(y).round() as i32;
+        root.draw(&PathElement::new(vec![(px0, p), (px1, p)], grid))
+            .map_err(e)?;
+        root.draw(&PathElement::new(vec![(px0 - 6, p), (px0, p)], ink))
+            .map_err(e)?;
+        let label = if y_log {
+            format!("1e{}", y.round() as i64)
+        } else {
+            format_tick(y, yt.step)
+        };
+        labels.push((px0 - 10, p - 7, label, Align::Right));
+    }
+    Ok(())
+}
+
+/// Each series as polylines in its colour, broken at non-finite values (a lone point as a dot).
+fn draw_series(
+    root: &Area<'_>,
+    frame: &Frame,
+    t: &[f64],
+    series: &[(String, Vec<f64>)],
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
+    for (k, (_, v)) in series.iter().enumerate() {
+        let (r, g, b) = COLOURS[k % COLOURS.len()];
+        let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(2);
+        let mut seg: Vec<(i32, i32)> = Vec::new();
+        for (ti, vi) in t.iter().zip(v) {
+            if ti.is_finite() && vi.is_finite() {
+                let p = (frame.sx(*ti).round() as i32, frame.sy(*vi).round() as i32);
+                if seg.last() != Some(&p) {
+                    seg.push(p);
+                }
+            } else if !seg.is_empty() {
+                root.draw(&PathElement::new(std::mem::take(&mut seg), style))
+                    .map_err(e)?;
+            }
+        }
+        if seg.len() == 1 {
+            root.draw(&Circle::new(seg[0], 2, style.filled()))
+                .map_err(e)?;
+        } else if !seg.is_empty() {
+            root.draw(&PathElement::new(seg, style)).map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+/// The legend box, top right inside the frame: a line of each series' colour, its name added to
+/// `labels`.
+fn draw_legend(
+    root: &Area<'_>,
+    frame: &Frame,
+    series: &[(String, Vec<f64>)],
+    labels: &mut Vec<Label>,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
+    let (px1, py0) = (frame.px1, frame.py0);
+    let row = 9 * SCALE + 4;
+    let name_w = series.iter().map(|(n, _)| text_width(n)).max().unwrap_or(0);
+    let (lw, lh) = (name_w + 44, row * series.len() as i32 + 8);
+    let (lx, ly) = (px1 - lw - 8, py0 + 8);
+    root.draw(&Rectangle::new(
+        [(lx, ly), (lx + lw, ly + lh)],
+        WHITE.filled(),
+    ))
+    .map_err(e)?;
+    root.draw(&Rectangle::new(
+        [(lx, ly), (lx + lw, ly + lh)],
+        RGBColor(160, 160, 160),
+    ))
+    .map_err(e)?;
+    for (k, (name, _)) in series.iter().enumerate() {
+        let (r, g, b) = COLOURS[k % COLOURS.len()];
+        let yk = ly + 4 + row * k as i32 + row / 2;
+        let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(3);
+        root.draw(&PathElement::new(vec![(lx + 8, yk), (lx + 32, yk)], style))
+            .map_err(e)?;
+        labels.push((lx + 38, yk - 7, name.clone(), Align::Left));
+    }
+    Ok(())
 }
 
 #[derive(Clone, Copy)]

@@ -102,7 +102,11 @@ impl Snapshot {
 /// `out_dir/<case>_static.png`.
 pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, String> {
     if case.case.lines.is_empty() {
-        return Err(format!("{}: the case has no [[lines]]: nothing to settle (hydrofmu static finds a moored equilibrium)", case.path.display()));
+        return Err(format!(
+            "{}: the case has no [[lines]]: nothing to settle (hydrofmu static finds a moored \
+             equilibrium)",
+            case.path.display()
+        ));
     }
     let mut built = crate::run::build(case, out_dir)?;
     let n_user = built.n_user_joints();
@@ -128,8 +132,38 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
     let err = |e: crate::mbd::SolverError| format!("{}: [statics]: {e}", case.path.display());
     sys.solve_static(&held).map_err(err)?;
     let report = sys.solve_static(&free).map_err(err)?;
-    let bodies = sys
-        .bodies
+    let bodies = body_positions(sys);
+    let lines = line_ends(sys, n_user);
+    let stiffness = mooring_stiffness(sys, &held, &err)?;
+    let (xs, series) = line_shapes(sys);
+    std::fs::create_dir_all(out_dir).map_err(|e| {
+        format!(
+            "{}: cannot create the output folder: {e}",
+            out_dir.display()
+        )
+    })?;
+    let png = out_dir.join(format!("{}_static.png", case.name));
+    // the x axis sorted within each line already; lines are drawn as separate segments
+    crate::plot::plot_png(
+        &png,
+        &format!("{}: static line shapes", case.name),
+        "x (m)",
+        &xs,
+        &series,
+    )?;
+    Ok(StaticSummary {
+        bodies,
+        lines,
+        stiffness,
+        iterations: report.iterations,
+        png,
+    })
+}
+
+/// Per body: name, coordinates (x, y, z, roll, pitch, yaw) of its CG and the displacement from
+/// its reference point ([`StaticSummary::bodies`]).
+fn body_positions(sys: &System) -> Vec<(String, [f64; 6], [f64; 6])> {
+    sys.bodies
         .iter()
         .map(|b| {
             let c = b.coordinates();
@@ -140,9 +174,12 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
                 [c[0] - eq.x, c[1] - eq.y, c[2] - eq.z, c[3], c[4], c[5]],
             )
         })
-        .collect();
-    let lines = sys
-        .cables
+        .collect()
+}
+
+/// Per line (the cables, pinned by the joints after the `n_user` of the case), its end forces.
+fn line_ends(sys: &System, n_user: usize) -> Vec<LineEnds> {
+    sys.cables
         .iter()
         .enumerate()
         .map(|(k, c)| {
@@ -157,7 +194,16 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
                 fairlead_force: [-fb[0], -fb[1], -fb[2]],
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The mooring stiffness of each body a line ends on, by central differences of the lines'
+/// force ([`STIFFNESS_STEP`]) with the bodies held; the state is left at the held equilibrium.
+fn mooring_stiffness(
+    sys: &mut System,
+    held: &StaticOptions,
+    err: &impl Fn(crate::mbd::SolverError) -> String,
+) -> Result<Vec<(String, [[f64; 6]; 6])>, String> {
     // mooring stiffness of each body a line ends on
     let moored: Vec<usize> = (0..sys.bodies.len())
         .filter(|&b| {
@@ -184,7 +230,7 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
                 inc[d] = sign * step;
                 let p = sys.bodies[b].pose;
                 sys.bodies[b].pose = p.incremented(&inc);
-                sys.solve_static(&held).map_err(err)?;
+                sys.solve_static(held).map_err(err)?;
                 f[s] = line_force_on(sys, b);
             }
             for r in 0..6 {
@@ -194,7 +240,15 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
         stiffness.push((sys.bodies[b].name.clone(), k));
     }
     snap.restore(sys);
-    sys.solve_static(&held).map_err(err)?;
+    sys.solve_static(held).map_err(err)?;
+    Ok(stiffness)
+}
+
+/// Plot series: (name, values), as [`crate::plot::plot_png`] takes them.
+type Series = Vec<(String, Vec<f64>)>;
+
+/// The line shapes, x–z, as one x column and a z series per line (NaN outside its stretch).
+fn line_shapes(sys: &System) -> (Vec<f64>, Series) {
     // the line shapes, x–z: each line's own stretch of the x axis (NaN elsewhere)
     let mut xs = Vec::new();
     let mut series: Vec<(String, Vec<f64>)> = Vec::new();
@@ -220,26 +274,5 @@ pub fn static_case(case: &LoadedCase, out_dir: &Path) -> Result<StaticSummary, S
     for (_, v) in series.iter_mut() {
         v.resize(n, f64::NAN);
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| {
-        format!(
-            "{}: cannot create the output folder: {e}",
-            out_dir.display()
-        )
-    })?;
-    let png = out_dir.join(format!("{}_static.png", case.name));
-    // the x axis sorted within each line already; lines are drawn as separate segments
-    crate::plot::plot_png(
-        &png,
-        &format!("{}: static line shapes", case.name),
-        "x (m)",
-        &xs,
-        &series,
-    )?;
-    Ok(StaticSummary {
-        bodies,
-        lines,
-        stiffness,
-        iterations: report.iterations,
-        png,
-    })
+    (xs, series)
 }

@@ -70,6 +70,244 @@ fn st<T>(r: Result<T, fmi::fmi2::Fmi2Error>, what: &str) -> Result<T, String> {
     r.map_err(|e| format!("{what} failed: {e}"))
 }
 
+/// The value references of `body[b].<what>[k]` for b = 1..=n, k = 1..=6 (6n, body by body).
+fn body_refs(import: &Fmi2Import, n: usize, what: &str) -> Result<Vec<u32>, String> {
+    let mut v = Vec::with_capacity(6 * n);
+    for b in 1..=n {
+        for k in 1..=6 {
+            v.push(vr(import, &format!("body[{b}].{what}[{k}]"))?);
+        }
+    }
+    Ok(v)
+}
+
+/// The number of bodies: how many `body[i].position[1]` inputs the FMU has (at least one).
+fn count_bodies(import: &Fmi2Import) -> Result<usize, String> {
+    let mut n = 0;
+    while import
+        .model_description()
+        .model_variable_by_name(&format!("body[{}].position[1]", n + 1))
+        .is_ok()
+    {
+        n += 1;
+    }
+    if n == 0 {
+        return Err("the FMU has no `body[1].position[1]` input (is it a HydroFMU .fmu?)".into());
+    }
+    Ok(n)
+}
+
+/// The value references of `added_mass[r,c]`, row-major over the 6n × 6n matrix.
+fn added_mass_refs(import: &Fmi2Import, n: usize) -> Result<Vec<u32>, String> {
+    let mut am_vr = Vec::with_capacity(36 * n * n);
+    for r in 1..=6 * n {
+        for c in 1..=6 * n {
+            am_vr.push(vr(import, &format!("added_mass[{r},{c}]"))?);
+        }
+    }
+    Ok(am_vr)
+}
+
+/// fmi2SetReal of the variable `name`.
+fn set_r(import: &Fmi2Import, inst: &mut InstanceCS, name: &str, v: f64) -> Result<(), String> {
+    st(
+        inst.set_real(&[vr(import, name)?], &[v]),
+        &format!("fmi2SetReal({name})"),
+    )
+    .map(|_| ())
+}
+
+/// fmi2SetInteger of the variable `name`.
+fn set_i(import: &Fmi2Import, inst: &mut InstanceCS, name: &str, v: i32) -> Result<(), String> {
+    st(
+        inst.set_integer(&[vr(import, name)?], &[v]),
+        &format!("fmi2SetInteger({name})"),
+    )
+    .map(|_| ())
+}
+
+/// Sets the wave parameters of the case (`wave.*`, and `radiation.method = 1` when
+/// `state_space`) before initialization; an imported elevation is `elevation_resource`.
+fn set_waves(
+    import: &Fmi2Import,
+    inst: &mut InstanceCS,
+    waves: &Waves,
+    elevation_resource: Option<&str>,
+    state_space: bool,
+) -> Result<(), String> {
+    let set_r = |inst: &mut InstanceCS, name: &str, v: f64| set_r(import, inst, name, v);
+    let set_i = |inst: &mut InstanceCS, name: &str, v: i32| set_i(import, inst, name, v);
+    let kind = match waves.kind {
+        WaveKind::Still => 0,
+        WaveKind::Regular => 1,
+        WaveKind::Irregular => 2,
+        WaveKind::Elevation => 3,
+    };
+    set_i(inst, "wave.type", kind)?;
+    if state_space {
+        set_i(inst, "radiation.method", 1)?;
+    }
+    set_r(inst, "wave.direction", waves.direction.unwrap_or(0.0))?;
+    set_r(inst, "wave.ramp", waves.ramp.unwrap_or(0.0))?;
+    if let Some(h) = waves.height {
+        set_r(inst, "wave.height", h)?;
+    }
+    if let Some(p) = waves.period {
+        set_r(inst, "wave.period", p)?;
+    }
+    if let Some(h) = waves.hs {
+        set_r(inst, "wave.Hs", h)?;
+    }
+    if let Some(t) = waves.tp {
+        set_r(inst, "wave.Tp", t)?;
+    }
+    if let Some(g) = waves.gamma {
+        set_r(inst, "wave.gamma", g)?;
+    }
+    if let Some(s) = waves.spectrum {
+        set_i(
+            inst,
+            "wave.spectrum",
+            if s == SpectrumName::PM { 0 } else { 1 },
+        )?;
+    }
+    if let Some(s) = waves.seed {
+        set_i(
+            inst,
+            "wave.seed",
+            i32::try_from(s)
+                .map_err(|_| format!("wave.seed = {s} does not fit the FMU's Integer"))?,
+        )?;
+    }
+    if let Some(nf) = waves.n_frequencies {
+        set_i(inst, "wave.n_frequencies", nf as i32)?;
+    }
+    if waves.omega_min.is_some() || waves.omega_max.is_some() {
+        return Err(
+            "[waves] omega_min/omega_max are not FMU parameters; remove them or use \
+             coupling = \"direct\""
+                .into(),
+        );
+    }
+    if waves.kind == WaveKind::Elevation {
+        let res = elevation_resource.ok_or(
+            "[waves] type = \"elevation\": the FMU reads its record from its resources/ folder, \
+             and none was packaged with it",
+        )?;
+        let name = "wave.elevation_file";
+        let c = CString::new(res)
+            .map_err(|_| format!("elevation resource name {res:?} holds a NUL"))?;
+        st(
+            inst.set_string(&[vr(import, name)?], &[c]),
+            &format!("fmi2SetString({name} = {res:?})"),
+        )?;
+    }
+    Ok(())
+}
+
+/// Sets the viscous loads' parameters (module docs) and returns the value references of their
+/// force outputs `body[i].force_viscous[k]` (empty without viscous loads).
+fn set_viscous(
+    import: &Fmi2Import,
+    inst: &mut InstanceCS,
+    n: usize,
+    viscous: &FmuViscous,
+) -> Result<Vec<u32>, String> {
+    let set_r = |inst: &mut InstanceCS, name: &str, v: f64| set_r(import, inst, name, v);
+    let set_i = |inst: &mut InstanceCS, name: &str, v: i32| set_i(import, inst, name, v);
+    let mut vr_visc = Vec::new();
+    if !viscous.is_empty() {
+        if viscous.quadratic_drag.len() > n || viscous.members.iter().any(|m| m.body >= n) {
+            return Err(format!(
+                "the viscous loads name more bodies than the FMU's {n}"
+            ));
+        }
+        for (b, q) in viscous.quadratic_drag.iter().enumerate() {
+            let Some(q) = q else { continue };
+            if !q.relative {
+                let name = format!("body[{}].quadratic_drag_relative", b + 1);
+                st(
+                    inst.set_boolean(&[vr(import, &name)?], &[0]),
+                    &format!("fmi2SetBoolean({name})"),
+                )?;
+            }
+            if let Some(p) = q.point {
+                for (k, &x) in p.iter().enumerate() {
+                    set_r(
+                        inst,
+                        &format!("body[{}].quadratic_drag_point[{}]", b + 1, k + 1),
+                        x,
+                    )?;
+                }
+            }
+            for (r, row) in q.matrix.iter().enumerate() {
+                for (c, &x) in row.iter().enumerate() {
+                    if x != 0.0 {
+                        set_r(
+                            inst,
+                            &format!("body[{}].quadratic_drag[{},{}]", b + 1, r + 1, c + 1),
+                            x,
+                        )?;
+                    }
+                }
+            }
+        }
+        if !viscous.members.is_empty() {
+            let name = "viscous.members";
+            let text = CString::new(hydrofmu::fmi2::params::format_members(&viscous.members))
+                .expect("numbers only");
+            st(
+                inst.set_string(&[vr(import, name)?], &[text]),
+                &format!("fmi2SetString({name})"),
+            )?;
+        }
+        let stretching = match viscous.stretching {
+            hydrofmu::waves::Stretching::None => 0,
+            hydrofmu::waves::Stretching::Vertical => 1,
+            hydrofmu::waves::Stretching::Wheeler => 2,
+        };
+        if stretching != 0 {
+            set_i(inst, "viscous.stretching", stretching)?;
+        }
+        vr_visc = body_refs(import, n, "force_viscous")?;
+    }
+    Ok(vr_visc)
+}
+
+/// The hydrostatic stiffness (6×6 per body) by unit differences of the (affine) hydrostatic
+/// force about the positions `q0` — exact; the positions are set back to `q0` afterwards.
+fn hydrostatic_stiffness(
+    inst: &mut InstanceCS,
+    vr_pos: &[u32],
+    vr_hs: &[u32],
+    q0: &[f64],
+    n: usize,
+) -> Result<Vec<[[f64; 6]; 6]>, String> {
+    let mut f0 = vec![0.0; 6 * n];
+    let mut f1 = vec![0.0; 6 * n];
+    let mut stiffness = vec![[[0.0; 6]; 6]; n];
+    st(
+        inst.get_real(vr_hs, &mut f0),
+        "fmi2GetReal(force_hydrostatic)",
+    )?;
+    for b in 0..n {
+        for k in 0..6 {
+            let mut q = q0.to_vec();
+            q[6 * b + k] += 1e-3;
+            st(inst.set_real(vr_pos, &q), "fmi2SetReal(position)")?;
+            st(
+                inst.get_real(vr_hs, &mut f1),
+                "fmi2GetReal(force_hydrostatic)",
+            )?;
+            for r in 0..6 {
+                stiffness[b][r][k] = -(f1[6 * b + r] - f0[6 * b + r]) / 1e-3;
+            }
+        }
+    }
+    st(inst.set_real(vr_pos, q0), "fmi2SetReal(position)")?;
+    Ok(stiffness)
+}
+
 impl FmuHydro {
     /// Imports `fmu`, sets the wave parameters of the case (and `radiation.method = 1` when
     /// `state_space`) and its viscous loads, and initializes it at t = 0. An imported elevation
@@ -83,28 +321,8 @@ impl FmuHydro {
     ) -> Result<Self, String> {
         let import: Fmi2Import =
             fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
-        let mut n = 0;
-        while import
-            .model_description()
-            .model_variable_by_name(&format!("body[{}].position[1]", n + 1))
-            .is_ok()
-        {
-            n += 1;
-        }
-        if n == 0 {
-            return Err(
-                "the FMU has no `body[1].position[1]` input (is it a HydroFMU .fmu?)".into(),
-            );
-        }
-        let names = |what: &str| -> Result<Vec<u32>, String> {
-            let mut v = Vec::with_capacity(6 * n);
-            for b in 1..=n {
-                for k in 1..=6 {
-                    v.push(vr(&import, &format!("body[{b}].{what}[{k}]"))?);
-                }
-            }
-            Ok(v)
-        };
+        let n = count_bodies(&import)?;
+        let names = |what: &str| body_refs(&import, n, what);
         let (vr_pos, vr_vel) = (names("position")?, names("velocity")?);
         let (vr_total, vr_hs, vr_rad, vr_exc) = (
             names("force")?,
@@ -113,144 +331,13 @@ impl FmuHydro {
             names("force_excitation")?,
         );
         let vr_eta = vr(&import, "wave.elevation")?;
-        let mut am_vr = Vec::with_capacity(36 * n * n);
-        for r in 1..=6 * n {
-            for c in 1..=6 * n {
-                am_vr.push(vr(&import, &format!("added_mass[{r},{c}]"))?);
-            }
-        }
+        let am_vr = added_mass_refs(&import, n)?;
         let mut inst = import
             .instantiate_cs("hydro", false, false)
             .map_err(|e| format!("fmi2Instantiate: {e}"))?;
         // wave parameters
-        let set_r = |inst: &mut InstanceCS, name: &str, v: f64| -> Result<(), String> {
-            st(
-                inst.set_real(&[vr(&import, name)?], &[v]),
-                &format!("fmi2SetReal({name})"),
-            )
-            .map(|_| ())
-        };
-        let set_i = |inst: &mut InstanceCS, name: &str, v: i32| -> Result<(), String> {
-            st(
-                inst.set_integer(&[vr(&import, name)?], &[v]),
-                &format!("fmi2SetInteger({name})"),
-            )
-            .map(|_| ())
-        };
-        let kind = match waves.kind {
-            WaveKind::Still => 0,
-            WaveKind::Regular => 1,
-            WaveKind::Irregular => 2,
-            WaveKind::Elevation => 3,
-        };
-        set_i(&mut inst, "wave.type", kind)?;
-        if state_space {
-            set_i(&mut inst, "radiation.method", 1)?;
-        }
-        set_r(&mut inst, "wave.direction", waves.direction.unwrap_or(0.0))?;
-        set_r(&mut inst, "wave.ramp", waves.ramp.unwrap_or(0.0))?;
-        if let Some(h) = waves.height {
-            set_r(&mut inst, "wave.height", h)?;
-        }
-        if let Some(p) = waves.period {
-            set_r(&mut inst, "wave.period", p)?;
-        }
-        if let Some(h) = waves.hs {
-            set_r(&mut inst, "wave.Hs", h)?;
-        }
-        if let Some(t) = waves.tp {
-            set_r(&mut inst, "wave.Tp", t)?;
-        }
-        if let Some(g) = waves.gamma {
-            set_r(&mut inst, "wave.gamma", g)?;
-        }
-        if let Some(s) = waves.spectrum {
-            set_i(
-                &mut inst,
-                "wave.spectrum",
-                if s == SpectrumName::PM { 0 } else { 1 },
-            )?;
-        }
-        if let Some(s) = waves.seed {
-            set_i(
-                &mut inst,
-                "wave.seed",
-                i32::try_from(s)
-                    .map_err(|_| format!("wave.seed = {s} does not fit the FMU's Integer"))?,
-            )?;
-        }
-        if let Some(nf) = waves.n_frequencies {
-            set_i(&mut inst, "wave.n_frequencies", nf as i32)?;
-        }
-        if waves.omega_min.is_some() || waves.omega_max.is_some() {
-            return Err("[waves] omega_min/omega_max are not FMU parameters; remove them or use coupling = \"direct\"".into());
-        }
-        if waves.kind == WaveKind::Elevation {
-            let res = elevation_resource.ok_or("[waves] type = \"elevation\": the FMU reads its record from its resources/ folder, and none was packaged with it")?;
-            let name = "wave.elevation_file";
-            let c = CString::new(res)
-                .map_err(|_| format!("elevation resource name {res:?} holds a NUL"))?;
-            st(
-                inst.set_string(&[vr(&import, name)?], &[c]),
-                &format!("fmi2SetString({name} = {res:?})"),
-            )?;
-        }
-        let mut vr_visc = Vec::new();
-        if !viscous.is_empty() {
-            if viscous.quadratic_drag.len() > n || viscous.members.iter().any(|m| m.body >= n) {
-                return Err(format!(
-                    "the viscous loads name more bodies than the FMU's {n}"
-                ));
-            }
-            for (b, q) in viscous.quadratic_drag.iter().enumerate() {
-                let Some(q) = q else { continue };
-                if !q.relative {
-                    let name = format!("body[{}].quadratic_drag_relative", b + 1);
-                    st(
-                        inst.set_boolean(&[vr(&import, &name)?], &[0]),
-                        &format!("fmi2SetBoolean({name})"),
-                    )?;
-                }
-                if let Some(p) = q.point {
-                    for (k, &x) in p.iter().enumerate() {
-                        set_r(
-                            &mut inst,
-                            &format!("body[{}].quadratic_drag_point[{}]", b + 1, k + 1),
-                            x,
-                        )?;
-                    }
-                }
-                for (r, row) in q.matrix.iter().enumerate() {
-                    for (c, &x) in row.iter().enumerate() {
-                        if x != 0.0 {
-                            set_r(
-                                &mut inst,
-                                &format!("body[{}].quadratic_drag[{},{}]", b + 1, r + 1, c + 1),
-                                x,
-                            )?;
-                        }
-                    }
-                }
-            }
-            if !viscous.members.is_empty() {
-                let name = "viscous.members";
-                let text = CString::new(hydrofmu::fmi2::params::format_members(&viscous.members))
-                    .expect("numbers only");
-                st(
-                    inst.set_string(&[vr(&import, name)?], &[text]),
-                    &format!("fmi2SetString({name})"),
-                )?;
-            }
-            let stretching = match viscous.stretching {
-                hydrofmu::waves::Stretching::None => 0,
-                hydrofmu::waves::Stretching::Vertical => 1,
-                hydrofmu::waves::Stretching::Wheeler => 2,
-            };
-            if stretching != 0 {
-                set_i(&mut inst, "viscous.stretching", stretching)?;
-            }
-            vr_visc = names("force_viscous")?;
-        }
+        set_waves(&import, &mut inst, waves, elevation_resource, state_space)?;
+        let vr_visc = set_viscous(&import, &mut inst, n, viscous)?;
         st(
             inst.setup_experiment(None, 0.0, None),
             "fmi2SetupExperiment",
@@ -273,28 +360,7 @@ impl FmuHydro {
             .map(|b| std::array::from_fn(|k| q0[6 * b + k]))
             .collect();
         // hydrostatic stiffness by unit differences of the (affine) hydrostatic force — exact
-        let mut f0 = vec![0.0; 6 * n];
-        let mut f1 = vec![0.0; 6 * n];
-        let mut stiffness = vec![[[0.0; 6]; 6]; n];
-        st(
-            inst.get_real(&vr_hs, &mut f0),
-            "fmi2GetReal(force_hydrostatic)",
-        )?;
-        for b in 0..n {
-            for k in 0..6 {
-                let mut q = q0.clone();
-                q[6 * b + k] += 1e-3;
-                st(inst.set_real(&vr_pos, &q), "fmi2SetReal(position)")?;
-                st(
-                    inst.get_real(&vr_hs, &mut f1),
-                    "fmi2GetReal(force_hydrostatic)",
-                )?;
-                for r in 0..6 {
-                    stiffness[b][r][k] = -(f1[6 * b + r] - f0[6 * b + r]) / 1e-3;
-                }
-            }
-        }
-        st(inst.set_real(&vr_pos, &q0), "fmi2SetReal(position)")?;
+        let stiffness = hydrostatic_stiffness(&mut inst, &vr_pos, &vr_hs, &q0, n)?;
         Ok(FmuHydro {
             inst,
             _import: import,

@@ -235,76 +235,24 @@ impl System {
         let mut mu = 0.0f64;
         for it in 0..opts.max_iterations.max(1) {
             report.iterations = it + 1;
-            // K + μM and the constraint rows at the current state
-            let mut lin = std::mem::take(&mut self.lin);
-            lin.begin(n + m);
-            self.assemble_into(
-                Krm {
-                    k: 1.0,
-                    r: 0.0,
-                    m: mu,
-                },
-                true,
-                &mut lin,
-            );
-            for (r, &h) in held.iter().enumerate() {
-                if h {
-                    lin.set_identity_row(r);
-                }
-            }
-            x.copy_from_slice(&self.rhs);
-            let solved = lin.solve(&mut x).is_ok() && lin.solution_is_accurate(&x, &self.rhs);
-            self.lin = lin;
-            if !solved {
+            if !self.static_update(mu, held, &mut x) {
                 if mu >= RELAXATION_LIMIT {
-                    return Err(SolverError::Singular { detail: "static equilibrium: a free body or line part without stiffness (a body with no mooring in some direction, a slack line)".into() });
+                    return Err(SolverError::Singular {
+                        detail: "static equilibrium: a free body or line part without stiffness \
+                                 (a body with no mooring in some direction, a slack line)"
+                            .into(),
+                    });
                 }
-                mu = if mu == 0.0 {
-                    RELAXATION_START
-                } else {
-                    10.0 * mu
-                };
+                mu = raised(mu);
                 continue;
             }
-            // backtracking: keep the force residual from growing
-            for b in self.bodies.iter_mut() {
-                b.begin_step();
-            }
-            for (_, c) in super::meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
-                c.begin_step();
-            }
-            let lambda0 = self.lambda.clone();
-            let mut alpha = 1.0;
-            let mut accepted = false;
-            for _ in 0..7 {
-                self.static_move(&x, alpha);
-                for r in 0..m {
-                    self.lambda[r] = lambda0[r] + alpha * x[n + r];
-                }
-                self.static_residual(held)?;
-                let new_res = self.static_force_residual(held);
-                if new_res <= res + floor || self.natural_monotonicity(&x, alpha)? {
-                    res = new_res;
-                    accepted = true;
-                    break;
-                }
-                alpha *= 0.5;
-            }
-            if !accepted {
-                // back to the start of the iteration, more relaxation
-                self.static_move(&x, 0.0);
-                self.lambda.copy_from_slice(&lambda0);
-                self.static_residual(held)?;
+            let Some(alpha) = self.static_backtrack(&x, held, &mut res, floor)? else {
                 if mu >= RELAXATION_LIMIT {
                     break;
                 }
-                mu = if mu == 0.0 {
-                    RELAXATION_START
-                } else {
-                    10.0 * mu
-                };
+                mu = raised(mu);
                 continue;
-            }
+            };
             let dq = x[..n].iter().fold(0.0f64, |w, v| w.max(v.abs()));
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             report.residual = res;
@@ -325,6 +273,85 @@ impl System {
             violation: self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs())),
             iterations: report.iterations,
         })
+    }
+
+    /// The Newton update of [`System::static_newton`] into `x`: K + μM and the constraint rows
+    /// at the current state, the held rows made identity rows. False when the matrix is singular
+    /// or the solution inaccurate.
+    fn static_update(&mut self, mu: f64, held: &[bool], x: &mut [f64]) -> bool {
+        let n = self.layout.n;
+        let m = self.m;
+        // K + μM and the constraint rows at the current state
+        let mut lin = std::mem::take(&mut self.lin);
+        lin.begin(n + m);
+        self.assemble_into(
+            Krm {
+                k: 1.0,
+                r: 0.0,
+                m: mu,
+            },
+            true,
+            &mut lin,
+        );
+        for (r, &h) in held.iter().enumerate() {
+            if h {
+                lin.set_identity_row(r);
+            }
+        }
+        x.copy_from_slice(&self.rhs);
+        let solved = lin.solve(x).is_ok() && lin.solution_is_accurate(x, &self.rhs);
+        self.lin = lin;
+        solved
+    }
+
+    /// Backtracking along the update `x` (halving the step up to 7 times) to keep the force
+    /// residual `res` from growing beyond `floor`: the accepted step length (and `res` set to
+    /// the new residual), or `None` with the state put back to the start of the iteration.
+    fn static_backtrack(
+        &mut self,
+        x: &[f64],
+        held: &[bool],
+        res: &mut f64,
+        floor: f64,
+    ) -> Result<Option<f64>, SolverError> {
+        let n = self.layout.n;
+        let m = self.m;
+        // backtracking: keep the force residual from growing
+        for b in self.bodies.iter_mut() {
+            b.begin_step();
+        }
+        for (_, c) in super::meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
+            c.begin_step();
+        }
+        let lambda0 = self.lambda.clone();
+        let mut alpha = 1.0;
+        for _ in 0..7 {
+            self.static_move(x, alpha);
+            for r in 0..m {
+                self.lambda[r] = lambda0[r] + alpha * x[n + r];
+            }
+            self.static_residual(held)?;
+            let new_res = self.static_force_residual(held);
+            if new_res <= *res + floor || self.natural_monotonicity(x, alpha)? {
+                *res = new_res;
+                return Ok(Some(alpha));
+            }
+            alpha *= 0.5;
+        }
+        // back to the start of the iteration, more relaxation
+        self.static_move(x, 0.0);
+        self.lambda.copy_from_slice(&lambda0);
+        self.static_residual(held)?;
+        Ok(None)
+    }
+}
+
+/// The next relaxation factor after a failed iterate: [`RELAXATION_START`] from 0, else ×10.
+fn raised(mu: f64) -> f64 {
+    if mu == 0.0 {
+        RELAXATION_START
+    } else {
+        10.0 * mu
     }
 }
 

@@ -944,37 +944,14 @@ impl System {
             self.initialize(self.t)?;
         }
         let t1 = self.t + h;
-        for (i, b) in self.bodies.iter_mut().enumerate() {
-            // a prescribed body is where its motion puts it at t_{n+1} for the whole step
-            b.follow(t1);
-            b.begin_step();
-            if let Some(o) = self.layout.body(i) {
-                b.velocity(&mut self.v_n[o..o + 6]);
-            }
-        }
-        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
-            c.begin_step();
-            c.velocity(&mut self.v_n[o..o + c.n_dof()]);
-        }
+        self.begin_owners_step(t1);
         let mut a_n = std::mem::take(&mut self.a_n);
         let mut abar_n = std::mem::take(&mut self.abar_n);
         let mut abar1 = std::mem::take(&mut self.abar1);
         let mut x = std::mem::take(&mut self.x);
         a_n.copy_from_slice(&self.a);
         abar_n.copy_from_slice(&self.abar);
-        if self.prev_h != h {
-            self.prev_count = 0;
-        }
-        if self.prev_count >= 2 {
-            // predictor: the quadratic through the last three converged accelerations,
-            // a_{n+1} ≈ 3a_n − 3a_{n−1} + a_{n−2} (error O(h³ a⁗)); on a smooth motion the first
-            // Newton update is then already below the tolerance and the step converges in one
-            // iterate instead of two (the starting value a_n is an O(h ȧ) guess)
-            let [p1, p2] = &self.a_prev;
-            for i in 0..self.layout.n {
-                self.a[i] = 3.0 * a_n[i] - 3.0 * p1[i] + p2[i];
-            }
-        }
+        self.predict(h, &a_n);
         let mut report = StepReport::default();
         let mut result = Ok(false);
         if self.reduced.is_some() {
@@ -1033,6 +1010,41 @@ impl System {
         self.prev_count = (self.prev_count + 1).min(2);
         self.prev_h = h;
         Ok(report)
+    }
+
+    /// The start of a step to t1 = t_{n+1} for every owner: prescribed bodies moved to t1, the
+    /// poses at t_n saved, the velocities v_n gathered.
+    fn begin_owners_step(&mut self, t1: f64) {
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            // a prescribed body is where its motion puts it at t_{n+1} for the whole step
+            b.follow(t1);
+            b.begin_step();
+            if let Some(o) = self.layout.body(i) {
+                b.velocity(&mut self.v_n[o..o + 6]);
+            }
+        }
+        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
+            c.begin_step();
+            c.velocity(&mut self.v_n[o..o + c.n_dof()]);
+        }
+    }
+
+    /// The starting value of a_{n+1}: a_n as it stands, or, after two converged steps of the
+    /// same size h, the predictor below (the history restarts when h changes).
+    fn predict(&mut self, h: f64, a_n: &[f64]) {
+        if self.prev_h != h {
+            self.prev_count = 0;
+        }
+        if self.prev_count >= 2 {
+            // predictor: the quadratic through the last three converged accelerations,
+            // a_{n+1} ≈ 3a_n − 3a_{n−1} + a_{n−2} (error O(h³ a⁗)); on a smooth motion the first
+            // Newton update is then already below the tolerance and the step converges in one
+            // iterate instead of two (the starting value a_n is an O(h ȧ) guess)
+            let [p1, p2] = &self.a_prev;
+            for i in 0..self.layout.n {
+                self.a[i] = 3.0 * a_n[i] - 3.0 * p1[i] + p2[i];
+            }
+        }
     }
 
     /// The owners' state for the trial a_{n+1} (ā, v and Δq of the generalized-α update, see
@@ -1175,50 +1187,7 @@ impl System {
             let evaluated = std::time::Instant::now();
             self.profile.evaluate += evaluated - clock;
             self.profile.iterations += 1;
-            // small (dense) systems: fresh factors at the first iterate, reused at the second;
-            // large (sparse: lines, meshes) ones keep their factors across steps of the same
-            // size while the iterates contract fast (modified Newton: the residual is exact, the
-            // matrix that of an earlier state — the factorization, not the residual, is what a
-            // step of hundreds of element dof costs): fresh factors when an update is more
-            // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
-            let reuse = if self.fresh_only {
-                false
-            } else if sparse {
-                self.factored_h == h && !slow && it < STALE_ITERATES
-            } else {
-                it == 1
-            };
-            // a turning group (a rotor) has turned by ΔR since the factorization: its blocks of the
-            // kept matrix are those of now turned back, H_now ≈ T H_kept Tᵀ (T = ΔR on each of its
-            // 3-vectors), so x = T H_kept⁻¹ Tᵀ r
-            let turn = if reuse {
-                self.turning_since_factorization()
-            } else {
-                None
-            };
-            if let Some(dr) = &turn {
-                self.turn_blocks(x, &dr.inverse());
-            }
-            let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
-            if let (Some(dr), false) = (&turn, refactored) {
-                self.turn_blocks(x, dr);
-            }
-            if refactored {
-                let start = std::time::Instant::now();
-                self.assemble(cc, kk);
-                let assembled = std::time::Instant::now();
-                x.copy_from_slice(&self.rhs);
-                self.lin.solve(x)?;
-                self.factored_h = h;
-                if let Some(t) = &mut self.turning {
-                    t.at_factorization = self.bodies[t.body].pose.q;
-                }
-                self.profile.assemble += assembled - start;
-                self.profile.factor += assembled.elapsed();
-                self.profile.factorizations += 1;
-            } else {
-                self.profile.reuse += evaluated.elapsed();
-            }
+            let refactored = self.newton_solve(h, cc, kk, it, sparse, slow, evaluated, x)?;
             let mut da = 0.0f64;
             for i in 0..n {
                 self.a[i] += x[i];
@@ -1228,18 +1197,7 @@ impl System {
             // refreshed for the next iterate
             slow = !refactored && it > 0 && da > STALE_CONTRACTION * last_da;
             if sparse {
-                if it > 0 {
-                    let theta = da / last_da;
-                    self.eta = if theta < 1.0 {
-                        theta / (1.0 - theta)
-                    } else {
-                        f64::INFINITY
-                    };
-                } else if self.eta.is_finite() {
-                    // the last step's estimate, made more cautious (Hairer & Wanner: η₀ =
-                    // max(η_old, ε)^0.8)
-                    self.eta = self.eta.max(f64::EPSILON).powf(0.8);
-                }
+                self.estimate_eta(it, da, last_da);
             }
             last_da = da;
             for r in 0..self.m {
@@ -1269,9 +1227,88 @@ impl System {
         }
         Ok(())
     }
+
+    /// The Newton update x of [`System::newton`]'s iterate `it` from the residual in `x`: with
+    /// the kept factors where they may serve (module docs of `newton`), else from a freshly
+    /// assembled and factored matrix (then true). `evaluated`: when the residual was ready.
+    #[allow(clippy::too_many_arguments)]
+    fn newton_solve(
+        &mut self,
+        h: f64,
+        cc: f64,
+        kk: f64,
+        it: usize,
+        sparse: bool,
+        slow: bool,
+        evaluated: std::time::Instant,
+        x: &mut [f64],
+    ) -> Result<bool, SolverError> {
+        // small (dense) systems: fresh factors at the first iterate, reused at the second;
+        // large (sparse: lines, meshes) ones keep their factors across steps of the same
+        // size while the iterates contract fast (modified Newton: the residual is exact, the
+        // matrix that of an earlier state — the factorization, not the residual, is what a
+        // step of hundreds of element dof costs): fresh factors when an update is more
+        // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
+        let reuse = if self.fresh_only {
+            false
+        } else if sparse {
+            self.factored_h == h && !slow && it < STALE_ITERATES
+        } else {
+            it == 1
+        };
+        // a turning group (a rotor) has turned by ΔR since the factorization: its blocks of the
+        // kept matrix are those of now turned back, H_now ≈ T H_kept Tᵀ (T = ΔR on each of its
+        // 3-vectors), so x = T H_kept⁻¹ Tᵀ r
+        let turn = if reuse {
+            self.turning_since_factorization()
+        } else {
+            None
+        };
+        if let Some(dr) = &turn {
+            self.turn_blocks(x, &dr.inverse());
+        }
+        let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
+        if let (Some(dr), false) = (&turn, refactored) {
+            self.turn_blocks(x, dr);
+        }
+        if refactored {
+            let start = std::time::Instant::now();
+            self.assemble(cc, kk);
+            let assembled = std::time::Instant::now();
+            x.copy_from_slice(&self.rhs);
+            self.lin.solve(x)?;
+            self.factored_h = h;
+            if let Some(t) = &mut self.turning {
+                t.at_factorization = self.bodies[t.body].pose.q;
+            }
+            self.profile.assemble += assembled - start;
+            self.profile.factor += assembled.elapsed();
+            self.profile.factorizations += 1;
+        } else {
+            self.profile.reuse += evaluated.elapsed();
+        }
+        Ok(refactored)
+    }
+
+    /// The contraction estimate η = θ/(1 − θ) of a sparse system's modified Newton after the
+    /// update `da` of iterate `it` (θ = da / last_da), or at the first iterate the last step's
+    /// estimate made more cautious.
+    fn estimate_eta(&mut self, it: usize, da: f64, last_da: f64) {
+        if it > 0 {
+            let theta = da / last_da;
+            self.eta = if theta < 1.0 {
+                theta / (1.0 - theta)
+            } else {
+                f64::INFINITY
+            };
+        } else if self.eta.is_finite() {
+            // the last step's estimate, made more cautious (Hairer & Wanner: η₀ =
+            // max(η_old, ε)^0.8)
+            self.eta = self.eta.max(f64::EPSILON).powf(0.8);
+        }
+    }
 }
 
-/// The meshes (cables, then beams) as dof owners with their first dof.
 /// A body and the beams that turn with it (a rotor's hub and blades), and the body's orientation
 /// when the kept factors were made ([`System::set_turning_group`]).
 #[derive(Clone, Debug)]
@@ -1356,6 +1393,7 @@ fn beam_tangents(beams: &[Beam]) -> Vec<Vec<([f64; 144], [f64; 144])>> {
         .collect()
 }
 
+/// The meshes (cables, then beams) as dof owners with their first dof.
 pub(crate) fn meshes<'a>(
     layout: &'a Layout,
     cables: &'a [Cable],
