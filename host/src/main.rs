@@ -20,7 +20,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run a case file: writes DIR/NAME.csv, DIR/NAME.h5 and DIR/NAME.png (NAME = the case file stem).
+    /// Run a case file: writes DIR/NAME.csv, DIR/NAME.h5 and DIR/NAME.png (NAME = the case file
+    /// stem).
     Run {
         /// The case file (TOML).
         case: PathBuf,
@@ -82,10 +83,18 @@ enum BemCommand {
         /// The coefficient file (BEMIO .h5 or Capytaine .nc).
         file: PathBuf,
         /// IRF duration T_irf (s).
-        #[arg(long, default_value_t = IrfOptions::default().radiation_duration, allow_negative_numbers = true)]
+        #[arg(
+            long,
+            default_value_t = IrfOptions::default().radiation_duration,
+            allow_negative_numbers = true
+        )]
         duration: f64,
         /// IRF time step (s).
-        #[arg(long, default_value_t = IrfOptions::default().radiation_dt, allow_negative_numbers = true)]
+        #[arg(
+            long,
+            default_value_t = IrfOptions::default().radiation_dt,
+            allow_negative_numbers = true
+        )]
         dt: f64,
         /// The CSV file to write.
         #[arg(long, short = 'o')]
@@ -245,7 +254,10 @@ fn cmd_static(path: &Path, out: &Path) -> Result<(), String> {
         );
     }
     for (name, k) in &s.stiffness {
-        println!("mooring stiffness of {name} about its CG (N/m, N/rad; N·m/m, N·m/rad), rows F, columns q:");
+        println!(
+            "mooring stiffness of {name} about its CG (N/m, N/rad; N·m/m, N·m/rad), rows F, \
+             columns q:"
+        );
         for row in k {
             println!(
                 "  {}",
@@ -271,7 +283,12 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
         file.display(),
         fits.len()
     );
-    println!("accepted at R² ≥ {} (\"R²\"), or at an RMS residual ≤ {} of the dof kind's kernel scale (\"abs\"; order 0 = the kernel is below that bound)", hydrofmu::forces::state_space::R2_TARGET, hydrofmu::forces::state_space::ABS_TOLERANCE);
+    println!(
+        "accepted at R² ≥ {} (\"R²\"), or at an RMS residual ≤ {} of the dof kind's kernel scale \
+         (\"abs\"; order 0 = the kernel is below that bound)",
+        hydrofmu::forces::state_space::R2_TARGET,
+        hydrofmu::forces::state_space::ABS_TOLERANCE
+    );
     println!("{:>8} {:>6} {:>4} {:>10}", "kernel", "order", "by", "R²");
     for f in &fits {
         let by = if f.r2 >= hydrofmu::forces::state_space::R2_TARGET {
@@ -299,7 +316,8 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
     let s = run::run_case(&loaded, out, quiet)?;
     if timings {
         eprintln!(
-            "timings: set-up {:.2} ms, time steps {:.2} ms, completing the files {:.2} ms, total {:.2} ms",
+            "timings: set-up {:.2} ms, time steps {:.2} ms, completing the files {:.2} ms, total \
+             {:.2} ms",
             1e3 * s.setup_seconds,
             1e3 * s.integration_seconds,
             1e3 * s.completion_seconds,
@@ -308,8 +326,9 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
         let p = &s.profile;
         if p.iterations > 0 {
             eprintln!(
-                "timings: in the steps, {} Newton iterations: loads, elements and residual {:.2} ms; matrix assembly {:.2} ms and \
-                 factorization {:.2} ms ({} factorizations); solves with kept factors {:.2} ms; the loads' once-a-step work (radiation \
+                "timings: in the steps, {} Newton iterations: loads, elements and residual {:.2} \
+                 ms; matrix assembly {:.2} ms and factorization {:.2} ms ({} factorizations); \
+                 solves with kept factors {:.2} ms; the loads' once-a-step work (radiation \
                  history, a controller's call, a rotor's aerodynamics) {:.2} ms{}",
                 p.iterations,
                 1e3 * p.evaluate.as_secs_f64(),
@@ -318,7 +337,11 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
                 p.factorizations,
                 1e3 * p.reuse.as_secs_f64(),
                 1e3 * p.commit.as_secs_f64(),
-                if p.retries > 0 { format!("; {} steps retried with fresh factors", p.retries) } else { String::new() }
+                if p.retries > 0 {
+                    format!("; {} steps retried with fresh factors", p.retries)
+                } else {
+                    String::new()
+                }
             );
         }
     }

@@ -1,4 +1,5 @@
-//! Packaging a BEM coefficient file into an FMI 2.0 co-simulation `.fmu` (`hydrofmu fmu BEM -o OUT`).
+//! Packaging a BEM coefficient file into an FMI 2.0 co-simulation `.fmu`
+//! (`hydrofmu fmu BEM -o OUT`).
 //!
 //! One FMU per coefficient file; the number of bodies N is taken from the file. The archive holds
 //!
@@ -58,7 +59,8 @@ pub fn find_cdylib() -> Result<PathBuf, String> {
         tried.push(p.display().to_string());
     }
     Err(format!(
-        "the FMU binary {CDYLIB_NAME} was not found (looked at {}); build it with `cargo build -p hydrofmu` (same profile as this executable) or set {CDYLIB_ENV}",
+        "the FMU binary {CDYLIB_NAME} was not found (looked at {}); build it with `cargo build \
+         -p hydrofmu` (same profile as this executable) or set {CDYLIB_ENV}",
         tried.join(", ")
     ))
 }
@@ -126,7 +128,11 @@ pub fn package_fmu_with(
     }
     if let (Ok(a), Ok(b)) = (std::fs::canonicalize(bem_file), std::fs::canonicalize(out)) {
         if a == b {
-            return Err(format!("-o {}: is the coefficient file itself; the FMU would overwrite it (name another file, e.g. with the .fmu extension)", out.display()));
+            return Err(format!(
+                "-o {}: is the coefficient file itself; the FMU would overwrite it (name another \
+                 file, e.g. with the .fmu extension)",
+                out.display()
+            ));
         }
     }
     let (md, bem_bytes) = describe(bem_file)?;

@@ -2,8 +2,8 @@
 //! legend, drawn without system fonts.
 //!
 //! Lines are rasterized by `plotters` (bitmap backend, no font-kit/ttf); text is drawn with the
-//! built-in 5×7 bitmap font below (with descenders) (printable ASCII; other characters show as `?`, except `·` → `.`,
-//! `×` → `x`, `−` → `-`); the image is encoded with the `png` crate.
+//! built-in 5×7 bitmap font below (with descenders) (printable ASCII; other characters show as
+//! `?`, except `·` → `.`, `×` → `x`, `−` → `-`); the image is encoded with the `png` crate.
 
 use plotters::prelude::*;
 use std::path::Path;
@@ -488,7 +488,8 @@ fn draw_text(buf: &mut [u8], x: i32, y: i32, s: &str, rgb: (u8, u8, u8)) {
     }
 }
 
-/// 5×7 glyphs (+ 2 descender rows) for ASCII 0x20..=0x7E, one byte per row, bit 4 = leftmost column.
+/// 5×7 glyphs (+ 2 descender rows) for ASCII 0x20..=0x7E, one byte per row, bit 4 = leftmost
+/// column.
 const GLYPHS: [[u8; 9]; 95] = [
     [
         0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b00000,

@@ -6,7 +6,8 @@
 //! half, each with its mean removed and a Hann window w_n = ½ (1 − cos(2π n / L)) applied,
 //!
 //! ```text
-//! Y_k = Σ_n w_n y_n e^{−2πi kn/L},   P_k = 2 Δt |Y_k|² / Σ_n w_n²   (k = 1 … L/2 − 1; ½ that at 0, L/2),
+//! Y_k = Σ_n w_n y_n e^{−2πi kn/L},   P_k = 2 Δt |Y_k|² / Σ_n w_n²
+//!   (k = 1 … L/2 − 1; ½ that at 0, L/2),
 //! ```
 //!
 //! averaged over the segments, at f_k = k / (L Δt) (Hz); Σ_k P_k Δf is the record's variance

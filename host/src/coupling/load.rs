@@ -6,7 +6,8 @@
 //!
 //! With viscous loads (quadratic drag, Morison members) R = their linearized damping. Output
 //! columns per hydro body `<b>.F_hs[k]`, `<b>.F_rad[k]`, `<b>.F_exc[k]` (k = 1..6) and, with
-//! viscous loads, `<b>.F_visc[k]`, the components of the last evaluation; the wave elevation at the origin is [`HydroLoad::elevation`].
+//! viscous loads, `<b>.F_visc[k]`, the components of the last evaluation; the wave elevation at
+//! the origin is [`HydroLoad::elevation`].
 
 use super::{HydroCoupling, HydroOut};
 use crate::mbd::error::SolverError;

@@ -228,7 +228,8 @@ pub fn internal_forces(
         let (f, fp) = sec.axial_law(lambda);
         let g = sec.strain_gradient(lambda); // ∂ε/∂r_x = g r_x
         let rate = g * (rx[0] * rdx[0] + rx[1] * rdx[1] + rx[2] * rdx[2]); // ε̇
-                                                                           // force on r_x: (f + c ε̇ g) r_x, integrated against S_x
+
+        // force on r_x: (f + c ε̇ g) r_x, integrated against S_x
         let coef = (f + sec.damping * rate * g) * w * l;
         for i in 0..4 {
             for d in 0..3 {

@@ -90,7 +90,12 @@ impl BladeStructure {
                 }
             }
             if !(0.0..=length * (1.0 + 1e-9)).contains(&v[0]) {
-                return Err(format!("{}:{l}: span_m = {} is outside the blade (0 to tip radius − hub radius = {length} m)", path.display(), v[0]));
+                return Err(format!(
+                    "{}:{l}: span_m = {} is outside the blade (0 to tip radius − hub radius = \
+                     {length} m)",
+                    path.display(),
+                    v[0]
+                ));
             }
             match stations.last() {
                 Some(p) if !(v[0] > p.span) => {

@@ -129,7 +129,10 @@ impl Catenary {
             h += sh;
             v += sv;
         }
-        Err(format!("catenary: no static shape found for a {length} m line spanning {x} m horizontally and {z} m vertically (too short, or too taut for EA = {ea} N)"))
+        Err(format!(
+            "catenary: no static shape found for a {length} m line spanning {x} m horizontally \
+             and {z} m vertically (too short, or too taut for EA = {ea} N)"
+        ))
     }
 
     /// The fairlead tension √(H² + V²) (N).

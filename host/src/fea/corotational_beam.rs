@@ -4,15 +4,18 @@
 //! follows the nodes; in it the element is the small-strain linear beam.
 //!
 //! ```text
-//! element frame:   e₁ = (x₂ − x₁)/ℓ,  p = ½ (Tᵢ ê₂ summed over the nodes),  e₃ = e₁ × p/|e₁ × p|,  e₂ = e₃ × e₁
+//! element frame:   e₁ = (x₂ − x₁)/ℓ,  p = ½ (Tᵢ ê₂ summed over the nodes),
+//!                  e₃ = e₁ × p/|e₁ × p|,  e₂ = e₃ × e₁
 //!                  (Tᵢ = Rᵢ E₀ the node's material frame, E₀ the element frame at reference)
-//! deformations:    u = ℓ − ℓ₀,  θ̄ᵢ = log(Eᵀ Tᵢ)   (torsion θ̄ₓ, bending θ̄_y, θ̄_z in the element frame)
+//! deformations:    u = ℓ − ℓ₀,  θ̄ᵢ = log(Eᵀ Tᵢ)
+//!                  (torsion θ̄ₓ, bending θ̄_y, θ̄_z in the element frame)
 //! local forces:    N = EA u/ℓ₀,  T = GJ (θ̄₂ₓ − θ̄₁ₓ)/ℓ₀,
 //!                  (M₁, M₂)_z = EI_z/ℓ₀ [[4, 2], [2, 4]] (θ̄₁_z, θ̄₂_z), the same in y with EI_y
 //!                  (a centred section; offsets below)
 //! generalized:     Q = −Bᵀ s,  s = K_l d,  d = (u, θ̄₁, θ̄₂),  B = ∂d/∂q (exact, by dual numbers)
 //! damping:         Q_d = −β Bᵀ K_l B q̇   (stiffness-proportional, β in s)
-//! tangent:         K = Bᵀ K_l B + Σⱼ sⱼ ∂²dⱼ/∂q²  (the geometric part by forward differences of B),
+//! tangent:         K = Bᵀ K_l B + Σⱼ sⱼ ∂²dⱼ/∂q²
+//!                  (the geometric part by forward differences of B),
 //!                  R = β Bᵀ K_l B
 //! ```
 //!
@@ -30,7 +33,8 @@
 //! rotations, and the bending terms about the reference axis EI_y + EA z_e², EI_z + EA y_e², −EA
 //! y_e z_e. Principal axes turned from the local ones (a blade's structural twist) add the
 //! product EI_yz = ∫E y z dA to that last term: U gains −EI_yz κ_y κ_z (with EI_y = ∫E z² dA,
-//! EI_z = ∫E y² dA about the elastic centre). The mass centre makes the kinetic energy ½ ∫ [m |ẋ + ω × r_m|² + ρI_p ω_x²] dx (ρI_p
+//! EI_z = ∫E y² dA about the elastic centre). The mass centre makes the kinetic energy
+//! ½ ∫ [m |ẋ + ω × r_m|² + ρI_p ω_x²] dx (ρI_p
 //! about the mass centre): the consistent mass is then integrated from it with the element's
 //! interpolation (linear u and θ_x, Hermite v, w with θ_z = v′, θ_y = −w′; 5 Gauss points, exact
 //! for these polynomials), and the weight acting at the mass centre adds the distributed moment
@@ -116,7 +120,8 @@ fn dframe(t: &Matrix3<f64>, first: usize) -> [[D; 3]; 3] {
             let mut x = D::constant(t[(r, c)]);
             // ([δφ]× T)_rc = Σ_k ε_{r k l}... = (δφ × T_col c)_r
             let col = [t[(0, c)], t[(1, c)], t[(2, c)]];
-            // (δφ × col)_r: r=0: δφ1 col2 − δφ2 col1; r=1: δφ2 col0 − δφ0 col2; r=2: δφ0 col1 − δφ1 col0
+            // (δφ × col)_r: r=0: δφ1 col2 − δφ2 col1; r=1: δφ2 col0 − δφ0 col2;
+            // r=2: δφ0 col1 − δφ1 col0
             let (a, b, ca, cb) = match r {
                 0 => (1, 2, col[2], col[1]),
                 1 => (2, 0, col[0], col[2]),
@@ -426,7 +431,8 @@ impl BeamElement {
                 n[0][6 * node] = lin;
                 n[3][6 * node + 3] = lin;
             }
-            // v = H₁ v₁ + H₂ θz₁ + H₃ v₂ + H₄ θz₂, θz = v′; w = H₁ w₁ − H₂ θy₁ + H₃ w₂ − H₄ θy₂, θy = −w′
+            // v = H₁ v₁ + H₂ θz₁ + H₃ v₂ + H₄ θz₂, θz = v′;
+            // w = H₁ w₁ − H₂ θy₁ + H₃ w₂ − H₄ θy₂, θy = −w′
             for (k, (vi, ti)) in [(1usize, 5usize), (7, 11)].into_iter().enumerate() {
                 n[1][vi] = h[2 * k];
                 n[1][ti] = h[2 * k + 1];

@@ -41,10 +41,18 @@ impl SolverError {
 impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SolverError::Singular { detail } => write!(f, "the system matrix is singular ({detail})"),
-            SolverError::NotConverged { t, update, violation, iterations } => write!(
+            SolverError::Singular { detail } => {
+                write!(f, "the system matrix is singular ({detail})")
+            }
+            SolverError::NotConverged {
+                t,
+                update,
+                violation,
+                iterations,
+            } => write!(
                 f,
-                "Newton did not converge at t = {t}: position update {update:.3e}, constraint violation {violation:.3e} after {iterations} iterations (try a smaller dt)"
+                "Newton did not converge at t = {t}: position update {update:.3e}, constraint \
+                 violation {violation:.3e} after {iterations} iterations (try a smaller dt)"
             ),
             SolverError::Input(m) | SolverError::Load(m) => f.write_str(m),
         }

@@ -520,7 +520,11 @@ mod tests {
                             } else {
                                 rows[r].jb[d]
                             };
-                            assert!((fd - an).abs() < 1e-7, "{kind:?} ground={ground} body {body} dof {d} row {r}: fd {fd} vs {an}");
+                            assert!(
+                                (fd - an).abs() < 1e-7,
+                                "{kind:?} ground={ground} body {body} dof {d} row {r}: \
+                                 fd {fd} vs {an}"
+                            );
                         }
                     }
                 }

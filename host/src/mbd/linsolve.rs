@@ -225,7 +225,10 @@ impl SparseSystem {
             return self.solve_dense(b);
         }
         if let Some((r, c)) = self.outside {
-            return Err(SolverError::Input(format!("matrix entry ({r}, {c}) written outside the structural pattern (a contributor's pattern is incomplete)")));
+            return Err(SolverError::Input(format!(
+                "matrix entry ({r}, {c}) written outside the structural pattern (a \
+                 contributor's pattern is incomplete)"
+            )));
         }
         let Some(sym) = self.symbolic.clone() else {
             return Err(SolverError::Input(format!(

@@ -12,7 +12,8 @@
 //! non-smooth) or passes Deuflhard's natural monotonicity test: the simplified correction
 //! Δ̄ = H⁻¹ r(q ⊕ α Δq) with the same factors contracts, max|Δ̄| ≤ (1 − α/2) max|Δq| — the
 //! affine-invariant test that accepts a beam's Newton steps, whose additive position update
-//! stretches the stiff axis (the force residual grows) while the deformation converges. Bodies can be held at their poses (the lines settle around them: the state
+//! stretches the stiff axis (the force residual grows) while the deformation converges. Bodies
+//! can be held at their poses (the lines settle around them: the state
 //! before a decay test) or free. Converged when the update max |α Δq| and the constraint
 //! violation are below the tolerance.
 

@@ -1,10 +1,12 @@
 //! The assembled multibody system and its time step.
 //!
 //! The unknowns are the dof of the owners ([`super::owner::DofOwner`]: rigid bodies, then
-//! cables) in the order of the [`Layout`], then the multipliers of the joints' constraint rows. One Newton
+//! cables) in the order of the [`Layout`], then the multipliers of the joints' constraint rows.
+//! One Newton
 //! iteration of the generalized-α step ([`super::integrator`]) evaluates
 //!
-//!   r = Q − M a − Φ_qᵀ λ,   Q = Σ_owners Q_own + Σ_loads Q_load,   M a = Σ_owners M a + Σ_loads M_load a,
+//!   r = Q − M a − Φ_qᵀ λ,   Q = Σ_owners Q_own + Σ_loads Q_load,
+//!   M a = Σ_owners M a + Σ_loads M_load a,
 //!
 //! and solves [[H, Φ_qᵀ], [Φ_q, 0]] [Δa; Δλ] = [r; −Φ/(h²βc_a)] with H = M + hγc_a R + h²βc_a K
 //! assembled from the owners' mass and tangents, the loads' tangents and the joints' rows — in
@@ -479,7 +481,11 @@ impl System {
             if (j.a.is_point_only() || j.b.is_point_only())
                 && j.kind != super::joint::JointType::Spherical
             {
-                return Err(SolverError::Input(format!("joint {:?}: a cable node has no orientation and takes only a spherical joint (a pin), not {:?}", j.name, j.kind)));
+                return Err(SolverError::Input(format!(
+                    "joint {:?}: a cable node has no orientation and takes only a spherical \
+                     joint (a pin), not {:?}",
+                    j.name, j.kind
+                )));
             }
         }
         for j in &self.joints {
