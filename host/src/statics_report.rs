@@ -197,13 +197,16 @@ fn line_ends(sys: &System, n_user: usize) -> Vec<LineEnds> {
         .collect()
 }
 
+/// Per moored body: name and its 6 × 6 mooring stiffness ([`StaticSummary::stiffness`]).
+type Stiffness = Vec<(String, [[f64; 6]; 6])>;
+
 /// The mooring stiffness of each body a line ends on, by central differences of the lines'
 /// force ([`STIFFNESS_STEP`]) with the bodies held; the state is left at the held equilibrium.
 fn mooring_stiffness(
     sys: &mut System,
     held: &StaticOptions,
     err: &impl Fn(crate::mbd::SolverError) -> String,
-) -> Result<Vec<(String, [[f64; 6]; 6])>, String> {
+) -> Result<Stiffness, String> {
     // mooring stiffness of each body a line ends on
     let moored: Vec<usize> = (0..sys.bodies.len())
         .filter(|&b| {
