@@ -120,7 +120,7 @@ pub const GAUSS5: [(f64, f64); 5] = [
     (0.230_765_344_947_158_5, 0.239_314_335_249_683_2),
     (0.5, 0.284_444_444_444_444_4),
     (0.769_234_655_052_841_5, 0.239_314_335_249_683_2),
-    (0.953_089_922_969_332_0, 0.118_463_442_528_094_5),
+    (0.953_089_922_969_332, 0.118_463_442_528_094_5),
 ];
 
 /// The Hermite functions S₁..S₄ at ξ for an element of length l.
@@ -228,7 +228,8 @@ pub fn internal_forces(
         let (f, fp) = sec.axial_law(lambda);
         let g = sec.strain_gradient(lambda); // ∂ε/∂r_x = g r_x
         let rate = g * (rx[0] * rdx[0] + rx[1] * rdx[1] + rx[2] * rdx[2]); // ε̇
-                                                                           // force on r_x: (f + c ε̇ g) r_x, integrated against S_x
+
+        // force on r_x: (f + c ε̇ g) r_x, integrated against S_x
         let coef = (f + sec.damping * rate * g) * w * l;
         for i in 0..4 {
             for d in 0..3 {

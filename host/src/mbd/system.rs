@@ -1,10 +1,12 @@
 //! The assembled multibody system and its time step.
 //!
 //! The unknowns are the dof of the owners ([`super::owner::DofOwner`]: rigid bodies, then
-//! cables) in the order of the [`Layout`], then the multipliers of the joints' constraint rows. One Newton
+//! cables) in the order of the [`Layout`], then the multipliers of the joints' constraint rows.
+//! One Newton
 //! iteration of the generalized-α step ([`super::integrator`]) evaluates
 //!
-//!   r = Q − M a − Φ_qᵀ λ,   Q = Σ_owners Q_own + Σ_loads Q_load,   M a = Σ_owners M a + Σ_loads M_load a,
+//!   r = Q − M a − Φ_qᵀ λ,   Q = Σ_owners Q_own + Σ_loads Q_load,
+//!   M a = Σ_owners M a + Σ_loads M_load a,
 //!
 //! and solves [[H, Φ_qᵀ], [Φ_q, 0]] [Δa; Δλ] = [r; −Φ/(h²βc_a)] with H = M + hγc_a R + h²βc_a K
 //! assembled from the owners' mass and tangents, the loads' tangents and the joints' rows — in
@@ -29,7 +31,9 @@ pub use statics::{StaticOptions, StaticReport};
 /// Newton statistics of one step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StepReport {
+    /// Newton iterations taken (≥ 1 when the step converged).
     pub iterations: usize,
+    /// Largest constraint violation |Φ| at the end of the step (m or rad, as the rows).
     pub constraint_error: f64,
 }
 
@@ -51,8 +55,9 @@ pub struct Profile {
     pub factor: std::time::Duration,
     /// Solves with kept factors (modified Newton).
     pub reuse: std::time::Duration,
-    /// Newton iterations and fresh factorizations of the full solve.
+    /// Newton iterations of the full solve.
     pub iterations: usize,
+    /// Fresh numeric factorizations of the full solve.
     pub factorizations: usize,
     /// Steps taken again with fresh factors at every iterate after modified Newton failed.
     pub retries: usize,
@@ -63,12 +68,15 @@ pub struct Profile {
 /// The dense linearization of [`System::linearization`].
 #[derive(Clone, Debug)]
 pub struct Linearization {
-    /// Number of dof and of constraint rows.
+    /// Number of dof.
     pub n: usize,
+    /// Number of constraint rows.
     pub m: usize,
-    /// K = −∂Q/∂q, R = −∂Q/∂v, M (n × n, row-major).
+    /// K = −∂Q/∂q (n × n, row-major; N/m, N/rad, N·m/rad as the dof).
     pub k: Vec<f64>,
+    /// R = −∂Q/∂v (n × n, row-major; damping units as the dof).
     pub r: Vec<f64>,
+    /// M, the mass matrix (n × n, row-major; kg, kg·m, kg·m²).
     pub mass: Vec<f64>,
     /// Φ_q (m × n, row-major).
     pub jacobian: Vec<f64>,
@@ -90,19 +98,26 @@ impl Sink for DenseSink {
 
 /// Bodies, joints and loads, with the integrator state.
 pub struct System {
+    /// The rigid bodies, owners of the first dof (6 per free body, in this order).
     pub bodies: Vec<RigidBody>,
     /// The cables (mooring lines), owners of their nodes' dof after the bodies'.
     pub cables: Vec<Cable>,
     /// The beams (towers, blades), owners of their nodes' dof after the cables'.
     pub beams: Vec<Beam>,
+    /// The kinematic joints, whose constraint rows follow in this order.
     pub joints: Vec<Joint>,
     /// Every force that is not an owner's own: the bodies' linear springs (first, one per body
     /// that has one), then the loads given to [`System::new`] in their order.
     pub loads: Vec<Box<dyn Load>>,
+    /// Gravitational acceleration g (m/s², ≥ 0, acting along −z); case file key `gravity`,
+    /// default the BEM file's g, else 9.81.
     pub gravity: f64,
+    /// The time integrator's coefficients (from ρ∞).
     pub scheme: GeneralizedAlpha,
     /// Newton tolerance (position increments, m or rad; constraint violation).
     pub tolerance: f64,
+    /// Newton iterations allowed per step before the step fails (case file key
+    /// `max_iterations`, default 20, ≥ 1).
     pub max_iterations: usize,
     /// Step in joint coordinates when the joints lock every rotation ([`super::reduced`]);
     /// default true. False forces the full saddle-point solve (tests compare the two).
@@ -115,6 +130,7 @@ pub struct System {
     /// Per joint: the dof of its two sides and its first row.
     joint_dofs: Vec<(SideDofs, SideDofs, usize)>,
     // --- integrator state
+    /// Current time (s).
     pub t: f64,
     a: Vec<f64>,
     abar: Vec<f64>,
@@ -465,7 +481,11 @@ impl System {
             if (j.a.is_point_only() || j.b.is_point_only())
                 && j.kind != super::joint::JointType::Spherical
             {
-                return Err(SolverError::Input(format!("joint {:?}: a cable node has no orientation and takes only a spherical joint (a pin), not {:?}", j.name, j.kind)));
+                return Err(SolverError::Input(format!(
+                    "joint {:?}: a cable node has no orientation and takes only a spherical \
+                     joint (a pin), not {:?}",
+                    j.name, j.kind
+                )));
             }
         }
         for j in &self.joints {
@@ -930,37 +950,14 @@ impl System {
             self.initialize(self.t)?;
         }
         let t1 = self.t + h;
-        for (i, b) in self.bodies.iter_mut().enumerate() {
-            // a prescribed body is where its motion puts it at t_{n+1} for the whole step
-            b.follow(t1);
-            b.begin_step();
-            if let Some(o) = self.layout.body(i) {
-                b.velocity(&mut self.v_n[o..o + 6]);
-            }
-        }
-        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
-            c.begin_step();
-            c.velocity(&mut self.v_n[o..o + c.n_dof()]);
-        }
+        self.begin_owners_step(t1);
         let mut a_n = std::mem::take(&mut self.a_n);
         let mut abar_n = std::mem::take(&mut self.abar_n);
         let mut abar1 = std::mem::take(&mut self.abar1);
         let mut x = std::mem::take(&mut self.x);
         a_n.copy_from_slice(&self.a);
         abar_n.copy_from_slice(&self.abar);
-        if self.prev_h != h {
-            self.prev_count = 0;
-        }
-        if self.prev_count >= 2 {
-            // predictor: the quadratic through the last three converged accelerations,
-            // a_{n+1} ≈ 3a_n − 3a_{n−1} + a_{n−2} (error O(h³ a⁗)); on a smooth motion the first
-            // Newton update is then already below the tolerance and the step converges in one
-            // iterate instead of two (the starting value a_n is an O(h ȧ) guess)
-            let [p1, p2] = &self.a_prev;
-            for i in 0..self.layout.n {
-                self.a[i] = 3.0 * a_n[i] - 3.0 * p1[i] + p2[i];
-            }
-        }
+        self.predict(h, &a_n);
         let mut report = StepReport::default();
         let mut result = Ok(false);
         if self.reduced.is_some() {
@@ -1019,6 +1016,41 @@ impl System {
         self.prev_count = (self.prev_count + 1).min(2);
         self.prev_h = h;
         Ok(report)
+    }
+
+    /// The start of a step to t1 = t_{n+1} for every owner: prescribed bodies moved to t1, the
+    /// poses at t_n saved, the velocities v_n gathered.
+    fn begin_owners_step(&mut self, t1: f64) {
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            // a prescribed body is where its motion puts it at t_{n+1} for the whole step
+            b.follow(t1);
+            b.begin_step();
+            if let Some(o) = self.layout.body(i) {
+                b.velocity(&mut self.v_n[o..o + 6]);
+            }
+        }
+        for (o, c) in meshes_mut(&self.layout, &mut self.cables, &mut self.beams) {
+            c.begin_step();
+            c.velocity(&mut self.v_n[o..o + c.n_dof()]);
+        }
+    }
+
+    /// The starting value of a_{n+1}: a_n as it stands, or, after two converged steps of the
+    /// same size h, the predictor below (the history restarts when h changes).
+    fn predict(&mut self, h: f64, a_n: &[f64]) {
+        if self.prev_h != h {
+            self.prev_count = 0;
+        }
+        if self.prev_count >= 2 {
+            // predictor: the quadratic through the last three converged accelerations,
+            // a_{n+1} ≈ 3a_n − 3a_{n−1} + a_{n−2} (error O(h³ a⁗)); on a smooth motion the first
+            // Newton update is then already below the tolerance and the step converges in one
+            // iterate instead of two (the starting value a_n is an O(h ȧ) guess)
+            let [p1, p2] = &self.a_prev;
+            for i in 0..self.layout.n {
+                self.a[i] = 3.0 * a_n[i] - 3.0 * p1[i] + p2[i];
+            }
+        }
     }
 
     /// The owners' state for the trial a_{n+1} (ā, v and Δq of the generalized-α update, see
@@ -1161,50 +1193,7 @@ impl System {
             let evaluated = std::time::Instant::now();
             self.profile.evaluate += evaluated - clock;
             self.profile.iterations += 1;
-            // small (dense) systems: fresh factors at the first iterate, reused at the second;
-            // large (sparse: lines, meshes) ones keep their factors across steps of the same
-            // size while the iterates contract fast (modified Newton: the residual is exact, the
-            // matrix that of an earlier state — the factorization, not the residual, is what a
-            // step of hundreds of element dof costs): fresh factors when an update is more
-            // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
-            let reuse = if self.fresh_only {
-                false
-            } else if sparse {
-                self.factored_h == h && !slow && it < STALE_ITERATES
-            } else {
-                it == 1
-            };
-            // a turning group (a rotor) has turned by ΔR since the factorization: its blocks of the
-            // kept matrix are those of now turned back, H_now ≈ T H_kept Tᵀ (T = ΔR on each of its
-            // 3-vectors), so x = T H_kept⁻¹ Tᵀ r
-            let turn = if reuse {
-                self.turning_since_factorization()
-            } else {
-                None
-            };
-            if let Some(dr) = &turn {
-                self.turn_blocks(x, &dr.inverse());
-            }
-            let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
-            if let (Some(dr), false) = (&turn, refactored) {
-                self.turn_blocks(x, dr);
-            }
-            if refactored {
-                let start = std::time::Instant::now();
-                self.assemble(cc, kk);
-                let assembled = std::time::Instant::now();
-                x.copy_from_slice(&self.rhs);
-                self.lin.solve(x)?;
-                self.factored_h = h;
-                if let Some(t) = &mut self.turning {
-                    t.at_factorization = self.bodies[t.body].pose.q;
-                }
-                self.profile.assemble += assembled - start;
-                self.profile.factor += assembled.elapsed();
-                self.profile.factorizations += 1;
-            } else {
-                self.profile.reuse += evaluated.elapsed();
-            }
+            let refactored = self.newton_solve(h, cc, kk, it, sparse, slow, evaluated, x)?;
             let mut da = 0.0f64;
             for i in 0..n {
                 self.a[i] += x[i];
@@ -1214,18 +1203,7 @@ impl System {
             // refreshed for the next iterate
             slow = !refactored && it > 0 && da > STALE_CONTRACTION * last_da;
             if sparse {
-                if it > 0 {
-                    let theta = da / last_da;
-                    self.eta = if theta < 1.0 {
-                        theta / (1.0 - theta)
-                    } else {
-                        f64::INFINITY
-                    };
-                } else if self.eta.is_finite() {
-                    // the last step's estimate, made more cautious (Hairer & Wanner: η₀ =
-                    // max(η_old, ε)^0.8)
-                    self.eta = self.eta.max(f64::EPSILON).powf(0.8);
-                }
+                self.estimate_eta(it, da, last_da);
             }
             last_da = da;
             for r in 0..self.m {
@@ -1255,9 +1233,88 @@ impl System {
         }
         Ok(())
     }
+
+    /// The Newton update x of [`System::newton`]'s iterate `it` from the residual in `x`: with
+    /// the kept factors where they may serve (module docs of `newton`), else from a freshly
+    /// assembled and factored matrix (then true). `evaluated`: when the residual was ready.
+    #[allow(clippy::too_many_arguments)]
+    fn newton_solve(
+        &mut self,
+        h: f64,
+        cc: f64,
+        kk: f64,
+        it: usize,
+        sparse: bool,
+        slow: bool,
+        evaluated: std::time::Instant,
+        x: &mut [f64],
+    ) -> Result<bool, SolverError> {
+        // small (dense) systems: fresh factors at the first iterate, reused at the second;
+        // large (sparse: lines, meshes) ones keep their factors across steps of the same
+        // size while the iterates contract fast (modified Newton: the residual is exact, the
+        // matrix that of an earlier state — the factorization, not the residual, is what a
+        // step of hundreds of element dof costs): fresh factors when an update is more
+        // than [`STALE_CONTRACTION`] of the one before, or after [`STALE_ITERATES`]
+        let reuse = if self.fresh_only {
+            false
+        } else if sparse {
+            self.factored_h == h && !slow && it < STALE_ITERATES
+        } else {
+            it == 1
+        };
+        // a turning group (a rotor) has turned by ΔR since the factorization: its blocks of the
+        // kept matrix are those of now turned back, H_now ≈ T H_kept Tᵀ (T = ΔR on each of its
+        // 3-vectors), so x = T H_kept⁻¹ Tᵀ r
+        let turn = if reuse {
+            self.turning_since_factorization()
+        } else {
+            None
+        };
+        if let Some(dr) = &turn {
+            self.turn_blocks(x, &dr.inverse());
+        }
+        let refactored = !reuse || !self.lin.solve_with_last_factors(x)?;
+        if let (Some(dr), false) = (&turn, refactored) {
+            self.turn_blocks(x, dr);
+        }
+        if refactored {
+            let start = std::time::Instant::now();
+            self.assemble(cc, kk);
+            let assembled = std::time::Instant::now();
+            x.copy_from_slice(&self.rhs);
+            self.lin.solve(x)?;
+            self.factored_h = h;
+            if let Some(t) = &mut self.turning {
+                t.at_factorization = self.bodies[t.body].pose.q;
+            }
+            self.profile.assemble += assembled - start;
+            self.profile.factor += assembled.elapsed();
+            self.profile.factorizations += 1;
+        } else {
+            self.profile.reuse += evaluated.elapsed();
+        }
+        Ok(refactored)
+    }
+
+    /// The contraction estimate η = θ/(1 − θ) of a sparse system's modified Newton after the
+    /// update `da` of iterate `it` (θ = da / last_da), or at the first iterate the last step's
+    /// estimate made more cautious.
+    fn estimate_eta(&mut self, it: usize, da: f64, last_da: f64) {
+        if it > 0 {
+            let theta = da / last_da;
+            self.eta = if theta < 1.0 {
+                theta / (1.0 - theta)
+            } else {
+                f64::INFINITY
+            };
+        } else if self.eta.is_finite() {
+            // the last step's estimate, made more cautious (Hairer & Wanner: η₀ =
+            // max(η_old, ε)^0.8)
+            self.eta = self.eta.max(f64::EPSILON).powf(0.8);
+        }
+    }
 }
 
-/// The meshes (cables, then beams) as dof owners with their first dof.
 /// A body and the beams that turn with it (a rotor's hub and blades), and the body's orientation
 /// when the kept factors were made ([`System::set_turning_group`]).
 #[derive(Clone, Debug)]
@@ -1342,6 +1399,7 @@ fn beam_tangents(beams: &[Beam]) -> Vec<Vec<([f64; 144], [f64; 144])>> {
         .collect()
 }
 
+/// The meshes (cables, then beams) as dof owners with their first dof.
 pub(crate) fn meshes<'a>(
     layout: &'a Layout,
     cables: &'a [Cable],
