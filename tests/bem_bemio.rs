@@ -225,7 +225,10 @@ fn test_bem_bemio_own_sphere_matches_wamit() {
             worst_b = worst_b.max(rel(interp(&o, &o.radiation_damping, x), bw));
         }
     }
-    eprintln!("own sphere vs WAMIT: max |ΔA33|/A33 = {worst_a:.4}, max |ΔB33|/B33 = {worst_b:.4} on [{lo}, {hi}] rad/s");
+    eprintln!(
+        "own sphere vs WAMIT: max |ΔA33|/A33 = {worst_a:.4}, max |ΔB33|/B33 = {worst_b:.4} on \
+         [{lo}, {hi}] rad/s"
+    );
     assert!(worst_a < 0.03, "A33 gap {worst_a}");
     assert!(worst_b < 0.03, "B33 gap {worst_b}");
 }

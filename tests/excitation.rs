@@ -188,7 +188,12 @@ fn test_excitation_imported_elevation_convolution() {
         let (amp, ph) = fit_harmonic(&ts, &fs, omega);
         let x = x_interp(&d, 2, omega);
         let want = x.norm() * a;
-        eprintln!("imported ω = {omega}: amplitude {amp:.1} vs |X|a = {want:.1} ({:.3} %), phase {ph:.4} vs {:.4}", 100.0 * (amp / want - 1.0), x.arg());
+        eprintln!(
+            "imported ω = {omega}: amplitude {amp:.1} vs |X|a = {want:.1} ({:.3} %), phase {ph:.4} \
+             vs {:.4}",
+            100.0 * (amp / want - 1.0),
+            x.arg()
+        );
         assert!((amp - want).abs() < 0.02 * want);
         let dph = (ph - x.arg() + PI).rem_euclid(2.0 * PI) - PI;
         assert!(dph.abs() < 0.02);

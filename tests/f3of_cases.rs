@@ -3,8 +3,8 @@
 //! ../shared/reference/timeseries/f3of/numwec) and HydroChrono's records (hc_ref_f3of_*.txt).
 //!
 //! No F3OF coefficient file is in the reference folder, so every run uses the project's own
-//! resources/bem/f3of.h5 (Capytaine 3.0.0, resources/bem/f3of.py); the codes each used their own BEM
-//! data. So the tests measure the spread between the codes and assert that this project falls
+//! resources/bem/f3of.h5 (Capytaine 3.0.0, resources/bem/f3of.py); the codes each used their own
+//! BEM data. So the tests measure the spread between the codes and assert that this project falls
 //! inside it, rather than a 2 % match to one of them.
 //!
 //! Setups (see the case files): NumWEC DT1/DT2 free the base in surge, heave and pitch with the
@@ -223,7 +223,11 @@ fn test_f3of_dt3_aft_flap_moves_inside_numwec_envelope() {
         let (cf_t, cf) = numwec(&dir, code, "DT3_FLAP1").unwrap();
         let (pt, pa) = first_peak(&ct, &ca, 0.0, 0.5);
         let pf = period(&cf_t, &cf, 3);
-        eprintln!("DT3 {code}: aft flap first peak {pa:+.2}° at {pt:.1} s, largest swing {:.2}°; fore flap period {pf:.2} s", ca.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+        eprintln!(
+            "DT3 {code}: aft flap first peak {pa:+.2}° at {pt:.1} s, largest swing {:.2}°; fore \
+             flap period {pf:.2} s",
+            ca.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+        );
         env = (
             env.0.min(pt),
             env.1.max(pt),
@@ -234,7 +238,10 @@ fn test_f3of_dt3_aft_flap_moves_inside_numwec_envelope() {
         );
         env_swing = env_swing.max(ca.iter().fold(0.0f64, |m, v| m.max(v.abs())));
     }
-    eprintln!("DT3 HydroFMU: aft flap first peak {ap:+.2}° at {tp:.1} s, largest swing {swing:.2}°; fore flap period {tf:.2} s");
+    eprintln!(
+        "DT3 HydroFMU: aft flap first peak {ap:+.2}° at {tp:.1} s, largest swing {swing:.2}°; fore \
+         flap period {tf:.2} s"
+    );
     if let (Some((ht, hf)), Some((_, ha))) = (
         hydrochrono("hc_ref_f3of_dt3_flap_pitch.txt", 3),
         hydrochrono("hc_ref_f3of_dt3_flap_pitch.txt", 4),
@@ -242,13 +249,21 @@ fn test_f3of_dt3_aft_flap_moves_inside_numwec_envelope() {
         let ha: Vec<f64> = ha.iter().map(|v| v * deg).collect();
         let hf: Vec<f64> = hf.iter().map(|v| v * deg).collect();
         let (hpt, hpa) = first_peak(&ht, &ha, 0.0, 0.5);
-        eprintln!("DT3 HydroChrono: aft flap first peak {hpa:+.2}° at {hpt:.1} s; fore flap period {:.2} s", period(&ht, &hf, 3));
+        eprintln!(
+            "DT3 HydroChrono: aft flap first peak {hpa:+.2}° at {hpt:.1} s; fore flap period {:.2} \
+             s",
+            period(&ht, &hf, 3)
+        );
     }
     assert!(
         swing > 1.0,
         "the aft flap must move through the interaction blocks: {swing}°"
     );
-    assert!(swing <= 1.25 * env_swing, "aft flap largest swing {swing}° above the codes' largest {env_swing}° (+25 %): the free decay must not grow");
+    assert!(
+        swing <= 1.25 * env_swing,
+        "aft flap largest swing {swing}° above the codes' largest {env_swing}° (+25 %): the free \
+         decay must not grow"
+    );
     assert!(
         tp >= 0.9 * env.0 && tp <= 1.1 * env.1,
         "aft flap first peak at {tp} s outside {:.1}–{:.1} s",
@@ -321,7 +336,12 @@ fn test_f3of_decays_vs_hydrochrono() {
         // first 1.5 periods: before a period difference has shifted the phase
         let n1 = ht.partition_point(|x| *x <= 1.5 * th);
         let e1 = rms_relative(&ours[..n1], &hy[..n1]);
-        eprintln!("{label} vs HydroChrono: RMS-relative {:.1} % (first 1.5 periods), {:.1} % (300 s); period ours {tp:.2} s, HydroChrono {th:.2} s", 100.0 * e1, 100.0 * e);
+        eprintln!(
+            "{label} vs HydroChrono: RMS-relative {:.1} % (first 1.5 periods), {:.1} % (300 s); \
+             period ours {tp:.2} s, HydroChrono {th:.2} s",
+            100.0 * e1,
+            100.0 * e
+        );
         assert!(
             (tp / th - 1.0).abs() <= 0.03,
             "{label}: period {tp} vs {th}"

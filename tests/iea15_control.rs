@@ -35,7 +35,10 @@ fn rosco_site() -> Option<PathBuf> {
                 .find(|p| p.join("rosco/lib/libdiscon.so").is_file())
         });
     if site.is_none() {
-        eprintln!("ROSCO's libdiscon.so not found in fmpy_tests/.venv (the README's set-up installs the rosco wheel): skipped");
+        eprintln!(
+            "ROSCO's libdiscon.so not found in fmpy_tests/.venv (the README's set-up installs the \
+             rosco wheel): skipped"
+        );
     }
     site
 }
@@ -43,7 +46,10 @@ fn rosco_site() -> Option<PathBuf> {
 /// The wheel's DISCON.IN of the IEA 15 MW on the UMaine semi (ROSCO 2.10.6's inputs; the
 /// reference deck's older one lacks keys this version needs).
 fn discon_in(site: &Path) -> PathBuf {
-    site.join("Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_DISCON.IN")
+    site.join(
+        "Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_\
+         DISCON.IN",
+    )
 }
 
 /// A number of the DISCON.IN ("value ! key - description").
@@ -237,7 +243,15 @@ fn test_iea15_rosco_closed_loop_above_and_below_rated() {
         mean(&rec, 340.0, 3),
         mean(&rec, 340.0, 4),
     );
-    eprintln!("12 m/s: rotor speed {:.4} rpm (VS_RefSpd {:.4}), electrical power {:.4} MW (VS_RtPwr {}), pitch {:.3}°", w * 30.0 / std::f64::consts::PI, s.rated_speed * 30.0 / std::f64::consts::PI, p / 1e6, s.rated_power / 1e6, b.to_degrees());
+    eprintln!(
+        "12 m/s: rotor speed {:.4} rpm (VS_RefSpd {:.4}), electrical power {:.4} MW (VS_RtPwr {}), \
+         pitch {:.3}°",
+        w * 30.0 / std::f64::consts::PI,
+        s.rated_speed * 30.0 / std::f64::consts::PI,
+        p / 1e6,
+        s.rated_power / 1e6,
+        b.to_degrees()
+    );
     assert!(
         (w - s.rated_speed).abs() < 5e-3 * s.rated_speed
             && (p - s.rated_power).abs() < 5e-3 * s.rated_power,
@@ -250,7 +264,15 @@ fn test_iea15_rosco_closed_loop_above_and_below_rated() {
     let (w, q) = (mean(&rec, 340.0, 1), mean(&rec, 340.0, 2));
     let tsr = w * rotor.r_tip / u;
     let kw2 = s.k * w * w;
-    eprintln!("8 m/s: rotor speed {:.4} rpm, TSR {tsr:.3} (VS_TSRopt {}), generator torque {:.4} MN·m vs VS_Rgn2K ω² {:.4} MN·m ({:+.2} %)", w * 30.0 / std::f64::consts::PI, s.tsr, q / 1e6, kw2 / 1e6, 100.0 * (q - kw2) / kw2);
+    eprintln!(
+        "8 m/s: rotor speed {:.4} rpm, TSR {tsr:.3} (VS_TSRopt {}), generator torque {:.4} MN·m vs \
+         VS_Rgn2K ω² {:.4} MN·m ({:+.2} %)",
+        w * 30.0 / std::f64::consts::PI,
+        s.tsr,
+        q / 1e6,
+        kw2 / 1e6,
+        100.0 * (q - kw2) / kw2
+    );
     assert!((tsr - s.tsr).abs() < 0.01 * s.tsr, "TSR {tsr}");
     assert!((q - kw2).abs() < 0.1 * kw2, "torque {q} vs {kw2}");
 }

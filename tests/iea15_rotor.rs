@@ -132,7 +132,16 @@ fn test_iea15_rotor_against_the_cp_ct_cq_table() {
                 (ct - table.ct[i][j]) / table.ct[i][j],
             );
             if pitch == 0.0 || pitch == 8.0 {
-                eprintln!("TSR {tsr:4.1}, pitch {pitch:4.1}°: Cp {cp:.4} vs {:.4} ({:+.2} %), Ct {ct:.4} vs {:.4} ({:+.2} %), Cq {:.5} vs {:.5}", table.cp[i][j], 100.0 * ecp, table.ct[i][j], 100.0 * ect, perf.torque / (q * rr), table.cq[i][j]);
+                eprintln!(
+                    "TSR {tsr:4.1}, pitch {pitch:4.1}°: Cp {cp:.4} vs {:.4} ({:+.2} %), Ct {ct:.4} \
+                     vs {:.4} ({:+.2} %), Cq {:.5} vs {:.5}",
+                    table.cp[i][j],
+                    100.0 * ecp,
+                    table.ct[i][j],
+                    100.0 * ect,
+                    perf.torque / (q * rr),
+                    table.cq[i][j]
+                );
             }
             if ecp.abs() > worst_cp {
                 (worst_cp, at_cp) = (ecp.abs(), (tsr, pitch));
@@ -144,7 +153,8 @@ fn test_iea15_rotor_against_the_cp_ct_cq_table() {
         }
     }
     eprintln!(
-        "IEA 15 MW rotor vs the ROSCO table, {checked} points (TSR 6–10, pitch 0–8°): largest differences Cp {:.2} % (TSR {}, pitch {}°), Ct {:.2} % (TSR {}, pitch {}°)",
+        "IEA 15 MW rotor vs the ROSCO table, {checked} points (TSR 6–10, pitch 0–8°): largest \
+         differences Cp {:.2} % (TSR {}, pitch {}°), Ct {:.2} % (TSR {}, pitch {}°)",
         100.0 * worst_cp,
         at_cp.0,
         at_cp.1,

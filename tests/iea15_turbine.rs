@@ -137,7 +137,11 @@ fn test_iea15_turbine_tower_frequencies() {
     else {
         return;
     };
-    let tower = std::fs::read_to_string(r.join("fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_ElastoDyn_tower.dat")).unwrap();
+    let tower = std::fs::read_to_string(r.join(
+        "fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_\
+         ElastoDyn_tower.dat",
+    ))
+    .unwrap();
     let m_top = 947_765.0;
     // the tower file's first fore-aft shape TwFAM1Sh with TMassDen (column 1), TwFAStif (2)
     let reference = rayleigh(
@@ -167,7 +171,11 @@ fn test_iea15_turbine_tower_frequencies() {
     let mut b = build(&c, &std::env::temp_dir()).unwrap();
     let f1 = b.system.natural_frequencies().unwrap()[0] / (2.0 * std::f64::consts::PI);
     let e = (f1 - reference) / reference;
-    eprintln!("tower + point mass: {f1:.4} Hz, Rayleigh quotient of the ElastoDyn shape {reference:.4} Hz ({:+.2} %)", 100.0 * e);
+    eprintln!(
+        "tower + point mass: {f1:.4} Hz, Rayleigh quotient of the ElastoDyn shape {reference:.4} \
+         Hz ({:+.2} %)",
+        100.0 * e
+    );
     assert!(e <= 0.0 && e > -0.015, "{f1} Hz vs {reference} Hz");
     // the full model, rotor parked: the fore-aft / side-side pair
     let c = edited("iea15_fixed_steady_12.toml", |t| {
@@ -181,13 +189,18 @@ fn test_iea15_turbine_tower_frequencies() {
         .iter()
         .map(|w| w / (2.0 * std::f64::consts::PI))
         .collect();
-    eprintln!("fixed-base turbine, rotor parked: {:.4} Hz (the shaft's free rotation), {:.4} Hz, {:.4} Hz, {:.4} Hz", w[0], w[1], w[2], w[3]);
+    eprintln!(
+        "fixed-base turbine, rotor parked: {:.4} Hz (the shaft's free rotation), {:.4} Hz, {:.4} \
+         Hz, {:.4} Hz",
+        w[0], w[1], w[2], w[3]
+    );
     assert!(
         w[0] < 1e-3,
         "the rotor turns freely on its shaft: {} Hz",
         w[0]
     );
-    // the RNA's rotary inertia about the tower top and the weight lower the pair below the point-mass value
+    // the RNA's rotary inertia about the tower top and the weight lower the pair below the
+    // point-mass value
     assert!(w[1] < f1 && w[2] < f1 && w[1] > 0.85 * f1, "{w:?}");
 }
 
@@ -270,7 +283,11 @@ fn test_iea15_turbine_steady_states_against_the_report() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    let discon = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("fmpy_tests/.venv/site/Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_DISCON.IN")).unwrap();
+    let discon = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "fmpy_tests/.venv/site/Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/IEA-15-\
+         240-RWT-UMaineSemi_DISCON.IN",
+    ))
+    .unwrap();
     let rgn2k: f64 = discon
         .lines()
         .find_map(|l| {
@@ -283,9 +300,9 @@ fn test_iea15_turbine_steady_states_against_the_report() {
     for ((u, ours, gen), &(_, rpm, pitch, power, thrust)) in results.iter().zip(&ROTOR_PERFORMANCE)
     {
         // the controller: 15 MW electrical above rated (VS_RtPwr, ROSCO's constant power), and
-        // below rated the k ω² torque of VS_Rgn2K (the wheel's DISCON.IN: 32 804 687 N·m s²) within 5 % (ROSCO tracks
-        // the tip-speed ratio here, VS_ControlMode = 2, so the torque is the rotor's own at
-        // TSR 9, which k ω² gives with the toolbox's C_P)
+        // below rated the k ω² torque of VS_Rgn2K (the wheel's DISCON.IN: 32 804 687 N·m s²) within
+        // 5 % (ROSCO tracks the tip-speed ratio here, VS_ControlMode = 2, so the torque is the
+        // rotor's own at TSR 9, which k ω² gives with the toolbox's C_P)
         if *u >= 12.0 {
             assert!(
                 (gen[2] - 15e6).abs() < 0.005 * 15e6,
@@ -307,7 +324,8 @@ fn test_iea15_turbine_steady_states_against_the_report() {
             .map(|k| (ours[k] - refs[k]) / refs[k].max(1e-9))
             .collect();
         eprintln!(
-            "U = {u:5.2} m/s: {:.4} rpm vs {rpm:.4} ({:+.2} %), pitch {:.3}° vs {pitch:.3}°, power {:.3} MW vs {power:.3} ({:+.2} %), thrust {:.4} MN vs {thrust:.4} ({:+.2} %)",
+            "U = {u:5.2} m/s: {:.4} rpm vs {rpm:.4} ({:+.2} %), pitch {:.3}° vs {pitch:.3}°, power \
+             {:.3} MW vs {power:.3} ({:+.2} %), thrust {:.4} MN vs {thrust:.4} ({:+.2} %)",
             ours[0], 100.0 * e[0], ours[1], ours[2], 100.0 * e[2], ours[3], 100.0 * e[3]
         );
         for k in [0, 2, 3] {
@@ -325,7 +343,14 @@ fn test_iea15_turbine_steady_states_against_the_report() {
             );
         }
     }
-    eprintln!("largest differences: speed {:.2} %, pitch (above rated) {:.2} %, power {:.2} %, thrust {:.2} %", 100.0 * worst[0], 100.0 * worst[1], 100.0 * worst[2], 100.0 * worst[3]);
+    eprintln!(
+        "largest differences: speed {:.2} %, pitch (above rated) {:.2} %, power {:.2} %, thrust \
+         {:.2} %",
+        100.0 * worst[0],
+        100.0 * worst[1],
+        100.0 * worst[2],
+        100.0 * worst[3]
+    );
 }
 
 /// The rotor in the host against the steady rotor it is built from: the host's BEM on the
@@ -385,7 +410,14 @@ fn test_iea15_turbine_rotor_in_the_host_matches_the_steady_rotor() {
         (thrust - perf.thrust) / perf.thrust,
         (power - perf.power) / perf.power,
     );
-    eprintln!("host: thrust {thrust:.1} N, power {power:.1} W at {speed:.4} rpm; steady rotor: {:.1} N ({:+.3} %), {:.1} W ({:+.3} %)", perf.thrust, 100.0 * et, perf.power, 100.0 * ep);
+    eprintln!(
+        "host: thrust {thrust:.1} N, power {power:.1} W at {speed:.4} rpm; steady rotor: {:.1} N \
+         ({:+.3} %), {:.1} W ({:+.3} %)",
+        perf.thrust,
+        100.0 * et,
+        perf.power,
+        100.0 * ep
+    );
     assert!((speed - rpm).abs() < 1e-3 * rpm, "held speed {speed} rpm");
     assert!(et.abs() < 0.003 && ep.abs() < 0.003);
 }
@@ -480,10 +512,21 @@ fn test_iea15_turbine_blade_frequencies() {
     let plain = blade_frequencies(10, false, 4);
     let converged = blade_frequencies(40, false, 4);
     let twisted = blade_frequencies(10, true, 4);
-    eprintln!("blade, untwisted, 10 elements: {plain:.4?} Hz; 40 elements: {converged:.4?} Hz; twisted, 10 elements: {twisted:.4?} Hz");
-    eprintln!("Rayleigh quotients of the ElastoDyn shapes: flapwise {flap_ref:.4} Hz, edgewise {edge_ref:.4} Hz");
+    eprintln!(
+        "blade, untwisted, 10 elements: {plain:.4?} Hz; 40 elements: {converged:.4?} Hz; twisted, \
+         10 elements: {twisted:.4?} Hz"
+    );
+    eprintln!(
+        "Rayleigh quotients of the ElastoDyn shapes: flapwise {flap_ref:.4} Hz, edgewise \
+         {edge_ref:.4} Hz"
+    );
     let (flap, edge) = (converged[0], converged[1]);
-    eprintln!("the report's isolated blade (Table 2.1): flapwise 0.555 Hz ({:+.1} %), edgewise 0.642 Hz ({:+.1} %)", 100.0 * (flap - 0.555) / 0.555, 100.0 * (edge - 0.642) / 0.642);
+    eprintln!(
+        "the report's isolated blade (Table 2.1): flapwise 0.555 Hz ({:+.1} %), edgewise 0.642 Hz \
+         ({:+.1} %)",
+        100.0 * (flap - 0.555) / 0.555,
+        100.0 * (edge - 0.642) / 0.642
+    );
     for (ours, reference, what) in [(flap, flap_ref, "flapwise"), (edge, edge_ref, "edgewise")] {
         let e = (ours - reference) / reference;
         eprintln!(
@@ -542,7 +585,9 @@ fn test_iea15_turbine_flexible_blades_at_12() {
     );
     let (_, _, _, p_ref, t_ref) = ROTOR_PERFORMANCE[3];
     eprintln!(
-        "flexible blades, 12 m/s: {rpm:.4} rpm, {:.4} MW electrical, aero power {:.3} MW ({:+.2} %), thrust {:.4} MN ({:+.2} %), pitch {pitch:.3}°, tip deflection {tip:.3} m out of plane",
+        "flexible blades, 12 m/s: {rpm:.4} rpm, {:.4} MW electrical, aero power {:.3} MW \
+         ({:+.2} %), thrust {:.4} MN ({:+.2} %), pitch {pitch:.3}°, tip deflection {tip:.3} m out \
+         of plane",
         electrical / 1e6,
         power / 1e6,
         100.0 * (power / 1e6 - p_ref) / p_ref,

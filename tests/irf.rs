@@ -139,14 +139,16 @@ fn test_irf_excitation_transform_back() {
     assert!(worst < 0.02);
 }
 
-/// The Filon-type rule is exact for piecewise-linear data: ∫₀^1 ω cos(ωt) dω = sin t/t + (cos t − 1)/t².
+/// The Filon-type rule is exact for piecewise-linear data: ∫₀^1 ω cos(ωt) dω = sin t/t + (cos t
+/// − 1)/t².
 #[test]
 fn test_irf_filon_exact_for_linear() {
     let w: Vec<f64> = (0..=3).map(|i| i as f64 / 3.0).collect();
     let f = w.clone();
     for t in [1e-6, 0.01, 1.0, 37.0, 1000.0] {
         let (c, s) = cos_sin_transform(&w, &f, t);
-        // closed form; its (cos t − 1)/t² cancels badly for tiny t, where the series 1/2 − t²/8 is used
+        // closed form; its (cos t − 1)/t² cancels badly for tiny t, where the series 1/2 − t²/8 is
+        // used
         let c_ref = if t < 1e-3 {
             0.5 - t * t / 8.0
         } else {

@@ -7,18 +7,23 @@ use hydrofmu_host::case::parse;
 use hydrofmu_host::run::run_in_memory;
 use hydrofmu_verification::reference_file;
 
-const FLOAT: &str = "[[bodies]]\nname = \"float\"\nbem_body = 1\nmass = 725834.0\ninertia = [20907301.0, 21306090.66, 37085481.11]\ninitial_offset = [0.0, 0.0, 0.1, 0.0, 0.0, 0.0]\n";
-const SPAR: &str = "[[bodies]]\nname = \"spar\"\nbem_body = 2\nmass = 886691.0\ninertia = [94419614.57, 94407091.24, 28542224.82]\n";
+const FLOAT: &str = "[[bodies]]\nname = \"float\"\nbem_body = 1\nmass = 725834.0\ninertia = \
+                     [20907301.0, 21306090.66, 37085481.11]\ninitial_offset = [0.0, 0.0, 0.1, 0.0, \
+                     0.0, 0.0]\n";
+const SPAR: &str = "[[bodies]]\nname = \"spar\"\nbem_body = 2\nmass = 886691.0\ninertia = \
+                    [94419614.57, 94407091.24, 28542224.82]\n";
 
 fn case(bem: &std::path::Path, bodies: &str, spar_joint: &str) -> String {
     format!(
         "[simulation]\nduration = 20.0\ndt = 0.02\n[hydro]\nbem = {:?}\n{bodies}\n\
-         [[joints]]\nname = \"float_heave\"\ntype = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \"float\"\naxis = [0.0, 0.0, 1.0]\n{spar_joint}",
+         [[joints]]\nname = \"float_heave\"\ntype = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \
+         \"float\"\naxis = [0.0, 0.0, 1.0]\n{spar_joint}",
         bem.display().to_string()
     )
 }
 
-const SPAR_HEAVE: &str = "[[joints]]\nname = \"spar_heave\"\ntype = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \"spar\"\naxis = [0.0, 0.0, 1.0]\n";
+const SPAR_HEAVE: &str = "[[joints]]\nname = \"spar_heave\"\ntype = \"prismatic\"\nbody1 = \
+                          \"ground\"\nbody2 = \"spar\"\naxis = [0.0, 0.0, 1.0]\n";
 
 fn run(text: &str, name: &str) -> hydrofmu_host::run::Recording {
     let dir = std::env::temp_dir().join(format!("hydrofmu-order-{}", std::process::id()));

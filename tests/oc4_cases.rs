@@ -137,7 +137,15 @@ fn test_oc4_static_pretension_against_the_catenary() {
             .unwrap();
     let l2 = &s.lines[1];
     let e = (l2.tension_b - cat.fairlead_tension()).abs() / cat.fairlead_tension();
-    eprintln!("OC4 equilibrium: platform CG {c:?}; line 2 fairlead tension {:.0} N vs catenary {:.0} N ({:.3} %); lines 1/3 {:.0}/{:.0} N", l2.tension_b, cat.fairlead_tension(), 100.0 * e, s.lines[0].tension_b, s.lines[2].tension_b);
+    eprintln!(
+        "OC4 equilibrium: platform CG {c:?}; line 2 fairlead tension {:.0} N vs catenary {:.0} N \
+         ({:.3} %); lines 1/3 {:.0}/{:.0} N",
+        l2.tension_b,
+        cat.fairlead_tension(),
+        100.0 * e,
+        s.lines[0].tension_b,
+        s.lines[2].tension_b
+    );
     assert!(e < 5e-3, "{e}");
     assert!((s.lines[0].tension_b - s.lines[2].tension_b).abs() < 1e-6 * s.lines[0].tension_b);
     let k = s.stiffness[0].1;
@@ -202,7 +210,12 @@ fn test_oc4_pitch_decay() {
         .unzip();
     let (nrel_period, nrel_peaks) = period_and_peaks(&nt, &np, 0.0);
     let theory = theory_periods(&case_bem(&r), 1.419625e7, 1.2851e10, &s.stiffness[0].1)[1];
-    eprintln!("OC4 pitch: period {period:.2} s, theory {theory:.2} s, NREL {nrel_period:.2} s; peaks (deg) {:?} vs NREL {:?}", &peaks[..5.min(peaks.len())], &nrel_peaks[..5]);
+    eprintln!(
+        "OC4 pitch: period {period:.2} s, theory {theory:.2} s, NREL {nrel_period:.2} s; peaks \
+         (deg) {:?} vs NREL {:?}",
+        &peaks[..5.min(peaks.len())],
+        &nrel_peaks[..5]
+    );
     assert!(
         (period - theory).abs() / theory < 0.02,
         "time domain {period} vs theory {theory}"
@@ -239,7 +252,8 @@ fn test_oc4_surge_decay() {
     let with_ainf =
         2.0 * std::f64::consts::PI * ((1.419625e7 + bem.added_mass_inf[[0, 0]]) / k11).sqrt();
     eprintln!(
-        "OC4 surge: period {period:.2} s, theory {theory:.2} s (with A∞ alone {with_ainf:.2} s), NREL {nrel_period:.2} s; peaks (m) {:?} vs NREL {:?}",
+        "OC4 surge: period {period:.2} s, theory {theory:.2} s (with A∞ alone {with_ainf:.2} s), \
+         NREL {nrel_period:.2} s; peaks (m) {:?} vs NREL {:?}",
         &peaks[..5.min(peaks.len())],
         &nrel_peaks[..5]
     );

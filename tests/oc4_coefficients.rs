@@ -40,8 +40,23 @@ fn test_oc4_own_coefficients_against_wamit() {
     let (a33o, a33w) = (a(&own, 0.2, 2, 2), a(&wamit, 0.2, 2, 2));
     let (vo, vw) = (own.bodies[0].disp_vol, wamit.bodies[0].disp_vol);
     let (c33o, c33w) = (own.bodies[0].k_hs[[2, 2]], wamit.bodies[0].k_hs[[2, 2]]);
-    eprintln!("A11(0.058 rad/s): ours {o:.4e} kg, WAMIT {w:.4e} kg ({:+.2} %); A11(0.04) − A∞: {:.4e} vs {:.4e} ({:+.2} %)", 100.0 * rel(o, w), rise.0, rise.1, 100.0 * rel(rise.0, rise.1));
-    eprintln!("A∞11 {:.4e} vs {:.4e} ({:+.2} %); A33(0.2) {a33o:.4e} vs {a33w:.4e} ({:+.2} %); V {vo:.1} vs {vw:.1} m³; C33 {c33o:.4e} vs {c33w:.4e} ({:+.2} %)", own.added_mass_inf[[0, 0]], wamit.added_mass_inf[[0, 0]], 100.0 * rel(own.added_mass_inf[[0, 0]], wamit.added_mass_inf[[0, 0]]), 100.0 * rel(a33o, a33w), 100.0 * rel(c33o, c33w));
+    eprintln!(
+        "A11(0.058 rad/s): ours {o:.4e} kg, WAMIT {w:.4e} kg ({:+.2} %); A11(0.04) − A∞: {:.4e} vs \
+         {:.4e} ({:+.2} %)",
+        100.0 * rel(o, w),
+        rise.0,
+        rise.1,
+        100.0 * rel(rise.0, rise.1)
+    );
+    eprintln!(
+        "A∞11 {:.4e} vs {:.4e} ({:+.2} %); A33(0.2) {a33o:.4e} vs {a33w:.4e} ({:+.2} %); V {vo:.1} \
+         vs {vw:.1} m³; C33 {c33o:.4e} vs {c33w:.4e} ({:+.2} %)",
+        own.added_mass_inf[[0, 0]],
+        wamit.added_mass_inf[[0, 0]],
+        100.0 * rel(own.added_mass_inf[[0, 0]], wamit.added_mass_inf[[0, 0]]),
+        100.0 * rel(a33o, a33w),
+        100.0 * rel(c33o, c33w)
+    );
     assert!(rel(o, w).abs() < 0.02 && rel(rise.0, rise.1).abs() < 0.05);
     assert!(
         rel(own.added_mass_inf[[0, 0]], wamit.added_mass_inf[[0, 0]]).abs() < 0.03

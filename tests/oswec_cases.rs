@@ -184,9 +184,13 @@ fn test_oswec_decay_matches_wecsim_and_hydrochrono() {
             window(&ht, &hy, 400.0),
         );
         eprintln!(
-            "OSWEC decay, {label}: period {tp:.3} s, {tl:.3} s in cycles 14-20 (frequency domain {tn:.3} s), peak ratio {rp:.4}; RMS-relative vs WEC-Sim \
+            "OSWEC decay, {label}: period {tp:.3} s, {tl:.3} s in cycles 14-20 (frequency domain \
+             {tn:.3} s), peak ratio {rp:.4}; RMS-relative vs WEC-Sim \
              {:.2} % (40 s) {:.1} % (400 s), vs HydroChrono {:.2} % (40 s) {:.1} % (400 s)",
-            100.0 * e40w, 100.0 * e400w, 100.0 * e40h, 100.0 * e400h
+            100.0 * e40w,
+            100.0 * e400w,
+            100.0 * e40h,
+            100.0 * e400h
         );
         assert!(
             (tl / tn - 1.0).abs() < 0.003,
@@ -286,7 +290,10 @@ fn test_oswec_regular_waves_match_frequency_domain() {
                 ..IrfOptions::default()
             },
         );
-        eprintln!("OSWEC regular waves (a = 1e-4 m), {label}:\n  wave  ω (rad/s)  |θ|/a ours (rad/m)  FD of the model   error   FD of the file's A, B   error");
+        eprintln!(
+            "OSWEC regular waves (a = 1e-4 m), {label}:\n  wave  ω (rad/s)  |θ|/a ours (rad/m)  FD \
+             of the model   error   FD of the file's A, B   error"
+        );
         let (mut worst_k, mut worst_f): (f64, f64) = (0.0, 0.0);
         for (i, omega, a, amp) in all_waves(&bem, 0.05, 0.01) {
             let fk = response_of_kernel(&d, &irf, omega, 0, &m, &g, &kq, &[vec![0.0]])[0].norm();
@@ -294,7 +301,13 @@ fn test_oswec_regular_waves_match_frequency_domain() {
             let (ek, ef) = (amp / a / fk - 1.0, amp / a / ff - 1.0);
             worst_k = worst_k.max(ek.abs());
             worst_f = worst_f.max(ef.abs());
-            eprintln!("  {i:>4}  {omega:.4}     {:>10.5}        {fk:>10.5}    {:+6.2} %     {ff:>10.5}          {:+6.2} %", amp / a, 100.0 * ek, 100.0 * ef);
+            eprintln!(
+                "  {i:>4}  {omega:.4}     {:>10.5}        {fk:>10.5}    {:+6.2} %     \
+                 {ff:>10.5}          {:+6.2} %",
+                amp / a,
+                100.0 * ek,
+                100.0 * ef
+            );
             assert!(
                 ek.abs() <= 0.02,
                 "{label} wave {i}: |θ|/a {} vs the model's frequency domain {fk}",
@@ -331,7 +344,10 @@ fn test_oswec_regular_waves_vs_hydrochrono() {
     let d = BemData::read(&bem).unwrap();
     let (g, kq) = hinge_model(&d);
     let m = masses(&d);
-    eprintln!("OSWEC regular waves (a = 0.01 m), {label}:\n  wave  ω (rad/s)  |θ| ours (rad)  linear theory  HydroChrono  ours/HC");
+    eprintln!(
+        "OSWEC regular waves (a = 0.01 m), {label}:\n  wave  ω (rad/s)  |θ| ours (rad)  linear \
+         theory  HydroChrono  ours/HC"
+    );
     for (i, omega, a, amp) in all_waves(&bem, 0.05, 1.0) {
         let rows = read_table(&dir.join(format!("hc_ref_oswec_reg_waves_{i}.txt")));
         let rows: Vec<&Vec<f64>> = rows.iter().filter(|r| r.len() >= 2).collect();

@@ -97,8 +97,12 @@ fn test_rm3_decay_matches_wecsim_and_hydrochrono() {
         let (hf, hs) = (err(&hc, 1, &fz, Z_FLOAT), err(&hc, 2, &sz, Z_SPAR));
         let (wf, wsp) = (err(&ws, 1, &fz, Z_FLOAT), err(&ws, 2, &sz, Z_SPAR));
         eprintln!(
-            "RM3 decay, {label}: RMS-relative vs HydroChrono (40 s) float {:.2} %, spar {:.2} %; vs WEC-Sim (300 s) float {:.2} %, spar {:.2} %",
-            100.0 * hf, 100.0 * hs, 100.0 * wf, 100.0 * wsp
+            "RM3 decay, {label}: RMS-relative vs HydroChrono (40 s) float {:.2} %, spar {:.2} %; \
+             vs WEC-Sim (300 s) float {:.2} %, spar {:.2} %",
+            100.0 * hf,
+            100.0 * hs,
+            100.0 * wf,
+            100.0 * wsp
         );
         if label.starts_with("WAMIT") {
             assert!(
@@ -178,9 +182,14 @@ fn test_rm3_regular_wave_matches_two_body_frequency_domain() {
         let (ff, fs) = (a * x[2].norm(), a * x[8].norm());
         let pth = 0.5 * PTO_DAMPING * omega * omega * (a * q[1].norm()).powi(2);
         eprintln!(
-            "RM3 regular wave, {label}: float heave {af:.4} m (FD {ff:.4}, {:+.2} %), spar heave {asp:.4} m (FD {fs:.4}, {:+.2} %), \
+            "RM3 regular wave, {label}: float heave {af:.4} m (FD {ff:.4}, {:+.2} %), spar heave \
+             {asp:.4} m (FD {fs:.4}, {:+.2} %), \
              mean PTO power {:.1} kW (FD {:.1} kW, {:+.2} %)",
-            100.0 * (af / ff - 1.0), 100.0 * (asp / fs - 1.0), pm.abs() / 1e3, pth / 1e3, 100.0 * (pm.abs() / pth - 1.0)
+            100.0 * (af / ff - 1.0),
+            100.0 * (asp / fs - 1.0),
+            pm.abs() / 1e3,
+            pth / 1e3,
+            100.0 * (pm.abs() / pth - 1.0)
         );
         assert!((af / ff - 1.0).abs() <= 0.02, "{label}: float {af} vs {ff}");
         assert!(
@@ -225,7 +234,12 @@ fn test_rm3_excitation_uses_each_bodys_own_phase() {
         let (amp, ph) = fit_harmonic(&tt, &ff, omega);
         let xb = x[6 * b + 2];
         let dph = (ph - xb.arg() + PI).rem_euclid(2.0 * PI) - PI;
-        eprintln!("{name}: heave excitation {amp:.4e} N, phase {ph:.4} rad; BEM |X|a {:.4e} N, phase {:.4} rad", xb.norm() * a, xb.arg());
+        eprintln!(
+            "{name}: heave excitation {amp:.4e} N, phase {ph:.4} rad; BEM |X|a {:.4e} N, phase \
+             {:.4} rad",
+            xb.norm() * a,
+            xb.arg()
+        );
         assert!(
             (amp / (xb.norm() * a) - 1.0).abs() < 0.005,
             "{name}: amplitude {amp} vs {}",
@@ -239,7 +253,11 @@ fn test_rm3_excitation_uses_each_bodys_own_phase() {
         phases.push(xb.arg());
     }
     let sep = ((phases[1] - phases[0] + PI).rem_euclid(2.0 * PI) - PI).abs();
-    assert!(sep > 0.5, "the float's and the spar's excitation phases must differ for this test to discriminate: {sep}");
+    assert!(
+        sep > 0.5,
+        "the float's and the spar's excitation phases must differ for this test to discriminate: \
+         {sep}"
+    );
 }
 
 /// RM3 in the irregular sea state of resources/cases/rm3_irregular.toml (Hs 2.5 m, Tp 8 s,
@@ -294,9 +312,16 @@ fn test_rm3_irregular_statistics_match_frequency_domain() {
     }
     let (sf, ss) = (std("float.z"), std("spar.z"));
     eprintln!(
-        "RM3 irregular: std float heave {sf:.4} m (spectral {:.4}, {:+.2} %), spar {ss:.4} m (spectral {:.4}, {:+.2} %), \
+        "RM3 irregular: std float heave {sf:.4} m (spectral {:.4}, {:+.2} %), spar {ss:.4} m \
+         (spectral {:.4}, {:+.2} %), \
          mean PTO power {:.1} kW (spectral {:.1} kW, {:+.2} %)",
-        vf.sqrt(), 100.0 * (sf / vf.sqrt() - 1.0), vs.sqrt(), 100.0 * (ss / vs.sqrt() - 1.0), pm.abs() / 1e3, pw / 1e3, 100.0 * (pm.abs() / pw - 1.0)
+        vf.sqrt(),
+        100.0 * (sf / vf.sqrt() - 1.0),
+        vs.sqrt(),
+        100.0 * (ss / vs.sqrt() - 1.0),
+        pm.abs() / 1e3,
+        pw / 1e3,
+        100.0 * (pm.abs() / pw - 1.0)
     );
     assert!((sf / vf.sqrt() - 1.0).abs() <= 0.02 && (ss / vs.sqrt() - 1.0).abs() <= 0.02);
     assert!((pm.abs() / pw - 1.0).abs() <= 0.02);

@@ -64,7 +64,12 @@ fn test_sphere_decay_matches_hydrochrono() {
             .collect();
         let ours: Vec<f64> = rt.iter().map(|&x| interp(&t, &z, x)).collect();
         let e = rms_relative(&ours, &rz);
-        eprintln!("sphere decay dt = {dt}: RMS-relative error vs HydroChrono {:.3} % ({} Newton iterations)", 100.0 * e, rec.newton_iterations);
+        eprintln!(
+            "sphere decay dt = {dt}: RMS-relative error vs HydroChrono {:.3} % ({} Newton \
+             iterations)",
+            100.0 * e,
+            rec.newton_iterations
+        );
         assert!(e <= 0.02, "dt {dt}: {e}");
         assert!((z[0] - 1.0).abs() < 1e-12, "starts 1 m above equilibrium");
     }
@@ -142,7 +147,13 @@ fn test_sphere_regular_waves_match_theory_and_hydrochrono() {
             .map(|r| (r[0], r[1]))
             .unzip();
         let (hamp, _) = fit_harmonic(&ht, &hz, w);
-        eprintln!("wave {}: ours {amp:.5} m, theory {theory:.5} m ({:+.3} %), HydroChrono {hamp:.5} m ({:+.3} %)", k + 1, 100.0 * (amp / theory - 1.0), 100.0 * (amp / hamp - 1.0));
+        eprintln!(
+            "wave {}: ours {amp:.5} m, theory {theory:.5} m ({:+.3} %), HydroChrono {hamp:.5} m \
+             ({:+.3} %)",
+            k + 1,
+            100.0 * (amp / theory - 1.0),
+            100.0 * (amp / hamp - 1.0)
+        );
         assert!(
             (amp - theory).abs() <= 0.02 * theory,
             "wave {}: vs theory",
@@ -227,7 +238,11 @@ fn test_sphere_irregular_heave_statistics() {
         let m = v.iter().sum::<f64>() / v.len() as f64;
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
     });
-    eprintln!("irregular: std(heave) {std:.4} m, spectral {pred:.4} m ({:+.2} %), HydroChrono (600 s, other phases) {hc:?}", 100.0 * (std / pred - 1.0));
+    eprintln!(
+        "irregular: std(heave) {std:.4} m, spectral {pred:.4} m ({:+.2} %), HydroChrono (600 s, \
+         other phases) {hc:?}",
+        100.0 * (std / pred - 1.0)
+    );
     assert!((std - pred).abs() <= 0.05 * pred);
     // the spectra of `<case>_spectra.png` (Welch, 8 half-overlapping Hann segments of 204.8 s):
     // η's gives Hs = 4 √(∫S df) within 5 % of the sea state's 2 m (1000 s of one seed), and the
@@ -383,6 +398,11 @@ fn test_sphere_imported_elevation_matches_superposition() {
     let o: Vec<f64> = ours.iter().map(|x| x - mo).collect();
     let p: Vec<f64> = pred.iter().map(|x| x - mp).collect();
     let e = rms_relative(&o, &p);
-    eprintln!("imported elevation: RMS-relative error vs frequency-domain superposition {:.2} % (std {:.4} m)", 100.0 * e, (p.iter().map(|x| x * x).sum::<f64>() / p.len() as f64).sqrt());
+    eprintln!(
+        "imported elevation: RMS-relative error vs frequency-domain superposition {:.2} % (std \
+         {:.4} m)",
+        100.0 * e,
+        (p.iter().map(|x| x * x).sum::<f64>() / p.len() as f64).sqrt()
+    );
     assert!(e <= 0.05, "{e}");
 }

@@ -41,7 +41,10 @@ fn test_state_space_sphere_decay() {
     }
     assert!(ss.fits().iter().any(|f| f.i == 2 && f.j == 2));
     let base = format!(
-        "[simulation]\nduration = 40.0\ndt = 0.01\n[hydro]\nbem = {:?}\nRADIATION\n[[bodies]]\nname = \"sphere\"\nbem_body = 1\nmass = 261.8e3\ninertia = [2.6e6, 2.6e6, 2.6e6]\ninitial_offset = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]\n[[joints]]\ntype = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \"sphere\"\naxis = [0.0, 0.0, 1.0]\n",
+        "[simulation]\nduration = 40.0\ndt = 0.01\n[hydro]\nbem = \
+         {:?}\nRADIATION\n[[bodies]]\nname = \"sphere\"\nbem_body = 1\nmass = 261.8e3\ninertia = \
+         [2.6e6, 2.6e6, 2.6e6]\ninitial_offset = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]\n[[joints]]\ntype \
+         = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \"sphere\"\naxis = [0.0, 0.0, 1.0]\n",
         bem.display().to_string()
     );
     let conv = run("sphere_conv", &base.replace("RADIATION", ""));

@@ -16,7 +16,8 @@ use hydrofmu_verification::{edited_case as edited, fit_harmonic, rosco_installed
 /// origin OpenFAST's PtfmSurge/PtfmHeave follow, is 14.4 m above it.
 const CG_DEPTH: f64 = 14.4;
 
-/// The platform reference point's (x, z) and the pitch (rad) of each row: p = r_cg + R (0, 0, 14.4).
+/// The platform reference point's (x, z) and the pitch (rad) of each row: p = r_cg + R (0,
+/// 0, 14.4).
 fn reference_point(r: &Recording) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let col = |n: &str| r.column(n).unwrap_or_else(|| panic!("no column {n}"));
     let (x, z, rx, ry, rz) = (
@@ -340,7 +341,8 @@ fn test_volturnus_static_pitch_of_the_overhang() {
             m_z += m * 0.5 * (a.z + b.z);
         }
     }
-    // the lines' pull on the platform at each fairlead (end B), about the platform's reference point
+    // the lines' pull on the platform at each fairlead (end B), about the platform's reference
+    // point
     let origin = p.pose.r + p.pose.q * nalgebra::Vector3::new(0.0, 0.0, CG_DEPTH);
     let mut k_lines = 0.0;
     for (k, cable) in sys.cables.iter().enumerate() {
@@ -353,7 +355,8 @@ fn test_volturnus_static_pitch_of_the_overhang() {
     let theta = g * m_x / k55;
     let ours = p.pose.coordinates()[4];
     eprintln!(
-        "parked static pitch {:.4}° vs M/K55 {:.4}° (M = {:.4e} N m; K55 = C55 {c55:.4e} − g Σ m z {:.4e} + lines {k_lines:.4e} = {k55:.4e} N m/rad)",
+        "parked static pitch {:.4}° vs M/K55 {:.4}° (M = {:.4e} N m; K55 = C55 {c55:.4e} − g Σ m z \
+         {:.4e} + lines {k_lines:.4e} = {k55:.4e} N m/rad)",
         ours.to_degrees(),
         theta.to_degrees(),
         g * m_x,
@@ -376,8 +379,8 @@ fn test_volturnus_static_pitch_of_the_overhang() {
 /// - with the rotor at a held speed and pitch (no controller): the translations within 1e-9 of
 ///   their largest range (surge), the rotations of theirs (pitch); measured 3e-11 and 6e-11,
 ///   2e-11 and 1e-12 with flexible blades over 100 s;
-/// - with ROSCO: within 1e-6 (measured 4e-9; 2e-8 with flexible blades). ROSCO's `avrSWAP` is single
-///   precision: a difference of 1e-12 in the signals it reads now and then rounds to another
+/// - with ROSCO: within 1e-6 (measured 4e-9; 2e-8 with flexible blades). ROSCO's `avrSWAP` is
+///   single precision: a difference of 1e-12 in the signals it reads now and then rounds to another
 ///   f32 (a step of 6e-8 relative), and the controller's answer moves by that step.
 #[test]
 fn test_volturnus_fmu_coupling_equals_direct() {

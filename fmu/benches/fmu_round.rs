@@ -46,7 +46,10 @@ fn bem_file() -> Option<PathBuf> {
 
 fn main() {
     let Some(bem) = bem_file() else {
-        eprintln!("fmu_round: no coefficient file (reference folder or resources/bem/sphere.h5); nothing to measure");
+        eprintln!(
+            "fmu_round: no coefficient file (reference folder or resources/bem/sphere.h5); nothing \
+             to measure"
+        );
         return;
     };
     let dir = std::env::temp_dir().join(format!("hydrofmu_bench_{}", std::process::id()));
@@ -219,6 +222,9 @@ fn main() {
         m.commit(t, &v).unwrap();
     }
     let us = t0.elapsed().as_secs_f64() * 1e6 / (rounds + 2000) as f64;
-    println!("  HydroModel evaluate+commit   {us:8.2} µs/round   (radiation: {pairs} active dof pairs × {len} IRF samples)");
+    println!(
+        "  HydroModel evaluate+commit   {us:8.2} µs/round   (radiation: {pairs} active dof pairs × \
+         {len} IRF samples)"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -129,7 +129,8 @@ fn test_bem_capytaine_sphere() {
     assert!(rel(a33, 1.53e5) < 0.03, "A33(1) = {a33}");
     assert!(rel(b33, 8.9e4) < 0.03, "B33(1) = {b33}");
     // No ω = ∞ in the file: A∞ comes from Ogilvie's relation, and the reader says so. WAMIT's
-    // A∞33 for this sphere is 130 877 kg (reference README); 3 % covers mesh and the truncated tail.
+    // A∞33 for this sphere is 130 877 kg (reference README); 3 % covers mesh and the truncated
+    // tail.
     assert!(
         d.warnings.iter().any(|w| w.contains("Ogilvie")),
         "{:?}",
@@ -377,7 +378,9 @@ fn test_bem_capytaine_roundtrip_without_sidecar() {
     assert_eq!(b.bodies[0].disp_vol, 0.0);
     let sidecar = copy.with_file_name("Hydrostatics.dat");
     assert!(
-        b.warnings.iter().any(|w| w.contains("no reference point") && w.contains(&sidecar.display().to_string())),
+        b.warnings.iter().any(|w| {
+            w.contains("no reference point") && w.contains(&sidecar.display().to_string())
+        }),
         "{:#?}",
         b.warnings
     );
@@ -602,8 +605,9 @@ fn python_with_h5netcdf() -> Option<PathBuf> {
 /// The sphere and RM3 files re-saved as NetCDF-4 by xarray's h5netcdf engine, once with the
 /// NetCDF-3 char arrays kept and once with the labels as variable-length strings (what Capytaine's
 /// own `save_dataset_as_netcdf` writes), must read exactly like the NetCDF-3 originals (apart from
-/// the sidecar files, which stay next to the originals). A third copy keeps the dimension names only
-/// in HDF5 `DIMENSION_LIST` references (no `_Netcdf4Coordinates`), as the netCDF-C library writes.
+/// the sidecar files, which stay next to the originals). A third copy keeps the dimension names
+/// only in HDF5 `DIMENSION_LIST` references (no `_Netcdf4Coordinates`), as the netCDF-C library
+/// writes.
 #[test]
 fn test_bem_capytaine_netcdf4() {
     let t = "test_bem_capytaine_netcdf4";
@@ -626,13 +630,17 @@ fn test_bem_capytaine_netcdf4() {
             "import xarray as xr\n\
              ds = xr.open_dataset({src:?})\n\
              ds.to_netcdf({chars:?}, engine='h5netcdf')\n\
-             for v in ['radiating_dof', 'influenced_dof', 'complex', 'body_name']:\n    ds[v].encoding = {{}}\n\
+             for v in ['radiating_dof', 'influenced_dof', 'complex', 'body_name']:\n    \
+             ds[v].encoding = {{}}\n\
              ds['radiating_dof'] = ds['radiating_dof'].astype(str)\n\
              ds['influenced_dof'] = ds['influenced_dof'].astype(str)\n\
-             ds.to_netcdf({vlen:?}, engine='h5netcdf', encoding={{'radiating_dof': {{'dtype': str}}, 'influenced_dof': {{'dtype': str}}}})\n\
+             ds.to_netcdf({vlen:?}, engine='h5netcdf', encoding={{'radiating_dof': {{'dtype': \
+             str}}, 'influenced_dof': {{'dtype': str}}}})\n\
              import shutil, h5py\n\
              shutil.copy({chars:?}, {dimlist:?})\n\
-             with h5py.File({dimlist:?}, 'r+') as f:\n    for v in f.values():\n        if 'DIMENSION_LIST' in v.attrs and '_Netcdf4Coordinates' in v.attrs:\n            del v.attrs['_Netcdf4Coordinates']\n",
+             with h5py.File({dimlist:?}, 'r+') as f:\n    for v in f.values():\n        if \
+             'DIMENSION_LIST' in v.attrs and '_Netcdf4Coordinates' in v.attrs:\n            del \
+             v.attrs['_Netcdf4Coordinates']\n",
             src = src.display().to_string(),
             chars = chars.display().to_string(),
             vlen = vlen.display().to_string(),
@@ -687,9 +695,11 @@ import sys, numpy as np, xarray as xr, capytaine as cpt
 out_dir = sys.argv[1]
 def body(name, x):
     m = cpt.mesh_sphere(radius=1.0, center=(x, 0, 0), resolution=(8, 12)).immersed_part()
-    return cpt.FloatingBody(mesh=m, dofs=cpt.rigid_body_dofs(rotation_center=(x, 0, -0.2)), center_of_mass=(x, 0, -0.3), name=name)
+    return cpt.FloatingBody(mesh=m, dofs=cpt.rigid_body_dofs(rotation_center=(x, 0, -0.2)),
+                            center_of_mass=(x, 0, -0.3), name=name)
 both = body("left", -2.0) + body("right", 2.0)
-tm = xr.Dataset(coords={"omega": [0.0, 0.5, 1.0, 2.0, np.inf], "wave_direction": [0.0, np.pi / 2], "radiating_dof": list(both.dofs), "water_depth": [np.inf]})
+tm = xr.Dataset(coords={"omega": [0.0, 0.5, 1.0, 2.0, np.inf], "wave_direction": [0.0, np.pi / 2],
+                        "radiating_dof": list(both.dofs), "water_depth": [np.inf]})
 ds = cpt.BEMSolver().fill_dataset(tm, both, hydrostatics=True)
 cpt.io.xarray.save_dataset_as_netcdf(f"{out_dir}/two_spheres_nc4.nc", ds)
 ds3 = cpt.io.xarray.separate_complex_values(ds)
@@ -700,10 +710,14 @@ dofs = list(ds.influenced_dof.values)
 assert dofs == list(ds.radiating_dof.values)
 with open(f"{out_dir}/expected.txt", "w") as f:
     def put(k, v): f.write(k + " " + " ".join(repr(float(x)) for x in np.ravel(v)) + "\n")
-    put("labels_ok", [1.0 if dofs[6 * b + k] == f"{n}__{d}" else 0.0 for b, n in enumerate(["left", "right"]) for k, d in enumerate(["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"])])
-    put("A_inf", ds.added_mass.sel(omega=np.inf).transpose("influenced_dof", "radiating_dof").values)
+    put("labels_ok", [1.0 if dofs[6 * b + k] == f"{n}__{d}" else 0.0
+                      for b, n in enumerate(["left", "right"])
+                      for k, d in enumerate(["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"])])
+    put("A_inf",
+        ds.added_mass.sel(omega=np.inf).transpose("influenced_dof", "radiating_dof").values)
     put("A_1", ds.added_mass.sel(omega=1.0).transpose("influenced_dof", "radiating_dof").values)
-    put("B_1", ds.radiation_damping.sel(omega=1.0).transpose("influenced_dof", "radiating_dof").values)
+    put("B_1",
+        ds.radiation_damping.sel(omega=1.0).transpose("influenced_dof", "radiating_dof").values)
     x = ds.excitation_force.sel(omega=1.0).transpose("wave_direction", "influenced_dof").values
     put("X_1_re", x.real); put("X_1_im", x.imag)
     put("rotation_center", ds.rotation_center.transpose("body", "space_coordinate").values)

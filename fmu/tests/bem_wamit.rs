@@ -75,7 +75,8 @@ fn interp(x: &[f64], f: &[f64], xq: f64) -> f64 {
 }
 
 // ------------------------------------------------------------------------------------------------
-// RM3 (bem/wamit/rm3: float + spar/plate, infinite depth, WAMIT 7.2, the data WEC-Sim and OpenFAST use)
+// RM3 (bem/wamit/rm3: float + spar/plate, infinite depth, WAMIT 7.2, the data WEC-Sim and OpenFAST
+// use)
 // ------------------------------------------------------------------------------------------------
 
 /// RM3 `.out`: 2 bodies, 12×12 A∞ from the PER = 0 rows, headings and frequency grid.
@@ -96,7 +97,8 @@ fn test_bem_wamit_rm3_reads() {
     assert_eq!(d.water_depth, None);
     assert_eq!(d.added_mass_inf.shape(), &[12, 12]);
     assert_eq!(d.headings, vec![0.0]);
-    // README: ω from 0.02 rad/s in steps of 0.02 (the .1 holds 260 finite periods plus PER = −1, 0).
+    // README: ω from 0.02 rad/s in steps of 0.02 (the .1 holds 260 finite periods plus PER =
+    // −1, 0).
     assert_eq!(d.omega.len(), 260);
     assert!(
         (d.omega[0] - 0.02).abs() < 1e-5 && (d.omega[1] - 0.04).abs() < 1e-5,
@@ -128,13 +130,13 @@ fn test_bem_wamit_rm3_reads() {
     );
     assert!(c.abs() > 1e4, "coupling A39 = {c}");
     assert!(d.radiation_damping[[w, 2, 8]].abs() > 1e2);
-    // Symmetry A_ij = A_ji (reciprocity) for every pair that involves a heave dof (3 or 9) — the dof
-    // the RM3 cases use: |A_ij − A_ji| ≤ 2 % of the pair's scale max_ω max(|A_ij|, |A_ji|), for
+    // Symmetry A_ij = A_ji (reciprocity) for every pair that involves a heave dof (3 or 9) — the
+    // dof the RM3 cases use: |A_ij − A_ji| ≤ 2 % of the pair's scale max_ω max(|A_ij|, |A_ji|), for
     // pairs whose scale exceeds 5 % of sqrt(max A_ii · max A_jj), on ω ≤ 2 rad/s (T ≥ 3.1 s, above
-    // the energetic band of every RM3 sea state). Above 2 rad/s the file's float–spar heave coupling
-    // is noisy (the narrow float–spar gap): A(3,9) and A(9,3) differ by up to ≈ 8 % near 4.7 rad/s.
-    // The file is NOT symmetric in the float's surge/sway–roll/pitch couplings at any ω: at
-    // T = 314.16 s its `.1` gives Ā(1,5) = 1311.9 but Ā(5,1) = 899.2, Ā(1,11) = 25.7 but
+    // the energetic band of every RM3 sea state). Above 2 rad/s the file's float–spar heave
+    // coupling is noisy (the narrow float–spar gap): A(3,9) and A(9,3) differ by up to ≈ 8 %
+    // near 4.7 rad/s. The file is NOT symmetric in the float's surge/sway–roll/pitch couplings at
+    // any ω: at T = 314.16 s its `.1` gives Ā(1,5) = 1311.9 but Ā(5,1) = 899.2, Ā(1,11) = 25.7 but
     // Ā(11,1) = −879.6; those entries are only checked to be read as stored.
     let nlo = d.omega.iter().position(|&w| w > 2.0).unwrap();
     let amax = |i: usize, j: usize| {
@@ -160,7 +162,11 @@ fn test_bem_wamit_rm3_reads() {
             }
         }
     }
-    eprintln!("RM3 worst heave-pair asymmetry on ω ≤ 2 rad/s: {:.3e} (of the pair's scale) at A({},{}), ω = {:.2}", worst.0, worst.1, worst.2, worst.3);
+    eprintln!(
+        "RM3 worst heave-pair asymmetry on ω ≤ 2 rad/s: {:.3e} (of the pair's scale) at A({},{}), \
+         ω = {:.2}",
+        worst.0, worst.1, worst.2, worst.3
+    );
     assert!(worst.1 > 0 && worst.0 < 0.02, "asymmetry {worst:?}");
     let w0 = 0; // ω = 0.02 rad/s = T 314.16 s
     assert!(
@@ -187,8 +193,9 @@ fn test_bem_wamit_rm3_reads() {
 /// B33 drifts up from 6 rad/s and turns negative at 8.22 rad/s, A33 departs by up to 5.5 % at
 /// 8.4 rad/s). Tolerances: A33 0.5 % relative; B33 and X3 1 % of their peak over the band (they
 /// decay to ~1 % of the peak at 5 rad/s, where a pointwise ratio means nothing) — the mesh
-/// difference (0.14 % in volume) plus linear interpolation of the h5 onto the `.out` grid. The same comparison checks the units (ρ, ρω, ρg scaling)
-/// and the e^{+iωt} phase convention (a sign error in Im X3 would show as a 100 % error).
+/// difference (0.14 % in volume) plus linear interpolation of the h5 onto the `.out` grid. The same
+/// comparison checks the units (ρ, ρω, ρg scaling) and the e^{+iωt} phase convention (a sign error
+/// in Im X3 would show as a 100 % error).
 #[test]
 fn test_bem_wamit_sphere_vs_bemio() {
     let Some(out) = ref_file(
@@ -251,7 +258,10 @@ fn test_bem_wamit_sphere_vs_bemio() {
             .fold(0.0, f64::max);
         ex = ex.max((d.excitation[[2, 0, w]] - x).norm() / xpk);
     }
-    eprintln!("sphere .out vs sphere_wamit.h5 over {n} ω in [1, 5] rad/s: A33 {ea:.3e}, B33 {eb:.3e} (of peak), X3 {ex:.3e} (of peak)");
+    eprintln!(
+        "sphere .out vs sphere_wamit.h5 over {n} ω in [1, 5] rad/s: A33 {ea:.3e}, B33 {eb:.3e} (of \
+         peak), X3 {ex:.3e} (of peak)"
+    );
     assert!(n > 100);
     // The phase check is meaningful only if Im X3 is not negligible in the band.
     let xpk = rxr
@@ -464,7 +474,8 @@ fn test_bem_wamit_convert_round_trip() {
     bemio_write::write(&a, &p).unwrap();
     let b = BemData::read(&p).unwrap();
     assert_same(&a, &b);
-    // K33(0)·ρ ≈ 96 700 N/(m·s) for the 200 m-depth run (reference README); the 50 m run within 3 %.
+    // K33(0)·ρ ≈ 96 700 N/(m·s) for the 200 m-depth run (reference README); the 50 m run within
+    // 3 %.
     let k0 = b.radiation_irf.as_ref().unwrap().k[[0, 2, 2]];
     eprintln!("sphere .out K33(t=0) = {k0:.6e}");
     assert!((k0 - 96_700.0).abs() / 96_700.0 < 0.03, "K33(0) {k0}");

@@ -24,8 +24,8 @@ fn files() -> Vec<PathBuf> {
 /// 2000 after the step change (0.01 → 0.02 s at 5400 s, back to 0.01 at 7200 s) and at every
 /// 97th step elsewhere. The fixed-step table (inverse FFT) is built after 100 s of equal steps,
 /// for 0.01 and again for 0.02 s, so the recurrence, the table and the table's first-order
-/// correction for accumulated times are all compared. Also η(0, 0, t) from the same paths. A body moved horizontally takes
-/// the direct path (bit-identical to it).
+/// correction for accumulated times are all compared. Also η(0, 0, t) from the same paths. A body
+/// moved horizontally takes the direct path (bit-identical to it).
 #[test]
 fn test_excitation_fast_equals_direct_sum_over_three_hours() {
     for path in files() {
@@ -120,8 +120,8 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
 /// The FMU's path (`Excitation::force_tabulated` after `prepare_table(h, from)`): a pure function
 /// of (t, q) — the same bits whatever was evaluated before, in any order (what an FMU state
 /// restore needs) — equal to the direct sum within 1e-9 of each dof's peak (η within 1e-9 of
-/// Hs) on the table's grid after `from`, and bit-identical to the direct sum at and before `from`, off the grid and for a
-/// body moved horizontally.
+/// Hs) on the table's grid after `from`, and bit-identical to the direct sum at and before `from`,
+/// off the grid and for a body moved horizontally.
 #[test]
 fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
     for path in files() {

@@ -450,10 +450,10 @@ fn test_fmi2_bad_calls_are_named() {
 }
 
 /// The viscous parameters (`body[1].quadratic_drag[r,c]` about `body[1].quadratic_drag_point`,
-/// `viscous.members`, `viscous.stretching`) give exactly the model's viscous loads in `force_viscous` (and in
-/// `force`), and `fmi2GetDirectionalDerivative` of `force_viscous` matches central differences
-/// of the model: the drag is not affine, so a unit step would be wrong by O(1). Bad member text
-/// is refused naming the record.
+/// `viscous.members`, `viscous.stretching`) give exactly the model's viscous loads in
+/// `force_viscous` (and in `force`), and `fmi2GetDirectionalDerivative` of `force_viscous` matches
+/// central differences of the model: the drag is not affine, so a unit step would be wrong by O(1).
+/// Bad member text is refused naming the record.
 #[test]
 fn test_fmi2_viscous_loads_and_their_derivative() {
     use hydrofmu::forces::viscous::{Member, QuadraticDrag};

@@ -75,7 +75,10 @@ fn forced(bem: &BemData, method: RadiationMethod) -> Vec<Vec<f64>> {
 #[test]
 fn test_state_space_rm3_forced_oscillation_matches_convolution() {
     let Some(dir) = std::env::var_os("HYDRO_REFERENCE_DIR").map(PathBuf::from) else {
-        eprintln!("HYDRO_REFERENCE_DIR not set: test_state_space_rm3_forced_oscillation_matches_convolution skipped");
+        eprintln!(
+            "HYDRO_REFERENCE_DIR not set: \
+             test_state_space_rm3_forced_oscillation_matches_convolution skipped"
+        );
         return;
     };
     for (rel, tol) in [

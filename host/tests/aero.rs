@@ -82,7 +82,14 @@ fn test_aero_ideal_rotor_reaches_betz() {
     let p = rotor.performance(&wind, omega, 0.0, 1.225, 1);
     let f = 1.0 - (r_hub / r_tip).powi(2);
     let (betz, ct) = (16.0 / 27.0 * f, 8.0 / 9.0 * f);
-    eprintln!("ideal rotor: Cp {:.6} vs Betz 16/27·(1 − (R_hub/R)²) = {betz:.6} ({:.4} %), Ct {:.6} vs {ct:.6} ({:.4} %)", p.cp, 100.0 * (p.cp - betz) / betz, p.ct, 100.0 * (p.ct - ct) / ct);
+    eprintln!(
+        "ideal rotor: Cp {:.6} vs Betz 16/27·(1 − (R_hub/R)²) = {betz:.6} ({:.4} %), Ct {:.6} vs \
+         {ct:.6} ({:.4} %)",
+        p.cp,
+        100.0 * (p.cp - betz) / betz,
+        p.ct,
+        100.0 * (p.ct - ct) / ct
+    );
     assert!((p.cp - betz).abs() < 1e-3 * betz && (p.ct - ct).abs() < 1e-3 * ct);
 }
 
@@ -120,7 +127,12 @@ fn test_aero_file_errors_name_the_file_and_line() {
     let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("aero_files");
     std::fs::create_dir_all(&d).unwrap();
     let polar = d.join("polar.dat");
-    std::fs::write(&polar, "! airfoil\n3   NumAlf  - rows\n! Alpha Cl Cd Cm\n-10 -0.8 0.02 0.0\n5 0.6 0.01 0.0\n0 0.1 0.01 0.0\n").unwrap();
+    std::fs::write(
+        &polar,
+        "! airfoil\n3   NumAlf  - rows\n! Alpha Cl Cd Cm\n-10 -0.8 0.02 0.0\n5 0.6 0.01 0.0\n0 0.1 \
+         0.01 0.0\n",
+    )
+    .unwrap();
     let e = read_airfoil(&polar).unwrap_err();
     assert!(
         e.contains("polar.dat") && e.contains("increase strictly") && e.contains("line 2"),

@@ -137,7 +137,14 @@ fn test_beam_cantilever_tip_load() {
     let (tip, rot) = static_tip([0.0, 0.0, -p, 0.0, 0.0, 0.0], 1);
     let (w, th) = (p * L.powi(3) / (3.0 * ei), p * L * L / (2.0 * ei));
     let (ew, et) = ((-tip.z - w).abs() / w, (rot.y - th).abs() / th);
-    eprintln!("cantilever tip load: deflection {:.6e} m vs PL³/3EI {w:.6e} ({:.4} %), rotation {:.6e} vs PL²/2EI {th:.6e} ({:.4} %)", -tip.z, 100.0 * ew, rot.y, 100.0 * et);
+    eprintln!(
+        "cantilever tip load: deflection {:.6e} m vs PL³/3EI {w:.6e} ({:.4} %), rotation {:.6e} vs \
+         PL²/2EI {th:.6e} ({:.4} %)",
+        -tip.z,
+        100.0 * ew,
+        rot.y,
+        100.0 * et
+    );
     assert!(ew < 5e-3 && et < 5e-3, "{ew} {et}");
 }
 
@@ -190,7 +197,14 @@ fn test_beam_principal_axes_turned_couple_the_bending_planes() {
         c * sa * ca * (1.0 / g - 1.0 / f),
     );
     let (ey, ez) = ((tip.z - along_y) / along_y, (-tip.y - along_z) / along_z);
-    eprintln!("turned principal axes: local y {:.6e} vs {along_y:.6e} ({:+.3} %), local z {:.6e} vs {along_z:.6e} ({:+.3} %)", tip.z, 100.0 * ey, -tip.y, 100.0 * ez);
+    eprintln!(
+        "turned principal axes: local y {:.6e} vs {along_y:.6e} ({:+.3} %), local z {:.6e} vs \
+         {along_z:.6e} ({:+.3} %)",
+        tip.z,
+        100.0 * ey,
+        -tip.y,
+        100.0 * ez
+    );
     assert!(ey.abs() < 5e-3 && ez.abs() < 5e-3);
 }
 
@@ -436,8 +450,10 @@ n_elements = 10
 base = { body = "ground" }
 top = { body = "nacelle" }
 stations = [
-  { s = 0.0, mass_per_length = 300.0, EA = 5e10, EIy = 5e10, EIz = 5e10, GJ = 4e10, torsional_inertia = 100.0 },
-  { s = 1.0, mass_per_length = 100.0, EA = 2e10, EIy = 1e10, EIz = 1e10, GJ = 1e10, torsional_inertia = 30.0 },
+  { s = 0.0, mass_per_length = 300.0, EA = 5e10, EIy = 5e10, EIz = 5e10, GJ = 4e10,
+    torsional_inertia = 100.0 },
+  { s = 1.0, mass_per_length = 100.0, EA = 2e10, EIy = 1e10, EIz = 1e10, GJ = 1e10,
+    torsional_inertia = 30.0 },
 ]
 "#;
     let c = hydrofmu_host::case::parse(text, std::path::Path::new("tower.toml")).unwrap();
@@ -449,7 +465,11 @@ stations = [
         col("tower.base_My").abs().max(col("tower.base_Mz").abs()),
     );
     let m_expected = 1000.0 * 9.81 * 2.0;
-    eprintln!("tower base: axial {fx:.3} N vs −W {:.3} N; bending {my:.3} N·m vs m g d {m_expected:.3} N·m", -w);
+    eprintln!(
+        "tower base: axial {fx:.3} N vs −W {:.3} N; bending {my:.3} N·m vs m g d {m_expected:.3} \
+         N·m",
+        -w
+    );
     assert!((fx + w).abs() < 1e-6 * w, "{fx} vs {}", -w);
     // the top has bent towards the nacelle by δ (its CG now at x = 2 + δ): the base moment is
     // the nacelle's m g (2 + δ) plus the tower's own weight on arms between 0 and δ
@@ -485,24 +505,68 @@ start = [0.0, 0.0, 0.0]
 end = [0.0, 0.0, 10.0]
 n_elements = 4
 base = { body = "ground" }
-stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ = 1.0, torsional_inertia = 1.0 }]
+stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ = 1.0,
+  torsional_inertia = 1.0 }]
 "#;
     for (edit, needle) in [
         (("n_elements = 4", "n_elements = 0"), "n_elements = 0"),
         (("EA = 1.0", "EA = -1.0"), "stations[0] EA = -1"),
-        (("body = \"ground\"", "body = \"nowhere\""), "base.body = \"nowhere\""),
-        (("end = [0.0, 0.0, 10.0]", "end = [0.0, 0.0, 0.0]"), "a beam needs a length"),
-        (("name = \"tower\"", "name = \"b\""), "must be non-empty and unique"),
-        (("n_elements = 4", "n_elements = 4\nup = [0.0, 0.0, 2.0]"), "not along the beam's axis"),
-        (("n_elements = 4", "n_elements = 4\nlength = 3.0"), "unknown key `length`"),
-        (("n_elements = 4", "n_elements = 4\nCdn = 1.0"), "Cdn = 1: Morison coefficients need the stations' diameter"),
-        (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, elastic_center = [nan, 0.0] }]"), "stations[0] elastic_center = [NaN, 0.0]: must be [y, z], finite"),
-        (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, diameter = 0.0 }]"), "stations[0] diameter = 0"),
-        (("torsional_inertia = 1.0 }]", "torsional_inertia = 1.0, diameter = 2.0 }, { s = 1.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ = 1.0, torsional_inertia = 1.0 }]"), "diameter is given at 1 of 2 stations"),
+        (
+            ("body = \"ground\"", "body = \"nowhere\""),
+            "base.body = \"nowhere\"",
+        ),
+        (
+            ("end = [0.0, 0.0, 10.0]", "end = [0.0, 0.0, 0.0]"),
+            "a beam needs a length",
+        ),
+        (
+            ("name = \"tower\"", "name = \"b\""),
+            "must be non-empty and unique",
+        ),
+        (
+            ("n_elements = 4", "n_elements = 4\nup = [0.0, 0.0, 2.0]"),
+            "not along the beam's axis",
+        ),
+        (
+            ("n_elements = 4", "n_elements = 4\nlength = 3.0"),
+            "unknown key `length`",
+        ),
+        (
+            ("n_elements = 4", "n_elements = 4\nCdn = 1.0"),
+            "Cdn = 1: Morison coefficients need the stations' diameter",
+        ),
+        (
+            (
+                "torsional_inertia = 1.0 }]",
+                "torsional_inertia = 1.0, elastic_center = [nan, 0.0] }]",
+            ),
+            "stations[0] elastic_center = [NaN, 0.0]: must be [y, z], finite",
+        ),
+        (
+            (
+                "torsional_inertia = 1.0 }]",
+                "torsional_inertia = 1.0, diameter = 0.0 }]",
+            ),
+            "stations[0] diameter = 0",
+        ),
+        (
+            (
+                "torsional_inertia = 1.0 }]",
+                "torsional_inertia = 1.0, diameter = 2.0 }, { s = 1.0, mass_per_length = 1.0, EA = \
+                 1.0, EIy = 1.0, EIz = 1.0, GJ = 1.0, torsional_inertia = 1.0 }]",
+            ),
+            "diameter is given at 1 of 2 stations",
+        ),
     ] {
         let text = base.replace(edit.0, edit.1);
-        let e = hydrofmu_host::case::parse(&text, std::path::Path::new("beam.toml")).err().expect("rejected").to_string();
-        assert!(e.starts_with("beam.toml") && e.contains(needle), "{needle:?} not in: {e}");
+        let e = hydrofmu_host::case::parse(&text, std::path::Path::new("beam.toml"))
+            .err()
+            .expect("rejected")
+            .to_string();
+        assert!(
+            e.starts_with("beam.toml") && e.contains(needle),
+            "{needle:?} not in: {e}"
+        );
     }
 }
 
@@ -523,7 +587,8 @@ start = [0.0, 0.0, 0.0]
 end = [0.0, 0.0, 10.0]
 n_elements = 4
 base = { body = "buoy" }
-stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, GJ = 1e8, torsional_inertia = 1e-3 }]
+stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, GJ = 1e8,
+  torsional_inertia = 1e-3 }]
 "#,
             );
         }
@@ -559,9 +624,9 @@ stations = [{ s = 0.0, mass_per_length = 1e-3, EA = 1e9, EIy = 1e8, EIz = 1e8, G
 /// acts off the elastic axis and bends the cantilever at a constant curvature, so the tip
 /// deflects by P y_e L²/(2 EI_z) in the local y direction (world z here) for an offset y_e, and
 /// by P z_e L²/(2 EI_y) in local z (world −y) for z_e, while the reference axis stretches by
-/// P L (1/EA + y_e²/EI_z) or P L (1/EA + z_e²/EI_y) (the energy ½ ∫ [EA ε_e² + EI κ²] with ε_e the elastic centre's
-/// strain): 0.1 % (measured 0.02 % at P = 10 N and 0.2 % at 100 N: the tension's geometric
-/// stiffening, PL²/EI = 5e-4 here).
+/// P L (1/EA + y_e²/EI_z) or P L (1/EA + z_e²/EI_y) (the energy ½ ∫ [EA ε_e² + EI κ²] with ε_e the
+/// elastic centre's strain): 0.1 % (measured 0.02 % at P = 10 N and 0.2 % at 100 N: the tension's
+/// geometric stiffening, PL²/EI = 5e-4 here).
 #[test]
 fn test_beam_elastic_center_offset_tension_bends() {
     let p = 10.0;
@@ -614,7 +679,12 @@ fn test_beam_elastic_center_offset_tension_bends() {
             (bend - expect).abs() / expect,
             (stretch - stretch_expect).abs() / stretch_expect,
         );
-        eprintln!("elastic centre offset {which}: tip deflection {bend:.6e} m vs {expect:.6e} ({:.4} %), stretch {stretch:.6e} vs {stretch_expect:.6e} ({:.4} %)", 100.0 * eb, 100.0 * es);
+        eprintln!(
+            "elastic centre offset {which}: tip deflection {bend:.6e} m vs {expect:.6e} ({:.4} %), \
+             stretch {stretch:.6e} vs {stretch_expect:.6e} ({:.4} %)",
+            100.0 * eb,
+            100.0 * es
+        );
         assert!(eb < 1e-3 && es < 1e-3, "{eb} {es}");
     }
 }
@@ -670,6 +740,12 @@ fn test_beam_mass_center_offset_weight_twists() {
     let expect = t * L * L / (2.0 * sec.gj);
     let w = sec.mass_per_length * g * L.powi(4) / (8.0 * sec.eiz);
     let (et, ew) = ((twist - expect).abs() / expect, (-b.x[N].z - w).abs() / w);
-    eprintln!("mass centre offset: tip twist {twist:.6e} rad vs t L²/2GJ {expect:.6e} ({:.4} %); deflection {:.6e} vs wL⁴/8EI {w:.6e} ({:.4} %)", 100.0 * et, -b.x[N].z, 100.0 * ew);
+    eprintln!(
+        "mass centre offset: tip twist {twist:.6e} rad vs t L²/2GJ {expect:.6e} ({:.4} %); \
+         deflection {:.6e} vs wL⁴/8EI {w:.6e} ({:.4} %)",
+        100.0 * et,
+        -b.x[N].z,
+        100.0 * ew
+    );
     assert!(et < 5e-3 && ew < 5e-3, "{et} {ew}");
 }

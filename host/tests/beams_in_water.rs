@@ -90,7 +90,14 @@ fn test_beam_in_water_buoyancy_of_a_column() {
     let f = sys.joint_force_on_a(0);
     let weight = sec.mass_per_length * G * (depth + height);
     let buoyancy = RHO * G * PI * d * d / 4.0 * depth;
-    eprintln!("column: the weld holds it with {:.3} N (weight {weight:.3} N − buoyancy {buoyancy:.3} N = {:.3} N), horizontal {:.2e} {:.2e}", f[2], weight - buoyancy, f[0], f[1]);
+    eprintln!(
+        "column: the weld holds it with {:.3} N (weight {weight:.3} N − buoyancy {buoyancy:.3} N = \
+         {:.3} N), horizontal {:.2e} {:.2e}",
+        f[2],
+        weight - buoyancy,
+        f[0],
+        f[1]
+    );
     assert!(
         (f[2] - (weight - buoyancy)).abs() < 1e-9 * weight,
         "{} vs {}",
@@ -151,7 +158,11 @@ fn test_beam_in_water_added_mass_frequencies() {
             .iter()
             .map(|x| (x - we).abs() / we)
             .fold(f64::INFINITY, f64::min);
-        eprintln!("submerged cantilever {name}: {we:.4} rad/s (with m + ρAC_an = {m:.1} kg/m), nearest computed within {:.4} %", 100.0 * best);
+        eprintln!(
+            "submerged cantilever {name}: {we:.4} rad/s (with m + ρAC_an = {m:.1} kg/m), nearest \
+             computed within {:.4} %",
+            100.0 * best
+        );
         assert!(best < 5e-3, "{name}: {best}");
     }
     // the dry frequency is not among them: the added mass is in
@@ -196,7 +207,8 @@ damping = 0.002
 base = { body = "ground" }
 Cdn = 1.0
 Can = 1.0
-stations = [{ s = 0.0, mass_per_length = 500.0, EA = 1e12, EIy = 1e12, EIz = 1e12, GJ = 1e12, torsional_inertia = 100.0, diameter = 1.0 }]
+stations = [{ s = 0.0, mass_per_length = 500.0, EA = 1e12, EIy = 1e12, EIz = 1e12, GJ = 1e12,
+  torsional_inertia = 100.0, diameter = 1.0 }]
 "#;
 
 #[test]
@@ -243,7 +255,11 @@ fn test_beam_in_water_morison_base_shear_in_waves() {
         worst = worst.max((fi - e).abs());
         peak = peak.max(e.abs());
     }
-    eprintln!("column in waves, t ∈ [16, 24] s: base shear vs Morison's integral: largest difference {worst:.1} N of a peak {peak:.1} N ({:.3} %)", 100.0 * worst / peak);
+    eprintln!(
+        "column in waves, t ∈ [16, 24] s: base shear vs Morison's integral: largest difference \
+         {worst:.1} N of a peak {peak:.1} N ({:.3} %)",
+        100.0 * worst / peak
+    );
     assert!(peak > 1e4, "the wave loads are missing: peak {peak}");
     assert!(worst < 0.025 * peak, "{worst} of {peak}");
 }

@@ -252,8 +252,16 @@ fn test_fea_cable_elastic_catenary_with_seabed() {
                 e3,
             ];
             eprintln!(
-                "catenary X = {x} m, {n} elements ({} iterations): H {h:.1} vs {:.1} N ({:.3} %), V {v:.1} vs {:.1} N ({:.3} %), touchdown {td:.2} vs {:.2} m ({:.3} %), lift-off at {lift:.2} m",
-                rep.iterations, exact.h, 100.0 * e[0], exact.v, 100.0 * e[1], exact.touchdown(), 100.0 * e[2]
+                "catenary X = {x} m, {n} elements ({} iterations): H {h:.1} vs {:.1} N ({:.3} %), \
+                 V {v:.1} vs {:.1} N ({:.3} %), touchdown {td:.2} vs {:.2} m ({:.3} %), lift-off \
+                 at {lift:.2} m",
+                rep.iterations,
+                exact.h,
+                100.0 * e[0],
+                exact.v,
+                100.0 * e[1],
+                exact.touchdown(),
+                100.0 * e[2]
             );
             assert!(
                 (lift - exact.touchdown()).abs() <= l / n as f64 * (1.0 + h / ea),

@@ -106,7 +106,10 @@ fn test_case_errors_unknown_key_in_body() {
 
 #[test]
 fn test_case_errors_unknown_key_in_second_body() {
-    let text = with("[[bodies]]\nname = \"b\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\ncg = [0.0, 0.0, 0.0]\nfixd = true");
+    let text = with(
+        "[[bodies]]\nname = \"b\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\ncg = [0.0, 0.0, \
+         0.0]\nfixd = true",
+    );
     check(
         "unknown_body2_key",
         &text,
@@ -150,7 +153,10 @@ fn test_case_errors_unknown_key_in_waves_and_ptos() {
     );
     check(
         "unknown_pto_key",
-        &with("[[ptos]]\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"float\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\ndampng = 1.0"),
+        &with(
+            "[[ptos]]\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"float\"\npoint = [0.0, \
+             0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\ndampng = 1.0",
+        ),
         &["unknown key `dampng`", "[[ptos]] #1"],
     );
 }
@@ -195,7 +201,10 @@ fn test_case_errors_bad_inertia_shape() {
 
 #[test]
 fn test_case_errors_unknown_enum_value() {
-    let text = with("[[joints]]\ntype = \"revolut\"\nbody1 = \"ground\"\nbody2 = \"float\"\naxis = [0.0, 1.0, 0.0]");
+    let text = with(
+        "[[joints]]\ntype = \"revolut\"\nbody1 = \"ground\"\nbody2 = \"float\"\naxis = [0.0, 1.0, \
+         0.0]",
+    );
     check(
         "unknown_joint_type",
         &text,
@@ -502,7 +511,14 @@ fn test_case_errors_wave_ramp_and_gamma() {
         &with("[waves]\ntype = \"regular\"\nheight = 1.0\nperiod = 8.0\nramp = -1.0"),
         &["[waves] ramp = -1"],
     );
-    check("gamma", &with("[waves]\ntype = \"irregular\"\nHs = 2.0\nTp = 12.0\nspectrum = \"JONSWAP\"\ngamma = 0.0"), &["[waves] gamma = 0"]);
+    check(
+        "gamma",
+        &with(
+            "[waves]\ntype = \"irregular\"\nHs = 2.0\nTp = 12.0\nspectrum = \"JONSWAP\"\ngamma = \
+             0.0",
+        ),
+        &["[waves] gamma = 0"],
+    );
 }
 
 #[test]
@@ -538,7 +554,9 @@ fn test_case_errors_elevation_file_relative_to_case() {
     );
 }
 
-const JOINT: &str = "[[joints]]\ntype = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \"float\"\naxis = [0.0, 0.0, 1.0]";
+const JOINT: &str =
+    "[[joints]]\ntype = \"prismatic\"\nbody1 = \"ground\"\nbody2 = \"float\"\naxis = [0.0, 0.0, \
+     1.0]";
 
 #[test]
 fn test_case_errors_joint_unknown_body() {
@@ -581,11 +599,19 @@ fn test_case_errors_joint_axis() {
 fn test_case_errors_joint_spherical_needs_no_axis() {
     let d = dir("spherical_ok");
     let path = d.join("c.toml");
-    std::fs::write(&path, with("[[joints]]\ntype = \"spherical\"\nbody1 = \"ground\"\nbody2 = \"float\"\npoint = [0.0, 0.0, 0.0]")).unwrap();
+    std::fs::write(
+        &path,
+        with(
+            "[[joints]]\ntype = \"spherical\"\nbody1 = \"ground\"\nbody2 = \"float\"\npoint = \
+             [0.0, 0.0, 0.0]",
+        ),
+    )
+    .unwrap();
     case::load(&path).unwrap();
 }
 
-const PTO: &str = "[[ptos]]\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"float\"\npoint = [0.0, 0.0, -1.0]\naxis = [0.0, 0.0, 1.0]\ndamping = 1.0e5";
+const PTO: &str = "[[ptos]]\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"float\"\npoint = \
+                   [0.0, 0.0, -1.0]\naxis = [0.0, 0.0, 1.0]\ndamping = 1.0e5";
 
 #[test]
 fn test_case_errors_pto_unknown_body() {

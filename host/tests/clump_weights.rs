@@ -21,7 +21,8 @@ length = 40.0
 n_elements = 10
 end_a = { body = "ground", point = [0.0, 0.0, -50.0] }
 end_b = { body = "ground", point = [0.0, 0.0, -9.9] }
-clump_weights = [{ at = 15.0, mass = 2000.0, volume = 0.5 }, { at = 31.0, mass = 500.0, volume = 5.0 }]
+clump_weights = [{ at = 15.0, mass = 2000.0, volume = 0.5 },
+  { at = 31.0, mass = 500.0, volume = 5.0 }]
 "#;
     let base = common::BUOY_WITH_LINE;
     format!("{}{line}", &base[..base.find("[[lines]]").expect("a line")])

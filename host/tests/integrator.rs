@@ -92,7 +92,10 @@ fn test_integrator_pendulum_constraint_and_energy() {
             assert!((sys.bodies[0].pose.r.norm() - 1.0).abs() < 1e-9);
         }
         let loss = (e0 - prev) / 9.81;
-        eprintln!("ρ∞ = {rho}: max |Φ| = {worst_c:.2e}, energy loss {loss:.2e} m g L, max rise per step {max_rise:.2e}");
+        eprintln!(
+            "ρ∞ = {rho}: max |Φ| = {worst_c:.2e}, energy loss {loss:.2e} m g L, max rise per step \
+             {max_rise:.2e}"
+        );
         assert!(worst_c < 1e-9);
         assert!(
             loss.abs() < max_loss || (rho < 1.0 && loss >= 0.0 && loss < max_loss),
@@ -191,7 +194,10 @@ fn test_integrator_predictor_saves_the_second_iterate() {
         .zip(&z_tight)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
-    eprintln!("iterations per step: {per_step:.3} (tolerance 1e-10), {per_step_tight:.3} (1e-15); max |Δz| = {worst:.2e} m");
+    eprintln!(
+        "iterations per step: {per_step:.3} (tolerance 1e-10), {per_step_tight:.3} (1e-15); max \
+         |Δz| = {worst:.2e} m"
+    );
     assert!(per_step <= 1.05, "{per_step}");
     assert!(per_step_tight >= 1.99, "{per_step_tight}");
     assert!(worst < 1e-9, "{worst}");

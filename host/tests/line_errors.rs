@@ -195,7 +195,11 @@ fn test_line_errors_clump_weights() {
         &["unknown key `weight` in [[lines]] #1", "at, mass, volume"],
     );
     let many = |t: String| {
-        t.replace("n_elements = 10\n", "n_elements = 2\nclump_weights = [{ at = 30.0, mass = 1.0 }, { at = 60.0, mass = 1.0 }]\n")
+        t.replace(
+            "n_elements = 10\n",
+            "n_elements = 2\nclump_weights = [{ at = 30.0, mass = 1.0 }, { at = 60.0, mass = 1.0 \
+             }]\n",
+        )
     };
     check(
         "clump_elements",

@@ -27,7 +27,8 @@ gravity = 9.81
 [[bodies]]
 name = "buoy"
 cg = [0.0, 0.0, 0.0]
-prescribed_motion = { offset = [2.0, 0.0, 0.0, 0.0, 0.0, 0.0], amplitude = [6.0, 0.0, 0.0, 0.0, 0.0, 0.0], period = 400.0, phase = 0.3 }
+prescribed_motion = { offset = [2.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+  amplitude = [6.0, 0.0, 0.0, 0.0, 0.0, 0.0], period = 400.0, phase = 0.3 }
 
 [[line_types]]
 name = "chain"
@@ -84,7 +85,14 @@ fn test_prescribed_motion_drives_a_quasi_static_line() {
             .expect("the output covers the time");
         let cat = Catenary::solve(100.0 + dx, 45.0, 120.0, wet, 2e8, true).unwrap();
         let e = (tension[i] - cat.fairlead_tension()).abs() / cat.fairlead_tension();
-        eprintln!("prescribed surge {dx:+} m at t = {:.1} s: fairlead tension {:.1} N vs quasi-static catenary {:.1} N ({:.3} %)", t[i], tension[i], cat.fairlead_tension(), 100.0 * e);
+        eprintln!(
+            "prescribed surge {dx:+} m at t = {:.1} s: fairlead tension {:.1} N vs quasi-static \
+             catenary {:.1} N ({:.3} %)",
+            t[i],
+            tension[i],
+            cat.fairlead_tension(),
+            100.0 * e
+        );
         assert!(e < 5e-3, "{e}");
     }
     // and the tension follows the offset: taut at +8 m, slack at −4 m

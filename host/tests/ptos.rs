@@ -35,10 +35,21 @@ axis = [0.0, 0.0, 1.0]
 /// PTO's trajectory (the tables are exact for a linear law inside their range) to 1e-9 m.
 #[test]
 fn test_ptos_table_equals_linear() {
-    let lin = run("linear", &format!("{SLIDER}[[ptos]]\nname = \"p\"\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \"b\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\nstiffness = 50.0\ndamping = 3.0\n"));
+    let lin = run(
+        "linear",
+        &format!(
+            "{SLIDER}[[ptos]]\nname = \"p\"\ntype = \"linear\"\nbody1 = \"ground\"\nbody2 = \
+             \"b\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\nstiffness = 50.0\ndamping = \
+             3.0\n"
+        ),
+    );
     let tab = run(
         "table",
-        &format!("{SLIDER}[[ptos]]\nname = \"p\"\ntype = \"table\"\nbody1 = \"ground\"\nbody2 = \"b\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\nforce_table = [[-10.0, 500.0], [10.0, -500.0]]\nvelocity_table = [[-100.0, 300.0], [100.0, -300.0]]\n"),
+        &format!(
+            "{SLIDER}[[ptos]]\nname = \"p\"\ntype = \"table\"\nbody1 = \"ground\"\nbody2 = \
+             \"b\"\npoint = [0.0, 0.0, 0.0]\naxis = [0.0, 0.0, 1.0]\nforce_table = [[-10.0, \
+             500.0], [10.0, -500.0]]\nvelocity_table = [[-100.0, 300.0], [100.0, -300.0]]\n"
+        ),
     );
     let (a, b) = (lin.column("b.z").unwrap(), tab.column("b.z").unwrap());
     let worst = a

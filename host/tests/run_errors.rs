@@ -83,7 +83,13 @@ fn test_run_errors_cg_differs_from_bem() {
 
 #[test]
 fn test_run_errors_bem_body_unassigned() {
-    let Some((e, p)) = build_err("unassigned", "[[bodies]]\nname = \"buoy\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\ncg = [0.0, 0.0, 0.0]\n") else { return };
+    let Some((e, p)) = build_err(
+        "unassigned",
+        "[[bodies]]\nname = \"buoy\"\nmass = 1.0\ninertia = [1.0, 1.0, 1.0]\ncg = [0.0, 0.0, \
+         0.0]\n",
+    ) else {
+        return;
+    };
     assert!(
         e.contains(&p.display().to_string()) && e.contains("bem_body = 1"),
         "{e}"
@@ -111,7 +117,8 @@ fn test_run_errors_joint_axis_required() {
 /// same offset builds.
 #[test]
 fn test_run_errors_initial_offset_violates_joint() {
-    let hinge = "[[joints]]\nname = \"hinge\"\ntype = \"revolute\"\nbody1 = \"ground\"\nbody2 = \"sphere\"\npoint = [0.0, 0.0, -7.0]\naxis = [0.0, 1.0, 0.0]\n";
+    let hinge = "[[joints]]\nname = \"hinge\"\ntype = \"revolute\"\nbody1 = \"ground\"\nbody2 = \
+                 \"sphere\"\npoint = [0.0, 0.0, -7.0]\naxis = [0.0, 1.0, 0.0]\n";
     let body = format!("{SPHERE}initial_offset = [0.0, 0.0, 0.0, 0.0, 0.1, 0.0]\n{hinge}");
     let Some((e, p)) = build_err("violates", &body) else {
         return;

@@ -298,7 +298,16 @@ fn test_turbine_error_missing_files_and_keys() {
         &case,
         &["[rotor] blades = 1000000000", "1 to 20"],
     );
-    check_error(&d, &TURBINE.replace("tip_radius = 21.0", "tip_radius = 21.0\nrigid = false\nstructure = \"blade.csv\"\nblade_elements = 1000000000"), &case, &["[rotor] blade_elements = 1000000000", "1 to 1000"]);
+    check_error(
+        &d,
+        &TURBINE.replace(
+            "tip_radius = 21.0",
+            "tip_radius = 21.0\nrigid = false\nstructure = \"blade.csv\"\nblade_elements = \
+             1000000000",
+        ),
+        &case,
+        &["[rotor] blade_elements = 1000000000", "1 to 1000"],
+    );
     check_error(
         &d,
         &format!(
@@ -334,7 +343,10 @@ fn test_turbine_error_input_the_controller_rejects() {
     let lib = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../fmpy_tests/.venv/site/rosco/lib/libdiscon.so");
     if !lib.is_file() {
-        eprintln!("ROSCO's libdiscon.so not in fmpy_tests/.venv/site (the README's set-up installs it): skipped");
+        eprintln!(
+            "ROSCO's libdiscon.so not in fmpy_tests/.venv/site (the README's set-up installs it): \
+             skipped"
+        );
         return;
     }
     let d = dir("rejected");

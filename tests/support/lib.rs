@@ -179,7 +179,10 @@ pub fn set_key(text: String, key: &str, value: &str) -> String {
 pub fn rosco_installed(test: &str) -> bool {
     let lib = project_root().join("fmpy_tests/.venv/site/rosco/lib/libdiscon.so");
     if !lib.is_file() {
-        eprintln!("{test}: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (the README's set-up installs it): skipped");
+        eprintln!(
+            "{test}: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (the README's set-up \
+             installs it): skipped"
+        );
     }
     lib.is_file()
 }
