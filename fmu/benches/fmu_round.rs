@@ -16,7 +16,7 @@ use model_description::{
     content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable,
 };
 use std::ffi::CString;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 extern "C" fn quiet_logger(
@@ -26,6 +26,7 @@ extern "C" fn quiet_logger(
     _: fmi2String,
     msg: fmi2String,
 ) {
+    // SAFETY: the FMU passes a valid NUL-terminated message that lives for the call.
     let m = unsafe { std::ffi::CStr::from_ptr(msg) };
     eprintln!("FMU: {}", m.to_string_lossy());
 }
@@ -44,59 +45,24 @@ fn bem_file() -> Option<PathBuf> {
     .find(|p| p.is_file())
 }
 
-fn main() {
-    let Some(bem) = bem_file() else {
-        eprintln!(
-            "fmu_round: no coefficient file (reference folder or resources/bem/sphere.h5); nothing \
-             to measure"
-        );
-        return;
-    };
-    let dir = std::env::temp_dir().join(format!("hydrofmu_bench_{}", std::process::id()));
-    let res = dir.join("resources");
-    std::fs::create_dir_all(&res).unwrap();
-    let name = bem.file_name().unwrap().to_str().unwrap().to_string();
-    std::fs::copy(&bem, res.join(&name)).unwrap();
-    let data = BemData::read(&bem).unwrap();
-    let info = ModelInfo {
-        bem_file: name.clone(),
-        bodies: data
-            .bodies
-            .iter()
-            .map(|b| BodyInfo {
-                name: b.name.clone(),
-                cg: b.cg,
-            })
-            .collect(),
-    };
-    let table = VariableTable::new(&info).unwrap();
-    let guid = CString::new(content_guid(&table, &std::fs::read(&bem).unwrap())).unwrap();
-    let uri = CString::new(format!("file://{}", res.display())).unwrap();
-    // SAFETY (bench only): a non-variadic logger called through the variadic pointer type; on
-    // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
-    let logger: fmi2CallbackLogger = Some(unsafe {
-        std::mem::transmute::<
-            extern "C" fn(_, _, _, _, _),
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                Fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(quiet_logger)
-    });
-    let cb = fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let nb = table.n_bodies;
+/// The one-body FMU unpacked in a temp dir (resources/<file>), its GUID and resource URI, the
+/// callbacks with the quiet logger, and the value references of the 12 inputs (position,
+/// velocity) and the 24 outputs (force, hydrostatic, radiation, excitation).
+struct Bench {
+    dir: PathBuf,
+    data: BemData,
+    nb: usize,
+    guid: CString,
+    uri: CString,
+    cb: fmi2CallbackFunctions,
+    inputs: Vec<u32>,
+    outputs: Vec<u32>,
+}
+
+/// The value references of dofs 0..6 of body 0 in each of `groups`, in that order.
+fn body_refs(nb: usize, groups: &[BodyGroup]) -> Vec<u32> {
     let vr = |id: VarId| id.value_reference(nb);
-    let inputs: Vec<u32> = [BodyGroup::Position, BodyGroup::Velocity]
+    groups
         .iter()
         .flat_map(|&g| {
             (0..6).map(move |k| VarId::Body {
@@ -106,49 +72,91 @@ fn main() {
             })
         })
         .map(vr)
-        .collect();
-    let outputs: Vec<u32> = [
-        BodyGroup::Force,
-        BodyGroup::ForceHydrostatic,
-        BodyGroup::ForceRadiation,
-        BodyGroup::ForceExcitation,
-    ]
-    .iter()
-    .flat_map(|&g| {
-        (0..6).map(move |k| VarId::Body {
-            body: 0,
-            group: g,
-            dof: k,
-        })
-    })
-    .map(vr)
-    .collect();
-    println!(
-        "fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round",
-        bem.display(),
-        nb
-    );
-    // then the convolution on other communication steps than the file's K(t) grid (0.015 s for
-    // the reference sphere): the FMU resamples K onto its first step, so each costs the samples
-    // of its own grid (T/h), without the interpolating path's 20x (issue 16)
-    for (label, wave_type, method, dt) in [
-        ("still water, convolution", 0, 0, 0.015),
-        ("still water, state space", 0, 1, 0.015),
-        ("regular wave, convolution", 1, 0, 0.015),
-        ("regular wave, state space", 1, 1, 0.015),
-        ("irregular 1000, convolution", 2, 0, 0.015),
-        ("irregular 1000, state space", 2, 1, 0.015),
-        ("still, convolution, h 0.01", 0, 0, 0.01),
-        ("still, convolution, h 0.025", 0, 0, 0.025),
-        ("still, convolution, h 0.1", 0, 0, 0.1),
-    ] {
+        .collect()
+}
+
+impl Bench {
+    fn new(bem: &Path) -> Self {
+        let dir = std::env::temp_dir().join(format!("hydrofmu_bench_{}", std::process::id()));
+        let res = dir.join("resources");
+        std::fs::create_dir_all(&res).unwrap();
+        let name = bem.file_name().unwrap().to_str().unwrap().to_string();
+        std::fs::copy(bem, res.join(&name)).unwrap();
+        let data = BemData::read(bem).unwrap();
+        let info = ModelInfo {
+            bem_file: name.clone(),
+            bodies: data
+                .bodies
+                .iter()
+                .map(|b| BodyInfo {
+                    name: b.name.clone(),
+                    cg: b.cg,
+                })
+                .collect(),
+        };
+        let table = VariableTable::new(&info).unwrap();
+        let guid = CString::new(content_guid(&table, &std::fs::read(bem).unwrap())).unwrap();
+        let uri = CString::new(format!("file://{}", res.display())).unwrap();
+        // SAFETY: (bench only) a non-variadic logger called through the variadic pointer type;
+        // on x86-64 System V that call is ABI-compatible for these pointer/int arguments.
+        let logger: fmi2CallbackLogger = Some(unsafe {
+            std::mem::transmute::<
+                extern "C" fn(_, _, _, _, _),
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    Fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    ...
+                ),
+            >(quiet_logger)
+        });
+        let cb = fmi2CallbackFunctions {
+            logger,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let nb = table.n_bodies;
+        let inputs = body_refs(nb, &[BodyGroup::Position, BodyGroup::Velocity]);
+        let outputs = body_refs(
+            nb,
+            &[
+                BodyGroup::Force,
+                BodyGroup::ForceHydrostatic,
+                BodyGroup::ForceRadiation,
+                BodyGroup::ForceExcitation,
+            ],
+        );
+        Bench {
+            dir,
+            data,
+            nb,
+            guid,
+            uri,
+            cb,
+            inputs,
+            outputs,
+        }
+    }
+
+    /// Times 20 000 rounds of step `dt` (s) after 2 000 warm-up rounds, with `wave.type` =
+    /// `wave_type` and `radiation.method` = `method`, and prints µs per round.
+    fn time_rounds(&self, label: &str, wave_type: i32, method: i32, dt: f64) {
+        let vr = |id: VarId| id.value_reference(self.nb);
+        let (inputs, outputs) = (&self.inputs, &self.outputs);
+        // SAFETY: `c` is checked non-null and used only until fmi2FreeInstance; every array
+        // pointer passed with a count points to at least that many elements, and the GUID, URI
+        // and callbacks outlive the instance.
         unsafe {
             let c = fmi2Instantiate(
                 c"bench".as_ptr(),
                 FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                uri.as_ptr(),
-                &cb,
+                self.guid.as_ptr(),
+                self.uri.as_ptr(),
+                &self.cb,
                 0,
                 0,
             );
@@ -197,7 +205,10 @@ fn main() {
             fmi2FreeInstance(c);
         }
     }
-    // The same physics without the ABI: HydroModel::evaluate + commit (still water).
+}
+
+/// The same physics without the ABI: HydroModel::evaluate + commit (still water), µs per round.
+fn time_model(data: BemData) {
     let waves = hydrofmu::waves::WaveField::new(
         hydrofmu::waves::WaveSpec::Still,
         hydrofmu::waves::Ramp::none(),
@@ -226,5 +237,39 @@ fn main() {
         "  HydroModel evaluate+commit   {us:8.2} µs/round   (radiation: {pairs} active dof pairs × \
          {len} IRF samples)"
     );
+}
+
+fn main() {
+    let Some(bem) = bem_file() else {
+        eprintln!(
+            "fmu_round: no coefficient file (reference folder or resources/bem/sphere.h5); nothing \
+             to measure"
+        );
+        return;
+    };
+    let b = Bench::new(&bem);
+    println!(
+        "fmu_round: {} ({} body), Set 12 + Get 24 + DoStep per round",
+        bem.display(),
+        b.nb
+    );
+    // then the convolution on other communication steps than the file's K(t) grid (0.015 s for
+    // the reference sphere): the FMU resamples K onto its first step, so each costs the samples
+    // of its own grid (T/h), without the interpolating path's 20x (issue 16)
+    for (label, wave_type, method, dt) in [
+        ("still water, convolution", 0, 0, 0.015),
+        ("still water, state space", 0, 1, 0.015),
+        ("regular wave, convolution", 1, 0, 0.015),
+        ("regular wave, state space", 1, 1, 0.015),
+        ("irregular 1000, convolution", 2, 0, 0.015),
+        ("irregular 1000, state space", 2, 1, 0.015),
+        ("still, convolution, h 0.01", 0, 0, 0.01),
+        ("still, convolution, h 0.025", 0, 0, 0.025),
+        ("still, convolution, h 0.1", 0, 0, 0.1),
+    ] {
+        b.time_rounds(label, wave_type, method, dt);
+    }
+    let Bench { dir, data, .. } = b;
+    time_model(data);
     let _ = std::fs::remove_dir_all(&dir);
 }

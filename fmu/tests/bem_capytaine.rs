@@ -727,9 +727,9 @@ with open(f"{out_dir}/expected.txt", "w") as f:
     put("rho", ds.rho.values)
 "#;
 
-#[test]
-fn test_bem_capytaine_v3_files() {
-    let t = "test_bem_capytaine_v3_files";
+/// The Python of `HYDRO_PYTHON` (default: the workspace's .venv) if it imports capytaine,
+/// xarray, h5netcdf and scipy.
+fn capytaine_python() -> Option<PathBuf> {
     let py = std::env::var_os("HYDRO_PYTHON")
         .map(PathBuf::from)
         .unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
@@ -739,12 +739,102 @@ fn test_bem_capytaine_v3_files() {
         .status()
         .map(|s| s.success())
         .unwrap_or(false);
-    if !has {
+    has.then_some(py)
+}
+
+/// The expected numbers the Capytaine script wrote: one line per key, `key v1 v2 …`.
+type Expected = std::collections::HashMap<String, Vec<f64>>;
+
+/// Reads the script's expected.txt into its keys and values.
+fn read_expected(path: &Path) -> Expected {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut it = l.split_whitespace();
+            (
+                it.next().unwrap().to_string(),
+                it.map(|x| x.parse().unwrap()).collect(),
+            )
+        })
+        .collect()
+}
+
+/// Equal to round-off: |a − b| ≤ 1e-12 (1 + |b|).
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + b.abs())
+}
+
+/// A∞, A(ω = 1), B(ω = 1) and X(ω = 1) of file `f` against the script's in-memory dataset
+/// (X conjugated: Capytaine's e^{−iωt} against our e^{+iωt}).
+fn check_v3_coefficients(d: &BemData, expected: &Expected, f: &Path) {
+    for i in 0..12 {
+        for j in 0..12 {
+            assert!(
+                close(d.added_mass_inf[[i, j]], expected["A_inf"][12 * i + j]),
+                "A∞[{i}, {j}] in {}",
+                f.display()
+            );
+            assert!(
+                close(d.added_mass[[1, i, j]], expected["A_1"][12 * i + j]),
+                "A(1)[{i}, {j}] in {}",
+                f.display()
+            );
+            assert!(
+                close(d.radiation_damping[[1, i, j]], expected["B_1"][12 * i + j]),
+                "B(1)[{i}, {j}]"
+            );
+        }
+    }
+    for h in 0..2 {
+        for i in 0..12 {
+            let x = d.excitation[[i, h, 1]];
+            assert!(
+                close(x.re, expected["X_1_re"][12 * h + i])
+                    && close(x.im, -expected["X_1_im"][12 * h + i]),
+                "X(1)[{i}, {h}] in {}",
+                f.display()
+            );
+        }
+    }
+}
+
+/// Each body's rotation centre (our cg), centre of buoyancy, volume and hydrostatic stiffness
+/// against the script's in-memory dataset.
+fn check_v3_bodies(d: &BemData, expected: &Expected) {
+    for (b, body) in d.bodies.iter().enumerate() {
+        assert_eq!(
+            body.cg.to_vec(),
+            expected["rotation_center"][3 * b..3 * b + 3].to_vec()
+        );
+        assert_eq!(
+            body.cb.unwrap().to_vec(),
+            expected["center_of_buoyancy"][3 * b..3 * b + 3].to_vec()
+        );
+        assert!(close(
+            body.disp_vol,
+            expected["disp_mass"][b] / expected["rho"][0]
+        ));
+        for i in 0..6 {
+            for j in 0..6 {
+                assert_eq!(
+                    body.k_hs[[i, j]],
+                    expected["K"][12 * (6 * b + i) + 6 * b + j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn test_bem_capytaine_v3_files() {
+    let t = "test_bem_capytaine_v3_files";
+    let Some(py) = capytaine_python() else {
         eprintln!(
             "{t}: no Python with capytaine + xarray + h5netcdf + scipy (set HYDRO_PYTHON); skipped"
         );
         return;
-    }
+    };
     let dir = scratch(t);
     let out = std::process::Command::new(&py)
         .args(["-c", CAPYTAINE3_SCRIPT])
@@ -756,23 +846,11 @@ fn test_bem_capytaine_v3_files() {
         "{t}: capytaine script failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let expected: std::collections::HashMap<String, Vec<f64>> =
-        std::fs::read_to_string(dir.join("expected.txt"))
-            .unwrap()
-            .lines()
-            .map(|l| {
-                let mut it = l.split_whitespace();
-                (
-                    it.next().unwrap().to_string(),
-                    it.map(|x| x.parse().unwrap()).collect(),
-                )
-            })
-            .collect();
+    let expected = read_expected(&dir.join("expected.txt"));
     assert!(
         expected["labels_ok"].iter().all(|v| *v == 1.0),
         "dof labels not in the standard order"
     );
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
     for (f, magic) in [
         ("two_spheres_nc4.nc", &b"\x89HDF"[..]),
         ("two_spheres_nc3.nc", &b"CDF\x02"[..]),
@@ -791,57 +869,8 @@ fn test_bem_capytaine_v3_files() {
             "{:?}",
             d.warnings
         );
-        for i in 0..12 {
-            for j in 0..12 {
-                assert!(
-                    close(d.added_mass_inf[[i, j]], expected["A_inf"][12 * i + j]),
-                    "A∞[{i}, {j}] in {}",
-                    f.display()
-                );
-                assert!(
-                    close(d.added_mass[[1, i, j]], expected["A_1"][12 * i + j]),
-                    "A(1)[{i}, {j}] in {}",
-                    f.display()
-                );
-                assert!(
-                    close(d.radiation_damping[[1, i, j]], expected["B_1"][12 * i + j]),
-                    "B(1)[{i}, {j}]"
-                );
-            }
-        }
-        for h in 0..2 {
-            for i in 0..12 {
-                let x = d.excitation[[i, h, 1]];
-                assert!(
-                    close(x.re, expected["X_1_re"][12 * h + i])
-                        && close(x.im, -expected["X_1_im"][12 * h + i]),
-                    "X(1)[{i}, {h}] in {}",
-                    f.display()
-                );
-            }
-        }
-        for (b, body) in d.bodies.iter().enumerate() {
-            assert_eq!(
-                body.cg.to_vec(),
-                expected["rotation_center"][3 * b..3 * b + 3].to_vec()
-            );
-            assert_eq!(
-                body.cb.unwrap().to_vec(),
-                expected["center_of_buoyancy"][3 * b..3 * b + 3].to_vec()
-            );
-            assert!(close(
-                body.disp_vol,
-                expected["disp_mass"][b] / expected["rho"][0]
-            ));
-            for i in 0..6 {
-                for j in 0..6 {
-                    assert_eq!(
-                        body.k_hs[[i, j]],
-                        expected["K"][12 * (6 * b + i) + 6 * b + j]
-                    );
-                }
-            }
-        }
+        check_v3_coefficients(&d, &expected, &f);
+        check_v3_bodies(&d, &expected);
         // The rotation centre (z = −0.2) is not the centre of mass (z = −0.3): said so.
         assert!(
             d.warnings

@@ -198,16 +198,11 @@ fn test_bem_wamit_rm3_reads() {
 /// in Im X3 would show as a 100 % error).
 #[test]
 fn test_bem_wamit_sphere_vs_bemio() {
-    let Some(out) = ref_file(
-        "test_bem_wamit_sphere_vs_bemio",
-        "bem/wamit/sphere/sphere.out",
-    ) else {
+    let t = "test_bem_wamit_sphere_vs_bemio";
+    let Some(out) = ref_file(t, "bem/wamit/sphere/sphere.out") else {
         return;
     };
-    let Some(h5) = ref_file(
-        "test_bem_wamit_sphere_vs_bemio",
-        "bem/bemio/sphere_wamit.h5",
-    ) else {
+    let Some(h5) = ref_file(t, "bem/bemio/sphere_wamit.h5") else {
         return;
     };
     let d = wamit::read(&out).unwrap();

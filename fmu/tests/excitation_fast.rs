@@ -8,7 +8,7 @@
 use hydrofmu::bem::BemData;
 use hydrofmu::forces::Excitation;
 use hydrofmu::waves::{Ramp, Spectrum, WaveField, WaveSpec};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn files() -> Vec<PathBuf> {
     let mut v = vec![PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5")];
@@ -17,6 +17,78 @@ fn files() -> Vec<PathBuf> {
         None => eprintln!("HYDRO_REFERENCE_DIR not set: RM3 case skipped"),
     }
     v
+}
+
+/// Each body at its CG lowered by 0.3 m and rolled by 0.01 rad: the positions (6 per body)
+/// both tests evaluate the excitation at.
+fn offset_positions(bem: &BemData) -> Vec<f64> {
+    (0..bem.n_bodies())
+        .flat_map(|b| {
+            let c = bem.bodies[b].cg;
+            [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
+        })
+        .collect()
+}
+
+/// Asserts |fast − direct| ≤ 1e-9 of the peak for every dof and η (the last entry, n = η) with a
+/// nonzero peak, and returns the largest of those ratios.
+fn worst_relative(path: &Path, peak: &[f64], worst: &[f64]) -> f64 {
+    let n = peak.len() - 1;
+    let mut rel_max: f64 = 0.0;
+    for i in 0..=n {
+        if peak[i] > 0.0 {
+            let rel = worst[i] / peak[i];
+            rel_max = rel_max.max(rel);
+            assert!(
+                rel <= 1e-9,
+                "{}: dof {} (n = η): fast − direct = {:e}, peak {:e}, relative {rel:e}",
+                path.display(),
+                i + 1,
+                worst[i],
+                peak[i]
+            );
+        }
+    }
+    rel_max
+}
+
+/// The excitation at (t, q) by `force_tabulated` or by `force_direct`, `n` entries.
+fn evaluate(
+    e: &mut Excitation,
+    waves: &WaveField,
+    n: usize,
+    t: f64,
+    q: &[f64],
+    tabulated: bool,
+) -> Vec<f64> {
+    let mut out = vec![0.0; n];
+    if tabulated {
+        e.force_tabulated(waves, t, q, &mut out);
+    } else {
+        e.force_direct(waves, t, q, &mut out);
+    }
+    out
+}
+
+/// Asserts tabulated − direct ≤ 1e-9 of each dof's peak and prints the worst ratio.
+fn assert_within_peak(path: &Path, peak: &[f64], worst: &[f64]) {
+    let n = peak.len();
+    for i in 0..n {
+        assert!(
+            worst[i] <= 1e-9 * peak[i].max(1e-300),
+            "{}: dof {i}: {:.3e} of the peak",
+            path.display(),
+            worst[i] / peak[i]
+        );
+    }
+    eprintln!(
+        "{}: tabulated vs direct, worst {:.2e} of the peak",
+        path.display(),
+        (0..n)
+            .filter(|&i| peak[i] > 0.0)
+            .map(|i| worst[i] / peak[i])
+            .fold(0.0, f64::max)
+    );
 }
 
 /// Fast vs direct over 3 h: every step is evaluated with the fast path (so the recurrence runs
@@ -35,12 +107,7 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
         let mut fast = Excitation::new(&bem, &waves, None).unwrap();
         let mut direct = fast.clone();
         let n = bem.n_dof();
-        let q: Vec<f64> = (0..bem.n_bodies())
-            .flat_map(|b| {
-                let c = bem.bodies[b].cg;
-                [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
-            })
-            .collect();
+        let q = offset_positions(&bem);
         let (mut ff, mut fd) = (vec![0.0; n], vec![0.0; n]);
         let mut peak = vec![0.0f64; n + 1];
         let mut worst = vec![0.0f64; n + 1];
@@ -80,21 +147,7 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
             t += dt;
             k += 1;
         }
-        let mut rel_max: f64 = 0.0;
-        for i in 0..=n {
-            if peak[i] > 0.0 {
-                let rel = worst[i] / peak[i];
-                rel_max = rel_max.max(rel);
-                assert!(
-                    rel <= 1e-9,
-                    "{}: dof {} (n = η): fast − direct = {:e}, peak {:e}, relative {rel:e}",
-                    path.display(),
-                    i + 1,
-                    worst[i],
-                    peak[i]
-                );
-            }
-        }
+        let rel_max = worst_relative(&path, &peak, &worst);
         eprintln!(
             "{}: {k} steps, {compared} compared, worst |fast − direct| / peak = {rel_max:e}",
             path.display()
@@ -117,6 +170,19 @@ fn test_excitation_fast_equals_direct_sum_over_three_hours() {
     }
 }
 
+/// `prepare_table(h, from)`, asserting the table is built on h/3 (the default irregular grid is
+/// harmonic, and h = 0.015 s does not divide its period).
+fn prepare_on_thirds(tab: &mut Excitation, h: f64, from: f64, path: &Path) {
+    tab.prepare_table(h, from);
+    assert!(
+        tab.table_step()
+            .is_some_and(|s| (s - h / 3.0).abs() <= 1e-12 * h),
+        "{}: the default irregular grid is harmonic: {:?}",
+        path.display(),
+        tab.table_step()
+    );
+}
+
 /// The FMU's path (`Excitation::force_tabulated` after `prepare_table(h, from)`): a pure function
 /// of (t, q) — the same bits whatever was evaluated before, in any order (what an FMU state
 /// restore needs) — equal to the direct sum within 1e-9 of each dof's peak (η within 1e-9 of
@@ -131,12 +197,7 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
         let mut tab = Excitation::new(&bem, &waves, None).unwrap();
         let mut direct = tab.clone();
         let n = bem.n_dof();
-        let at_rest: Vec<f64> = (0..bem.n_bodies())
-            .flat_map(|b| {
-                let c = bem.bodies[b].cg;
-                [c[0], c[1], c[2] - 0.3, 0.01, 0.0, 0.0]
-            })
-            .collect();
+        let at_rest = offset_positions(&bem);
         let moved: Vec<f64> = at_rest
             .iter()
             .enumerate()
@@ -144,22 +205,9 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
             .collect();
         // h = 0.015 s does not divide the 1000 s period: the table is built on h/3 = 0.005 s
         let (h, from) = (0.015, 10.0);
-        tab.prepare_table(h, from);
-        assert!(
-            tab.table_step()
-                .is_some_and(|s| (s - h / 3.0).abs() <= 1e-12 * h),
-            "{}: the default irregular grid is harmonic: {:?}",
-            path.display(),
-            tab.table_step()
-        );
+        prepare_on_thirds(&mut tab, h, from, &path);
         let eval = |e: &mut Excitation, t: f64, q: &[f64], tabulated: bool| {
-            let mut out = vec![0.0; n];
-            if tabulated {
-                e.force_tabulated(&waves, t, q, &mut out);
-            } else {
-                e.force_direct(&waves, t, q, &mut out);
-            }
-            out
+            evaluate(e, &waves, n, t, q, tabulated)
         };
         let times: Vec<f64> = (0..4000).map(|k| k as f64 * h).collect();
         let from = times
@@ -198,22 +246,7 @@ fn test_excitation_tabulated_is_pure_and_equals_direct_sum() {
                 worst[i] = worst[i].max((first[k][i] - d[i]).abs());
             }
         }
-        for i in 0..n {
-            assert!(
-                worst[i] <= 1e-9 * peak[i].max(1e-300),
-                "{}: dof {i}: {:.3e} of the peak",
-                path.display(),
-                worst[i] / peak[i]
-            );
-        }
-        eprintln!(
-            "{}: tabulated vs direct, worst {:.2e} of the peak",
-            path.display(),
-            (0..n)
-                .filter(|&i| peak[i] > 0.0)
-                .map(|i| worst[i] / peak[i])
-                .fold(0.0, f64::max)
-        );
+        assert_within_peak(&path, &peak, &worst);
         // pure: backwards, interleaved with off-grid and moved-body evaluations, same bits
         for (k, &t) in times.iter().enumerate().rev().step_by(7) {
             let off = t + 0.3 * h;

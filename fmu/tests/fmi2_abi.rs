@@ -45,7 +45,10 @@ extern "C" fn logger(
     _: fmi2String,
     msg: fmi2String,
 ) {
+    // SAFETY: `env` is the componentEnvironment `Fmu::instantiate` set, a `&Log` that outlives
+    // the instance.
     let log = unsafe { &*(env as *const Log) };
+    // SAFETY: the FMU passes a valid NUL-terminated message that lives for the call.
     let m = unsafe { CStr::from_ptr(msg) }
         .to_string_lossy()
         .replace("%%", "%");
@@ -98,7 +101,7 @@ impl Fmu {
     }
 
     fn instantiate(&self, log: &Log) -> fmi2Component {
-        // SAFETY (test only): a non-variadic logger called through the variadic pointer type; on
+        // SAFETY: (test only) a non-variadic logger called through the variadic pointer type; on
         // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
         let lg: fmi2CallbackLogger = Some(unsafe {
             std::mem::transmute::<
@@ -120,6 +123,8 @@ impl Fmu {
             stepFinished: None,
             componentEnvironment: log as *const Log as *mut _,
         };
+        // SAFETY: the name, GUID and URI are NUL-terminated and outlive the call, and `cb` holds
+        // `log`, which the tests keep alive until they free the instance.
         unsafe {
             fmi2Instantiate(
                 c"abi".as_ptr(),
@@ -174,6 +179,59 @@ fn last_error(log: &Log) -> String {
         .unwrap_or_default()
 }
 
+/// Initialization of `c` for a regular wave of H 1.5 m, T 7 s, ramp 3 s, no stop time.
+fn init_regular_wave(fmu: &Fmu, c: fmi2Component) {
+    // SAFETY: `c` is a live instance from fmi2Instantiate, not yet freed; every pointer
+    // argument points to at least as many elements as the count passed with it.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+        let p = [fmu.vr(VarId::Param(Param::WaveType))];
+        assert_eq!(
+            fmi2SetInteger(c, p.as_ptr(), 1, [1].as_ptr()),
+            Fmi2Status::OK
+        );
+        let p = [
+            fmu.vr(VarId::Param(Param::WaveHeight)),
+            fmu.vr(VarId::Param(Param::WavePeriod)),
+            fmu.vr(VarId::Param(Param::WaveRamp)),
+        ];
+        assert_eq!(
+            fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()),
+            Fmi2Status::OK
+        );
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+    }
+}
+
+/// The value references of body 0's total, hydrostatic, radiation and excitation forces, dofs
+/// 0..6 each, in that order.
+fn force_outputs(fmu: &Fmu) -> Vec<u32> {
+    [
+        BodyGroup::Force,
+        BodyGroup::ForceHydrostatic,
+        BodyGroup::ForceRadiation,
+        BodyGroup::ForceExcitation,
+    ]
+    .iter()
+    .flat_map(|&g| (0..6).map(move |k| body(g, k)))
+    .map(|id| fmu.vr(id))
+    .collect()
+}
+
+/// The model's forces in the order of `force_outputs`.
+fn forces_flat(f_ref: &HydroForces) -> Vec<f64> {
+    [
+        &f_ref.total,
+        &f_ref.hydrostatic,
+        &f_ref.radiation,
+        &f_ref.excitation,
+    ]
+    .iter()
+    .flat_map(|x| x.iter().copied())
+    .collect()
+}
+
 /// The adapter adds nothing: forced heave + surge in a regular wave through Set/DoStep/Get gives
 /// exactly (bit for bit) what `HydroModel::evaluate` + `commit` give for the same sequence — with
 /// the file's K(t) (Δ = 0.015 s) resampled onto the first step, 0.02 s, as the FMU does (the
@@ -197,25 +255,7 @@ fn test_fmi2_outputs_equal_the_model() {
     // before the first fmi2DoStep the FMU cannot know h: it evaluates on the file's grid
     let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), Default::default()).unwrap();
     let mut m = HydroModel::new(on_first_step(&fmu.bem, 0.02), waves, Default::default()).unwrap();
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
-        let p = [fmu.vr(VarId::Param(Param::WaveType))];
-        assert_eq!(
-            fmi2SetInteger(c, p.as_ptr(), 1, [1].as_ptr()),
-            Fmi2Status::OK
-        );
-        let p = [
-            fmu.vr(VarId::Param(Param::WaveHeight)),
-            fmu.vr(VarId::Param(Param::WavePeriod)),
-            fmu.vr(VarId::Param(Param::WaveRamp)),
-        ];
-        assert_eq!(
-            fmi2SetReal(c, p.as_ptr(), 3, [1.5, 7.0, 3.0].as_ptr()),
-            Fmi2Status::OK
-        );
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
-    }
+    init_regular_wave(&fmu, c);
     let ins: Vec<u32> = [
         (BodyGroup::Position, 0),
         (BodyGroup::Position, 2),
@@ -225,16 +265,7 @@ fn test_fmi2_outputs_equal_the_model() {
     .iter()
     .map(|&(g, k)| fmu.vr(body(g, k)))
     .collect();
-    let outs: Vec<u32> = [
-        BodyGroup::Force,
-        BodyGroup::ForceHydrostatic,
-        BodyGroup::ForceRadiation,
-        BodyGroup::ForceExcitation,
-    ]
-    .iter()
-    .flat_map(|&g| (0..6).map(move |k| body(g, k)))
-    .map(|id| fmu.vr(id))
-    .collect();
+    let outs = force_outputs(&fmu);
     let mut q = m.equilibrium_positions();
     let mut v = vec![0.0; 6];
     let mut f_ref = HydroForces::zeros(6);
@@ -247,6 +278,8 @@ fn test_fmi2_outputs_equal_the_model() {
         q[2] = -2.0 + 0.4 * s;
         v[0] = 0.08 * co;
         v[2] = 0.32 * co;
+        // SAFETY: `c` is a live instance from fmi2Instantiate, freed only at the end; every pointer
+        // argument points to at least as many elements as the count passed with it.
         unsafe {
             assert_eq!(
                 fmi2SetReal(c, ins.as_ptr(), 4, [q[0], q[2], v[0], v[2]].as_ptr()),
@@ -260,21 +293,64 @@ fn test_fmi2_outputs_equal_the_model() {
         if k == 0 { &mut m0 } else { &mut m }
             .evaluate(t, &q, &v, None, &mut f_ref)
             .unwrap();
-        let want: Vec<f64> = [
-            &f_ref.total,
-            &f_ref.hydrostatic,
-            &f_ref.radiation,
-            &f_ref.excitation,
-        ]
-        .iter()
-        .flat_map(|x| x.iter().copied())
-        .collect();
+        let want = forces_flat(&f_ref);
         assert_eq!(y, want, "step {k}, t = {t}");
         m.commit(t, &v).unwrap();
+        // SAFETY: `c` is live until the fmi2FreeInstance below.
         unsafe { assert_eq!(fmi2DoStep(c, t, h, 1), Fmi2Status::OK) };
         t += h;
     }
+    // SAFETY: `c` is live and not used after this.
     unsafe { fmi2FreeInstance(c) };
+}
+
+/// `n` steps of 0.02 s from `*t` with the heave velocity sin(0.7 (t + k·1e-3)) set on `vz`:
+/// the heave force on `fz` before each step.
+fn run_steps(c: fmi2Component, vz: [u32; 1], fz: [u32; 1], t: &mut f64, n: usize) -> Vec<f64> {
+    // SAFETY: `c` is a live, initialized instance; every pointer argument points to one element.
+    unsafe {
+        let mut out = Vec::new();
+        for k in 0..n {
+            let v = (0.7 * (*t + k as f64 * 1e-3)).sin();
+            assert_eq!(fmi2SetReal(c, vz.as_ptr(), 1, &v), Fmi2Status::OK);
+            let mut y = 0.0;
+            assert_eq!(fmi2GetReal(c, fz.as_ptr(), 1, &mut y), Fmi2Status::OK);
+            out.push(y);
+            // 0.02 s, not the file's 0.015: the kernel is resampled at the first step
+            assert_eq!(fmi2DoStep(c, *t, 0.02, 1), Fmi2Status::OK);
+            *t += 0.02;
+        }
+        out
+    }
+}
+
+/// The instance's state through fmi2GetFMUstate and fmi2SerializeFMUstate (the state freed).
+fn serialized_state(c: fmi2Component) -> Vec<u8> {
+    // SAFETY: `c` is a live instance; `buf` holds the `size` bytes the FMU asked for.
+    unsafe {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut st), Fmi2Status::OK);
+        let mut size = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(c, st, &mut size), Fmi2Status::OK);
+        let mut buf = vec![0u8; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, st, buf.as_mut_ptr() as *mut fmi2Byte, size),
+            Fmi2Status::OK
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut st), Fmi2Status::OK);
+        assert!(st.is_null());
+        buf
+    }
+}
+
+/// Initialization of `c` with a stop time of 50 s (still water).
+fn init_stop_at_50(c: fmi2Component) {
+    // SAFETY: `c` is a live instance from fmi2Instantiate, not yet initialized.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 50.0), Fmi2Status::OK);
+        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+    }
 }
 
 /// Get/Serialize → continue → DeSerialize/Set → continue: bit-identical outputs; garbage and
@@ -290,37 +366,16 @@ fn test_fmi2_state_round_trip() {
     assert!(!c.is_null(), "{}", last_error(&log));
     let vz = [fmu.vr(body(BodyGroup::Velocity, 2))];
     let fz = [fmu.vr(body(BodyGroup::Force, 2))];
+    // SAFETY: `c` (and `c2` below) are live instances from fmi2Instantiate until their
+    // fmi2FreeInstance; every pointer argument points to at least as many elements as the count
+    // passed with it, and the states come from fmi2DeSerializeFMUstate of the same FMU.
     unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 50.0), Fmi2Status::OK);
-        assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
-        assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+        init_stop_at_50(c);
         let mut t = 0.0;
-        let run = |c: fmi2Component, t: &mut f64, n: usize| -> Vec<f64> {
-            let mut out = Vec::new();
-            for k in 0..n {
-                let v = (0.7 * (*t + k as f64 * 1e-3)).sin();
-                assert_eq!(fmi2SetReal(c, vz.as_ptr(), 1, &v), Fmi2Status::OK);
-                let mut y = 0.0;
-                assert_eq!(fmi2GetReal(c, fz.as_ptr(), 1, &mut y), Fmi2Status::OK);
-                out.push(y);
-                // 0.02 s, not the file's 0.015: the kernel is resampled at the first step
-                assert_eq!(fmi2DoStep(c, *t, 0.02, 1), Fmi2Status::OK);
-                *t += 0.02;
-            }
-            out
-        };
+        let run = |c: fmi2Component, t: &mut f64, n: usize| run_steps(c, vz, fz, t, n);
         run(c, &mut t, 300);
-        let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2GetFMUstate(c, &mut st), Fmi2Status::OK);
-        let mut size = 0usize;
-        assert_eq!(fmi2SerializedFMUstateSize(c, st, &mut size), Fmi2Status::OK);
-        let mut buf = vec![0u8; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(c, st, buf.as_mut_ptr() as *mut fmi2Byte, size),
-            Fmi2Status::OK
-        );
-        assert_eq!(fmi2FreeFMUstate(c, &mut st), Fmi2Status::OK);
-        assert!(st.is_null());
+        let buf = serialized_state(c);
+        let size = buf.len();
         let t1 = t;
         let a = run(c, &mut t, 200);
         let mut st2: fmi2FMUstate = std::ptr::null_mut();
@@ -336,12 +391,7 @@ fn test_fmi2_state_round_trip() {
         // into a fresh instance that never stepped: it resamples onto the history's grid
         let log2 = Log::default();
         let c2 = fmu.instantiate(&log2);
-        assert_eq!(
-            fmi2SetupExperiment(c2, 0, 0.0, 0.0, 1, 50.0),
-            Fmi2Status::OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c2), Fmi2Status::OK);
-        assert_eq!(fmi2ExitInitializationMode(c2), Fmi2Status::OK);
+        init_stop_at_50(c2);
         let mut st4: fmi2FMUstate = std::ptr::null_mut();
         assert_eq!(
             fmi2DeSerializeFMUstate(c2, buf.as_ptr() as *const fmi2Byte, size, &mut st4),
@@ -407,6 +457,10 @@ fn test_fmi2_bad_calls_are_named() {
             assert!(m.contains(t), "{t:?} not in {m:?}");
         }
     };
+    // SAFETY: `c` is a live instance from fmi2Instantiate until the fmi2FreeInstance at the end
+    // of this block; every pointer argument points to one element (the bad value references are
+    // the point of the test: the FMU looks them up, it does not index with them), and the version
+    // strings are static NUL-terminated strings.
     unsafe {
         check(
             fmi2DoStep(c, 0.0, 0.1, 1),
@@ -449,37 +503,17 @@ fn test_fmi2_bad_calls_are_named() {
     assert!(m.contains("GUID mismatch") && m.contains("{nope}"), "{m}");
 }
 
-/// The viscous parameters (`body[1].quadratic_drag[r,c]` about `body[1].quadratic_drag_point`,
-/// `viscous.members`, `viscous.stretching`) give exactly the model's viscous loads in
-/// `force_viscous` (and in `force`), and `fmi2GetDirectionalDerivative` of `force_viscous` matches
-/// central differences of the model: the drag is not affine, so a unit step would be wrong by O(1).
-/// Bad member text is refused naming the record.
-#[test]
-fn test_fmi2_viscous_loads_and_their_derivative() {
+/// Quadratic drag `entries` (row, column, N·s²/m² or the rotational units) about (0, 0, 0.5) on
+/// the velocity relative to the water, the member of `test_fmi2_viscous_loads_and_their_derivative`
+/// (z −6 to 1 m, d 1.5 m, Cd 0.9, axial Cd 4.8 at its lower end, 0.5 m strips), vertical
+/// stretching, direct excitation.
+fn viscous_options(entries: &[(usize, usize, f64)]) -> hydrofmu::HydroModelOptions {
     use hydrofmu::forces::viscous::{Member, QuadraticDrag};
-    let Some(f) = reference("test_fmi2_viscous_loads_and_their_derivative") else {
-        return;
-    };
-    let fmu = Fmu::new("viscous", &f);
-    let log = Log::default();
-    let c = fmu.instantiate(&log);
-    assert!(!c.is_null(), "{}", last_error(&log));
-    // diagonal drag with a surge–pitch coupling, and a vertical member through the sphere
-    // with a heave plate at its lower end
-    let entries = [
-        (0, 0, 9.2e4),
-        (2, 2, 2.3e5),
-        (4, 4, 3.0e6),
-        (0, 4, -1.5e4),
-        (4, 0, -1.5e4),
-    ];
-    let members = "1  0 0 -6  0 0 1  1.5 0.9 4.8 0 0.5";
-    let cg = fmu.bem.bodies[0].cg;
     let mut b = [[0.0; 6]; 6];
-    for &(r, k, x) in &entries {
+    for &(r, k, x) in entries {
         b[r][k] = x;
     }
-    let opts = hydrofmu::HydroModelOptions {
+    hydrofmu::HydroModelOptions {
         excitation_direct: true,
         quadratic_drag: vec![Some(QuadraticDrag {
             matrix: b,
@@ -496,15 +530,21 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
         }],
         stretching: hydrofmu::waves::Stretching::Vertical,
         ..Default::default()
-    };
-    let spec = WaveSpec::Regular {
-        height: 1.5,
-        period: 7.0,
-        direction: 0.0,
-    };
-    let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
-    let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), opts.clone()).unwrap();
-    let mut m = HydroModel::new(on_first_step(&fmu.bem, 0.02), waves, opts).unwrap();
+    }
+}
+
+/// Initialization of `c` for the viscous test: a regular wave (H 1.5 m, T 7 s, ramp 3 s),
+/// vertical stretching, the drag `entries` about z = 0.5 m, the `members` text — after a bad
+/// members text refused naming its record.
+fn init_viscous(
+    fmu: &Fmu,
+    c: fmi2Component,
+    log: &Log,
+    entries: &[(usize, usize, f64)],
+    members: &str,
+) {
+    // SAFETY: `c` is a live instance from fmi2Instantiate, not yet initialized; every pointer
+    // argument points to at least as many elements as the count passed with it.
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
@@ -552,7 +592,7 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
             fmi2SetString(c, p.as_ptr(), 1, [bad.as_ptr()].as_ptr()),
             Fmi2Status::Error
         );
-        let e = last_error(&log);
+        let e = last_error(log);
         assert!(
             e.contains("viscous.members record 2") && e.contains("3 numbers"),
             "{e}"
@@ -564,16 +604,103 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
         );
         assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
     }
-    let pos: Vec<u32> = (0..6)
-        .map(|k| fmu.vr(body(BodyGroup::Position, k)))
-        .collect();
-    let vel: Vec<u32> = (0..6)
-        .map(|k| fmu.vr(body(BodyGroup::Velocity, k)))
-        .collect();
-    let visc: Vec<u32> = (0..6)
-        .map(|k| fmu.vr(body(BodyGroup::ForceViscous, k)))
-        .collect();
-    let tot: Vec<u32> = (0..6).map(|k| fmu.vr(body(BodyGroup::Force, k))).collect();
+}
+
+/// ∂F_visc/∂u_j at (t, q, v) from fmi2GetDirectionalDerivative of `visc` (refs[2]) for every
+/// position (refs[0]) and velocity (refs[1]) input against central differences of the model `m`.
+fn check_derivatives(
+    c: fmi2Component,
+    log: &Log,
+    m: &mut HydroModel,
+    t: f64,
+    (q, v): (&[f64], &[f64]),
+    [pos, vel, visc]: [&[u32]; 3],
+) {
+    // ∂F_visc/∂u_j by central differences of the model (δ small against the motion)
+    for (knowns, is_pos) in [(&vel, false), (&pos, true)] {
+        for j in 0..6 {
+            let mut d = vec![0.0; 6];
+            // SAFETY: `c` is live; `d` holds the 6 unknowns, one known and its seed.
+            unsafe {
+                assert_eq!(
+                    fmi2GetDirectionalDerivative(
+                        c,
+                        visc.as_ptr(),
+                        6,
+                        [knowns[j]].as_ptr(),
+                        1,
+                        [1.0].as_ptr(),
+                        d.as_mut_ptr()
+                    ),
+                    Fmi2Status::OK,
+                    "{}",
+                    last_error(log)
+                )
+            };
+            let delta = 1e-5;
+            let (mut fp, mut fm) = (HydroForces::zeros(6), HydroForces::zeros(6));
+            let (mut qq, mut vv) = (q.to_vec(), v.to_vec());
+            let u = if is_pos { &mut qq } else { &mut vv };
+            u[j] += delta;
+            m.evaluate(t, &qq, &vv, None, &mut fp).unwrap();
+            let u = if is_pos { &mut qq } else { &mut vv };
+            u[j] -= 2.0 * delta;
+            m.evaluate(t, &qq, &vv, None, &mut fm).unwrap();
+            let scale = 1e-6
+                * (0..6)
+                    .map(|i| ((fp.viscous[i] - fm.viscous[i]) / (2.0 * delta)).abs())
+                    .fold(1.0, f64::max);
+            for i in 0..6 {
+                let fd = (fp.viscous[i] - fm.viscous[i]) / (2.0 * delta);
+                assert!(
+                    (d[i] - fd).abs() <= scale.max(1e-6 * fd.abs()),
+                    "t = {t}: d F_visc[{i}] / d {}[{j}] = {} vs central difference {fd}",
+                    if is_pos { "position" } else { "velocity" },
+                    d[i]
+                );
+            }
+        }
+    }
+}
+
+/// The viscous parameters (`body[1].quadratic_drag[r,c]` about `body[1].quadratic_drag_point`,
+/// `viscous.members`, `viscous.stretching`) give exactly the model's viscous loads in
+/// `force_viscous` (and in `force`), and `fmi2GetDirectionalDerivative` of `force_viscous` matches
+/// central differences of the model: the drag is not affine, so a unit step would be wrong by O(1).
+/// Bad member text is refused naming the record.
+#[test]
+fn test_fmi2_viscous_loads_and_their_derivative() {
+    let Some(f) = reference("test_fmi2_viscous_loads_and_their_derivative") else {
+        return;
+    };
+    let fmu = Fmu::new("viscous", &f);
+    let log = Log::default();
+    let c = fmu.instantiate(&log);
+    assert!(!c.is_null(), "{}", last_error(&log));
+    // diagonal drag with a surge–pitch coupling, and a vertical member through the sphere
+    // with a heave plate at its lower end
+    let entries = [
+        (0, 0, 9.2e4),
+        (2, 2, 2.3e5),
+        (4, 4, 3.0e6),
+        (0, 4, -1.5e4),
+        (4, 0, -1.5e4),
+    ];
+    let members = "1  0 0 -6  0 0 1  1.5 0.9 4.8 0 0.5";
+    let cg = fmu.bem.bodies[0].cg;
+    let opts = viscous_options(&entries);
+    let spec = WaveSpec::Regular {
+        height: 1.5,
+        period: 7.0,
+        direction: 0.0,
+    };
+    let waves = WaveField::new(spec, Ramp::new(3.0), fmu.bem.water_depth, fmu.bem.g).unwrap();
+    let mut m0 = HydroModel::new(fmu.bem.clone(), waves.clone(), opts.clone()).unwrap();
+    let mut m = HydroModel::new(on_first_step(&fmu.bem, 0.02), waves, opts).unwrap();
+    init_viscous(&fmu, c, &log, &entries, members);
+    let group = |g: BodyGroup| -> Vec<u32> { (0..6).map(|k| fmu.vr(body(g, k))).collect() };
+    let (pos, vel) = (group(BodyGroup::Position), group(BodyGroup::Velocity));
+    let (visc, tot) = (group(BodyGroup::ForceViscous), group(BodyGroup::Force));
     let (mut q, mut v) = (m.equilibrium_positions(), vec![0.0; 6]);
     let mut f_ref = HydroForces::zeros(6);
     let (mut y, mut yt) = (vec![0.0; 6], vec![0.0; 6]);
@@ -587,6 +714,7 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
         v[0] = 0.27 * co;
         v[2] = 0.45 * co;
         v[4] = 0.045 * co;
+        // SAFETY: `c` is live until the fmi2FreeInstance below; each array holds 6 elements.
         unsafe {
             assert_eq!(fmi2SetReal(c, pos.as_ptr(), 6, q.as_ptr()), Fmi2Status::OK);
             assert_eq!(fmi2SetReal(c, vel.as_ptr(), 6, v.as_ptr()), Fmi2Status::OK);
@@ -610,56 +738,15 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
                 "the drag is exercised: {:?}",
                 f_ref.viscous
             );
-            // ∂F_visc/∂u_j by central differences of the model (δ small against the motion)
-            for (knowns, is_pos) in [(&vel, false), (&pos, true)] {
-                for j in 0..6 {
-                    let mut d = vec![0.0; 6];
-                    unsafe {
-                        assert_eq!(
-                            fmi2GetDirectionalDerivative(
-                                c,
-                                visc.as_ptr(),
-                                6,
-                                [knowns[j]].as_ptr(),
-                                1,
-                                [1.0].as_ptr(),
-                                d.as_mut_ptr()
-                            ),
-                            Fmi2Status::OK,
-                            "{}",
-                            last_error(&log)
-                        )
-                    };
-                    let delta = 1e-5;
-                    let (mut fp, mut fm) = (HydroForces::zeros(6), HydroForces::zeros(6));
-                    let (mut qq, mut vv) = (q.clone(), v.clone());
-                    let u = if is_pos { &mut qq } else { &mut vv };
-                    u[j] += delta;
-                    m.evaluate(t, &qq, &vv, None, &mut fp).unwrap();
-                    let u = if is_pos { &mut qq } else { &mut vv };
-                    u[j] -= 2.0 * delta;
-                    m.evaluate(t, &qq, &vv, None, &mut fm).unwrap();
-                    let scale = 1e-6
-                        * (0..6)
-                            .map(|i| ((fp.viscous[i] - fm.viscous[i]) / (2.0 * delta)).abs())
-                            .fold(1.0, f64::max);
-                    for i in 0..6 {
-                        let fd = (fp.viscous[i] - fm.viscous[i]) / (2.0 * delta);
-                        assert!(
-                            (d[i] - fd).abs() <= scale.max(1e-6 * fd.abs()),
-                            "t = {t}: d F_visc[{i}] / d {}[{j}] = {} vs central difference {fd}",
-                            if is_pos { "position" } else { "velocity" },
-                            d[i]
-                        );
-                    }
-                }
-            }
+            check_derivatives(c, &log, &mut m, t, (&q, &v), [&pos, &vel, &visc]);
             checked += 1;
         }
         m.commit(t, &v).unwrap();
+        // SAFETY: `c` is live until the fmi2FreeInstance below.
         unsafe { assert_eq!(fmi2DoStep(c, t, h, 1), Fmi2Status::OK) };
         t += h;
     }
     assert_eq!(checked, 8);
+    // SAFETY: `c` is live and not used after this.
     unsafe { fmi2FreeInstance(c) };
 }
