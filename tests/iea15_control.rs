@@ -47,8 +47,8 @@ fn rosco_site() -> Option<PathBuf> {
 /// reference deck's older one lacks keys this version needs).
 fn discon_in(site: &Path) -> PathBuf {
     site.join(
-        "Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_\
-         DISCON.IN",
+        "Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/\
+         IEA-15-240-RWT-UMaineSemi_DISCON.IN",
     )
 }
 

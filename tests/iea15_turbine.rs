@@ -138,8 +138,8 @@ fn test_iea15_turbine_tower_frequencies() {
         return;
     };
     let tower = std::fs::read_to_string(r.join(
-        "fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT-UMaineSemi/IEA-15-240-RWT-UMaineSemi_\
-         ElastoDyn_tower.dat",
+        "fowt/iea15_volturnus/OpenFAST/IEA-15-240-RWT-UMaineSemi/\
+         IEA-15-240-RWT-UMaineSemi_ElastoDyn_tower.dat",
     ))
     .unwrap();
     let m_top = 947_765.0;
@@ -218,6 +218,68 @@ const ROTOR_PERFORMANCE: [(f64, f64, f64, f64, f64); 7] = [
     (25.00, 7.4992, 22.8802, 15.6648, 0.7725),
 ];
 
+/// One steady run of `test_iea15_turbine_steady_states_against_the_report`: the fixed-base
+/// case at wind speed `u` (m/s), starting at the table's rotor speed `rpm` and `pitch` (°), 200 s
+/// without the skewed-wake correction (PS_Mode off at 10.59 m/s). Returns `u`, the means over the
+/// last 30 s of [rotor speed (rpm), pitch (°), aero power (MW), thrust (MN)] and of
+/// [generator speed, generator torque, generator power] (SI units of the recording).
+fn steady_state(u: f64, rpm: f64, pitch: f64) -> (f64, [f64; 4], [f64; 3]) {
+    let c = edited("iea15_fixed_steady_12.toml", |t| {
+        let mut t = set(
+            set(set(t, "duration", "200.0"), "speed", &format!("{u}")),
+            "pitch",
+            &format!("{pitch}"),
+        );
+        // the rotor's initial speed: the second `speed =` line (the [rotor]'s)
+        let k = t.match_indices("\nspeed = ").nth(1).unwrap().0;
+        let end = k + 1 + t[k + 1..].find('\n').unwrap();
+        t.replace_range(k + 1..end, &format!("speed = {rpm}"));
+        if u == 10.59 {
+            t = set(t, "overrides", "{ LoggingLevel = 0, PS_Mode = 0 }");
+        }
+        // WISDEM's CCBlade has no skewed-wake correction
+        t.replace(
+            "\nblade_elements = ",
+            "\nskewed_wake = false\nblade_elements = ",
+        )
+    });
+    let r = run_in_memory(&c).unwrap();
+    let from = 170.0;
+    let ours = [
+        mean(&r, "rotor.rpm", from),
+        mean(&r, "blade.pitch", from).to_degrees(),
+        mean(&r, "rotor.power", from) / 1e6,
+        mean(&r, "rotor.thrust", from) / 1e6,
+    ];
+    (
+        u,
+        ours,
+        [
+            mean(&r, "generator.speed", from),
+            mean(&r, "generator.torque", from),
+            mean(&r, "generator.power", from),
+        ],
+    )
+}
+
+/// VS_Rgn2K (N·m s²), the k of the k ω² generator torque below rated, read from the semi's
+/// DISCON.IN of the ROSCO wheel in fmpy_tests/.venv/site.
+fn vs_rgn2k() -> f64 {
+    let discon = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "fmpy_tests/.venv/site/Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/\
+         IEA-15-240-RWT-UMaineSemi_DISCON.IN",
+    ))
+    .unwrap();
+    discon
+        .lines()
+        .find_map(|l| {
+            l.split_once('!')
+                .filter(|(_, k)| k.split_whitespace().next() == Some("VS_Rgn2K"))
+                .map(|(v, _)| v.trim().parse().unwrap())
+        })
+        .unwrap()
+}
+
 /// Steady states with ROSCO closing the loop, against the report's table (issue 13: rotor speed,
 /// pitch, aerodynamic power and thrust within 3 %). The comparison models what WISDEM computed:
 /// steady wind with the report's shear exponent 0.12 (its environment), rigid blades, no tower
@@ -240,62 +302,11 @@ fn test_iea15_turbine_steady_states_against_the_report() {
     let results: Vec<(f64, [f64; 4], [f64; 3])> = std::thread::scope(|s| {
         let handles: Vec<_> = ROTOR_PERFORMANCE
             .iter()
-            .map(|&(u, rpm, pitch, _, _)| {
-                s.spawn(move || {
-                    let c = edited("iea15_fixed_steady_12.toml", |t| {
-                        let mut t = set(
-                            set(set(t, "duration", "200.0"), "speed", &format!("{u}")),
-                            "pitch",
-                            &format!("{pitch}"),
-                        );
-                        // the rotor's initial speed: the second `speed =` line (the [rotor]'s)
-                        let k = t.match_indices("\nspeed = ").nth(1).unwrap().0;
-                        let end = k + 1 + t[k + 1..].find('\n').unwrap();
-                        t.replace_range(k + 1..end, &format!("speed = {rpm}"));
-                        if u == 10.59 {
-                            t = set(t, "overrides", "{ LoggingLevel = 0, PS_Mode = 0 }");
-                        }
-                        // WISDEM's CCBlade has no skewed-wake correction
-                        t.replace(
-                            "\nblade_elements = ",
-                            "\nskewed_wake = false\nblade_elements = ",
-                        )
-                    });
-                    let r = run_in_memory(&c).unwrap();
-                    let from = 170.0;
-                    let ours = [
-                        mean(&r, "rotor.rpm", from),
-                        mean(&r, "blade.pitch", from).to_degrees(),
-                        mean(&r, "rotor.power", from) / 1e6,
-                        mean(&r, "rotor.thrust", from) / 1e6,
-                    ];
-                    (
-                        u,
-                        ours,
-                        [
-                            mean(&r, "generator.speed", from),
-                            mean(&r, "generator.torque", from),
-                            mean(&r, "generator.power", from),
-                        ],
-                    )
-                })
-            })
+            .map(|&(u, rpm, pitch, _, _)| s.spawn(move || steady_state(u, rpm, pitch)))
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    let discon = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(
-        "fmpy_tests/.venv/site/Examples/Test_Cases/IEA-15-240-RWT/IEA-15-240-RWT-UMaineSemi/IEA-15-\
-         240-RWT-UMaineSemi_DISCON.IN",
-    ))
-    .unwrap();
-    let rgn2k: f64 = discon
-        .lines()
-        .find_map(|l| {
-            l.split_once('!')
-                .filter(|(_, k)| k.split_whitespace().next() == Some("VS_Rgn2K"))
-                .map(|(v, _)| v.trim().parse().unwrap())
-        })
-        .unwrap();
+    let rgn2k = vs_rgn2k();
     let mut worst = [0.0f64; 4];
     for ((u, ours, gen), &(_, rpm, pitch, power, thrust)) in results.iter().zip(&ROTOR_PERFORMANCE)
     {

@@ -264,6 +264,7 @@ fn all_waves(bem: &Path, dt: f64, scale: f64) -> Vec<(usize, f64, f64, f64)> {
 ///   flap's resonance (damping ratio ~0.02) the response changes by ~25 % per 1 % of frequency,
 ///   so the 0.1 % by which A∞ + K(t) (B truncated at the file's last frequency, K at its length)
 ///   shifts the natural frequency from the file's A(ω) is magnified into a few percent.
+///
 /// Linear theory is checked in the linear regime: the runs use 1 % of the reference height
 /// (a = 1e-4 m). At the reference amplitude 0.01 m the flap swings up to 9° near resonance, where
 /// the host's exact geometry (buoyancy lever ∝ cos θ, CG lifting) detunes it: that response is

@@ -122,18 +122,20 @@ fn test_rm3_decay_matches_wecsim_and_hydrochrono() {
     }
 }
 
-/// The joint kinematics of the RM3 cases linearized: q = [spar heave z_s, float stroke s]; the
-/// spar slides along z on the ground, the float along z on the spar: float heave = z_s + s,
-/// spar heave = z_s, every other dof 0. Generalized PTO damping c on s. (No geometric stiffness:
-/// nothing rotates.)
-fn rm3_model(
-    d: &BemData,
-) -> (
+/// `rm3_model`'s (G, K, C_q, M): the 12×2 map from q to the two bodies' dofs, the 2×2
+/// generalized stiffness and damping, and the two bodies' 6×6 mass matrices.
+type Rm3Model = (
     Vec<Vec<f64>>,
     Vec<Vec<f64>>,
     Vec<Vec<f64>>,
     Vec<[[f64; 6]; 6]>,
-) {
+);
+
+/// The joint kinematics of the RM3 cases linearized: q = [spar heave z_s, float stroke s]; the
+/// spar slides along z on the ground, the float along z on the spar: float heave = z_s + s,
+/// spar heave = z_s, every other dof 0. Generalized PTO damping c on s. (No geometric stiffness:
+/// nothing rotates.)
+fn rm3_model(d: &BemData) -> Rm3Model {
     let mut g = vec![vec![0.0; 2]; 12];
     g[8][0] = 1.0;
     g[2][0] = 1.0;

@@ -182,6 +182,31 @@ fn test_sphere_regular_waves_match_theory_and_hydrochrono() {
     }
 }
 
+/// The spectral prediction of the heave standard deviation (m) in the irregular sea of
+/// `test_sphere_irregular_heave_statistics` (Hs 2 m, Tp 12 s, PM, seed 1): σ² = Σ |RAO(ω_i)|²
+/// a_i²/2 over the wave components.
+fn spectral_heave_std(d: &BemData) -> f64 {
+    let waves = hydrofmu::waves::WaveField::new(
+        hydrofmu::waves::WaveSpec::irregular(
+            hydrofmu::waves::Spectrum::PiersonMoskowitz,
+            2.0,
+            12.0,
+            0.0,
+            1,
+        ),
+        hydrofmu::waves::Ramp::none(),
+        d.water_depth,
+        d.g,
+    )
+    .unwrap();
+    let var: f64 = waves
+        .components()
+        .iter()
+        .map(|c| (rao(d, c.omega, 0.0).norm() * c.amplitude).powi(2) / 2.0)
+        .sum();
+    var.sqrt()
+}
+
 /// Irregular waves (Hs 2, Tp 12, PM, 1000 components, 60 s ramp): the standard deviation of heave
 /// over one full repeat period of the component grid (1000 s, after the ramp and transients)
 /// within 5 % of the spectral prediction σ² = Σ |RAO(ω_i)|² a_i²/2 (= ∫|RAO|² S dω). HydroChrono's
@@ -209,25 +234,7 @@ fn test_sphere_irregular_heave_statistics() {
         .collect();
     let mean = zs.iter().sum::<f64>() / zs.len() as f64;
     let std = (zs.iter().map(|z| (z - mean).powi(2)).sum::<f64>() / zs.len() as f64).sqrt();
-    let waves = hydrofmu::waves::WaveField::new(
-        hydrofmu::waves::WaveSpec::irregular(
-            hydrofmu::waves::Spectrum::PiersonMoskowitz,
-            2.0,
-            12.0,
-            0.0,
-            1,
-        ),
-        hydrofmu::waves::Ramp::none(),
-        d.water_depth,
-        d.g,
-    )
-    .unwrap();
-    let var: f64 = waves
-        .components()
-        .iter()
-        .map(|c| (rao(&d, c.omega, 0.0).norm() * c.amplitude).powi(2) / 2.0)
-        .sum();
-    let pred = var.sqrt();
+    let pred = spectral_heave_std(&d);
     let hc = reference_file(
         "test_sphere_irregular_heave_statistics",
         "timeseries/sphere/hc_ref_sphere_irreg_waves.txt",

@@ -148,6 +148,41 @@ fn test_volturnus_decays_against_the_report() {
     );
 }
 
+/// One row of Table V: (quantity, ours, HydroChrono, OpenFAST), each a (mean, amplitude) pair
+/// in the quantity's unit.
+type TableRow<'a> = (&'a str, (f64, f64), (f64, f64), (f64, f64));
+
+/// The rows' means and amplitudes outside the range spanned by HydroChrono and OpenFAST widened by
+/// 10 % of the larger of the two (each printed), named "<quantity> mean" or "<quantity> amplitude".
+fn table_v_misses(rows: &[TableRow]) -> Vec<String> {
+    let inside = |v: f64, a: f64, b: f64| {
+        let w = 0.1 * a.abs().max(b.abs());
+        v >= a.min(b) - w && v <= a.max(b) + w
+    };
+    let mut misses = Vec::new();
+    for (what, ours, hc, of) in rows {
+        for (k, name) in [(0, "mean"), (1, "amplitude")] {
+            let pick = |p: &(f64, f64)| if k == 0 { p.0 } else { p.1 };
+            let ok = inside(pick(ours), pick(hc), pick(of));
+            eprintln!(
+                "{what} {name}: {:.4} (HydroChrono {}, OpenFAST {}){}",
+                pick(ours),
+                pick(hc),
+                pick(of),
+                if ok {
+                    ""
+                } else {
+                    "  ← outside the widened range"
+                }
+            );
+            if !ok {
+                misses.push(format!("{what} {name}"));
+            }
+        }
+    }
+    misses
+}
+
 /// Table V of the HydroChrono paper (values in the reference README: SEAHOWL–HydroChrono and
 /// OpenFAST, mean M and amplitude A at the wave frequency): regular waves H 1.916 m, T 7.5 s,
 /// steady wind 12 m/s at 150 m with shear 0.12, flexible tower and blades, ROSCO. Each quantity
@@ -220,7 +255,7 @@ fn test_volturnus_table_v() {
             .collect::<Vec<f64>>()
     };
     // (quantity, ours, HydroChrono, OpenFAST)
-    let rows: Vec<(&str, (f64, f64), (f64, f64), (f64, f64))> = vec![
+    let rows: Vec<TableRow> = vec![
         ("surge (m)", stats(&x), (17.806, 0.231), (17.946, 0.233)),
         ("heave (m)", stats(&z), (-0.443, 0.098), (-0.465, 0.098)),
         (
@@ -248,31 +283,7 @@ fn test_volturnus_table_v() {
             (2.051, 0.031),
         ),
     ];
-    let inside = |v: f64, a: f64, b: f64| {
-        let w = 0.1 * a.abs().max(b.abs());
-        v >= a.min(b) - w && v <= a.max(b) + w
-    };
-    let mut misses = Vec::new();
-    for (what, ours, hc, of) in &rows {
-        for (k, name) in [(0, "mean"), (1, "amplitude")] {
-            let pick = |p: &(f64, f64)| if k == 0 { p.0 } else { p.1 };
-            let ok = inside(pick(ours), pick(hc), pick(of));
-            eprintln!(
-                "{what} {name}: {:.4} (HydroChrono {}, OpenFAST {}){}",
-                pick(ours),
-                pick(hc),
-                pick(of),
-                if ok {
-                    ""
-                } else {
-                    "  ← outside the widened range"
-                }
-            );
-            if !ok {
-                misses.push(format!("{what} {name}"));
-            }
-        }
-    }
+    let misses = table_v_misses(&rows);
     for col in [
         "rotor.rpm",
         "generator.power",

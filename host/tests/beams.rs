@@ -9,6 +9,7 @@
 //!   0.5 %; with a tip mass, as a point mass and as a rigid body welded to the tip node, against
 //!   the frequency equation 1 + cos β cosh β + μβ (cos β sinh β − sin β cosh β) = 0 (0.5 %);
 //! - the time integration of the free vibration: the period 2π/ω₁ within 0.5 %.
+//!
 //! (The rigid-motion, gradient and tangent checks of the element are its unit tests.)
 
 mod common;
@@ -560,8 +561,7 @@ stations = [{ s = 0.0, mass_per_length = 1.0, EA = 1.0, EIy = 1.0, EIz = 1.0, GJ
     ] {
         let text = base.replace(edit.0, edit.1);
         let e = hydrofmu_host::case::parse(&text, std::path::Path::new("beam.toml"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .to_string();
         assert!(
             e.starts_with("beam.toml") && e.contains(needle),

@@ -169,6 +169,50 @@ fn test_fea_cable_pendulum_energy() {
     assert!(worst < 5e-3, "{worst}");
 }
 
+/// The penalty seabed of the catenary test: at `depth` (m), 3e6 Pa/m, 3e5 Pa·s/m, no friction.
+fn oc4_seabed(depth: f64) -> Seabed {
+    Seabed {
+        depth,
+        stiffness: 3e6,
+        damping: 3e5,
+        friction: 0.0,
+        friction_velocity: 0.01,
+    }
+}
+
+/// The line loads of cable 0 in still water of density `rho` (kg/m³) and `depth` (m) on
+/// `seabed`, default Morison coefficients.
+fn still_water_loads(rho: f64, depth: f64, seabed: Seabed) -> Vec<Box<dyn Load>> {
+    let water = Arc::new(Water::still(rho, Some(depth)));
+    vec![Box::new(LineLoads::new(
+        0,
+        water,
+        Some(seabed),
+        MorisonCoefficients::default(),
+    ))]
+}
+
+/// The seabed's upward force on the line of diameter `d` (m), integrated over every element by
+/// Gauss points (N), and the x (m) where the line first rises above the seabed at `depth`,
+/// sampled at 41 points per element (NaN if it never does).
+fn seabed_support(c: &Cable, seabed: &Seabed, d: f64, depth: f64) -> (f64, f64) {
+    let mut support = 0.0;
+    let mut lift = f64::NAN;
+    for k in 0..c.n_elements() {
+        for &(xi, wq) in &hydrofmu_host::fea::ancf_cable::GAUSS5 {
+            let (r, v, _) = c.point(k, xi);
+            support += seabed.contact(r[2], v, d).force[2] * wq * c.lengths[k];
+        }
+        for j in 0..=40 {
+            let (r, _, _) = c.point(k, j as f64 / 40.0);
+            if lift.is_nan() && r[2] > -depth {
+                lift = r[0];
+            }
+        }
+    }
+    (support, lift)
+}
+
 /// The OC4 DeepCwind line (835.35 m, 113.35 kg/m, d 0.0766 m, EA 7.536e8 N; anchor on the
 /// seabed at 200 m depth, fairlead 14 m below the surface) at several fairlead distances,
 /// without friction, solved statically from a wrong initial shape (the catenary of a line 1.5×
@@ -196,20 +240,8 @@ fn test_fea_cable_elastic_catenary_with_seabed() {
                 let ([h, v], [dh, dv]) = wrong.shape(s);
                 ([h, 0.0, -depth + v], [dh, 0.0, dv])
             });
-            let water = Arc::new(Water::still(rho, Some(depth)));
-            let seabed = Seabed {
-                depth,
-                stiffness: 3e6,
-                damping: 3e5,
-                friction: 0.0,
-                friction_velocity: 0.01,
-            };
-            let loads: Vec<Box<dyn Load>> = vec![Box::new(LineLoads::new(
-                0,
-                water,
-                Some(seabed),
-                MorisonCoefficients::default(),
-            ))];
+            let seabed = oc4_seabed(depth);
+            let loads = still_water_loads(rho, depth, seabed);
             let mut sys = pinned_line(
                 cable,
                 [0.0, 0.0, -depth],
@@ -223,20 +255,7 @@ fn test_fea_cable_elastic_catenary_with_seabed() {
             let f = sys.joint_reaction(1);
             let (h, v) = (f[0], f[2]);
             let c = &sys.cables[0];
-            let mut support = 0.0;
-            let mut lift = f64::NAN;
-            for k in 0..c.n_elements() {
-                for &(xi, wq) in &hydrofmu_host::fea::ancf_cable::GAUSS5 {
-                    let (r, v, _) = c.point(k, xi);
-                    support += seabed.contact(r[2], v, d).force[2] * wq * c.lengths[k];
-                }
-                for j in 0..=40 {
-                    let (r, _, _) = c.point(k, j as f64 / 40.0);
-                    if lift.is_nan() && r[2] > -depth {
-                        lift = r[0];
-                    }
-                }
-            }
+            let (support, lift) = seabed_support(c, &seabed, d, depth);
             let anchor = sys.joint_reaction(0)[2];
             let grounded = (support + anchor) / w;
             let td = grounded * (1.0 + h / ea);

@@ -96,8 +96,7 @@ fn check_error(d: &Path, text: &str, file: &Path, needles: &[&str]) {
             Err(e) => e,
             Ok(mut b) => b
                 .integrate(1, |_, _| Ok(()))
-                .err()
-                .expect("the case should be rejected"),
+                .expect_err("the case should be rejected"),
         },
     };
     assert!(
