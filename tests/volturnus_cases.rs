@@ -16,7 +16,8 @@ use hydrofmu_verification::{edited_case as edited, fit_harmonic, rosco_installed
 /// origin OpenFAST's PtfmSurge/PtfmHeave follow, is 14.4 m above it.
 const CG_DEPTH: f64 = 14.4;
 
-/// The platform reference point's (x, z) and the pitch (rad) of each row: p = r_cg + R (0, 0, 14.4).
+/// The platform reference point's (x, z) and the pitch (rad) of each row: p = r_cg + R (0,
+/// 0, 14.4).
 fn reference_point(r: &Recording) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let col = |n: &str| r.column(n).unwrap_or_else(|| panic!("no column {n}"));
     let (x, z, rx, ry, rz) = (
@@ -147,6 +148,41 @@ fn test_volturnus_decays_against_the_report() {
     );
 }
 
+/// One row of Table V: (quantity, ours, HydroChrono, OpenFAST), each a (mean, amplitude) pair
+/// in the quantity's unit.
+type TableRow<'a> = (&'a str, (f64, f64), (f64, f64), (f64, f64));
+
+/// The rows' means and amplitudes outside the range spanned by HydroChrono and OpenFAST widened by
+/// 10 % of the larger of the two (each printed), named "<quantity> mean" or "<quantity> amplitude".
+fn table_v_misses(rows: &[TableRow]) -> Vec<String> {
+    let inside = |v: f64, a: f64, b: f64| {
+        let w = 0.1 * a.abs().max(b.abs());
+        v >= a.min(b) - w && v <= a.max(b) + w
+    };
+    let mut misses = Vec::new();
+    for (what, ours, hc, of) in rows {
+        for (k, name) in [(0, "mean"), (1, "amplitude")] {
+            let pick = |p: &(f64, f64)| if k == 0 { p.0 } else { p.1 };
+            let ok = inside(pick(ours), pick(hc), pick(of));
+            eprintln!(
+                "{what} {name}: {:.4} (HydroChrono {}, OpenFAST {}){}",
+                pick(ours),
+                pick(hc),
+                pick(of),
+                if ok {
+                    ""
+                } else {
+                    "  ← outside the widened range"
+                }
+            );
+            if !ok {
+                misses.push(format!("{what} {name}"));
+            }
+        }
+    }
+    misses
+}
+
 /// Table V of the HydroChrono paper (values in the reference README: SEAHOWL–HydroChrono and
 /// OpenFAST, mean M and amplitude A at the wave frequency): regular waves H 1.916 m, T 7.5 s,
 /// steady wind 12 m/s at 150 m with shear 0.12, flexible tower and blades, ROSCO. Each quantity
@@ -219,7 +255,7 @@ fn test_volturnus_table_v() {
             .collect::<Vec<f64>>()
     };
     // (quantity, ours, HydroChrono, OpenFAST)
-    let rows: Vec<(&str, (f64, f64), (f64, f64), (f64, f64))> = vec![
+    let rows: Vec<TableRow> = vec![
         ("surge (m)", stats(&x), (17.806, 0.231), (17.946, 0.233)),
         ("heave (m)", stats(&z), (-0.443, 0.098), (-0.465, 0.098)),
         (
@@ -247,31 +283,7 @@ fn test_volturnus_table_v() {
             (2.051, 0.031),
         ),
     ];
-    let inside = |v: f64, a: f64, b: f64| {
-        let w = 0.1 * a.abs().max(b.abs());
-        v >= a.min(b) - w && v <= a.max(b) + w
-    };
-    let mut misses = Vec::new();
-    for (what, ours, hc, of) in &rows {
-        for (k, name) in [(0, "mean"), (1, "amplitude")] {
-            let pick = |p: &(f64, f64)| if k == 0 { p.0 } else { p.1 };
-            let ok = inside(pick(ours), pick(hc), pick(of));
-            eprintln!(
-                "{what} {name}: {:.4} (HydroChrono {}, OpenFAST {}){}",
-                pick(ours),
-                pick(hc),
-                pick(of),
-                if ok {
-                    ""
-                } else {
-                    "  ← outside the widened range"
-                }
-            );
-            if !ok {
-                misses.push(format!("{what} {name}"));
-            }
-        }
-    }
+    let misses = table_v_misses(&rows);
     for col in [
         "rotor.rpm",
         "generator.power",
@@ -340,7 +352,8 @@ fn test_volturnus_static_pitch_of_the_overhang() {
             m_z += m * 0.5 * (a.z + b.z);
         }
     }
-    // the lines' pull on the platform at each fairlead (end B), about the platform's reference point
+    // the lines' pull on the platform at each fairlead (end B), about the platform's reference
+    // point
     let origin = p.pose.r + p.pose.q * nalgebra::Vector3::new(0.0, 0.0, CG_DEPTH);
     let mut k_lines = 0.0;
     for (k, cable) in sys.cables.iter().enumerate() {
@@ -353,7 +366,8 @@ fn test_volturnus_static_pitch_of_the_overhang() {
     let theta = g * m_x / k55;
     let ours = p.pose.coordinates()[4];
     eprintln!(
-        "parked static pitch {:.4}° vs M/K55 {:.4}° (M = {:.4e} N m; K55 = C55 {c55:.4e} − g Σ m z {:.4e} + lines {k_lines:.4e} = {k55:.4e} N m/rad)",
+        "parked static pitch {:.4}° vs M/K55 {:.4}° (M = {:.4e} N m; K55 = C55 {c55:.4e} − g Σ m z \
+         {:.4e} + lines {k_lines:.4e} = {k55:.4e} N m/rad)",
         ours.to_degrees(),
         theta.to_degrees(),
         g * m_x,
@@ -376,8 +390,8 @@ fn test_volturnus_static_pitch_of_the_overhang() {
 /// - with the rotor at a held speed and pitch (no controller): the translations within 1e-9 of
 ///   their largest range (surge), the rotations of theirs (pitch); measured 3e-11 and 6e-11,
 ///   2e-11 and 1e-12 with flexible blades over 100 s;
-/// - with ROSCO: within 1e-6 (measured 4e-9; 2e-8 with flexible blades). ROSCO's `avrSWAP` is single
-///   precision: a difference of 1e-12 in the signals it reads now and then rounds to another
+/// - with ROSCO: within 1e-6 (measured 4e-9; 2e-8 with flexible blades). ROSCO's `avrSWAP` is
+///   single precision: a difference of 1e-12 in the signals it reads now and then rounds to another
 ///   f32 (a step of 6e-8 relative), and the controller's answer moves by that step.
 #[test]
 fn test_volturnus_fmu_coupling_equals_direct() {
