@@ -12,8 +12,42 @@
 //!   logging on.
 //!
 //! There is no global mutable state: each `fmi2Component` is an independent `Box<Instance>`.
+//!
+//! # FFI contract
+//!
+//! What every exported `unsafe extern "C"` function requires of its caller (the importer, as
+//! FMI 2.0 §2.1 requires it anyway) and what it checks itself. The `# Safety` section of each
+//! function names the arguments it concerns.
+//!
+//! - **Instance pointers** (`c: fmi2Component`): NULL, or a value returned by
+//!   [`fmi2Instantiate`] of this library and not yet passed to [`fmi2FreeInstance`]. NULL is
+//!   checked (fmi2Error, nothing to log through); any other pointer is checked for
+//!   [`INSTANCE_MAGIC`] before any other field is read.
+//! - **Threads**: at most one call per instance at a time (FMI 2.0 §2.1.5); different instances
+//!   may be used from different threads at once.
+//! - **Arrays**: an array argument with a length argument (`vr`/`value` with `nvr`,
+//!   `categories` with `nCategories`, `vUnknown_ref`/`dvUnknown` with `nUnknown`,
+//!   `vKnown_ref`/`dvKnown` with `nKnown`, `serializedState` with `size`) points to at least
+//!   that many initialised elements, readable for inputs and writable for outputs, valid for the
+//!   duration of the call; an output array overlaps no other argument. NULL is accepted with
+//!   length 0 and is fmi2Error otherwise.
+//! - **Strings** (`fmi2String` arguments, also the elements of string arrays): NULL or
+//!   NUL-terminated, valid for the duration of the call; the FMU copies what it keeps. The
+//!   strings fmi2GetString returns stay valid until the next fmi2GetString or fmi2FreeInstance
+//!   on that instance (FMI 2.0 promises only: until the next call on it); the strings of
+//!   fmi2GetTypesPlatform, fmi2GetVersion and fmi2GetStringStatus are static.
+//! - **Out-pointers** (`value` of the `fmi2Get*Status` functions, `size`, the state slot
+//!   `FMUstate: *mut fmi2FMUstate`): NULL (fmi2Error, or nothing to do for fmi2FreeFMUstate) or
+//!   valid for reads and writes of one element.
+//! - **FMU states** (`FMUstate: fmi2FMUstate`): NULL or any value; the instance looks it up in
+//!   the set of states it allocated (and not yet freed) before it dereferences it, so a freed
+//!   or foreign state is fmi2Error.
+//! - **Callbacks**: `functions` of fmi2Instantiate is NULL or points to a valid
+//!   [`fmi2CallbackFunctions`] (copied at the call); its logger and `componentEnvironment` stay
+//!   callable until fmi2FreeInstance. The logger is called with a pre-formatted, `%`-escaped
+//!   message and no variadic argument.
 
-#![allow(non_snake_case, clippy::missing_safety_doc)]
+#![allow(non_snake_case)]
 
 use super::instance::{Instance, INSTANCE_MAGIC};
 use super::logger::Logger;
@@ -40,39 +74,65 @@ fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
     }
 }
 
+/// The C string at `p`, copied (invalid UTF-8 replaced), or `None` for NULL.
+///
 /// # Safety
-/// `p` must be NULL or a NUL-terminated string.
+/// `p` must be NULL or a NUL-terminated string valid for reads for the duration of the call.
 unsafe fn cstr(p: *const c_char) -> Option<String> {
     if p.is_null() {
         None
     } else {
-        Some(CStr::from_ptr(p).to_string_lossy().into_owned())
+        // SAFETY: not NULL, and NUL-terminated and readable by this function's contract.
+        Some(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
     }
 }
 
 /// A slice from (pointer, length); NULL with length 0 is the empty slice, NULL otherwise an error.
+///
+/// # Safety
+/// When `n > 0` and `p` is not NULL, `p` must point to `n` initialised `T`, readable and not
+/// written through another pointer for the lifetime `'a` the caller picks.
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
         Err(format!("{what} is NULL but {n} values were announced"))
     } else {
-        Ok(std::slice::from_raw_parts(p, n))
+        // SAFETY: not NULL, `n` readable elements by this function's contract.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
+/// [`slice`] for an output array.
+///
+/// # Safety
+/// When `n > 0` and `p` is not NULL, `p` must point to `n` initialised `T`, writable and not
+/// accessed through any other pointer for the lifetime `'a` the caller picks.
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
         Err(format!("{what} is NULL but {n} values were announced"))
     } else {
-        Ok(std::slice::from_raw_parts_mut(p, n))
+        // SAFETY: not NULL, `n` writable, unaliased elements by this function's contract.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
+}
+
+/// The message logged when a Rust panic was caught inside `call`.
+fn panic_message(call: &str, p: Box<dyn std::any::Any + Send>) -> String {
+    format!(
+        "{call}: internal error (Rust panic: {}); the instance is now in the error state — \
+         call fmi2Reset or fmi2FreeInstance",
+        panic_text(p)
+    )
 }
 
 /// Runs `f` on the instance behind `c`: NULL/foreign pointers → fmi2Error; `Err(msg)` →
 /// fmi2Error with `call: msg` logged; a panic → fmi2Error, instance state `Error`, logged.
+///
+/// Called only by the exported functions, whose caller contract (module doc) is what makes the
+/// dereference of `c` sound.
 fn with_instance(
     c: fmi2Component,
     call: &'static str,
@@ -87,7 +147,10 @@ fn with_instance(
     if unsafe { (*inst).magic } != INSTANCE_MAGIC {
         return Fmi2Status::Error;
     }
+    // SAFETY: a live instance (checked above) that no other call uses (FFI contract, one call
+    // per instance at a time); the borrow ends with `f`.
     let r = catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *inst })));
+    // SAFETY: as above; the borrow handed to `f` has ended.
     let inst = unsafe { &mut *inst };
     match r {
         Ok(Ok(s)) => s,
@@ -102,7 +165,7 @@ fn with_instance(
         }
         Err(p) => {
             inst.lifecycle = super::instance::Lifecycle::Error;
-            let m = format!("{call}: internal error (Rust panic: {}); the instance is now in the error state — call fmi2Reset or fmi2FreeInstance", panic_text(p));
+            let m = panic_message(call, p);
             let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.error(&m)));
             Fmi2Status::Error
         }
@@ -115,16 +178,23 @@ fn ok(r: Result<(), String>) -> Result<Fmi2Status, String> {
 
 // ---- common functions ---------------------------------------------------------------------
 
+/// `fmi2GetTypesPlatform`: `"default"` (the standard `fmi2TypesPlatform.h`); a static string.
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> fmi2String {
     c"default".as_ptr()
 }
 
+/// `fmi2GetVersion`: `"2.0"`, the FMI version of the headers; a static string.
 #[no_mangle]
 pub extern "C" fn fmi2GetVersion() -> fmi2String {
     c"2.0".as_ptr()
 }
 
+/// `fmi2SetDebugLogging`: debug logging on/off for `nCategories` log categories (0 = all of
+/// modelDescription.xml's `LogCategories`); an unknown category name is fmi2Error.
+///
+/// # Safety
+/// `c`: an instance pointer; `categories`: `nCategories` strings (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: fmi2Component,
@@ -133,10 +203,12 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const fmi2String,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SetDebugLogging", |inst| {
-        let cats = slice(categories, nCategories, "categories")?;
+        // SAFETY: `categories` points to `nCategories` strings (caller contract).
+        let cats = unsafe { slice(categories, nCategories, "categories") }?;
         let mut names = Vec::with_capacity(cats.len());
         for (i, &p) in cats.iter().enumerate() {
-            names.push(cstr(p).ok_or_else(|| format!("categories[{i}] is NULL"))?);
+            // SAFETY: each element is NULL or a NUL-terminated string (caller contract).
+            names.push(unsafe { cstr(p) }.ok_or_else(|| format!("categories[{i}] is NULL"))?);
         }
         ok(inst
             .logger
@@ -144,12 +216,9 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
-/// Finds the packaged coefficient file among `resources/*.{h5,hdf5,nc}`: the one whose content
-/// GUID equals the importer's; with a single candidate, that one (the GUID check then names it).
-fn instantiate_model(
-    resources: &Path,
-    guid: &str,
-) -> Result<(VariableTable, String, BemData, String), String> {
+/// The coefficient files `resources/*.{h5,hdf5,nc}` (extension case-insensitive), sorted; an
+/// error when the folder cannot be listed or holds none.
+fn bem_candidates(resources: &Path) -> Result<Vec<PathBuf>, String> {
     let entries = std::fs::read_dir(resources).map_err(|e| {
         format!(
             "cannot list the resources folder {}: {e}",
@@ -167,8 +236,22 @@ fn instantiate_model(
         .collect();
     candidates.sort();
     if candidates.is_empty() {
-        return Err(format!("the resources folder {} holds no coefficient file (*.h5, *.hdf5, *.nc); the packaged BEM file is missing", resources.display()));
+        return Err(format!(
+            "the resources folder {} holds no coefficient file (*.h5, *.hdf5, *.nc); \
+             the packaged BEM file is missing",
+            resources.display()
+        ));
     }
+    Ok(candidates)
+}
+
+/// Finds the packaged coefficient file among `resources/*.{h5,hdf5,nc}`: the one whose content
+/// GUID equals the importer's; with a single candidate, that one (the GUID check then names it).
+fn instantiate_model(
+    resources: &Path,
+    guid: &str,
+) -> Result<(VariableTable, String, BemData, String), String> {
+    let candidates = bem_candidates(resources)?;
     let mut computed = Vec::new();
     let mut last_err = None;
     for path in &candidates {
@@ -222,7 +305,9 @@ fn instantiate_model(
         return Err(last_err.unwrap_or_else(|| "no usable BEM file".into()));
     }
     let mut msg = format!(
-        "GUID mismatch: the importer passed fmuGUID {guid}, but this binary computes {} from the variable table and the coefficient file — modelDescription.xml, the binary and resources/ do not belong together (repackage with `hydrofmu fmu`)",
+        "GUID mismatch: the importer passed fmuGUID {guid}, but this binary computes {} from \
+         the variable table and the coefficient file — modelDescription.xml, the binary and \
+         resources/ do not belong together (repackage with `hydrofmu fmu`)",
         computed.join(", ")
     );
     if let Some(e) = last_err {
@@ -231,6 +316,15 @@ fn instantiate_model(
     Err(msg)
 }
 
+/// `fmi2Instantiate`: a new co-simulation instance from the FMU unpacked at
+/// `fmuResourceLocation` (a `file:` URI of its `resources/` folder), or NULL with the reason
+/// logged (stderr when there is no logger). `fmuGUID` must equal the content GUID this binary
+/// computes from the packaged coefficient file; `visible` is ignored.
+///
+/// # Safety
+/// `instanceName`, `fmuGUID`, `fmuResourceLocation`: strings; `functions`: NULL or a valid
+/// callback struct whose logger stays callable until fmi2FreeInstance (module doc, FFI
+/// contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instanceName: fmi2String,
@@ -244,15 +338,20 @@ pub unsafe extern "C" fn fmi2Instantiate(
     let _ = visible;
     let r = catch_unwind(AssertUnwindSafe(|| -> fmi2Component {
         if functions.is_null() {
-            eprintln!("hydrofmu: fmi2Instantiate: the callback functions pointer is NULL; no instance created");
+            eprintln!(
+                "hydrofmu: fmi2Instantiate: the callback functions pointer is NULL; \
+                 no instance created"
+            );
             return std::ptr::null_mut();
         }
-        let cb = *functions; // copy the fields: the importer may free its struct
+        // SAFETY: not NULL, and a valid struct by the caller contract.
+        let cb = unsafe { *functions }; // copy the fields: the importer may free its struct
         if cb.logger.is_none() {
             eprintln!("hydrofmu: fmi2Instantiate: functions->logger is NULL; no instance created");
             return std::ptr::null_mut();
         }
-        let name = cstr(instanceName);
+        // SAFETY: `instanceName` is NULL or a NUL-terminated string (caller contract).
+        let name = unsafe { cstr(instanceName) };
         let logger = Logger::new(
             cb.logger,
             cb.componentEnvironment,
@@ -267,12 +366,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return fail("instanceName is NULL or empty".into());
         };
         if fmuType != FMI2_CO_SIMULATION {
-            return fail(format!("fmuType = {fmuType}: this FMU implements co-simulation only (fmi2CoSimulation = {FMI2_CO_SIMULATION})"));
+            return fail(format!(
+                "fmuType = {fmuType}: this FMU implements co-simulation only \
+                 (fmi2CoSimulation = {FMI2_CO_SIMULATION})"
+            ));
         }
-        let Some(guid) = cstr(fmuGUID) else {
+        // SAFETY: NULL or a NUL-terminated string (caller contract).
+        let Some(guid) = (unsafe { cstr(fmuGUID) }) else {
             return fail("fmuGUID is NULL".into());
         };
-        let Some(loc) = cstr(fmuResourceLocation) else {
+        // SAFETY: NULL or a NUL-terminated string (caller contract).
+        let Some(loc) = (unsafe { cstr(fmuResourceLocation) }) else {
             return fail(
                 "fmuResourceLocation is NULL; the FMU needs its resources/ folder (the BEM file)"
                     .into(),
@@ -314,26 +418,42 @@ pub unsafe extern "C" fn fmi2Instantiate(
     }
 }
 
+/// `fmi2FreeInstance`: drops the instance and every FMU state it still owns. NULL and
+/// pointers without the instance magic number are ignored.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract); no pointer to the instance, its FMU
+/// states or the strings it returned may be used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     if c.is_null() {
         return;
     }
     let inst = c as *mut Instance;
-    if (*inst).magic != INSTANCE_MAGIC {
+    // SAFETY: not NULL and, by the caller contract, returned by fmi2Instantiate.
+    if unsafe { (*inst).magic } != INSTANCE_MAGIC {
         return;
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        let mut b = Box::from_raw(inst);
+        // SAFETY: allocated by `Box::into_raw` in fmi2Instantiate; not freed before (caller
+        // contract) and no other call uses it (one call per instance at a time).
+        let mut b = unsafe { Box::from_raw(inst) };
         b.magic = 0;
         for s in b.states.drain() {
-            let mut st = Box::from_raw(s as *mut FmuState);
+            // SAFETY: the instance's state set holds exactly the `Box::into_raw` pointers of
+            // its live states; each is removed from the set here, so it is freed once.
+            let mut st = unsafe { Box::from_raw(s as *mut FmuState) };
             st.magic = 0;
         }
         drop(b);
     }));
 }
 
+/// `fmi2SetupExperiment`: tolerance (unused, kept for the log), start time and optional stop
+/// time in s; only in state `Instantiated`.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetupExperiment(
     c: fmi2Component,
@@ -344,7 +464,13 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTime: fmi2Real,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SetupExperiment", |inst| {
-        inst.logger.call(|| format!("fmi2SetupExperiment(toleranceDefined={toleranceDefined}, tolerance={tolerance}, startTime={startTime}, stopTimeDefined={stopTimeDefined}, stopTime={stopTime})"));
+        inst.logger.call(|| {
+            format!(
+                "fmi2SetupExperiment(toleranceDefined={toleranceDefined}, \
+                 tolerance={tolerance}, startTime={startTime}, \
+                 stopTimeDefined={stopTimeDefined}, stopTime={stopTime})"
+            )
+        });
         ok(inst.setup_experiment(
             (toleranceDefined != fmi2False).then_some(tolerance),
             startTime,
@@ -353,6 +479,10 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     })
 }
 
+/// `fmi2EnterInitializationMode`: `Instantiated` → `InitializationMode`.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> Fmi2Status {
     with_instance(c, "fmi2EnterInitializationMode", |inst| {
@@ -361,6 +491,11 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> Fmi2St
     })
 }
 
+/// `fmi2ExitInitializationMode`: `InitializationMode` → `StepComplete`; builds the model from
+/// the parameters and commits the start inputs to the radiation history.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> Fmi2Status {
     with_instance(c, "fmi2ExitInitializationMode", |inst| {
@@ -369,6 +504,10 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> Fmi2Sta
     })
 }
 
+/// `fmi2Terminate`: `StepComplete` → `Terminated` (Get* still allowed).
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> Fmi2Status {
     with_instance(c, "fmi2Terminate", |inst| {
@@ -377,6 +516,10 @@ pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> Fmi2Status {
     })
 }
 
+/// `fmi2Reset`: back to `Instantiated` ([`Instance::reset`]); FMU states stay allocated.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> Fmi2Status {
     with_instance(c, "fmi2Reset", |inst| {
@@ -388,6 +531,11 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> Fmi2Status {
 
 // ---- get / set ----------------------------------------------------------------------------
 
+/// `fmi2GetReal`: the values of `nvr` Real variables (outputs, inputs, parameters) in SI units.
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` elements each, `value` writable (module
+/// doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(
     c: fmi2Component,
@@ -396,12 +544,20 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> Fmi2Status {
     with_instance(c, "fmi2GetReal", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let out = slice_mut(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` writable elements overlapping nothing else (caller
+        // contract).
+        let out = unsafe { slice_mut(value, nvr, "value") }?;
         ok(inst.get_real(vrs, out))
     })
 }
 
+/// `fmi2GetInteger`: the values of `nvr` Integer variables.
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` elements each, `value` writable (module
+/// doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: fmi2Component,
@@ -410,12 +566,20 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> Fmi2Status {
     with_instance(c, "fmi2GetInteger", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let out = slice_mut(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` writable elements overlapping nothing else (caller
+        // contract).
+        let out = unsafe { slice_mut(value, nvr, "value") }?;
         ok(inst.get_integer(vrs, out))
     })
 }
 
+/// `fmi2GetBoolean`: the values of `nvr` Boolean variables (`fmi2True`/`fmi2False`).
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` elements each, `value` writable (module
+/// doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBoolean(
     c: fmi2Component,
@@ -424,8 +588,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> Fmi2Status {
     with_instance(c, "fmi2GetBoolean", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let out = slice_mut(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` writable elements overlapping nothing else (caller
+        // contract).
+        let out = unsafe { slice_mut(value, nvr, "value") }?;
         let mut b = vec![false; nvr];
         inst.get_boolean(vrs, &mut b)?;
         for (o, x) in out.iter_mut().zip(b) {
@@ -435,6 +602,12 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     })
 }
 
+/// `fmi2GetString`: the values of `nvr` String variables; the returned strings are owned by
+/// the instance and valid until its next fmi2GetString or fmi2FreeInstance.
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` elements each, `value` writable (module
+/// doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(
     c: fmi2Component,
@@ -443,8 +616,11 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> Fmi2Status {
     with_instance(c, "fmi2GetString", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let out = slice_mut(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` writable elements overlapping nothing else (caller
+        // contract).
+        let out = unsafe { slice_mut(value, nvr, "value") }?;
         inst.strings = inst.get_string(vrs)?;
         for (o, s) in out.iter_mut().zip(&inst.strings) {
             *o = s.as_ptr();
@@ -453,6 +629,12 @@ pub unsafe extern "C" fn fmi2GetString(
     })
 }
 
+/// `fmi2SetReal`: sets `nvr` Real inputs or parameters (SI units); NaN and out-of-range values
+/// are fmi2Error and change nothing.
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` readable elements each (module doc, FFI
+/// contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(
     c: fmi2Component,
@@ -461,12 +643,19 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SetReal", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` readable elements (caller contract).
+        let vals = unsafe { slice(value, nvr, "value") }?;
         ok(inst.set_real(vrs, vals))
     })
 }
 
+/// `fmi2SetInteger`: sets `nvr` Integer parameters.
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` readable elements each (module doc, FFI
+/// contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetInteger(
     c: fmi2Component,
@@ -475,12 +664,19 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SetInteger", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` readable elements (caller contract).
+        let vals = unsafe { slice(value, nvr, "value") }?;
         ok(inst.set_integer(vrs, vals))
     })
 }
 
+/// `fmi2SetBoolean`: sets `nvr` Boolean parameters (any nonzero value is true).
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` readable elements each (module doc, FFI
+/// contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetBoolean(
     c: fmi2Component,
@@ -489,8 +685,10 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SetBoolean", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals: Vec<bool> = slice(value, nvr, "value")?
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` readable elements (caller contract).
+        let vals: Vec<bool> = unsafe { slice(value, nvr, "value") }?
             .iter()
             .map(|&b| b != fmi2False)
             .collect();
@@ -498,6 +696,11 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     })
 }
 
+/// `fmi2SetString`: sets `nvr` String parameters (copied; a NULL element is fmi2Error).
+///
+/// # Safety
+/// `c`: an instance pointer; `vr` and `value`: `nvr` readable elements each, every `value[i]`
+/// NULL or a string (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetString(
     c: fmi2Component,
@@ -506,11 +709,14 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> Fmi2Status {
     with_instance(c, "fmi2SetString", |inst| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let ptrs = slice(value, nvr, "value")?;
+        // SAFETY: `vr` points to `nvr` readable elements (caller contract).
+        let vrs = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: `value` points to `nvr` readable elements (caller contract).
+        let ptrs = unsafe { slice(value, nvr, "value") }?;
         let mut vals = Vec::with_capacity(nvr);
         for (i, &p) in ptrs.iter().enumerate() {
-            vals.push(cstr(p).ok_or_else(|| {
+            // SAFETY: each element is NULL or a NUL-terminated string (caller contract).
+            vals.push(unsafe { cstr(p) }.ok_or_else(|| {
                 format!(
                     "fmi2SetString: value[{i}] (value reference {}) is NULL",
                     vrs[i]
@@ -524,11 +730,10 @@ pub unsafe extern "C" fn fmi2SetString(
 // ---- FMU state ----------------------------------------------------------------------------
 
 /// The state behind `s`, if this instance allocated it.
-unsafe fn own_state<'a>(
-    inst: &Instance,
-    s: fmi2FMUstate,
-    call: &str,
-) -> Result<&'a mut FmuState, String> {
+///
+/// The returned borrow is unbounded: the caller uses it only while `inst` keeps the state (no
+/// fmi2FreeFMUstate in between), and takes no second borrow of the same state.
+fn own_state<'a>(inst: &Instance, s: fmi2FMUstate, call: &str) -> Result<&'a mut FmuState, String> {
     if s.is_null() {
         return Err(format!("{call}: FMUstate is NULL"));
     }
@@ -537,7 +742,10 @@ unsafe fn own_state<'a>(
             "{call}: FMUstate {s:p} was not allocated by this instance (or was freed)"
         ));
     }
-    let st = &mut *(s as *mut FmuState);
+    // SAFETY: `s` is in the instance's set of live states: a `Box::into_raw` pointer of an
+    // `FmuState` not yet freed (only fmi2FreeFMUstate / fmi2FreeInstance free them, and they
+    // remove it from the set first or together).
+    let st = unsafe { &mut *(s as *mut FmuState) };
     if st.magic != STATE_MAGIC {
         return Err(format!("{call}: FMUstate {s:p} is corrupt"));
     }
@@ -546,17 +754,29 @@ unsafe fn own_state<'a>(
 
 /// Stores `state` into `*slot`: overwrites the state there when this instance owns it, else
 /// allocates a new one.
+///
+/// # Safety
+/// `slot` must be valid for reads and writes of one `fmi2FMUstate`.
 unsafe fn store_state(inst: &mut Instance, slot: *mut fmi2FMUstate, state: FmuState) {
-    let cur = *slot;
+    // SAFETY: `slot` is readable (this function's contract).
+    let cur = unsafe { *slot };
     if !cur.is_null() && inst.states.contains(&(cur as usize)) {
-        *(cur as *mut FmuState) = state;
+        // SAFETY: `cur` is one of this instance's live `Box<FmuState>` pointers (set checked).
+        unsafe { *(cur as *mut FmuState) = state };
     } else {
         let p = Box::into_raw(Box::new(state)) as fmi2FMUstate;
         inst.states.insert(p as usize);
-        *slot = p;
+        // SAFETY: `slot` is writable (this function's contract).
+        unsafe { *slot = p };
     }
 }
 
+/// `fmi2GetFMUstate`: a snapshot of the instance ([`FmuState`]) into `*FMUstate`; a state this
+/// instance already owns there is overwritten, otherwise a new one is allocated.
+///
+/// # Safety
+/// `c`: an instance pointer; `FMUstate`: NULL or a readable, writable state slot (module doc,
+/// FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
@@ -567,13 +787,20 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
             return Err("FMUstate (the pointer to the state slot) is NULL".into());
         }
         let s = inst.capture();
-        store_state(inst, FMUstate, s);
+        // SAFETY: `FMUstate` is not NULL and a valid slot (caller contract).
+        unsafe { store_state(inst, FMUstate, s) };
+        // SAFETY: as above; store_state has just written it.
+        let p = unsafe { *FMUstate };
         inst.logger
-            .call(|| format!("fmi2GetFMUstate -> {:p} at t = {}", *FMUstate, inst.time));
+            .call(|| format!("fmi2GetFMUstate -> {p:p} at t = {}", inst.time));
         Ok(Fmi2Status::OK)
     })
 }
 
+/// `fmi2SetFMUstate`: restores a state of this instance (bit-identical continuation).
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract); `FMUstate` may be any value (checked).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> Fmi2Status {
     with_instance(c, "fmi2SetFMUstate", |inst| {
@@ -585,26 +812,41 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     })
 }
 
+/// `fmi2FreeFMUstate`: frees `*FMUstate` (a state of this instance) and sets the slot to NULL;
+/// a NULL slot or NULL state is a no-op.
+///
+/// # Safety
+/// `c`: an instance pointer; `FMUstate`: NULL or a readable, writable state slot (module doc,
+/// FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> Fmi2Status {
     with_instance(c, "fmi2FreeFMUstate", |inst| {
-        if FMUstate.is_null() || (*FMUstate).is_null() {
+        // SAFETY: `FMUstate` is checked for NULL first, then a readable slot (caller contract).
+        if FMUstate.is_null() || unsafe { (*FMUstate).is_null() } {
             return Ok(Fmi2Status::OK); // nothing to free
         }
-        let p = *FMUstate;
+        // SAFETY: as above.
+        let p = unsafe { *FMUstate };
         own_state(inst, p, "fmi2FreeFMUstate")?;
         inst.states.remove(&(p as usize));
-        let mut b = Box::from_raw(p as *mut FmuState);
+        // SAFETY: `p` was in the live-state set (own_state checked), i.e. a `Box::into_raw`
+        // pointer not yet freed; it is removed from the set above, so it is freed once.
+        let mut b = unsafe { Box::from_raw(p as *mut FmuState) };
         b.magic = 0;
         drop(b);
-        *FMUstate = std::ptr::null_mut();
+        // SAFETY: `FMUstate` is a writable slot (caller contract).
+        unsafe { *FMUstate = std::ptr::null_mut() };
         Ok(Fmi2Status::OK)
     })
 }
 
+/// `fmi2SerializedFMUstateSize`: the size in bytes of the serialized state ([`serialize`]).
+///
+/// # Safety
+/// `c`: an instance pointer; `size`: NULL or writable (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: fmi2Component,
@@ -616,11 +858,18 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             return Err("size is NULL".into());
         }
         let s = own_state(inst, FMUstate, "fmi2SerializedFMUstateSize")?;
-        *size = serialize::to_bytes(s).len();
+        // SAFETY: `size` is not NULL and writable (caller contract).
+        unsafe { *size = serialize::to_bytes(s).len() };
         Ok(Fmi2Status::OK)
     })
 }
 
+/// `fmi2SerializeFMUstate`: writes the serialized state into `serializedState` (at least
+/// fmi2SerializedFMUstateSize bytes).
+///
+/// # Safety
+/// `c`: an instance pointer; `serializedState`: `size` writable bytes (module doc, FFI
+/// contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: fmi2Component,
@@ -637,12 +886,21 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 bytes.len()
             ));
         }
-        let out = slice_mut(serializedState as *mut u8, bytes.len(), "serializedState")?;
+        // SAFETY: `serializedState` holds `size` ≥ `bytes.len()` writable bytes (caller
+        // contract, size checked above).
+        let out = unsafe { slice_mut(serializedState as *mut u8, bytes.len(), "serializedState") }?;
         out.copy_from_slice(&bytes);
         Ok(Fmi2Status::OK)
     })
 }
 
+/// `fmi2DeSerializeFMUstate`: a new state (or the one this instance owns in `*FMUstate`,
+/// overwritten) from `size` serialized bytes; a wrong magic number, version, GUID or size is
+/// fmi2Error.
+///
+/// # Safety
+/// `c`: an instance pointer; `serializedState`: `size` readable bytes; `FMUstate`: NULL or a
+/// readable, writable state slot (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
@@ -654,15 +912,24 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         if FMUstate.is_null() {
             return Err("FMUstate (the pointer to the state slot) is NULL".into());
         }
-        let bytes = slice(serializedState as *const u8, size, "serializedState")?;
+        // SAFETY: `serializedState` points to `size` readable bytes (caller contract).
+        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
         let s = serialize::from_bytes(bytes, &inst.guid, inst.table.n_dof())?;
-        store_state(inst, FMUstate, s);
+        // SAFETY: `FMUstate` is not NULL and a valid slot (caller contract).
+        unsafe { store_state(inst, FMUstate, s) };
         Ok(Fmi2Status::OK)
     })
 }
 
 // ---- directional derivative ---------------------------------------------------------------
 
+/// `fmi2GetDirectionalDerivative`: `dvUnknown = J · dvKnown` for the force outputs
+/// `vUnknown_ref` and the position/velocity inputs `vKnown_ref` ([`super::derivative`]).
+///
+/// # Safety
+/// `c`: an instance pointer; `vUnknown_ref`, `dvUnknown`: `nUnknown` elements each
+/// (`dvUnknown` writable); `vKnown_ref`, `dvKnown`: `nKnown` readable elements each (module
+/// doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
@@ -674,16 +941,24 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvUnknown: *mut fmi2Real,
 ) -> Fmi2Status {
     with_instance(c, "fmi2GetDirectionalDerivative", |inst| {
-        let unk = slice(vUnknown_ref, nUnknown, "vUnknown_ref")?;
-        let kn = slice(vKnown_ref, nKnown, "vKnown_ref")?;
-        let dk = slice(dvKnown, nKnown, "dvKnown")?;
-        let du = slice_mut(dvUnknown, nUnknown, "dvUnknown")?;
+        // SAFETY: `nUnknown` readable elements (caller contract).
+        let unk = unsafe { slice(vUnknown_ref, nUnknown, "vUnknown_ref") }?;
+        // SAFETY: `nKnown` readable elements (caller contract).
+        let kn = unsafe { slice(vKnown_ref, nKnown, "vKnown_ref") }?;
+        // SAFETY: `nKnown` readable elements (caller contract).
+        let dk = unsafe { slice(dvKnown, nKnown, "dvKnown") }?;
+        // SAFETY: `nUnknown` writable elements overlapping nothing else (caller contract).
+        let du = unsafe { slice_mut(dvUnknown, nUnknown, "dvUnknown") }?;
         ok(inst.directional_derivative(unk, kn, dk, du))
     })
 }
 
 // ---- co-simulation ------------------------------------------------------------------------
 
+/// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs="false"`): fmi2Error.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract); the arrays are not read.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
@@ -701,6 +976,10 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     })
 }
 
+/// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`): fmi2Error.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract); the arrays are not touched.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: fmi2Component,
@@ -715,6 +994,12 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     })
 }
 
+/// `fmi2DoStep`: commits the inputs last set at `currentCommunicationPoint` (s) to the
+/// radiation history and advances by `communicationStepSize` (s, > 0; variable steps allowed).
+/// `noSetFMUStatePriorToCurrentPoint` is ignored.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DoStep(
     c: fmi2Component,
@@ -731,6 +1016,10 @@ pub unsafe extern "C" fn fmi2DoStep(
     })
 }
 
+/// `fmi2CancelStep`: fmi2Error — every fmi2DoStep is synchronous, there is nothing to cancel.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> Fmi2Status {
     with_instance(c, "fmi2CancelStep", |_| {
@@ -738,6 +1027,10 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> Fmi2Status {
     })
 }
 
+/// `fmi2GetStatus`: only `fmi2DoStepStatus` (always fmi2OK: steps complete synchronously).
+///
+/// # Safety
+/// `c`: an instance pointer; `value`: NULL or writable (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(
     c: fmi2Component,
@@ -750,7 +1043,8 @@ pub unsafe extern "C" fn fmi2GetStatus(
         }
         match s {
             FMI2_DO_STEP_STATUS => {
-                *value = Fmi2Status::OK as c_int; // every DoStep completes synchronously
+                // SAFETY: not NULL and writable (caller contract).
+                unsafe { *value = Fmi2Status::OK as c_int }; // every DoStep completes synchronously
                 Ok(Fmi2Status::OK)
             }
             FMI2_PENDING_STATUS | FMI2_LAST_SUCCESSFUL_TIME | FMI2_TERMINATED => Err(format!(
@@ -761,6 +1055,10 @@ pub unsafe extern "C" fn fmi2GetStatus(
     })
 }
 
+/// `fmi2GetRealStatus`: only `fmi2LastSuccessfulTime`, the time in s after the last step.
+///
+/// # Safety
+/// `c`: an instance pointer; `value`: NULL or writable (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(
     c: fmi2Component,
@@ -773,7 +1071,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
         }
         match s {
             FMI2_LAST_SUCCESSFUL_TIME => {
-                *value = inst.time;
+                // SAFETY: not NULL and writable (caller contract).
+                unsafe { *value = inst.time };
                 Ok(Fmi2Status::OK)
             }
             FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS | FMI2_TERMINATED => Err(format!(
@@ -784,6 +1083,10 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     })
 }
 
+/// `fmi2GetIntegerStatus`: fmi2Error — FMI 2.0 defines no Integer status.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract); `value` is not touched.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: fmi2Component,
@@ -798,6 +1101,11 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     })
 }
 
+/// `fmi2GetBooleanStatus`: only `fmi2Terminated` (always `fmi2False`: the FMU never asks to
+/// end the simulation).
+///
+/// # Safety
+/// `c`: an instance pointer; `value`: NULL or writable (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: fmi2Component,
@@ -810,7 +1118,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
         }
         match s {
             FMI2_TERMINATED => {
-                *value = fmi2False; // the FMU never asks to end the simulation
+                // SAFETY: not NULL and writable (caller contract).
+                unsafe { *value = fmi2False }; // the FMU never asks to end the simulation
                 Ok(Fmi2Status::OK)
             }
             FMI2_DO_STEP_STATUS | FMI2_PENDING_STATUS | FMI2_LAST_SUCCESSFUL_TIME => Err(format!(
@@ -821,6 +1130,10 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     })
 }
 
+/// `fmi2GetStringStatus`: only `fmi2PendingStatus` (a static string: no step is pending).
+///
+/// # Safety
+/// `c`: an instance pointer; `value`: NULL or writable (module doc, FFI contract).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: fmi2Component,
@@ -833,7 +1146,8 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
         }
         match s {
             FMI2_PENDING_STATUS => {
-                *value = c"no asynchronous step is pending".as_ptr();
+                // SAFETY: not NULL and writable (caller contract); the string is static.
+                unsafe { *value = c"no asynchronous step is pending".as_ptr() };
                 Ok(Fmi2Status::OK)
             }
             FMI2_DO_STEP_STATUS | FMI2_LAST_SUCCESSFUL_TIME | FMI2_TERMINATED => Err(format!(
