@@ -5,13 +5,14 @@
 //! Every entry point:
 //! - runs its body inside `catch_unwind`: a Rust panic becomes fmi2Error (the instance goes to
 //!   `Error`) plus a logged message, and never unwinds into the importer;
-//! - checks every pointer for NULL (and the instance/state pointers for their magic number)
-//!   before use;
+//! - checks every pointer for NULL, looks instance pointers up in the registry of live instances
+//!   and state pointers in their instance's set of states before it dereferences them;
 //! - on failure logs a message naming the call and the cause (value reference, variable, file,
 //!   state) through the importer's logger — errors always, other messages only with debug
 //!   logging on.
 //!
-//! There is no global mutable state: each `fmi2Component` is an independent `Box<Instance>`.
+//! Each `fmi2Component` is an independent `Box<Instance>`; the only global state is the
+//! registry of live instance addresses (the private module `live`).
 //!
 //! # FFI contract
 //!
@@ -19,12 +20,20 @@
 //! FMI 2.0 §2.1 requires it anyway) and what it checks itself. The `# Safety` section of each
 //! function names the arguments it concerns.
 //!
-//! - **Instance pointers** (`c: fmi2Component`): NULL, or a value returned by
-//!   [`fmi2Instantiate`] of this library and not yet passed to [`fmi2FreeInstance`]. NULL is
-//!   checked (fmi2Error, nothing to log through); any other pointer is checked for
-//!   [`INSTANCE_MAGIC`] before any other field is read.
+//! - **Instance pointers** (`c: fmi2Component`): any value is checked. NULL is fmi2Error with
+//!   nothing to log through (fmi2FreeInstance: ignored). Any other pointer is looked up in the
+//!   registry of live instances (inserted by [`fmi2Instantiate`], removed by
+//!   [`fmi2FreeInstance`] before the drop) before it is dereferenced: a freed or foreign
+//!   pointer gets fmi2Error and a line on stderr — its logger would be behind the pointer, so
+//!   nothing is logged through the importer. The instance's [`INSTANCE_MAGIC`] is then checked
+//!   as well. **The caller's duty that remains**: a freed instance's address may be given to a
+//!   new instance by the allocator; a stale pointer equal to it then reaches the new instance
+//!   (indistinguishable, though memory-safe). Do not use a pointer after fmi2FreeInstance.
 //! - **Threads**: at most one call per instance at a time (FMI 2.0 §2.1.5); different instances
-//!   may be used from different threads at once.
+//!   may be used from different threads at once. A call on an instance that another call is
+//!   still running on (a second thread, or the logger callback calling back into the FMU) is
+//!   refused with fmi2Error and a line on stderr instead of aliasing the instance;
+//!   fmi2FreeInstance of such an instance frees nothing.
 //! - **Arrays**: an array argument with a length argument (`vr`/`value` with `nvr`,
 //!   `categories` with `nCategories`, `vUnknown_ref`/`dvUnknown` with `nUnknown`,
 //!   `vKnown_ref`/`dvKnown` with `nKnown`, `serializedState` with `size`) points to at least
@@ -50,6 +59,7 @@
 #![allow(non_snake_case)]
 
 use super::instance::{Instance, INSTANCE_MAGIC};
+use super::live;
 use super::logger::Logger;
 use super::serialize;
 use super::state::{FmuState, STATE_MAGIC};
@@ -128,11 +138,13 @@ fn panic_message(call: &str, p: Box<dyn std::any::Any + Send>) -> String {
     )
 }
 
-/// Runs `f` on the instance behind `c`: NULL/foreign pointers → fmi2Error; `Err(msg)` →
-/// fmi2Error with `call: msg` logged; a panic → fmi2Error, instance state `Error`, logged.
+/// Runs `f` on the instance behind `c`: NULL → fmi2Error; a pointer that is not a live
+/// instance, or one a call is still running on → fmi2Error and a line on stderr (the pointer is
+/// not dereferenced); `Err(msg)` → fmi2Error with `call: msg` logged; a panic → fmi2Error,
+/// instance state `Error`, logged.
 ///
-/// Called only by the exported functions, whose caller contract (module doc) is what makes the
-/// dereference of `c` sound.
+/// Safe for any `c`: it is dereferenced only after [`live::Busy::acquire`] found it live and
+/// idle.
 fn with_instance(
     c: fmi2Component,
     call: &'static str,
@@ -141,14 +153,22 @@ fn with_instance(
     if c.is_null() {
         return Fmi2Status::Error; // nothing to log through
     }
+    // held until the end of the call: no other call and no fmi2FreeInstance gets the instance
+    let _busy = match live::Busy::acquire(c as usize) {
+        Ok(b) => b,
+        Err(why) => {
+            live::report(call, c as usize, why);
+            return Fmi2Status::Error;
+        }
+    };
     let inst = c as *mut Instance;
-    // SAFETY: the importer passes a pointer returned by fmi2Instantiate; the magic check
-    // rejects (most) other pointers before any other field is used.
+    // SAFETY: `c` is registered as live: a `Box::into_raw(Box<Instance>)` of fmi2Instantiate
+    // that fmi2FreeInstance has not freed (it unregisters before the drop and refuses a busy
+    // instance); `_busy` excludes every other access until this function returns.
     if unsafe { (*inst).magic } != INSTANCE_MAGIC {
-        return Fmi2Status::Error;
+        return Fmi2Status::Error; // defence in depth: cannot happen for a registered instance
     }
-    // SAFETY: a live instance (checked above) that no other call uses (FFI contract, one call
-    // per instance at a time); the borrow ends with `f`.
+    // SAFETY: as above: live, and `_busy` makes this the only reference; it ends with `f`.
     let r = catch_unwind(AssertUnwindSafe(|| f(unsafe { &mut *inst })));
     // SAFETY: as above; the borrow handed to `f` has ended.
     let inst = unsafe { &mut *inst };
@@ -404,7 +424,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             )
         });
         let inst = Instance::new(logger, name, g, resources, table, bem_name, bem);
-        Box::into_raw(Box::new(inst)) as fmi2Component
+        publish(inst)
     }));
     match r {
         Ok(c) => c,
@@ -418,25 +438,39 @@ pub unsafe extern "C" fn fmi2Instantiate(
     }
 }
 
-/// `fmi2FreeInstance`: drops the instance and every FMU state it still owns. NULL and
-/// pointers without the instance magic number are ignored.
-///
-/// # Safety
-/// `c`: an instance pointer (module doc, FFI contract); no pointer to the instance, its FMU
-/// states or the strings it returned may be used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+/// Moves `inst` to the heap, registers it as live and returns it as the importer's handle;
+/// NULL (logged) when the registry is unusable.
+fn publish(inst: Instance) -> fmi2Component {
+    let p = Box::into_raw(Box::new(inst));
+    match live::register(p as usize) {
+        Ok(()) => p as fmi2Component,
+        Err(why) => {
+            // SAFETY: `p` comes from `Box::into_raw` just above and was handed to nobody.
+            let b = unsafe { Box::from_raw(p) };
+            b.logger.error(&format!(
+                "fmi2Instantiate: the new instance {why}; no instance created"
+            ));
+            std::ptr::null_mut()
+        }
+    }
+}
+
+/// fmi2FreeInstance with a result: fmi2OK when `c` was a live, idle instance and is freed now
+/// (with its FMU states); fmi2Error, nothing freed and (except for NULL) a line on stderr
+/// otherwise.
+fn free_instance(c: fmi2Component) -> Fmi2Status {
     if c.is_null() {
-        return;
+        return Fmi2Status::Error;
+    }
+    // removed before the drop: from here on no call can reach the instance
+    if let Err(why) = live::unregister(c as usize) {
+        live::report("fmi2FreeInstance", c as usize, why);
+        return Fmi2Status::Error;
     }
     let inst = c as *mut Instance;
-    // SAFETY: not NULL and, by the caller contract, returned by fmi2Instantiate.
-    if unsafe { (*inst).magic } != INSTANCE_MAGIC {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: allocated by `Box::into_raw` in fmi2Instantiate; not freed before (caller
-        // contract) and no other call uses it (one call per instance at a time).
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` was registered and idle: a `Box::into_raw` of fmi2Instantiate, not freed
+        // before; unregistering it just now gave this function the only access, once.
         let mut b = unsafe { Box::from_raw(inst) };
         b.magic = 0;
         for s in b.states.drain() {
@@ -447,6 +481,24 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         }
         drop(b);
     }));
+    if r.is_ok() {
+        Fmi2Status::OK
+    } else {
+        Fmi2Status::Error
+    }
+}
+
+/// `fmi2FreeInstance`: drops the instance and every FMU state it still owns. NULL is ignored;
+/// a pointer that is not a live instance (already freed, foreign) or that a call is still
+/// running on is left alone with a line on stderr.
+///
+/// # Safety
+/// `c`: an instance pointer (module doc, FFI contract); the FMU states and the strings the
+/// instance returned must not be used afterwards, nor `c` once another instance may have been
+/// given its address.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    let _ = free_instance(c);
 }
 
 /// `fmi2SetupExperiment`: tolerance (unused, kept for the log), start time and optional stop
@@ -1156,4 +1208,103 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
             _ => Err(format!("unknown fmi2StatusKind {s}")),
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::{BodyGroup, VarId};
+
+    /// A live instance of the project's one-body sphere (`resources/bem/sphere.h5`), built the
+    /// way fmi2Instantiate builds it but with no logger callback, and published (registered).
+    fn sphere_instance() -> fmi2Component {
+        let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere.h5");
+        let bem = BemData::read(&f).unwrap();
+        let info = ModelInfo {
+            bem_file: "sphere.h5".into(),
+            bodies: bem
+                .bodies
+                .iter()
+                .map(|b| BodyInfo {
+                    name: b.name.clone(),
+                    cg: b.cg,
+                })
+                .collect(),
+        };
+        let table = VariableTable::new(&info).unwrap();
+        let g = content_guid(&table, &std::fs::read(&f).unwrap());
+        let logger = Logger::new(None, std::ptr::null_mut(), "unit", false);
+        let res = f.parent().unwrap().to_path_buf();
+        let inst = Instance::new(
+            logger,
+            "unit".into(),
+            g,
+            res,
+            table,
+            "sphere.h5".into(),
+            bem,
+        );
+        let c = publish(inst);
+        assert!(!c.is_null());
+        c
+    }
+
+    /// GetReal and DoStep(t, 0.1) on `c`, each expected to return `want`.
+    fn calls_on(c: fmi2Component, vr: u32, t: f64, want: Fmi2Status) {
+        let mut y = f64::NAN;
+        // SAFETY: `vr` and `y` are one element each; `c` may be anything (checked by the call).
+        unsafe {
+            assert_eq!(fmi2GetReal(c, &vr, 1, &mut y), want);
+            assert_eq!(fmi2DoStep(c, t, 0.1, fmi2True), want);
+        }
+    }
+
+    /// A freed instance pointer, NULL and pointers that never were instances get fmi2Error from
+    /// DoStep, GetReal and FreeInstance — nothing is dereferenced, nothing crashes — and a busy
+    /// instance (a call still running on it) is refused and not freed.
+    #[test]
+    fn test_exports_stale_and_foreign_instance_pointers() {
+        let c = sphere_instance();
+        let vr = VarId::Body {
+            body: 0,
+            group: BodyGroup::Position,
+            dof: 2,
+        }
+        .value_reference(1);
+        // SAFETY: `c` is a live instance.
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Fmi2Status::OK);
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+            assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+        }
+        // live: both calls work
+        calls_on(c, vr, 0.0, Fmi2Status::OK);
+        // busy: every call and the free are refused, the instance stays usable
+        let busy = live::Busy::acquire(c as usize).unwrap();
+        calls_on(c, vr, 0.1, Fmi2Status::Error);
+        assert_eq!(free_instance(c), Fmi2Status::Error);
+        drop(busy);
+        calls_on(c, vr, 0.1, Fmi2Status::OK);
+        // freed: its memory is gone, the calls answer from the registry
+        assert_eq!(free_instance(c), Fmi2Status::OK);
+        calls_on(c, vr, 0.2, Fmi2Status::Error);
+        assert_eq!(free_instance(c), Fmi2Status::Error);
+        // SAFETY: a stale pointer is checked, not dereferenced.
+        unsafe { fmi2FreeInstance(c) };
+        // NULL and pointers that never were instances
+        let mut not_an_instance = [0u64; 64];
+        let foreign = [
+            std::ptr::null_mut(),
+            not_an_instance.as_mut_ptr() as fmi2Component,
+            0xdead_beef_usize as fmi2Component,
+            usize::MAX as fmi2Component,
+        ];
+        for p in foreign {
+            calls_on(p, vr, 0.0, Fmi2Status::Error);
+            assert_eq!(free_instance(p), Fmi2Status::Error);
+            // SAFETY: checked, not dereferenced.
+            unsafe { fmi2FreeInstance(p) };
+        }
+        assert_eq!(not_an_instance, [0u64; 64]);
+    }
 }

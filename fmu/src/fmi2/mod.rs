@@ -5,25 +5,28 @@
 //! | file | concept |
 //! |---|---|
 //! | [`types`] | the C types of the FMI 2.0 headers |
-//! | [`logger`] | the importer's logger: pre-formatted, `%`-escaped messages, debug-logging filter |
+//! | [`logger`] | the importer's logger: pre-formatted, `%`-escaped messages, debug filter |
 //! | [`uri`] | `fmuResourceLocation` (file URI) → directory |
 //! | [`params`] | parameter values, checks, conversion to `WaveSpec`/options, elevation files |
 //! | [`instance`] | one instance: lifecycle state machine, Set/Get, DoStep, lazy outputs |
 //! | [`state`] | FMU state snapshots (Get/Set/Free FMUstate) |
 //! | [`serialize`] | the serialized byte format of a state |
 //! | [`derivative`] | directional derivatives ∂force/∂position, ∂force/∂velocity |
-//! | [`exports`] | the 34 exported `fmi2*` functions (catch_unwind, NULL checks) |
+//! | [`exports`] | the 34 exported `fmi2*` functions (catch_unwind, NULL checks), FFI contract |
+//! | `live` (private) | the registry of live instances: stale/foreign pointers → fmi2Error |
 //!
 //! Semantics (ARCHITECTURE.md, "FMU contract"): outputs are a pure function of (committed
 //! history, time, current inputs) — Set/Get repeatedly at one communication point has no side
 //! effect; `fmi2DoStep(t, h)` commits the inputs last set at t to the radiation history and
-//! advances to t + h; variable step sizes are accepted. No global state: instances are
-//! independent heap objects, safe to use from different threads (one thread per instance at a
-//! time, as FMI requires).
+//! advances to t + h; variable step sizes are accepted. Instances are independent heap objects,
+//! safe to use from different threads (one thread per instance at a time, as FMI requires); the
+//! only global state is the registry of live instance addresses, which lets every call reject a
+//! freed or foreign `fmi2Component` before touching it.
 
 pub mod derivative;
 pub mod exports;
 pub mod instance;
+mod live;
 pub mod logger;
 pub mod params;
 pub mod serialize;
