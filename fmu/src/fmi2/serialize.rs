@@ -30,6 +30,7 @@ use super::params::Params;
 use super::state::{FmuState, STATE_MAGIC};
 use crate::forces::RadiationHistory;
 
+/// The first 8 bytes of every serialized state.
 pub const MAGIC: &[u8; 8] = b"HFMUSTAT";
 /// 2: adds `radiation.method` and the state-space mode states; 3: the viscous parameters
 /// (older versions are refused; their FMUs have another GUID anyway).
@@ -230,10 +231,14 @@ impl<'a> R<'a> {
     }
 }
 
-/// Parses bytes written by [`to_bytes`] for an FMU with GUID `guid` and `n_dof` = 6N dof.
-pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String> {
+/// Checks the header (length, magic, version, total size) and the checksum of `b`.
+fn check_header(b: &[u8]) -> Result<(), String> {
     if b.len() < HEADER + 8 {
-        return Err(format!("serialized FMU state of {} bytes is too short to be one (a HydroFMU state starts with a {HEADER}-byte header)", b.len()));
+        return Err(format!(
+            "serialized FMU state of {} bytes is too short to be one (a HydroFMU state starts \
+             with a {HEADER}-byte header)",
+            b.len()
+        ));
     }
     if &b[..8] != MAGIC {
         return Err(format!(
@@ -244,7 +249,10 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     }
     let version = u32::from_le_bytes(b[8..12].try_into().unwrap());
     if version != VERSION {
-        return Err(format!("serialized FMU state has format version {version}; this binary reads version {VERSION}"));
+        return Err(format!(
+            "serialized FMU state has format version {version}; this binary reads version \
+             {VERSION}"
+        ));
     }
     let total = u64::from_le_bytes(b[12..20].try_into().unwrap());
     if total != b.len() as u64 {
@@ -258,6 +266,13 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     if fnv64(body) != stored {
         return Err("serialized FMU state is corrupt: checksum mismatch".into());
     }
+    Ok(())
+}
+
+/// Parses bytes written by [`to_bytes`] for an FMU with GUID `guid` and `n_dof` = 6N dof.
+pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String> {
+    check_header(b)?;
+    let body = &b[..b.len() - 8];
     let mut r = R {
         b: body,
         pos: HEADER,
@@ -286,6 +301,40 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
         None
     };
     let mut p = Params::defaults("x");
+    read_scalar_params(&mut r, &mut p)?;
+    read_drag_params(&mut r, &mut p, n_dof)?;
+    let q = r.f64s("positions", n_dof)?;
+    let v = r.f64s("velocities", n_dof)?;
+    let a = r.f64s("accelerations", n_dof)?;
+    let history = if r.flag("radiation history")? {
+        Some(read_history(&mut r, n_dof, body.len(), b.len())?)
+    } else {
+        None
+    };
+    if r.pos != body.len() {
+        return Err(format!(
+            "serialized FMU state has {} unexpected trailing bytes",
+            body.len() - r.pos
+        ));
+    }
+    Ok(FmuState {
+        magic: STATE_MAGIC,
+        guid: g,
+        lifecycle,
+        start_time,
+        stop_time,
+        time,
+        params: p,
+        q,
+        v,
+        a,
+        history,
+    })
+}
+
+/// Reads the scalar parameters (wave.*, added_mass_in_force, bem_file, wave.elevation_file,
+/// radiation.method, viscous.stretching, viscous.members) into `p`, in the format's order.
+fn read_scalar_params(r: &mut R, p: &mut Params) -> Result<(), String> {
     use model_description::Param as P;
     let name = |x: P| x.name();
     let wave_type = r.i32(name(P::WaveType))?;
@@ -318,6 +367,12 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     p.set_integer(P::ViscousStretching, st)?;
     let members = r.str(name(P::ViscousMembers))?;
     p.set_string(P::ViscousMembers, &members)?;
+    Ok(())
+}
+
+/// Reads the quadratic drag entries, drag point coordinates and the bodies whose drag ignores
+/// the water into `p`, each list checked against the `n_dof / 6` bodies of this FMU.
+fn read_drag_params(r: &mut R, p: &mut Params, n_dof: usize) -> Result<(), String> {
     let n_drag = r.u32("quadratic drag entry count")? as usize;
     if n_drag > 36 * (n_dof / 6) {
         return Err(format!(
@@ -332,14 +387,25 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
             r.u8("quadratic drag column")? as usize,
         );
         if b >= n_dof / 6 || row >= 6 || col >= 6 {
-            return Err(format!("serialized FMU state: quadratic drag entry body {} [{},{}] is out of range for {} bodies", b + 1, row + 1, col + 1, n_dof / 6));
+            return Err(format!(
+                "serialized FMU state: quadratic drag entry body {} [{},{}] is out of range \
+                 for {} bodies",
+                b + 1,
+                row + 1,
+                col + 1,
+                n_dof / 6
+            ));
         }
         let x = r.finite("quadratic drag value")?;
         p.set_quadratic_drag(b, row, col, x)?;
     }
     let n_point = r.u32("quadratic drag point count")? as usize;
     if n_point > 3 * (n_dof / 6) {
-        return Err(format!("serialized FMU state: {n_point} quadratic drag point coordinates, this FMU has at most {}", 3 * (n_dof / 6)));
+        return Err(format!(
+            "serialized FMU state: {n_point} quadratic drag point coordinates, this FMU has at \
+             most {}",
+            3 * (n_dof / 6)
+        ));
     }
     for _ in 0..n_point {
         let (b, k) = (
@@ -347,7 +413,13 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
             r.u8("quadratic drag point coordinate")? as usize,
         );
         if b >= n_dof / 6 || k >= 3 {
-            return Err(format!("serialized FMU state: quadratic drag point body {} [{}] is out of range for {} bodies", b + 1, k + 1, n_dof / 6));
+            return Err(format!(
+                "serialized FMU state: quadratic drag point body {} [{}] is out of range for {} \
+                 bodies",
+                b + 1,
+                k + 1,
+                n_dof / 6
+            ));
         }
         let x = r.finite("quadratic drag point value")?;
         p.set_quadratic_drag_point(b, k, x)?;
@@ -362,82 +434,79 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
     for _ in 0..n_abs {
         let b = r.u32("quadratic drag relative-flag body")? as usize;
         if b >= n_dof / 6 {
-            return Err(format!("serialized FMU state: quadratic drag relative flag of body {} is out of range for {} bodies", b + 1, n_dof / 6));
+            return Err(format!(
+                "serialized FMU state: quadratic drag relative flag of body {} is out of range \
+                 for {} bodies",
+                b + 1,
+                n_dof / 6
+            ));
         }
         p.set_quadratic_drag_relative(b, false);
     }
-    let q = r.f64s("positions", n_dof)?;
-    let v = r.f64s("velocities", n_dof)?;
-    let a = r.f64s("accelerations", n_dof)?;
-    let history = if r.flag("radiation history")? {
-        let n = r.u64("history dof count")? as usize;
-        let m = r.u64("history length")? as usize;
-        if n != n_dof {
-            return Err(format!(
-                "serialized FMU state: radiation history has {n} dof, this FMU has {n_dof}"
-            ));
-        }
-        if m == 0
-            || m.checked_mul(n)
-                .is_none_or(|nm| nm.saturating_mul(8) > body.len())
-        {
-            return Err(format!("serialized FMU state: radiation history length {m} is impossible for a state of {} bytes", b.len()));
-        }
-        let dt = r.finite("history step")?;
-        let hist = (0..n * m)
-            .map(|_| r.finite("history sample"))
-            .collect::<Result<Vec<_>, _>>()?;
-        let has_lg = r.flag("history grid index")?;
-        let lg = r.i64("history grid index")?;
-        let t_c = r.f64("last commit time")?;
-        let v_c = (0..n)
-            .map(|_| r.finite("last committed velocity"))
-            .collect::<Result<Vec<_>, _>>()?;
-        let committed_once = r.flag("committed")?;
-        let ns = r.u64("state-space mode count")? as usize;
-        if ns.saturating_mul(8) > body.len() {
-            return Err(format!("serialized FMU state: {ns} state-space values are impossible for a state of {} bytes", b.len()));
-        }
-        let state_space = (0..ns)
-            .map(|_| r.finite("state-space mode state"))
-            .collect::<Result<Vec<_>, _>>()?;
-        if t_c.is_nan() || (committed_once && !t_c.is_finite()) {
-            return Err(format!(
-                "serialized FMU state: last commit time {t_c} is invalid"
-            ));
-        }
-        Some(RadiationHistory {
-            n,
-            m,
-            dt,
-            hist,
-            last_grid: has_lg.then_some(lg),
-            t_c,
-            v_c,
-            committed_once,
-            state_space,
-        })
-    } else {
-        None
-    };
-    if r.pos != body.len() {
+    Ok(())
+}
+
+/// Reads a radiation history (after its presence flag) for `n_dof` dof; `body_len` (bytes
+/// before the checksum) bounds the announced sizes, `total_len` (the whole state) is named in
+/// the messages.
+fn read_history(
+    r: &mut R,
+    n_dof: usize,
+    body_len: usize,
+    total_len: usize,
+) -> Result<RadiationHistory, String> {
+    let n = r.u64("history dof count")? as usize;
+    let m = r.u64("history length")? as usize;
+    if n != n_dof {
         return Err(format!(
-            "serialized FMU state has {} unexpected trailing bytes",
-            body.len() - r.pos
+            "serialized FMU state: radiation history has {n} dof, this FMU has {n_dof}"
         ));
     }
-    Ok(FmuState {
-        magic: STATE_MAGIC,
-        guid: g,
-        lifecycle,
-        start_time,
-        stop_time,
-        time,
-        params: p,
-        q,
-        v,
-        a,
-        history,
+    if m == 0
+        || m.checked_mul(n)
+            .is_none_or(|nm| nm.saturating_mul(8) > body_len)
+    {
+        return Err(format!(
+            "serialized FMU state: radiation history length {m} is impossible for a state of \
+             {total_len} bytes"
+        ));
+    }
+    let dt = r.finite("history step")?;
+    let hist = (0..n * m)
+        .map(|_| r.finite("history sample"))
+        .collect::<Result<Vec<_>, _>>()?;
+    let has_lg = r.flag("history grid index")?;
+    let lg = r.i64("history grid index")?;
+    let t_c = r.f64("last commit time")?;
+    let v_c = (0..n)
+        .map(|_| r.finite("last committed velocity"))
+        .collect::<Result<Vec<_>, _>>()?;
+    let committed_once = r.flag("committed")?;
+    let ns = r.u64("state-space mode count")? as usize;
+    if ns.saturating_mul(8) > body_len {
+        return Err(format!(
+            "serialized FMU state: {ns} state-space values are impossible for a state of \
+             {total_len} bytes"
+        ));
+    }
+    let state_space = (0..ns)
+        .map(|_| r.finite("state-space mode state"))
+        .collect::<Result<Vec<_>, _>>()?;
+    if t_c.is_nan() || (committed_once && !t_c.is_finite()) {
+        return Err(format!(
+            "serialized FMU state: last commit time {t_c} is invalid"
+        ));
+    }
+    Ok(RadiationHistory {
+        n,
+        m,
+        dt,
+        hist,
+        last_grid: has_lg.then_some(lg),
+        t_c,
+        v_c,
+        committed_once,
+        state_space,
     })
 }
 
