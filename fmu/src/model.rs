@@ -71,25 +71,38 @@ pub enum RadiationMethod {
 /// Errors of model construction and evaluation.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
+    /// Building or stepping the radiation convolution failed (kernel, history, time order).
     #[error(transparent)]
     Radiation(#[from] RadiationError),
+    /// Building the excitation failed (missing coefficients, elevation record, kernel).
     #[error(transparent)]
     Excitation(#[from] ExcitationError),
+    /// An input vector has the wrong length.
     #[error("{what} has {got} values, expected 6 per body × {bodies} bodies = {want}")]
     Length {
+        /// Which input: "positions", "velocities" or "accelerations".
         what: &'static str,
+        /// Its length.
         got: usize,
+        /// The expected length 6N.
         want: usize,
+        /// N, the number of bodies.
         bodies: usize,
     },
+    /// An input value is NaN or infinite.
     #[error("{what}[{index}] = {value} is not finite")]
     NonFinite {
+        /// Which input vector.
         what: &'static str,
+        /// The global dof index (6·body + dof, 0-based).
         index: usize,
+        /// The offending value.
         value: f64,
     },
+    /// The evaluation time (s) is NaN or infinite.
     #[error("time t = {0} is not finite")]
     Time(f64),
+    /// The state-space radiation realization failed or does not fit a restored history.
     #[error("state-space radiation: {0}")]
     StateSpace(String),
 }
@@ -97,15 +110,21 @@ pub enum ModelError {
 /// The force components of one evaluation, each 6N long (global dof order).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HydroForces {
+    /// F_h, the sum of the components below (minus A∞ q̈ with `added_mass_in_force`) (N, N·m).
     pub total: Vec<f64>,
+    /// F_hs, the linear hydrostatic restoring −K_hs (q − q0) plus the buoyancy ρgV in heave
+    /// (paper eq. 9) (N, N·m).
     pub hydrostatic: Vec<f64>,
+    /// F_rad, the radiation memory force (paper eqs. 10–11) (N, N·m).
     pub radiation: Vec<f64>,
+    /// F_exc, the wave excitation (paper eqs. 12–18) (N, N·m).
     pub excitation: Vec<f64>,
     /// Quadratic drag and Morison members ([`crate::forces::viscous`]); zero without them.
     pub viscous: Vec<f64>,
 }
 
 impl HydroForces {
+    /// All components zero, each `n_dof` = 6N long.
     pub fn zeros(n_dof: usize) -> Self {
         HydroForces {
             total: vec![0.0; n_dof],
@@ -128,7 +147,8 @@ pub struct HydroModel {
     /// Present when `radiation_method` is `StateSpace`; then it replaces the convolution.
     state_space: Option<StateSpaceRadiation>,
     excitation: Excitation,
-    /// η(0, 0, t) at the time of the last evaluation (fast path), see [`HydroModel::wave_elevation`].
+    /// η(0, 0, t) at the time of the last evaluation (fast path), see
+    /// [`HydroModel::wave_elevation`].
     eta_cache: Option<(f64, f64)>,
     /// [`HydroModel::undecayed_kernels`].
     undecayed: (Vec<(usize, f64)>, f64),
@@ -194,15 +214,20 @@ impl HydroModel {
         (&self.undecayed.0, self.undecayed.1)
     }
 
+    /// The coefficients the model was built from.
     pub fn bem(&self) -> &BemData {
         &self.bem
     }
+    /// The wave field of the excitation.
     pub fn waves(&self) -> &WaveField {
         &self.waves
     }
+    /// The options the model was built with.
     pub fn options(&self) -> &HydroModelOptions {
         &self.options
     }
+    /// The radiation convolution (its kernel and history; unused for stepping when
+    /// `radiation_method` is `StateSpace`).
     pub fn radiation(&self) -> &Radiation {
         &self.radiation
     }
@@ -210,6 +235,7 @@ impl HydroModel {
     pub fn state_space(&self) -> Option<&StateSpaceRadiation> {
         self.state_space.as_ref()
     }
+    /// N, the number of bodies.
     pub fn n_bodies(&self) -> usize {
         self.bem.n_bodies()
     }
@@ -225,6 +251,7 @@ impl HydroModel {
             .map(|v| v.damping(Some(&self.waves), b))
             .unwrap_or([[0.0; 6]; 6])
     }
+    /// 6N, the length of every input and force vector.
     pub fn n_dof(&self) -> usize {
         self.bem.n_dof()
     }
@@ -390,14 +417,22 @@ impl HydroModel {
         match &mut self.state_space {
             Some(ss) => {
                 if h.state_space.is_empty() && !ss.fits().is_empty() {
-                    return Err(ModelError::StateSpace("the saved radiation history is a convolution ring; this model uses radiation.method = state_space".into()));
+                    return Err(ModelError::StateSpace(
+                        "the saved radiation history is a convolution ring; this model uses \
+                         radiation.method = state_space"
+                            .into(),
+                    ));
                 }
                 ss.restore(&h.state_space, h.t_c, &h.v_c, h.committed_once)
                     .map_err(ModelError::StateSpace)?;
             }
             None => {
                 if !h.state_space.is_empty() {
-                    return Err(ModelError::StateSpace("the saved radiation history holds state-space mode states; this model uses radiation.method = convolution".into()));
+                    return Err(ModelError::StateSpace(
+                        "the saved radiation history holds state-space mode states; this model \
+                         uses radiation.method = convolution"
+                            .into(),
+                    ));
                 }
                 self.radiation.set_history(h)?;
             }

@@ -35,14 +35,20 @@ pub const INSTANCE_MAGIC: u64 = 0x4859_4452_4f46_4d55; // "HYDROFMU"
 /// Lifecycle states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lifecycle {
+    /// After fmi2Instantiate or fmi2Reset: parameters and experiment may be set.
     Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
     InitializationMode,
+    /// Stepping: after fmi2ExitInitializationMode and every fmi2DoStep.
     StepComplete,
+    /// After fmi2Terminate: only Get*, Reset and FreeInstance.
     Terminated,
+    /// After a failure inside the physics: only Reset, SetFMUstate, Get* and FreeInstance.
     Error,
 }
 
 impl Lifecycle {
+    /// The state's byte in the serialized FMU state (0–4 in declaration order).
     pub fn code(self) -> u8 {
         match self {
             Lifecycle::Instantiated => 0,
@@ -52,6 +58,7 @@ impl Lifecycle {
             Lifecycle::Error => 4,
         }
     }
+    /// The state of a serialized byte, `None` for an unknown code.
     pub fn from_code(c: u8) -> Option<Self> {
         Some(match c {
             0 => Lifecycle::Instantiated,
@@ -73,8 +80,11 @@ pub fn same_time(a: f64, b: f64) -> bool {
 pub struct Instance {
     /// Always [`INSTANCE_MAGIC`] while alive.
     pub magic: u64,
+    /// The importer's logger (callback, environment, debug-logging settings).
     pub logger: Logger,
+    /// fmi2Instantiate's `instanceName`.
     pub instance_name: String,
+    /// The content GUID (equal to the importer's `fmuGUID`).
     pub guid: String,
     /// The `resources/` directory of the unpacked FMU.
     pub resources: PathBuf,
@@ -84,14 +94,21 @@ pub struct Instance {
     pub default_bem: (String, BemData),
     /// Coefficients of the file `bem_file` currently names, when it is not the packaged one.
     pub other_bem: Option<(String, BemData)>,
+    /// The current parameter values.
     pub params: Params,
+    /// The lifecycle state.
     pub lifecycle: Lifecycle,
+    /// fmi2SetupExperiment's start time (s), default 0.
     pub start_time: f64,
+    /// fmi2SetupExperiment's stop time (s), `None` = not defined (default).
     pub stop_time: Option<f64>,
+    /// The current communication point (s).
     pub time: f64,
-    /// Inputs, 6N each: positions, velocities, accelerations.
+    /// Inputs, 6N each: positions (m, rad; default the cg, zero angles).
     pub q: Vec<f64>,
+    /// Velocity inputs, 6N (m/s, rad/s; default 0).
     pub v: Vec<f64>,
+    /// Acceleration inputs, 6N (m/s², rad/s²; default 0).
     pub a: Vec<f64>,
     /// The model and the parameters it was built from.
     pub model: Option<(Params, HydroModel)>,
@@ -100,7 +117,9 @@ pub struct Instance {
     pub radiation_step: Option<f64>,
     /// Output cache, valid when `outputs_valid`.
     pub outputs: HydroForces,
+    /// Cached wave elevation η at the origin (m), valid when `outputs_valid`.
     pub elevation: f64,
+    /// Whether `outputs` and `elevation` match the current inputs and time.
     pub outputs_valid: bool,
     /// Strings returned by the last fmi2GetString (valid until the next call).
     pub strings: Vec<CString>,
@@ -149,6 +168,7 @@ impl Instance {
         inst
     }
 
+    /// N, the number of bodies of the variable table.
     pub fn n_bodies(&self) -> usize {
         self.table.n_bodies
     }
@@ -289,6 +309,8 @@ impl Instance {
 
     // ---- lifecycle calls -------------------------------------------------------------------
 
+    /// `fmi2SetupExperiment`: tolerance (unused), start time and stop time (s); only in
+    /// `Instantiated`.
     pub fn setup_experiment(
         &mut self,
         tolerance: Option<f64>,
@@ -316,6 +338,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2EnterInitializationMode`: `Instantiated` → `InitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Result<(), String> {
         self.require("fmi2EnterInitializationMode", &[Lifecycle::Instantiated])?;
         self.lifecycle = Lifecycle::InitializationMode;
@@ -337,6 +360,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2Terminate`: `StepComplete` → `Terminated`.
     pub fn terminate(&mut self) -> Result<(), String> {
         self.require("fmi2Terminate", &[Lifecycle::StepComplete])?;
         self.lifecycle = Lifecycle::Terminated;
@@ -484,6 +508,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2SetInteger`: Integer parameters; all or nothing (nothing changes on an error).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
         const CALL: &str = "fmi2SetInteger";
         let mut params = self.params.clone();
@@ -508,6 +533,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2SetBoolean`: Boolean parameters; all or nothing.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), String> {
         const CALL: &str = "fmi2SetBoolean";
         let mut params = self.params.clone();
@@ -535,6 +561,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2SetString`: String parameters; all or nothing.
     pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), String> {
         const CALL: &str = "fmi2SetString";
         let mut params = self.params.clone();
@@ -650,6 +677,7 @@ impl Instance {
         }
     }
 
+    /// `fmi2GetInteger`: Integer parameters into `out` (same length as `vrs`).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), String> {
         const CALL: &str = "fmi2GetInteger";
         self.require_get(CALL)?;
@@ -669,6 +697,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2GetBoolean`: Boolean parameters into `out` (same length as `vrs`).
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), String> {
         const CALL: &str = "fmi2GetBoolean";
         self.require_get(CALL)?;

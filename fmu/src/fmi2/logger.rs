@@ -12,9 +12,13 @@ use super::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, Fmi2Status};
 use model_description::xml::LOG_CATEGORIES;
 use std::ffi::CString;
 
+/// Log category of fmi2Error/fmi2Fatal messages (always passed on).
 pub const CAT_ERROR: &str = "logStatusError";
+/// Log category of fmi2Warning messages.
 pub const CAT_WARNING: &str = "logStatusWarning";
+/// Log category of the call trace ([`Logger::call`]).
 pub const CAT_CALLS: &str = "logCalls";
+/// Log category that enables all others in fmi2SetDebugLogging.
 pub const CAT_ALL: &str = "logAll";
 
 /// The importer's logger callback, environment and instance name, plus the debug-logging switch.
@@ -34,6 +38,8 @@ pub fn escape(s: &str) -> CString {
 }
 
 impl Logger {
+    /// A logger for instance `instance_name` calling `callback(env, …)`; all categories enabled,
+    /// debug logging as `logging_on` (fmi2Instantiate's `loggingOn`). `None` logs nothing.
     pub fn new(
         callback: fmi2CallbackLogger,
         env: fmi2ComponentEnvironment,
@@ -113,10 +119,12 @@ impl Logger {
         };
     }
 
+    /// An fmi2Error message (category `logStatusError`), always passed on.
     pub fn error(&self, message: &str) {
         self.emit(Fmi2Status::Error, CAT_ERROR, message);
     }
 
+    /// An fmi2Warning message (category `logStatusWarning`), passed on with debug logging on.
     pub fn warning(&self, message: &str) {
         self.log(Fmi2Status::Warning, CAT_WARNING, message);
     }

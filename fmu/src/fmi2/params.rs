@@ -15,22 +15,37 @@ use model_description::{Param, ScalarType, Start};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Values of all parameters.
+/// Values of all parameters. Defaults: the start values of the variable table
+/// ([`Params::defaults`], the same as modelDescription.xml).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
+    /// `wave.type`: 0 still water, 1 regular, 2 irregular, 3 imported elevation.
     pub wave_type: i32,
+    /// `wave.height`: regular wave height H (m, > 0).
     pub height: f64,
+    /// `wave.period`: regular wave period T (s, > 0).
     pub period: f64,
+    /// `wave.Hs`: significant wave height of the irregular sea (m, > 0).
     pub hs: f64,
+    /// `wave.Tp`: peak period of the irregular sea (s, > 0).
     pub tp: f64,
+    /// `wave.spectrum`: the irregular-sea spectrum code (Pierson–Moskowitz or JONSWAP).
     pub spectrum: i32,
+    /// `wave.gamma`: JONSWAP peak enhancement factor γ.
     pub gamma: f64,
+    /// `wave.seed`: seed of the irregular sea's random phases.
     pub seed: i32,
+    /// `wave.n_frequencies`: number of components of the irregular sea.
     pub n_frequencies: i32,
+    /// `wave.direction`: wave heading (deg).
     pub direction_deg: f64,
+    /// `wave.ramp`: duration of the excitation ramp-up (s).
     pub ramp: f64,
+    /// `added_mass_in_force`: include −A∞ q̈ in `force`.
     pub added_mass_in_force: bool,
+    /// `bem_file`: the coefficient file in `resources/` (default: the packaged one).
     pub bem_file: String,
+    /// `wave.elevation_file`: the imported elevation record in `resources/` (wave.type 3).
     pub elevation_file: String,
     /// `radiation.method`: 0 convolution, 1 state space.
     pub radiation_method: i32,
@@ -144,6 +159,8 @@ impl Params {
         Ok(())
     }
 
+    /// Sets an Integer parameter; out-of-range codes are rejected with a message naming the
+    /// parameter and the valid values; nothing changes then.
     pub fn set_integer(&mut self, p: Param, i: i32) -> Result<(), String> {
         if p.scalar_type() != ScalarType::Integer {
             return Err(type_error(p, "fmi2SetInteger"));
@@ -196,6 +213,7 @@ impl Params {
         Ok(())
     }
 
+    /// Sets a Boolean parameter (a type mismatch is an error).
     pub fn set_boolean(&mut self, p: Param, b: bool) -> Result<(), String> {
         if p.scalar_type() != ScalarType::Boolean {
             return Err(type_error(p, "fmi2SetBoolean"));
@@ -204,6 +222,7 @@ impl Params {
         Ok(())
     }
 
+    /// Sets a String parameter (checked where it has a syntax, e.g. `viscous.members`).
     pub fn set_string(&mut self, p: Param, s: &str) -> Result<(), String> {
         if p.scalar_type() != ScalarType::String {
             return Err(type_error(p, "fmi2SetString"));
@@ -226,6 +245,7 @@ impl Params {
         Ok(())
     }
 
+    /// The value of a Real parameter (a type mismatch is an error).
     pub fn get_real(&self, p: Param) -> Result<f64, String> {
         Ok(match p {
             Param::WaveHeight => self.height,
@@ -239,6 +259,7 @@ impl Params {
         })
     }
 
+    /// The value of an Integer parameter (a type mismatch is an error).
     pub fn get_integer(&self, p: Param) -> Result<i32, String> {
         Ok(match p {
             Param::WaveType => self.wave_type,
@@ -251,6 +272,7 @@ impl Params {
         })
     }
 
+    /// The value of a Boolean parameter (a type mismatch is an error).
     pub fn get_boolean(&self, p: Param) -> Result<bool, String> {
         match p {
             Param::AddedMassInForce => Ok(self.added_mass_in_force),
@@ -258,6 +280,7 @@ impl Params {
         }
     }
 
+    /// The value of a String parameter (a type mismatch is an error).
     pub fn get_string(&self, p: Param) -> Result<&str, String> {
         match p {
             Param::BemFile => Ok(&self.bem_file),

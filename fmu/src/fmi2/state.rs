@@ -16,16 +16,25 @@ pub const STATE_MAGIC: u64 = 0x5354_4154_4548_464d; // "STATEHFM"
 /// One snapshot (a heap object handed to the importer as `fmi2FMUstate`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FmuState {
+    /// [`STATE_MAGIC`] while alive (zeroed when freed).
     pub magic: u64,
     /// GUID of the FMU the state belongs to.
     pub guid: String,
+    /// The lifecycle state at capture.
     pub lifecycle: Lifecycle,
+    /// fmi2SetupExperiment's start time (s).
     pub start_time: f64,
+    /// fmi2SetupExperiment's stop time (s), `None` when not defined.
     pub stop_time: Option<f64>,
+    /// The communication point (s).
     pub time: f64,
+    /// All parameter values.
     pub params: Params,
+    /// Position inputs, 6N (m, rad).
     pub q: Vec<f64>,
+    /// Velocity inputs, 6N (m/s, rad/s).
     pub v: Vec<f64>,
+    /// Acceleration inputs, 6N (m/s², rad/s²).
     pub a: Vec<f64>,
     /// Radiation history; `None` = nothing committed (before ExitInitializationMode).
     pub history: Option<RadiationHistory>,
