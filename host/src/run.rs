@@ -764,17 +764,148 @@ pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
     result
 }
 
+/// What the run's plots are drawn from, fed row by row on the integrator's thread: the main
+/// plot's columns (decimated), the lines' end tensions in kN (decimated, `<case>_lines.png`),
+/// and, in an irregular sea, every row of η and the first hydro body's surge, heave and pitch
+/// after the spectra's skip (`<case>_spectra.png`). Empty when `[output] plot = false`.
+struct PlotFeeds {
+    plot_columns: Vec<usize>,
+    decimator: crate::output::Decimator,
+    tension_columns: Vec<usize>,
+    tensions: crate::output::Decimator,
+    spectra: Option<SpectraColumns>,
+    spectra_rows: Vec<Vec<f64>>,
+}
+
+impl PlotFeeds {
+    fn new(case: &LoadedCase, built: &Built) -> PlotFeeds {
+        let plot_columns = if case.case.output.plot {
+            built.plot_columns.clone()
+        } else {
+            Vec::new()
+        };
+        let decimator =
+            crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
+        // with lines, a second plot of their end tensions (kN): `<case>_lines.png`
+        let tension_columns: Vec<usize> = if case.case.output.plot {
+            (0..built.columns.len())
+                .filter(|&i| {
+                    built.columns[i].ends_with(".tension_a")
+                        || built.columns[i].ends_with(".tension_b")
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let tensions = crate::output::Decimator::new(
+            tension_columns.len(),
+            crate::output::PLOT_MAX_POINTS / 2,
+        );
+        // an irregular sea: every row of η and the first hydro body's surge, heave and pitch for
+        // `<case>_spectra.png`
+        let spectra = spectra_columns(case, &built.columns);
+        let spectra_rows: Vec<Vec<f64>> =
+            vec![Vec::new(); spectra.as_ref().map_or(0, |s| s.columns.len())];
+        PlotFeeds {
+            plot_columns,
+            decimator,
+            tension_columns,
+            tensions,
+            spectra,
+            spectra_rows,
+        }
+    }
+
+    /// Feeds one output row (r[0] is the time).
+    fn push(&mut self, r: &[f64]) {
+        if !self.plot_columns.is_empty() {
+            self.decimator
+                .push(r[0], self.plot_columns.iter().map(|&c| r[c]));
+        }
+        if !self.tension_columns.is_empty() {
+            self.tensions
+                .push(r[0], self.tension_columns.iter().map(|&c| 1e-3 * r[c]));
+        }
+        if let Some(s) = &self.spectra {
+            if r[0] >= s.options.skip {
+                for (v, &(c, scale)) in self.spectra_rows.iter_mut().zip(&s.columns) {
+                    v.push(scale * r[c]);
+                }
+            }
+        }
+    }
+}
+
+/// The run's PNG files: each path, with its bytes when that plot is drawn.
+struct Pngs {
+    main: (PathBuf, Option<Vec<u8>>),
+    lines: (PathBuf, Option<Vec<u8>>),
+    spectra: (PathBuf, Option<Vec<u8>>),
+}
+
+impl Pngs {
+    /// Draws the plots (on the integrator's thread, while the writer completes the files).
+    fn draw(
+        case: &LoadedCase,
+        columns: &[String],
+        feeds: PlotFeeds,
+        out_dir: &Path,
+    ) -> Result<Pngs, String> {
+        let png_path = out_dir.join(format!("{}.png", case.name));
+        let png = main_plot(
+            case,
+            columns,
+            &feeds.plot_columns,
+            &feeds.decimator,
+            &png_path,
+        )?;
+        let lines_png_path = out_dir.join(format!("{}_lines.png", case.name));
+        let lines_png = lines_plot(
+            case,
+            columns,
+            &feeds.tension_columns,
+            &feeds.tensions,
+            &lines_png_path,
+        )?;
+        let spectra_png_path = out_dir.join(format!("{}_spectra.png", case.name));
+        let spectra_png = spectra_plot(
+            case,
+            feeds.spectra.as_ref(),
+            feeds.spectra_rows,
+            &spectra_png_path,
+        )?;
+        Ok(Pngs {
+            main: (png_path, png),
+            lines: (lines_png_path, lines_png),
+            spectra: (spectra_png_path, spectra_png),
+        })
+    }
+
+    /// Writes the drawn plots; called once the writer has replaced the previous results (it
+    /// renames an old PNG aside).
+    fn write(&self) -> Result<(), String> {
+        for (path, bytes) in [&self.main, &self.lines, &self.spectra] {
+            if let Some(bytes) = bytes {
+                std::fs::write(path, bytes)
+                    .map_err(|e| format!("{}: cannot write the plot: {e}", path.display()))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The path of a drawn plot.
+    fn path(p: &(PathBuf, Option<Vec<u8>>)) -> Option<PathBuf> {
+        p.1.as_ref().map(|_| p.0.clone())
+    }
+}
+
 /// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png` (and `<case>_lines.png`, the
 /// line tensions, when it has lines).
 pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSummary, String> {
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
     let setup = start.elapsed().as_secs_f64();
-    let plot_columns = if case.case.output.plot {
-        built.plot_columns.clone()
-    } else {
-        Vec::new()
-    };
+    let mut feeds = PlotFeeds::new(case, &built);
     // the files are opened on the writer thread while the first steps run; the plot is drawn
     // here, on this thread, after the last step while the writer completes the files
     let mut out = crate::output_thread::ThreadedOutput::create_with_fields(
@@ -786,74 +917,20 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         built.fields.clone(),
         case.case.output.fields_every,
     )?;
-    let mut decimator =
-        crate::output::Decimator::new(plot_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
-    // with lines, a second plot of their end tensions (kN): `<case>_lines.png`
-    let tension_columns: Vec<usize> = if case.case.output.plot {
-        (0..built.columns.len())
-            .filter(|&i| {
-                built.columns[i].ends_with(".tension_a") || built.columns[i].ends_with(".tension_b")
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let mut tensions =
-        crate::output::Decimator::new(tension_columns.len(), crate::output::PLOT_MAX_POINTS / 2);
-    // an irregular sea: every row of η and the first hydro body's surge, heave and pitch for
-    // `<case>_spectra.png`
-    let spectra = spectra_columns(case, &built.columns);
-    let mut spectra_rows: Vec<Vec<f64>> =
-        vec![Vec::new(); spectra.as_ref().map_or(0, |s| s.columns.len())];
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let with_fields = !built.fields.is_empty();
     let iters = built.integrate_with(every, with_fields, |r, t| {
         progress.update(t);
-        if !plot_columns.is_empty() {
-            decimator.push(r[0], plot_columns.iter().map(|&c| r[c]));
-        }
-        if !tension_columns.is_empty() {
-            tensions.push(r[0], tension_columns.iter().map(|&c| 1e-3 * r[c]));
-        }
-        if let Some(s) = &spectra {
-            if r[0] >= s.options.skip {
-                for (v, &(c, scale)) in spectra_rows.iter_mut().zip(&s.columns) {
-                    v.push(scale * r[c]);
-                }
-            }
-        }
+        feeds.push(r);
         out.write_row(r)
     })?;
     progress.finish();
     let integrated = start.elapsed().as_secs_f64();
     let closing = out.close()?;
-    let png_path = out_dir.join(format!("{}.png", case.name));
-    let png = main_plot(case, &built.columns, &plot_columns, &decimator, &png_path)?;
-    let lines_png_path = out_dir.join(format!("{}_lines.png", case.name));
-    let lines_png = lines_plot(
-        case,
-        &built.columns,
-        &tension_columns,
-        &tensions,
-        &lines_png_path,
-    )?;
-    let spectra_png_path = out_dir.join(format!("{}_spectra.png", case.name));
-    let spectra_png = spectra_plot(case, spectra.as_ref(), spectra_rows, &spectra_png_path)?;
+    let pngs = Pngs::draw(case, &built.columns, feeds, out_dir)?;
     let summary = closing.join()?;
-    // written once the writer has replaced the previous results (it renames an old PNG aside)
-    if let Some(bytes) = &png {
-        std::fs::write(&png_path, bytes)
-            .map_err(|e| format!("{}: cannot write the plot: {e}", png_path.display()))?;
-    }
-    if let Some(bytes) = &lines_png {
-        std::fs::write(&lines_png_path, bytes)
-            .map_err(|e| format!("{}: cannot write the plot: {e}", lines_png_path.display()))?;
-    }
-    if let Some(bytes) = &spectra_png {
-        std::fs::write(&spectra_png_path, bytes)
-            .map_err(|e| format!("{}: cannot write the plot: {e}", spectra_png_path.display()))?;
-    }
+    pngs.write()?;
     let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
     Ok(RunSummary {
@@ -866,9 +943,9 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         profile: built.system.profile,
         csv: out_dir.join(format!("{}.csv", case.name)),
         h5: out_dir.join(format!("{}.h5", case.name)),
-        png: png.map(|_| png_path.clone()),
-        lines_png: lines_png.map(|_| lines_png_path.clone()),
-        spectra_png: spectra_png.map(|_| spectra_png_path.clone()),
+        png: Pngs::path(&pngs.main),
+        lines_png: Pngs::path(&pngs.lines),
+        spectra_png: Pngs::path(&pngs.spectra),
         warnings: built
             .warnings
             .iter()

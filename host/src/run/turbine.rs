@@ -27,7 +27,7 @@ use crate::aero::{
     BemOptions, FlexibleRotorAero, RigidRotorAero, Rotor, RotorLoads, StationDamping, Wind,
     WindHistory,
 };
-use crate::case::turbine::WindKind;
+use crate::case::turbine::{ControllerSpec, RotorSpec, WindKind, WindSpec};
 use crate::case::{LoadedCase, GROUND};
 use crate::control::generator::HOLD_GAIN;
 use crate::control::{Discon, Generator, GeneratorLaw, Measurements};
@@ -189,6 +189,88 @@ impl TurbineLoad {
             tower_top_acceleration: [0.0; 2],
         }
     }
+    /// A static solve: no rotor loads (and none kept for the run); the shaft held at its
+    /// azimuth by a torsional spring, τ = −k_s φ n, φ the rotor's turn about the shaft relative
+    /// to the nacelle (a parking brake: the flexible blades' sag leaves a small torque).
+    fn parking_brake(&self, view: &View, q: &mut [f64]) {
+        let qn = self
+            .nacelle
+            .map(|i| view.bodies[i].pose.q)
+            .unwrap_or_else(UnitQuaternion::identity);
+        let rel = qn.inverse() * view.bodies[self.rotor].pose.q;
+        let tau = -STATIC_SHAFT_STIFFNESS * rel.scaled_axis().dot(&self.n0) * (qn * self.n0);
+        for (body, sign) in [(Some(self.rotor), 1.0), (self.nacelle, -1.0)] {
+            if let Some(o) = body.and_then(|i| view.layout.body(i)) {
+                for d in 0..3 {
+                    q[o + 3 + d] += sign * tau[d];
+                }
+            }
+        }
+    }
+
+    /// Flexible blades: the held nodal loads, plus each station's aerodynamic damping
+    /// f = f_n + D (v − v_n), shared by the element's two nodes.
+    fn add_blade_loads(&self, view: &View, q: &mut [f64]) {
+        let Aero::Flexible(a) = &self.aero else {
+            return;
+        };
+        for (b, blade) in a.blades.iter().enumerate() {
+            let o = view.layout.beam(blade.beam);
+            for (k, v) in self.nodal[b].iter().enumerate() {
+                q[o + k] += v;
+            }
+            // f = f_n + D (v − v_n) at each station
+            let (v, v0) = (&view.beams[blade.beam].v, &self.v_held[b]);
+            for sd in &self.damping[b] {
+                let (e, xi) = (sd.element, sd.xi);
+                let dv = Vector3::from_fn(|c, _| {
+                    (1.0 - xi) * (v[6 * e + c] - v0[6 * e + c])
+                        + xi * (v[6 * e + 6 + c] - v0[6 * e + 6 + c])
+                });
+                let df = sd.d * dv;
+                for (node, share) in [(e, 1.0 - xi), (e + 1, xi)] {
+                    for c in 0..3 {
+                        q[o + 6 * node + c] += share * df[c];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Flexible blades: each tip's deflection (out of plane along n, in plane) from where the
+    /// undeformed blade would be on the moving hub, for the output columns.
+    fn update_tips(&mut self, view: &View, n: Vector3<f64>) {
+        let Aero::Flexible(a) = &self.aero else {
+            return;
+        };
+        let hub = &view.bodies[self.rotor];
+        self.tips.clear();
+        for blade in &a.blades {
+            let x = view.beams[blade.beam].x.last().copied().unwrap_or_default();
+            let rigid = hub.pose.r
+                + hub.pose.q * (blade.nodes.last().copied().unwrap_or_default() - hub.equilibrium);
+            let et = hub.pose.q
+                * n.cross(&(blade.axis - self.n0 * blade.axis.dot(&self.n0)).normalize());
+            let d = x - rigid;
+            self.tips.push(d.dot(&n));
+            self.tips.push(d.dot(&et));
+        }
+    }
+
+    /// Blade 1's azimuth (deg, 0…360) relative to the nacelle, from the rotor's up direction.
+    fn update_azimuth(&mut self, view: &View) {
+        let r = &view.bodies[self.rotor];
+        let e = self.aero.blade1_radial(&r.pose.q);
+        let e = self
+            .nacelle
+            .map(|i| view.bodies[i].pose.q.inverse() * e)
+            .unwrap_or(e);
+        self.azimuth = e
+            .dot(&self.n0.cross(&self.up0))
+            .atan2(e.dot(&self.up0))
+            .to_degrees()
+            .rem_euclid(360.0);
+    }
 }
 
 impl Drop for TurbineLoad {
@@ -203,23 +285,7 @@ impl Drop for TurbineLoad {
 impl Load for TurbineLoad {
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         if view.statics {
-            // a static solve: no rotor loads (and none kept for the run); the shaft held at its
-            // azimuth by a torsional spring, τ = −k_s φ n, φ the rotor's turn about the shaft
-            // relative to the nacelle (a parking brake: the flexible blades' sag leaves a
-            // small torque)
-            let qn = self
-                .nacelle
-                .map(|i| view.bodies[i].pose.q)
-                .unwrap_or_else(UnitQuaternion::identity);
-            let rel = qn.inverse() * view.bodies[self.rotor].pose.q;
-            let tau = -STATIC_SHAFT_STIFFNESS * rel.scaled_axis().dot(&self.n0) * (qn * self.n0);
-            for (body, sign) in [(Some(self.rotor), 1.0), (self.nacelle, -1.0)] {
-                if let Some(o) = body.and_then(|i| view.layout.body(i)) {
-                    for d in 0..3 {
-                        q[o + 3 + d] += sign * tau[d];
-                    }
-                }
-            }
+            self.parking_brake(view, q);
             return Ok(());
         }
         if !self.committed {
@@ -241,29 +307,7 @@ impl Load for TurbineLoad {
                 q[o + 3 + d] -= tau * n[d];
             }
         }
-        if let Aero::Flexible(a) = &self.aero {
-            for (b, blade) in a.blades.iter().enumerate() {
-                let o = view.layout.beam(blade.beam);
-                for (k, v) in self.nodal[b].iter().enumerate() {
-                    q[o + k] += v;
-                }
-                // f = f_n + D (v − v_n) at each station
-                let (v, v0) = (&view.beams[blade.beam].v, &self.v_held[b]);
-                for sd in &self.damping[b] {
-                    let (e, xi) = (sd.element, sd.xi);
-                    let dv = Vector3::from_fn(|c, _| {
-                        (1.0 - xi) * (v[6 * e + c] - v0[6 * e + c])
-                            + xi * (v[6 * e + 6 + c] - v0[6 * e + 6 + c])
-                    });
-                    let df = sd.d * dv;
-                    for (node, share) in [(e, 1.0 - xi), (e + 1, xi)] {
-                        for c in 0..3 {
-                            q[o + 6 * node + c] += share * df[c];
-                        }
-                    }
-                }
-            }
-        }
+        self.add_blade_loads(view, q);
         if let Some(o) = self.nacelle.and_then(|i| view.layout.body(i)) {
             for d in 0..3 {
                 q[o + 3 + d] += tau * n[d];
@@ -271,33 +315,8 @@ impl Load for TurbineLoad {
         }
         self.omega = omega;
         self.axis = n;
-        if let Aero::Flexible(a) = &self.aero {
-            // tip deflections from where the undeformed blade would be on the moving hub
-            let hub = &view.bodies[self.rotor];
-            self.tips.clear();
-            for blade in &a.blades {
-                let x = view.beams[blade.beam].x.last().copied().unwrap_or_default();
-                let rigid = hub.pose.r
-                    + hub.pose.q
-                        * (blade.nodes.last().copied().unwrap_or_default() - hub.equilibrium);
-                let et = hub.pose.q
-                    * n.cross(&(blade.axis - self.n0 * blade.axis.dot(&self.n0)).normalize());
-                let d = x - rigid;
-                self.tips.push(d.dot(&n));
-                self.tips.push(d.dot(&et));
-            }
-        }
-        let r = &view.bodies[self.rotor];
-        let e = self.aero.blade1_radial(&r.pose.q);
-        let e = self
-            .nacelle
-            .map(|i| view.bodies[i].pose.q.inverse() * e)
-            .unwrap_or(e);
-        self.azimuth = e
-            .dot(&self.n0.cross(&self.up0))
-            .atan2(e.dot(&self.up0))
-            .to_degrees()
-            .rem_euclid(360.0);
+        self.update_tips(view, n);
+        self.update_azimuth(view);
         Ok(())
     }
 
@@ -568,29 +587,7 @@ pub fn build_turbine(
     let Some(r) = &c.rotor else { return Ok(None) };
     let w = c.wind.as_ref().expect("validated: [rotor] has [wind]");
     let e = |m: String| format!("{}: {m}", case.path.display());
-    let blade = case
-        .resolve_file(&r.blade)
-        .map_err(|m| e(format!("[rotor] blade: {m}")))?;
-    let (stations, polars) = read_blade(&blade, r.tip_radius - r.hub_radius)
-        .map_err(|m| e(format!("[rotor] blade: {m}")))?;
-    let options = BemOptions {
-        tip_loss: r.tip_loss,
-        hub_loss: r.hub_loss,
-        tangential_induction: r.tangential_induction,
-        drag_in_axial_induction: r.drag_in_induction,
-        drag_in_tangential_induction: r.drag_in_induction,
-        skewed_wake: r.skewed_wake,
-    };
-    let rotor = Rotor {
-        blades: r.blades,
-        r_hub: r.hub_radius,
-        r_tip: r.tip_radius,
-        cone: r.precone.to_radians(),
-        tilt: r.shaft_tilt.to_radians(),
-        stations,
-        polars,
-        options,
-    };
+    let rotor = rotor_model(case, r, &e)?;
     let k = bodies
         .iter()
         .position(|b| b.name == r.body)
@@ -609,24 +606,142 @@ pub fn build_turbine(
     let (st, ct) = rotor.tilt.sin_cos();
     let n = Vector3::new(ct, 0.0, -st);
     let up = Vector3::new(st, 0.0, ct);
-    let structure = match &r.structure {
+    let structure = read_structure(case, r, &e)?;
+    let pitch_ref = r.pitch.to_radians();
+    let parts = blade_parts(r, rotor, structure.as_ref(), bodies, k, apex, n, first_beam);
+    let BladeParts {
+        aero,
+        blades,
+        pitch_bearings,
+        drives,
+    } = parts;
+    let nodal: Vec<Vec<f64>> = blades.iter().map(|b| vec![0.0; 6 * b.n_nodes()]).collect();
+    let v_held = nodal.clone();
+    let damping = vec![Vec::new(); blades.len()];
+    let blade_count = r.blades;
+    let (omega, j_axis) = spin_up(&mut bodies[k], r, n, apex);
+    let shaft = shaft_joint(r, bodies, nacelle, k, blades.is_empty(), apex, n);
+    let generator = generator(r, omega, j_axis);
+    let controller = match &c.controller {
+        Some(ct) => Some(load_controller(case, ct, out_dir, &e)?),
+        None => None,
+    };
+    let wind = wind_model(w, apex);
+    let load = TurbineLoad {
+        aero,
+        pitch_ref,
+        drives,
+        nodal,
+        phis: vec![Vec::new(); blade_count],
+        damping,
+        v_held,
+        wind,
+        rho: w.air_density,
+        rotor: k,
+        nacelle,
+        generator,
+        controller,
+        pitch: r.pitch.to_radians(),
+        held: None,
+        committed: false,
+        tips: Vec::new(),
+        n0: n,
+        up0: up,
+        omega,
+        axis: n,
+        azimuth: r.azimuth,
+        last: Measurements::default(),
+        nacelle_rates: None,
+    };
+    Ok(Some(Turbine {
+        load,
+        shaft,
+        blades,
+        pitch_bearings,
+        hub: k,
+    }))
+}
+
+/// The `[rotor]`'s aerodynamic model: the blade file's stations and polars, the geometry
+/// (cone, tilt in radians) and the BEM switches.
+fn rotor_model(
+    case: &LoadedCase,
+    r: &RotorSpec,
+    e: &dyn Fn(String) -> String,
+) -> Result<Rotor, String> {
+    let blade = case
+        .resolve_file(&r.blade)
+        .map_err(|m| e(format!("[rotor] blade: {m}")))?;
+    let (stations, polars) = read_blade(&blade, r.tip_radius - r.hub_radius)
+        .map_err(|m| e(format!("[rotor] blade: {m}")))?;
+    let options = BemOptions {
+        tip_loss: r.tip_loss,
+        hub_loss: r.hub_loss,
+        tangential_induction: r.tangential_induction,
+        drag_in_axial_induction: r.drag_in_induction,
+        drag_in_tangential_induction: r.drag_in_induction,
+        skewed_wake: r.skewed_wake,
+    };
+    Ok(Rotor {
+        blades: r.blades,
+        r_hub: r.hub_radius,
+        r_tip: r.tip_radius,
+        cone: r.precone.to_radians(),
+        tilt: r.shaft_tilt.to_radians(),
+        stations,
+        polars,
+        options,
+    })
+}
+
+/// The `[rotor] structure` file, when given.
+fn read_structure(
+    case: &LoadedCase,
+    r: &RotorSpec,
+    e: &dyn Fn(String) -> String,
+) -> Result<Option<BladeStructure>, String> {
+    match &r.structure {
         Some(f) => {
             let path = case
                 .resolve_file(f)
                 .map_err(|m| e(format!("[rotor] structure: {m}")))?;
-            Some(
+            Ok(Some(
                 BladeStructure::read(&path, r.tip_radius - r.hub_radius)
                     .map_err(|m| e(format!("[rotor] structure: {m}")))?,
-            )
+            ))
         }
-        None => None,
-    };
+        None => Ok(None),
+    }
+}
+
+/// What [`blade_parts`] makes: the aerodynamic model and, for flexible blades, their beams,
+/// pitch-bearing joints and pitch drives (empty for a rigid rotor).
+struct BladeParts {
+    aero: Aero,
+    blades: Vec<Beam>,
+    pitch_bearings: Vec<Joint>,
+    drives: Vec<Arc<Drive>>,
+}
+
+/// The blades: rigid (their mass lumped into the rotor body when a structure is given) or
+/// flexible (one beam per blade on a driven pitch bearing welded to the rotor body).
+#[allow(clippy::too_many_arguments)]
+fn blade_parts(
+    r: &RotorSpec,
+    rotor: Rotor,
+    structure: Option<&BladeStructure>,
+    bodies: &mut [RigidBody],
+    k: usize,
+    apex: Vector3<f64>,
+    n: Vector3<f64>,
+    first_beam: usize,
+) -> BladeParts {
     let azimuth = r.azimuth.to_radians();
     let pitch_ref = r.pitch.to_radians();
     let mut blades = Vec::new();
     let mut pitch_bearings = Vec::new();
     let mut drives = Vec::new();
-    let aero = match (&structure, r.rigid) {
+    let aero = match (structure, r.rigid) {
         (Some(s), true) => {
             lump_blades(&mut bodies[k], s, &rotor, apex, azimuth);
             Aero::Rigid(RigidRotorAero::new(
@@ -690,40 +805,61 @@ pub fn build_turbine(
             Aero::Flexible(a)
         }
     };
-    let nodal: Vec<Vec<f64>> = blades.iter().map(|b| vec![0.0; 6 * b.n_nodes()]).collect();
-    let v_held = nodal.clone();
-    let damping = vec![Vec::new(); blades.len()];
-    let blade_count = r.blades;
-    // the generator's inertia on the low-speed shaft, the initial spin about +n through the apex
-    let b = &mut bodies[k];
+    BladeParts {
+        aero,
+        blades,
+        pitch_bearings,
+        drives,
+    }
+}
+
+/// The generator's inertia on the low-speed shaft, J_gen·N², added to the rotor body about the
+/// shaft axis n, and the initial spin ω = rpm·π/30 about +n through the apex. Returns ω (rad/s)
+/// and the rotor's inertia about n.
+fn spin_up(b: &mut RigidBody, r: &RotorSpec, n: Vector3<f64>, apex: Vector3<f64>) -> (f64, f64) {
     b.inertia_body += n * n.transpose() * (r.generator_inertia * r.gearbox_ratio * r.gearbox_ratio);
     let omega = r.speed * std::f64::consts::PI / 30.0;
     b.twist.w += n * omega;
     b.twist.v += (n * omega).cross(&(b.pose.r - apex));
     let j_axis = (n.transpose() * b.inertia_body * n)[0];
-    // the shaft's rows: the axis on one side, its two normals on the other. With rigid blades
-    // the axis goes on the rotor and the normals on the nacelle, so that no row turns with the
-    // spin and kept factors stay exact (with its normals on the rotor, factors kept over 10
-    // steps of a rotor turning 0.02 rad a step contract the updates by only ~0.2 an iterate).
-    // Flexible blades keep the normals on the rotor: their turning group turns the kept factors'
-    // rotor blocks, which then matches those rows' rotor columns.
+    (omega, j_axis)
+}
+
+/// The low-speed shaft: a revolute joint about n through the apex, `<body>.shaft`.
+///
+/// The shaft's rows: the axis on one side, its two normals on the other. With rigid blades
+/// the axis goes on the rotor and the normals on the nacelle, so that no row turns with the
+/// spin and kept factors stay exact (with its normals on the rotor, factors kept over 10
+/// steps of a rotor turning 0.02 rad a step contract the updates by only ~0.2 an iterate).
+/// Flexible blades keep the normals on the rotor: their turning group turns the kept factors'
+/// rotor blocks, which then matches those rows' rotor columns.
+fn shaft_joint(
+    r: &RotorSpec,
+    bodies: &[RigidBody],
+    nacelle: Option<usize>,
+    k: usize,
+    rigid_blades: bool,
+    apex: Vector3<f64>,
+    n: Vector3<f64>,
+) -> Joint {
     let (nac, hub) = (
         nacelle.map(|i| (i, bodies[i].equilibrium)),
         Some((k, bodies[k].equilibrium)),
     );
-    let (side_a, side_b) = if blades.is_empty() {
-        (hub, nac)
-    } else {
-        (nac, hub)
-    };
-    let shaft = Joint::new(
+    let (side_a, side_b) = if rigid_blades { (hub, nac) } else { (nac, hub) };
+    Joint::new(
         format!("{}.shaft", r.body),
         JointType::Revolute,
         side_a,
         side_b,
         apex,
         n,
-    );
+    )
+}
+
+/// The generator: its torque law (held speed with gain [`HOLD_GAIN`]·J, or a constant torque),
+/// gearbox ratio and efficiency (percent in the case file, a fraction here).
+fn generator(r: &RotorSpec, omega: f64, j_axis: f64) -> Generator {
     let law = if r.fixed_speed {
         GeneratorLaw::Hold {
             speed: omega,
@@ -732,42 +868,49 @@ pub fn build_turbine(
     } else {
         GeneratorLaw::Torque(r.generator_torque)
     };
-    let generator = Generator {
+    Generator {
         law,
         ratio: r.gearbox_ratio,
         efficiency: r.generator_efficiency / 100.0,
+    }
+}
+
+/// The `[controller]`'s DISCON library, loaded with its input file (or a copy with the
+/// `overrides`, `<case>.DISCON.IN` in `out_dir`); its own files go to `out_dir/<case>.RO*`.
+fn load_controller(
+    case: &LoadedCase,
+    ct: &ControllerSpec,
+    out_dir: &Path,
+    e: &dyn Fn(String) -> String,
+) -> Result<Discon, String> {
+    let lib = case
+        .resolve_file(&ct.library)
+        .map_err(|m| e(format!("[controller] library: {m}")))?;
+    let input = case
+        .resolve_file(&ct.input)
+        .map_err(|m| e(format!("[controller] input: {m}")))?;
+    std::fs::create_dir_all(out_dir).map_err(|m| format!("{}: {m}", out_dir.display()))?;
+    let input = if ct.overrides.is_empty() {
+        input
+    } else {
+        let o: Vec<(String, crate::control::discon_input::Value)> = ct
+            .overrides
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        crate::control::discon_input::write_with_overrides(
+            &input,
+            &o,
+            &out_dir.join(format!("{}.DISCON.IN", case.name)),
+        )
+        .map_err(e)?
     };
-    let controller = match &c.controller {
-        Some(ct) => {
-            let lib = case
-                .resolve_file(&ct.library)
-                .map_err(|m| e(format!("[controller] library: {m}")))?;
-            let input = case
-                .resolve_file(&ct.input)
-                .map_err(|m| e(format!("[controller] input: {m}")))?;
-            std::fs::create_dir_all(out_dir).map_err(|m| format!("{}: {m}", out_dir.display()))?;
-            let input = if ct.overrides.is_empty() {
-                input
-            } else {
-                let o: Vec<(String, crate::control::discon_input::Value)> = ct
-                    .overrides
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.clone()))
-                    .collect();
-                crate::control::discon_input::write_with_overrides(
-                    &input,
-                    &o,
-                    &out_dir.join(format!("{}.DISCON.IN", case.name)),
-                )
-                .map_err(|m| e(m))?
-            };
-            Some(
-                Discon::load(&lib, &input, &out_dir.join(format!("{}.RO", case.name)))
-                    .map_err(|m| e(format!("[controller]: {m}")))?,
-            )
-        }
-        None => None,
-    };
+    Discon::load(&lib, &input, &out_dir.join(format!("{}.RO", case.name)))
+        .map_err(|m| e(format!("[controller]: {m}")))
+}
+
+/// The `[wind]`: steady or steps, the shear's reference height (default the rotor apex).
+fn wind_model(w: &WindSpec, apex: Vector3<f64>) -> Wind {
     let history = match w.kind {
         WindKind::Steady => WindHistory::Steady(w.speed.expect("validated")),
         WindKind::Steps => WindHistory::Steps(
@@ -775,42 +918,9 @@ pub fn build_turbine(
             w.speeds.clone().expect("validated"),
         ),
     };
-    let wind = Wind {
+    Wind {
         history,
         reference_height: w.reference_height.unwrap_or(apex.z),
         shear: w.shear_exponent,
-    };
-    let load = TurbineLoad {
-        aero,
-        pitch_ref,
-        drives,
-        nodal,
-        phis: vec![Vec::new(); blade_count],
-        damping,
-        v_held,
-        wind,
-        rho: w.air_density,
-        rotor: k,
-        nacelle,
-        generator,
-        controller,
-        pitch: r.pitch.to_radians(),
-        held: None,
-        committed: false,
-        tips: Vec::new(),
-        n0: n,
-        up0: up,
-        omega,
-        axis: n,
-        azimuth: r.azimuth,
-        last: Measurements::default(),
-        nacelle_rates: None,
-    };
-    Ok(Some(Turbine {
-        load,
-        shaft,
-        blades,
-        pitch_bearings,
-        hub: k,
-    }))
+    }
 }
