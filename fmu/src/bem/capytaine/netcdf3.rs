@@ -1,0 +1,100 @@
+//! The NetCDF-3 back end (classic `CDF\x01` and 64-bit-offset `CDF\x02`), read with the
+//! `netcdf3` crate: what xarray writes when only scipy is installed.
+
+use super::{apply_fill, chars_to_strings, clean_text, NcSource, Text, Var};
+use crate::bem::BemError;
+use ndarray::{ArrayD, IxDyn};
+use std::path::{Path, PathBuf};
+
+/// (dimension names, shape, `_FillValue`) of a NetCDF-3 variable.
+type Nc3Layout = (Vec<String>, Vec<usize>, Option<f64>);
+
+pub(super) struct Nc3 {
+    path: PathBuf,
+    reader: netcdf3::FileReader,
+}
+
+impl Nc3 {
+    pub(super) fn open(path: &Path) -> Result<Self, BemError> {
+        let reader = netcdf3::FileReader::open(path).map_err(|e| BemError::Open {
+            file: path.to_path_buf(),
+            reason: format!("not a readable NetCDF-3 file ({e})"),
+        })?;
+        Ok(Nc3 {
+            path: path.to_path_buf(),
+            reader,
+        })
+    }
+
+    /// Dimension names, shape and `_FillValue` of a variable, `None` when absent.
+    fn layout(&self, name: &str) -> Option<Nc3Layout> {
+        let var = self.reader.data_set().get_var(name)?;
+        let dims = var.dim_names();
+        let shape = var.get_dims().iter().map(|d| d.size()).collect();
+        let fill = var.get_attr("_FillValue").and_then(|a| {
+            a.get_f64()
+                .and_then(|v| v.first().copied())
+                .or_else(|| a.get_f32().and_then(|v| v.first().map(|x| *x as f64)))
+        });
+        Some((dims, shape, fill))
+    }
+}
+
+impl NcSource for Nc3 {
+    fn numeric(&mut self, name: &str) -> Result<Option<Var>, BemError> {
+        use netcdf3::DataVector as D;
+        let Some((dims, shape, fill)) = self.layout(name) else {
+            return Ok(None);
+        };
+        let raw = self
+            .reader
+            .read_var(name)
+            .map_err(|e| BemError::read(&self.path, name, e))?;
+        let mut data: Vec<f64> = match raw {
+            D::F64(v) => v,
+            D::F32(v) => v.into_iter().map(f64::from).collect(),
+            D::I32(v) => v.into_iter().map(f64::from).collect(),
+            D::I16(v) => v.into_iter().map(f64::from).collect(),
+            D::I8(v) => v.into_iter().map(f64::from).collect(),
+            D::U8(v) => {
+                return Err(BemError::invalid(
+                    &self.path,
+                    name,
+                    format!("holds the text {:?}, expected numbers", clean_text(&v)),
+                ));
+            }
+        };
+        apply_fill(&mut data, fill);
+        let data = ArrayD::from_shape_vec(IxDyn(&shape), data).map_err(|e| {
+            BemError::read(
+                &self.path,
+                name,
+                format!("data do not fill the shape {shape:?} ({e})"),
+            )
+        })?;
+        Ok(Some(Var { dims, data }))
+    }
+
+    fn text(&mut self, name: &str) -> Result<Option<Text>, BemError> {
+        use netcdf3::DataVector as D;
+        let Some((dims, shape, _)) = self.layout(name) else {
+            return Ok(None);
+        };
+        let raw = self
+            .reader
+            .read_var(name)
+            .map_err(|e| BemError::read(&self.path, name, e))?;
+        let bytes: Vec<u8> = match raw {
+            D::U8(v) => v,
+            D::I8(v) => v.into_iter().map(|b| b as u8).collect(),
+            other => {
+                return Err(BemError::invalid(
+                    &self.path,
+                    name,
+                    format!("holds numbers ({:?}), expected text", other.data_type()),
+                ));
+            }
+        };
+        chars_to_strings(&self.path, name, dims, &shape, &bytes).map(Some)
+    }
+}
