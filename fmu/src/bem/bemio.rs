@@ -25,7 +25,209 @@ pub const DEFAULT_G: f64 = 9.81;
 pub fn read(path: &Path) -> Result<BemData, BemError> {
     let h = H5::open(path)?;
     let mut warnings = Vec::new();
+    let p = read_params(&h, path, &mut warnings)?;
+    let nw = p.omega.len();
+    let nb = p.headings.len();
 
+    // --- bodies: body1, body2, ... consecutively
+    let mut n_bodies = 0;
+    while h.has(&format!("body{}", n_bodies + 1)) {
+        n_bodies += 1;
+    }
+    if n_bodies == 0 {
+        return Err(BemError::missing(path, "body1", "groups body1..bodyN"));
+    }
+    let n = 6 * n_bodies;
+    let (s_a, s_hs) = if p.scaled {
+        (1.0, 1.0)
+    } else {
+        (p.rho, p.rho * p.g)
+    };
+    let dims = Dims {
+        path,
+        n,
+        nw,
+        nb,
+        scaled: p.scaled,
+        rho: p.rho,
+        s_a,
+        s_hs,
+        omega: &p.omega,
+    };
+    let mut c = Coeffs {
+        bodies: Vec::with_capacity(n_bodies),
+        added_mass: Array3::<f64>::zeros((nw, n, n)),
+        radiation_damping: Array3::<f64>::zeros((nw, n, n)),
+        added_mass_inf: Array2::<f64>::zeros((n, n)),
+        have_inf: true,
+        excitation: Array3::<Complex64>::zeros((n, nb, nw)),
+        rad_irf: None,
+        rad_irf_complete: true,
+        exc_irf: None,
+        exc_irf_complete: true,
+    };
+    for b in 0..n_bodies {
+        read_body(&h, &dims, b, &mut c, &mut warnings)?;
+    }
+    assemble(path, p, c, warnings)
+}
+
+/// [`BemData`] from the parameters and the per-body coefficients: ω reversed to increasing when
+/// stored decreasing, A∞ estimated when a body lacks it, the IRFs kept when every body has them.
+fn assemble(
+    path: &Path,
+    p: Params,
+    mut c: Coeffs,
+    mut warnings: Vec<String>,
+) -> Result<BemData, BemError> {
+    let Params {
+        rho,
+        g,
+        water_depth,
+        wname,
+        omega,
+        decreasing,
+        headings,
+        code,
+        ..
+    } = p;
+    let (n, nw, nb) = (c.added_mass_inf.nrows(), omega.len(), headings.len());
+    let omega = if decreasing {
+        reverse_frequencies(path, &wname, nw, omega, &mut c, &mut warnings)
+    } else {
+        omega
+    };
+    let Coeffs {
+        bodies,
+        added_mass,
+        radiation_damping,
+        mut added_mass_inf,
+        have_inf,
+        excitation,
+        rad_irf,
+        rad_irf_complete,
+        exc_irf,
+        exc_irf_complete,
+    } = c;
+
+    if !have_inf {
+        added_mass_inf = estimate_added_mass_inf(&omega, &added_mass, &radiation_damping);
+        warnings.push(format!(
+            "{}: no added_mass/inf_freq; A∞ estimated from A(ω), B(ω) by the Kramers–Kronig relation",
+            path.display()
+        ));
+    }
+    let radiation_irf = if rad_irf_complete {
+        rad_irf.map(|(t, k)| RadiationIrf { t, k })
+    } else {
+        None
+    };
+    let excitation_irf = if exc_irf_complete {
+        exc_irf.map(|(t, k)| ExcitationIrf { t, k })
+    } else {
+        None
+    };
+
+    let data = BemData {
+        source: path.to_path_buf(),
+        code,
+        rho,
+        g,
+        water_depth,
+        omega,
+        headings,
+        bodies,
+        added_mass,
+        added_mass_inf,
+        radiation_damping,
+        excitation,
+        radiation_irf,
+        excitation_irf,
+        warnings,
+    };
+    validated(path, data, n, nb)
+}
+
+/// Reverses a strictly decreasing ω and the frequency axes of A, B and X (with a warning).
+fn reverse_frequencies(
+    path: &Path,
+    wname: &str,
+    nw: usize,
+    omega: Vec<f64>,
+    c: &mut Coeffs,
+    warnings: &mut Vec<String>,
+) -> Vec<f64> {
+    warnings.push(format!(
+        "{}: {wname} is stored in decreasing order; reversed to increasing",
+        path.display()
+    ));
+    let mut om = omega;
+    om.reverse();
+    let rev3 = |a: &Array3<f64>| {
+        let mut b = a.clone();
+        for w in 0..nw {
+            b.index_axis_mut(ndarray::Axis(0), w)
+                .assign(&a.index_axis(ndarray::Axis(0), nw - 1 - w));
+        }
+        b
+    };
+    let mut ex = c.excitation.clone();
+    for w in 0..nw {
+        ex.index_axis_mut(ndarray::Axis(2), w)
+            .assign(&c.excitation.index_axis(ndarray::Axis(2), nw - 1 - w));
+    }
+    c.added_mass = rev3(&c.added_mass);
+    c.radiation_damping = rev3(&c.radiation_damping);
+    c.excitation = ex;
+    om
+}
+
+/// Checks the IRFs read from the file against the 6N dofs and Nβ headings, then the whole data.
+fn validated(path: &Path, data: BemData, n: usize, nb: usize) -> Result<BemData, BemError> {
+    if let Some(irf) = &data.radiation_irf {
+        irf.validate(
+            path,
+            "body*/hydro_coeffs/radiation_damping/impulse_response_fun/t",
+            n,
+        )?;
+    }
+    if let Some(irf) = &data.excitation_irf {
+        irf.validate(
+            path,
+            "body*/hydro_coeffs/excitation/impulse_response_fun/t",
+            n,
+            nb,
+        )?;
+    }
+    data.validate()?;
+    Ok(data)
+}
+
+/// `simulation_parameters` and the file-level datasets: ρ, g, whether the file is dimensional,
+/// the depth, the frequency grid (checked, not yet reversed) and the headings (converted to rad).
+struct Params {
+    /// Water density ρ, kg/m³ (`simulation_parameters/rho`, default [`DEFAULT_RHO`]).
+    rho: f64,
+    /// Gravitational acceleration g, m/s² (`simulation_parameters/g`, default [`DEFAULT_G`]).
+    g: f64,
+    /// True when the coefficients are stored dimensional (`simulation_parameters/scaled`).
+    scaled: bool,
+    /// Water depth, m; `None` = infinite.
+    water_depth: Option<f64>,
+    /// The frequency dataset's name, `simulation_parameters/w`.
+    wname: String,
+    /// ω, rad/s, as stored.
+    omega: Vec<f64>,
+    /// True when ω is stored strictly decreasing (reversed after the bodies are read).
+    decreasing: bool,
+    /// Wave headings β, rad (`simulation_parameters/wave_dir` is in degrees).
+    headings: Vec<f64>,
+    /// The BEM code that made the file (`bem_data/code` or `simulation_parameters/bem_code`).
+    code: String,
+}
+
+/// Reads [`Params`]; a missing ρ, g, `scaled` or depth is assumed with a warning.
+fn read_params(h: &H5, path: &Path, warnings: &mut Vec<String>) -> Result<Params, BemError> {
     // --- simulation parameters
     let sp = "simulation_parameters";
     let rho = if h.has(&format!("{sp}/rho")) {
@@ -46,11 +248,11 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
         ));
         DEFAULT_G
     };
-    let scaled = match read_scaled(&h)? {
+    let scaled = match read_scaled(h)? {
         Some(s) => s,
-        None => guess_scaled(&h, &mut warnings)?,
+        None => guess_scaled(h, warnings)?,
     };
-    let water_depth = read_depth(&h, &mut warnings)?;
+    let water_depth = read_depth(h, warnings)?;
     let wname = format!("{sp}/w");
     let omega = h.vector(&wname, None)?;
     let nw = omega.len();
@@ -88,7 +290,6 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let nb = headings.len();
     let code = if h.has("bem_data/code") {
         h.string("bem_data/code", "text").unwrap_or_default()
     } else if h.has(&format!("{sp}/bem_code")) {
@@ -97,262 +298,295 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
     } else {
         String::new()
     };
-
-    // --- bodies: body1, body2, ... consecutively
-    let mut n_bodies = 0;
-    while h.has(&format!("body{}", n_bodies + 1)) {
-        n_bodies += 1;
-    }
-    if n_bodies == 0 {
-        return Err(BemError::missing(path, "body1", "groups body1..bodyN"));
-    }
-    let n = 6 * n_bodies;
-    let (s_a, s_hs) = if scaled { (1.0, 1.0) } else { (rho, rho * g) };
-
-    let mut bodies = Vec::with_capacity(n_bodies);
-    let mut added_mass = Array3::<f64>::zeros((nw, n, n));
-    let mut radiation_damping = Array3::<f64>::zeros((nw, n, n));
-    let mut added_mass_inf = Array2::<f64>::zeros((n, n));
-    let mut have_inf = true;
-    let mut excitation = Array3::<Complex64>::zeros((n, nb, nw));
-    let mut rad_irf: Option<(Vec<f64>, Array3<f64>)> = None;
-    let mut rad_irf_complete = true;
-    let mut exc_irf: Option<(Vec<f64>, Array3<f64>)> = None;
-    let mut exc_irf_complete = true;
-
-    for b in 0..n_bodies {
-        let bp = format!("body{}", b + 1);
-        let hc = format!("{bp}/hydro_coeffs");
-        let pr = format!("{bp}/properties");
-        let r0 = 6 * b;
-
-        let name = if h.has(&format!("{pr}/name")) {
-            h.string(&format!("{pr}/name"), "text")?
-        } else {
-            format!("body{}", b + 1)
-        };
-        let cg = vec3(&h, &format!("{pr}/cg"))?;
-        let cb = if h.has(&format!("{pr}/cb")) {
-            Some(vec3(&h, &format!("{pr}/cb"))?)
-        } else {
-            None
-        };
-        let disp_vol = h.scalar(&format!("{pr}/disp_vol"))?;
-        let khs_name = format!("{hc}/linear_restoring_stiffness");
-        let k = h.finite(&khs_name, "(6, 6) float")?;
-        expect_shape(&h, &khs_name, &k, &[6, 6])?;
-        let k_hs =
-            Array2::from_shape_vec((6, 6), k.data.iter().map(|v| v * s_hs).collect()).expect("6x6");
-
-        // A(ω), B(ω): (6, 6N, Nω)
-        let am_name = format!("{hc}/added_mass/all");
-        let am = h.finite(&am_name, &format!("(6, {n}, {nw}) float"))?;
-        expect_shape(&h, &am_name, &am, &[6, n, nw])?;
-        let rd_name = format!("{hc}/radiation_damping/all");
-        let rd = h.finite(&rd_name, &format!("(6, {n}, {nw}) float"))?;
-        expect_shape(&h, &rd_name, &rd, &[6, n, nw])?;
-        for i in 0..6 {
-            for j in 0..n {
-                for w in 0..nw {
-                    let idx = (i * n + j) * nw + w;
-                    added_mass[[w, r0 + i, j]] = s_a * am.data[idx];
-                    let sb = if scaled { 1.0 } else { rho * omega[w] };
-                    radiation_damping[[w, r0 + i, j]] = sb * rd.data[idx];
-                }
-            }
-        }
-        let inf_name = format!("{hc}/added_mass/inf_freq");
-        if h.has(&inf_name) {
-            let ai = h.finite(&inf_name, &format!("(6, {n}) float"))?;
-            expect_shape(&h, &inf_name, &ai, &[6, n])?;
-            for i in 0..6 {
-                for j in 0..n {
-                    added_mass_inf[[r0 + i, j]] = s_a * ai.data[i * n + j];
-                }
-            }
-        } else {
-            have_inf = false;
-        }
-
-        // X(ω, β): (6, Nβ, Nω); re/im, or mag/phase
-        let ex = format!("{hc}/excitation");
-        let (re, im) = if h.has(&format!("{ex}/re")) || !h.has(&format!("{ex}/mag")) {
-            let want = format!("(6, {nb}, {nw}) float");
-            let re = h.finite(&format!("{ex}/re"), &want)?;
-            expect_shape(&h, &format!("{ex}/re"), &re, &[6, nb, nw])?;
-            let im = h.finite(&format!("{ex}/im"), &want)?;
-            expect_shape(&h, &format!("{ex}/im"), &im, &[6, nb, nw])?;
-            (re.data, im.data)
-        } else {
-            let want = format!("(6, {nb}, {nw}) float");
-            let mag = h.finite(&format!("{ex}/mag"), &want)?;
-            expect_shape(&h, &format!("{ex}/mag"), &mag, &[6, nb, nw])?;
-            let ph = h.finite(&format!("{ex}/phase"), &want)?;
-            expect_shape(&h, &format!("{ex}/phase"), &ph, &[6, nb, nw])?;
-            warnings.push(format!(
-                "{}: {ex} has no re/im; built from mag/phase",
-                path.display()
-            ));
-            (
-                mag.data
-                    .iter()
-                    .zip(&ph.data)
-                    .map(|(m, p)| m * p.cos())
-                    .collect(),
-                mag.data
-                    .iter()
-                    .zip(&ph.data)
-                    .map(|(m, p)| m * p.sin())
-                    .collect(),
-            )
-        };
-        for i in 0..6 {
-            for bb in 0..nb {
-                for w in 0..nw {
-                    let idx = (i * nb + bb) * nw + w;
-                    excitation[[r0 + i, bb, w]] = Complex64::new(re[idx], im[idx]) * s_hs;
-                }
-            }
-        }
-
-        // Radiation IRF (optional): K (6, 6N, Nt), t (Nt)
-        let kname = format!("{hc}/radiation_damping/impulse_response_fun/K");
-        if h.has(&kname) && rad_irf_complete {
-            let tname = format!("{hc}/radiation_damping/impulse_response_fun/t");
-            let t = h.vector(&tname, None)?;
-            let nt = t.len();
-            let kk = h.finite(&kname, &format!("(6, {n}, {nt}) float"))?;
-            expect_shape(&h, &kname, &kk, &[6, n, nt])?;
-            let entry = rad_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, n))));
-            if entry.0 != t {
-                return Err(BemError::invalid(
-                    path,
-                    &tname,
-                    "radiation IRF times differ between bodies",
-                ));
-            }
-            for i in 0..6 {
-                for j in 0..n {
-                    for m in 0..nt {
-                        entry.1[[m, r0 + i, j]] = s_a * kk.data[(i * n + j) * nt + m];
-                    }
-                }
-            }
-        } else {
-            rad_irf_complete = false;
-        }
-        // Excitation IRF (optional): f (6, Nβ, Nt), t (Nt)
-        let fname = format!("{hc}/excitation/impulse_response_fun/f");
-        if h.has(&fname) && exc_irf_complete {
-            let tname = format!("{hc}/excitation/impulse_response_fun/t");
-            let t = h.vector(&tname, None)?;
-            let nt = t.len();
-            let ff = h.finite(&fname, &format!("(6, {nb}, {nt}) float"))?;
-            expect_shape(&h, &fname, &ff, &[6, nb, nt])?;
-            let entry = exc_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, nb))));
-            if entry.0 != t {
-                return Err(BemError::invalid(
-                    path,
-                    &tname,
-                    "excitation IRF times differ between bodies",
-                ));
-            }
-            for i in 0..6 {
-                for bb in 0..nb {
-                    for m in 0..nt {
-                        entry.1[[m, r0 + i, bb]] = s_hs * ff.data[(i * nb + bb) * nt + m];
-                    }
-                }
-            }
-        } else {
-            exc_irf_complete = false;
-        }
-
-        bodies.push(BemBody {
-            name,
-            cg,
-            cb,
-            disp_vol,
-            k_hs,
-        });
-    }
-
-    let (omega, added_mass, radiation_damping, excitation) = if decreasing {
-        warnings.push(format!(
-            "{}: {wname} is stored in decreasing order; reversed to increasing",
-            path.display()
-        ));
-        let mut om = omega;
-        om.reverse();
-        let rev3 = |a: Array3<f64>| {
-            let mut b = a.clone();
-            for w in 0..nw {
-                b.index_axis_mut(ndarray::Axis(0), w)
-                    .assign(&a.index_axis(ndarray::Axis(0), nw - 1 - w));
-            }
-            b
-        };
-        let mut ex = excitation.clone();
-        for w in 0..nw {
-            ex.index_axis_mut(ndarray::Axis(2), w)
-                .assign(&excitation.index_axis(ndarray::Axis(2), nw - 1 - w));
-        }
-        (om, rev3(added_mass), rev3(radiation_damping), ex)
-    } else {
-        (omega, added_mass, radiation_damping, excitation)
-    };
-    if !have_inf {
-        added_mass_inf = estimate_added_mass_inf(&omega, &added_mass, &radiation_damping);
-        warnings.push(format!(
-            "{}: no added_mass/inf_freq; A∞ estimated from A(ω), B(ω) by the Kramers–Kronig relation",
-            path.display()
-        ));
-    }
-    let radiation_irf = if rad_irf_complete {
-        rad_irf.map(|(t, k)| RadiationIrf { t, k })
-    } else {
-        None
-    };
-    let excitation_irf = if exc_irf_complete {
-        exc_irf.map(|(t, k)| ExcitationIrf { t, k })
-    } else {
-        None
-    };
-
-    let data = BemData {
-        source: path.to_path_buf(),
-        code,
+    Ok(Params {
         rho,
         g,
+        scaled,
         water_depth,
+        wname,
         omega,
+        decreasing,
         headings,
-        bodies,
-        added_mass,
-        added_mass_inf,
-        radiation_damping,
-        excitation,
-        radiation_irf,
-        excitation_irf,
-        warnings,
+        code,
+    })
+}
+
+/// Sizes and scale factors shared by the per-body reads.
+struct Dims<'a> {
+    /// The file (named in messages).
+    path: &'a Path,
+    /// Number of dofs, 6N.
+    n: usize,
+    /// Number of frequencies Nω.
+    nw: usize,
+    /// Number of headings Nβ.
+    nb: usize,
+    /// True when the file is dimensional (no factors applied).
+    scaled: bool,
+    /// Water density ρ, kg/m³.
+    rho: f64,
+    /// Factor on A, A∞ and K_rad: ρ, or 1 when scaled.
+    s_a: f64,
+    /// Factor on K_hs, X and K_e: ρg, or 1 when scaled.
+    s_hs: f64,
+    /// ω, rad/s, as stored (B is scaled by ρω).
+    omega: &'a [f64],
+}
+
+/// The coefficients, filled body by body (rows 6b..6b+6 of the global matrices).
+struct Coeffs {
+    /// The bodies read so far.
+    bodies: Vec<BemBody>,
+    /// A(ω), kg, (Nω, 6N, 6N).
+    added_mass: Array3<f64>,
+    /// B(ω), kg/s, (Nω, 6N, 6N).
+    radiation_damping: Array3<f64>,
+    /// A∞, kg, (6N, 6N).
+    added_mass_inf: Array2<f64>,
+    /// False once a body lacks `added_mass/inf_freq` (A∞ is then estimated).
+    have_inf: bool,
+    /// X(ω, β) per metre of amplitude, (6N, Nβ, Nω).
+    excitation: Array3<Complex64>,
+    /// Radiation IRF (t, K(t) of shape (Nt, 6N, 6N)), when the bodies have one.
+    rad_irf: Option<(Vec<f64>, Array3<f64>)>,
+    /// False once a body lacks the radiation IRF (none is then kept).
+    rad_irf_complete: bool,
+    /// Excitation IRF (t, K_e(t) of shape (Nt, 6N, Nβ)), when the bodies have one.
+    exc_irf: Option<(Vec<f64>, Array3<f64>)>,
+    /// False once a body lacks the excitation IRF (none is then kept).
+    exc_irf_complete: bool,
+}
+
+/// Reads group `body{b+1}`: properties, stiffness, A, B, A∞, X and the IRFs, into `c`.
+fn read_body(
+    h: &H5,
+    dims: &Dims,
+    b: usize,
+    c: &mut Coeffs,
+    warnings: &mut Vec<String>,
+) -> Result<(), BemError> {
+    let bp = format!("body{}", b + 1);
+    let hc = format!("{bp}/hydro_coeffs");
+    let pr = format!("{bp}/properties");
+    let r0 = 6 * b;
+
+    let body = read_properties(h, b, &pr, &hc, dims.s_hs)?;
+    read_radiation(h, dims, &hc, r0, c)?;
+    read_excitation(h, dims, &hc, r0, &mut c.excitation, warnings)?;
+    read_irfs(h, dims, &hc, r0, c)?;
+    c.bodies.push(body);
+    Ok(())
+}
+
+/// Body `b`'s name, cg, cb, displaced volume and K_hs (scaled by `s_hs`).
+fn read_properties(h: &H5, b: usize, pr: &str, hc: &str, s_hs: f64) -> Result<BemBody, BemError> {
+    let name = if h.has(&format!("{pr}/name")) {
+        h.string(&format!("{pr}/name"), "text")?
+    } else {
+        format!("body{}", b + 1)
     };
-    if let Some(irf) = &data.radiation_irf {
-        irf.validate(
-            path,
-            "body*/hydro_coeffs/radiation_damping/impulse_response_fun/t",
-            n,
-        )?;
+    let cg = vec3(h, &format!("{pr}/cg"))?;
+    let cb = if h.has(&format!("{pr}/cb")) {
+        Some(vec3(h, &format!("{pr}/cb"))?)
+    } else {
+        None
+    };
+    let disp_vol = h.scalar(&format!("{pr}/disp_vol"))?;
+    let khs_name = format!("{hc}/linear_restoring_stiffness");
+    let k = h.finite(&khs_name, "(6, 6) float")?;
+    expect_shape(h, &khs_name, &k, &[6, 6])?;
+    let k_hs =
+        Array2::from_shape_vec((6, 6), k.data.iter().map(|v| v * s_hs).collect()).expect("6x6");
+    Ok(BemBody {
+        name,
+        cg,
+        cb,
+        disp_vol,
+        k_hs,
+    })
+}
+
+/// A(ω), B(ω) and A∞ of one body into rows `r0..r0 + 6` of `c`.
+fn read_radiation(
+    h: &H5,
+    dims: &Dims,
+    hc: &str,
+    r0: usize,
+    c: &mut Coeffs,
+) -> Result<(), BemError> {
+    let Dims {
+        n,
+        nw,
+        scaled,
+        rho,
+        s_a,
+        omega,
+        ..
+    } = *dims;
+    let Coeffs {
+        added_mass,
+        radiation_damping,
+        added_mass_inf,
+        have_inf,
+        ..
+    } = c;
+    // A(ω), B(ω): (6, 6N, Nω)
+    let am_name = format!("{hc}/added_mass/all");
+    let am = h.finite(&am_name, &format!("(6, {n}, {nw}) float"))?;
+    expect_shape(h, &am_name, &am, &[6, n, nw])?;
+    let rd_name = format!("{hc}/radiation_damping/all");
+    let rd = h.finite(&rd_name, &format!("(6, {n}, {nw}) float"))?;
+    expect_shape(h, &rd_name, &rd, &[6, n, nw])?;
+    for i in 0..6 {
+        for j in 0..n {
+            for w in 0..nw {
+                let idx = (i * n + j) * nw + w;
+                added_mass[[w, r0 + i, j]] = s_a * am.data[idx];
+                let sb = if scaled { 1.0 } else { rho * omega[w] };
+                radiation_damping[[w, r0 + i, j]] = sb * rd.data[idx];
+            }
+        }
     }
-    if let Some(irf) = &data.excitation_irf {
-        irf.validate(
-            path,
-            "body*/hydro_coeffs/excitation/impulse_response_fun/t",
-            n,
-            nb,
-        )?;
+    let inf_name = format!("{hc}/added_mass/inf_freq");
+    if h.has(&inf_name) {
+        let ai = h.finite(&inf_name, &format!("(6, {n}) float"))?;
+        expect_shape(h, &inf_name, &ai, &[6, n])?;
+        for i in 0..6 {
+            for j in 0..n {
+                added_mass_inf[[r0 + i, j]] = s_a * ai.data[i * n + j];
+            }
+        }
+    } else {
+        *have_inf = false;
     }
-    data.validate()?;
-    Ok(data)
+    Ok(())
+}
+
+/// X(ω, β) of one body (re/im, or mag/phase with a warning) into rows `r0..r0 + 6`.
+fn read_excitation(
+    h: &H5,
+    dims: &Dims,
+    hc: &str,
+    r0: usize,
+    excitation: &mut Array3<Complex64>,
+    warnings: &mut Vec<String>,
+) -> Result<(), BemError> {
+    let Dims {
+        path, nw, nb, s_hs, ..
+    } = *dims;
+    // X(ω, β): (6, Nβ, Nω); re/im, or mag/phase
+    let ex = format!("{hc}/excitation");
+    let (re, im) = if h.has(&format!("{ex}/re")) || !h.has(&format!("{ex}/mag")) {
+        let want = format!("(6, {nb}, {nw}) float");
+        let re = h.finite(&format!("{ex}/re"), &want)?;
+        expect_shape(h, &format!("{ex}/re"), &re, &[6, nb, nw])?;
+        let im = h.finite(&format!("{ex}/im"), &want)?;
+        expect_shape(h, &format!("{ex}/im"), &im, &[6, nb, nw])?;
+        (re.data, im.data)
+    } else {
+        let want = format!("(6, {nb}, {nw}) float");
+        let mag = h.finite(&format!("{ex}/mag"), &want)?;
+        expect_shape(h, &format!("{ex}/mag"), &mag, &[6, nb, nw])?;
+        let ph = h.finite(&format!("{ex}/phase"), &want)?;
+        expect_shape(h, &format!("{ex}/phase"), &ph, &[6, nb, nw])?;
+        warnings.push(format!(
+            "{}: {ex} has no re/im; built from mag/phase",
+            path.display()
+        ));
+        (
+            mag.data
+                .iter()
+                .zip(&ph.data)
+                .map(|(m, p)| m * p.cos())
+                .collect(),
+            mag.data
+                .iter()
+                .zip(&ph.data)
+                .map(|(m, p)| m * p.sin())
+                .collect(),
+        )
+    };
+    for i in 0..6 {
+        for bb in 0..nb {
+            for w in 0..nw {
+                let idx = (i * nb + bb) * nw + w;
+                excitation[[r0 + i, bb, w]] = Complex64::new(re[idx], im[idx]) * s_hs;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The optional radiation and excitation IRFs of one body; a body without one drops it for all.
+fn read_irfs(h: &H5, dims: &Dims, hc: &str, r0: usize, c: &mut Coeffs) -> Result<(), BemError> {
+    let Dims {
+        path,
+        n,
+        nb,
+        s_a,
+        s_hs,
+        ..
+    } = *dims;
+    let Coeffs {
+        rad_irf,
+        rad_irf_complete,
+        exc_irf,
+        exc_irf_complete,
+        ..
+    } = c;
+    // Radiation IRF (optional): K (6, 6N, Nt), t (Nt)
+    let kname = format!("{hc}/radiation_damping/impulse_response_fun/K");
+    if h.has(&kname) && *rad_irf_complete {
+        let tname = format!("{hc}/radiation_damping/impulse_response_fun/t");
+        let t = h.vector(&tname, None)?;
+        let nt = t.len();
+        let kk = h.finite(&kname, &format!("(6, {n}, {nt}) float"))?;
+        expect_shape(h, &kname, &kk, &[6, n, nt])?;
+        let entry = rad_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, n))));
+        if entry.0 != t {
+            return Err(BemError::invalid(
+                path,
+                &tname,
+                "radiation IRF times differ between bodies",
+            ));
+        }
+        for i in 0..6 {
+            for j in 0..n {
+                for m in 0..nt {
+                    entry.1[[m, r0 + i, j]] = s_a * kk.data[(i * n + j) * nt + m];
+                }
+            }
+        }
+    } else {
+        *rad_irf_complete = false;
+    }
+    // Excitation IRF (optional): f (6, Nβ, Nt), t (Nt)
+    let fname = format!("{hc}/excitation/impulse_response_fun/f");
+    if h.has(&fname) && *exc_irf_complete {
+        let tname = format!("{hc}/excitation/impulse_response_fun/t");
+        let t = h.vector(&tname, None)?;
+        let nt = t.len();
+        let ff = h.finite(&fname, &format!("(6, {nb}, {nt}) float"))?;
+        expect_shape(h, &fname, &ff, &[6, nb, nt])?;
+        let entry = exc_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, nb))));
+        if entry.0 != t {
+            return Err(BemError::invalid(
+                path,
+                &tname,
+                "excitation IRF times differ between bodies",
+            ));
+        }
+        for i in 0..6 {
+            for bb in 0..nb {
+                for m in 0..nt {
+                    entry.1[[m, r0 + i, bb]] = s_hs * ff.data[(i * nb + bb) * nt + m];
+                }
+            }
+        }
+    } else {
+        *exc_irf_complete = false;
+    }
+    Ok(())
 }
 
 fn vec3(h: &H5, name: &str) -> Result<[f64; 3], BemError> {
@@ -395,8 +629,8 @@ fn read_scaled(h: &H5) -> Result<Option<bool>, BemError> {
     }
     let v = h.scalar(name)?;
     match v {
-        v if v == 0.0 => Ok(Some(false)),
-        v if v == 1.0 => Ok(Some(true)),
+        0.0 => Ok(Some(false)),
+        1.0 => Ok(Some(true)),
         _ => Err(BemError::invalid(
             &h.path,
             name,

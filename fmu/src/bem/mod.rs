@@ -126,83 +126,14 @@ impl BemData {
     /// the quantity that fails.
     pub fn validate(&self) -> Result<(), BemError> {
         let f = &self.source;
-        let n = self.n_dof();
-        let nw = self.omega.len();
-        let nb = self.headings.len();
         if self.bodies.is_empty() {
             return Err(BemError::invalid(f, "bodies", "the file defines no body"));
         }
-        if nw < 2 {
-            return Err(BemError::invalid(
-                f,
-                "omega",
-                format!("need at least 2 frequencies, found {nw}"),
-            ));
-        }
-        for (i, w) in self.omega.iter().enumerate() {
-            if !w.is_finite() || *w <= 0.0 {
-                return Err(BemError::invalid(
-                    f,
-                    "omega",
-                    format!("frequency #{i} = {w} is not a finite positive number"),
-                ));
-            }
-        }
-        if let Some(i) = self.omega.windows(2).position(|p| p[1] <= p[0]) {
-            return Err(BemError::NotIncreasing {
-                file: f.clone(),
-                dataset: "omega".into(),
-                index: i + 1,
-                prev: self.omega[i],
-                value: self.omega[i + 1],
-            });
-        }
-        let check_shape = |name: &str, got: &[usize], want: &[usize]| -> Result<(), BemError> {
-            if got != want {
-                Err(BemError::Shape {
-                    file: f.clone(),
-                    dataset: name.into(),
-                    expected: format!("{want:?}"),
-                    found: format!("{got:?}"),
-                })
-            } else {
-                Ok(())
-            }
-        };
-        check_shape("added_mass", self.added_mass.shape(), &[nw, n, n])?;
-        check_shape(
-            "radiation_damping",
-            self.radiation_damping.shape(),
-            &[nw, n, n],
-        )?;
-        check_shape("added_mass_inf", self.added_mass_inf.shape(), &[n, n])?;
-        check_shape("excitation", self.excitation.shape(), &[n, nb, nw])?;
-        for (name, ok) in [
-            ("added_mass", self.added_mass.iter().all(|v| v.is_finite())),
-            (
-                "radiation_damping",
-                self.radiation_damping.iter().all(|v| v.is_finite()),
-            ),
-            (
-                "added_mass_inf",
-                self.added_mass_inf.iter().all(|v| v.is_finite()),
-            ),
-            (
-                "excitation",
-                self.excitation
-                    .iter()
-                    .all(|v| v.re.is_finite() && v.im.is_finite()),
-            ),
-        ] {
-            if !ok {
-                return Err(BemError::NonFinite {
-                    file: f.clone(),
-                    dataset: name.into(),
-                });
-            }
-        }
+        self.validate_omega()?;
+        self.validate_arrays()?;
         for (i, b) in self.bodies.iter().enumerate() {
             check_shape(
+                f,
                 &format!("body{}/linear_restoring_stiffness", i + 1),
                 b.k_hs.shape(),
                 &[6, 6],
@@ -230,10 +161,98 @@ impl BemData {
         Ok(())
     }
 
+    /// At least 2 frequencies, each finite and positive, strictly increasing.
+    fn validate_omega(&self) -> Result<(), BemError> {
+        let f = &self.source;
+        let nw = self.omega.len();
+        if nw < 2 {
+            return Err(BemError::invalid(
+                f,
+                "omega",
+                format!("need at least 2 frequencies, found {nw}"),
+            ));
+        }
+        for (i, w) in self.omega.iter().enumerate() {
+            if !w.is_finite() || *w <= 0.0 {
+                return Err(BemError::invalid(
+                    f,
+                    "omega",
+                    format!("frequency #{i} = {w} is not a finite positive number"),
+                ));
+            }
+        }
+        if let Some(i) = self.omega.windows(2).position(|p| p[1] <= p[0]) {
+            return Err(BemError::NotIncreasing {
+                file: f.clone(),
+                dataset: "omega".into(),
+                index: i + 1,
+                prev: self.omega[i],
+                value: self.omega[i + 1],
+            });
+        }
+        Ok(())
+    }
+
+    /// Shapes of A, B, A∞ and X against 6N, Nω, Nβ, and every value finite.
+    fn validate_arrays(&self) -> Result<(), BemError> {
+        let f = &self.source;
+        let n = self.n_dof();
+        let nw = self.omega.len();
+        let nb = self.headings.len();
+        check_shape(f, "added_mass", self.added_mass.shape(), &[nw, n, n])?;
+        check_shape(
+            f,
+            "radiation_damping",
+            self.radiation_damping.shape(),
+            &[nw, n, n],
+        )?;
+        check_shape(f, "added_mass_inf", self.added_mass_inf.shape(), &[n, n])?;
+        check_shape(f, "excitation", self.excitation.shape(), &[n, nb, nw])?;
+        for (name, ok) in [
+            ("added_mass", self.added_mass.iter().all(|v| v.is_finite())),
+            (
+                "radiation_damping",
+                self.radiation_damping.iter().all(|v| v.is_finite()),
+            ),
+            (
+                "added_mass_inf",
+                self.added_mass_inf.iter().all(|v| v.is_finite()),
+            ),
+            (
+                "excitation",
+                self.excitation
+                    .iter()
+                    .all(|v| v.re.is_finite() && v.im.is_finite()),
+            ),
+        ] {
+            if !ok {
+                return Err(BemError::NonFinite {
+                    file: f.clone(),
+                    dataset: name.into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Linear interpolation of a frequency-dependent quantity on `self.omega`; outside the range
     /// the end value is held (clamped). Returns (lower index, weight of the upper sample).
     pub fn omega_bracket(&self, w: f64) -> (usize, f64) {
         bracket(&self.omega, w)
+    }
+}
+
+/// A [`BemError::Shape`] naming `name` when `got` is not `want`.
+fn check_shape(f: &Path, name: &str, got: &[usize], want: &[usize]) -> Result<(), BemError> {
+    if got != want {
+        Err(BemError::Shape {
+            file: f.to_path_buf(),
+            dataset: name.into(),
+            expected: format!("{want:?}"),
+            found: format!("{got:?}"),
+        })
+    } else {
+        Ok(())
     }
 }
 

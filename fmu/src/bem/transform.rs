@@ -65,75 +65,15 @@ impl BemData {
         if r[0].abs() > 1e-9 || r[1].abs() > 1e-9 {
             return Err(BemError::invalid(
                 &self.source,
-                &format!("body{}/properties/cg", b + 1),
+                format!("body{}/properties/cg", b + 1),
                 format!("the reference point {old:?} can only be moved vertically (to {point:?}: a horizontal move would give the buoyancy a moment arm)"),
             ));
         }
         let n = self.n_dof();
-        // T: identity except body b's block [[I, [r]×], [0, I]]
-        let mut t = Array2::<f64>::eye(n);
         let o = 6 * b;
-        let skew = [[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]];
-        for i in 0..3 {
-            for j in 0..3 {
-                t[[o + i, o + 3 + j]] = skew[i][j];
-            }
-        }
-        let tt = t.t().to_owned();
-        let congruence = |m: &Array2<f64>| tt.dot(m).dot(&t);
-        for mut slice in self.added_mass.axis_iter_mut(Axis(0)) {
-            let m = congruence(&slice.to_owned());
-            slice.assign(&m);
-        }
-        for mut slice in self.radiation_damping.axis_iter_mut(Axis(0)) {
-            let m = congruence(&slice.to_owned());
-            slice.assign(&m);
-        }
-        self.added_mass_inf = congruence(&self.added_mass_inf);
-        if let Some(k) = &mut self.radiation_irf {
-            for mut slice in k.k.axis_iter_mut(Axis(0)) {
-                let m = congruence(&slice.to_owned());
-                slice.assign(&m);
-            }
-        }
-        // forces f_G = Tᵀ f_O: only body b's moments change, M_G = M_O − r × F_O
-        let moment_shift = |f: &mut [f64; 6]| {
-            let (fx, fy, fz) = (f[0], f[1], f[2]);
-            f[3] -= r[1] * fz - r[2] * fy;
-            f[4] -= r[2] * fx - r[0] * fz;
-            f[5] -= r[0] * fy - r[1] * fx;
-        };
-        let (nb, nw) = (self.excitation.shape()[1], self.excitation.shape()[2]);
-        for h in 0..nb {
-            for w in 0..nw {
-                let mut re = [0.0; 6];
-                let mut im = [0.0; 6];
-                for d in 0..6 {
-                    re[d] = self.excitation[[o + d, h, w]].re;
-                    im[d] = self.excitation[[o + d, h, w]].im;
-                }
-                moment_shift(&mut re);
-                moment_shift(&mut im);
-                for d in 3..6 {
-                    self.excitation[[o + d, h, w]] = num_complex::Complex64::new(re[d], im[d]);
-                }
-            }
-        }
-        if let Some(k) = &mut self.excitation_irf {
-            let (nt, nh) = (k.k.shape()[0], k.k.shape()[2]);
-            for i in 0..nt {
-                for h in 0..nh {
-                    let mut f = [0.0; 6];
-                    for d in 0..6 {
-                        f[d] = k.k[[i, o + d, h]];
-                    }
-                    moment_shift(&mut f);
-                    for d in 3..6 {
-                        k.k[[i, o + d, h]] = f[d];
-                    }
-                }
-            }
-        }
+        let t = shift_matrix(n, o, r);
+        congruence_radiation(self, &t);
+        shift_moments(self, o, r);
         // hydrostatics: congruence on the body's block, then the buoyancy-arm change
         let body = &mut self.bodies[b];
         let t6 = t.slice(ndarray::s![o..o + 6, o..o + 6]).to_owned();
@@ -152,6 +92,81 @@ impl BemData {
             body.name
         ));
         Ok(())
+    }
+}
+
+/// T: identity except body b's block (rows and columns `o..o + 6`) [[I, [r]×], [0, I]].
+fn shift_matrix(n: usize, o: usize, r: [f64; 3]) -> Array2<f64> {
+    let mut t = Array2::<f64>::eye(n);
+    let skew = [[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]];
+    for i in 0..3 {
+        for j in 0..3 {
+            t[[o + i, o + 3 + j]] = skew[i][j];
+        }
+    }
+    t
+}
+
+/// A(ω), B(ω), A∞ and K_rad(t) ← Tᵀ·M·T.
+fn congruence_radiation(data: &mut BemData, t: &Array2<f64>) {
+    let tt = t.t().to_owned();
+    let congruence = |m: &Array2<f64>| tt.dot(m).dot(t);
+    for mut slice in data.added_mass.axis_iter_mut(Axis(0)) {
+        let m = congruence(&slice.to_owned());
+        slice.assign(&m);
+    }
+    for mut slice in data.radiation_damping.axis_iter_mut(Axis(0)) {
+        let m = congruence(&slice.to_owned());
+        slice.assign(&m);
+    }
+    data.added_mass_inf = congruence(&data.added_mass_inf);
+    if let Some(k) = &mut data.radiation_irf {
+        for mut slice in k.k.axis_iter_mut(Axis(0)) {
+            let m = congruence(&slice.to_owned());
+            slice.assign(&m);
+        }
+    }
+}
+
+/// X and K_e: forces f_G = Tᵀ f_O, for body b (rows `o..o + 6`) only the moments change.
+fn shift_moments(data: &mut BemData, o: usize, r: [f64; 3]) {
+    // forces f_G = Tᵀ f_O: only body b's moments change, M_G = M_O − r × F_O
+    let moment_shift = |f: &mut [f64; 6]| {
+        let (fx, fy, fz) = (f[0], f[1], f[2]);
+        f[3] -= r[1] * fz - r[2] * fy;
+        f[4] -= r[2] * fx - r[0] * fz;
+        f[5] -= r[0] * fy - r[1] * fx;
+    };
+    let (nb, nw) = (data.excitation.shape()[1], data.excitation.shape()[2]);
+    for h in 0..nb {
+        for w in 0..nw {
+            let mut re = [0.0; 6];
+            let mut im = [0.0; 6];
+            for d in 0..6 {
+                re[d] = data.excitation[[o + d, h, w]].re;
+                im[d] = data.excitation[[o + d, h, w]].im;
+            }
+            moment_shift(&mut re);
+            moment_shift(&mut im);
+            for d in 3..6 {
+                data.excitation[[o + d, h, w]] = num_complex::Complex64::new(re[d], im[d]);
+            }
+        }
+    }
+    if let Some(k) = &mut data.excitation_irf {
+        let (nt, nh) = (k.k.shape()[0], k.k.shape()[2]);
+        for i in 0..nt {
+            for h in 0..nh {
+                let mut f = [0.0; 6];
+                for d in 0..6 {
+                    f[d] = k.k[[i, o + d, h]];
+                }
+                moment_shift(&mut f);
+                for d in 3..6 {
+                    k.k[[i, o + d, h]] = f[d];
+                }
+            }
+        }
     }
 }
 

@@ -68,16 +68,85 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
         "{}: WAMIT does not print the water density; assumed rho = {DEFAULT_RHO} kg/m^3 to dimensionalize",
         out_file.display()
     )];
+    let run = Run {
+        out_file,
+        n,
+        rho,
+        g,
+        l,
+    };
+    let Radiation {
+        f1,
+        omega,
+        widx,
+        added_mass,
+        radiation_damping,
+        added_mass_inf,
+    } = read_radiation(&run, &mut warnings)?;
+    let (headings, excitation) = read_excitation(&run, &f1, &widx, omega.len(), &mut warnings)?;
+    let bodies = read_bodies(&run, &info, &mut warnings)?;
 
-    // --- .1: added mass and damping
-    let f1 = sibling(out_file, "1", "added mass and radiation damping (.1)")?;
-    let rows1 = parse_numeric(
-        &f1,
-        &[4, 5],
-        "`PER I J Abar` (PER <= 0) or `PER I J Abar Bbar`",
-    )?;
+    let data = BemData {
+        source: out_file.to_path_buf(),
+        code: "WAMIT".into(),
+        rho,
+        g,
+        water_depth: info.water_depth,
+        omega,
+        headings,
+        bodies,
+        added_mass,
+        added_mass_inf,
+        radiation_damping,
+        excitation,
+        radiation_irf: None,
+        excitation_irf: None,
+        warnings,
+    };
+    data.validate()?;
+    Ok(data)
+}
+
+/// The run-wide constants used to dimensionalize the numeric files.
+struct Run<'a> {
+    /// The `.out` file; the numeric files are its siblings.
+    out_file: &'a Path,
+    /// Number of dofs, 6N.
+    n: usize,
+    /// Water density ρ, kg/m³ ([`DEFAULT_RHO`]).
+    rho: f64,
+    /// g, m/s², from the `.out`.
+    g: f64,
+    /// ULEN, m, from the `.out`.
+    l: f64,
+}
+
+/// k = the number of rotational indices (dof 4..6 of a body) among (i, j): the power of ULEN.
+fn scale_k(i: usize, j: usize) -> i32 {
+    ((i % 6 >= 3) as i32) + ((j % 6 >= 3) as i32)
+}
+
+/// What the `.1` file gives: the frequency grid and the dimensional A(ω), B(ω), A∞.
+struct Radiation {
+    /// The `.1` file (named in later messages).
+    f1: PathBuf,
+    /// ω, rad/s, increasing (2π/PER over the finite periods).
+    omega: Vec<f64>,
+    /// Period bits → index into `omega`.
+    widx: BTreeMap<u64, usize>,
+    /// A(ω), kg (and kg·m, kg·m²), (Nω, 6N, 6N).
+    added_mass: Array3<f64>,
+    /// B(ω), kg/s (and analogues), (Nω, 6N, 6N).
+    radiation_damping: Array3<f64>,
+    /// A∞: the PER = 0 rows, else Kramers–Kronig's estimate (with a warning).
+    added_mass_inf: Array2<f64>,
+}
+
+/// The frequency grid of the `.1` rows: ω increasing (= period decreasing) and period bits →
+/// index.
+fn frequency_grid(rows1: &[(usize, Vec<f64>)]) -> (Vec<f64>, BTreeMap<u64, usize>) {
     let mut per_set: BTreeMap<u64, f64> = BTreeMap::new();
-    for (_, v) in &rows1 {
+    for (_, v) in rows1 {
         if v[0] > 0.0 {
             per_set.insert(v[0].to_bits(), v[0]);
         }
@@ -86,14 +155,33 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     let mut periods: Vec<f64> = per_set.values().copied().collect();
     periods.sort_by(|a, b| b.partial_cmp(a).unwrap());
     let omega: Vec<f64> = periods.iter().map(|t| 2.0 * PI / t).collect();
-    let nw = omega.len();
     let widx: BTreeMap<u64, usize> = periods
         .iter()
         .enumerate()
         .map(|(i, t)| (t.to_bits(), i))
         .collect();
+    (omega, widx)
+}
 
-    let scale_k = |i: usize, j: usize| -> i32 { ((i % 6 >= 3) as i32) + ((j % 6 >= 3) as i32) };
+/// Reads the `.1` file: `PER I J Ā [B̄]` → A(ω), B(ω), A∞.
+fn read_radiation(run: &Run, warnings: &mut Vec<String>) -> Result<Radiation, BemError> {
+    let Run {
+        out_file,
+        n,
+        rho,
+        l,
+        ..
+    } = *run;
+    // --- .1: added mass and damping
+    let f1 = sibling(out_file, "1", "added mass and radiation damping (.1)")?;
+    let rows1 = parse_numeric(
+        &f1,
+        &[4, 5],
+        "`PER I J Abar` (PER <= 0) or `PER I J Abar Bbar`",
+    )?;
+    let (omega, widx) = frequency_grid(&rows1);
+    let nw = omega.len();
+
     let mut added_mass = Array3::<f64>::zeros((nw, n, n));
     let mut radiation_damping = Array3::<f64>::zeros((nw, n, n));
     let mut added_mass_inf = Array2::<f64>::zeros((n, n));
@@ -137,8 +225,18 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
             f1.display()
         ));
     }
+    Ok(Radiation {
+        f1,
+        omega,
+        widx,
+        added_mass,
+        radiation_damping,
+        added_mass_inf,
+    })
+}
 
-    // --- .3 (or .2): excitation
+/// The excitation file: `.3`, else `.2` (Haskind) with a warning, else the error for `.3`.
+fn excitation_file(out_file: &Path, warnings: &mut Vec<String>) -> Result<PathBuf, BemError> {
     let f3 = match sibling(out_file, "3", "excitation (.3)") {
         Ok(p) => p,
         Err(e3) => match sibling(out_file, "2", "excitation (.2)") {
@@ -152,6 +250,27 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
             Err(_) => return Err(e3),
         },
     };
+    Ok(f3)
+}
+
+/// Reads the `.3` (or `.2`) file: `PER BETA I Mod Pha Re Im` → the headings (rad, in file
+/// order) and X(ω, β), (6N, Nβ, Nω).
+fn read_excitation(
+    run: &Run,
+    f1: &Path,
+    widx: &BTreeMap<u64, usize>,
+    nw: usize,
+    warnings: &mut Vec<String>,
+) -> Result<(Vec<f64>, Array3<Complex64>), BemError> {
+    let Run {
+        out_file,
+        n,
+        rho,
+        g,
+        l,
+    } = *run;
+    // --- .3 (or .2): excitation
+    let f3 = excitation_file(out_file, warnings)?;
     let rows3 = parse_numeric(&f3, &[7], "`PER BETA I Mod Pha Re Im`")?;
     let mut headings_deg: Vec<f64> = Vec::new();
     for (_, v) in &rows3 {
@@ -192,7 +311,24 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
         excitation[[i, b, w]] = Complex64::new(v[5], v[6]) * s;
     }
     let headings: Vec<f64> = headings_deg.iter().map(|d| d.to_radians()).collect();
+    Ok((headings, excitation))
+}
 
+/// Reads the `.hst` (6N × 6N; the diagonal 6×6 blocks are kept) and builds the bodies from it and
+/// the `.out` values, warning about what the files cannot tell.
+fn read_bodies(
+    run: &Run,
+    info: &OutInfo,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<BemBody>, BemError> {
+    let Run {
+        out_file,
+        n,
+        rho,
+        g,
+        l,
+    } = *run;
+    let nbody = info.origin.len();
     // --- .hst: hydrostatic restoring (6N × 6N; the diagonal 6×6 blocks are kept)
     let fh = sibling(out_file, "hst", "hydrostatic stiffness (.hst)")?;
     let rowsh = parse_numeric(&fh, &[3], "`I J Cbar`")?;
@@ -256,26 +392,7 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
             k_hs,
         });
     }
-
-    let data = BemData {
-        source: out_file.to_path_buf(),
-        code: "WAMIT".into(),
-        rho,
-        g,
-        water_depth: info.water_depth,
-        omega,
-        headings,
-        bodies,
-        added_mass,
-        added_mass_inf,
-        radiation_damping,
-        excitation,
-        radiation_irf: None,
-        excitation_irf: None,
-        warnings,
-    };
-    data.validate()?;
-    Ok(data)
+    Ok(bodies)
 }
 
 /// `<stem>.<ext>` next to the `.out` file, or an error naming it and what it is needed for.
@@ -385,10 +502,7 @@ pub fn read_out(path: &Path) -> Result<OutInfo, BemError> {
         file: path.into(),
         reason: e.to_string(),
     })?;
-    let mut ulen = None;
-    let mut g = None;
-    let mut depth: Option<Option<f64>> = None;
-    let mut gdf_names: Vec<String> = Vec::new();
+    let mut scan = OutScan::default();
     let mut info = OutInfo {
         ulen: 0.0,
         g: 0.0,
@@ -400,81 +514,125 @@ pub fn read_out(path: &Path) -> Result<OutInfo, BemError> {
         cb: vec![],
         cog: vec![],
     };
-    let bad = |line: usize, what: &str| {
-        BemError::invalid(path, format!("line {line}"), format!("cannot read {what}"))
-    };
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
         if raw.contains("Wave period") {
             break; // body parameters come before the per-period results
         }
-        if let Some(p) = raw.find(".gdf") {
-            if raw.contains("Input from Geometric Data File") || raw.trim_start().starts_with("N=")
-            {
-                let stem = raw[..p].split_whitespace().last().unwrap_or("").to_string();
-                if !stem.is_empty() && !stem.ends_with(':') {
-                    gdf_names.push(stem);
-                }
-            }
-        }
-        if raw.contains("Length scale:") && ulen.is_none() {
-            ulen = Some(
-                *numbers_after(raw, "Length scale:")
-                    .first()
-                    .ok_or_else(|| bad(line, "the length scale ULEN"))?,
-            );
-        }
-        if raw.contains("Gravity:") && g.is_none() {
-            g = Some(
-                *numbers_after(raw, "Gravity:")
-                    .first()
-                    .ok_or_else(|| bad(line, "the gravity g"))?,
-            );
-        }
-        if raw.contains("Water depth:") && depth.is_none() {
-            let rest = raw[raw.find("Water depth:").unwrap() + 12..].trim();
-            depth = Some(if rest.to_ascii_lowercase().starts_with("infinite") {
-                None
-            } else {
-                Some(
-                    *numbers_after(raw, "Water depth:")
-                        .first()
-                        .ok_or_else(|| bad(line, "the water depth"))?,
-                )
-            });
-        }
-        if raw.contains("XBODY") {
-            let x = numbers_after(raw, "XBODY");
-            let y = numbers_after(raw, "YBODY");
-            let z = numbers_after(raw, "ZBODY");
-            let phi = numbers_after(raw, "PHIBODY");
-            match (x.first(), y.first(), z.first()) {
-                (Some(x), Some(y), Some(z)) => info.origin.push([*x, *y, *z]),
-                _ => return Err(bad(line, "XBODY/YBODY/ZBODY")),
-            }
-            info.phibody.push(phi.first().copied().unwrap_or(0.0));
-            info.volumes.push([f64::NAN; 3]);
-            info.cb.push(None);
-            info.cog.push(None);
-        }
-        let nb = info.origin.len();
-        let three = |key: &str| -> Result<[f64; 3], BemError> {
-            let v = numbers_after(raw, key);
-            if v.len() < 3 {
-                return Err(bad(line, key));
-            }
-            Ok([v[0], v[1], v[2]])
-        };
-        if nb > 0 {
-            if raw.contains("Volumes (VOLX,VOLY,VOLZ):") {
-                info.volumes[nb - 1] = three("Volumes (VOLX,VOLY,VOLZ):")?;
-            } else if raw.contains("Center of Buoyancy (Xb,Yb,Zb):") {
-                info.cb[nb - 1] = Some(three("Center of Buoyancy (Xb,Yb,Zb):")?);
-            } else if raw.contains("(Xg,Yg,Zg):") {
-                info.cog[nb - 1] = Some(three("(Xg,Yg,Zg):")?);
+        scan_run_line(path, raw, line, &mut scan)?;
+        scan_body_line(path, raw, line, &mut info)?;
+    }
+    finish_out(path, info, scan)
+}
+
+/// The run-wide values of a `.out` as found while scanning (first occurrence of each key).
+#[derive(Default)]
+struct OutScan {
+    /// `Length scale:` ULEN, m.
+    ulen: Option<f64>,
+    /// `Gravity:` g, m/s².
+    g: Option<f64>,
+    /// `Water depth:`, m (`Some(None)` = infinite).
+    depth: Option<Option<f64>>,
+    /// The `.gdf` stems, in order.
+    gdf_names: Vec<String>,
+}
+
+/// The error for a `.out` line whose value cannot be read.
+fn bad(path: &Path, line: usize, what: &str) -> BemError {
+    BemError::invalid(path, format!("line {line}"), format!("cannot read {what}"))
+}
+
+/// One `.out` line: a `.gdf` name, `Length scale:`, `Gravity:` or `Water depth:`.
+fn scan_run_line(path: &Path, raw: &str, line: usize, scan: &mut OutScan) -> Result<(), BemError> {
+    let OutScan {
+        ulen,
+        g,
+        depth,
+        gdf_names,
+    } = scan;
+    if let Some(p) = raw.find(".gdf") {
+        if raw.contains("Input from Geometric Data File") || raw.trim_start().starts_with("N=") {
+            let stem = raw[..p].split_whitespace().last().unwrap_or("").to_string();
+            if !stem.is_empty() && !stem.ends_with(':') {
+                gdf_names.push(stem);
             }
         }
     }
+    if raw.contains("Length scale:") && ulen.is_none() {
+        *ulen = Some(
+            *numbers_after(raw, "Length scale:")
+                .first()
+                .ok_or_else(|| bad(path, line, "the length scale ULEN"))?,
+        );
+    }
+    if raw.contains("Gravity:") && g.is_none() {
+        *g = Some(
+            *numbers_after(raw, "Gravity:")
+                .first()
+                .ok_or_else(|| bad(path, line, "the gravity g"))?,
+        );
+    }
+    if raw.contains("Water depth:") && depth.is_none() {
+        let rest = raw[raw.find("Water depth:").unwrap() + 12..].trim();
+        *depth = Some(if rest.to_ascii_lowercase().starts_with("infinite") {
+            None
+        } else {
+            Some(
+                *numbers_after(raw, "Water depth:")
+                    .first()
+                    .ok_or_else(|| bad(path, line, "the water depth"))?,
+            )
+        });
+    }
+    Ok(())
+}
+
+/// One `.out` line of the body parameters: `XBODY` starts a body; volumes, centre of buoyancy and
+/// centre of gravity fill the last one.
+fn scan_body_line(path: &Path, raw: &str, line: usize, info: &mut OutInfo) -> Result<(), BemError> {
+    if raw.contains("XBODY") {
+        let x = numbers_after(raw, "XBODY");
+        let y = numbers_after(raw, "YBODY");
+        let z = numbers_after(raw, "ZBODY");
+        let phi = numbers_after(raw, "PHIBODY");
+        match (x.first(), y.first(), z.first()) {
+            (Some(x), Some(y), Some(z)) => info.origin.push([*x, *y, *z]),
+            _ => return Err(bad(path, line, "XBODY/YBODY/ZBODY")),
+        }
+        info.phibody.push(phi.first().copied().unwrap_or(0.0));
+        info.volumes.push([f64::NAN; 3]);
+        info.cb.push(None);
+        info.cog.push(None);
+    }
+    let nb = info.origin.len();
+    let three = |key: &str| -> Result<[f64; 3], BemError> {
+        let v = numbers_after(raw, key);
+        if v.len() < 3 {
+            return Err(bad(path, line, key));
+        }
+        Ok([v[0], v[1], v[2]])
+    };
+    if nb > 0 {
+        if raw.contains("Volumes (VOLX,VOLY,VOLZ):") {
+            info.volumes[nb - 1] = three("Volumes (VOLX,VOLY,VOLZ):")?;
+        } else if raw.contains("Center of Buoyancy (Xb,Yb,Zb):") {
+            info.cb[nb - 1] = Some(three("Center of Buoyancy (Xb,Yb,Zb):")?);
+        } else if raw.contains("(Xg,Yg,Zg):") {
+            info.cog[nb - 1] = Some(three("(Xg,Yg,Zg):")?);
+        }
+    }
+    Ok(())
+}
+
+/// Checks the scanned values and fills the run-wide fields and body names of `info`.
+fn finish_out(path: &Path, mut info: OutInfo, scan: OutScan) -> Result<OutInfo, BemError> {
+    let OutScan {
+        ulen,
+        g,
+        depth,
+        gdf_names,
+    } = scan;
     info.ulen = ulen.ok_or_else(|| {
         BemError::missing(path, "Length scale (ULEN)", "a line `Length scale: <ULEN>`")
     })?;
