@@ -3,7 +3,8 @@
 //! (), 0-based body numbers, text as variable-length strings).
 //!
 //! Normalization undone at load (`simulation_parameters/scaled` = 0 / "false", the BEMIO default):
-//!   A = ρ·Â,  A∞ = ρ·Â∞,  B(ω) = ρω·B̂(ω),  K_hs = ρg·K̂_hs,  X = ρg·X̂ (per metre of amplitude),
+//!   A = ρ·Â,  A∞ = ρ·Â∞,  B(ω) = ρω·B̂(ω),  K_hs = ρg·K̂_hs,  X = ρg·X̂ (per
+//! metre of amplitude),
 //!   K_rad(t) = ρ·K̂(t),  K_e(t) = ρg·K̂_e(t).
 //! With `scaled` = 1 / "true" the values are taken as already dimensional.
 //! Row-major axis order (what this reader sees): `added_mass/all` (6, 6N, Nω),
@@ -113,7 +114,8 @@ fn assemble(
     if !have_inf {
         added_mass_inf = estimate_added_mass_inf(&omega, &added_mass, &radiation_damping);
         warnings.push(format!(
-            "{}: no added_mass/inf_freq; A∞ estimated from A(ω), B(ω) by the Kramers–Kronig relation",
+            "{}: no added_mass/inf_freq; A∞ estimated from A(ω), B(ω) by the Kramers–Kronig \
+                relation",
             path.display()
         ));
     }
@@ -670,9 +672,14 @@ fn guess_scaled(h: &H5, warnings: &mut Vec<String>) -> Result<bool, BemError> {
     let r = a / vol;
     let dimensional = r > SCALED_RATIO;
     warnings.push(format!(
-        "{file}: no simulation_parameters/scaled; body 1's stored translational added mass is {r:.1} × its displaced \
+        "{file}: no simulation_parameters/scaled; body 1's stored translational added mass is \
+            {r:.1} × its displaced \
          volume, so the coefficients are taken as {} (scaled = {})",
-        if dimensional { "dimensional" } else { "normalized" },
+        if dimensional {
+            "dimensional"
+        } else {
+            "normalized"
+        },
         dimensional as u8
     ));
     Ok(dimensional)

@@ -83,7 +83,8 @@ impl W<'_> {
     }
 }
 
-/// Writes `data` to `path` (overwritten) in the BEMIO layout of the module doc. The IRFs are written
+/// Writes `data` to `path` (overwritten) in the BEMIO layout of the module doc. The IRFs are
+/// written
 /// when present (call [`BemData::ensure_irfs`] first to always have them).
 pub fn write(data: &BemData, path: &Path) -> Result<(), BemError> {
     let file = hdf5::File::create(path).map_err(|e| BemError::Open {

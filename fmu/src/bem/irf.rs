@@ -5,7 +5,8 @@
 //! linear between the file's frequencies and each interval is integrated **exactly** against the
 //! trigonometric kernel (a Filon-type rule), so the result has no aliasing at large t however
 //! coarse the frequency grid is. Truncation: the integrals run over the file's range
-//! [ω_first, ω_last] only — the coefficient is taken as zero outside it (what WEC-Sim's BEMIO does).
+//! [ω_first, ω_last] only — the coefficient is taken as zero outside it (what WEC-Sim's BEMIO
+//! does).
 //! Below ω_first the radiation damping of a floating body vanishes; above ω_last the neglected
 //! tail shows as a small ripple of period 2π/ω_last in K(t).
 
@@ -64,9 +65,10 @@ impl IrfOptions {
 /// Radiation impulse response K(t), t ≥ 0 on a uniform grid starting at 0.
 #[derive(Clone, Debug)]
 pub struct RadiationIrf {
-    /// Sample times (s), uniform, t[0] = 0.
+    /// Sample times (s), uniform, `t[0]` = 0.
     pub t: Vec<f64>,
-    /// K(t), shape (Nt, 6N, 6N): `[[n, force_dof, motion_dof]]` (N·s/m per (m/s)·s, i.e. N/(m·s)...).
+    /// K(t), shape (Nt, 6N, 6N): `[[n, force_dof, motion_dof]]` (N·s/m per (m/s)·s, i.e.
+    /// N/(m·s)...).
     pub k: Array3<f64>,
 }
 
@@ -79,7 +81,8 @@ pub struct ExcitationIrf {
     pub k: Array3<f64>,
 }
 
-/// ∫_a^b (fa + s(ω−a)) cos(ωt) dω and ∫_a^b (fa + s(ω−a)) sin(ωt) dω exactly, s = (fb−fa)/(b−a).
+/// ∫_a^b (fa + s(ω−a)) cos(ωt) dω and ∫_a^b (fa + s(ω−a)) sin(ωt) dω exactly, s =
+/// (fb−fa)/(b−a).
 ///
 /// With F(ω) = fa + s(ω − a):
 ///   ∫ F cos(ωt) dω = [F sin(ωt)/t + s cos(ωt)/t²]_a^b,
@@ -180,10 +183,12 @@ impl RadiationIrf {
     ///
     /// The per-interval Filon sums telescope: with nodes ω_k, values f_k = B_ij(ω_k) and slopes
     /// s_k on [ω_k, ω_{k+1}],
-    ///   ∫ B cos(ωt) dω = (f_N sin ω_N t − f_0 sin ω_0 t)/t + (1/t²) Σ_k (s_{k−1} − s_k) cos ω_k t,
+    ///   ∫ B cos(ωt) dω = (f_N sin ω_N t − f_0 sin ω_0 t)/t + (1/t²) Σ_k (s_{k−1} −
+    /// s_k) cos ω_k t,
     /// (s_{−1} = s_N = 0), so the cosines of the grid are computed once per t and shared by all
     /// pairs (one dot product per pair and t instead of two sin/cos per interval). Times with
-    /// t·(ω_{k+1} − ω_k) < 1e-3 for some interval (the first few samples) keep the per-interval
+    /// t·(ω_{k+1} − ω_k) < 1e-3 for some interval (the first few samples) keep the
+    /// per-interval
     /// rule with its Gauss fallback ([`cos_sin_transform`]); the two forms are the same sum.
     pub fn compute(data: &BemData, opts: &IrfOptions) -> Self {
         let t = uniform_grid(0.0, opts.radiation_duration, opts.radiation_dt);
@@ -281,11 +286,13 @@ impl RadiationIrf {
     /// Cubic Lagrange interpolation through the four samples around τ = (n + s)Δ:
     ///
     /// ```text
-    /// K(τ) = −s(s−1)(s−2)/6 K_{n−1} + (s+1)(s−1)(s−2)/2 K_n − (s+1)s(s−2)/2 K_{n+1}
+    /// K(τ) = −s(s−1)(s−2)/6 K_{n−1} + (s+1)(s−1)(s−2)/2 K_n − (s+1)s(s−2)/2
+    /// K_{n+1}
     ///        + (s+1)s(s−1)/6 K_{n+2},
     /// ```
     ///
-    /// with K even about 0 (K_{−1} = K_1: K(t) = (2/π)∫B cos ωt dω) and extended linearly past
+    /// with K even about 0 (K_{−1} = K_1: K(t) = (2/π)∫B cos ωt dω) and extended linearly
+    /// past
     /// the last sample. Exact on the samples and for cubics; the error is ≤ Δ⁴ max|K⁗|/24
     /// (1.1e-7 of the peak for e^{−t²/4} cos 3t at Δ = 0.015 s, the unit test).
     pub fn resampled(&self, h: f64) -> RadiationIrf {
@@ -346,10 +353,12 @@ impl RadiationIrf {
 
 impl ExcitationIrf {
     /// Excitation IRF (paper eq. 13), the inverse Fourier transform of X(ω) (e^{+iωt}):
-    ///   K_e(t) = (1/π) ∫₀^∞ Re{X(ω) e^{iωt}} dω = (1/π) ∫ (Re X cos ωt − Im X sin ωt) dω,
+    ///   K_e(t) = (1/π) ∫₀^∞ Re{X(ω) e^{iωt}} dω = (1/π) ∫ (Re X cos ωt − Im X sin
+    /// ωt) dω,
     /// so that F(t) = ∫ K_e(τ) η(t − τ) dτ gives F = Re{X a e^{iωt}} for η = a cos ωt.
     ///
-    /// Low-frequency end: unlike B(ω), X(ω) does not vanish as ω → 0 (heave: X → ρgA_wp), and
+    /// Low-frequency end: unlike B(ω), X(ω) does not vanish as ω → 0 (heave: X → ρgA_wp),
+    /// and
     /// cutting the integral at ω_first would leave a slowly decaying ringing sin(ω_first t)/t in
     /// K_e. The grid is therefore extended to ω = 0 with the real value X(0) := Re X(ω_first)
     /// (X(0) is real for a real kernel), linear in between.
@@ -459,8 +468,9 @@ fn check_uniform(
 
 /// A∞ from A(ω) and B(ω) by the Kramers–Kronig relation (Ogilvie 1964):
 ///   A(ω) = A∞ + (2/π) PV∫₀^∞ B(ν) / (ν² − ω²) dν,
-/// so A∞ = A(ω) − (2/π) PV∫ B(ν)/(ν² − ω²) dν, evaluated with B piecewise linear over the file's
-/// range (exact logarithmic integrals per interval, see [`kk_interval`]) at the midpoints of the
+/// so A∞ = A(ω) − (2/π) PV∫ B(ν)/(ν² − ω²) dν, evaluated with B piecewise linear
+/// over the file's
+/// range (exact logarithmic integrals per interval, see `kk_interval`) at the midpoints of the
 /// intervals in the middle half of the grid, and averaged there. The neglected tail above ω_last
 /// biases every estimate by ≈ (2/π)∫_{ω_last}^∞ B/ν² dν, small when B has decayed.
 pub fn estimate_added_mass_inf(
@@ -498,7 +508,8 @@ pub fn estimate_added_mass_inf(
 }
 
 /// PV ∫_a^b (fa + s(ν − a)) / (ν² − ω²) dν, exact, with
-///   1/(ν² − ω²) = (1/2ω)[1/(ν − ω) − 1/(ν + ω)],  ∫ ν/(ν² − ω²) dν = ½ ln|ν² − ω²|,
+///   1/(ν² − ω²) = (1/2ω)[1/(ν − ω) − 1/(ν + ω)],  ∫ ν/(ν² − ω²) dν = ½
+/// ln|ν² − ω²|,
 /// ω not a node.
 fn kk_interval(a: f64, b: f64, fa: f64, fb: f64, w: f64) -> f64 {
     let s = (fb - fa) / (b - a);
@@ -513,7 +524,8 @@ mod tests {
     use super::*;
 
     /// Resampling an even, smooth kernel K(t) = e^{−t²/4} cos 3t sampled at Δ = 0.015 s onto
-    /// h = 0.01 and 0.025 s: within 1e-6 of its peak of the exact values (the bound Δ⁴ max|K⁗|/24
+    /// h = 0.01 and 0.025 s: within 1e-6 of its peak of the exact values (the bound Δ⁴
+    /// max|K⁗|/24
     /// is 1.7e-7); onto h = 2Δ it keeps the samples exactly; the length stays.
     #[test]
     fn test_irf_resampled_cubic() {

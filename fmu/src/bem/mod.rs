@@ -2,8 +2,8 @@
 //!
 //! Every reader converts to the same conventions once, at load:
 //! - SI, dimensional (the BEMIO normalization by ρ, ρω, ρg is undone);
-//! - excitation in WAMIT's e^{+iωt} convention: F(t) = Re{X(ω, β) · a · e^{iωt}} for a wave of
-//!   amplitude a whose crest is at the origin at t = 0 (Capytaine's e^{−iωt} values are
+//! - excitation in WAMIT's e^{+iωt} convention: F(t) = Re{X(ω, β) · a · e^{iωt}} for a wave
+//!   of amplitude a whose crest is at the origin at t = 0 (Capytaine's e^{−iωt} values are
 //!   conjugated);
 //! - matrices indexed (row = force dof, column = motion dof) over all 6N dof, global dof index
 //!   6·body + dof (0-based);
@@ -37,7 +37,8 @@ pub struct BemBody {
     pub cb: Option<[f64; 3]>,
     /// Displaced volume V (m³); the buoyancy is ρ g V.
     pub disp_vol: f64,
-    /// Linear hydrostatic restoring matrix K_hs (6×6, dimensional: N/m, N, N·m/rad) about `cg`, as
+    /// Linear hydrostatic restoring matrix K_hs (6×6, dimensional: N/m, N, N·m/rad) about `cg`,
+    /// as
     /// the file stores it (see ARCHITECTURE.md: it is the complete linear restoring matrix).
     pub k_hs: Array2<f64>,
 }
@@ -63,16 +64,19 @@ pub struct BemData {
     pub bodies: Vec<BemBody>,
     /// Added mass A(ω), shape (Nω, 6N, 6N): `[[w, force_dof, motion_dof]]`.
     pub added_mass: Array3<f64>,
-    /// Infinite-frequency added mass A∞, shape (6N, 6N). Handed to the solver's mass matrix, never
+    /// Infinite-frequency added mass A∞, shape (6N, 6N). Handed to the solver's mass matrix,
+    /// never
     /// applied as a force.
     pub added_mass_inf: Array2<f64>,
     /// Radiation damping B(ω), shape (Nω, 6N, 6N).
     pub radiation_damping: Array3<f64>,
-    /// Excitation coefficient X(ω, β) per metre of wave amplitude, shape (6N, Nβ, Nω), e^{+iωt}.
+    /// Excitation coefficient X(ω, β) per metre of wave amplitude, shape (6N, Nβ, Nω),
+    /// e^{+iωt}.
     pub excitation: Array3<Complex64>,
     /// Radiation impulse response K(t), when the file has one (or after [`BemData::ensure_irfs`]).
     pub radiation_irf: Option<RadiationIrf>,
-    /// Excitation impulse response K_e(t), when the file has one (or after [`BemData::ensure_irfs`]).
+    /// Excitation impulse response K_e(t), when the file has one (or after
+    /// [`BemData::ensure_irfs`]).
     pub excitation_irf: Option<ExcitationIrf>,
     /// Things the reader had to assume (e.g. ρ missing from an old layout), stated, never silent.
     pub warnings: Vec<String>,
@@ -257,7 +261,8 @@ fn check_shape(f: &Path, name: &str, got: &[usize], want: &[usize]) -> Result<()
 }
 
 /// Index `i` and weight `s` so that `x ≈ (1−s)·xs[i] + s·xs[i+1]`, clamped to the ends
-/// (s = 0 at or below `xs[0]`, i = n−2 with s = 1 at or above `xs[n−1]`). `xs` increasing, n ≥ 2.
+/// (s = 0 at or below `xs[0]`, i = n−2 with s = 1 at or above `xs[n−1]`). `xs` increasing, n
+/// ≥ 2.
 pub fn bracket(xs: &[f64], x: f64) -> (usize, f64) {
     let n = xs.len();
     debug_assert!(n >= 2);

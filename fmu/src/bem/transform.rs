@@ -1,7 +1,9 @@
 //! Transformations of a coefficient set: another water density, another reference point.
 //!
-//! **Density.** Every coefficient is ρ times a non-dimensional one (BEMIO stores them ÷ρ, ÷ρω,
-//! ÷ρg), so a file computed (or normalized) with ρ₀ serves any ρ: A, A∞, B, K(t), K_hs, X and
+//! **Density.** Every coefficient is ρ times a non-dimensional one (BEMIO stores them ÷ρ,
+//! ÷ρω,
+//! ÷ρg), so a file computed (or normalized) with ρ₀ serves any ρ: A, A∞, B, K(t), K_hs, X
+//! and
 //! the excitation IRF are scaled by ρ/ρ₀ ([`BemData::with_density`]; WEC-Sim's `simu.rho`).
 //!
 //! **Reference point.** Coefficients about a point O of a body are moved to a point G = O + r
@@ -11,12 +13,14 @@
 //! ```text
 //! T = [[I, [r]×], [0, I]]   (u_O = u_G + r × θ),
 //! A_G = Tᵀ A_O T (and A∞, B, K(t)),   X_G = Tᵀ X_O (and the excitation IRF),
-//! K_hs,G = Tᵀ K_hs,O T + ΔK,   ΔK₄₄ = ΔK₅₅ = −ρgV r_z,  ΔK₄₆ = ρgV r_x,  ΔK₅₆ = ρgV r_y,
+//! K_hs,G = Tᵀ K_hs,O T + ΔK,   ΔK₄₄ = ΔK₅₅ = −ρgV r_z,  ΔK₄₆ = ρgV r_x,
+//! ΔK₅₆ = ρgV r_y,
 //! ```
 //!
 //! ΔK the change of the buoyancy's moment arm: the constant buoyancy ρgV acts at the reference
 //! point in the force model (ARCHITECTURE.md, eq. 9), so the restoring about G must carry the
-//! moment of ρgV ẑ about G as the body rotates, −(θ × r) × ρgV ẑ. Only vertical moves (r_x =
+//! moment of ρgV ẑ about G as the body rotates, −(θ × r) × ρgV ẑ. Only vertical moves
+//! (r_x =
 //! r_y = 0) keep the buoyancy without a constant moment about the new point, so horizontal ones
 //! are refused ([`BemData::move_reference_point`]).
 
@@ -66,7 +70,10 @@ impl BemData {
             return Err(BemError::invalid(
                 &self.source,
                 format!("body{}/properties/cg", b + 1),
-                format!("the reference point {old:?} can only be moved vertically (to {point:?}: a horizontal move would give the buoyancy a moment arm)"),
+                format!(
+                    "the reference point {old:?} can only be moved vertically (to {point:?}: a \
+                    horizontal move would give the buoyancy a moment arm)"
+                ),
             ));
         }
         let n = self.n_dof();
@@ -86,7 +93,8 @@ impl BemData {
         body.k_hs = k;
         body.cg = point;
         self.warnings.push(format!(
-            "{}: body {} ({}): coefficients moved from the file's reference point {old:?} to {point:?}",
+            "{}: body {} ({}): coefficients moved from the file's reference point {old:?} to \
+                {point:?}",
             self.source.display(),
             b + 1,
             body.name
@@ -225,7 +233,8 @@ mod tests {
     }
 
     /// The density scales every coefficient by ρ/ρ₀; moving the reference point there and back
-    /// restores the coefficients; the pitch restoring about a point z_g below gains −ρgV z_g (the
+    /// restores the coefficients; the pitch restoring about a point z_g below gains −ρgV z_g
+    /// (the
     /// buoyancy arm ρgV(z_b − z_g) of the textbook C55); the surge–pitch added-mass coupling
     /// follows A15,G = A15,O − z_g A11 (the rigid map); a horizontal move is refused.
     #[test]

@@ -1,5 +1,6 @@
 //! WAMIT output reader: a run is named by its `.out` file; the numeric files next to it are read
-//! too — `.1` (added mass and damping), `.3` (diffraction excitation; `.2`, Haskind, when there is
+//! too — `.1` (added mass and damping), `.3` (diffraction excitation; `.2`, Haskind, when there
+//! is
 //! no `.3`) and `.hst` (hydrostatic restoring).
 //!
 //! From the `.out`: `Length scale` (ULEN, L), `Gravity` (g), `Water depth` (a number or
@@ -11,10 +12,12 @@
 //! Numeric files are non-dimensional (WAMIT manual, ch. 4 "Definitions of output quantities"),
 //! with k = number of rotational indices (dof 4..6 of a body) among (i, j):
 //!   `.1`   `PER I J Ā [B̄]`:     A_ij = ρ L^(3+k) Ā,   B_ij = ρ ω L^(3+k) B̄,
-//!   `.3`   `PER β I |X̄| ∠X̄ Re Im`: X_i = ρ g A L^(2+k) X̄ (A = 1 m, per metre of amplitude),
+//!   `.3`   `PER β I |X̄| ∠X̄ Re Im`: X_i = ρ g A L^(2+k) X̄ (A = 1 m, per metre of
+//! amplitude),
 //!   `.hst` `I J C̄`:            C_ij = ρ g L^(2+k) C̄.
 //! PER is the wave period in s (ω = 2π/PER); PER = −1 is the infinite-period (ω = 0) limit
-//! (not kept) and PER = 0 the zero-period (ω = ∞) limit, A∞ — as the `.out` blocks "Wave period =
+//! (not kept) and PER = 0 the zero-period (ω = ∞) limit, A∞ — as the `.out` blocks "Wave
+//! period =
 //! infinite" / "Wave period = zero" confirm. Rows with PER ≤ 0 carry Ā only. β is in degrees.
 //! Indices run over 1..6N for N bodies (global dof 6·(body−1)+dof); absent entries are zero.
 //! WAMIT's phase convention is e^{+iωt}, the one of [`BemData`]: no conjugation.
@@ -65,7 +68,8 @@ pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     let g = info.g;
     let l = info.ulen;
     let mut warnings = vec![format!(
-        "{}: WAMIT does not print the water density; assumed rho = {DEFAULT_RHO} kg/m^3 to dimensionalize",
+        "{}: WAMIT does not print the water density; assumed rho = {DEFAULT_RHO} kg/m^3 to \
+            dimensionalize",
         out_file.display()
     )];
     let run = Run {
@@ -221,7 +225,8 @@ fn read_radiation(run: &Run, warnings: &mut Vec<String>) -> Result<Radiation, Be
     if !have_inf {
         added_mass_inf = estimate_added_mass_inf(&omega, &added_mass, &radiation_damping);
         warnings.push(format!(
-            "{}: no PER = 0 (infinite-frequency) rows; A∞ estimated from A(ω), B(ω) by the Kramers–Kronig relation",
+            "{}: no PER = 0 (infinite-frequency) rows; A∞ estimated from A(ω), B(ω) by the \
+                Kramers–Kronig relation",
             f1.display()
         ));
     }
@@ -346,7 +351,8 @@ fn read_bodies(
         for bj in (0..nbody).filter(|&bj| bj != b) {
             if (0..6).any(|p| (0..6).any(|q| c[[r + p, 6 * bj + q]] != 0.0)) {
                 warnings.push(format!(
-                    "{}: non-zero hydrostatic coupling between bodies {} and {} ignored (only each body's own 6×6 block is kept)",
+                    "{}: non-zero hydrostatic coupling between bodies {} and {} ignored (only each \
+                        body's own 6×6 block is kept)",
                     fh.display(),
                     b + 1,
                     bj + 1
@@ -357,33 +363,7 @@ fn read_bodies(
         let o = info.origin[b];
         let vol = info.volumes[b];
         let cb = info.cb[b].map(|p| [o[0] + p[0], o[1] + p[1], o[2] + p[2]]);
-        if let Some(cog) = info.cog[b] {
-            if cog.iter().any(|x| x.abs() > 1e-3 * l) {
-                warnings.push(format!(
-                    "{}: body {} Center of Gravity {:?} (relative to the body origin) is not at the origin; \
-                     coefficients are about the origin XBODY/YBODY/ZBODY = {:?}, used as cg",
-                    out_file.display(),
-                    b + 1,
-                    cog,
-                    o
-                ));
-            }
-        }
-        if info.phibody[b] != 0.0 {
-            warnings.push(format!(
-                "{}: body {} PHIBODY = {} deg: coefficients are in the body's rotated frame, not rotated to the world frame",
-                out_file.display(),
-                b + 1,
-                info.phibody[b]
-            ));
-        }
-        warnings.push(format!(
-            "{}: body {}: the .hst includes WAMIT's gravitational term −ρgV·z_g for the Center of Gravity given to WAMIT \
-             ({}); whether that was the body's true CG (so the matrix is the complete restoring matrix) cannot be told from the files",
-            fh.display(),
-            b + 1,
-            info.cog[b].map(|p| format!("z_g = {} m relative to the origin", p[2])).unwrap_or_else(|| "not printed".into())
-        ));
+        body_warnings(run, info, &fh, b, warnings);
         bodies.push(BemBody {
             name: info.names[b].clone(),
             cg: o,
@@ -393,6 +373,46 @@ fn read_bodies(
         });
     }
     Ok(bodies)
+}
+
+/// The warnings about body `b` that the files cannot settle: a centre of gravity away from the
+/// origin, a rotated body frame, and whether the `.hst` holds the complete restoring matrix.
+fn body_warnings(run: &Run, info: &OutInfo, fh: &Path, b: usize, warnings: &mut Vec<String>) {
+    let Run { out_file, l, .. } = *run;
+    let o = info.origin[b];
+    if let Some(cog) = info.cog[b] {
+        if cog.iter().any(|x| x.abs() > 1e-3 * l) {
+            warnings.push(format!(
+                "{}: body {} Center of Gravity {:?} (relative to the body origin) is not at \
+                    the origin; \
+                 coefficients are about the origin XBODY/YBODY/ZBODY = {:?}, used as cg",
+                out_file.display(),
+                b + 1,
+                cog,
+                o
+            ));
+        }
+    }
+    if info.phibody[b] != 0.0 {
+        warnings.push(format!(
+            "{}: body {} PHIBODY = {} deg: coefficients are in the body's rotated frame, not \
+                rotated to the world frame",
+            out_file.display(),
+            b + 1,
+            info.phibody[b]
+        ));
+    }
+    warnings.push(format!(
+        "{}: body {}: the .hst includes WAMIT's gravitational term −ρgV·z_g for the Center \
+            of Gravity given to WAMIT \
+         ({}); whether that was the body's true CG (so the matrix is the complete restoring \
+             matrix) cannot be told from the files",
+        fh.display(),
+        b + 1,
+        info.cog[b]
+            .map(|p| format!("z_g = {} m relative to the origin", p[2]))
+            .unwrap_or_else(|| "not printed".into())
+    ));
 }
 
 /// `<stem>.<ext>` next to the `.out` file, or an error naming it and what it is needed for.

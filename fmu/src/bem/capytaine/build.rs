@@ -1,5 +1,6 @@
 //! Assembles [`BemData`] from the variables of a Capytaine file: radiation on the kept frequency
-//! grid, A∞, the excitation conjugated to e^{+iωt}, the scalars, the hydrostatic stiffness and the
+//! grid, A∞, the excitation conjugated to e^{+iωt}, the scalars, the hydrostatic stiffness and
+//! the
 //! body properties (with the sidecar files as fallback), in that order of reading.
 
 use super::schema::{
@@ -251,7 +252,8 @@ fn kept_grid(
     }
     if !grid.unsolved.is_empty() {
         warnings.push(format!(
-            "{}: dropped {} frequencies without radiation results (added_mass and radiation_damping all NaN): ω = {:?} rad/s",
+            "{}: dropped {} frequencies without radiation results (added_mass and \
+                radiation_damping all NaN): ω = {:?} rad/s",
             file.display(),
             grid.unsolved.len(),
             grid.unsolved
@@ -396,7 +398,11 @@ fn read_scalars(
     };
     if let Some(u) = scalar(file, src, "forward_speed")? {
         if u != 0.0 {
-            warnings.push(format!("{}: forward_speed = {u} m/s: coefficients are for a body with forward speed (encounter frequency)", file.display()));
+            warnings.push(format!(
+                "{}: forward_speed = {u} m/s: coefficients are for a body with \
+                forward speed (encounter frequency)",
+                file.display()
+            ));
         }
     }
     Ok((g, rho, water_depth))
@@ -443,7 +449,11 @@ fn read_stiffness(
             .filter(|(i, j)| i / 6 != j / 6)
             .fold(0.0f64, |m, (i, j)| m.max(k[[i, j]].abs()));
         if off > 1e-9 * scale {
-            warnings.push(format!("{}: hydrostatic_stiffness has body-to-body terms (max |K| = {off:.3e}); only the diagonal 6×6 blocks are used", file.display()));
+            warnings.push(format!(
+                "{}: hydrostatic_stiffness has body-to-body terms (max |K| = \
+                {off:.3e}); only the diagonal 6×6 blocks are used",
+                file.display()
+            ));
         }
     }
     Ok(k_nc)
@@ -553,9 +563,18 @@ fn read_body(
     if let (Some(r), Some(c)) = (rotation_center[b], com) {
         if r.iter().zip(&c).any(|(x, y)| (x - y).abs() > 1e-3) {
             warnings.push(format!(
-                "{}: body {name:?}: reference point = rotation_center {r:?}, but the centre of gravity is {c:?}{}",
+                "{}: body {name:?}: reference point = rotation_center {r:?}, but the centre of \
+                    gravity is {c:?}{}",
                 file.display(),
-                hs_path.as_ref().filter(|_| center_of_mass[b].is_none()).map(|p| format!(" (XG of {})", p.display())).unwrap_or_default()
+                hs_path
+                    .as_ref()
+                    .filter(|_| center_of_mass[b].is_none())
+                    .map(|p| format!(
+                        " (XG of \
+                    {})",
+                        p.display()
+                    ))
+                    .unwrap_or_default()
             ));
         }
     }
@@ -606,7 +625,8 @@ fn body_stiffness(
             let diff = (&kb - kf).iter().fold(0.0f64, |m, v| m.max(v.abs()));
             if diff > 1e-3 * scale {
                 warnings.push(format!(
-                    "{}: body {name:?}: hydrostatic_stiffness differs from {} by up to {diff:.3e}; using the .nc values",
+                    "{}: body {name:?}: hydrostatic_stiffness differs from {} by up to {diff:.3e}; \
+                        using the .nc values",
                     file.display(),
                     kp.display()
                 ));
@@ -690,7 +710,11 @@ fn warn_missing(
     });
     let hint = match mass {
         Some(m) if volume.is_none() && m.is_finite() && m > 0.0 => {
-            format!(" (inertia_matrix gives mass {m:.6e} kg, i.e. V = m/ρ = {:.6e} m³ if the body floats freely)", m / rho)
+            format!(
+                " (inertia_matrix gives mass {m:.6e} kg, i.e. V = m/ρ = {:.6e} m³ if the \
+                body floats freely)",
+                m / rho
+            )
         }
         _ => String::new(),
     };
@@ -713,7 +737,8 @@ fn warn_missing(
         assumed.push("cannot tell whether K_hs includes the weight terms".into());
     }
     warnings.push(format!(
-        "{}: body {name:?}: the file gives {what} and no hydrostatics file {} was found: assumed {}",
+        "{}: body {name:?}: the file gives {what} and no hydrostatics file {} was found: assumed \
+            {}",
         file.display(),
         show_paths(looked),
         assumed.join("; ")

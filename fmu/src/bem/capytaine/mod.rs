@@ -6,14 +6,16 @@
 //! NetCDF-4 (an HDF5 file, signature `\x89HDF`, read with the `hdf5` crate; what xarray writes with
 //! the netcdf4 or h5netcdf engines). Both back ends implement one private trait, `NcSource`: "give
 //! me variable X as f64 values with its dimension names". Everything after that works by dimension
-//! *name*, never by axis position, because Capytaine changed the axis order between versions (2.x writes
+//! *name*, never by axis position, because Capytaine changed the axis order between versions (2.x
+//! writes
 //! `added_mass(omega, radiating_dof, influenced_dof)`, 3.x `(omega, influenced_dof,
 //! radiating_dof)`).
 //!
 //! What the file holds (Capytaine 2.x/3.x, all dimensional, SI, e^{−iωt}):
 //! - `omega(omega)` rad/s (the frequency dimension may instead be `freq`, `period`, `wavenumber`
-//!   or `wavelength`, with `omega` a coordinate along it). It may contain ω = 0 and ω = ∞ (radiation
-//!   only): ∞ gives A∞, 0 is dropped; the remaining finite grid must be strictly increasing.
+//!   or `wavelength`, with `omega` a coordinate along it). It may contain ω = 0 and ω = ∞
+//!   (radiation only): ∞ gives A∞, 0 is dropped; the remaining finite grid must be strictly
+//!   increasing.
 //!   A frequency whose `added_mass` and `radiation_damping` are entirely NaN was not solved
 //!   (xarray fills missing results with NaN; the 2.3.1 reference files have three such rows at
 //!   their lowest frequencies) and is dropped with a warning; any other NaN is an error.
@@ -120,7 +122,8 @@ fn open(path: &Path) -> Result<Box<dyn NcSource>, BemError> {
         )),
         [0x89, b'H', b'D', b'F'] => Ok(Box::new(netcdf4::Nc4::open(path)?)),
         _ => Err(open_err(format!(
-            "not a NetCDF file (starts with \"{}\"; expected \"CDF\\x01\", \"CDF\\x02\" or \"\\x89HDF\")",
+            "not a NetCDF file (starts with \"{}\"; expected \"CDF\\x01\", \"CDF\\x02\" or \
+                \"\\x89HDF\")",
             magic.escape_ascii()
         ))),
     }

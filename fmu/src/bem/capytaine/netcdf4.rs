@@ -74,11 +74,20 @@ impl Nc4 {
         };
         match found {
             Some(d) if d.len() == rank => Ok(d),
-            Some(d) => Err(BemError::invalid(&self.path, name, format!("has {rank} axes but names {} dimensions {d:?}", d.len()))),
+            Some(d) => Err(BemError::invalid(
+                &self.path,
+                name,
+                format!(
+                    "has {rank} axes but names \
+                {} dimensions {d:?}",
+                    d.len()
+                ),
+            )),
             None => Err(BemError::invalid(
                 &self.path,
                 name,
-                "has no dimension names (neither DIMENSION_LIST nor _Netcdf4Coordinates): not a NetCDF-4 variable",
+                "has no dimension names (neither DIMENSION_LIST nor _Netcdf4Coordinates): not a \
+                    NetCDF-4 variable",
             )),
         }
     }
@@ -133,6 +142,12 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
         return None;
     }
     let cname = CString::new("DIMENSION_LIST").ok()?;
+    // SAFETY: `ds.id()` is an open dataset for the borrow of `ds` and `cname` outlives the calls;
+    // every id opened here (attr, space, vlen) is checked before use and closed before returning;
+    // `buf` holds `n` `hvl_t`, the attribute's element count, which is what H5Aread writes with
+    // the vlen type; each `hv.p` is checked non-null with `hv.len >= 1` object references; `s`
+    // has the `len + 1` bytes H5Rget_name asked for; the vlen memory is reclaimed with the same
+    // type and space. Everything runs under the hdf5 crate's global lock (`sync`).
     hdf5::sync::sync(|| unsafe {
         let attr = h5a::H5Aopen(ds.id(), cname.as_ptr(), h5p::H5P_DEFAULT);
         if attr < 0 {
@@ -196,7 +211,8 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
     })
 }
 
-/// Reads a dataset or attribute holding text: variable-length strings (xarray's `str`), fixed-length
+/// Reads a dataset or attribute holding text: variable-length strings (xarray's `str`),
+/// fixed-length
 /// strings, or netCDF `char` arrays (1-byte strings or 8-bit integers with a trailing string-length
 /// axis). Returns the raw strings (one per element) and whether they are single characters.
 fn read_text_container(c: &hdf5::Container) -> Result<(Vec<String>, bool), String> {
@@ -249,6 +265,10 @@ fn read_fixed_bytes(c: &hdf5::Container, width: usize) -> Result<Vec<u8>, String
     use hdf5_sys::{h5a, h5d, h5i, h5p, h5s, h5t};
     let n: usize = c.shape().iter().product();
     let mut buf = vec![0u8; n * width];
+    // SAFETY: `c.id()` is an open attribute or dataset for the borrow of `c`; `ftype` is checked
+    // before use and closed; `buf` has n·width bytes, exactly the n elements of the container's
+    // own fixed-length string type of width `width` that H5Aread/H5Dread write in that type.
+    // Everything runs under the hdf5 crate's global lock (`sync`).
     let status = hdf5::sync::sync(|| unsafe {
         let is_attr = h5i::H5Iget_type(c.id()) == h5i::H5I_type_t::H5I_ATTR;
         let ftype = if is_attr {

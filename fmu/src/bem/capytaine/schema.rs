@@ -1,5 +1,6 @@
 //! Capytaine's variables and dimensions → arrays in our dof order: axes arranged by dimension
-//! *name* (never by position), the frequency grid sorted out (ω = 0 dropped, ω = ∞ kept for A∞,
+//! *name* (never by position), the frequency grid sorted out (ω = 0 dropped, ω = ∞ kept for
+//! A∞,
 //! unsolved rows dropped), dof labels mapped to 6·body + dof, per-body points matched to bodies.
 
 use super::{NcSource, Var};
@@ -131,18 +132,28 @@ pub(super) struct FreqGrid {
 /// The frequency dimension of a radiation variable (`omega` unless the problems were defined by
 /// `freq`, `period`, `wavenumber` or `wavelength`).
 pub(super) fn frequency_dim(file: &Path, name: &str, v: &Var) -> Result<String, BemError> {
-    v.dims.iter().find(|d| FREQ_DIMS.contains(&d.as_str())).cloned().ok_or_else(|| BemError::Shape {
-        file: file.to_path_buf(),
-        dataset: name.into(),
-        expected: "a frequency dimension (omega, freq, period, wavenumber or wavelength) and radiating_dof, influenced_dof".into(),
-        found: describe_dims(v),
-    })
+    v.dims
+        .iter()
+        .find(|d| FREQ_DIMS.contains(&d.as_str()))
+        .cloned()
+        .ok_or_else(|| BemError::Shape {
+            file: file.to_path_buf(),
+            dataset: name.into(),
+            expected: "a frequency dimension (omega, freq, period, wavenumber or wavelength) and \
+            radiating_dof, influenced_dof"
+                .into(),
+            found: describe_dims(v),
+        })
 }
 
-/// Reads `omega` along `dim` (length `n_file`) and sorts its entries out: NaN is an error, ∞ gives
-/// A∞, 0 is dropped, finite entries for which `unsolved(i)` holds are dropped (Capytaine leaves NaN
-/// where the problems were not solved, e.g. the lowest frequencies in finite depth), and the rest must be
-/// strictly increasing (strictly decreasing is taken reversed when the grid was defined by period or
+/// Reads `omega` along `dim` (length `n_file`) and sorts its entries out: NaN is an error, ∞
+/// gives
+/// A∞, 0 is dropped, finite entries for which `unsolved(i)` holds are dropped (Capytaine leaves
+/// NaN
+/// where the problems were not solved, e.g. the lowest frequencies in finite depth), and the rest
+/// must be
+/// strictly increasing (strictly decreasing is taken reversed when the grid was defined by period
+/// or
 /// wavelength).
 pub(super) fn frequency_grid(
     file: &Path,
@@ -250,7 +261,14 @@ fn map_labels(
         let bi = match bodies.iter().position(|x| x == b) {
             Some(k) => k,
             None if order.is_some() => {
-                return Err(BemError::invalid(file, name, format!("label {l:?} names body {b:?}, which radiating_dof does not have ({bodies:?})")));
+                return Err(BemError::invalid(
+                    file,
+                    name,
+                    format!(
+                        "label {l:?} names body {b:?}, \
+                    which radiating_dof does not have ({bodies:?})"
+                    ),
+                ));
             }
             None => {
                 bodies.push(b.to_string());
@@ -262,7 +280,10 @@ fn map_labels(
             return Err(BemError::invalid(
                 file,
                 name,
-                format!("label {l:?}: dof {d:?} is not a rigid-body dof (expected {DOF_NAMES:?}; generalized dofs are not supported)"),
+                format!(
+                    "label {l:?}: dof {d:?} is not a rigid-body dof (expected {DOF_NAMES:?}; \
+                    generalized dofs are not supported)"
+                ),
             ));
         };
         if let Some(j) = seen[bi][di] {

@@ -103,7 +103,8 @@ pub(super) fn sidecar_names(stem: &str, i: usize, n: usize) -> Vec<String> {
     }
 }
 
-/// Finds and reads the first existing sidecar; `Ok(None)` with the names looked for when none is there.
+/// Finds and reads the first existing sidecar; `Ok(None)` with the names looked for when none is
+/// there.
 pub(super) fn read_sidecar<T>(
     dir: &Path,
     names: &[String],
@@ -136,12 +137,14 @@ mod tests {
 
     #[test]
     fn test_capytaine_parse_hydrostatics() {
-        let t = "XF = -0.0000 - XG =  0.0000 \nXF =  0.0000 - XG =  0.0000 \nXF = -1.8736 - XG = -2.0000 \nDisplacement = 2.613640E+02";
+        let t = "XF = -0.0000 - XG =  0.0000 \nXF =  0.0000 - XG =  0.0000 \nXF = -1.8736 - XG = \
+            -2.0000 \nDisplacement = 2.613640E+02";
         let h = parse_hydrostatics(Path::new("H.dat"), t).unwrap();
         assert_eq!(h.cg, [0.0, 0.0, -2.0]);
         assert_eq!(h.cb[2], -1.8736);
         assert_eq!(h.displacement, 261.364);
-        let t = "XF =  0.0000 - XG =  0.0000\nXF =  0.0000 - XG =  0.0000\nXF =-10.1500 - XG =-10.9000\nDisplacement = 4.870800E+01";
+        let t = "XF =  0.0000 - XG =  0.0000\nXF =  0.0000 - XG =  0.0000\nXF =-10.1500 - XG \
+            =-10.9000\nDisplacement = 4.870800E+01";
         let h = parse_hydrostatics(Path::new("H.dat"), t).unwrap();
         assert_eq!((h.cb[2], h.cg[2], h.displacement), (-10.15, -10.9, 48.708));
         let e = parse_hydrostatics(Path::new("H.dat"), "XF = 1 - XG = 2")
