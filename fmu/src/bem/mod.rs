@@ -2,8 +2,8 @@
 //!
 //! Every reader converts to the same conventions once, at load:
 //! - SI, dimensional (the BEMIO normalization by ρ, ρω, ρg is undone);
-//! - excitation in WAMIT's e^{+iωt} convention: F(t) = Re{X(ω, β) · a · e^{iωt}} for a wave of
-//!   amplitude a whose crest is at the origin at t = 0 (Capytaine's e^{−iωt} values are
+//! - excitation in WAMIT's e^{+iωt} convention: F(t) = Re{X(ω, β) · a · e^{iωt}} for a wave
+//!   of amplitude a whose crest is at the origin at t = 0 (Capytaine's e^{−iωt} values are
 //!   conjugated);
 //! - matrices indexed (row = force dof, column = motion dof) over all 6N dof, global dof index
 //!   6·body + dof (0-based);
@@ -37,7 +37,8 @@ pub struct BemBody {
     pub cb: Option<[f64; 3]>,
     /// Displaced volume V (m³); the buoyancy is ρ g V.
     pub disp_vol: f64,
-    /// Linear hydrostatic restoring matrix K_hs (6×6, dimensional: N/m, N, N·m/rad) about `cg`, as
+    /// Linear hydrostatic restoring matrix K_hs (6×6, dimensional: N/m, N, N·m/rad) about `cg`,
+    /// as
     /// the file stores it (see ARCHITECTURE.md: it is the complete linear restoring matrix).
     pub k_hs: Array2<f64>,
 }
@@ -63,16 +64,19 @@ pub struct BemData {
     pub bodies: Vec<BemBody>,
     /// Added mass A(ω), shape (Nω, 6N, 6N): `[[w, force_dof, motion_dof]]`.
     pub added_mass: Array3<f64>,
-    /// Infinite-frequency added mass A∞, shape (6N, 6N). Handed to the solver's mass matrix, never
+    /// Infinite-frequency added mass A∞, shape (6N, 6N). Handed to the solver's mass matrix,
+    /// never
     /// applied as a force.
     pub added_mass_inf: Array2<f64>,
     /// Radiation damping B(ω), shape (Nω, 6N, 6N).
     pub radiation_damping: Array3<f64>,
-    /// Excitation coefficient X(ω, β) per metre of wave amplitude, shape (6N, Nβ, Nω), e^{+iωt}.
+    /// Excitation coefficient X(ω, β) per metre of wave amplitude, shape (6N, Nβ, Nω),
+    /// e^{+iωt}.
     pub excitation: Array3<Complex64>,
     /// Radiation impulse response K(t), when the file has one (or after [`BemData::ensure_irfs`]).
     pub radiation_irf: Option<RadiationIrf>,
-    /// Excitation impulse response K_e(t), when the file has one (or after [`BemData::ensure_irfs`]).
+    /// Excitation impulse response K_e(t), when the file has one (or after
+    /// [`BemData::ensure_irfs`]).
     pub excitation_irf: Option<ExcitationIrf>,
     /// Things the reader had to assume (e.g. ρ missing from an old layout), stated, never silent.
     pub warnings: Vec<String>,
@@ -126,83 +130,14 @@ impl BemData {
     /// the quantity that fails.
     pub fn validate(&self) -> Result<(), BemError> {
         let f = &self.source;
-        let n = self.n_dof();
-        let nw = self.omega.len();
-        let nb = self.headings.len();
         if self.bodies.is_empty() {
             return Err(BemError::invalid(f, "bodies", "the file defines no body"));
         }
-        if nw < 2 {
-            return Err(BemError::invalid(
-                f,
-                "omega",
-                format!("need at least 2 frequencies, found {nw}"),
-            ));
-        }
-        for (i, w) in self.omega.iter().enumerate() {
-            if !w.is_finite() || *w <= 0.0 {
-                return Err(BemError::invalid(
-                    f,
-                    "omega",
-                    format!("frequency #{i} = {w} is not a finite positive number"),
-                ));
-            }
-        }
-        if let Some(i) = self.omega.windows(2).position(|p| p[1] <= p[0]) {
-            return Err(BemError::NotIncreasing {
-                file: f.clone(),
-                dataset: "omega".into(),
-                index: i + 1,
-                prev: self.omega[i],
-                value: self.omega[i + 1],
-            });
-        }
-        let check_shape = |name: &str, got: &[usize], want: &[usize]| -> Result<(), BemError> {
-            if got != want {
-                Err(BemError::Shape {
-                    file: f.clone(),
-                    dataset: name.into(),
-                    expected: format!("{want:?}"),
-                    found: format!("{got:?}"),
-                })
-            } else {
-                Ok(())
-            }
-        };
-        check_shape("added_mass", self.added_mass.shape(), &[nw, n, n])?;
-        check_shape(
-            "radiation_damping",
-            self.radiation_damping.shape(),
-            &[nw, n, n],
-        )?;
-        check_shape("added_mass_inf", self.added_mass_inf.shape(), &[n, n])?;
-        check_shape("excitation", self.excitation.shape(), &[n, nb, nw])?;
-        for (name, ok) in [
-            ("added_mass", self.added_mass.iter().all(|v| v.is_finite())),
-            (
-                "radiation_damping",
-                self.radiation_damping.iter().all(|v| v.is_finite()),
-            ),
-            (
-                "added_mass_inf",
-                self.added_mass_inf.iter().all(|v| v.is_finite()),
-            ),
-            (
-                "excitation",
-                self.excitation
-                    .iter()
-                    .all(|v| v.re.is_finite() && v.im.is_finite()),
-            ),
-        ] {
-            if !ok {
-                return Err(BemError::NonFinite {
-                    file: f.clone(),
-                    dataset: name.into(),
-                });
-            }
-        }
+        self.validate_omega()?;
+        self.validate_arrays()?;
         for (i, b) in self.bodies.iter().enumerate() {
             check_shape(
+                f,
                 &format!("body{}/linear_restoring_stiffness", i + 1),
                 b.k_hs.shape(),
                 &[6, 6],
@@ -230,6 +165,80 @@ impl BemData {
         Ok(())
     }
 
+    /// At least 2 frequencies, each finite and positive, strictly increasing.
+    fn validate_omega(&self) -> Result<(), BemError> {
+        let f = &self.source;
+        let nw = self.omega.len();
+        if nw < 2 {
+            return Err(BemError::invalid(
+                f,
+                "omega",
+                format!("need at least 2 frequencies, found {nw}"),
+            ));
+        }
+        for (i, w) in self.omega.iter().enumerate() {
+            if !w.is_finite() || *w <= 0.0 {
+                return Err(BemError::invalid(
+                    f,
+                    "omega",
+                    format!("frequency #{i} = {w} is not a finite positive number"),
+                ));
+            }
+        }
+        if let Some(i) = self.omega.windows(2).position(|p| p[1] <= p[0]) {
+            return Err(BemError::NotIncreasing {
+                file: f.clone(),
+                dataset: "omega".into(),
+                index: i + 1,
+                prev: self.omega[i],
+                value: self.omega[i + 1],
+            });
+        }
+        Ok(())
+    }
+
+    /// Shapes of A, B, A∞ and X against 6N, Nω, Nβ, and every value finite.
+    fn validate_arrays(&self) -> Result<(), BemError> {
+        let f = &self.source;
+        let n = self.n_dof();
+        let nw = self.omega.len();
+        let nb = self.headings.len();
+        check_shape(f, "added_mass", self.added_mass.shape(), &[nw, n, n])?;
+        check_shape(
+            f,
+            "radiation_damping",
+            self.radiation_damping.shape(),
+            &[nw, n, n],
+        )?;
+        check_shape(f, "added_mass_inf", self.added_mass_inf.shape(), &[n, n])?;
+        check_shape(f, "excitation", self.excitation.shape(), &[n, nb, nw])?;
+        for (name, ok) in [
+            ("added_mass", self.added_mass.iter().all(|v| v.is_finite())),
+            (
+                "radiation_damping",
+                self.radiation_damping.iter().all(|v| v.is_finite()),
+            ),
+            (
+                "added_mass_inf",
+                self.added_mass_inf.iter().all(|v| v.is_finite()),
+            ),
+            (
+                "excitation",
+                self.excitation
+                    .iter()
+                    .all(|v| v.re.is_finite() && v.im.is_finite()),
+            ),
+        ] {
+            if !ok {
+                return Err(BemError::NonFinite {
+                    file: f.clone(),
+                    dataset: name.into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Linear interpolation of a frequency-dependent quantity on `self.omega`; outside the range
     /// the end value is held (clamped). Returns (lower index, weight of the upper sample).
     pub fn omega_bracket(&self, w: f64) -> (usize, f64) {
@@ -237,8 +246,23 @@ impl BemData {
     }
 }
 
+/// A [`BemError::Shape`] naming `name` when `got` is not `want`.
+fn check_shape(f: &Path, name: &str, got: &[usize], want: &[usize]) -> Result<(), BemError> {
+    if got != want {
+        Err(BemError::Shape {
+            file: f.to_path_buf(),
+            dataset: name.into(),
+            expected: format!("{want:?}"),
+            found: format!("{got:?}"),
+        })
+    } else {
+        Ok(())
+    }
+}
+
 /// Index `i` and weight `s` so that `x ≈ (1−s)·xs[i] + s·xs[i+1]`, clamped to the ends
-/// (s = 0 at or below `xs[0]`, i = n−2 with s = 1 at or above `xs[n−1]`). `xs` increasing, n ≥ 2.
+/// (s = 0 at or below `xs[0]`, i = n−2 with s = 1 at or above `xs[n−1]`). `xs` increasing, n
+/// ≥ 2.
 pub fn bracket(xs: &[f64], x: f64) -> (usize, f64) {
     let n = xs.len();
     debug_assert!(n >= 2);
