@@ -5,7 +5,8 @@
 //! Lifecycle (FMI 2.0 co-simulation, §4.2.4):
 //!
 //! ```text
-//! Instantiated --EnterInitializationMode--> InitializationMode --ExitInitializationMode--> StepComplete
+//! Instantiated --EnterInitializationMode--> InitializationMode
+//! InitializationMode --ExitInitializationMode--> StepComplete
 //! StepComplete --DoStep--> StepComplete;  StepComplete --Terminate--> Terminated
 //! any --Reset--> Instantiated;  a failure that leaves the instance inconsistent --> Error
 //! ```
@@ -240,7 +241,12 @@ impl Instance {
         let d = BemData::read(&path)
             .map_err(|e| format!("bem_file = {name:?}: cannot read {}: {e}", path.display()))?;
         if d.n_bodies() != self.n_bodies() {
-            return Err(format!("bem_file = {name:?} has {} bodies, but this FMU was packaged for {} (its variables are fixed)", d.n_bodies(), self.n_bodies()));
+            return Err(format!(
+                "bem_file = {name:?} has {} bodies, but this FMU was packaged \
+                for {} (its variables are fixed)",
+                d.n_bodies(),
+                self.n_bodies()
+            ));
         }
         self.other_bem = Some((name, d.clone()));
         Ok(d)
@@ -373,7 +379,11 @@ impl Instance {
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         self.require("fmi2DoStep", &[Lifecycle::StepComplete])?;
         if !t.is_finite() || !same_time(t, self.time) {
-            return Err(format!("fmi2DoStep: currentCommunicationPoint = {t} is not the FMU's current time {} (the previous step ended there)", self.time));
+            return Err(format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} is not the FMU's \
+                current time {} (the previous step ended there)",
+                self.time
+            ));
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
@@ -383,7 +393,10 @@ impl Instance {
         if let Some(stop) = self.stop_time {
             let end = t + h;
             if end > stop && !same_time(end, stop) {
-                return Err(format!("fmi2DoStep: t + h = {end} is past the stop time {stop} set by fmi2SetupExperiment"));
+                return Err(format!(
+                    "fmi2DoStep: t + h = {end} is past the stop time {stop} set \
+                    by fmi2SetupExperiment"
+                ));
             }
         }
         self.ensure_model()?;
@@ -432,7 +445,12 @@ impl Instance {
                 ) {
                     Ok(true)
                 } else {
-                    Err(format!("{call}: {} is a fixed parameter; it can be set only before fmi2ExitInitializationMode (state {:?})", self.describe(vr, id), self.lifecycle))
+                    Err(format!(
+                        "{call}: {} is a fixed parameter; it can be set only before \
+                        fmi2ExitInitializationMode (state {:?})",
+                        self.describe(vr, id),
+                        self.lifecycle
+                    ))
                 }
             }
             Causality::Input => {

@@ -143,7 +143,10 @@ impl Params {
             Param::WaveTp => self.tp = positive(x)?,
             Param::WaveGamma => {
                 if x < 1.0 {
-                    return Err(format!("wave.gamma = {x} must be >= 1 (JONSWAP peak enhancement; 1 = Pierson-Moskowitz)"));
+                    return Err(format!(
+                        "wave.gamma = {x} must be >= 1 (JONSWAP peak \
+                        enhancement; 1 = Pierson-Moskowitz)"
+                    ));
                 }
                 self.gamma = x
             }
@@ -168,7 +171,10 @@ impl Params {
         match p {
             Param::WaveType => {
                 if !(0..=3).contains(&i) {
-                    return Err(format!("wave.type = {i} must be 0 (still water), 1 (regular), 2 (irregular) or 3 (imported elevation)"));
+                    return Err(format!(
+                        "wave.type = {i} must be 0 (still water), 1 (regular), 2 \
+                        (irregular) or 3 (imported elevation)"
+                    ));
                 }
                 self.wave_type = i
             }
@@ -389,7 +395,13 @@ impl Params {
         }
         let members = parse_members(&self.members)?;
         if let Some((k, m)) = members.iter().enumerate().find(|(_, m)| m.body >= n_bodies) {
-            return Err(format!("viscous.members record {}: body {} is out of range: this FMU has {n_bodies} bod{} (1-based)", k + 1, m.body + 1, if n_bodies == 1 { "y" } else { "ies" }));
+            return Err(format!(
+                "viscous.members record {}: body {} is out of range: this FMU \
+                has {n_bodies} bod{} (1-based)",
+                k + 1,
+                m.body + 1,
+                if n_bodies == 1 { "y" } else { "ies" }
+            ));
         }
         let stretching = match self.stretching {
             1 => Stretching::Vertical,
@@ -434,7 +446,11 @@ impl Params {
             },
             3 => {
                 if self.elevation_file.is_empty() {
-                    return Err("wave.type = 3 (imported elevation) needs wave.elevation_file, the name of a file inside resources/".into());
+                    return Err(
+                        "wave.type = 3 (imported elevation) needs wave.elevation_file, \
+                        the name of a file inside resources/"
+                            .into(),
+                    );
                 }
                 let path = resource_file(resources, "wave.elevation_file", &self.elevation_file)?;
                 let (times, eta) = read_elevation(&path)?;
@@ -551,7 +567,10 @@ pub fn check_file_name(param: &str, name: &str) -> Result<(), String> {
         || name.contains(['/', '\\'])
         || name.chars().any(|c| c.is_control())
     {
-        return Err(format!("{param} = {name:?} must be the plain name of a file inside resources/ (no directory part)"));
+        return Err(format!(
+            "{param} = {name:?} must be the plain name of a file inside \
+            resources/ (no directory part)"
+        ));
     }
     Ok(())
 }

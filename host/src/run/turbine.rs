@@ -321,7 +321,7 @@ impl Load for TurbineLoad {
     }
 
     /// R = D n nᵀ (rotor, rotor), −D n nᵀ (rotor, nacelle), … of a held speed (in a static
-    /// solve K = k_s n nᵀ likewise, [`STATIC_SHAFT_STIFFNESS`]); R = −D s_i s_j
+    /// solve K = k_s n nᵀ likewise, `STATIC_SHAFT_STIFFNESS`); R = −D s_i s_j
     /// of the flexible blades' stations (their aerodynamic damping, shared by the nodes).
     fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
         if let Aero::Flexible(a) = &self.aero {
