@@ -1,4 +1,4 @@
-"""Bad input (ARCHITECTURE.md: "Bad calls … return fmi2Error (or NULL from Instantiate) with a
+"""Bad input (docs/contracts.md: "Bad calls … return fmi2Error (or NULL from Instantiate) with a
 logger message naming the cause; no Rust panic ever crosses the C boundary"). Each case checks
 the status, that the message names the cause, and — for rejected calls — that the instance is
 still usable afterwards. Raw-pointer misuse runs in a subprocess (abi_probe.py) that must exit

@@ -1,4 +1,4 @@
-"""FMU state save/restore and instance independence (ARCHITECTURE.md: canGetAndSetFMUstate,
+"""FMU state save/restore and instance independence (docs/contracts.md: canGetAndSetFMUstate,
 canSerializeFMUstate, no global state — several instances per process)."""
 
 import threading

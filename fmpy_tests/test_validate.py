@@ -1,5 +1,5 @@
 """Static checks of the packaged FMU: fmpy's validator, fmu-manipulation-toolbox's checker, the
-archive layout, and that the binary needs no libhdf5 (ARCHITECTURE.md, "FMU contract")."""
+archive layout, and that the binary needs no libhdf5 (docs/contracts.md, "FMU contract")."""
 
 import shutil
 import subprocess

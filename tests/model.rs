@@ -14,7 +14,7 @@ fn model(test: &str, opts: HydroModelOptions) -> Option<HydroModel> {
 
 /// Eq. 9 at a static offset: F3 = ρgV − K33 Δz, M5 = −K55 θ. And K55 about the CG is the full
 /// restoring term ρg(I_wp + V(z_b − z_g)) with I_wp = πR⁴/4 (R = 5 m), z_b = −1.874766 (file cb),
-/// z_g = −2: the file's matrix includes the weight moment arm (ARCHITECTURE.md), within 1 %.
+/// z_g = −2: the file's matrix includes the weight moment arm (docs/architecture.md), within 1 %.
 #[test]
 fn test_model_hydrostatics_static_offset() {
     let Some(mut m) = model(

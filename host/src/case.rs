@@ -1,5 +1,5 @@
 //! Case files (TOML): the schema, its defaults, and validation with errors that name the key and
-//! the file. Minimum keys are fixed by ARCHITECTURE.md ("Host contract"); everything else is an
+//! the file. Minimum keys are fixed by docs/contracts.md ("Host contract"); everything else is an
 //! extension documented here. Unknown keys are an error.
 //!
 //! [`load`] reads a file, [`parse`] parses text; both validate ([`LoadedCase::validate`]). Every

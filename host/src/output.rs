@@ -5,7 +5,7 @@
 //! drawn from a min/max-preserving decimated copy of the plotted columns of at most
 //! [`PLOT_MAX_POINTS`] points.
 //!
-//! File layout (the "Host contract" in ARCHITECTURE.md fixes the column names):
+//! File layout (the "Host contract" in docs/contracts.md fixes the column names):
 //! - CSV: a header line with the column names separated by commas, then one line per row; values
 //!   are printed with the shortest representation that reads back to the same f64 (plain
 //!   decimals for 1e-5 ≤ |v| < 1e16, else `1.2345e-7`-style exponents).

@@ -10,7 +10,7 @@
 //!   element order of the FMI 2.0 XSD.
 //! - [`naming`]: the `structured` variable-name grammar (a checker, for tests and tools).
 //!
-//! The contract is ARCHITECTURE.md, "FMU contract": names are an interface — extend, never
+//! The contract is docs/contracts.md, "FMU contract": names are an interface — extend, never
 //! rename.
 
 pub mod guid;
@@ -30,7 +30,7 @@ pub use xml::{model_description_xml, ModelDescription, MODEL_IDENTIFIER};
 pub const DOF_PER_BODY: usize = 6;
 
 /// Global dof index (0-based) of `dof` (0-based, 0..6) of body `body` (0-based):
-/// `6·body + dof` — the convention of ARCHITECTURE.md written 0-based.
+/// `6·body + dof` — the convention of docs/architecture.md written 0-based.
 pub const fn global_dof(body: usize, dof: usize) -> usize {
     DOF_PER_BODY * body + dof
 }

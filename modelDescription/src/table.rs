@@ -1,4 +1,4 @@
-//! THE variable table of a HydroFMU for N bodies (ARCHITECTURE.md, "FMU contract").
+//! THE variable table of a HydroFMU for N bodies (docs/contracts.md, "FMU contract").
 //!
 //! | name | type | causality / variability / initial | start |
 //! |---|---|---|---|
@@ -1225,7 +1225,7 @@ mod tests {
         }
     }
 
-    /// The contract names and start values of ARCHITECTURE.md.
+    /// The contract names and start values of docs/contracts.md.
     #[test]
     fn test_table_contract_names_and_starts() {
         let t = VariableTable::new(&info(2)).unwrap();

@@ -10,7 +10,7 @@
 //! M: rigid-body mass matrices about each reference point (= CG); K_q, C_q: generalized
 //! stiffness and damping the BEM matrices do not hold (PTOs, and the geometric stiffness of the
 //! constant net vertical force ρgV − mg of a body whose CG swings about a hinge — the host applies
-//! buoyancy and weight as constant forces at the CG, see ARCHITECTURE.md "Force model").
+//! buoyancy and weight as constant forces at the CG, see docs/architecture.md "Force model").
 
 use hydrofmu::bem::irf::RadiationIrf;
 use hydrofmu::bem::BemData;

@@ -39,7 +39,7 @@ pub struct BemBody {
     pub disp_vol: f64,
     /// Linear hydrostatic restoring matrix K_hs (6×6, dimensional: N/m, N, N·m/rad) about `cg`,
     /// as
-    /// the file stores it (see ARCHITECTURE.md: it is the complete linear restoring matrix).
+    /// the file stores it (see docs/architecture.md: it is the complete linear restoring matrix).
     pub k_hs: Array2<f64>,
 }
 

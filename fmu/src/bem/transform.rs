@@ -18,7 +18,7 @@
 //! ```
 //!
 //! ΔK the change of the buoyancy's moment arm: the constant buoyancy ρgV acts at the reference
-//! point in the force model (ARCHITECTURE.md, eq. 9), so the restoring about G must carry the
+//! point in the force model (docs/architecture.md, eq. 9), so the restoring about G must carry the
 //! moment of ρgV ẑ about G as the body rotates, −(θ × r) × ρgV ẑ. Only vertical moves
 //! (r_x =
 //! r_y = 0) keep the buoyancy without a constant moment about the new point, so horizontal ones

@@ -16,7 +16,7 @@
 //! Only failures inside the physics (a commit that the history refuses, a panic) move it to
 //! `Error`, from which only Reset, SetFMUstate, Get* and FreeInstance are accepted.
 //!
-//! Call semantics (ARCHITECTURE.md): outputs are a pure function of (committed history, time,
+//! Call semantics (docs/contracts.md): outputs are a pure function of (committed history, time,
 //! current inputs); Set/Get any number of times at one communication point has no side effect.
 //! `DoStep(t, h)` commits the inputs last set at t to the radiation history and advances to t + h.
 

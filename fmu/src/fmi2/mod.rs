@@ -15,7 +15,7 @@
 //! | [`exports`] | the 34 exported `fmi2*` functions (catch_unwind, NULL checks), FFI contract |
 //! | `live` (private) | the registry of live instances: stale/foreign pointers → fmi2Error |
 //!
-//! Semantics (ARCHITECTURE.md, "FMU contract"): outputs are a pure function of (committed
+//! Semantics (docs/contracts.md, "FMU contract"): outputs are a pure function of (committed
 //! history, time, current inputs) — Set/Get repeatedly at one communication point has no side
 //! effect; `fmi2DoStep(t, h)` commits the inputs last set at t to the radiation history and
 //! advances to t + h; variable step sizes are accepted. Instances are independent heap objects,

@@ -1,6 +1,6 @@
 //! Case-file sections of the environment and the mooring lines: `[environment]`, `[seabed]`,
 //! `[[line_types]]`, `[[lines]]` and `[statics]`, with their defaults and validation. The keys
-//! are those of ARCHITECTURE.md's host contract ("Flexible bodies, lines and turbines"); the
+//! are those of docs/contracts.md's host contract ("Flexible bodies, lines and turbines"); the
 //! line-type keys follow MoorDyn's line-type table (MoorDyn's `Cd`, `CdAx`, `Ca`, `CaAx` are
 //! `Cdn`, `Cdt`, `Can`, `Cat` here; its `BA/-zeta` is `damping`).
 //!

@@ -1,5 +1,5 @@
 //! `coupling = "fmu"`: a packaged `.fmu` imported with the `fmi` crate and driven per the FMU
-//! contract (ARCHITECTURE.md): parameters (`wave.*`) set before initialization; per Newton
+//! contract (docs/contracts.md): parameters (`wave.*`) set before initialization; per Newton
 //! iteration Set `body[i].position[k]`, `body[i].velocity[k]` and Get the force outputs at the
 //! FMU's current time; per step Set the converged inputs and `fmi2DoStep(t, h)`. `added_mass[r,c]`
 //! is read once after initialization.
