@@ -11,7 +11,8 @@
 //! - [`control`]: a wind-turbine controller library (Bladed-style DISCON, e.g. ROSCO) in-process;
 //! - [`coupling`]: the hydro coupling trait (`direct` and `fmu`);
 //! - [`fea`]: finite elements (ANCF cables for mooring lines) and their loads;
-//! - [`output`]: streaming CSV + HDF5 writers and the PNG plot of the main response;
+//! - [`output`]: streaming CSV + HDF5 writers and the PNG plot of the main response, kept
+//!   whole across interrupted runs ([`output_thread`], [`output_lock`], [`interrupt`]);
 //! - [`plot`]: self-contained PNG line plots (no system fonts);
 //! - [`progress`]: the progress bar on stderr;
 //! - [`malloc_tuning`]: glibc allocator thresholds of the `hydrofmu` command;
@@ -22,9 +23,11 @@ pub mod case;
 pub mod control;
 pub mod coupling;
 pub mod fea;
+pub mod interrupt;
 pub mod malloc_tuning;
 pub mod mbd;
 pub mod output;
+pub mod output_lock;
 pub mod output_thread;
 pub mod package;
 pub mod plot;

@@ -1,5 +1,6 @@
 //! The `hydrofmu` command. `hydrofmu --help` lists the subcommands; every error is printed as
-//! `error: <message>` on stderr with exit code 1.
+//! `error: <message>` on stderr with exit code 1, except a run stopped by SIGINT or SIGTERM:
+//! 130 or 143 ([`hydrofmu_host::interrupt`]).
 
 use clap::{Parser, Subcommand};
 use hydrofmu::bem::irf::{IrfOptions, RadiationIrf};
@@ -21,7 +22,8 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run a case file: writes DIR/NAME.csv, DIR/NAME.h5 and DIR/NAME.png (NAME = the case file
-    /// stem).
+    /// stem). Until it ends normally the rows go to DIR/NAME.incomplete.csv and .h5, which a run
+    /// stopped early (an error, Ctrl-C: exit 130, SIGTERM: 143) keeps, marked incomplete.
     Run {
         /// The case file (TOML).
         case: PathBuf,
@@ -162,7 +164,8 @@ fn main() -> ExitCode {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(msg)) => {
             eprintln!("error: {msg}");
-            ExitCode::from(1)
+            let stopped = hydrofmu_host::interrupt::requested();
+            ExitCode::from(stopped.map_or(1, hydrofmu_host::interrupt::exit_status))
         }
         Err(_) => ExitCode::from(1),
     }
@@ -312,6 +315,8 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
 }
 
 fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(), String> {
+    // SIGINT / SIGTERM stop the run at the next step, the rows so far kept (`interrupt`)
+    hydrofmu_host::interrupt::install()?;
     let loaded = case::load(case_file).map_err(|e| e.to_string())?;
     let s = run::run_case(&loaded, out, quiet)?;
     if timings {

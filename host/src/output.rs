@@ -1,8 +1,8 @@
 //! Streaming result writers: `DIR/<case>.csv`, `DIR/<case>.h5` and the plot `DIR/<case>.png`.
 //!
-//! Memory stays flat however long the run: CSV rows go through a buffered writer, HDF5 rows are
-//! appended to a chunked, resizable dataset in blocks of [`H5_BLOCK_ROWS`] rows, and the plot is
-//! drawn from a min/max-preserving decimated copy of the plotted columns of at most
+//! Memory stays flat however long the run: CSV rows go through a buffer of whole lines, HDF5
+//! rows are appended to a chunked, resizable dataset in blocks of [`H5_BLOCK_ROWS`] rows, and
+//! the plot is drawn from a min/max-preserving decimated copy of the plotted columns of at most
 //! [`PLOT_MAX_POINTS`] points.
 //!
 //! File layout (the "Host contract" in docs/contracts.md fixes the column names):
@@ -12,20 +12,45 @@
 //! - HDF5: dataset `results` (f64, rows × columns, chunked [`H5_BLOCK_ROWS`] × columns,
 //!   unlimited rows), dataset `columns` (variable-length UTF-8 strings, the names; also stored as
 //!   the string attribute `columns` of `results`, comma-separated), scalar string dataset `case`
-//!   (the case file text) and scalar string attribute `case_name` on the root.
+//!   (the case file text), scalar string attribute `case_name` on the root, and the root's
+//!   integer attribute `complete` (1: the run ended normally; 0: it did not) with, on a run that
+//!   stopped on an error or a signal, the string attribute `incomplete_reason` (the error).
 //!
-//! Re-running into the same folder: an existing `<case>.csv/.h5/.png` is first renamed to a
-//! hidden `.<file>.replaced-<pid>` and deleted by [`Output::remove_replaced`] (the writer thread
-//! calls it while the run integrates). Truncating it in place instead makes ext4 write back the
-//! whole new file when it is closed (its `auto_da_alloc` guard for files rewritten after a
-//! truncate): 1.2 s at the end of the 3-hour RM3 benchmark (2.1 GB of results); deleting the old
-//! file takes 0.3 s, off the critical path.
+//! Results that survive ([`Output::create`], [`Output::finish`], [`Output::abandon`]):
+//! - While a run is under way its rows go to `DIR/<case>.incomplete.csv` and `.incomplete.h5`
+//!   (created new; the files of an earlier unfinished run of that name are renamed aside and
+//!   deleted by [`Output::remove_replaced`]). The previous complete `DIR/<case>.csv/.h5/.png`
+//!   are not touched.
+//! - A run that ends normally renames them to `DIR/<case>.csv/.h5` ([`Output::finish`]): the
+//!   previous complete results are first renamed aside to hidden `.<file>.replaced-<pid>`, the
+//!   new files renamed into place, then the hidden copies deleted. Two renames, not one rename
+//!   over the old file: ext4 (`auto_da_alloc`) forces the write-back of a file renamed over an
+//!   existing one, as it does of a file rewritten after a truncate (1.2 s at the end of the
+//!   3-hour RM3 benchmark, 2.1 GB of results); a rename onto a free name costs nothing. The
+//!   final name is absent only between the two renames (microseconds); the old results are never
+//!   deleted before the new ones stand. Deleting them costs ≈ 0.3 s per 2 GB, after the run.
+//! - A run that stops on an error or a signal ([`Output::abandon`], and the drop of an
+//!   unfinished output) writes every row it was given, marks the HDF5 file `complete = 0` with
+//!   `incomplete_reason`, and leaves both files under their `.incomplete` names.
+//! - A killed run (SIGKILL, a crash) leaves the `.incomplete` files as the last
+//!   [`Output::flush_to_disk`] wrote them: the CSV ends with a whole line and the HDF5 file opens
+//!   (`complete = 0`, no `incomplete_reason`). The writer thread flushes at least every
+//!   [`crate::output_thread::FLUSH_INTERVAL`] (module docs there: the bound on the rows lost).
+//!   One exception: a kill that lands inside a flush's own write call can cut the CSV's last
+//!   line at a page boundary (Linux stops a write between pages on a fatal signal), and one
+//!   inside the HDF5 flush can leave the file unreadable; a flush takes well under 1 ms.
+//! - One run at a time per folder and case name: the lock `DIR/.<case>.lock`
+//!   ([`crate::output_lock`]) is taken before any file is touched.
+//!
+//! No fsync: the files survive the process, not a power cut (that would cost a full write-back
+//! at the end of every run).
 
+use crate::output_lock::OutputLock;
 use crate::plot;
 use hdf5::types::VarLenUnicode;
 use ndarray::ArrayView2;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
@@ -36,6 +61,10 @@ pub const H5_BLOCK_ROWS: usize = 1024;
 pub const PLOT_MAX_POINTS: usize = 20_000;
 /// Rows per append (and chunk height) of the field datasets ([`Field`]).
 pub const FIELD_BLOCK_ROWS: usize = 64;
+/// CSV bytes buffered before they are written (always whole lines).
+const CSV_BUFFER: usize = 1 << 16;
+/// `incomplete_reason` of an output dropped without [`Output::finish`] or [`Output::abandon`].
+pub const DROPPED_REASON: &str = "the run stopped before its end";
 
 /// A field written to the HDF5 file only: a dataset `path` of `width` values per sampled row
 /// (e.g. `lines/line1/node_positions`, 3 per node). The rows passed to [`Output::write_row`]
@@ -61,19 +90,21 @@ struct Fields {
     seen: usize,
 }
 
-/// What [`Output::finish`] wrote.
+/// What [`Output::finish`] or [`Output::abandon`] wrote.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutputSummary {
     /// Number of data rows written.
     pub rows: usize,
-    /// `DIR/<case>.csv`.
+    /// `DIR/<case>.csv` (`DIR/<case>.incomplete.csv` when not `complete`).
     pub csv: PathBuf,
-    /// `DIR/<case>.h5`.
+    /// `DIR/<case>.h5` (`DIR/<case>.incomplete.h5` when not `complete`).
     pub h5: PathBuf,
-    /// `DIR/<case>.png`, when plot columns were given.
+    /// `DIR/<case>.png`, when plot columns were given (never when not `complete`).
     pub png: Option<PathBuf>,
     /// Previous results that could not be deleted ([`Output::remove_replaced`]).
     pub warnings: Vec<String>,
+    /// true: the run ended normally and the files stand under their final names.
+    pub complete: bool,
 }
 
 impl OutputSummary {
@@ -87,15 +118,26 @@ impl OutputSummary {
     }
 }
 
+/// A result file: where it is written and where it goes once complete.
+#[derive(Clone, Debug)]
+struct Target {
+    /// `DIR/<case>.incomplete.<ext>`.
+    part: PathBuf,
+    /// `DIR/<case>.<ext>`.
+    done: PathBuf,
+}
+
 /// Streaming writer of one run's results.
 pub struct Output {
     columns: Vec<String>,
     case_name: String,
-    csv_path: PathBuf,
-    h5_path: PathBuf,
+    csv_path: Target,
+    h5_path: Target,
     png_path: PathBuf,
-    csv: BufWriter<File>,
-    _h5: hdf5::File,
+    csv: File,
+    /// Whole CSV lines not yet written to `csv`.
+    csv_buf: Vec<u8>,
+    h5: hdf5::File,
     results: hdf5::Dataset,
     /// Rows not yet appended to `results`, row-major.
     block: Vec<f64>,
@@ -111,6 +153,8 @@ pub struct Output {
     replaced: Vec<PathBuf>,
     /// HDF5-only fields ([`Output::with_fields`]).
     fields: Option<Fields>,
+    /// Held until the files are complete or abandoned (dropped last).
+    _lock: OutputLock,
 }
 
 fn h5err<'a>(path: &'a Path, what: &str) -> impl Fn(hdf5::Error) -> String + 'a {
@@ -122,16 +166,16 @@ fn vlu(s: &str) -> Result<VarLenUnicode, String> {
     VarLenUnicode::from_str(s).map_err(|e| format!("cannot store text in HDF5 ({e})"))
 }
 
-/// Rejects an empty column list, column names the CSV cannot hold and plot columns that are not
-/// data columns (as [`Output::create`] documents).
+/// Rejects an empty column list, column names the CSV or HDF5 cannot hold and plot columns
+/// that are not data columns (as [`Output::create`] documents).
 fn check_columns(columns: &[String], plot_columns: &[usize]) -> Result<(), String> {
     if columns.is_empty() {
         return Err("output: no columns".into());
     }
     for c in columns {
-        if c.contains([',', '\n', '\r', '"']) {
+        if c.contains([',', '\n', '\r', '"', '\0']) {
             return Err(format!(
-                "output: column name {c:?} contains a comma, quote or line break"
+                "output: column name {c:?} contains a comma, quote, NUL or line break"
             ));
         }
     }
@@ -146,35 +190,37 @@ fn check_columns(columns: &[String], plot_columns: &[usize]) -> Result<(), Strin
     Ok(())
 }
 
-/// Renames the existing files among `paths` (results of an earlier run) to hidden
-/// `.<name>.replaced-<pid>` copies in `dir`, deleted once this run's results are complete;
-/// returns those copies.
-fn hide_previous(dir: &Path, paths: [&PathBuf; 3]) -> Result<Vec<PathBuf>, String> {
-    let mut replaced = Vec::new();
-    for p in paths {
-        if p.exists() {
-            let hidden = dir.join(format!(
-                ".{}.replaced-{}",
-                p.file_name().unwrap_or_default().to_string_lossy(),
-                std::process::id()
-            ));
-            std::fs::rename(p, &hidden)
-                .map_err(|e| format!("{}: cannot replace the previous result: {e}", p.display()))?;
-            replaced.push(hidden);
-        }
+/// `dir/.<name>.replaced-<pid>`: where `path` goes while its replacement is put in place.
+fn aside_path(path: &Path) -> PathBuf {
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    path.with_file_name(format!(".{name}.replaced-{}", std::process::id()))
+}
+
+/// Renames an existing `path` to [`aside_path`], returning the new name (None: no such file).
+fn set_aside(path: &Path) -> Result<Option<PathBuf>, String> {
+    if std::fs::symlink_metadata(path).is_err() {
+        return Ok(None);
     }
-    Ok(replaced)
+    let hidden = aside_path(path);
+    std::fs::rename(path, &hidden).map_err(|e| {
+        format!(
+            "{}: cannot replace the previous result: {e}",
+            path.display()
+        )
+    })?;
+    Ok(Some(hidden))
 }
 
 /// Creates the HDF5 file: the empty, chunked `results` dataset (n columns) with its `columns`
-/// attribute, and the `columns`, `case` datasets and the `case_name` attribute.
+/// attribute, the `columns` and `case` datasets, the `case_name` and `complete` (= 0)
+/// attributes, flushed so that the file opens whatever happens next.
 fn create_h5(
     h5_path: &Path,
     columns: &[String],
     case_text: &str,
     case_name: &str,
 ) -> Result<(hdf5::File, hdf5::Dataset), String> {
-    let h5 = hdf5::File::create(h5_path).map_err(h5err(h5_path, "cannot create"))?;
+    let h5 = hdf5::File::create_excl(h5_path).map_err(h5err(h5_path, "cannot create"))?;
     let n = columns.len();
     let results = h5
         .new_dataset::<f64>()
@@ -212,14 +258,46 @@ fn create_h5(
         .map_err(h5err(h5_path, "attribute `case_name`"))?;
     attr.write_scalar(&vlu(case_name)?)
         .map_err(h5err(h5_path, "attribute `case_name`"))?;
+    let attr = h5
+        .new_attr::<i32>()
+        .shape(())
+        .create("complete")
+        .map_err(h5err(h5_path, "attribute `complete`"))?;
+    attr.write_scalar(&0)
+        .map_err(h5err(h5_path, "attribute `complete`"))?;
+    h5.flush().map_err(h5err(h5_path, "flushing"))?;
     Ok((h5, results))
 }
 
+/// Creates the `.incomplete` CSV (a new file) with its header line.
+fn create_csv(path: &Path, columns: &[String]) -> Result<File, String> {
+    let mut f = File::options()
+        .write(true)
+        .create_new(true)
+        .open(path)
+        .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
+    f.write_all(format!("{}\n", columns.join(",")).as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(f)
+}
+
+/// Undoes a failed [`Output::create`]: removes what it created, renames back what it set aside.
+fn undo_create(created: &[&Path], aside: &[(PathBuf, PathBuf)]) {
+    for p in created {
+        let _ = std::fs::remove_file(p);
+    }
+    for (hidden, original) in aside {
+        let _ = std::fs::rename(hidden, original);
+    }
+}
+
 impl Output {
-    /// Creates `dir` if missing and opens `dir/<case_name>.csv` and `.h5` (truncating them),
-    /// writing the CSV header, the HDF5 `columns` and `case` datasets. `plot_columns` are indices
-    /// into `columns` (never 0, the time) drawn in `dir/<case_name>.png` by [`Output::finish`];
-    /// empty = no plot. Column 0 is the time.
+    /// Creates `dir` if missing, takes the lock `dir/.<case_name>.lock` and creates
+    /// `dir/<case_name>.incomplete.csv` and `.incomplete.h5` (module docs), writing the CSV
+    /// header, the HDF5 `columns` and `case` datasets. `plot_columns` are indices into `columns`
+    /// (never 0, the time) drawn in `dir/<case_name>.png` by [`Output::finish`]; empty = no
+    /// plot. Column 0 is the time. On an error nothing is left: no lock, no new file, and the
+    /// previous results as they were.
     pub fn create(
         dir: &Path,
         case_name: &str,
@@ -228,22 +306,66 @@ impl Output {
         plot_columns: Vec<usize>,
     ) -> Result<Output, String> {
         check_columns(&columns, &plot_columns)?;
+        let lock = Self::lock(dir, case_name)?;
+        Self::create_locked(lock, dir, case_name, columns, case_text, plot_columns)
+    }
+
+    /// Creates `dir` if missing and takes the lock of `dir/<case_name>.*` (the first part of
+    /// [`Output::create`], for a caller that opens the files on another thread).
+    pub fn lock(dir: &Path, case_name: &str) -> Result<OutputLock, String> {
+        if case_name.is_empty() || case_name.contains(['/', '\0']) {
+            return Err(format!(
+                "output: the case name {case_name:?} cannot name a file (empty, or a slash or NUL)"
+            ));
+        }
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create the output folder: {e}", dir.display()))?;
-        let csv_path = dir.join(format!("{case_name}.csv"));
-        let h5_path = dir.join(format!("{case_name}.h5"));
+        OutputLock::acquire(dir, case_name)
+    }
+
+    /// [`Output::create`] once `lock` ([`Output::lock`]) is held.
+    pub fn create_locked(
+        lock: OutputLock,
+        dir: &Path,
+        case_name: &str,
+        columns: Vec<String>,
+        case_text: &str,
+        plot_columns: Vec<usize>,
+    ) -> Result<Output, String> {
+        check_columns(&columns, &plot_columns)?;
+        let target = |ext: &str| Target {
+            part: dir.join(format!("{case_name}.incomplete.{ext}")),
+            done: dir.join(format!("{case_name}.{ext}")),
+        };
+        let (csv_path, h5_path) = (target("csv"), target("h5"));
         let png_path = dir.join(format!("{case_name}.png"));
-        let replaced = hide_previous(dir, [&csv_path, &h5_path, &png_path])?;
-
-        let f = File::create(&csv_path)
-            .map_err(|e| format!("{}: cannot create: {e}", csv_path.display()))?;
-        let mut csv = BufWriter::with_capacity(1 << 16, f);
-        writeln!(csv, "{}", columns.join(","))
-            .map_err(|e| format!("{}: {e}", csv_path.display()))?;
-
+        // an earlier unfinished run's files: aside now, deleted while this run integrates
+        let mut aside = Vec::new();
+        for p in [&csv_path.part, &h5_path.part] {
+            match set_aside(p) {
+                Ok(Some(h)) => aside.push((h, p.clone())),
+                Ok(None) => {}
+                Err(e) => {
+                    undo_create(&[], &aside);
+                    return Err(e);
+                }
+            }
+        }
+        let csv = match create_csv(&csv_path.part, &columns) {
+            Ok(f) => f,
+            Err(e) => {
+                undo_create(&[], &aside);
+                return Err(e);
+            }
+        };
+        let (h5, results) = match create_h5(&h5_path.part, &columns, case_text, case_name) {
+            Ok(h) => h,
+            Err(e) => {
+                undo_create(&[&csv_path.part, &h5_path.part], &aside);
+                return Err(e);
+            }
+        };
         let n = columns.len();
-        let (h5, results) = create_h5(&h5_path, &columns, case_text, case_name)?;
-
         let decimator = Decimator::new(plot_columns.len(), PLOT_MAX_POINTS / 2);
         Ok(Output {
             columns,
@@ -252,7 +374,8 @@ impl Output {
             h5_path,
             png_path,
             csv,
-            _h5: h5,
+            csv_buf: Vec::with_capacity(CSV_BUFFER + 4096),
+            h5,
             results,
             block: Vec::with_capacity(H5_BLOCK_ROWS * n),
             h5_rows: 0,
@@ -261,8 +384,9 @@ impl Output {
             decimator,
             finished: false,
             leftovers: Vec::new(),
-            replaced,
+            replaced: aside.into_iter().map(|(h, _)| h).collect(),
             fields: None,
+            _lock: lock,
         })
     }
 
@@ -282,10 +406,11 @@ impl Output {
         } else {
             format!("{group}/time")
         };
+        let h5_path = self.h5_path.part.clone();
         let mut datasets = Vec::with_capacity(fields.len());
         for f in &fields {
             let ds = self
-                ._h5
+                .h5
                 .new_dataset::<f64>()
                 .chunk((FIELD_BLOCK_ROWS, f.width.max(1)))
                 // no chunk cache, as for `results`: each block is one whole chunk, written when
@@ -294,23 +419,18 @@ impl Output {
                 .chunk_cache(0, 0, 1.0)
                 .shape((0.., f.width))
                 .create(f.path.as_str())
-                .map_err(h5err(
-                    &self.h5_path,
-                    &format!("creating dataset `{}`", f.path),
-                ))?;
+                .map_err(h5err(&h5_path, &format!("creating dataset `{}`", f.path)))?;
             datasets.push(ds);
         }
         let time = self
-            ._h5
+            .h5
             .new_dataset::<f64>()
             .chunk(FIELD_BLOCK_ROWS)
             .chunk_cache(0, 0, 1.0)
             .shape(0..)
             .create(time_path.as_str())
-            .map_err(h5err(
-                &self.h5_path,
-                &format!("creating dataset `{time_path}`"),
-            ))?;
+            .map_err(h5err(&h5_path, &format!("creating dataset `{time_path}`")))?;
+        self.h5.flush().map_err(h5err(&h5_path, "flushing"))?;
         let blocks = fields
             .iter()
             .map(|f| Vec::with_capacity(FIELD_BLOCK_ROWS * f.width))
@@ -338,7 +458,10 @@ impl Output {
                 .unwrap_or(0)
     }
 
-    fn flush_fields(&mut self) -> Result<(), String> {
+    /// Appends the pending field rows; `consume` = false keeps them pending (a periodic
+    /// flush: the next append rewrites them with the rows that follow, so that a block stays
+    /// one whole chunk).
+    fn flush_fields(&mut self, consume: bool) -> Result<(), String> {
         let Some(f) = self.fields.as_mut() else {
             return Ok(());
         };
@@ -346,23 +469,28 @@ impl Output {
         if k == 0 {
             return Ok(());
         }
+        let path = &self.h5_path.part;
         let (r0, r1) = (f.rows, f.rows + k);
         for ((spec, ds), block) in f.specs.iter().zip(&f.datasets).zip(f.blocks.iter_mut()) {
             ds.resize((r1, spec.width))
-                .map_err(h5err(&self.h5_path, &format!("resizing `{}`", spec.path)))?;
+                .map_err(h5err(path, &format!("resizing `{}`", spec.path)))?;
             let view = ArrayView2::from_shape((k, spec.width), block).expect("block is k×width");
             ds.write_slice(view, (r0..r1, ..))
-                .map_err(h5err(&self.h5_path, &format!("writing `{}`", spec.path)))?;
-            block.clear();
+                .map_err(h5err(path, &format!("writing `{}`", spec.path)))?;
+            if consume {
+                block.clear();
+            }
         }
         f.time
             .resize(r1)
-            .map_err(h5err(&self.h5_path, "resizing the field times"))?;
+            .map_err(h5err(path, "resizing the field times"))?;
         f.time
             .write_slice(&f.times, r0..r1)
-            .map_err(h5err(&self.h5_path, "writing the field times"))?;
-        f.times.clear();
-        f.rows = r1;
+            .map_err(h5err(path, "writing the field times"))?;
+        if consume {
+            f.times.clear();
+            f.rows = r1;
+        }
         Ok(())
     }
 
@@ -395,6 +523,11 @@ impl Output {
         self.rows
     }
 
+    /// The files being written: `DIR/<case>.incomplete.csv` and `.incomplete.h5`.
+    pub fn partial_files(&self) -> [&Path; 2] {
+        [&self.csv_path.part, &self.h5_path.part]
+    }
+
     /// Appends one row (`row.len()` must equal the number of columns; `row[0]` is the time).
     /// Allocation-free except when an HDF5 block is flushed.
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
@@ -417,20 +550,23 @@ impl Output {
             }
             f.seen += 1;
             if f.times.len() >= FIELD_BLOCK_ROWS {
-                self.flush_fields()?;
+                self.flush_fields(true)?;
             }
         }
-        let e = |e: std::io::Error| format!("{}: {e}", self.csv_path.display());
         for (k, v) in row.iter().enumerate() {
             if k > 0 {
-                self.csv.write_all(b",").map_err(e)?;
+                self.csv_buf.push(b',');
             }
-            write_value(&mut self.csv, *v).map_err(e)?;
+            // writing to a Vec cannot fail
+            let _ = write_value(&mut self.csv_buf, *v);
         }
-        self.csv.write_all(b"\n").map_err(e)?;
+        self.csv_buf.push(b'\n');
+        if self.csv_buf.len() >= CSV_BUFFER {
+            self.write_csv()?;
+        }
         self.block.extend_from_slice(row);
         if self.block.len() >= H5_BLOCK_ROWS * self.columns.len() {
-            self.flush_h5()?;
+            self.flush_h5(true)?;
         }
         if !self.plot_columns.is_empty() {
             let cols = &self.plot_columns;
@@ -440,37 +576,100 @@ impl Output {
         Ok(())
     }
 
-    fn flush_h5(&mut self) -> Result<(), String> {
+    /// Writes the buffered CSV lines (whole lines, one write).
+    fn write_csv(&mut self) -> Result<(), String> {
+        if self.csv_buf.is_empty() {
+            return Ok(());
+        }
+        let r = self.csv.write_all(&self.csv_buf);
+        self.csv_buf.clear();
+        r.map_err(|e| format!("{}: {e}", self.csv_path.part.display()))
+    }
+
+    /// Appends the pending rows to `results`; `consume` = false keeps them pending (as the
+    /// field rows of `flush_fields`).
+    fn flush_h5(&mut self, consume: bool) -> Result<(), String> {
         let n = self.columns.len();
         let k = self.block.len() / n;
         if k == 0 {
             return Ok(());
         }
+        let path = &self.h5_path.part;
         let (r0, r1) = (self.h5_rows, self.h5_rows + k);
         self.results
             .resize((r1, n))
-            .map_err(h5err(&self.h5_path, "resizing `results`"))?;
+            .map_err(h5err(path, "resizing `results`"))?;
         let view = ArrayView2::from_shape((k, n), &self.block).expect("block is k×n");
         self.results
             .write_slice(view, (r0..r1, ..))
-            .map_err(h5err(&self.h5_path, "writing `results`"))?;
-        self.h5_rows = r1;
-        self.block.clear();
+            .map_err(h5err(path, "writing `results`"))?;
+        if consume {
+            self.h5_rows = r1;
+            self.block.clear();
+        }
         Ok(())
     }
 
-    /// Flushes the CSV and the HDF5 file and, with plot columns, writes the PNG of them against
-    /// time (title = the case name).
+    /// Puts every row given so far on disk: the CSV's whole lines, the HDF5 rows and fields,
+    /// and the HDF5 metadata (`H5Fflush`), so that a process killed after it leaves both files
+    /// readable with these rows (module docs).
+    pub fn flush_to_disk(&mut self) -> Result<(), String> {
+        self.write_csv()?;
+        self.flush_h5(false)?;
+        self.flush_fields(false)?;
+        self.h5
+            .flush()
+            .map_err(h5err(&self.h5_path.part, "flushing"))
+    }
+
+    /// Writes the root attribute `complete` (1 or 0) and, with a reason, `incomplete_reason`.
+    fn mark(&self, complete: bool, reason: Option<&str>) -> Result<(), String> {
+        let path = &self.h5_path.part;
+        self.h5
+            .attr("complete")
+            .and_then(|a| a.write_scalar(&i32::from(complete)))
+            .map_err(h5err(path, "attribute `complete`"))?;
+        if let Some(reason) = reason {
+            let text = vlu(&reason.replace('\0', " "))?;
+            let exists = self
+                .h5
+                .attr_names()
+                .is_ok_and(|v| v.iter().any(|n| n == "incomplete_reason"));
+            let attr = if exists {
+                self.h5.attr("incomplete_reason")
+            } else {
+                self.h5
+                    .new_attr::<VarLenUnicode>()
+                    .shape(())
+                    .create("incomplete_reason")
+            }
+            .map_err(h5err(path, "attribute `incomplete_reason`"))?;
+            attr.write_scalar(&text)
+                .map_err(h5err(path, "attribute `incomplete_reason`"))?;
+        }
+        Ok(())
+    }
+
+    /// Completes the files: writes every row, marks the HDF5 file `complete = 1`, renames both
+    /// to `DIR/<case>.csv/.h5` in place of the previous results (module docs) and, with plot
+    /// columns, writes the PNG of them against time (title = the case name).
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
         self.remove_replaced();
-        let files = self
-            .csv
-            .flush()
-            .map_err(|e| format!("{}: {e}", self.csv_path.display()))
-            .and_then(|_| self.flush_h5())
-            .and_then(|_| self.flush_fields())
-            .and_then(|_| self._h5.flush().map_err(h5err(&self.h5_path, "flushing")));
+        let done = self
+            .flush_to_disk()
+            .and_then(|_| self.mark(true, None))
+            .and_then(|_| {
+                let path = &self.h5_path.part;
+                self.h5.flush().map_err(h5err(path, "flushing"))
+            })
+            .and_then(|_| self.commit());
+        if let Err(e) = done {
+            // the files stay `.incomplete`, with this error as the reason
+            let _ = self.end_incomplete(&e);
+            return Err(e);
+        }
+        self.remove_replaced();
         // the plot last (`hydrofmu run` draws its plot itself, on the integrator's thread, while
         // this completes the files: it creates this output without plot columns)
         let png = if self.plot_columns.is_empty() || self.rows == 0 {
@@ -492,24 +691,91 @@ impl Output {
             )?;
             Some(self.png_path.clone())
         };
-        files?;
         Ok(OutputSummary {
             rows: self.rows,
-            csv: self.csv_path.clone(),
-            h5: self.h5_path.clone(),
+            csv: self.csv_path.done.clone(),
+            h5: self.h5_path.done.clone(),
             png,
             warnings: std::mem::take(&mut self.leftovers),
+            complete: true,
         })
+    }
+
+    /// Renames the complete files into place: the previous results (and the previous PNG, which
+    /// the new one replaces) aside first, then the new files onto the free names. On an error
+    /// the previous results are renamed back.
+    fn commit(&mut self) -> Result<(), String> {
+        let mut aside = Vec::new();
+        let mut moved: Vec<&Target> = Vec::new();
+        let mut r = Ok(());
+        for t in [&self.csv_path, &self.h5_path] {
+            r = set_aside(&t.done).and_then(|h| {
+                aside.extend(h.map(|h| (h, t.done.clone())));
+                std::fs::rename(&t.part, &t.done).map_err(|e| {
+                    format!(
+                        "cannot move {} to {}: {e}",
+                        t.part.display(),
+                        t.done.display()
+                    )
+                })
+            });
+            if r.is_err() {
+                break;
+            }
+            moved.push(t);
+        }
+        if r.is_ok() {
+            r = set_aside(&self.png_path).map(|h| aside.extend(h.map(|h| (h, PathBuf::new()))));
+        }
+        if let Err(e) = r {
+            for t in moved {
+                let _ = std::fs::rename(&t.done, &t.part);
+            }
+            for (hidden, original) in &aside {
+                if !original.as_os_str().is_empty() {
+                    let _ = std::fs::rename(hidden, original);
+                }
+            }
+            return Err(e);
+        }
+        self.replaced.extend(aside.into_iter().map(|(h, _)| h));
+        Ok(())
+    }
+
+    /// Ends a run that stopped early (`reason`: the error or signal): writes every row given so
+    /// far, marks the HDF5 file `complete = 0` with `incomplete_reason = reason` and leaves both
+    /// files as `DIR/<case>.incomplete.csv/.h5`. The previous results stay as they were.
+    pub fn abandon(mut self, reason: &str) -> Result<OutputSummary, String> {
+        self.finished = true;
+        self.remove_replaced();
+        self.end_incomplete(reason)?;
+        Ok(OutputSummary {
+            rows: self.rows,
+            csv: self.csv_path.part.clone(),
+            h5: self.h5_path.part.clone(),
+            png: None,
+            warnings: std::mem::take(&mut self.leftovers),
+            complete: false,
+        })
+    }
+
+    fn end_incomplete(&mut self, reason: &str) -> Result<(), String> {
+        let r = self.flush_to_disk();
+        self.mark(false, Some(reason))?;
+        self.h5
+            .flush()
+            .map_err(h5err(&self.h5_path.part, "flushing"))?;
+        r
     }
 }
 
 impl Drop for Output {
-    /// A run that fails midway still leaves every row written so far in both files.
+    /// An output dropped without [`Output::finish`] or [`Output::abandon`] ends as
+    /// [`Output::abandon`] with [`DROPPED_REASON`]: every row written so far stays in both files.
     fn drop(&mut self) {
         if !self.finished {
-            let _ = self.csv.flush();
-            let _ = self.flush_h5();
-            let _ = self.flush_fields();
+            let _ = self.end_incomplete(DROPPED_REASON);
+            self.remove_replaced();
         }
     }
 }
@@ -873,9 +1139,10 @@ mod tests {
         assert_eq!(v[1][49], -49.0);
     }
 
-    /// Re-running into the same folder replaces the previous results (renamed aside, deleted by
-    /// the writer): the new files hold only the new rows, no hidden copy is left, and a run
-    /// whose writer thread deletes them ends the same way.
+    /// Re-running into the same folder replaces the previous results (renamed aside once the
+    /// new ones are complete, then deleted): the new files hold only the new rows, no hidden,
+    /// `.incomplete` or lock file is left, and a run on the writer thread ends the same way;
+    /// the complete file says `complete = 1`.
     #[test]
     fn test_output_replaces_previous_results() {
         let dir = tmp("replace");
@@ -902,6 +1169,8 @@ mod tests {
                 "run {run}"
             );
             let h5 = hdf5::File::open(&s.h5).unwrap();
+            let complete: i32 = h5.attr("complete").unwrap().read_scalar().unwrap();
+            assert_eq!(complete, 1);
             assert_eq!(
                 h5.dataset("results").unwrap().shape(),
                 vec![rows, 2],

@@ -6,38 +6,70 @@
 //! flat: at most (QUEUE_BATCHES + 2) batches exist at any time; a full queue blocks the
 //! integrator until the writer catches up. Rows are written in order, exactly as
 //! [`Output::write_row`] would write them. A writer error stops the run at the next batch with
-//! the writer's message (file named).
+//! the writer's message (file named), the files kept as `.incomplete` with that reason.
+//!
+//! What a killed run leaves ([`FLUSH_INTERVAL`] = 0.5 s): the integrator hands its rows over
+//! at every [`BATCH_ROWS`]-th row and at the first row written [`FLUSH_INTERVAL`] or more after
+//! the previous hand-over; the writer puts what it received on disk ([`Output::flush_to_disk`])
+//! at most [`FLUSH_INTERVAL`] after receiving it. So, while the writer keeps up, a row is in
+//! both `.incomplete` files (CSV whole lines, HDF5 flushed) at most 1.5 s of wall time after
+//! it was computed: a SIGKILL loses at most the rows of the last 1.5 s. A run stopped by an
+//! error or a signal loses none ([`ThreadedOutput::abandon`]).
 
-use crate::output::{Field, Output, OutputSummary};
+use crate::output::{Field, Output, OutputSummary, DROPPED_REASON};
 use std::path::Path;
-use std::sync::mpsc::{sync_channel, SyncSender};
+use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError, SyncSender};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 /// Rows per hand-over. Small, so that the rows still to be written when the last step is done
 /// (at most one batch, as the writer keeps up) cost little after the run.
 pub const BATCH_ROWS: usize = 128;
 /// Batches the channel holds before the integrator waits (2048 rows in flight at most).
 pub const QUEUE_BATCHES: usize = 16;
+/// The longest a row waits for its hand-over to the writer, and the writer for its flush to
+/// disk (module docs: the rows a SIGKILL can lose).
+pub const FLUSH_INTERVAL: Duration = Duration::from_millis(500);
+
+/// What the integrator sends the writer.
+enum Msg {
+    /// Rows, row-major.
+    Rows(Vec<f64>),
+    /// The run ended normally: complete the files.
+    Finish,
+    /// The run stopped early, for this reason: keep the files as incomplete.
+    Abandon(String),
+}
+
+/// How the writer's loop ended.
+enum End {
+    Finish,
+    Abandon(String),
+}
 
 /// An [`Output`] driven from a writer thread.
 pub struct ThreadedOutput {
     n_cols: usize,
     batch: Vec<f64>,
-    tx: Option<SyncSender<Vec<f64>>>,
+    tx: Option<SyncSender<Msg>>,
     handle: Option<JoinHandle<Result<OutputSummary, String>>>,
+    /// When the last batch was handed over.
+    sent: Instant,
 }
 
 impl ThreadedOutput {
     /// Moves `out` to a new writer thread.
     pub fn spawn(out: Output) -> Result<Self, String> {
-        let n_cols = out.n_columns();
+        let n_cols = out.row_width();
         Self::start(n_cols, move || Ok(out))
     }
 
     /// Creates the output on a new writer thread ([`Output::create`] with these arguments), so
-    /// that opening the files runs in parallel with the first steps. An error of the creation
-    /// (a folder that cannot be made, a bad plot column) stops the run at the first batch or at
-    /// [`ThreadedOutput::finish`], with its message.
+    /// that opening the files runs in parallel with the first steps. The lock
+    /// ([`Output::lock`]) is taken here, before the thread starts: a second run into the same
+    /// files fails at once. Any other error of the creation (a file that cannot be made, a bad
+    /// plot column) stops the run at the first batch or at [`ThreadedOutput::finish`], with its
+    /// message.
     pub fn create(
         dir: &Path,
         case_name: &str,
@@ -68,13 +100,14 @@ impl ThreadedOutput {
         every: usize,
     ) -> Result<Self, String> {
         let n_cols = columns.len() + fields.iter().map(|f| f.width).sum::<usize>();
+        let lock = Output::lock(dir, case_name)?;
         let (dir, case_name, case_text) = (
             dir.to_path_buf(),
             case_name.to_string(),
             case_text.to_string(),
         );
         Self::start(n_cols, move || {
-            Output::create(&dir, &case_name, columns, &case_text, plot_columns)?
+            Output::create_locked(lock, &dir, &case_name, columns, &case_text, plot_columns)?
                 .with_fields(fields, every)
         })
     }
@@ -83,20 +116,22 @@ impl ThreadedOutput {
         n_cols: usize,
         open: impl FnOnce() -> Result<Output, String> + Send + 'static,
     ) -> Result<Self, String> {
-        let (tx, rx) = sync_channel::<Vec<f64>>(QUEUE_BATCHES);
+        let (tx, rx) = sync_channel::<Msg>(QUEUE_BATCHES);
         let handle = std::thread::Builder::new()
             .name("hydrofmu-output".into())
             .spawn(move || {
                 let mut out = open()?;
-                // the previous run's files, renamed aside by Output::create: deleted here, in
-                // parallel with the integration (failures leave a hidden file, never stop the run)
+                // an earlier unfinished run's files, renamed aside by Output::create: deleted
+                // here, in parallel with the integration (a failure leaves a hidden file)
                 out.remove_replaced();
-                for batch in rx {
-                    for row in batch.chunks_exact(n_cols) {
-                        out.write_row(row)?;
+                match pump(&mut out, &rx, n_cols) {
+                    Ok(End::Finish) => out.finish(),
+                    Ok(End::Abandon(reason)) => out.abandon(&reason),
+                    Err(e) => {
+                        let _ = out.abandon(&e);
+                        Err(e)
                     }
                 }
-                out.finish()
             })
             .map_err(|e| format!("cannot start the output thread: {e}"))?;
         Ok(ThreadedOutput {
@@ -104,10 +139,12 @@ impl ThreadedOutput {
             batch: Vec::with_capacity(BATCH_ROWS * n_cols),
             tx: Some(tx),
             handle: Some(handle),
+            sent: Instant::now(),
         })
     }
 
-    /// Queues one row (same checks as [`Output::write_row`]).
+    /// Queues one row (same checks as [`Output::write_row`]); hands the batch over when it is
+    /// full or [`FLUSH_INTERVAL`] has passed since the last hand-over.
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
         if row.len() != self.n_cols {
             return Err(format!(
@@ -117,19 +154,26 @@ impl ThreadedOutput {
             ));
         }
         self.batch.extend_from_slice(row);
-        if self.batch.len() >= BATCH_ROWS * self.n_cols {
+        if self.batch.len() >= BATCH_ROWS * self.n_cols || self.sent.elapsed() >= FLUSH_INTERVAL {
             self.send()?;
         }
         Ok(())
     }
 
-    fn send(&mut self) -> Result<(), String> {
+    /// Hands the batch over; false when the writer has stopped (its result says why).
+    fn hand_over(&mut self) -> bool {
         let full = std::mem::replace(
             &mut self.batch,
             Vec::with_capacity(BATCH_ROWS * self.n_cols),
         );
-        let ok = self.tx.as_ref().is_some_and(|tx| tx.send(full).is_ok());
-        if ok {
+        self.sent = Instant::now();
+        self.tx
+            .as_ref()
+            .is_some_and(|tx| tx.send(Msg::Rows(full)).is_ok())
+    }
+
+    fn send(&mut self) -> Result<(), String> {
+        if self.hand_over() {
             Ok(())
         } else {
             // the writer stopped: its result holds the reason
@@ -161,10 +205,82 @@ impl ThreadedOutput {
         if !self.batch.is_empty() {
             self.send()?;
         }
+        let ok = self
+            .tx
+            .as_ref()
+            .is_some_and(|tx| tx.send(Msg::Finish).is_ok());
+        if !ok {
+            return Err(self
+                .join()
+                .err()
+                .unwrap_or_else(|| "output thread stopped".into()));
+        }
         self.tx = None;
         Ok(Closing {
             handle: self.handle.take(),
         })
+    }
+
+    /// Ends a run that stopped early: hands the last rows over, has the writer keep the files
+    /// as incomplete with `reason` ([`Output::abandon`]) and returns the message to report:
+    /// `reason` and where the rows computed so far are.
+    pub fn abandon(mut self, reason: &str) -> String {
+        let ok = self.batch.is_empty() || self.hand_over();
+        let ok = ok
+            && self
+                .tx
+                .as_ref()
+                .is_some_and(|tx| tx.send(Msg::Abandon(reason.to_string())).is_ok());
+        match (ok, self.join()) {
+            (true, Ok(s)) => format!(
+                "{reason}; the {} rows computed are in {} and {} (marked incomplete); earlier \
+                 results of this name are unchanged",
+                s.rows,
+                s.csv.display(),
+                s.h5.display()
+            ),
+            (_, Err(e)) => format!("{reason} (and the output failed: {e})"),
+            (false, Ok(_)) => format!("{reason} (and the output thread stopped)"),
+        }
+    }
+}
+
+/// The writer's loop: writes the batches it receives, flushes to disk at most
+/// [`FLUSH_INTERVAL`] after rows arrived, until the integrator finishes, abandons or goes away.
+fn pump(out: &mut Output, rx: &Receiver<Msg>, n_cols: usize) -> Result<End, String> {
+    let mut flushed = Instant::now();
+    let mut dirty = false;
+    loop {
+        let msg = if dirty {
+            match rx.recv_timeout(FLUSH_INTERVAL.saturating_sub(flushed.elapsed())) {
+                Ok(m) => Some(m),
+                Err(RecvTimeoutError::Timeout) => None,
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Ok(End::Abandon(DROPPED_REASON.into()))
+                }
+            }
+        } else {
+            match rx.recv() {
+                Ok(m) => Some(m),
+                Err(_) => return Ok(End::Abandon(DROPPED_REASON.into())),
+            }
+        };
+        match msg {
+            Some(Msg::Rows(batch)) => {
+                for row in batch.chunks_exact(n_cols) {
+                    out.write_row(row)?;
+                }
+                dirty = true;
+            }
+            Some(Msg::Finish) => return Ok(End::Finish),
+            Some(Msg::Abandon(reason)) => return Ok(End::Abandon(reason)),
+            None => {}
+        }
+        if dirty && flushed.elapsed() >= FLUSH_INTERVAL {
+            out.flush_to_disk()?;
+            flushed = Instant::now();
+            dirty = false;
+        }
     }
 }
 
@@ -194,8 +310,12 @@ impl Drop for Closing {
 }
 
 impl Drop for ThreadedOutput {
+    /// An abandoned run ([`ThreadedOutput::abandon`] not called): the writer gets the last rows,
+    /// writes them and keeps the files as incomplete ([`DROPPED_REASON`]).
     fn drop(&mut self) {
-        // an abandoned run: let the writer finish what it has and close the files
+        if self.handle.is_some() && !self.batch.is_empty() {
+            let _ = self.hand_over();
+        }
         self.tx = None;
         if let Some(h) = self.handle.take() {
             let _ = h.join();

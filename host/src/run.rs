@@ -660,6 +660,10 @@ impl Built {
         sink(&row, 0.0)?;
         let mut iters = 0;
         for k in 0..steps {
+            // SIGINT / SIGTERM (`hydrofmu run`): stop here, the rows so far are kept
+            if let Some(sig) = crate::interrupt::requested() {
+                return Err(crate::interrupt::stop_message(sig, self.system.t));
+            }
             self.system.commit_hydro(self.dt)?;
             let rep = self.system.step(self.dt)?;
             iters += rep.iterations;
@@ -920,11 +924,16 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let mut progress = crate::progress::Progress::new(built.duration, quiet);
     let every = case.case.output.every;
     let with_fields = !built.fields.is_empty();
-    let iters = built.integrate_with(every, with_fields, |r, t| {
+    let integrated = built.integrate_with(every, with_fields, |r, t| {
         progress.update(t);
         feeds.push(r);
         out.write_row(r)
-    })?;
+    });
+    let iters = match integrated {
+        Ok(i) => i,
+        // a run stopped early keeps every row it computed, marked incomplete (crate::output)
+        Err(e) => return Err(out.abandon(&e)),
+    };
     progress.finish();
     let integrated = start.elapsed().as_secs_f64();
     let closing = out.close()?;
