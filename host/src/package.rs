@@ -126,14 +126,12 @@ pub fn package_fmu_with(
                 .unwrap_or("model")
         ));
     }
-    if let (Ok(a), Ok(b)) = (std::fs::canonicalize(bem_file), std::fs::canonicalize(out)) {
-        if a == b {
-            return Err(format!(
-                "-o {}: is the coefficient file itself; the FMU would overwrite it (name another \
-                 file, e.g. with the .fmu extension)",
-                out.display()
-            ));
-        }
+    if same_file(bem_file, out) {
+        return Err(format!(
+            "-o {}: is the coefficient file itself; the FMU would overwrite it (name another \
+             file, e.g. with the .fmu extension)",
+            out.display()
+        ));
     }
     let (md, bem_bytes) = describe(bem_file)?;
     for (name, _) in extra {
@@ -178,6 +176,16 @@ pub fn package_fmu_with(
         ));
     }
     Ok(())
+}
+
+/// Whether `a` and `b` name the same existing file (same device and inode: also through a
+/// symbolic or hard link, or a path spelled differently).
+fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        _ => false,
+    }
 }
 
 fn write_zip(
@@ -244,6 +252,19 @@ mod tests {
         assert!(e.contains("is the coefficient file itself"), "{e}");
         let e = package_fmu(&bem, &dir.join(".").join("sphere.h5")).unwrap_err();
         assert!(e.contains("is the coefficient file itself"), "{e}");
+        // a hard link and a symbolic link to it are the same file
+        let hard = dir.join("hard.fmu");
+        let soft = dir.join("soft.fmu");
+        let _ = std::fs::remove_file(&hard);
+        let _ = std::fs::remove_file(&soft);
+        std::fs::hard_link(&bem, &hard).unwrap();
+        std::os::unix::fs::symlink(&bem, &soft).unwrap();
+        for link in [&hard, &soft] {
+            let e = package_fmu(&bem, link).unwrap_err();
+            assert!(e.contains("is the coefficient file itself"), "{e}");
+        }
+        std::fs::remove_file(&hard).unwrap();
+        std::fs::remove_file(&soft).unwrap();
         assert_eq!(
             std::fs::read(&bem).unwrap(),
             before,
