@@ -10,8 +10,9 @@
 //! Row-major axis order (what this reader sees): `added_mass/all` (6, 6N, Nω),
 //! `excitation/re` (6, Nβ, Nω), `impulse_response_fun/K` (6, 6N, Nt), vectors (n, 1) or (n,).
 
-use super::h5util::{Num, H5};
+use super::h5util::H5;
 use super::irf::{estimate_added_mass_inf, ExcitationIrf, RadiationIrf};
+use super::limits::{self, zeros3};
 use super::{BemBody, BemData, BemError};
 use ndarray::{Array2, Array3};
 use num_complex::Complex64;
@@ -32,11 +33,21 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
 
     // --- bodies: body1, body2, ... consecutively
     let mut n_bodies = 0;
-    while h.has(&format!("body{}", n_bodies + 1)) {
+    while n_bodies <= limits::MAX_BODIES && h.has(&format!("body{}", n_bodies + 1)) {
         n_bodies += 1;
     }
     if n_bodies == 0 {
         return Err(BemError::missing(path, "body1", "groups body1..bodyN"));
+    }
+    if n_bodies > limits::MAX_BODIES {
+        return Err(BemError::invalid(
+            path,
+            "body1..bodyN",
+            format!(
+                "declares more than {} body groups (bem::limits::MAX_BODIES)",
+                limits::MAX_BODIES
+            ),
+        ));
     }
     let n = 6 * n_bodies;
     let (s_a, s_hs) = if p.scaled {
@@ -55,13 +66,24 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
         s_hs,
         omega: &p.omega,
     };
+    // the sizes the file declares, checked before these allocations
     let mut c = Coeffs {
         bodies: Vec::with_capacity(n_bodies),
-        added_mass: Array3::<f64>::zeros((nw, n, n)),
-        radiation_damping: Array3::<f64>::zeros((nw, n, n)),
+        added_mass: zeros3(path, "body*/hydro_coeffs/added_mass/all", (nw, n, n), 0.0)?,
+        radiation_damping: zeros3(
+            path,
+            "body*/hydro_coeffs/radiation_damping/all",
+            (nw, n, n),
+            0.0,
+        )?,
         added_mass_inf: Array2::<f64>::zeros((n, n)),
         have_inf: true,
-        excitation: Array3::<Complex64>::zeros((n, nb, nw)),
+        excitation: zeros3(
+            path,
+            "body*/hydro_coeffs/excitation",
+            (n, nb, nw),
+            Complex64::new(0.0, 0.0),
+        )?,
         rad_irf: None,
         rad_irf_complete: true,
         exc_irf: None,
@@ -256,7 +278,7 @@ fn read_params(h: &H5, path: &Path, warnings: &mut Vec<String>) -> Result<Params
     };
     let water_depth = read_depth(h, warnings)?;
     let wname = format!("{sp}/w");
-    let omega = h.vector(&wname, None)?;
+    let omega = h.vector_at_most(&wname, limits::MAX_FREQUENCIES, "frequencies")?;
     let nw = omega.len();
     if nw < 2 {
         return Err(BemError::invalid(
@@ -288,7 +310,7 @@ fn read_params(h: &H5, path: &Path, warnings: &mut Vec<String>) -> Result<Params
     }
     let dir_name = format!("{sp}/wave_dir");
     let headings: Vec<f64> = h
-        .vector(&dir_name, None)?
+        .vector_at_most(&dir_name, limits::MAX_HEADINGS, "headings")?
         .iter()
         .map(|d| d.to_radians())
         .collect();
@@ -395,10 +417,13 @@ fn read_properties(h: &H5, b: usize, pr: &str, hc: &str, s_hs: f64) -> Result<Be
     };
     let disp_vol = h.scalar(&format!("{pr}/disp_vol"))?;
     let khs_name = format!("{hc}/linear_restoring_stiffness");
-    let k = h.finite(&khs_name, "(6, 6) float")?;
-    expect_shape(h, &khs_name, &k, &[6, 6])?;
-    let k_hs =
-        Array2::from_shape_vec((6, 6), k.data.iter().map(|v| v * s_hs).collect()).expect("6x6");
+    let k = h.shaped(&khs_name, &[6, 6])?;
+    let scaled = k
+        .data
+        .iter()
+        .map(|&v| dimensional(&h.path, &khs_name, v, s_hs))
+        .collect::<Result<Vec<f64>, BemError>>()?;
+    let k_hs = Array2::from_shape_vec((6, 6), scaled).expect("6x6");
     Ok(BemBody {
         name,
         cg,
@@ -417,6 +442,7 @@ fn read_radiation(
     c: &mut Coeffs,
 ) -> Result<(), BemError> {
     let Dims {
+        path,
         n,
         nw,
         scaled,
@@ -434,28 +460,26 @@ fn read_radiation(
     } = c;
     // A(ω), B(ω): (6, 6N, Nω)
     let am_name = format!("{hc}/added_mass/all");
-    let am = h.finite(&am_name, &format!("(6, {n}, {nw}) float"))?;
-    expect_shape(h, &am_name, &am, &[6, n, nw])?;
+    let am = h.shaped(&am_name, &[6, n, nw])?;
     let rd_name = format!("{hc}/radiation_damping/all");
-    let rd = h.finite(&rd_name, &format!("(6, {n}, {nw}) float"))?;
-    expect_shape(h, &rd_name, &rd, &[6, n, nw])?;
+    let rd = h.shaped(&rd_name, &[6, n, nw])?;
     for i in 0..6 {
         for j in 0..n {
             for w in 0..nw {
                 let idx = (i * n + j) * nw + w;
-                added_mass[[w, r0 + i, j]] = s_a * am.data[idx];
+                added_mass[[w, r0 + i, j]] = dimensional(path, &am_name, am.data[idx], s_a)?;
                 let sb = if scaled { 1.0 } else { rho * omega[w] };
-                radiation_damping[[w, r0 + i, j]] = sb * rd.data[idx];
+                radiation_damping[[w, r0 + i, j]] = dimensional(path, &rd_name, rd.data[idx], sb)?;
             }
         }
     }
     let inf_name = format!("{hc}/added_mass/inf_freq");
     if h.has(&inf_name) {
-        let ai = h.finite(&inf_name, &format!("(6, {n}) float"))?;
-        expect_shape(h, &inf_name, &ai, &[6, n])?;
+        let ai = h.shaped(&inf_name, &[6, n])?;
         for i in 0..6 {
             for j in 0..n {
-                added_mass_inf[[r0 + i, j]] = s_a * ai.data[i * n + j];
+                added_mass_inf[[r0 + i, j]] =
+                    dimensional(path, &inf_name, ai.data[i * n + j], s_a)?;
             }
         }
     } else {
@@ -479,18 +503,12 @@ fn read_excitation(
     // X(ω, β): (6, Nβ, Nω); re/im, or mag/phase
     let ex = format!("{hc}/excitation");
     let (re, im) = if h.has(&format!("{ex}/re")) || !h.has(&format!("{ex}/mag")) {
-        let want = format!("(6, {nb}, {nw}) float");
-        let re = h.finite(&format!("{ex}/re"), &want)?;
-        expect_shape(h, &format!("{ex}/re"), &re, &[6, nb, nw])?;
-        let im = h.finite(&format!("{ex}/im"), &want)?;
-        expect_shape(h, &format!("{ex}/im"), &im, &[6, nb, nw])?;
+        let re = h.shaped(&format!("{ex}/re"), &[6, nb, nw])?;
+        let im = h.shaped(&format!("{ex}/im"), &[6, nb, nw])?;
         (re.data, im.data)
     } else {
-        let want = format!("(6, {nb}, {nw}) float");
-        let mag = h.finite(&format!("{ex}/mag"), &want)?;
-        expect_shape(h, &format!("{ex}/mag"), &mag, &[6, nb, nw])?;
-        let ph = h.finite(&format!("{ex}/phase"), &want)?;
-        expect_shape(h, &format!("{ex}/phase"), &ph, &[6, nb, nw])?;
+        let mag = h.shaped(&format!("{ex}/mag"), &[6, nb, nw])?;
+        let ph = h.shaped(&format!("{ex}/phase"), &[6, nb, nw])?;
         warnings.push(format!(
             "{}: {ex} has no re/im; built from mag/phase",
             path.display()
@@ -512,7 +530,11 @@ fn read_excitation(
         for bb in 0..nb {
             for w in 0..nw {
                 let idx = (i * nb + bb) * nw + w;
-                excitation[[r0 + i, bb, w]] = Complex64::new(re[idx], im[idx]) * s_hs;
+                let (r, i_) = (re[idx], im[idx]);
+                excitation[[r0 + i, bb, w]] = Complex64::new(
+                    dimensional(path, &ex, r, s_hs)?,
+                    dimensional(path, &ex, i_, s_hs)?,
+                );
             }
         }
     }
@@ -522,91 +544,111 @@ fn read_excitation(
 /// The optional radiation and excitation IRFs of one body; a body without one drops it for all.
 fn read_irfs(h: &H5, dims: &Dims, hc: &str, r0: usize, c: &mut Coeffs) -> Result<(), BemError> {
     let Dims {
-        path,
-        n,
-        nb,
-        s_a,
-        s_hs,
-        ..
+        n, nb, s_a, s_hs, ..
     } = *dims;
-    let Coeffs {
-        rad_irf,
-        rad_irf_complete,
-        exc_irf,
-        exc_irf_complete,
-        ..
-    } = c;
-    // Radiation IRF (optional): K (6, 6N, Nt), t (Nt)
+    // Radiation IRF (optional): K (6, 6N, Nt), t (Nt); K_rad = ρ K̂
     let kname = format!("{hc}/radiation_damping/impulse_response_fun/K");
-    if h.has(&kname) && *rad_irf_complete {
+    if h.has(&kname) && c.rad_irf_complete {
         let tname = format!("{hc}/radiation_damping/impulse_response_fun/t");
-        let t = h.vector(&tname, None)?;
-        let nt = t.len();
-        let kk = h.finite(&kname, &format!("(6, {n}, {nt}) float"))?;
-        expect_shape(h, &kname, &kk, &[6, n, nt])?;
-        let entry = rad_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, n))));
-        if entry.0 != t {
-            return Err(BemError::invalid(
-                path,
-                &tname,
-                "radiation IRF times differ between bodies",
-            ));
-        }
-        for i in 0..6 {
-            for j in 0..n {
-                for m in 0..nt {
-                    entry.1[[m, r0 + i, j]] = s_a * kk.data[(i * n + j) * nt + m];
-                }
-            }
-        }
+        let irf = IrfRead {
+            name: &kname,
+            tname: &tname,
+            cols: n,
+            scale: s_a,
+            what: "radiation",
+        };
+        read_irf(h, dims, &irf, r0, &mut c.rad_irf)?;
     } else {
-        *rad_irf_complete = false;
+        c.rad_irf_complete = false;
     }
-    // Excitation IRF (optional): f (6, Nβ, Nt), t (Nt)
+    // Excitation IRF (optional): f (6, Nβ, Nt), t (Nt); K_e = ρg K̂_e
     let fname = format!("{hc}/excitation/impulse_response_fun/f");
-    if h.has(&fname) && *exc_irf_complete {
+    if h.has(&fname) && c.exc_irf_complete {
         let tname = format!("{hc}/excitation/impulse_response_fun/t");
-        let t = h.vector(&tname, None)?;
-        let nt = t.len();
-        let ff = h.finite(&fname, &format!("(6, {nb}, {nt}) float"))?;
-        expect_shape(h, &fname, &ff, &[6, nb, nt])?;
-        let entry = exc_irf.get_or_insert_with(|| (t.clone(), Array3::zeros((nt, n, nb))));
-        if entry.0 != t {
-            return Err(BemError::invalid(
-                path,
-                &tname,
-                "excitation IRF times differ between bodies",
-            ));
-        }
-        for i in 0..6 {
-            for bb in 0..nb {
-                for m in 0..nt {
-                    entry.1[[m, r0 + i, bb]] = s_hs * ff.data[(i * nb + bb) * nt + m];
-                }
-            }
-        }
+        let irf = IrfRead {
+            name: &fname,
+            tname: &tname,
+            cols: nb,
+            scale: s_hs,
+            what: "excitation",
+        };
+        read_irf(h, dims, &irf, r0, &mut c.exc_irf)?;
     } else {
-        *exc_irf_complete = false;
+        c.exc_irf_complete = false;
     }
     Ok(())
+}
+
+/// One IRF dataset of one body: (6, `cols`, Nt) values, times in `tname`, scaled by `scale`.
+struct IrfRead<'a> {
+    /// The kernel dataset (`.../K` or `.../f`).
+    name: &'a str,
+    /// Its time dataset.
+    tname: &'a str,
+    /// Columns: 6N (radiation) or Nβ (excitation).
+    cols: usize,
+    /// The dimensionalization factor (ρ or ρg, 1 when scaled).
+    scale: f64,
+    /// "radiation" or "excitation", for messages.
+    what: &'a str,
+}
+
+/// Reads one body's IRF into rows `r0..r0 + 6` of `entry` (allocated, fallibly, at the first
+/// body: shape (Nt, 6N, cols)); every value is checked finite after the scaling.
+fn read_irf(
+    h: &H5,
+    dims: &Dims,
+    irf: &IrfRead,
+    r0: usize,
+    entry: &mut Option<(Vec<f64>, Array3<f64>)>,
+) -> Result<(), BemError> {
+    let (path, n, cols) = (dims.path, dims.n, irf.cols);
+    let t = h.vector(irf.tname, None)?;
+    let nt = t.len();
+    let kk = h.shaped(irf.name, &[6, cols, nt])?;
+    if entry.is_none() {
+        *entry = Some((t.clone(), zeros3(path, irf.name, (nt, n, cols), 0.0)?));
+    }
+    let entry = entry.as_mut().expect("just set");
+    if entry.0 != t {
+        return Err(BemError::invalid(
+            path,
+            irf.tname,
+            format!("{} IRF times differ between bodies", irf.what),
+        ));
+    }
+    for i in 0..6 {
+        for j in 0..cols {
+            for m in 0..nt {
+                let stored = kk.data[(i * cols + j) * nt + m];
+                entry.1[[m, r0 + i, j]] = dimensional(path, irf.name, stored, irf.scale)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `factor · stored`, the dimensional value of a stored coefficient, which must be finite: a
+/// finite stored value can overflow when multiplied by ρ or ρg (1e308 · 1000 = inf), so the
+/// check is made after the scaling; the error names the dataset, the value and the factor.
+fn dimensional(path: &Path, name: &str, stored: f64, factor: f64) -> Result<f64, BemError> {
+    let v = factor * stored;
+    if v.is_finite() {
+        return Ok(v);
+    }
+    Err(BemError::invalid(
+        path,
+        name,
+        format!(
+            "the stored value {stored:e} times the dimensionalization factor {factor} \
+            (rho, rho*g or rho*omega) is {v}: coefficients must be finite"
+        ),
+    ))
 }
 
 fn vec3(h: &H5, name: &str) -> Result<[f64; 3], BemError> {
     let v = h.vector(name, Some(3))?;
     Ok([v[0], v[1], v[2]])
-}
-
-fn expect_shape(h: &H5, name: &str, n: &Num, want: &[usize]) -> Result<(), BemError> {
-    if n.shape != want {
-        // Accept the same data with length-1 axes added or dropped (e.g. a 1-heading excitation
-        // written as (6, Nω)).
-        let sq_want: Vec<usize> = want.iter().copied().filter(|&d| d != 1).collect();
-        if n.squeezed() == sq_want {
-            return Ok(());
-        }
-        return Err(h.shape_err(name, &format!("{want:?}"), &n.shape));
-    }
-    Ok(())
 }
 
 /// `simulation_parameters/scaled`: 0 / "false" (normalized) or 1 / "true"; None when absent.

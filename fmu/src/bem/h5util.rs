@@ -1,7 +1,7 @@
 //! Small helpers over the `hdf5` crate that turn every failure into a [`BemError`] naming the
 //! file and the dataset.
 
-use super::BemError;
+use super::{limits, BemError};
 use hdf5::types::{FixedAscii, FixedUnicode, VarLenAscii, VarLenUnicode};
 use std::path::{Path, PathBuf};
 
@@ -16,14 +16,6 @@ pub(crate) struct H5 {
 pub(crate) struct Num {
     pub shape: Vec<usize>,
     pub data: Vec<f64>,
-}
-
-impl Num {
-    /// The shape with every axis of length 1 removed (BEMIO writes vectors as (n, 1) or (n,) and
-    /// scalars as (1, 1), (1,) or ()).
-    pub fn squeezed(&self) -> Vec<usize> {
-        self.shape.iter().copied().filter(|&d| d != 1).collect()
-    }
 }
 
 impl H5 {
@@ -74,10 +66,37 @@ impl H5 {
             .map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
     }
 
-    /// Reads a numeric dataset (any integer or float type is converted to f64).
+    /// The declared shape of a dataset, refused (nothing read) when it declares more than
+    /// [`limits::MAX_DATASET_ELEMENTS`] elements.
+    fn declared(&self, name: &str, ds: &hdf5::Dataset) -> Result<Vec<usize>, BemError> {
+        let shape = ds.shape();
+        limits::check_elements(
+            &self.path,
+            name,
+            &shape,
+            limits::MAX_DATASET_ELEMENTS,
+            "bem::limits::MAX_DATASET_ELEMENTS",
+        )?;
+        Ok(shape)
+    }
+
+    /// Reads a numeric dataset of shape `want` (length-1 axes may be added or dropped, e.g. a
+    /// 1-heading excitation written as (6, Nω)), checking the declared shape before reading.
+    pub fn shaped(&self, name: &str, want: &[usize]) -> Result<Num, BemError> {
+        let expected = format!("{want:?} float");
+        let ds = self.dataset(name, &expected)?;
+        let shape = self.declared(name, &ds)?;
+        if !shape_matches(&shape, want) {
+            return Err(self.shape_err(name, &format!("{want:?}"), &shape));
+        }
+        self.finite(name, &expected)
+    }
+
+    /// Reads a numeric dataset (any integer or float type is converted to f64); the declared
+    /// shape is checked against [`limits::MAX_DATASET_ELEMENTS`] before anything is read.
     pub fn num(&self, name: &str, expected: &str) -> Result<Num, BemError> {
         let ds = self.dataset(name, expected)?;
-        let shape = ds.shape();
+        let shape = self.declared(name, &ds)?;
         let is_str = ds
             .dtype()
             .and_then(|t| t.to_descriptor())
@@ -132,22 +151,52 @@ impl H5 {
             Some(l) => format!("a vector of {l} values ((n,), (n, 1) or (1, n))"),
             None => "a vector ((n,), (n, 1) or (1, n))".to_string(),
         };
-        let n = self.finite(name, &want)?;
-        let sq = n.squeezed();
-        let ok_rank = sq.len() <= 1 && n.shape.len() <= 2;
-        if !ok_rank || len.is_some_and(|l| l != n.data.len()) {
-            return Err(self.shape_err(name, &want, &n.shape));
+        // the declared shape first: a (10⁹, 10⁹) "vector" is refused unread
+        let shape = self.declared(name, &self.dataset(name, &want)?)?;
+        let count: usize = shape.iter().product();
+        let ok_rank = shape.iter().filter(|&&d| d != 1).count() <= 1 && shape.len() <= 2;
+        if !ok_rank || len.is_some_and(|l| l != count) {
+            return Err(self.shape_err(name, &want, &shape));
         }
-        Ok(n.data)
+        Ok(self.finite(name, &want)?.data)
+    }
+
+    /// Reads a vector ((n,), (n, 1) or (1, n)) of at most `max` `what` (frequencies,
+    /// headings, times), the declared length checked before anything is read.
+    pub fn vector_at_most(&self, name: &str, max: usize, what: &str) -> Result<Vec<f64>, BemError> {
+        let ds = self.dataset(name, &format!("a vector of at most {max} {what}"))?;
+        let n = limits::element_count(&ds.shape()).unwrap_or(usize::MAX);
+        limits::check_count(&self.path, name, what, n, max)?;
+        self.vector(name, None)
     }
 
     /// Reads a text dataset in any of the string types BEMIO writers use (fixed or variable
     /// length, ASCII or UTF-8, scalar or 1-element).
+    /// Only the first element of a fixed-length string is read; other string types are read
+    /// whole, so a text dataset declaring more than [`limits::MAX_TEXT_ELEMENTS`] elements is
+    /// refused unread.
     pub fn string(&self, name: &str, expected: &str) -> Result<String, BemError> {
         let ds = self.dataset(name, expected)?;
         if let Some(s) = fixed_string(&ds) {
-            return Ok(s);
+            return s.map_err(|size| {
+                BemError::invalid(
+                    &self.path,
+                    name,
+                    format!(
+                        "declares {size}-byte strings, more than the limit of {} \
+                        (bem::limits::MAX_TEXT_BYTES); expected {expected}",
+                        limits::MAX_TEXT_BYTES
+                    ),
+                )
+            });
         }
+        limits::check_elements(
+            &self.path,
+            name,
+            &ds.shape(),
+            limits::MAX_TEXT_ELEMENTS,
+            "bem::limits::MAX_TEXT_ELEMENTS",
+        )?;
         if let Ok(v) = ds.read_raw::<VarLenUnicode>() {
             if let Some(s) = v.first() {
                 return Ok(s.as_str().trim_end_matches('\0').trim().to_string());
@@ -203,15 +252,24 @@ impl H5 {
     }
 }
 
+/// Whether a dataset of shape `found` holds the data of shape `want`: equal, or equal once the
+/// length-1 axes are removed from both.
+pub(crate) fn shape_matches(found: &[usize], want: &[usize]) -> bool {
+    let squeeze = |s: &[usize]| s.iter().copied().filter(|&d| d != 1).collect::<Vec<_>>();
+    found == want || squeeze(found) == squeeze(want)
+}
+
 /// The first element of a fixed-length string dataset (any padding, ASCII or UTF-8), read with
 /// the file's own string type as the memory type: HDF5 then converts nothing. (Any conversion —
 /// the `hdf5` crate's typed reads of fixed strings are ones — makes HDF5 allocate and zero a
-/// 1 MiB conversion buffer: 256 page faults for a 9-byte name.) None for any other dataset.
-fn fixed_string(ds: &hdf5::Dataset) -> Option<String> {
-    use hdf5_sys::{h5d, h5p, h5s, h5t};
+/// 1 MiB conversion buffer: 256 page faults for a 9-byte name.) Only that element is read (a
+/// one-element hyperslab of the file space), whatever the dataset declares. None for any other
+/// dataset; `Some(Err(size))` when the string type is longer than [`limits::MAX_TEXT_BYTES`].
+fn fixed_string(ds: &hdf5::Dataset) -> Option<Result<String, usize>> {
+    use hdf5_sys::{h5d, h5t};
     hdf5::sync::sync(|| {
-        // SAFETY: plain HDF5 C calls on a valid dataset id under the crate's global lock; the
-        // buffer holds npoints elements of the type's size, and every id opened here is closed.
+        // SAFETY: plain HDF5 C calls on a valid dataset id under the crate's global lock; every
+        // id opened here is closed.
         unsafe {
             let tid = h5d::H5Dget_type(ds.id());
             if tid < 0 {
@@ -221,37 +279,81 @@ fn fixed_string(ds: &hdf5::Dataset) -> Option<String> {
             let fixed = h5t::H5Tget_class(tid) == h5t::H5T_class_t::H5T_STRING
                 && h5t::H5Tis_variable_str(tid) == 0
                 && size > 0;
-            let sid = h5d::H5Dget_space(ds.id());
-            let n = if sid >= 0 {
-                h5s::H5Sget_simple_extent_npoints(sid)
-            } else {
-                -1
-            };
-            if sid >= 0 {
-                h5s::H5Sclose(sid);
-            }
-            let out = if fixed && n >= 1 {
-                let mut buf = vec![0u8; size * n as usize];
-                let r = h5d::H5Dread(
-                    ds.id(),
-                    tid,
-                    h5s::H5S_ALL,
-                    h5s::H5S_ALL,
-                    h5p::H5P_DEFAULT,
-                    buf.as_mut_ptr().cast(),
-                );
-                (r >= 0).then(|| {
-                    let first = &buf[..size];
-                    let end = first.iter().position(|&b| b == 0).unwrap_or(size);
-                    String::from_utf8_lossy(&first[..end]).trim().to_string()
-                })
-            } else {
+            let out = if !fixed {
                 None
+            } else if size > limits::MAX_TEXT_BYTES {
+                Some(Err(size))
+            } else {
+                read_first(ds.id(), tid, size).map(Ok)
             };
             h5t::H5Tclose(tid);
             out
         }
     })
+}
+
+/// Reads element 0 of dataset `did` with memory type `tid` (`size` bytes) into a
+/// `size`-byte buffer, up to the first NUL; None when the dataset is empty or the read fails.
+///
+/// # Safety
+/// `did` is a valid dataset id and `tid` a valid fixed-length string type of `size` bytes;
+/// called under the `hdf5` crate's global lock.
+unsafe fn read_first(
+    did: hdf5_sys::h5i::hid_t,
+    tid: hdf5_sys::h5i::hid_t,
+    size: usize,
+) -> Option<String> {
+    use hdf5_sys::{h5d, h5p, h5s};
+    // SAFETY: the caller's contract; every id opened here is closed, the buffer holds the
+    // one element the memory space selects.
+    unsafe {
+        let sid = h5d::H5Dget_space(did);
+        if sid < 0 {
+            return None;
+        }
+        let npoints = h5s::H5Sget_simple_extent_npoints(sid);
+        let rank = h5s::H5Sget_simple_extent_ndims(sid);
+        let mut ok = npoints >= 1 && rank >= 0;
+        if ok && rank > 0 {
+            let start = vec![0 as hdf5_sys::h5::hsize_t; rank as usize];
+            let count = vec![1 as hdf5_sys::h5::hsize_t; rank as usize];
+            ok = h5s::H5Sselect_hyperslab(
+                sid,
+                h5s::H5S_seloper_t::H5S_SELECT_SET,
+                start.as_ptr(),
+                std::ptr::null(),
+                count.as_ptr(),
+                std::ptr::null(),
+            ) >= 0;
+        }
+        let one: hdf5_sys::h5::hsize_t = 1;
+        let mem = if ok {
+            h5s::H5Screate_simple(1, &one, std::ptr::null())
+        } else {
+            -1
+        };
+        let mut buf = vec![0u8; size];
+        let r = if mem >= 0 {
+            h5d::H5Dread(
+                did,
+                tid,
+                mem,
+                sid,
+                h5p::H5P_DEFAULT,
+                buf.as_mut_ptr().cast(),
+            )
+        } else {
+            -1
+        };
+        if mem >= 0 {
+            h5s::H5Sclose(mem);
+        }
+        h5s::H5Sclose(sid);
+        (r >= 0).then(|| {
+            let end = buf.iter().position(|&b| b == 0).unwrap_or(size);
+            String::from_utf8_lossy(&buf[..end]).trim().to_string()
+        })
+    }
 }
 
 #[cfg(test)]

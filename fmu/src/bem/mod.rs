@@ -15,6 +15,7 @@ pub mod capytaine;
 mod error;
 mod h5util;
 pub mod irf;
+pub mod limits;
 pub mod transform;
 pub mod wamit;
 

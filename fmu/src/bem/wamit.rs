@@ -24,7 +24,7 @@
 //! Frequencies are sorted increasing (the files list them by period) and every array follows.
 
 use super::irf::estimate_added_mass_inf;
-use super::{BemBody, BemData, BemError};
+use super::{limits, BemBody, BemData, BemError};
 use ndarray::{Array2, Array3};
 use num_complex::Complex64;
 use std::collections::BTreeMap;
@@ -63,6 +63,13 @@ pub struct OutInfo {
 pub fn read(out_file: &Path) -> Result<BemData, BemError> {
     let info = read_out(out_file)?;
     let nbody = info.origin.len();
+    limits::check_count(
+        out_file,
+        "Body number (bodies listed)",
+        "bodies (bem::limits::MAX_BODIES)",
+        nbody,
+        limits::MAX_BODIES,
+    )?;
     let n = 6 * nbody;
     let rho = DEFAULT_RHO;
     let g = info.g;
@@ -186,8 +193,9 @@ fn read_radiation(run: &Run, warnings: &mut Vec<String>) -> Result<Radiation, Be
     let (omega, widx) = frequency_grid(&rows1);
     let nw = omega.len();
 
-    let mut added_mass = Array3::<f64>::zeros((nw, n, n));
-    let mut radiation_damping = Array3::<f64>::zeros((nw, n, n));
+    // sizes from the file's rows and body list: allocated fallibly, within MAX_ARRAY_ELEMENTS
+    let mut added_mass = limits::zeros3(&f1, "added mass A(PER, I, J)", (nw, n, n), 0.0)?;
+    let mut radiation_damping = limits::zeros3(&f1, "damping B(PER, I, J)", (nw, n, n), 0.0)?;
     let mut added_mass_inf = Array2::<f64>::zeros((n, n));
     let mut have_inf = false;
     for (line, v) in &rows1 {
@@ -291,7 +299,12 @@ fn read_excitation(
             "the file has no excitation rows",
         ));
     }
-    let mut excitation = Array3::<Complex64>::zeros((n, nb, nw));
+    let mut excitation = limits::zeros3(
+        &f3,
+        "excitation X(PER, BETA, I)",
+        (n, nb, nw),
+        Complex64::new(0.0, 0.0),
+    )?;
     for (line, v) in &rows3 {
         if v[0] <= 0.0 {
             continue; // ω = 0 / ∞ limits are not in BemData.

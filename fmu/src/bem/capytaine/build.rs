@@ -10,7 +10,7 @@ use super::schema::{
 use super::schema::{Dofs, FreqGrid};
 use super::sidecar::{parse_hydrostatics, parse_kh, read_sidecar, show_paths, sidecar_names};
 use super::{NcSource, Var};
-use crate::bem::{irf, BemBody, BemData, BemError};
+use crate::bem::{irf, limits, BemBody, BemData, BemError};
 use ndarray::{Array2, Array3, ArrayD, Axis};
 use num_complex::Complex64;
 use std::path::{Path, PathBuf};
@@ -279,7 +279,7 @@ fn radiation_on_grid(
     let nw = grid.omega.len();
     // -- radiation: [[w, force = influenced, motion = radiating]]
     let on_grid = |name: &str, a: &ArrayD<f64>| -> Result<Array3<f64>, BemError> {
-        let mut out = Array3::<f64>::zeros((nw, n, n));
+        let mut out = limits::zeros3(file, name, (nw, n, n), 0.0)?;
         for (k, &fi) in grid.index.iter().enumerate() {
             let m = to_global(&a.index_axis(Axis(0), fi), d, n);
             if !m.iter().all(|v| v.is_finite()) {
@@ -335,7 +335,12 @@ fn conjugated_excitation(
 ) -> Result<Array3<Complex64>, BemError> {
     let nw = grid.omega.len();
     // -- excitation, conjugated from Capytaine's e^{−iωt} to e^{+iωt}
-    let mut excitation = Array3::<Complex64>::zeros((n, n_headings, nw));
+    let mut excitation = limits::zeros3(
+        file,
+        "excitation_force",
+        (n, n_headings, nw),
+        Complex64::new(0.0, 0.0),
+    )?;
     for (k, &fi) in grid.index.iter().enumerate() {
         for h in 0..n_headings {
             for (i, &gi) in d.influenced.iter().enumerate() {

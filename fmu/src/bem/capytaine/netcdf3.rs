@@ -2,7 +2,7 @@
 //! `netcdf3` crate: what xarray writes when only scipy is installed.
 
 use super::{apply_fill, chars_to_strings, clean_text, NcSource, Text, Var};
-use crate::bem::BemError;
+use crate::bem::{limits, BemError};
 use ndarray::{ArrayD, IxDyn};
 use std::path::{Path, PathBuf};
 
@@ -12,6 +12,9 @@ type Nc3Layout = (Vec<String>, Vec<usize>, Option<f64>);
 pub(super) struct Nc3 {
     path: PathBuf,
     reader: netcdf3::FileReader,
+    /// The file's length in bytes: a NetCDF-3 variable's data are stored uncompressed, so no
+    /// variable can hold more elements than the file has bytes.
+    file_len: usize,
 }
 
 impl Nc3 {
@@ -20,10 +23,26 @@ impl Nc3 {
             file: path.to_path_buf(),
             reason: format!("not a readable NetCDF-3 file ({e})"),
         })?;
+        let file_len = std::fs::metadata(path).map_or(usize::MAX, |m| m.len() as usize);
         Ok(Nc3 {
             path: path.to_path_buf(),
             reader,
+            file_len,
         })
+    }
+
+    /// Refuses (unread) a variable whose declared shape has more elements than the file has
+    /// bytes or than [`limits::MAX_DATASET_ELEMENTS`].
+    fn check_declared(&self, name: &str, shape: &[usize]) -> Result<(), BemError> {
+        let limit = limits::MAX_DATASET_ELEMENTS.min(self.file_len);
+        limits::check_elements(
+            &self.path,
+            name,
+            shape,
+            limit,
+            "the file's size in bytes, at most bem::limits::MAX_DATASET_ELEMENTS",
+        )
+        .map(|_| ())
     }
 
     /// Dimension names, shape and `_FillValue` of a variable, `None` when absent.
@@ -46,6 +65,7 @@ impl NcSource for Nc3 {
         let Some((dims, shape, fill)) = self.layout(name) else {
             return Ok(None);
         };
+        self.check_declared(name, &shape)?;
         let raw = self
             .reader
             .read_var(name)
@@ -80,6 +100,7 @@ impl NcSource for Nc3 {
         let Some((dims, shape, _)) = self.layout(name) else {
             return Ok(None);
         };
+        self.check_declared(name, &shape)?;
         let raw = self
             .reader
             .read_var(name)

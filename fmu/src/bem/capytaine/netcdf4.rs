@@ -3,7 +3,7 @@
 //! dimension scales (`DIMENSION_LIST`) or netCDF-4's `_Netcdf4Coordinates` ids.
 
 use super::{apply_fill, chars_to_strings, clean_text, NcSource, Text, Var};
-use crate::bem::BemError;
+use crate::bem::{limits, BemError};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -264,7 +264,17 @@ fn read_text_container(c: &hdf5::Container) -> Result<(Vec<String>, bool), Strin
 fn read_fixed_bytes(c: &hdf5::Container, width: usize) -> Result<Vec<u8>, String> {
     use hdf5_sys::{h5a, h5d, h5i, h5p, h5s, h5t};
     let n: usize = c.shape().iter().product();
-    let mut buf = vec![0u8; n * width];
+    let bytes = n
+        .checked_mul(width)
+        .filter(|&b| b <= limits::MAX_TEXT_BYTES)
+        .ok_or_else(|| {
+            format!(
+                "declares {n} strings of {width} bytes, more than the limit of {} bytes \
+                (bem::limits::MAX_TEXT_BYTES)",
+                limits::MAX_TEXT_BYTES
+            )
+        })?;
+    let mut buf = vec![0u8; bytes];
     // SAFETY: `c.id()` is an open attribute or dataset for the borrow of `c`; `ftype` is checked
     // before use and closed; `buf` has n·width bytes, exactly the n elements of the container's
     // own fixed-length string type of width `width` that H5Aread/H5Dread write in that type.
@@ -318,6 +328,14 @@ impl NcSource for Nc4 {
                 format!("holds {desc}, expected numbers"),
             ));
         }
+        // the declared shape first: a variable declaring 10⁹ values is refused unread
+        limits::check_elements(
+            &self.path,
+            name,
+            &ds.shape(),
+            limits::MAX_DATASET_ELEMENTS,
+            "bem::limits::MAX_DATASET_ELEMENTS",
+        )?;
         let mut data = ds
             .read_dyn::<f64>()
             .map_err(|e| BemError::read(&self.path, name, e))?;
@@ -334,6 +352,13 @@ impl NcSource for Nc4 {
         };
         let dims = self.dims(name, &ds)?;
         let shape = ds.shape();
+        limits::check_elements(
+            &self.path,
+            name,
+            &shape,
+            limits::MAX_TEXT_ELEMENTS,
+            "bem::limits::MAX_TEXT_ELEMENTS",
+        )?;
         let (values, chars) =
             read_text_container(&ds).map_err(|e| BemError::invalid(&self.path, name, e))?;
         if chars {

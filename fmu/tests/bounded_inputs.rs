@@ -1,0 +1,262 @@
+//! Coefficient files that declare huge sizes, or whose values overflow once dimensional, are
+//! refused with a [`BemError`] naming the file, the dataset, the declared size and the limit —
+//! before anything of that size is allocated or read (issue 17). Each test crafts a small HDF5
+//! file whose dataset *declares* 10⁹ elements through chunked storage with no chunk written (a
+//! few kB on disk); before the fix the reader allocated and filled 8 GB for it.
+//! Reference: `$HYDRO_REFERENCE_DIR/bem/bemio/sphere_wamit.h5` (copied, then edited; skipped
+//! with one line when absent).
+
+use hydrofmu::bem::limits;
+use hydrofmu::{BemData, BemError};
+use std::path::{Path, PathBuf};
+
+/// 10⁹: the declared length of the crafted datasets (8 GB as f64, never written).
+const HUGE: usize = 1_000_000_000;
+
+fn reference(test: &str) -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::var_os("HYDRO_REFERENCE_DIR")
+        .map(PathBuf::from)
+        .map(|p| if p.is_relative() { root.join(p) } else { p })
+        .unwrap_or_else(|| root.join("../shared/reference"));
+    let f = dir.join("bem/bemio/sphere_wamit.h5");
+    if f.is_file() {
+        Some(f)
+    } else {
+        eprintln!(
+            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// A copy of the reference sphere file in a temp dir, edited by `edit`.
+fn crafted(test: &str, edit: impl FnOnce(&hdf5::File)) -> Option<PathBuf> {
+    let src = reference(test)?;
+    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_{test}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("crafted.h5");
+    std::fs::copy(&src, &path).unwrap();
+    {
+        let f = hdf5::File::open_rw(&path).unwrap();
+        edit(&f);
+    }
+    Some(path)
+}
+
+/// Replaces `name` by an f64 dataset declaring `shape` (chunked, nothing written).
+fn declare_huge_f64<D>(f: &hdf5::File, name: &str, shape: D, chunk: D)
+where
+    D: hdf5::Dimension + Into<hdf5::Extents>,
+{
+    if f.link_exists(name) {
+        f.unlink(name).unwrap();
+    }
+    f.new_dataset::<f64>()
+        .chunk(chunk)
+        .shape(shape)
+        .create(name)
+        .unwrap();
+}
+
+/// Rewrites the f64 dataset `name` with element `index` (row-major) set to `value`.
+fn set_element(f: &hdf5::File, name: &str, index: usize, value: f64) {
+    let ds = f.dataset(name).unwrap();
+    let shape = ds.shape();
+    let mut v: Vec<f64> = ds.read_raw().unwrap();
+    v[index] = value;
+    f.unlink(name).unwrap();
+    f.new_dataset::<f64>()
+        .shape(shape)
+        .create(name)
+        .unwrap()
+        .write_raw(&v)
+        .unwrap();
+}
+
+fn read_err(path: &Path) -> (BemError, String) {
+    let e = BemData::read(path).expect_err("the crafted file must be refused");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("crafted.h5"),
+        "the message names the file: {msg}"
+    );
+    (e, msg)
+}
+
+fn cleanup(path: &Path) {
+    let _ = std::fs::remove_dir_all(path.parent().unwrap());
+}
+
+/// A frequency vector declaring 10⁹ values is refused unread: the error names
+/// `simulation_parameters/w`, the declared count and the limit (`MAX_FREQUENCIES`).
+#[test]
+fn test_bemio_huge_frequency_vector_refused_unread() {
+    let Some(p) = crafted("omega", |f| {
+        declare_huge_f64(f, "simulation_parameters/w", HUGE, 1024)
+    }) else {
+        return;
+    };
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains("simulation_parameters/w"), "{msg}");
+    assert!(msg.contains(&HUGE.to_string()), "{msg}");
+    assert!(msg.contains(&limits::MAX_FREQUENCIES.to_string()), "{msg}");
+    cleanup(&p);
+}
+
+/// A coefficient array declaring (6, 6, 10⁹) elements is refused by its shape before it is
+/// read: the error names the dataset, the declared shape and the element limit.
+#[test]
+fn test_bemio_huge_coefficient_dataset_refused_unread() {
+    let name = "body1/hydro_coeffs/added_mass/all";
+    let Some(p) = crafted("added_mass", |f| {
+        declare_huge_f64(f, name, (6, 6, HUGE), (6, 6, 1024))
+    }) else {
+        return;
+    };
+    let (e, msg) = read_err(&p);
+    assert!(matches!(e, BemError::Shape { .. }), "{e:?}");
+    assert!(msg.contains(name), "{msg}");
+    assert!(msg.contains(&format!("[6, 6, {HUGE}]")), "{msg}");
+    cleanup(&p);
+}
+
+/// A scalar (`disp_vol`) declaring 10⁹ elements: the generic numeric read checks the declared
+/// element count against `MAX_DATASET_ELEMENTS` first.
+#[test]
+fn test_bemio_huge_scalar_refused_by_element_limit() {
+    let name = "body1/properties/disp_vol";
+    let Some(p) = crafted("disp_vol", |f| declare_huge_f64(f, name, HUGE, 4096)) else {
+        return;
+    };
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains(name), "{msg}");
+    assert!(msg.contains("[1000000000]"), "{msg}");
+    assert!(
+        msg.contains(&limits::MAX_DATASET_ELEMENTS.to_string()),
+        "{msg}"
+    );
+    cleanup(&p);
+}
+
+/// A fixed-length text dataset declaring 10⁹ names: only the first element is read (the file
+/// loads; the unwritten name reads as the empty fill value) instead of 10⁹ × 16 bytes.
+#[test]
+fn test_bemio_huge_fixed_text_reads_only_first_element() {
+    use hdf5::types::FixedAscii;
+    let name = "body1/properties/name";
+    let Some(p) = crafted("name_fixed", |f| {
+        if f.link_exists(name) {
+            f.unlink(name).unwrap();
+        }
+        f.new_dataset::<FixedAscii<16>>()
+            .chunk(4096)
+            .shape(HUGE)
+            .create(name)
+            .unwrap();
+    }) else {
+        return;
+    };
+    let start = std::time::Instant::now();
+    let d = BemData::read(&p).expect("a huge fixed-length text dataset reads its first element");
+    assert_eq!(
+        d.bodies[0].name, "",
+        "the fill value of the unwritten first element"
+    );
+    // not a timing test: 1.6e10 bytes cannot be touched in this time on any machine
+    assert!(start.elapsed().as_secs() < 60);
+    cleanup(&p);
+}
+
+/// A variable-length text dataset declaring 10⁹ elements is refused unread (its strings would
+/// all be read): the error names the dataset and `MAX_TEXT_ELEMENTS`.
+#[test]
+fn test_bemio_huge_varlen_text_refused() {
+    use hdf5::types::VarLenUnicode;
+    let name = "body1/properties/name";
+    let Some(p) = crafted("name_varlen", |f| {
+        if f.link_exists(name) {
+            f.unlink(name).unwrap();
+        }
+        f.new_dataset::<VarLenUnicode>()
+            .chunk(4096)
+            .shape(HUGE)
+            .create(name)
+            .unwrap();
+    }) else {
+        return;
+    };
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains(name), "{msg}");
+    assert!(
+        msg.contains(&limits::MAX_TEXT_ELEMENTS.to_string()),
+        "{msg}"
+    );
+    cleanup(&p);
+}
+
+/// 3000 body groups: refused after `MAX_BODIES` + 1 groups are seen, before the
+/// (Nω, 6N, 6N) arrays are allocated; the error names the groups and the limit.
+#[test]
+fn test_bemio_too_many_bodies_refused() {
+    let Some(p) = crafted("bodies", |f| {
+        for b in 2..=3000 {
+            f.create_group(&format!("body{b}")).unwrap();
+        }
+    }) else {
+        return;
+    };
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains("body1..bodyN"), "{msg}");
+    assert!(msg.contains(&limits::MAX_BODIES.to_string()), "{msg}");
+    assert!(msg.contains("MAX_BODIES"), "{msg}");
+    cleanup(&p);
+}
+
+/// K(t) = 1e308 is finite as stored but 1e308 · ρ = inf once dimensional: refused after the
+/// scaling, naming the K dataset (before the fix it was accepted and the heave radiation force
+/// became inf/NaN).
+#[test]
+fn test_bemio_kernel_overflowing_after_scaling_refused() {
+    let name = "body1/hydro_coeffs/radiation_damping/impulse_response_fun/K";
+    let Some(p) = crafted("kernel", |f| {
+        set_element(f, name, 2 * 6 * 50 + 2 * 50, 1e308)
+    }) else {
+        return;
+    };
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains(name), "{msg}");
+    assert!(msg.contains("inf"), "{msg}");
+    assert!(msg.contains("dimensionalization"), "{msg}");
+    cleanup(&p);
+}
+
+/// The same for the excitation (X = ρg X̂): 1e305 · 1000 · 9.81 = inf.
+#[test]
+fn test_bemio_excitation_overflowing_after_scaling_refused() {
+    let name = "body1/hydro_coeffs/excitation/re";
+    let Some(p) = crafted("excitation", |f| set_element(f, name, 3, 1e305)) else {
+        return;
+    };
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains("body1/hydro_coeffs/excitation"), "{msg}");
+    assert!(msg.contains("inf"), "{msg}");
+    cleanup(&p);
+}
+
+/// The fallible allocation behind the readers: a declared (2²⁰, 2²⁰, 1) array is refused by
+/// `MAX_ARRAY_ELEMENTS`, naming the dataset, not allocated.
+#[test]
+fn test_limits_zeros3_refuses_huge_shapes() {
+    let e = limits::zeros3(Path::new("f.h5"), "x/all", (1 << 20, 1 << 20, 1), 0.0f64)
+        .expect_err("2^40 elements");
+    let msg = e.to_string();
+    assert!(msg.contains("x/all") && msg.contains("f.h5"), "{msg}");
+    assert!(
+        msg.contains(&limits::MAX_ARRAY_ELEMENTS.to_string()),
+        "{msg}"
+    );
+    let a = limits::zeros3(Path::new("f.h5"), "x", (2, 3, 4), 0.0f64).unwrap();
+    assert_eq!(a.shape(), &[2, 3, 4]);
+}
