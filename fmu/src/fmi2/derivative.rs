@@ -111,7 +111,7 @@ impl Instance {
     /// value reference that is not a force output.
     fn derivative_unknowns(&self, unknowns: &[u32]) -> Result<Unknowns, String> {
         const CALL: &str = "fmi2GetDirectionalDerivative";
-        let mut unk = Vec::with_capacity(unknowns.len());
+        let mut unk = Vec::new();
         for &vr in unknowns {
             match self.var(vr).map_err(|e| format!("{CALL}: {e}"))? {
                 VarId::Body {
@@ -140,7 +140,7 @@ impl Instance {
     /// a value reference that is not a position or velocity input.
     fn derivative_knowns(&self, knowns: &[u32]) -> Result<Knowns, String> {
         const CALL: &str = "fmi2GetDirectionalDerivative";
-        let mut kn = Vec::with_capacity(knowns.len());
+        let mut kn = Vec::new();
         for &vr in knowns {
             match self.var(vr).map_err(|e| format!("{CALL}: {e}"))? {
                 VarId::Body {

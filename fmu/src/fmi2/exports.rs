@@ -97,12 +97,39 @@ unsafe fn cstr(p: *const c_char) -> Option<String> {
     }
 }
 
-/// A slice from (pointer, length); NULL with length 0 is the empty slice, NULL otherwise an error.
+/// Most elements an array argument (`nvr`, `nCategories`) may announce: 2²⁶ ≈ 6.7·10⁷, above
+/// the variable count of any FMU this library packages (a 100-body FMU has 3.6·10⁵ added-mass
+/// outputs). A larger count is fmi2Error before any slice is formed or anything allocated.
+pub const MAX_ARRAY_LEN: usize = 1 << 26;
+
+/// [`MAX_ARRAY_LEN`] checked for an array argument `what` of `n` announced elements.
+fn check_len(n: usize, what: &str) -> Result<(), String> {
+    if n > MAX_ARRAY_LEN {
+        return Err(format!(
+            "{what}: {n} elements announced, more than the limit of {MAX_ARRAY_LEN} \
+            (MAX_ARRAY_LEN; no FMU has that many variables)"
+        ));
+    }
+    Ok(())
+}
+
+/// An empty vector with room for `n` elements, or an error naming `what` when the allocator
+/// refuses (nothing aborts).
+fn vec_for<T>(n: usize, what: &str) -> Result<Vec<T>, String> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|e| format!("{what}: cannot allocate {n} elements: {e}"))?;
+    Ok(v)
+}
+
+/// A slice from (pointer, length); NULL with length 0 is the empty slice, NULL otherwise an error,
+/// and so is a length above [`MAX_ARRAY_LEN`].
 ///
 /// # Safety
 /// When `n > 0` and `p` is not NULL, `p` must point to `n` initialised `T`, readable and not
 /// written through another pointer for the lifetime `'a` the caller picks.
 unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    check_len(n, what)?;
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
@@ -119,6 +146,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Str
 /// When `n > 0` and `p` is not NULL, `p` must point to `n` initialised `T`, writable and not
 /// accessed through any other pointer for the lifetime `'a` the caller picks.
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    check_len(n, what)?;
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
@@ -225,7 +253,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     with_instance(c, "fmi2SetDebugLogging", |inst| {
         // SAFETY: `categories` points to `nCategories` strings (caller contract).
         let cats = unsafe { slice(categories, nCategories, "categories") }?;
-        let mut names = Vec::with_capacity(cats.len());
+        let mut names = vec_for(cats.len(), "categories")?;
         for (i, &p) in cats.iter().enumerate() {
             // SAFETY: each element is NULL or a NUL-terminated string (caller contract).
             names.push(unsafe { cstr(p) }.ok_or_else(|| format!("categories[{i}] is NULL"))?);
@@ -645,7 +673,8 @@ pub unsafe extern "C" fn fmi2GetBoolean(
         // SAFETY: `value` points to `nvr` writable elements overlapping nothing else (caller
         // contract).
         let out = unsafe { slice_mut(value, nvr, "value") }?;
-        let mut b = vec![false; nvr];
+        let mut b = vec_for(nvr, "value")?;
+        b.resize(nvr, false);
         inst.get_boolean(vrs, &mut b)?;
         for (o, x) in out.iter_mut().zip(b) {
             *o = if x { fmi2True } else { fmi2False };
@@ -740,10 +769,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
         // SAFETY: `vr` points to `nvr` readable elements (caller contract).
         let vrs = unsafe { slice(vr, nvr, "vr") }?;
         // SAFETY: `value` points to `nvr` readable elements (caller contract).
-        let vals: Vec<bool> = unsafe { slice(value, nvr, "value") }?
-            .iter()
-            .map(|&b| b != fmi2False)
-            .collect();
+        let raw = unsafe { slice(value, nvr, "value") }?;
+        let mut vals: Vec<bool> = vec_for(nvr, "value")?;
+        vals.extend(raw.iter().map(|&b| b != fmi2False));
         ok(inst.set_boolean(vrs, &vals))
     })
 }
@@ -765,7 +793,7 @@ pub unsafe extern "C" fn fmi2SetString(
         let vrs = unsafe { slice(vr, nvr, "vr") }?;
         // SAFETY: `value` points to `nvr` readable elements (caller contract).
         let ptrs = unsafe { slice(value, nvr, "value") }?;
-        let mut vals = Vec::with_capacity(nvr);
+        let mut vals = vec_for(nvr, "value")?;
         for (i, &p) in ptrs.iter().enumerate() {
             // SAFETY: each element is NULL or a NUL-terminated string (caller contract).
             vals.push(unsafe { cstr(p) }.ok_or_else(|| {

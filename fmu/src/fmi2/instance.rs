@@ -72,9 +72,44 @@ impl Lifecycle {
     }
 }
 
+/// Most samples the radiation kernel may have once resampled onto the first fmi2DoStep's h:
+/// 2²² ≈ 4.2·10⁶ (a 20 s kernel at h = 10 µs is 2·10⁶). A smaller first step is fmi2Error
+/// naming h, instead of a kernel allocation that aborts the importer.
+pub const MAX_KERNEL_SAMPLES: f64 = 4_194_304.0;
+
 /// Tolerance of the communication-point check in DoStep: |t − time| ≤ 1e-9·max(1, |t|).
 pub fn same_time(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// An error naming the first non-finite output (force component or η) at time `t`: outputs are
+/// never handed out as NaN or ±inf with fmi2OK.
+fn check_finite_outputs(f: &HydroForces, elevation: f64, t: f64) -> Result<(), String> {
+    let groups = [
+        ("force", &f.total),
+        ("force_hydrostatic", &f.hydrostatic),
+        ("force_radiation", &f.radiation),
+        ("force_excitation", &f.excitation),
+        ("force_viscous", &f.viscous),
+    ];
+    for (name, v) in groups {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "the output body[{}].{name}[{}] at t = {t} is {} (not finite): check the \
+                wave parameters and the inputs",
+                i / 6 + 1,
+                i % 6 + 1,
+                v[i]
+            ));
+        }
+    }
+    if !elevation.is_finite() {
+        return Err(format!(
+            "the output wave.elevation at t = {t} is {elevation} (not finite): check the \
+            wave parameters"
+        ));
+    }
+    Ok(())
 }
 
 /// An FMU instance (a heap object owned by the importer through `fmi2Component`).
@@ -309,6 +344,7 @@ impl Instance {
             .evaluate(t, q, v, Some(a), &mut self.outputs)
             .map_err(|e| format!("evaluating the forces at t = {t}: {e}"))?;
         self.elevation = model.wave_elevation(0.0, 0.0, t);
+        check_finite_outputs(&self.outputs, self.elevation, t)?;
         self.outputs_valid = true;
         Ok(())
     }
@@ -390,6 +426,12 @@ impl Instance {
                 "fmi2DoStep: communicationStepSize = {h} must be finite and > 0"
             ));
         }
+        if !(t + h).is_finite() {
+            return Err(format!(
+                "fmi2DoStep: t + h = {t} + {h} = {} is not finite",
+                t + h
+            ));
+        }
         if let Some(stop) = self.stop_time {
             let end = t + h;
             if end > stop && !same_time(end, stop) {
@@ -400,6 +442,10 @@ impl Instance {
             }
         }
         self.ensure_model()?;
+        // the outputs at t with the inputs being committed (cached when the importer read them,
+        // as it does every step): a step from non-finite outputs is refused, not taken
+        self.ensure_outputs()
+            .map_err(|e| format!("fmi2DoStep: {e}"))?;
         // the first step's size is the radiation kernel's grid (resampled when the file's is
         // another): a fixed step then convolves on its own grid; a later, other step takes the
         // interpolating path (still exact to the history's linear interpolant)
@@ -411,6 +457,7 @@ impl Instance {
                     && (r.dt() - h).abs() > 1e-9 * h
             });
         if regrid {
+            self.check_kernel_step("fmi2DoStep: communicationStepSize", h)?;
             self.radiation_step = Some(h);
             self.ensure_model()?;
         }
@@ -426,6 +473,24 @@ impl Instance {
         }
         self.time = t + h;
         self.outputs_valid = false;
+        Ok(())
+    }
+
+    /// Checks that resampling the built model's radiation kernel onto the step `h` (s) gives
+    /// at most [`MAX_KERNEL_SAMPLES`] samples; `what` names h in the error.
+    pub fn check_kernel_step(&self, what: &str, h: f64) -> Result<(), String> {
+        let Some((_, m)) = &self.model else {
+            return Ok(());
+        };
+        let r = m.radiation();
+        let span = r.dt() * r.len().saturating_sub(1) as f64;
+        let samples = span / h + 1.0;
+        if !(h > 0.0 && samples <= MAX_KERNEL_SAMPLES) {
+            return Err(format!(
+                "{what} = {h:e} s would resample the {span} s radiation kernel onto {samples:e} \
+                samples, more than MAX_KERNEL_SAMPLES = {MAX_KERNEL_SAMPLES}"
+            ));
+        }
         Ok(())
     }
 
@@ -475,7 +540,7 @@ impl Instance {
     /// `fmi2SetReal`: all-or-nothing (every value is checked before any is stored).
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         const CALL: &str = "fmi2SetReal";
-        let mut staged = Vec::with_capacity(vrs.len());
+        let mut staged = Vec::new(); // grows with the values: nothing sized by nvr up front
         let mut params: Option<Params> = None; // cloned only when a parameter is set
         for (&vr, &x) in vrs.iter().zip(values) {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
@@ -742,7 +807,9 @@ impl Instance {
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<CString>, String> {
         const CALL: &str = "fmi2GetString";
         self.require_get(CALL)?;
-        let mut out = Vec::with_capacity(vrs.len());
+        let mut out = Vec::new();
+        out.try_reserve_exact(vrs.len())
+            .map_err(|e| format!("{CALL}: cannot allocate {} strings: {e}", vrs.len()))?;
         for &vr in vrs {
             let id = self.var(vr).map_err(|e| format!("{CALL}: {e}"))?;
             let VarId::Param(p) = id else {

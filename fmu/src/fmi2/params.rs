@@ -15,6 +15,27 @@ use model_description::{Param, ScalarType, Start};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// Most components `wave.n_frequencies` may ask for: 20 000, twenty times the default 1000 (the
+/// excitation sum and its table grow with it; a real sea state needs a few hundred to a few
+/// thousand). A larger value is fmi2Error, not an allocation that aborts the importer.
+pub const MAX_WAVE_FREQUENCIES: i32 = 20_000;
+
+/// Shortest `wave.period` / `wave.Tp` accepted (s): 0.1 s, ω = 63 rad/s (a 1.6 cm deep-water
+/// wave, far above any coefficient file's frequencies). Shorter periods make the wave number
+/// ω²/g overflow (T = 1e-300 s gives NaN forces).
+pub const MIN_WAVE_PERIOD: f64 = 0.1;
+
+/// Longest `wave.period` / `wave.Tp` accepted (s): 10 000 s, ω = 6.3e-4 rad/s.
+pub const MAX_WAVE_PERIOD: f64 = 1.0e4;
+
+/// Largest `wave.height` / `wave.Hs` accepted (m): 100 m, above any recorded sea state (the
+/// largest measured single waves are ~30 m); linear theory is long invalid there, but the
+/// forces stay finite.
+pub const MAX_WAVE_HEIGHT: f64 = 100.0;
+
+/// Largest JONSWAP `wave.gamma` accepted: 100 (real seas: 1–7).
+pub const MAX_WAVE_GAMMA: f64 = 100.0;
+
 /// Values of all parameters. Defaults: the start values of the variable table
 /// ([`Params::defaults`], the same as modelDescription.xml).
 #[derive(Clone, Debug, PartialEq)]
@@ -60,6 +81,31 @@ pub struct Params {
     pub quadratic_drag_point: BTreeMap<(usize, usize), f64>,
     /// The bodies whose `body[i].quadratic_drag_relative` is false (0-based). Default none.
     pub quadratic_drag_absolute: std::collections::BTreeSet<usize>,
+}
+
+/// A positive wave height (`wave.height`, `wave.Hs`, m) checked against [`MAX_WAVE_HEIGHT`].
+fn wave_height(p: Param, x: f64) -> Result<f64, String> {
+    if x > MAX_WAVE_HEIGHT {
+        return Err(format!(
+            "{} = {x} m is above the limit of {MAX_WAVE_HEIGHT} m (MAX_WAVE_HEIGHT)",
+            p.name()
+        ));
+    }
+    Ok(x)
+}
+
+/// A positive wave period (`wave.period`, `wave.Tp`, s) checked against [`MIN_WAVE_PERIOD`]
+/// and [`MAX_WAVE_PERIOD`].
+fn wave_period(p: Param, x: f64) -> Result<f64, String> {
+    if !(MIN_WAVE_PERIOD..=MAX_WAVE_PERIOD).contains(&x) {
+        return Err(format!(
+            "{} = {x} s is outside [{MIN_WAVE_PERIOD}, {MAX_WAVE_PERIOD}] s (omega = 2 pi / T \
+            = {:e} rad/s; MIN_WAVE_PERIOD, MAX_WAVE_PERIOD)",
+            p.name(),
+            2.0 * std::f64::consts::PI / x
+        ));
+    }
+    Ok(x)
 }
 
 fn type_error(p: Param, setter: &str) -> String {
@@ -137,14 +183,14 @@ impl Params {
             }
         };
         match p {
-            Param::WaveHeight => self.height = positive(x)?,
-            Param::WavePeriod => self.period = positive(x)?,
-            Param::WaveHs => self.hs = positive(x)?,
-            Param::WaveTp => self.tp = positive(x)?,
+            Param::WaveHeight => self.height = wave_height(p, positive(x)?)?,
+            Param::WavePeriod => self.period = wave_period(p, positive(x)?)?,
+            Param::WaveHs => self.hs = wave_height(p, positive(x)?)?,
+            Param::WaveTp => self.tp = wave_period(p, positive(x)?)?,
             Param::WaveGamma => {
-                if x < 1.0 {
+                if !(1.0..=MAX_WAVE_GAMMA).contains(&x) {
                     return Err(format!(
-                        "wave.gamma = {x} must be >= 1 (JONSWAP peak \
+                        "wave.gamma = {x} must be in [1, {MAX_WAVE_GAMMA}] (JONSWAP peak \
                         enhancement; 1 = Pierson-Moskowitz)"
                     ));
                 }
@@ -193,8 +239,11 @@ impl Params {
                 self.seed = i
             }
             Param::WaveNFrequencies => {
-                if i < 2 {
-                    return Err(format!("wave.n_frequencies = {i} must be >= 2"));
+                if !(2..=MAX_WAVE_FREQUENCIES).contains(&i) {
+                    return Err(format!(
+                        "wave.n_frequencies = {i} must be in [2, {MAX_WAVE_FREQUENCIES}] \
+                        (MAX_WAVE_FREQUENCIES)"
+                    ));
                 }
                 self.n_frequencies = i
             }

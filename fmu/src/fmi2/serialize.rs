@@ -317,7 +317,7 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
             body.len() - r.pos
         ));
     }
-    Ok(FmuState {
+    let state = FmuState {
         magic: STATE_MAGIC,
         guid: g,
         lifecycle,
@@ -329,7 +329,11 @@ pub fn from_bytes(b: &[u8], guid: &str, n_dof: usize) -> Result<FmuState, String
         v,
         a,
         history,
-    })
+    };
+    state
+        .check()
+        .map_err(|e| format!("serialized FMU state: {e}"))?;
+    Ok(state)
 }
 
 /// Reads the scalar parameters (wave.*, added_mass_in_force, bem_file, wave.elevation_file,

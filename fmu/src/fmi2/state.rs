@@ -6,7 +6,7 @@
 //! deterministic function of the parameters and the coefficient file, so restoring rebuilds it
 //! when the parameters differ and then puts the history back — restored runs are bit-identical.
 
-use super::instance::{Instance, Lifecycle};
+use super::instance::{same_time, Instance, Lifecycle};
 use super::params::Params;
 use crate::forces::RadiationHistory;
 
@@ -40,6 +40,52 @@ pub struct FmuState {
     pub history: Option<RadiationHistory>,
 }
 
+impl FmuState {
+    /// The consistency a state taken by [`Instance::capture`] always has, checked before a
+    /// state from outside (fmi2DeSerializeFMUstate, fmi2SetFMUstate) is used: start ≤ time ≤
+    /// stop time, a radiation history only in a lifecycle state that has stepped, its last
+    /// commit not after the time and its step finite and > 0. (The parameters were checked by
+    /// the same setters as fmi2Set*.) The error names the field.
+    pub fn check(&self) -> Result<(), String> {
+        let (t, t0) = (self.time, self.start_time);
+        if t < t0 && !same_time(t, t0) {
+            return Err(format!("FMU state: time {t} is before the start time {t0}"));
+        }
+        if let Some(stop) = self.stop_time {
+            if stop < t0 || (t > stop && !same_time(t, stop)) {
+                return Err(format!(
+                    "FMU state: stop time {stop} is before the start time {t0} or the time {t}"
+                ));
+            }
+        }
+        let Some(h) = &self.history else {
+            return Ok(());
+        };
+        if !matches!(
+            self.lifecycle,
+            Lifecycle::StepComplete | Lifecycle::Terminated | Lifecycle::Error
+        ) {
+            return Err(format!(
+                "FMU state: a radiation history in lifecycle state {:?}, which has not stepped",
+                self.lifecycle
+            ));
+        }
+        if h.committed_once && h.t_c > t && !same_time(h.t_c, t) {
+            return Err(format!(
+                "FMU state: the last committed communication time {} is after the time {t}",
+                h.t_c
+            ));
+        }
+        if !(h.dt.is_finite() && h.dt > 0.0) {
+            return Err(format!(
+                "FMU state: radiation history step {} must be finite and > 0",
+                h.dt
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Instance {
     /// A snapshot of the instance.
     pub fn capture(&self) -> FmuState {
@@ -69,6 +115,7 @@ impl Instance {
     /// Puts a snapshot back. The model is rebuilt when the snapshot's parameters differ from
     /// the ones it was built with. On error nothing but (possibly) the cached model changed.
     pub fn restore(&mut self, s: &FmuState) -> Result<(), String> {
+        s.check()?;
         if s.guid != self.guid {
             return Err(format!(
                 "the FMU state belongs to an FMU with GUID {}, this instance has GUID {}",
@@ -91,6 +138,7 @@ impl Instance {
                     self.ensure_model()?;
                     let dt = self.model.as_ref().expect("built").1.radiation().dt();
                     if h.state_space.is_empty() && h.dt.to_bits() != dt.to_bits() {
+                        self.check_kernel_step("the FMU state's radiation history step", h.dt)?;
                         self.radiation_step = Some(h.dt);
                         self.ensure_model()?;
                     }
