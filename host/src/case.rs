@@ -36,6 +36,7 @@ pub mod bodies;
 mod checks;
 pub mod hydro;
 pub mod joints;
+pub mod limits;
 pub mod members;
 mod messages;
 pub mod mooring;
@@ -48,6 +49,7 @@ pub use bodies::{BodySpec, Inertia, Mass, Matrix6, PrescribedMotion};
 pub(crate) use checks::{non_negative, number_or_word, positive};
 pub use hydro::{Coupling, Hydro, RadiationChoice};
 pub use joints::{JointKind, JointSpec};
+pub use limits::Limits;
 pub use members::MemberSpec;
 use messages::{schema_message, syntax_message};
 pub use mooring::{Depth, Environment, LineEnd, LineSpec, LineTypeSpec, SeabedSpec, StaticsSpec};
@@ -132,6 +134,9 @@ pub struct LoadedCase {
     pub text: String,
     /// Case name = the file stem (output file names).
     pub name: String,
+    /// The size limits the case was checked against and its run is held to (`--max-steps`,
+    /// `--max-memory`; [`limits`]). Default [`Limits::default`].
+    pub limits: Limits,
 }
 
 impl LoadedCase {
@@ -222,17 +227,31 @@ impl CaseError {
 // Loading.
 // ---------------------------------------------------------------------------------------------
 
-/// Reads, parses and validates a case file. Every error names the file and the key or value at
-/// fault (TOML syntax errors and unknown keys also give line and column).
+/// Reads, parses and validates a case file against the default size limits
+/// ([`load_with_limits`]).
 pub fn load(path: &Path) -> Result<LoadedCase, CaseError> {
+    load_with_limits(path, Limits::default())
+}
+
+/// Reads, parses and validates a case file. Every error names the file and the key or value at
+/// fault (TOML syntax errors and unknown keys also give line and column); a case above `limits`
+/// is refused with its estimate ([`limits`]).
+pub fn load_with_limits(path: &Path, limits: Limits) -> Result<LoadedCase, CaseError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CaseError::new(path, format!("cannot read the case file: {e}")))?;
-    parse(&text, path)
+    parse_with_limits(&text, path, limits)
+}
+
+/// Parses and validates case `text` as if read from `path` against the default size limits
+/// ([`parse_with_limits`]).
+pub fn parse(text: &str, path: &Path) -> Result<LoadedCase, CaseError> {
+    parse_with_limits(text, path, Limits::default())
 }
 
 /// Parses and validates case `text` as if read from `path` (the case name is its file stem and
-/// relative paths inside resolve against its folder; files it names must exist).
-pub fn parse(text: &str, path: &Path) -> Result<LoadedCase, CaseError> {
+/// relative paths inside resolve against its folder; files it names must exist), holding it to
+/// `limits`.
+pub fn parse_with_limits(text: &str, path: &Path, limits: Limits) -> Result<LoadedCase, CaseError> {
     let de = toml::Deserializer::parse(text)
         .map_err(|e| CaseError::new(path, syntax_message(text, &e)))?;
     let case: Case = serde_path_to_error::deserialize(de)
@@ -246,6 +265,7 @@ pub fn parse(text: &str, path: &Path) -> Result<LoadedCase, CaseError> {
         path: path.to_path_buf(),
         text: text.to_string(),
         name,
+        limits,
     };
     loaded.validate()?;
     Ok(loaded)
@@ -264,14 +284,25 @@ impl LoadedCase {
         let full = self
             .resolve_file(p)
             .map_err(|e| format!("{what} = \"{}\": {e}", p.display()))?;
-        if full.is_file() {
-            Ok(())
-        } else {
-            Err(format!(
+        // metadata, not is_file: a symlink loop or a permission error is named as such, not
+        // reported as a missing file
+        match std::fs::metadata(&full) {
+            Ok(m) if m.is_file() => Ok(()),
+            Ok(_) => Err(format!(
+                "{what} = \"{}\": {} is not a file (a folder?)",
+                p.display(),
+                full.display()
+            )),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(format!(
                 "{what} = \"{}\": file not found (looked for {}, relative to the case file)",
                 p.display(),
                 full.display()
-            ))
+            )),
+            Err(e) => Err(format!(
+                "{what} = \"{}\": cannot open {}: {e}",
+                p.display(),
+                full.display()
+            )),
         }
     }
 
@@ -279,6 +310,7 @@ impl LoadedCase {
     fn check(&self) -> Result<(), String> {
         let c = &self.case;
         simulation::check(&c.simulation)?;
+        limits::check(c, &self.limits)?;
         hydro::check(self)?;
         waves::check(self)?;
         let mut names = checks::Names::default();

@@ -17,6 +17,22 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Largest number of time steps (duration / dt) a case may take [default: 1e9].
+    #[arg(long, global = true, value_name = "N")]
+    max_steps: Option<f64>,
+    /// Largest estimated size, in GiB, of the tables a case or a coefficient file sets
+    /// (radiation kernels and their history, wave components, dense added mass) [default: 8].
+    #[arg(long, global = true, value_name = "GIB")]
+    max_memory: Option<f64>,
+}
+
+/// The size limits of this command ([`case::limits`]): the defaults or `--max-steps`,
+/// `--max-memory`; set once in [`dispatch`].
+static LIMITS: std::sync::OnceLock<case::Limits> = std::sync::OnceLock::new();
+
+/// [`case::load_with_limits`] with this command's limits.
+fn load_case(path: &Path) -> Result<case::LoadedCase, case::CaseError> {
+    case::load_with_limits(path, LIMITS.get().copied().unwrap_or_default())
 }
 
 #[derive(Subcommand, Debug)]
@@ -172,6 +188,13 @@ fn main() -> ExitCode {
 }
 
 fn dispatch(cli: Cli) -> Result<(), String> {
+    let d = case::Limits::default();
+    let limits = case::Limits {
+        max_steps: cli.max_steps.unwrap_or(d.max_steps),
+        max_memory_gib: cli.max_memory.unwrap_or(d.max_memory_gib),
+    };
+    limits.check_self()?;
+    let _ = LIMITS.set(limits);
     match cli.command {
         Command::Run {
             case,
@@ -215,7 +238,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
 }
 
 fn cmd_static(path: &Path, out: &Path) -> Result<(), String> {
-    let case = case::load(path).map_err(|e| e.to_string())?;
+    let case = load_case(path).map_err(|e| e.to_string())?;
     let s = hydrofmu_host::statics_report::static_case(&case, out)?;
     println!(
         "{}: static equilibrium in {} Newton iterations",
@@ -317,7 +340,7 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
 fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(), String> {
     // SIGINT / SIGTERM stop the run at the next step, the rows so far kept (`interrupt`)
     hydrofmu_host::interrupt::install()?;
-    let loaded = case::load(case_file).map_err(|e| e.to_string())?;
+    let loaded = load_case(case_file).map_err(|e| e.to_string())?;
     let s = run::run_case(&loaded, out, quiet)?;
     if timings {
         eprintln!(
@@ -378,7 +401,7 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
 }
 
 fn cmd_check(case_file: &Path) -> Result<(), String> {
-    let l = case::load(case_file).map_err(|e| e.to_string())?;
+    let l = load_case(case_file).map_err(|e| e.to_string())?;
     // build the system too: reads the BEM file, checks bodies against it and the joints at t = 0
     let built = run::build(&l, &std::env::temp_dir())?;
     for w in &built.warnings {
@@ -536,7 +559,15 @@ fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), St
     opts.validate()
         .map_err(|e| format!("--duration {duration} --dt {dt}: {e}"))?;
     let d = BemData::read(file).map_err(|e| e.to_string())?;
+    check_irf_size("--duration / --dt", duration / dt, &d)?;
     let irf = RadiationIrf::compute(&d, &opts);
+    if irf.t.len() < 2 {
+        return Err(format!(
+            "--duration {duration} --dt {dt}: gives {} samples of K(t); give a duration of at \
+             least two steps",
+            irf.t.len()
+        ));
+    }
     let n = d.n_dof();
     let pairs: Vec<(usize, usize)> = (0..n)
         .flat_map(|i| (0..n).map(move |j| (i, j)))
@@ -572,6 +603,21 @@ fn cmd_bem_irf(file: &Path, duration: f64, dt: f64, out: &Path) -> Result<(), St
     Ok(())
 }
 
+/// Checks a K(t) of `samples` samples for the file `d`'s bodies against `--max-memory`
+/// ([`case::limits`]) before it is computed; `what` names the flags that set it.
+fn check_irf_size(what: &str, samples: f64, d: &BemData) -> Result<(), String> {
+    let sizes = case::limits::Sizes {
+        kernel_samples: samples,
+        hydro_bodies: d.n_bodies() as f64,
+        ..Default::default()
+    };
+    LIMITS
+        .get()
+        .copied()
+        .unwrap_or_default()
+        .check_memory(what, &sizes)
+}
+
 fn cmd_bem_convert(
     input: &Path,
     out: &Path,
@@ -591,6 +637,11 @@ fn cmd_bem_convert(
         };
         opts.validate()
             .map_err(|e| format!("--irf-dt/--irf-duration: {e}"))?;
+        check_irf_size(
+            "--irf-dt / --irf-duration",
+            opts.radiation_duration / opts.radiation_dt,
+            &d,
+        )?;
         d.radiation_irf = Some(RadiationIrf::compute(&d, &opts));
     }
     let had = (

@@ -156,22 +156,23 @@ pub(super) fn check(c: &Case, names: &mut Names) -> Result<(), String> {
     if c.bodies.is_empty() {
         return Err("no [[bodies]]: a case needs at least one body".into());
     }
-    let mut bem_used: Vec<(usize, String)> = Vec::new();
+    // bem_body → the section that uses it (hashed: validation linear in the body count)
+    let mut bem_used: std::collections::HashMap<usize, String> = Default::default();
     for (i, b) in c.bodies.iter().enumerate() {
         let sec = format!("[[bodies]] #{}", i + 1);
         check_name(&sec, b)?;
         let sec = format!("{sec} \"{}\"", b.name);
-        names.claim(&b.name, sec.clone())?;
+        names.claim_body(&b.name, sec.clone())?;
         if let Some(k) = b.bem_body {
             if k == 0 {
                 return Err(format!(
                     "{sec}: bem_body = 0: body indices in the BEM file are 1-based (≥ 1)"
                 ));
             }
-            if let Some((_, other)) = bem_used.iter().find(|(j, _)| *j == k) {
+            if let Some(other) = bem_used.get(&k) {
                 return Err(format!("{sec}: bem_body = {k} is already used by {other}"));
             }
-            bem_used.push((k, sec.clone()));
+            bem_used.insert(k, sec.clone());
         }
         check_mass(&sec, b)?;
         check_inertia(&sec, b)?;

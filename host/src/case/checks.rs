@@ -2,6 +2,7 @@
 //! references, and a serde helper for a number-or-word value.
 
 use super::{Case, GROUND};
+use std::collections::{HashMap, HashSet};
 
 /// A TOML value that is a number (→ `number(v)`) or the one string `word` (→ `named`), with
 /// `expecting` the message for anything else.
@@ -125,46 +126,73 @@ pub(super) fn increasing_table(what: &str, rows: &[[f64; 2]]) -> Result<(), Stri
 }
 
 /// Names shared by bodies, joints and PTOs (they prefix output columns): each name with the
-/// section that claimed it first.
+/// section that claimed it first, hashed so that validation stays linear in the number of
+/// bodies (a farm of 10⁵ bodies is checked in milliseconds; a linear search made it quadratic).
 #[derive(Default)]
-pub(super) struct Names(Vec<(String, String)>);
+pub(super) struct Names {
+    /// Claim order, for [`Names::taken`].
+    order: Vec<String>,
+    /// Name → the section that claimed it.
+    owners: HashMap<String, String>,
+    /// The names claimed by `[[bodies]]` ([`Names::claim_body`]).
+    bodies: HashSet<String>,
+}
 
 impl Names {
     /// Claims `name` for `owner` (its section, e.g. `[[joints]] #2 "hinge"`); a name already
     /// claimed is an error naming the first owner.
     pub(super) fn claim(&mut self, name: &str, owner: String) -> Result<(), String> {
-        if let Some((_, first)) = self.0.iter().find(|(n, _)| n == name) {
+        if let Some(first) = self.owners.get(name) {
             return Err(format!(
                 "{owner}: name = \"{name}\" is already used by {first} (names must be unique)"
             ));
         }
-        self.0.push((name.to_string(), owner));
+        self.owners.insert(name.to_string(), owner);
+        self.order.push(name.to_string());
+        Ok(())
+    }
+
+    /// Claims a body's name ([`Names::claim`]) and records it as a body for [`body_pair`].
+    pub(super) fn claim_body(&mut self, name: &str, owner: String) -> Result<(), String> {
+        self.claim(name, owner)?;
+        self.bodies.insert(name.to_string());
         Ok(())
     }
 
     /// The claimed names in claim order.
     pub(super) fn taken(&self) -> Vec<String> {
-        self.0.iter().map(|(n, _)| n.clone()).collect()
+        self.order.clone()
     }
 }
 
 /// A body reference of a joint or PTO (`key` = body1 or body2): a body name or "ground".
-fn body_ref(c: &Case, sec: &str, key: &str, name: &str) -> Result<(), String> {
-    if name == GROUND || c.bodies.iter().any(|b| b.name == name) {
+fn body_ref(c: &Case, names: &Names, sec: &str, key: &str, name: &str) -> Result<(), String> {
+    if name == GROUND || names.bodies.contains(name) {
         Ok(())
     } else {
-        let known: Vec<&str> = c.bodies.iter().map(|b| b.name.as_str()).collect();
+        let known: Vec<&str> = c.bodies.iter().take(20).map(|b| b.name.as_str()).collect();
+        let more = if c.bodies.len() > known.len() {
+            format!(" and {} more", c.bodies.len() - known.len())
+        } else {
+            String::new()
+        };
         Err(format!(
-            "{sec}: {key} = \"{name}\" is not a body (known: {}, or \"ground\")",
+            "{sec}: {key} = \"{name}\" is not a body (known: {}{more}, or \"ground\")",
             known.join(", ")
         ))
     }
 }
 
 /// The body pair of a joint or PTO: both references valid, not both ground, not the same body.
-pub(super) fn body_pair(c: &Case, sec: &str, b1: &str, b2: &str) -> Result<(), String> {
-    body_ref(c, sec, "body1", b1)?;
-    body_ref(c, sec, "body2", b2)?;
+pub(super) fn body_pair(
+    c: &Case,
+    names: &Names,
+    sec: &str,
+    b1: &str,
+    b2: &str,
+) -> Result<(), String> {
+    body_ref(c, names, sec, "body1", b1)?;
+    body_ref(c, names, sec, "body2", b2)?;
     if b1 == GROUND && b2 == GROUND {
         return Err(format!("{sec}: body1 and body2 are both \"ground\""));
     }

@@ -53,7 +53,7 @@ pub(super) fn check(c: &Case, names: &mut Names) -> Result<(), String> {
             ));
         }
         names.claim(&name, format!("{sec} \"{name}\""))?;
-        body_pair(c, &sec, &j.body1, &j.body2)?;
+        body_pair(c, names, &sec, &j.body1, &j.body2)?;
         if let Some(p) = &j.point {
             finite3(&format!("{sec} point"), p)?;
         }

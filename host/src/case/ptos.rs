@@ -61,7 +61,7 @@ pub(super) fn check(c: &Case, names: &mut Names) -> Result<(), String> {
             ));
         }
         names.claim(&name, format!("{sec} \"{name}\""))?;
-        body_pair(c, &sec, &p.body1, &p.body2)?;
+        body_pair(c, names, &sec, &p.body1, &p.body2)?;
         for (key, v) in [
             ("point1", &p.point1),
             ("point2", &p.point2),

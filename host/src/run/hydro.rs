@@ -9,7 +9,7 @@ use crate::coupling::HydroCoupling;
 use hydrofmu::bem::irf::{IrfOptions, RadiationIrf};
 use hydrofmu::bem::BemData;
 use hydrofmu::model::{HydroModel, HydroModelOptions};
-use hydrofmu::waves::{Ramp, WaveField};
+use hydrofmu::waves::{Ramp, WaveField, WaveSpec};
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
@@ -176,6 +176,7 @@ pub(super) fn build_hydro(
     // the file's K(t) on another step than the run's: resampled once onto the run's step, so
     // the convolution runs on its own grid (the fast path) instead of interpolating the
     // history at every evaluation (20× slower; [`RadiationIrf::resampled`] for the accuracy)
+    check_kernel_sizes(case, h, &data)?;
     let resampled = resample_irf(h, c.simulation.dt, &mut data);
     let w = &c.waves;
     let spec = wave_spec(case)?;
@@ -186,6 +187,8 @@ pub(super) fn build_hydro(
         data.g,
     )
     .map_err(|e| err(case, format!("[waves]: {e}")))?;
+    check_captured_variance(case, &field)?;
+    check_wave_range(case, &field, &data)?;
     let opts = model_options(case, h, &data, &file_refs);
     // the direct coupling's model takes the coefficient arrays; the rest of the set-up reads
     // only the file's description (bodies, ρ, g, name) from this copy without them
@@ -202,6 +205,129 @@ pub(super) fn build_hydro(
         }
     };
     Ok((Some(data.unwrap_or(header)), Some(hydro)))
+}
+
+/// Checks the radiation kernel the run will tabulate against the case's size limits
+/// ([`crate::case::limits`]) before it is allocated: the file's K(t) resampled onto the run's
+/// step, or K(t) recomputed from B(ω) over `irf_duration` (else the file's IRF length, else
+/// 20 s) on `irf_dt` (else the run's step when the file holds no IRF).
+fn check_kernel_sizes(case: &LoadedCase, h: &Hydro, data: &BemData) -> Result<(), String> {
+    let dt = case.case.simulation.dt;
+    let file_len = data
+        .radiation_irf
+        .as_ref()
+        .and_then(|k| k.t.last().copied());
+    let (samples, what) = match (h.irf_duration, h.irf_dt, file_len) {
+        (None, None, Some(len)) => (len / dt, "the BEM file's K(t) on [simulation] dt"),
+        (d, s, _) => (
+            d.or(file_len)
+                .unwrap_or(IrfOptions::default().radiation_duration)
+                / s.unwrap_or(if file_len.is_none() {
+                    dt
+                } else {
+                    IrfOptions::default().radiation_dt
+                }),
+            "K(t) recomputed from B(ω) ([hydro] irf_duration / irf_dt, else [simulation] dt)",
+        ),
+    };
+    let sizes = crate::case::limits::Sizes {
+        kernel_samples: samples,
+        hydro_bodies: data.bodies.len() as f64,
+        ..Default::default()
+    };
+    case.limits
+        .check_memory(what, &sizes)
+        .map_err(|e| err(case, e))
+}
+
+/// Refuses waves outside the BEM file's frequency range: a regular wave's ω = 2π/T, or more than
+/// 1 % of an irregular sea's variance in components outside it (the coefficients there would be
+/// extrapolated). Still water and imported records pass.
+fn check_wave_range(case: &LoadedCase, field: &WaveField, data: &BemData) -> Result<(), String> {
+    let (Some(&lo), Some(&hi)) = (data.omega.first(), data.omega.last()) else {
+        return Ok(());
+    };
+    let slack = 1e-9 * hi;
+    let inside = |w: f64| w >= lo - slack && w <= hi + slack;
+    let range = format!(
+        "the BEM file's frequency range [{lo}, {hi}] rad/s (periods {:.4} to {:.4} s)",
+        2.0 * std::f64::consts::PI / hi,
+        2.0 * std::f64::consts::PI / lo
+    );
+    match field.spec() {
+        WaveSpec::Regular { period, .. } => {
+            let w = 2.0 * std::f64::consts::PI / period;
+            if !inside(w) {
+                let p = if (1e-4..1e15).contains(&period.abs()) {
+                    format!("{period}")
+                } else {
+                    format!("{period:e}")
+                };
+                let m = format!("[waves] period = {p} s is ω = {w:.6e} rad/s, outside {range}");
+                return Err(err(case, m));
+            }
+        }
+        WaveSpec::Irregular { hs, .. } => {
+            let m0 = hs * hs / 16.0;
+            let outside: f64 = field
+                .components()
+                .iter()
+                .filter(|c| !inside(c.omega))
+                .map(|c| 0.5 * c.amplitude * c.amplitude)
+                .sum();
+            if outside > MAX_VARIANCE_MISSED * m0 {
+                let m = format!(
+                    "[waves]: {:.3} % of the sea's variance Hs²/16 lies in components outside \
+                     {range} (at most {} % may): narrow omega_min and omega_max to the file's \
+                     range or use a file that covers the sea",
+                    100.0 * outside / m0,
+                    100.0 * MAX_VARIANCE_MISSED
+                );
+                return Err(err(case, m));
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The largest share of an irregular sea's variance m₀ = Hs²/16 that its components may miss,
+/// or hold outside the BEM file's frequency range: 1 %.
+pub const MAX_VARIANCE_MISSED: f64 = 0.01;
+
+/// Refuses an irregular sea whose components Σ aᵢ²/2 miss more than [`MAX_VARIANCE_MISSED`] of
+/// m₀ = Hs²/16 (e.g. `omega_max = 1e6` with 1000 components: every component lies far above the
+/// peak and the elevation is zero), naming the keys that set the discretization.
+fn check_captured_variance(case: &LoadedCase, field: &WaveField) -> Result<(), String> {
+    let WaveSpec::Irregular { hs, .. } = field.spec() else {
+        return Ok(());
+    };
+    let m0 = hs * hs / 16.0;
+    let held: f64 = field
+        .components()
+        .iter()
+        .map(|c| 0.5 * c.amplitude * c.amplitude)
+        .sum();
+    let share = held / m0;
+    if (1.0 - share).abs() <= MAX_VARIANCE_MISSED {
+        return Ok(());
+    }
+    let w = &case.case.waves;
+    Err(err(
+        case,
+        format!(
+            "[waves]: the {} components between omega_min = {} and omega_max = {} rad/s hold \
+             {:.3} % of the spectrum's variance Hs²/16 = {m0:.4e} m² (at most {} % may be \
+             missed): set n_frequencies, omega_min and omega_max so that they resolve the \
+             spectrum around its peak ω_p = {:.4} rad/s",
+            field.components().len(),
+            w.omega_min.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MIN),
+            w.omega_max.unwrap_or(hydrofmu::waves::DEFAULT_OMEGA_MAX),
+            100.0 * share,
+            100.0 * MAX_VARIANCE_MISSED,
+            2.0 * std::f64::consts::PI / w.tp.unwrap_or(f64::NAN)
+        ),
+    ))
 }
 
 /// Resamples the file's K(t) onto the run's step `dt` when the case sets no IRF of its own and
