@@ -66,8 +66,9 @@ fn vr(import: &Fmi2Import, name: &str) -> Result<u32, String> {
         .map_err(|_| format!("the FMU has no variable `{name}` (is it a HydroFMU .fmu?)"))
 }
 
+/// `r` with a failure reported as `what` and the FMU's own log text ([`super::fmu_log`]).
 fn st<T>(r: Result<T, fmi::fmi2::Fmi2Error>, what: &str) -> Result<T, String> {
-    r.map_err(|e| format!("{what} failed: {e}"))
+    r.map_err(|e| super::fmu_log::failure(what, e))
 }
 
 /// The value references of `body[b].<what>[k]` for b = 1..=n, k = 1..=6 (6n, body by body).
@@ -319,6 +320,8 @@ impl FmuHydro {
         state_space: bool,
         viscous: &FmuViscous,
     ) -> Result<Self, String> {
+        super::fmu_log::install();
+        let _ = super::fmu_log::take(); // an earlier instance's messages are not this one's
         let import: Fmi2Import =
             fmi::import::from_path(fmu).map_err(|e| format!("cannot import: {e}"))?;
         let n = count_bodies(&import)?;
@@ -334,7 +337,7 @@ impl FmuHydro {
         let am_vr = added_mass_refs(&import, n)?;
         let mut inst = import
             .instantiate_cs("hydro", false, false)
-            .map_err(|e| format!("fmi2Instantiate: {e}"))?;
+            .map_err(|e| super::fmu_log::failure("fmi2Instantiate", e))?;
         // wave parameters
         set_waves(&import, &mut inst, waves, elevation_resource, state_space)?;
         let vr_visc = set_viscous(&import, &mut inst, n, viscous)?;

@@ -7,6 +7,7 @@
 
 pub mod direct;
 pub mod fmu;
+pub mod fmu_log;
 pub mod load;
 
 use ndarray::Array2;
