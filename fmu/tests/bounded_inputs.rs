@@ -79,7 +79,7 @@ fn read_err(path: &Path) -> (BemError, String) {
     let e = BemData::read(path).expect_err("the crafted file must be refused");
     let msg = e.to_string();
     assert!(
-        msg.contains("crafted.h5"),
+        msg.contains("crafted."),
         "the message names the file: {msg}"
     );
     (e, msg)
@@ -259,4 +259,112 @@ fn test_limits_zeros3_refuses_huge_shapes() {
     );
     let a = limits::zeros3(Path::new("f.h5"), "x", (2, 3, 4), 0.0f64).unwrap();
     assert_eq!(a.shape(), &[2, 3, 4]);
+}
+
+/// A temp dir for one test.
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_{test}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A classic NetCDF-3 (`CDF\x01`) header declaring the dimension `omega` of 10⁸ and the double
+/// variable `added_mass(omega)`, with no data: 800 MB declared in a ~100-byte file.
+fn netcdf3_header_only() -> Vec<u8> {
+    let mut b = Vec::new();
+    let name = |b: &mut Vec<u8>, s: &str| {
+        b.extend_from_slice(&(s.len() as u32).to_be_bytes());
+        b.extend_from_slice(s.as_bytes());
+        b.resize(b.len().div_ceil(4) * 4, 0);
+    };
+    b.extend_from_slice(b"CDF\x01");
+    b.extend_from_slice(&0u32.to_be_bytes()); // numrecs
+    b.extend_from_slice(&0x0Au32.to_be_bytes()); // NC_DIMENSION
+    b.extend_from_slice(&1u32.to_be_bytes());
+    name(&mut b, "omega");
+    b.extend_from_slice(&100_000_000u32.to_be_bytes());
+    b.extend_from_slice(&[0; 8]); // no global attributes
+    b.extend_from_slice(&0x0Bu32.to_be_bytes()); // NC_VARIABLE
+    b.extend_from_slice(&1u32.to_be_bytes());
+    name(&mut b, "added_mass");
+    b.extend_from_slice(&1u32.to_be_bytes()); // one dimension
+    b.extend_from_slice(&0u32.to_be_bytes()); // dimid 0
+    b.extend_from_slice(&[0; 8]); // no attributes
+    b.extend_from_slice(&6u32.to_be_bytes()); // NC_DOUBLE
+    b.extend_from_slice(&800_000_000u32.to_be_bytes()); // vsize
+    let begin = b.len() as u32 + 4;
+    b.extend_from_slice(&begin.to_be_bytes());
+    b
+}
+
+/// A NetCDF-3 Capytaine file whose `added_mass` declares 10⁸ doubles in a file of ~100 bytes
+/// is refused unread (an uncompressed variable cannot hold more elements than the file has
+/// bytes): the error names the file, the variable and the declared shape.
+#[test]
+fn test_capytaine_netcdf3_declared_beyond_file_size_refused() {
+    let dir = temp_dir("nc3");
+    let p = dir.join("crafted.nc");
+    std::fs::write(&p, netcdf3_header_only()).unwrap();
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains("added_mass"), "{msg}");
+    assert!(msg.contains("[100000000]"), "{msg}");
+    assert!(msg.contains("file's size"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A NetCDF-4 (HDF5) Capytaine file whose `added_mass` declares (10⁹, 6, 6) values, chunked
+/// and unwritten: refused by `MAX_DATASET_ELEMENTS` before the read.
+#[test]
+fn test_capytaine_netcdf4_huge_variable_refused() {
+    let dir = temp_dir("nc4");
+    let p = dir.join("crafted.nc");
+    {
+        let f = hdf5::File::create(&p).unwrap();
+        declare_huge_f64(&f, "added_mass", (HUGE, 6, 6), (1024, 6, 6));
+    }
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains("added_mass"), "{msg}");
+    assert!(msg.contains(&format!("[{HUGE}, 6, 6]")), "{msg}");
+    assert!(
+        msg.contains(&limits::MAX_DATASET_ELEMENTS.to_string()),
+        "{msg}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A WAMIT `.out` listing 3000 bodies (3000 `XBODY` lines, 200 kB of text) is refused by
+/// `MAX_BODIES` before the (Nω, 18000, 18000) arrays are allocated.
+/// Reference: `$HYDRO_REFERENCE_DIR/bem/wamit/sphere/` (copied, the `.out` edited).
+#[test]
+fn test_wamit_too_many_bodies_refused() {
+    let Some(sphere) = reference("wamit_bodies") else {
+        return;
+    };
+    let src = sphere.parent().unwrap().join("../wamit/sphere");
+    let dir = temp_dir("wamit");
+    for ext in ["1", "3", "hst"] {
+        std::fs::copy(
+            src.join(format!("sphere.{ext}")),
+            dir.join(format!("crafted.{ext}")),
+        )
+        .unwrap();
+    }
+    // the body block, XBODY … Center of Gravity, repeated 3000 times
+    let out = std::fs::read_to_string(src.join("sphere.out")).unwrap();
+    let lines: Vec<&str> = out.lines().collect();
+    let a = lines.iter().position(|l| l.contains("XBODY")).unwrap();
+    let b = a + lines[a..]
+        .iter()
+        .position(|l| l.contains("Center of Gravity"))
+        .unwrap();
+    let block = lines[a..=b].join("\n") + "\n";
+    let mut text = lines[..a].join("\n") + "\n";
+    text.push_str(&block.repeat(3000));
+    text.push_str(&(lines[b + 1..].join("\n") + "\n"));
+    let p = dir.join("crafted.out");
+    std::fs::write(&p, text).unwrap();
+    let (_, msg) = read_err(&p);
+    assert!(msg.contains("3000"), "{msg}");
+    assert!(msg.contains("MAX_BODIES"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

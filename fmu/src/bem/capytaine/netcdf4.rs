@@ -316,6 +316,14 @@ impl NcSource for Nc4 {
         let Some(ds) = self.dataset(name)? else {
             return Ok(None);
         };
+        // the declared shape first: a variable declaring 10⁹ values is refused unread
+        limits::check_elements(
+            &self.path,
+            name,
+            &ds.shape(),
+            limits::MAX_DATASET_ELEMENTS,
+            "bem::limits::MAX_DATASET_ELEMENTS",
+        )?;
         let dims = self.dims(name, &ds)?;
         let desc = ds
             .dtype()
@@ -328,14 +336,6 @@ impl NcSource for Nc4 {
                 format!("holds {desc}, expected numbers"),
             ));
         }
-        // the declared shape first: a variable declaring 10⁹ values is refused unread
-        limits::check_elements(
-            &self.path,
-            name,
-            &ds.shape(),
-            limits::MAX_DATASET_ELEMENTS,
-            "bem::limits::MAX_DATASET_ELEMENTS",
-        )?;
         let mut data = ds
             .read_dyn::<f64>()
             .map_err(|e| BemError::read(&self.path, name, e))?;
@@ -350,7 +350,6 @@ impl NcSource for Nc4 {
         let Some(ds) = self.dataset(name)? else {
             return Ok(None);
         };
-        let dims = self.dims(name, &ds)?;
         let shape = ds.shape();
         limits::check_elements(
             &self.path,
@@ -359,6 +358,7 @@ impl NcSource for Nc4 {
             limits::MAX_TEXT_ELEMENTS,
             "bem::limits::MAX_TEXT_ELEMENTS",
         )?;
+        let dims = self.dims(name, &ds)?;
         let (values, chars) =
             read_text_container(&ds).map_err(|e| BemError::invalid(&self.path, name, e))?;
         if chars {
