@@ -39,7 +39,8 @@
 //!   `vKnown_ref`/`dvKnown` with `nKnown`, `serializedState` with `size`) points to at least
 //!   that many initialised elements, readable for inputs and writable for outputs, valid for the
 //!   duration of the call; an output array overlaps no other argument. NULL is accepted with
-//!   length 0 and is fmi2Error otherwise.
+//!   length 0 and is fmi2Error otherwise. A length above [`MAX_ARRAY_LEN`] is fmi2Error before
+//!   the array is touched, and what is allocated from a length is allocated fallibly.
 //! - **Strings** (`fmi2String` arguments, also the elements of string arrays): NULL or
 //!   NUL-terminated, valid for the duration of the call; the FMU copies what it keeps. The
 //!   strings fmi2GetString returns stay valid until the next fmi2GetString or fmi2FreeInstance

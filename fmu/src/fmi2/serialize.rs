@@ -22,8 +22,11 @@
 //! ```
 //!
 //! Deserialization checks, in this order, and names what failed: length, magic, version, total
-//! size, checksum, GUID, then every field (lengths against this FMU's 6N, finiteness, codes),
-//! and that nothing is left over. Garbage is rejected with a message, never a crash.
+//! size, checksum, GUID, then every field (lengths against this FMU's 6N, finiteness, codes,
+//! parameters through the same setters and bounds as fmi2Set*), that nothing is left over, and
+//! the consistency of the whole ([`FmuState::check`]: start ≤ time ≤ stop time, the last commit
+//! not after the time, a history only in a stepped lifecycle state). Garbage, and a crafted
+//! state with a valid checksum, is rejected with a message, never a crash.
 
 use super::instance::Lifecycle;
 use super::params::Params;
