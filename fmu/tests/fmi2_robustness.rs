@@ -429,7 +429,7 @@ fn deserialize(c: fmi2Component, bytes: &[u8]) -> Fmi2Status {
 
 /// Crafted serialized states with a valid checksum: n_frequencies = 2³¹ − 1, a time after the
 /// stop time, a last committed time after the current time, a radiation history in
-/// initialization mode. Each is fmi2Error naming the field; the untouched state is accepted.
+/// initialization mode, a history step of 1e-300 s (a kernel of 10³⁰¹ samples) or −0.1 s. Each is fmi2Error naming the field; the untouched state is accepted.
 #[test]
 fn test_fmi2_crafted_states_refused() {
     let Some(f) = reference("test_fmi2_crafted_states_refused") else {
@@ -465,12 +465,26 @@ fn test_fmi2_crafted_states_refused() {
         1000,
         "the default wave.n_frequencies sits at the computed offset"
     );
+    // before t_c: the grid index (1 + 8), the n·M ring, the step Δ (8), n and M (u64 each)
+    let u64_at = |at: usize| u64::from_le_bytes(good[at..at + 8].try_into().unwrap());
+    let dt = (1..(t_c / 48))
+        .map(|m| t_c - 9 - 48 * m - 8)
+        .find(|&at| u64_at(at - 16) == 6 && u64_at(at - 8) as usize == (t_c - 9 - at - 8) / 48)
+        .expect("the history step's offset");
     let edit = |at: usize, bytes: &[u8]| {
         let mut b = good.clone();
         b[at..at + bytes.len()].copy_from_slice(bytes);
         resealed(b)
     };
-    let cases: [(Vec<u8>, &[&str]); 4] = [
+    let cases: [(Vec<u8>, &[&str]); 6] = [
+        (
+            edit(dt, &1e-300f64.to_le_bytes()),
+            &["radiation history step = 1e-300", "MAX_KERNEL_SAMPLES"],
+        ),
+        (
+            edit(dt, &(-0.1f64).to_le_bytes()),
+            &["radiation history step -0.1", "> 0"],
+        ),
         (
             edit(n_freq, &i32::MAX.to_le_bytes()),
             &["wave.n_frequencies", "2147483647", "20000"],
