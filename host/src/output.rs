@@ -656,8 +656,11 @@ impl Output {
     pub fn finish(mut self) -> Result<OutputSummary, String> {
         self.finished = true;
         self.remove_replaced();
+        // one H5Fflush, after the mark (not flush_to_disk's as well)
         let done = self
-            .flush_to_disk()
+            .write_csv()
+            .and_then(|_| self.flush_h5(false))
+            .and_then(|_| self.flush_fields(false))
             .and_then(|_| self.mark(true, None))
             .and_then(|_| {
                 let path = &self.h5_path.part;
@@ -760,7 +763,10 @@ impl Output {
     }
 
     fn end_incomplete(&mut self, reason: &str) -> Result<(), String> {
-        let r = self.flush_to_disk();
+        let r = self
+            .write_csv()
+            .and_then(|_| self.flush_h5(false))
+            .and_then(|_| self.flush_fields(false));
         self.mark(false, Some(reason))?;
         self.h5
             .flush()
