@@ -368,3 +368,50 @@ fn test_wamit_too_many_bodies_refused() {
     assert!(msg.contains("MAX_BODIES"), "{msg}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// NetCDF-3 headers whose list counts the file cannot hold — 2³¹ − 1 dimensions, a name of
+/// 2³¹ − 1 bytes, 2³¹ − 1 global attribute values — are refused by the header walk before the
+/// `netcdf3` crate sizes its lists from them (the first made it allocate 64 GB and abort).
+#[test]
+fn test_capytaine_netcdf3_header_counts_refused() {
+    let dir = temp_dir("nc3hdr");
+    let be = |x: u32| x.to_be_bytes();
+    let max = 0x7FFF_FFFFu32;
+    let headers: [(Vec<u8>, &str); 3] = [
+        (
+            [&b"CDF\x01"[..], &be(0), &be(0x0A), &be(max)].concat(),
+            "dimensions",
+        ),
+        (
+            [&b"CDF\x01"[..], &be(0), &be(0x0A), &be(1), &be(max)].concat(),
+            "dimension name",
+        ),
+        (
+            [
+                &b"CDF\x01"[..],
+                &be(0),
+                &[0; 8],
+                &be(0x0C),
+                &be(1),
+                &be(1),
+                b"x\0\0\0",
+                &be(6),
+                &be(max),
+            ]
+            .concat(),
+            "attribute values",
+        ),
+    ];
+    for (k, (bytes, what)) in headers.iter().enumerate() {
+        let p = dir.join(format!("crafted.{k}.nc"));
+        // room for the counts before the bad one
+        std::fs::write(&p, [&bytes[..], &[0; 64]].concat()).unwrap();
+        let (_, msg) = read_err(&p);
+        assert!(msg.contains("NetCDF-3 header"), "{msg}");
+        assert!(
+            msg.contains(&max.to_string()) && msg.contains(what),
+            "{msg}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -61,6 +61,7 @@
 //! the conventions above.
 
 mod build;
+mod nc3_header;
 mod netcdf3;
 mod netcdf4;
 mod schema;

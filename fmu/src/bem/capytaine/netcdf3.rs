@@ -19,6 +19,8 @@ pub(super) struct Nc3 {
 
 impl Nc3 {
     pub(super) fn open(path: &Path) -> Result<Self, BemError> {
+        // the header's list counts against the file size first: the crate allocates from them
+        super::nc3_header::check(path)?;
         let reader = netcdf3::FileReader::open(path).map_err(|e| BemError::Open {
             file: path.to_path_buf(),
             reason: format!("not a readable NetCDF-3 file ({e})"),
