@@ -64,7 +64,7 @@ pub fn name(sig: i32) -> String {
 
 /// The error that stops a run at simulated time `t` (s) after signal `sig`.
 pub fn stop_message(sig: i32, t: f64) -> String {
-    format!("interrupted by {} at t = {t} s", name(sig))
+    format!("interrupted by {} at t = {t:.3} s", name(sig))
 }
 
 /// The exit status of a command stopped by signal `sig`: 128 + sig, as a shell reports it.
@@ -83,7 +83,7 @@ mod tests {
         assert_eq!(exit_status(libc::SIGTERM), 143);
         assert_eq!(
             stop_message(libc::SIGTERM, 2.5),
-            "interrupted by SIGTERM at t = 2.5 s"
+            "interrupted by SIGTERM at t = 2.500 s"
         );
     }
 }

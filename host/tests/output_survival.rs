@@ -259,9 +259,10 @@ fn test_output_survival_sigint_sigterm_and_a_second_run() {
 /// SIGKILL at random times: the previous results byte-identical; the `.incomplete` CSV ends with
 /// a whole line, the HDF5 file opens (`complete = 0`, no reason: the run could not say) and
 /// holds every row the CSV showed 2.5 s before the kill (the 1.5 s bound with 1 s of margin),
-/// its rows the CSV's first ones. Rows come every 20 steps, so the HDF5 file holds them only
-/// through the periodic flush (fewer than one 1024-row block). A new run then takes the dead
-/// run's lock over and replaces the results.
+/// its rows the CSV's first ones. Rows come every 2000 steps (≈ 80 rows/s in the debug
+/// build), so until the kill the HDF5 file gets them only through the periodic flush (fewer
+/// than one 1024-row block). A new run then takes the dead run's lock over and replaces the
+/// results.
 #[test]
 fn test_output_survival_sigkill_leaves_readable_files() {
     let dir = fresh_dir("sigkill");
@@ -269,7 +270,7 @@ fn test_output_survival_sigkill_leaves_readable_files() {
     let previous = previous_results(&dir, &out);
     let mut delays = Delays::new();
     for round in 0..2 {
-        let case = write_case(&dir, 1e5, 20);
+        let case = write_case(&dir, 1e6, 2000);
         let mut child = hydrofmu_run(&case, &out).spawn().unwrap();
         let seen = wait_rows(&mut child, &out.join("long.incomplete.csv"), 1);
         std::thread::sleep(Duration::from_millis(2500) + delays.next(Duration::from_secs(1)));
