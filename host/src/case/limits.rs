@@ -77,7 +77,7 @@ impl Limits {
     }
 
     /// Checks the memory estimate of `sizes` against `max_memory_gib`; `what` names the keys or
-    /// the file that set the sizes (e.g. "[hydro] irf_duration / irf_dt").
+    /// the file that set the sizes (e.g. `[hydro] irf_duration / irf_dt`).
     pub fn check_memory(&self, what: &str, sizes: &Sizes) -> Result<(), String> {
         let gib = sizes.bytes() / GIB;
         if gib.is_finite() && gib <= self.max_memory_gib {
