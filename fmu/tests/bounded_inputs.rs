@@ -415,3 +415,20 @@ fn test_capytaine_netcdf3_header_counts_refused() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A negative displaced volume (the body sank to −9 m under its "buoyancy") and one whose
+/// buoyancy ρgV overflows (reported as a singular system matrix) are refused, naming
+/// `body1/properties/disp_vol` and the value.
+#[test]
+fn test_bemio_implausible_displaced_volume_refused() {
+    let name = "body1/properties/disp_vol";
+    for (test, v) in [("vol_neg", -0.5), ("vol_huge", 1e308)] {
+        let Some(p) = crafted(test, |f| set_element(f, name, 0, v)) else {
+            return;
+        };
+        let (_, msg) = read_err(&p);
+        assert!(msg.contains(name), "{msg}");
+        assert!(msg.contains("must be ≥ 0 with a finite buoyancy"), "{msg}");
+        cleanup(&p);
+    }
+}

@@ -163,6 +163,27 @@ impl BemData {
                 ),
             ));
         }
+        self.validate_volumes()
+    }
+
+    /// Each body's displaced volume V ≥ 0 with a finite buoyancy ρ g V (a negative volume made
+    /// the body sink under its "buoyancy"; V = 1e308 overflowed to an infinite force that the
+    /// solver then reported as a singular matrix).
+    fn validate_volumes(&self) -> Result<(), BemError> {
+        for (i, b) in self.bodies.iter().enumerate() {
+            let buoyancy = self.rho * self.g * b.disp_vol;
+            if !(b.disp_vol >= 0.0 && buoyancy.is_finite()) {
+                return Err(BemError::invalid(
+                    &self.source,
+                    &format!("body{}/properties/disp_vol", i + 1),
+                    format!(
+                        "displaced volume {} m³ (buoyancy ρgV = {buoyancy:e} N): must be ≥ 0 with \
+                         a finite buoyancy",
+                        b.disp_vol
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 
