@@ -1,7 +1,7 @@
 //! `fmi2DeSerializeFMUstate` through the C ABI on a fresh instance of the tiny-sphere FMU, with
 //! the header's total size and FNV-1a checksum patched to match the mutated bytes (so the
 //! fuzzer reaches the field parser, not the checksum check). An accepted state must serialize
-//! back to the same bytes, restore with fmi2SetFMUstate or be refused with fmi2Error, and the
+//! to bytes that read back and serialize to themselves, restore with fmi2SetFMUstate or be refused with fmi2Error, and the
 //! restored instance must take fmi2GetReal / fmi2DoStep without a panic or an abort. Seeds:
 //! real states serialized after a few steps in still water, regular and irregular waves, the
 //! state-space radiation method, and in initialization mode.
@@ -97,8 +97,22 @@ fuzz_target!(
             );
             verbose(|| format!("fmu_state: deserialize -> {st}"));
             if st == 0 {
+                // the encoding is not canonical (the stop-time value when its flag is 0, the
+                // order of the drag entries), so the property is: the re-serialized bytes are
+                // accepted and serialize to themselves
                 let back = serialize(c, s).expect("an accepted state serializes");
-                assert!(back == b, "serialize(deserialize(b)) != b");
+                let mut s2: fmi2FMUstate = std::ptr::null_mut();
+                let st2 = fmi2DeSerializeFMUstate(c, back.as_ptr() as *const _, back.len(), &mut s2);
+                assert_eq!(status(st2, "deserialize again"), 0, "serialize(deserialize(b)) refused");
+                let again = serialize(c, s2).expect("serializes again");
+                if let Some(i) = (0..back.len().max(again.len())).find(|&i| back.get(i) != again.get(i)) {
+                    panic!(
+                        "serialize is not idempotent: {} vs {} bytes, first difference at byte {i}",
+                        back.len(),
+                        again.len()
+                    );
+                }
+                status(fmi2FreeFMUstate(c, &mut s2), "free state");
                 let st = status(fmi2SetFMUstate(c, s), "set");
                 verbose(|| format!("fmu_state: set -> {st}"));
                 if st == 0 {
