@@ -69,6 +69,27 @@
 //!
 //! Indices inside [`VarId`] are 0-based; names are 1-based.
 
+/// Most components `wave.n_frequencies` may ask for: 20 000, twenty times the default 1000 (the
+/// excitation sum and its table grow with it; a real sea state needs a few hundred to a few
+/// thousand). A larger value is fmi2Error, not an allocation that aborts the importer.
+pub const MAX_WAVE_FREQUENCIES: i32 = 20_000;
+
+/// Shortest `wave.period` / `wave.Tp` accepted (s): 0.1 s, ω = 63 rad/s (a 1.6 cm deep-water
+/// wave, far above any coefficient file's frequencies). Shorter periods make the wave number
+/// ω²/g overflow (T = 1e-300 s gives NaN forces).
+pub const MIN_WAVE_PERIOD: f64 = 0.1;
+
+/// Longest `wave.period` / `wave.Tp` accepted (s): 10 000 s, ω = 6.3e-4 rad/s.
+pub const MAX_WAVE_PERIOD: f64 = 1.0e4;
+
+/// Largest `wave.height` / `wave.Hs` accepted (m): 100 m, above any recorded sea state (the
+/// largest measured single waves are ~30 m); linear theory is long invalid there, but the
+/// forces stay finite.
+pub const MAX_WAVE_HEIGHT: f64 = 100.0;
+
+/// Largest JONSWAP `wave.gamma` accepted: 100 (real seas: 1–7).
+pub const MAX_WAVE_GAMMA: f64 = 100.0;
+
 use crate::naming::is_structured_name;
 use crate::units::{added_mass_unit, dof_unit, quadratic_drag_unit};
 use crate::{global_dof, DOF_PER_BODY};
@@ -359,13 +380,11 @@ impl Param {
             Param::WaveSpectrum | Param::RadiationMethod => (Some(0.0), Some(1.0)),
             Param::ViscousStretching => (Some(0.0), Some(2.0)),
             Param::WaveSeed => (Some(0.0), None),
-            Param::WaveNFrequencies => (Some(2.0), None),
-            Param::WaveGamma => (Some(1.0), None),
-            Param::WaveHeight
-            | Param::WavePeriod
-            | Param::WaveHs
-            | Param::WaveTp
-            | Param::WaveRamp => (Some(0.0), None),
+            Param::WaveNFrequencies => (Some(2.0), Some(MAX_WAVE_FREQUENCIES as f64)),
+            Param::WaveGamma => (Some(1.0), Some(MAX_WAVE_GAMMA)),
+            Param::WaveHeight | Param::WaveHs => (Some(0.0), Some(MAX_WAVE_HEIGHT)),
+            Param::WavePeriod | Param::WaveTp => (Some(MIN_WAVE_PERIOD), Some(MAX_WAVE_PERIOD)),
+            Param::WaveRamp => (Some(0.0), None),
             _ => (None, None),
         }
     }

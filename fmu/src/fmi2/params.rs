@@ -15,26 +15,10 @@ use model_description::{Param, ScalarType, Start};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Most components `wave.n_frequencies` may ask for: 20 000, twenty times the default 1000 (the
-/// excitation sum and its table grow with it; a real sea state needs a few hundred to a few
-/// thousand). A larger value is fmi2Error, not an allocation that aborts the importer.
-pub const MAX_WAVE_FREQUENCIES: i32 = 20_000;
-
-/// Shortest `wave.period` / `wave.Tp` accepted (s): 0.1 s, ω = 63 rad/s (a 1.6 cm deep-water
-/// wave, far above any coefficient file's frequencies). Shorter periods make the wave number
-/// ω²/g overflow (T = 1e-300 s gives NaN forces).
-pub const MIN_WAVE_PERIOD: f64 = 0.1;
-
-/// Longest `wave.period` / `wave.Tp` accepted (s): 10 000 s, ω = 6.3e-4 rad/s.
-pub const MAX_WAVE_PERIOD: f64 = 1.0e4;
-
-/// Largest `wave.height` / `wave.Hs` accepted (m): 100 m, above any recorded sea state (the
-/// largest measured single waves are ~30 m); linear theory is long invalid there, but the
-/// forces stay finite.
-pub const MAX_WAVE_HEIGHT: f64 = 100.0;
-
-/// Largest JONSWAP `wave.gamma` accepted: 100 (real seas: 1–7).
-pub const MAX_WAVE_GAMMA: f64 = 100.0;
+// The parameter bounds live with the variable table (they are also the XML's `min`/`max`).
+pub use model_description::table::{
+    MAX_WAVE_FREQUENCIES, MAX_WAVE_GAMMA, MAX_WAVE_HEIGHT, MAX_WAVE_PERIOD, MIN_WAVE_PERIOD,
+};
 
 /// Values of all parameters. Defaults: the start values of the variable table
 /// ([`Params::defaults`], the same as modelDescription.xml).
