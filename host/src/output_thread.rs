@@ -233,9 +233,11 @@ impl ThreadedOutput {
                 .is_some_and(|tx| tx.send(Msg::Abandon(reason.to_string())).is_ok());
         match (ok, self.join()) {
             (true, Ok(s)) => format!(
-                "{reason}; the {} rows computed are in {} and {} (marked incomplete); earlier \
+                "{reason}; the {} {} computed {} in {} and {} (marked incomplete); earlier \
                  results of this name are unchanged",
                 s.rows,
+                if s.rows == 1 { "row" } else { "rows" },
+                if s.rows == 1 { "is" } else { "are" },
                 s.csv.display(),
                 s.h5.display()
             ),

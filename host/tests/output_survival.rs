@@ -417,3 +417,39 @@ fn test_output_survival_failed_creation_leaves_everything() {
     assert_eq!(after, before);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A run that fails on an error (Newton at the first step: `max_iterations = 1`), from the
+/// command: exit 1 with the error and where its rows are, the previous results byte-identical,
+/// the `.incomplete` files holding its row with the error as `incomplete_reason`.
+#[test]
+fn test_output_survival_failed_run_from_the_command() {
+    let dir = fresh_dir("failed-cli");
+    let out = dir.join("out");
+    let previous = previous_results(&dir, &out);
+    let case = write_case(&dir, 10.0, 1);
+    let text = std::fs::read_to_string(&case)
+        .unwrap()
+        .replace("dt = 0.01", "dt = 0.01\nmax_iterations = 1");
+    std::fs::write(&case, text).unwrap();
+    let r = hydrofmu_run(&case, &out).output().unwrap();
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("Newton did not converge")
+            && e.contains("the 1 row computed is in")
+            && e.contains("long.incomplete.h5"),
+        "{e}"
+    );
+    assert_intact(&previous);
+    let csv = parse_partial_csv(&out.join("long.incomplete.csv"), &header(&previous));
+    let (h5, reason) = read_partial_h5(&out.join("long.incomplete.h5"));
+    assert_eq!(csv.len(), 1);
+    assert_eq!(h5, csv);
+    assert!(reason.unwrap().contains("Newton did not converge"));
+    assert!(
+        hidden_leftovers(&out).is_empty(),
+        "{:?}",
+        hidden_leftovers(&out)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
