@@ -102,7 +102,8 @@ pub fn describe(bem_file: &Path) -> Result<(ModelDescription, Vec<u8>), String> 
 }
 
 /// Writes the FMU for `bem_file` to `out` (parent folders are created; the archive is written
-/// to `out` + `.part` and renamed, so a failed run leaves no half-written `.fmu`).
+/// to `out` + `.part-<pid>`, fsynced and renamed, so a failed run leaves no half-written
+/// `.fmu`, and two packagers of the same `out` never write one file).
 pub fn package_fmu(bem_file: &Path, out: &Path) -> Result<(), String> {
     package_fmu_with(bem_file, out, &[])
 }
@@ -151,7 +152,9 @@ pub fn package_fmu_with(
         std::fs::create_dir_all(parent)
             .map_err(|e| format!("cannot create the output folder {}: {e}", parent.display()))?;
     }
-    let part = PathBuf::from(format!("{}.part", out.display()));
+    let mut part = out.as_os_str().to_owned();
+    part.push(format!(".part-{}", std::process::id()));
+    let part = PathBuf::from(part);
     let r = write_zip(
         &part,
         &md.to_xml(),
@@ -275,7 +278,7 @@ mod tests {
         let leftovers: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())
-            .filter(|n| n.to_string_lossy().ends_with(".part"))
+            .filter(|n| n.to_string_lossy().contains(".part"))
             .collect();
         assert!(leftovers.is_empty(), "{leftovers:?}");
         assert!(!dir.with_extension("part").exists());
