@@ -36,9 +36,12 @@
 //!   [`Output::flush_to_disk`] wrote them: the CSV ends with a whole line and the HDF5 file opens
 //!   (`complete = 0`, no `incomplete_reason`). The writer thread flushes at least every
 //!   [`crate::output_thread::FLUSH_INTERVAL`] (module docs there: the bound on the rows lost).
-//!   One exception: a kill that lands inside a flush's own write call can cut the CSV's last
-//!   line at a page boundary (Linux stops a write between pages on a fatal signal), and one
-//!   inside the HDF5 flush can leave the file unreadable; a flush takes well under 1 ms.
+//!   One exception: a kill that lands inside one of the CSV's write calls (up to 64 KiB of
+//!   whole lines each) can cut its last line at a 4096-byte page boundary of the file (Linux
+//!   stops a write between pages on a fatal signal): 1 in 40 kills of a run whose writer is
+//!   saturated (a row every step), an estimated 1e-4 with the kill harness's sparse rows; a reader
+//!   drops a last line without its newline. None of ~100 kills left an HDF5 file that would
+//!   not open (host/tests/output_survival.rs, the ignored stress test).
 //! - One run at a time per folder and case name: the lock `DIR/.<case>.lock`
 //!   ([`crate::output_lock`]) is taken before any file is touched.
 //!

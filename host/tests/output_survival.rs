@@ -154,9 +154,33 @@ fn parse_partial_csv(p: &Path, header: &str) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(p).unwrap();
     assert!(
         text.ends_with('\n'),
-        "{}: the last line is cut",
+        "{}: the last line is cut ({} bytes)",
+        p.display(),
+        text.len()
+    );
+    parse_csv_text(&text, header)
+}
+
+/// [`parse_partial_csv`] after a SIGKILL: the last line may be cut only at a page boundary of
+/// the file (4096-byte offsets), the one exception output.rs documents (a kill inside the
+/// write call itself: Linux stops a write between pages on a fatal signal); that line is
+/// dropped. Returns the rows and whether the last line was cut.
+fn parse_killed_csv(p: &Path, header: &str) -> (Vec<Vec<f64>>, bool) {
+    let text = std::fs::read_to_string(p).unwrap();
+    if text.ends_with('\n') {
+        return (parse_csv_text(&text, header), false);
+    }
+    assert_eq!(
+        text.len() % 4096,
+        0,
+        "{}: the last line is cut, and not at a page boundary",
         p.display()
     );
+    let whole = &text[..text.rfind('\n').unwrap() + 1];
+    (parse_csv_text(whole, header), true)
+}
+
+fn parse_csv_text(text: &str, header: &str) -> Vec<Vec<f64>> {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some(header));
     let n = header.split(',').count();
@@ -257,7 +281,7 @@ fn test_output_survival_sigint_sigterm_and_a_second_run() {
 }
 
 /// SIGKILL at random times: the previous results byte-identical; the `.incomplete` CSV ends with
-/// a whole line, the HDF5 file opens (`complete = 0`, no reason: the run could not say) and
+/// a whole line (or, the documented exception, is cut at a page boundary), the HDF5 file opens (`complete = 0`, no reason: the run could not say) and
 /// holds every row the CSV showed 2.5 s before the kill (the 1.5 s bound with 1 s of margin),
 /// its rows the CSV's first ones. Rows come every 2000 steps (≈ 80 rows/s in the debug
 /// build), so until the kill the HDF5 file gets them only through the periodic flush (fewer
@@ -278,7 +302,7 @@ fn test_output_survival_sigkill_leaves_readable_files() {
         let (code, stderr) = wait_end(child);
         assert_eq!(code, None, "killed: {stderr}");
         assert_intact(&previous);
-        let csv = parse_partial_csv(&out.join("long.incomplete.csv"), &header(&previous));
+        let (csv, _) = parse_killed_csv(&out.join("long.incomplete.csv"), &header(&previous));
         let (h5, reason) = read_partial_h5(&out.join("long.incomplete.h5"));
         assert_eq!(reason, None);
         assert!(
@@ -451,5 +475,38 @@ fn test_output_survival_failed_run_from_the_command() {
         "{:?}",
         hidden_leftovers(&out)
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Stress (ignored by default; `cargo test -p hydrofmu-host --test output_survival -- --ignored`):
+/// 40 SIGKILLs at seeded random times of a run writing a row every step (full 1024-row HDF5
+/// blocks land between the periodic flushes, so kills hit block writes too, and the writer is
+/// busy writing, so some kills land inside a CSV write): every time the HDF5 file opens with
+/// rows that are the CSV's first ones, and the CSV ends with a whole line or is cut exactly at a
+/// page boundary (measured: 1 in 13–50 kills here; the CI test's sparse rows make it ~1e-4).
+#[test]
+#[ignore]
+fn test_output_survival_sigkill_stress() {
+    let dir = fresh_dir("stress");
+    let out = dir.join("out");
+    let case = write_case(&dir, 1e6, 1);
+    let mut delays = Delays::new();
+    let mut cut = 0;
+    for round in 0..40 {
+        let mut child = hydrofmu_run(&case, &out).spawn().unwrap();
+        wait_rows(&mut child, &out.join("long.incomplete.csv"), 1);
+        std::thread::sleep(delays.next(Duration::from_millis(1500)));
+        signal(&child, libc::SIGKILL);
+        let (code, _) = wait_end(child);
+        assert_eq!(code, None);
+        let text = std::fs::read_to_string(out.join("long.incomplete.csv")).unwrap();
+        let head = text.lines().next().unwrap().to_string();
+        let (csv, was_cut) = parse_killed_csv(&out.join("long.incomplete.csv"), &head);
+        cut += usize::from(was_cut);
+        let (h5, _) = read_partial_h5(&out.join("long.incomplete.h5"));
+        assert!(h5.len() <= csv.len(), "round {round}");
+        assert_eq!(h5[..], csv[..h5.len()], "round {round}");
+    }
+    eprintln!("{cut} of 40 kills cut the CSV's last line at a page boundary");
     let _ = std::fs::remove_dir_all(&dir);
 }
