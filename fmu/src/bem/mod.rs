@@ -175,7 +175,7 @@ impl BemData {
             if !(b.disp_vol >= 0.0 && buoyancy.is_finite()) {
                 return Err(BemError::invalid(
                     &self.source,
-                    &format!("body{}/properties/disp_vol", i + 1),
+                    format!("body{}/properties/disp_vol", i + 1),
                     format!(
                         "displaced volume {} m³ (buoyancy ρgV = {buoyancy:e} N): must be ≥ 0 with \
                          a finite buoyancy",
