@@ -886,12 +886,24 @@ impl Pngs {
     }
 
     /// Writes the drawn plots; called once the writer has replaced the previous results (it
-    /// renames an old PNG aside).
+    /// renames an old PNG aside). Each is written to a hidden `.<name>.part-<pid>` and renamed
+    /// over its name, so a plot is never left half written; a lines or spectra plot of an
+    /// earlier run of the same name that this run does not draw is removed (it would no longer
+    /// match the results beside it).
     fn write(&self) -> Result<(), String> {
         for (path, bytes) in [&self.main, &self.lines, &self.spectra] {
-            if let Some(bytes) = bytes {
-                std::fs::write(path, bytes)
-                    .map_err(|e| format!("{}: cannot write the plot: {e}", path.display()))?;
+            match bytes {
+                Some(bytes) => write_atomically(path, bytes)
+                    .map_err(|e| format!("{}: cannot write the plot: {e}", path.display()))?,
+                None => match std::fs::remove_file(path) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                        return Err(format!(
+                            "{}: cannot remove the plot of an earlier run: {e}",
+                            path.display()
+                        ))
+                    }
+                    _ => {}
+                },
             }
         }
         Ok(())
@@ -901,6 +913,21 @@ impl Pngs {
     fn path(p: &(PathBuf, Option<Vec<u8>>)) -> Option<PathBuf> {
         p.1.as_ref().map(|_| p.0.clone())
     }
+}
+
+/// Writes `bytes` to the hidden `.<name>.part-<pid>` beside `path` and renames it over `path`
+/// (the temporary file is removed if either step fails).
+fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy())
+        .unwrap_or_default();
+    let part = path.with_file_name(format!(".{name}.part-{}", std::process::id()));
+    let done = std::fs::write(&part, bytes).and_then(|()| std::fs::rename(&part, path));
+    if done.is_err() {
+        let _ = std::fs::remove_file(&part);
+    }
+    done
 }
 
 /// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png` (and `<case>_lines.png`, the

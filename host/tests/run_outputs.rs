@@ -23,7 +23,12 @@ fn test_run_writes_csv_h5_and_png() {
     // a previous result of the same name is replaced, the old PNG included
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("with_plot.png"), b"old").unwrap();
+    // plots of an earlier run of the name that this one does not draw are removed
+    std::fs::write(out.join("with_plot_lines.png"), b"old").unwrap();
+    std::fs::write(out.join("with_plot_spectra.png"), b"old").unwrap();
     let s = run_case(&load(&case(&dir, "with_plot", "")).unwrap(), &out, true).unwrap();
+    assert!(!out.join("with_plot_lines.png").exists());
+    assert!(!out.join("with_plot_spectra.png").exists());
     assert_eq!(s.steps, 200);
     let png = std::fs::read(s.png.as_ref().expect("a plot")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
