@@ -440,6 +440,16 @@ impl HydroModel {
         Ok(())
     }
 
+    /// Restarts the arithmetic that depends on the sequence of evaluation times, not on the
+    /// state — the wave phasors' recurrence and the elevation cache — so that a run continued
+    /// from a checkpoint and the run that wrote it compute the same bits from there on (the
+    /// host's checkpoints call it on both sides). The forces change by at most the recurrence's
+    /// drift, ~1e-13 relative.
+    pub fn restart_recurrences(&mut self) {
+        self.excitation.reset_phasors();
+        self.eta_cache = None;
+    }
+
     /// Forgets the radiation history.
     pub fn reset(&mut self) {
         self.radiation.reset();

@@ -445,6 +445,14 @@ impl Excitation {
         self.force_with(waves, t, q, out, Path::Fast)
     }
 
+    /// Restarts the fast path's phasor recurrence ([`Phasors::reset`]); no effect on the
+    /// other kinds.
+    pub fn reset_phasors(&mut self) {
+        if let Kind::Components(_, fast) = &mut self.kind {
+            fast.phasors.reset();
+        }
+    }
+
     /// The step of the fixed-step table in use (module docs), if one has been built.
     pub fn table_step(&self) -> Option<f64> {
         match &self.kind {

@@ -85,6 +85,20 @@ impl Phasors {
         self.since_sync = 0;
     }
 
+    /// Back to the state of [`Phasors::new`]: the next [`Phasors::at`] synchronizes exactly and
+    /// the step after it computes fresh rotations. A run continued from a checkpoint and the run
+    /// that wrote it both call this at the checkpoint, so their phasors agree bit for bit.
+    pub fn reset(&mut self) {
+        self.re.iter_mut().for_each(|x| *x = 1.0);
+        self.im.iter_mut().for_each(|x| *x = 0.0);
+        self.rot_re.iter_mut().for_each(|x| *x = 1.0);
+        self.rot_im.iter_mut().for_each(|x| *x = 0.0);
+        self.t = f64::NAN;
+        self.valid = false;
+        self.h0 = f64::NAN;
+        self.since_sync = 0;
+    }
+
     /// (Re E_c(t), Im E_c(t)) for all components (see the module docs for how).
     pub fn at(&mut self, t: f64) -> (&[f64], &[f64]) {
         if !(self.valid && t == self.t) {
