@@ -20,6 +20,7 @@
 
 pub mod aero;
 pub mod case;
+pub mod checkpoint;
 pub mod control;
 pub mod coupling;
 pub mod fea;

@@ -642,6 +642,46 @@ impl Built {
         self.integrate_with(every, false, sink)
     }
 
+    /// A checkpoint of the run after `steps_done` completed steps ([`crate::checkpoint`],
+    /// [`System::save_state`]): the run's step, duration and column count to check it against on
+    /// restore, the steps done, then the system's state. Writing it drops the kept Newton
+    /// factors and restarts the wave recurrence, as a restore does.
+    pub fn save_checkpoint(&mut self, steps_done: u64) -> Result<Vec<u8>, String> {
+        let mut w = crate::checkpoint::StateWriter::new();
+        w.f64(self.dt);
+        w.f64(self.duration);
+        w.u64(self.columns.len() as u64);
+        w.u64(steps_done);
+        self.system.save_state(&mut w)?;
+        Ok(w.finish())
+    }
+
+    /// Restores a checkpoint written by [`Built::save_checkpoint`] of the same case into this
+    /// freshly built run (initialized here at t = 0 first, as a run starts); returns the steps
+    /// done. A checkpoint of another case (step, duration, columns, bodies or sizes) is refused.
+    pub fn restore_checkpoint(&mut self, bytes: &[u8]) -> Result<u64, String> {
+        let mut r = crate::checkpoint::StateReader::new(bytes)?;
+        let (dt, duration) = (r.f64("time step")?, r.f64("duration")?);
+        let columns = r.u64("column count")?;
+        if dt.to_bits() != self.dt.to_bits()
+            || duration.to_bits() != self.duration.to_bits()
+            || columns != self.columns.len() as u64
+        {
+            return Err(format!(
+                "checkpoint: written by a run of dt = {dt} s, duration = {duration} s and {columns} \
+                 columns; this case has dt = {} s, duration = {} s and {} columns",
+                self.dt,
+                self.duration,
+                self.columns.len()
+            ));
+        }
+        let steps_done = r.u64("steps done")?;
+        self.system.initialize(0.0)?;
+        self.system.restore_state(&mut r)?;
+        r.finish()?;
+        Ok(steps_done)
+    }
+
     /// [`Built::integrate`]; with `fields`, each row carries the field values after the columns
     /// ([`Built::field_values`]).
     pub fn integrate_with(

@@ -1,6 +1,8 @@
 //! `coupling = "direct"`: the `hydrofmu` library called in-process.
 
 use super::{HydroCoupling, HydroOut};
+use crate::checkpoint::{StateReader, StateWriter};
+use hydrofmu::forces::radiation::RadiationHistory;
 use hydrofmu::model::{HydroForces, HydroModel};
 use ndarray::Array2;
 
@@ -51,6 +53,64 @@ impl HydroCoupling for DirectHydro {
     fn commit(&mut self, t: f64, _q: &[f64], v: &[f64], _h: f64) -> Result<(), String> {
         self.model.commit(t, v).map_err(|e| e.to_string())
     }
+    /// The radiation history ([`hydrofmu::forces::radiation::RadiationHistory`], every field)
+    /// and a restart of the wave phasors' recurrence ([`HydroModel::restart_recurrences`]).
+    fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
+        let h = self.model.history();
+        w.u64(h.n as u64);
+        w.u64(h.m as u64);
+        w.f64(h.dt);
+        w.f64s(&h.hist);
+        w.u64(h.last_grid.is_some() as u64);
+        w.u64(h.last_grid.unwrap_or(0) as u64);
+        w.f64(h.t_c);
+        w.f64s(&h.v_c);
+        w.u64(h.committed_once as u64);
+        w.f64s(&h.state_space);
+        self.model.restart_recurrences();
+        Ok(())
+    }
+
+    /// Reads what [`DirectHydro::save_state`] wrote; the sizes must be this model's.
+    fn restore_state(&mut self, r: &mut StateReader) -> Result<(), String> {
+        let mine = self.model.history();
+        let (n, m) = (
+            r.u64("radiation history dof")?,
+            r.u64("radiation history length")?,
+        );
+        if (n, m) != (mine.n as u64, mine.m as u64) {
+            return Err(format!(
+                "checkpoint: the radiation history has {n} dof × {m} samples, this case's {} × {} \
+                 (was it written by another case?)",
+                mine.n, mine.m
+            ));
+        }
+        let dt = r.f64("radiation history step")?;
+        let hist = r.f64s("radiation history ring", mine.hist.len())?;
+        let has_grid = r.u64("radiation history grid flag")? != 0;
+        let grid = r.u64("radiation history grid index")? as i64;
+        let t_c = r.f64("radiation history commit time")?;
+        let v_c = r.f64s("radiation history committed velocity", mine.v_c.len())?;
+        let committed_once = r.u64("radiation history commit flag")? != 0;
+        let state_space = r.f64s("radiation state-space states", mine.state_space.len())?;
+        let h = RadiationHistory {
+            n: mine.n,
+            m: mine.m,
+            dt,
+            hist,
+            last_grid: has_grid.then_some(grid),
+            t_c,
+            v_c,
+            committed_once,
+            state_space,
+        };
+        self.model
+            .set_history(&h)
+            .map_err(|e| format!("checkpoint: radiation history: {e}"))?;
+        self.model.restart_recurrences();
+        Ok(())
+    }
+
     fn has_viscous(&self) -> bool {
         self.model.has_viscous()
     }

@@ -78,6 +78,14 @@ impl HydroLoad {
 }
 
 impl Load for HydroLoad {
+    fn save_state(&mut self, w: &mut crate::checkpoint::StateWriter) -> Result<(), String> {
+        self.coupling.save_state(w)
+    }
+
+    fn restore_state(&mut self, r: &mut crate::checkpoint::StateReader) -> Result<(), String> {
+        self.coupling.restore_state(r)
+    }
+
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         self.fill_inputs(view);
         self.coupling

@@ -65,6 +65,19 @@ pub trait HydroCoupling {
     fn has_viscous(&self) -> bool {
         false
     }
+    /// Writes the coupling's time-dependent state into a checkpoint ([`crate::checkpoint`]);
+    /// default: refused (an imported FMU's state is not in the checkpoint format yet).
+    fn save_state(&mut self, _w: &mut crate::checkpoint::StateWriter) -> Result<(), String> {
+        Err(
+            "checkpoints need [hydro] coupling = \"direct\" (an imported FMU's state is not \
+             saved yet)"
+                .into(),
+        )
+    }
+    /// Restores what [`HydroCoupling::save_state`] wrote; default: refused, as there.
+    fn restore_state(&mut self, _r: &mut crate::checkpoint::StateReader) -> Result<(), String> {
+        Err("checkpoints need [hydro] coupling = \"direct\"".into())
+    }
     /// The viscous loads' damping R = −∂F/∂V (6×6) of BEM body `b` at the last
     /// [`HydroCoupling::forces`], for the iteration matrix. Default zero.
     fn viscous_damping(&self, _b: usize) -> [[f64; 6]; 6] {

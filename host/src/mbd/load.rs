@@ -11,6 +11,7 @@
 //! in [`Load::subtract_inertia`] — the force it reports in [`Load::evaluate`] excludes −M a.
 
 use super::error::SolverError;
+use crate::checkpoint::{StateReader, StateWriter};
 use super::owner::{Krm, Pattern, Sink, View};
 
 /// A force contributor (module docs).
@@ -27,6 +28,17 @@ pub trait Load {
     /// Commits the state at time t to the load's history and advances it to t + h (the radiation
     /// memory; a controller's step). Default: nothing.
     fn commit(&mut self, _view: &View, _t: f64, _h: f64) -> Result<(), SolverError> {
+        Ok(())
+    }
+    /// Writes the load's time-dependent state into a checkpoint ([`crate::checkpoint`]) and
+    /// restarts whatever depends on the sequence of evaluation times rather than on the state,
+    /// so that both sides of a checkpoint compute the same bits. Default: a load whose forces
+    /// depend on (t, the owners' state) alone writes nothing.
+    fn save_state(&mut self, _w: &mut StateWriter) -> Result<(), String> {
+        Ok(())
+    }
+    /// Restores what [`Load::save_state`] wrote, into a load built from the same case.
+    fn restore_state(&mut self, _r: &mut StateReader) -> Result<(), String> {
         Ok(())
     }
     /// The names of the output columns this load writes.

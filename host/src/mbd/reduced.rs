@@ -138,6 +138,12 @@ impl Reduced {
         })
     }
 
+    /// Drops the kept factors of S: the next [`Reduced::solve`] factors afresh (both sides of a
+    /// checkpoint do this, so they compute the same bits).
+    pub fn forget_factors(&mut self) {
+        self.factored = false;
+    }
+
     /// Clears H for a new assembly.
     pub fn begin(&mut self) {
         self.h.iter_mut().for_each(|x| *x = 0.0);

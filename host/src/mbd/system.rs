@@ -13,6 +13,8 @@
 //! that order, so the floating-point sums are fixed by the lists' order. The sparse structure of
 //! the matrix is the union of every contributor's pattern, fixed when the system is initialized.
 
+mod snapshot;
+
 use super::body::RigidBody;
 use super::error::SolverError;
 use super::integrator::GeneralizedAlpha;

@@ -283,6 +283,19 @@ impl Drop for TurbineLoad {
 }
 
 impl Load for TurbineLoad {
+    /// Refused: a DISCON controller's internal state cannot be read back (not supported yet).
+    fn save_state(&mut self, _w: &mut crate::checkpoint::StateWriter) -> Result<(), String> {
+        Err(
+            "checkpoints of cases with a wind turbine are not supported yet (a DISCON \
+             controller's internal state cannot be saved)"
+                .into(),
+        )
+    }
+
+    fn restore_state(&mut self, _r: &mut crate::checkpoint::StateReader) -> Result<(), String> {
+        Err("checkpoints of cases with a wind turbine are not supported yet".into())
+    }
+
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         if view.statics {
             self.parking_brake(view, q);
