@@ -154,11 +154,11 @@ mod tests {
         r.u64("n").unwrap();
         r.f64("x").unwrap();
         assert!(r.f64s("v", 3).unwrap_err().contains("3 values expected"));
-        let e = StateReader::new(&b[..20])
-            .unwrap()
-            .f64s("v", 2)
-            .unwrap_err();
-        assert!(e.contains("ends after"), "{e}");
+        let mut r = StateReader::new(&b[..b.len() - 4]).unwrap();
+        r.u64("n").unwrap();
+        r.f64("x").unwrap();
+        let e = r.f64s("v", 2).unwrap_err();
+        assert!(e.contains("ends after 1"), "{e}");
         let mut r = StateReader::new(&b).unwrap();
         r.u64("n").unwrap();
         assert!(r.finish().unwrap_err().contains("bytes left"));
