@@ -6,7 +6,8 @@
 #
 #   fuzz/run.sh [SECONDS] [TARGET...]      e.g. fuzz/run.sh 600 wamit_text case_toml
 #
-# Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). Logs: fuzz/logs/.
+# FUZZ_NO_BUILD=1 skips the build. Needs the nightly toolchain and cargo-fuzz
+# (`cargo install cargo-fuzz`). Logs: fuzz/logs/.
 set -euo pipefail
 cd "$(dirname "$0")"
 secs=${1:-3600}
@@ -17,9 +18,10 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 mkdir -p logs
 
-for t in "${targets[@]}"; do
-    nice -n 15 cargo +nightly fuzz build "$t" >/dev/null 2>&1
-done
+# one build for all targets (FUZZ_NO_BUILD=1 runs the binaries already built)
+if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then
+    nice -n 15 cargo +nightly fuzz build >logs/build.log 2>&1 || { tail -20 logs/build.log; exit 1; }
+fi
 bin=target/x86_64-unknown-linux-gnu/release
 summary=()
 for t in "${targets[@]}"; do
