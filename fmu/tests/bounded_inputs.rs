@@ -13,23 +13,8 @@ use std::path::{Path, PathBuf};
 /// 10⁹: the declared length of the crafted datasets (8 GB as f64, never written).
 const HUGE: usize = 1_000_000_000;
 
-fn reference(test: &str) -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::var_os("HYDRO_REFERENCE_DIR")
-        .map(PathBuf::from)
-        .map(|p| if p.is_relative() { root.join(p) } else { p })
-        .unwrap_or_else(|| root.join("../shared/reference"));
-    let f = dir.join("bem/bemio/sphere_wamit.h5");
-    if f.is_file() {
-        Some(f)
-    } else {
-        eprintln!(
-            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
-            dir.display()
-        );
-        None
-    }
-}
+mod common;
+use common::reference;
 
 /// A copy of the reference sphere file in a temp dir, edited by `edit`.
 fn crafted(test: &str, edit: impl FnOnce(&hdf5::File)) -> Option<PathBuf> {

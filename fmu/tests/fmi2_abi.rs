@@ -10,152 +10,11 @@ use hydrofmu::fmi2::types::*;
 use hydrofmu::model::{HydroForces, HydroModel};
 use hydrofmu::waves::{Ramp, WaveField, WaveSpec};
 use hydrofmu::BemData;
-use model_description::{
-    content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId, VariableTable,
-};
+use model_description::{BodyGroup, Param, VarId};
 use std::ffi::{CStr, CString};
-use std::path::PathBuf;
-use std::sync::Mutex;
 
-fn reference(test: &str) -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::var_os("HYDRO_REFERENCE_DIR")
-        .map(PathBuf::from)
-        .map(|p| if p.is_relative() { root.join(p) } else { p })
-        .unwrap_or_else(|| root.join("../shared/reference"));
-    let f = dir.join("bem/bemio/sphere_wamit.h5");
-    if f.is_file() {
-        Some(f)
-    } else {
-        eprintln!(
-            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
-            dir.display()
-        );
-        None
-    }
-}
-
-/// Log messages of one instance: the logger's componentEnvironment points here.
-type Log = Mutex<Vec<(Fmi2Status, String)>>;
-
-extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _: fmi2String,
-    status: Fmi2Status,
-    _: fmi2String,
-    msg: fmi2String,
-) {
-    // SAFETY: `env` is the componentEnvironment `Fmu::instantiate` set, a `&Log` that outlives
-    // the instance.
-    let log = unsafe { &*(env as *const Log) };
-    // SAFETY: the FMU passes a valid NUL-terminated message that lives for the call.
-    let m = unsafe { CStr::from_ptr(msg) }
-        .to_string_lossy()
-        .replace("%%", "%");
-    log.lock().unwrap().push((status, m));
-}
-
-/// An unpacked FMU in a temp dir: resources/<file>, the GUID, the table.
-struct Fmu {
-    dir: PathBuf,
-    uri: CString,
-    guid: CString,
-    table: VariableTable,
-    bem: BemData,
-}
-
-impl Fmu {
-    fn new(test: &str, bem: &std::path::Path) -> Self {
-        let dir = std::env::temp_dir().join(format!("hydrofmu_abi_{test}_{}", std::process::id()));
-        let res = dir.join("resources");
-        std::fs::create_dir_all(&res).unwrap();
-        let name = bem.file_name().unwrap().to_str().unwrap();
-        std::fs::copy(bem, res.join(name)).unwrap();
-        let data = BemData::read(bem).unwrap();
-        let info = ModelInfo {
-            bem_file: name.into(),
-            bodies: data
-                .bodies
-                .iter()
-                .map(|b| BodyInfo {
-                    name: b.name.clone(),
-                    cg: b.cg,
-                })
-                .collect(),
-        };
-        let table = VariableTable::new(&info).unwrap();
-        let guid = CString::new(content_guid(&table, &std::fs::read(bem).unwrap())).unwrap();
-        // percent-encoded, as importers write it
-        let uri = CString::new(format!(
-            "file://{}",
-            res.display().to_string().replace('_', "%5F")
-        ))
-        .unwrap();
-        Fmu {
-            dir,
-            uri,
-            guid,
-            table,
-            bem: data,
-        }
-    }
-
-    fn instantiate(&self, log: &Log) -> fmi2Component {
-        // SAFETY: (test only) a non-variadic logger called through the variadic pointer type; on
-        // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
-        let lg: fmi2CallbackLogger = Some(unsafe {
-            std::mem::transmute::<
-                extern "C" fn(_, _, _, _, _),
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    Fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    ...
-                ),
-            >(logger)
-        });
-        let cb = fmi2CallbackFunctions {
-            logger: lg,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: log as *const Log as *mut _,
-        };
-        // SAFETY: the name, GUID and URI are NUL-terminated and outlive the call, and `cb` holds
-        // `log`, which the tests keep alive until they free the instance.
-        unsafe {
-            fmi2Instantiate(
-                c"abi".as_ptr(),
-                FMI2_CO_SIMULATION,
-                self.guid.as_ptr(),
-                self.uri.as_ptr(),
-                &cb,
-                0,
-                0,
-            )
-        }
-    }
-
-    fn vr(&self, id: VarId) -> u32 {
-        id.value_reference(self.table.n_bodies)
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-fn body(group: BodyGroup, dof: usize) -> VarId {
-    VarId::Body {
-        body: 0,
-        group,
-        dof,
-    }
-}
+mod common;
+use common::*;
 
 /// The coefficients as an FMU whose first fmi2DoStep has size `h` uses them: K(t) resampled onto h.
 fn on_first_step(bem: &BemData, h: f64) -> BemData {
@@ -167,16 +26,6 @@ fn on_first_step(bem: &BemData, h: f64) -> BemData {
     assert!(!k.on_step(h), "the test needs another step than the file's");
     b.radiation_irf = Some(k.resampled(h));
     b
-}
-
-fn last_error(log: &Log) -> String {
-    log.lock()
-        .unwrap()
-        .iter()
-        .rev()
-        .find(|(s, _)| *s >= Fmi2Status::Error)
-        .map(|(_, m)| m.clone())
-        .unwrap_or_default()
 }
 
 /// Initialization of `c` for a regular wave of H 1.5 m, T 7 s, ramp 3 s, no stop time.

@@ -10,153 +10,10 @@
 use hydrofmu::fmi2::exports::*;
 use hydrofmu::fmi2::params::{MAX_WAVE_FREQUENCIES, MAX_WAVE_HEIGHT, MIN_WAVE_PERIOD};
 use hydrofmu::fmi2::types::*;
-use hydrofmu::BemData;
-use model_description::VariableTable;
-use model_description::{content_guid, BodyGroup, BodyInfo, ModelInfo, Param, VarId};
-use std::ffi::{CStr, CString};
-use std::path::PathBuf;
-use std::sync::Mutex;
+use model_description::{BodyGroup, Param, VarId};
 
-fn reference(test: &str) -> Option<PathBuf> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::var_os("HYDRO_REFERENCE_DIR")
-        .map(PathBuf::from)
-        .map(|p| if p.is_relative() { root.join(p) } else { p })
-        .unwrap_or_else(|| root.join("../shared/reference"));
-    let f = dir.join("bem/bemio/sphere_wamit.h5");
-    if f.is_file() {
-        Some(f)
-    } else {
-        eprintln!(
-            "{test}: reference data not found at {} (set HYDRO_REFERENCE_DIR); skipped",
-            dir.display()
-        );
-        None
-    }
-}
-
-/// Log messages of one instance: the logger's componentEnvironment points here.
-type Log = Mutex<Vec<(Fmi2Status, String)>>;
-
-extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _: fmi2String,
-    status: Fmi2Status,
-    _: fmi2String,
-    msg: fmi2String,
-) {
-    // SAFETY: `env` is the componentEnvironment `Fmu::instantiate` set, a `&Log` that outlives
-    // the instance.
-    let log = unsafe { &*(env as *const Log) };
-    // SAFETY: the FMU passes a valid NUL-terminated message that lives for the call.
-    let m = unsafe { CStr::from_ptr(msg) }
-        .to_string_lossy()
-        .replace("%%", "%");
-    log.lock().unwrap().push((status, m));
-}
-
-/// An unpacked FMU in a temp dir: resources/<file>, the GUID, the table.
-struct Fmu {
-    dir: PathBuf,
-    uri: CString,
-    guid: CString,
-    table: VariableTable,
-}
-
-impl Fmu {
-    fn new(test: &str, bem: &std::path::Path) -> Self {
-        let dir = std::env::temp_dir().join(format!("hydrofmu_rob_{test}_{}", std::process::id()));
-        let res = dir.join("resources");
-        std::fs::create_dir_all(&res).unwrap();
-        let name = bem.file_name().unwrap().to_str().unwrap();
-        std::fs::copy(bem, res.join(name)).unwrap();
-        let data = BemData::read(bem).unwrap();
-        let info = ModelInfo {
-            bem_file: name.into(),
-            bodies: data
-                .bodies
-                .iter()
-                .map(|b| BodyInfo {
-                    name: b.name.clone(),
-                    cg: b.cg,
-                })
-                .collect(),
-        };
-        let table = VariableTable::new(&info).unwrap();
-        let guid = CString::new(content_guid(&table, &std::fs::read(bem).unwrap())).unwrap();
-        let uri = CString::new(format!("file://{}", res.display())).unwrap();
-        Fmu {
-            dir,
-            uri,
-            guid,
-            table,
-        }
-    }
-
-    fn instantiate(&self, log: &Log) -> fmi2Component {
-        // SAFETY: (test only) a non-variadic logger called through the variadic pointer type; on
-        // x86-64 System V that call is ABI-compatible for these pointer/int arguments.
-        let lg: fmi2CallbackLogger = Some(unsafe {
-            std::mem::transmute::<
-                extern "C" fn(_, _, _, _, _),
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    Fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    ...
-                ),
-            >(logger)
-        });
-        let cb = fmi2CallbackFunctions {
-            logger: lg,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: log as *const Log as *mut _,
-        };
-        // SAFETY: the name, GUID and URI are NUL-terminated and outlive the call, and `cb` holds
-        // `log`, which the tests keep alive until they free the instance.
-        let c = unsafe {
-            fmi2Instantiate(
-                c"rob".as_ptr(),
-                FMI2_CO_SIMULATION,
-                self.guid.as_ptr(),
-                self.uri.as_ptr(),
-                &cb,
-                0,
-                0,
-            )
-        };
-        assert!(!c.is_null(), "{}", last_error(log));
-        c
-    }
-
-    fn vr(&self, id: VarId) -> u32 {
-        id.value_reference(self.table.n_bodies)
-    }
-
-    fn param(&self, p: Param) -> [u32; 1] {
-        [self.vr(VarId::Param(p))]
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-fn last_error(log: &Log) -> String {
-    log.lock()
-        .unwrap()
-        .iter()
-        .rev()
-        .find(|(s, _)| *s >= Fmi2Status::Error)
-        .map(|(_, m)| m.clone())
-        .unwrap_or_default()
-}
+mod common;
+use common::*;
 
 /// Asserts fmi2Error and that the last error message contains every one of `words`.
 fn assert_error(status: Fmi2Status, log: &Log, words: &[&str]) {
@@ -171,6 +28,7 @@ fn assert_error(status: Fmi2Status, log: &Log, words: &[&str]) {
 /// An instance in initialization mode (start time `t0`, stop time `stop` when given).
 fn in_init(fmu: &Fmu, log: &Log, t0: f64, stop: Option<f64>) -> fmi2Component {
     let c = fmu.instantiate(log);
+    assert!(!c.is_null(), "{}", last_error(log));
     // SAFETY: `c` is a live instance from fmi2Instantiate.
     unsafe {
         let (has, s) = (stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0));
