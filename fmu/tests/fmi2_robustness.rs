@@ -224,6 +224,15 @@ fn test_fmi2_do_step_arguments_checked() {
             &log,
             &["communicationStepSize = 1e-300", "MAX_KERNEL_SAMPLES"],
         );
+        // a first step longer than K(t) (fuzz/regressions/fmi_sequence: it panicked)
+        assert_error(
+            fmi2DoStep(c, 0.0, 1000.0, 1),
+            &log,
+            &[
+                "communicationStepSize = 1000 s",
+                "longer than the radiation kernel",
+            ],
+        );
         assert_eq!(
             fmi2DoStep(c, 0.0, 0.1, 1),
             Fmi2Status::OK,
@@ -334,7 +343,7 @@ fn test_fmi2_crafted_states_refused() {
         b[at..at + bytes.len()].copy_from_slice(bytes);
         resealed(b)
     };
-    let cases: [(Vec<u8>, &[&str]); 6] = [
+    let cases: [(Vec<u8>, &[&str]); 7] = [
         (
             edit(dt, &1e-300f64.to_le_bytes()),
             &["radiation history step = 1e-300", "MAX_KERNEL_SAMPLES"],
@@ -342,6 +351,11 @@ fn test_fmi2_crafted_states_refused() {
         (
             edit(dt, &(-0.1f64).to_le_bytes()),
             &["radiation history step -0.1", "> 0"],
+        ),
+        (
+            // fuzz/regressions/fmu_state: a history step longer than K(t) panicked
+            edit(dt, &2.4e225f64.to_le_bytes()),
+            &["radiation history step", "longer than the radiation kernel"],
         ),
         (
             edit(n_freq, &i32::MAX.to_le_bytes()),

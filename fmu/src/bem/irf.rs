@@ -299,7 +299,9 @@ impl RadiationIrf {
         let nt = self.t.len();
         let dt = self.dt();
         let t_end = self.t[nt - 1];
-        let m = (t_end / h + 1e-9).floor() as usize + 1;
+        // at least two samples (a step longer than the kernel: K(0) and K = 0 past its end), so
+        // the result has a step (`dt`); fuzz/regressions/*/…_longer_than_irf panicked here
+        let m = ((t_end / h + 1e-9).floor() as usize + 1).max(2);
         let sh = self.k.shape();
         let (n, nj) = (sh[1], sh[2]);
         let mut k = Array3::<f64>::zeros((m, n, nj));
@@ -315,6 +317,9 @@ impl RadiationIrf {
             }
         };
         for mm in 0..m {
+            if mm as f64 * h > t_end * (1.0 + 1e-9) {
+                continue; // past the kernel's end: K = 0
+            }
             let x = mm as f64 * h / dt;
             // on a sample (to round-off of m·h/Δ): take it as it is
             let (base, s) = {
@@ -554,5 +559,19 @@ mod tests {
         for m in 0..r.t.len() {
             assert_eq!(r.k[[m, 0, 0]], irf.k[[2 * m, 0, 0]]);
         }
+    }
+
+    /// A step longer than the kernel (fuzz/regressions/*_longer_than_irf: one sample, then a
+    /// panic in `dt`): two samples, K(0) and K = 0 past the end, so `dt` is the step.
+    #[test]
+    fn test_irf_resampled_onto_a_step_longer_than_the_kernel() {
+        let t: Vec<f64> = (0..5).map(|n| n as f64).collect();
+        let mut k = Array3::zeros((5, 1, 1));
+        k[[0, 0, 0]] = 2.0;
+        k[[4, 0, 0]] = 1.0;
+        let r = RadiationIrf { t, k }.resampled(100.0);
+        assert_eq!(r.t, vec![0.0, 100.0]);
+        assert_eq!((r.k[[0, 0, 0]], r.k[[1, 0, 0]]), (2.0, 0.0));
+        assert_eq!(r.dt(), 100.0);
     }
 }

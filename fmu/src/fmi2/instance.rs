@@ -491,6 +491,13 @@ impl Instance {
                 samples, more than MAX_KERNEL_SAMPLES = {MAX_KERNEL_SAMPLES}"
             ));
         }
+        if h > span {
+            // the convolution cannot be sampled on a step longer than K(t) itself
+            return Err(format!(
+                "{what} = {h} s is longer than the radiation kernel K(t) ({span} s): the \
+                radiation memory cannot be sampled on it; use a step of at most {span} s"
+            ));
+        }
         Ok(())
     }
 

@@ -11,8 +11,8 @@
 //! in [`Load::subtract_inertia`] — the force it reports in [`Load::evaluate`] excludes −M a.
 
 use super::error::SolverError;
-use crate::checkpoint::{StateReader, StateWriter};
 use super::owner::{Krm, Pattern, Sink, View};
+use crate::checkpoint::{StateReader, StateWriter};
 
 /// A force contributor (module docs).
 pub trait Load {
