@@ -294,6 +294,44 @@ fn deserialize(c: fmi2Component, bytes: &[u8]) -> Fmi2Status {
     }
 }
 
+/// Byte offsets of the fields the crafted-state test edits in a serialized state.
+struct Offsets {
+    lifecycle: usize,
+    time: usize,
+    n_freq: usize,
+    t_c: usize,
+    dt: usize,
+}
+
+/// The [`Offsets`] of `good`, a serialized state of an FMU whose GUID has `g` bytes.
+fn offsets(good: &[u8], g: usize) -> Offsets {
+    // offsets (serialize.rs module doc): header 20, GUID 4 + g, lifecycle 1, time 8, start 8,
+    // stop flag 1 + 8, wave.type 4, height/period/Hs/Tp 32, spectrum 4, gamma 8, seed 4
+    let lifecycle = 20 + 4 + g;
+    let time = lifecycle + 1;
+    let n_freq = time + 8 + 8 + 1 + 8 + 4 + 32 + 4 + 8 + 4;
+    // the end: … t_c (8), v_c (6 × 8), committed (1), state-space count (8, = 0), checksum (8)
+    let t_c = good.len() - 8 - 8 - 1 - 48 - 8;
+    assert_eq!(
+        i32::from_le_bytes(good[n_freq..n_freq + 4].try_into().unwrap()),
+        1000,
+        "the default wave.n_frequencies sits at the computed offset"
+    );
+    // before t_c: the grid index (1 + 8), the n·M ring, the step Δ (8), n and M (u64 each)
+    let u64_at = |at: usize| u64::from_le_bytes(good[at..at + 8].try_into().unwrap());
+    let dt = (1..(t_c / 48))
+        .map(|m| t_c - 9 - 48 * m - 8)
+        .find(|&at| u64_at(at - 16) == 6 && u64_at(at - 8) as usize == (t_c - 9 - at - 8) / 48)
+        .expect("the history step's offset");
+    Offsets {
+        lifecycle,
+        time,
+        n_freq,
+        t_c,
+        dt,
+    }
+}
+
 /// Crafted serialized states with a valid checksum: n_frequencies = 2³¹ − 1, a time after the
 /// stop time, a last committed time after the current time, a radiation history in
 /// initialization mode, a history step of 1e-300 s (a kernel of 10³⁰¹ samples) or −0.1 s. Each is fmi2Error naming the field; the untouched state is accepted.
@@ -319,25 +357,13 @@ fn test_fmi2_crafted_states_refused() {
         "{}",
         last_error(&log)
     );
-    // offsets (serialize.rs module doc): header 20, GUID 4 + g, lifecycle 1, time 8, start 8,
-    // stop flag 1 + 8, wave.type 4, height/period/Hs/Tp 32, spectrum 4, gamma 8, seed 4
-    let g = fmu.guid.as_bytes().len();
-    let lifecycle = 20 + 4 + g;
-    let time = lifecycle + 1;
-    let n_freq = time + 8 + 8 + 1 + 8 + 4 + 32 + 4 + 8 + 4;
-    // the end: … t_c (8), v_c (6 × 8), committed (1), state-space count (8, = 0), checksum (8)
-    let t_c = good.len() - 8 - 8 - 1 - 48 - 8;
-    assert_eq!(
-        i32::from_le_bytes(good[n_freq..n_freq + 4].try_into().unwrap()),
-        1000,
-        "the default wave.n_frequencies sits at the computed offset"
-    );
-    // before t_c: the grid index (1 + 8), the n·M ring, the step Δ (8), n and M (u64 each)
-    let u64_at = |at: usize| u64::from_le_bytes(good[at..at + 8].try_into().unwrap());
-    let dt = (1..(t_c / 48))
-        .map(|m| t_c - 9 - 48 * m - 8)
-        .find(|&at| u64_at(at - 16) == 6 && u64_at(at - 8) as usize == (t_c - 9 - at - 8) / 48)
-        .expect("the history step's offset");
+    let Offsets {
+        lifecycle,
+        time,
+        n_freq,
+        t_c,
+        dt,
+    } = offsets(&good, fmu.guid.as_bytes().len());
     let edit = |at: usize, bytes: &[u8]| {
         let mut b = good.clone();
         b[at..at + bytes.len()].copy_from_slice(bytes);
