@@ -18,8 +18,9 @@ use crate::checkpoint::{StateReader, StateWriter};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 impl System {
-    /// Writes the state of the [module docs](self) after the last completed step, then drops the
-    /// kept factors and restarts the loads' recurrences (as [`System::restore_state`] does).
+    /// Writes the state listed in this file's module docs (`mbd/system/snapshot.rs`) after the
+    /// last completed step, then drops the kept factors and restarts the loads' recurrences (as
+    /// [`System::restore_state`] does).
     pub fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
         self.check_checkpointable()?;
         w.f64(self.t);
@@ -96,7 +97,7 @@ impl System {
         Ok(())
     }
 
-    /// Refuses the systems the format does not cover yet ([module docs](self)).
+    /// Refuses the systems the format does not cover yet (see `mbd/system/snapshot.rs`).
     fn check_checkpointable(&self) -> Result<(), String> {
         if !self.cables.is_empty() || !self.beams.is_empty() || self.turning.is_some() {
             return Err(
