@@ -417,3 +417,19 @@ fn test_bemio_implausible_displaced_volume_refused() {
         cleanup(&p);
     }
 }
+
+/// The `bemio_h5` fuzzer's `vlen_string_null`: a body name stored as a NULL variable-length
+/// string killed the process (strlen of NULL in hdf5-types' `as_str`); it is refused, naming
+/// the dataset.
+#[test]
+fn test_bemio_null_vlen_string_refused() {
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/regressions/bemio_h5/vlen_string_null");
+    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_vlen_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("crafted.h5");
+    std::fs::copy(&src, &path).unwrap();
+    let (_, msg) = read_err(&path);
+    assert!(msg.contains("NULL variable-length string"), "{msg}");
+    cleanup(&path);
+}

@@ -197,14 +197,31 @@ impl H5 {
             limits::MAX_TEXT_ELEMENTS,
             "bem::limits::MAX_TEXT_ELEMENTS",
         )?;
+        // variable-length strings: a NULL pointer (a crafted file; the bemio_h5 fuzzer's
+        // regressions/bemio_h5/vlen_string_null) is refused before `as_bytes` reads it (strlen of
+        // NULL killed the process), and the bytes are decoded with replacement, never trusted
+        // as UTF-8
+        let null = || {
+            BemError::invalid(
+                &self.path,
+                name,
+                format!("holds a NULL variable-length string; expected {expected}"),
+            )
+        };
         if let Ok(v) = ds.read_raw::<VarLenUnicode>() {
             if let Some(s) = v.first() {
-                return Ok(s.as_str().trim_end_matches('\0').trim().to_string());
+                if s.as_ptr().is_null() {
+                    return Err(null());
+                }
+                return Ok(text(s.as_bytes()));
             }
         }
         if let Ok(v) = ds.read_raw::<VarLenAscii>() {
             if let Some(s) = v.first() {
-                return Ok(s.as_str().trim_end_matches('\0').trim().to_string());
+                if s.as_ptr().is_null() {
+                    return Err(null());
+                }
+                return Ok(text(s.as_bytes()));
             }
         }
         if let Ok(v) = ds.read_raw::<FixedAscii<1024>>() {
@@ -354,6 +371,14 @@ unsafe fn read_first(
             String::from_utf8_lossy(&buf[..end]).trim().to_string()
         })
     }
+}
+
+/// A stored string's bytes as text: invalid UTF-8 replaced, trailing NULs and blanks trimmed.
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes)
+        .trim_end_matches('\0')
+        .trim()
+        .to_string()
 }
 
 #[cfg(test)]
