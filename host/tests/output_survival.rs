@@ -31,6 +31,17 @@ fn write_case(dir: &Path, duration: f64, every: usize) -> PathBuf {
     p
 }
 
+/// One test at a time in this binary. The tests that spawn `hydrofmu` would otherwise fork
+/// while another test's writer has an HDF5 file open: the child inherits the descriptor (HDF5
+/// opens without O_CLOEXEC) and with it the file's flock, so the in-process reader of that file
+/// fails with "unable to lock file, errno = 11" until the child exits (seen once in CI).
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Holds [`SERIAL`] for the rest of the test (a failed test's poison is ignored).
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 fn fresh_dir(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("output-survival-{name}"));
     let _ = std::fs::remove_dir_all(&d);
@@ -103,6 +114,15 @@ fn csv_lines(p: &Path) -> Vec<String> {
         .skip(1)
         .map(|l| l.trim_end().to_string())
         .collect()
+}
+
+/// Removes the last round's `.incomplete` files before a new run starts: otherwise
+/// [`wait_rows`] can count their rows before the new run has replaced them, and the test signals
+/// a run that has not started (seen under load: 386 rows "seen", 385 written).
+fn remove_incomplete(out: &Path) {
+    for ext in ["csv", "h5"] {
+        let _ = std::fs::remove_file(out.join(format!("long.incomplete.{ext}")));
+    }
 }
 
 /// Waits until the CSV at `p` has at least `n` complete data lines; returns how many it had.
@@ -234,12 +254,14 @@ fn hidden_leftovers(out: &Path) -> Vec<String> {
 /// files a second run into them fails at once, naming the first one's pid.
 #[test]
 fn test_output_survival_sigint_sigterm_and_a_second_run() {
+    let _serial = serial();
     let dir = fresh_dir("sigint");
     let out = dir.join("out");
     let previous = previous_results(&dir, &out);
     let case = write_case(&dir, 1e5, 1);
     let mut delays = Delays::new();
     for (sig, name) in [(libc::SIGINT, "SIGINT"), (libc::SIGTERM, "SIGTERM")] {
+        remove_incomplete(&out);
         let mut child = hydrofmu_run(&case, &out).spawn().unwrap();
         wait_rows(&mut child, &out.join("long.incomplete.csv"), 1);
         if sig == libc::SIGINT {
@@ -289,12 +311,14 @@ fn test_output_survival_sigint_sigterm_and_a_second_run() {
 /// results.
 #[test]
 fn test_output_survival_sigkill_leaves_readable_files() {
+    let _serial = serial();
     let dir = fresh_dir("sigkill");
     let out = dir.join("out");
     let previous = previous_results(&dir, &out);
     let mut delays = Delays::new();
     for round in 0..2 {
         let case = write_case(&dir, 1e6, 2000);
+        remove_incomplete(&out);
         let mut child = hydrofmu_run(&case, &out).spawn().unwrap();
         let seen = wait_rows(&mut child, &out.join("long.incomplete.csv"), 1);
         std::thread::sleep(Duration::from_millis(2500) + delays.next(Duration::from_secs(1)));
@@ -352,6 +376,7 @@ fn complete_output(dir: &Path, rows: usize) -> Vec<(PathBuf, Vec<u8>)> {
 /// results stay byte-identical and the returned message names the files.
 #[test]
 fn test_output_survival_failed_run_keeps_every_row() {
+    let _serial = serial();
     let dir = fresh_dir("failed");
     let previous = complete_output(&dir, 50);
     for explicit in [true, false] {
@@ -404,6 +429,7 @@ fn test_output_survival_failed_run_keeps_every_row() {
 /// they were, and no new, hidden or lock file.
 #[test]
 fn test_output_survival_failed_creation_leaves_everything() {
+    let _serial = serial();
     let dir = fresh_dir("creation");
     let previous = complete_output(&dir, 20);
     std::fs::write(dir.join("c.incomplete.csv"), "time,a\n0,1\n").unwrap();
@@ -447,6 +473,7 @@ fn test_output_survival_failed_creation_leaves_everything() {
 /// the `.incomplete` files holding its row with the error as `incomplete_reason`.
 #[test]
 fn test_output_survival_failed_run_from_the_command() {
+    let _serial = serial();
     let dir = fresh_dir("failed-cli");
     let out = dir.join("out");
     let previous = previous_results(&dir, &out);
@@ -487,12 +514,14 @@ fn test_output_survival_failed_run_from_the_command() {
 #[test]
 #[ignore]
 fn test_output_survival_sigkill_stress() {
+    let _serial = serial();
     let dir = fresh_dir("stress");
     let out = dir.join("out");
     let case = write_case(&dir, 1e6, 1);
     let mut delays = Delays::new();
     let mut cut = 0;
     for round in 0..40 {
+        remove_incomplete(&out);
         let mut child = hydrofmu_run(&case, &out).spawn().unwrap();
         wait_rows(&mut child, &out.join("long.incomplete.csv"), 1);
         std::thread::sleep(delays.next(Duration::from_millis(1500)));
