@@ -450,6 +450,21 @@ impl HydroModel {
         self.eta_cache = None;
     }
 
+    /// The excitation's fast-path state for a checkpoint
+    /// ([`crate::forces::excitation::Excitation::fast_path_state`]); None without wave
+    /// components.
+    pub fn excitation_state(&self) -> Option<crate::forces::excitation::FastPathState> {
+        self.excitation.fast_path_state()
+    }
+
+    /// Puts back an [`HydroModel::excitation_state`] of a model built from the same case.
+    pub fn restore_excitation_state(
+        &mut self,
+        s: &crate::forces::excitation::FastPathState,
+    ) -> Result<(), String> {
+        self.excitation.restore_fast_path_state(s)
+    }
+
     /// Forgets the radiation history.
     pub fn reset(&mut self) {
         self.radiation.reset();

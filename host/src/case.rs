@@ -365,7 +365,8 @@ mod tests {
             OutputSpec {
                 every: 1,
                 plot: true,
-                fields_every: 10
+                fields_every: 10,
+                checkpoint_every: None,
             }
         );
         assert_eq!(l.resolve(Path::new("x.h5")), Path::new("some/dir/x.h5"));

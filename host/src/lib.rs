@@ -33,6 +33,7 @@ pub mod output_thread;
 pub mod package;
 pub mod plot;
 pub mod progress;
+pub mod resume;
 pub mod run;
 pub mod spectra;
 pub mod statics_report;

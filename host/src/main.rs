@@ -52,6 +52,11 @@ enum Command {
         /// Print where the wall time went (set-up, time steps, completing the files) on stderr.
         #[arg(long)]
         timings: bool,
+        /// Continue the run of this case in DIR from DIR/NAME.checkpoint (written with [output]
+        /// checkpoint_every): the results are those of a run never stopped, bit for bit. DIR is
+        /// also the output folder.
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        resume: Option<PathBuf>,
     },
     /// Check a case file (schema, values, referenced files) without running it.
     Check {
@@ -201,7 +206,14 @@ fn dispatch(cli: Cli) -> Result<(), String> {
             out,
             quiet,
             timings,
-        } => cmd_run(&case, &out, quiet, timings),
+            resume,
+        } => {
+            let opts = run::RunOptions {
+                quiet,
+                resume: resume.is_some(),
+            };
+            cmd_run(&case, resume.as_deref().unwrap_or(&out), &opts, timings)
+        }
         Command::Check { case } => cmd_check(&case),
         Command::Static { case, out } => cmd_static(&case, &out),
         Command::Fmu { bem_file, output } => {
@@ -337,11 +349,17 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(), String> {
+fn cmd_run(
+    case_file: &Path,
+    out: &Path,
+    opts: &run::RunOptions,
+    timings: bool,
+) -> Result<(), String> {
     // SIGINT / SIGTERM stop the run at the next step, the rows so far kept (`interrupt`)
     hydrofmu_host::interrupt::install()?;
     let loaded = load_case(case_file).map_err(|e| e.to_string())?;
-    let s = run::run_case(&loaded, out, quiet)?;
+    let quiet = opts.quiet;
+    let s = run::run_case_with(&loaded, out, opts)?;
     if timings {
         eprintln!(
             "timings: set-up {:.2} ms, time steps {:.2} ms, completing the files {:.2} ms, total \
@@ -386,6 +404,9 @@ fn cmd_run(case_file: &Path, out: &Path, quiet: bool, timings: bool) -> Result<(
         }
         if let Some(p) = &s.spectra_png {
             files.push(p.display().to_string());
+        }
+        if let Some(t) = s.resumed_from {
+            println!("{}: resumed from the checkpoint at t = {t} s", loaded.name);
         }
         println!(
             "{}: {} steps ({} Newton iterations, {:.2} per step) in {:.3} s wall time; wrote {}.",

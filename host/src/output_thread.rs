@@ -39,12 +39,38 @@ enum Msg {
     Finish,
     /// The run stopped early, for this reason: keep the files as incomplete.
     Abandon(String),
+    /// Put every row so far on disk, then write this checkpoint file ([`crate::resume`]).
+    Checkpoint(CheckpointFile),
+}
+
+/// A checkpoint file for the writer to write once the rows before it are on disk.
+struct CheckpointFile {
+    /// `DIR/<case>.checkpoint`.
+    path: std::path::PathBuf,
+    /// Its bytes ([`crate::resume::encode`]).
+    contents: Vec<u8>,
+    /// The output rows it counts: the rows the writer must have written.
+    rows: usize,
 }
 
 /// How the writer's loop ended.
 enum End {
     Finish,
     Abandon(String),
+}
+
+/// What a [`ThreadedOutput::create_locked`] output writes besides its columns.
+#[derive(Debug, Default)]
+pub struct Extras {
+    /// Columns drawn in `DIR/<case>.png` ([`Output::create`]); empty = no plot.
+    pub plot_columns: Vec<usize>,
+    /// HDF5-only fields ([`Output::with_fields`]) ...
+    pub fields: Vec<Field>,
+    /// ... stored every this many rows (≥ 1).
+    pub fields_every: usize,
+    /// A resumed run's source of its first rows, deleted once they are on disk
+    /// ([`ThreadedOutput::create_locked`]).
+    pub resume_source: Option<std::path::PathBuf>,
 }
 
 /// An [`Output`] driven from a writer thread.
@@ -99,22 +125,61 @@ impl ThreadedOutput {
         fields: Vec<Field>,
         every: usize,
     ) -> Result<Self, String> {
-        let n_cols = columns.len() + fields.iter().map(|f| f.width).sum::<usize>();
         let lock = Output::lock(dir, case_name)?;
+        let extras = Extras {
+            plot_columns,
+            fields,
+            fields_every: every,
+            resume_source: None,
+        };
+        Self::create_locked(lock, dir, case_name, columns, case_text, extras)
+    }
+
+    /// [`ThreadedOutput::create_with_fields`] once `lock` ([`Output::lock`]) is held (a resumed
+    /// run reads its checkpoint under the lock first). `resume_source`: the partial results a
+    /// resumed run copies its first rows from ([`crate::resume`]), deleted by the writer once
+    /// the new files hold those rows on disk (after the first checkpoint, or at the end).
+    pub fn create_locked(
+        lock: crate::output_lock::OutputLock,
+        dir: &Path,
+        case_name: &str,
+        columns: Vec<String>,
+        case_text: &str,
+        extras: Extras,
+    ) -> Result<Self, String> {
+        let Extras {
+            plot_columns,
+            fields,
+            fields_every: every,
+            resume_source,
+        } = extras;
+        let n_cols = columns.len() + fields.iter().map(|f| f.width).sum::<usize>();
         let (dir, case_name, case_text) = (
             dir.to_path_buf(),
             case_name.to_string(),
             case_text.to_string(),
         );
-        Self::start(n_cols, move || {
-            Output::create_locked(lock, &dir, &case_name, columns, &case_text, plot_columns)?
-                .with_fields(fields, every)
-        })
+        Self::start_with(
+            n_cols,
+            move || {
+                Output::create_locked(lock, &dir, &case_name, columns, &case_text, plot_columns)?
+                    .with_fields(fields, every)
+            },
+            resume_source,
+        )
     }
 
     fn start(
         n_cols: usize,
         open: impl FnOnce() -> Result<Output, String> + Send + 'static,
+    ) -> Result<Self, String> {
+        Self::start_with(n_cols, open, None)
+    }
+
+    fn start_with(
+        n_cols: usize,
+        open: impl FnOnce() -> Result<Output, String> + Send + 'static,
+        resume_source: Option<std::path::PathBuf>,
     ) -> Result<Self, String> {
         let (tx, rx) = sync_channel::<Msg>(QUEUE_BATCHES);
         let handle = std::thread::Builder::new()
@@ -124,14 +189,20 @@ impl ThreadedOutput {
                 // an earlier unfinished run's files, renamed aside by Output::create: deleted
                 // here, in parallel with the integration (a failure leaves a hidden file)
                 out.remove_replaced();
-                match pump(&mut out, &rx, n_cols) {
+                let mut source = resume_source;
+                let ended = match pump(&mut out, &rx, n_cols, &mut source) {
                     Ok(End::Finish) => out.finish(),
                     Ok(End::Abandon(reason)) => out.abandon(&reason),
                     Err(e) => {
                         let _ = out.abandon(&e);
-                        Err(e)
+                        return Err(e);
                     }
+                };
+                // every row the source gave is now in the files, complete or not
+                if let (Ok(_), Some(p)) = (&ended, source) {
+                    let _ = crate::resume::remove_if_present(&p);
                 }
+                ended
             })
             .map_err(|e| format!("cannot start the output thread: {e}"))?;
         Ok(ThreadedOutput {
@@ -194,6 +265,33 @@ impl ThreadedOutput {
         }
     }
 
+    /// Hands the queued rows over, then has the writer put them on disk and write the
+    /// checkpoint file `path` with `contents` ([`crate::resume`]: atomically, after the rows it
+    /// counts); `rows`: the rows written before it, which the writer checks.
+    pub fn checkpoint(
+        &mut self,
+        path: &Path,
+        contents: Vec<u8>,
+        rows: usize,
+    ) -> Result<(), String> {
+        if !self.batch.is_empty() {
+            self.send()?;
+        }
+        let msg = Msg::Checkpoint(CheckpointFile {
+            path: path.to_path_buf(),
+            contents,
+            rows,
+        });
+        if self.tx.as_ref().is_some_and(|tx| tx.send(msg).is_ok()) {
+            Ok(())
+        } else {
+            Err(self
+                .join()
+                .err()
+                .unwrap_or_else(|| "output thread stopped".into()))
+        }
+    }
+
     /// Writes the queued rows, closes the files (PNG included) and returns what was written.
     pub fn finish(self) -> Result<OutputSummary, String> {
         self.close()?.join()
@@ -249,7 +347,12 @@ impl ThreadedOutput {
 
 /// The writer's loop: writes the batches it receives, flushes to disk at most
 /// [`FLUSH_INTERVAL`] after rows arrived, until the integrator finishes, abandons or goes away.
-fn pump(out: &mut Output, rx: &Receiver<Msg>, n_cols: usize) -> Result<End, String> {
+fn pump(
+    out: &mut Output,
+    rx: &Receiver<Msg>,
+    n_cols: usize,
+    source: &mut Option<std::path::PathBuf>,
+) -> Result<End, String> {
     let mut flushed = Instant::now();
     let mut dirty = false;
     loop {
@@ -276,6 +379,15 @@ fn pump(out: &mut Output, rx: &Receiver<Msg>, n_cols: usize) -> Result<End, Stri
             }
             Some(Msg::Finish) => return Ok(End::Finish),
             Some(Msg::Abandon(reason)) => return Ok(End::Abandon(reason)),
+            Some(Msg::Checkpoint(ck)) => {
+                out.flush_to_disk()?;
+                (flushed, dirty) = (Instant::now(), false);
+                write_checkpoint(out, &ck)?;
+                // the new files hold the source's rows on disk: it is no longer needed
+                if let Some(p) = source.take() {
+                    crate::resume::remove_if_present(&p)?;
+                }
+            }
             None => {}
         }
         if dirty && flushed.elapsed() >= FLUSH_INTERVAL {
@@ -284,6 +396,35 @@ fn pump(out: &mut Output, rx: &Receiver<Msg>, n_cols: usize) -> Result<End, Stri
             dirty = false;
         }
     }
+}
+
+/// Writes a checkpoint file once the rows it counts are on disk ([`crate::resume`]): to the
+/// hidden `.<name>.part-<pid>` beside it, renamed over it.
+fn write_checkpoint(out: &Output, ck: &CheckpointFile) -> Result<(), String> {
+    if out.rows() != ck.rows {
+        return Err(format!(
+            "internal error: a checkpoint after {} output rows, the writer has {}",
+            ck.rows,
+            out.rows()
+        ));
+    }
+    let name = ck
+        .path
+        .file_name()
+        .map(|n| n.to_string_lossy())
+        .unwrap_or_default();
+    let part = ck
+        .path
+        .with_file_name(format!(".{name}.part-{}", std::process::id()));
+    let done = std::fs::write(&part, &ck.contents).and_then(|()| std::fs::rename(&part, &ck.path));
+    if let Err(e) = done {
+        let _ = std::fs::remove_file(&part);
+        return Err(format!(
+            "{}: cannot write the checkpoint: {e}",
+            ck.path.display()
+        ));
+    }
+    Ok(())
 }
 
 /// A writer thread completing the files ([`ThreadedOutput::close`]).

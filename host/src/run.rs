@@ -59,6 +59,8 @@ pub struct RunSummary {
     pub lines_png: Option<PathBuf>,
     /// `<case>_spectra.png`: the response spectra of an irregular sea ([`crate::spectra`]).
     pub spectra_png: Option<PathBuf>,
+    /// A resumed run: the simulated time it continued from ([`RunOptions::resume`]).
+    pub resumed_from: Option<f64>,
     /// Warnings of the set-up and the run (also printed).
     pub warnings: Vec<String>,
 }
@@ -256,6 +258,7 @@ pub fn build(case: &LoadedCase, out_dir: &Path) -> Result<Built, String> {
     );
     carry_initial_offsets(case, &mut system);
     settle(case, &mut system, &placements)?;
+    check_checkpoints(case, &mut system)?;
     if let Some(hub) = turbine_hub {
         turbine::spin_blades(&mut system, hub, blade_range.clone());
         // flexible blades: kept factors turn with the rotor (a rigid rotor's axisymmetric mass
@@ -402,6 +405,18 @@ fn settle(
         }
     }
     Ok(())
+}
+
+/// `[output] checkpoint_every`: refused at once for a case the checkpoint format does not cover
+/// (lines, beams, a turbine, an imported FMU), not at the first checkpoint. The trial save
+/// happens before the run starts, when it changes nothing (no factors kept, no recurrence run).
+fn check_checkpoints(case: &LoadedCase, system: &mut System) -> Result<(), String> {
+    let Some(s) = case.case.output.checkpoint_every else {
+        return Ok(());
+    };
+    system
+        .save_state(&mut crate::checkpoint::StateWriter::new())
+        .map_err(|e| err(case, format!("[output] checkpoint_every = {s}: {e}")))
 }
 
 /// `[statics] equilibrium_first`: the free bodies' static equilibrium with the lines (from the
@@ -690,16 +705,41 @@ impl Built {
         fields: bool,
         mut sink: impl FnMut(&[f64], f64) -> Result<(), String>,
     ) -> Result<usize, String> {
-        let steps = (self.duration / self.dt).round().max(1.0) as usize;
+        let plan = Plan {
+            every,
+            fields,
+            checkpoint_steps: None,
+            resume_at: None,
+        };
+        self.integrate_plan(&plan, |ev| match ev {
+            RunEvent::Row(r, t) => sink(r, t),
+            RunEvent::Checkpoint { .. } => Ok(()),
+        })
+    }
+
+    /// Integrates as `plan` says, handing `sink` each output row and checkpoint. From t = 0 (the
+    /// first row written first) or, with `plan.resume_at = (steps, rows)`, from the state a
+    /// [`Built::restore_checkpoint`] put in place after that many steps and rows. A checkpoint
+    /// follows every `checkpoint_steps`-th step (after that step's row), except the last step.
+    pub fn integrate_plan(
+        &mut self,
+        plan: &Plan,
+        mut sink: impl FnMut(RunEvent) -> Result<(), String>,
+    ) -> Result<usize, String> {
+        let steps = (self.duration / self.dt).round().max(1.0) as u64;
+        let every = plan.every.max(1) as u64;
         let mut row = Vec::with_capacity(self.columns.len());
-        self.system.initialize(0.0)?;
-        self.row(&mut row);
-        if fields {
-            self.field_values(&mut row);
-        }
-        sink(&row, 0.0)?;
+        let (start, mut rows) = match plan.resume_at {
+            Some(at) => at,
+            None => {
+                self.system.initialize(0.0)?;
+                self.full_row(plan.fields, &mut row);
+                sink(RunEvent::Row(&row, 0.0))?;
+                (0, 1)
+            }
+        };
         let mut iters = 0;
-        for k in 0..steps {
+        for k in start..steps {
             // SIGINT / SIGTERM (`hydrofmu run`): stop here, the rows so far are kept
             if let Some(sig) = crate::interrupt::requested() {
                 return Err(crate::interrupt::stop_message(sig, self.system.t));
@@ -707,16 +747,62 @@ impl Built {
             self.system.commit_hydro(self.dt)?;
             let rep = self.system.step(self.dt)?;
             iters += rep.iterations;
-            if (k + 1) % every.max(1) == 0 || k + 1 == steps {
-                self.row(&mut row);
-                if fields {
-                    self.field_values(&mut row);
-                }
-                sink(&row, self.system.t)?;
+            if (k + 1) % every == 0 || k + 1 == steps {
+                self.full_row(plan.fields, &mut row);
+                sink(RunEvent::Row(&row, self.system.t))?;
+                rows += 1;
+            }
+            if plan
+                .checkpoint_steps
+                .is_some_and(|n| (k + 1) % n.max(1) == 0 && k + 1 < steps)
+            {
+                let bytes = self.save_checkpoint(k + 1)?;
+                sink(RunEvent::Checkpoint {
+                    t: self.system.t,
+                    rows,
+                    bytes,
+                })?;
             }
         }
         Ok(iters)
     }
+
+    /// The output row of the current state, with the field values when `fields`.
+    fn full_row(&self, fields: bool, row: &mut Vec<f64>) {
+        self.row(row);
+        if fields {
+            self.field_values(row);
+        }
+    }
+}
+
+/// How [`Built::integrate_plan`] runs.
+#[derive(Clone, Debug, Default)]
+pub struct Plan {
+    /// Write every n-th step's row (and the first and last).
+    pub every: usize,
+    /// Rows carry the field values after the columns ([`Built::field_values`]).
+    pub fields: bool,
+    /// A checkpoint after every n-th step (`[output] checkpoint_every` in steps).
+    pub checkpoint_steps: Option<u64>,
+    /// Continue a restored run: (steps done, output rows written).
+    pub resume_at: Option<(u64, u64)>,
+}
+
+/// What [`Built::integrate_plan`] hands its sink.
+#[derive(Debug)]
+pub enum RunEvent<'a> {
+    /// An output row and its time.
+    Row(&'a [f64], f64),
+    /// A checkpoint ([`Built::save_checkpoint`]) at time `t`, after `rows` output rows.
+    Checkpoint {
+        /// The simulated time of the checkpoint.
+        t: f64,
+        /// The output rows written before it.
+        rows: u64,
+        /// The solver state.
+        bytes: Vec<u8>,
+    },
 }
 
 /// What `<case>_spectra.png` is drawn from ([`crate::spectra`]).
@@ -973,32 +1059,88 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// Runs a case and writes `out_dir/<case>.csv`, `.h5` and `.png` (and `<case>_lines.png`, the
 /// line tensions, when it has lines).
 pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSummary, String> {
+    run_case_with(
+        case,
+        out_dir,
+        &RunOptions {
+            quiet,
+            resume: false,
+        },
+    )
+}
+
+/// How [`run_case_with`] runs.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    /// No progress bar.
+    pub quiet: bool,
+    /// Continue from `out_dir/<case>.checkpoint` ([`crate::resume`]) instead of from t = 0.
+    pub resume: bool,
+}
+
+/// A resumed run's start: the restored state's steps and rows, the rows to copy, and the
+/// simulated time it continues from.
+struct Resumed {
+    at: (u64, u64),
+    replay: crate::resume::Replay,
+    t: f64,
+}
+
+/// [`run_case`], resumed from a checkpoint with `opts.resume` ([`crate::resume`]): the
+/// checkpoint and its rows are read under the output lock, the rows copied to the new files and
+/// the plots, and the solver continues from the checkpoint's state. With `[output]
+/// checkpoint_every` a checkpoint follows every that many seconds of simulated time; a run that
+/// ends normally deletes it, a new run deletes a stale one.
+pub fn run_case_with(
+    case: &LoadedCase,
+    out_dir: &Path,
+    opts: &RunOptions,
+) -> Result<RunSummary, String> {
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
     let setup = start.elapsed().as_secs_f64();
     let mut feeds = PlotFeeds::new(case, &built);
+    let lock = crate::output::Output::lock(out_dir, &case.name)?;
+    let ck_path = crate::resume::checkpoint_path(out_dir, &case.name);
+    let resumed = if opts.resume {
+        Some(resume_start(case, out_dir, &mut built)?)
+    } else {
+        // an earlier run's checkpoint and copied rows no longer match what this run writes
+        crate::resume::remove_if_present(&ck_path)?;
+        crate::resume::remove_if_present(&crate::resume::source_path(out_dir, &case.name))?;
+        None
+    };
     // the files are opened on the writer thread while the first steps run; the plot is drawn
     // here, on this thread, after the last step while the writer completes the files
-    let mut out = crate::output_thread::ThreadedOutput::create_with_fields(
-        out_dir,
-        &case.name,
-        built.columns.clone(),
-        &case.text,
-        Vec::new(),
-        built.fields.clone(),
-        case.case.output.fields_every,
-    )?;
-    let mut progress = crate::progress::Progress::new(built.duration, quiet);
-    let every = case.case.output.every;
-    let with_fields = !built.fields.is_empty();
-    let integrated = built.integrate_with(every, with_fields, |r, t| {
-        progress.update(t);
-        feeds.push(r);
-        out.write_row(r)
+    let mut out = start_output(case, out_dir, &built, lock, resumed.as_ref(), &mut feeds)?;
+    let mut progress = crate::progress::Progress::new(built.duration, opts.quiet);
+    let plan = Plan {
+        every: case.case.output.every,
+        fields: !built.fields.is_empty(),
+        // `[output] checkpoint_every` in whole steps, at least one
+        checkpoint_steps: case
+            .case
+            .output
+            .checkpoint_every
+            .map(|s| ((s / built.dt).round() as u64).max(1)),
+        resume_at: resumed.as_ref().map(|r| r.at),
+    };
+    let resumed_from = resumed.map(|r| r.t);
+    let integrated = built.integrate_plan(&plan, |ev| match ev {
+        RunEvent::Row(r, t) => {
+            progress.update(t);
+            feeds.push(r);
+            out.write_row(r)
+        }
+        RunEvent::Checkpoint { rows, bytes, .. } => {
+            let contents = crate::resume::encode(&case.text, rows, &bytes);
+            out.checkpoint(&ck_path, contents, rows as usize)
+        }
     });
     let iters = match integrated {
         Ok(i) => i,
-        // a run stopped early keeps every row it computed, marked incomplete (crate::output)
+        // a run stopped early keeps every row it computed, marked incomplete (crate::output),
+        // and its last checkpoint
         Err(e) => return Err(out.abandon(&e)),
     };
     progress.finish();
@@ -1007,6 +1149,8 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
     let pngs = Pngs::draw(case, &built.columns, feeds, out_dir)?;
     let summary = closing.join()?;
     pngs.write()?;
+    // the results stand complete: the checkpoint has nothing left to resume
+    crate::resume::remove_if_present(&ck_path)?;
     let wall = start.elapsed().as_secs_f64();
     let steps = (built.duration / built.dt).round().max(1.0) as usize;
     Ok(RunSummary {
@@ -1022,12 +1166,66 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         png: Pngs::path(&pngs.main),
         lines_png: Pngs::path(&pngs.lines),
         spectra_png: Pngs::path(&pngs.spectra),
+        resumed_from,
         warnings: built
             .warnings
             .iter()
             .chain(&summary.warnings)
             .cloned()
             .collect(),
+    })
+}
+
+/// Starts the writer thread on the run's files (`lock` held) and, for a resumed run, hands it
+/// and the plots the rows before the checkpoint.
+fn start_output(
+    case: &LoadedCase,
+    out_dir: &Path,
+    built: &Built,
+    lock: crate::output_lock::OutputLock,
+    resumed: Option<&Resumed>,
+    feeds: &mut PlotFeeds,
+) -> Result<crate::output_thread::ThreadedOutput, String> {
+    let extras = crate::output_thread::Extras {
+        plot_columns: Vec::new(),
+        fields: built.fields.clone(),
+        fields_every: case.case.output.fields_every,
+        resume_source: resumed.map(|_| crate::resume::source_path(out_dir, &case.name)),
+    };
+    let mut out = crate::output_thread::ThreadedOutput::create_locked(
+        lock,
+        out_dir,
+        &case.name,
+        built.columns.clone(),
+        &case.text,
+        extras,
+    )?;
+    if let Some(r) = resumed {
+        let copied = r.replay.for_each_row(|row| {
+            feeds.push(row);
+            out.write_row(row)
+        });
+        if let Err(e) = copied {
+            return Err(out.abandon(&e));
+        }
+    }
+    Ok(out)
+}
+
+/// Reads the checkpoint of a resumed run (the output lock held), restores it into `built` and
+/// opens the rows to copy ([`crate::resume`]).
+fn resume_start(case: &LoadedCase, out_dir: &Path, built: &mut Built) -> Result<Resumed, String> {
+    let ck = crate::resume::read_checkpoint(out_dir, &case.name, &case.text)?;
+    let replay =
+        crate::resume::Replay::open(out_dir, &case.name, &built.columns, &case.text, ck.rows)?;
+    let ck_path = crate::resume::checkpoint_path(out_dir, &case.name);
+    let steps = built
+        .restore_checkpoint(&ck.solver)
+        .map_err(|e| format!("{}: {e}", ck_path.display()))?;
+    Ok(Resumed {
+        at: (steps, ck.rows),
+        replay,
+        t: built.system.t,
     })
 }
 

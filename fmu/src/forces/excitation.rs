@@ -161,6 +161,25 @@ struct Component {
 /// one period): 64 MiB; a longer one (fine steps, many rows) leaves the FMU on the direct sum.
 pub const FMU_TABLE_BYTES: usize = 64 << 20;
 
+/// What of the fast path a solver checkpoint keeps ([`Excitation::fast_path_state`]): the step
+/// watch that decides when the fixed-step table is built, and the table's step. The phasors
+/// are not kept: both sides of a checkpoint restart them ([`Excitation::reset_phasors`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FastPathState {
+    /// The step the watch counts (s; NaN: none yet).
+    pub last_h: f64,
+    /// Consecutive evaluations on `last_h`.
+    pub same_steps: u64,
+    /// A step whose table could not be built (NaN: none).
+    pub refused_h: f64,
+    /// The table's step, when one exists.
+    pub table_step: Option<f64>,
+    /// [`Excitation::prepare_table`] has run.
+    pub table_tried: bool,
+    /// The time it ran at (∞: never).
+    pub table_from: f64,
+}
+
 /// Largest phase offset k_max·|d| (rad) for which a body takes the fast path.
 pub const FAST_PHASE_TOLERANCE: f64 = 1e-12;
 
@@ -445,12 +464,59 @@ impl Excitation {
         self.force_with(waves, t, q, out, Path::Fast)
     }
 
-    /// Restarts the fast path's phasor recurrence ([`Phasors::reset`]); no effect on the
-    /// other kinds.
+    /// Restarts the fast path's phasor recurrence ([`Phasors::reset`]) and forgets its cached
+    /// time, so that the next evaluation neither reuses a value of the old recurrence nor counts
+    /// a step since it (the step watch starts its count again); no effect on the other kinds.
     pub fn reset_phasors(&mut self) {
         if let Kind::Components(_, fast) = &mut self.kind {
             fast.phasors.reset();
+            fast.t = f64::NAN;
         }
+    }
+
+    /// The fast path's state that the phasor restart ([`Excitation::reset_phasors`]) keeps: the
+    /// step watch and which table exists ([`FastPathState`]); None for the other kinds.
+    pub fn fast_path_state(&self) -> Option<FastPathState> {
+        match &self.kind {
+            Kind::Components(_, fast) => Some(FastPathState {
+                last_h: fast.last_h,
+                same_steps: fast.same_steps as u64,
+                refused_h: fast.refused_h,
+                table_step: fast.table.as_ref().map(HarmonicTable::step),
+                table_tried: fast.table_tried,
+                table_from: fast.table_from,
+            }),
+            _ => None,
+        }
+    }
+
+    /// Puts back a [`Excitation::fast_path_state`] of the same excitation, rebuilding its table
+    /// on the saved step (a pure function of the components and the step: the same bits as the
+    /// table it replaces). Errors name what does not fit: another kind, or a table that cannot
+    /// be built here.
+    pub fn restore_fast_path_state(&mut self, s: &FastPathState) -> Result<(), String> {
+        let Kind::Components(_, fast) = &mut self.kind else {
+            return Err("the excitation has no wave components (another case?)".into());
+        };
+        fast.table = match s.table_step {
+            Some(h) => Some(
+                HarmonicTable::new(
+                    fast.phasors.omega(),
+                    &fast.xr,
+                    &fast.xi,
+                    fast.rows.len() + 1,
+                    h,
+                )
+                .ok_or_else(|| format!("the excitation table on the step {h} s cannot be built"))?,
+            ),
+            None => None,
+        };
+        fast.last_h = s.last_h;
+        fast.same_steps = s.same_steps as usize;
+        fast.refused_h = s.refused_h;
+        fast.table_tried = s.table_tried;
+        fast.table_from = s.table_from;
+        Ok(())
     }
 
     /// The step of the fixed-step table in use (module docs), if one has been built.

@@ -16,6 +16,14 @@ pub struct OutputSpec {
     /// output row. Default 10.
     #[serde(default = "default_fields_every")]
     pub fields_every: usize,
+    /// Write a checkpoint of the solver state every this many seconds of simulated time
+    /// (rounded to whole steps, at least one), to `DIR/<case>.checkpoint`, so that
+    /// `hydrofmu run CASE --resume DIR` can continue a run that was stopped or killed
+    /// ([`crate::resume`]). Default: none. Simulated, not wall-clock, time: a run and its
+    /// resumed continuation write their checkpoints at the same steps, which keeps the two
+    /// bit-identical.
+    #[serde(default)]
+    pub checkpoint_every: Option<f64>,
 }
 
 impl Default for OutputSpec {
@@ -24,6 +32,7 @@ impl Default for OutputSpec {
             every: 1,
             plot: true,
             fields_every: default_fields_every(),
+            checkpoint_every: None,
         }
     }
 }
@@ -42,8 +51,16 @@ fn default_fields_every() -> usize {
     10
 }
 
-/// Checks `[output]`: every, fields_every ≥ 1.
+/// Checks `[output]`: every, fields_every ≥ 1; checkpoint_every finite and > 0.
 pub(super) fn check(o: &OutputSpec) -> Result<(), String> {
+    if let Some(s) = o.checkpoint_every {
+        if !(s.is_finite() && s > 0.0) {
+            return Err(format!(
+                "[output] checkpoint_every = {s}: must be a positive number of seconds of \
+                 simulated time"
+            ));
+        }
+    }
     if o.every == 0 {
         return Err("[output] every = 0: must be ≥ 1".into());
     }

@@ -2,6 +2,7 @@
 
 use super::{HydroCoupling, HydroOut};
 use crate::checkpoint::{StateReader, StateWriter};
+use hydrofmu::forces::excitation::FastPathState;
 use hydrofmu::forces::radiation::RadiationHistory;
 use hydrofmu::model::{HydroForces, HydroModel};
 use ndarray::Array2;
@@ -53,8 +54,10 @@ impl HydroCoupling for DirectHydro {
     fn commit(&mut self, t: f64, _q: &[f64], v: &[f64], _h: f64) -> Result<(), String> {
         self.model.commit(t, v).map_err(|e| e.to_string())
     }
-    /// The radiation history ([`hydrofmu::forces::radiation::RadiationHistory`], every field)
-    /// and a restart of the wave phasors' recurrence ([`HydroModel::restart_recurrences`]).
+    /// The radiation history ([`hydrofmu::forces::radiation::RadiationHistory`], every field),
+    /// the excitation's step watch and table step ([`FastPathState`]: a resumed run rebuilds
+    /// the same fixed-step table, instead of taking the recurrence until it has counted its own
+    /// steps) and a restart of the wave phasors' recurrence ([`HydroModel::restart_recurrences`]).
     fn save_state(&mut self, w: &mut StateWriter) -> Result<(), String> {
         let h = self.model.history();
         w.u64(h.n as u64);
@@ -67,6 +70,7 @@ impl HydroCoupling for DirectHydro {
         w.f64s(&h.v_c);
         w.u64(h.committed_once as u64);
         w.f64s(&h.state_space);
+        save_excitation(w, self.model.excitation_state().as_ref());
         self.model.restart_recurrences();
         Ok(())
     }
@@ -104,9 +108,24 @@ impl HydroCoupling for DirectHydro {
             committed_once,
             state_space,
         };
+        let excitation = read_excitation(r)?;
         self.model
             .set_history(&h)
             .map_err(|e| format!("checkpoint: radiation history: {e}"))?;
+        match (excitation, self.model.excitation_state()) {
+            (Some(s), Some(_)) => self
+                .model
+                .restore_excitation_state(&s)
+                .map_err(|e| format!("checkpoint: wave excitation: {e}"))?,
+            (None, None) => {}
+            _ => {
+                return Err(
+                    "checkpoint: the wave excitation is not of this case's kind (was it \
+                            written by another case?)"
+                        .into(),
+                )
+            }
+        }
         self.model.restart_recurrences();
         Ok(())
     }
@@ -127,4 +146,46 @@ impl HydroCoupling for DirectHydro {
         }
         m
     }
+}
+
+/// The excitation's fast-path state ([`FastPathState`]): a presence flag, then the step watch
+/// (last step, count, refused step), the table's step (NaN: none) and the table's preparation
+/// (flag, time).
+fn save_excitation(w: &mut StateWriter, s: Option<&FastPathState>) {
+    w.u64(s.is_some() as u64);
+    if let Some(s) = s {
+        w.f64(s.last_h);
+        w.u64(s.same_steps);
+        w.f64(s.refused_h);
+        w.f64(s.table_step.unwrap_or(f64::NAN));
+        w.u64(s.table_tried as u64);
+        w.f64(s.table_from);
+    }
+}
+
+/// Reads what [`save_excitation`] wrote.
+fn read_excitation(r: &mut StateReader) -> Result<Option<FastPathState>, String> {
+    if r.u64("excitation state flag")? == 0 {
+        return Ok(None);
+    }
+    let last_h = r.f64("excitation step watch: step")?;
+    let same_steps = r.u64("excitation step watch: count")?;
+    let refused_h = r.f64("excitation step watch: refused step")?;
+    let table = r.f64("excitation table step")?;
+    let table_tried = r.u64("excitation table flag")? != 0;
+    let table_from = r.f64("excitation table time")?;
+    let table_ok = table.is_nan() || (table.is_finite() && table > 0.0);
+    if !table_ok {
+        return Err(format!(
+            "checkpoint: excitation table step {table} s: must be a positive time step"
+        ));
+    }
+    Ok(Some(FastPathState {
+        last_h,
+        same_steps,
+        refused_h,
+        table_step: (!table.is_nan()).then_some(table),
+        table_tried,
+        table_from,
+    }))
 }
