@@ -433,3 +433,23 @@ fn test_bemio_null_vlen_string_refused() {
     assert!(msg.contains("NULL variable-length string"), "{msg}");
     cleanup(&path);
 }
+
+/// Fuzz finding `bemio_h5/h5hg_deserialize_hang`: a global heap collection with a free-space
+/// object of size 0, on which libhdf5's decoder (1.10 and 2.3 alike) loops forever. Refused by
+/// the heap guard (`fmu/src/bem/h5_heap_guard.rs`) before libhdf5 opens the file, naming the
+/// byte offsets; without the guard this test never ends.
+#[test]
+fn test_bemio_global_heap_loop_refused() {
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/regressions/bemio_h5/h5hg_deserialize_hang");
+    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_gcol_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("crafted.h5");
+    std::fs::copy(&src, &path).unwrap();
+    let (_, msg) = read_err(&path);
+    assert!(
+        msg.contains("global heap collection at byte 6528") && msg.contains("size 0"),
+        "{msg}"
+    );
+    cleanup(&path);
+}

@@ -33,7 +33,7 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
 
     // --- bodies: body1, body2, ... consecutively
     let mut n_bodies = 0;
-    while n_bodies <= limits::MAX_BODIES && h.has(&format!("body{}", n_bodies + 1)) {
+    while n_bodies <= limits::MAX_BODIES && h.has(&format!("body{}", n_bodies + 1))? {
         n_bodies += 1;
     }
     if n_bodies == 0 {
@@ -254,7 +254,7 @@ struct Params {
 fn read_params(h: &H5, path: &Path, warnings: &mut Vec<String>) -> Result<Params, BemError> {
     // --- simulation parameters
     let sp = "simulation_parameters";
-    let rho = if h.has(&format!("{sp}/rho")) {
+    let rho = if h.has(&format!("{sp}/rho"))? {
         h.scalar(&format!("{sp}/rho"))?
     } else {
         warnings.push(format!(
@@ -263,7 +263,7 @@ fn read_params(h: &H5, path: &Path, warnings: &mut Vec<String>) -> Result<Params
         ));
         DEFAULT_RHO
     };
-    let g = if h.has(&format!("{sp}/g")) {
+    let g = if h.has(&format!("{sp}/g"))? {
         h.scalar(&format!("{sp}/g"))?
     } else {
         warnings.push(format!(
@@ -314,9 +314,9 @@ fn read_params(h: &H5, path: &Path, warnings: &mut Vec<String>) -> Result<Params
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let code = if h.has("bem_data/code") {
+    let code = if h.has("bem_data/code")? {
         h.string("bem_data/code", "text").unwrap_or_default()
-    } else if h.has(&format!("{sp}/bem_code")) {
+    } else if h.has(&format!("{sp}/bem_code"))? {
         h.string(&format!("{sp}/bem_code"), "text")
             .unwrap_or_default()
     } else {
@@ -404,13 +404,13 @@ fn read_body(
 
 /// Body `b`'s name, cg, cb, displaced volume and K_hs (scaled by `s_hs`).
 fn read_properties(h: &H5, b: usize, pr: &str, hc: &str, s_hs: f64) -> Result<BemBody, BemError> {
-    let name = if h.has(&format!("{pr}/name")) {
+    let name = if h.has(&format!("{pr}/name"))? {
         h.string(&format!("{pr}/name"), "text")?
     } else {
         format!("body{}", b + 1)
     };
     let cg = vec3(h, &format!("{pr}/cg"))?;
-    let cb = if h.has(&format!("{pr}/cb")) {
+    let cb = if h.has(&format!("{pr}/cb"))? {
         Some(vec3(h, &format!("{pr}/cb"))?)
     } else {
         None
@@ -474,7 +474,7 @@ fn read_radiation(
         }
     }
     let inf_name = format!("{hc}/added_mass/inf_freq");
-    if h.has(&inf_name) {
+    if h.has(&inf_name)? {
         let ai = h.shaped(&inf_name, &[6, n])?;
         for i in 0..6 {
             for j in 0..n {
@@ -502,7 +502,7 @@ fn read_excitation(
     } = *dims;
     // X(ω, β): (6, Nβ, Nω); re/im, or mag/phase
     let ex = format!("{hc}/excitation");
-    let (re, im) = if h.has(&format!("{ex}/re")) || !h.has(&format!("{ex}/mag")) {
+    let (re, im) = if h.has(&format!("{ex}/re"))? || !h.has(&format!("{ex}/mag"))? {
         let re = h.shaped(&format!("{ex}/re"), &[6, nb, nw])?;
         let im = h.shaped(&format!("{ex}/im"), &[6, nb, nw])?;
         (re.data, im.data)
@@ -548,7 +548,7 @@ fn read_irfs(h: &H5, dims: &Dims, hc: &str, r0: usize, c: &mut Coeffs) -> Result
     } = *dims;
     // Radiation IRF (optional): K (6, 6N, Nt), t (Nt); K_rad = ρ K̂
     let kname = format!("{hc}/radiation_damping/impulse_response_fun/K");
-    if h.has(&kname) && c.rad_irf_complete {
+    if h.has(&kname)? && c.rad_irf_complete {
         let tname = format!("{hc}/radiation_damping/impulse_response_fun/t");
         let irf = IrfRead {
             name: &kname,
@@ -563,7 +563,7 @@ fn read_irfs(h: &H5, dims: &Dims, hc: &str, r0: usize, c: &mut Coeffs) -> Result
     }
     // Excitation IRF (optional): f (6, Nβ, Nt), t (Nt); K_e = ρg K̂_e
     let fname = format!("{hc}/excitation/impulse_response_fun/f");
-    if h.has(&fname) && c.exc_irf_complete {
+    if h.has(&fname)? && c.exc_irf_complete {
         let tname = format!("{hc}/excitation/impulse_response_fun/t");
         let irf = IrfRead {
             name: &fname,
@@ -654,7 +654,7 @@ fn vec3(h: &H5, name: &str) -> Result<[f64; 3], BemError> {
 /// `simulation_parameters/scaled`: 0 / "false" (normalized) or 1 / "true"; None when absent.
 fn read_scaled(h: &H5) -> Result<Option<bool>, BemError> {
     let name = "simulation_parameters/scaled";
-    if !h.has(name) {
+    if !h.has(name)? {
         return Ok(None);
     }
     if h.is_text(name) {
@@ -730,7 +730,7 @@ fn guess_scaled(h: &H5, warnings: &mut Vec<String>) -> Result<bool, BemError> {
 /// `simulation_parameters/water_depth`: a number (inf = infinite) or the text "infinite"/"inf".
 fn read_depth(h: &H5, warnings: &mut Vec<String>) -> Result<Option<f64>, BemError> {
     let name = "simulation_parameters/water_depth";
-    if !h.has(name) {
+    if !h.has(name)? {
         warnings.push(format!(
             "{}: no {name}; assumed infinite depth",
             h.path.display()

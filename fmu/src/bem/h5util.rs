@@ -18,6 +18,17 @@ pub(crate) struct Num {
     pub data: Vec<f64>,
 }
 
+/// Refuses a file whose global heap would hang or overrun libhdf5's decoder
+/// ([`super::h5_heap_guard`]), before libhdf5 opens it.
+pub(crate) fn guard(path: &Path) -> Result<(), BemError> {
+    super::h5_heap_guard::check(path)
+        .map(|_| ())
+        .map_err(|reason| BemError::Open {
+            file: path.to_path_buf(),
+            reason: format!("refused before the HDF5 library reads it: {reason}"),
+        })
+}
+
 impl H5 {
     pub fn open(path: &Path) -> Result<Self, BemError> {
         if !path.exists() {
@@ -26,6 +37,7 @@ impl H5 {
                 reason: "no such file".into(),
             });
         }
+        guard(path)?;
         // HDF5's core driver: the file is read into memory in one go at open (coefficient files
         // are at most tens of MB) instead of ~100 small preads, one per dataset piece; read-only,
         // so nothing is written back
@@ -42,28 +54,56 @@ impl H5 {
         })
     }
 
-    pub fn has(&self, name: &str) -> bool {
+    /// Whether `name` (a path such as `body1/properties/cg`) is in the file. `link_exists` says
+    /// `false` both for a missing link and for a group libhdf5 cannot read (a corrupt symbol
+    /// table or heap); when a link looks absent its parent group is listed, and a group that
+    /// cannot be listed is an error naming it, so that a corrupt file is not read as one with
+    /// fewer bodies or without its optional datasets.
+    pub fn has(&self, name: &str) -> Result<bool, BemError> {
         // `link_exists` fails on missing intermediate groups; walk the path instead.
         let mut cur = String::new();
         for part in name.split('/').filter(|p| !p.is_empty()) {
+            let parent = cur.clone();
             if !cur.is_empty() {
                 cur.push('/');
             }
             cur.push_str(part);
             if !self.file.link_exists(&cur) {
-                return false;
+                self.listable(&parent)?;
+                return Ok(false);
             }
         }
-        !cur.is_empty()
+        Ok(!cur.is_empty())
+    }
+
+    /// Lists the group `name` (the root for `""`), an error naming it when libhdf5 cannot.
+    fn listable(&self, name: &str) -> Result<(), BemError> {
+        let listed = if name.is_empty() {
+            self.file.member_names()
+        } else {
+            self.file.group(name).and_then(|g| g.member_names())
+        };
+        let shown = if name.is_empty() { "/" } else { name };
+        listed.map(|_| ()).map_err(|e| {
+            BemError::read(
+                &self.path,
+                shown,
+                format!("cannot list the group's members, the file is likely corrupt ({e})"),
+            )
+        })
     }
 
     fn dataset(&self, name: &str, expected: &str) -> Result<hdf5::Dataset, BemError> {
-        if !self.has(name) {
+        if !self.has(name)? {
             return Err(BemError::missing(&self.path, name, expected));
         }
-        self.file
-            .dataset(name)
-            .map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
+        self.file.dataset(name).map_err(|e| {
+            BemError::read(
+                &self.path,
+                name,
+                format!("cannot open it as a dataset ({e})"),
+            )
+        })
     }
 
     /// The declared shape of a dataset, refused (nothing read) when it declares more than

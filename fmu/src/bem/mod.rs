@@ -13,6 +13,7 @@ pub mod bemio;
 pub mod bemio_write;
 pub mod capytaine;
 mod error;
+mod h5_heap_guard;
 mod h5util;
 pub mod irf;
 pub mod limits;

@@ -19,6 +19,7 @@ const NON_COORD_PREFIX: &str = "_nc4_non_coord_";
 
 impl Nc4 {
     pub(super) fn open(path: &Path) -> Result<Self, BemError> {
+        crate::bem::h5util::guard(path)?;
         let file = hdf5::File::open(path).map_err(|e| BemError::Open {
             file: path.to_path_buf(),
             reason: format!("not a readable NetCDF-4/HDF5 file ({e})"),
@@ -43,13 +44,26 @@ impl Nc4 {
     }
 
     fn dataset(&self, name: &str) -> Result<Option<hdf5::Dataset>, BemError> {
-        if name.is_empty() || name.contains('/') || !self.file.link_exists(name) {
+        if name.is_empty() || name.contains('/') {
             return Ok(None);
         }
-        self.file
-            .dataset(name)
-            .map(Some)
-            .map_err(|e| BemError::read(&self.path, name, format!("not a dataset ({e})")))
+        if !self.file.link_exists(name) {
+            // `link_exists` is also `false` when the root group cannot be read: tell them apart
+            return self.file.member_names().map(|_| None).map_err(|e| {
+                BemError::read(
+                    &self.path,
+                    name,
+                    format!("cannot list the root group, the file is likely corrupt ({e})"),
+                )
+            });
+        }
+        self.file.dataset(name).map(Some).map_err(|e| {
+            BemError::read(
+                &self.path,
+                name,
+                format!("cannot open it as a dataset ({e})"),
+            )
+        })
     }
 
     /// Dimension names of a dataset: `DIMENSION_LIST` (HDF5 dimension scales, what netCDF-C and
