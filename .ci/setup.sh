@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what HydroFMU needs on a fresh Debian 12 machine with Rust and Python 3.11, and nothing
 # when it is already there. Sourced by main.sh and test.sh.
-#   - cmake: builds the bundled static HDF5 (hdf5-sys `static`), so the FMU needs no libhdf5;
+#   - cmake >= 3.26: builds the bundled static HDF5 2.x (hdf5-metno-sys `static`), so the FMU
+#     needs no libhdf5 (from PyPI into target/cmake-venv when the system's is older);
 #   - libclang-dev: bindgen in the `fmi` crate (the host's FMU import);
 #   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest, and the
 #     rosco wheel (its controller library libdiscon.so, without its Python dependencies).
@@ -10,6 +11,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 need=()
 command -v cmake >/dev/null 2>&1 || need+=(cmake)
+command -v python3 >/dev/null 2>&1 || need+=(python3)
+python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
 command -v c++ >/dev/null 2>&1 || need+=(g++)
 if [ ${#need[@]} -gt 0 ]; then
@@ -18,6 +21,20 @@ if [ ${#need[@]} -gt 0 ]; then
   [ "$(id -u)" -ne 0 ] && sudo_="sudo"
   $sudo_ apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -qq "${need[@]}" >/dev/null
+fi
+
+# cmake >= 3.26: the bundled HDF5 2.x (hdf5-metno-sys `static`) refuses older ones, and
+# Debian 12 ships 3.25. When the system's is older, cmake from PyPI goes into a venv of its own
+# under target/ and the `cmake` crate of the HDF5 build finds it through $CMAKE.
+cmake_ok() { "$1" --version 2>/dev/null | awk 'NR==1 { split($3, v, "."); exit !(v[1] > 3 || (v[1] == 3 && v[2] >= 26)) }'; }
+if [ -z "${CMAKE:-}" ] && ! cmake_ok cmake; then
+  cvenv="$root/target/cmake-venv"
+  if ! cmake_ok "$cvenv/bin/cmake"; then
+    echo "setup: system cmake is older than 3.26; installing cmake from PyPI into $cvenv"
+    python3 -m venv "$cvenv"
+    "$cvenv/bin/pip" install -q "cmake>=3.26,<5"
+  fi
+  export CMAKE="$cvenv/bin/cmake"
 fi
 
 if [ "${HYDRO_SETUP_PYTHON:-1}" = 1 ] && [ -f "$root/fmpy_tests/requirements.txt" ]; then

@@ -17,6 +17,8 @@ if [ ${#targets[@]} -eq 0 ]; then
     targets=(bemio_h5 capytaine_nc wamit_text case_toml fmu_state fmi_sequence)
 fi
 mkdir -p logs
+# cmake >= 3.26 for the bundled HDF5 (exports $CMAKE when the system's is older)
+HYDRO_SETUP_PYTHON=0 source ../.ci/setup.sh
 
 # one build for all targets (FUZZ_NO_BUILD=1 runs the binaries already built)
 if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then

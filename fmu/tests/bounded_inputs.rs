@@ -430,7 +430,54 @@ fn test_bemio_null_vlen_string_refused() {
     let path = dir.join("crafted.h5");
     std::fs::copy(&src, &path).unwrap();
     let (_, msg) = read_err(&path);
-    assert!(msg.contains("NULL variable-length string"), "{msg}");
+    // HDF5 2.x refuses the dataset at open ("invalid dataset size"); the NULL check in
+    // `H5::string` stays for the strings libhdf5 does hand back as NULL
+    assert!(
+        msg.contains("`body1/properties/name`")
+            && (msg.contains("NULL variable-length string") || msg.contains("file corruption")),
+        "{msg}"
+    );
+    cleanup(&path);
+}
+
+/// Copies the fuzz finding `fuzz/regressions/bemio_h5/<name>` to a fresh `crafted.h5`.
+fn regression_file(name: &str) -> PathBuf {
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/regressions/bemio_h5")
+        .join(name);
+    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_{name}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("crafted.h5");
+    std::fs::copy(&src, &path).unwrap();
+    path
+}
+
+/// Fuzz finding `bemio_h5/h5hg_read_segv`: a corrupt symbol table under `body1`, whose
+/// variable-length `name` then points into a global heap object that is not there. HDF5 1.10
+/// (hdf5-sys 0.8) read it and died in `H5HG_read` (SIGSEGV); HDF5 2.x refuses the group, and
+/// the reader reports the group it cannot list instead of a "missing dataset".
+#[test]
+fn test_bemio_corrupt_group_refused_not_crashed() {
+    let path = regression_file("h5hg_read_segv");
+    let (_, msg) = read_err(&path);
+    assert!(
+        msg.contains("`body1`") && msg.contains("cannot list the group"),
+        "{msg}"
+    );
+    cleanup(&path);
+}
+
+/// Fuzz finding `bemio_h5/h5c_load_entry_huge_alloc`: metadata entries declaring 2^51 bytes
+/// (HDF5 1.10 asked malloc for them): HDF5 2.x finds the `bem_data` group's object past the
+/// end of the file and the reader names that group as corrupt.
+#[test]
+fn test_bemio_huge_metadata_entry_refused() {
+    let path = regression_file("h5c_load_entry_huge_alloc");
+    let (_, msg) = read_err(&path);
+    assert!(
+        msg.contains("`bem_data`") && msg.contains("cannot list the group"),
+        "{msg}"
+    );
     cleanup(&path);
 }
 

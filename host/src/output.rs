@@ -223,7 +223,12 @@ fn create_h5(
     case_text: &str,
     case_name: &str,
 ) -> Result<(hdf5::File, hdf5::Dataset), String> {
-    let h5 = hdf5::File::create_excl(h5_path).map_err(h5err(h5_path, "cannot create"))?;
+    // no object timestamps (HDF5 2.x stores them in the root group's header by default): the
+    // same run writes the same bytes, whenever it runs and however often it is resumed
+    let h5 = hdf5::File::with_options()
+        .with_fcpl(|p| p.obj_track_times(false))
+        .create_excl(h5_path)
+        .map_err(h5err(h5_path, "cannot create"))?;
     let n = columns.len();
     let results = h5
         .new_dataset::<f64>()

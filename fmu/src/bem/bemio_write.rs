@@ -41,7 +41,9 @@ impl W<'_> {
             cur.push_str(p);
             if !self.file.link_exists(&cur) {
                 self.file
-                    .create_group(&cur)
+                    .create_group_builder()
+                    .obj_track_times(false)
+                    .create(cur.as_str())
                     .map_err(|e| self.err(&cur, e))?;
             }
         }
@@ -87,10 +89,14 @@ impl W<'_> {
 /// written
 /// when present (call [`BemData::ensure_irfs`] first to always have them).
 pub fn write(data: &BemData, path: &Path) -> Result<(), BemError> {
-    let file = hdf5::File::create(path).map_err(|e| BemError::Open {
-        file: path.to_path_buf(),
-        reason: format!("cannot create HDF5 file ({e})"),
-    })?;
+    // no object timestamps: the same coefficients give the same bytes (and FMU GUID)
+    let file = hdf5::File::with_options()
+        .with_fcpl(|p| p.obj_track_times(false))
+        .create(path)
+        .map_err(|e| BemError::Open {
+            file: path.to_path_buf(),
+            reason: format!("cannot create HDF5 file ({e})"),
+        })?;
     let w = W { file, path };
     let (rho, g) = (data.rho, data.g);
     let sp = "simulation_parameters";

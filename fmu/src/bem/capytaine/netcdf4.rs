@@ -150,7 +150,7 @@ fn is_dimension_scale(ds: &hdf5::Dataset) -> bool {
 /// Reads the `DIMENSION_LIST` attribute (one variable-length list of object references per axis)
 /// and turns each axis's first reference into the referenced dataset's name.
 fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
-    use hdf5_sys::{h5a, h5d, h5p, h5r, h5s, h5t};
+    use hdf5_sys::{h5a, h5p, h5r, h5s, h5t};
     use std::ffi::CString;
     if !has_attr(ds, "DIMENSION_LIST") {
         return None;
@@ -190,7 +190,7 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
                 let rp = (&r as *const h5r::hobj_ref_t).cast();
                 let len = h5r::H5Rget_name(
                     ds.id(),
-                    h5r::H5R_type_t::H5R_OBJECT,
+                    h5r::H5R_type_t::H5R_OBJECT1,
                     rp,
                     std::ptr::null_mut(),
                     0,
@@ -202,7 +202,7 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
                 let mut s = vec![0u8; len as usize + 1];
                 h5r::H5Rget_name(
                     ds.id(),
-                    h5r::H5R_type_t::H5R_OBJECT,
+                    h5r::H5R_type_t::H5R_OBJECT1,
                     rp,
                     s.as_mut_ptr().cast(),
                     s.len(),
@@ -211,8 +211,7 @@ fn dimension_list(ds: &hdf5::Dataset) -> Option<Vec<String>> {
                     v.push(dim_name(&clean_text(&s)));
                 }
             }
-            #[allow(deprecated)]
-            h5d::H5Dvlen_reclaim(vlen, space, h5p::H5P_DEFAULT, buf.as_mut_ptr().cast());
+            h5t::H5Treclaim(vlen, space, h5p::H5P_DEFAULT, buf.as_mut_ptr().cast());
         }
         if vlen >= 0 {
             h5t::H5Tclose(vlen);
