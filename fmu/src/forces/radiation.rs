@@ -36,6 +36,10 @@ use crate::bem::irf::{IrfOptions, RadiationIrf};
 use crate::bem::BemData;
 use crate::dot::dot;
 
+/// The largest grid index |j| the history uses (2^53, where f64 times stop resolving unit
+/// steps); [`Radiation::grid_index`] clamps to it and a restored history beyond it is refused.
+const MAX_GRID_INDEX: i64 = 1 << 53;
+
 /// Radiation model choices (defaults stated on each field).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RadiationOptions {
@@ -276,14 +280,20 @@ impl Radiation {
     /// [`Radiation::grid_floor`] and whether t is on the grid (within the same relative 1e-9):
     /// times accumulated as t += h drift from j·Δ by ~1e-9 grid units after 10⁵ steps, so an
     /// absolute test sent long runs through the general (interpolating, unskipped) path.
+    ///
+    /// Indices are clamped to ±[`MAX_GRID_INDEX`]: beyond 2^53 grid steps f64 times no longer
+    /// tell neighbouring grid points apart, and the index arithmetic (j − last, j + M) stays far
+    /// from i64 overflow for any finite t (the fmu_state/fmi_sequence fuzzers reached it with
+    /// t/Δ ≈ 1e300 and with crafted states).
     fn grid_index(&self, t: f64) -> (i64, bool) {
         let x = t / self.dt;
         let r = x.round();
-        if (x - r).abs() < 1e-9 * r.abs().max(1.0) {
+        let (j, on) = if (x - r).abs() < 1e-9 * r.abs().max(1.0) {
             (r as i64, true)
         } else {
             (x.floor() as i64, false)
-        }
+        };
+        (j.clamp(-MAX_GRID_INDEX, MAX_GRID_INDEX), on)
     }
 
     /// Ring slot of grid index j, newest-first: slot(j) = (−j) mod M, so that q̇(t − sΔ) for
@@ -545,6 +555,12 @@ impl Radiation {
             return Err(RadiationError::Options(
                 "radiation history holds a non-finite value".into(),
             ));
+        }
+        if h.last_grid.is_some_and(|lg| lg.abs() > MAX_GRID_INDEX) {
+            return Err(RadiationError::Options(format!(
+                "radiation history's last grid index {} is outside ±2^53 (MAX_GRID_INDEX)",
+                h.last_grid.unwrap_or(0)
+            )));
         }
         self.hist.copy_from_slice(&h.hist);
         self.last_grid = h.last_grid;
@@ -834,5 +850,38 @@ mod tests {
             worst_drift > 1e-9,
             "the test must reach a drift the old absolute test refused ({worst_drift:e})"
         );
+    }
+
+    /// Fuzz findings fmu_state/fmi_sequence (i64 overflow in `force_general` at 428, 469, 473):
+    /// a commit at t = 0, then forces and commits at t = 3.3e299 … 2e300 (t/Δ far beyond i64), at
+    /// −1e300 run without overflow, give finite forces, and a restored history whose last grid
+    /// index is beyond ±2^53 is refused naming it.
+    #[test]
+    fn test_radiation_extreme_times_do_not_overflow() {
+        let m = 20;
+        let t: Vec<f64> = (0..m).map(|i| i as f64 * 0.1).collect();
+        let k = Array3::from_shape_fn((m, 1, 1), |(s, _, _)| (-(s as f64) * 0.2).exp());
+        let irf = RadiationIrf { t, k };
+        let mut rad = Radiation::from_irf(&irf, 1);
+        let mut out = [0.0];
+        rad.commit(0.0, &[1.0]).unwrap();
+        for tt in [3.3e299, 1e300, 2e300] {
+            rad.force(tt, &[0.5], &mut out).unwrap();
+            assert!(out[0].is_finite(), "{tt}: {}", out[0]);
+            let _ = rad.commit(tt, &[0.5]);
+        }
+        let mut back = Radiation::from_irf(&irf, 1);
+        back.force(-1e300, &[0.5], &mut out).unwrap();
+        assert!(out[0].is_finite());
+        let mut h = rad.history();
+        h.last_grid = Some(i64::MAX - 3);
+        let e = back
+            .set_history(&h)
+            .expect_err("a grid index beyond 2^53 must be refused");
+        assert!(e.to_string().contains("last grid index"), "{e}");
+        h.last_grid = Some(MAX_GRID_INDEX);
+        back.set_history(&h).unwrap();
+        back.force(3e300, &[0.5], &mut out).unwrap();
+        assert!(out[0].is_finite());
     }
 }
