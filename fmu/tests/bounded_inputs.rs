@@ -423,12 +423,7 @@ fn test_bemio_implausible_displaced_volume_refused() {
 /// the dataset.
 #[test]
 fn test_bemio_null_vlen_string_refused() {
-    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../fuzz/regressions/bemio_h5/vlen_string_null");
-    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_vlen_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("crafted.h5");
-    std::fs::copy(&src, &path).unwrap();
+    let path = regression_file("vlen_string_null");
     let (_, msg) = read_err(&path);
     // HDF5 2.x refuses the dataset at open ("invalid dataset size"); the NULL check in
     // `H5::string` stays for the strings libhdf5 does hand back as NULL
@@ -487,12 +482,7 @@ fn test_bemio_huge_metadata_entry_refused() {
 /// byte offsets; without the guard this test never ends.
 #[test]
 fn test_bemio_global_heap_loop_refused() {
-    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../fuzz/regressions/bemio_h5/h5hg_deserialize_hang");
-    let dir = std::env::temp_dir().join(format!("hydrofmu_bounded_gcol_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("crafted.h5");
-    std::fs::copy(&src, &path).unwrap();
+    let path = regression_file("h5hg_deserialize_hang");
     let (_, msg) = read_err(&path);
     assert!(
         msg.contains("global heap collection at byte 6528") && msg.contains("size 0"),
