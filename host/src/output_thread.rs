@@ -247,12 +247,15 @@ impl ThreadedOutput {
         if self.hand_over() {
             Ok(())
         } else {
-            // the writer stopped: its result holds the reason
-            Err(self
-                .join()
-                .err()
-                .unwrap_or_else(|| "output thread stopped".into()))
+            Err(self.stopped_reason())
         }
+    }
+
+    /// Why the writer stopped: its result holds the reason.
+    fn stopped_reason(&mut self) -> String {
+        self.join()
+            .err()
+            .unwrap_or_else(|| "output thread stopped".into())
     }
 
     fn join(&mut self) -> Result<OutputSummary, String> {
@@ -285,10 +288,7 @@ impl ThreadedOutput {
         if self.tx.as_ref().is_some_and(|tx| tx.send(msg).is_ok()) {
             Ok(())
         } else {
-            Err(self
-                .join()
-                .err()
-                .unwrap_or_else(|| "output thread stopped".into()))
+            Err(self.stopped_reason())
         }
     }
 
