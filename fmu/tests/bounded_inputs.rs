@@ -435,6 +435,33 @@ fn test_bemio_null_vlen_string_refused() {
     cleanup(&path);
 }
 
+/// The `bemio_h5` fuzzer's `vlen_seq_len_huge` (and `…_water_depth`): a variable-length string
+/// whose stored descriptor declares a sequence of ~2 GB in a 31 kB file. libhdf5 grows and
+/// zeroes its conversion buffer to that length before reading (27.4 s and 2.3 GB peak RSS to an
+/// error); the descriptors are read first and the dataset is refused, naming it, the declared
+/// bytes and the limit (`bem::h5_vlen_guard`).
+#[test]
+fn test_bemio_huge_vlen_string_length_refused_unread() {
+    for (file, dataset, bytes) in [
+        ("vlen_seq_len_huge", "`body1/properties/name`", "2383917056"),
+        (
+            "vlen_seq_len_huge_water_depth",
+            "`simulation_parameters/water_depth`",
+            "1946157064",
+        ),
+    ] {
+        let path = regression_file(file);
+        let (_, msg) = read_err(&path);
+        assert!(
+            msg.contains(dataset)
+                && msg.contains(&format!("variable-length strings of {bytes} bytes"))
+                && msg.contains("MAX_TEXT_BYTES"),
+            "{file}: {msg}"
+        );
+        cleanup(&path);
+    }
+}
+
 /// Copies the fuzz finding `fuzz/regressions/bemio_h5/<name>` to a fresh `crafted.h5`.
 fn regression_file(name: &str) -> PathBuf {
     let src = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -237,6 +237,12 @@ impl H5 {
             limits::MAX_TEXT_ELEMENTS,
             "bem::limits::MAX_TEXT_ELEMENTS",
         )?;
+        // variable-length strings: lengths declared beyond the limit are refused before libhdf5
+        // allocates for them (regressions/bemio_h5/vlen_seq_len_huge; `h5_vlen_guard`)
+        let elements = limits::element_count(&ds.shape()).unwrap_or(usize::MAX);
+        super::h5_vlen_guard::check(&self.path, &ds, elements).map_err(|reason| {
+            BemError::invalid(&self.path, name, format!("{reason}; expected {expected}"))
+        })?;
         // variable-length strings: a NULL pointer (a crafted file; the bemio_h5 fuzzer's
         // regressions/bemio_h5/vlen_string_null) is refused before `as_bytes` reads it (strlen of
         // NULL killed the process), and the bytes are decoded with replacement, never trusted
@@ -464,6 +470,30 @@ mod tests {
                 .unwrap()
                 .write_scalar(&VarLenAscii::from_ascii(b"NEMOH").unwrap())
                 .unwrap();
+            f.new_dataset::<VarLenUnicode>()
+                .shape(())
+                .layout(hdf5::plist::dataset_create::Layout::Compact)
+                .create("vu_compact")
+                .unwrap()
+                .write_scalar(&"WAMIT".parse::<VarLenUnicode>().unwrap())
+                .unwrap();
+            let names =
+                ["sphere", "cylinder", "plate"].map(|n| n.parse::<VarLenUnicode>().unwrap());
+            f.new_dataset::<VarLenUnicode>()
+                .shape(3)
+                .chunk(2)
+                .create("vu_chunked")
+                .unwrap()
+                .write_raw(&names)
+                .unwrap();
+            f.new_dataset::<VarLenUnicode>()
+                .shape(3)
+                .chunk(2)
+                .shuffle()
+                .create("vu_filtered")
+                .unwrap()
+                .write_raw(&names)
+                .unwrap();
             f.new_dataset::<f64>()
                 .shape(())
                 .create("x")
@@ -486,6 +516,13 @@ mod tests {
         assert!(
             fixed_string(&h.file.dataset("vu").unwrap()).is_none(),
             "variable-length: the typed path"
+        );
+        // a variable-length string whose stored lengths cannot be checked is refused, naming
+        // its layout (h5_vlen_guard)
+        let e = h.string("vu_compact", "text").unwrap_err().to_string();
+        assert!(
+            e.contains("`vu_compact`") && e.contains("compact storage"),
+            "{e}"
         );
         assert!(fixed_string(&h.file.dataset("x").unwrap()).is_none());
         assert!(h.string("x", "text").is_err());

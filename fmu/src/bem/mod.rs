@@ -14,6 +14,7 @@ pub mod bemio_write;
 pub mod capytaine;
 mod error;
 mod h5_heap_guard;
+pub(crate) mod h5_vlen_guard;
 mod h5util;
 pub mod irf;
 pub mod limits;

@@ -372,6 +372,11 @@ impl NcSource for Nc4 {
             "bem::limits::MAX_TEXT_ELEMENTS",
         )?;
         let dims = self.dims(name, &ds)?;
+        // variable-length strings declaring more than the text limit are refused before libhdf5
+        // allocates for them (`bem::h5_vlen_guard`)
+        let elements = limits::element_count(&shape).unwrap_or(usize::MAX);
+        crate::bem::h5_vlen_guard::check(&self.path, &ds, elements)
+            .map_err(|e| BemError::invalid(&self.path, name, e))?;
         let (values, chars) =
             read_text_container(&ds).map_err(|e| BemError::invalid(&self.path, name, e))?;
         if chars {
