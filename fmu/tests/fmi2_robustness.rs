@@ -219,10 +219,27 @@ fn test_fmi2_do_step_arguments_checked() {
             &log,
             &["currentCommunicationPoint = 5", "current time 0"],
         );
+        let s = fmi2DoStep(c, 0.0, 1e-300, 1);
+        let msg = last_error(&log);
         assert_error(
-            fmi2DoStep(c, 0.0, 1e-300, 1),
+            s,
             &log,
-            &["communicationStepSize = 1e-300", "MAX_KERNEL_SAMPLES"],
+            &["communicationStepSize = 1e-300", "MAX_KERNEL_ELEMENTS"],
+        );
+        // half the smallest first step the message names: ≈ 3.4·10⁷ elements of the 6×6
+        // kernel, fewer than the 4.2·10⁶ samples the old limit allowed, but over 300 s of
+        // resampling under ASan (fuzz/regressions/fmi_sequence/first_step_tiny_resample)
+        let smallest: f64 = msg
+            .split("the smallest first step is ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("names the smallest first step: {msg}"));
+        assert!(smallest > 1e-6 && smallest < 1e-3, "{msg}");
+        assert_error(
+            fmi2DoStep(c, 0.0, 0.5 * smallest, 1),
+            &log,
+            &["samples of 6×6", "MAX_KERNEL_ELEMENTS = 16777216"],
         );
         // a first step longer than K(t) (fuzz/regressions/fmi_sequence: it panicked)
         assert_error(
@@ -372,7 +389,7 @@ fn test_fmi2_crafted_states_refused() {
     let cases: [(Vec<u8>, &[&str]); 7] = [
         (
             edit(dt, &1e-300f64.to_le_bytes()),
-            &["radiation history step = 1e-300", "MAX_KERNEL_SAMPLES"],
+            &["radiation history step = 1e-300", "MAX_KERNEL_ELEMENTS"],
         ),
         (
             edit(dt, &(-0.1f64).to_le_bytes()),

@@ -72,10 +72,13 @@ impl Lifecycle {
     }
 }
 
-/// Most samples the radiation kernel may have once resampled onto the first fmi2DoStep's h:
-/// 2²² ≈ 4.2·10⁶ (a 20 s kernel at h = 10 µs is 2·10⁶). A smaller first step is fmi2Error
-/// naming h, instead of a kernel allocation that aborts the importer.
-pub const MAX_KERNEL_SAMPLES: f64 = 4_194_304.0;
+/// Most elements (samples × (6N)², N bodies) the radiation kernel may have once resampled onto
+/// the first fmi2DoStep's h: 2²⁴ ≈ 1.7·10⁷ (134 MB as f64; one body's 20 s kernel at
+/// h = 50 µs is 1.4·10⁷, three bodies' at 1 ms 6.5·10⁶). A smaller first step is fmi2Error
+/// naming h, instead of a kernel allocation that aborts the importer or a resampling that
+/// outlasts it (fuzz finding `fmi_sequence/first_step_tiny_resample`: 4.2·10⁶ samples of a
+/// 6×6 kernel, 1.5·10⁸ elements, ran over 300 s under ASan).
+pub const MAX_KERNEL_ELEMENTS: f64 = 16_777_216.0;
 
 /// Tolerance of the communication-point check in DoStep: |t − time| ≤ 1e-9·max(1, |t|).
 pub fn same_time(a: f64, b: f64) -> bool {
@@ -477,7 +480,7 @@ impl Instance {
     }
 
     /// Checks that resampling the built model's radiation kernel onto the step `h` (s) gives
-    /// at most [`MAX_KERNEL_SAMPLES`] samples; `what` names h in the error.
+    /// at most [`MAX_KERNEL_ELEMENTS`] elements (samples × (6N)²); `what` names h in the error.
     pub fn check_kernel_step(&self, what: &str, h: f64) -> Result<(), String> {
         let Some((_, m)) = &self.model else {
             return Ok(());
@@ -485,10 +488,14 @@ impl Instance {
         let r = m.radiation();
         let span = r.dt() * r.len().saturating_sub(1) as f64;
         let samples = span / h + 1.0;
-        if !(h > 0.0 && samples <= MAX_KERNEL_SAMPLES) {
+        let dof = 6.0 * self.n_bodies() as f64;
+        let elements = samples * dof * dof;
+        if !(h > 0.0 && elements <= MAX_KERNEL_ELEMENTS) {
             return Err(format!(
                 "{what} = {h:e} s would resample the {span} s radiation kernel onto {samples:e} \
-                samples, more than MAX_KERNEL_SAMPLES = {MAX_KERNEL_SAMPLES}"
+                samples of {dof}×{dof}, {elements:e} elements, more than \
+                MAX_KERNEL_ELEMENTS = {MAX_KERNEL_ELEMENTS}; the smallest first step is {:e} s",
+                span / (MAX_KERNEL_ELEMENTS / (dof * dof) - 1.0).max(1.0)
             ));
         }
         if h > span {
