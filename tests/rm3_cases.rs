@@ -205,6 +205,71 @@ fn test_rm3_regular_wave_matches_two_body_frequency_domain() {
     }
 }
 
+/// `[hydro] body_to_body = false` (WEC-Sim's default `simu.b2b = 0`) in the RM3 regular wave,
+/// own rm3.h5: float and spar heave amplitudes and the mean PTO power within 2 % of the
+/// two-body frequency-domain solution with the float–spar radiation blocks of A(ω), B(ω) zeroed
+/// ([`BemData::without_body_interaction`]), the excitation kept. The test discriminates: the
+/// interacting solution differs from the isolated one by more than 4 % in the spar's heave
+/// (asserted), so a switch that did nothing would fail it.
+#[test]
+fn test_rm3_regular_wave_without_body_interaction() {
+    let bem = resource("bem/rm3.h5");
+    let c = load_edited_case("rm3_regular.toml", |text| {
+        text.replace(
+            "bem = \"../bem/rm3.h5\"",
+            &format!(
+                "bem = {:?}\nirf_dt = 0.02\nbody_to_body = false",
+                bem.display().to_string()
+            ),
+        )
+        .replace("dt = 0.01\n", "dt = 0.02\n")
+    });
+    let omega = 2.0 * PI / c.case.waves.period.unwrap();
+    let a = 0.5 * c.case.waves.height.unwrap();
+    let rec = run_in_memory(&c).unwrap();
+    let time = rec.column("time").unwrap();
+    let from = time.last().unwrap() - 10.0 * 2.0 * PI / omega;
+    let sel: Vec<usize> = (0..time.len()).filter(|&i| time[i] >= from).collect();
+    let fit = |col: &str| {
+        let y = rec.column(col).unwrap();
+        let (tt, yy): (Vec<f64>, Vec<f64>) = sel.iter().map(|&i| (time[i], y[i])).unzip();
+        fit_harmonic(&tt, &yy, omega).0
+    };
+    let (af, asp) = (fit("float.z"), fit("spar.z"));
+    let p = rec.column("pto.power").unwrap();
+    let pm = sel.iter().map(|&i| p[i]).sum::<f64>() / sel.len() as f64;
+    let full = BemData::read(&bem).unwrap();
+    let mut iso = full.clone();
+    assert!(iso.without_body_interaction());
+    let fd = |d: &BemData| {
+        let (g, k, cq, m) = rm3_model(d);
+        let q = response(d, omega, 0, &m, &g, &k, &cq);
+        let x = body_motion(&g, &q);
+        let pth = 0.5 * PTO_DAMPING * omega * omega * (a * q[1].norm()).powi(2);
+        (a * x[2].norm(), a * x[8].norm(), pth)
+    };
+    let (ff, fs, pth) = fd(&iso);
+    let (_, fs_full, p_full) = fd(&full);
+    eprintln!(
+        "RM3 regular wave, body_to_body = false: float heave {af:.4} m (FD {ff:.4}, {:+.2} %), \
+         spar heave {asp:.4} m (FD {fs:.4}, {:+.2} %; with interaction {fs_full:.4}), mean PTO \
+         power {:.1} kW (FD {:.1} kW, {:+.2} %; with interaction {:.1} kW)",
+        100.0 * (af / ff - 1.0),
+        100.0 * (asp / fs - 1.0),
+        pm.abs() / 1e3,
+        pth / 1e3,
+        100.0 * (pm.abs() / pth - 1.0),
+        p_full / 1e3
+    );
+    assert!(
+        (fs_full / fs - 1.0).abs() > 0.04,
+        "discriminates: {fs_full} vs {fs}"
+    );
+    assert!((af / ff - 1.0).abs() <= 0.02, "float {af} vs {ff}");
+    assert!((asp / fs - 1.0).abs() <= 0.02, "spar {asp} vs {fs}");
+    assert!((pm.abs() / pth - 1.0).abs() <= 0.02, "power {pm} vs {pth}");
+}
+
 /// Each body's excitation uses its own phase: in the RM3 regular wave the heave excitation on the
 /// float and on the spar (columns float.F_exc[3], spar.F_exc[3], after the ramp) equal
 /// Re{X_b,3(ω) a e^{iωt}} with body b's own X — amplitude within 0.5 %, phase within 0.01 rad.

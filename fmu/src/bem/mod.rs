@@ -16,6 +16,7 @@ mod error;
 mod h5_heap_guard;
 pub(crate) mod h5_vlen_guard;
 mod h5util;
+mod interaction;
 pub mod irf;
 pub mod limits;
 pub mod transform;

@@ -29,6 +29,17 @@ pub struct Hydro {
     /// realization, R² ≥ 0.995 per kernel; `coupling = "direct"` only).
     #[serde(default)]
     pub radiation: RadiationChoice,
+    /// Hydrodynamic interaction between the bodies in the radiation force: true (default) keeps
+    /// the file's off-diagonal body blocks of A(ω), A∞, B(ω) and K(t); false zeroes them, as
+    /// WEC-Sim runs by default (`simu.b2b = 0`; [`hydrofmu::bem::BemData::without_body_interaction`]).
+    /// The excitation is the file's either way.
+    #[serde(default = "default_body_to_body")]
+    pub body_to_body: bool,
+}
+
+/// `[hydro] body_to_body` default: the interaction the BEM file holds is kept.
+fn default_body_to_body() -> bool {
+    true
 }
 
 /// `[hydro] radiation`: how the radiation memory force is computed.

@@ -56,11 +56,15 @@ fn without_coefficients(d: &BemData) -> BemData {
 
 /// The coefficients for the case's water density (`[environment] rho`), bodies' displaced
 /// volumes (`displaced_volume`) and centres of gravity (a hydro body's `cg` below or above the
-/// file's reference point moves the coefficients there, [`BemData::move_reference_point`]). True
-/// when anything changed.
+/// file's reference point moves the coefficients there, [`BemData::move_reference_point`]), and
+/// without the bodies' radiation interaction when `[hydro] body_to_body = false`
+/// ([`BemData::without_body_interaction`]). True when anything changed.
 fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, String> {
     let c = &case.case;
     let mut changed = false;
+    if c.hydro.as_ref().is_some_and(|h| !h.body_to_body) {
+        changed |= data.without_body_interaction();
+    }
     if let Some(rho) = c.environment.as_ref().and_then(|e| e.rho) {
         if rho != data.rho {
             let d = std::mem::replace(data, without_coefficients(data));
@@ -167,7 +171,8 @@ pub(super) fn build_hydro(
         return Err(err(
             case,
             "[hydro] fmu: a named FMU uses its file's coefficients as they are, \
-         but [environment] rho or a body `cg` other than the file's reference point changes them: \
+         but [environment] rho, a body `cg` other than the file's reference point or \
+         body_to_body = false changes them: \
           leave out `fmu` (the host then packages one from the adapted coefficients) or use \
            coupling = \"direct\"",
         ));
