@@ -364,8 +364,10 @@ def write_bemio(path, *, rho, g, water_depth, w, wave_dirs_deg, bodies, A, B, X,
         dset(group, "phase", np.angle(F), f"Phase angle of {what} (rad), atan2(im, re), WAMIT convention "
              "exp(+i*w*t)")
 
-    K_rad = radiation_irf(w, B, irf_rad_t) / rho
-    K_exc = excitation_irf(w, X, irf_exc_t) / (rho * g)
+    # irf_rad_t / irf_exc_t None: no impulse response written (the readers then compute K(t) from
+    # B(w) on the run's step; sphere_array.py keeps its files small this way)
+    K_rad = None if irf_rad_t is None else radiation_irf(w, B, irf_rad_t) / rho
+    K_exc = None if irf_exc_t is None else excitation_irf(w, X, irf_exc_t) / (rho * g)
 
     with h5py.File(path, "w") as f:
         for k, v in attrs.items():
@@ -412,12 +414,13 @@ def write_bemio(path, *, rho, g, water_depth, w, wave_dirs_deg, bodies, A, B, X,
             rd = hc.create_group("radiation_damping")
             dset(rd, "all", B[r] / (rho * w[None, None, :]), "Radiation damping, normalized by rho*w; "
                  "(6, 6*Nbodies, Nw): row = force dof of this body, column = radiating dof over all bodies")
-            irf = rd.create_group("impulse_response_fun")
-            dset(irf, "K", K_rad[r], "Radiation impulse response function, normalized by rho: "
-                 "K(t) = (2/pi) int B(w) cos(w t) dw (trapezoid over w); (6, 6*Nbodies, Nt)")
-            dset(irf, "t", col(irf_rad_t), "Time vector for the impulse response function (s)")
-            dset(irf, "w", col(w), "Frequencies used to compute the impulse response function (rad/s); "
-                 "the file's own frequencies, no interpolation")
+            if K_rad is not None:
+                irf = rd.create_group("impulse_response_fun")
+                dset(irf, "K", K_rad[r], "Radiation impulse response function, normalized by rho: "
+                     "K(t) = (2/pi) int B(w) cos(w t) dw (trapezoid over w); (6, 6*Nbodies, Nt)")
+                dset(irf, "t", col(irf_rad_t), "Time vector for the impulse response function (s)")
+                dset(irf, "w", col(w), "Frequencies used to compute the impulse response function (rad/s); "
+                     "the file's own frequencies, no interpolation")
 
             dset(hc, "linear_restoring_stiffness", b["K_hs"] / (rho * g), "Hydrostatic stiffness matrix, "
                  f"normalized by rho*g, {stiffness_note}")
@@ -428,13 +431,14 @@ def write_bemio(path, *, rho, g, water_depth, w, wave_dirs_deg, bodies, A, B, X,
                 force_group(ex.create_group("froude-krylov"), X_fk[r], "Froude-Krylov force")
             if X_sc is not None:
                 force_group(ex.create_group("scattering"), X_sc[r], "scattering (diffraction) force")
-            eirf = ex.create_group("impulse_response_fun")
-            dset(eirf, "f", K_exc[r], "Excitation impulse response function, normalized by rho*g: "
-                 "K_e(t) = (1/pi) int Re{X(w) exp(i w t)} dw (trapezoid over w, WAMIT convention); "
-                 "(6, Nheadings, Nt)")
-            dset(eirf, "t", col(irf_exc_t), "Time vector for the impulse response function (s)")
-            dset(eirf, "w", col(w), "Frequencies used to compute the impulse response function (rad/s); "
-                 "the file's own frequencies, no interpolation")
+            if K_exc is not None:
+                eirf = ex.create_group("impulse_response_fun")
+                dset(eirf, "f", K_exc[r], "Excitation impulse response function, normalized by rho*g: "
+                     "K_e(t) = (1/pi) int Re{X(w) exp(i w t)} dw (trapezoid over w, WAMIT convention); "
+                     "(6, Nheadings, Nt)")
+                dset(eirf, "t", col(irf_exc_t), "Time vector for the impulse response function (s)")
+                dset(eirf, "w", col(w), "Frequencies used to compute the impulse response function (rad/s); "
+                     "the file's own frequencies, no interpolation")
 
 
 # ---------------------------------------------------------------------------------------------
