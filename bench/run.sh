@@ -13,7 +13,8 @@
 # (cargo bench --bench radiation_step) and one FMU round (cargo bench --bench fmu_round).
 # Issue 12 rows: the 1000 s moored OC4 surge decay, the 600 s VolturnUS-S mooring driven by a
 # prescribed surge (bench/volturnus_mooring_prescribed.toml), memory 1000 s vs 100 s, and the
-# `--timings` breakdown of both. Issue 16: the step-size table (bench/irf_steps.py). Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
+# `--timings` breakdown of both. Issue 16: the step-size table (bench/irf_steps.py) and the WEC
+# farms (1, 2, 4, 9 spheres, 3 h). Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
 # 12 m/s with ROSCO, rigid and flexible blades, and their `--timings`. Issue 14 rows: 1000 s of
 # the turbine on the VolturnUS-S (the Table V case), flexible and rigid blades, and `--timings`.
 # Needs $HYDRO_REFERENCE_DIR (default ../shared/reference) for the RM3 WAMIT coefficients.
@@ -163,6 +164,17 @@ if [ -f "$HYDRO_REFERENCE_DIR/bem/bemio/sphere_wamit.h5" ]; then
     echo "40 s sphere decay, time of the steps (hydrofmu run --timings) by the file's K(t) step and the run's step:"
     python3 bench/irf_steps.py "$WORK/hydrofmu" "$WORK/irf_steps" "$RUNS"
 fi
+# issue 16 item 3: WEC farms, the sphere arrays of resources/cases/array_*_irregular.toml (a PTO per
+# sphere, full body-to-body radiation) over 3 h at dt 0.05, rows every 20 steps; the 3x3 target is
+# ≤ 60 s. The cost per step by the number of bodies N = 1, 2, 4, 9 follows from the same runs.
+echo
+echo "| WEC farm, 3 h JONSWAP Hs 1.5 m Tp 6 s, dt 0.05 (216 000 steps) | wall time, median | CPU time (user + sys), median | peak memory |"
+echo "|---|---|---|---|"
+for lay in 1x1 2x1 2x2 3x3; do
+    sed -e 's/^duration = 1150.0/duration = 10800.0/' -e 's/^every = 2/every = 20/' \
+        -e "s|\"../bem/|\"$ROOT/resources/bem/|" "resources/cases/array_${lay}_irregular.toml" > "$WORK/array_${lay}_3h.toml"
+    measure "$lay sphere array (resources/cases/array_${lay}_irregular.toml, 3 h)" "$LONG_RUNS" "$WORK/array_${lay}_3h.toml"
+done
 echo
 echo "radiation force per step (cargo bench -p hydrofmu --bench radiation_step):"
 cargo bench -q -p hydrofmu --bench radiation_step 2>/dev/null | sed 's/^/    /'

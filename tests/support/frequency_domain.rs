@@ -86,11 +86,26 @@ pub fn radiation_of_kernel(
     omega: f64,
 ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let n = irf.k.shape()[1];
+    radiation_of_kernel_on(d, irf, omega, &vec![true; n])
+}
+
+/// [`radiation_of_kernel`] for the dof pairs (r, c) with `moving[r]` and `moving[c]`; the other
+/// entries are 0 (a response in generalized coordinates multiplies them by zero rows of G).
+fn radiation_of_kernel_on(
+    d: &BemData,
+    irf: &RadiationIrf,
+    omega: f64,
+    moving: &[bool],
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let n = irf.k.shape()[1];
     let nt = irf.t.len();
     let mut a = vec![vec![0.0; n]; n];
     let mut b = vec![vec![0.0; n]; n];
     for r in 0..n {
         for c in 0..n {
+            if !(moving[r] && moving[c]) {
+                continue;
+            }
             let (mut sa, mut sb) = (0.0, 0.0);
             for m in 0..nt {
                 let w = if m == 0 || m == nt - 1 { 0.5 } else { 1.0 }
@@ -140,7 +155,9 @@ pub fn response_of_kernel(
     c_q: &[Vec<f64>],
 ) -> Vec<Complex64> {
     let (_, _, x) = coefficients(d, omega, heading);
-    let (a, b) = radiation_of_kernel(d, irf, omega);
+    // only the dofs G moves matter (the solve multiplies the others by zero rows of G)
+    let moving: Vec<bool> = g.iter().map(|row| row.iter().any(|&v| v != 0.0)).collect();
+    let (a, b) = radiation_of_kernel_on(d, irf, omega, &moving);
     solve(d, omega, &a, &b, &x, mass, g, k_q, c_q)
 }
 
