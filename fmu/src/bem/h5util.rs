@@ -470,6 +470,43 @@ mod tests {
                 .unwrap()
                 .write_scalar(&VarLenAscii::from_ascii(b"NEMOH").unwrap())
                 .unwrap();
+            f.new_dataset::<f64>()
+                .shape(())
+                .create("x")
+                .unwrap()
+                .write_scalar(&1.5)
+                .unwrap();
+        }
+        let h = H5::open(&path).unwrap();
+        for (name, text) in [
+            ("fa", "Capytaine"),
+            ("fa1", "sphere"),
+            ("fu", "infinite"),
+            ("vu", "WAMIT"),
+            ("va", "NEMOH"),
+        ] {
+            assert_eq!(h.string(name, "text").unwrap(), text, "{name}");
+            assert!(h.is_text(name), "{name}");
+        }
+        assert!(fixed_string(&h.file.dataset("fa").unwrap()).is_some());
+        assert!(
+            fixed_string(&h.file.dataset("vu").unwrap()).is_none(),
+            "variable-length: the typed path"
+        );
+        assert!(fixed_string(&h.file.dataset("x").unwrap()).is_none());
+        assert!(h.string("x", "text").is_err());
+        drop(h);
+        let _ = std::fs::remove_file(&path);
+    }
+
+    /// Variable-length strings by storage layout (`h5_vlen_guard`): chunked is read; compact
+    /// and filtered chunks, whose stored lengths cannot be checked, are refused naming the layout.
+    #[test]
+    fn test_h5util_vlen_string_layouts() {
+        let path =
+            std::env::temp_dir().join(format!("hydrofmu_vlen_layouts_{}.h5", std::process::id()));
+        {
+            let f = hdf5::File::create(&path).unwrap();
             f.new_dataset::<VarLenUnicode>()
                 .shape(())
                 .layout(hdf5::plist::dataset_create::Layout::Compact)
@@ -494,29 +531,8 @@ mod tests {
                 .unwrap()
                 .write_raw(&names)
                 .unwrap();
-            f.new_dataset::<f64>()
-                .shape(())
-                .create("x")
-                .unwrap()
-                .write_scalar(&1.5)
-                .unwrap();
         }
         let h = H5::open(&path).unwrap();
-        for (name, text) in [
-            ("fa", "Capytaine"),
-            ("fa1", "sphere"),
-            ("fu", "infinite"),
-            ("vu", "WAMIT"),
-            ("va", "NEMOH"),
-        ] {
-            assert_eq!(h.string(name, "text").unwrap(), text, "{name}");
-            assert!(h.is_text(name), "{name}");
-        }
-        assert!(fixed_string(&h.file.dataset("fa").unwrap()).is_some());
-        assert!(
-            fixed_string(&h.file.dataset("vu").unwrap()).is_none(),
-            "variable-length: the typed path"
-        );
         // a variable-length string whose stored lengths cannot be checked is refused, naming
         // its layout (h5_vlen_guard)
         let e = h.string("vu_compact", "text").unwrap_err().to_string();
@@ -524,8 +540,6 @@ mod tests {
             e.contains("`vu_compact`") && e.contains("compact storage"),
             "{e}"
         );
-        assert!(fixed_string(&h.file.dataset("x").unwrap()).is_none());
-        assert!(h.string("x", "text").is_err());
         drop(h);
         let _ = std::fs::remove_file(&path);
     }
