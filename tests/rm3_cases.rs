@@ -153,6 +153,30 @@ fn rm3_model(d: &BemData) -> Rm3Model {
     )
 }
 
+/// The regular wave's ω (rad/s) and amplitude a (m) of case `c`.
+fn regular_wave(c: &LoadedCase) -> (f64, f64) {
+    let w = &c.case.waves;
+    (2.0 * PI / w.period.unwrap(), 0.5 * w.height.unwrap())
+}
+
+/// Runs the regular-wave case `c`: the float's and the spar's heave amplitudes (least squares
+/// at ω) and the mean PTO power over the last 10 periods.
+fn regular_response(c: &LoadedCase) -> (f64, f64, f64) {
+    let (omega, _) = regular_wave(c);
+    let rec = run_in_memory(c).unwrap();
+    let time = rec.column("time").unwrap();
+    let from = time.last().unwrap() - 10.0 * 2.0 * PI / omega;
+    let sel: Vec<usize> = (0..time.len()).filter(|&i| time[i] >= from).collect();
+    let fit = |col: &str| {
+        let y = rec.column(col).unwrap();
+        let (tt, yy): (Vec<f64>, Vec<f64>) = sel.iter().map(|&i| (time[i], y[i])).unzip();
+        fit_harmonic(&tt, &yy, omega).0
+    };
+    let p = rec.column("pto.power").unwrap();
+    let pm = sel.iter().map(|&i| p[i]).sum::<f64>() / sel.len() as f64;
+    (fit("float.z"), fit("spar.z"), pm)
+}
+
 /// RM3 in the regular wave of resources/cases/rm3_regular.toml (H 2.5 m, T 8 s, 100 s ramp, PTO
 /// 1.2e6 N·s/m): float and spar heave amplitudes and the mean PTO power (least squares / mean over
 /// the last 10 periods of 400 s) within 2 % of the coupled frequency-domain solution: the 12×12
@@ -163,20 +187,8 @@ fn test_rm3_regular_wave_matches_two_body_frequency_domain() {
     let t = "test_rm3_regular_wave_matches_two_body_frequency_domain";
     for (label, bem) in bem_files(t) {
         let c = case("rm3_regular.toml", &bem, 0.02);
-        let omega = 2.0 * PI / c.case.waves.period.unwrap();
-        let a = 0.5 * c.case.waves.height.unwrap();
-        let rec = run_in_memory(&c).unwrap();
-        let time = rec.column("time").unwrap();
-        let from = time.last().unwrap() - 10.0 * 2.0 * PI / omega;
-        let sel: Vec<usize> = (0..time.len()).filter(|&i| time[i] >= from).collect();
-        let fit = |col: &str| {
-            let y = rec.column(col).unwrap();
-            let (tt, yy): (Vec<f64>, Vec<f64>) = sel.iter().map(|&i| (time[i], y[i])).unzip();
-            fit_harmonic(&tt, &yy, omega).0
-        };
-        let (af, asp) = (fit("float.z"), fit("spar.z"));
-        let p = rec.column("pto.power").unwrap();
-        let pm = sel.iter().map(|&i| p[i]).sum::<f64>() / sel.len() as f64;
+        let (omega, a) = regular_wave(&c);
+        let (af, asp, pm) = regular_response(&c);
         let d = BemData::read(&bem).unwrap();
         let (g, k, cq, m) = rm3_model(&d);
         let q = response(&d, omega, 0, &m, &g, &k, &cq);
@@ -224,20 +236,8 @@ fn test_rm3_regular_wave_without_body_interaction() {
         )
         .replace("dt = 0.01\n", "dt = 0.02\n")
     });
-    let omega = 2.0 * PI / c.case.waves.period.unwrap();
-    let a = 0.5 * c.case.waves.height.unwrap();
-    let rec = run_in_memory(&c).unwrap();
-    let time = rec.column("time").unwrap();
-    let from = time.last().unwrap() - 10.0 * 2.0 * PI / omega;
-    let sel: Vec<usize> = (0..time.len()).filter(|&i| time[i] >= from).collect();
-    let fit = |col: &str| {
-        let y = rec.column(col).unwrap();
-        let (tt, yy): (Vec<f64>, Vec<f64>) = sel.iter().map(|&i| (time[i], y[i])).unzip();
-        fit_harmonic(&tt, &yy, omega).0
-    };
-    let (af, asp) = (fit("float.z"), fit("spar.z"));
-    let p = rec.column("pto.power").unwrap();
-    let pm = sel.iter().map(|&i| p[i]).sum::<f64>() / sel.len() as f64;
+    let (omega, a) = regular_wave(&c);
+    let (af, asp, pm) = regular_response(&c);
     let full = BemData::read(&bem).unwrap();
     let mut iso = full.clone();
     assert!(iso.without_body_interaction());
