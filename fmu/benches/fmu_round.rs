@@ -1,5 +1,6 @@
 //! Benchmark (not a test): the cost of one co-simulation round of a one-body FMU — fmi2SetReal of
-//! the 12 position/velocity inputs, fmi2GetReal of the 24 force outputs, fmi2DoStep — calling the
+//! the 12 position/velocity inputs, fmi2GetReal of the 24 force outputs, fmi2DoStep — and of the
+//! 9-body FMU of the 3 × 3 sphere array (108 inputs, 216 outputs), calling the
 //! exported `fmi2*` functions in-process through the Rust ABI (no dlopen, no Python).
 //!
 //! Run: `cargo bench -p hydrofmu --bench fmu_round` (release profile). Data: the reference sphere
@@ -59,16 +60,19 @@ struct Bench {
     outputs: Vec<u32>,
 }
 
-/// The value references of dofs 0..6 of body 0 in each of `groups`, in that order.
+/// The value references of dofs 0..6 of every body in each of `groups`: group-major, then
+/// body, then dof (index `(g · nb + b) · 6 + k`).
 fn body_refs(nb: usize, groups: &[BodyGroup]) -> Vec<u32> {
     let vr = |id: VarId| id.value_reference(nb);
     groups
         .iter()
         .flat_map(|&g| {
-            (0..6).map(move |k| VarId::Body {
-                body: 0,
-                group: g,
-                dof: k,
+            (0..nb).flat_map(move |b| {
+                (0..6).map(move |k| VarId::Body {
+                    body: b,
+                    group: g,
+                    dof: k,
+                })
             })
         })
         .map(vr)
@@ -174,22 +178,29 @@ impl Bench {
                 Fmi2Status::OK
             );
             assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
-            let mut x = [0.0f64; 12];
-            let mut y = [0.0f64; 24];
+            let nb = self.nb;
+            // every body heaves ±0.5 m about its reference point (positions, then velocities)
+            let mut x = vec![0.0f64; 12 * nb];
+            for (b, body) in self.data.bodies.iter().enumerate() {
+                x[6 * b..6 * b + 3].copy_from_slice(&body.cg);
+            }
+            let mut y = vec![0.0f64; 24 * nb];
             let rounds = 20_000;
             let mut t = 0.0;
             let mut sink = 0.0;
             let mut run = |n: usize, t: &mut f64| {
                 for k in 0..n {
                     let s = (k as f64 * dt).sin();
-                    x[2] = -2.0 + 0.5 * s;
-                    x[8] = 0.5 * (k as f64 * dt).cos();
+                    for b in 0..nb {
+                        x[6 * b + 2] = self.data.bodies[b].cg[2] + 0.5 * s;
+                        x[6 * (nb + b) + 2] = 0.5 * (k as f64 * dt).cos();
+                    }
                     assert_eq!(
-                        fmi2SetReal(c, inputs.as_ptr(), 12, x.as_ptr()),
+                        fmi2SetReal(c, inputs.as_ptr(), x.len(), x.as_ptr()),
                         Fmi2Status::OK
                     );
                     assert_eq!(
-                        fmi2GetReal(c, outputs.as_ptr(), 24, y.as_mut_ptr()),
+                        fmi2GetReal(c, outputs.as_ptr(), y.len(), y.as_mut_ptr()),
                         Fmi2Status::OK
                     );
                     sink += y[2];
@@ -272,4 +283,23 @@ fn main() {
     let Bench { dir, data, .. } = b;
     time_model(data);
     let _ = std::fs::remove_dir_all(&dir);
+    // issue 16: a 9-body FMU (the 3 × 3 sphere array, 54 × 54 radiation blocks; its file has no
+    // K(t): the FMU computes it from B(ω) on the first step), every body heaving; target ≤ 50 µs
+    let farm =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../resources/bem/sphere_array_3x3.h5");
+    let b = Bench::new(&farm);
+    println!(
+        "fmu_round: {} ({} bodies), Set {} + Get {} + DoStep per round",
+        farm.display(),
+        b.nb,
+        12 * b.nb,
+        24 * b.nb
+    );
+    for (label, wave_type, method, dt) in [
+        ("still water, convolution", 0, 0, 0.05),
+        ("irregular 1000, convolution", 2, 0, 0.05),
+    ] {
+        b.time_rounds(label, wave_type, method, dt);
+    }
+    let _ = std::fs::remove_dir_all(&b.dir);
 }
