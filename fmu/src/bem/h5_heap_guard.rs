@@ -165,10 +165,13 @@ mod tests {
             b.extend_from_slice(&(4096 - used).to_le_bytes());
         }
         b.resize(at + 4096, 0);
+        // one file per call: the tests run in parallel threads (a name from the objects gave
+        // [(1, 5), (2, 24)] and [(1, 5), (0, 0)] the same file, and one test read the other's)
+        static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
         let p = std::env::temp_dir().join(format!(
             "hydrofmu-gcol-{}-{}.h5",
             std::process::id(),
-            objects.len() * 31 + objects.first().map_or(0, |o| o.1 as usize)
+            N.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
         ));
         std::fs::write(&p, b).unwrap();
         p

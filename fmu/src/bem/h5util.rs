@@ -540,6 +540,13 @@ mod tests {
             e.contains("`vu_compact`") && e.contains("compact storage"),
             "{e}"
         );
+        let e = h.string("vu_filtered", "text").unwrap_err().to_string();
+        assert!(
+            e.contains("`vu_filtered`") && e.contains("filtered chunked storage"),
+            "{e}"
+        );
+        // unfiltered chunks are checked and read (their first element)
+        assert_eq!(h.string("vu_chunked", "text").unwrap(), "sphere");
         drop(h);
         let _ = std::fs::remove_file(&path);
     }
