@@ -148,9 +148,10 @@ fn check_layout(layout: &str, b2b: bool) -> (Stats, Stats) {
 }
 
 /// The mean PTO power of the single sphere (sphere_array_1x1.h5) in the same sea, frequency
-/// domain (its own time-domain run is checked like the arrays).
+/// domain (its own time-domain run is checked like the arrays); computed once for all tests.
 fn isolated_power() -> f64 {
-    check_layout("1x1", true).1[0].1
+    static P1: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *P1.get_or_init(|| check_layout("1x1", true).1[0].1)
 }
 
 /// Reports q = Σ P_i / (N · P_isolated) of the time-domain and frequency-domain runs.
@@ -175,21 +176,24 @@ fn test_array_2x1_matches_frequency_domain_with_and_without_interaction() {
     assert!(lee > 0.01, "the interaction is seen: {lee}");
 }
 
+/// Checks `layout` with interaction against the frequency domain (every sphere within 1 %) and
+/// its time-domain interaction factor q within 1 % of the frequency domain's.
+fn check_farm(layout: &str) {
+    let p1 = isolated_power();
+    let (td, fd) = check_layout(layout, true);
+    let (q_td, q_fd) = report_q(layout, &td, &fd, p1);
+    assert!((q_td / q_fd - 1.0).abs() <= 0.01);
+}
+
 /// The 2 × 2 array: every sphere within 1 % of the frequency domain; q reported.
 #[test]
 fn test_array_2x2_matches_frequency_domain() {
-    let p1 = isolated_power();
-    let (td, fd) = check_layout("2x2", true);
-    let (q_td, q_fd) = report_q("2x2", &td, &fd, p1);
-    assert!((q_td / q_fd - 1.0).abs() <= 0.01);
+    check_farm("2x2");
 }
 
 /// The 3 × 3 array (54 × 54 radiation blocks): every sphere within 1 % of the frequency
 /// domain; q reported.
 #[test]
 fn test_array_3x3_matches_frequency_domain() {
-    let p1 = isolated_power();
-    let (td, fd) = check_layout("3x3", true);
-    let (q_td, q_fd) = report_q("3x3", &td, &fd, p1);
-    assert!((q_td / q_fd - 1.0).abs() <= 0.01);
+    check_farm("3x3");
 }
