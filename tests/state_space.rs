@@ -133,3 +133,68 @@ fn test_state_space_rm3_regular_wave() {
             .all(|f| f.r2 >= R2_TARGET));
     }
 }
+
+/// A WEC array with `radiation = "state_space"` (resources/cases/array_2x1_irregular.toml,
+/// 400 s): the body-to-body kernels no state space fits (delayed, dispersive wave trains) are
+/// convolved, the rest run as modes (`HydroModel`'s hybrid); heave and PTO power of both
+/// spheres agree with the all-convolution run within 1 % RMS-relative (the fit criterion's
+/// bound, as for the single bodies above). Before the hybrid, the run was refused.
+#[test]
+fn test_state_space_hybrid_sphere_array() {
+    let edit = |radiation: &'static str| {
+        move |text: String| {
+            text.replace(
+                "bem = \"../bem/sphere_array_2x1.h5\"\n",
+                &format!(
+                    "bem = {:?}\nradiation = \"{radiation}\"\n",
+                    resource("bem/sphere_array_2x1.h5").display().to_string()
+                ),
+            )
+            .replace("duration = 1150.0", "duration = 400.0")
+        }
+    };
+    let conv = run_in_memory(&load_edited_case(
+        "array_2x1_irregular.toml",
+        edit("convolution"),
+    ))
+    .unwrap();
+    let stsp = run_in_memory(&load_edited_case(
+        "array_2x1_irregular.toml",
+        edit("state_space"),
+    ))
+    .unwrap();
+    assert_eq!(conv.rows.len(), stsp.rows.len());
+    let names: Vec<String> = conv
+        .columns
+        .iter()
+        .filter(|c| c.ends_with(".z") || c.ends_with(".power"))
+        .cloned()
+        .collect();
+    assert_eq!(names.len(), 4, "{names:?}");
+    for col in &names {
+        let (a, b) = (conv.column(col).unwrap(), stsp.column(col).unwrap());
+        let z0 = if col.ends_with(".z") { a[0] } else { 0.0 };
+        let (a, b): (Vec<f64>, Vec<f64>) = a.iter().zip(&b).map(|(x, y)| (x - z0, y - z0)).unzip();
+        let e = rms_relative(&b, &a);
+        eprintln!(
+            "2x1 array: {col} hybrid state space vs convolution RMS-relative {:.3} %",
+            100.0 * e
+        );
+        assert!(e <= 0.01, "{col} differs by {:.3} %", 100.0 * e);
+    }
+    let mut d = BemData::read(resource("bem/sphere_array_2x1.h5")).unwrap();
+    d.ensure_irfs();
+    let waves = hydrofmu::waves::WaveField::new(
+        hydrofmu::waves::WaveSpec::Still,
+        hydrofmu::waves::Ramp::none(),
+        d.water_depth,
+        d.g,
+    )
+    .unwrap();
+    let opts = hydrofmu::model::HydroModelOptions {
+        radiation_method: hydrofmu::model::RadiationMethod::StateSpace,
+        ..Default::default()
+    };
+    let model = hydrofmu::HydroModel::new(d, waves, opts).unwrap();
+    assert!(model.convolved_kernels() > 0);
+}

@@ -146,6 +146,11 @@ pub struct HydroModel {
     radiation: Radiation,
     /// Present when `radiation_method` is `StateSpace`; then it replaces the convolution.
     state_space: Option<StateSpaceRadiation>,
+    /// With `StateSpace`: the convolution of the kernels the state space cannot fit
+    /// ([`crate::forces::state_space::Partition`]), None when it fits them all.
+    ss_rest: Option<Radiation>,
+    /// Scratch for `ss_rest`'s force (6N).
+    rest_buf: Vec<f64>,
     excitation: Excitation,
     /// η(0, 0, t) at the time of the last evaluation (fast path), see
     /// [`HydroModel::wave_elevation`].
@@ -165,6 +170,7 @@ impl HydroModel {
         options: HydroModelOptions,
     ) -> Result<Self, ModelError> {
         let hydrostatics = Hydrostatics::new(&bem);
+        let n_dof = bem.n_dof();
         // K(t) computed once (when the options ask for it or the file has none) for the
         // convolution, the state-space fit and the undecayed-kernel check
         let irf = crate::bem::irf::RadiationIrf::resolve(&bem, options.radiation_irf.as_ref())
@@ -173,12 +179,10 @@ impl HydroModel {
         radiation.set_rest_relative(options.radiation_rest_relative);
         let undecayed = (irf.undecayed(), irf.t.last().copied().unwrap_or(0.0));
         let excitation = Excitation::new(&bem, &waves, options.excitation_irf.as_ref())?;
-        let state_space = match options.radiation_method {
-            RadiationMethod::Convolution => None,
+        let (state_space, ss_rest) = match options.radiation_method {
+            RadiationMethod::Convolution => (None, None),
             RadiationMethod::StateSpace => {
-                Some(StateSpaceRadiation::new(&irf, bem.n_dof()).map_err(|e| {
-                    ModelError::StateSpace(format!("{}: {e}", bem.source.display()))
-                })?)
+                Self::hybrid(&irf, bem.n_dof(), options.radiation_rest_relative)
             }
         };
         let refs: Vec<[f64; 3]> = bem.bodies.iter().map(|b| b.cg).collect();
@@ -201,11 +205,50 @@ impl HydroModel {
             hydrostatics,
             radiation,
             state_space,
+            ss_rest,
+            rest_buf: vec![0.0; n_dof],
             excitation,
             eta_cache: None,
             undecayed,
             viscous,
         })
+    }
+
+    /// `radiation_method = StateSpace`: the realization of every kernel the fit represents
+    /// ([`crate::forces::state_space::fit_partition`]) and, when some kernel cannot be fitted
+    /// (the delayed, dispersive body-to-body kernels of a WEC array), the convolution of those
+    /// kernels only — exact for them, as `Convolution` is for all; None when every kernel fits,
+    /// and then the model is the pure state space it always was.
+    fn hybrid(
+        irf: &crate::bem::irf::RadiationIrf,
+        n: usize,
+        rest_relative: f64,
+    ) -> (Option<StateSpaceRadiation>, Option<Radiation>) {
+        let part = crate::forces::state_space::fit_partition(irf, n);
+        let rest = if part.unfitted.is_empty() {
+            None
+        } else {
+            let pairs: Vec<(usize, usize)> = part.unfitted.iter().map(|u| (u.i, u.j)).collect();
+            let mut r = Radiation::from_irf_pairs(irf, n, Some(&pairs));
+            r.set_rest_relative(rest_relative);
+            Some(r)
+        };
+        (Some(StateSpaceRadiation::from_fits(part.fits, n)), rest)
+    }
+
+    /// With `radiation_method = StateSpace`: the number of kernels left to the convolution
+    /// because no state space fits them (the hybrid of `HydroModel::new`); 0 otherwise.
+    pub fn convolved_kernels(&self) -> usize {
+        self.ss_rest.as_ref().map_or(0, |r| r.active_pairs())
+    }
+
+    /// The convolution that steps the radiation: all kernels with `Convolution`, the ones the
+    /// state space leaves with `StateSpace` (None when it leaves none).
+    pub fn stepping_convolution(&self) -> Option<&Radiation> {
+        match &self.state_space {
+            None => Some(&self.radiation),
+            Some(_) => self.ss_rest.as_ref(),
+        }
     }
 
     /// The diagonal kernels of the K(t) in use that have not decayed by its end
@@ -335,9 +378,16 @@ impl HydroModel {
         }
         self.hydrostatics.force(q, &mut out.hydrostatic);
         match &mut self.state_space {
-            Some(ss) => ss
-                .force(t, v, &mut out.radiation)
-                .map_err(ModelError::StateSpace)?,
+            Some(ss) => {
+                ss.force(t, v, &mut out.radiation)
+                    .map_err(ModelError::StateSpace)?;
+                if let Some(rest) = &mut self.ss_rest {
+                    rest.force(t, v, &mut self.rest_buf)?;
+                    for (f, r) in out.radiation.iter_mut().zip(&self.rest_buf) {
+                        *f += r;
+                    }
+                }
+            }
             None => self.radiation.force(t, v, &mut out.radiation)?,
         }
         if self.options.excitation_direct {
@@ -394,7 +444,12 @@ impl HydroModel {
     pub fn commit(&mut self, t: f64, v: &[f64]) -> Result<(), ModelError> {
         self.check("velocity", v)?;
         match &mut self.state_space {
-            Some(ss) => ss.commit(t, v).map_err(ModelError::StateSpace)?,
+            Some(ss) => {
+                ss.commit(t, v).map_err(ModelError::StateSpace)?;
+                if let Some(rest) = &mut self.ss_rest {
+                    rest.commit(t, v)?;
+                }
+            }
             None => self.radiation.commit(t, v)?,
         }
         Ok(())
@@ -403,7 +458,8 @@ impl HydroModel {
     /// A snapshot of the model's only time-dependent state, the radiation history (the
     /// convolution ring, or the state-space mode states), for FMU state save/restore.
     pub fn history(&self) -> RadiationHistory {
-        let mut h = self.radiation.history();
+        // the ring of the convolution that steps (the hybrid's rest, else the model's own)
+        let mut h = self.ss_rest.as_ref().unwrap_or(&self.radiation).history();
         if let Some(ss) = &self.state_space {
             let (x, t_c, v_c, once) = ss.snapshot();
             (h.state_space, h.t_c, h.v_c, h.committed_once) = (x, t_c, v_c, once);
@@ -422,6 +478,16 @@ impl HydroModel {
                          radiation.method = state_space"
                             .into(),
                     ));
+                }
+                if let Some(rest) = &mut self.ss_rest {
+                    // the ring first: it checks its shape, so a refused one leaves all unchanged
+                    let before = rest.history();
+                    rest.set_history(h)?;
+                    if let Err(e) = ss.restore(&h.state_space, h.t_c, &h.v_c, h.committed_once) {
+                        rest.set_history(&before)?;
+                        return Err(ModelError::StateSpace(e));
+                    }
+                    return Ok(());
                 }
                 ss.restore(&h.state_space, h.t_c, &h.v_c, h.committed_once)
                     .map_err(ModelError::StateSpace)?;
@@ -470,6 +536,9 @@ impl HydroModel {
         self.radiation.reset();
         if let Some(ss) = &mut self.state_space {
             ss.reset();
+        }
+        if let Some(rest) = &mut self.ss_rest {
+            rest.reset();
         }
     }
 }

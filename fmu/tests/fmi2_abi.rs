@@ -599,3 +599,90 @@ fn test_fmi2_viscous_loads_and_their_derivative() {
     // SAFETY: `c` is live and not used after this.
     unsafe { fmi2FreeInstance(c) };
 }
+
+/// `radiation.method` = 1 on the 2 × 1 sphere array (resources/bem/sphere_array_2x1.h5, no K(t)
+/// in the file): the state space fits what it can and convolves the body-to-body kernels it
+/// cannot (the hybrid of `HydroModel`), on the first step's grid (0.02 s, the kernel computed
+/// on 0.01 s and regridded). Its state round-trips bit for bit, also into a fresh instance, and
+/// its heave radiation force follows the convolution FMU's within 1 % of that force's range (the fit's
+/// criterion: R² ≥ 0.9999 or an RMS residual ≤ 1e-3 of the kernel scale, per kernel).
+#[test]
+fn test_fmi2_state_space_hybrid_on_an_array() {
+    let bem = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../resources/bem/sphere_array_2x1.h5");
+    let fmu = Fmu::new("hybrid", &bem);
+    let vz = [fmu.vr(body(BodyGroup::Velocity, 2))];
+    let fz = [fmu.vr(body(BodyGroup::ForceRadiation, 2))];
+    let method = fmu.param(Param::RadiationMethod);
+    // SAFETY: every instance is live from fmi2Instantiate until its fmi2FreeInstance; every
+    // pointer argument points to at least as many elements as the count passed with it, and
+    // the states come from fmi2DeSerializeFMUstate of the same FMU.
+    unsafe {
+        let start = |m: i32, log: &Log| {
+            let c = fmu.instantiate(log);
+            assert!(!c.is_null(), "{}", last_error(log));
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 50.0), Fmi2Status::OK);
+            assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
+            assert_eq!(fmi2SetInteger(c, method.as_ptr(), 1, &m), Fmi2Status::OK);
+            assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+            c
+        };
+        let (log, logc) = (Log::default(), Log::default());
+        let (c, conv) = (start(1, &log), start(0, &logc));
+        let mut t = 0.0;
+        let first = run_steps(c, vz, fz, &mut t, 300);
+        // the same inputs: run_steps's velocity depends on its own start time
+        let mut tc = 0.0;
+        let mut reference = run_steps(conv, vz, fz, &mut tc, 300);
+        reference.extend(run_steps(conv, vz, fz, &mut tc, 200));
+        let buf = serialized_state(c);
+        let t1 = t;
+        let a = run_steps(c, vz, fz, &mut t, 200);
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        let p = buf.as_ptr() as *const fmi2Byte;
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, p, buf.len(), &mut st),
+            Fmi2Status::OK
+        );
+        assert_eq!(
+            fmi2SetFMUstate(c, st),
+            Fmi2Status::OK,
+            "{}",
+            last_error(&log)
+        );
+        t = t1;
+        assert_eq!(a, run_steps(c, vz, fz, &mut t, 200));
+        // a fresh instance that never stepped regrids onto the state's step and refits
+        let log2 = Log::default();
+        let c2 = start(1, &log2);
+        let mut st2: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c2, p, buf.len(), &mut st2),
+            Fmi2Status::OK
+        );
+        assert_eq!(
+            fmi2SetFMUstate(c2, st2),
+            Fmi2Status::OK,
+            "{}",
+            last_error(&log2)
+        );
+        t = t1;
+        assert_eq!(a, run_steps(c2, vz, fz, &mut t, 200));
+        let hybrid: Vec<f64> = first.iter().chain(&a).copied().collect();
+        let range = reference.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        let worst = hybrid
+            .iter()
+            .zip(&reference)
+            .fold(0.0f64, |m, (h, r)| m.max((h - r).abs()));
+        eprintln!(
+            "2x1 array, heave radiation force of body 1: hybrid state space vs convolution, worst {:.3e} N \
+             of {range:.3e} N ({:.4} %)",
+            worst,
+            100.0 * worst / range
+        );
+        assert!(worst <= 0.01 * range);
+        for i in [c, c2, conv] {
+            fmi2FreeInstance(i);
+        }
+    }
+}

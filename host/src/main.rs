@@ -314,12 +314,13 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
     let mut d = BemData::read(file).map_err(|e| e.to_string())?;
     d.ensure_irfs();
     let irf = d.radiation_irf.as_ref().expect("ensured");
-    let fits = hydrofmu::forces::state_space::fit_all(irf, d.n_dof())
-        .map_err(|e| format!("{}: {e}", file.display()))?;
+    let part = hydrofmu::forces::state_space::fit_partition(irf, d.n_dof());
+    let fits = &part.fits;
     println!(
-        "{}: state-space radiation, {} kernels fitted",
+        "{}: state-space radiation, {} kernels fitted, {} convolved (no fit meets the criterion)",
         file.display(),
-        fits.len()
+        fits.len(),
+        part.unfitted.len()
     );
     println!(
         "accepted at R² ≥ {} (\"R²\"), or at an RMS residual ≤ {} of the dof kind's kernel scale \
@@ -328,7 +329,7 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
         hydrofmu::forces::state_space::ABS_TOLERANCE
     );
     println!("{:>8} {:>6} {:>4} {:>10}", "kernel", "order", "by", "R²");
-    for f in &fits {
+    for f in fits {
         let by = if f.r2 >= hydrofmu::forces::state_space::R2_TARGET {
             "R²"
         } else {
@@ -342,9 +343,26 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
             f.r2
         );
     }
+    for u in &part.unfitted {
+        println!(
+            "{:>8} {:>6} {:>4}   {}",
+            format!("K[{},{}]", u.i + 1, u.j + 1),
+            "-",
+            "conv",
+            u.reason
+        );
+    }
     println!(
-        "total states: {}",
-        fits.iter().map(|f| f.order).sum::<usize>()
+        "total states: {}{}",
+        fits.iter().map(|f| f.order).sum::<usize>(),
+        if part.unfitted.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; radiation = \"state_space\" convolves the {} kernels marked conv",
+                part.unfitted.len()
+            )
+        }
     );
     Ok(())
 }

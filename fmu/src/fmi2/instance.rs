@@ -451,14 +451,15 @@ impl Instance {
             .map_err(|e| format!("fmi2DoStep: {e}"))?;
         // the first step's size is the radiation kernel's grid (resampled when the file's is
         // another): a fixed step then convolves on its own grid; a later, other step takes the
-        // interpolating path (still exact to the history's linear interpolant)
-        let regrid = self.params.radiation_method == 0
-            && self.model.as_ref().is_some_and(|(_, m)| {
-                let r = m.radiation();
+        // interpolating path (still exact to the history's linear interpolant). With the state
+        // space, the kernels it cannot fit (a WEC array's) are convolved and regridded alike.
+        let regrid = self.model.as_ref().is_some_and(|(_, m)| {
+            m.stepping_convolution().is_some_and(|r| {
                 r.committed_time() == f64::NEG_INFINITY
                     && !r.is_empty()
                     && (r.dt() - h).abs() > 1e-9 * h
-            });
+            })
+        });
         if regrid {
             self.check_kernel_step("fmi2DoStep: communicationStepSize", h)?;
             self.radiation_step = Some(h);

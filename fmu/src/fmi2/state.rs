@@ -136,8 +136,11 @@ impl Instance {
                     // a history on another grid than the model's: the kernel resampled onto it
                     // (the instance it was taken from stepped with that h first)
                     self.ensure_model()?;
-                    let dt = self.model.as_ref().expect("built").1.radiation().dt();
-                    if h.state_space.is_empty() && h.dt.to_bits() != dt.to_bits() {
+                    // (the convolution that steps: all kernels, or the ones a state space
+                    // leaves; a pure state space keeps no ring to regrid)
+                    let m = &self.model.as_ref().expect("built").1;
+                    let dt = m.stepping_convolution().map(|r| r.dt());
+                    if dt.is_some_and(|dt| h.dt.to_bits() != dt.to_bits()) {
                         self.check_kernel_step("the FMU state's radiation history step", h.dt)?;
                         self.radiation_step = Some(h.dt);
                         self.ensure_model()?;

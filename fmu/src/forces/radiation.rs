@@ -196,6 +196,12 @@ impl Radiation {
 
     /// Builds the convolution from an impulse response on a uniform grid starting at 0.
     pub fn from_irf(irf: &RadiationIrf, n: usize) -> Self {
+        Self::from_irf_pairs(irf, n, None)
+    }
+
+    /// [`Radiation::from_irf`] restricted to the kernels (i, j) of `only` (all when None): the
+    /// convolution part of a hybrid model, whose other kernels a state space represents.
+    pub fn from_irf_pairs(irf: &RadiationIrf, n: usize, only: Option<&[(usize, usize)]>) -> Self {
         let m = irf.t.len();
         let dt = irf.dt();
         let peak = |i: usize, j: usize| (0..m).map(|s| irf.k[[s, i, j]].abs()).fold(0.0, f64::max);
@@ -217,6 +223,9 @@ impl Radiation {
                 let p = peak(i, j);
                 let scale = (diag[i] * diag[j]).sqrt();
                 if p == 0.0 || p <= 1e-12 * scale || dead[i] || dead[j] {
+                    continue;
+                }
+                if only.is_some_and(|o| !o.contains(&(i, j))) {
                     continue;
                 }
                 let k = (0..m)

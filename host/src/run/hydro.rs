@@ -421,6 +421,18 @@ fn direct_coupling(
         HydroModel::new(data, field, opts).map_err(|e| err(case, format!("[hydro]: {e}")))?;
     let (bad, t_end) = model.undecayed_kernels();
     warnings.extend(undecayed_warning(path, bad, t_end));
+    if let (Some(ss), n) = (model.state_space(), model.convolved_kernels()) {
+        if n > 0 {
+            warnings.push(format!(
+                "{}: radiation = \"state_space\": {n} kernels cannot be fitted to its criterion \
+                 (`hydrofmu bem fit` lists them; body-to-body kernels of an array are delayed, \
+                 dispersive wave trains) and are convolved; {} kernels run on {} states",
+                path.display(),
+                ss.fits().len(),
+                ss.states()
+            ));
+        }
+    }
     Ok(Box::new(DirectHydro::new(model)))
 }
 
