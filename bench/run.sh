@@ -14,7 +14,7 @@
 # Issue 12 rows: the 1000 s moored OC4 surge decay, the 600 s VolturnUS-S mooring driven by a
 # prescribed surge (bench/volturnus_mooring_prescribed.toml), memory 1000 s vs 100 s, and the
 # `--timings` breakdown of both. Issue 16: the step-size table (bench/irf_steps.py) and the WEC
-# farms (1, 2, 4, 9 spheres, 3 h). Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
+# farms (1, 2, 4, 9 spheres, 3 h; and the cost per step against N, plotted: benches/farm_cost.rs). Issue 13 rows: 600 s of the IEA 15 MW turbine on a fixed base at
 # 12 m/s with ROSCO, rigid and flexible blades, and their `--timings`. Issue 14 rows: 1000 s of
 # the turbine on the VolturnUS-S (the Table V case), flexible and rigid blades, and `--timings`.
 # Needs $HYDRO_REFERENCE_DIR (default ../shared/reference) for the RM3 WAMIT coefficients.
@@ -175,6 +175,9 @@ for lay in 1x1 2x1 2x2 3x3; do
         -e "s|\"../bem/|\"$ROOT/resources/bem/|" "resources/cases/array_${lay}_irregular.toml" > "$WORK/array_${lay}_3h.toml"
     measure "$lay sphere array (resources/cases/array_${lay}_irregular.toml, 3 h)" "$LONG_RUNS" "$WORK/array_${lay}_3h.toml"
 done
+echo
+echo "farm cost per step against N, convolution and state space (cargo bench -p hydrofmu-host --bench farm_cost; plot $OUT/farm_cost.png):"
+FARM_PLOT_DIR="$OUT" cargo bench -q -p hydrofmu-host --bench farm_cost 2>/dev/null | sed 's/^/    /'
 echo
 echo "radiation force per step (cargo bench -p hydrofmu --bench radiation_step):"
 cargo bench -q -p hydrofmu --bench radiation_step 2>/dev/null | sed 's/^/    /'

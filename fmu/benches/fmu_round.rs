@@ -298,6 +298,8 @@ fn main() {
     for (label, wave_type, method, dt) in [
         ("still water, convolution", 0, 0, 0.05),
         ("irregular 1000, convolution", 2, 0, 0.05),
+        ("still water, state space", 0, 1, 0.05),
+        ("irregular 1000, state space", 2, 1, 0.05),
     ] {
         b.time_rounds(label, wave_type, method, dt);
     }
