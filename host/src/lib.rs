@@ -16,7 +16,8 @@
 //! - [`plot`]: self-contained PNG line plots (no system fonts);
 //! - [`progress`]: the progress bar on stderr;
 //! - [`malloc_tuning`]: glibc allocator thresholds of the `hydrofmu` command;
-//! - [`package`]: packaging a BEM file into an FMI 2.0 co-simulation `.fmu`.
+//! - [`package`]: packaging a BEM file into an FMI 2.0 co-simulation `.fmu`;
+//! - [`sweep`]: `hydrofmu sweep`, a case over a grid of parameter values, in parallel.
 
 pub mod aero;
 pub mod case;
@@ -37,3 +38,4 @@ pub mod resume;
 pub mod run;
 pub mod spectra;
 pub mod statics_report;
+pub mod sweep;

@@ -58,6 +58,33 @@ enum Command {
         #[arg(long, value_name = "DIR", conflicts_with = "out")]
         resume: Option<PathBuf>,
     },
+    /// Run a case over the product of parameter values on all cores, into one table:
+    /// DIR/NAME_sweep.csv (a row per run: its values, statistics and status) and, when only
+    /// waves.period varies, the RAO plot DIR/NAME_rao.png.
+    Sweep {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// KEY=start:stop:step or KEY=v1,v2,…; KEY dotted into the case (waves.period,
+        /// ptos.0.damping). Repeat for a grid (the product; the first slowest).
+        #[arg(long, required = true, value_name = "KEY=SPEC")]
+        vary: Vec<String>,
+        /// COLUMN:STAT, STAT one of mean, std, max, min, significant, amplitude, phase
+        /// (sphere.z:amplitude, pto.power:mean). Repeat for more.
+        #[arg(long, required = true, value_name = "COLUMN:STAT")]
+        stat: Vec<String>,
+        /// Output folder, created if missing.
+        #[arg(long, short = 'o', default_value = "out")]
+        out: PathBuf,
+        /// Worker threads [default: all cores].
+        #[arg(long, short = 'j')]
+        jobs: Option<usize>,
+        /// Seconds skipped after the wave ramp before the statistics [default: 50].
+        #[arg(long)]
+        transient: Option<f64>,
+        /// No progress line.
+        #[arg(long, short = 'q')]
+        quiet: bool,
+    },
     /// Check a case file (schema, values, referenced files) without running it.
     Check {
         /// The case file (TOML).
@@ -214,6 +241,23 @@ fn dispatch(cli: Cli) -> Result<(), String> {
             };
             cmd_run(&case, resume.as_deref().unwrap_or(&out), &opts, timings)
         }
+        Command::Sweep {
+            case,
+            vary,
+            stat,
+            out,
+            jobs,
+            transient,
+            quiet,
+        } => {
+            let opts = hydrofmu_host::sweep::SweepOptions {
+                jobs: jobs.unwrap_or(0),
+                transient: transient.unwrap_or(hydrofmu_host::sweep::stats::DEFAULT_TRANSIENT),
+                quiet,
+                limits,
+            };
+            cmd_sweep(&case, &vary, &stat, &out, &opts)
+        }
         Command::Check { case } => cmd_check(&case),
         Command::Static { case, out } => cmd_static(&case, &out),
         Command::Fmu { bem_file, output } => {
@@ -364,6 +408,65 @@ fn cmd_bem_fit(file: &Path) -> Result<(), String> {
             )
         }
     );
+    Ok(())
+}
+
+fn cmd_sweep(
+    case_file: &Path,
+    vary: &[String],
+    stat: &[String],
+    out: &Path,
+    opts: &hydrofmu_host::sweep::SweepOptions,
+) -> Result<(), String> {
+    use hydrofmu_host::sweep;
+    let axes = vary
+        .iter()
+        .map(|v| sweep::grid::parse_vary(v))
+        .collect::<Result<Vec<_>, _>>()?;
+    let specs = stat
+        .iter()
+        .map(|s| sweep::stats::parse_stat(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    if !(opts.transient >= 0.0 && opts.transient.is_finite()) {
+        return Err(format!(
+            "--transient {}: expected seconds ≥ 0",
+            opts.transient
+        ));
+    }
+    let cases = sweep::prepare(case_file, &axes, opts.limits)?;
+    let height = cases[0].1.case.waves.height.unwrap_or(f64::NAN);
+    let n = cases.len();
+    let t0 = std::time::Instant::now();
+    let s = sweep::run_sweep(axes, cases, specs, opts);
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+    let stem = case_file
+        .file_stem()
+        .map_or("case".into(), |s| s.to_string_lossy().into_owned());
+    let table = out.join(format!("{stem}_sweep.csv"));
+    std::fs::write(&table, s.csv()).map_err(|e| format!("{}: {e}", table.display()))?;
+    println!(
+        "{n} runs in {:.2} s; wrote {}",
+        t0.elapsed().as_secs_f64(),
+        table.display()
+    );
+    if let Some((periods, series)) = s.rao(height) {
+        let png = out.join(format!("{stem}_rao.png"));
+        hydrofmu_host::plot::plot_png(
+            &png,
+            "RAO: response amplitude / wave amplitude",
+            "wave period (s)",
+            &periods,
+            &series,
+        )?;
+        println!("wrote {}", png.display());
+    }
+    let failed = s.failures();
+    for (k, point, e) in &failed {
+        eprintln!("run {k} ({point}) failed: {e}");
+    }
+    if failed.len() == n {
+        return Err(format!("all {n} runs failed (the table names each error)"));
+    }
     Ok(())
 }
 
