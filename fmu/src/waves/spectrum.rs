@@ -339,9 +339,26 @@ mod tests {
         // PM peak value: (5/16) Hs² ωp⁻¹ e^{−5/4}.
         let peak = 5.0 / 16.0 * hs * hs / wp * (-1.25f64).exp();
         assert!((p.density(wp) / peak - 1.0).abs() < 1e-14);
-        // Spectrum::density (C recomputed) is bit-for-bit SpectrumDensity::density.
+        // Spectrum::density (C recomputed) is bit-for-bit SpectrumDensity::density. The inputs
+        // pass through black_box: with constant arguments LLVM may fold one call's exp/powf at
+        // compile time (its own libm evaluation, last bits apart from glibc's at run time) and
+        // not the other's — seen at ω = 0.3 once the crate's inlining changed.
+        use std::hint::black_box;
+        let jb = SpectrumDensity::new(
+            Spectrum::Jonswap {
+                gamma: black_box(gamma),
+            },
+            black_box(hs),
+            black_box(tp),
+        )
+        .unwrap();
         for &w in &[0.3, wp, 1.7] {
-            assert_eq!(Spectrum::Jonswap { gamma }.density(w, hs, tp), j.density(w));
+            let (w, hs, tp) = (black_box(w), black_box(hs), black_box(tp));
+            let g = black_box(gamma);
+            assert_eq!(
+                Spectrum::Jonswap { gamma: g }.density(w, hs, tp),
+                jb.density(w)
+            );
         }
         // Zero (not NaN) at and below 0 and where exp underflows.
         for &w in &[-1.0, 0.0, 1e-80, 1e-3] {
