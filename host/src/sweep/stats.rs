@@ -181,7 +181,7 @@ mod tests {
     use super::*;
 
     /// y = 1 + 2 cos(ωt + 30°): mean 1, amplitude 2, phase 30°, std 2/√2, 4σ, max 3, min −1
-    /// (whole periods), and the window drops the early samples.
+    /// (whole periods; the extrema to the sampling), and the window drops the early samples.
     #[test]
     fn test_stats_of_a_known_signal() {
         let omega = 2.0 * std::f64::consts::PI / 4.0;
@@ -202,7 +202,8 @@ mod tests {
         assert!((s(Stat::Phase) - 30.0).abs() < 1e-7);
         assert!((s(Stat::Std) - 2.0 / 2f64.sqrt()).abs() < 1e-3);
         assert!((s(Stat::Significant) - 4.0 * s(Stat::Std)).abs() < 1e-12);
-        assert!((s(Stat::Max) - 3.0).abs() < 1e-6 && (s(Stat::Min) + 1.0).abs() < 1e-6);
+        // the extrema fall between samples (t = 4k − 1/3 s): 2(1 − cos(ω·0.01/3)) ≈ 2.7e-5 short
+        assert!((s(Stat::Max) - 3.0).abs() < 1e-4 && (s(Stat::Min) + 1.0).abs() < 1e-4);
         let e = compute(Stat::Phase, &t, &y, 40.0, None).unwrap_err();
         assert!(e.contains("regular waves"), "{e}");
         let e = compute(Stat::Mean, &t, &y, 1e4, None).unwrap_err();
