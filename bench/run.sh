@@ -175,6 +175,27 @@ for lay in 1x1 2x1 2x2 3x3; do
         -e "s|\"../bem/|\"$ROOT/resources/bem/|" "resources/cases/array_${lay}_irregular.toml" > "$WORK/array_${lay}_3h.toml"
     measure "$lay sphere array (resources/cases/array_${lay}_irregular.toml, 3 h)" "$LONG_RUNS" "$WORK/array_${lay}_3h.toml"
 done
+# issue 15: the sphere swept over the 10 IEA Task 10 regular-wave periods (600 s each, dt 0.01),
+# one worker against all cores (target: 2 cores ≤ 0.6 × one after another)
+periods=$(for k in $(seq 1 10); do sed -n 's/^period = //p' "resources/cases/sphere_regular_$k.toml"; done | paste -sd, -)
+sed -e "s|\"../bem/|\"$ROOT/resources/bem/|" resources/cases/sphere_regular_1.toml > "$WORK/sweep_sphere.toml"
+sweep_time() {
+    python3 - "$WORK/hydrofmu" "$WORK/sweep_sphere.toml" "$OUT/sweep_j$1" "$periods" "$1" "$RUNS" <<'EOF2'
+import statistics, subprocess, sys, time
+exe, case, out, periods, jobs, runs = sys.argv[1:7]
+walls = []
+for _ in range(int(runs)):
+    t0 = time.perf_counter()
+    subprocess.run([exe, "sweep", case, "--vary", f"waves.period={periods}", "--stat", "sphere.z:amplitude",
+                    "--stat", "pto.power:mean", "-o", out, "-q", "-j", jobs], check=True, capture_output=True)
+    walls.append(time.perf_counter() - t0)
+print(f"{statistics.median(walls):.3f}")
+EOF2
+}
+t1=$(sweep_time 1)
+t2=$(sweep_time 0)
+echo
+echo "sweep of the sphere over the 10 Task 10 periods (600 s each): one worker ${t1} s, all cores ${t2} s, ratio $(python3 -c "print(f'{$t2/$t1:.2f}')") (target ≤ 0.6 on 2 cores)"
 echo
 echo "farm cost per step against N, convolution and state space (cargo bench -p hydrofmu-host --bench farm_cost; plot $OUT/farm_cost.png):"
 FARM_PLOT_DIR="$OUT" cargo bench -q -p hydrofmu-host --bench farm_cost 2>/dev/null | sed 's/^/    /'
