@@ -16,10 +16,15 @@ use num_complex::Complex64;
 use std::path::{Path, PathBuf};
 
 /// Assembles [`BemData`] from an open Capytaine file; each step below reads its variables in turn
-/// (the order fixes which error a broken file reports first) and appends its warnings.
-pub(super) fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemError> {
+/// (the order fixes which error a broken file reports first) and appends its warnings. The
+/// hydrostatics sidecar files are looked for in `dir` (none looked for when `None`: variables
+/// held in memory, [`super::read_variables`]).
+pub(super) fn build(
+    file: &Path,
+    dir: Option<&Path>,
+    src: &mut dyn NcSource,
+) -> Result<BemData, BemError> {
     let mut warnings = Vec::new();
-    let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
 
     // -- the frequency-dependent variables, by dimension name, still indexed as in the file
     let Radiation {
@@ -43,7 +48,7 @@ pub(super) fn build(file: &Path, src: &mut dyn NcSource) -> Result<BemData, BemE
     let k_nc = read_stiffness(file, src, &d, n, n_inf, n_rad, &mut warnings)?;
     let inputs = BodyInputs {
         file,
-        dir: &dir,
+        dir,
         d: &d,
         n,
         n_inf,
@@ -468,8 +473,8 @@ fn read_stiffness(
 struct BodyInputs<'a> {
     /// The `.nc` file (named in messages).
     file: &'a Path,
-    /// The directory of the `.nc`, where the sidecar files are looked for.
-    dir: &'a Path,
+    /// The directory of the `.nc`, where the sidecar files are looked for (`None`: nowhere).
+    dir: Option<&'a Path>,
     /// The bodies and the file → global dof maps.
     d: &'a Dofs,
     /// Number of dofs, 6N.

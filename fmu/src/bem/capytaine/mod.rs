@@ -77,7 +77,86 @@ use std::path::Path;
 /// Every failure names the file and the variable.
 pub fn read(path: &Path) -> Result<BemData, BemError> {
     let mut src = open(path)?;
-    build::build(path, src.as_mut())
+    let dir = path.parent().unwrap_or(Path::new(""));
+    build::build(path, Some(dir), src.as_mut())
+}
+
+/// Capytaine's variables held in memory, by name, with their dimension names: what a Capytaine
+/// `xarray.Dataset` holds before it is saved (the Python package's `write_bemio`). Complex
+/// variables are given as their real and imaginary parts along a dimension `complex` with the
+/// text variable `complex = ["re", "im"]`, as Capytaine saves them.
+#[derive(Clone, Debug, Default)]
+pub struct Variables {
+    numeric: Vec<(String, Var)>,
+    text: Vec<(String, Text)>,
+}
+
+impl Variables {
+    /// No variables.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds the numeric variable `name` over `dims` of lengths `shape` (row-major `values`);
+    /// an error when the lengths disagree.
+    pub fn add_numeric(
+        &mut self,
+        name: &str,
+        dims: Vec<String>,
+        shape: &[usize],
+        values: Vec<f64>,
+    ) -> Result<(), String> {
+        if dims.len() != shape.len() {
+            return Err(format!(
+                "variable {name}: {} dimension names for a shape of rank {}",
+                dims.len(),
+                shape.len()
+            ));
+        }
+        let data = ArrayD::from_shape_vec(ndarray::IxDyn(shape), values)
+            .map_err(|e| format!("variable {name}: the values do not fill {shape:?} ({e})"))?;
+        self.numeric.retain(|(n, _)| n != name);
+        self.numeric.push((name.to_string(), Var { dims, data }));
+        Ok(())
+    }
+
+    /// Adds the text variable `name` (one string per element, row-major over `dims`).
+    pub fn add_text(&mut self, name: &str, dims: Vec<String>, values: Vec<String>) {
+        self.text.retain(|(n, _)| n != name);
+        self.text.push((name.to_string(), Text { dims, values }));
+    }
+}
+
+impl NcSource for Variables {
+    fn numeric(&mut self, name: &str) -> Result<Option<Var>, BemError> {
+        Ok(self
+            .numeric
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.clone()))
+    }
+
+    fn text(&mut self, name: &str) -> Result<Option<Text>, BemError> {
+        Ok(self
+            .text
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, t)| t.clone()))
+    }
+}
+
+/// [`read`] for variables held in memory: the same conventions and checks, `source` naming them
+/// in messages (and as [`BemData::source`]). The hydrostatics sidecar files
+/// (`Hydrostatics*.dat`, `KH*.dat`) are looked for in `sidecar_dir`, not at all when `None`;
+/// without them the body's reference point and volume come from the variables
+/// `rotation_center`, `center_of_mass` and `disp_mass` (Capytaine 3), else the defaults with
+/// warnings (module doc).
+pub fn read_variables(
+    source: &Path,
+    sidecar_dir: Option<&Path>,
+    mut vars: Variables,
+) -> Result<BemData, BemError> {
+    build::build(source, sidecar_dir, &mut vars)
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -85,6 +164,7 @@ pub fn read(path: &Path) -> Result<BemData, BemError> {
 // ------------------------------------------------------------------------------------------------
 
 /// A numeric variable: values converted to f64 (fill values → NaN) with the dimension names.
+#[derive(Clone, Debug)]
 struct Var {
     dims: Vec<String>,
     data: ArrayD<f64>,
@@ -92,6 +172,7 @@ struct Var {
 
 /// A text variable: one string per element of `dims` (the character dimension of NetCDF char
 /// arrays is already folded into the strings).
+#[derive(Clone, Debug)]
 struct Text {
     dims: Vec<String>,
     values: Vec<String>,

@@ -103,13 +103,16 @@ pub(super) fn sidecar_names(stem: &str, i: usize, n: usize) -> Vec<String> {
     }
 }
 
-/// Finds and reads the first existing sidecar; `Ok(None)` with the names looked for when none is
-/// there.
+/// Finds and reads the first existing sidecar in `dir`; `Ok(Err(paths))` with the paths looked
+/// for when none is there (none when `dir` is `None`).
 pub(super) fn read_sidecar<T>(
-    dir: &Path,
+    dir: Option<&Path>,
     names: &[String],
     parse: impl Fn(&Path, &str) -> Result<T, BemError>,
 ) -> Result<Result<(PathBuf, T), Vec<PathBuf>>, BemError> {
+    let Some(dir) = dir else {
+        return Ok(Err(Vec::new()));
+    };
     let candidates: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
     for p in &candidates {
         if p.is_file() {
@@ -124,6 +127,9 @@ pub(super) fn read_sidecar<T>(
 }
 
 pub(super) fn show_paths(p: &[PathBuf]) -> String {
+    if p.is_empty() {
+        return "(none looked for: the variables were given in memory)".into();
+    }
     p.iter()
         .map(|x| x.display().to_string())
         .collect::<Vec<_>>()
