@@ -1,0 +1,138 @@
+//! Case files: [`LoadedCase`] (load from a file, from TOML text or from a dict; check; run in
+//! memory or into a folder, the GIL released) and [`package_fmu`].
+
+use hydrofmu_host::{case, package, run};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// A parsed, validated case (`hydrofmu_host::case::LoadedCase`): the file it came from (or the
+/// path it stands for), its text and name. Immutable; safe to share between threads.
+#[pyclass(module = "hydrofmu._core", frozen)]
+pub struct LoadedCase {
+    inner: case::LoadedCase,
+}
+
+/// A case error as the `hydrofmu` command prints it (`<file>: <message>`).
+fn case_err(e: case::CaseError) -> PyErr {
+    crate::module::case_error(e.to_string())
+}
+
+#[pymethods]
+impl LoadedCase {
+    /// Reads, parses and validates the case file `path` (as `hydrofmu check` and `run` do).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let inner = py.detach(|| case::load(&path)).map_err(case_err)?;
+        Ok(LoadedCase { inner })
+    }
+
+    /// Parses and validates `text` as if read from `path` (the name is its stem; relative paths
+    /// resolve against its folder; the file itself need not exist).
+    #[staticmethod]
+    fn parse(py: Python<'_>, text: String, path: PathBuf) -> PyResult<Self> {
+        let inner = py.detach(|| case::parse(&text, &path)).map_err(case_err)?;
+        Ok(LoadedCase { inner })
+    }
+
+    /// The TOML text of the dict `d` ([`crate::value::table`]).
+    #[staticmethod]
+    fn toml_text(d: &Bound<'_, PyDict>) -> PyResult<String> {
+        let t = crate::value::table(d, "")?;
+        toml::to_string(&t).map_err(|e| crate::module::case_error(format!("the dict as TOML: {e}")))
+    }
+
+    /// The case file's path (or the path it stands for).
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.inner.path.clone()
+    }
+
+    /// The case text (TOML).
+    #[getter]
+    fn text(&self) -> &str {
+        &self.inner.text
+    }
+
+    /// The case name: the file stem (output file names).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// `hydrofmu check`: builds the system (reads the BEM file, checks the bodies against it and
+    /// the joints at t = 0) without running it. Returns the warnings.
+    fn check(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        py.detach(|| run::build(&self.inner, &std::env::temp_dir()).map(|b| b.warnings.clone()))
+            .map_err(crate::module::error)
+    }
+
+    /// Runs the case in memory ([`run::run_in_memory`]), the GIL released. Returns (columns,
+    /// rows as f64 bytes row-major, number of rows, warnings, Newton iterations, wall seconds of
+    /// the run inside Rust).
+    #[allow(clippy::type_complexity)] // the tuple is the Python-side contract (_core.pyi)
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Vec<String>,
+        Bound<'py, PyBytes>,
+        usize,
+        Vec<String>,
+        usize,
+        f64,
+    )> {
+        let (rec, secs) = py
+            .detach(|| {
+                let t0 = Instant::now();
+                run::run_in_memory(&self.inner).map(|r| (r, t0.elapsed().as_secs_f64()))
+            })
+            .map_err(crate::module::error)?;
+        let n = rec.columns.len();
+        if let Some(bad) = rec.rows.iter().find(|r| r.len() != n) {
+            return Err(crate::module::error(format!(
+                "a row of {} values for {n} columns",
+                bad.len()
+            )));
+        }
+        let bytes =
+            crate::bem::f64_bytes(py, n * rec.rows.len(), rec.rows.iter().flatten().copied())?;
+        Ok((
+            rec.columns,
+            bytes,
+            rec.rows.len(),
+            rec.warnings,
+            rec.newton_iterations,
+            secs,
+        ))
+    }
+
+    /// `hydrofmu run CASE --out OUT --quiet`: writes `OUT/<name>.csv`, `.h5` and the plots, the
+    /// GIL released. Returns a dict of the summary (files, steps, wall seconds, warnings).
+    fn run_to<'py>(&self, py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+        let s = py
+            .detach(|| run::run_case(&self.inner, &out, true))
+            .map_err(crate::module::error)?;
+        let d = PyDict::new(py);
+        d.set_item("csv", s.csv)?;
+        d.set_item("h5", s.h5)?;
+        d.set_item("png", s.png)?;
+        d.set_item("lines_png", s.lines_png)?;
+        d.set_item("spectra_png", s.spectra_png)?;
+        d.set_item("steps", s.steps)?;
+        d.set_item("newton_iterations", s.newton_iterations)?;
+        d.set_item("wall_seconds", s.wall_seconds)?;
+        d.set_item("warnings", s.warnings)?;
+        Ok(d)
+    }
+}
+
+/// `hydrofmu fmu BEM -o OUT` ([`package::package_fmu`]), the GIL released. The FMU binary is
+/// found as the command finds it ([`package::find_cdylib`]); the Python package points
+/// `HYDROFMU_CDYLIB` at the copy inside the wheel.
+#[pyfunction]
+pub fn package_fmu(py: Python<'_>, bem: PathBuf, out: PathBuf) -> PyResult<()> {
+    py.detach(|| package::package_fmu(&bem, &out))
+        .map_err(crate::module::error)
+}
