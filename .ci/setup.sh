@@ -5,7 +5,9 @@
 #     needs no libhdf5 (from PyPI into target/cmake-venv when the system's is older);
 #   - libclang-dev: bindgen in the `fmi` crate (the host's FMU import);
 #   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest, and the
-#     rosco wheel (its controller library libdiscon.so, without its Python dependencies).
+#     rosco wheel (its controller library libdiscon.so, without its Python dependencies); and,
+#     called by test.sh after the cargo build, the project's own Python package `hydrofmu`
+#     (python/, `hydro_python_package`).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -61,3 +63,28 @@ if [ "${HYDRO_SETUP_PYTHON:-1}" = 1 ] && [ -f "$root/fmpy_tests/requirements.txt
     ln -s "$(cd "$venv" && ls -d lib/python3*/site-packages | head -n 1)" "$venv/site"
   fi
 fi
+
+# The Python package `hydrofmu` (python/, issue 15) into fmpy_tests/.venv: `pip install ./python`
+# (maturin, from PyPI, builds the wheel) with the cargo profile $1 (test.sh: dev, which reuses
+# the artifacts its `cargo build --workspace` left in target/debug), and the FMU binary of that
+# build, target/$2/libhydrofmu.so, copied into the wheel (python/hydrofmu/, git-ignored).
+# Rebuilt only when the sources it is made of changed (a stamp of their hashes, like the
+# requirements' above). Defined here, called after the cargo build.
+hydro_python_package() {
+  local profile="$1" venv="$root/fmpy_tests/.venv"
+  local stamp="$venv/.hydrofmu-python.sha" lib="$root/target/$2/libhydrofmu.so"
+  local dest="$root/python/hydrofmu/libhydrofmu.so"
+  cmp -s "$lib" "$dest" || cp "$lib" "$dest"
+  local want
+  want="$(cd "$root" && { echo "$profile"; find Cargo.toml Cargo.lock python/Cargo.toml \
+    python/pyproject.toml python/src python/hydrofmu fmu/Cargo.toml fmu/src host/Cargo.toml \
+    host/src modelDescription/Cargo.toml modelDescription/src -type f ! -name '*.pyc' -print0 \
+    | sort -z | xargs -0 sha1sum; } | sha1sum | cut -d' ' -f1)"
+  if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
+    echo "setup: building the hydrofmu Python package ($profile profile) into $venv"
+    # pip rebuilds and reinstalls a local folder every time; its dependencies (xarray, and
+    # pytest, scipy for the tests) only when missing
+    MATURIN_PEP517_ARGS="--profile $profile" "$venv/bin/pip" install -q "$root/python[test]"
+    echo "$want" > "$stamp"
+  fi
+}

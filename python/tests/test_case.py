@@ -89,8 +89,10 @@ def test_check(root):
 def test_run_releases_the_gil(root):
     """While one thread runs a case, the other keeps running Python (it could not if the run
     held the GIL: the main thread would not get it back before the run ended)."""
-    case = hydrofmu.Case.from_dict(sphere_dict(root, duration=20.0),
-                                   base_dir=root / "resources/cases")
+    # 200 000 steps (≈ 0.5 s in the dev build), every 100th written
+    d = sphere_dict(root, duration=2000.0)
+    d["output"]["every"] = 100
+    case = hydrofmu.Case.from_dict(d, base_dir=root / "resources/cases")
     done = []
     t = threading.Thread(target=lambda: done.append(case.run()))
     ticks = 0
