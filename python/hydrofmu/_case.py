@@ -171,7 +171,8 @@ class Case:
 
 
 def _recording(case, columns, raw, n_rows, found, iterations, seconds) -> xr.Dataset:
-    table = np.frombuffer(raw, dtype=np.float64).reshape(n_rows, len(columns)).T.copy()
+    # one column after the other in a bytearray: the columns are writable views, no copy
+    table = np.frombuffer(raw, dtype=np.float64).reshape(len(columns), n_rows)
     units = column_units(columns, case._data)
     data_vars = {
         c: ("time", table[i], {"units": units[c]}) for i, c in enumerate(columns) if i > 0

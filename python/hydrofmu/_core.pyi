@@ -59,8 +59,8 @@ class LoadedCase:
         """The case name (file stem)."""
     def check(self) -> list[str]:
         """Builds the system without running it; returns the warnings."""
-    def run(self) -> tuple[list[str], bytes, int, list[str], int, float]:
-        """Runs in memory: (columns, rows as f64 bytes, number of rows, warnings, Newton
-        iterations, wall seconds inside Rust)."""
+    def run(self) -> tuple[list[str], bytearray, int, list[str], int, float]:
+        """Runs in memory: (columns, the values as f64 column after column, number of rows,
+        warnings, Newton iterations, wall seconds inside Rust)."""
     def run_to(self, out: str) -> dict[str, Any]:
         """Runs into the folder `out` (CSV, HDF5, plots); returns the summary."""

@@ -3,7 +3,7 @@
 
 use hydrofmu_host::{case, package, run};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict};
+use pyo3::types::{PyByteArray, PyDict};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -69,15 +69,15 @@ impl LoadedCase {
     }
 
     /// Runs the case in memory ([`run::run_in_memory`]), the GIL released. Returns (columns,
-    /// rows as f64 bytes row-major, number of rows, warnings, Newton iterations, wall seconds of
-    /// the run inside Rust).
+    /// the values as f64 bytes column by column ([`columns_bytes`]), number of rows, warnings,
+    /// Newton iterations, wall seconds of the run inside Rust).
     #[allow(clippy::type_complexity)] // the tuple is the Python-side contract (_core.pyi)
     fn run<'py>(
         &self,
         py: Python<'py>,
     ) -> PyResult<(
         Vec<String>,
-        Bound<'py, PyBytes>,
+        Bound<'py, PyByteArray>,
         usize,
         Vec<String>,
         usize,
@@ -96,8 +96,7 @@ impl LoadedCase {
                 bad.len()
             )));
         }
-        let bytes =
-            crate::bem::f64_bytes(py, n * rec.rows.len(), rec.rows.iter().flatten().copied())?;
+        let bytes = columns_bytes(py, n, &rec.rows)?;
         Ok((
             rec.columns,
             bytes,
@@ -126,6 +125,26 @@ impl LoadedCase {
         d.set_item("warnings", s.warnings)?;
         Ok(d)
     }
+}
+
+/// The rows' values column by column (`n` columns), native-endian f64: column `j` is bytes
+/// `8·j·rows .. 8·(j+1)·rows`. A `bytearray`, so that the NumPy columns over it are writable
+/// without a copy (bench/python_overhead.py: the copy of a transposed table cost more than 1 ms
+/// for 4000 rows × 38 columns).
+fn columns_bytes<'py>(
+    py: Python<'py>,
+    n: usize,
+    rows: &[Vec<f64>],
+) -> PyResult<Bound<'py, PyByteArray>> {
+    let nr = rows.len();
+    PyByteArray::new_with(py, 8 * n * nr, |buf| {
+        for (j, col) in buf.chunks_exact_mut(8 * nr.max(1)).enumerate().take(n) {
+            for (cell, row) in col.chunks_exact_mut(8).zip(rows) {
+                cell.copy_from_slice(&row[j].to_ne_bytes());
+            }
+        }
+        Ok(())
+    })
 }
 
 /// `hydrofmu fmu BEM -o OUT` ([`package::package_fmu`]), the GIL released. The FMU binary is
