@@ -76,7 +76,7 @@ hydro_python_package() {
   local dest="$root/python/hydrofmu/libhydrofmu.so"
   cmp -s "$lib" "$dest" || cp "$lib" "$dest"
   local want
-  want="$(cd "$root" && { echo "$profile"; find Cargo.toml Cargo.lock python/Cargo.toml \
+  want="$(cd "$root" && { echo "$profile"; find Cargo.toml Cargo.lock .cargo python/Cargo.toml \
     python/pyproject.toml python/src python/hydrofmu fmu/Cargo.toml fmu/src host/Cargo.toml \
     host/src modelDescription/Cargo.toml modelDescription/src -type f ! -name '*.pyc' -print0 \
     | sort -z | xargs -0 sha1sum; } | sha1sum | cut -d' ' -f1)"
