@@ -43,7 +43,7 @@ def median_ms(xs):
     return 1e3 * statistics.median(xs)
 
 
-def bench(cli: Path, case: Path, out: Path, runs: int) -> tuple[float, float, float]:
+def bench(cli: Path, case: Path, out: Path, runs: int) -> tuple[float, float, float, float]:
     cmd = [str(cli), "run", str(case), "--quiet", "--out", str(out)]
     subprocess.run(cmd, check=True)  # warm the page cache
     hydrofmu.Case.from_toml(case).run()
@@ -57,7 +57,12 @@ def bench(cli: Path, case: Path, out: Path, runs: int) -> tuple[float, float, fl
         wall = time.perf_counter() - t0
         walls_py.append(wall)
         overhead.append(wall - ds.attrs["run_seconds"])
-    return median_ms(walls_cli), median_ms(walls_py), median_ms(overhead)
+    warm = []
+    for _ in range(runs):  # Python alone, back to back: no process in between to evict caches
+        t0 = time.perf_counter()
+        ds = hydrofmu.Case.from_toml(case).run()
+        warm.append(time.perf_counter() - t0 - ds.attrs["run_seconds"])
+    return median_ms(walls_cli), median_ms(walls_py), median_ms(overhead), median_ms(warm)
 
 
 def main() -> None:
@@ -67,12 +72,15 @@ def main() -> None:
     a = p.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        print(f"{'case':<22} {'rows':>5} {'CLI':>10} {'Python':>10} {'overhead':>10}")
+        print(f"{'case':<22} {'rows':>5} {'CLI':>10} {'Python':>10} {'overhead':>10} {'warm':>10}")
         for duration in (0.1, 40.0):
             case = case_file(tmp, duration)
-            cli, py, over = bench(a.cli, case, tmp / "out", a.runs)
+            cli, py, over, warm = bench(a.cli, case, tmp / "out", a.runs)
             rows = round(duration / 0.01) + 1
-            print(f"{case.name:<22} {rows:>5} {cli:>7.1f} ms {py:>7.1f} ms {over:>7.2f} ms")
+            print(
+                f"{case.name:<22} {rows:>5} {cli:>7.1f} ms {py:>7.1f} ms {over:>7.2f} ms "
+                f"{warm:>7.2f} ms"
+            )
     print(f"(medians of {a.runs} interleaved runs; CLI = {a.cli})", file=sys.stderr)
 
 
