@@ -1,7 +1,10 @@
 """Fixtures of the HydroFMU fmpy suite.
 
-Builds the FMU binary and the packager once per session (``cargo build -p hydrofmu -p hydrofmu-host``,
-skipped with ``HYDROFMU_NO_BUILD=1``), then packages one FMU per coefficient file with the CLI
+Builds the FMU binary and the packager once per session (``cargo build --workspace``: the
+whole workspace, as ``.ci/test.sh`` builds it, so that the features cargo unifies are the same
+and the build is a no-op after it — ``-p hydrofmu -p hydrofmu-host`` resolved shared crates
+without the Python module's features and recompiled them, 91 s in CI; skipped with
+``HYDROFMU_NO_BUILD=1``), then packages one FMU per coefficient file with the CLI
 ``target/debug/hydrofmu fmu BEM_FILE -o OUT.fmu``.
 
 Coefficient files (parametrized as ``bem``):
@@ -40,9 +43,9 @@ def _bem_files():
 def built():
     """Builds the cdylib and the CLI (once per session)."""
     if os.environ.get("HYDROFMU_NO_BUILD") != "1":
-        r = subprocess.run(["cargo", "build", "-p", "hydrofmu", "-p", "hydrofmu-host"], cwd=ROOT, capture_output=True, text=True)
+        r = subprocess.run(["cargo", "build", "--workspace"], cwd=ROOT, capture_output=True, text=True)
         if r.returncode != 0:
-            pytest.fail("cargo build -p hydrofmu -p hydrofmu-host failed:\n" + r.stderr[-4000:])
+            pytest.fail("cargo build --workspace failed:\n" + r.stderr[-4000:])
     assert HYDROFMU.is_file(), f"{HYDROFMU} missing after the build"
     return HYDROFMU
 
