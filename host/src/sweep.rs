@@ -106,8 +106,14 @@ pub fn prepare(
     Ok(out)
 }
 
-/// The statistics of one run of `case`.
-fn run_one(case: &LoadedCase, specs: &[StatSpec], transient: f64) -> Result<Vec<f64>, String> {
+/// The statistics of one run of `case` (in memory, records dropped): the row of a sweep table,
+/// the same numbers for the CLI's threads and for any other driver (the Python package's Dask
+/// sweep) that runs a point's case.
+pub fn run_stats(
+    case: &LoadedCase,
+    specs: &[StatSpec],
+    transient: f64,
+) -> Result<Vec<f64>, String> {
     let rec = crate::run::run_in_memory(case)?;
     let w = &case.case.waves;
     let omega = match (w.kind, w.period) {
@@ -162,7 +168,7 @@ pub fn run_sweep(
                 let (point, case) = &cases[i];
                 let t0 = Instant::now();
                 let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    run_one(case, &specs, opts.transient)
+                    run_stats(case, &specs, opts.transient)
                 }))
                 .unwrap_or_else(|p| Err(format!("the run panicked: {}", panic_text(&p))));
                 let run = SweepRun {
