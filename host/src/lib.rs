@@ -25,6 +25,7 @@ pub mod checkpoint;
 pub mod control;
 pub mod coupling;
 pub mod fea;
+pub mod frequency_domain;
 pub mod interrupt;
 pub mod malloc_tuning;
 pub mod mbd;

@@ -24,7 +24,7 @@ use std::time::Instant;
 pub mod beams;
 mod bodies;
 mod columns;
-mod hydro;
+pub(crate) mod hydro;
 mod joints;
 pub mod lines;
 mod ptos;
@@ -146,7 +146,7 @@ fn read_elevation_file(path: &Path) -> Result<(Vec<f64>, Vec<f64>), String> {
 pub use crate::case::expand_env;
 
 /// The wave description of `[waves]` (the elevation file read for `type = "elevation"`).
-fn wave_spec(case: &LoadedCase) -> Result<WaveSpec, String> {
+pub(crate) fn wave_spec(case: &LoadedCase) -> Result<WaveSpec, String> {
     let w = &case.case.waves;
     let dir = w.direction.unwrap_or(0.0).to_radians();
     Ok(match w.kind {

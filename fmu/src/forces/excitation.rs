@@ -84,6 +84,30 @@ struct HeadingWeights {
     s: f64,
 }
 
+/// X_i(ω, β) of dof `i` (6N), interpolated linearly (re, im) in ω — held at the end values
+/// outside the file's range — and in heading with the weights `hw` (module docs).
+fn coefficient(bem: &BemData, hw: &HeadingWeights, omega: f64, i: usize) -> Complex64 {
+    let (wi, ws) = bem.omega_bracket(omega);
+    let x =
+        |b: usize| (1.0 - ws) * bem.excitation[[i, b, wi]] + ws * bem.excitation[[i, b, wi + 1]];
+    (1.0 - hw.s) * x(hw.i0) + hw.s * x(hw.i1)
+}
+
+/// The excitation coefficients X_i(ω, β) (6N; N/m and N·m/m per metre of wave amplitude,
+/// referenced to the wave at the origin) the time-domain force sums for a wave component of
+/// frequency `omega` (rad/s) from direction `beta` (rad): the same interpolation in ω and
+/// heading (module docs). For frequency-domain solutions of the same model.
+pub fn excitation_coefficients(
+    bem: &BemData,
+    omega: f64,
+    beta: f64,
+) -> Result<Vec<Complex64>, ExcitationError> {
+    let hw = heading_weights(bem, beta)?;
+    Ok((0..bem.n_dof())
+        .map(|i| coefficient(bem, &hw, omega, i))
+        .collect())
+}
+
 fn heading_weights(bem: &BemData, beta: f64) -> Result<HeadingWeights, ExcitationError> {
     let h = &bem.headings;
     let err = || ExcitationError::HeadingOutOfRange {
@@ -426,16 +450,9 @@ impl Excitation {
             let comps: Vec<Component> = kept
                 .iter()
                 .map(|c| {
-                    let (wi, ws) = bem.omega_bracket(c.omega);
                     let rot = Complex64::from_polar(c.amplitude, c.phase);
                     let xa = (0..n)
-                        .map(|i| {
-                            let x = |b: usize| {
-                                (1.0 - ws) * bem.excitation[[i, b, wi]]
-                                    + ws * bem.excitation[[i, b, wi + 1]]
-                            };
-                            ((1.0 - hw.s) * x(hw.i0) + hw.s * x(hw.i1)) * rot
-                        })
+                        .map(|i| coefficient(bem, &hw, c.omega, i) * rot)
                         .collect();
                     Component {
                         omega: c.omega,

@@ -22,25 +22,7 @@ impl System {
         let k = DMatrix::from_row_slice(n, n, &lin.k);
         let k = (&k + k.transpose()) * 0.5;
         let mass = DMatrix::from_row_slice(n, n, &lin.mass);
-        let basis = if m > 0 {
-            // faer's self-adjoint eigensolver (nalgebra's returned NaN eigenvalues for the
-            // exactly structured Φ_qᵀΦ_q of a welded body)
-            let j = DMatrix::from_row_slice(m, n, &lin.jacobian);
-            let jtj = j.transpose() * &j;
-            let evd = faer::Mat::<f64>::from_fn(n, n, |r, c| jtj[(r, c)])
-                .self_adjoint_eigen(faer::Side::Lower)
-                .map_err(|e| {
-                    SolverError::Input(format!(
-                        "natural frequencies: the constraint null space: {e:?}"
-                    ))
-                })?;
-            let (u, s) = (evd.U(), evd.S().column_vector());
-            let top = (0..n).map(|i| s[i]).fold(0.0f64, f64::max);
-            let cols: Vec<usize> = (0..n).filter(|&i| s[i] <= 1e-10 * top).collect();
-            DMatrix::from_fn(n, cols.len(), |r, c| u[(r, cols[c])])
-        } else {
-            DMatrix::identity(n, n)
-        };
+        let basis = constraint_basis(n, m, &lin.jacobian)?;
         let kr = basis.transpose() * &k * &basis;
         let mr = basis.transpose() * &mass * &basis;
         let mr = (&mr + mr.transpose()) * 0.5;
@@ -66,4 +48,29 @@ impl System {
         w.sort_by(|a, b| a.total_cmp(b));
         Ok(w)
     }
+}
+
+/// An orthonormal basis N (n × (n − rank Φ_q)) of the null space of the m × n constraint
+/// Jacobian Φ_q (row-major `jacobian`): the eigenvectors of Φ_qᵀΦ_q with eigenvalues ≤ 1e-10
+/// of the largest; the identity without constraints (m = 0).
+pub fn constraint_basis(n: usize, m: usize, jacobian: &[f64]) -> Result<DMatrix<f64>, SolverError> {
+    Ok(if m > 0 {
+        // faer's self-adjoint eigensolver (nalgebra's returned NaN eigenvalues for the
+        // exactly structured Φ_qᵀΦ_q of a welded body)
+        let j = DMatrix::from_row_slice(m, n, jacobian);
+        let jtj = j.transpose() * &j;
+        let evd = faer::Mat::<f64>::from_fn(n, n, |r, c| jtj[(r, c)])
+            .self_adjoint_eigen(faer::Side::Lower)
+            .map_err(|e| {
+                SolverError::Input(format!(
+                    "the constraint null space (eigenvectors of Φ_qᵀΦ_q): {e:?}"
+                ))
+            })?;
+        let (u, s) = (evd.U(), evd.S().column_vector());
+        let top = (0..n).map(|i| s[i]).fold(0.0f64, f64::max);
+        let cols: Vec<usize> = (0..n).filter(|&i| s[i] <= 1e-10 * top).collect();
+        DMatrix::from_fn(n, cols.len(), |r, c| u[(r, cols[c])])
+    } else {
+        DMatrix::identity(n, n)
+    })
 }

@@ -13,6 +13,7 @@
 //! that order, so the floating-point sums are fixed by the lists' order. The sparse structure of
 //! the matrix is the union of every contributor's pattern, fixed when the system is initialized.
 
+mod geometric;
 mod snapshot;
 
 use super::body::RigidBody;
@@ -919,6 +920,27 @@ impl System {
         self.fill_jacobian();
         out.jacobian.copy_from_slice(&self.jac);
         Ok(out)
+    }
+
+    /// Where each owner's dof start (rigid bodies, then cables, then beams).
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The tangent of load `index` alone at its last evaluation (after [`System::linearization`]
+    /// or a step): Σ f.k·K + f.r·R + f.m·M of that load, dense n × n row-major — e.g. a PTO's
+    /// damping R_p, whose mean absorbed power in a harmonic motion q̂ e^{iωt} is
+    /// ½ ω² Re(q̂ᴴ R_p q̂).
+    pub fn load_tangent(&self, index: usize, f: Krm) -> Vec<f64> {
+        let n = self.layout.n;
+        let mut sink = DenseSink {
+            n,
+            values: vec![0.0; n * n],
+        };
+        if let Some(l) = self.loads.get(index) {
+            l.tangent(&self.view(), f, &mut sink);
+        }
+        sink.values
     }
 
     /// Loads' outputs at the current state (after a step, for outputs).

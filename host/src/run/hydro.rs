@@ -102,6 +102,23 @@ fn adapt_coefficients(case: &LoadedCase, data: &mut BemData) -> Result<bool, Str
     Ok(changed)
 }
 
+/// The coefficients of the case's `[hydro] bem` as its runs use them ([`adapt_coefficients`]),
+/// with their arrays: for frequency-domain solutions of the same model.
+pub(crate) fn adapted_coefficients(case: &LoadedCase) -> Result<BemData, String> {
+    let h = case.case.hydro.as_ref().ok_or_else(|| {
+        err(
+            case,
+            "the frequency-domain response needs a [hydro] section",
+        )
+    })?;
+    let path = case
+        .resolve_file(&h.bem)
+        .map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+    let mut data = BemData::read(&path).map_err(|e| err(case, format!("[hydro] bem: {e}")))?;
+    adapt_coefficients(case, &mut data)?;
+    Ok(data)
+}
+
 /// The viscous loads of the case for the hydro model: per BEM body its `quadratic_drag` about
 /// the coefficient file's own reference point `file_refs` (HydroDyn's `AddBQuad` is about the
 /// WAMIT reference point; it stays there when the coefficients move to the body's `cg`), and
