@@ -8,6 +8,8 @@
 use plotters::prelude::*;
 use std::path::Path;
 
+pub mod heatmap;
+
 /// Image width (px).
 pub const WIDTH: u32 = 1000;
 /// Image height (px).
@@ -50,7 +52,49 @@ pub fn plot_png(
 
 /// Encodes a WIDTH×HEIGHT RGB8 buffer as PNG into `w`.
 pub fn encode_png<W: std::io::Write>(w: W, rgb: &[u8]) -> Result<(), png::EncodingError> {
-    let mut enc = png::Encoder::new(w, WIDTH, HEIGHT);
+    encode_png_rows(w, rgb, HEIGHT)
+}
+
+/// Radius (px) of a marker ([`Panel::points`]).
+const MARKER: i32 = 4;
+
+/// One plot of [`stacked_png_bytes`]: as [`render`]'s arguments, and which series are drawn as
+/// markers at their finite values instead of lines (`points[k]` for series k; missing = line).
+pub struct Panel<'a> {
+    /// Title, on top.
+    pub title: &'a str,
+    /// Under the x axis.
+    pub x_label: &'a str,
+    /// The x values.
+    pub t: &'a [f64],
+    /// The named series, `t.len()` values each.
+    pub series: &'a [(String, Vec<f64>)],
+    /// Markers instead of lines, per series.
+    pub points: &'a [bool],
+}
+
+/// The PNG bytes of plots stacked top to bottom into one image of WIDTH × (panels · HEIGHT) —
+/// e.g. an RAO's amplitude over its phase.
+pub fn stacked_png_bytes(panels: &[Panel]) -> Result<Vec<u8>, String> {
+    let mut rgb = Vec::with_capacity(panels.len() * (WIDTH * HEIGHT * 3) as usize);
+    for p in panels {
+        rgb.extend(render_axes(
+            p.title, p.x_label, p.t, p.series, false, p.points,
+        )?);
+    }
+    let mut bytes = Vec::with_capacity(1 << 18);
+    encode_png_rows(&mut bytes, &rgb, HEIGHT * panels.len() as u32)
+        .map_err(|e| format!("encoding the plot: {e}"))?;
+    Ok(bytes)
+}
+
+/// Encodes a WIDTH×`height` RGB8 buffer as PNG into `w`.
+fn encode_png_rows<W: std::io::Write>(
+    w: W,
+    rgb: &[u8],
+    height: u32,
+) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(w, WIDTH, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     // fdeflate with the Up filter: 6× fewer instructions than the default (adaptive filter, zlib
@@ -113,7 +157,7 @@ pub fn png_bytes_log_y(
             )
         })
         .collect();
-    let rgb = render_axes(title, x_label, t, &logs, true)?;
+    let rgb = render_axes(title, x_label, t, &logs, true, &[])?;
     let mut bytes = Vec::with_capacity(1 << 17);
     encode_png(&mut bytes, &rgb).map_err(|e| format!("encoding the plot: {e}"))?;
     Ok(bytes)
@@ -129,7 +173,7 @@ pub fn render(
     t: &[f64],
     series: &[(String, Vec<f64>)],
 ) -> Result<Vec<u8>, String> {
-    render_axes(title, x_label, t, series, false)
+    render_axes(title, x_label, t, series, false, &[])
 }
 
 /// A text label to draw after the plot: anchor (x, y) in pixels, text, alignment about x.
@@ -191,6 +235,7 @@ fn render_axes(
     t: &[f64],
     series: &[(String, Vec<f64>)],
     y_log: bool,
+    points: &[bool],
 ) -> Result<Vec<u8>, String> {
     if t.is_empty() {
         return Err("plot: no data (empty time column)".into());
@@ -230,12 +275,12 @@ fn render_axes(
         let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
         let ink = RGBColor(40, 40, 40);
         draw_grid(&root, &frame, &xt, &yt, y_log, &mut labels)?;
-        draw_series(&root, &frame, t, series)?;
+        draw_series(&root, &frame, t, series, points)?;
         root.draw(&Rectangle::new([(px0, py0), (px1, py1)], ink))
             .map_err(e)?;
         // Legend, top right inside the frame.
         if !series.is_empty() {
-            draw_legend(&root, &frame, series, &mut labels)?;
+            draw_legend(&root, &frame, series, points, &mut labels)?;
         }
         root.present().map_err(e)?;
     }
@@ -295,17 +340,30 @@ fn draw_grid(
     Ok(())
 }
 
-/// Each series as polylines in its colour, broken at non-finite values (a lone point as a dot).
+/// Each series as polylines in its colour, broken at non-finite values (a lone point as a dot);
+/// the series k with `points[k]` as markers (filled circles, radius [`MARKER`]) at its finite
+/// values.
 fn draw_series(
     root: &Area<'_>,
     frame: &Frame,
     t: &[f64],
     series: &[(String, Vec<f64>)],
+    points: &[bool],
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
     for (k, (_, v)) in series.iter().enumerate() {
         let (r, g, b) = COLOURS[k % COLOURS.len()];
         let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(2);
+        if points.get(k) == Some(&true) {
+            for (ti, vi) in t.iter().zip(v) {
+                if ti.is_finite() && vi.is_finite() {
+                    let p = (frame.sx(*ti).round() as i32, frame.sy(*vi).round() as i32);
+                    root.draw(&Circle::new(p, MARKER, style.filled()))
+                        .map_err(e)?;
+                }
+            }
+            continue;
+        }
         let mut seg: Vec<(i32, i32)> = Vec::new();
         for (ti, vi) in t.iter().zip(v) {
             if ti.is_finite() && vi.is_finite() {
@@ -334,6 +392,7 @@ fn draw_legend(
     root: &Area<'_>,
     frame: &Frame,
     series: &[(String, Vec<f64>)],
+    points: &[bool],
     labels: &mut Vec<Label>,
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| format!("plot: {e}");
@@ -356,8 +415,13 @@ fn draw_legend(
         let (r, g, b) = COLOURS[k % COLOURS.len()];
         let yk = ly + 4 + row * k as i32 + row / 2;
         let style = ShapeStyle::from(RGBColor(r, g, b)).stroke_width(3);
-        root.draw(&PathElement::new(vec![(lx + 8, yk), (lx + 32, yk)], style))
-            .map_err(e)?;
+        if points.get(k) == Some(&true) {
+            root.draw(&Circle::new((lx + 20, yk), MARKER, style.filled()))
+                .map_err(e)?;
+        } else {
+            root.draw(&PathElement::new(vec![(lx + 8, yk), (lx + 32, yk)], style))
+                .map_err(e)?;
+        }
         labels.push((lx + 38, yk - 7, name.clone(), Align::Left));
     }
     Ok(())
@@ -462,7 +526,7 @@ fn glyph(c: char) -> &'static [u8; 9] {
 }
 
 /// Draws `s` with its top-left corner at (x, y) into a WIDTH×HEIGHT RGB8 buffer, clipped.
-fn draw_text(buf: &mut [u8], x: i32, y: i32, s: &str, rgb: (u8, u8, u8)) {
+pub(crate) fn draw_text(buf: &mut [u8], x: i32, y: i32, s: &str, rgb: (u8, u8, u8)) {
     let (w, h) = (WIDTH as i32, HEIGHT as i32);
     for (k, c) in s.chars().enumerate() {
         let g = glyph(c);
