@@ -139,8 +139,21 @@ fn test_sweep_sphere_task10_periods() {
         assert!(e.abs() <= 0.01, "T = {p}: RAO off by {:.3} %", 100.0 * e);
         assert!(dphi.abs() <= 1.0, "T = {p}: phase off by {dphi:.3}°");
     }
-    let (x, series) = s.rao(0.354).unwrap();
-    assert_eq!((x.len(), series.len()), (10, 1));
+    // the RAO plot: amplitude over phase, the case's frequency-domain curve with the runs
+    let fd = hydrofmu_host::frequency_domain::FrequencyDomain::of_case(&single_case(None)).unwrap();
+    let png = sweep::plots::rao_png(&s, Some(&fd), 0.354)
+        .unwrap()
+        .unwrap();
+    let info = png::Decoder::new(std::io::Cursor::new(png))
+        .read_info()
+        .unwrap();
+    assert_eq!((info.info().width, info.info().height), (1000, 1000));
+}
+
+/// The case of `case_file` (loaded as a single run's).
+fn single_case(period: Option<f64>) -> hydrofmu_host::case::LoadedCase {
+    let f = case_file("fd", period);
+    parse(&std::fs::read_to_string(&f).unwrap(), &f).unwrap()
 }
 
 /// Bad input is refused before any run, naming the key or value; a run that fails is a row of

@@ -244,7 +244,16 @@ impl FrequencyDomain {
     /// where the theory gives no value (max, min; amplitude and phase in an irregular sea; a
     /// column it does not model). Err when a solve fails.
     pub fn statistic(&self, spec: &StatSpec) -> Result<Option<f64>, String> {
-        let comps = &self.components;
+        self.statistic_in(spec, &self.components)
+    }
+
+    /// [`FrequencyDomain::statistic`] in another sea of the same direction: `comps` (ω,
+    /// amplitude, phase; k is not used) — e.g. one regular wave of any period.
+    pub fn statistic_in(
+        &self,
+        spec: &StatSpec,
+        comps: &[WaveComponent],
+    ) -> Result<Option<f64>, String> {
         let regular = comps.len() == 1;
         let mut var = 0.0;
         let mut power = 0.0;

@@ -59,8 +59,11 @@ enum Command {
         resume: Option<PathBuf>,
     },
     /// Run a case over the product of parameter values on all cores, into one table:
-    /// DIR/NAME_sweep.csv (a row per run: its values, statistics and status) and, when only
-    /// waves.period varies, the RAO plot DIR/NAME_rao.png.
+    /// DIR/NAME_sweep.csv and DIR/NAME_sweep.h5 (a row per run: its values, statistics and
+    /// status); when only waves.period varies, the RAO plot DIR/NAME_rao.png (amplitude and
+    /// phase, the case's frequency-domain solution overlaid); over waves.Hs × waves.Tp with a
+    /// <pto>.power:mean statistic, the power matrix DIR/NAME_power_matrix.png and, with
+    /// --scatter, the annual energy.
     Sweep {
         /// The case file (TOML).
         case: PathBuf,
@@ -84,6 +87,10 @@ enum Command {
         /// No progress line.
         #[arg(long, short = 'q')]
         quiet: bool,
+        /// A scatter diagram (CSV: a first row `Hs\Tp, Tp_1, …`, then `Hs_i, n_i1, …`: the
+        /// occurrence of each sea state) for the annual energy of a power-matrix sweep.
+        #[arg(long, value_name = "FILE")]
+        scatter: Option<PathBuf>,
     },
     /// Check a case file (schema, values, referenced files) without running it.
     Check {
@@ -249,6 +256,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
             jobs,
             transient,
             quiet,
+            scatter,
         } => {
             let opts = hydrofmu_host::sweep::SweepOptions {
                 jobs: jobs.unwrap_or(0),
@@ -256,7 +264,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
                 quiet,
                 limits,
             };
-            cmd_sweep(&case, &vary, &stat, &out, &opts)
+            cmd_sweep(&case, &vary, &stat, &out, &opts, scatter.as_deref())
         }
         Command::Check { case } => cmd_check(&case),
         Command::Static { case, out } => cmd_static(&case, &out),
@@ -417,8 +425,9 @@ fn cmd_sweep(
     stat: &[String],
     out: &Path,
     opts: &hydrofmu_host::sweep::SweepOptions,
+    scatter: Option<&Path>,
 ) -> Result<(), String> {
-    use hydrofmu_host::sweep;
+    use hydrofmu_host::sweep::{self, plots};
     let axes = vary
         .iter()
         .map(|v| sweep::grid::parse_vary(v))
@@ -433,8 +442,19 @@ fn cmd_sweep(
             opts.transient
         ));
     }
+    // the scatter diagram is read before anything runs: a bad file stops the sweep at once
+    let scatter = scatter.map(sweep::scatter::read_scatter).transpose()?;
     let cases = sweep::prepare(case_file, &axes, opts.limits)?;
     let height = cases[0].1.case.waves.height.unwrap_or(f64::NAN);
+    let varied: Vec<_> = axes.iter().filter(|a| a.values.len() > 1).collect();
+    let rao_sweep = matches!(varied[..], [a] if a.key == "waves.period");
+    let fd = if rao_sweep {
+        hydrofmu_host::frequency_domain::FrequencyDomain::of_case(&cases[0].1)
+            .map_err(|e| eprintln!("warning: the RAO plot has no frequency-domain curve: {e}"))
+            .ok()
+    } else {
+        None
+    };
     let n = cases.len();
     let t0 = std::time::Instant::now();
     let s = sweep::run_sweep(axes, cases, specs, opts);
@@ -444,28 +464,73 @@ fn cmd_sweep(
         .map_or("case".into(), |s| s.to_string_lossy().into_owned());
     let table = out.join(format!("{stem}_sweep.csv"));
     std::fs::write(&table, s.csv()).map_err(|e| format!("{}: {e}", table.display()))?;
+    let h5 = out.join(format!("{stem}_sweep.h5"));
+    let text = std::fs::read_to_string(case_file).unwrap_or_default();
+    s.write_h5(&h5, &text)?;
     println!(
-        "{n} runs in {:.2} s; wrote {}",
+        "{n} runs in {:.2} s; wrote {} and {}",
         t0.elapsed().as_secs_f64(),
-        table.display()
+        table.display(),
+        h5.display()
     );
-    if let Some((periods, series)) = s.rao(height) {
-        let png = out.join(format!("{stem}_rao.png"));
-        hydrofmu_host::plot::plot_png(
-            &png,
-            "RAO: response amplitude / wave amplitude",
-            "wave period (s)",
-            &periods,
-            &series,
-        )?;
-        println!("wrote {}", png.display());
+    if let Some(png) = plots::rao_png(&s, fd.as_ref(), height) {
+        let path = out.join(format!("{stem}_rao.png"));
+        std::fs::write(&path, png?).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
     }
+    write_power_matrices(&s, out, &stem, scatter.as_ref())?;
     let failed = s.failures();
     for (k, point, e) in &failed {
         eprintln!("run {k} ({point}) failed: {e}");
     }
     if failed.len() == n {
         return Err(format!("all {n} runs failed (the table names each error)"));
+    }
+    Ok(())
+}
+
+/// The power matrices of a sweep over Hs × Tp (`DIR/NAME_power_matrix.png`, with the column in
+/// the name when there are several) and, with a scatter diagram, their annual energy.
+fn write_power_matrices(
+    s: &hydrofmu_host::sweep::Sweep,
+    out: &Path,
+    stem: &str,
+    scatter: Option<&hydrofmu_host::sweep::scatter::Scatter>,
+) -> Result<(), String> {
+    use hydrofmu_host::sweep::{plots, scatter as sc};
+    let matrices = plots::power_matrices(s);
+    if matrices.is_empty() && scatter.is_some() {
+        return Err(
+            "--scatter: the annual energy needs a sweep that varies waves.Hs and waves.Tp (and \
+             nothing else) with a <pto>.power:mean statistic"
+                .into(),
+        );
+    }
+    let several = matrices.len() > 1;
+    for m in &matrices {
+        let aep = scatter
+            .map(|d| sc::annual_energy(d, &m.hs, &m.tp, &m.power))
+            .transpose()?;
+        let line = aep.as_ref().map(|a| {
+            format!(
+                "annual energy {:.1} MWh/year ({} sea states, mean {:.1} kW)",
+                a.energy / 1e6,
+                a.states,
+                a.mean_power / 1e3
+            )
+        });
+        let name = if several {
+            format!("{stem}_power_matrix_{}.png", m.column.replace('.', "_"))
+        } else {
+            format!("{stem}_power_matrix.png")
+        };
+        let path = out.join(name);
+        let png = plots::power_matrix_png(m, line.as_deref())?;
+        std::fs::write(&path, png).map_err(|e| format!("{}: {e}", path.display()))?;
+        match &line {
+            Some(l) => println!("{}: {l}; wrote {}", m.column, path.display()),
+            None => println!("wrote {}", path.display()),
+        }
     }
     Ok(())
 }

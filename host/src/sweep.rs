@@ -11,7 +11,10 @@
 //! `hydrofmu run` of that point's case: the statistics equal those of single runs bit for bit.
 
 pub mod grid;
+pub mod plots;
+pub mod scatter;
 pub mod stats;
+mod table_h5;
 
 use crate::case::{parse_with_limits, Limits, LoadedCase};
 use grid::Axis;
@@ -56,9 +59,6 @@ pub struct SweepRun {
     /// Wall time of the run (s).
     pub seconds: f64,
 }
-
-/// A named line of a plot: its label and one value per x.
-pub type Series = (String, Vec<f64>);
 
 /// A finished sweep: its axes, statistics and runs (in grid order).
 #[derive(Clone, Debug)]
@@ -269,37 +269,5 @@ impl Sweep {
                     .map(|e| (k, describe(&self.axes, &r.point), e.as_str()))
             })
             .collect()
-    }
-
-    /// The RAO plot's data when the sweep varies `waves.period` alone: the periods and, per
-    /// `amplitude` statistic, amplitude / (H/2) with H of the case (`height`); None otherwise.
-    pub fn rao(&self, height: f64) -> Option<(Vec<f64>, Vec<Series>)> {
-        if self.axes.len() != 1 || self.axes[0].key != "waves.period" {
-            return None;
-        }
-        let periods: Vec<f64> = self.axes[0]
-            .values
-            .iter()
-            .map(|v| {
-                v.as_float()
-                    .or(v.as_integer().map(|i| i as f64))
-                    .unwrap_or(f64::NAN)
-            })
-            .collect();
-        let series: Vec<Series> = self
-            .stats
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| s.stat == stats::Stat::Amplitude)
-            .map(|(k, s)| {
-                let v = self
-                    .runs
-                    .iter()
-                    .map(|r| r.stats.as_ref().map_or(f64::NAN, |x| x[k] / (0.5 * height)))
-                    .collect();
-                (format!("{} / (H/2)", s.column), v)
-            })
-            .collect();
-        (!series.is_empty()).then_some((periods, series))
     }
 }
