@@ -11,8 +11,15 @@
 //! the default action would (the files then hold what the last periodic flush wrote, see
 //! [`crate::output`]). Nothing is installed unless [`install`] is called, so a library user (or
 //! a test) keeps its own signal dispositions.
+//!
+//! A library user that handles the signals itself (the Python package: Python's own SIGINT
+//! handler raises KeyboardInterrupt) stops one run instead through a stop flag: [`with_stop_flag`]
+//! runs a closure with the flag as this thread's stop request, which [`requested`] then reports
+//! as SIGINT once set, on this thread only, so the run stops at its next step as after Ctrl-C.
 
-use std::sync::atomic::{AtomicI32, Ordering};
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::sync::Arc;
 
 /// The signal received (0: none).
 static RECEIVED: AtomicI32 = AtomicI32::new(0);
@@ -45,10 +52,37 @@ pub fn install() -> Result<(), String> {
     Ok(())
 }
 
-/// The signal received since [`install`] (its number), if any.
+thread_local! {
+    /// This thread's stop request ([`with_stop_flag`]), if any.
+    static STOP: RefCell<Option<Arc<AtomicBool>>> = const { RefCell::new(None) };
+}
+
+/// Runs `f` with `flag` as this thread's stop request (module docs): while `f` runs, a run on
+/// this thread stops at its next step once `flag` is set, as after SIGINT. The previous request
+/// (if any) is back in place afterwards, also when `f` panics.
+pub fn with_stop_flag<R>(flag: Arc<AtomicBool>, f: impl FnOnce() -> R) -> R {
+    struct Restore(Option<Arc<AtomicBool>>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            let prev = self.0.take();
+            STOP.with(|s| *s.borrow_mut() = prev);
+        }
+    }
+    let _restore = Restore(STOP.with(|s| s.replace(Some(flag))));
+    f()
+}
+
+/// The signal received since [`install`] (its number), if any; else SIGINT when this thread's
+/// stop flag ([`with_stop_flag`]) is set.
 pub fn requested() -> Option<i32> {
     match RECEIVED.load(Ordering::Relaxed) {
-        0 => None,
+        0 => STOP
+            .with(|s| {
+                s.borrow()
+                    .as_ref()
+                    .is_some_and(|f| f.load(Ordering::Relaxed))
+            })
+            .then_some(libc::SIGINT),
         s => Some(s),
     }
 }
@@ -85,5 +119,23 @@ mod tests {
             stop_message(libc::SIGTERM, 2.5),
             "interrupted by SIGTERM at t = 2.500 s"
         );
+    }
+
+    /// A stop flag is this thread's request only, reported once set, and gone after the closure
+    /// (also after a panic in it).
+    #[test]
+    fn test_stop_flag_is_per_thread_and_scoped() {
+        let flag = Arc::new(AtomicBool::new(false));
+        with_stop_flag(flag.clone(), || {
+            assert_eq!(requested(), None);
+            flag.store(true, Ordering::Relaxed);
+            assert_eq!(requested(), Some(libc::SIGINT));
+            let other = std::thread::spawn(requested).join().unwrap();
+            assert_eq!(other, None, "another thread sees no request");
+        });
+        assert_eq!(requested(), None);
+        let r = std::panic::catch_unwind(|| with_stop_flag(flag.clone(), || panic!("in the run")));
+        assert!(r.is_err());
+        assert_eq!(requested(), None);
     }
 }
