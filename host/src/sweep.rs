@@ -88,6 +88,18 @@ pub fn prepare(
 ) -> Result<Vec<(Vec<usize>, LoadedCase)>, String> {
     let text = std::fs::read_to_string(case_file)
         .map_err(|e| format!("{}: cannot read the case file: {e}", case_file.display()))?;
+    prepare_text(&text, case_file, axes, limits)
+}
+
+/// [`prepare`] of the case text `text` as if read from `case_file` (its name and the folder its
+/// relative paths resolve against; the file need not exist): a case held in memory, such as the
+/// Python package's `Case.from_dict`.
+pub fn prepare_text(
+    text: &str,
+    case_file: &Path,
+    axes: &[Axis],
+    limits: Limits,
+) -> Result<Vec<(Vec<usize>, LoadedCase)>, String> {
     let table: toml::Table = text
         .parse()
         .map_err(|e| format!("{}: not a TOML file: {e}", case_file.display()))?;
@@ -115,6 +127,17 @@ pub fn run_stats(
     transient: f64,
 ) -> Result<Vec<f64>, String> {
     let rec = crate::run::run_in_memory(case)?;
+    recording_stats(case, &rec, specs, transient)
+}
+
+/// The statistics [`run_stats`] takes of `rec`, a recorded run of `case` (the Python package's
+/// `Case.statistics` of a `Case.run` result).
+pub fn recording_stats(
+    case: &LoadedCase,
+    rec: &crate::run::Recording,
+    specs: &[StatSpec],
+    transient: f64,
+) -> Result<Vec<f64>, String> {
     let w = &case.case.waves;
     let omega = match (w.kind, w.period) {
         (crate::case::waves::WaveKind::Regular, Some(t)) => Some(2.0 * std::f64::consts::PI / t),
