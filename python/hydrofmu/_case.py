@@ -155,8 +155,10 @@ class Case:
         One data variable per output column of the CSV (same names; ``time`` the coordinate),
         each with its ``units`` attribute. The dataset's attributes: ``case_name``, ``case`` (the
         TOML text), ``newton_iterations``, ``run_seconds`` (wall time inside the solver) and
-        ``warnings``. Nothing is written to disk. The GIL is released while the case runs.
-        Raises :class:`hydrofmu.HydroFmuError` with the message of ``hydrofmu run``.
+        ``warnings``. Nothing is written to disk. The GIL is released while the case runs; Ctrl-C
+        stops it at its next time step and raises KeyboardInterrupt (in the main thread, where
+        Python sees signals). Raises :class:`hydrofmu.HydroFmuError` with the message of
+        ``hydrofmu run``.
         """
         columns, raw, n_rows, found, iterations, seconds = self._loaded.run()
         for w in found:
@@ -166,7 +168,9 @@ class Case:
     def run_to(self, out: str | os.PathLike[str]) -> dict[str, Any]:
         """``hydrofmu run CASE --out OUT --quiet``: writes ``OUT/<name>.csv``, ``.h5`` and the
         plots. Returns the summary: the files (``csv``, ``h5``, ``png``, ...), ``steps``,
-        ``newton_iterations``, ``wall_seconds``, ``warnings``."""
+        ``newton_iterations``, ``wall_seconds``, ``warnings``. Ctrl-C stops the run at its next
+        step (the files keep the rows so far, marked incomplete, as the command's do) and raises
+        KeyboardInterrupt."""
         return self._loaded.run_to(os.fspath(out))
 
 

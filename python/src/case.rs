@@ -1,6 +1,7 @@
 //! Case files: [`LoadedCase`] (load from a file, from TOML text or from a dict; check; run in
 //! memory or into a folder, the GIL released) and [`package_fmu`].
 
+use crate::stop::interruptible;
 use hydrofmu_host::{case, package, run};
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
@@ -68,7 +69,8 @@ impl LoadedCase {
             .map_err(crate::module::error)
     }
 
-    /// Runs the case in memory ([`run::run_in_memory`]), the GIL released. Returns (columns,
+    /// Runs the case in memory ([`run::run_in_memory`]), the GIL released and Ctrl-C stopping
+    /// it at the next step with KeyboardInterrupt ([`interruptible`]). Returns (columns,
     /// the values as f64 bytes column by column ([`columns_bytes`]), number of rows, warnings,
     /// Newton iterations, wall seconds of the run inside Rust).
     #[allow(clippy::type_complexity)] // the tuple is the Python-side contract (_core.pyi)
@@ -83,12 +85,11 @@ impl LoadedCase {
         usize,
         f64,
     )> {
-        let (rec, secs) = py
-            .detach(|| {
-                let t0 = Instant::now();
-                run::run_in_memory(&self.inner).map(|r| (r, t0.elapsed().as_secs_f64()))
-            })
-            .map_err(crate::module::error)?;
+        let (rec, secs) = interruptible(py, None, || {
+            let t0 = Instant::now();
+            run::run_in_memory(&self.inner).map(|r| (r, t0.elapsed().as_secs_f64()))
+        })?
+        .map_err(crate::module::error)?;
         let n = rec.columns.len();
         if let Some(bad) = rec.rows.iter().find(|r| r.len() != n) {
             return Err(crate::module::error(format!(
@@ -108,10 +109,10 @@ impl LoadedCase {
     }
 
     /// `hydrofmu run CASE --out OUT --quiet`: writes `OUT/<name>.csv`, `.h5` and the plots, the
-    /// GIL released. Returns a dict of the summary (files, steps, wall seconds, warnings).
+    /// GIL released; Ctrl-C stops it at the next step (the files kept, marked incomplete, as
+    /// the command keeps them) with KeyboardInterrupt. Returns a dict of the summary (files, steps, wall seconds, warnings).
     fn run_to<'py>(&self, py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyDict>> {
-        let s = py
-            .detach(|| run::run_case(&self.inner, &out, true))
+        let s = interruptible(py, None, || run::run_case(&self.inner, &out, true))?
             .map_err(crate::module::error)?;
         let d = PyDict::new(py);
         d.set_item("csv", s.csv)?;

@@ -7,7 +7,8 @@
 //!   so the same conventions and checks apply);
 //! - `case` loads a case file (or the TOML written from a Python dict), checks and runs it with
 //!   the GIL released, and packages FMUs;
-//! - `value` turns a Python dict into a TOML table.
+//! - `stop` lets Ctrl-C stop a run (KeyboardInterrupt at the next time step);
+//! - `value` turns a Python dict into a TOML table and TOML values back into Python.
 //!
 //! Errors are raised as `hydrofmu.HydroFmuError` (`CaseError`, `BemError`) carrying the message
 //! the `hydrofmu` command prints after `error: `.
@@ -15,4 +16,5 @@
 pub mod bem;
 pub mod case;
 mod module;
+pub mod stop;
 pub mod value;
