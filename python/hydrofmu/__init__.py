@@ -7,6 +7,10 @@
   gives its keys as attributes, checks it and runs it (:meth:`Case.run` returns the time series
   as an :class:`xarray.Dataset`; the GIL is released while it runs, so threads run cases in
   parallel).
+- :meth:`Case.replace` gives a new case with dotted keys set (``{"waves.period": 8.0}``).
+- :func:`sweep` runs a case over a grid of values (``hydrofmu sweep``'s grid, statistics and
+  table, bit for bit) on local threads into a :class:`pandas.DataFrame`;
+  :func:`write_sweep_csv` writes it as the command's CSV.
 - :func:`package_fmu` packages a coefficient file as an FMI 2.0 co-simulation FMU.
 
 Every error is a :class:`HydroFmuError` (:class:`CaseError`, :class:`BemError`) whose message is
@@ -23,6 +27,7 @@ from pathlib import Path as _Path
 from ._core import BemError, CaseError, HydroFmuError, __version__
 from ._bem import read_bem, write_bemio
 from ._case import Case, Section, package_fmu
+from ._sweep import sweep, write_sweep_csv
 
 _BUNDLED = _Path(__file__).with_name("libhydrofmu.so")
 if _BUNDLED.is_file():
@@ -37,5 +42,7 @@ __all__ = [
     "__version__",
     "package_fmu",
     "read_bem",
+    "sweep",
     "write_bemio",
+    "write_sweep_csv",
 ]

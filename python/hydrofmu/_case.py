@@ -140,6 +140,51 @@ class Case:
         """A deep copy of the case's keys, as given (no defaults filled in)."""
         return copy.deepcopy(self._data)
 
+    def replace(self, changes: Mapping[str, Any]) -> Case:
+        """A new, validated case with the dotted keys of ``changes`` set; this one is unchanged.
+
+        Keys as in a sweep's grid: tables by name, arrays of tables by 0-based index
+        (``{"waves.period": 8.0, "ptos.0.damping": 2e5}``); missing tables are created, array
+        entries must exist; an int over a float of the case is written as that float. The values
+        are set by the code that sets a ``hydrofmu sweep`` point's (``grid::set``) and the case
+        is parsed again, so ``case.replace({"waves.period": T})`` is the sweep's point of period
+        ``T``. Raises :class:`hydrofmu.CaseError` naming the key (an index out of range, a value
+        of the wrong type, an unknown key).
+        """
+        if not isinstance(changes, Mapping):
+            raise _core.CaseError(
+                f"Case.replace: expected a mapping of dotted keys to values, not a "
+                f"{type(changes).__name__}"
+            )
+        items = []
+        for key, value in changes.items():
+            if not isinstance(key, str):
+                raise _core.CaseError(f"Case.replace: the key {key!r} is not a string")
+            items.append((key, value))
+        return Case(self._loaded.replace(items))
+
+    def statistics(
+        self, result: xr.Dataset, stats: Any, *, transient: float = 50.0
+    ) -> dict[str, float]:
+        """The statistics ``stats`` (``"COLUMN:STAT"`` strings) of ``result``, this case's
+        :meth:`run`, as :func:`hydrofmu.sweep` takes them of a point's run (the same code: equal
+        bit for bit to the sweep's row of this case). Over t ≥ the wave ramp + ``transient`` s;
+        ``amplitude`` and ``phase`` at the regular wave's frequency. Returns ``{"COLUMN:STAT":
+        value}``; raises :class:`hydrofmu.CaseError` for a malformed request and
+        :class:`hydrofmu.HydroFmuError` for a column the result lacks or an empty window.
+        """
+        if isinstance(stats, str):
+            stats = [stats]
+        stats = list(stats)
+        columns = ["time", *result.data_vars]
+        table = np.stack([result["time"].values, *(result[v].values for v in result.data_vars)])
+        raw = np.ascontiguousarray(table, dtype=np.float64).tobytes()
+        values = self._loaded.statistics(
+            columns, raw, table.shape[1], stats, float(transient)
+        )
+        names = [f"{c.strip()}:{s.strip()}" for c, s in (x.rsplit(":", 1) for x in stats)]
+        return dict(zip(names, values))
+
     def check(self) -> list[str]:
         """``hydrofmu check``: builds the system without running it (reads the BEM file,
         checks the bodies against it, the joints at t = 0). Returns the warnings (also issued

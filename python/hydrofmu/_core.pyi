@@ -36,6 +36,51 @@ def write_bemio(
 def package_fmu(bem: str, out: str) -> None:
     """`hydrofmu fmu BEM -o OUT` (the binary from $HYDROFMU_CDYLIB)."""
 
+# one run of a sweep: (statistics or None, the run's error or None, wall seconds)
+PointResult = tuple[list[float] | None, str | None, float]
+
+def sweep_csv(
+    keys: list[str],
+    stats: list[str],
+    rows: list[tuple[list[Any], list[float] | None, str | None, float]],
+) -> str:
+    """The command's <case>_sweep.csv of a table: per run (its axis values, its statistics or
+    None, its error or None, its wall seconds), in run order (Sweep::csv)."""
+
+class StopFlag:
+    """A request to stop runs at their next time step (Ctrl-C in a local sweep)."""
+
+    def __init__(self) -> None: ...
+    def set(self) -> None:
+        """Asks every run holding the flag to stop."""
+    def is_set(self) -> bool:
+        """True once set."""
+
+class SweepGrid:
+    """`hydrofmu sweep`'s grid over a case, every point's case built and checked."""
+
+    @staticmethod
+    def prepare(
+        case: LoadedCase, grid: list[tuple[str, Any]], stats: list[str], transient: float
+    ) -> SweepGrid:
+        """The grid of (key, values list or --vary text); raises CaseError as the command."""
+    @property
+    def keys(self) -> list[str]:
+        """The axes' keys, first slowest."""
+    @property
+    def stats(self) -> list[str]:
+        """The statistics, COLUMN:STAT."""
+    @property
+    def transient(self) -> float:
+        """Seconds after the ramp before the statistics."""
+    def __len__(self) -> int: ...
+    def values(self, k: int) -> list[Any]:
+        """Point k's value of each axis."""
+    def case(self, k: int) -> LoadedCase:
+        """Point k's case."""
+    def run(self, k: int, stop: StopFlag | None = None) -> PointResult:
+        """Runs point k (GIL released, Ctrl-C honoured)."""
+
 class LoadedCase:
     """A parsed, validated case; immutable."""
 
@@ -64,3 +109,13 @@ class LoadedCase:
         warnings, Newton iterations, wall seconds inside Rust)."""
     def run_to(self, out: str) -> dict[str, Any]:
         """Runs into the folder `out` (CSV, HDF5, plots); returns the summary."""
+    def run_stats(
+        self, stats: list[str], transient: float, stop: StopFlag | None = None
+    ) -> PointResult:
+        """One run's statistics, as a sweep's point."""
+    def statistics(
+        self, columns: list[str], data: bytes, n_rows: int, stats: list[str], transient: float
+    ) -> list[float]:
+        """The statistics of a recorded run (columns, f64 column after column)."""
+    def replace(self, changes: list[tuple[str, Any]]) -> LoadedCase:
+        """The case with the dotted keys set (grid::set) and parsed again."""

@@ -1,7 +1,7 @@
 //! Case files: [`LoadedCase`] (load from a file, from TOML text or from a dict; check; run in
 //! memory or into a folder, the GIL released) and [`package_fmu`].
 
-use crate::stop::interruptible;
+use crate::stop::{interruptible, StopFlag};
 use hydrofmu_host::{case, package, run};
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
@@ -13,6 +13,18 @@ use std::time::Instant;
 #[pyclass(module = "hydrofmu._core", frozen)]
 pub struct LoadedCase {
     inner: case::LoadedCase,
+}
+
+impl LoadedCase {
+    /// The case as a Python object.
+    pub fn new(inner: case::LoadedCase) -> Self {
+        LoadedCase { inner }
+    }
+
+    /// The parsed case.
+    pub fn inner(&self) -> &case::LoadedCase {
+        &self.inner
+    }
 }
 
 /// A case error as the `hydrofmu` command prints it (`<file>: <message>`).
@@ -125,6 +137,39 @@ impl LoadedCase {
         d.set_item("wall_seconds", s.wall_seconds)?;
         d.set_item("warnings", s.warnings)?;
         Ok(d)
+    }
+
+    /// One run's statistics `stats` (`COLUMN:STAT`) as a sweep's point
+    /// ([`crate::sweep::case_run_stats`]): (statistics or None, the run's error or None, wall
+    /// seconds).
+    #[pyo3(signature = (stats, transient, stop=None))]
+    fn run_stats(
+        &self,
+        py: Python<'_>,
+        stats: Vec<String>,
+        transient: f64,
+        stop: Option<&StopFlag>,
+    ) -> PyResult<crate::sweep::PointResult> {
+        crate::sweep::case_run_stats(py, &self.inner, &stats, transient, stop)
+    }
+
+    /// The statistics a sweep takes of a recorded run of this case
+    /// ([`crate::sweep::case_statistics`]).
+    fn statistics(
+        &self,
+        py: Python<'_>,
+        columns: Vec<String>,
+        data: &[u8],
+        n_rows: usize,
+        stats: Vec<String>,
+        transient: f64,
+    ) -> PyResult<Vec<f64>> {
+        crate::sweep::case_statistics(py, &self.inner, columns, data, n_rows, &stats, transient)
+    }
+
+    /// A new case with the dotted keys of `changes` set ([`crate::sweep::case_replace`]).
+    fn replace(&self, py: Python<'_>, changes: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Self> {
+        crate::sweep::case_replace(py, &self.inner, &changes).map(LoadedCase::new)
     }
 }
 

@@ -7,6 +7,8 @@
 //!   so the same conventions and checks apply);
 //! - `case` loads a case file (or the TOML written from a Python dict), checks and runs it with
 //!   the GIL released, and packages FMUs;
+//! - `sweep` runs `hydrofmu sweep`'s grid from Python (the same grid, points and statistics;
+//!   each point on its own, for a thread pool or a Dask worker) and writes its table;
 //! - `stop` lets Ctrl-C stop a run (KeyboardInterrupt at the next time step);
 //! - `value` turns a Python dict into a TOML table and TOML values back into Python.
 //!
@@ -17,4 +19,5 @@ pub mod bem;
 pub mod case;
 mod module;
 pub mod stop;
+pub mod sweep;
 pub mod value;

@@ -45,7 +45,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(crate::bem::read_bem, m)?)?;
     m.add_function(wrap_pyfunction!(crate::bem::write_bemio, m)?)?;
     m.add_function(wrap_pyfunction!(crate::case::package_fmu, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::sweep::sweep_csv, m)?)?;
     m.add_class::<crate::case::LoadedCase>()?;
+    m.add_class::<crate::sweep::SweepGrid>()?;
+    m.add_class::<crate::stop::StopFlag>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -71,3 +71,31 @@ pub fn table(d: &Bound<'_, PyDict>, key: &str) -> PyResult<toml::Table> {
     }
     Ok(t)
 }
+
+/// A TOML value as the Python value `tomllib` gives: int, float, bool, str (a date or time as
+/// its text), list, dict.
+pub fn to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    use toml::Value;
+    match v {
+        Value::Integer(i) => i.into_bound_py_any(py),
+        Value::Float(x) => x.into_bound_py_any(py),
+        Value::Boolean(b) => b.into_bound_py_any(py),
+        Value::String(s) => s.into_bound_py_any(py),
+        Value::Datetime(d) => d.to_string().into_bound_py_any(py),
+        Value::Array(a) => {
+            let items = a
+                .iter()
+                .map(|x| to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_bound_py_any(py)
+        }
+        Value::Table(t) => {
+            let d = PyDict::new(py);
+            for (k, x) in t {
+                d.set_item(k, to_py(py, x)?)?;
+            }
+            d.into_bound_py_any(py)
+        }
+    }
+}

@@ -1,8 +1,10 @@
-"""Ctrl-C during a run from Python (python/src/stop.rs): Case.run stops within a fraction of a
-second and raises KeyboardInterrupt, where the GIL-free run used to hold the signal until it
-ended (Python runs its handlers in the main thread only, between bytecodes). Reference: the
-wall time from SIGINT to the exception and to the process's exit, against a run of about 25 s
-(the sphere in regular waves, 20 000 s simulated at dt 0.01: 2 million steps)."""
+"""Ctrl-C during a run from Python (python/src/stop.rs): Case.run, and a local hydrofmu.sweep,
+stop within a fraction of a second and raise KeyboardInterrupt, where the GIL-free run used to
+hold the signal until it ended (Python runs its handlers in the main thread only, between
+bytecodes). A sweep's runs share one stop flag, set when the wait for them sees Ctrl-C.
+Reference: the wall time from SIGINT to the exception and to the process's exit, against runs
+of about 25 s each (the sphere in regular waves, 20 000 s simulated at dt 0.01: 2 million
+steps)."""
 
 import signal
 import subprocess
@@ -17,7 +19,10 @@ CTRL_C = textwrap.dedent("""
     case = hydrofmu.Case.from_toml(sys.argv[1])
     print("running", flush=True)
     try:
-        case.run()
+        if sys.argv[2] == "run":
+            case.run()
+        else:
+            hydrofmu.sweep(case, {"waves.period": [3.0, 4.0, 5.0]}, ["sphere.z:mean"], jobs=2)
     except KeyboardInterrupt:
         print("KeyboardInterrupt", time.time(), flush=True)
         sys.exit(42)
@@ -37,10 +42,11 @@ def long_case(root, tmp_path_factory):
     return path
 
 
-def test_ctrl_c_stops_within_a_fraction_of_a_second(long_case, what="run"):
-    """SIGINT to a Python process 1 s into Case.run of a run of about 25 s: KeyboardInterrupt
-    raised within 0.5 s (the wait polls Python's signals every 20 ms; a time step takes about
-    12 µs), the process gone within 2 s."""
+@pytest.mark.parametrize("what", ["run", "sweep"])
+def test_ctrl_c_stops_within_a_fraction_of_a_second(long_case, what):
+    """SIGINT to a Python process 1 s into Case.run (or a local sweep on both cores) of runs of
+    about 25 s: KeyboardInterrupt raised within 0.5 s (the wait polls Python's signals every
+    20 ms; a time step takes about 12 µs), the process gone within 2 s."""
     p = subprocess.Popen([sys.executable, "-c", CTRL_C, str(long_case), what],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
