@@ -4,7 +4,8 @@
 #   - cmake >= 3.26: builds the bundled static HDF5 2.x (hdf5-metno-sys `static`), so the FMU
 #     needs no libhdf5 (from PyPI into target/cmake-venv when the system's is older);
 #   - libclang-dev: bindgen in the `fmi` crate (the host's FMU import);
-#   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest, and the
+#   - fmpy_tests/.venv: fmpy, fmu-manipulation-toolbox, libcosimpy, numpy, h5py, pytest,
+#     dask[distributed] (pinned: the Python package's Dask sweep test runs a LocalCluster), and the
 #     rosco wheel (its controller library libdiscon.so, without its Python dependencies); and,
 #     called by test.sh after the cargo build, the project's own Python package `hydrofmu`
 #     (python/, `hydro_python_package`).

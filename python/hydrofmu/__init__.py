@@ -9,8 +9,9 @@
   parallel).
 - :meth:`Case.replace` gives a new case with dotted keys set (``{"waves.period": 8.0}``).
 - :func:`sweep` runs a case over a grid of values (``hydrofmu sweep``'s grid, statistics and
-  table, bit for bit) on local threads into a :class:`pandas.DataFrame`;
-  :func:`write_sweep_csv` writes it as the command's CSV.
+  table, bit for bit) on local threads or, with a ``dask.distributed.Client``, on a Dask
+  cluster, into a :class:`pandas.DataFrame`; :func:`write_sweep_csv` writes it as the command's
+  CSV. Dask is optional: only a sweep given a client uses it.
 - :func:`package_fmu` packages a coefficient file as an FMI 2.0 co-simulation FMU.
 
 Every error is a :class:`HydroFmuError` (:class:`CaseError`, :class:`BemError`) whose message is

@@ -28,6 +28,8 @@ def sweep(
     stats: Iterable[str] | str,
     *,
     transient: float = ...,
+    client: Any = ...,
+    retries: int = ...,
     jobs: int | None = ...,
 ) -> pd.DataFrame: ...
 def write_sweep_csv(table: pd.DataFrame, path: str | PathLike[str]) -> Path: ...

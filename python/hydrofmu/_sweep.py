@@ -1,14 +1,15 @@
-"""Parameter sweeps from Python: :func:`sweep` on local threads.
+"""Parameter sweeps from Python: :func:`sweep` on local threads or on a Dask cluster.
 
 The grid, every point's case and every run's statistics come from the same Rust code as
 ``hydrofmu sweep`` (``host/src/sweep.rs``: ``grid::parse_vary``, ``grid::set`` and the case
 parser, ``run_stats``), through ``hydrofmu._core.SweepGrid``, so the table equals the command's
-``<case>_sweep.csv`` bit for bit.
+``<case>_sweep.csv`` bit for bit, whether the runs go to a thread pool or to Dask workers.
 """
 
 from __future__ import annotations
 
 import os
+import uuid
 import warnings
 from collections.abc import Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -31,6 +32,8 @@ def sweep(
     stats: Iterable[str] | str,
     *,
     transient: float = DEFAULT_TRANSIENT,
+    client: Any = None,
+    retries: int = 2,
     jobs: int | None = None,
 ) -> pd.DataFrame:
     """Runs ``case`` over the product of the ``grid`` values, as ``hydrofmu sweep`` does.
@@ -47,10 +50,17 @@ def sweep(
     a zero step, a value of the wrong type or an unknown statistic raise :class:`CaseError`
     with the command's message (naming the point and key at fault).
 
-    Runs: on ``jobs`` threads (default: the cores this process may use), the GIL released;
-    Ctrl-C stops every run at its next time step and raises KeyboardInterrupt. A run that fails
-    is a row whose ``status`` is its error (also issued as a warning), and the other rows are
-    kept.
+    Runs: with ``client=None``, on ``jobs`` threads (default: the cores this process may use),
+    the GIL released; Ctrl-C stops every run at its next time step and raises
+    KeyboardInterrupt. With a ``dask.distributed.Client`` (``jobs`` unused: the cluster's
+    workers and their threads run the points, in parallel, the runs releasing the GIL), each
+    point is a task (named
+    ``hydrofmu-sweep-<id>-run<k>``) that a worker runs through ``hydrofmu`` from the point's
+    case text (the files the case names must be at the same paths on the workers); a task that
+    raises is retried ``retries`` times, one whose workers die is retried by Dask up to its
+    ``distributed.scheduler.allowed-failures`` and then fails with ``KilledWorker``. Results are
+    gathered as they arrive; a run that fails, locally or on the cluster, is a row whose
+    ``status`` is its error (also issued as a warning), and the other rows are kept.
 
     Returns the tidy table, one row per run in grid order: ``run``, one column per grid key
     (the point's value), one per ``COLUMN:STAT`` (NaN where the run failed), ``status`` (``"ok"``
@@ -60,7 +70,11 @@ def sweep(
     if not isinstance(case, Case):
         case = Case.from_toml(case)
     plan = _core.SweepGrid.prepare(case._loaded, _axes(grid), _stat_list(stats), float(transient))
-    return _table(plan, _run_local(plan, jobs))
+    if client is None:
+        results = _run_local(plan, jobs)
+    else:
+        results = _run_dask(plan, client, retries)
+    return _table(plan, results)
 
 
 def write_sweep_csv(table: pd.DataFrame, path: str | os.PathLike[str]) -> Path:
@@ -98,6 +112,15 @@ def sweep_csv(table: pd.DataFrame) -> str:
         else:
             rows.append((values, None, str(status), seconds))
     return _core.sweep_csv(keys, stats, rows)
+
+
+def run_point(text: str, path: str, stats: list[str], transient: float):
+    """One point of a sweep, as a Dask worker runs it: the case ``text`` parsed as if read from
+    ``path``, run in memory, its statistics taken. Returns (statistics or None, the run's error
+    or None, wall seconds). A case that does not load here (a file it names missing on this
+    worker) raises :class:`CaseError`, which Dask retries and then reports."""
+    case = _core.LoadedCase.parse(text, path)
+    return case.run_stats(stats, transient)
 
 
 def _axes(grid: Mapping[str, Any]) -> list[tuple[str, Any]]:
@@ -152,6 +175,44 @@ def _run_local(plan: _core.SweepGrid, jobs: int | None) -> list[tuple]:
         pool.shutdown(wait=True, cancel_futures=True)
         raise
     pool.shutdown(wait=True)
+    return results
+
+
+def _run_dask(plan: _core.SweepGrid, client: Any, retries: int) -> list[tuple]:
+    from dask.distributed import as_completed as dask_as_completed
+
+    n = len(plan)
+    token = uuid.uuid4().hex[:8]
+    texts, paths = [], []
+    for k in range(n):
+        c = plan.case(k)
+        texts.append(c.text)
+        paths.append(str(c.path))
+    # one map, not n submits: the scheduler then sees one group of n tasks and queues them
+    # (root-ish tasks), so a worker holds only the tasks it runs when it dies
+    futures = client.map(
+        run_point,
+        texts,
+        paths,
+        [plan.stats] * n,
+        [plan.transient] * n,
+        key=[f"hydrofmu-sweep-{token}-run{k}" for k in range(n)],
+        retries=retries,
+        pure=False,
+    )
+    index = {f.key: k for k, f in enumerate(futures)}
+    results: list[tuple | None] = [None] * n
+    try:
+        for f in dask_as_completed(futures):
+            k = index[f.key]
+            try:
+                results[k] = tuple(f.result())
+            except Exception as e:  # the task's error after its retries, or KilledWorker
+                results[k] = (None, f"{type(e).__name__}: {e}", float("nan"))
+            f.release()
+    except BaseException:
+        client.cancel(futures)
+        raise
     return results
 
 

@@ -6,7 +6,9 @@ statistics bit for bit (its CSV prints 17 significant digits, which read back to
 and its error messages exactly, since both build the points with grid::set and the case
 parser and run them through sweep::run_stats; (2) the single runs of case files written with
 each period, through Case.run and Case.statistics (bit for bit), and the harmonic fit by NumPy's
-least squares (1e-9: another solver of the same normal equations).
+least squares (1e-9: another solver of the same normal equations); (3) the local sweep for the
+Dask sweep on a LocalCluster of 2 worker processes (bit for bit: the same code from the same
+case text), also when workers die mid-sweep.
 
 The sphere of tests/sweep.rs (resources/cases/sphere_regular_1.toml, its PTO) over the periods
 of the 10 IEA OES Task 10 regular waves, 100 s at dt 0.01 (not 200 s: the statistics window
@@ -14,11 +16,16 @@ of the 10 IEA OES Task 10 regular waves, 100 s at dt 0.01 (not 200 s: the statis
 """
 
 import csv
+import os
 import re
+import subprocess
+import sys
 import time
 
 import numpy as np
+import pandas as pd
 import pytest
+from dask.distributed import Client, LocalCluster, WorkerPlugin  # the set-up installs dask
 
 import hydrofmu
 from conftest import cli_error, run_cli
@@ -168,9 +175,9 @@ def test_range_syntax_and_two_axes_equal_the_cli(cli, case_file, sweep_dir):
 
 def test_bad_input_is_refused_with_the_cli_message(cli, case_file, sweep_dir):
     """Unknown key, zero step, wrong type, an index out of range, an unknown statistic: the
-    CaseError carries the command's message, before anything runs (the case's runs would take
-    minutes each)."""
-    long_case = hydrofmu.Case.from_toml(case_file).replace({"simulation.duration": 3000.0})
+    CaseError carries the command's message, before anything runs (each of the case's runs
+    would take about 25 s)."""
+    long_case = hydrofmu.Case.from_toml(case_file).replace({"simulation.duration": 20000.0})
     long_file = sweep_dir / "long.toml"
     long_file.write_text(long_case.text)
     cases = [
@@ -240,3 +247,101 @@ def test_replace(case_file):
         with pytest.raises(hydrofmu.CaseError) as e:
             case.replace(changes)
         assert words in str(e.value), str(e.value)
+
+
+def test_import_and_local_sweep_need_no_dask(case_file):
+    """Dask is optional: with it made unimportable, hydrofmu imports and sweeps locally."""
+    code = ("import sys; sys.modules['dask'] = sys.modules['distributed'] = None; "
+            "import hydrofmu; print(hydrofmu.sweep(sys.argv[1], {'simulation.duration': [60.0]}, "
+            "['sphere.z:mean'])['status'][0])")
+    r = subprocess.run([sys.executable, "-c", code, str(case_file)], capture_output=True,
+                       text=True)
+    assert r.returncode == 0 and r.stdout == "ok\n", r.stderr
+
+
+# --- Dask -----------------------------------------------------------------------------------
+
+# A worker dies at most once per task here before Dask gives up on the task (KilledWorker):
+# allowed-failures 1, so the test waits for two worker restarts, not four. worker-saturation 1:
+# a single-threaded worker holds only the task it runs (default 1.1: two), so a death counts
+# against that task alone.
+DASK_CONFIG = {
+    "distributed.scheduler.allowed-failures": 1,
+    "distributed.scheduler.worker-saturation": 1.0,
+}
+
+
+@pytest.fixture(scope="module")
+def dask_client():
+    import dask
+
+    with dask.config.set(DASK_CONFIG):
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None)
+        client = Client(cluster)
+        try:
+            yield client
+        finally:
+            client.close()
+            cluster.close()
+
+
+def test_dask_sweep_equals_local(dask_client, case_file, periods, local):
+    """The LocalCluster's table (2 worker processes) equals the local one bit for bit but for
+    the wall times."""
+    table, local_seconds = local
+    t0 = time.perf_counter()
+    dask_table = hydrofmu.sweep(case_file, {"waves.period": periods}, STATS, client=dask_client)
+    seconds = time.perf_counter() - t0
+    print(f"10 runs: local {local_seconds:.2f} s, Dask LocalCluster {seconds:.2f} s")
+    cols = [c for c in table.columns if c != "seconds"]
+    pd.testing.assert_frame_equal(dask_table[cols], table[cols], check_exact=True)
+    for s in STATS:
+        np.testing.assert_array_equal(bits(dask_table[s]), bits(table[s]), err_msg=s)
+    assert (dask_table["seconds"] > 0).all()
+
+
+class KillOnExecute(WorkerPlugin):
+    """Test-only: kills its worker process (os._exit) as a sweep task starts executing: the runs
+    in ``once`` on their first attempt, those in ``always`` on every attempt. Each kill is a
+    line (the run) appended to the file ``log`` first, shared by all workers."""
+
+    def __init__(self, log, once, always):
+        self.log, self.once, self.always = log, set(once), set(always)
+
+    def transition(self, key, start, finish, **kwargs):
+        if finish != "executing" or not str(key).startswith("hydrofmu-sweep-"):
+            return
+        run = str(key).rsplit("-", 1)[-1]
+        killed = open(self.log).read().split() if os.path.exists(self.log) else []
+        if run in self.always or (run in self.once and run not in killed):
+            with open(self.log, "a") as f:
+                f.write(run + "\n")
+            os._exit(1)
+
+
+def test_dask_worker_deaths(dask_client, case_file, periods, local, tmp_path):
+    """A worker dies running run 3 (once: Dask runs it again, the row is complete) and each
+    worker that runs run 6 dies (twice, then KilledWorker: the row names it); every other row
+    equals the local table's, nothing computed before a death lost."""
+    table, _ = local
+    log = tmp_path / "kills.log"
+    dask_client.register_plugin(KillOnExecute(str(log), {"run3"}, {"run6"}), name="test-kill")
+    try:
+        t0 = time.perf_counter()
+        point = re.escape(f"run 6 (waves.period = {periods[6]!r}) failed: KilledWorker")
+        with pytest.warns(UserWarning, match=point):
+            got = hydrofmu.sweep(case_file, {"waves.period": periods}, STATS, client=dask_client)
+        seconds = time.perf_counter() - t0
+    finally:
+        dask_client.unregister_worker_plugin("test-kill")
+    kills = log.read_text().split()
+    print(f"10 runs, 3 worker deaths: {seconds:.2f} s; kills {kills}")
+    assert sorted(kills) == ["run3", "run6", "run6"], kills
+    assert got["status"][6].startswith("KilledWorker: ") and "-run6" in got["status"][6]
+    assert got[STATS].iloc[6].isna().all()
+    keep = [k for k in range(10) if k != 6]
+    assert list(got["status"][keep]) == ["ok"] * 9
+    for s in STATS:
+        np.testing.assert_array_equal(bits(got[s][keep]), bits(table[s][keep]), err_msg=s)
+    assert "KilledWorker" in hydrofmu._sweep.sweep_csv(got).splitlines()[7]
