@@ -187,7 +187,8 @@ def _run_dask(plan: _core.SweepGrid, client: Any, retries: int) -> list[tuple]:
     for k in range(n):
         c = plan.case(k)
         texts.append(c.text)
-        paths.append(str(c.path))
+        # absolute: a worker's current directory is not the caller's (the name stays the same)
+        paths.append(os.path.abspath(c.path))
     # one map, not n submits: the scheduler then sees one group of n tasks and queues them
     # (root-ish tasks), so a worker holds only the tasks it runs when it dies
     futures = client.map(

@@ -301,6 +301,22 @@ def test_dask_sweep_equals_local(dask_client, case_file, periods, local):
     assert (dask_table["seconds"] > 0).all()
 
 
+def test_dask_case_path_relative_to_the_caller(dask_client, root, monkeypatch, tmp_path):
+    """A case loaded by a relative path runs on workers whose current directory is elsewhere
+    (its BEM file "../bem/sphere.h5" found all the same), with the local table's values."""
+    monkeypatch.chdir(root)
+    case = hydrofmu.Case.from_toml("resources/cases/sphere_regular_1.toml").replace(
+        {"simulation.duration": 30.0})
+    assert not case.path.is_absolute()
+    dask_client.run(os.chdir, str(tmp_path))
+    assert set(dask_client.run(os.getcwd).values()) == {str(tmp_path)}
+    grid, stats = {"waves.period": [4.0, 6.0]}, ["sphere.z:amplitude"]
+    got = hydrofmu.sweep(case, grid, stats, transient=10.0, client=dask_client)
+    want = hydrofmu.sweep(case, grid, stats, transient=10.0)
+    assert list(got["status"]) == ["ok", "ok"], list(got["status"])
+    np.testing.assert_array_equal(bits(got[stats[0]]), bits(want[stats[0]]))
+
+
 class KillOnExecute(WorkerPlugin):
     """Test-only: kills its worker process (os._exit) as a sweep task starts executing: the runs
     in ``once`` on their first attempt, those in ``always`` on every attempt. Each kill is a
