@@ -196,6 +196,17 @@ t1=$(sweep_time 1)
 t2=$(sweep_time 0)
 echo
 echo "sweep of the sphere over the 10 Task 10 periods (600 s each): one worker ${t1} s, all cores ${t2} s, ratio $(python3 -c "print(f'{$t2/$t1:.2f}')") (target ≤ 0.6 on 2 cores)"
+# issue 15: a sweep of 1000 short runs holds memory flat: peak RSS of 100 and 1000 runs (30 s
+# each, statistics over the whole record)
+sweep_rss() {
+    /usr/bin/time -f "%M" "$WORK/hydrofmu" sweep "$WORK/sweep_sphere.toml" --vary "waves.period=$1" \
+        --vary simulation.duration=30 --transient 0 --stat sphere.z:amplitude -o "$OUT/sweep_rss" -q \
+        2>&1 >/dev/null | tail -n 1
+}
+r100=$(sweep_rss 3:12.9:0.1)
+r1000=$(sweep_rss 3:12.99:0.01)
+echo
+echo "sweep memory: 100 runs peak ${r100} KB, 1000 runs peak ${r1000} KB ($(python3 -c "print(f'{($r1000-$r100)/900:.1f}')") KB per extra run: the checked cases and their rows; the runs' records are dropped)"
 echo
 echo "farm cost per step against N, convolution and state space (cargo bench -p hydrofmu-host --bench farm_cost; plot $OUT/farm_cost.png):"
 FARM_PLOT_DIR="$OUT" cargo bench -q -p hydrofmu-host --bench farm_cost 2>/dev/null | sed 's/^/    /'
