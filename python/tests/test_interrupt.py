@@ -14,8 +14,11 @@ import time
 
 import pytest
 
+# The child handles SIGINT as an interactive Python does, also when this suite runs in a
+# background job (a shell starts those with SIGINT ignored, and Python then installs no handler).
 CTRL_C = textwrap.dedent("""
-    import sys, time, hydrofmu
+    import signal, sys, time, hydrofmu
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     case = hydrofmu.Case.from_toml(sys.argv[1])
     print("running", flush=True)
     try:
