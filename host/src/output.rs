@@ -794,13 +794,27 @@ impl Drop for Output {
     }
 }
 
-/// Writes `v` as the shortest text that parses back to the same f64 (Ryū: plain decimals for
-/// 1e-5 ≤ |v| < 1e16, exponent notation otherwise, e.g. `0.25`, `1.0`, `1e-7`, `6.02e23`;
+/// Writes `v` as the shortest text that parses back to the same f64 (Ryū's text: plain decimals
+/// for 1e-5 ≤ |v| < 1e16, exponent notation otherwise, e.g. `0.25`, `1.0`, `1e-7`, `6.02e23`;
 /// "NaN", "inf", "-inf" as Rust prints them, which numpy and pandas read).
+///
+/// The digits come from Żmij (the `zmij` crate), which finds the same shortest, correctly
+/// rounded digits as Ryū in about half the time; its text differs from Ryū's only in a positive
+/// exponent's sign (`6.02e+23`), dropped here, so the files are byte for byte those Ryū wrote
+/// (`test_output_write_value_is_ryus_text`).
 pub fn write_value<W: Write>(w: &mut W, v: f64) -> std::io::Result<()> {
     if v.is_finite() {
-        let mut b = ryu::Buffer::new();
-        w.write_all(b.format_finite(v).as_bytes())
+        let mut b = zmij::Buffer::new();
+        let s = b.format_finite(v).as_bytes();
+        // a positive exponent, |v| ≥ 1e16: "…e+NN" → "…eNN"; the '+' is within the last 5 bytes
+        if v.abs() >= 1e16 {
+            let tail = s.len().saturating_sub(5);
+            if let Some(p) = s[tail..].iter().position(|&c| c == b'+') {
+                w.write_all(&s[..tail + p])?;
+                return w.write_all(&s[tail + p + 1..]);
+            }
+        }
+        w.write_all(s)
     } else {
         write!(w, "{v}")
     }
@@ -1113,6 +1127,55 @@ mod tests {
             let s = String::from_utf8(s).unwrap();
             assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
             assert!(s.len() <= 24, "{s} is too long");
+        }
+    }
+
+    /// The CSV text is Ryū's, byte for byte (what every earlier file holds): on the values of
+    /// the round-trip test, every power of ten and its neighbours, the boundaries of the plain
+    /// decimal range, subnormals, and two million random bit patterns (every exponent).
+    #[test]
+    fn test_output_write_value_is_ryus_text() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1e-5,
+            9.99e-6,
+            1e16,
+            9999999999999998.0,
+            5e-324,
+            f64::MAX,
+        ];
+        values.extend([
+            f64::MIN_POSITIVE,
+            -f64::MAX,
+            0.1 + 0.2,
+            6.02e23,
+            1e22,
+            1e23,
+            123.0,
+        ]);
+        for e in -323..=308 {
+            let p: f64 = format!("1e{e}").parse().unwrap();
+            for v in [
+                p,
+                f64::from_bits(p.to_bits() + 1),
+                f64::from_bits(p.to_bits() - 1),
+            ] {
+                values.extend([v, -v, 1.5 * v, 0.3 * v]);
+            }
+        }
+        let mut x = 0x243f_6a88_85a3_08d3u64;
+        for _ in 0..2_000_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            values.push(f64::from_bits(x));
+        }
+        let mut s = Vec::new();
+        for v in values.into_iter().filter(|v| v.is_finite()) {
+            s.clear();
+            write_value(&mut s, v).unwrap();
+            assert_eq!(s, ryu::Buffer::new().format_finite(v).as_bytes(), "{v:e}");
         }
     }
 
