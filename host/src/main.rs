@@ -476,6 +476,8 @@ fn cmd_run(
     opts: &run::RunOptions,
     timings: bool,
 ) -> Result<(), String> {
+    // the run's heap on huge pages, one arena for it and its writer thread (malloc_tuning)
+    hydrofmu_host::malloc_tuning::huge_heap_one_arena();
     // SIGINT / SIGTERM stop the run at the next step, the rows so far kept (`interrupt`)
     hydrofmu_host::interrupt::install()?;
     let loaded = load_case(case_file).map_err(|e| e.to_string())?;

@@ -17,6 +17,13 @@
 //!
 //! The peak memory is unchanged in kind: what is freed is reused, not leaked; at most
 //! `TRIM_THRESHOLD` of free heap stays mapped (and counts in RSS only where it was touched).
+//!
+//! `hydrofmu run` also puts its heap on transparent huge pages ([`huge_heap_one_arena`]): a
+//! fresh 4 KiB page costs 2.5–5 µs to fault in on this VM (measured: 4096 pages touched in
+//! 10–16 ms), a 2 MiB page 0.13–0.15 ms (0.3 µs per 4 KiB), and the 40 s sphere decay faulted
+//! in ≈ 1500 heap pages (HDF5's buffers and caches, the coefficients, the plot's bitmap, the CSV
+//! buffers). Its writer thread allocates from the same heap (one arena), which is then the only
+//! one.
 
 /// Blocks up to this size come from the heap (glibc default: 128 KiB, adapting up to 32 MiB).
 pub const MMAP_THRESHOLD: usize = 64 << 20;
@@ -31,5 +38,41 @@ pub fn apply() {
     unsafe {
         libc::mallopt(libc::M_MMAP_THRESHOLD, MMAP_THRESHOLD as libc::c_int);
         libc::mallopt(libc::M_TRIM_THRESHOLD, TRIM_THRESHOLD as libc::c_int);
+    }
+}
+
+/// The heap reserved on transparent huge pages by [`huge_heap_one_arena`] (address space only:
+/// a 2 MiB page counts in RSS once something in it is touched).
+pub const HUGE_HEAP: usize = 32 << 20;
+
+/// `hydrofmu run`'s allocator (module docs): one arena for all threads (glibc's
+/// `M_ARENA_MAX` = 1; a run has two, the integrator and the writer, and neither allocates per
+/// value), and [`HUGE_HEAP`] of heap marked for transparent huge pages (`madvise(MADV_HUGEPAGE)`:
+/// the kernel's default `madvise` mode uses them only where asked). Call before any thread is
+/// started, after [`apply`]. A no-op other than on glibc; where the kernel has no transparent
+/// huge pages the advice is ignored and the pages are the usual ones.
+///
+/// How: one block of [`HUGE_HEAP`] is allocated (below [`MMAP_THRESHOLD`], so it extends the
+/// heap), its 2 MiB-aligned interior advised, and the block freed: it stays the heap's top
+/// ([`TRIM_THRESHOLD`]), from which the next allocations are cut. Nothing is touched but the
+/// block's header, so nothing becomes resident here.
+pub fn huge_heap_one_arena() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt sets an allocator parameter; malloc/free of one block, and between them
+    // madvise on whole pages inside that block, which only changes how the kernel backs them
+    // (the block is never read or written here). No other thread exists yet.
+    unsafe {
+        const HUGE_PAGE: usize = 2 << 20;
+        libc::mallopt(libc::M_ARENA_MAX, 1);
+        let p = libc::malloc(HUGE_HEAP) as usize;
+        if p == 0 {
+            return;
+        }
+        let start = (p + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
+        let end = (p + HUGE_HEAP) & !(HUGE_PAGE - 1);
+        if end > start {
+            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+        }
+        libc::free(p as *mut libc::c_void);
     }
 }
