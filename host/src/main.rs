@@ -238,6 +238,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
             let opts = run::RunOptions {
                 quiet,
                 resume: resume.is_some(),
+                timings,
             };
             cmd_run(&case, resume.as_deref().unwrap_or(&out), &opts, timings)
         }

@@ -876,6 +876,8 @@ pub fn run_in_memory(case: &LoadedCase) -> Result<Recording, String> {
     let tmp = std::env::temp_dir().join(format!("hydrofmu-run-{}-{n}", std::process::id()));
     let result = (|| {
         let mut built = build(case, &tmp)?;
+        // a Recording has no profile: the steps read no clock
+        built.system.set_phase_timing(false);
         let mut rows = Vec::new();
         let every = case.case.output.every;
         let iters = built.integrate(every, |r, _| {
@@ -1064,7 +1066,7 @@ pub fn run_case(case: &LoadedCase, out_dir: &Path, quiet: bool) -> Result<RunSum
         out_dir,
         &RunOptions {
             quiet,
-            resume: false,
+            ..RunOptions::default()
         },
     )
 }
@@ -1076,6 +1078,9 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Continue from `out_dir/<case>.checkpoint` ([`crate::resume`]) instead of from t = 0.
     pub resume: bool,
+    /// Time the phases of the steps ([`RunSummary::profile`]'s durations,
+    /// [`System::set_phase_timing`]); without it they stay zero and the steps read no clock.
+    pub timings: bool,
 }
 
 /// A resumed run's start: the restored state's steps and rows, the rows to copy, and the
@@ -1098,6 +1103,7 @@ pub fn run_case_with(
 ) -> Result<RunSummary, String> {
     let start = Instant::now();
     let mut built = build(case, out_dir)?;
+    built.system.set_phase_timing(opts.timings);
     let setup = start.elapsed().as_secs_f64();
     let mut feeds = PlotFeeds::new(case, &built);
     let lock = crate::output::Output::lock(out_dir, &case.name)?;

@@ -171,6 +171,8 @@ pub struct System {
     eta: f64,
     /// Where the full solve's time went so far (diagnostics).
     pub profile: Profile,
+    /// Whether the steps time their phases into `profile` ([`System::set_phase_timing`]).
+    time_phases: bool,
 }
 
 impl System {
@@ -290,6 +292,7 @@ impl System {
             prev_h: 0.0,
             factored_h: 0.0,
             profile: Profile::default(),
+            time_phases: true,
             eta: f64::INFINITY,
         };
         sys.joint_dofs = sys.compute_joint_dofs();
@@ -926,10 +929,23 @@ impl System {
         self.evaluate(self.t)
     }
 
+    /// Whether the steps time their phases into [`System::profile`] (its durations; the counts
+    /// are kept either way). On by default; `hydrofmu run` keeps it only with `--timings`: a
+    /// clock read costs ≈ 90 ns on this VM and the loads' commits alone take two a step
+    /// (0.7 ms of the 40 s sphere decay's 4000 steps).
+    pub fn set_phase_timing(&mut self, on: bool) {
+        self.time_phases = on;
+    }
+
+    /// The time now when the phases are timed ([`System::set_phase_timing`]).
+    fn clock(&self) -> Option<std::time::Instant> {
+        self.time_phases.then(std::time::Instant::now)
+    }
+
     /// Commits the current state to the loads' histories (the radiation memory) and advances
     /// them to t + h.
     pub fn commit_hydro(&mut self, h: f64) -> Result<(), SolverError> {
-        let clock = std::time::Instant::now();
+        let clock = self.clock();
         let view = View {
             bodies: &self.bodies,
             cables: &self.cables,
@@ -941,7 +957,9 @@ impl System {
         for l in self.loads.iter_mut() {
             l.commit(&view, self.t, h)?;
         }
-        self.profile.commit += clock.elapsed();
+        if let Some(c) = clock {
+            self.profile.commit += c.elapsed();
+        }
         Ok(())
     }
 
@@ -1186,14 +1204,16 @@ impl System {
         let mut last_da = f64::INFINITY;
         let mut slow = false;
         for it in 0..self.max_iterations.max(1) {
-            let clock = std::time::Instant::now();
+            let clock = self.clock();
             self.trial_state(h, a_n, abar_n, abar1);
             self.evaluate(t1)?;
             self.residual(1.0 / kk, true);
             let phi = self.rows.iter().fold(0.0f64, |w, r| w.max(r.value.abs()));
             x.copy_from_slice(&self.rhs);
-            let evaluated = std::time::Instant::now();
-            self.profile.evaluate += evaluated - clock;
+            let evaluated = self.clock();
+            if let (Some(c), Some(e)) = (clock, evaluated) {
+                self.profile.evaluate += e - c;
+            }
             self.profile.iterations += 1;
             let refactored = self.newton_solve(h, cc, kk, it, sparse, slow, evaluated, x)?;
             let mut da = 0.0f64;
@@ -1248,7 +1268,7 @@ impl System {
         it: usize,
         sparse: bool,
         slow: bool,
-        evaluated: std::time::Instant,
+        evaluated: Option<std::time::Instant>,
         x: &mut [f64],
     ) -> Result<bool, SolverError> {
         // small (dense) systems: fresh factors at the first iterate, reused at the second;
@@ -1280,20 +1300,22 @@ impl System {
             self.turn_blocks(x, dr);
         }
         if refactored {
-            let start = std::time::Instant::now();
+            let start = self.clock();
             self.assemble(cc, kk);
-            let assembled = std::time::Instant::now();
+            let assembled = self.clock();
             x.copy_from_slice(&self.rhs);
             self.lin.solve(x)?;
             self.factored_h = h;
             if let Some(t) = &mut self.turning {
                 t.at_factorization = self.bodies[t.body].pose.q;
             }
-            self.profile.assemble += assembled - start;
-            self.profile.factor += assembled.elapsed();
+            if let (Some(s), Some(a)) = (start, assembled) {
+                self.profile.assemble += a - s;
+                self.profile.factor += a.elapsed();
+            }
             self.profile.factorizations += 1;
-        } else {
-            self.profile.reuse += evaluated.elapsed();
+        } else if let Some(e) = evaluated {
+            self.profile.reuse += e.elapsed();
         }
         Ok(refactored)
     }
