@@ -9,16 +9,20 @@
 //! the writer's message (file named), the files kept as `.incomplete` with that reason.
 //!
 //! What a killed run leaves ([`FLUSH_INTERVAL`] = 0.5 s): the integrator hands its rows over
-//! at every [`BATCH_ROWS`]-th row and at the first row written [`FLUSH_INTERVAL`] or more after
-//! the previous hand-over; the writer puts what it received on disk ([`Output::flush_to_disk`])
-//! at most [`FLUSH_INTERVAL`] after receiving it. So, while the writer keeps up, a row is in
+//! at every [`BATCH_ROWS`]-th row and at the first row written after the writer asked for them,
+//! which it does once [`FLUSH_INTERVAL`] has passed since the last batch it received (a shared
+//! flag: the integrator reads no clock per row, a read costing ≈ 90 ns on this VM); the writer
+//! puts what it received on disk ([`Output::flush_to_disk`]) at most [`FLUSH_INTERVAL`] after
+//! receiving it. So, while the writer keeps up, a row is in
 //! both `.incomplete` files (CSV whole lines, HDF5 flushed) at most 1.5 s of wall time after
 //! it was computed: a SIGKILL loses at most the rows of the last 1.5 s. A run stopped by an
 //! error or a signal loses none ([`ThreadedOutput::abandon`]).
 
 use crate::output::{Field, Output, OutputSummary, DROPPED_REASON};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError, SyncSender};
+use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -79,8 +83,9 @@ pub struct ThreadedOutput {
     batch: Vec<f64>,
     tx: Option<SyncSender<Msg>>,
     handle: Option<JoinHandle<Result<OutputSummary, String>>>,
-    /// When the last batch was handed over.
-    sent: Instant,
+    /// Set by the writer when it wants the rows so far ([`FLUSH_INTERVAL`] after the last batch
+    /// it received), cleared at each hand-over.
+    due: Arc<AtomicBool>,
 }
 
 impl ThreadedOutput {
@@ -182,6 +187,8 @@ impl ThreadedOutput {
         resume_source: Option<std::path::PathBuf>,
     ) -> Result<Self, String> {
         let (tx, rx) = sync_channel::<Msg>(QUEUE_BATCHES);
+        let due = Arc::new(AtomicBool::new(false));
+        let ask = Arc::clone(&due);
         let handle = std::thread::Builder::new()
             .name("hydrofmu-output".into())
             .spawn(move || {
@@ -190,7 +197,7 @@ impl ThreadedOutput {
                 // here, in parallel with the integration (a failure leaves a hidden file)
                 out.remove_replaced();
                 let mut source = resume_source;
-                let ended = match pump(&mut out, &rx, n_cols, &mut source) {
+                let ended = match pump(&mut out, &rx, n_cols, &mut source, &ask) {
                     Ok(End::Finish) => out.finish(),
                     Ok(End::Abandon(reason)) => out.abandon(&reason),
                     Err(e) => {
@@ -210,12 +217,12 @@ impl ThreadedOutput {
             batch: Vec::with_capacity(BATCH_ROWS * n_cols),
             tx: Some(tx),
             handle: Some(handle),
-            sent: Instant::now(),
+            due,
         })
     }
 
     /// Queues one row (same checks as [`Output::write_row`]); hands the batch over when it is
-    /// full or [`FLUSH_INTERVAL`] has passed since the last hand-over.
+    /// full or the writer has asked for the rows (module docs).
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), String> {
         if row.len() != self.n_cols {
             return Err(format!(
@@ -225,7 +232,7 @@ impl ThreadedOutput {
             ));
         }
         self.batch.extend_from_slice(row);
-        if self.batch.len() >= BATCH_ROWS * self.n_cols || self.sent.elapsed() >= FLUSH_INTERVAL {
+        if self.batch.len() >= BATCH_ROWS * self.n_cols || self.due.load(Ordering::Relaxed) {
             self.send()?;
         }
         Ok(())
@@ -237,7 +244,7 @@ impl ThreadedOutput {
             &mut self.batch,
             Vec::with_capacity(BATCH_ROWS * self.n_cols),
         );
-        self.sent = Instant::now();
+        self.due.store(false, Ordering::Relaxed);
         self.tx
             .as_ref()
             .is_some_and(|tx| tx.send(Msg::Rows(full)).is_ok())
@@ -346,32 +353,34 @@ impl ThreadedOutput {
 }
 
 /// The writer's loop: writes the batches it receives, flushes to disk at most
-/// [`FLUSH_INTERVAL`] after rows arrived, until the integrator finishes, abandons or goes away.
+/// [`FLUSH_INTERVAL`] after rows arrived, and asks for the integrator's rows (`due`) once
+/// [`FLUSH_INTERVAL`] has passed since the last batch arrived (or since it last asked), until
+/// the integrator finishes, abandons or goes away.
 fn pump(
     out: &mut Output,
     rx: &Receiver<Msg>,
     n_cols: usize,
     source: &mut Option<std::path::PathBuf>,
+    due: &AtomicBool,
 ) -> Result<End, String> {
     let mut flushed = Instant::now();
+    let mut asked = Instant::now();
     let mut dirty = false;
     loop {
-        let msg = if dirty {
-            match rx.recv_timeout(FLUSH_INTERVAL.saturating_sub(flushed.elapsed())) {
-                Ok(m) => Some(m),
-                Err(RecvTimeoutError::Timeout) => None,
-                Err(RecvTimeoutError::Disconnected) => {
-                    return Ok(End::Abandon(DROPPED_REASON.into()))
-                }
-            }
+        let ask_in = FLUSH_INTERVAL.saturating_sub(asked.elapsed());
+        let wait = if dirty {
+            ask_in.min(FLUSH_INTERVAL.saturating_sub(flushed.elapsed()))
         } else {
-            match rx.recv() {
-                Ok(m) => Some(m),
-                Err(_) => return Ok(End::Abandon(DROPPED_REASON.into())),
-            }
+            ask_in
+        };
+        let msg = match rx.recv_timeout(wait) {
+            Ok(m) => Some(m),
+            Err(RecvTimeoutError::Timeout) => None,
+            Err(RecvTimeoutError::Disconnected) => return Ok(End::Abandon(DROPPED_REASON.into())),
         };
         match msg {
             Some(Msg::Rows(batch)) => {
+                asked = Instant::now();
                 for row in batch.chunks_exact(n_cols) {
                     out.write_row(row)?;
                 }
@@ -394,6 +403,10 @@ fn pump(
             out.flush_to_disk()?;
             flushed = Instant::now();
             dirty = false;
+        }
+        if asked.elapsed() >= FLUSH_INTERVAL {
+            due.store(true, Ordering::Relaxed);
+            asked = Instant::now();
         }
     }
 }
