@@ -178,6 +178,13 @@ pub struct Radiation {
     peak_block: (i64, f64, f64),
     /// [`RadiationOptions::rest_relative`].
     rest_relative: f64,
+    /// The grid index of the first commit while the ring held only +0.0 before it (built or
+    /// [`Radiation::reset`]): the grid points before it are +0.0 in the ring for as long as
+    /// they are in the window ([`Radiation::committed_past`]). None: before the first commit,
+    /// or after [`Radiation::set_history`] (any ring).
+    zero_before: Option<i64>,
+    /// The ring holds only +0.0 and nothing is committed (built or reset).
+    ring_clean: bool,
 }
 
 impl Radiation {
@@ -257,6 +264,8 @@ impl Radiation {
             last_nonzero: vec![None; n],
             peak_block: (i64::MIN, 0.0, 0.0),
             rest_relative: 0.0,
+            zero_before: None,
+            ring_clean: true,
         }
     }
 
@@ -313,10 +322,27 @@ impl Radiation {
 
     /// Σ_{s=1}^{M−1} k_s q̇_j(t − sΔ) for every active kernel, accumulated per force dof
     /// into `self.past`, for t = jt·Δ with all earlier grid samples committed.
+    ///
+    /// The sum runs as two dot products over the ring, lags s = 1..n₁ and n₁+1..M−1. In the
+    /// first IRF length of a run the lags s > jt − j₀ (j₀ the first commit's grid index,
+    /// [`Radiation::zero_before`]) reach back before the history, where the ring holds +0.0: each
+    /// dot product then stops after its possibly non-zero terms, rounded up to a whole block of
+    /// 16 ([`live_len`]). The result is the same to the bit: the dropped products are ±0 (K is
+    /// finite); in the full blocks they would have been added to a partial sum, which is never
+    /// −0 (it starts at +0, and an IEEE sum is −0 only of two −0), so adding them changed
+    /// nothing, and the kept terms keep their places in the sixteen sums ([`crate::dot`]); the
+    /// tail terms of the full length were added to the total, never −0 either. A dot product
+    /// over nothing is +0, and a + (+0) = a for an `a` that is never −0.
     fn committed_past(&mut self, jt: i64) {
         let m = self.m;
         let c = (-jt).rem_euclid(m as i64) as usize;
         let n1 = m - 1 - c;
+        // the lags that may be non-zero: s ≤ live (grid points at or after the first commit)
+        let live = self
+            .zero_before
+            .map_or(m, |j0| (jt - j0).clamp(0, m as i64) as usize);
+        let la = live_len(n1, live.min(n1));
+        let lb = live_len(c, live.saturating_sub(n1).min(c));
         self.past.iter_mut().for_each(|p| *p = 0.0);
         for k in &self.kernels {
             // a motion dof at rest over the whole IRF window contributes exactly nothing
@@ -324,8 +350,8 @@ impl Radiation {
                 continue;
             }
             let h = &self.hist[k.j * m..(k.j + 1) * m];
-            let a = dot(&k.k[1..=n1], &h[c + 1..m]);
-            let b = dot(&k.k[n1 + 1..m], &h[..c]);
+            let a = dot(&k.k[1..1 + la], &h[c + 1..c + 1 + la]);
+            let b = dot(&k.k[n1 + 1..n1 + 1 + lb], &h[..lb]);
             self.past[k.i] += a + b;
         }
         self.past_key = Some((jt, self.generation));
@@ -488,6 +514,11 @@ impl Radiation {
             Some(lg) => lg + 1,
             None => jt, // first commit: the grid point at or before t gets v
         };
+        if self.last_grid.is_none() && self.ring_clean {
+            // the points before the first are +0.0 in the ring (Radiation::committed_past)
+            self.zero_before = Some(jt);
+        }
+        self.ring_clean = false;
         // only the newest M grid points matter
         let first = first.max(jt - self.m as i64 + 1);
         let now = v[..self.n].iter().fold(0.0f64, |a, x| a.max(x.abs()));
@@ -577,6 +608,9 @@ impl Radiation {
         self.v_c.copy_from_slice(&h.v_c);
         self.committed_once = h.committed_once;
         self.generation += 1;
+        // a restored ring may hold anything before its first commit: dot products in full
+        self.zero_before = None;
+        self.ring_clean = false;
         // conservative after a restore: any dof with a non-zero sample counts as moving now, and
         // the relative rest threshold restarts from the next commits
         self.peak_block = (i64::MIN, 0.0, 0.0);
@@ -599,6 +633,20 @@ impl Radiation {
         self.generation += 1;
         self.last_nonzero.iter_mut().for_each(|l| *l = None);
         self.peak_block = (i64::MIN, 0.0, 0.0);
+        self.zero_before = None;
+        self.ring_clean = true;
+    }
+}
+
+/// The length a dot product of `n` terms ([`crate::dot`]) can stop at when only its first
+/// `nonzero` products may be non-zero and the rest are ±0, for the same result bit for bit
+/// ([`Radiation::committed_past`]): `nonzero` rounded up to a multiple of 16 while that stays
+/// within the full blocks of 16, else all `n` (a non-zero term in the tail).
+fn live_len(n: usize, nonzero: usize) -> usize {
+    if nonzero <= n - n % 16 {
+        nonzero.div_ceil(16) * 16
+    } else {
+        n
     }
 }
 
@@ -645,6 +693,56 @@ mod tests {
             assert_eq!(fast, again);
             rad.commit(tt, &v).unwrap();
         }
+    }
+
+    /// The skipped zero history of a run's first IRF length (`committed_past`) changes no bit:
+    /// the same run on a copy that restored the empty history (which takes the dot products in
+    /// full) gives the same forces, bit for bit, at every step, through the first and second
+    /// IRF lengths, for ring lengths around the 16-term blocks, a first commit off t = 0 and a
+    /// kernel with exact zeros and negative values (products −0).
+    #[test]
+    fn test_radiation_zero_history_skip_changes_no_bit() {
+        for m in [5, 16, 17, 31, 32, 33, 47, 100, 201] {
+            let dt = 0.05;
+            let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
+            let k = Array3::from_shape_fn((m, 2, 2), |(s, i, j)| {
+                if s % 7 == 3 {
+                    0.0
+                } else {
+                    ((s as f64) * 0.37 + (i * 2 + j) as f64).sin() * (-(s as f64) * 0.02).exp()
+                }
+            });
+            let irf = RadiationIrf { t, k };
+            let mut skip = Radiation::from_irf(&irf, 2);
+            let mut full = Radiation::from_irf(&irf, 2);
+            full.set_history(&skip.history()).unwrap();
+            let mut state: u64 = 4242 + m as u64;
+            let mut rnd = || {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            for step in 0..(3 * m) {
+                let tt = (step + 3) as f64 * dt;
+                let v = [rnd(), if step % 5 == 0 { 0.0 } else { -rnd() }];
+                let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+                skip.force(tt, &v, &mut a).unwrap();
+                full.force(tt, &v, &mut b).unwrap();
+                assert_eq!(
+                    a.map(f64::to_bits),
+                    b.map(f64::to_bits),
+                    "M = {m}, step {step}: {a:?} vs {b:?}"
+                );
+                skip.commit(tt, &v).unwrap();
+                full.commit(tt, &v).unwrap();
+            }
+        }
+        assert_eq!(live_len(40, 0), 0);
+        assert_eq!(live_len(40, 1), 16);
+        assert_eq!(live_len(40, 32), 32);
+        assert_eq!(live_len(40, 33), 40);
+        assert_eq!(live_len(10, 3), 10);
     }
 
     /// The general path (variable steps, off-grid times) against a direct evaluation of its
