@@ -3,10 +3,22 @@
 
 use super::{limits, BemError};
 use hdf5::types::{FixedAscii, FixedUnicode, VarLenAscii, VarLenUnicode};
+use std::cell::RefCell;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 /// An open HDF5 file plus its path, for messages.
+///
+/// The file is only read, so what was found stays found: the links known to exist and the
+/// datasets opened are kept, and a dataset read more than once (its shape checked, then its
+/// values) is looked up and opened once. libhdf5 resolves every path from the root, ≈ 15 k
+/// instructions a link; reading `sphere.h5` walked 162 links and opened 39 datasets for its
+/// 20 reads.
 pub(crate) struct H5 {
+    /// Datasets opened so far, by name (dropped before `file`).
+    opened: RefCell<HashMap<String, hdf5::Dataset>>,
+    /// Paths (groups, datasets) known to exist.
+    known: RefCell<HashSet<String>>,
     pub file: hdf5::File,
     pub path: PathBuf,
 }
@@ -49,6 +61,8 @@ impl H5 {
                 reason: format!("not a readable HDF5 file ({e})"),
             })?;
         Ok(H5 {
+            opened: RefCell::default(),
+            known: RefCell::default(),
             file,
             path: path.to_path_buf(),
         })
@@ -68,10 +82,14 @@ impl H5 {
                 cur.push('/');
             }
             cur.push_str(part);
+            if self.known.borrow().contains(&cur) {
+                continue;
+            }
             if !self.file.link_exists(&cur) {
                 self.listable(&parent)?;
                 return Ok(false);
             }
+            self.known.borrow_mut().insert(cur.clone());
         }
         Ok(!cur.is_empty())
     }
@@ -94,16 +112,23 @@ impl H5 {
     }
 
     fn dataset(&self, name: &str, expected: &str) -> Result<hdf5::Dataset, BemError> {
+        if let Some(ds) = self.opened.borrow().get(name) {
+            return Ok(ds.clone());
+        }
         if !self.has(name)? {
             return Err(BemError::missing(&self.path, name, expected));
         }
-        self.file.dataset(name).map_err(|e| {
+        let ds = self.file.dataset(name).map_err(|e| {
             BemError::read(
                 &self.path,
                 name,
                 format!("cannot open it as a dataset ({e})"),
             )
-        })
+        })?;
+        self.opened
+            .borrow_mut()
+            .insert(name.to_string(), ds.clone());
+        Ok(ds)
     }
 
     /// The declared shape of a dataset, refused (nothing read) when it declares more than
