@@ -15,9 +15,10 @@
 //!
 //! Candidates are found by their first 8 bytes (`GCOL`, 1, 0, 0, 0: a chance match in other
 //! data has probability 2⁻⁶⁴ per offset) with a size from 4096 bytes (libhdf5's smallest
-//! collection) up to the file's end. The file is scanned in 1 MiB blocks with memchr's substring
-//! search (at memory speed; the file is in the page cache, libhdf5 reads it next), so memory
-//! stays small.
+//! collection) up to the file's end. The file is scanned in 64 KiB blocks with memchr's
+//! substring search (at memory speed; the file is in the page cache, libhdf5 reads it next), so
+//! memory stays small and the block stays in the cache (a 1 MiB block cost a zeroed 1 MiB
+//! allocation per file opened).
 
 use std::fs::File;
 use std::io::Read;
@@ -28,8 +29,10 @@ use std::path::Path;
 const SIGNATURE: [u8; 8] = *b"GCOL\x01\0\0\0";
 /// The smallest collection libhdf5 writes (H5HG_MINSIZE).
 const MIN_COLLECTION: u64 = 4096;
-/// Bytes scanned per read.
+/// The superblock is looked for within the file's first MiB (as libhdf5 does).
 const BLOCK: usize = 1 << 20;
+/// Bytes scanned per read.
+const SCAN_BLOCK: usize = 64 << 10;
 
 /// Rounds up to a multiple of 8 (H5HG_ALIGN).
 fn align8(x: u64) -> Option<u64> {
@@ -113,7 +116,7 @@ pub(crate) fn check(path: &Path) -> Result<usize, String> {
         return Ok(0);
     };
     let mut walked = 0;
-    let mut buf = vec![0u8; BLOCK + SIGNATURE.len()];
+    let mut buf = vec![0u8; SCAN_BLOCK + SIGNATURE.len()];
     let mut keep = 0usize;
     let mut base = 0u64; // file offset of buf[0]
     loop {
