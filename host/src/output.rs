@@ -803,6 +803,14 @@ impl Drop for Output {
 /// exponent's sign (`6.02e+23`), dropped here, so the files are byte for byte those Ryū wrote
 /// (`test_output_write_value_is_ryus_text`).
 pub fn write_value<W: Write>(w: &mut W, v: f64) -> std::io::Result<()> {
+    if v == 0.0 {
+        // the commonest value of a result row (locked dofs, still water): Ryū's text at once
+        return w.write_all(if v.is_sign_negative() {
+            b"-0.0"
+        } else {
+            b"0.0"
+        });
+    }
     if v.is_finite() {
         let mut b = zmij::Buffer::new();
         let s = b.format_finite(v).as_bytes();
