@@ -3,10 +3,13 @@
 #
 #   bash bench/run.sh            # RUNS=5 whole-process runs per case (median), all rows below
 #   RUNS=7 LONG_RUNS=5 CONV_RUNS=3 bash bench/run.sh   # CONV_RUNS: the 3-hour convolution case
+#   DECAY_RUNS=100 bash bench/run.sh                   # the sphere decay's runs (default 50)
 #
 # Rows: whole-process wall time (median of RUNS, LONG_RUNS for the 3-hour cases), CPU time and
 # peak memory (max RSS of the child, wait4/getrusage) of `hydrofmu run` for the 40 s sphere decay
-# (resources/cases/sphere_decay.toml, dt 0.01) and the 3-hour RM3 irregular sea state
+# (resources/cases/sphere_decay.toml, dt 0.01; DECAY_RUNS runs, issue 16's target ≤ 5 ms median,
+# then its `--timings` parts over as many runs, median and min, with the load average) and the
+# 3-hour RM3 irregular sea state
 # (bench/rm3_irregular_3h{_ss,}.toml: Hs 2.5 m, Tp 8 s, dt 0.01, PTO 1.2e6 N·s/m, state space and
 # convolution, every step written to CSV + HDF5: 1.08 M rows); the memory check 3 h vs 10 min
 # (bench/rm3_irregular_10min_ss.toml, flat = within 10 %); then the per-step radiation benches
@@ -25,6 +28,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 export HYDRO_REFERENCE_DIR="${HYDRO_REFERENCE_DIR:-$ROOT/../shared/reference}"
 RUNS=${RUNS:-5}
+DECAY_RUNS=${DECAY_RUNS:-50}
 LONG_RUNS=${LONG_RUNS:-5}
 CONV_RUNS=${CONV_RUNS:-$LONG_RUNS}
 TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
@@ -95,7 +99,7 @@ print(f'| peak memory, $1 | | | {l / 1024:.1f} MiB vs {s / 1024:.1f} MiB: {100 *
 echo
 echo "| case (whole process: read coefficients, integrate, write CSV + HDF5) | wall time, median | CPU time (user + sys), median | peak memory |"
 echo "|---|---|---|---|"
-measure "40 s sphere decay, dt 0.01 (resources/cases/sphere_decay.toml)" "$RUNS" resources/cases/sphere_decay.toml
+measure "40 s sphere decay, dt 0.01 (resources/cases/sphere_decay.toml; target ≤ 5 ms)" "$DECAY_RUNS" resources/cases/sphere_decay.toml
 if [ -f "$HYDRO_REFERENCE_DIR/bem/wamit/rm3/rm3.out" ]; then
     measure "3 h RM3 irregular, dt 0.01, state space (bench/rm3_irregular_3h_ss.toml)" "$LONG_RUNS" bench/rm3_irregular_3h_ss.toml
     measure "3 h RM3 irregular, dt 0.01, convolution (bench/rm3_irregular_3h.toml)" "$CONV_RUNS" bench/rm3_irregular_3h.toml
@@ -156,6 +160,27 @@ if compgen -G "fmpy_tests/.venv/site/rosco/lib/libdiscon.so" >/dev/null; then
 else
     echo "| IEA 15 MW turbine | skipped: ROSCO's libdiscon.so not in fmpy_tests/.venv/site (bash .ci/setup.sh installs it) | | |"
 fi
+# issue 16 item 2: the sphere decay's parts (`--timings`: set-up, the time steps, completing the
+# files; the rest of the whole process is its start and exit), median and min of DECAY_RUNS runs
+echo
+python3 - "$WORK/hydrofmu" "$OUT" "$DECAY_RUNS" <<'EOF'
+import re, statistics, subprocess, sys, time
+exe, out, runs = sys.argv[1], sys.argv[2], int(sys.argv[3])
+pat = re.compile(r"set-up ([\d.]+) ms, time steps ([\d.]+) ms, completing the files ([\d.]+) ms, total ([\d.]+) ms")
+parts, walls = [], []
+load = open("/proc/loadavg").read().split()[0]
+for _ in range(runs):
+    t0 = time.perf_counter()
+    p = subprocess.run([exe, "run", "resources/cases/sphere_decay.toml", "--out", out, "--quiet", "--timings"],
+                       capture_output=True, text=True, check=True)
+    walls.append(1e3 * (time.perf_counter() - t0))
+    parts.append([float(x) for x in pat.search(p.stderr).groups()])
+cols = list(zip(*parts))
+f = lambda v: f"{statistics.median(v):.2f} / {min(v):.2f}"
+print(f"40 s sphere decay, {runs} runs with --timings (load {load} at the start), median / min ms: set-up {f(cols[0])}, "
+      f"time steps {f(cols[1])}, completing the files {f(cols[2])}, total {f(cols[3])}; whole process {f(walls)} "
+      f"(target ≤ 5 ms median: {'met' if statistics.median(walls) <= 5 else 'not met'})")
+EOF
 # issue 16: no step-size cliff — the sphere decay with K(t) on 0.01/0.015/0.05 s or none, on
 # the steps 0.005–0.1 s (bench/irf_steps.py: integrator time per cell, ratio to the matched cell,
 # heave difference from it)
