@@ -54,17 +54,22 @@ pub const HUGE_HEAP: usize = 32 << 20;
 ///
 /// How: one block of [`HUGE_HEAP`] is allocated (below [`MMAP_THRESHOLD`], so it extends the
 /// heap), its 2 MiB-aligned interior advised, and the block freed: it stays the heap's top
-/// ([`TRIM_THRESHOLD`]), from which the next allocations are cut. Nothing is touched but the
-/// block's header, so nothing becomes resident here.
+/// ([`TRIM_THRESHOLD`]), from which the next allocations are cut. The block starts anywhere in
+/// a 2 MiB page (the heap's start is randomized), and the next allocations would first fill
+/// that unadvised part with 4 KiB pages (up to 512 faults, ≈ 1.5 ms here: the sphere decay
+/// faulted 260–815 pages from run to run); so the block's head up to the first advised byte is
+/// allocated again and kept, never touched beyond its header (≤ 2 MiB of address space, one
+/// resident page), and the heap's top starts on the huge pages. Nothing else is touched, so
+/// nothing becomes resident here.
 pub fn huge_heap_one_arena() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    // SAFETY: mallopt sets an allocator parameter; malloc/free of one block, and between them
-    // madvise on whole pages inside that block, which only changes how the kernel backs them
-    // (the block is never read or written here). No other thread exists yet.
+    // SAFETY: mallopt sets an allocator parameter; malloc/free of blocks, madvise on whole pages
+    // inside the first block, which only changes how the kernel backs them (no block is read or
+    // written here). No other thread exists yet.
     unsafe {
         const HUGE_PAGE: usize = 2 << 20;
         libc::mallopt(libc::M_ARENA_MAX, 1);
-        let p = libc::malloc(HUGE_HEAP) as usize;
+        let p = std::hint::black_box(libc::malloc(HUGE_HEAP)) as usize;
         if p == 0 {
             return;
         }
@@ -74,5 +79,18 @@ pub fn huge_heap_one_arena() {
             libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
         }
         libc::free(p as *mut libc::c_void);
+        // the head [p, start): a block of start − p bytes of chunk (glibc: the request plus its
+        // 8-byte size field, in 16-byte units; p and start are 16-byte aligned) cut from the
+        // top, which begins at p again, leaves the top's next block at `start`
+        let head = start - p;
+        if head >= 32 {
+            // black_box: the block is never used, and the compiler may otherwise drop the
+            // allocation altogether (it did: the page faults stayed those without it)
+            let q = std::hint::black_box(libc::malloc(head - 8)) as usize;
+            if q != p {
+                // served from elsewhere (a free block of that size): nothing gained, given back
+                libc::free(q as *mut libc::c_void);
+            }
+        }
     }
 }
