@@ -245,6 +245,7 @@ fn dispatch(cli: Cli) -> Result<(), String> {
             let opts = run::RunOptions {
                 quiet,
                 resume: resume.is_some(),
+                timings,
             };
             cmd_run(&case, resume.as_deref().unwrap_or(&out), &opts, timings)
         }
@@ -541,6 +542,8 @@ fn cmd_run(
     opts: &run::RunOptions,
     timings: bool,
 ) -> Result<(), String> {
+    // the run's heap on huge pages, one arena for it and its writer thread (malloc_tuning)
+    hydrofmu_host::malloc_tuning::huge_heap_one_arena();
     // SIGINT / SIGTERM stop the run at the next step, the rows so far kept (`interrupt`)
     hydrofmu_host::interrupt::install()?;
     let loaded = load_case(case_file).map_err(|e| e.to_string())?;
