@@ -17,7 +17,7 @@
 use super::System;
 use crate::mbd::error::SolverError;
 use crate::mbd::joint::Row;
-use crate::mbd::owner::{DofOwner, View};
+use crate::mbd::owner::DofOwner;
 use nalgebra::{DMatrix, DVector};
 
 /// Increment of the central differences (m, rad): truncation ~ε²·|Φ'''| and round-off
@@ -65,16 +65,8 @@ impl System {
                 let mut f = [vec![0.0; n], vec![0.0; n]];
                 for (s, eps) in [GEOMETRIC_EPS, -GEOMETRIC_EPS].into_iter().enumerate() {
                     self.perturb(g, eps);
-                    let view = View {
-                        bodies: &self.bodies,
-                        cables: &self.cables,
-                        beams: &self.beams,
-                        layout: &self.layout,
-                        gravity: self.gravity,
-                        statics: true,
-                    };
                     // a joint's sides may move with g (its owner); its dof map stays fixed
-                    self.joints[ji].evaluate(&view, &mut rows);
+                    self.joints[ji].evaluate(&self.view(), &mut rows);
                     for (r, row) in rows.iter().enumerate() {
                         for (side, jac) in [(da, row.ja), (db, row.jb)] {
                             for d in 0..6 {
