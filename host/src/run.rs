@@ -24,6 +24,7 @@ use std::time::Instant;
 pub mod beams;
 mod bodies;
 mod columns;
+pub mod external;
 pub(crate) mod hydro;
 mod joints;
 pub mod lines;

@@ -105,6 +105,12 @@ pub struct BodySpec {
     /// sin(2π t/period + phase) from its equilibrium (a platform driving its fairleads, a forced
     /// oscillation). Default none.
     pub prescribed_motion: Option<PrescribedMotion>,
+    /// The body's motion is set from outside, step by step (the platform of the OpenFAST
+    /// plugin, crate `hydrofmu-openfast`): it owns no dof, starts at its `initial_offset` with
+    /// its `initial_velocity`, and its loads are evaluated on the motion it is given. Default
+    /// false.
+    #[serde(default)]
+    pub external_motion: bool,
 }
 
 /// `[[bodies]] prescribed_motion`.
@@ -213,7 +219,7 @@ fn check_mass(sec: &str, b: &BodySpec) -> Result<(), String> {
                  (the mass is ρV of the BEM file's body)"
             ));
         }
-        None if !b.fixed && b.prescribed_motion.is_none() => {
+        None if !b.fixed && b.prescribed_motion.is_none() && !b.external_motion => {
             return Err(format!(
                 "{sec}: a free body (fixed = false) needs `mass` (kg)"
             ))
@@ -227,7 +233,7 @@ fn check_mass(sec: &str, b: &BodySpec) -> Result<(), String> {
 /// 3×3.
 fn check_inertia(sec: &str, b: &BodySpec) -> Result<(), String> {
     match &b.inertia {
-        None if !b.fixed && b.prescribed_motion.is_none() => {
+        None if !b.fixed && b.prescribed_motion.is_none() && !b.external_motion => {
             return Err(format!(
                 "{sec}: a free body (fixed = false) needs `inertia` \
                  ([Ixx, Iyy, Izz] or 3×3, kg·m²)"
@@ -357,6 +363,14 @@ pub(super) fn check_loads(c: &Case) -> Result<(), String> {
                     "{sec}: a fixed body cannot move (remove `fixed` or the motion)"
                 ));
             }
+        }
+        if b.external_motion && (b.fixed || b.prescribed_motion.is_some()) {
+            return Err(format!(
+                "[[bodies]] #{} \"{}\" external_motion = true: the motion comes from outside; \
+                 remove `fixed` and `prescribed_motion`",
+                i + 1,
+                b.name
+            ));
         }
         if let Some(v) = b.displaced_volume {
             let sec = format!("[[bodies]] #{} \"{}\" displaced_volume", i + 1, b.name);

@@ -66,34 +66,23 @@ impl Twist {
     }
 }
 
-/// A harmonic motion imposed on a body (e.g. a platform driving its fairleads): the
-/// displacement from equilibrium (x, y, z, Cardan angles)
-///
-///   q(t) = offset + amplitude · sin(2π t / period + phase),
-///
-/// and its time derivative as the twist (small angles: the angle rates are the angular
-/// velocity).
+/// A motion imposed on a body: it owns no dof and moves as told ([`Harmonic`] from a case file,
+/// or a [`Track`] that an outside code sets step by step: the OpenFAST plugin's platform).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Prescribed {
-    /// Mean displacement (m, rad).
-    pub offset: [f64; 6],
-    /// Amplitude per dof (m, rad).
-    pub amplitude: [f64; 6],
-    /// Period (s), > 0.
-    pub period: f64,
-    /// Phase (rad).
-    pub phase: f64,
+pub enum Prescribed {
+    /// A harmonic motion about equilibrium.
+    Harmonic(Harmonic),
+    /// A cubic Hermite track between two states.
+    Track(Track),
 }
 
 impl Prescribed {
     /// The pose (about equilibrium `cg`) and twist at time t.
     pub fn at(&self, cg: &Vector3<f64>, t: f64) -> (Pose, Twist) {
-        let w = 2.0 * std::f64::consts::PI / self.period;
-        let (s, c) = (w * t + self.phase).sin_cos();
-        let q: Vec<f64> = (0..6)
-            .map(|d| self.offset[d] + self.amplitude[d] * s)
-            .collect();
-        let v: Vec<f64> = (0..6).map(|d| self.amplitude[d] * w * c).collect();
+        let (q, v) = match self {
+            Prescribed::Harmonic(h) => h.displacement(t),
+            Prescribed::Track(k) => k.displacement(t),
+        };
         let rot = super::rotation::from_cardan_xyz([q[3], q[4], q[5]]);
         (
             Pose {
@@ -104,11 +93,164 @@ impl Prescribed {
         )
     }
 
+    /// The second derivative q̈(t).
+    pub fn acceleration(&self, t: f64) -> [f64; 6] {
+        match self {
+            Prescribed::Harmonic(h) => h.acceleration(t),
+            Prescribed::Track(k) => k.acceleration(t),
+        }
+    }
+
+    /// The driving angular frequency 2π / period of a harmonic motion; 0 for a track.
+    pub fn omega(&self) -> f64 {
+        match self {
+            Prescribed::Harmonic(h) => 2.0 * std::f64::consts::PI / h.period,
+            Prescribed::Track(_) => 0.0,
+        }
+    }
+}
+
+/// A harmonic motion imposed on a body (e.g. a platform driving its fairleads): the
+/// displacement from equilibrium (x, y, z, Cardan angles)
+///
+///   q(t) = offset + amplitude · sin(2π t / period + phase),
+///
+/// and its time derivative as the twist (small angles: the angle rates are the angular
+/// velocity).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Harmonic {
+    /// Mean displacement (m, rad).
+    pub offset: [f64; 6],
+    /// Amplitude per dof (m, rad).
+    pub amplitude: [f64; 6],
+    /// Period (s), > 0.
+    pub period: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+impl Harmonic {
+    /// The displacement q(t) and its rate.
+    pub fn displacement(&self, t: f64) -> ([f64; 6], [f64; 6]) {
+        let w = 2.0 * std::f64::consts::PI / self.period;
+        let (s, c) = (w * t + self.phase).sin_cos();
+        (
+            std::array::from_fn(|d| self.offset[d] + self.amplitude[d] * s),
+            std::array::from_fn(|d| self.amplitude[d] * w * c),
+        )
+    }
+
     /// The second derivative q̈(t) = −amplitude · (2π/period)² · sin(2π t / period + phase).
     pub fn acceleration(&self, t: f64) -> [f64; 6] {
         let w = 2.0 * std::f64::consts::PI / self.period;
         let s = (w * t + self.phase).sin();
         std::array::from_fn(|d| -self.amplitude[d] * w * w * s)
+    }
+}
+
+/// A motion set from outside, one interval at a time: the displacement from equilibrium (x, y,
+/// z, Cardan angles) and its rate given at t0 and t1, and between them the cubic Hermite
+/// interpolant (s = (t − t0)/h, h = t1 − t0)
+///
+///   q(t) = h00(s) q0 + h h10(s) v0 + h01(s) q1 + h h11(s) v1,
+///   h00 = 2s³ − 3s² + 1, h10 = s³ − 2s² + s, h01 = −2s³ + 3s², h11 = s³ − s²,
+///
+/// which matches q and q̇ at both ends; before t0 it holds (q0, v0), after t1 (q1, v1). The
+/// angle rates are taken as the angular velocity (small angles, as the OpenFAST interface
+/// states its rotations).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Track {
+    /// Start time (s).
+    pub t0: f64,
+    /// Displacement and rate at t0.
+    pub q0: [f64; 6],
+    /// Rate at t0.
+    pub v0: [f64; 6],
+    /// End time (s), ≥ t0.
+    pub t1: f64,
+    /// Displacement at t1.
+    pub q1: [f64; 6],
+    /// Rate at t1.
+    pub v1: [f64; 6],
+}
+
+impl Track {
+    /// Holding (q, v) at all times.
+    pub fn hold(t: f64, q: [f64; 6], v: [f64; 6]) -> Track {
+        Track {
+            t0: t,
+            q0: q,
+            v0: v,
+            t1: t,
+            q1: q,
+            v1: v,
+        }
+    }
+
+    /// The next interval: from this track's end state to (q1, v1) at t1.
+    pub fn then(&self, t1: f64, q1: [f64; 6], v1: [f64; 6]) -> Track {
+        Track {
+            t0: self.t1,
+            q0: self.q1,
+            v0: self.v1,
+            t1,
+            q1,
+            v1,
+        }
+    }
+
+    /// (s, h) of time t, s clamped to [0, 1]; None on a zero-length interval.
+    fn local(&self, t: f64) -> Option<(f64, f64)> {
+        let h = self.t1 - self.t0;
+        (h > 0.0).then(|| (((t - self.t0) / h).clamp(0.0, 1.0), h))
+    }
+
+    /// The displacement q(t) and its rate (the derivative of the interpolant).
+    pub fn displacement(&self, t: f64) -> ([f64; 6], [f64; 6]) {
+        let Some((s, h)) = self.local(t) else {
+            return (self.q1, self.v1);
+        };
+        if t >= self.t1 {
+            return (self.q1, self.v1);
+        }
+        if t <= self.t0 {
+            return (self.q0, self.v0);
+        }
+        let (s2, s3) = (s * s, s * s * s);
+        let (h00, h10, h01, h11) = (
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * s2 - 6.0 * s,
+            3.0 * s2 - 4.0 * s + 1.0,
+            -6.0 * s2 + 6.0 * s,
+            3.0 * s2 - 2.0 * s,
+        );
+        let (q0, v0, q1, v1) = (&self.q0, &self.v0, &self.q1, &self.v1);
+        (
+            std::array::from_fn(|d| h00 * q0[d] + h * h10 * v0[d] + h01 * q1[d] + h * h11 * v1[d]),
+            std::array::from_fn(|d| (d00 * q0[d] + d01 * q1[d]) / h + d10 * v0[d] + d11 * v1[d]),
+        )
+    }
+
+    /// The second derivative of the interpolant (0 outside the interval).
+    pub fn acceleration(&self, t: f64) -> [f64; 6] {
+        let Some((s, h)) = self.local(t) else {
+            return [0.0; 6];
+        };
+        let (a00, a10, a01, a11) = (
+            12.0 * s - 6.0,
+            6.0 * s - 4.0,
+            -12.0 * s + 6.0,
+            6.0 * s - 2.0,
+        );
+        let (q0, v0, q1, v1) = (&self.q0, &self.v0, &self.q1, &self.v1);
+        std::array::from_fn(|d| {
+            (a00 * q0[d] + a01 * q1[d]) / (h * h) + (a10 * v0[d] + a11 * v1[d]) / h
+        })
     }
 }
 

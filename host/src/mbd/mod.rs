@@ -28,7 +28,7 @@ pub mod rotation;
 pub mod spring;
 pub mod system;
 
-pub use body::{Pose, Prescribed, RigidBody, Twist};
+pub use body::{Harmonic, Pose, Prescribed, RigidBody, Track, Twist};
 pub use error::SolverError;
 pub use integrator::GeneralizedAlpha;
 pub use joint::{Attachment, Drive, Joint, JointType};

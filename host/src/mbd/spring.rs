@@ -21,19 +21,16 @@ pub struct BodySpring {
     pub stiffness: Option<[[f64; 6]; 6]>,
 }
 
-impl Load for BodySpring {
-    fn evaluate(&mut self, view: &View, _t: f64, q: &mut [f64]) -> Result<(), SolverError> {
-        let Some(o) = view.layout.body(self.body) else {
-            return Ok(());
-        };
-        let b = &view.bodies[self.body];
+impl BodySpring {
+    /// F = −C V − K (q − q_eq) on body `b` (module docs), about its CG, world frame.
+    pub fn force(&self, b: &super::body::RigidBody) -> [f64; 6] {
         let disp = if self.stiffness.is_some() {
             b.displacement()
         } else {
             [0.0; 6]
         };
         let vel = b.twist.to_array();
-        for r in 0..6 {
+        std::array::from_fn(|r| {
             let mut f = 0.0;
             if let Some(c) = &self.damping {
                 f -= (0..6).map(|c2| c[r][c2] * vel[c2]).sum::<f64>();
@@ -41,7 +38,19 @@ impl Load for BodySpring {
             if let Some(k) = &self.stiffness {
                 f -= (0..6).map(|c2| k[r][c2] * disp[c2]).sum::<f64>();
             }
-            q[o + r] += f;
+            f
+        })
+    }
+}
+
+impl Load for BodySpring {
+    fn evaluate(&mut self, view: &View, _t: f64, q: &mut [f64]) -> Result<(), SolverError> {
+        let Some(o) = view.layout.body(self.body) else {
+            return Ok(());
+        };
+        let f = self.force(&view.bodies[self.body]);
+        for r in 0..6 {
+            q[o + r] += f[r];
         }
         Ok(())
     }

@@ -16,7 +16,7 @@
 mod geometric;
 mod snapshot;
 
-use super::body::RigidBody;
+use super::body::{Prescribed, RigidBody};
 use super::error::SolverError;
 use super::integrator::GeneralizedAlpha;
 use super::joint::{Attachment, Joint, Row, SideDofs};
@@ -700,7 +700,12 @@ impl System {
         self.lambda.iter_mut().for_each(|x| *x = 0.0);
         let mut x = std::mem::take(&mut self.x);
         self.factored_h = 0.0;
-        let moving = self.bodies.iter().any(|b| b.prescribed.is_some());
+        // (a track that starts at rest needs none of this)
+        let moving = self.bodies.iter().any(|b| match b.prescribed {
+            Some(Prescribed::Harmonic(_)) => true,
+            Some(Prescribed::Track(_)) => b.twist.to_array() != [0.0; 6],
+            None => false,
+        });
         let solved = if moving {
             // a prescribed body moving at t0: velocities consistent with its motion first, then
             // the accelerations
@@ -798,7 +803,7 @@ impl System {
             .bodies
             .iter()
             .filter_map(|b| b.prescribed)
-            .map(|p| 2.0 * std::f64::consts::PI / p.period)
+            .map(|p| p.omega())
             .fold(0.0, f64::max);
         let mut lin = std::mem::take(&mut self.lin);
         lin.begin(n + self.m);

@@ -153,6 +153,7 @@ fn mass_and_inertia(
     };
     if !b.fixed
         && b.prescribed_motion.is_none()
+        && !b.external_motion
         && (mass <= 0.0 || inertia.diagonal().iter().any(|x| *x <= 0.0))
     {
         return Err(err(
@@ -216,14 +217,28 @@ fn rigid_body(
     body.linear_damping = mat6(&b.linear_damping);
     body.linear_stiffness = mat6(&b.linear_stiffness);
     if let Some(p) = &b.prescribed_motion {
-        body.prescribed = Some(crate::mbd::Prescribed {
+        body.prescribed = Some(crate::mbd::Prescribed::Harmonic(crate::mbd::Harmonic {
             offset: p.offset,
             amplitude: p.amplitude,
             period: p.period,
             phase: p.phase,
-        });
+        }));
         body.follow(0.0);
         body.pose_n = body.pose;
+    }
+    if b.external_motion {
+        // held at its initial pose and velocity until the outside code moves it
+        let rot = b.initial_rotation_point.map(Vector3::from).unwrap_or(cg);
+        let c = pose.coordinates();
+        let mut q0 = [c[0] - cg.x, c[1] - cg.y, c[2] - cg.z, c[3], c[4], c[5]];
+        if rot == cg {
+            q0[3..].copy_from_slice(&off[3..]);
+        }
+        body.prescribed = Some(crate::mbd::Prescribed::Track(crate::mbd::Track::hold(
+            0.0,
+            q0,
+            twist.to_array(),
+        )));
     }
     body
 }
