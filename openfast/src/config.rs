@@ -49,6 +49,11 @@ pub fn log_path(dir_root: &str) -> PathBuf {
     PathBuf::from(format!("{dir_root}.hydrofmu.log"))
 }
 
+/// `<DirRoot>.hydrofmu.csv`: the record of every call ([`crate::plugin::Plugin::record_to`]).
+pub fn record_path(dir_root: &str) -> PathBuf {
+    PathBuf::from(format!("{dir_root}.hydrofmu.csv"))
+}
+
 /// The `on_error` of a config file, read on its own (so that an error anywhere else still
 /// follows it); `Zeros` when the file or the key cannot be read.
 pub fn on_error_of(path: &Path) -> OnError {

@@ -64,6 +64,28 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "a panic".into())
 }
 
+/// The shortest decimal that rounds to `v` (OpenFAST's DT = 0.025 arrives as the f32
+/// 0.0250000004; its input file said 0.025).
+fn decimal(v: f32) -> Option<f64> {
+    v.to_string().parse().ok()
+}
+
+/// OpenFAST's time t = n·DT from the f32 it passes: ZTime's spacing is 1.2e-4 s at t = 2000 s,
+/// so the call times are put back on the step grid when ZTime is within its own rounding (plus
+/// 1e-6 DT) of a grid point; otherwise ZTime as given.
+fn snap(t: f32, dt: Option<f64>) -> f64 {
+    let tf = t as f64;
+    let Some(dt) = dt else { return tf };
+    let n = (tf / dt).round();
+    let grid = n * dt;
+    let tol = (t.abs() * f32::EPSILON) as f64 + 1e-6 * dt;
+    if (grid - tf).abs() <= tol {
+        grid
+    } else {
+        tf
+    }
+}
+
 /// OpenFAST's time step and run length, before the first force call.
 ///
 /// # Safety
@@ -75,10 +97,10 @@ pub unsafe extern "C" fn OrcaFlexUserPtfmLdInitialise(dt: *const f32, tmax: *con
         with_state(|s| {
             // SAFETY: null-checked; the caller passes pointers to floats.
             s.dt = unsafe { dt.as_ref() }
-                .map(|v| *v as f64)
+                .and_then(|v| decimal(*v))
                 .filter(|v| *v > 0.0);
             // SAFETY: as above.
-            s.tmax = unsafe { tmax.as_ref() }.map(|v| *v as f64);
+            s.tmax = unsafe { tmax.as_ref() }.and_then(|v| decimal(*v));
             s.plugin = None;
             s.log = None;
             s.failed = None;
@@ -135,7 +157,8 @@ impl State {
                 dt: self.dt,
                 tmax: self.tmax,
             };
-            let (p, warnings) = plugin::Plugin::open(&path, &start, t)?;
+            let (mut p, warnings) = plugin::Plugin::open(&path, &start, t)?;
+            p.record_to(&config::record_path(dir_root))?;
             let log = self.log.as_mut().expect("set above");
             for w in warnings {
                 log.line(&format!("warning: {w}"));
@@ -190,8 +213,9 @@ pub unsafe extern "C" fn OrcaFlexUserPtfmLd(
         let dir = unsafe { dir_root.as_ref().map(|_| CStr::from_ptr(dir_root)) };
         let dir = dir.map(|d| d.to_string_lossy().trim().to_string());
         // SAFETY: null-checked; one float.
-        let t = unsafe { z_time.as_ref() }.map(|v| *v as f64);
+        let t = unsafe { z_time.as_ref() }.copied();
         with_state(|s| {
+            let t = t.map(|t| snap(t, s.dt));
             if s.failed.is_some() {
                 return Ok(None);
             }
@@ -252,7 +276,10 @@ pub unsafe extern "C" fn OrcaFlexUserPtfmLd(
 pub extern "C" fn OrcaFlexUserPtfmLdFinalise() {
     let _ = std::panic::catch_unwind(|| {
         with_state(|s| {
-            if let (Some(p), Some(l)) = (s.plugin.take(), s.log.as_mut()) {
+            if let (Some(mut p), Some(l)) = (s.plugin.take(), s.log.as_mut()) {
+                if let Err(e) = p.finish() {
+                    l.line(&format!("ERROR: {e}"));
+                }
                 l.line(&format!(
                     "finished at t = {} s: {} calls, {} sub-steps, {:.3} s inside the plugin",
                     p.time(),

@@ -35,6 +35,9 @@ pub struct Plugin {
     pub substeps: u64,
     /// Wall time inside [`Plugin::call`].
     pub busy: Duration,
+    /// The record of every call ([`Plugin::record_to`]).
+    record: Option<std::io::BufWriter<std::fs::File>>,
+    row: Vec<f64>,
 }
 
 /// What one call returns: A (6×6, row r column c) and F_t.
@@ -79,6 +82,8 @@ impl Plugin {
                 calls: 0,
                 substeps: 0,
                 busy: Duration::ZERO,
+                record: None,
+                row: Vec::new(),
             },
             warnings,
         ))
@@ -102,10 +107,51 @@ impl Plugin {
             return Err(format!("t = {t} s: non-finite platform loads {force:?}"));
         }
         let added_mass = self.built.added_mass_of(self.body).unwrap_or_default();
+        self.write_row()?;
         self.calls += 1;
         self.substeps += n as u64;
         self.busy += clock.elapsed();
         Ok(Loads { added_mass, force })
+    }
+
+    /// Records the host's output row (the columns of a `hydrofmu run` of the case: the
+    /// platform's motion, the force components, each line's end tensions `<line>.tension_b` at
+    /// the fairlead) at every call from now on, as CSV at `path` (the current state first).
+    pub fn record_to(&mut self, path: &Path) -> Result<(), String> {
+        use std::io::Write;
+        let f = std::fs::File::create(path)
+            .map_err(|e| format!("{}: cannot write the record: {e}", path.display()))?;
+        let mut w = std::io::BufWriter::new(f);
+        writeln!(w, "{}", self.built.columns.join(","))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        self.record = Some(w);
+        self.write_row()
+    }
+
+    /// The current row into the record, if one is kept.
+    fn write_row(&mut self) -> Result<(), String> {
+        use std::io::Write;
+        let Some(w) = self.record.as_mut() else {
+            return Ok(());
+        };
+        self.built.row(&mut self.row);
+        let mut line = String::with_capacity(24 * self.row.len());
+        for (k, v) in self.row.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            line.push_str(&v.to_string());
+        }
+        writeln!(w, "{line}").map_err(|e| format!("the record: {e}"))
+    }
+
+    /// Flushes the record.
+    pub fn finish(&mut self) -> Result<(), String> {
+        use std::io::Write;
+        match self.record.as_mut() {
+            Some(w) => w.flush().map_err(|e| format!("the record: {e}")),
+            None => Ok(()),
+        }
     }
 
     /// The system's time (s).
