@@ -15,3 +15,8 @@ fi
 # the Python package (python/): a dev-profile wheel on this build, then its tests
 hydro_python_package dev debug
 fmpy_tests/.venv/bin/python -m pytest -q python/tests
+# OpenFAST with HydroFMU's plugin (tests/openfast_coupling.py, issue 19): only where the OpenFAST
+# build of tools/openfast/build.sh is cached; otherwise it says so in one line. The short set (the
+# heave and pitch decays, v5's with the patch when built) on the dev-profile plugin built above.
+fmpy_tests/.venv/bin/python tests/openfast_coupling.py --ci --plugin target/debug/libhydrofmu_openfast.so \
+  --out target/openfast_coupling_ci

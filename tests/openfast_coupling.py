@@ -54,29 +54,38 @@ def in_table5(k, which, value):
 
 
 # HydroFMU vs HydroDyn + MoorDyn in the Table V condition, (mean, amplitude), absolute in the
-# channel's units (m, deg, MN): the same linear potential flow from two coefficient files (ours
-# by Capytaine, the deck's by WAMIT: |X| and B differ by up to a few % near 0.84 rad/s, see
-# resources/bem/README.md), convolution radiation in both, DFT vs direct excitation, and ANCF
-# lines vs MoorDyn's lumped masses (the mean tensions agree to the lines' statics).
+# channel's units (m, deg, MN). Both sides share ElastoDyn, AeroDyn, ServoDyn + ROSCO; they
+# differ in the platform loads only: our Capytaine coefficients vs the deck's WAMIT files
+# (resources/bem/README.md: C55 1.6 % apart, |X| and B a few % near 0.84 rad/s), excitation
+# summed directly vs HydroDyn's DFT of the wave, the same 60 s convolution, and 3 × 50 ANCF
+# elements (implicit, 0.025 s) vs MoorDyn's lumped masses (dtM 0.001 s). Measured on v3.5.5
+# (800 s, last 500 s): surge 17.752 / 17.682 m, pitch 3.517 / 3.544°, T1 3.778 / 3.772 MN, the
+# amplitudes within 3 % (surge 0.239 / 0.232 m, T1 0.0634 / 0.0615 MN). The bounds are about
+# three times those differences: 1 % of surge's mean, 3 % of pitch's, 1 % of a tension; 10 % of
+# an amplitude.
 TOL = {
-    "surge": (0.5, 0.03),
-    "heave": (0.05, 0.02),
-    "pitch": (0.15, 0.02),
-    "T1": (0.08, 0.015),
-    "T2": (0.05, 0.01),
-    "T3": (0.05, 0.01),
+    "surge": (0.2, 0.02),
+    "heave": (0.02, 0.01),
+    "pitch": (0.1, 0.015),
+    "T1": (0.04, 0.007),
+    "T2": (0.02, 0.003),
+    "T3": (0.02, 0.003),
 }
 
 
-def openfast_binary():
+def openfast_binary(tag=TAG):
     env = os.environ.get("HYDROFMU_OPENFAST")
-    if env:
+    if env and tag == TAG:
         return Path(env)
     cache = Path(os.environ.get("HYDROFMU_OPENFAST_CACHE", Path.home() / ".cache/hydrofmu/openfast"))
-    return cache / TAG / "bin" / "openfast"
+    return cache / tag / "bin" / "openfast"
 
 
-def plugin_library():
+def plugin_library(given=None):
+    if given:
+        if not given.exists():
+            sys.exit(f"openfast_coupling: no plugin at {given} (cargo build -p hydrofmu-openfast)")
+        return given
     lib = ROOT / "target" / "release" / "libhydrofmu_openfast.so"
     if not lib.exists():
         subprocess.run(["cargo", "build", "--release", "-p", "hydrofmu-openfast"], cwd=ROOT, check=True)
@@ -101,10 +110,10 @@ def read_csv(path: Path):
     return {n: data[:, i] for i, n in enumerate(names)}
 
 
-def run_case(exe: Path, out: Path, platform: str, case: str, tmax: float, plugin: Path):
-    work = out / f"{case}_{platform}"
+def run_case(exe: Path, out: Path, platform: str, case: str, tmax: float, plugin: Path, extra=(), tag=""):
+    work = out / f"{case}_{platform}{tag}"
     cmd = [sys.executable, str(ROOT / "tools/openfast/deck.py"), str(work), "--platform", platform,
-           "--case", case, "--tmax", str(tmax), "--plugin", str(plugin)]
+           "--case", case, "--tmax", str(tmax), "--plugin", str(plugin), *extra]
     fst = Path(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip())
     t0 = time.monotonic()
     r = subprocess.run([str(exe), fst.name], cwd=fst.parent, capture_output=True, text=True)
@@ -179,16 +188,24 @@ def main():
     ap.add_argument("--out", type=Path, default=ROOT / "target" / "openfast_coupling")
     ap.add_argument("--full", action="store_true", help="Table V over the last 300 wave periods (2550 s)")
     ap.add_argument("--cases", nargs="*", default=["decay_surge", "decay_heave", "decay_pitch", "table5"])
+    ap.add_argument("--ci", action="store_true",
+                    help="the short set .ci/test.sh runs: the heave and pitch decays (and v5's pitch decay when built)")
+    ap.add_argument("--plugin", type=Path, default=None, help="the plugin library (default target/release, built if missing)")
     ap.add_argument("--timing", type=int, default=0, help="also time N runs of 1000 s of the Table V case per platform")
     a = ap.parse_args()
     exe = openfast_binary()
     if not exe.exists():
         print(f"openfast_coupling: skipped (no OpenFAST build at {exe}; bash tools/openfast/build.sh makes one)")
         return 0
-    if not os.environ.get("HYDRO_REFERENCE_DIR"):
-        sys.exit("openfast_coupling: HYDRO_REFERENCE_DIR is not set")
+    ref = Path(os.environ.get("HYDRO_REFERENCE_DIR") or ROOT.parent / "shared" / "reference")
+    if not (ref / "fowt" / "iea15_volturnus").is_dir():
+        print(f"openfast_coupling: skipped (no reference deck under {ref}/fowt/iea15_volturnus)")
+        return 0
+    os.environ["HYDRO_REFERENCE_DIR"] = str(ref.resolve())
     import numpy as np
-    plugin = plugin_library()
+    plugin = plugin_library(a.plugin)
+    if a.ci:
+        a.cases = ["decay_heave", "decay_pitch", "v5_decay_pitch"]
     a.out.mkdir(parents=True, exist_ok=True)
     failures, summary = [], {"openfast": str(exe), "cases": {}}
     decay_len = {"decay_surge": 450.0, "decay_heave": 100.0, "decay_pitch": 200.0}
@@ -211,6 +228,30 @@ def main():
                 failures.append(f"{case}: natural period differs by {100 * dp:.2f} % (> 2 %)")
             if not dk <= 0.05:
                 failures.append(f"{case}: amplitudes differ by {100 * dk:.2f} % (> 5 %)")
+            summary["cases"][case] = res
+        elif case == "v5_decay_pitch":
+            # the v5 patch (tools/openfast/v5-orca-jacobian.patch): the same pitch decay with the
+            # plugin on v5.0.0, loose and tight coupling, against v3.5.5's (the same plugin and
+            # ElastoDyn model: within 1 % in period and amplitudes)
+            exe5 = openfast_binary("v5.0.0")
+            if not exe5.exists():
+                print(f"openfast_coupling: v5 check skipped (no patched v5.0.0 build at {exe5}; "
+                      "bash tools/openfast/build.sh v5.0.0 makes one)")
+                continue
+            ch, _ = run_case(exe, a.out, "hydrofmu", "decay_pitch", decay_len["decay_pitch"], plugin)
+            ref = decay_stats(ch["Time"], ch["PtfmPitch"])
+            res = {"v3.5.5": ref}
+            for coupling in (1, 3):
+                ch, wall = run_case(exe5, a.out, "hydrofmu", "decay_pitch", decay_len["decay_pitch"], plugin,
+                                    ["--format", "v5", "--coupling", str(coupling)], f"_v5_c{coupling}")
+                got = decay_stats(ch["Time"], ch["PtfmPitch"])
+                res[f"v5.0.0 ModCoupling {coupling}"] = got
+                dp = abs(got[0] - ref[0]) / ref[0]
+                dk = max(abs(x - y) / abs(y) for x, y in zip(got[1], ref[1]))
+                print(f"v5.0.0 (patched), ModCoupling {coupling}: pitch period {got[0]:.2f} s vs {ref[0]:.2f} s on "
+                      f"v3.5.5 ({100 * dp:.2f} %), amplitudes {[round(x, 4) for x in got[1]]} ({100 * dk:.2f} %), wall {wall:.1f} s")
+                if not (dp <= 0.01 and dk <= 0.01):
+                    failures.append(f"v5 ModCoupling {coupling}: pitch decay differs from v3.5.5's ({100 * dp:.2f} %, {100 * dk:.2f} %)")
             summary["cases"][case] = res
         elif case == "table5":
             tmax, keep = (2550.0, 300 * 7.5) if a.full else (800.0, 500.0)
@@ -240,10 +281,12 @@ def main():
                   f"(HydroDyn+MoorDyn) for {tmax:.0f} s")
             summary["cases"][case] = res
     if a.timing:
-        walls = {}
-        for platform in ("hydrodyn", "hydrofmu"):
-            walls[platform] = sorted(run_case(exe, a.out, platform, "table5", 1000.0, plugin)[1]
-                                     for _ in range(a.timing))
+        # interleaved, so that whatever else loads the machine falls on both alike
+        walls = {"hydrodyn": [], "hydrofmu": []}
+        for k in range(a.timing):
+            for platform in walls:
+                walls[platform].append(run_case(exe, a.out, platform, "table5", 1000.0, plugin, tag=f"_timing{k}")[1])
+        walls = {p: sorted(w) for p, w in walls.items()}
         med = {p: w[len(w) // 2] for p, w in walls.items()}
         print(f"timing, 1000 s of the Table V case, median of {a.timing}: HydroFMU {med['hydrofmu']:.1f} s, "
               f"HydroDyn+MoorDyn {med['hydrodyn']:.1f} s")

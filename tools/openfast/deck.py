@@ -116,7 +116,7 @@ def to_v5(work: Path, fst: Path, tmax: float, dt: float, mooring_file: str, coup
     of v5.0.0, every change since v3.5.5 that these files meet): the .fst written anew (no
     aerodynamics, inflow, servo, sea state or HydroDyn: only ElastoDyn and the OrcaFlex
     interface), the ElastoDyn file with the lines v4.0-v5.0 added (PitchDOF, PtfmRefxt/yt,
-    PBrIner, BlPIner, HubIner_Teeter, PtfmXY/YZ/XZIner, the yaw-friction section, OutFileFmt)."""
+    PBrIner, BlPIner, HubIner_Teeter, PtfmXY/YZ/XZIner, the yaw-friction section)."""
     ed = f"{DECK}_ElastoDyn.dat"
     v = lambda val, key, desc="": f"{val!s:<22} {key:<12} - {desc}"
     text = [
@@ -160,7 +160,6 @@ def to_v5(work: Path, fst: Path, tmax: float, dt: float, mooring_file: str, coup
                                    v(0, "YawFrctMod"), v(300, "M_CSmax"), v(0, "M_FCSmax"), v(0, "M_MCSmax"),
                                    v(40, "M_CD"), v(0, "M_FCD"), v(0, "M_MCD"), v(0, "sig_v"), v(0, "sig_v2"),
                                    v(0, "OmgCut")])
-    insert_after(edp, "OutFile", [v(1, "OutFileFmt")])
 
 
 def controller_input(work: Path, src: Path) -> str:
@@ -247,11 +246,14 @@ def main():
     if a.platform == "hydrofmu":
         plugin_case(work, toml_waves)
 
+    # no per-node blade outputs (the deck's 912 channels made a 321 MB .out for 800 s)
+    set_keys(work / f"{DECK}_ElastoDyn.dat", {"BldNd_BladesOut": 0})
     if decay:
         ed = {"GenDOF": "False", "RotSpeed": 0.0, "PtfmSurge": 0.0, "PtfmHeave": 0.0, "PtfmPitch": 0.0}
         ed.update(DECAYS[a.case])
         set_keys(work / f"{DECK}_ElastoDyn.dat", ed)
     else:
+        set_keys(work / f"{DECK}_AeroDyn15.dat", {"BldNd_BladesOut": 0})
         set_keys(a.out / "IEA-15-240-RWT" / "IEA-15-240-RWT_InflowFile.dat",
                  {"WindType": 1, "HWindSpeed": TABLE5["wind"], "RefHt": TABLE5["ref_height"],
                   "PLexp": TABLE5["shear"]})
