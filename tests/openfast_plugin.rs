@@ -8,6 +8,7 @@
 //! - the VolturnUS-S platform's still-water loads with its three chains (the plugin's case
 //!   resources/cases/openfast/volturnus_platform.hydrofmu.toml) against the buoyancy ρgV₀ and the
 //!   elastic catenary of each line;
+//! - the quick-start linear mooring (`linear_stiffness` on the platform);
 //! - bad input: a missing case file, an unknown `[openfast]` key, a non-finite platform state:
 //!   zero loads and the cause in the log, never a panic.
 
@@ -260,4 +261,34 @@ fn test_openfast_plugin_bad_input_gives_zeros_and_a_log() {
     drop(caller);
     let log = log_text(&root);
     assert!(log.contains("non-finite platform state"), "{log}");
+}
+
+/// The quick-start mooring: a linear spring on the platform (`linear_stiffness`, no lines). The
+/// sphere held 0.3 m up in still water: F_z = ρgV − (C₃₃ + k) · 0.3 exactly (no velocity, no
+/// memory), to f32.
+#[test]
+fn test_openfast_plugin_linear_mooring() {
+    let dir = work_dir("linear");
+    let k = 2.0e5;
+    let (root, d) = sphere_deck(&dir, 0.01, "");
+    // the sphere's body table is the file's last: the spring joins it
+    let path = format!("{}.hydrofmu.toml", root.display());
+    let text = std::fs::read_to_string(&path).unwrap()
+        + &format!("linear_stiffness = [0, 0, {k}, 0, 0, 0]\n");
+    std::fs::write(&path, text).unwrap();
+    let caller = Caller::new(&root, 0.01, 1.0);
+    let z = 0.3;
+    let mut f = [0.0; 6];
+    for n in 0..5 {
+        f = caller
+            .call(n as f64 * 0.01, [0.0, 0.0, z, 0.0, 0.0, 0.0], [0.0; 6])
+            .1;
+    }
+    let want = d.rho * d.g * d.bodies[0].disp_vol - (d.bodies[0].k_hs[[2, 2]] + k) * z;
+    assert!(
+        (f[2] - want).abs() < 1e-6 * want.abs(),
+        "F_z = {} vs {want}: {}",
+        f[2],
+        log_text(&root)
+    );
 }

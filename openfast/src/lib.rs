@@ -292,3 +292,24 @@ pub extern "C" fn OrcaFlexUserPtfmLdFinalise() {
         })
     });
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{decimal, snap};
+
+    /// OpenFAST's DT as its input file gives it, and the call times put back on the grid n·DT
+    /// wherever ZTime's f32 rounding explains the difference (at 2550 s its spacing is 2.4e-4 s).
+    #[test]
+    fn test_openfast_time_snaps_to_the_step_grid() {
+        let dt = decimal(0.025f32).unwrap();
+        assert_eq!(dt, 0.025);
+        for n in [0u64, 1, 7, 40_000, 102_000] {
+            let t = n as f64 * 0.025;
+            assert_eq!(snap(t as f32, Some(dt)), t, "n = {n}");
+        }
+        // a time off the grid by more than its rounding stays as given
+        let off = 10.0125f32;
+        assert_eq!(snap(off, Some(dt)), off as f64);
+        assert_eq!(snap(3.3f32, None), 3.3f32 as f64);
+    }
+}
