@@ -228,12 +228,13 @@ fn table_v_misses(rows: &[TableRow]) -> Vec<String> {
 /// reference folder, so the remaining 0.36–0.45° cannot be assigned further here. Held: the
 /// miss stays under 20 % of OpenFAST's value, every other entry inside its range.
 ///
-/// Then OpenFAST itself was run on this deck (`tests/openfast_coupling.py`, OpenFAST v3.5.5,
-/// ROSCO 2.10.6, 800 s, last 500 s): with its own HydroDyn + MoorDyn the mean pitch is 3.544°,
-/// with HydroFMU's plugin 3.517° — outside Table V's widened range just as ours. The paper's
-/// OpenFAST column (2.981°) came from another revision of the deck or the code; against OpenFAST
-/// on the reference deck ours is 3.2 % lower, and surge, heave, the tensions and every
-/// amplitude agree within 3 % (README, "OpenFAST with HydroFMU's platform loads").
+/// Then OpenFAST itself was run on this deck (`tests/openfast_coupling.py --full`, OpenFAST
+/// v3.5.5, ROSCO 2.10.6, the last 300 wave periods of 2550 s): with its own HydroDyn + MoorDyn
+/// the mean pitch is 3.535°, with HydroFMU's plugin 3.508° — outside Table V's widened range
+/// just as ours. The paper's OpenFAST column (2.981°) came from another revision of the deck or
+/// the code; against OpenFAST on the reference deck ours is 0.10° (2.9 %) lower, the other means
+/// within 0.30 m of surge, 0.021 m of heave and 1 % of a tension, every amplitude within 3 %
+/// (README, "OpenFAST with HydroFMU's platform loads").
 #[test]
 fn test_volturnus_table_v() {
     let test = "test_volturnus_table_v";

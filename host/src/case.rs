@@ -386,7 +386,7 @@ mod tests {
              mass, inertia, cg, \
              initial_offset, initial_rotation_point, initial_velocity, fixed, linear_damping, \
               linear_stiffness, quadratic_drag, quadratic_drag_relative, displaced_volume, \
-               prescribed_motion) (line 7, column 1)"
+               prescribed_motion, external_motion) (line 7, column 1)"
         );
     }
 
