@@ -135,14 +135,17 @@ impl Plugin {
             return Ok(());
         };
         self.built.row(&mut self.row);
-        let mut line = String::with_capacity(24 * self.row.len());
-        for (k, v) in self.row.iter().enumerate() {
-            if k > 0 {
-                line.push(',');
+        // straight into the buffered file: no string per value or per row
+        let write = |w: &mut std::io::BufWriter<std::fs::File>, row: &[f64]| {
+            for (k, v) in row.iter().enumerate() {
+                if k > 0 {
+                    w.write_all(b",")?;
+                }
+                write!(w, "{v}")?;
             }
-            line.push_str(&v.to_string());
-        }
-        writeln!(w, "{line}").map_err(|e| format!("the record: {e}"))
+            w.write_all(b"\n")
+        };
+        write(w, &self.row).map_err(|e| format!("the record: {e}"))
     }
 
     /// Flushes the record.

@@ -228,12 +228,15 @@ fn rigid_body(
     }
     if b.external_motion {
         // held at its initial pose and velocity until the outside code moves it
-        let rot = b.initial_rotation_point.map(Vector3::from).unwrap_or(cg);
-        let c = pose.coordinates();
-        let mut q0 = [c[0] - cg.x, c[1] - cg.y, c[2] - cg.z, c[3], c[4], c[5]];
-        if rot == cg {
-            q0[3..].copy_from_slice(&off[3..]);
-        }
+        // the orientation is the offset's Cardan angles whatever the rotation point
+        let q0 = [
+            pose.r.x - cg.x,
+            pose.r.y - cg.y,
+            pose.r.z - cg.z,
+            off[3],
+            off[4],
+            off[5],
+        ];
         body.prescribed = Some(crate::mbd::Prescribed::Track(crate::mbd::Track::hold(
             0.0,
             q0,
