@@ -8,7 +8,9 @@
 //! project's `resources/bem/sphere.h5`. Prints µs per round for still water, a regular wave and
 //! an irregular sea of 1000 components, each with `radiation.method` = 0 (convolution) and 1
 //! (state space), and for comparison the physics alone
-//! (`HydroModel::evaluate` + `commit`, no ABI).
+//! (`HydroModel::evaluate` + `commit`, no ABI). `FMU_ROUND_ONLY=<text>` runs only the rounds whose
+//! label (body count and case, e.g. `9 bodies still water, convolution`) contains the text, for a
+//! profiler.
 
 use hydrofmu::fmi2::exports::*;
 use hydrofmu::fmi2::types::*;
@@ -147,8 +149,17 @@ impl Bench {
     }
 
     /// Times 20 000 rounds of step `dt` (s) after 2 000 warm-up rounds, with `wave.type` =
-    /// `wave_type` and `radiation.method` = `method`, and prints µs per round.
+    /// `wave_type` and `radiation.method` = `method`, and prints µs per round: the median of
+    /// 10 batches of 2 000 rounds, and the fastest batch.
     fn time_rounds(&self, label: &str, wave_type: i32, method: i32, dt: f64) {
+        let full = format!(
+            "{} bod{} {label}",
+            self.nb,
+            if self.nb == 1 { "y" } else { "ies" }
+        );
+        if std::env::var("FMU_ROUND_ONLY").is_ok_and(|o| !full.contains(&o)) {
+            return;
+        }
         let vr = |id: VarId| id.value_reference(self.nb);
         let (inputs, outputs) = (&self.inputs, &self.outputs);
         // SAFETY: `c` is checked non-null and used only until fmi2FreeInstance; every array
@@ -209,10 +220,20 @@ impl Bench {
                 }
             };
             run(2_000, &mut t); // warm-up, fills the IRF window
-            let t0 = Instant::now();
-            run(rounds, &mut t);
-            let us = t0.elapsed().as_secs_f64() * 1e6 / rounds as f64;
-            println!("  {label:<28} {us:8.2} µs/round   (dt {dt} s; checksum {sink:.3e})");
+                                // 10 batches of 2000 rounds: the median batch, and the fastest (this VM's neighbours
+                                // slow single batches by up to 1.5x)
+            let mut batch: Vec<f64> = (0..10)
+                .map(|_| {
+                    let t0 = Instant::now();
+                    run(rounds / 10, &mut t);
+                    t0.elapsed().as_secs_f64() * 1e6 / (rounds / 10) as f64
+                })
+                .collect();
+            batch.sort_by(f64::total_cmp);
+            let (med, min) = (0.5 * (batch[4] + batch[5]), batch[0]);
+            println!(
+                "  {label:<28} {med:8.2} µs/round (min {min:.2})   (dt {dt} s; checksum {sink:.3e})"
+            );
             fmi2FreeInstance(c);
         }
     }
@@ -281,7 +302,9 @@ fn main() {
         b.time_rounds(label, wave_type, method, dt);
     }
     let Bench { dir, data, .. } = b;
-    time_model(data);
+    if std::env::var_os("FMU_ROUND_ONLY").is_none() {
+        time_model(data);
+    }
     let _ = std::fs::remove_dir_all(&dir);
     // issue 16: a 9-body FMU (the 3 × 3 sphere array, 54 × 54 radiation blocks; its file has no
     // K(t): the FMU computes it from B(ω) on the first step), every body heaving; target ≤ 50 µs

@@ -84,6 +84,92 @@ unsafe fn dot_avx2(a: &[f64], b: &[f64]) -> f64 {
     total
 }
 
+/// Lanes of one convolution block: the number of consecutive time steps whose committed pasts
+/// [`lag_lanes`] sums in one pass over a kernel.
+pub const LANES: usize = 16;
+
+/// The committed pasts of [`LANES`] consecutive steps in one pass over a kernel `k`:
+///
+///   out_b = Σ_{s=1}^{s_max} k_s · w_{base − s + b},  b = 0..LANES−1,
+///
+/// with `w` a history laid out forward in time (w_x the sample of grid index x − base + the
+/// block's first step; the entries at and after `base` are the block's future, +0.0, so lane b
+/// takes only the lags s > b). Each k_s is read once for all lanes, so a kernel longer than the
+/// cache streams from memory once per block instead of once per step.
+///
+/// Summation order (fixed, the same on every machine): per lane two running sums from +0.0, the
+/// odd lags s = 1, 3, 5, … in one and the even lags in the other, in increasing s; then
+/// out_b = odd_b + even_b. With AVX2 (detected at run time) the lanes run on 4-wide vectors,
+/// every product and sum the same IEEE operation as in the portable loop (no fused multiply-add),
+/// so both give the same bits.
+///
+/// Panics when `base < s_max`, `k.len() ≤ s_max` or `w.len() < base + LANES − 1` (a caller's bug;
+/// the radiation sizes its buffers for it).
+#[inline]
+pub fn lag_lanes(k: &[f64], w: &[f64], base: usize, s_max: usize) -> [f64; LANES] {
+    assert!(
+        base >= s_max && k.len() > s_max && w.len() + 1 >= base + LANES,
+        "lag_lanes: base {base}, s_max {s_max}, k {} and w {} values",
+        k.len(),
+        w.len()
+    );
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: lag_lanes_avx2's only requirement is AVX2 support, checked just above at
+            // run time; the slice bounds were asserted above and are checked again inside.
+            return unsafe { lag_lanes_avx2(k, w, base, s_max) };
+        }
+    }
+    lag_lanes_body(k, w, base, s_max)
+}
+
+/// The portable loop of [`lag_lanes`] (the reference order of its docs).
+#[inline(always)]
+pub fn lag_lanes_body(k: &[f64], w: &[f64], base: usize, s_max: usize) -> [f64; LANES] {
+    let mut odd = [0.0f64; LANES];
+    let mut even = [0.0f64; LANES];
+    let mut s = 1;
+    while s < s_max {
+        let (ko, ke) = (k[s], k[s + 1]);
+        let wo: &[f64; LANES] = w[base - s..base - s + LANES]
+            .try_into()
+            .expect("LANES values");
+        let we: &[f64; LANES] = w[base - s - 1..base - s - 1 + LANES]
+            .try_into()
+            .expect("LANES values");
+        for b in 0..LANES {
+            odd[b] += ko * wo[b];
+        }
+        for b in 0..LANES {
+            even[b] += ke * we[b];
+        }
+        s += 2;
+    }
+    if s == s_max {
+        let ko = k[s];
+        let wo: &[f64; LANES] = w[base - s..base - s + LANES]
+            .try_into()
+            .expect("LANES values");
+        for b in 0..LANES {
+            odd[b] += ko * wo[b];
+        }
+    }
+    std::array::from_fn(|b| odd[b] + even[b])
+}
+
+/// [`lag_lanes_body`] compiled for AVX2 (the compiler keeps each lane's operations in order:
+/// Rust never contracts a product and a sum into a fused multiply-add).
+///
+/// # Safety
+///
+/// The CPU must support AVX2 (`is_x86_feature_detected!("avx2")`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lag_lanes_avx2(k: &[f64], w: &[f64], base: usize, s_max: usize) -> [f64; LANES] {
+    lag_lanes_body(k, w, base, s_max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +202,47 @@ mod tests {
         }
         // unequal lengths: the common prefix
         assert_eq!(dot(&[1.0, 2.0, 3.0], &[4.0, 5.0]), 14.0);
+    }
+
+    /// [`lag_lanes`]: the dispatched and the portable loop give the same bits, and on integer
+    /// data (exact in any order) each lane is its definition — lags s = 1..s_max, the future
+    /// (+0.0 from `base` on) dropping the lags s ≤ b — for odd and even s_max and s_max 0.
+    #[test]
+    fn test_lag_lanes_paths_bit_identical_and_exact_on_integers() {
+        let mut x = 0x2545f4914f6cdd1du64;
+        let mut rnd = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for m in [1usize, 2, 3, 5, 16, 17, 40, 401] {
+            let base = m;
+            let mut w: Vec<f64> = (0..base + LANES - 1).map(|_| rnd()).collect();
+            w[base..].iter_mut().for_each(|v| *v = 0.0);
+            let k: Vec<f64> = (0..m).map(|_| rnd() * 1e4).collect();
+            for s_max in [0, m / 2, m - 1] {
+                let a = lag_lanes(&k, &w, base, s_max);
+                let b = lag_lanes_body(&k, &w, base, s_max);
+                assert_eq!(
+                    a.map(f64::to_bits),
+                    b.map(f64::to_bits),
+                    "m {m}, s_max {s_max}"
+                );
+                let wi: Vec<f64> = (0..w.len())
+                    .map(|i| if i < base { (i % 11) as f64 - 5.0 } else { 0.0 })
+                    .collect();
+                let ki: Vec<f64> = (0..m).map(|s| ((7 * s) % 13) as f64 - 6.0).collect();
+                let got = lag_lanes(&ki, &wi, base, s_max);
+                for (lane, g) in got.iter().enumerate() {
+                    let want: f64 = (1..=s_max)
+                        .filter(|&s| s > lane)
+                        .map(|s| ki[s] * wi[base - s + lane])
+                        .sum();
+                    assert_eq!(*g, want, "m {m}, s_max {s_max}, lane {lane}");
+                }
+            }
+        }
     }
 
     /// Against a compensated (Neumaier) sum: relative error at round-off level for a long

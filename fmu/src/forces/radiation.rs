@@ -21,6 +21,15 @@
 //! past Σ_{m≥1}, which is the same for every evaluation at that t (Newton iterations, repeated
 //! FMU Get): the past is computed once per (t, history) as two contiguous dot products over the
 //! ring — stored newest-first, slot(j) = (−j) mod M — and cached.
+//! Blocks. The committed pasts of [`LANES`] = 16 consecutive steps, grid indices j₀..j₀+15 with
+//! j₀ a multiple of 16, split into the lags that reach before j₀ and the few after it:
+//!   Σ_{s≥1} k_s q̇(j − s) = P_{j−j₀} + Σ_{s=1}^{j−j₀} k_s q̇(j − s),
+//!   P_b = Σ_{s>b} k_s q̇(j₀ + b − s)    (samples before j₀ only).
+//! The sixteen P_b of a kernel are summed in one pass over it when its block is first needed
+//! ([`crate::dot::lag_lanes`]): each kernel sample is read once per 16 steps instead of once per
+//! step, so the kernels of a WEC farm (369 of 400 samples for the 3 × 3 array, 1.2 MB, more than
+//! the core's cache) stream from memory once per block. Both parts are pure functions of the ring
+//! and j, whenever they are computed (a restored history replays bit for bit).
 //! Sparsity. B(ω) is positive semi-definite, so |B_ij| ≤ √(B_ii B_jj) and, by
 //! Cauchy–Schwarz, |K_ij(t)| ≤ √(K_ii(0) K_jj(0)): a cross kernel is bounded by the diagonal
 //! ones. Skipped are (1) pairs whose kernel is negligible against that bound — max_τ |K_ij| ≤
@@ -34,7 +43,7 @@
 
 use crate::bem::irf::{IrfOptions, RadiationIrf};
 use crate::bem::BemData;
-use crate::dot::dot;
+use crate::dot::{dot, lag_lanes, LANES};
 
 /// The largest grid index |j| the history uses (2^53, where f64 times stop resolving unit
 /// steps); [`Radiation::grid_index`] clamps to it and a restored history beyond it is refused.
@@ -137,8 +146,30 @@ pub const DEAD_DOF: f64 = 1e-12;
 struct Kernel {
     i: usize,
     j: usize,
+    /// −w_0 K_ij(0), the current sample's weight (= k[0], kept beside i and j: the fast path
+    /// reads it for every kernel at every evaluation).
+    k0: f64,
     /// −w_m K_ij(τ_m), m = 0..M−1.
     k: Vec<f64>,
+}
+
+/// The block sums of [`Radiation::committed_past`] (module docs, Blocks): per kernel the
+/// [`LANES`] sums P_b of the block that starts at grid index `start[kernel]`, and per motion dof
+/// the history of that block laid forward in time. Derived from the ring alone; `epoch`
+/// ([`Radiation::epoch`]) tells when a restore or reset made them stale.
+#[derive(Clone, Debug, Default)]
+struct Blocks {
+    /// P_b of kernel n at `sums[n * LANES + b]`.
+    sums: Vec<f64>,
+    /// The block start j₀ each kernel's sums are for (i64::MIN: none).
+    start: Vec<i64>,
+    /// Per dof d, `line[d * (M + LANES − 1) + x]` = q̇_d(j₀ − M + x) for x < M (0 where the ring
+    /// no longer holds it: only lanes already past need those), +0.0 for x ≥ M (the future).
+    line: Vec<f64>,
+    /// The block start each dof's line is for (i64::MIN: none).
+    line_start: Vec<i64>,
+    /// The [`Radiation::epoch`] all of the above belong to.
+    epoch: u64,
 }
 
 /// Radiation convolution state for N bodies.
@@ -168,6 +199,11 @@ pub struct Radiation {
     past_key: Option<(i64, u64)>,
     /// Bumped by every change of the history (commit, restore, reset).
     generation: u64,
+    /// Bumped by every change of the history other than appending commits (restore, reset):
+    /// the samples the block sums read stay what they were until then.
+    epoch: u64,
+    /// The block sums of the fast path (module docs, Blocks).
+    blocks: Blocks,
     /// Per dof: the newest grid index whose committed velocity is not at rest ([`REST_VELOCITY`],
     /// [`REST_RELATIVE`]) (None: never).
     last_nonzero: Vec<Option<i64>>,
@@ -235,13 +271,13 @@ impl Radiation {
                 if only.is_some_and(|o| !o.contains(&(i, j))) {
                     continue;
                 }
-                let k = (0..m)
+                let k: Vec<f64> = (0..m)
                     .map(|s| {
                         let w = if s == 0 || s == m - 1 { 0.5 * dt } else { dt };
                         -w * irf.k[[s, i, j]]
                     })
                     .collect();
-                kernels.push(Kernel { i, j, k });
+                kernels.push(Kernel { i, j, k0: k[0], k });
                 used_dof[j] = true;
             }
         }
@@ -261,6 +297,8 @@ impl Radiation {
             past: vec![0.0; n],
             past_key: None,
             generation: 0,
+            epoch: 0,
+            blocks: Blocks::default(),
             last_nonzero: vec![None; n],
             peak_block: (i64::MIN, 0.0, 0.0),
             rest_relative: 0.0,
@@ -323,36 +361,74 @@ impl Radiation {
     /// Σ_{s=1}^{M−1} k_s q̇_j(t − sΔ) for every active kernel, accumulated per force dof
     /// into `self.past`, for t = jt·Δ with all earlier grid samples committed.
     ///
-    /// The sum runs as two dot products over the ring, lags s = 1..n₁ and n₁+1..M−1. In the
-    /// first IRF length of a run the lags s > jt − j₀ (j₀ the first commit's grid index,
-    /// [`Radiation::zero_before`]) reach back before the history, where the ring holds +0.0: each
-    /// dot product then stops after its possibly non-zero terms, rounded up to a whole block of
-    /// 16 ([`live_len`]). The result is the same to the bit: the dropped products are ±0 (K is
-    /// finite); in the full blocks they would have been added to a partial sum, which is never
-    /// −0 (it starts at +0, and an IEEE sum is −0 only of two −0), so adding them changed
-    /// nothing, and the kept terms keep their places in the sixteen sums ([`crate::dot`]); the
-    /// tail terms of the full length were added to the total, never −0 either. A dot product
-    /// over nothing is +0, and a + (+0) = a for an `a` that is never −0.
+    /// Per kernel: P_b of its block (j₀ = 16⌊jt/16⌋, b = jt − j₀; module docs, Blocks), summed
+    /// for all 16 steps of the block when first needed there, plus the lags s = 1..b of the
+    /// samples committed since j₀, in increasing s from +0.0; the kernel adds P_b + that to its
+    /// force dof, kernels in their order. In the first IRF length of a run the lags that reach
+    /// back before the history (j₀ + 15 − s < j_first, [`Radiation::zero_before`]), where the ring
+    /// holds +0.0, are not summed: the products are ±0 (K is finite) and each of the lane sums
+    /// starts at +0 and is never −0 (an IEEE sum is −0 only of two −0), so dropping its last
+    /// terms changes no bit — a restored history, which sums them all, gives the same result.
     fn committed_past(&mut self, jt: i64) {
         let m = self.m;
-        let c = (-jt).rem_euclid(m as i64) as usize;
-        let n1 = m - 1 - c;
-        // the lags that may be non-zero: s ≤ live (grid points at or after the first commit)
-        let live = self
-            .zero_before
-            .map_or(m, |j0| (jt - j0).clamp(0, m as i64) as usize);
-        let la = live_len(n1, live.min(n1));
-        let lb = live_len(c, live.saturating_sub(n1).min(c));
+        let width = m + LANES - 1;
+        let nk = self.kernels.len();
+        if self.blocks.epoch != self.epoch || self.blocks.start.len() != nk {
+            self.blocks.sums.resize(nk * LANES, 0.0);
+            self.blocks.start.clear();
+            self.blocks.start.resize(nk, i64::MIN);
+            self.blocks.line.resize(self.n * width, 0.0);
+            self.blocks.line_start.clear();
+            self.blocks.line_start.resize(self.n, i64::MIN);
+            self.blocks.epoch = self.epoch;
+        }
+        let j0 = jt.div_euclid(LANES as i64) * LANES as i64;
+        let b = (jt - j0) as usize;
+        // the lags that may be non-zero in some lane: j₀ + 15 − s ≥ the first commit's index
+        let s_max = self.zero_before.map_or(m - 1, |jf| {
+            (j0 + LANES as i64 - 1 - jf).clamp(0, m as i64 - 1) as usize
+        });
+        let c = self.slot(jt);
+        let c0 = self.slot(j0);
+        let recent = b.min(m - 1);
+        // the oldest grid index the ring still holds
+        let oldest = self.last_grid.map_or(i64::MAX, |lg| lg - m as i64 + 1);
         self.past.iter_mut().for_each(|p| *p = 0.0);
-        for k in &self.kernels {
+        for (n, k) in self.kernels.iter().enumerate() {
             // a motion dof at rest over the whole IRF window contributes exactly nothing
             if self.last_nonzero[k.j].is_none_or(|l| jt - l > m as i64) {
                 continue;
             }
             let h = &self.hist[k.j * m..(k.j + 1) * m];
-            let a = dot(&k.k[1..1 + la], &h[c + 1..c + 1 + la]);
-            let b = dot(&k.k[n1 + 1..n1 + 1 + lb], &h[..lb]);
-            self.past[k.i] += a + b;
+            if self.blocks.start[n] != j0 {
+                let line = &mut self.blocks.line[k.j * width..(k.j + 1) * width];
+                if self.blocks.line_start[k.j] != j0 {
+                    // q̇(j₀ − M + x): the committed samples before j₀ the ring holds, else 0;
+                    // slot(j₀ − M + x) = (slot(j₀) − x) mod M walks the ring backwards
+                    let held = (oldest - (j0 - m as i64)).clamp(0, m as i64) as usize;
+                    line[..held].iter_mut().for_each(|w| *w = 0.0);
+                    line[m..].iter_mut().for_each(|w| *w = 0.0);
+                    let mut slot = (c0 + m - held % m) % m;
+                    for w in &mut line[held..m] {
+                        *w = h[slot];
+                        slot = if slot == 0 { m - 1 } else { slot - 1 };
+                    }
+                    self.blocks.line_start[k.j] = j0;
+                }
+                let sums = lag_lanes(&k.k, line, m, s_max);
+                self.blocks.sums[n * LANES..(n + 1) * LANES].copy_from_slice(&sums);
+                self.blocks.start[n] = j0;
+            }
+            // lags 1..=recent at slots c + s, wrapping once at M
+            let mut r = 0.0;
+            let unwrapped = recent.min(m - 1 - c);
+            for s in 1..=unwrapped {
+                r += k.k[s] * h[c + s];
+            }
+            for s in unwrapped + 1..=recent {
+                r += k.k[s] * h[c + s - m];
+            }
+            self.past[k.i] += self.blocks.sums[n * LANES + b] + r;
         }
         self.past_key = Some((jt, self.generation));
     }
@@ -417,8 +493,26 @@ impl Radiation {
             if self.past_key != Some((jt, self.generation)) {
                 self.committed_past(jt);
             }
+            // the current sample: kernels come ordered by force dof, so each out_i is summed in
+            // a register; an input exactly 0 adds ±0 to a sum that starts at +0 and is never −0,
+            // so it is skipped without changing a bit
+            let mut i = usize::MAX;
+            let mut acc = 0.0;
             for k in &self.kernels {
-                out[k.i] += k.k[0] * v[k.j];
+                if k.i != i {
+                    if i != usize::MAX {
+                        out[i] = acc;
+                    }
+                    i = k.i;
+                    acc = out[i];
+                }
+                let x = v[k.j];
+                if x != 0.0 {
+                    acc += k.k0 * x;
+                }
+            }
+            if i != usize::MAX {
+                out[i] = acc;
             }
             for (o, p) in out[..self.n].iter_mut().zip(&self.past) {
                 *o += p;
@@ -608,6 +702,7 @@ impl Radiation {
         self.v_c.copy_from_slice(&h.v_c);
         self.committed_once = h.committed_once;
         self.generation += 1;
+        self.epoch += 1;
         // a restored ring may hold anything before its first commit: dot products in full
         self.zero_before = None;
         self.ring_clean = false;
@@ -631,22 +726,11 @@ impl Radiation {
         self.v_c.iter_mut().for_each(|h| *h = 0.0);
         self.committed_once = false;
         self.generation += 1;
+        self.epoch += 1;
         self.last_nonzero.iter_mut().for_each(|l| *l = None);
         self.peak_block = (i64::MIN, 0.0, 0.0);
         self.zero_before = None;
         self.ring_clean = true;
-    }
-}
-
-/// The length a dot product of `n` terms ([`crate::dot`]) can stop at when only its first
-/// `nonzero` products may be non-zero and the rest are ±0, for the same result bit for bit
-/// ([`Radiation::committed_past`]): `nonzero` rounded up to a multiple of 16 while that stays
-/// within the full blocks of 16, else all `n` (a non-zero term in the tail).
-fn live_len(n: usize, nonzero: usize) -> usize {
-    if nonzero <= n - n % 16 {
-        nonzero.div_ceil(16) * 16
-    } else {
-        n
     }
 }
 
@@ -695,6 +779,92 @@ mod tests {
         }
     }
 
+    /// Blocks (module docs): a history saved at any step inside a 16-step block and restored
+    /// replays the forces of the run it came from bit for bit — into a fresh convolution (its
+    /// block sums recomputed from the ring mid-block, the ring no longer holding the block's
+    /// oldest samples) and into one that ran another history up to that very step (its block
+    /// sums for that block are stale) — for ring lengths below, at and above the lane count, with
+    /// a dof starting and stopping (the skip of dofs at rest); every step agrees with the general
+    /// path to round-off.
+    #[test]
+    fn test_radiation_blocks_replay_after_a_restore_mid_block() {
+        for m in [3usize, 15, 16, 17, 64, 203] {
+            let dt = 0.02;
+            let t: Vec<f64> = (0..m).map(|i| i as f64 * dt).collect();
+            let k = Array3::from_shape_fn((m, 3, 3), |(s, i, j)| {
+                ((s as f64) * 0.21 + (i * 3 + j) as f64).cos() * (-(s as f64) * 0.03).exp()
+            });
+            let irf = RadiationIrf { t, k };
+            let mut state: u64 = 77 + m as u64;
+            let mut rnd = || {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            let steps = 3 * m + 70;
+            // two histories; in each, dof 2 moves only in a burst, so its kernels stop and start
+            let runs: Vec<Vec<[f64; 3]>> = (0..2)
+                .map(|r| {
+                    (0..steps)
+                        .map(|s| {
+                            let burst = (20 + 5 * r..40).contains(&s);
+                            [rnd(), rnd(), if burst { rnd() } else { 0.0 }]
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut forces = [Vec::new(), Vec::new()];
+            let mut saved = [Vec::new(), Vec::new()];
+            for r in 0..2 {
+                let mut rad = Radiation::from_irf(&irf, 3);
+                for (s, v) in runs[r].iter().enumerate() {
+                    let tt = s as f64 * dt;
+                    let mut f = [0.0; 3];
+                    rad.force(tt, v, &mut f).unwrap();
+                    let mut g = [0.0; 3];
+                    rad.force_general(tt, v, &mut g);
+                    for i in 0..3 {
+                        assert!(
+                            (f[i] - g[i]).abs() <= 1e-12 * (1.0 + g[i].abs()),
+                            "M = {m}, step {s}: {f:?} vs {g:?}"
+                        );
+                    }
+                    forces[r].push(f);
+                    saved[r].push(rad.history());
+                    rad.commit(tt, v).unwrap();
+                }
+            }
+            for from in [1, 5, 16 + 7, 2 * 16 + 15, m + 9] {
+                for swap in [false, true] {
+                    let mut back = Radiation::from_irf(&irf, 3);
+                    if swap {
+                        // the other history up to `from`, its force there cached
+                        for s in 0..=from {
+                            let mut f = [0.0; 3];
+                            back.force(s as f64 * dt, &runs[1][s], &mut f).unwrap();
+                            if s < from {
+                                back.commit(s as f64 * dt, &runs[1][s]).unwrap();
+                            }
+                        }
+                    }
+                    back.set_history(&saved[0][from]).unwrap();
+                    for s in from..steps {
+                        let tt = s as f64 * dt;
+                        let mut f = [0.0; 3];
+                        back.force(tt, &runs[0][s], &mut f).unwrap();
+                        assert_eq!(
+                            f.map(f64::to_bits),
+                            forces[0][s].map(f64::to_bits),
+                            "M = {m}, restored at {from} (swap {swap}), step {s}"
+                        );
+                        back.commit(tt, &runs[0][s]).unwrap();
+                    }
+                }
+            }
+        }
+    }
+
     /// The skipped zero history of a run's first IRF length (`committed_past`) changes no bit:
     /// the same run on a copy that restored the empty history (which takes the dot products in
     /// full) gives the same forces, bit for bit, at every step, through the first and second
@@ -738,11 +908,6 @@ mod tests {
                 full.commit(tt, &v).unwrap();
             }
         }
-        assert_eq!(live_len(40, 0), 0);
-        assert_eq!(live_len(40, 1), 16);
-        assert_eq!(live_len(40, 32), 32);
-        assert_eq!(live_len(40, 33), 40);
-        assert_eq!(live_len(10, 3), 10);
     }
 
     /// The general path (variable steps, off-grid times) against a direct evaluation of its
