@@ -158,6 +158,31 @@ pub fn shape_xx(xi: f64, l: f64) -> [f64; 4] {
     ]
 }
 
+/// The Hermite functions S and their derivatives S_x of an element of length l at the points
+/// of [`GAUSS5`], and the weights w l: what every evaluation of the element's forces and loads
+/// takes, computed once per element ([`super::cable::Cable`] keeps them) by [`shape`] and
+/// [`shape_x`] themselves, so the forces are the same to the bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaussShapes {
+    /// S at each Gauss point.
+    pub s: [[f64; 4]; 5],
+    /// S_x = ∂S/∂x at each Gauss point.
+    pub sx: [[f64; 4]; 5],
+    /// w l at each Gauss point (m).
+    pub wl: [f64; 5],
+}
+
+impl GaussShapes {
+    /// The tables of an element of length `l` (m).
+    pub fn new(l: f64) -> GaussShapes {
+        GaussShapes {
+            s: GAUSS5.map(|(xi, _)| shape(xi, l)),
+            sx: GAUSS5.map(|(xi, _)| shape_x(xi, l)),
+            wl: GAUSS5.map(|(_, w)| w * l),
+        }
+    }
+}
+
 /// Σ_i s_i e_i (a 3-vector) of the element vector e (12) with the weights s (4).
 #[inline(always)]
 pub fn interpolate(s: &[f64; 4], e: &[f64]) -> [f64; 3] {
@@ -211,14 +236,27 @@ pub fn internal_forces(
     e: &[f64],
     edot: &[f64],
     q: &mut [f64],
+    tangent: Option<(&mut [f64], f64, f64)>,
+) {
+    internal_forces_with(sec, l, &GaussShapes::new(l), e, edot, q, tangent);
+}
+
+/// [`internal_forces`] with the element's shape tables `gs` (of its length `l`) given.
+pub fn internal_forces_with(
+    sec: &CableSection,
+    l: f64,
+    gs: &GaussShapes,
+    e: &[f64],
+    edot: &[f64],
+    q: &mut [f64],
     mut tangent: Option<(&mut [f64], f64, f64)>,
 ) {
     // fixed-size copies: the loops below unroll without bounds checks
     let e: &[f64; 12] = e[..12].try_into().expect("12 element dof");
     let edot: &[f64; 12] = edot[..12].try_into().expect("12 element dof");
     let q: &mut [f64; 12] = (&mut q[..12]).try_into().expect("12 element forces");
-    for &(xi, w) in &GAUSS5 {
-        let sx = shape_x(xi, l);
+    for (gi, &(_, w)) in GAUSS5.iter().enumerate() {
+        let sx = gs.sx[gi];
         let rx = interpolate(&sx, e);
         let rdx = interpolate(&sx, edot);
         let lambda = (rx[0] * rx[0] + rx[1] * rx[1] + rx[2] * rx[2]).sqrt();

@@ -9,7 +9,9 @@
 //! of point masses (clump weights) at nodes; buoyancy, seabed contact and Morison loads act on it
 //! as loads ([`super::line_loads`]).
 
-use super::ancf_cable::{internal_forces, interpolate, mass_scalar, shape, shape_x, CableSection};
+use super::ancf_cable::{
+    internal_forces_with, interpolate, mass_scalar, shape, shape_x, CableSection, GaussShapes,
+};
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
 
 /// An ANCF cable mesh (module docs).
@@ -30,6 +32,9 @@ pub struct Cable {
     /// Unstretched arc length of each node from end A (m).
     pub arcs: Vec<f64>,
     q_n: Vec<f64>,
+    /// Per element, its shape tables at the Gauss points, of `lengths` as built (a cable's
+    /// elements keep their lengths).
+    gauss: Vec<GaussShapes>,
 }
 
 impl Cable {
@@ -77,6 +82,7 @@ impl Cable {
         Cable {
             name: name.into(),
             section,
+            gauss: lengths.iter().map(|&l| GaussShapes::new(l)).collect(),
             lengths,
             arcs,
             q_n: q.clone(),
@@ -132,6 +138,27 @@ impl Cable {
             interpolate(&s, e),
             interpolate(&s, ed),
             interpolate(&shape_x(xi, l), e),
+        )
+    }
+
+    /// Element k's shape tables at its Gauss points.
+    #[inline]
+    pub fn gauss(&self, k: usize) -> &GaussShapes {
+        &self.gauss[k]
+    }
+
+    /// [`Cable::point`] at Gauss point `gi` of element k ([`super::ancf_cable::GAUSS5`]), from
+    /// the element's tables: the same values.
+    #[inline]
+    pub fn gauss_point(&self, k: usize, gi: usize) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let (e, ed) = self.element(k);
+        let e: &[f64; 12] = e.try_into().expect("12 element dof");
+        let ed: &[f64; 12] = ed.try_into().expect("12 element dof");
+        let g = &self.gauss[k];
+        (
+            interpolate(&g.s[gi], e),
+            interpolate(&g.s[gi], ed),
+            interpolate(&g.sx[gi], e),
         )
     }
 
@@ -252,7 +279,15 @@ impl DofOwner for Cable {
         for (k, &l) in self.lengths.iter().enumerate() {
             let (e, ed) = self.element(k);
             let base = 6 * k;
-            internal_forces(&self.section, l, e, ed, &mut out[base..base + 12], None);
+            internal_forces_with(
+                &self.section,
+                l,
+                &self.gauss[k],
+                e,
+                ed,
+                &mut out[base..base + 12],
+                None,
+            );
             // weight in air: −m g ∫ Sᵢ dx on the z entries
             let wgt = m * gravity;
             out[base + 2] -= wgt * l / 2.0;
@@ -272,9 +307,10 @@ impl DofOwner for Cable {
         for (k, &l) in self.lengths.iter().enumerate() {
             let (e, ed) = self.element(k);
             t.iter_mut().for_each(|x| *x = 0.0);
-            internal_forces(
+            internal_forces_with(
                 &self.section,
                 l,
+                &self.gauss[k],
                 e,
                 ed,
                 &mut scratch,

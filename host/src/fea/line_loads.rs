@@ -11,7 +11,7 @@
 //!
 //! The water (η, particle kinematics) is the case's wave field; in a static solve it is still.
 
-use super::ancf_cable::{shape, GAUSS5};
+use super::ancf_cable::GAUSS5;
 use super::morison::{MorisonCoefficients, MorisonForce};
 use super::seabed::Seabed;
 use super::water::Water;
@@ -78,9 +78,9 @@ impl Load for LineLoads {
         self.points
             .resize(c.n_elements() * GAUSS5.len(), PointJacobian::default());
         for k in 0..c.n_elements() {
-            let l = c.lengths[k];
-            for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
-                let (r, v, rx) = c.point(k, xi);
+            let gs = c.gauss(k);
+            for gi in 0..GAUSS5.len() {
+                let (r, v, rx) = c.gauss_point(k, gi);
                 let mut f = [0.0; 3];
                 let mut jac = PointJacobian::default();
                 // η only where the point can be above the surface (0 stands for it below: only
@@ -115,8 +115,7 @@ impl Load for LineLoads {
                     }
                 }
                 self.points[k * GAUSS5.len() + gi] = jac;
-                let s = shape(xi, l);
-                let wl = w * l;
+                let (s, wl) = (gs.s[gi], gs.wl[gi]);
                 let qe: &mut [f64; 12] = (&mut q[o + 6 * k..o + 6 * k + 12])
                     .try_into()
                     .expect("element dof");
@@ -145,20 +144,19 @@ impl Load for LineLoads {
         }
         let (rho, d) = (self.water.rho, c.section.diameter);
         for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
-            let l = c.lengths[k];
+            let gs = c.gauss(k);
             let base = o + 6 * k;
             let ae: &[f64; 12] = acc[base..base + 12].try_into().expect("element dof");
             let mut re = [0.0; 12];
             let mut any = false;
-            for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
+            for gi in 0..GAUSS5.len() {
                 let Some(mp) = &self.points[k * GAUSS5.len() + gi].morison else {
                     continue;
                 };
                 any = true;
-                let s = shape(xi, l);
+                let (s, wl) = (gs.s[gi], gs.wl[gi]);
                 let ap = super::ancf_cable::interpolate(&s, ae);
                 let ma = self.morison.added_mass_times(rho, d, mp.tangent, ap);
-                let wl = w * l;
                 for i in 0..4 {
                     for a in 0..3 {
                         re[3 * i + a] += wl * s[i] * ma[a];
@@ -178,10 +176,10 @@ impl Load for LineLoads {
         let o = view.layout.cable(self.cable);
         let mut block = [0.0; 144];
         for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
-            let l = c.lengths[k];
+            let gs = c.gauss(k);
             block.iter_mut().for_each(|x| *x = 0.0);
             let mut any = false;
-            for (gi, &(xi, w)) in GAUSS5.iter().enumerate() {
+            for gi in 0..GAUSS5.len() {
                 let p = &self.points[k * GAUSS5.len() + gi];
                 let mut b3 = [[0.0; 3]; 3];
                 b3[2][2] = f.k * p.k_zz + f.r * p.r_zz;
@@ -204,8 +202,7 @@ impl Load for LineLoads {
                     continue;
                 }
                 any = true;
-                let s = shape(xi, l);
-                let wl = w * l;
+                let (s, wl) = (gs.s[gi], gs.wl[gi]);
                 for i in 0..4 {
                     for j in 0..4 {
                         let sij = wl * s[i] * s[j];
