@@ -317,10 +317,20 @@ fn test_fmi2_bad_calls_are_named() {
         );
         assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::OK);
         assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::OK);
+        // a list set and read before is decoded once (Instance::vr_cache): the values still
+        // land, and its errors below are the full path's
+        let mut got = 0.0;
+        for x in [0.3, 0.4] {
+            assert_eq!(fmi2SetReal(c, &vz, 1, &x), Fmi2Status::OK);
+            assert_eq!(fmi2GetReal(c, &vz, 1, &mut got), Fmi2Status::OK);
+            assert_eq!(got, x);
+        }
         check(
             fmi2SetReal(c, &vz, 1, &f64::NAN),
             &["body[1].velocity[3]", "NaN is not finite"],
         );
+        assert_eq!(fmi2GetReal(c, &vz, 1, &mut got), Fmi2Status::OK);
+        assert_eq!(got, 0.4, "a refused value changes nothing");
         check(
             fmi2SetReal(c, &fz, 1, &1.0),
             &["body[1].force[3]", "is an output"],
@@ -336,6 +346,11 @@ fn test_fmi2_bad_calls_are_named() {
         );
         check(fmi2CancelStep(c), &["nothing to cancel"]);
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), Fmi2Status::OK);
+        assert_eq!(fmi2Terminate(c), Fmi2Status::OK);
+        check(
+            fmi2SetReal(c, &vz, 1, &0.5),
+            &["body[1].velocity[3]", "cannot be set in state Terminated"],
+        );
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str().unwrap(), "2.0");
         assert_eq!(
             CStr::from_ptr(fmi2GetTypesPlatform()).to_str().unwrap(),

@@ -164,6 +164,49 @@ pub struct Instance {
     pub strings: Vec<CString>,
     /// FMU states allocated for this instance (raw `Box<FmuState>` pointers).
     pub states: HashSet<usize>,
+    /// The decoded value references of the last fmi2GetReal and fmi2SetReal ([`VrCache`]).
+    pub vr_cache: VrCache,
+}
+
+/// The value references of the last fmi2GetReal and of the last fmi2SetReal of body inputs, as
+/// decoded and checked by those calls: an importer sends the same lists at every step (the
+/// 9-body FMU 324 of them a round), and a call with the same list skips their decoding. Only a
+/// list the full path accepted is kept; anything else (another list, a parameter, a value that
+/// is not finite, a state that takes no inputs) goes through the full path and its errors.
+#[derive(Clone, Debug, Default)]
+pub struct VrCache {
+    /// fmi2GetReal: the list, its variables, and whether any is a force or η.
+    get: Option<(Vec<u32>, Vec<VarId>, bool)>,
+    /// fmi2SetReal of inputs only: the list and where each value goes.
+    set: Option<(Vec<u32>, Vec<InputSlot>)>,
+}
+
+/// Where fmi2SetReal puts an input: its group (0 position, 1 velocity, 2 acceleration) and its
+/// index 6·body + dof.
+type InputSlot = (u8, usize);
+
+impl VrCache {
+    /// The slots of a list of inputs the full fmi2SetReal accepted (`staged`: all of `vrs`),
+    /// kept for the next call with the same list; nothing is kept for any other list.
+    fn keep_inputs(&mut self, vrs: &[u32], staged: &[(VarId, f64)]) {
+        let slots: Vec<InputSlot> = staged
+            .iter()
+            .filter_map(|(id, _)| match *id {
+                VarId::Body { body, group, dof } => Some((
+                    match group {
+                        BodyGroup::Position => 0u8,
+                        BodyGroup::Velocity => 1,
+                        _ => 2,
+                    },
+                    6 * body + dof,
+                )),
+                _ => None,
+            })
+            .collect();
+        if slots.len() == vrs.len() {
+            self.set = Some((vrs.to_vec(), slots));
+        }
+    }
 }
 
 impl Instance {
@@ -202,6 +245,7 @@ impl Instance {
             outputs_valid: false,
             strings: Vec::new(),
             states: HashSet::new(),
+            vr_cache: VrCache::default(),
         };
         inst.reset();
         inst
@@ -552,9 +596,40 @@ impl Instance {
         }
     }
 
+    /// [`Instance::set_real`] of the inputs of the list the last call kept ([`VrCache`]): true
+    /// when `vrs` is that list, the state takes inputs and every value is finite (then they are
+    /// stored), false for the full path (nothing changed).
+    fn set_cached_inputs(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        let Some((list, slots)) = &self.vr_cache.set else {
+            return false;
+        };
+        if list.as_slice() != vrs
+            || values.len() < vrs.len()
+            || !matches!(
+                self.lifecycle,
+                Lifecycle::Instantiated | Lifecycle::InitializationMode | Lifecycle::StepComplete
+            )
+            || !values[..vrs.len()].iter().all(|x| x.is_finite())
+        {
+            return false;
+        }
+        for (&(group, i), &x) in slots.iter().zip(values) {
+            match group {
+                0 => self.q[i] = x,
+                1 => self.v[i] = x,
+                _ => self.a[i] = x,
+            }
+        }
+        self.outputs_valid = false;
+        true
+    }
+
     /// `fmi2SetReal`: all-or-nothing (every value is checked before any is stored).
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
         const CALL: &str = "fmi2SetReal";
+        if self.set_cached_inputs(vrs, values) {
+            return Ok(());
+        }
         let mut staged = Vec::new(); // grows with the values: nothing sized by nvr up front
         let mut params: Option<Params> = None; // cloned only when a parameter is set
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -587,6 +662,10 @@ impl Instance {
                 _ => unreachable!("Real parameters are Params or drag entries"),
             }
             .map_err(|e| format!("{CALL}: {e}"))?;
+        }
+        // a list of inputs only, accepted: kept for the next call with the same list
+        if params.is_none() && staged.len() == vrs.len() {
+            self.vr_cache.keep_inputs(vrs, &staged);
         }
         for (id, x) in staged {
             if let VarId::Body { body, group, dof } = id {
@@ -702,6 +781,13 @@ impl Instance {
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), String> {
         const CALL: &str = "fmi2GetReal";
         self.require_get(CALL)?;
+        if let Some((list, ids, needs_forces)) = self.vr_cache.get.take() {
+            if list.as_slice() == vrs {
+                let r = self.get_real_of(CALL, &ids, needs_forces, out);
+                self.vr_cache.get = Some((list, ids, needs_forces));
+                return r;
+            }
+        }
         let ids: Vec<VarId> = vrs
             .iter()
             .map(|&vr| self.var(vr).map_err(|e| format!("{CALL}: {e}")))
@@ -728,11 +814,27 @@ impl Instance {
                     }
             )
         });
+        let r = self.get_real_of(CALL, &ids, needs_forces, out);
+        if r.is_ok() {
+            self.vr_cache.get = Some((vrs.to_vec(), ids, needs_forces));
+        }
+        r
+    }
+
+    /// The values of the variables `ids` (checked Real) into `out`, computing the outputs first
+    /// when `needs_forces` (a force or η among them).
+    fn get_real_of(
+        &mut self,
+        call: &str,
+        ids: &[VarId],
+        needs_forces: bool,
+        out: &mut [f64],
+    ) -> Result<(), String> {
         if needs_forces {
-            self.ensure_outputs().map_err(|e| format!("{CALL}: {e}"))?;
+            self.ensure_outputs().map_err(|e| format!("{call}: {e}"))?;
         }
         let n = self.table.n_dof();
-        for (o, id) in out.iter_mut().zip(&ids) {
+        for (o, id) in out.iter_mut().zip(ids) {
             *o = match *id {
                 VarId::Param(p) => self.params.get_real(p)?,
                 VarId::QuadraticDrag { body, row, col } => {
