@@ -129,30 +129,22 @@ pub fn lag_lanes(k: &[f64], w: &[f64], base: usize, s_max: usize) -> [f64; LANES
 pub fn lag_lanes_body(k: &[f64], w: &[f64], base: usize, s_max: usize) -> [f64; LANES] {
     let mut odd = [0.0f64; LANES];
     let mut even = [0.0f64; LANES];
-    let mut s = 1;
-    while s < s_max {
-        let (ko, ke) = (k[s], k[s + 1]);
-        let wo: &[f64; LANES] = w[base - s..base - s + LANES]
-            .try_into()
-            .expect("LANES values");
-        let we: &[f64; LANES] = w[base - s - 1..base - s - 1 + LANES]
-            .try_into()
-            .expect("LANES values");
-        for b in 0..LANES {
-            odd[b] += ko * wo[b];
-        }
-        for b in 0..LANES {
-            even[b] += ke * we[b];
-        }
-        s += 2;
-    }
-    if s == s_max {
-        let ko = k[s];
-        let wo: &[f64; LANES] = w[base - s..base - s + LANES]
-            .try_into()
-            .expect("LANES values");
-        for b in 0..LANES {
-            odd[b] += ko * wo[b];
+    if s_max > 0 {
+        // lag s reads w[base − s .. base − s + LANES]: the windows of this slice, last first
+        let mut windows = w[base - s_max..base + LANES - 1].windows(LANES).rev();
+        let mut ks = k[1..=s_max].iter();
+        while let (Some(&ko), Some(wo)) = (ks.next(), windows.next()) {
+            let wo: &[f64; LANES] = wo.try_into().expect("windows of LANES values");
+            for b in 0..LANES {
+                odd[b] += ko * wo[b];
+            }
+            let (Some(&ke), Some(we)) = (ks.next(), windows.next()) else {
+                break;
+            };
+            let we: &[f64; LANES] = we.try_into().expect("windows of LANES values");
+            for b in 0..LANES {
+                even[b] += ke * we[b];
+            }
         }
     }
     std::array::from_fn(|b| odd[b] + even[b])
