@@ -177,6 +177,11 @@ pub fn run_sweep(
         opts.jobs
     }
     .min(n.max(1));
+    // several cases at once keep the cores busy themselves: their element loops stay on their
+    // own threads (a spinning element worker would only take time from them)
+    if jobs > 1 {
+        crate::mbd::worker::set_enabled(false);
+    }
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<SweepRun>>> = Mutex::new(vec![None; n]);

@@ -10,9 +10,11 @@
 //! mass plus the point masses. A body welded to a node is a fixed joint
 //! ([`crate::mbd::Attachment::BeamNode`]).
 
+use super::cable::PARALLEL_PART;
 use super::corotational_beam::{BeamElement, BeamSection, ElementState};
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
 use crate::mbd::rotation::rotate_world;
+use crate::mbd::worker::{split_mut, Balance};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// A beam mesh (module docs).
@@ -32,6 +34,9 @@ pub struct Beam {
     pub point_masses: Vec<(usize, f64)>,
     x_n: Vec<Vector3<f64>>,
     rot_n: Vec<UnitQuaternion<f64>>,
+    /// Where the element loops of the own forces and of M a are split between the cores.
+    split_forces: Balance,
+    split_mass: Balance,
 }
 
 impl Beam {
@@ -63,6 +68,8 @@ impl Beam {
             rot_n: rot.clone(),
             x,
             rot,
+            split_forces: Balance::new(),
+            split_mass: Balance::new(),
         }
     }
 
@@ -97,6 +104,8 @@ impl Beam {
             rot_n: rot.clone(),
             x: points,
             rot,
+            split_forces: Balance::new(),
+            split_mass: Balance::new(),
         }
     }
 
@@ -251,13 +260,23 @@ impl DofOwner for Beam {
         super::point_mass::add_mass(&self.point_masses, o, m, sink);
     }
 
+    /// Each element's M a on both cores ([`crate::mbd::worker`]), subtracted in element order:
+    /// the same bits as one by one.
     fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
-        for (k, el) in self.elements.iter().enumerate() {
-            let block = el.mass(&self.element_frame(k));
-            let base = 6 * k;
-            for i in 0..12 {
-                let s: f64 = (0..12).map(|j| block[i * 12 + j] * a[base + j]).sum();
-                out[base + i] -= s;
+        let mut ma = vec![[0.0; 12]; self.elements.len()];
+        split_mut(&mut ma, PARALLEL_PART, &self.split_mass, |first, part| {
+            for (i, s) in part.iter_mut().enumerate() {
+                let k = first + i;
+                let block = self.elements[k].mass(&self.element_frame(k));
+                let base = 6 * k;
+                for (i, s) in s.iter_mut().enumerate() {
+                    *s = (0..12).map(|j| block[i * 12 + j] * a[base + j]).sum();
+                }
+            }
+        });
+        for (k, s) in ma.iter().enumerate() {
+            for (o, s) in out[6 * k..6 * k + 12].iter_mut().zip(s) {
+                *o -= s;
             }
         }
         super::point_mass::subtract_mass_times(&self.point_masses, a, out);
@@ -265,19 +284,28 @@ impl DofOwner for Beam {
 
     /// Elastic and damping forces and the weight of the elements and point masses (the moving
     /// frame's velocity terms of the inertia left out, module docs of the element).
+    /// Each element's forces are summed into its own 12 slots on both cores
+    /// ([`crate::mbd::worker`]), then added into `out` in element order.
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
-        for (k, el) in self.elements.iter().enumerate() {
-            let st = self.element_state(k);
-            let qe: &mut [f64; 12] = (&mut out[6 * k..6 * k + 12])
-                .try_into()
-                .expect("element dof");
-            el.internal_forces(&st, &self.element_velocity(k), qe);
-            if gravity != 0.0 {
-                let e1 = (st.x[1] - st.x[0]).normalize();
-                el.weight(gravity, &e1, qe);
-                if el.section.mass_center != [0.0, 0.0] {
-                    el.weight_offset_moment(gravity, &self.element_frame(k), qe);
+        let mut fe = vec![[0.0; 12]; self.elements.len()];
+        split_mut(&mut fe, PARALLEL_PART, &self.split_forces, |first, part| {
+            for (i, qe) in part.iter_mut().enumerate() {
+                let k = first + i;
+                let el = &self.elements[k];
+                let st = self.element_state(k);
+                el.internal_forces(&st, &self.element_velocity(k), qe);
+                if gravity != 0.0 {
+                    let e1 = (st.x[1] - st.x[0]).normalize();
+                    el.weight(gravity, &e1, qe);
+                    if el.section.mass_center != [0.0, 0.0] {
+                        el.weight_offset_moment(gravity, &self.element_frame(k), qe);
+                    }
                 }
+            }
+        });
+        for (k, f) in fe.iter().enumerate() {
+            for (x, v) in out[6 * k..6 * k + 12].iter_mut().zip(f) {
+                *x += v;
             }
         }
         super::point_mass::add_weight(&self.point_masses, gravity, out);

@@ -13,6 +13,12 @@ use super::ancf_cable::{
     internal_forces_with, interpolate, mass_scalar, shape, shape_x, CableSection, GaussShapes,
 };
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
+use crate::mbd::worker::{split_mut, Balance};
+
+/// Fewest elements of a mesh's element loop on each core ([`crate::mbd::worker::split_mut`]);
+/// a mesh of fewer than twice as many stays on one core. Default 5: ≈ 1.5 µs of a cable's work,
+/// well above the hand-over.
+pub const PARALLEL_PART: usize = 5;
 
 /// An ANCF cable mesh (module docs).
 #[derive(Clone, Debug)]
@@ -35,6 +41,9 @@ pub struct Cable {
     /// Per element, its shape tables at the Gauss points, of `lengths` as built (a cable's
     /// elements keep their lengths).
     gauss: Vec<GaussShapes>,
+    /// Where the element loops of the own forces and of M a are split between the cores.
+    split_forces: Balance,
+    split_mass: Balance,
 }
 
 impl Cable {
@@ -89,6 +98,8 @@ impl Cable {
             q,
             v: vec![0.0; n],
             point_masses: Vec::new(),
+            split_forces: Balance::new(),
+            split_mass: Balance::new(),
         }
     }
 
@@ -257,43 +268,58 @@ impl DofOwner for Cable {
         super::point_mass::add_mass(&self.point_masses, o, m, sink);
     }
 
+    /// Each element's M a on both cores ([`crate::mbd::worker`]), subtracted in element order:
+    /// the same bits as one by one.
     fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
-        for (k, &l) in self.lengths.iter().enumerate() {
-            let ms = mass_scalar(self.section.mass_per_length, l);
-            let base = 6 * k;
-            for i in 0..4 {
-                for d in 0..3 {
-                    let mut s = 0.0;
-                    for j in 0..4 {
-                        s += ms[i][j] * a[base + 3 * j + d];
+        let mut ma = vec![[0.0; 12]; self.lengths.len()];
+        split_mut(&mut ma, PARALLEL_PART, &self.split_mass, |first, part| {
+            for (i, s) in part.iter_mut().enumerate() {
+                let k = first + i;
+                let ms = mass_scalar(self.section.mass_per_length, self.lengths[k]);
+                let base = 6 * k;
+                for i in 0..4 {
+                    for d in 0..3 {
+                        let mut v = 0.0;
+                        for j in 0..4 {
+                            v += ms[i][j] * a[base + 3 * j + d];
+                        }
+                        s[3 * i + d] = v;
                     }
-                    out[base + 3 * i + d] -= s;
                 }
+            }
+        });
+        for (k, s) in ma.iter().enumerate() {
+            for (o, s) in out[6 * k..6 * k + 12].iter_mut().zip(s) {
+                *o -= s;
             }
         }
         super::point_mass::subtract_mass_times(&self.point_masses, a, out);
     }
 
+    /// Each element's internal forces and weight are summed into the element's own 12 slots
+    /// (elements shared with the second core, [`crate::mbd::worker`]), then added into `out` in
+    /// element order: the same bits however the elements are shared.
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
         let m = self.section.mass_per_length;
-        for (k, &l) in self.lengths.iter().enumerate() {
-            let (e, ed) = self.element(k);
-            let base = 6 * k;
-            internal_forces_with(
-                &self.section,
-                l,
-                &self.gauss[k],
-                e,
-                ed,
-                &mut out[base..base + 12],
-                None,
-            );
-            // weight in air: −m g ∫ Sᵢ dx on the z entries
-            let wgt = m * gravity;
-            out[base + 2] -= wgt * l / 2.0;
-            out[base + 5] -= wgt * l * l / 12.0;
-            out[base + 8] -= wgt * l / 2.0;
-            out[base + 11] += wgt * l * l / 12.0;
+        let mut fe = vec![[0.0; 12]; self.lengths.len()];
+        split_mut(&mut fe, PARALLEL_PART, &self.split_forces, |first, part| {
+            for (i, f) in part.iter_mut().enumerate() {
+                let k = first + i;
+                let l = self.lengths[k];
+                let (e, ed) = self.element(k);
+                internal_forces_with(&self.section, l, &self.gauss[k], e, ed, f, None);
+                // weight in air: −m g ∫ Sᵢ dx on the z entries
+                let wgt = m * gravity;
+                f[2] -= wgt * l / 2.0;
+                f[5] -= wgt * l * l / 12.0;
+                f[8] -= wgt * l / 2.0;
+                f[11] += wgt * l * l / 12.0;
+            }
+        });
+        for (k, f) in fe.iter().enumerate() {
+            for (x, v) in out[6 * k..6 * k + 12].iter_mut().zip(f) {
+                *x += v;
+            }
         }
         super::point_mass::add_weight(&self.point_masses, gravity, out);
     }
@@ -324,5 +350,75 @@ impl DofOwner for Cable {
         for k in 0..self.n_elements() {
             out.block(o + 6 * k..o + 6 * k + 12, o + 6 * k..o + 6 * k + 12);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fea::ancf_cable::StrainMeasure;
+
+    /// A sagging, moving 23-element cable (parts of [`PARALLEL_PART`] elements on both cores,
+    /// the last one short): its own forces and M a equal, bit for bit, each element's forces
+    /// computed alone and summed into the nodes in element order; and a bug in the parts'
+    /// element indices would put an element's forces on another element's nodes.
+    #[test]
+    fn test_cable_shared_element_loops_equal_element_sums() {
+        let section = CableSection {
+            mass_per_length: 100.0,
+            diameter: 0.1,
+            ea: 1e7,
+            ei: 2e3,
+            damping: 3e4,
+            strain: StrainMeasure::Engineering,
+        };
+        let n = 23;
+        let mut c = Cable::new("c", section, n, 230.0, |s| {
+            let x = s * 0.97;
+            (
+                [x, 0.1 * s, -0.002 * x * (230.0 - x)],
+                [0.97, 0.1, -0.002 * (230.0 - 2.0 * x)],
+            )
+        });
+        for (i, v) in c.v.iter_mut().enumerate() {
+            *v = ((i * 7919) % 101) as f64 * 1e-3 - 0.05;
+        }
+        let dof = c.n_dof();
+        let mut got = vec![0.0; dof];
+        c.own_forces(9.81, &mut got);
+        let mut want = vec![0.0; dof];
+        for k in 0..n {
+            let mut f = [0.0; 12];
+            let l = c.lengths[k];
+            let (e, ed) = c.element(k);
+            internal_forces_with(&c.section, l, c.gauss(k), e, ed, &mut f, None);
+            let wgt = 100.0 * 9.81;
+            f[2] -= wgt * l / 2.0;
+            f[5] -= wgt * l * l / 12.0;
+            f[8] -= wgt * l / 2.0;
+            f[11] += wgt * l * l / 12.0;
+            for (x, v) in want[6 * k..6 * k + 12].iter_mut().zip(&f) {
+                *x += v;
+            }
+        }
+        assert_eq!(got, want);
+        // M a: the consistent mass of each element, one by one
+        let a: Vec<f64> = (0..dof).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut got = vec![0.0; dof];
+        c.subtract_mass_times(&a, &mut got);
+        let mut want = vec![0.0; dof];
+        for k in 0..n {
+            let ms = mass_scalar(100.0, c.lengths[k]);
+            for i in 0..4 {
+                for d in 0..3 {
+                    let mut v = 0.0;
+                    for j in 0..4 {
+                        v += ms[i][j] * a[6 * k + 3 * j + d];
+                    }
+                    want[6 * k + 3 * i + d] -= v;
+                }
+            }
+        }
+        assert_eq!(got, want);
     }
 }

@@ -12,12 +12,14 @@
 //! The water (η, particle kinematics) is the case's wave field; in a static solve it is still.
 
 use super::ancf_cable::GAUSS5;
+use super::cable::{Cable, PARALLEL_PART};
 use super::morison::{MorisonCoefficients, MorisonForce};
 use super::seabed::Seabed;
 use super::water::Water;
 use crate::mbd::error::SolverError;
 use crate::mbd::load::Load;
 use crate::mbd::owner::{Krm, Pattern, Sink, View};
+use crate::mbd::worker::{split_mut, Balance};
 use std::sync::Arc;
 
 /// What the tangent and the inertia need at one Gauss point (from the last evaluation): the
@@ -46,7 +48,10 @@ pub struct LineLoads {
     /// Displaced volumes at nodes (node, m³) — clump weights and buoys: ρ g V up at a node
     /// below the free surface.
     pub point_volumes: Vec<(usize, f64)>,
-    points: Vec<PointJacobian>,
+    elements: Vec<ElementLoads>,
+    /// Where the element loops of the loads and of the added mass are split between the cores.
+    split_loads: Balance,
+    split_inertia: Balance,
 }
 
 impl LineLoads {
@@ -63,67 +68,118 @@ impl LineLoads {
             seabed,
             morison,
             point_volumes: Vec::new(),
-            points: Vec::new(),
+            elements: Vec::new(),
+            split_loads: Balance::new(),
+            split_inertia: Balance::new(),
+        }
+    }
+}
+
+/// One element's part of the last evaluation: its Gauss points' Jacobians and its 12 nodal
+/// forces (summed here, then into the global vector in element order).
+#[derive(Clone, Copy, Debug, Default)]
+struct ElementLoads {
+    points: [PointJacobian; 5],
+    q: [f64; 12],
+}
+
+/// What the evaluation of one element needs, shared by both cores.
+struct Context<'a> {
+    cable: &'a Cable,
+    water: &'a Water,
+    seabed: Option<&'a Seabed>,
+    morison: &'a MorisonCoefficients,
+    gravity: f64,
+    t: f64,
+    statics: bool,
+}
+
+impl Context<'_> {
+    /// Element k's point loads f(x) and their consistent nodal forces Σ w l Sᵢ f (module docs).
+    fn element(&self, k: usize, out: &mut ElementLoads) {
+        let c = self.cable;
+        let d = c.section.diameter;
+        let (rho, g, t, statics) = (self.water.rho, self.gravity, self.t, self.statics);
+        let has_morison = *self.morison != MorisonCoefficients::default();
+        let gs = c.gauss(k);
+        out.q = [0.0; 12];
+        for gi in 0..GAUSS5.len() {
+            let (r, v, rx) = c.gauss_point(k, gi);
+            let mut f = [0.0; 3];
+            let mut jac = PointJacobian::default();
+            // η only where the point can be above the surface (0 stands for it below: only the
+            // sign of η − z is used)
+            let eta = if self.water.surely_submerged(r[2], statics) {
+                0.0
+            } else {
+                self.water.elevation(r[0], r[1], t, statics)
+            };
+            f[2] += super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2]);
+            if let Some(sb) = self.seabed {
+                let ct = sb.contact(r[2], v, d);
+                for a in 0..3 {
+                    f[a] += ct.force[a];
+                }
+                jac.k_zz = ct.k_zz;
+                jac.r_zz = ct.r_zz;
+                jac.r_h = ct.r_h;
+            }
+            if has_morison && r[2] < eta {
+                let lam = (rx[0] * rx[0] + rx[1] * rx[1] + rx[2] * rx[2]).sqrt();
+                if lam > 0.0 {
+                    let tan = [rx[0] / lam, rx[1] / lam, rx[2] / lam];
+                    let kin = self.water.kinematics(r, t, statics);
+                    let mp = self
+                        .morison
+                        .force(rho, d, tan, v, kin.velocity, kin.acceleration);
+                    for a in 0..3 {
+                        f[a] += mp.force[a];
+                    }
+                    jac.morison = Some(mp);
+                }
+            }
+            out.points[gi] = jac;
+            let (s, wl) = (gs.s[gi], gs.wl[gi]);
+            for i in 0..4 {
+                for a in 0..3 {
+                    out.q[3 * i + a] += wl * s[i] * f[a];
+                }
+            }
         }
     }
 }
 
 impl Load for LineLoads {
+    /// The elements are shared with the second core ([`crate::mbd::worker`]); each sums its
+    /// Gauss points into its own 12 forces, added into `q` in element order afterwards.
     fn evaluate(&mut self, view: &View, t: f64, q: &mut [f64]) -> Result<(), SolverError> {
         let c = &view.cables[self.cable];
         let o = view.layout.cable(self.cable);
-        let d = c.section.diameter;
         let (rho, g) = (self.water.rho, view.gravity);
-        let has_morison = self.morison != MorisonCoefficients::default();
-        self.points
-            .resize(c.n_elements() * GAUSS5.len(), PointJacobian::default());
-        for k in 0..c.n_elements() {
-            let gs = c.gauss(k);
-            for gi in 0..GAUSS5.len() {
-                let (r, v, rx) = c.gauss_point(k, gi);
-                let mut f = [0.0; 3];
-                let mut jac = PointJacobian::default();
-                // η only where the point can be above the surface (0 stands for it below: only
-                // the sign of η − z is used)
-                let eta = if self.water.surely_submerged(r[2], view.statics) {
-                    0.0
-                } else {
-                    self.water.elevation(r[0], r[1], t, view.statics)
-                };
-                f[2] += super::buoyancy::buoyancy_per_length(rho, g, d, eta - r[2]);
-                if let Some(sb) = &self.seabed {
-                    let ct = sb.contact(r[2], v, d);
-                    for a in 0..3 {
-                        f[a] += ct.force[a];
-                    }
-                    jac.k_zz = ct.k_zz;
-                    jac.r_zz = ct.r_zz;
-                    jac.r_h = ct.r_h;
+        self.elements
+            .resize(c.n_elements(), ElementLoads::default());
+        let ctx = Context {
+            cable: c,
+            water: &self.water,
+            seabed: self.seabed.as_ref(),
+            morison: &self.morison,
+            gravity: g,
+            t,
+            statics: view.statics,
+        };
+        split_mut(
+            &mut self.elements,
+            PARALLEL_PART,
+            &self.split_loads,
+            |first, part| {
+                for (i, el) in part.iter_mut().enumerate() {
+                    ctx.element(first + i, el);
                 }
-                if has_morison && r[2] < eta {
-                    let lam = (rx[0] * rx[0] + rx[1] * rx[1] + rx[2] * rx[2]).sqrt();
-                    if lam > 0.0 {
-                        let tan = [rx[0] / lam, rx[1] / lam, rx[2] / lam];
-                        let kin = self.water.kinematics(r, t, view.statics);
-                        let mp = self
-                            .morison
-                            .force(rho, d, tan, v, kin.velocity, kin.acceleration);
-                        for a in 0..3 {
-                            f[a] += mp.force[a];
-                        }
-                        jac.morison = Some(mp);
-                    }
-                }
-                self.points[k * GAUSS5.len() + gi] = jac;
-                let (s, wl) = (gs.s[gi], gs.wl[gi]);
-                let qe: &mut [f64; 12] = (&mut q[o + 6 * k..o + 6 * k + 12])
-                    .try_into()
-                    .expect("element dof");
-                for i in 0..4 {
-                    for a in 0..3 {
-                        qe[3 * i + a] += wl * s[i] * f[a];
-                    }
-                }
+            },
+        );
+        for (k, el) in self.elements.iter().enumerate() {
+            for (x, v) in q[o + 6 * k..o + 6 * k + 12].iter_mut().zip(&el.q) {
+                *x += v;
             }
         }
         for &(node, volume) in &self.point_volumes {
@@ -136,6 +192,7 @@ impl Load for LineLoads {
         Ok(())
     }
 
+    /// Each element's M a on the second core too; subtracted in element order, as one by one.
     fn subtract_inertia(&self, view: &View, acc: &[f64], rhs: &mut [f64]) {
         let c = &view.cables[self.cable];
         let o = view.layout.cable(self.cable);
@@ -143,28 +200,40 @@ impl Load for LineLoads {
             return;
         }
         let (rho, d) = (self.water.rho, c.section.diameter);
-        for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
-            let gs = c.gauss(k);
-            let base = o + 6 * k;
-            let ae: &[f64; 12] = acc[base..base + 12].try_into().expect("element dof");
-            let mut re = [0.0; 12];
-            let mut any = false;
-            for gi in 0..GAUSS5.len() {
-                let Some(mp) = &self.points[k * GAUSS5.len() + gi].morison else {
-                    continue;
-                };
-                any = true;
-                let (s, wl) = (gs.s[gi], gs.wl[gi]);
-                let ap = super::ancf_cable::interpolate(&s, ae);
-                let ma = self.morison.added_mass_times(rho, d, mp.tangent, ap);
-                for i in 0..4 {
-                    for a in 0..3 {
-                        re[3 * i + a] += wl * s[i] * ma[a];
+        let n = c.n_elements().min(self.elements.len());
+        // per element: its 12 entries of M a, and whether any point contributed
+        let mut re = vec![([0.0; 12], false); n];
+        split_mut(
+            &mut re,
+            PARALLEL_PART,
+            &self.split_inertia,
+            |first, part| {
+                for (i, (re, any)) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let gs = c.gauss(k);
+                    let base = o + 6 * k;
+                    let ae: &[f64; 12] = acc[base..base + 12].try_into().expect("element dof");
+                    for gi in 0..GAUSS5.len() {
+                        let Some(mp) = &self.elements[k].points[gi].morison else {
+                            continue;
+                        };
+                        *any = true;
+                        let (s, wl) = (gs.s[gi], gs.wl[gi]);
+                        let ap = super::ancf_cable::interpolate(&s, ae);
+                        let ma = self.morison.added_mass_times(rho, d, mp.tangent, ap);
+                        for i in 0..4 {
+                            for a in 0..3 {
+                                re[3 * i + a] += wl * s[i] * ma[a];
+                            }
+                        }
                     }
                 }
-            }
-            if any {
-                for (r, v) in rhs[base..base + 12].iter_mut().zip(&re) {
+            },
+        );
+        for (k, (re, any)) in re.iter().enumerate() {
+            if *any {
+                let base = o + 6 * k;
+                for (r, v) in rhs[base..base + 12].iter_mut().zip(re) {
                     *r -= v;
                 }
             }
@@ -175,12 +244,12 @@ impl Load for LineLoads {
         let c = &view.cables[self.cable];
         let o = view.layout.cable(self.cable);
         let mut block = [0.0; 144];
-        for k in 0..c.n_elements().min(self.points.len() / GAUSS5.len()) {
+        for k in 0..c.n_elements().min(self.elements.len()) {
             let gs = c.gauss(k);
             block.iter_mut().for_each(|x| *x = 0.0);
             let mut any = false;
             for gi in 0..GAUSS5.len() {
-                let p = &self.points[k * GAUSS5.len() + gi];
+                let p = &self.elements[k].points[gi];
                 let mut b3 = [[0.0; 3]; 3];
                 b3[2][2] = f.k * p.k_zz + f.r * p.r_zz;
                 for a in 0..2 {

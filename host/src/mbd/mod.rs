@@ -12,7 +12,8 @@
 //! The assembly runs over dof owners ([`owner::DofOwner`]: rigid bodies, finite-element
 //! meshes) and contributors — loads ([`load::Load`]: the hydrodynamics, PTOs, springs) and
 //! joints between attachments ([`joint::Attachment`]) — that write into one sink scaled by the
-//! integrator's factors ([`owner::Krm`]); the sparse structure is fixed at set-up.
+//! integrator's factors ([`owner::Krm`]); the sparse structure is fixed at set-up. The element
+//! loops of a mesh's residual share a Newton iterate with a second core ([`worker`]).
 
 pub mod body;
 pub mod error;
@@ -27,6 +28,7 @@ pub mod reduced;
 pub mod rotation;
 pub mod spring;
 pub mod system;
+pub mod worker;
 
 pub use body::{Harmonic, Pose, Prescribed, RigidBody, Track, Twist};
 pub use error::SolverError;
