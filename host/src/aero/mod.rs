@@ -35,18 +35,20 @@ pub use rotor::{BladeStation, Performance, Rotor, SteadyWind};
 pub use rotor_load::{RigidRotorAero, RotorLoads};
 pub use wind::{Wind, WindHistory};
 
-/// Runs `jobs` (a rotor's blades) on two cores: the first on a scoped thread of its own, the
-/// others on the calling thread; one job alone runs here.
+/// Where the blades are split between the cores (one rotor a run).
+static BLADES: crate::mbd::worker::Balance = crate::mbd::worker::Balance::new();
+
+/// Runs `jobs` (a rotor's blades) on two cores: the calling thread and the persistent worker
+/// ([`crate::mbd::worker`]; a scoped thread cost ≈ 55 µs a call) each take consecutive jobs;
+/// one job alone runs here. Each job writes only its own results, so the sharing changes no
+/// bit.
 pub(crate) fn on_two_threads<F: FnOnce() + Send>(jobs: impl Iterator<Item = F>) {
-    std::thread::scope(|s| {
-        let mut jobs = jobs.peekable();
-        if let Some(first) = jobs.next() {
-            if jobs.peek().is_some() {
-                s.spawn(first);
-            } else {
-                first();
+    let mut jobs: Vec<Option<F>> = jobs.map(Some).collect();
+    crate::mbd::worker::split_mut(&mut jobs, 1, &BLADES, |_, part| {
+        for job in part.iter_mut() {
+            if let Some(j) = job.take() {
+                j();
             }
         }
-        jobs.for_each(|j| j());
     });
 }
