@@ -49,11 +49,11 @@ exe, out, label, runs, case = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.arg
 walls, cpus, rss = [], [], 0
 for _ in range(runs):
     t0 = time.perf_counter()
-    pid = os.fork()
-    if pid == 0:
-        fd = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(fd, 1); os.dup2(fd, 2)
-        os.execv(exe, [exe, "run", case, "--out", out, "--quiet"])
+    # posix_spawn (a vfork in glibc): the time is the child's, not that of copying this
+    # interpreter's page tables in a fork (≈ 1–2 ms here: /bin/true 2.8 ms forked, 0.9 ms spawned)
+    pid = os.posix_spawn(exe, [exe, "run", case, "--out", out, "--quiet"], os.environ,
+                         file_actions=[(os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
+                                       (os.POSIX_SPAWN_OPEN, 2, os.devnull, os.O_WRONLY, 0)])
     _, status, ru = os.wait4(pid, 0)
     walls.append(time.perf_counter() - t0)
     if status != 0:
@@ -72,11 +72,9 @@ rss_of() {
     python3 - "$WORK/hydrofmu" "$OUT" "$1" <<'EOF'
 import os, subprocess, sys
 exe, out, case = sys.argv[1:4]
-pid = os.fork()
-if pid == 0:
-    fd = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(fd, 1); os.dup2(fd, 2)
-    os.execv(exe, [exe, "run", case, "--out", out, "--quiet"])
+pid = os.posix_spawn(exe, [exe, "run", case, "--out", out, "--quiet"], os.environ,
+                     file_actions=[(os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
+                                   (os.POSIX_SPAWN_OPEN, 2, os.devnull, os.O_WRONLY, 0)])
 _, status, ru = os.wait4(pid, 0)
 if status != 0:
     sys.exit(f"hydrofmu run {case} failed (status {status})")
@@ -100,6 +98,21 @@ echo
 echo "| case (whole process: read coefficients, integrate, write CSV + HDF5) | wall time, median | CPU time (user + sys), median | peak memory |"
 echo "|---|---|---|---|"
 measure "40 s sphere decay, dt 0.01 (resources/cases/sphere_decay.toml; target ≤ 5 ms)" "$DECAY_RUNS" resources/cases/sphere_decay.toml
+# the floor under that row: starting and ending a process, spawned the same way
+python3 - "$WORK/hydrofmu" "$DECAY_RUNS" <<'EOF'
+import os, statistics, sys, time
+exe, runs = sys.argv[1], int(sys.argv[2])
+def spawned(argv):
+    w = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        pid = os.posix_spawn(argv[0], argv, os.environ,
+                             file_actions=[(os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0)])
+        os.wait4(pid, 0)
+        w.append(time.perf_counter() - t0)
+    return f"{1e3 * statistics.median(w):.2f} ms (min {1e3 * min(w):.2f} ms)"
+print(f"| (process start and exit alone, {runs} runs: /bin/true {spawned(['/bin/true'])}, hydrofmu --version {spawned([exe, '--version'])}) | | | |")
+EOF
 if [ -f "$HYDRO_REFERENCE_DIR/bem/wamit/rm3/rm3.out" ]; then
     measure "3 h RM3 irregular, dt 0.01, state space (bench/rm3_irregular_3h_ss.toml)" "$LONG_RUNS" bench/rm3_irregular_3h_ss.toml
     measure "3 h RM3 irregular, dt 0.01, convolution (bench/rm3_irregular_3h.toml)" "$CONV_RUNS" bench/rm3_irregular_3h.toml
