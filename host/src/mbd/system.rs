@@ -1420,27 +1420,22 @@ impl System {
 /// Beam elements in the system from which their tangents are computed on every core.
 pub const PARALLEL_ELEMENTS: usize = 16;
 
-/// Every beam's element tangents ([`Beam::element_tangent`]), the elements shared out over the
-/// available cores (scoped threads); the same values as one by one.
+/// Where [`beam_tangents`] splits the elements between the cores.
+static BEAM_TANGENTS: super::worker::Balance = super::worker::Balance::new();
+
+/// Every beam's element tangents ([`Beam::element_tangent`]), the elements shared between the
+/// calling thread and the persistent worker ([`super::worker`]; a scoped thread per core had
+/// cost ≈ 55 µs each, at every factorization); the same values as one by one.
 fn beam_tangents(beams: &[Beam]) -> Vec<Vec<([f64; 144], [f64; 144])>> {
     let jobs: Vec<(usize, usize)> = beams
         .iter()
         .enumerate()
         .flat_map(|(b, beam)| (0..beam.elements.len()).map(move |k| (b, k)))
         .collect();
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .clamp(1, 8);
     let mut flat = vec![([0.0; 144], [0.0; 144]); jobs.len()];
-    let chunk = jobs.len().div_ceil(threads);
-    std::thread::scope(|s| {
-        for (out, js) in flat.chunks_mut(chunk).zip(jobs.chunks(chunk)) {
-            s.spawn(move || {
-                for (o, &(b, k)) in out.iter_mut().zip(js) {
-                    *o = beams[b].element_tangent(k);
-                }
-            });
+    super::worker::split_mut(&mut flat, 4, &BEAM_TANGENTS, |first, part| {
+        for (o, &(b, k)) in part.iter_mut().zip(&jobs[first..]) {
+            *o = beams[b].element_tangent(k);
         }
     });
     let mut it = flat.into_iter();
