@@ -41,9 +41,11 @@ pub struct Cable {
     /// Per element, its shape tables at the Gauss points, of `lengths` as built (a cable's
     /// elements keep their lengths).
     gauss: Vec<GaussShapes>,
-    /// Where the element loops of the own forces and of M a are split between the cores.
+    /// Where the element loops of the own forces, of M a and of the tangent are split between
+    /// the cores.
     split_forces: Balance,
     split_mass: Balance,
+    split_tangent: Balance,
 }
 
 impl Cable {
@@ -100,6 +102,7 @@ impl Cable {
             point_masses: Vec::new(),
             split_forces: Balance::new(),
             split_mass: Balance::new(),
+            split_tangent: Balance::new(),
         }
     }
 
@@ -324,25 +327,36 @@ impl DofOwner for Cable {
         super::point_mass::add_weight(&self.point_masses, gravity, out);
     }
 
+    /// The element tangents on both cores ([`crate::mbd::worker`]), each into its own block,
+    /// written into the sink in element order: the same sums as one by one.
     fn add_own_tangent(&self, o: usize, f: Krm, sink: &mut dyn Sink) {
         if f.k == 0.0 && f.r == 0.0 {
             return;
         }
-        let mut t = [0.0; 144];
-        let mut scratch = [0.0; 12];
-        for (k, &l) in self.lengths.iter().enumerate() {
-            let (e, ed) = self.element(k);
-            t.iter_mut().for_each(|x| *x = 0.0);
-            internal_forces_with(
-                &self.section,
-                l,
-                &self.gauss[k],
-                e,
-                ed,
-                &mut scratch,
-                Some((&mut t, f.k, f.r)),
-            );
-            sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &t, 12, 1.0);
+        let mut blocks = vec![[0.0; 144]; self.lengths.len()];
+        split_mut(
+            &mut blocks,
+            PARALLEL_PART,
+            &self.split_tangent,
+            |first, part| {
+                let mut scratch = [0.0; 12];
+                for (i, t) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let (e, ed) = self.element(k);
+                    internal_forces_with(
+                        &self.section,
+                        self.lengths[k],
+                        &self.gauss[k],
+                        e,
+                        ed,
+                        &mut scratch,
+                        Some((t, f.k, f.r)),
+                    );
+                }
+            },
+        );
+        for (k, t) in blocks.iter().enumerate() {
+            sink.add_block(o + 6 * k, o + 6 * k, 12, 12, t, 12, 1.0);
         }
     }
 

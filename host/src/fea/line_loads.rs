@@ -49,9 +49,11 @@ pub struct LineLoads {
     /// below the free surface.
     pub point_volumes: Vec<(usize, f64)>,
     elements: Vec<ElementLoads>,
-    /// Where the element loops of the loads and of the added mass are split between the cores.
+    /// Where the element loops of the loads, the added mass and the tangent are split between
+    /// the cores.
     split_loads: Balance,
     split_inertia: Balance,
+    split_tangent: Balance,
 }
 
 impl LineLoads {
@@ -71,6 +73,7 @@ impl LineLoads {
             elements: Vec::new(),
             split_loads: Balance::new(),
             split_inertia: Balance::new(),
+            split_tangent: Balance::new(),
         }
     }
 }
@@ -240,51 +243,63 @@ impl Load for LineLoads {
         }
     }
 
+    /// The element blocks on both cores ([`crate::mbd::worker`]), written into the sink in
+    /// element order: the same sums as one by one.
     fn tangent(&self, view: &View, f: Krm, sink: &mut dyn Sink) {
         let c = &view.cables[self.cable];
         let o = view.layout.cable(self.cable);
-        let mut block = [0.0; 144];
-        for k in 0..c.n_elements().min(self.elements.len()) {
-            let gs = c.gauss(k);
-            block.iter_mut().for_each(|x| *x = 0.0);
-            let mut any = false;
-            for gi in 0..GAUSS5.len() {
-                let p = &self.elements[k].points[gi];
-                let mut b3 = [[0.0; 3]; 3];
-                b3[2][2] = f.k * p.k_zz + f.r * p.r_zz;
-                for a in 0..2 {
-                    for b in 0..2 {
-                        b3[a][b] += f.r * p.r_h[a][b];
-                    }
-                }
-                if let Some(mp) = &p.morison {
-                    let (rm, mm) = self
-                        .morison
-                        .jacobians(self.water.rho, c.section.diameter, mp);
-                    for a in 0..3 {
-                        for b in 0..3 {
-                            b3[a][b] += f.r * rm[a][b] + f.m * mm[a][b];
+        let n = c.n_elements().min(self.elements.len());
+        // per element: its block, and whether any point contributed
+        let mut blocks = vec![([0.0; 144], false); n];
+        split_mut(
+            &mut blocks,
+            PARALLEL_PART,
+            &self.split_tangent,
+            |first, part| {
+                for (i, (block, any)) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let gs = c.gauss(k);
+                    for gi in 0..GAUSS5.len() {
+                        let p = &self.elements[k].points[gi];
+                        let mut b3 = [[0.0; 3]; 3];
+                        b3[2][2] = f.k * p.k_zz + f.r * p.r_zz;
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                b3[a][b] += f.r * p.r_h[a][b];
+                            }
                         }
-                    }
-                }
-                if b3.iter().flatten().all(|x| *x == 0.0) {
-                    continue;
-                }
-                any = true;
-                let (s, wl) = (gs.s[gi], gs.wl[gi]);
-                for i in 0..4 {
-                    for j in 0..4 {
-                        let sij = wl * s[i] * s[j];
-                        for a in 0..3 {
-                            for b in 0..3 {
-                                block[(3 * i + a) * 12 + 3 * j + b] += sij * b3[a][b];
+                        if let Some(mp) = &p.morison {
+                            let (rm, mm) =
+                                self.morison
+                                    .jacobians(self.water.rho, c.section.diameter, mp);
+                            for a in 0..3 {
+                                for b in 0..3 {
+                                    b3[a][b] += f.r * rm[a][b] + f.m * mm[a][b];
+                                }
+                            }
+                        }
+                        if b3.iter().flatten().all(|x| *x == 0.0) {
+                            continue;
+                        }
+                        *any = true;
+                        let (s, wl) = (gs.s[gi], gs.wl[gi]);
+                        for i in 0..4 {
+                            for j in 0..4 {
+                                let sij = wl * s[i] * s[j];
+                                for a in 0..3 {
+                                    for b in 0..3 {
+                                        block[(3 * i + a) * 12 + 3 * j + b] += sij * b3[a][b];
+                                    }
+                                }
                             }
                         }
                     }
                 }
-            }
-            if any {
-                sink.add_block(o + 6 * k, o + 6 * k, 12, 12, &block, 12, 1.0);
+            },
+        );
+        for (k, (block, any)) in blocks.iter().enumerate() {
+            if *any {
+                sink.add_block(o + 6 * k, o + 6 * k, 12, 12, block, 12, 1.0);
             }
         }
     }
