@@ -16,7 +16,7 @@
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 use std::thread::Thread;
 use std::time::{Duration, Instant};
@@ -60,6 +60,13 @@ static WORKER: OnceLock<Option<Worker>> = OnceLock::new();
 
 /// False after [`set_enabled`]`(false)`: every [`join`] then runs on its caller.
 static ENABLED: AtomicBool = AtomicBool::new(true);
+
+/// Joins that run on their caller after one found the worker busy (default 4096: ≈ 0.3 s of a
+/// moored run's element loops; any contention meanwhile starts the count again).
+pub const CONTENDED_SKIP: u32 = 4096;
+
+/// Joins still to run on their caller ([`CONTENDED_SKIP`]).
+static SKIP: AtomicU32 = AtomicU32::new(0);
 
 /// Turns the worker on or off for the whole process (default on). `hydrofmu sweep` turns it
 /// off when it runs several cases at once: they keep the cores busy themselves.
@@ -150,10 +157,21 @@ pub fn join<A: FnOnce(), B: FnOnce() + Send>(a: A, b: B) -> bool {
         return false;
     };
     let s = &*w.shared;
+    // after another thread found the worker busy, several solvers run at once (a Python
+    // sweep's thread pool, `cargo test`): they keep the cores busy themselves, and a spinning
+    // worker would only take time from them, so [`CONTENDED_SKIP`] joins run here
+    let skip = SKIP.load(Ordering::Relaxed);
+    if skip > 0 {
+        SKIP.store(skip - 1, Ordering::Relaxed);
+        a();
+        b();
+        return false;
+    }
     if s.busy
         .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
         .is_err()
     {
+        SKIP.store(CONTENDED_SKIP, Ordering::Relaxed);
         a();
         b();
         return false;
