@@ -9,10 +9,13 @@
 //!
 //! Results do not depend on the split: callers compute each element's contribution into its
 //! own slot and sum the slots into the global vector afterwards, in element order, on the
-//! calling thread. Where a loop is split adapts to the cores' progress ([`Balance`]). [`join`] runs both halves on the caller when the worker is busy (another
-//! thread's loop, e.g. `cargo test`'s threads or a sweep's cases), when the machine has one
-//! core, when `HYDROFMU_THREADS=1` is set, or after [`set_enabled`]`(false)` (a sweep running
-//! several cases at once) — the same bits either way.
+//! calling thread. Where a loop is split adapts to the cores' progress ([`Balance`]). [`join`]
+//! runs both halves on the caller when the worker is busy (another thread's loop, e.g. `cargo
+//! test`'s threads or a Python sweep's thread pool — and then for the next [`CONTENDED_SKIP`]
+//! joins of any thread), when the machine has one core, when `HYDROFMU_THREADS=1` is set,
+//! after [`set_enabled`]`(false)` (`hydrofmu sweep` running several cases at once), or in a
+//! process forked from one that had started the worker (the child has no worker thread) — the
+//! same bits either way.
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -94,6 +97,12 @@ fn worker() -> Option<&'static Worker> {
                 busy: AtomicBool::new(false),
                 job: UnsafeCell::new(None),
             });
+            // a child forked after this has no worker thread: it must not post jobs to one
+            #[cfg(unix)]
+            // SAFETY: registers a plain `extern "C"` function that only stores an atomic.
+            unsafe {
+                libc::pthread_atfork(None, None, Some(off_in_child));
+            }
             let s = shared.clone();
             let handle = std::thread::Builder::new()
                 .name("hydrofmu-elements".into())
@@ -105,6 +114,12 @@ fn worker() -> Option<&'static Worker> {
             })
         })
         .as_ref()
+}
+
+/// The worker off in a process forked from one that has it (`pthread_atfork` child handler).
+#[cfg(unix)]
+extern "C" fn off_in_child() {
+    ENABLED.store(false, Ordering::Relaxed);
 }
 
 /// The worker's loop: wait for a job (spin, then sleep), run it, report it done.
