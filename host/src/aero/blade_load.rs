@@ -216,7 +216,7 @@ impl FlexibleRotorAero {
         // the inflow's skew at the hub (the wind there relative to the moving apex)
         let (v, w) = hub_velocity;
         let skew = Skew::of(&(wind.at(t, &apex) - (v + w.cross(&(apex - r)))), &n);
-        // the blades on the available cores (scoped threads; each writes only its own loads)
+        // the blades on two cores (`super::on_two_threads`; each writes only its own loads)
         let mut parts: Vec<BladeTotals> = vec![BladeTotals::default(); self.blades.len()];
         let jobs = self
             .blades

@@ -128,7 +128,7 @@ impl RigidRotorAero {
     }
 
     /// The loads (module docs) at pose (r, q), velocity (v, ω), time t, collective pitch (rad),
-    /// air density rho, the blades on the available cores (scoped threads).
+    /// air density rho, the blades on two cores (`on_two_threads`, the element worker).
     ///
     /// `phis` keeps each blade's sections' inflow angles from one call to the next: a section
     /// starts its root search near its angle ([`super::bem::solve_section_near`]); an empty
