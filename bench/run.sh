@@ -126,6 +126,8 @@ if [ -f "$HYDRO_REFERENCE_DIR/bem/bemio/deepcwind_oc4.h5" ]; then
     # driven by a prescribed surge (target ≤ 2 s)
     measure "1000 s moored OC4 surge decay, dt 0.025, 3 × 50 cable elements (resources/cases/oc4_surge_decay.toml)" "$LONG_RUNS" resources/cases/oc4_surge_decay.toml
     measure "600 s VolturnUS-S mooring, prescribed surge, dt 0.025, 3 × 50 elements (bench/volturnus_mooring_prescribed.toml)" "$LONG_RUNS" bench/volturnus_mooring_prescribed.toml
+    # the same on one core: the element worker off (host/src/mbd/worker.rs; the same CSV)
+    HYDROFMU_THREADS=1 measure "the same on one core (HYDROFMU_THREADS=1)" "$LONG_RUNS" bench/volturnus_mooring_prescribed.toml
     sed -e 's/^duration = 1000.0/duration = 100.0/' resources/cases/oc4_surge_decay.toml > "$WORK/oc4_surge_100s.toml"
     flat_memory "OC4 1000 s vs 100 s" resources/cases/oc4_surge_decay.toml "$WORK/oc4_surge_100s.toml"
     echo
