@@ -14,7 +14,7 @@ use super::cable::PARALLEL_PART;
 use super::corotational_beam::{BeamElement, BeamSection, ElementState};
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
 use crate::mbd::rotation::rotate_world;
-use crate::mbd::worker::{split_mut, Balance};
+use crate::mbd::worker::{split_mut, Balance, Scratch};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// A beam mesh (module docs).
@@ -37,6 +37,8 @@ pub struct Beam {
     /// Where the element loops of the own forces and of M a are split between the cores.
     split_forces: Balance,
     split_mass: Balance,
+    /// The elements' 12 forces or M a entries of a shared loop (kept: no allocation per iterate).
+    scratch: Scratch<[f64; 12]>,
 }
 
 impl Beam {
@@ -70,6 +72,7 @@ impl Beam {
             rot,
             split_forces: Balance::new(),
             split_mass: Balance::new(),
+            scratch: Scratch::new(),
         }
     }
 
@@ -106,6 +109,7 @@ impl Beam {
             rot,
             split_forces: Balance::new(),
             split_mass: Balance::new(),
+            scratch: Scratch::new(),
         }
     }
 
@@ -263,22 +267,23 @@ impl DofOwner for Beam {
     /// Each element's M a on both cores ([`crate::mbd::worker`]), subtracted in element order:
     /// the same bits as one by one.
     fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
-        let mut ma = vec![[0.0; 12]; self.elements.len()];
-        split_mut(&mut ma, PARALLEL_PART, &self.split_mass, |first, part| {
-            for (i, s) in part.iter_mut().enumerate() {
-                let k = first + i;
-                let block = self.elements[k].mass(&self.element_frame(k));
-                let base = 6 * k;
-                for (i, s) in s.iter_mut().enumerate() {
-                    *s = (0..12).map(|j| block[i * 12 + j] * a[base + j]).sum();
+        self.scratch.with(self.elements.len(), [0.0; 12], |ma| {
+            split_mut(ma, PARALLEL_PART, &self.split_mass, |first, part| {
+                for (i, s) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let block = self.elements[k].mass(&self.element_frame(k));
+                    let base = 6 * k;
+                    for (i, s) in s.iter_mut().enumerate() {
+                        *s = (0..12).map(|j| block[i * 12 + j] * a[base + j]).sum();
+                    }
+                }
+            });
+            for (k, s) in ma.iter().enumerate() {
+                for (o, s) in out[6 * k..6 * k + 12].iter_mut().zip(s) {
+                    *o -= s;
                 }
             }
         });
-        for (k, s) in ma.iter().enumerate() {
-            for (o, s) in out[6 * k..6 * k + 12].iter_mut().zip(s) {
-                *o -= s;
-            }
-        }
         super::point_mass::subtract_mass_times(&self.point_masses, a, out);
     }
 
@@ -287,27 +292,28 @@ impl DofOwner for Beam {
     /// Each element's forces are summed into its own 12 slots on both cores
     /// ([`crate::mbd::worker`]), then added into `out` in element order.
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
-        let mut fe = vec![[0.0; 12]; self.elements.len()];
-        split_mut(&mut fe, PARALLEL_PART, &self.split_forces, |first, part| {
-            for (i, qe) in part.iter_mut().enumerate() {
-                let k = first + i;
-                let el = &self.elements[k];
-                let st = self.element_state(k);
-                el.internal_forces(&st, &self.element_velocity(k), qe);
-                if gravity != 0.0 {
-                    let e1 = (st.x[1] - st.x[0]).normalize();
-                    el.weight(gravity, &e1, qe);
-                    if el.section.mass_center != [0.0, 0.0] {
-                        el.weight_offset_moment(gravity, &self.element_frame(k), qe);
+        self.scratch.with(self.elements.len(), [0.0; 12], |fe| {
+            split_mut(fe, PARALLEL_PART, &self.split_forces, |first, part| {
+                for (i, qe) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let el = &self.elements[k];
+                    let st = self.element_state(k);
+                    el.internal_forces(&st, &self.element_velocity(k), qe);
+                    if gravity != 0.0 {
+                        let e1 = (st.x[1] - st.x[0]).normalize();
+                        el.weight(gravity, &e1, qe);
+                        if el.section.mass_center != [0.0, 0.0] {
+                            el.weight_offset_moment(gravity, &self.element_frame(k), qe);
+                        }
                     }
+                }
+            });
+            for (k, f) in fe.iter().enumerate() {
+                for (x, v) in out[6 * k..6 * k + 12].iter_mut().zip(f) {
+                    *x += v;
                 }
             }
         });
-        for (k, f) in fe.iter().enumerate() {
-            for (x, v) in out[6 * k..6 * k + 12].iter_mut().zip(f) {
-                *x += v;
-            }
-        }
         super::point_mass::add_weight(&self.point_masses, gravity, out);
     }
 

@@ -13,7 +13,7 @@ use super::ancf_cable::{
     internal_forces_with, interpolate, mass_scalar, shape, shape_x, CableSection, GaussShapes,
 };
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
-use crate::mbd::worker::{split_mut, Balance};
+use crate::mbd::worker::{split_mut, Balance, Scratch};
 
 /// Fewest elements of a mesh's element loop on each core ([`crate::mbd::worker::split_mut`]);
 /// a mesh of fewer than twice as many stays on one core. Default 5: ≈ 1.5 µs of a cable's work,
@@ -46,6 +46,8 @@ pub struct Cable {
     split_forces: Balance,
     split_mass: Balance,
     split_tangent: Balance,
+    /// The elements' 12 forces or M a entries of a shared loop (kept: no allocation per iterate).
+    scratch: Scratch<[f64; 12]>,
 }
 
 impl Cable {
@@ -103,6 +105,7 @@ impl Cable {
             split_forces: Balance::new(),
             split_mass: Balance::new(),
             split_tangent: Balance::new(),
+            scratch: Scratch::new(),
         }
     }
 
@@ -274,28 +277,29 @@ impl DofOwner for Cable {
     /// Each element's M a on both cores ([`crate::mbd::worker`]), subtracted in element order:
     /// the same bits as one by one.
     fn subtract_mass_times(&self, a: &[f64], out: &mut [f64]) {
-        let mut ma = vec![[0.0; 12]; self.lengths.len()];
-        split_mut(&mut ma, PARALLEL_PART, &self.split_mass, |first, part| {
-            for (i, s) in part.iter_mut().enumerate() {
-                let k = first + i;
-                let ms = mass_scalar(self.section.mass_per_length, self.lengths[k]);
-                let base = 6 * k;
-                for i in 0..4 {
-                    for d in 0..3 {
-                        let mut v = 0.0;
-                        for j in 0..4 {
-                            v += ms[i][j] * a[base + 3 * j + d];
+        self.scratch.with(self.lengths.len(), [0.0; 12], |ma| {
+            split_mut(ma, PARALLEL_PART, &self.split_mass, |first, part| {
+                for (i, s) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let ms = mass_scalar(self.section.mass_per_length, self.lengths[k]);
+                    let base = 6 * k;
+                    for i in 0..4 {
+                        for d in 0..3 {
+                            let mut v = 0.0;
+                            for j in 0..4 {
+                                v += ms[i][j] * a[base + 3 * j + d];
+                            }
+                            s[3 * i + d] = v;
                         }
-                        s[3 * i + d] = v;
                     }
+                }
+            });
+            for (k, s) in ma.iter().enumerate() {
+                for (o, s) in out[6 * k..6 * k + 12].iter_mut().zip(s) {
+                    *o -= s;
                 }
             }
         });
-        for (k, s) in ma.iter().enumerate() {
-            for (o, s) in out[6 * k..6 * k + 12].iter_mut().zip(s) {
-                *o -= s;
-            }
-        }
         super::point_mass::subtract_mass_times(&self.point_masses, a, out);
     }
 
@@ -304,26 +308,27 @@ impl DofOwner for Cable {
     /// element order: the same bits however the elements are shared.
     fn own_forces(&self, gravity: f64, out: &mut [f64]) {
         let m = self.section.mass_per_length;
-        let mut fe = vec![[0.0; 12]; self.lengths.len()];
-        split_mut(&mut fe, PARALLEL_PART, &self.split_forces, |first, part| {
-            for (i, f) in part.iter_mut().enumerate() {
-                let k = first + i;
-                let l = self.lengths[k];
-                let (e, ed) = self.element(k);
-                internal_forces_with(&self.section, l, &self.gauss[k], e, ed, f, None);
-                // weight in air: −m g ∫ Sᵢ dx on the z entries
-                let wgt = m * gravity;
-                f[2] -= wgt * l / 2.0;
-                f[5] -= wgt * l * l / 12.0;
-                f[8] -= wgt * l / 2.0;
-                f[11] += wgt * l * l / 12.0;
+        self.scratch.with(self.lengths.len(), [0.0; 12], |fe| {
+            split_mut(fe, PARALLEL_PART, &self.split_forces, |first, part| {
+                for (i, f) in part.iter_mut().enumerate() {
+                    let k = first + i;
+                    let l = self.lengths[k];
+                    let (e, ed) = self.element(k);
+                    internal_forces_with(&self.section, l, &self.gauss[k], e, ed, f, None);
+                    // weight in air: −m g ∫ Sᵢ dx on the z entries
+                    let wgt = m * gravity;
+                    f[2] -= wgt * l / 2.0;
+                    f[5] -= wgt * l * l / 12.0;
+                    f[8] -= wgt * l / 2.0;
+                    f[11] += wgt * l * l / 12.0;
+                }
+            });
+            for (k, f) in fe.iter().enumerate() {
+                for (x, v) in out[6 * k..6 * k + 12].iter_mut().zip(f) {
+                    *x += v;
+                }
             }
         });
-        for (k, f) in fe.iter().enumerate() {
-            for (x, v) in out[6 * k..6 * k + 12].iter_mut().zip(f) {
-                *x += v;
-            }
-        }
         super::point_mass::add_weight(&self.point_masses, gravity, out);
     }
 

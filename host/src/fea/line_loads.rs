@@ -19,7 +19,7 @@ use super::water::Water;
 use crate::mbd::error::SolverError;
 use crate::mbd::load::Load;
 use crate::mbd::owner::{Krm, Pattern, Sink, View};
-use crate::mbd::worker::{split_mut, Balance};
+use crate::mbd::worker::{split_mut, Balance, Scratch};
 use std::sync::Arc;
 
 /// What the tangent and the inertia need at one Gauss point (from the last evaluation): the
@@ -54,6 +54,8 @@ pub struct LineLoads {
     split_loads: Balance,
     split_inertia: Balance,
     split_tangent: Balance,
+    /// The elements' M a entries of the added mass (kept: no allocation per iterate).
+    scratch: Scratch<([f64; 12], bool)>,
 }
 
 impl LineLoads {
@@ -74,6 +76,7 @@ impl LineLoads {
             split_loads: Balance::new(),
             split_inertia: Balance::new(),
             split_tangent: Balance::new(),
+            scratch: Scratch::new(),
         }
     }
 }
@@ -205,12 +208,8 @@ impl Load for LineLoads {
         let (rho, d) = (self.water.rho, c.section.diameter);
         let n = c.n_elements().min(self.elements.len());
         // per element: its 12 entries of M a, and whether any point contributed
-        let mut re = vec![([0.0; 12], false); n];
-        split_mut(
-            &mut re,
-            PARALLEL_PART,
-            &self.split_inertia,
-            |first, part| {
+        self.scratch.with(n, ([0.0; 12], false), |re| {
+            split_mut(re, PARALLEL_PART, &self.split_inertia, |first, part| {
                 for (i, (re, any)) in part.iter_mut().enumerate() {
                     let k = first + i;
                     let gs = c.gauss(k);
@@ -231,16 +230,16 @@ impl Load for LineLoads {
                         }
                     }
                 }
-            },
-        );
-        for (k, (re, any)) in re.iter().enumerate() {
-            if *any {
-                let base = o + 6 * k;
-                for (r, v) in rhs[base..base + 12].iter_mut().zip(re) {
-                    *r -= v;
+            });
+            for (k, (re, any)) in re.iter().enumerate() {
+                if *any {
+                    let base = o + 6 * k;
+                    for (r, v) in rhs[base..base + 12].iter_mut().zip(re) {
+                        *r -= v;
+                    }
                 }
             }
-        }
+        });
     }
 
     /// The element blocks on both cores ([`crate::mbd::worker`]), written into the sink in

@@ -20,7 +20,7 @@
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::Thread;
 use std::time::{Duration, Instant};
 
@@ -254,6 +254,42 @@ impl Balance {
 impl Clone for Balance {
     fn clone(&self) -> Self {
         Balance(AtomicUsize::new(self.0.load(Ordering::Relaxed)))
+    }
+}
+
+/// A buffer a mesh keeps for its shared element loops, so that a Newton iterate allocates
+/// nothing: filled with `init` at each use ([`Scratch::with`]). Behind a mutex so that the mesh
+/// stays `Sync`; the caller locks it once per loop and nothing else contends for it. A clone
+/// starts empty.
+#[derive(Debug)]
+pub struct Scratch<T>(Mutex<Vec<T>>);
+
+impl<T> Scratch<T> {
+    /// An empty buffer.
+    pub const fn new() -> Scratch<T> {
+        Scratch(Mutex::new(Vec::new()))
+    }
+}
+
+impl<T> Default for Scratch<T> {
+    fn default() -> Self {
+        Scratch::new()
+    }
+}
+
+impl<T> Clone for Scratch<T> {
+    fn clone(&self) -> Self {
+        Scratch::new()
+    }
+}
+
+impl<T: Clone> Scratch<T> {
+    /// Runs `f` on the buffer holding `n` copies of `init` (its allocation kept across calls).
+    pub fn with<R>(&self, n: usize, init: T, f: impl FnOnce(&mut [T]) -> R) -> R {
+        let mut v = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        v.clear();
+        v.resize(n, init);
+        f(&mut v)
     }
 }
 
