@@ -10,8 +10,8 @@
 //! mass plus the point masses. A body welded to a node is a fixed joint
 //! ([`crate::mbd::Attachment::BeamNode`]).
 
-use super::cable::PARALLEL_PART;
 use super::corotational_beam::{BeamElement, BeamSection, ElementState};
+use super::PARALLEL_PART;
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
 use crate::mbd::rotation::rotate_world;
 use crate::mbd::worker::{split_mut, Balance, Scratch};

@@ -12,13 +12,9 @@
 use super::ancf_cable::{
     internal_forces_with, interpolate, mass_scalar, shape, shape_x, CableSection, GaussShapes,
 };
+use super::PARALLEL_PART;
 use crate::mbd::owner::{DofOwner, Krm, Pattern, Sink};
 use crate::mbd::worker::{split_mut, Balance, Scratch};
-
-/// Fewest elements of a mesh's element loop on each core ([`crate::mbd::worker::split_mut`]);
-/// a mesh of fewer than twice as many stays on one core. Default 5: ≈ 1.5 µs of a cable's work,
-/// well above the hand-over.
-pub const PARALLEL_PART: usize = 5;
 
 /// An ANCF cable mesh (module docs).
 #[derive(Clone, Debug)]

@@ -12,10 +12,11 @@
 //! The water (η, particle kinematics) is the case's wave field; in a static solve it is still.
 
 use super::ancf_cable::GAUSS5;
-use super::cable::{Cable, PARALLEL_PART};
+use super::cable::Cable;
 use super::morison::{MorisonCoefficients, MorisonForce};
 use super::seabed::Seabed;
 use super::water::Water;
+use super::PARALLEL_PART;
 use crate::mbd::error::SolverError;
 use crate::mbd::load::Load;
 use crate::mbd::owner::{Krm, Pattern, Sink, View};

@@ -40,3 +40,8 @@ pub use line_loads::LineLoads;
 pub use morison::MorisonCoefficients;
 pub use seabed::Seabed;
 pub use water::Water;
+
+/// Fewest elements of a mesh's element loop on each core ([`crate::mbd::worker::split_mut`]);
+/// a mesh of fewer than twice as many stays on one core. Default 5: ≈ 1.5 µs of a cable's work,
+/// well above the hand-over.
+pub const PARALLEL_PART: usize = 5;
